@@ -1,0 +1,134 @@
+"""SymPy printers for the generated code, and CSE into numbered temporaries."""
+
+from __future__ import annotations
+
+import sympy as sp
+from sympy.codegen.rewriting import create_expand_pow_optimization, optimize
+from sympy.printing.c import C99CodePrinter
+from sympy.printing.pycode import PythonCodePrinter
+
+_expand_pow = create_expand_pow_optimization(4)
+
+
+def _float_text(value) -> str:
+    text = repr(float(value))
+    return text
+
+
+def _small_power(printer, base, exp) -> str | None:
+    if exp.is_Integer and 2 <= int(exp) <= 4:
+        b = printer.parenthesize(base, 100)  # always parenthesize compound bases
+        if not (base.is_Symbol or base.is_Number):
+            b = f"({printer._print(base)})"
+        return "*".join([b] * int(exp))
+    return None
+
+
+class PyPrinter(PythonCodePrinter):
+    """Prints math calls as local aliases (_sqrt, _atan2, ...) and rationals as float literals."""
+
+    def _print_atan2(self, expr):
+        return f"_atan2({self._print(expr.args[0])}, {self._print(expr.args[1])})"
+
+    def _print_cos(self, expr):
+        return f"_cos({self._print(expr.args[0])})"
+
+    def _print_sin(self, expr):
+        return f"_sin({self._print(expr.args[0])})"
+
+    def _print_Max(self, expr):
+        return f"max({', '.join(self._print(a) for a in expr.args)})"
+
+    _local = {"sqrt": "_sqrt", "cos": "_cos", "sin": "_sin", "atan2": "_atan2", "Abs": "abs", "acos": "_acos"}
+
+    def _print_Function(self, expr):
+        name = type(expr).__name__
+        if name in self._local:
+            return f"{self._local[name]}({', '.join(self._print(a) for a in expr.args)})"
+        return super()._print_Function(expr)
+
+    def _print_Abs(self, expr):
+        return f"abs({self._print(expr.args[0])})"
+
+    def _print_Rational(self, expr):
+        return _float_text(expr)
+
+    def _print_Integer(self, expr):
+        return str(int(expr))
+
+    def _print_Float(self, expr):
+        return _float_text(expr)
+
+    def _print_Pi(self, expr):
+        return "3.141592653589793"
+
+    def _print_Pow(self, expr, rational=False):
+        base, exp = expr.args
+        if exp == sp.Rational(1, 2):
+            return f"_sqrt({self._print(base)})"
+        if exp == -1:
+            return f"1.0/({self._print(base)})"
+        if exp.is_Integer and exp < 0:
+            return f"1.0/({self._print(sp.Pow(base, -exp))})"
+        small = _small_power(self, base, exp)
+        if small is not None:
+            return small
+        return super()._print_Pow(expr, rational)
+
+
+class CPrinter(C99CodePrinter):
+    """C99 printer: rationals as double literals, pi without M_PI."""
+
+    def _print_Rational(self, expr):
+        return _float_text(expr)
+
+    def _print_Integer(self, expr):
+        return f"{int(expr)}.0"
+
+    def _print_Float(self, expr):
+        return _float_text(expr)
+
+    def _print_Pi(self, expr):
+        return "IKGEN_PI"
+
+    def _print_Pow(self, expr):
+        base, exp = expr.args
+        if exp == sp.Rational(1, 2):
+            return f"sqrt({self._print(base)})"
+        if exp == -1:
+            return f"1.0/({self._print(base)})"
+        if exp.is_Integer and exp < 0:
+            return f"1.0/({self._print(sp.Pow(base, -exp))})"
+        small = _small_power(self, base, exp)
+        if small is not None:
+            return small
+        return super()._print_Pow(expr)
+
+
+def prepare(expr: sp.Expr) -> sp.Expr:
+    """x**2 -> x*x (the printers then never call pow for small integer powers)."""
+    return optimize(expr, [_expand_pow])
+
+
+class Temps:
+    """Deterministic names for CSE temporaries, unique across one generated function."""
+
+    def __init__(self, prefix: str = "_t"):
+        self.prefix = prefix
+        self.count = 0
+
+    def __iter__(self):
+        return self
+
+    def __next__(self) -> sp.Symbol:
+        sym = sp.Symbol(f"{self.prefix}{self.count}", real=True)
+        self.count += 1
+        return sym
+
+
+def cse_assign(names: list[str], exprs: list[sp.Expr], temps: Temps) -> list[tuple[str, sp.Expr]]:
+    """CSE a group of expressions; returns ordered (name, expression) assignments."""
+    replacements, reduced = sp.cse([sp.sympify(e) for e in exprs], symbols=temps, order="canonical")
+    out = [(str(sym), prepare(val)) for sym, val in replacements]
+    out += [(name, prepare(val)) for name, val in zip(names, reduced)]
+    return out

@@ -1,0 +1,160 @@
+"""Python backend: a standalone module that depends only on math and numpy."""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from .. import __version__
+from ..plan import Plan
+from .printing import PyPrinter, Temps, cse_assign
+from .render import render
+from .tree import S, TreeBuilder
+
+
+class _Lines:
+    def __init__(self, printer: PyPrinter):
+        self.p = printer
+        self.lines: list[str] = []
+
+    def add(self, indent: int, text: str) -> None:
+        self.lines.append("    " * indent + text)
+
+    def expr(self, e) -> str:
+        return self.p.doprint(e)
+
+    def cond(self, c) -> str:
+        return self.p.doprint(c)
+
+    def tree(self, nodes: list, indent: int) -> None:
+        for node in nodes:
+            kind = node[0]
+            if kind == "assign":
+                for name, value in node[1]:
+                    self.add(indent, f"{name} = {self.expr(value)}")
+            elif kind == "if":
+                _, cond, body, orelse = node
+                self.add(indent, f"if {self.cond(cond)}:")
+                self.tree(body, indent + 1) if body else self.add(indent + 1, "pass")
+                if orelse:
+                    self.add(indent, "else:")
+                    self.tree(orelse, indent + 1)
+            elif kind == "loop2":
+                _, var, merge, body = node
+                self.add(indent, f"for {var} in ((1.0,) if {self.cond(merge)} else (1.0, -1.0)):")
+                self.tree(body, indent + 1)
+            elif kind == "emit":
+                _, qs, mask = node
+                values = ", ".join(self.expr(q) for q in qs)
+                self.add(indent, f"_sol = ({values})")
+                self.add(indent, f"if not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME}:")
+                self.add(indent + 1, f"_out.append((_sol, {mask}))")
+            else:
+                raise ValueError(kind)
+
+
+_TOL_NAME = "_CHECK_TOL"
+
+
+def _matrix_text(M) -> str:
+    return "(" + ", ".join("(" + ", ".join(repr(float(v)) for v in row) + ")" for row in M) + ")"
+
+
+def emit_python(plan: Plan) -> str:
+    """Source text of <name>_ik.py."""
+    robot = plan.robot
+    printer = PyPrinter({"fully_qualified_modules": False})
+    builder = TreeBuilder(plan)
+    body = _Lines(printer)
+    body.free_kw = "".join(f", {p.name}={p.name}" for p in robot.free_parameters)
+    body.tree(builder.build(), 1)
+
+    # FK in the DH angle cos/sin (used by fk() and by the residual check)
+    fk_assign = builder.fk_assignments()
+    fk_lines = [f"{n} = {printer.doprint(v)}" for n, v in fk_assign]
+    free = [p.name for p in robot.free_parameters]
+    runtime_consts = [f"{n} = {printer.doprint(e)}" for n, e in builder.runtime_constants]
+
+    joint_cs = []
+    for joint, off in zip(robot.joints, plan.offsets):
+        j = joint.index
+        if joint.revolute:
+            th = builder.fold(S(f"q{j}") + off)
+            joint_cs.append(f"c{j} = _cos({printer.doprint(th)})")
+            joint_cs.append(f"s{j} = _sin({printer.doprint(th)})")
+    q_unpack = ", ".join(f"q{j.index}" for j in robot.joints) + ("," if robot.n == 1 else "")
+    residual_unpack = q_unpack
+    residual_cs = []
+    for joint, off in zip(robot.joints, plan.offsets):
+        j = joint.index
+        if joint.revolute:
+            th = builder.fold(S(f"q{j}") + off)
+            residual_cs.append(f"c{j} = _cos({printer.doprint(th)})")
+            residual_cs.append(f"s{j} = _sin({printer.doprint(th)})")
+
+    limits = tuple(j.limits for j in robot.joints)
+    context = dict(
+        version=__version__,
+        source=robot.source,
+        name=robot.name,
+        convention=robot.convention,
+        n=robot.n,
+        max_solutions=plan.max_solutions,
+        needs_check=plan.needs_check,
+        check_tol=repr(plan.check_tol),
+        length_scale=repr(plan.length_scale),
+        revolute=tuple(j.revolute for j in robot.joints),
+        limits=repr(tuple(None if l is None else (float(l[0]), float(l[1])) for l in limits)),
+        has_limits=any(l is not None for l in limits),
+        dh_rows=dh_rows(robot),
+        free_params=free,
+        free_sig="".join(f", {p}" for p in free),
+        free_kw="".join(f", {p}={p}" for p in free),
+        free_kwonly=("*, " + ", ".join(free) + ", ") if free else "*, ",
+        param_values=[(p.name, repr(float(p.value))) for p in robot.parameters if p.value is not None],
+        runtime_consts=runtime_consts,
+        body=body.lines,
+        fk_lines=fk_lines,
+        joint_cs=joint_cs,
+        q_unpack=q_unpack,
+        residual_unpack=residual_unpack,
+        residual_cs=residual_cs,
+        base_inv=_matrix_text(_inv(robot.base)) if robot.base is not None else None,
+        tool_inv=_matrix_text(_inv(robot.tool)) if robot.tool is not None else None,
+        base=_matrix_text(robot.base) if robot.base is not None else None,
+        tool=_matrix_text(robot.tool) if robot.tool is not None else None,
+        families=family_summary(plan),
+    )
+    return render("python/solver.py.j2", context)
+
+
+def _inv(M):
+    import numpy as np
+
+    return np.linalg.inv(np.array(M, dtype=float)).round(15).tolist()
+
+
+def dh_rows(robot) -> list[str]:
+    rows = []
+    for j in robot.joints:
+        lim = "" if j.limits is None else f"  limits [{j.limits[0]:.6g}, {j.limits[1]:.6g}]"
+        rows.append(f"{j.index}  {j.type:<9}  a={sp.sstr(j.a)}  alpha={sp.sstr(j.alpha)}  d={sp.sstr(j.d)}  theta={sp.sstr(j.theta)}{lim}")
+    return rows
+
+
+def family_summary(plan: Plan) -> list[str]:
+    out = []
+
+    def walk(steps, ctx):
+        for st in steps:
+            if st.singular is not None:
+                sg = st.singular
+                fam = ", ".join(f"q{j}" for j in sg.family)
+                out.append(f"{ctx}{st.var}: when {sp.sstr(sg.measure)} ~ 0, q{sg.free_joint} is free; it is held at {sg.free_value:g}; free family: {fam}")
+                walk(sg.rest, ctx + f"[{st.var} singular] ")
+
+    walk(plan.steps, "")
+    seen = []
+    for line in out:
+        if line not in seen:
+            seen.append(line)
+    return seen

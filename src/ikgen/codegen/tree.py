@@ -1,0 +1,178 @@
+"""Language-neutral code tree built from a plan.
+
+Nodes (tuples) are printed by each backend:
+    ("assign", [(name, expr), ...])     CSE'd group of assignments
+    ("if", cond, body, orelse)           cond: a SymPy relational / boolean
+    ("loop2", var, merge_cond, body)     run body with var = +1, then var = -1 unless merge_cond
+    ("emit", [q exprs], mask)            one solution: joint values and its free-family bitmask
+Names beginning with "_" are temporaries; c<j>/s<j>/q<j> hold joint quantities.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from ..plan import Plan, Step
+from .printing import Temps, cse_assign
+
+
+def S(name: str) -> sp.Symbol:
+    return sp.Symbol(name, real=True)
+
+
+class TreeBuilder:
+    """Walks the plan and produces the code tree, with values of known parameters folded in."""
+
+    def __init__(self, plan: Plan):
+        self.plan = plan
+        self.temps = Temps("_t")
+        self.uid = 0
+        robot = plan.robot
+        subs = {p.symbol: p.value for p in robot.parameters if p.value is not None}
+        consts = {}
+        for name, expr in plan.constants:
+            val = expr.xreplace(subs)
+            consts[S(name)] = val if not val.free_symbols else S(name)
+        self.runtime_constants = [(name, expr.xreplace(subs)) for name, expr in plan.constants
+                                  if expr.xreplace(subs).free_symbols]
+        self.subs = {**subs, **{k: v for k, v in consts.items() if v != k}}
+
+    def fold(self, expr: sp.Expr) -> sp.Expr:
+        return sp.sympify(expr).xreplace(self.subs)
+
+    def assign(self, pairs: list[tuple[str, sp.Expr]]) -> tuple:
+        names = [n for n, _ in pairs]
+        exprs = [self.fold(e) for _, e in pairs]
+        return ("assign", cse_assign(names, exprs, self.temps))
+
+    def build(self) -> list:
+        return self.steps(list(self.plan.steps), 0)
+
+    def steps(self, steps: list[Step], mask: int) -> list:
+        if not steps:
+            return [self.leaf(mask)]
+        step = steps[0]
+        rest = steps[1:]
+        self.uid += 1
+        i = self.uid
+        method = step.method
+        body = getattr(self, f"_{method}")(step, i, lambda: self.steps(rest, mask))
+        if step.singular is None:
+            return body
+        sing = step.singular
+        sub_mask = mask | sum(1 << (j - 1) for j in sing.family)
+        sing_body = self.steps(list(sing.rest), sub_mask)
+        measure = S(f"_m{i}")
+        pre = [self.assign([(f"_m{i}", step.singular.measure)])]
+        cond = sp.Abs(measure) < sing.tol
+        if sing.inconsistent is not None and self.fold(sing.inconsistent).is_number:
+            if self.fold(sing.inconsistent) != 0:
+                sing_body = []  # a nonzero constant: the degenerate case has no solution
+        elif sing.inconsistent is not None:
+            e = S(f"_x{i}")
+            sing_body = [self.assign([(f"_x{i}", sing.inconsistent)]),
+                         ("if", e * e <= 100 * sing.tol, sing_body, [])]
+        return pre + [("if", cond, sing_body, body)]
+
+    # ------------------------------------------------------------------ methods
+    def _out_names(self, step: Step) -> tuple[str, str]:
+        return step.cos_name, step.sin_name
+
+    def _pair(self, step, i, children):
+        a1, b1, e1, a2, b2, e2 = (step.input(k) for k in ("a1", "b1", "e1", "a2", "b2", "e2"))
+        C, Sn = e1 * b2 - e2 * b1, a1 * e2 - a2 * e1
+        D = self.fold(step.measure) if step.measure is not None else self.fold(a1 * b2 - a2 * b1)
+        cname, sname = self._out_names(step)
+        out = []
+        if D.is_number:
+            if D < 0:
+                C, Sn = -C, -Sn
+            out.append(self.assign([(f"_C{i}", C), (f"_S{i}", Sn)]))
+        else:
+            out.append(self.assign([(f"_C{i}", C), (f"_S{i}", Sn), (f"_D{i}", D)]))
+            out.append(("if", S(f"_D{i}") < 0, [("assign", [(f"_C{i}", -S(f"_C{i}")), (f"_S{i}", -S(f"_S{i}"))])], []))
+        Cs, Ss, n = S(f"_C{i}"), S(f"_S{i}"), S(f"_n{i}")
+        out.append(("assign", [(f"_n{i}", sp.sqrt(Cs * Cs + Ss * Ss))]))
+        inner = [("assign", [(cname, Cs / n), (sname, Ss / n)])] + children()
+        out.append(("if", n > 0, inner, []))
+        return out
+
+    def _acos_bsin(self, step, i, children):
+        a, b, e = step.input("a"), step.input("b"), step.input("e")
+        cname, sname = self._out_names(step)
+        A, B, E = S(f"_a{i}"), S(f"_b{i}"), S(f"_e{i}")
+        pairs = [(f"_e{i}", e)]
+        Av = A if not self.fold(a).is_number else self.fold(a)
+        Bv = B if not self.fold(b).is_number else self.fold(b)
+        if Av is A:
+            pairs.append((f"_a{i}", a))
+        if Bv is B:
+            pairs.append((f"_b{i}", b))
+        r2 = self.fold(step.measure) if step.measure is not None else self.fold(a * a + b * b)
+        if not r2.is_number:
+            r2 = sp.expand(Av * Av + Bv * Bv)
+        pairs.append((f"_r{i}", r2))
+        R2, disc, sq, k = S(f"_r{i}"), S(f"_d{i}"), S(f"_q{i}"), S(f"_k{i}")
+        out = [self.assign(pairs)]
+        cexpr = (Av * E - k * Bv * sq) / R2
+        sexpr = (Bv * E + k * Av * sq) / R2
+        merge = sq * sq <= 1e-18 * R2
+        loop = ("loop2", f"_k{i}", merge, [("assign", [(cname, cexpr), (sname, sexpr)])] + children())
+        regular = [("assign", [(f"_d{i}", R2 - E * E)]),
+                   ("if", disc >= -step.guard_tol, [("assign", [(f"_q{i}", sp.sqrt(sp.Max(disc, 0)))]), loop], [])]
+        if step.singular is None and step.measure is not None and not self.fold(step.measure).is_number:
+            return out + [("if", R2 > step.tol, regular, [])]
+        return out + regular
+
+    _cos = _acos_bsin
+    _sin = _acos_bsin
+
+    def _linear(self, step, i, children):
+        num, den = step.input("num"), step.input("den")
+        qname = f"q{step.joints[0]}"
+        out = [self.assign([(f"_u{i}", num), (f"_v{i}", den)])]
+        body = [("assign", [(qname, S(f"_u{i}") / S(f"_v{i}"))])] + children()
+        if not self.fold(den).is_number and step.singular is None:
+            return out + [("if", sp.Abs(S(f"_v{i}")) > step.tol, body, [])]
+        return out + body
+
+    def _quadratic(self, step, i, children):
+        a, b, e = step.input("a"), step.input("b"), step.input("e")
+        qname = f"q{step.joints[0]}"
+        A, B, E = S(f"_a{i}"), S(f"_b{i}"), S(f"_e{i}")
+        disc, sq, k = S(f"_d{i}"), S(f"_q{i}"), S(f"_k{i}")
+        out = [self.assign([(f"_a{i}", a), (f"_b{i}", b), (f"_e{i}", e)]), ("assign", [(f"_d{i}", B * B - 4 * A * E)])]
+        loop = ("loop2", f"_k{i}", sq * sq <= 1e-18 * (B * B + 1e-300), [("assign", [(qname, (-B + k * sq) / (2 * A))])] + children())
+        out.append(("if", disc >= -step.guard_tol, [("assign", [(f"_q{i}", sp.sqrt(sp.Max(disc, 0)))]), loop], []))
+        return out
+
+    def _sum_of_angles(self, step, i, children):
+        cname, sname = self._out_names(step)
+        return [self.assign([(cname, step.input("c")), (sname, step.input("s"))])] + children()
+
+    _fixed = _sum_of_angles
+
+    def _fixed_prismatic(self, step, i, children):
+        return [("assign", [(f"q{step.joints[0]}", self.fold(step.input("value")))])] + children()
+
+    # ------------------------------------------------------------------ leaf
+    def leaf(self, mask: int) -> tuple:
+        qs = []
+        for joint, off in zip(self.plan.robot.joints, self.plan.offsets):
+            j = joint.index
+            if joint.revolute:
+                c, s = S(f"c{j}"), S(f"s{j}")
+                co, so = sp.cos(self.fold(off)), sp.sin(self.fold(off))
+                qs.append(sp.atan2(s * co - c * so, c * co + s * so))
+            else:
+                qs.append(S(f"q{j}"))
+        return ("emit", qs, mask)
+
+    def fk_assignments(self, prefix: str = "_f") -> list[tuple[str, sp.Expr]]:
+        """The DH product as CSE'd assignments f00..f23 in c<j>, s<j>, q<j>."""
+        names, exprs = [], []
+        for r in range(3):
+            for c in range(4):
+                names.append(f"{prefix}{r}{c}")
+                exprs.append(self.fold(self.plan.fk[r][c]))
+        return cse_assign(names, exprs, Temps("_w"))

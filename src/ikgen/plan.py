@@ -1,0 +1,136 @@
+"""The solution plan: plain data produced by the derivation and consumed by every backend.
+
+A plan is a sequence of `Step`s. Each step determines one quantity (a joint's DH angle, a prismatic
+joint value, or a sum of parallel-axis angles) with one named pattern, and may fork into branches.
+Steps are nested: step k runs once for every branch of steps 1..k-1. A step with a `Singular` case
+runs `singular.rest` instead of itself and everything after it when its measure drops below its
+tolerance.
+
+Symbols used in expressions:
+    r11..r33, px, py, pz   target pose after removing base and tool (T_dh = base^-1 T tool^-1)
+    c<j>, s<j>             cos/sin of the DH angle of revolute joint j (theta_j = q_j + offset_j)
+    q<j>                   value of prismatic joint j (DH length d_j = offset_j + q_j)
+    c<jk..>, s<jk..>       cos/sin of a signed sum of parallel-axis DH angles (see Step.signs)
+    parameter names        robot parameters; those without values are runtime arguments
+    names in Plan.constants  derived numeric constants (cos/sin of fixed twist angles, ...)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from .robot import Robot
+
+# Methods and the inputs they carry (each input is a SymPy expression of already known symbols).
+METHODS = {
+    "pair": ("a1", "b1", "e1", "a2", "b2", "e2"),  # a_i cos + b_i sin = e_i, i = 1, 2  -> one atan2
+    "acos_bsin": ("a", "b", "e"),  # a cos + b sin = e                     -> two atan2 branches
+    "cos": ("a", "b", "e"),  # a cos = e (b = 0)                      -> two branches
+    "sin": ("a", "b", "e"),  # b sin = e (a = 0)                      -> two branches
+    "linear": ("num", "den"),  # q = num / den (least squares over equations a_i q = e_i)
+    "quadratic": ("a", "b", "e"),  # a q^2 + b q + e = 0                    -> two roots
+    "sum_of_angles": ("c", "s"),  # cos/sin of theta_j from known angles by angle addition
+    "fixed": ("c", "s"),  # a free joint held at a documented value (singular case)
+    "fixed_prismatic": ("value",),
+}
+
+
+@dataclass(frozen=True)
+class Equation:
+    """Where a step's equation comes from.
+
+    form: (k, m) means  A_k^-1 ... A_1^-1 T A_n^-1 ... A_{m+1}^-1 = A_{k+1} ... A_m.
+    entries: 1-based (row, column) entries of that matrix equation.
+    kind: "entry" (one entry), or "sum_of_squares" (squares of the entries added, so that the
+        rotation of a joint drops out).
+    lhs, rhs: the equation as typeset: lhs == rhs.
+    """
+
+    form: tuple[int, int]
+    entries: tuple[tuple[int, int], ...]
+    kind: str
+    lhs: sp.Expr
+    rhs: sp.Expr
+
+
+@dataclass(frozen=True)
+class Singular:
+    """A degenerate case of a step: when `measure` < `tol`, the step's variable is not determined.
+
+    free_joint is held at q = free_value and `rest` replaces this step and all steps after it.
+    family lists the joints whose values depend on that choice (the free family).
+    """
+
+    measure: sp.Expr
+    tol: float
+    free_joint: int
+    free_value: float
+    family: tuple[int, ...]
+    rest: tuple["Step", ...]
+    inconsistent: sp.Expr | None = None  # for acos_bsin/cos/sin: e; |e| > tol means no solution
+
+
+@dataclass(frozen=True)
+class Step:
+    """One solved quantity.
+
+    var: the name of what is solved: "q3" for joint 3, "phi234" for a sum of angles.
+    joints: joints it determines (one, or the members of a sum of angles).
+    signs: for sums of angles, phi = sum(sign_k * theta_k) over `joints`.
+    method: a key of METHODS.
+    inputs: (name, expression) pairs in the order of METHODS[method].
+    equations: the source equations.
+    branches: how many branches this step can produce.
+    guard: the expression that must be >= 0 for a real solution (None if always solvable).
+    measure/tol: for methods that divide, the quantity whose smallness means the singular case.
+    singular: the degenerate case, if any.
+    """
+
+    var: str
+    joints: tuple[int, ...]
+    method: str
+    inputs: tuple[tuple[str, sp.Expr], ...]
+    equations: tuple[Equation, ...] = ()
+    signs: tuple[int, ...] = ()
+    branches: int = 1
+    guard: sp.Expr | None = None
+    measure: sp.Expr | None = None
+    tol: float = 0.0
+    guard_tol: float = 0.0
+    singular: Singular | None = None
+    note: str = ""
+
+    @property
+    def cos_name(self) -> str:
+        return "c" + "".join(str(j) for j in self.joints)
+
+    @property
+    def sin_name(self) -> str:
+        return "s" + "".join(str(j) for j in self.joints)
+
+    @property
+    def is_compound(self) -> bool:
+        return len(self.joints) > 1
+
+    def input(self, name: str) -> sp.Expr:
+        return dict(self.inputs)[name]
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Everything the backends need to emit a solver for `robot`."""
+
+    robot: Robot
+    steps: tuple[Step, ...]
+    max_solutions: int
+    needs_check: bool
+    check_tol: float
+    length_scale: float
+    fk: tuple[tuple[sp.Expr, ...], ...]  # 3x4 DH product in c<j>, s<j>, q<j> (prismatic) symbols
+    constants: tuple[tuple[str, sp.Expr], ...] = ()
+    offsets: tuple[sp.Expr, ...] = ()  # per joint: theta offset (revolute) or d offset (prismatic)
+    wrist: str = ""  # description of a detected spherical wrist, "" if none
+    branch_names: tuple[str, ...] = field(default=())
+    derivation_seconds: float = 0.0
