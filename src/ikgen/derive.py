@@ -30,8 +30,8 @@ from .robot import Robot
 
 BEAM = 4
 MAX_SINGULAR_DEPTH = 3
-SINGULAR_REL = 1e-14  # singular when measure < SINGULAR_REL * typical measure
-GUARD_REL = 1e-12
+SINGULAR_REL = 1e-13  # singular when measure < SINGULAR_REL * typical measure (|s5| < ~3e-7)
+GUARD_REL = 1e-14
 
 
 @dataclass
@@ -371,6 +371,7 @@ class Deriver:
             constants=tuple(sorted(self.alg.constants.items())),
             offsets=tuple(j.theta if j.revolute else j.d for j in self.robot.joints),
             derivation_seconds=time.monotonic() - self.t0,
+            sample_parameters=tuple(sorted(self.alg.generic_values.items())),
         )
         return plan
 

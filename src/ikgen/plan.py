@@ -134,3 +134,4 @@ class Plan:
     wrist: str = ""  # description of a detected spherical wrist, "" if none
     branch_names: tuple[str, ...] = field(default=())
     derivation_seconds: float = 0.0
+    sample_parameters: tuple[tuple[str, float], ...] = ()  # generic values for parameters without one

@@ -284,8 +284,8 @@ def _csv_data(path: str, text: str) -> dict:
         if stripped.startswith("#"):
             key, sep, value = stripped[1:].partition(":")
             key, value = key.strip(), value.strip()
-            if not sep:
-                continue
+            if not sep or not IDENT.match(key):
+                continue  # a plain comment
             if key == "parameters":
                 params = {}
                 for item in filter(None, (v.strip() for v in value.split(","))):

@@ -116,10 +116,11 @@ class TreeBuilder:
         out = [self.assign(pairs)]
         cexpr = (Av * E - k * Bv * sq) / R2
         sexpr = (Bv * E + k * Av * sq) / R2
-        merge = sq * sq <= 1e-18 * R2
-        loop = ("loop2", f"_k{i}", merge, [("assign", [(cname, cexpr), (sname, sexpr)])] + children())
+        loop = ("loop2", f"_k{i}", sp.Eq(sq, 0), [("assign", [(cname, cexpr), (sname, sexpr)])] + children())
+        # a double root up to rounding: take it exactly
+        merge = ("if", disc <= 1e-14 * R2, [("assign", [(f"_q{i}", sp.Integer(0))])], [("assign", [(f"_q{i}", sp.sqrt(disc))])])
         regular = [("assign", [(f"_d{i}", R2 - E * E)]),
-                   ("if", disc >= -step.guard_tol, [("assign", [(f"_q{i}", sp.sqrt(sp.Max(disc, 0)))]), loop], [])]
+                   ("if", disc >= -step.guard_tol, [merge, loop], [])]
         if step.singular is None and step.measure is not None and not self.fold(step.measure).is_number:
             return out + [("if", R2 > step.tol, regular, [])]
         return out + regular
@@ -142,8 +143,9 @@ class TreeBuilder:
         A, B, E = S(f"_a{i}"), S(f"_b{i}"), S(f"_e{i}")
         disc, sq, k = S(f"_d{i}"), S(f"_q{i}"), S(f"_k{i}")
         out = [self.assign([(f"_a{i}", a), (f"_b{i}", b), (f"_e{i}", e)]), ("assign", [(f"_d{i}", B * B - 4 * A * E)])]
-        loop = ("loop2", f"_k{i}", sq * sq <= 1e-18 * (B * B + 1e-300), [("assign", [(qname, (-B + k * sq) / (2 * A))])] + children())
-        out.append(("if", disc >= -step.guard_tol, [("assign", [(f"_q{i}", sp.sqrt(sp.Max(disc, 0)))]), loop], []))
+        loop = ("loop2", f"_k{i}", sp.Eq(sq, 0), [("assign", [(qname, (-B + k * sq) / (2 * A))])] + children())
+        merge = ("if", disc <= 1e-14 * B * B, [("assign", [(f"_q{i}", sp.Integer(0))])], [("assign", [(f"_q{i}", sp.sqrt(disc))])])
+        out.append(("if", disc >= -step.guard_tol, [merge, loop], []))
         return out
 
     def _sum_of_angles(self, step, i, children):

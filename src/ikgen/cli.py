@@ -1,0 +1,218 @@
+"""Command line: ikgen generate | verify | fk | plan | plot | animate."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+
+from . import __version__
+from .errors import IkgenError
+
+
+def _progress(quiet: bool):
+    t0 = time.monotonic()
+
+    def report(msg: str) -> None:
+        if not quiet:
+            print(f"[ikgen {time.monotonic() - t0:6.1f}s] {msg}", file=sys.stderr, flush=True)
+
+    return report
+
+
+def _params(items: list[str] | None) -> dict[str, float]:
+    out = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise IkgenError(f"--param {item!r}: write it as name=value")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise IkgenError(f"--param {item!r}: {value!r} is not a number") from None
+    return out
+
+
+def cmd_generate(args) -> int:
+    from .pipeline import generate
+
+    langs = tuple(l.strip() for l in args.lang.split(",")) if args.lang else ("python", "c")
+    bad = [l for l in langs if l not in ("python", "c")]
+    if bad:
+        raise IkgenError(f"--lang: unknown language {bad[0]!r} (choose from python, c)")
+    paths = generate(args.robot, args.output, langs=langs, latex=args.latex, md=args.md,
+                     verify_n=0 if args.no_verify else args.verify_n, time_limit=args.time_limit,
+                     progress=_progress(args.quiet))
+    for path in paths:
+        print(path)
+    return 0
+
+
+def _module_for(args, progress):
+    from .pipeline import build_plan, outputs, write_outputs
+    from .robot import load_robot
+    from .verify import load_module
+
+    robot = load_robot(args.robot)
+    plan = build_plan(robot, args.time_limit, progress)
+    import tempfile
+
+    tmp = tempfile.mkdtemp(prefix="ikgen_")
+    write_outputs(outputs(plan, ("python",)), tmp)
+    return robot, plan, load_module(os.path.join(tmp, f"{robot.name}_ik.py"), f"{robot.name}_ik")
+
+
+def cmd_verify(args) -> int:
+    from .pipeline import sample_params
+    from .verify import verify
+
+    progress = _progress(args.quiet)
+    robot, plan, module = _module_for(args, progress)
+    params = sample_params(plan)
+    params.update(_params(args.param))
+    progress(f"checking {args.n} random configurations and {max(1, args.n // 10)} round-angle ones")
+    report = verify(robot, module, n=args.n, seed=args.seed, params=params)
+    print(f"{robot.name}: derivation {plan.derivation_seconds:.2f} s, up to {plan.max_solutions} solutions, "
+          f"runtime check {'on' if plan.needs_check else 'off'}")
+    for line in report.lines():
+        print("  " + line)
+    for kind, q, sols in report.failures[:3]:
+        print(f"  {kind}: q = {q}")
+    print("OK" if report.ok else "FAILED")
+    return 0 if report.ok else 4
+
+
+def cmd_fk(args) -> int:
+    import numpy as np
+
+    from .kinematics import NumericFK, parameter_values
+    from .robot import load_robot
+
+    robot = load_robot(args.robot)
+    if len(args.q) != robot.n:
+        raise IkgenError(f"fk: {robot.name} has {robot.n} joints, {len(args.q)} values given")
+    try:
+        q = [float(v) for v in args.q]
+    except ValueError:
+        raise IkgenError("fk: joint values must be numbers") from None
+    if args.deg:
+        q = [math.radians(v) if j.revolute else v for v, j in zip(q, robot.joints)]
+    values = parameter_values(robot, _params(args.param))
+    missing = [p.name for p in robot.free_parameters if p.name not in values]
+    if missing:
+        raise IkgenError(f"fk: give values for {', '.join(missing)} with --param name=value")
+    T = NumericFK(robot, values)(q)
+    with np.printoptions(precision=6, suppress=True):
+        print(T)
+    return 0
+
+
+def cmd_plan(args) -> int:
+    from .pipeline import build_plan
+    from .robot import load_robot
+
+    plan = build_plan(load_robot(args.robot), args.time_limit, _progress(args.quiet))
+    from .codegen.python_backend import family_summary
+
+    def walk(steps, indent):
+        for st in steps:
+            src = "; ".join(f"{e.kind} {e.entries} of form {e.form}" for e in st.equations)
+            print(f"{'  ' * indent}{st.var}: {st.method} ({st.branches} branch{'es' if st.branches > 1 else ''})"
+                  + (f" from {src}" if src else "") + (f"  [{st.note}]" if st.note else ""))
+            if st.singular is not None:
+                print(f"{'  ' * indent}  singular when {st.singular.measure} ~ 0: q{st.singular.free_joint} free")
+                walk(st.singular.rest, indent + 2)
+
+    print(f"{plan.robot.name}: up to {plan.max_solutions} solutions, derived in {plan.derivation_seconds:.2f} s")
+    walk(plan.steps, 1)
+    for line in family_summary(plan):
+        print("  " + line)
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from .plot import plot_command
+
+    return plot_command(args)
+
+
+def cmd_animate(args) -> int:
+    from .plot import animate_command
+
+    return animate_command(args)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="ikgen", description="Symbolic inverse-kinematics compiler for serial arms.")
+    parser.add_argument("--version", action="version", version=f"ikgen {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    def common(p):
+        p.add_argument("robot", help="robot file (.yaml or .csv)")
+        p.add_argument("--time-limit", type=float, default=120.0, help="derivation time limit [s] (default 120)")
+        p.add_argument("--quiet", "-q", action="store_true", help="no progress messages")
+
+    g = sub.add_parser("generate", help="derive, verify and write the solver modules")
+    common(g)
+    g.add_argument("-o", "--output", required=True, help="output directory")
+    g.add_argument("--lang", help="comma-separated outputs: python,c (default: all)")
+    g.add_argument("--latex", action="store_true", help="also write the derivation as LaTeX (and PDF if pdflatex exists)")
+    g.add_argument("--md", action="store_true", help="also write the derivation as Markdown")
+    g.add_argument("--no-verify", action="store_true", help="skip the quick numeric verification")
+    g.add_argument("--verify-n", type=int, default=200, help="samples for the quick verification (default 200)")
+    g.set_defaults(func=cmd_generate)
+
+    v = sub.add_parser("verify", help="round-trip the solver on random configurations")
+    common(v)
+    v.add_argument("--n", type=int, default=10000, help="random configurations (default 10000)")
+    v.add_argument("--seed", type=int, default=0)
+    v.add_argument("--param", action="append", help="value of a runtime parameter: name=value")
+    v.set_defaults(func=cmd_verify)
+
+    f = sub.add_parser("fk", help="print the pose at a joint vector")
+    f.add_argument("robot", help="robot file (.yaml or .csv)")
+    f.add_argument("q", nargs="+", help="joint values [rad] / [m]")
+    f.add_argument("--deg", action="store_true", help="revolute values are in degrees")
+    f.add_argument("--param", action="append", help="value of a runtime parameter: name=value")
+    f.set_defaults(func=cmd_fk)
+
+    p = sub.add_parser("plan", help="print the derivation steps")
+    common(p)
+    p.set_defaults(func=cmd_plan)
+
+    pl = sub.add_parser("plot", help="draw every IK branch of one pose to a PNG")
+    common(pl)
+    pl.add_argument("--pose", nargs="+", type=float, help="x y z [roll pitch yaw] of the tool [m, rad]")
+    pl.add_argument("--q", nargs="+", type=float, help="a joint vector; its pose is drawn in every branch")
+    pl.add_argument("--param", action="append", help="value of a runtime parameter: name=value")
+    pl.add_argument("-o", "--output", required=True, help="output PNG")
+    pl.set_defaults(func=cmd_plot)
+
+    an = sub.add_parser("animate", help="move the tool along a path and write a GIF")
+    common(an)
+    an.add_argument("--path", required=True, help="line:x0,y0,z0:x1,y1,z1  or  circle:cx,cy,cz:radius[:axis]")
+    an.add_argument("--q", nargs="+", type=float, help="start configuration (sets the orientation and branch)")
+    an.add_argument("--frames", type=int, default=40)
+    an.add_argument("--param", action="append", help="value of a runtime parameter: name=value")
+    an.add_argument("-o", "--output", required=True, help="output GIF")
+    an.set_defaults(func=cmd_animate)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except IkgenError as exc:
+        print(f"ikgen: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("ikgen: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
