@@ -401,36 +401,68 @@ class Deriver:
                 continue
             cand = obj
             singular = None
-            if not cand.measure_constant and cand.compound is None and ctx.depth < MAX_SINGULAR_DEPTH:
+            if not cand.measure_constant and ctx.depth < MAX_SINGULAR_DEPTH:
                 singular = self._singular_case(cand, known, compounds, ctx)
             out.append(self._cand_step(cand, compounds, singular))
             known, compounds, _ = self._apply(cand, known, compounds)
         return out
 
     def _singular_case(self, cand, known, compounds, ctx: _Ctx) -> Singular | None:
-        j = cand.token
-        joint = self.robot.joints[j - 1]
-        q_free = 0.0
-        if joint.limits is not None and not joint.limits[0] <= 0.0 <= joint.limits[1]:
-            q_free = 0.5 * (joint.limits[0] + joint.limits[1])
+        """The variable of `cand` is free where its measure vanishes: hold it and derive the rest again.
+
+        A joint is held at q = 0 (mid-limits when 0 is outside them); a sum of angles at 0.
+        """
         sub_ctx = _Ctx(forbidden=ctx.forbidden + (cand.measure,), depth=ctx.depth + 1, memo=ctx.memo)
-        known2 = frozenset(known | {j})
-        # finish compounds whose members are now known
-        known2, _, autos = self._apply_known(known2, compounds)
-        res = self.search(known2, compounds, sub_ctx)
+        if cand.compound is not None:
+            comp = cand.compound
+            j, q_free = comp.members[0], 0.0
+            known2, compounds2, autos = self._apply(cand, known, compounds)
+            free_step = Step("phi" + "".join(map(str, comp.members)), comp.members, "fixed",
+                             (("c", sp.Integer(1)), ("s", sp.Integer(0))), signs=comp.signs,
+                             note=f"phi{''.join(map(str, comp.members))} = 0 (free)")
+        else:
+            j = cand.token
+            joint = self.robot.joints[j - 1]
+            q_free = 0.0
+            if joint.limits is not None and not joint.limits[0] <= 0.0 <= joint.limits[1]:
+                q_free = 0.5 * (joint.limits[0] + joint.limits[1])
+            compounds2 = compounds
+            known2, _, autos = self._apply_known(frozenset(known | {j}), compounds)
+            free_step = self._free_step(j, q_free)
+        res = self.search(known2, compounds2, sub_ctx)
         if res is None:
-            self.progress(f"  q{j}: no derivation for its singular case; that case returns no solution")
+            self.progress(f"  {free_step.var}: no derivation for its singular case; that case returns no solution")
             return None
-        self.steps_tried += 0
-        free_step = self._free_step(j, q_free)
-        rest = [free_step] + [self._auto_step(a) for a in autos] + self._to_steps(res.steps, known2, compounds, sub_ctx)
-        family = _family(j, rest)
+        rest = [free_step] + [self._auto_step(a) for a in autos] + self._to_steps(res.steps, known2, compounds2, sub_ctx)
+        family = _family(free_step, rest)
         tol = self._tol(cand.measure, SINGULAR_REL)
         inconsistent = None
         if cand.method in ("acos_bsin", "cos", "sin"):
             inconsistent = self.alg.to_expr(dict(cand.inputs)["e"])
         measure = self._expr(cand.measure, compounds)
-        return Singular(measure, tol, j, q_free, family, tuple(rest), inconsistent)
+        return Singular(measure, tol, j, q_free, family, tuple(rest), inconsistent, free_step.var,
+                        self._free_values(cand, q_free))
+
+    def _free_values(self, cand, q_free: float) -> tuple[float, ...]:
+        """Values to try for a free variable: the documented one first, then a spread over its range."""
+        if cand.compound is None and not self.revolute[cand.token]:
+            joint = self.robot.joints[cand.token - 1]
+            lo, hi = joint.limits if joint.limits is not None else (-self.alg.length_scale, self.alg.length_scale)
+            return tuple(dict.fromkeys([q_free, lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo), lo, hi]))
+        values = [q_free + k * math.pi / 4 for k in (0, 2, -2, 4, 1, -1, 3, -3)]
+        if cand.compound is None:
+            joint = self.robot.joints[cand.token - 1]
+            if joint.limits is not None:
+                lo, hi = joint.limits
+                wrapped = []
+                for v in values + [lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo)]:
+                    for shift in (0.0, 2 * math.pi, -2 * math.pi):
+                        if lo <= v + shift <= hi:
+                            wrapped.append(v + shift)
+                            break
+                values = wrapped or [q_free]
+        values = [math.remainder(v, 2 * math.pi) if abs(v) > math.pi else v for v in values]
+        return tuple(dict.fromkeys(round(v, 12) for v in values))
 
     def _apply_known(self, known, compounds):
         autos = []
@@ -515,10 +547,10 @@ def _count_max(steps) -> int:
     return total
 
 
-def _family(free_joint: int, rest: list[Step]) -> tuple[int, ...]:
-    """Joints whose steps depend (transitively) on the free joint's choice."""
-    depends = {free_joint}
-    names = {f"c{free_joint}", f"s{free_joint}", f"q{free_joint}"}
+def _family(free: Step, rest: list[Step]) -> tuple[int, ...]:
+    """Joints whose steps depend (transitively) on the free choice."""
+    depends = set(free.joints) if not free.is_compound else set()
+    names = {free.cos_name, free.sin_name} | {f"q{j}" for j in free.joints if not free.is_compound}
     for st in rest[1:]:
         syms = set()
         for _, e in st.inputs:

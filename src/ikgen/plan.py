@@ -60,7 +60,9 @@ class Singular:
     """A degenerate case of a step: when `measure` < `tol`, the step's variable is not determined.
 
     free_joint is held at q = free_value and `rest` replaces this step and all steps after it.
-    family lists the joints whose values depend on that choice (the free family).
+    family lists the joints whose values depend on that choice (the free family). Some choices can
+    leave the rest of the arm without a solution (or outside its limits), so the solvers try
+    free_values in order (free_value first) and keep the first that yields a solution.
     """
 
     measure: sp.Expr
@@ -70,6 +72,8 @@ class Singular:
     family: tuple[int, ...]
     rest: tuple["Step", ...]
     inconsistent: sp.Expr | None = None  # for acos_bsin/cos/sin: e; |e| > tol means no solution
+    free_var: str = ""  # "q4", or "phi234" when a sum of angles is held at 0
+    free_values: tuple[float, ...] = ()  # values tried in order; the first giving a solution is kept
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,8 @@ class _Lines:
     def __init__(self, printer: PyPrinter):
         self.p = printer
         self.lines: list[str] = []
+        self.loops = 0
+        self.has_limits = False
 
     def add(self, indent: int, text: str) -> None:
         self.lines.append("    " * indent + text)
@@ -42,11 +44,23 @@ class _Lines:
                 _, var, merge, body = node
                 self.add(indent, f"for {var} in ((1.0,) if {self.cond(merge)} else (1.0, -1.0)):")
                 self.tree(body, indent + 1)
+            elif kind == "free_loop":
+                _, var, values, body = node
+                self.loops += 1
+                n0 = f"_n{self.loops}"
+                self.add(indent, f"for {var} in ({', '.join(repr(v) for v in values)},):")
+                self.add(indent + 1, f"{n0} = len(_out)")
+                self.tree(body, indent + 1)
+                self.add(indent + 1, f"if len(_out) > {n0}:")
+                self.add(indent + 2, "break")
             elif kind == "emit":
                 _, qs, mask = node
                 values = ", ".join(self.expr(q) for q in qs)
                 self.add(indent, f"_sol = ({values})")
-                self.add(indent, f"if not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME}:")
+                cond = f"(not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME})"
+                if self.has_limits:
+                    cond += " and (not limits or (_sol := _clip(_sol)) is not None)"
+                self.add(indent, f"if {cond}:")
                 self.add(indent + 1, f"_out.append((_sol, {mask}))")
             else:
                 raise ValueError(kind)
@@ -66,6 +80,7 @@ def emit_python(plan: Plan) -> str:
     builder = TreeBuilder(plan)
     body = _Lines(printer)
     body.free_kw = "".join(f", {p.name}={p.name}" for p in robot.free_parameters)
+    body.has_limits = any(j.limits is not None for j in robot.joints)
     body.tree(builder.build(), 1)
 
     # FK in the DH angle cos/sin (used by fk() and by the residual check)
@@ -149,7 +164,7 @@ def family_summary(plan: Plan) -> list[str]:
             if st.singular is not None:
                 sg = st.singular
                 fam = ", ".join(f"q{j}" for j in sg.family)
-                out.append(f"{ctx}{st.var}: when {sp.sstr(sg.measure)} ~ 0, q{sg.free_joint} is free; it is held at {sg.free_value:g}; free family: {fam}")
+                out.append(f"{ctx}{st.var}: when {sp.sstr(sg.measure)} ~ 0, {sg.free_var} is free; it is held at {sg.free_value:g}; free family: {fam}")
                 walk(sg.rest, ctx + f"[{st.var} singular] ")
 
     walk(plan.steps, "")

@@ -4,7 +4,10 @@ Nodes (tuples) are printed by each backend:
     ("assign", [(name, expr), ...])     CSE'd group of assignments
     ("if", cond, body, orelse)           cond: a SymPy relational / boolean
     ("loop2", var, merge_cond, body)     run body with var = +1, then var = -1 unless merge_cond
-    ("emit", [q exprs], mask)            one solution: joint values and its free-family bitmask
+    ("free_loop", var, values, body)     for var in values: run body; stop after the first value
+                                         that added a solution (a free joint held at var)
+    ("emit", [q exprs], mask)            one solution: joint values and its free-family bitmask;
+                                         backends apply the runtime FK check and the joint limits
 Names beginning with "_" are temporaries; c<j>/s<j>/q<j> hold joint quantities.
 """
 
@@ -61,7 +64,16 @@ class TreeBuilder:
             return body
         sing = step.singular
         sub_mask = mask | sum(1 << (j - 1) for j in sing.family)
-        sing_body = self.steps(list(sing.rest), sub_mask)
+        free = sing.rest[0]
+        v = S(f"_v{i}")
+        if free.method == "fixed_prismatic":
+            held = [(f"q{free.joints[0]}", v)]
+        else:
+            off = 0 if free.is_compound else self.plan.offsets[free.joints[0] - 1]
+            held = [(free.cos_name, sp.cos(self.fold(off) + v)), (free.sin_name, sp.sin(self.fold(off) + v))]
+        inner = [("assign", held)] + self.steps(list(sing.rest[1:]), sub_mask)
+        values = sing.free_values or (sing.free_value,)
+        sing_body = [("free_loop", f"_v{i}", tuple(float(x) for x in values), inner)]
         measure = S(f"_m{i}")
         pre = [self.assign([(f"_m{i}", step.singular.measure)])]
         cond = sp.Abs(measure) < sing.tol
