@@ -13,6 +13,7 @@ with the joints.
 from __future__ import annotations
 
 import math
+import operator
 import random
 
 import numpy as np
@@ -108,6 +109,9 @@ class Algebra:
             self.token_of_gen[self.index[f"_sx{k}"]] = f"x{k}"
             self.token_of_gen[self.index[f"_cx{k}"]] = f"x{k}"
         self._pairs_idx = [(self.index[s], self.index[c]) for s, c in self.cs_pairs]
+        # a compiled test "does this monomial hold some s^2?" (the hot path of nf)
+        getter = operator.itemgetter(*[si for si, _ in self._pairs_idx], 0)
+        self._needs_nf = lambda m: max(getter(m)) > 1 if len(self._pairs_idx) else False
         self.links = [self._link(e) for e in self.link_entries]
         self.T = [[self.gen[POSE_NAMES[4 * i + k]] for k in range(4)] for i in range(3)] + [
             [self.R.zero, self.R.zero, self.R.zero, self.R.one]
@@ -144,8 +148,8 @@ class Algebra:
     def nf(self, p: PolyElement) -> PolyElement:
         """Normal form modulo s^2 + c^2 - 1 for every cos/sin pair (s^2 -> 1 - c^2)."""
         R = self.R
-        pairs = self._pairs_idx
-        if not any(m[si] >= 2 for m in p.itermonoms() for si, _ in pairs):
+        needs = self._needs_nf
+        if not any(map(needs, p.itermonoms())):
             return p
         out = {}
         pending = list(p.items())
@@ -240,15 +244,33 @@ class Algebra:
             self.V[s, self.index[f"_cx{slot}"]] = math.cos(th)
             self.V[s, self.index[f"_sx{slot}"]] = math.sin(th)
 
-    def evaluate(self, p: PolyElement) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(self, p: PolyElement, V: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Values of p at every sample, and the sum of |terms| (a scale for zero tests)."""
+        V = self.V if V is None else V
         if not p:
             return np.zeros(N_SAMPLES), np.zeros(N_SAMPLES)
         monoms = np.array(list(p.keys()), dtype=float)
         coeffs = np.array([float(c) for c in p.values()])
         used = np.nonzero(monoms.any(axis=0))[0]
-        terms = np.prod(self.V[:, None, used] ** monoms[None, :, used], axis=2) * coeffs[None, :]
+        terms = np.prod(V[:, None, used] ** monoms[None, :, used], axis=2) * coeffs[None, :]
         return terms.sum(axis=1), np.abs(terms).sum(axis=1)
+
+    def moved(self, moves: dict) -> np.ndarray:
+        """Sample values with tokens moved: {token: delta}; a revolute angle (or compound slot) turns by
+        delta [rad], a prismatic value shifts by delta * length scale. Pose entries are not updated."""
+        V = self.V.copy()
+        for token, delta in moves.items():
+            if isinstance(token, str):
+                si, ci = self.index[f"_s{token}"], self.index[f"_c{token}"]
+            elif f"c{token}" in self.index:
+                si, ci = self.index[f"s{token}"], self.index[f"c{token}"]
+            else:
+                V[:, self.index[f"q{token}"]] += delta * self.length_scale
+                continue
+            c, s = V[:, ci].copy(), V[:, si].copy()
+            V[:, ci] = c * math.cos(delta) - s * math.sin(delta)
+            V[:, si] = s * math.cos(delta) + c * math.sin(delta)
+        return V
 
     def is_zero(self, p: PolyElement, rel: float = 1e-9) -> bool:
         val, scale = self.evaluate(p)

@@ -31,7 +31,7 @@ from .robot import Robot
 BEAM = 4
 MAX_SINGULAR_DEPTH = 3
 SINGULAR_REL = 1e-13  # singular when measure < SINGULAR_REL * typical measure (|s5| < ~3e-7)
-GUARD_REL = 1e-14
+GUARD_REL = 1e-10  # a pose this far outside the workspace boundary still gets its boundary solution
 
 
 @dataclass
@@ -189,13 +189,26 @@ class Deriver:
     def _sos_one(self, eqs, unknown, form, group):
         alg = self.alg
         unk_idx = [i for i, t in alg.token_of_gen.items() if t in unknown]
-        known_sq = alg.R.zero
-        unknown_sq = alg.R.zero
+        parts = []
         for eq in eqs:
             e0, e1 = {}, {}
             for monom, coeff in eq.poly.items():
                 (e1 if any(monom[i] for i in unk_idx) else e0)[monom] = coeff
-            p0, p1 = alg.R.from_dict(e0), alg.R.from_dict(e1)
+            parts.append((alg.R.from_dict(e0), alg.R.from_dict(e1)))
+        # numeric pre-check: which unknowns does the sum of squares still depend on?
+        base = sum(alg.evaluate(p1)[0] ** 2 for _, p1 in parts)
+        scale = sum(alg.evaluate(p1)[1] ** 2 for _, p1 in parts) + 1e-300
+        remaining = 0
+        for t in unknown:
+            V = alg.moved({t: 0.7})
+            moved = sum(alg.evaluate(p1, V)[0] ** 2 for _, p1 in parts)
+            if np.any(np.abs(moved - base) > 1e-9 * scale):
+                remaining += 1
+        if remaining != 1:
+            return None  # only an equation in a single unknown is of use
+        known_sq = alg.R.zero
+        unknown_sq = alg.R.zero
+        for p0, p1 in parts:
             known_sq += p0 * p0
             unknown_sq += p1 * p1
         rhs = alg.nf(unknown_sq)
@@ -221,20 +234,8 @@ class Deriver:
             if U & used_members:
                 continue
             members = tuple(sorted(U))
-            grads = {}
-            for j in members:
-                cj, sj = alg.gen[f"c{j}"], alg.gen[f"s{j}"]
-                grads[j] = alg.nf(-sj * eq.poly.diff(cj) + cj * eq.poly.diff(sj))
-            g0 = grads[members[0]]
-            signs = [1]
-            for j in members[1:]:
-                if grads[j] == g0:
-                    signs.append(1)
-                elif grads[j] == -g0:
-                    signs.append(-1)
-                else:
-                    break
-            else:
+            signs = self._sum_signs(eq, members)
+            if signs is not None:
                 key = (members, tuple(signs))
                 if key not in self.compound_slots:
                     if len(self.compound_slots) >= N_COMPOUND_SLOTS:
@@ -260,6 +261,33 @@ class Deriver:
             ci, si = alg.index[f"_cx{comp.slot}"], alg.index[f"_sx{comp.slot}"]
             cands += patterns.revolute_candidates(alg, comp.token, eqs, ci, si, compound=comp)
         return cands
+
+    def _sum_signs(self, eq: Eq, members: tuple[int, ...]):
+        """Signs sigma (sigma_1 = 1) such that eq depends on members only through sum(sigma_k theta_k)."""
+        key = ("signs", id(eq), members)
+        if key in self.cand_cache:
+            return self.cand_cache[key]
+        alg = self.alg
+        base, scale = alg.evaluate(eq.poly)
+        signs = [1]
+        for j in members[1:]:
+            for sg in (1, -1):
+                # turning theta_first by +d and theta_j by -sg*d keeps the signed sum
+                vals, _ = alg.evaluate(eq.poly, alg.moved({members[0]: 0.6, j: -sg * 0.6}))
+                if np.all(np.abs(vals - base) <= 1e-9 * scale + 1e-300):
+                    signs.append(sg)
+                    break
+            else:
+                self.cand_cache[key] = None
+                return None
+        # confirm symbolically: the angular gradients are equal up to the signs
+        grads = []
+        for j in members:
+            cj, sj = alg.gen[f"c{j}"], alg.gen[f"s{j}"]
+            grads.append(alg.nf(-sj * eq.poly.diff(cj) + cj * eq.poly.diff(sj)))
+        ok = all(g == sg * grads[0] for g, sg in zip(grads, signs))
+        self.cand_cache[key] = tuple(signs) if ok else None
+        return self.cand_cache[key]
 
     def candidates(self, known_tokens, compounds, ctx: _Ctx):
         if time.monotonic() > self.deadline:
@@ -287,8 +315,6 @@ class Deriver:
             else:
                 cands += patterns.prismatic_candidates(alg, t, eqs, alg.index[f"q{t}"])
         cands += self._compound_candidates(pool, known_tokens, compounds)
-        if ctx.forbidden:
-            cands = [c for c in cands if c.measure_constant or not self._shares_factor(c.measure, ctx.forbidden)]
         return cands
 
     def _shares_factor(self, measure, forbidden) -> bool:
@@ -336,7 +362,20 @@ class Deriver:
         for c in sorted(cands, key=lambda c: (c.score, str(c.token))):
             tok = c.compound if c.compound is not None else c.token
             best_per_token.setdefault((tok, c.branches), c)
-        ranked = sorted(best_per_token.values(), key=lambda c: (c.score, str(c.token)))[:BEAM]
+        ranked = sorted(best_per_token.values(), key=lambda c: (c.score, str(c.token)))
+        if ctx.forbidden:
+            # in a singular case, skip divisors that vanish with the measure that made it singular
+            allowed = []
+            for c in sorted(cands, key=lambda c: (c.score, str(c.token))):
+                if len(allowed) >= BEAM:
+                    break
+                tok = (c.compound if c.compound is not None else c.token, c.branches)
+                if any((x.compound if x.compound is not None else x.token, x.branches) == tok for x in allowed):
+                    continue
+                if c.measure_constant or not self._shares_factor(c.measure, ctx.forbidden):
+                    allowed.append(c)
+            ranked = allowed
+        ranked = ranked[:BEAM]
         best = None
         for cand in ranked:
             self.steps_tried += 1
@@ -511,6 +550,8 @@ class Deriver:
             measure = self._expr(cand.measure)  # a constant: its sign orients the atan2
         tol = self._tol(cand.measure, SINGULAR_REL) if cand.measure is not None else 0.0
         guard = self._expr(cand.guard) if cand.guard is not None else None
+        if cand.method == "quadratic":
+            measure = None
         guard_tol = self._tol(cand.measure, GUARD_REL) if cand.measure is not None else (
             self._tol(cand.guard, GUARD_REL) if cand.guard is not None else 0.0)
         return Step(var, joints, cand.method, inputs, tuple(self._equation(e) for e in cand.eqs), signs,

@@ -29,23 +29,69 @@ MAX_LINEAR_SUBSET = 3
 
 @dataclass
 class Candidate:
-    """A way to solve one unknown (token) from equations of the pool."""
+    """A way to solve one unknown (token) from equations of the pool.
+
+    Numeric properties (is the divisor constant?) are judged on sampled configurations; the
+    symbolic measure and guard are formed only when asked for.
+    """
 
     token: object
     method: str
     inputs: tuple[tuple[str, PolyElement], ...]
     eqs: tuple
     branches: int
-    measure: PolyElement | None  # None when the pattern never degenerates
     measure_constant: bool
-    guard: PolyElement | None = None
+    alg: object = None
     complexity: int = 0
-    compound: tuple | None = None  # (members, signs) for a sum of angles
-    extra: dict = field(default_factory=dict)
+    compound: tuple | None = None
+    _cache: dict = field(default_factory=dict)
 
     @property
     def score(self) -> tuple:
         return (self.branches, 0 if self.measure_constant else 1, self.complexity)
+
+    def _get(self, name: str):
+        return dict(self.inputs)[name]
+
+    @property
+    def measure(self) -> PolyElement | None:
+        """The quantity whose vanishing makes this step degenerate (None if it never does)."""
+        if "measure" not in self._cache:
+            nf = self.alg.nf
+            g = self._get
+            if self.method == "pair":
+                m = nf(g("a1") * g("b2") - g("a2") * g("b1"))
+            elif self.method in ("acos_bsin", "cos", "sin"):
+                m = nf(g("a") * g("a") + g("b") * g("b"))
+            elif self.method == "linear":
+                m = g("den")
+            else:
+                m = None
+            self._cache["measure"] = m
+        return self._cache["measure"]
+
+    @property
+    def guard(self) -> PolyElement | None:
+        """Must be >= 0 for a real solution."""
+        if "guard" not in self._cache:
+            g = self._get
+            if self.method in ("acos_bsin", "cos", "sin"):
+                gd = self.alg.nf(self.measure - g("e") * g("e"))
+            elif self.method == "quadratic":
+                gd = self.alg.nf(g("b") * g("b") - 4 * g("a") * g("e"))
+            else:
+                gd = None
+            self._cache["guard"] = gd
+        return self._cache["guard"]
+
+
+def _zero(vals, scale) -> bool:
+    return bool(np.all(np.abs(vals) <= 1e-9 * scale + 1e-300))
+
+
+def _constant(vals, scale) -> bool:
+    ref = np.max(np.abs(vals))
+    return bool(ref > 0 and np.ptp(vals) <= 1e-9 * max(ref, float(np.max(scale))))
 
 
 def split_linear_cs(E: PolyElement, ci: int, si: int):
@@ -82,11 +128,16 @@ def _size(*polys) -> int:
 
 
 def _linear_part(alg, eq, ci, si, cache):
+    """(a, b, e) of a c + b s = e, with their sampled values, or None if not linear or vacuous."""
     key = ("lin", id(eq), ci)
     if key not in cache:
         parts = split_linear_cs(eq.poly, ci, si)
-        if parts is not None and alg.is_zero(parts[0]) and alg.is_zero(parts[1]):
-            parts = None  # vacuous on real configurations
+        if parts is not None:
+            (va, sa), (vb, sb), (ve, se) = (alg.evaluate(x) for x in parts)
+            if _zero(va, sa) and _zero(vb, sb):
+                parts = None  # vacuous on real configurations
+            else:
+                parts = parts + ((va, sa, vb, sb, ve, se),)
         cache[key] = parts
     return cache[key]
 
@@ -101,34 +152,35 @@ def _related(e1, e2) -> bool:
 
 def pair_candidate(alg, token, lin1, lin2, compound=None) -> Candidate | None:
     """sin/cos pair -> atan2: two equations a_i c + b_i s = e_i with a non-degenerate 2x2 system."""
-    (eq1, a1, b1, e1), (eq2, a2, b2, e2) = lin1, lin2
-    D = alg.nf(a1 * b2 - a2 * b1)
-    if not D or alg.is_zero(D):
+    (eq1, a1, b1, e1, n1), (eq2, a2, b2, e2, n2) = lin1, lin2
+    va1, sa1, vb1, sb1 = n1[:4]
+    va2, sa2, vb2, sb2 = n2[:4]
+    D = va1 * vb2 - va2 * vb1
+    scale = (sa1 + sb1) * (sa2 + sb2)
+    if _zero(D, scale):
         return None
-    const = alg.is_constant(D)
+    const = _constant(D, scale)
     if not const:
         # the pair must lose rank completely where D vanishes: a1^2+b1^2+a2^2+b2^2 ~ |D|
-        vn, _ = alg.evaluate(alg.nf(a1 * a1 + b1 * b1 + a2 * a2 + b2 * b2))
-        vd, _ = alg.evaluate(D)
-        r = vn / np.abs(vd)
+        r = (va1 ** 2 + vb1 ** 2 + va2 ** 2 + vb2 ** 2) / np.abs(D)
         if not (r.max() - r.min() <= 1e-7 * r.max()):
             return None
     inputs = (("a1", a1), ("b1", b1), ("e1", e1), ("a2", a2), ("b2", b2), ("e2", e2))
-    return Candidate(token, "pair", inputs, (eq1, eq2), 1, D, const, complexity=_size(a1, b1, e1, a2, b2, e2), compound=compound)
+    return Candidate(token, "pair", inputs, (eq1, eq2), 1, const, alg, complexity=_size(a1, b1, e1, a2, b2, e2),
+                     compound=compound)
 
 
 def single_candidate(alg, token, lin, compound=None) -> Candidate:
     """a cos + b sin = e -> two atan2 branches, guard a^2 + b^2 - e^2 >= 0 (cos/sin when b/a vanish)."""
-    eq, a, b, e = lin
-    zero_a, zero_b = (not a) or alg.is_zero(a), (not b) or alg.is_zero(b)
+    eq, a, b, e, (va, sa, vb, sb, ve, se) = lin
+    zero_a, zero_b = (not a) or _zero(va, sa), (not b) or _zero(vb, sb)
     method = "cos" if zero_b else ("sin" if zero_a else "acos_bsin")
     if zero_b:
-        b = b.ring.zero
+        b, vb = b.ring.zero, 0 * vb
     if zero_a:
-        a = a.ring.zero
-    D = alg.nf(a * a + b * b)
-    guard = alg.nf(D - e * e)
-    return Candidate(token, method, (("a", a), ("b", b), ("e", e)), (eq,), 2, D, alg.is_constant(D), guard=guard,
+        a, va = a.ring.zero, 0 * va
+    D = va * va + vb * vb
+    return Candidate(token, method, (("a", a), ("b", b), ("e", e)), (eq,), 2, _constant(D, (sa + sb) ** 2), alg,
                      complexity=_size(a, b, e), compound=compound)
 
 
@@ -166,27 +218,28 @@ def prismatic_candidates(alg, token, eqs, qi: int) -> list[Candidate]:
         coefs = split_poly_q(eq.poly, qi)
         if len(coefs) == 2:
             a, r = coefs[1], coefs[0]
-            if alg.is_zero(a):
+            va, sa = alg.evaluate(a)
+            if _zero(va, sa):
                 continue
-            lin.append((eq, a, -r))
+            lin.append((eq, a, -r, va, sa))
         elif len(coefs) == 3:
             e, b, a = coefs
-            if alg.is_constant(a):
+            va, sa = alg.evaluate(a)
+            if _constant(va, sa):
                 quad.append((eq, a, b, e))
     lin.sort(key=lambda t: (_size(t[1], t[2]), t[0].order))
     out = []
     for size in range(1, MAX_LINEAR_SUBSET + 1):
         for combo in itertools.combinations(lin[:8], size):
-            den = sum((a * a for _, a, _ in combo), lin[0][1].ring.zero)
-            num = sum((a * e for _, a, e in combo), lin[0][1].ring.zero)
-            den, num = alg.nf(den), alg.nf(num)
-            if alg.is_zero(den):
+            dv = sum(c[3] ** 2 for c in combo)
+            ds = sum(c[4] ** 2 for c in combo)
+            if _zero(dv, ds):
                 continue
-            const = alg.is_constant(den)
-            out.append(Candidate(token, "linear", (("num", num), ("den", den)), tuple(c[0] for c in combo), 1, den, const,
-                                 complexity=_size(num, den) + 4 * size))
+            den = alg.nf(sum((a * a for _, a, _, _, _ in combo), lin[0][1].ring.zero))
+            num = alg.nf(sum((a * e for _, a, e, _, _ in combo), lin[0][1].ring.zero))
+            out.append(Candidate(token, "linear", (("num", num), ("den", den)), tuple(c[0] for c in combo), 1,
+                                 _constant(dv, ds), alg, complexity=_size(num, den) + 4 * size))
     for eq, a, b, e in quad:
-        guard = alg.nf(b * b - 4 * a * e)
-        out.append(Candidate(token, "quadratic", (("a", a), ("b", b), ("e", e)), (eq,), 2, None, True, guard=guard,
+        out.append(Candidate(token, "quadratic", (("a", a), ("b", b), ("e", e)), (eq,), 2, True, alg,
                              complexity=_size(a, b, e)))
     return out
