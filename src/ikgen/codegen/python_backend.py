@@ -57,6 +57,9 @@ class _Lines:
                 _, qs, mask = node
                 values = ", ".join(self.expr(q) for q in qs)
                 self.add(indent, f"_sol = ({values})")
+                if any(self.revolute) and not self.has_limits:
+                    self.add(indent, "if -_PI in _sol:")
+                    self.add(indent + 1, "_sol = _wrap(_sol)")
                 cond = f"(not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME})"
                 if self.has_limits:
                     cond += " and (not limits or (_sol := _clip(_sol)) is not None)"
@@ -69,6 +72,91 @@ class _Lines:
 _TOL_NAME = "_CHECK_TOL"
 
 
+def _defs(node) -> set[str]:
+    """Names a node assigns at its own level (loop variables included)."""
+    kind = node[0]
+    if kind == "assign":
+        return {n for n, _ in node[1]}
+    if kind in ("loop2", "free_loop"):
+        return {node[1]}
+    return set()
+
+
+def _count_assignments(nodes: list, counts: dict[str, int]) -> None:
+    for node in nodes:
+        if node[0] == "assign":
+            for name, _ in node[1]:
+                counts[name] = counts.get(name, 0) + 1
+        elif node[0] in ("loop2", "free_loop"):
+            _count_assignments(node[-1], counts)
+        elif node[0] == "if":
+            _count_assignments(node[2], counts)
+            _count_assignments(node[3], counts)
+
+
+def hoist(nodes: list, outer: set[str], hoistable: set[str]) -> tuple[list, list]:
+    """Move CSE temporaries of plan inputs (pure +, -, *) out of loops and guards, to the outermost
+    place where everything they use is defined. Returns (nodes, assignments lifted to the caller).
+
+    Never lifts out of the first body of an if/else (a singular case): that code must not run on the
+    regular path. Only names assigned once in the whole tree are moved.
+    """
+    out, lifted = [], []
+    defined = set(outer)
+    local: set[str] = set()
+    for node in nodes:
+        kind = node[0]
+        if kind == "assign":
+            keep = []
+            for name, expr in node[1]:
+                deps = {str(sym) for sym in expr.free_symbols}
+                if name in hoistable and not (deps & local):
+                    lifted.append((name, expr))
+                else:
+                    keep.append((name, expr))
+                    local.add(name)
+                    defined.add(name)
+            if keep:
+                out.append(("assign", keep))
+            continue
+        if kind in ("loop2", "free_loop"):
+            inner_outer = defined | {node[1]}
+            body, up = hoist(node[-1], inner_outer, hoistable)
+            up_here = [(n, e) for n, e in up if not ({str(x) for x in e.free_symbols} & {node[1]})]
+            stay = [(n, e) for n, e in up if (n, e) not in up_here]
+            body = ([("assign", stay)] if stay else []) + body
+            node = node[:-1] + (body,)
+        elif kind == "if":
+            _, cond, body, orelse = node
+            if orelse:
+                body, up_b = hoist(body, defined, set())  # singular case: keep its code inside
+                orelse, up_e = hoist(orelse, defined, hoistable)
+                up_here = up_e
+            else:
+                body, up_here = hoist(body, defined, hoistable)
+            node = ("if", cond, body, orelse)
+        else:
+            up_here = []
+        # what the child lifted is placed before it, unless it can go further up
+        if up_here:
+            keep = []
+            for name, expr in up_here:
+                deps = {str(sym) for sym in expr.free_symbols}
+                if not (deps & local):
+                    lifted.append((name, expr))
+                else:
+                    keep.append((name, expr))
+                    local.add(name)
+                    defined.add(name)
+            if keep:
+                out.append(("assign", keep))
+        for name in _defs(node):
+            local.add(name)
+            defined.add(name)
+        out.append(node)
+    return out, lifted
+
+
 def _matrix_text(M) -> str:
     return "(" + ", ".join("(" + ", ".join(repr(float(v)) for v in row) + ")" for row in M) + ")"
 
@@ -78,10 +166,17 @@ def emit_python(plan: Plan) -> str:
     robot = plan.robot
     printer = PyPrinter({"fully_qualified_modules": False})
     builder = TreeBuilder(plan)
+    tree = builder.build()
+    counts: dict[str, int] = {}
+    _count_assignments(tree, counts)
+    once = {n for n in builder.hoistable if counts.get(n) == 1}
+    tree, top = hoist(tree, set(), once)
+    tree = ([("assign", top)] if top else []) + tree
     body = _Lines(printer)
     body.free_kw = "".join(f", {p.name}={p.name}" for p in robot.free_parameters)
     body.has_limits = any(j.limits is not None for j in robot.joints)
-    body.tree(builder.build(), 1)
+    body.revolute = [j.revolute for j in robot.joints]
+    body.tree(tree, 1)
 
     # FK in the DH angle cos/sin (used by fk() and by the residual check)
     fk_assign = builder.fk_assignments()

@@ -30,6 +30,7 @@ class TreeBuilder:
         self.plan = plan
         self.temps = Temps("_t")
         self.uid = 0
+        self.hoistable: set[str] = set()
         robot = plan.robot
         subs = {p.symbol: p.value for p in robot.parameters if p.value is not None}
         consts = {}
@@ -44,9 +45,12 @@ class TreeBuilder:
         return sp.sympify(expr).xreplace(self.subs)
 
     def assign(self, pairs: list[tuple[str, sp.Expr]]) -> tuple:
+        """CSE'd assignments of plan inputs (polynomials: safe to compute anywhere)."""
         names = [n for n, _ in pairs]
         exprs = [self.fold(e) for _, e in pairs]
-        return ("assign", cse_assign(names, exprs, self.temps))
+        out = cse_assign(names, exprs, self.temps)
+        self.hoistable.update(n for n, _ in out if n.startswith("_"))
+        return ("assign", out)
 
     def build(self) -> list:
         return self.steps(list(self.plan.steps), 0)

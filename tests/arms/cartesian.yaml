@@ -1,0 +1,5 @@
+name: cartesian
+joints:
+  - {type: prismatic, a: 0, alpha: -pi/2, d: 0, theta: 0}
+  - {type: prismatic, a: 0, alpha: -pi/2, d: 0, theta: -pi/2}
+  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}
