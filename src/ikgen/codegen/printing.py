@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import sympy as sp
 from sympy.codegen.rewriting import create_expand_pow_optimization, optimize
 from sympy.printing.c import C99CodePrinter
@@ -76,8 +78,36 @@ class PyPrinter(PythonCodePrinter):
         return super()._print_Pow(expr, rational)
 
 
+_RESERVED_C_NAME = re.compile(r"^_([A-Z_])")
+
+
+def c_name(name: str) -> str:
+    """A tree name as a C identifier: "_C3" -> "_c_3", "__x" -> "__x" -> "_u_x" (C reserves names
+    that begin with "_" and a capital letter or a second "_")."""
+    m = _RESERVED_C_NAME.match(name)
+    if m is None:
+        return name
+    head = "u" if m.group(1) == "_" else m.group(1).lower()
+    return f"_{head}_{name[2:]}"
+
+
 class CPrinter(C99CodePrinter):
-    """C99 printer: rationals as double literals, pi without M_PI."""
+    """C99 printer: rationals as double literals, pi without M_PI (and no other math.h macros such
+    as M_PI_2, which strict C99 lacks), temporaries renamed by `c_name`."""
+
+    math_macros = {}  # never print M_PI_2, M_SQRT2, M_E, ...
+
+    def _print_Symbol(self, expr):
+        return c_name(super()._print_Symbol(expr))
+
+    def _print_Exp1(self, expr):
+        return "exp(1.0)"
+
+    def _print_BooleanTrue(self, expr):
+        return "1"
+
+    def _print_BooleanFalse(self, expr):
+        return "0"
 
     def _print_Rational(self, expr):
         return _float_text(expr)

@@ -1,0 +1,385 @@
+"""C backend: a standalone C99 solver, <name>_ik.h and <name>_ik.c.
+
+The solver body is the code tree of `tree.TreeBuilder` (the one the Python backend prints), printed
+with `CPrinter`, so both languages take the same branches in the same order. Every symbolic-to-string
+step happens here; the templates in templates/c/ only loop over prepared lines.
+
+The generated code allocates nothing, has no mutable globals (only `static const` tables) and
+compiles as C99 and as C++.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import sympy as sp
+
+from .. import __version__
+from ..errors import IkgenError
+from ..plan import Plan
+from .printing import CPrinter, c_name
+from .python_backend import dh_rows, family_summary
+from .render import render
+from .tree import S, TreeBuilder
+
+# Identifiers of <math.h> and C++ keywords that a runtime parameter of the same name would shadow
+# or break inside the generated functions (robot.py already rejects C keywords and q<j>, c<j>, ...).
+_CLASHES = frozenset("""
+    acos asin atan atan2 cos sin tan cosh sinh tanh exp log log10 pow sqrt fabs fmod fmax fmin floor
+    ceil round hypot copysign isnan isfinite isinf NAN INFINITY HUGE_VAL NULL size_t
+    new delete this template typename namespace operator private public protected virtual friend
+    catch throw explicit mutable nullptr export decltype alignas alignof constexpr noexcept
+    static_assert thread_local wchar_t char16_t char32_t reinterpret_cast static_cast const_cast
+    dynamic_cast typeid bitand bitor compl xor xor_eq and_eq or_eq not_eq
+""".split())
+
+
+class CBackendError(IkgenError):
+    """The robot cannot be written as C (e.g. a parameter name that C reserves)."""
+
+
+def _symbols(expr) -> set[str]:
+    return {str(s) for s in sp.sympify(expr).free_symbols}
+
+
+class _CTree:
+    """Prints a code tree as C statements and records which names it assigns and reads."""
+
+    def __init__(self, printer: CPrinter, prefix: str, n: int, has_limits: bool):
+        self.p = printer
+        self.prefix = prefix
+        self.n = n
+        self.has_limits = has_limits
+        self.lines: list[str] = []
+        self.assigned: list[str] = []  # tree names, in order of first assignment
+        self._seen: set[str] = set()
+        self.reads: set[str] = set()
+        self.loops = 0
+        self.emits = 0
+
+    def add(self, indent: int, text: str) -> None:
+        self.lines.append("    " * indent + text)
+
+    def expr(self, e) -> str:
+        e = sp.sympify(e)
+        self.reads |= _symbols(e)
+        return self.p.doprint(e)
+
+    def write(self, name: str) -> str:
+        if name not in self._seen:
+            self._seen.add(name)
+            self.assigned.append(name)
+        return c_name(name)
+
+    def tree(self, nodes: list, indent: int) -> None:
+        for node in nodes:
+            kind = node[0]
+            if kind == "assign":
+                for name, value in node[1]:
+                    rhs = self.expr(value)
+                    self.add(indent, f"{self.write(name)} = {rhs};")
+            elif kind == "if":
+                _, cond, body, orelse = node
+                self.add(indent, f"if ({self.expr(cond)}) {{")
+                self.tree(body, indent + 1)
+                if not body:
+                    self.add(indent + 1, "/* no solution in this case */")
+                if orelse:
+                    self.add(indent, "} else {")
+                    self.tree(orelse, indent + 1)
+                self.add(indent, "}")
+            elif kind == "loop2":
+                _, var, merge, body = node
+                self.loops += 1
+                count, idx = f"_ln{self.loops}", f"_li{self.loops}"
+                self.add(indent, "{")
+                self.add(indent + 1, f"const int {count} = ({self.expr(merge)}) ? 1 : 2;")
+                self.add(indent + 1, f"int {idx};")
+                self.add(indent + 1, f"for ({idx} = 0; {idx} < {count}; ++{idx}) {{")
+                self.add(indent + 2, f"{self.write(var)} = {idx} == 0 ? 1.0 : -1.0;")
+                self.tree(body, indent + 2)
+                self.add(indent + 1, "}")
+                self.add(indent, "}")
+            elif kind == "free_loop":
+                _, var, values, body = node
+                self.loops += 1
+                table, idx, before = f"_lv{self.loops}", f"_li{self.loops}", f"_ln{self.loops}"
+                vals = ", ".join(_float(v) for v in values)
+                self.add(indent, "{")
+                self.add(indent + 1, f"static const double {table}[{len(values)}] = {{{vals}}};")
+                self.add(indent + 1, f"int {idx};")
+                self.add(indent + 1, f"for ({idx} = 0; {idx} < {len(values)}; ++{idx}) {{")
+                self.add(indent + 2, f"const int {before} = _cnt;")
+                self.add(indent + 2, f"{self.write(var)} = {table}[{idx}];")
+                self.tree(body, indent + 2)
+                self.add(indent + 2, f"if (_cnt > {before}) break;  /* the first value with a solution */")
+                self.add(indent + 1, "}")
+                self.add(indent, "}")
+            elif kind == "emit":
+                _, qs, mask = node
+                self.emits += 1
+                P = self.prefix
+                self.add(indent, f"if (_cnt < {P.upper()}_IK_RAW_MAX_) {{")
+                self.add(indent + 1, f"double *_sol = _sols + {P.upper()}_IK_N_JOINTS * _cnt;")
+                for j, q in enumerate(qs):
+                    self.add(indent + 1, f"_sol[{j}] = {self.expr(q)};")
+                cond = f"{P}_ik_finite_(_sol) && (!_check || {P}_ik_residual_(_sol, _tgt{{parg}}) <= {P.upper()}_IK_CHECK_TOL_)"
+                if self.has_limits:
+                    cond += f" && (!_limits || {P}_ik_clip_(_sol))"
+                self.add(indent + 1, f"if ({cond}) {{")
+                self.add(indent + 2, f"_masks[_cnt] = {int(mask)}u;")
+                self.add(indent + 2, "++_cnt;")
+                self.add(indent + 1, "}")
+                self.add(indent, "}")
+            else:
+                raise CBackendError(f"C backend: unknown code-tree node {kind!r}")
+
+
+def _float(value) -> str:
+    text = repr(float(value))
+    if text in ("inf", "-inf", "nan"):
+        raise CBackendError(f"C backend: non-finite constant {text}")
+    return text
+
+
+def _bound(nodes: list) -> int:
+    """Most candidates one run of the tree can emit."""
+    total = 0
+    for node in nodes:
+        kind = node[0]
+        if kind == "if":
+            total += max(_bound(node[2]), _bound(node[3]))
+        elif kind == "loop2":
+            total += 2 * _bound(node[3])
+        elif kind == "free_loop":
+            total += _bound(node[3])  # stops after the first value that added solutions
+        elif kind == "emit":
+            total += 1
+    return total
+
+
+def _inv(M):
+    return np.linalg.inv(np.array(M, dtype=float)).round(15).tolist()
+
+
+def _matrix_init(M) -> str:
+    return ", ".join(_float(v) for row in M for v in row)
+
+
+def _wrap_decls(kind: str, names: list[str], width: int = 96) -> list[str]:
+    """`double a = 0.0, b = 0.0, ...;` lines no wider than `width`."""
+    out, cur = [], ""
+    for name in names:
+        item = f"{name} = 0.0"
+        if cur and len(cur) + len(item) + 2 > width:
+            out.append(cur + ";")
+            cur = ""
+        cur = f"{kind} {item}" if not cur else f"{cur}, {item}"
+    if cur:
+        out.append(cur + ";")
+    return out
+
+
+def _comment(text: str) -> str:
+    return text.replace("*/", "* /")
+
+
+class _Context:
+    """Everything the templates need, as strings and lists of lines."""
+
+    def __init__(self, plan: Plan):
+        robot = plan.robot
+        self.plan = plan
+        self.robot = robot
+        self.name = robot.name
+        self.NAME = robot.name.upper()
+        self.printer = CPrinter()
+        self.builder = TreeBuilder(plan)
+        self.free = [p.name for p in robot.free_parameters]
+        self._check_names()
+        self.has_limits = any(j.limits is not None for j in robot.joints)
+        self.runtime_constants = [(n, self.builder.fold(e)) for n, e in self.builder.runtime_constants]
+
+    def _check_names(self) -> None:
+        for p in self.free:
+            if p in _CLASHES or p.startswith(self.name + "_") or p.upper().startswith(("IKGEN_", self.NAME + "_IK")):
+                raise CBackendError(f"{self.robot.source}: parameters.{p}: the name clashes with an identifier of the "
+                                    f"generated C code; rename the parameter")
+
+    # ---------------------------------------------------------------- prologues
+    def _param_lines(self, reads: set[str], arg: str) -> tuple[list[str], set[str]]:
+        """Locals for runtime parameters and the constants derived from them that `reads` needs."""
+        consts = [(n, e) for n, e in self.runtime_constants if n in reads]
+        need = set(reads)
+        for _, e in consts:
+            need |= _symbols(e)
+        lines = [f"const double {p} = {arg}[{i}];" for i, p in enumerate(self.free) if p in need]
+        lines += [f"const double {c_name(n)} = {self.printer.doprint(e)};" for n, e in consts]
+        if self.free and not any(p in need for p in self.free):
+            lines.append(f"(void){arg};")
+        return lines, need
+
+    # ---------------------------------------------------------------- solver body
+    def solver(self) -> dict:
+        tree = _CTree(self.printer, self.name, self.robot.n, self.has_limits)
+        nodes = self.builder.build()
+        tree.tree(nodes, 1)
+        parg = ", _params" if self.free else ""
+        body = [line.replace("{parg}", parg) for line in tree.lines]
+        reads = tree.reads
+        prologue, _ = self._param_lines(reads, "_params")
+        pose = ["r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz"]
+        prologue += [f"const double {v} = _tgt[{i}];" for i, v in enumerate(pose) if v in reads]
+        declared = [c_name(n) for n in tree.assigned]
+        prologue += _wrap_decls("double", declared)
+        prologue += [f"(void){c_name(n)};  /* assigned, never read */" for n in tree.assigned if n not in reads]
+        if tree.emits == 0:
+            prologue += ["(void)_check;", "(void)_limits;", "(void)_sols;", "(void)_masks;"]
+        elif not self.has_limits:
+            prologue.append("(void)_limits;  /* the robot has no joint limits */")
+        return dict(body=body, prologue=prologue, raw_max=max(_bound(nodes), self.plan.max_solutions, 1))
+
+    # ---------------------------------------------------------------- forward kinematics
+    def dh_product(self) -> list[str]:
+        robot, plan, b, pr = self.robot, self.plan, self.builder, self.printer
+        fk = b.fk_assignments()
+        reads: set[str] = set()
+        for _, e in fk:
+            reads |= _symbols(e)
+        cs = []
+        for joint, off in zip(robot.joints, plan.offsets):
+            j = joint.index
+            if joint.revolute:
+                th = b.fold(S(f"q{j}") + off)
+                for fn, nm in ((sp.cos, f"c{j}"), (sp.sin, f"s{j}")):
+                    if nm in reads:
+                        cs.append((nm, fn(th)))
+        for _, e in cs:
+            reads |= _symbols(e)
+        lines, _ = self._param_lines(reads, "_params")
+        lines += [f"const double q{j.index} = _q[{i}];" for i, j in enumerate(robot.joints) if f"q{j.index}" in reads]
+        if not any(f"q{j.index}" in reads for j in robot.joints):
+            lines.append("(void)_q;")
+        lines += [f"const double {n} = {pr.doprint(e)};" for n, e in cs]
+        lines += [f"const double {c_name(n)} = {pr.doprint(e)};" for n, e in fk]
+        lines += [f"_f[{4 * r + c}] = _f{r}{c};" for r in range(3) for c in range(4)]
+        return lines
+
+    # ---------------------------------------------------------------- base and tool frames
+    def frames(self) -> dict:
+        robot, P = self.robot, self.name
+        tables, pose, fk_out = [], [], []
+        if robot.base is not None:
+            tables.append(f"static const double {P}_ik_base_[16] = {{{_matrix_init(robot.base)}}};")
+            tables.append(f"static const double {P}_ik_base_inv_[16] = {{{_matrix_init(_inv(robot.base))}}};")
+        if robot.tool is not None:
+            tables.append(f"static const double {P}_ik_tool_[16] = {{{_matrix_init(robot.tool)}}};")
+            tables.append(f"static const double {P}_ik_tool_inv_[16] = {{{_matrix_init(_inv(robot.tool))}}};")
+        # IK: T_dh = base^-1 T tool^-1, the 3x4 top into _tgt
+        src = "_pose"
+        if robot.base is not None:
+            pose.append(f"double _pb[16];")
+            pose.append(f"{P}_ik_mul4_({P}_ik_base_inv_, {src}, _pb);")
+            src = "_pb"
+        if robot.tool is not None:
+            pose.append(f"double _pt[16];")
+            pose.append(f"{P}_ik_mul4_({src}, {P}_ik_tool_inv_, _pt);")
+            src = "_pt"
+        pose.append(f"for (_i = 0; _i < 12; ++_i) _tgt[_i] = {src}[_i];")
+        # FK: T = base A1..An tool
+        fk_out.append("double _a[16];")
+        fk_out.append("for (_i = 0; _i < 12; ++_i) _a[_i] = _f[_i];")
+        fk_out.append("_a[12] = 0.0; _a[13] = 0.0; _a[14] = 0.0; _a[15] = 1.0;")
+        cur = "_a"
+        steps = []
+        if robot.base is not None:
+            steps.append((f"{P}_ik_base_", "L"))
+        if robot.tool is not None:
+            steps.append((f"{P}_ik_tool_", "R"))
+        for k, (mat, side) in enumerate(steps):
+            last = k == len(steps) - 1
+            dst = "T" if last else "_b"
+            if not last:
+                fk_out.append("double _b[16];")
+            fk_out.append(f"{P}_ik_mul4_({mat}, {cur}, {dst});" if side == "L" else f"{P}_ik_mul4_({cur}, {mat}, {dst});")
+            cur = dst
+        if not steps:
+            fk_out.append("for (_i = 0; _i < 16; ++_i) T[_i] = _a[_i];")
+        helpers = []
+        if steps:
+            helpers.append(render("c/mul4.c.j2", dict(name=P)))
+        return dict(frame_tables=tables, pose_lines=pose, fk_out=fk_out, helpers=helpers)
+
+    # ---------------------------------------------------------------- tables and docs
+    def tables(self) -> dict:
+        robot, P = self.robot, self.name
+        n = robot.n
+        rev = ", ".join("1" if j.revolute else "0" for j in robot.joints)
+        out = [f"static const int {P}_ik_revolute_[{n}] = {{{rev}}};"]
+        clip = []
+        if self.has_limits:
+            lim = [j.limits for j in robot.joints]
+            out.append(f"static const int {P}_ik_limited_[{n}] = {{{', '.join('0' if l is None else '1' for l in lim)}}};")
+            out.append(f"static const double {P}_ik_lo_[{n}] = {{{', '.join('0.0' if l is None else _float(l[0]) for l in lim)}}};")
+            out.append(f"static const double {P}_ik_hi_[{n}] = {{{', '.join('0.0' if l is None else _float(l[1]) for l in lim)}}};")
+            clip.append(render("c/clip.c.j2", dict(name=P, NAME=self.NAME)))
+        if self.free:
+            names = ", ".join(f'"{p}"' for p in self.free)
+            param_name = [f"static const char *const names[{len(self.free)}] = {{{names}}};",
+                          f"return (i >= 0 && i < {len(self.free)}) ? names[i] : NULL;"]
+        else:
+            param_name = ["(void)i;", "return NULL;"]
+        return dict(static_tables=out, clip=clip, param_name_body=param_name)
+
+    def doc(self) -> dict:
+        robot, plan = self.robot, self.plan
+        rows = [_comment(r) for r in dh_rows(robot)]
+        fams = [_comment(f) for f in family_summary(plan)]
+        param_defines = [f"#define {self.NAME}_IK_PARAM_{p} {i}" for i, p in enumerate(self.free)]
+        param_doc = []
+        if self.free:
+            param_doc = ["     params       the robot parameters without a value in the robot file, in this order:",
+                         *(f"                  params[{i}] = {p}  ({self.NAME}_IK_PARAM_{p})" for i, p in enumerate(self.free))]
+        if fams:
+            fams = [" Singular cases (the free joint is held at q = 0, or at the next tried value when that gives",
+                    " no solution):", *(f"     {f}" for f in fams), ""]
+        base = [] if robot.base is None else ["base " + _comment(str([list(r) for r in robot.base]))]
+        tool = [] if robot.tool is None else ["tool " + _comment(str([list(r) for r in robot.tool]))]
+        known = [f"{p.name} = {float(p.value)!r}" for p in robot.parameters if p.value is not None]
+        return dict(dh_rows=rows, families=fams, param_defines=param_defines, param_doc=param_doc,
+                    frame_doc=base + tool, known_params=known)
+
+    def build(self) -> dict:
+        plan, robot = self.plan, self.robot
+        pdecl = ", const double *params" if self.free else ""
+        parg = ", params" if self.free else ""
+        ctx = dict(
+            version=__version__,
+            source=_comment(robot.source),
+            name=self.name,
+            NAME=self.NAME,
+            convention=robot.convention,
+            n=robot.n,
+            n_params=len(self.free),
+            max_solutions=plan.max_solutions,
+            check_default=1 if plan.needs_check else 0,
+            check_tol=_float(plan.check_tol),
+            length_scale=_float(plan.length_scale),
+            pdecl=pdecl,
+            parg=parg,
+            pdecl_i=", const double *_params" if self.free else "",
+            parg_i=", _params" if self.free else "",
+            dh_product=self.dh_product(),
+        )
+        ctx.update(self.solver())
+        ctx.update(self.frames())
+        ctx.update(self.tables())
+        ctx.update(self.doc())
+        ctx["helpers"] = ctx["helpers"] + ctx.pop("clip")
+        return ctx
+
+
+def emit_c(plan: Plan) -> dict[str, str]:
+    """Source text of <name>_ik.h and <name>_ik.c."""
+    ctx = _Context(plan).build()
+    name = plan.robot.name
+    return {f"{name}_ik.h": render("c/solver.h.j2", ctx), f"{name}_ik.c": render("c/solver.c.j2", ctx)}
