@@ -1,0 +1,236 @@
+"""Build a generated C solver into a shared library and call it from Python (ctypes + numpy).
+
+    solver = ikgen.load("out/puma560_ik")      # or the directory, or the .c file
+    Q = solver.solve(T)                         # (k, n)
+    Q, counts = solver.solve_batch(Ts)          # (m, MAX, n) NaN-padded, (m,)
+
+The library is compiled once with `$CC` (default `cc`) and cached under `$IKGEN_CACHE` (default
+`~/.cache/ikgen`), keyed by a hash of the C source, the header and the compile command.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import glob
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+from .errors import IkgenError
+
+CFLAGS = ("-std=c99", "-O2", "-shared", "-fPIC")
+
+
+class NativeBuildError(IkgenError):
+    """The generated C could not be found or compiled."""
+
+
+def cache_dir() -> str:
+    path = os.environ.get("IKGEN_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "ikgen")
+    os.makedirs(path, exist_ok=True)
+    return path
+
+
+def _find_source(prefix_or_dir: str, name: str | None) -> tuple[str, str]:
+    """(path of <name>_ik.c, name)."""
+    p = os.fspath(prefix_or_dir)
+    if os.path.isdir(p):
+        if name is not None:
+            cands = [os.path.join(p, f"{name}_ik.c")]
+        else:
+            cands = sorted(glob.glob(os.path.join(p, "*_ik.c")))
+            if len(cands) != 1:
+                found = ", ".join(os.path.basename(c) for c in cands) or "none"
+                raise NativeBuildError(f"{p}: expected exactly one *_ik.c (found {found}); pass name=")
+    elif p.endswith(("_ik.c", "_ik.h")):
+        cands = [p[:-2] + ".c"]
+    else:  # a prefix: out/puma560 or out/puma560_ik
+        cands = [p + "_ik.c"] + ([p + ".c"] if p.endswith("_ik") else [])
+    src = next((c for c in cands if os.path.isfile(c)), cands[0])
+    if not os.path.isfile(src):
+        raise NativeBuildError(f"{src}: no such file (generate it with `ikgen generate ROBOT -o DIR --lang c`)")
+    base = os.path.basename(src)[: -len("_ik.c")]
+    if name is not None and name != base:
+        raise NativeBuildError(f"{src}: the file is for robot {base!r}, not {name!r}")
+    return src, base
+
+
+def build(src: str, name: str) -> str:
+    """Compile <name>_ik.c into the cache (unless already there); returns the library path."""
+    header = os.path.join(os.path.dirname(src), f"{name}_ik.h")
+    cc = os.environ.get("CC") or "cc"
+    if shutil.which(cc) is None:
+        raise NativeBuildError(f"C compiler {cc!r} not found (set $CC)")
+    h = hashlib.sha256()
+    for part in (open(src, "rb").read(), open(header, "rb").read() if os.path.isfile(header) else b"",
+                 " ".join((cc,) + CFLAGS).encode(), sys.platform.encode()):
+        h.update(hashlib.sha256(part).digest())
+    ext = ".dylib" if sys.platform == "darwin" else ".so"
+    out = os.path.join(cache_dir(), f"{name}_ik_{h.hexdigest()[:20]}{ext}")
+    if os.path.isfile(out):
+        return out
+    fd, tmp = tempfile.mkstemp(suffix=ext, dir=os.path.dirname(out))
+    os.close(fd)
+    cmd = [cc, *CFLAGS, "-I", os.path.dirname(os.path.abspath(src)), src, "-o", tmp, "-lm"]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        os.unlink(tmp)
+        raise NativeBuildError(f"{src}: compilation failed ({' '.join(cmd)}):\n{res.stderr.strip()}")
+    os.replace(tmp, out)  # atomic: concurrent builders of the same source agree
+    return out
+
+
+class _Options(ctypes.Structure):
+    _fields_ = [("limits", ctypes.c_int), ("check", ctypes.c_int), ("q_seed", ctypes.POINTER(ctypes.c_double))]
+
+
+_dp = ctypes.POINTER(ctypes.c_double)
+_ip = ctypes.POINTER(ctypes.c_int)
+_up = ctypes.POINTER(ctypes.c_uint)
+
+
+def _ptr(a: np.ndarray, kind=_dp):
+    return a.ctypes.data_as(kind)
+
+
+class NativeSolver:
+    """A compiled solver. Mirrors the generated Python module: solve, solve_ex, solve_batch, fk.
+
+    Runtime parameters (robot parameters without a value) are keyword arguments, as in the Python
+    module; `parameters` lists their names in the order of the C `params` array.
+    """
+
+    def __init__(self, path: str, name: str, source: str):
+        self.name = name
+        self.path = path
+        self.source = source
+        self._lib = lib = ctypes.CDLL(path)
+
+        def fn(suffix, res, *args):
+            f = getattr(lib, f"{name}_{suffix}")
+            f.restype = res
+            f.argtypes = list(args)
+            return f
+
+        self.n_joints = fn("ik_n_joints", ctypes.c_int)()
+        self.max_solutions = fn("ik_max_solutions", ctypes.c_int)()
+        n_params = fn("ik_n_params", ctypes.c_int)()
+        self.check_default = bool(fn("ik_check_default", ctypes.c_int)())
+        pname = fn("ik_param_name", ctypes.c_char_p, ctypes.c_int)
+        self.parameters = tuple(pname(i).decode() for i in range(n_params))
+        P = [_dp] if n_params else []
+        self._solve_ex = fn("ik_solve_ex", ctypes.c_int, _dp, *P, ctypes.POINTER(_Options), _dp, _up)
+        self._batch_ex = fn("ik_solve_batch_ex", ctypes.c_int, ctypes.c_int, _dp, *P, ctypes.POINTER(_Options),
+                            _dp, _ip, _up)
+        self._nearest = fn("ik_solve_nearest", ctypes.c_int, _dp, *P, _dp, _dp)
+        self._fk = fn("fk", None, _dp, *P, _dp)
+
+    def __repr__(self) -> str:
+        return f"<NativeSolver {self.name}: {self.n_joints} joints, up to {self.max_solutions} solutions, {self.path}>"
+
+    # ------------------------------------------------------------------ helpers
+    def _params(self, kw: dict) -> list:
+        unknown = sorted(set(kw) - set(self.parameters))
+        if unknown:
+            raise TypeError(f"{self.name}: unknown parameter(s) {', '.join(unknown)}; runtime parameters: "
+                            f"{', '.join(self.parameters) or 'none'}")
+        if not self.parameters:
+            return []
+        missing = [p for p in self.parameters if p not in kw]
+        if missing:
+            raise TypeError(f"{self.name}: values needed for parameter(s) {', '.join(missing)}")
+        arr = np.array([float(kw[p]) for p in self.parameters], dtype=np.float64)
+        return [arr]
+
+    def _options(self, limits, check, seed):
+        opt = _Options(1 if limits else 0, -1 if check is None else (1 if check else 0), None)
+        keep = None
+        if seed is not None:
+            keep = np.ascontiguousarray(seed, dtype=np.float64)
+            opt.q_seed = _ptr(keep)
+        return opt, keep
+
+    def _pose(self, T) -> np.ndarray:
+        T = np.ascontiguousarray(T, dtype=np.float64)
+        if T.shape != (4, 4):
+            raise ValueError(f"T must have shape (4, 4), not {T.shape}")
+        return T
+
+    # ------------------------------------------------------------------ API
+    def solve_ex(self, T, q_seed=None, *, limits=True, check=None, **params):
+        """(Q (k, n), free): free[i] is the tuple of joints (1-based) of solution i's free family."""
+        T = self._pose(T)
+        pv = self._params(params)
+        if q_seed is not None and np.shape(q_seed) != (self.n_joints,):
+            raise ValueError(f"q_seed must have shape ({self.n_joints},)")
+        opt, keep = self._options(limits, check, q_seed)
+        Q = np.empty((self.max_solutions, self.n_joints))
+        masks = np.zeros(self.max_solutions, dtype=np.uintc)
+        k = self._solve_ex(_ptr(T), *(_ptr(p) for p in pv), ctypes.byref(opt), _ptr(Q), _ptr(masks, _up))
+        fams = [tuple(j + 1 for j in range(self.n_joints) if int(m) >> j & 1) for m in masks[:k]]
+        return Q[:k].copy(), fams
+
+    def solve(self, T, q_seed=None, *, limits=True, check=None, **params) -> np.ndarray:
+        """All solutions of the pose T (4, 4), shape (k, n); sorted nearest first when q_seed is given."""
+        return self.solve_ex(T, q_seed, limits=limits, check=check, **params)[0]
+
+    def solve_nearest(self, T, q_seed, **params):
+        """The solution nearest q_seed, or None."""
+        T = self._pose(T)
+        pv = self._params(params)
+        seed = np.ascontiguousarray(q_seed, dtype=np.float64)
+        if seed.shape != (self.n_joints,):
+            raise ValueError(f"q_seed must have shape ({self.n_joints},)")
+        q = np.empty(self.n_joints)
+        return q if self._nearest(_ptr(T), *(_ptr(p) for p in pv), _ptr(seed), _ptr(q)) else None
+
+    def solve_batch_ex(self, Ts, q_seeds=None, *, limits=True, check=None, **params):
+        """(Q (m, MAX, n) NaN-padded, counts (m,), masks (m, MAX)) in one C call."""
+        Ts = np.ascontiguousarray(Ts, dtype=np.float64)
+        if Ts.ndim != 3 or Ts.shape[1:] != (4, 4):
+            raise ValueError(f"Ts must have shape (m, 4, 4), not {Ts.shape}")
+        m = Ts.shape[0]
+        pv = self._params(params)
+        if q_seeds is not None and np.shape(q_seeds) != (m, self.n_joints):
+            raise ValueError(f"q_seeds must have shape ({m}, {self.n_joints})")
+        opt, keep = self._options(limits, check, q_seeds)
+        Q = np.empty((m, self.max_solutions, self.n_joints))
+        counts = np.zeros(m, dtype=np.intc)
+        masks = np.zeros((m, self.max_solutions), dtype=np.uintc)
+        if m:
+            self._batch_ex(m, _ptr(Ts), *(_ptr(p) for p in pv), ctypes.byref(opt), _ptr(Q), _ptr(counts, _ip),
+                           _ptr(masks, _up))
+        return Q, counts.astype(np.int64), masks
+
+    def solve_batch(self, Ts, *, limits=True, check=None, **params):
+        """Solve many poses Ts (m, 4, 4): (Q (m, MAX, n) padded with NaN, counts (m,))."""
+        Q, counts, _ = self.solve_batch_ex(Ts, limits=limits, check=check, **params)
+        return Q, counts
+
+    def fk(self, q, **params) -> np.ndarray:
+        """Tool pose (4, 4) at joint values q."""
+        q = np.ascontiguousarray(q, dtype=np.float64)
+        if q.shape != (self.n_joints,):
+            raise ValueError(f"q must have shape ({self.n_joints},)")
+        pv = self._params(params)
+        T = np.empty((4, 4))
+        self._fk(_ptr(q), *(_ptr(p) for p in pv), _ptr(T))
+        return T
+
+
+def load(prefix_or_dir, name: str | None = None) -> NativeSolver:
+    """Compile (once, cached) and load a generated C solver.
+
+    Args:
+        prefix_or_dir: the output directory of `ikgen generate`, the `<name>_ik.c` file, or its prefix
+            (`out/puma560_ik` or `out/puma560`).
+        name: the robot name, needed when the directory holds several solvers.
+    """
+    src, base = _find_source(prefix_or_dir, name)
+    return NativeSolver(build(src, base), base, src)
