@@ -184,16 +184,20 @@ def build_parser() -> argparse.ArgumentParser:
 
     pl = sub.add_parser("plot", help="draw every IK branch of one pose to a PNG")
     common(pl)
-    pl.add_argument("--pose", nargs="+", type=float, help="x y z [roll pitch yaw] of the tool [m, rad]")
-    pl.add_argument("--q", nargs="+", type=float, help="a joint vector; its pose is drawn in every branch")
+    pl.add_argument("--pose", nargs="+", type=float, help="x y z [roll pitch yaw] of the tool [m, rad], "
+                    "R = Rz(yaw) Ry(pitch) Rx(roll); without angles, the orientation of a mid-range configuration")
+    pl.add_argument("--q", nargs="+", type=float, help="a joint vector [rad] / [m]; its pose is drawn in every branch")
     pl.add_argument("--param", action="append", help="value of a runtime parameter: name=value")
     pl.add_argument("-o", "--output", required=True, help="output PNG")
     pl.set_defaults(func=cmd_plot)
 
     an = sub.add_parser("animate", help="move the tool along a path and write a GIF")
     common(an)
-    an.add_argument("--path", required=True, help="line:x0,y0,z0:x1,y1,z1  or  circle:cx,cy,cz:radius[:axis]")
-    an.add_argument("--q", nargs="+", type=float, help="start configuration (sets the orientation and branch)")
+    an.add_argument("--path", help="line:x0,y0,z0:x1,y1,z1 (or line:x1,y1,z1 from the start) or "
+                    "circle:cx,cy,cz:radius[:axis] [m]; default: a circle about z through the start. "
+                    "A frame without IK solution stops with an error naming the frame")
+    an.add_argument("--q", nargs="+", type=float, help="start configuration [rad] / [m] (sets the orientation and "
+                    "branch; default: a well-conditioned mid-range configuration)")
     an.add_argument("--frames", type=int, default=40)
     an.add_argument("--param", action="append", help="value of a runtime parameter: name=value")
     an.add_argument("-o", "--output", required=True, help="output GIF")
