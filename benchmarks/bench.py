@@ -1,0 +1,192 @@
+"""Benchmark: ikgen against EAIK (and the Robotics Toolbox, if installed) on the same poses.
+
+    python benchmarks/bench.py [--n 10000] [--robots puma560,ur5,kr5]
+
+For each robot: derivation time, then microseconds per pose for
+  - the generated C, timed in a C loop (solve() per pose) and through the Python binding (solve_batch),
+  - the generated Python, single pose (solve) and batch (solve_batch),
+  - EAIK (pip install eaik) on the same poses, single and batched,
+with solution counts, wrong solutions and ratios against EAIK. Medians over 9 chunks: the machine is shared
+and noisy, so read the ratios from one run rather than the absolute numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "src"))
+
+from ikgen.kinematics import NumericFK  # noqa: E402
+from ikgen.pipeline import build_plan, outputs, write_outputs  # noqa: E402
+from ikgen.robot import load_robot  # noqa: E402
+from ikgen.verify import load_module  # noqa: E402
+
+ROBOTS = {
+    "puma560": os.path.join(ROOT, "examples", "puma560.yaml"),
+    "ur5": os.path.join(ROOT, "examples", "ur5.yaml"),
+    "kr5": os.path.join(ROOT, "tests", "arms", "kr5.yaml"),
+}
+CHUNKS = 9
+
+C_DRIVER = r"""
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+#include "{name}_ik.h"
+static double now(void) {{ struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }}
+int main(int argc, char **argv) {{
+    int m = atoi(argv[2]), reps = atoi(argv[3]);
+    double *T = malloc(sizeof(double) * 16 * m);
+    double q[{NAME}_IK_MAX_SOLUTIONS * {NAME}_IK_N_JOINTS];
+    FILE *f = fopen(argv[1], "rb");
+    if (!f || fread(T, sizeof(double), 16 * (size_t)m, f) != 16 * (size_t)m) return 1;
+    fclose(f);
+    long total = 0;
+    for (int r = 0; r < reps; ++r) {{
+        double t0 = now();
+        for (int i = 0; i < m; ++i) total += {name}_ik_solve(T + 16 * i, q);
+        printf("%.6f\n", (now() - t0) / m * 1e6);
+    }}
+    fprintf(stderr, "%ld\n", total);
+    free(T);
+    return 0;
+}}
+"""
+
+
+def median_us(fn, items, chunks=CHUNKS) -> float:
+    """Median over chunks of the mean time per item [us]."""
+    parts = np.array_split(np.arange(len(items)), chunks)
+    times = []
+    for idx in parts:
+        t0 = time.perf_counter()
+        fn(idx)
+        times.append((time.perf_counter() - t0) / max(1, len(idx)) * 1e6)
+    return float(np.median(times))
+
+
+def dh_arrays(robot, values):
+    import sympy as sp
+
+    subs = {sp.Symbol(k, real=True): v for k, v in values.items()}
+    alpha = np.array([float(sp.N(j.alpha.subs(subs))) for j in robot.joints])
+    a = np.array([float(sp.N(j.a.subs(subs))) for j in robot.joints])
+    d = np.array([float(sp.N(j.d.subs(subs))) for j in robot.joints])
+    theta = np.array([float(sp.N(j.theta.subs(subs))) for j in robot.joints])
+    return alpha, a, d, theta
+
+
+def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
+    robot = load_robot(path)
+    t0 = time.perf_counter()
+    plan = build_plan(robot)
+    derive_s = time.perf_counter() - t0
+    tmp = tempfile.mkdtemp(prefix="ikgen_bench_")
+    write_outputs(outputs(plan, ("python", "c")), tmp)
+    module = load_module(os.path.join(tmp, f"{robot.name}_ik.py"), f"bench_{robot.name}")
+    values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
+    fk = NumericFK(robot, values)
+    rng = np.random.default_rng(0)
+    qs = rng.uniform(-np.pi, np.pi, size=(n, robot.n))
+    Ts = np.array([fk(q) for q in qs])
+    row = {"robot": key, "derive_s": derive_s}
+
+    # generated Python
+    counts = np.zeros(n, dtype=int)
+
+    def py_single(idx):
+        for i in idx:
+            counts[i] = len(module.solve(Ts[i], limits=False))
+
+    row["py_us"] = median_us(py_single, Ts)
+    row["py_sols"] = counts.mean()
+    wrong = 0
+    for i in range(0, n, max(1, n // 500)):
+        for s in module.solve(Ts[i], limits=False):
+            wrong += np.abs(fk(s) - Ts[i]).max() > 1e-6
+    row["py_wrong_sampled"] = wrong
+    row["py_batch_us"] = median_us(lambda idx: module.solve_batch(Ts[idx], limits=False), Ts)
+
+    # generated C
+    try:
+        from ikgen.native import load
+
+        lib = load(os.path.join(tmp, robot.name))
+        row["c_binding_us"] = median_us(lambda idx: lib.solve_batch(Ts[idx]), Ts)
+        posefile = os.path.join(tmp, "poses.bin")
+        Ts.astype(np.float64).tofile(posefile)
+        drv = os.path.join(tmp, "bench_main.c")
+        with open(drv, "w") as fh:
+            fh.write(C_DRIVER.format(name=robot.name, NAME=robot.name.upper()))
+        exe = os.path.join(tmp, "bench_main")
+        subprocess.run(["cc", "-std=c99", "-O2", "-o", exe, drv, os.path.join(tmp, f"{robot.name}_ik.c"), "-lm"],
+                       check=True)
+        out = subprocess.run([exe, posefile, str(n), str(CHUNKS)], capture_output=True, text=True, check=True)
+        row["c_loop_us"] = float(np.median([float(x) for x in out.stdout.split()]))
+    except Exception as exc:  # noqa: BLE001 - report, don't hide
+        row["c_error"] = f"{type(exc).__name__}: {exc}"
+
+    # EAIK on the same poses (standard DH, zero theta offsets, no base/tool)
+    try:
+        from eaik.IK_DH import DhRobot
+
+        alpha, a, d, theta = dh_arrays(robot, values)
+        if robot.convention != "standard" or np.any(theta != 0) or robot.base is not None or robot.tool is not None:
+            raise ValueError("EAIK needs standard DH with zero theta offsets")
+        bot = DhRobot(alpha, a, d)
+        ecount = np.zeros(n, dtype=int)
+
+        def eaik_single(idx):
+            for i in idx:
+                sol = bot.IK(Ts[i])
+                ecount[i] = int(np.sum(~np.asarray(sol.is_LS, dtype=bool)))
+
+        row["eaik_us"] = median_us(eaik_single, Ts)
+        row["eaik_sols"] = ecount.mean()
+        row["eaik_batch_us"] = median_us(lambda idx: bot.IK_batched(list(Ts[idx]), num_worker_threads=1), Ts)
+    except Exception as exc:  # noqa: BLE001
+        row["eaik_error"] = f"{type(exc).__name__}: {exc}"
+    rows.append(row)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=10000)
+    ap.add_argument("--robots", default=",".join(ROBOTS))
+    args = ap.parse_args()
+    rows: list[dict] = []
+    for key in args.robots.split(","):
+        print(f"... {key}", file=sys.stderr, flush=True)
+        bench_robot(key, ROBOTS[key], args.n, rows)
+    cols = [("robot", "robot", "{}"), ("derive_s", "derive [s]", "{:.2f}"), ("c_loop_us", "C loop", "{:.3f}"),
+            ("c_binding_us", "C via Python", "{:.2f}"), ("py_us", "Python", "{:.1f}"),
+            ("py_batch_us", "Python batch", "{:.1f}"), ("eaik_us", "EAIK", "{:.2f}"), ("eaik_batch_us", "EAIK batch", "{:.2f}"),
+            ("py_sols", "sols/pose", "{:.2f}"), ("eaik_sols", "EAIK sols", "{:.2f}"), ("py_wrong_sampled", "wrong", "{}")]
+    print(f"µs per pose, {args.n} random poses (q uniform in (-pi, pi)); median of {CHUNKS} chunks")
+    print("| " + " | ".join(c[1] for c in cols) + " |")
+    print("|" + "---|" * len(cols))
+    for r in rows:
+        print("| " + " | ".join(c[2].format(r[c[0]]) if c[0] in r else "–" for c in cols) + " |")
+    print()
+    print("Ratios (EAIK time / ikgen time, higher is faster for ikgen):")
+    for r in rows:
+        if "eaik_us" in r:
+            parts = [f"{label} {r['eaik_us'] / r[k]:.1f}x" for k, label in
+                     (("c_loop_us", "C loop"), ("c_binding_us", "C via Python"), ("py_us", "Python")) if k in r]
+            print(f"  {r['robot']}: " + ", ".join(parts))
+        for k in ("c_error", "eaik_error"):
+            if k in r:
+                print(f"  {r['robot']}: {k}: {r[k]}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

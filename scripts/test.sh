@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Set up a fresh machine for the tests and run them:
+#   system packages (a C compiler, pdflatex) when missing, then ikgen with its test extras, then pytest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+need=()
+command -v cc >/dev/null 2>&1 || need+=(gcc libc6-dev)
+command -v pdflatex >/dev/null 2>&1 || need+=(texlive-latex-base texlive-latex-recommended)
+if [ ${#need[@]} -gt 0 ]; then
+  if [ "$(id -u)" = 0 ]; then
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
+  else
+    echo "scripts/test.sh: please install: ${need[*]} (e.g. sudo apt-get install ${need[*]})" >&2
+    exit 1
+  fi
+fi
+python3 -m pip install -q --disable-pip-version-check -e ".[test]"
+python3 -m pytest -q "$@"

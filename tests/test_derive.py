@@ -1,0 +1,75 @@
+"""The derivation engine: plan structure, singular cases, unsolvable arms, the time limit."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+from conftest import ARMS, EXAMPLES, cached_plan
+from ikgen.derive import derive
+from ikgen.errors import DerivationError
+from ikgen.robot import load_robot
+
+
+def _path(name):
+    return [p for p in EXAMPLES + ARMS if os.path.splitext(os.path.basename(p))[0] == name][0]
+
+
+def _walk(steps):
+    for st in steps:
+        yield st
+        if st.singular is not None:
+            yield from _walk(st.singular.rest)
+
+
+def test_puma_plan_decouples_the_wrist():
+    plan = cached_plan(_path("puma560"))
+    order = [st.var for st in plan.steps]
+    assert set(order[:3]) == {"q1", "q2", "q3"} and set(order[3:]) == {"q4", "q5", "q6"}
+    assert plan.max_solutions == 8
+    methods = {st.var: st.method for st in plan.steps}
+    assert methods["q3"] in ("acos_bsin", "cos", "sin")  # elbow: from a sum of squares
+    assert any(e.kind == "sum_of_squares" for st in plan.steps for e in st.equations)
+    # the wrist singularity s5 = 0 has its own branch with a free family
+    fams = {st.singular.family for st in plan.steps if st.singular is not None}
+    assert any(set(f) == {4, 6} for f in fams)
+
+
+def test_ur5_uses_a_sum_of_parallel_angles():
+    plan = cached_plan(_path("ur5"))
+    assert any(st.is_compound and set(st.joints) == {2, 3, 4} for st in plan.steps)
+    assert any(st.method == "sum_of_angles" for st in plan.steps)
+    assert plan.max_solutions == 8
+
+
+def test_every_division_has_a_case():
+    """Steps that divide by a non-constant quantity either carry a singular case or guard it."""
+    for path in EXAMPLES:
+        plan = cached_plan(path)
+        for st in _walk(plan.steps):
+            if st.measure is not None and not st.measure.is_number and st.method != "pair":
+                assert st.tol > 0
+
+
+def test_planar_2r_symbolic_lengths():
+    plan = cached_plan(_path("planar_2r"))
+    syms = {str(s) for st in plan.steps for _, e in st.inputs for s in e.free_symbols}
+    assert {"a1", "a2"} <= syms  # lengths stay symbols
+    assert plan.needs_check  # fewer than 6 joints: candidates are checked by FK
+
+
+def test_unsolvable_arm_says_which_joints_remain():
+    with pytest.raises(DerivationError) as exc:
+        derive(load_robot(_path("jaco")), time_limit=60)
+    msg = str(exc.value)
+    assert "no closed-form solution" in msg and "q1" in msg
+
+
+def test_time_limit():
+    with pytest.raises(DerivationError, match="time limit"):
+        derive(load_robot(_path("ur5")), time_limit=0.001)
+
+
+def test_modified_and_standard_puma_have_the_same_solution_count():
+    assert cached_plan(_path("puma560_craig")).max_solutions == cached_plan(_path("puma560")).max_solutions
