@@ -502,6 +502,7 @@ def plot_command(args) -> int:
     fig.suptitle(head + (" of " if cols > 2 else "\n") + where, fontsize=11)
     for i, (q, fam, g) in enumerate(zip(Q, fams, geoms)):
         ax = fig.add_subplot(rows, cols, i + 1, **({} if planar else {"projection": "3d"}))
+        ax.set_facecolor((1, 1, 1, 0))  # a 3D neighbour's z label may reach into this subplot
         mine = i == highlight
         ArmArtists(ax, g, planar, reach, HIGHLIGHT_COLOR if mine else OUTSIDE_COLOR if outside[i] else LINK_COLOR)
         _setup_axes(ax, planar, center, half)
