@@ -1,0 +1,970 @@
+"""LaTeX and Markdown backend: the derivation as a document, and its PDF.
+
+The document follows the plan: the DH table, the link transforms and their product, every step in
+solution order (its source equation, its named pattern, the solution with branches and guard), the
+singular cases, the branch count, and a numeric check that runs the generated Python solver.
+
+Flow: plan -> `DocBuilder` (all SymPy work and printing) -> a context of plain strings -> the
+templates latex/derivation.tex.j2 and latex/derivation.md.j2. Nothing from the robot file reaches
+the output unescaped: names go through `escape_text` / `escape_markdown` and symbols through the
+notation table, so no robot can inject TeX commands or file names.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+
+import numpy as np
+import sympy as sp
+
+from .. import __version__
+from ..errors import IkgenError
+from ..kinematics import NumericFK, inverse4, link_matrix, matmul4
+from ..plan import Plan, Step
+from .latex_printing import (Angle, DocPrinter, Notation, S, Trig, comment_safe, escape_markdown, escape_text,
+                             format_float, format_tol, numeric_equal)
+from .render import render
+
+WIDTH = 62  # visible characters of one display line
+REF = re.compile(r" ?@@ref:([a-z0-9]+)@@")
+
+PATTERNS = {
+    "pair": "sine-cosine pair, solved as a linear system, then atan2",
+    "acos_bsin": "$a\\cos\\vartheta + b\\sin\\vartheta = e$, solved with two atan2",
+    "cos": "$a\\cos\\vartheta = e$",
+    "sin": "$b\\sin\\vartheta = e$",
+    "linear": "linear in the joint value",
+    "quadratic": "quadratic in the joint value",
+    "sum_of_angles": "sum of angles",
+    "fixed": "free joint, held at a fixed value",
+    "fixed_prismatic": "free joint, held at a fixed value",
+}
+
+
+class PdfError(IkgenError):
+    """pdflatex failed on a generated document."""
+
+
+# --------------------------------------------------------------------------------- line layout
+def visible_width(tex: str) -> float:
+    """Rough width of typeset math in characters: fractions count their wider part."""
+    total, i, n = 0.0, 0, len(tex)
+    while i < n:
+        if tex.startswith(r"\frac", i):
+            i += 5
+            num, i = _group(tex, i)
+            den, i = _group(tex, i)
+            total += max(visible_width(num), visible_width(den)) + 1
+            continue
+        ch = tex[i]
+        if ch == "\\":
+            j = i + 1
+            while j < n and tex[j].isalpha():
+                j += 1
+            cmd = tex[i + 1:j]
+            total += 0 if cmd in ("left", "right", "operatorname", "mathit", "bar", "quad") else (5 if cmd == "operatorname" else 1)
+            i = max(j, i + 2) if j == i + 1 else j
+            continue
+        if ch in "_^":
+            grp, i2 = _group(tex, i + 1)
+            total += 0.6 * visible_width(grp)
+            i = i2
+            continue
+        if ch in "{} ":
+            i += 1
+            continue
+        total += 1.8 if ch in "+-=," else 1
+        i += 1
+    return total
+
+
+def _group(tex: str, i: int) -> tuple[str, int]:
+    if i < len(tex) and tex[i] == "{":
+        depth, j = 0, i
+        while j < len(tex):
+            if tex[j] == "{":
+                depth += 1
+            elif tex[j] == "}":
+                depth -= 1
+                if depth == 0:
+                    return tex[i + 1:j], j + 1
+            j += 1
+        return tex[i + 1:], len(tex)
+    return tex[i:i + 1], i + 1
+
+
+class Quantities:
+    """Prints groups of definitions, naming long or repeated subexpressions u_1, u_2, ... on the way."""
+
+    def __init__(self, printer: DocPrinter, letter: str):
+        self.p = printer
+        self.letter = letter
+        self.count = 0
+
+    def _new(self) -> sp.Symbol:
+        self.count += 1
+        return S(f"~{self.letter}{self.count}")
+
+    def rows(self, items: list[tuple[str, sp.Expr]], share: bool = True, pack: bool = False) -> list[str]:
+        """Aligned rows `lhs &= rhs` of the items, preceded by the intermediates they use.
+
+        pack: put consecutive short definitions on one row.
+        """
+        exprs = [sp.sympify(e) for _, e in items]
+        defs: list[tuple[sp.Symbol, sp.Expr]] = []
+        if share and len(exprs) > 0:
+            exprs = self._shared(exprs, defs)
+        exprs = [self._extract(e, defs, top=True) for e in exprs]
+        out = []
+        for sym, val in defs:
+            out += self._broken(self.p.doprint(sym), val)
+        mine = [self._broken(lhs, e) for (lhs, _), e in zip(items, exprs)]
+        return out + (pack_rows(mine) if pack else [r for rows in mine for r in rows])
+
+    def _shared(self, exprs, defs):
+        """Common sums that occur at least twice and are not tiny become intermediates."""
+        counts: dict = {}
+        for e in exprs:
+            for sub in sp.preorder_traversal(e):
+                if isinstance(sub, sp.Add) and len(sub.args) >= 2:
+                    counts[sub] = counts.get(sub, 0) + 1
+        top = set(exprs) | {-e for e in exprs}
+        shared = [s for s, k in counts.items() if k >= 2 and s not in top and visible_width(self.p.doprint(s)) >= 14]
+        if not shared:
+            return exprs
+        # innermost first, in order of appearance
+        order = {s: i for i, s in enumerate(sp.preorder_traversal(sp.Tuple(*exprs)))} if len(shared) < 50 else {}
+        shared.sort(key=lambda s: (sp.count_ops(s), order.get(s, 0)))
+        subs = {}
+        for s in shared:
+            s2 = s.xreplace(subs)
+            sym = self._new()
+            defs.append((sym, s2))
+            subs[s] = sym
+        return [e.xreplace(subs) for e in exprs]
+
+    def _extract(self, e, defs, top=False):
+        if e.is_Atom:
+            return e
+        args = [self._extract(a, defs) for a in e.args]
+        if any(a is not b for a, b in zip(args, e.args)):
+            e = e.func(*args, evaluate=False) if isinstance(e, sp.Mul) else e.func(*args)
+        if not top and isinstance(e, sp.Add) and visible_width(self.p.doprint(e)) > 0.55 * WIDTH:
+            sym = self._new()
+            defs.append((sym, e))
+            return sym
+        return e
+
+    def _broken(self, lhs: str, e) -> list[str]:
+        """`lhs &= ...` over as many lines as needed, breaking between top-level terms."""
+        text = self.p.doprint(e)
+        if visible_width(text) <= WIDTH or not isinstance(e, sp.Add):
+            return [f"{lhs} &= {text}"]
+        terms = self.p._as_ordered_terms(e, order=None)
+        lines, cur = [], ""
+        for k, t in enumerate(terms):
+            tt = self.p.doprint(t)
+            if k == 0:
+                piece = tt
+            elif tt.startswith("-"):
+                piece = "- " + tt[1:].lstrip()
+            else:
+                piece = "+ " + tt
+            if cur and visible_width(cur + piece) > WIDTH:
+                lines.append(cur)
+                cur = piece
+            else:
+                cur = (cur + " " + piece) if cur else piece
+        lines.append(cur)
+        rows = [f"{lhs} &= {lines[0]}"]
+        rows += [rf"&\quad {ln}" for ln in lines[1:]]
+        return rows
+
+
+def pack_rows(groups: list[list[str]], width: float = WIDTH) -> list[str]:
+    """Rows of the groups, with consecutive one-line definitions joined: `x &= y, \\quad z = w`."""
+    out: list[str] = []
+    cur = None
+    for rows in groups:
+        if len(rows) == 1 and cur is not None and visible_width(cur + rows[0]) + 4 <= width:
+            cur = cur + r", \quad " + rows[0].replace("&=", "=", 1)
+            continue
+        if cur is not None:
+            out.append(cur)
+            cur = None
+        if len(rows) == 1:
+            cur = rows[0]
+        else:
+            out += rows
+    if cur is not None:
+        out.append(cur)
+    return out
+
+
+# --------------------------------------------------------------------------------- the document
+class DocBuilder:
+    """Everything symbolic and numeric of the document; `context()` returns plain strings."""
+
+    def __init__(self, plan: Plan):
+        self.plan = plan
+        self.robot = plan.robot
+        self.n = plan.robot.n
+        self.nt = Notation(plan)
+        self.tr = Trig(self.nt)
+        self.p = DocPrinter(self.nt)
+        self.q_steps = Quantities(self.p, self.nt.step_letter)
+        self.q_fk = Quantities(self.p, self.nt.fk_letter)
+        self.step_ids: dict = {}  # id(step) -> number text of the first place it is typeset
+        self.typeset: list = []  # (step, number)
+        self.sing_seen: list = []
+        self.free_values: dict = {}  # id(fixed step) -> the value the singular case holds it at
+
+    # helpers --------------------------------------------------------------------------------
+    def tex(self, e) -> str:
+        return self.p.doprint(sp.sympify(e))
+
+    def simp(self, e) -> sp.Expr:
+        return self.tr.simplify(e)
+
+    def joint_angle(self, j: int) -> str:
+        return rf"\theta_{{{j}}}"
+
+    def var_tex(self, st: Step) -> str:
+        if st.is_compound:
+            return rf"\varphi_{{{''.join(map(str, st.joints))}}}"
+        j = st.joints[0]
+        return self.joint_angle(j) if self.robot.joints[j - 1].revolute else f"q_{{{j}}}"
+
+    def cs_tex(self, st: Step) -> tuple[str, str]:
+        d = "".join(map(str, st.joints))
+        return f"c_{{{d}}}", f"s_{{{d}}}"
+
+    def form_tex(self, form: tuple[int, int]) -> str:
+        k, m = form
+        left = [f"A_{{{i}}}^{{-1}}" for i in range(k, 0, -1)] + ["T"] + [f"A_{{{i}}}^{{-1}}" for i in range(self.n, m, -1)]
+        right = [f"A_{{{i}}}" for i in range(k + 1, m + 1)] or ["I"]
+        return " ".join(left) + " = " + " ".join(right)
+
+    def offset_tex(self, j: int) -> str:
+        off = self.plan.offsets[j - 1]
+        return self.tex(off)
+
+    # sections ------------------------------------------------------------------------------
+    def dh_table(self) -> dict:
+        robot = self.robot
+        rows = []
+        for j in robot.joints:
+            i = j.index
+            q = S(f"q{i}")
+            theta = j.theta + q if j.revolute else j.theta
+            d = j.d if j.revolute else j.d + q
+            lim = "" if j.limits is None else (
+                f"$[{format_float(j.limits[0], 4)}, {format_float(j.limits[1], 4)}]$")
+            rows.append(dict(i=str(i), type=j.type, a=self.tex(j.a), alpha=self.tex(j.alpha), d=self.tex(d),
+                             theta=self.tex(theta), limits=lim))
+        modified = robot.convention == "modified"
+        head = dict(a=r"a_{i-1}" if modified else "a_i", alpha=r"\alpha_{i-1}" if modified else r"\alpha_i",
+                    d="d_i", theta=r"\theta_i")
+        link = (r"A_i = R_x(\alpha_{i-1})\, T_x(a_{i-1})\, R_z(\theta_i)\, T_z(d_i)" if modified else
+                r"A_i = R_z(\theta_i)\, T_z(d_i)\, T_x(a_i)\, R_x(\alpha_i)")
+        params = []
+        sample = dict(self.plan.sample_parameters)
+        for p in robot.parameters:
+            if p.value is not None:
+                params.append(dict(sym=self.nt.params[p.name], value=format_float(float(p.value), 6), note=""))
+            else:
+                params.append(dict(sym=self.nt.params[p.name], value="runtime argument",
+                                   note=f"sample value {format_float(sample.get(p.name, float('nan')), 6)}"))
+        consts = []
+        for name, expr in self.plan.constants:
+            sym, value = self.p.doprint(S(name)), self.tex(expr)
+            consts.append(dict(sym=sym, value=value, row=f"{sym} &= {value}"))
+        return dict(rows=rows, head=head, link=link, has_limits=any(j.limits is not None for j in robot.joints),
+                    params=params, constants=consts)
+
+    def link_matrices(self) -> list[dict]:
+        out = []
+        consts = {name for name, _ in self.plan.constants}
+        for j in self.robot.joints:
+            i = j.index
+            ca, sa = self._fixed_cs(j.alpha, f"_ca{i}", f"_sa{i}", consts)
+            if j.revolute:
+                ct, st = S(f"c{i}"), S(f"s{i}")
+                d = j.d
+            else:
+                ct, st = self._fixed_cs(j.theta, f"_ct{i}", f"_st{i}", consts)
+                d = j.d + S(f"q{i}")
+            M = link_matrix(self.robot.convention, ct, st, ca, sa, j.a, d)
+            width = sum(max(visible_width(self.tex(sp.sympify(M[r][c]))) for r in range(4)) + 2 for c in range(4))
+            out.append(dict(name=f"A_{{{i}}}", matrix=self.matrix(M), width=width + 4))
+        groups, cur = [], []
+        for link in out:
+            if cur and sum(l["width"] for l in cur) + link["width"] > 1.4 * WIDTH:
+                groups.append(cur)
+                cur = []
+            cur.append(link)
+        groups.append(cur)
+        return groups
+
+    def link_symbolic(self) -> list[list[list]]:
+        """A_i as nested lists over the plan's symbols (constants where the plan uses them)."""
+        if getattr(self, "_links", None) is None:
+            consts = {name for name, _ in self.plan.constants}
+            mats = []
+            for j in self.robot.joints:
+                i = j.index
+                ca, sa = self._fixed_cs(j.alpha, f"_ca{i}", f"_sa{i}", consts)
+                a = S(f"_k{i}a") if f"_k{i}a" in consts else j.a
+                d = S(f"_k{i}d") if f"_k{i}d" in consts else j.d
+                if j.revolute:
+                    ct, st = S(f"c{i}"), S(f"s{i}")
+                else:
+                    ct, st = self._fixed_cs(j.theta, f"_ct{i}", f"_st{i}", consts)
+                    d = d + S(f"q{i}")
+                mats.append([[sp.sympify(v) for v in row] for row in link_matrix(self.robot.convention, ct, st, ca, sa, a, d)])
+            self._links = mats
+        return self._links
+
+    def form_columns(self, form: tuple[int, int]):
+        """Column 4 (position) of both sides of a form, as lists of 4 expanded expressions."""
+        k, m = form
+        links = self.link_symbolic()
+        T = [[S(n) for n in row] for row in (("r11", "r12", "r13", "px"), ("r21", "r22", "r23", "py"), ("r31", "r32", "r33", "pz"))]
+        T.append([sp.Integer(0), sp.Integer(0), sp.Integer(0), sp.Integer(1)])
+
+        def apply(M, v):
+            return [sp.expand(sum((M[r][c] * v[c] for c in range(4)), sp.Integer(0))) for r in range(4)]
+
+        one = [sp.Integer(0), sp.Integer(0), sp.Integer(0), sp.Integer(1)]
+        v = one
+        for i in range(m + 1, self.n + 1):  # A_n^-1 ... A_{m+1}^-1 applied right to left
+            v = apply(inverse4(links[i - 1]), v)
+        v = apply(T, v)
+        for i in range(1, k + 1):
+            v = apply(inverse4(links[i - 1]), v)
+        w = one
+        for i in range(m, k, -1):
+            w = apply(links[i - 1], w)
+        return v, w
+
+    def sum_of_squares(self, eq, prior: list) -> dict | None:
+        """The entries behind a sum-of-squares equation, split into known = unknown parts.
+
+        Returns None when the recomputed entries do not reproduce the plan's equation.
+        """
+        if any(c != 4 for _, c in eq.entries):
+            return None
+        Lcol, Rcol = self.form_columns(eq.form)
+        known = set()
+        subs = {}
+        for st in prior:
+            if st.is_compound:
+                ang = Angle(tuple(st.joints), tuple(st.signs))
+                m = ang.joints[-1]
+                sm = ang.signs[-1]
+                others = [(j, sg) for j, sg in zip(ang.joints[:-1], ang.signs[:-1])]
+                psi = sum((sg * sp.Symbol(f"_th{j}") for j, sg in others), sp.Integer(0))
+                phi = sp.Symbol("_phi")
+                cm = sp.expand_trig(sp.cos(sm * (phi - psi)))
+                smv = sp.expand_trig(sp.sin(sm * (phi - psi)))
+                rep = {sp.cos(phi): ang.c, sp.sin(phi): ang.s}
+                for j, _ in others:
+                    rep[sp.cos(sp.Symbol(f"_th{j}"))] = S(f"c{j}")
+                    rep[sp.sin(sp.Symbol(f"_th{j}"))] = S(f"s{j}")
+                subs[S(f"c{m}")] = sp.expand(cm.xreplace(rep))
+                subs[S(f"s{m}")] = sp.expand(smv.xreplace(rep))
+                known |= {ang.c.name, ang.s.name}
+            else:
+                for j in st.joints:
+                    known |= {f"c{j}", f"s{j}", f"q{j}"}
+        joint_syms = {f"{p}{j.index}" for j in self.robot.joints for p in "csq"}
+        K, U = [], []
+        for r, c in eq.entries:
+            E = self.tr.canonical((Lcol[r - 1] - Rcol[r - 1]).xreplace(subs))
+            kn, un = [], []
+            for t in sp.Add.make_args(E):
+                names = {x.name for x in t.free_symbols}
+                (un if (names & joint_syms) - known else kn).append(t)
+            K.append(self.tr.canonical(sp.Add(*kn)))
+            U.append(self.tr.canonical(-sp.Add(*un)))
+        lhs = sum((k * k for k in K), sp.Integer(0))
+        rhs = sum((u * u for u in U), sp.Integer(0))
+        if not numeric_equal(self.nt, lhs - rhs, eq.lhs - eq.rhs):
+            return None
+        return dict(K=K, U=U, lhs=lhs)
+
+    @staticmethod
+    def _fixed_cs(angle, cname, sname, consts):
+        if cname in consts:
+            return S(cname), S(sname)
+        return sp.cos(angle), sp.sin(angle)
+
+    def matrix(self, M) -> str:
+        rows = [" & ".join(self.tex(sp.sympify(v)) for v in row) for row in M]
+        return r"\begin{bmatrix} " + r" \\ ".join(rows) + r" \end{bmatrix}"
+
+    def fk(self) -> dict:
+        entries = [[self.simp(e) for e in row] for row in self.plan.fk]
+        widths = [visible_width(self.tex(e)) for row in entries for e in row]
+        name = f"T_{{0}}^{{{self.n}}}"
+        if max(widths) <= 16 and sum(widths) <= 4 * WIDTH:
+            full = [list(row) for row in entries] + [[0, 0, 0, 1]]
+            return dict(matrix=f"{name} = A_{{1}} \\cdots A_{{{self.n}}} = " + self.matrix(full), rows=[])
+        items = [(f"t_{{{r + 1}{c + 1}}}", entries[r][c]) for r in range(3) for c in range(4)]
+        return dict(matrix=f"{name} = A_{{1}} \\cdots A_{{{self.n}}} = " + r"\begin{bmatrix} t_{11} & t_{12} & t_{13} & t_{14} \\ "
+                    r"t_{21} & t_{22} & t_{23} & t_{24} \\ t_{31} & t_{32} & t_{33} & t_{34} \\ 0 & 0 & 0 & 1 \end{bmatrix}",
+                    rows=self.q_fk.rows(items))
+
+    def notation(self) -> list[str]:
+        """Definitions of the compound angles that appear (after all steps were typeset)."""
+        out = []
+        for d, ang in sorted(self.nt.angles.items(), key=lambda kv: (len(kv[0]), kv[0])):
+            if len(ang.joints) > 1:
+                out.append(rf"c_{{{d}}} = \cos({ang.latex()}),\quad s_{{{d}}} = \sin({ang.latex()})")
+        return out
+
+    # steps -----------------------------------------------------------------------------------
+    def step_block(self, st: Step, number: str, prior: list) -> dict:
+        label = "step" + number.replace(".", "x")
+        self.step_ids[id(st)] = (number, label)
+        self.typeset.append((st, number))
+        var = self.var_tex(st)
+        if st.is_compound:
+            ang = Angle(tuple(st.joints), tuple(st.signs))
+            title = f"${var} = {ang.latex()}$"
+        elif self.robot.joints[st.joints[0] - 1].revolute:
+            title = f"${var}$ (joint {st.joints[0]})"
+        else:
+            title = f"${var}$ (prismatic joint {st.joints[0]})"
+        sources, eq_rows, sos_rows = [], [], []
+        self.sos = None
+        entry_groups: dict = {}
+        for eq in st.equations:
+            if eq.kind == "entry":
+                entry_groups.setdefault(eq.form, []).extend(eq.entries)
+        for form_key, entries in entry_groups.items():
+            where = ", ".join(f"({r},{c})" for r, c in entries)
+            sources.append(f"entr{'ies' if len(entries) > 1 else 'y'} {where} of ${self.form_tex(form_key)}$")
+        for eq in st.equations:
+            where = ", ".join(f"({r},{c})" for r, c in eq.entries)
+            form = f"${self.form_tex(eq.form)}$"
+            if eq.kind == "sum_of_squares":
+                self.sos = self.sum_of_squares(eq, prior)
+                if self.sos is not None:
+                    sources.append(f"entries {where} of {form}")
+                    syms = []
+                    for K, U in zip(self.sos["K"], self.sos["U"]):
+                        Ks = self.simp(K)
+                        eq_rows += self.equation_rows(Ks, self.simp(U))
+                        syms.append((self.q_steps._new(), Ks) if visible_width(self.tex(Ks)) > 8 else (None, Ks))
+                    self.sos["syms"] = syms
+                    total = sum(((x if x is not None else k) ** 2 for x, k in syms), sp.Integer(0))
+                    sos_rows = [f"{self.tex(total)} &= {self.tex(self.simp(eq.rhs))}"]
+                    named = [self.tex(x) for x, _ in syms if x is not None]
+                    self.sos["text"] = ("Squaring and adding, the unknown rotation drops out"
+                                        + (f" (${', '.join(named)}$ are the left-hand sides above):" if named else ":"))
+                    continue
+                sources.append(f"the sum of the squares of entries {where} of {form} (the rotation of the joints "
+                               "in between drops out)")
+            eq_rows += self.equation_rows(self.simp(eq.lhs), self.simp(eq.rhs))
+        body = getattr(self, "_m_" + st.method)(st)
+        if self.sos is not None and self.sos.get("syms"):
+            defs = [(self.tex(x), k) for x, k in self.sos["syms"] if x is not None]
+            body["inputs"] = self.q_steps.rows(defs, share=False) + body["inputs"]
+        return dict(number=number, label=label, title=title, method=st.method, pattern=PATTERNS[st.method],
+                    sources=sources, eq_rows=eq_rows, sos_rows=sos_rows,
+                    sos_text=self.sos["text"] if self.sos is not None and "text" in self.sos else "", **body)
+
+    def equation_rows(self, lhs, rhs) -> list[str]:
+        """`lhs &= rhs` rows; long sides are broken between terms, the left side right-aligned."""
+        lt, rt = self.tex(lhs), self.tex(rhs)
+        if visible_width(lt) + visible_width(rt) <= WIDTH:
+            return [f"{lt} &= {rt}"]
+        if visible_width(lt) <= 0.45 * WIDTH:
+            return self.q_steps.rows([(lt, rhs)], share=False)
+        lines = [r.split("&=", 1)[1].strip() if i == 0 else r.replace(r"&\quad", "").strip()
+                 for i, r in enumerate(self.q_steps._broken("", lhs))]
+        rows = [ln for ln in lines[:-1]]
+        tail = self.q_steps.rows([(lines[-1], rhs)], share=False)
+        return rows + tail
+
+    def input_value(self, value) -> sp.Expr:
+        """An input for display: in terms of the squared left-hand sides of a sum of squares, when shorter."""
+        disp = self.simp(value)
+        if self.sos is None or "syms" not in self.sos:
+            return disp
+        total = sum(((x if x is not None else k) ** 2 for x, k in self.sos["syms"]), sp.Integer(0))
+        base = self.tr.canonical(value)
+        for sign in (1, -1):
+            rem = sp.expand(base - sign * self.tr.canonical(self.sos["lhs"]))
+            if len(sp.Add.make_args(rem)) < len(sp.Add.make_args(base)):
+                return sign * total + self.simp(rem)
+        return disp
+
+    def _finish_angle(self, st: Step) -> list[str]:
+        """q_j from the DH angle, when the joint has an offset."""
+        if st.is_compound:
+            return []
+        j = st.joints[0]
+        off = self.plan.offsets[j - 1]
+        if off == 0 or not self.robot.joints[j - 1].revolute:
+            return []
+        return [f"q_{{{j}}} &= {self.tex(S('theta_tmp') - off).replace(self.tex(S('theta_tmp')), self.joint_angle(j))}"]
+
+    def _m_acos_bsin(self, st: Step) -> dict:
+        var = self.var_tex(st)
+        c, s = self.cs_tex(st)
+        a, b, e = (self.input_value(st.input(k)) for k in ("a", "b", "e"))
+        k = self.branch_sign(st)
+        method = st.method
+        solution = []
+        if method == "acos_bsin":
+            general = [f"a {c} + b {s} &= e",
+                       rf"{var} &= \operatorname{{atan2}}(b, a) + \operatorname{{atan2}}\left({k} \sqrt{{a^2 + b^2 - e^2}}, e\right)"]
+            inputs = self.q_steps.rows([("a", a), ("b", b), ("e", e)], pack=True)
+            guard, deg = "a^2 + b^2 - e^2 \\ge 0", "a^2 + b^2"
+        else:
+            coef, name = (a, "a") if method == "cos" else (b, "b")
+            first, second = (c, s) if method == "cos" else (s, c)
+            sign = "" if method == "cos" else "-"
+            general = [f"{name} {first} &= e",
+                       rf"{first} &= \frac{{e}}{{{name}}}, \quad {second} = {sign}{k} \frac{{\sqrt{{{name}^2 - e^2}}}}{{{name}}}, \quad "
+                       rf"{var} = \operatorname{{atan2}}({s}, {c})"]
+            inputs = self.q_steps.rows([(name, coef), ("e", e)], pack=True)
+            guard, deg = f"{name}^2 - e^2 \\ge 0", f"{name}^2"
+            if coef.is_number:
+                # with a numeric coefficient the root is sqrt(1 - first^2) up to the coefficient's sign
+                sg = (1 if coef > 0 else -1) * (1 if method == "cos" else -1)
+                solution = self.q_steps.rows([(first, self.simp(e / coef))], share=False)
+                solution.append(f"{second} &= {'-' if sg < 0 else ''}{k} \\sqrt{{1 - {first}^2}}")
+        notes = [f"Reachable when ${guard}$; at equality the two branches coincide and one solution is returned."]
+        self._degenerate_note(st, notes, deg)
+        return dict(general=general, inputs=inputs, solution=solution + self._finish_angle(st), notes=notes,
+                    branches=f"two branches, ${k} = \\pm 1$")
+
+    _m_cos = _m_acos_bsin
+    _m_sin = _m_acos_bsin
+
+    def _degenerate_note(self, st: Step, notes: list, deg: str) -> None:
+        if st.measure is None:
+            return
+        m = self.simp(st.measure)
+        if m.is_number:
+            return
+        tol = format_tol(st.tol)
+        if st.singular is not None:
+            notes.append(f"Degenerate when $|{deg}| < {tol}$: see the singular case @@ref:{self._sing_label(st)}@@.")
+        else:
+            notes.append(f"No solution from this step when ${deg} \\le {tol}$.")
+
+    def _m_pair(self, st: Step) -> dict:
+        var = self.var_tex(st)
+        c, s = self.cs_tex(st)
+        vals = {k: st.input(k) for k in ("a1", "b1", "e1", "a2", "b2", "e2")}
+        C = vals["e1"] * vals["b2"] - vals["e2"] * vals["b1"]
+        Sn = vals["a1"] * vals["e2"] - vals["a2"] * vals["e1"]
+        D = st.measure if st.measure is not None else vals["a1"] * vals["b2"] - vals["a2"] * vals["b1"]
+        general = [rf"a_1 {c} + b_1 {s} &= e_1, \quad a_2 {c} + b_2 {s} = e_2",
+                   rf"{c} &= \frac{{e_1 b_2 - e_2 b_1}}{{D}}, \quad {s} = \frac{{a_1 e_2 - a_2 e_1}}{{D}}, \quad D = a_1 b_2 - a_2 b_1",
+                   rf"{var} &= \operatorname{{atan2}}({s}, {c})"]
+        items = [(k[0] + "_" + k[1], self.simp(v)) for k, v in vals.items()]
+        Cx, Sx, Dx = (self.tr.expanded(x) for x in (C, Sn, D))
+        if Dx.is_number:
+            sol = [(c, self.simp(sp.expand(Cx / Dx))), (s, self.simp(sp.expand(Sx / Dx)))]
+        else:
+            g = _monomial_content([Cx, Sx, Dx])
+            if g != 1:
+                Cx, Sx, Dx = (sp.expand(x / g) for x in (Cx, Sx, Dx))
+            sol = [(c, self._ratio(Cx, Dx)), (s, self._ratio(Sx, Dx))]
+        rows = self.q_steps.rows(items + [("D", self.simp(D))], pack=True)
+        solution = self.q_steps.rows(sol) + [rf"{var} &= \operatorname{{atan2}}({s}, {c})"] + self._finish_angle(st)
+        notes = []
+        self._degenerate_note(st, notes, "D")
+        return dict(general=general, inputs=rows, solution=solution, notes=notes, branches="one branch")
+
+    def _ratio(self, num, den):
+        num_s, den_s = self.simp(num), self.simp(den)
+        if den_s.could_extract_minus_sign():
+            num_s, den_s = self.simp(-num), self.simp(-den)
+        return num_s / den_s if den_s != 1 else num_s
+
+    def _m_linear(self, st: Step) -> dict:
+        j = st.joints[0]
+        num, den = st.input("num"), st.input("den")
+        numc, denc = self.tr.expanded(num), self.tr.expanded(den)
+        g = _monomial_content([numc, denc])
+        if g != 1:
+            numc, denc = sp.expand(numc / g), sp.expand(denc / g)
+        general = [rf"q_{{{j}}} &= \frac{{\sum_i a_i e_i}}{{\sum_i a_i^2}} \quad \text{{(least squares over the equations }} a_i q_{{{j}}} = e_i)"]
+        solution = self.q_steps.rows([(f"q_{{{j}}}", self._ratio(numc, denc))])
+        notes = []
+        if st.singular is None and not self.tr.canonical(den).is_number:
+            notes.append(f"No solution from this step when $|{self.tex(self.simp(den))}| \\le {format_tol(st.tol)}$.")
+        elif st.singular is not None:
+            notes.append(f"Degenerate when the denominator vanishes: see the singular case @@ref:{self._sing_label(st)}@@.")
+        return dict(general=general, inputs=[], solution=solution, notes=notes, branches="one branch")
+
+    def _m_quadratic(self, st: Step) -> dict:
+        j = st.joints[0]
+        k = self.branch_sign(st)
+        a, b, e = (self.input_value(st.input(x)) for x in ("a", "b", "e"))
+        general = [rf"a q_{{{j}}}^2 + b q_{{{j}}} + e &= 0",
+                   rf"q_{{{j}}} &= \frac{{-b + {k} \sqrt{{b^2 - 4 a e}}}}{{2 a}}"]
+        notes = ["Reachable when $b^2 - 4ae \\ge 0$; a double root is returned once."]
+        return dict(general=general, inputs=self.q_steps.rows([("a", a), ("b", b), ("e", e)]), solution=[],
+                    notes=notes, branches=f"two roots, ${k} = \\pm 1$")
+
+    def _m_sum_of_angles(self, st: Step) -> dict:
+        j = st.joints[0]
+        comp = self._compound_of(st)
+        c, s = self.cs_tex(st)
+        if comp is None:
+            general = []
+        else:
+            others = [(m, sg) for m, sg in zip(comp.joints, comp.signs) if m != j]
+            sj = dict(zip(comp.joints, comp.signs))[j]
+            rest = "".join((" - " if sg > 0 else " + ") + rf"\theta_{{{m}}}" for m, sg in others)
+            inner = rf"\varphi_{{{comp.digits}}}{rest}"
+            general = [rf"\theta_{{{j}}} &= {'' if sj > 0 else '-'}{'(' + inner + ')' if sj < 0 else inner}"]
+        rows = self.q_steps.rows([(c, self.simp(st.input("c"))), (s, self.simp(st.input("s")))])
+        rows.append(rf"\theta_{{{j}}} &= \operatorname{{atan2}}({s}, {c})")
+        return dict(general=general, inputs=[], solution=rows + self._finish_angle(st), notes=[], branches="one branch")
+
+    def _compound_of(self, st: Step) -> Angle | None:
+        names = set()
+        for _, e in st.inputs:
+            names |= {str(x) for x in e.free_symbols}
+        for d in sorted(self.nt.plan_compounds):
+            ang = self.nt.angle(d)
+            if ("c" + d in names or "s" + d in names) and st.joints[0] in ang.joints and len(ang.signs) == len(st.signs):
+                return ang
+        return None
+
+    def _m_fixed(self, st: Step) -> dict:
+        j = st.joints[0]
+        c, s = self.cs_tex(st)
+        value = self.free_values.get(id(st))
+        rows = [[f"q_{{{j}}} &= {format_float(value, 6) if value is not None else self.tex(st.input('value'))}"]]
+        if st.method == "fixed":
+            rows += [[f"{c} &= {self.tex(self.simp(st.input('c')))}"], [f"{s} &= {self.tex(self.simp(st.input('s')))}"]]
+        return dict(general=[], inputs=[], solution=pack_rows(rows), notes=[], branches="one branch")
+
+    _m_fixed_prismatic = _m_fixed
+
+    def branch_sign(self, st: Step) -> str:
+        return f"k_{{{''.join(map(str, st.joints))}}}"
+
+    # singular cases ------------------------------------------------------------------------------
+    def _sing_label(self, st: Step) -> str:
+        for other, label in self.sing_seen:
+            if other is st.singular or other == st.singular:
+                return label
+        label = f"sing{len(self.sing_seen) + 1}"
+        self.sing_seen.append((st.singular, label))
+        return label
+
+    def steps(self, steps, prefix: str, blocks: list, pending: list, prior: list) -> None:
+        """Typeset `steps` (a path of the plan after the steps `prior`), queueing their singular cases."""
+        k = 0
+        prior = list(prior)
+        for st in steps:
+            prev = self._already(st)
+            if prev is not None:
+                blocks.append(dict(ref=True, number=prev[0], label=prev[1], title=f"${self.var_tex(st)}$"))
+            else:
+                k += 1
+                blocks.append(dict(ref=False, **self.step_block(st, f"{prefix}{k}", prior)))
+            if st.singular is not None:
+                label = self._sing_label(st)
+                if label not in [p[1] for p in pending] and label not in self.done_sing:
+                    pending.append((st, label, tuple(prior)))
+            prior.append(st)
+
+    def _already(self, st: Step):
+        for other, number in self.typeset:
+            if other is st or (other.var == st.var and other.method == st.method and other.inputs == st.inputs
+                               and other.equations == st.equations and other.singular == st.singular):
+                return self.step_ids[id(other)]
+        return None
+
+    def singular_sections(self, pending: list) -> list[dict]:
+        out = []
+        idx = 0
+        while pending:
+            st, label, prior = pending.pop(0)
+            if label in self.done_sing:
+                continue
+            self.done_sing.add(label)
+            idx += 1
+            sg = st.singular
+            number, step_label = self.step_ids[id(st)] if id(st) in self.step_ids else ("?", "")
+            measure = self.simp(-sg.measure if self.simp(sg.measure).could_extract_minus_sign() else sg.measure)
+            free = sg.free_joint
+            fam = ", ".join(f"$q_{{{j}}}$" for j in sg.family)
+            text = []
+            incons_const = None
+            if sg.inconsistent is not None:
+                folded = sp.sympify(sg.inconsistent).xreplace(self.robot.values)
+                if folded.is_number:
+                    incons_const = folded
+            blocks: list = []
+            if sg.rest and sg.rest[0].method in ("fixed", "fixed_prismatic"):
+                self.free_values[id(sg.rest[0])] = sg.free_value
+            if incons_const is not None and incons_const != 0:
+                text.append(f"Then the equation of the step reads $0 = e$ with $e = {self.tex(self.simp(sg.inconsistent))} \\ne 0$: "
+                            "no configuration is in this case, and the solver returns no solution for it.")
+            else:
+                lead = "Then"
+                if sg.inconsistent is not None and incons_const is None:
+                    text.append(f"The equation of the step then reads $0 = e$ with $e = {self.tex(self.simp(sg.inconsistent))}$: "
+                                f"unless $e^2 \\le 100 \\cdot {format_tol(sg.tol)}$ there is no solution.")
+                    lead = "Otherwise"
+                text.append(f"{lead} $q_{{{free}}}$ is not fixed by the pose: the solver holds it at "
+                            f"$q_{{{free}}} = {format_float(sg.free_value, 6)}$ and runs the steps below instead of "
+                            f"the rest of the main path. The free family is {fam}: these joints move together without "
+                            f"changing the pose, and the solver reports them with each solution of this case.")
+                self.steps(sg.rest, f"S{idx}.", blocks, pending, list(prior))
+            out.append(dict(label=label, number=f"S{idx}", step_number=number, step_label=step_label,
+                            var=f"${self.var_tex(st)}$", measure=self.tex(measure), tol=format_tol(sg.tol),
+                            free=f"$q_{{{free}}}$", text=text, blocks=blocks))
+        return out
+
+    # branches ----------------------------------------------------------------------------------------
+    def branch_line(self) -> str:
+        parts = [(f"${self.var_tex(st)}$", st.branches) for st in self.plan.steps if st.branches > 1]
+        if not parts:
+            return "Every step of the main path has one branch"
+        prod = 1
+        for _, b in parts:
+            prod *= b
+        return "Branches of the main path: " + " $\\times$ ".join(f"{v} ({b})" for v, b in parts) + f" $=$ {prod}"
+
+    # numeric check -------------------------------------------------------------------------------------
+    def numeric(self) -> dict:
+        from ..verify import load_module, pose_errors, sample_q
+        from .python_backend import emit_python
+
+        robot = self.robot
+        params = dict(self.plan.sample_parameters)
+        values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
+        values.update(params)
+        fk = NumericFK(robot, values)
+        with tempfile.TemporaryDirectory() as tmp:
+            name = f"_ikgen_doc_{robot.name}"
+            path = os.path.join(tmp, name + ".py")
+            with open(path, "w", encoding="utf-8") as fh:
+                fh.write(emit_python(self.plan))
+            module = load_module(path, name)
+        scale = max(float(module._LENGTH_SCALE), 1e-9)
+        best = None
+        for seed in range(40):
+            rng = np.random.default_rng(1000 + seed)
+            q = sample_q(robot, rng, scale)
+            q = np.array([self._round_in_limits(v, j) for v, j in zip(q, robot.joints)])
+            T = fk(q)
+            Q, fams = module.solve_ex(T, limits=False, **params)
+            ok = [pose_errors(fk(sol), T, scale) for sol in Q]
+            found = any(float(np.abs(_angle_diff(robot, sol, q)).max()) < 1e-6 for sol in Q)
+            score = (found and not any(fams), len(Q))
+            if best is None or score > best[0]:
+                best = (score, q, T, Q, fams, ok)
+            if found and not any(fams) and len(Q) == self.plan.max_solutions:
+                break
+        _, q, T, Q, fams, errs = best
+        rows = []
+        for i, (sol, (pe, re_)) in enumerate(zip(Q, errs), start=1):
+            match = float(np.abs(_angle_diff(robot, sol, q)).max()) < 1e-6
+            within = all(j.limits is None or j.limits[0] - 1e-9 <= v <= j.limits[1] + 1e-9 for v, j in zip(sol, robot.joints))
+            rows.append(dict(i=str(i), q=[_fixed4(v) for v in sol], pos=_err(pe * scale), rot=_err(re_),
+                             sample="yes" if match else "", limits="yes" if within else "no"))
+        pose = self.matrix([[sp.Float(float(v)) for v in row] for row in np.round(T, 6)])
+        return dict(q=[f"q_{{{j.index}}} = {format_float(v, 3)}" for v, j in zip(q, robot.joints)],
+                    pose=pose, rows=rows, heads=[f"$q_{{{j.index}}}$" for j in robot.joints],
+                    params=[f"{self.nt.params[k]} = {format_float(v, 6)}" for k, v in sorted(params.items())],
+                    has_limits=any(j.limits is not None for j in robot.joints),
+                    count=f"{len(rows)} solution{'s' if len(rows) != 1 else ''}")
+
+    @staticmethod
+    def _round_in_limits(v: float, joint) -> float:
+        r = round(float(v), 3)
+        if joint.limits is not None:
+            lo, hi = joint.limits
+            r = min(max(r, math.ceil(lo * 1000) / 1000), math.floor(hi * 1000) / 1000)
+        return r
+
+    # everything ----------------------------------------------------------------------------------------
+    def context(self) -> dict:
+        robot = self.robot
+        self.done_sing: set = set()
+        dh = self.dh_table()
+        links = self.link_matrices()
+        fk = self.fk()
+        blocks: list = []
+        pending: list = []
+        self.steps(self.plan.steps, "", blocks, pending, [])
+        singular = self.singular_sections(pending)
+        base_tool = []
+        if robot.base is not None:
+            base_tool.append(("B", self.matrix([[sp.Float(v) for v in row] for row in robot.base])))
+        if robot.tool is not None:
+            base_tool.append(("E", self.matrix([[sp.Float(v) for v in row] for row in robot.tool])))
+        offsets = []
+        for j in robot.joints:
+            off = self.plan.offsets[j.index - 1]
+            if j.revolute:
+                offsets.append(rf"\theta_{{{j.index}}} = {self.tex(S(f'q{j.index}') + off)}")
+            else:
+                offsets.append(rf"d_{{{j.index}}} = {self.tex(S(f'q{j.index}') + off)}")
+        return dict(
+            version=__version__,
+            name=robot.name,
+            source=robot.source,
+            convention=robot.convention,
+            n=str(self.n),
+            dh=dh,
+            links=links,
+            fk=fk,
+            offsets=offsets,
+            base_tool=base_tool,
+            steps=blocks,
+            singular=singular,
+            notation=self.notation(),
+            branch_line=self.branch_line(),
+            max_solutions=str(self.plan.max_solutions),
+            needs_check=self.plan.needs_check,
+            check_tol=format_tol(self.plan.check_tol),
+            numeric=self.numeric(),
+            wrist=self.plan.wrist,
+        )
+
+
+def _monomial_content(exprs) -> sp.Expr:
+    """The largest monomial (symbols and rational) dividing every term of every expression."""
+    terms = [t for e in exprs for t in sp.Add.make_args(sp.expand(e)) if t != 0]
+    if not terms:
+        return sp.Integer(1)
+    powers = None
+    coeffs = []
+    for t in terms:
+        c, rest = t.as_coeff_Mul()
+        coeffs.append(abs(c))
+        p = {}
+        for f in sp.Mul.make_args(rest):
+            b, e = f.as_base_exp()
+            if b.is_Symbol and e.is_Integer and e > 0:
+                p[b] = int(e)
+        powers = p if powers is None else {b: min(e, p[b]) for b, e in powers.items() if b in p}
+    num = sp.Integer(1)
+    if all(c.is_Rational for c in coeffs):
+        num = sp.gcd_list([sp.Rational(c) for c in coeffs]) if len(coeffs) > 1 else sp.Rational(coeffs[0])
+    return num * sp.Mul(*[b ** e for b, e in sorted(powers.items(), key=lambda kv: kv[0].name)])
+
+
+def _angle_diff(robot, a, b):
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    for i, j in enumerate(robot.joints):
+        if j.revolute:
+            d[i] = (d[i] + math.pi) % (2 * math.pi) - math.pi
+    return d
+
+
+def _fixed4(x: float) -> str:
+    text = f"{x:.4f}"
+    return "0.0000" if text == "-0.0000" else text
+
+
+def _err(x: float) -> str:
+    return "$< 10^{-12}$" if x < 1e-12 else f"${format_tol(float(f'{x:.1e}'))}$"
+
+
+# --------------------------------------------------------------------------------- targets
+def _finish(obj, target: str, name_text):
+    """Resolve cross references and text escaping for one target, recursively over the context."""
+    if isinstance(obj, dict):
+        return {k: _finish(v, target, name_text) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finish(v, target, name_text) for v in obj]
+    if isinstance(obj, str):
+        if target == "tex":
+            return REF.sub(lambda m: r"~\ref{" + m.group(1) + "}", obj)
+        return REF.sub(lambda m: " " + m.group(1).replace("sing", "S").replace("step", ""), obj)
+    return obj
+
+
+def _context(plan: Plan, target: str) -> dict:
+    ctx = DocBuilder(plan).context()
+    ctx = _finish(ctx, target, None)
+    esc = escape_text if target == "tex" else escape_markdown
+    ctx["name_text"] = esc(plan.robot.name)
+    ctx["source_text"] = comment_safe(plan.robot.source)
+    ctx["name_tex"] = escape_text(plan.robot.name)
+    return ctx
+
+
+def emit_latex(plan: Plan) -> str:
+    """Text of <name>_ik.tex: the derivation as a LaTeX article (amsmath, amssymb, geometry only)."""
+    return render("latex/derivation.tex.j2", _context(plan, "tex"))
+
+
+def emit_markdown(plan: Plan) -> str:
+    """Text of <name>_ik.md: the same derivation in Markdown with LaTeX math."""
+    return re.sub(r"\n{3,}", "\n\n", render("latex/derivation.md.j2", _context(plan, "md")))
+
+
+# --------------------------------------------------------------------------------- pdf
+AUX_SUFFIXES = (".aux", ".log", ".out", ".toc")
+
+
+def compile_pdf(tex_path: str, timeout: float = 120.0, keep_log: bool = False) -> str | None:
+    """Run pdflatex on a generated .tex in its own directory; returns the PDF path, or None without pdflatex.
+
+    Runs with -no-shell-escape and halt-on-error, twice when references need it, with a fixed
+    SOURCE_DATE_EPOCH so the PDF is reproducible. Removes the aux and log files afterwards.
+
+    Raises:
+        PdfError: pdflatex failed or ran past the timeout; the message quotes the first error lines.
+    """
+    exe = shutil.which("pdflatex")
+    if exe is None:
+        return None
+    out_dir = os.path.dirname(os.path.abspath(tex_path))
+    base = os.path.basename(tex_path)
+    stem = os.path.splitext(base)[0]
+    env = dict(os.environ, SOURCE_DATE_EPOCH="0", FORCE_SOURCE_DATE="1")
+    cmd = [exe, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", base]
+    log_path = os.path.join(out_dir, stem + ".log")
+    try:
+        for run in range(3):
+            try:
+                proc = subprocess.run(cmd, cwd=out_dir, env=env, stdin=subprocess.DEVNULL, capture_output=True,
+                                      timeout=timeout)
+            except subprocess.TimeoutExpired:
+                raise PdfError(f"{base}: pdflatex ran past {timeout:g} s") from None
+            log = _read(log_path)
+            if proc.returncode != 0:
+                errors = [ln for ln in log.splitlines() if ln.startswith("!")][:3]
+                raise PdfError(f"{base}: pdflatex failed: {' '.join(errors) or proc.stdout.decode(errors='replace')[-300:]}")
+            if "Rerun to get cross-references right" not in log and "Label(s) may have changed" not in log:
+                break
+    finally:
+        for suffix in AUX_SUFFIXES:
+            if keep_log and suffix == ".log":
+                continue
+            try:
+                os.remove(os.path.join(out_dir, stem + suffix))
+            except FileNotFoundError:
+                pass
+    return os.path.join(out_dir, stem + ".pdf")
+
+
+def _read(path: str) -> str:
+    try:
+        with open(path, encoding="latin-1") as fh:
+            return fh.read()
+    except FileNotFoundError:
+        return ""
