@@ -554,8 +554,14 @@ class Deriver:
             measure = None
         guard_tol = self._tol(cand.measure, GUARD_REL) if cand.measure is not None else (
             self._tol(cand.guard, GUARD_REL) if cand.guard is not None else 0.0)
+        sign = 0
+        if cand.measure is not None:
+            vals, _ = self.alg.evaluate(cand.measure)
+            sign = 1 if np.all(vals > 0) else (-1 if np.all(vals < 0) else 0)
+            if cand.method == "pair" and not cand.measure_constant and sign == 0:
+                sign = 0  # a rotation-structured pair is +-(a1^2 + b1^2); the samples decide which
         return Step(var, joints, cand.method, inputs, tuple(self._equation(e) for e in cand.eqs), signs,
-                    cand.branches, guard, measure, tol, guard_tol, singular)
+                    cand.branches, guard, measure, tol, guard_tol, singular, measure_sign=sign)
 
     def _auto_step(self, comp: Compound) -> Step:
         c, s = self._eliminated_cs(comp)

@@ -105,6 +105,7 @@ class Step:
     guard_tol: float = 0.0
     singular: Singular | None = None
     note: str = ""
+    measure_sign: int = 0  # +1/-1 when the measure never changes sign on the arm (sums of squares), else 0
 
     @property
     def cos_name(self) -> str:

@@ -80,7 +80,10 @@ class TreeBuilder:
         sing_body = [("free_loop", f"_v{i}", tuple(float(x) for x in values), inner)]
         measure = S(f"_m{i}")
         pre = [self.assign([(f"_m{i}", step.singular.measure)])]
-        cond = sp.Abs(measure) < sing.tol
+        if step.measure_sign:
+            cond = step.measure_sign * measure < sing.tol  # the measure never changes sign
+        else:
+            cond = sp.Abs(measure) < sing.tol
         if sing.inconsistent is not None and self.fold(sing.inconsistent).is_number:
             if self.fold(sing.inconsistent) != 0:
                 sing_body = []  # a nonzero constant: the degenerate case has no solution
@@ -100,8 +103,8 @@ class TreeBuilder:
         D = self.fold(step.measure) if step.measure is not None else self.fold(a1 * b2 - a2 * b1)
         cname, sname = self._out_names(step)
         out = []
-        if D.is_number:
-            if D < 0:
+        if D.is_number or step.measure_sign:
+            if (D < 0) if D.is_number else step.measure_sign < 0:
                 C, Sn = -C, -Sn
             out.append(self.assign([(f"_C{i}", C), (f"_S{i}", Sn)]))
         else:
