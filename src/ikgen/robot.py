@@ -20,9 +20,44 @@ import yaml
 from .errors import RobotFileError
 from .exprparse import ExprSyntaxError, parse_expr_safe
 
-IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-# Names the generated code and the derivation use for themselves.
-_RESERVED = re.compile(r"^(q\d+|c\d+|s\d+|d\d+q|r[1-3][1-3]|p[xyz]|T|pi|sqrt|cos|sin|tan|atan2|acos|asin|hypot|math|np|numpy|fabs|inf|nan|none|true|false|self|limits|q_seed|main|int|double|float|void|char|long|short|unsigned|signed|const|static|struct|return|if|else|for|while|do|switch|case|break|continue|goto|sizeof|typedef|enum|union|extern|register|volatile|auto|default|inline|restrict|bool|max|min|abs|len)$", re.IGNORECASE)
+IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z", re.ASCII)  # \Z: "$" would accept a trailing newline
+
+# Names the derivation and the generated Python, C and LaTeX use for themselves; no parameter may
+# take them. Compared case-insensitively: Px next to px only confuses.
+_RESERVED_PATTERN = re.compile(r"(q\d+|c\d+|s\d+|d\d+q|r[1-3][1-3]|p[xyz]|ikgen_\w*)\Z", re.IGNORECASE | re.ASCII)
+_RESERVED_NAMES = frozenset(
+    name.lower()
+    for name in """
+    pi sqrt cos sin tan atan atan2 acos asin cosh sinh tanh exp log log10 pow fabs fmod fmax fmin floor ceil
+    round hypot copysign isnan isfinite isinf nan inf infinity huge_val null m_pi size_t math np numpy
+    abs min max len float int bool range tuple list dict zip enumerate hasattr print sum any all map
+    none true false self main
+    auto break case char const continue default do double else enum extern for goto if inline long
+    register restrict return short signed sizeof static struct switch typedef union unsigned void
+    volatile while
+    new delete this template typename namespace operator private public protected virtual friend catch
+    throw explicit mutable nullptr export decltype alignas alignof constexpr noexcept static_assert
+    thread_local wchar_t char16_t char32_t reinterpret_cast static_cast const_cast dynamic_cast typeid
+    bitand bitor compl xor xor_eq and_eq or_eq not_eq
+    """.split()
+) | frozenset(k.lower() for k in keyword.kwlist + keyword.softkwlist)
+# Arguments, locals and globals of the generated solvers. Only a runtime (null) parameter appears in
+# the generated code under its own name; known values are folded in.
+_SOLVER_NAMES = frozenset(
+    name.lower()
+    for name in """
+    fk solve solve_ex solve_batch q q_seed q_out limits check free_mask opt one T Ts rows row trow err
+    sol sols tgt counts raw masks col keep lim lo hi shift move diff order dist acc cur dc seed seeds total
+    qi d f i j k m n_joints max_solutions revolute parameters runtime_parameters check_default
+    """.split()
+)
+
+
+def _reserved(name: str, runtime: bool) -> bool:
+    lowered = name.lower()
+    return (lowered in _RESERVED_NAMES or bool(_RESERVED_PATTERN.match(name))
+            or (runtime and lowered in _SOLVER_NAMES))
+
 
 TOP_KEYS = {"name", "convention", "angle_unit", "parameters", "joints", "base", "tool", "description"}
 JOINT_KEYS = {"type", "a", "alpha", "d", "theta", "limits"}
@@ -35,11 +70,12 @@ class Parameter:
 
     Attributes:
         name: identifier used in the file, the derivation and the generated code.
-        value: exact value, or None when the user left it open (then it is a runtime argument).
+        value: exact number (a rational, or e.g. sqrt(2)/2), or None when the user left it open
+            (then it is a runtime argument).
     """
 
     name: str
-    value: sp.Rational | None
+    value: sp.Expr | None
 
     @property
     def symbol(self) -> sp.Symbol:
@@ -113,41 +149,74 @@ class Robot:
         return tuple(p for p in self.parameters if p.value is None)
 
 
+_MAX_FILE_BYTES = 1 << 20  # robot files are a few hundred bytes; this bounds what a bad file costs
+_HINT_PARAM_VALUE = "a parameter value is a number or an expression over pi and sqrt, not over other parameters"
+
+
+def _clean(text: str, limit: int | None = None) -> str:
+    """Keep messages on one line: escape control characters and shorten what came from the file."""
+    text = "".join(ch if ch.isprintable() else repr(ch)[1:-1] for ch in text)
+    return text if limit is None or len(text) <= limit else text[: limit - 3] + "..."
+
+
 def _fail(path: str, field: str, problem: str) -> RobotFileError:
-    return RobotFileError(path, field, problem)
+    return RobotFileError(_clean(path), _clean(field, 80), _clean(problem, 300))
 
 
-def _expr(path: str, field: str, value: object, symbols: dict[str, sp.Symbol]) -> sp.Expr:
+def _kind(value: object) -> str:
+    """The YAML word for the type of a value, for messages."""
+    if value is None:
+        return "null"
+    return {bool: "a boolean", str: "a string", int: "an integer", float: "a number", list: "a list",
+            dict: "a mapping"}.get(type(value), type(value).__name__)
+
+
+def _expr(path: str, field: str, value: object, symbols: dict[str, sp.Symbol], values: dict,
+          hint: str = "define it under 'parameters'") -> sp.Expr:
+    """Parse an entry, then check it is a finite real number once the known parameter values are in."""
     try:
-        return parse_expr_safe(value, symbols)
+        expr = parse_expr_safe(value, symbols, hint=hint)
     except ExprSyntaxError as exc:
         raise _fail(path, field, str(exc)) from None
+    sub = expr.xreplace(values) if values else expr
+    if sub.free_symbols:
+        return expr  # depends on a runtime parameter: checked when its value is known
+    if sub.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
+        raise _fail(path, field, "divides by zero with the parameter values given")
+    try:
+        z = complex(sp.N(sub, 20))
+    except (TypeError, ValueError, OverflowError):
+        raise _fail(path, field, "is not a finite real number with the parameter values given") from None
+    if abs(z.imag) > 1e-12 * max(1.0, abs(z.real)):
+        raise _fail(path, field, "is not a real number with the parameter values given (square root of a negative?)")
+    if not math.isfinite(z.real) or abs(z.real) > 1.79e308:
+        raise _fail(path, field, "is out of range with the parameter values given")
+    return expr
 
 
-def _number(path: str, field: str, value: object, symbols: dict[str, sp.Symbol], values: dict) -> float:
-    expr = _expr(path, field, value, symbols).subs(values)
+def _number(path: str, field: str, value: object, symbols: dict[str, sp.Symbol], values: dict) -> sp.Expr:
+    """An entry that must have a value now (limits, base, tool): exact, without free symbols."""
+    expr = _expr(path, field, value, symbols, values).xreplace(values)
     if expr.free_symbols:
         names = ", ".join(sorted(str(s) for s in expr.free_symbols))
-        raise _fail(path, field, f"must be numeric, but parameter(s) {names} have no value")
-    result = float(expr)
-    if not math.isfinite(result):
-        raise _fail(path, field, "must be a finite number")
-    return result
+        raise _fail(path, field, f"must be numeric, but parameter(s) {names} have no value (null)")
+    return expr
 
 
-def _matrix(path: str, field: str, value: object, symbols, values) -> tuple[tuple[float, ...], ...]:
+def _matrix(path: str, field: str, value: object, symbols, values) -> tuple[tuple[float, ...], ...] | None:
     if not (isinstance(value, list) and len(value) == 4 and all(isinstance(r, list) and len(r) == 4 for r in value)):
-        raise _fail(path, field, "must be a 4x4 list of rows, e.g. [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]")
+        raise _fail(path, field, f"must be a 4x4 list of rows, e.g. [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], found {_kind(value)}")
     rows = tuple(
-        tuple(_number(path, f"{field}[{i}][{j}]", v, symbols, values) for j, v in enumerate(row))
+        tuple(float(_number(path, f"{field}[{i}][{j}]", v, symbols, values)) for j, v in enumerate(row))
         for i, row in enumerate(value)
     )
+    hint = "; write exact entries such as sqrt(2)/2 rather than rounded decimals"
     rot = [[rows[i][j] for j in range(3)] for i in range(3)]
     for i in range(3):
         for j in range(3):
             dot = sum(rot[k][i] * rot[k][j] for k in range(3))
             if abs(dot - (1.0 if i == j else 0.0)) > 1e-9:
-                raise _fail(path, field, "is not a rigid transform: its 3x3 rotation block is not orthonormal")
+                raise _fail(path, field, "is not a rigid transform: its 3x3 rotation block is not orthonormal" + hint)
     det = (
         rot[0][0] * (rot[1][1] * rot[2][2] - rot[1][2] * rot[2][1])
         - rot[0][1] * (rot[1][0] * rot[2][2] - rot[1][2] * rot[2][0])
@@ -163,116 +232,158 @@ def _matrix(path: str, field: str, value: object, symbols, values) -> tuple[tupl
 
 def _check_name(path: str, field: str, name: object, what: str) -> str:
     if not isinstance(name, str):
-        raise _fail(path, field, f"{what} must be a string, found {type(name).__name__}")
+        raise _fail(path, field, f"{what} must be a string, found {_kind(name)}")
     if not IDENT.match(name):
         raise _fail(path, field, f"{what} {name!r} is not an identifier: use letters, digits and '_', starting with a letter")
     return name
 
 
-def _build(path: str, data: dict, default_name: str) -> Robot:
+def _choice(path: str, field: str, value: object, allowed: tuple[str, ...]) -> str:
+    if not (isinstance(value, str) and value in allowed):
+        shown = repr(value) if isinstance(value, str) else _kind(value)
+        raise _fail(path, field, f"must be {' or '.join(repr(a) for a in allowed)}, found {shown}")
+    return value
+
+
+def _parameters(path: str, raw: object, robot_name: str) -> list[Parameter]:
+    if raw is None:
+        return []
+    if not isinstance(raw, dict):
+        raise _fail(path, "parameters", f"must be a mapping of name: value (null for a runtime parameter), found {_kind(raw)}")
+    params = []
+    for pname, pvalue in raw.items():
+        field = f"parameters.{pname}"
+        _check_name(path, field, pname, "parameter name")
+        if _reserved(pname, runtime=pvalue is None):
+            what = "runtime parameter" if pvalue is None and pname.lower() in _SOLVER_NAMES else "parameter name"
+            raise _fail(path, field, f"{what} {pname!r} clashes with a name the generated code uses "
+                                     f"(q1, c1, s1, r11, px, pi, sqrt, keywords, solver locals, ...); "
+                                     f"rename it, e.g. to 'k_{pname}'")
+        if pname.lower() == robot_name.lower() or pname.lower().startswith(robot_name.lower() + "_"):
+            raise _fail(path, field, f"parameter name {pname!r} clashes with the robot name {robot_name!r}, "
+                                     f"which prefixes the generated functions; rename it")
+        if pvalue is None:
+            params.append(Parameter(pname, None))
+            continue
+        params.append(Parameter(pname, _expr(path, field, pvalue, {}, {}, hint=_HINT_PARAM_VALUE)))
+    return params
+
+
+def _joint(path: str, idx: int, row: object, unit: str, symbols: dict, values: dict) -> Joint:
+    where = f"joints[{idx}]"
+    if not isinstance(row, dict):
+        raise _fail(path, where, f"must be a mapping like {{type: revolute, a: 0, alpha: 0, d: 0, theta: 0}}, found {_kind(row)}")
+    extra = sorted(set(map(str, row)) - JOINT_KEYS)
+    if extra:
+        raise _fail(path, f"{where}.{extra[0]}", f"unknown key (allowed: {', '.join(sorted(JOINT_KEYS))})")
+    jtype = row.get("type", "revolute")
+    if isinstance(jtype, str):
+        jtype = {"R": "revolute", "P": "prismatic", "r": "revolute", "p": "prismatic"}.get(jtype, jtype)
+    jtype = _choice(path, f"{where}.type", jtype, ("revolute", "prismatic"))
+    scale = sp.pi / 180 if unit == "deg" else sp.Integer(1)
+    fields = {}
+    for key in ("a", "alpha", "d", "theta"):
+        fields[key] = _expr(path, f"{where}.{key}", row.get(key, 0), symbols, values)
+    for key in ("alpha", "theta"):
+        fields[key] = fields[key] * scale
+    limits = row.get("limits")
+    if limits is not None:
+        if not (isinstance(limits, list) and len(limits) == 2):
+            n = f"{len(limits)} entries" if isinstance(limits, list) else _kind(limits)
+            raise _fail(path, f"{where}.limits", f"must be a list [lo, hi], found {n}")
+        lo, hi = (_number(path, f"{where}.limits", v, symbols, values) for v in limits)
+        if jtype == "revolute":
+            lo, hi = lo * scale, hi * scale
+        lo, hi = float(lo), float(hi)
+        if not lo < hi:
+            raise _fail(path, f"{where}.limits", f"lower limit {lo:g} must be below upper limit {hi:g}")
+        limits = (lo, hi)
+    return Joint(idx, jtype, fields["a"], fields["alpha"], fields["d"], fields["theta"], limits)
+
+
+def _build(path: str, data: object, default_name: str) -> Robot:
     if not isinstance(data, dict):
-        raise _fail(path, "", "the file must be a mapping with keys name, convention, joints, ...")
+        raise _fail(path, "", f"the file must be a mapping with keys name, convention, joints, ..., found {_kind(data)}")
     unknown = sorted(set(map(str, data)) - TOP_KEYS)
     if unknown:
         raise _fail(path, unknown[0], f"unknown key (allowed: {', '.join(sorted(TOP_KEYS))})")
     name = _check_name(path, "name", data.get("name", default_name), "robot name")
     if keyword.iskeyword(name):
         raise _fail(path, "name", f"robot name {name!r} is a Python keyword")
-    convention = data.get("convention", "standard")
-    if convention not in ("standard", "modified"):
-        raise _fail(path, "convention", f"must be 'standard' or 'modified', found {convention!r}")
-    unit = data.get("angle_unit", "rad")
-    if unit not in ("rad", "deg"):
-        raise _fail(path, "angle_unit", f"must be 'rad' or 'deg', found {unit!r}")
-    scale = sp.pi / 180 if unit == "deg" else sp.Integer(1)
+    if data.get("description") is not None and not isinstance(data["description"], str):
+        raise _fail(path, "description", f"must be a string, found {_kind(data['description'])}")
+    convention = _choice(path, "convention", data.get("convention", "standard"), ("standard", "modified"))
+    unit = _choice(path, "angle_unit", data.get("angle_unit", "rad"), ("rad", "deg"))
 
-    raw_params = data.get("parameters") or {}
-    if not isinstance(raw_params, dict):
-        raise _fail(path, "parameters", "must be a mapping of name: value (use null for a runtime parameter)")
-    params: list[Parameter] = []
-    for pname, pvalue in raw_params.items():
-        field = f"parameters.{pname}"
-        _check_name(path, field, pname, "parameter name")
-        if _RESERVED.match(pname) or keyword.iskeyword(pname):
-            raise _fail(path, field, f"parameter name {pname!r} clashes with a name ikgen uses itself; rename it")
-        if pname.lower() in (name.lower(), name.upper().lower()):
-            raise _fail(path, field, "parameter name must differ from the robot name")
-        if pvalue is None:
-            params.append(Parameter(pname, None))
-            continue
-        value = _expr(path, field, pvalue, {})
-        if not value.is_number or not value.is_real:
-            raise _fail(path, field, "must be a number")
-        params.append(Parameter(pname, sp.nsimplify(value) if not value.is_Rational else value))
+    params = _parameters(path, data.get("parameters"), name)
     symbols = {p.name: p.symbol for p in params}
     values = {p.symbol: p.value for p in params if p.value is not None}
 
     raw_joints = data.get("joints")
+    if raw_joints is None:
+        raise _fail(path, "joints", "is missing: give a list of joint rows, base to tip")
     if not isinstance(raw_joints, list) or not raw_joints:
-        raise _fail(path, "joints", "must be a non-empty list of joint rows")
+        found = "an empty list" if raw_joints == [] else _kind(raw_joints)
+        raise _fail(path, "joints", f"must be a non-empty list of joint rows, found {found}")
     if len(raw_joints) > MAX_JOINTS:
         raise _fail(path, "joints", f"has {len(raw_joints)} rows; ikgen derives closed forms for at most {MAX_JOINTS} joints")
-    joints = []
-    used: set[str] = set()
-    for idx, row in enumerate(raw_joints, start=1):
-        where = f"joints[{idx}]"
-        if not isinstance(row, dict):
-            raise _fail(path, where, "must be a mapping like {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}")
-        extra = sorted(set(map(str, row)) - JOINT_KEYS)
-        if extra:
-            raise _fail(path, f"{where}.{extra[0]}", f"unknown key (allowed: {', '.join(sorted(JOINT_KEYS))})")
-        jtype = row.get("type", "revolute")
-        jtype = {"R": "revolute", "P": "prismatic", "r": "revolute", "p": "prismatic"}.get(jtype, jtype)
-        if jtype not in ("revolute", "prismatic"):
-            raise _fail(path, f"{where}.type", f"must be 'revolute' or 'prismatic', found {jtype!r}")
-        fields = {}
-        for key in ("a", "alpha", "d", "theta"):
-            parser = _Tracked(symbols)
-            fields[key] = _expr(path, f"{where}.{key}", row.get(key, 0), parser)
-            used |= parser.used
-        for key in ("alpha", "theta"):
-            fields[key] = sp.nsimplify(fields[key] * scale) if unit == "deg" else fields[key]
-        for key in ("a", "d"):
-            if fields[key].has(sp.pi):
-                raise _fail(path, f"{where}.{key}", "a length cannot contain pi")
-        limits = row.get("limits")
-        if limits is not None:
-            if not (isinstance(limits, list) and len(limits) == 2):
-                raise _fail(path, f"{where}.limits", "must be a list [lo, hi]")
-            lo, hi = (_number(path, f"{where}.limits", v, symbols, values) for v in limits)
-            if jtype == "revolute" and unit == "deg":
-                lo, hi = math.radians(lo), math.radians(hi)
-            if not lo < hi:
-                raise _fail(path, f"{where}.limits", f"lower limit {lo:g} must be below upper limit {hi:g}")
-            limits = (lo, hi)
-        joints.append(Joint(idx, jtype, fields["a"], fields["alpha"], fields["d"], fields["theta"], limits))
-    unused = [p.name for p in params if p.name not in used]
-    del unused  # unused parameters are allowed (they may document the arm)
+    joints = tuple(_joint(path, idx, row, unit, symbols, values) for idx, row in enumerate(raw_joints, start=1))
     base = _matrix(path, "base", data["base"], symbols, values) if data.get("base") is not None else None
     tool = _matrix(path, "tool", data["tool"], symbols, values) if data.get("tool") is not None else None
-    return Robot(name, convention, tuple(params), tuple(joints), base, tool, os.path.basename(path))
+    return Robot(name, convention, tuple(params), joints, base, tool, os.path.basename(path))
 
 
-class _Tracked(dict):
-    """A symbol table that remembers which names an expression used."""
+_MAX_YAML_DEPTH = 16  # robot files nest 4 deep; PyYAML's scanner is quadratic in the depth
 
-    def __init__(self, symbols):
-        super().__init__(symbols)
-        self.used: set[str] = set()
 
-    def __getitem__(self, key):
-        self.used.add(key)
-        return super().__getitem__(key)
+class _Loader(yaml.SafeLoader):
+    """safe_load, except that a key given twice is an error instead of a silent overwrite, and deep
+    nesting stops early."""
+
+    def _depth_guard(self, depth: int) -> None:
+        if depth >= _MAX_YAML_DEPTH:
+            raise yaml.scanner.ScannerError(None, None, f"nested too deeply (at most {_MAX_YAML_DEPTH} levels)",
+                                            self.get_mark())
+
+    def fetch_flow_collection_start(self, TokenClass) -> None:
+        self._depth_guard(self.flow_level)
+        super().fetch_flow_collection_start(TokenClass)
+
+    def add_indent(self, column: int) -> bool:
+        self._depth_guard(len(self.indents))
+        return super().add_indent(column)
+
+
+def _mapping_without_duplicates(loader: _Loader, node: yaml.MappingNode, deep: bool = False) -> dict:
+    seen = set()
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            duplicate = key in seen
+        except TypeError:
+            continue  # unhashable: construct_mapping reports it
+        if duplicate:
+            raise yaml.constructor.ConstructorError(
+                "while constructing a mapping", node.start_mark, f"duplicate key {key!r}", key_node.start_mark)
+        seen.add(key)
+    return loader.construct_mapping(node, deep=deep)
+
+
+_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping_without_duplicates)
 
 
 def _yaml_data(path: str, text: str) -> object:
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = f"line {mark.line + 1}" if mark is not None else "YAML"
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise _fail(path, line, f"YAML syntax error: {problem}") from None
+    except RecursionError:
+        raise _fail(path, "YAML", "nested too deeply") from None
+    except ValueError as exc:  # e.g. an integer with more than 4300 digits
+        raise _fail(path, "YAML", f"cannot be read: {exc}") from None
 
 
 def _csv_data(path: str, text: str) -> dict:
@@ -284,31 +395,35 @@ def _csv_data(path: str, text: str) -> dict:
         if stripped.startswith("#"):
             key, sep, value = stripped[1:].partition(":")
             key, value = key.strip(), value.strip()
-            if not sep or not IDENT.match(key):
+            if not sep or key not in ("name", "convention", "angle_unit", "parameters"):
                 continue  # a plain comment
+            if key in meta:
+                raise _fail(path, f"line {lineno}", f"header key {key!r} is given twice")
             if key == "parameters":
                 params = {}
                 for item in filter(None, (v.strip() for v in value.split(","))):
                     pname, eq, pval = item.partition("=")
+                    pname, pval = pname.strip(), pval.strip()
                     if not eq:
                         raise _fail(path, f"line {lineno}", f"parameter {item!r} must be written name=value")
-                    pval = pval.strip()
-                    params[pname.strip()] = None if pval in ("", "null") else pval
+                    if pname in params:
+                        raise _fail(path, f"parameters.{pname}", "is defined twice")
+                    params[pname] = None if pval in ("", "null") else pval
                 meta["parameters"] = params
-            elif key in ("name", "convention", "angle_unit"):
-                meta[key] = value
             else:
-                raise _fail(path, f"line {lineno}", f"unknown header key {key!r} (allowed: name, convention, angle_unit, parameters)")
+                meta[key] = value
         elif stripped:
             body.append(line)
-    reader = csv.reader(io.StringIO("\n".join(body)))
-    rows = [[c.strip() for c in r] for r in reader if any(c.strip() for c in r)]
+    try:
+        rows = [[c.strip() for c in r] for r in csv.reader(io.StringIO("\n".join(body))) if any(c.strip() for c in r)]
+    except csv.Error as exc:
+        raise _fail(path, "CSV", f"cannot be read: {exc}") from None
     if not rows:
         raise _fail(path, "joints", "the CSV has no header row and no joints")
     header = [h.lower() for h in rows[0]]
     required = ["type", "a", "alpha", "d", "theta"]
     if header[:5] != required or header[5:] not in ([], ["lo", "hi"]):
-        raise _fail(path, "header", "columns must be type,a,alpha,d,theta or type,a,alpha,d,theta,lo,hi")
+        raise _fail(path, "header", f"columns must be type,a,alpha,d,theta or type,a,alpha,d,theta,lo,hi, found {','.join(rows[0])}")
     joints = []
     for i, row in enumerate(rows[1:], start=1):
         if len(row) != len(header):
@@ -324,15 +439,27 @@ def _csv_data(path: str, text: str) -> dict:
 def load_robot(path: str | os.PathLike) -> Robot:
     """Read and validate a robot file (.yaml/.yml or .csv).
 
+    Args:
+        path: the robot file; names ending in .csv are read as CSV, all others as YAML.
+
+    Returns:
+        The validated robot.
+
     Raises:
         RobotFileError: with the file, the field and the problem.
     """
     path = os.fspath(path)
     try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
+        with open(path, "rb") as fh:
+            raw = fh.read(_MAX_FILE_BYTES + 1)
     except OSError as exc:
-        raise _fail(path, "", f"cannot read the file ({exc.strerror})") from None
+        raise _fail(path, "", f"cannot read the file ({exc.strerror or exc})") from None
+    if len(raw) > _MAX_FILE_BYTES:
+        raise _fail(path, "", f"is larger than {_MAX_FILE_BYTES // 1024} KiB; this is not a robot file")
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise _fail(path, "", f"is not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset {exc.start})") from None
     stem = re.sub(r"[^A-Za-z0-9_]", "_", os.path.splitext(os.path.basename(path))[0])
     if not stem or not stem[0].isalpha():
         stem = "robot_" + stem
