@@ -27,6 +27,7 @@ from .algebra import N_COMPOUND_SLOTS, POSE_NAMES, Algebra
 from .errors import DerivationError
 from .plan import Equation, Plan, Singular, Step
 from .robot import Robot
+from .structure import analyse
 
 BEAM = 4
 MAX_SINGULAR_DEPTH = 3
@@ -95,6 +96,9 @@ class Deriver:
         self.sos_cache: dict = {}
         self.compound_slots: dict = {}
         self.revolute = {j.index: j.revolute for j in robot.joints}
+        self.structure = analyse(robot, self.alg.generic_values)
+        if self.structure.wrist:
+            self.progress(self.structure.describe())
         self.steps_tried = 0
         self._factor_cache: dict = {}
         self.cand_cache: dict = {}
@@ -349,10 +353,18 @@ class Deriver:
                     changed = True
         return frozenset(known), comps, autos
 
+    def _out_of_order(self, cand, known_tokens) -> int:
+        """1 when a spherical-wrist joint is solved before every arm joint is known (not decoupled)."""
+        wrist = self.structure.wrist
+        if not wrist:
+            return 0
+        joints = cand.compound.members if cand.compound is not None else (cand.token,)
+        return int(any(j in wrist for j in joints) and not all(a in known_tokens for a in self.structure.arm))
+
     def search(self, known_tokens: frozenset, compounds: tuple, ctx: _Ctx) -> Result | None:
         joints = {j.index for j in self.robot.joints}
         if joints <= known_tokens:
-            return Result([], (1, 0, 0))
+            return Result([], (1, 0, 0, 0))
         key = (known_tokens, compounds, ctx.key)
         if key in ctx.memo:
             return ctx.memo[key]
@@ -383,8 +395,9 @@ class Deriver:
             sub = self.search(known2, comps2, ctx)
             if sub is None:
                 continue
-            b, nc, cx = sub.cost
-            cost = (b * cand.branches, nc + (0 if cand.measure_constant else 1), cx + cand.complexity)
+            b, ov, nc, cx = sub.cost
+            cost = (b * cand.branches, ov + self._out_of_order(cand, known_tokens),
+                    nc + (0 if cand.measure_constant else 1), cx + cand.complexity)
             if best is None or cost < best.cost:
                 best = Result([("cand", cand)] + [("auto", a) for a in autos] + sub.steps, cost)
         ctx.memo[key] = best
@@ -411,6 +424,7 @@ class Deriver:
             offsets=tuple(j.theta if j.revolute else j.d for j in self.robot.joints),
             derivation_seconds=time.monotonic() - self.t0,
             sample_parameters=tuple(sorted(self.alg.generic_values.items())),
+            wrist=self.structure.describe(),
         )
         return plan
 
