@@ -55,6 +55,7 @@ class _CTree:
         self.reads: set[str] = set()
         self.loops = 0
         self.emits = 0
+        self.angles: dict[int, tuple[set[str], sp.Expr]] = {}  # joint index -> (c/s names, angle)
 
     def add(self, indent: int, text: str) -> None:
         self.lines.append("    " * indent + text)
@@ -70,13 +71,50 @@ class _CTree:
             self.assigned.append(name)
         return c_name(name)
 
+    def plan_angles(self, nodes: list) -> None:
+        """Evaluate atan2 of a joint once per branch instead of once per solution.
+
+        When every emit carries the same joint expressions and the tree always assigns c<j> and s<j>
+        together, the angle of joint j is computed right after each such assignment (as "_qa<j>") and
+        the emits read it: the same values, with far fewer atan2 calls.
+        """
+        emits, groups = [], []
+
+        def walk(ns):
+            for node in ns:
+                if node[0] == "emit":
+                    emits.append(node)
+                elif node[0] == "assign":
+                    groups.append({n for n, _ in node[1]})
+                elif node[0] == "if":
+                    walk(node[2])
+                    walk(node[3])
+                elif node[0] in ("loop2", "free_loop"):
+                    walk(node[-1])
+
+        walk(nodes)
+        if not emits or any(list(e[1]) != list(emits[0][1]) for e in emits):
+            return
+        for j, q in enumerate(emits[0][1]):
+            cs = {f"c{j + 1}", f"s{j + 1}"}
+            q = sp.sympify(q)
+            if not q.has(sp.atan2) or not _symbols(q) <= cs:
+                continue
+            if all(not (g & cs) or cs <= g for g in groups):
+                self.angles[j] = (cs, q)
+
     def tree(self, nodes: list, indent: int) -> None:
         for node in nodes:
             kind = node[0]
             if kind == "assign":
+                names = set()
                 for name, value in node[1]:
                     rhs = self.expr(value)
                     self.add(indent, f"{self.write(name)} = {rhs};")
+                    names.add(name)
+                for j, (cs, q) in self.angles.items():
+                    if cs <= names:
+                        self.add(indent, f"{self.write(f'_qa{j + 1}')} = {self.expr(q)};")
             elif kind == "if":
                 _, cond, body, orelse = node
                 self.add(indent, f"if ({self.expr(cond)}) {{")
@@ -121,12 +159,16 @@ class _CTree:
                 self.add(indent, f"if (_cnt < {P.upper()}_IK_RAW_MAX_) {{")
                 self.add(indent + 1, f"double *_sol = _sols + {P.upper()}_IK_N_JOINTS * _cnt;")
                 for j, q in enumerate(qs):
-                    self.add(indent + 1, f"_sol[{j}] = {self.expr(q)};")
+                    value = f"_qa{j + 1}" if j in self.angles else self.expr(q)
+                    self.reads.add(value)
+                    self.add(indent + 1, f"_sol[{j}] = {value};")
                 cond = f"{P}_ik_finite_(_sol) && (!_check || {P}_ik_residual_(_sol, _tgt{{parg}}) <= {P.upper()}_IK_CHECK_TOL_)"
                 if self.has_limits:
                     cond += f" && (!_limits || {P}_ik_clip_(_sol))"
                 self.add(indent + 1, f"if ({cond}) {{")
-                self.add(indent + 2, f"_masks[_cnt] = {int(mask)}u;")
+                family = ", ".join(f"q{j + 1}" for j in range(self.n) if int(mask) >> j & 1)
+                note = f"  /* free family: {family} */" if family else ""
+                self.add(indent + 2, f"_masks[_cnt] = {int(mask)}u;{note}")
                 self.add(indent + 2, "++_cnt;")
                 self.add(indent + 1, "}")
                 self.add(indent, "}")
@@ -222,6 +264,7 @@ class _Context:
     def solver(self) -> dict:
         tree = _CTree(self.printer, self.name, self.robot.n, self.has_limits)
         nodes = self.builder.build()
+        tree.plan_angles(nodes)
         tree.tree(nodes, 1)
         parg = ", _params" if self.free else ""
         body = [line.replace("{parg}", parg) for line in tree.lines]
