@@ -37,6 +37,7 @@ ROBOTS = {
 CHUNKS = 9
 
 C_DRIVER = r"""
+#define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
