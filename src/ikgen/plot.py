@@ -445,6 +445,54 @@ def _matches(session: Session, sol, fam, q) -> bool:
     return bool(d.max() < MATCH_TOL)
 
 
+def _solutions_figure(plt, session: Session, T, Q, fams, outside, errors, highlight):
+    """One subplot per solution, on common axes limits; sizes in inches."""
+    robot = session.robot
+    geoms = [arm_geometry(session, q) for q in Q]
+    planar = is_planar(session, list(Q) + _sample_configurations(robot, session.scale))
+    reach = _reach(geoms)
+    center, half = _bounds(geoms, [g.tool[:3, 3] + 0.18 * reach * g.tool[:3, k] for g in geoms for k in range(3)])
+    k = len(Q)
+    rows = math.ceil(k / 4)
+    cols = math.ceil(k / rows)
+    wide = cols > 2  # room for one-line header and footer
+    header, footer = (0.75 if wide else 1.0), 0.45 + 0.2 * planar + 0.15 * (not wide)
+    width, height = max(3.6 * cols, 5.5), (3.2 if planar else 3.7) * rows + header + footer
+    fig = plt.figure(figsize=(width, height), dpi=110)
+    p, (r, pitch, y) = T[:3, 3], rpy(T[:3, :3])
+    inside = sum(not o for o in outside)
+    head = f"{robot.name}: {k} IK solution{'s' if k > 1 else ''}" + (
+        f" ({inside} within the joint limits)" if inside < k else "")
+    where = f"p = ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m, rpy = ({_deg(r)}, {_deg(pitch)}, {_deg(y)}) deg"
+    fig.suptitle(head + (" of " if wide else "\n") + where, fontsize=11)
+    for i, (q, fam, g) in enumerate(zip(Q, fams, geoms)):
+        ax = fig.add_subplot(rows, cols, i + 1, **({} if planar else {"projection": "3d"}))
+        ax.set_facecolor((1, 1, 1, 0))  # a 3D neighbour's z label may reach into this subplot
+        mine = i == highlight
+        ArmArtists(ax, g, planar, reach, HIGHLIGHT_COLOR if mine else OUTSIDE_COLOR if outside[i] else LINK_COLOR)
+        _setup_axes(ax, planar, center, half)
+        label = branch_label(session, T, q)
+        title = f"solution {i + 1}" + (f": {label}" if label else "")
+        if fam:
+            title += "  (free: " + ", ".join(f"q{j}" for j in fam) + ")"
+        if outside[i]:
+            title += "  outside limits: " + ", ".join(f"q{j}" for j in outside[i])
+        if mine:
+            title += "  = given q"
+            ax.set_facecolor("#fdf1e6")
+        if errors[i] > POSE_TOL:
+            title += "  MISSES POSE"
+        ax.set_title(title + "\n" + format_q(robot, q), fontsize=8,
+                     color=HIGHLIGHT_COLOR if mine else "black", fontweight="bold" if mine else "normal")
+    fig.text(0.5, 0.005, "labels: the root (k = +/-1) each two-root step of the derivation took, '=' a double root"
+             + (";  " if wide else "\n") + "tool axes: x red, y green, z blue", ha="center", va="bottom",
+             fontsize=7, color="0.3")
+    fig.subplots_adjust(left=0.75 / width if planar else 0.0, right=0.98 if planar else 0.97,
+                        bottom=footer / height, top=1 - header / height,
+                        wspace=0.25 if planar else 0.05, hspace=0.3 if planar else 0.18)
+    return fig
+
+
 def plot_command(args) -> int:
     """`ikgen plot`: every IK solution of one pose, one 3D (or, for planar arms, 2D) subplot each."""
     from .cli import _progress
@@ -485,50 +533,11 @@ def plot_command(args) -> int:
         if highlight is None:
             _warn("the given --q is not among the solutions")
 
-    geoms = [arm_geometry(session, q) for q in Q]
-    planar = is_planar(session, list(Q) + _sample_configurations(robot, session.scale))
-    reach = _reach(geoms)
-    center, half = _bounds(geoms, [g.tool[:3, 3] + 0.18 * reach * g.tool[:3, k] for g in geoms for k in range(3)])
-    k = len(Q)
-    rows = math.ceil(k / 4)
-    cols = math.ceil(k / rows)
-    fig = plt.figure(figsize=(max(3.6 * cols, 5.5), (3.2 if planar else 3.7) * rows + (1.3 if cols > 2 else 1.6)), dpi=110)
-    p, (r, pi_, y) = T[:3, 3], rpy(T[:3, :3])
-    inside = sum(not o for o in outside)
-    head = f"{robot.name}: {k} IK solution{'s' if k > 1 else ''}" + (
-        f" ({inside} within the joint limits)" if inside < k else "")
-    where = (f"p = ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m, "
-             f"rpy = ({_deg(r)}, {_deg(pi_)}, {_deg(y)}) deg")
-    fig.suptitle(head + (" of " if cols > 2 else "\n") + where, fontsize=11)
-    for i, (q, fam, g) in enumerate(zip(Q, fams, geoms)):
-        ax = fig.add_subplot(rows, cols, i + 1, **({} if planar else {"projection": "3d"}))
-        ax.set_facecolor((1, 1, 1, 0))  # a 3D neighbour's z label may reach into this subplot
-        mine = i == highlight
-        ArmArtists(ax, g, planar, reach, HIGHLIGHT_COLOR if mine else OUTSIDE_COLOR if outside[i] else LINK_COLOR)
-        _setup_axes(ax, planar, center, half)
-        label = branch_label(session, T, q)
-        head = f"solution {i + 1}" + (f": {label}" if label else "")
-        if fam:
-            head += "  (free: " + ", ".join(f"q{j}" for j in fam) + ")"
-        if outside[i]:
-            head += "  outside limits: " + ", ".join(f"q{j}" for j in outside[i])
-        if mine:
-            head += "  = given q"
-            ax.set_facecolor("#fdf1e6")
-        if errors[i] > POSE_TOL:
-            head += "  MISSES POSE"
-        ax.set_title(head + "\n" + format_q(robot, q), fontsize=8,
-                     color=HIGHLIGHT_COLOR if mine else "black", fontweight="bold" if mine else "normal")
-    fig.text(0.5, 0.005, "labels: the root (k = +/-1) each two-root step of the derivation took, '=' a double root"
-             + (";  " if cols > 2 else "\n") + "tool axes: x red, y green, z blue", ha="center", va="bottom",
-             fontsize=7, color="0.3")
-    top = 1 - (0.75 if cols > 2 else 1.0) / fig.get_figheight()
-    fig.subplots_adjust(left=0.75 / fig.get_figwidth() if planar else 0.0, right=0.98 if planar else 0.97, bottom=(0.3 + 0.35 * planar + 0.15 * (cols <= 2)) / fig.get_figheight(),
-                        top=top, wspace=0.25 if planar else 0.05, hspace=0.3 if planar else 0.18)
+    fig = _solutions_figure(plt, session, T, Q, fams, outside, errors, highlight)
     _save_dir(args.output)
     fig.savefig(args.output)
     plt.close(fig)
-    progress(f"wrote {k} solution{'s' if k > 1 else ''} to {args.output}")
+    progress(f"wrote {len(Q)} solution{'s' if len(Q) > 1 else ''} to {args.output}")
     print(args.output)
     return 0
 
@@ -635,7 +644,9 @@ def follow_path(session: Session, R: np.ndarray, points: np.ndarray, q_start: np
         Q, _fams = session.solve(T, prev)
         if len(Q) == 0:
             raise IkgenError(f"frame {k + 1}/{len(points)}: pose unreachable: no IK solution at p = "
-                             f"({p[0]:.4f}, {p[1]:.4f}, {p[2]:.4f}) m with the start orientation")
+                             f"({p[0]:.4f}, {p[1]:.4f}, {p[2]:.4f}) m with the start orientation"
+                             + (f" ({robot.name} has {robot.n} joints: it can hold an orientation along some "
+                                "paths only)" if robot.n < 6 else ""))
         q = Q[0]
         step = np.abs(_wrap(robot, q - prev))
         if k and step.max() > JUMP_WARN:
