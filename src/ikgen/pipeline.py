@@ -104,4 +104,13 @@ def generate(robot_path: str, out_dir: str, langs=LANGS, latex: bool = False, md
     files = outputs(plan, langs, latex, md)
     if verify_n:
         quick_verify(plan, emit_python(plan), verify_n, progress)
-    return write_outputs(files, out_dir)
+    paths = write_outputs(files, out_dir)
+    if latex:
+        from .codegen.latex_backend import compile_pdf
+
+        pdf = compile_pdf(os.path.join(out_dir, f"{robot.name}_ik.tex"))
+        if pdf is not None:
+            paths.append(pdf)
+        elif progress:
+            progress("pdflatex not found: wrote the .tex only")
+    return paths

@@ -12,11 +12,13 @@ notation table, so no robot can inject TeX commands or file names.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import re
 import shutil
 import subprocess
+import sys
 import tempfile
 
 import numpy as np
@@ -33,11 +35,22 @@ from .render import render
 WIDTH = 62  # visible characters of one display line
 REF = re.compile(r" ?@@ref:([a-z0-9]+)@@")
 
+COEF = {"a": r"\mathsf{a}", "b": r"\mathsf{b}", "e": r"\mathsf{e}", "D": r"\mathsf{D}"}  # pattern coefficients
+
+
+def cf(text: str) -> str:
+    """«a» -> the typeset pattern coefficient (sans serif, so it never reads as a DH length a_i)."""
+    return re.sub("«([abeD])»", lambda m: COEF[m.group(1)], text)
+
+
+DEGENERATE = {"acos_bsin": cf("«a»^2 + «b»^2"), "cos": cf("«a»^2"), "sin": cf("«b»^2"), "pair": cf("«D»"),
+              "linear": cf(r"\textstyle\sum_i «a»_i^2")}
+
 PATTERNS = {
     "pair": "sine-cosine pair, solved as a linear system, then atan2",
-    "acos_bsin": "$a\\cos\\vartheta + b\\sin\\vartheta = e$, solved with two atan2",
-    "cos": "$a\\cos\\vartheta = e$",
-    "sin": "$b\\sin\\vartheta = e$",
+    "acos_bsin": cf("$«a»\\cos\\vartheta + «b»\\sin\\vartheta = «e»$, solved with two atan2"),
+    "cos": cf("$«a»\\cos\\vartheta = «e»$"),
+    "sin": cf("$«b»\\sin\\vartheta = «e»$"),
     "linear": "linear in the joint value",
     "quadratic": "quadratic in the joint value",
     "sum_of_angles": "sum of angles",
@@ -304,7 +317,7 @@ class DocBuilder:
             out.append(dict(name=f"A_{{{i}}}", matrix=self.matrix(M), width=width + 4))
         groups, cur = [], []
         for link in out:
-            if cur and sum(l["width"] for l in cur) + link["width"] > 1.4 * WIDTH:
+            if cur and sum(l["width"] for l in cur) + link["width"] > 1.3 * WIDTH:
                 groups.append(cur)
                 cur = []
             cur.append(link)
@@ -524,19 +537,19 @@ class DocBuilder:
         method = st.method
         solution = []
         if method == "acos_bsin":
-            general = [f"a {c} + b {s} &= e",
-                       rf"{var} &= \operatorname{{atan2}}(b, a) + \operatorname{{atan2}}\left({k} \sqrt{{a^2 + b^2 - e^2}}, e\right)"]
-            inputs = self.q_steps.rows([("a", a), ("b", b), ("e", e)], pack=True)
-            guard, deg = "a^2 + b^2 - e^2 \\ge 0", "a^2 + b^2"
+            general = [cf(f"«a» {c} + «b» {s} &= «e»"),
+                       cf(rf"{var} &= \operatorname{{atan2}}(«b», «a») + \operatorname{{atan2}}\left({k} \sqrt{{«a»^2 + «b»^2 - «e»^2}}, «e»\right)")]
+            inputs = self.q_steps.rows([(cf("«a»"), a), (cf("«b»"), b), (cf("«e»"), e)], pack=True)
+            guard, deg = cf("«a»^2 + «b»^2 - «e»^2 \\ge 0"), cf("«a»^2 + «b»^2")
         else:
-            coef, name = (a, "a") if method == "cos" else (b, "b")
+            coef, name = (a, "«a»") if method == "cos" else (b, "«b»")
             first, second = (c, s) if method == "cos" else (s, c)
             sign = "" if method == "cos" else "-"
-            general = [f"{name} {first} &= e",
-                       rf"{first} &= \frac{{e}}{{{name}}}, \quad {second} = {sign}{k} \frac{{\sqrt{{{name}^2 - e^2}}}}{{{name}}}, \quad "
-                       rf"{var} = \operatorname{{atan2}}({s}, {c})"]
-            inputs = self.q_steps.rows([(name, coef), ("e", e)], pack=True)
-            guard, deg = f"{name}^2 - e^2 \\ge 0", f"{name}^2"
+            general = [cf(f"{name} {first} &= «e»"),
+                       cf(rf"{first} &= \frac{{«e»}}{{{name}}}, \quad {second} = {sign}{k} \frac{{\sqrt{{{name}^2 - «e»^2}}}}{{{name}}}, \quad "
+                          rf"{var} = \operatorname{{atan2}}({s}, {c})")]
+            inputs = self.q_steps.rows([(cf(name), coef), (cf("«e»"), e)], pack=True)
+            guard, deg = cf(f"{name}^2 - «e»^2 \\ge 0"), cf(f"{name}^2")
             if coef.is_number:
                 # with a numeric coefficient the root is sqrt(1 - first^2) up to the coefficient's sign
                 sg = (1 if coef > 0 else -1) * (1 if method == "cos" else -1)
@@ -569,10 +582,11 @@ class DocBuilder:
         C = vals["e1"] * vals["b2"] - vals["e2"] * vals["b1"]
         Sn = vals["a1"] * vals["e2"] - vals["a2"] * vals["e1"]
         D = st.measure if st.measure is not None else vals["a1"] * vals["b2"] - vals["a2"] * vals["b1"]
-        general = [rf"a_1 {c} + b_1 {s} &= e_1, \quad a_2 {c} + b_2 {s} = e_2",
-                   rf"{c} &= \frac{{e_1 b_2 - e_2 b_1}}{{D}}, \quad {s} = \frac{{a_1 e_2 - a_2 e_1}}{{D}}, \quad D = a_1 b_2 - a_2 b_1",
+        general = [cf(rf"«a»_1 {c} + «b»_1 {s} &= «e»_1, \quad «a»_2 {c} + «b»_2 {s} = «e»_2"),
+                   cf(rf"{c} &= \frac{{«e»_1 «b»_2 - «e»_2 «b»_1}}{{«D»}}, \quad {s} = \frac{{«a»_1 «e»_2 - «a»_2 «e»_1}}{{«D»}}, \quad "
+                      r"«D» = «a»_1 «b»_2 - «a»_2 «b»_1"),
                    rf"{var} &= \operatorname{{atan2}}({s}, {c})"]
-        items = [(k[0] + "_" + k[1], self.simp(v)) for k, v in vals.items()]
+        items = [(cf(f"«{k[0]}»_{k[1]}"), self.simp(v)) for k, v in vals.items()]
         Cx, Sx, Dx = (self.tr.expanded(x) for x in (C, Sn, D))
         if Dx.is_number:
             sol = [(c, self.simp(sp.expand(Cx / Dx))), (s, self.simp(sp.expand(Sx / Dx)))]
@@ -580,11 +594,15 @@ class DocBuilder:
             g = _monomial_content([Cx, Sx, Dx])
             if g != 1:
                 Cx, Sx, Dx = (sp.expand(x / g) for x in (Cx, Sx, Dx))
-            sol = [(c, self._ratio(Cx, Dx)), (s, self._ratio(Sx, Dx))]
-        rows = self.q_steps.rows(items + [("D", self.simp(D))], pack=True)
+                sol = [(c, self._ratio(Cx, Dx)), (s, self._ratio(Sx, Dx))]
+            else:  # divide by the D defined above
+                sol = [(c, self.simp(Cx) / S("~D")), (s, self.simp(Sx) / S("~D"))]
+        rows = self.q_steps.rows(items + [(cf("«D»"), self.simp(D))], pack=True)
+        if sum(visible_width(self.tex(e)) for _, e in sol) > 2.5 * WIDTH:
+            sol = []  # the general formulas above with these coefficients read better than the expanded ones
         solution = self.q_steps.rows(sol) + [rf"{var} &= \operatorname{{atan2}}({s}, {c})"] + self._finish_angle(st)
         notes = []
-        self._degenerate_note(st, notes, "D")
+        self._degenerate_note(st, notes, cf("«D»"))
         return dict(general=general, inputs=rows, solution=solution, notes=notes, branches="one branch")
 
     def _ratio(self, num, den):
@@ -600,7 +618,11 @@ class DocBuilder:
         g = _monomial_content([numc, denc])
         if g != 1:
             numc, denc = sp.expand(numc / g), sp.expand(denc / g)
-        general = [rf"q_{{{j}}} &= \frac{{\sum_i a_i e_i}}{{\sum_i a_i^2}} \quad \text{{(least squares over the equations }} a_i q_{{{j}}} = e_i)"]
+        if len(st.equations) > 1:
+            general = [cf(rf"«a»_i q_{{{j}}} &= «e»_i \quad (i = 1, \ldots, {len(st.equations)})"),
+                       cf(rf"q_{{{j}}} &= \frac{{\sum_i «a»_i «e»_i}}{{\sum_i «a»_i^2}} \quad \text{{(least squares)}}")]
+        else:
+            general = [cf(rf"«a» q_{{{j}}} &= «e», \quad q_{{{j}}} = \frac{{«e»}}{{«a»}}")]
         solution = self.q_steps.rows([(f"q_{{{j}}}", self._ratio(numc, denc))])
         notes = []
         if st.singular is None and not self.tr.canonical(den).is_number:
@@ -613,11 +635,11 @@ class DocBuilder:
         j = st.joints[0]
         k = self.branch_sign(st)
         a, b, e = (self.input_value(st.input(x)) for x in ("a", "b", "e"))
-        general = [rf"a q_{{{j}}}^2 + b q_{{{j}}} + e &= 0",
-                   rf"q_{{{j}}} &= \frac{{-b + {k} \sqrt{{b^2 - 4 a e}}}}{{2 a}}"]
-        notes = ["Reachable when $b^2 - 4ae \\ge 0$; a double root is returned once."]
-        return dict(general=general, inputs=self.q_steps.rows([("a", a), ("b", b), ("e", e)]), solution=[],
-                    notes=notes, branches=f"two roots, ${k} = \\pm 1$")
+        general = [cf(rf"«a» q_{{{j}}}^2 + «b» q_{{{j}}} + «e» &= 0"),
+                   cf(rf"q_{{{j}}} &= \frac{{-«b» + {k} \sqrt{{«b»^2 - 4 «a» «e»}}}}{{2 «a»}}")]
+        notes = [cf("Reachable when $«b»^2 - 4«a»«e» \\ge 0$; a double root is returned once.")]
+        return dict(general=general, inputs=self.q_steps.rows([(cf("«a»"), a), (cf("«b»"), b), (cf("«e»"), e)], pack=True),
+                    solution=[], notes=notes, branches=f"two roots, ${k} = \\pm 1$")
 
     def _m_sum_of_angles(self, st: Step) -> dict:
         j = st.joints[0]
@@ -657,7 +679,7 @@ class DocBuilder:
     _m_fixed_prismatic = _m_fixed
 
     def branch_sign(self, st: Step) -> str:
-        return f"k_{{{''.join(map(str, st.joints))}}}"
+        return f"\\sigma_{{{''.join(map(str, st.joints))}}}"
 
     # singular cases ------------------------------------------------------------------------------
     def _sing_label(self, st: Step) -> str:
@@ -716,21 +738,23 @@ class DocBuilder:
             if sg.rest and sg.rest[0].method in ("fixed", "fixed_prismatic"):
                 self.free_values[id(sg.rest[0])] = sg.free_value
             if incons_const is not None and incons_const != 0:
-                text.append(f"Then the equation of the step reads $0 = e$ with $e = {self.tex(self.simp(sg.inconsistent))} \\ne 0$: "
-                            "no configuration is in this case, and the solver returns no solution for it.")
+                text.append(cf(f"Then the equation of the step reads $0 = «e»$ with $«e» = {self.tex(self.simp(sg.inconsistent))} \\ne 0$: "
+                               "no configuration is in this case, and the solver returns no solution for it."))
             else:
                 lead = "Then"
                 if sg.inconsistent is not None and incons_const is None:
-                    text.append(f"The equation of the step then reads $0 = e$ with $e = {self.tex(self.simp(sg.inconsistent))}$: "
-                                f"unless $e^2 \\le 100 \\cdot {format_tol(sg.tol)}$ there is no solution.")
+                    text.append(cf(f"The equation of the step then reads $0 = «e»$ with $«e» = {self.tex(self.simp(sg.inconsistent))}$: "
+                                   f"unless $«e»^2 \\le 100 \\cdot {format_tol(sg.tol)}$ there is no solution."))
                     lead = "Otherwise"
                 text.append(f"{lead} $q_{{{free}}}$ is not fixed by the pose: the solver holds it at "
                             f"$q_{{{free}}} = {format_float(sg.free_value, 6)}$ and runs the steps below instead of "
                             f"the rest of the main path. The free family is {fam}: these joints move together without "
                             f"changing the pose, and the solver reports them with each solution of this case.")
                 self.steps(sg.rest, f"S{idx}.", blocks, pending, list(prior))
+            deg = DEGENERATE.get(st.method, "D")
             out.append(dict(label=label, number=f"S{idx}", step_number=number, step_label=step_label,
-                            var=f"${self.var_tex(st)}$", measure=self.tex(measure), tol=format_tol(sg.tol),
+                            var=f"${self.var_tex(st)}$", measure=deg, tol=format_tol(sg.tol),
+                            measure_rows=self.q_steps.rows([(deg, measure)], share=False),
                             free=f"$q_{{{free}}}$", text=text, blocks=blocks))
         return out
 
@@ -754,12 +778,15 @@ class DocBuilder:
         values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
         values.update(params)
         fk = NumericFK(robot, values)
+        # the solver of a copy named "doc_check": nothing of the robot's own name reaches a path or a module name
+        probe = dataclasses.replace(self.plan, robot=dataclasses.replace(robot, name="doc_check", source="doc_check"))
         with tempfile.TemporaryDirectory() as tmp:
-            name = f"_ikgen_doc_{robot.name}"
+            name = "_ikgen_doc_check"
             path = os.path.join(tmp, name + ".py")
             with open(path, "w", encoding="utf-8") as fh:
-                fh.write(emit_python(self.plan))
+                fh.write(emit_python(probe))
             module = load_module(path, name)
+            sys.modules.pop(name, None)
         scale = max(float(module._LENGTH_SCALE), 1e-9)
         best = None
         for seed in range(40):
@@ -896,9 +923,16 @@ def _finish(obj, target: str, name_text):
     return obj
 
 
+_LAST: list = []  # [(plan, context)]: emit_latex and emit_markdown of one plan share the symbolic work
+
+
 def _context(plan: Plan, target: str) -> dict:
-    ctx = DocBuilder(plan).context()
-    ctx = _finish(ctx, target, None)
+    if _LAST and _LAST[0][0] is plan:
+        base = _LAST[0][1]
+    else:
+        base = DocBuilder(plan).context()
+        _LAST[:] = [(plan, base)]
+    ctx = _finish(base, target, None)
     esc = escape_text if target == "tex" else escape_markdown
     ctx["name_text"] = esc(plan.robot.name)
     ctx["source_text"] = comment_safe(plan.robot.source)

@@ -28,7 +28,7 @@ _TRIG = re.compile(r"^([cs])(\d+)$")
 _CONST = re.compile(r"^_(ca|sa|ct|st)(\d+)$")
 _KCONST = re.compile(r"^_k(\d+)([ad])$")
 _TEMP = re.compile(r"^~([a-z])(\d+)$")
-_PARAM = re.compile(r"^([A-Za-z]+?)(\d*)$")
+_PARAM = re.compile(r"^([A-Za-z][A-Za-z_]*?)_?(\d*)$")
 _LATEX_SPECIAL = {
     "\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "#": r"\#", "^": r"\^{}",
     "_": r"\_", "%": r"\%", "~": r"\textasciitilde{}", "<": r"\textless{}", ">": r"\textgreater{}",
@@ -82,7 +82,7 @@ def param_latex(name: str) -> str:
     elif letters in GREEK:
         base = "\\" + letters
     else:
-        base = r"\mathit{" + letters + "}"
+        base = r"\mathit{" + escape_text(letters) + "}"
     return base + (f"_{{{digits}}}" if digits else "")
 
 
@@ -129,7 +129,12 @@ class Notation:
                 self.angles.setdefault(ang.digits, ang)
         self.plan_compounds = {d for d, a in self.angles.items() if len(a.joints) > 1}
         self.registered = set(self.angles)
-        self.params = {p.name: param_latex(p.name) for p in robot.parameters}
+        self.params = {}
+        for p in robot.parameters:  # distinct names stay distinct (a2 and a_2)
+            tex = param_latex(p.name)
+            if tex in self.params.values() or tex in ("u", "v", "w", "D"):
+                tex = r"\mathit{" + escape_text(p.name) + "}"
+            self.params[p.name] = tex
         used = {re.sub(r"[_{}\\]|mathit|\d", "", v) for v in self.params.values()}
         free_letters = [ch for ch in "uvwhgkmn" if ch not in used]
         self.step_letter, self.fk_letter = free_letters[0], free_letters[1]
@@ -154,6 +159,8 @@ class Notation:
         m = _KCONST.match(name)
         if m:
             return rf"\bar{{{m.group(2)}}}_{{{m.group(1)}}}"
+        if name == "~D":
+            return r"\mathsf{D}"
         m = _TEMP.match(name)
         if m:
             return f"{m.group(1)}_{{{m.group(2)}}}"
@@ -378,13 +385,13 @@ class Trig:
     def nest(self, poly: dict) -> sp.Expr:
         """Factor out the cos/sin symbol shared by most terms, recursively."""
         if len(poly) < 2:
-            return self.to_expr(poly)
+            return self._leaf(poly)
         counts: dict = {}
         for m in poly:
             for n, _ in m:
                 counts[n] = counts.get(n, 0) + 1
         if not counts or max(counts.values()) < 2:
-            return self.to_expr(poly)
+            return self._leaf(poly)
         best = min(counts, key=lambda n: (-counts[n], _name_key(n)))
         inner, outer = {}, {}
         for m, c in poly.items():
@@ -404,6 +411,19 @@ class Trig:
         else:
             head = S(best) * inner_e
         return sp.Add(head, self.nest(outer)) if outer else head
+
+    def _leaf(self, poly: dict) -> sp.Expr:
+        """Terms without a shared cos/sin: common factors pulled out (p_x (a_2 + a_3 c_3) for a_2 p_x + a_3 c_3 p_x)."""
+        parts = []
+        for m, c in sorted(poly.items(), key=_mkey):
+            mono = sp.Mul(*[S(n) ** e for n, e in m])
+            parts.append(mono * (sp.factor_terms(c) if isinstance(c, sp.Add) else c))
+        e = sp.Add(*parts)
+        if len(poly) > 1:
+            f = sp.factor_terms(e)
+            if not isinstance(f, sp.Add) and len(sp.Add.make_args(sp.expand(f))) == len(sp.Add.make_args(sp.expand(e))):
+                return f
+        return e
 
     def simplify(self, expr) -> sp.Expr:
         """The display form of a plan expression: combined angles, fewer powers, nested."""
