@@ -23,17 +23,28 @@ import numpy as np
 import pytest
 
 import ikgen
-from conftest import EXAMPLES, ROOT, cached_plan
+from conftest import ARMS, EXAMPLES, ROOT, UNSOLVABLE, cached_plan
 from ikgen.codegen.c_backend import emit_c
 from ikgen.kinematics import NumericFK
 from ikgen.native import NativeBuildError
 from ikgen.pipeline import outputs, sample_params
+from ikgen.robot import load_robot
 from ikgen.verify import POSE_TOL, RECALL_TOL, angle_diff, pose_errors, random_pose, sample_q, special_q
 
 N_SAMPLES = int(os.environ.get("IKGEN_C_TEST_SAMPLES", "300"))
 STRICT_C = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic"]
 STRICT_CXX = ["-x", "c++", "-Wall", "-Wextra", "-Werror"]
-IDS = [os.path.basename(p) for p in EXAMPLES]
+
+
+def _needs_extra_code(path: str) -> bool:
+    robot = load_robot(path)
+    return robot.base is not None or robot.tool is not None or bool(robot.free_parameters)
+
+
+# every example, and the test arms that exercise base/tool frames or runtime parameters
+CASES = EXAMPLES + [p for p in ARMS if os.path.splitext(os.path.basename(p))[0] not in UNSOLVABLE
+                    and _needs_extra_code(p)]
+IDS = [os.path.relpath(p, ROOT) for p in CASES]
 
 
 def _tool(*names: str) -> str:
@@ -113,7 +124,7 @@ def _same(robot, A, B) -> float:
 
 
 # ---------------------------------------------------------------------------------------- compile
-@pytest.mark.parametrize("path", EXAMPLES, ids=IDS)
+@pytest.mark.parametrize("path", CASES, ids=IDS)
 def test_compiles_strict_c99_and_cxx(path, c_root, tmp_path):
     plan = cached_plan(path)
     src = os.path.join(_written(path, c_root), f"{plan.robot.name}_ik.c")
@@ -122,7 +133,7 @@ def test_compiles_strict_c99_and_cxx(path, c_root, tmp_path):
 
 
 # ---------------------------------------------------------------------------------------- contract
-@pytest.mark.parametrize("path", EXAMPLES, ids=IDS)
+@pytest.mark.parametrize("path", CASES, ids=IDS)
 def test_header_contract(path):
     plan = cached_plan(path)
     robot = plan.robot
@@ -152,7 +163,7 @@ def test_header_contract(path):
             assert line.startswith("static const "), line
 
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=IDS)
+@pytest.mark.parametrize("path", CASES, ids=IDS)
 def test_emission_is_repeatable(path):
     plan = cached_plan(path)
     assert emit_c(plan) == emit_c(plan)
@@ -187,7 +198,7 @@ def test_pipeline_writes_c_files():
 
 
 # ---------------------------------------------------------------------------------------- numbers
-@pytest.mark.parametrize("path", EXAMPLES, ids=IDS)
+@pytest.mark.parametrize("path", CASES, ids=IDS)
 def test_round_trip_and_python_equivalence(path, example):
     plan, _, native, module, params = example(path)
     robot = plan.robot
@@ -197,7 +208,6 @@ def test_round_trip_and_python_equivalence(path, example):
     fk = _fk_of(plan, params)
     scale = max(module._LENGTH_SCALE, 1e-9)
     rng = np.random.default_rng(7)
-    prismatic = [not j.revolute for j in robot.joints]
     wrong, missed, mismatched, poses = 0, [], [], []
     for i in range(N_SAMPLES):
         q = sample_q(robot, rng, scale)
@@ -207,17 +217,8 @@ def test_round_trip_and_python_equivalence(path, example):
         Qp, fp = module.solve_ex(T, **params)
         if Qc.shape != Qp.shape or fc != fp or _same(robot, Qc, Qp) > 1e-9:
             mismatched.append((q.tolist(), Qc.tolist(), Qp.tolist(), fc, fp))
-        found = False
-        for sol, fam in zip(Qc, fc):
-            pe, re_ = pose_errors(fk(sol), T, scale)
-            if pe > POSE_TOL or re_ > POSE_TOL:
-                wrong += 1
-                continue
-            d = np.abs(angle_diff(robot, sol, q))
-            d[prismatic] /= scale
-            if fam:
-                d[[j - 1 for j in fam]] = 0.0
-            found |= bool(d.max() < RECALL_TOL)
+        w, found = _round_trip(robot, fk, scale, q, Qc, fc)
+        wrong += w
         if not found:
             missed.append(q.tolist())
         # forward kinematics against the independent numpy FK
@@ -251,29 +252,69 @@ def test_round_trip_and_python_equivalence(path, example):
         assert np.array_equal(Qb[i, : counts[i]], native.solve(Ts[i], **params))
 
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=IDS)
-def test_special_poses_match_python(path, example):
-    """Round-angle and singular configurations take the same branches in C as in Python."""
-    plan, _, native, module, params = example(path)
+def _special_qs(plan, scale):
+    """Round-angle configurations, and random ones with one joint at 0 (wrist/shoulder singularities)."""
     robot = plan.robot
-    fk = _fk_of(plan, params)
-    scale = max(module._LENGTH_SCALE, 1e-9)
     rng = np.random.default_rng(5)
-    qs = [special_q(robot, rng, scale) for _ in range(60)]
-    for j in range(robot.n):  # one joint at 0 (wrist and shoulder singularities)
+    qs = [special_q(robot, rng, scale) for _ in range(80)]
+    for j, joint in enumerate(robot.joints):
+        if joint.limits is not None and not joint.limits[0] <= 0.0 <= joint.limits[1]:
+            continue  # 0 is not a configuration of this joint
         for _ in range(4):
             q = sample_q(robot, rng, scale)
             q[j] = 0.0
             qs.append(q)
-    for q in qs:
+    return qs
+
+
+def _round_trip(robot, fk, scale, q, Q, families) -> tuple[int, bool]:
+    """(wrong solutions, whether q or a member of its free family is among them)."""
+    wrong, found = 0, False
+    for sol, fam in zip(Q, families):
+        pe, re_ = pose_errors(fk(sol), fk(q), scale)
+        if pe > POSE_TOL or re_ > POSE_TOL:
+            wrong += 1
+            continue
+        d = np.abs(angle_diff(robot, sol, q))
+        d[[not j.revolute for j in robot.joints]] /= scale
+        if fam:
+            d[[j - 1 for j in fam]] = 0.0  # a member of the free family stands for the family
+        found |= bool(d.max() < RECALL_TOL)
+    return wrong, found
+
+
+@pytest.mark.parametrize("path", CASES, ids=IDS)
+def test_special_poses_round_trip(path, example):
+    """Singular and round-angle configurations: every C solution is right, and q is recalled."""
+    plan, _, native, module, params = example(path)
+    fk = _fk_of(plan, params)
+    scale = max(module._LENGTH_SCALE, 1e-9)
+    failures = []
+    for q in _special_qs(plan, scale):
+        Q, fams = native.solve_ex(fk(q), **params)
+        wrong, found = _round_trip(plan.robot, fk, scale, q, Q, fams)
+        if wrong or not found:
+            failures.append((q.tolist(), wrong, Q.tolist(), fams))
+    assert not failures, f"{len(failures)} failures; first: {failures[0]}"
+
+
+@pytest.mark.parametrize("path", CASES, ids=IDS)
+def test_special_poses_match_python(path, example):
+    """On singular and round-angle configurations C takes the same branches as Python (the free
+    joint loops included: both stop at the first held value that gives a solution)."""
+    plan, _, native, module, params = example(path)
+    fk = _fk_of(plan, params)
+    scale = max(module._LENGTH_SCALE, 1e-9)
+    for q in _special_qs(plan, scale):
         T = fk(q)
         for kw in (dict(), dict(limits=False)):
             Qc, fc = native.solve_ex(T, **kw, **params)
             Qp, fp = module.solve_ex(T, **kw, **params)
-            assert Qc.shape == Qp.shape and fc == fp and _same(robot, Qc, Qp) <= 1e-9, (q.tolist(), kw, Qc, Qp)
+            assert Qc.shape == Qp.shape and fc == fp and _same(plan.robot, Qc, Qp) <= 1e-9, \
+                (q.tolist(), kw, Qc.tolist(), Qp.tolist(), fc, fp)
 
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=IDS)
+@pytest.mark.parametrize("path", CASES, ids=IDS)
 def test_unreachable_and_non_finite_poses(path, example):
     plan, _, native, module, params = example(path)
     n, m = plan.robot.n, plan.max_solutions
@@ -485,7 +526,7 @@ def _driver_poses(plan, module, params, rng) -> list[np.ndarray]:
     return poses
 
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=IDS)
+@pytest.mark.parametrize("path", CASES, ids=IDS)
 def test_sanitizers_run_clean(path, example, tmp_path):
     plan, out, _, module, params = example(path)
     robot = plan.robot
