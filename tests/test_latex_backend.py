@@ -405,6 +405,36 @@ def test_the_parser_reads_what_it_should():
     assert sp.expand(e - (-c1 * (a2 * c2 + d4 / 2) + px ** 2 - e1 * sp.sqrt(1 - c5 ** 2))) == 0
 
 
+ODD_ARM = """name: odd_arm
+parameters: {a1: 0.3, d2: 0.1, tw: null}
+base: [[1,0,0,0.1],[0,1,0,0],[0,0,1,0.2],[0,0,0,1]]
+tool: [[0,-1,0,0],[1,0,0,0],[0,0,1,0.05],[0,0,0,1]]
+joints:
+  - {type: revolute, a: a1, alpha: pi/6, d: 0, theta: 0}
+  - {type: revolute, a: 0, alpha: tw, d: d2, theta: 0.2}
+  - {type: prismatic, a: 0, alpha: 0, d: 0.1, theta: pi/3, limits: [0, 1]}
+"""
+
+
+def test_constants_base_tool_and_runtime_parameters(tmp_path):
+    """Twists that are not right angles, a symbolic twist, a fixed prismatic angle, base and tool frames."""
+    path = tmp_path / "odd.yaml"
+    path.write_text(ODD_ARM, encoding="utf-8")
+    plan = build_plan(load_robot(str(path)))
+    assert plan.constants
+    tex, md = emit_latex(plan), emit_markdown(plan)
+    for name, _ in plan.constants:
+        kind, i = name[1:3], name[3:]
+        sym = f"{kind[0]}_{{\\{'alpha' if kind[1] == 'a' else 'theta'}_{{{i}}}}}"
+        assert sym in tex, sym
+    assert "B = " in tex and "E = " in tex and "runtime argument" in tex
+    assert "runtime argument" in md
+    _, log = _compile(tmp_path, "odd_arm", tex)
+    assert not [ln for ln in log.splitlines() if ln.startswith("!")]
+    blocks = _step_blocks(tex)
+    assert len(blocks) == len(plan.steps)
+
+
 # ------------------------------------------------------------------------------------ safety
 HOSTILE = r"x}\input{/etc/passwd}\write18{rm -rf ~}$^_%#&~\include{y}" + "\n\\end{document}"
 

@@ -648,11 +648,13 @@ class DocBuilder:
         if comp is None:
             general = []
         else:
-            others = [(m, sg) for m, sg in zip(comp.joints, comp.signs) if m != j]
             sj = dict(zip(comp.joints, comp.signs))[j]
-            rest = "".join((" - " if sg > 0 else " + ") + rf"\theta_{{{m}}}" for m, sg in others)
-            inner = rf"\varphi_{{{comp.digits}}}{rest}"
-            general = [rf"\theta_{{{j}}} &= {'' if sj > 0 else '-'}{'(' + inner + ')' if sj < 0 else inner}"]
+            terms = [(sj, rf"\varphi_{{{comp.digits}}}")]  # theta_j = sj (phi - sum_k s_k theta_k)
+            terms += [(-sj * sg, rf"\theta_{{{m}}}") for m, sg in zip(comp.joints, comp.signs) if m != j]
+            terms.sort(key=lambda t: -t[0])
+            text = "".join(("" if k == 0 else " + ") + name if sg > 0 else (" - " if k else "-") + name
+                           for k, (sg, name) in enumerate(terms))
+            general = [rf"\theta_{{{j}}} &= {text}"]
         rows = self.q_steps.rows([(c, self.simp(st.input("c"))), (s, self.simp(st.input("s")))])
         rows.append(rf"\theta_{{{j}}} &= \operatorname{{atan2}}({s}, {c})")
         return dict(general=general, inputs=[], solution=rows + self._finish_angle(st), notes=[], branches="one branch")
@@ -866,7 +868,7 @@ class DocBuilder:
             needs_check=self.plan.needs_check,
             check_tol=format_tol(self.plan.check_tol),
             numeric=self.numeric(),
-            wrist=self.plan.wrist,
+            wrist=self.plan.wrist,  # escaped per target in _context
         )
 
 
@@ -937,6 +939,7 @@ def _context(plan: Plan, target: str) -> dict:
     ctx["name_text"] = esc(plan.robot.name)
     ctx["source_text"] = comment_safe(plan.robot.source)
     ctx["name_tex"] = escape_text(plan.robot.name)
+    ctx["wrist"] = esc(plan.wrist)
     return ctx
 
 

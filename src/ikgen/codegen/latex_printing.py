@@ -154,7 +154,7 @@ class Notation:
         m = _CONST.match(name)
         if m:
             kind, i = m.groups()
-            angle = r"\alpha" if kind[1] == "a" else r"\vartheta"
+            angle = r"\alpha" if kind[1] == "a" else r"\theta"
             return f"{kind[0]}_{{{angle}_{{{i}}}}}"
         m = _KCONST.match(name)
         if m:
@@ -417,13 +417,9 @@ class Trig:
         parts = []
         for m, c in sorted(poly.items(), key=_mkey):
             mono = sp.Mul(*[S(n) ** e for n, e in m])
-            parts.append(mono * (sp.factor_terms(c) if isinstance(c, sp.Add) else c))
+            parts.append(mono * (_common_factor(c) if isinstance(c, sp.Add) else c))
         e = sp.Add(*parts)
-        if len(poly) > 1:
-            f = sp.factor_terms(e)
-            if not isinstance(f, sp.Add) and len(sp.Add.make_args(sp.expand(f))) == len(sp.Add.make_args(sp.expand(e))):
-                return f
-        return e
+        return _common_factor(e) if len(poly) > 1 else e
 
     def simplify(self, expr) -> sp.Expr:
         """The display form of a plan expression: combined angles, fewer powers, nested."""
@@ -445,6 +441,17 @@ class Trig:
     def canonical(self, expr) -> sp.Expr:
         """Expanded, reduced form (for comparisons)."""
         return self.to_expr(self.reduce(self.to_poly(expr)))
+
+
+def _common_factor(e: sp.Expr) -> sp.Expr:
+    """A symbolic factor common to all terms, pulled out; numbers and signs alone are left in place."""
+    f = sp.factor_terms(e, clear=False)
+    if isinstance(f, sp.Add):
+        return e
+    coeff, rest = f.as_coeff_Mul()
+    if isinstance(rest, sp.Add):  # only a number came out
+        return e
+    return f
 
 
 def _name_key(name: str):
