@@ -93,10 +93,20 @@ class _Options(ctypes.Structure):
 _dp = ctypes.POINTER(ctypes.c_double)
 _ip = ctypes.POINTER(ctypes.c_int)
 _up = ctypes.POINTER(ctypes.c_uint)
+_SCALAR = {np.dtype(np.float64): ctypes.c_double, np.dtype(np.intc): ctypes.c_int, np.dtype(np.uintc): ctypes.c_uint}
 
 
-def _ptr(a: np.ndarray, kind=_dp):
-    return a.ctypes.data_as(kind)
+def _ptr(a: np.ndarray):
+    """A pointer argument to the data of a writable C-contiguous array (cheaper than a.ctypes)."""
+    return ctypes.byref(_SCALAR[a.dtype].from_buffer(a))
+
+
+def _doubles(a, shape: tuple, what: str) -> np.ndarray:
+    """A private, writable, C-contiguous float64 copy of `a` with the given shape."""
+    out = np.array(a, dtype=np.float64, order="C")
+    if out.shape != shape:
+        raise ValueError(f"{what} must have shape {shape}, not {out.shape}")
+    return out
 
 
 class NativeSolver:
@@ -130,82 +140,84 @@ class NativeSolver:
                             _dp, _ip, _up)
         self._nearest = fn("ik_solve_nearest", ctypes.c_int, _dp, *P, _dp, _dp)
         self._fk = fn("fk", None, _dp, *P, _dp)
+        self._opts: dict = {}
+        n = self.n_joints
+        self._families = [tuple(j + 1 for j in range(n) if m >> j & 1) for m in range(1 << n)]
 
     def __repr__(self) -> str:
         return f"<NativeSolver {self.name}: {self.n_joints} joints, up to {self.max_solutions} solutions, {self.path}>"
 
     # ------------------------------------------------------------------ helpers
     def _params(self, kw: dict) -> list:
+        if not self.parameters and not kw:
+            return []
         unknown = sorted(set(kw) - set(self.parameters))
         if unknown:
             raise TypeError(f"{self.name}: unknown parameter(s) {', '.join(unknown)}; runtime parameters: "
                             f"{', '.join(self.parameters) or 'none'}")
-        if not self.parameters:
-            return []
         missing = [p for p in self.parameters if p not in kw]
         if missing:
             raise TypeError(f"{self.name}: values needed for parameter(s) {', '.join(missing)}")
-        arr = np.array([float(kw[p]) for p in self.parameters], dtype=np.float64)
-        return [arr]
+        return [_ptr(np.array([float(kw[p]) for p in self.parameters], dtype=np.float64))]
 
-    def _options(self, limits, check, seed):
-        opt = _Options(1 if limits else 0, -1 if check is None else (1 if check else 0), None)
-        keep = None
-        if seed is not None:
-            keep = np.ascontiguousarray(seed, dtype=np.float64)
-            opt.q_seed = _ptr(keep)
-        return opt, keep
-
-    def _pose(self, T) -> np.ndarray:
-        T = np.ascontiguousarray(T, dtype=np.float64)
-        if T.shape != (4, 4):
-            raise ValueError(f"T must have shape (4, 4), not {T.shape}")
-        return T
+    def _options(self, limits, check, seed=None):
+        key = (bool(limits), None if check is None else bool(check))
+        if seed is None:
+            opt = self._opts.get(key)
+            if opt is None:
+                opt = self._opts[key] = _Options(int(key[0]), -1 if check is None else int(key[1]), None)
+            return ctypes.byref(opt), None
+        opt = _Options(int(key[0]), -1 if check is None else int(key[1]), None)
+        opt.q_seed = ctypes.cast(ctypes.addressof(ctypes.c_double.from_buffer(seed)), _dp)
+        return ctypes.byref(opt), (opt, seed)  # the caller keeps both alive during the call
 
     # ------------------------------------------------------------------ API
     def solve_ex(self, T, q_seed=None, *, limits=True, check=None, **params):
         """(Q (k, n), free): free[i] is the tuple of joints (1-based) of solution i's free family."""
-        T = self._pose(T)
+        T = _doubles(T, (4, 4), "T")
         pv = self._params(params)
-        if q_seed is not None and np.shape(q_seed) != (self.n_joints,):
-            raise ValueError(f"q_seed must have shape ({self.n_joints},)")
-        opt, keep = self._options(limits, check, q_seed)
+        seed = None if q_seed is None else _doubles(q_seed, (self.n_joints,), "q_seed")
+        opt, keep = self._options(limits, check, seed)
         Q = np.empty((self.max_solutions, self.n_joints))
         masks = np.zeros(self.max_solutions, dtype=np.uintc)
-        k = self._solve_ex(_ptr(T), *(_ptr(p) for p in pv), ctypes.byref(opt), _ptr(Q), _ptr(masks, _up))
-        fams = [tuple(j + 1 for j in range(self.n_joints) if int(m) >> j & 1) for m in masks[:k]]
-        return Q[:k].copy(), fams
+        k = self._solve_ex(_ptr(T), *pv, opt, _ptr(Q), _ptr(masks))
+        return Q[:k], [self._families[m] for m in masks[:k].tolist()]
 
     def solve(self, T, q_seed=None, *, limits=True, check=None, **params) -> np.ndarray:
         """All solutions of the pose T (4, 4), shape (k, n); sorted nearest first when q_seed is given."""
-        return self.solve_ex(T, q_seed, limits=limits, check=check, **params)[0]
+        T = _doubles(T, (4, 4), "T")
+        pv = self._params(params)
+        seed = None if q_seed is None else _doubles(q_seed, (self.n_joints,), "q_seed")
+        opt, keep = self._options(limits, check, seed)
+        Q = np.empty((self.max_solutions, self.n_joints))
+        k = self._solve_ex(_ptr(T), *pv, opt, _ptr(Q), None)
+        return Q[:k]
 
     def solve_nearest(self, T, q_seed, **params):
-        """The solution nearest q_seed, or None."""
-        T = self._pose(T)
+        """The solution nearest q_seed (angles compared modulo 2 pi), or None."""
+        T = _doubles(T, (4, 4), "T")
         pv = self._params(params)
-        seed = np.ascontiguousarray(q_seed, dtype=np.float64)
-        if seed.shape != (self.n_joints,):
-            raise ValueError(f"q_seed must have shape ({self.n_joints},)")
+        seed = _doubles(q_seed, (self.n_joints,), "q_seed")
         q = np.empty(self.n_joints)
-        return q if self._nearest(_ptr(T), *(_ptr(p) for p in pv), _ptr(seed), _ptr(q)) else None
+        return q if self._nearest(_ptr(T), *pv, _ptr(seed), _ptr(q)) else None
 
     def solve_batch_ex(self, Ts, q_seeds=None, *, limits=True, check=None, **params):
-        """(Q (m, MAX, n) NaN-padded, counts (m,), masks (m, MAX)) in one C call."""
-        Ts = np.ascontiguousarray(Ts, dtype=np.float64)
+        """(Q (m, MAX, n) NaN-padded, counts (m,), masks (m, MAX)) in one C call.
+
+        q_seeds: optional (m, n), one seed per pose; each pose's solutions are then nearest first.
+        """
+        Ts = np.array(Ts, dtype=np.float64, order="C")
         if Ts.ndim != 3 or Ts.shape[1:] != (4, 4):
             raise ValueError(f"Ts must have shape (m, 4, 4), not {Ts.shape}")
         m = Ts.shape[0]
         pv = self._params(params)
-        if q_seeds is not None and np.shape(q_seeds) != (m, self.n_joints):
-            raise ValueError(f"q_seeds must have shape ({m}, {self.n_joints})")
-        opt, keep = self._options(limits, check, q_seeds)
+        seeds = None if q_seeds is None else _doubles(q_seeds, (m, self.n_joints), "q_seeds")
         Q = np.empty((m, self.max_solutions, self.n_joints))
         counts = np.zeros(m, dtype=np.intc)
         masks = np.zeros((m, self.max_solutions), dtype=np.uintc)
         if m:
-            self._batch_ex(m, _ptr(Ts), *(_ptr(p) for p in pv), ctypes.byref(opt), _ptr(Q), _ptr(counts, _ip),
-                           _ptr(masks, _up))
+            opt, keep = self._options(limits, check, seeds)
+            self._batch_ex(m, _ptr(Ts), *pv, opt, _ptr(Q), _ptr(counts), _ptr(masks))
         return Q, counts.astype(np.int64), masks
 
     def solve_batch(self, Ts, *, limits=True, check=None, **params):
@@ -215,12 +227,10 @@ class NativeSolver:
 
     def fk(self, q, **params) -> np.ndarray:
         """Tool pose (4, 4) at joint values q."""
-        q = np.ascontiguousarray(q, dtype=np.float64)
-        if q.shape != (self.n_joints,):
-            raise ValueError(f"q must have shape ({self.n_joints},)")
+        q = _doubles(q, (self.n_joints,), "q")
         pv = self._params(params)
         T = np.empty((4, 4))
-        self._fk(_ptr(q), *(_ptr(p) for p in pv), _ptr(T))
+        self._fk(_ptr(q), *pv, _ptr(T))
         return T
 
 
