@@ -320,11 +320,11 @@ class _Context:
         # IK: T_dh = base^-1 T tool^-1, the 3x4 top into _tgt
         src = "_pose"
         if robot.base is not None:
-            pose.append(f"double _pb[16];")
+            pose.append("double _pb[16];")
             pose.append(f"{P}_ik_mul4_({P}_ik_base_inv_, {src}, _pb);")
             src = "_pb"
         if robot.tool is not None:
-            pose.append(f"double _pt[16];")
+            pose.append("double _pt[16];")
             pose.append(f"{P}_ik_mul4_({src}, {P}_ik_tool_inv_, _pt);")
             src = "_pt"
         pose.append(f"for (_i = 0; _i < 12; ++_i) _tgt[_i] = {src}[_i];")
