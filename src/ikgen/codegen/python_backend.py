@@ -47,7 +47,7 @@ class _Lines:
             elif kind == "free_loop":
                 _, var, values, body = node
                 self.loops += 1
-                n0 = f"_n{self.loops}"
+                n0 = f"_lc{self.loops}"  # not _n<i>: those are pair norms
                 self.add(indent, f"for {var} in ({', '.join(repr(v) for v in values)},):")
                 self.add(indent + 1, f"{n0} = len(_out)")
                 self.tree(body, indent + 1)
