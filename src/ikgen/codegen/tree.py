@@ -150,10 +150,11 @@ class TreeBuilder:
     def _linear(self, step, i, children):
         num, den = step.input("num"), step.input("den")
         qname = f"q{step.joints[0]}"
-        out = [self.assign([(f"_u{i}", num), (f"_v{i}", den)])]
-        body = [("assign", [(qname, S(f"_u{i}") / S(f"_v{i}"))])] + children()
+        # _pn/_pd: not _v<i>, which is the free-loop variable of this step's singular case
+        out = [self.assign([(f"_pn{i}", num), (f"_pd{i}", den)])]
+        body = [("assign", [(qname, S(f"_pn{i}") / S(f"_pd{i}"))])] + children()
         if not self.fold(den).is_number and step.singular is None:
-            return out + [("if", sp.Abs(S(f"_v{i}")) > step.tol, body, [])]
+            return out + [("if", sp.Abs(S(f"_pd{i}")) > step.tol, body, [])]
         return out + body
 
     def _quadratic(self, step, i, children):
