@@ -1,12 +1,11 @@
 """The derivation document: it compiles, it says what the plan says, it is safe and deterministic.
 
-Plans are derived once per module for every example (the slow part: about a minute in total).
+Plans come from the session cache of conftest (the slow part: about 40 s for all examples).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import glob
 import math
 import os
 import random
@@ -23,23 +22,18 @@ from ikgen.codegen.latex_printing import escape_markdown, escape_text, param_lat
 from ikgen.pipeline import build_plan, generate
 from ikgen.robot import load_robot
 
+from conftest import EXAMPLES, cached_plan  # one derivation per robot file per test session
+
 HERE = os.path.dirname(os.path.abspath(__file__))
-EXAMPLES = sorted(glob.glob(os.path.join(HERE, "..", "examples", "*.yaml")) + glob.glob(os.path.join(HERE, "..", "examples", "*.csv")))
 IDS = [os.path.basename(p) for p in EXAMPLES]
-_PLANS: dict = {}
 _DOCS: dict = {}
-
-
-def plan_of(path):
-    if path not in _PLANS:
-        _PLANS[path] = build_plan(load_robot(path))
-    return _PLANS[path]
 
 
 def docs_of(path):
     """(plan, tex, md) of an example, emitted once."""
+    path = os.path.abspath(path)
     if path not in _DOCS:
-        plan = plan_of(path)
+        plan = cached_plan(next(p for p in EXAMPLES if os.path.abspath(p) == path))
         _DOCS[path] = (plan, emit_latex(plan), emit_markdown(plan))
     return _DOCS[path]
 
