@@ -6,6 +6,7 @@ import sympy as sp
 
 from .. import __version__
 from ..plan import Plan
+from .batch_backend import batch_lines
 from .printing import PyPrinter, Temps, cse_assign
 from .render import render
 from .tree import S, TreeBuilder
@@ -223,6 +224,7 @@ def emit_python(plan: Plan) -> str:
         param_values=[(p.name, repr(float(p.value))) for p in robot.parameters if p.value is not None],
         runtime_consts=runtime_consts,
         body=body.lines,
+        batch_lines=batch_lines(plan, tree),
         fk_lines=fk_lines,
         joint_cs=joint_cs,
         q_unpack=q_unpack,
