@@ -124,7 +124,7 @@ def test_document_has_every_part(doc):
 
 def test_the_branch_count_of_puma():
     plan, tex, _ = docs_of(os.path.join(HERE, "..", "examples", "puma560.yaml"))
-    assert r"$\theta_{3}$ (2) $\times$ $\theta_{1}$ (2) $\times$ $\theta_{5}$ (2) $=$ 8" in tex
+    assert r"$q_{3}$ (2) $\times$ $q_{1}$ (2) $\times$ $q_{5}$ (2) $=$ 8" in tex
     assert "8 solutions (joint limits not applied)" in tex
     assert r"d_{3} \ne 0" in tex  # the q1 singular case cannot occur with a shoulder offset
 

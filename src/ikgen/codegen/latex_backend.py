@@ -33,7 +33,7 @@ from .latex_printing import (Angle, DocPrinter, Notation, S, Trig, comment_safe,
 from .render import render
 
 WIDTH = 62  # visible characters of one display line
-REF = re.compile(r" ?@@ref:([a-z0-9]+)@@")
+REF = re.compile(r" ?@@ref:([A-Za-z0-9]+)@@")
 
 COEF = {"a": r"\mathsf{a}", "b": r"\mathsf{b}", "e": r"\mathsf{e}", "D": r"\mathsf{D}"}  # pattern coefficients
 
@@ -45,6 +45,8 @@ def cf(text: str) -> str:
 
 DEGENERATE = {"acos_bsin": cf("«a»^2 + «b»^2"), "cos": cf("«a»^2"), "sin": cf("«b»^2"), "pair": cf("«D»"),
               "linear": cf(r"\textstyle\sum_i «a»_i^2")}
+
+GENERAL_ONCE = ("acos_bsin", "cos", "sin", "pair", "quadratic")  # general formulas shown at the first use only
 
 PATTERNS = {
     "pair": "sine-cosine pair, solved as a linear system, then atan2",
@@ -235,6 +237,7 @@ class DocBuilder:
         self.step_ids: dict = {}  # id(step) -> number text of the first place it is typeset
         self.typeset: list = []  # (step, number)
         self.sing_seen: list = []
+        self.pattern_first: dict = {}  # method -> number of the step that shows its general formulas
         self.free_values: dict = {}  # id(fixed step) -> the value the singular case holds it at
 
     # helpers --------------------------------------------------------------------------------
@@ -451,9 +454,9 @@ class DocBuilder:
             ang = Angle(tuple(st.joints), tuple(st.signs))
             title = f"${var} = {ang.latex()}$"
         elif self.robot.joints[st.joints[0] - 1].revolute:
-            title = f"${var}$ (joint {st.joints[0]})"
+            title = f"$q_{{{st.joints[0]}}}$ (revolute joint {st.joints[0]})"
         else:
-            title = f"${var}$ (prismatic joint {st.joints[0]})"
+            title = f"$q_{{{st.joints[0]}}}$ (prismatic joint {st.joints[0]})"
         sources, eq_rows, sos_rows = [], [], []
         self.sos = None
         entry_groups: dict = {}
@@ -486,10 +489,16 @@ class DocBuilder:
                                "in between drops out)")
             eq_rows += self.equation_rows(self.simp(eq.lhs), self.simp(eq.rhs))
         body = getattr(self, "_m_" + st.method)(st)
+        pattern = PATTERNS[st.method]
+        if st.method in GENERAL_ONCE and body["general"]:
+            first = self.pattern_first.setdefault(st.method, number)
+            if first != number:
+                body["general"] = []
+                pattern += f" (formulas in Step @@ref:{'step' + first.replace('.', 'x')}@@)"
         if self.sos is not None and self.sos.get("syms"):
             defs = [(self.tex(x), k) for x, k in self.sos["syms"] if x is not None]
             body["inputs"] = self.q_steps.rows(defs, share=False) + body["inputs"]
-        return dict(number=number, label=label, title=title, method=st.method, pattern=PATTERNS[st.method],
+        return dict(number=number, label=label, title=title, method=st.method, pattern=pattern,
                     sources=sources, eq_rows=eq_rows, sos_rows=sos_rows,
                     sos_text=self.sos["text"] if self.sos is not None and "text" in self.sos else "", **body)
 
@@ -555,7 +564,7 @@ class DocBuilder:
                 sg = (1 if coef > 0 else -1) * (1 if method == "cos" else -1)
                 solution = self.q_steps.rows([(first, self.simp(e / coef))], share=False)
                 solution.append(f"{second} &= {'-' if sg < 0 else ''}{k} \\sqrt{{1 - {first}^2}}")
-        notes = [f"Reachable when ${guard}$; at equality the two branches coincide and one solution is returned."]
+        notes = [f"Reachable when ${guard}$ (at equality the two branches coincide: one solution)."]
         self._degenerate_note(st, notes, deg)
         return dict(general=general, inputs=inputs, solution=solution + self._finish_angle(st), notes=notes,
                     branches=f"two branches, ${k} = \\pm 1$")
@@ -637,7 +646,7 @@ class DocBuilder:
         a, b, e = (self.input_value(st.input(x)) for x in ("a", "b", "e"))
         general = [cf(rf"«a» q_{{{j}}}^2 + «b» q_{{{j}}} + «e» &= 0"),
                    cf(rf"q_{{{j}}} &= \frac{{-«b» + {k} \sqrt{{«b»^2 - 4 «a» «e»}}}}{{2 «a»}}")]
-        notes = [cf("Reachable when $«b»^2 - 4«a»«e» \\ge 0$; a double root is returned once.")]
+        notes = [cf("Reachable when $«b»^2 - 4«a»«e» \\ge 0$ (a double root gives one solution).")]
         return dict(general=general, inputs=self.q_steps.rows([(cf("«a»"), a), (cf("«b»"), b), (cf("«e»"), e)], pack=True),
                     solution=[], notes=notes, branches=f"two roots, ${k} = \\pm 1$")
 
@@ -699,7 +708,8 @@ class DocBuilder:
         for st in steps:
             prev = self._already(st)
             if prev is not None:
-                blocks.append(dict(ref=True, number=prev[0], label=prev[1], title=f"${self.var_tex(st)}$"))
+                name = self.var_tex(st) if st.is_compound else f"q_{{{st.joints[0]}}}"
+                blocks.append(dict(ref=True, number=prev[0], label=prev[1], title=f"${name}$"))
             else:
                 k += 1
                 blocks.append(dict(ref=False, **self.step_block(st, f"{prefix}{k}", prior)))
@@ -755,14 +765,15 @@ class DocBuilder:
                 self.steps(sg.rest, f"S{idx}.", blocks, pending, list(prior))
             deg = DEGENERATE.get(st.method, "D")
             out.append(dict(label=label, number=f"S{idx}", step_number=number, step_label=step_label,
-                            var=f"${self.var_tex(st)}$", measure=deg, tol=format_tol(sg.tol),
+                            var=f"${self.var_tex(st) if st.is_compound else f'q_{{{st.joints[0]}}}'}$", measure=deg, tol=format_tol(sg.tol),
                             measure_rows=self.q_steps.rows([(deg, measure)], share=False),
                             free=f"$q_{{{free}}}$", text=text, blocks=blocks))
         return out
 
     # branches ----------------------------------------------------------------------------------------
     def branch_line(self) -> str:
-        parts = [(f"${self.var_tex(st)}$", st.branches) for st in self.plan.steps if st.branches > 1]
+        parts = [(f"${self.var_tex(st) if st.is_compound else f'q_{{{st.joints[0]}}}'}$", st.branches)
+                 for st in self.plan.steps if st.branches > 1]
         if not parts:
             return "Every step of the main path has one branch"
         prod = 1
@@ -921,11 +932,18 @@ def _finish(obj, target: str, name_text):
     if isinstance(obj, str):
         if target == "tex":
             return REF.sub(lambda m: r"~\ref{" + m.group(1) + "}", obj)
-        return REF.sub(lambda m: " " + m.group(1).replace("sing", "S").replace("step", ""), obj)
+        return REF.sub(lambda m: " " + _label_number(m.group(1)), obj)
     return obj
 
 
 _LAST: list = []  # [(plan, context)]: emit_latex and emit_markdown of one plan share the symbolic work
+
+
+def _label_number(label: str) -> str:
+    """step3 -> 3, stepS1x2 -> S1.2, sing2 -> S2 (the numbers the Markdown shows)."""
+    if label.startswith("sing"):
+        return "S" + label[4:]
+    return label[4:].replace("x", ".")
 
 
 def _context(plan: Plan, target: str) -> dict:
