@@ -22,7 +22,7 @@ from ikgen.codegen.latex_printing import escape_markdown, escape_text, param_lat
 from ikgen.pipeline import build_plan, generate
 from ikgen.robot import load_robot
 
-from conftest import EXAMPLES, cached_plan  # one derivation per robot file per test session
+from conftest import ARMS, EXAMPLES, cached_plan  # one derivation per robot file per test session
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 IDS = [os.path.basename(p) for p in EXAMPLES]
@@ -33,13 +33,22 @@ def docs_of(path):
     """(plan, tex, md) of an example, emitted once."""
     path = os.path.abspath(path)
     if path not in _DOCS:
-        plan = cached_plan(next(p for p in EXAMPLES if os.path.abspath(p) == path))
+        plan = cached_plan(next(p for p in EXAMPLES + ARMS if os.path.abspath(p) == path))
         _DOCS[path] = (plan, emit_latex(plan), emit_markdown(plan))
     return _DOCS[path]
 
 
 @pytest.fixture(scope="module", params=EXAMPLES, ids=IDS)
 def doc(request):
+    return docs_of(request.param)
+
+
+# test arms whose main path uses the patterns the examples use least (quadratic, sin)
+RARE = [p for p in ARMS if os.path.basename(p) in ("cyl_wrist.yaml", "irb140.yaml")]
+
+
+@pytest.fixture(scope="module", params=RARE, ids=[os.path.basename(p) for p in RARE])
+def rare_doc(request):
     return docs_of(request.param)
 
 
@@ -343,6 +352,12 @@ def _close(a, b):
 def _step_blocks(tex):
     body = tex.split(r"\section{Solution}")[1].split(r"\section{Singular cases}")[0]
     return re.split(r"\\subsection\*\{Step \d+:", body)[1:]
+
+
+def test_typeset_formulas_of_rare_patterns(rare_doc):
+    plan, _, _ = rare_doc
+    assert {"quadratic", "sin"} & {st.method for st in plan.steps}
+    test_typeset_formulas_evaluate_to_the_plan(rare_doc)
 
 
 def test_typeset_formulas_evaluate_to_the_plan(doc):
