@@ -115,7 +115,6 @@ class _Printer:
         self.level = 0
         self.levels = 0
         self.uid = 0
-        self.singular = 0
 
     def add(self, text: str) -> None:
         self.lines.append("        " + text)
@@ -199,7 +198,6 @@ class _Printer:
                 self.add(f"{new} = {ok} & np.logical_not({self.cond(cond)})")
                 self.live(orelse, new)
             else:  # a singular case: the scalar solve() takes those poses
-                self.singular += 1
                 self.add(f"_fb = _fb | _any_branch({self.cond(cond)} & {ok})")
                 self.live(orelse, ok)
         elif kind == "loop2":
@@ -220,7 +218,7 @@ class _Printer:
         joints = self.plan.robot.joints
         names = [f"_j{j.index}" for j in joints]
         has_limits = any(j.limits is not None for j in joints)
-        wrap = "limits" if has_limits else "True"  # the scalar code wraps to (-pi, pi] unless limits=False
+        wrap = "True"  # like the scalar code: always wrapped to (-pi, pi]
         ranged = set()  # joints whose value is known to lie in (-pi, pi] when wrapped
         for name, q, joint in zip(names, qs, joints):
             if joint.revolute and isinstance(q, sp.atan2):
@@ -316,14 +314,12 @@ def batch_lines(plan: Plan, tree: list) -> list[str]:
     runtime_consts = [f"{n} = {printer.doprint(e)}" for n, e in TreeBuilder(plan).runtime_constants]
     context = dict(
         chunk=CHUNK,
-        n=robot.n,
         branch_shapes=["(" + ", ".join(["2"] + ["1"] * level) + ")" for level in range(1, levels + 1)],
         vectorised=vectorised,
         body=body,
         runtime_consts=runtime_consts,
         free_sig="".join(f", {p}" for p in free),
         free_kw=free_kw,
-        has_limits=any(j.limits is not None for j in robot.joints),
         base=robot.base is not None,
         tool=robot.tool is not None,
     )

@@ -58,7 +58,7 @@ class _Lines:
                 _, qs, mask = node
                 values = ", ".join(self.expr(q) for q in qs)
                 self.add(indent, f"_sol = ({values})")
-                if any(self.revolute) and not self.has_limits:
+                if any(self.revolute):  # atan2 gives -pi for (-0.0, x<0); the contract is (-pi, pi]
                     self.add(indent, "if -_PI in _sol:")
                     self.add(indent + 1, "_sol = _wrap(_sol)")
                 cond = f"(not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME})"
