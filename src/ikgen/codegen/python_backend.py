@@ -18,6 +18,7 @@ class _Lines:
         self.lines: list[str] = []
         self.loops = 0
         self.has_limits = False
+        self.leaf_q: dict[int, object] = {}  # revolute joint -> its output angle in c<j>, s<j>
 
     def add(self, indent: int, text: str) -> None:
         self.lines.append("    " * indent + text)
@@ -32,8 +33,14 @@ class _Lines:
         for node in nodes:
             kind = node[0]
             if kind == "assign":
+                names = set()
                 for name, value in node[1]:
                     self.add(indent, f"{name} = {self.expr(value)}")
+                    names.add(name)
+                # each joint angle once per branch, right where its cos/sin are known
+                for j, q in self.leaf_q.items():
+                    if f"c{j}" in names and f"s{j}" in names:
+                        self.add(indent, f"_qa{j} = {self.expr(q)}")
             elif kind == "if":
                 _, cond, body, orelse = node
                 self.add(indent, f"if {self.cond(cond)}:")
@@ -56,8 +63,9 @@ class _Lines:
                 self.add(indent + 2, "break")
             elif kind == "emit":
                 _, qs, mask = node
-                values = ", ".join(self.expr(q) for q in qs)
-                self.add(indent, f"_sol = ({values})")
+                values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q)
+                                   for j, q in enumerate(qs, start=1))
+                self.add(indent, f"_sol = ({values}{',' if len(qs) == 1 else ''})")
                 if any(self.revolute):  # atan2 gives -pi for (-0.0, x<0); the contract is (-pi, pi]
                     self.add(indent, "if -_PI in _sol:")
                     self.add(indent + 1, "_sol = _wrap(_sol)")
@@ -95,7 +103,50 @@ def _count_assignments(nodes: list, counts: dict[str, int]) -> None:
             _count_assignments(node[3], counts)
 
 
-def hoist(nodes: list, outer: set[str], hoistable: set[str]) -> tuple[list, list]:
+def _names(expr) -> set[str]:
+    return {str(sym) for sym in expr.free_symbols}
+
+
+def _pure(expr) -> bool:
+    """Only +, -, * and positive integer powers: safe to evaluate anywhere (cannot raise)."""
+    if expr.is_Atom:
+        return True
+    if expr.is_Pow:
+        return bool(expr.exp.is_Integer and expr.exp > 0 and _pure(expr.base))
+    return (expr.is_Add or expr.is_Mul) and all(_pure(a) for a in expr.args)
+
+
+def _extract(expr, local: set[str], temps, hoistable: set[str]):
+    """Split the parts of expr that use nothing of `local` into new temporaries (to be lifted)."""
+    if expr.is_Atom or not (_names(expr) & local):
+        if not expr.is_Atom and _pure(expr) and expr.count_ops() >= 3:
+            t = next(temps)
+            hoistable.add(str(t))
+            return t, [(str(t), expr)]
+        return expr, []
+    if expr.is_Add or expr.is_Mul:
+        inv = [a for a in expr.args if not a.is_Number and not (_names(a) & local)]
+        rest = [a for a in expr.args if a not in inv]
+        lifted, new_rest = [], []
+        for a in rest:
+            a2, up = _extract(a, local, temps, hoistable)
+            new_rest.append(a2)
+            lifted += up
+        if inv:
+            inv_expr = expr.func(*inv)
+            if _pure(inv_expr) and not inv_expr.is_Atom and inv_expr.count_ops() >= 3:  # worth a line
+                t = next(temps)
+                hoistable.add(str(t))
+                lifted.append((str(t), inv_expr))
+                inv = [t]
+        return expr.func(*(inv + new_rest), evaluate=False), lifted
+    if expr.is_Pow and expr.exp.is_Integer and expr.exp > 0:
+        base, up = _extract(expr.base, local, temps, hoistable)
+        return sp.Pow(base, expr.exp, evaluate=False), up
+    return expr, []
+
+
+def hoist(nodes: list, outer: set[str], hoistable: set[str], temps=None, allow: bool = True) -> tuple[list, list]:
     """Move CSE temporaries of plan inputs (pure +, -, *) out of loops and guards, to the outermost
     place where everything they use is defined. Returns (nodes, assignments lifted to the caller).
 
@@ -111,9 +162,12 @@ def hoist(nodes: list, outer: set[str], hoistable: set[str]) -> tuple[list, list
             keep = []
             for name, expr in node[1]:
                 deps = {str(sym) for sym in expr.free_symbols}
-                if name in hoistable and not (deps & local):
+                if allow and name in hoistable and not (deps & local):
                     lifted.append((name, expr))
                 else:
+                    if allow and temps is not None and _pure(expr):
+                        expr, up = _extract(expr, local, temps, hoistable)
+                        lifted += up
                     keep.append((name, expr))
                     local.add(name)
                     defined.add(name)
@@ -122,7 +176,7 @@ def hoist(nodes: list, outer: set[str], hoistable: set[str]) -> tuple[list, list
             continue
         if kind in ("loop2", "free_loop"):
             inner_outer = defined | {node[1]}
-            body, up = hoist(node[-1], inner_outer, hoistable)
+            body, up = hoist(node[-1], inner_outer, hoistable, temps, allow)
             up_here = [(n, e) for n, e in up if not ({str(x) for x in e.free_symbols} & {node[1]})]
             stay = [(n, e) for n, e in up if (n, e) not in up_here]
             body = ([("assign", stay)] if stay else []) + body
@@ -130,11 +184,11 @@ def hoist(nodes: list, outer: set[str], hoistable: set[str]) -> tuple[list, list
         elif kind == "if":
             _, cond, body, orelse = node
             if orelse:
-                body, up_b = hoist(body, defined, set())  # singular case: keep its code inside
-                orelse, up_e = hoist(orelse, defined, hoistable)
+                body, up_b = hoist(body, defined, hoistable, temps, False)  # singular case: keep its code inside
+                orelse, up_e = hoist(orelse, defined, hoistable, temps, allow)
                 up_here = up_e
             else:
-                body, up_here = hoist(body, defined, hoistable)
+                body, up_here = hoist(body, defined, hoistable, temps, allow)
             node = ("if", cond, body, orelse)
         else:
             up_here = []
@@ -146,6 +200,9 @@ def hoist(nodes: list, outer: set[str], hoistable: set[str]) -> tuple[list, list
                 if not (deps & local):
                     lifted.append((name, expr))
                 else:
+                    if allow and temps is not None and _pure(expr):
+                        expr, up = _extract(expr, local, temps, hoistable)
+                        lifted += up
                     keep.append((name, expr))
                     local.add(name)
                     defined.add(name)
@@ -171,12 +228,14 @@ def emit_python(plan: Plan) -> str:
     counts: dict[str, int] = {}
     _count_assignments(tree, counts)
     once = {n for n in builder.hoistable if counts.get(n) == 1}
-    tree, top = hoist(tree, set(), once)
+    tree, top = hoist(tree, set(), once, Temps("_h"))
     tree = ([("assign", top)] if top else []) + tree
     body = _Lines(printer)
     body.free_kw = "".join(f", {p.name}={p.name}" for p in robot.free_parameters)
     body.has_limits = any(j.limits is not None for j in robot.joints)
     body.revolute = [j.revolute for j in robot.joints]
+    leaf = builder.leaf(0)
+    body.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
     body.tree(tree, 1)
 
     # FK in the DH angle cos/sin (used by fk() and by the residual check)
