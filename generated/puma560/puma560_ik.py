@@ -422,7 +422,7 @@ _MINUS2 = _BRANCH2 < 0
 _BRANCH3 = np.array([1.0, -1.0]).reshape((2, 1, 1, 1))  # the roots of loop level 3
 _MINUS3 = _BRANCH3 < 0
 _ATAN_TABLE = np.array([math.atan(k / 1024.0) for k in range(1025)])
-_ROUND = 6755399441055744.0  # 1.5 * 2**52: adding it rounds to an integer, kept in the low bits
+_ROUND = 6597069766656.0  # 1.5 * 2**42: adding it rounds t in [0, 1] to a multiple of 2**-10
 
 
 def _atan2_batch(y, x, wrap):
@@ -439,11 +439,9 @@ def _atan2_batch(y, x, wrap):
     t = np.maximum(ax, ay)
     np.maximum(t, 5e-324, out=t)  # atan2(0, 0) = 0 (only zeros change)
     np.divide(np.minimum(ax, ay, out=ax), t, out=t)  # in [0, 1]
-    u = t * 1024.0
-    u += _ROUND
+    u = t + _ROUND  # t rounded to a multiple of 1 / 1024, which the low bits of u count
     k = u.view(np.int64) & 2047  # the nearest table point k / 1024
     u -= _ROUND
-    u *= 1.0 / 1024.0
     d = t - u  # exact
     u *= t
     u += 1.0
