@@ -105,9 +105,11 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
 
     def py_single(idx):
         for i in idx:
-            counts[i] = len(module.solve(Ts[i], limits=False))
+            module.solve(Ts[i], limits=False)
 
     row["py_us"] = median_us(py_single, Ts)
+    for i in range(n):
+        counts[i] = len(module.solve(Ts[i], limits=False))
     row["py_sols"] = counts.mean()
     wrong = 0
     for i in range(0, n, max(1, n // 500)):
@@ -147,10 +149,11 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
 
         def eaik_single(idx):
             for i in idx:
-                sol = bot.IK(Ts[i])
-                ecount[i] = int(np.sum(~np.asarray(sol.is_LS, dtype=bool)))
+                bot.IK(Ts[i])
 
         row["eaik_us"] = median_us(eaik_single, Ts)
+        for i in range(n):  # counted outside the timing
+            ecount[i] = int(np.sum(~np.asarray(bot.IK(Ts[i]).is_LS, dtype=bool)))
         row["eaik_sols"] = ecount.mean()
         row["eaik_batch_us"] = median_us(lambda idx: bot.IK_batched(list(Ts[idx]), num_worker_threads=1), Ts)
     except Exception as exc:  # noqa: BLE001

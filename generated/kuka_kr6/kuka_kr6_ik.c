@@ -12,6 +12,42 @@
 #define IKGEN_TWO_PI (2.0 * IKGEN_PI)
 #endif
 
+#ifndef IKGEN_ATAN2_DEFINED_
+#define IKGEN_ATAN2_DEFINED_
+/* atan2 without a libm call: |y| <= |x| by symmetry, t -> (t - 1) / (t + 1) above tan(pi/8), then
+ * atan(t) = t P(t^2) with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8)).
+ * Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
+static double ikgen_atan2_(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    double t, u, r;
+    int big;
+    if (!(den > 0.0)) {  /* both zero, or NaN */
+        if (x != x || y != y) return x + y;
+        return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
+    }
+    t = num / den;
+    big = t > 0.41421356237309503;  /* tan(pi/8) */
+    t = big ? (t - 1.0) / (t + 1.0) : t;
+    u = t * t;
+    r = 0.021738808939699105;
+    r = r * u - 0.04396679592900985;
+    r = r * u + 0.05704899031264667;
+    r = r * u - 0.0664332625684885;
+    r = r * u + 0.07690298579259051;
+    r = r * u - 0.0909079649158992;
+    r = r * u + 0.1111110711987844;
+    r = r * u - 0.14285714201414504;
+    r = r * u + 0.19999999999049356;
+    r = r * u - 0.3333333333332875;
+    r = (big ? 0.78539816339744831 : 0.0) + (t + t * u * r);
+    r = ax < ay ? 1.57079632679489662 - r : r;
+    r = signbit(x) ? IKGEN_PI - r : r;  /* signbit: -0.0 counts as negative, as in atan2 */
+    return copysign(r, y);
+}
+#endif
+
 #define KUKA_KR6_IK_RAW_MAX_ 8  /* most candidates one pose can produce */
 #define KUKA_KR6_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define KUKA_KR6_IK_LENGTH_SCALE_ 0.4  /* [m] */
@@ -222,7 +258,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                     _v1 = _lv1[_li1];
                     c1 = cos(_v1);
                     s1 = sin(_v1);
-                    _qa1 = atan2(s1, c1);
+                    _qa1 = ikgen_atan2_(s1, c1);
                     _e12 = -0.05*c1*px + (0.004)*c1*r13 - 0.16*px*r13 - 0.16*py*r23 - 0.05*py*s1 - 0.16*pz*r33 - 0.8*pz + (0.004)*r23*s1 + (0.064)*r33 - 0.07305 + px*px + py*py + pz*pz + (0.0064)*(r13*r13) + (0.0064)*(r23*r23) + (0.0064)*(r33*r33);
                     _r12 = 0.053363205;
                     _d12 = -_e12*_e12 + _r12;
@@ -239,7 +275,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                 _k12 = _li2 == 0 ? 1.0 : -1.0;
                                 c3 = ((0.02205)*_e12 + (0.22995)*_k12*_q12)/_r12;
                                 s3 = (-0.22995*_e12 + (0.02205)*_k12*_q12)/_r12;
-                                _qa3 = atan2(s3, c3);
+                                _qa3 = ikgen_atan2_(s3, c3);
                                 _m13 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
                                 if (_m13 < 1e-14) {
                                     {
@@ -250,7 +286,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _v13 = _lv3[_li3];
                                             c2 = sin(_v13);
                                             s2 = -cos(_v13);
-                                            _qa2 = atan2(c2, -s2);
+                                            _qa2 = ikgen_atan2_(c2, -s2);
                                             _t50 = c1*r13;
                                             _t51 = c2*s3;
                                             _t52 = c3*s2;
@@ -271,7 +307,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         _k18 = _li4 == 0 ? 1.0 : -1.0;
                                                         c5 = -_e18/_r18;
                                                         s5 = -_k18*_q18/_r18;
-                                                        _qa5 = atan2(s5, c5);
+                                                        _qa5 = ikgen_atan2_(s5, c5);
                                                         _m19 = -1.0 + c5*c5;
                                                         if (-_m19 < 1e-14) {
                                                             {
@@ -282,7 +318,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     _v19 = _lv5[_li5];
                                                                     c6 = cos(_v19);
                                                                     s6 = sin(_v19);
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     _t63 = c1*r21;
                                                                     _c_21 = -_t63*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                                     _s_21 = -_t63*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -290,7 +326,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     if (_n21 > 0.0) {
                                                                         c4 = _c_21/_n21;
                                                                         s4 = _s_21/_n21;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -323,7 +359,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             if (_n19 > 0.0) {
                                                                 c6 = _c_19/_n19;
                                                                 s6 = _s_19/_n19;
-                                                                _qa6 = atan2(s6, c6);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
                                                                 _t62 = c1*r21;
                                                                 _c_20 = -_t62*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                                 _s_20 = -_t62*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -331,7 +367,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 if (_n20 > 0.0) {
                                                                     c4 = _c_20/_n20;
                                                                     s4 = _s_20/_n20;
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
                                                                         _sol[0] = _qa1;
@@ -365,7 +401,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                     if (_n13 > 0.0) {
                                         c2 = _c_13/_n13;
                                         s2 = _s_13/_n13;
-                                        _qa2 = atan2(c2, -s2);
+                                        _qa2 = ikgen_atan2_(c2, -s2);
                                         _t36 = c1*r13;
                                         _t37 = c2*s3;
                                         _t38 = c3*s2;
@@ -386,7 +422,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                     _k14 = _li6 == 0 ? 1.0 : -1.0;
                                                     c5 = -_e14/_r14;
                                                     s5 = -_k14*_q14/_r14;
-                                                    _qa5 = atan2(s5, c5);
+                                                    _qa5 = ikgen_atan2_(s5, c5);
                                                     _m15 = -1.0 + c5*c5;
                                                     if (-_m15 < 1e-14) {
                                                         {
@@ -397,7 +433,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 _v15 = _lv7[_li7];
                                                                 c6 = cos(_v15);
                                                                 s6 = sin(_v15);
-                                                                _qa6 = atan2(s6, c6);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
                                                                 _t49 = c1*r21;
                                                                 _c_17 = -_t49*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                                 _s_17 = -_t49*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -405,7 +441,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 if (_n17 > 0.0) {
                                                                     c4 = _c_17/_n17;
                                                                     s4 = _s_17/_n17;
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
                                                                         _sol[0] = _qa1;
@@ -438,7 +474,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         if (_n15 > 0.0) {
                                                             c6 = _c_15/_n15;
                                                             s6 = _s_15/_n15;
-                                                            _qa6 = atan2(s6, c6);
+                                                            _qa6 = ikgen_atan2_(s6, c6);
                                                             _t48 = c1*r21;
                                                             _c_16 = -_t48*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                             _s_16 = -_t48*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -446,7 +482,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             if (_n16 > 0.0) {
                                                                 c4 = _c_16/_n16;
                                                                 s4 = _s_16/_n16;
-                                                                _qa4 = atan2(s4, c4);
+                                                                _qa4 = ikgen_atan2_(s4, c4);
                                                                 if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                     double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
                                                                     _sol[0] = _qa1;
@@ -493,7 +529,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                         _k1 = _li8 == 0 ? 1.0 : -1.0;
                         c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1;
                         s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1;
-                        _qa1 = atan2(s1, c1);
+                        _qa1 = ikgen_atan2_(s1, c1);
                         _e2 = -0.05*c1*px + (0.004)*c1*r13 - 0.16*px*r13 - 0.16*py*r23 - 0.05*py*s1 - 0.16*pz*r33 - 0.8*pz + (0.004)*r23*s1 + (0.064)*r33 - 0.07305 + px*px + py*py + pz*pz + (0.0064)*(r13*r13) + (0.0064)*(r23*r23) + (0.0064)*(r33*r33);
                         _r2 = 0.053363205;
                         _d2 = -_e2*_e2 + _r2;
@@ -510,7 +546,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                     _k2 = _li9 == 0 ? 1.0 : -1.0;
                                     c3 = ((0.02205)*_e2 + (0.22995)*_k2*_q2)/_r2;
                                     s3 = (-0.22995*_e2 + (0.02205)*_k2*_q2)/_r2;
-                                    _qa3 = atan2(s3, c3);
+                                    _qa3 = ikgen_atan2_(s3, c3);
                                     _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
                                     if (_m3 < 1e-14) {
                                         {
@@ -521,7 +557,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _v3 = _lv10[_li10];
                                                 c2 = sin(_v3);
                                                 s2 = -cos(_v3);
-                                                _qa2 = atan2(c2, -s2);
+                                                _qa2 = ikgen_atan2_(c2, -s2);
                                                 _t18 = c1*r13;
                                                 _t19 = c2*s3;
                                                 _t20 = c3*s2;
@@ -542,7 +578,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             _k8 = _li11 == 0 ? 1.0 : -1.0;
                                                             c5 = -_e8/_r8;
                                                             s5 = -_k8*_q8/_r8;
-                                                            _qa5 = atan2(s5, c5);
+                                                            _qa5 = ikgen_atan2_(s5, c5);
                                                             _m9 = -1.0 + c5*c5;
                                                             if (-_m9 < 1e-14) {
                                                                 {
@@ -553,7 +589,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         _v9 = _lv12[_li12];
                                                                         c6 = cos(_v9);
                                                                         s6 = sin(_v9);
-                                                                        _qa6 = atan2(s6, c6);
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
                                                                         _t31 = c1*r21;
                                                                         _c_11 = -_t31*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                                         _s_11 = -_t31*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -561,7 +597,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         if (_n11 > 0.0) {
                                                                             c4 = _c_11/_n11;
                                                                             s4 = _s_11/_n11;
-                                                                            _qa4 = atan2(s4, c4);
+                                                                            _qa4 = ikgen_atan2_(s4, c4);
                                                                             if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                                 double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
                                                                                 _sol[0] = _qa1;
@@ -594,7 +630,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 if (_n9 > 0.0) {
                                                                     c6 = _c_9/_n9;
                                                                     s6 = _s_9/_n9;
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     _t30 = c1*r21;
                                                                     _c_10 = -_t30*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                                     _s_10 = -_t30*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -602,7 +638,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     if (_n10 > 0.0) {
                                                                         c4 = _c_10/_n10;
                                                                         s4 = _s_10/_n10;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -636,7 +672,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                         if (_n3 > 0.0) {
                                             c2 = _c_3/_n3;
                                             s2 = _s_3/_n3;
-                                            _qa2 = atan2(c2, -s2);
+                                            _qa2 = ikgen_atan2_(c2, -s2);
                                             _t4 = c1*r13;
                                             _t5 = c2*s3;
                                             _t6 = c3*s2;
@@ -657,7 +693,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         _k4 = _li13 == 0 ? 1.0 : -1.0;
                                                         c5 = -_e4/_r4;
                                                         s5 = -_k4*_q4/_r4;
-                                                        _qa5 = atan2(s5, c5);
+                                                        _qa5 = ikgen_atan2_(s5, c5);
                                                         _m5 = -1.0 + c5*c5;
                                                         if (-_m5 < 1e-14) {
                                                             {
@@ -668,7 +704,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     _v5 = _lv14[_li14];
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     _t17 = c1*r21;
                                                                     _c_7 = -_t17*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                                     _s_7 = -_t17*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -676,7 +712,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     if (_n7 > 0.0) {
                                                                         c4 = _c_7/_n7;
                                                                         s4 = _s_7/_n7;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -709,7 +745,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             if (_n5 > 0.0) {
                                                                 c6 = _c_5/_n5;
                                                                 s6 = _s_5/_n5;
-                                                                _qa6 = atan2(s6, c6);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
                                                                 _t16 = c1*r21;
                                                                 _c_6 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                                 _s_6 = -_t16*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -717,7 +753,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 if (_n6 > 0.0) {
                                                                     c4 = _c_6/_n6;
                                                                     s4 = _s_6/_n6;
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
                                                                         _sol[0] = _qa1;

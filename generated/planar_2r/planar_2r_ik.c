@@ -12,6 +12,42 @@
 #define IKGEN_TWO_PI (2.0 * IKGEN_PI)
 #endif
 
+#ifndef IKGEN_ATAN2_DEFINED_
+#define IKGEN_ATAN2_DEFINED_
+/* atan2 without a libm call: |y| <= |x| by symmetry, t -> (t - 1) / (t + 1) above tan(pi/8), then
+ * atan(t) = t P(t^2) with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8)).
+ * Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
+static double ikgen_atan2_(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    double t, u, r;
+    int big;
+    if (!(den > 0.0)) {  /* both zero, or NaN */
+        if (x != x || y != y) return x + y;
+        return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
+    }
+    t = num / den;
+    big = t > 0.41421356237309503;  /* tan(pi/8) */
+    t = big ? (t - 1.0) / (t + 1.0) : t;
+    u = t * t;
+    r = 0.021738808939699105;
+    r = r * u - 0.04396679592900985;
+    r = r * u + 0.05704899031264667;
+    r = r * u - 0.0664332625684885;
+    r = r * u + 0.07690298579259051;
+    r = r * u - 0.0909079649158992;
+    r = r * u + 0.1111110711987844;
+    r = r * u - 0.14285714201414504;
+    r = r * u + 0.19999999999049356;
+    r = r * u - 0.3333333333332875;
+    r = (big ? 0.78539816339744831 : 0.0) + (t + t * u * r);
+    r = ax < ay ? 1.57079632679489662 - r : r;
+    r = signbit(x) ? IKGEN_PI - r : r;  /* signbit: -0.0 counts as negative, as in atan2 */
+    return copysign(r, y);
+}
+#endif
+
 #define PLANAR_2R_IK_RAW_MAX_ 1  /* most candidates one pose can produce */
 #define PLANAR_2R_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define PLANAR_2R_IK_LENGTH_SCALE_ 0.6533  /* [m] */
@@ -124,10 +160,10 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
             if (_n2 > 0.0) {
                 c1 = _c_2/_n2;
                 s1 = _s_2/_n2;
-                _qa1 = atan2(s1, c1);
+                _qa1 = ikgen_atan2_(s1, c1);
                 c2 = c1*c12 + s1*s12;
                 s2 = c1*s12 - c12*s1;
-                _qa2 = atan2(s2, c2);
+                _qa2 = ikgen_atan2_(s2, c2);
                 if (_cnt < PLANAR_2R_IK_RAW_MAX_) {
                     double *_sol = _sols + PLANAR_2R_IK_N_JOINTS * _cnt;
                     _sol[0] = _qa1;

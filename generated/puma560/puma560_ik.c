@@ -12,6 +12,42 @@
 #define IKGEN_TWO_PI (2.0 * IKGEN_PI)
 #endif
 
+#ifndef IKGEN_ATAN2_DEFINED_
+#define IKGEN_ATAN2_DEFINED_
+/* atan2 without a libm call: |y| <= |x| by symmetry, t -> (t - 1) / (t + 1) above tan(pi/8), then
+ * atan(t) = t P(t^2) with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8)).
+ * Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
+static double ikgen_atan2_(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    double t, u, r;
+    int big;
+    if (!(den > 0.0)) {  /* both zero, or NaN */
+        if (x != x || y != y) return x + y;
+        return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
+    }
+    t = num / den;
+    big = t > 0.41421356237309503;  /* tan(pi/8) */
+    t = big ? (t - 1.0) / (t + 1.0) : t;
+    u = t * t;
+    r = 0.021738808939699105;
+    r = r * u - 0.04396679592900985;
+    r = r * u + 0.05704899031264667;
+    r = r * u - 0.0664332625684885;
+    r = r * u + 0.07690298579259051;
+    r = r * u - 0.0909079649158992;
+    r = r * u + 0.1111110711987844;
+    r = r * u - 0.14285714201414504;
+    r = r * u + 0.19999999999049356;
+    r = r * u - 0.3333333333332875;
+    r = (big ? 0.78539816339744831 : 0.0) + (t + t * u * r);
+    r = ax < ay ? 1.57079632679489662 - r : r;
+    r = signbit(x) ? IKGEN_PI - r : r;  /* signbit: -0.0 counts as negative, as in atan2 */
+    return copysign(r, y);
+}
+#endif
+
 #define PUMA560_IK_RAW_MAX_ 8  /* most candidates one pose can produce */
 #define PUMA560_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define PUMA560_IK_LENGTH_SCALE_ 0.4318  /* [m] */
@@ -219,7 +255,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                     _k1 = _li1 == 0 ? 1.0 : -1.0;
                     c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1;
                     s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1;
-                    _qa3 = atan2(s3, c3);
+                    _qa3 = ikgen_atan2_(s3, c3);
                     _m2 = px*px + py*py;
                     if (_m2 < 1e-15) {
                         /* no solution in this case */
@@ -242,7 +278,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                     _k2 = _li2 == 0 ? 1.0 : -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
-                                    _qa1 = atan2(s1, c1);
+                                    _qa1 = ikgen_atan2_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
                                     if (-_m3 < 1e-14) {
                                         {
@@ -253,7 +289,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                 _v3 = _lv3[_li3];
                                                 c2 = cos(_v3);
                                                 s2 = sin(_v3);
-                                                _qa2 = atan2(s2, c2);
+                                                _qa2 = ikgen_atan2_(s2, c2);
                                                 _t23 = c1*r13;
                                                 _t24 = c2*s3;
                                                 _t25 = c3*s2;
@@ -274,7 +310,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                             _k8 = _li4 == 0 ? 1.0 : -1.0;
                                                             c5 = -_e8/_r8;
                                                             s5 = -_k8*_q8/_r8;
-                                                            _qa5 = atan2(s5, c5);
+                                                            _qa5 = ikgen_atan2_(s5, c5);
                                                             _m9 = -1.0 + c5*c5;
                                                             if (-_m9 < 1e-14) {
                                                                 {
@@ -285,7 +321,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                                         _v9 = _lv5[_li5];
                                                                         c6 = cos(_v9);
                                                                         s6 = sin(_v9);
-                                                                        _qa6 = atan2(s6, c6);
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
                                                                         _t39 = c1*c6;
                                                                         _t40 = c1*s6;
                                                                         _t41 = r12*s1;
@@ -296,7 +332,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                                         if (_n11 > 0.0) {
                                                                             c4 = _c_11/_n11;
                                                                             s4 = _s_11/_n11;
-                                                                            _qa4 = atan2(s4, c4);
+                                                                            _qa4 = ikgen_atan2_(s4, c4);
                                                                             if (_cnt < PUMA560_IK_RAW_MAX_) {
                                                                                 double *_sol = _sols + PUMA560_IK_N_JOINTS * _cnt;
                                                                                 _sol[0] = _qa1;
@@ -329,7 +365,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                                 if (_n9 > 0.0) {
                                                                     c6 = _c_9/_n9;
                                                                     s6 = _s_9/_n9;
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     _t35 = c1*c6;
                                                                     _t36 = c1*s6;
                                                                     _t37 = r12*s1;
@@ -340,7 +376,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                                     if (_n10 > 0.0) {
                                                                         c4 = _c_10/_n10;
                                                                         s4 = _s_10/_n10;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < PUMA560_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + PUMA560_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -373,7 +409,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                         if (_n3 > 0.0) {
                                             c2 = _c_3/_n3;
                                             s2 = _s_3/_n3;
-                                            _qa2 = atan2(s2, c2);
+                                            _qa2 = ikgen_atan2_(s2, c2);
                                             _t3 = c1*r13;
                                             _t4 = c2*s3;
                                             _t5 = c3*s2;
@@ -394,7 +430,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                         _k4 = _li6 == 0 ? 1.0 : -1.0;
                                                         c5 = -_e4/_r4;
                                                         s5 = -_k4*_q4/_r4;
-                                                        _qa5 = atan2(s5, c5);
+                                                        _qa5 = ikgen_atan2_(s5, c5);
                                                         _m5 = -1.0 + c5*c5;
                                                         if (-_m5 < 1e-14) {
                                                             {
@@ -405,7 +441,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                                     _v5 = _lv7[_li7];
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     _t19 = c1*c6;
                                                                     _t20 = c1*s6;
                                                                     _t21 = r12*s1;
@@ -416,7 +452,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                                     if (_n7 > 0.0) {
                                                                         c4 = _c_7/_n7;
                                                                         s4 = _s_7/_n7;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < PUMA560_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + PUMA560_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -449,7 +485,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                             if (_n5 > 0.0) {
                                                                 c6 = _c_5/_n5;
                                                                 s6 = _s_5/_n5;
-                                                                _qa6 = atan2(s6, c6);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
                                                                 _t15 = c1*c6;
                                                                 _t16 = c1*s6;
                                                                 _t17 = r12*s1;
@@ -460,7 +496,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                                 if (_n6 > 0.0) {
                                                                     c4 = _c_6/_n6;
                                                                     s4 = _s_6/_n6;
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < PUMA560_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + PUMA560_IK_N_JOINTS * _cnt;
                                                                         _sol[0] = _qa1;

@@ -12,6 +12,42 @@
 #define IKGEN_TWO_PI (2.0 * IKGEN_PI)
 #endif
 
+#ifndef IKGEN_ATAN2_DEFINED_
+#define IKGEN_ATAN2_DEFINED_
+/* atan2 without a libm call: |y| <= |x| by symmetry, t -> (t - 1) / (t + 1) above tan(pi/8), then
+ * atan(t) = t P(t^2) with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8)).
+ * Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
+static double ikgen_atan2_(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    double t, u, r;
+    int big;
+    if (!(den > 0.0)) {  /* both zero, or NaN */
+        if (x != x || y != y) return x + y;
+        return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
+    }
+    t = num / den;
+    big = t > 0.41421356237309503;  /* tan(pi/8) */
+    t = big ? (t - 1.0) / (t + 1.0) : t;
+    u = t * t;
+    r = 0.021738808939699105;
+    r = r * u - 0.04396679592900985;
+    r = r * u + 0.05704899031264667;
+    r = r * u - 0.0664332625684885;
+    r = r * u + 0.07690298579259051;
+    r = r * u - 0.0909079649158992;
+    r = r * u + 0.1111110711987844;
+    r = r * u - 0.14285714201414504;
+    r = r * u + 0.19999999999049356;
+    r = r * u - 0.3333333333332875;
+    r = (big ? 0.78539816339744831 : 0.0) + (t + t * u * r);
+    r = ax < ay ? 1.57079632679489662 - r : r;
+    r = signbit(x) ? IKGEN_PI - r : r;  /* signbit: -0.0 counts as negative, as in atan2 */
+    return copysign(r, y);
+}
+#endif
+
 #define PUMA560_CRAIG_IK_RAW_MAX_ 8  /* most candidates one pose can produce */
 #define PUMA560_CRAIG_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define PUMA560_CRAIG_IK_LENGTH_SCALE_ 0.4318  /* [m] */
@@ -191,7 +227,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                     _k1 = _li1 == 0 ? 1.0 : -1.0;
                     c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1;
                     s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1;
-                    _qa3 = atan2(s3, c3);
+                    _qa3 = ikgen_atan2_(s3, c3);
                     _m2 = px*px + py*py;
                     if (_m2 < 1e-15) {
                         /* no solution in this case */
@@ -214,7 +250,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                     _k2 = _li2 == 0 ? 1.0 : -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
-                                    _qa1 = atan2(s1, c1);
+                                    _qa1 = ikgen_atan2_(s1, c1);
                                     _t31 = py*py;
                                     _t32 = c1*c1;
                                     _m3 = -_t31*_t32 + _t31 + _t32*(px*px) + 2.0*c1*px*py*s1 + pz*pz;
@@ -227,7 +263,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                 _v3 = _lv3[_li3];
                                                 c2 = cos(_v3);
                                                 s2 = sin(_v3);
-                                                _qa2 = atan2(s2, c2);
+                                                _qa2 = ikgen_atan2_(s2, c2);
                                                 _t17 = c1*r13;
                                                 _t18 = c2*s3;
                                                 _t19 = c3*s2;
@@ -248,7 +284,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                             _k8 = _li4 == 0 ? 1.0 : -1.0;
                                                             c5 = -_e8/_r8;
                                                             s5 = -_k8*_q8/_r8;
-                                                            _qa5 = atan2(s5, c5);
+                                                            _qa5 = ikgen_atan2_(s5, c5);
                                                             _m9 = -1.0 + c5*c5;
                                                             if (-_m9 < 1e-14) {
                                                                 {
@@ -259,7 +295,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                                         _v9 = _lv5[_li5];
                                                                         c6 = cos(_v9);
                                                                         s6 = sin(_v9);
-                                                                        _qa6 = atan2(s6, c6);
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
                                                                         _t30 = c1*r21;
                                                                         _c_11 = -_t30*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                                         _s_11 = -_t30*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -267,7 +303,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                                         if (_n11 > 0.0) {
                                                                             c4 = _c_11/_n11;
                                                                             s4 = _s_11/_n11;
-                                                                            _qa4 = atan2(s4, c4);
+                                                                            _qa4 = ikgen_atan2_(s4, c4);
                                                                             if (_cnt < PUMA560_CRAIG_IK_RAW_MAX_) {
                                                                                 double *_sol = _sols + PUMA560_CRAIG_IK_N_JOINTS * _cnt;
                                                                                 _sol[0] = _qa1;
@@ -300,7 +336,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                                 if (_n9 > 0.0) {
                                                                     c6 = _c_9/_n9;
                                                                     s6 = _s_9/_n9;
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     _t29 = c1*r21;
                                                                     _c_10 = -_t29*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                                     _s_10 = -_t29*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -308,7 +344,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                                     if (_n10 > 0.0) {
                                                                         c4 = _c_10/_n10;
                                                                         s4 = _s_10/_n10;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < PUMA560_CRAIG_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + PUMA560_CRAIG_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -341,7 +377,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                         if (_n3 > 0.0) {
                                             c2 = _c_3/_n3;
                                             s2 = _s_3/_n3;
-                                            _qa2 = atan2(s2, c2);
+                                            _qa2 = ikgen_atan2_(s2, c2);
                                             _t3 = c1*r13;
                                             _t4 = c2*s3;
                                             _t5 = c3*s2;
@@ -362,7 +398,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                         _k4 = _li6 == 0 ? 1.0 : -1.0;
                                                         c5 = -_e4/_r4;
                                                         s5 = -_k4*_q4/_r4;
-                                                        _qa5 = atan2(s5, c5);
+                                                        _qa5 = ikgen_atan2_(s5, c5);
                                                         _m5 = -1.0 + c5*c5;
                                                         if (-_m5 < 1e-14) {
                                                             {
@@ -373,7 +409,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                                     _v5 = _lv7[_li7];
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     _t16 = c1*r21;
                                                                     _c_7 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                                     _s_7 = -_t16*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -381,7 +417,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                                     if (_n7 > 0.0) {
                                                                         c4 = _c_7/_n7;
                                                                         s4 = _s_7/_n7;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < PUMA560_CRAIG_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + PUMA560_CRAIG_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -414,7 +450,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                             if (_n5 > 0.0) {
                                                                 c6 = _c_5/_n5;
                                                                 s6 = _s_5/_n5;
-                                                                _qa6 = atan2(s6, c6);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
                                                                 _t15 = c1*r21;
                                                                 _c_6 = -_t15*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
                                                                 _s_6 = -_t15*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
@@ -422,7 +458,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                                 if (_n6 > 0.0) {
                                                                     c4 = _c_6/_n6;
                                                                     s4 = _s_6/_n6;
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < PUMA560_CRAIG_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + PUMA560_CRAIG_IK_N_JOINTS * _cnt;
                                                                         _sol[0] = _qa1;

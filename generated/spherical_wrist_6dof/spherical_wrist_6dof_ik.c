@@ -12,6 +12,42 @@
 #define IKGEN_TWO_PI (2.0 * IKGEN_PI)
 #endif
 
+#ifndef IKGEN_ATAN2_DEFINED_
+#define IKGEN_ATAN2_DEFINED_
+/* atan2 without a libm call: |y| <= |x| by symmetry, t -> (t - 1) / (t + 1) above tan(pi/8), then
+ * atan(t) = t P(t^2) with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8)).
+ * Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
+static double ikgen_atan2_(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    double t, u, r;
+    int big;
+    if (!(den > 0.0)) {  /* both zero, or NaN */
+        if (x != x || y != y) return x + y;
+        return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
+    }
+    t = num / den;
+    big = t > 0.41421356237309503;  /* tan(pi/8) */
+    t = big ? (t - 1.0) / (t + 1.0) : t;
+    u = t * t;
+    r = 0.021738808939699105;
+    r = r * u - 0.04396679592900985;
+    r = r * u + 0.05704899031264667;
+    r = r * u - 0.0664332625684885;
+    r = r * u + 0.07690298579259051;
+    r = r * u - 0.0909079649158992;
+    r = r * u + 0.1111110711987844;
+    r = r * u - 0.14285714201414504;
+    r = r * u + 0.19999999999049356;
+    r = r * u - 0.3333333333332875;
+    r = (big ? 0.78539816339744831 : 0.0) + (t + t * u * r);
+    r = ax < ay ? 1.57079632679489662 - r : r;
+    r = signbit(x) ? IKGEN_PI - r : r;  /* signbit: -0.0 counts as negative, as in atan2 */
+    return copysign(r, y);
+}
+#endif
+
 #define SPHERICAL_WRIST_6DOF_IK_RAW_MAX_ 8  /* most candidates one pose can produce */
 #define SPHERICAL_WRIST_6DOF_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define SPHERICAL_WRIST_6DOF_IK_LENGTH_SCALE_ 0.5  /* [m] */
@@ -201,7 +237,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                     _k1 = _li1 == 0 ? 1.0 : -1.0;
                     c3 = (0.4)*_e1/_r1;
                     s3 = (0.4)*_k1*_q1/_r1;
-                    _qa3 = atan2(s3, c3);
+                    _qa3 = ikgen_atan2_(s3, c3);
                     _m2 = (0.4)*c3 + 0.41;
                     if (_m2 < 1e-14) {
                         _x2 = -pz + (0.1)*r33 + 0.4;
@@ -214,7 +250,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                     _v2 = _lv2[_li2];
                                     c2 = cos(_v2);
                                     s2 = sin(_v2);
-                                    _qa2 = atan2(s2, c2);
+                                    _qa2 = ikgen_atan2_(s2, c2);
                                     _t37 = c2*c2;
                                     _t38 = c3*c3;
                                     _t39 = c2*s2*s3;
@@ -228,7 +264,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                 _v12 = _lv3[_li3];
                                                 c1 = cos(_v12);
                                                 s1 = sin(_v12);
-                                                _qa1 = atan2(s1, c1);
+                                                _qa1 = ikgen_atan2_(s1, c1);
                                                 _e17 = c1*r23 - r13*s1;
                                                 _r17 = 1.0;
                                                 _d17 = -_e17*_e17 + _r17;
@@ -245,7 +281,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                             _k17 = _li4 == 0 ? 1.0 : -1.0;
                                                             c5 = -_e17/_r17;
                                                             s5 = -_k17*_q17/_r17;
-                                                            _qa5 = atan2(s5, c5);
+                                                            _qa5 = ikgen_atan2_(s5, c5);
                                                             _m18 = -1.0 + c5*c5;
                                                             if (-_m18 < 1e-14) {
                                                                 {
@@ -256,7 +292,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                         _v18 = _lv5[_li5];
                                                                         c6 = cos(_v18);
                                                                         s6 = sin(_v18);
-                                                                        _qa6 = atan2(s6, c6);
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
                                                                         _t33 = -c2*c3 + s2*s3;
                                                                         _t34 = -c6*r32 - r31*s6;
                                                                         _t35 = c2*s3 + c3*s2;
@@ -267,7 +303,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                         if (_n20 > 0.0) {
                                                                             c4 = _c_20/_n20;
                                                                             s4 = _s_20/_n20;
-                                                                            _qa4 = atan2(s4, c4);
+                                                                            _qa4 = ikgen_atan2_(s4, c4);
                                                                             if (_cnt < SPHERICAL_WRIST_6DOF_IK_RAW_MAX_) {
                                                                                 double *_sol = _sols + SPHERICAL_WRIST_6DOF_IK_N_JOINTS * _cnt;
                                                                                 _sol[0] = _qa1;
@@ -292,7 +328,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                 if (_n18 > 0.0) {
                                                                     c6 = _c_18/_n18;
                                                                     s6 = _s_18/_n18;
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     _t29 = -c2*c3 + s2*s3;
                                                                     _t30 = -c6*r32 - r31*s6;
                                                                     _t31 = c2*s3 + c3*s2;
@@ -303,7 +339,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     if (_n19 > 0.0) {
                                                                         c4 = _c_19/_n19;
                                                                         s4 = _s_19/_n19;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < SPHERICAL_WRIST_6DOF_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + SPHERICAL_WRIST_6DOF_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -334,7 +370,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                         if (_n12 > 0.0) {
                                             c1 = _c_12/_n12;
                                             s1 = _s_12/_n12;
-                                            _qa1 = atan2(s1, c1);
+                                            _qa1 = ikgen_atan2_(s1, c1);
                                             _e13 = c1*r23 - r13*s1;
                                             _r13 = 1.0;
                                             _d13 = -_e13*_e13 + _r13;
@@ -351,7 +387,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                         _k13 = _li6 == 0 ? 1.0 : -1.0;
                                                         c5 = -_e13/_r13;
                                                         s5 = -_k13*_q13/_r13;
-                                                        _qa5 = atan2(s5, c5);
+                                                        _qa5 = ikgen_atan2_(s5, c5);
                                                         _m14 = -1.0 + c5*c5;
                                                         if (-_m14 < 1e-14) {
                                                             {
@@ -362,7 +398,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     _v14 = _lv7[_li7];
                                                                     c6 = cos(_v14);
                                                                     s6 = sin(_v14);
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     _t25 = -c2*c3 + s2*s3;
                                                                     _t26 = -c6*r32 - r31*s6;
                                                                     _t27 = c2*s3 + c3*s2;
@@ -373,7 +409,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     if (_n16 > 0.0) {
                                                                         c4 = _c_16/_n16;
                                                                         s4 = _s_16/_n16;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < SPHERICAL_WRIST_6DOF_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + SPHERICAL_WRIST_6DOF_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -398,7 +434,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                             if (_n14 > 0.0) {
                                                                 c6 = _c_14/_n14;
                                                                 s6 = _s_14/_n14;
-                                                                _qa6 = atan2(s6, c6);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
                                                                 _t21 = -c2*c3 + s2*s3;
                                                                 _t22 = -c6*r32 - r31*s6;
                                                                 _t23 = c2*s3 + c3*s2;
@@ -409,7 +445,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                 if (_n15 > 0.0) {
                                                                     c4 = _c_15/_n15;
                                                                     s4 = _s_15/_n15;
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < SPHERICAL_WRIST_6DOF_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + SPHERICAL_WRIST_6DOF_IK_N_JOINTS * _cnt;
                                                                         _sol[0] = _qa1;
@@ -454,7 +490,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                     _k2 = _li8 == 0 ? 1.0 : -1.0;
                                     c2 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s2 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
-                                    _qa2 = atan2(s2, c2);
+                                    _qa2 = ikgen_atan2_(s2, c2);
                                     _t17 = c2*c2;
                                     _t18 = c3*c3;
                                     _t19 = c2*s2*s3;
@@ -468,7 +504,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                 _v3 = _lv9[_li9];
                                                 c1 = cos(_v3);
                                                 s1 = sin(_v3);
-                                                _qa1 = atan2(s1, c1);
+                                                _qa1 = ikgen_atan2_(s1, c1);
                                                 _e8 = c1*r23 - r13*s1;
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
@@ -485,7 +521,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                             _k8 = _li10 == 0 ? 1.0 : -1.0;
                                                             c5 = -_e8/_r8;
                                                             s5 = -_k8*_q8/_r8;
-                                                            _qa5 = atan2(s5, c5);
+                                                            _qa5 = ikgen_atan2_(s5, c5);
                                                             _m9 = -1.0 + c5*c5;
                                                             if (-_m9 < 1e-14) {
                                                                 {
@@ -496,7 +532,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                         _v9 = _lv11[_li11];
                                                                         c6 = cos(_v9);
                                                                         s6 = sin(_v9);
-                                                                        _qa6 = atan2(s6, c6);
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
                                                                         _t13 = -c2*c3 + s2*s3;
                                                                         _t14 = -c6*r32 - r31*s6;
                                                                         _t15 = c2*s3 + c3*s2;
@@ -507,7 +543,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                         if (_n11 > 0.0) {
                                                                             c4 = _c_11/_n11;
                                                                             s4 = _s_11/_n11;
-                                                                            _qa4 = atan2(s4, c4);
+                                                                            _qa4 = ikgen_atan2_(s4, c4);
                                                                             if (_cnt < SPHERICAL_WRIST_6DOF_IK_RAW_MAX_) {
                                                                                 double *_sol = _sols + SPHERICAL_WRIST_6DOF_IK_N_JOINTS * _cnt;
                                                                                 _sol[0] = _qa1;
@@ -532,7 +568,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                 if (_n9 > 0.0) {
                                                                     c6 = _c_9/_n9;
                                                                     s6 = _s_9/_n9;
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     _t9 = -c2*c3 + s2*s3;
                                                                     _t10 = -c6*r32 - r31*s6;
                                                                     _t11 = c2*s3 + c3*s2;
@@ -543,7 +579,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     if (_n10 > 0.0) {
                                                                         c4 = _c_10/_n10;
                                                                         s4 = _s_10/_n10;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < SPHERICAL_WRIST_6DOF_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + SPHERICAL_WRIST_6DOF_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -574,7 +610,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                         if (_n3 > 0.0) {
                                             c1 = _c_3/_n3;
                                             s1 = _s_3/_n3;
-                                            _qa1 = atan2(s1, c1);
+                                            _qa1 = ikgen_atan2_(s1, c1);
                                             _e4 = c1*r23 - r13*s1;
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
@@ -591,7 +627,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                         _k4 = _li12 == 0 ? 1.0 : -1.0;
                                                         c5 = -_e4/_r4;
                                                         s5 = -_k4*_q4/_r4;
-                                                        _qa5 = atan2(s5, c5);
+                                                        _qa5 = ikgen_atan2_(s5, c5);
                                                         _m5 = -1.0 + c5*c5;
                                                         if (-_m5 < 1e-14) {
                                                             {
@@ -602,7 +638,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     _v5 = _lv13[_li13];
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     _t5 = -c2*c3 + s2*s3;
                                                                     _t6 = -c6*r32 - r31*s6;
                                                                     _t7 = c2*s3 + c3*s2;
@@ -613,7 +649,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     if (_n7 > 0.0) {
                                                                         c4 = _c_7/_n7;
                                                                         s4 = _s_7/_n7;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < SPHERICAL_WRIST_6DOF_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + SPHERICAL_WRIST_6DOF_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -638,7 +674,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                             if (_n5 > 0.0) {
                                                                 c6 = _c_5/_n5;
                                                                 s6 = _s_5/_n5;
-                                                                _qa6 = atan2(s6, c6);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
                                                                 _t1 = -c2*c3 + s2*s3;
                                                                 _t2 = -c6*r32 - r31*s6;
                                                                 _t3 = c2*s3 + c3*s2;
@@ -649,7 +685,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                 if (_n6 > 0.0) {
                                                                     c4 = _c_6/_n6;
                                                                     s4 = _s_6/_n6;
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < SPHERICAL_WRIST_6DOF_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + SPHERICAL_WRIST_6DOF_IK_N_JOINTS * _cnt;
                                                                         _sol[0] = _qa1;

@@ -12,6 +12,42 @@
 #define IKGEN_TWO_PI (2.0 * IKGEN_PI)
 #endif
 
+#ifndef IKGEN_ATAN2_DEFINED_
+#define IKGEN_ATAN2_DEFINED_
+/* atan2 without a libm call: |y| <= |x| by symmetry, t -> (t - 1) / (t + 1) above tan(pi/8), then
+ * atan(t) = t P(t^2) with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8)).
+ * Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
+static double ikgen_atan2_(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    double t, u, r;
+    int big;
+    if (!(den > 0.0)) {  /* both zero, or NaN */
+        if (x != x || y != y) return x + y;
+        return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
+    }
+    t = num / den;
+    big = t > 0.41421356237309503;  /* tan(pi/8) */
+    t = big ? (t - 1.0) / (t + 1.0) : t;
+    u = t * t;
+    r = 0.021738808939699105;
+    r = r * u - 0.04396679592900985;
+    r = r * u + 0.05704899031264667;
+    r = r * u - 0.0664332625684885;
+    r = r * u + 0.07690298579259051;
+    r = r * u - 0.0909079649158992;
+    r = r * u + 0.1111110711987844;
+    r = r * u - 0.14285714201414504;
+    r = r * u + 0.19999999999049356;
+    r = r * u - 0.3333333333332875;
+    r = (big ? 0.78539816339744831 : 0.0) + (t + t * u * r);
+    r = ax < ay ? 1.57079632679489662 - r : r;
+    r = signbit(x) ? IKGEN_PI - r : r;  /* signbit: -0.0 counts as negative, as in atan2 */
+    return copysign(r, y);
+}
+#endif
+
 #define STANFORD_IK_RAW_MAX_ 8  /* most candidates one pose can produce */
 #define STANFORD_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define STANFORD_IK_LENGTH_SCALE_ 0.263  /* [m] */
@@ -217,7 +253,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                     _v2 = _lv2[_li2];
                                     c2 = cos(_v2);
                                     s2 = sin(_v2);
-                                    _qa2 = atan2(s2, c2);
+                                    _qa2 = ikgen_atan2_(s2, c2);
                                     _t35 = q3*q3;
                                     _m12 = _t35 - _t35*c2*c2 + 0.023716;
                                     if (_m12 < 1e-15) {
@@ -229,7 +265,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _v12 = _lv3[_li3];
                                                 c1 = cos(_v12);
                                                 s1 = sin(_v12);
-                                                _qa1 = atan2(s1, c1);
+                                                _qa1 = ikgen_atan2_(s1, c1);
                                                 _e17 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                                 _r17 = 1.0;
                                                 _d17 = -_e17*_e17 + _r17;
@@ -246,7 +282,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             _k17 = _li4 == 0 ? 1.0 : -1.0;
                                                             c5 = -_e17/_r17;
                                                             s5 = -_k17*_q17/_r17;
-                                                            _qa5 = atan2(s5, c5);
+                                                            _qa5 = ikgen_atan2_(s5, c5);
                                                             _m18 = -1.0 + c5*c5;
                                                             if (-_m18 < 1e-14) {
                                                                 {
@@ -257,7 +293,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         _v18 = _lv5[_li5];
                                                                         c4 = cos(_v18);
                                                                         s4 = sin(_v18);
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         _t31 = c4*s1;
                                                                         _t32 = c2*s4;
                                                                         _t33 = _t32*c1;
@@ -268,7 +304,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         if (_n20 > 0.0) {
                                                                             c6 = _c_20/_n20;
                                                                             s6 = _s_20/_n20;
-                                                                            _qa6 = atan2(s6, c6);
+                                                                            _qa6 = ikgen_atan2_(s6, c6);
                                                                             if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                                 double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
                                                                                 _sol[0] = _qa1;
@@ -293,7 +329,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 if (_n18 > 0.0) {
                                                                     c4 = _c_18/_n18;
                                                                     s4 = _s_18/_n18;
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     _t27 = c4*s1;
                                                                     _t28 = c2*s4;
                                                                     _t29 = _t28*c1;
@@ -304,7 +340,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     if (_n19 > 0.0) {
                                                                         c6 = _c_19/_n19;
                                                                         s6 = _s_19/_n19;
-                                                                        _qa6 = atan2(s6, c6);
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
                                                                         if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -335,7 +371,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                         if (_n12 > 0.0) {
                                             c1 = _c_12/_n12;
                                             s1 = _s_12/_n12;
-                                            _qa1 = atan2(s1, c1);
+                                            _qa1 = ikgen_atan2_(s1, c1);
                                             _e13 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                             _r13 = 1.0;
                                             _d13 = -_e13*_e13 + _r13;
@@ -352,7 +388,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         _k13 = _li6 == 0 ? 1.0 : -1.0;
                                                         c5 = -_e13/_r13;
                                                         s5 = -_k13*_q13/_r13;
-                                                        _qa5 = atan2(s5, c5);
+                                                        _qa5 = ikgen_atan2_(s5, c5);
                                                         _m14 = -1.0 + c5*c5;
                                                         if (-_m14 < 1e-14) {
                                                             {
@@ -363,7 +399,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     _v14 = _lv7[_li7];
                                                                     c4 = cos(_v14);
                                                                     s4 = sin(_v14);
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     _t23 = c4*s1;
                                                                     _t24 = c2*s4;
                                                                     _t25 = _t24*c1;
@@ -374,7 +410,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     if (_n16 > 0.0) {
                                                                         c6 = _c_16/_n16;
                                                                         s6 = _s_16/_n16;
-                                                                        _qa6 = atan2(s6, c6);
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
                                                                         if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -399,7 +435,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             if (_n14 > 0.0) {
                                                                 c4 = _c_14/_n14;
                                                                 s4 = _s_14/_n14;
-                                                                _qa4 = atan2(s4, c4);
+                                                                _qa4 = ikgen_atan2_(s4, c4);
                                                                 _t19 = c4*s1;
                                                                 _t20 = c2*s4;
                                                                 _t21 = _t20*c1;
@@ -410,7 +446,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 if (_n15 > 0.0) {
                                                                     c6 = _c_15/_n15;
                                                                     s6 = _s_15/_n15;
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
                                                                         _sol[0] = _qa1;
@@ -454,7 +490,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                     _k2 = _li8 == 0 ? 1.0 : -1.0;
                                     c2 = _a2*_e2/_r2;
                                     s2 = _a2*_k2*_q2/_r2;
-                                    _qa2 = atan2(s2, c2);
+                                    _qa2 = ikgen_atan2_(s2, c2);
                                     _t17 = q3*q3;
                                     _m3 = _t17 - _t17*c2*c2 + 0.023716;
                                     if (_m3 < 1e-15) {
@@ -466,7 +502,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _v3 = _lv9[_li9];
                                                 c1 = cos(_v3);
                                                 s1 = sin(_v3);
-                                                _qa1 = atan2(s1, c1);
+                                                _qa1 = ikgen_atan2_(s1, c1);
                                                 _e8 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
@@ -483,7 +519,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             _k8 = _li10 == 0 ? 1.0 : -1.0;
                                                             c5 = -_e8/_r8;
                                                             s5 = -_k8*_q8/_r8;
-                                                            _qa5 = atan2(s5, c5);
+                                                            _qa5 = ikgen_atan2_(s5, c5);
                                                             _m9 = -1.0 + c5*c5;
                                                             if (-_m9 < 1e-14) {
                                                                 {
@@ -494,7 +530,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         _v9 = _lv11[_li11];
                                                                         c4 = cos(_v9);
                                                                         s4 = sin(_v9);
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         _t13 = c4*s1;
                                                                         _t14 = c2*s4;
                                                                         _t15 = _t14*c1;
@@ -505,7 +541,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         if (_n11 > 0.0) {
                                                                             c6 = _c_11/_n11;
                                                                             s6 = _s_11/_n11;
-                                                                            _qa6 = atan2(s6, c6);
+                                                                            _qa6 = ikgen_atan2_(s6, c6);
                                                                             if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                                 double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
                                                                                 _sol[0] = _qa1;
@@ -530,7 +566,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 if (_n9 > 0.0) {
                                                                     c4 = _c_9/_n9;
                                                                     s4 = _s_9/_n9;
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     _t9 = c4*s1;
                                                                     _t10 = c2*s4;
                                                                     _t11 = _t10*c1;
@@ -541,7 +577,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     if (_n10 > 0.0) {
                                                                         c6 = _c_10/_n10;
                                                                         s6 = _s_10/_n10;
-                                                                        _qa6 = atan2(s6, c6);
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
                                                                         if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -572,7 +608,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                         if (_n3 > 0.0) {
                                             c1 = _c_3/_n3;
                                             s1 = _s_3/_n3;
-                                            _qa1 = atan2(s1, c1);
+                                            _qa1 = ikgen_atan2_(s1, c1);
                                             _e4 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
@@ -589,7 +625,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         _k4 = _li12 == 0 ? 1.0 : -1.0;
                                                         c5 = -_e4/_r4;
                                                         s5 = -_k4*_q4/_r4;
-                                                        _qa5 = atan2(s5, c5);
+                                                        _qa5 = ikgen_atan2_(s5, c5);
                                                         _m5 = -1.0 + c5*c5;
                                                         if (-_m5 < 1e-14) {
                                                             {
@@ -600,7 +636,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     _v5 = _lv13[_li13];
                                                                     c4 = cos(_v5);
                                                                     s4 = sin(_v5);
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     _t5 = c4*s1;
                                                                     _t6 = c2*s4;
                                                                     _t7 = _t6*c1;
@@ -611,7 +647,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     if (_n7 > 0.0) {
                                                                         c6 = _c_7/_n7;
                                                                         s6 = _s_7/_n7;
-                                                                        _qa6 = atan2(s6, c6);
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
                                                                         if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -636,7 +672,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             if (_n5 > 0.0) {
                                                                 c4 = _c_5/_n5;
                                                                 s4 = _s_5/_n5;
-                                                                _qa4 = atan2(s4, c4);
+                                                                _qa4 = ikgen_atan2_(s4, c4);
                                                                 _t1 = c4*s1;
                                                                 _t2 = c2*s4;
                                                                 _t3 = _t2*c1;
@@ -647,7 +683,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 if (_n6 > 0.0) {
                                                                     c6 = _c_6/_n6;
                                                                     s6 = _s_6/_n6;
-                                                                    _qa6 = atan2(s6, c6);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                                     if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
                                                                         _sol[0] = _qa1;

@@ -12,6 +12,42 @@
 #define IKGEN_TWO_PI (2.0 * IKGEN_PI)
 #endif
 
+#ifndef IKGEN_ATAN2_DEFINED_
+#define IKGEN_ATAN2_DEFINED_
+/* atan2 without a libm call: |y| <= |x| by symmetry, t -> (t - 1) / (t + 1) above tan(pi/8), then
+ * atan(t) = t P(t^2) with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8)).
+ * Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
+static double ikgen_atan2_(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    double t, u, r;
+    int big;
+    if (!(den > 0.0)) {  /* both zero, or NaN */
+        if (x != x || y != y) return x + y;
+        return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
+    }
+    t = num / den;
+    big = t > 0.41421356237309503;  /* tan(pi/8) */
+    t = big ? (t - 1.0) / (t + 1.0) : t;
+    u = t * t;
+    r = 0.021738808939699105;
+    r = r * u - 0.04396679592900985;
+    r = r * u + 0.05704899031264667;
+    r = r * u - 0.0664332625684885;
+    r = r * u + 0.07690298579259051;
+    r = r * u - 0.0909079649158992;
+    r = r * u + 0.1111110711987844;
+    r = r * u - 0.14285714201414504;
+    r = r * u + 0.19999999999049356;
+    r = r * u - 0.3333333333332875;
+    r = (big ? 0.78539816339744831 : 0.0) + (t + t * u * r);
+    r = ax < ay ? 1.57079632679489662 - r : r;
+    r = signbit(x) ? IKGEN_PI - r : r;  /* signbit: -0.0 counts as negative, as in atan2 */
+    return copysign(r, y);
+}
+#endif
+
 #define UR5_IK_RAW_MAX_ 8  /* most candidates one pose can produce */
 #define UR5_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define UR5_IK_LENGTH_SCALE_ 0.425  /* [m] */
@@ -209,7 +245,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                         _k1 = _li1 == 0 ? 1.0 : -1.0;
                         c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1;
                         s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1;
-                        _qa1 = atan2(s1, c1);
+                        _qa1 = ikgen_atan2_(s1, c1);
                         _e2 = c1*r23 - r13*s1;
                         _r2 = 1.0;
                         _d2 = -_e2*_e2 + _r2;
@@ -226,7 +262,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                     _k2 = _li2 == 0 ? 1.0 : -1.0;
                                     c5 = -_e2/_r2;
                                     s5 = -_k2*_q2/_r2;
-                                    _qa5 = atan2(s5, c5);
+                                    _qa5 = ikgen_atan2_(s5, c5);
                                     _m3 = -1.0 + c5*c5;
                                     if (-_m3 < 1e-14) {
                                         {
@@ -245,7 +281,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                 if (_n9 > 0.0) {
                                                     c6 = _c_9/_n9;
                                                     s6 = _s_9/_n9;
-                                                    _qa6 = atan2(s6, c6);
+                                                    _qa6 = ikgen_atan2_(s6, c6);
                                                     _t21 = py*py;
                                                     _t22 = s234*s5;
                                                     _t23 = (0.1893)*s234;
@@ -269,7 +305,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                                 _k10 = _li4 == 0 ? 1.0 : -1.0;
                                                                 c3 = (0.3334125)*_e10/_r10;
                                                                 s3 = (0.3334125)*_k10*_q10/_r10;
-                                                                _qa3 = atan2(s3, c3);
+                                                                _qa3 = ikgen_atan2_(s3, c3);
                                                                 _m11 = -0.3334125*c3 - 0.3344850625;
                                                                 if (-_m11 < 1e-14) {
                                                                     {
@@ -280,13 +316,13 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                                             _v11 = _lv5[_li5];
                                                                             c2 = cos(_v11);
                                                                             s2 = sin(_v11);
-                                                                            _qa2 = atan2(s2, c2);
+                                                                            _qa2 = ikgen_atan2_(s2, c2);
                                                                             _t35 = c2*s3;
                                                                             _t36 = c3*s2;
                                                                             _t37 = s2*s3;
                                                                             c4 = _t35*s234 + _t36*s234 - _t37*c234 + c2*c234*c3;
                                                                             s4 = -_t35*c234 - _t36*c234 - _t37*s234 + c2*c3*s234;
-                                                                            _qa4 = atan2(s4, c4);
+                                                                            _qa4 = ikgen_atan2_(s4, c4);
                                                                             if (_cnt < UR5_IK_RAW_MAX_) {
                                                                                 double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
                                                                                 _sol[0] = _qa1;
@@ -314,13 +350,13 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                                     if (_n11 > 0.0) {
                                                                         c2 = _c_11/_n11;
                                                                         s2 = _s_11/_n11;
-                                                                        _qa2 = atan2(s2, c2);
+                                                                        _qa2 = ikgen_atan2_(s2, c2);
                                                                         _t32 = c2*s3;
                                                                         _t33 = c3*s2;
                                                                         _t34 = s2*s3;
                                                                         c4 = _t32*s234 + _t33*s234 - _t34*c234 + c2*c234*c3;
                                                                         s4 = -_t32*c234 - _t33*c234 - _t34*s234 + c2*c3*s234;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < UR5_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -358,7 +394,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                             if (_n4 > 0.0) {
                                                 c6 = _c_4/_n4;
                                                 s6 = _s_4/_n4;
-                                                _qa6 = atan2(s6, c6);
+                                                _qa6 = ikgen_atan2_(s6, c6);
                                                 _t2 = py*py;
                                                 _t3 = s234*s5;
                                                 _t4 = (0.1893)*s234;
@@ -382,7 +418,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                             _k5 = _li6 == 0 ? 1.0 : -1.0;
                                                             c3 = (0.3334125)*_e5/_r5;
                                                             s3 = (0.3334125)*_k5*_q5/_r5;
-                                                            _qa3 = atan2(s3, c3);
+                                                            _qa3 = ikgen_atan2_(s3, c3);
                                                             _m6 = -0.3334125*c3 - 0.3344850625;
                                                             if (-_m6 < 1e-14) {
                                                                 {
@@ -393,13 +429,13 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                                         _v6 = _lv7[_li7];
                                                                         c2 = cos(_v6);
                                                                         s2 = sin(_v6);
-                                                                        _qa2 = atan2(s2, c2);
+                                                                        _qa2 = ikgen_atan2_(s2, c2);
                                                                         _t16 = c2*s3;
                                                                         _t17 = c3*s2;
                                                                         _t18 = s2*s3;
                                                                         c4 = _t16*s234 + _t17*s234 - _t18*c234 + c2*c234*c3;
                                                                         s4 = -_t16*c234 - _t17*c234 - _t18*s234 + c2*c3*s234;
-                                                                        _qa4 = atan2(s4, c4);
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < UR5_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
                                                                             _sol[0] = _qa1;
@@ -427,13 +463,13 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                                 if (_n6 > 0.0) {
                                                                     c2 = _c_6/_n6;
                                                                     s2 = _s_6/_n6;
-                                                                    _qa2 = atan2(s2, c2);
+                                                                    _qa2 = ikgen_atan2_(s2, c2);
                                                                     _t13 = c2*s3;
                                                                     _t14 = c3*s2;
                                                                     _t15 = s2*s3;
                                                                     c4 = _t13*s234 + _t14*s234 - _t15*c234 + c2*c234*c3;
                                                                     s4 = -_t13*c234 - _t14*c234 - _t15*s234 + c2*c3*s234;
-                                                                    _qa4 = atan2(s4, c4);
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < UR5_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
                                                                         _sol[0] = _qa1;
