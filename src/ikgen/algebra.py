@@ -23,6 +23,7 @@ from sympy.polys.rings import PolyElement, ring
 
 from .kinematics import inverse4, link_matrix, matmul4
 from .robot import Robot
+from .symbolic import as_expr
 
 POSE_NAMES = ("r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz")
 N_COMPOUND_SLOTS = 4
@@ -124,7 +125,7 @@ class Algebra:
             return self.gen[x]
         if isinstance(x, PolyElement):
             return x
-        return self.R(sp.sympify(x)) if isinstance(x, sp.Basic) else self.R(x)
+        return self.R(as_expr(x)) if isinstance(x, sp.Basic) else self.R(x)
 
     def _link(self, entry) -> list[list[PolyElement]]:
         j, (ca, sa), ct_st, lengths = entry

@@ -30,6 +30,7 @@ from .errors import IkgenError
 from .kinematics import NumericFK, parameter_values
 from .plan import Plan, Step
 from .robot import Robot, load_robot
+from .symbolic import as_expr
 
 POSE_TOL = 1e-6  # a drawn solution whose FK misses the pose by more than this is reported
 MATCH_TOL = 1e-5  # [rad] / relative [m]: a solution "is" the given --q
@@ -209,7 +210,7 @@ def reaching_orientation(session: Session, p: np.ndarray, q0: np.ndarray) -> np.
 
 # ---------------------------------------------------------------------------------------- branches
 def _number(expr, env: dict[str, float]) -> float:
-    expr = sp.sympify(expr)
+    expr = as_expr(expr)
     return float(expr.xreplace({s: env[s.name] for s in expr.free_symbols}))
 
 

@@ -27,6 +27,7 @@ from ..plan import Plan
 from .printing import PyPrinter
 from .render import render
 from .tree import TreeBuilder
+from ..symbolic import as_expr
 
 
 class NumpyPrinter(PyPrinter):
@@ -274,7 +275,7 @@ def _clip_lines(v: str, revolute: bool, limits, ranged: bool, ok: str) -> list[s
 
 def _is_fresh(e) -> bool:
     """The printed expression computes a new array (not a name or a constant)."""
-    e = sp.sympify(e)
+    e = as_expr(e)
     return not (e.is_Symbol or e.is_Number)
 
 
@@ -287,7 +288,7 @@ def _same_names(body: list, orelse: list) -> bool:
         return False
     used = set()
     for _, e in body[0][1] + orelse[0][1]:
-        used |= {str(x) for x in sp.sympify(e).free_symbols}
+        used |= {str(x) for x in as_expr(e).free_symbols}
     return not (set(names) & used)
 
 

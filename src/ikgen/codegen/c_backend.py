@@ -20,6 +20,7 @@ from .printing import CPrinter, c_name
 from .python_backend import dh_rows, family_summary
 from .render import render
 from .tree import S, TreeBuilder
+from ..symbolic import as_expr
 
 # Identifiers of <math.h> and C++ keywords that a runtime parameter of the same name would shadow
 # or break inside the generated functions (robot.py already rejects C keywords and q<j>, c<j>, ...).
@@ -38,7 +39,7 @@ class CBackendError(IkgenError):
 
 
 def _symbols(expr) -> set[str]:
-    return {str(s) for s in sp.sympify(expr).free_symbols}
+    return {str(s) for s in as_expr(expr).free_symbols}
 
 
 class _CTree:
@@ -61,7 +62,7 @@ class _CTree:
         self.lines.append("    " * indent + text)
 
     def expr(self, e) -> str:
-        e = sp.sympify(e)
+        e = as_expr(e)
         self.reads |= _symbols(e)
         return self.p.doprint(e)
 
@@ -97,7 +98,7 @@ class _CTree:
             return
         for j, q in enumerate(emits[0][1]):
             cs = {f"c{j + 1}", f"s{j + 1}"}
-            q = sp.sympify(q)
+            q = as_expr(q)
             if not q.has(sp.atan2) or not _symbols(q) <= cs:
                 continue
             if all(not (g & cs) or cs <= g for g in groups):

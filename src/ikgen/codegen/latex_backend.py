@@ -31,6 +31,7 @@ from ..plan import Plan, Step
 from .latex_printing import (Angle, DocPrinter, Notation, S, Trig, comment_safe, escape_markdown, escape_text,
                              format_float, format_tol, numeric_equal)
 from .render import render
+from ..symbolic import as_expr
 
 WIDTH = 62  # visible characters of one display line
 REF = re.compile(r" ?@@ref:([A-Za-z0-9]+)@@")
@@ -130,7 +131,7 @@ class Quantities:
 
         pack: put consecutive short definitions on one row.
         """
-        exprs = [sp.sympify(e) for _, e in items]
+        exprs = [as_expr(e) for _, e in items]
         defs: list[tuple[sp.Symbol, sp.Expr]] = []
         if share and len(exprs) > 0:
             exprs = self._shared(exprs, defs)
@@ -242,7 +243,7 @@ class DocBuilder:
 
     # helpers --------------------------------------------------------------------------------
     def tex(self, e) -> str:
-        return self.p.doprint(sp.sympify(e))
+        return self.p.doprint(as_expr(e))
 
     def simp(self, e) -> sp.Expr:
         return self.tr.simplify(e)
@@ -316,7 +317,7 @@ class DocBuilder:
                 ct, st = self._fixed_cs(j.theta, f"_ct{i}", f"_st{i}", consts)
                 d = j.d + S(f"q{i}")
             M = link_matrix(self.robot.convention, ct, st, ca, sa, j.a, d)
-            width = sum(max(visible_width(self.tex(sp.sympify(M[r][c]))) for r in range(4)) + 2 for c in range(4))
+            width = sum(max(visible_width(self.tex(as_expr(M[r][c]))) for r in range(4)) + 2 for c in range(4))
             out.append(dict(name=f"A_{{{i}}}", matrix=self.matrix(M), width=width + 4))
         groups, cur = [], []
         for link in out:
@@ -342,7 +343,7 @@ class DocBuilder:
                 else:
                     ct, st = self._fixed_cs(j.theta, f"_ct{i}", f"_st{i}", consts)
                     d = d + S(f"q{i}")
-                mats.append([[sp.sympify(v) for v in row] for row in link_matrix(self.robot.convention, ct, st, ca, sa, a, d)])
+                mats.append([[as_expr(v) for v in row] for row in link_matrix(self.robot.convention, ct, st, ca, sa, a, d)])
             self._links = mats
         return self._links
 
@@ -421,7 +422,7 @@ class DocBuilder:
         return sp.cos(angle), sp.sin(angle)
 
     def matrix(self, M) -> str:
-        rows = [" & ".join(self.tex(sp.sympify(v)) for v in row) for row in M]
+        rows = [" & ".join(self.tex(as_expr(v)) for v in row) for row in M]
         return r"\begin{bmatrix} " + r" \\ ".join(rows) + r" \end{bmatrix}"
 
     def fk(self) -> dict:
@@ -743,7 +744,7 @@ class DocBuilder:
             text = []
             incons_const = None
             if sg.inconsistent is not None:
-                folded = sp.sympify(sg.inconsistent).xreplace(self.robot.values)
+                folded = as_expr(sg.inconsistent).xreplace(self.robot.values)
                 if folded.is_number:
                     incons_const = folded
             blocks: list = []

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 from sympy.printing.latex import LatexPrinter
+from ..symbolic import as_expr
 
 GREEK = {
     "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa", "lambda", "mu",
@@ -249,7 +250,7 @@ class Trig:
 
     def to_poly(self, expr) -> dict:
         out: dict = {}
-        for term in sp.Add.make_args(sp.expand(sp.sympify(expr))):
+        for term in sp.Add.make_args(sp.expand(as_expr(expr))):
             mono, coeff = {}, []
             for f in sp.Mul.make_args(term):
                 base, exp = f.as_base_exp()
@@ -527,7 +528,7 @@ def numeric_values(notation: Notation, symbols, seed: int = 0) -> list[dict]:
 
 def numeric_equal(notation: Notation, e1, e2, rel: float = 1e-9) -> bool:
     """e1 == e2 at random consistent points (see numeric_values)."""
-    e1, e2 = sp.sympify(e1), sp.sympify(e2)
+    e1, e2 = as_expr(e1), as_expr(e2)
     syms = sorted(e1.free_symbols | e2.free_symbols, key=lambda s: s.name)
     for vals in numeric_values(notation, syms):
         v1, v2 = complex(e1.xreplace(vals).evalf()), complex(e2.xreplace(vals).evalf())

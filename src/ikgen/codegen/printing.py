@@ -8,6 +8,7 @@ import sympy as sp
 from sympy.codegen.rewriting import create_expand_pow_optimization, optimize
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.pycode import PythonCodePrinter
+from ..symbolic import as_expr
 
 _expand_pow = create_expand_pow_optimization(4)
 
@@ -162,7 +163,7 @@ class Temps:
 
 def cse_assign(names: list[str], exprs: list[sp.Expr], temps: Temps) -> list[tuple[str, sp.Expr]]:
     """CSE a group of expressions; returns ordered (name, expression) assignments."""
-    replacements, reduced = sp.cse([sp.sympify(e) for e in exprs], symbols=temps, order="canonical")
+    replacements, reduced = sp.cse([as_expr(e) for e in exprs], symbols=temps, order="canonical")
     out = [(str(sym), prepare(val)) for sym, val in replacements]
     out += [(name, prepare(val)) for name, val in zip(names, reduced)]
     return out

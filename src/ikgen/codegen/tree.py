@@ -17,6 +17,7 @@ import sympy as sp
 
 from ..plan import Plan, Step
 from .printing import Temps, cse_assign
+from ..symbolic import as_expr
 
 
 def S(name: str) -> sp.Symbol:
@@ -42,7 +43,7 @@ class TreeBuilder:
         self.subs = {**subs, **{k: v for k, v in consts.items() if v != k}}
 
     def fold(self, expr: sp.Expr) -> sp.Expr:
-        return sp.sympify(expr).xreplace(self.subs)
+        return as_expr(expr).xreplace(self.subs)
 
     def assign(self, pairs: list[tuple[str, sp.Expr]]) -> tuple:
         """CSE'd assignments of plan inputs (polynomials: safe to compute anywhere)."""
