@@ -158,13 +158,14 @@ def _clip(sol):
 
 
 def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
-    """Every candidate solution as (q tuple, free-family bitmask)."""
+    """Every candidate solution: (joint values of all solutions, flat; free-family bitmask of each)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z != _z or _z in (math.inf, -math.inf):
-        return []
+        return [], []
     _out = []
+    _masks = []
     _m1 = -0.16*px*r13 - 0.16*py*r23 + px*px + py*py + (0.0064)*(r13*r13) + (0.0064)*(r23*r23)
     _e1 = 0
     _a1 = py - 0.08*r23
@@ -233,7 +234,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
                                                 if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                    _out.append((_sol, 63))
+                                                    _out.extend(_sol)
+                                                    _masks.append(63)
                                             if len(_out) > _lc3:
                                                 break
                                     else:
@@ -264,7 +266,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
                                                 if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                    _out.append((_sol, 63))
+                                                    _out.extend(_sol)
+                                                    _masks.append(63)
                             if len(_out) > _lc2:
                                 break
                     else:
@@ -314,7 +317,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
                                                 if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                    _out.append((_sol, 63))
+                                                    _out.extend(_sol)
+                                                    _masks.append(63)
                                             if len(_out) > _lc4:
                                                 break
                                     else:
@@ -345,7 +349,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
                                                 if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                    _out.append((_sol, 63))
+                                                    _out.extend(_sol)
+                                                    _masks.append(63)
             if len(_out) > _lc1:
                 break
     else:
@@ -424,7 +429,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out.append((_sol, 58))
+                                                        _out.extend(_sol)
+                                                        _masks.append(58)
                                                 if len(_out) > _lc6:
                                                     break
                                         else:
@@ -455,7 +461,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out.append((_sol, 58))
+                                                        _out.extend(_sol)
+                                                        _masks.append(58)
                                 if len(_out) > _lc5:
                                     break
                         else:
@@ -505,7 +512,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out.append((_sol, 40))
+                                                        _out.extend(_sol)
+                                                        _masks.append(40)
                                                 if len(_out) > _lc7:
                                                     break
                                         else:
@@ -525,8 +533,9 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out.append((_sol, 0))
-    return _out
+                                                        _out.extend(_sol)
+                                                        _masks.append(0)
+    return _out, _masks
 
 
 def _wrap(sol):
@@ -534,10 +543,10 @@ def _wrap(sol):
 
 
 def _finish(raw, q_seed, limits):
-    if not raw:
+    flat, masks = raw
+    if not masks:
         return np.empty((0, N_JOINTS)), []
-    Q = np.array([sol for sol, _ in raw], dtype=float)
-    masks = [m for _, m in raw]
+    Q = np.array(flat, dtype=float).reshape(len(masks), N_JOINTS)
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):

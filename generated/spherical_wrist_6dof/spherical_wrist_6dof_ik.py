@@ -141,13 +141,14 @@ def _residual(sol, tgt):
 
 
 def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
-    """Every candidate solution as (q tuple, free-family bitmask)."""
+    """Every candidate solution: (joint values of all solutions, flat; free-family bitmask of each)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z != _z or _z in (math.inf, -math.inf):
-        return []
+        return [], []
     _out = []
+    _masks = []
     _e1 = -0.2*px*r13 - 0.2*py*r23 - 0.2*pz*r33 - 0.8*pz + (0.08)*r33 - 0.25 + px*px + py*py + pz*pz + (0.01)*(r13*r13) + (0.01)*(r23*r23) + (0.01)*(r33*r33)
     _r1 = 0.16
     _e2 = -pz + (0.1)*r33 + 0.4
@@ -220,7 +221,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.append((_sol, 59))
+                                                        _out.extend(_sol)
+                                                        _masks.append(59)
                                                 if len(_out) > _lc3:
                                                     break
                                         else:
@@ -246,7 +248,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.append((_sol, 59))
+                                                        _out.extend(_sol)
+                                                        _masks.append(59)
                                 if len(_out) > _lc2:
                                     break
                         else:
@@ -292,7 +295,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.append((_sol, 59))
+                                                        _out.extend(_sol)
+                                                        _masks.append(59)
                                                 if len(_out) > _lc4:
                                                     break
                                         else:
@@ -318,7 +322,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.append((_sol, 59))
+                                                        _out.extend(_sol)
+                                                        _masks.append(59)
                         if len(_out) > _lc1:
                             break
             else:
@@ -380,7 +385,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.append((_sol, 57))
+                                                        _out.extend(_sol)
+                                                        _masks.append(57)
                                                 if len(_out) > _lc6:
                                                     break
                                         else:
@@ -406,7 +412,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.append((_sol, 57))
+                                                        _out.extend(_sol)
+                                                        _masks.append(57)
                                 if len(_out) > _lc5:
                                     break
                         else:
@@ -452,7 +459,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.append((_sol, 40))
+                                                        _out.extend(_sol)
+                                                        _masks.append(40)
                                                 if len(_out) > _lc7:
                                                     break
                                         else:
@@ -474,8 +482,9 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.append((_sol, 0))
-    return _out
+                                                        _out.extend(_sol)
+                                                        _masks.append(0)
+    return _out, _masks
 
 
 def _wrap(sol):
@@ -483,10 +492,10 @@ def _wrap(sol):
 
 
 def _finish(raw, q_seed, limits):
-    if not raw:
+    flat, masks = raw
+    if not masks:
         return np.empty((0, N_JOINTS)), []
-    Q = np.array([sol for sol, _ in raw], dtype=float)
-    masks = [m for _, m in raw]
+    Q = np.array(flat, dtype=float).reshape(len(masks), N_JOINTS)
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):

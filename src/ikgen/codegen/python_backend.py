@@ -73,7 +73,8 @@ class _Lines:
                 if self.has_limits:
                     cond += " and (not limits or (_sol := _clip(_sol)) is not None)"
                 self.add(indent, f"if {cond}:")
-                self.add(indent + 1, f"_out.append((_sol, {mask}))")
+                self.add(indent + 1, "_out.extend(_sol)")  # flat: one numpy conversion at the end
+                self.add(indent + 1, f"_masks.append({mask})")
             else:
                 raise ValueError(kind)
 
