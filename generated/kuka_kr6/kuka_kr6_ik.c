@@ -262,7 +262,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                     _e12 = -0.05*c1*px + (0.004)*c1*r13 - 0.16*px*r13 - 0.16*py*r23 - 0.05*py*s1 - 0.16*pz*r33 - 0.8*pz + (0.004)*r23*s1 + (0.064)*r33 - 0.07305 + px*px + py*py + pz*pz + (0.0064)*(r13*r13) + (0.0064)*(r23*r23) + (0.0064)*(r33*r33);
                     _r12 = 0.053363205;
                     _d12 = -_e12*_e12 + _r12;
-                    if (_d12 >= -1e-12) {
+                    if (_d12 >= -1e-10*_r12) {
                         if (_d12 <= 1e-14*_r12) {
                             _q12 = 0.0;
                         } else {
@@ -294,7 +294,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _e18 = _t50*_t51 + _t50*_t52 + _t51*_t53 + _t52*_t53 + c2*c3*r33 - r33*s2*s3;
                                             _r18 = 1.0;
                                             _d18 = -_e18*_e18 + _r18;
-                                            if (_d18 >= -1e-10) {
+                                            if (_d18 >= -1e-10*_r18) {
                                                 if (_d18 <= 1e-14*_r18) {
                                                     _q18 = 0.0;
                                                 } else {
@@ -409,7 +409,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                         _e14 = _t36*_t37 + _t36*_t38 + _t37*_t39 + _t38*_t39 + c2*c3*r33 - r33*s2*s3;
                                         _r14 = 1.0;
                                         _d14 = -_e14*_e14 + _r14;
-                                        if (_d14 >= -1e-10) {
+                                        if (_d14 >= -1e-10*_r14) {
                                             if (_d14 <= 1e-14*_r14) {
                                                 _q14 = 0.0;
                                             } else {
@@ -516,7 +516,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
             _b1 = -px + (0.08)*r13;
             _r1 = _a1*_a1 + _b1*_b1;
             _d1 = -_e1*_e1 + _r1;
-            if (_d1 >= -1e-12) {
+            if (_d1 >= -1e-10*_r1) {
                 if (_d1 <= 1e-14*_r1) {
                     _q1 = 0.0;
                 } else {
@@ -533,7 +533,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                         _e2 = -0.05*c1*px + (0.004)*c1*r13 - 0.16*px*r13 - 0.16*py*r23 - 0.05*py*s1 - 0.16*pz*r33 - 0.8*pz + (0.004)*r23*s1 + (0.064)*r33 - 0.07305 + px*px + py*py + pz*pz + (0.0064)*(r13*r13) + (0.0064)*(r23*r23) + (0.0064)*(r33*r33);
                         _r2 = 0.053363205;
                         _d2 = -_e2*_e2 + _r2;
-                        if (_d2 >= -1e-12) {
+                        if (_d2 >= -1e-10*_r2) {
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -565,7 +565,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _e8 = _t18*_t19 + _t18*_t20 + _t19*_t21 + _t20*_t21 + c2*c3*r33 - r33*s2*s3;
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
-                                                if (_d8 >= -1e-10) {
+                                                if (_d8 >= -1e-10*_r8) {
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -680,7 +680,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 + c2*c3*r33 - r33*s2*s3;
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
-                                            if (_d4 >= -1e-10) {
+                                            if (_d4 >= -1e-10*_r4) {
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {

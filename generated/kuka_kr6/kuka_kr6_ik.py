@@ -183,7 +183,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
             _e12 = -0.05*c1*px + (0.004)*c1*r13 - 0.16*px*r13 - 0.16*py*r23 - 0.05*py*s1 - 0.16*pz*r33 - 0.8*pz + (0.004)*r23*s1 + (0.064)*r33 - 0.07305 + px*px + py*py + pz*pz + (0.0064)*(r13*r13) + (0.0064)*(r23*r23) + (0.0064)*(r33*r33)
             _r12 = 0.053363205
             _d12 = -_e12*_e12 + _r12
-            if (_d12 >= -1e-12):
+            if (_d12 >= -1e-10*_r12):
                 if (_d12 <= 1e-14*_r12):
                     _q12 = 0
                 else:
@@ -206,7 +206,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                             _e18 = _t50*_t51 + _t50*_t52 + _t51*_t53 + _t52*_t53 + c2*c3*r33 - r33*s2*s3
                             _r18 = 1
                             _d18 = -_e18*_e18 + _r18
-                            if (_d18 >= -1e-10):
+                            if (_d18 >= -1e-10*_r18):
                                 if (_d18 <= 1e-14*_r18):
                                     _q18 = 0
                                 else:
@@ -289,7 +289,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                             _e14 = _t36*_t37 + _t36*_t38 + _t37*_t39 + _t38*_t39 + c2*c3*r33 - r33*s2*s3
                             _r14 = 1
                             _d14 = -_e14*_e14 + _r14
-                            if (_d14 >= -1e-10):
+                            if (_d14 >= -1e-10*_r14):
                                 if (_d14 <= 1e-14*_r14):
                                     _q14 = 0
                                 else:
@@ -355,7 +355,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                 break
     else:
         _d1 = -_e1*_e1 + _r1
-        if (_d1 >= -1e-12):
+        if (_d1 >= -1e-10*_r1):
             if (_d1 <= 1e-14*_r1):
                 _q1 = 0
             else:
@@ -374,7 +374,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                 _t14 = c1*r12
                 _t15 = r22*s1
                 _t16 = c1*r21
-                if (_d2 >= -1e-12):
+                if (_d2 >= -1e-10*_r2):
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0
                     else:
@@ -401,7 +401,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _e8 = _t18*_t19 + _t18*_t20 + _t19*_t21 + _t20*_t21 + c2*c3*r33 - r33*s2*s3
                                 _r8 = 1
                                 _d8 = -_e8*_e8 + _r8
-                                if (_d8 >= -1e-10):
+                                if (_d8 >= -1e-10*_r8):
                                     if (_d8 <= 1e-14*_r8):
                                         _q8 = 0
                                     else:
@@ -481,7 +481,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _t12 = c3*s2
                                 _h1 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 + (-1)*_t9*r31
                                 _h2 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 + (-1)*_t9*r32
-                                if (_d4 >= -1e-10):
+                                if (_d4 >= -1e-10*_r4):
                                     if (_d4 <= 1e-14*_r4):
                                         _q4 = 0
                                     else:
@@ -687,7 +687,7 @@ def _solve_batch_regular(Ts, check, limits):
         _r4 = 1
         _fb = _fb | _any_branch((_m1 < 1e-15) & _ok)
         _d1 = -_e1*_e1 + _r1
-        _ok1 = _ok & (_d1 >= -1e-12)
+        _ok1 = _ok & (_d1 >= -1e-10*_r1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -704,7 +704,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t14 = c1*r12
         _t15 = r22*s1
         _t16 = c1*r21
-        _ok4 = _ok3 & (_d2 >= -1e-12)
+        _ok4 = _ok3 & (_d2 >= -1e-10*_r2)
         _if5 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if5, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -731,7 +731,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t12 = c3*s2
         _h1 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 + (-1)*_t9*r31
         _h2 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 + (-1)*_t9*r32
-        _ok8 = _ok7 & (_d4 >= -1e-10)
+        _ok8 = _ok7 & (_d4 >= -1e-10*_r4)
         _if9 = (_d4 <= 1e-14*_r4)
         _q4 = _select(_if9, 0, np.sqrt(_d4))
         _k4 = _BRANCH3

@@ -165,7 +165,7 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
             _e2 = -0.4*c123*px - 0.4*py*s123 - 0.37 + px*px + py*py;
             _r2 = 0.16;
             _d2 = -_e2*_e2 + _r2;
-            if (_d2 >= -1e-11) {
+            if (_d2 >= -1e-10*_r2) {
                 if (_d2 <= 1e-14*_r2) {
                     _q2 = 0.0;
                 } else {

@@ -112,7 +112,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
         s123 = _S1/_n1
         _e2 = -0.4*c123*px - 0.4*py*s123 - 0.37 + px*px + py*py
         _d2 = -_e2*_e2 + _r2
-        if (_d2 >= -1e-11):
+        if (_d2 >= -1e-10*_r2):
             if (_d2 <= 1e-14*_r2):
                 _q2 = 0
             else:
@@ -313,7 +313,7 @@ def _solve_batch_regular(Ts, check, limits):
         s123 = _S1/_n1
         _e2 = -0.4*c123*px - 0.4*py*s123 - 0.37 + px*px + py*py
         _d2 = -_e2*_e2 + _r2
-        _ok2 = _ok1 & (_d2 >= -1e-11)
+        _ok2 = _ok1 & (_d2 >= -1e-10*_r2)
         _if3 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if3, 0, np.sqrt(_d2))
         _k2 = _BRANCH1

@@ -214,7 +214,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
         _e1 = -0.3958295725 + px*px + py*py + pz*pz;
         _r1 = 0.1393635983561168;
         _d1 = -_e1*_e1 + _r1;
-        if (_d1 >= -1e-11) {
+        if (_d1 >= -1e-10*_r1) {
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -237,7 +237,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                         _b2 = -px;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
-                        if (_d2 >= -1e-12) {
+                        if (_d2 >= -1e-10*_r2) {
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -271,7 +271,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                 _e8 = _t17*_t18 + _t17*_t19 + _t18*_t20 + _t19*_t20 + c2*c3*r33 - r33*s2*s3;
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
-                                                if (_d8 >= -1e-10) {
+                                                if (_d8 >= -1e-10*_r8) {
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -385,7 +385,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                             _e4 = _t3*_t4 + _t3*_t5 + _t4*_t6 + _t5*_t6 + c2*c3*r33 - r33*s2*s3;
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
-                                            if (_d4 >= -1e-10) {
+                                            if (_d4 >= -1e-10*_r4) {
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {

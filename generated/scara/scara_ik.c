@@ -195,7 +195,7 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double *_
                 _e3 = -0.2125 + px*px + py*py;
                 _r3 = 0.0441;
                 _d3 = -_e3*_e3 + _r3;
-                if (_d3 >= -1e-12) {
+                if (_d3 >= -1e-10*_r3) {
                     if (_d3 <= 1e-14*_r3) {
                         _q3 = 0.0;
                     } else {

@@ -132,7 +132,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
         if (abs(_pd2) > 1e-13):
             q3 = _pn2/_pd2
             _d3 = -_e3*_e3 + _r3
-            if (_d3 >= -1e-12):
+            if (_d3 >= -1e-10*_r3):
                 if (_d3 <= 1e-14*_r3):
                     _q3 = 0
                 else:
@@ -335,7 +335,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok2 = _ok1 & (np.abs(_pd2) > 1e-13)
         q3 = _pn2/_pd2
         _d3 = -_e3*_e3 + _r3
-        _ok3 = _ok2 & (_d3 >= -1e-12)
+        _ok3 = _ok2 & (_d3 >= -1e-10*_r3)
         _if4 = (_d3 <= 1e-14*_r3)
         _q3 = _select(_if4, 0, np.sqrt(_d3))
         _k3 = _BRANCH1

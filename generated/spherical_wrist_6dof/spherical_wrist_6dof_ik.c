@@ -224,7 +224,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
         _e1 = -0.2*px*r13 - 0.2*py*r23 - 0.2*pz*r33 - 0.8*pz + (0.08)*r33 - 0.25 + px*px + py*py + pz*pz + (0.01)*(r13*r13) + (0.01)*(r23*r23) + (0.01)*(r33*r33);
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
-        if (_d1 >= -1e-11) {
+        if (_d1 >= -1e-10*_r1) {
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -268,7 +268,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                 _e17 = c1*r23 - r13*s1;
                                                 _r17 = 1.0;
                                                 _d17 = -_e17*_e17 + _r17;
-                                                if (_d17 >= -1e-10) {
+                                                if (_d17 >= -1e-10*_r17) {
                                                     if (_d17 <= 1e-14*_r17) {
                                                         _q17 = 0.0;
                                                     } else {
@@ -374,7 +374,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                             _e13 = c1*r23 - r13*s1;
                                             _r13 = 1.0;
                                             _d13 = -_e13*_e13 + _r13;
-                                            if (_d13 >= -1e-10) {
+                                            if (_d13 >= -1e-10*_r13) {
                                                 if (_d13 <= 1e-14*_r13) {
                                                     _q13 = 0.0;
                                                 } else {
@@ -477,7 +477,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                         _b2 = -0.4*c3 - 0.5;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
-                        if (_d2 >= -1e-11) {
+                        if (_d2 >= -1e-10*_r2) {
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -508,7 +508,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                 _e8 = c1*r23 - r13*s1;
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
-                                                if (_d8 >= -1e-10) {
+                                                if (_d8 >= -1e-10*_r8) {
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -614,7 +614,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                             _e4 = c1*r23 - r13*s1;
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
-                                            if (_d4 >= -1e-10) {
+                                            if (_d4 >= -1e-10*_r4) {
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {

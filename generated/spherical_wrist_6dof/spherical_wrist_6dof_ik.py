@@ -154,7 +154,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     _e2 = -pz + (0.1)*r33 + 0.4
     _r4 = 1
     _d1 = -_e1*_e1 + _r1
-    if (_d1 >= -1e-11):
+    if (_d1 >= -1e-10*_r1):
         if (_d1 <= 1e-14*_r1):
             _q1 = 0
         else:
@@ -190,7 +190,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _e17 = c1*r23 - r13*s1
                                 _r17 = 1
                                 _d17 = -_e17*_e17 + _r17
-                                if (_d17 >= -1e-10):
+                                if (_d17 >= -1e-10*_r17):
                                     if (_d17 <= 1e-14*_r17):
                                         _q17 = 0
                                     else:
@@ -264,7 +264,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _e13 = c1*r23 - r13*s1
                                 _r13 = 1
                                 _d13 = -_e13*_e13 + _r13
-                                if (_d13 >= -1e-10):
+                                if (_d13 >= -1e-10*_r13):
                                     if (_d13 <= 1e-14*_r13):
                                         _q13 = 0
                                     else:
@@ -328,7 +328,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                             break
             else:
                 _d2 = -_e2*_e2 + _r2
-                if (_d2 >= -1e-11):
+                if (_d2 >= -1e-10*_r2):
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0
                     else:
@@ -354,7 +354,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _e8 = c1*r23 - r13*s1
                                 _r8 = 1
                                 _d8 = -_e8*_e8 + _r8
-                                if (_d8 >= -1e-10):
+                                if (_d8 >= -1e-10*_r8):
                                     if (_d8 <= 1e-14*_r8):
                                         _q8 = 0
                                     else:
@@ -426,7 +426,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _d4 = -_e4*_e4 + _r4
                                 _h1 = c1*r21 + (-1)*r11*s1
                                 _h2 = c1*r22 + (-1)*r12*s1
-                                if (_d4 >= -1e-10):
+                                if (_d4 >= -1e-10*_r4):
                                     if (_d4 <= 1e-14*_r4):
                                         _q4 = 0
                                     else:
@@ -631,7 +631,7 @@ def _solve_batch_regular(Ts, check, limits):
         _e2 = -pz + (0.1)*r33 + 0.4
         _r4 = 1
         _d1 = -_e1*_e1 + _r1
-        _ok1 = _ok & (_d1 >= -1e-11)
+        _ok1 = _ok & (_d1 >= -1e-10*_r1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -646,7 +646,7 @@ def _solve_batch_regular(Ts, check, limits):
         _h0 = -0.16*_t18
         _fb = _fb | _any_branch((_m2 < 1e-14) & _ok3)
         _d2 = -_e2*_e2 + _r2
-        _ok4 = _ok3 & (_d2 >= -1e-11)
+        _ok4 = _ok3 & (_d2 >= -1e-10*_r2)
         _if5 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if5, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -670,7 +670,7 @@ def _solve_batch_regular(Ts, check, limits):
         _d4 = -_e4*_e4 + _r4
         _h1 = c1*r21 + (-1)*r11*s1
         _h2 = c1*r22 + (-1)*r12*s1
-        _ok8 = _ok7 & (_d4 >= -1e-10)
+        _ok8 = _ok7 & (_d4 >= -1e-10*_r4)
         _if9 = (_d4 <= 1e-14*_r4)
         _q4 = _select(_if9, 0, np.sqrt(_d4))
         _k4 = _BRANCH3

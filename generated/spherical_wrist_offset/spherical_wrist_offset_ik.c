@@ -223,7 +223,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
         _e1 = -0.2*px*r13 - 0.2*py*r23 - 0.2*pz*r33 - 0.8*pz + (0.08)*r33 - 0.2725 + px*px + py*py + pz*pz + (0.01)*(r13*r13) + (0.01)*(r23*r23) + (0.01)*(r33*r33);
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
-        if (_d1 >= -1e-11) {
+        if (_d1 >= -1e-10*_r1) {
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -246,7 +246,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                         _b2 = px - 0.1*r13;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
-                        if (_d2 >= -1e-11) {
+                        if (_d2 >= -1e-10*_r2) {
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -278,7 +278,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                 _e8 = -_t17*_t18 - _t17*_t19 - _t18*_t20 - _t19*_t20 + c2*c3*r33 - r33*s2*s3;
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
-                                                if (_d8 >= -1e-10) {
+                                                if (_d8 >= -1e-10*_r8) {
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -392,7 +392,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                             _e4 = -_t4*_t5 - _t4*_t6 - _t5*_t7 - _t6*_t7 + c2*c3*r33 - r33*s2*s3;
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
-                                            if (_d4 >= -1e-10) {
+                                            if (_d4 >= -1e-10*_r4) {
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {

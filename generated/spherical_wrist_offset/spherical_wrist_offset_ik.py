@@ -165,7 +165,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     _t0 = -pz + (0.1)*r33 + 0.4
     _r4 = 1
     _d1 = -_e1*_e1 + _r1
-    if (_d1 >= -1e-11):
+    if (_d1 >= -1e-10*_r1):
         if (_d1 <= 1e-14*_r1):
             _q1 = 0
         else:
@@ -181,7 +181,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                 pass
             else:
                 _d2 = -_e2*_e2 + _r2
-                if (_d2 >= -1e-11):
+                if (_d2 >= -1e-10*_r2):
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0
                     else:
@@ -213,7 +213,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _e8 = -_t17*_t18 - _t17*_t19 - _t18*_t20 - _t19*_t20 + c2*c3*r33 - r33*s2*s3
                                 _r8 = 1
                                 _d8 = -_e8*_e8 + _r8
-                                if (_d8 >= -1e-10):
+                                if (_d8 >= -1e-10*_r8):
                                     if (_d8 <= 1e-14*_r8):
                                         _q8 = 0
                                     else:
@@ -291,7 +291,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _t11 = c3*s2
                                 _h1 = (-1)*_t10*_t12 + (-1)*_t10*_t9 + (-1)*_t11*_t12 + (-1)*_t11*_t9 + (-1)*_t8*r31 + c2*c3*r31
                                 _h2 = (-1)*_t10*_t13 + (-1)*_t10*_t14 + (-1)*_t11*_t13 + (-1)*_t11*_t14 + (-1)*_t8*r32 + c2*c3*r32
-                                if (_d4 >= -1e-10):
+                                if (_d4 >= -1e-10*_r4):
                                     if (_d4 <= 1e-14*_r4):
                                         _q4 = 0
                                     else:
@@ -497,7 +497,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t0 = -pz + (0.1)*r33 + 0.4
         _r4 = 1
         _d1 = -_e1*_e1 + _r1
-        _ok1 = _ok & (_d1 >= -1e-11)
+        _ok1 = _ok & (_d1 >= -1e-10*_r1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -509,7 +509,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t2 = -0.4*s3 - 0.5
         _ok4 = _ok3 & np.logical_not((_m2 < 1e-14))
         _d2 = -_e2*_e2 + _r2
-        _ok5 = _ok4 & (_d2 >= -1e-11)
+        _ok5 = _ok4 & (_d2 >= -1e-10*_r2)
         _if6 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if6, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -540,7 +540,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t11 = c3*s2
         _h1 = (-1)*_t10*_t12 + (-1)*_t10*_t9 + (-1)*_t11*_t12 + (-1)*_t11*_t9 + (-1)*_t8*r31 + c2*c3*r31
         _h2 = (-1)*_t10*_t13 + (-1)*_t10*_t14 + (-1)*_t11*_t13 + (-1)*_t11*_t14 + (-1)*_t8*r32 + c2*c3*r32
-        _ok9 = _ok8 & (_d4 >= -1e-10)
+        _ok9 = _ok8 & (_d4 >= -1e-10*_r4)
         _if10 = (_d4 <= 1e-14*_r4)
         _q4 = _select(_if10, 0, np.sqrt(_d4))
         _k4 = _BRANCH3

@@ -229,7 +229,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
         _b1 = 0.0;
         _e1 = (0.526)*px*r13 + (0.526)*py*r23 + (0.526)*pz*r33 + 0.023716 - (px*px) - (py*py) - (pz*pz) - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33;
         _d1 = -4.0*_a1*_e1 + _b1*_b1;
-        if (_d1 >= -1e-11) {
+        if (_d1 >= -1e-10*_b1*_b1 - 4e-10*fabs(_a1*_e1)) {
             if (_d1 <= 1e-14*_b1*_b1) {
                 _q1 = 0.0;
             } else {
@@ -269,7 +269,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _e17 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                                 _r17 = 1.0;
                                                 _d17 = -_e17*_e17 + _r17;
-                                                if (_d17 >= -1e-10) {
+                                                if (_d17 >= -1e-10*_r17) {
                                                     if (_d17 <= 1e-14*_r17) {
                                                         _q17 = 0.0;
                                                     } else {
@@ -375,7 +375,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _e13 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                             _r13 = 1.0;
                                             _d13 = -_e13*_e13 + _r13;
-                                            if (_d13 >= -1e-10) {
+                                            if (_d13 >= -1e-10*_r13) {
                                                 if (_d13 <= 1e-14*_r13) {
                                                     _q13 = 0.0;
                                                 } else {
@@ -477,7 +477,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                         _a2 = -q3;
                         _r2 = _a2*_a2;
                         _d2 = -_e2*_e2 + _r2;
-                        if (_d2 >= -1e-12) {
+                        if (_d2 >= -1e-10*_r2) {
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -506,7 +506,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _e8 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
-                                                if (_d8 >= -1e-10) {
+                                                if (_d8 >= -1e-10*_r8) {
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -612,7 +612,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _e4 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
-                                            if (_d4 >= -1e-10) {
+                                            if (_d4 >= -1e-10*_r4) {
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {

@@ -158,7 +158,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     _h6 = -0.154*px + (0.040502)*r13
     _r4 = 1
     _d1 = _h0
-    if (_d1 >= -1e-11):
+    if (_d1 >= -1e-10*_b1*_b1 - 4e-10*abs(_a1*_e1)):
         if (_d1 <= 1e-14*_b1*_b1):
             _q1 = 0
         else:
@@ -188,7 +188,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _e17 = -c1*r13*s2 - c2*r33 - r23*s1*s2
                                 _r17 = 1
                                 _d17 = -_e17*_e17 + _r17
-                                if (_d17 >= -1e-10):
+                                if (_d17 >= -1e-10*_r17):
                                     if (_d17 <= 1e-14*_r17):
                                         _q17 = 0
                                     else:
@@ -262,7 +262,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _e13 = -c1*r13*s2 - c2*r33 - r23*s1*s2
                                 _r13 = 1
                                 _d13 = -_e13*_e13 + _r13
-                                if (_d13 >= -1e-10):
+                                if (_d13 >= -1e-10*_r13):
                                     if (_d13 <= 1e-14*_r13):
                                         _q13 = 0
                                     else:
@@ -326,7 +326,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                             break
             else:
                 _d2 = -_e2*_e2 + _r2
-                if (_d2 >= -1e-12):
+                if (_d2 >= -1e-10*_r2):
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0
                     else:
@@ -348,7 +348,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _e8 = -c1*r13*s2 - c2*r33 - r23*s1*s2
                                 _r8 = 1
                                 _d8 = -_e8*_e8 + _r8
-                                if (_d8 >= -1e-10):
+                                if (_d8 >= -1e-10*_r8):
                                     if (_d8 <= 1e-14*_r8):
                                         _q8 = 0
                                     else:
@@ -420,7 +420,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _d4 = -_e4*_e4 + _r4
                                 _h1 = (-1)*c1*c2*r13 + (-1)*c2*r23*s1 + r33*s2
                                 _h2 = (-1)*c1*r23 + r13*s1
-                                if (_d4 >= -1e-10):
+                                if (_d4 >= -1e-10*_r4):
                                     if (_d4 <= 1e-14*_r4):
                                         _q4 = 0
                                     else:
@@ -633,7 +633,7 @@ def _solve_batch_regular(Ts, check, limits):
         _h6 = -0.154*px + (0.040502)*r13
         _r4 = 1
         _d1 = _h0
-        _ok1 = _ok & (_d1 >= -1e-11)
+        _ok1 = _ok & (_d1 >= -1e-10*_b1*_b1 - 4e-10*np.abs(_a1*_e1))
         _if2 = (_d1 <= 1e-14*_b1*_b1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -645,7 +645,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t17 = q3*q3
         _fb = _fb | _any_branch((_m2 < 1e-15) & _ok3)
         _d2 = -_e2*_e2 + _r2
-        _ok4 = _ok3 & (_d2 >= -1e-12)
+        _ok4 = _ok3 & (_d2 >= -1e-10*_r2)
         _if5 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if5, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -665,7 +665,7 @@ def _solve_batch_regular(Ts, check, limits):
         _d4 = -_e4*_e4 + _r4
         _h1 = (-1)*c1*c2*r13 + (-1)*c2*r23*s1 + r33*s2
         _h2 = (-1)*c1*r23 + r13*s1
-        _ok8 = _ok7 & (_d4 >= -1e-10)
+        _ok8 = _ok7 & (_d4 >= -1e-10*_r4)
         _if9 = (_d4 <= 1e-14*_r4)
         _q4 = _select(_if9, 0, np.sqrt(_d4))
         _k4 = _BRANCH3

@@ -232,7 +232,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
             _b1 = px - 0.0823*r13;
             _r1 = _a1*_a1 + _b1*_b1;
             _d1 = -_e1*_e1 + _r1;
-            if (_d1 >= -1e-11) {
+            if (_d1 >= -1e-10*_r1) {
                 if (_d1 <= 1e-14*_r1) {
                     _q1 = 0.0;
                 } else {
@@ -249,7 +249,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                         _e2 = c1*r23 - r13*s1;
                         _r2 = 1.0;
                         _d2 = -_e2*_e2 + _r2;
-                        if (_d2 >= -1e-10) {
+                        if (_d2 >= -1e-10*_r2) {
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -292,7 +292,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                     _e10 = -_t21*_t27 + _t21 + (0.1646)*_t22*pz - 0.0146755714*_t22 - _t23*_t24 - _t23*_t25 + 2.0*_t24*_t25 + _t24*_t26 + _t25*_t26 + _t27*(px*px) + (0.1893)*c234*pz - 0.0168777987*c234 - 0.178318*pz - 0.310803822719 - 0.00677329*c5*c5 + pz*pz;
                                                     _r10 = 0.11116389515625;
                                                     _d10 = -_e10*_e10 + _r10;
-                                                    if (_d10 >= -1e-11) {
+                                                    if (_d10 >= -1e-10*_r10) {
                                                         if (_d10 <= 1e-14*_r10) {
                                                             _q10 = 0.0;
                                                         } else {
@@ -405,7 +405,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                 _e5 = -_t2*_t8 + _t2 + (0.1646)*_t3*pz - 0.0146755714*_t3 - _t4*_t5 - _t4*_t6 + 2.0*_t5*_t6 + _t5*_t7 + _t6*_t7 + _t8*(px*px) + (0.1893)*c234*pz - 0.0168777987*c234 - 0.178318*pz - 0.310803822719 - 0.00677329*c5*c5 + pz*pz;
                                                 _r5 = 0.11116389515625;
                                                 _d5 = -_e5*_e5 + _r5;
-                                                if (_d5 >= -1e-11) {
+                                                if (_d5 >= -1e-10*_r5) {
                                                     if (_d5 <= 1e-14*_r5) {
                                                         _q5 = 0.0;
                                                     } else {

@@ -171,7 +171,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
         pass
     else:
         _d1 = -_e1*_e1 + _r1
-        if (_d1 >= -1e-11):
+        if (_d1 >= -1e-10*_r1):
             if (_d1 <= 1e-14*_r1):
                 _q1 = 0
             else:
@@ -187,7 +187,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                 _t6 = py*s1
                 _t8 = c1*c1
                 _h1 = (-1)*c1*px + (-1)*py*s1
-                if (_d2 >= -1e-10):
+                if (_d2 >= -1e-10*_r2):
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0
                     else:
@@ -223,7 +223,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                     _e10 = -_t21*_t27 + _t21 + (0.1646)*_t22*pz - 0.0146755714*_t22 - _t23*_t24 - _t23*_t25 + 2*_t24*_t25 + _t24*_t26 + _t25*_t26 + _t27*(px*px) + (0.1893)*c234*pz - 0.0168777987*c234 - 0.178318*pz - 0.310803822719 - 0.00677329*c5*c5 + pz*pz
                                     _r10 = 0.11116389515625
                                     _d10 = -_e10*_e10 + _r10
-                                    if (_d10 >= -1e-11):
+                                    if (_d10 >= -1e-10*_r10):
                                         if (_d10 <= 1e-14*_r10):
                                             _q10 = 0
                                         else:
@@ -300,7 +300,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                     s6 = _S4/_n4
                                     _qa6 = _atan2(s6, c6)
                                     _d5 = -_e5*_e5 + _r5
-                                    if (_d5 >= -1e-11):
+                                    if (_d5 >= -1e-10*_r5):
                                         if (_d5 <= 1e-14*_r5):
                                             _q5 = 0
                                         else:
@@ -505,7 +505,7 @@ def _solve_batch_regular(Ts, check, limits):
         _h0 = -pz + (0.0823)*r33
         _ok1 = _ok & np.logical_not((_m1 < 1e-14))
         _d1 = -_e1*_e1 + _r1
-        _ok2 = _ok1 & (_d1 >= -1e-11)
+        _ok2 = _ok1 & (_d1 >= -1e-10*_r1)
         _if3 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if3, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -519,7 +519,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t6 = py*s1
         _t8 = c1*c1
         _h1 = (-1)*c1*px + (-1)*py*s1
-        _ok5 = _ok4 & (_d2 >= -1e-10)
+        _ok5 = _ok4 & (_d2 >= -1e-10*_r2)
         _if6 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if6, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -549,7 +549,7 @@ def _solve_batch_regular(Ts, check, limits):
         c6 = _C4/_n4
         s6 = _S4/_n4
         _d5 = -_e5*_e5 + _r5
-        _ok10 = _ok9 & (_d5 >= -1e-11)
+        _ok10 = _ok9 & (_d5 >= -1e-10*_r5)
         _if11 = (_d5 <= 1e-14*_r5)
         _q5 = _select(_if11, 0, np.sqrt(_d5))
         _k5 = _BRANCH3

@@ -20,6 +20,9 @@ from .printing import Temps, cse_assign
 from ..symbolic import as_expr
 
 
+GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still gets the boundary solution
+
+
 def S(name: str) -> sp.Symbol:
     return sp.Symbol(name, real=True)
 
@@ -140,7 +143,8 @@ class TreeBuilder:
         # a double root up to rounding: take it exactly
         merge = ("if", disc <= 1e-14 * R2, [("assign", [(f"_q{i}", sp.Integer(0))])], [("assign", [(f"_q{i}", sp.sqrt(disc))])])
         regular = [("assign", [(f"_d{i}", R2 - E * E)]),
-                   ("if", disc >= -step.guard_tol, [merge, loop], [])]
+                   # relative to a^2 + b^2 at run time, so runtime lengths of any size work
+                   ("if", disc >= -GUARD_REL * R2, [merge, loop], [])]
         if step.singular is None and step.measure is not None and not self.fold(step.measure).is_number:
             return out + [("if", R2 > step.tol, regular, [])]
         return out + regular
@@ -166,7 +170,7 @@ class TreeBuilder:
         out = [self.assign([(f"_a{i}", a), (f"_b{i}", b), (f"_e{i}", e)]), ("assign", [(f"_d{i}", B * B - 4 * A * E)])]
         loop = ("loop2", f"_k{i}", sp.Eq(sq, 0), [("assign", [(qname, (-B + k * sq) / (2 * A))])] + children())
         merge = ("if", disc <= 1e-14 * B * B, [("assign", [(f"_q{i}", sp.Integer(0))])], [("assign", [(f"_q{i}", sp.sqrt(disc))])])
-        out.append(("if", disc >= -step.guard_tol, [merge, loop], []))
+        out.append(("if", disc >= -GUARD_REL * (B * B + 4 * sp.Abs(A * E)), [merge, loop], []))
         return out
 
     def _sum_of_angles(self, step, i, children):
