@@ -73,3 +73,9 @@ def test_time_limit():
 
 def test_modified_and_standard_puma_have_the_same_solution_count():
     assert cached_plan(_path("puma560_craig")).max_solutions == cached_plan(_path("puma560")).max_solutions
+
+
+def test_coaxial_joints_are_reported_as_redundant():
+    with pytest.raises(DerivationError) as exc:
+        derive(load_robot(_path("coaxial")), time_limit=60)
+    assert "q1 and q2" in str(exc.value) and "redundant" in str(exc.value)

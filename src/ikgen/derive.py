@@ -434,10 +434,19 @@ class Deriver:
             solved |= {t for t in known if isinstance(t, int)}
         remaining = sorted({j.index for j in self.robot.joints} - solved) or [j.index for j in self.robot.joints]
         names = ", ".join(f"q{j}" for j in remaining)
+        if self.structure.redundant:
+            pairs = "; ".join(f"q{a} and q{b}" for a, b in self.structure.redundant)
+            kind = "always move the tool the same way (coaxial revolute or parallel prismatic joints)"
+            return (f"{self.robot.name}: no finite set of solutions: joints {pairs} {kind}, so only a combination "
+                    f"of them is determined by the pose (a redundant arm); joints {names} remain unsolved.")
+        wrist = ""
+        if self.structure.wrist:
+            wrist = (f" The wrist ({', '.join(f'q{j}' for j in self.structure.wrist)}) is spherical, but the wrist-centre "
+                     f"equations of {', '.join(f'q{j}' for j in self.structure.arm)} need a higher-degree polynomial.")
         return (f"{self.robot.name}: no closed-form solution found; joints {names} remain unsolved: no equation of the "
                 f"pool (entries of the {len(self.form_matrices)} forms A_k^-1..A_1^-1 T A_n^-1..A_(m+1)^-1 = A_(k+1)..A_m, "
                 f"their sums of squares, or sums of parallel-axis angles) isolates one of them. The arm may need a "
-                f"polynomial (e.g. Raghavan-Roth) or numeric solver.")
+                f"polynomial (e.g. Raghavan-Roth) or numeric solver." + wrist)
 
     def _state_after(self, steps_prefix, known, compounds):
         for kind, obj in steps_prefix:

@@ -26,6 +26,7 @@ class Structure:
     wrist: tuple[int, ...]
     arm: tuple[int, ...]
     parallel: tuple[tuple[int, ...], ...]
+    redundant: tuple[tuple[int, int], ...] = ()  # coaxial revolute pairs, parallel prismatic pairs
 
     def describe(self) -> str:
         if not self.wrist:
@@ -90,4 +91,21 @@ def analyse(robot: Robot, params: dict[str, float], samples: int = 4, seed: int 
     if len(group) > 1:
         parallel.append(tuple(group))
     arm = tuple(j.index for j in robot.joints if j.index not in wrist) if wrist else ()
-    return Structure(wrist, arm, tuple(parallel))
+    redundant = []
+    for i in range(robot.n):
+        for k in range(i + 1, robot.n):
+            ji, jk = robot.joints[i], robot.joints[k]
+            if ji.revolute != jk.revolute:
+                continue
+            same = True
+            for ax in axes:
+                (p1, d1), (p2, d2) = ax[i], ax[k]
+                if abs(abs(float(d1 @ d2)) - 1.0) > 1e-12:
+                    same = False
+                    break
+                if ji.revolute and np.linalg.norm(np.cross(p2 - p1, d1)) > 1e-9 * scale:
+                    same = False  # parallel but not on one line
+                    break
+            if same:
+                redundant.append((ji.index, jk.index))
+    return Structure(wrist, arm, tuple(parallel), tuple(redundant))
