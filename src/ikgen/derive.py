@@ -98,7 +98,7 @@ class Deriver:
         self.revolute = {j.index: j.revolute for j in robot.joints}
         self.structure = analyse(robot, self.alg.generic_values)
         if self.structure.wrist:
-            self.progress(self.structure.describe())
+            self.progress("spherical wrist: " + self.structure.describe())
         self.steps_tried = 0
         self._factor_cache: dict = {}
         self.cand_cache: dict = {}

@@ -33,8 +33,9 @@ class Structure:
             return ""
         w = ", ".join(f"q{j}" for j in self.wrist)
         a = ", ".join(f"q{j}" for j in self.arm)
-        return (f"spherical wrist: the axes of {w} meet in one point (the wrist centre); {a} place the wrist "
-                f"centre, then {w} give the orientation R_{self.arm[-1] if self.arm else 0}^{self.wrist[-1]}")
+        k = self.arm[-1] if self.arm else 0
+        return (f"the axes of {w} meet in one point (the wrist centre); {a} place the wrist centre, "
+                f"then {w} solve the wrist rotation R{k}{self.wrist[-1]} = transpose(R0{k}) R")
 
 
 def joint_axes(robot: Robot, fk: NumericFK, q) -> list[tuple[np.ndarray, np.ndarray]]:
