@@ -158,14 +158,13 @@ def _clip(sol):
 
 
 def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
-    """Every candidate solution: (joint values of all solutions, flat; free-family bitmask of each)."""
+    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z != _z or _z in (math.inf, -math.inf):
-        return [], []
+        return []
     _out = []
-    _masks = []
     _m1 = -0.16*px*r13 - 0.16*py*r23 + px*px + py*py + (0.0064)*(r13*r13) + (0.0064)*(r23*r23)
     _e1 = 0
     _a1 = py - 0.08*r23
@@ -234,8 +233,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
                                                 if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                    _out.extend(_sol)
-                                                    _masks.append(63)
+                                                    _out += _sol + (63,)
                                             if len(_out) > _lc3:
                                                 break
                                     else:
@@ -266,8 +264,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
                                                 if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                    _out.extend(_sol)
-                                                    _masks.append(63)
+                                                    _out += _sol + (63,)
                             if len(_out) > _lc2:
                                 break
                     else:
@@ -317,8 +314,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
                                                 if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                    _out.extend(_sol)
-                                                    _masks.append(63)
+                                                    _out += _sol + (63,)
                                             if len(_out) > _lc4:
                                                 break
                                     else:
@@ -349,8 +345,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
                                                 if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                    _out.extend(_sol)
-                                                    _masks.append(63)
+                                                    _out += _sol + (63,)
             if len(_out) > _lc1:
                 break
     else:
@@ -429,8 +424,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out.extend(_sol)
-                                                        _masks.append(58)
+                                                        _out += _sol + (58,)
                                                 if len(_out) > _lc6:
                                                     break
                                         else:
@@ -461,8 +455,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out.extend(_sol)
-                                                        _masks.append(58)
+                                                        _out += _sol + (58,)
                                 if len(_out) > _lc5:
                                     break
                         else:
@@ -512,8 +505,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out.extend(_sol)
-                                                        _masks.append(40)
+                                                        _out += _sol + (40,)
                                                 if len(_out) > _lc7:
                                                     break
                                         else:
@@ -533,9 +525,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
                                                     if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out.extend(_sol)
-                                                        _masks.append(0)
-    return _out, _masks
+                                                        _out += _sol + (0,)
+    return _out
 
 
 def _wrap(sol):
@@ -543,10 +534,11 @@ def _wrap(sol):
 
 
 def _finish(raw, q_seed, limits):
-    flat, masks = raw
-    if not masks:
+    if not raw:
         return np.empty((0, N_JOINTS)), []
-    Q = np.array(flat, dtype=float).reshape(len(masks), N_JOINTS)
+    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
+    Q = A[:, :N_JOINTS].copy()
+    masks = A[:, N_JOINTS].astype(int).tolist()
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):

@@ -138,14 +138,13 @@ def _residual(sol, tgt):
 
 
 def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
-    """Every candidate solution: (joint values of all solutions, flat; free-family bitmask of each)."""
+    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z != _z or _z in (math.inf, -math.inf):
-        return [], []
+        return []
     _out = []
-    _masks = []
     _e1 = -0.3958295725 + px*px + py*py + pz*pz
     _r1 = 0.1393635983561168
     _m2 = px*px + py*py
@@ -232,9 +231,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(58)
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (58,)
                                                 if len(_out) > _lc2:
                                                     break
                                         else:
@@ -264,9 +262,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(58)
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (58,)
                                 if len(_out) > _lc1:
                                     break
                         else:
@@ -315,9 +312,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(40)
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (40,)
                                                 if len(_out) > _lc3:
                                                     break
                                         else:
@@ -336,10 +332,9 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(0)
-    return _out, _masks
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (0,)
+    return _out
 
 
 def _wrap(sol):
@@ -347,10 +342,11 @@ def _wrap(sol):
 
 
 def _finish(raw, q_seed, limits):
-    flat, masks = raw
-    if not masks:
+    if not raw:
         return np.empty((0, N_JOINTS)), []
-    Q = np.array(flat, dtype=float).reshape(len(masks), N_JOINTS)
+    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
+    Q = A[:, :N_JOINTS].copy()
+    masks = A[:, N_JOINTS].astype(int).tolist()
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):

@@ -110,14 +110,13 @@ def _clip(sol):
 
 
 def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
-    """Every candidate solution: (joint values of all solutions, flat; free-family bitmask of each)."""
+    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z != _z or _z in (math.inf, -math.inf):
-        return [], []
+        return []
     _out = []
-    _masks = []
     _C1 = r11
     _S1 = r12
     _t0 = r33*r33
@@ -162,8 +161,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                             if -_PI in _sol:
                                 _sol = _wrap(_sol)
                             if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                _out.extend(_sol)
-                                _masks.append(9)
+                                _out += _sol + (9,)
                             if len(_out) > _lc1:
                                 break
                     else:
@@ -181,9 +179,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                             if -_PI in _sol:
                                 _sol = _wrap(_sol)
                             if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                _out.extend(_sol)
-                                _masks.append(0)
-    return _out, _masks
+                                _out += _sol + (0,)
+    return _out
 
 
 def _wrap(sol):
@@ -191,10 +188,11 @@ def _wrap(sol):
 
 
 def _finish(raw, q_seed, limits):
-    flat, masks = raw
-    if not masks:
+    if not raw:
         return np.empty((0, N_JOINTS)), []
-    Q = np.array(flat, dtype=float).reshape(len(masks), N_JOINTS)
+    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
+    Q = A[:, :N_JOINTS].copy()
+    masks = A[:, N_JOINTS].astype(int).tolist()
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):

@@ -141,14 +141,13 @@ def _residual(sol, tgt):
 
 
 def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
-    """Every candidate solution: (joint values of all solutions, flat; free-family bitmask of each)."""
+    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z != _z or _z in (math.inf, -math.inf):
-        return [], []
+        return []
     _out = []
-    _masks = []
     _e1 = -0.2*px*r13 - 0.2*py*r23 - 0.2*pz*r33 - 0.8*pz + (0.08)*r33 - 0.25 + px*px + py*py + pz*pz + (0.01)*(r13*r13) + (0.01)*(r23*r23) + (0.01)*(r33*r33)
     _r1 = 0.16
     _e2 = -pz + (0.1)*r33 + 0.4
@@ -220,9 +219,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(59)
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (59,)
                                                 if len(_out) > _lc3:
                                                     break
                                         else:
@@ -247,9 +245,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(59)
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (59,)
                                 if len(_out) > _lc2:
                                     break
                         else:
@@ -294,9 +291,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(59)
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (59,)
                                                 if len(_out) > _lc4:
                                                     break
                                         else:
@@ -321,9 +317,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(59)
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (59,)
                         if len(_out) > _lc1:
                             break
             else:
@@ -384,9 +379,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(57)
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (57,)
                                                 if len(_out) > _lc6:
                                                     break
                                         else:
@@ -411,9 +405,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(57)
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (57,)
                                 if len(_out) > _lc5:
                                     break
                         else:
@@ -458,9 +451,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(40)
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (40,)
                                                 if len(_out) > _lc7:
                                                     break
                                         else:
@@ -481,10 +473,9 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out.extend(_sol)
-                                                        _masks.append(0)
-    return _out, _masks
+                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                        _out += _sol + (0,)
+    return _out
 
 
 def _wrap(sol):
@@ -492,10 +483,11 @@ def _wrap(sol):
 
 
 def _finish(raw, q_seed, limits):
-    flat, masks = raw
-    if not masks:
+    if not raw:
         return np.empty((0, N_JOINTS)), []
-    Q = np.array(flat, dtype=float).reshape(len(masks), N_JOINTS)
+    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
+    Q = A[:, :N_JOINTS].copy()
+    masks = A[:, N_JOINTS].astype(int).tolist()
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):

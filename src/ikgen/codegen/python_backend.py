@@ -65,16 +65,21 @@ class _Lines:
                 _, qs, mask = node
                 values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q)
                                    for j, q in enumerate(qs, start=1))
-                self.add(indent, f"_sol = ({values}{',' if len(qs) == 1 else ''})")
-                if any(self.revolute):  # atan2 gives -pi for (-0.0, x<0); the contract is (-pi, pi]
-                    self.add(indent, "if -_PI in _sol:")
-                    self.add(indent + 1, "_sol = _wrap(_sol)")
-                cond = f"(not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME})"
+                # flat output: the joint values, then the free-family mask, for each solution
                 if self.has_limits:
-                    cond += " and (not limits or (_sol := _clip(_sol)) is not None)"
-                self.add(indent, f"if {cond}:")
-                self.add(indent + 1, "_out.extend(_sol)")  # flat: one numpy conversion at the end
-                self.add(indent + 1, f"_masks.append({mask})")
+                    self.add(indent, f"_sol = ({values}{',' if len(qs) == 1 else ''})")
+                    self.add(indent, "if -_PI in _sol:")  # also with limits off
+                    self.add(indent + 1, "_sol = _wrap(_sol)")
+                    self.add(indent, f"if (not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME}) and "
+                                     "(not limits or (_sol := _clip(_sol)) is not None):")
+                    self.add(indent + 1, f"_out += _sol + ({mask},)")
+                else:
+                    self.add(indent, f"_sol = ({values}{',' if len(qs) == 1 else ''})")
+                    if any(self.revolute):  # atan2 rounds to -pi near the cut; the contract is (-pi, pi]
+                        self.add(indent, "if -_PI in _sol:")
+                        self.add(indent + 1, "_sol = _wrap(_sol)")
+                    self.add(indent, f"if not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME}:")
+                    self.add(indent + 1, f"_out += _sol + ({mask},)")
             else:
                 raise ValueError(kind)
 
