@@ -211,7 +211,6 @@ class Algebra:
             self.sample_q.append(qs)
             for n, v in row.items():
                 V[s, self.index[n]] = v
-            self.V = V
             T = self._fk_numeric(V[s])
             for i in range(3):
                 for k in range(4):

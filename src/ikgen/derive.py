@@ -230,7 +230,6 @@ class Deriver:
         alg = self.alg
         out = []
         used_members = {m for c in compounds for m in c.members}
-        seen = set()
         for eq in pool:
             U = eq.tokens - known_tokens
             if len(U) < 2 or not all(isinstance(t, int) and self.revolute[t] for t in U):
@@ -255,7 +254,6 @@ class Deriver:
                 subs += [(alg.gen[f"c{j0}"], alg.gen[f"_cx{slot}"]), (alg.gen[f"s{j0}"], alg.gen[f"_sx{slot}"])]
                 poly = alg.nf(eq.poly.compose(subs))
                 new = Eq(poly, eq.form, eq.entries, eq.kind, eq.order, alg.tokens(poly), eq.lhs, eq.rhs)
-                seen.setdefault(key, []).append(new) if isinstance(seen, dict) else None
                 out.append((Compound(slot, members, tuple(signs)), new))
         groups: dict = {}
         for comp, eq in out:
@@ -334,24 +332,15 @@ class Deriver:
 
     # ---------------------------------------------------------------------------- search
     def _apply(self, cand, known_tokens, compounds):
+        """State after solving `cand`: known tokens, compounds, and sums of angles it completes."""
         known = set(known_tokens)
         comps = compounds
-        autos = []
         if cand.compound is not None:
             comps = compounds + (cand.compound,)
             known.add(cand.compound.token)
         else:
             known.add(cand.token)
-        changed = True
-        while changed:
-            changed = False
-            for comp in comps:
-                m = comp.eliminated
-                if m not in known and all(j in known for j in comp.members[:-1]):
-                    known.add(m)
-                    autos.append(comp)
-                    changed = True
-        return frozenset(known), comps, autos
+        return self._apply_known(known, comps)
 
     def _out_of_order(self, cand, known_tokens) -> int:
         """1 when a spherical-wrist joint is solved before every arm joint is known (not decoupled)."""
@@ -415,7 +404,7 @@ class Deriver:
         plan = Plan(
             robot=self.robot,
             steps=tuple(steps),
-            max_solutions=_count_max(steps),
+            max_solutions=_count_max(list(steps)),
             needs_check=True,
             check_tol=1e-6,
             length_scale=self.alg.length_scale,
@@ -448,12 +437,6 @@ class Deriver:
                 f"their sums of squares, or sums of parallel-axis angles) isolates one of them. The arm may need a "
                 f"polynomial (e.g. Raghavan-Roth) or numeric solver." + wrist)
 
-    def _state_after(self, steps_prefix, known, compounds):
-        for kind, obj in steps_prefix:
-            if kind == "cand":
-                known, compounds, _ = self._apply(obj, known, compounds)
-        return known, compounds
-
     def _to_steps(self, raw, known, compounds, ctx: _Ctx) -> list[Step]:
         """Convert search results into plan steps, deriving singular cases along the way."""
         out: list[Step] = []
@@ -465,7 +448,7 @@ class Deriver:
             singular = None
             if not cand.measure_constant and ctx.depth < MAX_SINGULAR_DEPTH:
                 singular = self._singular_case(cand, known, compounds, ctx)
-            out.append(self._cand_step(cand, compounds, singular))
+            out.append(self._cand_step(cand, singular))
             known, compounds, _ = self._apply(cand, known, compounds)
         return out
 
@@ -501,7 +484,7 @@ class Deriver:
         inconsistent = None
         if cand.method in ("acos_bsin", "cos", "sin"):
             inconsistent = self.alg.to_expr(dict(cand.inputs)["e"])
-        measure = self._expr(cand.measure, compounds)
+        measure = self._expr(cand.measure)
         return Singular(measure, tol, j, q_free, family, tuple(rest), inconsistent, free_step.var,
                         self._free_values(cand, q_free))
 
@@ -527,6 +510,7 @@ class Deriver:
         return tuple(dict.fromkeys(round(v, 12) for v in values))
 
     def _apply_known(self, known, compounds):
+        """Mark eliminated members of sums of angles known once their other members are."""
         autos = []
         known = set(known)
         changed = True
@@ -545,7 +529,7 @@ class Deriver:
         typical = float(np.median(np.abs(vals))) or 1.0
         return float(10.0 ** math.floor(math.log10(rel * typical)))
 
-    def _rename(self, compounds=None) -> dict[str, str]:
+    def _rename(self) -> dict[str, str]:
         out = {}
         for (members, signs), slot in self.compound_slots.items():
             name = "".join(str(m) for m in members)
@@ -553,7 +537,7 @@ class Deriver:
             out[f"_sx{slot}"] = f"s{name}"
         return out
 
-    def _expr(self, poly, compounds=None) -> sp.Expr:
+    def _expr(self, poly) -> sp.Expr:
         return self.alg.to_expr(poly, self._rename())
 
     def _equation(self, eq: Eq) -> Equation:
@@ -561,7 +545,7 @@ class Deriver:
         rhs = self._expr(eq.rhs) if eq.rhs is not None else sp.Integer(0)
         return Equation(eq.form, eq.entries, eq.kind, lhs, rhs)
 
-    def _cand_step(self, cand, compounds, singular) -> Step:
+    def _cand_step(self, cand, singular) -> Step:
         inputs = tuple((k, self._expr(v)) for k, v in cand.inputs)
         if cand.compound is not None:
             comp = cand.compound
@@ -581,18 +565,17 @@ class Deriver:
         if cand.measure is not None:
             vals, _ = self.alg.evaluate(cand.measure)
             sign = 1 if np.all(vals > 0) else (-1 if np.all(vals < 0) else 0)
-            if cand.method == "pair" and not cand.measure_constant and sign == 0:
-                sign = 0  # a rotation-structured pair is +-(a1^2 + b1^2); the samples decide which
         return Step(var, joints, cand.method, inputs, tuple(self._equation(e) for e in cand.eqs), signs,
                     cand.branches, guard, measure, tol, guard_tol, singular, measure_sign=sign)
 
     def _auto_step(self, comp: Compound) -> Step:
         c, s = self._eliminated_cs(comp)
         m = comp.eliminated
-        others = " ".join(f"{'+' if sg > 0 else '-'} theta{j}" for j, sg in zip(comp.members[:-1], comp.signs[:-1]))
-        note = f"theta{m} = {'' if comp.signs[-1] > 0 else '-'}(phi{''.join(map(str, comp.members))} {others.replace('+', '-X').replace('-', '+').replace('+X', '-')})"
+        # theta_m = sign_m (phi - sum_k sign_k theta_k): each known member enters with the opposite sign
+        others = " ".join(f"{'-' if sg > 0 else '+'} theta{j}" for j, sg in zip(comp.members[:-1], comp.signs[:-1]))
+        note = f"theta{m} = {'' if comp.signs[-1] > 0 else '-'}(phi{''.join(map(str, comp.members))} {others})"
         return Step(f"q{m}", (m,), "sum_of_angles", (("c", self._expr(c)), ("s", self._expr(s))),
-                    signs=comp.signs, note=note.replace("  ", " "))
+                    signs=comp.signs, note=note)
 
     def _free_step(self, j: int, q_free: float) -> Step:
         joint = self.robot.joints[j - 1]
@@ -604,17 +587,12 @@ class Deriver:
 
 
 def _count_max(steps) -> int:
-    total = 1
-    for idx, st in enumerate(steps):
-        total *= st.branches
-        if st.singular is not None:
-            rest_count = _count_max(list(st.singular.rest))
-            after = 1
-            for s2 in steps[idx:]:
-                after *= s2.branches
-            if rest_count > after:
-                total = total // after * rest_count if after else rest_count
-    return total
+    """Most solutions the steps can produce: the regular path, or a singular case replacing it."""
+    if not steps:
+        return 1
+    st = steps[0]
+    regular = st.branches * _count_max(steps[1:])
+    return regular if st.singular is None else max(regular, _count_max(list(st.singular.rest)))
 
 
 def _family(free: Step, rest: list[Step]) -> tuple[int, ...]:
