@@ -137,13 +137,11 @@ def _residual(sol, tgt):
 
 
 def _clip(sol):
-    """The solution with revolute angles in (-pi, pi] (or one turn away, if that fits the limits), or
+    """The (already wrapped) solution, with a revolute angle moved one turn where that fits its limits, or
     None when it violates a joint limit."""
     out = list(sol)
     for j, lim in enumerate(LIMITS):
         v = out[j]
-        if REVOLUTE[j] and v <= -_PI:
-            v += _TWO_PI
         if lim is not None:
             lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
             if not lo <= v <= hi:
@@ -165,11 +163,12 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     if _z != _z or _z in (math.inf, -math.inf):
         return []
     _out = []
-    _m1 = -0.16*px*r13 - 0.16*py*r23 + px*px + py*py + (0.0064)*(r13*r13) + (0.0064)*(r23*r23)
+    _m1 = px*px - 0.16*px*r13 + py*py - 0.16*py*r23 + (0.0064)*r13*r13 + (0.0064)*r23*r23
     _e1 = 0
     _a1 = py - 0.08*r23
     _b1 = -px + (0.08)*r13
     _r1 = _a1*_a1 + _b1*_b1
+    _h0 = px*px - 0.16*px*r13 + py*py - 0.16*py*r23 + pz*pz - 0.16*pz*r33 - 0.8*pz + (0.0064)*r13*r13 + (0.0064)*r23*r23 + (0.0064)*r33*r33 + (0.064)*r33
     _r2 = 0.053363205
     _t1 = -pz + (0.08)*r33 + 0.4
     _r4 = 1
@@ -179,7 +178,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
             c1 = _cos(_v1)
             s1 = _sin(_v1)
             _qa1 = _atan2(s1, c1)
-            _e12 = -0.05*c1*px + (0.004)*c1*r13 - 0.16*px*r13 - 0.16*py*r23 - 0.05*py*s1 - 0.16*pz*r33 - 0.8*pz + (0.004)*r23*s1 + (0.064)*r33 - 0.07305 + px*px + py*py + pz*pz + (0.0064)*(r13*r13) + (0.0064)*(r23*r23) + (0.0064)*(r33*r33)
+            _e12 = -0.05*c1*px + (0.004)*c1*r13 + px*px - 0.16*px*r13 + py*py - 0.16*py*r23 - 0.05*py*s1 + pz*pz - 0.16*pz*r33 - 0.8*pz + (0.0064)*r13*r13 + (0.0064)*r23*r23 + (0.004)*r23*s1 + (0.0064)*r33*r33 + (0.064)*r33 - 0.07305
             _r12 = 0.053363205
             _d12 = -_e12*_e12 + _r12
             if (_d12 >= -1e-10*_r12):
@@ -214,7 +213,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                     c5 = -_e18/_r18
                                     s5 = -_k18*_q18/_r18
                                     _qa5 = _atan2(s5, c5)
-                                    _m19 = -1 + c5*c5
+                                    _m19 = c5*c5 - 1
                                     if (-_m19 < 1e-14):
                                         for _v19 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -3.05432619099, 3.05432619099,):
                                             _lc3 = len(_out)
@@ -295,7 +294,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                     c5 = -_e14/_r14
                                     s5 = -_k14*_q14/_r14
                                     _qa5 = _atan2(s5, c5)
-                                    _m15 = -1 + c5*c5
+                                    _m15 = c5*c5 - 1
                                     if (-_m15 < 1e-14):
                                         for _v15 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -3.05432619099, 3.05432619099,):
                                             _lc4 = len(_out)
@@ -359,7 +358,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                 c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1
                 s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1
                 _qa1 = _atan2(s1, c1)
-                _e2 = -0.05*c1*px + (0.004)*c1*r13 - 0.16*px*r13 - 0.16*py*r23 - 0.05*py*s1 - 0.16*pz*r33 - 0.8*pz + (0.004)*r23*s1 + (0.064)*r33 - 0.07305 + px*px + py*py + pz*pz + (0.0064)*(r13*r13) + (0.0064)*(r23*r23) + (0.0064)*(r33*r33)
+                _e2 = _h0 + (-0.05)*c1*px + (0.004)*c1*r13 + (-0.05)*py*s1 + (0.004)*r23*s1 - 0.07305
                 _d2 = -_e2*_e2 + _r2
                 _t3 = (-1)*c1*px + (0.08)*c1*r13 + (-1)*py*s1 + (0.08)*r23*s1 + 0.025
                 _t4 = c1*r13
@@ -405,7 +404,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         c5 = -_e8/_r8
                                         s5 = -_k8*_q8/_r8
                                         _qa5 = _atan2(s5, c5)
-                                        _m9 = -1 + c5*c5
+                                        _m9 = c5*c5 - 1
                                         if (-_m9 < 1e-14):
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -3.05432619099, 3.05432619099,):
                                                 _lc6 = len(_out)
@@ -472,8 +471,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _t9 = s2*s3
                                 _t11 = c2*s3
                                 _t12 = c3*s2
-                                _h1 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 + (-1)*_t9*r31
-                                _h2 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 + (-1)*_t9*r32
+                                _h2 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 + (-1)*_t9*r31
+                                _h3 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 + (-1)*_t9*r32
                                 if (_d4 >= -1e-10*_r4):
                                     if (_d4 <= 1e-14*_r4):
                                         _q4 = 0
@@ -483,10 +482,10 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         c5 = -_e4/_r4
                                         s5 = -_k4*_q4/_r4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = -1 + c5*c5
-                                        _C5 = (-1)*_h1*s5
-                                        _S5 = _h2*s5
-                                        _h0 = c1*r23*s5 + (-1)*r13*s1*s5
+                                        _m5 = c5*c5 - 1
+                                        _C5 = (-1)*_h2*s5
+                                        _S5 = _h3*s5
+                                        _h1 = c1*r23*s5 + (-1)*r13*s1*s5
                                         if (-_m5 < 1e-14):
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -3.05432619099, 3.05432619099,):
                                                 _lc7 = len(_out)
@@ -515,7 +514,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                 s6 = _S5/_n5
                                                 _qa6 = _atan2(s6, c6)
                                                 _C6 = (-1)*_t16*s6 + (-1)*c1*c6*r22 + c6*r12*s1 + r11*s1*s6
-                                                _S6 = _h0 + (-1)*_t16*c5*c6 + c1*c5*r22*s6 + c5*c6*r11*s1 + (-1)*c5*r12*s1*s6
+                                                _S6 = _h1 + (-1)*_t16*c5*c6 + c1*c5*r22*s6 + c5*c6*r11*s1 + (-1)*c5*r12*s1*s6
                                                 _n6 = _sqrt(_C6*_C6 + _S6*_S6)
                                                 if (_n6 > 0):
                                                     c4 = _C6/_n6
@@ -533,7 +532,7 @@ def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
 
 
-def _finish(raw, q_seed, limits):
+def _finish(raw, q_seed):
     if not raw:
         return np.empty((0, N_JOINTS)), []
     A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
@@ -564,7 +563,7 @@ def solve(T, q_seed=None, *, limits=True, check=None):
         k = 0 when the pose is unreachable.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    return _finish(raw, q_seed, limits)[0]
+    return _finish(raw, q_seed)[0]
 
 
 def solve_ex(T, q_seed=None, *, limits=True, check=None):
@@ -574,7 +573,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None):
     pose, and the solution returned is one member of the family.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    Q, masks = _finish(raw, q_seed, limits)
+    Q, masks = _finish(raw, q_seed)
     return Q, [tuple(j + 1 for j in range(N_JOINTS) if m >> j & 1) for m in masks]
 
 
@@ -669,11 +668,12 @@ def _solve_batch_regular(Ts, check, limits):
         (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _tgt
         _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
         _ok = np.isfinite(_z)
-        _m1 = -0.16*px*r13 - 0.16*py*r23 + px*px + py*py + (0.0064)*(r13*r13) + (0.0064)*(r23*r23)
+        _m1 = px*px - 0.16*px*r13 + py*py - 0.16*py*r23 + (0.0064)*r13*r13 + (0.0064)*r23*r23
         _e1 = 0
         _a1 = py - 0.08*r23
         _b1 = -px + (0.08)*r13
         _r1 = _a1*_a1 + _b1*_b1
+        _h0 = px*px - 0.16*px*r13 + py*py - 0.16*py*r23 + pz*pz - 0.16*pz*r33 - 0.8*pz + (0.0064)*r13*r13 + (0.0064)*r23*r23 + (0.0064)*r33*r33 + (0.064)*r33
         _r2 = 0.053363205
         _t1 = -pz + (0.08)*r33 + 0.4
         _r4 = 1
@@ -686,7 +686,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok3 = _ok1 & np.logical_not((_q1 == 0) & _MINUS1)
         c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1
         s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1
-        _e2 = -0.05*c1*px + (0.004)*c1*r13 - 0.16*px*r13 - 0.16*py*r23 - 0.05*py*s1 - 0.16*pz*r33 - 0.8*pz + (0.004)*r23*s1 + (0.064)*r33 - 0.07305 + px*px + py*py + pz*pz + (0.0064)*(r13*r13) + (0.0064)*(r23*r23) + (0.0064)*(r33*r33)
+        _e2 = _h0 + (-0.05)*c1*px + (0.004)*c1*r13 + (-0.05)*py*s1 + (0.004)*r23*s1 - 0.07305
         _d2 = -_e2*_e2 + _r2
         _t3 = (-1)*c1*px + (0.08)*c1*r13 + (-1)*py*s1 + (0.08)*r23*s1 + 0.025
         _t4 = c1*r13
@@ -721,8 +721,8 @@ def _solve_batch_regular(Ts, check, limits):
         _t9 = s2*s3
         _t11 = c2*s3
         _t12 = c3*s2
-        _h1 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 + (-1)*_t9*r31
-        _h2 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 + (-1)*_t9*r32
+        _h2 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 + (-1)*_t9*r31
+        _h3 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 + (-1)*_t9*r32
         _ok8 = _ok7 & (_d4 >= -1e-10*_r4)
         _if9 = (_d4 <= 1e-14*_r4)
         _q4 = _select(_if9, 0, np.sqrt(_d4))
@@ -730,17 +730,17 @@ def _solve_batch_regular(Ts, check, limits):
         _ok10 = _ok8 & np.logical_not((_q4 == 0) & _MINUS3)
         c5 = -_e4/_r4
         s5 = -_k4*_q4/_r4
-        _m5 = -1 + c5*c5
-        _C5 = (-1)*_h1*s5
-        _S5 = _h2*s5
-        _h0 = c1*r23*s5 + (-1)*r13*s1*s5
+        _m5 = c5*c5 - 1
+        _C5 = (-1)*_h2*s5
+        _S5 = _h3*s5
+        _h1 = c1*r23*s5 + (-1)*r13*s1*s5
         _fb = _fb | _any_branch((-_m5 < 1e-14) & _ok10)
         _n5 = np.sqrt(_C5*_C5 + _S5*_S5)
         _ok11 = _ok10 & (_n5 > 0)
         c6 = _C5/_n5
         s6 = _S5/_n5
         _C6 = (-1)*_t16*s6 + (-1)*c1*c6*r22 + c6*r12*s1 + r11*s1*s6
-        _S6 = _h0 + (-1)*_t16*c5*c6 + c1*c5*r22*s6 + c5*c6*r11*s1 + (-1)*c5*r12*s1*s6
+        _S6 = _h1 + (-1)*_t16*c5*c6 + c1*c5*r22*s6 + c5*c6*r11*s1 + (-1)*c5*r12*s1*s6
         _n6 = np.sqrt(_C6*_C6 + _S6*_S6)
         _ok12 = _ok11 & (_n6 > 0)
         c4 = _C6/_n6

@@ -107,7 +107,7 @@ def _solve_raw(T, check, limits, a1, a2, _sqrt=math.sqrt, _atan2=math.atan2, _co
             _sol = (_qa1, _qa2)
             if -_PI in _sol:
                 _sol = _wrap(_sol)
-            if not check or _residual(_sol, _tgt, a1=a1, a2=a2) <= _CHECK_TOL:
+            if (not check or _residual(_sol, _tgt, a1=a1, a2=a2) <= _CHECK_TOL):
                 _out += _sol + (0,)
     return _out
 
@@ -116,7 +116,7 @@ def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
 
 
-def _finish(raw, q_seed, limits):
+def _finish(raw, q_seed):
     if not raw:
         return np.empty((0, N_JOINTS)), []
     A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
@@ -147,7 +147,7 @@ def solve(T, q_seed=None, *, a1, a2, limits=True, check=None):
         k = 0 when the pose is unreachable.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits, a1=a1, a2=a2)
-    return _finish(raw, q_seed, limits)[0]
+    return _finish(raw, q_seed)[0]
 
 
 def solve_ex(T, q_seed=None, *, a1, a2, limits=True, check=None):
@@ -157,7 +157,7 @@ def solve_ex(T, q_seed=None, *, a1, a2, limits=True, check=None):
     pose, and the solution returned is one member of the family.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits, a1=a1, a2=a2)
-    Q, masks = _finish(raw, q_seed, limits)
+    Q, masks = _finish(raw, q_seed)
     return Q, [tuple(j + 1 for j in range(N_JOINTS) if m >> j & 1) for m in masks]
 
 

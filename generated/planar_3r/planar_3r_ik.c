@@ -162,7 +162,7 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
         if (_n1 > 0.0) {
             c123 = _c_1/_n1;
             s123 = _s_1/_n1;
-            _e2 = -0.4*c123*px - 0.4*py*s123 - 0.37 + px*px + py*py;
+            _e2 = -0.4*c123*px + px*px + py*py - 0.4*py*s123 - 0.37;
             _r2 = 0.16;
             _d2 = -_e2*_e2 + _r2;
             if (_d2 >= -1e-10*_r2) {

@@ -102,6 +102,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     _out = []
     _C1 = r11
     _S1 = -r12
+    _h0 = px*px + py*py
     _r2 = 0.16
     _t0 = -py + (0.2)*r21
     _t3 = -px + (0.2)*r11
@@ -109,7 +110,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     if (_n1 > 0):
         c123 = _C1/_n1
         s123 = _S1/_n1
-        _e2 = -0.4*c123*px - 0.4*py*s123 - 0.37 + px*px + py*py
+        _e2 = _h0 + (-0.4)*c123*px + (-0.4)*py*s123 - 0.37
         _d2 = -_e2*_e2 + _r2
         if (_d2 >= -1e-10*_r2):
             if (_d2 <= 1e-14*_r2):
@@ -140,7 +141,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                         _sol = (_qa1, _qa2, _qa3)
                         if -_PI in _sol:
                             _sol = _wrap(_sol)
-                        if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                        if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
                             _out += _sol + (5,)
                         if len(_out) > _lc1:
                             break
@@ -159,7 +160,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                         _sol = (_qa1, _qa2, _qa3)
                         if -_PI in _sol:
                             _sol = _wrap(_sol)
-                        if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                        if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
                             _out += _sol + (0,)
     return _out
 
@@ -168,7 +169,7 @@ def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
 
 
-def _finish(raw, q_seed, limits):
+def _finish(raw, q_seed):
     if not raw:
         return np.empty((0, N_JOINTS)), []
     A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
@@ -199,7 +200,7 @@ def solve(T, q_seed=None, *, limits=True, check=None):
         k = 0 when the pose is unreachable.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    return _finish(raw, q_seed, limits)[0]
+    return _finish(raw, q_seed)[0]
 
 
 def solve_ex(T, q_seed=None, *, limits=True, check=None):
@@ -209,7 +210,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None):
     pose, and the solution returned is one member of the family.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    Q, masks = _finish(raw, q_seed, limits)
+    Q, masks = _finish(raw, q_seed)
     return Q, [tuple(j + 1 for j in range(N_JOINTS) if m >> j & 1) for m in masks]
 
 
@@ -302,6 +303,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok = np.isfinite(_z)
         _C1 = r11
         _S1 = -r12
+        _h0 = px*px + py*py
         _r2 = 0.16
         _t0 = -py + (0.2)*r21
         _t3 = -px + (0.2)*r11
@@ -309,7 +311,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok1 = _ok & (_n1 > 0)
         c123 = _C1/_n1
         s123 = _S1/_n1
-        _e2 = -0.4*c123*px - 0.4*py*s123 - 0.37 + px*px + py*py
+        _e2 = _h0 + (-0.4)*c123*px + (-0.4)*py*s123 - 0.37
         _d2 = -_e2*_e2 + _r2
         _ok2 = _ok1 & (_d2 >= -1e-10*_r2)
         _if3 = (_d2 <= 1e-14*_r2)

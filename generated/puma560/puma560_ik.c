@@ -239,7 +239,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
         double _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _c_5 = 0.0, _s_5 = 0.0;
         double _n5 = 0.0, _t15 = 0.0, _t16 = 0.0, _t17 = 0.0, _t18 = 0.0, _c_6 = 0.0, _s_6 = 0.0;
         double _n6 = 0.0;
-        _e1 = -0.3958295725 + px*px + py*py + pz*pz;
+        _e1 = px*px + py*py + pz*pz - 0.3958295725;
         _r1 = 0.1393635983561168;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -1e-10*_r1) {
@@ -311,7 +311,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                             c5 = -_e8/_r8;
                                                             s5 = -_k8*_q8/_r8;
                                                             _qa5 = ikgen_atan2_(s5, c5);
-                                                            _m9 = -1.0 + c5*c5;
+                                                            _m9 = c5*c5 - 1.0;
                                                             if (-_m9 < 1e-14) {
                                                                 {
                                                                     static const double _lv5[10] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -2.3213, 2.3213};
@@ -431,7 +431,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                         c5 = -_e4/_r4;
                                                         s5 = -_k4*_q4/_r4;
                                                         _qa5 = ikgen_atan2_(s5, c5);
-                                                        _m5 = -1.0 + c5*c5;
+                                                        _m5 = c5*c5 - 1.0;
                                                         if (-_m5 < 1e-14) {
                                                             {
                                                                 static const double _lv7[10] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -2.3213, 2.3213};

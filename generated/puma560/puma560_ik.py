@@ -136,13 +136,11 @@ def _residual(sol, tgt):
 
 
 def _clip(sol):
-    """The solution with revolute angles in (-pi, pi] (or one turn away, if that fits the limits), or
+    """The (already wrapped) solution, with a revolute angle moved one turn where that fits its limits, or
     None when it violates a joint limit."""
     out = list(sol)
     for j, lim in enumerate(LIMITS):
         v = out[j]
-        if REVOLUTE[j] and v <= -_PI:
-            v += _TWO_PI
         if lim is not None:
             lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
             if not lo <= v <= hi:
@@ -164,7 +162,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     if _z != _z or _z in (math.inf, -math.inf):
         return []
     _out = []
-    _e1 = -0.3958295725 + px*px + py*py + pz*pz
+    _e1 = px*px + py*py + pz*pz - 0.3958295725
     _r1 = 0.1393635983561168
     _m2 = px*px + py*py
     _e2 = 0.15005
@@ -231,7 +229,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         c5 = -_e8/_r8
                                         s5 = -_k8*_q8/_r8
                                         _qa5 = _atan2(s5, c5)
-                                        _m9 = -1 + c5*c5
+                                        _m9 = c5*c5 - 1
                                         if (-_m9 < 1e-14):
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -2.3213, 2.3213,):
                                                 _lc2 = len(_out)
@@ -315,7 +313,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         c5 = -_e4/_r4
                                         s5 = -_k4*_q4/_r4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = -1 + c5*c5
+                                        _m5 = c5*c5 - 1
                                         _C5 = (-1)*_h1*s5
                                         _S5 = _h2*s5
                                         _h0 = (-1)*c1*r23*s5 + r13*s1*s5
@@ -370,7 +368,7 @@ def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
 
 
-def _finish(raw, q_seed, limits):
+def _finish(raw, q_seed):
     if not raw:
         return np.empty((0, N_JOINTS)), []
     A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
@@ -401,7 +399,7 @@ def solve(T, q_seed=None, *, limits=True, check=None):
         k = 0 when the pose is unreachable.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    return _finish(raw, q_seed, limits)[0]
+    return _finish(raw, q_seed)[0]
 
 
 def solve_ex(T, q_seed=None, *, limits=True, check=None):
@@ -411,7 +409,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None):
     pose, and the solution returned is one member of the family.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    Q, masks = _finish(raw, q_seed, limits)
+    Q, masks = _finish(raw, q_seed)
     return Q, [tuple(j + 1 for j in range(N_JOINTS) if m >> j & 1) for m in masks]
 
 
@@ -506,7 +504,7 @@ def _solve_batch_regular(Ts, check, limits):
         (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _tgt
         _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
         _ok = np.isfinite(_z)
-        _e1 = -0.3958295725 + px*px + py*py + pz*pz
+        _e1 = px*px + py*py + pz*pz - 0.3958295725
         _r1 = 0.1393635983561168
         _m2 = px*px + py*py
         _e2 = 0.15005
@@ -567,7 +565,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok11 = _ok9 & np.logical_not((_q4 == 0) & _MINUS3)
         c5 = -_e4/_r4
         s5 = -_k4*_q4/_r4
-        _m5 = -1 + c5*c5
+        _m5 = c5*c5 - 1
         _C5 = (-1)*_h1*s5
         _S5 = _h2*s5
         _h0 = (-1)*c1*r23*s5 + r13*s1*s5

@@ -211,7 +211,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
         double _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
         double _t15 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
-        _e1 = -0.3958295725 + px*px + py*py + pz*pz;
+        _e1 = px*px + py*py + pz*pz - 0.3958295725;
         _r1 = 0.1393635983561168;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -1e-10*_r1) {
@@ -253,7 +253,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                     _qa1 = ikgen_atan2_(s1, c1);
                                     _t31 = py*py;
                                     _t32 = c1*c1;
-                                    _m3 = -_t31*_t32 + _t31 + _t32*(px*px) + 2.0*c1*px*py*s1 + pz*pz;
+                                    _m3 = -_t31*_t32 + _t31 + _t32*px*px + 2.0*c1*px*py*s1 + pz*pz;
                                     if (_m3 < 1e-14) {
                                         {
                                             static const double _lv3[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
@@ -285,7 +285,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                             c5 = -_e8/_r8;
                                                             s5 = -_k8*_q8/_r8;
                                                             _qa5 = ikgen_atan2_(s5, c5);
-                                                            _m9 = -1.0 + c5*c5;
+                                                            _m9 = c5*c5 - 1.0;
                                                             if (-_m9 < 1e-14) {
                                                                 {
                                                                     static const double _lv5[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
@@ -399,7 +399,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                         c5 = -_e4/_r4;
                                                         s5 = -_k4*_q4/_r4;
                                                         _qa5 = ikgen_atan2_(s5, c5);
-                                                        _m5 = -1.0 + c5*c5;
+                                                        _m5 = c5*c5 - 1.0;
                                                         if (-_m5 < 1e-14) {
                                                             {
                                                                 static const double _lv7[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};

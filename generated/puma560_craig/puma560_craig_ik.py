@@ -145,7 +145,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     if _z != _z or _z in (math.inf, -math.inf):
         return []
     _out = []
-    _e1 = -0.3958295725 + px*px + py*py + pz*pz
+    _e1 = px*px + py*py + pz*pz - 0.3958295725
     _r1 = 0.1393635983561168
     _m2 = px*px + py*py
     _e2 = 0.15005
@@ -180,7 +180,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                         s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2
                         _qa1 = _atan2(s1, c1)
                         _t32 = c1*c1
-                        _m3 = -_t31*_t32 + _t31 + _t32*(px*px) + 2*c1*px*py*s1 + pz*pz
+                        _m3 = (-1)*_t31*_t32 + _t31 + _t32*px*px + 2*c1*px*py*s1 + pz*pz
                         _t2 = c1*px + py*s1
                         _C3 = -_t0*pz + _t1*_t2
                         _S3 = (-1)*_t0*_t2 - _t1*pz
@@ -213,7 +213,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         c5 = -_e8/_r8
                                         s5 = -_k8*_q8/_r8
                                         _qa5 = _atan2(s5, c5)
-                                        _m9 = -1 + c5*c5
+                                        _m9 = c5*c5 - 1
                                         if (-_m9 < 1e-14):
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
                                                 _lc2 = len(_out)
@@ -231,7 +231,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
                                                         _out += _sol + (58,)
                                                 if len(_out) > _lc2:
                                                     break
@@ -262,7 +262,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
                                                         _out += _sol + (58,)
                                 if len(_out) > _lc1:
                                     break
@@ -291,7 +291,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         c5 = -_e4/_r4
                                         s5 = -_k4*_q4/_r4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = -1 + c5*c5
+                                        _m5 = c5*c5 - 1
                                         _C5 = (-1)*_h1*s5
                                         _S5 = _h2*s5
                                         _h0 = c1*r23*s5 + (-1)*r13*s1*s5
@@ -312,7 +312,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
                                                         _out += _sol + (40,)
                                                 if len(_out) > _lc3:
                                                     break
@@ -332,7 +332,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
                                                         _out += _sol + (0,)
     return _out
 
@@ -341,7 +341,7 @@ def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
 
 
-def _finish(raw, q_seed, limits):
+def _finish(raw, q_seed):
     if not raw:
         return np.empty((0, N_JOINTS)), []
     A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
@@ -372,7 +372,7 @@ def solve(T, q_seed=None, *, limits=True, check=None):
         k = 0 when the pose is unreachable.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    return _finish(raw, q_seed, limits)[0]
+    return _finish(raw, q_seed)[0]
 
 
 def solve_ex(T, q_seed=None, *, limits=True, check=None):
@@ -382,7 +382,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None):
     pose, and the solution returned is one member of the family.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    Q, masks = _finish(raw, q_seed, limits)
+    Q, masks = _finish(raw, q_seed)
     return Q, [tuple(j + 1 for j in range(N_JOINTS) if m >> j & 1) for m in masks]
 
 
@@ -477,7 +477,7 @@ def _solve_batch_regular(Ts, check, limits):
         (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _tgt
         _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
         _ok = np.isfinite(_z)
-        _e1 = -0.3958295725 + px*px + py*py + pz*pz
+        _e1 = px*px + py*py + pz*pz - 0.3958295725
         _r1 = 0.1393635983561168
         _m2 = px*px + py*py
         _e2 = 0.15005
@@ -506,7 +506,7 @@ def _solve_batch_regular(Ts, check, limits):
         c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2
         s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2
         _t32 = c1*c1
-        _m3 = -_t31*_t32 + _t31 + _t32*(px*px) + 2*c1*px*py*s1 + pz*pz
+        _m3 = (-1)*_t31*_t32 + _t31 + _t32*px*px + 2*c1*px*py*s1 + pz*pz
         _t2 = c1*px + py*s1
         _C3 = -_t0*pz + _t1*_t2
         _S3 = (-1)*_t0*_t2 - _t1*pz
@@ -539,7 +539,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok11 = _ok9 & np.logical_not((_q4 == 0) & _MINUS3)
         c5 = -_e4/_r4
         s5 = -_k4*_q4/_r4
-        _m5 = -1 + c5*c5
+        _m5 = c5*c5 - 1
         _C5 = (-1)*_h1*s5
         _S5 = _h2*s5
         _h0 = c1*r23*s5 + (-1)*r13*s1*s5

@@ -192,7 +192,7 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double *_
             _pd2 = _t0;
             if (fabs(_pd2) > 1e-13) {
                 q3 = _pn2/_pd2;
-                _e3 = -0.2125 + px*px + py*py;
+                _e3 = px*px + py*py - 0.2125;
                 _r3 = 0.0441;
                 _d3 = -_e3*_e3 + _r3;
                 if (_d3 >= -1e-10*_r3) {

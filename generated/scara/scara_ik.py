@@ -89,13 +89,11 @@ def _residual(sol, tgt):
 
 
 def _clip(sol):
-    """The solution with revolute angles in (-pi, pi] (or one turn away, if that fits the limits), or
+    """The (already wrapped) solution, with a revolute angle moved one turn where that fits its limits, or
     None when it violates a joint limit."""
     out = list(sol)
     for j, lim in enumerate(LIMITS):
         v = out[j]
-        if REVOLUTE[j] and v <= -_PI:
-            v += _TWO_PI
         if lim is not None:
             lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
             if not lo <= v <= hi:
@@ -122,7 +120,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     _t0 = r33*r33
     _pn2 = -0.1*_t0 + pz*r33
     _pd2 = _t0
-    _e3 = -0.2125 + px*px + py*py
+    _e3 = px*px + py*py - 0.2125
     _r3 = 0.0441
     _n1 = _sqrt(_C1*_C1 + _S1*_S1)
     if (_n1 > 0):
@@ -187,7 +185,7 @@ def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
 
 
-def _finish(raw, q_seed, limits):
+def _finish(raw, q_seed):
     if not raw:
         return np.empty((0, N_JOINTS)), []
     A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
@@ -218,7 +216,7 @@ def solve(T, q_seed=None, *, limits=True, check=None):
         k = 0 when the pose is unreachable.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    return _finish(raw, q_seed, limits)[0]
+    return _finish(raw, q_seed)[0]
 
 
 def solve_ex(T, q_seed=None, *, limits=True, check=None):
@@ -228,7 +226,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None):
     pose, and the solution returned is one member of the family.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    Q, masks = _finish(raw, q_seed, limits)
+    Q, masks = _finish(raw, q_seed)
     return Q, [tuple(j + 1 for j in range(N_JOINTS) if m >> j & 1) for m in masks]
 
 
@@ -324,7 +322,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t0 = r33*r33
         _pn2 = -0.1*_t0 + pz*r33
         _pd2 = _t0
-        _e3 = -0.2125 + px*px + py*py
+        _e3 = px*px + py*py - 0.2125
         _r3 = 0.0441
         _n1 = np.sqrt(_C1*_C1 + _S1*_S1)
         _ok1 = _ok & (_n1 > 0)

@@ -220,7 +220,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
         double _t14 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t15 = 0.0, _c_6 = 0.0, _s_6 = 0.0;
         double _n6 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
-        _e1 = -0.2*px*r13 - 0.2*py*r23 - 0.2*pz*r33 - 0.8*pz + (0.08)*r33 - 0.2725 + px*px + py*py + pz*pz + (0.01)*(r13*r13) + (0.01)*(r23*r23) + (0.01)*(r33*r33);
+        _e1 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + pz*pz - 0.2*pz*r33 - 0.8*pz + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 + (0.08)*r33 - 0.2725;
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -1e-10*_r1) {
@@ -237,7 +237,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                     c3 = -0.4*_k1*_q1/_r1;
                     s3 = (0.4)*_e1/_r1;
                     _qa3 = ikgen_atan2_(-c3, s3);
-                    _m2 = -0.2*px*r13 - 0.2*py*r23 + px*px + py*py + (0.01)*(r13*r13) + (0.01)*(r23*r23);
+                    _m2 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + (0.01)*r13*r13 + (0.01)*r23*r23;
                     if (_m2 < 1e-14) {
                         /* no solution in this case */
                     } else {
@@ -292,7 +292,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                             c5 = -_e8/_r8;
                                                             s5 = -_k8*_q8/_r8;
                                                             _qa5 = ikgen_atan2_(s5, c5);
-                                                            _m9 = -1.0 + c5*c5;
+                                                            _m9 = c5*c5 - 1.0;
                                                             if (-_m9 < 1e-14) {
                                                                 {
                                                                     static const double _lv5[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
@@ -406,7 +406,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                         c5 = -_e4/_r4;
                                                         s5 = -_k4*_q4/_r4;
                                                         _qa5 = ikgen_atan2_(s5, c5);
-                                                        _m5 = -1.0 + c5*c5;
+                                                        _m5 = c5*c5 - 1.0;
                                                         if (-_m5 < 1e-14) {
                                                             {
                                                                 static const double _lv7[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};

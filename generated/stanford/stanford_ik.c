@@ -227,7 +227,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
         double _n6 = 0.0;
         _a1 = 1.0;
         _b1 = 0.0;
-        _e1 = (0.526)*px*r13 + (0.526)*py*r23 + (0.526)*pz*r33 + 0.023716 - (px*px) - (py*py) - (pz*pz) - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33;
+        _e1 = -px*px + (0.526)*px*r13 - py*py + (0.526)*py*r23 - pz*pz + (0.526)*pz*r33 - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
         _d1 = -4.0*_a1*_e1 + _b1*_b1;
         if (_d1 >= -1e-10*_b1*_b1 - 4e-10*fabs(_a1*_e1)) {
             if (_d1 <= 1e-14*_b1*_b1) {
@@ -255,7 +255,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                     s2 = sin(_v2);
                                     _qa2 = ikgen_atan2_(s2, c2);
                                     _t35 = q3*q3;
-                                    _m12 = _t35 - _t35*c2*c2 + 0.023716;
+                                    _m12 = -_t35*c2*c2 + _t35 + 0.023716;
                                     if (_m12 < 1e-15) {
                                         {
                                             static const double _lv3[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
@@ -283,7 +283,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             c5 = -_e17/_r17;
                                                             s5 = -_k17*_q17/_r17;
                                                             _qa5 = ikgen_atan2_(s5, c5);
-                                                            _m18 = -1.0 + c5*c5;
+                                                            _m18 = c5*c5 - 1.0;
                                                             if (-_m18 < 1e-14) {
                                                                 {
                                                                     static const double _lv5[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
@@ -389,7 +389,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         c5 = -_e13/_r13;
                                                         s5 = -_k13*_q13/_r13;
                                                         _qa5 = ikgen_atan2_(s5, c5);
-                                                        _m14 = -1.0 + c5*c5;
+                                                        _m14 = c5*c5 - 1.0;
                                                         if (-_m14 < 1e-14) {
                                                             {
                                                                 static const double _lv7[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
@@ -492,7 +492,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                     s2 = _a2*_k2*_q2/_r2;
                                     _qa2 = ikgen_atan2_(s2, c2);
                                     _t17 = q3*q3;
-                                    _m3 = _t17 - _t17*c2*c2 + 0.023716;
+                                    _m3 = -_t17*c2*c2 + _t17 + 0.023716;
                                     if (_m3 < 1e-15) {
                                         {
                                             static const double _lv9[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
@@ -520,7 +520,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             c5 = -_e8/_r8;
                                                             s5 = -_k8*_q8/_r8;
                                                             _qa5 = ikgen_atan2_(s5, c5);
-                                                            _m9 = -1.0 + c5*c5;
+                                                            _m9 = c5*c5 - 1.0;
                                                             if (-_m9 < 1e-14) {
                                                                 {
                                                                     static const double _lv11[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
@@ -626,7 +626,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         c5 = -_e4/_r4;
                                                         s5 = -_k4*_q4/_r4;
                                                         _qa5 = ikgen_atan2_(s5, c5);
-                                                        _m5 = -1.0 + c5*c5;
+                                                        _m5 = c5*c5 - 1.0;
                                                         if (-_m5 < 1e-14) {
                                                             {
                                                                 static const double _lv13[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};

@@ -118,13 +118,11 @@ def _residual(sol, tgt):
 
 
 def _clip(sol):
-    """The solution with revolute angles in (-pi, pi] (or one turn away, if that fits the limits), or
+    """The (already wrapped) solution, with a revolute angle moved one turn where that fits its limits, or
     None when it violates a joint limit."""
     out = list(sol)
     for j, lim in enumerate(LIMITS):
         v = out[j]
-        if REVOLUTE[j] and v <= -_PI:
-            v += _TWO_PI
         if lim is not None:
             lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
             if not lo <= v <= hi:
@@ -148,7 +146,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     _out = []
     _a1 = 1
     _b1 = 0
-    _e1 = (0.526)*px*r13 + (0.526)*py*r23 + (0.526)*pz*r33 + 0.023716 - (px*px) - (py*py) - (pz*pz) - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33
+    _e1 = -px*px + (0.526)*px*r13 - py*py + (0.526)*py*r23 - pz*pz + (0.526)*pz*r33 - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716
     _h0 = -4*_a1*_e1 + _b1*_b1
     _e2 = -pz + (0.263)*r33
     _h3 = -px + (0.263)*r13
@@ -177,7 +175,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                         s2 = _sin(_v2)
                         _qa2 = _atan2(s2, c2)
                         _t35 = q3*q3
-                        _m12 = _t35 - _t35*c2*c2 + 0.023716
+                        _m12 = -_t35*c2*c2 + _t35 + 0.023716
                         if (_m12 < 1e-15):
                             for _v12 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
                                 _lc2 = len(_out)
@@ -196,7 +194,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         c5 = -_e17/_r17
                                         s5 = -_k17*_q17/_r17
                                         _qa5 = _atan2(s5, c5)
-                                        _m18 = -1 + c5*c5
+                                        _m18 = c5*c5 - 1
                                         if (-_m18 < 1e-14):
                                             for _v18 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
                                                 _lc3 = len(_out)
@@ -268,7 +266,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         c5 = -_e13/_r13
                                         s5 = -_k13*_q13/_r13
                                         _qa5 = _atan2(s5, c5)
-                                        _m14 = -1 + c5*c5
+                                        _m14 = c5*c5 - 1
                                         if (-_m14 < 1e-14):
                                             for _v14 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
                                                 _lc4 = len(_out)
@@ -330,7 +328,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                         c2 = _a2*_e2/_r2
                         s2 = _a2*_k2*_q2/_r2
                         _qa2 = _atan2(s2, c2)
-                        _m3 = _t17 - _t17*c2*c2 + 0.023716
+                        _m3 = (-1)*_t17*c2*c2 + _t17 + 0.023716
                         _t0 = q3*s2
                         _C3 = (-1)*_h3*_t0 + _h4
                         _S3 = (-1)*_h5*_t0 + _h6
@@ -352,7 +350,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         c5 = -_e8/_r8
                                         s5 = -_k8*_q8/_r8
                                         _qa5 = _atan2(s5, c5)
-                                        _m9 = -1 + c5*c5
+                                        _m9 = c5*c5 - 1
                                         if (-_m9 < 1e-14):
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
                                                 _lc6 = len(_out)
@@ -422,7 +420,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         c5 = -_e4/_r4
                                         s5 = -_k4*_q4/_r4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = -1 + c5*c5
+                                        _m5 = c5*c5 - 1
                                         _C5 = (-1)*_h1*s5
                                         _S5 = (-1)*_h2*s5
                                         if (-_m5 < 1e-14):
@@ -478,7 +476,7 @@ def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
 
 
-def _finish(raw, q_seed, limits):
+def _finish(raw, q_seed):
     if not raw:
         return np.empty((0, N_JOINTS)), []
     A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
@@ -509,7 +507,7 @@ def solve(T, q_seed=None, *, limits=True, check=None):
         k = 0 when the pose is unreachable.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    return _finish(raw, q_seed, limits)[0]
+    return _finish(raw, q_seed)[0]
 
 
 def solve_ex(T, q_seed=None, *, limits=True, check=None):
@@ -519,7 +517,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None):
     pose, and the solution returned is one member of the family.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    Q, masks = _finish(raw, q_seed, limits)
+    Q, masks = _finish(raw, q_seed)
     return Q, [tuple(j + 1 for j in range(N_JOINTS) if m >> j & 1) for m in masks]
 
 
@@ -616,7 +614,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok = np.isfinite(_z)
         _a1 = 1
         _b1 = 0
-        _e1 = (0.526)*px*r13 + (0.526)*py*r23 + (0.526)*pz*r33 + 0.023716 - (px*px) - (py*py) - (pz*pz) - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33
+        _e1 = -px*px + (0.526)*px*r13 - py*py + (0.526)*py*r23 - pz*pz + (0.526)*pz*r33 - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716
         _h0 = -4*_a1*_e1 + _b1*_b1
         _e2 = -pz + (0.263)*r33
         _h3 = -px + (0.263)*r13
@@ -644,7 +642,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok6 = _ok4 & np.logical_not((_q2 == 0) & _MINUS2)
         c2 = _a2*_e2/_r2
         s2 = _a2*_k2*_q2/_r2
-        _m3 = _t17 - _t17*c2*c2 + 0.023716
+        _m3 = (-1)*_t17*c2*c2 + _t17 + 0.023716
         _t0 = q3*s2
         _C3 = (-1)*_h3*_t0 + _h4
         _S3 = (-1)*_h5*_t0 + _h6
@@ -664,7 +662,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok10 = _ok8 & np.logical_not((_q4 == 0) & _MINUS3)
         c5 = -_e4/_r4
         s5 = -_k4*_q4/_r4
-        _m5 = -1 + c5*c5
+        _m5 = c5*c5 - 1
         _C5 = (-1)*_h1*s5
         _S5 = (-1)*_h2*s5
         _fb = _fb | _any_branch((-_m5 < 1e-14) & _ok10)

@@ -157,15 +157,16 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     if _z != _z or _z in (math.inf, -math.inf):
         return []
     _out = []
-    _m1 = -0.1646*px*r13 - 0.1646*py*r23 + px*px + py*py + (0.00677329)*(r13*r13) + (0.00677329)*(r23*r23)
+    _m1 = px*px - 0.1646*px*r13 + py*py - 0.1646*py*r23 + (0.00677329)*r13*r13 + (0.00677329)*r23*r23
     _e1 = 0.10915
     _a1 = -py + (0.0823)*r23
     _b1 = px - 0.0823*r13
     _r1 = _a1*_a1 + _b1*_b1
     _r2 = 1
     _t2 = py*py
+    _h5 = _t2 + pz*pz - 0.178318*pz
     _r5 = 0.11116389515625
-    _h0 = -pz + (0.0823)*r33
+    _h1 = -pz + (0.0823)*r33
     if (_m1 < 1e-14):
         pass
     else:
@@ -181,11 +182,12 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                 _qa1 = _atan2(s1, c1)
                 _e2 = c1*r23 + (-1)*r13*s1
                 _d2 = -_e2*_e2 + _r2
-                _h2 = (-1)*c1*r13 + (-1)*r23*s1
+                _h3 = (-1)*c1*r13 + (-1)*r23*s1
                 _t5 = c1*px
                 _t6 = py*s1
                 _t8 = c1*c1
-                _h1 = (-1)*c1*px + (-1)*py*s1
+                _h4 = _h5 + (-1)*_t2*_t8 + 2*_t5*_t6 + _t8*px*px
+                _h2 = (-1)*c1*px + (-1)*py*s1
                 if (_d2 >= -1e-10*_r2):
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0
@@ -195,9 +197,10 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                         c5 = -_e2/_r2
                         s5 = -_k2*_q2/_r2
                         _qa5 = _atan2(s5, c5)
-                        _m3 = -1 + c5*c5
-                        _C3 = _h2*s5
+                        _m3 = c5*c5 - 1
+                        _C3 = _h3*s5
                         _S3 = (-1)*r33*s5
+                        _h0 = _h4 - 0.00677329*c5*c5
                         if (-_m3 < 1e-14):
                             for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
                                 _lc1 = len(_out)
@@ -219,7 +222,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                     _t25 = py*s1
                                     _t26 = (0.1646)*c234*s5
                                     _t27 = c1*c1
-                                    _e10 = -_t21*_t27 + _t21 + (0.1646)*_t22*pz - 0.0146755714*_t22 - _t23*_t24 - _t23*_t25 + 2*_t24*_t25 + _t24*_t26 + _t25*_t26 + _t27*(px*px) + (0.1893)*c234*pz - 0.0168777987*c234 - 0.178318*pz - 0.310803822719 - 0.00677329*c5*c5 + pz*pz
+                                    _e10 = -_t21*_t27 + _t21 + (0.1646)*_t22*pz - 0.0146755714*_t22 - _t23*_t24 - _t23*_t25 + 2*_t24*_t25 + _t24*_t26 + _t25*_t26 + _t27*px*px + (0.1893)*c234*pz - 0.0168777987*c234 - 0.00677329*c5*c5 + pz*pz - 0.178318*pz - 0.310803822719
                                     _r10 = 0.11116389515625
                                     _d10 = -_e10*_e10 + _r10
                                     if (_d10 >= -1e-10*_r10):
@@ -247,7 +250,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
                                                         _out += _sol + (46,)
                                                     if len(_out) > _lc2:
                                                         break
@@ -272,7 +275,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
                                                         _out += _sol + (46,)
                                 if len(_out) > _lc1:
                                     break
@@ -289,9 +292,9 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                 _t3 = s234*s5
                                 _t4 = (0.1893)*s234
                                 _t7 = (0.1646)*c234*s5
-                                _e5 = -_t2*_t8 + _t2 + (0.1646)*_t3*pz - 0.0146755714*_t3 - _t4*_t5 - _t4*_t6 + 2*_t5*_t6 + _t5*_t7 + _t6*_t7 + _t8*(px*px) + (0.1893)*c234*pz - 0.0168777987*c234 - 0.178318*pz - 0.310803822719 - 0.00677329*c5*c5 + pz*pz
-                                _t9 = _h0 - 0.09465*c234 + 0.089159
-                                _t12 = _h1 + (-0.0823)*c234*s5 + (0.09465)*s234
+                                _e5 = _h0 + (0.1646)*_t3*pz - 0.0146755714*_t3 + (-1)*_t4*_t5 + (-1)*_t4*_t6 + _t5*_t7 + _t6*_t7 + (0.1893)*c234*pz - 0.0168777987*c234 - 0.310803822719
+                                _t9 = _h1 - 0.09465*c234 + 0.089159
+                                _t12 = _h2 + (-0.0823)*c234*s5 + (0.09465)*s234
                                 if (_n4 > 0):
                                     c6 = _C4/_n4
                                     s6 = _S4/_n4
@@ -326,7 +329,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
                                                         _out += _sol + (10,)
                                                     if len(_out) > _lc3:
                                                         break
@@ -345,7 +348,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if not check or _residual(_sol, _tgt) <= _CHECK_TOL:
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
                                                         _out += _sol + (0,)
     return _out
 
@@ -354,7 +357,7 @@ def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
 
 
-def _finish(raw, q_seed, limits):
+def _finish(raw, q_seed):
     if not raw:
         return np.empty((0, N_JOINTS)), []
     A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
@@ -385,7 +388,7 @@ def solve(T, q_seed=None, *, limits=True, check=None):
         k = 0 when the pose is unreachable.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    return _finish(raw, q_seed, limits)[0]
+    return _finish(raw, q_seed)[0]
 
 
 def solve_ex(T, q_seed=None, *, limits=True, check=None):
@@ -395,7 +398,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None):
     pose, and the solution returned is one member of the family.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    Q, masks = _finish(raw, q_seed, limits)
+    Q, masks = _finish(raw, q_seed)
     return Q, [tuple(j + 1 for j in range(N_JOINTS) if m >> j & 1) for m in masks]
 
 
@@ -490,15 +493,16 @@ def _solve_batch_regular(Ts, check, limits):
         (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _tgt
         _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
         _ok = np.isfinite(_z)
-        _m1 = -0.1646*px*r13 - 0.1646*py*r23 + px*px + py*py + (0.00677329)*(r13*r13) + (0.00677329)*(r23*r23)
+        _m1 = px*px - 0.1646*px*r13 + py*py - 0.1646*py*r23 + (0.00677329)*r13*r13 + (0.00677329)*r23*r23
         _e1 = 0.10915
         _a1 = -py + (0.0823)*r23
         _b1 = px - 0.0823*r13
         _r1 = _a1*_a1 + _b1*_b1
         _r2 = 1
         _t2 = py*py
+        _h5 = _t2 + pz*pz - 0.178318*pz
         _r5 = 0.11116389515625
-        _h0 = -pz + (0.0823)*r33
+        _h1 = -pz + (0.0823)*r33
         _ok1 = _ok & np.logical_not((_m1 < 1e-14))
         _d1 = -_e1*_e1 + _r1
         _ok2 = _ok1 & (_d1 >= -1e-10*_r1)
@@ -510,11 +514,12 @@ def _solve_batch_regular(Ts, check, limits):
         s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1
         _e2 = c1*r23 + (-1)*r13*s1
         _d2 = -_e2*_e2 + _r2
-        _h2 = (-1)*c1*r13 + (-1)*r23*s1
+        _h3 = (-1)*c1*r13 + (-1)*r23*s1
         _t5 = c1*px
         _t6 = py*s1
         _t8 = c1*c1
-        _h1 = (-1)*c1*px + (-1)*py*s1
+        _h4 = _h5 + (-1)*_t2*_t8 + 2*_t5*_t6 + _t8*px*px
+        _h2 = (-1)*c1*px + (-1)*py*s1
         _ok5 = _ok4 & (_d2 >= -1e-10*_r2)
         _if6 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if6, 0, np.sqrt(_d2))
@@ -522,9 +527,10 @@ def _solve_batch_regular(Ts, check, limits):
         _ok7 = _ok5 & np.logical_not((_q2 == 0) & _MINUS2)
         c5 = -_e2/_r2
         s5 = -_k2*_q2/_r2
-        _m3 = -1 + c5*c5
-        _C3 = _h2*s5
+        _m3 = c5*c5 - 1
+        _C3 = _h3*s5
         _S3 = (-1)*r33*s5
+        _h0 = _h4 - 0.00677329*c5*c5
         _fb = _fb | _any_branch((-_m3 < 1e-14) & _ok7)
         _n3 = np.sqrt(_C3*_C3 + _S3*_S3)
         _ok8 = _ok7 & (_n3 > 0)
@@ -538,9 +544,9 @@ def _solve_batch_regular(Ts, check, limits):
         _t3 = s234*s5
         _t4 = (0.1893)*s234
         _t7 = (0.1646)*c234*s5
-        _e5 = -_t2*_t8 + _t2 + (0.1646)*_t3*pz - 0.0146755714*_t3 - _t4*_t5 - _t4*_t6 + 2*_t5*_t6 + _t5*_t7 + _t6*_t7 + _t8*(px*px) + (0.1893)*c234*pz - 0.0168777987*c234 - 0.178318*pz - 0.310803822719 - 0.00677329*c5*c5 + pz*pz
-        _t9 = _h0 - 0.09465*c234 + 0.089159
-        _t12 = _h1 + (-0.0823)*c234*s5 + (0.09465)*s234
+        _e5 = _h0 + (0.1646)*_t3*pz - 0.0146755714*_t3 + (-1)*_t4*_t5 + (-1)*_t4*_t6 + _t5*_t7 + _t6*_t7 + (0.1893)*c234*pz - 0.0168777987*c234 - 0.310803822719
+        _t9 = _h1 - 0.09465*c234 + 0.089159
+        _t12 = _h2 + (-0.0823)*c234*s5 + (0.09465)*s234
         _ok9 = _ok8 & (_n4 > 0)
         c6 = _C4/_n4
         s6 = _S4/_n4

@@ -24,10 +24,10 @@ import math
 import sympy as sp
 
 from ..plan import Plan
+from ..symbolic import as_expr
 from .printing import PyPrinter
 from .render import render
 from .tree import TreeBuilder
-from ..symbolic import as_expr
 
 
 class NumpyPrinter(PyPrinter):

@@ -16,11 +16,11 @@ import sympy as sp
 from .. import __version__
 from ..errors import IkgenError
 from ..plan import Plan
+from ..symbolic import as_expr
 from .printing import CPrinter, c_name
 from .python_backend import dh_rows, family_summary
 from .render import render
 from .tree import S, TreeBuilder
-from ..symbolic import as_expr
 
 # Identifiers of <math.h> and C++ keywords that a runtime parameter of the same name would shadow
 # or break inside the generated functions (robot.py already rejects C keywords and q<j>, c<j>, ...).

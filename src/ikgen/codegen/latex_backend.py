@@ -28,10 +28,10 @@ from .. import __version__
 from ..errors import IkgenError
 from ..kinematics import NumericFK, inverse4, link_matrix, matmul4
 from ..plan import Plan, Step
+from ..symbolic import as_expr
 from .latex_printing import (Angle, DocPrinter, Notation, S, Trig, comment_safe, escape_markdown, escape_text,
                              format_float, format_tol, numeric_equal)
 from .render import render
-from ..symbolic import as_expr
 
 WIDTH = 62  # visible characters of one display line
 REF = re.compile(r" ?@@ref:([A-Za-z0-9]+)@@")

@@ -5,12 +5,10 @@ from __future__ import annotations
 import re
 
 import sympy as sp
-from sympy.codegen.rewriting import create_expand_pow_optimization, optimize
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.pycode import PythonCodePrinter
-from ..symbolic import as_expr
 
-_expand_pow = create_expand_pow_optimization(4)
+from ..symbolic import as_expr
 
 
 def _float_text(value) -> str:
@@ -140,11 +138,6 @@ class CPrinter(C99CodePrinter):
         return super()._print_Pow(expr)
 
 
-def prepare(expr: sp.Expr) -> sp.Expr:
-    """x**2 -> x*x (the printers then never call pow for small integer powers)."""
-    return optimize(expr, [_expand_pow])
-
-
 class Temps:
     """Deterministic names for CSE temporaries, unique across one generated function."""
 
@@ -164,6 +157,6 @@ class Temps:
 def cse_assign(names: list[str], exprs: list[sp.Expr], temps: Temps) -> list[tuple[str, sp.Expr]]:
     """CSE a group of expressions; returns ordered (name, expression) assignments."""
     replacements, reduced = sp.cse([as_expr(e) for e in exprs], symbols=temps, order="canonical")
-    out = [(str(sym), prepare(val)) for sym, val in replacements]
-    out += [(name, prepare(val)) for name, val in zip(names, reduced)]
+    out = [(str(sym), val) for sym, val in replacements]
+    out += [(name, val) for name, val in zip(names, reduced)]  # small powers print as x*x
     return out

@@ -66,20 +66,15 @@ class _Lines:
                 values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q)
                                    for j, q in enumerate(qs, start=1))
                 # flat output: the joint values, then the free-family mask, for each solution
-                if self.has_limits:
-                    self.add(indent, f"_sol = ({values}{',' if len(qs) == 1 else ''})")
-                    self.add(indent, "if -_PI in _sol:")  # also with limits off
+                self.add(indent, f"_sol = ({values}{',' if len(qs) == 1 else ''})")
+                if any(self.revolute):  # atan2 rounds to -pi near the cut; the contract is (-pi, pi]
+                    self.add(indent, "if -_PI in _sol:")
                     self.add(indent + 1, "_sol = _wrap(_sol)")
-                    self.add(indent, f"if (not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME}) and "
-                                     "(not limits or (_sol := _clip(_sol)) is not None):")
-                    self.add(indent + 1, f"_out += _sol + ({mask},)")
-                else:
-                    self.add(indent, f"_sol = ({values}{',' if len(qs) == 1 else ''})")
-                    if any(self.revolute):  # atan2 rounds to -pi near the cut; the contract is (-pi, pi]
-                        self.add(indent, "if -_PI in _sol:")
-                        self.add(indent + 1, "_sol = _wrap(_sol)")
-                    self.add(indent, f"if not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME}:")
-                    self.add(indent + 1, f"_out += _sol + ({mask},)")
+                cond = f"(not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME})"
+                if self.has_limits:
+                    cond += " and (not limits or (_sol := _clip(_sol)) is not None)"
+                self.add(indent, f"if {cond}:")
+                self.add(indent + 1, f"_out += _sol + ({mask},)")
             else:
                 raise ValueError(kind)
 
@@ -258,14 +253,6 @@ def emit_python(plan: Plan) -> str:
             joint_cs.append(f"c{j} = _cos({printer.doprint(th)})")
             joint_cs.append(f"s{j} = _sin({printer.doprint(th)})")
     q_unpack = ", ".join(f"q{j.index}" for j in robot.joints) + ("," if robot.n == 1 else "")
-    residual_unpack = q_unpack
-    residual_cs = []
-    for joint, off in zip(robot.joints, plan.offsets):
-        j = joint.index
-        if joint.revolute:
-            th = builder.fold(S(f"q{j}") + off)
-            residual_cs.append(f"c{j} = _cos({printer.doprint(th)})")
-            residual_cs.append(f"s{j} = _sin({printer.doprint(th)})")
 
     limits = tuple(j.limits for j in robot.joints)
     context = dict(
@@ -293,8 +280,6 @@ def emit_python(plan: Plan) -> str:
         fk_lines=fk_lines,
         joint_cs=joint_cs,
         q_unpack=q_unpack,
-        residual_unpack=residual_unpack,
-        residual_cs=residual_cs,
         base_inv=_matrix_text(_inv(robot.base)) if robot.base is not None else None,
         tool_inv=_matrix_text(_inv(robot.tool)) if robot.tool is not None else None,
         base=_matrix_text(robot.base) if robot.base is not None else None,

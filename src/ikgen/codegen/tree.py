@@ -16,8 +16,8 @@ from __future__ import annotations
 import sympy as sp
 
 from ..plan import Plan, Step
-from .printing import Temps, cse_assign
 from ..symbolic import as_expr
+from .printing import Temps, cse_assign
 
 
 GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still gets the boundary solution
