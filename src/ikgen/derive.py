@@ -32,7 +32,6 @@ from .structure import analyse
 BEAM = 4
 MAX_SINGULAR_DEPTH = 3
 SINGULAR_REL = 1e-13  # singular when measure < SINGULAR_REL * typical measure (|s5| < ~3e-7)
-GUARD_REL = 1e-10  # a pose this far outside the workspace boundary still gets its boundary solution
 
 
 @dataclass
@@ -559,14 +558,12 @@ class Deriver:
         guard = self._expr(cand.guard) if cand.guard is not None else None
         if cand.method == "quadratic":
             measure = None
-        guard_tol = self._tol(cand.measure, GUARD_REL) if cand.measure is not None else (
-            self._tol(cand.guard, GUARD_REL) if cand.guard is not None else 0.0)
         sign = 0
         if cand.measure is not None:
             vals, _ = self.alg.evaluate(cand.measure)
             sign = 1 if np.all(vals > 0) else (-1 if np.all(vals < 0) else 0)
         return Step(var, joints, cand.method, inputs, tuple(self._equation(e) for e in cand.eqs), signs,
-                    cand.branches, guard, measure, tol, guard_tol, singular, measure_sign=sign)
+                    cand.branches, guard, measure, tol, singular, measure_sign=sign)
 
     def _auto_step(self, comp: Compound) -> Step:
         c, s = self._eliminated_cs(comp)

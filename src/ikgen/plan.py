@@ -17,7 +17,7 @@ Symbols used in expressions:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import sympy as sp
 
@@ -87,7 +87,8 @@ class Step:
     inputs: (name, expression) pairs in the order of METHODS[method].
     equations: the source equations.
     branches: how many branches this step can produce.
-    guard: the expression that must be >= 0 for a real solution (None if always solvable).
+    guard: the expression that must be >= 0 for a real solution (None if always solvable); the
+        backends accept it down to -1e-10 of its scale (a pose just outside a reach boundary).
     measure/tol: for methods that divide, the quantity whose smallness means the singular case.
     singular: the degenerate case, if any.
     """
@@ -102,7 +103,6 @@ class Step:
     guard: sp.Expr | None = None
     measure: sp.Expr | None = None
     tol: float = 0.0
-    guard_tol: float = 0.0
     singular: Singular | None = None
     note: str = ""
     measure_sign: int = 0  # +1/-1 when the measure never changes sign on the arm (sums of squares), else 0
@@ -137,6 +137,5 @@ class Plan:
     constants: tuple[tuple[str, sp.Expr], ...] = ()
     offsets: tuple[sp.Expr, ...] = ()  # per joint: theta offset (revolute) or d offset (prismatic)
     wrist: str = ""  # description of a detected spherical wrist, "" if none
-    branch_names: tuple[str, ...] = field(default=())
     derivation_seconds: float = 0.0
     sample_parameters: tuple[tuple[str, float], ...] = ()  # generic values for parameters without one
