@@ -43,7 +43,7 @@ int main(void) {
 
 
 def test_c_atan2_matches_libm(tmp_path):
-    with open(os.path.join(ROOT, "src", "ikgen", "templates", "c", "solver.c.j2"), encoding="utf-8") as fh:
+    with open(os.path.join(ROOT, "templates", "c", "solver.c.j2"), encoding="utf-8") as fh:
         text = fh.read()
     start = text.index("static double ikgen_atan2_")
     body = text[start:text.index("#endif", start)]

@@ -79,5 +79,33 @@ def test_fk_prints_the_pose(capsys):
 
 
 def test_fk_needs_runtime_parameters(capsys):
-    assert main(["fk", _path("planar_2r"), "0", "0"]) == 1
+    assert main(["fk", _path("planar_2r"), "0", "0"]) == 2
     assert "a1" in capsys.readouterr().err
+
+
+def _usage_error(argv, capsys, needle):
+    """A usage error: exit 2 and exactly one line on stderr naming the problem."""
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own checks
+        code = exc.code
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2, (argv, err)
+    assert len(err) == 1 and err[0].startswith("ikgen: error:") and needle in err[0], err
+
+
+@pytest.mark.parametrize("n", ["0", "-5", "x"])
+def test_verify_refuses_to_check_nothing(n, capsys):
+    _usage_error(["verify", _path("planar_2r"), "--n", n, "-q"], capsys, "--n")
+
+
+def test_fk_usage_errors_exit_2(capsys):
+    _usage_error(["fk", _path("planar_3r"), "0", "0"], capsys, "3 joints, 2 values")
+    _usage_error(["fk", _path("planar_3r"), "0", "zero", "1"], capsys, "numbers")
+    _usage_error(["fk", _path("planar_3r"), "0", "nan", "1"], capsys, "finite")
+    _usage_error(["fk", _path("planar_2r"), "0", "0", "--param", "a1"], capsys, "name=value")
+
+
+def test_unknown_option_is_one_line(capsys):
+    _usage_error(["verify", _path("planar_2r"), "--bogus"], capsys, "--bogus")
+    _usage_error(["generate", _path("planar_2r"), "-o", "x", "--lang", "fortran"], capsys, "fortran")

@@ -9,7 +9,7 @@ import sys
 import time
 
 from . import __version__
-from .errors import IkgenError
+from .errors import IkgenError, UsageError
 
 
 def _progress(quiet: bool):
@@ -27,11 +27,11 @@ def _params(items: list[str] | None) -> dict[str, float]:
     for item in items or []:
         name, sep, value = item.partition("=")
         if not sep:
-            raise IkgenError(f"--param {item!r}: write it as name=value")
+            raise UsageError(f"--param {item!r}: write it as name=value")
         try:
             out[name.strip()] = float(value)
         except ValueError:
-            raise IkgenError(f"--param {item!r}: {value!r} is not a number") from None
+            raise UsageError(f"--param {item!r}: {value!r} is not a number") from None
     return out
 
 
@@ -41,7 +41,7 @@ def cmd_generate(args) -> int:
     langs = tuple(l.strip() for l in args.lang.split(",")) if args.lang else ("python", "c")
     bad = [l for l in langs if l not in ("python", "c")]
     if bad:
-        raise IkgenError(f"--lang: unknown language {bad[0]!r} (choose from python, c)")
+        raise UsageError(f"--lang: unknown language {bad[0]!r} (choose from python, c)")
     paths = generate(args.robot, args.output, langs=langs, latex=args.latex, md=args.md,
                      verify_n=0 if args.no_verify else args.verify_n, time_limit=args.time_limit,
                      progress=_progress(args.quiet))
@@ -92,17 +92,19 @@ def cmd_fk(args) -> int:
 
     robot = load_robot(args.robot)
     if len(args.q) != robot.n:
-        raise IkgenError(f"fk: {robot.name} has {robot.n} joints, {len(args.q)} values given")
+        raise UsageError(f"fk: {robot.name} has {robot.n} joints, {len(args.q)} values given")
     try:
         q = [float(v) for v in args.q]
     except ValueError:
-        raise IkgenError("fk: joint values must be numbers") from None
+        raise UsageError(f"fk: joint values must be numbers, found {' '.join(args.q)!r}") from None
+    if not all(math.isfinite(v) for v in q):
+        raise UsageError("fk: joint values must be finite numbers")
     if args.deg:
         q = [math.radians(v) if j.revolute else v for v, j in zip(q, robot.joints)]
     values = parameter_values(robot, _params(args.param))
     missing = [p.name for p in robot.free_parameters if p.name not in values]
     if missing:
-        raise IkgenError(f"fk: give values for {', '.join(missing)} with --param name=value")
+        raise UsageError(f"fk: give values for {', '.join(missing)} with --param name=value")
     T = NumericFK(robot, values)(q)
     with np.printoptions(precision=6, suppress=True):
         print(T)
@@ -135,19 +137,37 @@ def cmd_plan(args) -> int:
 def cmd_plot(args) -> int:
     from .plot import plot_command
 
-    return plot_command(args)
+    return plot_command(args, _progress(args.quiet), _params(args.param))
 
 
 def cmd_animate(args) -> int:
     from .plot import animate_command
 
-    return animate_command(args)
+    return animate_command(args, _progress(args.quiet), _params(args.param))
+
+
+def _positive_int(text: str) -> int:
+    """An argparse type: an integer >= 1 (a check of nothing must not report OK)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, found {value}")
+    return value
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line usage errors: `ikgen: error: ...`, exit 2 (as for a bad robot file)."""
+
+    def error(self, message: str):
+        self.exit(2, f"ikgen: error: {self.prog.removeprefix('ikgen ')}: {message}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="ikgen", description="Symbolic inverse-kinematics compiler for serial arms.")
+    parser = _Parser(prog="ikgen", description="Symbolic inverse-kinematics compiler for serial arms.")
     parser.add_argument("--version", action="version", version=f"ikgen {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     def common(p):
         p.add_argument("robot", help="robot file (.yaml or .csv)")
@@ -161,12 +181,13 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--latex", action="store_true", help="also write the derivation as LaTeX (and PDF if pdflatex exists)")
     g.add_argument("--md", action="store_true", help="also write the derivation as Markdown")
     g.add_argument("--no-verify", action="store_true", help="skip the quick numeric verification")
-    g.add_argument("--verify-n", type=int, default=200, help="samples for the quick verification (default 200)")
+    g.add_argument("--verify-n", type=_positive_int, default=200,
+                   help="samples for the quick verification (default 200; --no-verify skips it)")
     g.set_defaults(func=cmd_generate)
 
     v = sub.add_parser("verify", help="round-trip the solver on random configurations")
     common(v)
-    v.add_argument("--n", type=int, default=10000, help="random configurations (default 10000)")
+    v.add_argument("--n", type=_positive_int, default=10000, help="random configurations, at least 1 (default 10000)")
     v.add_argument("--seed", type=int, default=0)
     v.add_argument("--param", action="append", help="value of a runtime parameter: name=value")
     v.set_defaults(func=cmd_verify)
@@ -198,7 +219,7 @@ def build_parser() -> argparse.ArgumentParser:
                     "A frame without IK solution stops with an error naming the frame")
     an.add_argument("--q", nargs="+", type=float, help="start configuration [rad] / [m] (sets the orientation and "
                     "branch; default: a well-conditioned mid-range configuration)")
-    an.add_argument("--frames", type=int, default=40)
+    an.add_argument("--frames", type=_positive_int, default=40)
     an.add_argument("--param", action="append", help="value of a runtime parameter: name=value")
     an.add_argument("-o", "--output", required=True, help="output GIF")
     an.set_defaults(func=cmd_animate)

@@ -12,6 +12,12 @@ class IkgenError(Exception):
     exit_code = 1
 
 
+class UsageError(IkgenError):
+    """A command-line argument is wrong (a count, a number, a choice)."""
+
+    exit_code = 2
+
+
 class RobotFileError(IkgenError):
     """A robot file is malformed. The message names the file, the field and the problem."""
 

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from .errors import IkgenError
+from .errors import IkgenError, UsageError
 from .kinematics import NumericFK, parameter_values
 from .plan import Plan, Step
 from .robot import Robot, load_robot
@@ -75,19 +75,19 @@ def _check_params(robot: Robot, given: dict[str, float]) -> None:
     for name in sorted(given):
         if name not in known:
             names = ", ".join(sorted(known)) or "none"
-            raise IkgenError(f"--param {name}: {robot.name} has no parameter {name!r} (parameters: {names})")
+            raise UsageError(f"--param {name}: {robot.name} has no parameter {name!r} (parameters: {names})")
         if known[name].value is not None:
             free = ", ".join(p.name for p in robot.free_parameters) or "none"
-            raise IkgenError(f"--param {name}: {name} is fixed to {float(known[name].value):g} in {robot.source}; "
+            raise UsageError(f"--param {name}: {name} is fixed to {float(known[name].value):g} in {robot.source}; "
                              f"only runtime parameters can be set (here: {free})")
 
 
 def _joint_values(robot: Robot, values, option: str = "--q") -> np.ndarray:
     if len(values) != robot.n:
-        raise IkgenError(f"{option}: {robot.name} has {robot.n} joints, {len(values)} values given")
+        raise UsageError(f"{option}: {robot.name} has {robot.n} joints, {len(values)} values given")
     q = np.array(values, dtype=float)
     if not np.all(np.isfinite(q)):
-        raise IkgenError(f"{option}: joint values must be finite numbers")
+        raise UsageError(f"{option}: joint values must be finite numbers")
     return q
 
 
@@ -108,11 +108,9 @@ def make_session(plan: Plan, given: dict[str, float] | None = None) -> Session:
                    float(max(getattr(module, "_LENGTH_SCALE", 1.0), 1e-9)))
 
 
-def _session(args, robot: Robot, progress) -> Session:
-    from .cli import _params
+def _session(args, robot: Robot, progress, given: dict[str, float]) -> Session:
     from .pipeline import build_plan
 
-    given = _params(args.param)
     _check_params(robot, given)
     return make_session(build_plan(robot, args.time_limit, progress), given)
 
@@ -121,7 +119,7 @@ def _session(args, robot: Robot, progress) -> Session:
 def pose_matrix(values, R_default: np.ndarray) -> np.ndarray:
     """4x4 pose from x y z [m] and optional roll pitch yaw [rad] (R = Rz(yaw) Ry(pitch) Rx(roll))."""
     if len(values) not in (3, 6):
-        raise IkgenError(f"--pose: give x y z [roll pitch yaw], found {len(values)} values")
+        raise UsageError(f"--pose: give x y z [roll pitch yaw], found {len(values)} values")
     T = np.eye(4)
     T[:3, 3] = values[:3]
     if len(values) == 6:
@@ -494,19 +492,22 @@ def _solutions_figure(plt, session: Session, T, Q, fams, outside, errors, highli
     return fig
 
 
-def plot_command(args) -> int:
-    """`ikgen plot`: every IK solution of one pose, one 3D (or, for planar arms, 2D) subplot each."""
-    from .cli import _progress
+def plot_command(args, progress, given: dict[str, float]) -> int:
+    """`ikgen plot`: every IK solution of one pose, one 3D (or, for planar arms, 2D) subplot each.
 
+    Args:
+        args: the parsed command line (robot, pose or q, output, time_limit).
+        progress: a callable taking one message line.
+        given: values of runtime parameters (--param).
+    """
     plt = _pyplot()
     if (args.pose is None) == (args.q is None):
-        raise IkgenError("plot: give the pose either as --pose x y z [roll pitch yaw] or as --q q1 ... qn")
+        raise UsageError("plot: give the pose either as --pose x y z [roll pitch yaw] or as --q q1 ... qn")
     robot = load_robot(args.robot)
     q_given = _joint_values(robot, args.q) if args.q is not None else None
     if args.pose is not None and len(args.pose) not in (3, 6):
-        raise IkgenError(f"--pose: give x y z [roll pitch yaw], found {len(args.pose)} values")
-    progress = _progress(args.quiet)
-    session = _session(args, robot, progress)
+        raise UsageError(f"--pose: give x y z [roll pitch yaw], found {len(args.pose)} values")
+    session = _session(args, robot, progress, given)
     if q_given is not None:
         T = session.fk(q_given)
     else:
@@ -581,9 +582,9 @@ def _numbers(text: str, what: str, count: int | None = 3) -> np.ndarray:
     try:
         vals = [float(v) for v in text.split(",")]
     except ValueError:
-        raise IkgenError(f"--path: {what} {text!r} must be comma-separated numbers") from None
+        raise UsageError(f"--path: {what} {text!r} must be comma-separated numbers") from None
     if count is not None and len(vals) != count:
-        raise IkgenError(f"--path: {what} {text!r} needs {count} numbers, found {len(vals)}")
+        raise UsageError(f"--path: {what} {text!r} needs {count} numbers, found {len(vals)}")
     return np.array(vals)
 
 
@@ -612,14 +613,14 @@ def path_points(spec: str | None, start: np.ndarray, frames: int, reach: float) 
         center = _numbers(parts[0], "center")
         radius = _numbers(parts[1], "radius", 1)[0]
         if not radius > 0:
-            raise IkgenError(f"--path: circle radius must be positive, found {parts[1]!r}")
+            raise UsageError(f"--path: circle radius must be positive, found {parts[1]!r}")
         axis_text = parts[2] if len(parts) == 3 else "z"
         named = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
         axis = np.array(named[axis_text.lower()]) if axis_text.lower() in named else _numbers(axis_text, "axis")
         if np.linalg.norm(axis) < 1e-12:
-            raise IkgenError("--path: circle axis must not be zero")
+            raise UsageError("--path: circle axis must not be zero")
         return _circle(center, radius, axis / np.linalg.norm(axis), start, frames)
-    raise IkgenError(f"--path {spec!r}: write line:x0,y0,z0:x1,y1,z1 or circle:cx,cy,cz:radius[:axis]")
+    raise UsageError(f"--path {spec!r}: write line:x0,y0,z0:x1,y1,z1 or circle:cx,cy,cz:radius[:axis]")
 
 
 def _circle(center, radius, axis, start, frames) -> np.ndarray:
@@ -658,11 +659,9 @@ def follow_path(session: Session, R: np.ndarray, points: np.ndarray, q_start: np
     return qs
 
 
-def animate_command(args) -> int:
+def animate_command(args, progress, given: dict[str, float]) -> int:
     """`ikgen animate`: the tool follows a line or circle at fixed orientation; one IK solution per
     frame, the one nearest the previous frame's (the first frame: nearest the start configuration)."""
-    from .cli import _progress
-
     plt = _pyplot()
     try:
         from matplotlib.animation import PillowWriter
@@ -670,13 +669,12 @@ def animate_command(args) -> int:
     except ImportError:
         raise IkgenError("animating needs pillow: pip install ikgen[plot]") from None
     if not args.output.lower().endswith(".gif"):
-        raise IkgenError(f"-o {args.output}: the animation is a GIF; name the file *.gif")
+        raise UsageError(f"-o {args.output}: the animation is a GIF; name the file *.gif")
     if args.frames < 2:
-        raise IkgenError(f"--frames: need at least 2, found {args.frames}")
+        raise UsageError(f"--frames: need at least 2, found {args.frames}")
     robot = load_robot(args.robot)
     q_start = _joint_values(robot, args.q) if args.q is not None else None
-    progress = _progress(args.quiet)
-    session = _session(args, robot, progress)
+    session = _session(args, robot, progress, given)
     if q_start is None:
         q_start = default_configuration(robot, session.fk, session.scale)
         progress("start configuration (no --q given): " + format_q(robot, q_start))

@@ -5,12 +5,12 @@ The tree is printed once more as straight-line array code over m poses:
       branch axis of size 2 in front (level l is axis -(l + 1)), so the two roots of every level
       broadcast against each other and a quantity only carries the axes it depends on;
     * a mask `_ok<i>` of the same layout says which branches the scalar code would reach: a guard
-      ("if" without else around the continuation) ANDs its condition in, a loop2 drops its -1
-      branch where the merge condition (a double root) holds;
-    * "if" nodes that only assign are printed as selections (np.where);
-    * a singular case ("if" with else around the continuation) flags the poses where its condition
-      holds in a live branch as `fallback` (the caller solves those with the scalar solve()) and
-      continues with the else body; an empty first body just drops those branches;
+      (a "guard" node) ANDs its condition in, a loop2 drops its -1 branch where the merge condition
+      (a double root) holds;
+    * "select" nodes (conditional assignments) are printed as selections (np.where);
+    * a "singular" node flags the poses where its condition holds in a live branch as `fallback`
+      (the caller solves those with the scalar solve()) and continues with the regular body; a
+      singular case without solutions just drops those branches;
     * "emit" returns the joint arrays and the mask, after the (-pi, pi] wrap, the optional FK residual
       check and the joint limits, as the scalar code applies them.
 Read in lexicographic order of the branch axes (level 1 major), the live branches of a pose are the
@@ -27,7 +27,7 @@ from ..plan import Plan
 from ..symbolic import as_expr
 from .printing import PyPrinter
 from .render import render
-from .tree import TreeBuilder
+from .tree import TreeBuilder, sub_blocks
 
 
 class NumpyPrinter(PyPrinter):
@@ -99,9 +99,7 @@ def _has_emit(nodes: list) -> bool:
         kind = node[0]
         if kind == "emit":
             return True
-        if kind in ("loop2", "free_loop") and _has_emit(node[-1]):
-            return True
-        if kind == "if" and (_has_emit(node[2]) or _has_emit(node[3])):
+        if any(_has_emit(block) for block in sub_blocks(node)):
             return True
     return False
 
@@ -136,7 +134,7 @@ class _Printer:
 
     # ------------------------------------------------------------ code that only assigns
     def plain(self, nodes: list, cond: str | None) -> None:
-        """Assignments, and ifs of assignments, under the selection `cond` (None: everywhere)."""
+        """Assignments and conditional assignments, under the selection `cond` (None: everywhere)."""
         for node in nodes:
             kind = node[0]
             if kind == "assign":
@@ -146,27 +144,27 @@ class _Printer:
                         text = f"_select({cond}, {text}, np.array({name}, dtype=float))"
                     self.add(f"{name} = {text}")
                     self.defined.add(name)
-            elif kind == "if":
-                self.plain_if(node, cond)
+            elif kind == "select":
+                self.plain_select(node, cond)
             else:
                 raise Unsupported(kind)
 
-    def plain_if(self, node: tuple, outer: str | None) -> None:
-        _, cond, body, orelse = node
+    def plain_select(self, node: tuple, outer: str | None) -> None:
+        _, cond, then, orelse = node
         c = self.fresh("_if")
         self.add(f"{c} = {self.cond(cond)}")
-        if outer is None and _same_names(body, orelse):
-            for (name, e1), (_, e2) in zip(body[0][1], orelse[0][1]):
+        if outer is None and _same_names(then, orelse):
+            for (name, e1), (_, e2) in zip(then, orelse):
                 self.add(f"{name} = {self.select(c, e1, e2)}")
                 self.defined.add(name)
             return
         if outer is not None:
             self.add(f"{c} = {outer} & {c}")
-        self.plain(body, c)
+        self.plain([("assign", then)], c)
         if orelse:
             e = self.fresh("_if")
             self.add(f"{e} = np.logical_not({c})" if outer is None else f"{e} = {outer} & np.logical_not({c})")
-            self.plain(orelse, e)
+            self.plain([("assign", orelse)], e)
 
     def select(self, c: str, e1, e2) -> str:
         """np.where(c, e1, e2); a computed e2 (a fresh array) is updated in place instead."""
@@ -188,19 +186,20 @@ class _Printer:
         kind = node[0]
         if kind == "emit":
             self.emit(node, ok)
-        elif kind == "if":
-            _, cond, body, orelse = node
-            if not orelse:  # a guard around the continuation
-                new = self.fresh("_ok")
-                self.add(f"{new} = {ok} & {self.cond(cond)}")
-                self.live(body, new)
-            elif not _has_emit(body):  # this case adds no solution: drop those branches
+        elif kind == "guard":
+            _, cond, body = node
+            new = self.fresh("_ok")
+            self.add(f"{new} = {ok} & {self.cond(cond)}")
+            self.live(body, new)
+        elif kind == "singular":
+            _, cond, case, regular = node
+            if not _has_emit(case):  # this case adds no solution: drop those branches
                 new = self.fresh("_ok")
                 self.add(f"{new} = {ok} & np.logical_not({self.cond(cond)})")
-                self.live(orelse, new)
-            else:  # a singular case: the scalar solve() takes those poses
+                self.live(regular, new)
+            else:  # the scalar solve() takes those poses
                 self.add(f"_fb = _fb | _any_branch({self.cond(cond)} & {ok})")
-                self.live(orelse, ok)
+                self.live(regular, ok)
         elif kind == "loop2":
             _, var, merge, body = node
             self.level += 1
@@ -279,15 +278,13 @@ def _is_fresh(e) -> bool:
     return not (e.is_Symbol or e.is_Number)
 
 
-def _same_names(body: list, orelse: list) -> bool:
-    """Both branches are one group assigning the same names from values computed before the if."""
-    if not (len(body) == 1 and len(orelse) == 1 and body[0][0] == "assign" and orelse[0][0] == "assign"):
-        return False
-    names = [n for n, _ in body[0][1]]
-    if names != [n for n, _ in orelse[0][1]]:
+def _same_names(then: list, orelse: list) -> bool:
+    """Both branches assign the same names from values computed before the selection."""
+    names = [n for n, _ in then]
+    if not names or names != [n for n, _ in orelse]:
         return False
     used = set()
-    for _, e in body[0][1] + orelse[0][1]:
+    for _, e in then + orelse:
         used |= {str(x) for x in as_expr(e).free_symbols}
     return not (set(names) & used)
 

@@ -20,7 +20,7 @@ from ..symbolic import as_expr
 from .printing import CPrinter, c_name
 from .python_backend import dh_rows, family_summary
 from .render import render
-from .tree import S, TreeBuilder
+from .tree import S, TreeBuilder, sub_blocks
 
 # Identifiers of <math.h> and C++ keywords that a runtime parameter of the same name would shadow
 # or break inside the generated functions (robot.py already rejects C keywords and q<j>, c<j>, ...).
@@ -87,11 +87,10 @@ class _CTree:
                     emits.append(node)
                 elif node[0] == "assign":
                     groups.append({n for n, _ in node[1]})
-                elif node[0] == "if":
-                    walk(node[2])
-                    walk(node[3])
-                elif node[0] in ("loop2", "free_loop"):
-                    walk(node[-1])
+                elif node[0] == "select":
+                    groups.extend([{n for n, _ in node[2]}, {n for n, _ in node[3]}])
+                for block in sub_blocks(node):
+                    walk(block)
 
         walk(nodes)
         if not emits or any(list(e[1]) != list(emits[0][1]) for e in emits):
@@ -116,8 +115,8 @@ class _CTree:
                 for j, (cs, q) in self.angles.items():
                     if cs <= names:
                         self.add(indent, f"{self.write(f'_qa{j + 1}')} = {self.expr(q)};")
-            elif kind == "if":
-                _, cond, body, orelse = node
+            elif kind in ("guard", "singular"):
+                cond, body, orelse = node[1], node[2], node[3] if kind == "singular" else []
                 self.add(indent, f"if ({self.expr(cond)}) {{")
                 self.tree(body, indent + 1)
                 if not body:
@@ -125,6 +124,14 @@ class _CTree:
                 if orelse:
                     self.add(indent, "} else {")
                     self.tree(orelse, indent + 1)
+                self.add(indent, "}")
+            elif kind == "select":
+                _, cond, then, orelse = node
+                self.add(indent, f"if ({self.expr(cond)}) {{")
+                self.tree([("assign", then)], indent + 1)
+                if orelse:
+                    self.add(indent, "} else {")
+                    self.tree([("assign", orelse)], indent + 1)
                 self.add(indent, "}")
             elif kind == "loop2":
                 _, var, merge, body = node
@@ -189,8 +196,10 @@ def _bound(nodes: list) -> int:
     total = 0
     for node in nodes:
         kind = node[0]
-        if kind == "if":
+        if kind == "singular":
             total += max(_bound(node[2]), _bound(node[3]))
+        elif kind == "guard":
+            total += _bound(node[2])
         elif kind == "loop2":
             total += 2 * _bound(node[3])
         elif kind == "free_loop":

@@ -9,7 +9,7 @@ from ..plan import Plan
 from .batch_backend import batch_lines
 from .printing import PyPrinter, Temps, cse_assign
 from .render import render
-from .tree import S, TreeBuilder
+from .tree import S, TreeBuilder, sub_blocks
 
 
 class _Lines:
@@ -41,13 +41,23 @@ class _Lines:
                 for j, q in self.leaf_q.items():
                     if f"c{j}" in names and f"s{j}" in names:
                         self.add(indent, f"_qa{j} = {self.expr(q)}")
-            elif kind == "if":
-                _, cond, body, orelse = node
+            elif kind == "guard":
+                _, cond, body = node
                 self.add(indent, f"if {self.cond(cond)}:")
                 self.tree(body, indent + 1) if body else self.add(indent + 1, "pass")
+            elif kind == "select":
+                _, cond, then, orelse = node
+                self.add(indent, f"if {self.cond(cond)}:")
+                self.tree([("assign", then)], indent + 1)
                 if orelse:
                     self.add(indent, "else:")
-                    self.tree(orelse, indent + 1)
+                    self.tree([("assign", orelse)], indent + 1)
+            elif kind == "singular":
+                _, cond, case, regular = node
+                self.add(indent, f"if {self.cond(cond)}:")
+                self.tree(case, indent + 1) if case else self.add(indent + 1, "pass")
+                self.add(indent, "else:")
+                self.tree(regular, indent + 1)
             elif kind == "loop2":
                 _, var, merge, body = node
                 self.add(indent, f"for {var} in ((1.0,) if {self.cond(merge)} else (1.0, -1.0)):")
@@ -95,13 +105,15 @@ def _defs(node) -> set[str]:
 def _count_assignments(nodes: list, counts: dict[str, int]) -> None:
     for node in nodes:
         if node[0] == "assign":
-            for name, _ in node[1]:
-                counts[name] = counts.get(name, 0) + 1
-        elif node[0] in ("loop2", "free_loop"):
-            _count_assignments(node[-1], counts)
-        elif node[0] == "if":
-            _count_assignments(node[2], counts)
-            _count_assignments(node[3], counts)
+            pairs = node[1]
+        elif node[0] == "select":
+            pairs = node[2] + node[3]
+        else:
+            pairs = []
+        for name, _ in pairs:
+            counts[name] = counts.get(name, 0) + 1
+        for block in sub_blocks(node):
+            _count_assignments(block, counts)
 
 
 def _names(expr) -> set[str]:
@@ -182,15 +194,20 @@ def hoist(nodes: list, outer: set[str], hoistable: set[str], temps=None, allow: 
             stay = [(n, e) for n, e in up if (n, e) not in up_here]
             body = ([("assign", stay)] if stay else []) + body
             node = node[:-1] + (body,)
-        elif kind == "if":
-            _, cond, body, orelse = node
-            if orelse:
-                body, up_b = hoist(body, defined, hoistable, temps, False)  # singular case: keep its code inside
-                orelse, up_e = hoist(orelse, defined, hoistable, temps, allow)
-                up_here = up_e
-            else:
-                body, up_here = hoist(body, defined, hoistable, temps, allow)
-            node = ("if", cond, body, orelse)
+        elif kind == "singular":
+            _, cond, case, regular = node
+            case, _ = hoist(case, defined, hoistable, temps, False)  # keep the singular case's code inside
+            regular, up_here = hoist(regular, defined, hoistable, temps, allow)
+            node = ("singular", cond, case, regular)
+        elif kind == "guard":
+            _, cond, body = node
+            body, up_here = hoist(body, defined, hoistable, temps, allow)
+            node = ("guard", cond, body)
+        elif kind == "select":
+            up_here = []  # conditional values stay where they are chosen
+            for name, _ in node[2] + node[3]:
+                local.add(name)
+                defined.add(name)
         else:
             up_here = []
         # what the child lifted is placed before it, unless it can go further up

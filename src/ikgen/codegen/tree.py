@@ -2,13 +2,17 @@
 
 Nodes (tuples) are printed by each backend:
     ("assign", [(name, expr), ...])     CSE'd group of assignments
-    ("if", cond, body, orelse)           cond: a SymPy relational / boolean
+    ("guard", cond, body)                run body only where cond holds (else the branch ends)
+    ("select", cond, then, orelse)       conditional assignment: then / orelse are [(name, expr), ...]
+                                         lists (an empty orelse keeps the previous values)
+    ("singular", cond, case, regular)    a step's singular case: `case` where cond holds, else `regular`
     ("loop2", var, merge_cond, body)     run body with var = +1, then var = -1 unless merge_cond
     ("free_loop", var, values, body)     for var in values: run body; stop after the first value
                                          that added a solution (a free joint held at var)
     ("emit", [q exprs], mask)            one solution: joint values and its free-family bitmask;
                                          backends apply the runtime FK check and the joint limits
-Names beginning with "_" are temporaries; c<j>/s<j>/q<j> hold joint quantities.
+`sub_blocks(node)` lists the nested blocks of a node. Names beginning with "_" are temporaries;
+c<j>/s<j>/q<j> hold joint quantities.
 """
 
 from __future__ import annotations
@@ -21,6 +25,18 @@ from .printing import Temps, cse_assign
 
 
 GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still gets the boundary solution
+
+
+def sub_blocks(node: tuple) -> list[list]:
+    """The nested code blocks of a node (select bodies are assignment lists, not blocks)."""
+    kind = node[0]
+    if kind == "guard":
+        return [node[2]]
+    if kind == "singular":
+        return [node[2], node[3]]
+    if kind in ("loop2", "free_loop"):
+        return [node[-1]]
+    return []
 
 
 def S(name: str) -> sp.Symbol:
@@ -94,8 +110,8 @@ class TreeBuilder:
         elif sing.inconsistent is not None:
             e = S(f"_x{i}")
             sing_body = [self.assign([(f"_x{i}", sing.inconsistent)]),
-                         ("if", e * e <= 100 * sing.tol, sing_body, [])]
-        return pre + [("if", cond, sing_body, body)]
+                         ("guard", e * e <= 100 * sing.tol, sing_body)]
+        return pre + [("singular", cond, sing_body, body)]
 
     # ------------------------------------------------------------------ methods
     def _out_names(self, step: Step) -> tuple[str, str]:
@@ -113,11 +129,11 @@ class TreeBuilder:
             out.append(self.assign([(f"_C{i}", C), (f"_S{i}", Sn)]))
         else:
             out.append(self.assign([(f"_C{i}", C), (f"_S{i}", Sn), (f"_D{i}", D)]))
-            out.append(("if", S(f"_D{i}") < 0, [("assign", [(f"_C{i}", -S(f"_C{i}")), (f"_S{i}", -S(f"_S{i}"))])], []))
+            out.append(("select", S(f"_D{i}") < 0, [(f"_C{i}", -S(f"_C{i}")), (f"_S{i}", -S(f"_S{i}"))], []))
         Cs, Ss, n = S(f"_C{i}"), S(f"_S{i}"), S(f"_n{i}")
         out.append(("assign", [(f"_n{i}", sp.sqrt(Cs * Cs + Ss * Ss))]))
         inner = [("assign", [(cname, Cs / n), (sname, Ss / n)])] + children()
-        out.append(("if", n > 0, inner, []))
+        out.append(("guard", n > 0, inner))
         return out
 
     def _acos_bsin(self, step, i, children):
@@ -141,12 +157,12 @@ class TreeBuilder:
         sexpr = (Bv * E + k * Av * sq) / R2
         loop = ("loop2", f"_k{i}", sp.Eq(sq, 0), [("assign", [(cname, cexpr), (sname, sexpr)])] + children())
         # a double root up to rounding: take it exactly
-        merge = ("if", disc <= 1e-14 * R2, [("assign", [(f"_q{i}", sp.Integer(0))])], [("assign", [(f"_q{i}", sp.sqrt(disc))])])
+        merge = ("select", disc <= 1e-14 * R2, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
         regular = [("assign", [(f"_d{i}", R2 - E * E)]),
                    # relative to a^2 + b^2 at run time, so runtime lengths of any size work
-                   ("if", disc >= -GUARD_REL * R2, [merge, loop], [])]
+                   ("guard", disc >= -GUARD_REL * R2, [merge, loop])]
         if step.singular is None and step.measure is not None and not self.fold(step.measure).is_number:
-            return out + [("if", R2 > step.tol, regular, [])]
+            return out + [("guard", R2 > step.tol, regular)]
         return out + regular
 
     _cos = _acos_bsin
@@ -159,7 +175,7 @@ class TreeBuilder:
         out = [self.assign([(f"_pn{i}", num), (f"_pd{i}", den)])]
         body = [("assign", [(qname, S(f"_pn{i}") / S(f"_pd{i}"))])] + children()
         if not self.fold(den).is_number and step.singular is None:
-            return out + [("if", sp.Abs(S(f"_pd{i}")) > step.tol, body, [])]
+            return out + [("guard", sp.Abs(S(f"_pd{i}")) > step.tol, body)]
         return out + body
 
     def _quadratic(self, step, i, children):
@@ -169,8 +185,8 @@ class TreeBuilder:
         disc, sq, k = S(f"_d{i}"), S(f"_q{i}"), S(f"_k{i}")
         out = [self.assign([(f"_a{i}", a), (f"_b{i}", b), (f"_e{i}", e)]), ("assign", [(f"_d{i}", B * B - 4 * A * E)])]
         loop = ("loop2", f"_k{i}", sp.Eq(sq, 0), [("assign", [(qname, (-B + k * sq) / (2 * A))])] + children())
-        merge = ("if", disc <= 1e-14 * B * B, [("assign", [(f"_q{i}", sp.Integer(0))])], [("assign", [(f"_q{i}", sp.sqrt(disc))])])
-        out.append(("if", disc >= -GUARD_REL * (B * B + 4 * sp.Abs(A * E)), [merge, loop], []))
+        merge = ("select", disc <= 1e-14 * B * B, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
+        out.append(("guard", disc >= -GUARD_REL * (B * B + 4 * sp.Abs(A * E)), [merge, loop]))
         return out
 
     def _sum_of_angles(self, step, i, children):
