@@ -59,7 +59,10 @@ def _reserved(name: str, runtime: bool) -> bool:
             or (runtime and lowered in _SOLVER_NAMES))
 
 
-TOP_KEYS = {"name", "convention", "angle_unit", "parameters", "joints", "base", "tool", "description"}
+TOP_KEYS = {"name", "convention", "angle_unit", "parameters", "joints", "base", "tool", "description", "task"}
+# What is solved for (IKFast's IK types): the full pose, the tool origin, the tool origin and its z axis,
+# a planar (x, y, phi) target, or the tool orientation.
+TASKS = ("pose", "position", "position+direction", "planar", "rotation")
 JOINT_KEYS = {"type", "a", "alpha", "d", "theta", "limits"}
 MAX_JOINTS = 6
 
@@ -123,10 +126,13 @@ class Robot:
     base: tuple[tuple[float, ...], ...] | None
     tool: tuple[tuple[float, ...], ...] | None
     source: str
+    task: str = "pose"
 
     def __post_init__(self) -> None:
         if self.convention not in ("standard", "modified"):
             raise ValueError(f"convention {self.convention!r}")
+        if self.task not in TASKS:
+            raise ValueError(f"task {self.task!r}")
         if not IDENT.match(self.name):
             raise ValueError(f"robot name {self.name!r}")
 
@@ -314,6 +320,7 @@ def _build(path: str, data: object, default_name: str) -> Robot:
         raise _fail(path, "description", f"must be a string, found {_kind(data['description'])}")
     convention = _choice(path, "convention", data.get("convention", "standard"), ("standard", "modified"))
     unit = _choice(path, "angle_unit", data.get("angle_unit", "rad"), ("rad", "deg"))
+    task = _choice(path, "task", data.get("task", "pose"), TASKS)
 
     params = _parameters(path, data.get("parameters"), name)
     symbols = {p.name: p.symbol for p in params}
@@ -330,7 +337,7 @@ def _build(path: str, data: object, default_name: str) -> Robot:
     joints = tuple(_joint(path, idx, row, unit, symbols, values) for idx, row in enumerate(raw_joints, start=1))
     base = _matrix(path, "base", data["base"], symbols, values) if data.get("base") is not None else None
     tool = _matrix(path, "tool", data["tool"], symbols, values) if data.get("tool") is not None else None
-    return Robot(name, convention, tuple(params), joints, base, tool, os.path.basename(path))
+    return Robot(name, convention, tuple(params), joints, base, tool, os.path.basename(path), task)
 
 
 _MAX_YAML_DEPTH = 16  # robot files nest 4 deep; PyYAML's scanner is quadratic in the depth
@@ -395,7 +402,7 @@ def _csv_data(path: str, text: str) -> dict:
         if stripped.startswith("#"):
             key, sep, value = stripped[1:].partition(":")
             key, value = key.strip(), value.strip()
-            if not sep or key not in ("name", "convention", "angle_unit", "parameters"):
+            if not sep or key not in ("name", "convention", "angle_unit", "parameters", "task"):
                 continue  # a plain comment
             if key in meta:
                 raise _fail(path, f"line {lineno}", f"header key {key!r} is given twice")
