@@ -217,7 +217,7 @@ def test_round_trip_and_python_equivalence(path, example):
         Qp, fp = module.solve_ex(T, **params)
         if Qc.shape != Qp.shape or fc != fp or _same(robot, Qc, Qp) > 1e-9:
             mismatched.append((q.tolist(), Qc.tolist(), Qp.tolist(), fc, fp))
-        w, found = _round_trip(robot, fk, scale, q, Qc, fc)
+        w, found = _round_trip(robot, fk, scale, q, Qc, fc, plan.task.kind)
         wrong += w
         if not found:
             missed.append(q.tolist())
@@ -267,11 +267,12 @@ def _special_qs(plan, scale):
     return qs
 
 
-def _round_trip(robot, fk, scale, q, Q, families) -> tuple[int, bool]:
-    """(wrong solutions, whether q or a member of its free family is among them)."""
+def _round_trip(robot, fk, scale, q, Q, families, task="pose") -> tuple[int, bool]:
+    """(wrong solutions, whether q or a member of its free family is among them); poses compared in
+    the entries the task reads."""
     wrong, found = 0, False
     for sol, fam in zip(Q, families):
-        pe, re_ = pose_errors(fk(sol), fk(q), scale)
+        pe, re_ = pose_errors(fk(sol), fk(q), scale, task)
         if pe > POSE_TOL or re_ > POSE_TOL:
             wrong += 1
             continue
@@ -292,7 +293,7 @@ def test_special_poses_round_trip(path, example):
     failures = []
     for q in _special_qs(plan, scale):
         Q, fams = native.solve_ex(fk(q), **params)
-        wrong, found = _round_trip(plan.robot, fk, scale, q, Q, fams)
+        wrong, found = _round_trip(plan.robot, fk, scale, q, Q, fams, plan.task.kind)
         if wrong or not found:
             failures.append((q.tolist(), wrong, Q.tolist(), fams))
     assert not failures, f"{len(failures)} failures; first: {failures[0]}"
@@ -327,7 +328,10 @@ def test_unreachable_and_non_finite_poses(path, example):
             T[divmod(entry, 4)] = value
             bad.append(T)
     bad.append(np.full((4, 4), math.nan))
-    assert native.solve(far, **params).shape == (0, n)
+    if any(c == 4 for _, c in plan.task.entries):  # a far position (an orientation task reaches every rotation)
+        assert native.solve(far, **params).shape == (0, n)
+    else:
+        far = np.full((4, 4), math.nan)
     for T in bad:
         for kw in (dict(), dict(limits=False, check=False), dict(check=True)):
             assert native.solve(T, **kw, **params).shape == (0, n)

@@ -56,7 +56,10 @@ def test_planar_2r_symbolic_lengths():
     plan = cached_plan(_path("planar_2r"))
     syms = {str(s) for st in plan.steps for _, e in st.inputs for s in e.free_symbols}
     assert {"a1", "a2"} <= syms  # lengths stay symbols
-    assert plan.needs_check  # fewer than 6 joints: candidates are checked by FK
+    # the seed's task: the position (x, y) of a planar arm, two dimensions for two joints, both elbows
+    assert plan.task.kind == "position" and plan.task.dims == 2 and plan.task.plane_z == 0.0
+    assert plan.max_solutions == 2 and [st.method for st in plan.steps] == ["cos", "pair"]
+    assert plan.steps[0].equations[0].kind == "sum_of_squares"
 
 
 def test_unsolvable_arm_says_which_joints_remain():

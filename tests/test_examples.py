@@ -86,8 +86,8 @@ def test_symbolic_parameters_are_keyword_arguments(solver):
     plan, module, params = solver(path)
     assert module.RUNTIME_PARAMETERS == ("a1", "a2")
     T = module.fk([0.4, 1.1], a1=0.7, a2=0.3)
-    Q = module.solve(T, a1=0.7, a2=0.3)
-    assert np.allclose(Q, [[0.4, 1.1]], atol=1e-9)
+    Q = module.solve(T, a1=0.7, a2=0.3)  # the position task: both elbows
+    assert len(Q) == 2 and any(np.allclose(s, [0.4, 1.1], atol=1e-9) for s in Q)
     with pytest.raises(TypeError):
         module.solve(T)
 

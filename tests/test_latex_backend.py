@@ -117,7 +117,10 @@ def test_document_has_every_part(doc):
     assert len(re.findall(r"^### Step \d+:", md, re.M)) == n_main
     for st in plan.steps:
         for eq in st.equations:
-            assert f"({eq.entries[0][0]},{eq.entries[0][1]})" in tex
+            if plan.task.matrix:
+                assert f"({eq.entries[0][0]},{eq.entries[0][1]})" in tex
+            else:  # rows of the vector equations A_k^-1..A_1^-1 p = A_{k+1}..A_n t
+                assert re.search(rf"rows? [0-9, ]*{eq.entries[0][0]}", tex), eq
     assert md.count("```") % 2 == 0
     assert "@@" not in tex and "@@" not in md
     # the numeric check found the sample configuration and every solution reproduces the pose

@@ -48,6 +48,7 @@
 #ifndef KUKA_KR6_IK_H
 #define KUKA_KR6_IK_H
 
+#define KUKA_KR6_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define KUKA_KR6_IK_N_JOINTS 6
 #define KUKA_KR6_IK_MAX_SOLUTIONS 8
 #define KUKA_KR6_IK_N_PARAMS 0          /* runtime parameters (params[] length) */

@@ -48,7 +48,7 @@ static double ikgen_atan2_(double y, double x)
 }
 #endif
 
-#define PLANAR_2R_IK_RAW_MAX_ 1  /* most candidates one pose can produce */
+#define PLANAR_2R_IK_RAW_MAX_ 2  /* most candidates one pose can produce */
 #define PLANAR_2R_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define PLANAR_2R_IK_LENGTH_SCALE_ 0.6533  /* [m] */
 
@@ -97,19 +97,19 @@ static void planar_2r_ik_dh_product_(const double *_q, const double *_params, do
     _f[11] = _f23;
 }
 
-/* Max pose error of a candidate against the target _tgt (3x4): rotation entries, positions / length scale. */
+/* Max error of a candidate in the target entries the task reads (rows of _tgt): directions, positions / length scale. */
 static double planar_2r_ik_residual_(const double *_q, const double *_tgt, const double *_params)
 {
+    static const int ent[2][2] = { {0, 3}, {1, 3} };
     double f[12];
-    double err = 0.0, d;
-    int i, k;
+    double err = 0.0, d, v;
+    int e, i, k;
     planar_2r_ik_dh_product_(_q, _params, f);
-    for (i = 0; i < 3; ++i) {
-        for (k = 0; k < 3; ++k) {
-            d = fabs(f[4 * i + k] - _tgt[4 * i + k]);
-            if (d > err) err = d;
-        }
-        d = fabs(f[4 * i + 3] - _tgt[4 * i + 3]) / PLANAR_2R_IK_LENGTH_SCALE_;
+    for (e = 0; e < 2; ++e) {
+        i = ent[e][0];
+        k = ent[e][1];
+        v = f[4 * i + k];
+        d = fabs(v - _tgt[4 * i + k]) / (k == 3 ? PLANAR_2R_IK_LENGTH_SCALE_ : 1.0);
         if (d > err) err = d;
     }
     return err;
@@ -131,7 +131,16 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
     double _tgt[12];
     int _cnt = 0;
     int _i;
-    for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
+    for (_i = 0; _i < 16; ++_i) {  /* a NaN or infinity anywhere in T: no solution */
+        if (!(_pose[_i] - _pose[_i] == 0.0)) return 0;
+    }
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    {
+        const double _p[3] = {_pose[3], _pose[7], _pose[11]};
+        _tgt[3] = 1.0 * _p[0];
+        _tgt[7] = 1.0 * _p[1];
+        _tgt[11] = 1.0 * _p[2];
+    }
     {
         const double _z = _tgt[0] + _tgt[1] + _tgt[2] + _tgt[4] + _tgt[5] + _tgt[6] + _tgt[8] + _tgt[9] + _tgt[10]
             + _tgt[3] + _tgt[7] + _tgt[11];
@@ -140,37 +149,73 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
     {
         const double a1 = _params[0];
         const double a2 = _params[1];
-        const double r11 = _tgt[0];
-        const double r12 = _tgt[1];
         const double px = _tgt[3];
-        const double r21 = _tgt[4];
         const double py = _tgt[7];
-        double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c12 = 0.0, s12 = 0.0, _c_2 = 0.0, _s_2 = 0.0;
-        double _n2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
+        double _e1 = 0.0, _a1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0, s2 = 0.0;
+        double _qa2 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t0 = 0.0, _t1 = 0.0;
+        double _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
-        _c_1 = r11;
-        _s_1 = -r12;
-        _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
-        if (_n1 > 0.0) {
-            c12 = _c_1/_n1;
-            s12 = _s_1/_n1;
-            _c_2 = -a1*(a2*r11 - px);
-            _s_2 = -a1*(a2*r21 - py);
-            _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
-            if (_n2 > 0.0) {
-                c1 = _c_2/_n2;
-                s1 = _s_2/_n2;
-                _qa1 = ikgen_atan2_(s1, c1);
-                c2 = c1*c12 + s1*s12;
-                s2 = c1*s12 - c12*s1;
-                _qa2 = ikgen_atan2_(s2, c2);
-                if (_cnt < PLANAR_2R_IK_RAW_MAX_) {
-                    double *_sol = _sols + PLANAR_2R_IK_N_JOINTS * _cnt;
-                    _sol[0] = _qa1;
-                    _sol[1] = _qa2;
-                    if (planar_2r_ik_finite_(_sol) && (!_check || planar_2r_ik_residual_(_sol, _tgt, _params) <= PLANAR_2R_IK_CHECK_TOL_)) {
-                        _masks[_cnt] = 0u;
-                        ++_cnt;
+        _e1 = -a1*a1 - a2*a2 + px*px + py*py;
+        _a1 = 2.0*a1*a2;
+        _r1 = _a1*_a1;
+        _d1 = -_e1*_e1 + _r1;
+        if (_d1 >= -1e-10*_r1) {
+            if (_d1 <= 1e-14*_r1) {
+                _q1 = 0.0;
+            } else {
+                _q1 = sqrt(_d1);
+            }
+            {
+                const int _ln1 = (_q1 == 0.0) ? 1 : 2;
+                int _li1;
+                for (_li1 = 0; _li1 < _ln1; ++_li1) {
+                    _k1 = _li1 == 0 ? 1.0 : -1.0;
+                    c2 = _a1*_e1/_r1;
+                    s2 = _a1*_k1*_q1/_r1;
+                    _qa2 = ikgen_atan2_(s2, c2);
+                    _m2 = a1*a1 + 2.0*a1*a2*c2 + a2*a2;
+                    if (_m2 < 1e-14) {
+                        {
+                            static const double _lv2[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                            int _li2;
+                            for (_li2 = 0; _li2 < 8; ++_li2) {
+                                const int _ln2 = _cnt;
+                                _v2 = _lv2[_li2];
+                                c1 = cos(_v2);
+                                s1 = sin(_v2);
+                                _qa1 = ikgen_atan2_(s1, c1);
+                                if (_cnt < PLANAR_2R_IK_RAW_MAX_) {
+                                    double *_sol = _sols + PLANAR_2R_IK_N_JOINTS * _cnt;
+                                    _sol[0] = _qa1;
+                                    _sol[1] = _qa2;
+                                    if (planar_2r_ik_finite_(_sol) && (!_check || planar_2r_ik_residual_(_sol, _tgt, _params) <= PLANAR_2R_IK_CHECK_TOL_)) {
+                                        _masks[_cnt] = 1u;  /* free family: q1 */
+                                        ++_cnt;
+                                    }
+                                }
+                                if (_cnt > _ln2) break;  /* the first value with a solution */
+                            }
+                        }
+                    } else {
+                        _t0 = a2*s2;
+                        _t1 = -a1 - a2*c2;
+                        _c_2 = _t0*py - _t1*px;
+                        _s_2 = -_t0*px - _t1*py;
+                        _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
+                        if (_n2 > 0.0) {
+                            c1 = _c_2/_n2;
+                            s1 = _s_2/_n2;
+                            _qa1 = ikgen_atan2_(s1, c1);
+                            if (_cnt < PLANAR_2R_IK_RAW_MAX_) {
+                                double *_sol = _sols + PLANAR_2R_IK_N_JOINTS * _cnt;
+                                _sol[0] = _qa1;
+                                _sol[1] = _qa2;
+                                if (planar_2r_ik_finite_(_sol) && (!_check || planar_2r_ik_residual_(_sol, _tgt, _params) <= PLANAR_2R_IK_CHECK_TOL_)) {
+                                    _masks[_cnt] = 0u;
+                                    ++_cnt;
+                                }
+                            }
+                        }
                     }
                 }
             }

@@ -27,14 +27,19 @@
  *     Ts, counts   batch input: m poses of 16 doubles each; counts[i] solutions of pose i
  *                  (counts may be NULL).
  *
+ * Singular cases (the free joint is held at q = 0, or at the next tried value when that gives
+ * no solution):
+ *     q1: when a1**2 + 2*a1*a2*c2 + a2**2 ~ 0, q1 is free; it is held at 0; free family: q1
+ *
  */
 #ifndef PLANAR_2R_IK_H
 #define PLANAR_2R_IK_H
 
+#define PLANAR_2R_IK_TASK "position"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define PLANAR_2R_IK_N_JOINTS 2
-#define PLANAR_2R_IK_MAX_SOLUTIONS 1
+#define PLANAR_2R_IK_MAX_SOLUTIONS 2
 #define PLANAR_2R_IK_N_PARAMS 2          /* runtime parameters (params[] length) */
-#define PLANAR_2R_IK_CHECK_DEFAULT 1     /* 1: candidates are verified by FK by default */
+#define PLANAR_2R_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */
 #define PLANAR_2R_IK_PARAM_a1 0
 #define PLANAR_2R_IK_PARAM_a2 1
 

@@ -10,19 +10,24 @@ API:
     solve_ex(T, ...) -> (Q, free): free[i] is the tuple of joints (1-based) of solution i's free family
     solve_batch(Ts, ...) -> (Q (m, MAX_SOLUTIONS, N_JOINTS) padded with NaN, counts (m,))
     fk(q) -> (4, 4)
+
+Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
+    q1: when a1**2 + 2*a1*a2*c2 + a2**2 ~ 0, q1 is free; it is held at 0; free family: q1
 """
 
 import math
 
 import numpy as np
 
+TASK = 'position'
+_TASK_ENTRIES = ((0, 3), (1, 3))  # (row, col) of the target rows the task reads
 N_JOINTS = 2
-MAX_SOLUTIONS = 1
+MAX_SOLUTIONS = 2
 REVOLUTE = (True, True)
 LIMITS = (None, None)
 PARAMETERS = {  }
 RUNTIME_PARAMETERS = ("a1", "a2", )
-CHECK_DEFAULT = True
+CHECK_DEFAULT = False
 _CHECK_TOL = 1e-06
 _LENGTH_SCALE = 0.6533
 _PI = math.pi
@@ -65,50 +70,84 @@ def fk(q, *, a1, a2, ):
 
 
 def _residual(sol, tgt, a1, a2):
-    """Max pose error of a candidate: rotation entries and positions / length scale."""
+    """Max error of a candidate in the target entries the task reads: directions, positions / length scale."""
     rows = _dh_product(sol, a1=a1, a2=a2)
     err = 0.0
-    for i in range(3):
-        row, trow = rows[i], tgt[i]
-        for k in range(3):
-            d = abs(row[k] - trow[k])
-            if not d <= err:  # NaN counts as a miss
-                err = d if d == d else math.inf
-        d = abs(row[3] - trow[3]) / _LENGTH_SCALE
-        if not d <= err:
+    for i, k in _TASK_ENTRIES:
+        d = abs(rows[i][k] - tgt[i][k]) / (_LENGTH_SCALE if k == 3 else 1.0)
+        if not d <= err:  # NaN counts as a miss
             err = d if d == d else math.inf
     return err
 
 
+def _target(T, a1, a2):
+    """The position target in the DH base frame: rows (..., 3, 4) holding the entries the solver
+    reads, from poses (..., 4, 4) or vectors (x, y, z) or (x, y)."""
+    A = np.asarray(T, dtype=float)
+    pose = A.ndim >= 2 and A.shape[-2:] == (4, 4)
+    M = np.zeros(A.shape[:-2 if pose else -1] + (3, 4))
+    if not pose and not (A.shape[-1:] == (2,) or A.shape[-1:] == (3,)):
+        raise ValueError(f"T must be a (4, 4) pose or (x, y, z) or (x, y), not shape {A.shape}")
+    p = A[..., :3, 3] if pose else A
+    if p.shape[-1] == 2:  # (x, y): the height of the arm's plane
+        p = np.concatenate([p, np.full(p.shape[:-1] + (1,), fk((0.0,) * N_JOINTS, a1=a1, a2=a2)[2, 3])], axis=-1)
+    M[..., :, 3] = p
+    bad = ~np.isfinite(A).reshape(A.shape[:-2 if pose else -1] + (-1,)).all(axis=-1)
+    if bad.any():
+        M[bad] = np.nan
+    return M
+
+
 def _solve_raw(T, check, limits, a1, a2, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution."""
-    _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
-        T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
+    _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _target(T, a1=a1, a2=a2).tolist()
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z != _z or _z in (math.inf, -math.inf):
         return []
     _out = []
-    _C1 = r11
-    _S1 = -r12
-    _C2 = -a1*(a2*r11 - px)
-    _S2 = -a1*(a2*r21 - py)
-    _n1 = _sqrt(_C1*_C1 + _S1*_S1)
-    if (_n1 > 0):
-        c12 = _C1/_n1
-        s12 = _S1/_n1
-        _n2 = _sqrt(_C2*_C2 + _S2*_S2)
-        if (_n2 > 0):
-            c1 = _C2/_n2
-            s1 = _S2/_n2
-            _qa1 = _atan2(s1, c1)
-            c2 = c1*c12 + s1*s12
-            s2 = c1*s12 + (-1)*c12*s1
+    _e1 = -a1*a1 - a2*a2 + px*px + py*py
+    _a1 = 2*a1*a2
+    _r1 = _a1*_a1
+    _h0 = a1*a1 + a2*a2
+    _d1 = -_e1*_e1 + _r1
+    if (_d1 >= -1e-10*_r1):
+        if (_d1 <= 1e-14*_r1):
+            _q1 = 0
+        else:
+            _q1 = _sqrt(_d1)
+        for _k1 in ((1.0,) if (_q1 == 0) else (1.0, -1.0)):
+            c2 = _a1*_e1/_r1
+            s2 = _a1*_k1*_q1/_r1
             _qa2 = _atan2(s2, c2)
-            _sol = (_qa1, _qa2)
-            if -_PI in _sol:
-                _sol = _wrap(_sol)
-            if (not check or _residual(_sol, _tgt, a1=a1, a2=a2) <= _CHECK_TOL):
-                _out += _sol + (0,)
+            _m2 = _h0 + 2*a1*a2*c2
+            _t0 = a2*s2
+            _t1 = -a1 + (-1)*a2*c2
+            _C2 = _t0*py + (-1)*_t1*px
+            _S2 = (-1)*_t0*px + (-1)*_t1*py
+            if (_m2 < 1e-14):
+                for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
+                    _lc1 = len(_out)
+                    c1 = _cos(_v2)
+                    s1 = _sin(_v2)
+                    _qa1 = _atan2(s1, c1)
+                    _sol = (_qa1, _qa2)
+                    if -_PI in _sol:
+                        _sol = _wrap(_sol)
+                    if (not check or _residual(_sol, _tgt, a1=a1, a2=a2) <= _CHECK_TOL):
+                        _out += _sol + (1,)
+                    if len(_out) > _lc1:
+                        break
+            else:
+                _n2 = _sqrt(_C2*_C2 + _S2*_S2)
+                if (_n2 > 0):
+                    c1 = _C2/_n2
+                    s1 = _S2/_n2
+                    _qa1 = _atan2(s1, c1)
+                    _sol = (_qa1, _qa2)
+                    if -_PI in _sol:
+                        _sol = _wrap(_sol)
+                    if (not check or _residual(_sol, _tgt, a1=a1, a2=a2) <= _CHECK_TOL):
+                        _out += _sol + (0,)
     return _out
 
 
@@ -134,10 +173,10 @@ def _finish(raw, q_seed):
 
 
 def solve(T, q_seed=None, *, a1, a2, limits=True, check=None):
-    """All inverse-kinematics solutions of the pose T.
+    """All inverse-kinematics solutions of the position T.
 
     Args:
-        T: (4, 4) tool pose in the base frame [m].
+        T: (x, y) or (x, y, z) tool position in the base frame [m], or a (4, 4) pose (its position is used).
         q_seed: optional joint vector; solutions are then sorted nearest first.
         limits: drop solutions outside the joint limits of the robot file.
         check: verify every candidate by FK (default: CHECK_DEFAULT, decided at generation).
@@ -162,6 +201,8 @@ def solve_ex(T, q_seed=None, *, a1, a2, limits=True, check=None):
 
 
 _CHUNK = 2048  # poses per vectorised pass: the arrays stay in cache
+_BRANCH1 = np.array([1.0, -1.0]).reshape((2, 1))  # the roots of loop level 1
+_MINUS1 = _BRANCH1 < 0
 _ATAN_TABLE = np.array([math.atan(k / 1024.0) for k in range(1025)])
 _ROUND = 6597069766656.0  # 1.5 * 2**42: adding it rounds t in [0, 1] to a multiple of 2**-10
 
@@ -224,10 +265,8 @@ def _residual_batch(sol, tgt, a1, a2):
     """_residual of arrays of candidates (NaN counts as a miss, as in _residual)."""
     rows = _dh_product(sol, a1=a1, a2=a2, _cos=np.cos, _sin=np.sin, _sqrt=np.sqrt)
     err = 0.0
-    for i in range(3):
-        for k in range(3):
-            err = np.maximum(err, np.abs(rows[i][k] - tgt[i][k]))
-        err = np.maximum(err, np.abs(rows[i][3] - tgt[i][3]) / _LENGTH_SCALE)
+    for i, k in _TASK_ENTRIES:
+        err = np.maximum(err, np.abs(rows[i][k] - tgt[i][k]) / (_LENGTH_SCALE if k == 3 else 1.0))
     return err
 
 
@@ -242,29 +281,37 @@ def _solve_batch_regular(Ts, check, limits, a1, a2):
     """
     _fb = np.zeros(len(Ts), dtype=bool)
     with np.errstate(all="ignore"):
-        _tgt = np.ascontiguousarray(np.moveaxis(Ts[:, :3, :4], 0, -1))
+        _tgt = np.ascontiguousarray(np.moveaxis(_target(Ts, a1=a1, a2=a2), 0, -1))
         (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _tgt
         _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
         _ok = np.isfinite(_z)
-        _C1 = r11
-        _S1 = -r12
-        _C2 = -a1*(a2*r11 - px)
-        _S2 = -a1*(a2*r21 - py)
-        _n1 = np.sqrt(_C1*_C1 + _S1*_S1)
-        _ok1 = _ok & (_n1 > 0)
-        c12 = _C1/_n1
-        s12 = _S1/_n1
+        _e1 = -a1*a1 - a2*a2 + px*px + py*py
+        _a1 = 2*a1*a2
+        _r1 = _a1*_a1
+        _h0 = a1*a1 + a2*a2
+        _d1 = -_e1*_e1 + _r1
+        _ok1 = _ok & (_d1 >= -1e-10*_r1)
+        _if2 = (_d1 <= 1e-14*_r1)
+        _q1 = _select(_if2, 0, np.sqrt(_d1))
+        _k1 = _BRANCH1
+        _ok3 = _ok1 & np.logical_not((_q1 == 0) & _MINUS1)
+        c2 = _a1*_e1/_r1
+        s2 = _a1*_k1*_q1/_r1
+        _m2 = _h0 + 2*a1*a2*c2
+        _t0 = a2*s2
+        _t1 = -a1 + (-1)*a2*c2
+        _C2 = _t0*py + (-1)*_t1*px
+        _S2 = (-1)*_t0*px + (-1)*_t1*py
+        _fb = _fb | _any_branch((_m2 < 1e-14) & _ok3)
         _n2 = np.sqrt(_C2*_C2 + _S2*_S2)
-        _ok2 = _ok1 & (_n2 > 0)
+        _ok4 = _ok3 & (_n2 > 0)
         c1 = _C2/_n2
         s1 = _S2/_n2
-        c2 = c1*c12 + s1*s12
-        s2 = c1*s12 + (-1)*c12*s1
         _j1 = _atan2_batch(s1, c1, True)
         _j2 = _atan2_batch(s2, c2, True)
         if check:
-            _ok2 = _ok2 & (_residual_batch((_j1, _j2), _tgt, a1=a1, a2=a2) <= _CHECK_TOL)
-        return (_j1, _j2), _ok2, _fb
+            _ok4 = _ok4 & (_residual_batch((_j1, _j2), _tgt, a1=a1, a2=a2) <= _CHECK_TOL)
+        return (_j1, _j2), _ok4, _fb
 
 
 _BRANCH_INDEX = {}

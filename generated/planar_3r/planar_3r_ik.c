@@ -104,19 +104,19 @@ static void planar_3r_ik_dh_product_(const double *_q, double *_f)
     _f[11] = _f23;
 }
 
-/* Max pose error of a candidate against the target _tgt (3x4): rotation entries, positions / length scale. */
+/* Max error of a candidate in the target entries the task reads (rows of _tgt): directions, positions / length scale. */
 static double planar_3r_ik_residual_(const double *_q, const double *_tgt)
 {
+    static const int ent[5][2] = { {0, 0}, {1, 0}, {2, 0}, {0, 3}, {1, 3} };
     double f[12];
-    double err = 0.0, d;
-    int i, k;
+    double err = 0.0, d, v;
+    int e, i, k;
     planar_3r_ik_dh_product_(_q, f);
-    for (i = 0; i < 3; ++i) {
-        for (k = 0; k < 3; ++k) {
-            d = fabs(f[4 * i + k] - _tgt[4 * i + k]);
-            if (d > err) err = d;
-        }
-        d = fabs(f[4 * i + 3] - _tgt[4 * i + 3]) / PLANAR_3R_IK_LENGTH_SCALE_;
+    for (e = 0; e < 5; ++e) {
+        i = ent[e][0];
+        k = ent[e][1];
+        v = f[4 * i + k];
+        d = fabs(v - _tgt[4 * i + k]) / (k == 3 ? PLANAR_3R_IK_LENGTH_SCALE_ : 1.0);
         if (d > err) err = d;
     }
     return err;
@@ -138,7 +138,21 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
     double _tgt[12];
     int _cnt = 0;
     int _i;
-    for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
+    for (_i = 0; _i < 16; ++_i) {  /* a NaN or infinity anywhere in T: no solution */
+        if (!(_pose[_i] - _pose[_i] == 0.0)) return 0;
+    }
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    {
+        const double _p[3] = {_pose[3], _pose[7], _pose[11]};
+        const double _phi = atan2(_pose[4], _pose[0]);
+        const double _u[3] = {cos(_phi), sin(_phi), 0.0};
+        _tgt[0] = 1.0 * _u[0];
+        _tgt[4] = 1.0 * _u[1];
+        _tgt[8] = 1.0 * _u[2];
+        _tgt[3] = 1.0 * _p[0];
+        _tgt[7] = 1.0 * _p[1];
+        _tgt[11] = 1.0 * _p[2];
+    }
     {
         const double _z = _tgt[0] + _tgt[1] + _tgt[2] + _tgt[4] + _tgt[5] + _tgt[6] + _tgt[8] + _tgt[9] + _tgt[10]
             + _tgt[3] + _tgt[7] + _tgt[11];
@@ -146,7 +160,6 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
     }
     {
         const double r11 = _tgt[0];
-        const double r12 = _tgt[1];
         const double px = _tgt[3];
         const double r21 = _tgt[4];
         const double py = _tgt[7];
@@ -157,7 +170,7 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
         double _t4 = 0.0, _t5 = 0.0, _t6 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _c_1 = r11;
-        _s_1 = -r12;
+        _s_1 = r21;
         _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
         if (_n1 > 0.0) {
             c123 = _c_1/_n1;
@@ -210,10 +223,10 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
                                 }
                             }
                         } else {
-                            _t0 = -py + (0.2)*r21;
+                            _t0 = -py + (0.2)*s123;
                             _t1 = (0.4)*s2;
                             _t2 = -0.4*c2 - 0.5;
-                            _t3 = -px + (0.2)*r11;
+                            _t3 = (0.2)*c123 - px;
                             _c_3 = -_t0*_t1 + _t2*_t3;
                             _s_3 = _t0*_t2 + _t1*_t3;
                             _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);

@@ -36,10 +36,11 @@
 #ifndef PLANAR_3R_IK_H
 #define PLANAR_3R_IK_H
 
+#define PLANAR_3R_IK_TASK "planar"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define PLANAR_3R_IK_N_JOINTS 3
 #define PLANAR_3R_IK_MAX_SOLUTIONS 2
 #define PLANAR_3R_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
-#define PLANAR_3R_IK_CHECK_DEFAULT 1     /* 1: candidates are verified by FK by default */
+#define PLANAR_3R_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */
 
 #ifdef __cplusplus
 extern "C" {

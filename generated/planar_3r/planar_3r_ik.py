@@ -20,13 +20,15 @@ import math
 
 import numpy as np
 
+TASK = 'planar'
+_TASK_ENTRIES = ((0, 0), (1, 0), (2, 0), (0, 3), (1, 3))  # (row, col) of the target rows the task reads
 N_JOINTS = 3
 MAX_SOLUTIONS = 2
 REVOLUTE = (True, True, True)
 LIMITS = (None, None, None)
 PARAMETERS = { "a1": 0.5, "a2": 0.4, "a3": 0.2 }
 RUNTIME_PARAMETERS = ()
-CHECK_DEFAULT = True
+CHECK_DEFAULT = False
 _CHECK_TOL = 1e-06
 _LENGTH_SCALE = 0.5
 _PI = math.pi
@@ -77,41 +79,58 @@ def fk(q):
 
 
 def _residual(sol, tgt):
-    """Max pose error of a candidate: rotation entries and positions / length scale."""
+    """Max error of a candidate in the target entries the task reads: directions, positions / length scale."""
     rows = _dh_product(sol)
     err = 0.0
-    for i in range(3):
-        row, trow = rows[i], tgt[i]
-        for k in range(3):
-            d = abs(row[k] - trow[k])
-            if not d <= err:  # NaN counts as a miss
-                err = d if d == d else math.inf
-        d = abs(row[3] - trow[3]) / _LENGTH_SCALE
-        if not d <= err:
+    for i, k in _TASK_ENTRIES:
+        d = abs(rows[i][k] - tgt[i][k]) / (_LENGTH_SCALE if k == 3 else 1.0)
+        if not d <= err:  # NaN counts as a miss
             err = d if d == d else math.inf
     return err
 
 
+def _target(T):
+    """The planar target in the DH base frame: rows (..., 3, 4) holding the entries the solver
+    reads, from poses (..., 4, 4) or vectors (x, y, phi)."""
+    A = np.asarray(T, dtype=float)
+    pose = A.ndim >= 2 and A.shape[-2:] == (4, 4)
+    M = np.zeros(A.shape[:-2 if pose else -1] + (3, 4))
+    if not pose and not (A.shape[-1:] == (3,)):
+        raise ValueError(f"T must be a (4, 4) pose or (x, y, phi), not shape {A.shape}")
+    if pose:  # phi = math.atan2(r21, r11) for one pose, exactly as a caller would compute it
+        x, y = A[..., 0, 3], A[..., 1, 3]
+        phi = math.atan2(A[1, 0], A[0, 0]) if A.ndim == 2 else np.arctan2(A[..., 1, 0], A[..., 0, 0])
+    else:
+        x, y, phi = A[..., 0], A[..., 1], A[..., 2]
+    u = np.stack([np.cos(phi), np.sin(phi), np.zeros_like(phi)], axis=-1)
+    p = np.stack([x, y, np.zeros_like(x)], axis=-1)
+    M[..., :, 0] = u
+    M[..., :, 3] = p
+    bad = ~np.isfinite(A).reshape(A.shape[:-2 if pose else -1] + (-1,)).all(axis=-1)
+    if bad.any():
+        M[bad] = np.nan
+    return M
+
+
 def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution."""
-    _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
-        T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
+    _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _target(T).tolist()
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z != _z or _z in (math.inf, -math.inf):
         return []
     _out = []
     _C1 = r11
-    _S1 = -r12
+    _S1 = r21
     _h0 = px*px + py*py
     _r2 = 0.16
-    _t0 = -py + (0.2)*r21
-    _t3 = -px + (0.2)*r11
     _n1 = _sqrt(_C1*_C1 + _S1*_S1)
     if (_n1 > 0):
         c123 = _C1/_n1
         s123 = _S1/_n1
         _e2 = _h0 + (-0.4)*c123*px + (-0.4)*py*s123 - 0.37
         _d2 = -_e2*_e2 + _r2
+        _t0 = -py + (0.2)*s123
+        _t3 = (0.2)*c123 - px
         if (_d2 >= -1e-10*_r2):
             if (_d2 <= 1e-14*_r2):
                 _q2 = 0
@@ -187,10 +206,10 @@ def _finish(raw, q_seed):
 
 
 def solve(T, q_seed=None, *, limits=True, check=None):
-    """All inverse-kinematics solutions of the pose T.
+    """All inverse-kinematics solutions of the planar target T.
 
     Args:
-        T: (4, 4) tool pose in the base frame [m].
+        T: (x, y, phi): the tool position [m] and the angle of its x axis about the base z axis [rad], or a (4, 4) pose (x, y and the angle of its x axis are used).
         q_seed: optional joint vector; solutions are then sorted nearest first.
         limits: drop solutions outside the joint limits of the robot file.
         check: verify every candidate by FK (default: CHECK_DEFAULT, decided at generation).
@@ -279,10 +298,8 @@ def _residual_batch(sol, tgt):
     """_residual of arrays of candidates (NaN counts as a miss, as in _residual)."""
     rows = _dh_product(sol, _cos=np.cos, _sin=np.sin, _sqrt=np.sqrt)
     err = 0.0
-    for i in range(3):
-        for k in range(3):
-            err = np.maximum(err, np.abs(rows[i][k] - tgt[i][k]))
-        err = np.maximum(err, np.abs(rows[i][3] - tgt[i][3]) / _LENGTH_SCALE)
+    for i, k in _TASK_ENTRIES:
+        err = np.maximum(err, np.abs(rows[i][k] - tgt[i][k]) / (_LENGTH_SCALE if k == 3 else 1.0))
     return err
 
 
@@ -297,22 +314,22 @@ def _solve_batch_regular(Ts, check, limits):
     """
     _fb = np.zeros(len(Ts), dtype=bool)
     with np.errstate(all="ignore"):
-        _tgt = np.ascontiguousarray(np.moveaxis(Ts[:, :3, :4], 0, -1))
+        _tgt = np.ascontiguousarray(np.moveaxis(_target(Ts), 0, -1))
         (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _tgt
         _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
         _ok = np.isfinite(_z)
         _C1 = r11
-        _S1 = -r12
+        _S1 = r21
         _h0 = px*px + py*py
         _r2 = 0.16
-        _t0 = -py + (0.2)*r21
-        _t3 = -px + (0.2)*r11
         _n1 = np.sqrt(_C1*_C1 + _S1*_S1)
         _ok1 = _ok & (_n1 > 0)
         c123 = _C1/_n1
         s123 = _S1/_n1
         _e2 = _h0 + (-0.4)*c123*px + (-0.4)*py*s123 - 0.37
         _d2 = -_e2*_e2 + _r2
+        _t0 = -py + (0.2)*s123
+        _t3 = (0.2)*c123 - px
         _ok2 = _ok1 & (_d2 >= -1e-10*_r2)
         _if3 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if3, 0, np.sqrt(_d2))

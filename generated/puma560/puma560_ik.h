@@ -46,6 +46,7 @@
 #ifndef PUMA560_IK_H
 #define PUMA560_IK_H
 
+#define PUMA560_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define PUMA560_IK_N_JOINTS 6
 #define PUMA560_IK_MAX_SOLUTIONS 8
 #define PUMA560_IK_N_PARAMS 0          /* runtime parameters (params[] length) */

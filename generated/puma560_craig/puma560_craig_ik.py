@@ -29,6 +29,7 @@ import math
 
 import numpy as np
 
+TASK = 'pose'
 N_JOINTS = 6
 MAX_SOLUTIONS = 8
 REVOLUTE = (True, True, True, True, True, True)

@@ -32,6 +32,7 @@
 #ifndef RRP_ARM_IK_H
 #define RRP_ARM_IK_H
 
+#define RRP_ARM_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define RRP_ARM_IK_N_JOINTS 3
 #define RRP_ARM_IK_MAX_SOLUTIONS 1
 #define RRP_ARM_IK_N_PARAMS 0          /* runtime parameters (params[] length) */

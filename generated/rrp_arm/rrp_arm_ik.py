@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+TASK = 'pose'
 N_JOINTS = 3
 MAX_SOLUTIONS = 1
 REVOLUTE = (True, True, False)

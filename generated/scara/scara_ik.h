@@ -37,6 +37,7 @@
 #ifndef SCARA_IK_H
 #define SCARA_IK_H
 
+#define SCARA_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define SCARA_IK_N_JOINTS 4
 #define SCARA_IK_MAX_SOLUTIONS 2
 #define SCARA_IK_N_PARAMS 0          /* runtime parameters (params[] length) */

@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 
+TASK = 'pose'
 N_JOINTS = 4
 MAX_SOLUTIONS = 2
 REVOLUTE = (True, True, False, True)

@@ -46,6 +46,7 @@
 #ifndef SPHERICAL_WRIST_6DOF_IK_H
 #define SPHERICAL_WRIST_6DOF_IK_H
 
+#define SPHERICAL_WRIST_6DOF_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define SPHERICAL_WRIST_6DOF_IK_N_JOINTS 6
 #define SPHERICAL_WRIST_6DOF_IK_MAX_SOLUTIONS 8
 #define SPHERICAL_WRIST_6DOF_IK_N_PARAMS 0          /* runtime parameters (params[] length) */

@@ -44,6 +44,7 @@
 #ifndef STANFORD_IK_H
 #define STANFORD_IK_H
 
+#define STANFORD_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define STANFORD_IK_N_JOINTS 6
 #define STANFORD_IK_MAX_SOLUTIONS 8
 #define STANFORD_IK_N_PARAMS 0          /* runtime parameters (params[] length) */

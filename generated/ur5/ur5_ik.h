@@ -48,6 +48,7 @@
 #ifndef UR5_IK_H
 #define UR5_IK_H
 
+#define UR5_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define UR5_IK_N_JOINTS 6
 #define UR5_IK_MAX_SOLUTIONS 8
 #define UR5_IK_N_PARAMS 0          /* runtime parameters (params[] length) */

@@ -24,8 +24,8 @@ from sympy.polys.rings import PolyElement, ring
 from .kinematics import inverse4, link_matrix, matmul4
 from .robot import Robot
 from .symbolic import as_expr
+from .task import POSE_NAMES
 
-POSE_NAMES = ("r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz")
 N_COMPOUND_SLOTS = 4
 N_SAMPLES = 12
 
@@ -48,8 +48,11 @@ def _exact_cos_sin(angle: sp.Expr) -> tuple[int, int] | None:
 class Algebra:
     """The ring, the generators' meaning, and sampled numeric values for one robot."""
 
-    def __init__(self, robot: Robot, seed: int = 7):
+    def __init__(self, robot: Robot, seed: int = 7, vector_task: bool = False):
         self.robot = robot
+        # vector tasks (position, ...) read base^-1 T, whose columns are A_1..A_n tool e_c; pose and
+        # rotation read T_dh = base^-1 T tool^-1 = A_1..A_n
+        self.vector_task = vector_task
         names: list[str] = []
         self.token_of_gen: dict[int, object] = {}
         self.cs_pairs: list[tuple[str, str]] = []  # (sin name, cos name) pairs with s^2 + c^2 = 1
@@ -212,6 +215,8 @@ class Algebra:
             for n, v in row.items():
                 V[s, self.index[n]] = v
             T = self._fk_numeric(V[s])
+            if self.vector_task and robot.tool is not None:
+                T = matmul4(T, [list(map(float, r)) for r in robot.tool])
             for i in range(3):
                 for k in range(4):
                     V[s, self.index[POSE_NAMES[4 * i + k]]] = T[i][k]
@@ -288,6 +293,37 @@ class Algebra:
         return expr
 
     # ----------------------------------------------------------------------------------------
+    def tool_column(self, col: int) -> list[PolyElement]:
+        """Column `col` (1-based) of the tool transform as ring elements (4 entries; decimals exact)."""
+        tool = self.robot.tool
+        if tool is None:
+            return [self.R.one if i == col - 1 else self.R.zero for i in range(4)]
+        return [self.R(sp.Rational(repr(float(tool[i][col - 1])))) for i in range(4)]
+
+    def vector_forms(self, columns: tuple[int, ...]):
+        """Yield ((k, n), L, R) for k = 0..n: L[c] = A_k^-1..A_1^-1 m_c and R[c] = A_{k+1}..A_n tool e_c,
+        for each target column c in `columns` (m_c = column c of base^-1 T, as pose generators)."""
+        n = len(self.links)
+        invs = [inverse4(L) for L in self.links]
+
+        def apply(M, v):
+            return [M[i][0] * v[0] + M[i][1] * v[1] + M[i][2] * v[2] + M[i][3] * v[3] for i in range(4)]
+
+        targets = {c: [self.T[i][c - 1] for i in range(3)] + [self.R.one if c == 4 else self.R.zero] for c in columns}
+        left = {c: [targets[c]] for c in columns}
+        for k in range(1, n + 1):
+            for c in columns:
+                left[c].append(apply(invs[k - 1], left[c][-1]))
+        right = {c: [None] * (n + 1) for c in columns}
+        for c in columns:
+            v = self.tool_column(c)
+            right[c][n] = v
+            for k in range(n - 1, -1, -1):
+                v = apply(self.links[k], v)
+                right[c][k] = v
+        for k in range(0, n + 1):
+            yield (k, n), {c: left[c][k] for c in columns}, {c: right[c][k] for c in columns}
+
     def forms(self):
         """Yield ((k, m), L, R): L = A_k^-1..A_1^-1 T A_n^-1..A_{m+1}^-1 and R = A_{k+1}..A_m."""
         n = len(self.links)

@@ -10,6 +10,7 @@ import time
 
 from . import __version__
 from .errors import IkgenError, UsageError
+from .robot import TASKS
 
 
 def _progress(quiet: bool):
@@ -35,6 +36,18 @@ def _params(items: list[str] | None) -> dict[str, float]:
     return out
 
 
+def _robot(args):
+    """The robot file of the command, with --task applied."""
+    import dataclasses
+
+    from .robot import load_robot
+
+    robot = load_robot(args.robot)
+    if getattr(args, "task", None):
+        robot = dataclasses.replace(robot, task=args.task)
+    return robot
+
+
 def cmd_generate(args) -> int:
     from .pipeline import generate
 
@@ -44,7 +57,7 @@ def cmd_generate(args) -> int:
         raise UsageError(f"--lang: unknown language {bad[0]!r} (choose from python, c)")
     paths = generate(args.robot, args.output, langs=langs, latex=args.latex, md=args.md,
                      verify_n=0 if args.no_verify else args.verify_n, time_limit=args.time_limit,
-                     progress=_progress(args.quiet))
+                     progress=_progress(args.quiet), robot=_robot(args))
     for path in paths:
         print(path)
     return 0
@@ -52,10 +65,9 @@ def cmd_generate(args) -> int:
 
 def _module_for(args, progress):
     from .pipeline import build_plan, outputs, write_outputs
-    from .robot import load_robot
     from .verify import load_module
 
-    robot = load_robot(args.robot)
+    robot = _robot(args)
     plan = build_plan(robot, args.time_limit, progress)
     import tempfile
 
@@ -88,9 +100,8 @@ def cmd_fk(args) -> int:
     import numpy as np
 
     from .kinematics import NumericFK, parameter_values
-    from .robot import load_robot
 
-    robot = load_robot(args.robot)
+    robot = _robot(args)
     if len(args.q) != robot.n:
         raise UsageError(f"fk: {robot.name} has {robot.n} joints, {len(args.q)} values given")
     try:
@@ -113,9 +124,8 @@ def cmd_fk(args) -> int:
 
 def cmd_plan(args) -> int:
     from .pipeline import build_plan
-    from .robot import load_robot
 
-    plan = build_plan(load_robot(args.robot), args.time_limit, _progress(args.quiet))
+    plan = build_plan(_robot(args), args.time_limit, _progress(args.quiet))
     from .codegen.python_backend import family_summary
 
     def walk(steps, indent):
@@ -137,13 +147,13 @@ def cmd_plan(args) -> int:
 def cmd_plot(args) -> int:
     from .plot import plot_command
 
-    return plot_command(args, _progress(args.quiet), _params(args.param))
+    return plot_command(args, _robot(args), _progress(args.quiet), _params(args.param))
 
 
 def cmd_animate(args) -> int:
     from .plot import animate_command
 
-    return animate_command(args, _progress(args.quiet), _params(args.param))
+    return animate_command(args, _robot(args), _progress(args.quiet), _params(args.param))
 
 
 def _positive_int(text: str) -> int:
@@ -171,6 +181,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     def common(p):
         p.add_argument("robot", help="robot file (.yaml or .csv)")
+        p.add_argument("--task", choices=TASKS, help="what is solved for (overrides the robot file's task: pose, "
+                       "position, position+direction, planar or rotation)")
         p.add_argument("--time-limit", type=float, default=120.0, help="derivation time limit [s] (default 120)")
         p.add_argument("--quiet", "-q", action="store_true", help="no progress messages")
 

@@ -28,6 +28,7 @@ from .errors import DerivationError
 from .plan import Equation, Plan, Singular, Step
 from .robot import Robot
 from .structure import analyse
+from .task import VECTOR_TASKS, analyse_task, entry_name
 
 BEAM = 4
 MAX_SINGULAR_DEPTH = 3
@@ -46,6 +47,7 @@ class Eq:
     tokens: frozenset
     lhs: PolyElement | None = None
     rhs: PolyElement | None = None
+    combo: tuple | None = None  # vector tasks: (d, mu) for the point minus mu times direction column d
 
 
 @dataclass(frozen=True)
@@ -88,13 +90,17 @@ class Deriver:
         self.progress = progress or (lambda msg: None)
         self.t0 = time.monotonic()
         self.progress(f"building the DH product and the equation pool for {robot.name} ({robot.n} joints)")
-        self.alg = Algebra(robot)
+        self.revolute = {j.index: j.revolute for j in robot.joints}
+        self.alg = Algebra(robot, vector_task=robot.task in VECTOR_TASKS)
+        self.task = analyse_task(robot, self.alg.generic_values)
+        if self.task.kind != "pose":
+            self.progress(f"task {self.task.kind}: {self.task.dims} dimensions, the target entries "
+                          + ", ".join(entry_name(r, c) for r, c in self.task.entries))
         self.base_pool = self._build_pool()
         self.progress(f"equation pool: {len(self.base_pool)} non-trivial equations from {robot.n * (robot.n + 1) // 2} forms")
         self.pool_cache: dict = {(): self.base_pool}
         self.sos_cache: dict = {}
         self.compound_slots: dict = {}
-        self.revolute = {j.index: j.revolute for j in robot.joints}
         self.structure = analyse(robot, self.alg.generic_values)
         if self.structure.wrist:
             self.progress("spherical wrist: " + self.structure.describe())
@@ -109,26 +115,75 @@ class Deriver:
         order = 0
         self.fk_matrix = None
         self.form_matrices = {}
+        unknown = [alg.index[name] for name in POSE_NAMES if name not in self.task.given]
+
+        def add(E, form, entry, lhs, rhs, combo=None):
+            if not E:
+                return
+            key = tuple(sorted(E.items()))
+            neg = tuple(sorted((-E).items()))
+            if key in seen or neg in seen:
+                return
+            if unknown and any(m[i] for m in E.itermonoms() for i in unknown):
+                return  # reads a part of the target that the task does not give
+            seen.add(key)
+            toks = alg.tokens(E)
+            if toks:
+                pool.append(Eq(E, form, (entry,), "entry", order, toks, lhs, rhs, combo))
+
         for (k, m), L, R in alg.forms():
             self.form_matrices[(k, m)] = (L, R)
             if (k, m) == (0, self.robot.n):
                 self.fk_matrix = R
+            if not self.task.matrix:
+                continue
             for i in range(3):
                 for j in range(4):
-                    E = L[i][j] - R[i][j]
                     order += 1
-                    if not E:
-                        continue
-                    key = tuple(sorted(E.items()))
-                    neg = tuple(sorted((-E).items()))
-                    if key in seen or neg in seen:
-                        continue
-                    seen.add(key)
-                    toks = alg.tokens(E)
-                    if not toks:
-                        continue
-                    pool.append(Eq(E, (k, m), ((i + 1, j + 1),), "entry", order, toks, L[i][j], R[i][j]))
+                    add(L[i][j] - R[i][j], (k, m), (i + 1, j + 1), L[i][j], R[i][j])
+        if self.task.matrix:
+            return pool
+        forms = list(alg.vector_forms(self.task.columns))
+        combos = self._combinations(forms)
+        for (k, m), L, R in forms:
+            for c in self.task.columns:
+                for i in range(3):
+                    order += 1
+                    add(L[c][i] - R[c][i], (k, m), (i + 1, c), L[c][i], R[c][i])
+            for d, mu, first in combos:
+                if k >= first:
+                    continue  # the point combination only helps while the joints it cancels are on the right
+                for i in range(3):
+                    order += 1
+                    lhs, rhs = L[4][i] - mu * L[d][i], R[4][i] - mu * R[d][i]
+                    add(alg.nf(lhs - rhs), (k, m), (i + 1, 4), lhs, rhs, (d, mu))
         return pool
+
+    def _combinations(self, forms) -> list[tuple[int, PolyElement, int]]:
+        """Points p - mu u of the target (p: the tool origin, u: a target direction) whose image in the
+        arm no longer moves with the last joints: (direction column, mu, first joint cancelled).
+
+        A_m..A_n tool (e4 - mu e_d) is free of joint m when the point tool (e4 - mu e_d) lies on joint
+        m's axis, seen from frame m (e.g. the wrist centre on the tool z axis); mu follows exactly from
+        the coefficients of cos/sin of joint m.
+        """
+        alg = self.alg
+        n = self.robot.n
+        right = {k: R for (k, _), _, R in forms}
+        out = []
+        if 4 not in self.task.columns:
+            return out
+        for d in self.task.columns:
+            if d == 4:
+                continue
+            seen = []
+            for m in range(n, 0, -1):
+                gens = [alg.index[f"c{m}"], alg.index[f"s{m}"]] if self.revolute[m] else [alg.index[f"q{m}"]]
+                mu = _cancelling_factor(alg, right[m - 1][4][:3], right[m - 1][d][:3], gens)
+                if mu is not None and mu not in seen:
+                    seen.append(mu)
+                    out.append((d, mu, m))
+        return out
 
     def _pool(self, compounds: tuple[Compound, ...]) -> list[Eq]:
         if compounds in self.pool_cache:
@@ -147,7 +202,7 @@ class Deriver:
             poly = alg.nf(eq.poly.compose([(cm, cexpr), (sm, sexpr)]))
             if not poly:
                 continue
-            out.append(Eq(poly, eq.form, eq.entries, eq.kind, eq.order, alg.tokens(poly), eq.lhs, eq.rhs))
+            out.append(Eq(poly, eq.form, eq.entries, eq.kind, eq.order, alg.tokens(poly), eq.lhs, eq.rhs, eq.combo))
         self.pool_cache[compounds] = out
         return out
 
@@ -170,7 +225,8 @@ class Deriver:
         by_form: dict = {}
         for eq in pool:
             if eq.kind == "entry" and eq.entries[0][1] == 4:
-                by_form.setdefault(eq.form, {})[eq.entries[0][0]] = eq
+                combo = None if eq.combo is None else (eq.combo[0], str(eq.combo[1].as_expr()))
+                by_form.setdefault((eq.form, combo), {})[eq.entries[0][0]] = eq
         out = []
         groups = [(1, 2), (1, 3), (2, 3), (1, 2, 3)]
         for form, rows in by_form.items():
@@ -223,7 +279,7 @@ class Deriver:
         if len(toks & unknown) >= len(unknown):
             return None  # nothing eliminated
         entries = tuple((r, 4) for r in group)
-        return Eq(poly, form, entries, "sum_of_squares", 10_000 + eqs[0].order, toks, lhs, rhs)
+        return Eq(poly, eqs[0].form, entries, "sum_of_squares", 10_000 + eqs[0].order, toks, lhs, rhs, eqs[0].combo)
 
     def _compound_candidates(self, pool, known_tokens, compounds):
         alg = self.alg
@@ -252,7 +308,7 @@ class Deriver:
                 j0 = members[0]
                 subs += [(alg.gen[f"c{j0}"], alg.gen[f"_cx{slot}"]), (alg.gen[f"s{j0}"], alg.gen[f"_sx{slot}"])]
                 poly = alg.nf(eq.poly.compose(subs))
-                new = Eq(poly, eq.form, eq.entries, eq.kind, eq.order, alg.tokens(poly), eq.lhs, eq.rhs)
+                new = Eq(poly, eq.form, eq.entries, eq.kind, eq.order, alg.tokens(poly), eq.lhs, eq.rhs, eq.combo)
                 out.append((Compound(slot, members, tuple(signs)), new))
         groups: dict = {}
         for comp, eq in out:
@@ -413,6 +469,7 @@ class Deriver:
             derivation_seconds=time.monotonic() - self.t0,
             sample_parameters=tuple(sorted(self.alg.generic_values.items())),
             wrist=self.structure.describe(),
+            task=self.task,
         )
         return plan
 
@@ -542,7 +599,8 @@ class Deriver:
     def _equation(self, eq: Eq) -> Equation:
         lhs = self._expr(eq.lhs) if eq.lhs is not None else sp.Integer(0)
         rhs = self._expr(eq.rhs) if eq.rhs is not None else sp.Integer(0)
-        return Equation(eq.form, eq.entries, eq.kind, lhs, rhs)
+        combo = None if eq.combo is None else (eq.combo[0], self._expr(eq.combo[1]))
+        return Equation(eq.form, eq.entries, eq.kind, lhs, rhs, combo)
 
     def _cand_step(self, cand, singular) -> Step:
         inputs = tuple((k, self._expr(v)) for k, v in cand.inputs)
@@ -581,6 +639,37 @@ class Deriver:
             theta = joint.theta + qv
             return Step(f"q{j}", (j,), "fixed", (("c", sp.cos(theta)), ("s", sp.sin(theta))), note=f"q{j} = {q_free:g} (free)")
         return Step(f"q{j}", (j,), "fixed_prismatic", (("value", qv),), note=f"q{j} = {q_free:g} (free)")
+
+
+def _cancelling_factor(alg, P: list, D: list, gens: list[int]) -> PolyElement | None:
+    """The nonzero mu, free of joints, for which P - mu D does not depend on the generators `gens`
+    (componentwise), or None."""
+    mu = None
+    for p, d in zip(P, D):
+        parts_p, parts_d = _split_by(p, gens), _split_by(d, gens)
+        if any(k not in parts_d for k in parts_p):
+            return None
+        for key, dk in parts_d.items():
+            q, r = parts_p.get(key, alg.R.zero).div(dk)
+            if r or alg.tokens(q) or (mu is not None and q != mu):
+                return None
+            mu = q
+    return mu if mu else None
+
+
+def _split_by(p: PolyElement, gens: list[int]) -> dict:
+    """p = sum_k p_k g_k over the monomials g_k of the generators `gens` that appear: {exponents: p_k}
+    without the constant part (exponents all 0)."""
+    parts: dict = {}
+    for monom, coeff in p.items():
+        key = tuple(monom[i] for i in gens)
+        if not any(key):
+            continue
+        rest = list(monom)
+        for i in gens:
+            rest[i] = 0
+        parts.setdefault(key, {})[tuple(rest)] = coeff
+    return {k: p.ring.from_dict(v) for k, v in parts.items()}
 
 
 def _count_max(steps) -> int:

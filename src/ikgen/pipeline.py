@@ -31,16 +31,16 @@ def _import_source(source: str, tag: str):
 def build_plan(robot: Robot, time_limit: float = 120.0, progress=None) -> Plan:
     """Derive the plan, then decide whether its solvers must check candidates by FK at runtime.
 
-    Arms with fewer than 6 joints always check (a pose has more constraints than the arm has
-    joints). A 6-joint plan skips the check when it never produced a wrong candidate on sampled and
-    random poses.
+    Arms with fewer joints than the task has dimensions always check (the target has more
+    constraints than the arm has joints: e.g. a pose for a 5-joint arm). Otherwise the plan skips the
+    check when it never produced a wrong candidate on sampled and random targets.
     """
     progress = progress or (lambda msg: None)
     plan = derive(robot, time_limit=time_limit, progress=progress)
-    if robot.n >= 6:
+    if robot.n >= plan.task.dims:
         probe = dataclasses.replace(plan, needs_check=False)
         module = _import_source(emit_python(probe), robot.name)
-        exact = plan_is_exact(robot, module, sample_params(plan))
+        exact = plan_is_exact(robot, module, sample_params(plan), task=plan.task)
         progress("runtime FK check " + ("not needed: every candidate reproduced its pose" if exact else
                                         "kept: some candidates miss the pose"))
         plan = dataclasses.replace(plan, needs_check=not exact)
@@ -97,9 +97,13 @@ def quick_verify(plan: Plan, source: str, n: int, progress=None) -> None:
 
 
 def generate(robot_path: str, out_dir: str, langs=LANGS, latex: bool = False, md: bool = False,
-             verify_n: int = 200, time_limit: float = 120.0, progress=None) -> list[str]:
-    """Derive, verify and write the solver files of one robot file. Returns the written paths."""
-    robot = load_robot(robot_path)
+             verify_n: int = 200, time_limit: float = 120.0, progress=None, robot: Robot | None = None) -> list[str]:
+    """Derive, verify and write the solver files of one robot file. Returns the written paths.
+
+    Args:
+        robot: the robot already read from robot_path (e.g. with a task set on the command line).
+    """
+    robot = robot if robot is not None else load_robot(robot_path)
     plan = build_plan(robot, time_limit, progress)
     files = outputs(plan, langs, latex, md)
     if verify_n:

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from .robot import Robot
+from .task import POSE_TASK, Task
 
 # Methods and the inputs they carry (each input is a SymPy expression of already known symbols).
 METHODS = {
@@ -41,7 +42,9 @@ METHODS = {
 class Equation:
     """Where a step's equation comes from.
 
-    form: (k, m) means  A_k^-1 ... A_1^-1 T A_n^-1 ... A_{m+1}^-1 = A_{k+1} ... A_m.
+    form: (k, m) means  A_k^-1 ... A_1^-1 T A_n^-1 ... A_{m+1}^-1 = A_{k+1} ... A_m. For the vector
+        tasks (position, position+direction, planar) m = n and column c of the form is
+        A_k^-1 ... A_1^-1 M e_c = A_{k+1} ... A_n tool e_c, with M = base^-1 T.
     entries: 1-based (row, column) entries of that matrix equation.
     kind: "entry" (one entry), or "sum_of_squares" (squares of the entries added, so that the
         rotation of a joint drops out).
@@ -53,6 +56,7 @@ class Equation:
     kind: str
     lhs: sp.Expr
     rhs: sp.Expr
+    combo: tuple[int, sp.Expr] | None = None  # vector tasks: (d, mu), the tool origin minus mu times column d
 
 
 @dataclass(frozen=True)
@@ -139,3 +143,4 @@ class Plan:
     wrist: str = ""  # description of a detected spherical wrist, "" if none
     derivation_seconds: float = 0.0
     sample_parameters: tuple[tuple[str, float], ...] = ()  # generic values for parameters without one
+    task: Task = POSE_TASK  # what the solver reads of the target

@@ -29,7 +29,7 @@ import sympy as sp
 from .errors import IkgenError, UsageError
 from .kinematics import NumericFK, parameter_values
 from .plan import Plan, Step
-from .robot import Robot, load_robot
+from .robot import Robot
 from .symbolic import as_expr
 
 POSE_TOL = 1e-6  # a drawn solution whose FK misses the pose by more than this is reported
@@ -492,18 +492,18 @@ def _solutions_figure(plt, session: Session, T, Q, fams, outside, errors, highli
     return fig
 
 
-def plot_command(args, progress, given: dict[str, float]) -> int:
+def plot_command(args, robot: Robot, progress, given: dict[str, float]) -> int:
     """`ikgen plot`: every IK solution of one pose, one 3D (or, for planar arms, 2D) subplot each.
 
     Args:
-        args: the parsed command line (robot, pose or q, output, time_limit).
+        args: the parsed command line (pose or q, output, time_limit).
+        robot: the robot (with the task of the command line).
         progress: a callable taking one message line.
         given: values of runtime parameters (--param).
     """
     plt = _pyplot()
     if (args.pose is None) == (args.q is None):
         raise UsageError("plot: give the pose either as --pose x y z [roll pitch yaw] or as --q q1 ... qn")
-    robot = load_robot(args.robot)
     q_given = _joint_values(robot, args.q) if args.q is not None else None
     if args.pose is not None and len(args.pose) not in (3, 6):
         raise UsageError(f"--pose: give x y z [roll pitch yaw], found {len(args.pose)} values")
@@ -659,7 +659,7 @@ def follow_path(session: Session, R: np.ndarray, points: np.ndarray, q_start: np
     return qs
 
 
-def animate_command(args, progress, given: dict[str, float]) -> int:
+def animate_command(args, robot: Robot, progress, given: dict[str, float]) -> int:
     """`ikgen animate`: the tool follows a line or circle at fixed orientation; one IK solution per
     frame, the one nearest the previous frame's (the first frame: nearest the start configuration)."""
     plt = _pyplot()
@@ -672,7 +672,6 @@ def animate_command(args, progress, given: dict[str, float]) -> int:
         raise UsageError(f"-o {args.output}: the animation is a GIF; name the file *.gif")
     if args.frames < 2:
         raise UsageError(f"--frames: need at least 2, found {args.frames}")
-    robot = load_robot(args.robot)
     q_start = _joint_values(robot, args.q) if args.q is not None else None
     session = _session(args, robot, progress, given)
     if q_start is None:

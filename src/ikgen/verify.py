@@ -17,6 +17,7 @@ import numpy as np
 
 from .kinematics import NumericFK
 from .robot import Robot
+from .task import ENTRIES, POSE_TASK, Task
 
 POSE_TOL = 1e-6  # max |rotation entry error| and |position error| / length scale
 RECALL_TOL = 1e-5  # [rad] / relative [m]
@@ -111,18 +112,24 @@ def angle_diff(robot: Robot, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return d
 
 
-def pose_errors(T1: np.ndarray, T2: np.ndarray, scale: float) -> tuple[float, float]:
-    return float(np.abs(T1[:3, 3] - T2[:3, 3]).max() / scale), float(np.abs(T1[:3, :3] - T2[:3, :3]).max())
+def pose_errors(T1: np.ndarray, T2: np.ndarray, scale: float, task: str = "pose") -> tuple[float, float]:
+    """(position error / scale, max direction-entry error) between two poses, in the entries `task` reads."""
+    pos = [(r - 1, c - 1) for r, c in ENTRIES[task] if c == 4]
+    rot = [(r - 1, c - 1) for r, c in ENTRIES[task] if c != 4]
+    pe = max((abs(T1[i, k] - T2[i, k]) for i, k in pos), default=0.0) / scale
+    re = max((abs(T1[i, k] - T2[i, k]) for i, k in rot), default=0.0)
+    return float(pe), float(re)
 
 
 def _check_one(robot, module, fk, q, scale, report, special, params, check):
     T = fk(q)
+    task = getattr(module, "TASK", "pose")
     t0 = time.perf_counter()
-    Q, fams = module.solve_ex(T, check=check, **params)
+    Q, fams = module.solve_ex(T, check=check, **params)[:2]
     dt = time.perf_counter() - t0
     found = False
     for sol, fam in zip(Q, fams):
-        pe, re = pose_errors(fk(sol), T, scale)
+        pe, re = pose_errors(fk(sol), T, scale, task)
         report.max_pos_err = max(report.max_pos_err, pe * scale)
         report.max_rot_err = max(report.max_rot_err, re)
         if pe > POSE_TOL or re > POSE_TOL:
@@ -189,10 +196,23 @@ def random_pose(rng: np.random.Generator, reach: float) -> np.ndarray:
     return T
 
 
-def plan_is_exact(robot: Robot, module, params: dict, n: int = 300, seed: int = 1) -> bool:
-    """True when, with the runtime check off, no candidate ever misses the pose.
+def task_target(task: Task, T: np.ndarray) -> np.ndarray:
+    """The pose T made a valid target of the task: a planar target keeps (x, y) and the angle of the
+    x axis about z; the position of a planar arm keeps its height."""
+    T = np.array(T, dtype=float)
+    if task.kind == "planar":
+        phi = math.atan2(T[1, 0], T[0, 0])
+        T[:3, :3] = [[math.cos(phi), -math.sin(phi), 0.0], [math.sin(phi), math.cos(phi), 0.0], [0.0, 0.0, 1.0]]
+    if task.plane_z is not None:
+        T[2, 3] = task.plane_z
+    return T
 
-    Tried on poses from the arm's own FK and on random rigid poses near its workspace.
+
+def plan_is_exact(robot: Robot, module, params: dict, n: int = 300, seed: int = 1, task: Task = POSE_TASK) -> bool:
+    """True when, with the runtime check off, no candidate ever misses the target.
+
+    Tried on targets from the arm's own FK and on random rigid poses near its workspace (made targets
+    of the task).
     """
     values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
     values.update(params)
@@ -204,9 +224,9 @@ def plan_is_exact(robot: Robot, module, params: dict, n: int = 300, seed: int = 
         if i % 2:
             T = fk(special_q(robot, rng, scale) if i % 6 == 1 else sample_q(robot, rng, scale))
         else:
-            T = random_pose(rng, reach)
+            T = task_target(task, random_pose(rng, reach))
         for sol in module.solve(T, check=False, limits=False, **params):
-            pe, re = pose_errors(fk(sol), T, scale)
+            pe, re = pose_errors(fk(sol), T, scale, getattr(module, "TASK", "pose"))
             if pe > POSE_TOL or re > POSE_TOL:
                 return False
     return True

@@ -320,5 +320,7 @@ def batch_lines(plan: Plan, tree: list) -> list[str]:
         free_kw=free_kw,
         base=robot.base is not None,
         tool=robot.tool is not None,
+        task_generic=plan.task.kind != "pose",
+        task_tool=not plan.task.matrix and robot.tool is not None,
     )
     return render("python/batch.py.j2", context).splitlines()

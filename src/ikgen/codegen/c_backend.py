@@ -20,6 +20,7 @@ from ..symbolic import as_expr
 from .printing import CPrinter, c_name
 from .python_backend import dh_rows, family_summary
 from .render import render
+from .task_code import c_target, entry_indices
 from .tree import S, TreeBuilder, sub_blocks
 
 # Identifiers of <math.h> and C++ keywords that a runtime parameter of the same name would shadow
@@ -321,23 +322,29 @@ class _Context:
     def frames(self) -> dict:
         robot, P = self.robot, self.name
         tables, pose, fk_out = [], [], []
+        pose_task = self.plan.task.kind == "pose"  # the other tasks read the pose by task_code.c_target
         if robot.base is not None:
             tables.append(f"static const double {P}_ik_base_[16] = {{{_matrix_init(robot.base)}}};")
-            tables.append(f"static const double {P}_ik_base_inv_[16] = {{{_matrix_init(_inv(robot.base))}}};")
+            if pose_task:
+                tables.append(f"static const double {P}_ik_base_inv_[16] = {{{_matrix_init(_inv(robot.base))}}};")
         if robot.tool is not None:
             tables.append(f"static const double {P}_ik_tool_[16] = {{{_matrix_init(robot.tool)}}};")
-            tables.append(f"static const double {P}_ik_tool_inv_[16] = {{{_matrix_init(_inv(robot.tool))}}};")
+            if pose_task:
+                tables.append(f"static const double {P}_ik_tool_inv_[16] = {{{_matrix_init(_inv(robot.tool))}}};")
         # IK: T_dh = base^-1 T tool^-1, the 3x4 top into _tgt
         src = "_pose"
-        if robot.base is not None:
+        if robot.base is not None and pose_task:
             pose.append("double _pb[16];")
             pose.append(f"{P}_ik_mul4_({P}_ik_base_inv_, {src}, _pb);")
             src = "_pb"
-        if robot.tool is not None:
+        if robot.tool is not None and pose_task:
             pose.append("double _pt[16];")
             pose.append(f"{P}_ik_mul4_({src}, {P}_ik_tool_inv_, _pt);")
             src = "_pt"
-        pose.append(f"for (_i = 0; _i < 12; ++_i) _tgt[_i] = {src}[_i];")
+        if self.plan.task.kind != "pose":  # the task's entries of base^-1 T (or of T_dh), from the pose itself
+            pose = c_target(self.plan, P, "_pose")
+        else:
+            pose.append(f"for (_i = 0; _i < 12; ++_i) _tgt[_i] = {src}[_i];")
         # FK: T = base A1..An tool
         fk_out.append("double _a[16];")
         fk_out.append("for (_i = 0; _i < 12; ++_i) _a[_i] = _f[_i];")
@@ -360,7 +367,18 @@ class _Context:
         helpers = []
         if steps:
             helpers.append(render("c/mul4.c.j2", dict(name=P)))
-        return dict(frame_tables=tables, pose_lines=pose, fk_out=fk_out, helpers=helpers)
+        return dict(frame_tables=tables, pose_lines=pose, fk_out=fk_out, helpers=helpers, **self.task_tables())
+
+    def task_tables(self) -> dict:
+        """The entries the FK check compares, and the tool columns for the vector tasks."""
+        task, robot = self.plan.task, self.robot
+        if task.kind == "pose":
+            return dict(task_entries="", task_count=0, task_tool="")
+        entries = ", ".join(f"{{{i}, {k}}}" for i, k in entry_indices(task))
+        tool = ""
+        if not task.matrix and robot.tool is not None:
+            tool = ", ".join(_float(robot.tool[i][k]) for i in range(3) for k in range(4))
+        return dict(task_entries=entries, task_count=len(task.entries), task_tool=tool)
 
     # ---------------------------------------------------------------- tables and docs
     def tables(self) -> dict:
@@ -417,6 +435,7 @@ class _Context:
             check_default=1 if plan.needs_check else 0,
             check_tol=_float(plan.check_tol),
             length_scale=_float(plan.length_scale),
+            task=plan.task.kind,
             pdecl=pdecl,
             parg=parg,
             pdecl_i=", const double *_params" if self.free else "",

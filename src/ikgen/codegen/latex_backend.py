@@ -222,6 +222,10 @@ def pack_rows(groups: list[list[str]], width: float = WIDTH) -> list[str]:
     return out
 
 
+# the target vectors of the vector tasks, by target column, and their images in the last frame
+VECTOR_NAMES = {4: ("p", "t"), 3: ("u", "w"), 1: ("u", "w")}
+
+
 # --------------------------------------------------------------------------------- the document
 class DocBuilder:
     """Everything symbolic and numeric of the document; `context()` returns plain strings."""
@@ -261,11 +265,61 @@ class DocBuilder:
         d = "".join(map(str, st.joints))
         return f"c_{{{d}}}", f"s_{{{d}}}"
 
-    def form_tex(self, form: tuple[int, int]) -> str:
+    def form_tex(self, form: tuple[int, int], col: int = 4, combo=None) -> str:
+        """The matrix equation (pose, rotation) or vector equation (the other tasks) of a form."""
         k, m = form
-        left = [f"A_{{{i}}}^{{-1}}" for i in range(k, 0, -1)] + ["T"] + [f"A_{{{i}}}^{{-1}}" for i in range(self.n, m, -1)]
-        right = [f"A_{{{i}}}" for i in range(k + 1, m + 1)] or ["I"]
-        return " ".join(left) + " = " + " ".join(right)
+        if self.plan.task.matrix:
+            left = [f"A_{{{i}}}^{{-1}}" for i in range(k, 0, -1)] + ["T"] + [f"A_{{{i}}}^{{-1}}" for i in range(self.n, m, -1)]
+            right = [f"A_{{{i}}}" for i in range(k + 1, m + 1)] or ["I"]
+            return " ".join(left) + " = " + " ".join(right)
+        target, local = VECTOR_NAMES[col]
+        if combo is not None:
+            d, mu = combo
+            mu_t = self.tex(self.simp(mu))
+            mu_t = f"({mu_t})" if len(sp.Add.make_args(self.simp(mu))) > 1 else mu_t
+            target = rf"({target} - {mu_t}\, {VECTOR_NAMES[d][0]})"
+            local = rf"({local} - {mu_t}\, {VECTOR_NAMES[d][1]})"
+        left = [f"A_{{{i}}}^{{-1}}" for i in range(k, 0, -1)] + [target]
+        right = [f"A_{{{i}}}" for i in range(k + 1, m + 1)] + [local]
+        return r"\, ".join(left) + " = " + r"\, ".join(right)
+
+    def target(self) -> dict:
+        """What the solver reads of the target, and the general form of the equations."""
+        task, robot = self.plan.task, self.robot
+        n = self.n
+        if task.matrix:
+            what = "pose" if task.kind == "pose" else "orientation"
+            eq = r"A_k^{-1} \cdots A_1^{-1}\, T\, A_n^{-1} \cdots A_{m+1}^{-1} = A_{k+1} \cdots A_m"
+            text = ("Every equation below is one entry of a matrix equation" if task.kind == "pose" else
+                    "Only the rotation is a target: every equation below is one entry of the rotation part "
+                    "(rows and columns 1 to 3) of a matrix equation")
+            return dict(kind=task.kind, what=what, vector=False, equation=eq, text=text, defs=[])
+        defs = []
+        names = {4: ("p", "the tool position"), 3: ("u", "the direction of the tool $z$ axis"),
+                 1: ("u", "the direction of the tool $x$ axis")}
+        for c in task.columns:
+            sym, words = names[c]
+            entries = [f"{'r_{' + str(r) + str(c) + '}' if c != 4 else 'p_{' + 'xyz'[r - 1] + '}'}" for r in (1, 2, 3)]
+            hom = "1" if c == 4 else "0"
+            col = [float(robot.tool[i][c - 1]) for i in range(4)] if robot.tool is not None else \
+                [1.0 if i == c - 1 else 0.0 for i in range(4)]
+            local = r"\begin{bmatrix} " + " & ".join(format_float(v, 6) for v in col) + r" \end{bmatrix}^{\mathsf T}"
+            defs.append(f"{sym} = \\begin{{bmatrix}} {' & '.join(entries)} & {hom} \\end{{bmatrix}}^{{\\mathsf T}} "
+                        f"\\text{{ ({words}, the target)}}, \\quad {VECTOR_NAMES[c][1]} = {local}")
+        if task.kind == "planar":
+            defs.append(r"r_{11} = \cos\varphi,\quad r_{21} = \sin\varphi,\quad r_{31} = 0 \text{ for the target } "
+                        r"(x, y, \varphi) = (p_x, p_y, \varphi)")
+        what = {"position": "position", "position+direction": "position and the direction of its $z$ axis",
+                "planar": "position in the plane and the angle $\\varphi$ of its $x$ axis"}[task.kind]
+        locals_ = " and ".join(f"${VECTOR_NAMES[c][1]}$" for c in sorted(task.columns, reverse=True))
+        text = (f"The target is the tool's {what}, not its whole pose. With the vectors (homogeneous "
+                f"coordinates; {locals_} in the frame of joint {n}"
+                f"{', where the tool frame puts them' if robot.tool is not None else ''})")
+        eq = r"A_k^{-1} \cdots A_1^{-1}\, p = A_{k+1} \cdots A_" + str(n) + r"\, t"
+        if len(task.columns) > 1:
+            eq += r", \qquad A_k^{-1} \cdots A_1^{-1}\, u = A_{k+1} \cdots A_" + str(n) + r"\, w"
+        combos = any(e.combo is not None for st in _all_steps(self.plan.steps) for e in st.equations)
+        return dict(kind=task.kind, what=what, vector=True, equation=eq, defs=defs, text=text, combos=combos)
 
     def offset_tex(self, j: int) -> str:
         off = self.plan.offsets[j - 1]
@@ -347,7 +401,7 @@ class DocBuilder:
             self._links = mats
         return self._links
 
-    def form_columns(self, form: tuple[int, int]):
+    def form_columns(self, form: tuple[int, int], combo=None):
         """Column 4 (position) of both sides of a form, as lists of 4 expanded expressions."""
         k, m = form
         links = self.link_symbolic()
@@ -358,6 +412,24 @@ class DocBuilder:
             return [sp.expand(sum((M[r][c] * v[c] for c in range(4)), sp.Integer(0))) for r in range(4)]
 
         one = [sp.Integer(0), sp.Integer(0), sp.Integer(0), sp.Integer(1)]
+        if not self.plan.task.matrix:  # A_k^-1..A_1^-1 (p - mu u) = A_{k+1}..A_n tool (e4 - mu e_d)
+            tool = self.robot.tool
+
+            def column(c):
+                return [sp.Rational(repr(float(tool[i][c - 1]))) if tool is not None else sp.Integer(int(i == c - 1))
+                        for i in range(4)]
+
+            v = [T[i][3] for i in range(4)]
+            w = column(4)
+            if combo is not None:
+                d, mu = combo
+                v = [a - mu * T[i][d - 1] if i < 3 else a for i, a in enumerate(v)]
+                w = [a - mu * b for a, b in zip(w, column(d))]
+            for i in range(1, k + 1):
+                v = apply(inverse4(links[i - 1]), v)
+            for i in range(m, k, -1):
+                w = apply(links[i - 1], w)
+            return v, w
         v = one
         for i in range(m + 1, self.n + 1):  # A_n^-1 ... A_{m+1}^-1 applied right to left
             v = apply(inverse4(links[i - 1]), v)
@@ -376,7 +448,7 @@ class DocBuilder:
         """
         if any(c != 4 for _, c in eq.entries):
             return None
-        Lcol, Rcol = self.form_columns(eq.form)
+        Lcol, Rcol = self.form_columns(eq.form, eq.combo)
         known = set()
         subs = {}
         for st in prior:
@@ -461,19 +533,25 @@ class DocBuilder:
         sources, eq_rows, sos_rows = [], [], []
         self.sos = None
         entry_groups: dict = {}
+        vector = not self.plan.task.matrix
         for eq in st.equations:
             if eq.kind == "entry":
-                entry_groups.setdefault(eq.form, []).extend(eq.entries)
-        for form_key, entries in entry_groups.items():
-            where = ", ".join(f"({r},{c})" for r, c in entries)
-            sources.append(f"entr{'ies' if len(entries) > 1 else 'y'} {where} of ${self.form_tex(form_key)}$")
+                key = (eq.form, eq.entries[0][1], eq.combo) if vector else (eq.form, 4, None)
+                entry_groups.setdefault(key, []).extend(eq.entries)
+        for (form_key, col, combo), entries in entry_groups.items():
+            if vector:
+                where = ", ".join(str(r) for r, _ in entries)
+                sources.append(f"row{'s' if len(entries) > 1 else ''} {where} of ${self.form_tex(form_key, col, combo)}$")
+            else:
+                where = ", ".join(f"({r},{c})" for r, c in entries)
+                sources.append(f"entr{'ies' if len(entries) > 1 else 'y'} {where} of ${self.form_tex(form_key)}$")
         for eq in st.equations:
-            where = ", ".join(f"({r},{c})" for r, c in eq.entries)
-            form = f"${self.form_tex(eq.form)}$"
+            where = ", ".join(str(r) if vector else f"({r},{c})" for r, c in eq.entries)
+            form = f"${self.form_tex(eq.form, eq.entries[0][1], eq.combo)}$"
             if eq.kind == "sum_of_squares":
                 self.sos = self.sum_of_squares(eq, prior)
                 if self.sos is not None:
-                    sources.append(f"entries {where} of {form}")
+                    sources.append(f"{'rows' if vector else 'entries'} {where} of {form}")
                     syms = []
                     for K, U in zip(self.sos["K"], self.sos["U"]):
                         Ks = self.simp(K)
@@ -486,8 +564,8 @@ class DocBuilder:
                     self.sos["text"] = ("Squaring and adding, the unknown rotation drops out"
                                         + (f" (${', '.join(named)}$ are the left-hand sides above):" if named else ":"))
                     continue
-                sources.append(f"the sum of the squares of entries {where} of {form} (the rotation of the joints "
-                               "in between drops out)")
+                sources.append(f"the sum of the squares of {'rows' if vector else 'entries'} {where} of {form} "
+                               "(the rotation of the joints in between drops out)")
             eq_rows += self.equation_rows(self.simp(eq.lhs), self.simp(eq.rhs))
         body = getattr(self, "_m_" + st.method)(st)
         pattern = PATTERNS[st.method]
@@ -809,7 +887,7 @@ class DocBuilder:
             q = np.array([self._round_in_limits(v, j) for v, j in zip(q, robot.joints)])
             T = fk(q)
             Q, fams = module.solve_ex(T, limits=False, **params)
-            ok = [pose_errors(fk(sol), T, scale) for sol in Q]
+            ok = [pose_errors(fk(sol), T, scale, self.plan.task.kind) for sol in Q]
             found = any(float(np.abs(_angle_diff(robot, sol, q)).max()) < 1e-6 for sol in Q)
             score = (found and not any(fams), len(Q))
             if best is None or score > best[0]:
@@ -828,6 +906,7 @@ class DocBuilder:
                     pose=pose, rows=rows, heads=[f"$q_{{{j.index}}}$" for j in robot.joints],
                     params=[f"{self.nt.params[k]} = {format_float(v, 6)}" for k, v in sorted(params.items())],
                     has_limits=any(j.limits is not None for j in robot.joints),
+                    rot_head="rot." if self.plan.task.matrix else "dir.",
                     count=f"{len(rows)} solution{'s' if len(rows) != 1 else ''}")
 
     @staticmethod
@@ -862,6 +941,7 @@ class DocBuilder:
             else:
                 offsets.append(rf"d_{{{j.index}}} = {self.tex(S(f'q{j.index}') + off)}")
         return dict(
+            target=self.target(),
             version=__version__,
             name=robot.name,
             source=robot.source,
@@ -882,6 +962,13 @@ class DocBuilder:
             numeric=self.numeric(),
             wrist=self.plan.wrist,  # escaped per target in _context
         )
+
+
+def _all_steps(steps):
+    for st in steps:
+        yield st
+        if st.singular is not None:
+            yield from _all_steps(st.singular.rest)
 
 
 def _monomial_content(exprs) -> sp.Expr:

@@ -9,6 +9,7 @@ from ..plan import Plan
 from .batch_backend import batch_lines
 from .printing import PyPrinter, Temps, cse_assign
 from .render import render
+from .task_code import python_constants, python_target
 from .tree import S, TreeBuilder, sub_blocks
 
 
@@ -302,8 +303,33 @@ def emit_python(plan: Plan) -> str:
         base=_matrix_text(robot.base) if robot.base is not None else None,
         tool=_matrix_text(robot.tool) if robot.tool is not None else None,
         families=family_summary(plan),
+        **task_context(plan),
     )
     return render("python/solver.py.j2", context)
+
+
+TASK_WORDS = {
+    "pose": ("pose", "(4, 4) tool pose in the base frame [m]."),
+    "rotation": ("orientation", "(3, 3) tool rotation in the base frame, or a (4, 4) pose (its rotation is used)."),
+    "position": ("position", "(x, y, z) tool position in the base frame [m], or a (4, 4) pose (its position is used)."),
+    "position+direction": ("position and direction", "(x, y, z, ux, uy, uz): the tool position [m] and the "
+                           "direction of its z axis, or a (4, 4) pose (its position and z axis are used)."),
+    "planar": ("planar target", "(x, y, phi): the tool position [m] and the angle of its x axis about the base z "
+               "axis [rad], or a (4, 4) pose (x, y and the angle of its x axis are used)."),
+}
+
+
+def task_context(plan: Plan) -> dict:
+    """Template variables of the task: constants, the `_target` function, the FK check's tables."""
+    free = [p.name for p in plan.robot.free_parameters]
+    free_sig = "".join(f", {p}" for p in free)
+    free_kw = "".join(f", {p}={p}" for p in free)
+    word, arg = TASK_WORDS[plan.task.kind]
+    if plan.task.kind == "position" and plan.task.plane_z is not None:
+        arg = arg.replace("(x, y, z)", "(x, y) or (x, y, z)")
+    return dict(task_constants=python_constants(plan), target_lines=python_target(plan, free_sig, free_kw),
+                task_generic=plan.task.kind != "pose",
+                task_tool=not plan.task.matrix and plan.robot.tool is not None, task_word=word, task_arg=arg)
 
 
 def _inv(M):

@@ -1,0 +1,162 @@
+"""The task's target in the generated solvers: reading it (from a 4x4 pose or a vector) and checking it.
+
+Every task reads some entries of one 3x4 matrix in the arm's DH base frame (see ikgen/task.py): the
+solver's target rows `_tgt`. This module prints, for the Python module (numpy, scalar and batch at
+once) and for C, the code that fills them and the table of entries the FK check compares. The pose
+task keeps the solvers' own inline code (T_dh = base^-1 T tool^-1, all 12 entries).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..plan import Plan
+from ..task import Task
+
+
+def _inv(M) -> np.ndarray:
+    return np.linalg.inv(np.array(M, dtype=float)).round(15)
+
+
+def _vec(values) -> str:
+    return "(" + ", ".join(repr(float(v)) for v in values) + ")"
+
+
+def _mat(M) -> str:
+    return "(" + ", ".join(_vec(row) for row in M) + ")"
+
+
+def entry_indices(task: Task) -> list[tuple[int, int]]:
+    """The target entries the FK check compares, 0-based (row, col)."""
+    return [(r - 1, c - 1) for r, c in task.entries]
+
+
+def python_constants(plan: Plan) -> list[str]:
+    """Module constants for the task: TASK, and the tables of the FK check."""
+    task, robot = plan.task, plan.robot
+    lines = [f"TASK = {task.kind!r}"]
+    if task.kind == "pose":
+        return lines
+    lines.append(f"_TASK_ENTRIES = {tuple(entry_indices(task))!r}  # (row, col) of the target rows the task reads")
+    if not task.matrix and robot.tool is not None:
+        cols = [[float(robot.tool[i][k]) for i in range(3)] for k in range(4)]
+        lines.append(f"_TASK_TOOL_COLS = {_mat(cols)}  # the tool frame's columns: the rows are A1..An tool")
+    return lines
+
+
+def python_target(plan: Plan, free_sig: str, free_kw: str) -> list[str]:
+    """`def _target(T)`: the target rows (..., 3, 4) from poses (..., 4, 4) or vectors (..., K)."""
+    task, robot = plan.task, plan.robot
+    if task.kind == "pose":
+        return []
+    base = robot.base is not None
+    binv = _inv(robot.base) if base else None
+    shapes = {"rotation": "a (3, 3) or (4, 4) rotation", "position": "(x, y, z)" + (" or (x, y)" if task.plane_z is not None else ""),
+              "position+direction": "(x, y, z, ux, uy, uz)", "planar": "(x, y, phi)"}[task.kind]
+    L = [f"def _target(T{free_sig}):",
+         f'    """The {task.kind} target in the DH base frame: rows (..., 3, 4) holding the entries the solver',
+         f'    reads, from poses (..., 4, 4) or vectors {shapes}."""',
+         "    A = np.asarray(T, dtype=float)",
+         "    pose = A.ndim >= 2 and A.shape[-2:] " + ("in ((4, 4), (3, 3))" if task.kind == "rotation" else "== (4, 4)")]
+    if task.kind == "rotation":
+        L += ["    if not pose:",
+              f'        raise ValueError(f"T must be {shapes}, not shape {{A.shape}}")',
+              "    M = np.zeros(A.shape[:-2] + (3, 4))",
+              "    R = A[..., :3, :3]"]
+        if base:
+            L.append(f"    R = np.asarray({_mat(binv[:3, :3])}) @ R")
+        if robot.tool is not None:
+            L.append(f"    R = R @ np.asarray({_mat(_inv(robot.tool)[:3, :3])})")
+        L += ["    M[..., :, :3] = R"] + _nonfinite_lines("-2")
+        return L
+    size = task.vector_size
+    L += ["    M = np.zeros(A.shape[:-2 if pose else -1] + (3, 4))"]
+    vector_ok = [f"A.shape[-1:] == ({size},)"]
+    if task.kind == "position" and task.plane_z is not None:
+        vector_ok.append("A.shape[-1:] == (3,)")
+    L += [f"    if not pose and not ({' or '.join(vector_ok)}):",
+          f'        raise ValueError(f"T must be a (4, 4) pose or {shapes}, not shape {{A.shape}}")']
+    if task.kind == "position":
+        L.append("    p = A[..., :3, 3] if pose else A")
+        if task.plane_z is not None:
+            L += ["    if p.shape[-1] == 2:  # (x, y): the height of the arm's plane",
+                  f"        p = np.concatenate([p, np.full(p.shape[:-1] + (1,), fk((0.0,) * N_JOINTS{free_kw})[2, 3])], axis=-1)"]
+        cols = [("p", 3, True)]
+    elif task.kind == "position+direction":
+        L += ["    p = A[..., :3, 3] if pose else A[..., :3]",
+              "    u = A[..., :3, 2] if pose else A[..., 3:6]",
+              "    u = u / np.sqrt(np.sum(u * u, axis=-1, keepdims=True))  # a zero direction gives NaN: no solution"]
+        cols = [("u", 2, False), ("p", 3, True)]
+    else:  # planar: phi is the angle of the tool x axis about the base z axis
+        L += ["    if pose:  # phi = math.atan2(r21, r11) for one pose, exactly as a caller would compute it",
+              "        x, y = A[..., 0, 3], A[..., 1, 3]",
+              "        phi = math.atan2(A[1, 0], A[0, 0]) if A.ndim == 2 else np.arctan2(A[..., 1, 0], A[..., 0, 0])",
+              "    else:",
+              "        x, y, phi = A[..., 0], A[..., 1], A[..., 2]",
+              "    u = np.stack([np.cos(phi), np.sin(phi), np.zeros_like(phi)], axis=-1)",
+              "    p = np.stack([x, y, np.zeros_like(x)], axis=-1)"]
+        cols = [("u", 0, False), ("p", 3, True)]
+    for var, col, point in cols:
+        if base:
+            expr = f"np.einsum('ij,...j->...i', np.asarray({_mat(binv[:3, :3])}), {var})"
+            if point:
+                expr += f" + np.asarray({_vec(binv[:3, 3])})"
+        else:
+            expr = var
+        L.append(f"    M[..., :, {col}] = {expr}")
+    return L + _nonfinite_lines("-2 if pose else -1")
+
+
+def _nonfinite_lines(lead: str) -> list[str]:
+    """A target with a NaN or infinity anywhere (also in entries the task does not read) has no solution."""
+    return [f"    bad = ~np.isfinite(A).reshape(A.shape[:{lead}] + (-1,)).all(axis=-1)",
+            "    if bad.any():",
+            "        M[bad] = np.nan",
+            "    return M"]
+
+
+def c_target(plan: Plan, name: str, src: str) -> list[str]:
+    """C statements filling `_tgt[12]` (row-major 3x4 rows) from the 4x4 pose `src` for a non-pose task."""
+    task, robot = plan.task, plan.robot
+    binv = _inv(robot.base) if robot.base is not None else np.eye(4)
+
+    def rot(var: str, k: int) -> str:
+        return " + ".join(f"{float(binv[k, j])!r} * {var}[{j}]" for j in range(3) if binv[k, j] != 0.0) or "0.0"
+
+    L = ["for (_i = 0; _i < 16; ++_i) {  /* a NaN or infinity anywhere in T: no solution */",
+         f"    if (!({src}[_i] - {src}[_i] == 0.0)) return 0;",
+         "}",
+         "for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;"]
+    if task.kind == "rotation":
+        tinv = _inv(robot.tool) if robot.tool is not None else np.eye(4)
+        L.append("{")
+        L.append("    double _r[9], _m[9];")
+        L.append("    int _a, _b;")
+        L.append(f"    for (_a = 0; _a < 3; ++_a) for (_b = 0; _b < 3; ++_b) _r[3 * _a + _b] = {src}[4 * _a + _b];")
+        L.append(f"    static const double _bi[9] = {{{', '.join(repr(float(v)) for v in binv[:3, :3].ravel())}}};")
+        L.append(f"    static const double _ti[9] = {{{', '.join(repr(float(v)) for v in tinv[:3, :3].ravel())}}};")
+        L.append("    for (_a = 0; _a < 3; ++_a) for (_b = 0; _b < 3; ++_b)")
+        L.append("        _m[3 * _a + _b] = _bi[3 * _a] * _r[_b] + _bi[3 * _a + 1] * _r[3 + _b] + _bi[3 * _a + 2] * _r[6 + _b];")
+        L.append("    for (_a = 0; _a < 3; ++_a) for (_b = 0; _b < 3; ++_b)")
+        L.append("        _tgt[4 * _a + _b] = _m[3 * _a] * _ti[_b] + _m[3 * _a + 1] * _ti[3 + _b] + _m[3 * _a + 2] * _ti[6 + _b];")
+        L.append("}")
+        return L
+    L.append("{")
+    L.append(f"    const double _p[3] = {{{src}[3], {src}[7], {src}[11]}};")
+    cols = [("_p", 3, True)]
+    if task.kind == "position+direction":
+        L.append(f"    const double _n = sqrt({src}[2] * {src}[2] + {src}[6] * {src}[6] + {src}[10] * {src}[10]);")
+        L.append(f"    const double _u[3] = {{{src}[2] / _n, {src}[6] / _n, {src}[10] / _n}};  /* 0 / 0: NaN, no solution */")
+        cols = [("_u", 2, False), ("_p", 3, True)]
+    elif task.kind == "planar":
+        L.append(f"    const double _phi = atan2({src}[4], {src}[0]);")
+        L.append("    const double _u[3] = {cos(_phi), sin(_phi), 0.0};")
+        cols = [("_u", 0, False), ("_p", 3, True)]
+    for var, col, point in cols:
+        for k in range(3):
+            expr = rot(var, k)
+            if point and binv[k, 3] != 0.0:
+                expr += f" + {float(binv[k, 3])!r}"
+            L.append(f"    _tgt[{4 * k + col}] = {expr};")
+    L.append("}")
+    return L
