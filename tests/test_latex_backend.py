@@ -529,3 +529,54 @@ def test_pdf_is_reproducible(tmp_path):
         (d / "p_ik.tex").write_text(tex, encoding="utf-8")
         pdfs.append(open(compile_pdf(str(d / "p_ik.tex")), "rb").read())
     assert pdfs[0] == pdfs[1]
+
+
+# ------------------------------------------------------------------------------------ numeric tables
+UR10_NUMERIC = """name: ur10_numbers
+joints:
+  - {type: revolute, a: 0,       alpha: 1.5707963267948966,  d: 0.1273,   theta: 0}
+  - {type: revolute, a: -0.612,  alpha: 0,                   d: 0,        theta: 0}
+  - {type: revolute, a: -0.5723, alpha: 0,                   d: 0,        theta: 0}
+  - {type: revolute, a: 0,       alpha: 1.5707963267948966,  d: 0.163941, theta: 0}
+  - {type: revolute, a: 0,       alpha: -1.5707963267948966, d: 0.1157,   theta: 0}
+  - {type: revolute, a: 0,       alpha: 0,                   d: 0.0922,   theta: 0}
+tool: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.066397867], [0, 0, 0, 1]]
+"""
+
+
+def test_a_numeric_table_reads_like_the_textbook(tmp_path):
+    """Twists within 1e-12 of k pi/12 are that multiple, numeric lengths are named d1, a2, ... with a table
+    of values, constants print as decimals: no integer of 9 or more digits anywhere, and the PDF compiles."""
+    path = tmp_path / "ur10_numbers.yaml"
+    path.write_text(UR10_NUMERIC)
+    robot = load_robot(str(path))
+    assert robot.joints[0].alpha == sp.pi / 2 and robot.joints[4].alpha == -sp.pi / 2
+    plan = build_plan(robot)
+    names = {p.name: float(p.value) for p in plan.robot.parameters}
+    assert names == {"d1": 0.1273, "a2": -0.612, "a3": -0.5723, "d4": 0.163941, "d5": 0.1157, "d6": 0.0922}
+    tex, md = emit_latex(plan), emit_markdown(plan)
+    for text in (tex, md):
+        assert not re.search(r"\d{9,}", text), re.search(r".{40}\d{9,}.{20}", text).group(0)
+        assert "7853981633974483" not in text and "cos(" not in text.replace("\\cos(", "")
+        assert "a_{2} a_{3} c_{3}" in text  # the law of cosines in named lengths
+    assert r"\frac{\pi}{2}" in tex
+    assert "0.06639787" in tex  # the tool length, as a decimal of 8 digits
+    compiled = _compile(tmp_path, "ur10_numbers_ik", tex)
+    assert compiled
+    # the generated code keeps the numbers: no parameter argument appears
+    from ikgen.codegen.python_backend import emit_python
+
+    assert "RUNTIME_PARAMETERS = ()" in emit_python(plan)
+
+
+def test_modified_dh_lengths_are_named_a_i_minus_1(tmp_path):
+    path = tmp_path / "craig.yaml"
+    path.write_text("name: craig\nconvention: modified\njoints:\n"
+                    "  - {type: revolute, a: 0, alpha: 0, d: 0.3, theta: 0}\n"
+                    "  - {type: revolute, a: 0.1, alpha: -pi/2, d: 0, theta: 0}\n"
+                    "  - {type: revolute, a: 0.4, alpha: 0, d: 0.05, theta: 0}\n")
+    from ikgen.robot import name_lengths
+
+    robot = name_lengths(load_robot(str(path)))
+    assert [(p.name, float(p.value)) for p in robot.parameters] == [("d1", 0.3), ("a1", 0.1), ("a2", 0.4), ("d3", 0.05)]
+    assert str(robot.joints[1].a) == "a1" and str(robot.joints[2].a) == "a2"

@@ -26,7 +26,7 @@ from . import patterns
 from .algebra import N_COMPOUND_SLOTS, POSE_NAMES, Algebra
 from .errors import DerivationError
 from .plan import Equation, Plan, Singular, Step
-from .robot import Robot
+from .robot import Robot, name_lengths
 from .structure import analyse
 from .task import VECTOR_TASKS, analyse_task, entry_name
 
@@ -84,6 +84,7 @@ class _Ctx:
 
 class Deriver:
     def __init__(self, robot: Robot, time_limit: float = 120.0, progress=None):
+        robot = name_lengths(robot)  # numeric lengths become the textbook's a_i, d_i (with their values)
         self.robot = robot
         self.deadline = time.monotonic() + time_limit
         self.time_limit = time_limit

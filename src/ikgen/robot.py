@@ -7,6 +7,7 @@ naming the file, the field and what is wrong.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import keyword
 import math
@@ -275,6 +276,47 @@ def _parameters(path: str, raw: object, robot_name: str) -> list[Parameter]:
     return params
 
 
+SNAP_ANGLE = 1e-12  # [rad]: a number this close to k*pi/12 is that multiple of pi
+
+
+def snap_angle(angle: sp.Expr) -> sp.Expr:
+    """k*pi/12 exactly when a numeric angle is within SNAP_ANGLE of it (1.5707963267948966 -> pi/2)."""
+    if angle.free_symbols:
+        return angle
+    value = float(angle)
+    k = round(value / (math.pi / 12))
+    exact = sp.pi * sp.Rational(k, 12)
+    if abs(value - k * math.pi / 12) <= SNAP_ANGLE and angle != exact:
+        return exact
+    return angle
+
+
+def name_lengths(robot: "Robot") -> "Robot":
+    """The robot with every numeric DH length named as the textbook names it: a_i, d_i (standard DH) or
+    a_{i-1}, d_i (modified DH), a parameter with that value, so that a derivation reads
+    c3 = (x^2 + y^2 - a2^2 - a3^2) / (2 a2 a3). Zero lengths, prismatic offsets and lengths that already
+    use parameters stay as they are; a name the file already uses is left alone."""
+    taken = {p.name.lower() for p in robot.parameters} | {robot.name.lower()}
+    params = list(robot.parameters)
+    joints = []
+    for j in robot.joints:
+        fields = {}
+        for key in ("a", "d"):
+            value = getattr(j, key)
+            index = j.index - 1 if key == "a" and robot.convention == "modified" else j.index
+            name = f"{key}{index}"
+            if (value.free_symbols or value == 0 or (key == "d" and not j.revolute) or name.lower() in taken
+                    or name.lower().startswith(robot.name.lower() + "_")):
+                continue
+            taken.add(name.lower())
+            params.append(Parameter(name, value))
+            fields[key] = sp.Symbol(name, real=True)
+        joints.append(dataclasses.replace(j, **fields) if fields else j)
+    if len(params) == len(robot.parameters):
+        return robot
+    return dataclasses.replace(robot, parameters=tuple(params), joints=tuple(joints))
+
+
 def _joint(path: str, idx: int, row: object, unit: str, symbols: dict, values: dict) -> Joint:
     where = f"joints[{idx}]"
     if not isinstance(row, dict):
@@ -291,7 +333,7 @@ def _joint(path: str, idx: int, row: object, unit: str, symbols: dict, values: d
     for key in ("a", "alpha", "d", "theta"):
         fields[key] = _expr(path, f"{where}.{key}", row.get(key, 0), symbols, values)
     for key in ("alpha", "theta"):
-        fields[key] = fields[key] * scale
+        fields[key] = snap_angle(fields[key] * scale)
     limits = row.get("limits")
     if limits is not None:
         if not (isinstance(limits, list) and len(limits) == 2):

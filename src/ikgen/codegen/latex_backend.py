@@ -643,6 +643,8 @@ class DocBuilder:
                 sg = (1 if coef > 0 else -1) * (1 if method == "cos" else -1)
                 solution = self.q_steps.rows([(first, self.simp(e / coef))], share=False)
                 solution.append(f"{second} &= {'-' if sg < 0 else ''}{k} \\sqrt{{1 - {first}^2}}")
+            else:  # the textbook's closed form, e.g. c_2 = (x^2 + y^2 - a_1^2 - a_2^2) / (2 a_1 a_2)
+                solution = self.q_steps.rows([(first, self._ratio(e, coef))], share=False)
         notes = [f"Reachable when ${guard}$ (at equality the two branches coincide: one solution)."]
         self._degenerate_note(st, notes, deg)
         return dict(general=general, inputs=inputs, solution=solution + self._finish_angle(st), notes=notes,

@@ -13,6 +13,7 @@ Long results are split into named intermediate quantities (u_1, u_2, ...) and br
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 
@@ -206,11 +207,37 @@ class DocPrinter(LatexPrinter):
     def _print_Symbol(self, expr, style="plain"):
         return self.notation.latex(expr.name)
 
+    def doprint(self, expr):
+        # constants that are not simple fractions print as decimals (never 66397867/100000000)
+        if isinstance(expr, sp.Basic):
+            expr = expr.xreplace({r: sp.Float(r, 17) for r in expr.atoms(sp.Rational) if not _simple(r)})
+        return super().doprint(expr)
+
     def _print_Float(self, expr):
-        return format_float(float(expr))
+        return format_decimal(float(expr))
 
     def _print_atan2(self, expr):
         return r"\operatorname{atan2}\left(" + self._print(expr.args[0]) + ", " + self._print(expr.args[1]) + r"\right)"
+
+
+def _simple(r: sp.Rational) -> bool:
+    """A rational that reads well as it is: an integer below 10^8, or p/q with a small q of trig tables."""
+    if r.q == 1:
+        return abs(r.p) < 10 ** 8
+    return r.q in (2, 3, 4, 6, 8, 12) and abs(r.p) < 100
+
+
+def format_decimal(x: float, digits: int = 8) -> str:
+    r"""A constant as a decimal of at most `digits` significant digits; tiny or huge ones as m \cdot 10^{k}."""
+    if x == 0 or not math.isfinite(x):
+        return "0" if x == 0 else str(x)
+    k = math.floor(math.log10(abs(x)))
+    if -4 <= k < 8:
+        text = f"{x:.{min(max(digits - 1 - k, 0), 8)}f}"  # no run of 9 digits, even after the point
+        text = text.rstrip("0").rstrip(".") if "." in text else text
+        return "0" if text in ("-0", "") else text
+    mant = f"{x / 10.0 ** k:.{digits - 1}f}".rstrip("0").rstrip(".")
+    return rf"{mant} \cdot 10^{{{k}}}"
 
 
 def format_float(x: float, digits: int = 6) -> str:
