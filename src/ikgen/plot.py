@@ -341,8 +341,9 @@ def _reach(geoms: list[ArmGeometry]) -> float:
 class ArmArtists:
     """The matplotlib lines of one drawn arm; `update` moves them to another configuration."""
 
-    def __init__(self, ax, g: ArmGeometry, planar: bool, reach: float, color: str):
+    def __init__(self, ax, g: ArmGeometry, planar: bool, reach: float, color: str, axes=(0, 1, 2)):
         self.planar = planar
+        self.axes = [k for k in axes if not (planar and k == 2)]  # z points out of a planar view
         self.axis_len = 0.18 * reach
         empty = [[]] * (2 if planar else 3)
         self.chain = ax.plot(*empty, "-", color=color, lw=3, solid_capstyle="round", zorder=2)[0]
@@ -352,8 +353,7 @@ class ArmArtists:
         self.prismatic = ax.plot(*empty, "D", **marker)[0]
         self.joint_axes = [] if planar else [ax.plot(*empty, "-", color="0.35", lw=1.2)[0]
                                              for _ in range(len(g.revolute_joints))]
-        self.tool_axes = [ax.plot(*empty, "-", color=c, lw=2, zorder=5)[0]
-                          for c in AXIS_COLORS[:2 if planar else 3]]  # z points out of a planar view
+        self.tool_axes = [ax.plot(*empty, "-", color=AXIS_COLORS[k], lw=2, zorder=5)[0] for k in self.axes]
         self.update(g)
 
     def _set(self, line, points) -> None:
@@ -372,7 +372,7 @@ class ArmArtists:
         for line, p, z in zip(self.joint_axes, g.revolute_joints, g.revolute_axes):
             self._set(line, [p - half * z, p + half * z])
         o = g.tool[:3, 3]
-        for k, line in enumerate(self.tool_axes):
+        for k, line in zip(self.axes, self.tool_axes):
             self._set(line, [o, o + self.axis_len * g.tool[:3, k]])
 
 
@@ -420,8 +420,28 @@ def _warn(msg: str) -> None:
 
 # ---------------------------------------------------------------------------------------- plot
 def _pose_error(session: Session, q, T) -> float:
-    T2 = session.fk(q)
-    return max(float(np.abs(T2[:3, 3] - T[:3, 3]).max()) / session.scale, float(np.abs(T2[:3, :3] - T[:3, :3]).max()))
+    """The error of solution q in the parts of the target its task reads (positions / length scale)."""
+    from .verify import pose_errors
+
+    return max(pose_errors(session.fk(q), T, session.scale, session.plan.task.kind))
+
+
+# the tool axes drawn for each task: its target directions (a position task draws none)
+TASK_AXES = {"pose": (0, 1, 2), "rotation": (0, 1, 2), "position": (), "position+direction": (2,), "planar": (0,)}
+
+
+def _target_text(task: str, T) -> str:
+    p, (r, pitch, y) = T[:3, 3], rpy(T[:3, :3])
+    if task == "position":
+        return f"p = ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m"
+    if task == "position+direction":
+        u = T[:3, 2]
+        return f"p = ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m, z axis ({u[0]:.3f}, {u[1]:.3f}, {u[2]:.3f})"
+    if task == "planar":
+        return f"(x, y, phi) = ({p[0]:.3f} m, {p[1]:.3f} m, {_deg(math.atan2(T[1, 0], T[0, 0]))} deg)"
+    if task == "rotation":
+        return f"rpy = ({_deg(r)}, {_deg(pitch)}, {_deg(y)}) deg"
+    return f"p = ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m, rpy = ({_deg(r)}, {_deg(pitch)}, {_deg(y)}) deg"
 
 
 def _distinct(session: Session, Q, fams):
@@ -458,17 +478,20 @@ def _solutions_figure(plt, session: Session, T, Q, fams, outside, errors, highli
     header, footer = (0.75 if wide else 1.0), 0.45 + 0.2 * planar + 0.15 * (not wide)
     width, height = max(3.6 * cols, 5.5), (3.2 if planar else 3.7) * rows + header + footer
     fig = plt.figure(figsize=(width, height), dpi=110)
-    p, (r, pitch, y) = T[:3, 3], rpy(T[:3, :3])
+    task = session.plan.task.kind
     inside = sum(not o for o in outside)
     head = f"{robot.name}: {k} IK solution{'s' if k > 1 else ''}" + (
         f" ({inside} within the joint limits)" if inside < k else "")
-    where = f"p = ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m, rpy = ({_deg(r)}, {_deg(pitch)}, {_deg(y)}) deg"
+    where = _target_text(task, T)
     fig.suptitle(head + (" of " if wide else "\n") + where, fontsize=11)
     for i, (q, fam, g) in enumerate(zip(Q, fams, geoms)):
         ax = fig.add_subplot(rows, cols, i + 1, **({} if planar else {"projection": "3d"}))
         ax.set_facecolor((1, 1, 1, 0))  # a 3D neighbour's z label may reach into this subplot
         mine = i == highlight
-        ArmArtists(ax, g, planar, reach, HIGHLIGHT_COLOR if mine else OUTSIDE_COLOR if outside[i] else LINK_COLOR)
+        ArmArtists(ax, g, planar, reach, HIGHLIGHT_COLOR if mine else OUTSIDE_COLOR if outside[i] else LINK_COLOR,
+                   TASK_AXES[task])
+        if task in ("position", "position+direction", "planar"):  # the target point itself
+            ax.plot(*[[v] for v in T[:2 if planar else 3, 3]], "x", color="#c0392b", ms=9, mew=2, zorder=6)
         _setup_axes(ax, planar, center, half)
         label = branch_label(session, T, q)
         title = f"solution {i + 1}" + (f": {label}" if label else "")
