@@ -19,7 +19,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ikgen.cli import main
-from ikgen.errors import IkgenError, RobotFileError
+from ikgen.derive import derive
+from ikgen.errors import DerivationError, IkgenError, RobotFileError
 from ikgen.robot import Joint, Parameter, Robot, load_robot
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -337,7 +338,6 @@ BAD = [
     ("type-list", "arm.yaml", one_joint(type="[revolute]"), "joints[1].type", "found a list"),
     ("type-int", "arm.yaml", one_joint(type=1), "joints[1].type", "found an integer"),
     # joint count
-    ("seven-joints", "arm.yaml", SEVEN, "joints", "at most 6"),
     ("empty-joints", "arm.yaml", "name: arm\njoints: []\n", "joints", "non-empty"),
     ("missing-joints", "arm.yaml", "name: arm\n", "joints", "is missing"),
     ("null-joints", "arm.yaml", "name: arm\njoints:\n", "joints", "is missing"),
@@ -384,7 +384,6 @@ BAD = [
     ("csv-long-row", "arm.csv", CSV_HEAD + "revolute,0,0,0,0\nrevolute,0,0,0,0,1\n", "joints[2]", "has 6 columns"),
     ("csv-no-rows", "arm.csv", "# name: arm\n", "joints", "no header row"),
     ("csv-header-only", "arm.csv", CSV_HEAD, "joints", "non-empty"),
-    ("csv-seven-rows", "arm.csv", CSV_HEAD + "revolute,0,0,0,0\n" * 7, "joints", "at most 6"),
     ("csv-bad-type", "arm.csv", CSV_HEAD + "spherical,0,0,0,0\n", "joints[1].type", "found 'spherical'"),
     ("csv-empty-type", "arm.csv", CSV_HEAD + ",0,0,0,0\n", "joints[1].type", "found ''"),
     ("csv-bad-value", "arm.csv", CSV_HEAD + "revolute,abc,0,0,0\n", "joints[1].a", "unknown name 'abc'"),
@@ -432,6 +431,18 @@ def test_bad_file_cli(tmp_path, capsys, fname, content, field, problem):
     assert err.startswith("ikgen: error: ")
     assert fname in err and field in err and problem in err
     assert "Traceback" not in err
+
+
+@pytest.mark.parametrize(("fname", "content"), [("arm.yaml", SEVEN), ("arm.csv", CSV_HEAD + "revolute,1,0,0,0\n" * 7)])
+def test_seven_joints_are_read_and_refused_by_the_derivation(tmp_path, capsys, fname, content):
+    """Reading and FK work for any number of joints; the derivation refuses more than six."""
+    path = write(tmp_path, content, fname)
+    robot = load_robot(path)
+    assert robot.n == 7
+    assert main(["fk", path, *["0"] * 7]) == 0
+    assert "7." in capsys.readouterr().out  # seven unit links along x
+    with pytest.raises(DerivationError, match="has 7 joints; more than 6 needs free joints \\(not supported yet\\)"):
+        derive(robot)
 
 
 def test_missing_file(tmp_path, capsys):

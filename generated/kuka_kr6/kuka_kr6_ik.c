@@ -952,3 +952,8 @@ const char *kuka_kr6_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *kuka_kr6_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 6) ? "" : NULL;
+}

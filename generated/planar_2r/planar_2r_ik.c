@@ -345,3 +345,8 @@ const char *planar_2r_ik_param_name(int i)
     static const char *const names[2] = {"a1", "a2"};
     return (i >= 0 && i < 2) ? names[i] : NULL;
 }
+
+const char *planar_2r_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 2) ? "" : NULL;
+}

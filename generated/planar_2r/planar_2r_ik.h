@@ -35,6 +35,8 @@
 #define PLANAR_2R_IK_MAX_SOLUTIONS 1
 #define PLANAR_2R_IK_N_PARAMS 2          /* runtime parameters (params[] length) */
 #define PLANAR_2R_IK_CHECK_DEFAULT 1     /* 1: candidates are verified by FK by default */
+#define PLANAR_2R_IK_BASE_LINK ""   /* URDF link of the base frame; "" for a DH table */
+#define PLANAR_2R_IK_TIP_LINK ""    /* URDF link of the tool pose; "" for a DH table */
 #define PLANAR_2R_IK_PARAM_a1 0
 #define PLANAR_2R_IK_PARAM_a2 1
 
@@ -81,6 +83,9 @@ int planar_2r_ik_max_solutions(void);
 int planar_2r_ik_n_params(void);
 int planar_2r_ik_check_default(void);
 const char *planar_2r_ik_param_name(int i);  /* name of params[i], NULL out of range */
+/* URDF name of joint q[i] (0-based; same value as the URDF joint position), "" for a DH table,
+   NULL out of range. */
+const char *planar_2r_ik_joint_name(int i);
 
 #ifdef __cplusplus
 }

@@ -413,3 +413,8 @@ const char *planar_3r_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *planar_3r_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 3) ? "" : NULL;
+}

@@ -695,3 +695,8 @@ const char *puma560_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *puma560_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 6) ? "" : NULL;
+}

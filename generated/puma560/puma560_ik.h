@@ -50,6 +50,8 @@
 #define PUMA560_IK_MAX_SOLUTIONS 8
 #define PUMA560_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define PUMA560_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */
+#define PUMA560_IK_BASE_LINK ""   /* URDF link of the base frame; "" for a DH table */
+#define PUMA560_IK_TIP_LINK ""    /* URDF link of the tool pose; "" for a DH table */
 
 #ifdef __cplusplus
 extern "C" {
@@ -94,6 +96,9 @@ int puma560_ik_max_solutions(void);
 int puma560_ik_n_params(void);
 int puma560_ik_check_default(void);
 const char *puma560_ik_param_name(int i);  /* name of params[i], NULL out of range */
+/* URDF name of joint q[i] (0-based; same value as the URDF joint position), "" for a DH table,
+   NULL out of range. */
+const char *puma560_ik_joint_name(int i);
 
 #ifdef __cplusplus
 }

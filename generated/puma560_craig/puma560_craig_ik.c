@@ -657,3 +657,8 @@ const char *puma560_craig_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *puma560_craig_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 6) ? "" : NULL;
+}

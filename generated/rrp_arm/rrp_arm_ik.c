@@ -370,3 +370,8 @@ const char *rrp_arm_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *rrp_arm_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 3) ? "" : NULL;
+}

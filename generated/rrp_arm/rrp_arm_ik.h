@@ -36,6 +36,8 @@
 #define RRP_ARM_IK_MAX_SOLUTIONS 1
 #define RRP_ARM_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define RRP_ARM_IK_CHECK_DEFAULT 1     /* 1: candidates are verified by FK by default */
+#define RRP_ARM_IK_BASE_LINK ""   /* URDF link of the base frame; "" for a DH table */
+#define RRP_ARM_IK_TIP_LINK ""    /* URDF link of the tool pose; "" for a DH table */
 
 #ifdef __cplusplus
 extern "C" {
@@ -80,6 +82,9 @@ int rrp_arm_ik_max_solutions(void);
 int rrp_arm_ik_n_params(void);
 int rrp_arm_ik_check_default(void);
 const char *rrp_arm_ik_param_name(int i);  /* name of params[i], NULL out of range */
+/* URDF name of joint q[i] (0-based; same value as the URDF joint position), "" for a DH table,
+   NULL out of range. */
+const char *rrp_arm_ik_joint_name(int i);
 
 #ifdef __cplusplus
 }

@@ -443,3 +443,8 @@ const char *scara_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *scara_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 4) ? "" : NULL;
+}

@@ -884,3 +884,8 @@ const char *spherical_wrist_6dof_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *spherical_wrist_6dof_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 6) ? "" : NULL;
+}

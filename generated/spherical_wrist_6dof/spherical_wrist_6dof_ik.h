@@ -50,6 +50,8 @@
 #define SPHERICAL_WRIST_6DOF_IK_MAX_SOLUTIONS 8
 #define SPHERICAL_WRIST_6DOF_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define SPHERICAL_WRIST_6DOF_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */
+#define SPHERICAL_WRIST_6DOF_IK_BASE_LINK ""   /* URDF link of the base frame; "" for a DH table */
+#define SPHERICAL_WRIST_6DOF_IK_TIP_LINK ""    /* URDF link of the tool pose; "" for a DH table */
 
 #ifdef __cplusplus
 extern "C" {
@@ -94,6 +96,9 @@ int spherical_wrist_6dof_ik_max_solutions(void);
 int spherical_wrist_6dof_ik_n_params(void);
 int spherical_wrist_6dof_ik_check_default(void);
 const char *spherical_wrist_6dof_ik_param_name(int i);  /* name of params[i], NULL out of range */
+/* URDF name of joint q[i] (0-based; same value as the URDF joint position), "" for a DH table,
+   NULL out of range. */
+const char *spherical_wrist_6dof_ik_joint_name(int i);
 
 #ifdef __cplusplus
 }

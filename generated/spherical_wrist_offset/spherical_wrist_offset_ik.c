@@ -663,3 +663,8 @@ const char *spherical_wrist_offset_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *spherical_wrist_offset_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 6) ? "" : NULL;
+}

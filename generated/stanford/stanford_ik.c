@@ -882,3 +882,8 @@ const char *stanford_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *stanford_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 6) ? "" : NULL;
+}

@@ -668,3 +668,8 @@ const char *ur5_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *ur5_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 6) ? "" : NULL;
+}

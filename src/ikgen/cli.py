@@ -1,4 +1,4 @@
-"""Command line: ikgen generate | verify | fk | plan | plot | animate."""
+"""Command line: ikgen generate | verify | fk | dh | plan | plot | animate."""
 
 from __future__ import annotations
 
@@ -35,6 +35,25 @@ def _params(items: list[str] | None) -> dict[str, float]:
     return out
 
 
+def _robot_options(args) -> dict:
+    """The URDF options given on the command line (None: not given)."""
+    from .robot import URDF_OPTIONS
+
+    return {k: getattr(args, k, None) for k in URDF_OPTIONS}
+
+
+def _load(args, progress=None):
+    """The robot of args.robot: a DH table, or the chain of a URDF (then its snap report is shown)."""
+    from .robot import load_any
+
+    robot = load_any(args.robot, **_robot_options(args))
+    if progress is not None and robot.snap is not None:
+        from .urdf import summary
+
+        progress(summary(robot))
+    return robot
+
+
 def cmd_generate(args) -> int:
     from .pipeline import generate
 
@@ -44,7 +63,7 @@ def cmd_generate(args) -> int:
         raise UsageError(f"--lang: unknown language {bad[0]!r} (choose from python, c)")
     paths = generate(args.robot, args.output, langs=langs, latex=args.latex, md=args.md,
                      verify_n=0 if args.no_verify else args.verify_n, time_limit=args.time_limit,
-                     progress=_progress(args.quiet))
+                     progress=_progress(args.quiet), robot_options=_robot_options(args))
     for path in paths:
         print(path)
     return 0
@@ -52,10 +71,9 @@ def cmd_generate(args) -> int:
 
 def _module_for(args, progress):
     from .pipeline import build_plan, outputs, write_outputs
-    from .robot import load_robot
     from .verify import load_module
 
-    robot = load_robot(args.robot)
+    robot = _load(args, progress)
     plan = build_plan(robot, args.time_limit, progress)
     import tempfile
 
@@ -88,9 +106,10 @@ def cmd_fk(args) -> int:
     import numpy as np
 
     from .kinematics import NumericFK, parameter_values
-    from .robot import load_robot
 
-    robot = load_robot(args.robot)
+    robot = _load(args)
+    if args.snap is None:
+        robot = robot.exact or robot  # a URDF's own pose, not its snapped model's
     if len(args.q) != robot.n:
         raise UsageError(f"fk: {robot.name} has {robot.n} joints, {len(args.q)} values given")
     try:
@@ -113,9 +132,9 @@ def cmd_fk(args) -> int:
 
 def cmd_plan(args) -> int:
     from .pipeline import build_plan
-    from .robot import load_robot
 
-    plan = build_plan(load_robot(args.robot), args.time_limit, _progress(args.quiet))
+    progress = _progress(args.quiet)
+    plan = build_plan(_load(args, progress), args.time_limit, progress)
     from .codegen.python_backend import family_summary
 
     def walk(steps, indent):
@@ -134,6 +153,27 @@ def cmd_plan(args) -> int:
     return 0
 
 
+def cmd_dh(args) -> int:
+    from .robotfile import dump_yaml
+    from .robot import load_any
+
+    if not args.robot.lower().endswith(".urdf"):
+        raise UsageError(f"dh: {args.robot} is not a .urdf file; dh writes the DH table of a URDF chain")
+    options = _robot_options(args)
+    options["snap"] = 0.0 if args.snap is None else args.snap  # by default the table reproduces the URDF
+    text = dump_yaml(load_any(args.robot, **options))
+    if args.output is None:
+        sys.stdout.write(text)
+        return 0
+    try:
+        with open(args.output, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+    except OSError as exc:
+        raise UsageError(f"dh: cannot write {args.output} ({exc.strerror or exc})") from None
+    print(args.output)
+    return 0
+
+
 def cmd_plot(args) -> int:
     from .plot import plot_command
 
@@ -144,6 +184,17 @@ def cmd_animate(args) -> int:
     from .plot import animate_command
 
     return animate_command(args, _progress(args.quiet), _params(args.param))
+
+
+def _tolerance(text: str) -> float:
+    """An argparse type: a snap tolerance, a number in [0, 0.1]."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and 0.0 <= value <= 0.1):
+        raise argparse.ArgumentTypeError(f"must be between 0 and 0.1, found {text}")
+    return value
 
 
 def _positive_int(text: str) -> int:
@@ -169,10 +220,22 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"ikgen {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
+    from .urdf import DEFAULT_SNAP
+
+    def urdf_options(p, snap_default: str):
+        u = p.add_argument_group("URDF input (a .urdf robot file)")
+        u.add_argument("--base", help="base link (default: the root link)")
+        u.add_argument("--tip", help="tip link (default: the single leaf of the longest chain)")
+        u.add_argument("--name", help="robot name (default: the URDF robot name, made an identifier)")
+        u.add_argument("--convention", choices=("standard", "modified"), help="DH convention (default standard)")
+        u.add_argument("--snap", type=_tolerance, help="snap tolerance [rad], relative to the arm's length for "
+                       f"lengths (default {snap_default}; 0: no snapping)")
+
     def common(p):
-        p.add_argument("robot", help="robot file (.yaml or .csv)")
+        p.add_argument("robot", help="robot file (.yaml, .csv or .urdf)")
         p.add_argument("--time-limit", type=float, default=120.0, help="derivation time limit [s] (default 120)")
         p.add_argument("--quiet", "-q", action="store_true", help="no progress messages")
+        urdf_options(p, f"{DEFAULT_SNAP:g}")
 
     g = sub.add_parser("generate", help="derive, verify and write the solver modules")
     common(g)
@@ -193,11 +256,18 @@ def build_parser() -> argparse.ArgumentParser:
     v.set_defaults(func=cmd_verify)
 
     f = sub.add_parser("fk", help="print the pose at a joint vector")
-    f.add_argument("robot", help="robot file (.yaml or .csv)")
-    f.add_argument("q", nargs="+", help="joint values [rad] / [m]")
+    f.add_argument("robot", help="robot file (.yaml, .csv or .urdf)")
+    f.add_argument("q", nargs="+", help="joint values [rad] / [m] (for a URDF: its joint positions, chain order)")
     f.add_argument("--deg", action="store_true", help="revolute values are in degrees")
     f.add_argument("--param", action="append", help="value of a runtime parameter: name=value")
+    urdf_options(f, "0: the URDF's own pose")
     f.set_defaults(func=cmd_fk)
+
+    dh = sub.add_parser("dh", help="write the DH table of a URDF chain as a robot file (YAML)")
+    dh.add_argument("robot", help="the .urdf file")
+    dh.add_argument("-o", "--output", help="output .yaml file (default: standard output)")
+    urdf_options(dh, "0: the table reproduces the URDF exactly")
+    dh.set_defaults(func=cmd_dh)
 
     p = sub.add_parser("plan", help="print the derivation steps")
     common(p)

@@ -26,7 +26,7 @@ from . import patterns
 from .algebra import N_COMPOUND_SLOTS, POSE_NAMES, Algebra
 from .errors import DerivationError
 from .plan import Equation, Plan, Singular, Step
-from .robot import Robot
+from .robot import MAX_JOINTS, Robot
 from .structure import analyse
 
 BEAM = 4
@@ -613,6 +613,10 @@ def derive(robot: Robot, time_limit: float = 120.0, progress=None) -> Plan:
     """Derive the closed-form IK solution plan of `robot`.
 
     Raises:
-        DerivationError: when no closed form is found or the time limit runs out.
+        DerivationError: when no closed form is found, the time limit runs out, or the arm has more
+            joints than a pose fixes (more than MAX_JOINTS).
     """
+    if robot.n > MAX_JOINTS:
+        raise DerivationError(f"{robot.source}: {robot.name} has {robot.n} joints; more than {MAX_JOINTS} "
+                              f"needs free joints (not supported yet)")
     return Deriver(robot, time_limit, progress).derive()

@@ -41,3 +41,9 @@ class VerificationError(IkgenError):
     """A generated solver failed its numeric checks."""
 
     exit_code = 4
+
+
+class ConversionError(IkgenError):
+    """A converted model (e.g. the DH table of a URDF chain) does not reproduce its source: a bug."""
+
+    exit_code = 1

@@ -8,9 +8,9 @@ import tempfile
 
 from .codegen.python_backend import emit_python
 from .derive import derive
-from .errors import VerificationError
+from .errors import DerivationError, VerificationError
 from .plan import Plan
-from .robot import Robot, load_robot
+from .robot import MAX_JOINTS, Robot, load_any
 from .verify import load_module, plan_is_exact, verify
 
 LANGS = ("python", "c")
@@ -36,7 +36,13 @@ def build_plan(robot: Robot, time_limit: float = 120.0, progress=None) -> Plan:
     random poses.
     """
     progress = progress or (lambda msg: None)
-    plan = derive(robot, time_limit=time_limit, progress=progress)
+    try:
+        plan = derive(robot, time_limit=time_limit, progress=progress)
+    except DerivationError as exc:
+        if robot.snap is None or robot.n > MAX_JOINTS:
+            raise
+        raise DerivationError(f"{exc} (the URDF chain was snapped with tolerance {robot.snap.tolerance:g}: where its "
+                              f"axes are meant to be parallel or to meet, a larger --snap makes them so)") from None
     if robot.n >= 6:
         probe = dataclasses.replace(plan, needs_check=False)
         module = _import_source(emit_python(probe), robot.name)
@@ -97,9 +103,17 @@ def quick_verify(plan: Plan, source: str, n: int, progress=None) -> None:
 
 
 def generate(robot_path: str, out_dir: str, langs=LANGS, latex: bool = False, md: bool = False,
-             verify_n: int = 200, time_limit: float = 120.0, progress=None) -> list[str]:
-    """Derive, verify and write the solver files of one robot file. Returns the written paths."""
-    robot = load_robot(robot_path)
+             verify_n: int = 200, time_limit: float = 120.0, progress=None,
+             robot_options: dict | None = None) -> list[str]:
+    """Derive, verify and write the solver files of one robot file. Returns the written paths.
+
+    robot_options: the URDF options of `robot.load_any` (base, tip, name, convention, snap).
+    """
+    robot = load_any(robot_path, **(robot_options or {}))
+    if robot.snap is not None and progress:
+        from .urdf import summary
+
+        progress(summary(robot))
     plan = build_plan(robot, time_limit, progress)
     files = outputs(plan, langs, latex, md)
     if verify_n:

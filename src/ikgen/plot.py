@@ -29,7 +29,7 @@ import sympy as sp
 from .errors import IkgenError, UsageError
 from .kinematics import NumericFK, parameter_values
 from .plan import Plan, Step
-from .robot import Robot, load_robot
+from .robot import URDF_OPTIONS, Robot, load_any
 from .symbolic import as_expr
 
 POSE_TOL = 1e-6  # a drawn solution whose FK misses the pose by more than this is reported
@@ -503,7 +503,7 @@ def plot_command(args, progress, given: dict[str, float]) -> int:
     plt = _pyplot()
     if (args.pose is None) == (args.q is None):
         raise UsageError("plot: give the pose either as --pose x y z [roll pitch yaw] or as --q q1 ... qn")
-    robot = load_robot(args.robot)
+    robot = load_any(args.robot, **{k: getattr(args, k, None) for k in URDF_OPTIONS})
     q_given = _joint_values(robot, args.q) if args.q is not None else None
     if args.pose is not None and len(args.pose) not in (3, 6):
         raise UsageError(f"--pose: give x y z [roll pitch yaw], found {len(args.pose)} values")
@@ -672,7 +672,7 @@ def animate_command(args, progress, given: dict[str, float]) -> int:
         raise UsageError(f"-o {args.output}: the animation is a GIF; name the file *.gif")
     if args.frames < 2:
         raise UsageError(f"--frames: need at least 2, found {args.frames}")
-    robot = load_robot(args.robot)
+    robot = load_any(args.robot, **{k: getattr(args, k, None) for k in URDF_OPTIONS})
     q_start = _joint_values(robot, args.q) if args.q is not None else None
     session = _session(args, robot, progress, given)
     if q_start is None:

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import sympy as sp
 import yaml
 
-from .errors import RobotFileError
+from .errors import RobotFileError, UsageError
 from .exprparse import ExprSyntaxError, parse_expr_safe
 
 IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z", re.ASCII)  # \Z: "$" would accept a trailing newline
@@ -64,7 +64,7 @@ TOP_KEYS = {"name", "convention", "angle_unit", "parameters", "joints", "base", 
 # a planar (x, y, phi) target, or the tool orientation.
 TASKS = ("pose", "position", "position+direction", "planar", "rotation")
 JOINT_KEYS = {"type", "a", "alpha", "d", "theta", "limits"}
-MAX_JOINTS = 6
+MAX_JOINTS = 6  # closed forms without free joints; derive.py refuses more (files may hold any number)
 
 
 @dataclass(frozen=True)
@@ -116,8 +116,53 @@ class Joint:
 
 
 @dataclass(frozen=True)
+class SnapReport:
+    """What snapping a URDF chain to exact structure changed (see `ikgen.urdf`).
+
+    Attributes:
+        tolerance: the snap tolerance [rad]; lengths use tolerance * length_scale [m].
+        length_scale: L, the sum of the lengths of the chain's joint offsets [m].
+        max_angle: largest change of an angle (rpy, axis direction, twist, offset, axis pair) [rad].
+        max_length: largest change of a length (xyz, a, d, axis distance) [m].
+        fk_position, fk_rotation: largest difference between the snapped model's FK and the URDF's,
+            over q = 0 and random joint vectors within the limits [m], [rad].
+        entries: one line per snapped number, e.g. "joint j2 origin rpy -1.5708 0 0 -> -pi/2 0 0 (3.7e-06 rad)".
+        relations: the relation of each pair of consecutive axes: skew, intersecting, parallel, coincident.
+    """
+
+    tolerance: float
+    length_scale: float
+    max_angle: float
+    max_length: float
+    fk_position: float
+    fk_rotation: float
+    entries: tuple[str, ...] = ()
+    relations: tuple[str, ...] = ()
+
+    @property
+    def changed(self) -> bool:
+        return self.fk_position > 0.0 or self.fk_rotation > 0.0
+
+    def summary(self) -> str:
+        """One line for progress messages and file headers."""
+        if self.tolerance <= 1e-12:
+            return ("not snapped: the table reproduces the URDF's FK to about 1e-12 "
+                    "(--snap TOL snaps rounded numbers to exact structure)")
+        if not self.changed:
+            return f"nothing to snap with tolerance {self.tolerance:g}: the DH model reproduces the URDF exactly"
+        return (f"snapped with tolerance {self.tolerance:g}: {len(self.entries)} numbers, max change "
+                f"{self.max_angle:.1e} rad / {self.max_length:.1e} m; FK moves by at most "
+                f"{self.fk_position:.1e} m / {self.fk_rotation:.1e} rad")
+
+
+@dataclass(frozen=True)
 class Robot:
-    """A validated robot: name, DH convention, parameters, joints and fixed base/tool frames."""
+    """A validated robot: name, DH convention, parameters, joints and fixed base/tool frames.
+
+    A robot read from a URDF also carries the URDF names of its joints (joint i of the solver is the
+    URDF joint `joint_names[i-1]`, with the same value), the chain's links, the snap report, and the
+    exact (unsnapped) model when snapping changed the table.
+    """
 
     name: str
     convention: str
@@ -127,6 +172,11 @@ class Robot:
     tool: tuple[tuple[float, ...], ...] | None
     source: str
     task: str = "pose"
+    joint_names: tuple[str, ...] = ()
+    base_link: str = ""
+    tip_link: str = ""
+    exact: Robot | None = None  # FK equal to the URDF's to ~1e-12; None when snapping changed nothing
+    snap: SnapReport | None = None
 
     def __post_init__(self) -> None:
         if self.convention not in ("standard", "modified"):
@@ -135,6 +185,10 @@ class Robot:
             raise ValueError(f"task {self.task!r}")
         if not IDENT.match(self.name):
             raise ValueError(f"robot name {self.name!r}")
+        if self.joint_names and len(self.joint_names) != len(self.joints):
+            raise ValueError(f"{len(self.joint_names)} joint names for {len(self.joints)} joints")
+        if self.exact is not None and self.exact.n != len(self.joints):
+            raise ValueError("the exact model has another number of joints")
 
     @property
     def n(self) -> int:
@@ -332,8 +386,6 @@ def _build(path: str, data: object, default_name: str) -> Robot:
     if not isinstance(raw_joints, list) or not raw_joints:
         found = "an empty list" if raw_joints == [] else _kind(raw_joints)
         raise _fail(path, "joints", f"must be a non-empty list of joint rows, found {found}")
-    if len(raw_joints) > MAX_JOINTS:
-        raise _fail(path, "joints", f"has {len(raw_joints)} rows; ikgen derives closed forms for at most {MAX_JOINTS} joints")
     joints = tuple(_joint(path, idx, row, unit, symbols, values) for idx, row in enumerate(raw_joints, start=1))
     base = _matrix(path, "base", data["base"], symbols, values) if data.get("base") is not None else None
     tool = _matrix(path, "tool", data["tool"], symbols, values) if data.get("tool") is not None else None
@@ -472,3 +524,34 @@ def load_robot(path: str | os.PathLike) -> Robot:
         stem = "robot_" + stem
     data = _csv_data(path, text) if path.lower().endswith(".csv") else _yaml_data(path, text)
     return _build(path, data, stem)
+
+
+URDF_OPTIONS = ("base", "tip", "name", "convention", "snap")  # the keyword options of load_any
+
+
+def load_any(path: str | os.PathLike, base: str | None = None, tip: str | None = None, name: str | None = None,
+             convention: str | None = None, snap: float | None = None) -> Robot:
+    """Read a robot file of any supported kind: .urdf through `ikgen.urdf`, others with `load_robot`.
+
+    Args:
+        path: the robot file.
+        base, tip, name, convention, snap: URDF options (see `ikgen.urdf.load_urdf`); None for the defaults.
+
+    Returns:
+        The robot (for a URDF: the snapped model, with its exact model, joint names and links).
+
+    Raises:
+        RobotFileError: a bad file.
+        UsageError: a URDF option given with a DH file.
+    """
+    path = os.fspath(path)
+    if path.lower().endswith(".urdf"):
+        from . import urdf
+
+        return urdf.load_urdf(path, base=base, tip=tip, name=name, convention=convention or "standard",
+                              snap=urdf.DEFAULT_SNAP if snap is None else snap)
+    given = [opt for opt, v in (("--base", base), ("--tip", tip), ("--name", name), ("--convention", convention),
+                                ("--snap", snap)) if v is not None]
+    if given:
+        raise UsageError(f"{_clean(path, 200)}: {given[0]} applies to URDF files only (this is a DH table)")
+    return load_robot(path)

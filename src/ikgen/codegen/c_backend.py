@@ -235,6 +235,21 @@ def _comment(text: str) -> str:
     return text.replace("*/", "* /")
 
 
+def _c_string(text: str) -> str:
+    """A C string literal of any text: printable ASCII as is (backslash, double quote and question
+    mark escaped: no trigraphs), every other byte of its UTF-8 as a three-digit octal escape."""
+    out = []
+    for byte in text.encode("utf-8"):
+        ch = chr(byte)
+        if ch in '\\"?':
+            out.append("\\" + ch)
+        elif 0x20 <= byte < 0x7F:
+            out.append(ch)
+        else:
+            out.append(f"\\{byte:03o}")
+    return '"' + "".join(out) + '"'
+
+
 class _Context:
     """Everything the templates need, as strings and lists of lines."""
 
@@ -381,7 +396,14 @@ class _Context:
                           f"return (i >= 0 && i < {len(self.free)}) ? names[i] : NULL;"]
         else:
             param_name = ["(void)i;", "return NULL;"]
-        return dict(static_tables=out, clip=clip, param_name_body=param_name)
+        if robot.joint_names:
+            names = ", ".join(_c_string(v) for v in robot.joint_names)
+            joint_name = [f"static const char *const names[{n}] = {{{names}}};",
+                          f"return (i >= 0 && i < {n}) ? names[i] : NULL;"]
+        else:
+            joint_name = [f'return (i >= 0 && i < {n}) ? "" : NULL;']
+        return dict(static_tables=out, clip=clip, param_name_body=param_name, joint_name_body=joint_name,
+                    base_link=_c_string(robot.base_link), tip_link=_c_string(robot.tip_link))
 
     def doc(self) -> dict:
         robot, plan = self.robot, self.plan

@@ -302,6 +302,9 @@ def emit_python(plan: Plan) -> str:
         base=_matrix_text(robot.base) if robot.base is not None else None,
         tool=_matrix_text(robot.tool) if robot.tool is not None else None,
         families=family_summary(plan),
+        joint_names=repr(tuple(robot.joint_names)),
+        base_link=repr(robot.base_link),
+        tip_link=repr(robot.tip_link),
     )
     return render("python/solver.py.j2", context)
 

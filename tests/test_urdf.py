@@ -1,0 +1,515 @@
+"""URDF input (ikgen.urdf, `ikgen dh`, and every command with a .urdf file).
+
+The oracle is yourdfpy's own forward kinematics (its scene graph), which shares nothing with ikgen's
+chain walk or DH construction; the tables written by `ikgen dh` are checked through a small DH FK
+written here. Real URDFs come from tests/data/ (sources and licences in tests/data/README.md);
+synthetic ones are written by the tests.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import sympy as sp
+import yourdfpy
+
+from conftest import ROOT
+from ikgen.cli import main
+from ikgen.errors import RobotFileError, UsageError
+from ikgen.kinematics import NumericFK
+from ikgen.robot import load_any, load_robot
+from ikgen.robotfile import dump_yaml
+from ikgen.urdf import DEFAULT_SNAP, EXACT_SNAP, identifier, load_urdf
+from ikgen.verify import RECALL_TOL, load_module
+
+DATA = os.path.join(ROOT, "tests", "data")
+# file, base, tip: 6R arms (UR-type and spherical wrist) and 7R arms, each a real URDF
+REAL = {
+    "ur5_ros_industrial": ("base_link", "tool0"),
+    "ur10_ros_industrial": ("world", "ee_link"),
+    "abb_irb2400": (None, None),
+    "fanuc_lrmate200id": (None, None),
+    "kuka_kr16": (None, None),
+    "kuka_kr210l150": (None, None),
+    "xarm6_pybullet": (None, None),
+    "franka_panda_pybullet": ("panda_link0", "panda_hand"),
+    "kuka_iiwa_pybullet": (None, None),
+    "kinova_gen3_7dof": (None, None),
+}
+EXACT_TOL = 1e-10  # exact model vs the URDF: rotation entries and positions [m]
+TABLE_TOL = 1e-9  # the `ikgen dh` table vs the URDF
+
+
+def _file(name: str) -> str:
+    return os.path.join(DATA, name + ".urdf")
+
+
+class Oracle:
+    """yourdfpy's FK of one URDF: the pose of `tip` in `base` at the named joint positions."""
+
+    def __init__(self, path: str):
+        self.urdf = yourdfpy.URDF.load(path, build_scene_graph=True, load_meshes=False)
+
+    def __call__(self, names, q, base: str, tip: str) -> np.ndarray:
+        self.urdf.update_cfg({n: float(v) for n, v in zip(names, q)})
+        return self.urdf.get_transform(tip, base)
+
+    def frame(self, link: str, base: str) -> np.ndarray:
+        return self.urdf.get_transform(link, base)
+
+
+def _random_q(robot, rng) -> np.ndarray:
+    return np.array([rng.uniform(*j.limits) if j.limits else rng.uniform(-math.pi, math.pi) if j.revolute
+                     else rng.uniform(-0.5, 0.5) for j in robot.joints])
+
+
+def dh_fk(rows, convention: str, base, tool, q) -> np.ndarray:
+    """An independent DH FK: rows of (revolute, a, alpha, d, theta) floats."""
+    T = np.array(base, dtype=float) if base is not None else np.eye(4)
+    for (revolute, a, alpha, d, theta), v in zip(rows, q):
+        th, dd = (theta + v, d) if revolute else (theta, d + v)
+        ct, st, ca, sa = math.cos(th), math.sin(th), math.cos(alpha), math.sin(alpha)
+        if convention == "standard":
+            A = [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, dd], [0, 0, 0, 1]]
+        else:
+            A = [[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * dd], [st * sa, ct * sa, ca, ca * dd], [0, 0, 0, 1]]
+        T = T @ np.array(A, dtype=float)
+    return T @ (np.array(tool, dtype=float) if tool is not None else np.eye(4))
+
+
+def _rows(robot):
+    return [(j.revolute, float(j.a), float(j.alpha), float(j.d), float(j.theta)) for j in robot.joints]
+
+
+def _worst(robot, oracle, rng, n=60, model=None) -> float:
+    model = model or robot
+    fk = NumericFK(model, {})
+    worst = 0.0
+    for _ in range(n):
+        q = _random_q(robot, rng)
+        worst = max(worst, float(np.abs(fk(q) - oracle(robot.joint_names, q, robot.base_link, robot.tip_link)).max()))
+    return worst
+
+
+# ------------------------------------------------------------------------------ real URDFs
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize("name", sorted(REAL))
+def test_exact_model_reproduces_the_urdf(name, convention):
+    base, tip = REAL[name]
+    robot = load_urdf(_file(name), base=base, tip=tip, convention=convention)
+    oracle = Oracle(_file(name))
+    exact = robot.exact or robot
+    assert _worst(robot, oracle, np.random.default_rng(1), model=exact) < EXACT_TOL
+    # the snapped model moves the pose by about what the report says, never more than the tolerance allows
+    L = robot.snap.length_scale
+    measured = _worst(robot, oracle, np.random.default_rng(2))
+    assert measured <= 4 * max(robot.snap.fk_position, robot.snap.fk_rotation * L) + EXACT_TOL
+    assert measured <= 100 * DEFAULT_SNAP * max(1.0, L)
+
+
+@pytest.mark.parametrize("name", sorted(REAL))
+def test_joint_values_are_urdf_positions_and_z_follows_the_urdf_axis(name):
+    """z_i of the DH frame of joint i lies along the URDF axis (same sign) through the URDF joint, at any q."""
+    base, tip = REAL[name]
+    robot = load_urdf(_file(name), base=base, tip=tip)
+    exact = robot.exact or robot
+    urdf = yourdfpy.URDF.load(_file(name), build_scene_graph=True, load_meshes=False)
+    fk = NumericFK(exact, {})
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q = _random_q(robot, rng)
+        urdf.update_cfg(dict(zip(robot.joint_names, q)))
+        frames = fk.frames(q)
+        for i, jname in enumerate(robot.joint_names):
+            joint = urdf.joint_map[jname]
+            T = urdf.get_transform(joint.child, robot.base_link)  # the child frame turns about the axis
+            axis = T[:3, :3] @ (np.array(joint.axis) / np.linalg.norm(joint.axis))
+            F = frames[i]  # standard DH: joint i+1 turns about z of frame i
+            assert np.dot(F[:3, 2], axis) == pytest.approx(1.0, abs=1e-9)
+            gap = T[:3, 3] - F[:3, 3]  # the URDF joint origin lies on the DH axis line
+            assert np.linalg.norm(gap - np.dot(gap, axis) * axis) < 1e-9
+
+
+@pytest.mark.parametrize("snap", [None, 1e-4])
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize("name", sorted(REAL))
+def test_dh_table_reproduces_the_urdf_through_an_independent_dh_fk(name, convention, snap, tmp_path, capsys):
+    base, tip = REAL[name]
+    out = tmp_path / "table.yaml"
+    argv = ["dh", _file(name), "-o", str(out), "--convention", convention]
+    argv += ["--base", base] if base else []
+    argv += ["--tip", tip] if tip else []
+    argv += ["--snap", str(snap)] if snap else []
+    assert main(argv) == 0
+    assert capsys.readouterr().out.strip() == str(out)
+    text = out.read_text()
+    table = load_robot(str(out))  # the documented format, read back by the YAML loader
+    assert table.convention == convention
+    ref = load_urdf(_file(name), base=base, tip=tip, convention=convention, snap=snap or 0.0)
+    for jname in ref.joint_names:  # every row names its URDF joint
+        assert f"# q{ref.joint_names.index(jname) + 1}: {jname}\n" in text
+    oracle = Oracle(_file(name))
+    rng = np.random.default_rng(4)
+    tol = TABLE_TOL if snap is None else 4 * max(ref.snap.fk_position, ref.snap.fk_rotation * ref.snap.length_scale) + TABLE_TOL
+    for _ in range(40):
+        q = _random_q(table, rng)
+        T = dh_fk(_rows(table), convention, table.base, table.tool, q)
+        assert np.abs(T - oracle(ref.joint_names, q, ref.base_link, ref.tip_link)).max() < tol
+
+
+def test_dh_output_is_deterministic_and_exact_where_exact(capsys):
+    assert main(["dh", _file("abb_irb2400")]) == 0
+    first = capsys.readouterr().out
+    assert main(["dh", _file("abb_irb2400")]) == 0
+    assert capsys.readouterr().out == first
+    # the ABB's textbook table: a1 = 0.1, d1 = 0.615, a2 = 0.705, a3 = 0.135, d4 = 0.755, d6 = 0.085
+    assert "{type: revolute, a: 0.1, alpha: -pi/2, d: 0.615, theta: 0, limits: [-3.1416, 3.1416]}  # q1: joint_1" in first
+    assert "a: 0.705, alpha: 0, d: 0, theta: -pi/2" in first
+    assert "a: 0, alpha: pi/2, d: 0.755" in first
+
+
+def test_ur5_table_is_the_textbook_one():
+    """Three parallel axes: a2, a3 along the normals, the shoulder/elbow offsets summed into d4."""
+    robot = load_urdf(_file("ur5_ros_industrial"), tip="tool0")
+    assert robot.snap.relations == ("intersecting", "parallel", "parallel", "intersecting", "intersecting")
+    got = [(j.a, j.d) for j in robot.joints]
+    expected = [("0", "0.089159"), ("0.425", "0"), ("0.39225", "0"), ("0", "0.10915"), ("0", "0.09465"), ("0", "0.0823")]
+    assert got == [(sp.Rational(a), sp.Rational(d)) for a, d in expected]
+    assert [j.alpha for j in robot.joints][1:3] == [0, 0]
+
+
+def test_snapping_reports_what_it_changed():
+    robot = load_urdf(_file("xarm6_pybullet"))  # rpy="-1.5708 0 0": 3.7e-6 rad from -pi/2
+    report = robot.snap
+    assert report.tolerance == DEFAULT_SNAP and robot.exact is not None
+    assert 3e-6 < report.max_angle < 4e-6
+    assert any("joint2 origin rpy -1.5708 0 0 -> -pi/2 0 0" in e for e in report.entries)
+    assert 1e-7 < report.fk_position < 1e-4
+    assert robot.joints[0].alpha == -sp.pi / 2 and robot.exact.joints[0].alpha == sp.Rational("-1.5708")
+    unsnapped = load_urdf(_file("xarm6_pybullet"), snap=0)
+    assert unsnapped.exact is None and unsnapped.joints == robot.exact.joints
+
+
+def test_names_and_defaults():
+    robot = load_urdf(_file("kinova_gen3_7dof"))
+    assert robot.name == "GEN3_URDF_V12" and robot.base_link == "base_link" and robot.tip_link == "EndEffector_Link"
+    assert robot.joint_names == tuple(f"Actuator{i}" for i in range(1, 8))
+    assert robot.joints[0].limits is None and robot.joints[1].limits == (-2.41, 2.41)  # continuous: no limits
+    assert load_urdf(_file("kinova_gen3_7dof"), name="gen3").name == "gen3"
+    assert identifier("ur5e") == "ur5e" and identifier("my-robot 2") == "my_robot_2"
+    assert identifier("3d arm") == "robot_3d_arm" and identifier("class") == "class_" and identifier("__") == "robot"
+
+
+def test_yaml_files_refuse_urdf_options(capsys):
+    yaml_file = os.path.join(ROOT, "examples", "puma560.yaml")
+    with pytest.raises(UsageError, match="--tip applies to URDF files only"):
+        load_any(yaml_file, tip="x")
+    assert main(["fk", yaml_file, "0", "0", "0", "0", "0", "0", "--base", "b"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--base applies to URDF files only" in err[0]
+    assert main(["dh", yaml_file]) == 2
+    assert "not a .urdf file" in capsys.readouterr().err
+
+
+def test_fk_command_prints_the_urdf_pose(capsys):
+    q = [0.1, -0.4, 0.3, 0.2, -0.6, 0.5]
+    assert main(["fk", _file("ur10_ros_industrial"), *map(str, q), "--base", "world", "--tip", "ee_link"]) == 0
+    printed = np.array([[float(v) for v in line.strip(" []").split()] for line in capsys.readouterr().out.splitlines()])
+    names = load_urdf(_file("ur10_ros_industrial"), tip="ee_link").joint_names
+    expected = Oracle(_file("ur10_ros_industrial"))(names, q, "world", "ee_link")
+    assert np.abs(printed - expected).max() < 1e-6  # printed with 6 decimals
+
+
+def test_seven_joints_read_but_refused_by_the_derivation(capsys):
+    assert main(["plan", _file("franka_panda_pybullet"), "--tip", "panda_link8", "-q"]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "has 7 joints; more than 6 needs free joints (not supported yet)" in err[0]
+
+
+def test_robot_stays_plain_data():
+    import dataclasses
+
+    robot = load_urdf(_file("xarm6_pybullet"))
+    renamed = dataclasses.replace(robot, name="other")
+    assert renamed.exact == robot.exact and renamed.joint_names == robot.joint_names
+    assert hash(dataclasses.replace(robot)) == hash(robot) and {robot: 1}[dataclasses.replace(robot)] == 1
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        robot.name = "x"  # type: ignore[misc]
+    with pytest.raises(ValueError, match="joint names"):
+        dataclasses.replace(robot, joint_names=("a",))
+
+
+# ---------------------------------------------------------------------------------- synthetic
+def _origin(xyz, rpy) -> str:
+    return f'<origin xyz="{" ".join(repr(float(v)) for v in xyz)}" rpy="{" ".join(repr(float(v)) for v in rpy)}"/>'
+
+
+def write_chain(path, joints, name="synthetic", extra="") -> None:
+    """joints: (name, type, xyz, rpy, axis, limits) from link0 on; the last child is `tip`."""
+    links = [f'<link name="link{i}"/>' for i in range(len(joints))] + ['<link name="tip"/>']
+    body = []
+    for i, (jname, kind, xyz, rpy, axis, limits) in enumerate(joints):
+        child = "tip" if i == len(joints) - 1 else f"link{i + 1}"
+        parts = [f'<joint name="{jname}" type="{kind}">', _origin(xyz, rpy),
+                 f'<parent link="link{i}"/>', f'<child link="{child}"/>']
+        if axis is not None:
+            parts.append(f'<axis xyz="{" ".join(repr(float(v)) for v in axis)}"/>')
+        if limits is not None:
+            parts.append(f'<limit lower="{limits[0]}" upper="{limits[1]}" effort="1" velocity="1"/>')
+        body.append("".join(parts) + "</joint>")
+    path.write_text(f'<?xml version="1.0"?>\n<robot name="{name}">\n' + "\n".join(links + body) + extra + "\n</robot>\n")
+
+
+def _random_chain(rng, n_actuated: int, prismatic: bool, fixed_between: bool):
+    joints = [("mount", "fixed", rng.uniform(-0.3, 0.3, 3), rng.uniform(-3, 3, 3), None, None)]
+    for k in range(n_actuated):
+        kind = "prismatic" if prismatic and k in (1, 3) else ("continuous" if k == 2 else "revolute")
+        axis = rng.normal(size=3) * rng.uniform(0.3, 3.0)  # unnormalised, any signs
+        limits = None if kind == "continuous" else ((-0.4, 0.6) if kind == "prismatic" else (-2.5, 2.0))
+        joints.append((f"j{k + 1}", kind, rng.uniform(-0.4, 0.4, 3), rng.uniform(-3, 3, 3), axis, limits))
+        if fixed_between and k % 2 == 0:
+            joints.append((f"fixed{k}", "fixed", rng.uniform(-0.2, 0.2, 3), rng.uniform(-3, 3, 3), None, None))
+    joints.append(("tool", "fixed", rng.uniform(-0.2, 0.2, 3), rng.uniform(-3, 3, 3), None, None))
+    return joints
+
+
+def _normalised(joints):
+    """The same chain with unit axes: the oracle's prismatic motion is q * axis, unnormalised."""
+    return [(n, k, x, r, None if a is None else np.array(a) / np.linalg.norm(a), l) for n, k, x, r, a, l in joints]
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize("seed", range(8))
+def test_random_synthetic_chains(seed, convention, tmp_path):
+    rng = np.random.default_rng(100 + seed)
+    joints = _random_chain(rng, n_actuated=int(rng.integers(2, 8)), prismatic=seed % 2 == 1, fixed_between=seed % 3 != 0)
+    path, oracle_path = tmp_path / "arm.urdf", tmp_path / "oracle.urdf"
+    write_chain(path, joints)
+    write_chain(oracle_path, _normalised(joints))
+    robot = load_urdf(str(path), convention=convention, snap=0)
+    assert robot.base_link == "link0" and robot.tip_link == "tip"
+    assert robot.joint_names == tuple(j[0] for j in joints if j[1] != "fixed")
+    assert [j.type for j in robot.joints] == ["prismatic" if j[1] == "prismatic" else "revolute"
+                                               for j in joints if j[1] != "fixed"]
+    assert _worst(robot, Oracle(str(oracle_path)), rng) < EXACT_TOL
+    table = load_robot_text(dump_yaml(robot), tmp_path)
+    oracle = Oracle(str(oracle_path))
+    for _ in range(20):
+        q = _random_q(robot, rng)
+        T = dh_fk(_rows(table), convention, table.base, table.tool, q)
+        assert np.abs(T - oracle(robot.joint_names, q, "link0", "tip")).max() < TABLE_TOL
+
+
+def load_robot_text(text: str, tmp_path):
+    f = tmp_path / "table.yaml"
+    f.write_text(text)
+    return load_robot(str(f))
+
+
+Y, Z, X = (0, 1, 0), (0, 0, 1), (1, 0, 0)
+SPECIAL = {
+    # name: joints (xyz, rpy, axis, type), expected relations of consecutive axes
+    "parallel_with_offset_along_axis": ([((0, 0, 0.3), (0, 0, 0), Z, "revolute"), ((0.1, 0.2, 0.05), (0, 0, 0), Y, "revolute"),
+                                         ((0.4, 0.15, -0.1), (0, 0, 0), Y, "revolute")], ("skew", "parallel")),
+    "antiparallel": ([((0, 0, 0.3), (0, 0, 0), Y, "revolute"), ((0.3, 0.1, 0), (0, 0, 0), (0, -2, 0), "revolute")], ("parallel",)),
+    "coincident_cylindrical": ([((0, 0, 0.2), (0, 0, 0), Z, "revolute"), ((0, 0, 0.3), (0, 0, 0), Z, "prismatic"),
+                                ((0, 0, 0.1), (0, 0, 0), X, "prismatic")], ("coincident", "intersecting")),
+    "intersecting": ([((0, 0, 0.2), (0, 0, 0), Z, "revolute"), ((0, 0, 0.3), (0.3, 0, 0), X, "revolute"),
+                      ((0.2, 0, 0), (0, 0, 0), (0, 1, 1), "revolute")], ("intersecting", "intersecting")),
+    "skew_negative_axis": ([((0, 0, 0.2), (0, 0, 0), (0, 0, -1), "revolute"), ((0.1, 0.2, 0.3), (0, 0, 0), (-3, 0, 0), "revolute")],
+                           ("skew",)),
+}
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize("case", sorted(SPECIAL))
+def test_every_axis_relation(case, convention, tmp_path):
+    spec, relations = SPECIAL[case]
+    joints = [(f"j{i + 1}", kind, xyz, rpy, axis, (-1.0, 1.0)) for i, (xyz, rpy, axis, kind) in enumerate(spec)]
+    joints.append(("flange", "fixed", (0.05, 0, 0.1), (0, 0.3, 0), None, None))
+    write_chain(tmp_path / "arm.urdf", joints)
+    write_chain(tmp_path / "oracle.urdf", _normalised(joints))
+    robot = load_urdf(str(tmp_path / "arm.urdf"), convention=convention)
+    assert robot.snap.relations == relations
+    assert _worst(robot, Oracle(str(tmp_path / "oracle.urdf")), np.random.default_rng(5)) < EXACT_TOL
+    std = load_urdf(str(tmp_path / "arm.urdf"))
+    for i, rel in enumerate(relations):
+        row = std.joints[i]
+        if rel in ("parallel", "coincident"):
+            assert row.d == 0 and row.alpha in (0, sp.pi)
+        if rel in ("intersecting", "coincident"):
+            assert row.a == 0
+        if rel in ("skew", "parallel"):
+            assert row.a > 0
+
+
+def test_snapping_restores_exact_structure(tmp_path):
+    """A UR-type chain rounded like real URDFs: the snapped table equals the unrounded one exactly."""
+    h = 1.5708  # pi/2 rounded to 4 decimals
+    def chain(r):
+        return [("j1", "revolute", (0, 0, 0.089), (0, 0, 0), Z, (-3, 3)),
+                ("j2", "revolute", (0, 0.135, 0), (0, r, 0), Y, (-3, 3)),
+                ("j3", "revolute", (0, -0.12, 0.425), (0, 0, 0), (0, 0.99999, 0.00001), (-3, 3)),
+                ("j4", "revolute", (0, 0, 0.392), (0, r, 0), Y, (-3, 3)),
+                ("j5", "revolute", (0.00002, 0.093, 0), (0, 0, 0), Z, (-3, 3)),
+                ("j6", "revolute", (0, 0, 0.0946), (0, 0, 0), Y, (-3, 3)),
+                ("flange", "fixed", (0, 0.0823, 0), (0, 0, r), None, None)]
+    write_chain(tmp_path / "rounded.urdf", chain(h))
+    write_chain(tmp_path / "exact.urdf", [(n, k, x, r, a, l) if n not in ("j3", "j5") else
+                                          (n, k, x, r, Y, l) if n == "j3" else (n, k, (0, 0.093, 0), r, a, l)
+                                          for n, k, x, r, a, l in chain(math.pi / 2)])
+    rounded = load_urdf(str(tmp_path / "rounded.urdf"))
+    exact = load_urdf(str(tmp_path / "exact.urdf"))
+    assert rounded.snap.relations == ("intersecting", "parallel", "parallel", "intersecting", "intersecting")
+    assert [(j.a, j.alpha, j.d, j.theta) for j in rounded.joints] == [(j.a, j.alpha, j.d, j.theta) for j in exact.joints]
+    assert rounded.exact is not None and rounded.snap.max_angle == pytest.approx(1e-5, rel=1e-3)  # the j3 axis
+    assert any("j2 origin rpy 0 1.5708 0 -> 0 pi/2 0" in e for e in rounded.snap.entries)
+    assert any("made intersecting" in e for e in rounded.snap.entries)  # the 2e-5 m offset of j5
+    tight = load_urdf(str(tmp_path / "rounded.urdf"), snap=1e-6)  # too tight: the rounding stays
+    assert [j.alpha for j in tight.joints] != [j.alpha for j in exact.joints]
+
+
+# ------------------------------------------------------------------------------------ bad input
+BAD = {
+    "malformed": ('<robot name="r"><link name="a"></robot>', [], "line"),
+    "not-a-robot": ('<model name="r"/>', [], "starts with <robot>"),
+    "missing-parent-link": ('<robot name="r"><link name="a"/><joint name="j" type="revolute"><parent link="zz"/>'
+                            '<child link="a"/><axis xyz="0 0 1"/></joint></robot>', [], "joint j: its parent link 'zz' is not defined"),
+    "joint-without-child": ('<robot name="r"><link name="a"/><joint name="j" type="revolute"><parent link="a"/></joint></robot>',
+                            [], "joint j: needs <child"),
+    "zero-axis": ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
+                  '<child link="b"/><axis xyz="0 0 0"/><limit lower="-1" upper="1"/></joint></robot>', [], "joint j.axis"),
+    "limits-reversed": ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
+                        '<child link="b"/><axis xyz="0 0 1"/><limit lower="1" upper="-1"/></joint></robot>', [], "joint j.limit"),
+    "floating": ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="floating"><parent link="a"/>'
+                 '<child link="b"/></joint></robot>', [], "floating joint"),
+    "planar": ('<robot name="r"><link name="a"/><link name="b"/><link name="c"/><joint name="p" type="planar"><parent link="a"/>'
+               '<child link="b"/></joint><joint name="j" type="revolute"><parent link="b"/><child link="c"/>'
+               '<axis xyz="0 0 1"/></joint></robot>', [], "planar joint"),
+    "no-movable-joint": ('<robot name="r"><link name="a"/><link name="b"/><joint name="f" type="fixed"><parent link="a"/>'
+                         '<child link="b"/></joint></robot>', [], "no movable joint"),
+    "two-roots": ('<robot name="r"><link name="a"/><link name="b"/></robot>', [], "several root links: a, b"),
+}
+
+
+def _two_branches() -> str:
+    return ('<robot name="r"><link name="a"/><link name="b"/><link name="c"/><link name="d"/>'
+            '<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>'
+            '<joint name="j2" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 1 0"/></joint>'
+            '<joint name="j3" type="prismatic"><parent link="b"/><child link="d"/><axis xyz="1 0 0"/>'
+            '<mimic joint="j2"/><limit lower="0" upper="1"/></joint></robot>')
+
+
+BAD.update({
+    "ambiguous-tip": (_two_branches(), [], "several leaves end a chain of 2 movable joints: c, d; choose one with --tip"),
+    "mimic-in-chain": (_two_branches(), ["--tip", "d"], "joint j3: mimics joint 'j2'"),
+    "unknown-tip": (_two_branches(), ["--tip", "nowhere"], "--tip: no link named 'nowhere'"),
+    "unknown-base": (_two_branches(), ["--base", "nowhere", "--tip", "c"], "--base: no link named 'nowhere'"),
+    "no-chain": (_two_branches(), ["--base", "c", "--tip", "d"], "link 'd' is not below link 'c'"),
+    "bad-name": (_two_branches(), ["--tip", "c", "--name", "9lives"], "--name: '9lives' is not an identifier"),
+})
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+@pytest.mark.parametrize("command", ["dh", "generate"])
+def test_bad_input_is_one_line_and_exit_2(case, command, tmp_path, capsys):
+    text, options, needle = BAD[case]
+    path = tmp_path / f"{case}.urdf"
+    path.write_text(text)
+    argv = [command, str(path), *options] + (["-o", str(tmp_path / "out"), "-q"] if command == "generate" else [])
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    assert err[0].startswith(f"ikgen: error: {path}: ") and needle in err[0], err[0]
+    assert not (tmp_path / "out").exists()
+
+
+def test_missing_file_and_bad_tolerance(tmp_path, capsys):
+    assert main(["dh", str(tmp_path / "none.urdf")]) == 2
+    assert "cannot read the file" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:
+        main(["dh", _file("abb_irb2400"), "--snap", "0.5"])
+    assert exc.value.code == 2
+    with pytest.raises(RobotFileError, match="--snap"):
+        load_urdf(_file("abb_irb2400"), snap=-1)
+
+
+def test_without_the_extra_the_error_names_the_install_command(tmp_path, monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "yourdfpy", None)  # import yourdfpy now raises ImportError
+    assert main(["dh", _file("abb_irb2400")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "pip install 'ikgen[urdf]'" in err[0]
+
+
+# ------------------------------------------------------------------------------ end to end
+# Exact recovery needs the model the solver was derived on to be the URDF: where snapping moved the
+# pose (UR5: rpy 1.570796325), solutions reach the URDF pose only to within what the snap report
+# says, until the polish step (Newton on the exact chain) lands. SNAP_PENDING_FACTOR ties that
+# tolerance to the reported change.
+SNAP_PENDING_FACTOR = 20.0
+E2E = {  # name: (base, tip, robot name)
+    "ur5_ros_industrial": ("base_link", "tool0", "ur5_urdf"),
+    "fanuc_lrmate200id": ("base_link", "tool0", "lrmate"),
+    "kuka_kr210l150": ("base_link", "tool0", "kr210"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(E2E))
+def test_generate_from_a_urdf_solves_urdf_joint_values(name, tmp_path):
+    base, tip, rname = E2E[name]
+    out = tmp_path / "out"
+    res = subprocess.run([sys.executable, "-m", "ikgen", "generate", _file(name), "--base", base, "--tip", tip,
+                          "--name", rname, "-o", str(out), "--verify-n", "50"],
+                         capture_output=True, text=True, env=dict(os.environ), cwd=str(tmp_path))
+    assert res.returncode == 0, res.stderr
+    assert "URDF chain" in res.stderr
+    module = load_module(str(out / f"{rname}_ik.py"), f"e2e_{rname}_ik")
+    robot = load_urdf(_file(name), base=base, tip=tip, name=rname)
+    assert module.JOINT_NAMES == robot.joint_names and module.BASE_LINK == base and module.TIP_LINK == tip
+    L = robot.snap.length_scale
+    pose_tol = 1e-9 + SNAP_PENDING_FACTOR * max(robot.snap.fk_position, robot.snap.fk_rotation * L)
+    # near wrist singularities joint values are ill-conditioned: the recall tolerance of ikgen.verify
+    recall_tol = RECALL_TOL + SNAP_PENDING_FACTOR * 10 * max(robot.snap.fk_position / L, robot.snap.fk_rotation)
+    oracle = Oracle(_file(name))
+    rng = np.random.default_rng(6)
+    n, recalled, wrong = 1000, 0, 0
+    for _ in range(n):
+        q = _random_q(robot, rng)
+        T = oracle(robot.joint_names, q, base, tip)
+        Q = module.solve(T)
+        for s in Q:
+            wrong += np.abs(oracle(robot.joint_names, s, base, tip) - T).max() > pose_tol
+        recalled += any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < recall_tol for s in Q)
+    assert wrong == 0 and recalled >= 0.999 * n
+
+
+def test_generated_c_names_the_urdf_joints(tmp_path):
+    import shutil
+
+    out = tmp_path / "out"
+    assert main(["generate", _file("abb_irb2400"), "--name", "irb", "-o", str(out), "--no-verify", "-q",
+                 "--lang", "c"]) == 0
+    driver = tmp_path / "main.c"
+    driver.write_text('#include <stdio.h>\n#include "irb_ik.h"\nint main(void) { int i;\n'
+                      '    printf("%s %s\\n", IRB_IK_BASE_LINK, IRB_IK_TIP_LINK);\n'
+                      '    for (i = 0; i <= IRB_IK_N_JOINTS; ++i) printf("%s\\n", irb_ik_joint_name(i) ? irb_ik_joint_name(i) : "(null)");\n'
+                      '    return 0; }\n')
+    cc = shutil.which("cc") or shutil.which("gcc")
+    assert cc, "a C compiler is needed"
+    exe = tmp_path / "names"
+    subprocess.run([cc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-I", str(out), str(driver),
+                    str(out / "irb_ik.c"), "-lm", "-o", str(exe)], check=True, capture_output=True)
+    lines = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.splitlines()
+    assert lines == ["base_link tool0", *(f"joint_{i}" for i in range(1, 7)), "(null)"]
+
+
+def test_exact_snap_constant_is_documented():
+    text = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+    assert DEFAULT_SNAP == 1e-4 and "(default **1e-4**" in text
+    assert "## URDF input" in text and "ikgen dh" in text and "JOINT_NAMES" in text
+    assert EXACT_SNAP < DEFAULT_SNAP
