@@ -32,6 +32,8 @@ DATA = os.path.join(ROOT, "tests", "data")
 REAL = {
     "ur5_ros_industrial": ("base_link", "tool0"),
     "ur10_ros_industrial": ("world", "ee_link"),
+    "ur5e_ros_industrial": ("base_link", "tool0"),
+    "ur10e_ros_industrial": ("base_link_inertia", "flange"),
     "abb_irb2400": (None, None),
     "fanuc_lrmate200id": (None, None),
     "kuka_kr16": (None, None),
@@ -56,8 +58,11 @@ class Oracle:
         self.urdf = yourdfpy.URDF.load(path, build_scene_graph=True, load_meshes=False)
 
     def __call__(self, names, q, base: str, tip: str) -> np.ndarray:
+        # trimesh's scene graph ignores an update within 1e-8 of the stored transform (a stale pose off
+        # by up to ~1e-8): move every joint by 1 first, so the real update always lands.
+        self.urdf.update_cfg({n: float(v) + 1.0 for n, v in zip(names, q)})
         self.urdf.update_cfg({n: float(v) for n, v in zip(names, q)})
-        return self.urdf.get_transform(tip, base)
+        return self.urdf.get_transform(tip, base).copy()
 
     def frame(self, link: str, base: str) -> np.ndarray:
         return self.urdf.get_transform(link, base)
@@ -123,6 +128,7 @@ def test_joint_values_are_urdf_positions_and_z_follows_the_urdf_axis(name):
     rng = np.random.default_rng(3)
     for _ in range(5):
         q = _random_q(robot, rng)
+        urdf.update_cfg({n: v + 1.0 for n, v in zip(robot.joint_names, q)})  # see Oracle.__call__
         urdf.update_cfg(dict(zip(robot.joint_names, q)))
         frames = fk.frames(q)
         for i, jname in enumerate(robot.joint_names):
@@ -454,6 +460,7 @@ def test_without_the_extra_the_error_names_the_install_command(tmp_path, monkeyp
 SNAP_PENDING_FACTOR = 20.0
 E2E = {  # name: (base, tip, robot name)
     "ur5_ros_industrial": ("base_link", "tool0", "ur5_urdf"),
+    "ur5e_ros_industrial": ("base_link", "tool0", "ur5e"),
     "fanuc_lrmate200id": ("base_link", "tool0", "lrmate"),
     "kuka_kr210l150": ("base_link", "tool0", "kr210"),
 }
