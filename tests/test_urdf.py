@@ -12,6 +12,7 @@ import math
 import os
 import subprocess
 import sys
+from xml.sax.saxutils import quoteattr
 
 import numpy as np
 import pytest
@@ -261,7 +262,7 @@ def write_chain(path, joints, name="synthetic", extra="") -> None:
     body = []
     for i, (jname, kind, xyz, rpy, axis, limits) in enumerate(joints):
         child = "tip" if i == len(joints) - 1 else f"link{i + 1}"
-        parts = [f'<joint name="{jname}" type="{kind}">', _origin(xyz, rpy),
+        parts = [f'<joint name={quoteattr(jname)} type="{kind}">', _origin(xyz, rpy),
                  f'<parent link="link{i}"/>', f'<child link="{child}"/>']
         if axis is not None:
             parts.append(f'<axis xyz="{" ".join(repr(float(v)) for v in axis)}"/>')
@@ -380,6 +381,26 @@ def test_snapping_restores_exact_structure(tmp_path):
     assert [j.alpha for j in tight.joints] != [j.alpha for j in exact.joints]
 
 
+@pytest.mark.parametrize("angle", [1e-9, 1e-7, 1e-5])
+def test_nearly_parallel_axes(angle, tmp_path):
+    """Without snapping the common normal lies far away, and the table still reproduces the URDF;
+    with snapping the axes are made parallel and the change is reported."""
+    joints = [("j1", "revolute", (0, 0, 0.3), (0, 0, 0), Z, (-3, 3)),
+              ("j2", "revolute", (0, 0.1, 0.2), (math.pi / 2, 0, 0), Z, (-3, 3)),
+              ("j3", "revolute", (0.4, 0, 0.05), (angle, 0, 0), Z, (-3, 3)),
+              ("j4", "revolute", (0.3, 0, 0), (0, 0, 0), X, (-3, 3)),
+              ("tool", "fixed", (0.1, 0, 0), (0, 0, 0), None, None)]
+    write_chain(tmp_path / "arm.urdf", joints)
+    oracle = Oracle(str(tmp_path / "arm.urdf"))
+    exact = load_urdf(str(tmp_path / "arm.urdf"), snap=0)
+    assert exact.snap.relations[1] == "skew"
+    assert _worst(exact, oracle, np.random.default_rng(7)) < TABLE_TOL
+    snapped = load_urdf(str(tmp_path / "arm.urdf"))
+    assert snapped.snap.relations[1] == "parallel" and snapped.joints[1].d == 0  # row 2: axes 2 and 3
+    assert snapped.snap.max_angle == pytest.approx(angle, rel=1e-3)
+    assert any("made parallel" in e for e in snapped.snap.entries)
+
+
 # ------------------------------------------------------------------------------------ bad input
 BAD = {
     "malformed": ('<robot name="r"><link name="a"></robot>', [], "line"),
@@ -478,6 +499,7 @@ def test_generate_from_a_urdf_solves_urdf_joint_values(name, tmp_path):
     module = load_module(str(out / f"{rname}_ik.py"), f"e2e_{rname}_ik")
     robot = load_urdf(_file(name), base=base, tip=tip, name=rname)
     assert module.JOINT_NAMES == robot.joint_names and module.BASE_LINK == base and module.TIP_LINK == tip
+    assert f"q1 = {robot.joint_names[0]}, q2 = {robot.joint_names[1]}" in module.__doc__
     L = robot.snap.length_scale
     pose_tol = 1e-9 + SNAP_PENDING_FACTOR * max(robot.snap.fk_position, robot.snap.fk_rotation * L)
     # near wrist singularities joint values are ill-conditioned: the recall tolerance of ikgen.verify
@@ -513,6 +535,35 @@ def test_generated_c_names_the_urdf_joints(tmp_path):
                     str(out / "irb_ik.c"), "-lm", "-o", str(exe)], check=True, capture_output=True)
     lines = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.splitlines()
     assert lines == ["base_link tool0", *(f"joint_{i}" for i in range(1, 7)), "(null)"]
+
+
+def test_any_joint_name_is_safe_in_the_generated_code(tmp_path):
+    """URDF names flow into Python, C and comments: quotes, backslashes, comment ends, trigraphs, UTF-8."""
+    import shutil
+
+    names = ['j"1', "j\\2 */ x", "j??=3 é"]
+    joints = [(names[0], "revolute", (0, 0, 0.1), (0, 0, 0), Z, (-3, 3)),
+              (names[1], "revolute", (0.4, 0, 0), (0, 0, 0), Z, (-3, 3)),
+              (names[2], "revolute", (0.3, 0, 0), (0, 0, 0), Z, (-3, 3)),
+              ("tool", "fixed", (0.2, 0, 0), (0, 0, 0), None, None)]
+    write_chain(tmp_path / "planar.urdf", joints, name="planar arm")
+    out = tmp_path / "out"
+    assert main(["generate", str(tmp_path / "planar.urdf"), "-o", str(out), "-q", "--verify-n", "20"]) == 0
+    module = load_module(str(out / "planar_arm_ik.py"), "names_planar_arm_ik")
+    assert module.JOINT_NAMES == tuple(names) and module.BASE_LINK == "link0" and module.TIP_LINK == "tip"
+    assert "q1 = j?1" in module.__doc__
+    q = np.array([0.3, -0.7, 1.1])
+    assert any(np.allclose(s, q) for s in module.solve(module.fk(q)))
+    driver = tmp_path / "main.c"
+    driver.write_text('#include <stdio.h>\n#include "planar_arm_ik.h"\nint main(void) { int i;\n'
+                      '    for (i = 0; i < PLANAR_ARM_IK_N_JOINTS; ++i) printf("%s\\n", planar_arm_ik_joint_name(i));\n'
+                      '    return 0; }\n')
+    cc = shutil.which("cc") or shutil.which("gcc")
+    exe = tmp_path / "names"
+    subprocess.run([cc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-I", str(out), str(driver),
+                    str(out / "planar_arm_ik.c"), "-lm", "-o", str(exe)], check=True, capture_output=True)
+    printed = subprocess.run([str(exe)], check=True, capture_output=True).stdout.decode("utf-8").splitlines()
+    assert printed == names
 
 
 def test_exact_snap_constant_is_documented():

@@ -150,7 +150,8 @@ class SnapReport:
                     "(--snap TOL snaps rounded numbers to exact structure)")
         if not self.changed:
             return f"nothing to snap with tolerance {self.tolerance:g}: the DH model reproduces the URDF exactly"
-        return (f"snapped with tolerance {self.tolerance:g}: {len(self.entries)} numbers, max change "
+        count = f"{len(self.entries)} number{'' if len(self.entries) == 1 else 's'}"
+        return (f"snapped with tolerance {self.tolerance:g}: {count}, max change "
                 f"{self.max_angle:.1e} rad / {self.max_length:.1e} m; FK moves by at most "
                 f"{self.fk_position:.1e} m / {self.fk_rotation:.1e} rad")
 

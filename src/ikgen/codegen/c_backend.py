@@ -18,7 +18,7 @@ from ..errors import IkgenError
 from ..plan import Plan
 from ..symbolic import as_expr
 from .printing import CPrinter, c_name
-from .python_backend import dh_rows, family_summary
+from .python_backend import dh_rows, family_summary, urdf_doc
 from .render import render
 from .tree import S, TreeBuilder, sub_blocks
 
@@ -421,7 +421,7 @@ class _Context:
         tool = [] if robot.tool is None else ["tool " + _comment(str([list(r) for r in robot.tool]))]
         known = [f"{p.name} = {float(p.value)!r}" for p in robot.parameters if p.value is not None]
         return dict(dh_rows=rows, families=fams, param_defines=param_defines, param_doc=param_doc,
-                    frame_doc=base + tool, known_params=known)
+                    frame_doc=base + tool, known_params=known, urdf_doc=urdf_doc(robot))
 
     def build(self) -> dict:
         plan, robot = self.plan, self.robot

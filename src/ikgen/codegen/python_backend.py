@@ -303,6 +303,7 @@ def emit_python(plan: Plan) -> str:
         tool=_matrix_text(robot.tool) if robot.tool is not None else None,
         families=family_summary(plan),
         joint_names=repr(tuple(robot.joint_names)),
+        urdf_doc=urdf_doc(robot),
         base_link=repr(robot.base_link),
         tip_link=repr(robot.tip_link),
     )
@@ -313,6 +314,25 @@ def _inv(M):
     import numpy as np
 
     return np.linalg.inv(np.array(M, dtype=float)).round(15).tolist()
+
+
+def urdf_doc(robot) -> list[str]:
+    """Lines for the module docstring and header of a robot read from a URDF (none for a DH table).
+
+    Names are printed with backslashes, quotes and control characters replaced: they come from the file.
+    """
+    if not robot.joint_names:
+        return []
+
+    def clean(text: str) -> str:
+        return "".join(c if c.isprintable() and c not in '\\"' else "?" for c in text).replace("*/", "* /")
+
+    names = ", ".join(f"q{i} = {clean(n)}" for i, n in enumerate(robot.joint_names, start=1))
+    lines = [f"URDF chain {clean(robot.base_link)} -> {clean(robot.tip_link)}. The joint values are the URDF joint "
+             f"positions (same value and sign):", f"    {names}."]
+    if robot.snap is not None:
+        lines.append(f"DH model: {robot.snap.summary()}.")
+    return lines
 
 
 def dh_rows(robot) -> list[str]:
