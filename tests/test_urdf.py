@@ -384,17 +384,21 @@ def test_snapping_restores_exact_structure(tmp_path):
 @pytest.mark.parametrize("angle", [1e-9, 1e-7, 1e-5])
 def test_nearly_parallel_axes(angle, tmp_path):
     """Without snapping the common normal lies far away, and the table still reproduces the URDF;
-    with snapping the axes are made parallel and the change is reported."""
+    with snapping the axes are made parallel (no single rpy is near the grid: the relation is snapped)."""
     joints = [("j1", "revolute", (0, 0, 0.3), (0, 0, 0), Z, (-3, 3)),
               ("j2", "revolute", (0, 0.1, 0.2), (math.pi / 2, 0, 0), Z, (-3, 3)),
-              ("j3", "revolute", (0.4, 0, 0.05), (angle, 0, 0), Z, (-3, 3)),
+              ("bracket", "fixed", (0.4, 0, 0), (0.3 + angle, 0, 0), None, None),  # off the pi/12 grid,
+              ("j3", "revolute", (0, 0, 0.05), (-0.3, 0, 0), Z, (-3, 3)),  # so only the sum is nearly 0
               ("j4", "revolute", (0.3, 0, 0), (0, 0, 0), X, (-3, 3)),
               ("tool", "fixed", (0.1, 0, 0), (0, 0, 0), None, None)]
     write_chain(tmp_path / "arm.urdf", joints)
     oracle = Oracle(str(tmp_path / "arm.urdf"))
     exact = load_urdf(str(tmp_path / "arm.urdf"), snap=0)
-    assert exact.snap.relations[1] == "skew"
     assert _worst(exact, oracle, np.random.default_rng(7)) < TABLE_TOL
+    if angle > 1e-9:
+        assert exact.snap.relations[1] == "skew" and not exact.snap.entries
+    else:  # a common normal 1e9 arm lengths away loses the digits in doubles: parallel is nearer the URDF
+        assert exact.snap.relations[1] == "parallel" and "nearly parallel" in exact.snap.summary()
     snapped = load_urdf(str(tmp_path / "arm.urdf"))
     assert snapped.snap.relations[1] == "parallel" and snapped.joints[1].d == 0  # row 2: axes 2 and 3
     assert snapped.snap.max_angle == pytest.approx(angle, rel=1e-3)

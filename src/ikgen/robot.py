@@ -145,9 +145,13 @@ class SnapReport:
 
     def summary(self) -> str:
         """One line for progress messages and file headers."""
-        if self.tolerance <= 1e-12:
+        if self.tolerance <= 1e-12 and not self.entries:
             return ("not snapped: the table reproduces the URDF's FK to about 1e-12 "
                     "(--snap TOL snaps rounded numbers to exact structure)")
+        if self.tolerance <= 1e-12:
+            return (f"not snapped, except {len(self.entries)} nearly parallel axis pair(s) made parallel, whose common "
+                    f"normal lies too far away for doubles: FK within {self.fk_position:.1e} m / "
+                    f"{self.fk_rotation:.1e} rad of the URDF")
         if not self.changed:
             return f"nothing to snap with tolerance {self.tolerance:g}: the DH model reproduces the URDF exactly"
         count = f"{len(self.entries)} number{'' if len(self.entries) == 1 else 's'}"

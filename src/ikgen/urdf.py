@@ -49,6 +49,7 @@ from .robot import Joint, Robot, SnapReport
 DEFAULT_SNAP = 1e-4  # [rad], and relative to the arm's length: real URDFs round to 4-6 digits
 EXACT_SNAP = 1e-12  # noise level: the exact model reproduces the URDF's FK to about 1e-12
 MAX_SNAP = 0.1  # [rad]: far below π/24, the half spacing of the π/12 grid
+NEAR_PARALLEL = 1e-6  # [rad]: below this, a common normal lies more than 1e6 arm lengths away
 CHECK_SAMPLES = 24  # random joint vectors of the conversion check
 CHECK_TOL = 1e-9  # exact model vs URDF chain: rotation entries and position / L
 _ROUND = 12  # decimals kept of numbers that are not snapped
@@ -315,6 +316,7 @@ class _Snapper:
     scale: float  # L [m]: lengths snap below tol * scale
     record: bool
     notes: list
+    parallel_tol: float | None = None  # [rad]: axes this near parallel are made parallel (None: tol)
     near_parallel: list = dataclasses.field(default_factory=list)
     max_angle: float = 0.0
     max_length: float = 0.0
@@ -487,7 +489,7 @@ def _row(F: np.ndarray, point: np.ndarray, direction: np.ndarray, snap: _Snapper
     v = Finv[:3, :3] @ direction
     sin_phi = math.hypot(v[0], v[1])
     pair = f"axes of {names[0]} and {names[1]}"
-    if sin_phi <= snap.tol:
+    if sin_phi <= (snap.tol if snap.parallel_tol is None else snap.parallel_tol):
         if sin_phi > 0:
             snap._note(f"{pair} made parallel: angle", f"{math.asin(min(1.0, sin_phi)):.3g}", "0",
                        math.asin(min(1.0, sin_phi)), "rad")
@@ -691,15 +693,22 @@ def load_urdf(path: str | os.PathLike, base: str | None = None, tip: str | None 
     source = os.path.basename(path)
     names = tuple(j.name for j in chain.actuated)
 
-    def build(tol: float, record: bool) -> tuple[Robot, _Snapper, _Model]:
-        snapper = _Snapper(tol, L, record, [])
+    def build(tol: float, record: bool, parallel_tol: float | None = None) -> tuple[Robot, _Snapper, _Model]:
+        snapper = _Snapper(tol, L, record, [], parallel_tol)
         model = _construct(chain, snapper)
         robot = Robot(name, convention, (), _joints(model, chain, convention), model.base, model.tool, source,
                       joint_names=names, base_link=chain.base_link, tip_link=chain.tip_link)
         return robot, snapper, model
 
-    exact, exact_snapper, exact_model = build(EXACT_SNAP, False)
+    exact, exact_snapper, exact_model = build(EXACT_SNAP, True)
     gap_p, gap_r = fk_gap(exact, chain)
+    if (gap_p > CHECK_TOL * L or gap_r > CHECK_TOL) and exact_snapper.near_parallel:
+        # The common normal of nearly parallel axes lies far away and its DH lengths lose digits:
+        # making such axes parallel may reproduce the URDF better.
+        alt = build(EXACT_SNAP, True, parallel_tol=NEAR_PARALLEL)
+        alt_p, alt_r = fk_gap(alt[0], chain)
+        if max(alt_p / L, alt_r) < max(gap_p / L, gap_r):
+            (exact, exact_snapper, exact_model), gap_p, gap_r = alt, alt_p, alt_r
     if gap_p > CHECK_TOL * L or gap_r > CHECK_TOL:
         # Common normals of nearly parallel axes lie far away: their DH lengths lose the digits.
         why = ("; " + exact_snapper.near_parallel[0] + ": --snap makes them parallel" if exact_snapper.near_parallel
@@ -707,11 +716,12 @@ def load_urdf(path: str | os.PathLike, base: str | None = None, tip: str | None 
         raise ConversionError(f"{source}: the DH model of {chain.base_link} -> {chain.tip_link} does not reproduce "
                               f"the URDF (FK differs by {gap_p:.2e} m, {gap_r:.2e} rad){why}")
     if snap <= EXACT_SNAP:
-        robot, snapper, model = exact, _Snapper(EXACT_SNAP, L, True, []), exact_model
+        robot, snapper, model = exact, exact_snapper, exact_model
     else:
         robot, snapper, model = build(snap, True)
     same = robot.joints == exact.joints and robot.base == exact.base and robot.tool == exact.tool
-    fk_p, fk_r = (0.0, 0.0) if same else fk_gap(robot, chain)
+    # the exact model's own gap is float noise, unless nearly parallel axes had to be made parallel
+    fk_p, fk_r = (gap_p, gap_r) if same and snapper.notes else (0.0, 0.0) if same else fk_gap(robot, chain)
     if fk_p > 100 * snap * L + CHECK_TOL * L or fk_r > 100 * snap + CHECK_TOL:
         raise ConversionError(f"{source}: snapping with tolerance {snap:g} moved the pose by {fk_p:.2e} m, "
                               f"{fk_r:.2e} rad, far more than the tolerance allows; give a smaller --snap")
