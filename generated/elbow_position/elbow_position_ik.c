@@ -485,3 +485,8 @@ const char *elbow_position_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *elbow_position_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 3) ? "" : NULL;
+}

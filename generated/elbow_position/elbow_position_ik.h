@@ -43,6 +43,8 @@
 #define ELBOW_POSITION_IK_MAX_SOLUTIONS 4
 #define ELBOW_POSITION_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define ELBOW_POSITION_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */
+#define ELBOW_POSITION_IK_BASE_LINK ""   /* URDF link of the base frame; "" for a DH table */
+#define ELBOW_POSITION_IK_TIP_LINK ""    /* URDF link of the tool pose; "" for a DH table */
 
 #ifdef __cplusplus
 extern "C" {
@@ -87,6 +89,9 @@ int elbow_position_ik_max_solutions(void);
 int elbow_position_ik_n_params(void);
 int elbow_position_ik_check_default(void);
 const char *elbow_position_ik_param_name(int i);  /* name of params[i], NULL out of range */
+/* URDF name of joint q[i] (0-based; same value as the URDF joint position), "" for a DH table,
+   NULL out of range. */
+const char *elbow_position_ik_joint_name(int i);
 
 #ifdef __cplusplus
 }

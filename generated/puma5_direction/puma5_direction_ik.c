@@ -594,3 +594,8 @@ const char *puma5_direction_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *puma5_direction_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 5) ? "" : NULL;
+}

@@ -413,3 +413,8 @@ const char *zyz_wrist_ik_param_name(int i)
     (void)i;
     return NULL;
 }
+
+const char *zyz_wrist_ik_joint_name(int i)
+{
+    return (i >= 0 && i < 3) ? "" : NULL;
+}

@@ -38,6 +38,8 @@
 #define ZYZ_WRIST_IK_MAX_SOLUTIONS 2
 #define ZYZ_WRIST_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define ZYZ_WRIST_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */
+#define ZYZ_WRIST_IK_BASE_LINK ""   /* URDF link of the base frame; "" for a DH table */
+#define ZYZ_WRIST_IK_TIP_LINK ""    /* URDF link of the tool pose; "" for a DH table */
 
 #ifdef __cplusplus
 extern "C" {
@@ -82,6 +84,9 @@ int zyz_wrist_ik_max_solutions(void);
 int zyz_wrist_ik_n_params(void);
 int zyz_wrist_ik_check_default(void);
 const char *zyz_wrist_ik_param_name(int i);  /* name of params[i], NULL out of range */
+/* URDF name of joint q[i] (0-based; same value as the URDF joint position), "" for a DH table,
+   NULL out of range. */
+const char *zyz_wrist_ik_joint_name(int i);
 
 #ifdef __cplusplus
 }

@@ -18,7 +18,7 @@ from ..errors import IkgenError
 from ..plan import Plan
 from ..symbolic import as_expr
 from .printing import CPrinter, c_name
-from .python_backend import dh_rows, family_summary
+from .python_backend import dh_rows, family_summary, urdf_doc
 from .render import render
 from .task_code import c_target, entry_indices
 from .tree import S, TreeBuilder, sub_blocks
@@ -236,6 +236,21 @@ def _comment(text: str) -> str:
     return text.replace("*/", "* /")
 
 
+def _c_string(text: str) -> str:
+    """A C string literal of any text: printable ASCII as is (backslash, double quote and question
+    mark escaped: no trigraphs), every other byte of its UTF-8 as a three-digit octal escape."""
+    out = []
+    for byte in text.encode("utf-8"):
+        ch = chr(byte)
+        if ch in '\\"?':
+            out.append("\\" + ch)
+        elif 0x20 <= byte < 0x7F:
+            out.append(ch)
+        else:
+            out.append(f"\\{byte:03o}")
+    return '"' + "".join(out) + '"'
+
+
 class _Context:
     """Everything the templates need, as strings and lists of lines."""
 
@@ -399,7 +414,14 @@ class _Context:
                           f"return (i >= 0 && i < {len(self.free)}) ? names[i] : NULL;"]
         else:
             param_name = ["(void)i;", "return NULL;"]
-        return dict(static_tables=out, clip=clip, param_name_body=param_name)
+        if robot.joint_names:
+            names = ", ".join(_c_string(v) for v in robot.joint_names)
+            joint_name = [f"static const char *const names[{n}] = {{{names}}};",
+                          f"return (i >= 0 && i < {n}) ? names[i] : NULL;"]
+        else:
+            joint_name = [f'return (i >= 0 && i < {n}) ? "" : NULL;']
+        return dict(static_tables=out, clip=clip, param_name_body=param_name, joint_name_body=joint_name,
+                    base_link=_c_string(robot.base_link), tip_link=_c_string(robot.tip_link))
 
     def doc(self) -> dict:
         robot, plan = self.robot, self.plan
@@ -417,7 +439,7 @@ class _Context:
         tool = [] if robot.tool is None else ["tool " + _comment(str([list(r) for r in robot.tool]))]
         known = [f"{p.name} = {float(p.value)!r}" for p in robot.parameters if p.value is not None]
         return dict(dh_rows=rows, families=fams, param_defines=param_defines, param_doc=param_doc,
-                    frame_doc=base + tool, known_params=known)
+                    frame_doc=base + tool, known_params=known, urdf_doc=urdf_doc(robot))
 
     def build(self) -> dict:
         plan, robot = self.plan, self.robot
