@@ -90,6 +90,11 @@ class _Options(ctypes.Structure):
     _fields_ = [("limits", ctypes.c_int), ("check", ctypes.c_int), ("q_seed", ctypes.POINTER(ctypes.c_double))]
 
 
+class _NumericOptions(ctypes.Structure):
+    _fields_ = [("tol", ctypes.c_double), ("max_iter", ctypes.c_int), ("restarts", ctypes.c_int),
+                ("seed", ctypes.c_uint64), ("limits", ctypes.c_int)]
+
+
 _dp = ctypes.POINTER(ctypes.c_double)
 _ip = ctypes.POINTER(ctypes.c_int)
 _up = ctypes.POINTER(ctypes.c_uint)
@@ -140,6 +145,11 @@ class NativeSolver:
                             _dp, _ip, _up)
         self._nearest = fn("ik_solve_nearest", ctypes.c_int, _dp, *P, _dp, _dp)
         self._fk = fn("fk", None, _dp, *P, _dp)
+        self._jacobian = fn("ik_jacobian", None, _dp, *P, _dp)
+        self._numeric_ex = fn("ik_solve_numeric_ex", ctypes.c_int, _dp, *P, _dp, ctypes.POINTER(_NumericOptions),
+                              _dp, _ip)
+        self._numeric_defaults = _NumericOptions()
+        fn("ik_default_numeric_options", None, ctypes.POINTER(_NumericOptions))(ctypes.byref(self._numeric_defaults))
         self._opts: dict = {}
         n = self.n_joints
         self._families = [tuple(j + 1 for j in range(n) if m >> j & 1) for m in range(1 << n)]
@@ -224,6 +234,33 @@ class NativeSolver:
         """Solve many poses Ts (m, 4, 4): (Q (m, MAX, n) padded with NaN, counts (m,))."""
         Q, counts, _ = self.solve_batch_ex(Ts, limits=limits, check=check, **params)
         return Q, counts
+
+    def jacobian(self, q, **params) -> np.ndarray:
+        """The (6, n) geometric Jacobian of the tool point at q, in the base frame."""
+        q = _doubles(q, (self.n_joints,), "q")
+        pv = self._params(params)
+        J = np.empty((6, self.n_joints))
+        self._jacobian(_ptr(q), *pv, _ptr(J))
+        return J
+
+    def solve_numeric_ex(self, T, q0=None, *, tol=None, max_iter=None, restarts=None, seed=0, limits=True, **params):
+        """(q (n,) or None, Newton steps over all starts), as the Python module's solve_numeric_ex
+        without the start count; None options keep the C defaults."""
+        T = _doubles(T, (4, 4), "T")
+        pv = self._params(params)
+        d = self._numeric_defaults
+        opt = _NumericOptions(d.tol if tol is None else float(tol), d.max_iter if max_iter is None else int(max_iter),
+                              d.restarts if restarts is None else int(restarts), int(seed) & 0xFFFFFFFFFFFFFFFF,
+                              int(bool(limits)))
+        q0p = None if q0 is None else _ptr(_doubles(q0, (self.n_joints,), "q0"))
+        q = np.empty(self.n_joints)
+        steps = ctypes.c_int(0)
+        ok = self._numeric_ex(_ptr(T), *pv, q0p, ctypes.byref(opt), _ptr(q), ctypes.byref(steps))
+        return (q if ok else None), steps.value
+
+    def solve_numeric(self, T, q0=None, **kw):
+        """One solution by Newton-Raphson (see the Python module's solve_numeric), or None."""
+        return self.solve_numeric_ex(T, q0, **kw)[0]
 
     def fk(self, q, **params) -> np.ndarray:
         """Tool pose (4, 4) at joint values q."""

@@ -139,3 +139,4 @@ class Plan:
     wrist: str = ""  # description of a detected spherical wrist, "" if none
     derivation_seconds: float = 0.0
     sample_parameters: tuple[tuple[str, float], ...] = ()  # generic values for parameters without one
+    numeric: bool = False  # no closed form: steps is empty and solve() runs Newton-Raphson from several starts

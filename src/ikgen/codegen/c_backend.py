@@ -17,6 +17,7 @@ from .. import __version__
 from ..errors import IkgenError
 from ..plan import Plan
 from ..symbolic import as_expr
+from .numeric_backend import c_context as numeric_context
 from .printing import CPrinter, c_name
 from .python_backend import dh_rows, family_summary
 from .render import render
@@ -272,6 +273,9 @@ class _Context:
 
     # ---------------------------------------------------------------- solver body
     def solver(self) -> dict:
+        if self.plan.numeric:  # no closed form: the multi-start Newton solver (numeric.c.j2) fills _sols
+            return dict(body=[f"    _cnt = {self.name}_ik_numeric_all_(_tgt{', _params' if self.free else ''}, _limits, _sols, _masks);"],
+                        prologue=["(void)_check;"], raw_max=max(self.plan.max_solutions, 1))
         tree = _CTree(self.printer, self.name, self.robot.n, self.has_limits)
         nodes = self.builder.build()
         tree.plan_angles(nodes)
@@ -428,6 +432,7 @@ class _Context:
         ctx.update(self.tables())
         ctx.update(self.doc())
         ctx["helpers"] = ctx["helpers"] + ctx.pop("clip")
+        ctx.update(numeric_context(plan, self.printer))
         return ctx
 
 

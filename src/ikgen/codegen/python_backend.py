@@ -7,6 +7,7 @@ import sympy as sp
 from .. import __version__
 from ..plan import Plan
 from .batch_backend import batch_lines
+from .numeric_backend import python_context as numeric_context
 from .printing import PyPrinter, Temps, cse_assign
 from .render import render
 from .tree import S, TreeBuilder, sub_blocks
@@ -242,7 +243,7 @@ def emit_python(plan: Plan) -> str:
     robot = plan.robot
     printer = PyPrinter({"fully_qualified_modules": False})
     builder = TreeBuilder(plan)
-    tree = builder.build()
+    tree = builder.build() if not plan.numeric else []
     counts: dict[str, int] = {}
     _count_assignments(tree, counts)
     once = {n for n in builder.hoistable if counts.get(n) == 1}
@@ -255,6 +256,8 @@ def emit_python(plan: Plan) -> str:
     leaf = builder.leaf(0)
     body.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
     body.tree(tree, 1)
+    if plan.numeric:  # no closed form: the multi-start Newton solver fills _out
+        body.lines = [f"    _out += _numeric_solutions(_tgt, limits{body.free_kw})"]
 
     # FK in the DH angle cos/sin (used by fk() and by the residual check)
     fk_assign = builder.fk_assignments()
@@ -303,6 +306,7 @@ def emit_python(plan: Plan) -> str:
         tool=_matrix_text(robot.tool) if robot.tool is not None else None,
         families=family_summary(plan),
     )
+    context.update(numeric_context(plan, printer))
     return render("python/solver.py.j2", context)
 
 
