@@ -42,9 +42,20 @@ def cmd_generate(args) -> int:
     bad = [l for l in langs if l not in ("python", "c")]
     if bad:
         raise UsageError(f"--lang: unknown language {bad[0]!r} (choose from python, c)")
-    paths = generate(args.robot, args.output, langs=langs, latex=args.latex, md=args.md,
-                     verify_n=0 if args.no_verify else args.verify_n, time_limit=args.time_limit,
-                     progress=_progress(args.quiet))
+    from .errors import DerivationError
+
+    def warn(msg: str) -> None:  # shown even with --quiet
+        print(f"ikgen: warning: {msg}", file=sys.stderr, flush=True)
+
+    try:
+        paths = generate(args.robot, args.output, langs=langs, latex=args.latex, md=args.md,
+                         verify_n=0 if args.no_verify else args.verify_n, time_limit=args.time_limit,
+                         progress=_progress(args.quiet), numeric=args.numeric, warn=warn)
+    except DerivationError as exc:
+        if args.numeric:
+            raise
+        raise DerivationError(f"{exc} To write a numeric (Newton-Raphson) solver that may miss solutions, "
+                              f"run ikgen generate with --numeric.") from None
     for path in paths:
         print(path)
     return 0
@@ -181,6 +192,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--latex", action="store_true", help="also write the derivation as LaTeX (and PDF if pdflatex exists)")
     g.add_argument("--md", action="store_true", help="also write the derivation as Markdown")
     g.add_argument("--no-verify", action="store_true", help="skip the quick numeric verification")
+    g.add_argument("--numeric", action="store_true",
+                   help="when no closed form exists, write a numeric (Newton-Raphson, multi-start) solver; "
+                        "it may miss solutions")
     g.add_argument("--verify-n", type=_positive_int, default=200,
                    help="samples for the quick verification (default 200; --no-verify skips it)")
     g.set_defaults(func=cmd_generate)

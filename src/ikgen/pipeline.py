@@ -8,10 +8,12 @@ import tempfile
 
 from .codegen.python_backend import emit_python
 from .derive import derive
-from .errors import VerificationError
+from .errors import DerivationError, VerificationError
+from .codegen.numeric_backend import NUMERIC_STARTS
+from .numeric import numeric_plan
 from .plan import Plan
 from .robot import Robot, load_robot
-from .verify import load_module, plan_is_exact, verify
+from .verify import NUMERIC_MIN_FOUND, load_module, plan_is_exact, verify, verify_numeric
 
 LANGS = ("python", "c")
 
@@ -28,15 +30,22 @@ def _import_source(source: str, tag: str):
         return load_module(path, f"_ikgen_probe_{tag}")
 
 
-def build_plan(robot: Robot, time_limit: float = 120.0, progress=None) -> Plan:
+def build_plan(robot: Robot, time_limit: float = 120.0, progress=None, numeric: bool = False) -> Plan:
     """Derive the plan, then decide whether its solvers must check candidates by FK at runtime.
 
     Arms with fewer than 6 joints always check (a pose has more constraints than the arm has
     joints). A 6-joint plan skips the check when it never produced a wrong candidate on sampled and
-    random poses.
+    random poses. With `numeric`, an arm without a closed form gets a numeric plan (Newton-Raphson
+    from several starts) instead of a DerivationError.
     """
     progress = progress or (lambda msg: None)
-    plan = derive(robot, time_limit=time_limit, progress=progress)
+    try:
+        plan = derive(robot, time_limit=time_limit, progress=progress)
+    except DerivationError as exc:
+        if not numeric:
+            raise
+        progress("no closed form found: building a NUMERIC plan (Newton-Raphson from several starts)")
+        return numeric_plan(robot)
     if robot.n >= 6:
         probe = dataclasses.replace(plan, needs_check=False)
         module = _import_source(emit_python(probe), robot.name)
@@ -85,6 +94,9 @@ def write_outputs(files: dict[str, str], out_dir: str) -> list[str]:
 def quick_verify(plan: Plan, source: str, n: int, progress=None) -> None:
     """Round-trip the generated Python on n samples; raise VerificationError on any failure."""
     module = _import_source(source, plan.robot.name + "_verify")
+    if plan.numeric:
+        _quick_verify_numeric(plan, module, n, progress)
+        return
     report = verify(plan.robot, module, n=n, params=sample_params(plan), n_special=max(1, n // 4))
     if progress:
         progress(f"verified on {report.samples}+{report.special_samples} poses: recall {report.recall:.4f}, "
@@ -96,11 +108,34 @@ def quick_verify(plan: Plan, source: str, n: int, progress=None) -> None:
             f"first failure: {report.failures[:1]}")
 
 
+def _quick_verify_numeric(plan: Plan, module, n: int, progress=None) -> None:
+    """A numeric plan's solve() may miss solutions, but must never return a wrong one and must find
+    some solution of (almost) every reachable pose."""
+    report = verify_numeric(plan.robot, module, n=n, params=sample_params(plan))
+    if progress:
+        progress(f"numeric solver on {report.samples} reachable poses: {report.found_any}/{report.samples} with a "
+                 f"solution, the sampled one among them for {report.recalled}, {report.wrong} wrong, "
+                 f"{report.mean_solutions:.2f} solutions per pose")
+    if not report.ok:
+        raise VerificationError(
+            f"{plan.robot.name}: the generated numeric solver failed its check: {report.wrong} wrong solutions, "
+            f"{report.found_any}/{report.samples} reachable poses with a solution (at least "
+            f"{NUMERIC_MIN_FOUND:.0%} needed); first failure: {report.failures[:1]}")
+
+
 def generate(robot_path: str, out_dir: str, langs=LANGS, latex: bool = False, md: bool = False,
-             verify_n: int = 200, time_limit: float = 120.0, progress=None) -> list[str]:
-    """Derive, verify and write the solver files of one robot file. Returns the written paths."""
+             verify_n: int = 200, time_limit: float = 120.0, progress=None, numeric: bool = False,
+             warn=None) -> list[str]:
+    """Derive, verify and write the solver files of one robot file. Returns the written paths.
+
+    With `numeric`, an arm without a closed form gets a numeric solver (see `build_plan`), and
+    `warn` (a callable taking one line) is told so.
+    """
     robot = load_robot(robot_path)
-    plan = build_plan(robot, time_limit, progress)
+    plan = build_plan(robot, time_limit, progress, numeric=numeric)
+    if plan.numeric and warn is not None:
+        warn(f"{robot_path}: no closed form: the solver written is NUMERIC (Newton-Raphson from "
+             f"{NUMERIC_STARTS} starts) and may miss solutions")
     files = outputs(plan, langs, latex, md)
     if verify_n:
         quick_verify(plan, emit_python(plan), verify_n, progress)

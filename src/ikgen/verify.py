@@ -210,3 +210,60 @@ def plan_is_exact(robot: Robot, module, params: dict, n: int = 300, seed: int = 
             if pe > POSE_TOL or re > POSE_TOL:
                 return False
     return True
+
+
+NUMERIC_MIN_FOUND = 0.99  # a numeric plan's solve() must find some solution of this share of reachable poses
+
+
+@dataclass
+class NumericReport:
+    """What `verify_numeric` measured on poses of sampled configurations."""
+
+    samples: int = 0
+    found_any: int = 0  # poses with at least one solution
+    recalled: int = 0  # poses whose sampled configuration is among the solutions
+    wrong: int = 0
+    total_solutions: int = 0
+    failures: list = field(default_factory=list)
+
+    @property
+    def mean_solutions(self) -> float:
+        return self.total_solutions / self.samples if self.samples else 0.0
+
+    @property
+    def ok(self) -> bool:
+        return self.samples > 0 and self.wrong == 0 and self.found_any >= NUMERIC_MIN_FOUND * self.samples
+
+
+def verify_numeric(robot: Robot, module, n: int = 200, seed: int = 0, params: dict | None = None) -> NumericReport:
+    """Check the solve() of a numeric plan (which may miss solutions) on n poses of sampled q."""
+    params = dict(params or {})
+    values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
+    values.update(params)
+    fk = NumericFK(robot, values)
+    scale = max(module._LENGTH_SCALE, 1e-9)
+    rng = np.random.default_rng(seed)
+    report = NumericReport()
+    for _ in range(n):
+        q = sample_q(robot, rng, scale)
+        T = fk(q)
+        Q = module.solve(T, **params)
+        report.samples += 1
+        report.total_solutions += len(Q)
+        good = 0
+        for sol in Q:
+            pe, re = pose_errors(fk(sol), T, scale)
+            if pe > POSE_TOL or re > POSE_TOL:
+                report.wrong += 1
+                if len(report.failures) < 5:
+                    report.failures.append(("wrong", q.tolist(), sol.tolist()))
+            else:
+                good += 1
+        report.found_any += good > 0
+        if len(Q):
+            d = np.abs(angle_diff(robot, Q, q[None, :]))
+            d[:, [not j.revolute for j in robot.joints]] /= scale
+            report.recalled += bool((d.max(axis=1) < RECALL_TOL).any())
+        elif len(report.failures) < 5:
+            report.failures.append(("none", q.tolist(), []))
+    return report

@@ -274,8 +274,19 @@ class _Context:
     # ---------------------------------------------------------------- solver body
     def solver(self) -> dict:
         if self.plan.numeric:  # no closed form: the multi-start Newton solver (numeric.c.j2) fills _sols
-            return dict(body=[f"    _cnt = {self.name}_ik_numeric_all_(_tgt{', _params' if self.free else ''}, _limits, _sols, _masks);"],
-                        prologue=["(void)_check;"], raw_max=max(self.plan.max_solutions, 1))
+            P, NAME, parg = self.name, self.NAME, ", _params" if self.free else ""
+            body = [f"    const int _found = {P}_ik_numeric_all_(_tgt{parg}, _limits, _sols, _masks);",
+                    "    int _k, _j;",
+                    "    for (_k = 0; _k < _found; ++_k) {",
+                    f"        const double *_sol = _sols + {NAME}_IK_N_JOINTS * _k;",
+                    f"        if ({P}_ik_finite_(_sol) && (!_check || {P}_ik_residual_(_sol, _tgt{parg}) <= {NAME}_IK_CHECK_TOL_)) {{",
+                    f"            for (_j = 0; _j < {NAME}_IK_N_JOINTS; ++_j) _sols[{NAME}_IK_N_JOINTS * _cnt + _j] = _sol[_j];",
+                    "            _masks[_cnt] = 0u;",
+                    "            ++_cnt;",
+                    "        }",
+                    "    }"]
+            return dict(body=body, prologue=["(void)ikgen_atan2_;  /* a numeric plan takes no closed-form angle */"],
+                        raw_max=max(self.plan.max_solutions, 1))
         tree = _CTree(self.printer, self.name, self.robot.n, self.has_limits)
         nodes = self.builder.build()
         tree.plan_angles(nodes)

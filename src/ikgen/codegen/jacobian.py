@@ -106,12 +106,22 @@ def _matrix(rows) -> list[list]:
 def frames(robot: Robot) -> Frames:
     """The joint axes and origins and the tool pose of `robot` in the base frame (see the module doc)."""
     fold = _fold(robot)
+    return frames_of_links([_link(robot, j, fold) for j in robot.joints], robot.convention, robot.base, robot.tool)
+
+
+def frames_of_links(links: list, convention: str, base=None, tool=None) -> Frames:
+    """`frames` from given link transforms A_i (4x4 nested lists of SymPy expressions).
+
+    Args:
+        links: A_1 ... A_n in any symbols (the document passes its own notation).
+        convention: "standard" or "modified" (which frame carries joint i's axis).
+        base, tool: optional 4x4 rigid transforms (numbers), as in the robot file.
+    """
     one, zero = sp.Integer(1), sp.Integer(0)
-    F = _matrix(robot.base) if robot.base is not None else [[one if i == k else zero for k in range(4)] for i in range(4)]
+    F = _matrix(base) if base is not None else [[one if i == k else zero for k in range(4)] for i in range(4)]
     axes, origins = [], []
-    for joint in robot.joints:
-        A = _link(robot, joint, fold)
-        if robot.convention == "standard":
+    for A in links:
+        if convention == "standard":
             axes.append(tuple(F[r][2] for r in range(3)))
             origins.append(tuple(F[r][3] for r in range(3)))
             F = matmul4(F, A)
@@ -119,8 +129,8 @@ def frames(robot: Robot) -> Frames:
             F = matmul4(F, A)
             axes.append(tuple(F[r][2] for r in range(3)))
             origins.append(tuple(F[r][3] for r in range(3)))
-    if robot.tool is not None:
-        F = matmul4(F, _matrix(robot.tool))
+    if tool is not None:
+        F = matmul4(F, _matrix(tool))
     return Frames(tuple(axes), tuple(origins), tuple(tuple(F[r][c] for c in range(4)) for r in range(3)))
 
 
@@ -130,16 +140,21 @@ def _cross(a, b) -> tuple:
 
 def jacobian_exprs(robot: Robot) -> list[list[sp.Expr]]:
     """The 6 x n geometric Jacobian of the tool point as (uncollected) SymPy expressions."""
-    fr = frames(robot)
+    return jacobian_of_frames(frames(robot), [j.revolute for j in robot.joints])
+
+
+def jacobian_of_frames(fr: Frames, revolute: list[bool]) -> list[list[sp.Expr]]:
+    """The 6 x n geometric Jacobian from frames: column i is [z_i x (p - o_i); z_i] for a revolute
+    joint and [z_i; 0] for a prismatic one."""
     p = [fr.pose[r][3] for r in range(3)]
     cols = []
-    for joint, z, o in zip(robot.joints, fr.axes, fr.origins):
-        if joint.revolute:
+    for rev, z, o in zip(revolute, fr.axes, fr.origins):
+        if rev:
             v = _cross(z, [p[k] - o[k] for k in range(3)])
             cols.append(list(v) + list(z))
         else:
             cols.append(list(z) + [sp.Integer(0)] * 3)
-    return [[cols[c][r] for c in range(robot.n)] for r in range(6)]
+    return [[cols[c][r] for c in range(len(cols))] for r in range(6)]
 
 
 def fk_frame_assignments(robot: Robot, prefix: str) -> JacobianCode:

@@ -29,6 +29,8 @@ from ..errors import IkgenError
 from ..kinematics import NumericFK, inverse4, link_matrix, matmul4
 from ..plan import Plan, Step
 from ..symbolic import as_expr
+from . import numeric_backend as newton_defaults
+from .jacobian import frames_of_links, jacobian_of_frames
 from .latex_printing import (Angle, DocPrinter, Notation, S, Trig, comment_safe, escape_markdown, escape_text,
                              format_float, format_tol, numeric_equal)
 from .render import render
@@ -817,6 +819,7 @@ class DocBuilder:
             if found and not any(fams) and len(Q) == self.plan.max_solutions:
                 break
         _, q, T, Q, fams, errs = best
+        self._sample = (module, q, T, params)  # the Newton section iterates on the same pose
         rows = []
         for i, (sol, (pe, re_)) in enumerate(zip(Q, errs), start=1):
             match = float(np.abs(_angle_diff(robot, sol, q)).max()) < 1e-6
@@ -829,6 +832,91 @@ class DocBuilder:
                     params=[f"{self.nt.params[k]} = {format_float(v, 6)}" for k, v in sorted(params.items())],
                     has_limits=any(j.limits is not None for j in robot.joints),
                     count=f"{len(rows)} solution{'s' if len(rows) != 1 else ''}")
+
+    # Newton-Raphson ------------------------------------------------------------------------------------
+    def jacobian_section(self) -> dict:
+        """The columns of the geometric Jacobian in terms of z_i and p_i, and the whole matrix when short."""
+        robot = self.robot
+        std = robot.convention == "standard"
+        cols = []
+        for j in robot.joints:
+            k = j.index - 1 if std else j.index
+            z, o = f"z_{{{k}}}", f"p_{{{k}}}"
+            top, bottom = (rf"{z} \times (p - {o})", z) if j.revolute else (z, "0")
+            cols.append(rf"J_{{{j.index}}} = \begin{{bmatrix}} {top} \\ {bottom} \end{{bmatrix}}")
+        lines = [r",\quad ".join(cols[i:i + 3]) for i in range(0, len(cols), 3)]
+        full = ""
+        if robot.n <= 4:  # larger arms give entries far too long to print
+            fr = frames_of_links(self.link_symbolic(), robot.convention, robot.base, robot.tool)
+            J = [[self.simp(e) for e in row] for row in jacobian_of_frames(fr, [j.revolute for j in robot.joints])]
+            widths = [visible_width(self.tex(e)) for row in J for e in row]
+            if max(widths) <= 30 and sum(widths) <= 5 * WIDTH:
+                full = "J = " + self.matrix(J)
+        base = r"B\, " if robot.base is not None else ""
+        return dict(columns=lines, full=full,
+                    frame=r"T_0^{i} = " + base + r"A_{1} \cdots A_{i}",
+                    frame0="B" if base else "I",
+                    tool_point=rf"T_0^{{{self.n}}}" + (r"\, E" if robot.tool is not None else ""),
+                    axis=f"z_{{{'i-1' if std else 'i'}}}")
+
+    _TASK_F = {
+        "pose": (r"F(q) = \begin{bmatrix} (p(q) - p_d) / L \\ w\big(R(q)\, R_d^{T}\big) \end{bmatrix}",
+                 r"the position of the tool point and the rotation vector $w$ of $R R_d^T$ ($|w| \le \pi$); "
+                 "all six rows of $J$"),
+        "position": (r"F(q) = (p(q) - p_d) / L", "the position of the tool point; rows 1--3 of $J$"),
+        "position+direction": (
+            r"F(q) = \begin{bmatrix} (p(q) - p_d) / L \\ 2\, (u^T t,\ v^T t) / (1 + z_d^T t) \end{bmatrix}",
+            "the position of the tool point and its $z$ axis $t$, with $u, v$ unit vectors across the target "
+            "axis $z_d$ (zero only at $t = z_d$); rows 1--3 of $J$ and the derivative of the direction rows"),
+        "planar": (r"F(q) = \begin{bmatrix} (x(q) - x_d) / L \\ (y(q) - y_d) / L \\ \varphi(q) - \varphi_d \end{bmatrix}",
+                   r"$x, y$ of the tool point and the angle $\varphi$ of the tool $x$ axis about the base $z$ axis "
+                   r"(wrapped to $(-\pi, \pi]$); rows 1, 2 of $J$ and the derivative of $\varphi$"),
+        "rotation": (r"F(q) = w\big(R(q)\, R_d^{T}\big)", "the rotation vector $w$ of $R R_d^T$; rows 4--6 of $J$"),
+    }
+
+    def newton(self) -> dict:
+        """The iteration on the sample pose of the numeric check, from a documented start."""
+        module, q, T, params = self._sample
+        robot = self.robot
+        L = float(module._LENGTH_SCALE)
+        pv = [params[p.name] for p in robot.free_parameters]
+        signs = [1.0 if k % 2 == 0 else -1.0 for k in range(robot.n)]
+        q0 = [float(v) + 0.05 * sg * (1.0 if j.revolute else L) for v, sg, j in zip(q, signs, robot.joints)]
+        sol, steps, _ = module.solve_numeric_ex(T, q0, restarts=0, limits=False, **params)
+        tgt = module._target(module._as_pose(T))
+        rows = []
+        for k in range(steps + 1):
+            qk, _, _ = module._newton(q0, tgt, module.NUMERIC_TOL, k, *pv)
+            F, _, _ = module._task_error(*module._pose_jacobian(qk, *pv), tgt)
+            rows.append(dict(k=str(k), err=_err(module._max_abs(F))))
+        to_sample = sol is not None and float(np.abs(_angle_diff(robot, sol, q)).max()) < 1e-9
+        sol2, steps2, starts2 = module.solve_numeric_ex(T, None, limits=False, seed=0, **params)
+        formula, what = self._TASK_F[robot.task]
+        unit = " [rad]" if all(j.revolute for j in robot.joints) else ""
+        start = ", ".join(("+" if sg > 0 else "-") + "0.05" for sg in signs)
+        return dict(
+            start=rf"q^{{(0)}} = q^{{*}} + ({start})",
+            start_note="" if all(j.revolute for j in robot.joints) else " (prismatic entries times $L$)",
+            unit=unit,
+            converged=sol is not None,
+            to_sample=to_sample,
+            steps=str(steps),
+            rows=rows,
+            restart_found=sol2 is not None,
+            restart_steps=str(steps2),
+            restart_starts=str(starts2),
+            task=robot.task,
+            formula=formula,
+            what=what,
+            L=format_float(L, 6),
+            tol=format_tol(newton_defaults.TOL),
+            damp=format_tol(newton_defaults.DAMP),
+            max_step=format_float(newton_defaults.MAX_STEP, 3),
+            max_iter=str(newton_defaults.MAX_ITER),
+            stall=str(newton_defaults.STALL),
+            restarts=str(newton_defaults.RESTARTS),
+            starts=str(newton_defaults.NUMERIC_STARTS),
+        )
 
     @staticmethod
     def _round_in_limits(v: float, joint) -> float:
@@ -849,6 +937,7 @@ class DocBuilder:
         pending: list = []
         self.steps(self.plan.steps, "", blocks, pending, [])
         singular = self.singular_sections(pending)
+        jacobian = self.jacobian_section()  # before notation(): its sums of angles must be defined
         base_tool = []
         if robot.base is not None:
             base_tool.append(("B", self.matrix([[sp.Float(v) for v in row] for row in robot.base])))
@@ -880,6 +969,9 @@ class DocBuilder:
             needs_check=self.plan.needs_check,
             check_tol=format_tol(self.plan.check_tol),
             numeric=self.numeric(),
+            jacobian=jacobian,
+            newton=self.newton(),  # after numeric(): the same sample pose
+            numeric_plan=self.plan.numeric,
             wrist=self.plan.wrist,  # escaped per target in _context
         )
 

@@ -16,6 +16,7 @@ from .jacobian import jacobian_assignments, joint_angle_assignments
 from .printing import CPrinter, PyPrinter, c_name
 
 # Defaults of the generated solve_numeric (documented in the README and the module headers).
+TOL = 1e-12  # task error at convergence: rad, and position / length scale
 MAX_ITER = 50  # Newton steps per start
 RESTARTS = 40  # new starts after a failed one
 DAMP = 1e-2  # squared singular value (smallest Cholesky pivot) below which the step is damped
@@ -69,6 +70,7 @@ def python_context(plan: Plan, printer: PyPrinter) -> dict:
     return dict(
         task=robot.task,
         task_text=TASK_TEXT[robot.task],
+        tol=repr(TOL),
         max_iter=MAX_ITER,
         restarts=RESTARTS,
         damp=repr(DAMP),
@@ -103,7 +105,7 @@ def numeric_note(plan: Plan) -> list[str]:
             "THIS SOLVER IS NUMERIC AND MAY MISS SOLUTIONS. ikgen found no closed form for this arm. solve()",
             f"runs Newton-Raphson (solve_numeric) from {NUMERIC_STARTS} deterministic starts drawn within the joint",
             f"limits and returns the distinct solutions they converged to (at most {NUMERIC_MAX_SOLUTIONS}), each",
-            f"meeting the task error 1e-12; a solution whose basin no start hit is missed. solve_ex reports no",
+            f"meeting the task error {TOL:g}; a solution whose basin no start hit is missed. solve_ex reports no",
             "free families."]
 
 
@@ -150,6 +152,7 @@ def c_context(plan: Plan, printer: CPrinter) -> dict:
         task_code=TASKS.index(robot.task),
         task=robot.task,
         task_text=TASK_TEXT[robot.task],
+        tol=repr(TOL),
         max_iter=MAX_ITER,
         restarts=RESTARTS,
         damp=repr(DAMP),

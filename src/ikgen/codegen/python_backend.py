@@ -257,7 +257,9 @@ def emit_python(plan: Plan) -> str:
     body.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
     body.tree(tree, 1)
     if plan.numeric:  # no closed form: the multi-start Newton solver fills _out
-        body.lines = [f"    _out += _numeric_solutions(_tgt, limits{body.free_kw})"]
+        body.lines = [f"    for _sol in _numeric_solutions(_tgt, limits{body.free_kw}):",
+                      f"        if not check or _residual(_sol, _tgt{body.free_kw}) <= {_TOL_NAME}:",
+                      "            _out += _sol + (0,)"]
 
     # FK in the DH angle cos/sin (used by fk() and by the residual check)
     fk_assign = builder.fk_assignments()
