@@ -14,11 +14,13 @@ import shutil
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import sympy as sp
 
 from ikgen.codegen.latex_backend import PdfError, compile_pdf, emit_latex, emit_markdown
 from ikgen.codegen.latex_printing import escape_markdown, escape_text, param_latex
+from ikgen.codegen.python_backend import emit_python
 from ikgen.pipeline import build_plan, generate
 from ikgen.robot import load_robot
 
@@ -526,3 +528,79 @@ def test_pdf_is_reproducible(tmp_path):
         (d / "p_ik.tex").write_text(tex, encoding="utf-8")
         pdfs.append(open(compile_pdf(str(d / "p_ik.tex")), "rb").read())
     assert pdfs[0] == pdfs[1]
+
+
+# ------------------------------------------------------------------------------------ Newton-Raphson
+def _newton_part(tex: str) -> str:
+    return tex.split(r"\section{Numerical solution (Newton--Raphson)}")[1]
+
+
+def test_newton_section_states_the_iteration_it_ran(doc, tmp_path):
+    """The section is there in both formats, and its iteration count is what solve_numeric does from the
+    documented start at the document's sample configuration (read back from the text)."""
+    from ikgen.pipeline import sample_params
+    from ikgen.verify import load_module
+
+    plan, tex, md = doc
+    robot = plan.robot
+    assert r"\section{Numerical solution (Newton--Raphson)}" in tex
+    assert re.search(r"^## 7 Numerical solution \(Newton-Raphson\)$", md, re.M)
+    part = _newton_part(tex)
+    assert r"q_{n+1} = q_{n} - J^{+}(q_{n})\, F(q_{n})" in part and "Eq.~3.21" in part
+    for j in robot.joints:  # one column formula per joint, in terms of z_i and p_i
+        k = j.index - 1 if robot.convention == "standard" else j.index
+        col = rf"z_{{{k}}} \times (p - p_{{{k}}}) \\ z_{{{k}}}" if j.revolute else rf"z_{{{k}}} \\ 0"
+        assert rf"J_{{{j.index}}} = \begin{{bmatrix}} {col} \end{{bmatrix}}" in part
+    sample = tex.split(r"\section{Numeric check}")[1].split("the pose is")[0]
+    q = np.array([float(v) for v in re.findall(r"q_\{\d+\} = (-?\d+(?:\.\d+)?)", sample)])
+    assert len(q) == robot.n
+    path = tmp_path / "doc_newton.py"
+    path.write_text(emit_python(plan), encoding="utf-8")
+    m = load_module(str(path), f"_doc_newton_{robot.name}")
+    params = sample_params(plan)
+    L = m._LENGTH_SCALE
+    signs = [1 if k % 2 == 0 else -1 for k in range(robot.n)]
+    q0 = q + 0.05 * np.array(signs) * np.array([1.0 if j.revolute else L for j in robot.joints])
+    assert "q^{*} + (" + ", ".join(("+" if s > 0 else "-") + "0.05" for s in signs) + ")" in part
+    sol, steps, _ = m.solve_numeric_ex(m.fk(q, **params), q0, restarts=0, limits=False, **params)
+    assert sol is not None
+    assert re.search(rf"converges in {steps} steps to the sample configuration", part)
+    table = part.split(r"step $n$")[1].split(r"\end{tabular}")[0]
+    errors = re.findall(r"^(\d+) & (.*?) \\\\$", table, re.M)
+    assert [int(k) for k, _ in errors] == list(range(steps + 1))
+    assert errors[-1][1] == "$< 10^{-12}$"
+    assert "## 7" in md and f"converges in {steps} steps" in md
+
+
+def test_the_typeset_jacobian_is_the_derivative_of_the_forward_kinematics(doc):
+    """Where the document prints J itself, every entry equals the derivative of the plan's FK."""
+    plan, tex, _ = doc
+    robot = plan.robot
+    m = re.search(r"\\\[ J = \\begin\{bmatrix\}(.*?)\\end\{bmatrix\}\. \\\]", _newton_part(tex), re.S)
+    if m is None:
+        assert robot.n > 3 or robot.base is not None, "a short Jacobian should be printed"
+        return
+    cells = [c.strip() for row in m.group(1).split(r"\\") for c in row.split("&")]
+    assert len(cells) == 6 * robot.n
+    J = [[_Parser(cells[robot.n * r + c]).parse() for c in range(robot.n)] for r in range(6)]
+    th = {j.index: sp.Symbol(f"th{j.index}") for j in robot.joints if j.revolute}
+    subs = {}
+    for j, t in th.items():
+        subs[sp.Symbol(f"c{j}", real=True)] = sp.cos(t)
+        subs[sp.Symbol(f"s{j}", real=True)] = sp.sin(t)
+    fk = [[sp.sympify(e).xreplace(subs) for e in row] for row in plan.fk]
+    for seed in range(2):
+        value = _point(plan, tex, seed)
+        names = {s.name for row in fk for e in row for s in e.free_symbols}
+        point = {sp.Symbol(nm, real=True): value(nm) for nm in names if not nm.startswith("th")}
+        for j, t in th.items():
+            point[t] = math.atan2(value(f"s{j}"), value(f"c{j}"))
+        R = sp.Matrix([[fk[r][c] for c in range(3)] for r in range(3)]).xreplace(point)
+        for c, joint in enumerate(robot.joints):
+            var = th[joint.index] if joint.revolute else sp.Symbol(f"q{joint.index}", real=True)
+            dF = sp.Matrix([[sp.diff(fk[r][k], var) for k in range(4)] for r in range(3)]).xreplace(point)
+            W = dF[:, :3] * R.T
+            expect = [dF[0, 3], dF[1, 3], dF[2, 3], W[2, 1], W[0, 2], W[1, 0]]
+            for r in range(6):
+                got = _evaluate(J[r][c], value, {})
+                assert _close(got, complex(sp.N(expect[r]))), (r, c, got, expect[r])
