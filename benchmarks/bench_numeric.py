@@ -6,8 +6,9 @@ Same poses and initial guesses for every solver (poses of q sampled within the j
   - near: from q0 = q* + uniform(-0.05, 0.05) per joint, one start (ikgen restarts=0, RTB slimit=1);
   - restart: from no guess, with restarts (ikgen: its splitmix64 starts, seed = pose index; RTB: its own
     random starts, slimit=100).
-Reported per solver: success rate, convergence to q* (near mode), mean iterations (Newton steps over all
-starts), median microseconds per solve (9 chunks), invalid answers (a success whose pose misses by more
+Reported per solver: success rate, convergence to q* (near mode; also among the poses whose q* is
+isolated: no other root within 2 x 0.05 of it, roots from the closed form or, for an arm without one, the
+multi-start solve()), mean iterations (Newton steps over all starts), median microseconds per solve (9 chunks), invalid answers (a success whose pose misses by more
 than 1e-9 relative, or outside the joint limits), and ratios RTB time / ikgen time from the same run.
 
 RTB's robots are built as an ETS from ikgen's DH rows (its C++ solvers reject joints with offsets, so a
@@ -124,17 +125,18 @@ def _valid(module, robot, q, T) -> bool:
     return pe <= 1e-9 and re <= 1e-9 and inside
 
 
-def _record(rows, robot_key, mode, solver, module, robot, qs, Ts, results, dts):
-    """results: (q or None, iterations) per pose."""
+def _record(rows, robot_key, mode, solver, module, robot, qs, Ts, isolated, results, dts):
+    """results: (q or None, iterations) per pose; isolated: per pose, q* has no other root nearby."""
     n = len(Ts)
     ok = [r[0] is not None for r in results]
     invalid = sum(1 for (q, _), T in zip(results, Ts) if q is not None and not _valid(module, robot, q, T))
-    to_star = sum(1 for (q, _), qs_ in zip(results, qs)
-                  if q is not None and np.abs(angle_diff(robot, q, qs_)).max() < 1e-6)
+    star = [q is not None and np.abs(angle_diff(robot, q, qs_)).max() < 1e-6 for (q, _), qs_ in zip(results, qs)]
     its = [r[1] for r in results]
+    near = mode == "near"
     rows.append(dict(robot=robot_key, mode=mode, solver=solver, success=sum(ok) / n,
-                     to_star=to_star / n if mode == "near" else None, iters=float(np.mean(its)),
-                     us=_chunk_median(dts) if dts is not None else None, invalid=invalid))
+                     to_star=sum(star) / n if near else None,
+                     to_star_isolated=sum(s for s, i in zip(star, isolated) if i) / max(1, sum(isolated)) if near else None,
+                     iters=float(np.mean(its)), us=_chunk_median(dts) if dts is not None else None, invalid=invalid))
 
 
 def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
@@ -152,6 +154,14 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
     qs = np.array([sample_q(robot, rng, L) for _ in range(n)])
     Ts = np.array([module.fk(q) for q in qs])
     q0s = qs + rng.uniform(-NOISE, NOISE, size=qs.shape) * scale
+    from ikgen.native import load
+
+    lib = load(os.path.join(tmp, robot.name))
+    roots = lib if plan.numeric else module  # the multi-start solve() in C: Python's is 50x slower
+    isolated = []
+    for q, T in zip(qs, Ts):
+        d = [np.abs(angle_diff(robot, r, q) / scale).max() for r in roots.solve(T, limits=False)]
+        isolated.append(all(x <= 1e-6 or x > 2 * NOISE for x in d))
 
     for mode in ("near", "restart"):
         # generated Python
@@ -162,12 +172,9 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
                                                restarts=0 if mode == "near" else module.NUMERIC_RESTARTS, seed=i)
             dts.append(time.perf_counter() - t0)
             res.append((q, it))
-        _record(rows, key, mode, "ikgen Python", module, robot, qs, Ts, res, dts)
+        _record(rows, key, mode, "ikgen Python", module, robot, qs, Ts, isolated, res, dts)
 
     # generated C: through ctypes, and in a C loop
-    from ikgen.native import load
-
-    lib = load(os.path.join(tmp, robot.name))
     for mode in ("near", "restart"):
         res, dts = [], []
         for i in range(n):
@@ -176,7 +183,7 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
                                          restarts=0 if mode == "near" else None, seed=i)
             dts.append(time.perf_counter() - t0)
             res.append((q, it))
-        _record(rows, key, mode, "ikgen C (ctypes)", module, robot, qs, Ts, res, dts)
+        _record(rows, key, mode, "ikgen C (ctypes)", module, robot, qs, Ts, isolated, res, dts)
     data = os.path.join(tmp, "cases.bin")
     with open(data, "wb") as fh:
         fh.write(np.ascontiguousarray(Ts, dtype=np.float64).tobytes())
@@ -194,7 +201,7 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
         Q = np.frombuffer(raw[:8 * n * robot.n], dtype=np.float64).reshape(n, robot.n)
         ints = np.frombuffer(raw[8 * n * robot.n:], dtype=np.intc)
         res = [(Q[i] if ints[i] else None, int(ints[n + i])) for i in range(n)]
-        _record(rows, key, mode, "ikgen C (C loop)", module, robot, qs, Ts, res, None)
+        _record(rows, key, mode, "ikgen C (C loop)", module, robot, qs, Ts, isolated, res, None)
         rows[-1]["us"] = float(np.median([float(x) for x in out.stdout.split()]))
 
     # Robotics Toolbox (C++), on the same poses and guesses
@@ -212,7 +219,7 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
                     sol = fn(Ts[i], q0=q0s[i], slimit=1, tol=RTB_TOL) if mode == "near" else fn(Ts[i], tol=RTB_TOL)
                     dts.append(time.perf_counter() - t0)
                     res.append((np.array(sol.q) if sol.success else None, int(sol.iterations)))
-                _record(rows, key, mode, f"RTB {name}", module, robot, qs, Ts, res, dts)
+                _record(rows, key, mode, f"RTB {name}", module, robot, qs, Ts, isolated, res, dts)
     except Exception as exc:  # noqa: BLE001 - report, don't hide
         print(f"  {key}: Robotics Toolbox: {type(exc).__name__}: {exc}", file=sys.stderr)
 
@@ -228,11 +235,12 @@ def main() -> int:
         bench_robot(key, ROBOTS[key], args.n, rows)
     print(f"{args.n} poses per robot (q within the joint limits); near: q0 = q* + U(-{NOISE}, {NOISE}), one start; "
           f"restart: no guess. µs: median of {CHUNKS} chunks. RTB tol {RTB_TOL:g} (E = |e|^2 / 2).")
-    print("| robot | mode | solver | success | to q* | iterations | µs per solve | invalid |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| robot | mode | solver | success | to q* | to q* (isolated) | iterations | µs per solve | invalid |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         star = f"{100 * r['to_star']:.2f} %" if r["to_star"] is not None else "–"
-        print(f"| {r['robot']} | {r['mode']} | {r['solver']} | {100 * r['success']:.2f} % | {star} | "
+        iso = f"{100 * r['to_star_isolated']:.2f} %" if r["to_star_isolated"] is not None else "–"
+        print(f"| {r['robot']} | {r['mode']} | {r['solver']} | {100 * r['success']:.2f} % | {star} | {iso} | "
               f"{r['iters']:.1f} | {r['us']:.1f} | {r['invalid']} |")
     print()
     print("Ratios (RTB time / ikgen time, higher is faster for ikgen):")
