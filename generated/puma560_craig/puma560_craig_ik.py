@@ -14,6 +14,9 @@ API:
     solve_ex(T, ...) -> (Q, free): free[i] is the tuple of joints (1-based) of solution i's free family
     solve_batch(Ts, ...) -> (Q (m, MAX_SOLUTIONS, N_JOINTS) padded with NaN, counts (m,))
     fk(q) -> (4, 4)
+    solve_numeric(T, q0=None, *, tol, max_iter, restarts, seed, limits) -> ndarray (N_JOINTS,) or None
+    solve_numeric_ex(T, ...) -> (q or None, Newton steps, starts)
+    jacobian(q) -> (6, N_JOINTS) geometric Jacobian of the tool point in the base frame
 
 Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
     q1: when px**2 + py**2 ~ 0, q1 is free; it is held at 0; free family: q1, q2, q4, q5, q6
@@ -636,3 +639,493 @@ def solve_batch(Ts, *, limits=True, check=None):
         Q[i, :k] = sols[:k]
         counts[i] = k
     return Q, counts
+
+
+# ---------------------------------------------------------------------------------------------------
+# Numeric solution (Newton-Raphson, seed chapter section 3.3): q <- q - J^+ F(q), F the task error.
+# The arithmetic matches the C library's step for step (the same sums in the same order), so both give
+# the same answer for the same start and seed.
+
+TASK = "pose"  # what solve_numeric matches: the full pose (position of the tool point and rotation vector, 6 rows)
+NUMERIC_TOL = 1e-12  # task error at convergence: rad, and position / _LENGTH_SCALE
+NUMERIC_MAX_ITER = 50  # Newton steps per start
+NUMERIC_RESTARTS = 40  # new starts after a start that failed
+_NUMERIC_LO = (-3.141592653589793, -3.141592653589793, -3.141592653589793, -3.141592653589793, -3.141592653589793, -3.141592653589793)  # restart guesses are drawn uniformly in [lo, hi): the joint limits,
+_NUMERIC_HI = (3.141592653589793, 3.141592653589793, 3.141592653589793, 3.141592653589793, 3.141592653589793, 3.141592653589793)  # else (-pi, pi) (revolute) or (-L, L) (prismatic, L = length scale)
+_COL_SCALE = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)  # prismatic joints are stepped in units of the length scale
+_DAMP = 0.01  # squared singular value (Cholesky pivot) below which the step is damped
+_MAX_STEP = 0.5  # largest change of a joint in one step [rad] or [length scale]
+_STALL = 12  # steps without halving the best error before a start is given up
+_MASK64 = 0xFFFFFFFFFFFFFFFF
+
+
+def _pose_jacobian(q, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
+    """Tool pose (3x4 rows) and geometric Jacobian (6 rows of N_JOINTS) at q, in the base frame."""
+    q1, q2, q3, q4, q5, q6 = q
+    c1 = _cos(q1)
+    s1 = _sin(q1)
+    c2 = _cos(q2)
+    s2 = _sin(q2)
+    c3 = _cos(q3)
+    s3 = _sin(q3)
+    c4 = _cos(q4)
+    s4 = _sin(q4)
+    c5 = _cos(q5)
+    s5 = _sin(q5)
+    c6 = _cos(q6)
+    s6 = _sin(q6)
+    _nw0 = c2*c3
+    _nw1 = s2*s3
+    _nw2 = _nw1*c1
+    _nw3 = _nw0*c1 - _nw2
+    _nw4 = _nw3*s4 - c4*s1
+    _nw5 = c2*s3
+    _nw6 = _nw5*c1
+    _nw7 = c3*s2
+    _nw8 = _nw7*c1
+    _nw9 = -_nw6 - _nw8
+    _nw10 = _nw3*c4 + s1*s4
+    _nw11 = _nw10*c5 + _nw9*s5
+    _nw12 = -_nw10*s5 + _nw9*c5
+    _nw13 = (0.0203)*_nw2 + (0.4318)*_nw6 + (0.4318)*_nw8 - 0.0203*c1*c2*c3
+    _nw14 = -_nw13 + (0.4318)*c1*c2 - 0.15005*s1
+    _nw15 = _nw0*s1
+    _nw16 = _nw1*s1
+    _nw17 = _nw15 - _nw16
+    _nw18 = _nw17*s4 + c1*c4
+    _nw19 = _nw5*s1
+    _nw20 = _nw7*s1
+    _nw21 = -_nw19 - _nw20
+    _nw22 = _nw17*c4 - c1*s4
+    _nw23 = _nw21*s5 + _nw22*c5
+    _nw24 = _nw21*c5 - _nw22*s5
+    _nw25 = (0.0203)*_nw15
+    _nw26 = (0.4318)*_nw19
+    _nw27 = (0.4318)*_nw20
+    _nw28 = (0.0203)*_nw16
+    _nw29 = _nw25 - _nw26 - _nw27 - _nw28 + (0.15005)*c1 + (0.4318)*c2*s1
+    _nw30 = -_nw5 - _nw7
+    _nw31 = _nw30*s4
+    _nw32 = -_nw0 + s2*s3
+    _nw33 = _nw30*c4
+    _nw34 = _nw32*s5 + _nw33*c5
+    _nw35 = _nw32*c5 - _nw33*s5
+    _nw36 = (0.4318)*_nw0 + (0.0203)*_nw5 + (0.0203)*_nw7 - 0.4318*s2*s3
+    _nw37 = -_nw36 - 0.4318*s2
+    _nw38 = -_nw36
+    _nw39 = -s1
+    _nT00 = _nw11*c6 - _nw4*s6
+    _nT01 = -_nw11*s6 - _nw4*c6
+    _nT02 = _nw12
+    _nT03 = _nw14
+    _nT10 = -_nw18*s6 + _nw23*c6
+    _nT11 = -_nw18*c6 - _nw23*s6
+    _nT12 = _nw24
+    _nT13 = _nw29
+    _nT20 = -_nw31*s6 + _nw34*c6
+    _nT21 = -_nw31*c6 - _nw34*s6
+    _nT22 = _nw35
+    _nT23 = _nw37
+    _nJ0_0 = -_nw29
+    _nJ0_1 = _nw37*c1
+    _nJ0_2 = _nw38*c1
+    _nJ0_3 = 0
+    _nJ0_4 = 0
+    _nJ0_5 = 0
+    _nJ1_0 = _nw14
+    _nJ1_1 = _nw37*s1
+    _nJ1_2 = _nw38*s1
+    _nJ1_3 = 0
+    _nJ1_4 = 0
+    _nJ1_5 = 0
+    _nJ2_0 = 0
+    _nJ2_1 = -_nw14*c1 - _nw29*s1
+    _nJ2_2 = _nw13*c1 - s1*(_nw25 - _nw26 - _nw27 - _nw28)
+    _nJ2_3 = 0
+    _nJ2_4 = 0
+    _nJ2_5 = 0
+    _nJ3_0 = 0
+    _nJ3_1 = _nw39
+    _nJ3_2 = _nw39
+    _nJ3_3 = _nw9
+    _nJ3_4 = _nw4
+    _nJ3_5 = _nw12
+    _nJ4_0 = 0
+    _nJ4_1 = c1
+    _nJ4_2 = c1
+    _nJ4_3 = _nw21
+    _nJ4_4 = _nw18
+    _nJ4_5 = _nw24
+    _nJ5_0 = 1
+    _nJ5_1 = 0
+    _nJ5_2 = 0
+    _nJ5_3 = _nw32
+    _nJ5_4 = _nw31
+    _nJ5_5 = _nw35
+    return ((_nT00, _nT01, _nT02, _nT03), (_nT10, _nT11, _nT12, _nT13), (_nT20, _nT21, _nT22, _nT23)), ((_nJ0_0, _nJ0_1, _nJ0_2, _nJ0_3, _nJ0_4, _nJ0_5), (_nJ1_0, _nJ1_1, _nJ1_2, _nJ1_3, _nJ1_4, _nJ1_5), (_nJ2_0, _nJ2_1, _nJ2_2, _nJ2_3, _nJ2_4, _nJ2_5), (_nJ3_0, _nJ3_1, _nJ3_2, _nJ3_3, _nJ3_4, _nJ3_5), (_nJ4_0, _nJ4_1, _nJ4_2, _nJ4_3, _nJ4_4, _nJ4_5), (_nJ5_0, _nJ5_1, _nJ5_2, _nJ5_3, _nJ5_4, _nJ5_5))
+
+
+def jacobian(q):
+    """The geometric Jacobian of the tool point at q, in the base frame.
+
+    Args:
+        q: N_JOINTS joint values [rad] / [m].
+
+    Returns:
+        (6, N_JOINTS) array: rows 0-2 the velocity of the tool point [m/rad] / [m/m], rows 3-5 the
+        angular velocity [rad/rad]. Column j is z_j x (p - p_j) over z_j for a revolute joint and
+        z_j over 0 for a prismatic one (z_j, p_j: axis and origin of joint j, p: the tool point).
+    """
+    return np.array(_pose_jacobian(tuple(float(v) for v in q))[1])
+
+
+def _as_pose(T):
+    """The 4x4 pose that every accepted target form maps to (for now a 4x4 array-like)."""
+    T = np.asarray(T, dtype=float)
+    if T.shape != (4, 4):
+        raise ValueError(f"T must be a 4x4 pose, not an array of shape {T.shape}")
+    return T
+
+
+def _splitmix(state):
+    """The next state and a uniform double in [0, 1) (splitmix64; the C library draws the same)."""
+    state = (state + 0x9E3779B97F4A7C15) & _MASK64
+    z = state
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & _MASK64
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & _MASK64
+    z ^= z >> 31
+    return state, (z >> 11) * 1.1102230246251565e-16
+
+
+def _draw(state):
+    """A start drawn within the restart ranges; returns (state, q)."""
+    q = []
+    for lo, hi in zip(_NUMERIC_LO, _NUMERIC_HI):
+        state, u = _splitmix(state)
+        q.append(lo + u * (hi - lo))
+    return state, q
+
+
+def _wrap_angle(x):
+    """x modulo 2 pi in (-pi, pi]."""
+    r = math.fmod(x + _PI, _TWO_PI)
+    if r < 0.0:
+        r += _TWO_PI
+    r -= _PI
+    if r <= -_PI:
+        r += _TWO_PI
+    return r
+
+
+def _rotvec(R, G, _sqrt=math.sqrt, _atan2=math.atan2):
+    """Rotation vector w of E = R G^T (R = exp([w]x) G), |w| <= pi [rad]; R, G: 3x3 rows."""
+    e = [[R[i][0] * G[j][0] + R[i][1] * G[j][1] + R[i][2] * G[j][2] for j in range(3)] for i in range(3)]
+    vx = 0.5 * (e[2][1] - e[1][2])
+    vy = 0.5 * (e[0][2] - e[2][0])
+    vz = 0.5 * (e[1][0] - e[0][1])
+    c = 0.5 * (e[0][0] + e[1][1] + e[2][2] - 1.0)
+    s = _sqrt(vx * vx + vy * vy + vz * vz)
+    th = _atan2(s, c)
+    if s > 1e-6 or c > 0.0:
+        k = th / s if s > 0.0 else 1.0
+        return [k * vx, k * vy, k * vz]
+    # near a half turn: the axis from the symmetric part, (E + E^T) / 2 = (1 - c) a a^T + c I
+    d = [e[0][0], e[1][1], e[2][2]]
+    i = 0
+    if d[1] > d[i]:
+        i = 1
+    if d[2] > d[i]:
+        i = 2
+    h = 1.0 - c
+    ai = _sqrt(max(d[i] - c, 0.0) / h)
+    a = [0.0, 0.0, 0.0]
+    for j in range(3):
+        a[j] = ai if j == i else 0.5 * (e[i][j] + e[j][i]) / (h * ai)
+    if a[0] * vx + a[1] * vy + a[2] * vz < 0.0:
+        th = -th
+    return [th * a[0], th * a[1], th * a[2]]
+
+
+def _target(T):
+    """What the task error compares with, from the 4x4 pose T."""
+    p = [float(T[0, 3]), float(T[1, 3]), float(T[2, 3])]
+    R = [[float(T[i, j]) for j in range(3)] for i in range(3)]
+    z = [R[0][2], R[1][2], R[2][2]]
+    # two unit vectors across z: for the direction error of the position+direction task
+    k = 0
+    if abs(z[1]) < abs(z[k]):
+        k = 1
+    if abs(z[2]) < abs(z[k]):
+        k = 2
+    nz = math.sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2])
+    z = [z[0] / nz, z[1] / nz, z[2] / nz] if nz > 0.0 else [0.0, 0.0, 1.0]
+    u = [-z[k] * z[0], -z[k] * z[1], -z[k] * z[2]]
+    u[k] += 1.0
+    nu = math.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+    u = [u[0] / nu, u[1] / nu, u[2] / nu]
+    v = [z[1] * u[2] - z[2] * u[1], z[2] * u[0] - z[0] * u[2], z[0] * u[1] - z[1] * u[0]]
+    return p, R, z, u, v, math.atan2(R[1][0], R[0][0])
+
+
+def _task_error(P, J, tgt):
+    """The task error F (position rows / length scale, angles in rad), its Jacobian rows (columns
+    scaled by _COL_SCALE) and whether a zero error is the target (False at the opposite direction)."""
+    p, G, z, u, v, phi = tgt
+    n = N_JOINTS
+    F = []
+    rows = []
+    ok = True
+    if TASK != "rotation":
+        axes = (0, 1) if TASK == "planar" else (0, 1, 2)
+        for r in axes:
+            F.append((P[r][3] - p[r]) / _LENGTH_SCALE)
+            rows.append([J[r][c] * _COL_SCALE[c] / _LENGTH_SCALE for c in range(n)])
+    if TASK in ("pose", "rotation"):
+        R = [P[0][:3], P[1][:3], P[2][:3]]
+        F += _rotvec(R, G)
+        for r in (3, 4, 5):
+            rows.append([J[r][c] * _COL_SCALE[c] for c in range(n)])
+    elif TASK == "position+direction":
+        # the tool z axis t in the target's (u, v, z) frame, as 2 tan(angle / 2) times the direction
+        # across z: zero only at t = z, and no root at the opposite direction (there it is unbounded)
+        t = [P[0][2], P[1][2], P[2][2]]
+        cz = t[0] * z[0] + t[1] * z[1] + t[2] * z[2]
+        ok = cz > 0.0
+        d = 1.0 + cz
+        if d < 1e-12:
+            d = 1e-12
+        g = [t[1] * z[2] - t[2] * z[1], t[2] * z[0] - t[0] * z[2], t[0] * z[1] - t[1] * z[0]]  # d cz = omega . (t x z)
+        for w in (u, v):
+            a = w[0] * t[0] + w[1] * t[1] + w[2] * t[2]
+            F.append(2.0 * a / d)
+            # d a = omega . (t x w); d(2 a / d) = 2 d a / d - 2 a d cz / d^2
+            h = [t[1] * w[2] - t[2] * w[1], t[2] * w[0] - t[0] * w[2], t[0] * w[1] - t[1] * w[0]]
+            e = 2.0 * a / (d * d)
+            k = [2.0 * h[0] / d - e * g[0], 2.0 * h[1] / d - e * g[1], 2.0 * h[2] / d - e * g[2]]
+            rows.append([(k[0] * J[3][c] + k[1] * J[4][c] + k[2] * J[5][c]) * _COL_SCALE[c] for c in range(n)])
+    elif TASK == "planar":
+        x0, x1, x2 = P[0][0], P[1][0], P[2][0]
+        F.append(_wrap_angle(math.atan2(x1, x0) - phi))
+        h = x0 * x0 + x1 * x1
+        row = []
+        for c in range(n):
+            # d phi = (x0 d x1 - x1 d x0) / h with d x = omega x x
+            dx0 = J[4][c] * x2 - J[5][c] * x1
+            dx1 = J[5][c] * x0 - J[3][c] * x2
+            row.append((x0 * dx1 - x1 * dx0) / h * _COL_SCALE[c] if h > 1e-24 else 0.0)
+        rows.append(row)
+    return F, rows, ok
+
+
+def _cholesky(A, lam, _sqrt=math.sqrt):
+    """Lower Cholesky factor of A + lam I (A: lower triangle used) and its smallest pivot, or
+    (None, 0.0) when a pivot is not positive."""
+    k = len(A)
+    L = [[0.0] * k for _ in range(k)]
+    dmin = math.inf
+    for j in range(k):
+        Lj = L[j]
+        d = A[j][j] + lam
+        for p in range(j):
+            d -= Lj[p] * Lj[p]
+        if not d > 0.0:
+            return None, 0.0
+        if d < dmin:
+            dmin = d
+        ljj = _sqrt(d)
+        Lj[j] = ljj
+        for i in range(j + 1, k):
+            Li = L[i]
+            acc = A[i][j]
+            for p in range(j):
+                acc -= Li[p] * Lj[p]
+            Li[j] = acc / ljj
+    return L, dmin
+
+
+def _newton_step(F, rows):
+    """The step x minimising |rows x - F| (minimum norm when there are fewer rows than joints),
+    by Cholesky of the smaller Gram matrix. Damped (Levenberg-Marquardt) only when its smallest
+    pivot is below _DAMP, by lam = min(_DAMP - pivot, |F|^2): bounded steps at a singular J, and
+    still Newton's fast convergence at a solution where J is singular."""
+    m, n = len(F), N_JOINTS
+    if m >= n:
+        k = n
+        A = [[0.0] * k for _ in range(k)]
+        b = [0.0] * k
+        for i in range(n):
+            for j in range(i + 1):
+                acc = 0.0
+                for r in range(m):
+                    acc += rows[r][i] * rows[r][j]
+                A[i][j] = acc
+            acc = 0.0
+            for r in range(m):
+                acc += rows[r][i] * F[r]
+            b[i] = acc
+    else:
+        k = m
+        A = [[0.0] * k for _ in range(k)]
+        b = list(F)
+        for i in range(m):
+            Ri = rows[i]
+            for j in range(i + 1):
+                Rj = rows[j]
+                acc = 0.0
+                for c in range(n):
+                    acc += Ri[c] * Rj[c]
+                A[i][j] = acc
+    L, dmin = _cholesky(A, 0.0)
+    if L is None or dmin < _DAMP:
+        f2 = 0.0
+        for f in F:
+            f2 += f * f
+        lam = _DAMP - dmin
+        if f2 < lam:
+            lam = f2
+        L, _ = _cholesky(A, lam)
+        if L is None:
+            L, _ = _cholesky(A, _DAMP)
+            if L is None:
+                return None
+    y = [0.0] * k
+    for i in range(k):
+        acc = b[i]
+        for p in range(i):
+            acc -= L[i][p] * y[p]
+        y[i] = acc / L[i][i]
+    for i in range(k - 1, -1, -1):
+        acc = y[i]
+        for p in range(i + 1, k):
+            acc -= L[p][i] * y[p]
+        y[i] = acc / L[i][i]
+    if m >= n:
+        return y
+    x = [0.0] * n
+    for c in range(n):
+        acc = 0.0
+        for r in range(m):
+            acc += rows[r][c] * y[r]
+        x[c] = acc
+    return x
+
+
+def _max_abs(F):
+    err = 0.0
+    for f in F:
+        f = abs(f)
+        if not f <= err:  # NaN counts as a miss
+            err = f if f == f else math.inf
+    return err
+
+
+def _newton(q, tgt, tol, max_iter):
+    """Newton-Raphson from q: (q, steps, converged). Gives up after max_iter steps, a non-finite
+    error, or _STALL steps without halving the best error."""
+    q = list(q)
+    F, rows, ok = _task_error(*_pose_jacobian(q), tgt)
+    err = _max_abs(F)
+    best, stalled, it = err, 0, 0
+    while True:
+        if err <= tol and ok:
+            return q, it, True
+        if it >= max_iter or err == math.inf:
+            return q, it, False
+        dq = _newton_step(F, rows)
+        if dq is None:
+            return q, it, False
+        big = _max_abs(dq)
+        f = _MAX_STEP / big if big > _MAX_STEP else 1.0
+        for j in range(N_JOINTS):
+            q[j] -= f * dq[j] * _COL_SCALE[j]
+        it += 1
+        F, rows, ok = _task_error(*_pose_jacobian(q), tgt)
+        err = _max_abs(F)
+        if err < 0.5 * best:
+            best, stalled = err, 0
+        else:
+            stalled += 1
+            if stalled >= _STALL:
+                return q, it, False
+
+
+def _accept(q, tgt, tol, limits):
+    """A converged q with revolute angles in (-pi, pi], moved one turn into the limits where that
+    fits, or None when it violates a limit (with limits on) or its error exceeds tol."""
+    out = []
+    for j in range(N_JOINTS):
+        v = _wrap_angle(q[j]) if REVOLUTE[j] else q[j]
+        lim = LIMITS[j]
+        if limits and lim is not None:
+            lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
+            if not lo <= v <= hi:
+                if REVOLUTE[j] and lo <= v + _TWO_PI <= hi:
+                    v += _TWO_PI
+                elif REVOLUTE[j] and lo <= v - _TWO_PI <= hi:
+                    v -= _TWO_PI
+                else:
+                    return None
+        out.append(v)
+    F, _, ok = _task_error(*_pose_jacobian(out), tgt)
+    return out if ok and _max_abs(F) <= tol else None
+
+
+def solve_numeric_ex(T, q0=None, *, tol=NUMERIC_TOL, max_iter=NUMERIC_MAX_ITER, restarts=NUMERIC_RESTARTS, seed=0,
+                     limits=True):
+    """Like solve_numeric(), and also the work it took.
+
+    Returns:
+        (q, steps, starts): q as solve_numeric() returns it (or None), the Newton steps taken over
+        all starts, and the number of starts run (1 when the first start converged).
+    """
+    T = _as_pose(T)
+    if not np.isfinite(T).all():
+        return None, 0, 0
+    tgt = _target(T)
+    if q0 is not None:
+        q0 = [float(v) for v in q0]
+        if len(q0) != N_JOINTS or not all(math.isfinite(v) for v in q0):
+            raise ValueError(f"q0 must be {N_JOINTS} finite joint values")
+    state = int(seed) & _MASK64
+    steps = 0
+    for start in range(int(restarts) + 1):
+        if start == 0 and q0 is not None:
+            q = q0
+        else:
+            state, q = _draw(state)
+        q, it, converged = _newton(q, tgt, tol, max_iter)
+        steps += it
+        if converged:
+            q = _accept(q, tgt, tol, limits)
+            if q is not None:
+                return np.array(q), steps, start + 1
+    return None, steps, int(restarts) + 1
+
+
+def solve_numeric(T, q0=None, *, tol=NUMERIC_TOL, max_iter=NUMERIC_MAX_ITER, restarts=NUMERIC_RESTARTS, seed=0,
+                  limits=True):
+    """One inverse-kinematics solution by Newton-Raphson: q <- q - J^+ F(q).
+
+    F is the task error (TASK): the position of the tool point (/ _LENGTH_SCALE) and, for a pose,
+    the rotation vector of R R_target^T. J^+ is the pseudo-inverse of the matching Jacobian rows
+    (least squares, or minimum norm with fewer rows than joints), damped only near a singular J;
+    a step changes no joint by more than _MAX_STEP. A start that does not converge within max_iter
+    steps (or stalls) is followed by a new start drawn uniformly within the joint limits from a
+    splitmix64 sequence of `seed`, up to `restarts` times.
+
+    Args:
+        T: (4, 4) target pose of the tool in the base frame [m].
+        q0: initial guess (N_JOINTS values [rad] / [m]), or None to start from drawn guesses. From a
+            q0 near a solution, Newton converges to that solution.
+        tol: largest task error accepted [rad], positions relative to _LENGTH_SCALE.
+        max_iter: Newton steps per start.
+        restarts: new starts after a failed one.
+        seed: the restart sequence (the same seed gives the same answer, here and in C).
+        limits: reject solutions outside the joint limits (an angle one turn away is moved into them).
+
+    Returns:
+        (N_JOINTS,) array with revolute angles in (-pi, pi] [rad], or None when no start converged.
+        A returned q always meets tol.
+    """
+    return solve_numeric_ex(T, q0, tol=tol, max_iter=max_iter, restarts=restarts, seed=seed,
+                            limits=limits)[0]

@@ -37,6 +37,8 @@
 #ifndef SCARA_IK_H
 #define SCARA_IK_H
 
+#include <stdint.h>
+
 #define SCARA_IK_N_JOINTS 4
 #define SCARA_IK_MAX_SOLUTIONS 2
 #define SCARA_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
@@ -78,6 +80,36 @@ int scara_ik_solve_batch_ex(int m, const double *Ts, const scara_ik_options *opt
 
 /* Forward kinematics: T = base A1(q1) ... An(qn) tool, row-major. */
 void scara_fk(const double *q, double T[16]);
+
+/* Numeric solution (Newton-Raphson): q <- q - J^+ F(q), F the task error (pose: the full pose (position of the tool point and rotation vector, 6 rows)),
+   J^+ the pseudo-inverse of the matching Jacobian rows, damped only near a singular J; restarts from
+   guesses drawn within the joint limits (splitmix64 of seed) when a start does not converge. */
+#define SCARA_IK_NUMERIC_TOL 1e-12      /* task error: rad, and position / length scale */
+#define SCARA_IK_NUMERIC_MAX_ITER 50    /* Newton steps per start */
+#define SCARA_IK_NUMERIC_RESTARTS 40    /* new starts after a failed one */
+
+typedef struct scara_ik_numeric_options {
+    double tol;     /* NUMERIC_TOL (default) */
+    int max_iter;   /* NUMERIC_MAX_ITER (default) */
+    int restarts;   /* NUMERIC_RESTARTS (default) */
+    uint64_t seed;  /* 0 (default): the restart sequence; the Python module draws the same one */
+    int limits;     /* 1 (default): reject solutions outside the joint limits (one turn away is moved in) */
+} scara_ik_numeric_options;
+
+void scara_ik_default_numeric_options(scara_ik_numeric_options *opt);
+
+/* The 6 x N_JOINTS geometric Jacobian of the tool point at q, row-major (J[N_JOINTS * r + c]), in the
+   base frame: rows 0-2 the linear velocity [m/rad] / [m/m], rows 3-5 the angular velocity. */
+void scara_ik_jacobian(const double *q, double J[6 * SCARA_IK_N_JOINTS]);
+
+/* One solution by Newton-Raphson from q0 (NULL: from drawn guesses only) into q_out (N_JOINTS values,
+   revolute angles in (-pi, pi]); returns 1, or 0 when no start converged (or T or q0 is not finite). */
+int scara_ik_solve_numeric(const double T[16], const double *q0, double *q_out);
+
+/* Like scara_ik_solve_numeric with options (opt may be NULL); *iterations (may be NULL) receives
+   the Newton steps taken over all starts. */
+int scara_ik_solve_numeric_ex(const double T[16], const double *q0,
+    const scara_ik_numeric_options *opt, double *q_out, int *iterations);
 
 /* The constants above, for callers that load the library at run time. */
 int scara_ik_n_joints(void);

@@ -183,6 +183,610 @@ static int ur5_ik_finite_(const double *q)
     return 1;
 }
 
+/* ------------------------------------------------------------------------------------------------
+ * Numeric solution (Newton-Raphson, seed chapter section 3.3): q <- q - J^+ F(q), F the task error.
+ * The arithmetic matches the Python module's step for step (the same sums in the same order), so both
+ * give the same answer for the same start and seed. Task: the full pose (position of the tool point and rotation vector, 6 rows).
+ */
+#define UR5_IK_TASK_ 0  /* 0 pose, 1 position, 2 position+direction, 3 planar, 4 rotation */
+#define UR5_IK_NUMERIC_DAMP_ 0.01  /* squared singular value (Cholesky pivot) below which the step is damped */
+#define UR5_IK_NUMERIC_MAX_STEP_ 0.5  /* largest change of a joint in one step [rad] or [length scale] */
+#define UR5_IK_NUMERIC_STALL_ 12  /* steps without halving the best error before a start is given up */
+#define UR5_IK_NUMERIC_STARTS_ 32  /* starts of the multi-start solver of a numeric plan */
+#define UR5_IK_TARGET_SIZE_ 22  /* p[3], R[9] (rows), z[3], u[3], v[3], phi */
+
+/* restart guesses are drawn uniformly in [lo, hi): the joint limits, else (-pi, pi) (revolute) or (-L, L)
+   (prismatic, L = the length scale); prismatic joints are stepped in units of the length scale */
+static const double ur5_ik_numeric_lo_[UR5_IK_N_JOINTS] = {-3.141592653589793, -3.141592653589793, -3.141592653589793, -3.141592653589793, -3.141592653589793, -3.141592653589793};
+static const double ur5_ik_numeric_hi_[UR5_IK_N_JOINTS] = {3.141592653589793, 3.141592653589793, 3.141592653589793, 3.141592653589793, 3.141592653589793, 3.141592653589793};
+static const double ur5_ik_col_scale_[UR5_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+static const double ur5_ik_numeric_limits_lo_[UR5_IK_N_JOINTS] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+static const double ur5_ik_numeric_limits_hi_[UR5_IK_N_JOINTS] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+static const int ur5_ik_numeric_limited_[UR5_IK_N_JOINTS] = {0, 0, 0, 0, 0, 0};
+static const int ur5_ik_numeric_revolute_[UR5_IK_N_JOINTS] = {1, 1, 1, 1, 1, 1};
+
+/* Tool pose (3x4 row-major) and geometric Jacobian (6 x N_JOINTS row-major) at _q, in the base frame. */
+static void ur5_ik_pose_jacobian_(const double *_q, double *_pose, double *_jac)
+{
+    const double q1 = _q[0];
+    const double q2 = _q[1];
+    const double q3 = _q[2];
+    const double q4 = _q[3];
+    const double q5 = _q[4];
+    const double q6 = _q[5];
+    const double c1 = cos(q1);
+    const double s1 = sin(q1);
+    const double c2 = cos(q2);
+    const double s2 = sin(q2);
+    const double c3 = cos(q3);
+    const double s3 = sin(q3);
+    const double c4 = cos(q4);
+    const double s4 = sin(q4);
+    const double c5 = cos(q5);
+    const double s5 = sin(q5);
+    const double c6 = cos(q6);
+    const double s6 = sin(q6);
+    const double _nw0 = c2*s3;
+    const double _nw1 = c3*s2;
+    const double _nw2 = -_nw0*c1 - _nw1*c1;
+    const double _nw3 = _nw2*c4;
+    const double _nw4 = c2*c3;
+    const double _nw5 = _nw4*c1;
+    const double _nw6 = s2*s3;
+    const double _nw7 = _nw6*c1;
+    const double _nw8 = _nw5 - _nw7;
+    const double _nw9 = _nw8*s4;
+    const double _nw10 = _nw3 - _nw9;
+    const double _nw11 = _nw2*s4 + _nw8*c4;
+    const double _nw12 = _nw11*c5 + s1*s5;
+    const double _nw13 = c5*s1;
+    const double _nw14 = _nw11*s5;
+    const double _nw15 = _nw13 - _nw14;
+    const double _nw16 = (0.425)*c2;
+    const double _nw17 = (0.39225)*_nw5;
+    const double _nw18 = (0.09465)*_nw3;
+    const double _nw19 = (0.0823)*_nw14;
+    const double _nw20 = _nw18 + _nw19 - 0.09465*_nw8*s4 - 0.0823*c5*s1;
+    const double _nw21 = -_nw16*c1 - _nw17 - _nw20 + (0.39225)*c1*s2*s3 + (0.10915)*s1;
+    const double _nw22 = -_nw0*s1 - _nw1*s1;
+    const double _nw23 = _nw22*c4;
+    const double _nw24 = _nw4*s1;
+    const double _nw25 = _nw24 - _nw6*s1;
+    const double _nw26 = _nw23 - _nw25*s4;
+    const double _nw27 = _nw22*s4 + _nw25*c4;
+    const double _nw28 = _nw27*c5 - c1*s5;
+    const double _nw29 = c1*c5;
+    const double _nw30 = _nw27*s5;
+    const double _nw31 = -_nw29 - _nw30;
+    const double _nw32 = (0.0823)*_nw29 + (0.0823)*_nw30;
+    const double _nw33 = (0.09465)*_nw23 - 0.09465*_nw25*s4 + _nw32;
+    const double _nw34 = _nw33 + (0.10915)*c1;
+    const double _nw35 = (0.39225)*_nw24 + _nw34 - 0.39225*s1*s2*s3;
+    const double _nw36 = _nw16*s1 + _nw35;
+    const double _nw37 = -_nw36;
+    const double _nw38 = _nw4 - _nw6;
+    const double _nw39 = _nw38*c4;
+    const double _nw40 = _nw0 + _nw1;
+    const double _nw41 = _nw39 - _nw40*s4;
+    const double _nw42 = _nw38*s4 + _nw40*c4;
+    const double _nw43 = _nw42*c5;
+    const double _nw44 = _nw42*s5;
+    const double _nw45 = -_nw44;
+    const double _nw46 = (0.0823)*_nw44;
+    const double _nw47 = (0.09465)*_nw39 - 0.09465*_nw40*s4 + _nw46;
+    const double _nw48 = (0.39225)*_nw0 + (0.39225)*_nw1 + _nw47;
+    const double _nw49 = _nw48 + (0.425)*s2;
+    const double _nw50 = -_nw49;
+    const double _nw51 = -_nw48;
+    const double _nw52 = -_nw47;
+    const double _nw53 = -_nw26;
+    const double _nw54 = -_nw41;
+    const double _nw55 = -_nw33;
+    const double _nw56 = -_nw32;
+    const double _nw57 = -_nw10;
+    const double _nw58 = -_nw20;
+    const double _nw59 = (0.0823)*_nw13 - _nw19;
+    const double _nw60 = -_nw18 + _nw59 + (0.09465)*_nw9 + (0.10915)*s1;
+    const double _nw61 = -c1;
+    const double _nT00 = _nw10*s6 + _nw12*c6;
+    const double _nT01 = _nw10*c6 - _nw12*s6;
+    const double _nT02 = _nw15;
+    const double _nT03 = _nw21;
+    const double _nT10 = _nw26*s6 + _nw28*c6;
+    const double _nT11 = _nw26*c6 - _nw28*s6;
+    const double _nT12 = _nw31;
+    const double _nT13 = _nw37;
+    const double _nT20 = _nw41*s6 + _nw43*c6;
+    const double _nT21 = _nw41*c6 - _nw43*s6;
+    const double _nT22 = _nw45;
+    const double _nT23 = 0.089159 - _nw49;
+    const double _nJ0_0 = _nw36;
+    const double _nJ0_1 = -_nw50*c1;
+    const double _nJ0_2 = -_nw51*c1;
+    const double _nJ0_3 = -_nw52*c1;
+    const double _nJ0_4 = _nw52*_nw53 - _nw54*_nw55;
+    const double _nJ0_5 = -_nw31*_nw46 + _nw42*_nw56*s5;
+    const double _nJ1_0 = _nw21;
+    const double _nJ1_1 = -_nw50*s1;
+    const double _nJ1_2 = -_nw51*s1;
+    const double _nJ1_3 = -_nw52*s1;
+    const double _nJ1_4 = -_nw52*_nw57 + _nw54*_nw58;
+    const double _nJ1_5 = (0.0823)*_nw15*_nw42*s5 - _nw44*_nw59;
+    const double _nJ2_0 = 0.0;
+    const double _nJ2_1 = _nw21*c1 + _nw37*s1;
+    const double _nJ2_2 = -_nw35*s1 + c1*(-_nw17 + _nw60 + (0.39225)*_nw7);
+    const double _nJ2_3 = -_nw34*s1 + _nw60*c1;
+    const double _nJ2_4 = -_nw53*_nw58 + _nw55*_nw57;
+    const double _nJ2_5 = _nw15*_nw56 - _nw31*_nw59;
+    const double _nJ3_0 = 0.0;
+    const double _nJ3_1 = s1;
+    const double _nJ3_2 = s1;
+    const double _nJ3_3 = s1;
+    const double _nJ3_4 = _nw57;
+    const double _nJ3_5 = _nw15;
+    const double _nJ4_0 = 0.0;
+    const double _nJ4_1 = _nw61;
+    const double _nJ4_2 = _nw61;
+    const double _nJ4_3 = _nw61;
+    const double _nJ4_4 = _nw53;
+    const double _nJ4_5 = _nw31;
+    const double _nJ5_0 = 1.0;
+    const double _nJ5_1 = 0.0;
+    const double _nJ5_2 = 0.0;
+    const double _nJ5_3 = 0.0;
+    const double _nJ5_4 = _nw54;
+    const double _nJ5_5 = _nw45;
+    _pose[0] = _nT00;
+    _pose[1] = _nT01;
+    _pose[2] = _nT02;
+    _pose[3] = _nT03;
+    _pose[4] = _nT10;
+    _pose[5] = _nT11;
+    _pose[6] = _nT12;
+    _pose[7] = _nT13;
+    _pose[8] = _nT20;
+    _pose[9] = _nT21;
+    _pose[10] = _nT22;
+    _pose[11] = _nT23;
+    _jac[0] = _nJ0_0;
+    _jac[1] = _nJ0_1;
+    _jac[2] = _nJ0_2;
+    _jac[3] = _nJ0_3;
+    _jac[4] = _nJ0_4;
+    _jac[5] = _nJ0_5;
+    _jac[6] = _nJ1_0;
+    _jac[7] = _nJ1_1;
+    _jac[8] = _nJ1_2;
+    _jac[9] = _nJ1_3;
+    _jac[10] = _nJ1_4;
+    _jac[11] = _nJ1_5;
+    _jac[12] = _nJ2_0;
+    _jac[13] = _nJ2_1;
+    _jac[14] = _nJ2_2;
+    _jac[15] = _nJ2_3;
+    _jac[16] = _nJ2_4;
+    _jac[17] = _nJ2_5;
+    _jac[18] = _nJ3_0;
+    _jac[19] = _nJ3_1;
+    _jac[20] = _nJ3_2;
+    _jac[21] = _nJ3_3;
+    _jac[22] = _nJ3_4;
+    _jac[23] = _nJ3_5;
+    _jac[24] = _nJ4_0;
+    _jac[25] = _nJ4_1;
+    _jac[26] = _nJ4_2;
+    _jac[27] = _nJ4_3;
+    _jac[28] = _nJ4_4;
+    _jac[29] = _nJ4_5;
+    _jac[30] = _nJ5_0;
+    _jac[31] = _nJ5_1;
+    _jac[32] = _nJ5_2;
+    _jac[33] = _nJ5_3;
+    _jac[34] = _nJ5_4;
+    _jac[35] = _nJ5_5;
+}
+
+void ur5_ik_jacobian(const double *q, double J[6 * UR5_IK_N_JOINTS])
+{
+    double pose[12];
+    ur5_ik_pose_jacobian_(q, pose, J);
+}
+
+void ur5_ik_default_numeric_options(ur5_ik_numeric_options *opt)
+{
+    opt->tol = UR5_IK_NUMERIC_TOL;
+    opt->max_iter = UR5_IK_NUMERIC_MAX_ITER;
+    opt->restarts = UR5_IK_NUMERIC_RESTARTS;
+    opt->seed = 0u;
+    opt->limits = 1;
+}
+
+/* splitmix64: advances *state, returns a uniform double in [0, 1). */
+static double ur5_ik_splitmix_(uint64_t *state)
+{
+    uint64_t z;
+    *state += 0x9E3779B97F4A7C15ULL;
+    z = *state;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return (double)(z >> 11) * 1.1102230246251565e-16;
+}
+
+static void ur5_ik_draw_(uint64_t *state, double *q)
+{
+    int j;
+    for (j = 0; j < UR5_IK_N_JOINTS; ++j) {
+        const double u = ur5_ik_splitmix_(state);
+        q[j] = ur5_ik_numeric_lo_[j] + u * (ur5_ik_numeric_hi_[j] - ur5_ik_numeric_lo_[j]);
+    }
+}
+
+/* x modulo 2 pi in (-pi, pi]. */
+static double ur5_ik_wrap_angle_(double x)
+{
+    double r = fmod(x + IKGEN_PI, IKGEN_TWO_PI);
+    if (r < 0.0) r += IKGEN_TWO_PI;
+    r -= IKGEN_PI;
+    if (r <= -IKGEN_PI) r += IKGEN_TWO_PI;
+    return r;
+}
+
+/* Rotation vector w of E = R G^T (R = exp([w]x) G), |w| <= pi; R: rows of a 3x4 pose, G: 3x3 rows. */
+static void ur5_ik_rotvec_(const double *R, const double *G, double *w)
+{
+    double e[9], vx, vy, vz, c, s, th, h, ai, a[3];
+    int i, j;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            e[3 * i + j] = R[4 * i] * G[3 * j] + R[4 * i + 1] * G[3 * j + 1] + R[4 * i + 2] * G[3 * j + 2];
+        }
+    }
+    vx = 0.5 * (e[7] - e[5]);
+    vy = 0.5 * (e[2] - e[6]);
+    vz = 0.5 * (e[3] - e[1]);
+    c = 0.5 * (e[0] + e[4] + e[8] - 1.0);
+    s = sqrt(vx * vx + vy * vy + vz * vz);
+    th = atan2(s, c);
+    if (s > 1e-6 || c > 0.0) {
+        const double k = s > 0.0 ? th / s : 1.0;
+        w[0] = k * vx;
+        w[1] = k * vy;
+        w[2] = k * vz;
+        return;
+    }
+    /* near a half turn: the axis from the symmetric part, (E + E^T) / 2 = (1 - c) a a^T + c I */
+    i = 0;
+    if (e[4] > e[4 * i]) i = 1;
+    if (e[8] > e[4 * i]) i = 2;
+    h = 1.0 - c;
+    ai = e[4 * i] - c;
+    ai = sqrt((ai > 0.0 ? ai : 0.0) / h);
+    for (j = 0; j < 3; ++j) {
+        a[j] = j == i ? ai : 0.5 * (e[3 * i + j] + e[3 * j + i]) / (h * ai);
+    }
+    if (a[0] * vx + a[1] * vy + a[2] * vz < 0.0) th = -th;
+    w[0] = th * a[0];
+    w[1] = th * a[1];
+    w[2] = th * a[2];
+}
+
+/* What the task error compares with, from the 4x4 pose T (row-major). */
+static void ur5_ik_target_(const double *T, double *tgt)
+{
+    double *p = tgt, *G = tgt + 3, *z = tgt + 12, *u = tgt + 15, *v = tgt + 18;
+    double nz, nu;
+    int i, j, k = 0;
+    for (i = 0; i < 3; ++i) {
+        p[i] = T[4 * i + 3];
+        for (j = 0; j < 3; ++j) G[3 * i + j] = T[4 * i + j];
+    }
+    z[0] = G[2];
+    z[1] = G[5];
+    z[2] = G[8];
+    /* two unit vectors across z: for the direction error of the position+direction task */
+    if (fabs(z[1]) < fabs(z[k])) k = 1;
+    if (fabs(z[2]) < fabs(z[k])) k = 2;
+    nz = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+    if (nz > 0.0) {
+        z[0] = z[0] / nz;
+        z[1] = z[1] / nz;
+        z[2] = z[2] / nz;
+    } else {
+        z[0] = 0.0;
+        z[1] = 0.0;
+        z[2] = 1.0;
+    }
+    u[0] = -z[k] * z[0];
+    u[1] = -z[k] * z[1];
+    u[2] = -z[k] * z[2];
+    u[k] += 1.0;
+    nu = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    u[0] = u[0] / nu;
+    u[1] = u[1] / nu;
+    u[2] = u[2] / nu;
+    v[0] = z[1] * u[2] - z[2] * u[1];
+    v[1] = z[2] * u[0] - z[0] * u[2];
+    v[2] = z[0] * u[1] - z[1] * u[0];
+    tgt[21] = atan2(G[3], G[0]);
+}
+
+/* The task error F (position rows / length scale, angles in rad) and its Jacobian rows (m x N_JOINTS,
+   columns scaled by col_scale_); returns m. *ok = 0 where a zero error is not the target (the opposite
+   direction of the position+direction task). */
+static int ur5_ik_task_error_(const double *P, const double *J, const double *tgt, double *F, double *rows,
+    int *ok)
+{
+    const int n = UR5_IK_N_JOINTS, task = UR5_IK_TASK_;
+    const double *p = tgt, *G = tgt + 3, *z = tgt + 12;
+    int m = 0, r, c;
+    *ok = 1;
+    if (task != 4) {
+        const int axes = task == 3 ? 2 : 3;
+        for (r = 0; r < axes; ++r) {
+            F[m] = (P[4 * r + 3] - p[r]) / UR5_IK_LENGTH_SCALE_;
+            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * ur5_ik_col_scale_[c] / UR5_IK_LENGTH_SCALE_;
+            ++m;
+        }
+    }
+    if (task == 0 || task == 4) {
+        ur5_ik_rotvec_(P, G, F + m);
+        for (r = 3; r < 6; ++r) {
+            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * ur5_ik_col_scale_[c];
+            ++m;
+        }
+    } else if (task == 2) {
+        /* the tool z axis t in the target's (u, v, z) frame, as 2 tan(angle / 2) times the direction across
+           z: zero only at t = z, and no root at the opposite direction (there it is unbounded) */
+        const double t[3] = {P[2], P[6], P[10]};
+        const double cz = t[0] * z[0] + t[1] * z[1] + t[2] * z[2];
+        const double g[3] = {t[1] * z[2] - t[2] * z[1], t[2] * z[0] - t[0] * z[2], t[0] * z[1] - t[1] * z[0]};
+        double d = 1.0 + cz;
+        int k;
+        *ok = cz > 0.0;
+        if (d < 1e-12) d = 1e-12;
+        for (k = 0; k < 2; ++k) {
+            const double *w = tgt + 15 + 3 * k;
+            const double a = w[0] * t[0] + w[1] * t[1] + w[2] * t[2];
+            /* d a = omega . (t x w); d(2 a / d) = 2 d a / d - 2 a d cz / d^2 */
+            const double h0 = t[1] * w[2] - t[2] * w[1], h1 = t[2] * w[0] - t[0] * w[2], h2 = t[0] * w[1] - t[1] * w[0];
+            const double e = 2.0 * a / (d * d);
+            const double k0 = 2.0 * h0 / d - e * g[0], k1 = 2.0 * h1 / d - e * g[1], k2 = 2.0 * h2 / d - e * g[2];
+            F[m] = 2.0 * a / d;
+            for (c = 0; c < n; ++c) {
+                rows[n * m + c] = (k0 * J[3 * n + c] + k1 * J[4 * n + c] + k2 * J[5 * n + c]) * ur5_ik_col_scale_[c];
+            }
+            ++m;
+        }
+    } else if (task == 3) {
+        const double x0 = P[0], x1 = P[4], x2 = P[8];
+        const double h = x0 * x0 + x1 * x1;
+        F[m] = ur5_ik_wrap_angle_(atan2(x1, x0) - tgt[21]);
+        for (c = 0; c < n; ++c) {
+            /* d phi = (x0 d x1 - x1 d x0) / h with d x = omega x x */
+            const double dx0 = J[4 * n + c] * x2 - J[5 * n + c] * x1;
+            const double dx1 = J[5 * n + c] * x0 - J[3 * n + c] * x2;
+            rows[n * m + c] = h > 1e-24 ? (x0 * dx1 - x1 * dx0) / h * ur5_ik_col_scale_[c] : 0.0;
+        }
+        ++m;
+    }
+    return m;
+}
+
+/* Lower Cholesky factor L (k x k) of A + lam I (lower triangle of A used); returns 0 when a pivot is not
+   positive, else 1 with the smallest pivot in *dmin. */
+static int ur5_ik_cholesky_(const double *A, int k, double lam, double *L, double *dmin)
+{
+    int i, j, p;
+    *dmin = HUGE_VAL;
+    for (j = 0; j < k; ++j) {
+        double d = A[6 * j + j] + lam, ljj;
+        for (p = 0; p < j; ++p) d -= L[6 * j + p] * L[6 * j + p];
+        if (!(d > 0.0)) {
+            *dmin = 0.0;
+            return 0;
+        }
+        if (d < *dmin) *dmin = d;
+        ljj = sqrt(d);
+        L[6 * j + j] = ljj;
+        for (i = j + 1; i < k; ++i) {
+            double acc = A[6 * i + j];
+            for (p = 0; p < j; ++p) acc -= L[6 * i + p] * L[6 * j + p];
+            L[6 * i + j] = acc / ljj;
+        }
+    }
+    return 1;
+}
+
+/* The step x minimising |rows x - F| (minimum norm when m < N_JOINTS) by Cholesky of the smaller Gram
+   matrix; damped only when its smallest pivot is below DAMP, by lam = min(DAMP - pivot, |F|^2).
+   Returns 0 when the factorisation fails. */
+static int ur5_ik_newton_step_(const double *F, const double *rows, int m, double *x)
+{
+    const int n = UR5_IK_N_JOINTS;
+    double A[36] = {0.0}, L[36] = {0.0}, b[6] = {0.0}, y[6] = {0.0}, dmin = 0.0, acc;
+    int i, j, r, c, p, k, ok;
+    if (m >= n) {
+        k = n;
+        for (i = 0; i < n; ++i) {
+            for (j = 0; j <= i; ++j) {
+                acc = 0.0;
+                for (r = 0; r < m; ++r) acc += rows[n * r + i] * rows[n * r + j];
+                A[6 * i + j] = acc;
+            }
+            acc = 0.0;
+            for (r = 0; r < m; ++r) acc += rows[n * r + i] * F[r];
+            b[i] = acc;
+        }
+    } else {
+        k = m;
+        for (i = 0; i < m; ++i) {
+            for (j = 0; j <= i; ++j) {
+                acc = 0.0;
+                for (c = 0; c < n; ++c) acc += rows[n * i + c] * rows[n * j + c];
+                A[6 * i + j] = acc;
+            }
+            b[i] = F[i];
+        }
+    }
+    ok = ur5_ik_cholesky_(A, k, 0.0, L, &dmin);
+    if (!ok || dmin < UR5_IK_NUMERIC_DAMP_) {
+        double f2 = 0.0, lam = UR5_IK_NUMERIC_DAMP_ - dmin;
+        for (r = 0; r < m; ++r) f2 += F[r] * F[r];
+        if (f2 < lam) lam = f2;
+        if (!ur5_ik_cholesky_(A, k, lam, L, &dmin) && !ur5_ik_cholesky_(A, k, UR5_IK_NUMERIC_DAMP_, L, &dmin)) {
+            return 0;
+        }
+    }
+    for (i = 0; i < k; ++i) {
+        acc = b[i];
+        for (p = 0; p < i; ++p) acc -= L[6 * i + p] * y[p];
+        y[i] = acc / L[6 * i + i];
+    }
+    for (i = k - 1; i >= 0; --i) {
+        acc = y[i];
+        for (p = i + 1; p < k; ++p) acc -= L[6 * p + i] * y[p];
+        y[i] = acc / L[6 * i + i];
+    }
+    if (m >= n) {
+        for (i = 0; i < n; ++i) x[i] = y[i];
+        return 1;
+    }
+    for (c = 0; c < n; ++c) {
+        acc = 0.0;
+        for (r = 0; r < m; ++r) acc += rows[n * r + c] * y[r];
+        x[c] = acc;
+    }
+    return 1;
+}
+
+static double ur5_ik_max_abs_(const double *F, int m)
+{
+    double err = 0.0;
+    int i;
+    for (i = 0; i < m; ++i) {
+        const double f = fabs(F[i]);
+        if (!(f <= err)) err = f == f ? f : HUGE_VAL;  /* NaN counts as a miss */
+    }
+    return err;
+}
+
+/* The task error of q: its max-abs value, *ok as in task_error_. */
+static double ur5_ik_error_at_(const double *q, const double *tgt, double *F, double *rows, int *m, int *ok)
+{
+    double P[12], J[6 * UR5_IK_N_JOINTS];
+    ur5_ik_pose_jacobian_(q, P, J);
+    *m = ur5_ik_task_error_(P, J, tgt, F, rows, ok);
+    return ur5_ik_max_abs_(F, *m);
+}
+
+/* Newton-Raphson from q (updated in place); returns 1 when converged, the steps taken in *steps. Gives up
+   after max_iter steps, a non-finite error, or STALL steps without halving the best error. */
+static int ur5_ik_newton_(double *q, const double *tgt, double tol, int max_iter, int *steps)
+{
+    double F[6], rows[6 * UR5_IK_N_JOINTS], dq[UR5_IK_N_JOINTS], err, best, big, f;
+    int m, ok, it = 0, stalled = 0, j;
+    err = ur5_ik_error_at_(q, tgt, F, rows, &m, &ok);
+    best = err;
+    for (;;) {
+        if (err <= tol && ok) {
+            *steps = it;
+            return 1;
+        }
+        if (it >= max_iter || err == HUGE_VAL || !ur5_ik_newton_step_(F, rows, m, dq)) {
+            *steps = it;
+            return 0;
+        }
+        big = ur5_ik_max_abs_(dq, UR5_IK_N_JOINTS);
+        f = big > UR5_IK_NUMERIC_MAX_STEP_ ? UR5_IK_NUMERIC_MAX_STEP_ / big : 1.0;
+        for (j = 0; j < UR5_IK_N_JOINTS; ++j) q[j] -= f * dq[j] * ur5_ik_col_scale_[j];
+        ++it;
+        err = ur5_ik_error_at_(q, tgt, F, rows, &m, &ok);
+        if (err < 0.5 * best) {
+            best = err;
+            stalled = 0;
+        } else if (++stalled >= UR5_IK_NUMERIC_STALL_) {
+            *steps = it;
+            return 0;
+        }
+    }
+}
+
+/* A converged q into out, revolute angles in (-pi, pi] and moved one turn into the limits where that fits;
+   returns 0 when it violates a limit (with limits on) or its error exceeds tol. */
+static int ur5_ik_accept_(const double *q, const double *tgt, double tol, int limits, double *out)
+{
+    double F[6], rows[6 * UR5_IK_N_JOINTS];
+    int j, m, ok;
+    for (j = 0; j < UR5_IK_N_JOINTS; ++j) {
+        double v = ur5_ik_numeric_revolute_[j] ? ur5_ik_wrap_angle_(q[j]) : q[j];
+        if (limits && ur5_ik_numeric_limited_[j]) {
+            const double lo = ur5_ik_numeric_limits_lo_[j] - 1e-12, hi = ur5_ik_numeric_limits_hi_[j] + 1e-12;
+            if (!(lo <= v && v <= hi)) {
+                const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
+                if (ur5_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
+                    v = up;
+                } else if (ur5_ik_numeric_revolute_[j] && lo <= down && down <= hi) {
+                    v = down;
+                } else {
+                    return 0;
+                }
+            }
+        }
+        out[j] = v;
+    }
+    return ur5_ik_error_at_(out, tgt, F, rows, &m, &ok) <= tol && ok;
+}
+
+int ur5_ik_solve_numeric_ex(const double T[16], const double *q0,
+    const ur5_ik_numeric_options *opt, double *q_out, int *iterations)
+{
+    ur5_ik_numeric_options o;
+    double tgt[UR5_IK_TARGET_SIZE_], q[UR5_IK_N_JOINTS], out[UR5_IK_N_JOINTS];
+    uint64_t state;
+    int i, start, steps = 0, it;
+    if (iterations != NULL) *iterations = 0;
+    if (opt != NULL) {
+        o = *opt;
+    } else {
+        ur5_ik_default_numeric_options(&o);
+    }
+    for (i = 0; i < 16; ++i) {
+        if (!(T[i] - T[i] == 0.0)) return 0;  /* NaN or infinite pose */
+    }
+    if (q0 != NULL) {
+        for (i = 0; i < UR5_IK_N_JOINTS; ++i) {
+            if (!(q0[i] - q0[i] == 0.0)) return 0;
+        }
+    }
+    ur5_ik_target_(T, tgt);
+    state = o.seed;
+    for (start = 0; start <= o.restarts; ++start) {
+        if (start == 0 && q0 != NULL) {
+            for (i = 0; i < UR5_IK_N_JOINTS; ++i) q[i] = q0[i];
+        } else {
+            ur5_ik_draw_(&state, q);
+        }
+        it = 0;
+        if (ur5_ik_newton_(q, tgt, o.tol, o.max_iter, &it)
+            && ur5_ik_accept_(q, tgt, o.tol, o.limits, out)) {
+            steps += it;
+            if (iterations != NULL) *iterations = steps;
+            for (i = 0; i < UR5_IK_N_JOINTS; ++i) q_out[i] = out[i];
+            return 1;
+        }
+        steps += it;
+    }
+    if (iterations != NULL) *iterations = steps;
+    return 0;
+}
+
+int ur5_ik_solve_numeric(const double T[16], const double *q0, double *q_out)
+{
+    return ur5_ik_solve_numeric_ex(T, q0, NULL, q_out, NULL);
+}
+
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
 static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
 {
