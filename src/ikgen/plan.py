@@ -144,3 +144,4 @@ class Plan:
     derivation_seconds: float = 0.0
     sample_parameters: tuple[tuple[str, float], ...] = ()  # generic values for parameters without one
     task: Task = POSE_TASK  # what the solver reads of the target
+    numeric: bool = False  # no closed form: steps is empty and solve() runs Newton-Raphson from several starts

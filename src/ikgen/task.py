@@ -103,12 +103,14 @@ def _axes_world(robot: Robot, fk: NumericFK, q) -> list[tuple[np.ndarray, np.nda
     return out
 
 
-def analyse_task(robot: Robot, params: dict[str, float]) -> Task:
+def analyse_task(robot: Robot, params: dict[str, float], redundant: bool = False) -> Task:
     """The task of `robot`, checked against its geometry.
 
     Args:
         robot: the arm; robot.task names the task.
         params: values of the runtime parameters (generic sample values).
+        redundant: accept more joints than the task has dimensions (a numeric solver picks one of the
+            continuum of solutions).
 
     Raises:
         RobotFileError: the arm cannot have the task (planar on a non-planar arm), or it has more
@@ -121,7 +123,8 @@ def analyse_task(robot: Robot, params: dict[str, float]) -> Task:
     ez = np.array([0.0, 0.0, 1.0])
     plane_z = None
     axes = [_axes_world(robot, fk, q) for q in qs]
-    planar_axes = all(_parallel(d, ez) if j.revolute else abs(float(d @ ez)) < 1e-9
+    # revolute axes along z, prismatic ones in the plane or along z (which moves the height only)
+    planar_axes = all(_parallel(d, ez) if j.revolute else abs(float(d @ ez)) < 1e-9 or _parallel(d, ez)
                       for ax in axes for (p, d), j in zip(ax, robot.joints))
     if kind in ("position", "planar") and planar_axes:
         heights = [float(fk(q)[2, 3]) for q in qs]
@@ -140,7 +143,7 @@ def analyse_task(robot: Robot, params: dict[str, float]) -> Task:
     else:  # planar
         if not planar_axes:
             bad = next(j.index for ax in axes for (p, d), j in zip(ax, robot.joints)
-                       if not (_parallel(d, ez) if j.revolute else abs(float(d @ ez)) < 1e-9))
+                       if not (_parallel(d, ez) if j.revolute else abs(float(d @ ez)) < 1e-9 or _parallel(d, ez)))
             raise RobotFileError(robot.source, "task", f"planar needs every joint axis parallel to the z axis of the "
                                  f"base (prismatic joints moving in the plane); joint {bad} is not: use task pose or position")
         base_z = np.array(robot.base)[:3, 2] if robot.base is not None else ez
@@ -151,7 +154,7 @@ def analyse_task(robot: Robot, params: dict[str, float]) -> Task:
             raise RobotFileError(robot.source, "task", "planar: the tool x axis leaves the plane (phi is its angle "
                                  "about the base z axis); turn the tool frame so that its x axis lies in the plane")
         task = Task(kind, 3, ENTRIES[kind], (1, 4), plane_z)
-    if robot.n > task.dims:
+    if robot.n > task.dims and not redundant:
         raise RobotFileError(robot.source, "task", f"{kind} has {task.dims} dimensions but {robot.name} has {robot.n} "
                              f"joints: the arm is redundant for it and its solutions form a continuum (free joints "
                              f"are not supported yet); use a task with {robot.n} dimensions"

@@ -17,6 +17,7 @@ from .. import __version__
 from ..errors import IkgenError
 from ..plan import Plan
 from ..symbolic import as_expr
+from .numeric_backend import c_context as numeric_context
 from .printing import CPrinter, c_name
 from .python_backend import dh_rows, family_summary, urdf_doc
 from .render import render
@@ -288,6 +289,20 @@ class _Context:
 
     # ---------------------------------------------------------------- solver body
     def solver(self) -> dict:
+        if self.plan.numeric:  # no closed form: the multi-start Newton solver (numeric.c.j2) fills _sols
+            P, NAME, parg = self.name, self.NAME, ", _params" if self.free else ""
+            body = [f"    const int _found = {P}_ik_numeric_all_(_tgt{parg}, _limits, _sols, _masks);",
+                    "    int _k, _j;",
+                    "    for (_k = 0; _k < _found; ++_k) {",
+                    f"        const double *_sol = _sols + {NAME}_IK_N_JOINTS * _k;",
+                    f"        if ({P}_ik_finite_(_sol) && (!_check || {P}_ik_residual_(_sol, _tgt{parg}) <= {NAME}_IK_CHECK_TOL_)) {{",
+                    f"            for (_j = 0; _j < {NAME}_IK_N_JOINTS; ++_j) _sols[{NAME}_IK_N_JOINTS * _cnt + _j] = _sol[_j];",
+                    "            _masks[_cnt] = 0u;",
+                    "            ++_cnt;",
+                    "        }",
+                    "    }"]
+            return dict(body=body, prologue=["(void)ikgen_atan2_;  /* a numeric plan takes no closed-form angle */"],
+                        raw_max=max(self.plan.max_solutions, 1))
         tree = _CTree(self.printer, self.name, self.robot.n, self.has_limits)
         nodes = self.builder.build()
         tree.plan_angles(nodes)
@@ -469,6 +484,7 @@ class _Context:
         ctx.update(self.tables())
         ctx.update(self.doc())
         ctx["helpers"] = ctx["helpers"] + ctx.pop("clip")
+        ctx.update(numeric_context(plan, self.printer))
         return ctx
 
 

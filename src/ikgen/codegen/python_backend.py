@@ -7,9 +7,10 @@ import sympy as sp
 from .. import __version__
 from ..plan import Plan
 from .batch_backend import batch_lines
+from .numeric_backend import python_context as numeric_context
 from .printing import PyPrinter, Temps, cse_assign
 from .render import render
-from .task_code import python_constants, python_target
+from .task_code import python_as_pose, python_constants, python_target
 from .tree import S, TreeBuilder, sub_blocks
 
 
@@ -243,7 +244,7 @@ def emit_python(plan: Plan) -> str:
     robot = plan.robot
     printer = PyPrinter({"fully_qualified_modules": False})
     builder = TreeBuilder(plan)
-    tree = builder.build()
+    tree = builder.build() if not plan.numeric else []
     counts: dict[str, int] = {}
     _count_assignments(tree, counts)
     once = {n for n in builder.hoistable if counts.get(n) == 1}
@@ -256,6 +257,10 @@ def emit_python(plan: Plan) -> str:
     leaf = builder.leaf(0)
     body.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
     body.tree(tree, 1)
+    if plan.numeric:  # no closed form: the multi-start Newton solver fills _out
+        body.lines = [f"    for _sol in _numeric_solutions(_tgt, limits{body.free_kw}):",
+                      f"        if not check or _residual(_sol, _tgt{body.free_kw}) <= {_TOL_NAME}:",
+                      "            _out += _sol + (0,)"]
 
     # FK in the DH angle cos/sin (used by fk() and by the residual check)
     fk_assign = builder.fk_assignments()
@@ -309,6 +314,7 @@ def emit_python(plan: Plan) -> str:
         base_link=repr(robot.base_link),
         tip_link=repr(robot.tip_link),
     )
+    context.update(numeric_context(plan, printer))
     return render("python/solver.py.j2", context)
 
 
@@ -332,6 +338,7 @@ def task_context(plan: Plan) -> dict:
     if plan.task.kind == "position" and plan.task.plane_z is not None:
         arg = arg.replace("(x, y, z)", "(x, y) or (x, y, z)")
     return dict(task_constants=python_constants(plan), target_lines=python_target(plan, free_sig, free_kw),
+                as_pose_lines=python_as_pose(plan, free_sig, free_kw),
                 task_generic=plan.task.kind != "pose",
                 task_tool=not plan.task.matrix and plan.robot.tool is not None, task_word=word, task_arg=arg)
 

@@ -45,7 +45,7 @@ def python_constants(plan: Plan) -> list[str]:
 
 
 def python_target(plan: Plan, free_sig: str, free_kw: str) -> list[str]:
-    """`def _target(T)`: the target rows (..., 3, 4) from poses (..., 4, 4) or vectors (..., K)."""
+    """`def _task_target(T)`: the target rows (..., 3, 4) from poses (..., 4, 4) or vectors (..., K)."""
     task, robot = plan.task, plan.robot
     if task.kind == "pose":
         return []
@@ -53,7 +53,7 @@ def python_target(plan: Plan, free_sig: str, free_kw: str) -> list[str]:
     binv = _inv(robot.base) if base else None
     shapes = {"rotation": "a (3, 3) or (4, 4) rotation", "position": "(x, y, z)" + (" or (x, y)" if task.plane_z is not None else ""),
               "position+direction": "(x, y, z, ux, uy, uz)", "planar": "(x, y, phi)"}[task.kind]
-    L = [f"def _target(T{free_sig}):",
+    L = [f"def _task_target(T{free_sig}):",
          f'    """The {task.kind} target in the DH base frame: rows (..., 3, 4) holding the entries the solver',
          f'    reads, from poses (..., 4, 4) or vectors {shapes}."""',
          "    A = np.asarray(T, dtype=float)",
@@ -113,6 +113,43 @@ def _nonfinite_lines(lead: str) -> list[str]:
             "    if bad.any():",
             "        M[bad] = np.nan",
             "    return M"]
+
+
+def python_as_pose(plan: Plan, free_sig: str, free_kw: str) -> list[str]:
+    """`def _as_pose(T)`: one target in any form the task accepts, as a (4, 4) pose in the frame of T
+    (the entries the task does not read are those of a plain frame)."""
+    task = plan.task
+    L = [f"def _as_pose(T{free_sig}):",
+         '    """The target as a (4, 4) pose: a 4x4 as it is, a vector form of the task filled in."""',
+         "    A = np.asarray(T, dtype=float)",
+         "    if A.shape == (4, 4):",
+         "        return A"]
+    if task.kind == "pose":
+        return L + ['    raise ValueError(f"T must be a (4, 4) pose, not an array of shape {A.shape}")']
+    L.append("    P = np.eye(4)")
+    if task.kind == "rotation":
+        L += ["    if A.shape != (3, 3):",
+              '        raise ValueError(f"T must be a (3, 3) rotation or a (4, 4) pose, not shape {A.shape}")',
+              "    P[:3, :3] = A"]
+    elif task.kind == "planar":
+        L += ["    if A.shape != (3,):",
+              '        raise ValueError(f"T must be (x, y, phi) or a (4, 4) pose, not shape {A.shape}")',
+              "    c, s = math.cos(A[2]), math.sin(A[2])",
+              "    P[:2, :2] = ((c, -s), (s, c))",
+              "    P[:2, 3] = A[:2]"]
+    else:
+        size = task.vector_size
+        ok = f"A.shape == ({size},)" + (" or A.shape == (3,)" if size == 2 else "")
+        L += [f"    if not ({ok}):",
+              f'        raise ValueError(f"T must be a vector of {size} values or a (4, 4) pose, not shape {{A.shape}}")',
+              "    P[:3, 3] = A[:3] if A.shape[0] >= 3 else (A[0], A[1], fk((0.0,) * N_JOINTS" + free_kw + ")[2, 3])"]
+        if task.kind == "position+direction":
+            L += ["    u = A[3:6] / math.sqrt(float(A[3:6] @ A[3:6]))  # the tool z axis; a plain frame around it",
+                  "    x = np.cross((0.0, 1.0, 0.0) if abs(u[0]) > 0.9 else (1.0, 0.0, 0.0), u)",
+                  "    x /= math.sqrt(float(x @ x))",
+                  "    P[:3, 0], P[:3, 1], P[:3, 2] = x, np.cross(u, x), u"]
+    L.append("    return P")
+    return L
 
 
 def c_target(plan: Plan, name: str, src: str) -> list[str]:
