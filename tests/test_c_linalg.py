@@ -55,9 +55,9 @@ WRAPPERS = {
     "qep_eval": "void t_qep_eval(int n, const double *A, const double *B, const double *C, double p, double q, double *s) "
                 "{ ikgen_la_qep_eval(n, A, B, C, p, q, s); }",
     "qep_roots": "int t_qep_roots(int n, const double *A, const double *B, const double *C, double tol, double *pq, "
-                 "double *V) { return ikgen_la_qep_roots(n, A, B, C, tol, pq, V); }",
+                 "double *V, int *m) { return ikgen_la_qep_roots(n, A, B, C, tol, pq, V, m); }",
     "qep_roots_det": "int t_qep_roots_det(int n, const double *A, const double *B, const double *C, int K, double tol, "
-                     "double *pq, double *V) { return ikgen_la_qep_roots_det(n, A, B, C, K, tol, pq, V); }",
+                     "double *pq, double *V, int *m) { return ikgen_la_qep_roots_det(n, A, B, C, K, tol, pq, V, m); }",
 }
 
 # Runs every routine over its whole size range and on degenerate and non-finite input, for the sanitizers.
@@ -99,9 +99,9 @@ int main(void) {
             if (n <= 16) {
                 fill(b, n * n, mode);
                 fill(c, n * n, 0);
-                r = ikgen_la_qep_roots(n, a, b, c, 1e-6, pq, V);
+                r = ikgen_la_qep_roots(n, a, b, c, 1e-6, pq, V, mu);
                 acc += r;
-                for (k = 1; k <= n; k += 3) acc += ikgen_la_qep_roots_det(n, a, b, c, k, 1e-6, pq, V);
+                for (k = 1; k <= n; k += 3) acc += ikgen_la_qep_roots_det(n, a, b, c, k, 1e-6, pq, V, k % 2 ? mu : NULL);
                 ikgen_la_qep_eval(n, a, b, c, 0.6, 0.8, w1);
                 r = ikgen_la_trig_roots(n, a, b, 1e-6, x, mu);
                 acc += r;
@@ -112,11 +112,11 @@ int main(void) {
     for (n = 0; n < 4; ++n) {  /* non-finite and out-of-range input: error codes, no crash */
         a[0] = n == 0 ? NAN : n == 1 ? INFINITY : -INFINITY;
         r = ikgen_la_eig(3, a, w1, w2) + ikgen_la_poly_roots(3, a, 1e-6, x, mu) + ikgen_la_trig_roots(2, a, a + 3, 1e-6, x, mu)
-            + ikgen_la_qep_roots(3, a, b, c, 1e-6, pq, V) + ikgen_la_qep_roots_det(3, a, b, c, 2, 1e-6, pq, V)
+            + ikgen_la_qep_roots(3, a, b, c, 1e-6, pq, V, mu) + ikgen_la_qep_roots_det(3, a, b, c, 2, 1e-6, pq, V, mu)
             + ikgen_la_null_left(3, 2, a, 0.0, 0, V) + ikgen_la_lstsq(3, 2, a, x, 0.0, v) + ikgen_la_null_vec(2, a, v, u);
         if (n < 3 && r != 8 * IKGEN_LA_EBADARG) { printf("bad %d\n", r); return 1; }
     }
-    if (ikgen_la_eig(33, a, w1, w2) != IKGEN_LA_EBADARG || ikgen_la_qep_roots(17, a, b, c, 1e-6, pq, V) != IKGEN_LA_EBADARG
+    if (ikgen_la_eig(33, a, w1, w2) != IKGEN_LA_EBADARG || ikgen_la_qep_roots(17, a, b, c, 1e-6, pq, V, NULL) != IKGEN_LA_EBADARG
         || ikgen_la_poly_roots(33, a, 1e-6, x, mu) != IKGEN_LA_EBADARG) return 1;
     printf("ok %d\n", acc == acc);
     return 0;
@@ -153,7 +153,7 @@ SIGS = {
     "lstsq": (ci, ci, ci, D, D, cd, D), "hqr": (ci, ci, D, D, D), "eig": (ci, ci, D, D, D),
     "null_vec": (ci, ci, D, D, D), "eigvec": (ci, ci, D, cd, D), "poly_roots": (ci, ci, D, cd, D, I32),
     "trig_roots": (ci, ci, D, D, cd, D, I32), "qep_eval": (None, ci, D, D, D, cd, cd, D),
-    "qep_roots": (ci, ci, D, D, D, cd, D, D), "qep_roots_det": (ci, ci, D, D, D, ci, cd, D, D),
+    "qep_roots": (ci, ci, D, D, D, cd, D, D, I32), "qep_roots_det": (ci, ci, D, D, D, ci, cd, D, D, I32),
 }
 
 
@@ -255,15 +255,16 @@ class LA:
         r = self.lib.t_trig_roots(K, _c(a), _c(b), tol, x, m)
         return x[: max(r, 0)], m[: max(r, 0)], r
 
-    def qep(self, A, B, C, tol=1e-6, K=None):
+    def qep(self, A, B, C, tol=1e-6, K=None, mult=False):
         n = len(A)
-        pq, V = np.zeros(4 * n), np.zeros(2 * n * n)
+        pq, V, m = np.zeros(4 * n), np.zeros(2 * n * n), np.zeros(2 * n, np.int32)
         if K is None:
-            r = self.lib.t_qep_roots(n, _c(A), _c(B), _c(C), tol, pq, V)
+            r = self.lib.t_qep_roots(n, _c(A), _c(B), _c(C), tol, pq, V, m)
         else:
-            r = self.lib.t_qep_roots_det(n, _c(A), _c(B), _c(C), K, tol, pq, V)
+            r = self.lib.t_qep_roots_det(n, _c(A), _c(B), _c(C), K, tol, pq, V, m)
         k = max(r, 0)
-        return pq[: 2 * k].reshape(k, 2), V[: k * n].reshape(k, n), r
+        out = pq[: 2 * k].reshape(k, 2), V[: k * n].reshape(k, n), r
+        return out + (m[:k],) if mult else out
 
     def qep_eval(self, A, B, C, p, q):
         S = np.zeros(A.size)
