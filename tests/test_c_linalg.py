@@ -837,3 +837,87 @@ def test_qep_degenerate_and_bad_input(la):
     x = 0.7  # n = 1: a scalar quadratic, 2 x^2 - 3 x + 1 = (2x - 1)(x - 1)
     pq, V, r = la.qep(np.array([[2.0]]), np.array([[-3.0]]), np.array([[1.0]]))
     assert r == 2 and np.allclose(pq[:, 0] / pq[:, 1], [0.5, 1.0], atol=1e-15) and x == 0.7
+
+
+# ---------------------------------------------------------------------------------------- cluster sweeps
+def _spread(rng, lo, hi, k, sep):
+    """k sorted uniform values in [lo, hi) at least sep apart (also across the wrap when hi - lo = 2 pi)."""
+    while True:
+        v = np.sort(rng.uniform(lo, hi, k))
+        if k < 2 or (np.diff(v).min() >= sep and v[0] + (hi - lo) - v[-1] >= sep):
+            return v
+
+
+def test_poly_cluster_sweep(la):
+    """Random polynomials with one designed pair: exact doubles once (mult 2) and never lost; pairs 1e-4 apart
+    or more always twice."""
+    rng = np.random.default_rng(21)
+    for _ in range(300):
+        d = int(rng.integers(2, 17))
+        roots = list(_spread(rng, -3, 3, d, 0.05))
+        kind = rng.integers(3)
+        roots[1] = roots[0] if kind == 0 else roots[0] + 10.0 ** rng.uniform(-4, -1) if kind == 1 else roots[0] + 10.0 ** rng.uniform(-12, -4)
+        x, m, r = la.poly(P.polyfromroots(roots))
+        dist = np.array([np.abs(x - t).min(initial=9) for t in roots])
+        assert dist.max() <= 1e-5 * (1 + max(np.abs(roots))), (roots, x, m)
+        if kind == 0:
+            assert r == d - 1 and m[np.argmin(np.abs(x - roots[0]))] == 2, (roots, x, m)
+        if kind == 1:
+            assert r == d and np.all(m == 1) and dist.max() < 1e-7, (roots, x, m)
+
+
+def test_trig_cluster_sweep(la):
+    rng = np.random.default_rng(22)
+    for _ in range(300):
+        K = int(rng.integers(1, 9))
+        roots = list(_spread(rng, -np.pi, np.pi, 2 * K, 0.05))
+        kind = rng.integers(3)
+        roots[1] = roots[0] if kind == 0 else roots[0] + 10.0 ** rng.uniform(-4, -1) if kind == 1 else roots[0] + 10.0 ** rng.uniform(-12, -4)
+        a, b = _trig_from_roots(roots)
+        th, m, r = la.trig(a, b)
+        dist = np.array([_circ(th, t).min(initial=9) for t in roots])
+        assert dist.max() <= 1e-5, (roots, th, m)
+        if kind == 0:
+            assert r == 2 * K - 1 and m[np.argmin(_circ(th, roots[0]))] == 2, (roots, th, m)
+        if kind == 1:
+            assert r == 2 * K and np.all(m == 1) and dist.max() < 1e-7, (roots, th, m)
+
+
+@pytest.mark.parametrize("route", ["eig", "det"])
+def test_qep_cluster_sweep(la, route):
+    """Close pairs with their own null vectors (two solutions with nearly equal theta) are both found by the
+    eigenvalue route down to 1e-10 apart (the determinant route: 1e-6); defective ones (one null vector) down to
+    1e-5; exact defective doubles once. Residuals: <= 1e-12 for roots 1e-3 from any other, <= 1e-9 for all
+    simple roots."""
+    rng = np.random.default_rng(23)
+    for _ in range(60):
+        n = int(rng.integers(2, 13))
+        th0 = _spread(rng, -2.6, 2.6, 2 * n, 0.02)
+        rng.shuffle(th0)
+        x0 = np.tan(th0 / 2)
+        r1, r2 = [(1.0, v) for v in x0[:n]], [(1.0, v) for v in x0[n:]]
+        kind = rng.integers(3)
+        if kind == 0:  # within one factor: a semisimple-like pair
+            gap = 10.0 ** rng.uniform(-10 if route == "eig" else -6, -2)
+            r1[1] = (1.0, r1[0][1] + gap)
+        elif kind == 1:  # across the factors: defective when the gap closes
+            gap = 10.0 ** rng.uniform(-5, -2)
+            r2[0] = (1.0, r1[0][1] + gap)
+        else:
+            gap = 0.0
+            r2[0] = r1[0]
+        E1, G1 = _factor(rng, r1, jordan=[0] if kind == 2 else ())
+        E2, G2 = _factor(rng, r2)
+        A, B, C = E1 @ E2, E1 @ G2 + G1 @ E2, G1 @ G2
+        theta = np.sort(_wrap(2 * np.arctan([b for _, b in r1 + r2])))
+        pq, V, r, mu = la.qep(A, B, C, K=None if route == "eig" else n, mult=True)
+        th = _angles(pq)
+        dist = np.array([_circ(th, t).min(initial=9) for t in theta])
+        if kind == 2:
+            assert r == 2 * n - 1 and dist.max() < 1e-6, (n, theta, th, mu)
+        else:
+            assert r == 2 * n and np.all(mu == 1) and dist.max() < 1e-9, (kind, n, gap, theta, th, mu)
+        scale = np.linalg.norm(A) + np.linalg.norm(B) + np.linalg.norm(C)
+        res = np.array([np.linalg.norm((p * p * A + p * q * B + q * q * C) @ v) for (p, q), v in zip(pq, V)]) / scale
+        apart = np.array([np.sort(_circ(th, t))[1] > 1e-3 for t in th])
+        assert res[mu == 1].max() <= 1e-9 and res[apart & (mu == 1)].max() <= 1e-12, (res, mu, apart)
