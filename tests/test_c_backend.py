@@ -213,10 +213,10 @@ def test_round_trip_and_python_equivalence(path, example):
         q = sample_q(robot, rng, scale)
         T = fk(q)
         poses.append(T)
-        Qc, fc = native.solve_ex(T, **params)
-        Qp, fp = module.solve_ex(T, **params)
-        if Qc.shape != Qp.shape or fc != fp or _same(robot, Qc, Qp) > 1e-9:
-            mismatched.append((q.tolist(), Qc.tolist(), Qp.tolist(), fc, fp))
+        Qc, fc, lc = native.solve_ex(T, **params)
+        Qp, fp, lp = module.solve_ex(T, **params)
+        if Qc.shape != Qp.shape or fc != fp or lc != lp or _same(robot, Qc, Qp) > 1e-9:
+            mismatched.append((q.tolist(), Qc.tolist(), Qp.tolist(), fc, fp, lc, lp))
         w, found = _round_trip(robot, fk, scale, q, Qc, fc, plan.task.kind)
         wrong += w
         if not found:
@@ -292,7 +292,7 @@ def test_special_poses_round_trip(path, example):
     scale = max(module._LENGTH_SCALE, 1e-9)
     failures = []
     for q in _special_qs(plan, scale):
-        Q, fams = native.solve_ex(fk(q), **params)
+        Q, fams = native.solve_ex(fk(q), **params)[:2]
         wrong, found = _round_trip(plan.robot, fk, scale, q, Q, fams, plan.task.kind)
         if wrong or not found:
             failures.append((q.tolist(), wrong, Q.tolist(), fams))
@@ -309,8 +309,8 @@ def test_special_poses_match_python(path, example):
     for q in _special_qs(plan, scale):
         T = fk(q)
         for kw in (dict(), dict(limits=False)):
-            Qc, fc = native.solve_ex(T, **kw, **params)
-            Qp, fp = module.solve_ex(T, **kw, **params)
+            Qc, fc = native.solve_ex(T, **kw, **params)[:2]
+            Qp, fp = module.solve_ex(T, **kw, **params)[:2]
             assert Qc.shape == Qp.shape and fc == fp and _same(plan.robot, Qc, Qp) <= 1e-9, \
                 (q.tolist(), kw, Qc.tolist(), Qp.tolist(), fc, fp)
 

@@ -50,7 +50,7 @@ def test_wrist_singularity_reports_family(solver):
     plan, module, params = solver(path)
     q = np.array([0.3, -0.8, 1.1, 0.7, 0.0, -0.4])  # s5 = 0
     T = module.fk(q)
-    Q, families = module.solve_ex(T, limits=False)
+    Q, families = module.solve_ex(T, limits=False)[:2]
     assert len(Q) > 0
     for sol in Q:
         assert np.abs(module.fk(sol) - T).max() < 1e-9

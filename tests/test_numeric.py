@@ -392,7 +392,7 @@ def test_generate_numeric_for_an_arm_without_closed_form(tmp_path, capsys):
     for _ in range(n):
         q = sample_q(robot, rng, 1.0)
         T = m.fk(q)
-        Q, free = m.solve_ex(T)
+        Q, free = m.solve_ex(T)[:2]
         assert len(Q) <= m.MAX_SOLUTIONS and all(f == () for f in free)
         for sol in Q:
             pe, re = _pose_error(m, sol, T, {})

@@ -93,11 +93,11 @@ def test_branch_labels_and_planar_detection():
     puma, planar = make_session(cached_plan(PUMA)), make_session(cached_plan(PLANAR3))
     T = puma.fk(np.array([float(v) for v in PUMA_Q]))
     Q = puma.module.solve(T, limits=False)
-    labels = [branch_label(puma, T, q) for q in Q]
+    labels = [branch_label(puma, q) for q in Q]
     assert len(Q) == 8 and len(set(labels)) == 8, labels
-    assert all(len(label.split()) == 3 for label in labels)  # shoulder, elbow, wrist
+    assert all(label.startswith("shoulder ") and ", elbow " in label and ", wrist " in label for label in labels)
     T = planar.fk([0.3, 0.9, -0.6])
-    assert sorted(branch_label(planar, T, q) for q in planar.module.solve(T)) == ["q2+", "q2-"]
+    assert sorted(branch_label(planar, q) for q in planar.module.solve(T)) == ["elbow down", "elbow up"]
     assert is_planar(planar, [np.array([0.3, 0.9, -0.6])])
     assert not is_planar(puma, [np.zeros(6)])
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import subprocess
 import sys
 from xml.sax.saxutils import quoteattr
@@ -478,37 +479,46 @@ def test_without_the_extra_the_error_names_the_install_command(tmp_path, monkeyp
 
 
 # ------------------------------------------------------------------------------ end to end
-# Exact recovery needs the model the solver was derived on to be the URDF: where snapping moved the
-# pose (UR5: rpy 1.570796325), solutions reach the URDF pose only to within what the snap report
-# says, until the polish step (Newton on the exact chain) lands. SNAP_PENDING_FACTOR ties that
-# tolerance to the reported change.
-SNAP_PENDING_FACTOR = 20.0
+# The closed form is derived on the snapped model and every solution is polished on the exact chain,
+# so solutions reproduce the URDF pose to 1e-9 whatever the rounding of the file. The last case rounds a
+# UR5's rpy to 4 decimals (1.5708, 3.7e-6 rad from pi/2, as xArm and Kinova files do).
 E2E = {  # name: (base, tip, robot name)
     "ur5_ros_industrial": ("base_link", "tool0", "ur5_urdf"),
     "ur5e_ros_industrial": ("base_link", "tool0", "ur5e"),
     "fanuc_lrmate200id": ("base_link", "tool0", "lrmate"),
     "kuka_kr210l150": ("base_link", "tool0", "kr210"),
+    "ur5_rounded": ("base_link", "tool0", "ur5_rounded"),
 }
+
+
+def _e2e_file(name: str, tmp_path) -> str:
+    if name != "ur5_rounded":
+        return _file(name)
+    text = open(_file("ur5_ros_industrial"), encoding="utf-8").read()
+    text = re.sub(r"1\.57079632[0-9]*", "1.5708", text)
+    assert "1.5708" in text
+    path = tmp_path / "ur5_rounded.urdf"
+    path.write_text(text, encoding="utf-8")
+    return str(path)
 
 
 @pytest.mark.parametrize("name", sorted(E2E))
 def test_generate_from_a_urdf_solves_urdf_joint_values(name, tmp_path):
     base, tip, rname = E2E[name]
+    path = _e2e_file(name, tmp_path)
     out = tmp_path / "out"
-    res = subprocess.run([sys.executable, "-m", "ikgen", "generate", _file(name), "--base", base, "--tip", tip,
+    res = subprocess.run([sys.executable, "-m", "ikgen", "generate", path, "--base", base, "--tip", tip,
                           "--name", rname, "-o", str(out), "--verify-n", "50"],
                          capture_output=True, text=True, env=dict(os.environ), cwd=str(tmp_path))
     assert res.returncode == 0, res.stderr
     assert "URDF chain" in res.stderr
     module = load_module(str(out / f"{rname}_ik.py"), f"e2e_{rname}_ik")
-    robot = load_urdf(_file(name), base=base, tip=tip, name=rname)
+    robot = load_urdf(path, base=base, tip=tip, name=rname)
     assert module.JOINT_NAMES == robot.joint_names and module.BASE_LINK == base and module.TIP_LINK == tip
     assert f"q1 = {robot.joint_names[0]}, q2 = {robot.joint_names[1]}" in module.__doc__
-    L = robot.snap.length_scale
-    pose_tol = 1e-9 + SNAP_PENDING_FACTOR * max(robot.snap.fk_position, robot.snap.fk_rotation * L)
-    # near wrist singularities joint values are ill-conditioned: the recall tolerance of ikgen.verify
-    recall_tol = RECALL_TOL + SNAP_PENDING_FACTOR * 10 * max(robot.snap.fk_position / L, robot.snap.fk_rotation)
-    oracle = Oracle(_file(name))
+    if name == "ur5_rounded":
+        assert robot.snap.max_angle > 1e-6  # the case polish is for
+    oracle = Oracle(path)
     rng = np.random.default_rng(6)
     n, recalled, wrong = 1000, 0, 0
     for _ in range(n):
@@ -516,8 +526,8 @@ def test_generate_from_a_urdf_solves_urdf_joint_values(name, tmp_path):
         T = oracle(robot.joint_names, q, base, tip)
         Q = module.solve(T)
         for s in Q:
-            wrong += np.abs(oracle(robot.joint_names, s, base, tip) - T).max() > pose_tol
-        recalled += any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < recall_tol for s in Q)
+            wrong += np.abs(oracle(robot.joint_names, s, base, tip) - T).max() > 1e-9
+        recalled += any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q)
     assert wrong == 0 and recalled >= 0.999 * n
 
 

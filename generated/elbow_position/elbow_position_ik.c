@@ -642,6 +642,117 @@ int elbow_position_ik_solve_numeric(const double T[16], const double *q0, double
 }
 
 
+/* Branch names: the value whose sign names each branch of elbow_position_ik_branches() at joint values q. */
+static double elbow_position_ik_dot3_(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void elbow_position_ik_cross3_(const double *a, const double *b, double *out)
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void elbow_position_ik_sub3_(const double *a, const double *b, double *out)
+{
+    out[0] = a[0] - b[0];
+    out[1] = a[1] - b[1];
+    out[2] = a[2] - b[2];
+}
+
+static void elbow_position_ik_copy3_(const double *a, double *out)
+{
+    out[0] = a[0];
+    out[1] = a[1];
+    out[2] = a[2];
+}
+
+/* The point of the line o + t z (z a unit vector) nearest p. */
+static void elbow_position_ik_foot_(const double *p, const double *o, const double *z, double *out)
+{
+    double w[3], t;
+    elbow_position_ik_sub3_(p, o, w);
+    t = elbow_position_ik_dot3_(w, z);
+    out[0] = o[0] + t * z[0];
+    out[1] = o[1] + t * z[1];
+    out[2] = o[2] + t * z[2];
+}
+
+
+int elbow_position_ik_branch_values(const double *_q, double *_v)
+{
+    static const double _UP[3] = {0.0, 0.0, 1.0};
+    const double q1 = _q[0];
+    const double q2 = _q[1];
+    const double q3 = _q[2];
+    const double c1 = cos(q1);
+    const double s1 = sin(q1);
+    const double c2 = cos(q2);
+    const double s2 = sin(q2);
+    const double c3 = cos(q3);
+    const double s3 = sin(q3);
+    const double _b0 = -c1;
+    const double _b1 = (0.5)*c2;
+    const double _b2 = _b1*c1;
+    const double _b3 = _b1*s1;
+    const double _b4 = (0.5)*s2 + 0.4;
+    const double _b5 = (0.4)*c3;
+    const double _b6 = _b5*c2;
+    const double _b7 = (0.4)*s3;
+    const double _b8 = _b7*s2;
+    const double _z1_0 = 0.0;
+    const double _z1_1 = 0.0;
+    const double _z1_2 = 1.0;
+    const double _o1_0 = 0.0;
+    const double _o1_1 = 0.0;
+    const double _o1_2 = 0.0;
+    const double _z2_0 = s1;
+    const double _z2_1 = _b0;
+    const double _z2_2 = 0.0;
+    const double _o2_0 = 0.0;
+    const double _o2_1 = 0.0;
+    const double _o2_2 = 0.4;
+    const double _z3_0 = s1;
+    const double _z3_1 = _b0;
+    const double _z3_2 = 0.0;
+    const double _o3_0 = _b2;
+    const double _o3_1 = _b3;
+    const double _o3_2 = _b4;
+    const double _tool_0 = _b2 + _b6*c1 - _b8*c1;
+    const double _tool_1 = _b3 + _b6*s1 - _b8*s1;
+    const double _tool_2 = _b4 + _b5*s2 + _b7*c2;
+    const double _z1[3] = {_z1_0, _z1_1, _z1_2};
+    const double _o1[3] = {_o1_0, _o1_1, _o1_2};
+    const double _z2[3] = {_z2_0, _z2_1, _z2_2};
+    const double _o2[3] = {_o2_0, _o2_1, _o2_2};
+    const double _z3[3] = {_z3_0, _z3_1, _z3_2};
+    const double _o3[3] = {_o3_0, _o3_1, _o3_2};
+    const double _tool[3] = {_tool_0, _tool_1, _tool_2};
+    double _E[3], _S[3], _W[3], _a[3], _b[3], _c[3], _h[3], _r[3], _t[3];
+    int _n = 0;
+    elbow_position_ik_copy3_(_tool, _W);
+    elbow_position_ik_sub3_(_W, _o1, _r);
+    elbow_position_ik_cross3_(_z1, _z2, _t);
+    _v[_n++] = elbow_position_ik_dot3_(_r, _t) / (sqrt(elbow_position_ik_dot3_(_r, _r)) + 1e-300);
+    elbow_position_ik_copy3_(_tool, _W);
+    elbow_position_ik_foot_(_W, _o2, _z2, _S);
+    elbow_position_ik_foot_(_W, _o3, _z3, _E);
+    elbow_position_ik_sub3_(_E, _S, _a);
+    elbow_position_ik_sub3_(_W, _E, _b);
+    elbow_position_ik_cross3_(_a, _b, _c);
+    elbow_position_ik_sub3_(_W, _S, _r);
+    elbow_position_ik_cross3_(_UP, _r, _h);
+    _v[_n++] = elbow_position_ik_dot3_(_c, _h) / (sqrt(elbow_position_ik_dot3_(_c, _c) * elbow_position_ik_dot3_(_h, _h)) + 1e-300);
+    return _n;
+}
+
+const char *elbow_position_ik_branches(void)
+{
+    return "shoulder,1,r,l;elbow,3,u,d";
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
 static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
 {
@@ -971,6 +1082,11 @@ void elbow_position_fk(const double *q, double T[16])
         _a[12] = 0.0; _a[13] = 0.0; _a[14] = 0.0; _a[15] = 1.0;
         for (_i = 0; _i < 16; ++_i) T[_i] = _a[_i];
     }
+}
+
+const char *elbow_position_ik_task(void)
+{
+    return ELBOW_POSITION_IK_TASK;
 }
 
 int elbow_position_ik_n_joints(void)

@@ -82,6 +82,14 @@ int elbow_position_ik_solve_batch(int m, const double *Ts, double *q_out, int *c
 int elbow_position_ik_solve_batch_ex(int m, const double *Ts, const elbow_position_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask);
 
+/* Branch names: v[i] (i < the return value, at most ELBOW_POSITION_IK_N_BRANCHES) is the value whose sign names
+   branch i of elbow_position_ik_branches() at joint values q: "shoulder,1,r,l;elbow,3,u,d;wrist,5,f,n;q4,4,,"
+   lists (name, joint, letter when positive, letter when negative) per branch, ';'-separated
+   (shoulder right/left, elbow up/down, wrist flip/no-flip; q<j>: the sign of step q<j>'s root). */
+#define ELBOW_POSITION_IK_N_BRANCHES 2
+int elbow_position_ik_branch_values(const double *q, double *v);
+const char *elbow_position_ik_branches(void);
+
 /* Forward kinematics: T = base A1(q1) ... An(qn) tool, row-major. */
 void elbow_position_fk(const double *q, double T[16]);
 
@@ -116,6 +124,7 @@ int elbow_position_ik_solve_numeric_ex(const double T[16], const double *q0,
     const elbow_position_ik_numeric_options *opt, double *q_out, int *iterations);
 
 /* The constants above, for callers that load the library at run time. */
+const char *elbow_position_ik_task(void);  /* "position" */
 int elbow_position_ik_n_joints(void);
 int elbow_position_ik_max_solutions(void);
 int elbow_position_ik_n_params(void);

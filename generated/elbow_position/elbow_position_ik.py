@@ -239,7 +239,7 @@ def _finish(raw, q_seed):
     return Q, masks
 
 
-def solve(T, q_seed=None, *, limits=True, check=None):
+def solve(T, q_seed=None, *, limits=True, check=None, config=None):
     """All inverse-kinematics solutions of the position T.
 
     Args:
@@ -247,24 +247,176 @@ def solve(T, q_seed=None, *, limits=True, check=None):
         q_seed: optional joint vector; solutions are then sorted nearest first.
         limits: drop solutions outside the joint limits of the robot file.
         check: verify every candidate by FK (default: CHECK_DEFAULT, decided at generation).
+        config: keep only the named branches: letters of BRANCHES, e.g. "ru" (shoulder right, elbow up);
+            r/l shoulder right/left, u/d elbow up/down, f/n wrist flip/no-flip.
 
     Returns:
         (k, N_JOINTS) array, revolute angles wrapped to (-pi, pi] [rad], prismatic values [m].
         k = 0 when the pose is unreachable.
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
-    return _finish(raw, q_seed)[0]
+    Q = _finish(raw, q_seed)[0]
+    return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 
-def solve_ex(T, q_seed=None, *, limits=True, check=None):
-    """Like solve(), and also the free family of each solution (joint numbers, 1-based).
+def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None):
+    """Like solve(), and also the free family and the branch name of each solution.
 
-    A non-empty family means the pose is singular: those joints move together without changing the
-    pose, and the solution returned is one member of the family.
+    A non-empty family (joint numbers, 1-based) means the pose is singular: those joints move together
+    without changing the pose, and the solution returned is one member of the family.
+
+    Returns:
+        (Q, free, labels): labels[i] names the branch of Q[i], e.g. "shoulder right, elbow up, wrist
+        no-flip", or the root of each two-root step, "q3+" (see BRANCHES and branch_label).
     """
     raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
     Q, masks = _finish(raw, q_seed)
-    return Q, [tuple(j + 1 for j in range(N_JOINTS) if m >> j & 1) for m in masks]
+    if config is not None and len(Q):
+        keep = _config_keep(Q, config)
+        Q, masks = Q[keep], [m for m, k in zip(masks, keep) if k]
+    return (Q, [tuple(j + 1 for j in range(N_JOINTS) if m >> j & 1) for m in masks],
+            [branch_label(q) for q in Q])
+
+
+# ---------------------------------------------------------------------------------------------------
+# Branch names: which solution is which, decided on the solution itself (see BRANCHES).
+# shoulder (q1): right (r) / left (l); elbow (q3): up (u) / down (d)
+
+BRANCHES = (('shoulder', 1, 'r', 'l'), ('elbow', 3, 'u', 'd'))  # (name, joint, letter when positive, letter when negative)
+_UP = (0.0, 0.0, 1.0)
+
+
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def _foot(p, o, z):
+    """The point of the line o + t z (z a unit vector) nearest p."""
+    t = _dot(_sub(p, o), z)
+    return (o[0] + t * z[0], o[1] + t * z[1], o[2] + t * z[2])
+
+
+def _closest(o1, z1, o2, z2):
+    """The point of line 1 nearest line 2 (the lines' meeting point when they meet)."""
+    c = _dot(z1, z2)
+    w = _sub(o2, o1)
+    t = (_dot(w, z1) - c * _dot(w, z2)) / max(1.0 - c * c, 1e-300)
+    return (o1[0] + t * z1[0], o1[1] + t * z1[1], o1[2] + t * z1[2])
+
+
+def _branch_values(q, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt, _atan2=math.atan2):
+    """The value whose sign names each branch of BRANCHES at joint values q."""
+    q1, q2, q3 = q
+    c1 = _cos(q1)
+    s1 = _sin(q1)
+    c2 = _cos(q2)
+    s2 = _sin(q2)
+    c3 = _cos(q3)
+    s3 = _sin(q3)
+    _b0 = -c1
+    _b1 = (0.5)*c2
+    _b2 = _b1*c1
+    _b3 = _b1*s1
+    _b4 = (0.5)*s2 + 0.4
+    _b5 = (0.4)*c3
+    _b6 = _b5*c2
+    _b7 = (0.4)*s3
+    _b8 = _b7*s2
+    _z1_0 = 0
+    _z1_1 = 0
+    _z1_2 = 1
+    _o1_0 = 0
+    _o1_1 = 0
+    _o1_2 = 0
+    _z2_0 = s1
+    _z2_1 = _b0
+    _z2_2 = 0
+    _o2_0 = 0
+    _o2_1 = 0
+    _o2_2 = 0.4
+    _z3_0 = s1
+    _z3_1 = _b0
+    _z3_2 = 0
+    _o3_0 = _b2
+    _o3_1 = _b3
+    _o3_2 = _b4
+    _tool_0 = _b2 + _b6*c1 - _b8*c1
+    _tool_1 = _b3 + _b6*s1 - _b8*s1
+    _tool_2 = _b4 + _b5*s2 + _b7*c2
+    _z1 = (_z1_0, _z1_1, _z1_2)
+    _o1 = (_o1_0, _o1_1, _o1_2)
+    _z2 = (_z2_0, _z2_1, _z2_2)
+    _o2 = (_o2_0, _o2_1, _o2_2)
+    _z3 = (_z3_0, _z3_1, _z3_2)
+    _o3 = (_o3_0, _o3_1, _o3_2)
+    _tool = (_tool_0, _tool_1, _tool_2)
+    _v = []
+    _W = _tool
+    _r = _sub(_W, _o1)
+    _t = _cross(_z1, _z2)
+    _v.append(_dot(_r, _t) / (_sqrt(_dot(_r, _r)) + 1e-300))
+    _W = _tool
+    _S = _foot(_W, _o2, _z2)
+    _E = _foot(_W, _o3, _z3)
+    _a = _sub(_E, _S)
+    _b = _sub(_W, _E)
+    _c = _cross(_a, _b)
+    _r = _sub(_W, _S)
+    _h = _cross(_UP, _r)
+    _v.append(_dot(_c, _h) / (_sqrt(_dot(_c, _c) * _dot(_h, _h)) + 1e-300))
+    return tuple(_v)
+
+
+def branch_label(q):
+    """The name of the branch a solution q is on, e.g. "shoulder right, elbow up, wrist no-flip"."""
+    if not BRANCHES:
+        return ""
+    values = _branch_values(tuple(float(v) for v in q))
+    parts = []
+    for (name, _, plus, minus), v in zip(BRANCHES, values):
+        if name in ("shoulder", "elbow", "wrist"):
+            word = _WORDS[plus] if v > _SINGULAR else _WORDS[minus] if v < -_SINGULAR else "singular"
+            parts.append(f"{name} {word}")
+        else:
+            parts.append(name + ("+" if v > 0 else "-" if v < 0 else "="))
+    return ", ".join(parts)
+
+
+_WORDS = {"r": "right", "l": "left", "u": "up", "d": "down", "f": "flip", "n": "no-flip"}
+_SINGULAR = 1e-9  # |value| below this: on the boundary between the two branches
+
+
+def _config_keep(Q, config):
+    """Which rows of Q match the configuration letters (e.g. "ru": shoulder right, elbow up)."""
+    letters = {}
+    for name, _, plus, minus in BRANCHES:
+        if plus:
+            letters[plus] = (name, 1)
+            letters[minus] = (name, -1)
+    want = {}
+    for ch in str(config):
+        if ch not in letters:
+            known = "".join(sorted(letters)) or "none"
+            raise ValueError(f"config {config!r}: no branch is named {ch!r} on this arm (letters: {known})")
+        name, sign = letters[ch]
+        if want.get(name, sign) != sign:
+            raise ValueError(f"config {config!r} asks for both branches of the {name}")
+        want[name] = sign
+    index = {name: i for i, (name, _, _, _) in enumerate(BRANCHES)}
+    keep = []
+    for q in Q:
+        values = _branch_values(tuple(float(v) for v in q))
+        keep.append(all((values[index[name]] > 0) == (sign > 0) and abs(values[index[name]]) > _SINGULAR
+                        for name, sign in want.items()))
+    return np.array(keep, dtype=bool)
 
 
 _CHUNK = 2048  # poses per vectorised pass: the arrays stay in cache

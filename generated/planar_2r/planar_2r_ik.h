@@ -81,6 +81,14 @@ int planar_2r_ik_solve_batch(int m, const double *Ts, const double *params, doub
 int planar_2r_ik_solve_batch_ex(int m, const double *Ts, const double *params, const planar_2r_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask);
 
+/* Branch names: v[i] (i < the return value, at most PLANAR_2R_IK_N_BRANCHES) is the value whose sign names
+   branch i of planar_2r_ik_branches() at joint values q: "shoulder,1,r,l;elbow,3,u,d;wrist,5,f,n;q4,4,,"
+   lists (name, joint, letter when positive, letter when negative) per branch, ';'-separated
+   (shoulder right/left, elbow up/down, wrist flip/no-flip; q<j>: the sign of step q<j>'s root). */
+#define PLANAR_2R_IK_N_BRANCHES 1
+int planar_2r_ik_branch_values(const double *q, const double *params, double *v);
+const char *planar_2r_ik_branches(void);
+
 /* Forward kinematics: T = base A1(q1) ... An(qn) tool, row-major. */
 void planar_2r_fk(const double *q, const double *params, double T[16]);
 
@@ -115,6 +123,7 @@ int planar_2r_ik_solve_numeric_ex(const double T[16], const double *params, cons
     const planar_2r_ik_numeric_options *opt, double *q_out, int *iterations);
 
 /* The constants above, for callers that load the library at run time. */
+const char *planar_2r_ik_task(void);  /* "position" */
 int planar_2r_ik_n_joints(void);
 int planar_2r_ik_max_solutions(void);
 int planar_2r_ik_n_params(void);

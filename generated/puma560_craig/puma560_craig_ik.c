@@ -753,6 +753,162 @@ int puma560_craig_ik_solve_numeric(const double T[16], const double *q0, double 
 }
 
 
+/* Branch names: the value whose sign names each branch of puma560_craig_ik_branches() at joint values q. */
+static double puma560_craig_ik_dot3_(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void puma560_craig_ik_cross3_(const double *a, const double *b, double *out)
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void puma560_craig_ik_sub3_(const double *a, const double *b, double *out)
+{
+    out[0] = a[0] - b[0];
+    out[1] = a[1] - b[1];
+    out[2] = a[2] - b[2];
+}
+
+
+/* The point of the line o + t z (z a unit vector) nearest p. */
+static void puma560_craig_ik_foot_(const double *p, const double *o, const double *z, double *out)
+{
+    double w[3], t;
+    puma560_craig_ik_sub3_(p, o, w);
+    t = puma560_craig_ik_dot3_(w, z);
+    out[0] = o[0] + t * z[0];
+    out[1] = o[1] + t * z[1];
+    out[2] = o[2] + t * z[2];
+}
+
+/* The point of line 1 nearest line 2 (their meeting point when they meet). */
+static void puma560_craig_ik_closest_(const double *o1, const double *z1, const double *o2, const double *z2, double *out)
+{
+    double w[3], c, t, den;
+    puma560_craig_ik_sub3_(o2, o1, w);
+    c = puma560_craig_ik_dot3_(z1, z2);
+    den = 1.0 - c * c;
+    t = (puma560_craig_ik_dot3_(w, z1) - c * puma560_craig_ik_dot3_(w, z2)) / (den > 1e-300 ? den : 1e-300);
+    out[0] = o1[0] + t * z1[0];
+    out[1] = o1[1] + t * z1[1];
+    out[2] = o1[2] + t * z1[2];
+}
+
+int puma560_craig_ik_branch_values(const double *_q, double *_v)
+{
+    static const double _UP[3] = {0.0, 0.0, 1.0};
+    const double q1 = _q[0];
+    const double q2 = _q[1];
+    const double q3 = _q[2];
+    const double q4 = _q[3];
+    const double q5 = _q[4];
+    const double c1 = cos(q1);
+    const double s1 = sin(q1);
+    const double c2 = cos(q2);
+    const double s2 = sin(q2);
+    const double c3 = cos(q3);
+    const double s3 = sin(q3);
+    const double c4 = cos(q4);
+    const double s4 = sin(q4);
+    const double c5 = cos(q5);
+    const double s5 = sin(q5);
+    const double _b0 = -s1;
+    const double _b1 = (0.15005)*s1;
+    const double _b2 = (0.4318)*c2;
+    const double _b3 = _b2*s1 + (0.15005)*c1;
+    const double _b4 = (0.4318)*s2;
+    const double _b5 = c2*s3;
+    const double _b6 = _b5*c1;
+    const double _b7 = c3*s2;
+    const double _b8 = -_b6 - _b7*c1;
+    const double _b9 = _b5*s1;
+    const double _b10 = -_b7*s1 - _b9;
+    const double _b11 = c2*c3;
+    const double _b12 = -_b11 + s2*s3;
+    const double _b13 = _b4*c3;
+    const double _b14 = s2*s3;
+    const double _b15 = _b14*c1;
+    const double _b16 = -_b1 - _b13*c1 - 0.0203*_b15 - 0.4318*_b6 + (0.0203)*c1*c2*c3 + (0.4318)*c1*c2;
+    const double _b17 = _b14*s1;
+    const double _b18 = _b11*s1;
+    const double _b19 = -_b13*s1 - 0.0203*_b17 + (0.0203)*_b18 + _b3 - 0.4318*_b9;
+    const double _b20 = -0.4318*_b11 - _b4 - 0.0203*_b5 - 0.0203*_b7 + (0.4318)*s2*s3;
+    const double _b21 = _b11*c1 - _b15;
+    const double _b22 = -_b17 + _b18;
+    const double _b23 = -_b5 - _b7;
+    const double _z1_0 = 0.0;
+    const double _z1_1 = 0.0;
+    const double _z1_2 = 1.0;
+    const double _o1_0 = 0.0;
+    const double _o1_1 = 0.0;
+    const double _o1_2 = 0.0;
+    const double _z2_0 = _b0;
+    const double _z2_1 = c1;
+    const double _z2_2 = 0.0;
+    const double _o2_0 = 0.0;
+    const double _o2_1 = 0.0;
+    const double _o2_2 = 0.0;
+    const double _z3_0 = _b0;
+    const double _z3_1 = c1;
+    const double _z3_2 = 0.0;
+    const double _o3_0 = -_b1 + _b2*c1;
+    const double _o3_1 = _b3;
+    const double _o3_2 = -_b4;
+    const double _z4_0 = _b8;
+    const double _z4_1 = _b10;
+    const double _z4_2 = _b12;
+    const double _o4_0 = _b16;
+    const double _o4_1 = _b19;
+    const double _o4_2 = _b20;
+    const double _z5_0 = _b21*s4 - c4*s1;
+    const double _z5_1 = _b22*s4 + c1*c4;
+    const double _z5_2 = _b23*s4;
+    const double _o5_0 = _b16;
+    const double _o5_1 = _b19;
+    const double _o5_2 = _b20;
+    const double _z6_0 = _b8*c5 - s5*(_b21*c4 + s1*s4);
+    const double _z6_1 = _b10*c5 - s5*(_b22*c4 - c1*s4);
+    const double _z6_2 = _b12*c5 - _b23*c4*s5;
+    const double _z1[3] = {_z1_0, _z1_1, _z1_2};
+    const double _o1[3] = {_o1_0, _o1_1, _o1_2};
+    const double _z2[3] = {_z2_0, _z2_1, _z2_2};
+    const double _o2[3] = {_o2_0, _o2_1, _o2_2};
+    const double _z3[3] = {_z3_0, _z3_1, _z3_2};
+    const double _o3[3] = {_o3_0, _o3_1, _o3_2};
+    const double _z4[3] = {_z4_0, _z4_1, _z4_2};
+    const double _o4[3] = {_o4_0, _o4_1, _o4_2};
+    const double _z5[3] = {_z5_0, _z5_1, _z5_2};
+    const double _o5[3] = {_o5_0, _o5_1, _o5_2};
+    const double _z6[3] = {_z6_0, _z6_1, _z6_2};
+    double _E[3], _S[3], _W[3], _a[3], _b[3], _c[3], _h[3], _r[3], _t[3];
+    int _n = 0;
+    puma560_craig_ik_closest_(_o4, _z4, _o5, _z5, _W);
+    puma560_craig_ik_sub3_(_W, _o1, _r);
+    puma560_craig_ik_cross3_(_z1, _z2, _t);
+    _v[_n++] = puma560_craig_ik_dot3_(_r, _t) / (sqrt(puma560_craig_ik_dot3_(_r, _r)) + 1e-300);
+    puma560_craig_ik_closest_(_o4, _z4, _o5, _z5, _W);
+    puma560_craig_ik_foot_(_W, _o2, _z2, _S);
+    puma560_craig_ik_foot_(_W, _o3, _z3, _E);
+    puma560_craig_ik_sub3_(_E, _S, _a);
+    puma560_craig_ik_sub3_(_W, _E, _b);
+    puma560_craig_ik_cross3_(_a, _b, _c);
+    puma560_craig_ik_sub3_(_W, _S, _r);
+    puma560_craig_ik_cross3_(_UP, _r, _h);
+    _v[_n++] = puma560_craig_ik_dot3_(_c, _h) / (sqrt(puma560_craig_ik_dot3_(_c, _c) * puma560_craig_ik_dot3_(_h, _h)) + 1e-300);
+    puma560_craig_ik_cross3_(_z4, _z6, _t);
+    _v[_n++] = puma560_craig_ik_dot3_(_t, _z5);
+    return _n;
+}
+
+const char *puma560_craig_ik_branches(void)
+{
+    return "shoulder,1,r,l;elbow,3,u,d;wrist,5,f,n";
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
 static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
 {
@@ -1212,6 +1368,11 @@ void puma560_craig_fk(const double *q, double T[16])
         _a[12] = 0.0; _a[13] = 0.0; _a[14] = 0.0; _a[15] = 1.0;
         for (_i = 0; _i < 16; ++_i) T[_i] = _a[_i];
     }
+}
+
+const char *puma560_craig_ik_task(void)
+{
+    return PUMA560_CRAIG_IK_TASK;
 }
 
 int puma560_craig_ik_n_joints(void)

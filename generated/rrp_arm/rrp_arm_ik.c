@@ -654,6 +654,26 @@ int rrp_arm_ik_solve_numeric(const double T[16], const double *q0, double *q_out
 }
 
 
+/* Branch names: the value whose sign names each branch of rrp_arm_ik_branches() at joint values q. */
+
+
+
+
+
+
+int rrp_arm_ik_branch_values(const double *_q, double *_v)
+{
+    (void)_q;
+    int _n = 0;
+    (void)_v;
+    return _n;
+}
+
+const char *rrp_arm_ik_branches(void)
+{
+    return "";
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
 static int rrp_arm_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
 {
@@ -848,6 +868,11 @@ void rrp_arm_fk(const double *q, double T[16])
         _a[12] = 0.0; _a[13] = 0.0; _a[14] = 0.0; _a[15] = 1.0;
         for (_i = 0; _i < 16; ++_i) T[_i] = _a[_i];
     }
+}
+
+const char *rrp_arm_ik_task(void)
+{
+    return RRP_ARM_IK_TASK;
 }
 
 int rrp_arm_ik_n_joints(void)

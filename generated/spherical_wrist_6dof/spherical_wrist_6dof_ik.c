@@ -763,6 +763,140 @@ int spherical_wrist_6dof_ik_solve_numeric(const double T[16], const double *q0, 
 }
 
 
+/* Branch names: the value whose sign names each branch of spherical_wrist_6dof_ik_branches() at joint values q. */
+static double spherical_wrist_6dof_ik_dot3_(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void spherical_wrist_6dof_ik_cross3_(const double *a, const double *b, double *out)
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void spherical_wrist_6dof_ik_sub3_(const double *a, const double *b, double *out)
+{
+    out[0] = a[0] - b[0];
+    out[1] = a[1] - b[1];
+    out[2] = a[2] - b[2];
+}
+
+static void spherical_wrist_6dof_ik_copy3_(const double *a, double *out)
+{
+    out[0] = a[0];
+    out[1] = a[1];
+    out[2] = a[2];
+}
+
+/* The point of the line o + t z (z a unit vector) nearest p. */
+static void spherical_wrist_6dof_ik_foot_(const double *p, const double *o, const double *z, double *out)
+{
+    double w[3], t;
+    spherical_wrist_6dof_ik_sub3_(p, o, w);
+    t = spherical_wrist_6dof_ik_dot3_(w, z);
+    out[0] = o[0] + t * z[0];
+    out[1] = o[1] + t * z[1];
+    out[2] = o[2] + t * z[2];
+}
+
+
+int spherical_wrist_6dof_ik_branch_values(const double *_q, double *_v)
+{
+    static const double _UP[3] = {0.0, 0.0, 1.0};
+    const double q1 = _q[0];
+    const double q2 = _q[1];
+    const double q3 = _q[2];
+    const double q4 = _q[3];
+    const double q5 = _q[4];
+    const double c1 = cos(q1);
+    const double s1 = sin(q1);
+    const double c2 = cos(q2);
+    const double s2 = sin(q2);
+    const double c3 = cos(q3);
+    const double s3 = sin(q3);
+    const double c4 = cos(q4);
+    const double s4 = sin(q4);
+    const double c5 = cos(q5);
+    const double s5 = sin(q5);
+    const double _b0 = -c1;
+    const double _b1 = (0.5)*c2;
+    const double _b2 = _b1*c1;
+    const double _b3 = _b1*s1;
+    const double _b4 = (0.5)*s2 + 0.4;
+    const double _b5 = c2*c3;
+    const double _b6 = _b5*c1;
+    const double _b7 = s2*s3;
+    const double _b8 = _b7*c1;
+    const double _b9 = _b2 + (0.4)*_b6 - 0.4*_b8;
+    const double _b10 = _b5*s1;
+    const double _b11 = _b7*s1;
+    const double _b12 = (0.4)*_b10 - 0.4*_b11 + _b3;
+    const double _b13 = c2*s3;
+    const double _b14 = c3*s2;
+    const double _b15 = (0.4)*_b13 + (0.4)*_b14 + _b4;
+    const double _b16 = -_b13*c1 - _b14*c1;
+    const double _b17 = _b6 - _b8;
+    const double _b18 = -_b13*s1 - _b14*s1;
+    const double _b19 = _b10 - _b11;
+    const double _b20 = _b5 - _b7;
+    const double _b21 = _b13 + _b14;
+    const double _z2_0 = s1;
+    const double _z2_1 = _b0;
+    const double _z2_2 = 0.0;
+    const double _o2_0 = 0.0;
+    const double _o2_1 = 0.0;
+    const double _o2_2 = 0.4;
+    const double _z3_0 = s1;
+    const double _z3_1 = _b0;
+    const double _z3_2 = 0.0;
+    const double _o3_0 = _b2;
+    const double _o3_1 = _b3;
+    const double _o3_2 = _b4;
+    const double _z4_0 = s1;
+    const double _z4_1 = _b0;
+    const double _z4_2 = 0.0;
+    const double _o4_0 = _b9;
+    const double _o4_1 = _b12;
+    const double _o4_2 = _b15;
+    const double _z5_0 = _b16*c4 - _b17*s4;
+    const double _z5_1 = _b18*c4 - _b19*s4;
+    const double _z5_2 = _b20*c4 - _b21*s4;
+    const double _z6_0 = c5*s1 + s5*(_b16*s4 + _b17*c4);
+    const double _z6_1 = -c1*c5 + s5*(_b18*s4 + _b19*c4);
+    const double _z6_2 = s5*(_b20*s4 + _b21*c4);
+    const double _k2 = -0.4*_b7 - c2*(-0.4*c3 - 0.5);
+    const double _z2[3] = {_z2_0, _z2_1, _z2_2};
+    const double _o2[3] = {_o2_0, _o2_1, _o2_2};
+    const double _z3[3] = {_z3_0, _z3_1, _z3_2};
+    const double _o3[3] = {_o3_0, _o3_1, _o3_2};
+    const double _z4[3] = {_z4_0, _z4_1, _z4_2};
+    const double _o4[3] = {_o4_0, _o4_1, _o4_2};
+    const double _z5[3] = {_z5_0, _z5_1, _z5_2};
+    const double _z6[3] = {_z6_0, _z6_1, _z6_2};
+    double _E[3], _S[3], _W[3], _a[3], _b[3], _c[3], _h[3], _r[3], _t[3];
+    int _n = 0;
+    spherical_wrist_6dof_ik_copy3_(_o4, _W);
+    spherical_wrist_6dof_ik_foot_(_W, _o2, _z2, _S);
+    spherical_wrist_6dof_ik_foot_(_W, _o3, _z3, _E);
+    spherical_wrist_6dof_ik_sub3_(_E, _S, _a);
+    spherical_wrist_6dof_ik_sub3_(_W, _E, _b);
+    spherical_wrist_6dof_ik_cross3_(_a, _b, _c);
+    spherical_wrist_6dof_ik_sub3_(_W, _S, _r);
+    spherical_wrist_6dof_ik_cross3_(_UP, _r, _h);
+    _v[_n++] = spherical_wrist_6dof_ik_dot3_(_c, _h) / (sqrt(spherical_wrist_6dof_ik_dot3_(_c, _c) * spherical_wrist_6dof_ik_dot3_(_h, _h)) + 1e-300);
+    spherical_wrist_6dof_ik_cross3_(_z4, _z6, _t);
+    _v[_n++] = spherical_wrist_6dof_ik_dot3_(_t, _z5);
+    _v[_n++] = _k2;
+    return _n;
+}
+
+const char *spherical_wrist_6dof_ik_branches(void)
+{
+    return "elbow,3,u,d;wrist,5,f,n;q2,2,,";
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
 static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
 {
@@ -1446,6 +1580,11 @@ void spherical_wrist_6dof_fk(const double *q, double T[16])
         _a[12] = 0.0; _a[13] = 0.0; _a[14] = 0.0; _a[15] = 1.0;
         for (_i = 0; _i < 16; ++_i) T[_i] = _a[_i];
     }
+}
+
+const char *spherical_wrist_6dof_ik_task(void)
+{
+    return SPHERICAL_WRIST_6DOF_IK_TASK;
 }
 
 int spherical_wrist_6dof_ik_n_joints(void)

@@ -91,6 +91,14 @@ int spherical_wrist_offset_ik_solve_batch(int m, const double *Ts, double *q_out
 int spherical_wrist_offset_ik_solve_batch_ex(int m, const double *Ts, const spherical_wrist_offset_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask);
 
+/* Branch names: v[i] (i < the return value, at most SPHERICAL_WRIST_OFFSET_IK_N_BRANCHES) is the value whose sign names
+   branch i of spherical_wrist_offset_ik_branches() at joint values q: "shoulder,1,r,l;elbow,3,u,d;wrist,5,f,n;q4,4,,"
+   lists (name, joint, letter when positive, letter when negative) per branch, ';'-separated
+   (shoulder right/left, elbow up/down, wrist flip/no-flip; q<j>: the sign of step q<j>'s root). */
+#define SPHERICAL_WRIST_OFFSET_IK_N_BRANCHES 3
+int spherical_wrist_offset_ik_branch_values(const double *q, double *v);
+const char *spherical_wrist_offset_ik_branches(void);
+
 /* Forward kinematics: T = base A1(q1) ... An(qn) tool, row-major. */
 void spherical_wrist_offset_fk(const double *q, double T[16]);
 
@@ -125,6 +133,7 @@ int spherical_wrist_offset_ik_solve_numeric_ex(const double T[16], const double 
     const spherical_wrist_offset_ik_numeric_options *opt, double *q_out, int *iterations);
 
 /* The constants above, for callers that load the library at run time. */
+const char *spherical_wrist_offset_ik_task(void);  /* "pose" */
 int spherical_wrist_offset_ik_n_joints(void);
 int spherical_wrist_offset_ik_max_solutions(void);
 int spherical_wrist_offset_ik_n_params(void);

@@ -750,6 +750,72 @@ int stanford_ik_solve_numeric(const double T[16], const double *q0, double *q_ou
 }
 
 
+/* Branch names: the value whose sign names each branch of stanford_ik_branches() at joint values q. */
+static double stanford_ik_dot3_(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void stanford_ik_cross3_(const double *a, const double *b, double *out)
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+
+
+
+
+int stanford_ik_branch_values(const double *_q, double *_v)
+{
+    const double q1 = _q[0];
+    const double q2 = _q[1];
+    const double q3 = _q[2];
+    const double q4 = _q[3];
+    const double q5 = _q[4];
+    const double c1 = cos(q1);
+    const double s1 = sin(q1);
+    const double c2 = cos(q2);
+    const double s2 = sin(q2);
+    const double c4 = cos(q4);
+    const double s4 = sin(q4);
+    const double c5 = cos(q5);
+    const double s5 = sin(q5);
+    const double _b0 = c1*s2;
+    const double _b1 = s1*s2;
+    const double _b5 = c4*s1;
+    const double _b6 = c1*s4;
+    const double _b7 = c1*c4;
+    const double _b8 = s1*s4;
+    const double _z4_0 = _b0;
+    const double _z4_1 = _b1;
+    const double _z4_2 = c2;
+    const double _z5_0 = -_b5 - _b6*c2;
+    const double _z5_1 = _b7 - _b8*c2;
+    const double _z5_2 = s2*s4;
+    const double _z6_0 = _b0*c5 + s5*(_b7*c2 - _b8);
+    const double _z6_1 = _b1*c5 + s5*(_b5*c2 + _b6);
+    const double _z6_2 = c2*c5 - c4*s2*s5;
+    const double _k3 = 2.0*q3;
+    const double _k2 = -q3*s2;
+    const double _z4[3] = {_z4_0, _z4_1, _z4_2};
+    const double _z5[3] = {_z5_0, _z5_1, _z5_2};
+    const double _z6[3] = {_z6_0, _z6_1, _z6_2};
+    double _t[3];
+    int _n = 0;
+    stanford_ik_cross3_(_z4, _z6, _t);
+    _v[_n++] = stanford_ik_dot3_(_t, _z5);
+    _v[_n++] = _k3;
+    _v[_n++] = _k2;
+    return _n;
+}
+
+const char *stanford_ik_branches(void)
+{
+    return "wrist,5,f,n;q3,3,,;q2,2,,";
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
 static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
 {
@@ -1425,6 +1491,11 @@ void stanford_fk(const double *q, double T[16])
         _a[12] = 0.0; _a[13] = 0.0; _a[14] = 0.0; _a[15] = 1.0;
         for (_i = 0; _i < 16; ++_i) T[_i] = _a[_i];
     }
+}
+
+const char *stanford_ik_task(void)
+{
+    return STANFORD_IK_TASK;
 }
 
 int stanford_ik_n_joints(void)

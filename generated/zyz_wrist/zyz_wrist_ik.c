@@ -627,6 +627,55 @@ int zyz_wrist_ik_solve_numeric(const double T[16], const double *q0, double *q_o
 }
 
 
+/* Branch names: the value whose sign names each branch of zyz_wrist_ik_branches() at joint values q. */
+static double zyz_wrist_ik_dot3_(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void zyz_wrist_ik_cross3_(const double *a, const double *b, double *out)
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+
+
+
+
+int zyz_wrist_ik_branch_values(const double *_q, double *_v)
+{
+    const double q1 = _q[0];
+    const double q2 = _q[1];
+    const double c1 = cos(q1);
+    const double s1 = sin(q1);
+    const double c2 = cos(q2);
+    const double s2 = sin(q2);
+    const double _z1_0 = 0.0;
+    const double _z1_1 = 0.0;
+    const double _z1_2 = 1.0;
+    const double _z2_0 = -s1;
+    const double _z2_1 = c1;
+    const double _z2_2 = 0.0;
+    const double _z3_0 = c1*s2;
+    const double _z3_1 = s1*s2;
+    const double _z3_2 = c2;
+    const double _z1[3] = {_z1_0, _z1_1, _z1_2};
+    const double _z2[3] = {_z2_0, _z2_1, _z2_2};
+    const double _z3[3] = {_z3_0, _z3_1, _z3_2};
+    double _t[3];
+    int _n = 0;
+    zyz_wrist_ik_cross3_(_z1, _z3, _t);
+    _v[_n++] = zyz_wrist_ik_dot3_(_t, _z2);
+    return _n;
+}
+
+const char *zyz_wrist_ik_branches(void)
+{
+    return "wrist,2,f,n";
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
 static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
 {
@@ -889,6 +938,11 @@ void zyz_wrist_fk(const double *q, double T[16])
         _a[12] = 0.0; _a[13] = 0.0; _a[14] = 0.0; _a[15] = 1.0;
         for (_i = 0; _i < 16; ++_i) T[_i] = _a[_i];
     }
+}
+
+const char *zyz_wrist_ik_task(void)
+{
+    return ZYZ_WRIST_IK_TASK;
 }
 
 int zyz_wrist_ik_n_joints(void)

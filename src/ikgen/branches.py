@@ -4,8 +4,10 @@ Every two-root step of the main path picks one of two roots. Where the geometry 
 meaning, that choice gets its name, decided on the solution itself from the joint axes (so it does not
 depend on how the derivation wrote the equation):
 
-    shoulder  right / left    (z2 x (W - o2)) . z1 > 0: a positive turn of joint 2 lifts the arm point W
-                              along axis 1 (Lee's definition for the PUMA's two arms)
+    shoulder  right / left    (W - o1) . (z1 x z2) > 0: the arm point W in front of axis 1 along the arm
+                              plane's outward direction z1 x z2 (for the PUMA, Lee's right arm: a positive
+                              turn of joint 2 lifts W along axis 1; for an arm without shoulder offset,
+                              front / back)
     elbow     up / down       the elbow E off the line from the shoulder S to the arm point W: above it
                               (vertical arms), or, for arms turning about the base z axis, on the
                               side a clockwise turn puts it (the seed's elbow up, theta2 < 0)
@@ -23,59 +25,14 @@ A name is kept only when it tells the solutions of sampled poses apart (checked 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-
 import numpy as np
 
 from .kinematics import NumericFK
-from .plan import Plan
+from .plan import BRANCH_NAMES, BranchNames, Plan, Role
 from .structure import analyse, joint_axes
 
-# kind -> (letter, word) for a positive criterion, then for a negative one
-NAMES = {"shoulder": (("r", "right"), ("l", "left")), "elbow": (("u", "up"), ("d", "down")),
-         "wrist": (("f", "flip"), ("n", "no-flip"))}
+NAMES = BRANCH_NAMES
 TWO_ROOTS = ("acos_bsin", "cos", "sin", "quadratic")
-
-
-@dataclass(frozen=True)
-class Role:
-    """A named choice of roots.
-
-    Attributes:
-        kind: "shoulder", "elbow" or "wrist".
-        joint: the joint (1-based) of the two-root step it names.
-        axes: the joint axes the criterion uses: (1, 2) for the shoulder, (s, e) (shoulder and elbow axes)
-            for the elbow, (m - 1, m, m + 1) for the wrist.
-        point: the arm point W: ("meet", joints) the point nearest the axes of those joints, ("axis", j)
-            a point of axis j, ("tool",) the tool origin; () for the wrist.
-        rule: elbow only: "vertical" (up means along the base z axis) or "horizontal".
-    """
-
-    kind: str
-    joint: int
-    axes: tuple[int, ...]
-    point: tuple = ()
-    rule: str = ""
-
-    @property
-    def letters(self) -> tuple[str, str]:
-        return NAMES[self.kind][0][0], NAMES[self.kind][1][0]
-
-    @property
-    def words(self) -> tuple[str, str]:
-        return NAMES[self.kind][0][1], NAMES[self.kind][1][1]
-
-
-@dataclass(frozen=True)
-class BranchNames:
-    """The named roles, and the joints of the other two-root steps (named by their root's sign)."""
-
-    roles: tuple[Role, ...] = ()
-    signed: tuple[int, ...] = ()
-
-    @property
-    def empty(self) -> bool:
-        return not self.roles and not self.signed
 
 
 def two_root_joints(plan: Plan) -> list[int]:
@@ -130,7 +87,13 @@ def candidate_names(plan: Plan) -> BranchNames:
         elbow_point = point
         break
     if 1 in steps and n >= 2 and rev[1] and rev[2] and not parallel(1, 2):
-        point = ("meet", wrist) if wrist else (elbow_point or ("tool",))
+        # the arm point: the wrist centre, else where the last two axes meet, else the tool origin
+        if wrist:
+            point = ("meet", wrist)
+        elif n >= 4 and rev[n - 1] and rev[n] and not parallel(n - 1, n):
+            point = ("meet", (n, n - 1))
+        else:
+            point = elbow_point or ("tool",)
         roles.append(Role("shoulder", 1, (1, 2), point))
     for m in range(n - 1, 1, -1):  # the wrist: the middle of the last three revolute joints
         if m in steps and rev[m - 1] and rev[m] and rev[m + 1] and not any(r.joint == m for r in roles):
@@ -156,3 +119,47 @@ def label(names: BranchNames, values) -> str:
     for j, v in zip(names.signed, values[len(names.roles):]):
         parts.append(f"q{j}{'+' if v > 0 else '-' if v < 0 else '='}")
     return ", ".join(parts)
+
+
+def validate(plan: Plan, module, samples: int = 40, seed: int = 2) -> BranchNames:
+    """The candidate roles that tell solutions apart, checked on sampled configurations.
+
+    `module` is a generated solver of `plan` whose BranchNames are the candidate roles plus every
+    two-root step as a signed step (its root read back from the solution). A role is kept when, at
+    every sampled pose, two solutions whose roots differ only in the role's step get opposite signs
+    of its criterion, and the criterion is not zero there. The other two-root steps keep their sign.
+    """
+    names = plan.branches
+    roles = list(names.roles)
+    steps = list(names.signed)
+    values, fk, _ = _samples(plan, 1)
+    params = dict(plan.sample_parameters)
+    rng = np.random.default_rng(seed)
+    scale = max(plan.length_scale, 1e-9)
+    bad = set()
+    for _ in range(samples):
+        q = np.array([rng.uniform(-math.pi, math.pi) if j.revolute else rng.uniform(0.2, 1.0) * scale
+                      for j in plan.robot.joints])
+        Q, fams = module.solve_ex(fk(q), limits=False, **params)[:2]
+        if any(fams):
+            continue
+        vals = [module._branch_values(tuple(s), **params) for s in Q]
+        for r, role in enumerate(roles):
+            s = steps.index(role.joint)
+            for a in range(len(Q)):
+                if abs(vals[a][r]) < 1e-6:
+                    bad.add(r)
+                for b in range(a + 1, len(Q)):
+                    ka = [v > 0 for v in vals[a][len(roles):]]
+                    kb = [v > 0 for v in vals[b][len(roles):]]
+                    if ka[s] != kb[s] and all(x == y for i, (x, y) in enumerate(zip(ka, kb)) if i != s):
+                        if (vals[a][r] > 0) == (vals[b][r] > 0):
+                            bad.add(r)
+    kept = tuple(role for r, role in enumerate(roles) if r not in bad)
+    named = {role.joint for role in kept}
+    return BranchNames(kept, tuple(j for j in steps if j not in named))
+
+
+def probe_names(candidate: BranchNames, plan: Plan) -> BranchNames:
+    """The names a validation probe prints: the candidate roles, and every two-root step signed."""
+    return BranchNames(candidate.roles, tuple(two_root_joints(plan)))

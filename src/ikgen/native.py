@@ -11,6 +11,7 @@ The library is compiled once with `$CC` (default `cc`) and cached under `$IKGEN_
 from __future__ import annotations
 
 import ctypes
+import math
 import glob
 import hashlib
 import os
@@ -150,6 +151,11 @@ class NativeSolver:
                               _dp, _ip)
         self._numeric_defaults = _NumericOptions()
         fn("ik_default_numeric_options", None, ctypes.POINTER(_NumericOptions))(ctypes.byref(self._numeric_defaults))
+        self.task = fn("ik_task", ctypes.c_char_p)().decode()
+        self._branch_values = fn("ik_branch_values", ctypes.c_int, _dp, *P, _dp)
+        table = fn("ik_branches", ctypes.c_char_p)().decode()
+        self.branches = tuple((name, int(joint), plus, minus) for name, joint, plus, minus in
+                              (row.split(",") for row in table.split(";") if row))
         self._opts: dict = {}
         n = self.n_joints
         self._families = [tuple(j + 1 for j in range(n) if m >> j & 1) for m in range(1 << n)]
@@ -181,27 +187,56 @@ class NativeSolver:
         opt.q_seed = ctypes.cast(ctypes.addressof(ctypes.c_double.from_buffer(seed)), _dp)
         return ctypes.byref(opt), (opt, seed)  # the caller keeps both alive during the call
 
+    def _pose(self, T) -> np.ndarray:
+        """The 4x4 the C reads, from a 4x4 or the task's vector form (as the Python module accepts)."""
+        A = np.array(T, dtype=np.float64)
+        if A.shape != (4, 4):
+            A = pose_of_vector(self.task, A)
+        return _doubles(A, (4, 4), "T")
+
+    def branch_values(self, q, **params) -> np.ndarray:
+        """The value whose sign names each branch of `branches` at joint values q."""
+        q = _doubles(q, (self.n_joints,), "q")
+        v = np.empty(max(len(self.branches), 1))
+        k = self._branch_values(_ptr(q), *self._params(params), _ptr(v))
+        return v[:k]
+
+    def branch_label(self, q, **params) -> str:
+        """The name of the branch a solution q is on, as the generated Python module names it."""
+        return branch_label(self.branches, self.branch_values(q, **params))
+
+    def _config_keep(self, Q, config, params) -> np.ndarray:
+        return np.array([config_matches(self.branches, self.branch_values(q, **params), config) for q in Q],
+                        dtype=bool)
+
     # ------------------------------------------------------------------ API
-    def solve_ex(self, T, q_seed=None, *, limits=True, check=None, **params):
-        """(Q (k, n), free): free[i] is the tuple of joints (1-based) of solution i's free family."""
-        T = _doubles(T, (4, 4), "T")
+    def solve_ex(self, T, q_seed=None, *, limits=True, check=None, config=None, **params):
+        """(Q (k, n), free, labels): free[i] is the tuple of joints (1-based) of solution i's free family,
+        labels[i] the name of its branch."""
+        T = self._pose(T)
         pv = self._params(params)
         seed = None if q_seed is None else _doubles(q_seed, (self.n_joints,), "q_seed")
         opt, keep = self._options(limits, check, seed)
         Q = np.empty((self.max_solutions, self.n_joints))
         masks = np.zeros(self.max_solutions, dtype=np.uintc)
         k = self._solve_ex(_ptr(T), *pv, opt, _ptr(Q), _ptr(masks))
-        return Q[:k], [self._families[m] for m in masks[:k].tolist()]
+        Q, fams = Q[:k], [self._families[m] for m in masks[:k].tolist()]
+        if config is not None and k:
+            sel = self._config_keep(Q, config, params)
+            Q, fams = Q[sel], [f for f, s in zip(fams, sel) if s]
+        return Q, fams, [self.branch_label(q, **params) for q in Q]
 
-    def solve(self, T, q_seed=None, *, limits=True, check=None, **params) -> np.ndarray:
-        """All solutions of the pose T (4, 4), shape (k, n); sorted nearest first when q_seed is given."""
-        T = _doubles(T, (4, 4), "T")
+    def solve(self, T, q_seed=None, *, limits=True, check=None, config=None, **params) -> np.ndarray:
+        """All solutions of the pose T (4, 4), shape (k, n); sorted nearest first when q_seed is given;
+        with config (letters such as "ru"), only the named branches."""
+        T = self._pose(T)
         pv = self._params(params)
         seed = None if q_seed is None else _doubles(q_seed, (self.n_joints,), "q_seed")
         opt, keep = self._options(limits, check, seed)
         Q = np.empty((self.max_solutions, self.n_joints))
         k = self._solve_ex(_ptr(T), *pv, opt, _ptr(Q), None)
-        return Q[:k]
+        Q = Q[:k]
+        return Q if config is None or not k else Q[self._config_keep(Q, config, params)]
 
     def solve_nearest(self, T, q_seed, **params):
         """The solution nearest q_seed (angles compared modulo 2 pi), or None."""
@@ -269,6 +304,58 @@ class NativeSolver:
         T = np.empty((4, 4))
         self._fk(_ptr(q), *pv, _ptr(T))
         return T
+
+
+_WORDS = {"r": "right", "l": "left", "u": "up", "d": "down", "f": "flip", "n": "no-flip"}
+_SINGULAR = 1e-9
+
+
+def branch_label(branches, values) -> str:
+    """A label from the branch table (name, joint, letter+, letter-) and the values' signs, worded as the
+    generated Python module words it."""
+    parts = []
+    for (name, _, plus, minus), v in zip(branches, values):
+        if plus:
+            parts.append(f"{name} {_WORDS[plus] if v > _SINGULAR else _WORDS[minus] if v < -_SINGULAR else 'singular'}")
+        else:
+            parts.append(name + ("+" if v > 0 else "-" if v < 0 else "="))
+    return ", ".join(parts)
+
+
+def config_matches(branches, values, config: str) -> bool:
+    """Whether values match the configuration letters (ValueError for letters the arm has not)."""
+    letters = {}
+    for i, (name, _, plus, minus) in enumerate(branches):
+        if plus:
+            letters[plus], letters[minus] = (name, i, 1), (name, i, -1)
+    want = {}
+    for ch in str(config):
+        if ch not in letters:
+            raise ValueError(f"config {config!r}: no branch is named {ch!r} on this arm (letters: "
+                             f"{''.join(sorted(letters)) or 'none'})")
+        name, i, sign = letters[ch]
+        if want.get(i, sign) != sign:
+            raise ValueError(f"config {config!r} asks for both branches of the {name}")
+        want[i] = sign
+    return all((values[i] > 0) == (sign > 0) and abs(values[i]) > _SINGULAR for i, sign in want.items())
+
+
+def pose_of_vector(task: str, A: np.ndarray) -> np.ndarray:
+    """A 4x4 whose task entries are the vector form's: (x, y, z) / (x, y), (x, y, z, ux, uy, uz), (x, y, phi), 3x3."""
+    P = np.eye(4)
+    if task == "rotation" and A.shape == (3, 3):
+        P[:3, :3] = A
+    elif task == "position" and A.shape in ((3,), (2,)):
+        P[: len(A), 3] = A
+    elif task == "position+direction" and A.shape == (6,):
+        P[:3, 3], P[:3, 2] = A[:3], A[3:]  # the C reads the tool position and z axis (and normalises it)
+    elif task == "planar" and A.shape == (3,):
+        c, s = math.cos(A[2]), math.sin(A[2])
+        P[:2, :2] = ((c, -s), (s, c))
+        P[:2, 3] = A[:2]
+    else:
+        raise ValueError(f"T must be a (4, 4) pose or the {task} target's vector form, not shape {A.shape}")
+    return P
 
 
 def load(prefix_or_dir, name: str | None = None) -> NativeSolver:

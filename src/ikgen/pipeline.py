@@ -50,6 +50,11 @@ def build_plan(robot: Robot, time_limit: float = 120.0, progress=None, numeric: 
             raise
         raise DerivationError(f"{exc} (the URDF chain was snapped with tolerance {robot.snap.tolerance:g}: where its "
                               f"axes are meant to be parallel or to meet, a larger --snap makes them so)") from None
+    if robot.exact is not None and robot.snap is not None:
+        # the closed form solves the snapped model; its candidates reach the exact URDF pose only to
+        # within the snapping (the polish on the exact chain then makes them exact)
+        gap = max(robot.snap.fk_position / max(plan.length_scale, 1e-9), robot.snap.fk_rotation)
+        plan = dataclasses.replace(plan, check_tol=max(plan.check_tol, 100.0 * gap), guard_rel=100.0 * gap)
     if robot.n >= plan.task.dims:
         probe = dataclasses.replace(plan, needs_check=False)
         module = _import_source(emit_python(probe), robot.name)
@@ -57,6 +62,24 @@ def build_plan(robot: Robot, time_limit: float = 120.0, progress=None, numeric: 
         progress("runtime FK check " + ("not needed: every candidate reproduced its pose" if exact else
                                         "kept: some candidates miss the pose"))
         plan = dataclasses.replace(plan, needs_check=not exact)
+    return dataclasses.replace(plan, branches=name_branches(plan, progress))
+
+
+def name_branches(plan: Plan, progress=None):
+    """The branch names of the plan's solutions (shoulder, elbow, wrist where the geometry has that
+    meaning, validated on sampled poses; the root's sign for the other two-root steps)."""
+    from . import branches
+
+    candidate = branches.candidate_names(plan)
+    if not candidate.roles:
+        return candidate
+    probe = dataclasses.replace(plan, branches=branches.probe_names(candidate, plan))
+    module = _import_source(emit_python(probe), plan.robot.name + "_branches")
+    names = branches.validate(probe, module)
+    if progress:
+        progress("branch names: " + (", ".join(f"{r.kind} (q{r.joint})" for r in names.roles) or "none")
+                 + ("; by the root's sign: " + ", ".join(f"q{j}" for j in names.signed) if names.signed else ""))
+    return names
     return plan
 
 

@@ -127,6 +127,52 @@ class Step:
         return dict(self.inputs)[name]
 
 
+# branch names: kind -> (letter, word) when its criterion is positive, then when it is negative
+BRANCH_NAMES = {"shoulder": (("r", "right"), ("l", "left")), "elbow": (("u", "up"), ("d", "down")),
+                "wrist": (("f", "flip"), ("n", "no-flip"))}
+
+
+@dataclass(frozen=True)
+class Role:
+    """A named choice of roots.
+
+    Attributes:
+        kind: "shoulder", "elbow" or "wrist".
+        joint: the joint (1-based) of the two-root step it names.
+        axes: the joint axes the criterion uses: (1, 2) for the shoulder, (s, e) (shoulder and elbow axes)
+            for the elbow, (m - 1, m, m + 1) for the wrist.
+        point: the arm point W: ("meet", joints) the point nearest the axes of those joints, ("axis", j)
+            a point of axis j, ("tool",) the tool origin; () for the wrist.
+        rule: elbow only: "vertical" (up means along the base z axis) or "horizontal".
+    """
+
+    kind: str
+    joint: int
+    axes: tuple[int, ...]
+    point: tuple = ()
+    rule: str = ""
+
+    @property
+    def letters(self) -> tuple[str, str]:
+        return BRANCH_NAMES[self.kind][0][0], BRANCH_NAMES[self.kind][1][0]
+
+    @property
+    def words(self) -> tuple[str, str]:
+        return BRANCH_NAMES[self.kind][0][1], BRANCH_NAMES[self.kind][1][1]
+
+
+@dataclass(frozen=True)
+class BranchNames:
+    """The named roles, and the joints of the other two-root steps (named by their root's sign)."""
+
+    roles: tuple[Role, ...] = ()
+    signed: tuple[int, ...] = ()
+
+    @property
+    def empty(self) -> bool:
+        return not self.roles and not self.signed
+
+
 @dataclass(frozen=True)
 class Plan:
     """Everything the backends need to emit a solver for `robot`."""
@@ -144,4 +190,6 @@ class Plan:
     derivation_seconds: float = 0.0
     sample_parameters: tuple[tuple[str, float], ...] = ()  # generic values for parameters without one
     task: Task = POSE_TASK  # what the solver reads of the target
+    branches: BranchNames = BranchNames()  # the names of the solution branches (set by the pipeline)
+    guard_rel: float = 0.0  # extra relative slack of the reach guards (a URDF arm's snapped model)
     numeric: bool = False  # no closed form: steps is empty and solve() runs Newton-Raphson from several starts

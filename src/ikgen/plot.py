@@ -24,13 +24,11 @@ import tempfile
 from dataclasses import dataclass
 
 import numpy as np
-import sympy as sp
 
 from .errors import IkgenError, UsageError
 from .kinematics import NumericFK, parameter_values
-from .plan import Plan, Step
+from .plan import Plan
 from .robot import Robot
-from .symbolic import as_expr
 
 POSE_TOL = 1e-6  # a drawn solution whose FK misses the pose by more than this is reported
 MATCH_TOL = 1e-5  # [rad] / relative [m]: a solution "is" the given --q
@@ -67,7 +65,7 @@ class Session:
     scale: float  # [m] length scale of the arm
 
     def solve(self, T, q_seed=None, limits=True):
-        return self.module.solve_ex(T, q_seed, limits=limits, **self.runtime)
+        return self.module.solve_ex(T, q_seed, limits=limits, **self.runtime)[:2]
 
 
 def _check_params(robot: Robot, given: dict[str, float]) -> None:
@@ -207,62 +205,10 @@ def reaching_orientation(session: Session, p: np.ndarray, q0: np.ndarray) -> np.
 
 
 # ---------------------------------------------------------------------------------------- branches
-def _number(expr, env: dict[str, float]) -> float:
-    expr = as_expr(expr)
-    return float(expr.xreplace({s: env[s.name] for s in expr.free_symbols}))
-
-
-def _root_sign(step: Step, env: dict[str, float], theta: float) -> str:
-    a, b = _number(step.input("a"), env), _number(step.input("b"), env)
-    if step.method == "quadratic":
-        q = env[step.var]
-        v, size = 2 * a * q + b, abs(b) + abs(a * q)
-    else:
-        v, size = a * math.sin(theta) - b * math.cos(theta), math.hypot(a, b)
-    return "=" if abs(v) <= 1e-7 * max(size, 1e-300) else ("+" if v > 0 else "-")
-
-
-def branch_label(session: Session, T: np.ndarray, q: np.ndarray) -> str:
-    """The root (k = +1 or -1) each two-root step of the plan took for solution q, e.g. "q1+ q3- q5+".
-
-    Walks the plan like the solver does (into a singular case when its measure is below its
-    tolerance). Returns "" when the plan cannot be evaluated at q.
-    """
-    plan, fk = session.plan, session.fk
-    env = dict(session.params)
-    for name, expr in plan.constants:
-        env[name] = _number(expr, env)
-    Tdh = np.linalg.inv(fk.base) @ T @ np.linalg.inv(fk.tool)
-    for i in range(3):
-        for j in range(3):
-            env[f"r{i + 1}{j + 1}"] = Tdh[i, j]
-    env.update(px=Tdh[0, 3], py=Tdh[1, 3], pz=Tdh[2, 3])
-    theta = {}
-    for joint, value, off in zip(session.robot.joints, q, plan.offsets or [0] * session.robot.n):
-        j = joint.index
-        if joint.revolute:
-            theta[j] = float(value) + _number(off, env)
-            env[f"c{j}"], env[f"s{j}"] = math.cos(theta[j]), math.sin(theta[j])
-        else:
-            env[f"q{j}"] = float(value)
-    signs = []
-    steps, i = list(plan.steps), 0
-    try:
-        while i < len(steps):
-            step = steps[i]
-            angle = theta.get(step.joints[0], 0.0)
-            if step.is_compound:
-                angle = sum(sg * theta[j] for sg, j in zip(step.signs, step.joints))
-                env[step.cos_name], env[step.sin_name] = math.cos(angle), math.sin(angle)
-            if step.singular is not None and abs(_number(step.singular.measure, env)) < step.singular.tol:
-                steps, i = list(step.singular.rest), 0
-                continue
-            if step.branches > 1 and step.method in ("acos_bsin", "cos", "sin", "quadratic"):
-                signs.append((step.joints[0], step.var + _root_sign(step, env, angle)))
-            i += 1
-    except (KeyError, TypeError, ValueError, ZeroDivisionError):
-        return ""
-    return " ".join(s for _, s in sorted(signs))
+def branch_label(session: Session, q: np.ndarray) -> str:
+    """The name of the branch of solution q, as the generated solver names it (e.g. "shoulder right,
+    elbow up, wrist no-flip", or "q4+" for a step without a geometric name)."""
+    return session.module.branch_label(q, **session.runtime)
 
 
 # ---------------------------------------------------------------------------------------- drawing
@@ -493,7 +439,7 @@ def _solutions_figure(plt, session: Session, T, Q, fams, outside, errors, highli
         if task in ("position", "position+direction", "planar"):  # the target point itself
             ax.plot(*[[v] for v in T[:2 if planar else 3, 3]], "x", color="#c0392b", ms=9, mew=2, zorder=6)
         _setup_axes(ax, planar, center, half)
-        label = branch_label(session, T, q)
+        label = branch_label(session, q)
         title = f"solution {i + 1}" + (f": {label}" if label else "")
         if fam:
             title += "  (free: " + ", ".join(f"q{j}" for j in fam) + ")"
@@ -506,7 +452,7 @@ def _solutions_figure(plt, session: Session, T, Q, fams, outside, errors, highli
             title += "  MISSES POSE"
         ax.set_title(title + "\n" + format_q(robot, q), fontsize=8,
                      color=HIGHLIGHT_COLOR if mine else "black", fontweight="bold" if mine else "normal")
-    fig.text(0.5, 0.005, "labels: the root (k = +/-1) each two-root step of the derivation took, '=' a double root"
+    fig.text(0.5, 0.005, "labels: the branch names of the solver (shoulder, elbow, wrist; q3+/q3-: the root of a step)"
              + (";  " if wide else "\n") + "tool axes: x red, y green, z blue", ha="center", va="bottom",
              fontsize=7, color="0.3")
     fig.subplots_adjust(left=0.75 / width if planar else 0.0, right=0.98 if planar else 0.97,

@@ -121,6 +121,16 @@ def pose_errors(T1: np.ndarray, T2: np.ndarray, scale: float, task: str = "pose"
     return float(pe), float(re)
 
 
+def _recall_tol(robot: Robot, special: bool) -> float:
+    """How close a solution must be to the sampled q. A URDF arm's snapped model moves an exactly
+    singular configuration of the exact chain to a nearly singular one, where the polished solution
+    lies up to about the square root of the snapping away along the near-null direction."""
+    if special and robot.snap is not None and robot.snap.changed:
+        gap = max(robot.snap.fk_position / max(robot.snap.length_scale, 1e-9), robot.snap.fk_rotation)
+        return max(RECALL_TOL, 10.0 * math.sqrt(gap))
+    return RECALL_TOL
+
+
 def _check_one(robot, module, fk, q, scale, report, special, params, check):
     T = fk(q)
     task = getattr(module, "TASK", "pose")
@@ -144,7 +154,7 @@ def _check_one(robot, module, fk, q, scale, report, special, params, check):
         d[[not j.revolute for j in robot.joints]] /= scale
         if fam:
             d[[j - 1 for j in fam]] = 0.0  # a member of the free family stands for the whole family
-        if d.max() < RECALL_TOL:
+        if d.max() < _recall_tol(robot, special):
             found = True
     if special:
         report.special_samples += 1
@@ -164,7 +174,7 @@ def verify(robot: Robot, module, n: int = 10000, seed: int = 0, params: dict | N
     params = dict(params or {})
     values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
     values.update(params)
-    fk = NumericFK(robot, values)
+    fk = NumericFK(robot.exact or robot, values)  # a URDF arm: its exact chain
     scale = max(module._LENGTH_SCALE, 1e-9)
     rng = np.random.default_rng(seed)
     report = Report()
@@ -216,7 +226,7 @@ def plan_is_exact(robot: Robot, module, params: dict, n: int = 300, seed: int = 
     """
     values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
     values.update(params)
-    fk = NumericFK(robot, values)
+    fk = NumericFK(robot.exact or robot, values)  # a URDF arm: its exact chain
     scale = max(module._LENGTH_SCALE, 1e-9)
     rng = np.random.default_rng(seed)
     reach = scale * max(1, robot.n)
@@ -260,7 +270,7 @@ def verify_numeric(robot: Robot, module, n: int = 200, seed: int = 0, params: di
     params = dict(params or {})
     values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
     values.update(params)
-    fk = NumericFK(robot, values)
+    fk = NumericFK(robot.exact or robot, values)  # a URDF arm: its exact chain
     scale = max(module._LENGTH_SCALE, 1e-9)
     rng = np.random.default_rng(seed)
     report = NumericReport()

@@ -305,6 +305,8 @@ def batch_lines(plan: Plan, tree: list) -> list[str]:
     printer = NumpyPrinter({"fully_qualified_modules": False})
     out = _Printer(plan, printer, free_kw)
     try:
+        if robot.exact is not None:  # a URDF arm's solutions are polished on its exact chain by solve()
+            raise Unsupported("exact chain")
         out.live(tree, "_ok")
         body, levels, vectorised = out.lines, out.levels, True
     except Unsupported:

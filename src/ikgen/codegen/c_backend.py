@@ -17,6 +17,8 @@ from .. import __version__
 from ..errors import IkgenError
 from ..plan import Plan
 from ..symbolic import as_expr
+from .branch_code import c_branches
+from .linalg import c_linalg
 from .numeric_backend import c_context as numeric_context
 from .printing import CPrinter, c_name
 from .python_backend import dh_rows, family_summary, urdf_doc
@@ -473,6 +475,8 @@ class _Context:
             check_tol=_float(plan.check_tol),
             length_scale=_float(plan.length_scale),
             task=plan.task.kind,
+            exact=robot.exact is not None and not plan.numeric,
+            linalg=c_linalg(["null_right"]) if robot.exact is not None and not plan.numeric else "",
             pdecl=pdecl,
             parg=parg,
             pdecl_i=", const double *_params" if self.free else "",
@@ -485,6 +489,7 @@ class _Context:
         ctx.update(self.doc())
         ctx["helpers"] = ctx["helpers"] + ctx.pop("clip")
         ctx.update(numeric_context(plan, self.printer))
+        ctx.update(c_branches(plan, self.printer, self.name, lambda reads: self._param_lines(reads, "_params")[0]))
         return ctx
 
 

@@ -27,7 +27,7 @@ import sympy as sp
 from .. import __version__
 from ..errors import IkgenError
 from ..kinematics import NumericFK, inverse4, link_matrix, matmul4
-from ..plan import Plan, Step
+from ..plan import BRANCH_NAMES, Plan, Step
 from ..symbolic import as_expr
 from . import numeric_backend as newton_defaults
 from .jacobian import frames_of_links, jacobian_of_frames
@@ -864,6 +864,29 @@ class DocBuilder:
             prod *= b
         return "Branches of the main path: " + " $\\times$ ".join(f"{v} ({b})" for v, b in parts) + f" $=$ {prod}"
 
+    def branch_names(self) -> list[str]:
+        """How the solutions' branches are named (the last column of the numeric check)."""
+        names = self.plan.branches
+        rules = {
+            "shoulder": "the arm point $W$ in front of axis 1 along $z_1 \\times z_2$ (right) or behind it (left)",
+            "elbow": "the elbow above the line from the shoulder to the arm point (up) or below it (down)",
+            "wrist": "$(z_{a} \\times z_{c}) \\cdot z_{b} > 0$ for the wrist axes $a, b, c$ (flip) or $< 0$ (no-flip)",
+        }
+        out = []
+        for role in names.roles:
+            (p, pw), (m, mw) = BRANCH_NAMES[role.kind]
+            rule = rules[role.kind]
+            if role.kind == "elbow" and role.rule == "horizontal":
+                rule = "a clockwise turn about the base $z$ axis from the upper arm to the forearm (up) or not (down)"
+            if role.kind == "wrist":
+                a, b, c = role.axes
+                rule = rule.replace("z_{a}", f"z_{{{a}}}").replace("z_{c}", f"z_{{{c}}}").replace("z_{b}", f"z_{{{b}}}")
+                rule = rule.replace("axes $a, b, c$", f"axes {a}, {b}, {c}")
+            out.append(f"$q_{{{role.joint}}}$: {role.kind} {pw} ({p}) / {mw} ({m}): {rule}")
+        for j in names.signed:
+            out.append(f"$q_{{{j}}}$: the root of its step, $q_{{{j}}}+$ for $\\sigma_{{{j}}} = +1$, $q_{{{j}}}-$ for $-1$")
+        return out
+
     # numeric check -------------------------------------------------------------------------------------
     def numeric(self) -> dict:
         from ..verify import load_module, pose_errors, sample_q
@@ -890,7 +913,7 @@ class DocBuilder:
             q = sample_q(robot, rng, scale)
             q = np.array([self._round_in_limits(v, j) for v, j in zip(q, robot.joints)])
             T = fk(q)
-            Q, fams = module.solve_ex(T, limits=False, **params)
+            Q, fams = module.solve_ex(T, limits=False, **params)[:2]
             ok = [pose_errors(fk(sol), T, scale, self.plan.task.kind) for sol in Q]
             found = any(float(np.abs(_angle_diff(robot, sol, q)).max()) < 1e-6 for sol in Q)
             score = (found and not any(fams), len(Q))
@@ -905,6 +928,7 @@ class DocBuilder:
             match = float(np.abs(_angle_diff(robot, sol, q)).max()) < 1e-6
             within = all(j.limits is None or j.limits[0] - 1e-9 <= v <= j.limits[1] + 1e-9 for v, j in zip(sol, robot.joints))
             rows.append(dict(i=str(i), q=[_fixed4(v) for v in sol], pos=_err(pe * scale), rot=_err(re_),
+                             branch=_branch_code(module.branch_label(sol, **params)),
                              sample="yes" if match else "", limits="yes" if within else "no"))
         pose = self.matrix([[sp.Float(float(v)) for v in row] for row in np.round(T, 6)])
         return dict(q=[f"q_{{{j.index}}} = {format_float(v, 3)}" for v, j in zip(q, robot.joints)],
@@ -1031,7 +1055,13 @@ class DocBuilder:
                 offsets.append(rf"\theta_{{{j.index}}} = {self.tex(S(f'q{j.index}') + off)}")
             else:
                 offsets.append(rf"d_{{{j.index}}} = {self.tex(S(f'q{j.index}') + off)}")
+        urdf = None
+        if robot.joint_names:
+            urdf = dict(chain=f"{robot.base_link} to link {robot.tip_link}",
+                        joints=[f"q_{{{j.index}}}" for j in robot.joints], names=list(robot.joint_names),
+                        snap=robot.snap.summary() if robot.snap is not None else "")
         return dict(
+            urdf=urdf,
             target=self.target(),
             version=__version__,
             name=robot.name,
@@ -1047,6 +1077,7 @@ class DocBuilder:
             singular=singular,
             notation=self.notation(),
             branch_line=self.branch_line(),
+            branch_names=self.branch_names(),
             max_solutions=str(self.plan.max_solutions),
             needs_check=self.plan.needs_check,
             check_tol=format_tol(self.plan.check_tol),
@@ -1095,6 +1126,16 @@ def _angle_diff(robot, a, b):
     return d
 
 
+def _branch_code(label: str) -> str:
+    """A branch label in the letters of `solve(T, config=...)`: "shoulder right, elbow up" -> "ru"."""
+    letters = {word: letter for pair in BRANCH_NAMES.values() for letter, word in pair}
+    out = []
+    for part in label.split(", ") if label else []:
+        kind, _, word = part.partition(" ")
+        out.append(letters.get(word, "?") if word else part)
+    return " ".join(out)
+
+
 def _fixed4(x: float) -> str:
     text = f"{x:.4f}"
     return "0.0000" if text == "-0.0000" else text
@@ -1139,6 +1180,10 @@ def _context(plan: Plan, target: str) -> dict:
     ctx["name_text"] = esc(plan.robot.name)
     ctx["source_text"] = comment_safe(plan.robot.source)
     ctx["name_tex"] = escape_text(plan.robot.name)
+    if base.get("urdf"):  # URDF names are any text: escaped for the target
+        u = base["urdf"]
+        ctx["urdf"] = dict(chain=esc(u["chain"]), joints=u["joints"], names=[esc(n) for n in u["names"]],
+                           snap=esc(u["snap"]))
     ctx["wrist"] = esc(plan.wrist)
     return ctx
 

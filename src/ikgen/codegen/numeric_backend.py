@@ -59,8 +59,9 @@ def _tuple_text(values) -> str:
 def python_context(plan: Plan, printer: PyPrinter) -> dict:
     """Strings for templates/python/numeric.py.j2."""
     robot = plan.robot
-    code = jacobian_assignments(robot, PREFIX)
-    lines = [f"{n} = {printer.doprint(e)}" for n, e in joint_angle_assignments(robot)]
+    model = robot.exact or robot  # a URDF arm: Newton runs on its exact chain, not the snapped model
+    code = jacobian_assignments(model, PREFIX)
+    lines = [f"{n} = {printer.doprint(e)}" for n, e in joint_angle_assignments(model)]
     lines += [f"{n} = {printer.doprint(e)}" for n, e in code.assignments]
     pose = "(" + ", ".join("(" + ", ".join(row) + ")" for row in code.pose) + ")"
     jrows = "(" + ", ".join("(" + ", ".join(row) + ("," if len(row) == 1 else "") + ")" for row in code.jacobian) + ")"
@@ -86,7 +87,7 @@ def python_context(plan: Plan, printer: PyPrinter) -> dict:
         numeric_starts=NUMERIC_STARTS,
         numeric_plan=plan.numeric,
         world_lines=(["T = _mul4(_BASE.tolist(), T)"] if robot.base is not None else [])
-        + (["T = _mul4(T, _TOOL.tolist())"] if robot.tool is not None else []),
+        + (["T = _mul4(T, _TOOL.tolist())"] if robot.tool is not None and plan.task.matrix else []),
         title=title(plan),
         numeric_note=numeric_note(plan),
     )
@@ -112,9 +113,10 @@ def numeric_note(plan: Plan) -> list[str]:
 def c_context(plan: Plan, printer: CPrinter) -> dict:
     """Strings for templates/c/numeric.c.j2 (the pose/Jacobian body and the restart tables)."""
     robot = plan.robot
-    code = jacobian_assignments(robot, PREFIX)
+    model = robot.exact or robot  # a URDF arm: Newton runs on its exact chain, not the snapped model
+    code = jacobian_assignments(model, PREFIX)
     free = [p.name for p in robot.free_parameters]
-    assigned = joint_angle_assignments(robot) + list(code.assignments)
+    assigned = joint_angle_assignments(model) + list(code.assignments)
     reads: set[str] = set()
     for _, e in assigned:
         reads |= {str(s) for s in e.free_symbols}
@@ -135,7 +137,7 @@ def c_context(plan: Plan, printer: CPrinter) -> dict:
     if robot.base is not None:
         world += ["double _wb[16];", f"{P}_ik_mul4_({P}_ik_base_, {src}, _wb);"]
         src = "_wb"
-    if robot.tool is not None:
+    if robot.tool is not None and plan.task.matrix:  # the vector tasks' target rows keep the tool frame
         world += ["double _wt[16];", f"{P}_ik_mul4_({src}, {P}_ik_tool_, _wt);"]
         src = "_wt"
     world.append(f"{P}_ik_target_({src}, tgt);")

@@ -7,6 +7,7 @@ import sympy as sp
 from .. import __version__
 from ..plan import Plan
 from .batch_backend import batch_lines
+from .branch_code import python_branches
 from .numeric_backend import python_context as numeric_context
 from .printing import PyPrinter, Temps, cse_assign
 from .render import render
@@ -309,12 +310,14 @@ def emit_python(plan: Plan) -> str:
         tool=_matrix_text(robot.tool) if robot.tool is not None else None,
         families=family_summary(plan),
         **task_context(plan),
+        exact=robot.exact is not None and not plan.numeric,
         joint_names=repr(tuple(robot.joint_names)),
         urdf_doc=urdf_doc(robot),
         base_link=repr(robot.base_link),
         tip_link=repr(robot.tip_link),
     )
     context.update(numeric_context(plan, printer))
+    context.update(python_branches(plan, printer))
     return render("python/solver.py.j2", context)
 
 

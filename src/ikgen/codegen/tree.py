@@ -19,12 +19,14 @@ from __future__ import annotations
 
 import sympy as sp
 
+from ..derive import SINGULAR_REL
 from ..plan import Plan, Step
 from ..symbolic import as_expr
 from .printing import Temps, cse_assign
 
 
 GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still gets the boundary solution
+# (Plan.guard_rel raises it for a URDF arm's snapped model, whose solutions are then polished on the exact chain)
 
 
 def sub_blocks(node: tuple) -> list[list]:
@@ -48,6 +50,9 @@ class TreeBuilder:
 
     def __init__(self, plan: Plan):
         self.plan = plan
+        self.guard_rel = max(GUARD_REL, plan.guard_rel)
+        # singular cases of a snapped model reach this many times their tolerance (see steps)
+        self.band = min(plan.guard_rel, 1e-2) / SINGULAR_REL if plan.guard_rel > 0 else 0.0
         self.temps = Temps("_t")
         self.uid = 0
         self.hoistable: set[str] = set()
@@ -104,13 +109,21 @@ class TreeBuilder:
             cond = step.measure_sign * measure < sing.tol  # the measure never changes sign
         else:
             cond = sp.Abs(measure) < sing.tol
+        tol = sing.tol * self.band if self.band else sing.tol  # how far the case reaches
         if sing.inconsistent is not None and self.fold(sing.inconsistent).is_number:
             if self.fold(sing.inconsistent) != 0:
                 sing_body = []  # a nonzero constant: the degenerate case has no solution
         elif sing.inconsistent is not None:
             e = S(f"_x{i}")
             sing_body = [self.assign([(f"_x{i}", sing.inconsistent)]),
-                         ("guard", e * e <= 100 * sing.tol, sing_body)]
+                         ("guard", e * e <= 100 * tol, sing_body)]
+        if self.band:
+            # a URDF arm's snapped model: the exact chain's singular poses are near-singular here, so in a
+            # band around the singularity both the case and the regular path run (the polish on the exact
+            # chain keeps what converges)
+            near = step.measure_sign * measure < tol if step.measure_sign else sp.Abs(measure) < tol
+            far = step.measure_sign * measure >= sing.tol if step.measure_sign else sp.Abs(measure) >= sing.tol
+            return pre + [("guard", near, sing_body), ("guard", far, body)]
         return pre + [("singular", cond, sing_body, body)]
 
     # ------------------------------------------------------------------ methods
@@ -160,7 +173,7 @@ class TreeBuilder:
         merge = ("select", disc <= 1e-14 * R2, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
         regular = [("assign", [(f"_d{i}", R2 - E * E)]),
                    # relative to a^2 + b^2 at run time, so runtime lengths of any size work
-                   ("guard", disc >= -GUARD_REL * R2, [merge, loop])]
+                   ("guard", disc >= -self.guard_rel * R2, [merge, loop])]
         if step.singular is None and step.measure is not None and not self.fold(step.measure).is_number:
             return out + [("guard", R2 > step.tol, regular)]
         return out + regular
@@ -186,7 +199,7 @@ class TreeBuilder:
         out = [self.assign([(f"_a{i}", a), (f"_b{i}", b), (f"_e{i}", e)]), ("assign", [(f"_d{i}", B * B - 4 * A * E)])]
         loop = ("loop2", f"_k{i}", sp.Eq(sq, 0), [("assign", [(qname, (-B + k * sq) / (2 * A))])] + children())
         merge = ("select", disc <= 1e-14 * B * B, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
-        out.append(("guard", disc >= -GUARD_REL * (B * B + 4 * sp.Abs(A * E)), [merge, loop]))
+        out.append(("guard", disc >= -self.guard_rel * (B * B + 4 * sp.Abs(A * E)), [merge, loop]))
         return out
 
     def _sum_of_angles(self, step, i, children):
