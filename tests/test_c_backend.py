@@ -208,13 +208,15 @@ def test_round_trip_and_python_equivalence(path, example):
     fk = _fk_of(plan, params)
     scale = max(module._LENGTH_SCALE, 1e-9)
     rng = np.random.default_rng(7)
-    wrong, missed, mismatched, poses = 0, [], [], []
+    wrong, missed, mismatched, poses, frees = 0, [], [], [], []
     for i in range(N_SAMPLES):
         q = sample_q(robot, rng, scale)
         T = fk(q)
         poses.append(T)
-        Qc, fc, lc = native.solve_ex(T, **params)
-        Qp, fp, lp = module.solve_ex(T, **params)
+        frees.append(_at_free(robot, q).get("free"))
+        at = _at_free(robot, q)  # a redundant arm: its free joints at the generating values
+        Qc, fc, lc = native.solve_ex(T, **at, **params)
+        Qp, fp, lp = module.solve_ex(T, **at, **params)
         if Qc.shape != Qp.shape or fc != fp or lc != lp or _same(robot, Qc, Qp) > 1e-9:
             mismatched.append((q.tolist(), Qc.tolist(), Qp.tolist(), fc, fp, lc, lp))
         w, found = _round_trip(robot, fk, scale, q, Qc, fc, plan.task.kind)
@@ -226,30 +228,38 @@ def test_round_trip_and_python_equivalence(path, example):
         # options: runtime check on, limits off; and the seed order
         if i < 40:
             for kw in (dict(limits=False), dict(check=True), dict(check=True, limits=False)):
-                a, b = native.solve(T, **kw, **params), module.solve(T, **kw, **params)
+                a, b = native.solve(T, **kw, **at, **params), module.solve(T, **kw, **at, **params)
                 assert a.shape == b.shape and _same(robot, a, b) <= 1e-9, (kw, a, b)
             seed = sample_q(robot, rng, scale)
-            a, b = native.solve(T, seed, **params), module.solve(T, seed, **params)
+            a, b = native.solve(T, q_seed=seed, **at, **params), module.solve(T, q_seed=seed, **at, **params)
             assert a.shape == b.shape and _same(robot, a, b) <= 1e-9, ("seed", a, b)
-            near = native.solve_nearest(T, seed, **params)
-            assert (near is None) == (len(b) == 0)
-            if near is not None:
-                assert _same(robot, near[None], b[:1]) <= 1e-9
+            if not robot.free:  # (a redundant arm's solve_nearest refines the free joints: tests/test_free.py)
+                near = native.solve_nearest(T, seed, **params)
+                assert (near is None) == (len(b) == 0)
+                if near is not None:
+                    assert _same(robot, near[None], b[:1]) <= 1e-9
     assert not mismatched, f"{len(mismatched)} poses where C and Python differ; first: {mismatched[0]}"
     assert wrong == 0
     assert not missed, f"recall {1 - len(missed) / N_SAMPLES:.4f}; first missed q: {missed[0]}"
 
     # batch: one C call, NaN padding, same as the Python module's batch
     Ts = np.array(poses)
-    Qb, counts = native.solve_batch(Ts, **params)
-    Qpb, countsp = module.solve_batch(Ts, **params)
+    at = {"free": np.array(frees)} if robot.free else {}
+    Qb, counts = native.solve_batch(Ts, **at, **params)
+    Qpb, countsp = module.solve_batch(Ts, **at, **params)
     assert Qb.shape == (len(Ts), plan.max_solutions, robot.n) and counts.shape == (len(Ts),)
     assert np.array_equal(counts, countsp)
     assert np.array_equal(np.isnan(Qb), np.isnan(Qpb))
     filled = ~np.isnan(Qb).any(axis=2)
     assert _same(robot, Qb[filled], Qpb[filled]) <= 1e-9
     for i in range(0, len(Ts), 37):
-        assert np.array_equal(Qb[i, : counts[i]], native.solve(Ts[i], **params))
+        one = {"free": frees[i]} if robot.free else {}
+        assert np.array_equal(Qb[i, : counts[i]], native.solve(Ts[i], **one, **params))
+
+
+def _at_free(robot, q) -> dict:
+    """The keyword that holds a redundant arm's free joints at q's values (nothing for other arms)."""
+    return {"free": [float(q[j - 1]) for j in robot.free]} if robot.free else {}
 
 
 def _special_qs(plan, scale):
@@ -292,7 +302,7 @@ def test_special_poses_round_trip(path, example):
     scale = max(module._LENGTH_SCALE, 1e-9)
     failures = []
     for q in _special_qs(plan, scale):
-        Q, fams = native.solve_ex(fk(q), **params)[:2]
+        Q, fams = native.solve_ex(fk(q), **_at_free(plan.robot, q), **params)[:2]
         wrong, found = _round_trip(plan.robot, fk, scale, q, Q, fams, plan.task.kind)
         if wrong or not found:
             failures.append((q.tolist(), wrong, Q.tolist(), fams))
@@ -309,6 +319,7 @@ def test_special_poses_match_python(path, example):
     for q in _special_qs(plan, scale):
         T = fk(q)
         for kw in (dict(), dict(limits=False)):
+            kw.update(_at_free(plan.robot, q))
             Qc, fc = native.solve_ex(T, **kw, **params)[:2]
             Qp, fp = module.solve_ex(T, **kw, **params)[:2]
             assert Qc.shape == Qp.shape and fc == fp and _same(plan.robot, Qc, Qp) <= 1e-9, \
@@ -336,9 +347,12 @@ def test_unreachable_and_non_finite_poses(path, example):
         for kw in (dict(), dict(limits=False, check=False), dict(check=True)):
             assert native.solve(T, **kw, **params).shape == (0, n)
         assert native.solve_nearest(T, np.zeros(n), **params) is None
-    Q, counts = native.solve_batch(np.array([far] + bad), **params)
+    at = _at_free(plan.robot, np.zeros(n))
+    for T in bad[:3]:  # the free joints held: nothing either
+        assert native.solve(T, **at, **params).shape == (0, n)
+    Q, counts = native.solve_batch(np.array([far] + bad), **at, **params)
     assert Q.shape == (len(bad) + 1, m, n) and not counts.any() and np.isnan(Q).all()
-    Q, counts = native.solve_batch(np.zeros((0, 4, 4)), **params)
+    Q, counts = native.solve_batch(np.zeros((0, 4, 4)), **at, **params)
     assert Q.shape == (0, m, n) and counts.shape == (0,)
 
 

@@ -618,7 +618,10 @@ def test_newton_section_states_the_iteration_it_ran(doc, tmp_path):
     assert "q^{*} + (" + ", ".join(("+" if s > 0 else "-") + "0.05" for s in signs) + ")" in part
     sol, steps, _ = m.solve_numeric_ex(m.fk(q, **params), q0, restarts=0, limits=False, **params)
     assert sol is not None
-    assert re.search(rf"converges in {steps} steps to the sample configuration", part)
+    d = (sol - q + np.pi) % (2 * np.pi) - np.pi
+    # a redundant arm's minimum-norm steps may stop elsewhere on the self-motion, and the text says so
+    where = "the sample configuration" if np.abs(d).max() < 1e-9 or not robot.free else "another solution"
+    assert re.search(rf"converges in {steps} steps to {where}", part)
     table = part.split(r"step $n$")[1].split(r"\end{tabular}")[0]
     errors = re.findall(r"^(\d+) & (.*?) \\\\$", table, re.M)
     assert [int(k) for k, _ in errors] == list(range(steps + 1))

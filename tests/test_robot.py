@@ -242,7 +242,7 @@ def test_csv_with_byte_order_mark_and_crlf(tmp_path):
 @pytest.mark.parametrize("path", sorted(glob.glob(os.path.join(EXAMPLES, "*.yaml")) + glob.glob(os.path.join(EXAMPLES, "*.csv"))))
 def test_every_example_loads(path):
     robot = load_robot(path)
-    assert 1 <= robot.n <= 6 and robot.source == os.path.basename(path)
+    assert 1 <= robot.n <= 8 and robot.source == os.path.basename(path)
 
 
 # ------------------------------------------------------------------------------------------ bad files
@@ -434,15 +434,15 @@ def test_bad_file_cli(tmp_path, capsys, fname, content, field, problem):
 
 
 @pytest.mark.parametrize(("fname", "content"), [("arm.yaml", SEVEN), ("arm.csv", CSV_HEAD + "revolute,1,0,0,0\n" * 7)])
-def test_seven_joints_are_read_and_refused_by_the_derivation(tmp_path, capsys, fname, content):
-    """Reading and FK work for any number of joints; the derivation refuses more than six."""
+def test_seven_joints_are_read_and_solved_with_free_joints(tmp_path, capsys, fname, content):
+    """Reading and FK work for any number of joints; a planar task of seven joints holds four free."""
     path = write(tmp_path, content, fname)
     robot = load_robot(path)
-    assert robot.n == 7
+    assert robot.n == 7 and robot.free == ()
     assert main(["fk", path, *["0"] * 7]) == 0
     assert "7." in capsys.readouterr().out  # seven unit links along x
-    with pytest.raises(DerivationError, match="has 7 joints; more than 6 needs free joints \\(not supported yet\\)"):
-        derive(robot)
+    plan = derive(dataclasses.replace(robot, task="planar", free=(4, 5, 6, 7)))
+    assert plan.max_solutions == 2 and [st.method for st in plan.steps[:4]] == ["free"] * 4
 
 
 def test_missing_file(tmp_path, capsys):

@@ -126,12 +126,16 @@ def test_c_solves_the_tasks_like_python(tmp_path):
             assert a.shape == b.shape and (len(a) == 0 or np.abs(a - b).max() < 1e-9)
 
 
-def test_a_redundant_task_is_one_line_exit_2(capsys):
-    assert main(["plan", PATHS["ur5"], "--task", "position", "-q"]) == 2
+def test_a_redundant_task_chooses_free_joints_and_says_why(capsys):
+    """More joints than the task has dimensions: ikgen holds the cheapest set of joints free and says so."""
+    assert main(["plan", PATHS["planar_3r"], "--task", "position"]) == 0  # (x, y) for three joints
+    err = capsys.readouterr().err
+    assert "free joints chosen: q1 " in err and "3 joints for a 2-dimensional task: 1 joint is free" in err
+    plan = derive(dataclasses.replace(load_robot(PATHS["ur5"]), task="position"))
+    assert len(plan.robot.free) == 3 and plan.free_note.startswith("The arm has 6 joints for a 3-dimensional task")
+    assert main(["plan", PATHS["ur5"], "--task", "position", "--free", "1,2,3", "-q"]) == 2  # no closed form: named
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "task" in err[0] and "3 dimensions" in err[0] and "6 joints" in err[0]
-    assert main(["plan", PATHS["planar_3r"], "--task", "position", "-q"]) == 2  # (x, y) for three joints
-    assert "redundant" in capsys.readouterr().err
+    assert len(err) == 1 and "leaves no closed form" in err[0] and "q1, q4, q6" in err[0]
 
 
 def test_planar_on_a_spatial_arm_is_refused(capsys):

@@ -233,10 +233,33 @@ def test_fk_command_prints_the_urdf_pose(capsys):
     assert np.abs(printed - expected).max() < 1e-6  # printed with 6 decimals
 
 
-def test_seven_joints_read_but_refused_by_the_derivation(capsys):
-    assert main(["plan", _file("franka_panda_pybullet"), "--tip", "panda_link8", "-q"]) == 3
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "has 7 joints; more than 6 needs free joints (not supported yet)" in err[0]
+def test_a_seven_joint_urdf_holds_a_free_joint_and_solves_urdf_joint_values(tmp_path):
+    """The Panda URDF (7 joints for a pose): ikgen chooses the free joint, the closed form at the
+    generating value of it recalls the configuration, and the sweep (free=None) solves every pose; all
+    through yourdfpy's FK of the URDF itself."""
+    path, base, tip = _file("franka_panda_pybullet"), "panda_link0", "panda_link8"
+    out = tmp_path / "out"
+    res = subprocess.run([sys.executable, "-m", "ikgen", "generate", path, "--tip", tip, "--lang", "python",
+                          "-o", str(out), "--verify-n", "50"], capture_output=True, text=True, cwd=str(tmp_path))
+    assert res.returncode == 0, res.stderr
+    assert "free joints chosen: q7" in res.stderr
+    module = load_module(str(out / "panda_ik.py"), "e2e_panda7_ik")
+    robot = load_urdf(path, base=base, tip=tip)
+    assert module.FREE_JOINTS == (7,) and module.JOINT_NAMES == robot.joint_names
+    oracle = Oracle(path)
+    rng = np.random.default_rng(8)
+    n, recalled, wrong, swept = 300, 0, 0, 0
+    for i in range(n):
+        q = _random_q(robot, rng)
+        T = oracle(robot.joint_names, q, base, tip)
+        Q = module.solve(T, [q[6]])
+        for s in Q:
+            wrong += np.abs(oracle(robot.joint_names, s, base, tip) - T).max() > 1e-9
+        recalled += any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q)
+        if i < 20:
+            S = module.solve(T)
+            swept += len(S) > 0 and all(np.abs(oracle(robot.joint_names, s, base, tip) - T).max() < 1e-9 for s in S)
+    assert wrong == 0 and recalled >= 0.999 * n and swept == 20
 
 
 def test_robot_stays_plain_data():

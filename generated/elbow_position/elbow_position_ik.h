@@ -42,6 +42,7 @@
 
 #define ELBOW_POSITION_IK_TASK "position"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define ELBOW_POSITION_IK_N_JOINTS 3
+#define ELBOW_POSITION_IK_N_FREE 0  /* free joints (a redundant arm): inputs of _ik_solve_free */
 #define ELBOW_POSITION_IK_MAX_SOLUTIONS 4
 #define ELBOW_POSITION_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define ELBOW_POSITION_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */

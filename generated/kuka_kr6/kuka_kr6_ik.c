@@ -49,6 +49,7 @@ static double ikgen_atan2_(double y, double x)
 #endif
 
 #define KUKA_KR6_IK_RAW_MAX_ 8  /* most candidates one pose can produce */
+#define KUKA_KR6_IK_SORT_MAX_ 8  /* most candidates sorted at once (a redundant arm's sweep keeps more) */
 #define KUKA_KR6_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define KUKA_KR6_IK_LENGTH_SCALE_ 0.4  /* [m] */
 
@@ -587,6 +588,9 @@ static int kuka_kr6_ik_task_error_(const double *P, const double *J, const doubl
     return m;
 }
 
+/* Size of the Gram matrix of a Newton step: min(rows, joints), at most the larger of 6 and the joint count. */
+#define KUKA_KR6_IK_GRAM_ (KUKA_KR6_IK_N_JOINTS > 6 ? KUKA_KR6_IK_N_JOINTS : 6)
+
 /* Lower Cholesky factor L (k x k) of A + lam I (lower triangle of A used); returns 0 when a pivot is not
    positive, else 1 with the smallest pivot in *dmin. */
 static int kuka_kr6_ik_cholesky_(const double *A, int k, double lam, double *L, double *dmin)
@@ -594,19 +598,19 @@ static int kuka_kr6_ik_cholesky_(const double *A, int k, double lam, double *L, 
     int i, j, p;
     *dmin = HUGE_VAL;
     for (j = 0; j < k; ++j) {
-        double d = A[6 * j + j] + lam, ljj;
-        for (p = 0; p < j; ++p) d -= L[6 * j + p] * L[6 * j + p];
+        double d = A[KUKA_KR6_IK_GRAM_ * j + j] + lam, ljj;
+        for (p = 0; p < j; ++p) d -= L[KUKA_KR6_IK_GRAM_ * j + p] * L[KUKA_KR6_IK_GRAM_ * j + p];
         if (!(d > 0.0)) {
             *dmin = 0.0;
             return 0;
         }
         if (d < *dmin) *dmin = d;
         ljj = sqrt(d);
-        L[6 * j + j] = ljj;
+        L[KUKA_KR6_IK_GRAM_ * j + j] = ljj;
         for (i = j + 1; i < k; ++i) {
-            double acc = A[6 * i + j];
-            for (p = 0; p < j; ++p) acc -= L[6 * i + p] * L[6 * j + p];
-            L[6 * i + j] = acc / ljj;
+            double acc = A[KUKA_KR6_IK_GRAM_ * i + j];
+            for (p = 0; p < j; ++p) acc -= L[KUKA_KR6_IK_GRAM_ * i + p] * L[KUKA_KR6_IK_GRAM_ * j + p];
+            L[KUKA_KR6_IK_GRAM_ * i + j] = acc / ljj;
         }
     }
     return 1;
@@ -618,7 +622,8 @@ static int kuka_kr6_ik_cholesky_(const double *A, int k, double lam, double *L, 
 static int kuka_kr6_ik_newton_step_(const double *F, const double *rows, int m, double *x)
 {
     const int n = KUKA_KR6_IK_N_JOINTS;
-    double A[36] = {0.0}, L[36] = {0.0}, b[6] = {0.0}, y[6] = {0.0}, dmin = 0.0, acc;
+    double A[KUKA_KR6_IK_GRAM_ * KUKA_KR6_IK_GRAM_] = {0.0}, L[KUKA_KR6_IK_GRAM_ * KUKA_KR6_IK_GRAM_] = {0.0};
+    double b[KUKA_KR6_IK_GRAM_] = {0.0}, y[KUKA_KR6_IK_GRAM_] = {0.0}, dmin = 0.0, acc;
     int i, j, r, c, p, k, ok;
     if (m >= n) {
         k = n;
@@ -626,7 +631,7 @@ static int kuka_kr6_ik_newton_step_(const double *F, const double *rows, int m, 
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (r = 0; r < m; ++r) acc += rows[n * r + i] * rows[n * r + j];
-                A[6 * i + j] = acc;
+                A[KUKA_KR6_IK_GRAM_ * i + j] = acc;
             }
             acc = 0.0;
             for (r = 0; r < m; ++r) acc += rows[n * r + i] * F[r];
@@ -638,7 +643,7 @@ static int kuka_kr6_ik_newton_step_(const double *F, const double *rows, int m, 
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (c = 0; c < n; ++c) acc += rows[n * i + c] * rows[n * j + c];
-                A[6 * i + j] = acc;
+                A[KUKA_KR6_IK_GRAM_ * i + j] = acc;
             }
             b[i] = F[i];
         }
@@ -654,13 +659,13 @@ static int kuka_kr6_ik_newton_step_(const double *F, const double *rows, int m, 
     }
     for (i = 0; i < k; ++i) {
         acc = b[i];
-        for (p = 0; p < i; ++p) acc -= L[6 * i + p] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = 0; p < i; ++p) acc -= L[KUKA_KR6_IK_GRAM_ * i + p] * y[p];
+        y[i] = acc / L[KUKA_KR6_IK_GRAM_ * i + i];
     }
     for (i = k - 1; i >= 0; --i) {
         acc = y[i];
-        for (p = i + 1; p < k; ++p) acc -= L[6 * p + i] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = i + 1; p < k; ++p) acc -= L[KUKA_KR6_IK_GRAM_ * p + i] * y[p];
+        y[i] = acc / L[KUKA_KR6_IK_GRAM_ * i + i];
     }
     if (m >= n) {
         for (i = 0; i < n; ++i) x[i] = y[i];
@@ -1019,9 +1024,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
         _m1 = px*px - 0.16*px*r13 + py*py - 0.16*py*r23 + (0.0064)*r13*r13 + (0.0064)*r23*r23;
         if (_m1 < 1e-15) {
             {
-                static const double _lv1[9] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -1.483529864195, 1.483529864195};
+                static const double _lv1[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.483529864195, 1.483529864195};
                 int _li1;
-                for (_li1 = 0; _li1 < 9; ++_li1) {
+                for (_li1 = 0; _li1 < 25; ++_li1) {
                     const int _ln1 = _cnt;
                     _v1 = _lv1[_li1];
                     c1 = cos(_v1);
@@ -1047,9 +1052,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                 _m13 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
                                 if (_m13 < 1e-14) {
                                     {
-                                        static const double _lv3[8] = {0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, -2.290744643243, -0.239982772149};
+                                        static const double _lv3[18] = {0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149};
                                         int _li3;
-                                        for (_li3 = 0; _li3 < 8; ++_li3) {
+                                        for (_li3 = 0; _li3 < 18; ++_li3) {
                                             const int _ln3 = _cnt;
                                             _v13 = _lv3[_li3];
                                             c2 = sin(_v13);
@@ -1079,9 +1084,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         _m19 = c5*c5 - 1.0;
                                                         if (-_m19 < 1e-14) {
                                                             {
-                                                                static const double _lv5[10] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -3.05432619099, 3.05432619099};
+                                                                static const double _lv5[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
                                                                 int _li5;
-                                                                for (_li5 = 0; _li5 < 10; ++_li5) {
+                                                                for (_li5 = 0; _li5 < 26; ++_li5) {
                                                                     const int _ln5 = _cnt;
                                                                     _v19 = _lv5[_li5];
                                                                     c6 = cos(_v19);
@@ -1194,9 +1199,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                     _m15 = c5*c5 - 1.0;
                                                     if (-_m15 < 1e-14) {
                                                         {
-                                                            static const double _lv7[10] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -3.05432619099, 3.05432619099};
+                                                            static const double _lv7[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
                                                             int _li7;
-                                                            for (_li7 = 0; _li7 < 10; ++_li7) {
+                                                            for (_li7 = 0; _li7 < 26; ++_li7) {
                                                                 const int _ln7 = _cnt;
                                                                 _v15 = _lv7[_li7];
                                                                 c6 = cos(_v15);
@@ -1318,9 +1323,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                     _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
                                     if (_m3 < 1e-14) {
                                         {
-                                            static const double _lv10[8] = {0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, -2.290744643243, -0.239982772149};
+                                            static const double _lv10[18] = {0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149};
                                             int _li10;
-                                            for (_li10 = 0; _li10 < 8; ++_li10) {
+                                            for (_li10 = 0; _li10 < 18; ++_li10) {
                                                 const int _ln10 = _cnt;
                                                 _v3 = _lv10[_li10];
                                                 c2 = sin(_v3);
@@ -1350,9 +1355,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             _m9 = c5*c5 - 1.0;
                                                             if (-_m9 < 1e-14) {
                                                                 {
-                                                                    static const double _lv12[10] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -3.05432619099, 3.05432619099};
+                                                                    static const double _lv12[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
                                                                     int _li12;
-                                                                    for (_li12 = 0; _li12 < 10; ++_li12) {
+                                                                    for (_li12 = 0; _li12 < 26; ++_li12) {
                                                                         const int _ln12 = _cnt;
                                                                         _v9 = _lv12[_li12];
                                                                         c6 = cos(_v9);
@@ -1465,9 +1470,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         _m5 = c5*c5 - 1.0;
                                                         if (-_m5 < 1e-14) {
                                                             {
-                                                                static const double _lv14[10] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -3.05432619099, 3.05432619099};
+                                                                static const double _lv14[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
                                                                 int _li14;
-                                                                for (_li14 = 0; _li14 < 10; ++_li14) {
+                                                                for (_li14 = 0; _li14 < 26; ++_li14) {
                                                                     const int _ln14 = _cnt;
                                                                     _v5 = _lv14[_li14];
                                                                     c6 = cos(_v5);
@@ -1569,7 +1574,7 @@ static double kuka_kr6_ik_wrap_(double x)
 /* Stable sort of order[0..k) by distance of the solutions to seed (NaN distances last). */
 static void kuka_kr6_ik_sort_nearest_(const double *sols, int k, const double *seed, int *order)
 {
-    double dist[KUKA_KR6_IK_RAW_MAX_];
+    double dist[KUKA_KR6_IK_SORT_MAX_];
     int i, j;
     for (i = 0; i < k; ++i) {
         double acc = 0.0;
@@ -1599,20 +1604,20 @@ void kuka_kr6_ik_default_options(kuka_kr6_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-int kuka_kr6_ik_solve_ex(const double T[16], const kuka_kr6_ik_options *opt, double *q_out,
-    unsigned *free_mask)
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
+static int kuka_kr6_ik_candidates_(const double *T, int check, int limits, double *sols,
+    unsigned *masks)
 {
-    double sols[KUKA_KR6_IK_RAW_MAX_ * KUKA_KR6_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
-    unsigned masks[KUKA_KR6_IK_RAW_MAX_] = {0u};
-    int order[KUKA_KR6_IK_RAW_MAX_] = {0};
-    int check = KUKA_KR6_IK_CHECK_DEFAULT, limits = 1, k, i, j;
-    const double *seed = NULL;
-    if (opt != NULL) {
-        limits = opt->limits != 0;
-        if (opt->check >= 0) check = opt->check != 0;
-        seed = opt->q_seed;
-    }
-    k = kuka_kr6_ik_raw_(T, check, limits, sols, masks);
+    int k = kuka_kr6_ik_raw_(T, check, limits, sols, masks);
+    return k;
+}
+
+/* The k candidates wrapped to (-pi, pi], sorted nearest seed first (when given), the first cap of them
+   into q_out / free_mask; returns how many were written. */
+static int kuka_kr6_ik_finish_(double *sols, const unsigned *masks, int k, const double *seed, int cap, int *order,
+    double *q_out, unsigned *free_mask)
+{
+    int i, j;
     for (i = 0; i < k; ++i) {
         order[i] = i;
         for (j = 0; j < KUKA_KR6_IK_N_JOINTS; ++j) {
@@ -1621,7 +1626,7 @@ int kuka_kr6_ik_solve_ex(const double T[16], const kuka_kr6_ik_options *opt, dou
         }
     }
     if (seed != NULL && k > 1) kuka_kr6_ik_sort_nearest_(sols, k, seed, order);
-    if (k > KUKA_KR6_IK_MAX_SOLUTIONS) k = KUKA_KR6_IK_MAX_SOLUTIONS;
+    if (k > cap) k = cap;
     for (i = 0; i < k; ++i) {
         if (q_out != NULL) {
             for (j = 0; j < KUKA_KR6_IK_N_JOINTS; ++j) {
@@ -1631,6 +1636,23 @@ int kuka_kr6_ik_solve_ex(const double T[16], const kuka_kr6_ik_options *opt, dou
         if (free_mask != NULL) free_mask[i] = masks[order[i]];
     }
     return k;
+}
+
+int kuka_kr6_ik_solve_ex(const double T[16], const kuka_kr6_ik_options *opt, double *q_out,
+    unsigned *free_mask)
+{
+    double sols[KUKA_KR6_IK_RAW_MAX_ * KUKA_KR6_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
+    unsigned masks[KUKA_KR6_IK_RAW_MAX_] = {0u};
+    int order[KUKA_KR6_IK_RAW_MAX_] = {0};
+    int check = KUKA_KR6_IK_CHECK_DEFAULT, limits = 1, k;
+    const double *seed = NULL;
+    if (opt != NULL) {
+        limits = opt->limits != 0;
+        if (opt->check >= 0) check = opt->check != 0;
+        seed = opt->q_seed;
+    }
+    k = kuka_kr6_ik_candidates_(T, check, limits, sols, masks);
+    return kuka_kr6_ik_finish_(sols, masks, k, seed, KUKA_KR6_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 
 int kuka_kr6_ik_solve(const double T[16], double *q_out)

@@ -39,6 +39,7 @@
 
 #define PLANAR_2R_IK_TASK "position"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define PLANAR_2R_IK_N_JOINTS 2
+#define PLANAR_2R_IK_N_FREE 0  /* free joints (a redundant arm): inputs of _ik_solve_free */
 #define PLANAR_2R_IK_MAX_SOLUTIONS 2
 #define PLANAR_2R_IK_N_PARAMS 2          /* runtime parameters (params[] length) */
 #define PLANAR_2R_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */

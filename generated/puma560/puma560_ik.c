@@ -49,6 +49,7 @@ static double ikgen_atan2_(double y, double x)
 #endif
 
 #define PUMA560_IK_RAW_MAX_ 8  /* most candidates one pose can produce */
+#define PUMA560_IK_SORT_MAX_ 8  /* most candidates sorted at once (a redundant arm's sweep keeps more) */
 #define PUMA560_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define PUMA560_IK_LENGTH_SCALE_ 0.4318  /* [m] */
 
@@ -571,6 +572,9 @@ static int puma560_ik_task_error_(const double *P, const double *J, const double
     return m;
 }
 
+/* Size of the Gram matrix of a Newton step: min(rows, joints), at most the larger of 6 and the joint count. */
+#define PUMA560_IK_GRAM_ (PUMA560_IK_N_JOINTS > 6 ? PUMA560_IK_N_JOINTS : 6)
+
 /* Lower Cholesky factor L (k x k) of A + lam I (lower triangle of A used); returns 0 when a pivot is not
    positive, else 1 with the smallest pivot in *dmin. */
 static int puma560_ik_cholesky_(const double *A, int k, double lam, double *L, double *dmin)
@@ -578,19 +582,19 @@ static int puma560_ik_cholesky_(const double *A, int k, double lam, double *L, d
     int i, j, p;
     *dmin = HUGE_VAL;
     for (j = 0; j < k; ++j) {
-        double d = A[6 * j + j] + lam, ljj;
-        for (p = 0; p < j; ++p) d -= L[6 * j + p] * L[6 * j + p];
+        double d = A[PUMA560_IK_GRAM_ * j + j] + lam, ljj;
+        for (p = 0; p < j; ++p) d -= L[PUMA560_IK_GRAM_ * j + p] * L[PUMA560_IK_GRAM_ * j + p];
         if (!(d > 0.0)) {
             *dmin = 0.0;
             return 0;
         }
         if (d < *dmin) *dmin = d;
         ljj = sqrt(d);
-        L[6 * j + j] = ljj;
+        L[PUMA560_IK_GRAM_ * j + j] = ljj;
         for (i = j + 1; i < k; ++i) {
-            double acc = A[6 * i + j];
-            for (p = 0; p < j; ++p) acc -= L[6 * i + p] * L[6 * j + p];
-            L[6 * i + j] = acc / ljj;
+            double acc = A[PUMA560_IK_GRAM_ * i + j];
+            for (p = 0; p < j; ++p) acc -= L[PUMA560_IK_GRAM_ * i + p] * L[PUMA560_IK_GRAM_ * j + p];
+            L[PUMA560_IK_GRAM_ * i + j] = acc / ljj;
         }
     }
     return 1;
@@ -602,7 +606,8 @@ static int puma560_ik_cholesky_(const double *A, int k, double lam, double *L, d
 static int puma560_ik_newton_step_(const double *F, const double *rows, int m, double *x)
 {
     const int n = PUMA560_IK_N_JOINTS;
-    double A[36] = {0.0}, L[36] = {0.0}, b[6] = {0.0}, y[6] = {0.0}, dmin = 0.0, acc;
+    double A[PUMA560_IK_GRAM_ * PUMA560_IK_GRAM_] = {0.0}, L[PUMA560_IK_GRAM_ * PUMA560_IK_GRAM_] = {0.0};
+    double b[PUMA560_IK_GRAM_] = {0.0}, y[PUMA560_IK_GRAM_] = {0.0}, dmin = 0.0, acc;
     int i, j, r, c, p, k, ok;
     if (m >= n) {
         k = n;
@@ -610,7 +615,7 @@ static int puma560_ik_newton_step_(const double *F, const double *rows, int m, d
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (r = 0; r < m; ++r) acc += rows[n * r + i] * rows[n * r + j];
-                A[6 * i + j] = acc;
+                A[PUMA560_IK_GRAM_ * i + j] = acc;
             }
             acc = 0.0;
             for (r = 0; r < m; ++r) acc += rows[n * r + i] * F[r];
@@ -622,7 +627,7 @@ static int puma560_ik_newton_step_(const double *F, const double *rows, int m, d
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (c = 0; c < n; ++c) acc += rows[n * i + c] * rows[n * j + c];
-                A[6 * i + j] = acc;
+                A[PUMA560_IK_GRAM_ * i + j] = acc;
             }
             b[i] = F[i];
         }
@@ -638,13 +643,13 @@ static int puma560_ik_newton_step_(const double *F, const double *rows, int m, d
     }
     for (i = 0; i < k; ++i) {
         acc = b[i];
-        for (p = 0; p < i; ++p) acc -= L[6 * i + p] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = 0; p < i; ++p) acc -= L[PUMA560_IK_GRAM_ * i + p] * y[p];
+        y[i] = acc / L[PUMA560_IK_GRAM_ * i + i];
     }
     for (i = k - 1; i >= 0; --i) {
         acc = y[i];
-        for (p = i + 1; p < k; ++p) acc -= L[6 * p + i] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = i + 1; p < k; ++p) acc -= L[PUMA560_IK_GRAM_ * p + i] * y[p];
+        y[i] = acc / L[PUMA560_IK_GRAM_ * i + i];
     }
     if (m >= n) {
         for (i = 0; i < n; ++i) x[i] = y[i];
@@ -970,16 +975,16 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
         const double pz = _tgt[11];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
         double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _t26 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0;
-        double _q8 = 0.0, _k8 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _m9 = 0.0, _v9 = 0.0, c6 = 0.0;
-        double s6 = 0.0, _qa6 = 0.0, _t39 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0, _c_11 = 0.0;
-        double _s_11 = 0.0, _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t27 = 0.0, _t28 = 0.0;
-        double _t29 = 0.0, _t30 = 0.0, _t31 = 0.0, _t32 = 0.0, _t33 = 0.0, _t34 = 0.0, _c_9 = 0.0;
-        double _s_9 = 0.0, _n9 = 0.0, _t35 = 0.0, _t36 = 0.0, _t37 = 0.0, _t38 = 0.0, _c_10 = 0.0;
-        double _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
-        double _n3 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0;
-        double _q4 = 0.0, _k4 = 0.0, _m5 = 0.0, _v5 = 0.0, _t19 = 0.0, _t20 = 0.0, _t21 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t43 = 0.0, _t44 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0;
+        double s2 = 0.0, _qa2 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _t26 = 0.0, _e8 = 0.0;
+        double _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _m9 = 0.0;
+        double _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t39 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0;
+        double _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t27 = 0.0;
+        double _t28 = 0.0, _t29 = 0.0, _t30 = 0.0, _t31 = 0.0, _t32 = 0.0, _t33 = 0.0, _t34 = 0.0;
+        double _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t35 = 0.0, _t36 = 0.0, _t37 = 0.0, _t38 = 0.0;
+        double _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _c_3 = 0.0;
+        double _s_3 = 0.0, _n3 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _e4 = 0.0, _r4 = 0.0;
+        double _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _m5 = 0.0, _v5 = 0.0, _t19 = 0.0, _t20 = 0.0, _t21 = 0.0;
         double _t22 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t7 = 0.0, _t8 = 0.0, _t9 = 0.0;
         double _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _c_5 = 0.0, _s_5 = 0.0;
         double _n5 = 0.0, _t15 = 0.0, _t16 = 0.0, _t17 = 0.0, _t18 = 0.0, _c_6 = 0.0, _s_6 = 0.0;
@@ -1024,12 +1029,14 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2_(s1, c1);
-                                    _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
-                                    if (-_m3 < 1e-14) {
+                                    _t43 = py*py;
+                                    _t44 = c1*c1;
+                                    _m3 = -_t43*_t44 + _t43 + _t44*px*px + 2.0*c1*px*py*s1 + pz*pz;
+                                    if (_m3 < 1e-14) {
                                         {
-                                            static const double _lv3[9] = {0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -2.7489, -0.3927};
+                                            static const double _lv3[21] = {0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -2.7489, -0.3927};
                                             int _li3;
-                                            for (_li3 = 0; _li3 < 9; ++_li3) {
+                                            for (_li3 = 0; _li3 < 21; ++_li3) {
                                                 const int _ln3 = _cnt;
                                                 _v3 = _lv3[_li3];
                                                 c2 = cos(_v3);
@@ -1059,9 +1066,9 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                             _m9 = c5*c5 - 1.0;
                                                             if (-_m9 < 1e-14) {
                                                                 {
-                                                                    static const double _lv5[10] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -2.3213, 2.3213};
+                                                                    static const double _lv5[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -2.3213, 2.3213};
                                                                     int _li5;
-                                                                    for (_li5 = 0; _li5 < 10; ++_li5) {
+                                                                    for (_li5 = 0; _li5 < 26; ++_li5) {
                                                                         const int _ln5 = _cnt;
                                                                         _v9 = _lv5[_li5];
                                                                         c6 = cos(_v9);
@@ -1146,10 +1153,10 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                         }
                                     } else {
                                         _t0 = (0.4318)*c3 + (0.0203)*s3;
-                                        _t1 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
-                                        _t2 = -c1*px - py*s1;
+                                        _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
+                                        _t2 = c1*px + py*s1;
                                         _c_3 = _t0*pz + _t1*_t2;
-                                        _s_3 = _t0*_t2 - _t1*pz;
+                                        _s_3 = -_t0*_t2 + _t1*pz;
                                         _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                         if (_n3 > 0.0) {
                                             c2 = _c_3/_n3;
@@ -1179,9 +1186,9 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                         _m5 = c5*c5 - 1.0;
                                                         if (-_m5 < 1e-14) {
                                                             {
-                                                                static const double _lv7[10] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -2.3213, 2.3213};
+                                                                static const double _lv7[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -2.3213, 2.3213};
                                                                 int _li7;
-                                                                for (_li7 = 0; _li7 < 10; ++_li7) {
+                                                                for (_li7 = 0; _li7 < 26; ++_li7) {
                                                                     const int _ln7 = _cnt;
                                                                     _v5 = _lv7[_li7];
                                                                     c6 = cos(_v5);
@@ -1289,7 +1296,7 @@ static double puma560_ik_wrap_(double x)
 /* Stable sort of order[0..k) by distance of the solutions to seed (NaN distances last). */
 static void puma560_ik_sort_nearest_(const double *sols, int k, const double *seed, int *order)
 {
-    double dist[PUMA560_IK_RAW_MAX_];
+    double dist[PUMA560_IK_SORT_MAX_];
     int i, j;
     for (i = 0; i < k; ++i) {
         double acc = 0.0;
@@ -1319,20 +1326,20 @@ void puma560_ik_default_options(puma560_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-int puma560_ik_solve_ex(const double T[16], const puma560_ik_options *opt, double *q_out,
-    unsigned *free_mask)
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
+static int puma560_ik_candidates_(const double *T, int check, int limits, double *sols,
+    unsigned *masks)
 {
-    double sols[PUMA560_IK_RAW_MAX_ * PUMA560_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
-    unsigned masks[PUMA560_IK_RAW_MAX_] = {0u};
-    int order[PUMA560_IK_RAW_MAX_] = {0};
-    int check = PUMA560_IK_CHECK_DEFAULT, limits = 1, k, i, j;
-    const double *seed = NULL;
-    if (opt != NULL) {
-        limits = opt->limits != 0;
-        if (opt->check >= 0) check = opt->check != 0;
-        seed = opt->q_seed;
-    }
-    k = puma560_ik_raw_(T, check, limits, sols, masks);
+    int k = puma560_ik_raw_(T, check, limits, sols, masks);
+    return k;
+}
+
+/* The k candidates wrapped to (-pi, pi], sorted nearest seed first (when given), the first cap of them
+   into q_out / free_mask; returns how many were written. */
+static int puma560_ik_finish_(double *sols, const unsigned *masks, int k, const double *seed, int cap, int *order,
+    double *q_out, unsigned *free_mask)
+{
+    int i, j;
     for (i = 0; i < k; ++i) {
         order[i] = i;
         for (j = 0; j < PUMA560_IK_N_JOINTS; ++j) {
@@ -1341,7 +1348,7 @@ int puma560_ik_solve_ex(const double T[16], const puma560_ik_options *opt, doubl
         }
     }
     if (seed != NULL && k > 1) puma560_ik_sort_nearest_(sols, k, seed, order);
-    if (k > PUMA560_IK_MAX_SOLUTIONS) k = PUMA560_IK_MAX_SOLUTIONS;
+    if (k > cap) k = cap;
     for (i = 0; i < k; ++i) {
         if (q_out != NULL) {
             for (j = 0; j < PUMA560_IK_N_JOINTS; ++j) {
@@ -1351,6 +1358,23 @@ int puma560_ik_solve_ex(const double T[16], const puma560_ik_options *opt, doubl
         if (free_mask != NULL) free_mask[i] = masks[order[i]];
     }
     return k;
+}
+
+int puma560_ik_solve_ex(const double T[16], const puma560_ik_options *opt, double *q_out,
+    unsigned *free_mask)
+{
+    double sols[PUMA560_IK_RAW_MAX_ * PUMA560_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
+    unsigned masks[PUMA560_IK_RAW_MAX_] = {0u};
+    int order[PUMA560_IK_RAW_MAX_] = {0};
+    int check = PUMA560_IK_CHECK_DEFAULT, limits = 1, k;
+    const double *seed = NULL;
+    if (opt != NULL) {
+        limits = opt->limits != 0;
+        if (opt->check >= 0) check = opt->check != 0;
+        seed = opt->q_seed;
+    }
+    k = puma560_ik_candidates_(T, check, limits, sols, masks);
+    return puma560_ik_finish_(sols, masks, k, seed, PUMA560_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 
 int puma560_ik_solve(const double T[16], double *q_out)

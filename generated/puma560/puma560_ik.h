@@ -35,10 +35,10 @@
  * Singular cases (the free joint is held at q = 0, or at the next tried value when that gives
  * no solution):
  *     q1: when px**2 + py**2 ~ 0, q1 is free; it is held at 0; free family: q1, q2, q4, q5, q6
- *     [q1 singular] q2: when -a2**2 - 2*a2*a3*c3 + 2*a2*d4*s3 - a3**2 - d4**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
+ *     [q1 singular] q2: when c1**2*px**2 - c1**2*py**2 + 2*c1*px*py*s1 + py**2 + pz**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
  *     [q1 singular] [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
  *     [q1 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
- *     q2: when -a2**2 - 2*a2*a3*c3 + 2*a2*d4*s3 - a3**2 - d4**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
+ *     q2: when c1**2*px**2 - c1**2*py**2 + 2*c1*px*py*s1 + py**2 + pz**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
  *     [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
  *     q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
  *
@@ -50,6 +50,7 @@
 
 #define PUMA560_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define PUMA560_IK_N_JOINTS 6
+#define PUMA560_IK_N_FREE 0  /* free joints (a redundant arm): inputs of _ik_solve_free */
 #define PUMA560_IK_MAX_SOLUTIONS 8
 #define PUMA560_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define PUMA560_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */

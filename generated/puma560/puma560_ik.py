@@ -20,10 +20,10 @@ API:
 
 Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
     q1: when px**2 + py**2 ~ 0, q1 is free; it is held at 0; free family: q1, q2, q4, q5, q6
-    [q1 singular] q2: when -a2**2 - 2*a2*a3*c3 + 2*a2*d4*s3 - a3**2 - d4**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
+    [q1 singular] q2: when c1**2*px**2 - c1**2*py**2 + 2*c1*px*py*s1 + py**2 + pz**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
     [q1 singular] [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
     [q1 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
-    q2: when -a2**2 - 2*a2*a3*c3 + 2*a2*d4*s3 - a3**2 - d4**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
+    q2: when c1**2*px**2 - c1**2*py**2 + 2*c1*px*py*s1 + py**2 + pz**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
     [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
     q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
 """
@@ -42,6 +42,7 @@ RUNTIME_PARAMETERS = ()
 JOINT_NAMES = ()  # URDF joint of q1..qn (same values); () for a DH table
 BASE_LINK = ''  # URDF link of the base frame; '' for a DH table
 TIP_LINK = ''  # URDF link whose pose solve() takes and fk() returns; '' for a DH table
+FREE_JOINTS = ()  # joints (1-based) whose values are inputs of solve(); () when not redundant
 CHECK_DEFAULT = False
 _CHECK_TOL = 1e-06
 _LENGTH_SCALE = 0.4318
@@ -161,8 +162,9 @@ def _clip(sol):
     return tuple(out)
 
 
-def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
-    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution."""
+def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
+    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
+    (_free: the values of FREE_JOINTS)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
@@ -176,6 +178,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     _a2 = -py
     _b2 = px
     _r2 = _a2*_a2 + _b2*_b2
+    _t43 = py*py
     _r4 = 1
     _d1 = -_e1*_e1 + _r1
     if (_d1 >= -1e-10*_r1):
@@ -187,9 +190,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
             c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1
             s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1
             _qa3 = _atan2(s3, c3)
-            _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457
             _t0 = (0.4318)*c3 + (0.0203)*s3
-            _t1 = -0.0203*c3 + (0.4318)*s3 - 0.4318
+            _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318
             if (_m2 < 1e-15):
                 pass
             else:
@@ -203,9 +205,11 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                         c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2
                         s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2
                         _qa1 = _atan2(s1, c1)
-                        _t2 = (-1)*c1*px + (-1)*py*s1
+                        _t44 = c1*c1
+                        _m3 = (-1)*_t43*_t44 + _t43 + _t44*px*px + 2*c1*px*py*s1 + pz*pz
+                        _t2 = c1*px + py*s1
                         _C3 = _t0*pz + _t1*_t2
-                        _S3 = _t0*_t2 - _t1*pz
+                        _S3 = (-1)*_t0*_t2 + _t1*pz
                         _t3 = c1*r13
                         _t6 = r23*s1
                         _t9 = c1*r11
@@ -214,8 +218,8 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                         _t14 = r22*s1
                         _t17 = r12*s1
                         _t18 = r11*s1
-                        if (-_m3 < 1e-14):
-                            for _v3 in (0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -2.7489, -0.3927,):
+                        if (_m3 < 1e-14):
+                            for _v3 in (0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -2.7489, -0.3927,):
                                 _lc1 = len(_out)
                                 c2 = _cos(_v3)
                                 s2 = _sin(_v3)
@@ -238,7 +242,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         _qa5 = _atan2(s5, c5)
                                         _m9 = c5*c5 - 1
                                         if (-_m9 < 1e-14):
-                                            for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -2.3213, 2.3213,):
+                                            for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -2.3213, 2.3213,):
                                                 _lc2 = len(_out)
                                                 c6 = _cos(_v9)
                                                 s6 = _sin(_v9)
@@ -325,7 +329,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         _S5 = _h2*s5
                                         _h0 = (-1)*c1*r23*s5 + r13*s1*s5
                                         if (-_m5 < 1e-14):
-                                            for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, -2.3213, 2.3213,):
+                                            for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -2.3213, 2.3213,):
                                                 _lc3 = len(_out)
                                                 c6 = _cos(_v5)
                                                 s6 = _sin(_v5)
@@ -392,7 +396,16 @@ def _finish(raw, q_seed):
     return Q, masks
 
 
-def solve(T, q_seed=None, *, limits=True, check=None, config=None):
+def _candidates(T, free, samples, check, limits):
+    """The flat candidates of T."""
+    check = CHECK_DEFAULT if check is None else check
+    if free is not None and len(free):
+        raise ValueError("this arm has no free joints (FREE_JOINTS is empty)")
+    raw = _solve_raw(T, check, limits, ())
+    return raw
+
+
+def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
     """All inverse-kinematics solutions of the pose T.
 
     Args:
@@ -407,12 +420,12 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None):
         (k, N_JOINTS) array, revolute angles wrapped to (-pi, pi] [rad], prismatic values [m].
         k = 0 when the pose is unreachable.
     """
-    raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
+    raw = _candidates(T, free, None, check, limits)
     Q = _finish(raw, q_seed)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 
-def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None):
+def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
     """Like solve(), and also the free family and the branch name of each solution.
 
     A non-empty family (joint numbers, 1-based) means the pose is singular: those joints move together
@@ -422,7 +435,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None):
         (Q, free, labels): labels[i] names the branch of Q[i], e.g. "shoulder right, elbow up, wrist
         no-flip", or the root of each two-root step, "q3+" (see BRANCHES and branch_label).
     """
-    raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
+    raw = _candidates(T, free, None, check, limits)
     Q, masks = _finish(raw, q_seed)
     if config is not None and len(Q):
         keep = _config_keep(Q, config)
@@ -715,6 +728,7 @@ def _solve_batch_regular(Ts, check, limits):
         _a2 = -py
         _b2 = px
         _r2 = _a2*_a2 + _b2*_b2
+        _t43 = py*py
         _r4 = 1
         _d1 = -_e1*_e1 + _r1
         _ok1 = _ok & (_d1 >= -1e-10*_r1)
@@ -724,9 +738,8 @@ def _solve_batch_regular(Ts, check, limits):
         _ok3 = _ok1 & np.logical_not((_q1 == 0) & _MINUS1)
         c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1
         s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1
-        _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457
         _t0 = (0.4318)*c3 + (0.0203)*s3
-        _t1 = -0.0203*c3 + (0.4318)*s3 - 0.4318
+        _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318
         _ok4 = _ok3 & np.logical_not((_m2 < 1e-15))
         _d2 = -_e2*_e2 + _r2
         _ok5 = _ok4 & (_d2 >= -1e-10*_r2)
@@ -736,9 +749,11 @@ def _solve_batch_regular(Ts, check, limits):
         _ok7 = _ok5 & np.logical_not((_q2 == 0) & _MINUS2)
         c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2
         s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2
-        _t2 = (-1)*c1*px + (-1)*py*s1
+        _t44 = c1*c1
+        _m3 = (-1)*_t43*_t44 + _t43 + _t44*px*px + 2*c1*px*py*s1 + pz*pz
+        _t2 = c1*px + py*s1
         _C3 = _t0*pz + _t1*_t2
-        _S3 = _t0*_t2 - _t1*pz
+        _S3 = (-1)*_t0*_t2 + _t1*pz
         _t3 = c1*r13
         _t6 = r23*s1
         _t9 = c1*r11
@@ -747,7 +762,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t14 = r22*s1
         _t17 = r12*s1
         _t18 = r11*s1
-        _fb = _fb | _any_branch((-_m3 < 1e-14) & _ok7)
+        _fb = _fb | _any_branch((_m3 < 1e-14) & _ok7)
         _n3 = np.sqrt(_C3*_C3 + _S3*_S3)
         _ok8 = _ok7 & (_n3 > 0)
         c2 = _C3/_n3

@@ -50,6 +50,7 @@
 
 #define PUMA5_DIRECTION_IK_TASK "position+direction"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define PUMA5_DIRECTION_IK_N_JOINTS 5
+#define PUMA5_DIRECTION_IK_N_FREE 0  /* free joints (a redundant arm): inputs of _ik_solve_free */
 #define PUMA5_DIRECTION_IK_MAX_SOLUTIONS 8
 #define PUMA5_DIRECTION_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define PUMA5_DIRECTION_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */

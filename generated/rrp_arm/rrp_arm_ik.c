@@ -49,6 +49,7 @@ static double ikgen_atan2_(double y, double x)
 #endif
 
 #define RRP_ARM_IK_RAW_MAX_ 1  /* most candidates one pose can produce */
+#define RRP_ARM_IK_SORT_MAX_ 1  /* most candidates sorted at once (a redundant arm's sweep keeps more) */
 #define RRP_ARM_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define RRP_ARM_IK_LENGTH_SCALE_ 0.3  /* [m] */
 
@@ -440,6 +441,9 @@ static int rrp_arm_ik_task_error_(const double *P, const double *J, const double
     return m;
 }
 
+/* Size of the Gram matrix of a Newton step: min(rows, joints), at most the larger of 6 and the joint count. */
+#define RRP_ARM_IK_GRAM_ (RRP_ARM_IK_N_JOINTS > 6 ? RRP_ARM_IK_N_JOINTS : 6)
+
 /* Lower Cholesky factor L (k x k) of A + lam I (lower triangle of A used); returns 0 when a pivot is not
    positive, else 1 with the smallest pivot in *dmin. */
 static int rrp_arm_ik_cholesky_(const double *A, int k, double lam, double *L, double *dmin)
@@ -447,19 +451,19 @@ static int rrp_arm_ik_cholesky_(const double *A, int k, double lam, double *L, d
     int i, j, p;
     *dmin = HUGE_VAL;
     for (j = 0; j < k; ++j) {
-        double d = A[6 * j + j] + lam, ljj;
-        for (p = 0; p < j; ++p) d -= L[6 * j + p] * L[6 * j + p];
+        double d = A[RRP_ARM_IK_GRAM_ * j + j] + lam, ljj;
+        for (p = 0; p < j; ++p) d -= L[RRP_ARM_IK_GRAM_ * j + p] * L[RRP_ARM_IK_GRAM_ * j + p];
         if (!(d > 0.0)) {
             *dmin = 0.0;
             return 0;
         }
         if (d < *dmin) *dmin = d;
         ljj = sqrt(d);
-        L[6 * j + j] = ljj;
+        L[RRP_ARM_IK_GRAM_ * j + j] = ljj;
         for (i = j + 1; i < k; ++i) {
-            double acc = A[6 * i + j];
-            for (p = 0; p < j; ++p) acc -= L[6 * i + p] * L[6 * j + p];
-            L[6 * i + j] = acc / ljj;
+            double acc = A[RRP_ARM_IK_GRAM_ * i + j];
+            for (p = 0; p < j; ++p) acc -= L[RRP_ARM_IK_GRAM_ * i + p] * L[RRP_ARM_IK_GRAM_ * j + p];
+            L[RRP_ARM_IK_GRAM_ * i + j] = acc / ljj;
         }
     }
     return 1;
@@ -471,7 +475,8 @@ static int rrp_arm_ik_cholesky_(const double *A, int k, double lam, double *L, d
 static int rrp_arm_ik_newton_step_(const double *F, const double *rows, int m, double *x)
 {
     const int n = RRP_ARM_IK_N_JOINTS;
-    double A[36] = {0.0}, L[36] = {0.0}, b[6] = {0.0}, y[6] = {0.0}, dmin = 0.0, acc;
+    double A[RRP_ARM_IK_GRAM_ * RRP_ARM_IK_GRAM_] = {0.0}, L[RRP_ARM_IK_GRAM_ * RRP_ARM_IK_GRAM_] = {0.0};
+    double b[RRP_ARM_IK_GRAM_] = {0.0}, y[RRP_ARM_IK_GRAM_] = {0.0}, dmin = 0.0, acc;
     int i, j, r, c, p, k, ok;
     if (m >= n) {
         k = n;
@@ -479,7 +484,7 @@ static int rrp_arm_ik_newton_step_(const double *F, const double *rows, int m, d
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (r = 0; r < m; ++r) acc += rows[n * r + i] * rows[n * r + j];
-                A[6 * i + j] = acc;
+                A[RRP_ARM_IK_GRAM_ * i + j] = acc;
             }
             acc = 0.0;
             for (r = 0; r < m; ++r) acc += rows[n * r + i] * F[r];
@@ -491,7 +496,7 @@ static int rrp_arm_ik_newton_step_(const double *F, const double *rows, int m, d
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (c = 0; c < n; ++c) acc += rows[n * i + c] * rows[n * j + c];
-                A[6 * i + j] = acc;
+                A[RRP_ARM_IK_GRAM_ * i + j] = acc;
             }
             b[i] = F[i];
         }
@@ -507,13 +512,13 @@ static int rrp_arm_ik_newton_step_(const double *F, const double *rows, int m, d
     }
     for (i = 0; i < k; ++i) {
         acc = b[i];
-        for (p = 0; p < i; ++p) acc -= L[6 * i + p] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = 0; p < i; ++p) acc -= L[RRP_ARM_IK_GRAM_ * i + p] * y[p];
+        y[i] = acc / L[RRP_ARM_IK_GRAM_ * i + i];
     }
     for (i = k - 1; i >= 0; --i) {
         acc = y[i];
-        for (p = i + 1; p < k; ++p) acc -= L[6 * p + i] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = i + 1; p < k; ++p) acc -= L[RRP_ARM_IK_GRAM_ * p + i] * y[p];
+        y[i] = acc / L[RRP_ARM_IK_GRAM_ * i + i];
     }
     if (m >= n) {
         for (i = 0; i < n; ++i) x[i] = y[i];
@@ -744,7 +749,7 @@ static double rrp_arm_ik_wrap_(double x)
 /* Stable sort of order[0..k) by distance of the solutions to seed (NaN distances last). */
 static void rrp_arm_ik_sort_nearest_(const double *sols, int k, const double *seed, int *order)
 {
-    double dist[RRP_ARM_IK_RAW_MAX_];
+    double dist[RRP_ARM_IK_SORT_MAX_];
     int i, j;
     for (i = 0; i < k; ++i) {
         double acc = 0.0;
@@ -774,20 +779,20 @@ void rrp_arm_ik_default_options(rrp_arm_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-int rrp_arm_ik_solve_ex(const double T[16], const rrp_arm_ik_options *opt, double *q_out,
-    unsigned *free_mask)
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
+static int rrp_arm_ik_candidates_(const double *T, int check, int limits, double *sols,
+    unsigned *masks)
 {
-    double sols[RRP_ARM_IK_RAW_MAX_ * RRP_ARM_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
-    unsigned masks[RRP_ARM_IK_RAW_MAX_] = {0u};
-    int order[RRP_ARM_IK_RAW_MAX_] = {0};
-    int check = RRP_ARM_IK_CHECK_DEFAULT, limits = 1, k, i, j;
-    const double *seed = NULL;
-    if (opt != NULL) {
-        limits = opt->limits != 0;
-        if (opt->check >= 0) check = opt->check != 0;
-        seed = opt->q_seed;
-    }
-    k = rrp_arm_ik_raw_(T, check, limits, sols, masks);
+    int k = rrp_arm_ik_raw_(T, check, limits, sols, masks);
+    return k;
+}
+
+/* The k candidates wrapped to (-pi, pi], sorted nearest seed first (when given), the first cap of them
+   into q_out / free_mask; returns how many were written. */
+static int rrp_arm_ik_finish_(double *sols, const unsigned *masks, int k, const double *seed, int cap, int *order,
+    double *q_out, unsigned *free_mask)
+{
+    int i, j;
     for (i = 0; i < k; ++i) {
         order[i] = i;
         for (j = 0; j < RRP_ARM_IK_N_JOINTS; ++j) {
@@ -796,7 +801,7 @@ int rrp_arm_ik_solve_ex(const double T[16], const rrp_arm_ik_options *opt, doubl
         }
     }
     if (seed != NULL && k > 1) rrp_arm_ik_sort_nearest_(sols, k, seed, order);
-    if (k > RRP_ARM_IK_MAX_SOLUTIONS) k = RRP_ARM_IK_MAX_SOLUTIONS;
+    if (k > cap) k = cap;
     for (i = 0; i < k; ++i) {
         if (q_out != NULL) {
             for (j = 0; j < RRP_ARM_IK_N_JOINTS; ++j) {
@@ -806,6 +811,23 @@ int rrp_arm_ik_solve_ex(const double T[16], const rrp_arm_ik_options *opt, doubl
         if (free_mask != NULL) free_mask[i] = masks[order[i]];
     }
     return k;
+}
+
+int rrp_arm_ik_solve_ex(const double T[16], const rrp_arm_ik_options *opt, double *q_out,
+    unsigned *free_mask)
+{
+    double sols[RRP_ARM_IK_RAW_MAX_ * RRP_ARM_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
+    unsigned masks[RRP_ARM_IK_RAW_MAX_] = {0u};
+    int order[RRP_ARM_IK_RAW_MAX_] = {0};
+    int check = RRP_ARM_IK_CHECK_DEFAULT, limits = 1, k;
+    const double *seed = NULL;
+    if (opt != NULL) {
+        limits = opt->limits != 0;
+        if (opt->check >= 0) check = opt->check != 0;
+        seed = opt->q_seed;
+    }
+    k = rrp_arm_ik_candidates_(T, check, limits, sols, masks);
+    return rrp_arm_ik_finish_(sols, masks, k, seed, RRP_ARM_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 
 int rrp_arm_ik_solve(const double T[16], double *q_out)

@@ -36,6 +36,7 @@
 
 #define RRP_ARM_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define RRP_ARM_IK_N_JOINTS 3
+#define RRP_ARM_IK_N_FREE 0  /* free joints (a redundant arm): inputs of _ik_solve_free */
 #define RRP_ARM_IK_MAX_SOLUTIONS 1
 #define RRP_ARM_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define RRP_ARM_IK_CHECK_DEFAULT 1     /* 1: candidates are verified by FK by default */

@@ -30,6 +30,7 @@ RUNTIME_PARAMETERS = ()
 JOINT_NAMES = ()  # URDF joint of q1..qn (same values); () for a DH table
 BASE_LINK = ''  # URDF link of the base frame; '' for a DH table
 TIP_LINK = ''  # URDF link whose pose solve() takes and fk() returns; '' for a DH table
+FREE_JOINTS = ()  # joints (1-based) whose values are inputs of solve(); () when not redundant
 CHECK_DEFAULT = True
 _CHECK_TOL = 1e-06
 _LENGTH_SCALE = 0.3
@@ -103,8 +104,9 @@ def _clip(sol):
     return tuple(out)
 
 
-def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
-    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution."""
+def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
+    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
+    (_free: the values of FREE_JOINTS)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
@@ -157,7 +159,16 @@ def _finish(raw, q_seed):
     return Q, masks
 
 
-def solve(T, q_seed=None, *, limits=True, check=None, config=None):
+def _candidates(T, free, samples, check, limits):
+    """The flat candidates of T."""
+    check = CHECK_DEFAULT if check is None else check
+    if free is not None and len(free):
+        raise ValueError("this arm has no free joints (FREE_JOINTS is empty)")
+    raw = _solve_raw(T, check, limits, ())
+    return raw
+
+
+def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
     """All inverse-kinematics solutions of the pose T.
 
     Args:
@@ -172,12 +183,12 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None):
         (k, N_JOINTS) array, revolute angles wrapped to (-pi, pi] [rad], prismatic values [m].
         k = 0 when the pose is unreachable.
     """
-    raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
+    raw = _candidates(T, free, None, check, limits)
     Q = _finish(raw, q_seed)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 
-def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None):
+def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
     """Like solve(), and also the free family and the branch name of each solution.
 
     A non-empty family (joint numbers, 1-based) means the pose is singular: those joints move together
@@ -187,7 +198,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None):
         (Q, free, labels): labels[i] names the branch of Q[i], e.g. "shoulder right, elbow up, wrist
         no-flip", or the root of each two-root step, "q3+" (see BRANCHES and branch_label).
     """
-    raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
+    raw = _candidates(T, free, None, check, limits)
     Q, masks = _finish(raw, q_seed)
     if config is not None and len(Q):
         keep = _config_keep(Q, config)

@@ -49,6 +49,7 @@ static double ikgen_atan2_(double y, double x)
 #endif
 
 #define SCARA_IK_RAW_MAX_ 2  /* most candidates one pose can produce */
+#define SCARA_IK_SORT_MAX_ 2  /* most candidates sorted at once (a redundant arm's sweep keeps more) */
 #define SCARA_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define SCARA_IK_LENGTH_SCALE_ 0.35  /* [m] */
 
@@ -466,6 +467,9 @@ static int scara_ik_task_error_(const double *P, const double *J, const double *
     return m;
 }
 
+/* Size of the Gram matrix of a Newton step: min(rows, joints), at most the larger of 6 and the joint count. */
+#define SCARA_IK_GRAM_ (SCARA_IK_N_JOINTS > 6 ? SCARA_IK_N_JOINTS : 6)
+
 /* Lower Cholesky factor L (k x k) of A + lam I (lower triangle of A used); returns 0 when a pivot is not
    positive, else 1 with the smallest pivot in *dmin. */
 static int scara_ik_cholesky_(const double *A, int k, double lam, double *L, double *dmin)
@@ -473,19 +477,19 @@ static int scara_ik_cholesky_(const double *A, int k, double lam, double *L, dou
     int i, j, p;
     *dmin = HUGE_VAL;
     for (j = 0; j < k; ++j) {
-        double d = A[6 * j + j] + lam, ljj;
-        for (p = 0; p < j; ++p) d -= L[6 * j + p] * L[6 * j + p];
+        double d = A[SCARA_IK_GRAM_ * j + j] + lam, ljj;
+        for (p = 0; p < j; ++p) d -= L[SCARA_IK_GRAM_ * j + p] * L[SCARA_IK_GRAM_ * j + p];
         if (!(d > 0.0)) {
             *dmin = 0.0;
             return 0;
         }
         if (d < *dmin) *dmin = d;
         ljj = sqrt(d);
-        L[6 * j + j] = ljj;
+        L[SCARA_IK_GRAM_ * j + j] = ljj;
         for (i = j + 1; i < k; ++i) {
-            double acc = A[6 * i + j];
-            for (p = 0; p < j; ++p) acc -= L[6 * i + p] * L[6 * j + p];
-            L[6 * i + j] = acc / ljj;
+            double acc = A[SCARA_IK_GRAM_ * i + j];
+            for (p = 0; p < j; ++p) acc -= L[SCARA_IK_GRAM_ * i + p] * L[SCARA_IK_GRAM_ * j + p];
+            L[SCARA_IK_GRAM_ * i + j] = acc / ljj;
         }
     }
     return 1;
@@ -497,7 +501,8 @@ static int scara_ik_cholesky_(const double *A, int k, double lam, double *L, dou
 static int scara_ik_newton_step_(const double *F, const double *rows, int m, double *x)
 {
     const int n = SCARA_IK_N_JOINTS;
-    double A[36] = {0.0}, L[36] = {0.0}, b[6] = {0.0}, y[6] = {0.0}, dmin = 0.0, acc;
+    double A[SCARA_IK_GRAM_ * SCARA_IK_GRAM_] = {0.0}, L[SCARA_IK_GRAM_ * SCARA_IK_GRAM_] = {0.0};
+    double b[SCARA_IK_GRAM_] = {0.0}, y[SCARA_IK_GRAM_] = {0.0}, dmin = 0.0, acc;
     int i, j, r, c, p, k, ok;
     if (m >= n) {
         k = n;
@@ -505,7 +510,7 @@ static int scara_ik_newton_step_(const double *F, const double *rows, int m, dou
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (r = 0; r < m; ++r) acc += rows[n * r + i] * rows[n * r + j];
-                A[6 * i + j] = acc;
+                A[SCARA_IK_GRAM_ * i + j] = acc;
             }
             acc = 0.0;
             for (r = 0; r < m; ++r) acc += rows[n * r + i] * F[r];
@@ -517,7 +522,7 @@ static int scara_ik_newton_step_(const double *F, const double *rows, int m, dou
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (c = 0; c < n; ++c) acc += rows[n * i + c] * rows[n * j + c];
-                A[6 * i + j] = acc;
+                A[SCARA_IK_GRAM_ * i + j] = acc;
             }
             b[i] = F[i];
         }
@@ -533,13 +538,13 @@ static int scara_ik_newton_step_(const double *F, const double *rows, int m, dou
     }
     for (i = 0; i < k; ++i) {
         acc = b[i];
-        for (p = 0; p < i; ++p) acc -= L[6 * i + p] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = 0; p < i; ++p) acc -= L[SCARA_IK_GRAM_ * i + p] * y[p];
+        y[i] = acc / L[SCARA_IK_GRAM_ * i + i];
     }
     for (i = k - 1; i >= 0; --i) {
         acc = y[i];
-        for (p = i + 1; p < k; ++p) acc -= L[6 * p + i] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = i + 1; p < k; ++p) acc -= L[SCARA_IK_GRAM_ * p + i] * y[p];
+        y[i] = acc / L[SCARA_IK_GRAM_ * i + i];
     }
     if (m >= n) {
         for (i = 0; i < n; ++i) x[i] = y[i];
@@ -791,9 +796,9 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double *_
         const double pz = _tgt[11];
         double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c124 = 0.0, s124 = 0.0, _t0 = 0.0, _pn2 = 0.0;
         double _pd2 = 0.0, q3 = 0.0, _e3 = 0.0, _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, c2 = 0.0;
-        double s2 = 0.0, _qa2 = 0.0, _m4 = 0.0, _v4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t5 = 0.0;
-        double _t6 = 0.0, _t7 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t1 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
-        double _n4 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0;
+        double s2 = 0.0, _qa2 = 0.0, _m4 = 0.0, _v4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t6 = 0.0;
+        double _t7 = 0.0, _t8 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t1 = 0.0, _t2 = 0.0, _c_4 = 0.0;
+        double _s_4 = 0.0, _n4 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0;
         _c_1 = r11;
         _s_1 = r12;
         _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
@@ -822,22 +827,22 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double *_
                             c2 = (0.21)*_e3/_r3;
                             s2 = (0.21)*_k3*_q3/_r3;
                             _qa2 = ikgen_atan2_(s2, c2);
-                            _m4 = (0.21)*c2 + 0.2125;
+                            _m4 = px*px + py*py;
                             if (_m4 < 1e-14) {
                                 {
-                                    static const double _lv2[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                    static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                     int _li2;
-                                    for (_li2 = 0; _li2 < 8; ++_li2) {
+                                    for (_li2 = 0; _li2 < 24; ++_li2) {
                                         const int _ln2 = _cnt;
                                         _v4 = _lv2[_li2];
                                         c1 = cos(_v4);
                                         s1 = sin(_v4);
                                         _qa1 = ikgen_atan2_(s1, c1);
-                                        _t5 = c1*c124;
-                                        _t6 = s124*s2;
-                                        _t7 = c2*s1;
-                                        c4 = _t5*c2 + _t6*c1 + _t7*s124 - c124*s1*s2;
-                                        s4 = _t5*s2 + _t6*s1 + _t7*c124 - c1*c2*s124;
+                                        _t6 = c1*c124;
+                                        _t7 = s124*s2;
+                                        _t8 = c2*s1;
+                                        c4 = _t6*c2 + _t7*c1 + _t8*s124 - c124*s1*s2;
+                                        s4 = _t6*s2 + _t7*s1 + _t8*c124 - c1*c2*s124;
                                         _qa4 = ikgen_atan2_(s4, c4);
                                         if (_cnt < SCARA_IK_RAW_MAX_) {
                                             double *_sol = _sols + SCARA_IK_N_JOINTS * _cnt;
@@ -854,19 +859,20 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double *_
                                     }
                                 }
                             } else {
-                                _t1 = -0.3*c2 - 0.35;
-                                _c_4 = -_t1*px + (0.3)*py*s2;
-                                _s_4 = -_t1*py - 0.3*px*s2;
+                                _t1 = (0.3)*s2;
+                                _t2 = (0.3)*c2 + 0.35;
+                                _c_4 = _t1*py + _t2*px;
+                                _s_4 = -_t1*px + _t2*py;
                                 _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
                                 if (_n4 > 0.0) {
                                     c1 = _c_4/_n4;
                                     s1 = _s_4/_n4;
                                     _qa1 = ikgen_atan2_(s1, c1);
-                                    _t2 = c1*c124;
-                                    _t3 = s124*s2;
-                                    _t4 = c2*s1;
-                                    c4 = _t2*c2 + _t3*c1 + _t4*s124 - c124*s1*s2;
-                                    s4 = _t2*s2 + _t3*s1 + _t4*c124 - c1*c2*s124;
+                                    _t3 = c1*c124;
+                                    _t4 = s124*s2;
+                                    _t5 = c2*s1;
+                                    c4 = _t3*c2 + _t4*c1 + _t5*s124 - c124*s1*s2;
+                                    s4 = _t3*s2 + _t4*s1 + _t5*c124 - c1*c2*s124;
                                     _qa4 = ikgen_atan2_(s4, c4);
                                     if (_cnt < SCARA_IK_RAW_MAX_) {
                                         double *_sol = _sols + SCARA_IK_N_JOINTS * _cnt;
@@ -905,7 +911,7 @@ static double scara_ik_wrap_(double x)
 /* Stable sort of order[0..k) by distance of the solutions to seed (NaN distances last). */
 static void scara_ik_sort_nearest_(const double *sols, int k, const double *seed, int *order)
 {
-    double dist[SCARA_IK_RAW_MAX_];
+    double dist[SCARA_IK_SORT_MAX_];
     int i, j;
     for (i = 0; i < k; ++i) {
         double acc = 0.0;
@@ -935,20 +941,20 @@ void scara_ik_default_options(scara_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-int scara_ik_solve_ex(const double T[16], const scara_ik_options *opt, double *q_out,
-    unsigned *free_mask)
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
+static int scara_ik_candidates_(const double *T, int check, int limits, double *sols,
+    unsigned *masks)
 {
-    double sols[SCARA_IK_RAW_MAX_ * SCARA_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
-    unsigned masks[SCARA_IK_RAW_MAX_] = {0u};
-    int order[SCARA_IK_RAW_MAX_] = {0};
-    int check = SCARA_IK_CHECK_DEFAULT, limits = 1, k, i, j;
-    const double *seed = NULL;
-    if (opt != NULL) {
-        limits = opt->limits != 0;
-        if (opt->check >= 0) check = opt->check != 0;
-        seed = opt->q_seed;
-    }
-    k = scara_ik_raw_(T, check, limits, sols, masks);
+    int k = scara_ik_raw_(T, check, limits, sols, masks);
+    return k;
+}
+
+/* The k candidates wrapped to (-pi, pi], sorted nearest seed first (when given), the first cap of them
+   into q_out / free_mask; returns how many were written. */
+static int scara_ik_finish_(double *sols, const unsigned *masks, int k, const double *seed, int cap, int *order,
+    double *q_out, unsigned *free_mask)
+{
+    int i, j;
     for (i = 0; i < k; ++i) {
         order[i] = i;
         for (j = 0; j < SCARA_IK_N_JOINTS; ++j) {
@@ -957,7 +963,7 @@ int scara_ik_solve_ex(const double T[16], const scara_ik_options *opt, double *q
         }
     }
     if (seed != NULL && k > 1) scara_ik_sort_nearest_(sols, k, seed, order);
-    if (k > SCARA_IK_MAX_SOLUTIONS) k = SCARA_IK_MAX_SOLUTIONS;
+    if (k > cap) k = cap;
     for (i = 0; i < k; ++i) {
         if (q_out != NULL) {
             for (j = 0; j < SCARA_IK_N_JOINTS; ++j) {
@@ -967,6 +973,23 @@ int scara_ik_solve_ex(const double T[16], const scara_ik_options *opt, double *q
         if (free_mask != NULL) free_mask[i] = masks[order[i]];
     }
     return k;
+}
+
+int scara_ik_solve_ex(const double T[16], const scara_ik_options *opt, double *q_out,
+    unsigned *free_mask)
+{
+    double sols[SCARA_IK_RAW_MAX_ * SCARA_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
+    unsigned masks[SCARA_IK_RAW_MAX_] = {0u};
+    int order[SCARA_IK_RAW_MAX_] = {0};
+    int check = SCARA_IK_CHECK_DEFAULT, limits = 1, k;
+    const double *seed = NULL;
+    if (opt != NULL) {
+        limits = opt->limits != 0;
+        if (opt->check >= 0) check = opt->check != 0;
+        seed = opt->q_seed;
+    }
+    k = scara_ik_candidates_(T, check, limits, sols, masks);
+    return scara_ik_finish_(sols, masks, k, seed, SCARA_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 
 int scara_ik_solve(const double T[16], double *q_out)

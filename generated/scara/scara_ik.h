@@ -31,7 +31,7 @@
  *
  * Singular cases (the free joint is held at q = 0, or at the next tried value when that gives
  * no solution):
- *     q1: when a1**2 + 2*a1*a2*c2 + a2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4
+ *     q1: when px**2 + py**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4
  *
  */
 #ifndef SCARA_IK_H
@@ -41,6 +41,7 @@
 
 #define SCARA_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define SCARA_IK_N_JOINTS 4
+#define SCARA_IK_N_FREE 0  /* free joints (a redundant arm): inputs of _ik_solve_free */
 #define SCARA_IK_MAX_SOLUTIONS 2
 #define SCARA_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define SCARA_IK_CHECK_DEFAULT 1     /* 1: candidates are verified by FK by default */

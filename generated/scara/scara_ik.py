@@ -17,7 +17,7 @@ API:
     jacobian(q) -> (6, N_JOINTS) geometric Jacobian of the tool point in the base frame
 
 Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
-    q1: when a1**2 + 2*a1*a2*c2 + a2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4
+    q1: when px**2 + py**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4
 """
 
 import math
@@ -34,6 +34,7 @@ RUNTIME_PARAMETERS = ()
 JOINT_NAMES = ()  # URDF joint of q1..qn (same values); () for a DH table
 BASE_LINK = ''  # URDF link of the base frame; '' for a DH table
 TIP_LINK = ''  # URDF link whose pose solve() takes and fk() returns; '' for a DH table
+FREE_JOINTS = ()  # joints (1-based) whose values are inputs of solve(); () when not redundant
 CHECK_DEFAULT = True
 _CHECK_TOL = 1e-06
 _LENGTH_SCALE = 0.35
@@ -114,8 +115,9 @@ def _clip(sol):
     return tuple(out)
 
 
-def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
-    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution."""
+def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
+    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
+    (_free: the values of FREE_JOINTS)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
@@ -129,6 +131,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
     _pd2 = _t0
     _e3 = px*px + py*py - 0.2125
     _r3 = 0.0441
+    _m4 = px*px + py*py
     _n1 = _sqrt(_C1*_C1 + _S1*_S1)
     if (_n1 > 0):
         c124 = _C1/_n1
@@ -145,22 +148,22 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                     c2 = (0.21)*_e3/_r3
                     s2 = (0.21)*_k3*_q3/_r3
                     _qa2 = _atan2(s2, c2)
-                    _m4 = (0.21)*c2 + 0.2125
-                    _t1 = -0.3*c2 - 0.35
-                    _C4 = (-1)*_t1*px + (0.3)*py*s2
-                    _S4 = (-1)*_t1*py + (-0.3)*px*s2
-                    _t3 = s124*s2
+                    _t1 = (0.3)*s2
+                    _t2 = (0.3)*c2 + 0.35
+                    _C4 = _t1*py + _t2*px
+                    _S4 = (-1)*_t1*px + _t2*py
+                    _t4 = s124*s2
                     if (_m4 < 1e-14):
-                        for _v4 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
+                        for _v4 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                             _lc1 = len(_out)
                             c1 = _cos(_v4)
                             s1 = _sin(_v4)
                             _qa1 = _atan2(s1, c1)
-                            _t5 = c1*c124
-                            _t6 = s124*s2
-                            _t7 = c2*s1
-                            c4 = _t5*c2 + _t6*c1 + _t7*s124 - c124*s1*s2
-                            s4 = _t5*s2 + _t6*s1 + _t7*c124 - c1*c2*s124
+                            _t6 = c1*c124
+                            _t7 = s124*s2
+                            _t8 = c2*s1
+                            c4 = _t6*c2 + _t7*c1 + _t8*s124 - c124*s1*s2
+                            s4 = _t6*s2 + _t7*s1 + _t8*c124 - c1*c2*s124
                             _qa4 = _atan2(s4, c4)
                             _sol = (_qa1, _qa2, q3, _qa4)
                             if -_PI in _sol:
@@ -175,10 +178,10 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                             c1 = _C4/_n4
                             s1 = _S4/_n4
                             _qa1 = _atan2(s1, c1)
-                            _t2 = c1*c124
-                            _t4 = c2*s1
-                            c4 = _t2*c2 + _t3*c1 + _t4*s124 + (-1)*c124*s1*s2
-                            s4 = _t2*s2 + _t3*s1 + _t4*c124 + (-1)*c1*c2*s124
+                            _t3 = c1*c124
+                            _t5 = c2*s1
+                            c4 = _t3*c2 + _t4*c1 + _t5*s124 + (-1)*c124*s1*s2
+                            s4 = _t3*s2 + _t4*s1 + _t5*c124 + (-1)*c1*c2*s124
                             _qa4 = _atan2(s4, c4)
                             _sol = (_qa1, _qa2, q3, _qa4)
                             if -_PI in _sol:
@@ -209,7 +212,16 @@ def _finish(raw, q_seed):
     return Q, masks
 
 
-def solve(T, q_seed=None, *, limits=True, check=None, config=None):
+def _candidates(T, free, samples, check, limits):
+    """The flat candidates of T."""
+    check = CHECK_DEFAULT if check is None else check
+    if free is not None and len(free):
+        raise ValueError("this arm has no free joints (FREE_JOINTS is empty)")
+    raw = _solve_raw(T, check, limits, ())
+    return raw
+
+
+def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
     """All inverse-kinematics solutions of the pose T.
 
     Args:
@@ -224,12 +236,12 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None):
         (k, N_JOINTS) array, revolute angles wrapped to (-pi, pi] [rad], prismatic values [m].
         k = 0 when the pose is unreachable.
     """
-    raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
+    raw = _candidates(T, free, None, check, limits)
     Q = _finish(raw, q_seed)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 
-def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None):
+def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
     """Like solve(), and also the free family and the branch name of each solution.
 
     A non-empty family (joint numbers, 1-based) means the pose is singular: those joints move together
@@ -239,7 +251,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None):
         (Q, free, labels): labels[i] names the branch of Q[i], e.g. "shoulder right, elbow up, wrist
         no-flip", or the root of each two-root step, "q3+" (see BRANCHES and branch_label).
     """
-    raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
+    raw = _candidates(T, free, None, check, limits)
     Q, masks = _finish(raw, q_seed)
     if config is not None and len(Q):
         keep = _config_keep(Q, config)
@@ -464,6 +476,7 @@ def _solve_batch_regular(Ts, check, limits):
         _pd2 = _t0
         _e3 = px*px + py*py - 0.2125
         _r3 = 0.0441
+        _m4 = px*px + py*py
         _n1 = np.sqrt(_C1*_C1 + _S1*_S1)
         _ok1 = _ok & (_n1 > 0)
         c124 = _C1/_n1
@@ -478,20 +491,20 @@ def _solve_batch_regular(Ts, check, limits):
         _ok5 = _ok3 & np.logical_not((_q3 == 0) & _MINUS1)
         c2 = (0.21)*_e3/_r3
         s2 = (0.21)*_k3*_q3/_r3
-        _m4 = (0.21)*c2 + 0.2125
-        _t1 = -0.3*c2 - 0.35
-        _C4 = (-1)*_t1*px + (0.3)*py*s2
-        _S4 = (-1)*_t1*py + (-0.3)*px*s2
-        _t3 = s124*s2
+        _t1 = (0.3)*s2
+        _t2 = (0.3)*c2 + 0.35
+        _C4 = _t1*py + _t2*px
+        _S4 = (-1)*_t1*px + _t2*py
+        _t4 = s124*s2
         _fb = _fb | _any_branch((_m4 < 1e-14) & _ok5)
         _n4 = np.sqrt(_C4*_C4 + _S4*_S4)
         _ok6 = _ok5 & (_n4 > 0)
         c1 = _C4/_n4
         s1 = _S4/_n4
-        _t2 = c1*c124
-        _t4 = c2*s1
-        c4 = _t2*c2 + _t3*c1 + _t4*s124 + (-1)*c124*s1*s2
-        s4 = _t2*s2 + _t3*s1 + _t4*c124 + (-1)*c1*c2*s124
+        _t3 = c1*c124
+        _t5 = c2*s1
+        c4 = _t3*c2 + _t4*c1 + _t5*s124 + (-1)*c124*s1*s2
+        s4 = _t3*s2 + _t4*s1 + _t5*c124 + (-1)*c1*c2*s124
         _j1 = _atan2_batch(s1, c1, True)
         _j2 = _atan2_batch(s2, c2, True)
         _j3 = q3

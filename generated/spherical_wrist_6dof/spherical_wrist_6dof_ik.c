@@ -49,6 +49,7 @@ static double ikgen_atan2_(double y, double x)
 #endif
 
 #define SPHERICAL_WRIST_6DOF_IK_RAW_MAX_ 8  /* most candidates one pose can produce */
+#define SPHERICAL_WRIST_6DOF_IK_SORT_MAX_ 8  /* most candidates sorted at once (a redundant arm's sweep keeps more) */
 #define SPHERICAL_WRIST_6DOF_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define SPHERICAL_WRIST_6DOF_IK_LENGTH_SCALE_ 0.5  /* [m] */
 
@@ -549,6 +550,9 @@ static int spherical_wrist_6dof_ik_task_error_(const double *P, const double *J,
     return m;
 }
 
+/* Size of the Gram matrix of a Newton step: min(rows, joints), at most the larger of 6 and the joint count. */
+#define SPHERICAL_WRIST_6DOF_IK_GRAM_ (SPHERICAL_WRIST_6DOF_IK_N_JOINTS > 6 ? SPHERICAL_WRIST_6DOF_IK_N_JOINTS : 6)
+
 /* Lower Cholesky factor L (k x k) of A + lam I (lower triangle of A used); returns 0 when a pivot is not
    positive, else 1 with the smallest pivot in *dmin. */
 static int spherical_wrist_6dof_ik_cholesky_(const double *A, int k, double lam, double *L, double *dmin)
@@ -556,19 +560,19 @@ static int spherical_wrist_6dof_ik_cholesky_(const double *A, int k, double lam,
     int i, j, p;
     *dmin = HUGE_VAL;
     for (j = 0; j < k; ++j) {
-        double d = A[6 * j + j] + lam, ljj;
-        for (p = 0; p < j; ++p) d -= L[6 * j + p] * L[6 * j + p];
+        double d = A[SPHERICAL_WRIST_6DOF_IK_GRAM_ * j + j] + lam, ljj;
+        for (p = 0; p < j; ++p) d -= L[SPHERICAL_WRIST_6DOF_IK_GRAM_ * j + p] * L[SPHERICAL_WRIST_6DOF_IK_GRAM_ * j + p];
         if (!(d > 0.0)) {
             *dmin = 0.0;
             return 0;
         }
         if (d < *dmin) *dmin = d;
         ljj = sqrt(d);
-        L[6 * j + j] = ljj;
+        L[SPHERICAL_WRIST_6DOF_IK_GRAM_ * j + j] = ljj;
         for (i = j + 1; i < k; ++i) {
-            double acc = A[6 * i + j];
-            for (p = 0; p < j; ++p) acc -= L[6 * i + p] * L[6 * j + p];
-            L[6 * i + j] = acc / ljj;
+            double acc = A[SPHERICAL_WRIST_6DOF_IK_GRAM_ * i + j];
+            for (p = 0; p < j; ++p) acc -= L[SPHERICAL_WRIST_6DOF_IK_GRAM_ * i + p] * L[SPHERICAL_WRIST_6DOF_IK_GRAM_ * j + p];
+            L[SPHERICAL_WRIST_6DOF_IK_GRAM_ * i + j] = acc / ljj;
         }
     }
     return 1;
@@ -580,7 +584,8 @@ static int spherical_wrist_6dof_ik_cholesky_(const double *A, int k, double lam,
 static int spherical_wrist_6dof_ik_newton_step_(const double *F, const double *rows, int m, double *x)
 {
     const int n = SPHERICAL_WRIST_6DOF_IK_N_JOINTS;
-    double A[36] = {0.0}, L[36] = {0.0}, b[6] = {0.0}, y[6] = {0.0}, dmin = 0.0, acc;
+    double A[SPHERICAL_WRIST_6DOF_IK_GRAM_ * SPHERICAL_WRIST_6DOF_IK_GRAM_] = {0.0}, L[SPHERICAL_WRIST_6DOF_IK_GRAM_ * SPHERICAL_WRIST_6DOF_IK_GRAM_] = {0.0};
+    double b[SPHERICAL_WRIST_6DOF_IK_GRAM_] = {0.0}, y[SPHERICAL_WRIST_6DOF_IK_GRAM_] = {0.0}, dmin = 0.0, acc;
     int i, j, r, c, p, k, ok;
     if (m >= n) {
         k = n;
@@ -588,7 +593,7 @@ static int spherical_wrist_6dof_ik_newton_step_(const double *F, const double *r
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (r = 0; r < m; ++r) acc += rows[n * r + i] * rows[n * r + j];
-                A[6 * i + j] = acc;
+                A[SPHERICAL_WRIST_6DOF_IK_GRAM_ * i + j] = acc;
             }
             acc = 0.0;
             for (r = 0; r < m; ++r) acc += rows[n * r + i] * F[r];
@@ -600,7 +605,7 @@ static int spherical_wrist_6dof_ik_newton_step_(const double *F, const double *r
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (c = 0; c < n; ++c) acc += rows[n * i + c] * rows[n * j + c];
-                A[6 * i + j] = acc;
+                A[SPHERICAL_WRIST_6DOF_IK_GRAM_ * i + j] = acc;
             }
             b[i] = F[i];
         }
@@ -616,13 +621,13 @@ static int spherical_wrist_6dof_ik_newton_step_(const double *F, const double *r
     }
     for (i = 0; i < k; ++i) {
         acc = b[i];
-        for (p = 0; p < i; ++p) acc -= L[6 * i + p] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = 0; p < i; ++p) acc -= L[SPHERICAL_WRIST_6DOF_IK_GRAM_ * i + p] * y[p];
+        y[i] = acc / L[SPHERICAL_WRIST_6DOF_IK_GRAM_ * i + i];
     }
     for (i = k - 1; i >= 0; --i) {
         acc = y[i];
-        for (p = i + 1; p < k; ++p) acc -= L[6 * p + i] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = i + 1; p < k; ++p) acc -= L[SPHERICAL_WRIST_6DOF_IK_GRAM_ * p + i] * y[p];
+        y[i] = acc / L[SPHERICAL_WRIST_6DOF_IK_GRAM_ * i + i];
     }
     if (m >= n) {
         for (i = 0; i < n; ++i) x[i] = y[i];
@@ -966,9 +971,9 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                         _x2 = -pz + (0.1)*r33 + 0.4;
                         if (_x2*_x2 <= 1e-12) {
                             {
-                                static const double _lv2[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                 int _li2;
-                                for (_li2 = 0; _li2 < 8; ++_li2) {
+                                for (_li2 = 0; _li2 < 24; ++_li2) {
                                     const int _ln2 = _cnt;
                                     _v2 = _lv2[_li2];
                                     c2 = cos(_v2);
@@ -980,9 +985,9 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                     _m12 = (0.32)*_t37*_t38 + (0.4)*_t37*c3 + (0.09)*_t37 - 0.16*_t38 - 0.32*_t39*c3 - 0.4*_t39 + 0.16;
                                     if (_m12 < 1e-14) {
                                         {
-                                            static const double _lv3[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                            static const double _lv3[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                             int _li3;
-                                            for (_li3 = 0; _li3 < 8; ++_li3) {
+                                            for (_li3 = 0; _li3 < 24; ++_li3) {
                                                 const int _ln3 = _cnt;
                                                 _v12 = _lv3[_li3];
                                                 c1 = cos(_v12);
@@ -1008,9 +1013,9 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                             _m18 = c5*c5 - 1.0;
                                                             if (-_m18 < 1e-14) {
                                                                 {
-                                                                    static const double _lv5[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                                                    static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                     int _li5;
-                                                                    for (_li5 = 0; _li5 < 8; ++_li5) {
+                                                                    for (_li5 = 0; _li5 < 24; ++_li5) {
                                                                         const int _ln5 = _cnt;
                                                                         _v18 = _lv5[_li5];
                                                                         c6 = cos(_v18);
@@ -1114,9 +1119,9 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                         _m14 = c5*c5 - 1.0;
                                                         if (-_m14 < 1e-14) {
                                                             {
-                                                                static const double _lv7[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                                                static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                 int _li7;
-                                                                for (_li7 = 0; _li7 < 8; ++_li7) {
+                                                                for (_li7 = 0; _li7 < 24; ++_li7) {
                                                                     const int _ln7 = _cnt;
                                                                     _v14 = _lv7[_li7];
                                                                     c6 = cos(_v14);
@@ -1220,9 +1225,9 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                     _m3 = (0.32)*_t17*_t18 + (0.4)*_t17*c3 + (0.09)*_t17 - 0.16*_t18 - 0.32*_t19*c3 - 0.4*_t19 + 0.16;
                                     if (_m3 < 1e-14) {
                                         {
-                                            static const double _lv9[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                            static const double _lv9[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                             int _li9;
-                                            for (_li9 = 0; _li9 < 8; ++_li9) {
+                                            for (_li9 = 0; _li9 < 24; ++_li9) {
                                                 const int _ln9 = _cnt;
                                                 _v3 = _lv9[_li9];
                                                 c1 = cos(_v3);
@@ -1248,9 +1253,9 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                             _m9 = c5*c5 - 1.0;
                                                             if (-_m9 < 1e-14) {
                                                                 {
-                                                                    static const double _lv11[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                                                    static const double _lv11[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                     int _li11;
-                                                                    for (_li11 = 0; _li11 < 8; ++_li11) {
+                                                                    for (_li11 = 0; _li11 < 24; ++_li11) {
                                                                         const int _ln11 = _cnt;
                                                                         _v9 = _lv11[_li11];
                                                                         c6 = cos(_v9);
@@ -1354,9 +1359,9 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                         _m5 = c5*c5 - 1.0;
                                                         if (-_m5 < 1e-14) {
                                                             {
-                                                                static const double _lv13[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                                                static const double _lv13[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                 int _li13;
-                                                                for (_li13 = 0; _li13 < 8; ++_li13) {
+                                                                for (_li13 = 0; _li13 < 24; ++_li13) {
                                                                     const int _ln13 = _cnt;
                                                                     _v5 = _lv13[_li13];
                                                                     c6 = cos(_v5);
@@ -1456,7 +1461,7 @@ static double spherical_wrist_6dof_ik_wrap_(double x)
 /* Stable sort of order[0..k) by distance of the solutions to seed (NaN distances last). */
 static void spherical_wrist_6dof_ik_sort_nearest_(const double *sols, int k, const double *seed, int *order)
 {
-    double dist[SPHERICAL_WRIST_6DOF_IK_RAW_MAX_];
+    double dist[SPHERICAL_WRIST_6DOF_IK_SORT_MAX_];
     int i, j;
     for (i = 0; i < k; ++i) {
         double acc = 0.0;
@@ -1486,20 +1491,20 @@ void spherical_wrist_6dof_ik_default_options(spherical_wrist_6dof_ik_options *op
     opt->q_seed = NULL;
 }
 
-int spherical_wrist_6dof_ik_solve_ex(const double T[16], const spherical_wrist_6dof_ik_options *opt, double *q_out,
-    unsigned *free_mask)
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
+static int spherical_wrist_6dof_ik_candidates_(const double *T, int check, int limits, double *sols,
+    unsigned *masks)
 {
-    double sols[SPHERICAL_WRIST_6DOF_IK_RAW_MAX_ * SPHERICAL_WRIST_6DOF_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
-    unsigned masks[SPHERICAL_WRIST_6DOF_IK_RAW_MAX_] = {0u};
-    int order[SPHERICAL_WRIST_6DOF_IK_RAW_MAX_] = {0};
-    int check = SPHERICAL_WRIST_6DOF_IK_CHECK_DEFAULT, limits = 1, k, i, j;
-    const double *seed = NULL;
-    if (opt != NULL) {
-        limits = opt->limits != 0;
-        if (opt->check >= 0) check = opt->check != 0;
-        seed = opt->q_seed;
-    }
-    k = spherical_wrist_6dof_ik_raw_(T, check, limits, sols, masks);
+    int k = spherical_wrist_6dof_ik_raw_(T, check, limits, sols, masks);
+    return k;
+}
+
+/* The k candidates wrapped to (-pi, pi], sorted nearest seed first (when given), the first cap of them
+   into q_out / free_mask; returns how many were written. */
+static int spherical_wrist_6dof_ik_finish_(double *sols, const unsigned *masks, int k, const double *seed, int cap, int *order,
+    double *q_out, unsigned *free_mask)
+{
+    int i, j;
     for (i = 0; i < k; ++i) {
         order[i] = i;
         for (j = 0; j < SPHERICAL_WRIST_6DOF_IK_N_JOINTS; ++j) {
@@ -1508,7 +1513,7 @@ int spherical_wrist_6dof_ik_solve_ex(const double T[16], const spherical_wrist_6
         }
     }
     if (seed != NULL && k > 1) spherical_wrist_6dof_ik_sort_nearest_(sols, k, seed, order);
-    if (k > SPHERICAL_WRIST_6DOF_IK_MAX_SOLUTIONS) k = SPHERICAL_WRIST_6DOF_IK_MAX_SOLUTIONS;
+    if (k > cap) k = cap;
     for (i = 0; i < k; ++i) {
         if (q_out != NULL) {
             for (j = 0; j < SPHERICAL_WRIST_6DOF_IK_N_JOINTS; ++j) {
@@ -1518,6 +1523,23 @@ int spherical_wrist_6dof_ik_solve_ex(const double T[16], const spherical_wrist_6
         if (free_mask != NULL) free_mask[i] = masks[order[i]];
     }
     return k;
+}
+
+int spherical_wrist_6dof_ik_solve_ex(const double T[16], const spherical_wrist_6dof_ik_options *opt, double *q_out,
+    unsigned *free_mask)
+{
+    double sols[SPHERICAL_WRIST_6DOF_IK_RAW_MAX_ * SPHERICAL_WRIST_6DOF_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
+    unsigned masks[SPHERICAL_WRIST_6DOF_IK_RAW_MAX_] = {0u};
+    int order[SPHERICAL_WRIST_6DOF_IK_RAW_MAX_] = {0};
+    int check = SPHERICAL_WRIST_6DOF_IK_CHECK_DEFAULT, limits = 1, k;
+    const double *seed = NULL;
+    if (opt != NULL) {
+        limits = opt->limits != 0;
+        if (opt->check >= 0) check = opt->check != 0;
+        seed = opt->q_seed;
+    }
+    k = spherical_wrist_6dof_ik_candidates_(T, check, limits, sols, masks);
+    return spherical_wrist_6dof_ik_finish_(sols, masks, k, seed, SPHERICAL_WRIST_6DOF_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 
 int spherical_wrist_6dof_ik_solve(const double T[16], double *q_out)

@@ -50,6 +50,7 @@
 
 #define SPHERICAL_WRIST_6DOF_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define SPHERICAL_WRIST_6DOF_IK_N_JOINTS 6
+#define SPHERICAL_WRIST_6DOF_IK_N_FREE 0  /* free joints (a redundant arm): inputs of _ik_solve_free */
 #define SPHERICAL_WRIST_6DOF_IK_MAX_SOLUTIONS 8
 #define SPHERICAL_WRIST_6DOF_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define SPHERICAL_WRIST_6DOF_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */

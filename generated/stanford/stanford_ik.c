@@ -49,6 +49,7 @@ static double ikgen_atan2_(double y, double x)
 #endif
 
 #define STANFORD_IK_RAW_MAX_ 8  /* most candidates one pose can produce */
+#define STANFORD_IK_SORT_MAX_ 8  /* most candidates sorted at once (a redundant arm's sweep keeps more) */
 #define STANFORD_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define STANFORD_IK_LENGTH_SCALE_ 0.263  /* [m] */
 
@@ -536,6 +537,9 @@ static int stanford_ik_task_error_(const double *P, const double *J, const doubl
     return m;
 }
 
+/* Size of the Gram matrix of a Newton step: min(rows, joints), at most the larger of 6 and the joint count. */
+#define STANFORD_IK_GRAM_ (STANFORD_IK_N_JOINTS > 6 ? STANFORD_IK_N_JOINTS : 6)
+
 /* Lower Cholesky factor L (k x k) of A + lam I (lower triangle of A used); returns 0 when a pivot is not
    positive, else 1 with the smallest pivot in *dmin. */
 static int stanford_ik_cholesky_(const double *A, int k, double lam, double *L, double *dmin)
@@ -543,19 +547,19 @@ static int stanford_ik_cholesky_(const double *A, int k, double lam, double *L, 
     int i, j, p;
     *dmin = HUGE_VAL;
     for (j = 0; j < k; ++j) {
-        double d = A[6 * j + j] + lam, ljj;
-        for (p = 0; p < j; ++p) d -= L[6 * j + p] * L[6 * j + p];
+        double d = A[STANFORD_IK_GRAM_ * j + j] + lam, ljj;
+        for (p = 0; p < j; ++p) d -= L[STANFORD_IK_GRAM_ * j + p] * L[STANFORD_IK_GRAM_ * j + p];
         if (!(d > 0.0)) {
             *dmin = 0.0;
             return 0;
         }
         if (d < *dmin) *dmin = d;
         ljj = sqrt(d);
-        L[6 * j + j] = ljj;
+        L[STANFORD_IK_GRAM_ * j + j] = ljj;
         for (i = j + 1; i < k; ++i) {
-            double acc = A[6 * i + j];
-            for (p = 0; p < j; ++p) acc -= L[6 * i + p] * L[6 * j + p];
-            L[6 * i + j] = acc / ljj;
+            double acc = A[STANFORD_IK_GRAM_ * i + j];
+            for (p = 0; p < j; ++p) acc -= L[STANFORD_IK_GRAM_ * i + p] * L[STANFORD_IK_GRAM_ * j + p];
+            L[STANFORD_IK_GRAM_ * i + j] = acc / ljj;
         }
     }
     return 1;
@@ -567,7 +571,8 @@ static int stanford_ik_cholesky_(const double *A, int k, double lam, double *L, 
 static int stanford_ik_newton_step_(const double *F, const double *rows, int m, double *x)
 {
     const int n = STANFORD_IK_N_JOINTS;
-    double A[36] = {0.0}, L[36] = {0.0}, b[6] = {0.0}, y[6] = {0.0}, dmin = 0.0, acc;
+    double A[STANFORD_IK_GRAM_ * STANFORD_IK_GRAM_] = {0.0}, L[STANFORD_IK_GRAM_ * STANFORD_IK_GRAM_] = {0.0};
+    double b[STANFORD_IK_GRAM_] = {0.0}, y[STANFORD_IK_GRAM_] = {0.0}, dmin = 0.0, acc;
     int i, j, r, c, p, k, ok;
     if (m >= n) {
         k = n;
@@ -575,7 +580,7 @@ static int stanford_ik_newton_step_(const double *F, const double *rows, int m, 
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (r = 0; r < m; ++r) acc += rows[n * r + i] * rows[n * r + j];
-                A[6 * i + j] = acc;
+                A[STANFORD_IK_GRAM_ * i + j] = acc;
             }
             acc = 0.0;
             for (r = 0; r < m; ++r) acc += rows[n * r + i] * F[r];
@@ -587,7 +592,7 @@ static int stanford_ik_newton_step_(const double *F, const double *rows, int m, 
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (c = 0; c < n; ++c) acc += rows[n * i + c] * rows[n * j + c];
-                A[6 * i + j] = acc;
+                A[STANFORD_IK_GRAM_ * i + j] = acc;
             }
             b[i] = F[i];
         }
@@ -603,13 +608,13 @@ static int stanford_ik_newton_step_(const double *F, const double *rows, int m, 
     }
     for (i = 0; i < k; ++i) {
         acc = b[i];
-        for (p = 0; p < i; ++p) acc -= L[6 * i + p] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = 0; p < i; ++p) acc -= L[STANFORD_IK_GRAM_ * i + p] * y[p];
+        y[i] = acc / L[STANFORD_IK_GRAM_ * i + i];
     }
     for (i = k - 1; i >= 0; --i) {
         acc = y[i];
-        for (p = i + 1; p < k; ++p) acc -= L[6 * p + i] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = i + 1; p < k; ++p) acc -= L[STANFORD_IK_GRAM_ * p + i] * y[p];
+        y[i] = acc / L[STANFORD_IK_GRAM_ * i + i];
     }
     if (m >= n) {
         for (i = 0; i < n; ++i) x[i] = y[i];
@@ -882,9 +887,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                         _x2 = -pz + (0.263)*r33;
                         if (_x2*_x2 <= 1e-13) {
                             {
-                                static const double _lv2[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                 int _li2;
-                                for (_li2 = 0; _li2 < 8; ++_li2) {
+                                for (_li2 = 0; _li2 < 24; ++_li2) {
                                     const int _ln2 = _cnt;
                                     _v2 = _lv2[_li2];
                                     c2 = cos(_v2);
@@ -894,9 +899,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                     _m12 = -_t35*c2*c2 + _t35 + 0.023716;
                                     if (_m12 < 1e-15) {
                                         {
-                                            static const double _lv3[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                            static const double _lv3[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                             int _li3;
-                                            for (_li3 = 0; _li3 < 8; ++_li3) {
+                                            for (_li3 = 0; _li3 < 24; ++_li3) {
                                                 const int _ln3 = _cnt;
                                                 _v12 = _lv3[_li3];
                                                 c1 = cos(_v12);
@@ -922,9 +927,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             _m18 = c5*c5 - 1.0;
                                                             if (-_m18 < 1e-14) {
                                                                 {
-                                                                    static const double _lv5[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                                                    static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                     int _li5;
-                                                                    for (_li5 = 0; _li5 < 8; ++_li5) {
+                                                                    for (_li5 = 0; _li5 < 24; ++_li5) {
                                                                         const int _ln5 = _cnt;
                                                                         _v18 = _lv5[_li5];
                                                                         c4 = cos(_v18);
@@ -1028,9 +1033,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         _m14 = c5*c5 - 1.0;
                                                         if (-_m14 < 1e-14) {
                                                             {
-                                                                static const double _lv7[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                                                static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                 int _li7;
-                                                                for (_li7 = 0; _li7 < 8; ++_li7) {
+                                                                for (_li7 = 0; _li7 < 24; ++_li7) {
                                                                     const int _ln7 = _cnt;
                                                                     _v14 = _lv7[_li7];
                                                                     c4 = cos(_v14);
@@ -1131,9 +1136,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                     _m3 = -_t17*c2*c2 + _t17 + 0.023716;
                                     if (_m3 < 1e-15) {
                                         {
-                                            static const double _lv9[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                            static const double _lv9[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                             int _li9;
-                                            for (_li9 = 0; _li9 < 8; ++_li9) {
+                                            for (_li9 = 0; _li9 < 24; ++_li9) {
                                                 const int _ln9 = _cnt;
                                                 _v3 = _lv9[_li9];
                                                 c1 = cos(_v3);
@@ -1159,9 +1164,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             _m9 = c5*c5 - 1.0;
                                                             if (-_m9 < 1e-14) {
                                                                 {
-                                                                    static const double _lv11[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                                                    static const double _lv11[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                     int _li11;
-                                                                    for (_li11 = 0; _li11 < 8; ++_li11) {
+                                                                    for (_li11 = 0; _li11 < 24; ++_li11) {
                                                                         const int _ln11 = _cnt;
                                                                         _v9 = _lv11[_li11];
                                                                         c4 = cos(_v9);
@@ -1265,9 +1270,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         _m5 = c5*c5 - 1.0;
                                                         if (-_m5 < 1e-14) {
                                                             {
-                                                                static const double _lv13[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                                                static const double _lv13[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                 int _li13;
-                                                                for (_li13 = 0; _li13 < 8; ++_li13) {
+                                                                for (_li13 = 0; _li13 < 24; ++_li13) {
                                                                     const int _ln13 = _cnt;
                                                                     _v5 = _lv13[_li13];
                                                                     c4 = cos(_v5);
@@ -1367,7 +1372,7 @@ static double stanford_ik_wrap_(double x)
 /* Stable sort of order[0..k) by distance of the solutions to seed (NaN distances last). */
 static void stanford_ik_sort_nearest_(const double *sols, int k, const double *seed, int *order)
 {
-    double dist[STANFORD_IK_RAW_MAX_];
+    double dist[STANFORD_IK_SORT_MAX_];
     int i, j;
     for (i = 0; i < k; ++i) {
         double acc = 0.0;
@@ -1397,20 +1402,20 @@ void stanford_ik_default_options(stanford_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-int stanford_ik_solve_ex(const double T[16], const stanford_ik_options *opt, double *q_out,
-    unsigned *free_mask)
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
+static int stanford_ik_candidates_(const double *T, int check, int limits, double *sols,
+    unsigned *masks)
 {
-    double sols[STANFORD_IK_RAW_MAX_ * STANFORD_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
-    unsigned masks[STANFORD_IK_RAW_MAX_] = {0u};
-    int order[STANFORD_IK_RAW_MAX_] = {0};
-    int check = STANFORD_IK_CHECK_DEFAULT, limits = 1, k, i, j;
-    const double *seed = NULL;
-    if (opt != NULL) {
-        limits = opt->limits != 0;
-        if (opt->check >= 0) check = opt->check != 0;
-        seed = opt->q_seed;
-    }
-    k = stanford_ik_raw_(T, check, limits, sols, masks);
+    int k = stanford_ik_raw_(T, check, limits, sols, masks);
+    return k;
+}
+
+/* The k candidates wrapped to (-pi, pi], sorted nearest seed first (when given), the first cap of them
+   into q_out / free_mask; returns how many were written. */
+static int stanford_ik_finish_(double *sols, const unsigned *masks, int k, const double *seed, int cap, int *order,
+    double *q_out, unsigned *free_mask)
+{
+    int i, j;
     for (i = 0; i < k; ++i) {
         order[i] = i;
         for (j = 0; j < STANFORD_IK_N_JOINTS; ++j) {
@@ -1419,7 +1424,7 @@ int stanford_ik_solve_ex(const double T[16], const stanford_ik_options *opt, dou
         }
     }
     if (seed != NULL && k > 1) stanford_ik_sort_nearest_(sols, k, seed, order);
-    if (k > STANFORD_IK_MAX_SOLUTIONS) k = STANFORD_IK_MAX_SOLUTIONS;
+    if (k > cap) k = cap;
     for (i = 0; i < k; ++i) {
         if (q_out != NULL) {
             for (j = 0; j < STANFORD_IK_N_JOINTS; ++j) {
@@ -1429,6 +1434,23 @@ int stanford_ik_solve_ex(const double T[16], const stanford_ik_options *opt, dou
         if (free_mask != NULL) free_mask[i] = masks[order[i]];
     }
     return k;
+}
+
+int stanford_ik_solve_ex(const double T[16], const stanford_ik_options *opt, double *q_out,
+    unsigned *free_mask)
+{
+    double sols[STANFORD_IK_RAW_MAX_ * STANFORD_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
+    unsigned masks[STANFORD_IK_RAW_MAX_] = {0u};
+    int order[STANFORD_IK_RAW_MAX_] = {0};
+    int check = STANFORD_IK_CHECK_DEFAULT, limits = 1, k;
+    const double *seed = NULL;
+    if (opt != NULL) {
+        limits = opt->limits != 0;
+        if (opt->check >= 0) check = opt->check != 0;
+        seed = opt->q_seed;
+    }
+    k = stanford_ik_candidates_(T, check, limits, sols, masks);
+    return stanford_ik_finish_(sols, masks, k, seed, STANFORD_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 
 int stanford_ik_solve(const double T[16], double *q_out)

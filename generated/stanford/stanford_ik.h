@@ -48,6 +48,7 @@
 
 #define STANFORD_IK_TASK "pose"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define STANFORD_IK_N_JOINTS 6
+#define STANFORD_IK_N_FREE 0  /* free joints (a redundant arm): inputs of _ik_solve_free */
 #define STANFORD_IK_MAX_SOLUTIONS 8
 #define STANFORD_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define STANFORD_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */

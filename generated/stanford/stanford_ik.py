@@ -42,6 +42,7 @@ RUNTIME_PARAMETERS = ()
 JOINT_NAMES = ()  # URDF joint of q1..qn (same values); () for a DH table
 BASE_LINK = ''  # URDF link of the base frame; '' for a DH table
 TIP_LINK = ''  # URDF link whose pose solve() takes and fk() returns; '' for a DH table
+FREE_JOINTS = ()  # joints (1-based) whose values are inputs of solve(); () when not redundant
 CHECK_DEFAULT = False
 _CHECK_TOL = 1e-06
 _LENGTH_SCALE = 0.263
@@ -143,8 +144,9 @@ def _clip(sol):
     return tuple(out)
 
 
-def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
-    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution."""
+def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
+    """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
+    (_free: the values of FREE_JOINTS)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
@@ -176,7 +178,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
             if (_m2 < 1e-15):
                 _x2 = -pz + (0.263)*r33
                 if (_x2*_x2 <= 1e-13):
-                    for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
+                    for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                         _lc1 = len(_out)
                         c2 = _cos(_v2)
                         s2 = _sin(_v2)
@@ -184,7 +186,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                         _t35 = q3*q3
                         _m12 = -_t35*c2*c2 + _t35 + 0.023716
                         if (_m12 < 1e-15):
-                            for _v12 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
+                            for _v12 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                 _lc2 = len(_out)
                                 c1 = _cos(_v12)
                                 s1 = _sin(_v12)
@@ -203,7 +205,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         _qa5 = _atan2(s5, c5)
                                         _m18 = c5*c5 - 1
                                         if (-_m18 < 1e-14):
-                                            for _v18 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
+                                            for _v18 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _lc3 = len(_out)
                                                 c4 = _cos(_v18)
                                                 s4 = _sin(_v18)
@@ -275,7 +277,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         _qa5 = _atan2(s5, c5)
                                         _m14 = c5*c5 - 1
                                         if (-_m14 < 1e-14):
-                                            for _v14 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
+                                            for _v14 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _lc4 = len(_out)
                                                 c4 = _cos(_v14)
                                                 s4 = _sin(_v14)
@@ -340,7 +342,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                         _C3 = (-1)*_h3*_t0 + _h4
                         _S3 = (-1)*_h5*_t0 + _h6
                         if (_m3 < 1e-15):
-                            for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
+                            for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                 _lc5 = len(_out)
                                 c1 = _cos(_v3)
                                 s1 = _sin(_v3)
@@ -359,7 +361,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         _qa5 = _atan2(s5, c5)
                                         _m9 = c5*c5 - 1
                                         if (-_m9 < 1e-14):
-                                            for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
+                                            for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _lc6 = len(_out)
                                                 c4 = _cos(_v9)
                                                 s4 = _sin(_v9)
@@ -431,7 +433,7 @@ def _solve_raw(T, check, limits, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.c
                                         _C5 = (-1)*_h1*s5
                                         _S5 = (-1)*_h2*s5
                                         if (-_m5 < 1e-14):
-                                            for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192,):
+                                            for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _lc7 = len(_out)
                                                 c4 = _cos(_v5)
                                                 s4 = _sin(_v5)
@@ -500,7 +502,16 @@ def _finish(raw, q_seed):
     return Q, masks
 
 
-def solve(T, q_seed=None, *, limits=True, check=None, config=None):
+def _candidates(T, free, samples, check, limits):
+    """The flat candidates of T."""
+    check = CHECK_DEFAULT if check is None else check
+    if free is not None and len(free):
+        raise ValueError("this arm has no free joints (FREE_JOINTS is empty)")
+    raw = _solve_raw(T, check, limits, ())
+    return raw
+
+
+def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
     """All inverse-kinematics solutions of the pose T.
 
     Args:
@@ -515,12 +526,12 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None):
         (k, N_JOINTS) array, revolute angles wrapped to (-pi, pi] [rad], prismatic values [m].
         k = 0 when the pose is unreachable.
     """
-    raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
+    raw = _candidates(T, free, None, check, limits)
     Q = _finish(raw, q_seed)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 
-def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None):
+def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
     """Like solve(), and also the free family and the branch name of each solution.
 
     A non-empty family (joint numbers, 1-based) means the pose is singular: those joints move together
@@ -530,7 +541,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None):
         (Q, free, labels): labels[i] names the branch of Q[i], e.g. "shoulder right, elbow up, wrist
         no-flip", or the root of each two-root step, "q3+" (see BRANCHES and branch_label).
     """
-    raw = _solve_raw(T, CHECK_DEFAULT if check is None else check, limits)
+    raw = _candidates(T, free, None, check, limits)
     Q, masks = _finish(raw, q_seed)
     if config is not None and len(Q):
         keep = _config_keep(Q, config)

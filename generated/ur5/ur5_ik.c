@@ -49,6 +49,7 @@ static double ikgen_atan2_(double y, double x)
 #endif
 
 #define UR5_IK_RAW_MAX_ 8  /* most candidates one pose can produce */
+#define UR5_IK_SORT_MAX_ 8  /* most candidates sorted at once (a redundant arm's sweep keeps more) */
 #define UR5_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define UR5_IK_LENGTH_SCALE_ 0.425  /* [m] */
 
@@ -573,6 +574,9 @@ static int ur5_ik_task_error_(const double *P, const double *J, const double *tg
     return m;
 }
 
+/* Size of the Gram matrix of a Newton step: min(rows, joints), at most the larger of 6 and the joint count. */
+#define UR5_IK_GRAM_ (UR5_IK_N_JOINTS > 6 ? UR5_IK_N_JOINTS : 6)
+
 /* Lower Cholesky factor L (k x k) of A + lam I (lower triangle of A used); returns 0 when a pivot is not
    positive, else 1 with the smallest pivot in *dmin. */
 static int ur5_ik_cholesky_(const double *A, int k, double lam, double *L, double *dmin)
@@ -580,19 +584,19 @@ static int ur5_ik_cholesky_(const double *A, int k, double lam, double *L, doubl
     int i, j, p;
     *dmin = HUGE_VAL;
     for (j = 0; j < k; ++j) {
-        double d = A[6 * j + j] + lam, ljj;
-        for (p = 0; p < j; ++p) d -= L[6 * j + p] * L[6 * j + p];
+        double d = A[UR5_IK_GRAM_ * j + j] + lam, ljj;
+        for (p = 0; p < j; ++p) d -= L[UR5_IK_GRAM_ * j + p] * L[UR5_IK_GRAM_ * j + p];
         if (!(d > 0.0)) {
             *dmin = 0.0;
             return 0;
         }
         if (d < *dmin) *dmin = d;
         ljj = sqrt(d);
-        L[6 * j + j] = ljj;
+        L[UR5_IK_GRAM_ * j + j] = ljj;
         for (i = j + 1; i < k; ++i) {
-            double acc = A[6 * i + j];
-            for (p = 0; p < j; ++p) acc -= L[6 * i + p] * L[6 * j + p];
-            L[6 * i + j] = acc / ljj;
+            double acc = A[UR5_IK_GRAM_ * i + j];
+            for (p = 0; p < j; ++p) acc -= L[UR5_IK_GRAM_ * i + p] * L[UR5_IK_GRAM_ * j + p];
+            L[UR5_IK_GRAM_ * i + j] = acc / ljj;
         }
     }
     return 1;
@@ -604,7 +608,8 @@ static int ur5_ik_cholesky_(const double *A, int k, double lam, double *L, doubl
 static int ur5_ik_newton_step_(const double *F, const double *rows, int m, double *x)
 {
     const int n = UR5_IK_N_JOINTS;
-    double A[36] = {0.0}, L[36] = {0.0}, b[6] = {0.0}, y[6] = {0.0}, dmin = 0.0, acc;
+    double A[UR5_IK_GRAM_ * UR5_IK_GRAM_] = {0.0}, L[UR5_IK_GRAM_ * UR5_IK_GRAM_] = {0.0};
+    double b[UR5_IK_GRAM_] = {0.0}, y[UR5_IK_GRAM_] = {0.0}, dmin = 0.0, acc;
     int i, j, r, c, p, k, ok;
     if (m >= n) {
         k = n;
@@ -612,7 +617,7 @@ static int ur5_ik_newton_step_(const double *F, const double *rows, int m, doubl
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (r = 0; r < m; ++r) acc += rows[n * r + i] * rows[n * r + j];
-                A[6 * i + j] = acc;
+                A[UR5_IK_GRAM_ * i + j] = acc;
             }
             acc = 0.0;
             for (r = 0; r < m; ++r) acc += rows[n * r + i] * F[r];
@@ -624,7 +629,7 @@ static int ur5_ik_newton_step_(const double *F, const double *rows, int m, doubl
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (c = 0; c < n; ++c) acc += rows[n * i + c] * rows[n * j + c];
-                A[6 * i + j] = acc;
+                A[UR5_IK_GRAM_ * i + j] = acc;
             }
             b[i] = F[i];
         }
@@ -640,13 +645,13 @@ static int ur5_ik_newton_step_(const double *F, const double *rows, int m, doubl
     }
     for (i = 0; i < k; ++i) {
         acc = b[i];
-        for (p = 0; p < i; ++p) acc -= L[6 * i + p] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = 0; p < i; ++p) acc -= L[UR5_IK_GRAM_ * i + p] * y[p];
+        y[i] = acc / L[UR5_IK_GRAM_ * i + i];
     }
     for (i = k - 1; i >= 0; --i) {
         acc = y[i];
-        for (p = i + 1; p < k; ++p) acc -= L[6 * p + i] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = i + 1; p < k; ++p) acc -= L[UR5_IK_GRAM_ * p + i] * y[p];
+        y[i] = acc / L[UR5_IK_GRAM_ * i + i];
     }
     if (m >= n) {
         for (i = 0; i < n; ++i) x[i] = y[i];
@@ -1038,9 +1043,9 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                     _m3 = c5*c5 - 1.0;
                                     if (-_m3 < 1e-14) {
                                         {
-                                            static const double _lv3[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                            static const double _lv3[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                             int _li3;
-                                            for (_li3 = 0; _li3 < 8; ++_li3) {
+                                            for (_li3 = 0; _li3 < 24; ++_li3) {
                                                 const int _ln3 = _cnt;
                                                 _v3 = _lv3[_li3];
                                                 c234 = cos(_v3);
@@ -1081,9 +1086,9 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                                 _m11 = -0.3334125*c3 - 0.3344850625;
                                                                 if (-_m11 < 1e-14) {
                                                                     {
-                                                                        static const double _lv5[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                                                        static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                         int _li5;
-                                                                        for (_li5 = 0; _li5 < 8; ++_li5) {
+                                                                        for (_li5 = 0; _li5 < 24; ++_li5) {
                                                                             const int _ln5 = _cnt;
                                                                             _v11 = _lv5[_li5];
                                                                             c2 = cos(_v11);
@@ -1194,9 +1199,9 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                             _m6 = -0.3334125*c3 - 0.3344850625;
                                                             if (-_m6 < 1e-14) {
                                                                 {
-                                                                    static const double _lv7[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                                                                    static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                     int _li7;
-                                                                    for (_li7 = 0; _li7 < 8; ++_li7) {
+                                                                    for (_li7 = 0; _li7 < 24; ++_li7) {
                                                                         const int _ln7 = _cnt;
                                                                         _v6 = _lv7[_li7];
                                                                         c2 = cos(_v6);
@@ -1289,7 +1294,7 @@ static double ur5_ik_wrap_(double x)
 /* Stable sort of order[0..k) by distance of the solutions to seed (NaN distances last). */
 static void ur5_ik_sort_nearest_(const double *sols, int k, const double *seed, int *order)
 {
-    double dist[UR5_IK_RAW_MAX_];
+    double dist[UR5_IK_SORT_MAX_];
     int i, j;
     for (i = 0; i < k; ++i) {
         double acc = 0.0;
@@ -1319,20 +1324,20 @@ void ur5_ik_default_options(ur5_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-int ur5_ik_solve_ex(const double T[16], const ur5_ik_options *opt, double *q_out,
-    unsigned *free_mask)
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
+static int ur5_ik_candidates_(const double *T, int check, int limits, double *sols,
+    unsigned *masks)
 {
-    double sols[UR5_IK_RAW_MAX_ * UR5_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
-    unsigned masks[UR5_IK_RAW_MAX_] = {0u};
-    int order[UR5_IK_RAW_MAX_] = {0};
-    int check = UR5_IK_CHECK_DEFAULT, limits = 1, k, i, j;
-    const double *seed = NULL;
-    if (opt != NULL) {
-        limits = opt->limits != 0;
-        if (opt->check >= 0) check = opt->check != 0;
-        seed = opt->q_seed;
-    }
-    k = ur5_ik_raw_(T, check, limits, sols, masks);
+    int k = ur5_ik_raw_(T, check, limits, sols, masks);
+    return k;
+}
+
+/* The k candidates wrapped to (-pi, pi], sorted nearest seed first (when given), the first cap of them
+   into q_out / free_mask; returns how many were written. */
+static int ur5_ik_finish_(double *sols, const unsigned *masks, int k, const double *seed, int cap, int *order,
+    double *q_out, unsigned *free_mask)
+{
+    int i, j;
     for (i = 0; i < k; ++i) {
         order[i] = i;
         for (j = 0; j < UR5_IK_N_JOINTS; ++j) {
@@ -1341,7 +1346,7 @@ int ur5_ik_solve_ex(const double T[16], const ur5_ik_options *opt, double *q_out
         }
     }
     if (seed != NULL && k > 1) ur5_ik_sort_nearest_(sols, k, seed, order);
-    if (k > UR5_IK_MAX_SOLUTIONS) k = UR5_IK_MAX_SOLUTIONS;
+    if (k > cap) k = cap;
     for (i = 0; i < k; ++i) {
         if (q_out != NULL) {
             for (j = 0; j < UR5_IK_N_JOINTS; ++j) {
@@ -1351,6 +1356,23 @@ int ur5_ik_solve_ex(const double T[16], const ur5_ik_options *opt, double *q_out
         if (free_mask != NULL) free_mask[i] = masks[order[i]];
     }
     return k;
+}
+
+int ur5_ik_solve_ex(const double T[16], const ur5_ik_options *opt, double *q_out,
+    unsigned *free_mask)
+{
+    double sols[UR5_IK_RAW_MAX_ * UR5_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
+    unsigned masks[UR5_IK_RAW_MAX_] = {0u};
+    int order[UR5_IK_RAW_MAX_] = {0};
+    int check = UR5_IK_CHECK_DEFAULT, limits = 1, k;
+    const double *seed = NULL;
+    if (opt != NULL) {
+        limits = opt->limits != 0;
+        if (opt->check >= 0) check = opt->check != 0;
+        seed = opt->q_seed;
+    }
+    k = ur5_ik_candidates_(T, check, limits, sols, masks);
+    return ur5_ik_finish_(sols, masks, k, seed, UR5_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 
 int ur5_ik_solve(const double T[16], double *q_out)

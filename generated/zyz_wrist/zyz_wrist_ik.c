@@ -49,6 +49,7 @@ static double ikgen_atan2_(double y, double x)
 #endif
 
 #define ZYZ_WRIST_IK_RAW_MAX_ 2  /* most candidates one pose can produce */
+#define ZYZ_WRIST_IK_SORT_MAX_ 2  /* most candidates sorted at once (a redundant arm's sweep keeps more) */
 #define ZYZ_WRIST_IK_CHECK_TOL_ 1e-06  /* max rotation-entry error, and position error / length scale */
 #define ZYZ_WRIST_IK_LENGTH_SCALE_ 1.0  /* [m] */
 
@@ -413,6 +414,9 @@ static int zyz_wrist_ik_task_error_(const double *P, const double *J, const doub
     return m;
 }
 
+/* Size of the Gram matrix of a Newton step: min(rows, joints), at most the larger of 6 and the joint count. */
+#define ZYZ_WRIST_IK_GRAM_ (ZYZ_WRIST_IK_N_JOINTS > 6 ? ZYZ_WRIST_IK_N_JOINTS : 6)
+
 /* Lower Cholesky factor L (k x k) of A + lam I (lower triangle of A used); returns 0 when a pivot is not
    positive, else 1 with the smallest pivot in *dmin. */
 static int zyz_wrist_ik_cholesky_(const double *A, int k, double lam, double *L, double *dmin)
@@ -420,19 +424,19 @@ static int zyz_wrist_ik_cholesky_(const double *A, int k, double lam, double *L,
     int i, j, p;
     *dmin = HUGE_VAL;
     for (j = 0; j < k; ++j) {
-        double d = A[6 * j + j] + lam, ljj;
-        for (p = 0; p < j; ++p) d -= L[6 * j + p] * L[6 * j + p];
+        double d = A[ZYZ_WRIST_IK_GRAM_ * j + j] + lam, ljj;
+        for (p = 0; p < j; ++p) d -= L[ZYZ_WRIST_IK_GRAM_ * j + p] * L[ZYZ_WRIST_IK_GRAM_ * j + p];
         if (!(d > 0.0)) {
             *dmin = 0.0;
             return 0;
         }
         if (d < *dmin) *dmin = d;
         ljj = sqrt(d);
-        L[6 * j + j] = ljj;
+        L[ZYZ_WRIST_IK_GRAM_ * j + j] = ljj;
         for (i = j + 1; i < k; ++i) {
-            double acc = A[6 * i + j];
-            for (p = 0; p < j; ++p) acc -= L[6 * i + p] * L[6 * j + p];
-            L[6 * i + j] = acc / ljj;
+            double acc = A[ZYZ_WRIST_IK_GRAM_ * i + j];
+            for (p = 0; p < j; ++p) acc -= L[ZYZ_WRIST_IK_GRAM_ * i + p] * L[ZYZ_WRIST_IK_GRAM_ * j + p];
+            L[ZYZ_WRIST_IK_GRAM_ * i + j] = acc / ljj;
         }
     }
     return 1;
@@ -444,7 +448,8 @@ static int zyz_wrist_ik_cholesky_(const double *A, int k, double lam, double *L,
 static int zyz_wrist_ik_newton_step_(const double *F, const double *rows, int m, double *x)
 {
     const int n = ZYZ_WRIST_IK_N_JOINTS;
-    double A[36] = {0.0}, L[36] = {0.0}, b[6] = {0.0}, y[6] = {0.0}, dmin = 0.0, acc;
+    double A[ZYZ_WRIST_IK_GRAM_ * ZYZ_WRIST_IK_GRAM_] = {0.0}, L[ZYZ_WRIST_IK_GRAM_ * ZYZ_WRIST_IK_GRAM_] = {0.0};
+    double b[ZYZ_WRIST_IK_GRAM_] = {0.0}, y[ZYZ_WRIST_IK_GRAM_] = {0.0}, dmin = 0.0, acc;
     int i, j, r, c, p, k, ok;
     if (m >= n) {
         k = n;
@@ -452,7 +457,7 @@ static int zyz_wrist_ik_newton_step_(const double *F, const double *rows, int m,
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (r = 0; r < m; ++r) acc += rows[n * r + i] * rows[n * r + j];
-                A[6 * i + j] = acc;
+                A[ZYZ_WRIST_IK_GRAM_ * i + j] = acc;
             }
             acc = 0.0;
             for (r = 0; r < m; ++r) acc += rows[n * r + i] * F[r];
@@ -464,7 +469,7 @@ static int zyz_wrist_ik_newton_step_(const double *F, const double *rows, int m,
             for (j = 0; j <= i; ++j) {
                 acc = 0.0;
                 for (c = 0; c < n; ++c) acc += rows[n * i + c] * rows[n * j + c];
-                A[6 * i + j] = acc;
+                A[ZYZ_WRIST_IK_GRAM_ * i + j] = acc;
             }
             b[i] = F[i];
         }
@@ -480,13 +485,13 @@ static int zyz_wrist_ik_newton_step_(const double *F, const double *rows, int m,
     }
     for (i = 0; i < k; ++i) {
         acc = b[i];
-        for (p = 0; p < i; ++p) acc -= L[6 * i + p] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = 0; p < i; ++p) acc -= L[ZYZ_WRIST_IK_GRAM_ * i + p] * y[p];
+        y[i] = acc / L[ZYZ_WRIST_IK_GRAM_ * i + i];
     }
     for (i = k - 1; i >= 0; --i) {
         acc = y[i];
-        for (p = i + 1; p < k; ++p) acc -= L[6 * p + i] * y[p];
-        y[i] = acc / L[6 * i + i];
+        for (p = i + 1; p < k; ++p) acc -= L[ZYZ_WRIST_IK_GRAM_ * p + i] * y[p];
+        y[i] = acc / L[ZYZ_WRIST_IK_GRAM_ * i + i];
     }
     if (m >= n) {
         for (i = 0; i < n; ++i) x[i] = y[i];
@@ -735,9 +740,9 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
                     _m2 = 1.0 - c2*c2;
                     if (_m2 < 1e-14) {
                         {
-                            static const double _lv2[8] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192};
+                            static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                             int _li2;
-                            for (_li2 = 0; _li2 < 8; ++_li2) {
+                            for (_li2 = 0; _li2 < 24; ++_li2) {
                                 const int _ln2 = _cnt;
                                 _v2 = _lv2[_li2];
                                 c1 = cos(_v2);
@@ -814,7 +819,7 @@ static double zyz_wrist_ik_wrap_(double x)
 /* Stable sort of order[0..k) by distance of the solutions to seed (NaN distances last). */
 static void zyz_wrist_ik_sort_nearest_(const double *sols, int k, const double *seed, int *order)
 {
-    double dist[ZYZ_WRIST_IK_RAW_MAX_];
+    double dist[ZYZ_WRIST_IK_SORT_MAX_];
     int i, j;
     for (i = 0; i < k; ++i) {
         double acc = 0.0;
@@ -844,20 +849,20 @@ void zyz_wrist_ik_default_options(zyz_wrist_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-int zyz_wrist_ik_solve_ex(const double T[16], const zyz_wrist_ik_options *opt, double *q_out,
-    unsigned *free_mask)
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
+static int zyz_wrist_ik_candidates_(const double *T, int check, int limits, double *sols,
+    unsigned *masks)
 {
-    double sols[ZYZ_WRIST_IK_RAW_MAX_ * ZYZ_WRIST_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
-    unsigned masks[ZYZ_WRIST_IK_RAW_MAX_] = {0u};
-    int order[ZYZ_WRIST_IK_RAW_MAX_] = {0};
-    int check = ZYZ_WRIST_IK_CHECK_DEFAULT, limits = 1, k, i, j;
-    const double *seed = NULL;
-    if (opt != NULL) {
-        limits = opt->limits != 0;
-        if (opt->check >= 0) check = opt->check != 0;
-        seed = opt->q_seed;
-    }
-    k = zyz_wrist_ik_raw_(T, check, limits, sols, masks);
+    int k = zyz_wrist_ik_raw_(T, check, limits, sols, masks);
+    return k;
+}
+
+/* The k candidates wrapped to (-pi, pi], sorted nearest seed first (when given), the first cap of them
+   into q_out / free_mask; returns how many were written. */
+static int zyz_wrist_ik_finish_(double *sols, const unsigned *masks, int k, const double *seed, int cap, int *order,
+    double *q_out, unsigned *free_mask)
+{
+    int i, j;
     for (i = 0; i < k; ++i) {
         order[i] = i;
         for (j = 0; j < ZYZ_WRIST_IK_N_JOINTS; ++j) {
@@ -866,7 +871,7 @@ int zyz_wrist_ik_solve_ex(const double T[16], const zyz_wrist_ik_options *opt, d
         }
     }
     if (seed != NULL && k > 1) zyz_wrist_ik_sort_nearest_(sols, k, seed, order);
-    if (k > ZYZ_WRIST_IK_MAX_SOLUTIONS) k = ZYZ_WRIST_IK_MAX_SOLUTIONS;
+    if (k > cap) k = cap;
     for (i = 0; i < k; ++i) {
         if (q_out != NULL) {
             for (j = 0; j < ZYZ_WRIST_IK_N_JOINTS; ++j) {
@@ -876,6 +881,23 @@ int zyz_wrist_ik_solve_ex(const double T[16], const zyz_wrist_ik_options *opt, d
         if (free_mask != NULL) free_mask[i] = masks[order[i]];
     }
     return k;
+}
+
+int zyz_wrist_ik_solve_ex(const double T[16], const zyz_wrist_ik_options *opt, double *q_out,
+    unsigned *free_mask)
+{
+    double sols[ZYZ_WRIST_IK_RAW_MAX_ * ZYZ_WRIST_IK_N_JOINTS] = {0.0};  /* initialized: keeps -Wmaybe-uninitialized quiet */
+    unsigned masks[ZYZ_WRIST_IK_RAW_MAX_] = {0u};
+    int order[ZYZ_WRIST_IK_RAW_MAX_] = {0};
+    int check = ZYZ_WRIST_IK_CHECK_DEFAULT, limits = 1, k;
+    const double *seed = NULL;
+    if (opt != NULL) {
+        limits = opt->limits != 0;
+        if (opt->check >= 0) check = opt->check != 0;
+        seed = opt->q_seed;
+    }
+    k = zyz_wrist_ik_candidates_(T, check, limits, sols, masks);
+    return zyz_wrist_ik_finish_(sols, masks, k, seed, ZYZ_WRIST_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 
 int zyz_wrist_ik_solve(const double T[16], double *q_out)

@@ -37,6 +37,7 @@
 
 #define ZYZ_WRIST_IK_TASK "rotation"    /* what T is read for: pose, position, position+direction, planar, rotation */
 #define ZYZ_WRIST_IK_N_JOINTS 3
+#define ZYZ_WRIST_IK_N_FREE 0  /* free joints (a redundant arm): inputs of _ik_solve_free */
 #define ZYZ_WRIST_IK_MAX_SOLUTIONS 2
 #define ZYZ_WRIST_IK_N_PARAMS 0          /* runtime parameters (params[] length) */
 #define ZYZ_WRIST_IK_CHECK_DEFAULT 0     /* 1: candidates are verified by FK by default */

@@ -327,7 +327,9 @@ class Algebra:
     def forms(self):
         """Yield ((k, m), L, R): L = A_k^-1..A_1^-1 T A_n^-1..A_{m+1}^-1 and R = A_{k+1}..A_m."""
         n = len(self.links)
-        invs = [inverse4(L) for L in self.links]
+        # -R^T p of a link holds cos^2 + sin^2 of its joint where it has both a and d: reduced here, so a
+        # form's entries name only the joints they depend on
+        invs = [[[self.nf(x) for x in row] for row in inverse4(L)[:3]] + [inverse4(L)[3]] for L in self.links]
         left = [self.T]
         for k in range(1, n):
             left.append(matmul4(invs[k - 1], left[-1]))

@@ -30,6 +30,7 @@ import numpy as np
 from .kinematics import NumericFK
 from .plan import BRANCH_NAMES, BranchNames, Plan, Role
 from .structure import analyse, joint_axes
+from .verify import free_of
 
 NAMES = BRANCH_NAMES
 TWO_ROOTS = ("acos_bsin", "cos", "sin", "quadratic")
@@ -140,7 +141,7 @@ def validate(plan: Plan, module, samples: int = 40, seed: int = 2) -> BranchName
     for _ in range(samples):
         q = np.array([rng.uniform(-math.pi, math.pi) if j.revolute else rng.uniform(0.2, 1.0) * scale
                       for j in plan.robot.joints])
-        Q, fams = module.solve_ex(fk(q), limits=False, **params)[:2]
+        Q, fams = module.solve_ex(fk(q), limits=False, **free_of(module, q), **params)[:2]
         if any(fams):
             continue
         vals = [module._branch_values(tuple(s), **params) for s in Q]

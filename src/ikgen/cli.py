@@ -57,6 +57,10 @@ def _load(args, progress=None):
         progress(summary(robot))
     if getattr(args, "task", None):
         robot = dataclasses.replace(robot, task=args.task)
+    if getattr(args, "free", None):
+        from .robot import free_joints
+
+        robot = dataclasses.replace(robot, free=free_joints("--free", "", args.free, robot))
     return robot
 
 
@@ -255,6 +259,8 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("robot", help="robot file (.yaml, .csv or .urdf)")
         p.add_argument("--task", choices=TASKS, help="what is solved for (overrides the robot file's task: pose, "
                        "position, position+direction, planar or rotation)")
+        p.add_argument("--free", help="free joints of a redundant arm, comma-separated 1-based numbers or URDF joint "
+                       "names (overrides the robot file's free; default: ikgen chooses)")
         p.add_argument("--time-limit", type=float, default=120.0, help="derivation time limit [s] (default 120)")
         p.add_argument("--quiet", "-q", action="store_true", help="no progress messages")
         urdf_options(p, f"{DEFAULT_SNAP:g}")

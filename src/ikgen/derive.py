@@ -14,6 +14,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
 import math
 import time
 from dataclasses import dataclass, field
@@ -24,7 +26,8 @@ from sympy.polys.rings import PolyElement
 
 from . import patterns
 from .algebra import N_COMPOUND_SLOTS, POSE_NAMES, Algebra
-from .errors import DerivationError
+from .errors import DerivationError, RobotFileError
+from .kinematics import inverse4, matmul4
 from .plan import Equation, Plan, Singular, Step
 from .robot import MAX_JOINTS, Robot, name_lengths
 from .structure import analyse
@@ -93,7 +96,7 @@ class Deriver:
         self.progress(f"building the DH product and the equation pool for {robot.name} ({robot.n} joints)")
         self.revolute = {j.index: j.revolute for j in robot.joints}
         self.alg = Algebra(robot, vector_task=robot.task in VECTOR_TASKS)
-        self.task = analyse_task(robot, self.alg.generic_values)
+        self.task = analyse_task(robot, self.alg.generic_values, redundant=True)  # derive() checks redundancy
         if self.task.kind != "pose":
             self.progress(f"task {self.task.kind}: {self.task.dims} dimensions, the target entries "
                           + ", ".join(entry_name(r, c) for r, c in self.task.entries))
@@ -118,7 +121,7 @@ class Deriver:
         self.form_matrices = {}
         unknown = [alg.index[name] for name in POSE_NAMES if name not in self.task.given]
 
-        def add(E, form, entry, lhs, rhs, combo=None):
+        def add(E, form, entry, lhs, rhs, combo=None, kind="entry"):
             if not E:
                 return
             key = tuple(sorted(E.items()))
@@ -130,7 +133,7 @@ class Deriver:
             seen.add(key)
             toks = alg.tokens(E)
             if toks:
-                pool.append(Eq(E, form, (entry,), "entry", order, toks, lhs, rhs, combo))
+                pool.append(Eq(E, form, (entry,), kind, order, toks, lhs, rhs, combo))
 
         for (k, m), L, R in alg.forms():
             self.form_matrices[(k, m)] = (L, R)
@@ -142,6 +145,11 @@ class Deriver:
                 for j in range(4):
                     order += 1
                     add(L[i][j] - R[i][j], (k, m), (i + 1, j + 1), L[i][j], R[i][j])
+        if self.task.kind == "pose":
+            for (k, m), L, R, mu, first in self._inverse_forms():
+                for i in range(3):
+                    order += 1
+                    add(alg.nf(L[i] - R[i]), (k, m), (i + 1, 4), L[i], R[i], (3, mu), kind="inverse")
         if self.task.matrix:
             return pool
         forms = list(alg.vector_forms(self.task.columns))
@@ -159,6 +167,53 @@ class Deriver:
                     lhs, rhs = L[4][i] - mu * L[d][i], R[4][i] - mu * R[d][i]
                     add(alg.nf(lhs - rhs), (k, m), (i + 1, 4), lhs, rhs, (d, mu))
         return pool
+
+    def _inverse_forms(self):
+        """Points fixed to the base on the first joints' axes (a spherical shoulder: the axes of joints 1..j
+        meet): with s such a point, given in frame k on its z axis, every form (k, m) gives
+        (A_{k+1}..A_m)^-1 s = A_{m+1}..A_n T^-1 (A_1..A_k s), whose right side no longer holds joints 1..k.
+
+        Yields ((k, m), left, right, mu, first): the 4-vectors R^-1 s and L^-1 s (L the form's left side),
+        mu for s = e4 - mu e3, and the last joint the point cancels.
+        """
+        alg = self.alg
+        n = self.robot.n
+        links = alg.links
+        prefix = [None] * (n + 1)  # A_1..A_k
+        for k in range(1, n + 1):
+            prefix[k] = links[0] if k == 1 else matmul4(prefix[k - 1], links[k - 1])
+        points = []
+        for k in range(1, n):
+            P = [prefix[k][i][3] for i in range(3)]
+            D = [prefix[k][i][2] for i in range(3)]
+            gens = [alg.index["c1"], alg.index["s1"]] if self.revolute[1] else [alg.index["q1"]]
+            mu = _cancelling_factor(alg, P, D, gens, zero=True)
+            if mu is None:
+                continue
+            point = tuple(alg.nf(p - mu * d) for p, d in zip(P, D))  # the point in the base frame
+            if point not in [pt for _, _, pt in points]:
+                points.append((k, mu, point))
+        if not points:
+            return
+        Tinv = inverse4(alg.T)
+        suffix = {n: None}  # A_{m+1}..A_n
+        for m in range(n - 1, -1, -1):
+            suffix[m] = links[m] if suffix[m + 1] is None else matmul4(links[m], suffix[m + 1])
+
+        def apply(M, v):
+            return [M[i][0] * v[0] + M[i][1] * v[1] + M[i][2] * v[2] + M[i][3] * v[3] for i in range(4)]
+
+        for k, mu, _ in points:
+            s_k = [alg.R.zero, alg.R.zero, -mu, alg.R.one]
+            base_point = apply(prefix[k], s_k)  # free of joint 1 (and of whatever else cancels)
+            for m in range(k + 1, n + 1):
+                left = apply(Tinv, base_point)
+                if suffix[m] is not None:
+                    left = apply(suffix[m], left)
+                right = s_k
+                for j in range(k + 1, m + 1):  # A_m^-1 .. A_{k+1}^-1 s_k: apply A_{k+1}^-1 first
+                    right = apply(inverse4(links[j - 1]), right)
+                yield (k, m), [alg.nf(x) for x in left], [alg.nf(x) for x in right], mu, k
 
     def _combinations(self, forms) -> list[tuple[int, PolyElement, int]]:
         """Points p - mu u of the target (p: the tool origin, u: a target direction) whose image in the
@@ -241,12 +296,31 @@ class Deriver:
                     continue
                 key = (compounds, form, group, unknown)
                 if key not in self.sos_cache:
-                    self.sos_cache[key] = self._sos_one(eqs, unknown, form, group)
+                    # the sides' own squares need the equations as derived (no sum of angles substituted)
+                    self.sos_cache[key] = self._sos_one(eqs, unknown, form, group, whole=not compounds)
                 if self.sos_cache[key] is not None:
                     out.append(self.sos_cache[key])
         return out
 
-    def _sos_one(self, eqs, unknown, form, group):
+    def _sos_sides(self, eqs, unknown, group):
+        """|L|^2 = |R|^2 over the rows of a form, each side's square reduced on its own: the rotations on
+        both sides drop out (e.g. the distance from a spherical shoulder to a wrist point, where the
+        target side still turns with joint 1)."""
+        alg = self.alg
+        if any(e.lhs is None or e.rhs is None for e in eqs):
+            return None
+        lhs = alg.nf(sum((e.lhs * e.lhs for e in eqs), alg.R.zero))
+        rhs = alg.nf(sum((e.rhs * e.rhs for e in eqs), alg.R.zero))
+        poly = rhs - lhs
+        if not poly:
+            return None
+        toks = alg.tokens(poly)
+        if len(toks & unknown) != 1:
+            return None
+        entries = tuple((r, 4) for r in group)
+        return Eq(poly, eqs[0].form, entries, "sum_of_squares", 20_000 + eqs[0].order, toks, lhs, rhs, eqs[0].combo)
+
+    def _sos_one(self, eqs, unknown, form, group, whole=False):
         alg = self.alg
         unk_idx = [i for i, t in alg.token_of_gen.items() if t in unknown]
         parts = []
@@ -265,7 +339,7 @@ class Deriver:
             if np.any(np.abs(moved - base) > 1e-9 * scale):
                 remaining += 1
         if remaining != 1:
-            return None  # only an equation in a single unknown is of use
+            return self._sos_sides(eqs, unknown, group) if whole else None
         known_sq = alg.R.zero
         unknown_sq = alg.R.zero
         for p0, p1 in parts:
@@ -451,12 +525,13 @@ class Deriver:
     # ---------------------------------------------------------------------------- plan
     def derive(self) -> Plan:
         ctx = _Ctx()
-        result = self.search(frozenset(), (), ctx)
+        free = frozenset(self.robot.free)  # free joints are known from the start: runtime inputs
+        result = self.search(free, (), ctx)
         if result is None:
             raise DerivationError(self._unsolvable_message(ctx))
         self.progress(f"main branch found: {len(result.steps)} steps, up to {result.cost[0]} solutions "
                       f"({self.steps_tried} choices tried, {time.monotonic() - self.t0:.1f} s)")
-        steps = self._to_steps(result.steps, frozenset(), (), ctx)
+        steps = self._free_steps() + self._to_steps(result.steps, free, (), ctx)
         plan = Plan(
             robot=self.robot,
             steps=tuple(steps),
@@ -551,7 +626,10 @@ class Deriver:
             joint = self.robot.joints[cand.token - 1]
             lo, hi = joint.limits if joint.limits is not None else (-self.alg.length_scale, self.alg.length_scale)
             return tuple(dict.fromkeys([q_free, lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo), lo, hi]))
-        values = [q_free + k * math.pi / 4 for k in (0, 2, -2, 4, 1, -1, 3, -3)]
+        # quarter turns, eighths, then the twelfths between them (a family whose other joints meet their
+        # limits on a short arc only)
+        values = [q_free + k * math.pi / 12 for k in (0, 6, -6, 12, 3, -3, 9, -9, 1, -1, 2, -2, 4, -4, 5, -5,
+                                                       7, -7, 8, -8, 10, -10, 11, -11)]
         if cand.compound is None:
             joint = self.robot.joints[cand.token - 1]
             if joint.limits is not None:
@@ -633,6 +711,20 @@ class Deriver:
         return Step(f"q{m}", (m,), "sum_of_angles", (("c", self._expr(c)), ("s", self._expr(s))),
                     signs=comp.signs, note=note)
 
+    def _free_steps(self) -> list[Step]:
+        """The free joints' values, runtime inputs _fr0, _fr1, ... in the order of robot.free."""
+        out = []
+        for k, j in enumerate(self.robot.free):
+            joint = self.robot.joints[j - 1]
+            v = sp.Symbol(f"_fr{k}", real=True)
+            if joint.revolute:
+                out.append(Step(f"q{j}", (j,), "free", (("c", sp.cos(joint.theta + v)), ("s", sp.sin(joint.theta + v))),
+                                note=f"q{j} is free: the solver's input free[{k}]"))
+            else:
+                out.append(Step(f"q{j}", (j,), "free_prismatic", (("value", v),),
+                                note=f"q{j} is free: the solver's input free[{k}]"))
+        return out
+
     def _free_step(self, j: int, q_free: float) -> Step:
         joint = self.robot.joints[j - 1]
         qv = sp.Float(q_free) if q_free else sp.Integer(0)
@@ -642,10 +734,10 @@ class Deriver:
         return Step(f"q{j}", (j,), "fixed_prismatic", (("value", qv),), note=f"q{j} = {q_free:g} (free)")
 
 
-def _cancelling_factor(alg, P: list, D: list, gens: list[int]) -> PolyElement | None:
-    """The nonzero mu, free of joints, for which P - mu D does not depend on the generators `gens`
-    (componentwise), or None."""
-    mu = None
+def _cancelling_factor(alg, P: list, D: list, gens: list[int], zero: bool = False) -> PolyElement | None:
+    """The nonzero mu (or zero too, with `zero`), free of joints, for which P - mu D does not depend on
+    the generators `gens` (componentwise), or None."""
+    mu = alg.R.zero if zero and not any(_split_by(p, gens) for p in P) else None
     for p, d in zip(P, D):
         parts_p, parts_d = _split_by(p, gens), _split_by(d, gens)
         if any(k not in parts_d for k in parts_p):
@@ -655,7 +747,7 @@ def _cancelling_factor(alg, P: list, D: list, gens: list[int]) -> PolyElement | 
             if r or alg.tokens(q) or (mu is not None and q != mu):
                 return None
             mu = q
-    return mu if mu else None
+    return mu if mu or (zero and mu is not None) else None
 
 
 def _split_by(p: PolyElement, gens: list[int]) -> dict:
@@ -702,11 +794,85 @@ def _family(free: Step, rest: list[Step]) -> tuple[int, ...]:
 def derive(robot: Robot, time_limit: float = 120.0, progress=None) -> Plan:
     """Derive the closed-form IK solution plan of `robot`.
 
+    An arm with more joints than its task has dimensions needs free joints (runtime inputs): those of
+    robot.free, or, without them, the choice whose plan is cheapest (see `choose_free`).
+
     Raises:
-        DerivationError: when no closed form is found, the time limit runs out, or the arm has more
-            joints than a pose fixes (more than MAX_JOINTS).
+        DerivationError: when no closed form is found or the time limit runs out.
+        RobotFileError: the free joints given leave the arm redundant (or a better choice exists when
+            theirs has no closed form: the message names it).
     """
+    progress = progress or (lambda msg: None)
+    dims = task_dimensions(robot)
+    extra = robot.n - len(robot.free) - dims
+    if extra > 0 and robot.free:
+        raise RobotFileError(robot.source, "free", f"{robot.name} has {robot.n} joints for a {dims}-dimensional task: "
+                             f"{robot.n - dims} free joints are needed, {len(robot.free)} given")
+    if extra > 0:
+        return choose_free(robot, dims, time_limit, progress)
+    if robot.free:
+        try:
+            return Deriver(robot, time_limit, progress).derive()
+        except DerivationError as exc:
+            try:
+                better = choose_free(dataclasses.replace(robot, free=()), dims, time_limit, lambda msg: None)
+            except (DerivationError, RobotFileError):
+                raise exc from None
+            names = ", ".join(f"q{j}" for j in better.robot.free)
+            raise RobotFileError(robot.source, "free", f"holding {', '.join(f'q{j}' for j in robot.free)} free leaves "
+                                 f"no closed form; free: [{', '.join(map(str, better.robot.free))}] ({names}) "
+                                 f"gives one with up to {better.max_solutions} solutions") from None
     if robot.n > MAX_JOINTS:
         raise DerivationError(f"{robot.source}: {robot.name} has {robot.n} joints; more than {MAX_JOINTS} "
-                              f"needs free joints (not supported yet)")
+                              f"needs free joints")
     return Deriver(robot, time_limit, progress).derive()
+
+
+def task_dimensions(robot: Robot) -> int:
+    """The dimension of the robot's task (6 for a pose, 2 for a planar arm's position, ...)."""
+    from .task import analyse_task
+
+    return analyse_task(dataclasses.replace(robot, free=()), Algebra(robot).generic_values, redundant=True).dims
+
+
+def _plan_cost(plan: Plan) -> tuple:
+    """Fewest solutions, then fewest divisions by quantities that can vanish, then the shortest plan."""
+    singular = sum(1 for st in plan.steps if st.singular is not None)
+    size = sum(len(str(e)) for st in plan.steps for _, e in st.inputs)
+    return (plan.max_solutions, singular, size)
+
+
+def choose_free(robot: Robot, dims: int, time_limit: float, progress) -> Plan:
+    """The free joints of a redundant arm: every set of n - dims joints is tried, the cheapest plan wins
+    (fewest solutions per free value, fewest singular cases, the shortest formulas)."""
+    k = robot.n - dims
+    deadline = time.monotonic() + time_limit
+    tried, plans = [], []
+    # one equation pool for every choice: only the joints known from the start differ
+    deriver = Deriver(dataclasses.replace(robot, free=()), time_limit, lambda msg: None)
+    for free in itertools.combinations(range(1, robot.n + 1), k):
+        left = deadline - time.monotonic()
+        if left <= 0:
+            break
+        deriver.robot = dataclasses.replace(name_lengths(robot), free=free)
+        deriver.t0 = time.monotonic()
+        deriver.deadline = deriver.t0 + min(left, max(20.0, time_limit / 4))
+        try:
+            plan = deriver.derive()
+        except DerivationError:
+            tried.append((free, None))
+            continue
+        tried.append((free, plan))
+        plans.append(plan)
+    if not plans:
+        raise DerivationError(f"{robot.source}: {robot.name} has {robot.n} joints for a {dims}-dimensional task, and no "
+                              f"choice of {k} free joint{'s' if k > 1 else ''} leaves a closed form")
+    best = min(plans, key=_plan_cost)
+    choice = ", ".join(f"q{j}" for j in best.robot.free)
+    verb = "leaves" if len(plans) == 1 else "leave"
+    note = (f"The arm has {robot.n} joints for a {dims}-dimensional task: {k} joint{'s are' if k > 1 else ' is'} "
+            f"free. Of the {len(tried)} choices, {len(plans)} {verb} a closed form; {choice} gives the fewest "
+            f"solutions per free value ({best.max_solutions}), then the fewest singular cases "
+            f"({_plan_cost(best)[1]}) and the shortest formulas")
+    progress(f"free joints chosen: {choice} ({note})")
+    return dataclasses.replace(best, free_note=note)

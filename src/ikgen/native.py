@@ -152,6 +152,19 @@ class NativeSolver:
         self._numeric_defaults = _NumericOptions()
         fn("ik_default_numeric_options", None, ctypes.POINTER(_NumericOptions))(ctypes.byref(self._numeric_defaults))
         self.task = fn("ik_task", ctypes.c_char_p)().decode()
+        self.revolute = _revolute(source, name, self.n_joints)
+        if hasattr(lib, f"{name}_ik_n_free"):
+            nf = fn("ik_n_free", ctypes.c_int)()
+            joint = fn("ik_free_joint", ctypes.c_int, ctypes.c_int)
+            self.free_joints = tuple(joint(i) for i in range(nf))
+            self._solve_free_ex = fn("ik_solve_free_ex", ctypes.c_int, _dp, *P, _dp, ctypes.POINTER(_Options), _dp, _up)
+            self._sweep = fn("ik_solve_sweep", ctypes.c_int, _dp, *P, ctypes.c_int, ctypes.POINTER(_Options), _dp, _up,
+                             ctypes.c_int)
+            self._free_batch = fn("ik_solve_free_batch", ctypes.c_int, ctypes.c_int, _dp, *P, _dp,
+                                  ctypes.POINTER(_Options), _dp, _ip, _up)
+            self.free_samples = _free_samples(source, name)
+        else:
+            self.free_joints = ()
         self._branch_values = fn("ik_branch_values", ctypes.c_int, _dp, *P, _dp)
         table = fn("ik_branches", ctypes.c_char_p)().decode()
         self.branches = tuple((name, int(joint), plus, minus) for name, joint, plus, minus in
@@ -210,33 +223,67 @@ class NativeSolver:
                         dtype=bool)
 
     # ------------------------------------------------------------------ API
-    def solve_ex(self, T, q_seed=None, *, limits=True, check=None, config=None, **params):
-        """(Q (k, n), free, labels): free[i] is the tuple of joints (1-based) of solution i's free family,
-        labels[i] the name of its branch."""
+    def _raw(self, T, free, samples, seed, limits, check, params):
+        """(Q, masks) of T: at the free values, over the sweep (a redundant arm without them), or the
+        closed form, nearest seed first when one is given."""
         T = self._pose(T)
         pv = self._params(params)
-        seed = None if q_seed is None else _doubles(q_seed, (self.n_joints,), "q_seed")
+        seed = None if seed is None else _doubles(seed, (self.n_joints,), "q_seed")
         opt, keep = self._options(limits, check, seed)
+        if self.free_joints and free is None:
+            cap = self.max_solutions * 2 * max(int(self.free_samples if samples is None else samples), 2) ** len(self.free_joints)
+            Q = np.empty((cap, self.n_joints))
+            masks = np.zeros(cap, dtype=np.uintc)
+            k = self._sweep(_ptr(T), *pv, int(self.free_samples if samples is None else samples), opt, _ptr(Q), _ptr(masks), cap)
+            Q, masks = Q[:k], masks[:k]
+            if seed is not None and k > 1:
+                d = Q - seed[None, :]
+                rev = np.array(self.revolute)
+                d[:, rev] = (d[:, rev] + np.pi) % (2 * np.pi) - np.pi
+                order = np.argsort(np.einsum("ij,ij->i", d, d), kind="stable")
+                Q, masks = Q[order], masks[order]
+            return Q, masks
         Q = np.empty((self.max_solutions, self.n_joints))
         masks = np.zeros(self.max_solutions, dtype=np.uintc)
-        k = self._solve_ex(_ptr(T), *pv, opt, _ptr(Q), _ptr(masks))
-        Q, fams = Q[:k], [self._families[m] for m in masks[:k].tolist()]
-        if config is not None and k:
+        if self.free_joints:
+            fv = _doubles(free, (len(self.free_joints),), "free")
+            k = self._solve_free_ex(_ptr(T), *pv, _ptr(fv), opt, _ptr(Q), _ptr(masks))
+        else:
+            if free is not None and len(free):
+                raise ValueError(f"{self.name} has no free joints")
+            k = self._solve_ex(_ptr(T), *pv, opt, _ptr(Q), _ptr(masks))
+        return Q[:k], masks[:k]
+
+    def solve_ex(self, T, *args, limits=True, check=None, config=None, free=None, q_seed=None, samples=None, **params):
+        """(Q (k, n), free, labels): free[i] is the tuple of joints (1-based) of solution i's free family,
+        labels[i] the name of its branch. Positional arguments as the Python module's: (T, q_seed) or,
+        for a redundant arm, (T, free, q_seed)."""
+        free, q_seed = self._positional(args, free, q_seed)
+        Q, masks = self._raw(T, free, samples, q_seed, limits, check, params)
+        fams = [self._families[m] for m in masks.tolist()]
+        if config is not None and len(Q):
             sel = self._config_keep(Q, config, params)
             Q, fams = Q[sel], [f for f, s in zip(fams, sel) if s]
         return Q, fams, [self.branch_label(q, **params) for q in Q]
 
-    def solve(self, T, q_seed=None, *, limits=True, check=None, config=None, **params) -> np.ndarray:
+    def solve(self, T, *args, limits=True, check=None, config=None, free=None, q_seed=None, samples=None,
+              **params) -> np.ndarray:
         """All solutions of the pose T (4, 4), shape (k, n); sorted nearest first when q_seed is given;
-        with config (letters such as "ru"), only the named branches."""
-        T = self._pose(T)
-        pv = self._params(params)
-        seed = None if q_seed is None else _doubles(q_seed, (self.n_joints,), "q_seed")
-        opt, keep = self._options(limits, check, seed)
-        Q = np.empty((self.max_solutions, self.n_joints))
-        k = self._solve_ex(_ptr(T), *pv, opt, _ptr(Q), None)
-        Q = Q[:k]
-        return Q if config is None or not k else Q[self._config_keep(Q, config, params)]
+        with config (letters such as "ru"), only the named branches. A redundant arm takes the free joint
+        values (free=..., or the second positional argument), or sweeps them when they are None."""
+        free, q_seed = self._positional(args, free, q_seed)
+        Q, _ = self._raw(T, free, samples, q_seed, limits, check, params)
+        return Q if config is None or not len(Q) else Q[self._config_keep(Q, config, params)]
+
+    def _positional(self, args, free, q_seed):
+        if len(args) > (2 if self.free_joints else 1):
+            raise TypeError("too many positional arguments")
+        if self.free_joints:
+            free = args[0] if len(args) > 0 else free
+            q_seed = args[1] if len(args) > 1 else q_seed
+        elif args:
+            q_seed = args[0]
+        return free, q_seed
 
     def solve_nearest(self, T, q_seed, **params):
         """The solution nearest q_seed (angles compared modulo 2 pi), or None."""
@@ -246,10 +293,12 @@ class NativeSolver:
         q = np.empty(self.n_joints)
         return q if self._nearest(_ptr(T), *pv, _ptr(seed), _ptr(q)) else None
 
-    def solve_batch_ex(self, Ts, q_seeds=None, *, limits=True, check=None, **params):
+    def solve_batch_ex(self, Ts, q_seeds=None, *, limits=True, check=None, free=None, **params):
         """(Q (m, MAX, n) NaN-padded, counts (m,), masks (m, MAX)) in one C call.
 
         q_seeds: optional (m, n), one seed per pose; each pose's solutions are then nearest first.
+        free: a redundant arm's free joint values, (len(free_joints),) for every pose or (m, len(free_joints));
+        required for such an arm, as in the Python module (solve(T) sweeps one pose).
         """
         Ts = np.array(Ts, dtype=np.float64, order="C")
         if Ts.ndim != 3 or Ts.shape[1:] != (4, 4):
@@ -260,14 +309,23 @@ class NativeSolver:
         Q = np.empty((m, self.max_solutions, self.n_joints))
         counts = np.zeros(m, dtype=np.intc)
         masks = np.zeros((m, self.max_solutions), dtype=np.uintc)
+        if self.free_joints:
+            if free is None:
+                raise ValueError("solve_batch needs the free joint values (free=...); solve(T) sweeps them for one pose")
+            fv = np.array(np.broadcast_to(np.asarray(free, dtype=np.float64), (m, len(self.free_joints))), order="C")
+        elif free is not None and np.size(free):
+            raise ValueError(f"{self.name} has no free joints")
         if m:
             opt, keep = self._options(limits, check, seeds)
-            self._batch_ex(m, _ptr(Ts), *pv, opt, _ptr(Q), _ptr(counts), _ptr(masks))
+            if self.free_joints:
+                self._free_batch(m, _ptr(Ts), *pv, _ptr(fv), opt, _ptr(Q), _ptr(counts), _ptr(masks))
+            else:
+                self._batch_ex(m, _ptr(Ts), *pv, opt, _ptr(Q), _ptr(counts), _ptr(masks))
         return Q, counts.astype(np.int64), masks
 
-    def solve_batch(self, Ts, *, limits=True, check=None, **params):
+    def solve_batch(self, Ts, *, limits=True, check=None, free=None, **params):
         """Solve many poses Ts (m, 4, 4): (Q (m, MAX, n) padded with NaN, counts (m,))."""
-        Q, counts, _ = self.solve_batch_ex(Ts, limits=limits, check=check, **params)
+        Q, counts, _ = self.solve_batch_ex(Ts, limits=limits, check=check, free=free, **params)
         return Q, counts
 
     def jacobian(self, q, **params) -> np.ndarray:
@@ -304,6 +362,28 @@ class NativeSolver:
         T = np.empty((4, 4))
         self._fk(_ptr(q), *pv, _ptr(T))
         return T
+
+
+def _revolute(source: str, name: str, n: int) -> tuple[bool, ...]:
+    """The revolute flags of the joints, from the C source's table."""
+    import re
+
+    with open(source, encoding="utf-8") as fh:
+        m = re.search(rf"static const int {re.escape(name)}_ik_revolute_\[{n}\] = \{{([01, ]*)\}};", fh.read())
+    if m is None:
+        raise NativeBuildError(f"{source}: no table of revolute joints")
+    return tuple(v.strip() == "1" for v in m.group(1).split(","))
+
+
+def _free_samples(source: str, name: str) -> int:
+    """<NAME>_IK_FREE_SAMPLES from the header next to the C source."""
+    header = source[:-2] + ".h"
+    token = f"#define {name.upper()}_IK_FREE_SAMPLES "
+    with open(header, encoding="utf-8") as fh:
+        for line in fh:
+            if line.startswith(token):
+                return int(line[len(token):].split()[0])
+    raise NativeBuildError(f"{header}: no {token.strip()}")
 
 
 _WORDS = {"r": "right", "l": "left", "u": "up", "d": "down", "f": "flip", "n": "no-flip"}

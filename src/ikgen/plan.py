@@ -35,6 +35,8 @@ METHODS = {
     "sum_of_angles": ("c", "s"),  # cos/sin of theta_j from known angles by angle addition
     "fixed": ("c", "s"),  # a free joint held at a documented value (singular case)
     "fixed_prismatic": ("value",),
+    "free": ("c", "s"),  # a free joint of a redundant arm: cos/sin of its DH angle from the runtime input
+    "free_prismatic": ("value",),
 }
 
 
@@ -192,4 +194,5 @@ class Plan:
     task: Task = POSE_TASK  # what the solver reads of the target
     branches: BranchNames = BranchNames()  # the names of the solution branches (set by the pipeline)
     guard_rel: float = 0.0  # extra relative slack of the reach guards (a URDF arm's snapped model)
+    free_note: str = ""  # how the free joints of a redundant arm were chosen ("" when the file names them)
     numeric: bool = False  # no closed form: steps is empty and solve() runs Newton-Raphson from several starts

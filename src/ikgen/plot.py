@@ -64,8 +64,10 @@ class Session:
     runtime: dict  # keyword arguments of module.solve
     scale: float  # [m] length scale of the arm
 
-    def solve(self, T, q_seed=None, limits=True):
-        return self.module.solve_ex(T, q_seed, limits=limits, **self.runtime)[:2]
+    def solve(self, T, q_seed=None, limits=True, free=None):
+        """(Q, free families); a redundant arm at the given free values, else its sweep."""
+        kw = {"free": free} if self.plan.robot.free else {}
+        return self.module.solve_ex(T, q_seed=q_seed, limits=limits, **kw, **self.runtime)[:2]
 
 
 def _check_params(robot: Robot, given: dict[str, float]) -> None:
@@ -441,6 +443,8 @@ def _solutions_figure(plt, session: Session, T, Q, fams, outside, errors, highli
         _setup_axes(ax, planar, center, half)
         label = branch_label(session, q)
         title = f"solution {i + 1}" + (f": {label}" if label else "")
+        if robot.free:
+            title = f"self-motion {i + 1}: " + ", ".join(f"q{j} = {_deg(q[j - 1])} deg" for j in robot.free)
         if fam:
             title += "  (free: " + ", ".join(f"q{j}" for j in fam) + ")"
         if outside[i]:
@@ -501,7 +505,7 @@ def plot_command(args, robot: Robot, progress, given: dict[str, float]) -> int:
     if q_given is not None:
         hits = [i for i, (q, f) in enumerate(zip(Q, fams)) if _matches(session, q, f, q_given)]
         highlight = hits[0] if hits else None
-        if highlight is None:
+        if highlight is None and not robot.free:  # a redundant arm draws its self-motion at sampled values
             _warn("the given --q is not among the solutions")
 
     fig = _solutions_figure(plt, session, T, Q, fams, outside, errors, highlight)
@@ -530,6 +534,8 @@ def _solutions(session: Session, T):
     outside their limits per solution). Solutions within the limits carry the solver's values for
     them (revolute angles may be shifted by a turn)."""
     robot = session.robot
+    if robot.free:
+        return _self_motion(session, T)
     Q_all, f_all = session.solve(T, limits=False)
     Q_in, _ = session.solve(T, limits=True)
     Q, fams = _distinct(session, Q_all, f_all)
@@ -543,6 +549,28 @@ def _solutions(session: Session, T):
             outside.append(_limit_violations(robot, q))
             if not outside[-1]:
                 _warn(f"solution {i + 1} is within the joint limits, but solve(limits=True) dropped it")
+    return Q, fams, outside
+
+
+SELF_MOTION_VALUES = 8  # free values a redundant arm's plot shows
+
+
+def _self_motion(session: Session, T, seed=None):
+    """A redundant arm's self-motion at T: for SELF_MOTION_VALUES values of its first free joint over its
+    range (the others as in the solver's sweep), the solution nearest the previous one (limits ignored)."""
+    robot, module = session.robot, session.module
+    lo, hi = module.FREE_RANGES[0]
+    values = np.linspace(lo, hi, SELF_MOTION_VALUES, endpoint=not module._FREE_PERIODIC[0])
+    Q, fams, outside = [], [], []
+    prev = seed
+    for v in values:
+        rest = [0.5 * (a + b) for a, b in module.FREE_RANGES[1:]]
+        sols, fam = session.solve(T, prev, limits=False, free=[float(v)] + rest)
+        if len(sols):
+            Q.append(sols[0])
+            fams.append(fam[0])
+            outside.append(_limit_violations(robot, sols[0]))
+            prev = sols[0]
     return Q, fams, outside
 
 
@@ -612,7 +640,11 @@ def follow_path(session: Session, R: np.ndarray, points: np.ndarray, q_start: np
     qs, prev = [], np.asarray(q_start, dtype=float)
     for k, p in enumerate(points):
         T[:3, 3] = p
-        Q, _fams = session.solve(T, prev)
+        if robot.free:  # a redundant arm: the nearest solution, free joints refined continuously
+            near = session.module.solve_nearest(T, prev, **session.runtime)
+            Q = np.empty((0, robot.n)) if near is None else near[None]
+        else:
+            Q, _fams = session.solve(T, prev)
         if len(Q) == 0:
             raise IkgenError(f"frame {k + 1}/{len(points)}: pose unreachable: no IK solution at p = "
                              f"({p[0]:.4f}, {p[1]:.4f}, {p[2]:.4f}) m with the start orientation"

@@ -60,7 +60,7 @@ def _reserved(name: str, runtime: bool) -> bool:
             or (runtime and lowered in _SOLVER_NAMES))
 
 
-TOP_KEYS = {"name", "convention", "angle_unit", "parameters", "joints", "base", "tool", "description", "task"}
+TOP_KEYS = {"name", "convention", "angle_unit", "parameters", "joints", "base", "tool", "description", "task", "free"}
 # What is solved for (IKFast's IK types): the full pose, the tool origin, the tool origin and its z axis,
 # a planar (x, y, phi) target, or the tool orientation.
 TASKS = ("pose", "position", "position+direction", "planar", "rotation")
@@ -183,6 +183,7 @@ class Robot:
     tip_link: str = ""
     exact: Robot | None = None  # FK equal to the URDF's to ~1e-12; None when snapping changed nothing
     snap: SnapReport | None = None
+    free: tuple[int, ...] = ()  # free joints (1-based): runtime inputs of the solver, in this order
 
     def __post_init__(self) -> None:
         if self.convention not in ("standard", "modified"):
@@ -195,6 +196,8 @@ class Robot:
             raise ValueError(f"{len(self.joint_names)} joint names for {len(self.joints)} joints")
         if self.exact is not None and self.exact.n != len(self.joints):
             raise ValueError("the exact model has another number of joints")
+        if len(set(self.free)) != len(self.free) or not all(1 <= j <= len(self.joints) for j in self.free):
+            raise ValueError(f"free joints {self.free!r}")
 
     @property
     def n(self) -> int:
@@ -408,6 +411,44 @@ def _joint(path: str, idx: int, row: object, unit: str, symbols: dict, values: d
     return Joint(idx, jtype, fields["a"], fields["alpha"], fields["d"], fields["theta"], limits)
 
 
+def free_joints(source: str, field: str, spec: object, robot: "Robot") -> tuple[int, ...]:
+    """Free joints from a list (or comma-separated text) of 1-based indices, q<j>, or URDF joint names.
+
+    Raises:
+        RobotFileError: naming the file (or option) and the item that is not a joint of the robot.
+    """
+    if isinstance(spec, str):
+        items = [t.strip() for t in spec.split(",") if t.strip()]
+    elif isinstance(spec, (list, tuple)):
+        items = list(spec)
+    elif isinstance(spec, int) and not isinstance(spec, bool):
+        items = [spec]
+    else:
+        raise _fail(source, field, f"must be a list of joints (1-based numbers or joint names), found {_kind(spec)}")
+    out = []
+    names = {name: i + 1 for i, name in enumerate(robot.joint_names)}
+    for item in items:
+        if isinstance(item, bool):
+            j = None
+        elif isinstance(item, int):
+            j = item
+        elif isinstance(item, str) and item.isdigit():
+            j = int(item)
+        elif isinstance(item, str) and re.fullmatch(r"q\d+", item):
+            j = int(item[1:])
+        elif isinstance(item, str) and item in names:
+            j = names[item]
+        else:
+            j = None
+        if j is None or not 1 <= j <= robot.n:
+            known = f"1..{robot.n}" + (", " + ", ".join(robot.joint_names) if robot.joint_names else "")
+            raise _fail(source, field, f"{_clean(str(item), 40)!r} is not a joint of {robot.name} (joints: {known})")
+        if j in out:
+            raise _fail(source, field, f"joint {j} is given twice")
+        out.append(j)
+    return tuple(out)
+
+
 def _build(path: str, data: object, default_name: str) -> Robot:
     if not isinstance(data, dict):
         raise _fail(path, "", f"the file must be a mapping with keys name, convention, joints, ..., found {_kind(data)}")
@@ -436,7 +477,10 @@ def _build(path: str, data: object, default_name: str) -> Robot:
     joints = tuple(_joint(path, idx, row, unit, symbols, values) for idx, row in enumerate(raw_joints, start=1))
     base = _matrix(path, "base", data["base"], symbols, values) if data.get("base") is not None else None
     tool = _matrix(path, "tool", data["tool"], symbols, values) if data.get("tool") is not None else None
-    return Robot(name, convention, tuple(params), joints, base, tool, os.path.basename(path), task)
+    robot = Robot(name, convention, tuple(params), joints, base, tool, os.path.basename(path), task)
+    if data.get("free") is not None:
+        robot = dataclasses.replace(robot, free=free_joints(path, "free", data["free"], robot))
+    return robot
 
 
 _MAX_YAML_DEPTH = 16  # robot files nest 4 deep; PyYAML's scanner is quadratic in the depth
@@ -501,7 +545,7 @@ def _csv_data(path: str, text: str) -> dict:
         if stripped.startswith("#"):
             key, sep, value = stripped[1:].partition(":")
             key, value = key.strip(), value.strip()
-            if not sep or key not in ("name", "convention", "angle_unit", "parameters", "task"):
+            if not sep or key not in ("name", "convention", "angle_unit", "parameters", "task", "free"):
                 continue  # a plain comment
             if key in meta:
                 raise _fail(path, f"line {lineno}", f"header key {key!r} is given twice")

@@ -154,7 +154,7 @@ def analyse_task(robot: Robot, params: dict[str, float], redundant: bool = False
             raise RobotFileError(robot.source, "task", "planar: the tool x axis leaves the plane (phi is its angle "
                                  "about the base z axis); turn the tool frame so that its x axis lies in the plane")
         task = Task(kind, 3, ENTRIES[kind], (1, 4), plane_z)
-    if robot.n > task.dims and not redundant:
+    if robot.n - len(robot.free) > task.dims and not redundant:
         raise RobotFileError(robot.source, "task", f"{kind} has {task.dims} dimensions but {robot.name} has {robot.n} "
                              f"joints: the arm is redundant for it and its solutions form a continuum (free joints "
                              f"are not supported yet); use a task with {robot.n} dimensions"

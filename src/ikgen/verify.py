@@ -36,6 +36,9 @@ class Report:
     us_per_solve: float = 0.0
     special_samples: int = 0
     special_recalled: int = 0
+    sweep_samples: int = 0  # a redundant arm: poses solved without free values (the sweep)
+    sweep_found: int = 0  # ... that got at least one valid solution
+    sweep_wrong: int = 0
     special_wrong: int = 0
     failures: list = field(default_factory=list)
 
@@ -50,7 +53,8 @@ class Report:
     @property
     def ok(self) -> bool:
         return self.wrong == 0 and self.recalled == self.samples and self.special_wrong == 0 and \
-            self.special_recalled == self.special_samples
+            self.special_recalled == self.special_samples and self.sweep_found == self.sweep_samples and \
+            self.sweep_wrong == 0
 
     def lines(self) -> list[str]:
         return [
@@ -62,7 +66,8 @@ class Report:
             f"max rotation error {self.max_rot_err:.3e}",
             f"mean solutions     {self.mean_solutions:.3f}",
             f"time per solve     {self.us_per_solve:.2f} us (median over batches)",
-        ]
+        ] + ([f"free joints swept  {self.sweep_found}/{self.sweep_samples} poses with a valid solution; "
+              f"{self.sweep_wrong} wrong"] if self.sweep_samples else [])
 
 
 def load_module(path: str, name: str = "ikgen_generated"):
@@ -121,6 +126,12 @@ def pose_errors(T1: np.ndarray, T2: np.ndarray, scale: float, task: str = "pose"
     return float(pe), float(re)
 
 
+def free_of(module, q) -> dict:
+    """free=... for a redundant arm's solver: the free joints at their values in q (else nothing)."""
+    joints = getattr(module, "FREE_JOINTS", ())
+    return {"free": [float(q[j - 1]) for j in joints]} if joints else {}
+
+
 def _recall_tol(robot: Robot, special: bool) -> float:
     """How close a solution must be to the sampled q. A URDF arm's snapped model moves an exactly
     singular configuration of the exact chain to a nearly singular one, where the polished solution
@@ -135,7 +146,7 @@ def _check_one(robot, module, fk, q, scale, report, special, params, check):
     T = fk(q)
     task = getattr(module, "TASK", "pose")
     t0 = time.perf_counter()
-    Q, fams = module.solve_ex(T, check=check, **params)[:2]
+    Q, fams = module.solve_ex(T, check=check, **free_of(module, q), **params)[:2]
     dt = time.perf_counter() - t0
     found = False
     for sol, fam in zip(Q, fams):
@@ -183,6 +194,15 @@ def verify(robot: Robot, module, n: int = 10000, seed: int = 0, params: dict | N
         times.append(_check_one(robot, module, fk, sample_q(robot, rng, scale), scale, report, False, params, check))
     for _ in range(n // 10 if n_special is None else n_special):
         _check_one(robot, module, fk, special_q(robot, rng, scale), scale, report, True, params, check)
+    if getattr(module, "FREE_JOINTS", ()):  # the sweep: every reachable pose gets a valid solution
+        task = getattr(module, "TASK", "pose")
+        for _ in range(max(1, min(n // 10, 200))):
+            T = fk(sample_q(robot, rng, scale))
+            Q = module.solve(T, check=check, **params)
+            bad = sum(max(pose_errors(fk(sol), T, scale, task)) > POSE_TOL for sol in Q)
+            report.sweep_samples += 1
+            report.sweep_found += len(Q) - bad > 0
+            report.sweep_wrong += bad
     if times:
         batch = max(1, len(times) // 20)
         medians = [float(np.mean(times[i:i + batch])) for i in range(0, len(times), batch)]
@@ -231,11 +251,12 @@ def plan_is_exact(robot: Robot, module, params: dict, n: int = 300, seed: int = 
     rng = np.random.default_rng(seed)
     reach = scale * max(1, robot.n)
     for i in range(n):
+        q = special_q(robot, rng, scale) if i % 6 == 1 else sample_q(robot, rng, scale)
         if i % 2:
-            T = fk(special_q(robot, rng, scale) if i % 6 == 1 else sample_q(robot, rng, scale))
+            T = fk(q)
         else:
             T = task_target(task, random_pose(rng, reach))
-        for sol in module.solve(T, check=False, limits=False, **params):
+        for sol in module.solve(T, check=False, limits=False, **free_of(module, q), **params):
             pe, re = pose_errors(fk(sol), T, scale, getattr(module, "TASK", "pose"))
             if pe > POSE_TOL or re > POSE_TOL:
                 return False

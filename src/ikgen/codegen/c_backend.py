@@ -18,6 +18,7 @@ from ..errors import IkgenError
 from ..plan import Plan
 from ..symbolic import as_expr
 from .branch_code import c_branches
+from .python_backend import FREE_SAMPLES, free_ranges
 from .linalg import c_linalg
 from .numeric_backend import c_context as numeric_context
 from .printing import CPrinter, c_name
@@ -315,6 +316,10 @@ class _Context:
         prologue, _ = self._param_lines(reads, "_params")
         pose = ["r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz"]
         prologue += [f"const double {v} = _tgt[{i}];" for i, v in enumerate(pose) if v in reads]
+        nf = len(self.robot.free)
+        prologue += [f"const double {c_name(f'_fr{k}')} = _free[{k}];" for k in range(nf) if f"_fr{k}" in reads]
+        if nf and not any(f"_fr{k}" in reads for k in range(nf)):
+            prologue.append("(void)_free;")
         declared = [c_name(n) for n in tree.assigned]
         prologue += _wrap_decls("double", declared)
         prologue += [f"(void){c_name(n)};  /* assigned, never read */" for n in tree.assigned if n not in reads]
@@ -458,6 +463,12 @@ class _Context:
         return dict(dh_rows=rows, families=fams, param_defines=param_defines, param_doc=param_doc,
                     frame_doc=base + tool, known_params=known, urdf_doc=urdf_doc(robot))
 
+    def _free_ranges(self) -> list[tuple[float, float]]:
+        return [r for r in free_ranges(self.plan)[0]]
+
+    def _free_periodic(self) -> list[bool]:
+        return free_ranges(self.plan)[1]
+
     def build(self) -> dict:
         plan, robot = self.plan, self.robot
         pdecl = ", const double *params" if self.free else ""
@@ -475,6 +486,16 @@ class _Context:
             check_tol=_float(plan.check_tol),
             length_scale=_float(plan.length_scale),
             task=plan.task.kind,
+            n_free=len(robot.free),
+            free_decl=", const double *_free" if robot.free else "",
+            free_arg=", _free" if robot.free else "",
+            sort_max=max(min(plan.max_solutions * FREE_SAMPLES.get(len(robot.free), 6) ** len(robot.free), 1024), 1)
+            if robot.free else None,
+            free_joints=", ".join(str(j) for j in robot.free),
+            free_lo=", ".join(_float(v) for v, _ in self._free_ranges()),
+            free_hi=", ".join(_float(v) for _, v in self._free_ranges()),
+            free_periodic=", ".join("1" if p else "0" for p in self._free_periodic()),
+            free_samples=FREE_SAMPLES.get(len(robot.free), 6),
             exact=robot.exact is not None and not plan.numeric,
             linalg=c_linalg(["null_right"]) if robot.exact is not None and not plan.numeric else "",
             pdecl=pdecl,
@@ -484,6 +505,7 @@ class _Context:
             dh_product=self.dh_product(),
         )
         ctx.update(self.solver())
+        ctx["sort_max"] = max(ctx["sort_max"] or 0, ctx["raw_max"])
         ctx.update(self.frames())
         ctx.update(self.tables())
         ctx.update(self.doc())

@@ -61,6 +61,8 @@ PATTERNS = {
     "sum_of_angles": "sum of angles",
     "fixed": "free joint, held at a fixed value",
     "fixed_prismatic": "free joint, held at a fixed value",
+    "free": "a free joint of the redundant arm: its value is an input of the solver",
+    "free_prismatic": "a free joint of the redundant arm: its value is an input of the solver",
 }
 
 
@@ -179,20 +181,13 @@ class Quantities:
         return e
 
     def _broken(self, lhs: str, e) -> list[str]:
-        """`lhs &= ...` over as many lines as needed, breaking between top-level terms."""
+        """`lhs &= ...` over as many lines as needed, breaking between terms (inside a long product's
+        bracket too: \\Bigl( ... \\Bigr) can span lines where \\left( ... \\right) cannot)."""
         text = self.p.doprint(e)
-        if visible_width(text) <= WIDTH or not isinstance(e, sp.Add):
+        if visible_width(text) <= WIDTH or not isinstance(e, (sp.Add, sp.Mul)):
             return [f"{lhs} &= {text}"]
-        terms = self.p._as_ordered_terms(e, order=None)
         lines, cur = [], ""
-        for k, t in enumerate(terms):
-            tt = self.p.doprint(t)
-            if k == 0:
-                piece = tt
-            elif tt.startswith("-"):
-                piece = "- " + tt[1:].lstrip()
-            else:
-                piece = "+ " + tt
+        for piece in self._sum_pieces(e):
             if cur and visible_width(cur + piece) > WIDTH:
                 lines.append(cur)
                 cur = piece
@@ -202,6 +197,33 @@ class Quantities:
         rows = [f"{lhs} &= {lines[0]}"]
         rows += [rf"&\quad {ln}" for ln in lines[1:]]
         return rows
+
+    def _sum_pieces(self, e) -> list[str]:
+        """The printed pieces of a sum (its terms with their signs, long terms split further)."""
+        out: list[str] = []
+        terms = self.p._as_ordered_terms(e, order=None) if isinstance(e, sp.Add) else [e]
+        for k, t in enumerate(terms):
+            neg = t.could_extract_minus_sign()
+            parts = self._term_pieces(-t if neg else t)
+            sign = "- " if neg else ("+ " if k else "")
+            out += [sign + parts[0]] + parts[1:]
+        return out
+
+    def _term_pieces(self, t) -> list[str]:
+        """A term (no leading sign) as pieces: a long product opens its widest sum over several lines."""
+        tt = self.p.doprint(t)
+        if visible_width(tt) <= WIDTH or not isinstance(t, sp.Mul):
+            return [tt]
+        sums = [f for f in t.args if isinstance(f, sp.Add)]
+        if not sums:
+            return [tt]
+        widest = max(sums, key=lambda f: visible_width(self.p.doprint(f)))
+        rest = sp.Mul(*[f for f in t.args if f is not widest])
+        head = "" if rest == 1 else self.p.doprint(rest) + " "
+        inner = self._sum_pieces(widest)
+        if len(inner) == 1:
+            return [tt]
+        return [head + r"\Bigl(" + inner[0]] + inner[1:-1] + [inner[-1] + r" \Bigr)"]
 
 
 def pack_rows(groups: list[list[str]], width: float = WIDTH) -> list[str]:
@@ -772,6 +794,17 @@ class DocBuilder:
 
     _m_fixed_prismatic = _m_fixed
 
+    def _m_free(self, st: Step) -> dict:
+        j = st.joints[0]
+        k = self.robot.free.index(j)
+        c, s = self.cs_tex(st)
+        rows = [f"q_{{{j}}} &= \\text{{free}}[{k}] \\quad \\text{{(an input of the solver)}}"]
+        if st.method == "free":
+            rows += [f"{c} &= {self.tex(self.simp(st.input('c')))}", f"{s} &= {self.tex(self.simp(st.input('s')))}"]
+        return dict(general=[], inputs=[], solution=rows, notes=[], branches="one branch (a parameter)")
+
+    _m_free_prismatic = _m_free
+
     def branch_sign(self, st: Step) -> str:
         return f"\\sigma_{{{''.join(map(str, st.joints))}}}"
 
@@ -830,18 +863,21 @@ class DocBuilder:
                 if folded.is_number:
                     incons_const = folded
             blocks: list = []
+            incons_rows: list = []  # the equation left over, displayed between text and after
+            after: list = []
             if sg.rest and sg.rest[0].method in ("fixed", "fixed_prismatic"):
                 self.free_values[id(sg.rest[0])] = sg.free_value
             if incons_const is not None and incons_const != 0:
                 text.append(cf(f"Then the equation of the step reads $0 = «e»$ with $«e» = {self.tex(self.simp(sg.inconsistent))} \\ne 0$: "
                                "no configuration is in this case, and the solver returns no solution for it."))
             else:
-                lead = "Then"
+                lead, target = "Then", text
                 if sg.inconsistent is not None and incons_const is None:
-                    text.append(cf(f"The equation of the step then reads $0 = «e»$ with $«e» = {self.tex(self.simp(sg.inconsistent))}$: "
-                                   f"unless $«e»^2 \\le 100 \\cdot {format_tol(sg.tol)}$ there is no solution."))
-                    lead = "Otherwise"
-                text.append(f"{lead} $q_{{{free}}}$ is not fixed by the pose: the solver holds it at "
+                    text.append(cf("The equation of the step then reads $0 = «e»$ with"))
+                    incons_rows = self.q_steps.rows([(cf("«e»"), self.simp(sg.inconsistent))], share=False)
+                    after.append(cf(f"unless $«e»^2 \\le 100 \\cdot {format_tol(sg.tol)}$ there is no solution."))
+                    lead, target = "Otherwise", after
+                target.append(f"{lead} $q_{{{free}}}$ is not fixed by the pose: the solver holds it at "
                             f"$q_{{{free}}} = {format_float(sg.free_value, 6)}$ and runs the steps below instead of "
                             f"the rest of the main path. The free family is {fam}: these joints move together without "
                             f"changing the pose, and the solver reports them with each solution of this case.")
@@ -850,7 +886,7 @@ class DocBuilder:
             out.append(dict(label=label, number=f"S{idx}", step_number=number, step_label=step_label,
                             var=f"${self.var_tex(st) if st.is_compound else f'q_{{{st.joints[0]}}}'}$", measure=deg, tol=format_tol(sg.tol),
                             measure_rows=self.q_steps.rows([(deg, measure)], share=False),
-                            free=f"$q_{{{free}}}$", text=text, blocks=blocks))
+                            free=f"$q_{{{free}}}$", text=text, incons_rows=incons_rows, after=after, blocks=blocks))
         return out
 
     # branches ----------------------------------------------------------------------------------------
@@ -889,7 +925,7 @@ class DocBuilder:
 
     # numeric check -------------------------------------------------------------------------------------
     def numeric(self) -> dict:
-        from ..verify import load_module, pose_errors, sample_q
+        from ..verify import free_of, load_module, pose_errors, sample_q
         from .python_backend import emit_python
 
         robot = self.robot
@@ -913,7 +949,7 @@ class DocBuilder:
             q = sample_q(robot, rng, scale)
             q = np.array([self._round_in_limits(v, j) for v, j in zip(q, robot.joints)])
             T = fk(q)
-            Q, fams = module.solve_ex(T, limits=False, **params)[:2]
+            Q, fams = module.solve_ex(T, limits=False, **free_of(module, q), **params)[:2]
             ok = [pose_errors(fk(sol), T, scale, self.plan.task.kind) for sol in Q]
             found = any(float(np.abs(_angle_diff(robot, sol, q)).max()) < 1e-6 for sol in Q)
             score = (found and not any(fams), len(Q))
@@ -935,6 +971,8 @@ class DocBuilder:
                     pose=pose, rows=rows, heads=[f"$q_{{{j.index}}}$" for j in robot.joints],
                     params=[f"{self.nt.params[k]} = {format_float(v, 6)}" for k, v in sorted(params.items())],
                     has_limits=any(j.limits is not None for j in robot.joints),
+                    font="small" if robot.n <= 6 else "footnotesize",  # seven joints and more: a narrower table
+                    colsep="4pt" if robot.n <= 6 else "2.5pt",
                     rot_head="rot." if self.plan.task.matrix else "dir.",
                     count=f"{len(rows)} solution{'s' if len(rows) != 1 else ''}")
 
@@ -1060,7 +1098,15 @@ class DocBuilder:
             urdf = dict(chain=f"{robot.base_link} to link {robot.tip_link}",
                         joints=[f"q_{{{j.index}}}" for j in robot.joints], names=list(robot.joint_names),
                         snap=robot.snap.summary() if robot.snap is not None else "")
+        free_text = ""
+        if robot.free:
+            names = ", ".join(f"$q_{{{j}}}$" for j in robot.free)
+            free_text = (self.plan.free_note.replace(", ".join(f"q{j}" for j in robot.free), names) + "."
+                         if self.plan.free_note else f"The robot file names {names} as free joints.")
+            free_text += (" Their values are inputs of the solver and parameters of every formula below; without "
+                          "them, solve() sweeps them over their range.")
         return dict(
+            free_text=free_text,
             urdf=urdf,
             target=self.target(),
             version=__version__,

@@ -122,6 +122,7 @@ class Notation:
     def __init__(self, plan):
         robot = plan.robot
         self.robot = robot
+        self.free = robot.free
         self.revolute = {j.index for j in robot.joints if j.revolute}
         self.angles: dict[str, Angle] = {}
         for j in sorted(self.revolute):
@@ -154,6 +155,8 @@ class Notation:
             return f"p_{{{name[1]}}}"
         if re.fullmatch(r"q\d+", name):
             return f"q_{{{name[1:]}}}"
+        if re.fullmatch(r"_fr\d+", name) and int(name[3:]) < len(self.free):
+            return f"q_{{{self.free[int(name[3:])]}}}"  # a free joint's value: a parameter of the formulas
         m = _CONST.match(name)
         if m:
             kind, i = m.groups()

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import sympy as sp
 
 from .. import __version__
@@ -310,6 +312,7 @@ def emit_python(plan: Plan) -> str:
         tool=_matrix_text(robot.tool) if robot.tool is not None else None,
         families=family_summary(plan),
         **task_context(plan),
+        **free_context(plan),
         exact=robot.exact is not None and not plan.numeric,
         joint_names=repr(tuple(robot.joint_names)),
         urdf_doc=urdf_doc(robot),
@@ -330,6 +333,39 @@ TASK_WORDS = {
     "planar": ("planar target", "(x, y, phi): the tool position [m] and the angle of its x axis about the base z "
                "axis [rad], or a (4, 4) pose (x, y and the angle of its x axis are used)."),
 }
+
+
+FREE_SAMPLES = {1: 32, 2: 12}  # default samples per free joint of solve()'s sweep (6 beyond two)
+
+
+def free_ranges(plan: Plan) -> tuple[list[tuple[float, float]], list[bool]]:
+    """Where the sweep samples each free joint (its limits, else one turn, or +-L for a prismatic one),
+    and whether that range is periodic (a revolute joint without limits)."""
+    robot = plan.robot
+    ranges, periodic = [], []
+    for j in robot.free:
+        joint = robot.joints[j - 1]
+        if joint.limits is not None:
+            ranges.append((float(joint.limits[0]), float(joint.limits[1])))
+            periodic.append(False)
+        elif joint.revolute:
+            ranges.append((-math.pi, math.pi))
+            periodic.append(True)
+        else:
+            ranges.append((-float(plan.length_scale), float(plan.length_scale)))
+            periodic.append(False)
+    return ranges, periodic
+
+
+def free_context(plan: Plan) -> dict:
+    """Template variables of the free joints of a redundant arm."""
+    robot = plan.robot
+    free = robot.free
+    ranges, periodic = free_ranges(plan)
+    return dict(n_free=len(free), free_joints=repr(tuple(free)), free_ranges=repr(tuple(ranges)),
+                free_periodic=repr(tuple(periodic)), free_samples=FREE_SAMPLES.get(len(free), 6),
+                free_unpack=", ".join(f"_fr{k}" for k in range(len(free))) + ("," if len(free) == 1 else ""),
+                free_positional="free=None, " if free else "", free_keyword="samples=None" if free else "free=None")
 
 
 def task_context(plan: Plan) -> dict:

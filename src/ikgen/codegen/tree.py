@@ -207,9 +207,12 @@ class TreeBuilder:
         return [self.assign([(cname, step.input("c")), (sname, step.input("s"))])] + children()
 
     _fixed = _sum_of_angles
+    _free = _sum_of_angles  # cos/sin of a free joint from its runtime input _fr<k>
 
     def _fixed_prismatic(self, step, i, children):
         return [("assign", [(f"q{step.joints[0]}", self.fold(step.input("value")))])] + children()
+
+    _free_prismatic = _fixed_prismatic
 
     # ------------------------------------------------------------------ leaf
     def leaf(self, mask: int) -> tuple:

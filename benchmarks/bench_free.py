@@ -1,0 +1,94 @@
+"""Redundant arms (7R): ikgen's free-joint solvers against ssik's prebuilt modules, in one run.
+
+    python benchmarks/bench_free.py [--n 200]
+
+For the Panda and the iiwa 14 (examples/panda.yaml, examples/iiwa14.yaml, whose FK equals ssik's to 1e-15;
+checked first) on the same random configurations within the limits: microseconds per pose (median of
+chunks) of ssik's solve(T) (its default sweep), ikgen's C sweep (`solve(T)` without free values), one set
+of free values (`solve(T, free)`) and solve_nearest, and the Python module's sweep; solutions per pose and
+wrong ones (FK error above 1e-9).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import statistics
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "src"))
+
+import ikgen  # noqa: E402
+from ikgen.pipeline import build_plan, outputs, write_outputs  # noqa: E402
+from ikgen.robot import load_robot  # noqa: E402
+from ikgen.verify import load_module  # noqa: E402
+
+ARMS = [("panda", "ssik.prebuilt.franka.panda_ik"), ("iiwa14", "ssik.prebuilt.kuka.iiwa14_ik")]
+
+
+def median_us(fn, items, chunks=9) -> float:
+    size = max(1, len(items) // chunks)
+    times = []
+    for i in range(0, len(items), size):
+        part = items[i:i + size]
+        t0 = time.perf_counter()
+        for x in part:
+            fn(x)
+        times.append((time.perf_counter() - t0) / len(part))
+    return statistics.median(times) * 1e6
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=200)
+    args = ap.parse_args()
+    print(f"us per pose, {args.n} random configurations within the limits; median of chunks")
+    print("| arm | ssik (sweep) | ikgen C sweep | ikgen C one free value | ikgen C solve_nearest | ikgen Python sweep "
+          "| sols/pose ssik | sols/pose ikgen sweep | wrong (ssik / ikgen) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    ratios = []
+    for name, ssik_module in ARMS:
+        ref = importlib.import_module(ssik_module)
+        plan = build_plan(load_robot(os.path.join(HERE, "..", "examples", f"{name}.yaml")))
+        tmp = tempfile.mkdtemp(prefix="ikgen_bench_free_")
+        write_outputs(outputs(plan, ("python", "c")), tmp)
+        py = load_module(os.path.join(tmp, f"{name}_ik.py"), f"bench_{name}_ik")
+        c = ikgen.load(tmp, name=name)
+        rng = np.random.default_rng(1)
+        lo = np.array([j.limits[0] for j in plan.robot.joints])
+        hi = np.array([j.limits[1] for j in plan.robot.joints])
+        qs = rng.uniform(lo, hi, (args.n, 7))
+        fk_gap = max(float(np.abs(py.fk(q) - ref.fk(q)).max()) for q in qs[:20])
+        assert fk_gap < 1e-12, f"{name}: the two models differ by {fk_gap}"
+        Ts = [py.fk(q) for q in qs]
+        t_ssik = median_us(ref.solve, Ts)
+        t_sweep = median_us(c.solve, Ts)
+        free = [(T, q[[j - 1 for j in plan.robot.free]]) for T, q in zip(Ts, qs)]
+        t_free = median_us(lambda x: c.solve(x[0], x[1]), free)
+        near = [(T, q + 0.01) for T, q in zip(Ts, qs)]
+        t_near = median_us(lambda x: c.solve_nearest(x[0], x[1]), near)
+        t_py = median_us(py.solve, Ts[: max(9, args.n // 10)])
+        n_ssik = n_ikgen = wrong_ssik = wrong_ikgen = 0
+        for T in Ts:
+            sols = ref.solve(T)
+            n_ssik += len(sols)
+            wrong_ssik += sum(np.abs(py.fk(s.q) - T).max() > 1e-9 for s in sols)
+            Q = c.solve(T)
+            n_ikgen += len(Q)
+            wrong_ikgen += sum(np.abs(py.fk(q) - T).max() > 1e-9 for q in Q)
+        print(f"| {name} | {t_ssik:.0f} | {t_sweep:.0f} | {t_free:.2f} | {t_near:.0f} | {t_py:.0f} | "
+              f"{n_ssik / len(Ts):.1f} | {n_ikgen / len(Ts):.1f} | {wrong_ssik} / {wrong_ikgen} |")
+        ratios.append((name, t_ssik / t_sweep, t_ssik / t_free))
+    print("\nRatios (ssik time / ikgen time, higher is faster for ikgen):")
+    for name, sweep, one in ratios:
+        print(f"  {name}: C sweep {sweep:.0f}x, C one free value {one:.0f}x")
+
+
+if __name__ == "__main__":
+    main()
