@@ -63,10 +63,12 @@ def _load(args, progress=None):
 def cmd_generate(args) -> int:
     from .pipeline import generate
 
-    langs = tuple(l.strip() for l in args.lang.split(",")) if args.lang else ("python", "c")
-    bad = [l for l in langs if l not in ("python", "c")]
+    from .pipeline import DEFAULT_LANGS, LANGS
+
+    langs = tuple(l.strip() for l in args.lang.split(",")) if args.lang else DEFAULT_LANGS
+    bad = [l for l in langs if l not in LANGS]
     if bad:
-        raise UsageError(f"--lang: unknown language {bad[0]!r} (choose from python, c)")
+        raise UsageError(f"--lang: unknown language {bad[0]!r} (choose from {', '.join(LANGS)})")
     from .errors import DerivationError
 
     def warn(msg: str) -> None:  # shown even with --quiet
@@ -262,7 +264,7 @@ def build_parser() -> argparse.ArgumentParser:
     g = sub.add_parser("generate", help="derive, verify and write the solver modules")
     common(g)
     g.add_argument("-o", "--output", required=True, help="output directory")
-    g.add_argument("--lang", help="comma-separated outputs: python,c (default: all)")
+    g.add_argument("--lang", help="comma-separated outputs: python, c, js (default: python,c)")
     g.add_argument("--latex", action="store_true", help="also write the derivation as LaTeX (and PDF if pdflatex exists)")
     g.add_argument("--md", action="store_true", help="also write the derivation as Markdown")
     g.add_argument("--no-verify", action="store_true", help="skip the quick numeric verification")

@@ -15,7 +15,8 @@ from .plan import Plan
 from .robot import MAX_JOINTS, Robot, load_any
 from .verify import NUMERIC_MIN_FOUND, load_module, plan_is_exact, verify, verify_numeric
 
-LANGS = ("python", "c")
+LANGS = ("python", "c", "js")  # the solver languages `outputs` can write
+DEFAULT_LANGS = ("python", "c")  # what `ikgen generate` writes without --lang
 
 
 def sample_params(plan: Plan) -> dict[str, float]:
@@ -83,7 +84,7 @@ def name_branches(plan: Plan, progress=None):
     return plan
 
 
-def outputs(plan: Plan, langs=LANGS, latex: bool = False, md: bool = False) -> dict[str, str]:
+def outputs(plan: Plan, langs=DEFAULT_LANGS, latex: bool = False, md: bool = False) -> dict[str, str]:
     """File name -> text for every requested output."""
     name = plan.robot.name
     files: dict[str, str] = {}
@@ -96,6 +97,10 @@ def outputs(plan: Plan, langs=LANGS, latex: bool = False, md: bool = False) -> d
             emit_c = None
         if emit_c is not None:
             files.update(emit_c(plan))
+    if "js" in langs:
+        from .codegen.js_backend import emit_js
+
+        files[f"{name}_ik.js"] = emit_js(plan)
     if latex:
         from .codegen.latex_backend import emit_latex
 
@@ -150,7 +155,7 @@ def _quick_verify_numeric(plan: Plan, module, n: int, progress=None) -> None:
             f"{NUMERIC_MIN_FOUND:.0%} needed); first failure: {report.failures[:1]}")
 
 
-def generate(robot_path: str, out_dir: str, langs=LANGS, latex: bool = False, md: bool = False,
+def generate(robot_path: str, out_dir: str, langs=DEFAULT_LANGS, latex: bool = False, md: bool = False,
              verify_n: int = 200, time_limit: float = 120.0, progress=None, robot: Robot | None = None,
              robot_options: dict | None = None, numeric: bool = False, warn=None) -> list[str]:
     """Derive, verify and write the solver files of one robot file. Returns the written paths.

@@ -227,3 +227,49 @@ def c_branches(plan: Plan, printer, P: str, reads_params) -> dict:
     helpers |= {"sub", "dot"} if helpers & {"foot", "closest"} else set()
     return dict(branch_c_lines=lines, branch_c_table=table, branch_count=len(_table(names)),
                 branch_up="UP" in read, branch_helpers=sorted(helpers))
+
+
+def _js_op(op: tuple) -> str:
+    kind = op[0]
+    if kind == "closest":
+        _, dst, a, b = op
+        return f"_{dst} = _closest(_o{a}, _z{a}, _o{b}, _z{b});"
+    if kind == "copy":
+        return f"_{op[1]} = _{op[2]};"
+    if kind == "foot":
+        _, dst, p, j = op
+        return f"_{dst} = _foot(_{p}, _o{j}, _z{j});"
+    if kind in ("sub", "cross"):
+        _, dst, a, b = op
+        return f"_{dst} = _{kind}(_{a}, _{b});"
+    _, a, b, norm = op
+    den = " * ".join(f"_dot(_{v}, _{v})" for v in norm)
+    value = f"_dot(_{a}, _{b})" + (f" / (Math.sqrt({den}) + 1e-300)" if norm else "")
+    return f"_v.push({'-' if kind == 'neg_value' else ''}{value});"
+
+
+def js_branches(plan: Plan, printer) -> dict:
+    """Template variables of the branch names in templates/js/solver.js.j2 (the same operations as
+    `python_branches`, printed as JavaScript)."""
+    names = plan.branches
+    ops, items, axes, tool, builder = _symbolic(plan)
+    code = cse_assign([n for n, _ in items], [e for _, e in items], Temps("_b")) if items else []
+    lines = [f"const {n} = {printer.doprint(e)};" for n, e in joint_angle_assignments(plan.robot)]
+    lines += [f"const {n} = {printer.doprint(e)};" for n, e in builder.runtime_constants]
+    lines += [f"const {n} = {printer.doprint(e)};" for n, e in code]
+    for j in axes:
+        lines += [f"const _z{j} = [_z{j}_0, _z{j}_1, _z{j}_2];", f"const _o{j} = [_o{j}_0, _o{j}_1, _o{j}_2];"]
+    if tool:
+        lines.append("const _tool = [_tool_0, _tool_1, _tool_2];")
+    lines.append("const _v = [];")
+    temps = sorted({op[1] for op in ops if op[0] in ("closest", "copy", "foot", "sub", "cross")})
+    if temps:
+        lines.append("let " + ", ".join(f"_{t}" for t in temps) + ";")
+    lines += [_js_op(op) for op in ops]
+    lines += [f"_v.push(_k{j});" for j in names.signed]
+    table = "[" + ", ".join("[" + ", ".join(f'"{x}"' if isinstance(x, str) else str(x) for x in row) + "]"
+                            for row in _table(names)) + "]"
+    doc = [f"{r.kind} (q{r.joint}): {NAMES[r.kind][0][1]} ({NAMES[r.kind][0][0]}) / "
+           f"{NAMES[r.kind][1][1]} ({NAMES[r.kind][1][0]})" for r in names.roles]
+    return dict(branch_roles=bool(names.roles), branch_doc=["; ".join(doc)] if doc else [""],
+                js_branch_table=table, js_branch_lines=lines)

@@ -166,3 +166,43 @@ def c_context(plan: Plan, printer: CPrinter) -> dict:
         col_scale=", ".join(repr(1.0 if j.revolute else L) for j in robot.joints),
         numeric_starts=NUMERIC_STARTS,
     )
+
+
+def _js_array(values) -> str:
+    from .printing import js_float
+
+    return "[" + ", ".join(js_float(v) for v in values) + "]"
+
+
+def js_context(plan: Plan, printer) -> dict:
+    """Strings for the numeric part of templates/js/solver.js.j2 (as `python_context`)."""
+    robot = plan.robot
+    model = robot.exact or robot  # a URDF arm: Newton runs on its exact chain, not the snapped model
+    code = jacobian_assignments(model, PREFIX)
+    lines = [f"const {n} = {printer.doprint(e)};" for n, e in joint_angle_assignments(model)]
+    lines += [f"const {n} = {printer.doprint(e)};" for n, e in code.assignments]
+    pose = "[" + ", ".join("[" + ", ".join(row) + "]" for row in code.pose) + "]"
+    jrows = "[" + ", ".join("[" + ", ".join(row) + "]" for row in code.jacobian) + "]"
+    lo, hi = restart_ranges(plan)
+    L = float(plan.length_scale)
+    return dict(
+        task_text=TASK_TEXT[robot.task],
+        tol=repr(TOL),
+        max_iter=MAX_ITER,
+        restarts=RESTARTS,
+        damp=repr(DAMP),
+        max_step=repr(MAX_STEP),
+        stall=STALL,
+        restart_lo=_js_array(lo),
+        restart_hi=_js_array(hi),
+        col_scale=_js_array(1.0 if j.revolute else L for j in robot.joints),
+        jac_lines=lines,
+        jac_pose=pose,
+        jac_rows=jrows,
+        numeric_starts=NUMERIC_STARTS,
+        numeric_plan=plan.numeric,
+        js_world_lines=(["T = _mul4(_BASE, T);"] if robot.base is not None else [])
+        + (["T = _mul4(T, _TOOL);"] if robot.tool is not None and plan.task.matrix else []),
+        title=title(plan),
+        numeric_note=numeric_note(plan),
+    )

@@ -6,6 +6,7 @@ import re
 
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
+from sympy.printing.jscode import JavascriptCodePrinter
 from sympy.printing.pycode import PythonCodePrinter
 
 from ..symbolic import as_expr
@@ -136,6 +137,66 @@ class CPrinter(C99CodePrinter):
         if small is not None:
             return small
         return super()._print_Pow(expr)
+
+
+def js_float(value) -> str:
+    """A double as JavaScript source: Python's shortest repr (the same digits), Infinity and NaN spelled out."""
+    text = repr(float(value))
+    return {"inf": "Infinity", "-inf": "-Infinity", "nan": "NaN"}.get(text, text)
+
+
+class JSPrinter(JavascriptCodePrinter):
+    """JavaScript printer: the same text as `PyPrinter` with Math.* calls, so that the generated JS
+    evaluates the same operations in the same order as the Python module (doubles in both)."""
+
+    def __init__(self, settings=None):
+        super().__init__(dict(settings or {}, error_on_reserved=True))
+
+    _math = {"sqrt": "Math.sqrt", "cos": "Math.cos", "sin": "Math.sin", "atan2": "Math.atan2", "Abs": "Math.abs",
+             "acos": "Math.acos", "Max": "Math.max", "Min": "Math.min"}
+
+    def _print_Function(self, expr):
+        name = type(expr).__name__
+        if name in self._math:
+            return f"{self._math[name]}({', '.join(self._print(a) for a in expr.args)})"
+        raise ValueError(f"JavaScript printer: no function {name}")
+
+    _print_atan2 = _print_cos = _print_sin = _print_Abs = _print_Max = _print_Min = _print_Function
+
+    def _print_Relational(self, expr):
+        op = {"==": "===", "!=": "!=="}.get(expr.rel_op, expr.rel_op)
+        return f"({self._print(expr.lhs)} {op} {self._print(expr.rhs)})"
+
+    def _print_BooleanTrue(self, expr):
+        return "true"
+
+    def _print_BooleanFalse(self, expr):
+        return "false"
+
+    def _print_Rational(self, expr):
+        return js_float(expr)
+
+    def _print_Integer(self, expr):
+        return str(int(expr))
+
+    def _print_Float(self, expr):
+        return js_float(expr)
+
+    def _print_Pi(self, expr):
+        return "3.141592653589793"
+
+    def _print_Pow(self, expr):
+        base, exp = expr.args
+        if exp == sp.Rational(1, 2):
+            return f"Math.sqrt({self._print(base)})"
+        if exp == -1:
+            return f"1.0/({self._print(base)})"
+        if exp.is_Integer and exp < 0:
+            return f"1.0/({self._print(sp.Pow(base, -exp))})"
+        small = _small_power(self, base, exp)
+        if small is not None:
+            return small
+        return f"Math.pow({self._print(base)}, {self._print(exp)})"
 
 
 class Temps:

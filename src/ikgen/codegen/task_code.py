@@ -197,3 +197,139 @@ def c_target(plan: Plan, name: str, src: str) -> list[str]:
             L.append(f"    _tgt[{4 * k + col}] = {expr};")
     L.append("}")
     return L
+
+
+# ------------------------------------------------------------------------------------------ JavaScript
+def _js_vec(values) -> str:
+    from .printing import js_float
+
+    return "[" + ", ".join(js_float(v) for v in values) + "]"
+
+
+def _js_mat(M) -> str:
+    return "[" + ", ".join(_js_vec(row) for row in M) + "]"
+
+
+def js_constants(plan: Plan) -> list[str]:
+    """Module constants of the task in the JavaScript module (as `python_constants`)."""
+    task, robot = plan.task, plan.robot
+    lines = [f'const TASK = "{task.kind}";']
+    if task.kind == "pose":
+        return lines
+    entries = ", ".join(f"[{i}, {k}]" for i, k in entry_indices(task))
+    lines.append(f"const _TASK_ENTRIES = [{entries}];  // [row, col] of the target rows the task reads")
+    if not task.matrix and robot.tool is not None:
+        cols = [[float(robot.tool[i][k]) for i in range(3)] for k in range(4)]
+        lines.append(f"const _TASK_TOOL_COLS = {_js_mat(cols)};  // the tool frame's columns: the rows are A1..An tool")
+    return lines
+
+
+def js_target(plan: Plan, free_sig: str) -> list[str]:
+    """`function _task_target(T)`: the target rows (3x4) of one pose or vector, as `python_target`
+    computes them for one target (the same operations in the same order)."""
+    from .printing import js_float
+
+    task, robot = plan.task, plan.robot
+    if task.kind == "pose":
+        return []
+    base = robot.base is not None
+    binv = _inv(robot.base) if base else None
+    shapes = {"rotation": "a 3x3 or 4x4 rotation", "position": "[x, y, z]" + (" or [x, y]" if task.plane_z is not None else ""),
+              "position+direction": "[x, y, z, ux, uy, uz]", "planar": "[x, y, phi]"}[task.kind]
+    L = [f"function _task_target(T{free_sig}) {{",
+         f"    // the {task.kind} target in the DH base frame: rows (3x4) holding the entries the solver reads",
+         "    const A = _read(T);",
+         "    const M = [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]];"]
+    if task.kind == "rotation":
+        L += ["    if (A.m === null || !((A.rows === 3 && A.cols === 3) || (A.rows === 4 && A.cols === 4))) {",
+              f'        throw new TypeError("T must be {shapes}, not " + A.shape);',
+              "    }",
+              "    let R = [A.m[0].slice(0, 3), A.m[1].slice(0, 3), A.m[2].slice(0, 3)];"]
+        if base:
+            L.append(f"    R = _mul3({_js_mat(binv[:3, :3])}, R);")
+        if robot.tool is not None:
+            L.append(f"    R = _mul3(R, {_js_mat(_inv(robot.tool)[:3, :3])});")
+        L += ["    for (let i = 0; i < 3; ++i) for (let k = 0; k < 3; ++k) M[i][k] = R[i][k];"]
+    else:
+        size = task.vector_size
+        ok = [f"A.v.length === {size}"] + (["A.v.length === 3"] if task.kind == "position" and task.plane_z is not None else [])
+        L += ["    const pose = A.m !== null && A.rows === 4 && A.cols === 4;",
+              f"    if (!pose && !(A.m === null && ({' || '.join(ok)}))) {{",
+              f'        throw new TypeError("T must be a 4x4 pose or {shapes}, not " + A.shape);',
+              "    }"]
+        if task.kind == "position":
+            L.append("    let p = pose ? [A.m[0][3], A.m[1][3], A.m[2][3]] : A.v;")
+            if task.plane_z is not None:
+                L += ["    if (p.length === 2) p = [p[0], p[1], _fk(_zeros()" + free_sig + ")[2][3]];  // the height of the arm's plane"]
+            cols = [("p", 3, True)]
+        elif task.kind == "position+direction":
+            L += ["    const p = pose ? [A.m[0][3], A.m[1][3], A.m[2][3]] : A.v.slice(0, 3);",
+                  "    let u = pose ? [A.m[0][2], A.m[1][2], A.m[2][2]] : A.v.slice(3, 6);",
+                  "    const nu = Math.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);  // zero: NaN, no solution",
+                  "    u = [u[0] / nu, u[1] / nu, u[2] / nu];"]
+            cols = [("u", 2, False), ("p", 3, True)]
+        else:  # planar: phi is the angle of the tool x axis about the base z axis
+            L += ["    const x = pose ? A.m[0][3] : A.v[0], y = pose ? A.m[1][3] : A.v[1];",
+                  "    const phi = pose ? Math.atan2(A.m[1][0], A.m[0][0]) : A.v[2];",
+                  "    const u = [Math.cos(phi), Math.sin(phi), 0];",
+                  "    const p = [x, y, 0];"]
+            cols = [("u", 0, False), ("p", 3, True)]
+        for var, col, point in cols:
+            for k in range(3):
+                if base:
+                    b = [js_float(v) for v in binv[k]]
+                    expr = f"({b[0]} * {var}[0] + {b[1]} * {var}[1] + {b[2]} * {var}[2])"
+                    if point:
+                        expr += f" + {b[3]}"
+                else:
+                    expr = f"{var}[{k}]"
+                L.append(f"    M[{k}][{col}] = {expr};")
+    L += ["    if (!A.finite) {  // a NaN or infinity anywhere (also in entries the task does not read): no solution",
+          "        for (let i = 0; i < 3; ++i) for (let k = 0; k < 4; ++k) M[i][k] = NaN;",
+          "    }",
+          "    return M;",
+          "}"]
+    return L
+
+
+def js_as_pose(plan: Plan, free_sig: str) -> list[str]:
+    """`function _as_pose(T)`: one target in any form the task accepts, as a 4x4 pose (nested rows),
+    as `python_as_pose` builds it."""
+    task = plan.task
+    L = [f"function _as_pose(T{free_sig}) {{",
+         "    // the target as a 4x4 pose: a 4x4 as it is, a vector form of the task filled in",
+         "    const A = _read(T);",
+         "    if (A.m !== null && A.rows === 4 && A.cols === 4) return A.m;"]
+    if task.kind == "pose":
+        return L + ['    throw new TypeError("T must be a 4x4 pose, not " + A.shape);', "}"]
+    L.append("    const P = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]];")
+    if task.kind == "rotation":
+        L += ["    if (A.m === null || A.rows !== 3 || A.cols !== 3) {",
+              '        throw new TypeError("T must be a 3x3 rotation or a 4x4 pose, not " + A.shape);',
+              "    }",
+              "    for (let i = 0; i < 3; ++i) for (let k = 0; k < 3; ++k) P[i][k] = A.m[i][k];"]
+    elif task.kind == "planar":
+        L += ["    if (A.m !== null || A.v.length !== 3) {",
+              '        throw new TypeError("T must be [x, y, phi] or a 4x4 pose, not " + A.shape);',
+              "    }",
+              "    const c = Math.cos(A.v[2]), s = Math.sin(A.v[2]);",
+              "    P[0][0] = c; P[0][1] = -s; P[1][0] = s; P[1][1] = c;",
+              "    P[0][3] = A.v[0]; P[1][3] = A.v[1];"]
+    else:
+        size = task.vector_size
+        ok = f"A.v.length === {size}" + (" || A.v.length === 3" if size == 2 else "")
+        L += [f"    if (A.m !== null || !({ok})) {{",
+              f'        throw new TypeError("T must be a vector of {size} values or a 4x4 pose, not " + A.shape);',
+              "    }",
+              "    P[0][3] = A.v[0]; P[1][3] = A.v[1];",
+              f"    P[2][3] = A.v.length >= 3 ? A.v[2] : _fk(_zeros(){free_sig})[2][3];"]
+        if task.kind == "position+direction":
+            L += ["    const n = Math.sqrt(A.v[3] * A.v[3] + A.v[4] * A.v[4] + A.v[5] * A.v[5]);",
+                  "    const u = [A.v[3] / n, A.v[4] / n, A.v[5] / n];  // the tool z axis; a plain frame around it",
+                  "    let x = _cross(Math.abs(u[0]) > 0.9 ? [0, 1, 0] : [1, 0, 0], u);",
+                  "    const nx = Math.sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);",
+                  "    x = [x[0] / nx, x[1] / nx, x[2] / nx];",
+                  "    const y = _cross(u, x);",
+                  "    for (let i = 0; i < 3; ++i) { P[i][0] = x[i]; P[i][1] = y[i]; P[i][2] = u[i]; }"]
+    L += ["    return P;", "}"]
+    return L

@@ -1,0 +1,273 @@
+"""JavaScript backend: a standalone ES2020 module, <name>_ik.js, with no dependencies.
+
+It prints the same code tree as the Python module (`tree.TreeBuilder`, hoisted by
+`python_backend.hoist`), with `JSPrinter`, so the JavaScript evaluates the same operations in the same
+order: the same solutions in the same order, to the last bits of the math library's sin/cos/atan2.
+Every symbolic-to-string step happens here; templates/js/solver.js.j2 only loops over prepared lines.
+
+The file loads with node's `require()` (module.exports) and as a browser `<script>` (it then sets
+`globalThis.<name>_ik`). It allocates small arrays only and reads no globals but `Math`, `Number`,
+`BigInt` and `Array`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import sympy as sp
+
+from .. import __version__
+from ..errors import IkgenError
+from ..plan import Plan
+from .branch_code import js_branches
+from .numeric_backend import js_context as numeric_context
+from .printing import JSPrinter, Temps, js_float
+from .python_backend import _count_assignments, dh_rows, family_summary, hoist, urdf_doc
+from .render import render
+from .task_code import js_as_pose, js_constants, js_target
+from .tree import S, TreeBuilder
+
+# Names a runtime parameter cannot take in the generated JavaScript: reserved words, the globals the
+# module reads, and the option names of solve()/solveNumeric() (parameters are passed among them).
+JS_RESERVED = frozenset("""
+    break case catch class const continue debugger default delete do else export extends finally for
+    function if import in instanceof new return super switch this throw try typeof var void while with
+    yield let static enum await implements package protected interface private public null true false
+    undefined NaN Infinity arguments eval Math Number Array Object BigInt Error TypeError RangeError
+    String Boolean JSON Symbol globalThis module exports require window self
+    config qSeed tol maxIter restarts seed limits check q0 params
+""".split())
+
+
+class JSBackendError(IkgenError):
+    """The plan cannot be printed as JavaScript (a code-tree node it does not know, a clashing name)."""
+
+
+def _jsname(text: str) -> str:
+    """A string literal for JavaScript (JSON's escaping is valid JS)."""
+    import json
+
+    return json.dumps(text, ensure_ascii=True)
+
+
+class _JSTree:
+    """Prints a (hoisted) code tree as JavaScript statements; records every name it assigns."""
+
+    def __init__(self, printer: JSPrinter, revolute: list[bool], has_limits: bool, free_args: str):
+        self.p = printer
+        self.revolute = revolute
+        self.has_limits = has_limits
+        self.free_args = free_args
+        self.lines: list[str] = []
+        self.names: list[str] = []
+        self._seen: set[str] = set()
+        self.loops = 0
+        self.leaf_q: dict[int, object] = {}  # revolute joint -> its output angle in c<j>, s<j>
+
+    def add(self, indent: int, text: str) -> None:
+        self.lines.append("    " * indent + text)
+
+    def write(self, name: str) -> str:
+        if name not in self._seen:
+            self._seen.add(name)
+            self.names.append(name)
+        return name
+
+    def expr(self, e) -> str:
+        try:
+            return self.p.doprint(e)
+        except ValueError as exc:  # a reserved word or a function JavaScript lacks
+            raise JSBackendError(f"JavaScript backend: {exc}") from None
+
+    def assign(self, pairs, indent: int) -> None:
+        names = set()
+        for name, value in pairs:
+            self.add(indent, f"{self.write(name)} = {self.expr(value)};")
+            names.add(name)
+        # each joint angle once per branch, right where its cos/sin are known (as the Python module does)
+        for j, q in self.leaf_q.items():
+            if f"c{j}" in names and f"s{j}" in names:
+                self.add(indent, f"{self.write(f'_qa{j}')} = {self.expr(q)};")
+
+    def tree(self, nodes: list, indent: int) -> None:
+        for node in nodes:
+            kind = node[0]
+            if kind == "assign":
+                self.assign(node[1], indent)
+            elif kind == "guard":
+                _, cond, body = node
+                self.add(indent, f"if ({self.expr(cond)}) {{")
+                self.tree(body, indent + 1)
+                self.add(indent, "}")
+            elif kind == "select":
+                _, cond, then, orelse = node
+                self.add(indent, f"if ({self.expr(cond)}) {{")
+                self.assign(then, indent + 1)
+                if orelse:
+                    self.add(indent, "} else {")
+                    self.assign(orelse, indent + 1)
+                self.add(indent, "}")
+            elif kind == "singular":
+                _, cond, case, regular = node
+                self.add(indent, f"if ({self.expr(cond)}) {{")
+                self.tree(case, indent + 1)
+                self.add(indent, "} else {")
+                self.tree(regular, indent + 1)
+                self.add(indent, "}")
+            elif kind == "loop2":
+                _, var, merge, body = node
+                self.add(indent, f"for ({self.write(var)} of ({self.expr(merge)} ? _ONE_ROOT : _TWO_ROOTS)) {{")
+                self.tree(body, indent + 1)
+                self.add(indent, "}")
+            elif kind == "free_loop":
+                _, var, values, body = node
+                self.loops += 1
+                count = self.write(f"_lc{self.loops}")
+                self.add(indent, f"for ({self.write(var)} of [{', '.join(js_float(v) for v in values)}]) {{")
+                self.add(indent + 1, f"{count} = _out.length;")
+                self.tree(body, indent + 1)
+                self.add(indent + 1, f"if (_out.length > {count}) break;  // the first value with a solution")
+                self.add(indent, "}")
+            elif kind == "emit":
+                _, qs, mask = node
+                values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q) for j, q in enumerate(qs, start=1))
+                self.add(indent, f"{self.write('_sol')} = [{values}];")
+                at_cut = " || ".join(f"_sol[{j}] === -_PI" for j, rev in enumerate(self.revolute) if rev)
+                if at_cut:  # atan2 rounds to -pi near the cut; the contract is (-pi, pi]
+                    self.add(indent, f"if ({at_cut}) _sol = _wrap(_sol);")
+                cond = f"_finite(_sol) && (!check || _residual(_sol, _tgt{self.free_args}) <= _CHECK_TOL)"
+                if self.has_limits:
+                    cond += " && (!limits || (_sol = _clip(_sol)) !== null)"
+                self.add(indent, f"if ({cond}) _push(_out, _sol, {int(mask)});")
+            else:
+                raise JSBackendError(f"JavaScript backend: the code-tree node {kind!r} is not supported yet; "
+                                     f"generate this arm for python and c only (--lang python,c)")
+
+
+def _declarations(names: list[str], width: int = 100) -> list[str]:
+    """`let a, b, ...;` lines no wider than `width`."""
+    out, cur = [], ""
+    for name in names:
+        if cur and len(cur) + len(name) + 2 > width:
+            out.append(cur + ";")
+            cur = ""
+        cur = f"let {name}" if not cur else f"{cur}, {name}"
+    if cur:
+        out.append(cur + ";")
+    return out
+
+
+def _matrix(M) -> str:
+    return "[" + ", ".join("[" + ", ".join(js_float(v) for v in row) + "]" for row in M) + "]"
+
+
+def _inv(M):
+    return np.linalg.inv(np.array(M, dtype=float)).round(15).tolist()
+
+
+def _check_names(plan: Plan) -> None:
+    robot = plan.robot
+    for p in robot.free_parameters:
+        if p.name in JS_RESERVED:
+            raise JSBackendError(f"{robot.source}: parameters.{p.name}: the name clashes with a reserved word or "
+                                 f"an option of the generated JavaScript; rename the parameter")
+
+
+def js_body(plan: Plan, printer: JSPrinter, builder: TreeBuilder, free_args: str) -> tuple[list[str], list[str]]:
+    """The statements of `_solve_raw` after the target is read, and the names they assign.
+
+    The tree is hoisted exactly as for the Python module, so both evaluate the same expressions.
+    """
+    robot = plan.robot
+    tree = builder.build() if not plan.numeric else []
+    counts: dict[str, int] = {}
+    _count_assignments(tree, counts)
+    once = {n for n in builder.hoistable if counts.get(n) == 1}
+    tree, top = hoist(tree, set(), once, Temps("_h"))
+    tree = ([("assign", top)] if top else []) + tree
+    lines = _JSTree(printer, [j.revolute for j in robot.joints], any(j.limits is not None for j in robot.joints),
+                    free_args)
+    leaf = builder.leaf(0)
+    lines.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
+    lines.tree(tree, 1)
+    if plan.numeric:  # no closed form: the multi-start Newton solver fills _out
+        lines.lines = [f"    for (const _s of _numeric_solutions(_tgt, limits{free_args})) {{",
+                       f"        if (!check || _residual(_s, _tgt{free_args}) <= _CHECK_TOL) _push(_out, _s, 0);",
+                       "    }"]
+        lines.names = []
+    return lines.lines, lines.names
+
+
+def emit_js(plan: Plan) -> str:
+    """Source text of <name>_ik.js."""
+    robot = plan.robot
+    _check_names(plan)
+    printer = JSPrinter()
+    builder = TreeBuilder(plan)
+    free = [p.name for p in robot.free_parameters]
+    free_sig = "".join(f", {p}" for p in free)
+    body, names = js_body(plan, printer, builder, free_sig)
+
+    def pr(e) -> str:
+        try:
+            return printer.doprint(e)
+        except ValueError as exc:
+            raise JSBackendError(f"JavaScript backend: {exc}") from None
+
+    fk_lines = [f"const {n} = {pr(v)};" for n, v in builder.fk_assignments()]
+    runtime_consts = [f"const {n} = {pr(e)};" for n, e in builder.runtime_constants]
+    joint_cs = []
+    for joint, off in zip(robot.joints, plan.offsets):
+        j = joint.index
+        if joint.revolute:
+            th = builder.fold(S(f"q{j}") + off)
+            joint_cs.append(f"const c{j} = Math.cos({pr(th)});")
+            joint_cs.append(f"const s{j} = Math.sin({pr(th)});")
+    q_unpack = "const " + ", ".join(f"q{j.index} = q[{i}]" for i, j in enumerate(robot.joints)) + ";"
+    limits = [j.limits for j in robot.joints]
+    has_base, has_tool = robot.base is not None, robot.tool is not None
+    context = dict(
+        version=__version__,
+        source=robot.source,
+        name=robot.name,
+        convention=robot.convention,
+        n=robot.n,
+        max_solutions=plan.max_solutions,
+        needs_check="true" if plan.needs_check else "false",
+        check_tol=js_float(plan.check_tol),
+        length_scale=js_float(plan.length_scale),
+        revolute="[" + ", ".join("true" if j.revolute else "false" for j in robot.joints) + "]",
+        limits="[" + ", ".join("null" if l is None else f"[{js_float(l[0])}, {js_float(l[1])}]" for l in limits) + "]",
+        has_limits=any(l is not None for l in limits),
+        dh_rows=dh_rows(robot),
+        free_params=free,
+        free_sig=free_sig,
+        param_lines=[f"const {p} = _param(_o, {_jsname(p)});" for p in free],
+        param_values=[(_jsname(p.name), js_float(p.value)) for p in robot.parameters if p.value is not None],
+        runtime_params="[" + ", ".join(_jsname(p) for p in free) + "]",
+        runtime_consts=runtime_consts,
+        body=body,
+        declarations=_declarations(names),
+        fk_lines=fk_lines,
+        joint_cs=joint_cs,
+        q_unpack=q_unpack,
+        base=_matrix(robot.base) if has_base else None,
+        base_inv=_matrix(_inv(robot.base)) if has_base else None,
+        tool=_matrix(robot.tool) if has_tool else None,
+        tool_inv=_matrix(_inv(robot.tool)) if has_tool else None,
+        families=family_summary(plan),
+        task_generic=plan.task.kind != "pose",
+        task_tool=not plan.task.matrix and has_tool,
+        task_constants=js_constants(plan),
+        target_lines=js_target(plan, free_sig),
+        as_pose_lines=js_as_pose(plan, free_sig),
+        exact=robot.exact is not None and not plan.numeric,
+        joint_names="[" + ", ".join(_jsname(v) for v in robot.joint_names) + "]",
+        base_link=_jsname(robot.base_link),
+        tip_link=_jsname(robot.tip_link),
+        urdf_doc=urdf_doc(robot),
+        export_name=f"{robot.name}_ik",
+        task=plan.task.kind,
+    )
+    context.update(numeric_context(plan, printer))
+    context.update(js_branches(plan, printer))
+    return render("js/solver.js.j2", context)

@@ -1,0 +1,327 @@
+"""The JavaScript backend: `<name>_ik.js` run by node against the Python module and an outside FK.
+
+- every example and every solvable test arm (all task types, prismatic joints, base/tool frames,
+  modified DH, runtime parameters): on random, round-angle/singular and random rigid poses, solveEx gives
+  the Python module's solutions in the same order (to 1e-9), the same free families and the same branch
+  labels (a part of a label may differ only where the branch criterion is numerically undecided: its
+  sign flips under 1e-9 perturbations of the solution), with and without joint limits, sorted by a seed,
+  filtered by a configuration, from 4x4 poses, flat poses and the task's vector form;
+- 0 wrong solutions and recall 1.0 through the independent `kinematics.NumericFK`;
+- a URDF arm whose closed form is polished on the exact chain; a numeric (--numeric) plan; the Newton
+  solver (solveNumericEx) of a closed-form module, step for step;
+- the module loads as a browser script (globalThis.<name>_ik), passes `node --check`, and a code-tree
+  node it does not know, or a runtime parameter named like a JavaScript reserved word, is a one-line error.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+import jsnode
+from conftest import ARMS, EXAMPLES, ROOT, UNSOLVABLE, cached_plan
+from ikgen.cli import main
+from ikgen.codegen.js_backend import JSBackendError, emit_js
+from ikgen.codegen.python_backend import emit_python
+from ikgen.kinematics import NumericFK
+from ikgen.numeric import numeric_plan
+from ikgen.pipeline import build_plan, outputs, sample_params
+from ikgen.robot import load_robot
+from ikgen.verify import RECALL_TOL, angle_diff, load_module, pose_errors, random_pose, sample_q, special_q, task_target
+
+SOLVABLE = [p for p in EXAMPLES + ARMS if os.path.splitext(os.path.basename(p))[0] not in UNSOLVABLE]
+MATCH_TOL = 1e-9  # JavaScript vs Python: the same solutions to this [rad] / [m]
+N_RANDOM, N_ROUND, N_RIGID = 120, 60, 20
+
+
+def _path(name: str) -> str:
+    return next(p for p in EXAMPLES + ARMS if os.path.splitext(os.path.basename(p))[0] == name)
+
+
+def _write(plan, out_dir: str, tag: str):
+    """(Python module, path of the JS module) of a plan, written under out_dir/tag."""
+    folder = os.path.join(out_dir, tag)
+    os.makedirs(folder, exist_ok=True)
+    for fname, text in outputs(plan, langs=("python", "js")).items():
+        with open(os.path.join(folder, fname), "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+    name = plan.robot.name
+    return load_module(os.path.join(folder, f"{name}_ik.py"), f"_js_{tag}_ik"), os.path.join(folder, f"{name}_ik.js")
+
+
+@pytest.fixture(scope="module")
+def out_dir(tmp_path_factory):
+    return str(tmp_path_factory.mktemp("js"))
+
+
+def _vector(task: str, T: np.ndarray):
+    """The task's vector form of a pose (a 3x3 for rotation)."""
+    if task == "position":
+        return T[:3, 3].copy()
+    if task == "position+direction":
+        return np.r_[T[:3, 3], T[:3, 2]]
+    if task == "planar":
+        return np.array([T[0, 3], T[1, 3], math.atan2(T[1, 0], T[0, 0])])
+    return T[:3, :3].copy()
+
+
+def _undecided(module, q, part: int, params) -> set[str]:
+    """The values part `part` of the Python label takes at q perturbed by 1e-9 (several: undecided)."""
+    out = set()
+    for seed in range(16):
+        dq = np.random.default_rng(seed).normal(size=len(q)) * 1e-9
+        out.add(module.branch_label(q + dq, **params).split(", ")[part])
+    return out
+
+
+def compare(robot, module, Q, free, labels, res, params, where, tol=MATCH_TOL) -> int:
+    """Assert that node's solveEx result equals Python's (Q, free, labels); returns the label parts that
+    differed where the branch criterion is undecided."""
+    assert "error" not in res, (where, res)
+    QJ = np.array(res["Q"], dtype=float).reshape(-1, robot.n)
+    assert QJ.shape == Q.shape, (where, Q, QJ)
+    if len(Q):
+        assert np.abs(angle_diff(robot, QJ, Q)).max() <= tol, (where, Q, QJ)
+    assert [tuple(f) for f in res["free"]] == [tuple(f) for f in free], where
+    undecided = 0
+    for q, a, b in zip(Q, labels, res["labels"]):
+        pa, pb = a.split(", "), b.split(", ")
+        assert len(pa) == len(pb), (where, a, b)
+        for k, (x, y) in enumerate(zip(pa, pb)):
+            if x != y:
+                alternatives = _undecided(module, q, k, params)
+                assert len(alternatives) > 1 or y in alternatives, (where, q, a, b)
+                undecided += 1
+    return undecided
+
+
+def _configs(module) -> list[str]:
+    letters = [(plus, minus) for _, _, plus, minus in module.BRANCHES if plus]
+    return ["".join(p[0] for p in letters[:2]), "".join(p[1] for p in letters[:1])] if letters else []
+
+
+def check_against_python(plan, module, js_path, seed: int = 5, n_random=N_RANDOM, n_round=N_ROUND, n_rigid=N_RIGID):
+    """Run solveEx in node on random, round-angle and random rigid poses in several forms and compare
+    each with the Python module; check every JS solution with NumericFK. Returns (label parts that differ
+    where the criterion is undecided, which happens at round-angle poses only; recalled; random samples)."""
+    robot, task = plan.robot, plan.task.kind
+    params = sample_params(plan)
+    values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
+    fk = NumericFK(robot.exact or robot, {**values, **params})  # an FK outside the generated code
+    scale = max(module._LENGTH_SCALE, 1e-9)
+    rng = np.random.default_rng(seed)
+    configs = _configs(module)
+    cases = []  # (where, kind, q or None, T, variant, python (Q, free, labels), js call)
+    for i in range(n_random + n_round + n_rigid):
+        kind = "random" if i < n_random else "round" if i < n_random + n_round else "rigid"
+        q = sample_q(robot, rng, scale) if kind == "random" else special_q(robot, rng, scale) if kind == "round" else None
+        T = fk(q) if q is not None else task_target(plan.task, random_pose(rng, scale * robot.n))
+        variants = [("pose", T, dict(limits=False)), ("flat", T, dict(limits=False)), ("limits", T, {})]
+        if i % 3 == 0:
+            variants.append(("seed", T, dict(q_seed=sample_q(robot, rng, scale))))
+        if configs and i % 5 == 0:
+            variants.append(("config", T, dict(config=configs[i // 5 % len(configs)], limits=False)))
+        if task != "pose":
+            variants.append(("vector", _vector(task, T), dict(limits=False)))
+        for tag, target, opts in variants:
+            py = module.solve_ex(target, **opts, **params)
+            js_opts = {("qSeed" if k == "q_seed" else k): v for k, v in opts.items()}
+            js_target = target.ravel() if tag == "flat" else target  # 16 numbers, row-major
+            cases.append((f"{robot.name} #{i} {tag}", kind, q, T, tag, py, ("solveEx", [js_target, {**js_opts, **params}])))
+    results = jsnode.run(js_path, [c[-1] for c in cases])
+    # a URDF arm's solutions are Newton-polished to 1e-10 on the exact chain; at a singular configuration
+    # Newton converges only linearly, and a solution is fixed only to about the square root of that along
+    # the near-null direction (see verify._recall_tol): there both languages stop at different points
+    gap = 0.0 if robot.snap is None else max(robot.snap.fk_position / max(robot.snap.length_scale, 1e-9),
+                                              robot.snap.fk_rotation)
+    singular_tol = max(MATCH_TOL, 10.0 * math.sqrt(gap))
+    pose_tol = 1e-9 if robot.exact is not None else 1e-6
+    undecided, recalled, samples, wrong = 0, 0, 0, []
+    for (where, kind, q, T, tag, py, _), res in zip(cases, results):
+        tol = singular_tol if kind != "random" and robot.exact is not None else MATCH_TOL
+        differ = compare(robot, module, *py, res, params, where, tol)
+        assert not differ or kind == "round", where  # undecided only at singular configurations
+        undecided += differ
+        if tag != "pose":
+            continue
+        QJ = np.array(res["Q"], dtype=float).reshape(-1, robot.n)
+        for s in QJ:
+            pe, re_ = pose_errors(fk(s), T, scale, task)
+            if pe > pose_tol or re_ > pose_tol:
+                wrong.append((where, s))
+        if kind == "random":
+            samples += 1
+            free = res["free"]
+            hit = False
+            for s, fam in zip(QJ, free):
+                d = np.abs(angle_diff(robot, s, q))
+                d[[not j.revolute for j in robot.joints]] /= scale
+                d[[j - 1 for j in fam]] = 0.0
+                hit = hit or d.max() < RECALL_TOL
+            recalled += hit
+    assert not wrong, wrong[:3]
+    return undecided, recalled, samples
+
+
+@pytest.mark.parametrize("path", SOLVABLE, ids=lambda p: os.path.basename(p))
+def test_js_gives_the_python_solutions(path, out_dir):
+    plan = cached_plan(path)
+    module, js = _write(plan, out_dir, plan.robot.name)
+    undecided, recalled, samples = check_against_python(plan, module, js)
+    assert recalled == samples  # recall 1.0 on random configurations (>= 0.999)
+
+
+def test_js_on_a_urdf_arm_polishes_on_the_exact_chain(out_dir, tmp_path):
+    """A UR5 URDF with every rpy rounded to 1.5708: the snapped closed form, then Newton on the exact chain."""
+    from ikgen.urdf import load_urdf
+
+    text = open(os.path.join(ROOT, "tests", "data", "ur5_ros_industrial.urdf"), encoding="utf-8").read()
+    text = re.sub(r"1\.57079632[0-9]*", "1.5708", text)
+    path = tmp_path / "ur5_rounded.urdf"
+    path.write_text(text, encoding="utf-8")
+    robot = load_urdf(str(path), base="base_link", tip="tool0", name="ur5_rounded")
+    assert robot.exact is not None and robot.snap.max_angle > 1e-6
+    plan = build_plan(robot)
+    module, js = _write(plan, out_dir, "ur5_rounded")
+    source = open(js, encoding="utf-8").read()
+    assert "_polish(raw, T, limits)" in source and '"shoulder_pan_joint"' in source
+    undecided, recalled, samples = check_against_python(plan, module, js, seed=9, n_random=60, n_round=30, n_rigid=5)
+    assert recalled == samples
+
+
+def test_js_numeric_plan_and_newton_solver(out_dir):
+    """jaco has no closed form: its numeric plan's multi-start solve(), and solveNumericEx from near
+    guesses and from restarts, equal Python's (same q, same Newton steps, same starts)."""
+    for name, plan in (("jaco", numeric_plan(load_robot(_path("jaco")))), ("puma560", cached_plan(_path("puma560"))),
+                       ("stanford", cached_plan(_path("stanford")))):
+        module, js = _write(plan, out_dir, "numeric_" + name)
+        robot = plan.robot
+        L = module._LENGTH_SCALE
+        rng = np.random.default_rng(17)
+        calls, expected = [], []
+        for i in range(25):
+            q = sample_q(robot, rng, L)
+            T = module.fk(q)
+            q0 = q + rng.uniform(-0.05, 0.05, robot.n)
+            for opts in (dict(q0=q0, restarts=0), dict(seed=i), dict(q0=q0, limits=False, tol=1e-10)):
+                calls.append(("solveNumericEx", [T, opts]))
+                expected.append(module.solve_numeric_ex(T, **opts))
+            if plan.numeric and i < 5:
+                calls.append(("solve", [T, {}]))
+                expected.append(module.solve(T))
+        results = jsnode.run(js, calls)
+        for (fn, args), want, got in zip(calls, expected, results):
+            assert "error" not in got, got
+            if fn == "solve":
+                QJ = np.array(got, dtype=float).reshape(-1, robot.n)
+                assert QJ.shape == want.shape and (not len(want) or np.abs(QJ - want).max() <= MATCH_TOL)
+                continue
+            q, steps, starts = want
+            assert (got["q"] is None) == (q is None), (name, args)
+            assert (got["steps"], got["starts"]) == (steps, starts), (name, args)
+            if q is not None:
+                assert np.abs(np.array(got["q"]) - q).max() <= MATCH_TOL
+
+
+def test_js_fk_jacobian_constants_and_labels(out_dir):
+    plan = cached_plan(_path("puma560"))
+    module, js = _write(plan, out_dir, "api_puma560")
+    q = [0.1, -0.5, 0.9, 0.2, 0.7, -0.3]
+    T = module.fk(q)
+    got = jsnode.run(js, [("fk", [q]), ("jacobian", [q]), ("branchLabel", [q]), ("solve", [T, {"config": "rx"}]),
+                          ("solve", [T, {"config": "ud"}]), ("solve", [[1, 2, 3], {}]), ("solve", [np.full(16, np.nan), {}]),
+                          ("fk", [[0, 0]])])
+    assert np.abs(np.array(got[0]) - T).max() <= 1e-15
+    assert np.abs(np.array(got[1]) - module.jacobian(q)).max() <= 1e-15
+    assert got[2] == module.branch_label(q) == "shoulder right, elbow down, wrist flip"
+    with pytest.raises(ValueError) as exc:
+        module.solve(T, config="rx")
+    assert got[3] == {"error": f"RangeError: {exc.value}"}
+    assert got[4] == {"error": "RangeError: config 'ud' asks for both branches of the elbow"}
+    assert got[5]["error"].startswith("TypeError: puma560_ik: T must be a 4x4 pose")
+    assert got[6] == []  # NaN: no solution, never an exception
+    assert got[7]["error"] == "TypeError: puma560_ik: q must hold 6 joint values"
+    consts = jsnode.run(js, [])  # a module that loads
+    assert consts == []
+    script = ("const m = require(process.argv[1]); process.stdout.write(JSON.stringify([m.N_JOINTS, m.MAX_SOLUTIONS, "
+              "m.TASK, m.REVOLUTE, m.LIMITS, m.BRANCHES, m.CHECK_DEFAULT, m.JOINT_NAMES, m.NUMERIC]))")
+    out = subprocess.run([jsnode.node(), "-e", script, js], capture_output=True, text=True, check=True).stdout
+    import json
+
+    n, k, task, rev, lim, branches, check, names, numeric = json.loads(out)
+    assert (n, k, task, rev, check, names, numeric) == (6, 8, "pose", [True] * 6, module.CHECK_DEFAULT, [], False)
+    assert lim == [list(l) if l else None for l in module.LIMITS]
+    assert [tuple(b) for b in branches] == list(module.BRANCHES)
+
+
+def test_js_runtime_parameters_are_options(out_dir):
+    plan = cached_plan(_path("planar_2r"))
+    module, js = _write(plan, out_dir, "params_planar_2r")
+    assert module.RUNTIME_PARAMETERS == ("a1", "a2")
+    q = [0.4, 0.9]
+    T = module.fk(q, a1=0.7, a2=0.3)
+    got = jsnode.run(js, [("solve", [T, {"a1": 0.7, "a2": 0.3}]), ("solve", [T, {"a1": 0.7}]),
+                          ("fk", [q, {"a1": 0.7, "a2": 0.3}])])
+    assert np.abs(np.array(got[0]) - module.solve(T, a1=0.7, a2=0.3)).max() <= MATCH_TOL
+    assert got[1]["error"] == ("TypeError: planar_2r_ik: the runtime parameter a2 must be given as a finite number "
+                               "(options.a2)")
+    assert np.abs(np.array(got[2]) - T).max() <= 1e-15
+
+
+def test_js_loads_as_a_browser_script_and_passes_node_check(out_dir):
+    plan = cached_plan(_path("ur5"))
+    _, js = _write(plan, out_dir, "browser_ur5")
+    subprocess.run([jsnode.node(), "--check", js], check=True)
+    script = ("const vm = require('vm'); const fs = require('fs'); const ctx = {}; vm.createContext(ctx);"
+              "vm.runInContext(fs.readFileSync(process.argv[1], 'utf8'), ctx);"
+              "const m = ctx.ur5_ik; const T = m.fk([0.1, -1, 1.2, 0.3, 0.5, 0.2]);"
+              "process.stdout.write(String(typeof module) + ' ' + m.solve(T, {limits: false}).length + ' ' + Object.keys(ctx))")
+    out = subprocess.run([jsnode.node(), "-e", script, js], capture_output=True, text=True, check=True).stdout
+    assert out == "object 8 ur5_ik"
+
+
+def test_js_output_is_deterministic():
+    plan = cached_plan(_path("puma560"))
+    first = emit_js(plan)
+    assert first == emit_js(plan) == emit_js(build_plan(load_robot(_path("puma560"))))
+    assert "/work" not in first and "\r" not in first
+
+
+def test_an_unknown_code_tree_node_is_a_one_line_error(monkeypatch, tmp_path, capsys):
+    """A plan step the JavaScript printer does not know yet (e.g. a general-6R elimination) fails loudly."""
+    from ikgen.codegen import js_backend, tree
+
+    class Builder(tree.TreeBuilder):
+        def build(self):
+            return [("roots", None, [])] + super().build()
+
+    monkeypatch.setattr(js_backend, "TreeBuilder", Builder)
+    with pytest.raises(JSBackendError, match="code-tree node 'roots' is not supported"):
+        emit_js(cached_plan(_path("planar_2r")))
+    code = main(["generate", _path("planar_3r"), "-o", str(tmp_path), "--lang", "js", "--no-verify", "-q"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 1 and len(err) == 1 and "code-tree node 'roots' is not supported" in err[0]
+    assert emit_python(cached_plan(_path("planar_2r")))  # the other backends are untouched
+
+
+def test_a_parameter_named_like_a_javascript_word_is_refused(tmp_path, capsys):
+    text = open(_path("planar_2r"), encoding="utf-8").read()
+    assert "a1" in text
+    path = tmp_path / "arm.yaml"
+    path.write_text(re.sub(r"\ba1\b", "var", text), encoding="utf-8")
+    code = main(["generate", str(path), "-o", str(tmp_path / "out"), "--lang", "js", "--no-verify", "-q"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 1 and len(err) == 1 and "parameters.var" in err[0] and "JavaScript" in err[0]
+
+
+def test_generate_lang_js_writes_the_module(tmp_path, capsys):
+    assert main(["generate", _path("planar_3r"), "-o", str(tmp_path), "--lang", "js", "-q", "--verify-n", "20"]) == 0
+    assert sorted(os.listdir(tmp_path)) == ["planar_3r_ik.js"]
+    assert main(["generate", _path("planar_3r"), "-o", str(tmp_path / "b"), "--lang", "js,rust", "-q"]) == 2
+    assert "unknown language 'rust' (choose from python, c, js)" in capsys.readouterr().err
