@@ -21,7 +21,7 @@ def expected_files() -> dict[str, str]:
     files = {}
     for path in EXAMPLES:
         plan = cached_plan(path)
-        for name, text in outputs(plan, langs=("python", "c"), latex=True, md=True).items():
+        for name, text in outputs(plan, langs=("python", "c", "js"), latex=True, md=True).items():
             files[f"{plan.robot.name}/{name}"] = text
     return files
 

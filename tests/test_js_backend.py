@@ -229,6 +229,32 @@ def test_js_numeric_plan_and_newton_solver(out_dir):
                 assert np.abs(np.array(got["q"]) - q).max() <= MATCH_TOL
 
 
+TASK_ARMS = [("position", "elbow3r"), ("position", "planar_2r_num"), ("position+direction", "lynx5"),
+             ("planar", "planar_3r"), ("rotation", "wrist5")]
+
+
+@pytest.mark.parametrize("task,name", TASK_ARMS, ids=[f"{t}-{n}" for t, n in TASK_ARMS])
+def test_js_newton_reads_every_task_target(task, name, out_dir):
+    """solveNumericEx from the task's vector forms (through _as_pose) equals Python's."""
+    plan = numeric_plan(dataclasses.replace(load_robot(_path(name)), task=task))
+    module, js = _write(plan, out_dir, f"task_{name}_{task.replace('+', '_')}")
+    rng = np.random.default_rng(23)
+    calls, expected = [], []
+    for i in range(20):
+        q = sample_q(plan.robot, rng, module._LENGTH_SCALE)
+        T = module.fk(q)
+        target = _vector(task, T) if i % 2 else T
+        if task == "position" and plan.task.plane_z is not None and i % 4 == 1:
+            target = target[:2]  # (x, y) of a planar arm
+        calls.append(("solveNumericEx", [target, {"seed": i}]))
+        expected.append(module.solve_numeric_ex(target, seed=i))
+    for (fn, args), (q, steps, starts), got in zip(calls, expected, jsnode.run(js, calls)):
+        assert "error" not in got, got
+        assert (got["q"] is None) == (q is None) and (got["steps"], got["starts"]) == (steps, starts), args
+        if q is not None:
+            assert np.abs(np.array(got["q"]) - q).max() <= MATCH_TOL
+
+
 def test_js_fk_jacobian_constants_and_labels(out_dir):
     plan = cached_plan(_path("puma560"))
     module, js = _write(plan, out_dir, "api_puma560")
