@@ -1,4 +1,4 @@
-"""Command line: ikgen generate | verify | fk | dh | plan | plot | animate."""
+"""Command line: ikgen generate | verify | fk | dh | plan | plot | animate | view."""
 
 from __future__ import annotations
 
@@ -208,6 +208,13 @@ def cmd_animate(args) -> int:
     return animate_command(args, _load(args, progress), progress, _params(args.param))
 
 
+def cmd_view(args) -> int:
+    from .view import view_command
+
+    progress = _progress(args.quiet)
+    return view_command(args, _load(args, progress), progress, _params(args.param))
+
+
 def _tolerance(text: str) -> float:
     """An argparse type: a snap tolerance, a number in [0, 0.1]."""
     try:
@@ -320,6 +327,17 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("--param", action="append", help="value of a runtime parameter: name=value")
     an.add_argument("-o", "--output", required=True, help="output GIF")
     an.set_defaults(func=cmd_animate)
+
+    vw = sub.add_parser("view", help="write one self-contained HTML page showing every IK branch, live")
+    common(vw)
+    vw.add_argument("-o", "--output", required=True, help="output HTML file (open it in any browser; no server, "
+                    "no network)")
+    vw.add_argument("--q", nargs="+", type=float, help="start configuration [rad] / [m] (the target starts at its "
+                    "pose; default: a well-conditioned mid-range configuration); the page's #q= and #T= override it")
+    vw.add_argument("--param", action="append", help="value of a runtime parameter: name=value (fixed in the page)")
+    vw.add_argument("--numeric", action="store_true", help="when no closed form exists, use the numeric "
+                    "(Newton-Raphson, multi-start) solver; it may miss solutions")
+    vw.set_defaults(func=cmd_view)
     return parser
 
 
