@@ -5,6 +5,7 @@
 For each robot: derivation time, then microseconds per pose for
   - the generated C, timed in a C loop (solve() per pose) and through the Python binding (solve_batch),
   - the generated Python, single pose (solve) and batch (solve_batch),
+  - the generated JavaScript under node, single pose (solve), after one untimed warm-up pass,
   - EAIK (pip install eaik) on the same poses, single and batched,
 with solution counts, wrong solutions and ratios against EAIK. Medians over 9 chunks: the machine is shared
 and noisy, so read the ratios from one run rather than the absolute numbers.
@@ -63,6 +64,29 @@ int main(int argc, char **argv) {{
 """
 
 
+JS_DRIVER = r"""
+const fs = require("fs");
+const ik = require(process.argv[1]);
+const buf = fs.readFileSync(process.argv[2]);
+const all = new Float64Array(buf.buffer, buf.byteOffset, buf.length / 8);
+const m = all.length / 16, chunks = Number(process.argv[3]);
+const poses = [];
+for (let i = 0; i < m; ++i) poses.push(Array.from(all.subarray(16 * i, 16 * i + 16)));
+const opts = {limits: false};
+let total = 0;
+for (const T of poses) total += ik.solve(T, opts).length;  // warm-up: the JIT compiles the solver
+const per = Math.ceil(m / chunks);
+const times = [];
+for (let c = 0; c < chunks; ++c) {
+    const part = poses.slice(c * per, (c + 1) * per);
+    const t0 = process.hrtime.bigint();
+    for (const T of part) ik.solve(T, opts);
+    times.push(Number(process.hrtime.bigint() - t0) / 1e3 / Math.max(1, part.length));
+}
+process.stdout.write(JSON.stringify({times, total}));
+"""
+
+
 def median_us(fn, items, chunks=CHUNKS) -> float:
     """Median over chunks of the mean time per item [us]."""
     parts = np.array_split(np.arange(len(items)), chunks)
@@ -91,7 +115,7 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
     plan = build_plan(robot)
     derive_s = time.perf_counter() - t0
     tmp = tempfile.mkdtemp(prefix="ikgen_bench_")
-    write_outputs(outputs(plan, ("python", "c")), tmp)
+    write_outputs(outputs(plan, ("python", "c", "js")), tmp)
     module = load_module(os.path.join(tmp, f"{robot.name}_ik.py"), f"bench_{robot.name}")
     values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
     fk = NumericFK(robot, values)
@@ -137,6 +161,20 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
     except Exception as exc:  # noqa: BLE001 - report, don't hide
         row["c_error"] = f"{type(exc).__name__}: {exc}"
 
+    # generated JavaScript under node (limits off, as the Python row)
+    try:
+        import json
+
+        posefile = os.path.join(tmp, "poses_js.bin")
+        Ts.astype(np.float64).tofile(posefile)
+        out = subprocess.run(["node", "-e", JS_DRIVER, os.path.join(tmp, f"{robot.name}_ik.js"), posefile, str(CHUNKS)],
+                             capture_output=True, text=True, check=True)
+        res = json.loads(out.stdout)
+        row["js_us"] = float(np.median(res["times"]))
+        row["js_sols"] = res["total"] / n
+    except Exception as exc:  # noqa: BLE001 - report, don't hide
+        row["js_error"] = f"{type(exc).__name__}: {exc}"
+
     # EAIK on the same poses (standard DH, zero theta offsets, no base/tool)
     try:
         from eaik.IK_DH import DhRobot
@@ -172,21 +210,27 @@ def main() -> int:
         bench_robot(key, ROBOTS[key], args.n, rows)
     cols = [("robot", "robot", "{}"), ("derive_s", "derive [s]", "{:.2f}"), ("c_loop_us", "C loop", "{:.3f}"),
             ("c_binding_us", "C via Python", "{:.2f}"), ("py_us", "Python", "{:.1f}"),
-            ("py_batch_us", "Python batch", "{:.1f}"), ("eaik_us", "EAIK", "{:.2f}"), ("eaik_batch_us", "EAIK batch", "{:.2f}"),
-            ("py_sols", "sols/pose", "{:.2f}"), ("eaik_sols", "EAIK sols", "{:.2f}"), ("py_wrong_sampled", "wrong", "{}")]
+            ("py_batch_us", "Python batch", "{:.1f}"), ("js_us", "JS (node)", "{:.2f}"), ("eaik_us", "EAIK", "{:.2f}"),
+            ("eaik_batch_us", "EAIK batch", "{:.2f}"), ("py_sols", "sols/pose", "{:.2f}"), ("js_sols", "JS sols", "{:.2f}"),
+            ("eaik_sols", "EAIK sols", "{:.2f}"), ("py_wrong_sampled", "wrong", "{}")]
     print(f"µs per pose, {args.n} random poses (q uniform in (-pi, pi)); median of {CHUNKS} chunks")
     print("| " + " | ".join(c[1] for c in cols) + " |")
     print("|" + "---|" * len(cols))
     for r in rows:
         print("| " + " | ".join(c[2].format(r[c[0]]) if c[0] in r else "–" for c in cols) + " |")
     print()
-    print("Ratios (EAIK time / ikgen time, higher is faster for ikgen):")
+    print("Ratios (EAIK time / ikgen time, higher is faster for ikgen; and the JavaScript against Python and C):")
     for r in rows:
         if "eaik_us" in r:
             parts = [f"{label} {r['eaik_us'] / r[k]:.1f}x" for k, label in
                      (("c_loop_us", "C loop"), ("c_binding_us", "C via Python"), ("py_us", "Python")) if k in r]
             print(f"  {r['robot']}: " + ", ".join(parts))
-        for k in ("c_error", "eaik_error"):
+        if "js_us" in r:
+            parts = [f"{r['py_us'] / r['js_us']:.1f}x faster than Python"]
+            if "c_loop_us" in r:
+                parts.append(f"{r['js_us'] / r['c_loop_us']:.1f}x slower than the C loop")
+            print(f"  {r['robot']}: JS (node) " + ", ".join(parts))
+        for k in ("c_error", "js_error", "eaik_error"):
             if k in r:
                 print(f"  {r['robot']}: {k}: {r[k]}")
     return 0

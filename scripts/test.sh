@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Set up a fresh machine for the tests and run them:
-#   system packages (a C compiler, pdflatex) when missing, then ikgen with its test extras, then pytest.
+#   system packages (a C compiler, pdflatex, node for the JavaScript backend, chromium for the `ikgen view`
+#   pages) when missing, then ikgen with its test extras, then pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 need=()
 command -v cc >/dev/null 2>&1 || need+=(gcc libc6-dev)
 command -v g++ >/dev/null 2>&1 || need+=(g++)
 command -v pdflatex >/dev/null 2>&1 || need+=(texlive-latex-base)  # amsmath, amssymb, geometry: all in it
+command -v node >/dev/null 2>&1 || need+=(nodejs)  # runs the generated <name>_ik.js
+command -v chromium >/dev/null 2>&1 || command -v chromium-browser >/dev/null 2>&1 || need+=(chromium)  # headless, for the view pages
 if [ ${#need[@]} -gt 0 ]; then
   if [ "$(id -u)" = 0 ]; then
     export DEBIAN_FRONTEND=noninteractive

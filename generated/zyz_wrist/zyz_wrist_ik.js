@@ -73,35 +73,51 @@ function _joints(q) {
     return Array.from(q, Number);
 }
 
-// T as {m: nested rows or null, v: flat values or null, rows, cols, finite, shape}: a nested array is a
-// matrix, 16 flat numbers a row-major 4x4, 9 a row-major 3x3, anything else a vector.
+// T as {m: nested rows or null, v: flat values or null, rows, cols, finite}: a nested array is a matrix,
+// 16 flat numbers a row-major 4x4, 9 a row-major 3x3, anything else a vector.
 function _read(T) {
     if (T == null || typeof T.length !== "number") {
         throw new TypeError("zyz_wrist_ik: T must be an array (16 numbers row-major, a nested 4x4, or a vector)");
     }
-    let m = null, v = null, finite = true;
-    if (T.length > 0 && T[0] != null && typeof T[0] === "object" && typeof T[0].length === "number") {
-        const cols = T[0].length;
-        m = [];
-        for (const row of T) {
+    let finite = true;
+    const first = T.length > 0 ? T[0] : undefined;
+    if (first != null && typeof first === "object" && typeof first.length === "number") {
+        const rows = T.length, cols = first.length;
+        const m = new Array(rows);
+        for (let i = 0; i < rows; ++i) {
+            const row = T[i];
             if (row == null || typeof row.length !== "number" || row.length !== cols) {
                 throw new TypeError("zyz_wrist_ik: T's rows must have the same length");
             }
-            const r = Array.from(row, Number);
-            for (const x of r) finite = finite && Number.isFinite(x);
-            m.push(r);
+            const r = new Array(cols);
+            for (let k = 0; k < cols; ++k) {
+                const x = Number(row[k]);
+                r[k] = x;
+                finite = finite && Number.isFinite(x);
+            }
+            m[i] = r;
         }
-        return {m, v, rows: m.length, cols, finite, shape: m.length + "x" + cols};
+        return {m, v: null, rows, cols, finite};
     }
-    v = Array.from(T, Number);
-    for (const x of v) finite = finite && Number.isFinite(x);
-    const k = v.length === 16 ? 4 : v.length === 9 ? 3 : 0;
+    const n = T.length;
+    const v = new Array(n);
+    for (let i = 0; i < n; ++i) {
+        const x = Number(T[i]);
+        v[i] = x;
+        finite = finite && Number.isFinite(x);
+    }
+    const k = n === 16 ? 4 : n === 9 ? 3 : 0;
     if (k > 0) {
-        m = [];
-        for (let i = 0; i < k; ++i) m.push(v.slice(k * i, k * i + k));
-        return {m, v: null, rows: k, cols: k, finite, shape: k + "x" + k};
+        const m = new Array(k);
+        for (let i = 0; i < k; ++i) m[i] = v.slice(k * i, k * i + k);
+        return {m, v: null, rows: k, cols: k, finite};
     }
-    return {m: null, v, rows: 0, cols: 0, finite, shape: v.length + " values"};
+    return {m: null, v, rows: 0, cols: 0, finite};
+}
+
+function _shape(A) {
+    // how a target read by _read looks, for error messages
+    return A.m !== null ? A.rows + "x" + A.cols : A.v.length + " values";
 }
 
 function _mul4(A, B) {
@@ -182,7 +198,7 @@ function _task_target(T) {
     const A = _read(T);
     const M = [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]];
     if (A.m === null || !((A.rows === 3 && A.cols === 3) || (A.rows === 4 && A.cols === 4))) {
-        throw new TypeError("T must be a 3x3 or 4x4 rotation, not " + A.shape);
+        throw new TypeError("T must be a 3x3 or 4x4 rotation, not " + _shape(A));
     }
     let R = [A.m[0].slice(0, 3), A.m[1].slice(0, 3), A.m[2].slice(0, 3)];
     for (let i = 0; i < 3; ++i) for (let k = 0; k < 3; ++k) M[i][k] = R[i][k];
@@ -211,7 +227,9 @@ function _wrap(sol) {
 function _solve_raw(T, check, limits) {
     // every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
     const _tgt = _task_target(T);
-    const [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz]] = _tgt;
+    const r11 = _tgt[0][0], r12 = _tgt[0][1], r13 = _tgt[0][2], px = _tgt[0][3];
+    const r21 = _tgt[1][0], r22 = _tgt[1][1], r23 = _tgt[1][2], py = _tgt[1][3];
+    const r31 = _tgt[2][0], r32 = _tgt[2][1], r33 = _tgt[2][2], pz = _tgt[2][3];
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
@@ -314,7 +332,8 @@ function _run(T, _o) {
     const check = _o.check == null ? CHECK_DEFAULT : Boolean(_o.check);
     const limits = _o.limits == null ? true : Boolean(_o.limits);
     let raw = _solve_raw(T, check, limits);
-    let [Q, masks] = _finish(raw, _o.qSeed);
+    const done = _finish(raw, _o.qSeed);  // (indexing, not destructuring: this runs once per solve)
+    let Q = done[0], masks = done[1];
     if (_o.config != null && Q.length) {
         const keep = _config_keep(Q, _o.config);
         Q = Q.filter((_, i) => keep[i]);
@@ -333,7 +352,8 @@ function solve(T, options) {
 function solveEx(T, options) {
     // like solve(), and also the free family (joint numbers, 1-based) and the branch name of each solution
     const _o = options || {};
-    const [Q, masks] = _run(T, _o);
+    const run = _run(T, _o);
+    const Q = run[0], masks = run[1];
     const free = masks.map((m) => {
         const f = [];
         for (let j = 0; j < N_JOINTS; ++j) if ((m >> j) & 1) f.push(j + 1);
@@ -545,7 +565,7 @@ function _as_pose(T) {
     if (A.m !== null && A.rows === 4 && A.cols === 4) return A.m;
     const P = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]];
     if (A.m === null || A.rows !== 3 || A.cols !== 3) {
-        throw new TypeError("T must be a 3x3 rotation or a 4x4 pose, not " + A.shape);
+        throw new TypeError("T must be a 3x3 rotation or a 4x4 pose, not " + _shape(A));
     }
     for (let i = 0; i < 3; ++i) for (let k = 0; k < 3; ++k) P[i][k] = A.m[i][k];
     return P;

@@ -242,7 +242,7 @@ def js_target(plan: Plan, free_sig: str) -> list[str]:
          "    const M = [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]];"]
     if task.kind == "rotation":
         L += ["    if (A.m === null || !((A.rows === 3 && A.cols === 3) || (A.rows === 4 && A.cols === 4))) {",
-              f'        throw new TypeError("T must be {shapes}, not " + A.shape);',
+              f'        throw new TypeError("T must be {shapes}, not " + _shape(A));',
               "    }",
               "    let R = [A.m[0].slice(0, 3), A.m[1].slice(0, 3), A.m[2].slice(0, 3)];"]
         if base:
@@ -255,7 +255,7 @@ def js_target(plan: Plan, free_sig: str) -> list[str]:
         ok = [f"A.v.length === {size}"] + (["A.v.length === 3"] if task.kind == "position" and task.plane_z is not None else [])
         L += ["    const pose = A.m !== null && A.rows === 4 && A.cols === 4;",
               f"    if (!pose && !(A.m === null && ({' || '.join(ok)}))) {{",
-              f'        throw new TypeError("T must be a 4x4 pose or {shapes}, not " + A.shape);',
+              f'        throw new TypeError("T must be a 4x4 pose or {shapes}, not " + _shape(A));',
               "    }"]
         if task.kind == "position":
             L.append("    let p = pose ? [A.m[0][3], A.m[1][3], A.m[2][3]] : A.v;")
@@ -301,16 +301,16 @@ def js_as_pose(plan: Plan, free_sig: str) -> list[str]:
          "    const A = _read(T);",
          "    if (A.m !== null && A.rows === 4 && A.cols === 4) return A.m;"]
     if task.kind == "pose":
-        return L + ['    throw new TypeError("T must be a 4x4 pose, not " + A.shape);', "}"]
+        return L + ['    throw new TypeError("T must be a 4x4 pose, not " + _shape(A));', "}"]
     L.append("    const P = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]];")
     if task.kind == "rotation":
         L += ["    if (A.m === null || A.rows !== 3 || A.cols !== 3) {",
-              '        throw new TypeError("T must be a 3x3 rotation or a 4x4 pose, not " + A.shape);',
+              '        throw new TypeError("T must be a 3x3 rotation or a 4x4 pose, not " + _shape(A));',
               "    }",
               "    for (let i = 0; i < 3; ++i) for (let k = 0; k < 3; ++k) P[i][k] = A.m[i][k];"]
     elif task.kind == "planar":
         L += ["    if (A.m !== null || A.v.length !== 3) {",
-              '        throw new TypeError("T must be [x, y, phi] or a 4x4 pose, not " + A.shape);',
+              '        throw new TypeError("T must be [x, y, phi] or a 4x4 pose, not " + _shape(A));',
               "    }",
               "    const c = Math.cos(A.v[2]), s = Math.sin(A.v[2]);",
               "    P[0][0] = c; P[0][1] = -s; P[1][0] = s; P[1][1] = c;",
@@ -319,7 +319,7 @@ def js_as_pose(plan: Plan, free_sig: str) -> list[str]:
         size = task.vector_size
         ok = f"A.v.length === {size}" + (" || A.v.length === 3" if size == 2 else "")
         L += [f"    if (A.m !== null || !({ok})) {{",
-              f'        throw new TypeError("T must be a vector of {size} values or a 4x4 pose, not " + A.shape);',
+              f'        throw new TypeError("T must be a vector of {size} values or a 4x4 pose, not " + _shape(A));',
               "    }",
               "    P[0][3] = A.v[0]; P[1][3] = A.v[1];",
               f"    P[2][3] = A.v.length >= 3 ? A.v[2] : _fk(_zeros(){free_sig})[2][3];"]
