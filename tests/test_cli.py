@@ -18,7 +18,7 @@ def _path(name):
     return [p for p in EXAMPLES + ARMS if os.path.splitext(os.path.basename(p))[0] == name][0]
 
 
-@pytest.mark.parametrize("cmd", ["generate", "verify", "fk", "dh", "plan", "plot", "animate"])
+@pytest.mark.parametrize("cmd", ["generate", "verify", "fk", "dh", "plan", "plot", "animate", "view"])
 def test_help_for_every_subcommand(cmd, capsys):
     with pytest.raises(SystemExit) as exc:
         main([cmd, "--help"])
@@ -28,7 +28,7 @@ def test_help_for_every_subcommand(cmd, capsys):
 
 def test_every_subcommand_is_tested_here():
     sub = [a for a in build_parser()._actions if a.dest == "command"][0]
-    assert set(sub.choices) == {"generate", "verify", "fk", "dh", "plan", "plot", "animate"}
+    assert set(sub.choices) == {"generate", "verify", "fk", "dh", "plan", "plot", "animate", "view"}
 
 
 def test_generate_writes_an_importable_module(tmp_path, capsys):

@@ -15,7 +15,7 @@ SRC = os.path.join(ROOT, "src", "ikgen")
 
 
 def test_templates_live_at_the_top_level_only():
-    assert sorted(os.listdir(os.path.join(ROOT, "templates"))) >= ["c", "latex", "python"]
+    assert set(os.listdir(os.path.join(ROOT, "templates"))) >= {"c", "js", "latex", "python", "view"}
     assert glob.glob(os.path.join(ROOT, "templates", "*", "*.j2"))
     assert not [p for p in glob.glob(os.path.join(SRC, "**", "*"), recursive=True) if p.endswith(".j2")]
 
@@ -60,5 +60,5 @@ def test_wheel_carries_the_templates(tmp_path):
     assert len(wheel) == 1
     names = zipfile.ZipFile(wheel[0]).namelist()
     expected = {"ikgen/templates/" + os.path.relpath(p, os.path.join(ROOT, "templates")).replace(os.sep, "/")
-                for p in glob.glob(os.path.join(ROOT, "templates", "*", "*.j2"))}
+                for p in glob.glob(os.path.join(ROOT, "templates", "*", "*.j2")) + glob.glob(os.path.join(ROOT, "templates", "view", "*"))}
     assert expected and expected <= set(names)

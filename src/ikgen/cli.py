@@ -211,8 +211,16 @@ def cmd_animate(args) -> int:
 def cmd_view(args) -> int:
     from .view import view_command
 
+    from .errors import DerivationError
+
     progress = _progress(args.quiet)
-    return view_command(args, _load(args, progress), progress, _params(args.param))
+    try:
+        return view_command(args, _load(args, progress), progress, _params(args.param))
+    except DerivationError as exc:
+        if args.numeric:
+            raise
+        raise DerivationError(f"{exc} To view a numeric (Newton-Raphson) solver that may miss solutions, "
+                              f"run ikgen view with --numeric.") from None
 
 
 def _tolerance(text: str) -> float:
