@@ -1,4 +1,4 @@
-"""Command line: ikgen generate | verify | fk | dh | plan | plot | animate."""
+"""Command line: ikgen generate | verify | fk | dh | plan | plot | animate | view."""
 
 from __future__ import annotations
 
@@ -67,10 +67,12 @@ def _load(args, progress=None):
 def cmd_generate(args) -> int:
     from .pipeline import generate
 
-    langs = tuple(l.strip() for l in args.lang.split(",")) if args.lang else ("python", "c")
-    bad = [l for l in langs if l not in ("python", "c")]
+    from .pipeline import DEFAULT_LANGS, LANGS
+
+    langs = tuple(l.strip() for l in args.lang.split(",")) if args.lang else DEFAULT_LANGS
+    bad = [l for l in langs if l not in LANGS]
     if bad:
-        raise UsageError(f"--lang: unknown language {bad[0]!r} (choose from python, c)")
+        raise UsageError(f"--lang: unknown language {bad[0]!r} (choose from {', '.join(LANGS)})")
     from .errors import DerivationError
 
     def warn(msg: str) -> None:  # shown even with --quiet
@@ -210,6 +212,21 @@ def cmd_animate(args) -> int:
     return animate_command(args, _load(args, progress), progress, _params(args.param))
 
 
+def cmd_view(args) -> int:
+    from .view import view_command
+
+    from .errors import DerivationError
+
+    progress = _progress(args.quiet)
+    try:
+        return view_command(args, _load(args, progress), progress, _params(args.param))
+    except DerivationError as exc:
+        if args.numeric:
+            raise
+        raise DerivationError(f"{exc} To view a numeric (Newton-Raphson) solver that may miss solutions, "
+                              f"run ikgen view with --numeric.") from None
+
+
 def _tolerance(text: str) -> float:
     """An argparse type: a snap tolerance, a number in [0, 0.1]."""
     try:
@@ -268,7 +285,7 @@ def build_parser() -> argparse.ArgumentParser:
     g = sub.add_parser("generate", help="derive, verify and write the solver modules")
     common(g)
     g.add_argument("-o", "--output", required=True, help="output directory")
-    g.add_argument("--lang", help="comma-separated outputs: python,c (default: all)")
+    g.add_argument("--lang", help="comma-separated outputs: python, c, js (default: python,c)")
     g.add_argument("--latex", action="store_true", help="also write the derivation as LaTeX (and PDF if pdflatex exists)")
     g.add_argument("--md", action="store_true", help="also write the derivation as Markdown")
     g.add_argument("--no-verify", action="store_true", help="skip the quick numeric verification")
@@ -324,6 +341,17 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("--param", action="append", help="value of a runtime parameter: name=value")
     an.add_argument("-o", "--output", required=True, help="output GIF")
     an.set_defaults(func=cmd_animate)
+
+    vw = sub.add_parser("view", help="write one self-contained HTML page showing every IK branch, live")
+    common(vw)
+    vw.add_argument("-o", "--output", required=True, help="output HTML file (open it in any browser; no server, "
+                    "no network)")
+    vw.add_argument("--q", nargs="+", type=float, help="start configuration [rad] / [m] (the target starts at its "
+                    "pose; default: a well-conditioned mid-range configuration); the page's #q= and #T= override it")
+    vw.add_argument("--param", action="append", help="value of a runtime parameter: name=value (fixed in the page)")
+    vw.add_argument("--numeric", action="store_true", help="when no closed form exists, use the numeric "
+                    "(Newton-Raphson, multi-start) solver; it may miss solutions")
+    vw.set_defaults(func=cmd_view)
     return parser
 
 
