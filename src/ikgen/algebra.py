@@ -48,7 +48,8 @@ def _exact_cos_sin(angle: sp.Expr) -> tuple[int, int] | None:
 class Algebra:
     """The ring, the generators' meaning, and sampled numeric values for one robot."""
 
-    def __init__(self, robot: Robot, seed: int = 7):
+    def __init__(self, robot: Robot, seed: int = 7, extra: tuple[str, ...] = ()):
+        """extra: further generator names (opaque intermediate quantities of a later stage)."""
         self.robot = robot
         names: list[str] = []
         self.token_of_gen: dict[int, object] = {}
@@ -64,6 +65,7 @@ class Algebra:
             self.cs_pairs.append((f"_sx{k}", f"_cx{k}"))
         names += list(POSE_NAMES)
         names += [p.name for p in robot.parameters]
+        names += list(extra)
         # fixed angles and non-polynomial constants
         self.constants: dict[str, sp.Expr] = {}
         self.link_entries = []

@@ -80,8 +80,12 @@ def cmd_verify(args) -> int:
         print("  " + line)
     for kind, q, sols in report.failures[:3]:
         print(f"  {kind}: q = {q}")
-    print("OK" if report.ok else "FAILED")
-    return 0 if report.ok else 4
+    ok = report.ok_general if plan.general else report.ok
+    if plan.general and ok:
+        print("OK (general 6R path: no wrong solution and recall >= 0.99; round-angle poses are counted, not required)")
+    else:
+        print("OK" if ok else "FAILED")
+    return 0 if ok else 4
 
 
 def cmd_fk(args) -> int:

@@ -24,6 +24,7 @@ from sympy.polys.rings import PolyElement
 
 from . import patterns
 from .algebra import N_COMPOUND_SLOTS, POSE_NAMES, Algebra
+from .elimination import derive_elimination
 from .errors import DerivationError
 from .plan import Equation, Plan, Singular, Step
 from .robot import Robot
@@ -396,6 +397,12 @@ class Deriver:
         ctx = _Ctx()
         result = self.search(frozenset(), (), ctx)
         if result is None:
+            if self.robot.n == 6 and not self.structure.redundant:
+                if all(j.revolute for j in self.robot.joints):
+                    return self._elimination_plan()
+                prismatic = next(j.index for j in self.robot.joints if not j.revolute)
+                raise DerivationError(self._unsolvable_message(ctx) + f" The general elimination path needs six "
+                                      f"revolute joints, and joint {prismatic} is prismatic.")
             raise DerivationError(self._unsolvable_message(ctx))
         self.progress(f"main branch found: {len(result.steps)} steps, up to {result.cost[0]} solutions "
                       f"({self.steps_tried} choices tried, {time.monotonic() - self.t0:.1f} s)")
@@ -415,6 +422,37 @@ class Deriver:
             wrist=self.structure.describe(),
         )
         return plan
+
+    def _elimination_plan(self) -> Plan:
+        """The general 6R path: the Raghavan-Roth elimination gives three joints and the pair it
+        eliminated linearly; the joint whose axis closed the loop follows from the pattern search."""
+        self.progress("no closed form: deriving the general 6R elimination (Raghavan-Roth)")
+        elim = derive_elimination(self.alg, self.progress)
+        arr = elim.arrangement
+        bound = (arr.univariate,) + arr.others + arr.pair
+        ctx = _Ctx()
+        rest = self.search(frozenset(bound), (), ctx)
+        if rest is None:
+            raise DerivationError(f"{self.robot.name}: internal error: q{arr.eliminated} does not follow from the "
+                                  f"other five joints")
+        step = Step(f"q{arr.univariate}", bound, "elimination", (), branches=elim.max_solutions,
+                    elimination=elim, note=elim.report())
+        steps = [step] + self._to_steps(rest.steps, frozenset(bound), (), ctx)
+        self.progress(f"general path: {elim.report()} ({time.monotonic() - self.t0:.1f} s)")
+        return Plan(
+            robot=self.robot,
+            steps=tuple(steps),
+            max_solutions=min(_count_max(steps), elim.max_solutions),
+            needs_check=True,
+            check_tol=1e-6,
+            length_scale=self.alg.length_scale,
+            fk=tuple(tuple(self.alg.to_expr(self.fk_matrix[i][j]) for j in range(4)) for i in range(3)),
+            constants=tuple(sorted(self.alg.constants.items())),
+            offsets=tuple(j.theta if j.revolute else j.d for j in self.robot.joints),
+            derivation_seconds=time.monotonic() - self.t0,
+            sample_parameters=tuple(sorted(self.alg.generic_values.items())),
+            wrist=self.structure.describe(),
+        )
 
     def _unsolvable_message(self, ctx) -> str:
         solved = set()

@@ -87,9 +87,10 @@ def quick_verify(plan: Plan, source: str, n: int, progress=None) -> None:
     module = _import_source(source, plan.robot.name + "_verify")
     report = verify(plan.robot, module, n=n, params=sample_params(plan), n_special=max(1, n // 4))
     if progress:
-        progress(f"verified on {report.samples}+{report.special_samples} poses: recall {report.recall:.4f}, "
+        progress(f"verified on {report.samples}+{report.special_samples} poses: recall {report.recall:.4f} "
+                 f"(round-angle {report.special_recalled}/{report.special_samples}), "
                  f"{report.wrong + report.special_wrong} wrong, {report.mean_solutions:.2f} solutions per pose")
-    if not report.ok:
+    if not (report.ok_general if plan.general else report.ok):
         raise VerificationError(
             f"{plan.robot.name}: the generated solver failed its check: recall {report.recalled}/{report.samples}, "
             f"special {report.special_recalled}/{report.special_samples}, wrong {report.wrong}+{report.special_wrong}; "

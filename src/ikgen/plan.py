@@ -34,6 +34,7 @@ METHODS = {
     "sum_of_angles": ("c", "s"),  # cos/sin of theta_j from known angles by angle addition
     "fixed": ("c", "s"),  # a free joint held at a documented value (singular case)
     "fixed_prismatic": ("value",),
+    "elimination": (),  # the general 6R path: its data is Step.elimination (an `Elimination`)
 }
 
 
@@ -76,6 +77,79 @@ class Singular:
     free_values: tuple[float, ...] = ()  # values tried in order; the first giving a solution is kept
 
 
+# The 14 Raghavan-Roth equations of a line (p, l), in the row order of Elimination.lhs/rhs
+EQUATION_NAMES = ("p_x", "p_y", "p_z", "l_x", "l_y", "l_z", "p.p", "p.l", "(p x l)_x", "(p x l)_y", "(p x l)_z",
+                  "((p.p) l - 2 (p.l) p)_x", "((p.p) l - 2 (p.l) p)_y", "((p.p) l - 2 (p.l) p)_z")
+MONOMIALS = ("1", "c", "s")  # (1, cos, sin) of one joint; a column is the mixed-radix index of these
+
+
+@dataclass(frozen=True)
+class Arrangement:
+    """Which joint closes the loop (eliminated), in which direction the loop is read, and the roles.
+
+    pair: the two joints eliminated linearly (then solved from the linear system);
+    univariate: the joint of the determinant; others: the two joints taken from its null vector.
+    """
+
+    eliminated: int
+    reverse: bool
+
+    @property
+    def order(self) -> tuple[int, ...]:
+        """The five other joints in loop order after the eliminated one."""
+        step = -1 if self.reverse else 1
+        return tuple((self.eliminated - 1 + step * k) % 6 + 1 for k in range(1, 6))
+
+    @property
+    def pair(self) -> tuple[int, int]:
+        return self.order[0], self.order[1]
+
+    @property
+    def univariate(self) -> int:
+        return self.order[2]
+
+    @property
+    def others(self) -> tuple[int, int]:
+        return self.order[3], self.order[4]
+
+    def describe(self) -> str:
+        p1, p2 = self.pair
+        a, b = self.others
+        return (f"the axis of q{self.eliminated} closes the loop ({'tip to base' if self.reverse else 'base to tip'}); "
+                f"q{p1}, q{p2} are eliminated linearly; the determinant is in q{self.univariate}; "
+                f"q{a}, q{b} come from its null vector")
+
+
+@dataclass(frozen=True)
+class Elimination:
+    """The plain data of the general path for one arm (the plan's `Step.elimination`).
+
+    lhs: 14 x 27 coefficients (rows EQUATION_NAMES; column 9 m_u + 3 m_a + m_b, m in MONOMIALS of
+        the univariate joint and the others), SymPy expressions in the pose, parameters, constants.
+    rhs: 14 x 9 coefficients on the pair's side (column 3 m_p1 + m_p2).
+    quantities: (name, expression) of the pose quantities `_pq<k>` the entries are linear in: the
+        coefficients of the 14 line quantities right after the link that holds the pose.
+    degree: trigonometric degree of the determinant in theta_u (at most 2 degree real solutions).
+    samples: determinants sampled per pose (2 degree + 1).
+    trials: (arrangement, verdict) for every arrangement tried, in order.
+    """
+
+    arrangement: Arrangement
+    lhs: tuple[tuple[sp.Expr, ...], ...]
+    rhs: tuple[tuple[sp.Expr, ...], ...]
+    quantities: tuple[tuple[str, sp.Expr], ...]
+    degree: int
+    samples: int
+    trials: tuple[tuple[Arrangement, str], ...] = ()
+
+    @property
+    def max_solutions(self) -> int:
+        return 2 * self.degree
+
+    def report(self) -> str:
+        return f"{self.arrangement.describe()}; degree {2 * self.degree} in tan(q{self.arrangement.univariate}/2)"
+
+
 @dataclass(frozen=True)
 class Step:
     """One solved quantity.
@@ -106,6 +180,7 @@ class Step:
     singular: Singular | None = None
     note: str = ""
     measure_sign: int = 0  # +1/-1 when the measure never changes sign on the arm (sums of squares), else 0
+    elimination: Elimination | None = None  # method "elimination": the general 6R path
 
     @property
     def cos_name(self) -> str:
@@ -139,3 +214,8 @@ class Plan:
     wrist: str = ""  # description of a detected spherical wrist, "" if none
     derivation_seconds: float = 0.0
     sample_parameters: tuple[tuple[str, float], ...] = ()  # generic values for parameters without one
+
+    @property
+    def general(self) -> bool:
+        """A plan of the general 6R path (its first step is an elimination)."""
+        return any(st.method == "elimination" for st in self.steps)

@@ -47,6 +47,13 @@ class Report:
         return self.total_solutions / self.samples if self.samples else 0.0
 
     @property
+    def ok_general(self) -> bool:
+        """The acceptance of the general 6R path: no wrong solution anywhere and recall >= 0.99 on
+        random configurations. Round-angle poses are often exactly singular (solutions of high
+        multiplicity or free families, which this path does not report); they are counted, not required."""
+        return self.wrong == 0 and self.special_wrong == 0 and self.recalled >= math.ceil(0.99 * self.samples)
+
+    @property
     def ok(self) -> bool:
         return self.wrong == 0 and self.recalled == self.samples and self.special_wrong == 0 and \
             self.special_recalled == self.special_samples

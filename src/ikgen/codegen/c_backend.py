@@ -432,7 +432,14 @@ class _Context:
 
 
 def emit_c(plan: Plan) -> dict[str, str]:
-    """Source text of <name>_ik.h and <name>_ik.c."""
+    """Source text of <name>_ik.h and <name>_ik.c.
+
+    Raises:
+        CBackendError: for a plan of the general 6R path, which the C backend does not print yet.
+    """
+    if any(st.method == "elimination" for st in plan.steps):
+        raise CBackendError(f"{plan.robot.name}: the C backend does not print the general 6R elimination path yet; "
+                            f"generate the Python solver with --lang python")
     ctx = _Context(plan).build()
     name = plan.robot.name
     return {f"{name}_ik.h": render("c/solver.h.j2", ctx), f"{name}_ik.c": render("c/solver.c.j2", ctx)}

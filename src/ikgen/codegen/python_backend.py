@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .. import __version__
+from .. import __version__, elimkernel
 from ..plan import Plan
 from .batch_backend import batch_lines
 from .printing import PyPrinter, Temps, cse_assign
@@ -71,6 +71,22 @@ class _Lines:
                 self.tree(body, indent + 1)
                 self.add(indent + 1, f"if len(_out) > {n0}:")
                 self.add(indent + 2, "break")
+            elif kind == "roots":
+                _, outs, P, Q, degree, samples, body = node
+                for name, M in (("_rrP", P), ("_rrQ", Q)):
+                    flat = ", ".join(self.expr(e) for row in M for e in row)
+                    self.add(indent, f"{name} = np.array(({flat},)).reshape({len(M)}, {len(M[0])})")
+                self.add(indent, f"for {', '.join(outs)} in _rr_solve(_rrP, _rrQ, {degree}, {samples}).tolist():")
+                bound = set(outs)
+                for j, q in self.leaf_q.items():
+                    if f"c{j}" in bound and f"s{j}" in bound:
+                        self.add(indent + 1, f"_qa{j} = {self.expr(q)}")
+                self.tree(body, indent + 1)
+            elif kind == "emit_polish":
+                _, qs, mask = node
+                values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q)
+                                   for j, q in enumerate(qs, start=1))
+                self.add(indent, f"_out += ({values}, {mask})  # polished, certified and deduplicated at the end")
             elif kind == "emit":
                 _, qs, mask = node
                 values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q)
@@ -99,6 +115,8 @@ def _defs(node) -> set[str]:
         return {n for n, _ in node[1]}
     if kind in ("loop2", "free_loop"):
         return {node[1]}
+    if kind == "roots":
+        return set(node[1])
     return set()
 
 
@@ -187,11 +205,17 @@ def hoist(nodes: list, outer: set[str], hoistable: set[str], temps=None, allow: 
             if keep:
                 out.append(("assign", keep))
             continue
-        if kind in ("loop2", "free_loop"):
-            inner_outer = defined | {node[1]}
+        if kind in ("loop2", "free_loop", "roots"):
+            loop_vars = set(node[1]) if kind == "roots" else {node[1]}
+            inner_outer = defined | loop_vars
             body, up = hoist(node[-1], inner_outer, hoistable, temps, allow)
-            up_here = [(n, e) for n, e in up if not ({str(x) for x in e.free_symbols} & {node[1]})]
-            stay = [(n, e) for n, e in up if (n, e) not in up_here]
+            blocked, up_here, stay = set(loop_vars), [], []
+            for n, e in up:  # what uses the loop variables, directly or through another lifted name, stays
+                if {str(x) for x in e.free_symbols} & blocked:
+                    stay.append((n, e))
+                    blocked.add(n)
+                else:
+                    up_here.append((n, e))
             body = ([("assign", stay)] if stay else []) + body
             node = node[:-1] + (body,)
         elif kind == "singular":
@@ -302,8 +326,28 @@ def emit_python(plan: Plan) -> str:
         base=_matrix_text(robot.base) if robot.base is not None else None,
         tool=_matrix_text(robot.tool) if robot.tool is not None else None,
         families=family_summary(plan),
+        polish=builder.polish,
+        kernel=elimkernel.source_text().splitlines() if builder.polish else [],
+        rr_rows=_rr_rows(plan, builder, printer) if builder.polish else "",
+        rr_offsets=_rr_offsets(plan, builder, printer) if builder.polish else "",
+        rr_standard=robot.convention == "standard",
     )
     return render("python/solver.py.j2", context)
+
+
+def _rr_rows(plan: Plan, builder: TreeBuilder, printer: PyPrinter) -> str:
+    """(a, cos alpha, sin alpha, d) of every joint, as a printed tuple (for the Newton polish)."""
+    rows = []
+    for j in plan.robot.joints:
+        vals = (j.a, sp.cos(j.alpha), sp.sin(j.alpha), j.d)
+        rows.append("(" + ", ".join(printer.doprint(sp.N(builder.fold(v), 17) if builder.fold(v).is_number
+                                                     else builder.fold(v)) for v in vals) + ")")
+    return "(" + ", ".join(rows) + ")"
+
+
+def _rr_offsets(plan: Plan, builder: TreeBuilder, printer: PyPrinter) -> str:
+    vals = [builder.fold(off) for off in plan.offsets]
+    return "(" + ", ".join(printer.doprint(sp.N(v, 17) if v.is_number else v) for v in vals) + ")"
 
 
 def _inv(M):

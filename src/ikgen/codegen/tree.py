@@ -11,6 +11,15 @@ Nodes (tuples) are printed by each backend:
                                          that added a solution (a free joint held at var)
     ("emit", [q exprs], mask)            one solution: joint values and its free-family bitmask;
                                          backends apply the runtime FK check and the joint limits
+    ("roots", outs, P, Q, degree, samples, body)
+                                         the general 6R path: the kernel solves the eliminated system
+                                         of the 14 x 27 matrix P and the 14 x 9 matrix Q (entries: names
+                                         or numbers) and runs body once per real root, with outs (the
+                                         cos/sin names of the univariate joint, the two others and the
+                                         pair, in that order) bound
+    ("emit_polish", [q exprs], mask)     a candidate of the general path: backends polish it by Newton
+                                         steps on the FK, certify it by its residual, drop duplicates,
+                                         then apply the joint limits
 `sub_blocks(node)` lists the nested blocks of a node. Names beginning with "_" are temporaries;
 c<j>/s<j>/q<j> hold joint quantities.
 """
@@ -34,7 +43,7 @@ def sub_blocks(node: tuple) -> list[list]:
         return [node[2]]
     if kind == "singular":
         return [node[2], node[3]]
-    if kind in ("loop2", "free_loop"):
+    if kind in ("loop2", "free_loop", "roots"):
         return [node[-1]]
     return []
 
@@ -60,6 +69,7 @@ class TreeBuilder:
         self.runtime_constants = [(name, expr.xreplace(subs)) for name, expr in plan.constants
                                   if expr.xreplace(subs).free_symbols]
         self.subs = {**subs, **{k: v for k, v in consts.items() if v != k}}
+        self.polish = any(st.method == "elimination" for st in plan.steps)
 
     def fold(self, expr: sp.Expr) -> sp.Expr:
         return as_expr(expr).xreplace(self.subs)
@@ -195,6 +205,29 @@ class TreeBuilder:
 
     _fixed = _sum_of_angles
 
+    def _elimination(self, step, i, children):
+        elim = step.elimination
+        arr = elim.arrangement
+        names, exprs = [], []
+        mats = []
+        for tag, rows in (("P", elim.lhs), ("Q", elim.rhs)):
+            flat = []
+            for r, row in enumerate(rows):
+                for c, e in enumerate(row):
+                    e = self.fold(e)
+                    if e.is_number:
+                        flat.append(e)
+                        continue
+                    name = f"_{tag.lower()}e{i}_{r}_{c}"  # not _e<i>: those are pattern coefficients
+                    names.append(name)
+                    exprs.append(e)
+                    flat.append(S(name))
+            mats.append(tuple(tuple(flat[k:k + len(rows[0])]) for k in range(0, len(flat), len(rows[0]))))
+        outs = tuple(f"{cs}{j}" for j in (arr.univariate,) + arr.others + arr.pair for cs in ("c", "s"))
+        # two CSE groups: the entries use the pose quantities by name
+        return [self.assign(list(elim.quantities)), self.assign(list(zip(names, exprs))),
+                ("roots", outs, mats[0], mats[1], elim.degree, elim.samples, children())]
+
     def _fixed_prismatic(self, step, i, children):
         return [("assign", [(f"q{step.joints[0]}", self.fold(step.input("value")))])] + children()
 
@@ -209,7 +242,7 @@ class TreeBuilder:
                 qs.append(sp.atan2(s * co - c * so, c * co + s * so))
             else:
                 qs.append(S(f"q{j}"))
-        return ("emit", qs, mask)
+        return ("emit_polish" if self.polish else "emit", qs, mask)
 
     def fk_assignments(self, prefix: str = "_f") -> list[tuple[str, sp.Expr]]:
         """The DH product as CSE'd assignments f00..f23 in c<j>, s<j>, q<j>."""

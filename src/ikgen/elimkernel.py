@@ -1,0 +1,282 @@
+"""The general 6R kernel: the numeric part of the elimination path, run per pose.
+
+This module is both imported by ikgen (to choose an arrangement at generation time, on sampled
+poses) and copied verbatim, from the marker line on, into every generated elimination solver, so
+that both run the same code. It depends only on math and numpy.
+"""
+
+import math
+
+import numpy as np
+
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
+
+# ----- ikgen general 6R kernel (Raghavan-Roth equations, solved as in Manocha-Canny) -----------------
+#
+# The 14 equations  P m_uab = Q m_12  hold between the monomials m_uab of (1, cos, sin) of the
+# univariate joint u and the joints a, b, and the monomials m_12 of the pair of joints 1, 2 that is
+# eliminated linearly. Per pose: the left null space N of the 8 non-constant columns of Q (14 x 8)
+# gives 6 equations in m_uab alone; with x = tan(theta / 2) for a and b they are 6 equations over
+# x_a^i x_b^j (i, j <= 2) whose coefficients are affine in cos/sin of u; they and x_a times them
+# make a 12 x 12 matrix M(theta_u) with det M(theta_u) = 0 at every solution. That determinant is a
+# trigonometric polynomial of degree 8 (16 roots): sampled on the circle, transformed by an FFT, and
+# solved as a polynomial in z = exp(i theta_u), whose roots on the unit circle are the real angles.
+# The null vector of M at a root holds the monomials of x_a, x_b (their ratios give a, b); the
+# least-squares solution of Q m_12 = P m_uab gives the pair. Every candidate is then polished by
+# Gauss-Newton steps on the full FK and certified by its FK residual.
+# ---------------------------------------------------------------------------------------------------
+# (1, cos, sin) times (1 + x^2), in powers 1, x, x^2 of x = tan(theta / 2)
+_RR_HX = np.array(((1.0, 0.0, 1.0), (1.0, 0.0, -1.0), (0.0, 2.0, 0.0)))
+_RR_H = np.einsum("ai,bj->abij", _RR_HX, _RR_HX).reshape(9, 9)
+_RR_CIRCLE = 1e-2  # |log |z|| of a root still taken as real (a near-double root may split off the circle)
+_RR_MULTIPLE = 1e-6  # singular values of M below this (relative) span the null space at a multiple root
+_RR_CLUSTER = 2e-3  # roots closer than this [rad] are taken as one multiple root as well
+
+
+def _rr_sylvester(F):
+    """(..., 6, 9) equations over x_a^i x_b^j (i, j <= 2) -> (..., 12, 12): the equations and x_a times
+    them, over x_a^i x_b^j with i <= 3 (column 3 i + j)."""
+    lead = F.shape[:-2]
+    M = np.zeros(lead + (12, 4, 3))
+    Fr = F.reshape(lead + (6, 3, 3))
+    M[..., :6, :3, :] = Fr
+    M[..., 6:, 1:, :] = Fr
+    return M.reshape(lead + (12, 12))
+
+
+def _rr_monomial_points(B):
+    """The vectors of monomial form x_a^i x_b^j in the span of the columns of B (12, d): the shift
+    x_a (rows i -> i + 1) is a d x d eigenproblem on the span (or its inverse where x_a is large)."""
+    V = B.reshape(4, 3, -1)
+    S0, S1 = V[:3].reshape(9, -1), V[1:].reshape(9, -1)
+    if np.linalg.cond(S0) > np.linalg.cond(S1):
+        S0, S1 = S1, S0  # eigenvalues 1 / x_a: the same eigenvectors
+    X = np.linalg.lstsq(S0, S1, rcond=None)[0]
+    w, C = np.linalg.eig(X)
+    out = []
+    for k in range(len(w)):
+        if abs(w[k].imag) <= 1e-6 * (1.0 + abs(w[k])):
+            c = C[:, k]
+            c = (c * np.exp(-1j * np.angle(c[np.argmax(np.abs(c))]))).real  # a real eigenvector
+            out.append(B @ c)
+    return out
+
+
+def _rr_angles_from(num, den):
+    """cos, sin of theta from tan(theta / 2) = num / den (any scale; den = 0 is theta = pi)."""
+    n2 = num * num + den * den
+    return (den * den - num * num) / n2, 2.0 * num * den / n2
+
+
+def _rr_solve(P, Q, degree, samples):
+    """The real roots of the eliminated system and the joints they determine.
+
+    Args:
+        P: (14, 27) coefficients over (1, cos, sin)(u) x (1, cos, sin)(a) x (1, cos, sin)(b), column
+            9 m_u + 3 m_a + m_b.
+        Q: (14, 9) coefficients over (1, cos, sin)(1) x (1, cos, sin)(2), column 3 m_1 + m_2.
+        degree: trigonometric degree of det M(theta_u) (8 for a general 6R).
+        samples: determinants sampled on the circle (at least 2 degree + 1).
+
+    Returns:
+        (k, 10) array: cos, sin of theta_u, theta_a, theta_b, theta_1, theta_2 for each real root
+        (DH angles [rad]); k = 0 when the pose has no solution.
+    """
+    A = P.copy()
+    A[:, 0] -= Q[:, 0]
+    if not np.isfinite(A).all() or not np.isfinite(Q).all():
+        return np.empty((0, 10))
+    Qf, Rf = np.linalg.qr(Q[:, 1:], mode="complete")
+    N = Qf[:, 8:].T  # left null space of the pair's 8 monomial columns
+    E = (N @ A).reshape(6, 3, 9)
+    F = np.einsum("kuc,cd->ukd", E, _RR_H)  # (1, cos u, sin u) parts, each 6 x 9 over x_a^i x_b^j
+    th = np.arange(samples) * (2.0 * np.pi / samples)
+    Ms = _rr_sylvester(F[0] + np.cos(th)[:, None, None] * F[1] + np.sin(th)[:, None, None] * F[2])
+    D = np.linalg.det(Ms)
+    C = np.fft.fft(D) / samples  # D(theta) = sum_k C_k exp(i k theta), |k| <= degree
+    coeffs = np.concatenate((C[samples - degree:], C[:degree + 1]))  # k = -degree .. degree
+    scale = np.abs(coeffs).max()
+    if not scale > 0 or not np.isfinite(scale):
+        return np.empty((0, 10))
+    nz = np.flatnonzero(np.abs(coeffs) > 1e-13 * scale)
+    coeffs = coeffs[nz[0]:nz[-1] + 1]  # a lower effective degree: no roots at 0 or infinity
+    if len(coeffs) < 2:
+        return np.empty((0, 10))
+    z = np.roots(coeffs[::-1])
+    z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
+    if len(z) == 0:
+        return np.empty((0, 10))
+    z = z[np.argsort(np.angle(z))]
+    tu = np.angle(z)
+    cu, su = np.cos(tu), np.sin(tu)
+    M = _rr_sylvester(F[0] + cu[:, None, None] * F[1] + su[:, None, None] * F[2])
+    _, sv, Vt = np.linalg.svd(M)
+    v = Vt[:, -1, :]  # null vectors: x_a^i x_b^j, up to scale
+    # A multiple root (several solutions with one theta_u, frequent at round angles) splits into a
+    # cluster of roots about eps^(1 / m) apart; their mean is accurate, and the null space there holds
+    # one vector of monomial form per solution. So do near-multiple roots, one vector per root.
+    gaps = np.abs(np.angle(np.roll(z, -1) / z))  # gap after each root, the last one around the circle
+    first = (int(np.argmax(gaps)) + 1) % len(z)  # clusters start after the largest gap
+    order = (first + np.arange(len(z))) % len(z)
+    cuts = [i + 1 for i in range(len(z) - 1) if gaps[order[i]] > _RR_CLUSTER]
+    bounds = [0] + cuts + [len(z)]
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        idx = order[a:b]
+        near = [r for r in idx if sv[r, -2] < _RR_MULTIPLE * sv[r, 0]]
+        if len(idx) < 2 and not near:
+            continue
+        t = np.angle(z[idx].mean()) if len(idx) > 1 else tu[idx[0]]
+        Mt = _rr_sylvester(F[0] + np.cos(t) * F[1] + np.sin(t) * F[2])
+        _, svt, Vtt = np.linalg.svd(Mt)
+        d = min(max(len(idx), int(np.count_nonzero(svt < _RR_MULTIPLE * svt[0]))), 4)
+        extra = _rr_monomial_points(Vtt[12 - d:, :].T)
+        tu = np.concatenate((tu, np.full(len(extra), t)))
+        v = np.concatenate((v, np.array(extra).reshape(-1, 12)))
+    cu, su = np.cos(tu), np.sin(tu)
+    v = v.reshape(-1, 4, 3)
+    k = np.arange(len(tu))
+    wa = (v[:, :3, :] ** 2 + v[:, 1:, :] ** 2).reshape(-1, 9).argmax(axis=1)  # best (i, i + 1) pair
+    ia, ja = wa // 3, wa % 3
+    ca, sa = _rr_angles_from(v[k, ia + 1, ja], v[k, ia, ja])
+    wb = (v[:, :, :2] ** 2 + v[:, :, 1:] ** 2).reshape(-1, 8).argmax(axis=1)
+    ib, jb = wb // 2, wb % 2
+    cb, sb = _rr_angles_from(v[k, ib, jb + 1], v[k, ib, jb])
+    one = np.ones_like(tu)
+    mu = np.stack((one, cu, su), axis=1)
+    ma = np.stack((one, ca, sa), axis=1)
+    mb = np.stack((one, cb, sb), axis=1)
+    m3 = (mu[:, :, None, None] * ma[:, None, :, None] * mb[:, None, None, :]).reshape(-1, 27)
+    rhs = Qf[:, :8].T @ (A @ m3.T)  # the pair's monomials, least squares: R m_12 = Q^T A m_uab
+    try:
+        m12 = np.linalg.solve(Rf[:8, :8], rhs)
+    except np.linalg.LinAlgError:
+        return np.empty((0, 10))
+    c1, s1, c2, s2 = m12[2], m12[5], m12[0], m12[1]
+    n1 = np.hypot(c1, s1)
+    n2 = np.hypot(c2, s2)
+    n1[n1 == 0] = 1.0
+    n2[n2 == 0] = 1.0
+    return np.stack((cu, su, ca, sa, cb, sb, c1 / n1, s1 / n1, c2 / n2, s2 / n2), axis=1)
+
+
+def _rr_links(theta, rows, standard):
+    """(k, 6) DH angles -> (k, 6, 4, 4) link transforms; rows: (a, cos alpha, sin alpha, d) per joint."""
+    k = theta.shape[0]
+    ct, st = np.cos(theta), np.sin(theta)
+    A = np.zeros((k, 6, 4, 4))
+    a, ca, sa, d = (np.array(x, dtype=float) for x in zip(*rows))
+    if standard:
+        A[..., 0, 0], A[..., 0, 1], A[..., 0, 2], A[..., 0, 3] = ct, -st * ca, st * sa, a * ct
+        A[..., 1, 0], A[..., 1, 1], A[..., 1, 2], A[..., 1, 3] = st, ct * ca, -ct * sa, a * st
+        A[..., 2, 1], A[..., 2, 2], A[..., 2, 3] = sa, ca, d
+    else:
+        A[..., 0, 0], A[..., 0, 1], A[..., 0, 3] = ct, -st, a
+        A[..., 1, 0], A[..., 1, 1], A[..., 1, 2], A[..., 1, 3] = st * ca, ct * ca, -sa, -sa * d
+        A[..., 2, 0], A[..., 2, 1], A[..., 2, 2], A[..., 2, 3] = st * sa, ct * sa, ca, ca * d
+    A[..., 3, 3] = 1.0
+    return A
+
+
+def _rr_error(T, tgt):
+    """(k, 4, 4) poses vs the (3, 4) target -> (k, 6): position error and rotation error vector."""
+    R, Rt = T[:, :3, :3], tgt[None, :, :3]
+    w = 0.5 * np.cross(R, Rt, axis=1).sum(axis=2)  # sum over columns of R_i x Rt_i
+    return np.concatenate((tgt[None, :, 3] - T[:, :3, 3], w), axis=1)
+
+
+def _rr_fk_frames(q, off, rows, standard):
+    """(k, 7, 4, 4): the base frame and the frames after each link, at joint values q (k, 6)."""
+    A = _rr_links(q + off, rows, standard)
+    F = np.empty((q.shape[0], 7, 4, 4))
+    F[:, 0] = np.eye(4)
+    for i in range(6):
+        F[:, i + 1] = F[:, i] @ A[:, i]
+    return F
+
+
+def _rr_polish(q, tgt, offsets, rows, standard, steps=10):
+    """Levenberg-Marquardt steps on the full FK (Gauss-Newton where the Jacobian is regular); a step
+    is kept only where it lowers the error, else the damping grows.
+
+    Args:
+        q: (k, 6) candidate joint values [rad]; tgt: (3, 4) target DH pose.
+        offsets: the 6 theta offsets [rad]; rows: (a, cos alpha, sin alpha, d) per joint.
+
+    Returns:
+        (k, 6) polished joint values.
+    """
+    tgt = np.asarray(tgt, dtype=float)
+    q = np.array(q, dtype=float)
+    off = np.asarray(offsets, dtype=float)
+    F = _rr_fk_frames(q, off, rows, standard)
+    e = _rr_error(F[:, 6], tgt)
+    size = np.abs(e).max(axis=1)
+    lam = np.full(q.shape[0], 1e-12)
+    live = np.isfinite(size) & (size > 1e-15) & np.isfinite(q).all(axis=1)
+    for _ in range(steps):
+        if not live.any():
+            break
+        i = np.flatnonzero(live)
+        axes = F[i, :6] if standard else F[i, 1:]
+        z, o = axes[:, :, :3, 2], axes[:, :, :3, 3]
+        J = np.concatenate((np.cross(z, F[i, 6, None, :3, 3] - o), z), axis=2)  # (k, joint, row)
+        H = J @ J.transpose(0, 2, 1)
+        H += (lam[i] * (np.trace(H, axis1=1, axis2=2) + 1e-300))[:, None, None] * np.eye(6)
+        g = J @ e[i, :, None]
+        try:
+            dq = np.linalg.solve(H, g)[:, :, 0]
+        except np.linalg.LinAlgError:  # an exactly singular one: least squares for each
+            dq = np.array([np.linalg.lstsq(h, x[:, 0], rcond=None)[0] for h, x in zip(H, g)])
+        qn = q[i] + dq
+        Fn = _rr_fk_frames(qn, off, rows, standard)
+        en = _rr_error(Fn[:, 6], tgt)
+        sn = np.abs(en).max(axis=1)
+        better = sn < size[i]
+        k = i[better]
+        q[k], F[k], e[k], size[k] = qn[better], Fn[better], en[better], sn[better]
+        lam[k] *= 0.1
+        lam[i[~better]] *= 100.0
+        live = np.isfinite(size) & (size > 1e-15) & (lam < 1e3)
+    return q
+
+
+def _rr_finish(cands, tgt, offsets, rows, standard, residual, tol, clip, limits, n):
+    """Polish, certify (FK residual <= tol), wrap to (-pi, pi], drop duplicates and apply the limits.
+
+    Args:
+        cands: flat candidates, n joint values then the free-family mask each.
+        residual: sol -> max pose error; clip: sol -> sol within limits or None (None: no limits).
+
+    Returns:
+        The flat solution list of _solve_raw.
+    """
+    if not cands:
+        return []
+    C = np.array(cands, dtype=float).reshape(-1, n + 1)
+    Qp = _rr_polish(C[:, :n], tgt, offsets, rows, standard)
+    Qp = Qp - _TWO_PI * np.round(Qp / _TWO_PI)
+    Qp = np.where(Qp <= -_PI, Qp + _TWO_PI, Qp)  # (-pi, pi]
+    out, kept = [], []
+    for sol, mask in zip(Qp.tolist(), C[:, n].tolist()):
+        sol = tuple(sol)
+        if not residual(sol) <= tol:
+            continue
+        if any(max(abs(math.remainder(x - y, _TWO_PI)) for x, y in zip(sol, s)) < 1e-7 for s in kept):
+            continue
+        kept.append(sol)
+        if limits and clip is not None:
+            sol = clip(sol)
+            if sol is None:
+                continue
+        out += sol + (mask,)
+    return out
+
+
+def source_text() -> str:
+    """The kernel as it goes into a generated solver: this file from the marker line to this function."""
+    with open(__file__, encoding="utf-8") as fh:
+        text = fh.read()
+    start = text.index("# ----- ikgen general 6R kernel")
+    end = text.index("\n\ndef source_text")
+    return text[start:end].rstrip() + "\n"
