@@ -35,7 +35,7 @@ reported. Prismatic joints are refused: the path is for six revolute joints.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import sympy as sp
@@ -48,7 +48,8 @@ from .plan import Arrangement, Elimination
 
 N_EQUATIONS = 14
 DEFAULT_DEGREE = 8
-N_TRIAL_POSES = 24
+N_TRIAL_POSES = 32
+GOOD_ENOUGH = -12.0  # log10 [rad]: mean error before polishing that stops the search
 CHOICE_SEED = 17
 
 
@@ -282,15 +283,23 @@ def _screw_np(theta, d):
     return np.array([[c, -s, 0.0, 0.0], [s, c, 0.0, 0.0], [0.0, 0.0, 1.0, d], [0.0, 0.0, 0.0, 1.0]])
 
 
+def _screws_np(sign, d):
+    """(3, 4, 4): the screw of one joint at the three grid angles."""
+    return np.stack([_screw_np(sign * t, d) for t in _GRID])
+
+
 def _quantities(M, point, direction):
-    p = M[:3, :3] @ point + M[:3, 3]
-    l = M[:3, :3] @ direction
-    pp, pl = p @ p, p @ l
-    return np.concatenate([p, l, [pp, pl], np.cross(p, l), pp * l - 2 * pl * p])
+    """(..., 14): the line quantities of M (..., 4, 4) applied to a point and a direction."""
+    p = M[..., :3, :3] @ point + M[..., :3, 3]
+    l = M[..., :3, :3] @ direction
+    pp = np.einsum("...i,...i->...", p, p)[..., None]
+    pl = np.einsum("...i,...i->...", p, l)[..., None]
+    return np.concatenate([p, l, pp, pl, np.cross(p, l), pp * l - 2 * pl * p], axis=-1)
 
 
 def numeric_system(robot, rows, T, arr: Arrangement):
-    """P (14 x 27) and Q (14 x 9) at one DH pose, from raw 4x4 products (independent of `_move`).
+    """P (14 x 27) and Q (14 x 9) at one DH pose, from raw 4x4 products (independent of `_move`):
+    each side is sampled at the 3 x 3 (x 3) grid of angles and fitted exactly in (1, cos, sin).
 
     Args:
         rows: (a, alpha, d) per joint; T: the 4x4 target DH pose.
@@ -298,19 +307,19 @@ def numeric_system(robot, rows, T, arr: Arrangement):
     seq = _arranged(_loop(robot, {"rows": rows, "T": T}, None), arr)
     (_, _, de), (Ge, Geinv, _) = seq[0]
     point, direction = np.array([0.0, 0.0, de]), np.array([0.0, 0.0, 1.0])
-    Y = np.empty((3, 3, 3, N_EQUATIONS))
-    for i, j, k in np.ndindex(3, 3, 3):
-        M = np.eye(4)
-        for ((jt, sign, d), (G, _, _)), th in zip(seq[3:], (_GRID[i], _GRID[j], _GRID[k])):
-            M = M @ _screw_np(sign * th, d) @ G
-        Y[i, j, k] = _quantities(M, point, direction)
+    (_, su, du), (Gu, _, _) = seq[3]
+    (_, sa, da), (Ga, _, _) = seq[4]
+    (_, sb, db), (Gb, _, _) = seq[5]
+    Mu = _screws_np(su, du) @ Gu
+    Ma = _screws_np(sa, da) @ Ga
+    Mb = _screws_np(sb, db) @ Gb
+    M = Mu[:, None, None] @ Ma[None, :, None] @ Mb[None, None, :]  # (3, 3, 3, 4, 4)
+    Y = _quantities(M, point, direction)
     P = np.einsum("ai,bj,ck,ijkq->qabc", _B3_INV, _B3_INV, _B3_INV, Y).reshape(N_EQUATIONS, 27)
-    Z = np.empty((3, 3, N_EQUATIONS))
-    for i, j in np.ndindex(3, 3):
-        M = Ge
-        for ((jt, sign, d), (G, _, _)), th in zip(seq[1:3], (_GRID[i], _GRID[j])):
-            M = M @ _screw_np(sign * th, d) @ G
-        Z[i, j] = _quantities(np.linalg.inv(M), np.zeros(3), direction)
+    (_, s1, d1), (G1, _, _) = seq[1]
+    (_, s2, d2), (G2, _, _) = seq[2]
+    L = Ge @ (_screws_np(s1, d1) @ G1)[:, None] @ (_screws_np(s2, d2) @ G2)[None, :]  # (3, 3, 4, 4)
+    Z = _quantities(np.linalg.inv(L), np.zeros(3), direction)
     Q = np.einsum("ai,bj,ijq->qab", _B3_INV, _B3_INV, Z).reshape(N_EQUATIONS, 9)
     return P, Q
 
@@ -331,10 +340,14 @@ class _Trial:
     arrangement: Arrangement
     recalled: int = 0
     samples: int = 0
-    worst: float = 0.0  # largest error of the best candidate before polishing [rad]
+    log_errors: list = field(default_factory=list)  # log10 of the best candidate's error before polishing
     rank_ok: bool = True
     max_count: int = 0
     degree: int = 0
+
+    @property
+    def mean_log_error(self) -> float:
+        return float(np.mean(self.log_errors)) if self.log_errors else 0.0
 
     @property
     def verdict(self) -> str:
@@ -342,11 +355,12 @@ class _Trial:
             return "the pair's 14 x 8 coefficient matrix is rank deficient"
         if self.recalled < self.samples:
             return f"recovered {self.recalled}/{self.samples} sampled configurations"
-        return f"recovered {self.samples}/{self.samples}; worst error before polishing {self.worst:.1e} rad"
+        return (f"recovered {self.samples}/{self.samples}; error before polishing 10^{self.mean_log_error:.1f} rad "
+                f"(geometric mean), at most {10 ** max(self.log_errors):.0e} rad")
 
     @property
     def key(self) -> tuple:
-        return (not self.rank_ok, -self.recalled, self.worst)
+        return (not self.rank_ok, -self.recalled / max(self.samples, 1), self.mean_log_error)
 
 
 def _effective_degree(P, Q, samples: int = 32) -> tuple[int, float]:
@@ -385,7 +399,7 @@ def solve_numeric(robot, rows, offsets, T, arr: Arrangement, degree: int = DEFAU
     if not polish or len(raw) == 0:
         return raw, raw
     kin_rows = [(a, math.cos(al), math.sin(al), d) for a, al, d in rows]
-    q = K._rr_polish(raw, T[:3], offsets, kin_rows, robot.convention == "standard")
+    q, _ = K._rr_polish(raw, T[:3], offsets, kin_rows, robot.convention == "standard")
     ok = []
     for sol in q:
         Tc = _fk(robot, kin_rows, offsets, sol)
@@ -430,14 +444,16 @@ def choose(robot, rows, offsets, n: int = N_TRIAL_POSES, seed: int = CHOICE_SEED
             trial.max_count = max(trial.max_count, len(sols))
             if any(_angle_err(s, q) < 1e-6 for s in sols):
                 trial.recalled += 1
-            pre = min((_angle_err(r, q) for r in raw), default=math.inf)
-            trial.worst = max(trial.worst, pre)
+            pre = min((_angle_err(r, q) for r in raw), default=math.pi)
+            trial.log_errors.append(math.log10(max(pre, 1e-17)))
+            if trial.samples == 8 and trial.recalled < 7:
+                break  # degenerate for this arm: not worth more samples
         trials.append(trial)
         if progress:
             progress(f"  arrangement e={arr.eliminated}{' reversed' if arr.reverse else ''} (univariate q{arr.univariate}): "
                      f"{trial.verdict}")
-        if trial.rank_ok and trial.recalled == n and trial.worst < 1e-9:
-            break  # good enough: the earlier (classical) arrangements win ties
+        if trial.rank_ok and trial.recalled == n and trial.mean_log_error < GOOD_ENOUGH:
+            break  # the earlier (classical) arrangements win when they are this good
     return sorted(trials, key=lambda t: t.key)
 
 

@@ -121,16 +121,17 @@ def _rr_solve(P, Q, degree, samples):
     order = (first + np.arange(len(z))) % len(z)
     cuts = [i + 1 for i in range(len(z) - 1) if gaps[order[i]] > _RR_CLUSTER]
     bounds = [0] + cuts + [len(z)]
+    def rank_gap(svr, least):
+        return min(max(least, int(np.count_nonzero(svr < _RR_MULTIPLE * svr[0]))), 4)
+
+    points = [(tu[r], Vt[r], rank_gap(sv[r], 2)) for r in np.flatnonzero(sv[:, -2] < _RR_MULTIPLE * sv[:, 0])]
     for a, b in zip(bounds[:-1], bounds[1:]):
-        idx = order[a:b]
-        near = [r for r in idx if sv[r, -2] < _RR_MULTIPLE * sv[r, 0]]
-        if len(idx) < 2 and not near:
-            continue
-        t = np.angle(z[idx].mean()) if len(idx) > 1 else tu[idx[0]]
-        Mt = _rr_sylvester(F[0] + np.cos(t) * F[1] + np.sin(t) * F[2])
-        _, svt, Vtt = np.linalg.svd(Mt)
-        d = min(max(len(idx), int(np.count_nonzero(svt < _RR_MULTIPLE * svt[0]))), 4)
-        extra = _rr_monomial_points(Vtt[12 - d:, :].T)
+        if b - a > 1:
+            t = np.angle(z[order[a:b]].mean())
+            _, svt, Vtt = np.linalg.svd(_rr_sylvester(F[0] + np.cos(t) * F[1] + np.sin(t) * F[2]))
+            points.append((t, Vtt, rank_gap(svt, b - a)))
+    for t, Vr, d in points:
+        extra = _rr_monomial_points(Vr[12 - d:, :].T)
         tu = np.concatenate((tu, np.full(len(extra), t)))
         v = np.concatenate((v, np.array(extra).reshape(-1, 12)))
     cu, su = np.cos(tu), np.sin(tu)
@@ -180,9 +181,13 @@ def _rr_links(theta, rows, standard):
 
 def _rr_error(T, tgt):
     """(k, 4, 4) poses vs the (3, 4) target -> (k, 6): position error and rotation error vector."""
-    R, Rt = T[:, :3, :3], tgt[None, :, :3]
-    w = 0.5 * np.cross(R, Rt, axis=1).sum(axis=2)  # sum over columns of R_i x Rt_i
-    return np.concatenate((tgt[None, :, 3] - T[:, :3, 3], w), axis=1)
+    K = np.einsum("ij,kmj->kim", tgt[:, :3], T[:, :3, :3])  # Rt R^T: w = vee of its skew part
+    e = np.empty((T.shape[0], 6))
+    e[:, :3] = tgt[None, :, 3] - T[:, :3, 3]
+    e[:, 3] = 0.5 * (K[:, 2, 1] - K[:, 1, 2])
+    e[:, 4] = 0.5 * (K[:, 0, 2] - K[:, 2, 0])
+    e[:, 5] = 0.5 * (K[:, 1, 0] - K[:, 0, 1])
+    return e
 
 
 def _rr_fk_frames(q, off, rows, standard):
@@ -204,7 +209,7 @@ def _rr_polish(q, tgt, offsets, rows, standard, steps=10):
         offsets: the 6 theta offsets [rad]; rows: (a, cos alpha, sin alpha, d) per joint.
 
     Returns:
-        (k, 6) polished joint values.
+        (k, 6) polished joint values, and (k, 4, 4) their poses.
     """
     tgt = np.asarray(tgt, dtype=float)
     q = np.array(q, dtype=float)
@@ -220,7 +225,12 @@ def _rr_polish(q, tgt, offsets, rows, standard, steps=10):
         i = np.flatnonzero(live)
         axes = F[i, :6] if standard else F[i, 1:]
         z, o = axes[:, :, :3, 2], axes[:, :, :3, 3]
-        J = np.concatenate((np.cross(z, F[i, 6, None, :3, 3] - o), z), axis=2)  # (k, joint, row)
+        r = F[i, 6, None, :3, 3] - o
+        J = np.empty((len(i), 6, 6))  # (k, joint, row): z x (p - o), z
+        J[:, :, 0] = z[:, :, 1] * r[:, :, 2] - z[:, :, 2] * r[:, :, 1]
+        J[:, :, 1] = z[:, :, 2] * r[:, :, 0] - z[:, :, 0] * r[:, :, 2]
+        J[:, :, 2] = z[:, :, 0] * r[:, :, 1] - z[:, :, 1] * r[:, :, 0]
+        J[:, :, 3:] = z
         H = J @ J.transpose(0, 2, 1)
         H += (lam[i] * (np.trace(H, axis1=1, axis2=2) + 1e-300))[:, None, None] * np.eye(6)
         g = J @ e[i, :, None]
@@ -238,15 +248,16 @@ def _rr_polish(q, tgt, offsets, rows, standard, steps=10):
         lam[k] *= 0.1
         lam[i[~better]] *= 100.0
         live = np.isfinite(size) & (size > 1e-15) & (lam < 1e3)
-    return q
+    return q, F[:, 6]
 
 
-def _rr_finish(cands, tgt, offsets, rows, standard, residual, tol, clip, limits, n):
+def _rr_finish(cands, tgt, offsets, rows, standard, scale, tol, clip, limits, n):
     """Polish, certify (FK residual <= tol), wrap to (-pi, pi], drop duplicates and apply the limits.
 
     Args:
         cands: flat candidates, n joint values then the free-family mask each.
-        residual: sol -> max pose error; clip: sol -> sol within limits or None (None: no limits).
+        scale: length scale [m]: the residual is the largest rotation-entry error and position
+            error / scale, as in _residual; clip: sol -> sol within limits or None (None: no limits).
 
     Returns:
         The flat solution list of _solve_raw.
@@ -254,14 +265,20 @@ def _rr_finish(cands, tgt, offsets, rows, standard, residual, tol, clip, limits,
     if not cands:
         return []
     C = np.array(cands, dtype=float).reshape(-1, n + 1)
-    Qp = _rr_polish(C[:, :n], tgt, offsets, rows, standard)
+    if len(C) > 1:  # candidates closer than the recall tolerance polish to one solution: keep the first
+        d = np.abs(np.remainder(C[:, None, :n] - C[None, :, :n] + _PI, _TWO_PI) - _PI).max(axis=2)
+        C = C[~np.triu(d < 1e-6, 1).any(axis=0)]
+    tgt = np.asarray(tgt, dtype=float)
+    Qp, Tp = _rr_polish(C[:, :n], tgt, offsets, rows, standard)
+    res = np.maximum(np.abs(Tp[:, :3, :3] - tgt[None, :, :3]).max(axis=(1, 2)),
+                     np.abs(Tp[:, :3, 3] - tgt[None, :, 3]).max(axis=1) / scale)
     Qp = Qp - _TWO_PI * np.round(Qp / _TWO_PI)
     Qp = np.where(Qp <= -_PI, Qp + _TWO_PI, Qp)  # (-pi, pi]
     out, kept = [], []
-    for sol, mask in zip(Qp.tolist(), C[:, n].tolist()):
-        sol = tuple(sol)
-        if not residual(sol) <= tol:
+    for sol, mask, r in zip(Qp.tolist(), C[:, n].tolist(), res.tolist()):
+        if not r <= tol:
             continue
+        sol = tuple(sol)
         if any(max(abs(math.remainder(x - y, _TWO_PI)) for x, y in zip(sol, s)) < 1e-7 for s in kept):
             continue
         kept.append(sol)
@@ -271,7 +288,6 @@ def _rr_finish(cands, tgt, offsets, rows, standard, residual, tol, clip, limits,
                 continue
         out += sol + (mask,)
     return out
-
 
 def source_text() -> str:
     """The kernel as it goes into a generated solver: this file from the marker line to this function."""

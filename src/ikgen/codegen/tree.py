@@ -214,7 +214,7 @@ class TreeBuilder:
             flat = []
             for r, row in enumerate(rows):
                 for c, e in enumerate(row):
-                    e = self.fold(e)
+                    e = sp.N(self.fold(e), 17)  # cos/sin of fixed twists as numbers, not calls
                     if e.is_number:
                         flat.append(e)
                         continue
@@ -225,7 +225,8 @@ class TreeBuilder:
             mats.append(tuple(tuple(flat[k:k + len(rows[0])]) for k in range(0, len(flat), len(rows[0]))))
         outs = tuple(f"{cs}{j}" for j in (arr.univariate,) + arr.others + arr.pair for cs in ("c", "s"))
         # two CSE groups: the entries use the pose quantities by name
-        return [self.assign(list(elim.quantities)), self.assign(list(zip(names, exprs))),
+        quantities = [(name, sp.N(self.fold(e), 17)) for name, e in elim.quantities]
+        return [self.assign(quantities), self.assign(list(zip(names, exprs))),
                 ("roots", outs, mats[0], mats[1], elim.degree, elim.samples, children())]
 
     def _fixed_prismatic(self, step, i, children):
