@@ -398,11 +398,10 @@ class Deriver:
         result = self.search(frozenset(), (), ctx)
         if result is None:
             if self.robot.n == 6 and not self.structure.redundant:
-                if all(j.revolute for j in self.robot.joints):
+                if sum(j.revolute for j in self.robot.joints) >= 2:
                     return self._elimination_plan()
-                prismatic = next(j.index for j in self.robot.joints if not j.revolute)
-                raise DerivationError(self._unsolvable_message(ctx) + f" The general elimination path needs six "
-                                      f"revolute joints, and joint {prismatic} is prismatic.")
+                raise DerivationError(self._unsolvable_message(ctx) + " The general elimination path needs at "
+                                      "least two revolute joints.")
             raise DerivationError(self._unsolvable_message(ctx))
         self.progress(f"main branch found: {len(result.steps)} steps, up to {result.cost[0]} solutions "
                       f"({self.steps_tried} choices tried, {time.monotonic() - self.t0:.1f} s)")

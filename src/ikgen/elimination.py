@@ -29,7 +29,9 @@ coefficient is a plain polynomial in r11..r33, px, py, pz.
 Which e, which direction, and so which pair and which univariate joint: every arrangement is tried
 on sampled poses with the same numeric kernel that the generated solvers run; the one that recovers
 every sampled configuration with the smallest error before polishing is kept, and the choice is
-reported. Prismatic joints are refused: the path is for six revolute joints.
+reported. A prismatic joint takes part like a revolute one, with the monomials (1, q, q^2) of its
+value in place of (1, cos, sin) of an angle (a translation along the axis moves the 14 quantities by
+at most q^2); the eliminated joint and the univariate one must be revolute.
 """
 
 from __future__ import annotations
@@ -62,24 +64,28 @@ def _rotz(c, s, zero, one):
 
 
 def _loop(robot, fk_values: dict | None, alg: Algebra | None):
-    """The loop as [(joint, sign, d), (G, G^-1, holds the pose)] * 6 in order, G a 4x4 (ring or numeric);
-    (j, sign, d) stands for the screw Rz(sign theta_j) Tz(d).
+    """The loop as [screw, (G, G^-1, holds the pose)] * 6 in order, G a 4x4 (ring or numeric).
 
-    Numeric when `alg` is None: then `fk_values` gives the pose "T" and per-joint (a, alpha, d).
+    A screw (j, sign, d, revolute, (ct, st)) stands for Rz(sign theta_j) Tz(d) (revolute joint j) or
+    Rz(sign theta_0) Tz(d + sign q_j) (prismatic joint j, fixed angle theta_0 with cos/sin ct, st).
+    Numeric when `alg` is None: then `fk_values` gives the pose "T", per-joint (a, alpha, d) "rows"
+    and the theta "offsets".
     """
     if alg is not None:
         R = alg.R
-        Xs, ds = [], []
-        for (j, (ca, sa), _, lengths) in alg.link_entries:
+        Xs, screws = [], []
+        for (j, (ca, sa), ct_st, lengths) in alg.link_entries:
             Xs.append(link_matrix("standard", R.one, R.zero, alg._val(ca), alg._val(sa), alg._val(lengths["a"]), R.zero))
-            ds.append(alg._val(lengths["d"]))
+            cs = (alg._val(ct_st[0]), alg._val(ct_st[1])) if not j.revolute else None
+            screws.append((j.index, 1, alg._val(lengths["d"]), j.revolute, cs))
         T = alg.T
         Tinv = inverse4(T)
         Xinv = [inverse4(X) for X in Xs]
         mm = matmul4
     else:
         Xs = [np.array(link_matrix("standard", 1.0, 0.0, math.cos(al), math.sin(al), a, 0.0)) for a, al, _ in fk_values["rows"]]
-        ds = [d for _, _, d in fk_values["rows"]]
+        screws = [(j.index, 1, d, j.revolute, (math.cos(th), math.sin(th)))
+                  for j, (_, _, d), th in zip(robot.joints, fk_values["rows"], fk_values["offsets"])]
         T = fk_values["T"]
         Tinv = np.linalg.inv(T)
         Xinv = [np.linalg.inv(X) for X in Xs]
@@ -88,21 +94,22 @@ def _loop(robot, fk_values: dict | None, alg: Algebra | None):
         G = [(Xs[k], Xinv[k], False) for k in range(5)] + [(mm(Xs[5], Tinv), mm(T, Xinv[5]), True)]
     else:
         G = [(Xs[k + 1], Xinv[k + 1], False) for k in range(5)] + [(mm(Tinv, Xs[0]), mm(Xinv[0], T), True)]
-    return [((j + 1, 1, ds[j]), G[j]) for j in range(6)]
+    return [(screws[j], G[j]) for j in range(6)]
 
 
 def _arranged(loop, arr: Arrangement):
     """The loop rotated to start at the eliminated joint, read backwards if asked (same item form as `_loop`)."""
     if arr.reverse:
-        # (Z_1 G_1 ... Z_6 G_6)^-1 = G_6^-1 Z_6^-1 G_5^-1 ... Z_1^-1: rotated, Z_6^-1 G_5^-1 ... Z_1^-1 G_6^-1
+        # (Z_1 G_1 ... Z_6 G_6)^-1 = G_6^-1 Z_6^-1 G_5^-1 ... Z_1^-1: rotated, Z_6^-1 G_5^-1 ... Z_1^-1 G_6^-1;
+        # a screw's inverse is the screw with the opposite sign and offset (Rz and Tz commute)
         items = []
         for k in range(6, 0, -1):
-            (j, sign, d), _ = loop[k - 1]
+            (j, sign, d, rev, cs), _ = loop[k - 1]
             G, Ginv, has_pose = loop[(k - 2) % 6][1]
-            items.append(((j, -sign, -d), (Ginv, G, has_pose)))
+            items.append(((j, -sign, -d, rev, cs), (Ginv, G, has_pose)))
     else:
         items = list(loop)
-    start = [i for i, ((j, _, _), _) in enumerate(items) if j == arr.eliminated][0]
+    start = [i for i, (screw, _) in enumerate(items) if screw[0] == arr.eliminated][0]
     return [items[(start + t) % 6] for t in range(6)]
 
 
@@ -168,9 +175,16 @@ class _Ring:
         tt1, tt2 = nf(_dot(t, t)), nf(_dot(tau, tau))
         return R, t, tau, (tt1 if len(tt1) <= len(tt2) else tt2)
 
-    def screw(self, joint, sign, d):
-        R = self.R
-        c, s = self.alg.gen[f"c{joint}"], sign * self.alg.gen[f"s{joint}"]
+    def screw(self, screw, inverse=False):
+        """(R, t, tau, tt) of a screw of the loop, or of its inverse."""
+        j, sign, d, revolute, cs = screw
+        if inverse:
+            sign, d = -sign, -d
+        R, gen = self.R, self.alg.gen
+        if revolute:
+            c, s = gen[f"c{j}"], sign * gen[f"s{j}"]
+        else:
+            (c, s), d = (cs[0], sign * cs[1]), d + sign * gen[f"q{j}"]
         v = [R.zero, R.zero, d]
         return _rotz(c, s, R.zero, R.one), v, v, self.alg.nf(d * d)
 
@@ -203,8 +217,7 @@ class _Sides:
             for col, coef in split_monomials(alg, poly, joints).items():
                 mono = alg.R.one
                 for k, j in enumerate(reversed(joints)):
-                    m = (col // 3 ** k) % 3
-                    mono *= (alg.R.one, alg.gen[f"c{j}"], alg.gen[f"s{j}"])[m]
+                    mono *= _monomial(alg, j, (col // 3 ** k) % 3)
                 if any(any(e for e in (monom[i] for i in self.pose_gens)) for monom in coef.itermonoms()):
                     name = f"{POSE_QUANTITY}{len(self.definitions)}"
                     self.definitions.append((name, coef))
@@ -216,37 +229,53 @@ class _Sides:
     def build(self, arr: Arrangement):
         alg, ring, R = self.alg, self.ring, self.alg.R
         seq = _arranged(_loop(alg.robot, None, alg), arr)
-        (_, _, de), (Ge, Geinv, pose_e) = seq[0]
+        (_, _, de, _, _), (Ge, Geinv, pose_e) = seq[0]
         lhs = _line_state([R.zero, R.zero, de], [R.zero, R.zero, R.one], R.zero)  # a point of axis e, its direction
         done: list[int] = []
-        for (j, sign, d), (G, Ginv, has_pose) in reversed(seq[3:]):  # Z_u G_u Z_a G_a Z_b G_b: innermost first
+        for screw, (G, Ginv, has_pose) in reversed(seq[3:]):  # Z_u G_u Z_a G_a Z_b G_b: innermost first
             lhs = self.link(lhs, G, Ginv, has_pose, done)
-            lhs = self.apply(lhs, ring.screw(j, sign, d))
-            done = [j] + done
+            lhs = self.apply(lhs, ring.screw(screw))
+            done = [screw[0]] + done
         rhs = _line_state([R.zero] * 3, [R.zero, R.zero, R.one], R.zero)
         rhs = self.link(rhs, Geinv, Ge, pose_e, [])
         done = []
-        for (j, sign, d), (G, Ginv, has_pose) in seq[1:3]:  # (G_e Z_p1 G_p1 Z_p2 G_p2)^-1 = G_p2^-1 Z_p2^-1 ... G_e^-1
-            rhs = self.apply(rhs, ring.screw(j, -sign, -d))
-            done = done + [j]
+        for screw, (G, Ginv, has_pose) in seq[1:3]:  # (G_e Z_p1 G_p1 Z_p2 G_p2)^-1 = G_p2^-1 Z_p2^-1 ... G_e^-1
+            rhs = self.apply(rhs, ring.screw(screw, inverse=True))
+            done = done + [screw[0]]
             rhs = self.link(rhs, Ginv, G, has_pose, done)
         return _flat(lhs), _flat(rhs)
 
 
+def _monomial(alg: Algebra, j: int, m: int):
+    """The m-th of (1, cos, sin) of revolute joint j, or of (1, q, q^2) of prismatic joint j."""
+    if f"c{j}" in alg.gen:
+        return (alg.R.one, alg.gen[f"c{j}"], alg.gen[f"s{j}"])[m]
+    return alg.gen[f"q{j}"] ** m
+
+
 def split_monomials(alg: Algebra, poly, joints):
-    """{mixed-radix column: coefficient poly}: poly = sum_col coef * prod_j (1, c_j, s_j)[m_j]."""
-    idx = [(alg.index[f"c{j}"], alg.index[f"s{j}"]) for j in joints]
+    """{mixed-radix column: coefficient poly}: poly = sum_col coef * prod_j monomial_j[m_j], with the
+    monomials (1, cos, sin) of a revolute joint and (1, q, q^2) of a prismatic one."""
+    idx = [((alg.index[f"c{j}"], alg.index[f"s{j}"]) if f"c{j}" in alg.index else (alg.index[f"q{j}"], None))
+           for j in joints]
     parts: dict[int, dict] = {}
     for monom, coeff in poly.items():
         col = 0
         m = list(monom)
         for ci, si in idx:
-            ec, es = monom[ci], monom[si]
-            if ec + es > 1:
+            if si is None:
+                e = monom[ci]
+                m[ci] = 0
+            else:
+                ec, es = monom[ci], monom[si]
+                e = 1 if ec else (2 if es else 0)
+                m[ci] = m[si] = 0
+                if ec + es > 1:
+                    e = 3
+            if e > 2:
                 raise DerivationError(f"{alg.robot.name}: internal error: the 14 equations are not linear in "
-                                      f"cos/sin of each joint")
-            col = 3 * col + (1 if ec else (2 if es else 0))
-            m[ci] = m[si] = 0
+                                      f"cos/sin (quadratic in the value) of each joint")
+            col = 3 * col + e
         parts.setdefault(col, {})[tuple(m)] = coeff
     return {col: alg.R.from_dict(v) for col, v in parts.items()}
 
@@ -278,14 +307,27 @@ _GRID = 2.0 * np.pi * np.arange(3) / 3.0
 _B3_INV = np.linalg.inv(np.stack([np.ones(3), np.cos(_GRID), np.sin(_GRID)], axis=1))  # samples -> (1, c, s)
 
 
+_Q_GRID = np.array([-1.0, 0.0, 1.0])  # prismatic values sampled [m]
+_V3_INV = np.linalg.inv(np.stack([np.ones(3), _Q_GRID, _Q_GRID ** 2], axis=1))  # samples -> (1, q, q^2)
+
+
 def _screw_np(theta, d):
     c, s = math.cos(theta), math.sin(theta)
     return np.array([[c, -s, 0.0, 0.0], [s, c, 0.0, 0.0], [0.0, 0.0, 1.0, d], [0.0, 0.0, 0.0, 1.0]])
 
 
-def _screws_np(sign, d):
-    """(3, 4, 4): the screw of one joint at the three grid angles."""
-    return np.stack([_screw_np(sign * t, d) for t in _GRID])
+def _screw_at(screw, x: float) -> np.ndarray:
+    """The screw at joint value x (DH angle [rad] or prismatic value [m])."""
+    _, sign, d, revolute, (ct, st) = screw
+    if revolute:
+        return _screw_np(sign * x, d)
+    return _screw_np(sign * math.atan2(st, ct), d + sign * x)
+
+
+def _grid(screw):
+    """(3, 4, 4) screws at the sample values, and the inverse of their monomial matrix."""
+    values, basis = (_GRID, _B3_INV) if screw[3] else (_Q_GRID, _V3_INV)
+    return np.stack([_screw_at(screw, x) for x in values]), basis
 
 
 def _quantities(M, point, direction):
@@ -297,39 +339,35 @@ def _quantities(M, point, direction):
     return np.concatenate([p, l, pp, pl, np.cross(p, l), pp * l - 2 * pl * p], axis=-1)
 
 
-def numeric_system(robot, rows, T, arr: Arrangement):
+def numeric_system(robot, rows, offsets, T, arr: Arrangement):
     """P (14 x 27) and Q (14 x 9) at one DH pose, from raw 4x4 products (independent of `_move`):
-    each side is sampled at the 3 x 3 (x 3) grid of angles and fitted exactly in (1, cos, sin).
+    each side is sampled at a 3 x 3 (x 3) grid of joint values and fitted exactly in its monomials.
 
     Args:
-        rows: (a, alpha, d) per joint; T: the 4x4 target DH pose.
+        rows: (a, alpha, d) per joint; offsets: theta per joint; T: the 4x4 target DH pose.
     """
-    seq = _arranged(_loop(robot, {"rows": rows, "T": T}, None), arr)
-    (_, _, de), (Ge, Geinv, _) = seq[0]
+    seq = _arranged(_loop(robot, {"rows": rows, "offsets": offsets, "T": T}, None), arr)
+    (_, _, de, _, _), (Ge, Geinv, _) = seq[0]
     point, direction = np.array([0.0, 0.0, de]), np.array([0.0, 0.0, 1.0])
-    (_, su, du), (Gu, _, _) = seq[3]
-    (_, sa, da), (Ga, _, _) = seq[4]
-    (_, sb, db), (Gb, _, _) = seq[5]
-    Mu = _screws_np(su, du) @ Gu
-    Ma = _screws_np(sa, da) @ Ga
-    Mb = _screws_np(sb, db) @ Gb
+    (Su, Bu), (Sa, Ba), (Sb, Bb) = (_grid(sc) for sc, _ in seq[3:])
+    Mu, Ma, Mb = (S @ G for S, (_, (G, _, _)) in zip((Su, Sa, Sb), seq[3:]))
     M = Mu[:, None, None] @ Ma[None, :, None] @ Mb[None, None, :]  # (3, 3, 3, 4, 4)
     Y = _quantities(M, point, direction)
-    P = np.einsum("ai,bj,ck,ijkq->qabc", _B3_INV, _B3_INV, _B3_INV, Y).reshape(N_EQUATIONS, 27)
-    (_, s1, d1), (G1, _, _) = seq[1]
-    (_, s2, d2), (G2, _, _) = seq[2]
-    L = Ge @ (_screws_np(s1, d1) @ G1)[:, None] @ (_screws_np(s2, d2) @ G2)[None, :]  # (3, 3, 4, 4)
+    P = np.einsum("ai,bj,ck,ijkq->qabc", Bu, Ba, Bb, Y).reshape(N_EQUATIONS, 27)
+    (S1, B1), (S2, B2) = (_grid(sc) for sc, _ in seq[1:3])
+    L = Ge @ (S1 @ seq[1][1][0])[:, None] @ (S2 @ seq[2][1][0])[None, :]  # (3, 3, 4, 4)
     Z = _quantities(np.linalg.inv(L), np.zeros(3), direction)
-    Q = np.einsum("ai,bj,ijq->qab", _B3_INV, _B3_INV, Z).reshape(N_EQUATIONS, 9)
+    Q = np.einsum("ai,bj,ijq->qab", B1, B2, Z).reshape(N_EQUATIONS, 9)
     return P, Q
 
 
-def eliminated_angle(robot, rows, T, arr: Arrangement, theta: np.ndarray) -> float:
-    """theta_e [rad] from the loop once the five other DH angles are known (Z_e = (G_e Z ... G)^-1)."""
-    seq = _arranged(_loop(robot, {"rows": rows, "T": T}, None), arr)
-    (_, sign_e, _), (M, _, _) = seq[0]
-    for (j, sign, d), (G, _, _) in seq[1:]:
-        M = M @ _screw_np(sign * theta[j - 1], d) @ G
+def eliminated_angle(robot, rows, offsets, T, arr: Arrangement, values: np.ndarray) -> float:
+    """theta_e [rad] from the loop once the five other joint values (DH angles [rad] of revolute
+    joints, values [m] of prismatic ones) are known: Z_e = (G_e Z ... G)^-1."""
+    seq = _arranged(_loop(robot, {"rows": rows, "offsets": offsets, "T": T}, None), arr)
+    (_, sign_e, _, _, _), (M, _, _) = seq[0]
+    for screw, (G, _, _) in seq[1:]:
+        M = M @ _screw_at(screw, values[screw[0] - 1]) @ G
     Mi = np.linalg.inv(M)
     return sign_e * math.atan2(Mi[1, 0], Mi[0, 0])
 
@@ -383,56 +421,68 @@ def solve_numeric(robot, rows, offsets, T, arr: Arrangement, degree: int = DEFAU
     """All solutions of one pose through the kernel (used to choose and to test arrangements).
 
     Returns:
-        (solutions (k, 6) [rad], raw candidates before polishing (k0, 6)).
+        (solutions (k, 6), raw candidates before polishing (k0, 6)): joint values [rad] / [m].
     """
-    P, Q = numeric_system(robot, rows, T, arr)
-    roots = K._rr_solve(P, Q, degree, 2 * degree + 1)
+    P, Q = numeric_system(robot, rows, offsets, T, arr)
     joints = (arr.univariate,) + arr.others + arr.pair
+    revolute = [j.revolute for j in robot.joints]
+    roots = K._rr_solve(P, Q, degree, 2 * degree + 1, tuple(not revolute[j - 1] for j in joints[1:]))
     raw = []
     for r in roots:
-        theta = np.zeros(6)
+        values = np.zeros(6)
         for k, j in enumerate(joints):
-            theta[j - 1] = math.atan2(r[2 * k + 1], r[2 * k])
-        theta[arr.eliminated - 1] = eliminated_angle(robot, rows, T, arr, theta)
-        raw.append(theta - offsets)
+            values[j - 1] = math.atan2(r[2 * k + 1], r[2 * k]) if revolute[j - 1] else r[2 * k]
+        values[arr.eliminated - 1] = eliminated_angle(robot, rows, offsets, T, arr, values)
+        raw.append(np.where(revolute, values - offsets, values))
     raw = np.array(raw).reshape(-1, 6)
     if not polish or len(raw) == 0:
         return raw, raw
-    kin_rows = [(a, math.cos(al), math.sin(al), d) for a, al, d in rows]
-    q, _ = K._rr_polish(raw, T[:3], offsets, kin_rows, robot.convention == "standard")
+    kin_rows = _kin_rows(rows)
+    q, Tp = K._rr_polish(raw, T[:3], offsets, kin_rows, revolute, robot.convention == "standard")
     ok = []
-    for sol in q:
-        Tc = _fk(robot, kin_rows, offsets, sol)
+    for sol, Tc in zip(q, Tp):
         if np.abs(Tc[:3] - T[:3]).max() <= 1e-9 * max(1.0, np.abs(T[:3, 3]).max()):
-            sol = np.remainder(sol + np.pi, 2 * np.pi) - np.pi
-            if not any(np.abs(np.remainder(sol - s + np.pi, 2 * np.pi) - np.pi).max() < 1e-7 for s in ok):
+            if not any(_angle_err(sol, s, revolute) < 1e-7 for s in ok):
                 ok.append(sol)
     return np.array(ok).reshape(-1, 6), raw
 
 
-def _fk(robot, kin_rows, offsets, q):
-    A = K._rr_links(np.asarray(q, dtype=float)[None] + offsets, kin_rows, robot.convention == "standard")[0]
+def _kin_rows(rows):
+    return [(a, math.cos(al), math.sin(al), d) for a, al, d in rows]
+
+
+def _fk(robot, rows, offsets, q):
+    A = K._rr_links(np.asarray(q, dtype=float)[None], offsets, _kin_rows(rows), [j.revolute for j in robot.joints],
+                    robot.convention == "standard")[0]
     T = np.eye(4)
     for i in range(6):
         T = T @ A[i]
     return T
 
 
-def _angle_err(a, b) -> float:
-    return float(np.abs(np.remainder(np.asarray(a) - np.asarray(b) + np.pi, 2 * np.pi) - np.pi).max())
+def _angle_err(a, b, revolute=None) -> float:
+    """Largest joint difference [rad] / [m], revolute ones modulo 2 pi."""
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    rev = np.ones(len(d), dtype=bool) if revolute is None else np.asarray(revolute, dtype=bool)
+    d[rev] = np.remainder(d[rev] + np.pi, 2 * np.pi) - np.pi
+    return float(np.abs(d).max())
 
 
 def choose(robot, rows, offsets, n: int = N_TRIAL_POSES, seed: int = CHOICE_SEED, progress=None):
-    """Try every arrangement on n sampled configurations; returns the trials, best first."""
+    """Try every arrangement (the eliminated and the univariate joint revolute) on n sampled
+    configurations; returns the trials, best first."""
     rng = np.random.default_rng(seed)
-    qs = [rng.uniform(-np.pi, np.pi, 6) for _ in range(n)]
-    kin_rows = [(a, math.cos(al), math.sin(al), d) for a, al, d in rows]
-    poses = [_fk(robot, kin_rows, offsets, q) for q in qs]
+    revolute = [j.revolute for j in robot.joints]
+    scale = max([abs(x) for r in rows for x in (r[0], r[2])] + [1e-3])
+    qs = [np.array([rng.uniform(-np.pi, np.pi) if r else rng.uniform(-scale, scale) for r in revolute]) for _ in range(n)]
+    poses = [_fk(robot, rows, offsets, q) for q in qs]
     trials = []
     for arr in ARRANGEMENTS:
+        if not (revolute[arr.eliminated - 1] and revolute[arr.univariate - 1]):
+            continue
         trial = _Trial(arr)
         for q, T in zip(qs, poses):
-            P, Q = numeric_system(robot, rows, T, arr)
+            P, Q = numeric_system(robot, rows, offsets, T, arr)
             sv = np.linalg.svd(Q[:, 1:], compute_uv=False)
             if not sv[-1] > 1e-9 * sv[0]:
                 trial.rank_ok = False
@@ -442,9 +492,9 @@ def choose(robot, rows, offsets, n: int = N_TRIAL_POSES, seed: int = CHOICE_SEED
             sols, raw = solve_numeric(robot, rows, offsets, T, arr, max(trial.degree, 1))
             trial.samples += 1
             trial.max_count = max(trial.max_count, len(sols))
-            if any(_angle_err(s, q) < 1e-6 for s in sols):
+            if any(_angle_err(s, q, revolute) < 1e-6 for s in sols):
                 trial.recalled += 1
-            pre = min((_angle_err(r, q) for r in raw), default=math.pi)
+            pre = min((_angle_err(r, q, revolute) for r in raw), default=math.pi)
             trial.log_errors.append(math.log10(max(pre, 1e-17)))
             if trial.samples == 8 and trial.recalled < 7:
                 break  # degenerate for this arm: not worth more samples
@@ -476,10 +526,9 @@ def derive_elimination(alg: Algebra, progress=None) -> Elimination:
     """
     robot = alg.robot
     progress = progress or (lambda msg: None)
-    prismatic = [j.index for j in robot.joints if not j.revolute]
-    if robot.n != 6 or prismatic:
-        what = f"joint {prismatic[0]} is prismatic" if prismatic else f"it has {robot.n} joints"
-        raise DerivationError(f"{robot.name}: the general elimination path needs six revolute joints, and {what}")
+    if robot.n != 6 or sum(j.revolute for j in robot.joints) < 2:
+        raise DerivationError(f"{robot.name}: the general elimination path needs six joints, at least two of them "
+                              f"revolute (the one whose axis closes the loop and the one of the determinant)")
     values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
     values.update(alg.generic_values)
     rows, offsets = numeric_rows(robot, values)
@@ -505,8 +554,7 @@ def _check_against_numeric(alg, arr, lhs, rhs, quantities, values, rows, offsets
     robot = alg.robot
     rng = np.random.default_rng(3)
     q = rng.uniform(-np.pi, np.pi, 6)
-    kin_rows = [(a, math.cos(al), math.sin(al), d) for a, al, d in rows]
-    T = _fk(robot, kin_rows, offsets, q)
+    T = _fk(robot, rows, offsets, q)
     subs = {sp.Symbol(n, real=True): float(T[i // 4, i % 4]) for i, n in enumerate(POSE_NAMES)}
     subs.update({sp.Symbol(k, real=True): v for k, v in values.items()})
     psubs = {sp.Symbol(k, real=True): v for k, v in values.items()}
@@ -514,7 +562,7 @@ def _check_against_numeric(alg, arr, lhs, rhs, quantities, values, rows, offsets
         subs[sp.Symbol(name, real=True)] = float(sp.N(expr.xreplace(psubs), 17))
     for name, expr in quantities:
         subs[sp.Symbol(name, real=True)] = float(expr.xreplace(subs))
-    P, Q = numeric_system(robot, rows, T, arr)
+    P, Q = numeric_system(robot, rows, offsets, T, arr)
     for sym, num in ((lhs, P), (rhs, Q)):
         got = np.array([[float(e.xreplace(subs)) for e in row] for row in sym])
         if not np.allclose(got, num, rtol=1e-9, atol=1e-9 * max(1.0, np.abs(num).max())):

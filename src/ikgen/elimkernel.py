@@ -29,6 +29,7 @@ _TWO_PI = 2.0 * math.pi
 # (1, cos, sin) times (1 + x^2), in powers 1, x, x^2 of x = tan(theta / 2)
 _RR_HX = np.array(((1.0, 0.0, 1.0), (1.0, 0.0, -1.0), (0.0, 2.0, 0.0)))
 _RR_H = np.einsum("ai,bj->abij", _RR_HX, _RR_HX).reshape(9, 9)
+_RR_I3 = np.eye(3)
 _RR_CIRCLE = 1e-2  # |log |z|| of a root still taken as real (a near-double root may split off the circle)
 _RR_MULTIPLE = 1e-6  # singular values of M below this (relative) span the null space at a multiple root
 _RR_CLUSTER = 2e-3  # roots closer than this [rad] are taken as one multiple root as well
@@ -63,25 +64,35 @@ def _rr_monomial_points(B):
     return out
 
 
+def _rr_values_from(num, den, prismatic):
+    """(cos, sin) of theta from tan(theta / 2) = num / den, or (q, 0) with q = num / den (prismatic)."""
+    if prismatic:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return num / den, np.zeros_like(num)
+    return _rr_angles_from(num, den)
+
+
 def _rr_angles_from(num, den):
     """cos, sin of theta from tan(theta / 2) = num / den (any scale; den = 0 is theta = pi)."""
     n2 = num * num + den * den
     return (den * den - num * num) / n2, 2.0 * num * den / n2
 
 
-def _rr_solve(P, Q, degree, samples):
+def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False)):
     """The real roots of the eliminated system and the joints they determine.
 
     Args:
         P: (14, 27) coefficients over (1, cos, sin)(u) x (1, cos, sin)(a) x (1, cos, sin)(b), column
-            9 m_u + 3 m_a + m_b.
+            9 m_u + 3 m_a + m_b ((1, q, q^2) in place of (1, cos, sin) for a prismatic joint).
         Q: (14, 9) coefficients over (1, cos, sin)(1) x (1, cos, sin)(2), column 3 m_1 + m_2.
         degree: trigonometric degree of det M(theta_u) (8 for a general 6R).
         samples: determinants sampled on the circle (at least 2 degree + 1).
+        prismatic: which of a, b, 1, 2 are prismatic (u is revolute).
 
     Returns:
         (k, 10) array: cos, sin of theta_u, theta_a, theta_b, theta_1, theta_2 for each real root
-        (DH angles [rad]); k = 0 when the pose has no solution.
+        (DH angles [rad]; for a prismatic joint its value [m], then 0); k = 0 when the pose has no
+        solution.
     """
     A = P.copy()
     A[:, 0] -= Q[:, 0]
@@ -90,7 +101,10 @@ def _rr_solve(P, Q, degree, samples):
     Qf, Rf = np.linalg.qr(Q[:, 1:], mode="complete")
     N = Qf[:, 8:].T  # left null space of the pair's 8 monomial columns
     E = (N @ A).reshape(6, 3, 9)
-    F = np.einsum("kuc,cd->ukd", E, _RR_H)  # (1, cos u, sin u) parts, each 6 x 9 over x_a^i x_b^j
+    Ha = _RR_I3 if prismatic[0] else _RR_HX  # x = q itself for a prismatic joint
+    Hb = _RR_I3 if prismatic[1] else _RR_HX
+    H = np.einsum("ai,bj->abij", Ha, Hb).reshape(9, 9)
+    F = np.einsum("kuc,cd->ukd", E, H)  # (1, cos u, sin u) parts, each 6 x 9 over x_a^i x_b^j
     th = np.arange(samples) * (2.0 * np.pi / samples)
     Ms = _rr_sylvester(F[0] + np.cos(th)[:, None, None] * F[1] + np.sin(th)[:, None, None] * F[2])
     D = np.linalg.det(Ms)
@@ -139,10 +153,10 @@ def _rr_solve(P, Q, degree, samples):
     k = np.arange(len(tu))
     wa = (v[:, :3, :] ** 2 + v[:, 1:, :] ** 2).reshape(-1, 9).argmax(axis=1)  # best (i, i + 1) pair
     ia, ja = wa // 3, wa % 3
-    ca, sa = _rr_angles_from(v[k, ia + 1, ja], v[k, ia, ja])
+    ca, sa = _rr_values_from(v[k, ia + 1, ja], v[k, ia, ja], prismatic[0])
     wb = (v[:, :, :2] ** 2 + v[:, :, 1:] ** 2).reshape(-1, 8).argmax(axis=1)
     ib, jb = wb // 2, wb % 2
-    cb, sb = _rr_angles_from(v[k, ib, jb + 1], v[k, ib, jb])
+    cb, sb = _rr_values_from(v[k, ib, jb + 1], v[k, ib, jb], prismatic[1])
     one = np.ones_like(tu)
     mu = np.stack((one, cu, su), axis=1)
     ma = np.stack((one, ca, sa), axis=1)
@@ -153,20 +167,27 @@ def _rr_solve(P, Q, degree, samples):
         m12 = np.linalg.solve(Rf[:8, :8], rhs)
     except np.linalg.LinAlgError:
         return np.empty((0, 10))
-    c1, s1, c2, s2 = m12[2], m12[5], m12[0], m12[1]
-    n1 = np.hypot(c1, s1)
-    n2 = np.hypot(c2, s2)
-    n1[n1 == 0] = 1.0
-    n2[n2 == 0] = 1.0
-    return np.stack((cu, su, ca, sa, cb, sb, c1 / n1, s1 / n1, c2 / n2, s2 / n2), axis=1)
+    out = [cu, su, ca, sa, cb, sb]
+    for (c, s), prism in (((m12[2], m12[5]), prismatic[2]), ((m12[0], m12[1]), prismatic[3])):
+        if prism:  # the monomial q itself (s holds q^2)
+            out += [c, np.zeros_like(c)]
+        else:
+            n = np.hypot(c, s)
+            n[n == 0] = 1.0
+            out += [c / n, s / n]
+    return np.stack(out, axis=1)
 
 
-def _rr_links(theta, rows, standard):
-    """(k, 6) DH angles -> (k, 6, 4, 4) link transforms; rows: (a, cos alpha, sin alpha, d) per joint."""
-    k = theta.shape[0]
+def _rr_links(q, offsets, rows, revolute, standard):
+    """(k, 6) joint values -> (k, 6, 4, 4) link transforms; rows: (a, cos alpha, sin alpha, d) per
+    joint; offsets: theta per joint; revolute: flags (a prismatic joint adds its value to d)."""
+    k = q.shape[0]
+    rev = np.asarray(revolute, dtype=bool)
+    theta = np.where(rev, q, 0.0) + np.asarray(offsets, dtype=float)
     ct, st = np.cos(theta), np.sin(theta)
     A = np.zeros((k, 6, 4, 4))
     a, ca, sa, d = (np.array(x, dtype=float) for x in zip(*rows))
+    d = d + np.where(rev, 0.0, q)
     if standard:
         A[..., 0, 0], A[..., 0, 1], A[..., 0, 2], A[..., 0, 3] = ct, -st * ca, st * sa, a * ct
         A[..., 1, 0], A[..., 1, 1], A[..., 1, 2], A[..., 1, 3] = st, ct * ca, -ct * sa, a * st
@@ -190,9 +211,9 @@ def _rr_error(T, tgt):
     return e
 
 
-def _rr_fk_frames(q, off, rows, standard):
+def _rr_fk_frames(q, off, rows, revolute, standard):
     """(k, 7, 4, 4): the base frame and the frames after each link, at joint values q (k, 6)."""
-    A = _rr_links(q + off, rows, standard)
+    A = _rr_links(q, off, rows, revolute, standard)
     F = np.empty((q.shape[0], 7, 4, 4))
     F[:, 0] = np.eye(4)
     for i in range(6):
@@ -200,13 +221,14 @@ def _rr_fk_frames(q, off, rows, standard):
     return F
 
 
-def _rr_polish(q, tgt, offsets, rows, standard, steps=10):
+def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10):
     """Levenberg-Marquardt steps on the full FK (Gauss-Newton where the Jacobian is regular); a step
     is kept only where it lowers the error, else the damping grows.
 
     Args:
         q: (k, 6) candidate joint values [rad]; tgt: (3, 4) target DH pose.
-        offsets: the 6 theta offsets [rad]; rows: (a, cos alpha, sin alpha, d) per joint.
+        offsets: the 6 theta offsets [rad]; rows: (a, cos alpha, sin alpha, d) per joint;
+        revolute: per joint, False for a prismatic one ([m]).
 
     Returns:
         (k, 6) polished joint values, and (k, 4, 4) their poses.
@@ -214,7 +236,8 @@ def _rr_polish(q, tgt, offsets, rows, standard, steps=10):
     tgt = np.asarray(tgt, dtype=float)
     q = np.array(q, dtype=float)
     off = np.asarray(offsets, dtype=float)
-    F = _rr_fk_frames(q, off, rows, standard)
+    F = _rr_fk_frames(q, off, rows, revolute, standard)
+    rev = np.asarray(revolute, dtype=bool)
     e = _rr_error(F[:, 6], tgt)
     size = np.abs(e).max(axis=1)
     lam = np.full(q.shape[0], 1e-12)
@@ -231,6 +254,8 @@ def _rr_polish(q, tgt, offsets, rows, standard, steps=10):
         J[:, :, 1] = z[:, :, 2] * r[:, :, 0] - z[:, :, 0] * r[:, :, 2]
         J[:, :, 2] = z[:, :, 0] * r[:, :, 1] - z[:, :, 1] * r[:, :, 0]
         J[:, :, 3:] = z
+        J[:, ~rev, :3] = z[:, ~rev]  # a prismatic joint moves along its axis
+        J[:, ~rev, 3:] = 0.0
         H = J @ J.transpose(0, 2, 1)
         H += (lam[i] * (np.trace(H, axis1=1, axis2=2) + 1e-300))[:, None, None] * np.eye(6)
         g = J @ e[i, :, None]
@@ -239,7 +264,7 @@ def _rr_polish(q, tgt, offsets, rows, standard, steps=10):
         except np.linalg.LinAlgError:  # an exactly singular one: least squares for each
             dq = np.array([np.linalg.lstsq(h, x[:, 0], rcond=None)[0] for h, x in zip(H, g)])
         qn = q[i] + dq
-        Fn = _rr_fk_frames(qn, off, rows, standard)
+        Fn = _rr_fk_frames(qn, off, rows, revolute, standard)
         en = _rr_error(Fn[:, 6], tgt)
         sn = np.abs(en).max(axis=1)
         better = sn < size[i]
@@ -251,7 +276,7 @@ def _rr_polish(q, tgt, offsets, rows, standard, steps=10):
     return q, F[:, 6]
 
 
-def _rr_finish(cands, tgt, offsets, rows, standard, scale, tol, clip, limits, n):
+def _rr_finish(cands, tgt, offsets, rows, revolute, standard, scale, tol, clip, limits, n):
     """Polish, certify (FK residual <= tol), wrap to (-pi, pi], drop duplicates and apply the limits.
 
     Args:
@@ -265,21 +290,24 @@ def _rr_finish(cands, tgt, offsets, rows, standard, scale, tol, clip, limits, n)
     if not cands:
         return []
     C = np.array(cands, dtype=float).reshape(-1, n + 1)
+    rev = np.asarray(revolute, dtype=bool)
     if len(C) > 1:  # candidates closer than the recall tolerance polish to one solution: keep the first
-        d = np.abs(np.remainder(C[:, None, :n] - C[None, :, :n] + _PI, _TWO_PI) - _PI).max(axis=2)
-        C = C[~np.triu(d < 1e-6, 1).any(axis=0)]
+        d = C[:, None, :n] - C[None, :, :n]
+        d[..., rev] = np.remainder(d[..., rev] + _PI, _TWO_PI) - _PI
+        C = C[~np.triu(np.abs(d).max(axis=2) < 1e-6, 1).any(axis=0)]
     tgt = np.asarray(tgt, dtype=float)
-    Qp, Tp = _rr_polish(C[:, :n], tgt, offsets, rows, standard)
+    Qp, Tp = _rr_polish(C[:, :n], tgt, offsets, rows, revolute, standard)
     res = np.maximum(np.abs(Tp[:, :3, :3] - tgt[None, :, :3]).max(axis=(1, 2)),
                      np.abs(Tp[:, :3, 3] - tgt[None, :, 3]).max(axis=1) / scale)
-    Qp = Qp - _TWO_PI * np.round(Qp / _TWO_PI)
-    Qp = np.where(Qp <= -_PI, Qp + _TWO_PI, Qp)  # (-pi, pi]
+    W = Qp - _TWO_PI * np.round(Qp / _TWO_PI)
+    Qp = np.where(rev, np.where(W <= -_PI, W + _TWO_PI, W), Qp)  # revolute values in (-pi, pi]
     out, kept = [], []
     for sol, mask, r in zip(Qp.tolist(), C[:, n].tolist(), res.tolist()):
         if not r <= tol:
             continue
         sol = tuple(sol)
-        if any(max(abs(math.remainder(x - y, _TWO_PI)) for x, y in zip(sol, s)) < 1e-7 for s in kept):
+        if any(max(abs(math.remainder(x - y, _TWO_PI) if r else x - y) for x, y, r in zip(sol, s, revolute)) < 1e-7
+               for s in kept):
             continue
         kept.append(sol)
         if limits and clip is not None:

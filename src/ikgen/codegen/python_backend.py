@@ -72,11 +72,12 @@ class _Lines:
                 self.add(indent + 1, f"if len(_out) > {n0}:")
                 self.add(indent + 2, "break")
             elif kind == "roots":
-                _, outs, P, Q, degree, samples, body = node
+                _, outs, P, Q, degree, samples, prismatic, body = node
                 for name, M in (("_rrP", P), ("_rrQ", Q)):
                     flat = ", ".join(self.expr(e) for row in M for e in row)
                     self.add(indent, f"{name} = np.array(({flat},)).reshape({len(M)}, {len(M[0])})")
-                self.add(indent, f"for {', '.join(outs)} in _rr_solve(_rrP, _rrQ, {degree}, {samples}).tolist():")
+                flags = "" if not any(prismatic) else f", {tuple(prismatic)!r}"
+                self.add(indent, f"for {', '.join(outs)} in _rr_solve(_rrP, _rrQ, {degree}, {samples}{flags}).tolist():")
                 bound = set(outs)
                 for j, q in self.leaf_q.items():
                     if f"c{j}" in bound and f"s{j}" in bound:
@@ -331,6 +332,7 @@ def emit_python(plan: Plan) -> str:
         rr_rows=_rr_rows(plan, builder, printer) if builder.polish else "",
         rr_offsets=_rr_offsets(plan, builder, printer) if builder.polish else "",
         rr_standard=robot.convention == "standard",
+        rr_revolute=repr(tuple(j.revolute for j in robot.joints)),
     )
     return render("python/solver.py.j2", context)
 
@@ -346,7 +348,8 @@ def _rr_rows(plan: Plan, builder: TreeBuilder, printer: PyPrinter) -> str:
 
 
 def _rr_offsets(plan: Plan, builder: TreeBuilder, printer: PyPrinter) -> str:
-    vals = [builder.fold(off) for off in plan.offsets]
+    """The theta of every joint (the offset of a revolute one, the fixed angle of a prismatic one)."""
+    vals = [builder.fold(j.theta) for j in plan.robot.joints]
     return "(" + ", ".join(printer.doprint(sp.N(v, 17) if v.is_number else v) for v in vals) + ")"
 
 

@@ -11,12 +11,13 @@ Nodes (tuples) are printed by each backend:
                                          that added a solution (a free joint held at var)
     ("emit", [q exprs], mask)            one solution: joint values and its free-family bitmask;
                                          backends apply the runtime FK check and the joint limits
-    ("roots", outs, P, Q, degree, samples, body)
+    ("roots", outs, P, Q, degree, samples, prismatic, body)
                                          the general 6R path: the kernel solves the eliminated system
                                          of the 14 x 27 matrix P and the 14 x 9 matrix Q (entries: names
                                          or numbers) and runs body once per real root, with outs (the
                                          cos/sin names of the univariate joint, the two others and the
-                                         pair, in that order) bound
+                                         pair, in that order; q<j> and an unused name for a prismatic
+                                         joint) bound; prismatic flags the others and the pair
     ("emit_polish", [q exprs], mask)     a candidate of the general path: backends polish it by Newton
                                          steps on the FK, certify it by its residual, drop duplicates,
                                          then apply the joint limits
@@ -223,11 +224,14 @@ class TreeBuilder:
                     exprs.append(e)
                     flat.append(S(name))
             mats.append(tuple(tuple(flat[k:k + len(rows[0])]) for k in range(0, len(flat), len(rows[0]))))
-        outs = tuple(f"{cs}{j}" for j in (arr.univariate,) + arr.others + arr.pair for cs in ("c", "s"))
+        revolute = {j.index: j.revolute for j in self.plan.robot.joints}
+        joints = (arr.univariate,) + arr.others + arr.pair
+        outs = tuple(n for j in joints for n in ((f"c{j}", f"s{j}") if revolute[j] else (f"q{j}", f"_rrz{j}")))
+        prismatic = tuple(not revolute[j] for j in joints[1:])
         # two CSE groups: the entries use the pose quantities by name
         quantities = [(name, sp.N(self.fold(e), 17)) for name, e in elim.quantities]
         return [self.assign(quantities), self.assign(list(zip(names, exprs))),
-                ("roots", outs, mats[0], mats[1], elim.degree, elim.samples, children())]
+                ("roots", outs, mats[0], mats[1], elim.degree, elim.samples, prismatic, children())]
 
     def _fixed_prismatic(self, step, i, children):
         return [("assign", [(f"q{step.joints[0]}", self.fold(step.input("value")))])] + children()
