@@ -16,7 +16,7 @@ from ikgen.verify import load_module
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXAMPLES = sorted(glob.glob(os.path.join(ROOT, "examples", "*.yaml")) + glob.glob(os.path.join(ROOT, "examples", "*.csv")))
 ARMS = sorted(glob.glob(os.path.join(ROOT, "tests", "arms", "*.yaml")))
-UNSOLVABLE = {"jaco", "coaxial"}
+UNSOLVABLE = {"coaxial", "random5r"}
 
 
 @functools.lru_cache(maxsize=None)

@@ -61,9 +61,9 @@ def test_verify_reports_and_succeeds(capsys):
 
 
 def test_unsolvable_arm_exits_3_with_one_line(capsys):
-    assert main(["generate", _path("jaco"), "-o", "/nonexistent/never", "-q"]) == 3
+    assert main(["generate", _path("random5r"), "-o", "/nonexistent/never", "-q"]) == 3
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("ikgen: error: jaco: no closed-form solution")
+    assert len(err) == 1 and err[0].startswith("ikgen: error: random5r: no closed-form solution")
 
 
 def test_plan_lists_steps(capsys):

@@ -61,9 +61,9 @@ def test_planar_2r_symbolic_lengths():
 
 def test_unsolvable_arm_says_which_joints_remain():
     with pytest.raises(DerivationError) as exc:
-        derive(load_robot(_path("jaco")), time_limit=60)
+        derive(load_robot(_path("random5r")), time_limit=60)
     msg = str(exc.value)
-    assert "no closed-form solution" in msg and "q1" in msg
+    assert "no closed-form solution" in msg and "q1" in msg and "six joints" in msg
 
 
 def test_time_limit():

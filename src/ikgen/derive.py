@@ -470,8 +470,9 @@ class Deriver:
                      f"equations of {', '.join(f'q{j}' for j in self.structure.arm)} need a higher-degree polynomial.")
         return (f"{self.robot.name}: no closed-form solution found; joints {names} remain unsolved: no equation of the "
                 f"pool (entries of the {len(self.form_matrices)} forms A_k^-1..A_1^-1 T A_n^-1..A_(m+1)^-1 = A_(k+1)..A_m, "
-                f"their sums of squares, or sums of parallel-axis angles) isolates one of them. The arm may need a "
-                f"polynomial (e.g. Raghavan-Roth) or numeric solver." + wrist)
+                f"their sums of squares, or sums of parallel-axis angles) isolates one of them."
+                + (" The general elimination path (Raghavan-Roth) is for arms with six joints." if self.robot.n != 6 else "")
+                + wrist)
 
     def _to_steps(self, raw, known, compounds, ctx: _Ctx) -> list[Step]:
         """Convert search results into plan steps, deriving singular cases along the way."""

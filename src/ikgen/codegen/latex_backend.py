@@ -59,6 +59,8 @@ PATTERNS = {
     "sum_of_angles": "sum of angles",
     "fixed": "free joint, held at a fixed value",
     "fixed_prismatic": "free joint, held at a fixed value",
+    "elimination": "Raghavan-Roth elimination: 14 equations of a line, 8 monomials eliminated linearly, "
+                   "a 12 x 12 determinant in one angle (the general 6R path)",
 }
 
 
@@ -451,7 +453,9 @@ class DocBuilder:
         self.step_ids[id(st)] = (number, label)
         self.typeset.append((st, number))
         var = self.var_tex(st)
-        if st.is_compound:
+        if st.method == "elimination":
+            title = "$" + ", ".join(f"q_{{{j}}}" for j in st.joints) + "$ (the general 6R elimination)"
+        elif st.is_compound:
             ang = Angle(tuple(st.joints), tuple(st.signs))
             title = f"${var} = {ang.latex()}$"
         elif self.robot.joints[st.joints[0] - 1].revolute:
@@ -489,6 +493,8 @@ class DocBuilder:
                 sources.append(f"the sum of the squares of entries {where} of {form} (the rotation of the joints "
                                "in between drops out)")
             eq_rows += self.equation_rows(self.simp(eq.lhs), self.simp(eq.rhs))
+        if st.method == "elimination":
+            sources, eq_rows = self.elimination_equations(st)
         body = getattr(self, "_m_" + st.method)(st)
         pattern = PATTERNS[st.method]
         if st.method in GENERAL_ONCE and body["general"]:
@@ -614,6 +620,101 @@ class DocBuilder:
         notes = []
         self._degenerate_note(st, notes, cf("«D»"))
         return dict(general=general, inputs=rows, solution=solution, notes=notes, branches="one branch")
+
+    # the general 6R path -------------------------------------------------------------------------
+    def _monomials(self, joints) -> list:
+        """The mixed-radix monomials of the joints: (1, c_j, s_j) or (1, q_j, q_j^2) each."""
+        out = [sp.Integer(1)]
+        for j in joints:
+            if self.robot.joints[j - 1].revolute:
+                base = (sp.Integer(1), S(f"c{j}"), S(f"s{j}"))
+            else:
+                base = (sp.Integer(1), S(f"q{j}"), S(f"q{j}") ** 2)
+            out = [m * b for m in out for b in base]
+        return out
+
+    def elimination_equations(self, st: Step) -> tuple[list[str], list[str]]:
+        """The arranged loop closure and its 14 equations, each side a polynomial in its joints."""
+        elim = st.elimination
+        arr = elim.arrangement
+        e, (p1, p2), u, (a, b) = arr.eliminated, arr.pair, arr.univariate, arr.others
+        inv = "^{-1}" if arr.reverse else ""
+        prime = "'" if arr.reverse else ""
+
+        def z(j):
+            return f"Z_{{{j}}}{inv}"
+
+        def g(j):
+            return f"G_{{{j}}}{prime}"
+
+        loop = (rf"{z(u)}\, {g(u)}\, {z(a)}\, {g(a)}\, {z(b)}\, {g(b)} \begin{{bmatrix}} P_{{{e}}} \\ e_z \end{{bmatrix}} "
+                rf"&= \left({g(e)}\, {z(p1)}\, {g(p1)}\, {z(p2)}\, {g(p2)}\right)^{{-1}} \begin{{bmatrix}} O \\ e_z \end{{bmatrix}}")
+        direction = ("read from the tip to the base (every screw inverted, $G'$ the inverted fixed links)" if arr.reverse
+                     else "read from the base to the tip")
+        sources = [rf"the loop closure $Z_1 G_1 \cdots Z_6 G_6 = I$ (screws $Z_j = R_z(\theta_j) T_z(d_j)$, fixed links "
+                   rf"$G_j$, the pose in the link after joint 6), {direction} and started at joint {e}, whose screw "
+                   rf"leaves its own axis (a point $P_{{{e}}}$ on it and its direction $e_z$) in place; for the line "
+                   rf"$(p, l)$ on each side, the 14 quantities $p$, $l$, $p \cdot p$, $p \cdot l$, $p \times l$ and "
+                   rf"$w = (p \cdot p)\, l - 2 (p \cdot l)\, p$ are equal"]
+        sources[0] += " (below in the order $p$, $l$, $p \\cdot p$, $p \\cdot l$, $p \\times l$, $w$)"
+        rows = [loop]
+        lhs_m, rhs_m = self._monomials((u, a, b)), self._monomials((p1, p2))
+        for k in range(len(elim.lhs)):
+            L = sum((as_expr(c) * m for c, m in zip(elim.lhs[k], lhs_m)), sp.Integer(0))
+            R = sum((as_expr(c) * m for c, m in zip(elim.rhs[k], rhs_m)), sp.Integer(0))
+            rows += self.equation_rows(_decimal(sp.expand(L)), _decimal(sp.expand(R)))
+        return sources, rows
+
+    def _m_elimination(self, st: Step) -> dict:
+        elim = st.elimination
+        arr = elim.arrangement
+        e, (p1, p2), u, (a, b) = arr.eliminated, arr.pair, arr.univariate, arr.others
+        xa = f"x_{{{a}}}" if self.robot.joints[a - 1].revolute else f"q_{{{a}}}"
+        xb = f"x_{{{b}}}" if self.robot.joints[b - 1].revolute else f"q_{{{b}}}"
+        mono = {j: (rf"(1, c_{{{j}}}, s_{{{j}}})" if self.robot.joints[j - 1].revolute else rf"(1, q_{{{j}}}, q_{{{j}}}^2)")
+                for j in (u, a, b, p1, p2)}
+        general = [
+            rf"P\, m_{{{u}{a}{b}}} &= Q\, m_{{{p1}{p2}}}, \quad m_{{{u}{a}{b}}} = {mono[u]} \otimes {mono[a]} \otimes {mono[b]}, "
+            rf"\quad m_{{{p1}{p2}}} = {mono[p1]} \otimes {mono[p2]}",
+            rf"N\, Q_{{:, 2..9}} &= 0, \quad N \in \mathbb{{R}}^{{6 \times 14}}: \quad N\, (P\, m_{{{u}{a}{b}}} - Q_{{:,1}}) = 0",
+            rf"F(\theta_{{{u}}})\, ({xa}^i {xb}^j)_{{i, j \le 2}} &= 0 \quad (6 \times 9; \ "
+            + (rf"x_{{{a}}} = \tan(\theta_{{{a}}}/2)" if self.robot.joints[a - 1].revolute else rf"q_{{{a}}}")
+            + ", " + (rf"x_{{{b}}} = \tan(\theta_{{{b}}}/2)" if self.robot.joints[b - 1].revolute else rf"q_{{{b}}}") + ")",
+            rf"M(\theta_{{{u}}}) &= \begin{{bmatrix}} F \\ {xa} F \end{{bmatrix}} \ (12 \times 12), \quad "
+            rf"\det M(\theta_{{{u}}}) = \sum_{{k=-{elim.degree}}}^{{{elim.degree}}} C_k\, e^{{i k \theta_{{{u}}}}}",
+        ]
+        inputs = self.q_steps.rows([(self.tex(S(name)), _decimal(as_expr(expr))) for name, expr in elim.quantities],
+                                   share=False)
+        solution = [
+            rf"\theta_{{{u}}} &= \arg z, \quad |z| = 1, \quad \textstyle\sum_k C_k z^{{k + {elim.degree}}} = 0",
+            rf"v &= \ker M(\theta_{{{u}}}) \propto ({xa}^i {xb}^j): \quad {xa} = v_{{i+1,j}} / v_{{i,j}}, \quad "
+            rf"{xb} = v_{{i,j+1}} / v_{{i,j}}",
+            rf"m_{{{p1}{p2}}} &= \arg\min \| Q\, m_{{{p1}{p2}}} - P\, m_{{{u}{a}{b}}} \|",
+        ]
+        u_half = rf"x_{{{u}}} = \tan(\theta_{{{u}}}/2)"
+        degree_text = (rf"Why degree {2 * elim.degree}: every row of $M$ is affine in $(c_{{{u}}}, s_{{{u}}})$, so $\det M$ is "
+                       rf"a trigonometric polynomial of degree at most 12. With ${u_half}$ it is $(1 + x_{{{u}}}^2)^{{-12}}$ "
+                       rf"times a polynomial of degree 24 that has the factor $(1 + x_{{{u}}}^2)^4$ (Raghavan and Roth, "
+                       rf"1993): at $x_{{{u}}} = \pm i$ the two rows of each of the four vector equations become "
+                       rf"proportional. So $\det M$ has degree {elim.degree} in $e^{{i\theta_{{{u}}}}}$, "
+                       rf"{2 * elim.degree} roots on the unit circle at most; ikgen measured the degree on sampled poses.")
+        trials = "; ".join(f"$e = {t.eliminated}${' (reversed)' if t.reverse else ''}: {escape_text(v)}"
+                           for t, v in elim.trials)
+        notes = [
+            rf"The pose enters only through the quantities $\pi_k$ above, the coefficients of the 14 quantities right after "
+            rf"the link that holds the pose; the entries of $P$ and $Q$ are linear in them.",
+            rf"Per pose the solver samples $\det M$ at {elim.samples} angles and takes its coefficients $C_k$ by an FFT.",
+            degree_text,
+            rf"Back-substitution: each real root $\theta_{{{u}}}$ gives $\theta_{{{a}}}, \theta_{{{b}}}$ from the null vector "
+            rf"of $M$ (at a multiple root, one vector of monomial form per solution, from a small eigenproblem on the null "
+            rf"space), the pair $\theta_{{{p1}}}, \theta_{{{p2}}}$ from the linear system, and $q_{{{e}}}$ from the next "
+            rf"step. Every candidate is then polished by Gauss-Newton steps on the forward kinematics, kept when its "
+            rf"residual is below $10^{{-9}}$, and kept once.",
+            f"Arrangement: {escape_text(arr.describe())}. Tried on sampled poses (error of the best candidate before "
+            f"polishing): {trials}.",
+        ]
+        return dict(general=general, inputs=inputs, solution=solution, notes=notes,
+                    branches=f"up to {elim.max_solutions} real roots")
 
     def _ratio(self, num, den):
         num_s, den_s = self.simp(num), self.simp(den)
@@ -882,6 +983,11 @@ class DocBuilder:
             numeric=self.numeric(),
             wrist=self.plan.wrist,  # escaped per target in _context
         )
+
+
+def _decimal(e: sp.Expr) -> sp.Expr:
+    """Rational coefficients as decimals (the printer writes floats with fixed digits)."""
+    return e.xreplace({r: sp.Float(r, 17) for r in e.atoms(sp.Rational) if not r.is_Integer})
 
 
 def _monomial_content(exprs) -> sp.Expr:

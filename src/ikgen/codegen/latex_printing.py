@@ -30,6 +30,7 @@ _TRIG = re.compile(r"^([cs])(\d+)$")
 _CONST = re.compile(r"^_(ca|sa|ct|st)(\d+)$")
 _KCONST = re.compile(r"^_k(\d+)([ad])$")
 _TEMP = re.compile(r"^~([a-z])(\d+)$")
+_POSEQ = re.compile(r"^_pq(\d+)$")  # pose quantities of the general 6R path
 _PARAM = re.compile(r"^([A-Za-z][A-Za-z_]*?)_?(\d*)$")
 _LATEX_SPECIAL = {
     "\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "#": r"\#", "^": r"\^{}",
@@ -163,6 +164,9 @@ class Notation:
             return rf"\bar{{{m.group(2)}}}_{{{m.group(1)}}}"
         if name == "~D":
             return r"\mathsf{D}"
+        m = _POSEQ.match(name)
+        if m:
+            return rf"\pi_{{{m.group(1)}}}"
         m = _TEMP.match(name)
         if m:
             return f"{m.group(1)}_{{{m.group(2)}}}"

@@ -1,0 +1,293 @@
+"""The general 6R path: the Raghavan-Roth equations, the kernel, the plan, the solver and its document."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from conftest import ARMS, cached_plan
+from ikgen import elimkernel as K
+from ikgen.algebra import POSE_NAMES, Algebra
+from ikgen.codegen.c_backend import CBackendError, emit_c
+from ikgen.codegen.latex_backend import emit_markdown
+from ikgen.codegen.python_backend import emit_python
+from ikgen.elimination import (ARRANGEMENTS, _fk, _move, coefficient_matrices, numeric_rows, numeric_system,
+                               solve_numeric)
+from ikgen.kinematics import NumericFK
+from ikgen.plan import Arrangement
+from ikgen.robot import Joint, Robot, load_robot
+from ikgen.symbolic import as_expr
+from ikgen.verify import angle_diff, load_module, pose_errors, verify
+
+
+def _path(name):
+    return [p for p in ARMS if os.path.splitext(os.path.basename(p))[0] == name][0]
+
+
+def _numeric(robot):
+    rows, offsets = numeric_rows(robot, {p.name: float(p.value) for p in robot.parameters if p.value is not None})
+    return rows, offsets
+
+
+# ------------------------------------------------------------------------------------ the equations
+def test_line_quantities_move_linearly():
+    """_move (the 14 quantities after a rigid motion, without R^T R) equals the raw formulas."""
+    rng = np.random.default_rng(4)
+    q = rng.normal(size=4)
+    w, x, y, z = q / np.linalg.norm(q)
+    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                  [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                  [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    t = rng.normal(size=3)
+    p, l = rng.normal(size=3), rng.normal(size=3)
+
+    def raw(p, l):
+        pp, pl = p @ p, p @ l
+        return np.concatenate([p, l, [pp, pl], np.cross(p, l), pp * l - 2 * pl * p])
+
+    state = (list(p), list(l), p @ p, p @ l, list(np.cross(p, l)), list((p @ p) * l - 2 * (p @ l) * p))
+    moved = _move(state, R.tolist(), list(t), list(R.T @ t), t @ t)
+    flat = np.array(list(moved[0]) + list(moved[1]) + [moved[2], moved[3]] + list(moved[4]) + list(moved[5]), dtype=float)
+    assert np.allclose(flat, raw(R @ p + t, R @ l), atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["jaco", "random6r_mod", "armrobo"])
+def test_symbolic_coefficients_equal_numeric_ones(name):
+    """The SymPy coefficient matrices (linear in the pose quantities) equal a numeric fit of the loop, and the
+    sampled configuration satisfies the 14 equations; for two arrangements (forward and reversed)."""
+    robot = load_robot(_path(name))
+    revolute = [j.revolute for j in robot.joints]
+    valid = [a for a in ARRANGEMENTS if revolute[a.eliminated - 1] and revolute[a.univariate - 1]]
+    arrangements = [next(a for a in valid if not a.reverse), next(a for a in valid if a.reverse)]
+    rows, offsets = _numeric(robot)
+    alg = Algebra(robot)
+    rng = np.random.default_rng(9)
+    q = rng.uniform(-2.0, 2.0, 6)
+    T = _fk(robot, rows, offsets, q)
+    for arr in arrangements:
+        lhs, rhs, quantities = coefficient_matrices(robot, arr)
+        subs = {sp.Symbol(n, real=True): float(T[i // 4, i % 4]) for i, n in enumerate(POSE_NAMES)}
+        for cname, expr in alg.constants.items():
+            subs[sp.Symbol(cname, real=True)] = float(sp.N(expr, 17))
+        for qname, expr in quantities:
+            subs[sp.Symbol(qname, real=True)] = float(expr.xreplace(subs))
+        P, Q = numeric_system(robot, rows, offsets, T, arr)
+        got_P = np.array([[float(as_expr(e).xreplace(subs)) for e in row] for row in lhs])
+        got_Q = np.array([[float(as_expr(e).xreplace(subs)) for e in row] for row in rhs])
+        assert np.allclose(got_P, P, atol=1e-10) and np.allclose(got_Q, Q, atol=1e-10)
+
+        def mono(j):
+            v = q[j - 1] + offsets[j - 1] if revolute[j - 1] else q[j - 1]
+            return (1.0, math.cos(v), math.sin(v)) if revolute[j - 1] else (1.0, v, v * v)
+
+        m3 = np.einsum("i,j,k->ijk", *(mono(j) for j in (arr.univariate,) + arr.others)).ravel()
+        m2 = np.einsum("i,j->ij", *(mono(j) for j in arr.pair)).ravel()
+        assert np.allclose(P @ m3, Q @ m2, atol=1e-10)
+
+
+def test_kernel_finds_the_configuration():
+    """A random 6R: every sampled configuration is among the kernel's solutions, at most 16 of them."""
+    robot = load_robot(_path("random6r_std"))
+    rows, offsets = _numeric(robot)
+    arr = cached_plan(_path("random6r_std")).steps[0].elimination.arrangement
+    rng = np.random.default_rng(2)
+    counts = []
+    for _ in range(60):
+        q = rng.uniform(-math.pi, math.pi, 6)
+        T = _fk(robot, rows, offsets, q)
+        sols, _ = solve_numeric(robot, rows, offsets, T, arr)
+        assert any(np.abs(angle_diff(robot, s, q)).max() < 1e-7 for s in sols)
+        counts.append(len(sols))
+    assert max(counts) <= 16
+
+
+def test_sixteen_real_solutions(solver):
+    """A pose of the CRX-like arm with 16 real solutions (found by sampling): the generated solver returns all
+    16 distinct ones, and each reproduces the pose."""
+    plan, module, params = solver(_path("crx10ia"))
+    fk = NumericFK(plan.robot, {})
+    T = fk(np.array([0.16, -0.21, -1.66, 1.54, -2.3, -1.52]))
+    Q = module.solve(T)
+    assert len(Q) == 16
+    assert all(max(pose_errors(fk(s), T, 1.0)) < 1e-9 for s in Q)
+    gaps = [np.abs(angle_diff(plan.robot, Q[i], Q[k])).max() for i in range(16) for k in range(i)]
+    assert min(gaps) > 1e-4
+
+
+def test_multiple_root_gives_every_solution():
+    """Round-angle configurations of Jaco have solutions that share the univariate angle (a double root of the
+    determinant): the null space there gives one vector of monomial form per solution."""
+    robot = load_robot(_path("jaco"))
+    rows, offsets = _numeric(robot)
+    arr = Arrangement(2, True)
+    q = np.array([1.0, 0.0, 2.0, -1.0, 0.0, 0.0]) * math.pi / 2
+    T = _fk(robot, rows, offsets, q)
+    sols, _ = solve_numeric(robot, rows, offsets, T, arr)
+    assert any(np.abs(angle_diff(robot, s, q)).max() < 1e-7 for s in sols)
+    u = arr.univariate - 1
+    shared = [s for s in sols if abs(math.remainder(s[u] - q[u], 2 * math.pi)) < 1e-7]
+    assert len(shared) >= 2
+
+
+# ------------------------------------------------------------------------------------ the plan
+def test_jaco_plan_is_the_general_path():
+    plan = cached_plan(_path("jaco"))
+    assert plan.general and plan.max_solutions == 16
+    first = plan.steps[0]
+    assert first.method == "elimination" and first.elimination.degree == 8
+    arr = first.elimination.arrangement
+    assert set(first.joints) | {arr.eliminated} == set(range(1, 7))
+    assert [st.joints for st in plan.steps[1:]] == [(arr.eliminated,)]  # the closing joint: a pattern step
+    assert "closes the loop" in first.note and "degree 16" in first.note
+    assert any("recovered" in verdict for _, verdict in first.elimination.trials)
+
+
+def test_pieper_arms_keep_their_plans():
+    plan = cached_plan([p for p in ARMS if p.endswith("irb140.yaml")][0])
+    assert not plan.general and all(st.method != "elimination" for st in plan.steps)
+
+
+@pytest.mark.parametrize("name", ["jaco", "random6r_std", "armrobo"])
+def test_generated_solver_api(name, solver):
+    plan, module, params = solver(_path(name))
+    robot = plan.robot
+    assert module.MAX_SOLUTIONS == plan.max_solutions == (8 if name == "armrobo" else 16)  # 5R1P: degree 8
+    fk = NumericFK(robot, {})
+    rng = np.random.default_rng(5)
+    Ts, qs = [], []
+    for _ in range(6):
+        q = np.array([rng.uniform(-3, 3) if j.revolute else rng.uniform(0.1, 0.5) for j in robot.joints])
+        qs.append(q)
+        Ts.append(fk(q))
+    for q, T in zip(qs, Ts):
+        Q, free = module.solve_ex(T, q_seed=q)
+        assert len(Q) >= 1 and np.abs(angle_diff(robot, Q[0], q)).max() < 1e-7  # seed-nearest first
+        assert free == [()] * len(Q)
+        for s in Q:
+            assert max(pose_errors(fk(s), T, module._LENGTH_SCALE)) < 1e-9
+    Qb, counts = module.solve_batch(np.stack(Ts))
+    for i, T in enumerate(Ts):
+        assert np.allclose(Qb[i, :counts[i]], module.solve(T), atol=1e-12)
+    assert module.solve(np.full((4, 4), np.nan)).shape == (0, 6)
+    far = np.eye(4)
+    far[0, 3] = 50.0
+    assert module.solve(far).shape == (0, 6)
+
+
+def test_joint_limits_apply_after_polishing(tmp_path):
+    robot = load_robot(_path("jaco"))
+    limited = dataclasses.replace(robot, joints=tuple(dataclasses.replace(j, limits=(-1.0, 1.0)) if j.index == 1 else j
+                                                      for j in robot.joints))
+    plan = dataclasses.replace(cached_plan(_path("jaco")), robot=limited)
+    path = tmp_path / "jaco_limited_ik.py"
+    path.write_text(emit_python(plan))
+    module = load_module(str(path), "jaco_limited_ik")
+    fk = NumericFK(robot, {})
+    T = fk(np.array([0.3, 0.5, 2.0, -1.0, 0.7, 0.2]))
+    everything = module.solve(T, limits=False)
+    within = module.solve(T)
+    assert len(within) < len(everything)
+    assert all(-1.0 - 1e-9 <= s[0] <= 1.0 + 1e-9 for s in within)
+
+
+def test_cuspidal_near_double_root_keeps_both():
+    """CRX-like (cuspidal) arm: next to a fold of the IK map two solutions lie close together; both are returned."""
+    robot = load_robot(_path("crx10ia"))
+    plan = cached_plan(_path("crx10ia"))
+    rows, offsets = _numeric(robot)
+    arr = plan.steps[0].elimination.arrangement
+    fk = NumericFK(robot, {})
+    rng = np.random.default_rng(1)
+    for _ in range(40):  # a singular configuration on a line through a random one
+        q0 = rng.uniform(-3, 3, 6)
+        v = rng.normal(size=6)
+        dets = [np.linalg.det(_jacobian(fk, q0 + t * v)) for t in np.linspace(-0.5, 0.5, 41)]
+        k = next((i for i in range(40) if dets[i] * dets[i + 1] < 0), None)
+        if k is not None:
+            break
+    lo, hi = -0.5 + k * 0.025, -0.5 + (k + 1) * 0.025
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if np.linalg.det(_jacobian(fk, q0 + lo * v)) * np.linalg.det(_jacobian(fk, q0 + mid * v)) <= 0:
+            hi = mid
+        else:
+            lo = mid
+    qs = q0 + 0.5 * (lo + hi) * v
+    _, _, Vt = np.linalg.svd(_jacobian(fk, qs))
+    q1 = qs + 2e-3 * Vt[-1]  # just off the fold, along its null direction: a near-double root
+    T = fk.dh(q1)
+    sols, _ = solve_numeric(robot, rows, offsets, T, arr)
+    near = [s for s in sols if np.abs(angle_diff(robot, s, q1)).max() < 0.05]
+    assert any(np.abs(angle_diff(robot, s, q1)).max() < 1e-7 for s in near)
+    assert len(near) == 2  # the sampled one and its neighbour across the fold
+
+
+def _jacobian(fk, q, h=1e-6):
+    J = np.zeros((6, 6))
+    T0 = fk.dh(q)
+    for i in range(6):
+        dq = np.zeros(6)
+        dq[i] = h
+        T1 = fk.dh(q + dq)
+        J[:3, i] = (T1[:3, 3] - T0[:3, 3]) / h
+        W = (T1[:3, :3] @ T0[:3, :3].T - np.eye(3)) / h
+        J[3:, i] = [W[2, 1], W[0, 2], W[1, 0]]
+    return J
+
+
+# ------------------------------------------------------------------------------------ other backends
+def test_c_backend_refuses_in_one_line():
+    with pytest.raises(CBackendError) as exc:
+        emit_c(cached_plan(_path("jaco")))
+    assert "\n" not in str(exc.value) and "elimination" in str(exc.value)
+
+
+def test_document_describes_the_elimination():
+    text = emit_markdown(cached_plan(_path("jaco")))
+    for words in ("general 6R elimination", "Why degree 16", "closes the loop", r"\pi_{0}", "Numeric check"):
+        assert words in text
+
+
+def test_generation_is_deterministic():
+    path = _path("kawasaki_rs05l")
+    from ikgen.pipeline import build_plan
+
+    first = emit_python(cached_plan(path))
+    second = emit_python(build_plan(load_robot(path)))
+    assert first == second
+
+
+def test_random_six_joint_tables_are_solved(tmp_path):
+    """Random tables in both conventions (arbitrary twists, offsets): solved, recall >= 0.999, nothing wrong."""
+    from ikgen.pipeline import build_plan, sample_params
+
+    rng = np.random.default_rng(23)
+    tmp_dir = str(tmp_path)
+    for k, convention in enumerate(("standard", "modified")):
+        joints = tuple(Joint(i + 1, "revolute", sp.Rational(round(rng.uniform(-0.5, 0.5), 3)),
+                             sp.Rational(round(rng.uniform(-3.1, 3.1), 3)), sp.Rational(round(rng.uniform(-0.5, 0.5), 3)),
+                             sp.Rational(round(rng.uniform(-3.1, 3.1), 3)), None) for i in range(6))
+        robot = Robot(f"rand{k}", convention, (), joints, None, None, f"rand{k}.yaml")
+        plan = build_plan(robot)
+        assert plan.general
+        path = os.path.join(tmp_dir, f"rand{k}_ik.py")
+        with open(path, "w") as fh:
+            fh.write(emit_python(plan))
+        module = load_module(path, f"rand{k}_ik")
+        report = verify(robot, module, n=1000, seed=k, params=sample_params(plan), n_special=100)
+        assert report.wrong == 0 and report.special_wrong == 0, report.failures
+        assert report.recalled >= 999, report.failures
+        assert report.max_pos_err < 1e-8
+
+
+def test_kernel_text_is_self_contained():
+    text = K.source_text()
+    assert text.startswith("# ----- ikgen general 6R kernel") and "def source_text" not in text
+    namespace = {"np": np, "math": math, "_PI": math.pi, "_TWO_PI": 2 * math.pi}
+    exec(compile(text, "kernel", "exec"), namespace)  # the copy in a generated module runs on its own
+    assert callable(namespace["_rr_solve"]) and callable(namespace["_rr_finish"])
