@@ -32,6 +32,7 @@ _RR_H = np.einsum("ai,bj->abij", _RR_HX, _RR_HX).reshape(9, 9)
 _RR_I3 = np.eye(3)
 _RR_CIRCLE = 1e-2  # |log |z|| of a root still taken as real (a near-double root may split off the circle)
 _RR_MULTIPLE = 1e-6  # singular values of M below this (relative) span the null space at a multiple root
+_RR_EXACT = 1e-14  # pose error [m, rad] at which polishing stops (rounding level)
 _RR_CLUSTER = 2e-3  # roots closer than this [rad] are taken as one multiple root as well
 
 
@@ -241,8 +242,9 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10):
     e = _rr_error(F[:, 6], tgt)
     size = np.abs(e).max(axis=1)
     lam = np.full(q.shape[0], 1e-12)
-    live = np.isfinite(size) & (size > 1e-15) & np.isfinite(q).all(axis=1)
+    done = ~(np.isfinite(size) & np.isfinite(q).all(axis=1)) | (size <= _RR_EXACT)
     for _ in range(steps):
+        live = ~done
         if not live.any():
             break
         i = np.flatnonzero(live)
@@ -272,7 +274,8 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10):
         q[k], F[k], e[k], size[k] = qn[better], Fn[better], en[better], sn[better]
         lam[k] *= 0.1
         lam[i[~better]] *= 100.0
-        live = np.isfinite(size) & (size > 1e-15) & (lam < 1e3)
+        # done: at rounding level, or no longer improving once accurate (a singular Jacobian), or hopeless
+        done[i] = (size[i] <= _RR_EXACT) | (~better & (size[i] < 1e-10)) | (lam[i] >= 1e3)
     return q, F[:, 6]
 
 

@@ -1,0 +1,191 @@
+"""Benchmark of the general 6R path: ikgen against ssik's prebuilt general-6R solvers, on the same arms and poses.
+
+    python benchmarks/bench_general6r.py [--n 1000] [--ssik xarm6,jaco2,...] [--arms jaco,mico,...]
+
+For every ssik module whose solver is general 6R (pip install ssik; `ssik.prebuilt.<vendor>.<arm>_ik`), the arm
+is rebuilt as an ikgen robot from the module's DH table and base/tool frames, and its FK is compared with ssik's
+on random configurations before anything is timed (a mismatch skips the arm and says so). Then, for n
+configurations sampled within ssik's joint limits, both solvers get the same poses (built by ikgen's
+independent numpy FK) and report:
+  - derivation time of ikgen [s],
+  - microseconds per pose (median over 9 chunks, single-pose calls through each Python API),
+  - solutions per pose, recall (the sampled configuration is among the solutions) and wrong solutions (FK misses
+    the pose by more than 1e-6, judged by the same independent FK),
+and the speed ratio ssik / ikgen. ikgen's test arms without an ssik counterpart are measured alone (--arms).
+The machine is shared and noisy: read the ratios of one run, not the absolute numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+import tempfile
+import time
+
+import numpy as np
+import sympy as sp
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "src"))
+
+from ikgen.codegen.python_backend import emit_python  # noqa: E402
+from ikgen.kinematics import NumericFK  # noqa: E402
+from ikgen.pipeline import build_plan, sample_params  # noqa: E402
+from ikgen.robot import Joint, Robot, load_robot  # noqa: E402
+from ikgen.verify import POSE_TOL, angle_diff, load_module, pose_errors  # noqa: E402
+
+SSIK = {"xarm6": "ufactory.xarm6_ik", "jaco2": "kinova.jaco2_ik", "gen3_lite": "kinova.gen3_lite_ik",
+        "crx10ia": "fanuc.crx10ia_ik", "piper": "agilex.piper_ik", "m0609": "doosan.m0609_ik",
+        "hc10": "yaskawa.hc10_ik", "xmatecr7": "rokae.xmatecr7_ik"}
+ARMS = ("jaco", "mico", "kinova_lite", "kawasaki_rs05l", "armrobo", "painter60", "xarm6", "crx10ia",
+        "random6r_std", "random6r_mod")
+CHUNKS = 9
+RECALL_TOL = 1e-5
+
+
+def _exact(x: float) -> sp.Expr:
+    return sp.Rational(repr(float(x)))
+
+
+def robot_from_ssik(name: str, mod) -> Robot:
+    """The ssik module's arm as an ikgen robot: standard DH rows, base = T_PRE, tool = T_POST, its limits."""
+    lim = [None if x is None else (float(x[0]), float(x[1])) for x in mod._JOINT_LIMITS]
+    joints = tuple(Joint(i + 1, "revolute", _exact(a), _exact(al), _exact(d), _exact(th), lim[i])
+                   for i, (a, al, d, th) in enumerate(zip(mod._DH_A, mod._DH_ALPHA, mod._DH_D, mod._DH_THETA_OFFSET)))
+    frame = lambda M: tuple(tuple(float(v) for v in row) for row in np.asarray(M, dtype=float))  # noqa: E731
+    return Robot(f"ssik_{name}", "standard", (), joints, frame(mod._T_PRE), frame(mod._T_POST), f"ssik:{name}")
+
+
+def _module(plan, tmp: str):
+    path = os.path.join(tmp, f"{plan.robot.name}_ik.py")
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(emit_python(plan))
+    return load_module(path, f"bench_{plan.robot.name}_ik")
+
+
+def _time_per_pose(fn, Ts) -> float:
+    """Median over chunks of the mean time of fn(T) [us]."""
+    chunks = np.array_split(np.arange(len(Ts)), CHUNKS)
+    out = []
+    for idx in chunks:
+        t0 = time.perf_counter()
+        for i in idx:
+            fn(Ts[i])
+        out.append((time.perf_counter() - t0) / max(len(idx), 1) * 1e6)
+    return float(np.median(out))
+
+
+def _score(robot, fk, scale, qs, Ts, solve) -> dict:
+    recalled = wrong = total = 0
+    most = 0
+    for q, T in zip(qs, Ts):
+        Q = solve(T)
+        total += len(Q)
+        most = max(most, len(Q))
+        found = False
+        for s in Q:
+            pe, re_ = pose_errors(fk(s), T, scale)
+            if pe > POSE_TOL or re_ > POSE_TOL:
+                wrong += 1
+            elif np.abs(angle_diff(robot, s, q)).max() < RECALL_TOL:
+                found = True
+        recalled += found
+    return dict(recall=recalled / len(qs), wrong=wrong, mean=total / len(qs), most=most)
+
+
+def _sample(robot, rng, n):
+    qs = []
+    for _ in range(n):
+        q = []
+        for j in robot.joints:
+            lo, hi = j.limits if j.limits is not None else ((-np.pi, np.pi) if j.revolute else (0.05, 0.5))
+            if j.revolute:
+                lo, hi = max(lo, -np.pi), min(hi, np.pi)
+            q.append(rng.uniform(lo, hi))
+        qs.append(np.array(q))
+    return qs
+
+
+def bench_ssik(names, n: int, rng, tmp: str) -> list[str]:
+    rows = []
+    for name in names:
+        try:
+            mod = importlib.import_module(f"ssik.prebuilt.{SSIK[name]}")
+        except ImportError as exc:
+            rows.append(f"| {name} | ssik not importable ({exc}) |")
+            continue
+        robot = robot_from_ssik(name, mod)
+        fk = NumericFK(robot, {})
+        probe = [np.random.default_rng(k).uniform(-2, 2, 6) for k in range(20)]
+        mismatch = max(float(np.abs(fk(q) - np.asarray(mod.fk(q))).max()) for q in probe)
+        if mismatch > 1e-9:
+            rows.append(f"| {name} | FK differs from ssik's by {mismatch:.1e}: not compared |")
+            continue
+        t0 = time.perf_counter()
+        plan = build_plan(robot)
+        derive_s = time.perf_counter() - t0
+        module = _module(plan, tmp)
+        scale = float(module._LENGTH_SCALE)
+        qs = _sample(robot, rng, n)
+        Ts = [fk(q) for q in qs]
+        ik = _score(robot, fk, scale, qs, Ts, module.solve)
+        ik_us = _time_per_pose(module.solve, Ts)
+        ss_solve = lambda T: np.array([s.q for s in mod.solve(T)]).reshape(-1, 6)  # noqa: E731
+        ss = _score(robot, fk, scale, qs, Ts, ss_solve)
+        ss_us = _time_per_pose(mod.solve, Ts)
+        rows.append(f"| {name} | {'general' if plan.general else 'closed form'} | {derive_s:.1f} | {ik_us:.0f} | "
+                    f"{ss_us:.0f} | {ss_us / ik_us:.2f} | {ik['mean']:.2f} / {ss['mean']:.2f} | {ik['most']} / {ss['most']} | "
+                    f"{ik['recall']:.4f} / {ss['recall']:.4f} | {ik['wrong']} / {ss['wrong']} |")
+        print(rows[-1], flush=True)
+    return rows
+
+
+def bench_arms(names, n: int, rng, tmp: str) -> list[str]:
+    rows = []
+    for name in names:
+        robot = load_robot(os.path.join(ROOT, "tests", "arms", f"{name}.yaml"))
+        t0 = time.perf_counter()
+        plan = build_plan(robot)
+        derive_s = time.perf_counter() - t0
+        module = _module(plan, tmp)
+        params = sample_params(plan)
+        fk = NumericFK(robot, {**{p.name: float(p.value) for p in robot.parameters if p.value is not None}, **params})
+        scale = float(module._LENGTH_SCALE)
+        qs = _sample(robot, rng, n)
+        Ts = [fk(q) for q in qs]
+        ik = _score(robot, fk, scale, qs, Ts, lambda T: module.solve(T, limits=False))
+        us = _time_per_pose(lambda T: module.solve(T, limits=False), Ts)
+        arr = plan.steps[0].elimination.arrangement if plan.general else None
+        how = (f"e={arr.eliminated}{'r' if arr.reverse else ''}, u={arr.univariate}" if arr else "closed form")
+        rows.append(f"| {name} | {how} | {derive_s:.1f} | {us:.0f} | {ik['mean']:.2f} | {ik['most']} | "
+                    f"{ik['recall']:.4f} | {ik['wrong']} |")
+        print(rows[-1], flush=True)
+    return rows
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=1000, help="configurations per arm")
+    ap.add_argument("--ssik", default=",".join(SSIK), help="ssik arms to compare (comma separated; '' for none)")
+    ap.add_argument("--arms", default=",".join(ARMS), help="ikgen test arms to measure alone ('' for none)")
+    args = ap.parse_args(argv)
+    rng = np.random.default_rng(2026)
+    with tempfile.TemporaryDirectory() as tmp:
+        sys.path.insert(0, tmp)
+        if args.ssik:
+            print("| arm (ssik module) | ikgen plan | derivation [s] | ikgen [us/pose] | ssik [us/pose] | ssik / ikgen | "
+                  "solutions/pose ikgen / ssik | max ikgen / ssik | recall ikgen / ssik | wrong ikgen / ssik |")
+            print("|---|---|---|---|---|---|---|---|---|---|")
+            bench_ssik([s for s in args.ssik.split(",") if s], args.n, rng, tmp)
+            print()
+        if args.arms:
+            print("| test arm | arrangement | derivation [s] | ikgen Python [us/pose] | solutions/pose | max | recall | wrong |")
+            print("|---|---|---|---|---|---|---|---|")
+            bench_arms([s for s in args.arms.split(",") if s], args.n, rng, tmp)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
