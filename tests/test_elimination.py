@@ -291,3 +291,20 @@ def test_kernel_text_is_self_contained():
     namespace = {"np": np, "math": math, "_PI": math.pi, "_TWO_PI": 2 * math.pi}
     exec(compile(text, "kernel", "exec"), namespace)  # the copy in a generated module runs on its own
     assert callable(namespace["_rr_solve"]) and callable(namespace["_rr_finish"])
+
+
+# ------------------------------------------------------------------------------------ the quartic
+def test_general_positioning_arm_with_spherical_wrist_is_a_quartic(solver):
+    """A general 3-axis arm with a spherical wrist: the quartic pattern, not the degree-16 path; 8 solutions."""
+    plan, module, params = solver(_path("general3r_wrist"))
+    assert not plan.general and plan.max_solutions == 8
+    methods = [st.method for st in plan.steps]
+    assert methods[0] == "quartic" and plan.steps[0].branches == 4
+    assert any(eq.kind == "pair_squares" for eq in plan.steps[0].equations)
+    fk = NumericFK(plan.robot, {})
+    rng = np.random.default_rng(8)
+    counts = [len(module.solve(fk(rng.uniform(-3, 3, 6)))) for _ in range(60)]
+    assert max(counts) == 8
+    with pytest.raises(CBackendError):
+        emit_c(plan)
+    assert "quartic in the tangent" in emit_markdown(plan)

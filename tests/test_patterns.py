@@ -110,3 +110,53 @@ def test_acos_bsin_closed_form(a, b, e):
     for k in (1, -1):
         c, s = (a * e - k * b * r) / r2, (b * e + k * a * r) / r2
         assert abs(a * c + b * s - e) < 1e-12 and abs(c * c + s * s - 1) < 1e-12
+
+
+def test_split_quadratic_cs(alg):
+    g = alg.gen
+    ci, si = alg.index["c1"], alg.index["s1"]
+    E = 2 * g["c1"] ** 2 - g["c1"] * g["s1"] * g["px"] + 3 * g["s1"] - 1
+    k0, kc, ks, kcc, kcs = patterns.split_quadratic_cs(E, ci, si)
+    assert (k0, kc, ks, kcc, kcs) == (-1, 0, 3, 2, -g["px"])
+    assert patterns.split_quadratic_cs(g["c1"] ** 3, ci, si) is None
+
+
+def test_orthogonal_pair_eliminates_the_angle(alg):
+    """Pieper's structure: r = 2 a (k1 c + k2 s) + k3 and z = sa (k1 s - k2 c) + k4 (k's in joint 2), plus a
+    multiple of z added to r (the |p|^2 - 2 d1 p_z case): squaring and adding loses joint 1 exactly."""
+    g = alg.gen
+    ci, si = alg.index["c1"], alg.index["s1"]
+    k1, k2 = g["c2"] + 2, g["s2"] - g["px"]
+    r = 2 * (k1 * g["c1"] + k2 * g["s1"]) + g["py"]
+    z = 3 * (k1 * g["s1"] - k2 * g["c1"]) + g["pz"]
+    lin = []
+    for E in (alg.nf(r - g["r11"] + 5 * (z - g["r12"])), alg.nf(z - g["r12"])):
+        a, b, e = patterns.split_linear_cs(E, ci, si)
+        vals = tuple(x for p in (a, b, e) for x in alg.evaluate(p))
+        lin.append((a, b, e, vals))
+    lhs, rhs = patterns.orthogonal_pair(alg, lin[0], lin[1])
+    poly = alg.nf(lhs - rhs)
+    assert poly and 1 not in alg.tokens(poly) and 2 in alg.tokens(poly)
+    # it holds wherever the two equations do: at c1 = cos t, s1 = sin t with the e's made consistent
+    t, u = 0.7, -1.3
+    vals = {"c1": math.cos(t), "s1": math.sin(t), "c2": math.cos(u), "s2": math.sin(u), "px": 0.3, "py": -0.2,
+            "pz": 0.4}
+    vk1, vk2 = vals["c2"] + 2, vals["s2"] - vals["px"]
+    vals["r11"] = 2 * (vk1 * vals["c1"] + vk2 * vals["s1"]) + vals["py"]
+    vals["r12"] = 3 * (vk1 * vals["s1"] - vk2 * vals["c1"]) + vals["pz"]
+    x = [vals.get(n, 0.0) for n in alg.names]
+    assert abs(alg._eval_row(poly, np.array(x))) < 1e-9
+    # not orthogonal: no equation
+    E3 = alg.nf(g["c1"] + g["s1"] * g["c2"] - g["py"])
+    a, b, e = patterns.split_linear_cs(E3, ci, si)
+    third = (a, b, e, tuple(v for p in (a, b, e) for v in alg.evaluate(p)))
+    assert patterns.orthogonal_pair(alg, lin[1], third) is None
+
+
+def test_quartic_candidate_needs_degree_two(alg):
+    g = alg.gen
+    ci, si = alg.index["c1"], alg.index["s1"]
+    quad = _Eq(alg.nf(g["c1"] ** 2 + g["s1"] * g["px"] - g["py"]))
+    lin = _Eq(alg.nf(g["c1"] + g["s1"] * g["px"] - g["py"]))
+    cands = patterns.quartic_candidates(alg, 1, [quad, lin], ci, si)
+    assert [c.method for c in cands] == ["quartic"] and cands[0].branches == 4 and cands[0].eqs == (quad,)

@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass, field
@@ -100,6 +101,8 @@ class Deriver:
         if self.structure.wrist:
             self.progress("spherical wrist: " + self.structure.describe())
         self.steps_tried = 0
+        self.extended = False  # the quartic patterns, tried only when the search without them fails
+        self.squared_pairs: dict = {}  # (joint i, ...) -> (i, E1, E2): the equations a quartic squared, for i
         self._factor_cache: dict = {}
         self.cand_cache: dict = {}
 
@@ -183,7 +186,7 @@ class Deriver:
                 unknown = toks - known_tokens
                 if len(unknown) < 2:
                     continue
-                key = (compounds, form, group, unknown)
+                key = (compounds, form, group, unknown, self.extended)
                 if key not in self.sos_cache:
                     self.sos_cache[key] = self._sos_one(eqs, unknown, form, group)
                 if self.sos_cache[key] is not None:
@@ -208,8 +211,8 @@ class Deriver:
             moved = sum(alg.evaluate(p1, V)[0] ** 2 for _, p1 in parts)
             if np.any(np.abs(moved - base) > 1e-9 * scale):
                 remaining += 1
-        if remaining != 1:
-            return None  # only an equation in a single unknown is of use
+        if remaining != 1 and not (self.extended and remaining == 2):
+            return None  # an equation in a single unknown (or two, for the quartic patterns) is of use
         known_sq = alg.R.zero
         unknown_sq = alg.R.zero
         for p0, p1 in parts:
@@ -225,6 +228,43 @@ class Deriver:
             return None  # nothing eliminated
         entries = tuple((r, 4) for r in group)
         return Eq(poly, form, entries, "sum_of_squares", 10_000 + eqs[0].order, toks, lhs, rhs)
+
+    def _pair_squares(self, eqs, known_tokens, compounds) -> list[Eq]:
+        """Equations in one unknown from pairs of equations in two (i, j) of one form whose coefficient
+        vectors in (c_i, s_i) are orthogonal with lengths in a constant ratio: squared and added with
+        the weights that make c_i^2 + s_i^2 = 1 appear, they lose joint i (Pieper's elimination)."""
+        key = ("pairsq", compounds, known_tokens)
+        if key in self.cand_cache:
+            return self.cand_cache[key]
+        alg = self.alg
+        groups: dict = {}
+        for eq in eqs:
+            U = eq.tokens - known_tokens
+            if len(U) == 2 and all(isinstance(t, int) and self.revolute[t] for t in U):
+                groups.setdefault((eq.form, frozenset(U)), []).append(eq)
+        out = []
+        for (form, U), members in sorted(groups.items(), key=lambda kv: (kv[0][0], sorted(kv[0][1]))):
+            for i in sorted(U):
+                ci, si = alg.index[f"c{i}"], alg.index[f"s{i}"]
+                lin = []
+                for eq in members:
+                    parts = patterns._linear_part(alg, eq, ci, si, self.cand_cache)
+                    if parts is not None:
+                        lin.append((eq, parts))
+                for (eq1, p1), (eq2, p2) in itertools.combinations(lin, 2):
+                    sq = patterns.orthogonal_pair(alg, p1, p2)
+                    if sq is None:
+                        continue
+                    lhs, rhs = sq
+                    poly = alg.nf(lhs - rhs)
+                    toks = alg.tokens(poly)
+                    if not poly or i in toks:
+                        continue
+                    out.append(Eq(poly, form, eq1.entries + eq2.entries, "pair_squares",
+                                  20_000 + min(eq1.order, eq2.order), toks, lhs, rhs))
+                    self.squared_pairs.setdefault((i, eq1.form, eq1.entries, eq2.entries), (i, eq1, eq2))
+        self.cand_cache[key] = out
+        return out
 
     def _compound_candidates(self, pool, known_tokens, compounds):
         alg = self.alg
@@ -303,7 +343,8 @@ class Deriver:
             U = eq.tokens - known_tokens
             if len(U) == 1:
                 single.setdefault(next(iter(U)), []).append(eq)
-        for eq in self._sos(compounds, known_tokens, pool):
+        sos = self._sos(compounds, known_tokens, pool)
+        for eq in sos:
             U = eq.tokens - known_tokens
             if len(U) == 1:
                 single.setdefault(next(iter(U)), []).append(eq)
@@ -317,6 +358,25 @@ class Deriver:
             else:
                 cands += patterns.prismatic_candidates(alg, t, eqs, alg.index[f"q{t}"])
         cands += self._compound_candidates(pool, known_tokens, compounds)
+        for i, eq1, eq2 in (self.squared_pairs.values() if self.extended else ()):
+            # once a quartic gave the other joint, the two equations it squared give joint i in one branch
+            if i in unknown and (eq1.tokens | eq2.tokens) - known_tokens == {i}:
+                ci, si = alg.index[f"c{i}"], alg.index[f"s{i}"]
+                l1, l2 = (patterns._linear_part(alg, e, ci, si, self.cand_cache) for e in (eq1, eq2))
+                if l1 is not None and l2 is not None:
+                    cand = patterns.pair_candidate(alg, i, (eq1, *l1), (eq2, *l2))
+                    if cand is not None:
+                        cands.append(cand)
+        if self.extended and not cands:
+            # the search is stuck here: a quartic from a pair of equations in two unknowns, or from one
+            # equation of degree 2 in one unknown
+            quartic: dict = {}
+            for eq in self._pair_squares(pool + sos, known_tokens, compounds):
+                quartic.setdefault(next(iter(eq.tokens - known_tokens)), []).append(eq)
+            for t in unknown:
+                if self.revolute[t]:
+                    eqs = single.get(t, []) + quartic.get(t, [])
+                    cands += patterns.quartic_candidates(alg, t, eqs, alg.index[f"c{t}"], alg.index[f"s{t}"])
         return cands
 
     def _shares_factor(self, measure, forbidden) -> bool:
@@ -396,6 +456,14 @@ class Deriver:
     def derive(self) -> Plan:
         ctx = _Ctx()
         result = self.search(frozenset(), (), ctx)
+        if result is None and not self.structure.redundant:
+            # lower-degree polynomials before the general path: the quartic patterns
+            self.progress("no plan from the closed-form patterns: trying the quartic patterns (Pieper's elimination)")
+            self.extended = True
+            ctx = _Ctx()
+            result = self.search(frozenset(), (), ctx)
+            if result is None:
+                self.extended = False
         if result is None:
             if self.robot.n == 6 and not self.structure.redundant:
                 if sum(j.revolute for j in self.robot.joints) >= 2:

@@ -10,6 +10,9 @@ Patterns:
     cos / sin  the same with b = 0 / a = 0
     linear     a_i q = e_i (least squares over i)         -> q = sum(a_i e_i) / sum(a_i^2)
     quadratic  a q^2 + b q + e = 0                        -> two roots, guard b^2 - 4 a e >= 0
+    quartic    k0 + kc c + ks s + kcc c^2 + kcs c s = 0   -> a quartic in tan(theta / 2): up to four roots
+               (from two equations whose coefficient vectors in another joint are orthogonal: squaring
+               and adding eliminates that joint, as in Pieper's positioning arms)
 
 Each function here is pure: ring elements in, `Candidate`s out; the numeric judgement (is a
 coefficient zero or constant on real configurations) is delegated to the `Algebra`.
@@ -243,3 +246,92 @@ def prismatic_candidates(alg, token, eqs, qi: int) -> list[Candidate]:
         out.append(Candidate(token, "quadratic", (("a", a), ("b", b), ("e", e)), (eq,), 2, True, alg,
                              complexity=_size(a, b, e)))
     return out
+
+
+def split_quadratic_cs(E: PolyElement, ci: int, si: int):
+    """E = k0 + kc c + ks s + kcc c^2 + kcs c s (normal form: s^2 -> 1 - c^2). Returns the five
+    coefficients (free of c and s), or None when E has a higher degree in c, s."""
+    R = E.ring
+    parts: dict[tuple[int, int], dict] = {}
+    for monom, coeff in E.items():
+        key = (monom[ci], monom[si])
+        if key not in ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1)):
+            return None
+        m = list(monom)
+        m[ci] = m[si] = 0
+        parts.setdefault(key, {})[tuple(m)] = coeff
+    return tuple(R.from_dict(parts.get(k, {})) for k in ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1)))
+
+
+def quartic_candidates(alg, token, eqs, ci: int, si: int) -> list[Candidate]:
+    """Candidates for an angle from one equation of degree 2 in its cos/sin (a quartic in the half-angle
+    tangent); equations of degree 1 are left to the linear patterns."""
+    out = []
+    for eq in eqs:
+        parts = split_quadratic_cs(eq.poly, ci, si)
+        if parts is None:
+            continue
+        vals = [alg.evaluate(x) for x in parts]
+        if all(_zero(v, sc) for v, sc in vals[3:]):
+            continue  # degree 1: a linear pattern's equation
+        inputs = tuple(zip(("k0", "kc", "ks", "kcc", "kcs"), parts))
+        out.append(Candidate(token, "quartic", inputs, (eq,), 4, True, alg, complexity=_size(*parts)))
+    return out
+
+
+def _ratio_poly(alg, num, den):
+    """num / den as (n, d), ring elements free of joints, when the ratio of the two polynomials is a
+    constant of the arm (exactly: d num == n den); else None."""
+    import sympy as sp
+
+    n_expr, d_expr = sp.fraction(sp.cancel(num.as_expr() / den.as_expr()))
+    R = num.ring
+    try:
+        n, d = R(n_expr), R(d_expr)
+    except Exception:  # not a polynomial of the ring: leave it
+        return None
+    if alg.tokens(n) or alg.tokens(d) or alg.nf(d * num - n * den):
+        return None
+    return n, d
+
+
+def orthogonal_pair(alg, lin1, lin2):
+    """Two equations a_k c + b_k s = e_k (k = 1, 2) that lose the angle when squared and added:
+
+    first E1 + mu E2 with the constant mu that makes (a1, b1) orthogonal to (a2, b2), if there is one
+    (Pieper's |p|^2 - 2 d1 p_z); then, when the squared lengths are in a constant ratio lambda^2 = n / d,
+    c^2 + s^2 = 1 gives n e1^2 + d e2^2 = d (a2^2 + b2^2). Returns (lhs, rhs) of that equation, or None.
+    """
+    (a1, b1, e1, n1), (a2, b2, e2, n2) = lin1, lin2
+    va1, sa1, vb1, sb1 = n1[:4]
+    va2, sa2, vb2, sb2 = n2[:4]
+    scale = (sa1 + sb1) * (sa2 + sb2) + 1e-300
+    N2 = va2 * va2 + vb2 * vb2
+    if np.any(N2 <= 1e-12 * scale):
+        return None
+    dot = va1 * va2 + vb1 * vb2
+    nf = alg.nf
+    if not _zero(dot, scale):
+        mu = -dot / N2
+        if np.ptp(mu) > 1e-9 * (np.max(np.abs(mu)) + 1e-300):
+            return None
+        mu_nd = _ratio_poly(alg, nf(-(a1 * a2 + b1 * b2)), nf(a2 * a2 + b2 * b2))
+        if mu_nd is None:
+            return None
+        n, d = mu_nd
+        a1, b1, e1 = nf(d * a1 + n * a2), nf(d * b1 + n * b2), nf(d * e1 + n * e2)
+        va1, vb1 = alg.evaluate(a1)[0], alg.evaluate(b1)[0]
+    N1 = va1 * va1 + vb1 * vb1
+    if np.any(N1 <= 1e-12 * scale):
+        return None
+    ratio = N2 / N1
+    if np.ptp(ratio) > 1e-9 * np.max(ratio):
+        return None
+    P1, P2 = nf(a1 * a1 + b1 * b1), nf(a2 * a2 + b2 * b2)
+    if nf(a1 * a2 + b1 * b2):
+        return None  # orthogonal only at the samples
+    lam = _ratio_poly(alg, P2, P1)
+    if lam is None:
+        return None
+    n, d = lam
+    return nf(n * e1 * e1 + d * e2 * e2), nf(d * P2)

@@ -31,6 +31,7 @@ METHODS = {
     "sin": ("a", "b", "e"),  # b sin = e (a = 0)                      -> two branches
     "linear": ("num", "den"),  # q = num / den (least squares over equations a_i q = e_i)
     "quadratic": ("a", "b", "e"),  # a q^2 + b q + e = 0                    -> two roots
+    "quartic": ("k0", "kc", "ks", "kcc", "kcs"),  # k0 + kc c + ks s + kcc c^2 + kcs c s = 0 -> up to 4 roots
     "sum_of_angles": ("c", "s"),  # cos/sin of theta_j from known angles by angle addition
     "fixed": ("c", "s"),  # a free joint held at a documented value (singular case)
     "fixed_prismatic": ("value",),
@@ -44,8 +45,10 @@ class Equation:
 
     form: (k, m) means  A_k^-1 ... A_1^-1 T A_n^-1 ... A_{m+1}^-1 = A_{k+1} ... A_m.
     entries: 1-based (row, column) entries of that matrix equation.
-    kind: "entry" (one entry), or "sum_of_squares" (squares of the entries added, so that the
-        rotation of a joint drops out).
+    kind: "entry" (one entry), "sum_of_squares" (squares of the entries added, so that the
+        rotation of a joint drops out), or "pair_squares" (two equations whose coefficient vectors in
+        another joint's cos/sin are orthogonal, squared and added with the constant weights that
+        eliminate that joint).
     lhs, rhs: the equation as typeset: lhs == rhs.
     """
 

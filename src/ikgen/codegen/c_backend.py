@@ -18,7 +18,7 @@ from ..errors import IkgenError
 from ..plan import Plan
 from ..symbolic import as_expr
 from .printing import CPrinter, c_name
-from .python_backend import dh_rows, family_summary
+from .python_backend import _all_steps, dh_rows, family_summary
 from .render import render
 from .tree import S, TreeBuilder, sub_blocks
 
@@ -439,6 +439,9 @@ def emit_c(plan: Plan) -> dict[str, str]:
     """
     if any(st.method == "elimination" for st in plan.steps):
         raise CBackendError(f"{plan.robot.name}: the C backend does not print the general 6R elimination path yet; "
+                            f"generate the Python solver with --lang python")
+    if any(st.method == "quartic" for st in _all_steps(plan.steps)):
+        raise CBackendError(f"{plan.robot.name}: the C backend does not print the quartic pattern yet; "
                             f"generate the Python solver with --lang python")
     ctx = _Context(plan).build()
     name = plan.robot.name

@@ -56,6 +56,7 @@ PATTERNS = {
     "sin": cf("$«b»\\sin\\vartheta = «e»$"),
     "linear": "linear in the joint value",
     "quadratic": "quadratic in the joint value",
+    "quartic": "quadratic in the cosine and sine of the angle: a quartic in the tangent of its half",
     "sum_of_angles": "sum of angles",
     "fixed": "free joint, held at a fixed value",
     "fixed_prismatic": "free joint, held at a fixed value",
@@ -492,6 +493,11 @@ class DocBuilder:
                     continue
                 sources.append(f"the sum of the squares of entries {where} of {form} (the rotation of the joints "
                                "in between drops out)")
+            elif eq.kind == "pair_squares":
+                sources.append(f"two equations from entries {where} of {form} (the position entries squared and added "
+                               "count as one) whose coefficient vectors in the cosine and sine of another joint are "
+                               "orthogonal with lengths in a constant ratio: squared and added with constant weights, "
+                               "that joint drops out (Pieper's elimination)")
             eq_rows += self.equation_rows(self.simp(eq.lhs), self.simp(eq.rhs))
         if st.method == "elimination":
             sources, eq_rows = self.elimination_equations(st)
@@ -751,6 +757,21 @@ class DocBuilder:
         notes = [cf("Reachable when $«b»^2 - 4«a»«e» \\ge 0$ (a double root gives one solution).")]
         return dict(general=general, inputs=self.q_steps.rows([(cf("«a»"), a), (cf("«b»"), b), (cf("«e»"), e)], pack=True),
                     solution=[], notes=notes, branches=f"two roots, ${k} = \\pm 1$")
+
+    def _m_quartic(self, st: Step) -> dict:
+        j = st.joints[0]
+        c, s = self.cs_tex(st)
+        ks = [self.simp(st.input(x)) for x in ("k0", "kc", "ks", "kcc", "kcs")]
+        names = [r"k_0", r"k_c", r"k_s", r"k_{cc}", r"k_{cs}"]
+        general = [rf"k_0 + k_c {c} + k_s {s} + k_{{cc}} {c}^2 + k_{{cs}} {c} {s} &= 0",
+                   rf"x = \tan(\theta_{{{j}}}/2): \quad (k_0 - k_c + k_{{cc}})\, x^4 + 2 (k_s - k_{{cs}})\, x^3 "
+                   rf"+ 2 (k_0 - k_{{cc}})\, x^2 + 2 (k_s + k_{{cs}})\, x + k_0 + k_c + k_{{cc}} &= 0"]
+        inputs = self.q_steps.rows([(n, _decimal(k)) for n, k in zip(names, ks) if k != 0], pack=True)
+        notes = [rf"The solver takes the real roots of the quartic as the roots on the unit circle of $4 z^2$ times "
+                 rf"the equation, $z = e^{{i\theta_{{{j}}}}}$ (no trouble at $\theta_{{{j}}} = \pi$), refines each by "
+                 rf"Newton steps on the equation, and keeps roots closer than $10^{{-7}}$ once."]
+        return dict(general=general, inputs=inputs, solution=self._finish_angle(st), notes=notes,
+                    branches="up to four real roots")
 
     def _m_sum_of_angles(self, st: Step) -> dict:
         j = st.joints[0]

@@ -83,6 +83,13 @@ class _Lines:
                     if f"c{j}" in bound and f"s{j}" in bound:
                         self.add(indent + 1, f"_qa{j} = {self.expr(q)}")
                 self.tree(body, indent + 1)
+            elif kind == "trig_roots":
+                _, cname, sname, coefs, body = node
+                self.add(indent, f"for {cname}, {sname} in _trig_roots2({', '.join(self.expr(c) for c in coefs)}):")
+                for j, q in self.leaf_q.items():
+                    if cname == f"c{j}" and sname == f"s{j}":
+                        self.add(indent + 1, f"_qa{j} = {self.expr(q)}")
+                self.tree(body, indent + 1)
             elif kind == "emit_polish":
                 _, qs, mask = node
                 values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q)
@@ -118,6 +125,8 @@ def _defs(node) -> set[str]:
         return {node[1]}
     if kind == "roots":
         return set(node[1])
+    if kind == "trig_roots":
+        return {node[1], node[2]}
     return set()
 
 
@@ -206,8 +215,8 @@ def hoist(nodes: list, outer: set[str], hoistable: set[str], temps=None, allow: 
             if keep:
                 out.append(("assign", keep))
             continue
-        if kind in ("loop2", "free_loop", "roots"):
-            loop_vars = set(node[1]) if kind == "roots" else {node[1]}
+        if kind in ("loop2", "free_loop", "roots", "trig_roots"):
+            loop_vars = set(node[1]) if kind == "roots" else ({node[1], node[2]} if kind == "trig_roots" else {node[1]})
             inner_outer = defined | loop_vars
             body, up = hoist(node[-1], inner_outer, hoistable, temps, allow)
             blocked, up_here, stay = set(loop_vars), [], []
@@ -328,6 +337,7 @@ def emit_python(plan: Plan) -> str:
         tool=_matrix_text(robot.tool) if robot.tool is not None else None,
         families=family_summary(plan),
         polish=builder.polish,
+        trig_roots=any(st.method == "quartic" for st in _all_steps(plan.steps)),
         kernel=elimkernel.source_text().splitlines() if builder.polish else [],
         rr_rows=_rr_rows(plan, builder, printer) if builder.polish else "",
         rr_offsets=_rr_offsets(plan, builder, printer) if builder.polish else "",
@@ -335,6 +345,13 @@ def emit_python(plan: Plan) -> str:
         rr_revolute=repr(tuple(j.revolute for j in robot.joints)),
     )
     return render("python/solver.py.j2", context)
+
+
+def _all_steps(steps):
+    for st in steps:
+        yield st
+        if st.singular is not None:
+            yield from _all_steps(st.singular.rest)
 
 
 def _rr_rows(plan: Plan, builder: TreeBuilder, printer: PyPrinter) -> str:

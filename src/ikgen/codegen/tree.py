@@ -18,6 +18,10 @@ Nodes (tuples) are printed by each backend:
                                          cos/sin names of the univariate joint, the two others and the
                                          pair, in that order; q<j> and an unused name for a prismatic
                                          joint) bound; prismatic flags the others and the pair
+    ("trig_roots", c, s, (k0, kc, ks, kcc, kcs), body)
+                                         run body for every real root theta of
+                                         k0 + kc cos + ks sin + kcc cos^2 + kcs cos sin = 0 (names or
+                                         numbers), with c, s = cos, sin of theta bound (the quartic pattern)
     ("emit_polish", [q exprs], mask)     a candidate of the general path: backends polish it by Newton
                                          steps on the FK, certify it by its residual, drop duplicates,
                                          then apply the joint limits
@@ -44,7 +48,7 @@ def sub_blocks(node: tuple) -> list[list]:
         return [node[2]]
     if kind == "singular":
         return [node[2], node[3]]
-    if kind in ("loop2", "free_loop", "roots"):
+    if kind in ("loop2", "free_loop", "roots", "trig_roots"):
         return [node[-1]]
     return []
 
@@ -205,6 +209,15 @@ class TreeBuilder:
         return [self.assign([(cname, step.input("c")), (sname, step.input("s"))])] + children()
 
     _fixed = _sum_of_angles
+
+    def _quartic(self, step, i, children):
+        cname, sname = self._out_names(step)
+        names = [f"_k{k}{i}" for k in ("0", "c", "s", "cc", "cs")]  # _k<i> alone is a loop variable
+        pairs = [(n, step.input(k)) for n, k in zip(names, ("k0", "kc", "ks", "kcc", "kcs"))]
+        coefs = tuple(S(n) if not self.fold(e).is_number else self.fold(e) for n, (_, e) in zip(names, pairs))
+        assigned = [(n, e) for (n, e), c in zip(pairs, coefs) if not c.is_number]
+        pre = [self.assign(assigned)] if assigned else []
+        return pre + [("trig_roots", cname, sname, coefs, children())]
 
     def _elimination(self, step, i, children):
         elim = step.elimination
