@@ -51,7 +51,10 @@ from .plan import Arrangement, Elimination
 N_EQUATIONS = 14
 DEFAULT_DEGREE = 8
 N_TRIAL_POSES = 32
-GOOD_ENOUGH = -12.0  # log10 [rad]: mean error before polishing that stops the search
+N_FINALISTS = 3
+N_FINAL_POSES = 200
+N_ROUND_POSES = 40
+POOR_LOG_ERROR = -6.0  # log10 [rad]: a candidate this far off before polishing is a near miss
 CHOICE_SEED = 17
 
 
@@ -382,6 +385,7 @@ class _Trial:
     rank_ok: bool = True
     max_count: int = 0
     degree: int = 0
+    round_missed: int = 0  # round-angle configurations missed (finalists only)
 
     @property
     def mean_log_error(self) -> float:
@@ -398,7 +402,8 @@ class _Trial:
 
     @property
     def key(self) -> tuple:
-        return (not self.rank_ok, -self.recalled / max(self.samples, 1), self.mean_log_error)
+        poor = sum(e > POOR_LOG_ERROR for e in self.log_errors) / max(len(self.log_errors), 1)
+        return (not self.rank_ok, -self.recalled / max(self.samples, 1), poor, self.round_missed, self.mean_log_error)
 
 
 def _effective_degree(P, Q, samples: int = 32) -> tuple[int, float]:
@@ -468,42 +473,69 @@ def _angle_err(a, b, revolute=None) -> float:
     return float(np.abs(d).max())
 
 
-def choose(robot, rows, offsets, n: int = N_TRIAL_POSES, seed: int = CHOICE_SEED, progress=None):
-    """Try every arrangement (the eliminated and the univariate joint revolute) on n sampled
-    configurations; returns the trials, best first."""
-    rng = np.random.default_rng(seed)
+def _sample_poses(robot, rows, offsets, n, rng):
     revolute = [j.revolute for j in robot.joints]
     scale = max([abs(x) for r in rows for x in (r[0], r[2])] + [1e-3])
     qs = [np.array([rng.uniform(-np.pi, np.pi) if r else rng.uniform(-scale, scale) for r in revolute]) for _ in range(n)]
-    poses = [_fk(robot, rows, offsets, q) for q in qs]
+    return qs, [_fk(robot, rows, offsets, q) for q in qs]
+
+
+def _run_trial(trial: _Trial, robot, rows, offsets, qs, poses, give_up: bool) -> None:
+    """Solve the sampled poses with the trial's arrangement and record what happened."""
+    arr = trial.arrangement
+    revolute = [j.revolute for j in robot.joints]
+    for q, T in zip(qs, poses):
+        P, Q = numeric_system(robot, rows, offsets, T, arr)
+        sv = np.linalg.svd(Q[:, 1:], compute_uv=False)
+        if not sv[-1] > 1e-9 * sv[0]:
+            trial.rank_ok = False
+            return
+        if trial.samples < 3:
+            trial.degree = max(trial.degree, _effective_degree(P, Q)[0])
+        sols, raw = solve_numeric(robot, rows, offsets, T, arr, max(trial.degree, 1))
+        trial.samples += 1
+        trial.max_count = max(trial.max_count, len(sols))
+        if any(_angle_err(s, q, revolute) < 1e-6 for s in sols):
+            trial.recalled += 1
+        pre = min((_angle_err(r, q, revolute) for r in raw), default=math.pi)
+        trial.log_errors.append(math.log10(max(pre, 1e-17)))
+        if give_up and trial.samples == 8 and trial.recalled < 7:
+            return  # degenerate for this arm: not worth more samples
+
+
+def choose(robot, rows, offsets, n: int = N_TRIAL_POSES, seed: int = CHOICE_SEED, progress=None):
+    """Try every arrangement (the eliminated and the univariate joint revolute) on n sampled
+    configurations, then the best few that recovered all of them on N_FINAL_POSES more (a nearly
+    degenerate arm can fail one arrangement in a small region, such as a near-spherical wrist near its
+    singularity when its joint is the univariate one); returns the trials, best first."""
+    rng = np.random.default_rng(seed)
+    revolute = [j.revolute for j in robot.joints]
+    qs, poses = _sample_poses(robot, rows, offsets, n, rng)
     trials = []
     for arr in ARRANGEMENTS:
         if not (revolute[arr.eliminated - 1] and revolute[arr.univariate - 1]):
             continue
         trial = _Trial(arr)
-        for q, T in zip(qs, poses):
-            P, Q = numeric_system(robot, rows, offsets, T, arr)
-            sv = np.linalg.svd(Q[:, 1:], compute_uv=False)
-            if not sv[-1] > 1e-9 * sv[0]:
-                trial.rank_ok = False
-                break
-            if trial.samples < 3:
-                trial.degree = max(trial.degree, _effective_degree(P, Q)[0])
-            sols, raw = solve_numeric(robot, rows, offsets, T, arr, max(trial.degree, 1))
-            trial.samples += 1
-            trial.max_count = max(trial.max_count, len(sols))
-            if any(_angle_err(s, q, revolute) < 1e-6 for s in sols):
-                trial.recalled += 1
-            pre = min((_angle_err(r, q, revolute) for r in raw), default=math.pi)
-            trial.log_errors.append(math.log10(max(pre, 1e-17)))
-            if trial.samples == 8 and trial.recalled < 7:
-                break  # degenerate for this arm: not worth more samples
+        _run_trial(trial, robot, rows, offsets, qs, poses, give_up=True)
         trials.append(trial)
         if progress:
             progress(f"  arrangement e={arr.eliminated}{' reversed' if arr.reverse else ''} (univariate q{arr.univariate}): "
                      f"{trial.verdict}")
-        if trial.rank_ok and trial.recalled == n and trial.mean_log_error < GOOD_ENOUGH:
-            break  # the earlier (classical) arrangements win when they are this good
+    finalists = [t for t in sorted(trials, key=lambda t: t.key) if t.rank_ok and t.recalled == t.samples][:N_FINALISTS]
+    if len(finalists) > 1:
+        qs2, poses2 = _sample_poses(robot, rows, offsets, N_FINAL_POSES, rng)
+        # round-angle configurations (often singular) break ties between equally reliable arrangements
+        qs3 = [np.array([rng.integers(-1, 3) * np.pi / 2 if r else q[k] for k, r in enumerate(revolute)])
+               for q in qs2[:N_ROUND_POSES]]
+        poses3 = [_fk(robot, rows, offsets, q) for q in qs3]
+        for trial in finalists:
+            _run_trial(trial, robot, rows, offsets, qs2, poses2, give_up=False)
+            probe = _Trial(trial.arrangement, degree=trial.degree)
+            _run_trial(probe, robot, rows, offsets, qs3, poses3, give_up=False)
+            trial.round_missed = probe.samples - probe.recalled
+            if progress:
+                progress(f"  finalist e={trial.arrangement.eliminated}{' reversed' if trial.arrangement.reverse else ''}: "
+                         f"{trial.verdict}")
     return sorted(trials, key=lambda t: t.key)
 
 
