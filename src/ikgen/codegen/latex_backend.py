@@ -707,8 +707,8 @@ class DocBuilder:
         trials = "; ".join(f"$e = {t.eliminated}${' (reversed)' if t.reverse else ''}: {escape_text(v)}"
                            for t, v in elim.trials)
         notes = [
-            rf"The pose enters only through the quantities $\pi_k$ above, the coefficients of the 14 quantities right after "
-            rf"the link that holds the pose; the entries of $P$ and $Q$ are linear in them.",
+            r"The pose enters only through the quantities $\pi_k$ above, the coefficients of the 14 quantities right after "
+            r"the link that holds the pose; the entries of $P$ and $Q$ are linear in them.",
             rf"Per pose the solver samples $\det M$ at {elim.samples} angles and takes its coefficients $C_k$ by an FFT.",
             degree_text,
             rf"Back-substitution: each real root $\theta_{{{u}}}$ gives $\theta_{{{a}}}, \theta_{{{b}}}$ from the null vector "
