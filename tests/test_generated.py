@@ -11,7 +11,7 @@ import os
 import pytest
 
 from conftest import EXAMPLES, ROOT, cached_plan
-from ikgen.pipeline import outputs
+from ikgen.pipeline import outputs, printable_langs
 
 GENERATED = os.path.join(ROOT, "generated")
 
@@ -21,7 +21,8 @@ def expected_files() -> dict[str, str]:
     files = {}
     for path in EXAMPLES:
         plan = cached_plan(path)
-        for name, text in outputs(plan, langs=("python", "c", "js"), latex=True, md=True).items():
+        langs, _ = printable_langs(plan, ("python", "c", "js"))
+        for name, text in outputs(plan, langs=langs, latex=True, md=True).items():
             files[f"{plan.robot.name}/{name}"] = text
     return files
 

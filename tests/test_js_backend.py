@@ -28,6 +28,7 @@ import jsnode
 from conftest import ARMS, EXAMPLES, ROOT, UNSOLVABLE, cached_plan
 from ikgen.cli import main
 from ikgen.codegen.js_backend import JSBackendError, emit_js
+from ikgen.codegen.js_backend import unsupported as js_unsupported
 from ikgen.codegen.python_backend import emit_python
 from ikgen.kinematics import NumericFK
 from ikgen.numeric import numeric_plan
@@ -172,6 +173,11 @@ def check_against_python(plan, module, js_path, seed: int = 5, n_random=N_RANDOM
 @pytest.mark.parametrize("path", SOLVABLE, ids=lambda p: os.path.basename(p))
 def test_js_gives_the_python_solutions(path, out_dir):
     plan = cached_plan(path)
+    why = js_unsupported(plan)
+    if why:  # (free joints, the general path): refused in one line, nothing half-written
+        with pytest.raises(JSBackendError, match="^" + re.escape(f"{plan.robot.name}: {why}; generate it with --lang python,c") + "$"):
+            emit_js(plan)
+        return
     module, js = _write(plan, out_dir, plan.robot.name)
     undecided, recalled, samples = check_against_python(plan, module, js)
     assert recalled == samples  # recall 1.0 on random configurations (>= 0.999)
@@ -320,19 +326,19 @@ def test_js_output_is_deterministic():
 
 
 def test_an_unknown_code_tree_node_is_a_one_line_error(monkeypatch, tmp_path, capsys):
-    """A plan step the JavaScript printer does not know yet (e.g. a general-6R elimination) fails loudly."""
+    """A code-tree node the JavaScript printer does not know fails loudly, in one line."""
     from ikgen.codegen import js_backend, tree
 
     class Builder(tree.TreeBuilder):
         def build(self):
-            return [("roots", None, [])] + super().build()
+            return [("mystery", [])] + super().build()
 
     monkeypatch.setattr(js_backend, "TreeBuilder", Builder)
-    with pytest.raises(JSBackendError, match="code-tree node 'roots' is not supported"):
+    with pytest.raises(JSBackendError, match="code-tree node 'mystery' is not supported"):
         emit_js(cached_plan(_path("planar_2r")))
     code = main(["generate", _path("planar_3r"), "-o", str(tmp_path), "--lang", "js", "--no-verify", "-q"])
     err = capsys.readouterr().err.strip().splitlines()
-    assert code == 1 and len(err) == 1 and "code-tree node 'roots' is not supported" in err[0]
+    assert code == 1 and len(err) == 1 and "code-tree node 'mystery' is not supported" in err[0]
     assert emit_python(cached_plan(_path("planar_2r")))  # the other backends are untouched
 
 

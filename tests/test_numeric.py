@@ -372,7 +372,7 @@ def test_a_position_target_leaves_the_orientation_free(out_root):
 
 # ------------------------------------------------------------------------------------------- --numeric
 def test_generate_numeric_for_an_arm_without_closed_form(tmp_path, capsys):
-    path = _path("jaco")
+    path = _path("random5r")  # a general 5R: no closed form, and not six joints for the general path
     assert main(["generate", path, "-o", str(tmp_path / "refused"), "-q"]) == 3
     err = capsys.readouterr().err
     assert "--numeric" in err and err.count("\n") == 1
@@ -380,11 +380,11 @@ def test_generate_numeric_for_an_arm_without_closed_form(tmp_path, capsys):
     assert main(["generate", path, "-o", str(out), "-q", "--numeric", "--verify-n", "20"]) == 0
     err = capsys.readouterr().err
     assert "NUMERIC" in err and "may miss solutions" in err
-    py = (out / "jaco_ik.py").read_text(encoding="utf-8")
-    header = (out / "jaco_ik.h").read_text(encoding="utf-8")
+    py = (out / "random5r_ik.py").read_text(encoding="utf-8")
+    header = (out / "random5r_ik.h").read_text(encoding="utf-8")
     for text in (py[:2000], header[:2000]):
         assert "NUMERIC" in text and "MAY MISS SOLUTIONS" in text and "Closed-form" not in text
-    m = load_module(str(out / "jaco_ik.py"), "_numeric_cli_jaco")
+    m = load_module(str(out / "random5r_ik.py"), "_numeric_cli_random5r")
     assert m.MAX_SOLUTIONS == NUMERIC_MAX_SOLUTIONS
     robot = load_robot(path)
     rng = np.random.default_rng(9)

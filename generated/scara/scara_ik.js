@@ -23,7 +23,7 @@
  *     JOINT_NAMES, BASE_LINK, TIP_LINK, CHECK_DEFAULT
  *
  * Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
- *     q1: when a1**2 + 2*a1*a2*c2 + a2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4
+ *     q1: when px**2 + py**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4
  */
 (function (root, factory) {
     "use strict";
@@ -255,8 +255,8 @@ function _solve_raw(T, check, limits) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
-    let _C1, _S1, _t0, _pn2, _pd2, _e3, _r3, _n1, c124, s124, q3, _d3, _q3, _k3, c2, s2, _qa2, _m4, _t1;
-    let _C4, _S4, _t3, _lc1, _v4, c1, s1, _qa1, _t5, _t6, _t7, c4, s4, _qa4, _sol, _n4, _t2, _t4;
+    let _C1, _S1, _t0, _pn2, _pd2, _e3, _r3, _m4, _n1, c124, s124, q3, _d3, _q3, _k3, c2, s2, _qa2, _t1;
+    let _t2, _C4, _S4, _t4, _lc1, _v4, c1, s1, _qa1, _t6, _t7, _t8, c4, s4, _qa4, _sol, _n4, _t3, _t5;
     _C1 = r11;
     _S1 = r12;
     _t0 = r33*r33;
@@ -264,6 +264,7 @@ function _solve_raw(T, check, limits) {
     _pd2 = _t0;
     _e3 = px*px + py*py - 0.2125;
     _r3 = 0.0441;
+    _m4 = px*px + py*py;
     _n1 = Math.sqrt(_C1*_C1 + _S1*_S1);
     if ((_n1 > 0)) {
         c124 = _C1/_n1;
@@ -281,22 +282,22 @@ function _solve_raw(T, check, limits) {
                     c2 = (0.21)*_e3/_r3;
                     s2 = (0.21)*_k3*_q3/_r3;
                     _qa2 = Math.atan2(s2, c2);
-                    _m4 = (0.21)*c2 + 0.2125;
-                    _t1 = -0.3*c2 - 0.35;
-                    _C4 = (-1)*_t1*px + (0.3)*py*s2;
-                    _S4 = (-1)*_t1*py + (-0.3)*px*s2;
-                    _t3 = s124*s2;
+                    _t1 = (0.3)*s2;
+                    _t2 = (0.3)*c2 + 0.35;
+                    _C4 = _t1*py + _t2*px;
+                    _S4 = (-1)*_t1*px + _t2*py;
+                    _t4 = s124*s2;
                     if ((_m4 < 1e-14)) {
-                        for (_v4 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192]) {
+                        for (_v4 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                             _lc1 = _out.length;
                             c1 = Math.cos(_v4);
                             s1 = Math.sin(_v4);
                             _qa1 = Math.atan2(s1, c1);
-                            _t5 = c1*c124;
-                            _t6 = s124*s2;
-                            _t7 = c2*s1;
-                            c4 = _t5*c2 + _t6*c1 + _t7*s124 - c124*s1*s2;
-                            s4 = _t5*s2 + _t6*s1 + _t7*c124 - c1*c2*s124;
+                            _t6 = c1*c124;
+                            _t7 = s124*s2;
+                            _t8 = c2*s1;
+                            c4 = _t6*c2 + _t7*c1 + _t8*s124 - c124*s1*s2;
+                            s4 = _t6*s2 + _t7*s1 + _t8*c124 - c1*c2*s124;
                             _qa4 = Math.atan2(s4, c4);
                             _sol = [_qa1, _qa2, q3, _qa4];
                             if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI) _sol = _wrap(_sol);
@@ -309,10 +310,10 @@ function _solve_raw(T, check, limits) {
                             c1 = _C4/_n4;
                             s1 = _S4/_n4;
                             _qa1 = Math.atan2(s1, c1);
-                            _t2 = c1*c124;
-                            _t4 = c2*s1;
-                            c4 = _t2*c2 + _t3*c1 + _t4*s124 + (-1)*c124*s1*s2;
-                            s4 = _t2*s2 + _t3*s1 + _t4*c124 + (-1)*c1*c2*s124;
+                            _t3 = c1*c124;
+                            _t5 = c2*s1;
+                            c4 = _t3*c2 + _t4*c1 + _t5*s124 + (-1)*c124*s1*s2;
+                            s4 = _t3*s2 + _t4*s1 + _t5*c124 + (-1)*c1*c2*s124;
                             _qa4 = Math.atan2(s4, c4);
                             _sol = [_qa1, _qa2, q3, _qa4];
                             if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI) _sol = _wrap(_sol);

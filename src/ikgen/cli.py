@@ -82,7 +82,8 @@ def cmd_generate(args) -> int:
     try:
         paths = generate(args.robot, args.output, langs=langs, latex=args.latex, md=args.md,
                          verify_n=0 if args.no_verify else args.verify_n, time_limit=args.time_limit,
-                         progress=progress, robot=_load(args, progress), numeric=args.numeric, warn=warn)
+                         progress=progress, robot=_load(args, progress), numeric=args.numeric, warn=warn,
+                         langs_default=not args.lang)
     except DerivationError as exc:
         if args.numeric:
             raise
@@ -122,8 +123,12 @@ def cmd_verify(args) -> int:
         print("  " + line)
     for kind, q, sols in report.failures[:3]:
         print(f"  {kind}: q = {q}")
-    print("OK" if report.ok else "FAILED")
-    return 0 if report.ok else 4
+    ok = report.ok_general if plan.general else report.ok
+    if plan.general and ok:
+        print("OK (general 6R path: no wrong solution and recall >= 0.99; round-angle poses are counted, not required)")
+    else:
+        print("OK" if ok else "FAILED")
+    return 0 if ok else 4
 
 
 def cmd_fk(args) -> int:

@@ -26,6 +26,7 @@ from sympy.polys.rings import PolyElement
 
 from . import patterns
 from .algebra import N_COMPOUND_SLOTS, POSE_NAMES, Algebra
+from .elimination import derive_elimination
 from .errors import DerivationError, RobotFileError
 from .kinematics import inverse4, matmul4
 from .plan import Equation, Plan, Singular, Step
@@ -109,6 +110,8 @@ class Deriver:
         if self.structure.wrist:
             self.progress("spherical wrist: " + self.structure.describe())
         self.steps_tried = 0
+        self.extended = False  # the quartic patterns, tried only when the search without them fails
+        self.squared_pairs: dict = {}  # (joint i, ...) -> (i, E1, E2): the equations a quartic squared, for i
         self._factor_cache: dict = {}
         self.cand_cache: dict = {}
 
@@ -294,7 +297,7 @@ class Deriver:
                 unknown = toks - known_tokens
                 if len(unknown) < 2:
                     continue
-                key = (compounds, form, group, unknown)
+                key = (compounds, form, group, unknown, self.extended)
                 if key not in self.sos_cache:
                     # the sides' own squares need the equations as derived (no sum of angles substituted)
                     self.sos_cache[key] = self._sos_one(eqs, unknown, form, group, whole=not compounds)
@@ -338,7 +341,9 @@ class Deriver:
             moved = sum(alg.evaluate(p1, V)[0] ** 2 for _, p1 in parts)
             if np.any(np.abs(moved - base) > 1e-9 * scale):
                 remaining += 1
-        if remaining != 1:
+        if remaining != 1 and not (self.extended and remaining == 2):
+            # an equation in a single unknown (or two, for the quartic patterns) is of use; else the
+            # two sides squared on their own may still be
             return self._sos_sides(eqs, unknown, group) if whole else None
         known_sq = alg.R.zero
         unknown_sq = alg.R.zero
@@ -355,6 +360,43 @@ class Deriver:
             return None  # nothing eliminated
         entries = tuple((r, 4) for r in group)
         return Eq(poly, eqs[0].form, entries, "sum_of_squares", 10_000 + eqs[0].order, toks, lhs, rhs, eqs[0].combo)
+
+    def _pair_squares(self, eqs, known_tokens, compounds) -> list[Eq]:
+        """Equations in one unknown from pairs of equations in two (i, j) of one form whose coefficient
+        vectors in (c_i, s_i) are orthogonal with lengths in a constant ratio: squared and added with
+        the weights that make c_i^2 + s_i^2 = 1 appear, they lose joint i (Pieper's elimination)."""
+        key = ("pairsq", compounds, known_tokens)
+        if key in self.cand_cache:
+            return self.cand_cache[key]
+        alg = self.alg
+        groups: dict = {}
+        for eq in eqs:
+            U = eq.tokens - known_tokens
+            if len(U) == 2 and all(isinstance(t, int) and self.revolute[t] for t in U):
+                groups.setdefault((eq.form, frozenset(U)), []).append(eq)
+        out = []
+        for (form, U), members in sorted(groups.items(), key=lambda kv: (kv[0][0], sorted(kv[0][1]))):
+            for i in sorted(U):
+                ci, si = alg.index[f"c{i}"], alg.index[f"s{i}"]
+                lin = []
+                for eq in members:
+                    parts = patterns._linear_part(alg, eq, ci, si, self.cand_cache)
+                    if parts is not None:
+                        lin.append((eq, parts))
+                for (eq1, p1), (eq2, p2) in itertools.combinations(lin, 2):
+                    sq = patterns.orthogonal_pair(alg, p1, p2)
+                    if sq is None:
+                        continue
+                    lhs, rhs = sq
+                    poly = alg.nf(lhs - rhs)
+                    toks = alg.tokens(poly)
+                    if not poly or i in toks:
+                        continue
+                    out.append(Eq(poly, form, eq1.entries + eq2.entries, "pair_squares",
+                                  20_000 + min(eq1.order, eq2.order), toks, lhs, rhs))
+                    self.squared_pairs.setdefault((i, eq1.form, eq1.entries, eq2.entries), (i, eq1, eq2))
+        self.cand_cache[key] = out
+        return out
 
     def _compound_candidates(self, pool, known_tokens, compounds):
         alg = self.alg
@@ -433,7 +475,8 @@ class Deriver:
             U = eq.tokens - known_tokens
             if len(U) == 1:
                 single.setdefault(next(iter(U)), []).append(eq)
-        for eq in self._sos(compounds, known_tokens, pool):
+        sos = self._sos(compounds, known_tokens, pool)
+        for eq in sos:
             U = eq.tokens - known_tokens
             if len(U) == 1:
                 single.setdefault(next(iter(U)), []).append(eq)
@@ -447,6 +490,25 @@ class Deriver:
             else:
                 cands += patterns.prismatic_candidates(alg, t, eqs, alg.index[f"q{t}"])
         cands += self._compound_candidates(pool, known_tokens, compounds)
+        for i, eq1, eq2 in (self.squared_pairs.values() if self.extended else ()):
+            # once a quartic gave the other joint, the two equations it squared give joint i in one branch
+            if i in unknown and (eq1.tokens | eq2.tokens) - known_tokens == {i}:
+                ci, si = alg.index[f"c{i}"], alg.index[f"s{i}"]
+                l1, l2 = (patterns._linear_part(alg, e, ci, si, self.cand_cache) for e in (eq1, eq2))
+                if l1 is not None and l2 is not None:
+                    cand = patterns.pair_candidate(alg, i, (eq1, *l1), (eq2, *l2))
+                    if cand is not None:
+                        cands.append(cand)
+        if self.extended and not cands:
+            # the search is stuck here: a quartic from a pair of equations in two unknowns, or from one
+            # equation of degree 2 in one unknown
+            quartic: dict = {}
+            for eq in self._pair_squares(pool + sos, known_tokens, compounds):
+                quartic.setdefault(next(iter(eq.tokens - known_tokens)), []).append(eq)
+            for t in unknown:
+                if self.revolute[t]:
+                    eqs = single.get(t, []) + quartic.get(t, [])
+                    cands += patterns.quartic_candidates(alg, t, eqs, alg.index[f"c{t}"], alg.index[f"s{t}"])
         return cands
 
     def _shares_factor(self, measure, forbidden) -> bool:
@@ -527,7 +589,20 @@ class Deriver:
         ctx = _Ctx()
         free = frozenset(self.robot.free)  # free joints are known from the start: runtime inputs
         result = self.search(free, (), ctx)
+        if result is None and not self.structure.redundant:
+            # lower-degree polynomials before the general path: the quartic patterns
+            self.progress("no plan from the closed-form patterns: trying the quartic patterns (Pieper's elimination)")
+            self.extended = True
+            ctx = _Ctx()
+            result = self.search(free, (), ctx)
+            if result is None:
+                self.extended = False
         if result is None:
+            if self.robot.n == 6 and not self.structure.redundant and self.task.kind == "pose":
+                if sum(j.revolute for j in self.robot.joints) >= 2:
+                    return self._elimination_plan()
+                raise DerivationError(self._unsolvable_message(ctx) + " The general elimination path needs at "
+                                      "least two revolute joints.")
             raise DerivationError(self._unsolvable_message(ctx))
         self.progress(f"main branch found: {len(result.steps)} steps, up to {result.cost[0]} solutions "
                       f"({self.steps_tried} choices tried, {time.monotonic() - self.t0:.1f} s)")
@@ -549,6 +624,38 @@ class Deriver:
         )
         return plan
 
+    def _elimination_plan(self) -> Plan:
+        """The general 6R path: the Raghavan-Roth elimination gives three joints and the pair it
+        eliminated linearly; the joint whose axis closed the loop follows from the pattern search."""
+        self.progress("no closed form: deriving the general 6R elimination (Raghavan-Roth)")
+        elim = derive_elimination(self.alg, self.progress)
+        arr = elim.arrangement
+        bound = (arr.univariate,) + arr.others + arr.pair
+        ctx = _Ctx()
+        rest = self.search(frozenset(bound), (), ctx)
+        if rest is None:
+            raise DerivationError(f"{self.robot.name}: internal error: q{arr.eliminated} does not follow from the "
+                                  f"other five joints")
+        step = Step(f"q{arr.univariate}", bound, "elimination", (), branches=elim.max_solutions,
+                    elimination=elim, note=elim.report())
+        steps = [step] + self._to_steps(rest.steps, frozenset(bound), (), ctx)
+        self.progress(f"general path: {elim.report()} ({time.monotonic() - self.t0:.1f} s)")
+        return Plan(
+            robot=self.robot,
+            steps=tuple(steps),
+            max_solutions=min(_count_max(steps), elim.max_solutions),
+            needs_check=True,
+            check_tol=1e-6,
+            length_scale=self.alg.length_scale,
+            fk=tuple(tuple(self.alg.to_expr(self.fk_matrix[i][j]) for j in range(4)) for i in range(3)),
+            constants=tuple(sorted(self.alg.constants.items())),
+            offsets=tuple(j.theta if j.revolute else j.d for j in self.robot.joints),
+            derivation_seconds=time.monotonic() - self.t0,
+            sample_parameters=tuple(sorted(self.alg.generic_values.items())),
+            wrist=self.structure.describe(),
+            task=self.task,
+        )
+
     def _unsolvable_message(self, ctx) -> str:
         solved = set()
         for (known, _, _), res in ctx.memo.items():
@@ -566,8 +673,9 @@ class Deriver:
                      f"equations of {', '.join(f'q{j}' for j in self.structure.arm)} need a higher-degree polynomial.")
         return (f"{self.robot.name}: no closed-form solution found; joints {names} remain unsolved: no equation of the "
                 f"pool (entries of the {len(self.form_matrices)} forms A_k^-1..A_1^-1 T A_n^-1..A_(m+1)^-1 = A_(k+1)..A_m, "
-                f"their sums of squares, or sums of parallel-axis angles) isolates one of them. The arm may need a "
-                f"polynomial (e.g. Raghavan-Roth) or numeric solver." + wrist)
+                f"their sums of squares, or sums of parallel-axis angles) isolates one of them."
+                + (" The general elimination path (Raghavan-Roth) is for arms with six joints." if self.robot.n != 6 else "")
+                + wrist)
 
     def _to_steps(self, raw, known, compounds, ctx: _Ctx) -> list[Step]:
         """Convert search results into plan steps, deriving singular cases along the way."""
@@ -865,8 +973,10 @@ def choose_free(robot: Robot, dims: int, time_limit: float, progress) -> Plan:
         tried.append((free, plan))
         plans.append(plan)
     if not plans:
+        general = (" (each leaves a general 6R: the general elimination path does not take free joints yet; "
+                   "--numeric writes a Newton-Raphson solver)") if k == 1 and dims == 6 else ""
         raise DerivationError(f"{robot.source}: {robot.name} has {robot.n} joints for a {dims}-dimensional task, and no "
-                              f"choice of {k} free joint{'s' if k > 1 else ''} leaves a closed form")
+                              f"choice of {k} free joint{'s' if k > 1 else ''} leaves a closed form{general}")
     best = min(plans, key=_plan_cost)
     choice = ", ".join(f"q{j}" for j in best.robot.free)
     verb = "leaves" if len(plans) == 1 else "leave"

@@ -91,12 +91,9 @@ def outputs(plan: Plan, langs=DEFAULT_LANGS, latex: bool = False, md: bool = Fal
     if "python" in langs:
         files[f"{name}_ik.py"] = emit_python(plan)
     if "c" in langs:
-        try:
-            from .codegen.c_backend import emit_c
-        except ImportError:  # backend not built yet
-            emit_c = None
-        if emit_c is not None:
-            files.update(emit_c(plan))
+        from .codegen.c_backend import emit_c
+
+        files.update(emit_c(plan))
     if "js" in langs:
         from .codegen.js_backend import emit_js
 
@@ -110,6 +107,21 @@ def outputs(plan: Plan, langs=DEFAULT_LANGS, latex: bool = False, md: bool = Fal
 
         files[f"{name}_ik.md"] = emit_markdown(plan)
     return files
+
+
+def printable_langs(plan: Plan, langs) -> tuple[tuple[str, ...], list[str]]:
+    """(the languages of `langs` whose backend prints this plan, a line for each one left out)."""
+    from .codegen import c_backend, js_backend
+
+    checks = {"c": c_backend.unsupported, "js": js_backend.unsupported}
+    keep, notes = [], []
+    for lang in langs:
+        why = checks[lang](plan) if lang in checks else ""
+        if why:
+            notes.append(f"{plan.robot.name}: no {lang} solver written: {why}")
+        else:
+            keep.append(lang)
+    return tuple(keep), notes
 
 
 def write_outputs(files: dict[str, str], out_dir: str) -> list[str]:
@@ -131,9 +143,10 @@ def quick_verify(plan: Plan, source: str, n: int, progress=None) -> None:
         return
     report = verify(plan.robot, module, n=n, params=sample_params(plan), n_special=max(1, n // 4))
     if progress:
-        progress(f"verified on {report.samples}+{report.special_samples} poses: recall {report.recall:.4f}, "
+        progress(f"verified on {report.samples}+{report.special_samples} poses: recall {report.recall:.4f} "
+                 f"(round-angle {report.special_recalled}/{report.special_samples}), "
                  f"{report.wrong + report.special_wrong} wrong, {report.mean_solutions:.2f} solutions per pose")
-    if not report.ok:
+    if not (report.ok_general if plan.general else report.ok):
         raise VerificationError(
             f"{plan.robot.name}: the generated solver failed its check: recall {report.recalled}/{report.samples}, "
             f"special {report.special_recalled}/{report.special_samples}, wrong {report.wrong}+{report.special_wrong}; "
@@ -157,7 +170,8 @@ def _quick_verify_numeric(plan: Plan, module, n: int, progress=None) -> None:
 
 def generate(robot_path: str, out_dir: str, langs=DEFAULT_LANGS, latex: bool = False, md: bool = False,
              verify_n: int = 200, time_limit: float = 120.0, progress=None, robot: Robot | None = None,
-             robot_options: dict | None = None, numeric: bool = False, warn=None) -> list[str]:
+             robot_options: dict | None = None, numeric: bool = False, warn=None,
+             langs_default: bool = False) -> list[str]:
     """Derive, verify and write the solver files of one robot file. Returns the written paths.
 
     Args:
@@ -165,6 +179,8 @@ def generate(robot_path: str, out_dir: str, langs=DEFAULT_LANGS, latex: bool = F
         robot_options: else, the URDF options of `robot.load_any` (base, tip, name, convention, snap).
         numeric: an arm without a closed form gets a numeric solver (see `build_plan`), and `warn`
             (a callable taking one line) is told so.
+        langs_default: langs are the defaults, not the user's: a language whose backend cannot print
+            the plan is left out (and `warn` told) instead of failing.
     """
     if robot is None:
         robot = load_any(robot_path, **(robot_options or {}))
@@ -176,6 +192,10 @@ def generate(robot_path: str, out_dir: str, langs=DEFAULT_LANGS, latex: bool = F
     if plan.numeric and warn is not None:
         warn(f"{robot_path}: no closed form: the solver written is NUMERIC (Newton-Raphson from "
              f"{NUMERIC_STARTS} starts) and may miss solutions")
+    if langs_default:  # the languages not asked for by name: those that cannot print this plan are left out
+        langs, notes = printable_langs(plan, langs)
+        for note in notes:
+            (warn or progress or (lambda m: None))(note)
     files = outputs(plan, langs, latex, md)
     if verify_n:
         quick_verify(plan, emit_python(plan), verify_n, progress)

@@ -22,7 +22,7 @@ from .python_backend import FREE_SAMPLES, free_ranges
 from .linalg import c_linalg
 from .numeric_backend import c_context as numeric_context
 from .printing import CPrinter, c_name
-from .python_backend import dh_rows, family_summary, urdf_doc
+from .python_backend import _all_steps, dh_rows, family_summary, urdf_doc
 from .render import render
 from .task_code import c_target, entry_indices
 from .tree import S, TreeBuilder, sub_blocks
@@ -515,8 +515,24 @@ class _Context:
         return ctx
 
 
+def unsupported(plan: Plan) -> str:
+    """Why the C backend cannot print this plan ("" when it can)."""
+    if any(st.method == "elimination" for st in plan.steps):
+        return "the C backend does not print the general 6R elimination path yet"
+    if any(st.method == "quartic" for st in _all_steps(plan.steps)):
+        return "the C backend does not print the quartic pattern yet"
+    return ""
+
+
 def emit_c(plan: Plan) -> dict[str, str]:
-    """Source text of <name>_ik.h and <name>_ik.c."""
+    """Source text of <name>_ik.h and <name>_ik.c.
+
+    Raises:
+        CBackendError: for a plan the C backend does not print yet (see `unsupported`).
+    """
+    why = unsupported(plan)
+    if why:
+        raise CBackendError(f"{plan.robot.name}: {why}; generate the Python solver with --lang python")
     ctx = _Context(plan).build()
     name = plan.robot.name
     return {f"{name}_ik.h": render("c/solver.h.j2", ctx), f"{name}_ik.c": render("c/solver.c.j2", ctx)}

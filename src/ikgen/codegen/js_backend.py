@@ -197,9 +197,32 @@ def js_body(plan: Plan, printer: JSPrinter, builder: TreeBuilder, free_args: str
     return lines.lines, lines.names
 
 
+def unsupported(plan: Plan) -> str:
+    """Why the JavaScript backend cannot print this plan ("" when it can)."""
+    if plan.robot.free:
+        return "the JavaScript backend does not take free joints (a redundant arm) yet"
+    if plan.general or any(st.method == "quartic" for st in _all_steps(plan.steps)):
+        return "the JavaScript backend does not print the general 6R path or the quartic pattern yet"
+    return ""
+
+
+def _all_steps(steps):
+    for st in steps:
+        yield st
+        if st.singular is not None:
+            yield from _all_steps(st.singular.rest)
+
+
 def emit_js(plan: Plan) -> str:
-    """Source text of <name>_ik.js."""
+    """Source text of <name>_ik.js.
+
+    Raises:
+        JSBackendError: for a plan the backend does not print yet (see `unsupported`).
+    """
     robot = plan.robot
+    why = unsupported(plan)
+    if why:
+        raise JSBackendError(f"{robot.name}: {why}; generate it with --lang python,c")
     _check_names(plan)
     printer = JSPrinter()
     builder = TreeBuilder(plan)

@@ -6,7 +6,7 @@ import math
 
 import sympy as sp
 
-from .. import __version__
+from .. import __version__, elimkernel
 from ..plan import Plan
 from .batch_backend import batch_lines
 from .branch_code import python_branches
@@ -76,6 +76,30 @@ class _Lines:
                 self.tree(body, indent + 1)
                 self.add(indent + 1, f"if len(_out) > {n0}:")
                 self.add(indent + 2, "break")
+            elif kind == "roots":
+                _, outs, P, Q, degree, samples, prismatic, body = node
+                for name, M in (("_rrP", P), ("_rrQ", Q)):
+                    flat = ", ".join(self.expr(e) for row in M for e in row)
+                    self.add(indent, f"{name} = np.array(({flat},)).reshape({len(M)}, {len(M[0])})")
+                flags = "" if not any(prismatic) else f", {tuple(prismatic)!r}"
+                self.add(indent, f"for {', '.join(outs)} in _rr_solve(_rrP, _rrQ, {degree}, {samples}{flags}).tolist():")
+                bound = set(outs)
+                for j, q in self.leaf_q.items():
+                    if f"c{j}" in bound and f"s{j}" in bound:
+                        self.add(indent + 1, f"_qa{j} = {self.expr(q)}")
+                self.tree(body, indent + 1)
+            elif kind == "trig_roots":
+                _, cname, sname, coefs, body = node
+                self.add(indent, f"for {cname}, {sname} in _trig_roots2({', '.join(self.expr(c) for c in coefs)}):")
+                for j, q in self.leaf_q.items():
+                    if cname == f"c{j}" and sname == f"s{j}":
+                        self.add(indent + 1, f"_qa{j} = {self.expr(q)}")
+                self.tree(body, indent + 1)
+            elif kind == "emit_polish":
+                _, qs, mask = node
+                values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q)
+                                   for j, q in enumerate(qs, start=1))
+                self.add(indent, f"_out += ({values}, {mask})  # polished, certified and deduplicated at the end")
             elif kind == "emit":
                 _, qs, mask = node
                 values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q)
@@ -104,6 +128,10 @@ def _defs(node) -> set[str]:
         return {n for n, _ in node[1]}
     if kind in ("loop2", "free_loop"):
         return {node[1]}
+    if kind == "roots":
+        return set(node[1])
+    if kind == "trig_roots":
+        return {node[1], node[2]}
     return set()
 
 
@@ -192,11 +220,17 @@ def hoist(nodes: list, outer: set[str], hoistable: set[str], temps=None, allow: 
             if keep:
                 out.append(("assign", keep))
             continue
-        if kind in ("loop2", "free_loop"):
-            inner_outer = defined | {node[1]}
+        if kind in ("loop2", "free_loop", "roots", "trig_roots"):
+            loop_vars = set(node[1]) if kind == "roots" else ({node[1], node[2]} if kind == "trig_roots" else {node[1]})
+            inner_outer = defined | loop_vars
             body, up = hoist(node[-1], inner_outer, hoistable, temps, allow)
-            up_here = [(n, e) for n, e in up if not ({str(x) for x in e.free_symbols} & {node[1]})]
-            stay = [(n, e) for n, e in up if (n, e) not in up_here]
+            blocked, up_here, stay = set(loop_vars), [], []
+            for n, e in up:  # what uses the loop variables, directly or through another lifted name, stays
+                if {str(x) for x in e.free_symbols} & blocked:
+                    stay.append((n, e))
+                    blocked.add(n)
+                else:
+                    up_here.append((n, e))
             body = ([("assign", stay)] if stay else []) + body
             node = node[:-1] + (body,)
         elif kind == "singular":
@@ -318,6 +352,13 @@ def emit_python(plan: Plan) -> str:
         urdf_doc=urdf_doc(robot),
         base_link=repr(robot.base_link),
         tip_link=repr(robot.tip_link),
+        polish=builder.polish,
+        trig_roots=any(st.method == "quartic" for st in _all_steps(plan.steps)),
+        kernel=elimkernel.source_text().splitlines() if builder.polish else [],
+        rr_rows=_rr_rows(plan, builder, printer) if builder.polish else "",
+        rr_offsets=_rr_offsets(plan, builder, printer) if builder.polish else "",
+        rr_standard=robot.convention == "standard",
+        rr_revolute=repr(tuple(j.revolute for j in robot.joints)),
     )
     context.update(numeric_context(plan, printer))
     context.update(python_branches(plan, printer))
@@ -380,6 +421,29 @@ def task_context(plan: Plan) -> dict:
                 as_pose_lines=python_as_pose(plan, free_sig, free_kw),
                 task_generic=plan.task.kind != "pose",
                 task_tool=not plan.task.matrix and plan.robot.tool is not None, task_word=word, task_arg=arg)
+
+
+def _all_steps(steps):
+    for st in steps:
+        yield st
+        if st.singular is not None:
+            yield from _all_steps(st.singular.rest)
+
+
+def _rr_rows(plan: Plan, builder: TreeBuilder, printer: PyPrinter) -> str:
+    """(a, cos alpha, sin alpha, d) of every joint, as a printed tuple (for the Newton polish)."""
+    rows = []
+    for j in plan.robot.joints:
+        vals = (j.a, sp.cos(j.alpha), sp.sin(j.alpha), j.d)
+        rows.append("(" + ", ".join(printer.doprint(sp.N(builder.fold(v), 17) if builder.fold(v).is_number
+                                                     else builder.fold(v)) for v in vals) + ")")
+    return "(" + ", ".join(rows) + ")"
+
+
+def _rr_offsets(plan: Plan, builder: TreeBuilder, printer: PyPrinter) -> str:
+    """The theta of every joint (the offset of a revolute one, the fixed angle of a prismatic one)."""
+    vals = [builder.fold(j.theta) for j in plan.robot.joints]
+    return "(" + ", ".join(printer.doprint(sp.N(v, 17) if v.is_number else v) for v in vals) + ")"
 
 
 def _inv(M):

@@ -11,6 +11,20 @@ Nodes (tuples) are printed by each backend:
                                          that added a solution (a free joint held at var)
     ("emit", [q exprs], mask)            one solution: joint values and its free-family bitmask;
                                          backends apply the runtime FK check and the joint limits
+    ("roots", outs, P, Q, degree, samples, prismatic, body)
+                                         the general 6R path: the kernel solves the eliminated system
+                                         of the 14 x 27 matrix P and the 14 x 9 matrix Q (entries: names
+                                         or numbers) and runs body once per real root, with outs (the
+                                         cos/sin names of the univariate joint, the two others and the
+                                         pair, in that order; q<j> and an unused name for a prismatic
+                                         joint) bound; prismatic flags the others and the pair
+    ("trig_roots", c, s, (k0, kc, ks, kcc, kcs), body)
+                                         run body for every real root theta of
+                                         k0 + kc cos + ks sin + kcc cos^2 + kcs cos sin = 0 (names or
+                                         numbers), with c, s = cos, sin of theta bound (the quartic pattern)
+    ("emit_polish", [q exprs], mask)     a candidate of the general path: backends polish it by Newton
+                                         steps on the FK, certify it by its residual, drop duplicates,
+                                         then apply the joint limits
 `sub_blocks(node)` lists the nested blocks of a node. Names beginning with "_" are temporaries;
 c<j>/s<j>/q<j> hold joint quantities.
 """
@@ -36,7 +50,7 @@ def sub_blocks(node: tuple) -> list[list]:
         return [node[2]]
     if kind == "singular":
         return [node[2], node[3]]
-    if kind in ("loop2", "free_loop"):
+    if kind in ("loop2", "free_loop", "roots", "trig_roots"):
         return [node[-1]]
     return []
 
@@ -65,6 +79,7 @@ class TreeBuilder:
         self.runtime_constants = [(name, expr.xreplace(subs)) for name, expr in plan.constants
                                   if expr.xreplace(subs).free_symbols]
         self.subs = {**subs, **{k: v for k, v in consts.items() if v != k}}
+        self.polish = any(st.method == "elimination" for st in plan.steps)
 
     def fold(self, expr: sp.Expr) -> sp.Expr:
         return as_expr(expr).xreplace(self.subs)
@@ -209,6 +224,42 @@ class TreeBuilder:
     _fixed = _sum_of_angles
     _free = _sum_of_angles  # cos/sin of a free joint from its runtime input _fr<k>
 
+    def _quartic(self, step, i, children):
+        cname, sname = self._out_names(step)
+        names = [f"_k{k}{i}" for k in ("0", "c", "s", "cc", "cs")]  # _k<i> alone is a loop variable
+        pairs = [(n, step.input(k)) for n, k in zip(names, ("k0", "kc", "ks", "kcc", "kcs"))]
+        coefs = tuple(S(n) if not self.fold(e).is_number else self.fold(e) for n, (_, e) in zip(names, pairs))
+        assigned = [(n, e) for (n, e), c in zip(pairs, coefs) if not c.is_number]
+        pre = [self.assign(assigned)] if assigned else []
+        return pre + [("trig_roots", cname, sname, coefs, children())]
+
+    def _elimination(self, step, i, children):
+        elim = step.elimination
+        arr = elim.arrangement
+        names, exprs = [], []
+        mats = []
+        for tag, rows in (("P", elim.lhs), ("Q", elim.rhs)):
+            flat = []
+            for r, row in enumerate(rows):
+                for c, e in enumerate(row):
+                    e = sp.N(self.fold(e), 17)  # cos/sin of fixed twists as numbers, not calls
+                    if e.is_number:
+                        flat.append(e)
+                        continue
+                    name = f"_{tag.lower()}e{i}_{r}_{c}"  # not _e<i>: those are pattern coefficients
+                    names.append(name)
+                    exprs.append(e)
+                    flat.append(S(name))
+            mats.append(tuple(tuple(flat[k:k + len(rows[0])]) for k in range(0, len(flat), len(rows[0]))))
+        revolute = {j.index: j.revolute for j in self.plan.robot.joints}
+        joints = (arr.univariate,) + arr.others + arr.pair
+        outs = tuple(n for j in joints for n in ((f"c{j}", f"s{j}") if revolute[j] else (f"q{j}", f"_rrz{j}")))
+        prismatic = tuple(not revolute[j] for j in joints[1:])
+        # two CSE groups: the entries use the pose quantities by name
+        quantities = [(name, sp.N(self.fold(e), 17)) for name, e in elim.quantities]
+        return [self.assign(quantities), self.assign(list(zip(names, exprs))),
+                ("roots", outs, mats[0], mats[1], elim.degree, elim.samples, prismatic, children())]
+
     def _fixed_prismatic(self, step, i, children):
         return [("assign", [(f"q{step.joints[0]}", self.fold(step.input("value")))])] + children()
 
@@ -225,7 +276,7 @@ class TreeBuilder:
                 qs.append(sp.atan2(s * co - c * so, c * co + s * so))
             else:
                 qs.append(S(f"q{j}"))
-        return ("emit", qs, mask)
+        return ("emit_polish" if self.polish else "emit", qs, mask)
 
     def fk_assignments(self, prefix: str = "_f") -> list[tuple[str, sp.Expr]]:
         """The DH product as CSE'd assignments f00..f23 in c<j>, s<j>, q<j>."""
