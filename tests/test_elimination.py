@@ -26,7 +26,7 @@ from ikgen.verify import angle_diff, load_module, pose_errors, verify
 
 
 
-def _fk(robot) -> NumericFK:
+def _plan_fk(robot) -> NumericFK:
     """The numeric FK of a robot whose lengths may be named parameters (a plan's robot)."""
     return NumericFK(robot, {p.name: float(p.value) for p in robot.parameters if p.value is not None})
 
@@ -115,7 +115,7 @@ def test_sixteen_real_solutions(solver):
     """A pose of the CRX-like arm with 16 real solutions (found by sampling): the generated solver returns all
     16 distinct ones, and each reproduces the pose."""
     plan, module, params = solver(_path("crx10ia"))
-    fk = _fk(plan.robot)
+    fk = _plan_fk(plan.robot)
     T = fk(np.array([0.16, -0.21, -1.66, 1.54, -2.3, -1.52]))
     Q = module.solve(T)
     assert len(Q) == 16
@@ -162,7 +162,7 @@ def test_generated_solver_api(name, solver):
     plan, module, params = solver(_path(name))
     robot = plan.robot
     assert module.MAX_SOLUTIONS == plan.max_solutions == (8 if name == "armrobo" else 16)  # 5R1P: degree 8
-    fk = _fk(robot)
+    fk = _plan_fk(robot)
     rng = np.random.default_rng(5)
     Ts, qs = [], []
     for _ in range(6):
@@ -192,7 +192,7 @@ def test_joint_limits_apply_after_polishing(tmp_path):
     path = tmp_path / "jaco_limited_ik.py"
     path.write_text(emit_python(plan))
     module = load_module(str(path), "jaco_limited_ik")
-    fk = _fk(robot)
+    fk = _plan_fk(robot)
     T = fk(np.array([0.3, 0.5, 2.0, -1.0, 0.7, 0.2]))
     everything = module.solve(T, limits=False)
     within = module.solve(T)
@@ -206,7 +206,7 @@ def test_cuspidal_near_double_root_keeps_both():
     plan = cached_plan(_path("crx10ia"))
     rows, offsets = _numeric(robot)
     arr = plan.steps[0].elimination.arrangement
-    fk = _fk(robot)
+    fk = _plan_fk(robot)
     rng = np.random.default_rng(1)
     for _ in range(40):  # a singular configuration on a line through a random one
         q0 = rng.uniform(-3, 3, 6)
@@ -306,7 +306,7 @@ def test_general_positioning_arm_with_spherical_wrist_is_a_quartic(solver):
     methods = [st.method for st in plan.steps]
     assert methods[0] == "quartic" and plan.steps[0].branches == 4
     assert any(eq.kind == "pair_squares" for eq in plan.steps[0].equations)
-    fk = _fk(plan.robot)
+    fk = _plan_fk(plan.robot)
     rng = np.random.default_rng(8)
     counts = [len(module.solve(fk(rng.uniform(-3, 3, 6)))) for _ in range(60)]
     assert max(counts) == 8

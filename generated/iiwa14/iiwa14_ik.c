@@ -883,12 +883,33 @@ const char *iiwa14_ik_branches(void)
     return "q4,4,,;q6,6,,;q2,2,,";
 }
 
+/* 1 when no candidate of sols[start..cnt) of free family mask equals sol in the joints outside that family:
+   another held value's member of a family a free loop already gave is not given again. */
+static int iiwa14_ik_novel_(const double *sols, const unsigned *masks, int start, int cnt, const double *sol,
+    unsigned mask)
+{
+    int k, j;
+    for (k = start; k < cnt; ++k) {
+        int same = masks[k] == mask;
+        for (j = 0; j < IIWA14_IK_N_JOINTS && same; ++j) {
+            const double d = sols[IIWA14_IK_N_JOINTS * k + j] - sol[j];
+            if (mask >> j & 1u) continue;
+            same = iiwa14_ik_revolute_[j] ? fabs(iiwa14_ik_wrap_angle_(d)) <= 1e-9
+                                               : fabs(d) <= 1e-9 * IIWA14_IK_LENGTH_SCALE_;
+        }
+        if (same) return 0;
+    }
+    return 1;
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
-static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, int _limits, double *_sols, unsigned *_masks)
+static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, int _limits, double _grel,
+    double *_sols, unsigned *_masks)
 {
     double _tgt[12];
     int _cnt = 0;
     int _i;
+    (void)_grel;  /* the reach guards' relative slack */
     for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
     {
         const double _z = _tgt[0] + _tgt[1] + _tgt[2] + _tgt[4] + _tgt[5] + _tgt[6] + _tgt[8] + _tgt[9] + _tgt[10]
@@ -968,7 +989,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
         _e2 = px*px - 0.252*px*r13 + py*py - 0.252*py*r23 + pz*pz - 0.252*pz*r33 - 0.72*pz + (0.015876)*r13*r13 + (0.015876)*r23*r23 + (0.015876)*r33*r33 + (0.09072)*r33 - 0.2068;
         _r2 = 0.112896;
         _d2 = -_e2*_e2 + _r2;
-        if (_d2 >= -1e-10*_r2) {
+        if (_d2 >= -_grel*_r2) {
             if (_d2 <= 1e-14*_r2) {
                 _q2 = 0.0;
             } else {
@@ -990,9 +1011,9 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                         if (_x3*_x3 <= 1e-13) {
                             {
                                 static const double _lv2[17] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, -1.047, 1.047};
+                                const int _ln2 = _cnt;
                                 int _li2;
                                 for (_li2 = 0; _li2 < 17; ++_li2) {
-                                    const int _ln2 = _cnt;
                                     _v3 = _lv2[_li2];
                                     c6 = cos(_v3);
                                     s6 = sin(_v3);
@@ -1007,9 +1028,9 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                     if (-_m13 < 1e-15) {
                                         {
                                             static const double _lv3[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.527, 1.527};
+                                            const int _ln3 = _cnt;
                                             int _li3;
                                             for (_li3 = 0; _li3 < 25; ++_li3) {
-                                                const int _ln3 = _cnt;
                                                 _v13 = _lv3[_li3];
                                                 c7 = cos(_v13);
                                                 s7 = sin(_v13);
@@ -1018,7 +1039,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                 _e18 = -_t196*c7*r31 + _t196*r32*s7 + (0.4)*c6*r33 - pz + (0.126)*r33 + 0.36;
                                                 _r18 = 0.1764;
                                                 _d18 = -_e18*_e18 + _r18;
-                                                if (_d18 >= -1e-10*_r18) {
+                                                if (_d18 >= -_grel*_r18) {
                                                     if (_d18 <= 1e-14*_r18) {
                                                         _q18 = 0.0;
                                                     } else {
@@ -1036,9 +1057,9 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                             if (_m19 < 1e-15) {
                                                                 {
                                                                     static const double _lv5[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
+                                                                    const int _ln5 = _cnt;
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 25; ++_li5) {
-                                                                        const int _ln5 = _cnt;
                                                                         _v19 = _lv5[_li5];
                                                                         c1 = cos(_v19);
                                                                         s1 = sin(_v19);
@@ -1086,13 +1107,13 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                                 _sol[4] = _qa5;
                                                                                 _sol[5] = _qa6;
                                                                                 _sol[6] = _qa7;
-                                                                                if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol))) {
+                                                                                if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol)) && iiwa14_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 103u)) {
                                                                                     _masks[_cnt] = 103u;  /* free family: q1, q2, q3, q6, q7 */
                                                                                     ++_cnt;
                                                                                 }
                                                                             }
                                                                         }
-                                                                        if (_cnt > _ln5) break;  /* the first value with a solution */
+                                                                        if (_cnt - _ln5 >= 1) break;  /* every branch found */
                                                                     }
                                                                 }
                                                             } else {
@@ -1151,7 +1172,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
                                                                             _sol[6] = _qa7;
-                                                                            if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol))) {
+                                                                            if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol)) && iiwa14_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 103u)) {
                                                                                 _masks[_cnt] = 103u;  /* free family: q1, q2, q3, q6, q7 */
                                                                                 ++_cnt;
                                                                             }
@@ -1162,7 +1183,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                         }
                                                     }
                                                 }
-                                                if (_cnt > _ln3) break;  /* the first value with a solution */
+                                                if (_cnt - _ln3 >= 2) break;  /* every branch found */
                                             }
                                         }
                                     } else {
@@ -1182,7 +1203,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             _e14 = -_t136*c7*r31 + _t136*r32*s7 + (0.4)*c6*r33 - pz + (0.126)*r33 + 0.36;
                                             _r14 = 0.1764;
                                             _d14 = -_e14*_e14 + _r14;
-                                            if (_d14 >= -1e-10*_r14) {
+                                            if (_d14 >= -_grel*_r14) {
                                                 if (_d14 <= 1e-14*_r14) {
                                                     _q14 = 0.0;
                                                 } else {
@@ -1200,9 +1221,9 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                         if (_m15 < 1e-15) {
                                                             {
                                                                 static const double _lv7[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
+                                                                const int _ln7 = _cnt;
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 25; ++_li7) {
-                                                                    const int _ln7 = _cnt;
                                                                     _v15 = _lv7[_li7];
                                                                     c1 = cos(_v15);
                                                                     s1 = sin(_v15);
@@ -1250,13 +1271,13 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
                                                                             _sol[6] = _qa7;
-                                                                            if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol))) {
+                                                                            if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol)) && iiwa14_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 103u)) {
                                                                                 _masks[_cnt] = 103u;  /* free family: q1, q2, q3, q6, q7 */
                                                                                 ++_cnt;
                                                                             }
                                                                         }
                                                                     }
-                                                                    if (_cnt > _ln7) break;  /* the first value with a solution */
+                                                                    if (_cnt - _ln7 >= 1) break;  /* every branch found */
                                                                 }
                                                             }
                                                         } else {
@@ -1315,7 +1336,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                         _sol[4] = _qa5;
                                                                         _sol[5] = _qa6;
                                                                         _sol[6] = _qa7;
-                                                                        if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol))) {
+                                                                        if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol)) && iiwa14_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 103u)) {
                                                                             _masks[_cnt] = 103u;  /* free family: q1, q2, q3, q6, q7 */
                                                                             ++_cnt;
                                                                         }
@@ -1328,7 +1349,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             }
                                         }
                                     }
-                                    if (_cnt > _ln2) break;  /* the first value with a solution */
+                                    if (_cnt - _ln2 >= 2) break;  /* every branch found */
                                 }
                             }
                         }
@@ -1338,7 +1359,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                         _b3 = (0.42)*c5*s4;
                         _r3 = _a3*_a3 + _b3*_b3;
                         _d3 = -_e3*_e3 + _r3;
-                        if (_d3 >= -1e-10*_r3) {
+                        if (_d3 >= -_grel*_r3) {
                             if (_d3 <= 1e-14*_r3) {
                                 _q3 = 0.0;
                             } else {
@@ -1362,9 +1383,9 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                     if (-_m4 < 1e-15) {
                                         {
                                             static const double _lv9[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.527, 1.527};
+                                            const int _ln9 = _cnt;
                                             int _li9;
                                             for (_li9 = 0; _li9 < 25; ++_li9) {
-                                                const int _ln9 = _cnt;
                                                 _v4 = _lv9[_li9];
                                                 c7 = cos(_v4);
                                                 s7 = sin(_v4);
@@ -1373,7 +1394,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                 _e9 = -_t65*c7*r31 + _t65*r32*s7 + (0.4)*c6*r33 - pz + (0.126)*r33 + 0.36;
                                                 _r9 = 0.1764;
                                                 _d9 = -_e9*_e9 + _r9;
-                                                if (_d9 >= -1e-10*_r9) {
+                                                if (_d9 >= -_grel*_r9) {
                                                     if (_d9 <= 1e-14*_r9) {
                                                         _q9 = 0.0;
                                                     } else {
@@ -1391,9 +1412,9 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                             if (_m10 < 1e-15) {
                                                                 {
                                                                     static const double _lv11[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
+                                                                    const int _ln11 = _cnt;
                                                                     int _li11;
                                                                     for (_li11 = 0; _li11 < 25; ++_li11) {
-                                                                        const int _ln11 = _cnt;
                                                                         _v10 = _lv11[_li11];
                                                                         c1 = cos(_v10);
                                                                         s1 = sin(_v10);
@@ -1441,13 +1462,13 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                                 _sol[4] = _qa5;
                                                                                 _sol[5] = _qa6;
                                                                                 _sol[6] = _qa7;
-                                                                                if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol))) {
+                                                                                if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol)) && iiwa14_ik_novel_(_sols, _masks, _ln11, _cnt, _sol, 71u)) {
                                                                                     _masks[_cnt] = 71u;  /* free family: q1, q2, q3, q7 */
                                                                                     ++_cnt;
                                                                                 }
                                                                             }
                                                                         }
-                                                                        if (_cnt > _ln11) break;  /* the first value with a solution */
+                                                                        if (_cnt - _ln11 >= 1) break;  /* every branch found */
                                                                     }
                                                                 }
                                                             } else {
@@ -1506,7 +1527,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
                                                                             _sol[6] = _qa7;
-                                                                            if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol))) {
+                                                                            if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol)) && iiwa14_ik_novel_(_sols, _masks, _ln9, _cnt, _sol, 71u)) {
                                                                                 _masks[_cnt] = 71u;  /* free family: q1, q2, q3, q7 */
                                                                                 ++_cnt;
                                                                             }
@@ -1517,7 +1538,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                         }
                                                     }
                                                 }
-                                                if (_cnt > _ln9) break;  /* the first value with a solution */
+                                                if (_cnt - _ln9 >= 2) break;  /* every branch found */
                                             }
                                         }
                                     } else {
@@ -1537,7 +1558,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             _e5 = -_t5*c7*r31 + _t5*r32*s7 + (0.4)*c6*r33 - pz + (0.126)*r33 + 0.36;
                                             _r5 = 0.1764;
                                             _d5 = -_e5*_e5 + _r5;
-                                            if (_d5 >= -1e-10*_r5) {
+                                            if (_d5 >= -_grel*_r5) {
                                                 if (_d5 <= 1e-14*_r5) {
                                                     _q5 = 0.0;
                                                 } else {
@@ -1555,9 +1576,9 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                         if (_m6 < 1e-15) {
                                                             {
                                                                 static const double _lv13[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
+                                                                const int _ln13 = _cnt;
                                                                 int _li13;
                                                                 for (_li13 = 0; _li13 < 25; ++_li13) {
-                                                                    const int _ln13 = _cnt;
                                                                     _v6 = _lv13[_li13];
                                                                     c1 = cos(_v6);
                                                                     s1 = sin(_v6);
@@ -1605,13 +1626,13 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
                                                                             _sol[6] = _qa7;
-                                                                            if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol))) {
+                                                                            if (iiwa14_ik_finite_(_sol) && (!_check || iiwa14_ik_residual_(_sol, _tgt) <= IIWA14_IK_CHECK_TOL_) && (!_limits || iiwa14_ik_clip_(_sol)) && iiwa14_ik_novel_(_sols, _masks, _ln13, _cnt, _sol, 5u)) {
                                                                                 _masks[_cnt] = 5u;  /* free family: q1, q3 */
                                                                                 ++_cnt;
                                                                             }
                                                                         }
                                                                     }
-                                                                    if (_cnt > _ln13) break;  /* the first value with a solution */
+                                                                    if (_cnt - _ln13 >= 1) break;  /* every branch found */
                                                                 }
                                                             }
                                                         } else {
@@ -1739,11 +1760,59 @@ void iiwa14_ik_default_options(iiwa14_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
-static int iiwa14_ik_candidates_(const double *T, const double *_free, int check, int limits, double *sols,
-    unsigned *masks)
+#define IIWA14_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
+#define IIWA14_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
+#define IIWA14_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
+#define IIWA14_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
+#define IIWA14_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
+
+/* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
+   does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
+   one solution are kept once. near > 0: only candidates within this error of the pose are polished.
+   Returns the number kept. */
+static int iiwa14_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
+    unsigned *masks, int k)
 {
-    int k = iiwa14_ik_raw_(T, _free, check, limits, sols, masks);
+    double tgt[IIWA14_IK_TARGET_SIZE_], out[IIWA14_IK_N_JOINTS];
+    int kept = 0, steps, i, j;
+    if (k == 0) return 0;
+    iiwa14_ik_target_(T, tgt);
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[IIWA14_IK_N_JOINTS * i];
+        if (near > 0.0 && !iiwa14_ik_accept_(q, tgt, near, 0, out)) continue;
+        (void)iiwa14_ik_newton_(q, tgt, tol, IIWA14_IK_POLISH_STEPS_, &steps);
+        /* at a singular pose an error may remain that Newton cannot remove to first order */
+        if (iiwa14_ik_accept_(q, tgt, IIWA14_IK_POLISH_ACCEPT_, limits, out)) {
+            int dup = 0, u;
+            for (u = 0; u < kept && !dup; ++u) {
+                double worst = 0.0;
+                for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) {
+                    double d = out[j] - sols[IIWA14_IK_N_JOINTS * u + j];
+                    d = iiwa14_ik_revolute_[j] ? fabs(iiwa14_ik_wrap_angle_(d)) : fabs(d) / IIWA14_IK_LENGTH_SCALE_;
+                    if (d > worst) worst = d;
+                }
+                dup = worst < 1e-6;
+            }
+            if (dup) continue;
+            for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) sols[IIWA14_IK_N_JOINTS * kept + j] = out[j];
+            masks[kept++] = masks[i];
+        }
+    }
+    return kept;
+}
+
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
+   relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
+   put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
+   reach), and Newton polishes the boundary candidates near the pose. */
+static int iiwa14_ik_candidates_(const double *T, const double *_free, int check, int limits, int relax,
+    double *sols, unsigned *masks)
+{
+    int k = iiwa14_ik_raw_(T, _free, check, limits, 1e-10, sols, masks);
+    if (k == 0 && relax) {
+        k = iiwa14_ik_raw_(T, _free, 0, 0, IIWA14_IK_RELAX_GUARD_, sols, masks);
+        k = iiwa14_ik_polish_(T, limits, IIWA14_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+    }
     return k;
 }
 
@@ -1813,11 +1882,11 @@ static int iiwa14_ik_edge_(const double *T, double *fixed, double a, double b, i
     unsigned trial_masks[IIWA14_IK_RAW_MAX_];
     int it, k, kb, i;
     fixed[IIWA14_IK_N_FREE - 1] = b;
-    kb = iiwa14_ik_candidates_(T, fixed, check, limits, sols, masks);
+    kb = iiwa14_ik_candidates_(T, fixed, check, limits, 0, sols, masks);
     for (it = 0; it < IIWA14_IK_EDGE_STEPS_; ++it) {
         const double mid = 0.5 * (a + b);
         fixed[IIWA14_IK_N_FREE - 1] = mid;
-        k = iiwa14_ik_candidates_(T, fixed, check, limits, trial, trial_masks);
+        k = iiwa14_ik_candidates_(T, fixed, check, limits, 0, trial, trial_masks);
         if (k > 0) {
             b = mid;
             kb = k;
@@ -1828,6 +1897,87 @@ static int iiwa14_ik_edge_(const double *T, double *fixed, double a, double b, i
         }
     }
     return kb;
+}
+
+/* How far the best of k candidates is outside the joint limits (the sum over joints of the distance to
+   the range, a revolute angle at its best turn); HUGE_VAL without candidates. */
+static double iiwa14_ik_violation_(const double *sols, int k)
+{
+    double best = HUGE_VAL;
+    int i, j, t;
+    for (i = 0; i < k; ++i) {
+        double total = 0.0;
+        for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) {
+            double least = HUGE_VAL;
+            if (!iiwa14_ik_limited_[j]) continue;
+            for (t = 0; t < (iiwa14_ik_revolute_[j] ? 3 : 1); ++t) {
+                const double x = sols[IIWA14_IK_N_JOINTS * i + j] + (t == 1 ? IKGEN_TWO_PI : t == 2 ? -IKGEN_TWO_PI : 0.0);
+                double d = iiwa14_ik_lo_[j] - x;
+                if (x - iiwa14_ik_hi_[j] > d) d = x - iiwa14_ik_hi_[j];
+                if (d < 0.0) d = 0.0;
+                if (d < least) least = d;
+            }
+            total += least;
+        }
+        if (total < best) best = total;
+    }
+    return best;
+}
+
+/* The violation of the candidates (limits off) at free values v. */
+static double iiwa14_ik_violation_at_(const double *T, const double *v, int check)
+{
+    double sols[IIWA14_IK_RAW_MAX_ * IIWA14_IK_N_JOINTS];
+    unsigned masks[IIWA14_IK_RAW_MAX_];
+    const int k = iiwa14_ik_candidates_(T, v, check, 0, 0, sols, masks);
+    return iiwa14_ik_violation_(sols, k);
+}
+
+/* When no sample of the sweep is within the limits: from the grid point whose candidates (limits off)
+   come nearest the limits, a pattern search over the free values for one whose candidates meet them;
+   returns their number (into sols / masks), or 0. */
+static int iiwa14_ik_repair_(const double *T, int samples, int check, double *sols, unsigned *masks)
+{
+    double v[IIWA14_IK_N_FREE], w[IIWA14_IK_N_FREE], e = HUGE_VAL, step = 0.0;
+    int index[IIWA14_IK_N_FREE], total = 1, point, i, k;
+    for (i = 0; i < IIWA14_IK_N_FREE; ++i) total *= samples;
+    for (point = 0; point < total; ++point) {  /* the grid in the sweep's order (the last joint fastest) */
+        int rest = point;
+        double x;
+        for (i = IIWA14_IK_N_FREE - 1; i >= 0; --i) {
+            index[i] = rest % samples;
+            rest /= samples;
+            w[i] = iiwa14_ik_free_value_(i, index[i], samples);
+        }
+        x = iiwa14_ik_violation_at_(T, w, check);
+        if (x < e) {
+            e = x;
+            for (i = 0; i < IIWA14_IK_N_FREE; ++i) v[i] = w[i];
+        }
+    }
+    if (e == HUGE_VAL) return 0;
+    for (i = 0; i < IIWA14_IK_N_FREE; ++i) {
+        const double gap = iiwa14_ik_free_value_(i, 1, samples) - iiwa14_ik_free_value_(i, 0, samples);
+        if (0.5 * gap > step) step = 0.5 * gap;
+    }
+    while (e > 0.0 && step > 1e-10) {
+        int moved = 0, s;
+        for (k = 0; k < IIWA14_IK_N_FREE && !moved; ++k) {
+            for (s = 0; s < 2 && !moved; ++s) {
+                double x;
+                for (i = 0; i < IIWA14_IK_N_FREE; ++i) w[i] = v[i];
+                w[k] += s == 0 ? step : -step;
+                x = iiwa14_ik_violation_at_(T, w, check);
+                if (x < e) {
+                    e = x;
+                    for (i = 0; i < IIWA14_IK_N_FREE; ++i) v[i] = w[i];
+                    moved = 1;
+                }
+            }
+        }
+        if (!moved) step *= 0.5;
+    }
+    return e == 0.0 ? iiwa14_ik_candidates_(T, v, check, 1, 0, sols, masks) : 0;
 }
 
 /* The sweep: every candidate over a grid of `samples` values per free joint (the last one varies
@@ -1857,7 +2007,7 @@ static int iiwa14_ik_sweep_(const double *T, int samples, int check, int limits,
             int s, m = samples;
             for (s = 0; s < m; ++s) {
                 fixed[last] = iiwa14_ik_free_value_(last, s, m);
-                k = iiwa14_ik_candidates_(T, fixed, check, limits, sols, masks);
+                k = iiwa14_ik_candidates_(T, fixed, check, limits, 0, sols, masks);
                 has[s] = (unsigned char)(k > 0);
                 iiwa14_ik_append_(sols, masks, k, out, out_masks, cap, &n);
             }
@@ -1874,6 +2024,10 @@ static int iiwa14_ik_sweep_(const double *T, int samples, int check, int limits,
             }
         }
     }
+    if (n == 0 && limits) {  /* no sample within the limits: free values whose candidates meet them */
+        k = iiwa14_ik_repair_(T, samples, check, sols, masks);
+        iiwa14_ik_append_(sols, masks, k, out, out_masks, cap, &n);
+    }
     if (n == 0) {  /* no sample had a solution: a point of the self-motion by Newton-Raphson on the whole arm */
         iiwa14_ik_numeric_options o;
         double q[IIWA14_IK_N_JOINTS];
@@ -1881,7 +2035,7 @@ static int iiwa14_ik_sweep_(const double *T, int samples, int check, int limits,
         o.limits = limits;
         if (iiwa14_ik_solve_numeric_ex(T, NULL, &o, q, NULL)) {
             for (i = 0; i < IIWA14_IK_N_FREE; ++i) fixed[i] = q[iiwa14_ik_free_joints_[i] - 1];
-            k = iiwa14_ik_candidates_(T, fixed, check, limits, sols, masks);
+            k = iiwa14_ik_candidates_(T, fixed, check, limits, 1, sols, masks);
             iiwa14_ik_append_(sols, masks, k, out, out_masks, cap, &n);
         }
     }
@@ -1901,7 +2055,7 @@ int iiwa14_ik_solve_free_ex(const double T[16], const double *free, const iiwa14
         if (opt->check >= 0) check = opt->check != 0;
         seed = opt->q_seed;
     }
-    k = iiwa14_ik_candidates_(T, free, check, limits, sols, masks);
+    k = iiwa14_ik_candidates_(T, free, check, limits, 1, sols, masks);
     return iiwa14_ik_finish_(sols, masks, k, seed, IIWA14_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 
@@ -1978,13 +2132,11 @@ static double iiwa14_ik_distance_(const double *q, const double *seed)
 /* The solution nearest seed at free values v into q (returns its squared distance, HUGE_VAL if none). */
 static double iiwa14_ik_nearest_at_(const double *T, const double *v, const double *seed, double *q)
 {
-    iiwa14_ik_options opt;
-    double Q[IIWA14_IK_MAX_SOLUTIONS * IIWA14_IK_N_JOINTS];
-    int j;
-    iiwa14_ik_default_options(&opt);
-    opt.q_seed = seed;
-    if (iiwa14_ik_solve_free_ex(T, v, &opt, Q, NULL) == 0) return HUGE_VAL;
-    for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) q[j] = Q[j];
+    double sols[IIWA14_IK_RAW_MAX_ * IIWA14_IK_N_JOINTS] = {0.0};
+    unsigned masks[IIWA14_IK_RAW_MAX_] = {0u};
+    int order[IIWA14_IK_RAW_MAX_] = {0};
+    int k = iiwa14_ik_candidates_(T, v, IIWA14_IK_CHECK_DEFAULT, 1, 0, sols, masks);
+    if (iiwa14_ik_finish_(sols, masks, k, seed, 1, order, q, NULL) == 0) return HUGE_VAL;
     return iiwa14_ik_distance_(q, seed);
 }
 

@@ -972,12 +972,33 @@ const char *kuka_kr6_ik_branches(void)
     return "shoulder,1,r,l;elbow,3,u,d;wrist,5,f,n";
 }
 
+/* 1 when no candidate of sols[start..cnt) of free family mask equals sol in the joints outside that family:
+   another held value's member of a family a free loop already gave is not given again. */
+static int kuka_kr6_ik_novel_(const double *sols, const unsigned *masks, int start, int cnt, const double *sol,
+    unsigned mask)
+{
+    int k, j;
+    for (k = start; k < cnt; ++k) {
+        int same = masks[k] == mask;
+        for (j = 0; j < KUKA_KR6_IK_N_JOINTS && same; ++j) {
+            const double d = sols[KUKA_KR6_IK_N_JOINTS * k + j] - sol[j];
+            if (mask >> j & 1u) continue;
+            same = kuka_kr6_ik_revolute_[j] ? fabs(kuka_kr6_ik_wrap_angle_(d)) <= 1e-9
+                                               : fabs(d) <= 1e-9 * KUKA_KR6_IK_LENGTH_SCALE_;
+        }
+        if (same) return 0;
+    }
+    return 1;
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
-static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
+static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double _grel,
+    double *_sols, unsigned *_masks)
 {
     double _tgt[12];
     int _cnt = 0;
     int _i;
+    (void)_grel;  /* the reach guards' relative slack */
     for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
     {
         const double _z = _tgt[0] + _tgt[1] + _tgt[2] + _tgt[4] + _tgt[5] + _tgt[6] + _tgt[8] + _tgt[9] + _tgt[10]
@@ -1025,9 +1046,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
         if (_m1 < 1e-15) {
             {
                 static const double _lv1[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.483529864195, 1.483529864195};
+                const int _ln1 = _cnt;
                 int _li1;
                 for (_li1 = 0; _li1 < 25; ++_li1) {
-                    const int _ln1 = _cnt;
                     _v1 = _lv1[_li1];
                     c1 = cos(_v1);
                     s1 = sin(_v1);
@@ -1035,7 +1056,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                     _e12 = -0.05*c1*px + (0.004)*c1*r13 + px*px - 0.16*px*r13 + py*py - 0.16*py*r23 - 0.05*py*s1 + pz*pz - 0.16*pz*r33 - 0.8*pz + (0.0064)*r13*r13 + (0.0064)*r23*r23 + (0.004)*r23*s1 + (0.0064)*r33*r33 + (0.064)*r33 - 0.07305;
                     _r12 = 0.053363205;
                     _d12 = -_e12*_e12 + _r12;
-                    if (_d12 >= -1e-10*_r12) {
+                    if (_d12 >= -_grel*_r12) {
                         if (_d12 <= 1e-14*_r12) {
                             _q12 = 0.0;
                         } else {
@@ -1053,9 +1074,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                 if (_m13 < 1e-14) {
                                     {
                                         static const double _lv3[18] = {0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149};
+                                        const int _ln3 = _cnt;
                                         int _li3;
                                         for (_li3 = 0; _li3 < 18; ++_li3) {
-                                            const int _ln3 = _cnt;
                                             _v13 = _lv3[_li3];
                                             c2 = sin(_v13);
                                             s2 = -cos(_v13);
@@ -1067,7 +1088,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _e18 = _t50*_t51 + _t50*_t52 + _t51*_t53 + _t52*_t53 + c2*c3*r33 - r33*s2*s3;
                                             _r18 = 1.0;
                                             _d18 = -_e18*_e18 + _r18;
-                                            if (_d18 >= -1e-10*_r18) {
+                                            if (_d18 >= -_grel*_r18) {
                                                 if (_d18 <= 1e-14*_r18) {
                                                     _q18 = 0.0;
                                                 } else {
@@ -1085,9 +1106,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         if (-_m19 < 1e-14) {
                                                             {
                                                                 static const double _lv5[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                                const int _ln5 = _cnt;
                                                                 int _li5;
                                                                 for (_li5 = 0; _li5 < 26; ++_li5) {
-                                                                    const int _ln5 = _cnt;
                                                                     _v19 = _lv5[_li5];
                                                                     c6 = cos(_v19);
                                                                     s6 = sin(_v19);
@@ -1108,13 +1129,13 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol))) {
+                                                                            if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 63u)) {
                                                                                 _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
                                                                                 ++_cnt;
                                                                             }
                                                                         }
                                                                     }
-                                                                    if (_cnt > _ln5) break;  /* the first value with a solution */
+                                                                    if (_cnt - _ln5 >= 1) break;  /* every branch found */
                                                                 }
                                                             }
                                                         } else {
@@ -1149,7 +1170,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         _sol[3] = _qa4;
                                                                         _sol[4] = _qa5;
                                                                         _sol[5] = _qa6;
-                                                                        if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol))) {
+                                                                        if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 63u)) {
                                                                             _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
                                                                             ++_cnt;
                                                                         }
@@ -1160,7 +1181,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                     }
                                                 }
                                             }
-                                            if (_cnt > _ln3) break;  /* the first value with a solution */
+                                            if (_cnt - _ln3 >= 2) break;  /* every branch found */
                                         }
                                     }
                                 } else {
@@ -1182,7 +1203,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                         _e14 = _t36*_t37 + _t36*_t38 + _t37*_t39 + _t38*_t39 + c2*c3*r33 - r33*s2*s3;
                                         _r14 = 1.0;
                                         _d14 = -_e14*_e14 + _r14;
-                                        if (_d14 >= -1e-10*_r14) {
+                                        if (_d14 >= -_grel*_r14) {
                                             if (_d14 <= 1e-14*_r14) {
                                                 _q14 = 0.0;
                                             } else {
@@ -1200,9 +1221,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                     if (-_m15 < 1e-14) {
                                                         {
                                                             static const double _lv7[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                            const int _ln7 = _cnt;
                                                             int _li7;
                                                             for (_li7 = 0; _li7 < 26; ++_li7) {
-                                                                const int _ln7 = _cnt;
                                                                 _v15 = _lv7[_li7];
                                                                 c6 = cos(_v15);
                                                                 s6 = sin(_v15);
@@ -1223,13 +1244,13 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         _sol[3] = _qa4;
                                                                         _sol[4] = _qa5;
                                                                         _sol[5] = _qa6;
-                                                                        if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol))) {
+                                                                        if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 63u)) {
                                                                             _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
                                                                             ++_cnt;
                                                                         }
                                                                     }
                                                                 }
-                                                                if (_cnt > _ln7) break;  /* the first value with a solution */
+                                                                if (_cnt - _ln7 >= 1) break;  /* every branch found */
                                                             }
                                                         }
                                                     } else {
@@ -1264,7 +1285,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     _sol[3] = _qa4;
                                                                     _sol[4] = _qa5;
                                                                     _sol[5] = _qa6;
-                                                                    if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol))) {
+                                                                    if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln1, _cnt, _sol, 63u)) {
                                                                         _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
                                                                         ++_cnt;
                                                                     }
@@ -1280,7 +1301,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                             }
                         }
                     }
-                    if (_cnt > _ln1) break;  /* the first value with a solution */
+                    if (_cnt - _ln1 >= 4) break;  /* every branch found */
                 }
             }
         } else {
@@ -1289,7 +1310,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
             _b1 = -px + (0.08)*r13;
             _r1 = _a1*_a1 + _b1*_b1;
             _d1 = -_e1*_e1 + _r1;
-            if (_d1 >= -1e-10*_r1) {
+            if (_d1 >= -_grel*_r1) {
                 if (_d1 <= 1e-14*_r1) {
                     _q1 = 0.0;
                 } else {
@@ -1306,7 +1327,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                         _e2 = -0.05*c1*px + (0.004)*c1*r13 + px*px - 0.16*px*r13 + py*py - 0.16*py*r23 - 0.05*py*s1 + pz*pz - 0.16*pz*r33 - 0.8*pz + (0.0064)*r13*r13 + (0.0064)*r23*r23 + (0.004)*r23*s1 + (0.0064)*r33*r33 + (0.064)*r33 - 0.07305;
                         _r2 = 0.053363205;
                         _d2 = -_e2*_e2 + _r2;
-                        if (_d2 >= -1e-10*_r2) {
+                        if (_d2 >= -_grel*_r2) {
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -1324,9 +1345,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                     if (_m3 < 1e-14) {
                                         {
                                             static const double _lv10[18] = {0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149};
+                                            const int _ln10 = _cnt;
                                             int _li10;
                                             for (_li10 = 0; _li10 < 18; ++_li10) {
-                                                const int _ln10 = _cnt;
                                                 _v3 = _lv10[_li10];
                                                 c2 = sin(_v3);
                                                 s2 = -cos(_v3);
@@ -1338,7 +1359,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _e8 = _t18*_t19 + _t18*_t20 + _t19*_t21 + _t20*_t21 + c2*c3*r33 - r33*s2*s3;
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
-                                                if (_d8 >= -1e-10*_r8) {
+                                                if (_d8 >= -_grel*_r8) {
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -1356,9 +1377,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             if (-_m9 < 1e-14) {
                                                                 {
                                                                     static const double _lv12[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                                    const int _ln12 = _cnt;
                                                                     int _li12;
                                                                     for (_li12 = 0; _li12 < 26; ++_li12) {
-                                                                        const int _ln12 = _cnt;
                                                                         _v9 = _lv12[_li12];
                                                                         c6 = cos(_v9);
                                                                         s6 = sin(_v9);
@@ -1379,13 +1400,13 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                                 _sol[3] = _qa4;
                                                                                 _sol[4] = _qa5;
                                                                                 _sol[5] = _qa6;
-                                                                                if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol))) {
+                                                                                if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln12, _cnt, _sol, 58u)) {
                                                                                     _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
                                                                                     ++_cnt;
                                                                                 }
                                                                             }
                                                                         }
-                                                                        if (_cnt > _ln12) break;  /* the first value with a solution */
+                                                                        if (_cnt - _ln12 >= 1) break;  /* every branch found */
                                                                     }
                                                                 }
                                                             } else {
@@ -1420,7 +1441,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol))) {
+                                                                            if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln10, _cnt, _sol, 58u)) {
                                                                                 _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
                                                                                 ++_cnt;
                                                                             }
@@ -1431,7 +1452,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         }
                                                     }
                                                 }
-                                                if (_cnt > _ln10) break;  /* the first value with a solution */
+                                                if (_cnt - _ln10 >= 2) break;  /* every branch found */
                                             }
                                         }
                                     } else {
@@ -1453,7 +1474,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 + c2*c3*r33 - r33*s2*s3;
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
-                                            if (_d4 >= -1e-10*_r4) {
+                                            if (_d4 >= -_grel*_r4) {
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {
@@ -1471,9 +1492,9 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         if (-_m5 < 1e-14) {
                                                             {
                                                                 static const double _lv14[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                                const int _ln14 = _cnt;
                                                                 int _li14;
                                                                 for (_li14 = 0; _li14 < 26; ++_li14) {
-                                                                    const int _ln14 = _cnt;
                                                                     _v5 = _lv14[_li14];
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
@@ -1494,13 +1515,13 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol))) {
+                                                                            if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln14, _cnt, _sol, 40u)) {
                                                                                 _masks[_cnt] = 40u;  /* free family: q4, q6 */
                                                                                 ++_cnt;
                                                                             }
                                                                         }
                                                                     }
-                                                                    if (_cnt > _ln14) break;  /* the first value with a solution */
+                                                                    if (_cnt - _ln14 >= 1) break;  /* every branch found */
                                                                 }
                                                             }
                                                         } else {
@@ -1604,11 +1625,59 @@ void kuka_kr6_ik_default_options(kuka_kr6_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
-static int kuka_kr6_ik_candidates_(const double *T, int check, int limits, double *sols,
-    unsigned *masks)
+#define KUKA_KR6_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
+#define KUKA_KR6_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
+#define KUKA_KR6_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
+#define KUKA_KR6_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
+#define KUKA_KR6_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
+
+/* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
+   does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
+   one solution are kept once. near > 0: only candidates within this error of the pose are polished.
+   Returns the number kept. */
+static int kuka_kr6_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
+    unsigned *masks, int k)
 {
-    int k = kuka_kr6_ik_raw_(T, check, limits, sols, masks);
+    double tgt[KUKA_KR6_IK_TARGET_SIZE_], out[KUKA_KR6_IK_N_JOINTS];
+    int kept = 0, steps, i, j;
+    if (k == 0) return 0;
+    kuka_kr6_ik_target_(T, tgt);
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[KUKA_KR6_IK_N_JOINTS * i];
+        if (near > 0.0 && !kuka_kr6_ik_accept_(q, tgt, near, 0, out)) continue;
+        (void)kuka_kr6_ik_newton_(q, tgt, tol, KUKA_KR6_IK_POLISH_STEPS_, &steps);
+        /* at a singular pose an error may remain that Newton cannot remove to first order */
+        if (kuka_kr6_ik_accept_(q, tgt, KUKA_KR6_IK_POLISH_ACCEPT_, limits, out)) {
+            int dup = 0, u;
+            for (u = 0; u < kept && !dup; ++u) {
+                double worst = 0.0;
+                for (j = 0; j < KUKA_KR6_IK_N_JOINTS; ++j) {
+                    double d = out[j] - sols[KUKA_KR6_IK_N_JOINTS * u + j];
+                    d = kuka_kr6_ik_revolute_[j] ? fabs(kuka_kr6_ik_wrap_angle_(d)) : fabs(d) / KUKA_KR6_IK_LENGTH_SCALE_;
+                    if (d > worst) worst = d;
+                }
+                dup = worst < 1e-6;
+            }
+            if (dup) continue;
+            for (j = 0; j < KUKA_KR6_IK_N_JOINTS; ++j) sols[KUKA_KR6_IK_N_JOINTS * kept + j] = out[j];
+            masks[kept++] = masks[i];
+        }
+    }
+    return kept;
+}
+
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
+   relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
+   put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
+   reach), and Newton polishes the boundary candidates near the pose. */
+static int kuka_kr6_ik_candidates_(const double *T, int check, int limits, int relax,
+    double *sols, unsigned *masks)
+{
+    int k = kuka_kr6_ik_raw_(T, check, limits, 1e-10, sols, masks);
+    if (k == 0 && relax) {
+        k = kuka_kr6_ik_raw_(T, 0, 0, KUKA_KR6_IK_RELAX_GUARD_, sols, masks);
+        k = kuka_kr6_ik_polish_(T, limits, KUKA_KR6_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+    }
     return k;
 }
 
@@ -1651,7 +1720,7 @@ int kuka_kr6_ik_solve_ex(const double T[16], const kuka_kr6_ik_options *opt, dou
         if (opt->check >= 0) check = opt->check != 0;
         seed = opt->q_seed;
     }
-    k = kuka_kr6_ik_candidates_(T, check, limits, sols, masks);
+    k = kuka_kr6_ik_candidates_(T, check, limits, 1, sols, masks);
     return kuka_kr6_ik_finish_(sols, masks, k, seed, KUKA_KR6_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 

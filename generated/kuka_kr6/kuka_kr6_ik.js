@@ -285,12 +285,29 @@ function _push(out, sol, mask) {
     out.push(mask);
 }
 
+function _novel(out, start, sol, mask) {
+    // whether no candidate of out (flat) from index start on, of the same free family (mask), equals sol
+    // in the joints outside that family: another held value's member of a family already given
+    for (let k = start; k < out.length; k += N_JOINTS + 1) {
+        if (out[k + N_JOINTS] !== mask) continue;
+        let same = true;
+        for (let j = 0; j < N_JOINTS && same; ++j) {
+            if ((mask >> j) & 1) continue;
+            const d = out[k + j] - sol[j];
+            same = REVOLUTE[j] ? Math.abs(_wrap_angle(d)) <= 1e-9 : Math.abs(d) <= 1e-9 * _LENGTH_SCALE;
+        }
+        if (same) return false;
+    }
+    return true;
+}
+
 function _wrap(sol) {
     return sol.map((v, j) => (REVOLUTE[j] && v <= -_PI ? v + _TWO_PI : v));
 }
 
-function _solve_raw(T, check, limits) {
+function _solve_raw(T, check, limits, _grel = 1e-10) {
     // every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
+    // (_grel: the reach guards' relative slack)
     const _A = _read(T);
     if (_A.m === null || _A.rows < 3 || _A.cols !== 4) {
         throw new TypeError("kuka_kr6_ik: T must be a 4x4 pose (16 numbers row-major or nested), not " + _shape(_A));
@@ -324,15 +341,15 @@ function _solve_raw(T, check, limits) {
     _t1 = -pz + (0.08)*r33 + 0.4;
     _r4 = 1;
     if ((_m1 < 1e-15)) {
+        _lc1 = _out.length;
         for (_v1 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.483529864195, 1.483529864195]) {
-            _lc1 = _out.length;
             c1 = Math.cos(_v1);
             s1 = Math.sin(_v1);
             _qa1 = Math.atan2(s1, c1);
             _e12 = -0.05*c1*px + (0.004)*c1*r13 + px*px - 0.16*px*r13 + py*py - 0.16*py*r23 - 0.05*py*s1 + pz*pz - 0.16*pz*r33 - 0.8*pz + (0.0064)*r13*r13 + (0.0064)*r23*r23 + (0.004)*r23*s1 + (0.0064)*r33*r33 + (0.064)*r33 - 0.07305;
             _r12 = 0.053363205;
             _d12 = -_e12*_e12 + _r12;
-            if ((_d12 >= -1e-10*_r12)) {
+            if ((_d12 >= -_grel*_r12)) {
                 if ((_d12 <= 1e-14*_r12)) {
                     _q12 = 0;
                 } else {
@@ -344,8 +361,8 @@ function _solve_raw(T, check, limits) {
                     _qa3 = Math.atan2(s3, c3);
                     _m13 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
                     if ((_m13 < 1e-14)) {
+                        _lc2 = _out.length;
                         for (_v13 of [0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149]) {
-                            _lc2 = _out.length;
                             c2 = Math.sin(_v13);
                             s2 = -Math.cos(_v13);
                             _qa2 = Math.atan2(c2, -s2);
@@ -356,7 +373,7 @@ function _solve_raw(T, check, limits) {
                             _e18 = _t50*_t51 + _t50*_t52 + _t51*_t53 + _t52*_t53 + c2*c3*r33 - r33*s2*s3;
                             _r18 = 1;
                             _d18 = -_e18*_e18 + _r18;
-                            if ((_d18 >= -1e-10*_r18)) {
+                            if ((_d18 >= -_grel*_r18)) {
                                 if ((_d18 <= 1e-14*_r18)) {
                                     _q18 = 0;
                                 } else {
@@ -368,8 +385,8 @@ function _solve_raw(T, check, limits) {
                                     _qa5 = Math.atan2(s5, c5);
                                     _m19 = c5*c5 - 1;
                                     if ((-_m19 < 1e-14)) {
+                                        _lc3 = _out.length;
                                         for (_v19 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
-                                            _lc3 = _out.length;
                                             c6 = Math.cos(_v19);
                                             s6 = Math.sin(_v19);
                                             _qa6 = Math.atan2(s6, c6);
@@ -383,9 +400,9 @@ function _solve_raw(T, check, limits) {
                                                 _qa4 = Math.atan2(s4, c4);
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 63);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc3, _sol, 63)) _push(_out, _sol, 63);
                                             }
-                                            if (_out.length > _lc3) break;  // the first value with a solution
+                                            if (_out.length - _lc3 >= 7) break;  // every branch found
                                         }
                                     } else {
                                         _t54 = c2*c3;
@@ -413,13 +430,13 @@ function _solve_raw(T, check, limits) {
                                                 _qa4 = Math.atan2(s4, c4);
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 63);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc2, _sol, 63)) _push(_out, _sol, 63);
                                             }
                                         }
                                     }
                                 }
                             }
-                            if (_out.length > _lc2) break;  // the first value with a solution
+                            if (_out.length - _lc2 >= 14) break;  // every branch found
                         }
                     } else {
                         _t32 = (0.365)*c3 + (0.035)*s3;
@@ -440,7 +457,7 @@ function _solve_raw(T, check, limits) {
                             _e14 = _t36*_t37 + _t36*_t38 + _t37*_t39 + _t38*_t39 + c2*c3*r33 - r33*s2*s3;
                             _r14 = 1;
                             _d14 = -_e14*_e14 + _r14;
-                            if ((_d14 >= -1e-10*_r14)) {
+                            if ((_d14 >= -_grel*_r14)) {
                                 if ((_d14 <= 1e-14*_r14)) {
                                     _q14 = 0;
                                 } else {
@@ -452,8 +469,8 @@ function _solve_raw(T, check, limits) {
                                     _qa5 = Math.atan2(s5, c5);
                                     _m15 = c5*c5 - 1;
                                     if ((-_m15 < 1e-14)) {
+                                        _lc4 = _out.length;
                                         for (_v15 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
-                                            _lc4 = _out.length;
                                             c6 = Math.cos(_v15);
                                             s6 = Math.sin(_v15);
                                             _qa6 = Math.atan2(s6, c6);
@@ -467,9 +484,9 @@ function _solve_raw(T, check, limits) {
                                                 _qa4 = Math.atan2(s4, c4);
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 63);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc4, _sol, 63)) _push(_out, _sol, 63);
                                             }
-                                            if (_out.length > _lc4) break;  // the first value with a solution
+                                            if (_out.length - _lc4 >= 7) break;  // every branch found
                                         }
                                     } else {
                                         _t40 = c2*c3;
@@ -497,7 +514,7 @@ function _solve_raw(T, check, limits) {
                                                 _qa4 = Math.atan2(s4, c4);
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 63);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 63)) _push(_out, _sol, 63);
                                             }
                                         }
                                     }
@@ -507,11 +524,11 @@ function _solve_raw(T, check, limits) {
                     }
                 }
             }
-            if (_out.length > _lc1) break;  // the first value with a solution
+            if (_out.length - _lc1 >= 28) break;  // every branch found
         }
     } else {
         _d1 = -_e1*_e1 + _r1;
-        if ((_d1 >= -1e-10*_r1)) {
+        if ((_d1 >= -_grel*_r1)) {
             if ((_d1 <= 1e-14*_r1)) {
                 _q1 = 0;
             } else {
@@ -531,7 +548,7 @@ function _solve_raw(T, check, limits) {
                 _t14 = c1*r12;
                 _t15 = r22*s1;
                 _t16 = c1*r21;
-                if ((_d2 >= -1e-10*_r2)) {
+                if ((_d2 >= -_grel*_r2)) {
                     if ((_d2 <= 1e-14*_r2)) {
                         _q2 = 0;
                     } else {
@@ -547,8 +564,8 @@ function _solve_raw(T, check, limits) {
                         _C3 = _t0*_t1 + (-1)*_t2*_t3;
                         _S3 = _t0*_t3 + _t1*_t2;
                         if ((_m3 < 1e-14)) {
+                            _lc5 = _out.length;
                             for (_v3 of [0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149]) {
-                                _lc5 = _out.length;
                                 c2 = Math.sin(_v3);
                                 s2 = -Math.cos(_v3);
                                 _qa2 = Math.atan2(c2, -s2);
@@ -559,7 +576,7 @@ function _solve_raw(T, check, limits) {
                                 _e8 = _t18*_t19 + _t18*_t20 + _t19*_t21 + _t20*_t21 + c2*c3*r33 - r33*s2*s3;
                                 _r8 = 1;
                                 _d8 = -_e8*_e8 + _r8;
-                                if ((_d8 >= -1e-10*_r8)) {
+                                if ((_d8 >= -_grel*_r8)) {
                                     if ((_d8 <= 1e-14*_r8)) {
                                         _q8 = 0;
                                     } else {
@@ -571,8 +588,8 @@ function _solve_raw(T, check, limits) {
                                         _qa5 = Math.atan2(s5, c5);
                                         _m9 = c5*c5 - 1;
                                         if ((-_m9 < 1e-14)) {
+                                            _lc6 = _out.length;
                                             for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
-                                                _lc6 = _out.length;
                                                 c6 = Math.cos(_v9);
                                                 s6 = Math.sin(_v9);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -586,9 +603,9 @@ function _solve_raw(T, check, limits) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 58);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc6, _sol, 58)) _push(_out, _sol, 58);
                                                 }
-                                                if (_out.length > _lc6) break;  // the first value with a solution
+                                                if (_out.length - _lc6 >= 7) break;  // every branch found
                                             }
                                         } else {
                                             _t22 = c2*c3;
@@ -616,13 +633,13 @@ function _solve_raw(T, check, limits) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 58);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc5, _sol, 58)) _push(_out, _sol, 58);
                                                 }
                                             }
                                         }
                                     }
                                 }
-                                if (_out.length > _lc5) break;  // the first value with a solution
+                                if (_out.length - _lc5 >= 14) break;  // every branch found
                             }
                         } else {
                             _n3 = Math.sqrt(_C3*_C3 + _S3*_S3);
@@ -640,7 +657,7 @@ function _solve_raw(T, check, limits) {
                                 _t12 = c3*s2;
                                 _h2 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 + (-1)*_t9*r31;
                                 _h3 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 + (-1)*_t9*r32;
-                                if ((_d4 >= -1e-10*_r4)) {
+                                if ((_d4 >= -_grel*_r4)) {
                                     if ((_d4 <= 1e-14*_r4)) {
                                         _q4 = 0;
                                     } else {
@@ -655,8 +672,8 @@ function _solve_raw(T, check, limits) {
                                         _S5 = _h3*s5;
                                         _h1 = c1*r23*s5 + (-1)*r13*s1*s5;
                                         if ((-_m5 < 1e-14)) {
+                                            _lc7 = _out.length;
                                             for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
-                                                _lc7 = _out.length;
                                                 c6 = Math.cos(_v5);
                                                 s6 = Math.sin(_v5);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -670,9 +687,9 @@ function _solve_raw(T, check, limits) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 40);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc7, _sol, 40)) _push(_out, _sol, 40);
                                                 }
-                                                if (_out.length > _lc7) break;  // the first value with a solution
+                                                if (_out.length - _lc7 >= 7) break;  // every branch found
                                             }
                                         } else {
                                             _n5 = Math.sqrt(_C5*_C5 + _S5*_S5);
@@ -703,6 +720,39 @@ function _solve_raw(T, check, limits) {
         }
     }
     return _out;
+}
+
+const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
+const _POLISH_TOL = 1e-10;  // the pose is reproduced to this (positions / length scale, rad) where Newton converges ...
+const _POLISH_ACCEPT = 1e-9;  // ... and a polished candidate within this is kept
+const _RELAX_GUARD = 1e-3;  // the reach guards' relative slack of the retry when the closed form finds nothing
+const _RELAX_NEAR = 1e-2;  // a boundary candidate of the retry farther than this from the pose is not polished
+
+function _polish(raw, T, limits, near, tol) {
+    // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
+    // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
+    // solution are kept once; near (not null): only candidates within this error of the pose are polished
+    if (raw.length === 0) return raw;
+    const tgt = _target(_as_pose(T));
+    const out = [];
+    for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
+        if (near !== null && _accept(raw.slice(i, i + N_JOINTS), tgt, near, false) === null) continue;
+        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, _POLISH_STEPS)[0];
+        // at a singular pose an error may remain that Newton cannot remove to first order
+        q = _accept(q, tgt, _POLISH_ACCEPT, limits);
+        if (q === null) continue;
+        let dup = false;  // one solution, polished twice
+        for (let k = 0; k < out.length && !dup; k += N_JOINTS + 1) {
+            let worst = 0.0;
+            for (let j = 0; j < N_JOINTS; ++j) {
+                const d = REVOLUTE[j] ? Math.abs(_wrap_angle(q[j] - out[k + j])) : Math.abs(q[j] - out[k + j]) / _LENGTH_SCALE;
+                if (d > worst) worst = d;
+            }
+            dup = worst < 1e-6;
+        }
+        if (!dup) _push(out, q, raw[i + N_JOINTS]);
+    }
+    return out;
 }
 
 function _pymod(x, m) {
@@ -743,6 +793,11 @@ function _run(T, _o) {
     const check = _o.check == null ? CHECK_DEFAULT : Boolean(_o.check);
     const limits = _o.limits == null ? true : Boolean(_o.limits);
     let raw = _solve_raw(T, check, limits);
+    if (raw.length === 0) {
+        // nothing: rounding may have put the pose just outside a reach guard; the guards relaxed give
+        // boundary candidates, and Newton those near the pose
+        raw = _polish(_solve_raw(T, false, false, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12);
+    }
     const done = _finish(raw, _o.qSeed);  // (indexing, not destructuring: this runs once per solve)
     let Q = done[0], masks = done[1];
     if (_o.config != null && Q.length) {

@@ -200,9 +200,10 @@ def _clip(sol):
     return tuple(out)
 
 
-def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
+def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos,
+               _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
-    (_free: the values of FREE_JOINTS)."""
+    (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
     _fr0, = _free
     T = np.asarray(T, dtype=float)
     if not np.isfinite(T).all():
@@ -246,7 +247,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
     _t36 = c7*r21
     _t41 = r22*s7
     _t45 = c7*r11
-    if (_d2 >= -1e-10*_r2):
+    if (_d2 >= -_grel*_r2):
         if (_d2 <= 1e-14*_r2):
             _q2 = 0
         else:
@@ -265,8 +266,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
             if (_m3 < 1e-15):
                 _x3 = -c7*px*r12 - c7*py*r22 - c7*pz*r32 + (0.333)*c7*r32 - px*r11*s7 - py*r21*s7 - pz*r31*s7 + (0.333)*r31*s7
                 if (_x3*_x3 <= 1e-13):
+                    _lc1 = len(_out)
                     for _v3 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
-                        _lc1 = len(_out)
                         c5 = _cos(_v3)
                         s5 = _sin(_v3)
                         _qa5 = _atan2(s5, c5)
@@ -275,8 +276,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                         _t216 = c5*c5
                         _m13 = -_t214*_t216 - _t214*c4 - 0.09304975*_t215*_t216 + (0.09304975)*_t215 + (0.05214)*_t216*c4*s4 - 0.0136125*_t216*c4 + (0.10666225)*_t216 + (0.242688)*c4 - 0.06336*s4 + 0.15426225
                         if (_m13 < 1e-14):
+                            _lc2 = len(_out)
                             for _v13 in (0.0, 1.570796326795, 3.14159265359, 0.785398163397, 2.356194490192, 0.261799387799, 0.523598775598, 1.047197551197, 1.308996938996, 1.832595714594, 2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, 0.925, 2.81,):
-                                _lc2 = len(_out)
                                 c6 = _cos(_v13)
                                 s6 = _sin(_v13)
                                 _qa6 = _atan2(s6, c6)
@@ -289,7 +290,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                 _e18 = _t166*_t167 - _t166*_t170 + _t167*_t171 + _t168*r33*s6 + _t169*c7*r32 + _t169*r31*s7 - _t170*_t171 - c4*c6*r33
                                 _r18 = 1
                                 _d18 = -_e18*_e18 + _r18
-                                if (_d18 >= -1e-10*_r18):
+                                if (_d18 >= -_grel*_r18):
                                     if (_d18 <= 1e-14*_r18):
                                         _q18 = 0
                                     else:
@@ -300,8 +301,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                         _qa2 = _atan2(s2, c2)
                                         _m19 = 1 - c2*c2
                                         if (_m19 < 1e-14):
+                                            _lc3 = len(_out)
                                             for _v19 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
-                                                _lc3 = len(_out)
                                                 c3 = _cos(_v19)
                                                 s3 = _sin(_v19)
                                                 _qa3 = _atan2(s3, c3)
@@ -332,9 +333,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc3, _sol, 55):
                                                         _out += _sol + (55,)
-                                                if len(_out) > _lc3:
+                                                if len(_out) - _lc3 >= 8:
                                                     break
                                         else:
                                             _t172 = r33*s6
@@ -379,9 +380,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc2, _sol, 55):
                                                         _out += _sol + (55,)
-                                if len(_out) > _lc2:
+                                if len(_out) - _lc2 >= 16:
                                     break
                         else:
                             _t114 = (0.316)*c4 - 0.0825*s4 + 0.384
@@ -404,7 +405,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                 _e14 = _t118*_t119 - _t118*_t122 + _t119*_t123 + _t120*r33*s6 + _t121*c7*r32 + _t121*r31*s7 - _t122*_t123 - c4*c6*r33
                                 _r14 = 1
                                 _d14 = -_e14*_e14 + _r14
-                                if (_d14 >= -1e-10*_r14):
+                                if (_d14 >= -_grel*_r14):
                                     if (_d14 <= 1e-14*_r14):
                                         _q14 = 0
                                     else:
@@ -415,8 +416,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                         _qa2 = _atan2(s2, c2)
                                         _m15 = 1 - c2*c2
                                         if (_m15 < 1e-14):
+                                            _lc4 = len(_out)
                                             for _v15 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
-                                                _lc4 = len(_out)
                                                 c3 = _cos(_v15)
                                                 s3 = _sin(_v15)
                                                 _qa3 = _atan2(s3, c3)
@@ -447,9 +448,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc4, _sol, 55):
                                                         _out += _sol + (55,)
-                                                if len(_out) > _lc4:
+                                                if len(_out) - _lc4 >= 8:
                                                     break
                                         else:
                                             _t124 = r33*s6
@@ -494,13 +495,13 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc1, _sol, 55):
                                                         _out += _sol + (55,)
-                        if len(_out) > _lc1:
+                        if len(_out) - _lc1 >= 16:
                             break
             else:
                 _d3 = -_e3*_e3 + _r3
-                if (_d3 >= -1e-10*_r3):
+                if (_d3 >= -_grel*_r3):
                     if (_d3 <= 1e-14*_r3):
                         _q3 = 0
                     else:
@@ -524,8 +525,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                         _h10 = _t23*c5 + _t25*c5
                         _h11 = c4*c5*r12*s7
                         if (_m4 < 1e-14):
+                            _lc5 = len(_out)
                             for _v4 in (0.0, 1.570796326795, 3.14159265359, 0.785398163397, 2.356194490192, 0.261799387799, 0.523598775598, 1.047197551197, 1.308996938996, 1.832595714594, 2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, 0.925, 2.81,):
-                                _lc5 = len(_out)
                                 c6 = _cos(_v4)
                                 s6 = _sin(_v4)
                                 _qa6 = _atan2(s6, c6)
@@ -538,7 +539,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                 _e9 = _t63*_t64 - _t63*_t67 + _t64*_t68 + _t65*r33*s6 + _t66*c7*r32 + _t66*r31*s7 - _t67*_t68 - c4*c6*r33
                                 _r9 = 1
                                 _d9 = -_e9*_e9 + _r9
-                                if (_d9 >= -1e-10*_r9):
+                                if (_d9 >= -_grel*_r9):
                                     if (_d9 <= 1e-14*_r9):
                                         _q9 = 0
                                     else:
@@ -549,8 +550,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                         _qa2 = _atan2(s2, c2)
                                         _m10 = 1 - c2*c2
                                         if (_m10 < 1e-14):
+                                            _lc6 = len(_out)
                                             for _v10 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
-                                                _lc6 = len(_out)
                                                 c3 = _cos(_v10)
                                                 s3 = _sin(_v10)
                                                 _qa3 = _atan2(s3, c3)
@@ -581,9 +582,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc6, _sol, 39):
                                                         _out += _sol + (39,)
-                                                if len(_out) > _lc6:
+                                                if len(_out) - _lc6 >= 8:
                                                     break
                                         else:
                                             _t69 = r33*s6
@@ -628,9 +629,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc5, _sol, 39):
                                                         _out += _sol + (39,)
-                                if len(_out) > _lc5:
+                                if len(_out) - _lc5 >= 16:
                                     break
                         else:
                             _n4 = _sqrt(_C4*_C4 + _S4*_S4)
@@ -651,7 +652,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                 _h3 = c6*r12*s5*s7
                                 _h4 = c7*r11*s4*s6
                                 _h5 = _h11*c6
-                                if (_d5 >= -1e-10*_r5):
+                                if (_d5 >= -_grel*_r5):
                                     if (_d5 <= 1e-14*_r5):
                                         _q5 = 0
                                     else:
@@ -664,8 +665,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                         _C6 = _h6*s2
                                         _S6 = (-1)*_h7*s2
                                         if (_m6 < 1e-14):
+                                            _lc7 = len(_out)
                                             for _v6 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
-                                                _lc7 = len(_out)
                                                 c3 = _cos(_v6)
                                                 s3 = _sin(_v6)
                                                 _qa3 = _atan2(s3, c3)
@@ -696,9 +697,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc7, _sol, 5):
                                                         _out += _sol + (5,)
-                                                if len(_out) > _lc7:
+                                                if len(_out) - _lc7 >= 8:
                                                     break
                                         else:
                                             _n6 = _sqrt(_C6*_C6 + _S6*_S6)
@@ -732,8 +733,46 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
     return _out
 
 
+def _novel(out, start, sol, mask):
+    """Whether no candidate of out (flat) from index start on, of the same free family (mask), equals
+    sol in the joints outside that family: another held value's member of a family already given."""
+    for k in range(start, len(out), N_JOINTS + 1):
+        if out[k + N_JOINTS] == mask and all(
+                mask >> j & 1 or (abs(_wrap_angle(out[k + j] - sol[j])) <= 1e-9 if REVOLUTE[j]
+                                  else abs(out[k + j] - sol[j]) <= 1e-9 * _LENGTH_SCALE) for j in range(N_JOINTS)):
+            return False
+    return True
+
+
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+_POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
+_POLISH_TOL = 1e-10  # the pose is reproduced to this (positions / length scale, rad) where Newton converges ...
+_POLISH_ACCEPT = 1e-9  # ... and a polished candidate within this is kept
+
+
+def _polish(raw, T, limits, near, tol):
+    """The candidates after a few Newton steps on the arm's FK (to tol); one that does
+    not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
+    solution are kept once. near: only candidates within this error of the pose are polished (None:
+    all)."""
+    if not raw:
+        return raw
+    tgt = _target(_as_pose(T))
+    out = []
+    for i in range(0, len(raw), N_JOINTS + 1):
+        if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False) is None:
+            continue
+        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS)
+        # at a singular pose an error may remain that Newton cannot remove to first order
+        q = _accept(q, tgt, _POLISH_ACCEPT, limits)
+        if q is not None and not any(max(abs(_wrap_angle(a - b)) if rev else abs(a - b) / _LENGTH_SCALE
+                                         for a, b, rev in zip(q, out[k:k + N_JOINTS], REVOLUTE)) < 1e-6
+                                     for k in range(0, len(out), N_JOINTS + 1)):
+            out += q + [int(raw[i + N_JOINTS])]
+    return out
 
 
 def _finish(raw, q_seed):
@@ -753,8 +792,11 @@ def _finish(raw, q_seed):
     return Q, masks
 
 
-def _candidates(T, free, samples, check, limits):
-    """The flat candidates of T: at the given free joint values, or over a sweep of them."""
+def _candidates(T, free, samples, check, limits, relax=True):
+    """The flat candidates of T: at the given free joint values, or over a sweep of them.
+
+    relax: when the closed form finds nothing, retry with the reach guards relaxed and polish.
+    """
     check = CHECK_DEFAULT if check is None else check
     if free is None:
         return _sweep(T, FREE_SAMPLES if samples is None else int(samples), check, limits)
@@ -762,7 +804,17 @@ def _candidates(T, free, samples, check, limits):
     if len(free) != len(FREE_JOINTS):
         raise ValueError(f"free must hold {len(FREE_JOINTS)} value(s), one per joint of FREE_JOINTS {FREE_JOINTS}")
     raw = _solve_raw(T, check, limits, free)
+    if not raw and relax:
+        # nothing: rounding may have put the pose just outside a reach guard (at a reach boundary, or
+        # in a singular case whose held values all miss the reach: an elbow nearly straight at a wrist
+        # singularity); the guards relaxed give boundary candidates, and Newton those near the pose
+        raw = _solve_raw(T, False, False, free, _grel=_RELAX_GUARD)
+        raw = _polish(raw, T, limits, _RELAX_NEAR, 1e-12)
     return raw
+
+
+_RELAX_GUARD = 1e-3  # the reach guards' relative slack of the retry when the closed form finds nothing
+_RELAX_NEAR = 1e-2  # a boundary candidate of the retry farther than this from the pose is not polished
 
 
 def solve(T, free=None, q_seed=None, *, limits=True, check=None, config=None, samples=None):
@@ -827,10 +879,10 @@ def _free_grid(k, samples):
 def _edge(T, a, b, check, limits, fixed):
     """Where solutions appear between free values a (none) and b (some) of the last free joint: the
     candidates just inside, found by bisection (a feasible interval narrower than a sample step)."""
-    raw_b = _candidates(T, fixed + (b,), None, check, limits)
+    raw_b = _candidates(T, fixed + (b,), None, check, limits, relax=False)
     for _ in range(_EDGE_STEPS):
         mid = 0.5 * (a + b)
-        raw = _candidates(T, fixed + (mid,), None, check, limits)
+        raw = _candidates(T, fixed + (mid,), None, check, limits, relax=False)
         if raw:
             b, raw_b = mid, raw
         else:
@@ -846,7 +898,8 @@ def _sweep(T, samples, check, limits):
     out = []
     for fixed in itertools.product(*grids[:-1]):
         values = grids[-1]
-        found = [_candidates(T, fixed + (v,), None, check, limits) for v in values]
+        found = [_candidates(T, fixed + (v,), None, check, limits, relax=False)
+                 for v in values]
         for raw in found:
             out += raw
         pairs = list(zip(range(len(values) - 1), range(1, len(values))))
@@ -858,11 +911,58 @@ def _sweep(T, samples, check, limits):
                 if _FREE_PERIODIC[-1] and k == 0:
                     inside, outside = (values[i], values[k] + _TWO_PI) if found[i] else (values[k] + _TWO_PI, values[i])
                 out += _edge(T, outside, inside, check, limits, fixed)
+    if not out and limits:
+        out = _repair(T, grids, check)
     if not out:
         q = solve_numeric(T, None, limits=limits)
         if q is not None:
             out = _candidates(T, tuple(float(q[j - 1]) for j in FREE_JOINTS), None, check, limits)
     return out
+
+
+def _violation(raw):
+    """How far the best of the flat candidates raw is outside the joint limits (the sum over joints of
+    the distance to the range, a revolute angle at its best turn); inf without candidates."""
+    best = math.inf
+    for i in range(0, len(raw), N_JOINTS + 1):
+        total = 0.0
+        for j, lim in enumerate(LIMITS):
+            if lim is not None:
+                v = raw[i + j]
+                total += min(max(0.0, lim[0] - x, x - lim[1])
+                             for x in ((v, v + _TWO_PI, v - _TWO_PI) if REVOLUTE[j] else (v,)))
+        best = min(best, total)
+    return best
+
+
+def _repair(T, grids, check):
+    """When no sample of the sweep is within the limits: from the grid point whose candidates (limits
+    off) come nearest the limits, a pattern search over the free values for one whose candidates meet
+    them; the candidates there, or none."""
+    def at(v):
+        return _violation(_candidates(T, v, None, check, False, relax=False))
+
+    v, e = None, math.inf
+    for point in itertools.product(*grids):
+        x = at(point)
+        if x < e:
+            v, e = point, x
+    if v is None:
+        return []
+    step = 0.5 * max((g[1] - g[0]) if len(g) > 1 else 0.0 for g in grids)
+    while e > 0.0 and step > 1e-10:
+        moved = False
+        for k in range(len(FREE_JOINTS)):
+            for sign in (1.0, -1.0):
+                w = list(v)
+                w[k] += sign * step
+                x = at(tuple(w))
+                if x < e:
+                    v, e, moved = tuple(w), x, True
+                    break
+        if not moved:
+            step *= 0.5
+    return _candidates(T, v, None, check, True, relax=False) if e == 0.0 else []
 
 
 def _distance(q, seed):
@@ -888,7 +988,7 @@ def solve_nearest(T, q_seed, *, limits=True, check=None):
         raise ValueError(f"q_seed must hold {N_JOINTS} joint values")
 
     def nearest(free):
-        Q = _finish(_candidates(T, free, None, check, limits), seed)[0]
+        Q = _finish(_candidates(T, free, None, check, limits, relax=False), seed)[0]
         return (Q[0], _distance(Q[0], seed)) if len(Q) else (None, math.inf)
 
     v = tuple(seed[j - 1] for j in FREE_JOINTS)
@@ -1105,6 +1205,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         valid marks the branches that are solutions. fallback (m,) marks the poses that reach a
         singular case, which solve() must take.
     """
+    _grel = 1e-10
     _fr0, = _free
     _fb = np.zeros(len(Ts), dtype=bool)
     with np.errstate(all="ignore"):
@@ -1144,7 +1245,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _t36 = c7*r21
         _t41 = r22*s7
         _t45 = c7*r11
-        _ok1 = _ok & (_d2 >= -1e-10*_r2)
+        _ok1 = _ok & (_d2 >= -_grel*_r2)
         _if2 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if2, 0, np.sqrt(_d2))
         _k2 = _BRANCH1
@@ -1160,7 +1261,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _t11 = (0.316)*c4 - 0.0825*s4 + 0.384
         _fb = _fb | _any_branch((_m3 < 1e-15) & _ok3)
         _d3 = -_e3*_e3 + _r3
-        _ok4 = _ok3 & (_d3 >= -1e-10*_r3)
+        _ok4 = _ok3 & (_d3 >= -_grel*_r3)
         _if5 = (_d3 <= 1e-14*_r3)
         _q3 = _select(_if5, 0, np.sqrt(_d3))
         _k3 = _BRANCH2
@@ -1199,7 +1300,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _h3 = c6*r12*s5*s7
         _h4 = c7*r11*s4*s6
         _h5 = _h11*c6
-        _ok8 = _ok7 & (_d5 >= -1e-10*_r5)
+        _ok8 = _ok7 & (_d5 >= -_grel*_r5)
         _if9 = (_d5 <= 1e-14*_r5)
         _q5 = _select(_if9, 0, np.sqrt(_d5))
         _k5 = _BRANCH3
@@ -1323,6 +1424,7 @@ def solve_batch(Ts, *, limits=True, check=None, free=None):
         _part = slice(_start, _start + _CHUNK)
         _qs, _valid, _fallback[_part] = _solve_batch_regular(Ts[_part], CHECK_DEFAULT if check is None else check, limits, tuple(_fv[_part].T))
         _fallback[_part] |= _gather(_qs, _valid, Q[_part], counts[_part])
+        _fallback[_part] |= counts[_part] == 0  # solve() retries those with the reach guards relaxed
     for i in np.flatnonzero(_fallback):
         sols = solve(Ts[i], limits=limits, check=check, free=_fv[i])
         k = min(len(sols), MAX_SOLUTIONS)

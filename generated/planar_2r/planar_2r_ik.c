@@ -715,12 +715,33 @@ const char *planar_2r_ik_branches(void)
     return "elbow,2,u,d";
 }
 
+/* 1 when no candidate of sols[start..cnt) of free family mask equals sol in the joints outside that family:
+   another held value's member of a family a free loop already gave is not given again. */
+static int planar_2r_ik_novel_(const double *sols, const unsigned *masks, int start, int cnt, const double *sol,
+    unsigned mask)
+{
+    int k, j;
+    for (k = start; k < cnt; ++k) {
+        int same = masks[k] == mask;
+        for (j = 0; j < PLANAR_2R_IK_N_JOINTS && same; ++j) {
+            const double d = sols[PLANAR_2R_IK_N_JOINTS * k + j] - sol[j];
+            if (mask >> j & 1u) continue;
+            same = planar_2r_ik_revolute_[j] ? fabs(planar_2r_ik_wrap_angle_(d)) <= 1e-9
+                                               : fabs(d) <= 1e-9 * PLANAR_2R_IK_LENGTH_SCALE_;
+        }
+        if (same) return 0;
+    }
+    return 1;
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
-static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _check, int _limits, double *_sols, unsigned *_masks)
+static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _check, int _limits, double _grel,
+    double *_sols, unsigned *_masks)
 {
     double _tgt[12];
     int _cnt = 0;
     int _i;
+    (void)_grel;  /* the reach guards' relative slack */
     for (_i = 0; _i < 16; ++_i) {  /* a NaN or infinity anywhere in T: no solution */
         if (!(_pose[_i] - _pose[_i] == 0.0)) return 0;
     }
@@ -749,7 +770,7 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
         _a1 = 2.0*a1*a2;
         _r1 = _a1*_a1;
         _d1 = -_e1*_e1 + _r1;
-        if (_d1 >= -1e-10*_r1) {
+        if (_d1 >= -_grel*_r1) {
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -767,9 +788,9 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
                     if (_m2 < 1e-14) {
                         {
                             static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                            const int _ln2 = _cnt;
                             int _li2;
                             for (_li2 = 0; _li2 < 24; ++_li2) {
-                                const int _ln2 = _cnt;
                                 _v2 = _lv2[_li2];
                                 c1 = cos(_v2);
                                 s1 = sin(_v2);
@@ -778,12 +799,12 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
                                     double *_sol = _sols + PLANAR_2R_IK_N_JOINTS * _cnt;
                                     _sol[0] = _qa1;
                                     _sol[1] = _qa2;
-                                    if (planar_2r_ik_finite_(_sol) && (!_check || planar_2r_ik_residual_(_sol, _tgt, _params) <= PLANAR_2R_IK_CHECK_TOL_)) {
+                                    if (planar_2r_ik_finite_(_sol) && (!_check || planar_2r_ik_residual_(_sol, _tgt, _params) <= PLANAR_2R_IK_CHECK_TOL_) && planar_2r_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 1u)) {
                                         _masks[_cnt] = 1u;  /* free family: q1 */
                                         ++_cnt;
                                     }
                                 }
-                                if (_cnt > _ln2) break;  /* the first value with a solution */
+                                if (_cnt - _ln2 >= 1) break;  /* every branch found */
                             }
                         }
                     } else {
@@ -859,11 +880,59 @@ void planar_2r_ik_default_options(planar_2r_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
-static int planar_2r_ik_candidates_(const double *T, const double *_params, int check, int limits, double *sols,
-    unsigned *masks)
+#define PLANAR_2R_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
+#define PLANAR_2R_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
+#define PLANAR_2R_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
+#define PLANAR_2R_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
+#define PLANAR_2R_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
+
+/* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
+   does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
+   one solution are kept once. near > 0: only candidates within this error of the pose are polished.
+   Returns the number kept. */
+static int planar_2r_ik_polish_(const double *T, const double *_params, int limits, double near, double tol, double *sols,
+    unsigned *masks, int k)
 {
-    int k = planar_2r_ik_raw_(T, _params, check, limits, sols, masks);
+    double tgt[PLANAR_2R_IK_TARGET_SIZE_], out[PLANAR_2R_IK_N_JOINTS];
+    int kept = 0, steps, i, j;
+    if (k == 0) return 0;
+    planar_2r_ik_target_(T, tgt);
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[PLANAR_2R_IK_N_JOINTS * i];
+        if (near > 0.0 && !planar_2r_ik_accept_(q, tgt, near, 0, _params, out)) continue;
+        (void)planar_2r_ik_newton_(q, tgt, tol, PLANAR_2R_IK_POLISH_STEPS_, _params, &steps);
+        /* at a singular pose an error may remain that Newton cannot remove to first order */
+        if (planar_2r_ik_accept_(q, tgt, PLANAR_2R_IK_POLISH_ACCEPT_, limits, _params, out)) {
+            int dup = 0, u;
+            for (u = 0; u < kept && !dup; ++u) {
+                double worst = 0.0;
+                for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) {
+                    double d = out[j] - sols[PLANAR_2R_IK_N_JOINTS * u + j];
+                    d = planar_2r_ik_revolute_[j] ? fabs(planar_2r_ik_wrap_angle_(d)) : fabs(d) / PLANAR_2R_IK_LENGTH_SCALE_;
+                    if (d > worst) worst = d;
+                }
+                dup = worst < 1e-6;
+            }
+            if (dup) continue;
+            for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) sols[PLANAR_2R_IK_N_JOINTS * kept + j] = out[j];
+            masks[kept++] = masks[i];
+        }
+    }
+    return kept;
+}
+
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
+   relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
+   put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
+   reach), and Newton polishes the boundary candidates near the pose. */
+static int planar_2r_ik_candidates_(const double *T, const double *_params, int check, int limits, int relax,
+    double *sols, unsigned *masks)
+{
+    int k = planar_2r_ik_raw_(T, _params, check, limits, 1e-10, sols, masks);
+    if (k == 0 && relax) {
+        k = planar_2r_ik_raw_(T, _params, 0, 0, PLANAR_2R_IK_RELAX_GUARD_, sols, masks);
+        k = planar_2r_ik_polish_(T, _params, limits, PLANAR_2R_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+    }
     return k;
 }
 
@@ -906,7 +975,7 @@ int planar_2r_ik_solve_ex(const double T[16], const double *params, const planar
         if (opt->check >= 0) check = opt->check != 0;
         seed = opt->q_seed;
     }
-    k = planar_2r_ik_candidates_(T, params, check, limits, sols, masks);
+    k = planar_2r_ik_candidates_(T, params, check, limits, 1, sols, masks);
     return planar_2r_ik_finish_(sols, masks, k, seed, PLANAR_2R_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 

@@ -225,12 +225,29 @@ function _push(out, sol, mask) {
     out.push(mask);
 }
 
+function _novel(out, start, sol, mask) {
+    // whether no candidate of out (flat) from index start on, of the same free family (mask), equals sol
+    // in the joints outside that family: another held value's member of a family already given
+    for (let k = start; k < out.length; k += N_JOINTS + 1) {
+        if (out[k + N_JOINTS] !== mask) continue;
+        let same = true;
+        for (let j = 0; j < N_JOINTS && same; ++j) {
+            if ((mask >> j) & 1) continue;
+            const d = out[k + j] - sol[j];
+            same = REVOLUTE[j] ? Math.abs(_wrap_angle(d)) <= 1e-9 : Math.abs(d) <= 1e-9 * _LENGTH_SCALE;
+        }
+        if (same) return false;
+    }
+    return true;
+}
+
 function _wrap(sol) {
     return sol.map((v, j) => (REVOLUTE[j] && v <= -_PI ? v + _TWO_PI : v));
 }
 
-function _solve_raw(T, check, limits, a1, a2) {
+function _solve_raw(T, check, limits, a1, a2, _grel = 1e-10) {
     // every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
+    // (_grel: the reach guards' relative slack)
     const _tgt = _task_target(T, a1, a2);
     const r11 = _tgt[0][0], r12 = _tgt[0][1], r13 = _tgt[0][2], px = _tgt[0][3];
     const r21 = _tgt[1][0], r22 = _tgt[1][1], r23 = _tgt[1][2], py = _tgt[1][3];
@@ -245,7 +262,7 @@ function _solve_raw(T, check, limits, a1, a2) {
     _r1 = _a1*_a1;
     _h0 = a1*a1 + a2*a2;
     _d1 = -_e1*_e1 + _r1;
-    if ((_d1 >= -1e-10*_r1)) {
+    if ((_d1 >= -_grel*_r1)) {
         if ((_d1 <= 1e-14*_r1)) {
             _q1 = 0;
         } else {
@@ -261,15 +278,15 @@ function _solve_raw(T, check, limits, a1, a2) {
             _C2 = _t0*py + (-1)*_t1*px;
             _S2 = (-1)*_t0*px + (-1)*_t1*py;
             if ((_m2 < 1e-14)) {
+                _lc1 = _out.length;
                 for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
-                    _lc1 = _out.length;
                     c1 = Math.cos(_v2);
                     s1 = Math.sin(_v2);
                     _qa1 = Math.atan2(s1, c1);
                     _sol = [_qa1, _qa2];
                     if (_sol[0] === -_PI || _sol[1] === -_PI) _sol = _wrap(_sol);
-                    if (_finite(_sol) && (!check || _residual(_sol, _tgt, a1, a2) <= _CHECK_TOL)) _push(_out, _sol, 1);
-                    if (_out.length > _lc1) break;  // the first value with a solution
+                    if (_finite(_sol) && (!check || _residual(_sol, _tgt, a1, a2) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 1)) _push(_out, _sol, 1);
+                    if (_out.length - _lc1 >= 3) break;  // every branch found
                 }
             } else {
                 _n2 = Math.sqrt(_C2*_C2 + _S2*_S2);
@@ -285,6 +302,39 @@ function _solve_raw(T, check, limits, a1, a2) {
         }
     }
     return _out;
+}
+
+const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
+const _POLISH_TOL = 1e-10;  // the pose is reproduced to this (positions / length scale, rad) where Newton converges ...
+const _POLISH_ACCEPT = 1e-9;  // ... and a polished candidate within this is kept
+const _RELAX_GUARD = 1e-3;  // the reach guards' relative slack of the retry when the closed form finds nothing
+const _RELAX_NEAR = 1e-2;  // a boundary candidate of the retry farther than this from the pose is not polished
+
+function _polish(raw, T, limits, near, tol, a1, a2) {
+    // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
+    // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
+    // solution are kept once; near (not null): only candidates within this error of the pose are polished
+    if (raw.length === 0) return raw;
+    const tgt = _target(_as_pose(T, a1, a2));
+    const out = [];
+    for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
+        if (near !== null && _accept(raw.slice(i, i + N_JOINTS), tgt, near, false, a1, a2) === null) continue;
+        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, _POLISH_STEPS, a1, a2)[0];
+        // at a singular pose an error may remain that Newton cannot remove to first order
+        q = _accept(q, tgt, _POLISH_ACCEPT, limits, a1, a2);
+        if (q === null) continue;
+        let dup = false;  // one solution, polished twice
+        for (let k = 0; k < out.length && !dup; k += N_JOINTS + 1) {
+            let worst = 0.0;
+            for (let j = 0; j < N_JOINTS; ++j) {
+                const d = REVOLUTE[j] ? Math.abs(_wrap_angle(q[j] - out[k + j])) : Math.abs(q[j] - out[k + j]) / _LENGTH_SCALE;
+                if (d > worst) worst = d;
+            }
+            dup = worst < 1e-6;
+        }
+        if (!dup) _push(out, q, raw[i + N_JOINTS]);
+    }
+    return out;
 }
 
 function _pymod(x, m) {
@@ -325,6 +375,11 @@ function _run(T, _o, a1, a2) {
     const check = _o.check == null ? CHECK_DEFAULT : Boolean(_o.check);
     const limits = _o.limits == null ? true : Boolean(_o.limits);
     let raw = _solve_raw(T, check, limits, a1, a2);
+    if (raw.length === 0) {
+        // nothing: rounding may have put the pose just outside a reach guard; the guards relaxed give
+        // boundary candidates, and Newton those near the pose
+        raw = _polish(_solve_raw(T, false, false, a1, a2, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12, a1, a2);
+    }
     const done = _finish(raw, _o.qSeed);  // (indexing, not destructuring: this runs once per solve)
     let Q = done[0], masks = done[1];
     if (_o.config != null && Q.length) {

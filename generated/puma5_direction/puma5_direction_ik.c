@@ -908,12 +908,33 @@ const char *puma5_direction_ik_branches(void)
     return "shoulder,1,r,l;elbow,3,u,d;q5,5,,";
 }
 
+/* 1 when no candidate of sols[start..cnt) of free family mask equals sol in the joints outside that family:
+   another held value's member of a family a free loop already gave is not given again. */
+static int puma5_direction_ik_novel_(const double *sols, const unsigned *masks, int start, int cnt, const double *sol,
+    unsigned mask)
+{
+    int k, j;
+    for (k = start; k < cnt; ++k) {
+        int same = masks[k] == mask;
+        for (j = 0; j < PUMA5_DIRECTION_IK_N_JOINTS && same; ++j) {
+            const double d = sols[PUMA5_DIRECTION_IK_N_JOINTS * k + j] - sol[j];
+            if (mask >> j & 1u) continue;
+            same = puma5_direction_ik_revolute_[j] ? fabs(puma5_direction_ik_wrap_angle_(d)) <= 1e-9
+                                               : fabs(d) <= 1e-9 * PUMA5_DIRECTION_IK_LENGTH_SCALE_;
+        }
+        if (same) return 0;
+    }
+    return 1;
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
-static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
+static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits, double _grel,
+    double *_sols, unsigned *_masks)
 {
     double _tgt[12];
     int _cnt = 0;
     int _i;
+    (void)_grel;  /* the reach guards' relative slack */
     for (_i = 0; _i < 16; ++_i) {  /* a NaN or infinity anywhere in T: no solution */
         if (!(_pose[_i] - _pose[_i] == 0.0)) return 0;
     }
@@ -954,7 +975,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
         _e1 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + pz*pz - 0.2*pz*r33 + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 - 0.3958295725;
         _r1 = 0.1393635983561168;
         _d1 = -_e1*_e1 + _r1;
-        if (_d1 >= -1e-10*_r1) {
+        if (_d1 >= -_grel*_r1) {
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -977,7 +998,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                         _b2 = px - 0.1*r13;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
-                        if (_d2 >= -1e-10*_r2) {
+                        if (_d2 >= -_grel*_r2) {
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -995,9 +1016,9 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                     if (-_m3 < 1e-14) {
                                         {
                                             static const double _lv3[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                            const int _ln3 = _cnt;
                                             int _li3;
                                             for (_li3 = 0; _li3 < 24; ++_li3) {
-                                                const int _ln3 = _cnt;
                                                 _v3 = _lv3[_li3];
                                                 c2 = cos(_v3);
                                                 s2 = sin(_v3);
@@ -1009,7 +1030,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                 _e6 = _t10*_t12 + _t10*_t9 + _t11*_t12 + _t11*_t9 - c2*c3*r33 + r33*s2*s3;
                                                 _r6 = 1.0;
                                                 _d6 = -_e6*_e6 + _r6;
-                                                if (_d6 >= -1e-10*_r6) {
+                                                if (_d6 >= -_grel*_r6) {
                                                     if (_d6 <= 1e-14*_r6) {
                                                         _q6 = 0.0;
                                                     } else {
@@ -1027,9 +1048,9 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                             if (_m7 < 1e-14) {
                                                                 {
                                                                     static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                    const int _ln5 = _cnt;
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 24; ++_li5) {
-                                                                        const int _ln5 = _cnt;
                                                                         _v7 = _lv5[_li5];
                                                                         c4 = cos(_v7);
                                                                         s4 = sin(_v7);
@@ -1041,12 +1062,12 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                                             _sol[2] = _qa3;
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
-                                                                            if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_)) {
+                                                                            if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 26u)) {
                                                                                 _masks[_cnt] = 26u;  /* free family: q2, q4, q5 */
                                                                                 ++_cnt;
                                                                             }
                                                                         }
-                                                                        if (_cnt > _ln5) break;  /* the first value with a solution */
+                                                                        if (_cnt - _ln5 >= 1) break;  /* every branch found */
                                                                     }
                                                                 }
                                                             } else {
@@ -1065,7 +1086,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                                         _sol[2] = _qa3;
                                                                         _sol[3] = _qa4;
                                                                         _sol[4] = _qa5;
-                                                                        if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_)) {
+                                                                        if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 26u)) {
                                                                             _masks[_cnt] = 26u;  /* free family: q2, q4, q5 */
                                                                             ++_cnt;
                                                                         }
@@ -1075,7 +1096,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                         }
                                                     }
                                                 }
-                                                if (_cnt > _ln3) break;  /* the first value with a solution */
+                                                if (_cnt - _ln3 >= 2) break;  /* every branch found */
                                             }
                                         }
                                     } else {
@@ -1097,7 +1118,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                             _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 - c2*c3*r33 + r33*s2*s3;
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
-                                            if (_d4 >= -1e-10*_r4) {
+                                            if (_d4 >= -_grel*_r4) {
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {
@@ -1115,9 +1136,9 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                         if (_m5 < 1e-14) {
                                                             {
                                                                 static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                const int _ln7 = _cnt;
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 24; ++_li7) {
-                                                                    const int _ln7 = _cnt;
                                                                     _v5 = _lv7[_li7];
                                                                     c4 = cos(_v5);
                                                                     s4 = sin(_v5);
@@ -1129,12 +1150,12 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                                         _sol[2] = _qa3;
                                                                         _sol[3] = _qa4;
                                                                         _sol[4] = _qa5;
-                                                                        if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_)) {
+                                                                        if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 8u)) {
                                                                             _masks[_cnt] = 8u;  /* free family: q4 */
                                                                             ++_cnt;
                                                                         }
                                                                     }
-                                                                    if (_cnt > _ln7) break;  /* the first value with a solution */
+                                                                    if (_cnt - _ln7 >= 1) break;  /* every branch found */
                                                                 }
                                                             }
                                                         } else {
@@ -1221,11 +1242,59 @@ void puma5_direction_ik_default_options(puma5_direction_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
-static int puma5_direction_ik_candidates_(const double *T, int check, int limits, double *sols,
-    unsigned *masks)
+#define PUMA5_DIRECTION_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
+#define PUMA5_DIRECTION_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
+#define PUMA5_DIRECTION_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
+#define PUMA5_DIRECTION_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
+#define PUMA5_DIRECTION_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
+
+/* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
+   does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
+   one solution are kept once. near > 0: only candidates within this error of the pose are polished.
+   Returns the number kept. */
+static int puma5_direction_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
+    unsigned *masks, int k)
 {
-    int k = puma5_direction_ik_raw_(T, check, limits, sols, masks);
+    double tgt[PUMA5_DIRECTION_IK_TARGET_SIZE_], out[PUMA5_DIRECTION_IK_N_JOINTS];
+    int kept = 0, steps, i, j;
+    if (k == 0) return 0;
+    puma5_direction_ik_target_(T, tgt);
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[PUMA5_DIRECTION_IK_N_JOINTS * i];
+        if (near > 0.0 && !puma5_direction_ik_accept_(q, tgt, near, 0, out)) continue;
+        (void)puma5_direction_ik_newton_(q, tgt, tol, PUMA5_DIRECTION_IK_POLISH_STEPS_, &steps);
+        /* at a singular pose an error may remain that Newton cannot remove to first order */
+        if (puma5_direction_ik_accept_(q, tgt, PUMA5_DIRECTION_IK_POLISH_ACCEPT_, limits, out)) {
+            int dup = 0, u;
+            for (u = 0; u < kept && !dup; ++u) {
+                double worst = 0.0;
+                for (j = 0; j < PUMA5_DIRECTION_IK_N_JOINTS; ++j) {
+                    double d = out[j] - sols[PUMA5_DIRECTION_IK_N_JOINTS * u + j];
+                    d = puma5_direction_ik_revolute_[j] ? fabs(puma5_direction_ik_wrap_angle_(d)) : fabs(d) / PUMA5_DIRECTION_IK_LENGTH_SCALE_;
+                    if (d > worst) worst = d;
+                }
+                dup = worst < 1e-6;
+            }
+            if (dup) continue;
+            for (j = 0; j < PUMA5_DIRECTION_IK_N_JOINTS; ++j) sols[PUMA5_DIRECTION_IK_N_JOINTS * kept + j] = out[j];
+            masks[kept++] = masks[i];
+        }
+    }
+    return kept;
+}
+
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
+   relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
+   put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
+   reach), and Newton polishes the boundary candidates near the pose. */
+static int puma5_direction_ik_candidates_(const double *T, int check, int limits, int relax,
+    double *sols, unsigned *masks)
+{
+    int k = puma5_direction_ik_raw_(T, check, limits, 1e-10, sols, masks);
+    if (k == 0 && relax) {
+        k = puma5_direction_ik_raw_(T, 0, 0, PUMA5_DIRECTION_IK_RELAX_GUARD_, sols, masks);
+        k = puma5_direction_ik_polish_(T, limits, PUMA5_DIRECTION_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+    }
     return k;
 }
 
@@ -1268,7 +1337,7 @@ int puma5_direction_ik_solve_ex(const double T[16], const puma5_direction_ik_opt
         if (opt->check >= 0) check = opt->check != 0;
         seed = opt->q_seed;
     }
-    k = puma5_direction_ik_candidates_(T, check, limits, sols, masks);
+    k = puma5_direction_ik_candidates_(T, check, limits, 1, sols, masks);
     return puma5_direction_ik_finish_(sols, masks, k, seed, PUMA5_DIRECTION_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 

@@ -679,12 +679,15 @@ const char *rrp_arm_ik_branches(void)
     return "";
 }
 
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
-static int rrp_arm_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
+static int rrp_arm_ik_raw_(const double *_pose, int _check, int _limits, double _grel,
+    double *_sols, unsigned *_masks)
 {
     double _tgt[12];
     int _cnt = 0;
     int _i;
+    (void)_grel;  /* the reach guards' relative slack */
     for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
     {
         const double _z = _tgt[0] + _tgt[1] + _tgt[2] + _tgt[4] + _tgt[5] + _tgt[6] + _tgt[8] + _tgt[9] + _tgt[10]
@@ -779,11 +782,59 @@ void rrp_arm_ik_default_options(rrp_arm_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
-static int rrp_arm_ik_candidates_(const double *T, int check, int limits, double *sols,
-    unsigned *masks)
+#define RRP_ARM_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
+#define RRP_ARM_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
+#define RRP_ARM_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
+#define RRP_ARM_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
+#define RRP_ARM_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
+
+/* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
+   does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
+   one solution are kept once. near > 0: only candidates within this error of the pose are polished.
+   Returns the number kept. */
+static int rrp_arm_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
+    unsigned *masks, int k)
 {
-    int k = rrp_arm_ik_raw_(T, check, limits, sols, masks);
+    double tgt[RRP_ARM_IK_TARGET_SIZE_], out[RRP_ARM_IK_N_JOINTS];
+    int kept = 0, steps, i, j;
+    if (k == 0) return 0;
+    rrp_arm_ik_target_(T, tgt);
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[RRP_ARM_IK_N_JOINTS * i];
+        if (near > 0.0 && !rrp_arm_ik_accept_(q, tgt, near, 0, out)) continue;
+        (void)rrp_arm_ik_newton_(q, tgt, tol, RRP_ARM_IK_POLISH_STEPS_, &steps);
+        /* at a singular pose an error may remain that Newton cannot remove to first order */
+        if (rrp_arm_ik_accept_(q, tgt, RRP_ARM_IK_POLISH_ACCEPT_, limits, out)) {
+            int dup = 0, u;
+            for (u = 0; u < kept && !dup; ++u) {
+                double worst = 0.0;
+                for (j = 0; j < RRP_ARM_IK_N_JOINTS; ++j) {
+                    double d = out[j] - sols[RRP_ARM_IK_N_JOINTS * u + j];
+                    d = rrp_arm_ik_revolute_[j] ? fabs(rrp_arm_ik_wrap_angle_(d)) : fabs(d) / RRP_ARM_IK_LENGTH_SCALE_;
+                    if (d > worst) worst = d;
+                }
+                dup = worst < 1e-6;
+            }
+            if (dup) continue;
+            for (j = 0; j < RRP_ARM_IK_N_JOINTS; ++j) sols[RRP_ARM_IK_N_JOINTS * kept + j] = out[j];
+            masks[kept++] = masks[i];
+        }
+    }
+    return kept;
+}
+
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
+   relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
+   put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
+   reach), and Newton polishes the boundary candidates near the pose. */
+static int rrp_arm_ik_candidates_(const double *T, int check, int limits, int relax,
+    double *sols, unsigned *masks)
+{
+    int k = rrp_arm_ik_raw_(T, check, limits, 1e-10, sols, masks);
+    if (k == 0 && relax) {
+        k = rrp_arm_ik_raw_(T, 0, 0, RRP_ARM_IK_RELAX_GUARD_, sols, masks);
+        k = rrp_arm_ik_polish_(T, limits, RRP_ARM_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+    }
     return k;
 }
 
@@ -826,7 +877,7 @@ int rrp_arm_ik_solve_ex(const double T[16], const rrp_arm_ik_options *opt, doubl
         if (opt->check >= 0) check = opt->check != 0;
         seed = opt->q_seed;
     }
-    k = rrp_arm_ik_candidates_(T, check, limits, sols, masks);
+    k = rrp_arm_ik_candidates_(T, check, limits, 1, sols, masks);
     return rrp_arm_ik_finish_(sols, masks, k, seed, RRP_ARM_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 

@@ -775,12 +775,33 @@ const char *scara_ik_branches(void)
     return "elbow,2,u,d";
 }
 
+/* 1 when no candidate of sols[start..cnt) of free family mask equals sol in the joints outside that family:
+   another held value's member of a family a free loop already gave is not given again. */
+static int scara_ik_novel_(const double *sols, const unsigned *masks, int start, int cnt, const double *sol,
+    unsigned mask)
+{
+    int k, j;
+    for (k = start; k < cnt; ++k) {
+        int same = masks[k] == mask;
+        for (j = 0; j < SCARA_IK_N_JOINTS && same; ++j) {
+            const double d = sols[SCARA_IK_N_JOINTS * k + j] - sol[j];
+            if (mask >> j & 1u) continue;
+            same = scara_ik_revolute_[j] ? fabs(scara_ik_wrap_angle_(d)) <= 1e-9
+                                               : fabs(d) <= 1e-9 * SCARA_IK_LENGTH_SCALE_;
+        }
+        if (same) return 0;
+    }
+    return 1;
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
-static int scara_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
+static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _grel,
+    double *_sols, unsigned *_masks)
 {
     double _tgt[12];
     int _cnt = 0;
     int _i;
+    (void)_grel;  /* the reach guards' relative slack */
     for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
     {
         const double _z = _tgt[0] + _tgt[1] + _tgt[2] + _tgt[4] + _tgt[5] + _tgt[6] + _tgt[8] + _tgt[9] + _tgt[10]
@@ -813,7 +834,7 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double *_
                 _e3 = px*px + py*py - 0.2125;
                 _r3 = 0.0441;
                 _d3 = -_e3*_e3 + _r3;
-                if (_d3 >= -1e-10*_r3) {
+                if (_d3 >= -_grel*_r3) {
                     if (_d3 <= 1e-14*_r3) {
                         _q3 = 0.0;
                     } else {
@@ -831,9 +852,9 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double *_
                             if (_m4 < 1e-14) {
                                 {
                                     static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                    const int _ln2 = _cnt;
                                     int _li2;
                                     for (_li2 = 0; _li2 < 24; ++_li2) {
-                                        const int _ln2 = _cnt;
                                         _v4 = _lv2[_li2];
                                         c1 = cos(_v4);
                                         s1 = sin(_v4);
@@ -850,12 +871,12 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double *_
                                             _sol[1] = _qa2;
                                             _sol[2] = q3;
                                             _sol[3] = _qa4;
-                                            if (scara_ik_finite_(_sol) && (!_check || scara_ik_residual_(_sol, _tgt) <= SCARA_IK_CHECK_TOL_) && (!_limits || scara_ik_clip_(_sol))) {
+                                            if (scara_ik_finite_(_sol) && (!_check || scara_ik_residual_(_sol, _tgt) <= SCARA_IK_CHECK_TOL_) && (!_limits || scara_ik_clip_(_sol)) && scara_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 9u)) {
                                                 _masks[_cnt] = 9u;  /* free family: q1, q4 */
                                                 ++_cnt;
                                             }
                                         }
-                                        if (_cnt > _ln2) break;  /* the first value with a solution */
+                                        if (_cnt - _ln2 >= 1) break;  /* every branch found */
                                     }
                                 }
                             } else {
@@ -941,11 +962,59 @@ void scara_ik_default_options(scara_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
-static int scara_ik_candidates_(const double *T, int check, int limits, double *sols,
-    unsigned *masks)
+#define SCARA_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
+#define SCARA_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
+#define SCARA_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
+#define SCARA_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
+#define SCARA_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
+
+/* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
+   does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
+   one solution are kept once. near > 0: only candidates within this error of the pose are polished.
+   Returns the number kept. */
+static int scara_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
+    unsigned *masks, int k)
 {
-    int k = scara_ik_raw_(T, check, limits, sols, masks);
+    double tgt[SCARA_IK_TARGET_SIZE_], out[SCARA_IK_N_JOINTS];
+    int kept = 0, steps, i, j;
+    if (k == 0) return 0;
+    scara_ik_target_(T, tgt);
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[SCARA_IK_N_JOINTS * i];
+        if (near > 0.0 && !scara_ik_accept_(q, tgt, near, 0, out)) continue;
+        (void)scara_ik_newton_(q, tgt, tol, SCARA_IK_POLISH_STEPS_, &steps);
+        /* at a singular pose an error may remain that Newton cannot remove to first order */
+        if (scara_ik_accept_(q, tgt, SCARA_IK_POLISH_ACCEPT_, limits, out)) {
+            int dup = 0, u;
+            for (u = 0; u < kept && !dup; ++u) {
+                double worst = 0.0;
+                for (j = 0; j < SCARA_IK_N_JOINTS; ++j) {
+                    double d = out[j] - sols[SCARA_IK_N_JOINTS * u + j];
+                    d = scara_ik_revolute_[j] ? fabs(scara_ik_wrap_angle_(d)) : fabs(d) / SCARA_IK_LENGTH_SCALE_;
+                    if (d > worst) worst = d;
+                }
+                dup = worst < 1e-6;
+            }
+            if (dup) continue;
+            for (j = 0; j < SCARA_IK_N_JOINTS; ++j) sols[SCARA_IK_N_JOINTS * kept + j] = out[j];
+            masks[kept++] = masks[i];
+        }
+    }
+    return kept;
+}
+
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
+   relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
+   put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
+   reach), and Newton polishes the boundary candidates near the pose. */
+static int scara_ik_candidates_(const double *T, int check, int limits, int relax,
+    double *sols, unsigned *masks)
+{
+    int k = scara_ik_raw_(T, check, limits, 1e-10, sols, masks);
+    if (k == 0 && relax) {
+        k = scara_ik_raw_(T, 0, 0, SCARA_IK_RELAX_GUARD_, sols, masks);
+        k = scara_ik_polish_(T, limits, SCARA_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+    }
     return k;
 }
 
@@ -988,7 +1057,7 @@ int scara_ik_solve_ex(const double T[16], const scara_ik_options *opt, double *q
         if (opt->check >= 0) check = opt->check != 0;
         seed = opt->q_seed;
     }
-    k = scara_ik_candidates_(T, check, limits, sols, masks);
+    k = scara_ik_candidates_(T, check, limits, 1, sols, masks);
     return scara_ik_finish_(sols, masks, k, seed, SCARA_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 

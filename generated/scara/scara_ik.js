@@ -237,12 +237,29 @@ function _push(out, sol, mask) {
     out.push(mask);
 }
 
+function _novel(out, start, sol, mask) {
+    // whether no candidate of out (flat) from index start on, of the same free family (mask), equals sol
+    // in the joints outside that family: another held value's member of a family already given
+    for (let k = start; k < out.length; k += N_JOINTS + 1) {
+        if (out[k + N_JOINTS] !== mask) continue;
+        let same = true;
+        for (let j = 0; j < N_JOINTS && same; ++j) {
+            if ((mask >> j) & 1) continue;
+            const d = out[k + j] - sol[j];
+            same = REVOLUTE[j] ? Math.abs(_wrap_angle(d)) <= 1e-9 : Math.abs(d) <= 1e-9 * _LENGTH_SCALE;
+        }
+        if (same) return false;
+    }
+    return true;
+}
+
 function _wrap(sol) {
     return sol.map((v, j) => (REVOLUTE[j] && v <= -_PI ? v + _TWO_PI : v));
 }
 
-function _solve_raw(T, check, limits) {
+function _solve_raw(T, check, limits, _grel = 1e-10) {
     // every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
+    // (_grel: the reach guards' relative slack)
     const _A = _read(T);
     if (_A.m === null || _A.rows < 3 || _A.cols !== 4) {
         throw new TypeError("scara_ik: T must be a 4x4 pose (16 numbers row-major or nested), not " + _shape(_A));
@@ -272,7 +289,7 @@ function _solve_raw(T, check, limits) {
         if ((Math.abs(_pd2) > 1e-13)) {
             q3 = _pn2/_pd2;
             _d3 = -_e3*_e3 + _r3;
-            if ((_d3 >= -1e-10*_r3)) {
+            if ((_d3 >= -_grel*_r3)) {
                 if ((_d3 <= 1e-14*_r3)) {
                     _q3 = 0;
                 } else {
@@ -288,8 +305,8 @@ function _solve_raw(T, check, limits) {
                     _S4 = (-1)*_t1*px + _t2*py;
                     _t4 = s124*s2;
                     if ((_m4 < 1e-14)) {
+                        _lc1 = _out.length;
                         for (_v4 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
-                            _lc1 = _out.length;
                             c1 = Math.cos(_v4);
                             s1 = Math.sin(_v4);
                             _qa1 = Math.atan2(s1, c1);
@@ -301,8 +318,8 @@ function _solve_raw(T, check, limits) {
                             _qa4 = Math.atan2(s4, c4);
                             _sol = [_qa1, _qa2, q3, _qa4];
                             if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI) _sol = _wrap(_sol);
-                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 9);
-                            if (_out.length > _lc1) break;  // the first value with a solution
+                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 9)) _push(_out, _sol, 9);
+                            if (_out.length - _lc1 >= 5) break;  // every branch found
                         }
                     } else {
                         _n4 = Math.sqrt(_C4*_C4 + _S4*_S4);
@@ -325,6 +342,39 @@ function _solve_raw(T, check, limits) {
         }
     }
     return _out;
+}
+
+const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
+const _POLISH_TOL = 1e-10;  // the pose is reproduced to this (positions / length scale, rad) where Newton converges ...
+const _POLISH_ACCEPT = 1e-9;  // ... and a polished candidate within this is kept
+const _RELAX_GUARD = 1e-3;  // the reach guards' relative slack of the retry when the closed form finds nothing
+const _RELAX_NEAR = 1e-2;  // a boundary candidate of the retry farther than this from the pose is not polished
+
+function _polish(raw, T, limits, near, tol) {
+    // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
+    // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
+    // solution are kept once; near (not null): only candidates within this error of the pose are polished
+    if (raw.length === 0) return raw;
+    const tgt = _target(_as_pose(T));
+    const out = [];
+    for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
+        if (near !== null && _accept(raw.slice(i, i + N_JOINTS), tgt, near, false) === null) continue;
+        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, _POLISH_STEPS)[0];
+        // at a singular pose an error may remain that Newton cannot remove to first order
+        q = _accept(q, tgt, _POLISH_ACCEPT, limits);
+        if (q === null) continue;
+        let dup = false;  // one solution, polished twice
+        for (let k = 0; k < out.length && !dup; k += N_JOINTS + 1) {
+            let worst = 0.0;
+            for (let j = 0; j < N_JOINTS; ++j) {
+                const d = REVOLUTE[j] ? Math.abs(_wrap_angle(q[j] - out[k + j])) : Math.abs(q[j] - out[k + j]) / _LENGTH_SCALE;
+                if (d > worst) worst = d;
+            }
+            dup = worst < 1e-6;
+        }
+        if (!dup) _push(out, q, raw[i + N_JOINTS]);
+    }
+    return out;
 }
 
 function _pymod(x, m) {
@@ -365,6 +415,11 @@ function _run(T, _o) {
     const check = _o.check == null ? CHECK_DEFAULT : Boolean(_o.check);
     const limits = _o.limits == null ? true : Boolean(_o.limits);
     let raw = _solve_raw(T, check, limits);
+    if (raw.length === 0) {
+        // nothing: rounding may have put the pose just outside a reach guard; the guards relaxed give
+        // boundary candidates, and Newton those near the pose
+        raw = _polish(_solve_raw(T, false, false, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12);
+    }
     const done = _finish(raw, _o.qSeed);  // (indexing, not destructuring: this runs once per solve)
     let Q = done[0], masks = done[1];
     if (_o.config != null && Q.length) {

@@ -265,12 +265,29 @@ function _push(out, sol, mask) {
     out.push(mask);
 }
 
+function _novel(out, start, sol, mask) {
+    // whether no candidate of out (flat) from index start on, of the same free family (mask), equals sol
+    // in the joints outside that family: another held value's member of a family already given
+    for (let k = start; k < out.length; k += N_JOINTS + 1) {
+        if (out[k + N_JOINTS] !== mask) continue;
+        let same = true;
+        for (let j = 0; j < N_JOINTS && same; ++j) {
+            if ((mask >> j) & 1) continue;
+            const d = out[k + j] - sol[j];
+            same = REVOLUTE[j] ? Math.abs(_wrap_angle(d)) <= 1e-9 : Math.abs(d) <= 1e-9 * _LENGTH_SCALE;
+        }
+        if (same) return false;
+    }
+    return true;
+}
+
 function _wrap(sol) {
     return sol.map((v, j) => (REVOLUTE[j] && v <= -_PI ? v + _TWO_PI : v));
 }
 
-function _solve_raw(T, check, limits) {
+function _solve_raw(T, check, limits, _grel = 1e-10) {
     // every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
+    // (_grel: the reach guards' relative slack)
     const _A = _read(T);
     if (_A.m === null || _A.rows < 3 || _A.cols !== 4) {
         throw new TypeError("spherical_wrist_6dof_ik: T must be a 4x4 pose (16 numbers row-major or nested), not " + _shape(_A));
@@ -297,7 +314,7 @@ function _solve_raw(T, check, limits) {
     _e2 = -pz + (0.1)*r33 + 0.4;
     _r4 = 1;
     _d1 = -_e1*_e1 + _r1;
-    if ((_d1 >= -1e-10*_r1)) {
+    if ((_d1 >= -_grel*_r1)) {
         if ((_d1 <= 1e-14*_r1)) {
             _q1 = 0;
         } else {
@@ -316,8 +333,8 @@ function _solve_raw(T, check, limits) {
             if ((_m2 < 1e-14)) {
                 _x2 = -pz + (0.1)*r33 + 0.4;
                 if ((_x2*_x2 <= 1e-12)) {
+                    _lc1 = _out.length;
                     for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
-                        _lc1 = _out.length;
                         c2 = Math.cos(_v2);
                         s2 = Math.sin(_v2);
                         _qa2 = Math.atan2(s2, c2);
@@ -326,15 +343,15 @@ function _solve_raw(T, check, limits) {
                         _t39 = c2*s2*s3;
                         _m12 = (0.32)*_t37*_t38 + (0.4)*_t37*c3 + (0.09)*_t37 - 0.16*_t38 - 0.32*_t39*c3 - 0.4*_t39 + 0.16;
                         if ((_m12 < 1e-14)) {
+                            _lc2 = _out.length;
                             for (_v12 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
-                                _lc2 = _out.length;
                                 c1 = Math.cos(_v12);
                                 s1 = Math.sin(_v12);
                                 _qa1 = Math.atan2(s1, c1);
                                 _e17 = c1*r23 - r13*s1;
                                 _r17 = 1;
                                 _d17 = -_e17*_e17 + _r17;
-                                if ((_d17 >= -1e-10*_r17)) {
+                                if ((_d17 >= -_grel*_r17)) {
                                     if ((_d17 <= 1e-14*_r17)) {
                                         _q17 = 0;
                                     } else {
@@ -346,8 +363,8 @@ function _solve_raw(T, check, limits) {
                                         _qa5 = Math.atan2(s5, c5);
                                         _m18 = c5*c5 - 1;
                                         if ((-_m18 < 1e-14)) {
+                                            _lc3 = _out.length;
                                             for (_v18 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
-                                                _lc3 = _out.length;
                                                 c6 = Math.cos(_v18);
                                                 s6 = Math.sin(_v18);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -364,9 +381,9 @@ function _solve_raw(T, check, limits) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 59);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc3, _sol, 59)) _push(_out, _sol, 59);
                                                 }
-                                                if (_out.length > _lc3) break;  // the first value with a solution
+                                                if (_out.length - _lc3 >= 7) break;  // every branch found
                                             }
                                         } else {
                                             _C18 = s5*(c1*r21 - r11*s1);
@@ -389,13 +406,13 @@ function _solve_raw(T, check, limits) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 59);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 59)) _push(_out, _sol, 59);
                                                 }
                                             }
                                         }
                                     }
                                 }
-                                if (_out.length > _lc2) break;  // the first value with a solution
+                                if (_out.length - _lc2 >= 14) break;  // every branch found
                             }
                         } else {
                             _t20 = -0.4*c2*c3 - 0.5*c2 + (0.4)*s2*s3;
@@ -409,7 +426,7 @@ function _solve_raw(T, check, limits) {
                                 _e13 = c1*r23 - r13*s1;
                                 _r13 = 1;
                                 _d13 = -_e13*_e13 + _r13;
-                                if ((_d13 >= -1e-10*_r13)) {
+                                if ((_d13 >= -_grel*_r13)) {
                                     if ((_d13 <= 1e-14*_r13)) {
                                         _q13 = 0;
                                     } else {
@@ -421,8 +438,8 @@ function _solve_raw(T, check, limits) {
                                         _qa5 = Math.atan2(s5, c5);
                                         _m14 = c5*c5 - 1;
                                         if ((-_m14 < 1e-14)) {
+                                            _lc4 = _out.length;
                                             for (_v14 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
-                                                _lc4 = _out.length;
                                                 c6 = Math.cos(_v14);
                                                 s6 = Math.sin(_v14);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -439,9 +456,9 @@ function _solve_raw(T, check, limits) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 59);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc4, _sol, 59)) _push(_out, _sol, 59);
                                                 }
-                                                if (_out.length > _lc4) break;  // the first value with a solution
+                                                if (_out.length - _lc4 >= 7) break;  // every branch found
                                             }
                                         } else {
                                             _C14 = s5*(c1*r21 - r11*s1);
@@ -464,7 +481,7 @@ function _solve_raw(T, check, limits) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 59);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 59)) _push(_out, _sol, 59);
                                                 }
                                             }
                                         }
@@ -472,12 +489,12 @@ function _solve_raw(T, check, limits) {
                                 }
                             }
                         }
-                        if (_out.length > _lc1) break;  // the first value with a solution
+                        if (_out.length - _lc1 >= 14) break;  // every branch found
                     }
                 }
             } else {
                 _d2 = -_e2*_e2 + _r2;
-                if ((_d2 >= -1e-10*_r2)) {
+                if ((_d2 >= -_grel*_r2)) {
                     if ((_d2 <= 1e-14*_r2)) {
                         _q2 = 0;
                     } else {
@@ -496,15 +513,15 @@ function _solve_raw(T, check, limits) {
                         _t1 = (-1)*c2*c3 + s2*s3;
                         _t3 = c2*s3 + c3*s2;
                         if ((_m3 < 1e-14)) {
+                            _lc5 = _out.length;
                             for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
-                                _lc5 = _out.length;
                                 c1 = Math.cos(_v3);
                                 s1 = Math.sin(_v3);
                                 _qa1 = Math.atan2(s1, c1);
                                 _e8 = c1*r23 - r13*s1;
                                 _r8 = 1;
                                 _d8 = -_e8*_e8 + _r8;
-                                if ((_d8 >= -1e-10*_r8)) {
+                                if ((_d8 >= -_grel*_r8)) {
                                     if ((_d8 <= 1e-14*_r8)) {
                                         _q8 = 0;
                                     } else {
@@ -516,8 +533,8 @@ function _solve_raw(T, check, limits) {
                                         _qa5 = Math.atan2(s5, c5);
                                         _m9 = c5*c5 - 1;
                                         if ((-_m9 < 1e-14)) {
+                                            _lc6 = _out.length;
                                             for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
-                                                _lc6 = _out.length;
                                                 c6 = Math.cos(_v9);
                                                 s6 = Math.sin(_v9);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -534,9 +551,9 @@ function _solve_raw(T, check, limits) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 57);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc6, _sol, 57)) _push(_out, _sol, 57);
                                                 }
-                                                if (_out.length > _lc6) break;  // the first value with a solution
+                                                if (_out.length - _lc6 >= 7) break;  // every branch found
                                             }
                                         } else {
                                             _C9 = s5*(c1*r21 - r11*s1);
@@ -559,13 +576,13 @@ function _solve_raw(T, check, limits) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 57);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc5, _sol, 57)) _push(_out, _sol, 57);
                                                 }
                                             }
                                         }
                                     }
                                 }
-                                if (_out.length > _lc5) break;  // the first value with a solution
+                                if (_out.length - _lc5 >= 14) break;  // every branch found
                             }
                         } else {
                             _n3 = Math.sqrt(_C3*_C3 + _S3*_S3);
@@ -577,7 +594,7 @@ function _solve_raw(T, check, limits) {
                                 _d4 = -_e4*_e4 + _r4;
                                 _h1 = c1*r21 + (-1)*r11*s1;
                                 _h2 = c1*r22 + (-1)*r12*s1;
-                                if ((_d4 >= -1e-10*_r4)) {
+                                if ((_d4 >= -_grel*_r4)) {
                                     if ((_d4 <= 1e-14*_r4)) {
                                         _q4 = 0;
                                     } else {
@@ -591,8 +608,8 @@ function _solve_raw(T, check, limits) {
                                         _C5 = _h1*s5;
                                         _S5 = (-1)*_h2*s5;
                                         if ((-_m5 < 1e-14)) {
+                                            _lc7 = _out.length;
                                             for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
-                                                _lc7 = _out.length;
                                                 c6 = Math.cos(_v5);
                                                 s6 = Math.sin(_v5);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -609,9 +626,9 @@ function _solve_raw(T, check, limits) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 40);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc7, _sol, 40)) _push(_out, _sol, 40);
                                                 }
-                                                if (_out.length > _lc7) break;  // the first value with a solution
+                                                if (_out.length - _lc7 >= 7) break;  // every branch found
                                             }
                                         } else {
                                             _n5 = Math.sqrt(_C5*_C5 + _S5*_S5);
@@ -644,6 +661,39 @@ function _solve_raw(T, check, limits) {
         }
     }
     return _out;
+}
+
+const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
+const _POLISH_TOL = 1e-10;  // the pose is reproduced to this (positions / length scale, rad) where Newton converges ...
+const _POLISH_ACCEPT = 1e-9;  // ... and a polished candidate within this is kept
+const _RELAX_GUARD = 1e-3;  // the reach guards' relative slack of the retry when the closed form finds nothing
+const _RELAX_NEAR = 1e-2;  // a boundary candidate of the retry farther than this from the pose is not polished
+
+function _polish(raw, T, limits, near, tol) {
+    // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
+    // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
+    // solution are kept once; near (not null): only candidates within this error of the pose are polished
+    if (raw.length === 0) return raw;
+    const tgt = _target(_as_pose(T));
+    const out = [];
+    for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
+        if (near !== null && _accept(raw.slice(i, i + N_JOINTS), tgt, near, false) === null) continue;
+        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, _POLISH_STEPS)[0];
+        // at a singular pose an error may remain that Newton cannot remove to first order
+        q = _accept(q, tgt, _POLISH_ACCEPT, limits);
+        if (q === null) continue;
+        let dup = false;  // one solution, polished twice
+        for (let k = 0; k < out.length && !dup; k += N_JOINTS + 1) {
+            let worst = 0.0;
+            for (let j = 0; j < N_JOINTS; ++j) {
+                const d = REVOLUTE[j] ? Math.abs(_wrap_angle(q[j] - out[k + j])) : Math.abs(q[j] - out[k + j]) / _LENGTH_SCALE;
+                if (d > worst) worst = d;
+            }
+            dup = worst < 1e-6;
+        }
+        if (!dup) _push(out, q, raw[i + N_JOINTS]);
+    }
+    return out;
 }
 
 function _pymod(x, m) {
@@ -684,6 +734,11 @@ function _run(T, _o) {
     const check = _o.check == null ? CHECK_DEFAULT : Boolean(_o.check);
     const limits = _o.limits == null ? true : Boolean(_o.limits);
     let raw = _solve_raw(T, check, limits);
+    if (raw.length === 0) {
+        // nothing: rounding may have put the pose just outside a reach guard; the guards relaxed give
+        // boundary candidates, and Newton those near the pose
+        raw = _polish(_solve_raw(T, false, false, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12);
+    }
     const done = _finish(raw, _o.qSeed);  // (indexing, not destructuring: this runs once per solve)
     let Q = done[0], masks = done[1];
     if (_o.config != null && Q.length) {

@@ -148,9 +148,10 @@ def _residual(sol, tgt):
     return err
 
 
-def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
+def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos,
+               _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
-    (_free: the values of FREE_JOINTS)."""
+    (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
@@ -162,7 +163,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
     _e2 = -pz + (0.1)*r33 + 0.4
     _r4 = 1
     _d1 = -_e1*_e1 + _r1
-    if (_d1 >= -1e-10*_r1):
+    if (_d1 >= -_grel*_r1):
         if (_d1 <= 1e-14*_r1):
             _q1 = 0
         else:
@@ -180,8 +181,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
             if (_m2 < 1e-14):
                 _x2 = -pz + (0.1)*r33 + 0.4
                 if (_x2*_x2 <= 1e-12):
+                    _lc1 = len(_out)
                     for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
-                        _lc1 = len(_out)
                         c2 = _cos(_v2)
                         s2 = _sin(_v2)
                         _qa2 = _atan2(s2, c2)
@@ -190,15 +191,15 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                         _t39 = c2*s2*s3
                         _m12 = (0.32)*_t37*_t38 + (0.4)*_t37*c3 + (0.09)*_t37 - 0.16*_t38 - 0.32*_t39*c3 - 0.4*_t39 + 0.16
                         if (_m12 < 1e-14):
+                            _lc2 = len(_out)
                             for _v12 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
-                                _lc2 = len(_out)
                                 c1 = _cos(_v12)
                                 s1 = _sin(_v12)
                                 _qa1 = _atan2(s1, c1)
                                 _e17 = c1*r23 - r13*s1
                                 _r17 = 1
                                 _d17 = -_e17*_e17 + _r17
-                                if (_d17 >= -1e-10*_r17):
+                                if (_d17 >= -_grel*_r17):
                                     if (_d17 <= 1e-14*_r17):
                                         _q17 = 0
                                     else:
@@ -209,8 +210,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                         _qa5 = _atan2(s5, c5)
                                         _m18 = c5*c5 - 1
                                         if (-_m18 < 1e-14):
+                                            _lc3 = len(_out)
                                             for _v18 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
-                                                _lc3 = len(_out)
                                                 c6 = _cos(_v18)
                                                 s6 = _sin(_v18)
                                                 _qa6 = _atan2(s6, c6)
@@ -228,9 +229,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc3, _sol, 59):
                                                         _out += _sol + (59,)
-                                                if len(_out) > _lc3:
+                                                if len(_out) - _lc3 >= 7:
                                                     break
                                         else:
                                             _C18 = s5*(c1*r21 - r11*s1)
@@ -254,9 +255,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc2, _sol, 59):
                                                         _out += _sol + (59,)
-                                if len(_out) > _lc2:
+                                if len(_out) - _lc2 >= 14:
                                     break
                         else:
                             _t20 = -0.4*c2*c3 - 0.5*c2 + (0.4)*s2*s3
@@ -270,7 +271,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                 _e13 = c1*r23 - r13*s1
                                 _r13 = 1
                                 _d13 = -_e13*_e13 + _r13
-                                if (_d13 >= -1e-10*_r13):
+                                if (_d13 >= -_grel*_r13):
                                     if (_d13 <= 1e-14*_r13):
                                         _q13 = 0
                                     else:
@@ -281,8 +282,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                         _qa5 = _atan2(s5, c5)
                                         _m14 = c5*c5 - 1
                                         if (-_m14 < 1e-14):
+                                            _lc4 = len(_out)
                                             for _v14 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
-                                                _lc4 = len(_out)
                                                 c6 = _cos(_v14)
                                                 s6 = _sin(_v14)
                                                 _qa6 = _atan2(s6, c6)
@@ -300,9 +301,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc4, _sol, 59):
                                                         _out += _sol + (59,)
-                                                if len(_out) > _lc4:
+                                                if len(_out) - _lc4 >= 7:
                                                     break
                                         else:
                                             _C14 = s5*(c1*r21 - r11*s1)
@@ -326,13 +327,13 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc1, _sol, 59):
                                                         _out += _sol + (59,)
-                        if len(_out) > _lc1:
+                        if len(_out) - _lc1 >= 14:
                             break
             else:
                 _d2 = -_e2*_e2 + _r2
-                if (_d2 >= -1e-10*_r2):
+                if (_d2 >= -_grel*_r2):
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0
                     else:
@@ -350,15 +351,15 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                         _t1 = (-1)*c2*c3 + s2*s3
                         _t3 = c2*s3 + c3*s2
                         if (_m3 < 1e-14):
+                            _lc5 = len(_out)
                             for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
-                                _lc5 = len(_out)
                                 c1 = _cos(_v3)
                                 s1 = _sin(_v3)
                                 _qa1 = _atan2(s1, c1)
                                 _e8 = c1*r23 - r13*s1
                                 _r8 = 1
                                 _d8 = -_e8*_e8 + _r8
-                                if (_d8 >= -1e-10*_r8):
+                                if (_d8 >= -_grel*_r8):
                                     if (_d8 <= 1e-14*_r8):
                                         _q8 = 0
                                     else:
@@ -369,8 +370,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                         _qa5 = _atan2(s5, c5)
                                         _m9 = c5*c5 - 1
                                         if (-_m9 < 1e-14):
+                                            _lc6 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
-                                                _lc6 = len(_out)
                                                 c6 = _cos(_v9)
                                                 s6 = _sin(_v9)
                                                 _qa6 = _atan2(s6, c6)
@@ -388,9 +389,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc6, _sol, 57):
                                                         _out += _sol + (57,)
-                                                if len(_out) > _lc6:
+                                                if len(_out) - _lc6 >= 7:
                                                     break
                                         else:
                                             _C9 = s5*(c1*r21 - r11*s1)
@@ -414,9 +415,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc5, _sol, 57):
                                                         _out += _sol + (57,)
-                                if len(_out) > _lc5:
+                                if len(_out) - _lc5 >= 14:
                                     break
                         else:
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
@@ -428,7 +429,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                 _d4 = -_e4*_e4 + _r4
                                 _h1 = c1*r21 + (-1)*r11*s1
                                 _h2 = c1*r22 + (-1)*r12*s1
-                                if (_d4 >= -1e-10*_r4):
+                                if (_d4 >= -_grel*_r4):
                                     if (_d4 <= 1e-14*_r4):
                                         _q4 = 0
                                     else:
@@ -441,8 +442,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                         _C5 = _h1*s5
                                         _S5 = (-1)*_h2*s5
                                         if (-_m5 < 1e-14):
+                                            _lc7 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
-                                                _lc7 = len(_out)
                                                 c6 = _cos(_v5)
                                                 s6 = _sin(_v5)
                                                 _qa6 = _atan2(s6, c6)
@@ -460,9 +461,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc7, _sol, 40):
                                                         _out += _sol + (40,)
-                                                if len(_out) > _lc7:
+                                                if len(_out) - _lc7 >= 7:
                                                     break
                                         else:
                                             _n5 = _sqrt(_C5*_C5 + _S5*_S5)
@@ -487,8 +488,46 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
     return _out
 
 
+def _novel(out, start, sol, mask):
+    """Whether no candidate of out (flat) from index start on, of the same free family (mask), equals
+    sol in the joints outside that family: another held value's member of a family already given."""
+    for k in range(start, len(out), N_JOINTS + 1):
+        if out[k + N_JOINTS] == mask and all(
+                mask >> j & 1 or (abs(_wrap_angle(out[k + j] - sol[j])) <= 1e-9 if REVOLUTE[j]
+                                  else abs(out[k + j] - sol[j]) <= 1e-9 * _LENGTH_SCALE) for j in range(N_JOINTS)):
+            return False
+    return True
+
+
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+_POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
+_POLISH_TOL = 1e-10  # the pose is reproduced to this (positions / length scale, rad) where Newton converges ...
+_POLISH_ACCEPT = 1e-9  # ... and a polished candidate within this is kept
+
+
+def _polish(raw, T, limits, near, tol):
+    """The candidates after a few Newton steps on the arm's FK (to tol); one that does
+    not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
+    solution are kept once. near: only candidates within this error of the pose are polished (None:
+    all)."""
+    if not raw:
+        return raw
+    tgt = _target(_as_pose(T))
+    out = []
+    for i in range(0, len(raw), N_JOINTS + 1):
+        if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False) is None:
+            continue
+        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS)
+        # at a singular pose an error may remain that Newton cannot remove to first order
+        q = _accept(q, tgt, _POLISH_ACCEPT, limits)
+        if q is not None and not any(max(abs(_wrap_angle(a - b)) if rev else abs(a - b) / _LENGTH_SCALE
+                                         for a, b, rev in zip(q, out[k:k + N_JOINTS], REVOLUTE)) < 1e-6
+                                     for k in range(0, len(out), N_JOINTS + 1)):
+            out += q + [int(raw[i + N_JOINTS])]
+    return out
 
 
 def _finish(raw, q_seed):
@@ -508,13 +547,27 @@ def _finish(raw, q_seed):
     return Q, masks
 
 
-def _candidates(T, free, samples, check, limits):
-    """The flat candidates of T."""
+def _candidates(T, free, samples, check, limits, relax=True):
+    """The flat candidates of T.
+
+    relax: when the closed form finds nothing, retry with the reach guards relaxed and polish.
+    """
     check = CHECK_DEFAULT if check is None else check
     if free is not None and len(free):
         raise ValueError("this arm has no free joints (FREE_JOINTS is empty)")
-    raw = _solve_raw(T, check, limits, ())
+    free = ()
+    raw = _solve_raw(T, check, limits, free)
+    if not raw and relax:
+        # nothing: rounding may have put the pose just outside a reach guard (at a reach boundary, or
+        # in a singular case whose held values all miss the reach: an elbow nearly straight at a wrist
+        # singularity); the guards relaxed give boundary candidates, and Newton those near the pose
+        raw = _solve_raw(T, False, False, free, _grel=_RELAX_GUARD)
+        raw = _polish(raw, T, limits, _RELAX_NEAR, 1e-12)
     return raw
+
+
+_RELAX_GUARD = 1e-3  # the reach guards' relative slack of the retry when the closed form finds nothing
+_RELAX_NEAR = 1e-2  # a boundary candidate of the retry farther than this from the pose is not polished
 
 
 def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
@@ -813,6 +866,7 @@ def _solve_batch_regular(Ts, check, limits):
         valid marks the branches that are solutions. fallback (m,) marks the poses that reach a
         singular case, which solve() must take.
     """
+    _grel = 1e-10
     _fb = np.zeros(len(Ts), dtype=bool)
     with np.errstate(all="ignore"):
         _tgt = np.ascontiguousarray(np.moveaxis(Ts[:, :3, :4], 0, -1))
@@ -824,7 +878,7 @@ def _solve_batch_regular(Ts, check, limits):
         _e2 = -pz + (0.1)*r33 + 0.4
         _r4 = 1
         _d1 = -_e1*_e1 + _r1
-        _ok1 = _ok & (_d1 >= -1e-10*_r1)
+        _ok1 = _ok & (_d1 >= -_grel*_r1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -839,7 +893,7 @@ def _solve_batch_regular(Ts, check, limits):
         _h0 = -0.16*_t18
         _fb = _fb | _any_branch((_m2 < 1e-14) & _ok3)
         _d2 = -_e2*_e2 + _r2
-        _ok4 = _ok3 & (_d2 >= -1e-10*_r2)
+        _ok4 = _ok3 & (_d2 >= -_grel*_r2)
         _if5 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if5, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -863,7 +917,7 @@ def _solve_batch_regular(Ts, check, limits):
         _d4 = -_e4*_e4 + _r4
         _h1 = c1*r21 + (-1)*r11*s1
         _h2 = c1*r22 + (-1)*r12*s1
-        _ok8 = _ok7 & (_d4 >= -1e-10*_r4)
+        _ok8 = _ok7 & (_d4 >= -_grel*_r4)
         _if9 = (_d4 <= 1e-14*_r4)
         _q4 = _select(_if9, 0, np.sqrt(_d4))
         _k4 = _BRANCH3
@@ -961,6 +1015,7 @@ def solve_batch(Ts, *, limits=True, check=None):
         _part = slice(_start, _start + _CHUNK)
         _qs, _valid, _fallback[_part] = _solve_batch_regular(Ts[_part], CHECK_DEFAULT if check is None else check, limits)
         _fallback[_part] |= _gather(_qs, _valid, Q[_part], counts[_part])
+        _fallback[_part] |= counts[_part] == 0  # solve() retries those with the reach guards relaxed
     for i in np.flatnonzero(_fallback):
         sols = solve(Ts[i], limits=limits, check=check)
         k = min(len(sols), MAX_SOLUTIONS)

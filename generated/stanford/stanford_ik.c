@@ -821,12 +821,33 @@ const char *stanford_ik_branches(void)
     return "wrist,5,f,n;q3,3,,;q2,2,,";
 }
 
+/* 1 when no candidate of sols[start..cnt) of free family mask equals sol in the joints outside that family:
+   another held value's member of a family a free loop already gave is not given again. */
+static int stanford_ik_novel_(const double *sols, const unsigned *masks, int start, int cnt, const double *sol,
+    unsigned mask)
+{
+    int k, j;
+    for (k = start; k < cnt; ++k) {
+        int same = masks[k] == mask;
+        for (j = 0; j < STANFORD_IK_N_JOINTS && same; ++j) {
+            const double d = sols[STANFORD_IK_N_JOINTS * k + j] - sol[j];
+            if (mask >> j & 1u) continue;
+            same = stanford_ik_revolute_[j] ? fabs(stanford_ik_wrap_angle_(d)) <= 1e-9
+                                               : fabs(d) <= 1e-9 * STANFORD_IK_LENGTH_SCALE_;
+        }
+        if (same) return 0;
+    }
+    return 1;
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
-static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
+static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double _grel,
+    double *_sols, unsigned *_masks)
 {
     double _tgt[12];
     int _cnt = 0;
     int _i;
+    (void)_grel;  /* the reach guards' relative slack */
     for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
     {
         const double _z = _tgt[0] + _tgt[1] + _tgt[2] + _tgt[4] + _tgt[5] + _tgt[6] + _tgt[8] + _tgt[9] + _tgt[10]
@@ -870,7 +891,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
         _b1 = 0.0;
         _e1 = -px*px + (0.526)*px*r13 - py*py + (0.526)*py*r23 - pz*pz + (0.526)*pz*r33 - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
         _d1 = -4.0*_a1*_e1 + _b1*_b1;
-        if (_d1 >= -1e-10*_b1*_b1 - 4e-10*fabs(_a1*_e1)) {
+        if (_d1 >= -_grel*(_b1*_b1 + 4.0*fabs(_a1*_e1))) {
             if (_d1 <= 1e-14*_b1*_b1) {
                 _q1 = 0.0;
             } else {
@@ -888,9 +909,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                         if (_x2*_x2 <= 1e-13) {
                             {
                                 static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                const int _ln2 = _cnt;
                                 int _li2;
                                 for (_li2 = 0; _li2 < 24; ++_li2) {
-                                    const int _ln2 = _cnt;
                                     _v2 = _lv2[_li2];
                                     c2 = cos(_v2);
                                     s2 = sin(_v2);
@@ -900,9 +921,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                     if (_m12 < 1e-15) {
                                         {
                                             static const double _lv3[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                            const int _ln3 = _cnt;
                                             int _li3;
                                             for (_li3 = 0; _li3 < 24; ++_li3) {
-                                                const int _ln3 = _cnt;
                                                 _v12 = _lv3[_li3];
                                                 c1 = cos(_v12);
                                                 s1 = sin(_v12);
@@ -910,7 +931,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _e17 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                                 _r17 = 1.0;
                                                 _d17 = -_e17*_e17 + _r17;
-                                                if (_d17 >= -1e-10*_r17) {
+                                                if (_d17 >= -_grel*_r17) {
                                                     if (_d17 <= 1e-14*_r17) {
                                                         _q17 = 0.0;
                                                     } else {
@@ -928,9 +949,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             if (-_m18 < 1e-14) {
                                                                 {
                                                                     static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                    const int _ln5 = _cnt;
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 24; ++_li5) {
-                                                                        const int _ln5 = _cnt;
                                                                         _v18 = _lv5[_li5];
                                                                         c4 = cos(_v18);
                                                                         s4 = sin(_v18);
@@ -954,13 +975,13 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                                 _sol[3] = _qa4;
                                                                                 _sol[4] = _qa5;
                                                                                 _sol[5] = _qa6;
-                                                                                if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol))) {
+                                                                                if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol)) && stanford_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 59u)) {
                                                                                     _masks[_cnt] = 59u;  /* free family: q1, q2, q4, q5, q6 */
                                                                                     ++_cnt;
                                                                                 }
                                                                             }
                                                                         }
-                                                                        if (_cnt > _ln5) break;  /* the first value with a solution */
+                                                                        if (_cnt - _ln5 >= 1) break;  /* every branch found */
                                                                     }
                                                                 }
                                                             } else {
@@ -990,7 +1011,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol))) {
+                                                                            if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol)) && stanford_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 59u)) {
                                                                                 _masks[_cnt] = 59u;  /* free family: q1, q2, q4, q5, q6 */
                                                                                 ++_cnt;
                                                                             }
@@ -1001,7 +1022,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         }
                                                     }
                                                 }
-                                                if (_cnt > _ln3) break;  /* the first value with a solution */
+                                                if (_cnt - _ln3 >= 2) break;  /* every branch found */
                                             }
                                         }
                                     } else {
@@ -1016,7 +1037,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _e13 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                             _r13 = 1.0;
                                             _d13 = -_e13*_e13 + _r13;
-                                            if (_d13 >= -1e-10*_r13) {
+                                            if (_d13 >= -_grel*_r13) {
                                                 if (_d13 <= 1e-14*_r13) {
                                                     _q13 = 0.0;
                                                 } else {
@@ -1034,9 +1055,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         if (-_m14 < 1e-14) {
                                                             {
                                                                 static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                const int _ln7 = _cnt;
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 24; ++_li7) {
-                                                                    const int _ln7 = _cnt;
                                                                     _v14 = _lv7[_li7];
                                                                     c4 = cos(_v14);
                                                                     s4 = sin(_v14);
@@ -1060,13 +1081,13 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol))) {
+                                                                            if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol)) && stanford_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 59u)) {
                                                                                 _masks[_cnt] = 59u;  /* free family: q1, q2, q4, q5, q6 */
                                                                                 ++_cnt;
                                                                             }
                                                                         }
                                                                     }
-                                                                    if (_cnt > _ln7) break;  /* the first value with a solution */
+                                                                    if (_cnt - _ln7 >= 1) break;  /* every branch found */
                                                                 }
                                                             }
                                                         } else {
@@ -1096,7 +1117,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         _sol[3] = _qa4;
                                                                         _sol[4] = _qa5;
                                                                         _sol[5] = _qa6;
-                                                                        if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol))) {
+                                                                        if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol)) && stanford_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 59u)) {
                                                                             _masks[_cnt] = 59u;  /* free family: q1, q2, q4, q5, q6 */
                                                                             ++_cnt;
                                                                         }
@@ -1109,7 +1130,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             }
                                         }
                                     }
-                                    if (_cnt > _ln2) break;  /* the first value with a solution */
+                                    if (_cnt - _ln2 >= 2) break;  /* every branch found */
                                 }
                             }
                         }
@@ -1118,7 +1139,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                         _a2 = -q3;
                         _r2 = _a2*_a2;
                         _d2 = -_e2*_e2 + _r2;
-                        if (_d2 >= -1e-10*_r2) {
+                        if (_d2 >= -_grel*_r2) {
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -1137,9 +1158,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                     if (_m3 < 1e-15) {
                                         {
                                             static const double _lv9[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                            const int _ln9 = _cnt;
                                             int _li9;
                                             for (_li9 = 0; _li9 < 24; ++_li9) {
-                                                const int _ln9 = _cnt;
                                                 _v3 = _lv9[_li9];
                                                 c1 = cos(_v3);
                                                 s1 = sin(_v3);
@@ -1147,7 +1168,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _e8 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
-                                                if (_d8 >= -1e-10*_r8) {
+                                                if (_d8 >= -_grel*_r8) {
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -1165,9 +1186,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             if (-_m9 < 1e-14) {
                                                                 {
                                                                     static const double _lv11[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                    const int _ln11 = _cnt;
                                                                     int _li11;
                                                                     for (_li11 = 0; _li11 < 24; ++_li11) {
-                                                                        const int _ln11 = _cnt;
                                                                         _v9 = _lv11[_li11];
                                                                         c4 = cos(_v9);
                                                                         s4 = sin(_v9);
@@ -1191,13 +1212,13 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                                 _sol[3] = _qa4;
                                                                                 _sol[4] = _qa5;
                                                                                 _sol[5] = _qa6;
-                                                                                if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol))) {
+                                                                                if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol)) && stanford_ik_novel_(_sols, _masks, _ln11, _cnt, _sol, 57u)) {
                                                                                     _masks[_cnt] = 57u;  /* free family: q1, q4, q5, q6 */
                                                                                     ++_cnt;
                                                                                 }
                                                                             }
                                                                         }
-                                                                        if (_cnt > _ln11) break;  /* the first value with a solution */
+                                                                        if (_cnt - _ln11 >= 1) break;  /* every branch found */
                                                                     }
                                                                 }
                                                             } else {
@@ -1227,7 +1248,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol))) {
+                                                                            if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol)) && stanford_ik_novel_(_sols, _masks, _ln9, _cnt, _sol, 57u)) {
                                                                                 _masks[_cnt] = 57u;  /* free family: q1, q4, q5, q6 */
                                                                                 ++_cnt;
                                                                             }
@@ -1238,7 +1259,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         }
                                                     }
                                                 }
-                                                if (_cnt > _ln9) break;  /* the first value with a solution */
+                                                if (_cnt - _ln9 >= 2) break;  /* every branch found */
                                             }
                                         }
                                     } else {
@@ -1253,7 +1274,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _e4 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
-                                            if (_d4 >= -1e-10*_r4) {
+                                            if (_d4 >= -_grel*_r4) {
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {
@@ -1271,9 +1292,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         if (-_m5 < 1e-14) {
                                                             {
                                                                 static const double _lv13[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                const int _ln13 = _cnt;
                                                                 int _li13;
                                                                 for (_li13 = 0; _li13 < 24; ++_li13) {
-                                                                    const int _ln13 = _cnt;
                                                                     _v5 = _lv13[_li13];
                                                                     c4 = cos(_v5);
                                                                     s4 = sin(_v5);
@@ -1297,13 +1318,13 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol))) {
+                                                                            if (stanford_ik_finite_(_sol) && (!_check || stanford_ik_residual_(_sol, _tgt) <= STANFORD_IK_CHECK_TOL_) && (!_limits || stanford_ik_clip_(_sol)) && stanford_ik_novel_(_sols, _masks, _ln13, _cnt, _sol, 40u)) {
                                                                                 _masks[_cnt] = 40u;  /* free family: q4, q6 */
                                                                                 ++_cnt;
                                                                             }
                                                                         }
                                                                     }
-                                                                    if (_cnt > _ln13) break;  /* the first value with a solution */
+                                                                    if (_cnt - _ln13 >= 1) break;  /* every branch found */
                                                                 }
                                                             }
                                                         } else {
@@ -1402,11 +1423,59 @@ void stanford_ik_default_options(stanford_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
-static int stanford_ik_candidates_(const double *T, int check, int limits, double *sols,
-    unsigned *masks)
+#define STANFORD_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
+#define STANFORD_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
+#define STANFORD_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
+#define STANFORD_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
+#define STANFORD_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
+
+/* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
+   does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
+   one solution are kept once. near > 0: only candidates within this error of the pose are polished.
+   Returns the number kept. */
+static int stanford_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
+    unsigned *masks, int k)
 {
-    int k = stanford_ik_raw_(T, check, limits, sols, masks);
+    double tgt[STANFORD_IK_TARGET_SIZE_], out[STANFORD_IK_N_JOINTS];
+    int kept = 0, steps, i, j;
+    if (k == 0) return 0;
+    stanford_ik_target_(T, tgt);
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[STANFORD_IK_N_JOINTS * i];
+        if (near > 0.0 && !stanford_ik_accept_(q, tgt, near, 0, out)) continue;
+        (void)stanford_ik_newton_(q, tgt, tol, STANFORD_IK_POLISH_STEPS_, &steps);
+        /* at a singular pose an error may remain that Newton cannot remove to first order */
+        if (stanford_ik_accept_(q, tgt, STANFORD_IK_POLISH_ACCEPT_, limits, out)) {
+            int dup = 0, u;
+            for (u = 0; u < kept && !dup; ++u) {
+                double worst = 0.0;
+                for (j = 0; j < STANFORD_IK_N_JOINTS; ++j) {
+                    double d = out[j] - sols[STANFORD_IK_N_JOINTS * u + j];
+                    d = stanford_ik_revolute_[j] ? fabs(stanford_ik_wrap_angle_(d)) : fabs(d) / STANFORD_IK_LENGTH_SCALE_;
+                    if (d > worst) worst = d;
+                }
+                dup = worst < 1e-6;
+            }
+            if (dup) continue;
+            for (j = 0; j < STANFORD_IK_N_JOINTS; ++j) sols[STANFORD_IK_N_JOINTS * kept + j] = out[j];
+            masks[kept++] = masks[i];
+        }
+    }
+    return kept;
+}
+
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
+   relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
+   put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
+   reach), and Newton polishes the boundary candidates near the pose. */
+static int stanford_ik_candidates_(const double *T, int check, int limits, int relax,
+    double *sols, unsigned *masks)
+{
+    int k = stanford_ik_raw_(T, check, limits, 1e-10, sols, masks);
+    if (k == 0 && relax) {
+        k = stanford_ik_raw_(T, 0, 0, STANFORD_IK_RELAX_GUARD_, sols, masks);
+        k = stanford_ik_polish_(T, limits, STANFORD_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+    }
     return k;
 }
 
@@ -1449,7 +1518,7 @@ int stanford_ik_solve_ex(const double T[16], const stanford_ik_options *opt, dou
         if (opt->check >= 0) check = opt->check != 0;
         seed = opt->q_seed;
     }
-    k = stanford_ik_candidates_(T, check, limits, sols, masks);
+    k = stanford_ik_candidates_(T, check, limits, 1, sols, masks);
     return stanford_ik_finish_(sols, masks, k, seed, STANFORD_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 

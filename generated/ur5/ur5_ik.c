@@ -960,12 +960,33 @@ const char *ur5_ik_branches(void)
     return "shoulder,1,r,l;elbow,3,u,d;wrist,5,f,n";
 }
 
+/* 1 when no candidate of sols[start..cnt) of free family mask equals sol in the joints outside that family:
+   another held value's member of a family a free loop already gave is not given again. */
+static int ur5_ik_novel_(const double *sols, const unsigned *masks, int start, int cnt, const double *sol,
+    unsigned mask)
+{
+    int k, j;
+    for (k = start; k < cnt; ++k) {
+        int same = masks[k] == mask;
+        for (j = 0; j < UR5_IK_N_JOINTS && same; ++j) {
+            const double d = sols[UR5_IK_N_JOINTS * k + j] - sol[j];
+            if (mask >> j & 1u) continue;
+            same = ur5_ik_revolute_[j] ? fabs(ur5_ik_wrap_angle_(d)) <= 1e-9
+                                               : fabs(d) <= 1e-9 * UR5_IK_LENGTH_SCALE_;
+        }
+        if (same) return 0;
+    }
+    return 1;
+}
+
 /* Every candidate of pose _pose into _sols (rows of N_JOINTS) and _masks; returns their number. */
-static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_sols, unsigned *_masks)
+static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _grel,
+    double *_sols, unsigned *_masks)
 {
     double _tgt[12];
     int _cnt = 0;
     int _i;
+    (void)_grel;  /* the reach guards' relative slack */
     for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
     {
         const double _z = _tgt[0] + _tgt[1] + _tgt[2] + _tgt[4] + _tgt[5] + _tgt[6] + _tgt[8] + _tgt[9] + _tgt[10]
@@ -1009,7 +1030,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
             _b1 = px - 0.0823*r13;
             _r1 = _a1*_a1 + _b1*_b1;
             _d1 = -_e1*_e1 + _r1;
-            if (_d1 >= -1e-10*_r1) {
+            if (_d1 >= -_grel*_r1) {
                 if (_d1 <= 1e-14*_r1) {
                     _q1 = 0.0;
                 } else {
@@ -1026,7 +1047,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                         _e2 = c1*r23 - r13*s1;
                         _r2 = 1.0;
                         _d2 = -_e2*_e2 + _r2;
-                        if (_d2 >= -1e-10*_r2) {
+                        if (_d2 >= -_grel*_r2) {
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -1044,9 +1065,9 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                     if (-_m3 < 1e-14) {
                                         {
                                             static const double _lv3[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                            const int _ln3 = _cnt;
                                             int _li3;
                                             for (_li3 = 0; _li3 < 24; ++_li3) {
-                                                const int _ln3 = _cnt;
                                                 _v3 = _lv3[_li3];
                                                 c234 = cos(_v3);
                                                 s234 = sin(_v3);
@@ -1069,7 +1090,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                     _e10 = -_t21*_t27 + _t21 + (0.1646)*_t22*pz - 0.0146755714*_t22 - _t23*_t24 - _t23*_t25 + 2.0*_t24*_t25 + _t24*_t26 + _t25*_t26 + _t27*px*px + (0.1893)*c234*pz - 0.0168777987*c234 - 0.00677329*c5*c5 + pz*pz - 0.178318*pz - 0.310803822719;
                                                     _r10 = 0.11116389515625;
                                                     _d10 = -_e10*_e10 + _r10;
-                                                    if (_d10 >= -1e-10*_r10) {
+                                                    if (_d10 >= -_grel*_r10) {
                                                         if (_d10 <= 1e-14*_r10) {
                                                             _q10 = 0.0;
                                                         } else {
@@ -1087,9 +1108,9 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                                 if (-_m11 < 1e-14) {
                                                                     {
                                                                         static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                        const int _ln5 = _cnt;
                                                                         int _li5;
                                                                         for (_li5 = 0; _li5 < 24; ++_li5) {
-                                                                            const int _ln5 = _cnt;
                                                                             _v11 = _lv5[_li5];
                                                                             c2 = cos(_v11);
                                                                             s2 = sin(_v11);
@@ -1108,12 +1129,12 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                                                 _sol[3] = _qa4;
                                                                                 _sol[4] = _qa5;
                                                                                 _sol[5] = _qa6;
-                                                                                if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_)) {
+                                                                                if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 46u)) {
                                                                                     _masks[_cnt] = 46u;  /* free family: q2, q3, q4, q6 */
                                                                                     ++_cnt;
                                                                                 }
                                                                             }
-                                                                            if (_cnt > _ln5) break;  /* the first value with a solution */
+                                                                            if (_cnt - _ln5 >= 1) break;  /* every branch found */
                                                                         }
                                                                     }
                                                                 } else {
@@ -1142,7 +1163,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_)) {
+                                                                            if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 46u)) {
                                                                                 _masks[_cnt] = 46u;  /* free family: q2, q3, q4, q6 */
                                                                                 ++_cnt;
                                                                             }
@@ -1153,7 +1174,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                         }
                                                     }
                                                 }
-                                                if (_cnt > _ln3) break;  /* the first value with a solution */
+                                                if (_cnt - _ln3 >= 2) break;  /* every branch found */
                                             }
                                         }
                                     } else {
@@ -1182,7 +1203,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                 _e5 = -_t2*_t8 + _t2 + (0.1646)*_t3*pz - 0.0146755714*_t3 - _t4*_t5 - _t4*_t6 + 2.0*_t5*_t6 + _t5*_t7 + _t6*_t7 + _t8*px*px + (0.1893)*c234*pz - 0.0168777987*c234 - 0.00677329*c5*c5 + pz*pz - 0.178318*pz - 0.310803822719;
                                                 _r5 = 0.11116389515625;
                                                 _d5 = -_e5*_e5 + _r5;
-                                                if (_d5 >= -1e-10*_r5) {
+                                                if (_d5 >= -_grel*_r5) {
                                                     if (_d5 <= 1e-14*_r5) {
                                                         _q5 = 0.0;
                                                     } else {
@@ -1200,9 +1221,9 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                             if (-_m6 < 1e-14) {
                                                                 {
                                                                     static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                    const int _ln7 = _cnt;
                                                                     int _li7;
                                                                     for (_li7 = 0; _li7 < 24; ++_li7) {
-                                                                        const int _ln7 = _cnt;
                                                                         _v6 = _lv7[_li7];
                                                                         c2 = cos(_v6);
                                                                         s2 = sin(_v6);
@@ -1221,12 +1242,12 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double *_so
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_)) {
+                                                                            if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 10u)) {
                                                                                 _masks[_cnt] = 10u;  /* free family: q2, q4 */
                                                                                 ++_cnt;
                                                                             }
                                                                         }
-                                                                        if (_cnt > _ln7) break;  /* the first value with a solution */
+                                                                        if (_cnt - _ln7 >= 1) break;  /* every branch found */
                                                                     }
                                                                 }
                                                             } else {
@@ -1324,11 +1345,59 @@ void ur5_ik_default_options(ur5_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. */
-static int ur5_ik_candidates_(const double *T, int check, int limits, double *sols,
-    unsigned *masks)
+#define UR5_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
+#define UR5_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
+#define UR5_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
+#define UR5_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
+#define UR5_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
+
+/* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
+   does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
+   one solution are kept once. near > 0: only candidates within this error of the pose are polished.
+   Returns the number kept. */
+static int ur5_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
+    unsigned *masks, int k)
 {
-    int k = ur5_ik_raw_(T, check, limits, sols, masks);
+    double tgt[UR5_IK_TARGET_SIZE_], out[UR5_IK_N_JOINTS];
+    int kept = 0, steps, i, j;
+    if (k == 0) return 0;
+    ur5_ik_target_(T, tgt);
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[UR5_IK_N_JOINTS * i];
+        if (near > 0.0 && !ur5_ik_accept_(q, tgt, near, 0, out)) continue;
+        (void)ur5_ik_newton_(q, tgt, tol, UR5_IK_POLISH_STEPS_, &steps);
+        /* at a singular pose an error may remain that Newton cannot remove to first order */
+        if (ur5_ik_accept_(q, tgt, UR5_IK_POLISH_ACCEPT_, limits, out)) {
+            int dup = 0, u;
+            for (u = 0; u < kept && !dup; ++u) {
+                double worst = 0.0;
+                for (j = 0; j < UR5_IK_N_JOINTS; ++j) {
+                    double d = out[j] - sols[UR5_IK_N_JOINTS * u + j];
+                    d = ur5_ik_revolute_[j] ? fabs(ur5_ik_wrap_angle_(d)) : fabs(d) / UR5_IK_LENGTH_SCALE_;
+                    if (d > worst) worst = d;
+                }
+                dup = worst < 1e-6;
+            }
+            if (dup) continue;
+            for (j = 0; j < UR5_IK_N_JOINTS; ++j) sols[UR5_IK_N_JOINTS * kept + j] = out[j];
+            masks[kept++] = masks[i];
+        }
+    }
+    return kept;
+}
+
+/* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
+   relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
+   put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
+   reach), and Newton polishes the boundary candidates near the pose. */
+static int ur5_ik_candidates_(const double *T, int check, int limits, int relax,
+    double *sols, unsigned *masks)
+{
+    int k = ur5_ik_raw_(T, check, limits, 1e-10, sols, masks);
+    if (k == 0 && relax) {
+        k = ur5_ik_raw_(T, 0, 0, UR5_IK_RELAX_GUARD_, sols, masks);
+        k = ur5_ik_polish_(T, limits, UR5_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+    }
     return k;
 }
 
@@ -1371,7 +1440,7 @@ int ur5_ik_solve_ex(const double T[16], const ur5_ik_options *opt, double *q_out
         if (opt->check >= 0) check = opt->check != 0;
         seed = opt->q_seed;
     }
-    k = ur5_ik_candidates_(T, check, limits, sols, masks);
+    k = ur5_ik_candidates_(T, check, limits, 1, sols, masks);
     return ur5_ik_finish_(sols, masks, k, seed, UR5_IK_MAX_SOLUTIONS, order, q_out, free_mask);
 }
 

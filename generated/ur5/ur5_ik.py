@@ -157,9 +157,10 @@ def _residual(sol, tgt):
     return err
 
 
-def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
+def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos,
+               _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
-    (_free: the values of FREE_JOINTS)."""
+    (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
@@ -180,7 +181,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
         pass
     else:
         _d1 = -_e1*_e1 + _r1
-        if (_d1 >= -1e-10*_r1):
+        if (_d1 >= -_grel*_r1):
             if (_d1 <= 1e-14*_r1):
                 _q1 = 0
             else:
@@ -197,7 +198,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                 _t8 = c1*c1
                 _h4 = _h5 + (-1)*_t2*_t8 + 2*_t5*_t6 + _t8*px*px
                 _h2 = (-1)*c1*px + (-1)*py*s1
-                if (_d2 >= -1e-10*_r2):
+                if (_d2 >= -_grel*_r2):
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0
                     else:
@@ -211,8 +212,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                         _S3 = (-1)*r33*s5
                         _h0 = _h4 - 0.00677329*c5*c5
                         if (-_m3 < 1e-14):
+                            _lc1 = len(_out)
                             for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
-                                _lc1 = len(_out)
                                 c234 = _cos(_v3)
                                 s234 = _sin(_v3)
                                 _t19 = c1*s234
@@ -234,7 +235,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                     _e10 = -_t21*_t27 + _t21 + (0.1646)*_t22*pz - 0.0146755714*_t22 - _t23*_t24 - _t23*_t25 + 2*_t24*_t25 + _t24*_t26 + _t25*_t26 + _t27*px*px + (0.1893)*c234*pz - 0.0168777987*c234 - 0.00677329*c5*c5 + pz*pz - 0.178318*pz - 0.310803822719
                                     _r10 = 0.11116389515625
                                     _d10 = -_e10*_e10 + _r10
-                                    if (_d10 >= -1e-10*_r10):
+                                    if (_d10 >= -_grel*_r10):
                                         if (_d10 <= 1e-14*_r10):
                                             _q10 = 0
                                         else:
@@ -245,8 +246,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                             _qa3 = _atan2(s3, c3)
                                             _m11 = -0.3334125*c3 - 0.3344850625
                                             if (-_m11 < 1e-14):
+                                                _lc2 = len(_out)
                                                 for _v11 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
-                                                    _lc2 = len(_out)
                                                     c2 = _cos(_v11)
                                                     s2 = _sin(_v11)
                                                     _qa2 = _atan2(s2, c2)
@@ -259,9 +260,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc2, _sol, 46):
                                                         _out += _sol + (46,)
-                                                    if len(_out) > _lc2:
+                                                    if len(_out) - _lc2 >= 7:
                                                         break
                                             else:
                                                 _t28 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159
@@ -284,9 +285,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc1, _sol, 46):
                                                         _out += _sol + (46,)
-                                if len(_out) > _lc1:
+                                if len(_out) - _lc1 >= 14:
                                     break
                         else:
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
@@ -309,7 +310,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                     s6 = _S4/_n4
                                     _qa6 = _atan2(s6, c6)
                                     _d5 = -_e5*_e5 + _r5
-                                    if (_d5 >= -1e-10*_r5):
+                                    if (_d5 >= -_grel*_r5):
                                         if (_d5 <= 1e-14*_r5):
                                             _q5 = 0
                                         else:
@@ -324,8 +325,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                             _C6 = _t10*_t9 + _t11*_t12
                                             _S6 = (-1)*_t10*_t12 + _t11*_t9
                                             if (-_m6 < 1e-14):
+                                                _lc3 = len(_out)
                                                 for _v6 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
-                                                    _lc3 = len(_out)
                                                     c2 = _cos(_v6)
                                                     s2 = _sin(_v6)
                                                     _qa2 = _atan2(s2, c2)
@@ -338,9 +339,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc3, _sol, 10):
                                                         _out += _sol + (10,)
-                                                    if len(_out) > _lc3:
+                                                    if len(_out) - _lc3 >= 7:
                                                         break
                                             else:
                                                 _n6 = _sqrt(_C6*_C6 + _S6*_S6)
@@ -362,8 +363,46 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
     return _out
 
 
+def _novel(out, start, sol, mask):
+    """Whether no candidate of out (flat) from index start on, of the same free family (mask), equals
+    sol in the joints outside that family: another held value's member of a family already given."""
+    for k in range(start, len(out), N_JOINTS + 1):
+        if out[k + N_JOINTS] == mask and all(
+                mask >> j & 1 or (abs(_wrap_angle(out[k + j] - sol[j])) <= 1e-9 if REVOLUTE[j]
+                                  else abs(out[k + j] - sol[j]) <= 1e-9 * _LENGTH_SCALE) for j in range(N_JOINTS)):
+            return False
+    return True
+
+
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+_POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
+_POLISH_TOL = 1e-10  # the pose is reproduced to this (positions / length scale, rad) where Newton converges ...
+_POLISH_ACCEPT = 1e-9  # ... and a polished candidate within this is kept
+
+
+def _polish(raw, T, limits, near, tol):
+    """The candidates after a few Newton steps on the arm's FK (to tol); one that does
+    not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
+    solution are kept once. near: only candidates within this error of the pose are polished (None:
+    all)."""
+    if not raw:
+        return raw
+    tgt = _target(_as_pose(T))
+    out = []
+    for i in range(0, len(raw), N_JOINTS + 1):
+        if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False) is None:
+            continue
+        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS)
+        # at a singular pose an error may remain that Newton cannot remove to first order
+        q = _accept(q, tgt, _POLISH_ACCEPT, limits)
+        if q is not None and not any(max(abs(_wrap_angle(a - b)) if rev else abs(a - b) / _LENGTH_SCALE
+                                         for a, b, rev in zip(q, out[k:k + N_JOINTS], REVOLUTE)) < 1e-6
+                                     for k in range(0, len(out), N_JOINTS + 1)):
+            out += q + [int(raw[i + N_JOINTS])]
+    return out
 
 
 def _finish(raw, q_seed):
@@ -383,13 +422,27 @@ def _finish(raw, q_seed):
     return Q, masks
 
 
-def _candidates(T, free, samples, check, limits):
-    """The flat candidates of T."""
+def _candidates(T, free, samples, check, limits, relax=True):
+    """The flat candidates of T.
+
+    relax: when the closed form finds nothing, retry with the reach guards relaxed and polish.
+    """
     check = CHECK_DEFAULT if check is None else check
     if free is not None and len(free):
         raise ValueError("this arm has no free joints (FREE_JOINTS is empty)")
-    raw = _solve_raw(T, check, limits, ())
+    free = ()
+    raw = _solve_raw(T, check, limits, free)
+    if not raw and relax:
+        # nothing: rounding may have put the pose just outside a reach guard (at a reach boundary, or
+        # in a singular case whose held values all miss the reach: an elbow nearly straight at a wrist
+        # singularity); the guards relaxed give boundary candidates, and Newton those near the pose
+        raw = _solve_raw(T, False, False, free, _grel=_RELAX_GUARD)
+        raw = _polish(raw, T, limits, _RELAX_NEAR, 1e-12)
     return raw
+
+
+_RELAX_GUARD = 1e-3  # the reach guards' relative slack of the retry when the closed form finds nothing
+_RELAX_NEAR = 1e-2  # a boundary candidate of the retry farther than this from the pose is not polished
 
 
 def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
@@ -702,6 +755,7 @@ def _solve_batch_regular(Ts, check, limits):
         valid marks the branches that are solutions. fallback (m,) marks the poses that reach a
         singular case, which solve() must take.
     """
+    _grel = 1e-10
     _fb = np.zeros(len(Ts), dtype=bool)
     with np.errstate(all="ignore"):
         _tgt = np.ascontiguousarray(np.moveaxis(Ts[:, :3, :4], 0, -1))
@@ -720,7 +774,7 @@ def _solve_batch_regular(Ts, check, limits):
         _h1 = -pz + (0.0823)*r33
         _ok1 = _ok & np.logical_not((_m1 < 1e-14))
         _d1 = -_e1*_e1 + _r1
-        _ok2 = _ok1 & (_d1 >= -1e-10*_r1)
+        _ok2 = _ok1 & (_d1 >= -_grel*_r1)
         _if3 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if3, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -735,7 +789,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t8 = c1*c1
         _h4 = _h5 + (-1)*_t2*_t8 + 2*_t5*_t6 + _t8*px*px
         _h2 = (-1)*c1*px + (-1)*py*s1
-        _ok5 = _ok4 & (_d2 >= -1e-10*_r2)
+        _ok5 = _ok4 & (_d2 >= -_grel*_r2)
         _if6 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if6, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -766,7 +820,7 @@ def _solve_batch_regular(Ts, check, limits):
         c6 = _C4/_n4
         s6 = _S4/_n4
         _d5 = -_e5*_e5 + _r5
-        _ok10 = _ok9 & (_d5 >= -1e-10*_r5)
+        _ok10 = _ok9 & (_d5 >= -_grel*_r5)
         _if11 = (_d5 <= 1e-14*_r5)
         _q5 = _select(_if11, 0, np.sqrt(_d5))
         _k5 = _BRANCH3
@@ -863,6 +917,7 @@ def solve_batch(Ts, *, limits=True, check=None):
         _part = slice(_start, _start + _CHUNK)
         _qs, _valid, _fallback[_part] = _solve_batch_regular(Ts[_part], CHECK_DEFAULT if check is None else check, limits)
         _fallback[_part] |= _gather(_qs, _valid, Q[_part], counts[_part])
+        _fallback[_part] |= counts[_part] == 0  # solve() retries those with the reach guards relaxed
     for i in np.flatnonzero(_fallback):
         sols = solve(Ts[i], limits=limits, check=check)
         k = min(len(sols), MAX_SOLUTIONS)

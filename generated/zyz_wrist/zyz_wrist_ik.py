@@ -104,9 +104,10 @@ def _task_target(T):
     return M
 
 
-def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos, _sin=math.sin):
+def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=math.atan2, _cos=math.cos,
+               _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
-    (_free: the values of FREE_JOINTS)."""
+    (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _task_target(T).tolist()
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z != _z or _z in (math.inf, -math.inf):
@@ -115,7 +116,7 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
     _e1 = -r33
     _r1 = 1
     _d1 = -_e1*_e1 + _r1
-    if (_d1 >= -1e-10*_r1):
+    if (_d1 >= -_grel*_r1):
         if (_d1 <= 1e-14*_r1):
             _q1 = 0
         else:
@@ -128,8 +129,8 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
             _C2 = r13*s2
             _S2 = r23*s2
             if (_m2 < 1e-14):
+                _lc1 = len(_out)
                 for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
-                    _lc1 = len(_out)
                     c1 = _cos(_v2)
                     s1 = _sin(_v2)
                     _qa1 = _atan2(s1, c1)
@@ -143,9 +144,9 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
                         _sol = (_qa1, _qa2, _qa3)
                         if -_PI in _sol:
                             _sol = _wrap(_sol)
-                        if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
+                        if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc1, _sol, 5):
                             _out += _sol + (5,)
-                    if len(_out) > _lc1:
+                    if len(_out) - _lc1 >= 4:
                         break
             else:
                 _n2 = _sqrt(_C2*_C2 + _S2*_S2)
@@ -168,8 +169,46 @@ def _solve_raw(T, check, limits, _free, _sqrt=math.sqrt, _atan2=math.atan2, _cos
     return _out
 
 
+def _novel(out, start, sol, mask):
+    """Whether no candidate of out (flat) from index start on, of the same free family (mask), equals
+    sol in the joints outside that family: another held value's member of a family already given."""
+    for k in range(start, len(out), N_JOINTS + 1):
+        if out[k + N_JOINTS] == mask and all(
+                mask >> j & 1 or (abs(_wrap_angle(out[k + j] - sol[j])) <= 1e-9 if REVOLUTE[j]
+                                  else abs(out[k + j] - sol[j]) <= 1e-9 * _LENGTH_SCALE) for j in range(N_JOINTS)):
+            return False
+    return True
+
+
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+_POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
+_POLISH_TOL = 1e-10  # the pose is reproduced to this (positions / length scale, rad) where Newton converges ...
+_POLISH_ACCEPT = 1e-9  # ... and a polished candidate within this is kept
+
+
+def _polish(raw, T, limits, near, tol):
+    """The candidates after a few Newton steps on the arm's FK (to tol); one that does
+    not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
+    solution are kept once. near: only candidates within this error of the pose are polished (None:
+    all)."""
+    if not raw:
+        return raw
+    tgt = _target(_as_pose(T))
+    out = []
+    for i in range(0, len(raw), N_JOINTS + 1):
+        if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False) is None:
+            continue
+        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS)
+        # at a singular pose an error may remain that Newton cannot remove to first order
+        q = _accept(q, tgt, _POLISH_ACCEPT, limits)
+        if q is not None and not any(max(abs(_wrap_angle(a - b)) if rev else abs(a - b) / _LENGTH_SCALE
+                                         for a, b, rev in zip(q, out[k:k + N_JOINTS], REVOLUTE)) < 1e-6
+                                     for k in range(0, len(out), N_JOINTS + 1)):
+            out += q + [int(raw[i + N_JOINTS])]
+    return out
 
 
 def _finish(raw, q_seed):
@@ -189,13 +228,27 @@ def _finish(raw, q_seed):
     return Q, masks
 
 
-def _candidates(T, free, samples, check, limits):
-    """The flat candidates of T."""
+def _candidates(T, free, samples, check, limits, relax=True):
+    """The flat candidates of T.
+
+    relax: when the closed form finds nothing, retry with the reach guards relaxed and polish.
+    """
     check = CHECK_DEFAULT if check is None else check
     if free is not None and len(free):
         raise ValueError("this arm has no free joints (FREE_JOINTS is empty)")
-    raw = _solve_raw(T, check, limits, ())
+    free = ()
+    raw = _solve_raw(T, check, limits, free)
+    if not raw and relax:
+        # nothing: rounding may have put the pose just outside a reach guard (at a reach boundary, or
+        # in a singular case whose held values all miss the reach: an elbow nearly straight at a wrist
+        # singularity); the guards relaxed give boundary candidates, and Newton those near the pose
+        raw = _solve_raw(T, False, False, free, _grel=_RELAX_GUARD)
+        raw = _polish(raw, T, limits, _RELAX_NEAR, 1e-12)
     return raw
+
+
+_RELAX_GUARD = 1e-3  # the reach guards' relative slack of the retry when the closed form finds nothing
+_RELAX_NEAR = 1e-2  # a boundary candidate of the retry farther than this from the pose is not polished
 
 
 def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
@@ -433,6 +486,7 @@ def _solve_batch_regular(Ts, check, limits):
         valid marks the branches that are solutions. fallback (m,) marks the poses that reach a
         singular case, which solve() must take.
     """
+    _grel = 1e-10
     _fb = np.zeros(len(Ts), dtype=bool)
     with np.errstate(all="ignore"):
         _tgt = np.ascontiguousarray(np.moveaxis(_task_target(Ts), 0, -1))
@@ -442,7 +496,7 @@ def _solve_batch_regular(Ts, check, limits):
         _e1 = -r33
         _r1 = 1
         _d1 = -_e1*_e1 + _r1
-        _ok1 = _ok & (_d1 >= -1e-10*_r1)
+        _ok1 = _ok & (_d1 >= -_grel*_r1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -535,6 +589,7 @@ def solve_batch(Ts, *, limits=True, check=None):
         _part = slice(_start, _start + _CHUNK)
         _qs, _valid, _fallback[_part] = _solve_batch_regular(Ts[_part], CHECK_DEFAULT if check is None else check, limits)
         _fallback[_part] |= _gather(_qs, _valid, Q[_part], counts[_part])
+        _fallback[_part] |= counts[_part] == 0  # solve() retries those with the reach guards relaxed
     for i in np.flatnonzero(_fallback):
         sols = solve(Ts[i], limits=limits, check=check)
         k = min(len(sols), MAX_SOLUTIONS)

@@ -318,6 +318,7 @@ def batch_lines(plan: Plan, tree: list) -> list[str]:
         vectorised=vectorised,
         body=body,
         runtime_consts=runtime_consts,
+        guard_rel=repr(TreeBuilder(plan).guard_rel),
         free_sig="".join(f", {p}" for p in free),
         free_kw=free_kw,
         base=robot.base is not None,

@@ -25,7 +25,7 @@ from .printing import CPrinter, c_name
 from .python_backend import _all_steps, dh_rows, family_summary, urdf_doc
 from .render import render
 from .task_code import c_target, entry_indices
-from .tree import S, TreeBuilder, sub_blocks
+from .tree import S, TreeBuilder, emit_bound, has_kind, sub_blocks
 
 # Identifiers of <math.h> and C++ keywords that a runtime parameter of the same name would shadow
 # or break inside the generated functions (robot.py already rejects C keywords and q<j>, c<j>, ...).
@@ -60,6 +60,7 @@ class _CTree:
         self._seen: set[str] = set()
         self.reads: set[str] = set()
         self.loops = 0
+        self.starts: list[str] = []  # the enclosing free loops' start counts (innermost last)
         self.emits = 0
         self.angles: dict[int, tuple[set[str], sp.Expr]] = {}  # joint index -> (c/s names, angle)
 
@@ -157,12 +158,14 @@ class _CTree:
                 vals = ", ".join(_float(v) for v in values)
                 self.add(indent, "{")
                 self.add(indent + 1, f"static const double {table}[{len(values)}] = {{{vals}}};")
+                self.add(indent + 1, f"const int {before} = _cnt;")
                 self.add(indent + 1, f"int {idx};")
                 self.add(indent + 1, f"for ({idx} = 0; {idx} < {len(values)}; ++{idx}) {{")
-                self.add(indent + 2, f"const int {before} = _cnt;")
                 self.add(indent + 2, f"{self.write(var)} = {table}[{idx}];")
+                self.starts.append(before)
                 self.tree(body, indent + 2)
-                self.add(indent + 2, f"if (_cnt > {before}) break;  /* the first value with a solution */")
+                self.starts.pop()
+                self.add(indent + 2, f"if (_cnt - {before} >= {emit_bound(body)}) break;  /* every branch found */")
                 self.add(indent + 1, "}")
                 self.add(indent, "}")
             elif kind == "emit":
@@ -178,6 +181,8 @@ class _CTree:
                 cond = f"{P}_ik_finite_(_sol) && (!_check || {P}_ik_residual_(_sol, _tgt{{parg}}) <= {P.upper()}_IK_CHECK_TOL_)"
                 if self.has_limits:
                     cond += f" && (!_limits || {P}_ik_clip_(_sol))"
+                if self.starts:  # in a free loop: not another member of a family it already gave
+                    cond += f" && {P}_ik_novel_(_sols, _masks, {self.starts[-1]}, _cnt, _sol, {int(mask)}u)"
                 self.add(indent + 1, f"if ({cond}) {{")
                 family = ", ".join(f"q{j + 1}" for j in range(self.n) if int(mask) >> j & 1)
                 note = f"  /* free family: {family} */" if family else ""
@@ -327,7 +332,8 @@ class _Context:
             prologue += ["(void)_check;", "(void)_limits;", "(void)_sols;", "(void)_masks;"]
         elif not self.has_limits:
             prologue.append("(void)_limits;  /* the robot has no joint limits */")
-        return dict(body=body, prologue=prologue, raw_max=max(_bound(nodes), self.plan.max_solutions, 1))
+        return dict(body=body, prologue=prologue, raw_max=max(_bound(nodes), self.plan.max_solutions, 1),
+                    free_loops=has_kind(nodes, "free_loop"))
 
     # ---------------------------------------------------------------- forward kinematics
     def dh_product(self) -> list[str]:
@@ -484,6 +490,7 @@ class _Context:
             max_solutions=plan.max_solutions,
             check_default=1 if plan.needs_check else 0,
             check_tol=_float(plan.check_tol),
+            guard_rel=_float(self.builder.guard_rel),
             length_scale=_float(plan.length_scale),
             task=plan.task.kind,
             n_free=len(robot.free),
@@ -496,6 +503,7 @@ class _Context:
             free_hi=", ".join(_float(v) for _, v in self._free_ranges()),
             free_periodic=", ".join("1" if p else "0" for p in self._free_periodic()),
             free_samples=FREE_SAMPLES.get(len(robot.free), 6),
+            has_limits=self.has_limits,
             exact=robot.exact is not None and not plan.numeric,
             linalg=c_linalg(["null_right"]) if robot.exact is not None and not plan.numeric else "",
             pdecl=pdecl,

@@ -24,7 +24,7 @@ from .printing import JSPrinter, Temps, js_float
 from .python_backend import _count_assignments, dh_rows, family_summary, hoist, urdf_doc
 from .render import render
 from .task_code import js_as_pose, js_constants, js_target
-from .tree import S, TreeBuilder
+from .tree import S, TreeBuilder, emit_bound
 
 # Names a runtime parameter cannot take in the generated JavaScript: reserved words, the globals the
 # module reads, and the option names of solve()/solveNumeric() (parameters are passed among them).
@@ -61,6 +61,7 @@ class _JSTree:
         self.names: list[str] = []
         self._seen: set[str] = set()
         self.loops = 0
+        self.starts: list[str] = []  # the enclosing free loops' start counts (innermost last)
         self.leaf_q: dict[int, object] = {}  # revolute joint -> its output angle in c<j>, s<j>
 
     def add(self, indent: int, text: str) -> None:
@@ -122,10 +123,13 @@ class _JSTree:
                 _, var, values, body = node
                 self.loops += 1
                 count = self.write(f"_lc{self.loops}")
+                self.add(indent, f"{count} = _out.length;")
                 self.add(indent, f"for ({self.write(var)} of [{', '.join(js_float(v) for v in values)}]) {{")
-                self.add(indent + 1, f"{count} = _out.length;")
+                self.starts.append(count)
                 self.tree(body, indent + 1)
-                self.add(indent + 1, f"if (_out.length > {count}) break;  // the first value with a solution")
+                self.starts.pop()
+                bound = emit_bound(body) * (len(self.revolute) + 1)
+                self.add(indent + 1, f"if (_out.length - {count} >= {bound}) break;  // every branch found")
                 self.add(indent, "}")
             elif kind == "emit":
                 _, qs, mask = node
@@ -137,6 +141,8 @@ class _JSTree:
                 cond = f"_finite(_sol) && (!check || _residual(_sol, _tgt{self.free_args}) <= _CHECK_TOL)"
                 if self.has_limits:
                     cond += " && (!limits || (_sol = _clip(_sol)) !== null)"
+                if self.starts:  # in a free loop: not another member of a family it already gave
+                    cond += f" && _novel(_out, {self.starts[-1]}, _sol, {int(mask)})"
                 self.add(indent, f"if ({cond}) _push(_out, _sol, {int(mask)});")
             else:
                 raise JSBackendError(f"JavaScript backend: the code-tree node {kind!r} is not supported yet; "
@@ -284,6 +290,7 @@ def emit_js(plan: Plan) -> str:
         target_lines=js_target(plan, free_sig),
         as_pose_lines=js_as_pose(plan, free_sig),
         exact=robot.exact is not None and not plan.numeric,
+        guard_rel=repr(builder.guard_rel),
         joint_names="[" + ", ".join(_jsname(v) for v in robot.joint_names) + "]",
         base_link=_jsname(robot.base_link),
         tip_link=_jsname(robot.tip_link),

@@ -14,7 +14,7 @@ from .numeric_backend import python_context as numeric_context
 from .printing import PyPrinter, Temps, cse_assign
 from .render import render
 from .task_code import python_as_pose, python_constants, python_target
-from .tree import S, TreeBuilder, sub_blocks
+from .tree import S, TreeBuilder, emit_bound, sub_blocks
 
 
 class _Lines:
@@ -24,6 +24,8 @@ class _Lines:
         self.loops = 0
         self.has_limits = False
         self.leaf_q: dict[int, object] = {}  # revolute joint -> its output angle in c<j>, s<j>
+        self.starts: list[str] = []  # the enclosing free loops' start counts (innermost last)
+        self.n = 0  # joints
 
     def add(self, indent: int, text: str) -> None:
         self.lines.append("    " * indent + text)
@@ -71,10 +73,13 @@ class _Lines:
                 _, var, values, body = node
                 self.loops += 1
                 n0 = f"_lc{self.loops}"  # not _n<i>: those are pair norms
+                self.add(indent, f"{n0} = len(_out)")
                 self.add(indent, f"for {var} in ({', '.join(repr(v) for v in values)},):")
-                self.add(indent + 1, f"{n0} = len(_out)")
+                self.starts.append(n0)
                 self.tree(body, indent + 1)
-                self.add(indent + 1, f"if len(_out) > {n0}:")
+                self.starts.pop()
+                # every branch found: stop (each at the first held value where it is a solution)
+                self.add(indent + 1, f"if len(_out) - {n0} >= {emit_bound(body) * (self.n + 1)}:")
                 self.add(indent + 2, "break")
             elif kind == "roots":
                 _, outs, P, Q, degree, samples, prismatic, body = node
@@ -112,6 +117,8 @@ class _Lines:
                 cond = f"(not check or _residual(_sol, _tgt{self.free_kw}) <= {_TOL_NAME})"
                 if self.has_limits:
                     cond += " and (not limits or (_sol := _clip(_sol)) is not None)"
+                if self.starts:  # in a free loop: not another member of a family it already gave
+                    cond += f" and _novel(_out, {self.starts[-1]}, _sol, {mask})"
                 self.add(indent, f"if {cond}:")
                 self.add(indent + 1, f"_out += _sol + ({mask},)")
             else:
@@ -291,6 +298,7 @@ def emit_python(plan: Plan) -> str:
     body.free_kw = "".join(f", {p.name}={p.name}" for p in robot.free_parameters)
     body.has_limits = any(j.limits is not None for j in robot.joints)
     body.revolute = [j.revolute for j in robot.joints]
+    body.n = robot.n
     leaf = builder.leaf(0)
     body.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
     body.tree(tree, 1)
@@ -353,6 +361,7 @@ def emit_python(plan: Plan) -> str:
         base_link=repr(robot.base_link),
         tip_link=repr(robot.tip_link),
         polish=builder.polish,
+        guard_rel=repr(builder.guard_rel),
         trig_roots=any(st.method == "quartic" for st in _all_steps(plan.steps)),
         kernel=elimkernel.source_text().splitlines() if builder.polish else [],
         rr_rows=_rr_rows(plan, builder, printer) if builder.polish else "",

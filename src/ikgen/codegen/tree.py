@@ -7,8 +7,12 @@ Nodes (tuples) are printed by each backend:
                                          lists (an empty orelse keeps the previous values)
     ("singular", cond, case, regular)    a step's singular case: `case` where cond holds, else `regular`
     ("loop2", var, merge_cond, body)     run body with var = +1, then var = -1 unless merge_cond
-    ("free_loop", var, values, body)     for var in values: run body; stop after the first value
-                                         that added a solution (a free joint held at var)
+    ("free_loop", var, values, body)     for var in values: run body (a free joint held at var); a
+                                         candidate equal, outside its free family, to one the loop
+                                         already gave is dropped (another member of a family found),
+                                         and the loop stops once it has given emit_bound(body)
+                                         candidates: every branch found, each at the first value
+                                         where it is a solution (within the limits)
     ("emit", [q exprs], mask)            one solution: joint values and its free-family bitmask;
                                          backends apply the runtime FK check and the joint limits
     ("roots", outs, P, Q, degree, samples, prismatic, body)
@@ -41,6 +45,7 @@ from .printing import Temps, cse_assign
 
 GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still gets the boundary solution
 # (Plan.guard_rel raises it for a URDF arm's snapped model, whose solutions are then polished on the exact chain)
+GREL = sp.Symbol("_grel")  # the reach guards' slack at run time: TreeBuilder.guard_rel, or a relaxed retry's
 
 
 def sub_blocks(node: tuple) -> list[list]:
@@ -53,6 +58,33 @@ def sub_blocks(node: tuple) -> list[list]:
     if kind in ("loop2", "free_loop", "roots", "trig_roots"):
         return [node[-1]]
     return []
+
+
+def has_kind(nodes: list, kind: str) -> bool:
+    """Whether a node of this kind is among the nodes or nested in them."""
+    return any(node[0] == kind or any(has_kind(b, kind) for b in sub_blocks(node)) for node in nodes)
+
+
+def emit_bound(nodes: list) -> int:
+    """Most candidates one run of the nodes can emit (a free loop: as many as its body)."""
+    total = 0
+    for node in nodes:
+        kind = node[0]
+        if kind == "singular":
+            total += max(emit_bound(node[2]), emit_bound(node[3]))
+        elif kind == "guard":
+            total += emit_bound(node[2])
+        elif kind == "loop2":
+            total += 2 * emit_bound(node[3])
+        elif kind == "roots":
+            total += 2 * node[4] * emit_bound(node[-1])  # up to 2 * degree real roots
+        elif kind == "trig_roots":
+            total += 4 * emit_bound(node[-1])
+        elif kind == "free_loop":
+            total += emit_bound(node[3])
+        elif kind in ("emit", "emit_polish"):
+            total += 1
+    return total
 
 
 def S(name: str) -> sp.Symbol:
@@ -188,7 +220,7 @@ class TreeBuilder:
         merge = ("select", disc <= 1e-14 * R2, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
         regular = [("assign", [(f"_d{i}", R2 - E * E)]),
                    # relative to a^2 + b^2 at run time, so runtime lengths of any size work
-                   ("guard", disc >= -self.guard_rel * R2, [merge, loop])]
+                   ("guard", disc >= -GREL * R2, [merge, loop])]
         if step.singular is None and step.measure is not None and not self.fold(step.measure).is_number:
             return out + [("guard", R2 > step.tol, regular)]
         return out + regular
@@ -214,7 +246,7 @@ class TreeBuilder:
         out = [self.assign([(f"_a{i}", a), (f"_b{i}", b), (f"_e{i}", e)]), ("assign", [(f"_d{i}", B * B - 4 * A * E)])]
         loop = ("loop2", f"_k{i}", sp.Eq(sq, 0), [("assign", [(qname, (-B + k * sq) / (2 * A))])] + children())
         merge = ("select", disc <= 1e-14 * B * B, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
-        out.append(("guard", disc >= -self.guard_rel * (B * B + 4 * sp.Abs(A * E)), [merge, loop]))
+        out.append(("guard", disc >= -GREL * (B * B + 4 * sp.Abs(A * E)), [merge, loop]))
         return out
 
     def _sum_of_angles(self, step, i, children):
