@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Set up a fresh machine for the tests and run them:
 #   system packages (a C compiler, pdflatex, node for the JavaScript backend, chromium for the `ikgen view`
-#   pages) when missing, then ikgen with its test extras, then pytest.
+#   pages) when missing, then ikgen with its test extras, then pytest on every core.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 need=()
@@ -21,4 +21,5 @@ if [ ${#need[@]} -gt 0 ]; then
   fi
 fi
 python3 -m pip install -q --disable-pip-version-check -e ".[test]"
-python3 -m pytest -q "$@"
+# one worker per core (pytest-xdist); the workers share derived plans through tests/conftest.py's cache
+python3 -m pytest -q -n auto "$@"

@@ -215,6 +215,11 @@ class DocPrinter(LatexPrinter):
         return self.notation.latex(expr.name)
 
     def doprint(self, expr):
+        if isinstance(expr, sp.Basic) and _larger_than(expr, DISPLAY_MAX_NODES):
+            # pages of terms teach nothing and take minutes to typeset: the size, and where the formula is
+            terms = len(sp.Add.make_args(expr))
+            return (rf"\left[\text{{{'a sum of ' + str(terms) + ' terms' if terms > 1 else 'a long product'}, "
+                    rf"printed in full in the generated solver}}\right]")
         # constants that are not simple fractions print as decimals (never 66397867/100000000)
         if isinstance(expr, sp.Basic):
             expr = expr.xreplace({r: sp.Float(r, 17) for r in expr.atoms(sp.Rational) if not _simple(r)})
@@ -284,7 +289,7 @@ class Trig:
         return bool(m) and m.group(2) in self.nt.angles
 
     def to_poly(self, expr) -> dict:
-        out: dict = {}
+        terms: dict = {}  # monomial -> its coefficient's terms, summed once (a running sum is quadratic)
         for term in sp.Add.make_args(sp.expand(as_expr(expr))):
             mono, coeff = {}, []
             for f in sp.Mul.make_args(term):
@@ -293,8 +298,8 @@ class Trig:
                     mono[base.name] = mono.get(base.name, 0) + int(exp)
                 else:
                     coeff.append(f)
-            _add(out, tuple(sorted(mono.items())), sp.Mul(*coeff))
-        return _clean(out)
+            terms.setdefault(tuple(sorted(mono.items())), []).append(sp.Mul(*coeff))
+        return _clean({m: sp.Add(*cs) for m, cs in terms.items()})
 
     @staticmethod
     def to_expr(poly: dict) -> sp.Expr:
@@ -461,7 +466,9 @@ class Trig:
         """The display form of a plan expression: combined angles, fewer powers, nested."""
         key = ("simp", expr)
         if key not in self._memo:
-            self._memo[key] = self.nest(self._combined(expr))
+            e = as_expr(expr)
+            # a very long formula is not made readable by nesting, and factoring it costs minutes: as it is
+            self._memo[key] = e if _larger_than(e, SIMPLIFY_MAX_NODES) else self.nest(self._combined(expr))
         return self._memo[key]
 
     def _combined(self, expr) -> dict:
@@ -477,6 +484,17 @@ class Trig:
     def canonical(self, expr) -> sp.Expr:
         """Expanded, reduced form (for comparisons)."""
         return self.to_expr(self.reduce(self.to_poly(expr)))
+
+
+SIMPLIFY_MAX_NODES = 600  # expression-tree nodes above which a formula is displayed without re-nesting
+DISPLAY_MAX_NODES = 2500  # ... and above which it is not typeset at all (its size is)
+
+
+def _larger_than(e: sp.Expr, limit: int) -> bool:
+    for k, _ in enumerate(sp.preorder_traversal(e)):
+        if k >= limit:
+            return True
+    return False
 
 
 def _common_factor(e: sp.Expr) -> sp.Expr:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+import itertools
 import re
 
 import sympy as sp
@@ -217,7 +219,20 @@ class Temps:
 
 def cse_assign(names: list[str], exprs: list[sp.Expr], temps: Temps) -> list[tuple[str, sp.Expr]]:
     """CSE a group of expressions; returns ordered (name, expression) assignments."""
-    replacements, reduced = sp.cse([as_expr(e) for e in exprs], symbols=temps, order="canonical")
-    out = [(str(sym), val) for sym, val in replacements]
-    out += [(name, val) for name, val in zip(names, reduced)]  # small powers print as x*x
+    replacements, reduced = _cse(tuple(as_expr(e) for e in exprs))
+    rename = {ph: sp.Symbol(next(temps).name, real=True) for ph, _ in replacements}
+    out = [(rename[ph].name, val.xreplace(rename)) for ph, val in replacements]
+    out += [(name, val.xreplace(rename)) for name, val in zip(names, reduced)]  # small powers print as x*x
     return out
+
+
+_CSE_PLACEHOLDER = "_cse_ph"
+
+
+@functools.lru_cache(maxsize=4096)
+def _cse(exprs: tuple) -> tuple:
+    """SymPy's CSE with placeholder temporaries, once per group: every backend and the document's numeric
+    check print the same plan, and the CSE of a long polynomial takes seconds."""
+    symbols = (sp.Symbol(f"{_CSE_PLACEHOLDER}{k}", real=True) for k in itertools.count())
+    replacements, reduced = sp.cse(list(exprs), symbols=symbols, order="canonical")
+    return tuple(replacements), tuple(reduced)
