@@ -123,6 +123,10 @@ def check_against_python(plan, module, js_path, seed: int = 5, n_random=N_RANDOM
         kind = "random" if i < n_random else "round" if i < n_random + n_round else "rigid"
         q = sample_q(robot, rng, scale) if kind == "random" else special_q(robot, rng, scale) if kind == "round" else None
         T = fk(q) if q is not None else task_target(plan.task, random_pose(rng, scale * robot.n))
+        free = {}  # a redundant arm: its free joints at q's values (a rigid pose: at values in their ranges)
+        if robot.free:
+            free = dict(free=[float(q[j - 1]) for j in robot.free] if q is not None else
+                        [float(rng.uniform(lo, hi)) for lo, hi in module.FREE_RANGES])
         variants = [("pose", T, dict(limits=False)), ("flat", T, dict(limits=False)), ("limits", T, {})]
         if i % 3 == 0:
             variants.append(("seed", T, dict(q_seed=sample_q(robot, rng, scale))))
@@ -131,6 +135,7 @@ def check_against_python(plan, module, js_path, seed: int = 5, n_random=N_RANDOM
         if task != "pose":
             variants.append(("vector", _vector(task, T), dict(limits=False)))
         for tag, target, opts in variants:
+            opts = {**opts, **free}
             py = module.solve_ex(target, **opts, **params)
             js_opts = {("qSeed" if k == "q_seed" else k): v for k, v in opts.items()}
             js_target = target.ravel() if tag == "flat" else target  # 16 numbers, row-major
@@ -174,13 +179,106 @@ def check_against_python(plan, module, js_path, seed: int = 5, n_random=N_RANDOM
 def test_js_gives_the_python_solutions(path, out_dir):
     plan = cached_plan(path)
     why = js_unsupported(plan)
-    if why:  # (free joints, the general path): refused in one line, nothing half-written
+    if why:  # (the general path): refused in one line, nothing half-written
         with pytest.raises(JSBackendError, match="^" + re.escape(f"{plan.robot.name}: {why}; generate it with --lang python,c") + "$"):
             emit_js(plan)
         return
     module, js = _write(plan, out_dir, plan.robot.name)
     undecided, recalled, samples = check_against_python(plan, module, js)
     assert recalled == samples  # recall 1.0 on random configurations (>= 0.999)
+
+
+# the sweep's paths each redundant arm's poses below take in the Python module (iiwa 14's free q5 is a
+# wrist joint: without limits every value has solutions, so its sweep never needs Newton-Raphson)
+FREE_PATHS = {"iiwa14": {"edge", "repair"}, "panda": {"edge", "repair", "newton"},
+              "p8_gantry": {"edge", "repair", "newton"}}
+NEAREST_TOL = 1e-7  # solveNearest vs solve_nearest [rad] / [m]; see the test
+
+
+@pytest.mark.parametrize("name", sorted(FREE_PATHS))
+def test_js_sweeps_and_tracks_free_joints_like_python(name, out_dir):
+    """A redundant arm without free values: the sweep (default and coarse grids, with and without
+    limits, whose coarse grids need the edge bisection, the limits repair and the Newton fallback) gives
+    Python's solutions in the same order to 1e-9, with the same families and labels; solveNearest gives
+    Python's solve_nearest. The nearest point of the self-motion is a minimum of the distance to the
+    seed, flat to second order, so its free values are fixed only to about the square root of rounding:
+    both pattern searches stop within NEAREST_TOL of each other, at distances equal to 1e-12."""
+    plan = cached_plan(_path(name))
+    module, js = _write(plan, out_dir, "free_" + name)
+    robot = plan.robot
+    paths = set()
+    for fn, tag in (("_edge", "edge"), ("_repair", "repair"), ("solve_numeric", "newton")):
+        def traced(*args, _fn=getattr(module, fn), _tag=tag, **kw):
+            out = _fn(*args, **kw)
+            if out is not None and len(out):  # a path taken that found solutions
+                paths.add(_tag)
+            return out
+        setattr(module, fn, traced)
+    rng = np.random.default_rng(3)
+    calls, expected = [], []
+    for i in range(60):
+        q = sample_q(robot, rng, module._LENGTH_SCALE)
+        T = module.fk(q)
+        variants = [dict(samples=3), dict(samples=2, limits=False), dict(samples=2, q_seed=q + 0.1)]
+        if i < 8:
+            variants += [{}] + [dict(limits=False, config=c) for c in _configs(module)[i % 2:][:1]]
+        for opts in variants:
+            calls.append(("solveEx", [T, {("qSeed" if k == "q_seed" else k): v for k, v in opts.items()}]))
+            expected.append(module.solve_ex(T, **opts))
+        if i < 10:
+            seed = q + rng.uniform(-0.2, 0.2, robot.n)
+            for limits in (True, False):
+                calls.append(("solveNearest", [T, seed, {"limits": limits}]))
+                expected.append((module.solve_nearest(T, seed, limits=limits), seed))
+    assert paths == FREE_PATHS[name]
+    results = jsnode.run(js, calls)
+    for (fn, args), want, got in zip(calls, expected, results):
+        assert "error" not in got, (fn, got)
+        if fn == "solveEx":
+            compare(robot, module, *want, got, {}, f"{name} sweep {args[1]}")
+            continue
+        s, seed = want
+        assert (got is None) == (s is None), args
+        if s is not None:
+            got = np.array(got)
+            assert np.abs(angle_diff(robot, got, s)).max() <= NEAREST_TOL
+            distance = [float(np.sum(angle_diff(robot, x, seed) ** 2)) for x in (got, s)]
+            assert abs(distance[0] - distance[1]) <= 1e-12
+
+
+def test_js_free_joint_api(out_dir):
+    """FREE_JOINTS, N_FREE, FREE_RANGES, FREE_SAMPLES as in Python; wrong free values are one-line errors;
+    an arm without free joints exports FREE_JOINTS = [] and refuses free values, as Python does."""
+    plan = cached_plan(_path("panda"))
+    module, js = _write(plan, out_dir, "api_panda")
+    T = module.fk([0.2, -0.4, 0.3, -2.0, 0.4, 1.8, 0.5])
+    script = ("const m = require(process.argv[1]); process.stdout.write(JSON.stringify([m.FREE_JOINTS, m.N_FREE, "
+              "m.FREE_RANGES, m.FREE_SAMPLES, typeof m.solveNearest]))")
+    out = subprocess.run([jsnode.node(), "-e", script, js], capture_output=True, text=True, check=True).stdout
+    import json
+
+    assert json.loads(out) == [[7], 1, [list(r) for r in module.FREE_RANGES], module.FREE_SAMPLES, "function"]
+    got = jsnode.run(js, [("solve", [T, {"free": [0.1, 0.2]}]), ("solve", [T, {"free": 0.5}]),
+                          ("solve", [T, {"free": [0.5]}]), ("solveNearest", [T, [0.0] * 3])])
+    with pytest.raises(ValueError) as exc:
+        module.solve(T, free=[0.1, 0.2])
+    assert got[0] == {"error": "RangeError: free must hold 1 value(s), one per joint of FREE_JOINTS [7]"}
+    assert "1 value(s), one per joint of FREE_JOINTS" in str(exc.value)
+    assert got[1]["error"].startswith("TypeError: panda_ik: free must be an array")
+    assert np.abs(np.array(got[2]) - module.solve(T, free=[0.5])).max() <= MATCH_TOL and len(got[2]) >= 1
+    assert got[3] == {"error": "TypeError: panda_ik: q must hold 7 joint values"}
+    plain = cached_plan(_path("puma560"))
+    module, js = _write(plain, out_dir, "api_nofree_puma560")
+    T = module.fk([0.1, -0.5, 0.9, 0.2, 0.7, -0.3])
+    script = ("const m = require(process.argv[1]); process.stdout.write(JSON.stringify([m.FREE_JOINTS, m.N_FREE, "
+              "'FREE_RANGES' in m, typeof m.solveNearest]))")
+    out = subprocess.run([jsnode.node(), "-e", script, js], capture_output=True, text=True, check=True).stdout
+    assert json.loads(out) == [[], 0, False, "undefined"] and module.FREE_JOINTS == ()
+    got = jsnode.run(js, [("solve", [T, {"free": [0.1]}]), ("solve", [T, {"free": []}])])
+    with pytest.raises(ValueError, match="this arm has no free joints"):
+        module.solve(T, free=[0.1])
+    assert got[0] == {"error": "RangeError: this arm has no free joints (FREE_JOINTS is empty)"}
+    assert len(got[1]) == len(module.solve(T, free=[]))
 
 
 def test_js_on_a_urdf_arm_polishes_on_the_exact_chain(out_dir, tmp_path):

@@ -21,7 +21,7 @@ from ..plan import Plan
 from .branch_code import js_branches
 from .numeric_backend import js_context as numeric_context
 from .printing import JSPrinter, Temps, js_float
-from .python_backend import _count_assignments, dh_rows, family_summary, hoist, urdf_doc
+from .python_backend import FREE_SAMPLES, _count_assignments, dh_rows, family_summary, free_ranges, hoist, urdf_doc
 from .render import render
 from .task_code import js_as_pose, js_constants, js_target
 from .tree import S, TreeBuilder, emit_bound
@@ -34,7 +34,7 @@ JS_RESERVED = frozenset("""
     yield let static enum await implements package protected interface private public null true false
     undefined NaN Infinity arguments eval Math Number Array Object BigInt Error TypeError RangeError
     String Boolean JSON Symbol globalThis module exports require window self
-    config qSeed tol maxIter restarts seed limits check q0 params
+    config qSeed tol maxIter restarts seed limits check q0 params free samples
 """.split())
 
 
@@ -205,8 +205,6 @@ def js_body(plan: Plan, printer: JSPrinter, builder: TreeBuilder, free_args: str
 
 def unsupported(plan: Plan) -> str:
     """Why the JavaScript backend cannot print this plan ("" when it can)."""
-    if plan.robot.free:
-        return "the JavaScript backend does not take free joints (a redundant arm) yet"
     if plan.general or any(st.method == "quartic" for st in _all_steps(plan.steps)):
         return "the JavaScript backend does not print the general 6R path or the quartic pattern yet"
     return ""
@@ -217,6 +215,17 @@ def _all_steps(steps):
         yield st
         if st.singular is not None:
             yield from _all_steps(st.singular.rest)
+
+
+def free_context(plan: Plan) -> dict:
+    """Template variables of the free joints of a redundant arm (as the Python module's, in JavaScript)."""
+    free = plan.robot.free
+    ranges, periodic = free_ranges(plan)
+    return dict(n_free=len(free), free_joints="[" + ", ".join(str(j) for j in free) + "]",
+                free_ranges="[" + ", ".join(f"[{js_float(lo)}, {js_float(hi)}]" for lo, hi in ranges) + "]",
+                free_periodic="[" + ", ".join("true" if p else "false" for p in periodic) + "]",
+                free_samples=FREE_SAMPLES.get(len(free), 6),
+                free_unpack=", ".join(f"_fr{k} = _free[{k}]" for k in range(len(free))))
 
 
 def emit_js(plan: Plan) -> str:
@@ -298,6 +307,7 @@ def emit_js(plan: Plan) -> str:
         export_name=f"{robot.name}_ik",
         task=plan.task.kind,
     )
+    context.update(free_context(plan))
     context.update(numeric_context(plan, printer))
     context.update(js_branches(plan, printer))
     return render("js/solver.js.j2", context)
