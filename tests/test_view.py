@@ -138,6 +138,48 @@ def test_the_page_of_a_urdf_arm_and_of_a_numeric_plan(pages, tmp_path):
     assert "shoulder_pan_joint" in page_html(build_plan(robot))
 
 
+FREE_ARMS = ["iiwa14", "panda", "p8_gantry"]  # redundant arms: one free joint (q5, q7), two (q7, q8)
+
+
+@pytest.mark.parametrize("name", FREE_ARMS)
+def test_the_page_of_a_redundant_arm_has_a_slider_per_free_joint(name, pages, tmp_path):
+    """#q= sets the free sliders to q's free values, so the page shows Python's solve(T, free=q_free);
+    #T=...&free= takes other values."""
+    page, plan, module, params = pages(name)
+    robot = plan.robot
+    rng = np.random.default_rng(len(name))
+    q = sample_q(robot, rng, module._LENGTH_SCALE)
+    T = module.fk(q)
+    free = [float(q[j - 1]) for j in robot.free]
+    html = dom(page, tmp_path, "#q=" + ",".join(repr(float(v)) for v in q))
+    count = len(module.solve(T, free=free, limits=False))
+    assert text_of(html, "solution-count") == str(count) and count > 0 and text_of(html, "status") == ""
+    assert float(text_of(html, "fk-residual")) < 1e-9
+    assert [text_of(html, f"o-free{k}") for k in range(len(free))] == [f"{np.degrees(v):.1f}\u00b0" for v in free]
+    other = [float(rng.uniform(lo, hi)) for lo, hi in module.FREE_RANGES]
+    html = dom(page, tmp_path, "#T=" + ",".join(repr(float(v)) for v in T.ravel()) + "&free=" +
+               ",".join(repr(v) for v in other))
+    assert text_of(html, "solution-count") == str(len(module.solve(T, free=other, limits=False)))
+    assert text_of(html, "status") == ""
+
+
+def test_the_free_slider_drives_the_solver(pages, tmp_path):
+    """Moving the free joint's slider solves at its value and writes it into the address."""
+    page, plan, module, params = pages("panda")
+    q = [0.2, -0.4, 0.3, -2.0, 0.4, 1.8, 0.5]
+    script = ("const s = document.getElementById('s-free0'); s.value = '-100';"
+              "s.dispatchEvent(new Event('input'));"
+              "document.body.dataset.hash = location.hash;")
+    html = dom(_driven(page, tmp_path, script), tmp_path, "#q=" + ",".join(map(str, q)))
+    pose, free = re.search(r'data-hash="#T=([^"&]*)&amp;free=([^"]*)"', html).groups()
+    T = np.array([float(v) for v in pose.split(",")]).reshape(4, 4)
+    assert np.abs(T - module.fk(q)).max() < 1e-12 and abs(float(free) - np.radians(-100.0)) < 1e-12
+    count = len(module.solve(T, free=[float(free)], limits=False))
+    assert text_of(html, "solution-count") == str(count)
+    assert count != len(module.solve(T, free=[q[6]], limits=False))  # the slider's value reached the solver
+    assert text_of(html, "o-free0") == "-100.0\u00b0"
+
+
 def _branch_pixels(png, color, tol: int = 24) -> int:
     img = np.asarray(Image.open(png).convert("RGB")).astype(int)
     assert img.shape[:2] == (WINDOW[1], WINDOW[0])

@@ -7,9 +7,10 @@ drawn from a numeric DH table in the page's config (the exact chain for a URDF a
 parameters fixed at generation (--param, else the plan's sample values).
 
 The address sets the state: `#q=q1,...,qn` puts the target at fk(q), `#T=t1,...,t16` takes the pose
-(row-major); moving the target rewrites `#T=`. The page writes the number of solutions it shows
-(joint limits ignored) into `#solution-count`, and the worst FK error of the drawn arms in the task's
-parts of the target into `#fk-residual`.
+(row-major); moving the target rewrites `#T=`. A redundant arm's free joints get a slider each (the
+values the solver holds them at): `#q=` sets them to q's, `#T=...&free=v1,...` to the values given.
+The page writes the number of solutions it shows (joint limits ignored) into `#solution-count`, and the
+worst FK error of the drawn arms in the task's parts of the target into `#fk-residual`.
 """
 
 from __future__ import annotations
@@ -115,7 +116,8 @@ def page_html(plan: Plan, q0=None, given: dict[str, float] | None = None) -> str
     return render("view/page.html.j2", dict(
         version=__version__, source=html.escape(robot.source).replace("--", "- -"), name=robot.name,
         task=plan.task.kind, n=robot.n, csp=csp, css=css, config=config_text, solver=solver, view=view,
-        params=[(k, f"{v:g}") for k, v in runtime.items()]))
+        params=[(k, f"{v:g}") for k, v in runtime.items()], n_free=len(robot.free),
+        free_names=html.escape(", ".join(names[j - 1] for j in robot.free))))
 
 
 def view_command(args, robot, progress, given: dict[str, float]) -> int:

@@ -15,6 +15,7 @@ const TARGET = "#f28e00";
 const AXES = ["#e41a1c", "#4daf4a", "#3a3ad0"];  // x, y, z (kept apart from the branch colours)
 const DEG = 180 / Math.PI;
 const $ = (id) => document.getElementById(id);
+const FREE = ik.FREE_JOINTS || [];  // a redundant arm's free joints (1-based): inputs of the solver, one slider each
 
 // ------------------------------------------------------------------------------------ math
 function eye4() {
@@ -132,6 +133,7 @@ function residual(F, T) {
 // ------------------------------------------------------------------------------------ state
 const state = {
     T: null,  // the target: a 4x4 in the base frame of the robot file
+    free: FREE.map((j) => C.q0[j - 1]),  // the values the solver holds the free joints at
     sols: [],
     selected: 0,
     cam: {az: C.view.az, el: C.view.el, dist: C.view.dist, center: C.view.center.slice()},
@@ -146,7 +148,9 @@ function solveAll() {
     const prev = state.sols.length ? state.sols[state.selected].q : null;
     let res;
     try {
-        res = ik.solveEx(flat(state.T), Object.assign({limits: false}, C.params));  // every branch: limits ignored
+        const opts = Object.assign({limits: false}, C.params);  // every branch: limits ignored
+        if (FREE.length) opts.free = state.free;
+        res = ik.solveEx(flat(state.T), opts);
     } catch (e) {
         res = {Q: [], free: [], labels: []};
         $("status").textContent = String(e);
@@ -220,6 +224,40 @@ function showSliders() {
         $("s-" + name).value = String(value);
         $("o-" + name).textContent = deg ? value.toFixed(1) + "\u00b0" : value.toFixed(3) + " m";
     }
+    FREE.forEach((j, k) => {
+        const deg = C.revolute[j - 1], value = deg ? state.free[k] * DEG : state.free[k];
+        $("s-free" + k).value = String(value);
+        $("o-free" + k).textContent = deg ? value.toFixed(1) + "\u00b0" : value.toFixed(3) + " m";
+    });
+}
+
+function buildFreeSliders() {
+    // one slider per free joint over the range the solver sweeps (its limits, else one turn)
+    const box = $("free-sliders");
+    FREE.forEach((j, k) => {
+        const deg = C.revolute[j - 1], [lo, hi] = ik.FREE_RANGES[k];
+        const row = document.createElement("label");
+        row.className = "slider free";
+        const span = document.createElement("span");
+        span.textContent = C.joint_names[j - 1];
+        span.title = C.joint_names[j - 1];
+        const input = document.createElement("input");
+        input.type = "range";
+        input.id = "s-free" + k;
+        input.step = "any";
+        input.min = String(deg ? lo * DEG : lo);
+        input.max = String(deg ? hi * DEG : hi);
+        const out = document.createElement("output");
+        out.id = "o-free" + k;
+        input.addEventListener("input", () => {
+            state.free[k] = deg ? Number(input.value) / DEG : Number(input.value);
+            writeHash();
+            solveAll();
+            showSliders();
+        });
+        row.append(span, input, out);
+        box.append(row);
+    });
 }
 
 function buildSliders() {
@@ -257,28 +295,44 @@ function buildSliders() {
 
 function writeHash() {
     try {
-        history.replaceState(null, "", "#T=" + flat(state.T).map(String).join(","));
+        const free = FREE.length ? "&free=" + state.free.map(String).join(",") : "";
+        history.replaceState(null, "", "#T=" + flat(state.T).map(String).join(",") + free);
     } catch (e) {
         // a page opened from a file may not rewrite its address: the view still works
     }
 }
 
+function numbers(text) {
+    return text.split(",").map((t) => Number(t.trim()));
+}
+
 function readHash() {
-    // #q=q1,...,qn: the target is fk(q); #T=t1,...,t16: the target itself (row-major); else the start pose
+    // #q=q1,...,qn: the target is fk(q) (and the free joints at q's values); #T=t1,...,t16: the target
+    // itself (row-major), with &free=v1,... the free joints' values; else the start pose
     const h = decodeURIComponent(location.hash.replace(/^#/, ""));
-    const m = /^([qT])=(.*)$/.exec(h);
+    const parts = h.split("&");
+    const m = /^([qT])=(.*)$/.exec(parts[0]);
     $("status").textContent = "";
     if (m) {
-        const v = m[2].split(",").map((s) => Number(s.trim()));
+        const v = numbers(m[2]);
         const want = m[1] === "q" ? N : 16;
-        if (v.length === want && v.every(Number.isFinite)) {
-            if (m[1] === "q") return ik.fk(v, C.params);
+        const f = parts.length === 2 && /^free=/.test(parts[1]) ? numbers(parts[1].slice(5)) : null;
+        const extra = parts.length > 2 || (parts.length === 2 && (f === null || m[1] === "q"));
+        if (v.length === want && v.every(Number.isFinite) && !extra &&
+            (f === null || (f.length === FREE.length && f.every(Number.isFinite)))) {
+            if (m[1] === "q") {
+                state.free = FREE.map((j) => v[j - 1]);
+                return ik.fk(v, C.params);
+            }
+            if (f !== null) state.free = f;
             return [v.slice(0, 4), v.slice(4, 8), v.slice(8, 12), v.slice(12, 16)];
         }
-        $("status").textContent = "#" + m[1] + "= needs " + want + " numbers; showing the start pose";
+        $("status").textContent = "#" + m[1] + "= needs " + want + " numbers" +
+            (FREE.length && m[1] === "T" ? " (and optionally &free= with " + FREE.length + ")" : "") + "; showing the start pose";
     } else if (h) {
         $("status").textContent = "unknown address #" + h + " (use #q=... or #T=...); showing the start pose";
     }
+    state.free = FREE.map((j) => C.q0[j - 1]);
     return ik.fk(C.q0, C.params);
 }
 
@@ -556,6 +610,7 @@ window.addEventListener("hashchange", () => {
 
 // ------------------------------------------------------------------------------------ start
 buildSliders();
+buildFreeSliders();
 state.T = readHash();
 solveAll();
 showSliders();
