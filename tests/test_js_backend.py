@@ -294,7 +294,7 @@ def test_js_on_a_urdf_arm_polishes_on_the_exact_chain(out_dir, tmp_path):
     plan = build_plan(robot)
     module, js = _write(plan, out_dir, "ur5_rounded")
     source = open(js, encoding="utf-8").read()
-    assert "_polish(raw, T, limits)" in source and '"shoulder_pan_joint"' in source
+    assert "raw = _polish(raw, T, limits, null, _POLISH_TOL);" in source and '"shoulder_pan_joint"' in source
     undecided, recalled, samples = check_against_python(plan, module, js, seed=9, n_random=60, n_round=30, n_rigid=5)
     assert recalled == samples
 
