@@ -19,7 +19,7 @@
  *     solveNumeric(T, options) -> joint array or null (options: q0, tol, maxIter, restarts, seed, limits)
  *     solveNumericEx(T, options) -> {q, steps, starts}
  *     constants N_JOINTS, MAX_SOLUTIONS, TASK, REVOLUTE, LIMITS, PARAMETERS, RUNTIME_PARAMETERS, BRANCHES,
- *     JOINT_NAMES, BASE_LINK, TIP_LINK, CHECK_DEFAULT
+ *     JOINT_NAMES, BASE_LINK, TIP_LINK, CHECK_DEFAULT, FREE_JOINTS, N_FREE
  */
 (function (root, factory) {
     "use strict";
@@ -42,6 +42,8 @@ const RUNTIME_PARAMETERS = [];
 const JOINT_NAMES = [];  // URDF joint of q1..qn (same values); [] for a DH table
 const BASE_LINK = "";  // URDF link of the base frame; "" for a DH table
 const TIP_LINK = "";  // URDF link whose pose solve() takes and fk() returns; "" for a DH table
+const FREE_JOINTS = [];  // joints (1-based) whose values are inputs of solve(); [] when not redundant
+const N_FREE = 0;
 const CHECK_DEFAULT = true;
 const _CHECK_TOL = 1e-06;
 const _LENGTH_SCALE = 0.3;
@@ -246,9 +248,9 @@ function _wrap(sol) {
     return sol.map((v, j) => (REVOLUTE[j] && v <= -_PI ? v + _TWO_PI : v));
 }
 
-function _solve_raw(T, check, limits, _grel = 1e-10) {
+function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     // every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
-    // (_grel: the reach guards' relative slack)
+    // (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)
     const _A = _read(T);
     if (_A.m === null || _A.rows < 3 || _A.cols !== 4) {
         throw new TypeError("rrp_arm_ik: T must be a 4x4 pose (16 numbers row-major or nested), not " + _shape(_A));
@@ -354,15 +356,23 @@ function _finish(raw, qSeed) {
     return [Q, masks];
 }
 
+function _candidates(T, free, samples, check, limits, relax = true) {
+    // the flat candidates of T    // (relax: when the closed form finds nothing, retry with the reach guards relaxed and polish)
+    if (free != null && free.length) throw new RangeError("this arm has no free joints (FREE_JOINTS is empty)");
+    free = [];
+    let raw = _solve_raw(T, check, limits, free);
+    if (raw.length === 0 && relax) {
+        // nothing: rounding may have put the pose just outside a reach guard; the guards relaxed give
+        // boundary candidates, and Newton those near the pose
+        raw = _polish(_solve_raw(T, false, false, free, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12);
+    }
+    return raw;
+}
+
 function _run(T, _o) {
     const check = _o.check == null ? CHECK_DEFAULT : Boolean(_o.check);
     const limits = _o.limits == null ? true : Boolean(_o.limits);
-    let raw = _solve_raw(T, check, limits);
-    if (raw.length === 0) {
-        // nothing: rounding may have put the pose just outside a reach guard; the guards relaxed give
-        // boundary candidates, and Newton those near the pose
-        raw = _polish(_solve_raw(T, false, false, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12);
-    }
+    const raw = _candidates(T, _o.free, _o.samples, check, limits);
     const done = _finish(raw, _o.qSeed);  // (indexing, not destructuring: this runs once per solve)
     let Q = done[0], masks = done[1];
     if (_o.config != null && Q.length) {
@@ -912,6 +922,7 @@ return Object.freeze({
     solve, solveEx, fk, branchLabel, jacobian, solveNumeric, solveNumericEx,
     TASK, N_JOINTS, MAX_SOLUTIONS, REVOLUTE, LIMITS, PARAMETERS, RUNTIME_PARAMETERS, BRANCHES,
     JOINT_NAMES, BASE_LINK, TIP_LINK, CHECK_DEFAULT, NUMERIC_TOL, NUMERIC_MAX_ITER, NUMERIC_RESTARTS,
+    FREE_JOINTS, N_FREE,
     NUMERIC: false,
 });
 });
