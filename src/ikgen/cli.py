@@ -352,7 +352,8 @@ def build_parser() -> argparse.ArgumentParser:
     vw.add_argument("-o", "--output", required=True, help="output HTML file (open it in any browser; no server, "
                     "no network)")
     vw.add_argument("--q", nargs="+", type=float, help="start configuration [rad] / [m] (the target starts at its "
-                    "pose; default: a well-conditioned mid-range configuration); the page's #q= and #T= override it")
+                    "pose, and a redundant arm's free joints its values; default: a well-conditioned mid-range configuration); "
+                    "the page's #q= and #T= override it")
     vw.add_argument("--param", action="append", help="value of a runtime parameter: name=value (fixed in the page)")
     vw.add_argument("--numeric", action="store_true", help="when no closed form exists, use the numeric "
                     "(Newton-Raphson, multi-start) solver; it may miss solutions")
