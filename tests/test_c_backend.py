@@ -130,6 +130,9 @@ def test_compiles_strict_c99_and_cxx(path, c_root, tmp_path):
     src = os.path.join(_written(path, c_root), f"{plan.robot.name}_ik.c")
     _run([_tool("cc", "gcc", "clang"), *STRICT_C, "-c", src, "-o", str(tmp_path / "c.o")])
     _run([_tool("g++", "c++", "clang++"), *STRICT_CXX, "-c", src, "-o", str(tmp_path / "cxx.o")])
+    for threads in (["-fopenmp"], ["-DIKGEN_PTHREADS=4", "-pthread"]):  # the batch's threaded forms
+        _run([_tool("cc", "gcc", "clang"), *STRICT_C, *threads, "-c", src, "-o", str(tmp_path / "t.o")])
+        _run([_tool("g++", "c++", "clang++"), *STRICT_CXX, *threads, "-c", src, "-o", str(tmp_path / "t.o")])
 
 
 # ---------------------------------------------------------------------------------------- contract
@@ -412,6 +415,43 @@ def test_load_paths_and_cache(tmp_path, monkeypatch, c_root):
         ikgen.load(str(tmp_path / "nowhere"))
     with pytest.raises(NativeBuildError):
         ikgen.load(out, name="ur5")
+
+
+# ---------------------------------------------------------------------------------------- native builds
+@pytest.mark.parametrize("path", CASES, ids=IDS)
+def test_tuned_and_threaded_builds_match_portable(path, example):
+    """ikgen.load's default build (tuned for this machine, batches over OpenMP threads) and the POSIX
+    threads build return the portable build's bits in the same order, and a threaded batch equals the
+    poses solved one by one (seeds and limits off included)."""
+    from ikgen.native import CFLAGS
+
+    plan, out, native, module, params = example(path)
+    robot = plan.robot
+    assert native.threads == "openmp" and "-march=native" in native.cflags, native  # gcc has both
+    portable = ikgen.load(out, flags="portable")
+    pthreads = ikgen.load(out, threads="pthreads")
+    assert portable.cflags == CFLAGS and portable.threads == "none"
+    assert pthreads.threads == "pthreads" and portable.path != native.path != pthreads.path
+    rng = np.random.default_rng(29)
+    Ts = np.array(_driver_poses(plan, module, params, rng))  # random, singular, unreachable, non-finite
+    assert len(Ts) >= 2 * 64  # above the batch size that starts threads
+    seeds = np.array([sample_q(robot, rng, 1.0) for _ in Ts])
+    at = {"free": np.array([sample_q(robot, rng, 1.0)[[j - 1 for j in robot.free]] for _ in Ts])} if robot.free else {}
+    for kw in (dict(), dict(limits=False), dict(q_seeds=seeds)):
+        ref = portable.solve_batch_ex(Ts, **kw, **at, **params)
+        for lib in (native, pthreads):
+            got = lib.solve_batch_ex(Ts, **kw, **at, **params)
+            for a, b in zip(got, ref):  # bit for bit (NaN padding included)
+                assert a.shape == b.shape and a.tobytes() == b.tobytes(), (lib, kw)
+        Q, counts, masks = ref
+        for i in range(len(Ts)):  # the batch is the scalar solver, pose by pose
+            one = dict(limits=kw.get("limits", True))
+            if "q_seeds" in kw:
+                one["q_seed"] = seeds[i]
+            if robot.free:
+                one["free"] = at["free"][i]
+            Qi = native.solve(Ts[i], **one, **params)
+            assert counts[i] == len(Qi) and Q[i, : counts[i]].tobytes() == Qi.tobytes(), (i, kw)
 
 
 # ---------------------------------------------------------------------------------------- sanitizers

@@ -4,6 +4,9 @@
 
 #include <math.h>
 #include <stddef.h>
+#if !defined(_OPENMP) && defined(IKGEN_PTHREADS)
+#include <pthread.h>
+#endif
 
 #ifndef IKGEN_PI
 #define IKGEN_PI 3.14159265358979323846
@@ -1078,31 +1081,118 @@ int scara_ik_solve_nearest(const double T[16], const double *q_seed, double *q_o
     return 1;
 }
 
-int scara_ik_solve_batch_ex(int m, const double *Ts, const scara_ik_options *opt,
-    double *q_out, int *counts, unsigned *free_mask)
+/* A batch is solved in shares of poses, one thread per share: with OpenMP (-fopenmp) or POSIX threads
+   (-DIKGEN_PTHREADS=<threads> -pthread), else in this thread. Every pose writes only its own rows, so the
+   results are the same in value and order however the poses are shared. */
+#define SCARA_IK_PARALLEL_MIN_ 64  /* smaller batches stay in the calling thread */
+#define SCARA_IK_BATCH_CHUNK_ 32  /* poses per share handed out to OpenMP threads */
+
+typedef struct {
+    const double *Ts, *params, *free;  /* params, free: NULL when the arm has none / for the closed form */
+    const scara_ik_options *opt;
+    double *q_out;
+    int *counts;
+    unsigned *free_mask;
+    int lo, hi, total;
+} scara_ik_batch_job_;
+
+/* Poses lo..hi of a batch into their NaN-padded rows; total counts their solutions. */
+static void scara_ik_batch_run_(scara_ik_batch_job_ *job)
 {
     scara_ik_options one;
     const double *seeds;
-    int i, j, k, total = 0;
-    if (opt != NULL) {
-        one = *opt;
+    int i, j, k;
+    if (job->opt != NULL) {
+        one = *job->opt;
     } else {
         scara_ik_default_options(&one);
     }
     seeds = one.q_seed;
-    for (i = 0; i < m; ++i) {
-        double *qi = q_out + (size_t)i * SCARA_IK_MAX_SOLUTIONS * SCARA_IK_N_JOINTS;
-        unsigned *fi = free_mask != NULL ? free_mask + (size_t)i * SCARA_IK_MAX_SOLUTIONS : NULL;
+    job->total = 0;
+    for (i = job->lo; i < job->hi; ++i) {
+        double *qi = job->q_out + (size_t)i * SCARA_IK_MAX_SOLUTIONS * SCARA_IK_N_JOINTS;
+        unsigned *fi = job->free_mask != NULL ? job->free_mask + (size_t)i * SCARA_IK_MAX_SOLUTIONS : NULL;
+        const double *Ti = job->Ts + (size_t)i * 16;
         one.q_seed = seeds != NULL ? seeds + (size_t)i * SCARA_IK_N_JOINTS : NULL;
-        k = scara_ik_solve_ex(Ts + (size_t)i * 16, &one, qi, fi);
+        k = scara_ik_solve_ex(Ti, &one, qi, fi);
         for (j = k * SCARA_IK_N_JOINTS; j < SCARA_IK_MAX_SOLUTIONS * SCARA_IK_N_JOINTS; ++j) qi[j] = NAN;
         if (fi != NULL) {
             for (j = k; j < SCARA_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;
         }
-        if (counts != NULL) counts[i] = k;
-        total += k;
+        if (job->counts != NULL) job->counts[i] = k;
+        job->total += k;
     }
-    return total;
+}
+
+#if !defined(_OPENMP) && defined(IKGEN_PTHREADS)
+static void *scara_ik_batch_thread_(void *job)
+{
+    scara_ik_batch_run_((scara_ik_batch_job_ *)job);
+    return NULL;
+}
+#endif
+
+/* The m poses of a batch, shared out over threads when there are enough; returns the total count. */
+static int scara_ik_batch_(int m, const double *Ts, const double *params, const double *free,
+    const scara_ik_options *opt, double *q_out, int *counts, unsigned *free_mask)
+{
+    scara_ik_batch_job_ job;
+    job.Ts = Ts;
+    job.params = params;
+    job.free = free;
+    job.opt = opt;
+    job.q_out = q_out;
+    job.counts = counts;
+    job.free_mask = free_mask;
+    job.lo = 0;
+    job.hi = m > 0 ? m : 0;
+    job.total = 0;
+#if defined(_OPENMP)
+    if (m >= SCARA_IK_PARALLEL_MIN_) {
+        const int shares = (m + SCARA_IK_BATCH_CHUNK_ - 1) / SCARA_IK_BATCH_CHUNK_;
+        int c, total = 0;
+#pragma omp parallel for schedule(dynamic) reduction(+ : total)
+        for (c = 0; c < shares; ++c) {
+            scara_ik_batch_job_ part = job;
+            part.lo = c * SCARA_IK_BATCH_CHUNK_;
+            part.hi = part.lo + SCARA_IK_BATCH_CHUNK_ < m ? part.lo + SCARA_IK_BATCH_CHUNK_ : m;
+            scara_ik_batch_run_(&part);
+            total += part.total;
+        }
+        return total;
+    }
+#elif defined(IKGEN_PTHREADS)
+    if (m >= SCARA_IK_PARALLEL_MIN_ && IKGEN_PTHREADS > 1) {
+        pthread_t tid[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];
+        scara_ik_batch_job_ part[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];
+        int started[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];
+        int t, total = 0;
+        for (t = 0; t < IKGEN_PTHREADS; ++t) {
+            part[t] = job;
+            part[t].lo = (int)((long long)m * t / IKGEN_PTHREADS);
+            part[t].hi = (int)((long long)m * (t + 1) / IKGEN_PTHREADS);
+            started[t] = t > 0 && pthread_create(&tid[t], NULL, scara_ik_batch_thread_, &part[t]) == 0;
+        }
+        scara_ik_batch_run_(&part[0]);
+        for (t = 1; t < IKGEN_PTHREADS; ++t) {
+            if (started[t]) {
+                pthread_join(tid[t], NULL);
+            } else {
+                scara_ik_batch_run_(&part[t]);  /* no thread to be had: this one solves the share */
+            }
+        }
+        for (t = 0; t < IKGEN_PTHREADS; ++t) total += part[t].total;
+        return total;
+    }
+#endif
+    scara_ik_batch_run_(&job);
+    return job.total;
+}
+
+int scara_ik_solve_batch_ex(int m, const double *Ts, const scara_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask)
+{
+    return scara_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask);
 }
 
 int scara_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)

@@ -81,7 +81,9 @@ int stanford_ik_solve_ex(const double T[16], const stanford_ik_options *opt, dou
 int stanford_ik_solve_nearest(const double T[16], const double *q_seed, double *q_out);
 
 /* m poses Ts[16 * i ..]; q_out has room for m * MAX_SOLUTIONS * N_JOINTS doubles: pose i's block
-   starts at q_out[i * MAX_SOLUTIONS * N_JOINTS], unused rows are NaN. Returns the total count. */
+   starts at q_out[i * MAX_SOLUTIONS * N_JOINTS], unused rows are NaN. Returns the total count.
+   Built with -fopenmp (or -DIKGEN_PTHREADS=<threads> -pthread) a batch of 64 poses or more is shared out
+   over threads; the results are the same in value and order as solving the poses one by one. */
 int stanford_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts);
 
 /* Like stanford_ik_solve_batch, with options and free families (free_mask: m * MAX_SOLUTIONS

@@ -6,6 +6,13 @@
 
 The library is compiled once with `$CC` (default `cc`) and cached under `$IKGEN_CACHE` (default
 `~/.cache/ikgen`), keyed by a hash of the C source, the header and the compile command.
+
+By default (`flags="native"`) it is compiled for the machine it runs on, with `NATIVE_FLAGS` (-O3,
+-march=native, no errno from libm; floating-point contraction stays off, so every result is the same bits
+as the portable build's) and a batch spread over the cores with OpenMP, or POSIX threads when the compiler
+has no OpenMP. Options the compiler rejects are dropped (a probe compiles a small file once per compiler
+and option set). `flags="portable"` is the plain C99 build in one thread. `solver.cflags` lists the options
+used and `solver.threads` says "openmp", "pthreads" or "none".
 """
 
 from __future__ import annotations
@@ -24,7 +31,18 @@ import numpy as np
 
 from .errors import IkgenError
 
-CFLAGS = ("-std=c99", "-O2", "-shared", "-fPIC")
+CFLAGS = ("-std=c99", "-O2", "-shared", "-fPIC")  # the portable build
+NATIVE_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off")  # value-preserving
+OPENMP_FLAGS = ("-fopenmp",)
+
+_PROBES = {  # a small C file per feature, compiled (as a shared library) to see whether the options work
+    "base": "double ikgen_probe(double x) { return x * x; }\n",
+    "openmp": ("double ikgen_probe(const double *x, int n)\n{\n    double s = 0.0;\n    int i;\n"
+               "#pragma omp parallel for reduction(+ : s)\n    for (i = 0; i < n; ++i) s += x[i];\n    return s;\n}\n"),
+    "pthreads": ("#include <pthread.h>\n#include <stddef.h>\nstatic void *run(void *p) { return p; }\n"
+                 "int ikgen_probe(void)\n{\n    pthread_t t;\n    if (pthread_create(&t, NULL, run, NULL) != 0) return 0;\n"
+                 "    return pthread_join(t, NULL) == 0;\n}\n"),
+}
 
 
 class NativeBuildError(IkgenError):
@@ -62,15 +80,84 @@ def _find_source(prefix_or_dir: str, name: str | None) -> tuple[str, str]:
     return src, base
 
 
-def build(src: str, name: str) -> str:
-    """Compile <name>_ik.c into the cache (unless already there); returns the library path."""
+def _cpu_count() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def _accepts(cc: str, flags: tuple, probe: str) -> bool:
+    """Whether `cc` compiles and links the probe as a shared library with these options (cached on disk)."""
+    key = hashlib.sha256(" ".join((cc, probe) + flags).encode() + _PROBES[probe].encode()).hexdigest()[:20]
+    mark = os.path.join(cache_dir(), f"probe_{key}")
+    for verdict in (True, False):
+        if os.path.isfile(f"{mark}.{'ok' if verdict else 'no'}"):
+            return verdict
+    with tempfile.TemporaryDirectory(dir=cache_dir()) as tmp:
+        src = os.path.join(tmp, "probe.c")
+        with open(src, "w", encoding="utf-8") as fh:
+            fh.write(_PROBES[probe])
+        try:
+            res = subprocess.run([cc, *flags, src, "-o", os.path.join(tmp, "probe.so")], capture_output=True,
+                                 text=True, timeout=60)
+            ok = res.returncode == 0 and not res.stderr.strip()  # a warning about an option counts as no
+        except (OSError, subprocess.TimeoutExpired):
+            ok = False
+    open(f"{mark}.{'ok' if ok else 'no'}", "w").close()
+    return ok
+
+
+def compile_options(cc: str, flags: str = "native", threads=True) -> tuple[tuple, str]:
+    """(options, threading) for `cc`: threading is "openmp", "pthreads" or "none".
+
+    Args:
+        cc: the C compiler command.
+        flags: "native" (tuned for this machine, falling back to the portable options the compiler
+            rejects) or "portable" (CFLAGS, one thread).
+        threads: spread batches over the cores when the compiler can: True (OpenMP, else POSIX threads),
+            "openmp", "pthreads" (that one only) or False.
+    """
+    if flags not in ("native", "portable"):
+        raise ValueError(f"flags must be 'native' or 'portable', not {flags!r}")
+    if threads not in (True, False, "openmp", "pthreads"):
+        raise ValueError(f"threads must be True, False, 'openmp' or 'pthreads', not {threads!r}")
+    if flags == "portable":
+        return CFLAGS, "none"
+    tuned = CFLAGS[:1] + NATIVE_FLAGS + CFLAGS[2:]
+    base = tuned if _accepts(cc, tuned, "base") else CFLAGS
+    if threads in (True, "openmp") and _accepts(cc, base + OPENMP_FLAGS, "openmp"):
+        return base + OPENMP_FLAGS, "openmp"
+    pthreads = base + (f"-DIKGEN_PTHREADS={_cpu_count()}", "-pthread")
+    if threads in (True, "pthreads") and _accepts(cc, pthreads, "pthreads"):
+        return pthreads, "pthreads"
+    return base, "none"
+
+
+def build(src: str, name: str, flags: str = "native", threads=True) -> tuple[str, tuple, str]:
+    """Compile <name>_ik.c into the cache (unless already there).
+
+    Returns:
+        (library path, compile options, threading: "openmp", "pthreads" or "none").
+    """
     header = os.path.join(os.path.dirname(src), f"{name}_ik.h")
     cc = os.environ.get("CC") or "cc"
     if shutil.which(cc) is None:
         raise NativeBuildError(f"C compiler {cc!r} not found (set $CC)")
+    options, threading = compile_options(cc, flags, threads)
+    try:
+        return _build(cc, options, src, header, name), options, threading
+    except NativeBuildError:
+        if options == CFLAGS:
+            raise
+        # the tuned options passed the probe but not this source: the portable build decides
+        return _build(cc, CFLAGS, src, header, name), CFLAGS, "none"
+
+
+def _build(cc: str, options: tuple, src: str, header: str, name: str) -> str:
     h = hashlib.sha256()
     for part in (open(src, "rb").read(), open(header, "rb").read() if os.path.isfile(header) else b"",
-                 " ".join((cc,) + CFLAGS).encode(), sys.platform.encode()):
+                 " ".join((cc,) + options).encode(), sys.platform.encode()):
         h.update(hashlib.sha256(part).digest())
     ext = ".dylib" if sys.platform == "darwin" else ".so"
     out = os.path.join(cache_dir(), f"{name}_ik_{h.hexdigest()[:20]}{ext}")
@@ -78,7 +165,7 @@ def build(src: str, name: str) -> str:
         return out
     fd, tmp = tempfile.mkstemp(suffix=ext, dir=os.path.dirname(out))
     os.close(fd)
-    cmd = [cc, *CFLAGS, "-I", os.path.dirname(os.path.abspath(src)), src, "-o", tmp, "-lm"]
+    cmd = [cc, *options, "-I", os.path.dirname(os.path.abspath(src)), src, "-o", tmp, "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
         os.unlink(tmp)
@@ -122,10 +209,12 @@ class NativeSolver:
     module; `parameters` lists their names in the order of the C `params` array.
     """
 
-    def __init__(self, path: str, name: str, source: str):
+    def __init__(self, path: str, name: str, source: str, cflags: tuple = CFLAGS, threads: str = "none"):
         self.name = name
         self.path = path
         self.source = source
+        self.cflags = tuple(cflags)  # the compile options of the library
+        self.threads = threads  # how a batch is spread over the cores: "openmp", "pthreads" or "none"
         self._lib = lib = ctypes.CDLL(path)
 
         def fn(suffix, res, *args):
@@ -174,7 +263,8 @@ class NativeSolver:
         self._families = [tuple(j + 1 for j in range(n) if m >> j & 1) for m in range(1 << n)]
 
     def __repr__(self) -> str:
-        return f"<NativeSolver {self.name}: {self.n_joints} joints, up to {self.max_solutions} solutions, {self.path}>"
+        return (f"<NativeSolver {self.name}: {self.n_joints} joints, up to {self.max_solutions} solutions, "
+                f"{' '.join(self.cflags)}, threads: {self.threads}, {self.path}>")
 
     # ------------------------------------------------------------------ helpers
     def _params(self, kw: dict) -> list:
@@ -438,13 +528,17 @@ def pose_of_vector(task: str, A: np.ndarray) -> np.ndarray:
     return P
 
 
-def load(prefix_or_dir, name: str | None = None) -> NativeSolver:
+def load(prefix_or_dir, name: str | None = None, *, flags: str = "native", threads=True) -> NativeSolver:
     """Compile (once, cached) and load a generated C solver.
 
     Args:
         prefix_or_dir: the output directory of `ikgen generate`, the `<name>_ik.c` file, or its prefix
             (`out/puma560_ik` or `out/puma560`).
         name: the robot name, needed when the directory holds several solvers.
+        flags: "native" (the default: tuned for this machine, see NATIVE_FLAGS) or "portable" (CFLAGS).
+        threads: spread large batches over the cores: True (OpenMP, else POSIX threads), "openmp",
+            "pthreads" or False; the results are the same in value and order either way.
     """
     src, base = _find_source(prefix_or_dir, name)
-    return NativeSolver(build(src, base), base, src)
+    path, cflags, threading = build(src, base, flags, threads)
+    return NativeSolver(path, base, src, cflags, threading)

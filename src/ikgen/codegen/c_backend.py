@@ -510,6 +510,7 @@ class _Context:
             parg=parg,
             pdecl_i=", const double *_params" if self.free else "",
             parg_i=", _params" if self.free else "",
+            params_or_null="params" if self.free else "NULL",
             dh_product=self.dh_product(),
         )
         ctx.update(self.solver())
