@@ -1,14 +1,17 @@
 """Benchmark: ikgen against EAIK (and the Robotics Toolbox, if installed) on the same poses.
 
-    python benchmarks/bench.py [--n 10000] [--robots puma560,ur5,kr5]
+    python benchmarks/bench.py [--n 10000] [--robots puma560,ur5,kr5,irb140,ur10]
 
 For each robot: derivation time, then microseconds per pose for
-  - the generated C, timed in a C loop (solve() per pose) and through the Python binding (solve_batch),
+  - the generated C, timed in a C loop (solve_ex() per pose, built with ikgen.load's tuned options and
+    with the portable -O2) and through the Python binding (solve_batch: on every core, and in one thread),
   - the generated Python, single pose (solve) and batch (solve_batch),
   - the generated JavaScript under node, single pose (solve), after one untimed warm-up pass,
-  - EAIK (pip install eaik) on the same poses, single and batched,
-with solution counts, wrong solutions and ratios against EAIK. Medians over 9 chunks: the machine is shared
-and noisy, so read the ratios from one run rather than the absolute numbers.
+  - EAIK (pip install eaik) on the same poses, single and batched (IK_batched on every core),
+with joint limits off everywhere (EAIK has none), solution counts, wrong solutions and ratios against EAIK. Medians over 9 chunks: the machine is shared
+and noisy, so read the ratios from one run rather than the absolute numbers. With --clock cpu the single-thread
+rows (C loop, Python, EAIK per call, the one-thread batches) are timed by the thread's CPU time, which other
+processes on a busy machine do not inflate; the threaded batches (ikgen's and EAIK's) always by the wall clock.
 """
 
 from __future__ import annotations
@@ -34,7 +37,10 @@ ROBOTS = {
     "puma560": os.path.join(ROOT, "examples", "puma560.yaml"),
     "ur5": os.path.join(ROOT, "examples", "ur5.yaml"),
     "kr5": os.path.join(ROOT, "tests", "arms", "kr5.yaml"),
+    "irb140": os.path.join(ROOT, "tests", "arms", "irb140.yaml"),
+    "ur10": os.path.join(ROOT, "benchmarks", "arms", "ur10.yaml"),
 }
+THREADS = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 CHUNKS = 9
 
 C_DRIVER = r"""
@@ -43,18 +49,24 @@ C_DRIVER = r"""
 #include <stdlib.h>
 #include <time.h>
 #include "{name}_ik.h"
-static double now(void) {{ struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }}
+#ifndef BENCH_CLOCK
+#define BENCH_CLOCK CLOCK_MONOTONIC
+#endif
+static double now(void) {{ struct timespec t; clock_gettime(BENCH_CLOCK, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }}
 int main(int argc, char **argv) {{
     int m = atoi(argv[2]), reps = atoi(argv[3]);
     double *T = malloc(sizeof(double) * 16 * m);
     double q[{NAME}_IK_MAX_SOLUTIONS * {NAME}_IK_N_JOINTS];
+    {name}_ik_options opt;
     FILE *f = fopen(argv[1], "rb");
     if (!f || fread(T, sizeof(double), 16 * (size_t)m, f) != 16 * (size_t)m) return 1;
     fclose(f);
+    {name}_ik_default_options(&opt);
+    opt.limits = 0;
     long total = 0;
     for (int r = 0; r < reps; ++r) {{
         double t0 = now();
-        for (int i = 0; i < m; ++i) total += {name}_ik_solve(T + 16 * i, q);
+        for (int i = 0; i < m; ++i) total += {name}_ik_solve_ex(T + 16 * i, &opt, q, NULL);
         printf("%.6f\n", (now() - t0) / m * 1e6);
     }}
     fprintf(stderr, "%ld\n", total);
@@ -87,14 +99,19 @@ process.stdout.write(JSON.stringify({times, total}));
 """
 
 
-def median_us(fn, items, chunks=CHUNKS) -> float:
-    """Median over chunks of the mean time per item [us]."""
+CLOCK = {"wall": time.perf_counter, "cpu": time.thread_time}
+SINGLE_CLOCK = "wall"  # the clock of the single-thread rows (--clock)
+
+
+def median_us(fn, items, chunks=CHUNKS, clock=None) -> float:
+    """Median over chunks of the mean time per item [us], by the single-thread rows' clock unless given."""
+    now = CLOCK[clock or SINGLE_CLOCK]
     parts = np.array_split(np.arange(len(items)), chunks)
     times = []
     for idx in parts:
-        t0 = time.perf_counter()
+        t0 = now()
         fn(idx)
-        times.append((time.perf_counter() - t0) / max(1, len(idx)) * 1e6)
+        times.append((now() - t0) / max(1, len(idx)) * 1e6)
     return float(np.median(times))
 
 
@@ -147,17 +164,22 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
         from ikgen.native import load
 
         lib = load(os.path.join(tmp, robot.name))
-        row["c_binding_us"] = median_us(lambda idx: lib.solve_batch(Ts[idx]), Ts)
+        row["c_flags"] = " ".join(lib.cflags) + f" ({lib.threads})"
+        row["c_binding_us"] = median_us(lambda idx: lib.solve_batch(Ts[idx], limits=False), Ts, clock="wall")
+        one = load(os.path.join(tmp, robot.name), threads=False)
+        row["c_binding1_us"] = median_us(lambda idx: one.solve_batch(Ts[idx], limits=False), Ts)
         posefile = os.path.join(tmp, "poses.bin")
         Ts.astype(np.float64).tofile(posefile)
         drv = os.path.join(tmp, "bench_main.c")
         with open(drv, "w") as fh:
             fh.write(C_DRIVER.format(name=robot.name, NAME=robot.name.upper()))
-        exe = os.path.join(tmp, "bench_main")
-        subprocess.run(["cc", "-std=c99", "-O2", "-o", exe, drv, os.path.join(tmp, f"{robot.name}_ik.c"), "-lm"],
-                       check=True)
-        out = subprocess.run([exe, posefile, str(n), str(CHUNKS)], capture_output=True, text=True, check=True)
-        row["c_loop_us"] = float(np.median([float(x) for x in out.stdout.split()]))
+        tuned = [f for f in one.cflags if f not in ("-shared", "-fPIC")]
+        clock = ["-DBENCH_CLOCK=CLOCK_THREAD_CPUTIME_ID"] if SINGLE_CLOCK == "cpu" else []
+        for key, flags in (("c_loop_us", tuned + clock), ("c_loop_o2_us", ["-std=c99", "-O2"] + clock)):
+            exe = os.path.join(tmp, "bench_main")
+            subprocess.run(["cc", *flags, "-o", exe, drv, os.path.join(tmp, f"{robot.name}_ik.c"), "-lm"], check=True)
+            out = subprocess.run([exe, posefile, str(n), str(CHUNKS)], capture_output=True, text=True, check=True)
+            row[key] = float(np.median([float(x) for x in out.stdout.split()]))
     except Exception as exc:  # noqa: BLE001 - report, don't hide
         row["c_error"] = f"{type(exc).__name__}: {exc}"
 
@@ -175,13 +197,14 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
     except Exception as exc:  # noqa: BLE001 - report, don't hide
         row["js_error"] = f"{type(exc).__name__}: {exc}"
 
-    # EAIK on the same poses (standard DH, zero theta offsets, no base/tool)
+    # EAIK on the same poses (standard DH, no base/tool; with theta offsets it solves the same pose for
+    # the DH angles theta + q, at the same cost)
     try:
         from eaik.IK_DH import DhRobot
 
         alpha, a, d, theta = dh_arrays(robot, values)
-        if robot.convention != "standard" or np.any(theta != 0) or robot.base is not None or robot.tool is not None:
-            raise ValueError("EAIK needs standard DH with zero theta offsets")
+        if robot.convention != "standard" or robot.base is not None or robot.tool is not None:
+            raise ValueError("EAIK needs standard DH without base or tool")
         bot = DhRobot(alpha, a, d)
         ecount = np.zeros(n, dtype=int)
 
@@ -193,7 +216,8 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
         for i in range(n):  # counted outside the timing
             ecount[i] = int(np.sum(~np.asarray(bot.IK(Ts[i]).is_LS, dtype=bool)))
         row["eaik_sols"] = ecount.mean()
-        row["eaik_batch_us"] = median_us(lambda idx: bot.IK_batched(list(Ts[idx]), num_worker_threads=1), Ts)
+        row["eaik_batch_us"] = median_us(lambda idx: bot.IK_batched(list(Ts[idx]), num_worker_threads=THREADS), Ts,
+                                         clock="wall")
     except Exception as exc:  # noqa: BLE001
         row["eaik_error"] = f"{type(exc).__name__}: {exc}"
     rows.append(row)
@@ -203,17 +227,23 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=10000)
     ap.add_argument("--robots", default=",".join(ROBOTS))
+    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                    help="clock of the single-thread rows (the threaded batches: always wall)")
     args = ap.parse_args()
+    global SINGLE_CLOCK
+    SINGLE_CLOCK = args.clock
     rows: list[dict] = []
     for key in args.robots.split(","):
         print(f"... {key}", file=sys.stderr, flush=True)
         bench_robot(key, ROBOTS[key], args.n, rows)
     cols = [("robot", "robot", "{}"), ("derive_s", "derive [s]", "{:.2f}"), ("c_loop_us", "C loop", "{:.3f}"),
-            ("c_binding_us", "C via Python", "{:.2f}"), ("py_us", "Python", "{:.1f}"),
+            ("c_loop_o2_us", "C loop -O2", "{:.3f}"), ("c_binding_us", f"C batch ({THREADS} threads)", "{:.3f}"),
+            ("c_binding1_us", "C batch (1 thread)", "{:.3f}"), ("py_us", "Python", "{:.1f}"),
             ("py_batch_us", "Python batch", "{:.1f}"), ("js_us", "JS (node)", "{:.2f}"), ("eaik_us", "EAIK", "{:.2f}"),
-            ("eaik_batch_us", "EAIK batch", "{:.2f}"), ("py_sols", "sols/pose", "{:.2f}"), ("js_sols", "JS sols", "{:.2f}"),
+            ("eaik_batch_us", f"EAIK batch ({THREADS} threads)", "{:.2f}"), ("py_sols", "sols/pose", "{:.2f}"), ("js_sols", "JS sols", "{:.2f}"),
             ("eaik_sols", "EAIK sols", "{:.2f}"), ("py_wrong_sampled", "wrong", "{}")]
-    print(f"µs per pose, {args.n} random poses (q uniform in (-pi, pi)); median of {CHUNKS} chunks")
+    print(f"µs per pose, {args.n} random poses (q uniform in (-pi, pi)), limits off; median of {CHUNKS} chunks; "
+          f"single-thread rows by the {args.clock} clock, threaded batches by the wall clock")
     print("| " + " | ".join(c[1] for c in cols) + " |")
     print("|" + "---|" * len(cols))
     for r in rows:
@@ -223,13 +253,18 @@ def main() -> int:
     for r in rows:
         if "eaik_us" in r:
             parts = [f"{label} {r['eaik_us'] / r[k]:.1f}x" for k, label in
-                     (("c_loop_us", "C loop"), ("c_binding_us", "C via Python"), ("py_us", "Python")) if k in r]
-            print(f"  {r['robot']}: " + ", ".join(parts))
+                     (("c_loop_us", "C loop"), ("c_loop_o2_us", "C loop -O2"), ("py_us", "Python")) if k in r]
+            parts += [f"{label} {r['eaik_batch_us'] / r[k]:.1f}x" for k, label in
+                      (("c_binding_us", f"C batch against EAIK batch ({THREADS} threads each)"),
+                       ("c_binding1_us", "C batch 1 thread against EAIK batch")) if k in r and "eaik_batch_us" in r]
+            print(f"  {r['robot']}: " + ", ".join(parts) + f"; Python takes {r['py_us'] / r['eaik_us']:.1f}x EAIK's time per call")
         if "js_us" in r:
             parts = [f"{r['py_us'] / r['js_us']:.1f}x faster than Python"]
             if "c_loop_us" in r:
                 parts.append(f"{r['js_us'] / r['c_loop_us']:.1f}x slower than the C loop")
             print(f"  {r['robot']}: JS (node) " + ", ".join(parts))
+        if "c_flags" in r:
+            print(f"  {r['robot']}: C built with {r['c_flags']}")
         for k in ("c_error", "js_error", "eaik_error"):
             if k in r:
                 print(f"  {r['robot']}: {k}: {r[k]}")

@@ -17,37 +17,35 @@
 
 #ifndef IKGEN_ATAN2_DEFINED_
 #define IKGEN_ATAN2_DEFINED_
-/* atan2 without a libm call: |y| <= |x| by symmetry, t -> (t - 1) / (t + 1) above tan(pi/8), then
- * atan(t) = t P(t^2) with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8)).
- * Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
+/* atan2 without a libm call and without branches on the data: |y| <= |x| by symmetry, and a ratio above
+ * tan(pi/8) taken as tan(atan(t) - pi/4) = (num - den) / (num + den) (one division either way); then
+ * atan(t) = t + t u P(u), u = t^2, with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8))
+ * and evaluated in Estrin's scheme (shorter dependent chains than Horner's); the octant's offset and sign
+ * come from a table. Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
 static double ikgen_atan2_(double y, double x)
 {
+    /* octant offsets and signs, indexed by (|y| > |x|) + 2 (x < 0) + 4 (the ratio above tan(pi/8)) */
+    static const double off[8] = {0.0, 1.57079632679489662, IKGEN_PI, 1.57079632679489662, 0.78539816339744831,
+                                  0.78539816339744831, 2.35619449019234492, 2.35619449019234492};
+    static const double sgn[8] = {1.0, -1.0, -1.0, 1.0, 1.0, -1.0, -1.0, 1.0};
     const double ax = fabs(x), ay = fabs(y);
     const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
-    double t, u, r;
-    int big;
+    double big, t, u, u2, u4, r;
+    int k;
     if (!(den > 0.0)) {  /* both zero, or NaN */
         if (x != x || y != y) return x + y;
         return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
     }
-    t = num / den;
-    big = t > 0.41421356237309503;  /* tan(pi/8) */
-    t = big ? (t - 1.0) / (t + 1.0) : t;
+    big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    t = (num - big * den) / (den + big * num);  /* above tan(pi/8): tan(atan(num / den) - pi / 4) */
     u = t * t;
-    r = 0.021738808939699105;
-    r = r * u - 0.04396679592900985;
-    r = r * u + 0.05704899031264667;
-    r = r * u - 0.0664332625684885;
-    r = r * u + 0.07690298579259051;
-    r = r * u - 0.0909079649158992;
-    r = r * u + 0.1111110711987844;
-    r = r * u - 0.14285714201414504;
-    r = r * u + 0.19999999999049356;
-    r = r * u - 0.3333333333332875;
-    r = (big ? 0.78539816339744831 : 0.0) + (t + t * u * r);
-    r = ax < ay ? 1.57079632679489662 - r : r;
-    r = signbit(x) ? IKGEN_PI - r : r;  /* signbit: -0.0 counts as negative, as in atan2 */
-    return copysign(r, y);
+    u2 = u * u;
+    u4 = u2 * u2;
+    r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
+        + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
+           + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
+    k = (ax < ay) + 2 * (signbit(x) != 0) + 4 * (big != 0.0);
+    return copysign(off[k] + sgn[k] * (t + t * u * r), y);
 }
 #endif
 
@@ -966,46 +964,47 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
         double _v3 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _t214 = 0.0, _t215 = 0.0, _t216 = 0.0;
         double _m13 = 0.0, _v13 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t166 = 0.0, _t167 = 0.0;
         double _t168 = 0.0, _t169 = 0.0, _t170 = 0.0, _t171 = 0.0, _e18 = 0.0, _r18 = 0.0, _d18 = 0.0;
-        double _q18 = 0.0, _k18 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _m19 = 0.0, _v19 = 0.0, c3 = 0.0;
-        double s3 = 0.0, _qa3 = 0.0, _t197 = 0.0, _t198 = 0.0, _t199 = 0.0, _t200 = 0.0, _t201 = 0.0;
-        double _t202 = 0.0, _t203 = 0.0, _t204 = 0.0, _t205 = 0.0, _t206 = 0.0, _t207 = 0.0, _t208 = 0.0;
-        double _t209 = 0.0, _t210 = 0.0, _t211 = 0.0, _t212 = 0.0, _t213 = 0.0, _c_21 = 0.0, _s_21 = 0.0;
-        double _n21 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t172 = 0.0, _t173 = 0.0, _t174 = 0.0;
-        double _t175 = 0.0, _t176 = 0.0, _t177 = 0.0, _t178 = 0.0, _t179 = 0.0, _c_19 = 0.0, _s_19 = 0.0;
-        double _n19 = 0.0, _t180 = 0.0, _t181 = 0.0, _t182 = 0.0, _t183 = 0.0, _t184 = 0.0, _t185 = 0.0;
-        double _t186 = 0.0, _t187 = 0.0, _t188 = 0.0, _t189 = 0.0, _t190 = 0.0, _t191 = 0.0, _t192 = 0.0;
-        double _t193 = 0.0, _t194 = 0.0, _t195 = 0.0, _t196 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0;
-        double _t114 = 0.0, _t115 = 0.0, _t116 = 0.0, _t117 = 0.0, _c_13 = 0.0, _s_13 = 0.0, _n13 = 0.0;
-        double _t118 = 0.0, _t119 = 0.0, _t120 = 0.0, _t121 = 0.0, _t122 = 0.0, _t123 = 0.0, _e14 = 0.0;
-        double _r14 = 0.0, _d14 = 0.0, _q14 = 0.0, _k14 = 0.0, _m15 = 0.0, _v15 = 0.0, _t149 = 0.0;
-        double _t150 = 0.0, _t151 = 0.0, _t152 = 0.0, _t153 = 0.0, _t154 = 0.0, _t155 = 0.0, _t156 = 0.0;
-        double _t157 = 0.0, _t158 = 0.0, _t159 = 0.0, _t160 = 0.0, _t161 = 0.0, _t162 = 0.0, _t163 = 0.0;
-        double _t164 = 0.0, _t165 = 0.0, _c_17 = 0.0, _s_17 = 0.0, _n17 = 0.0, _t124 = 0.0, _t125 = 0.0;
-        double _t126 = 0.0, _t127 = 0.0, _t128 = 0.0, _t129 = 0.0, _t130 = 0.0, _t131 = 0.0, _c_15 = 0.0;
-        double _s_15 = 0.0, _n15 = 0.0, _t132 = 0.0, _t133 = 0.0, _t134 = 0.0, _t135 = 0.0, _t136 = 0.0;
-        double _t137 = 0.0, _t138 = 0.0, _t139 = 0.0, _t140 = 0.0, _t141 = 0.0, _t142 = 0.0, _t143 = 0.0;
-        double _t144 = 0.0, _t145 = 0.0, _t146 = 0.0, _t147 = 0.0, _t148 = 0.0, _c_16 = 0.0, _s_16 = 0.0;
-        double _n16 = 0.0, _e3 = 0.0, _b3 = 0.0, _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, _t111 = 0.0;
-        double _t112 = 0.0, _t113 = 0.0, _m4 = 0.0, _v4 = 0.0, _t63 = 0.0, _t64 = 0.0, _t65 = 0.0;
-        double _t66 = 0.0, _t67 = 0.0, _t68 = 0.0, _e9 = 0.0, _r9 = 0.0, _d9 = 0.0, _q9 = 0.0, _k9 = 0.0;
-        double _m10 = 0.0, _v10 = 0.0, _t94 = 0.0, _t95 = 0.0, _t96 = 0.0, _t97 = 0.0, _t98 = 0.0;
-        double _t99 = 0.0, _t100 = 0.0, _t101 = 0.0, _t102 = 0.0, _t103 = 0.0, _t104 = 0.0, _t105 = 0.0;
-        double _t106 = 0.0, _t107 = 0.0, _t108 = 0.0, _t109 = 0.0, _t110 = 0.0, _c_12 = 0.0, _s_12 = 0.0;
-        double _n12 = 0.0, _t69 = 0.0, _t70 = 0.0, _t71 = 0.0, _t72 = 0.0, _t73 = 0.0, _t74 = 0.0;
-        double _t75 = 0.0, _t76 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t77 = 0.0, _t78 = 0.0;
-        double _t79 = 0.0, _t80 = 0.0, _t81 = 0.0, _t82 = 0.0, _t83 = 0.0, _t84 = 0.0, _t85 = 0.0;
-        double _t86 = 0.0, _t87 = 0.0, _t88 = 0.0, _t89 = 0.0, _t90 = 0.0, _t91 = 0.0, _t92 = 0.0;
-        double _t93 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0;
-        double _t14 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _t15 = 0.0, _t16 = 0.0, _t17 = 0.0;
-        double _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0;
-        double _m6 = 0.0, _v6 = 0.0, _t46 = 0.0, _t47 = 0.0, _t48 = 0.0, _t49 = 0.0, _t50 = 0.0;
-        double _t51 = 0.0, _t52 = 0.0, _t53 = 0.0, _t54 = 0.0, _t55 = 0.0, _t56 = 0.0, _t57 = 0.0;
-        double _t58 = 0.0, _t59 = 0.0, _t60 = 0.0, _t61 = 0.0, _t62 = 0.0, _c_8 = 0.0, _s_8 = 0.0;
-        double _n8 = 0.0, _t21 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _t26 = 0.0;
-        double _t27 = 0.0, _t28 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, _t29 = 0.0, _t30 = 0.0;
-        double _t31 = 0.0, _t32 = 0.0, _t33 = 0.0, _t34 = 0.0, _t35 = 0.0, _t36 = 0.0, _t37 = 0.0;
-        double _t38 = 0.0, _t39 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0, _t43 = 0.0, _t44 = 0.0;
-        double _t45 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0;
+        double _q18 = 0.0, _k18 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m19 = 0.0;
+        double _v19 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _t197 = 0.0, _t198 = 0.0, _t199 = 0.0;
+        double _t200 = 0.0, _t201 = 0.0, _t202 = 0.0, _t203 = 0.0, _t204 = 0.0, _t205 = 0.0, _t206 = 0.0;
+        double _t207 = 0.0, _t208 = 0.0, _t209 = 0.0, _t210 = 0.0, _t211 = 0.0, _t212 = 0.0, _t213 = 0.0;
+        double _c_21 = 0.0, _s_21 = 0.0, _n21 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t172 = 0.0;
+        double _t173 = 0.0, _t174 = 0.0, _t175 = 0.0, _t176 = 0.0, _t177 = 0.0, _t178 = 0.0, _t179 = 0.0;
+        double _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t180 = 0.0, _t181 = 0.0, _t182 = 0.0, _t183 = 0.0;
+        double _t184 = 0.0, _t185 = 0.0, _t186 = 0.0, _t187 = 0.0, _t188 = 0.0, _t189 = 0.0, _t190 = 0.0;
+        double _t191 = 0.0, _t192 = 0.0, _t193 = 0.0, _t194 = 0.0, _t195 = 0.0, _t196 = 0.0, _c_20 = 0.0;
+        double _s_20 = 0.0, _n20 = 0.0, _t114 = 0.0, _t115 = 0.0, _t116 = 0.0, _t117 = 0.0, _c_13 = 0.0;
+        double _s_13 = 0.0, _n13 = 0.0, _t118 = 0.0, _t119 = 0.0, _t120 = 0.0, _t121 = 0.0, _t122 = 0.0;
+        double _t123 = 0.0, _e14 = 0.0, _r14 = 0.0, _d14 = 0.0, _q14 = 0.0, _k14 = 0.0, _qh2 = 0.0;
+        double _m15 = 0.0, _v15 = 0.0, _t149 = 0.0, _t150 = 0.0, _t151 = 0.0, _t152 = 0.0, _t153 = 0.0;
+        double _t154 = 0.0, _t155 = 0.0, _t156 = 0.0, _t157 = 0.0, _t158 = 0.0, _t159 = 0.0, _t160 = 0.0;
+        double _t161 = 0.0, _t162 = 0.0, _t163 = 0.0, _t164 = 0.0, _t165 = 0.0, _c_17 = 0.0, _s_17 = 0.0;
+        double _n17 = 0.0, _t124 = 0.0, _t125 = 0.0, _t126 = 0.0, _t127 = 0.0, _t128 = 0.0, _t129 = 0.0;
+        double _t130 = 0.0, _t131 = 0.0, _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0, _t132 = 0.0, _t133 = 0.0;
+        double _t134 = 0.0, _t135 = 0.0, _t136 = 0.0, _t137 = 0.0, _t138 = 0.0, _t139 = 0.0, _t140 = 0.0;
+        double _t141 = 0.0, _t142 = 0.0, _t143 = 0.0, _t144 = 0.0, _t145 = 0.0, _t146 = 0.0, _t147 = 0.0;
+        double _t148 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _e3 = 0.0, _b3 = 0.0, _r3 = 0.0;
+        double _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, _t111 = 0.0, _t112 = 0.0, _t113 = 0.0, _m4 = 0.0;
+        double _v4 = 0.0, _t63 = 0.0, _t64 = 0.0, _t65 = 0.0, _t66 = 0.0, _t67 = 0.0, _t68 = 0.0;
+        double _e9 = 0.0, _r9 = 0.0, _d9 = 0.0, _q9 = 0.0, _k9 = 0.0, _qh3 = 0.0, _m10 = 0.0, _v10 = 0.0;
+        double _t94 = 0.0, _t95 = 0.0, _t96 = 0.0, _t97 = 0.0, _t98 = 0.0, _t99 = 0.0, _t100 = 0.0;
+        double _t101 = 0.0, _t102 = 0.0, _t103 = 0.0, _t104 = 0.0, _t105 = 0.0, _t106 = 0.0, _t107 = 0.0;
+        double _t108 = 0.0, _t109 = 0.0, _t110 = 0.0, _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0, _t69 = 0.0;
+        double _t70 = 0.0, _t71 = 0.0, _t72 = 0.0, _t73 = 0.0, _t74 = 0.0, _t75 = 0.0, _t76 = 0.0;
+        double _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t77 = 0.0, _t78 = 0.0, _t79 = 0.0, _t80 = 0.0;
+        double _t81 = 0.0, _t82 = 0.0, _t83 = 0.0, _t84 = 0.0, _t85 = 0.0, _t86 = 0.0, _t87 = 0.0;
+        double _t88 = 0.0, _t89 = 0.0, _t90 = 0.0, _t91 = 0.0, _t92 = 0.0, _t93 = 0.0, _c_11 = 0.0;
+        double _s_11 = 0.0, _n11 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _c_4 = 0.0;
+        double _s_4 = 0.0, _n4 = 0.0, _t15 = 0.0, _t16 = 0.0, _t17 = 0.0, _t18 = 0.0, _t19 = 0.0;
+        double _t20 = 0.0, _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0, _qh4 = 0.0, _m6 = 0.0;
+        double _v6 = 0.0, _t46 = 0.0, _t47 = 0.0, _t48 = 0.0, _t49 = 0.0, _t50 = 0.0, _t51 = 0.0;
+        double _t52 = 0.0, _t53 = 0.0, _t54 = 0.0, _t55 = 0.0, _t56 = 0.0, _t57 = 0.0, _t58 = 0.0;
+        double _t59 = 0.0, _t60 = 0.0, _t61 = 0.0, _t62 = 0.0, _c_8 = 0.0, _s_8 = 0.0, _n8 = 0.0;
+        double _t21 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _t26 = 0.0, _t27 = 0.0;
+        double _t28 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, _t29 = 0.0, _t30 = 0.0, _t31 = 0.0;
+        double _t32 = 0.0, _t33 = 0.0, _t34 = 0.0, _t35 = 0.0, _t36 = 0.0, _t37 = 0.0, _t38 = 0.0;
+        double _t39 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0, _t43 = 0.0, _t44 = 0.0, _t45 = 0.0;
+        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0;
         c7 = cos(_fr0);
         s7 = sin(_fr0);
         _qa7 = ikgen_atan2_(s7, c7);
@@ -1086,7 +1085,8 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                             _k18 = _li4 == 0 ? 1.0 : -1.0;
                                                             c2 = _e18/_r18;
                                                             s2 = _k18*_q18/_r18;
-                                                            _qa2 = ikgen_atan2_(s2, c2);
+                                                            if (_li4 == 0) _qh1 = ikgen_atan2_(s2, c2);
+                                                            _qa2 = _li4 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                                             _m19 = 1.0 - c2*c2;
                                                             if (_m19 < 1e-14) {
                                                                 {
@@ -1237,7 +1237,8 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                         _k14 = _li6 == 0 ? 1.0 : -1.0;
                                                         c2 = _e14/_r14;
                                                         s2 = _k14*_q14/_r14;
-                                                        _qa2 = ikgen_atan2_(s2, c2);
+                                                        if (_li6 == 0) _qh2 = ikgen_atan2_(s2, c2);
+                                                        _qa2 = _li6 == 0 ? _qh2 : -_qh2;  /* the other root: s2 negated */
                                                         _m15 = 1.0 - c2*c2;
                                                         if (_m15 < 1e-14) {
                                                             {
@@ -1412,7 +1413,8 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                             _k9 = _li10 == 0 ? 1.0 : -1.0;
                                                             c2 = _e9/_r9;
                                                             s2 = _k9*_q9/_r9;
-                                                            _qa2 = ikgen_atan2_(s2, c2);
+                                                            if (_li10 == 0) _qh3 = ikgen_atan2_(s2, c2);
+                                                            _qa2 = _li10 == 0 ? _qh3 : -_qh3;  /* the other root: s2 negated */
                                                             _m10 = 1.0 - c2*c2;
                                                             if (_m10 < 1e-14) {
                                                                 {
@@ -1563,7 +1565,8 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                         _k5 = _li12 == 0 ? 1.0 : -1.0;
                                                         c2 = _e5/_r5;
                                                         s2 = _k5*_q5/_r5;
-                                                        _qa2 = ikgen_atan2_(s2, c2);
+                                                        if (_li12 == 0) _qh4 = ikgen_atan2_(s2, c2);
+                                                        _qa2 = _li12 == 0 ? _qh4 : -_qh4;  /* the other root: s2 negated */
                                                         _m6 = 1.0 - c2*c2;
                                                         if (_m6 < 1e-14) {
                                                             {
@@ -2165,6 +2168,7 @@ int panda_ik_solve(const double T[16], double *q_out)
    results are the same in value and order however the poses are shared. */
 #define PANDA_IK_PARALLEL_MIN_ 64  /* smaller batches stay in the calling thread */
 #define PANDA_IK_BATCH_CHUNK_ 32  /* poses per share handed out to OpenMP threads */
+#define PANDA_IK_PTHREAD_MIN_ 256  /* POSIX threads are started per call: worth it from this many poses */
 
 typedef struct {
     const double *Ts, *params, *free;  /* params, free: NULL when the arm has none / for the closed form */
@@ -2245,7 +2249,7 @@ static int panda_ik_batch_(int m, const double *Ts, const double *params, const 
         return total;
     }
 #elif defined(IKGEN_PTHREADS)
-    if (m >= PANDA_IK_PARALLEL_MIN_ && IKGEN_PTHREADS > 1) {
+    if (m >= PANDA_IK_PTHREAD_MIN_ && IKGEN_PTHREADS > 1) {
         pthread_t tid[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];
         panda_ik_batch_job_ part[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];
         int started[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];

@@ -17,37 +17,35 @@
 
 #ifndef IKGEN_ATAN2_DEFINED_
 #define IKGEN_ATAN2_DEFINED_
-/* atan2 without a libm call: |y| <= |x| by symmetry, t -> (t - 1) / (t + 1) above tan(pi/8), then
- * atan(t) = t P(t^2) with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8)).
- * Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
+/* atan2 without a libm call and without branches on the data: |y| <= |x| by symmetry, and a ratio above
+ * tan(pi/8) taken as tan(atan(t) - pi/4) = (num - den) / (num + den) (one division either way); then
+ * atan(t) = t + t u P(u), u = t^2, with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8))
+ * and evaluated in Estrin's scheme (shorter dependent chains than Horner's); the octant's offset and sign
+ * come from a table. Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
 static double ikgen_atan2_(double y, double x)
 {
+    /* octant offsets and signs, indexed by (|y| > |x|) + 2 (x < 0) + 4 (the ratio above tan(pi/8)) */
+    static const double off[8] = {0.0, 1.57079632679489662, IKGEN_PI, 1.57079632679489662, 0.78539816339744831,
+                                  0.78539816339744831, 2.35619449019234492, 2.35619449019234492};
+    static const double sgn[8] = {1.0, -1.0, -1.0, 1.0, 1.0, -1.0, -1.0, 1.0};
     const double ax = fabs(x), ay = fabs(y);
     const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
-    double t, u, r;
-    int big;
+    double big, t, u, u2, u4, r;
+    int k;
     if (!(den > 0.0)) {  /* both zero, or NaN */
         if (x != x || y != y) return x + y;
         return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
     }
-    t = num / den;
-    big = t > 0.41421356237309503;  /* tan(pi/8) */
-    t = big ? (t - 1.0) / (t + 1.0) : t;
+    big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    t = (num - big * den) / (den + big * num);  /* above tan(pi/8): tan(atan(num / den) - pi / 4) */
     u = t * t;
-    r = 0.021738808939699105;
-    r = r * u - 0.04396679592900985;
-    r = r * u + 0.05704899031264667;
-    r = r * u - 0.0664332625684885;
-    r = r * u + 0.07690298579259051;
-    r = r * u - 0.0909079649158992;
-    r = r * u + 0.1111110711987844;
-    r = r * u - 0.14285714201414504;
-    r = r * u + 0.19999999999049356;
-    r = r * u - 0.3333333333332875;
-    r = (big ? 0.78539816339744831 : 0.0) + (t + t * u * r);
-    r = ax < ay ? 1.57079632679489662 - r : r;
-    r = signbit(x) ? IKGEN_PI - r : r;  /* signbit: -0.0 counts as negative, as in atan2 */
-    return copysign(r, y);
+    u2 = u * u;
+    u4 = u2 * u2;
+    r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
+        + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
+           + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
+    k = (ax < ay) + 2 * (signbit(x) != 0) + 4 * (big != 0.0);
+    return copysign(off[k] + sgn[k] * (t + t * u * r), y);
 }
 #endif
 
@@ -984,16 +982,16 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
         double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
         double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
         double _t17 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0;
-        double _q8 = 0.0, _k8 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _m9 = 0.0, _v9 = 0.0, c6 = 0.0;
-        double s6 = 0.0, _qa6 = 0.0, _t29 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, c4 = 0.0;
-        double s4 = 0.0, _qa4 = 0.0, _t21 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0;
-        double _t26 = 0.0, _t27 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t28 = 0.0, _c_10 = 0.0;
-        double _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _e4 = 0.0, _r4 = 0.0;
-        double _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _m5 = 0.0, _v5 = 0.0, _t16 = 0.0, _c_7 = 0.0, _s_7 = 0.0;
-        double _n7 = 0.0, _t8 = 0.0, _t9 = 0.0, _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0;
-        double _t14 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t15 = 0.0, _c_6 = 0.0, _s_6 = 0.0;
-        double _n6 = 0.0;
+        double _q8 = 0.0, _k8 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m9 = 0.0, _v9 = 0.0;
+        double c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t29 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0;
+        double c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t21 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0;
+        double _t25 = 0.0, _t26 = 0.0, _t27 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t28 = 0.0;
+        double _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _e4 = 0.0;
+        double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh2 = 0.0, _m5 = 0.0, _v5 = 0.0, _t16 = 0.0;
+        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t8 = 0.0, _t9 = 0.0, _t10 = 0.0, _t11 = 0.0;
+        double _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t15 = 0.0;
+        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + pz*pz - 0.2*pz*r33 - 0.8*pz + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 + (0.08)*r33 - 0.2725;
         _r1 = 0.16;
@@ -1066,7 +1064,8 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                             _k8 = _li4 == 0 ? 1.0 : -1.0;
                                                             c5 = -_e8/_r8;
                                                             s5 = -_k8*_q8/_r8;
-                                                            _qa5 = ikgen_atan2_(s5, c5);
+                                                            if (_li4 == 0) _qh1 = ikgen_atan2_(s5, c5);
+                                                            _qa5 = _li4 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                             _m9 = c5*c5 - 1.0;
                                                             if (-_m9 < 1e-14) {
                                                                 {
@@ -1180,7 +1179,8 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                         _k4 = _li6 == 0 ? 1.0 : -1.0;
                                                         c5 = -_e4/_r4;
                                                         s5 = -_k4*_q4/_r4;
-                                                        _qa5 = ikgen_atan2_(s5, c5);
+                                                        if (_li6 == 0) _qh2 = ikgen_atan2_(s5, c5);
+                                                        _qa5 = _li6 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                         _m5 = c5*c5 - 1.0;
                                                         if (-_m5 < 1e-14) {
                                                             {
@@ -1438,6 +1438,7 @@ int spherical_wrist_offset_ik_solve_nearest(const double T[16], const double *q_
    results are the same in value and order however the poses are shared. */
 #define SPHERICAL_WRIST_OFFSET_IK_PARALLEL_MIN_ 64  /* smaller batches stay in the calling thread */
 #define SPHERICAL_WRIST_OFFSET_IK_BATCH_CHUNK_ 32  /* poses per share handed out to OpenMP threads */
+#define SPHERICAL_WRIST_OFFSET_IK_PTHREAD_MIN_ 256  /* POSIX threads are started per call: worth it from this many poses */
 
 typedef struct {
     const double *Ts, *params, *free;  /* params, free: NULL when the arm has none / for the closed form */
@@ -1514,7 +1515,7 @@ static int spherical_wrist_offset_ik_batch_(int m, const double *Ts, const doubl
         return total;
     }
 #elif defined(IKGEN_PTHREADS)
-    if (m >= SPHERICAL_WRIST_OFFSET_IK_PARALLEL_MIN_ && IKGEN_PTHREADS > 1) {
+    if (m >= SPHERICAL_WRIST_OFFSET_IK_PTHREAD_MIN_ && IKGEN_PTHREADS > 1) {
         pthread_t tid[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];
         spherical_wrist_offset_ik_batch_job_ part[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];
         int started[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];

@@ -17,37 +17,35 @@
 
 #ifndef IKGEN_ATAN2_DEFINED_
 #define IKGEN_ATAN2_DEFINED_
-/* atan2 without a libm call: |y| <= |x| by symmetry, t -> (t - 1) / (t + 1) above tan(pi/8), then
- * atan(t) = t P(t^2) with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8)).
- * Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
+/* atan2 without a libm call and without branches on the data: |y| <= |x| by symmetry, and a ratio above
+ * tan(pi/8) taken as tan(atan(t) - pi/4) = (num - den) / (num + den) (one division either way); then
+ * atan(t) = t + t u P(u), u = t^2, with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8))
+ * and evaluated in Estrin's scheme (shorter dependent chains than Horner's); the octant's offset and sign
+ * come from a table. Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
 static double ikgen_atan2_(double y, double x)
 {
+    /* octant offsets and signs, indexed by (|y| > |x|) + 2 (x < 0) + 4 (the ratio above tan(pi/8)) */
+    static const double off[8] = {0.0, 1.57079632679489662, IKGEN_PI, 1.57079632679489662, 0.78539816339744831,
+                                  0.78539816339744831, 2.35619449019234492, 2.35619449019234492};
+    static const double sgn[8] = {1.0, -1.0, -1.0, 1.0, 1.0, -1.0, -1.0, 1.0};
     const double ax = fabs(x), ay = fabs(y);
     const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
-    double t, u, r;
-    int big;
+    double big, t, u, u2, u4, r;
+    int k;
     if (!(den > 0.0)) {  /* both zero, or NaN */
         if (x != x || y != y) return x + y;
         return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
     }
-    t = num / den;
-    big = t > 0.41421356237309503;  /* tan(pi/8) */
-    t = big ? (t - 1.0) / (t + 1.0) : t;
+    big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    t = (num - big * den) / (den + big * num);  /* above tan(pi/8): tan(atan(num / den) - pi / 4) */
     u = t * t;
-    r = 0.021738808939699105;
-    r = r * u - 0.04396679592900985;
-    r = r * u + 0.05704899031264667;
-    r = r * u - 0.0664332625684885;
-    r = r * u + 0.07690298579259051;
-    r = r * u - 0.0909079649158992;
-    r = r * u + 0.1111110711987844;
-    r = r * u - 0.14285714201414504;
-    r = r * u + 0.19999999999049356;
-    r = r * u - 0.3333333333332875;
-    r = (big ? 0.78539816339744831 : 0.0) + (t + t * u * r);
-    r = ax < ay ? 1.57079632679489662 - r : r;
-    r = signbit(x) ? IKGEN_PI - r : r;  /* signbit: -0.0 counts as negative, as in atan2 */
-    return copysign(r, y);
+    u2 = u * u;
+    u4 = u2 * u2;
+    r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
+        + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
+           + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
+    k = (ax < ay) + 2 * (signbit(x) != 0) + 4 * (big != 0.0);
+    return copysign(off[k] + sgn[k] * (t + t * u * r), y);
 }
 #endif
 
@@ -740,9 +738,9 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
         const double r23 = _tgt[6];
         const double r33 = _tgt[10];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0;
-        double c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
-        double _n3 = 0.0;
+        double _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
+        double _n4 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, _c_3 = 0.0;
+        double _s_3 = 0.0, _n3 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = -r33;
         _r1 = 1.0;
@@ -760,7 +758,8 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
                     _k1 = _li1 == 0 ? 1.0 : -1.0;
                     c2 = -_e1/_r1;
                     s2 = -_k1*_q1/_r1;
-                    _qa2 = ikgen_atan2_(s2, c2);
+                    if (_li1 == 0) _qh1 = ikgen_atan2_(s2, c2);
+                    _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                     _m2 = 1.0 - c2*c2;
                     if (_m2 < 1e-14) {
                         {
@@ -994,6 +993,7 @@ int zyz_wrist_ik_solve_nearest(const double T[16], const double *q_seed, double 
    results are the same in value and order however the poses are shared. */
 #define ZYZ_WRIST_IK_PARALLEL_MIN_ 64  /* smaller batches stay in the calling thread */
 #define ZYZ_WRIST_IK_BATCH_CHUNK_ 32  /* poses per share handed out to OpenMP threads */
+#define ZYZ_WRIST_IK_PTHREAD_MIN_ 256  /* POSIX threads are started per call: worth it from this many poses */
 
 typedef struct {
     const double *Ts, *params, *free;  /* params, free: NULL when the arm has none / for the closed form */
@@ -1070,7 +1070,7 @@ static int zyz_wrist_ik_batch_(int m, const double *Ts, const double *params, co
         return total;
     }
 #elif defined(IKGEN_PTHREADS)
-    if (m >= ZYZ_WRIST_IK_PARALLEL_MIN_ && IKGEN_PTHREADS > 1) {
+    if (m >= ZYZ_WRIST_IK_PTHREAD_MIN_ && IKGEN_PTHREADS > 1) {
         pthread_t tid[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];
         zyz_wrist_ik_batch_job_ part[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];
         int started[IKGEN_PTHREADS > 1 ? IKGEN_PTHREADS : 1];

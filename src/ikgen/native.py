@@ -215,6 +215,11 @@ class NativeSolver:
         self.source = source
         self.cflags = tuple(cflags)  # the compile options of the library
         self.threads = threads  # how a batch is spread over the cores: "openmp", "pthreads" or "none"
+        if threads == "openmp":
+            # idle OpenMP threads sleep instead of spinning between calls: a spinning thread takes the core
+            # the caller needs next, which on a busy machine made a threaded batch 50x slower than one thread
+            # (libgomp reads this when it is first loaded; a value the user set stays)
+            os.environ.setdefault("OMP_WAIT_POLICY", "passive")
         self._lib = lib = ctypes.CDLL(path)
 
         def fn(suffix, res, *args):

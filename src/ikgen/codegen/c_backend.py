@@ -63,6 +63,8 @@ class _CTree:
         self.starts: list[str] = []  # the enclosing free loops' start counts (innermost last)
         self.emits = 0
         self.angles: dict[int, tuple[set[str], sp.Expr]] = {}  # joint index -> (c/s names, angle)
+        self._pairs: list[tuple[str, str, int]] = []  # enclosing loop2s: (sign variable, index, id of the body)
+        self.halves = 0
 
     def add(self, indent: int, text: str) -> None:
         self.lines.append("    " * indent + text)
@@ -109,6 +111,25 @@ class _CTree:
             if all(not (g & cs) or cs <= g for g in groups):
                 self.angles[j] = (cs, q)
 
+    def _angle(self, indent: int, j: int, q, values: dict, nodes: list) -> None:
+        """_qa<j> = atan2(s<j>, c<j>), once per root pair when it can be: in a loop2 whose sign k enters
+        s<j> as a factor and c<j> not at all, the second root's s<j> is the first's negated bit for bit
+        (negating a factor negates a product exactly), and so is its atan2 (odd in y)."""
+        name = self.write(f"_qa{j + 1}")
+        pair = self._pairs[-1] if self._pairs and self._pairs[-1][2] == id(nodes) else None
+        if pair is not None and q.func == sp.atan2 and [str(a) for a in q.args] == [f"s{j + 1}", f"c{j + 1}"]:
+            k = next((v for v in as_expr(values[f"s{j + 1}"]).free_symbols if str(v) == pair[0]), None)
+            c = as_expr(values[f"c{j + 1}"])
+            if k is not None and str(k) not in _symbols(c) and as_expr(values[f"s{j + 1}"]).as_independent(
+                    k, as_Add=False)[1] == k:
+                self.halves += 1
+                half = self.write(f"_qh{self.halves}")
+                self.reads.add(half)
+                self.add(indent, f"if ({pair[1]} == 0) {half} = {self.expr(q)};")
+                self.add(indent, f"{name} = {pair[1]} == 0 ? {half} : -{half};  /* the other root: s{j + 1} negated */")
+                return
+        self.add(indent, f"{name} = {self.expr(q)};")
+
     def tree(self, nodes: list, indent: int) -> None:
         for node in nodes:
             kind = node[0]
@@ -120,7 +141,7 @@ class _CTree:
                     names.add(name)
                 for j, (cs, q) in self.angles.items():
                     if cs <= names:
-                        self.add(indent, f"{self.write(f'_qa{j + 1}')} = {self.expr(q)};")
+                        self._angle(indent, j, q, dict(node[1]), nodes)
             elif kind in ("guard", "singular"):
                 cond, body, orelse = node[1], node[2], node[3] if kind == "singular" else []
                 self.add(indent, f"if ({self.expr(cond)}) {{")
@@ -148,7 +169,9 @@ class _CTree:
                 self.add(indent + 1, f"int {idx};")
                 self.add(indent + 1, f"for ({idx} = 0; {idx} < {count}; ++{idx}) {{")
                 self.add(indent + 2, f"{self.write(var)} = {idx} == 0 ? 1.0 : -1.0;")
+                self._pairs.append((var, idx, id(body)))
                 self.tree(body, indent + 2)
+                self._pairs.pop()
                 self.add(indent + 1, "}")
                 self.add(indent, "}")
             elif kind == "free_loop":
