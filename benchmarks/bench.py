@@ -256,7 +256,8 @@ def main() -> int:
                      (("c_loop_us", "C loop"), ("c_loop_o2_us", "C loop -O2"), ("py_us", "Python")) if k in r]
             parts += [f"{label} {r['eaik_batch_us'] / r[k]:.1f}x" for k, label in
                       (("c_binding_us", f"C batch against EAIK batch ({THREADS} threads each)"),
-                       ("c_binding1_us", "C batch 1 thread against EAIK batch")) if k in r and "eaik_batch_us" in r]
+                       ("c_binding1_us", "C batch 1 thread against EAIK batch")) if k in r and "eaik_batch_us" in r
+                      and (k == "c_binding_us" or SINGLE_CLOCK == "wall")]  # (one clock per ratio)
             print(f"  {r['robot']}: " + ", ".join(parts) + f"; Python takes {r['py_us'] / r['eaik_us']:.1f}x EAIK's time per call")
         if "js_us" in r:
             parts = [f"{r['py_us'] / r['js_us']:.1f}x faster than Python"]

@@ -395,8 +395,9 @@ def test_load_paths_and_cache(tmp_path, monkeypatch, c_root):
     cache = tmp_path / "cache"
     monkeypatch.setenv("IKGEN_CACHE", str(cache))
     a = ikgen.load(out)
-    libs = sorted(os.listdir(cache))
-    assert len(libs) == 1 and libs[0].startswith("planar_3r_ik_")
+    libs = sorted(os.listdir(cache))  # the library, and the compiler's option probes (decided once)
+    assert len(libs) == 2 and libs[0].startswith("planar_3r_ik_") and libs[1] == "probes", libs
+    assert any(f.endswith(".ok") for f in os.listdir(cache / "probes"))
     mtime = os.path.getmtime(a.path)
     for spec in (out, os.path.join(out, "planar_3r"), os.path.join(out, "planar_3r_ik"),
                  os.path.join(out, "planar_3r_ik.c")):
@@ -452,6 +453,32 @@ def test_tuned_and_threaded_builds_match_portable(path, example):
                 one["free"] = at["free"][i]
             Qi = native.solve(Ts[i], **one, **params)
             assert counts[i] == len(Qi) and Q[i, : counts[i]].tobytes() == Qi.tobytes(), (i, kw)
+
+
+@pytest.mark.parametrize("rejects, flags, threads", [
+    ("-march=native", ("-std=c99", "-O2", "-shared", "-fPIC", "-fopenmp"), "openmp"),
+    ("-fopenmp", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-shared", "-fPIC",
+                  "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
+    ("-pthread -fopenmp -march=native", ("-std=c99", "-O2", "-shared", "-fPIC"), "none"),
+])
+def test_rejected_options_fall_back(rejects, flags, threads, tmp_path, monkeypatch, c_root):
+    """A compiler that rejects an option gets the build without it, and the solver says which it got."""
+    from ikgen.native import _cpu_count
+
+    path = [p for p in EXAMPLES if os.path.basename(p) == "planar_3r.yaml"][0]
+    out = _written(path, c_root)
+    cc = tmp_path / "picky-cc"
+    real = _tool("cc", "gcc", "clang")
+    cc.write_text("#!/bin/sh\nfor a in \"$@\"; do case \" %s \" in *\" $a \"*) echo \"picky-cc: $a: unknown option\" >&2; "
+                  "exit 1;; esac; done\nexec %s \"$@\"\n" % (rejects, real), encoding="utf-8")
+    cc.chmod(0o755)
+    monkeypatch.setenv("CC", str(cc))
+    monkeypatch.setenv("IKGEN_CACHE", str(tmp_path / "cache"))
+    solver = ikgen.load(out)
+    assert solver.cflags == tuple(f.format(n=_cpu_count()) for f in flags) and solver.threads == threads
+    assert threads in repr(solver) and " ".join(solver.cflags) in repr(solver)
+    T = solver.fk([0.3, -0.4, 0.5])
+    assert any(np.abs(q - [0.3, -0.4, 0.5]).max() < 1e-9 for q in solver.solve(T))
 
 
 # ---------------------------------------------------------------------------------------- sanitizers

@@ -90,11 +90,13 @@ def _cpu_count() -> int:
 def _accepts(cc: str, flags: tuple, probe: str) -> bool:
     """Whether `cc` compiles and links the probe as a shared library with these options (cached on disk)."""
     key = hashlib.sha256(" ".join((cc, probe) + flags).encode() + _PROBES[probe].encode()).hexdigest()[:20]
-    mark = os.path.join(cache_dir(), f"probe_{key}")
+    probes = os.path.join(cache_dir(), "probes")
+    os.makedirs(probes, exist_ok=True)
+    mark = os.path.join(probes, key)
     for verdict in (True, False):
         if os.path.isfile(f"{mark}.{'ok' if verdict else 'no'}"):
             return verdict
-    with tempfile.TemporaryDirectory(dir=cache_dir()) as tmp:
+    with tempfile.TemporaryDirectory(dir=probes) as tmp:
         src = os.path.join(tmp, "probe.c")
         with open(src, "w", encoding="utf-8") as fh:
             fh.write(_PROBES[probe])
