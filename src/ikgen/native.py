@@ -87,6 +87,19 @@ def _cpu_count() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def _cpu_id() -> str:
+    """What -march=native compiles for: the CPU's model and feature flags (a cache shared between machines
+    must not hand one CPU's library to another)."""
+    import platform
+
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as fh:
+            lines = [ln for ln in fh.read().splitlines() if ln.split(":")[0].strip() in ("model name", "flags", "Features")]
+        return "\n".join(sorted(set(lines)))
+    except OSError:
+        return f"{platform.machine()} {platform.processor()}"
+
+
 def _accepts(cc: str, flags: tuple, probe: str) -> bool:
     """Whether `cc` compiles and links the probe as a shared library with these options (cached on disk)."""
     key = hashlib.sha256(" ".join((cc, probe) + flags).encode() + _PROBES[probe].encode()).hexdigest()[:20]
@@ -159,7 +172,8 @@ def build(src: str, name: str, flags: str = "native", threads=True) -> tuple[str
 def _build(cc: str, options: tuple, src: str, header: str, name: str) -> str:
     h = hashlib.sha256()
     for part in (open(src, "rb").read(), open(header, "rb").read() if os.path.isfile(header) else b"",
-                 " ".join((cc,) + options).encode(), sys.platform.encode()):
+                 " ".join((cc,) + options).encode(), sys.platform.encode(),
+                 _cpu_id().encode() if "-march=native" in options else b""):
         h.update(hashlib.sha256(part).digest())
     ext = ".dylib" if sys.platform == "darwin" else ".so"
     out = os.path.join(cache_dir(), f"{name}_ik_{h.hexdigest()[:20]}{ext}")
