@@ -421,18 +421,18 @@ def test_load_paths_and_cache(tmp_path, monkeypatch, c_root):
 # ---------------------------------------------------------------------------------------- native builds
 @pytest.mark.parametrize("path", CASES, ids=IDS)
 def test_tuned_and_threaded_builds_match_portable(path, example):
-    """ikgen.load's default build (tuned for this machine, batches over OpenMP threads) and the POSIX
-    threads build return the portable build's bits in the same order, and a threaded batch equals the
-    poses solved one by one (seeds and limits off included)."""
+    """ikgen.load's default build (tuned for this machine, batches over POSIX threads) and the OpenMP
+    build return the portable build's bits in the same order, and a threaded batch equals the poses
+    solved one by one (seeds and limits off included)."""
     from ikgen.native import CFLAGS
 
     plan, out, native, module, params = example(path)
     robot = plan.robot
-    assert native.threads == "openmp" and "-march=native" in native.cflags, native  # gcc has both
+    assert native.threads == "pthreads" and "-march=native" in native.cflags, native  # gcc has both
     portable = ikgen.load(out, flags="portable")
-    pthreads = ikgen.load(out, threads="pthreads")
+    openmp = ikgen.load(out, threads="openmp")
     assert portable.cflags == CFLAGS and portable.threads == "none"
-    assert pthreads.threads == "pthreads" and portable.path != native.path != pthreads.path
+    assert openmp.threads == "openmp" and "-fopenmp" in openmp.cflags and portable.path != native.path != openmp.path
     rng = np.random.default_rng(29)
     Ts = np.array(_driver_poses(plan, module, params, rng))  # random, singular, unreachable, non-finite
     assert len(Ts) >= 2 * 64  # above the batch size that starts threads
@@ -440,7 +440,7 @@ def test_tuned_and_threaded_builds_match_portable(path, example):
     at = {"free": np.array([sample_q(robot, rng, 1.0)[[j - 1 for j in robot.free]] for _ in Ts])} if robot.free else {}
     for kw in (dict(), dict(limits=False), dict(q_seeds=seeds)):
         ref = portable.solve_batch_ex(Ts, **kw, **at, **params)
-        for lib in (native, pthreads):
+        for lib in (native, openmp):
             got = lib.solve_batch_ex(Ts, **kw, **at, **params)
             for a, b in zip(got, ref):  # bit for bit (NaN padding included)
                 assert a.shape == b.shape and a.tobytes() == b.tobytes(), (lib, kw)
@@ -456,9 +456,9 @@ def test_tuned_and_threaded_builds_match_portable(path, example):
 
 
 @pytest.mark.parametrize("rejects, flags, threads", [
-    ("-march=native", ("-std=c99", "-O2", "-shared", "-fPIC", "-fopenmp"), "openmp"),
-    ("-fopenmp", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-shared", "-fPIC",
-                  "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
+    ("-march=native", ("-std=c99", "-O2", "-shared", "-fPIC", "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
+    ("-pthread", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-shared", "-fPIC",
+                  "-fopenmp"), "openmp"),
     ("-pthread -fopenmp -march=native", ("-std=c99", "-O2", "-shared", "-fPIC"), "none"),
 ])
 def test_rejected_options_fall_back(rejects, flags, threads, tmp_path, monkeypatch, c_root):
@@ -479,6 +479,28 @@ def test_rejected_options_fall_back(rejects, flags, threads, tmp_path, monkeypat
     assert threads in repr(solver) and " ".join(solver.cflags) in repr(solver)
     T = solver.fk([0.3, -0.4, 0.5])
     assert any(np.abs(q - [0.3, -0.4, 0.5]).max() < 1e-9 for q in solver.solve(T))
+
+
+_FORKED = {}  # the solver and poses a forked child inherits
+
+
+def _forked_batch(_):
+    return _FORKED["solver"].solve_batch(_FORKED["Ts"])[1].tolist()
+
+
+def test_threaded_batch_survives_fork(c_root):
+    """A process forked after a threaded batch (multiprocessing's default on Linux) solves batches too."""
+    import multiprocessing
+
+    path = [p for p in EXAMPLES if os.path.basename(p) == "ur5.yaml"][0]
+    solver = ikgen.load(_written(path, c_root))
+    assert solver.threads != "none"
+    rng = np.random.default_rng(3)
+    Ts = np.array([solver.fk(rng.uniform(-3, 3, 6)) for _ in range(600)])  # above the threads' minimum
+    counts = solver.solve_batch(Ts)[1].tolist()
+    _FORKED.update(solver=solver, Ts=Ts)
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        assert pool.map_async(_forked_batch, range(2)).get(timeout=120) == [counts, counts]
 
 
 # ---------------------------------------------------------------------------------------- sanitizers

@@ -9,8 +9,8 @@ The library is compiled once with `$CC` (default `cc`) and cached under `$IKGEN_
 
 By default (`flags="native"`) it is compiled for the machine it runs on, with `NATIVE_FLAGS` (-O3,
 -march=native, no errno from libm; floating-point contraction stays off, so every result is the same bits
-as the portable build's) and a batch spread over the cores with OpenMP, or POSIX threads when the compiler
-has no OpenMP. Options the compiler rejects are dropped (a probe compiles a small file once per compiler
+as the portable build's) and a batch spread over the cores with POSIX threads, or OpenMP when the compiler
+has no POSIX threads (OpenMP on request: threads="openmp"; its thread pool does not survive a fork). Options the compiler rejects are dropped (a probe compiles a small file once per compiler
 and option set). `flags="portable"` is the plain C99 build in one thread. `solver.cflags` lists the options
 used and `solver.threads` says "openmp", "pthreads" or "none".
 """
@@ -130,8 +130,8 @@ def compile_options(cc: str, flags: str = "native", threads=True) -> tuple[tuple
         cc: the C compiler command.
         flags: "native" (tuned for this machine, falling back to the portable options the compiler
             rejects) or "portable" (CFLAGS, one thread).
-        threads: spread batches over the cores when the compiler can: True (OpenMP, else POSIX threads),
-            "openmp", "pthreads" (that one only) or False.
+        threads: spread batches over the cores when the compiler can: True (POSIX threads, else OpenMP),
+            "pthreads", "openmp" (that one only) or False.
     """
     if flags not in ("native", "portable"):
         raise ValueError(f"flags must be 'native' or 'portable', not {flags!r}")
@@ -141,11 +141,13 @@ def compile_options(cc: str, flags: str = "native", threads=True) -> tuple[tuple
         return CFLAGS, "none"
     tuned = CFLAGS[:1] + NATIVE_FLAGS + CFLAGS[2:]
     base = tuned if _accepts(cc, tuned, "base") else CFLAGS
-    if threads in (True, "openmp") and _accepts(cc, base + OPENMP_FLAGS, "openmp"):
-        return base + OPENMP_FLAGS, "openmp"
+    # POSIX threads first: they are started per call, so a process forked after a batch (multiprocessing's
+    # default on Linux) solves batches too, where libgomp's thread pool hangs the child
     pthreads = base + (f"-DIKGEN_PTHREADS={_cpu_count()}", "-pthread")
     if threads in (True, "pthreads") and _accepts(cc, pthreads, "pthreads"):
         return pthreads, "pthreads"
+    if threads in (True, "openmp") and _accepts(cc, base + OPENMP_FLAGS, "openmp"):
+        return base + OPENMP_FLAGS, "openmp"
     return base, "none"
 
 
@@ -557,8 +559,9 @@ def load(prefix_or_dir, name: str | None = None, *, flags: str = "native", threa
             (`out/puma560_ik` or `out/puma560`).
         name: the robot name, needed when the directory holds several solvers.
         flags: "native" (the default: tuned for this machine, see NATIVE_FLAGS) or "portable" (CFLAGS).
-        threads: spread large batches over the cores: True (OpenMP, else POSIX threads), "openmp",
-            "pthreads" or False; the results are the same in value and order either way.
+        threads: spread large batches over the cores: True (POSIX threads, else OpenMP), "pthreads",
+            "openmp" (not fork-safe: a process forked after a threaded batch hangs in its next one) or
+            False; the results are the same in value and order either way.
     """
     src, base = _find_source(prefix_or_dir, name)
     path, cflags, threading = build(src, base, flags, threads)
