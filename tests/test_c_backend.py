@@ -130,6 +130,9 @@ def test_compiles_strict_c99_and_cxx(path, c_root, tmp_path):
     src = os.path.join(_written(path, c_root), f"{plan.robot.name}_ik.c")
     _run([_tool("cc", "gcc", "clang"), *STRICT_C, "-c", src, "-o", str(tmp_path / "c.o")])
     _run([_tool("g++", "c++", "clang++"), *STRICT_CXX, "-c", src, "-o", str(tmp_path / "cxx.o")])
+    for threads in (["-fopenmp"], ["-DIKGEN_PTHREADS=4", "-pthread"]):  # the batch's threaded forms
+        _run([_tool("cc", "gcc", "clang"), *STRICT_C, *threads, "-c", src, "-o", str(tmp_path / "t.o")])
+        _run([_tool("g++", "c++", "clang++"), *STRICT_CXX, *threads, "-c", src, "-o", str(tmp_path / "t.o")])
 
 
 # ---------------------------------------------------------------------------------------- contract
@@ -392,8 +395,9 @@ def test_load_paths_and_cache(tmp_path, monkeypatch, c_root):
     cache = tmp_path / "cache"
     monkeypatch.setenv("IKGEN_CACHE", str(cache))
     a = ikgen.load(out)
-    libs = sorted(os.listdir(cache))
-    assert len(libs) == 1 and libs[0].startswith("planar_3r_ik_")
+    libs = sorted(os.listdir(cache))  # the library, and the compiler's option probes (decided once)
+    assert len(libs) == 2 and libs[0].startswith("planar_3r_ik_") and libs[1] == "probes", libs
+    assert any(f.endswith(".ok") for f in os.listdir(cache / "probes"))
     mtime = os.path.getmtime(a.path)
     for spec in (out, os.path.join(out, "planar_3r"), os.path.join(out, "planar_3r_ik"),
                  os.path.join(out, "planar_3r_ik.c")):
@@ -412,6 +416,91 @@ def test_load_paths_and_cache(tmp_path, monkeypatch, c_root):
         ikgen.load(str(tmp_path / "nowhere"))
     with pytest.raises(NativeBuildError):
         ikgen.load(out, name="ur5")
+
+
+# ---------------------------------------------------------------------------------------- native builds
+@pytest.mark.parametrize("path", CASES, ids=IDS)
+def test_tuned_and_threaded_builds_match_portable(path, example):
+    """ikgen.load's default build (tuned for this machine, batches over POSIX threads) and the OpenMP
+    build return the portable build's bits in the same order, and a threaded batch equals the poses
+    solved one by one (seeds and limits off included)."""
+    from ikgen.native import CFLAGS
+
+    plan, out, native, module, params = example(path)
+    robot = plan.robot
+    assert native.threads == "pthreads" and "-march=native" in native.cflags, native  # gcc has both
+    portable = ikgen.load(out, flags="portable")
+    openmp = ikgen.load(out, threads="openmp")
+    assert portable.cflags == CFLAGS and portable.threads == "none"
+    assert openmp.threads == "openmp" and "-fopenmp" in openmp.cflags and portable.path != native.path != openmp.path
+    rng = np.random.default_rng(29)
+    Ts = np.array(_driver_poses(plan, module, params, rng))  # random, singular, unreachable, non-finite
+    assert len(Ts) >= 2 * 64  # above the batch size that starts threads
+    seeds = np.array([sample_q(robot, rng, 1.0) for _ in Ts])
+    at = {"free": np.array([sample_q(robot, rng, 1.0)[[j - 1 for j in robot.free]] for _ in Ts])} if robot.free else {}
+    for kw in (dict(), dict(limits=False), dict(q_seeds=seeds)):
+        ref = portable.solve_batch_ex(Ts, **kw, **at, **params)
+        for lib in (native, openmp):
+            got = lib.solve_batch_ex(Ts, **kw, **at, **params)
+            for a, b in zip(got, ref):  # bit for bit (NaN padding included)
+                assert a.shape == b.shape and a.tobytes() == b.tobytes(), (lib, kw)
+        Q, counts, masks = ref
+        for i in range(len(Ts)):  # the batch is the scalar solver, pose by pose
+            one = dict(limits=kw.get("limits", True))
+            if "q_seeds" in kw:
+                one["q_seed"] = seeds[i]
+            if robot.free:
+                one["free"] = at["free"][i]
+            Qi = native.solve(Ts[i], **one, **params)
+            assert counts[i] == len(Qi) and Q[i, : counts[i]].tobytes() == Qi.tobytes(), (i, kw)
+
+
+@pytest.mark.parametrize("rejects, flags, threads", [
+    ("-march=native", ("-std=c99", "-O2", "-shared", "-fPIC", "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
+    ("-pthread", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-shared", "-fPIC",
+                  "-fopenmp"), "openmp"),
+    ("-pthread -fopenmp -march=native", ("-std=c99", "-O2", "-shared", "-fPIC"), "none"),
+])
+def test_rejected_options_fall_back(rejects, flags, threads, tmp_path, monkeypatch, c_root):
+    """A compiler that rejects an option gets the build without it, and the solver says which it got."""
+    from ikgen.native import _cpu_count
+
+    path = [p for p in EXAMPLES if os.path.basename(p) == "planar_3r.yaml"][0]
+    out = _written(path, c_root)
+    cc = tmp_path / "picky-cc"
+    real = _tool("cc", "gcc", "clang")
+    cc.write_text("#!/bin/sh\nfor a in \"$@\"; do case \" %s \" in *\" $a \"*) echo \"picky-cc: $a: unknown option\" >&2; "
+                  "exit 1;; esac; done\nexec %s \"$@\"\n" % (rejects, real), encoding="utf-8")
+    cc.chmod(0o755)
+    monkeypatch.setenv("CC", str(cc))
+    monkeypatch.setenv("IKGEN_CACHE", str(tmp_path / "cache"))
+    solver = ikgen.load(out)
+    assert solver.cflags == tuple(f.format(n=_cpu_count()) for f in flags) and solver.threads == threads
+    assert threads in repr(solver) and " ".join(solver.cflags) in repr(solver)
+    T = solver.fk([0.3, -0.4, 0.5])
+    assert any(np.abs(q - [0.3, -0.4, 0.5]).max() < 1e-9 for q in solver.solve(T))
+
+
+_FORKED = {}  # the solver and poses a forked child inherits
+
+
+def _forked_batch(_):
+    return _FORKED["solver"].solve_batch(_FORKED["Ts"])[1].tolist()
+
+
+def test_threaded_batch_survives_fork(c_root):
+    """A process forked after a threaded batch (multiprocessing's default on Linux) solves batches too."""
+    import multiprocessing
+
+    path = [p for p in EXAMPLES if os.path.basename(p) == "ur5.yaml"][0]
+    solver = ikgen.load(_written(path, c_root))
+    assert solver.threads != "none"
+    rng = np.random.default_rng(3)
+    Ts = np.array([solver.fk(rng.uniform(-3, 3, 6)) for _ in range(600)])  # above the threads' minimum
+    counts = solver.solve_batch(Ts)[1].tolist()
+    _FORKED.update(solver=solver, Ts=Ts)
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        assert pool.map_async(_forked_batch, range(2)).get(timeout=120) == [counts, counts]
 
 
 # ---------------------------------------------------------------------------------------- sanitizers
