@@ -333,7 +333,7 @@ class _Context:
                     "        }",
                     "    }"]
             return dict(body=body, prologue=["(void)ikgen_atan2_;  /* a numeric plan takes no closed-form angle */"],
-                        raw_max=max(self.plan.max_solutions, 1))
+                        raw_max=max(self.plan.max_solutions, 1), free_loops=False)
         tree = _CTree(self.printer, self.name, self.robot.n, self.has_limits)
         nodes = self.builder.build()
         tree.plan_angles(nodes)
