@@ -160,8 +160,8 @@ def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False)):
     cb, sb = _rr_values_from(v[k, ib, jb + 1], v[k, ib, jb], prismatic[1])
     one = np.ones_like(tu)
     mu = np.stack((one, cu, su), axis=1)
-    ma = np.stack((one, ca, sa), axis=1)
-    mb = np.stack((one, cb, sb), axis=1)
+    ma = np.stack((one, ca, ca * ca if prismatic[0] else sa), axis=1)  # (1, q, q^2) for a prismatic joint
+    mb = np.stack((one, cb, cb * cb if prismatic[1] else sb), axis=1)
     m3 = (mu[:, :, None, None] * ma[:, None, :, None] * mb[:, None, None, :]).reshape(-1, 27)
     rhs = Qf[:, :8].T @ (A @ m3.T)  # the pair's monomials, least squares: R m_12 = Q^T A m_uab
     try:

@@ -39,6 +39,11 @@ _CLASHES = frozenset("""
 """.split())
 
 
+RR_MAX_ROOTS = 56  # IKGEN_RR_MAXROOTS of templates/c/elim.c.j2: most candidates of the general path per pose
+RR_GRID_PER_DEGREE = 12  # grid points of the kernel's root search per unit of the determinant's degree
+RR_TOL = 1e-9  # FK residual a polished candidate of the general path must reach (_RR_TOL of the Python module)
+
+
 class CBackendError(IkgenError):
     """The robot cannot be written as C (e.g. a parameter name that C reserves)."""
 
@@ -88,12 +93,14 @@ class _CTree:
 
         def walk(ns):
             for node in ns:
-                if node[0] == "emit":
+                if node[0] in ("emit", "emit_polish"):
                     emits.append(node)
                 elif node[0] == "assign":
                     groups.append({n for n, _ in node[1]})
                 elif node[0] == "select":
                     groups.extend([{n for n, _ in node[2]}, {n for n, _ in node[3]}])
+                elif node[0] in ("roots", "trig_roots"):
+                    groups.append(_bound_names(node))
                 for block in sub_blocks(node):
                     walk(block)
 
@@ -108,6 +115,12 @@ class _CTree:
             if all(not (g & cs) or cs <= g for g in groups):
                 self.angles[j] = (cs, q)
 
+    def angles_after(self, names: set[str], indent: int) -> None:
+        """The planned joint angles whose cos/sin `names` just assigned."""
+        for j, (cs, q) in self.angles.items():
+            if cs <= names:
+                self.add(indent, f"{self.write(f'_qa{j + 1}')} = {self.expr(q)};")
+
     def tree(self, nodes: list, indent: int) -> None:
         for node in nodes:
             kind = node[0]
@@ -117,9 +130,7 @@ class _CTree:
                     rhs = self.expr(value)
                     self.add(indent, f"{self.write(name)} = {rhs};")
                     names.add(name)
-                for j, (cs, q) in self.angles.items():
-                    if cs <= names:
-                        self.add(indent, f"{self.write(f'_qa{j + 1}')} = {self.expr(q)};")
+                self.angles_after(names, indent)
             elif kind in ("guard", "singular"):
                 cond, body, orelse = node[1], node[2], node[3] if kind == "singular" else []
                 self.add(indent, f"if ({self.expr(cond)}) {{")
@@ -185,8 +196,76 @@ class _CTree:
                 self.add(indent + 2, "++_cnt;")
                 self.add(indent + 1, "}")
                 self.add(indent, "}")
+            elif kind == "roots":
+                self.roots(node, indent)
+            elif kind == "trig_roots":
+                _, cname, sname, coefs, body = node
+                self.loops += 1
+                roots, count, idx = f"_trt{self.loops}", f"_trn{self.loops}", f"_tri{self.loops}"
+                self.add(indent, "{  /* the quartic pattern: every real root of the trigonometric quadratic */")
+                self.add(indent + 1, f"double {roots}[4];")
+                self.add(indent + 1, f"int {idx};")
+                args = ", ".join(self.expr(c) for c in coefs)
+                self.add(indent + 1, f"const int {count} = ikgen_trig_roots2_({args}, {roots});")
+                self.add(indent + 1, f"for ({idx} = 0; {idx} < {count}; ++{idx}) {{")
+                self.add(indent + 2, f"{self.write(cname)} = cos({roots}[{idx}]);")
+                self.add(indent + 2, f"{self.write(sname)} = sin({roots}[{idx}]);")
+                self.angles_after({cname, sname}, indent + 2)
+                self.tree(body, indent + 2)
+                self.add(indent + 1, "}")
+                self.add(indent, "}")
+            elif kind == "emit_polish":
+                _, qs, mask = node
+                self.emits += 1
+                self.add(indent, f"if (_rrc < {self.prefix.upper()}_IK_RAW_MAX_) {{  /* polished, certified and deduplicated at the end */")
+                self.add(indent + 1, "double *_c = _rrcand + 6 * _rrc;")
+                for j, q in enumerate(qs):
+                    value = f"_qa{j + 1}" if j in self.angles else self.expr(q)
+                    self.reads.add(value)
+                    self.add(indent + 1, f"_c[{j}] = {value};")
+                self.add(indent + 1, f"_rrmask[_rrc++] = {int(mask)}u;")
+                self.add(indent, "}")
             else:
                 raise CBackendError(f"C backend: unknown code-tree node {kind!r}")
+
+    def roots(self, node: tuple, indent: int) -> None:
+        """The general 6R path: P and Q at this pose, the kernel's roots, then the body once per root."""
+        _, outs, P, Q, degree, samples, prismatic, body = node
+        P_ = self.prefix
+        self.loops += 1
+        res, count, idx = f"_rrr{self.loops}", f"_rrn{self.loops}", f"_rri{self.loops}"
+        self.add(indent, "{  /* the general 6R path: the 14 equations P m_uab = Q m_12 at this pose */")
+        for name, M in (("_rrP", P), ("_rrQ", Q)):
+            flat = [e for row in M for e in row]
+            constant = all(as_expr(e).is_number for e in flat)
+            items = [_float(e) if as_expr(e).is_number else self.expr(e) for e in flat]
+            width = len(M[0])
+            self.add(indent + 1, f"{'static const' if constant else 'const'} double {name}[{len(flat)}] = {{")
+            for r in range(len(M)):
+                tail = "," if r < len(M) - 1 else ""
+                self.add(indent + 2, ", ".join(items[r * width:(r + 1) * width]) + tail)
+            self.add(indent + 1, "};")
+        self.add(indent + 1, f"double {res}[10 * IKGEN_RR_MAXROOTS];")
+        self.add(indent + 1, f"int {idx};")
+        self.add(indent + 1, f"const int {count} = ikgen_rr_solve_(&{P_}_ik_rr_plan_, _rrP, _rrQ, {res});")
+        self.add(indent + 1, f"for ({idx} = 0; {idx} < {count}; ++{idx}) {{")
+        bound = set()
+        for k, name in enumerate(outs):
+            if name.startswith("_rrz"):  # the unused second value of a prismatic joint
+                continue
+            self.add(indent + 2, f"{self.write(name)} = {res}[10 * {idx} + {k}];")
+            bound.add(name)
+        self.angles_after(bound, indent + 2)
+        self.tree(body, indent + 2)
+        self.add(indent + 1, "}")
+        self.add(indent, "}")
+
+
+def _bound_names(node: tuple) -> set[str]:
+    """The tree names a roots / trig_roots node binds for its body."""
+    if node[0] == "roots":
+        return {n for n in node[1] if not n.startswith("_rrz")}
+    return {node[1], node[2]}
 
 
 def _float(value) -> str:
@@ -194,6 +273,17 @@ def _float(value) -> str:
     if text in ("inf", "-inf", "nan"):
         raise CBackendError(f"C backend: non-finite constant {text}")
     return text
+
+
+def _find(nodes: list, kinds: tuple[str, ...]) -> list[tuple]:
+    """Every node of these kinds in the tree, in order."""
+    out = []
+    for node in nodes:
+        if node[0] in kinds:
+            out.append(node)
+        for block in sub_blocks(node):
+            out += _find(block, kinds)
+    return out
 
 
 def _bound(nodes: list) -> int:
@@ -209,7 +299,11 @@ def _bound(nodes: list) -> int:
             total += 2 * _bound(node[3])
         elif kind == "free_loop":
             total += _bound(node[3])  # stops after the first value that added solutions
-        elif kind == "emit":
+        elif kind == "roots":
+            total += RR_MAX_ROOTS * _bound(node[-1])
+        elif kind == "trig_roots":
+            total += 4 * _bound(node[-1])
+        elif kind in ("emit", "emit_polish"):
             total += 1
     return total
 
@@ -270,6 +364,7 @@ class _Context:
         self._check_names()
         self.has_limits = any(j.limits is not None for j in robot.joints)
         self.runtime_constants = [(n, self.builder.fold(e)) for n, e in self.builder.runtime_constants]
+        self.rr_nodes: list[tuple] = []  # the tree's roots / trig_roots nodes (set by solver())
 
     def _check_names(self) -> None:
         for p in self.free:
@@ -312,6 +407,8 @@ class _Context:
         tree.tree(nodes, 1)
         parg = ", _params" if self.free else ""
         body = [line.replace("{parg}", parg) for line in tree.lines]
+        if self.builder.polish:
+            body += self._rr_finish_lines(tree)
         reads = tree.reads
         prologue, _ = self._param_lines(reads, "_params")
         pose = ["r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz"]
@@ -323,11 +420,85 @@ class _Context:
         declared = [c_name(n) for n in tree.assigned]
         prologue += _wrap_decls("double", declared)
         prologue += [f"(void){c_name(n)};  /* assigned, never read */" for n in tree.assigned if n not in reads]
+        if self.builder.polish:  # candidates of the general path, polished by _rr_finish_lines
+            prologue += [f"double _rrcand[6 * {self.NAME}_IK_RAW_MAX_];", f"unsigned _rrmask[{self.NAME}_IK_RAW_MAX_];",
+                         "int _rrc = 0;", "(void)_check;  /* every candidate is certified by its FK residual */",
+                         f"(void){self.name}_ik_residual_;", f"(void){self.name}_ik_finite_;"]
         if tree.emits == 0:
             prologue += ["(void)_check;", "(void)_limits;", "(void)_sols;", "(void)_masks;"]
         elif not self.has_limits:
             prologue.append("(void)_limits;  /* the robot has no joint limits */")
+        self.rr_nodes = _find(nodes, ("roots", "trig_roots"))
         return dict(body=body, prologue=prologue, raw_max=max(_bound(nodes), self.plan.max_solutions, 1))
+
+    def _rr_finish_lines(self, tree: _CTree) -> list[str]:
+        """After the tree of the general path: polish, certify and deduplicate its candidates (as the Python
+        module's _rr_finish), then apply the joint limits."""
+        P, NAME, b = self.name, self.NAME, self.builder
+        rows, offsets = [], []
+        for j in self.robot.joints:
+            rows.append([b.fold(v) for v in (j.a, sp.cos(j.alpha), sp.sin(j.alpha), j.d)])
+            offsets.append(b.fold(j.theta))
+        values = [v for r in rows for v in r] + offsets
+        constant = all(v.is_number for v in values)
+
+        def num(v):
+            return _float(sp.N(v, 17)) if v.is_number else tree.expr(v)
+
+        init = ("{{" + ", ".join("{" + ", ".join(num(v) for v in r) + "}" for r in rows) + "}, {"
+                + ", ".join(num(v) for v in offsets) + "}, {" + ", ".join("1" if j.revolute else "0" for j in self.robot.joints)
+                + "}, " + ("1" if self.robot.convention == "standard" else "0") + "}")
+        clip = f"(!_limits || {P}_ik_clip_(_sol))" if self.has_limits else "1"
+        return [
+            "    {  /* polish every candidate on the FK, certify it by its residual, drop duplicates; then the limits */",
+            f"        {'static const' if constant else 'const'} ikgen_rr_arm_ _arm = {init};",
+            f"        double _kept[6 * {NAME}_IK_RAW_MAX_];",
+            f"        unsigned _kmask[{NAME}_IK_RAW_MAX_];",
+            "        int _k, _j;",
+            f"        const int _nk = ikgen_rr_finish_(&_arm, _rrcand, _rrmask, _rrc, _tgt, {NAME}_IK_LENGTH_SCALE_, "
+            f"{_float(RR_TOL)}, _kept, _kmask);",
+            "        for (_k = 0; _k < _nk; ++_k) {",
+            f"            double *_sol = _sols + {NAME}_IK_N_JOINTS * _cnt;",
+            "            for (_j = 0; _j < 6; ++_j) _sol[_j] = _kept[6 * _k + _j];",
+            f"            if ({clip}) _masks[_cnt++] = _kmask[_k];",
+            "        }",
+            "    }",
+        ]
+
+    def kernels(self) -> list[str]:
+        """The C kernels the general path and the quartic pattern call, and the general path's plan tables."""
+        kinds = {node[0] for node in self.rr_nodes}
+        if not kinds:
+            return []
+        parts, wanted = [], []
+        if "roots" in kinds:
+            parts.append("rr")
+            wanted += ["finite_", "qr", "qr_qt", "null_right", "lstsq", "eig", "eigvec", "lu", "lu_solve"]
+        if "trig_roots" in kinds:
+            parts.append("trig2")
+            wanted.append("trig_roots")
+        out = [c_linalg(wanted), render("c/elim.c.j2", dict(parts=frozenset(parts)))]
+        for node in self.rr_nodes:
+            if node[0] != "roots":
+                continue
+            _, _, _, _, degree, samples, prismatic, _ = node
+            grid = RR_GRID_PER_DEGREE * degree
+            P = self.name
+            lines = []
+            for tag, n in (("s", samples), ("g", grid)):
+                th = np.arange(n) * (2.0 * np.pi / n)
+                for fn, label in ((np.cos, "cos"), (np.sin, "sin")):
+                    vals = [_float(v) for v in fn(th)]
+                    lines.append(f"static const double {P}_ik_rr_{tag}{label}_[{n}] = {{")
+                    lines += ["    " + ", ".join(vals[k:k + 4]) + ("," if k + 4 < n else "") for k in range(0, n, 4)]
+                    lines.append("};")
+            flags = ", ".join("1" if f else "0" for f in prismatic)
+            lines.append(f"/* the determinant: trigonometric degree {degree}, {samples} samples; roots searched on {grid} "
+                         f"grid points; prismatic a, b, pair: {flags} */")
+            lines.append(f"static const ikgen_rr_plan_ {P}_ik_rr_plan_ = {{{degree}, {samples}, {grid}, {P}_ik_rr_scos_, "
+                         f"{P}_ik_rr_ssin_, {P}_ik_rr_gcos_, {P}_ik_rr_gsin_, {{{flags}}}}};")
+            out.append("\n".join(lines) + "\n")
+        return out
 
     # ---------------------------------------------------------------- forward kinematics
     def dh_product(self) -> list[str]:
@@ -509,7 +680,7 @@ class _Context:
         ctx.update(self.frames())
         ctx.update(self.tables())
         ctx.update(self.doc())
-        ctx["helpers"] = ctx["helpers"] + ctx.pop("clip")
+        ctx["helpers"] = ctx["helpers"] + ctx.pop("clip") + self.kernels()
         ctx.update(numeric_context(plan, self.printer))
         ctx.update(c_branches(plan, self.printer, self.name, lambda reads: self._param_lines(reads, "_params")[0]))
         return ctx
@@ -517,10 +688,6 @@ class _Context:
 
 def unsupported(plan: Plan) -> str:
     """Why the C backend cannot print this plan ("" when it can)."""
-    if any(st.method == "elimination" for st in plan.steps):
-        return "the C backend does not print the general 6R elimination path yet"
-    if any(st.method == "quartic" for st in _all_steps(plan.steps)):
-        return "the C backend does not print the quartic pattern yet"
     return ""
 
 
