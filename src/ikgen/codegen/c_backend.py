@@ -40,7 +40,7 @@ _CLASHES = frozenset("""
 
 
 RR_MAX_ROOTS = 56  # IKGEN_RR_MAXROOTS of templates/c/elim.c.j2: most candidates of the general path per pose
-RR_GRID_PER_DEGREE = 12  # grid points of the kernel's root search per unit of the determinant's degree
+RR_GRID_PER_DEGREE = 8  # grid points of the kernel's root search per unit of the determinant's degree
 RR_TOL = 1e-9  # FK residual a polished candidate of the general path must reach (_RR_TOL of the Python module)
 
 
@@ -479,7 +479,7 @@ class _Context:
         parts, wanted = [], []
         if "roots" in kinds:
             parts.append("rr")
-            wanted += ["finite_", "qr", "qr_qt", "null_right", "lstsq", "eig", "eigvec", "lu", "lu_solve"]
+            wanted += ["finite_", "qr", "null_right", "lstsq", "eig", "eigvec", "lu", "lu_solve"]
         if "trig_roots" in kinds:
             parts.append("trig2")
             wanted.append("trig_roots")
