@@ -479,7 +479,7 @@ class _Context:
         parts, wanted = [], []
         if "roots" in kinds:
             parts.append("rr")
-            wanted += ["finite_", "qr", "null_right", "lstsq", "eig", "eigvec", "lu", "lu_solve"]
+            wanted += ["finite_", "qr", "qr_qt", "null_right", "lstsq", "eig", "eigvec", "lu", "lu_solve", "trig_cands_"]
         if "trig_roots" in kinds:
             parts.append("trig2")
             wanted.append("trig_roots")
