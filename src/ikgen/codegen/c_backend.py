@@ -22,7 +22,7 @@ from .python_backend import FREE_SAMPLES, free_ranges
 from .linalg import c_linalg
 from .numeric_backend import c_context as numeric_context
 from .printing import CPrinter, c_name
-from .python_backend import _all_steps, dh_rows, family_summary, urdf_doc
+from .python_backend import dh_rows, family_summary, urdf_doc
 from .render import render
 from .task_code import c_target, entry_indices
 from .tree import S, TreeBuilder, emit_bound, has_kind, sub_blocks
@@ -291,6 +291,40 @@ def _find(nodes: list, kinds: tuple[str, ...]) -> list[tuple]:
     return out
 
 
+def elim_kernels(kinds) -> list[str]:
+    """C text of the kernels for these tree node kinds ("roots": the general path, "trig_roots": the
+    quartic pattern): the linear-algebra routines they call, then templates/c/elim.c.j2."""
+    parts, wanted = [], []
+    if "roots" in kinds:
+        parts.append("rr")
+        wanted += ["finite_", "qr", "qr_qt", "null_right", "lstsq", "eig", "eigvec", "lu", "lu_solve"]
+    if "trig_roots" in kinds:
+        parts.append("trig2")
+        wanted.append("trig_roots")
+    return [c_linalg(wanted), render("c/elim.c.j2", dict(parts=frozenset(parts)))]
+
+
+def rr_plan_table(prefix: str, degree: int, samples: int, prismatic) -> str:
+    """C text of the general path's plan (ikgen_rr_plan_ <prefix>_ik_rr_plan_): the determinant's trigonometric
+    degree, its sample angles and the root search's grid (cos and sin of 2 pi n / count), which joints are
+    prismatic."""
+    grid = RR_GRID_PER_DEGREE * degree
+    lines = []
+    for tag, n in (("s", samples), ("g", grid)):
+        th = np.arange(n) * (2.0 * np.pi / n)
+        for fn, label in ((np.cos, "cos"), (np.sin, "sin")):
+            vals = [_float(v) for v in fn(th)]
+            lines.append(f"static const double {prefix}_ik_rr_{tag}{label}_[{n}] = {{")
+            lines += ["    " + ", ".join(vals[k:k + 4]) + ("," if k + 4 < n else "") for k in range(0, n, 4)]
+            lines.append("};")
+    flags = ", ".join("1" if f else "0" for f in prismatic)
+    lines.append(f"/* the determinant: trigonometric degree {degree}, {samples} samples; roots searched from {grid} "
+                 f"grid points; prismatic a, b, pair: {flags} */")
+    lines.append(f"static const ikgen_rr_plan_ {prefix}_ik_rr_plan_ = {{{degree}, {samples}, {grid}, {prefix}_ik_rr_scos_, "
+                 f"{prefix}_ik_rr_ssin_, {prefix}_ik_rr_gcos_, {prefix}_ik_rr_gsin_, {{{flags}}}}};")
+    return "\n".join(lines) + "\n"
+
+
 def _bound(nodes: list) -> int:
     """Most candidates one run of the tree can emit."""
     total = 0
@@ -472,38 +506,17 @@ class _Context:
         ]
 
     def kernels(self) -> list[str]:
-        """The C kernels the general path and the quartic pattern call, and the general path's plan tables."""
+        """The C kernels the general path and the quartic pattern call, and the general path's plan table."""
         kinds = {node[0] for node in self.rr_nodes}
         if not kinds:
             return []
-        parts, wanted = [], []
-        if "roots" in kinds:
-            parts.append("rr")
-            wanted += ["finite_", "qr", "qr_qt", "null_right", "lstsq", "eig", "eigvec", "lu", "lu_solve", "trig_cands_"]
-        if "trig_roots" in kinds:
-            parts.append("trig2")
-            wanted.append("trig_roots")
-        out = [c_linalg(wanted), render("c/elim.c.j2", dict(parts=frozenset(parts)))]
-        for node in self.rr_nodes:
-            if node[0] != "roots":
-                continue
+        out = elim_kernels(kinds)
+        roots = [node for node in self.rr_nodes if node[0] == "roots"]
+        if len(roots) > 1:  # (one elimination step per plan: its tables are named after the robot)
+            raise CBackendError(f"C backend: {len(roots)} general-path roots nodes in one plan")
+        for node in roots:
             _, _, _, _, degree, samples, prismatic, _ = node
-            grid = RR_GRID_PER_DEGREE * degree
-            P = self.name
-            lines = []
-            for tag, n in (("s", samples), ("g", grid)):
-                th = np.arange(n) * (2.0 * np.pi / n)
-                for fn, label in ((np.cos, "cos"), (np.sin, "sin")):
-                    vals = [_float(v) for v in fn(th)]
-                    lines.append(f"static const double {P}_ik_rr_{tag}{label}_[{n}] = {{")
-                    lines += ["    " + ", ".join(vals[k:k + 4]) + ("," if k + 4 < n else "") for k in range(0, n, 4)]
-                    lines.append("};")
-            flags = ", ".join("1" if f else "0" for f in prismatic)
-            lines.append(f"/* the determinant: trigonometric degree {degree}, {samples} samples; roots searched on {grid} "
-                         f"grid points; prismatic a, b, pair: {flags} */")
-            lines.append(f"static const ikgen_rr_plan_ {P}_ik_rr_plan_ = {{{degree}, {samples}, {grid}, {P}_ik_rr_scos_, "
-                         f"{P}_ik_rr_ssin_, {P}_ik_rr_gcos_, {P}_ik_rr_gsin_, {{{flags}}}}};")
-            out.append("\n".join(lines) + "\n")
+            out.append(rr_plan_table(self.name, degree, samples, prismatic))
         return out
 
     # ---------------------------------------------------------------- forward kinematics
