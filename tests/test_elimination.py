@@ -13,7 +13,7 @@ import sympy as sp
 from conftest import ARMS, cached_plan
 from ikgen import elimkernel as K
 from ikgen.algebra import POSE_NAMES, Algebra
-from ikgen.codegen.c_backend import CBackendError, emit_c
+from ikgen.codegen.c_backend import emit_c
 from ikgen.codegen.latex_backend import emit_markdown
 from ikgen.codegen.python_backend import emit_python
 from ikgen.elimination import (ARRANGEMENTS, _fk, _move, coefficient_matrices, numeric_rows, numeric_system,
@@ -246,10 +246,10 @@ def _jacobian(fk, q, h=1e-6):
 
 
 # ------------------------------------------------------------------------------------ other backends
-def test_c_backend_refuses_in_one_line():
-    with pytest.raises(CBackendError) as exc:
-        emit_c(cached_plan(_path("jaco")))
-    assert "\n" not in str(exc.value) and "elimination" in str(exc.value)
+def test_c_backend_prints_the_general_path():
+    """(The generated C against the Python module: tests/test_c_general.py.)"""
+    files = emit_c(cached_plan(_path("jaco")))
+    assert "ikgen_rr_solve_(&jaco_ik_rr_plan_" in files["jaco_ik.c"]
 
 
 def test_document_describes_the_elimination():
@@ -310,6 +310,5 @@ def test_general_positioning_arm_with_spherical_wrist_is_a_quartic(solver):
     rng = np.random.default_rng(8)
     counts = [len(module.solve(fk(rng.uniform(-3, 3, 6)))) for _ in range(60)]
     assert max(counts) == 8
-    with pytest.raises(CBackendError):
-        emit_c(plan)
+    assert "ikgen_trig_roots2_(" in emit_c(plan)["general3r_wrist_ik.c"]
     assert "quartic in the tangent" in emit_markdown(plan)
