@@ -1,17 +1,21 @@
-"""Benchmark of the general 6R path: ikgen against ssik's prebuilt general-6R solvers, on the same arms and poses.
+"""Benchmark of the general 6R path: ikgen's generated C and Python against ssik's prebuilt general-6R solvers, on
+the same arms and poses.
 
     python benchmarks/bench_general6r.py [--n 1000] [--ssik xarm6,jaco2,...] [--arms jaco,mico,...]
 
 For every ssik module whose solver is general 6R (pip install ssik; `ssik.prebuilt.<vendor>.<arm>_ik`), the arm
 is rebuilt as an ikgen robot from the module's DH table and base/tool frames, and its FK is compared with ssik's
 on random configurations before anything is timed (a mismatch skips the arm and says so). Then, for n
-configurations sampled within ssik's joint limits, both solvers get the same poses (built by ikgen's
-independent numpy FK) and report:
+configurations sampled within ssik's joint limits, every solver gets the same poses (built by ikgen's
+independent numpy FK) and reports:
   - derivation time of ikgen [s],
-  - microseconds per pose (median over 9 chunks, single-pose calls through each Python API),
+  - microseconds per pose, all solutions (medians over 9 chunks):
+      the generated C in a C loop (<name>_ik_solve per pose, cc -O2),
+      the generated C through ikgen.load (solve_batch, one call per chunk),
+      the generated Python (solve per pose), ssik (solve per pose, its Python API);
   - solutions per pose, recall (the sampled configuration is among the solutions) and wrong solutions (FK misses
     the pose by more than 1e-6, judged by the same independent FK),
-and the speed ratio ssik / ikgen. ikgen's test arms without an ssik counterpart are measured alone (--arms).
+and the speed ratios ssik / C. ikgen's test arms without an ssik counterpart are measured alone (--arms).
 The machine is shared and noisy: read the ratios of one run, not the absolute numbers.
 """
 
@@ -20,6 +24,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -30,9 +35,9 @@ import sympy as sp
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
-from ikgen.codegen.python_backend import emit_python  # noqa: E402
 from ikgen.kinematics import NumericFK  # noqa: E402
-from ikgen.pipeline import build_plan, sample_params  # noqa: E402
+from ikgen.native import load as load_native  # noqa: E402
+from ikgen.pipeline import build_plan, outputs, sample_params  # noqa: E402
 from ikgen.robot import Joint, Robot, load_robot  # noqa: E402
 from ikgen.verify import POSE_TOL, angle_diff, load_module, pose_errors  # noqa: E402
 
@@ -58,11 +63,66 @@ def robot_from_ssik(name: str, mod) -> Robot:
     return Robot(f"ssik_{name}", "standard", (), joints, frame(mod._T_PRE), frame(mod._T_POST), f"ssik:{name}")
 
 
-def _module(plan, tmp: str):
-    path = os.path.join(tmp, f"{plan.robot.name}_ik.py")
-    with open(path, "w", encoding="utf-8") as fh:
-        fh.write(emit_python(plan))
-    return load_module(path, f"bench_{plan.robot.name}_ik")
+C_DRIVER = r"""
+#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+#include "{name}_ik.h"
+static double now(void) {{ struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }}
+int main(int argc, char **argv) {{
+    int m = atoi(argv[2]), chunks = atoi(argv[3]), c, i;
+    double *T = malloc(sizeof(double) * 16 * m);
+    double q[{NAME}_IK_MAX_SOLUTIONS * {NAME}_IK_N_JOINTS];
+    long total = 0;
+    FILE *f = fopen(argv[1], "rb");
+    if (argc != 4 || !f || fread(T, sizeof(double), 16 * (size_t)m, f) != 16 * (size_t)m) return 1;
+    fclose(f);
+    for (c = 0; c < chunks; ++c) {{  /* chunk c: the poses c, c + chunks, ... */
+        double t0 = now();
+        int k = 0;
+        for (i = c; i < m; i += chunks, ++k) total += {name}_ik_solve(T + 16 * i, q);
+        printf("%.6f\n", (now() - t0) / k * 1e6);
+    }}
+    fprintf(stderr, "%ld\n", total);
+    free(T);
+    return 0;
+}}
+"""
+
+
+def _solvers(plan, tmp: str):
+    """(the generated Python module, the generated C loaded by ikgen.load, its directory)."""
+    out = os.path.join(tmp, plan.robot.name)
+    os.makedirs(out, exist_ok=True)
+    for fname, text in outputs(plan, langs=("python", "c")).items():
+        with open(os.path.join(out, fname), "w", encoding="utf-8") as fh:
+            fh.write(text)
+    module = load_module(os.path.join(out, f"{plan.robot.name}_ik.py"), f"bench_{plan.robot.name}_ik")
+    return module, load_native(out), out
+
+
+def _c_loop_us(out: str, name: str, Ts) -> float:
+    """Median over chunks of the generated C's time per pose [us], in a C loop (cc -O2)."""
+    posefile = os.path.join(out, "poses.bin")
+    np.ascontiguousarray(Ts, dtype=np.float64).tofile(posefile)
+    drv = os.path.join(out, "bench_main.c")
+    with open(drv, "w", encoding="utf-8") as fh:
+        fh.write(C_DRIVER.format(name=name, NAME=name.upper()))
+    exe = os.path.join(out, "bench_main")
+    subprocess.run(["cc", "-std=c99", "-O2", "-o", exe, drv, os.path.join(out, f"{name}_ik.c"), "-lm"], check=True)
+    res = subprocess.run([exe, posefile, str(len(Ts)), str(CHUNKS)], capture_output=True, text=True, check=True)
+    return float(np.median([float(x) for x in res.stdout.split()]))
+
+
+def _batch_us(native, Ts, **kw) -> float:
+    """Median over chunks of the time per pose [us] of one solve_batch call per chunk."""
+    out = []
+    for idx in np.array_split(np.arange(len(Ts)), CHUNKS):
+        t0 = time.perf_counter()
+        native.solve_batch(np.asarray(Ts)[idx], **kw)
+        out.append((time.perf_counter() - t0) / max(len(idx), 1) * 1e6)
+    return float(np.median(out))
 
 
 def _time_per_pose(fn, Ts) -> float:
@@ -126,18 +186,22 @@ def bench_ssik(names, n: int, rng, tmp: str) -> list[str]:
         t0 = time.perf_counter()
         plan = build_plan(robot)
         derive_s = time.perf_counter() - t0
-        module = _module(plan, tmp)
+        module, native, out = _solvers(plan, tmp)
         scale = float(module._LENGTH_SCALE)
         qs = _sample(robot, rng, n)
         Ts = [fk(q) for q in qs]
-        ik = _score(robot, fk, scale, qs, Ts, module.solve)
-        ik_us = _time_per_pose(module.solve, Ts)
+        c = _score(robot, fk, scale, qs, Ts, native.solve)
+        py = _score(robot, fk, scale, qs, Ts, module.solve)
+        c_us = _c_loop_us(out, plan.robot.name, Ts)
+        batch_us = _batch_us(native, Ts)
+        py_us = _time_per_pose(module.solve, Ts)
         ss_solve = lambda T: np.array([s.q for s in mod.solve(T)]).reshape(-1, 6)  # noqa: E731
         ss = _score(robot, fk, scale, qs, Ts, ss_solve)
         ss_us = _time_per_pose(mod.solve, Ts)
-        rows.append(f"| {name} | {'general' if plan.general else 'closed form'} | {derive_s:.1f} | {ik_us:.0f} | "
-                    f"{ss_us:.0f} | {ss_us / ik_us:.2f} | {ik['mean']:.2f} / {ss['mean']:.2f} | {ik['most']} / {ss['most']} | "
-                    f"{ik['recall']:.4f} / {ss['recall']:.4f} | {ik['wrong']} / {ss['wrong']} |")
+        rows.append(f"| {name} | {'general' if plan.general else 'closed form'} | {derive_s:.1f} | {c_us:.1f} | "
+                    f"{batch_us:.1f} | {py_us:.0f} | {ss_us:.0f} | {ss_us / c_us:.0f} | {ss_us / batch_us:.0f} | "
+                    f"{c['mean']:.2f} / {ss['mean']:.2f} | {c['most']} / {ss['most']} | "
+                    f"{c['recall']:.4f} / {py['recall']:.4f} / {ss['recall']:.4f} | {c['wrong']} / {py['wrong']} / {ss['wrong']} |")
         print(rows[-1], flush=True)
     return rows
 
@@ -149,18 +213,21 @@ def bench_arms(names, n: int, rng, tmp: str) -> list[str]:
         t0 = time.perf_counter()
         plan = build_plan(robot)
         derive_s = time.perf_counter() - t0
-        module = _module(plan, tmp)
+        module, native, out = _solvers(plan, tmp)
         params = sample_params(plan)
         fk = NumericFK(robot, {**{p.name: float(p.value) for p in robot.parameters if p.value is not None}, **params})
         scale = float(module._LENGTH_SCALE)
         qs = _sample(robot, rng, n)
         Ts = [fk(q) for q in qs]
-        ik = _score(robot, fk, scale, qs, Ts, lambda T: module.solve(T, limits=False))
+        c = _score(robot, fk, scale, qs, Ts, lambda T: native.solve(T, limits=False))
+        c_us = _c_loop_us(out, plan.robot.name, Ts) if not robot.free_parameters and not any(
+            j.limits for j in robot.joints) else float("nan")  # (the C loop calls solve: limits on, no parameters)
+        batch_us = _batch_us(native, Ts, limits=False)
         us = _time_per_pose(lambda T: module.solve(T, limits=False), Ts)
         arr = plan.steps[0].elimination.arrangement if plan.general else None
         how = (f"e={arr.eliminated}{'r' if arr.reverse else ''}, u={arr.univariate}" if arr else "closed form")
-        rows.append(f"| {name} | {how} | {derive_s:.1f} | {us:.0f} | {ik['mean']:.2f} | {ik['most']} | "
-                    f"{ik['recall']:.4f} | {ik['wrong']} |")
+        rows.append(f"| {name} | {how} | {derive_s:.1f} | {c_us:.1f} | {batch_us:.1f} | {us:.0f} | {c['mean']:.2f} | "
+                    f"{c['most']} | {c['recall']:.4f} | {c['wrong']} |")
         print(rows[-1], flush=True)
     return rows
 
@@ -175,14 +242,16 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         sys.path.insert(0, tmp)
         if args.ssik:
-            print("| arm (ssik module) | ikgen plan | derivation [s] | ikgen [us/pose] | ssik [us/pose] | ssik / ikgen | "
-                  "solutions/pose ikgen / ssik | max ikgen / ssik | recall ikgen / ssik | wrong ikgen / ssik |")
-            print("|---|---|---|---|---|---|---|---|---|---|")
+            print("| arm (ssik module) | ikgen plan | derivation [s] | C loop [us/pose] | C solve_batch [us/pose] | "
+                  "Python [us/pose] | ssik [us/pose] | ssik / C loop | ssik / C batch | solutions/pose C / ssik | "
+                  "max C / ssik | recall C / Python / ssik | wrong C / Python / ssik |")
+            print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
             bench_ssik([s for s in args.ssik.split(",") if s], args.n, rng, tmp)
             print()
         if args.arms:
-            print("| test arm | arrangement | derivation [s] | ikgen Python [us/pose] | solutions/pose | max | recall | wrong |")
-            print("|---|---|---|---|---|---|---|---|")
+            print("| test arm | arrangement | derivation [s] | C loop [us/pose] | C solve_batch [us/pose] | Python [us/pose] | "
+                  "solutions/pose (C) | max | recall (C) | wrong (C) |")
+            print("|---|---|---|---|---|---|---|---|---|---|")
             bench_arms([s for s in args.arms.split(",") if s], args.n, rng, tmp)
     return 0
 
