@@ -170,17 +170,114 @@ def check_against_python(plan, module, js_path, seed: int = 5, n_random=N_RANDOM
     return undecided, recalled, samples
 
 
+def _certified(robot, module, fk, scale, s, B, T) -> bool:
+    """Whether the solution s of target T is among the solutions B as far as certification fixes it: a polish
+    that stops at residual r (<= 1e-9) fixes a solution only to about r / sigma_min(J) in the joints."""
+    if not len(B):
+        return False
+    d = np.array([np.abs(angle_diff(robot, s, t)).max() for t in B])
+    k = int(np.argmin(d))
+    J = module.jacobian(s)
+    J[:3] /= scale
+    r = max(pose_errors(fk(s), T, scale)) + max(pose_errors(fk(B[k]), T, scale))
+    return d[k] <= max(MATCH_TOL, 10.0 * r / max(np.linalg.svd(J)[1][-1], 1e-300))
+
+
+def check_general_against_python(plan, module, js_path, seed: int = 5, n_random: int = 30, n_round: int = 15):
+    """The general 6R path in node against the Python module; returns how the poses compared (a Counter).
+
+    Random configurations (4x4, flat, with limits, with a seed): the same solutions in the same order to 1e-9,
+    except where two solutions share the univariate angle (a double root of the determinant, structural on
+    arms like the CRX): there the null space is 2-dimensional and the vector each implementation's SVD picks
+    in it (rounding) decides the order, so the solutions are compared as sets, as far as certification fixes
+    them (a polish stopped at residual 1e-9 by its 10-step limit, in either language). 0 wrong, recall >= 0.999.
+    Round-angle configurations: often exactly singular (a free family, or an 8-fold root at Jaco's q5 = pi),
+    where which points of the family either kernel returns is rounding: 0 wrong, and the generating
+    configuration recovered as often as by Python.
+    """
+    from collections import Counter
+
+    robot = plan.robot
+    fk = NumericFK(robot, {p.name: float(p.value) for p in robot.parameters if p.value is not None})
+    scale = module._LENGTH_SCALE
+    u = plan.steps[0].elimination.arrangement.univariate - 1
+    rng = np.random.default_rng(seed)
+    cases = []
+    for i in range(n_random + n_round):
+        kind = "random" if i < n_random else "round"
+        q = sample_q(robot, rng, scale) if kind == "random" else special_q(robot, rng, scale)
+        T = fk(q)
+        variants = [("pose", T, dict(limits=False))]
+        if kind == "random":
+            variants += [("flat", T, dict(limits=False)), ("limits", T, {})]
+            if i % 3 == 0:
+                variants.append(("seed", T, dict(q_seed=sample_q(robot, rng, scale))))
+        for tag, target, opts in variants:
+            py = module.solve_ex(target, **opts)
+            js_opts = {("qSeed" if k == "q_seed" else k): v for k, v in opts.items()}
+            cases.append((f"{robot.name} #{i} {tag}", kind, q, T, tag, py, ("solveEx", [target.ravel() if tag == "flat" else target, js_opts])))
+    stats, recall, wrong = Counter(), Counter(), []
+    for (where, kind, q, T, tag, (Q, free, labels), _), res in zip(cases, jsnode.run(js_path, [c[-1] for c in cases])):
+        assert "error" not in res, (where, res)
+        QJ = np.array(res["Q"], dtype=float).reshape(-1, robot.n)
+        wrong += [(where, s) for s in QJ if max(pose_errors(fk(s), T, scale)) > 1e-8]  # certified to 1e-9
+        assert res["free"] == [[]] * len(QJ)  # this path reports no free families
+        if tag == "pose":
+            for who, S in (("python", Q), ("js", QJ)):
+                recall[kind, who] += any(np.abs(angle_diff(robot, s, q)).max() < RECALL_TOL for s in S)
+        if QJ.shape == Q.shape and (not len(Q) or np.abs(angle_diff(robot, QJ, Q)).max() <= MATCH_TOL):
+            assert res["labels"] == labels, where
+            stats[kind, "same order"] += 1
+            continue
+        if kind == "round":
+            stats[kind, "differ"] += 1
+            continue
+        both = list(Q) + list(QJ)
+        double = any(abs(math.remainder(both[i][u] - both[k][u], 2 * math.pi)) < 2e-3 for i in range(len(both))
+                     for k in range(i) if np.abs(angle_diff(robot, both[i], both[k])).max() > 1e-6)
+        assert all(_certified(robot, module, fk, scale, s, QJ, T) for s in Q), (where, Q, QJ)
+        assert all(_certified(robot, module, fk, scale, s, Q, T) for s in QJ), (where, Q, QJ)
+        assert double or len(Q) != len(QJ), (where, Q, QJ)  # (a repeated solution: Python's polish left one twice)
+        stats[kind, "same set"] += 1
+    assert not wrong, wrong[:3]
+    assert recall["random", "js"] >= 0.999 * n_random and recall["random", "js"] >= recall["random", "python"]
+    assert recall["round", "js"] >= recall["round", "python"] - max(1, n_round // 10), recall
+    return stats
+
+
+def _write_js(plan, out_dir: str, tag: str) -> str:
+    path = os.path.join(out_dir, f"{tag}_ik.js")
+    with open(path, "w", encoding="utf-8", newline="\n") as fh:
+        fh.write(emit_js(plan))
+    return path
+
+
 @pytest.mark.parametrize("path", SOLVABLE, ids=lambda p: os.path.basename(p))
-def test_js_gives_the_python_solutions(path, out_dir):
+def test_js_gives_the_python_solutions(path, out_dir, solver):
     plan = cached_plan(path)
     why = js_unsupported(plan)
-    if why:  # (free joints, the general path): refused in one line, nothing half-written
+    if why:  # (free joints): refused in one line, nothing half-written
         with pytest.raises(JSBackendError, match="^" + re.escape(f"{plan.robot.name}: {why}; generate it with --lang python,c") + "$"):
             emit_js(plan)
+        return
+    if plan.general:  # ~1 ms per pose and slow to print: the session's Python module, a few poses (many more
+        # in test_js_general_path_on_many_poses)
+        check_general_against_python(plan, solver(path)[1], _write_js(plan, out_dir, plan.robot.name), n_random=10, n_round=5)
         return
     module, js = _write(plan, out_dir, plan.robot.name)
     undecided, recalled, samples = check_against_python(plan, module, js)
     assert recalled == samples  # recall 1.0 on random configurations (>= 0.999)
+
+
+@pytest.mark.parametrize("name,n_random,n_round", [("jaco", 200, 60), ("random6r_mod", 120, 40)])
+def test_js_general_path_on_many_poses(name, n_random, n_round, out_dir, solver):
+    """Jaco (special geometry: multiple roots at round angles) and a random modified-DH 6R: the general path's
+    solutions, as in check_general_against_python, on a few hundred poses; on random configurations of these
+    arms nearly always in the same order."""
+    plan, module, _ = solver(_path(name))
+    js = _write_js(plan, out_dir, "many_" + name)
+    stats = check_general_against_python(plan, module, js, seed=11, n_random=n_random, n_round=n_round)
+    assert stats["random", "same order"] >= 0.99 * (stats["random", "same order"] + stats["random", "same set"])
 
 
 def test_js_on_a_urdf_arm_polishes_on_the_exact_chain(out_dir, tmp_path):
@@ -357,3 +454,136 @@ def test_generate_lang_js_writes_the_module(tmp_path, capsys):
     assert sorted(os.listdir(tmp_path)) == ["planar_3r_ik.js"]
     assert main(["generate", _path("planar_3r"), "-o", str(tmp_path / "b"), "--lang", "js,rust", "-q"]) == 2
     assert "unknown language 'rust' (choose from python, c, js)" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ the numeric kernels (templates/js/elim.js.j2)
+KERNEL_EXPORTS = ("_la_roots", "_la_eig", "_la_svd", "_la_qr", "_la_det", "_la_small_singular", "_la_null_vector_of",
+                  "_rr_solve", "_trig_roots2")
+
+
+@pytest.fixture(scope="module")
+def kernel_js(tmp_path_factory):
+    """The kernel include rendered on its own, with its functions exported (it uses nothing else of a module)."""
+    from ikgen.codegen.render import render
+
+    path = tmp_path_factory.mktemp("kernel") / "elim.js"
+    text = render("js/elim.js.j2", dict(polish=True, trig_roots=True))
+    path.write_text(text + "\nmodule.exports = {" + ", ".join(KERNEL_EXPORTS) + "};\n", encoding="utf-8")
+    return str(path)
+
+
+def _flat(M):
+    return np.asarray(M, dtype=float).ravel()
+
+
+def test_js_polynomial_roots_and_eigenvalues_equal_numpy(kernel_js):
+    """Roots of complex polynomials (numpy's roots: the companion matrix's eigenvalues) and eigenvalues of real
+    matrices (numpy's eig): the same values in the same order, also with leading and trailing zero coefficients."""
+    rng = np.random.default_rng(8)
+    polys = [rng.normal(size=d + 1) + 1j * rng.normal(size=d + 1) for d in (1, 2, 3, 4, 4, 8, 12, 16) for _ in range(12)]
+    for _ in range(12):  # like det M(theta): conjugate-symmetric coefficients, roots on and near the unit circle
+        k = rng.normal(size=9) + 1j * rng.normal(size=9)
+        k[0] = k[0].real
+        polys.append(np.concatenate((np.conj(k[:0:-1]), k)))
+    polys += [np.array([0, 0, 1 + 2j, 3, -1j, 0, 0]), np.array([0, 2.0, 0]), np.array([1.5 + 0j])]
+    mats = [rng.normal(size=(n, n)) for n in (2, 3, 4, 4, 12) for _ in range(40)]
+    mats += [np.diag([3.0, -1.0, 2.0]), np.array([[0.0, 1.0], [-1.0, 0.0]]), np.array([[2.0, 1e-9], [0.0, 2.0]])]
+    calls = [("_la_roots", [p.real, p.imag]) for p in polys] + [("_la_eig", [_flat(M), len(M)]) for M in mats]
+    out = jsnode.run(kernel_js, calls)
+    for p, (re_, im_) in zip(polys, out[:len(polys)]):
+        want = np.roots(p)
+        got = np.array(re_, dtype=float) + 1j * np.array(im_, dtype=float)
+        assert got.shape == want.shape and (not len(want) or np.abs(got - want).max() <= 1e-10 * max(1.0, np.abs(want).max())), (p, got, want)
+    for M, res in zip(mats, out[len(polys):]):
+        want = np.linalg.eig(M)[0]
+        got = np.array(res[0], dtype=float) + 1j * np.array(res[1], dtype=float)
+        assert np.abs(got - want).max() <= 1e-10 * max(1.0, np.abs(want).max()), (M, got, want)
+
+
+def test_js_svd_qr_det_and_null_vectors_equal_numpy(kernel_js):
+    rng = np.random.default_rng(9)
+    square = [rng.normal(size=(12, 12)) for _ in range(10)]
+    for rank in (11, 10, 9):  # rank-deficient ones: the null space the general path reads
+        U, _ = np.linalg.qr(rng.normal(size=(12, 12)))
+        V, _ = np.linalg.qr(rng.normal(size=(12, 12)))
+        s = np.r_[np.sort(rng.uniform(0.5, 2.0, rank))[::-1], np.zeros(12 - rank)]
+        square.append(U @ np.diag(s) @ V.T)
+    near = []  # singular values on either side of the multiple-root threshold (1e-6 of the largest)
+    for small in ((1e-13,), (1e-13, 3e-5), (1e-13, 3e-8), (1e-14, 1e-12, 1e-8), (1e-3,), (1e-13, 1.5e-6)):
+        U, _ = np.linalg.qr(rng.normal(size=(12, 12)))
+        V, _ = np.linalg.qr(rng.normal(size=(12, 12)))
+        s = np.r_[np.sort(rng.uniform(0.5, 2.0, 12 - len(small)))[::-1], small]
+        near.append(U @ np.diag(s) @ V.T)
+    tall = rng.normal(size=(14, 8))
+    calls = [("_la_svd", [_flat(M), 12, 12]) for M in square] + [("_la_det", [_flat(M), 12]) for M in square[:10]]
+    calls += [("_la_small_singular", [_flat(M), 12, 1e-6]) for M in near]
+    calls += [("_la_null_vector_of", [_flat(M), 12]) for M in near[:4] + square[10:]]
+    calls += [("_la_qr", [_flat(tall), 14, 8])]
+    out = iter(jsnode.run(kernel_js, calls))
+    for M in square:
+        s, Vt = (np.array(x, dtype=float) for x in next(out)[:2])
+        ws, wVt = np.linalg.svd(M)[1:]
+        assert np.abs(s - ws).max() <= 1e-13 * ws[0]
+        Vt = Vt.reshape(12, 12)
+        assert np.abs(Vt @ Vt.T - np.eye(12)).max() <= 1e-13
+        distinct = [k for k in range(12) if min(abs(ws[k] - ws[j]) for j in range(12) if j != k) > 1e-6]
+        for k in distinct:  # a singular vector of a simple singular value is unique up to its sign
+            assert min(np.abs(Vt[k] - wVt[k]).max(), np.abs(Vt[k] + wVt[k]).max()) <= 1e-9
+        null = ws < 1e-12 * ws[0]
+        assert np.abs(M @ Vt[null].T).max(initial=0.0) <= 1e-13  # the null space, whatever its basis
+    for M in square[:10]:
+        assert abs(next(out) - np.linalg.det(M)) <= 1e-12 * abs(np.linalg.det(M))
+    undecided = 0
+    for M in near:
+        ws = np.linalg.svd(M)[1]
+        close = np.any((ws > 0.5e-6 * ws[0]) & (ws < 2e-6 * ws[0]))  # then only an SVD decides: -1
+        assert next(out) == (-1 if close else int(np.count_nonzero(ws < 1e-6 * ws[0])))
+        undecided += close
+    assert undecided == 1
+    for M in near[:4] + square[10:]:
+        v = next(out)
+        ws, want = np.linalg.svd(M)[1:]
+        if v is None:  # inverse iteration does not settle in a null space of several dimensions: an SVD decides
+            assert ws[-2] < 1e-6 * ws[0]
+            continue
+        v = np.array(v, dtype=float)
+        assert abs(np.linalg.norm(v) - 1.0) <= 1e-14 and np.linalg.norm(M @ v) <= 1e-13 * ws[0]
+        if ws[-2] > 1e-6 * ws[0]:  # where the general path takes it (a simple root): the vector itself
+            assert min(np.abs(v - want[-1]).max(), np.abs(v + want[-1]).max()) <= 1e-9
+    Q, R = (np.array(x, dtype=float) for x in next(out))
+    Q, R = Q.reshape(14, 14), R.reshape(8, 8)
+    assert np.abs(Q @ Q.T - np.eye(14)).max() <= 1e-14 and np.abs(np.triu(R) - R).max() == 0.0
+    assert np.abs(Q[:, :8] @ R - tall).max() <= 1e-14
+    assert np.abs(Q[:, 8:].T @ tall).max() <= 1e-14  # the left null space the elimination uses
+    assert np.allclose(np.abs(R), np.abs(np.linalg.qr(tall)[1]), atol=1e-13)
+
+
+def test_js_kernel_equals_the_python_kernel(kernel_js):
+    """_rr_solve on the Raghavan-Roth systems of random poses of a random 6R (two arrangements) and of a 5R1P
+    arm gives the Python kernel's candidates, in its order: before polishing, to 1e-5 (a root near a double one
+    is fixed only to about the square root of the rounding error) and most to 1e-9."""
+    from ikgen import elimkernel as K
+    from ikgen.elimination import _fk as elim_fk
+    from ikgen.elimination import numeric_rows, numeric_system
+    from ikgen.plan import Arrangement
+
+    calls, want = [], []
+    # (arm, arrangement, degree, samples): the degree its plan finds (8: a general 6R; 4: this 5R1P)
+    for name, arr, degree, samples in (("random6r_std", Arrangement(1, False), 8, 17),
+                                       ("random6r_std", Arrangement(2, True), 8, 17), ("armrobo", Arrangement(5, False), 4, 9)):
+        robot = load_robot(_path(name))
+        rows, offsets = numeric_rows(robot, {p.name: float(p.value) for p in robot.parameters if p.value is not None})
+        joints = (arr.univariate,) + arr.others + arr.pair
+        prismatic = [not robot.joints[j - 1].revolute for j in joints[1:]]
+        rng = np.random.default_rng(4)
+        for _ in range(25):
+            q = np.array([rng.uniform(-3, 3) if j.revolute else rng.uniform(0.1, 0.5) for j in robot.joints])
+            P, Q = numeric_system(robot, rows, offsets, elim_fk(robot, rows, offsets, q), arr)
+            calls.append(("_rr_solve", [P.ravel(), Q.ravel(), degree, samples, prismatic]))
+            want.append(K._rr_solve(P, Q, degree, samples, tuple(prismatic)))
+    errors = []
+    for got, w in zip(jsnode.run(kernel_js, calls), want):
+        got = np.array(got, dtype=float).reshape(-1, 10)
+        assert got.shape == w.shape and len(w) > 0
+        errors += np.abs(got - w).max(axis=1).tolist()
+    assert max(errors) <= 1e-5 and np.quantile(errors, 0.95) <= 1e-9

@@ -21,7 +21,7 @@ from ..plan import Plan
 from .branch_code import js_branches
 from .numeric_backend import js_context as numeric_context
 from .printing import JSPrinter, Temps, js_float
-from .python_backend import _count_assignments, dh_rows, family_summary, hoist, urdf_doc
+from .python_backend import _count_assignments, dh_rows, family_summary, hoist, rr_values, urdf_doc
 from .render import render
 from .task_code import js_as_pose, js_constants, js_target
 from .tree import S, TreeBuilder, emit_bound
@@ -89,6 +89,12 @@ class _JSTree:
             if f"c{j}" in names and f"s{j}" in names:
                 self.add(indent, f"{self.write(f'_qa{j}')} = {self.expr(q)};")
 
+    def leaf_angles(self, bound: set[str], indent: int) -> None:
+        """Each joint angle whose cos and sin a loop binds, once per iteration (as the Python module does)."""
+        for j, q in self.leaf_q.items():
+            if f"c{j}" in bound and f"s{j}" in bound:
+                self.add(indent, f"{self.write(f'_qa{j}')} = {self.expr(q)};")
+
     def tree(self, nodes: list, indent: int) -> None:
         for node in nodes:
             kind = node[0]
@@ -131,6 +137,30 @@ class _JSTree:
                 bound = emit_bound(body) * (len(self.revolute) + 1)
                 self.add(indent + 1, f"if (_out.length - {count} >= {bound}) break;  // every branch found")
                 self.add(indent, "}")
+            elif kind == "roots":  # the general 6R path: the kernel of templates/js/elim.js.j2
+                _, outs, P, Q, degree, samples, prismatic, body = node
+                for name, M in (("_rrP", P), ("_rrQ", Q)):
+                    self.add(indent, f"{self.write(name)} = [")
+                    for row in M:
+                        self.add(indent + 2, ", ".join(self.expr(e) for e in row) + ",")
+                    self.add(indent, "];")
+                flags = "" if not any(prismatic) else ", [" + ", ".join("true" if p else "false" for p in prismatic) + "]"
+                names = ", ".join(self.write(n) for n in outs)
+                self.add(indent, f"for ([{names}] of _rr_solve(_rrP, _rrQ, {degree}, {samples}{flags})) {{")
+                self.leaf_angles(set(outs), indent + 1)
+                self.tree(body, indent + 1)
+                self.add(indent, "}")
+            elif kind == "trig_roots":  # the quartic pattern
+                _, cname, sname, coefs, body = node
+                args = ", ".join(self.expr(c) for c in coefs)
+                self.add(indent, f"for ([{self.write(cname)}, {self.write(sname)}] of _trig_roots2({args})) {{")
+                self.leaf_angles({cname, sname}, indent + 1)
+                self.tree(body, indent + 1)
+                self.add(indent, "}")
+            elif kind == "emit_polish":  # a candidate of the general path: _rr_finish polishes and certifies it
+                _, qs, mask = node
+                values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q) for j, q in enumerate(qs, start=1))
+                self.add(indent, f"_out.push({values}, {int(mask)});")
             elif kind == "emit":
                 _, qs, mask = node
                 values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q) for j, q in enumerate(qs, start=1))
@@ -207,8 +237,6 @@ def unsupported(plan: Plan) -> str:
     """Why the JavaScript backend cannot print this plan ("" when it can)."""
     if plan.robot.free:
         return "the JavaScript backend does not take free joints (a redundant arm) yet"
-    if plan.general or any(st.method == "quartic" for st in _all_steps(plan.steps)):
-        return "the JavaScript backend does not print the general 6R path or the quartic pattern yet"
     return ""
 
 
@@ -300,4 +328,19 @@ def emit_js(plan: Plan) -> str:
     )
     context.update(numeric_context(plan, printer))
     context.update(js_branches(plan, printer))
+    context.update(_kernel_context(plan, builder, printer))
     return render("js/solver.js.j2", context)
+
+
+def _kernel_context(plan: Plan, builder: TreeBuilder, printer: JSPrinter) -> dict:
+    """Template variables of the numeric kernels (templates/js/elim.js.j2): which ones the plan needs, and
+    the general path's link table for its polish."""
+    trig_roots = any(st.method == "quartic" for st in _all_steps(plan.steps))
+    out = dict(polish=builder.polish, trig_roots=trig_roots, rr_offsets="", rr_rows="", rr_revolute="",
+               rr_standard="true" if plan.robot.convention == "standard" else "false")
+    if builder.polish:
+        rows, offsets = rr_values(plan, builder, printer)
+        out.update(rr_rows="[" + ", ".join("[" + ", ".join(r) + "]" for r in rows) + "]",
+                   rr_offsets="[" + ", ".join(offsets) + "]",
+                   rr_revolute="[" + ", ".join("true" if j.revolute else "false" for j in plan.robot.joints) + "]")
+    return out

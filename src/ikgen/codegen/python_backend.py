@@ -439,20 +439,26 @@ def _all_steps(steps):
             yield from _all_steps(st.singular.rest)
 
 
+def rr_values(plan: Plan, builder: TreeBuilder, printer) -> tuple[list[list[str]], list[str]]:
+    """The link table of the general path's polish, printed: (a, cos alpha, sin alpha, d) of every joint
+    [m], and the theta of every joint [rad] (the offset of a revolute one, the fixed angle of a prismatic
+    one); runtime parameters by name."""
+    def text(v):
+        v = builder.fold(v)
+        return printer.doprint(sp.N(v, 17) if v.is_number else v)
+
+    rows = [[text(v) for v in (j.a, sp.cos(j.alpha), sp.sin(j.alpha), j.d)] for j in plan.robot.joints]
+    return rows, [text(j.theta) for j in plan.robot.joints]
+
+
 def _rr_rows(plan: Plan, builder: TreeBuilder, printer: PyPrinter) -> str:
     """(a, cos alpha, sin alpha, d) of every joint, as a printed tuple (for the Newton polish)."""
-    rows = []
-    for j in plan.robot.joints:
-        vals = (j.a, sp.cos(j.alpha), sp.sin(j.alpha), j.d)
-        rows.append("(" + ", ".join(printer.doprint(sp.N(builder.fold(v), 17) if builder.fold(v).is_number
-                                                     else builder.fold(v)) for v in vals) + ")")
-    return "(" + ", ".join(rows) + ")"
+    return "(" + ", ".join("(" + ", ".join(r) + ")" for r in rr_values(plan, builder, printer)[0]) + ")"
 
 
 def _rr_offsets(plan: Plan, builder: TreeBuilder, printer: PyPrinter) -> str:
     """The theta of every joint (the offset of a revolute one, the fixed angle of a prismatic one)."""
-    vals = [builder.fold(j.theta) for j in plan.robot.joints]
-    return "(" + ", ".join(printer.doprint(sp.N(v, 17) if v.is_number else v) for v in vals) + ")"
+    return "(" + ", ".join(rr_values(plan, builder, printer)[1]) + ")"
 
 
 def _inv(M):
