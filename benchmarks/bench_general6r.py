@@ -8,7 +8,8 @@ on random configurations before anything is timed (a mismatch skips the arm and 
 configurations sampled within ssik's joint limits, both solvers get the same poses (built by ikgen's
 independent numpy FK) and report:
   - derivation time of ikgen [s],
-  - microseconds per pose (median over 9 chunks, single-pose calls through each Python API),
+  - microseconds per pose (median over 9 chunks, single-pose calls through each Python API), and of the generated
+    JavaScript under node (solve(T, {limits: false}) per pose after one untimed warm-up pass, as bench.py times it),
   - solutions per pose, recall (the sampled configuration is among the solutions) and wrong solutions (FK misses
     the pose by more than 1e-6, judged by the same independent FK),
 and the speed ratio ssik / ikgen. ikgen's test arms without an ssik counterpart are measured alone (--arms).
@@ -30,6 +31,7 @@ import sympy as sp
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
+from ikgen.codegen.js_backend import emit_js  # noqa: E402
 from ikgen.codegen.python_backend import emit_python  # noqa: E402
 from ikgen.kinematics import NumericFK  # noqa: E402
 from ikgen.pipeline import build_plan, sample_params  # noqa: E402
@@ -65,6 +67,43 @@ def _module(plan, tmp: str):
     return load_module(path, f"bench_{plan.robot.name}_ik")
 
 
+JS_DRIVER = r"""
+const fs = require("fs");
+const ik = require(process.argv[1]);
+const buf = fs.readFileSync(process.argv[2]);
+const all = new Float64Array(buf.buffer, buf.byteOffset, buf.length / 8);
+const m = all.length / 16, chunks = Number(process.argv[3]);
+const poses = [];
+for (let i = 0; i < m; ++i) poses.push(Array.from(all.subarray(16 * i, 16 * i + 16)));
+const opts = {limits: false};
+const sols = poses.map((T) => ik.solve(T, opts));  // warm-up: the JIT compiles the solver; scored in Python
+const per = Math.ceil(m / chunks);
+const times = [];
+for (let c = 0; c < chunks; ++c) {
+    const part = poses.slice(c * per, (c + 1) * per);
+    const t0 = process.hrtime.bigint();
+    for (const T of part) ik.solve(T, opts);
+    times.push(Number(process.hrtime.bigint() - t0) / 1e3 / Math.max(1, part.length));
+}
+process.stdout.write(JSON.stringify({times, sols}));
+"""
+
+
+def _js(plan, tmp: str, Ts) -> tuple[float, list]:
+    """The generated JavaScript under node on the poses: (median us per pose, the solutions of each pose)."""
+    import json
+    import subprocess
+
+    path = os.path.join(tmp, f"{plan.robot.name}_ik.js")
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(emit_js(plan))
+    posefile = os.path.join(tmp, f"{plan.robot.name}_poses.bin")
+    np.asarray(Ts, dtype=np.float64).tofile(posefile)
+    out = subprocess.run(["node", "-e", JS_DRIVER, path, posefile, str(CHUNKS)], capture_output=True, text=True, check=True)
+    res = json.loads(out.stdout)
+    return float(np.median(res["times"])), [np.array(s, dtype=float).reshape(-1, 6) for s in res["sols"]]
+
+
 def _time_per_pose(fn, Ts) -> float:
     """Median over chunks of the mean time of fn(T) [us]."""
     chunks = np.array_split(np.arange(len(Ts)), CHUNKS)
@@ -75,6 +114,12 @@ def _time_per_pose(fn, Ts) -> float:
             fn(Ts[i])
         out.append((time.perf_counter() - t0) / max(len(idx), 1) * 1e6)
     return float(np.median(out))
+
+
+def _replay(sols):
+    """A solve() that returns the given solutions, pose after pose (for scoring node's answers)."""
+    it = iter(sols)
+    return lambda T: next(it)
 
 
 def _score(robot, fk, scale, qs, Ts, solve) -> dict:
@@ -135,9 +180,12 @@ def bench_ssik(names, n: int, rng, tmp: str) -> list[str]:
         ss_solve = lambda T: np.array([s.q for s in mod.solve(T)]).reshape(-1, 6)  # noqa: E731
         ss = _score(robot, fk, scale, qs, Ts, ss_solve)
         ss_us = _time_per_pose(mod.solve, Ts)
-        rows.append(f"| {name} | {'general' if plan.general else 'closed form'} | {derive_s:.1f} | {ik_us:.0f} | "
-                    f"{ss_us:.0f} | {ss_us / ik_us:.2f} | {ik['mean']:.2f} / {ss['mean']:.2f} | {ik['most']} / {ss['most']} | "
-                    f"{ik['recall']:.4f} / {ss['recall']:.4f} | {ik['wrong']} / {ss['wrong']} |")
+        js_us, js_sols = _js(plan, tmp, Ts)
+        js = _score(robot, fk, scale, qs, Ts, _replay(js_sols))
+        rows.append(f"| {name} | {'general' if plan.general else 'closed form'} | {derive_s:.1f} | {ik_us:.0f} | {js_us:.0f} | "
+                    f"{ss_us:.0f} | {ss_us / ik_us:.2f} / {ss_us / js_us:.2f} | {ik['mean']:.2f} / {ss['mean']:.2f} | "
+                    f"{ik['most']} / {ss['most']} | {ik['recall']:.4f} / {js['recall']:.4f} / {ss['recall']:.4f} | "
+                    f"{ik['wrong']} / {js['wrong']} / {ss['wrong']} |")
         print(rows[-1], flush=True)
     return rows
 
@@ -157,10 +205,12 @@ def bench_arms(names, n: int, rng, tmp: str) -> list[str]:
         Ts = [fk(q) for q in qs]
         ik = _score(robot, fk, scale, qs, Ts, lambda T: module.solve(T, limits=False))
         us = _time_per_pose(lambda T: module.solve(T, limits=False), Ts)
+        js_us, js_sols = _js(plan, tmp, Ts)
+        js = _score(robot, fk, scale, qs, Ts, _replay(js_sols))
         arr = plan.steps[0].elimination.arrangement if plan.general else None
         how = (f"e={arr.eliminated}{'r' if arr.reverse else ''}, u={arr.univariate}" if arr else "closed form")
-        rows.append(f"| {name} | {how} | {derive_s:.1f} | {us:.0f} | {ik['mean']:.2f} | {ik['most']} | "
-                    f"{ik['recall']:.4f} | {ik['wrong']} |")
+        rows.append(f"| {name} | {how} | {derive_s:.1f} | {us:.0f} | {js_us:.0f} | {us / js_us:.1f} | {ik['mean']:.2f} / "
+                    f"{js['mean']:.2f} | {ik['most']} | {ik['recall']:.4f} / {js['recall']:.4f} | {ik['wrong']} / {js['wrong']} |")
         print(rows[-1], flush=True)
     return rows
 
@@ -175,14 +225,16 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         sys.path.insert(0, tmp)
         if args.ssik:
-            print("| arm (ssik module) | ikgen plan | derivation [s] | ikgen [us/pose] | ssik [us/pose] | ssik / ikgen | "
-                  "solutions/pose ikgen / ssik | max ikgen / ssik | recall ikgen / ssik | wrong ikgen / ssik |")
-            print("|---|---|---|---|---|---|---|---|---|---|")
+            print("| arm (ssik module) | ikgen plan | derivation [s] | ikgen Python [us/pose] | ikgen JS [us/pose] | "
+                  "ssik [us/pose] | ssik / ikgen Python / JS | solutions/pose ikgen / ssik | max ikgen / ssik | "
+                  "recall ikgen Python / JS / ssik | wrong ikgen Python / JS / ssik |")
+            print("|---|---|---|---|---|---|---|---|---|---|---|")
             bench_ssik([s for s in args.ssik.split(",") if s], args.n, rng, tmp)
             print()
         if args.arms:
-            print("| test arm | arrangement | derivation [s] | ikgen Python [us/pose] | solutions/pose | max | recall | wrong |")
-            print("|---|---|---|---|---|---|---|---|")
+            print("| test arm | arrangement | derivation [s] | ikgen Python [us/pose] | JS (node) [us/pose] | Python / JS | "
+                  "solutions/pose Python / JS | max | recall Python / JS | wrong Python / JS |")
+            print("|---|---|---|---|---|---|---|---|---|---|")
             bench_arms([s for s in args.arms.split(",") if s], args.n, rng, tmp)
     return 0
 

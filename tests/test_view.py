@@ -138,6 +138,20 @@ def test_the_page_of_a_urdf_arm_and_of_a_numeric_plan(pages, tmp_path):
     assert "shoulder_pan_joint" in page_html(build_plan(robot))
 
 
+def test_the_page_of_a_general_arm(pages, tmp_path):
+    """Jaco's general 6R plan (Raghavan-Roth elimination, its eigen kernel in the page's JavaScript): the page
+    shows the Python solver's count for random configurations, and its arms reproduce the target."""
+    page, plan, module, params = pages("jaco_general", cached_plan(_path("jaco")))
+    assert plan.general
+    rng = np.random.default_rng(4)
+    for _ in range(2):
+        T = module.fk(sample_q(plan.robot, rng, module._LENGTH_SCALE))
+        html = dom(page, tmp_path, "#T=" + ",".join(repr(float(v)) for v in T.ravel()))
+        count = len(module.solve(T, limits=False))
+        assert text_of(html, "solution-count") == str(count) and count > 0
+        assert float(text_of(html, "fk-residual")) < 1e-9 and text_of(html, "status") == ""
+
+
 def _branch_pixels(png, color, tol: int = 24) -> int:
     img = np.asarray(Image.open(png).convert("RGB")).astype(int)
     assert img.shape[:2] == (WINDOW[1], WINDOW[0])

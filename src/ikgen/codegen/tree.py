@@ -35,6 +35,8 @@ c<j>/s<j>/q<j> hold joint quantities.
 
 from __future__ import annotations
 
+import weakref
+
 import sympy as sp
 
 from ..derive import SINGULAR_REL
@@ -46,6 +48,23 @@ from .printing import Temps, cse_assign
 GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still gets the boundary solution
 # (Plan.guard_rel raises it for a URDF arm's snapped model, whose solutions are then polished on the exact chain)
 GREL = sp.Symbol("_grel")  # the reach guards' slack at run time: TreeBuilder.guard_rel, or a relaxed retry's
+
+
+# The tree and the FK assignments are the same for every backend, and SymPy's CSE makes them take seconds for a
+# large plan (the general path's matrices, a quartic's coefficients): computed once per plan object and shared
+# by the backends of one run (read-only). Keyed by id(), dropped with the plan.
+_SHARED: dict[tuple, tuple] = {}
+
+
+def _shared(plan: Plan, what: tuple, compute):
+    key = (id(plan),) + what
+    hit = _SHARED.get(key)
+    if hit is not None and hit[0]() is plan:
+        return hit[1]
+    value = compute()
+    _SHARED[key] = (weakref.ref(plan), value)
+    weakref.finalize(plan, _SHARED.pop, key, None)
+    return value
 
 
 def sub_blocks(node: tuple) -> list[list]:
@@ -125,7 +144,14 @@ class TreeBuilder:
         return ("assign", out)
 
     def build(self) -> list:
-        return self.steps(list(self.plan.steps), 0)
+        """The code tree of the plan (the same list for every builder of this plan object: read it only)."""
+        def compute():
+            tree = self.steps(list(self.plan.steps), 0)
+            return tree, frozenset(self.hoistable)
+
+        tree, hoistable = _shared(self.plan, ("tree",), compute)
+        self.hoistable |= hoistable
+        return tree
 
     def steps(self, steps: list[Step], mask: int) -> list:
         if not steps:
@@ -311,10 +337,13 @@ class TreeBuilder:
         return ("emit_polish" if self.polish else "emit", qs, mask)
 
     def fk_assignments(self, prefix: str = "_f") -> list[tuple[str, sp.Expr]]:
-        """The DH product as CSE'd assignments f00..f23 in c<j>, s<j>, q<j>."""
-        names, exprs = [], []
-        for r in range(3):
-            for c in range(4):
-                names.append(f"{prefix}{r}{c}")
-                exprs.append(self.fold(self.plan.fk[r][c]))
-        return cse_assign(names, exprs, Temps("_w"))
+        """The DH product as CSE'd assignments f00..f23 in c<j>, s<j>, q<j> (shared like `build`)."""
+        def compute():
+            names, exprs = [], []
+            for r in range(3):
+                for c in range(4):
+                    names.append(f"{prefix}{r}{c}")
+                    exprs.append(self.fold(self.plan.fk[r][c]))
+            return cse_assign(names, exprs, Temps("_w"))
+
+        return list(_shared(self.plan, ("fk", prefix), compute))
