@@ -1,6 +1,6 @@
 """Benchmark of the general 6R path: ikgen against ssik's prebuilt general-6R solvers, on the same arms and poses.
 
-    python benchmarks/bench_general6r.py [--n 1000] [--ssik xarm6,jaco2,...] [--arms jaco,mico,...]
+    python benchmarks/bench_general6r.py [--n 1000] [--ssik xarm6,jaco2,...] [--arms jaco,mico,...] [--time-limit 600]
 
 For every ssik module whose solver is general 6R (pip install ssik; `ssik.prebuilt.<vendor>.<arm>_ik`), the arm
 is rebuilt as an ikgen robot from the module's DH table and base/tool frames, and its FK is compared with ssik's
@@ -153,7 +153,19 @@ def _sample(robot, rng, n):
     return qs
 
 
-def bench_ssik(names, n: int, rng, tmp: str) -> list[str]:
+def _derive(robot, time_limit: float):
+    """(plan or None, derivation time [s], the error message when the derivation failed)."""
+    from ikgen.errors import IkgenError
+
+    t0 = time.perf_counter()
+    try:
+        plan = build_plan(robot, time_limit=time_limit)
+    except IkgenError as exc:
+        return None, time.perf_counter() - t0, str(exc)
+    return plan, time.perf_counter() - t0, ""
+
+
+def bench_ssik(names, n: int, rng, tmp: str, time_limit: float = 600.0) -> list[str]:
     rows = []
     for name in names:
         try:
@@ -168,9 +180,11 @@ def bench_ssik(names, n: int, rng, tmp: str) -> list[str]:
         if mismatch > 1e-9:
             rows.append(f"| {name} | FK differs from ssik's by {mismatch:.1e}: not compared |")
             continue
-        t0 = time.perf_counter()
-        plan = build_plan(robot)
-        derive_s = time.perf_counter() - t0
+        plan, derive_s, why = _derive(robot, time_limit)
+        if plan is None:
+            rows.append(f"| {name} | not derived ({why}) |")
+            print(rows[-1], flush=True)
+            continue
         module = _module(plan, tmp)
         scale = float(module._LENGTH_SCALE)
         qs = _sample(robot, rng, n)
@@ -190,13 +204,15 @@ def bench_ssik(names, n: int, rng, tmp: str) -> list[str]:
     return rows
 
 
-def bench_arms(names, n: int, rng, tmp: str) -> list[str]:
+def bench_arms(names, n: int, rng, tmp: str, time_limit: float = 600.0) -> list[str]:
     rows = []
     for name in names:
         robot = load_robot(os.path.join(ROOT, "tests", "arms", f"{name}.yaml"))
-        t0 = time.perf_counter()
-        plan = build_plan(robot)
-        derive_s = time.perf_counter() - t0
+        plan, derive_s, why = _derive(robot, time_limit)
+        if plan is None:
+            rows.append(f"| {name} | not derived ({why}) |")
+            print(rows[-1], flush=True)
+            continue
         module = _module(plan, tmp)
         params = sample_params(plan)
         fk = NumericFK(robot, {**{p.name: float(p.value) for p in robot.parameters if p.value is not None}, **params})
@@ -220,6 +236,8 @@ def main(argv=None) -> int:
     ap.add_argument("--n", type=int, default=1000, help="configurations per arm")
     ap.add_argument("--ssik", default=",".join(SSIK), help="ssik arms to compare (comma separated; '' for none)")
     ap.add_argument("--arms", default=",".join(ARMS), help="ikgen test arms to measure alone ('' for none)")
+    ap.add_argument("--time-limit", type=float, default=600.0,
+                    help="derivation time limit per arm [s] (a loaded machine needs more than ikgen's default 120)")
     args = ap.parse_args(argv)
     rng = np.random.default_rng(2026)
     with tempfile.TemporaryDirectory() as tmp:
@@ -229,13 +247,13 @@ def main(argv=None) -> int:
                   "ssik [us/pose] | ssik / ikgen Python / JS | solutions/pose ikgen / ssik | max ikgen / ssik | "
                   "recall ikgen Python / JS / ssik | wrong ikgen Python / JS / ssik |")
             print("|---|---|---|---|---|---|---|---|---|---|---|")
-            bench_ssik([s for s in args.ssik.split(",") if s], args.n, rng, tmp)
+            bench_ssik([s for s in args.ssik.split(",") if s], args.n, rng, tmp, args.time_limit)
             print()
         if args.arms:
             print("| test arm | arrangement | derivation [s] | ikgen Python [us/pose] | JS (node) [us/pose] | Python / JS | "
                   "solutions/pose Python / JS | max | recall Python / JS | wrong Python / JS |")
             print("|---|---|---|---|---|---|---|---|---|---|")
-            bench_arms([s for s in args.arms.split(",") if s], args.n, rng, tmp)
+            bench_arms([s for s in args.arms.split(",") if s], args.n, rng, tmp, args.time_limit)
     return 0
 
 

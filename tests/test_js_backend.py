@@ -458,7 +458,7 @@ def test_generate_lang_js_writes_the_module(tmp_path, capsys):
 
 # ------------------------------------------------------------------ the numeric kernels (templates/js/elim.js.j2)
 KERNEL_EXPORTS = ("_la_roots", "_la_eig", "_la_svd", "_la_qr", "_la_det", "_la_small_singular", "_la_null_vector_of",
-                  "_rr_solve", "_trig_roots2")
+                  "_la_null_space", "_rr_solve", "_trig_roots2")
 
 
 @pytest.fixture(scope="module")
@@ -518,6 +518,7 @@ def test_js_svd_qr_det_and_null_vectors_equal_numpy(kernel_js):
     calls = [("_la_svd", [_flat(M), 12, 12]) for M in square] + [("_la_det", [_flat(M), 12]) for M in square[:10]]
     calls += [("_la_small_singular", [_flat(M), 12, 1e-6]) for M in near]
     calls += [("_la_null_vector_of", [_flat(M), 12]) for M in near[:4] + square[10:]]
+    calls += [("_la_null_space", [_flat(M), 12, 12 - rank]) for M, rank in zip(square[11:], (10, 9))]
     calls += [("_la_qr", [_flat(tall), 14, 8])]
     out = iter(jsnode.run(kernel_js, calls))
     for M in square:
@@ -550,6 +551,11 @@ def test_js_svd_qr_det_and_null_vectors_equal_numpy(kernel_js):
         assert abs(np.linalg.norm(v) - 1.0) <= 1e-14 and np.linalg.norm(M @ v) <= 1e-13 * ws[0]
         if ws[-2] > 1e-6 * ws[0]:  # where the general path takes it (a simple root): the vector itself
             assert min(np.abs(v - want[-1]).max(), np.abs(v + want[-1]).max()) <= 1e-9
+    for M, d in zip(square[11:], (2, 3)):  # block inverse iteration: a basis of numpy's null space
+        B = np.array(next(out), dtype=float)
+        N = np.linalg.svd(M)[2][12 - d:]
+        assert B.shape == (d, 12) and np.abs(B @ B.T - np.eye(d)).max() <= 1e-14
+        assert np.abs(B - (B @ N.T) @ N).max() <= 1e-12 and np.abs(M @ B.T).max() <= 1e-13
     Q, R = (np.array(x, dtype=float) for x in next(out))
     Q, R = Q.reshape(14, 14), R.reshape(8, 8)
     assert np.abs(Q @ Q.T - np.eye(14)).max() <= 1e-14 and np.abs(np.triu(R) - R).max() == 0.0
