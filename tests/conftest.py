@@ -20,9 +20,9 @@ UNSOLVABLE = {"coaxial", "random5r"}
 
 
 @functools.lru_cache(maxsize=None)
-def cached_plan(path: str):
-    """The plan of a robot file, derived once per session."""
-    return build_plan(load_robot(path))
+def cached_plan(path: str, time_limit: float = 120.0):
+    """The plan of a robot file, derived once per session (time_limit [s]: of the derivation)."""
+    return build_plan(load_robot(path), time_limit=time_limit)
 
 
 @functools.lru_cache(maxsize=None)

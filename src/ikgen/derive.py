@@ -26,6 +26,7 @@ from sympy.polys.rings import PolyElement
 
 from . import patterns
 from .algebra import N_COMPOUND_SLOTS, POSE_NAMES, Algebra
+from . import elimination
 from .elimination import derive_elimination
 from .errors import DerivationError, RobotFileError
 from .kinematics import inverse4, matmul4
@@ -114,6 +115,7 @@ class Deriver:
         self.squared_pairs: dict = {}  # (joint i, ...) -> (i, E1, E2): the equations a quartic squared, for i
         self._factor_cache: dict = {}
         self.cand_cache: dict = {}
+        self.general_free = False  # the general 6R path with free joints (when no choice has a closed form)
 
     # ---------------------------------------------------------------------------- pool
     def _build_pool(self) -> list[Eq]:
@@ -305,19 +307,22 @@ class Deriver:
                     out.append(self.sos_cache[key])
         return out
 
-    def _sos_sides(self, eqs, unknown, group):
+    def _sos_sides(self, eqs, unknown, form, group):
         """|L|^2 = |R|^2 over the rows of a form, each side's square reduced on its own: the rotations on
         both sides drop out (e.g. the distance from a spherical shoulder to a wrist point, where the
         target side still turns with joint 1)."""
         alg = self.alg
         if any(e.lhs is None or e.rhs is None for e in eqs):
             return None
-        lhs = alg.nf(sum((e.lhs * e.lhs for e in eqs), alg.R.zero))
-        rhs = alg.nf(sum((e.rhs * e.rhs for e in eqs), alg.R.zero))
-        poly = rhs - lhs
+        key = ("sides", form, group)  # the squares do not depend on what is known (every choice of free joints)
+        if key not in self.sos_cache:
+            lhs = alg.nf(sum((e.lhs * e.lhs for e in eqs), alg.R.zero))
+            rhs = alg.nf(sum((e.rhs * e.rhs for e in eqs), alg.R.zero))
+            poly = rhs - lhs
+            self.sos_cache[key] = (lhs, rhs, poly, alg.tokens(poly) if poly else frozenset())
+        lhs, rhs, poly, toks = self.sos_cache[key]
         if not poly:
             return None
-        toks = alg.tokens(poly)
         if len(toks & unknown) != 1:
             return None
         entries = tuple((r, 4) for r in group)
@@ -344,7 +349,7 @@ class Deriver:
         if remaining != 1 and not (self.extended and remaining == 2):
             # an equation in a single unknown (or two, for the quartic patterns) is of use; else the
             # two sides squared on their own may still be
-            return self._sos_sides(eqs, unknown, group) if whole else None
+            return self._sos_sides(eqs, unknown, form, group) if whole else None
         known_sq = alg.R.zero
         unknown_sq = alg.R.zero
         for p0, p1 in parts:
@@ -598,8 +603,8 @@ class Deriver:
             if result is None:
                 self.extended = False
         if result is None:
-            if self.robot.n == 6 and not self.structure.redundant and self.task.kind == "pose":
-                if sum(j.revolute for j in self.robot.joints) >= 2:
+            if self.general_applies() and (not self.robot.free or self.general_free):
+                if sum(j.revolute for j in self.robot.joints if j.index not in self.robot.free) >= 2:
                     return self._elimination_plan()
                 raise DerivationError(self._unsolvable_message(ctx) + " The general elimination path needs at "
                                       "least two revolute joints.")
@@ -624,21 +629,30 @@ class Deriver:
         )
         return plan
 
-    def _elimination_plan(self) -> Plan:
+    def general_applies(self) -> bool:
+        """Whether the general 6R path can take this arm: a pose task, six joints that are not free."""
+        return self.robot.n - len(self.robot.free) == 6 and not self.structure.redundant and self.task.kind == "pose"
+
+    def _elimination_plan(self, trials: list | None = None) -> Plan:
         """The general 6R path: the Raghavan-Roth elimination gives three joints and the pair it
-        eliminated linearly; the joint whose axis closed the loop follows from the pattern search."""
-        self.progress("no closed form: deriving the general 6R elimination (Raghavan-Roth)")
-        elim = derive_elimination(self.alg, self.progress)
+        eliminated linearly; the joint whose axis closed the loop follows from the pattern search.
+        Free joints are runtime inputs whose screws are part of fixed links of the loop (`trials`: the
+        arrangements already tried by `choose_free`)."""
+        free = tuple(self.robot.free)
+        self.progress("no closed form: deriving the general 6R elimination (Raghavan-Roth)"
+                      + (f" with {', '.join(f'q{j}' for j in free)} free" if free else ""))
+        elim = derive_elimination(self.alg, self.progress, free=free, trials=trials)
         arr = elim.arrangement
         bound = (arr.univariate,) + arr.others + arr.pair
+        known = frozenset(bound) | frozenset(free)
         ctx = _Ctx()
-        rest = self.search(frozenset(bound), (), ctx)
+        rest = self.search(known, (), ctx)
         if rest is None:
             raise DerivationError(f"{self.robot.name}: internal error: q{arr.eliminated} does not follow from the "
                                   f"other five joints")
         step = Step(f"q{arr.univariate}", bound, "elimination", (), branches=elim.max_solutions,
                     elimination=elim, note=elim.report())
-        steps = [step] + self._to_steps(rest.steps, frozenset(bound), (), ctx)
+        steps = self._free_steps() + [step] + self._to_steps(rest.steps, known, (), ctx)
         self.progress(f"general path: {elim.report()} ({time.monotonic() - self.t0:.1f} s)")
         return Plan(
             robot=self.robot,
@@ -919,13 +933,20 @@ def derive(robot: Robot, time_limit: float = 120.0, progress=None) -> Plan:
     if extra > 0:
         return choose_free(robot, dims, time_limit, progress)
     if robot.free:
+        deriver = Deriver(robot, time_limit, progress)
         try:
-            return Deriver(robot, time_limit, progress).derive()
+            return deriver.derive()
         except DerivationError as exc:
             try:
-                better = choose_free(dataclasses.replace(robot, free=()), dims, time_limit, lambda msg: None)
+                better = choose_free(dataclasses.replace(robot, free=()), dims, time_limit, lambda msg: None,
+                                     general=False)
             except (DerivationError, RobotFileError):
-                raise exc from None
+                if not deriver.general_applies():
+                    raise exc from None
+                # no choice has a closed form: the general path with the user's free joints
+                deriver.general_free = True
+                deriver.deadline = time.monotonic() + time_limit
+                return deriver._elimination_plan()
             names = ", ".join(f"q{j}" for j in better.robot.free)
             raise RobotFileError(robot.source, "free", f"holding {', '.join(f'q{j}' for j in robot.free)} free leaves "
                                  f"no closed form; free: [{', '.join(map(str, better.robot.free))}] ({names}) "
@@ -950,11 +971,14 @@ def _plan_cost(plan: Plan) -> tuple:
     return (plan.max_solutions, singular, size)
 
 
-def choose_free(robot: Robot, dims: int, time_limit: float, progress) -> Plan:
+def choose_free(robot: Robot, dims: int, time_limit: float, progress, general: bool = True) -> Plan:
     """The free joints of a redundant arm: every set of n - dims joints is tried, the cheapest plan wins
-    (fewest solutions per free value, fewest singular cases, the shortest formulas)."""
+    (fewest solutions per free value, fewest singular cases, the shortest formulas). When none leaves a
+    closed form and the task is a pose, the general 6R path takes the choice whose arrangement of the
+    elimination is best conditioned (unless `general` is False)."""
     k = robot.n - dims
-    deadline = time.monotonic() + time_limit
+    t_start = time.monotonic()
+    deadline = t_start + time_limit
     tried, plans = [], []
     # one equation pool for every choice: only the joints known from the start differ
     deriver = Deriver(dataclasses.replace(robot, free=()), time_limit, lambda msg: None)
@@ -972,11 +996,13 @@ def choose_free(robot: Robot, dims: int, time_limit: float, progress) -> Plan:
             continue
         tried.append((free, plan))
         plans.append(plan)
+    if not plans and general and dims == 6 and len(tried) == math.comb(robot.n, k):
+        return _choose_free_general(robot, deriver, tuple(f for f, _ in tried), t_start, progress)
     if not plans:
-        general = (" (each leaves a general 6R: the general elimination path does not take free joints yet; "
-                   "--numeric writes a Newton-Raphson solver)") if k == 1 and dims == 6 else ""
+        general_note = (" (each leaves a general 6R, and the general elimination path is degenerate for every choice; "
+                        "--numeric writes a Newton-Raphson solver)") if dims == 6 and general else ""
         raise DerivationError(f"{robot.source}: {robot.name} has {robot.n} joints for a {dims}-dimensional task, and no "
-                              f"choice of {k} free joint{'s' if k > 1 else ''} leaves a closed form{general}")
+                              f"choice of {k} free joint{'s' if k > 1 else ''} leaves a closed form{general_note}")
     best = min(plans, key=_plan_cost)
     choice = ", ".join(f"q{j}" for j in best.robot.free)
     verb = "leaves" if len(plans) == 1 else "leave"
@@ -986,3 +1012,42 @@ def choose_free(robot: Robot, dims: int, time_limit: float, progress) -> Plan:
             f"({_plan_cost(best)[1]}) and the shortest formulas")
     progress(f"free joints chosen: {choice} ({note})")
     return dataclasses.replace(best, free_note=note)
+
+
+def _choose_free_general(robot: Robot, deriver: Deriver, choices: tuple, t_start: float, progress) -> Plan:
+    """No choice of free joints leaves a closed form: each leaves a general 6R. The arrangements of
+    the elimination of every choice are tried on sampled configurations (the free joints at their
+    sampled values), and the choice of the best one (every configuration recovered, the smallest
+    error before polishing) is derived on the general path."""
+    k = len(choices[0])
+    loops = []
+    for c in choices:
+        deriver.robot = dataclasses.replace(name_lengths(robot), free=c)
+        if deriver.general_applies() and sum(j.revolute for j in robot.joints if j.index not in c) >= 2:
+            loops.append(c)
+    progress(f"no choice of {k} free joint{'s' if k > 1 else ''} leaves a closed form: trying the general 6R path "
+             f"(Raghavan-Roth elimination) for each of the {len(loops)} choices")
+    trials = elimination.choose_free(deriver.alg, tuple(loops), progress)
+    good = [t for t in trials if t.rank_ok and t.recalled == t.samples]
+    if not good:
+        raise DerivationError(f"{robot.source}: {robot.name} has {robot.n} joints for a 6-dimensional task, no choice of "
+                              f"{k} free joint{'s' if k > 1 else ''} leaves a closed form, and the general elimination "
+                              f"path is degenerate for every choice (--numeric writes a Newton-Raphson solver)")
+    best = good[0]
+    free = elimination.free_joints(robot, best.arrangement)
+    n_ok = len({elimination.free_joints(robot, t.arrangement) for t in good})
+    deriver.robot = dataclasses.replace(name_lengths(robot), free=free)
+    deriver.general_free = True
+    deriver.progress = progress
+    deriver.t0 = t_start
+    deriver.deadline = time.monotonic() + deriver.time_limit
+    plan = deriver._elimination_plan(trials)
+    choice = ", ".join(f"q{j}" for j in free)
+    note = (f"The arm has {robot.n} joints for a 6-dimensional task: {k} joint{'s are' if k > 1 else ' is'} free. "
+            f"None of the {len(choices)} choices leaves a closed form; each leaves a general 6R, solved by the general "
+            f"path (Raghavan-Roth elimination) with the free joint{'s' if k > 1 else ''} as input. Of the "
+            f"{len(trials)} arrangements of the elimination tried ({n_ok} choice{'s' if n_ok != 1 else ''} with one "
+            f"that recovers every sampled configuration), that of {choice} is the best conditioned: "
+            f"{best.arrangement.describe()}; {best.verdict}")
+    progress(f"free joints chosen: {choice} ({note})")
+    return dataclasses.replace(plan, free_note=note)

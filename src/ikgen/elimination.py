@@ -51,6 +51,7 @@ from .plan import Arrangement, Elimination
 N_EQUATIONS = 14
 DEFAULT_DEGREE = 8
 N_TRIAL_POSES = 32
+N_SCREEN_POSES = 8  # per arrangement when several choices of free joints are tried
 N_FINALISTS = 3
 N_FINAL_POSES = 200
 N_ROUND_POSES = 40
@@ -58,46 +59,91 @@ POOR_LOG_ERROR = -6.0  # log10 [rad]: a candidate this far off before polishing 
 CHOICE_SEED = 17
 
 
-ARRANGEMENTS = tuple(Arrangement(e, r) for e in (6, 1, 5, 2, 4, 3) for r in (False, True))
-
-
 # ------------------------------------------------------------------------------------ the loop
 def _rotz(c, s, zero, one):
     return [[c, -s, zero], [s, c, zero], [zero, zero, one]]
 
 
-def _loop(robot, fk_values: dict | None, alg: Algebra | None):
-    """The loop as [screw, (G, G^-1, holds the pose)] * 6 in order, G a 4x4 (ring or numeric).
+def arrangements(joints: tuple[int, ...] = (1, 2, 3, 4, 5, 6)) -> tuple[Arrangement, ...]:
+    """Every arrangement of the loop of these six joints: the closing joint from the ends inwards,
+    each read both ways."""
+    return tuple(Arrangement(joints[k], r, tuple(joints)) for k in (5, 0, 4, 1, 3, 2) for r in (False, True))
+
+
+ARRANGEMENTS = arrangements()
+
+
+def free_joints(robot, arr: Arrangement) -> tuple[int, ...]:
+    """The joints outside the arrangement's loop: the free joints, held at given values."""
+    return tuple(j.index for j in robot.joints if j.index not in arr.joints)
+
+
+def _screw_matrix(c, s, d, one, zero):
+    """Rz(theta) Tz(d) and its inverse as 4x4 lists, from cos/sin of theta."""
+    M = [[c, -s, zero, zero], [s, c, zero, zero], [zero, zero, one, d], [zero, zero, zero, one]]
+    Minv = [[c, s, zero, zero], [-s, c, zero, zero], [zero, zero, one, -d], [zero, zero, zero, one]]
+    return M, Minv
+
+
+def _loop(robot, fk_values: dict | None, alg: Algebra | None, free: tuple[int, ...] = ()):
+    """The loop as [screw, (G, G^-1, runtime)] * 6 in order, G a 4x4 (ring or numeric).
 
     A screw (j, sign, d, revolute, (ct, st)) stands for Rz(sign theta_j) Tz(d) (revolute joint j) or
     Rz(sign theta_0) Tz(d + sign q_j) (prismatic joint j, fixed angle theta_0 with cos/sin ct, st).
+    `runtime` flags a link that holds the pose or a free joint. Each free joint's screw, at its value
+    (the generators c<j>, s<j> or q<j> in the ring; fk_values["free"][j], its joint value [rad] / [m],
+    numerically), joins the link before it: G_prev Z_j G_j is one link of the loop.
     Numeric when `alg` is None: then `fk_values` gives the pose "T", per-joint (a, alpha, d) "rows"
     and the theta "offsets".
     """
+    n = robot.n
     if alg is not None:
         R = alg.R
-        Xs, screws = [], []
+        Xs, screws, held = [], [], {}
         for (j, (ca, sa), ct_st, lengths) in alg.link_entries:
             Xs.append(link_matrix("standard", R.one, R.zero, alg._val(ca), alg._val(sa), alg._val(lengths["a"]), R.zero))
             cs = (alg._val(ct_st[0]), alg._val(ct_st[1])) if not j.revolute else None
-            screws.append((j.index, 1, alg._val(lengths["d"]), j.revolute, cs))
+            d = alg._val(lengths["d"])
+            screws.append((j.index, 1, d, j.revolute, cs))
+            if j.index in free:
+                c, s = (alg.gen[f"c{j.index}"], alg.gen[f"s{j.index}"]) if j.revolute else cs
+                held[j.index] = _screw_matrix(c, s, d if j.revolute else d + alg.gen[f"q{j.index}"], R.one, R.zero)
         T = alg.T
         Tinv = inverse4(T)
         Xinv = [inverse4(X) for X in Xs]
-        mm = matmul4
+        mm = lambda A, B: [[alg.nf(x) for x in row] for row in matmul4(A, B)]  # noqa: E731
     else:
         Xs = [np.array(link_matrix("standard", 1.0, 0.0, math.cos(al), math.sin(al), a, 0.0)) for a, al, _ in fk_values["rows"]]
         screws = [(j.index, 1, d, j.revolute, (math.cos(th), math.sin(th)))
                   for j, (_, _, d), th in zip(robot.joints, fk_values["rows"], fk_values["offsets"])]
+        held = {}
+        for j in free:
+            x = fk_values["free"][j]
+            sc = screws[j - 1]
+            M = _screw_at(sc, x + fk_values["offsets"][j - 1] if sc[3] else x)
+            held[j] = (M, np.linalg.inv(M))
         T = fk_values["T"]
         Tinv = np.linalg.inv(T)
         Xinv = [np.linalg.inv(X) for X in Xs]
         mm = lambda A, B: A @ B  # noqa: E731
     if robot.convention == "standard":
-        G = [(Xs[k], Xinv[k], False) for k in range(5)] + [(mm(Xs[5], Tinv), mm(T, Xinv[5]), True)]
+        G = [(Xs[k], Xinv[k], False) for k in range(n - 1)] + [(mm(Xs[n - 1], Tinv), mm(T, Xinv[n - 1]), True)]
     else:
-        G = [(Xs[k + 1], Xinv[k + 1], False) for k in range(5)] + [(mm(Tinv, Xs[0]), mm(Xinv[0], T), True)]
-    return [(screws[j], G[j]) for j in range(6)]
+        G = [(Xs[k + 1], Xinv[k + 1], False) for k in range(n - 1)] + [(mm(Tinv, Xs[0]), mm(Xinv[0], T), True)]
+    items = [(screws[k], G[k]) for k in range(n)]
+    start = next(k for k in range(n) if items[k][0][0] not in free)
+    out = []
+    for t in range(n):
+        screw, (Gk, Gkinv, runtime) = items[(start + t) % n]
+        if screw[0] in free:
+            Z, Zinv = held[screw[0]]
+            prev, (Gp, Gpinv, rp) = out[-1]
+            out[-1] = (prev, (mm(mm(Gp, Z), Gk), mm(mm(Gkinv, Zinv), Gpinv), True))
+        else:
+            out.append((screw, (Gk, Gkinv, runtime)))
+    if len(out) != 6:
+        raise DerivationError(f"{robot.name}: internal error: the elimination loop needs six joints that are not free")
+    return out
 
 
 def _arranged(loop, arr: Arrangement):
@@ -200,7 +246,7 @@ class _Sides:
     def __init__(self, robot):
         self.alg = Algebra(robot, extra=tuple(f"{POSE_QUANTITY}{k}" for k in range(MAX_POSE_QUANTITIES)))
         self.ring = _Ring(self.alg)
-        self.pose_gens = [self.alg.index[n] for n in POSE_NAMES]
+        self.runtime_gens = [self.alg.index[n] for n in POSE_NAMES]  # and the free joints' (see build)
         self.definitions: list[tuple[str, object]] = []
 
     def apply(self, state, motion):
@@ -221,7 +267,7 @@ class _Sides:
                 mono = alg.R.one
                 for k, j in enumerate(reversed(joints)):
                     mono *= _monomial(alg, j, (col // 3 ** k) % 3)
-                if any(any(e for e in (monom[i] for i in self.pose_gens)) for monom in coef.itermonoms()):
+                if any(any(monom[i] for i in self.runtime_gens) for monom in coef.itermonoms()):
                     name = f"{POSE_QUANTITY}{len(self.definitions)}"
                     self.definitions.append((name, coef))
                     coef = alg.gen[name]
@@ -231,7 +277,10 @@ class _Sides:
 
     def build(self, arr: Arrangement):
         alg, ring, R = self.alg, self.ring, self.alg.R
-        seq = _arranged(_loop(alg.robot, None, alg), arr)
+        free = free_joints(alg.robot, arr)
+        for j in free:
+            self.runtime_gens += [alg.index[n] for n in (f"c{j}", f"s{j}", f"q{j}") if n in alg.index]
+        seq = _arranged(_loop(alg.robot, None, alg, free), arr)
         (_, _, de, _, _), (Ge, Geinv, pose_e) = seq[0]
         lhs = _line_state([R.zero, R.zero, de], [R.zero, R.zero, R.one], R.zero)  # a point of axis e, its direction
         done: list[int] = []
@@ -342,14 +391,20 @@ def _quantities(M, point, direction):
     return np.concatenate([p, l, pp, pl, np.cross(p, l), pp * l - 2 * pl * p], axis=-1)
 
 
-def numeric_system(robot, rows, offsets, T, arr: Arrangement):
+def _numeric_loop(robot, rows, offsets, T, arr: Arrangement, free: dict | None):
+    values = {"rows": rows, "offsets": offsets, "T": T, "free": free or {}}
+    return _arranged(_loop(robot, values, None, free_joints(robot, arr)), arr)
+
+
+def numeric_system(robot, rows, offsets, T, arr: Arrangement, free: dict | None = None):
     """P (14 x 27) and Q (14 x 9) at one DH pose, from raw 4x4 products (independent of `_move`):
     each side is sampled at a 3 x 3 (x 3) grid of joint values and fitted exactly in its monomials.
 
     Args:
         rows: (a, alpha, d) per joint; offsets: theta per joint; T: the 4x4 target DH pose.
+        free: {joint: value [rad] / [m]} of the joints outside the arrangement's loop (free joints).
     """
-    seq = _arranged(_loop(robot, {"rows": rows, "offsets": offsets, "T": T}, None), arr)
+    seq = _numeric_loop(robot, rows, offsets, T, arr, free)
     (_, _, de, _, _), (Ge, Geinv, _) = seq[0]
     point, direction = np.array([0.0, 0.0, de]), np.array([0.0, 0.0, 1.0])
     (Su, Bu), (Sa, Ba), (Sb, Bb) = (_grid(sc) for sc, _ in seq[3:])
@@ -364,10 +419,10 @@ def numeric_system(robot, rows, offsets, T, arr: Arrangement):
     return P, Q
 
 
-def eliminated_angle(robot, rows, offsets, T, arr: Arrangement, values: np.ndarray) -> float:
+def eliminated_angle(robot, rows, offsets, T, arr: Arrangement, values: np.ndarray, free: dict | None = None) -> float:
     """theta_e [rad] from the loop once the five other joint values (DH angles [rad] of revolute
-    joints, values [m] of prismatic ones) are known: Z_e = (G_e Z ... G)^-1."""
-    seq = _arranged(_loop(robot, {"rows": rows, "offsets": offsets, "T": T}, None), arr)
+    joints, values [m] of prismatic ones, indexed by joint) are known: Z_e = (G_e Z ... G)^-1."""
+    seq = _numeric_loop(robot, rows, offsets, T, arr, free)
     (_, sign_e, _, _, _), (M, _, _) = seq[0]
     for screw, (G, _, _) in seq[1:]:
         M = M @ _screw_at(screw, values[screw[0] - 1]) @ G
@@ -386,6 +441,7 @@ class _Trial:
     max_count: int = 0
     degree: int = 0
     round_missed: int = 0  # round-angle configurations missed (finalists only)
+    round_samples: int = 0  # round-angle configurations tried (finalists only)
 
     @property
     def mean_log_error(self) -> float:
@@ -397,8 +453,10 @@ class _Trial:
             return "the pair's 14 x 8 coefficient matrix is rank deficient"
         if self.recalled < self.samples:
             return f"recovered {self.recalled}/{self.samples} sampled configurations"
+        rounds = (f"; {self.round_samples - self.round_missed}/{self.round_samples} round-angle ones"
+                  if self.round_samples else "")
         return (f"recovered {self.samples}/{self.samples}; error before polishing 10^{self.mean_log_error:.1f} rad "
-                f"(geometric mean), at most {10 ** max(self.log_errors):.0e} rad")
+                f"(geometric mean), at most {10 ** max(self.log_errors):.0e} rad{rounds}")
 
     @property
     def key(self) -> tuple:
@@ -422,34 +480,43 @@ def _effective_degree(P, Q, samples: int = 32) -> tuple[int, float]:
     return int(big[-1]), float(np.abs(D).max() / bound) if bound > 0 else 0.0
 
 
-def solve_numeric(robot, rows, offsets, T, arr: Arrangement, degree: int = DEFAULT_DEGREE, polish: bool = True):
+def solve_numeric(robot, rows, offsets, T, arr: Arrangement, degree: int = DEFAULT_DEGREE, polish: bool = True,
+                  free: dict | None = None):
     """All solutions of one pose through the kernel (used to choose and to test arrangements).
 
+    Args:
+        free: {joint: value [rad] / [m]} of the free joints (those outside the arrangement's loop).
+
     Returns:
-        (solutions (k, 6), raw candidates before polishing (k0, 6)): joint values [rad] / [m].
+        (solutions (k, n), raw candidates before polishing (k0, n)): joint values [rad] / [m].
     """
-    P, Q = numeric_system(robot, rows, offsets, T, arr)
+    n = robot.n
+    P, Q = numeric_system(robot, rows, offsets, T, arr, free)
     joints = (arr.univariate,) + arr.others + arr.pair
     revolute = [j.revolute for j in robot.joints]
     roots = K._rr_solve(P, Q, degree, 2 * degree + 1, tuple(not revolute[j - 1] for j in joints[1:]))
+    held = np.zeros(n)  # the free joints' DH angles / values
+    for j, x in (free or {}).items():
+        held[j - 1] = x + offsets[j - 1] if revolute[j - 1] else x
     raw = []
     for r in roots:
-        values = np.zeros(6)
+        values = held.copy()
         for k, j in enumerate(joints):
             values[j - 1] = math.atan2(r[2 * k + 1], r[2 * k]) if revolute[j - 1] else r[2 * k]
-        values[arr.eliminated - 1] = eliminated_angle(robot, rows, offsets, T, arr, values)
+        values[arr.eliminated - 1] = eliminated_angle(robot, rows, offsets, T, arr, values, free)
         raw.append(np.where(revolute, values - offsets, values))
-    raw = np.array(raw).reshape(-1, 6)
+    raw = np.array(raw).reshape(-1, n)
     if not polish or len(raw) == 0:
         return raw, raw
     kin_rows = _kin_rows(rows)
-    q, Tp = K._rr_polish(raw, T[:3], offsets, kin_rows, revolute, robot.convention == "standard")
+    moving = [j.index in arr.joints for j in robot.joints]
+    q, Tp = K._rr_polish(raw, T[:3], offsets, kin_rows, revolute, robot.convention == "standard", moving=moving)
     ok = []
     for sol, Tc in zip(q, Tp):
         if np.abs(Tc[:3] - T[:3]).max() <= 1e-9 * max(1.0, np.abs(T[:3, 3]).max()):
             if not any(_angle_err(sol, s, revolute) < 1e-7 for s in ok):
                 ok.append(sol)
-    return np.array(ok).reshape(-1, 6), raw
+    return np.array(ok).reshape(-1, n), raw
 
 
 def _kin_rows(rows):
@@ -460,7 +527,7 @@ def _fk(robot, rows, offsets, q):
     A = K._rr_links(np.asarray(q, dtype=float)[None], offsets, _kin_rows(rows), [j.revolute for j in robot.joints],
                     robot.convention == "standard")[0]
     T = np.eye(4)
-    for i in range(6):
+    for i in range(len(rows)):
         T = T @ A[i]
     return T
 
@@ -480,19 +547,26 @@ def _sample_poses(robot, rows, offsets, n, rng):
     return qs, [_fk(robot, rows, offsets, q) for q in qs]
 
 
+def _held(robot, arr: Arrangement, q) -> dict:
+    """{free joint: its value in q} for the joints outside the arrangement's loop."""
+    return {j: float(q[j - 1]) for j in free_joints(robot, arr)}
+
+
 def _run_trial(trial: _Trial, robot, rows, offsets, qs, poses, give_up: bool) -> None:
-    """Solve the sampled poses with the trial's arrangement and record what happened."""
+    """Solve the sampled poses with the trial's arrangement (its free joints at their sampled values)
+    and record what happened."""
     arr = trial.arrangement
     revolute = [j.revolute for j in robot.joints]
     for q, T in zip(qs, poses):
-        P, Q = numeric_system(robot, rows, offsets, T, arr)
+        free = _held(robot, arr, q)
+        P, Q = numeric_system(robot, rows, offsets, T, arr, free)
         sv = np.linalg.svd(Q[:, 1:], compute_uv=False)
         if not sv[-1] > 1e-9 * sv[0]:
             trial.rank_ok = False
             return
         if trial.samples < 3:
             trial.degree = max(trial.degree, _effective_degree(P, Q)[0])
-        sols, raw = solve_numeric(robot, rows, offsets, T, arr, max(trial.degree, 1))
+        sols, raw = solve_numeric(robot, rows, offsets, T, arr, max(trial.degree, 1), free=free)
         trial.samples += 1
         trial.max_count = max(trial.max_count, len(sols))
         if any(_angle_err(s, q, revolute) < 1e-6 for s in sols):
@@ -503,24 +577,35 @@ def _run_trial(trial: _Trial, robot, rows, offsets, qs, poses, give_up: bool) ->
             return  # degenerate for this arm: not worth more samples
 
 
-def choose(robot, rows, offsets, n: int = N_TRIAL_POSES, seed: int = CHOICE_SEED, progress=None):
+def _label(arr: Arrangement, free: tuple[int, ...]) -> str:
+    held = "".join(f"q{j} free, " for j in free)
+    return f"{held}e={arr.eliminated}{' reversed' if arr.reverse else ''}"
+
+
+def choose(robot, rows, offsets, n: int = N_TRIAL_POSES, seed: int = CHOICE_SEED, progress=None,
+           choices: tuple[tuple[int, ...], ...] = ((),)):
     """Try every arrangement (the eliminated and the univariate joint revolute) on n sampled
     configurations, then the best few that recovered all of them on N_FINAL_POSES more (a nearly
     degenerate arm can fail one arrangement in a small region, such as a near-spherical wrist near its
-    singularity when its joint is the univariate one); returns the trials, best first."""
+    singularity when its joint is the univariate one); returns the trials, best first.
+
+    Args:
+        choices: the sets of free joints to try (a redundant arm): each leaves a loop of six joints,
+            and its arrangements are tried with the free joints at the sampled configurations' values.
+    """
     rng = np.random.default_rng(seed)
     revolute = [j.revolute for j in robot.joints]
     qs, poses = _sample_poses(robot, rows, offsets, n, rng)
     trials = []
-    for arr in ARRANGEMENTS:
-        if not (revolute[arr.eliminated - 1] and revolute[arr.univariate - 1]):
-            continue
-        trial = _Trial(arr)
-        _run_trial(trial, robot, rows, offsets, qs, poses, give_up=True)
-        trials.append(trial)
-        if progress:
-            progress(f"  arrangement e={arr.eliminated}{' reversed' if arr.reverse else ''} (univariate q{arr.univariate}): "
-                     f"{trial.verdict}")
+    for free in choices:
+        for arr in arrangements(tuple(j.index for j in robot.joints if j.index not in free)):
+            if not (revolute[arr.eliminated - 1] and revolute[arr.univariate - 1]):
+                continue
+            trial = _Trial(arr)
+            _run_trial(trial, robot, rows, offsets, qs, poses, give_up=True)
+            trials.append(trial)
+            if progress:
+                progress(f"  arrangement {_label(arr, free)} (univariate q{arr.univariate}): {trial.verdict}")
     finalists = [t for t in sorted(trials, key=lambda t: t.key) if t.rank_ok and t.recalled == t.samples][:N_FINALISTS]
     if len(finalists) > 1:
         qs2, poses2 = _sample_poses(robot, rows, offsets, N_FINAL_POSES, rng)
@@ -533,10 +618,12 @@ def choose(robot, rows, offsets, n: int = N_TRIAL_POSES, seed: int = CHOICE_SEED
             probe = _Trial(trial.arrangement, degree=trial.degree)
             _run_trial(probe, robot, rows, offsets, qs3, poses3, give_up=False)
             trial.round_missed = probe.samples - probe.recalled
+            trial.round_samples = probe.samples
             if progress:
-                progress(f"  finalist e={trial.arrangement.eliminated}{' reversed' if trial.arrangement.reverse else ''}: "
+                progress(f"  finalist {_label(trial.arrangement, free_joints(robot, trial.arrangement))}: "
                          f"{trial.verdict}")
-    return sorted(trials, key=lambda t: t.key)
+    # the finalists, measured on more configurations, come first (the others' statistics are from fewer)
+    return sorted(finalists, key=lambda t: t.key) + sorted([t for t in trials if all(t is not f for f in finalists)], key=lambda t: t.key)
 
 
 def numeric_rows(robot, values: dict) -> tuple[list, np.ndarray]:
@@ -550,21 +637,44 @@ def numeric_rows(robot, values: dict) -> tuple[list, np.ndarray]:
     return rows, np.array(offsets)
 
 
-def derive_elimination(alg: Algebra, progress=None) -> Elimination:
+def numeric_values(alg: Algebra) -> dict:
+    """Parameter values of the numeric side: the robot's, and generic ones for runtime parameters."""
+    values = {p.name: float(p.value) for p in alg.robot.parameters if p.value is not None}
+    values.update(alg.generic_values)
+    return values
+
+
+def choose_free(alg: Algebra, choices: tuple[tuple[int, ...], ...], progress=None) -> list:
+    """The arrangements of every choice of free joints (each leaving a general 6R), tried on
+    N_SCREEN_POSES sampled configurations and the best few on more: the trials, best first (the best
+    one's loop names the free joints to take)."""
+    rows, offsets = numeric_rows(alg.robot, numeric_values(alg))
+    return choose(alg.robot, rows, offsets, n=N_SCREEN_POSES, progress=progress, choices=choices)
+
+
+def derive_elimination(alg: Algebra, progress=None, free: tuple[int, ...] = (), trials: list | None = None) -> Elimination:
     """Choose the arrangement numerically, then derive its coefficient matrices symbolically.
 
+    Args:
+        free: the free joints of a redundant arm (their values are runtime inputs, in fixed links).
+        trials: the arrangements already tried (by `choose_free`), best first; else they are tried here.
+
     Raises:
-        DerivationError: a prismatic joint, or no arrangement recovers the sampled configurations.
+        DerivationError: fewer than two revolute joints in the loop, or no arrangement recovers the
+            sampled configurations.
     """
     robot = alg.robot
     progress = progress or (lambda msg: None)
-    if robot.n != 6 or sum(j.revolute for j in robot.joints) < 2:
-        raise DerivationError(f"{robot.name}: the general elimination path needs six joints, at least two of them "
-                              f"revolute (the one whose axis closes the loop and the one of the determinant)")
-    values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
-    values.update(alg.generic_values)
+    loop = tuple(j.index for j in robot.joints if j.index not in free)
+    if len(loop) != 6 or sum(robot.joints[j - 1].revolute for j in loop) < 2:
+        raise DerivationError(f"{robot.name}: the general elimination path needs six joints that are not free, at "
+                              f"least two of them revolute (the one whose axis closes the loop and the one of the "
+                              f"determinant)")
+    values = numeric_values(alg)
     rows, offsets = numeric_rows(robot, values)
-    trials = choose(robot, rows, offsets, progress=progress)
+    if trials is None:
+        trials = choose(robot, rows, offsets, progress=progress, choices=(tuple(free),))
+    trials = [t for t in trials if t.arrangement.joints == loop]
     best = trials[0]
     if not best.rank_ok or best.recalled < best.samples:
         raise DerivationError(
@@ -577,7 +687,7 @@ def derive_elimination(alg: Algebra, progress=None) -> Elimination:
     lhs, rhs, quantities = coefficient_matrices(robot, arr)
     _check_against_numeric(alg, arr, lhs, rhs, quantities, values, rows, offsets)
     order = {t.arrangement: t for t in trials}
-    tried = tuple((a, order[a].verdict) for a in ARRANGEMENTS if a in order)
+    tried = tuple((a, order[a].verdict) for a in arrangements(loop) if a in order)
     return Elimination(arr, lhs, rhs, quantities, degree, 2 * degree + 1, tried)
 
 
@@ -585,16 +695,23 @@ def _check_against_numeric(alg, arr, lhs, rhs, quantities, values, rows, offsets
     """The symbolic coefficients equal the numeric ones at a sampled pose (an internal consistency check)."""
     robot = alg.robot
     rng = np.random.default_rng(3)
-    q = rng.uniform(-np.pi, np.pi, 6)
+    q = rng.uniform(-np.pi, np.pi, robot.n)
     T = _fk(robot, rows, offsets, q)
+    free = _held(robot, arr, q)
     subs = {sp.Symbol(n, real=True): float(T[i // 4, i % 4]) for i, n in enumerate(POSE_NAMES)}
     subs.update({sp.Symbol(k, real=True): v for k, v in values.items()})
+    for j, x in free.items():
+        if robot.joints[j - 1].revolute:
+            subs[sp.Symbol(f"c{j}", real=True)] = math.cos(x + offsets[j - 1])
+            subs[sp.Symbol(f"s{j}", real=True)] = math.sin(x + offsets[j - 1])
+        else:
+            subs[sp.Symbol(f"q{j}", real=True)] = x
     psubs = {sp.Symbol(k, real=True): v for k, v in values.items()}
     for name, expr in alg.constants.items():
         subs[sp.Symbol(name, real=True)] = float(sp.N(expr.xreplace(psubs), 17))
     for name, expr in quantities:
         subs[sp.Symbol(name, real=True)] = float(expr.xreplace(subs))
-    P, Q = numeric_system(robot, rows, offsets, T, arr)
+    P, Q = numeric_system(robot, rows, offsets, T, arr, free)
     # the fit works with p.p and w, of size length^2 and length^3: rounding scales with them
     length = max([1.0] + [abs(x) for r in rows for x in (r[0], r[2])] + [float(np.abs(T[:3, 3]).max())])
     for sym, num in ((lhs, P), (rhs, Q)):

@@ -180,13 +180,13 @@ def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False)):
 
 
 def _rr_links(q, offsets, rows, revolute, standard):
-    """(k, 6) joint values -> (k, 6, 4, 4) link transforms; rows: (a, cos alpha, sin alpha, d) per
+    """(k, n) joint values -> (k, n, 4, 4) link transforms; rows: (a, cos alpha, sin alpha, d) per
     joint; offsets: theta per joint; revolute: flags (a prismatic joint adds its value to d)."""
-    k = q.shape[0]
+    k, n = q.shape
     rev = np.asarray(revolute, dtype=bool)
     theta = np.where(rev, q, 0.0) + np.asarray(offsets, dtype=float)
     ct, st = np.cos(theta), np.sin(theta)
-    A = np.zeros((k, 6, 4, 4))
+    A = np.zeros((k, n, 4, 4))
     a, ca, sa, d = (np.array(x, dtype=float) for x in zip(*rows))
     d = d + np.where(rev, 0.0, q)
     if standard:
@@ -213,33 +213,39 @@ def _rr_error(T, tgt):
 
 
 def _rr_fk_frames(q, off, rows, revolute, standard):
-    """(k, 7, 4, 4): the base frame and the frames after each link, at joint values q (k, 6)."""
+    """(k, n + 1, 4, 4): the base frame and the frames after each link, at joint values q (k, n)."""
     A = _rr_links(q, off, rows, revolute, standard)
-    F = np.empty((q.shape[0], 7, 4, 4))
+    n = q.shape[1]
+    F = np.empty((q.shape[0], n + 1, 4, 4))
     F[:, 0] = np.eye(4)
-    for i in range(6):
+    for i in range(n):
         F[:, i + 1] = F[:, i] @ A[:, i]
     return F
 
 
-def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10):
+def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10, moving=None):
     """Levenberg-Marquardt steps on the full FK (Gauss-Newton where the Jacobian is regular); a step
     is kept only where it lowers the error, else the damping grows.
 
     Args:
-        q: (k, 6) candidate joint values [rad]; tgt: (3, 4) target DH pose.
-        offsets: the 6 theta offsets [rad]; rows: (a, cos alpha, sin alpha, d) per joint;
+        q: (k, n) candidate joint values [rad]; tgt: (3, 4) target DH pose.
+        offsets: the n theta offsets [rad]; rows: (a, cos alpha, sin alpha, d) per joint;
         revolute: per joint, False for a prismatic one ([m]).
+        moving: per joint, whether the polish may move it (None: all; the free joints of a redundant
+            arm stay at their given values).
 
     Returns:
-        (k, 6) polished joint values, and (k, 4, 4) their poses.
+        (k, n) polished joint values, and (k, 4, 4) their poses.
     """
     tgt = np.asarray(tgt, dtype=float)
     q = np.array(q, dtype=float)
     off = np.asarray(offsets, dtype=float)
     F = _rr_fk_frames(q, off, rows, revolute, standard)
+    n = q.shape[1]
     rev = np.asarray(revolute, dtype=bool)
-    e = _rr_error(F[:, 6], tgt)
+    mov = np.ones(n, dtype=bool) if moving is None else np.asarray(moving, dtype=bool)
+    m = int(mov.sum())
+    e = _rr_error(F[:, n], tgt)
     size = np.abs(e).max(axis=1)
     lam = np.full(q.shape[0], 1e-12)
     done = ~(np.isfinite(size) & np.isfinite(q).all(axis=1)) | (size <= _RR_EXACT)
@@ -248,26 +254,28 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10):
         if not live.any():
             break
         i = np.flatnonzero(live)
-        axes = F[i, :6] if standard else F[i, 1:]
+        axes = F[i, :n] if standard else F[i, 1:]
         z, o = axes[:, :, :3, 2], axes[:, :, :3, 3]
-        r = F[i, 6, None, :3, 3] - o
-        J = np.empty((len(i), 6, 6))  # (k, joint, row): z x (p - o), z
+        r = F[i, n, None, :3, 3] - o
+        J = np.empty((len(i), n, 6))  # (k, joint, row): z x (p - o), z
         J[:, :, 0] = z[:, :, 1] * r[:, :, 2] - z[:, :, 2] * r[:, :, 1]
         J[:, :, 1] = z[:, :, 2] * r[:, :, 0] - z[:, :, 0] * r[:, :, 2]
         J[:, :, 2] = z[:, :, 0] * r[:, :, 1] - z[:, :, 1] * r[:, :, 0]
         J[:, :, 3:] = z
         J[:, ~rev, :3] = z[:, ~rev]  # a prismatic joint moves along its axis
         J[:, ~rev, 3:] = 0.0
+        J = J[:, mov]
         H = J @ J.transpose(0, 2, 1)
-        H += (lam[i] * (np.trace(H, axis1=1, axis2=2) + 1e-300))[:, None, None] * np.eye(6)
+        H += (lam[i] * (np.trace(H, axis1=1, axis2=2) + 1e-300))[:, None, None] * np.eye(m)
         g = J @ e[i, :, None]
         try:
             dq = np.linalg.solve(H, g)[:, :, 0]
         except np.linalg.LinAlgError:  # an exactly singular one: least squares for each
             dq = np.array([np.linalg.lstsq(h, x[:, 0], rcond=None)[0] for h, x in zip(H, g)])
-        qn = q[i] + dq
+        qn = q[i].copy()
+        qn[:, mov] += dq
         Fn = _rr_fk_frames(qn, off, rows, revolute, standard)
-        en = _rr_error(Fn[:, 6], tgt)
+        en = _rr_error(Fn[:, n], tgt)
         sn = np.abs(en).max(axis=1)
         better = sn < size[i]
         k = i[better]
@@ -276,14 +284,15 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10):
         lam[i[~better]] *= 100.0
         # done: at rounding level, or no longer improving once accurate (a singular Jacobian), or hopeless
         done[i] = (size[i] <= _RR_EXACT) | (~better & (size[i] < 1e-10)) | (lam[i] >= 1e3)
-    return q, F[:, 6]
+    return q, F[:, n]
 
 
-def _rr_finish(cands, tgt, offsets, rows, revolute, standard, scale, tol, clip, limits, n):
+def _rr_finish(cands, tgt, offsets, rows, revolute, standard, scale, tol, clip, limits, n, moving=None):
     """Polish, certify (FK residual <= tol), wrap to (-pi, pi], drop duplicates and apply the limits.
 
     Args:
         cands: flat candidates, n joint values then the free-family mask each.
+        moving: the joints the polish may move (None: all; not the free joints of a redundant arm).
         scale: length scale [m]: the residual is the largest rotation-entry error and position
             error / scale, as in _residual; clip: sol -> sol within limits or None (None: no limits).
 
@@ -299,7 +308,7 @@ def _rr_finish(cands, tgt, offsets, rows, revolute, standard, scale, tol, clip, 
         d[..., rev] = np.remainder(d[..., rev] + _PI, _TWO_PI) - _PI
         C = C[~np.triu(np.abs(d).max(axis=2) < 1e-6, 1).any(axis=0)]
     tgt = np.asarray(tgt, dtype=float)
-    Qp, Tp = _rr_polish(C[:, :n], tgt, offsets, rows, revolute, standard)
+    Qp, Tp = _rr_polish(C[:, :n], tgt, offsets, rows, revolute, standard, moving=moving)
     res = np.maximum(np.abs(Tp[:, :3, :3] - tgt[None, :, :3]).max(axis=(1, 2)),
                      np.abs(Tp[:, :3, 3] - tgt[None, :, 3]).max(axis=1) / scale)
     W = Qp - _TWO_PI * np.round(Qp / _TWO_PI)

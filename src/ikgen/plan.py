@@ -96,18 +96,23 @@ MONOMIALS = ("1", "c", "s")  # (1, cos, sin) of one joint; a column is the mixed
 class Arrangement:
     """Which joint closes the loop (eliminated), in which direction the loop is read, and the roles.
 
+    The loop holds the six joints that are not free; a free joint's screw, at its given value, is part
+    of a fixed link.
+
     pair: the two joints eliminated linearly (then solved from the linear system);
     univariate: the joint of the determinant; others: the two joints taken from its null vector.
     """
 
     eliminated: int
     reverse: bool
+    joints: tuple[int, ...] = (1, 2, 3, 4, 5, 6)  # the loop's six joints in chain order (not the free ones)
 
     @property
     def order(self) -> tuple[int, ...]:
         """The five other joints in loop order after the eliminated one."""
         step = -1 if self.reverse else 1
-        return tuple((self.eliminated - 1 + step * k) % 6 + 1 for k in range(1, 6))
+        at = self.joints.index(self.eliminated)
+        return tuple(self.joints[(at + step * k) % 6] for k in range(1, 6))
 
     @property
     def pair(self) -> tuple[int, int]:

@@ -54,8 +54,10 @@ class Report:
     def ok_general(self) -> bool:
         """The acceptance of the general 6R path: no wrong solution anywhere and recall >= 0.99 on
         random configurations. Round-angle poses are often exactly singular (solutions of high
-        multiplicity or free families, which this path does not report); they are counted, not required."""
-        return self.wrong == 0 and self.special_wrong == 0 and self.recalled >= math.ceil(0.99 * self.samples)
+        multiplicity or free families, which this path does not report); they are counted, not required.
+        A redundant arm's sweep must still give every pose a valid solution."""
+        return self.wrong == 0 and self.special_wrong == 0 and self.recalled >= math.ceil(0.99 * self.samples) and \
+            self.sweep_found == self.sweep_samples and self.sweep_wrong == 0
 
     @property
     def ok(self) -> bool:
@@ -187,8 +189,9 @@ def _check_one(robot, module, fk, q, scale, report, special, params, check):
 
 
 def verify(robot: Robot, module, n: int = 10000, seed: int = 0, params: dict | None = None,
-           n_special: int | None = None, check=None) -> Report:
-    """Round-trip check of `module` (a generated solver) on n random and n_special special q."""
+           n_special: int | None = None, check=None, n_sweep: int | None = None) -> Report:
+    """Round-trip check of `module` (a generated solver) on n random and n_special special q; a
+    redundant arm's sweep (solve without free values) on n_sweep more poses (default n / 10, at most 200)."""
     params = dict(params or {})
     values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
     values.update(params)
@@ -203,7 +206,7 @@ def verify(robot: Robot, module, n: int = 10000, seed: int = 0, params: dict | N
         _check_one(robot, module, fk, special_q(robot, rng, scale), scale, report, True, params, check)
     if getattr(module, "FREE_JOINTS", ()):  # the sweep: every reachable pose gets a valid solution
         task = getattr(module, "TASK", "pose")
-        for _ in range(max(1, min(n // 10, 200))):
+        for _ in range(max(1, min(n // 10, 200)) if n_sweep is None else n_sweep):
             T = fk(sample_q(robot, rng, scale))
             Q = module.solve(T, check=check, **params)
             bad = sum(max(pose_errors(fk(sol), T, scale, task)) > POSE_TOL for sol in Q)

@@ -761,8 +761,18 @@ class DocBuilder:
                 rf"&= \left({g(e)}\, {z(p1)}\, {g(p1)}\, {z(p2)}\, {g(p2)}\right)^{{-1}} \begin{{bmatrix}} O \\ e_z \end{{bmatrix}}")
         direction = ("read from the tip to the base (every screw inverted, $G'$ the inverted fixed links)" if arr.reverse
                      else "read from the base to the tip")
-        sources = [rf"the loop closure $Z_1 G_1 \cdots Z_6 G_6 = I$ (screws $Z_j = R_z(\theta_j) T_z(d_j)$, fixed links "
-                   rf"$G_j$, the pose in the link after joint 6), {direction} and started at joint {e}, whose screw "
+        n = self.robot.n
+        held = ""
+        if self.robot.free:
+            merged = []
+            for f in self.robot.free:
+                prev = max((j for j in arr.joints if j < f), default=arr.joints[-1])
+                known = (rf"$c_{{{f}}}, s_{{{f}}}$" if self.robot.joints[f - 1].revolute else rf"$q_{{{f}}}$")
+                merged.append(rf"$Z_{{{f}}}$ in $G_{{{prev}}}$, with {known} known")
+            held = ("; the screw of each free joint, at its given value, is part of the fixed link before it: "
+                    + ", ".join(merged))
+        sources = [rf"the loop closure $Z_1 G_1 \cdots Z_{{{n}}} G_{{{n}}} = I$ (screws $Z_j = R_z(\theta_j) T_z(d_j)$, fixed links "
+                   rf"$G_j$, the pose in the link after joint {n}{held}), {direction} and started at joint {e}, whose screw "
                    rf"leaves its own axis (a point $P_{{{e}}}$ on it and its direction $e_z$) in place; for the line "
                    rf"$(p, l)$ on each side, the 14 quantities $p$, $l$, $p \cdot p$, $p \cdot l$, $p \times l$ and "
                    rf"$w = (p \cdot p)\, l - 2 (p \cdot l)\, p$ are equal"]
@@ -811,8 +821,10 @@ class DocBuilder:
         trials = "; ".join(f"$e = {t.eliminated}${' (reversed)' if t.reverse else ''}: {escape_text(v)}"
                            for t, v in elim.trials)
         notes = [
-            r"The pose enters only through the quantities $\pi_k$ above, the coefficients of the 14 quantities right after "
-            r"the link that holds the pose; the entries of $P$ and $Q$ are linear in them.",
+            (r"The pose enters only through the quantities $\pi_k$ above, the coefficients of the 14 quantities right after "
+             r"the link that holds the pose; the entries of $P$ and $Q$ are linear in them." if not self.robot.free else
+             r"The pose and the free joints' values enter only through the quantities $\pi_k$ above, the coefficients of "
+             r"the 14 quantities right after the links that hold them; the entries of $P$ and $Q$ are linear in them."),
             rf"Per pose the solver samples $\det M$ at {elim.samples} angles and takes its coefficients $C_k$ by an FFT.",
             degree_text,
             rf"Back-substitution: each real root $\theta_{{{u}}}$ gives $\theta_{{{a}}}, \theta_{{{b}}}$ from the null vector "
@@ -1223,7 +1235,7 @@ class DocBuilder:
         free_text = ""
         if robot.free:
             names = ", ".join(f"$q_{{{j}}}$" for j in robot.free)
-            free_text = (self.plan.free_note.replace(", ".join(f"q{j}" for j in robot.free), names) + "."
+            free_text = (_note_text(self.plan.free_note) + "."
                          if self.plan.free_note else f"The robot file names {names} as free joints.")
             free_text += (" Their values are inputs of the solver and parameters of every formula below; without "
                           "them, solve() sweeps them over their range.")
@@ -1364,6 +1376,14 @@ def _context(plan: Plan, target: str) -> dict:
 def emit_latex(plan: Plan) -> str:
     """Text of <name>_ik.tex: the derivation as a LaTeX article (amsmath, amssymb, geometry only)."""
     return render("latex/derivation.tex.j2", _context(plan, "tex"))
+
+
+def _note_text(note: str) -> str:
+    """A plain-text note of the derivation as LaTeX text: specials escaped, joints as $q_{j}$ and powers of ten
+    (10^-13.4) as math."""
+    text = escape_text(note)
+    text = re.sub(r"10\\\^\{\}(-?[0-9.]*[0-9])", r"$10^{\1}$", text)
+    return re.sub(r"\bq(\d+)\b", r"$q_{\1}$", text)
 
 
 def emit_markdown(plan: Plan) -> str:

@@ -368,6 +368,7 @@ def emit_python(plan: Plan) -> str:
         rr_offsets=_rr_offsets(plan, builder, printer) if builder.polish else "",
         rr_standard=robot.convention == "standard",
         rr_revolute=repr(tuple(j.revolute for j in robot.joints)),
+        rr_moving=repr(tuple(j.index not in robot.free for j in robot.joints)),  # the free joints stay put
     )
     context.update(numeric_context(plan, printer))
     context.update(python_branches(plan, printer))

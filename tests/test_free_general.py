@@ -1,0 +1,175 @@
+"""Redundant arms whose free joint leaves a general 6R (no closed form for any choice): the general path
+(Raghavan-Roth elimination) with the free joint as a runtime input. A Rizon-4-like arm (standard DH, the
+free joint chosen automatically) and a Kassow-like arm (modified DH, the free joint named by the user).
+
+Each derivation takes about a minute (the closed-form search of every choice first), so each arm is
+derived once per session and every test here reuses it."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import os
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, cached_plan
+from ikgen.codegen import c_backend, js_backend
+from ikgen.codegen.latex_backend import emit_latex, emit_markdown
+from ikgen.codegen.python_backend import emit_python
+from ikgen.elimination import arrangements, numeric_rows, numeric_system
+from ikgen.kinematics import NumericFK
+from ikgen.robot import load_robot
+from ikgen.verify import angle_diff, load_module, pose_errors, sample_q, verify
+
+ARMS = os.path.join(ROOT, "tests", "arms_redundant")
+RIZON = os.path.join(ARMS, "rizon_like.yaml")
+KASSOW = os.path.join(ARMS, "kassow_like.yaml")
+KASSOW_FREE = 6  # the user's choice on the Kassow-like arm (not the automatic one, q3)
+TIME_LIMIT = 600.0  # [s] the derivation's limit: a loaded machine must not fail these
+
+
+@functools.lru_cache(maxsize=None)
+def _robot(path: str):
+    robot = load_robot(path)
+    return dataclasses.replace(robot, free=(KASSOW_FREE,)) if path == KASSOW else robot
+
+
+@functools.lru_cache(maxsize=None)
+def _plan(path: str):
+    if path == KASSOW:
+        from ikgen.pipeline import build_plan
+
+        return build_plan(_robot(path), time_limit=TIME_LIMIT)
+    return cached_plan(path, TIME_LIMIT)
+
+
+@pytest.fixture(scope="module")
+def general(tmp_path_factory):
+    """general(path) -> (plan, imported generated module)."""
+    out = tmp_path_factory.mktemp("general7r")
+    cache = {}
+
+    def get(path):
+        if path not in cache:
+            plan = _plan(path)
+            target = out / f"{plan.robot.name}_ik.py"
+            target.write_text(emit_python(plan), encoding="utf-8")
+            cache[path] = plan, load_module(str(target), f"test_general_{plan.robot.name}_ik")
+        return cache[path]
+
+    return get
+
+
+def _fk(robot):
+    return NumericFK(robot, {p.name: float(p.value) for p in robot.parameters if p.value is not None})
+
+
+def test_rizon_like_takes_the_general_path_with_a_chosen_free_joint():
+    plan = _plan(RIZON)
+    assert plan.general and len(plan.robot.free) == 1 and plan.max_solutions == 16
+    free = plan.robot.free[0]
+    assert [st.method for st in plan.steps[:2]] == ["free", "elimination"]
+    elim = plan.steps[1].elimination
+    assert free not in elim.arrangement.joints and len(elim.arrangement.joints) == 6
+    # the entries are polynomials in the pose and the free joint's cos/sin (the symbols of closed-form free plans)
+    names = {str(x) for e in elim.quantities for x in e[1].free_symbols}
+    assert {f"c{free}", f"s{free}"} & names and {"px", "r11"} & names
+    assert "None of the 7 choices leaves a closed form" in plan.free_note
+    assert f"that of q{free} is the best conditioned" in plan.free_note
+
+
+def test_the_symbolic_matrices_take_the_free_value():
+    """With the free joint in a fixed link, the printed coefficient matrices equal the numeric fit of the loop at
+    the free joint's value, and the sampled configuration satisfies the 14 equations."""
+    plan = _plan(RIZON)
+    robot, elim = plan.robot, plan.steps[1].elimination
+    arr, free = elim.arrangement, plan.robot.free[0]
+    values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
+    rows, offsets = numeric_rows(robot, values)
+    q = np.random.default_rng(5).uniform(-2.0, 2.0, robot.n)
+    T = _fk(robot)(q)
+    P, Q = numeric_system(robot, rows, offsets, T, arr, {free: q[free - 1]})
+    import sympy as sp
+
+    subs = {sp.Symbol(n, real=True): v for n, v in values.items()}
+    subs.update({sp.Symbol(n, real=True): float(T[i // 4, i % 4]) for i, n in enumerate(
+        ("r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz"))})
+    subs[sp.Symbol(f"c{free}", real=True)] = math.cos(q[free - 1] + offsets[free - 1])
+    subs[sp.Symbol(f"s{free}", real=True)] = math.sin(q[free - 1] + offsets[free - 1])
+    for name, expr in plan.constants:
+        subs[sp.Symbol(name, real=True)] = float(sp.N(expr.xreplace(subs)))
+    for name, expr in elim.quantities:
+        subs[sp.Symbol(name, real=True)] = float(expr.xreplace(subs))
+    got = np.array([[float(sp.sympify(e).xreplace(subs)) for e in row] for row in elim.lhs])
+    assert np.allclose(got, P, atol=1e-9)
+
+    def mono(j):
+        v = q[j - 1] + offsets[j - 1]
+        return (1.0, math.cos(v), math.sin(v))
+
+    m3 = np.einsum("i,j,k->ijk", *(mono(j) for j in (arr.univariate,) + arr.others)).ravel()
+    m2 = np.einsum("i,j->ij", *(mono(j) for j in arr.pair)).ravel()
+    assert np.allclose(P @ m3, Q @ m2, atol=1e-10)
+    assert len(arrangements(arr.joints)) == 12 and arr in arrangements(arr.joints)
+
+
+@pytest.mark.parametrize("path", [RIZON, KASSOW], ids=["rizon_like", "kassow_like"])
+def test_free_joint_at_the_generating_values_and_the_sweep(path, general):
+    """Recall >= 0.999 and no wrong solution with the free joint at the sampled value (the independent NumericFK
+    makes the poses and judges the solutions), and every swept pose gets a valid solution."""
+    plan, module = general(path)
+    assert module.FREE_JOINTS == plan.robot.free
+    report = verify(plan.robot, module, n=1000, seed=3, n_special=40, n_sweep=24)
+    assert report.wrong == 0 and report.special_wrong == 0, report.failures
+    assert report.recalled >= math.ceil(0.999 * report.samples), report.failures
+    assert report.sweep_samples == 24 and report.sweep_found == report.sweep_samples and report.sweep_wrong == 0
+
+
+def test_the_users_free_joint_stands_on_the_kassow_like_arm():
+    plan = _plan(KASSOW)
+    assert plan.robot.convention == "modified" and plan.general and plan.robot.free == (KASSOW_FREE,)
+    assert not plan.free_note  # the file's choice, not an automatic one
+
+
+def test_free_values_and_solve_nearest(general):
+    plan, module = general(RIZON)
+    robot, fk = plan.robot, _fk(plan.robot)
+    free = robot.free[0]
+    rng = np.random.default_rng(11)
+    q = sample_q(robot, rng, 1.0)
+    T = fk(q)
+    Q = module.solve(T, free=[q[free - 1]])
+    assert len(Q) and np.allclose(Q[:, free - 1], math.remainder(q[free - 1], 2 * math.pi))  # held at its value
+    assert min(np.abs(angle_diff(robot, s, q)).max() for s in Q) < 1e-7
+    with pytest.raises(ValueError, match="1 value"):
+        module.solve(T, free=[0.1, 0.2])
+    # solve_nearest: from a seed near q, a solution at least as near the seed as q (the free joint refined
+    # continuously along the self-motion through q)
+    seed = q + 0.02
+    near = module.solve_nearest(T, seed)
+    assert near is not None and max(pose_errors(fk(near), T, 1.0)) < 1e-9
+    assert np.linalg.norm(angle_diff(robot, near, seed)) <= np.linalg.norm(angle_diff(robot, q, seed)) + 1e-9
+    assert np.abs(angle_diff(robot, near, q)).max() < 0.05
+    # the sweep: every solution reproduces the pose, several values of the free joint among them
+    S = module.solve(T)
+    assert len(S) > len(Q) and all(max(pose_errors(fk(s), T, 1.0)) < 1e-9 for s in S)
+    assert len({round(v, 6) for v in S[:, free - 1]}) > 4
+
+
+def test_c_and_js_refuse_and_the_document_builds(tmp_path):
+    plan = _plan(RIZON)
+    assert "general 6R" in c_backend.unsupported(plan) and js_backend.unsupported(plan)
+    tex, md = emit_latex(plan), emit_markdown(plan)
+    free = plan.robot.free[0]
+    for text in (tex, md):
+        assert "the general 6R elimination" in text and "free" in text
+    assert f"Z_{{{free}}}$ in $G_" in tex  # the free joint's screw is part of a fixed link
+    from ikgen.codegen.latex_backend import compile_pdf
+
+    path = tmp_path / f"{plan.robot.name}_ik.tex"
+    path.write_text(tex, encoding="utf-8")
+    pdf = compile_pdf(str(path))
+    assert pdf is not None and os.path.getsize(pdf) > 10_000
