@@ -27,7 +27,7 @@ from ikgen.verify import angle_diff, load_module, pose_errors, sample_q, verify
 ARMS = os.path.join(ROOT, "tests", "arms_redundant")
 RIZON = os.path.join(ARMS, "rizon_like.yaml")
 KASSOW = os.path.join(ARMS, "kassow_like.yaml")
-KASSOW_FREE = 6  # the user's choice on the Kassow-like arm (not the automatic one, q3)
+KASSOW_FREE = 3  # the user's choice on the Kassow-like arm
 TIME_LIMIT = 600.0  # [s] the derivation's limit: a loaded machine must not fail these
 
 
@@ -161,7 +161,13 @@ def test_free_values_and_solve_nearest(general):
 
 def test_c_and_js_refuse_and_the_document_builds(tmp_path):
     plan = _plan(RIZON)
-    assert "general 6R" in c_backend.unsupported(plan) and js_backend.unsupported(plan)
+    assert "general 6R path with free joints" in c_backend.unsupported(plan) and js_backend.unsupported(plan)
+    with pytest.raises(c_backend.CBackendError, match="free joints"):
+        c_backend.emit_c(plan)
+    from ikgen.pipeline import printable_langs
+
+    langs, notes = printable_langs(plan, ("python", "c", "js"))
+    assert langs == ("python",) and len(notes) == 2  # the default languages leave C and JS out, each with a note
     tex, md = emit_latex(plan), emit_markdown(plan)
     free = plan.robot.free[0]
     for text in (tex, md):

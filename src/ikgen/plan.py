@@ -282,5 +282,5 @@ class Plan:
 
     @property
     def general(self) -> bool:
-        """A plan of the general 6R path (its first step is an elimination)."""
+        """A plan of the general 6R path (a step is an elimination; free joints' steps come before it)."""
         return any(st.method == "elimination" for st in self.steps)

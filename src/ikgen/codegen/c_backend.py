@@ -525,6 +525,8 @@ class _Context:
 
 def unsupported(plan: Plan) -> str:
     """Why the C backend cannot print this plan ("" when it can)."""
+    if plan.general and plan.robot.free:  # its own check: a C printer of the general path may not take free joints
+        return "the C backend does not print the general 6R path with free joints yet"
     if any(st.method == "elimination" for st in plan.steps):
         return "the C backend does not print the general 6R elimination path yet"
     if any(st.method == "quartic" for st in _all_steps(plan.steps)):
