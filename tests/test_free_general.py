@@ -27,7 +27,7 @@ from ikgen.verify import angle_diff, load_module, pose_errors, sample_q, verify
 ARMS = os.path.join(ROOT, "tests", "arms_redundant")
 RIZON = os.path.join(ARMS, "rizon_like.yaml")
 KASSOW = os.path.join(ARMS, "kassow_like.yaml")
-KASSOW_FREE = 3  # the user's choice on the Kassow-like arm
+KASSOW_FREE = 5  # the user's choice on the Kassow-like arm: its link and the pose's are on one side of the loop
 TIME_LIMIT = 600.0  # [s] the derivation's limit: a loaded machine must not fail these
 
 
@@ -132,6 +132,10 @@ def test_the_users_free_joint_stands_on_the_kassow_like_arm():
     plan = _plan(KASSOW)
     assert plan.robot.convention == "modified" and plan.general and plan.robot.free == (KASSOW_FREE,)
     assert not plan.free_note  # the file's choice, not an automatic one
+    # the quantities of the link after the pose use those of the free joint's link by name (printed in that order)
+    elim = next(st.elimination for st in plan.steps if st.method == "elimination")
+    names = {n for n, _ in elim.quantities}
+    assert any({str(x) for x in e.free_symbols} & names for _, e in elim.quantities)
 
 
 def test_free_values_and_solve_nearest(general):

@@ -87,6 +87,19 @@ def emit_bound(nodes: list) -> int:
     return total
 
 
+def _levels(pairs: list[tuple[str, sp.Expr]]) -> list[list[tuple[str, sp.Expr]]]:
+    """Assignments in groups, none using a name assigned in its own group (so each group can be CSE'd)."""
+    level: dict[str, int] = {}
+    groups: list[list] = []
+    for name, expr in pairs:
+        k = 1 + max((level[str(x)] for x in expr.free_symbols if str(x) in level), default=-1)
+        level[name] = k
+        while len(groups) <= k:
+            groups.append([])
+        groups[k].append((name, expr))
+    return groups
+
+
 def S(name: str) -> sp.Symbol:
     return sp.Symbol(name, real=True)
 
@@ -287,10 +300,12 @@ class TreeBuilder:
         joints = (arr.univariate,) + arr.others + arr.pair
         outs = tuple(n for j in joints for n in ((f"c{j}", f"s{j}") if revolute[j] else (f"q{j}", f"_rrz{j}")))
         prismatic = tuple(not revolute[j] for j in joints[1:])
-        # two CSE groups: the entries use the pose quantities by name
+        # CSE groups in order: the quantities of a link (the pose, a free joint), those of a later link on the same
+        # side that use them by name, then the entries
         quantities = [(name, sp.N(self.fold(e), 17)) for name, e in elim.quantities]
-        return [self.assign(quantities), self.assign(list(zip(names, exprs))),
-                ("roots", outs, mats[0], mats[1], elim.degree, elim.samples, prismatic, children())]
+        return [self.assign(group) for group in _levels(quantities)] + [
+            self.assign(list(zip(names, exprs))),
+            ("roots", outs, mats[0], mats[1], elim.degree, elim.samples, prismatic, children())]
 
     def _fixed_prismatic(self, step, i, children):
         return [("assign", [(f"q{step.joints[0]}", self.fold(step.input("value")))])] + children()
