@@ -996,13 +996,16 @@ def choose_free(robot: Robot, dims: int, time_limit: float, progress, general: b
             continue
         tried.append((free, plan))
         plans.append(plan)
-    if not plans and general and dims == 6 and len(tried) == math.comb(robot.n, k):
+    total = math.comb(robot.n, k)
+    if not plans and len(tried) < total:
+        raise DerivationError(f"{robot.source}: derivation of {robot.name} ran past its time limit of {time_limit:g} s "
+                              f"after {len(tried)} of the {total} choices of {k} free joint{'s' if k > 1 else ''}")
+    if not plans and general and dims == 6:
         return _choose_free_general(robot, deriver, tuple(f for f, _ in tried), t_start, progress)
     if not plans:
-        general_note = (" (each leaves a general 6R, and the general elimination path is degenerate for every choice; "
-                        "--numeric writes a Newton-Raphson solver)") if dims == 6 and general else ""
         raise DerivationError(f"{robot.source}: {robot.name} has {robot.n} joints for a {dims}-dimensional task, and no "
-                              f"choice of {k} free joint{'s' if k > 1 else ''} leaves a closed form{general_note}")
+                              f"choice of {k} free joint{'s' if k > 1 else ''} leaves a closed form (--numeric writes "
+                              f"a Newton-Raphson solver)")
     best = min(plans, key=_plan_cost)
     choice = ", ".join(f"q{j}" for j in best.robot.free)
     verb = "leaves" if len(plans) == 1 else "leave"
