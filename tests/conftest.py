@@ -39,7 +39,7 @@ PLAN_CACHE = os.path.join(tempfile.gettempdir(), f"ikgen-test-plans-{_source_dig
 
 
 @functools.lru_cache(maxsize=None)
-def cached_plan(path: str):
+def cached_plan(path: str, time_limit: float = TEST_TIME_LIMIT):
     """The plan of a robot file, derived once: per session, and shared through a pickle between pytest-xdist
     workers (and later runs of the same sources), under a lock so that two workers do not derive it twice."""
     with open(path, "rb") as fh:
@@ -51,7 +51,7 @@ def cached_plan(path: str):
         if os.path.exists(target):
             with open(target, "rb") as fh:
                 return pickle.load(fh)
-        plan = build_plan(load_robot(path), time_limit=TEST_TIME_LIMIT)
+        plan = build_plan(load_robot(path), time_limit=max(time_limit, TEST_TIME_LIMIT))
         with open(target + ".tmp", "wb") as fh:
             pickle.dump(plan, fh)
         os.replace(target + ".tmp", target)

@@ -735,6 +735,8 @@ class _Context:
 
 def unsupported(plan: Plan) -> str:
     """Why the C backend cannot print this plan ("" when it can)."""
+    if plan.general and plan.robot.free:
+        return "the C backend does not print the general 6R path with free joints yet"
     return ""
 
 
