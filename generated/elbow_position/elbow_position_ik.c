@@ -1065,7 +1065,8 @@ static int elbow_position_ik_candidates_(const double *T, int check, int limits,
     double *sols, unsigned *masks)
 {
     int k = elbow_position_ik_raw_(T, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && elbow_position_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = elbow_position_ik_raw_(T, 0, 0, ELBOW_POSITION_IK_RELAX_GUARD_, sols, masks);
         k = elbow_position_ik_polish_(T, limits, ELBOW_POSITION_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

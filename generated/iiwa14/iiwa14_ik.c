@@ -1816,7 +1816,8 @@ static int iiwa14_ik_candidates_(const double *T, const double *_free, int check
     double *sols, unsigned *masks)
 {
     int k = iiwa14_ik_raw_(T, _free, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && iiwa14_ik_raw_(T, _free, check, 0, 1e-10, sols, masks) > 0)) {
         k = iiwa14_ik_raw_(T, _free, 0, 0, IIWA14_IK_RELAX_GUARD_, sols, masks);
         k = iiwa14_ik_polish_(T, limits, IIWA14_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

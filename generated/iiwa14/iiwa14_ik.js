@@ -1056,7 +1056,8 @@ function _candidates(T, free, samples, check, limits, relax = true) {
         throw new RangeError("free must hold " + N_FREE + " value(s), one per joint of FREE_JOINTS [" + FREE_JOINTS.join(", ") + "]");
     }
     let raw = _solve_raw(T, check, limits, free);
-    if (raw.length === 0 && relax) {
+    // (candidates that are all outside the limits are an answer, not a rounding miss: no retry)
+    if (raw.length === 0 && relax && !(limits && _solve_raw(T, check, false, free).length > 0)) {
         // nothing: rounding may have put the pose just outside a reach guard; the guards relaxed give
         // boundary candidates, and Newton those near the pose
         raw = _polish(_solve_raw(T, false, false, free, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12);

@@ -1680,7 +1680,8 @@ static int kuka_kr6_ik_candidates_(const double *T, int check, int limits, int r
     double *sols, unsigned *masks)
 {
     int k = kuka_kr6_ik_raw_(T, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && kuka_kr6_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = kuka_kr6_ik_raw_(T, 0, 0, KUKA_KR6_IK_RELAX_GUARD_, sols, masks);
         k = kuka_kr6_ik_polish_(T, limits, KUKA_KR6_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

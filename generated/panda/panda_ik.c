@@ -1787,7 +1787,8 @@ static int panda_ik_candidates_(const double *T, const double *_free, int check,
     double *sols, unsigned *masks)
 {
     int k = panda_ik_raw_(T, _free, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && panda_ik_raw_(T, _free, check, 0, 1e-10, sols, masks) > 0)) {
         k = panda_ik_raw_(T, _free, 0, 0, PANDA_IK_RELAX_GUARD_, sols, masks);
         k = panda_ik_polish_(T, limits, PANDA_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

@@ -804,7 +804,8 @@ def _candidates(T, free, samples, check, limits, relax=True):
     if len(free) != len(FREE_JOINTS):
         raise ValueError(f"free must hold {len(FREE_JOINTS)} value(s), one per joint of FREE_JOINTS {FREE_JOINTS}")
     raw = _solve_raw(T, check, limits, free)
-    if not raw and relax:
+    # (candidates that are all outside the limits are an answer, not a rounding miss: no retry)
+    if not raw and relax and not (limits and _solve_raw(T, check, False, free)):
         # nothing: rounding may have put the pose just outside a reach guard (at a reach boundary, or
         # in a singular case whose held values all miss the reach: an elbow nearly straight at a wrist
         # singularity); the guards relaxed give boundary candidates, and Newton those near the pose

@@ -931,7 +931,8 @@ static int planar_2r_ik_candidates_(const double *T, const double *_params, int 
     double *sols, unsigned *masks)
 {
     int k = planar_2r_ik_raw_(T, _params, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && planar_2r_ik_raw_(T, _params, check, 0, 1e-10, sols, masks) > 0)) {
         k = planar_2r_ik_raw_(T, _params, 0, 0, PLANAR_2R_IK_RELAX_GUARD_, sols, masks);
         k = planar_2r_ik_polish_(T, _params, limits, PLANAR_2R_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

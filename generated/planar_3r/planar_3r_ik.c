@@ -985,7 +985,8 @@ static int planar_3r_ik_candidates_(const double *T, int check, int limits, int 
     double *sols, unsigned *masks)
 {
     int k = planar_3r_ik_raw_(T, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && planar_3r_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = planar_3r_ik_raw_(T, 0, 0, PLANAR_3R_IK_RELAX_GUARD_, sols, masks);
         k = planar_3r_ik_polish_(T, limits, PLANAR_3R_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

@@ -1399,7 +1399,8 @@ static int puma560_ik_candidates_(const double *T, int check, int limits, int re
     double *sols, unsigned *masks)
 {
     int k = puma560_ik_raw_(T, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && puma560_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = puma560_ik_raw_(T, 0, 0, PUMA560_IK_RELAX_GUARD_, sols, masks);
         k = puma560_ik_polish_(T, limits, PUMA560_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

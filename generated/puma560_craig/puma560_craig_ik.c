@@ -1352,7 +1352,8 @@ static int puma560_craig_ik_candidates_(const double *T, int check, int limits, 
     double *sols, unsigned *masks)
 {
     int k = puma560_craig_ik_raw_(T, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && puma560_craig_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = puma560_craig_ik_raw_(T, 0, 0, PUMA560_CRAIG_IK_RELAX_GUARD_, sols, masks);
         k = puma560_craig_ik_polish_(T, limits, PUMA560_CRAIG_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

@@ -1294,7 +1294,8 @@ static int puma5_direction_ik_candidates_(const double *T, int check, int limits
     double *sols, unsigned *masks)
 {
     int k = puma5_direction_ik_raw_(T, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && puma5_direction_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = puma5_direction_ik_raw_(T, 0, 0, PUMA5_DIRECTION_IK_RELAX_GUARD_, sols, masks);
         k = puma5_direction_ik_polish_(T, limits, PUMA5_DIRECTION_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

@@ -1013,7 +1013,8 @@ static int scara_ik_candidates_(const double *T, int check, int limits, int rela
     double *sols, unsigned *masks)
 {
     int k = scara_ik_raw_(T, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && scara_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = scara_ik_raw_(T, 0, 0, SCARA_IK_RELAX_GUARD_, sols, masks);
         k = scara_ik_polish_(T, limits, SCARA_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

@@ -1567,7 +1567,8 @@ static int spherical_wrist_6dof_ik_candidates_(const double *T, int check, int l
     double *sols, unsigned *masks)
 {
     int k = spherical_wrist_6dof_ik_raw_(T, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && spherical_wrist_6dof_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = spherical_wrist_6dof_ik_raw_(T, 0, 0, SPHERICAL_WRIST_6DOF_IK_RELAX_GUARD_, sols, masks);
         k = spherical_wrist_6dof_ik_polish_(T, limits, SPHERICAL_WRIST_6DOF_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

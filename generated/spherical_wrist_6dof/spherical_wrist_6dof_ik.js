@@ -737,7 +737,8 @@ function _candidates(T, free, samples, check, limits, relax = true) {
     if (free != null && free.length) throw new RangeError("this arm has no free joints (FREE_JOINTS is empty)");
     free = [];
     let raw = _solve_raw(T, check, limits, free);
-    if (raw.length === 0 && relax) {
+    // (candidates that are all outside the limits are an answer, not a rounding miss: no retry)
+    if (raw.length === 0 && relax && !(limits && _solve_raw(T, check, false, free).length > 0)) {
         // nothing: rounding may have put the pose just outside a reach guard; the guards relaxed give
         // boundary candidates, and Newton those near the pose
         raw = _polish(_solve_raw(T, false, false, free, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12);

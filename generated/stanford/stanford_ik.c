@@ -1478,7 +1478,8 @@ static int stanford_ik_candidates_(const double *T, int check, int limits, int r
     double *sols, unsigned *masks)
 {
     int k = stanford_ik_raw_(T, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && stanford_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = stanford_ik_raw_(T, 0, 0, STANFORD_IK_RELAX_GUARD_, sols, masks);
         k = stanford_ik_polish_(T, limits, STANFORD_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

@@ -551,7 +551,8 @@ def _candidates(T, free, samples, check, limits, relax=True):
         raise ValueError("this arm has no free joints (FREE_JOINTS is empty)")
     free = ()
     raw = _solve_raw(T, check, limits, free)
-    if not raw and relax:
+    # (candidates that are all outside the limits are an answer, not a rounding miss: no retry)
+    if not raw and relax and not (limits and _solve_raw(T, check, False, free)):
         # nothing: rounding may have put the pose just outside a reach guard (at a reach boundary, or
         # in a singular case whose held values all miss the reach: an elbow nearly straight at a wrist
         # singularity); the guards relaxed give boundary candidates, and Newton those near the pose

@@ -1399,7 +1399,8 @@ static int ur5_ik_candidates_(const double *T, int check, int limits, int relax,
     double *sols, unsigned *masks)
 {
     int k = ur5_ik_raw_(T, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && ur5_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = ur5_ik_raw_(T, 0, 0, UR5_IK_RELAX_GUARD_, sols, masks);
         k = ur5_ik_polish_(T, limits, UR5_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }

@@ -921,7 +921,8 @@ static int zyz_wrist_ik_candidates_(const double *T, int check, int limits, int 
     double *sols, unsigned *masks)
 {
     int k = zyz_wrist_ik_raw_(T, check, limits, 1e-10, sols, masks);
-    if (k == 0 && relax) {
+    /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
+    if (k == 0 && relax && !(limits && zyz_wrist_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = zyz_wrist_ik_raw_(T, 0, 0, ZYZ_WRIST_IK_RELAX_GUARD_, sols, masks);
         k = zyz_wrist_ik_polish_(T, limits, ZYZ_WRIST_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
     }
