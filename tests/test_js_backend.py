@@ -457,8 +457,8 @@ def test_generate_lang_js_writes_the_module(tmp_path, capsys):
 
 
 # ------------------------------------------------------------------ the numeric kernels (templates/js/elim.js.j2)
-KERNEL_EXPORTS = ("_la_roots", "_la_eig", "_la_svd", "_la_qr", "_la_det", "_la_small_singular", "_la_null_vector_of",
-                  "_la_null_space", "_rr_solve", "_trig_roots2")
+KERNEL_EXPORTS = ("_la_roots", "_la_eig", "_la_svd", "_la_qr", "_la_det", "_la_small_singular", "_la_null_space",
+                  "_rr_solve", "_trig_roots2")
 
 
 @pytest.fixture(scope="module")
@@ -517,7 +517,7 @@ def test_js_svd_qr_det_and_null_vectors_equal_numpy(kernel_js):
     tall = rng.normal(size=(14, 8))
     calls = [("_la_svd", [_flat(M), 12, 12]) for M in square] + [("_la_det", [_flat(M), 12]) for M in square[:10]]
     calls += [("_la_small_singular", [_flat(M), 12, 1e-6]) for M in near]
-    calls += [("_la_null_vector_of", [_flat(M), 12]) for M in near[:4] + square[10:]]
+    calls += [("_la_null_space", [_flat(M), 12, 1]) for M in near[:4] + square[10:]]
     calls += [("_la_null_space", [_flat(M), 12, 12 - rank]) for M, rank in zip(square[11:], (10, 9))]
     calls += [("_la_qr", [_flat(tall), 14, 8])]
     out = iter(jsnode.run(kernel_js, calls))
@@ -547,7 +547,7 @@ def test_js_svd_qr_det_and_null_vectors_equal_numpy(kernel_js):
         if v is None:  # inverse iteration does not settle in a null space of several dimensions: an SVD decides
             assert ws[-2] < 1e-6 * ws[0]
             continue
-        v = np.array(v, dtype=float)
+        v = np.array(v[0], dtype=float)
         assert abs(np.linalg.norm(v) - 1.0) <= 1e-14 and np.linalg.norm(M @ v) <= 1e-13 * ws[0]
         if ws[-2] > 1e-6 * ws[0]:  # where the general path takes it (a simple root): the vector itself
             assert min(np.abs(v - want[-1]).max(), np.abs(v + want[-1]).max()) <= 1e-9
