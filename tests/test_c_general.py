@@ -125,7 +125,7 @@ def _sample(robot, rng):
 def test_c_is_written_and_compiles_strictly(name, out_root, tmp_path):
     plan = cached_plan(_path(name))
     assert c_backend.unsupported(plan) == ""
-    assert js_backend.unsupported(plan)  # the JavaScript backend still refuses, in one line
+    assert js_backend.unsupported(plan) == ""  # the JavaScript backend prints it too (tests/test_js_backend.py)
     langs, notes = printable_langs(plan, ("python", "c", "js"))
     assert langs == ("python", "c") and len(notes) == 1 and "javascript" in notes[0].lower()
     out = _written(plan, out_root)
