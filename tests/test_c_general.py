@@ -127,14 +127,17 @@ def test_c_is_written_and_compiles_strictly(name, out_root, tmp_path):
     assert c_backend.unsupported(plan) == ""
     assert js_backend.unsupported(plan) == ""  # the JavaScript backend prints it too (tests/test_js_backend.py)
     langs, notes = printable_langs(plan, ("python", "c", "js"))
-    assert langs == ("python", "c") and len(notes) == 1 and "javascript" in notes[0].lower()
+    assert langs == ("python", "c", "js") and not notes
     out = _written(plan, out_root)
     files = emit_c(plan)
     src = files[f"{name}_ik.c"]
     with open(os.path.join(out, f"{name}_ik.c"), encoding="utf-8") as fh:
         assert fh.read() == src  # deterministic: the same bytes from a second emission
     assert "malloc" not in src and "M_PI" not in src  # self-contained: no heap, no LAPACK, strict C99
-    assert sorted(set(re.findall(r"^#include (\S+)", src, re.M))) == ['"%s_ik.h"' % name, "<math.h>", "<stddef.h>"]
+    # (<pthread.h> only in a build that asks for threads: -DIKGEN_PTHREADS)
+    assert sorted(set(re.findall(r"^#include (\S+)", src, re.M))) == ['"%s_ik.h"' % name, "<math.h>", "<pthread.h>",
+                                                                        "<stddef.h>"]
+    assert "#if !defined(_OPENMP) && defined(IKGEN_PTHREADS)\n#include <pthread.h>" in src
     c = os.path.join(out, f"{name}_ik.c")
     _run(["cc", *STRICT_C, "-c", c, "-o", str(tmp_path / "c.o")])
     _run(["c++", *STRICT_CXX, "-c", c, "-o", str(tmp_path / "cxx.o")])
