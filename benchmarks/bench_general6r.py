@@ -1,7 +1,7 @@
-"""Benchmark of the general 6R path: ikgen's generated C and Python against ssik's prebuilt general-6R solvers, on
-the same arms and poses.
+"""Benchmark of the general 6R path: ikgen's generated C, Python and JavaScript against ssik's prebuilt general-6R
+solvers, on the same arms and poses.
 
-    python benchmarks/bench_general6r.py [--n 1000] [--ssik xarm6,jaco2,...] [--arms jaco,mico,...]
+    python benchmarks/bench_general6r.py [--n 1000] [--ssik xarm6,jaco2,...] [--arms jaco,mico,...] [--time-limit 600]
 
 For every ssik module whose solver is general 6R (pip install ssik; `ssik.prebuilt.<vendor>.<arm>_ik`), the arm
 is rebuilt as an ikgen robot from the module's DH table and base/tool frames, and its FK is compared with ssik's
@@ -12,10 +12,12 @@ independent numpy FK) and reports:
   - microseconds per pose, all solutions (medians over 9 chunks):
       the generated C in a C loop (<name>_ik_solve per pose, cc -O2),
       the generated C through ikgen.load (solve_batch, one call per chunk),
-      the generated Python (solve per pose), ssik (solve per pose, its Python API);
+      the generated Python (solve per pose), ssik (solve per pose, its Python API),
+      the generated JavaScript under node (solve(T, {limits: false}) per pose after one untimed warm-up pass, as
+      bench.py times it);
   - solutions per pose, recall (the sampled configuration is among the solutions) and wrong solutions (FK misses
     the pose by more than 1e-6, judged by the same independent FK),
-and the speed ratios ssik / C. ikgen's test arms without an ssik counterpart are measured alone (--arms).
+and the speed ratios ssik / C (and Python / JS). ikgen's test arms without an ssik counterpart are measured alone (--arms).
 The machine is shared and noisy: read the ratios of one run, not the absolute numbers.
 """
 
@@ -24,6 +26,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import json
 import subprocess
 import sys
 import tempfile
@@ -35,6 +38,8 @@ import sympy as sp
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
+from ikgen.codegen.js_backend import emit_js  # noqa: E402
+from ikgen.errors import IkgenError  # noqa: E402
 from ikgen.kinematics import NumericFK  # noqa: E402
 from ikgen.native import load as load_native  # noqa: E402
 from ikgen.pipeline import build_plan, outputs, sample_params  # noqa: E402
@@ -115,6 +120,57 @@ def _c_loop_us(out: str, name: str, Ts) -> float:
     return float(np.median([float(x) for x in res.stdout.split()]))
 
 
+JS_DRIVER = r"""
+const fs = require("fs");
+const ik = require(process.argv[1]);
+const buf = fs.readFileSync(process.argv[2]);
+const all = new Float64Array(buf.buffer, buf.byteOffset, buf.length / 8);
+const m = all.length / 16, chunks = Number(process.argv[3]);
+const poses = [];
+for (let i = 0; i < m; ++i) poses.push(Array.from(all.subarray(16 * i, 16 * i + 16)));
+const opts = {limits: false};
+const sols = poses.map((T) => ik.solve(T, opts));  // warm-up: the JIT compiles the solver; scored in Python
+const per = Math.ceil(m / chunks);
+const times = [];
+for (let c = 0; c < chunks; ++c) {
+    const part = poses.slice(c * per, (c + 1) * per);
+    const t0 = process.hrtime.bigint();
+    for (const T of part) ik.solve(T, opts);
+    times.push(Number(process.hrtime.bigint() - t0) / 1e3 / Math.max(1, part.length));
+}
+process.stdout.write(JSON.stringify({times, sols}));
+"""
+
+
+def _js(plan, out: str, Ts) -> tuple[float, list]:
+    """The generated JavaScript under node on the poses: (median us per pose, the solutions of each pose)."""
+    path = os.path.join(out, f"{plan.robot.name}_ik.js")
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(emit_js(plan))
+    posefile = os.path.join(out, "js_poses.bin")
+    np.asarray(Ts, dtype=np.float64).tofile(posefile)
+    res = subprocess.run(["node", "-e", JS_DRIVER, path, posefile, str(CHUNKS)], capture_output=True, text=True,
+                         check=True)
+    got = json.loads(res.stdout)
+    return float(np.median(got["times"])), [np.array(s, dtype=float).reshape(-1, 6) for s in got["sols"]]
+
+
+def _replay(sols):
+    """A solve() that returns the given solutions, pose after pose (for scoring node's answers)."""
+    it = iter(sols)
+    return lambda T: next(it)
+
+
+def _derive(robot, time_limit: float):
+    """(plan or None, derivation time [s], the error message when the derivation failed)."""
+    t0 = time.perf_counter()
+    try:
+        plan = build_plan(robot, time_limit=time_limit)
+    except IkgenError as exc:
+        return None, time.perf_counter() - t0, str(exc)
+    return plan, time.perf_counter() - t0, ""
+
+
 def _batch_us(native, Ts, **kw) -> float:
     """Median over chunks of the time per pose [us] of one solve_batch call per chunk."""
     out = []
@@ -168,7 +224,7 @@ def _sample(robot, rng, n):
     return qs
 
 
-def bench_ssik(names, n: int, rng, tmp: str) -> list[str]:
+def bench_ssik(names, n: int, rng, tmp: str, time_limit: float = 600.0) -> list[str]:
     rows = []
     for name in names:
         try:
@@ -183,9 +239,11 @@ def bench_ssik(names, n: int, rng, tmp: str) -> list[str]:
         if mismatch > 1e-9:
             rows.append(f"| {name} | FK differs from ssik's by {mismatch:.1e}: not compared |")
             continue
-        t0 = time.perf_counter()
-        plan = build_plan(robot)
-        derive_s = time.perf_counter() - t0
+        plan, derive_s, why = _derive(robot, time_limit)
+        if plan is None:
+            rows.append(f"| {name} | not derived ({why}) |")
+            print(rows[-1], flush=True)
+            continue
         module, native, out = _solvers(plan, tmp)
         scale = float(module._LENGTH_SCALE)
         qs = _sample(robot, rng, n)
@@ -198,21 +256,26 @@ def bench_ssik(names, n: int, rng, tmp: str) -> list[str]:
         ss_solve = lambda T: np.array([s.q for s in mod.solve(T)]).reshape(-1, 6)  # noqa: E731
         ss = _score(robot, fk, scale, qs, Ts, ss_solve)
         ss_us = _time_per_pose(mod.solve, Ts)
+        js_us, js_sols = _js(plan, out, Ts)
+        js = _score(robot, fk, scale, qs, Ts, _replay(js_sols))
         rows.append(f"| {name} | {'general' if plan.general else 'closed form'} | {derive_s:.1f} | {c_us:.1f} | "
-                    f"{batch_us:.1f} | {py_us:.0f} | {ss_us:.0f} | {ss_us / c_us:.0f} | {ss_us / batch_us:.0f} | "
-                    f"{c['mean']:.2f} / {ss['mean']:.2f} | {c['most']} / {ss['most']} | "
-                    f"{c['recall']:.4f} / {py['recall']:.4f} / {ss['recall']:.4f} | {c['wrong']} / {py['wrong']} / {ss['wrong']} |")
+                    f"{batch_us:.1f} | {py_us:.0f} | {js_us:.0f} | {ss_us:.0f} | {ss_us / c_us:.0f} | "
+                    f"{ss_us / batch_us:.0f} | {c['mean']:.2f} / {ss['mean']:.2f} | {c['most']} / {ss['most']} | "
+                    f"{c['recall']:.4f} / {py['recall']:.4f} / {js['recall']:.4f} / {ss['recall']:.4f} | "
+                    f"{c['wrong']} / {py['wrong']} / {js['wrong']} / {ss['wrong']} |")
         print(rows[-1], flush=True)
     return rows
 
 
-def bench_arms(names, n: int, rng, tmp: str) -> list[str]:
+def bench_arms(names, n: int, rng, tmp: str, time_limit: float = 600.0) -> list[str]:
     rows = []
     for name in names:
         robot = load_robot(os.path.join(ROOT, "tests", "arms", f"{name}.yaml"))
-        t0 = time.perf_counter()
-        plan = build_plan(robot)
-        derive_s = time.perf_counter() - t0
+        plan, derive_s, why = _derive(robot, time_limit)
+        if plan is None:
+            rows.append(f"| {name} | not derived ({why}) |")
+            print(rows[-1], flush=True)
+            continue
         module, native, out = _solvers(plan, tmp)
         params = sample_params(plan)
         fk = NumericFK(robot, {**{p.name: float(p.value) for p in robot.parameters if p.value is not None}, **params})
@@ -224,10 +287,13 @@ def bench_arms(names, n: int, rng, tmp: str) -> list[str]:
             j.limits for j in robot.joints) else float("nan")  # (the C loop calls solve: limits on, no parameters)
         batch_us = _batch_us(native, Ts, limits=False)
         us = _time_per_pose(lambda T: module.solve(T, limits=False), Ts)
+        js_us, js_sols = _js(plan, out, Ts)
+        js = _score(robot, fk, scale, qs, Ts, _replay(js_sols))
         arr = plan.steps[0].elimination.arrangement if plan.general else None
         how = (f"e={arr.eliminated}{'r' if arr.reverse else ''}, u={arr.univariate}" if arr else "closed form")
-        rows.append(f"| {name} | {how} | {derive_s:.1f} | {c_us:.1f} | {batch_us:.1f} | {us:.0f} | {c['mean']:.2f} | "
-                    f"{c['most']} | {c['recall']:.4f} | {c['wrong']} |")
+        rows.append(f"| {name} | {how} | {derive_s:.1f} | {c_us:.1f} | {batch_us:.1f} | {us:.0f} | {js_us:.0f} | "
+                    f"{us / js_us:.1f} | {c['mean']:.2f} / {js['mean']:.2f} | {c['most']} | "
+                    f"{c['recall']:.4f} / {js['recall']:.4f} | {c['wrong']} / {js['wrong']} |")
         print(rows[-1], flush=True)
     return rows
 
@@ -237,22 +303,24 @@ def main(argv=None) -> int:
     ap.add_argument("--n", type=int, default=1000, help="configurations per arm")
     ap.add_argument("--ssik", default=",".join(SSIK), help="ssik arms to compare (comma separated; '' for none)")
     ap.add_argument("--arms", default=",".join(ARMS), help="ikgen test arms to measure alone ('' for none)")
+    ap.add_argument("--time-limit", type=float, default=600.0,
+                    help="derivation time limit per arm [s] (a loaded machine needs more than ikgen's default 120)")
     args = ap.parse_args(argv)
     rng = np.random.default_rng(2026)
     with tempfile.TemporaryDirectory() as tmp:
         sys.path.insert(0, tmp)
         if args.ssik:
             print("| arm (ssik module) | ikgen plan | derivation [s] | C loop [us/pose] | C solve_batch [us/pose] | "
-                  "Python [us/pose] | ssik [us/pose] | ssik / C loop | ssik / C batch | solutions/pose C / ssik | "
-                  "max C / ssik | recall C / Python / ssik | wrong C / Python / ssik |")
-            print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-            bench_ssik([s for s in args.ssik.split(",") if s], args.n, rng, tmp)
+                  "Python [us/pose] | JS (node) [us/pose] | ssik [us/pose] | ssik / C loop | ssik / C batch | "
+                  "solutions/pose C / ssik | max C / ssik | recall C / Python / JS / ssik | wrong C / Python / JS / ssik |")
+            print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+            bench_ssik([s for s in args.ssik.split(",") if s], args.n, rng, tmp, args.time_limit)
             print()
         if args.arms:
             print("| test arm | arrangement | derivation [s] | C loop [us/pose] | C solve_batch [us/pose] | Python [us/pose] | "
-                  "solutions/pose (C) | max | recall (C) | wrong (C) |")
-            print("|---|---|---|---|---|---|---|---|---|---|")
-            bench_arms([s for s in args.arms.split(",") if s], args.n, rng, tmp)
+                  "JS (node) [us/pose] | Python / JS | solutions/pose C / JS | max | recall C / JS | wrong C / JS |")
+            print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+            bench_arms([s for s in args.arms.split(",") if s], args.n, rng, tmp, args.time_limit)
     return 0
 
 
