@@ -128,6 +128,33 @@ def test_free_joint_at_the_generating_values_and_the_sweep(path, general):
     assert report.sweep_samples == 24 and report.sweep_found == report.sweep_samples and report.sweep_wrong == 0
 
 
+@pytest.mark.parametrize("path", [RIZON, KASSOW], ids=["rizon_like", "kassow_like"])
+def test_round_free_values_lose_no_solution(path, general):
+    """A free joint at 0 or +-pi/2 makes two axes of the remaining loop exactly parallel on these arms (their
+    twists alternate +-pi/2), where the elimination's matrix loses rank: the solutions there are those of the
+    free value displaced by 1e-6 (the same count, each nearby), and the generating configuration is among
+    them."""
+    plan, module = general(path)
+    robot, fk = plan.robot, _fk(plan.robot)
+    rng = np.random.default_rng(13)
+    k = np.array(robot.free) - 1
+    missed, counts = [], []
+    for i in range(40):
+        q = sample_q(robot, rng, 1.0)
+        q[k] = rng.choice([0.0, math.pi / 2, -math.pi / 2], len(k))
+        T = fk(q)
+        Q = module.solve(T, free=list(q[k]), limits=False)
+        near = module.solve(T, free=list(q[k] + 1e-6), limits=False)
+        assert all(max(pose_errors(fk(s), T, 1.0)) < 1e-9 for s in Q)
+        if not len(Q) or np.abs(angle_diff(robot, Q, q[None])).max(axis=1).min() > 1e-7:
+            missed.append(q.tolist())
+        counts.append((len(Q), len(near)))
+        for s in near:  # each displaced solution next to an exact one
+            assert len(Q) and np.abs(angle_diff(robot, Q, s[None])).max(axis=1).min() < 1e-3, (q.tolist(), s)
+    assert not missed, missed[:3]
+    assert all(a == b for a, b in counts), counts
+
+
 def test_the_users_free_joint_stands_on_the_kassow_like_arm():
     plan = _plan(KASSOW)
     assert plan.robot.convention == "modified" and plan.general and plan.robot.free == (KASSOW_FREE,)
@@ -163,15 +190,101 @@ def test_free_values_and_solve_nearest(general):
     assert len({round(v, 6) for v in S[:, free - 1]}) > 4
 
 
-def test_c_and_js_refuse_and_the_document_builds(tmp_path):
-    plan = _plan(RIZON)
-    assert "general 6R path with free joints" in c_backend.unsupported(plan) and js_backend.unsupported(plan)
-    with pytest.raises(c_backend.CBackendError, match="free joints"):
-        c_backend.emit_c(plan)
-    from ikgen.pipeline import printable_langs
+def _same(robot, A, B, tol=1e-9) -> bool:
+    A, B = np.asarray(A, dtype=float).reshape(-1, robot.n), np.asarray(B, dtype=float).reshape(-1, robot.n)
+    return A.shape == B.shape and (not len(A) or float(np.abs(angle_diff(robot, A, B)).max()) <= tol)
 
+
+def _same_sweep(robot, A, B) -> bool:
+    """Two sweeps of one pose alike: the same rows in order, or, where an edge of the self-motion was refined
+    (bisection on the free value to where two solutions meet, so that rounding at the 1e-12 level moves the
+    point found by up to ~1e-6, and the two solutions there, which part as the square root of the distance to
+    the edge, by ~1e-3), every row of each within 1e-2 of a row of the other."""
+    if _same(robot, A, B):
+        return True
+    A, B = np.asarray(A, dtype=float).reshape(-1, robot.n), np.asarray(B, dtype=float).reshape(-1, robot.n)
+    if not len(A) or not len(B):
+        return False
+    d = np.abs(angle_diff(robot, A[:, None], B[None])).max(axis=2)
+    return bool(d.min(axis=1).max() < 1e-2 and d.min(axis=0).max() < 1e-2)
+
+
+@pytest.mark.parametrize("path", [RIZON, KASSOW], ids=["rizon_like", "kassow_like"])
+def test_c_and_js_print_the_general_path_with_free_joints(path, general, tmp_path):
+    """The C (strict C99 and C++, through ikgen.load) and the JavaScript (node) give the Python module's
+    solutions in the same order to 1e-9: with the free joint at given values (with and without limits, one
+    batch call), swept (free=None, default and coarse grids) and solve_nearest; 0 wrong by the independent FK."""
+    import subprocess
+
+    import ikgen
+    import jsnode
+    from ikgen.pipeline import outputs, printable_langs
+
+    plan, module = general(path)
+    robot, fk = plan.robot, _fk(plan.robot)
+    assert c_backend.unsupported(plan) == "" and js_backend.unsupported(plan) == ""
     langs, notes = printable_langs(plan, ("python", "c", "js"))
-    assert langs == ("python",) and len(notes) == 2  # the default languages leave C and JS out, each with a note
+    assert langs == ("python", "c", "js") and not notes
+    files = outputs(plan, langs=("c", "js"))
+    for fname, text in files.items():
+        (tmp_path / fname).write_text(text, encoding="utf-8")
+    c = str(tmp_path / f"{robot.name}_ik.c")
+    assert "malloc" not in files[f"{robot.name}_ik.c"]
+    for cmd in (["cc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-c", c, "-o", str(tmp_path / "c.o")],
+                ["c++", "-x", "c++", "-Wall", "-Wextra", "-Werror", "-c", c, "-o", str(tmp_path / "cxx.o")]):
+        res = subprocess.run(cmd, capture_output=True, text=True)
+        assert res.returncode == 0, res.stderr
+    native = ikgen.load(str(tmp_path))
+    assert native.free_joints == robot.free and native.max_solutions == plan.max_solutions
+    rng = np.random.default_rng(7)
+    poses, frees, calls, want, bad = [], [], [], [], []
+    for i in range(60):
+        q = sample_q(robot, rng, 1.0)
+        if i % 3 == 0:  # a round free value: see test_round_free_values_lose_no_solution
+            q[np.array(robot.free) - 1] = rng.choice([0.0, math.pi / 2, -math.pi / 2], len(robot.free))
+        T = fk(q)
+        free = [float(q[j - 1]) for j in robot.free]
+        poses.append(T)
+        frees.append(free)
+        for kw in (dict(free=free), dict(free=free, limits=False)):
+            Qp = module.solve(T, **kw)
+            assert all(max(pose_errors(fk(s), T, 1.0)) < 1e-9 for s in Qp)
+            if not _same(robot, native.solve(T, **kw), Qp):
+                bad.append(("c", i, kw))
+            calls.append(("solve", [T, kw]))
+            want.append((i, kw, Qp, T))
+        if i < 6:  # the sweep, in C and in the JavaScript
+            for kw in (dict(), dict(samples=3, limits=False)):
+                Qp = module.solve(T, **kw)
+                assert len(Qp) and all(max(pose_errors(fk(s), T, 1.0)) < 1e-9 for s in Qp)
+                if not _same_sweep(robot, native.solve(T, **kw), Qp):
+                    bad.append(("c sweep", i, kw))
+                calls.append(("solve", [T, kw]))
+                want.append((i, kw, Qp, T))
+        if i < 4:  # solve_nearest from a seed near q
+            seed = q + rng.uniform(-0.05, 0.05, robot.n)
+            sp_ = module.solve_nearest(T, seed)
+            sc = native.solve_nearest(T, seed)
+            assert sp_ is not None and sc is not None and np.abs(angle_diff(robot, np.asarray(sc), sp_)).max() < 1e-7
+            calls.append(("solveNearest", [T, seed]))
+            want.append((i, "nearest", sp_, T))
+    assert not bad, bad[:3]
+    Qb, counts = native.solve_batch(np.array(poses), free=np.array(frees))
+    for i, (T, free) in enumerate(zip(poses, frees)):
+        assert _same(robot, Qb[i, :counts[i]], native.solve(T, free=free))
+    for (i, kw, Qp, T), got in zip(want, jsnode.run(str(tmp_path / f"{robot.name}_ik.js"), calls)):
+        assert not (isinstance(got, dict) and "error" in got), (i, kw, got)
+        if kw == "nearest":
+            assert got is not None and np.abs(angle_diff(robot, np.array(got), Qp)).max() < 1e-7, i
+        elif "free" in kw:
+            assert _same(robot, got, Qp), ("js", i, kw)
+        else:
+            assert _same_sweep(robot, got, Qp) and all(max(pose_errors(fk(s), T, 1.0)) < 1e-9 for s in
+                                                      np.array(got).reshape(-1, robot.n)), ("js sweep", i, kw)
+
+
+def test_the_document_builds(tmp_path):
+    plan = _plan(RIZON)
     tex, md = emit_latex(plan), emit_markdown(plan)
     free = plan.robot.free[0]
     for text in (tex, md):

@@ -194,6 +194,23 @@ def test_the_page_of_a_general_arm(pages, tmp_path):
         assert float(text_of(html, "fk-residual")) < 1e-9 and text_of(html, "status") == ""
 
 
+def test_the_page_of_a_general_arm_with_a_free_joint(pages, tmp_path):
+    """The Rizon-like 7R (no choice of free joint has a closed form: the general path with q5 as an input): the
+    page, with the free slider at q's value, shows Python's solve(T, free=q_free) count, and its arms reproduce
+    the target."""
+    rizon = os.path.join(ROOT, "tests", "arms_redundant", "rizon_like.yaml")
+    page, plan, module, params = pages("rizon_like", cached_plan(rizon))
+    assert plan.general and plan.robot.free
+    rng = np.random.default_rng(8)
+    for _ in range(2):
+        q = sample_q(plan.robot, rng, module._LENGTH_SCALE)
+        free = [float(q[j - 1]) for j in plan.robot.free]
+        html = dom(page, tmp_path, "#q=" + ",".join(repr(float(v)) for v in q))
+        count = len(module.solve(module.fk(q), free=free, limits=False))
+        assert text_of(html, "solution-count") == str(count) and count > 0
+        assert float(text_of(html, "fk-residual")) < 1e-9 and text_of(html, "status") == ""
+
+
 def _branch_pixels(png, color, tol: int = 24) -> int:
     img = np.asarray(Image.open(png).convert("RGB")).astype(int)
     assert img.shape[:2] == (WINDOW[1], WINDOW[0])

@@ -41,6 +41,7 @@ _CLASHES = frozenset("""
 
 RR_MAX_ROOTS = 56  # IKGEN_RR_MAXROOTS of templates/c/elim.c.j2: most candidates of the general path per pose
 RR_GRID_PER_DEGREE = 8  # grid points of the kernel's root search per unit of the determinant's degree
+RR_MAX_JOINTS = 16  # IKGEN_RR_MAXJ of templates/c/elim.c.j2: most joints of a general-path arm (six move)
 RR_TOL = 1e-9  # FK residual a polished candidate of the general path must reach (_RR_TOL of the Python module)
 
 
@@ -248,7 +249,7 @@ class _CTree:
                 _, qs, mask = node
                 self.emits += 1
                 self.add(indent, f"if (_rrc < {self.prefix.upper()}_IK_RAW_MAX_) {{  /* polished, certified and deduplicated at the end */")
-                self.add(indent + 1, "double *_c = _rrcand + 6 * _rrc;")
+                self.add(indent + 1, f"double *_c = _rrcand + {self.n} * _rrc;")
                 for j, q in enumerate(qs):
                     value = f"_qa{j + 1}" if j in self.angles else self.expr(q)
                     self.reads.add(value)
@@ -485,7 +486,7 @@ class _Context:
         prologue += _wrap_decls("double", declared)
         prologue += [f"(void){c_name(n)};  /* assigned, never read */" for n in tree.assigned if n not in reads]
         if self.builder.polish:  # candidates of the general path, polished by _rr_finish_lines
-            prologue += [f"double _rrcand[6 * {self.NAME}_IK_RAW_MAX_];", f"unsigned _rrmask[{self.NAME}_IK_RAW_MAX_];",
+            prologue += [f"double _rrcand[{self.NAME}_IK_N_JOINTS * {self.NAME}_IK_RAW_MAX_];", f"unsigned _rrmask[{self.NAME}_IK_RAW_MAX_];",
                          "int _rrc = 0;", "(void)_check;  /* every candidate is certified by its FK residual */",
                          f"(void){self.name}_ik_residual_;", f"(void){self.name}_ik_finite_;"]
         if tree.emits == 0:
@@ -510,21 +511,23 @@ class _Context:
         def num(v):
             return _float(sp.N(v, 17)) if v.is_number else tree.expr(v)
 
-        init = ("{{" + ", ".join("{" + ", ".join(num(v) for v in r) + "}" for r in rows) + "}, {"
-                + ", ".join(num(v) for v in offsets) + "}, {" + ", ".join("1" if j.revolute else "0" for j in self.robot.joints)
+        joints = self.robot.joints
+        init = (f"{{{len(joints)}, {{" + ", ".join("{" + ", ".join(num(v) for v in r) + "}" for r in rows) + "}, {"
+                + ", ".join(num(v) for v in offsets) + "}, {" + ", ".join("1" if j.revolute else "0" for j in joints)
+                + "}, {" + ", ".join("0" if j.index in self.robot.free else "1" for j in joints)  # free joints stay
                 + "}, " + ("1" if self.robot.convention == "standard" else "0") + "}")
         clip = f"(!_limits || {P}_ik_clip_(_sol))" if self.has_limits else "1"
         return [
             "    {  /* polish every candidate on the FK, certify it by its residual, drop duplicates; then the limits */",
             f"        {'static const' if constant else 'const'} ikgen_rr_arm_ _arm = {init};",
-            f"        double _kept[6 * {NAME}_IK_RAW_MAX_];",
+            f"        double _kept[{NAME}_IK_N_JOINTS * {NAME}_IK_RAW_MAX_];",
             f"        unsigned _kmask[{NAME}_IK_RAW_MAX_];",
             "        int _k, _j;",
             f"        const int _nk = ikgen_rr_finish_(&_arm, _rrcand, _rrmask, _rrc, _tgt, {NAME}_IK_LENGTH_SCALE_, "
             f"{_float(RR_TOL)}, _kept, _kmask);",
             "        for (_k = 0; _k < _nk; ++_k) {",
             f"            double *_sol = _sols + {NAME}_IK_N_JOINTS * _cnt;",
-            "            for (_j = 0; _j < 6; ++_j) _sol[_j] = _kept[6 * _k + _j];",
+            f"            for (_j = 0; _j < {NAME}_IK_N_JOINTS; ++_j) _sol[_j] = _kept[{NAME}_IK_N_JOINTS * _k + _j];",
             f"            if ({clip}) _masks[_cnt++] = _kmask[_k];",
             "        }",
             "    }",
@@ -735,8 +738,8 @@ class _Context:
 
 def unsupported(plan: Plan) -> str:
     """Why the C backend cannot print this plan ("" when it can)."""
-    if plan.general and plan.robot.free:
-        return "the C backend does not print the general 6R path with free joints yet"
+    if plan.general and plan.robot.n > RR_MAX_JOINTS:
+        return f"the C general path's polish takes at most {RR_MAX_JOINTS} joints"
     return ""
 
 

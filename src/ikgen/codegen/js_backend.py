@@ -236,8 +236,6 @@ def js_body(plan: Plan, printer: JSPrinter, builder: TreeBuilder, free_args: str
 
 def unsupported(plan: Plan) -> str:
     """Why the JavaScript backend cannot print this plan ("" when it can)."""
-    if plan.general and plan.robot.free:
-        return "the JavaScript backend does not print the general 6R path with free joints yet"
     return ""
 
 
@@ -349,11 +347,12 @@ def _kernel_context(plan: Plan, builder: TreeBuilder, printer: JSPrinter) -> dic
     """Template variables of the numeric kernels (templates/js/elim.js.j2): which ones the plan needs, and
     the general path's link table for its polish."""
     trig_roots = any(st.method == "quartic" for st in _all_steps(plan.steps))
-    out = dict(polish=builder.polish, trig_roots=trig_roots, rr_offsets="", rr_rows="", rr_revolute="",
+    out = dict(polish=builder.polish, trig_roots=trig_roots, rr_offsets="", rr_rows="", rr_revolute="", rr_moving="",
                rr_standard="true" if plan.robot.convention == "standard" else "false")
     if builder.polish:
         rows, offsets = rr_values(plan, builder, printer)
         out.update(rr_rows="[" + ", ".join("[" + ", ".join(r) + "]" for r in rows) + "]",
                    rr_offsets="[" + ", ".join(offsets) + "]",
-                   rr_revolute="[" + ", ".join("true" if j.revolute else "false" for j in plan.robot.joints) + "]")
+                   rr_revolute="[" + ", ".join("true" if j.revolute else "false" for j in plan.robot.joints) + "]",
+                   rr_moving="[" + ", ".join("false" if j.index in plan.robot.free else "true" for j in plan.robot.joints) + "]")
     return out

@@ -35,6 +35,7 @@ c<j>/s<j>/q<j> hold joint quantities.
 
 from __future__ import annotations
 
+import math
 import weakref
 
 import sympy as sp
@@ -47,6 +48,7 @@ from .printing import Temps, cse_assign
 
 GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still gets the boundary solution
 # (Plan.guard_rel raises it for a URDF arm's snapped model, whose solutions are then polished on the exact chain)
+FREE_SHIFT = 3.1e-7  # [rad] (times the length scale [m] for a prismatic one): see TreeBuilder._elimination
 GREL = sp.Symbol("_grel")  # the reach guards' slack at run time: TreeBuilder.guard_rel, or a relaxed retry's
 
 
@@ -329,9 +331,38 @@ class TreeBuilder:
         # CSE groups in order: the quantities of a link (the pose, a free joint), those of a later link on the same
         # side that use them by name, then the entries
         quantities = [(name, sp.N(self.fold(e), 17)) for name, e in elim.quantities]
-        return [self.assign(group) for group in _levels(quantities)] + [
+        shift, shifted = self._free_shift()
+        if shift:
+            quantities = [(name, e.xreplace(shift)) for name, e in quantities]
+            exprs = [e.xreplace(shift) for e in exprs]
+        return ([self.assign(shifted)] if shifted else []) + [self.assign(group) for group in _levels(quantities)] + [
             self.assign(list(zip(names, exprs))),
             ("roots", outs, mats[0], mats[1], elim.degree, elim.samples, prismatic, children())]
+
+    def _free_shift(self) -> tuple[dict, list]:
+        """The elimination of a redundant arm runs with each free joint FREE_SHIFT past its value: a round free
+        value (0, pi/2) often makes two of the loop's axes exactly parallel or intersecting, and there the
+        matrix of the elimination loses rank and some roots. The polish, which holds the free joints at their
+        values, then moves each candidate the ~1e-7 back onto the exact solution.
+
+        Returns:
+            ({c<j>: _cf<j>, s<j>: _sf<j>, q<j>: _qf<j>}, the assignments of those shifted values).
+        """
+        shift, out = {}, []
+        cd, sd = sp.Float(math.cos(FREE_SHIFT), 17), sp.Float(math.sin(FREE_SHIFT), 17)
+        for joint in self.plan.robot.joints:
+            j = joint.index
+            if j not in self.plan.robot.free:
+                continue
+            if joint.revolute:
+                c, s = S(f"c{j}"), S(f"s{j}")
+                shift.update({c: S(f"_cf{j}"), s: S(f"_sf{j}")})
+                out += [(f"_cf{j}", c * cd - s * sd), (f"_sf{j}", s * cd + c * sd)]
+            else:
+                q = S(f"q{j}")
+                shift[q] = S(f"_qf{j}")
+                out.append((f"_qf{j}", q + sp.Float(FREE_SHIFT * max(float(self.plan.length_scale), 1e-9), 17)))
+        return shift, out
 
     def _fixed_prismatic(self, step, i, children):
         return [("assign", [(f"q{step.joints[0]}", self.fold(step.input("value")))])] + children()
