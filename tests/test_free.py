@@ -45,6 +45,20 @@ def test_free_joints_at_the_generating_values(name, free, count, solver):
     assert report.sweep_samples > 0 and report.sweep_found == report.sweep_samples and report.sweep_wrong == 0
 
 
+def test_round_angle_poses_at_the_inner_reach_boundary(solver):
+    """The LWR4-like arm folded (q4 = pi, the wrist centre 1 cm from the shoulder) with q2 = 0 and q6 = pi: the
+    pose is on a reach boundary and in a singular case at once. Rounding there once left the measure of the
+    singular case just above its tolerance while the boundary's merged square root had made its quantity
+    exactly 0 (0.16 - 0.16*c2**2 against s2 = 0), and no solution came back; the measure is printed as
+    0.16*s2**2 now. Every round-angle configuration is recovered (with its free family)."""
+    path = os.path.join(os.path.dirname(__file__), "arms_redundant", "lwr4_like.yaml")
+    plan, module, params = solver(path)
+    report = verify(plan.robot, module, n=50, seed=5, params=params, n_special=400, n_sweep=10)
+    assert report.wrong == 0 and report.special_wrong == 0 and report.recalled == report.samples, report.failures
+    assert report.special_recalled == report.special_samples, report.failures
+    assert report.sweep_found == report.sweep_samples
+
+
 def test_the_automatic_choice_is_the_cheapest_and_says_so():
     plan = cached_plan(PATHS["iiwa14"])  # the file names no free joint
     assert plan.robot.free == (5,)  # of the five choices with a closed form, the fewest singular cases

@@ -35,13 +35,13 @@
  *
  * Singular cases (the free joint is held at q = 0, or at the next tried value when that gives
  * no solution):
- *     q6: when -c4**2*c5**2*d3**2 + c4**2*d3**2 + 2*c4*d3*d5 + c5**2*d3**2 + d5**2 ~ 0, q6 is free; it is held at 0; free family: q1, q2, q3, q6, q7
- *     [q6 singular] q7: when c4**2*c5**2*c6**2*d3**2 - c4**2*c5**2*d3**2 + c4**2*c6**2*d3**2 + 2*c4*c5*c6*d3**2*s4*s6 + 2*c4*c6**2*d3*d5 - 2*c4*d3*d5 - c5**2*c6**2*d3**2 + c5**2*d3**2 + 2*c5*c6*d3*d5*s4*s6 + c6**2*d5**2 - d3**2 - d5**2 ~ 0, q7 is free; it is held at 0; free family: q1, q2, q3, q7
- *     [q6 singular] [q7 singular] q1: when -c2**2*d3**2 + d3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
- *     [q6 singular] q1: when -c2**2*d3**2 + d3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
- *     q7: when c4**2*c5**2*c6**2*d3**2 - c4**2*c5**2*d3**2 + c4**2*c6**2*d3**2 + 2*c4*c5*c6*d3**2*s4*s6 + 2*c4*c6**2*d3*d5 - 2*c4*d3*d5 - c5**2*c6**2*d3**2 + c5**2*d3**2 + 2*c5*c6*d3*d5*s4*s6 + c6**2*d5**2 - d3**2 - d5**2 ~ 0, q7 is free; it is held at 0; free family: q1, q2, q3, q7
- *     [q7 singular] q1: when -c2**2*d3**2 + d3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
- *     q1: when -c2**2*d3**2 + d3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
+ *     q6: when 2*c4*d3*d5 - d3**2*s4**2*s5**2 + d3**2 + d5**2 ~ 0, q6 is free; it is held at 0; free family: q1, q2, q3, q6, q7
+ *     [q6 singular] q7: when 2*c4*c5*c6*d3**2*s4*s6 - 2*c4*d3*d5*s6**2 + 2*c5*c6*d3*d5*s4*s6 - d3**2*s4**2*s5**2*s6**2 + 2*d3**2*s4**2*s6**2 - d3**2*s4**2 - d3**2*s6**2 - d5**2*s6**2 ~ 0, q7 is free; it is held at 0; free family: q1, q2, q3, q7
+ *     [q6 singular] [q7 singular] q1: when d3**2*s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
+ *     [q6 singular] q1: when d3**2*s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
+ *     q7: when 2*c4*c5*c6*d3**2*s4*s6 - 2*c4*d3*d5*s6**2 + 2*c5*c6*d3*d5*s4*s6 - d3**2*s4**2*s5**2*s6**2 + 2*d3**2*s4**2*s6**2 - d3**2*s4**2 - d3**2*s6**2 - d5**2*s6**2 ~ 0, q7 is free; it is held at 0; free family: q1, q2, q3, q7
+ *     [q7 singular] q1: when d3**2*s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
+ *     q1: when d3**2*s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
  *
  */
 #ifndef IIWA14_IK_H

@@ -40,11 +40,11 @@
  * no solution):
  *     q5: when a3**2*c4**2 + 2*a3*a4*c4 + 2*a3*c4*d3*s4 + a4**2 + 2*a4*d3*s4 - c4**2*d3**2 + d3**2 ~ 0, q5 is free; it is held at 0; free family: q1, q2, q3, q5, q6
  *     [q5 singular] q6: when a3**2*c4**2*c5**2 - a3**2*c4**2 + a3**2 + 2*a3*a4*c4*c5**2 + 2*a3*c4*c5**2*d3*s4 - 2*a3*c4*d3*s4 - 2*a3*d5*s4 + a4**2*c5**2 + 2*a4*c5**2*d3*s4 - c4**2*c5**2*d3**2 + c4**2*d3**2 + 2*c4*d3*d5 + c5**2*d3**2 + d5**2 ~ 0, q6 is free; it is held at 0; free family: q1, q2, q3, q6
- *     [q5 singular] [q6 singular] q3: when 1 - c2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
- *     [q5 singular] q3: when 1 - c2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
+ *     [q5 singular] [q6 singular] q3: when s2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
+ *     [q5 singular] q3: when s2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
  *     q6: when a3**2*c4**2*c5**2 - a3**2*c4**2 + a3**2 + 2*a3*a4*c4*c5**2 + 2*a3*c4*c5**2*d3*s4 - 2*a3*c4*d3*s4 - 2*a3*d5*s4 + a4**2*c5**2 + 2*a4*c5**2*d3*s4 - c4**2*c5**2*d3**2 + c4**2*d3**2 + 2*c4*d3*d5 + c5**2*d3**2 + d5**2 ~ 0, q6 is free; it is held at 0; free family: q1, q2, q3, q6
- *     [q6 singular] q3: when 1 - c2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
- *     q3: when 1 - c2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
+ *     [q6 singular] q3: when s2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
+ *     q3: when s2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
  *
  */
 #ifndef PANDA_IK_H

@@ -34,11 +34,11 @@
  * Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
  *     q5: when a3**2*c4**2 + 2*a3*a4*c4 + 2*a3*c4*d3*s4 + a4**2 + 2*a4*d3*s4 - c4**2*d3**2 + d3**2 ~ 0, q5 is free; it is held at 0; free family: q1, q2, q3, q5, q6
  *     [q5 singular] q6: when a3**2*c4**2*c5**2 - a3**2*c4**2 + a3**2 + 2*a3*a4*c4*c5**2 + 2*a3*c4*c5**2*d3*s4 - 2*a3*c4*d3*s4 - 2*a3*d5*s4 + a4**2*c5**2 + 2*a4*c5**2*d3*s4 - c4**2*c5**2*d3**2 + c4**2*d3**2 + 2*c4*d3*d5 + c5**2*d3**2 + d5**2 ~ 0, q6 is free; it is held at 0; free family: q1, q2, q3, q6
- *     [q5 singular] [q6 singular] q3: when 1 - c2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
- *     [q5 singular] q3: when 1 - c2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
+ *     [q5 singular] [q6 singular] q3: when s2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
+ *     [q5 singular] q3: when s2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
  *     q6: when a3**2*c4**2*c5**2 - a3**2*c4**2 + a3**2 + 2*a3*a4*c4*c5**2 + 2*a3*c4*c5**2*d3*s4 - 2*a3*c4*d3*s4 - 2*a3*d5*s4 + a4**2*c5**2 + 2*a4*c5**2*d3*s4 - c4**2*c5**2*d3**2 + c4**2*d3**2 + 2*c4*d3*d5 + c5**2*d3**2 + d5**2 ~ 0, q6 is free; it is held at 0; free family: q1, q2, q3, q6
- *     [q6 singular] q3: when 1 - c2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
- *     q3: when 1 - c2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
+ *     [q6 singular] q3: when s2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
+ *     q3: when s2**2 ~ 0, q3 is free; it is held at 0; free family: q1, q3
  */
 (function (root, factory) {
     "use strict";
@@ -475,7 +475,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c2 = _e18/_r18;
                                         s2 = _k18*_q18/_r18;
                                         _qa2 = Math.atan2(s2, c2);
-                                        _m19 = 1 - c2*c2;
+                                        _m19 = s2*s2;
                                         if ((_m19 < 1e-14)) {
                                             _lc3 = _out.length;
                                             for (_v19 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
@@ -593,7 +593,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c2 = _e14/_r14;
                                         s2 = _k14*_q14/_r14;
                                         _qa2 = Math.atan2(s2, c2);
-                                        _m15 = 1 - c2*c2;
+                                        _m15 = s2*s2;
                                         if ((_m15 < 1e-14)) {
                                             _lc4 = _out.length;
                                             for (_v15 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
@@ -734,7 +734,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c2 = _e9/_r9;
                                         s2 = _k9*_q9/_r9;
                                         _qa2 = Math.atan2(s2, c2);
-                                        _m10 = 1 - c2*c2;
+                                        _m10 = s2*s2;
                                         if ((_m10 < 1e-14)) {
                                             _lc6 = _out.length;
                                             for (_v10 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
@@ -850,7 +850,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c2 = _e5/_r5;
                                         s2 = _k5*_q5/_r5;
                                         _qa2 = Math.atan2(s2, c2);
-                                        _m6 = 1 - c2*c2;
+                                        _m6 = s2*s2;
                                         _C6 = _h6*s2;
                                         _S6 = (-1)*_h7*s2;
                                         if ((_m6 < 1e-14)) {

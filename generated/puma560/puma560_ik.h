@@ -36,11 +36,11 @@
  * no solution):
  *     q1: when px**2 + py**2 ~ 0, q1 is free; it is held at 0; free family: q1, q2, q4, q5, q6
  *     [q1 singular] q2: when c1**2*px**2 - c1**2*py**2 + 2*c1*px*py*s1 + py**2 + pz**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
- *     [q1 singular] [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
- *     [q1 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q1 singular] [q2 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q1 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
  *     q2: when c1**2*px**2 - c1**2*py**2 + 2*c1*px*py*s1 + py**2 + pz**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
- *     [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
- *     q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q2 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
  *
  */
 #ifndef PUMA560_IK_H

@@ -21,11 +21,11 @@ API:
 Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
     q1: when px**2 + py**2 ~ 0, q1 is free; it is held at 0; free family: q1, q2, q4, q5, q6
     [q1 singular] q2: when c1**2*px**2 - c1**2*py**2 + 2*c1*px*py*s1 + py**2 + pz**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
-    [q1 singular] [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
-    [q1 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+    [q1 singular] [q2 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+    [q1 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
     q2: when c1**2*px**2 - c1**2*py**2 + 2*c1*px*py*s1 + py**2 + pz**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
-    [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
-    q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+    [q2 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+    q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
 """
 
 import math
@@ -223,7 +223,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c5 = -_e8/_r8
                                         s5 = -_k8*_q8/_r8
                                         _qa5 = _atan2(s5, c5)
-                                        _m9 = c5*c5 - 1
+                                        _m9 = -s5*s5
                                         if (-_m9 < 1e-14):
                                             _lc2 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -301,7 +301,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c5 = -_e4/_r4
                                         s5 = -_k4*_q4/_r4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = c5*c5 - 1
+                                        _m5 = -s5*s5
                                         _C5 = (-1)*_h1*s5
                                         _S5 = _h2*s5
                                         _h0 = c1*r23*s5 + (-1)*r13*s1*s5
@@ -807,7 +807,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok11 = _ok9 & np.logical_not((_q4 == 0) & _MINUS3)
         c5 = -_e4/_r4
         s5 = -_k4*_q4/_r4
-        _m5 = c5*c5 - 1
+        _m5 = -s5*s5
         _C5 = (-1)*_h1*s5
         _S5 = _h2*s5
         _h0 = c1*r23*s5 + (-1)*r13*s1*s5

@@ -36,11 +36,11 @@
  * no solution):
  *     q1: when px**2 - px*r13/5 + py**2 - py*r23/5 + r13**2/100 + r23**2/100 ~ 0, q1 is free; it is held at 0; free family: q1, q2, q4, q5
  *     [q1 singular] q2: when -a2**2 - 2*a2*a3*c3 + 2*a2*d4*s3 - a3**2 - d4**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5
- *     [q1 singular] [q2 singular] q4: when 1 - c5**2 ~ 0, q4 is free; it is held at 0; free family: q4
- *     [q1 singular] q4: when 1 - c5**2 ~ 0, q4 is free; it is held at 0; free family: q4
+ *     [q1 singular] [q2 singular] q4: when s5**2 ~ 0, q4 is free; it is held at 0; free family: q4
+ *     [q1 singular] q4: when s5**2 ~ 0, q4 is free; it is held at 0; free family: q4
  *     q2: when -a2**2 - 2*a2*a3*c3 + 2*a2*d4*s3 - a3**2 - d4**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5
- *     [q2 singular] q4: when 1 - c5**2 ~ 0, q4 is free; it is held at 0; free family: q4
- *     q4: when 1 - c5**2 ~ 0, q4 is free; it is held at 0; free family: q4
+ *     [q2 singular] q4: when s5**2 ~ 0, q4 is free; it is held at 0; free family: q4
+ *     q4: when s5**2 ~ 0, q4 is free; it is held at 0; free family: q4
  *
  */
 #ifndef PUMA5_DIRECTION_IK_H

@@ -20,11 +20,11 @@ API:
 Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
     q1: when px**2 - px*r13/5 + py**2 - py*r23/5 + r13**2/100 + r23**2/100 ~ 0, q1 is free; it is held at 0; free family: q1, q2, q4, q5
     [q1 singular] q2: when -a2**2 - 2*a2*a3*c3 + 2*a2*d4*s3 - a3**2 - d4**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5
-    [q1 singular] [q2 singular] q4: when 1 - c5**2 ~ 0, q4 is free; it is held at 0; free family: q4
-    [q1 singular] q4: when 1 - c5**2 ~ 0, q4 is free; it is held at 0; free family: q4
+    [q1 singular] [q2 singular] q4: when s5**2 ~ 0, q4 is free; it is held at 0; free family: q4
+    [q1 singular] q4: when s5**2 ~ 0, q4 is free; it is held at 0; free family: q4
     q2: when -a2**2 - 2*a2*a3*c3 + 2*a2*d4*s3 - a3**2 - d4**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5
-    [q2 singular] q4: when 1 - c5**2 ~ 0, q4 is free; it is held at 0; free family: q4
-    q4: when 1 - c5**2 ~ 0, q4 is free; it is held at 0; free family: q4
+    [q2 singular] q4: when s5**2 ~ 0, q4 is free; it is held at 0; free family: q4
+    q4: when s5**2 ~ 0, q4 is free; it is held at 0; free family: q4
 """
 
 import math
@@ -214,7 +214,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c5 = -_e6/_r6
                                         s5 = -_k6*_q6/_r6
                                         _qa5 = _atan2(s5, c5)
-                                        _m7 = 1 - c5*c5
+                                        _m7 = s5*s5
                                         if (_m7 < 1e-14):
                                             _lc2 = len(_out)
                                             for _v7 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -265,7 +265,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c5 = -_e4/_r4
                                         s5 = -_k4*_q4/_r4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = 1 - c5*c5
+                                        _m5 = s5*s5
                                         _C5 = _h0*s5
                                         _S5 = (-1)*_h1*s5
                                         if (_m5 < 1e-14):
@@ -744,7 +744,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok11 = _ok9 & np.logical_not((_q4 == 0) & _MINUS3)
         c5 = -_e4/_r4
         s5 = -_k4*_q4/_r4
-        _m5 = 1 - c5*c5
+        _m5 = s5*s5
         _C5 = _h0*s5
         _S5 = (-1)*_h1*s5
         _fb = _fb | _any_branch((_m5 < 1e-14) & _ok11)

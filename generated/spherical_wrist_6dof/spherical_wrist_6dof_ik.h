@@ -36,11 +36,11 @@
  * no solution):
  *     q2: when a2**2 + 2*a2*a3*c3 + a3**2 ~ 0, q2 is free; it is held at 0; free family: q1, q2, q4, q5, q6
  *     [q2 singular] q1: when a2**2*c2**2 + 2*a2*a3*c2**2*c3 - 2*a2*a3*c2*s2*s3 + 2*a3**2*c2**2*c3**2 - a3**2*c2**2 - 2*a3**2*c2*c3*s2*s3 - a3**2*c3**2 + a3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
- *     [q2 singular] [q1 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
- *     [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q2 singular] [q1 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q2 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
  *     q1: when a2**2*c2**2 + 2*a2*a3*c2**2*c3 - 2*a2*a3*c2*s2*s3 + 2*a3**2*c2**2*c3**2 - a3**2*c2**2 - 2*a3**2*c2*c3*s2*s3 - a3**2*c3**2 + a3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
- *     [q1 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
- *     q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q1 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
  *
  */
 #ifndef SPHERICAL_WRIST_6DOF_IK_H

@@ -27,11 +27,11 @@
  * Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
  *     q2: when a2**2 + 2*a2*a3*c3 + a3**2 ~ 0, q2 is free; it is held at 0; free family: q1, q2, q4, q5, q6
  *     [q2 singular] q1: when a2**2*c2**2 + 2*a2*a3*c2**2*c3 - 2*a2*a3*c2*s2*s3 + 2*a3**2*c2**2*c3**2 - a3**2*c2**2 - 2*a3**2*c2*c3*s2*s3 - a3**2*c3**2 + a3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
- *     [q2 singular] [q1 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
- *     [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q2 singular] [q1 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q2 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
  *     q1: when a2**2*c2**2 + 2*a2*a3*c2**2*c3 - 2*a2*a3*c2*s2*s3 + 2*a3**2*c2**2*c3**2 - a3**2*c2**2 - 2*a3**2*c2*c3*s2*s3 - a3**2*c3**2 + a3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
- *     [q1 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
- *     q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q1 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
  */
 (function (root, factory) {
     "use strict";
@@ -363,7 +363,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c5 = -_e17/_r17;
                                         s5 = -_k17*_q17/_r17;
                                         _qa5 = Math.atan2(s5, c5);
-                                        _m18 = c5*c5 - 1;
+                                        _m18 = -s5*s5;
                                         if ((-_m18 < 1e-14)) {
                                             _lc3 = _out.length;
                                             for (_v18 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
@@ -438,7 +438,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c5 = -_e13/_r13;
                                         s5 = -_k13*_q13/_r13;
                                         _qa5 = Math.atan2(s5, c5);
-                                        _m14 = c5*c5 - 1;
+                                        _m14 = -s5*s5;
                                         if ((-_m14 < 1e-14)) {
                                             _lc4 = _out.length;
                                             for (_v14 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
@@ -533,7 +533,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c5 = -_e8/_r8;
                                         s5 = -_k8*_q8/_r8;
                                         _qa5 = Math.atan2(s5, c5);
-                                        _m9 = c5*c5 - 1;
+                                        _m9 = -s5*s5;
                                         if ((-_m9 < 1e-14)) {
                                             _lc6 = _out.length;
                                             for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
@@ -606,7 +606,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c5 = -_e4/_r4;
                                         s5 = -_k4*_q4/_r4;
                                         _qa5 = Math.atan2(s5, c5);
-                                        _m5 = c5*c5 - 1;
+                                        _m5 = -s5*s5;
                                         _C5 = _h1*s5;
                                         _S5 = (-1)*_h2*s5;
                                         if ((-_m5 < 1e-14)) {

@@ -37,11 +37,11 @@
  * no solution):
  *     q1: when d6**2*r13**2 + d6**2*r23**2 - 2*d6*px*r13 - 2*d6*py*r23 + px**2 + py**2 ~ 0, q1 is free; it is held at 0; free family: q1, q2, q4, q5, q6
  *     [q1 singular] q2: when -a2**2 - 2*a2*a3*s3 - a3**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
- *     [q1 singular] [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
- *     [q1 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q1 singular] [q2 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q1 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
  *     q2: when -a2**2 - 2*a2*a3*s3 - a3**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4, q5, q6
- *     [q2 singular] q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
- *     q6: when c5**2 - 1 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     [q2 singular] q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
+ *     q6: when -s5**2 ~ 0, q6 is free; it is held at 0; free family: q4, q6
  *
  */
 #ifndef SPHERICAL_WRIST_OFFSET_IK_H

@@ -33,12 +33,12 @@
  * Singular cases (the free joint is held at q = 0, or at the next tried value when that gives
  * no solution):
  *     q2: when q3**2 ~ 0, q2 is free; it is held at 0; free family: q1, q2, q4, q5, q6
- *     [q2 singular] q1: when -c2**2*q3**2 + d2**2 + q3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
- *     [q2 singular] [q1 singular] q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
- *     [q2 singular] q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
- *     q1: when -c2**2*q3**2 + d2**2 + q3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
- *     [q1 singular] q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
- *     q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+ *     [q2 singular] q1: when d2**2 + q3**2*s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
+ *     [q2 singular] [q1 singular] q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+ *     [q2 singular] q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+ *     q1: when d2**2 + q3**2*s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
+ *     [q1 singular] q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+ *     q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
  *
  */
 #ifndef STANFORD_IK_H

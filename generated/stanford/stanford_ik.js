@@ -26,12 +26,12 @@
  *
  * Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
  *     q2: when q3**2 ~ 0, q2 is free; it is held at 0; free family: q1, q2, q4, q5, q6
- *     [q2 singular] q1: when -c2**2*q3**2 + d2**2 + q3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
- *     [q2 singular] [q1 singular] q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
- *     [q2 singular] q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
- *     q1: when -c2**2*q3**2 + d2**2 + q3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
- *     [q1 singular] q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
- *     q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+ *     [q2 singular] q1: when d2**2 + q3**2*s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
+ *     [q2 singular] [q1 singular] q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+ *     [q2 singular] q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+ *     q1: when d2**2 + q3**2*s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
+ *     [q1 singular] q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+ *     q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
  */
 (function (root, factory) {
     "use strict";
@@ -303,15 +303,15 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
-    let _a1, _b1, _e1, _h0, _e2, _h3, _h4, _h5, _h6, _r4, _d1, _q1, _k1, q3, _m2, _a2, _r2, _t17, _x2;
-    let _lc1, _v2, c2, s2, _qa2, _t35, _m12, _lc2, _v12, c1, s1, _qa1, _e17, _r17, _d17, _q17, _k17, c5;
-    let s5, _qa5, _m18, _lc3, _v18, c4, s4, _qa4, _t31, _t32, _t33, _t34, _C20, _S20, _n20, c6, s6, _qa6;
-    let _sol, _C18, _S18, _n18, _t27, _t28, _t29, _t30, _C19, _S19, _n19, _t18, _C12, _S12, _n12, _e13;
-    let _r13, _d13, _q13, _k13, _m14, _lc4, _v14, _t23, _t24, _t25, _t26, _C16, _S16, _n16, _C14, _S14;
-    let _n14, _t19, _t20, _t21, _t22, _C15, _S15, _n15, _d2, _q2, _k2, _m3, _t0, _C3, _S3, _lc5, _v3;
-    let _e8, _r8, _d8, _q8, _k8, _m9, _lc6, _v9, _t13, _t14, _t15, _t16, _C11, _S11, _n11, _C9, _S9, _n9;
-    let _t9, _t10, _t11, _t12, _C10, _S10, _n10, _n3, _e4, _d4, _h1, _h2, _q4, _k4, _m5, _C5, _S5, _lc7;
-    let _v5, _t5, _t6, _t7, _t8, _C7, _S7, _n7, _n5, _t1, _t2, _t3, _t4, _C6, _S6, _n6;
+    let _a1, _b1, _e1, _h0, _e2, _h3, _h4, _h5, _h6, _r4, _d1, _q1, _k1, q3, _m2, _a2, _r2, _x2, _lc1;
+    let _v2, c2, s2, _qa2, _m12, _lc2, _v12, c1, s1, _qa1, _e17, _r17, _d17, _q17, _k17, c5, s5, _qa5;
+    let _m18, _lc3, _v18, c4, s4, _qa4, _t30, _t31, _t32, _t33, _C20, _S20, _n20, c6, s6, _qa6, _sol;
+    let _C18, _S18, _n18, _t26, _t27, _t28, _t29, _C19, _S19, _n19, _t17, _C12, _S12, _n12, _e13, _r13;
+    let _d13, _q13, _k13, _m14, _lc4, _v14, _t22, _t23, _t24, _t25, _C16, _S16, _n16, _C14, _S14, _n14;
+    let _t18, _t19, _t20, _t21, _C15, _S15, _n15, _d2, _q2, _k2, _m3, _t0, _C3, _S3, _lc5, _v3, _e8, _r8;
+    let _d8, _q8, _k8, _m9, _lc6, _v9, _t13, _t14, _t15, _t16, _C11, _S11, _n11, _C9, _S9, _n9, _t9;
+    let _t10, _t11, _t12, _C10, _S10, _n10, _n3, _e4, _d4, _h1, _h2, _q4, _k4, _m5, _C5, _S5, _lc7, _v5;
+    let _t5, _t6, _t7, _t8, _C7, _S7, _n7, _n5, _t1, _t2, _t3, _t4, _C6, _S6, _n6;
     _a1 = 1;
     _b1 = 0;
     _e1 = -px*px + (0.526)*px*r13 - py*py + (0.526)*py*r23 - pz*pz + (0.526)*pz*r33 - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
@@ -334,7 +334,6 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             _m2 = q3*q3;
             _a2 = -q3;
             _r2 = _a2*_a2;
-            _t17 = q3*q3;
             if ((_m2 < 1e-15)) {
                 _x2 = -pz + (0.263)*r33;
                 if ((_x2*_x2 <= 1e-13)) {
@@ -343,8 +342,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         c2 = Math.cos(_v2);
                         s2 = Math.sin(_v2);
                         _qa2 = Math.atan2(s2, c2);
-                        _t35 = q3*q3;
-                        _m12 = -_t35*c2*c2 + _t35 + 0.023716;
+                        _m12 = q3*q3*s2*s2 + 0.023716;
                         if ((_m12 < 1e-15)) {
                             _lc2 = _out.length;
                             for (_v12 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
@@ -364,19 +362,19 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c5 = -_e17/_r17;
                                         s5 = -_k17*_q17/_r17;
                                         _qa5 = Math.atan2(s5, c5);
-                                        _m18 = c5*c5 - 1;
+                                        _m18 = -s5*s5;
                                         if ((-_m18 < 1e-14)) {
                                             _lc3 = _out.length;
                                             for (_v18 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 c4 = Math.cos(_v18);
                                                 s4 = Math.sin(_v18);
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t31 = c4*s1;
-                                                _t32 = c2*s4;
-                                                _t33 = _t32*c1;
-                                                _t34 = _t32*s1;
-                                                _C20 = -_t31*r12 - _t33*r12 - _t34*r22 + c1*c4*r22 + r32*s2*s4;
-                                                _S20 = -_t31*r11 - _t33*r11 - _t34*r21 + c1*c4*r21 + r31*s2*s4;
+                                                _t30 = c4*s1;
+                                                _t31 = c2*s4;
+                                                _t32 = _t31*c1;
+                                                _t33 = _t31*s1;
+                                                _C20 = -_t30*r12 - _t32*r12 - _t33*r22 + c1*c4*r22 + r32*s2*s4;
+                                                _S20 = -_t30*r11 - _t32*r11 - _t33*r21 + c1*c4*r21 + r31*s2*s4;
                                                 _n20 = Math.sqrt(_C20*_C20 + _S20*_S20);
                                                 if ((_n20 > 0)) {
                                                     c6 = _C20/_n20;
@@ -396,12 +394,12 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 c4 = _C18/_n18;
                                                 s4 = _S18/_n18;
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t27 = c4*s1;
-                                                _t28 = c2*s4;
-                                                _t29 = _t28*c1;
-                                                _t30 = _t28*s1;
-                                                _C19 = -_t27*r12 - _t29*r12 - _t30*r22 + c1*c4*r22 + r32*s2*s4;
-                                                _S19 = -_t27*r11 - _t29*r11 - _t30*r21 + c1*c4*r21 + r31*s2*s4;
+                                                _t26 = c4*s1;
+                                                _t27 = c2*s4;
+                                                _t28 = _t27*c1;
+                                                _t29 = _t27*s1;
+                                                _C19 = -_t26*r12 - _t28*r12 - _t29*r22 + c1*c4*r22 + r32*s2*s4;
+                                                _S19 = -_t26*r11 - _t28*r11 - _t29*r21 + c1*c4*r21 + r31*s2*s4;
                                                 _n19 = Math.sqrt(_C19*_C19 + _S19*_S19);
                                                 if ((_n19 > 0)) {
                                                     c6 = _C19/_n19;
@@ -418,9 +416,9 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc2 >= 14) break;  // every branch found
                             }
                         } else {
-                            _t18 = q3*s2;
-                            _C12 = -_t18*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
-                            _S12 = -_t18*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
+                            _t17 = q3*s2;
+                            _C12 = -_t17*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
+                            _S12 = -_t17*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                             _n12 = Math.sqrt(_C12*_C12 + _S12*_S12);
                             if ((_n12 > 0)) {
                                 c1 = _C12/_n12;
@@ -439,19 +437,19 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c5 = -_e13/_r13;
                                         s5 = -_k13*_q13/_r13;
                                         _qa5 = Math.atan2(s5, c5);
-                                        _m14 = c5*c5 - 1;
+                                        _m14 = -s5*s5;
                                         if ((-_m14 < 1e-14)) {
                                             _lc4 = _out.length;
                                             for (_v14 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 c4 = Math.cos(_v14);
                                                 s4 = Math.sin(_v14);
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t23 = c4*s1;
-                                                _t24 = c2*s4;
-                                                _t25 = _t24*c1;
-                                                _t26 = _t24*s1;
-                                                _C16 = -_t23*r12 - _t25*r12 - _t26*r22 + c1*c4*r22 + r32*s2*s4;
-                                                _S16 = -_t23*r11 - _t25*r11 - _t26*r21 + c1*c4*r21 + r31*s2*s4;
+                                                _t22 = c4*s1;
+                                                _t23 = c2*s4;
+                                                _t24 = _t23*c1;
+                                                _t25 = _t23*s1;
+                                                _C16 = -_t22*r12 - _t24*r12 - _t25*r22 + c1*c4*r22 + r32*s2*s4;
+                                                _S16 = -_t22*r11 - _t24*r11 - _t25*r21 + c1*c4*r21 + r31*s2*s4;
                                                 _n16 = Math.sqrt(_C16*_C16 + _S16*_S16);
                                                 if ((_n16 > 0)) {
                                                     c6 = _C16/_n16;
@@ -471,12 +469,12 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 c4 = _C14/_n14;
                                                 s4 = _S14/_n14;
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t19 = c4*s1;
-                                                _t20 = c2*s4;
-                                                _t21 = _t20*c1;
-                                                _t22 = _t20*s1;
-                                                _C15 = -_t19*r12 - _t21*r12 - _t22*r22 + c1*c4*r22 + r32*s2*s4;
-                                                _S15 = -_t19*r11 - _t21*r11 - _t22*r21 + c1*c4*r21 + r31*s2*s4;
+                                                _t18 = c4*s1;
+                                                _t19 = c2*s4;
+                                                _t20 = _t19*c1;
+                                                _t21 = _t19*s1;
+                                                _C15 = -_t18*r12 - _t20*r12 - _t21*r22 + c1*c4*r22 + r32*s2*s4;
+                                                _S15 = -_t18*r11 - _t20*r11 - _t21*r21 + c1*c4*r21 + r31*s2*s4;
                                                 _n15 = Math.sqrt(_C15*_C15 + _S15*_S15);
                                                 if ((_n15 > 0)) {
                                                     c6 = _C15/_n15;
@@ -507,7 +505,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         c2 = _a2*_e2/_r2;
                         s2 = _a2*_k2*_q2/_r2;
                         _qa2 = Math.atan2(s2, c2);
-                        _m3 = (-1)*_t17*c2*c2 + _t17 + 0.023716;
+                        _m3 = q3*q3*s2*s2 + 0.023716;
                         _t0 = q3*s2;
                         _C3 = (-1)*_h3*_t0 + _h4;
                         _S3 = (-1)*_h5*_t0 + _h6;
@@ -530,7 +528,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c5 = -_e8/_r8;
                                         s5 = -_k8*_q8/_r8;
                                         _qa5 = Math.atan2(s5, c5);
-                                        _m9 = c5*c5 - 1;
+                                        _m9 = -s5*s5;
                                         if ((-_m9 < 1e-14)) {
                                             _lc6 = _out.length;
                                             for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
@@ -603,7 +601,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         c5 = -_e4/_r4;
                                         s5 = -_k4*_q4/_r4;
                                         _qa5 = Math.atan2(s5, c5);
-                                        _m5 = c5*c5 - 1;
+                                        _m5 = -s5*s5;
                                         _C5 = (-1)*_h1*s5;
                                         _S5 = (-1)*_h2*s5;
                                         if ((-_m5 < 1e-14)) {

@@ -20,12 +20,12 @@ API:
 
 Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
     q2: when q3**2 ~ 0, q2 is free; it is held at 0; free family: q1, q2, q4, q5, q6
-    [q2 singular] q1: when -c2**2*q3**2 + d2**2 + q3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
-    [q2 singular] [q1 singular] q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
-    [q2 singular] q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
-    q1: when -c2**2*q3**2 + d2**2 + q3**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
-    [q1 singular] q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
-    q4: when c5**2 - 1 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+    [q2 singular] q1: when d2**2 + q3**2*s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
+    [q2 singular] [q1 singular] q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+    [q2 singular] q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+    q1: when d2**2 + q3**2*s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q4, q5, q6
+    [q1 singular] q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
+    q4: when -s5**2 ~ 0, q4 is free; it is held at 0; free family: q4, q6
 """
 
 import math
@@ -175,7 +175,6 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             _m2 = q3*q3
             _a2 = -q3
             _r2 = _a2*_a2
-            _t17 = q3*q3
             if (_m2 < 1e-15):
                 _x2 = -pz + (0.263)*r33
                 if (_x2*_x2 <= 1e-13):
@@ -184,8 +183,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         c2 = _cos(_v2)
                         s2 = _sin(_v2)
                         _qa2 = _atan2(s2, c2)
-                        _t35 = q3*q3
-                        _m12 = -_t35*c2*c2 + _t35 + 0.023716
+                        _m12 = q3*q3*s2*s2 + 0.023716
                         if (_m12 < 1e-15):
                             _lc2 = len(_out)
                             for _v12 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -204,19 +202,19 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c5 = -_e17/_r17
                                         s5 = -_k17*_q17/_r17
                                         _qa5 = _atan2(s5, c5)
-                                        _m18 = c5*c5 - 1
+                                        _m18 = -s5*s5
                                         if (-_m18 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v18 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 c4 = _cos(_v18)
                                                 s4 = _sin(_v18)
                                                 _qa4 = _atan2(s4, c4)
-                                                _t31 = c4*s1
-                                                _t32 = c2*s4
-                                                _t33 = _t32*c1
-                                                _t34 = _t32*s1
-                                                _C20 = -_t31*r12 - _t33*r12 - _t34*r22 + c1*c4*r22 + r32*s2*s4
-                                                _S20 = -_t31*r11 - _t33*r11 - _t34*r21 + c1*c4*r21 + r31*s2*s4
+                                                _t30 = c4*s1
+                                                _t31 = c2*s4
+                                                _t32 = _t31*c1
+                                                _t33 = _t31*s1
+                                                _C20 = -_t30*r12 - _t32*r12 - _t33*r22 + c1*c4*r22 + r32*s2*s4
+                                                _S20 = -_t30*r11 - _t32*r11 - _t33*r21 + c1*c4*r21 + r31*s2*s4
                                                 _n20 = _sqrt(_C20*_C20 + _S20*_S20)
                                                 if (_n20 > 0):
                                                     c6 = _C20/_n20
@@ -237,12 +235,12 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 c4 = _C18/_n18
                                                 s4 = _S18/_n18
                                                 _qa4 = _atan2(s4, c4)
-                                                _t27 = c4*s1
-                                                _t28 = c2*s4
-                                                _t29 = _t28*c1
-                                                _t30 = _t28*s1
-                                                _C19 = -_t27*r12 - _t29*r12 - _t30*r22 + c1*c4*r22 + r32*s2*s4
-                                                _S19 = -_t27*r11 - _t29*r11 - _t30*r21 + c1*c4*r21 + r31*s2*s4
+                                                _t26 = c4*s1
+                                                _t27 = c2*s4
+                                                _t28 = _t27*c1
+                                                _t29 = _t27*s1
+                                                _C19 = -_t26*r12 - _t28*r12 - _t29*r22 + c1*c4*r22 + r32*s2*s4
+                                                _S19 = -_t26*r11 - _t28*r11 - _t29*r21 + c1*c4*r21 + r31*s2*s4
                                                 _n19 = _sqrt(_C19*_C19 + _S19*_S19)
                                                 if (_n19 > 0):
                                                     c6 = _C19/_n19
@@ -256,9 +254,9 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if len(_out) - _lc2 >= 14:
                                     break
                         else:
-                            _t18 = q3*s2
-                            _C12 = -_t18*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23
-                            _S12 = -_t18*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13
+                            _t17 = q3*s2
+                            _C12 = -_t17*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23
+                            _S12 = -_t17*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13
                             _n12 = _sqrt(_C12*_C12 + _S12*_S12)
                             if (_n12 > 0):
                                 c1 = _C12/_n12
@@ -276,19 +274,19 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c5 = -_e13/_r13
                                         s5 = -_k13*_q13/_r13
                                         _qa5 = _atan2(s5, c5)
-                                        _m14 = c5*c5 - 1
+                                        _m14 = -s5*s5
                                         if (-_m14 < 1e-14):
                                             _lc4 = len(_out)
                                             for _v14 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 c4 = _cos(_v14)
                                                 s4 = _sin(_v14)
                                                 _qa4 = _atan2(s4, c4)
-                                                _t23 = c4*s1
-                                                _t24 = c2*s4
-                                                _t25 = _t24*c1
-                                                _t26 = _t24*s1
-                                                _C16 = -_t23*r12 - _t25*r12 - _t26*r22 + c1*c4*r22 + r32*s2*s4
-                                                _S16 = -_t23*r11 - _t25*r11 - _t26*r21 + c1*c4*r21 + r31*s2*s4
+                                                _t22 = c4*s1
+                                                _t23 = c2*s4
+                                                _t24 = _t23*c1
+                                                _t25 = _t23*s1
+                                                _C16 = -_t22*r12 - _t24*r12 - _t25*r22 + c1*c4*r22 + r32*s2*s4
+                                                _S16 = -_t22*r11 - _t24*r11 - _t25*r21 + c1*c4*r21 + r31*s2*s4
                                                 _n16 = _sqrt(_C16*_C16 + _S16*_S16)
                                                 if (_n16 > 0):
                                                     c6 = _C16/_n16
@@ -309,12 +307,12 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 c4 = _C14/_n14
                                                 s4 = _S14/_n14
                                                 _qa4 = _atan2(s4, c4)
-                                                _t19 = c4*s1
-                                                _t20 = c2*s4
-                                                _t21 = _t20*c1
-                                                _t22 = _t20*s1
-                                                _C15 = -_t19*r12 - _t21*r12 - _t22*r22 + c1*c4*r22 + r32*s2*s4
-                                                _S15 = -_t19*r11 - _t21*r11 - _t22*r21 + c1*c4*r21 + r31*s2*s4
+                                                _t18 = c4*s1
+                                                _t19 = c2*s4
+                                                _t20 = _t19*c1
+                                                _t21 = _t19*s1
+                                                _C15 = -_t18*r12 - _t20*r12 - _t21*r22 + c1*c4*r22 + r32*s2*s4
+                                                _S15 = -_t18*r11 - _t20*r11 - _t21*r21 + c1*c4*r21 + r31*s2*s4
                                                 _n15 = _sqrt(_C15*_C15 + _S15*_S15)
                                                 if (_n15 > 0):
                                                     c6 = _C15/_n15
@@ -338,7 +336,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         c2 = _a2*_e2/_r2
                         s2 = _a2*_k2*_q2/_r2
                         _qa2 = _atan2(s2, c2)
-                        _m3 = (-1)*_t17*c2*c2 + _t17 + 0.023716
+                        _m3 = q3*q3*s2*s2 + 0.023716
                         _t0 = q3*s2
                         _C3 = (-1)*_h3*_t0 + _h4
                         _S3 = (-1)*_h5*_t0 + _h6
@@ -360,7 +358,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c5 = -_e8/_r8
                                         s5 = -_k8*_q8/_r8
                                         _qa5 = _atan2(s5, c5)
-                                        _m9 = c5*c5 - 1
+                                        _m9 = -s5*s5
                                         if (-_m9 < 1e-14):
                                             _lc6 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -430,7 +428,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c5 = -_e4/_r4
                                         s5 = -_k4*_q4/_r4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = c5*c5 - 1
+                                        _m5 = -s5*s5
                                         _C5 = (-1)*_h1*s5
                                         _S5 = (-1)*_h2*s5
                                         if (-_m5 < 1e-14):
@@ -850,7 +848,6 @@ def _solve_batch_regular(Ts, check, limits):
         _m2 = q3*q3
         _a2 = -q3
         _r2 = _a2*_a2
-        _t17 = q3*q3
         _fb = _fb | _any_branch((_m2 < 1e-15) & _ok3)
         _d2 = -_e2*_e2 + _r2
         _ok4 = _ok3 & (_d2 >= -_grel*_r2)
@@ -860,7 +857,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok6 = _ok4 & np.logical_not((_q2 == 0) & _MINUS2)
         c2 = _a2*_e2/_r2
         s2 = _a2*_k2*_q2/_r2
-        _m3 = (-1)*_t17*c2*c2 + _t17 + 0.023716
+        _m3 = q3*q3*s2*s2 + 0.023716
         _t0 = q3*s2
         _C3 = (-1)*_h3*_t0 + _h4
         _S3 = (-1)*_h5*_t0 + _h6
@@ -880,7 +877,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok10 = _ok8 & np.logical_not((_q4 == 0) & _MINUS3)
         c5 = -_e4/_r4
         s5 = -_k4*_q4/_r4
-        _m5 = c5*c5 - 1
+        _m5 = -s5*s5
         _C5 = (-1)*_h1*s5
         _S5 = (-1)*_h2*s5
         _fb = _fb | _any_branch((-_m5 < 1e-14) & _ok10)

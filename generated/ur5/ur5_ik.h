@@ -37,10 +37,10 @@
  * Singular cases (the free joint is held at q = 0, or at the next tried value when that gives
  * no solution):
  *     q1: when d6**2*r13**2 + d6**2*r23**2 - 2*d6*px*r13 - 2*d6*py*r23 + px**2 + py**2 ~ 0, q1 is free; it is held at 0; free family: q1, q2, q3, q4, q5, q6
- *     [q1 singular] phi234: when c5**2 - 1 ~ 0, phi234 is free; it is held at 0; free family: q2, q3, q4, q6
+ *     [q1 singular] phi234: when -s5**2 ~ 0, phi234 is free; it is held at 0; free family: q2, q3, q4, q6
  *     [q1 singular] [phi234 singular] q2: when -a2**2 - 2*a2*a3*c3 - a3**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4
  *     [q1 singular] q2: when -a2**2 - 2*a2*a3*c3 - a3**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4
- *     phi234: when c5**2 - 1 ~ 0, phi234 is free; it is held at 0; free family: q2, q3, q4, q6
+ *     phi234: when -s5**2 ~ 0, phi234 is free; it is held at 0; free family: q2, q3, q4, q6
  *     [phi234 singular] q2: when -a2**2 - 2*a2*a3*c3 - a3**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4
  *     q2: when -a2**2 - 2*a2*a3*c3 - a3**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4
  *

@@ -26,10 +26,10 @@
  *
  * Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
  *     q1: when d6**2*r13**2 + d6**2*r23**2 - 2*d6*px*r13 - 2*d6*py*r23 + px**2 + py**2 ~ 0, q1 is free; it is held at 0; free family: q1, q2, q3, q4, q5, q6
- *     [q1 singular] phi234: when c5**2 - 1 ~ 0, phi234 is free; it is held at 0; free family: q2, q3, q4, q6
+ *     [q1 singular] phi234: when -s5**2 ~ 0, phi234 is free; it is held at 0; free family: q2, q3, q4, q6
  *     [q1 singular] [phi234 singular] q2: when -a2**2 - 2*a2*a3*c3 - a3**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4
  *     [q1 singular] q2: when -a2**2 - 2*a2*a3*c3 - a3**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4
- *     phi234: when c5**2 - 1 ~ 0, phi234 is free; it is held at 0; free family: q2, q3, q4, q6
+ *     phi234: when -s5**2 ~ 0, phi234 is free; it is held at 0; free family: q2, q3, q4, q6
  *     [phi234 singular] q2: when -a2**2 - 2*a2*a3*c3 - a3**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4
  *     q2: when -a2**2 - 2*a2*a3*c3 - a3**2 ~ 0, q2 is free; it is held at 0; free family: q2, q4
  */
@@ -359,7 +359,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         c5 = -_e2/_r2;
                         s5 = -_k2*_q2/_r2;
                         _qa5 = Math.atan2(s5, c5);
-                        _m3 = c5*c5 - 1;
+                        _m3 = -s5*s5;
                         _C3 = _h3*s5;
                         _S3 = (-1)*r33*s5;
                         _h0 = _h4 - 0.00677329*c5*c5;

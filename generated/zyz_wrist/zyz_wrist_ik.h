@@ -27,7 +27,7 @@
  *
  * Singular cases (the free joint is held at q = 0, or at the next tried value when that gives
  * no solution):
- *     q1: when 1 - c2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
+ *     q1: when s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
  *
  */
 #ifndef ZYZ_WRIST_IK_H

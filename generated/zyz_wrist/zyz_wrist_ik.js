@@ -22,7 +22,7 @@
  *     JOINT_NAMES, BASE_LINK, TIP_LINK, CHECK_DEFAULT, FREE_JOINTS, N_FREE
  *
  * Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
- *     q1: when 1 - c2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
+ *     q1: when s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
  */
 (function (root, factory) {
     "use strict";
@@ -267,7 +267,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             c2 = -_e1/_r1;
             s2 = -_k1*_q1/_r1;
             _qa2 = Math.atan2(s2, c2);
-            _m2 = 1 - c2*c2;
+            _m2 = s2*s2;
             _C2 = r13*s2;
             _S2 = r23*s2;
             if ((_m2 < 1e-14)) {

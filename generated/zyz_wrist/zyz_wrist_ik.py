@@ -16,7 +16,7 @@ API:
     jacobian(q) -> (6, N_JOINTS) geometric Jacobian of the tool point in the base frame
 
 Singular cases (the free joint is held at q = 0, or at mid-limits when 0 is outside its limits):
-    q1: when 1 - c2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
+    q1: when s2**2 ~ 0, q1 is free; it is held at 0; free family: q1, q3
 """
 
 import math
@@ -125,7 +125,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             c2 = -_e1/_r1
             s2 = -_k1*_q1/_r1
             _qa2 = _atan2(s2, c2)
-            _m2 = 1 - c2*c2
+            _m2 = s2*s2
             _C2 = r13*s2
             _S2 = r23*s2
             if (_m2 < 1e-14):
@@ -504,7 +504,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok3 = _ok1 & np.logical_not((_q1 == 0) & _MINUS1)
         c2 = -_e1/_r1
         s2 = -_k1*_q1/_r1
-        _m2 = 1 - c2*c2
+        _m2 = s2*s2
         _C2 = r13*s2
         _S2 = r23*s2
         _fb = _fb | _any_branch((_m2 < 1e-14) & _ok3)

@@ -153,15 +153,26 @@ class Algebra:
 
     def nf(self, p: PolyElement) -> PolyElement:
         """Normal form modulo s^2 + c^2 - 1 for every cos/sin pair (s^2 -> 1 - c^2)."""
-        R = self.R
-        needs = self._needs_nf
-        if not any(map(needs, p.itermonoms())):
+        if not any(map(self._needs_nf, p.itermonoms())):
             return p
+        return self._reduce(p, self._pairs_idx)
+
+    def fewest_terms(self, p: PolyElement) -> PolyElement:
+        """p, or its form with c^2 -> 1 - s^2 instead when that has fewer terms: a measure printed as
+        0.16*s2**2 rather than 0.16 - 0.16*c2**2 is exactly 0 where s2 is, and free of cancellation near it."""
+        if not any(m[ci] >= 2 for m in p.itermonoms() for _, ci in self._pairs_idx):
+            return p
+        dual = self._reduce(p, [(ci, si) for si, ci in self._pairs_idx])
+        return dual if len(dual.terms()) < len(p.terms()) else p
+
+    def _reduce(self, p: PolyElement, pairs) -> PolyElement:
+        """p with x^2 -> 1 - y^2 for every (x, y) index pair of `pairs`."""
+        R = self.R
         out = {}
         pending = list(p.items())
         while pending:
             monom, coeff = pending.pop()
-            for si, ci in self._pairs_idx:
+            for si, ci in pairs:
                 if monom[si] >= 2:
                     m1 = list(monom)
                     m1[si] -= 2

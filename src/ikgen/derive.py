@@ -738,7 +738,7 @@ class Deriver:
         inconsistent = None
         if cand.method in ("acos_bsin", "cos", "sin"):
             inconsistent = self.alg.to_expr(dict(cand.inputs)["e"])
-        measure = self._expr(cand.measure)
+        measure = self._expr(self.alg.fewest_terms(cand.measure))
         return Singular(measure, tol, j, q_free, family, tuple(rest), inconsistent, free_step.var,
                         self._free_values(cand, q_free))
 
