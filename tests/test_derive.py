@@ -82,3 +82,27 @@ def test_coaxial_joints_are_reported_as_redundant():
     with pytest.raises(DerivationError) as exc:
         derive(load_robot(_path("coaxial")), time_limit=60)
     assert "q1 and q2" in str(exc.value) and "redundant" in str(exc.value)
+
+
+@pytest.mark.parametrize("lower", [0.0, -1.0], ids=["from_0", "through_0"])
+def test_a_prismatic_joint_that_can_be_zero_gives_the_free_family(lower, tmp_path):
+    """The Stanford arm with its prismatic q3 allowed down to 0 (or through it): at q3 = 0 the wrist centre lies
+    on the shoulder's circle, q2 is free (the singular case q3^2 ~ 0) and the pose is on q3's reach boundary.
+    The quadratic's discriminant is then a difference of lengths squared that rounds to either side of 0, and
+    the guard's slack relative to b^2 + 4|a e| alone was 0: 28 % of the round-angle poses came back empty. With
+    the slack relative to the length scale too, every round-angle configuration is recovered."""
+    import dataclasses
+
+    from ikgen.codegen.python_backend import emit_python
+    from ikgen.verify import load_module, verify
+
+    robot = load_robot(_path("stanford"))
+    joints = tuple(dataclasses.replace(j, limits=(lower, 1.0)) if not j.revolute else j for j in robot.joints)
+    robot = dataclasses.replace(robot, joints=joints)
+    plan = derive(robot)
+    path = tmp_path / "stanford_ik.py"
+    path.write_text(emit_python(plan), encoding="utf-8")
+    module = load_module(str(path), f"_stanford_zero_{int(lower)}_ik")
+    report = verify(plan.robot, module, n=100, seed=5, n_special=300)
+    assert report.wrong == 0 and report.special_wrong == 0 and report.recalled == report.samples, report.failures
+    assert report.special_recalled == report.special_samples, report.failures

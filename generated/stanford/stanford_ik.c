@@ -892,8 +892,8 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
         _b1 = 0.0;
         _e1 = -px*px + (0.526)*px*r13 - py*py + (0.526)*py*r23 - pz*pz + (0.526)*pz*r33 - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
         _d1 = -4.0*_a1*_e1 + _b1*_b1;
-        if (_d1 >= -_grel*(_b1*_b1 + 4.0*fabs(_a1*_e1))) {
-            if (_d1 <= 1e-14*_b1*_b1) {
+        if (_d1 >= -_grel*(0.27667600000000003*_a1*_a1 + _b1*_b1 + 4.0*fabs(_a1*_e1))) {
+            if (_d1 <= 2.7667600000000004e-15*_a1*_a1 + 1e-14*_b1*_b1) {
                 _q1 = 0.0;
             } else {
                 _q1 = sqrt(_d1);

@@ -323,8 +323,8 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     _h6 = -0.154*px + (0.040502)*r13;
     _r4 = 1;
     _d1 = _h0;
-    if ((_d1 >= -_grel*(_b1*_b1 + 4*Math.abs(_a1*_e1)))) {
-        if ((_d1 <= 1e-14*_b1*_b1)) {
+    if ((_d1 >= -_grel*(0.27667600000000003*_a1*_a1 + _b1*_b1 + 4*Math.abs(_a1*_e1)))) {
+        if ((_d1 <= 2.7667600000000004e-15*_a1*_a1 + 1e-14*_b1*_b1)) {
             _q1 = 0;
         } else {
             _q1 = Math.sqrt(_d1);

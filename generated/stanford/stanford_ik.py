@@ -165,8 +165,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _h6 = -0.154*px + (0.040502)*r13
     _r4 = 1
     _d1 = _h0
-    if (_d1 >= -_grel*(_b1*_b1 + 4*abs(_a1*_e1))):
-        if (_d1 <= 1e-14*_b1*_b1):
+    if (_d1 >= -_grel*(0.27667600000000003*_a1*_a1 + _b1*_b1 + 4*abs(_a1*_e1))):
+        if (_d1 <= 2.7667600000000004e-15*_a1*_a1 + 1e-14*_b1*_b1):
             _q1 = 0
         else:
             _q1 = _sqrt(_d1)
@@ -839,8 +839,8 @@ def _solve_batch_regular(Ts, check, limits):
         _h6 = -0.154*px + (0.040502)*r13
         _r4 = 1
         _d1 = _h0
-        _ok1 = _ok & (_d1 >= -_grel*(_b1*_b1 + 4*np.abs(_a1*_e1)))
-        _if2 = (_d1 <= 1e-14*_b1*_b1)
+        _ok1 = _ok & (_d1 >= -_grel*(0.27667600000000003*_a1*_a1 + _b1*_b1 + 4*np.abs(_a1*_e1)))
+        _if2 = (_d1 <= 2.7667600000000004e-15*_a1*_a1 + 1e-14*_b1*_b1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
         _ok3 = _ok1 & np.logical_not((_q1 == 0) & _MINUS1)

@@ -286,8 +286,14 @@ class TreeBuilder:
         disc, sq, k = S(f"_d{i}"), S(f"_q{i}"), S(f"_k{i}")
         out = [self.assign([(f"_a{i}", a), (f"_b{i}", b), (f"_e{i}", e)]), ("assign", [(f"_d{i}", B * B - 4 * A * E)])]
         loop = ("loop2", f"_k{i}", sp.Eq(sq, 0), [("assign", [(qname, (-B + k * sq) / (2 * A))])] + children())
-        merge = ("select", disc <= 1e-14 * B * B, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
-        out.append(("guard", disc >= -GREL * (B * B + 4 * sp.Abs(A * E)), [merge, loop]))
+        # the discriminant's scale: b^2 and 4|a e|, and for a length 4 a^2 L^2, since e (a length squared) is a
+        # difference of such terms and is ~0 at the reach boundary itself (a Stanford arm's q3 = 0), where
+        # b^2 + 4|a e| alone would leave no slack for the rounding of e
+        floor = sp.Integer(0)
+        if not self.plan.robot.joints[step.joints[0] - 1].revolute:
+            floor = 4 * A * A * sp.Float(float(self.plan.length_scale) ** 2, 17)
+        merge = ("select", disc <= 1e-14 * (B * B + floor), [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
+        out.append(("guard", disc >= -GREL * (B * B + 4 * sp.Abs(A * E) + floor), [merge, loop]))
         return out
 
     def _sum_of_angles(self, step, i, children):
