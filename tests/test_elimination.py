@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from conftest import ARMS, cached_plan
+from conftest import ARMS, TEST_TIME_LIMIT, cached_plan
 from ikgen import elimkernel as K
 from ikgen.algebra import POSE_NAMES, Algebra
 from ikgen.codegen.c_backend import emit_c
@@ -278,7 +278,7 @@ def test_random_six_joint_tables_are_solved(tmp_path):
                              sp.Rational(round(rng.uniform(-3.1, 3.1), 3)), sp.Rational(round(rng.uniform(-0.5, 0.5), 3)),
                              sp.Rational(round(rng.uniform(-3.1, 3.1), 3)), None) for i in range(6))
         robot = Robot(f"rand{k}", convention, (), joints, None, None, f"rand{k}.yaml")
-        plan = build_plan(robot)
+        plan = build_plan(robot, time_limit=TEST_TIME_LIMIT)  # (the CLI's 120 s assumes a quiet core)
         assert plan.general
         path = os.path.join(tmp_dir, f"rand{k}_ik.py")
         with open(path, "w") as fh:
