@@ -17,6 +17,31 @@ from .task_code import python_as_pose, python_constants, python_target
 from .tree import S, TreeBuilder, emit_bound, sub_blocks
 
 
+class SolverPrinter(PyPrinter):
+    """PyPrinter for the scalar solver, where every value is a float: integer literals print as floats
+    (2.0*x: CPython's float fast path; 2*x converts the int on every call), and a factor -1 inside an
+    unevaluated product prints as a leading minus, not as the product (-1)*x*y. Both give the same bits:
+    an int converts to that float exactly, and negation commutes with rounding."""
+
+    def _print_Integer(self, expr):
+        return f"{int(expr)}.0"
+
+    def _print_Pow(self, expr, rational=False):
+        base, exp = expr.args
+        if exp.is_Integer and exp > 4:
+            return f"{self.parenthesize(base, 100)}**{int(exp)}"  # an int exponent: x**5, not x**5.0
+        return super()._print_Pow(expr, rational)
+
+    def _print_Mul(self, expr):
+        args = expr.args
+        if sp.S.NegativeOne in args[1:]:
+            rest = list(args)
+            rest.remove(sp.S.NegativeOne)
+            inner = sp.Mul(*rest, evaluate=False) if len(rest) > 1 else rest[0]
+            return "-" + self.parenthesize(inner, 50)  # 50: the precedence of a product
+        return super()._print_Mul(expr)
+
+
 class _Lines:
     def __init__(self, printer: PyPrinter):
         self.p = printer
@@ -294,7 +319,8 @@ def emit_python(plan: Plan) -> str:
     once = {n for n in builder.hoistable if counts.get(n) == 1}
     tree, top = hoist(tree, set(), once, Temps("_h"))
     tree = ([("assign", top)] if top else []) + tree
-    body = _Lines(printer)
+    solver_printer = SolverPrinter({"fully_qualified_modules": False})
+    body = _Lines(solver_printer)
     body.free_kw = "".join(f", {p.name}={p.name}" for p in robot.free_parameters)
     body.has_limits = any(j.limits is not None for j in robot.joints)
     body.revolute = [j.revolute for j in robot.joints]
@@ -309,9 +335,9 @@ def emit_python(plan: Plan) -> str:
 
     # FK in the DH angle cos/sin (used by fk() and by the residual check)
     fk_assign = builder.fk_assignments()
-    fk_lines = [f"{n} = {printer.doprint(v)}" for n, v in fk_assign]
+    fk_lines = [f"{n} = {solver_printer.doprint(v)}" for n, v in fk_assign]
     free = [p.name for p in robot.free_parameters]
-    runtime_consts = [f"{n} = {printer.doprint(e)}" for n, e in builder.runtime_constants]
+    runtime_consts = [f"{n} = {solver_printer.doprint(e)}" for n, e in builder.runtime_constants]
 
     joint_cs = []
     for joint, off in zip(robot.joints, plan.offsets):
