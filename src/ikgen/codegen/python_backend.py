@@ -38,8 +38,95 @@ class SolverPrinter(PyPrinter):
             rest = list(args)
             rest.remove(sp.S.NegativeOne)
             inner = sp.Mul(*rest, evaluate=False) if len(rest) > 1 else rest[0]
-            return "-" + self.parenthesize(inner, 50)  # 50: the precedence of a product
+            return "-" + self.parenthesize(inner, 50, strict=True)  # 50: the precedence of a product
         return super()._print_Mul(expr)
+
+    def _print_Symbol(self, expr):
+        text = self.literals.get(expr.name)
+        return text if text is not None else super()._print_Symbol(expr)
+
+    literals: dict[str, str] = {}  # names of numeric constants -> the literal printed in their place
+
+
+def _map_exprs(node: tuple, f) -> tuple:
+    """The node with f applied to every expression it holds (its blocks mapped too)."""
+    kind = node[0]
+    pairs = lambda ps: [(n, f(e)) for n, e in ps]  # noqa: E731
+    if kind == "assign":
+        return ("assign", pairs(node[1]))
+    if kind == "guard":
+        return ("guard", f(node[1]), [_map_exprs(n, f) for n in node[2]])
+    if kind == "select":
+        return ("select", f(node[1]), pairs(node[2]), pairs(node[3]))
+    if kind == "singular":
+        return ("singular", f(node[1]), [_map_exprs(n, f) for n in node[2]], [_map_exprs(n, f) for n in node[3]])
+    if kind in ("loop2", "free_loop"):
+        merge = f(node[2]) if kind == "loop2" else node[2]
+        return (kind, node[1], merge, [_map_exprs(n, f) for n in node[3]])
+    if kind == "roots":
+        mat = lambda M: tuple(tuple(f(e) for e in row) for row in M)  # noqa: E731
+        return node[:2] + (mat(node[2]), mat(node[3])) + node[4:7] + ([_map_exprs(n, f) for n in node[7]],)
+    if kind == "trig_roots":
+        return node[:3] + (tuple(f(c) for c in node[3]), [_map_exprs(n, f) for n in node[4]])
+    if kind in ("emit", "emit_polish"):
+        return (kind, [f(q) for q in node[1]], node[2])
+    raise ValueError(kind)
+
+
+def _drop_assignments(nodes: list, names: set[str]) -> list:
+    out = []
+    for node in nodes:
+        if node[0] == "assign":
+            keep = [(n, e) for n, e in node[1] if n not in names]
+            if keep:
+                out.append(("assign", keep))
+            continue
+        blocks = sub_blocks(node)
+        if node[0] == "guard":
+            node = ("guard", node[1], _drop_assignments(node[2], names))
+        elif node[0] == "singular":
+            node = ("singular", node[1], _drop_assignments(node[2], names), _drop_assignments(node[3], names))
+        elif blocks:
+            node = node[:-1] + (_drop_assignments(node[-1], names),)
+        out.append(node)
+    return out
+
+
+def fold_constants(tree: list) -> tuple[list, dict[str, str]]:
+    """Temporaries assigned a number once (a reach radius that is a constant, 1 for a unit vector's
+    pair): a 1 is substituted (x/1 is x exactly), another number is printed as a literal in place of
+    the name (the same operations, and CPython folds 1e-14*0.25 when it compiles). Returns the tree
+    without those assignments and {name: literal} for the printer."""
+    counts: dict[str, int] = {}
+    _count_assignments(tree, counts)
+    numbers: dict[str, sp.Expr] = {}
+
+    def walk(nodes):
+        for node in nodes:
+            if node[0] == "assign":
+                for name, expr in node[1]:
+                    if name.startswith("_") and counts.get(name) == 1 and sp.sympify(expr).is_Number:
+                        numbers[name] = sp.sympify(expr)
+            for block in sub_blocks(node):
+                walk(block)
+
+    walk(tree)
+    if not numbers:
+        return tree, {}
+    ones = {S(n): sp.Integer(1) for n, v in numbers.items() if v == 1}
+    literals = {n: _float(v) if v >= 0 else f"({_float(v)})" for n, v in numbers.items() if v != 1}
+
+    def sub(e):
+        if isinstance(e, (int, float)) or not ones:
+            return e
+        e = sp.sympify(e)
+        return e.xreplace(ones) if e.free_symbols & set(ones) else e
+
+    return [_map_exprs(n, sub) for n in _drop_assignments(tree, set(numbers))], literals
+
+
+def _float(v) -> str:
+    return repr(float(v))
 
 
 class _Lines:
@@ -51,6 +138,7 @@ class _Lines:
         self.leaf_q: dict[int, object] = {}  # revolute joint -> its output angle in c<j>, s<j>
         self.starts: list[str] = []  # the enclosing free loops' start counts (innermost last)
         self.n = 0  # joints
+        self.settle = False  # a solution outside the free loops: _settle runs after the tree
 
     def add(self, indent: int, text: str) -> None:
         self.lines.append("    " * indent + text)
@@ -134,7 +222,12 @@ class _Lines:
                 _, qs, mask = node
                 values = ", ".join(f"_qa{j}" if j in self.leaf_q else self.expr(q)
                                    for j, q in enumerate(qs, start=1))
-                # flat output: the joint values, then the free-family mask, for each solution
+                if not self.starts:
+                    # flat output: the joint values, then the free-family mask; wrapped, checked and
+                    # clipped after the tree (_settle), so one statement per solution
+                    self.add(indent, f"_out += ({values}, {mask})")
+                    self.settle = True
+                    continue
                 self.add(indent, f"_sol = ({values}{',' if len(qs) == 1 else ''})")
                 if any(self.revolute):  # atan2 rounds to -pi near the cut; the contract is (-pi, pi]
                     self.add(indent, "if -_PI in _sol:")
@@ -320,6 +413,7 @@ def emit_python(plan: Plan) -> str:
     tree, top = hoist(tree, set(), once, Temps("_h"))
     tree = ([("assign", top)] if top else []) + tree
     solver_printer = SolverPrinter({"fully_qualified_modules": False})
+    folded, solver_printer.literals = fold_constants(tree)
     body = _Lines(solver_printer)
     body.free_kw = "".join(f", {p.name}={p.name}" for p in robot.free_parameters)
     body.has_limits = any(j.limits is not None for j in robot.joints)
@@ -327,7 +421,7 @@ def emit_python(plan: Plan) -> str:
     body.n = robot.n
     leaf = builder.leaf(0)
     body.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
-    body.tree(tree, 1)
+    body.tree(folded, 1)
     if plan.numeric:  # no closed form: the multi-start Newton solver fills _out
         body.lines = [f"    for _sol in _numeric_solutions(_tgt, limits{body.free_kw}):",
                       f"        if not check or _residual(_sol, _tgt{body.free_kw}) <= {_TOL_NAME}:",
@@ -370,6 +464,8 @@ def emit_python(plan: Plan) -> str:
         param_values=[(p.name, repr(float(p.value))) for p in robot.parameters if p.value is not None],
         runtime_consts=runtime_consts,
         body=body.lines,
+        settle_cond=" or ".join(["check"] + ["limits"] * body.has_limits + ["-_PI in _out"] * any(body.revolute))
+        if body.settle else "",
         batch_lines=batch_lines(plan, tree),
         fk_lines=fk_lines,
         joint_cs=joint_cs,
