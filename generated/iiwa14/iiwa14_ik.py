@@ -206,35 +206,33 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
-    if _z != _z or _z in (math.inf, -math.inf):
+    if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
     _e2 = px*px - 0.252*px*r13 + py*py - 0.252*py*r23 + pz*pz - 0.252*pz*r33 - 0.72*pz + (0.015876)*r13*r13 + (0.015876)*r23*r23 + (0.015876)*r33*r33 + (0.09072)*r33 - 0.2068
-    _r2 = 0.112896
     _e3 = px*r13 + py*r23 + pz*r33 - 0.36*r33 - 0.126
     _t0 = px*r12 + py*r22 + pz*r32 - 0.36*r32
     _t4 = px*r11 + py*r21 + pz*r31 - 0.36*r31
     _h5 = -pz + (0.126)*r33
-    _r5 = 0.1764
     _h6 = -px + (0.126)*r13
     _h7 = -py + (0.126)*r23
     c5 = _cos(_fr0)
     s5 = _sin(_fr0)
     _qa5 = _atan2(s5, c5)
-    _d2 = -_e2*_e2 + _r2
+    _d2 = -_e2*_e2 + 0.112896
     _t263 = c5*c5
     _t126 = (0.1764)*c5*c5
-    if (_d2 >= -_grel*_r2):
-        if (_d2 <= 1e-14*_r2):
-            _q2 = 0
+    if (_d2 >= -_grel*0.112896):
+        if (_d2 <= 1e-14*0.112896):
+            _q2 = 0.0
         else:
             _q2 = _sqrt(_d2)
-        for _k2 in ((1.0,) if (_q2 == 0) else (1.0, -1.0)):
-            c4 = (0.336)*_e2/_r2
-            s4 = (0.336)*_k2*_q2/_r2
+        for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
+            c4 = (0.336)*_e2/0.112896
+            s4 = (0.336)*_k2*_q2/0.112896
             _qa4 = _atan2(s4, c4)
             _t262 = (0.1764)*c4*c4
-            _m3 = (-1)*_t262*_t263 + _t262 + (0.1764)*_t263 + (0.336)*c4 + 0.16
+            _m3 = -_t262*_t263 + _t262 + (0.1764)*_t263 + (0.336)*c4 + 0.16
             _a3 = (0.42)*c4 + 0.4
             _b3 = (0.42)*c5*s4
             _r3 = _a3*_a3 + _b3*_b3
@@ -267,16 +265,15 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _qa7 = _atan2(s7, c7)
                                 _t196 = (0.4)*s6
                                 _e18 = -_t196*c7*r31 + _t196*r32*s7 + (0.4)*c6*r33 - pz + (0.126)*r33 + 0.36
-                                _r18 = 0.1764
-                                _d18 = -_e18*_e18 + _r18
-                                if (_d18 >= -_grel*_r18):
-                                    if (_d18 <= 1e-14*_r18):
-                                        _q18 = 0
+                                _d18 = -_e18*_e18 + 0.1764
+                                if (_d18 >= -_grel*0.1764):
+                                    if (_d18 <= 1e-14*0.1764):
+                                        _q18 = 0.0
                                     else:
                                         _q18 = _sqrt(_d18)
-                                    for _k18 in ((1.0,) if (_q18 == 0) else (1.0, -1.0)):
-                                        c2 = -0.42*_e18/_r18
-                                        s2 = -0.42*_k18*_q18/_r18
+                                    for _k18 in ((1.0,) if (_q18 == 0.0) else (1.0, -1.0)):
+                                        c2 = -0.42*_e18/0.1764
+                                        s2 = -0.42*_k18*_q18/0.1764
                                         _qa2 = _atan2(s2, c2)
                                         _m19 = 0.1764 - 0.1764*c2*c2
                                         if (_m19 < 1e-15):
@@ -315,7 +312,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C21 = _t229*_t230 + _t229*_t231 + _t232*_t233 - _t232*_t237 - _t234*_t235 - _t234*_t236 + _t239*_t240 - _t239*_t243 + _t241*_t242 - _t241*_t244
                                                 _S21 = _t229*_t246*r23 - _t230*_t252 - _t231*_t252 - _t233*_t245 - _t234*_t246*r13 + _t235*_t250 + _t236*_t250 + _t237*_t245 + _t240*_t248 + _t240*_t254 + _t242*_t251 + _t242*_t255 - _t243*_t248 - _t243*_t254 - _t244*_t251 - _t244*_t255
                                                 _n21 = _sqrt(_C21*_C21 + _S21*_S21)
-                                                if (_n21 > 0):
+                                                if (_n21 > 0.0):
                                                     c3 = _C21/_n21
                                                     s3 = _S21/_n21
                                                     _qa3 = _atan2(s3, c3)
@@ -335,7 +332,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C19 = -_t201*(_t197*r13 - _t199*r11 + _t200*r12 - px + (0.126)*r13)
                                             _S19 = -_t201*(_t197*r23 - _t199*r21 + _t200*r22 - py + (0.126)*r23)
                                             _n19 = _sqrt(_C19*_C19 + _S19*_S19)
-                                            if (_n19 > 0):
+                                            if (_n19 > 0.0):
                                                 c1 = _C19/_n19
                                                 s1 = _S19/_n19
                                                 _qa1 = _atan2(s1, c1)
@@ -369,7 +366,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C20 = _t202*_t203 + _t202*_t204 + _t205*_t206 - _t205*_t210 - _t207*_t208 - _t207*_t209 + _t212*_t213 - _t212*_t216 + _t214*_t215 - _t214*_t217
                                                 _S20 = _t202*_t219*r23 - _t203*_t225 - _t204*_t225 - _t206*_t218 - _t207*_t219*r13 + _t208*_t223 + _t209*_t223 + _t210*_t218 + _t213*_t221 + _t213*_t227 + _t215*_t224 + _t215*_t228 - _t216*_t221 - _t216*_t227 - _t217*_t224 - _t217*_t228
                                                 _n20 = _sqrt(_C20*_C20 + _S20*_S20)
-                                                if (_n20 > 0):
+                                                if (_n20 > 0.0):
                                                     c3 = _C20/_n20
                                                     s3 = _S20/_n20
                                                     _qa3 = _atan2(s3, c3)
@@ -389,22 +386,21 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             _C13 = -_t131*_t133 - _t134*_t135
                             _S13 = _t131*_t134 - _t133*_t135
                             _n13 = _sqrt(_C13*_C13 + _S13*_S13)
-                            if (_n13 > 0):
+                            if (_n13 > 0.0):
                                 c7 = _C13/_n13
                                 s7 = _S13/_n13
                                 _qa7 = _atan2(s7, c7)
                                 _t136 = (0.4)*s6
                                 _e14 = -_t136*c7*r31 + _t136*r32*s7 + (0.4)*c6*r33 - pz + (0.126)*r33 + 0.36
-                                _r14 = 0.1764
-                                _d14 = -_e14*_e14 + _r14
-                                if (_d14 >= -_grel*_r14):
-                                    if (_d14 <= 1e-14*_r14):
-                                        _q14 = 0
+                                _d14 = -_e14*_e14 + 0.1764
+                                if (_d14 >= -_grel*0.1764):
+                                    if (_d14 <= 1e-14*0.1764):
+                                        _q14 = 0.0
                                     else:
                                         _q14 = _sqrt(_d14)
-                                    for _k14 in ((1.0,) if (_q14 == 0) else (1.0, -1.0)):
-                                        c2 = -0.42*_e14/_r14
-                                        s2 = -0.42*_k14*_q14/_r14
+                                    for _k14 in ((1.0,) if (_q14 == 0.0) else (1.0, -1.0)):
+                                        c2 = -0.42*_e14/0.1764
+                                        s2 = -0.42*_k14*_q14/0.1764
                                         _qa2 = _atan2(s2, c2)
                                         _m15 = 0.1764 - 0.1764*c2*c2
                                         if (_m15 < 1e-15):
@@ -443,7 +439,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C17 = _t169*_t170 + _t169*_t171 + _t172*_t173 - _t172*_t177 - _t174*_t175 - _t174*_t176 + _t179*_t180 - _t179*_t183 + _t181*_t182 - _t181*_t184
                                                 _S17 = _t169*_t186*r23 - _t170*_t192 - _t171*_t192 - _t173*_t185 - _t174*_t186*r13 + _t175*_t190 + _t176*_t190 + _t177*_t185 + _t180*_t188 + _t180*_t194 + _t182*_t191 + _t182*_t195 - _t183*_t188 - _t183*_t194 - _t184*_t191 - _t184*_t195
                                                 _n17 = _sqrt(_C17*_C17 + _S17*_S17)
-                                                if (_n17 > 0):
+                                                if (_n17 > 0.0):
                                                     c3 = _C17/_n17
                                                     s3 = _S17/_n17
                                                     _qa3 = _atan2(s3, c3)
@@ -463,7 +459,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C15 = -_t141*(_t137*r13 - _t139*r11 + _t140*r12 - px + (0.126)*r13)
                                             _S15 = -_t141*(_t137*r23 - _t139*r21 + _t140*r22 - py + (0.126)*r23)
                                             _n15 = _sqrt(_C15*_C15 + _S15*_S15)
-                                            if (_n15 > 0):
+                                            if (_n15 > 0.0):
                                                 c1 = _C15/_n15
                                                 s1 = _S15/_n15
                                                 _qa1 = _atan2(s1, c1)
@@ -497,7 +493,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C16 = _t142*_t143 + _t142*_t144 + _t145*_t146 - _t145*_t150 - _t147*_t148 - _t147*_t149 + _t152*_t153 - _t152*_t156 + _t154*_t155 - _t154*_t157
                                                 _S16 = _t142*_t159*r23 - _t143*_t165 - _t144*_t165 - _t146*_t158 - _t147*_t159*r13 + _t148*_t163 + _t149*_t163 + _t150*_t158 + _t153*_t161 + _t153*_t167 + _t155*_t164 + _t155*_t168 - _t156*_t161 - _t156*_t167 - _t157*_t164 - _t157*_t168
                                                 _n16 = _sqrt(_C16*_C16 + _S16*_S16)
-                                                if (_n16 > 0):
+                                                if (_n16 > 0.0):
                                                     c3 = _C16/_n16
                                                     s3 = _S16/_n16
                                                     _qa3 = _atan2(s3, c3)
@@ -512,18 +508,18 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 _d3 = -_e3*_e3 + _r3
                 if (_d3 >= -_grel*_r3):
                     if (_d3 <= 1e-14*_r3):
-                        _q3 = 0
+                        _q3 = 0.0
                     else:
                         _q3 = _sqrt(_d3)
-                    for _k3 in ((1.0,) if (_q3 == 0) else (1.0, -1.0)):
+                    for _k3 in ((1.0,) if (_q3 == 0.0) else (1.0, -1.0)):
                         c6 = (_a3*_e3 - _b3*_k3*_q3)/_r3
                         s6 = (_a3*_k3*_q3 + _b3*_e3)/_r3
                         _qa6 = _atan2(s6, c6)
                         _t127 = c6*c6
                         _t128 = c5*c6*s4*s6
-                        _m4 = _t125*_t127 - _t125 + (-1)*_t126*_t127 + _t126 + (0.1764)*_t127*_t129 + _t127*_t130 + (0.16)*_t127 + (0.3528)*_t128*c4 + (0.336)*_t128 - _t130 - 0.3364
-                        _t3 = (-1)*_t1*c5*c6 + (0.42)*c4*s6 + (0.4)*s6
-                        _C4 = -_t0*_t2 + (-1)*_t3*_t4
+                        _m4 = _t125*_t127 - _t125 - _t126*_t127 + _t126 + (0.1764)*_t127*_t129 + _t127*_t130 + (0.16)*_t127 + (0.3528)*_t128*c4 + (0.336)*_t128 - _t130 - 0.3364
+                        _t3 = -_t1*c5*c6 + (0.42)*c4*s6 + (0.4)*s6
+                        _C4 = -_t0*_t2 - _t3*_t4
                         _S4 = _t0*_t3 - _t2*_t4
                         _t5 = (0.4)*s6
                         _h0 = _h5 + (0.4)*c6*r33
@@ -545,16 +541,15 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _qa7 = _atan2(s7, c7)
                                 _t65 = (0.4)*s6
                                 _e9 = -_t65*c7*r31 + _t65*r32*s7 + (0.4)*c6*r33 - pz + (0.126)*r33 + 0.36
-                                _r9 = 0.1764
-                                _d9 = -_e9*_e9 + _r9
-                                if (_d9 >= -_grel*_r9):
-                                    if (_d9 <= 1e-14*_r9):
-                                        _q9 = 0
+                                _d9 = -_e9*_e9 + 0.1764
+                                if (_d9 >= -_grel*0.1764):
+                                    if (_d9 <= 1e-14*0.1764):
+                                        _q9 = 0.0
                                     else:
                                         _q9 = _sqrt(_d9)
-                                    for _k9 in ((1.0,) if (_q9 == 0) else (1.0, -1.0)):
-                                        c2 = -0.42*_e9/_r9
-                                        s2 = -0.42*_k9*_q9/_r9
+                                    for _k9 in ((1.0,) if (_q9 == 0.0) else (1.0, -1.0)):
+                                        c2 = -0.42*_e9/0.1764
+                                        s2 = -0.42*_k9*_q9/0.1764
                                         _qa2 = _atan2(s2, c2)
                                         _m10 = 0.1764 - 0.1764*c2*c2
                                         if (_m10 < 1e-15):
@@ -593,7 +588,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C12 = _t100*_t98 + _t101*_t102 - _t101*_t106 - _t103*_t104 - _t103*_t105 + _t108*_t109 - _t108*_t112 + _t110*_t111 - _t110*_t113 + _t98*_t99
                                                 _S12 = -_t100*_t121 - _t102*_t114 - _t103*_t115*r13 + _t104*_t119 + _t105*_t119 + _t106*_t114 + _t109*_t117 + _t109*_t123 + _t111*_t120 + _t111*_t124 - _t112*_t117 - _t112*_t123 - _t113*_t120 - _t113*_t124 + _t115*_t98*r23 - _t121*_t99
                                                 _n12 = _sqrt(_C12*_C12 + _S12*_S12)
-                                                if (_n12 > 0):
+                                                if (_n12 > 0.0):
                                                     c3 = _C12/_n12
                                                     s3 = _S12/_n12
                                                     _qa3 = _atan2(s3, c3)
@@ -613,7 +608,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C10 = -_t70*(_t66*r13 - _t68*r11 + _t69*r12 - px + (0.126)*r13)
                                             _S10 = -_t70*(_t66*r23 - _t68*r21 + _t69*r22 - py + (0.126)*r23)
                                             _n10 = _sqrt(_C10*_C10 + _S10*_S10)
-                                            if (_n10 > 0):
+                                            if (_n10 > 0.0):
                                                 c1 = _C10/_n10
                                                 s1 = _S10/_n10
                                                 _qa1 = _atan2(s1, c1)
@@ -647,7 +642,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C11 = _t71*_t72 + _t71*_t73 + _t74*_t75 - _t74*_t79 - _t76*_t77 - _t76*_t78 + _t81*_t82 - _t81*_t85 + _t83*_t84 - _t83*_t86
                                                 _S11 = _t71*_t88*r23 - _t72*_t94 - _t73*_t94 - _t75*_t87 - _t76*_t88*r13 + _t77*_t92 + _t78*_t92 + _t79*_t87 + _t82*_t90 + _t82*_t96 + _t84*_t93 + _t84*_t97 - _t85*_t90 - _t85*_t96 - _t86*_t93 - _t86*_t97
                                                 _n11 = _sqrt(_C11*_C11 + _S11*_S11)
-                                                if (_n11 > 0):
+                                                if (_n11 > 0.0):
                                                     c3 = _C11/_n11
                                                     s3 = _S11/_n11
                                                     _qa3 = _atan2(s3, c3)
@@ -660,16 +655,16 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     break
                         else:
                             _n4 = _sqrt(_C4*_C4 + _S4*_S4)
-                            if (_n4 > 0):
+                            if (_n4 > 0.0):
                                 c7 = _C4/_n4
                                 s7 = _S4/_n4
                                 _qa7 = _atan2(s7, c7)
-                                _e5 = _h0 + (-1)*_t5*c7*r31 + _t5*r32*s7 + 0.36
-                                _d5 = -_e5*_e5 + _r5
+                                _e5 = _h0 - _t5*c7*r31 + _t5*r32*s7 + 0.36
+                                _d5 = -_e5*_e5 + 0.1764
                                 _t8 = _t7*c7
                                 _t9 = _t7*s7
-                                _h1 = _h3 + (-1)*_t8*r11 + _t9*r12
-                                _h2 = _h4 + (-1)*_t8*r21 + _t9*r22
+                                _h1 = _h3 - _t8*r11 + _t9*r12
+                                _h2 = _h4 - _t8*r21 + _t9*r22
                                 _t12 = c7*r22
                                 _t13 = r21*s7
                                 _t17 = c7*r12
@@ -678,19 +673,19 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _t24 = r12*s7
                                 _t25 = r22*s7
                                 _t26 = c7*r11
-                                if (_d5 >= -_grel*_r5):
-                                    if (_d5 <= 1e-14*_r5):
-                                        _q5 = 0
+                                if (_d5 >= -_grel*0.1764):
+                                    if (_d5 <= 1e-14*0.1764):
+                                        _q5 = 0.0
                                     else:
                                         _q5 = _sqrt(_d5)
-                                    for _k5 in ((1.0,) if (_q5 == 0) else (1.0, -1.0)):
-                                        c2 = -0.42*_e5/_r5
-                                        s2 = -0.42*_k5*_q5/_r5
+                                    for _k5 in ((1.0,) if (_q5 == 0.0) else (1.0, -1.0)):
+                                        c2 = -0.42*_e5/0.1764
+                                        s2 = -0.42*_k5*_q5/0.1764
                                         _qa2 = _atan2(s2, c2)
                                         _m6 = 0.1764 - 0.1764*c2*c2
                                         _t10 = (0.42)*s2
-                                        _C6 = (-1)*_h1*_t10
-                                        _S6 = (-1)*_h2*_t10
+                                        _C6 = -_h1*_t10
+                                        _S6 = -_h2*_t10
                                         if (_m6 < 1e-15):
                                             _lc7 = len(_out)
                                             for _v6 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
@@ -727,7 +722,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C8 = _t38*_t39 + _t38*_t40 + _t41*_t42 - _t41*_t46 - _t43*_t44 - _t43*_t45 + _t48*_t49 - _t48*_t52 + _t50*_t51 - _t50*_t53
                                                 _S8 = _t38*_t55*r23 - _t39*_t61 - _t40*_t61 - _t42*_t54 - _t43*_t55*r13 + _t44*_t59 + _t45*_t59 + _t46*_t54 + _t49*_t57 + _t49*_t63 + _t51*_t60 + _t51*_t64 - _t52*_t57 - _t52*_t63 - _t53*_t60 - _t53*_t64
                                                 _n8 = _sqrt(_C8*_C8 + _S8*_S8)
-                                                if (_n8 > 0):
+                                                if (_n8 > 0.0):
                                                     c3 = _C8/_n8
                                                     s3 = _S8/_n8
                                                     _qa3 = _atan2(s3, c3)
@@ -740,7 +735,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     break
                                         else:
                                             _n6 = _sqrt(_C6*_C6 + _S6*_S6)
-                                            if (_n6 > 0):
+                                            if (_n6 > 0.0):
                                                 c1 = _C6/_n6
                                                 s1 = _S6/_n6
                                                 _qa1 = _atan2(s1, c1)
@@ -756,18 +751,16 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _t34 = _t31*c1
                                                 _t36 = _t11*_t35
                                                 _t37 = _t16*_t35
-                                                _C7 = _t11*_t12 + _t11*_t13 + _t14*_t15 + (-1)*_t14*_t19 + (-1)*_t16*_t17 + (-1)*_t16*_t18 + _t21*_t22 + (-1)*_t21*_t25 + _t23*_t24 + (-1)*_t23*_t26
-                                                _S7 = _t11*_t28*r23 + (-1)*_t12*_t34 + (-1)*_t13*_t34 + (-1)*_t15*_t27 + (-1)*_t16*_t28*r13 + _t17*_t32 + _t18*_t32 + _t19*_t27 + _t22*_t30 + _t22*_t36 + _t24*_t33 + _t24*_t37 + (-1)*_t25*_t30 + (-1)*_t25*_t36 + (-1)*_t26*_t33 + (-1)*_t26*_t37
+                                                _C7 = _t11*_t12 + _t11*_t13 + _t14*_t15 - _t14*_t19 - _t16*_t17 - _t16*_t18 + _t21*_t22 - _t21*_t25 + _t23*_t24 - _t23*_t26
+                                                _S7 = _t11*_t28*r23 - _t12*_t34 - _t13*_t34 - _t15*_t27 - _t16*_t28*r13 + _t17*_t32 + _t18*_t32 + _t19*_t27 + _t22*_t30 + _t22*_t36 + _t24*_t33 + _t24*_t37 - _t25*_t30 - _t25*_t36 - _t26*_t33 - _t26*_t37
                                                 _n7 = _sqrt(_C7*_C7 + _S7*_S7)
-                                                if (_n7 > 0):
+                                                if (_n7 > 0.0):
                                                     c3 = _C7/_n7
                                                     s3 = _S7/_n7
                                                     _qa3 = _atan2(s3, c3)
-                                                    _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
-                                                    if -_PI in _sol:
-                                                        _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out += _sol + (0,)
+                                                    _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7, 0)
+    if check or limits or -_PI in _out:
+        _out = _settle(_out, _tgt, check, limits)
     return _out
 
 
@@ -784,6 +777,18 @@ def _novel(out, start, sol, mask):
 
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+def _settle(out, tgt, check, limits):
+    """The flat candidates with their revolute angles wrapped to (-pi, pi] (atan2 rounds to -pi near the
+    cut), less those the FK check rejects (check) and those outside the joint limits (limits; an angle is
+    moved one turn where that fits them)."""
+    kept = []
+    for i in range(0, len(out), N_JOINTS + 1):
+        sol = _wrap(out[i:i + N_JOINTS])
+        if (not check or _residual(sol, tgt) <= _CHECK_TOL) and (not limits or (sol := _clip(sol)) is not None):
+            kept += sol + (out[i + N_JOINTS],)
+    return kept
 
 
 _POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
@@ -813,12 +818,15 @@ def _polish(raw, T, limits, near, tol):
     return out
 
 
-def _finish(raw, q_seed):
+def _finish(raw, q_seed, masks=True):
+    """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
+    given, and the free-family bitmask of each row (None when masks is false)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
-    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
-    Q = A[:, :N_JOINTS].copy()
-    masks = A[:, N_JOINTS].astype(int).tolist()
+    flat = raw[:]
+    del flat[N_JOINTS::N_JOINTS + 1]  # the masks: a list of floats only converts fastest
+    Q = np.array(flat, float).reshape(-1, N_JOINTS)
+    masks = [int(m) for m in raw[N_JOINTS::N_JOINTS + 1]] if masks or q_seed is not None else None
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):
@@ -876,7 +884,7 @@ def solve(T, free=None, q_seed=None, *, limits=True, check=None, config=None, sa
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, samples, check, limits)
-    Q = _finish(raw, q_seed)[0]
+    Q = _finish(raw, q_seed, False)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 

@@ -170,18 +170,15 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
-    if _z != _z or _z in (math.inf, -math.inf):
+    if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
     _m1 = px*px - 0.16*px*r13 + py*py - 0.16*py*r23 + (0.0064)*r13*r13 + (0.0064)*r23*r23
-    _e1 = 0
     _a1 = py - 0.08*r23
     _b1 = -px + (0.08)*r13
     _r1 = _a1*_a1 + _b1*_b1
     _h0 = px*px - 0.16*px*r13 + py*py - 0.16*py*r23 + pz*pz - 0.16*pz*r33 - 0.8*pz + (0.0064)*r13*r13 + (0.0064)*r23*r23 + (0.0064)*r33*r33 + (0.064)*r33
-    _r2 = 0.053363205
     _t1 = -pz + (0.08)*r33 + 0.4
-    _r4 = 1
     if (_m1 < 1e-15):
         _lc1 = len(_out)
         for _v1 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.483529864195, 1.483529864195,):
@@ -189,16 +186,15 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             s1 = _sin(_v1)
             _qa1 = _atan2(s1, c1)
             _e12 = -0.05*c1*px + (0.004)*c1*r13 + px*px - 0.16*px*r13 + py*py - 0.16*py*r23 - 0.05*py*s1 + pz*pz - 0.16*pz*r33 - 0.8*pz + (0.0064)*r13*r13 + (0.0064)*r23*r23 + (0.004)*r23*s1 + (0.0064)*r33*r33 + (0.064)*r33 - 0.07305
-            _r12 = 0.053363205
-            _d12 = -_e12*_e12 + _r12
-            if (_d12 >= -_grel*_r12):
-                if (_d12 <= 1e-14*_r12):
-                    _q12 = 0
+            _d12 = -_e12*_e12 + 0.053363205
+            if (_d12 >= -_grel*0.053363205):
+                if (_d12 <= 1e-14*0.053363205):
+                    _q12 = 0.0
                 else:
                     _q12 = _sqrt(_d12)
-                for _k12 in ((1.0,) if (_q12 == 0) else (1.0, -1.0)):
-                    c3 = ((0.02205)*_e12 + (0.22995)*_k12*_q12)/_r12
-                    s3 = (-0.22995*_e12 + (0.02205)*_k12*_q12)/_r12
+                for _k12 in ((1.0,) if (_q12 == 0.0) else (1.0, -1.0)):
+                    c3 = ((0.02205)*_e12 + (0.22995)*_k12*_q12)/0.053363205
+                    s3 = (-0.22995*_e12 + (0.02205)*_k12*_q12)/0.053363205
                     _qa3 = _atan2(s3, c3)
                     _m13 = (0.02205)*c3 - 0.22995*s3 + 0.233675
                     if (_m13 < 1e-14):
@@ -212,18 +208,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             _t52 = c3*s2
                             _t53 = r23*s1
                             _e18 = _t50*_t51 + _t50*_t52 + _t51*_t53 + _t52*_t53 + c2*c3*r33 - r33*s2*s3
-                            _r18 = 1
-                            _d18 = -_e18*_e18 + _r18
-                            if (_d18 >= -_grel*_r18):
-                                if (_d18 <= 1e-14*_r18):
-                                    _q18 = 0
+                            _d18 = 1.0 - _e18*_e18
+                            if (_d18 >= -_grel):
+                                if (_d18 <= 1e-14):
+                                    _q18 = 0.0
                                 else:
                                     _q18 = _sqrt(_d18)
-                                for _k18 in ((1.0,) if (_q18 == 0) else (1.0, -1.0)):
-                                    c5 = -_e18/_r18
-                                    s5 = -_k18*_q18/_r18
+                                for _k18 in ((1.0,) if (_q18 == 0.0) else (1.0, -1.0)):
+                                    c5 = -_e18
+                                    s5 = -_k18*_q18
                                     _qa5 = _atan2(s5, c5)
-                                    _m19 = c5*c5 - 1
+                                    _m19 = c5*c5 - 1.0
                                     if (-_m19 < 1e-14):
                                         _lc3 = len(_out)
                                         for _v19 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
@@ -234,7 +229,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C21 = -_t63*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6
                                             _S21 = -_t63*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
                                             _n21 = _sqrt(_C21*_C21 + _S21*_S21)
-                                            if (_n21 > 0):
+                                            if (_n21 > 0.0):
                                                 c4 = _C21/_n21
                                                 s4 = _S21/_n21
                                                 _qa4 = _atan2(s4, c4)
@@ -257,7 +252,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         _C19 = -s5*(_t54*r31 - _t55*r31 + _t56*_t57 + _t56*_t58 + _t57*_t59 + _t58*_t59)
                                         _S19 = s5*(_t54*r32 - _t55*r32 + _t57*_t60 + _t57*_t61 + _t58*_t60 + _t58*_t61)
                                         _n19 = _sqrt(_C19*_C19 + _S19*_S19)
-                                        if (_n19 > 0):
+                                        if (_n19 > 0.0):
                                             c6 = _C19/_n19
                                             s6 = _S19/_n19
                                             _qa6 = _atan2(s6, c6)
@@ -265,7 +260,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C20 = -_t62*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6
                                             _S20 = -_t62*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
                                             _n20 = _sqrt(_C20*_C20 + _S20*_S20)
-                                            if (_n20 > 0):
+                                            if (_n20 > 0.0):
                                                 c4 = _C20/_n20
                                                 s4 = _S20/_n20
                                                 _qa4 = _atan2(s4, c4)
@@ -284,7 +279,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         _C13 = _t32*_t33 - _t34*_t35
                         _S13 = _t32*_t35 + _t33*_t34
                         _n13 = _sqrt(_C13*_C13 + _S13*_S13)
-                        if (_n13 > 0):
+                        if (_n13 > 0.0):
                             c2 = _C13/_n13
                             s2 = _S13/_n13
                             _qa2 = _atan2(c2, -s2)
@@ -293,18 +288,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             _t38 = c3*s2
                             _t39 = r23*s1
                             _e14 = _t36*_t37 + _t36*_t38 + _t37*_t39 + _t38*_t39 + c2*c3*r33 - r33*s2*s3
-                            _r14 = 1
-                            _d14 = -_e14*_e14 + _r14
-                            if (_d14 >= -_grel*_r14):
-                                if (_d14 <= 1e-14*_r14):
-                                    _q14 = 0
+                            _d14 = 1.0 - _e14*_e14
+                            if (_d14 >= -_grel):
+                                if (_d14 <= 1e-14):
+                                    _q14 = 0.0
                                 else:
                                     _q14 = _sqrt(_d14)
-                                for _k14 in ((1.0,) if (_q14 == 0) else (1.0, -1.0)):
-                                    c5 = -_e14/_r14
-                                    s5 = -_k14*_q14/_r14
+                                for _k14 in ((1.0,) if (_q14 == 0.0) else (1.0, -1.0)):
+                                    c5 = -_e14
+                                    s5 = -_k14*_q14
                                     _qa5 = _atan2(s5, c5)
-                                    _m15 = c5*c5 - 1
+                                    _m15 = c5*c5 - 1.0
                                     if (-_m15 < 1e-14):
                                         _lc4 = len(_out)
                                         for _v15 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
@@ -315,7 +309,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C17 = -_t49*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6
                                             _S17 = -_t49*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
                                             _n17 = _sqrt(_C17*_C17 + _S17*_S17)
-                                            if (_n17 > 0):
+                                            if (_n17 > 0.0):
                                                 c4 = _C17/_n17
                                                 s4 = _S17/_n17
                                                 _qa4 = _atan2(s4, c4)
@@ -338,7 +332,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         _C15 = -s5*(_t40*r31 - _t41*r31 + _t42*_t43 + _t42*_t44 + _t43*_t45 + _t44*_t45)
                                         _S15 = s5*(_t40*r32 - _t41*r32 + _t43*_t46 + _t43*_t47 + _t44*_t46 + _t44*_t47)
                                         _n15 = _sqrt(_C15*_C15 + _S15*_S15)
-                                        if (_n15 > 0):
+                                        if (_n15 > 0.0):
                                             c6 = _C15/_n15
                                             s6 = _S15/_n15
                                             _qa6 = _atan2(s6, c6)
@@ -346,7 +340,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C16 = -_t48*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6
                                             _S16 = -_t48*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
                                             _n16 = _sqrt(_C16*_C16 + _S16*_S16)
-                                            if (_n16 > 0):
+                                            if (_n16 > 0.0):
                                                 c4 = _C16/_n16
                                                 s4 = _S16/_n16
                                                 _qa4 = _atan2(s4, c4)
@@ -358,19 +352,19 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             if len(_out) - _lc1 >= 28:
                 break
     else:
-        _d1 = -_e1*_e1 + _r1
+        _d1 = -0.0*0.0 + _r1
         if (_d1 >= -_grel*_r1):
             if (_d1 <= 1e-14*_r1):
-                _q1 = 0
+                _q1 = 0.0
             else:
                 _q1 = _sqrt(_d1)
-            for _k1 in ((1.0,) if (_q1 == 0) else (1.0, -1.0)):
-                c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1
-                s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1
+            for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
+                c1 = (_a1*0.0 - _b1*_k1*_q1)/_r1
+                s1 = (_a1*_k1*_q1 + _b1*0.0)/_r1
                 _qa1 = _atan2(s1, c1)
                 _e2 = _h0 + (-0.05)*c1*px + (0.004)*c1*r13 + (-0.05)*py*s1 + (0.004)*r23*s1 - 0.07305
-                _d2 = -_e2*_e2 + _r2
-                _t3 = (-1)*c1*px + (0.08)*c1*r13 + (-1)*py*s1 + (0.08)*r23*s1 + 0.025
+                _d2 = -_e2*_e2 + 0.053363205
+                _t3 = -c1*px + (0.08)*c1*r13 - py*s1 + (0.08)*r23*s1 + 0.025
                 _t4 = c1*r13
                 _t7 = r23*s1
                 _t10 = c1*r11
@@ -378,19 +372,19 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 _t14 = c1*r12
                 _t15 = r22*s1
                 _t16 = c1*r21
-                if (_d2 >= -_grel*_r2):
-                    if (_d2 <= 1e-14*_r2):
-                        _q2 = 0
+                if (_d2 >= -_grel*0.053363205):
+                    if (_d2 <= 1e-14*0.053363205):
+                        _q2 = 0.0
                     else:
                         _q2 = _sqrt(_d2)
-                    for _k2 in ((1.0,) if (_q2 == 0) else (1.0, -1.0)):
-                        c3 = ((0.02205)*_e2 + (0.22995)*_k2*_q2)/_r2
-                        s3 = (-0.22995*_e2 + (0.02205)*_k2*_q2)/_r2
+                    for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
+                        c3 = ((0.02205)*_e2 + (0.22995)*_k2*_q2)/0.053363205
+                        s3 = (-0.22995*_e2 + (0.02205)*_k2*_q2)/0.053363205
                         _qa3 = _atan2(s3, c3)
                         _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675
                         _t0 = (0.365)*c3 + (0.035)*s3
                         _t2 = (0.035)*c3 - 0.365*s3 + 0.315
-                        _C3 = _t0*_t1 + (-1)*_t2*_t3
+                        _C3 = _t0*_t1 - _t2*_t3
                         _S3 = _t0*_t3 + _t1*_t2
                         if (_m3 < 1e-14):
                             _lc5 = len(_out)
@@ -403,18 +397,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _t20 = c3*s2
                                 _t21 = r23*s1
                                 _e8 = _t18*_t19 + _t18*_t20 + _t19*_t21 + _t20*_t21 + c2*c3*r33 - r33*s2*s3
-                                _r8 = 1
-                                _d8 = -_e8*_e8 + _r8
-                                if (_d8 >= -_grel*_r8):
-                                    if (_d8 <= 1e-14*_r8):
-                                        _q8 = 0
+                                _d8 = 1.0 - _e8*_e8
+                                if (_d8 >= -_grel):
+                                    if (_d8 <= 1e-14):
+                                        _q8 = 0.0
                                     else:
                                         _q8 = _sqrt(_d8)
-                                    for _k8 in ((1.0,) if (_q8 == 0) else (1.0, -1.0)):
-                                        c5 = -_e8/_r8
-                                        s5 = -_k8*_q8/_r8
+                                    for _k8 in ((1.0,) if (_q8 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e8
+                                        s5 = -_k8*_q8
                                         _qa5 = _atan2(s5, c5)
-                                        _m9 = c5*c5 - 1
+                                        _m9 = c5*c5 - 1.0
                                         if (-_m9 < 1e-14):
                                             _lc6 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
@@ -425,7 +418,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C11 = -_t31*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6
                                                 _S11 = -_t31*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
                                                 _n11 = _sqrt(_C11*_C11 + _S11*_S11)
-                                                if (_n11 > 0):
+                                                if (_n11 > 0.0):
                                                     c4 = _C11/_n11
                                                     s4 = _S11/_n11
                                                     _qa4 = _atan2(s4, c4)
@@ -448,7 +441,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C9 = -s5*(_t22*r31 - _t23*r31 + _t24*_t25 + _t24*_t26 + _t25*_t27 + _t26*_t27)
                                             _S9 = s5*(_t22*r32 - _t23*r32 + _t25*_t28 + _t25*_t29 + _t26*_t28 + _t26*_t29)
                                             _n9 = _sqrt(_C9*_C9 + _S9*_S9)
-                                            if (_n9 > 0):
+                                            if (_n9 > 0.0):
                                                 c6 = _C9/_n9
                                                 s6 = _S9/_n9
                                                 _qa6 = _atan2(s6, c6)
@@ -456,7 +449,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C10 = -_t30*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6
                                                 _S10 = -_t30*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
                                                 _n10 = _sqrt(_C10*_C10 + _S10*_S10)
-                                                if (_n10 > 0):
+                                                if (_n10 > 0.0):
                                                     c4 = _C10/_n10
                                                     s4 = _S10/_n10
                                                     _qa4 = _atan2(s4, c4)
@@ -469,33 +462,33 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     break
                         else:
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
-                            if (_n3 > 0):
+                            if (_n3 > 0.0):
                                 c2 = _C3/_n3
                                 s2 = _S3/_n3
                                 _qa2 = _atan2(c2, -s2)
                                 _t5 = c2*s3
                                 _t6 = c3*s2
-                                _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 + c2*c3*r33 + (-1)*r33*s2*s3
-                                _d4 = -_e4*_e4 + _r4
+                                _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 + c2*c3*r33 - r33*s2*s3
+                                _d4 = 1.0 - _e4*_e4
                                 _t8 = c2*c3
                                 _t9 = s2*s3
                                 _t11 = c2*s3
                                 _t12 = c3*s2
-                                _h2 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 + (-1)*_t9*r31
-                                _h3 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 + (-1)*_t9*r32
-                                if (_d4 >= -_grel*_r4):
-                                    if (_d4 <= 1e-14*_r4):
-                                        _q4 = 0
+                                _h2 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 - _t9*r31
+                                _h3 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 - _t9*r32
+                                if (_d4 >= -_grel):
+                                    if (_d4 <= 1e-14):
+                                        _q4 = 0.0
                                     else:
                                         _q4 = _sqrt(_d4)
-                                    for _k4 in ((1.0,) if (_q4 == 0) else (1.0, -1.0)):
-                                        c5 = -_e4/_r4
-                                        s5 = -_k4*_q4/_r4
+                                    for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e4
+                                        s5 = -_k4*_q4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = c5*c5 - 1
-                                        _C5 = (-1)*_h2*s5
+                                        _m5 = c5*c5 - 1.0
+                                        _C5 = -_h2*s5
                                         _S5 = _h3*s5
-                                        _h1 = c1*r23*s5 + (-1)*r13*s1*s5
+                                        _h1 = c1*r23*s5 - r13*s1*s5
                                         if (-_m5 < 1e-14):
                                             _lc7 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
@@ -506,7 +499,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C7 = -_t17*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6
                                                 _S7 = -_t17*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
                                                 _n7 = _sqrt(_C7*_C7 + _S7*_S7)
-                                                if (_n7 > 0):
+                                                if (_n7 > 0.0):
                                                     c4 = _C7/_n7
                                                     s4 = _S7/_n7
                                                     _qa4 = _atan2(s4, c4)
@@ -519,22 +512,20 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     break
                                         else:
                                             _n5 = _sqrt(_C5*_C5 + _S5*_S5)
-                                            if (_n5 > 0):
+                                            if (_n5 > 0.0):
                                                 c6 = _C5/_n5
                                                 s6 = _S5/_n5
                                                 _qa6 = _atan2(s6, c6)
-                                                _C6 = (-1)*_t16*s6 + (-1)*c1*c6*r22 + c6*r12*s1 + r11*s1*s6
-                                                _S6 = _h1 + (-1)*_t16*c5*c6 + c1*c5*r22*s6 + c5*c6*r11*s1 + (-1)*c5*r12*s1*s6
+                                                _C6 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6
+                                                _S6 = _h1 - _t16*c5*c6 + c1*c5*r22*s6 + c5*c6*r11*s1 - c5*r12*s1*s6
                                                 _n6 = _sqrt(_C6*_C6 + _S6*_S6)
-                                                if (_n6 > 0):
+                                                if (_n6 > 0.0):
                                                     c4 = _C6/_n6
                                                     s4 = _S6/_n6
                                                     _qa4 = _atan2(s4, c4)
-                                                    _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
-                                                    if -_PI in _sol:
-                                                        _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out += _sol + (0,)
+                                                    _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
+    if check or limits or -_PI in _out:
+        _out = _settle(_out, _tgt, check, limits)
     return _out
 
 
@@ -551,6 +542,18 @@ def _novel(out, start, sol, mask):
 
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+def _settle(out, tgt, check, limits):
+    """The flat candidates with their revolute angles wrapped to (-pi, pi] (atan2 rounds to -pi near the
+    cut), less those the FK check rejects (check) and those outside the joint limits (limits; an angle is
+    moved one turn where that fits them)."""
+    kept = []
+    for i in range(0, len(out), N_JOINTS + 1):
+        sol = _wrap(out[i:i + N_JOINTS])
+        if (not check or _residual(sol, tgt) <= _CHECK_TOL) and (not limits or (sol := _clip(sol)) is not None):
+            kept += sol + (out[i + N_JOINTS],)
+    return kept
 
 
 _POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
@@ -580,12 +583,15 @@ def _polish(raw, T, limits, near, tol):
     return out
 
 
-def _finish(raw, q_seed):
+def _finish(raw, q_seed, masks=True):
+    """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
+    given, and the free-family bitmask of each row (None when masks is false)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
-    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
-    Q = A[:, :N_JOINTS].copy()
-    masks = A[:, N_JOINTS].astype(int).tolist()
+    flat = raw[:]
+    del flat[N_JOINTS::N_JOINTS + 1]  # the masks: a list of floats only converts fastest
+    Q = np.array(flat, float).reshape(-1, N_JOINTS)
+    masks = [int(m) for m in raw[N_JOINTS::N_JOINTS + 1]] if masks or q_seed is not None else None
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):
@@ -637,7 +643,7 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, None, check, limits)
-    Q = _finish(raw, q_seed)[0]
+    Q = _finish(raw, q_seed, False)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 

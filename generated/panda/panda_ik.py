@@ -212,7 +212,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
-    if _z != _z or _z in (math.inf, -math.inf):
+    if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
     _t2 = (0.007744)*r12*r12
@@ -220,9 +220,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _t4 = (0.007744)*r32*r32
     _t6 = (0.176)*pz
     _h0 = _t2 + _t3 + _t4 + px*px + py*py + pz*pz - 0.666*pz
-    _r2 = 0.06581583470025
     _t12 = -px*r13 - py*r23 - pz*r33 + (0.333)*r33
-    _r5 = 1
     c7 = _cos(_fr0)
     s7 = _sin(_fr0)
     _qa7 = _atan2(s7, c7)
@@ -233,10 +231,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _t8 = (0.015488)*c7*s7
     _t9 = c7*c7
     _t10 = (0.007744)*_t9
-    _e2 = _h0 - 0.015488*_t0*_t1 + (-1)*_t0*_t6 + (0.058608)*_t0 + _t1*_t6 - 0.058608*_t1 + _t10*r11*r11 + _t10*r21*r21 + _t10*r31*r31 + (-1)*_t2*_t9 + (-1)*_t3*_t9 + (-1)*_t4*_t9 + (-1)*_t5*px*r11 + (-1)*_t5*py*r21 + _t7*px*r12 + _t7*py*r22 + (-1)*_t8*r11*r12 + (-1)*_t8*r21*r22 - 0.1500355
-    _d2 = -_e2*_e2 + _r2
-    _e3 = (-1)*c7*px*r12 + (-1)*c7*py*r22 + (-1)*c7*pz*r32 + (0.333)*c7*r32 + (-1)*px*r11*s7 + (-1)*py*r21*s7 + (-1)*pz*r31*s7 + (0.333)*r31*s7
-    _t14 = c7*px*r11 + c7*py*r21 + c7*pz*r31 + (-0.333)*c7*r31 + (-1)*px*r12*s7 + (-1)*py*r22*s7 + (-1)*pz*r32*s7 + (0.333)*r32*s7 - 0.088
+    _e2 = _h0 - 0.015488*_t0*_t1 - _t0*_t6 + (0.058608)*_t0 + _t1*_t6 - 0.058608*_t1 + _t10*r11*r11 + _t10*r21*r21 + _t10*r31*r31 - _t2*_t9 - _t3*_t9 - _t4*_t9 - _t5*px*r11 - _t5*py*r21 + _t7*px*r12 + _t7*py*r22 - _t8*r11*r12 - _t8*r21*r22 - 0.1500355
+    _d2 = -_e2*_e2 + 0.06581583470025
+    _e3 = -c7*px*r12 - c7*py*r22 - c7*pz*r32 + (0.333)*c7*r32 - px*r11*s7 - py*r21*s7 - pz*r31*s7 + (0.333)*r31*s7
+    _t14 = c7*px*r11 + c7*py*r21 + c7*pz*r31 + (-0.333)*c7*r31 - px*r12*s7 - py*r22*s7 - pz*r32*s7 + (0.333)*r32*s7 - 0.088
     _t16 = c7*r31
     _t19 = r32*s7
     _t23 = c7*r32
@@ -247,14 +245,14 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _t36 = c7*r21
     _t41 = r22*s7
     _t45 = c7*r11
-    if (_d2 >= -_grel*_r2):
-        if (_d2 <= 1e-14*_r2):
-            _q2 = 0
+    if (_d2 >= -_grel*0.06581583470025):
+        if (_d2 <= 1e-14*0.06581583470025):
+            _q2 = 0.0
         else:
             _q2 = _sqrt(_d2)
-        for _k2 in ((1.0,) if (_q2 == 0) else (1.0, -1.0)):
-            c4 = ((0.2290755)*_e2 + (0.1155)*_k2*_q2)/_r2
-            s4 = (-0.1155*_e2 + (0.2290755)*_k2*_q2)/_r2
+        for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
+            c4 = ((0.2290755)*_e2 + (0.1155)*_k2*_q2)/0.06581583470025
+            s4 = (-0.1155*_e2 + (0.2290755)*_k2*_q2)/0.06581583470025
             _qa4 = _atan2(s4, c4)
             _m3 = -0.09304975*c4*c4 + (0.05214)*c4*s4 - 0.0136125*c4 - 0.05214*s4 + 0.10666225
             _b3 = -0.0825*c4 - 0.316*s4 + 0.0825
@@ -288,18 +286,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _t170 = r32*s7
                                 _t171 = _t168*c6
                                 _e18 = _t166*_t167 - _t166*_t170 + _t167*_t171 + _t168*r33*s6 + _t169*c7*r32 + _t169*r31*s7 - _t170*_t171 - c4*c6*r33
-                                _r18 = 1
-                                _d18 = -_e18*_e18 + _r18
-                                if (_d18 >= -_grel*_r18):
-                                    if (_d18 <= 1e-14*_r18):
-                                        _q18 = 0
+                                _d18 = 1.0 - _e18*_e18
+                                if (_d18 >= -_grel):
+                                    if (_d18 <= 1e-14):
+                                        _q18 = 0.0
                                     else:
                                         _q18 = _sqrt(_d18)
-                                    for _k18 in ((1.0,) if (_q18 == 0) else (1.0, -1.0)):
-                                        c2 = _e18/_r18
-                                        s2 = _k18*_q18/_r18
+                                    for _k18 in ((1.0,) if (_q18 == 0.0) else (1.0, -1.0)):
+                                        c2 = _e18
+                                        s2 = _k18*_q18
                                         _qa2 = _atan2(s2, c2)
-                                        _m19 = 1 - c2*c2
+                                        _m19 = 1.0 - c2*c2
                                         if (_m19 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v19 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
@@ -326,7 +323,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C21 = _t197*_t198 + _t198*_t206 + _t200*r23 - _t201*_t202 - _t201*r21*s7 + _t202*_t207 + _t203*_t204 - _t203*_t209 - _t204*_t210 + _t204*_t211 + _t208*r21 + _t209*_t210 - _t209*_t211
                                                 _S21 = -_t197*_t212 - _t200*r13 - _t203*_t213 - _t206*_t212 - _t207*c7*r12 - _t208*r11 - _t210*r12*s7 - _t211*_t213 + c3*c5*c7*r12 + c3*c5*r11*s7 + c3*c6*r12*s5*s7 + c4*c5*c6*r12*s3*s7 + c7*r11*s3*s4*s6
                                                 _n21 = _sqrt(_C21*_C21 + _S21*_S21)
-                                                if (_n21 > 0):
+                                                if (_n21 > 0.0):
                                                     c1 = _C21/_n21
                                                     s1 = _S21/_n21
                                                     _qa1 = _atan2(s1, c1)
@@ -349,7 +346,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C19 = s2*(-_t172*_t173 - _t173*_t178*c6 - _t174*_t175 - _t175*_t176 - _t177*s4*s6 + c4*c5*c6*r32*s7 - c6*r33*s4 + c7*r31*s4*s6)
                                             _S19 = -s2*(-_t172*s5 + _t174*c5 + _t176*c5 + _t177*_t179 - _t178*_t179)
                                             _n19 = _sqrt(_C19*_C19 + _S19*_S19)
-                                            if (_n19 > 0):
+                                            if (_n19 > 0.0):
                                                 c3 = _C19/_n19
                                                 s3 = _S19/_n19
                                                 _qa3 = _atan2(s3, c3)
@@ -373,7 +370,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C20 = _t180*_t181 + _t181*_t189 + _t183*r23 - _t184*_t185 - _t184*r21*s7 + _t185*_t190 + _t186*_t187 - _t186*_t192 - _t187*_t193 + _t187*_t194 + _t191*r21 + _t192*_t193 - _t192*_t194
                                                 _S20 = -_t180*_t195 - _t183*r13 - _t186*_t196 - _t189*_t195 - _t190*c7*r12 - _t191*r11 - _t193*r12*s7 - _t194*_t196 + c3*c5*c7*r12 + c3*c5*r11*s7 + c3*c6*r12*s5*s7 + c4*c5*c6*r12*s3*s7 + c7*r11*s3*s4*s6
                                                 _n20 = _sqrt(_C20*_C20 + _S20*_S20)
-                                                if (_n20 > 0):
+                                                if (_n20 > 0.0):
                                                     c1 = _C20/_n20
                                                     s1 = _S20/_n20
                                                     _qa1 = _atan2(s1, c1)
@@ -392,7 +389,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             _C13 = _t114*_t115 + _t116*_t117
                             _S13 = _t114*_t117 - _t115*_t116
                             _n13 = _sqrt(_C13*_C13 + _S13*_S13)
-                            if (_n13 > 0):
+                            if (_n13 > 0.0):
                                 c6 = _C13/_n13
                                 s6 = _S13/_n13
                                 _qa6 = _atan2(s6, c6)
@@ -403,18 +400,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _t122 = r32*s7
                                 _t123 = _t120*c6
                                 _e14 = _t118*_t119 - _t118*_t122 + _t119*_t123 + _t120*r33*s6 + _t121*c7*r32 + _t121*r31*s7 - _t122*_t123 - c4*c6*r33
-                                _r14 = 1
-                                _d14 = -_e14*_e14 + _r14
-                                if (_d14 >= -_grel*_r14):
-                                    if (_d14 <= 1e-14*_r14):
-                                        _q14 = 0
+                                _d14 = 1.0 - _e14*_e14
+                                if (_d14 >= -_grel):
+                                    if (_d14 <= 1e-14):
+                                        _q14 = 0.0
                                     else:
                                         _q14 = _sqrt(_d14)
-                                    for _k14 in ((1.0,) if (_q14 == 0) else (1.0, -1.0)):
-                                        c2 = _e14/_r14
-                                        s2 = _k14*_q14/_r14
+                                    for _k14 in ((1.0,) if (_q14 == 0.0) else (1.0, -1.0)):
+                                        c2 = _e14
+                                        s2 = _k14*_q14
                                         _qa2 = _atan2(s2, c2)
-                                        _m15 = 1 - c2*c2
+                                        _m15 = 1.0 - c2*c2
                                         if (_m15 < 1e-14):
                                             _lc4 = len(_out)
                                             for _v15 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
@@ -441,7 +437,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C17 = _t149*_t150 + _t150*_t158 + _t152*r23 - _t153*_t154 - _t153*r21*s7 + _t154*_t159 + _t155*_t156 - _t155*_t161 - _t156*_t162 + _t156*_t163 + _t160*r21 + _t161*_t162 - _t161*_t163
                                                 _S17 = -_t149*_t164 - _t152*r13 - _t155*_t165 - _t158*_t164 - _t159*c7*r12 - _t160*r11 - _t162*r12*s7 - _t163*_t165 + c3*c5*c7*r12 + c3*c5*r11*s7 + c3*c6*r12*s5*s7 + c4*c5*c6*r12*s3*s7 + c7*r11*s3*s4*s6
                                                 _n17 = _sqrt(_C17*_C17 + _S17*_S17)
-                                                if (_n17 > 0):
+                                                if (_n17 > 0.0):
                                                     c1 = _C17/_n17
                                                     s1 = _S17/_n17
                                                     _qa1 = _atan2(s1, c1)
@@ -464,7 +460,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C15 = s2*(-_t124*_t125 - _t125*_t130*c6 - _t126*_t127 - _t127*_t128 - _t129*s4*s6 + c4*c5*c6*r32*s7 - c6*r33*s4 + c7*r31*s4*s6)
                                             _S15 = -s2*(-_t124*s5 + _t126*c5 + _t128*c5 + _t129*_t131 - _t130*_t131)
                                             _n15 = _sqrt(_C15*_C15 + _S15*_S15)
-                                            if (_n15 > 0):
+                                            if (_n15 > 0.0):
                                                 c3 = _C15/_n15
                                                 s3 = _S15/_n15
                                                 _qa3 = _atan2(s3, c3)
@@ -488,7 +484,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C16 = _t132*_t133 + _t133*_t141 + _t135*r23 - _t136*_t137 - _t136*r21*s7 + _t137*_t142 + _t138*_t139 - _t138*_t144 - _t139*_t145 + _t139*_t146 + _t143*r21 + _t144*_t145 - _t144*_t146
                                                 _S16 = -_t132*_t147 - _t135*r13 - _t138*_t148 - _t141*_t147 - _t142*c7*r12 - _t143*r11 - _t145*r12*s7 - _t146*_t148 + c3*c5*c7*r12 + c3*c5*r11*s7 + c3*c6*r12*s5*s7 + c4*c5*c6*r12*s3*s7 + c7*r11*s3*s4*s6
                                                 _n16 = _sqrt(_C16*_C16 + _S16*_S16)
-                                                if (_n16 > 0):
+                                                if (_n16 > 0.0):
                                                     c1 = _C16/_n16
                                                     s1 = _S16/_n16
                                                     _qa1 = _atan2(s1, c1)
@@ -503,25 +499,25 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 _d3 = -_e3*_e3 + _r3
                 if (_d3 >= -_grel*_r3):
                     if (_d3 <= 1e-14*_r3):
-                        _q3 = 0
+                        _q3 = 0.0
                     else:
                         _q3 = _sqrt(_d3)
-                    for _k3 in ((1.0,) if (_q3 == 0) else (1.0, -1.0)):
+                    for _k3 in ((1.0,) if (_q3 == 0.0) else (1.0, -1.0)):
                         c5 = -_b3*_k3*_q3/_r3
                         s5 = _b3*_e3/_r3
                         _qa5 = _atan2(s5, c5)
                         _t113 = c5*c5
-                        _m4 = _h1 + (-1)*_t111*_t113 + (-0.09304975)*_t112*_t113 + (0.05214)*_t113*c4*s4 + (-0.0136125)*_t113*c4 + (0.10666225)*_t113 + 0.15426225
+                        _m4 = _h1 - _t111*_t113 + (-0.09304975)*_t112*_t113 + (0.05214)*_t113*c4*s4 + (-0.0136125)*_t113*c4 + (0.10666225)*_t113 + 0.15426225
                         _t13 = (0.0825)*c4*c5 + (0.316)*c5*s4 - 0.0825*c5
                         _C4 = _t11*_t12 + _t13*_t14
-                        _S4 = _t11*_t14 + (-1)*_t12*_t13
+                        _S4 = _t11*_t14 - _t12*_t13
                         _t17 = c5*s4
                         _t18 = s4*s5
                         _h2 = _t18*c7*r32 + _t18*r31*s7
                         _t22 = c4*c5
                         _t24 = c4*s5
                         _h8 = c4*c5*r32*s7
-                        _h9 = (-1)*_t23*_t24 + (-1)*_t24*_t25
+                        _h9 = -_t23*_t24 - _t24*_t25
                         _h10 = _t23*c5 + _t25*c5
                         _h11 = c4*c5*r12*s7
                         if (_m4 < 1e-14):
@@ -537,18 +533,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _t67 = r32*s7
                                 _t68 = _t65*c6
                                 _e9 = _t63*_t64 - _t63*_t67 + _t64*_t68 + _t65*r33*s6 + _t66*c7*r32 + _t66*r31*s7 - _t67*_t68 - c4*c6*r33
-                                _r9 = 1
-                                _d9 = -_e9*_e9 + _r9
-                                if (_d9 >= -_grel*_r9):
-                                    if (_d9 <= 1e-14*_r9):
-                                        _q9 = 0
+                                _d9 = 1.0 - _e9*_e9
+                                if (_d9 >= -_grel):
+                                    if (_d9 <= 1e-14):
+                                        _q9 = 0.0
                                     else:
                                         _q9 = _sqrt(_d9)
-                                    for _k9 in ((1.0,) if (_q9 == 0) else (1.0, -1.0)):
-                                        c2 = _e9/_r9
-                                        s2 = _k9*_q9/_r9
+                                    for _k9 in ((1.0,) if (_q9 == 0.0) else (1.0, -1.0)):
+                                        c2 = _e9
+                                        s2 = _k9*_q9
                                         _qa2 = _atan2(s2, c2)
-                                        _m10 = 1 - c2*c2
+                                        _m10 = 1.0 - c2*c2
                                         if (_m10 < 1e-14):
                                             _lc6 = len(_out)
                                             for _v10 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
@@ -575,7 +570,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C12 = _t100*_t101 - _t100*_t106 - _t101*_t107 + _t101*_t108 + _t103*_t95 + _t104*_t99 + _t105*r21 + _t106*_t107 - _t106*_t108 + _t94*_t95 + _t97*r23 - _t98*_t99 - _t98*r21*s7
                                                 _S12 = -_t100*_t110 - _t103*_t109 - _t104*c7*r12 - _t105*r11 - _t107*r12*s7 - _t108*_t110 - _t109*_t94 - _t97*r13 + c3*c5*c7*r12 + c3*c5*r11*s7 + c3*c6*r12*s5*s7 + c4*c5*c6*r12*s3*s7 + c7*r11*s3*s4*s6
                                                 _n12 = _sqrt(_C12*_C12 + _S12*_S12)
-                                                if (_n12 > 0):
+                                                if (_n12 > 0.0):
                                                     c1 = _C12/_n12
                                                     s1 = _S12/_n12
                                                     _qa1 = _atan2(s1, c1)
@@ -598,7 +593,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C10 = s2*(-_t69*_t70 - _t70*_t75*c6 - _t71*_t72 - _t72*_t73 - _t74*s4*s6 + c4*c5*c6*r32*s7 - c6*r33*s4 + c7*r31*s4*s6)
                                             _S10 = -s2*(-_t69*s5 + _t71*c5 + _t73*c5 + _t74*_t76 - _t75*_t76)
                                             _n10 = _sqrt(_C10*_C10 + _S10*_S10)
-                                            if (_n10 > 0):
+                                            if (_n10 > 0.0):
                                                 c3 = _C10/_n10
                                                 s3 = _S10/_n10
                                                 _qa3 = _atan2(s3, c3)
@@ -622,7 +617,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C11 = _t77*_t78 + _t78*_t86 + _t80*r23 - _t81*_t82 - _t81*r21*s7 + _t82*_t87 + _t83*_t84 - _t83*_t89 - _t84*_t90 + _t84*_t91 + _t88*r21 + _t89*_t90 - _t89*_t91
                                                 _S11 = -_t77*_t92 - _t80*r13 - _t83*_t93 - _t86*_t92 - _t87*c7*r12 - _t88*r11 - _t90*r12*s7 - _t91*_t93 + c3*c5*c7*r12 + c3*c5*r11*s7 + c3*c6*r12*s5*s7 + c4*c5*c6*r12*s3*s7 + c7*r11*s3*s4*s6
                                                 _n11 = _sqrt(_C11*_C11 + _S11*_S11)
-                                                if (_n11 > 0):
+                                                if (_n11 > 0.0):
                                                     c1 = _C11/_n11
                                                     s1 = _S11/_n11
                                                     _qa1 = _atan2(s1, c1)
@@ -635,35 +630,35 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     break
                         else:
                             _n4 = _sqrt(_C4*_C4 + _S4*_S4)
-                            if (_n4 > 0):
+                            if (_n4 > 0.0):
                                 c6 = _C4/_n4
                                 s6 = _S4/_n4
                                 _qa6 = _atan2(s6, c6)
                                 _t15 = c4*s6
                                 _t20 = _t17*c6
-                                _e5 = _h2 + _t15*_t16 + (-1)*_t15*_t19 + _t16*_t20 + _t17*r33*s6 + (-1)*_t19*_t20 + (-1)*c4*c6*r33
-                                _d5 = -_e5*_e5 + _r5
+                                _e5 = _h2 + _t15*_t16 - _t15*_t19 + _t16*_t20 + _t17*r33*s6 - _t19*_t20 - c4*c6*r33
+                                _d5 = 1.0 - _e5*_e5
                                 _t21 = r33*s6
                                 _t28 = c6*s5
-                                _h6 = _h8*c6 + _h9 + (-1)*_t21*_t22 + (-1)*_t22*_t27*c6 + (-1)*_t26*s4*s6 + (-1)*c6*r33*s4 + c7*r31*s4*s6
-                                _h7 = _h10 + (-1)*_t21*s5 + _t26*_t28 + (-1)*_t27*_t28
+                                _h6 = _h8*c6 + _h9 - _t21*_t22 - _t22*_t27*c6 - _t26*s4*s6 - c6*r33*s4 + c7*r31*s4*s6
+                                _h7 = _h10 - _t21*s5 + _t26*_t28 - _t27*_t28
                                 _t30 = r23*s6
                                 _t44 = r13*s6
                                 _h3 = c6*r12*s5*s7
                                 _h4 = c7*r11*s4*s6
                                 _h5 = _h11*c6
-                                if (_d5 >= -_grel*_r5):
-                                    if (_d5 <= 1e-14*_r5):
-                                        _q5 = 0
+                                if (_d5 >= -_grel):
+                                    if (_d5 <= 1e-14):
+                                        _q5 = 0.0
                                     else:
                                         _q5 = _sqrt(_d5)
-                                    for _k5 in ((1.0,) if (_q5 == 0) else (1.0, -1.0)):
-                                        c2 = _e5/_r5
-                                        s2 = _k5*_q5/_r5
+                                    for _k5 in ((1.0,) if (_q5 == 0.0) else (1.0, -1.0)):
+                                        c2 = _e5
+                                        s2 = _k5*_q5
                                         _qa2 = _atan2(s2, c2)
-                                        _m6 = 1 - c2*c2
+                                        _m6 = 1.0 - c2*c2
                                         _C6 = _h6*s2
-                                        _S6 = (-1)*_h7*s2
+                                        _S6 = -_h7*s2
                                         if (_m6 < 1e-14):
                                             _lc7 = len(_out)
                                             for _v6 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
@@ -690,7 +685,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C8 = _t46*_t47 + _t47*_t55 + _t49*r23 - _t50*_t51 - _t50*r21*s7 + _t51*_t56 + _t52*_t53 - _t52*_t58 - _t53*_t59 + _t53*_t60 + _t57*r21 + _t58*_t59 - _t58*_t60
                                                 _S8 = -_t46*_t61 - _t49*r13 - _t52*_t62 - _t55*_t61 - _t56*c7*r12 - _t57*r11 - _t59*r12*s7 - _t60*_t62 + c3*c5*c7*r12 + c3*c5*r11*s7 + c3*c6*r12*s5*s7 + c4*c5*c6*r12*s3*s7 + c7*r11*s3*s4*s6
                                                 _n8 = _sqrt(_C8*_C8 + _S8*_S8)
-                                                if (_n8 > 0):
+                                                if (_n8 > 0.0):
                                                     c1 = _C8/_n8
                                                     s1 = _S8/_n8
                                                     _qa1 = _atan2(s1, c1)
@@ -703,7 +698,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     break
                                         else:
                                             _n6 = _sqrt(_C6*_C6 + _S6*_S6)
-                                            if (_n6 > 0):
+                                            if (_n6 > 0.0):
                                                 c3 = _C6/_n6
                                                 s3 = _S6/_n6
                                                 _qa3 = _atan2(s3, c3)
@@ -718,18 +713,16 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _t40 = _t39*s7
                                                 _t42 = _t31*s6
                                                 _t43 = _t38*c6
-                                                _C7 = _t29*_t30 + _t30*_t38 + _t32*r23 + (-1)*_t33*_t34 + (-1)*_t33*r21*s7 + _t34*_t39 + _t35*_t36 + (-1)*_t35*_t41 + (-1)*_t36*_t42 + _t36*_t43 + _t40*r21 + _t41*_t42 + (-1)*_t41*_t43
-                                                _S7 = _h3*c3 + _h4*s3 + _h5*s3 + (-1)*_t29*_t44 + (-1)*_t32*r13 + (-1)*_t35*_t45 + (-1)*_t38*_t44 + (-1)*_t39*c7*r12 + (-1)*_t40*r11 + (-1)*_t42*r12*s7 + (-1)*_t43*_t45 + c3*c5*c7*r12 + c3*c5*r11*s7
+                                                _C7 = _t29*_t30 + _t30*_t38 + _t32*r23 - _t33*_t34 - _t33*r21*s7 + _t34*_t39 + _t35*_t36 - _t35*_t41 - _t36*_t42 + _t36*_t43 + _t40*r21 + _t41*_t42 - _t41*_t43
+                                                _S7 = _h3*c3 + _h4*s3 + _h5*s3 - _t29*_t44 - _t32*r13 - _t35*_t45 - _t38*_t44 - _t39*c7*r12 - _t40*r11 - _t42*r12*s7 - _t43*_t45 + c3*c5*c7*r12 + c3*c5*r11*s7
                                                 _n7 = _sqrt(_C7*_C7 + _S7*_S7)
-                                                if (_n7 > 0):
+                                                if (_n7 > 0.0):
                                                     c1 = _C7/_n7
                                                     s1 = _S7/_n7
                                                     _qa1 = _atan2(s1, c1)
-                                                    _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
-                                                    if -_PI in _sol:
-                                                        _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out += _sol + (0,)
+                                                    _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7, 0)
+    if check or limits or -_PI in _out:
+        _out = _settle(_out, _tgt, check, limits)
     return _out
 
 
@@ -746,6 +739,18 @@ def _novel(out, start, sol, mask):
 
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+def _settle(out, tgt, check, limits):
+    """The flat candidates with their revolute angles wrapped to (-pi, pi] (atan2 rounds to -pi near the
+    cut), less those the FK check rejects (check) and those outside the joint limits (limits; an angle is
+    moved one turn where that fits them)."""
+    kept = []
+    for i in range(0, len(out), N_JOINTS + 1):
+        sol = _wrap(out[i:i + N_JOINTS])
+        if (not check or _residual(sol, tgt) <= _CHECK_TOL) and (not limits or (sol := _clip(sol)) is not None):
+            kept += sol + (out[i + N_JOINTS],)
+    return kept
 
 
 _POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
@@ -775,12 +780,15 @@ def _polish(raw, T, limits, near, tol):
     return out
 
 
-def _finish(raw, q_seed):
+def _finish(raw, q_seed, masks=True):
+    """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
+    given, and the free-family bitmask of each row (None when masks is false)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
-    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
-    Q = A[:, :N_JOINTS].copy()
-    masks = A[:, N_JOINTS].astype(int).tolist()
+    flat = raw[:]
+    del flat[N_JOINTS::N_JOINTS + 1]  # the masks: a list of floats only converts fastest
+    Q = np.array(flat, float).reshape(-1, N_JOINTS)
+    masks = [int(m) for m in raw[N_JOINTS::N_JOINTS + 1]] if masks or q_seed is not None else None
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):
@@ -838,7 +846,7 @@ def solve(T, free=None, q_seed=None, *, limits=True, check=None, config=None, sa
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, samples, check, limits)
-    Q = _finish(raw, q_seed)[0]
+    Q = _finish(raw, q_seed, False)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 

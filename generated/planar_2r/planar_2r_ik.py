@@ -56,16 +56,16 @@ def _dh_product(q, a1, a2, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     _w5 = _w3 + _w4
     _f00 = _w2
     _f01 = -_w5
-    _f02 = 0
+    _f02 = 0.0
     _f03 = _w0*a2 - _w1*a2 + a1*c1
     _f10 = _w5
     _f11 = _w2
-    _f12 = 0
+    _f12 = 0.0
     _f13 = _w3*a2 + _w4*a2 + a1*s1
-    _f20 = 0
-    _f21 = 0
-    _f22 = 1
-    _f23 = 0
+    _f20 = 0.0
+    _f21 = 0.0
+    _f22 = 1.0
+    _f23 = 0.0
     return ((_f00, _f01, _f02, _f03), (_f10, _f11, _f12, _f13), (_f20, _f21, _f22, _f23))
 
 
@@ -111,28 +111,28 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _task_target(T, a1=a1, a2=a2).tolist()
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
-    if _z != _z or _z in (math.inf, -math.inf):
+    if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
     _e1 = -a1*a1 - a2*a2 + px*px + py*py
-    _a1 = 2*a1*a2
+    _a1 = 2.0*a1*a2
     _r1 = _a1*_a1
     _h0 = a1*a1 + a2*a2
     _d1 = -_e1*_e1 + _r1
     if (_d1 >= -_grel*_r1):
         if (_d1 <= 1e-14*_r1):
-            _q1 = 0
+            _q1 = 0.0
         else:
             _q1 = _sqrt(_d1)
-        for _k1 in ((1.0,) if (_q1 == 0) else (1.0, -1.0)):
+        for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
             c2 = _a1*_e1/_r1
             s2 = _a1*_k1*_q1/_r1
             _qa2 = _atan2(s2, c2)
-            _m2 = _h0 + 2*a1*a2*c2
+            _m2 = _h0 + 2.0*a1*a2*c2
             _t0 = a2*s2
-            _t1 = -a1 + (-1)*a2*c2
-            _C2 = _t0*py + (-1)*_t1*px
-            _S2 = (-1)*_t0*px + (-1)*_t1*py
+            _t1 = -a1 - a2*c2
+            _C2 = _t0*py - _t1*px
+            _S2 = -_t0*px - _t1*py
             if (_m2 < 1e-14):
                 _lc1 = len(_out)
                 for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -148,15 +148,13 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
                         break
             else:
                 _n2 = _sqrt(_C2*_C2 + _S2*_S2)
-                if (_n2 > 0):
+                if (_n2 > 0.0):
                     c1 = _C2/_n2
                     s1 = _S2/_n2
                     _qa1 = _atan2(s1, c1)
-                    _sol = (_qa1, _qa2)
-                    if -_PI in _sol:
-                        _sol = _wrap(_sol)
-                    if (not check or _residual(_sol, _tgt, a1=a1, a2=a2) <= _CHECK_TOL):
-                        _out += _sol + (0,)
+                    _out += (_qa1, _qa2, 0)
+    if check or -_PI in _out:
+        _out = _settle(_out, _tgt, check, limits, a1=a1, a2=a2)
     return _out
 
 
@@ -173,6 +171,17 @@ def _novel(out, start, sol, mask):
 
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+def _settle(out, tgt, check, limits, a1, a2):
+    """The flat candidates with their revolute angles wrapped to (-pi, pi] (atan2 rounds to -pi near the
+    cut), less those the FK check rejects (check)."""
+    kept = []
+    for i in range(0, len(out), N_JOINTS + 1):
+        sol = _wrap(out[i:i + N_JOINTS])
+        if not check or _residual(sol, tgt, a1=a1, a2=a2) <= _CHECK_TOL:
+            kept += sol + (out[i + N_JOINTS],)
+    return kept
 
 
 _POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
@@ -202,12 +211,15 @@ def _polish(raw, T, limits, near, tol, a1, a2):
     return out
 
 
-def _finish(raw, q_seed):
+def _finish(raw, q_seed, masks=True):
+    """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
+    given, and the free-family bitmask of each row (None when masks is false)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
-    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
-    Q = A[:, :N_JOINTS].copy()
-    masks = A[:, N_JOINTS].astype(int).tolist()
+    flat = raw[:]
+    del flat[N_JOINTS::N_JOINTS + 1]  # the masks: a list of floats only converts fastest
+    Q = np.array(flat, float).reshape(-1, N_JOINTS)
+    masks = [int(m) for m in raw[N_JOINTS::N_JOINTS + 1]] if masks or q_seed is not None else None
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):
@@ -259,7 +271,7 @@ def solve(T, q_seed=None, *, a1, a2, limits=True, check=None, config=None, free=
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, None, check, limits, a1=a1, a2=a2)
-    Q = _finish(raw, q_seed)[0]
+    Q = _finish(raw, q_seed, False)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config, a1=a1, a2=a2)]
 
 

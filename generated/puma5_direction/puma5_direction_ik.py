@@ -148,27 +148,24 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _task_target(T).tolist()
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
-    if _z != _z or _z in (math.inf, -math.inf):
+    if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
     _e1 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + pz*pz - 0.2*pz*r33 + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 - 0.3958295725
-    _r1 = 0.1393635983561168
     _m2 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + (0.01)*r13*r13 + (0.01)*r23*r23
-    _e2 = 0.15005
     _a2 = -py + (0.1)*r23
     _b2 = px - 0.1*r13
     _r2 = _a2*_a2 + _b2*_b2
     _t1 = -pz + (0.1)*r33
-    _r4 = 1
-    _d1 = -_e1*_e1 + _r1
-    if (_d1 >= -_grel*_r1):
-        if (_d1 <= 1e-14*_r1):
-            _q1 = 0
+    _d1 = -_e1*_e1 + 0.1393635983561168
+    if (_d1 >= -_grel*0.1393635983561168):
+        if (_d1 <= 1e-14*0.1393635983561168):
+            _q1 = 0.0
         else:
             _q1 = _sqrt(_d1)
-        for _k1 in ((1.0,) if (_q1 == 0) else (1.0, -1.0)):
-            c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1
-            s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1
+        for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
+            c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/0.1393635983561168
+            s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/0.1393635983561168
             _qa3 = _atan2(s3, c3)
             _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457
             _t0 = (0.4318)*c3 + (0.0203)*s3
@@ -176,22 +173,22 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             if (_m2 < 1e-15):
                 pass
             else:
-                _d2 = -_e2*_e2 + _r2
+                _d2 = -0.15005*0.15005 + _r2
                 if (_d2 >= -_grel*_r2):
                     if (_d2 <= 1e-14*_r2):
-                        _q2 = 0
+                        _q2 = 0.0
                     else:
                         _q2 = _sqrt(_d2)
-                    for _k2 in ((1.0,) if (_q2 == 0) else (1.0, -1.0)):
-                        c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2
-                        s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2
+                    for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
+                        c1 = (_a2*0.15005 - _b2*_k2*_q2)/_r2
+                        s1 = (_a2*_k2*_q2 + _b2*0.15005)/_r2
                         _qa1 = _atan2(s1, c1)
-                        _t3 = (-1)*c1*px + (0.1)*c1*r13 + (-1)*py*s1 + (0.1)*r23*s1
+                        _t3 = -c1*px + (0.1)*c1*r13 - py*s1 + (0.1)*r23*s1
                         _C3 = -_t0*_t1 + _t2*_t3
                         _S3 = _t0*_t3 + _t1*_t2
                         _t4 = c1*r13
                         _t7 = r23*s1
-                        _h1 = c1*r23 + (-1)*r13*s1
+                        _h1 = c1*r23 - r13*s1
                         if (-_m3 < 1e-14):
                             _lc1 = len(_out)
                             for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -203,18 +200,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _t11 = c3*s2
                                 _t12 = r23*s1
                                 _e6 = _t10*_t12 + _t10*_t9 + _t11*_t12 + _t11*_t9 - c2*c3*r33 + r33*s2*s3
-                                _r6 = 1
-                                _d6 = -_e6*_e6 + _r6
-                                if (_d6 >= -_grel*_r6):
-                                    if (_d6 <= 1e-14*_r6):
-                                        _q6 = 0
+                                _d6 = 1.0 - _e6*_e6
+                                if (_d6 >= -_grel):
+                                    if (_d6 <= 1e-14):
+                                        _q6 = 0.0
                                     else:
                                         _q6 = _sqrt(_d6)
-                                    for _k6 in ((1.0,) if (_q6 == 0) else (1.0, -1.0)):
-                                        c5 = -_e6/_r6
-                                        s5 = -_k6*_q6/_r6
+                                    for _k6 in ((1.0,) if (_q6 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e6
+                                        s5 = -_k6*_q6
                                         _qa5 = _atan2(s5, c5)
-                                        _m7 = 1 - c5*c5
+                                        _m7 = 1.0 - c5*c5
                                         if (_m7 < 1e-14):
                                             _lc2 = len(_out)
                                             for _v7 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -233,7 +229,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C7 = s5*(-_t13*c1*r13 - _t13*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3)
                                             _S7 = -s5*(c1*r23 - r13*s1)
                                             _n7 = _sqrt(_C7*_C7 + _S7*_S7)
-                                            if (_n7 > 0):
+                                            if (_n7 > 0.0):
                                                 c4 = _C7/_n7
                                                 s4 = _S7/_n7
                                                 _qa4 = _atan2(s4, c4)
@@ -246,28 +242,28 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     break
                         else:
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
-                            if (_n3 > 0):
+                            if (_n3 > 0.0):
                                 c2 = _C3/_n3
                                 s2 = _S3/_n3
                                 _qa2 = _atan2(s2, c2)
                                 _t5 = c2*s3
                                 _t6 = c3*s2
-                                _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 + (-1)*c2*c3*r33 + r33*s2*s3
-                                _d4 = -_e4*_e4 + _r4
+                                _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 - c2*c3*r33 + r33*s2*s3
+                                _d4 = 1.0 - _e4*_e4
                                 _t8 = c2*c3
-                                _h0 = (-1)*_t8*c1*r13 + (-1)*_t8*r23*s1 + c1*r13*s2*s3 + (-1)*c2*r33*s3 + (-1)*c3*r33*s2 + r23*s1*s2*s3
-                                if (_d4 >= -_grel*_r4):
-                                    if (_d4 <= 1e-14*_r4):
-                                        _q4 = 0
+                                _h0 = -_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3
+                                if (_d4 >= -_grel):
+                                    if (_d4 <= 1e-14):
+                                        _q4 = 0.0
                                     else:
                                         _q4 = _sqrt(_d4)
-                                    for _k4 in ((1.0,) if (_q4 == 0) else (1.0, -1.0)):
-                                        c5 = -_e4/_r4
-                                        s5 = -_k4*_q4/_r4
+                                    for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e4
+                                        s5 = -_k4*_q4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = 1 - c5*c5
+                                        _m5 = 1.0 - c5*c5
                                         _C5 = _h0*s5
-                                        _S5 = (-1)*_h1*s5
+                                        _S5 = -_h1*s5
                                         if (_m5 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -283,15 +279,13 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     break
                                         else:
                                             _n5 = _sqrt(_C5*_C5 + _S5*_S5)
-                                            if (_n5 > 0):
+                                            if (_n5 > 0.0):
                                                 c4 = _C5/_n5
                                                 s4 = _S5/_n5
                                                 _qa4 = _atan2(s4, c4)
-                                                _sol = (_qa1, _qa2, _qa3, _qa4, _qa5)
-                                                if -_PI in _sol:
-                                                    _sol = _wrap(_sol)
-                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                    _out += _sol + (0,)
+                                                _out += (_qa1, _qa2, _qa3, _qa4, _qa5, 0)
+    if check or -_PI in _out:
+        _out = _settle(_out, _tgt, check, limits)
     return _out
 
 
@@ -308,6 +302,17 @@ def _novel(out, start, sol, mask):
 
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+def _settle(out, tgt, check, limits):
+    """The flat candidates with their revolute angles wrapped to (-pi, pi] (atan2 rounds to -pi near the
+    cut), less those the FK check rejects (check)."""
+    kept = []
+    for i in range(0, len(out), N_JOINTS + 1):
+        sol = _wrap(out[i:i + N_JOINTS])
+        if not check or _residual(sol, tgt) <= _CHECK_TOL:
+            kept += sol + (out[i + N_JOINTS],)
+    return kept
 
 
 _POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
@@ -337,12 +342,15 @@ def _polish(raw, T, limits, near, tol):
     return out
 
 
-def _finish(raw, q_seed):
+def _finish(raw, q_seed, masks=True):
+    """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
+    given, and the free-family bitmask of each row (None when masks is false)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
-    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
-    Q = A[:, :N_JOINTS].copy()
-    masks = A[:, N_JOINTS].astype(int).tolist()
+    flat = raw[:]
+    del flat[N_JOINTS::N_JOINTS + 1]  # the masks: a list of floats only converts fastest
+    Q = np.array(flat, float).reshape(-1, N_JOINTS)
+    masks = [int(m) for m in raw[N_JOINTS::N_JOINTS + 1]] if masks or q_seed is not None else None
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):
@@ -394,7 +402,7 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, None, check, limits)
-    Q = _finish(raw, q_seed)[0]
+    Q = _finish(raw, q_seed, False)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 

@@ -60,15 +60,15 @@ def _dh_product(q, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     _w6 = _w0*s2 + _w1*s1 + _w2*c4 - _w5*s4
     _f00 = _w4
     _f01 = _w6
-    _f02 = 0
+    _f02 = 0.0
     _f03 = -0.3*_w3 + (0.3)*_w5 + (0.35)*c1
     _f10 = _w6
     _f11 = -_w4
-    _f12 = 0
+    _f12 = 0.0
     _f13 = (0.3)*_w2 + (0.3)*c1*s2 + (0.35)*s1
-    _f20 = 0
-    _f21 = 0
-    _f22 = -1
+    _f20 = 0.0
+    _f21 = 0.0
+    _f22 = -1.0
     _f23 = -q3 - 0.1
     return ((_f00, _f01, _f02, _f03), (_f10, _f11, _f12, _f13), (_f20, _f21, _f22, _f23))
 
@@ -122,7 +122,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
-    if _z != _z or _z in (math.inf, -math.inf):
+    if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
     _C1 = r11
@@ -131,28 +131,27 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _pn2 = -0.1*_t0 + pz*r33
     _pd2 = _t0
     _e3 = px*px + py*py - 0.2125
-    _r3 = 0.0441
     _m4 = px*px + py*py
     _n1 = _sqrt(_C1*_C1 + _S1*_S1)
-    if (_n1 > 0):
+    if (_n1 > 0.0):
         c124 = _C1/_n1
         s124 = _S1/_n1
         if (abs(_pd2) > 1e-13):
             q3 = _pn2/_pd2
-            _d3 = -_e3*_e3 + _r3
-            if (_d3 >= -_grel*_r3):
-                if (_d3 <= 1e-14*_r3):
-                    _q3 = 0
+            _d3 = -_e3*_e3 + 0.0441
+            if (_d3 >= -_grel*0.0441):
+                if (_d3 <= 1e-14*0.0441):
+                    _q3 = 0.0
                 else:
                     _q3 = _sqrt(_d3)
-                for _k3 in ((1.0,) if (_q3 == 0) else (1.0, -1.0)):
-                    c2 = (0.21)*_e3/_r3
-                    s2 = (0.21)*_k3*_q3/_r3
+                for _k3 in ((1.0,) if (_q3 == 0.0) else (1.0, -1.0)):
+                    c2 = (0.21)*_e3/0.0441
+                    s2 = (0.21)*_k3*_q3/0.0441
                     _qa2 = _atan2(s2, c2)
                     _t1 = (0.3)*s2
                     _t2 = (0.3)*c2 + 0.35
                     _C4 = _t1*py + _t2*px
-                    _S4 = (-1)*_t1*px + _t2*py
+                    _S4 = -_t1*px + _t2*py
                     _t4 = s124*s2
                     if (_m4 < 1e-14):
                         _lc1 = len(_out)
@@ -175,20 +174,18 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 break
                     else:
                         _n4 = _sqrt(_C4*_C4 + _S4*_S4)
-                        if (_n4 > 0):
+                        if (_n4 > 0.0):
                             c1 = _C4/_n4
                             s1 = _S4/_n4
                             _qa1 = _atan2(s1, c1)
                             _t3 = c1*c124
                             _t5 = c2*s1
-                            c4 = _t3*c2 + _t4*c1 + _t5*s124 + (-1)*c124*s1*s2
-                            s4 = _t3*s2 + _t4*s1 + _t5*c124 + (-1)*c1*c2*s124
+                            c4 = _t3*c2 + _t4*c1 + _t5*s124 - c124*s1*s2
+                            s4 = _t3*s2 + _t4*s1 + _t5*c124 - c1*c2*s124
                             _qa4 = _atan2(s4, c4)
-                            _sol = (_qa1, _qa2, q3, _qa4)
-                            if -_PI in _sol:
-                                _sol = _wrap(_sol)
-                            if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                _out += _sol + (0,)
+                            _out += (_qa1, _qa2, q3, _qa4, 0)
+    if check or limits or -_PI in _out:
+        _out = _settle(_out, _tgt, check, limits)
     return _out
 
 
@@ -205,6 +202,18 @@ def _novel(out, start, sol, mask):
 
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+def _settle(out, tgt, check, limits):
+    """The flat candidates with their revolute angles wrapped to (-pi, pi] (atan2 rounds to -pi near the
+    cut), less those the FK check rejects (check) and those outside the joint limits (limits; an angle is
+    moved one turn where that fits them)."""
+    kept = []
+    for i in range(0, len(out), N_JOINTS + 1):
+        sol = _wrap(out[i:i + N_JOINTS])
+        if (not check or _residual(sol, tgt) <= _CHECK_TOL) and (not limits or (sol := _clip(sol)) is not None):
+            kept += sol + (out[i + N_JOINTS],)
+    return kept
 
 
 _POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
@@ -234,12 +243,15 @@ def _polish(raw, T, limits, near, tol):
     return out
 
 
-def _finish(raw, q_seed):
+def _finish(raw, q_seed, masks=True):
+    """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
+    given, and the free-family bitmask of each row (None when masks is false)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
-    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
-    Q = A[:, :N_JOINTS].copy()
-    masks = A[:, N_JOINTS].astype(int).tolist()
+    flat = raw[:]
+    del flat[N_JOINTS::N_JOINTS + 1]  # the masks: a list of floats only converts fastest
+    Q = np.array(flat, float).reshape(-1, N_JOINTS)
+    masks = [int(m) for m in raw[N_JOINTS::N_JOINTS + 1]] if masks or q_seed is not None else None
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):
@@ -291,7 +303,7 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, None, check, limits)
-    Q = _finish(raw, q_seed)[0]
+    Q = _finish(raw, q_seed, False)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 

@@ -155,22 +155,20 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
-    if _z != _z or _z in (math.inf, -math.inf):
+    if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
     _e1 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + pz*pz - 0.2*pz*r33 - 0.8*pz + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 + (0.08)*r33 - 0.25
-    _r1 = 0.16
     _e2 = -pz + (0.1)*r33 + 0.4
-    _r4 = 1
-    _d1 = -_e1*_e1 + _r1
-    if (_d1 >= -_grel*_r1):
-        if (_d1 <= 1e-14*_r1):
-            _q1 = 0
+    _d1 = -_e1*_e1 + 0.16
+    if (_d1 >= -_grel*0.16):
+        if (_d1 <= 1e-14*0.16):
+            _q1 = 0.0
         else:
             _q1 = _sqrt(_d1)
-        for _k1 in ((1.0,) if (_q1 == 0) else (1.0, -1.0)):
-            c3 = (0.4)*_e1/_r1
-            s3 = (0.4)*_k1*_q1/_r1
+        for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
+            c3 = (0.4)*_e1/0.16
+            s3 = (0.4)*_k1*_q1/0.16
             _qa3 = _atan2(s3, c3)
             _m2 = (0.4)*c3 + 0.41
             _a2 = -0.4*s3
@@ -197,18 +195,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 s1 = _sin(_v12)
                                 _qa1 = _atan2(s1, c1)
                                 _e17 = c1*r23 - r13*s1
-                                _r17 = 1
-                                _d17 = -_e17*_e17 + _r17
-                                if (_d17 >= -_grel*_r17):
-                                    if (_d17 <= 1e-14*_r17):
-                                        _q17 = 0
+                                _d17 = 1.0 - _e17*_e17
+                                if (_d17 >= -_grel):
+                                    if (_d17 <= 1e-14):
+                                        _q17 = 0.0
                                     else:
                                         _q17 = _sqrt(_d17)
-                                    for _k17 in ((1.0,) if (_q17 == 0) else (1.0, -1.0)):
-                                        c5 = -_e17/_r17
-                                        s5 = -_k17*_q17/_r17
+                                    for _k17 in ((1.0,) if (_q17 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e17
+                                        s5 = -_k17*_q17
                                         _qa5 = _atan2(s5, c5)
-                                        _m18 = c5*c5 - 1
+                                        _m18 = c5*c5 - 1.0
                                         if (-_m18 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v18 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -222,7 +219,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C20 = _t33*_t34 - _t35*_t36
                                                 _S20 = _t33*_t36 + _t34*_t35
                                                 _n20 = _sqrt(_C20*_C20 + _S20*_S20)
-                                                if (_n20 > 0):
+                                                if (_n20 > 0.0):
                                                     c4 = _C20/_n20
                                                     s4 = _S20/_n20
                                                     _qa4 = _atan2(s4, c4)
@@ -237,7 +234,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C18 = s5*(c1*r21 - r11*s1)
                                             _S18 = -s5*(c1*r22 - r12*s1)
                                             _n18 = _sqrt(_C18*_C18 + _S18*_S18)
-                                            if (_n18 > 0):
+                                            if (_n18 > 0.0):
                                                 c6 = _C18/_n18
                                                 s6 = _S18/_n18
                                                 _qa6 = _atan2(s6, c6)
@@ -248,7 +245,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C19 = _t29*_t30 - _t31*_t32
                                                 _S19 = _t29*_t32 + _t30*_t31
                                                 _n19 = _sqrt(_C19*_C19 + _S19*_S19)
-                                                if (_n19 > 0):
+                                                if (_n19 > 0.0):
                                                     c4 = _C19/_n19
                                                     s4 = _S19/_n19
                                                     _qa4 = _atan2(s4, c4)
@@ -264,23 +261,22 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             _C12 = _t20*(-px + (0.1)*r13)
                             _S12 = _t20*(-py + (0.1)*r23)
                             _n12 = _sqrt(_C12*_C12 + _S12*_S12)
-                            if (_n12 > 0):
+                            if (_n12 > 0.0):
                                 c1 = _C12/_n12
                                 s1 = _S12/_n12
                                 _qa1 = _atan2(s1, c1)
                                 _e13 = c1*r23 - r13*s1
-                                _r13 = 1
-                                _d13 = -_e13*_e13 + _r13
-                                if (_d13 >= -_grel*_r13):
-                                    if (_d13 <= 1e-14*_r13):
-                                        _q13 = 0
+                                _d13 = 1.0 - _e13*_e13
+                                if (_d13 >= -_grel):
+                                    if (_d13 <= 1e-14):
+                                        _q13 = 0.0
                                     else:
                                         _q13 = _sqrt(_d13)
-                                    for _k13 in ((1.0,) if (_q13 == 0) else (1.0, -1.0)):
-                                        c5 = -_e13/_r13
-                                        s5 = -_k13*_q13/_r13
+                                    for _k13 in ((1.0,) if (_q13 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e13
+                                        s5 = -_k13*_q13
                                         _qa5 = _atan2(s5, c5)
-                                        _m14 = c5*c5 - 1
+                                        _m14 = c5*c5 - 1.0
                                         if (-_m14 < 1e-14):
                                             _lc4 = len(_out)
                                             for _v14 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -294,7 +290,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C16 = _t25*_t26 - _t27*_t28
                                                 _S16 = _t25*_t28 + _t26*_t27
                                                 _n16 = _sqrt(_C16*_C16 + _S16*_S16)
-                                                if (_n16 > 0):
+                                                if (_n16 > 0.0):
                                                     c4 = _C16/_n16
                                                     s4 = _S16/_n16
                                                     _qa4 = _atan2(s4, c4)
@@ -309,7 +305,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C14 = s5*(c1*r21 - r11*s1)
                                             _S14 = -s5*(c1*r22 - r12*s1)
                                             _n14 = _sqrt(_C14*_C14 + _S14*_S14)
-                                            if (_n14 > 0):
+                                            if (_n14 > 0.0):
                                                 c6 = _C14/_n14
                                                 s6 = _S14/_n14
                                                 _qa6 = _atan2(s6, c6)
@@ -320,7 +316,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C15 = _t21*_t22 - _t23*_t24
                                                 _S15 = _t21*_t24 + _t22*_t23
                                                 _n15 = _sqrt(_C15*_C15 + _S15*_S15)
-                                                if (_n15 > 0):
+                                                if (_n15 > 0.0):
                                                     c4 = _C15/_n15
                                                     s4 = _S15/_n15
                                                     _qa4 = _atan2(s4, c4)
@@ -335,10 +331,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 _d2 = -_e2*_e2 + _r2
                 if (_d2 >= -_grel*_r2):
                     if (_d2 <= 1e-14*_r2):
-                        _q2 = 0
+                        _q2 = 0.0
                     else:
                         _q2 = _sqrt(_d2)
-                    for _k2 in ((1.0,) if (_q2 == 0) else (1.0, -1.0)):
+                    for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
                         c2 = (_a2*_e2 - _b2*_k2*_q2)/_r2
                         s2 = (_a2*_k2*_q2 + _b2*_e2)/_r2
                         _qa2 = _atan2(s2, c2)
@@ -348,7 +344,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         _t0 = (-0.4)*c2*c3 - 0.5*c2 + (0.4)*s2*s3
                         _C3 = _t0*(-px + (0.1)*r13)
                         _S3 = _t0*(-py + (0.1)*r23)
-                        _t1 = (-1)*c2*c3 + s2*s3
+                        _t1 = -c2*c3 + s2*s3
                         _t3 = c2*s3 + c3*s2
                         if (_m3 < 1e-14):
                             _lc5 = len(_out)
@@ -357,18 +353,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 s1 = _sin(_v3)
                                 _qa1 = _atan2(s1, c1)
                                 _e8 = c1*r23 - r13*s1
-                                _r8 = 1
-                                _d8 = -_e8*_e8 + _r8
-                                if (_d8 >= -_grel*_r8):
-                                    if (_d8 <= 1e-14*_r8):
-                                        _q8 = 0
+                                _d8 = 1.0 - _e8*_e8
+                                if (_d8 >= -_grel):
+                                    if (_d8 <= 1e-14):
+                                        _q8 = 0.0
                                     else:
                                         _q8 = _sqrt(_d8)
-                                    for _k8 in ((1.0,) if (_q8 == 0) else (1.0, -1.0)):
-                                        c5 = -_e8/_r8
-                                        s5 = -_k8*_q8/_r8
+                                    for _k8 in ((1.0,) if (_q8 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e8
+                                        s5 = -_k8*_q8
                                         _qa5 = _atan2(s5, c5)
-                                        _m9 = c5*c5 - 1
+                                        _m9 = c5*c5 - 1.0
                                         if (-_m9 < 1e-14):
                                             _lc6 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -382,7 +377,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C11 = _t13*_t14 - _t15*_t16
                                                 _S11 = _t13*_t16 + _t14*_t15
                                                 _n11 = _sqrt(_C11*_C11 + _S11*_S11)
-                                                if (_n11 > 0):
+                                                if (_n11 > 0.0):
                                                     c4 = _C11/_n11
                                                     s4 = _S11/_n11
                                                     _qa4 = _atan2(s4, c4)
@@ -397,7 +392,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C9 = s5*(c1*r21 - r11*s1)
                                             _S9 = -s5*(c1*r22 - r12*s1)
                                             _n9 = _sqrt(_C9*_C9 + _S9*_S9)
-                                            if (_n9 > 0):
+                                            if (_n9 > 0.0):
                                                 c6 = _C9/_n9
                                                 s6 = _S9/_n9
                                                 _qa6 = _atan2(s6, c6)
@@ -408,7 +403,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C10 = _t10*_t9 - _t11*_t12
                                                 _S10 = _t10*_t11 + _t12*_t9
                                                 _n10 = _sqrt(_C10*_C10 + _S10*_S10)
-                                                if (_n10 > 0):
+                                                if (_n10 > 0.0):
                                                     c4 = _C10/_n10
                                                     s4 = _S10/_n10
                                                     _qa4 = _atan2(s4, c4)
@@ -421,26 +416,26 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     break
                         else:
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
-                            if (_n3 > 0):
+                            if (_n3 > 0.0):
                                 c1 = _C3/_n3
                                 s1 = _S3/_n3
                                 _qa1 = _atan2(s1, c1)
-                                _e4 = c1*r23 + (-1)*r13*s1
-                                _d4 = -_e4*_e4 + _r4
-                                _h1 = c1*r21 + (-1)*r11*s1
-                                _h2 = c1*r22 + (-1)*r12*s1
-                                if (_d4 >= -_grel*_r4):
-                                    if (_d4 <= 1e-14*_r4):
-                                        _q4 = 0
+                                _e4 = c1*r23 - r13*s1
+                                _d4 = 1.0 - _e4*_e4
+                                _h1 = c1*r21 - r11*s1
+                                _h2 = c1*r22 - r12*s1
+                                if (_d4 >= -_grel):
+                                    if (_d4 <= 1e-14):
+                                        _q4 = 0.0
                                     else:
                                         _q4 = _sqrt(_d4)
-                                    for _k4 in ((1.0,) if (_q4 == 0) else (1.0, -1.0)):
-                                        c5 = -_e4/_r4
-                                        s5 = -_k4*_q4/_r4
+                                    for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e4
+                                        s5 = -_k4*_q4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = c5*c5 - 1
+                                        _m5 = c5*c5 - 1.0
                                         _C5 = _h1*s5
-                                        _S5 = (-1)*_h2*s5
+                                        _S5 = -_h2*s5
                                         if (-_m5 < 1e-14):
                                             _lc7 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -454,7 +449,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C7 = _t5*_t6 - _t7*_t8
                                                 _S7 = _t5*_t8 + _t6*_t7
                                                 _n7 = _sqrt(_C7*_C7 + _S7*_S7)
-                                                if (_n7 > 0):
+                                                if (_n7 > 0.0):
                                                     c4 = _C7/_n7
                                                     s4 = _S7/_n7
                                                     _qa4 = _atan2(s4, c4)
@@ -467,24 +462,22 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     break
                                         else:
                                             _n5 = _sqrt(_C5*_C5 + _S5*_S5)
-                                            if (_n5 > 0):
+                                            if (_n5 > 0.0):
                                                 c6 = _C5/_n5
                                                 s6 = _S5/_n5
                                                 _qa6 = _atan2(s6, c6)
-                                                _t2 = (-1)*c6*r32 + (-1)*r31*s6
-                                                _t4 = (-1)*c5*c6*r31 + c5*r32*s6 - r33*s5
-                                                _C6 = _t1*_t2 + (-1)*_t3*_t4
+                                                _t2 = -c6*r32 - r31*s6
+                                                _t4 = -c5*c6*r31 + c5*r32*s6 - r33*s5
+                                                _C6 = _t1*_t2 - _t3*_t4
                                                 _S6 = _t1*_t4 + _t2*_t3
                                                 _n6 = _sqrt(_C6*_C6 + _S6*_S6)
-                                                if (_n6 > 0):
+                                                if (_n6 > 0.0):
                                                     c4 = _C6/_n6
                                                     s4 = _S6/_n6
                                                     _qa4 = _atan2(s4, c4)
-                                                    _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
-                                                    if -_PI in _sol:
-                                                        _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out += _sol + (0,)
+                                                    _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
+    if check or -_PI in _out:
+        _out = _settle(_out, _tgt, check, limits)
     return _out
 
 
@@ -501,6 +494,17 @@ def _novel(out, start, sol, mask):
 
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+def _settle(out, tgt, check, limits):
+    """The flat candidates with their revolute angles wrapped to (-pi, pi] (atan2 rounds to -pi near the
+    cut), less those the FK check rejects (check)."""
+    kept = []
+    for i in range(0, len(out), N_JOINTS + 1):
+        sol = _wrap(out[i:i + N_JOINTS])
+        if not check or _residual(sol, tgt) <= _CHECK_TOL:
+            kept += sol + (out[i + N_JOINTS],)
+    return kept
 
 
 _POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
@@ -530,12 +534,15 @@ def _polish(raw, T, limits, near, tol):
     return out
 
 
-def _finish(raw, q_seed):
+def _finish(raw, q_seed, masks=True):
+    """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
+    given, and the free-family bitmask of each row (None when masks is false)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
-    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
-    Q = A[:, :N_JOINTS].copy()
-    masks = A[:, N_JOINTS].astype(int).tolist()
+    flat = raw[:]
+    del flat[N_JOINTS::N_JOINTS + 1]  # the masks: a list of floats only converts fastest
+    Q = np.array(flat, float).reshape(-1, N_JOINTS)
+    masks = [int(m) for m in raw[N_JOINTS::N_JOINTS + 1]] if masks or q_seed is not None else None
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):
@@ -587,7 +594,7 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, None, check, limits)
-    Q = _finish(raw, q_seed)[0]
+    Q = _finish(raw, q_seed, False)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 

@@ -151,27 +151,24 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
-    if _z != _z or _z in (math.inf, -math.inf):
+    if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
-    _a1 = 1
-    _b1 = 0
     _e1 = -px*px + (0.526)*px*r13 - py*py + (0.526)*py*r23 - pz*pz + (0.526)*pz*r33 - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716
-    _h0 = -4*_a1*_e1 + _b1*_b1
+    _h0 = 0.0*0.0 - 4.0*_e1
     _e2 = -pz + (0.263)*r33
     _h3 = -px + (0.263)*r13
     _h4 = (0.154)*py - 0.040502*r23
     _h5 = -py + (0.263)*r23
     _h6 = -0.154*px + (0.040502)*r13
-    _r4 = 1
     _d1 = _h0
-    if (_d1 >= -_grel*(_b1*_b1 + 4*abs(_a1*_e1))):
-        if (_d1 <= 1e-14*_b1*_b1):
-            _q1 = 0
+    if (_d1 >= -_grel*(0.0*0.0 + 4.0*abs(_e1))):
+        if (_d1 <= 1e-14*0.0*0.0):
+            _q1 = 0.0
         else:
             _q1 = _sqrt(_d1)
-        for _k1 in ((1.0,) if (_q1 == 0) else (1.0, -1.0)):
-            q3 = (0.5)*(-_b1 + _k1*_q1)/_a1
+        for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
+            q3 = -0.5*0.0 + (0.5)*_k1*_q1
             _m2 = q3*q3
             _a2 = -q3
             _r2 = _a2*_a2
@@ -193,18 +190,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 s1 = _sin(_v12)
                                 _qa1 = _atan2(s1, c1)
                                 _e17 = -c1*r13*s2 - c2*r33 - r23*s1*s2
-                                _r17 = 1
-                                _d17 = -_e17*_e17 + _r17
-                                if (_d17 >= -_grel*_r17):
-                                    if (_d17 <= 1e-14*_r17):
-                                        _q17 = 0
+                                _d17 = 1.0 - _e17*_e17
+                                if (_d17 >= -_grel):
+                                    if (_d17 <= 1e-14):
+                                        _q17 = 0.0
                                     else:
                                         _q17 = _sqrt(_d17)
-                                    for _k17 in ((1.0,) if (_q17 == 0) else (1.0, -1.0)):
-                                        c5 = -_e17/_r17
-                                        s5 = -_k17*_q17/_r17
+                                    for _k17 in ((1.0,) if (_q17 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e17
+                                        s5 = -_k17*_q17
                                         _qa5 = _atan2(s5, c5)
-                                        _m18 = c5*c5 - 1
+                                        _m18 = c5*c5 - 1.0
                                         if (-_m18 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v18 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -218,7 +214,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C20 = -_t31*r12 - _t33*r12 - _t34*r22 + c1*c4*r22 + r32*s2*s4
                                                 _S20 = -_t31*r11 - _t33*r11 - _t34*r21 + c1*c4*r21 + r31*s2*s4
                                                 _n20 = _sqrt(_C20*_C20 + _S20*_S20)
-                                                if (_n20 > 0):
+                                                if (_n20 > 0.0):
                                                     c6 = _C20/_n20
                                                     s6 = _S20/_n20
                                                     _qa6 = _atan2(s6, c6)
@@ -233,7 +229,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C18 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2)
                                             _S18 = -s5*(-c1*r23 + r13*s1)
                                             _n18 = _sqrt(_C18*_C18 + _S18*_S18)
-                                            if (_n18 > 0):
+                                            if (_n18 > 0.0):
                                                 c4 = _C18/_n18
                                                 s4 = _S18/_n18
                                                 _qa4 = _atan2(s4, c4)
@@ -244,7 +240,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C19 = -_t27*r12 - _t29*r12 - _t30*r22 + c1*c4*r22 + r32*s2*s4
                                                 _S19 = -_t27*r11 - _t29*r11 - _t30*r21 + c1*c4*r21 + r31*s2*s4
                                                 _n19 = _sqrt(_C19*_C19 + _S19*_S19)
-                                                if (_n19 > 0):
+                                                if (_n19 > 0.0):
                                                     c6 = _C19/_n19
                                                     s6 = _S19/_n19
                                                     _qa6 = _atan2(s6, c6)
@@ -260,23 +256,22 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             _C12 = -_t18*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23
                             _S12 = -_t18*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13
                             _n12 = _sqrt(_C12*_C12 + _S12*_S12)
-                            if (_n12 > 0):
+                            if (_n12 > 0.0):
                                 c1 = _C12/_n12
                                 s1 = _S12/_n12
                                 _qa1 = _atan2(s1, c1)
                                 _e13 = -c1*r13*s2 - c2*r33 - r23*s1*s2
-                                _r13 = 1
-                                _d13 = -_e13*_e13 + _r13
-                                if (_d13 >= -_grel*_r13):
-                                    if (_d13 <= 1e-14*_r13):
-                                        _q13 = 0
+                                _d13 = 1.0 - _e13*_e13
+                                if (_d13 >= -_grel):
+                                    if (_d13 <= 1e-14):
+                                        _q13 = 0.0
                                     else:
                                         _q13 = _sqrt(_d13)
-                                    for _k13 in ((1.0,) if (_q13 == 0) else (1.0, -1.0)):
-                                        c5 = -_e13/_r13
-                                        s5 = -_k13*_q13/_r13
+                                    for _k13 in ((1.0,) if (_q13 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e13
+                                        s5 = -_k13*_q13
                                         _qa5 = _atan2(s5, c5)
-                                        _m14 = c5*c5 - 1
+                                        _m14 = c5*c5 - 1.0
                                         if (-_m14 < 1e-14):
                                             _lc4 = len(_out)
                                             for _v14 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -290,7 +285,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C16 = -_t23*r12 - _t25*r12 - _t26*r22 + c1*c4*r22 + r32*s2*s4
                                                 _S16 = -_t23*r11 - _t25*r11 - _t26*r21 + c1*c4*r21 + r31*s2*s4
                                                 _n16 = _sqrt(_C16*_C16 + _S16*_S16)
-                                                if (_n16 > 0):
+                                                if (_n16 > 0.0):
                                                     c6 = _C16/_n16
                                                     s6 = _S16/_n16
                                                     _qa6 = _atan2(s6, c6)
@@ -305,7 +300,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C14 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2)
                                             _S14 = -s5*(-c1*r23 + r13*s1)
                                             _n14 = _sqrt(_C14*_C14 + _S14*_S14)
-                                            if (_n14 > 0):
+                                            if (_n14 > 0.0):
                                                 c4 = _C14/_n14
                                                 s4 = _S14/_n14
                                                 _qa4 = _atan2(s4, c4)
@@ -316,7 +311,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C15 = -_t19*r12 - _t21*r12 - _t22*r22 + c1*c4*r22 + r32*s2*s4
                                                 _S15 = -_t19*r11 - _t21*r11 - _t22*r21 + c1*c4*r21 + r31*s2*s4
                                                 _n15 = _sqrt(_C15*_C15 + _S15*_S15)
-                                                if (_n15 > 0):
+                                                if (_n15 > 0.0):
                                                     c6 = _C15/_n15
                                                     s6 = _S15/_n15
                                                     _qa6 = _atan2(s6, c6)
@@ -331,17 +326,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 _d2 = -_e2*_e2 + _r2
                 if (_d2 >= -_grel*_r2):
                     if (_d2 <= 1e-14*_r2):
-                        _q2 = 0
+                        _q2 = 0.0
                     else:
                         _q2 = _sqrt(_d2)
-                    for _k2 in ((1.0,) if (_q2 == 0) else (1.0, -1.0)):
+                    for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
                         c2 = _a2*_e2/_r2
                         s2 = _a2*_k2*_q2/_r2
                         _qa2 = _atan2(s2, c2)
-                        _m3 = (-1)*_t17*c2*c2 + _t17 + 0.023716
+                        _m3 = -_t17*c2*c2 + _t17 + 0.023716
                         _t0 = q3*s2
-                        _C3 = (-1)*_h3*_t0 + _h4
-                        _S3 = (-1)*_h5*_t0 + _h6
+                        _C3 = -_h3*_t0 + _h4
+                        _S3 = -_h5*_t0 + _h6
                         if (_m3 < 1e-15):
                             _lc5 = len(_out)
                             for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -349,18 +344,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 s1 = _sin(_v3)
                                 _qa1 = _atan2(s1, c1)
                                 _e8 = -c1*r13*s2 - c2*r33 - r23*s1*s2
-                                _r8 = 1
-                                _d8 = -_e8*_e8 + _r8
-                                if (_d8 >= -_grel*_r8):
-                                    if (_d8 <= 1e-14*_r8):
-                                        _q8 = 0
+                                _d8 = 1.0 - _e8*_e8
+                                if (_d8 >= -_grel):
+                                    if (_d8 <= 1e-14):
+                                        _q8 = 0.0
                                     else:
                                         _q8 = _sqrt(_d8)
-                                    for _k8 in ((1.0,) if (_q8 == 0) else (1.0, -1.0)):
-                                        c5 = -_e8/_r8
-                                        s5 = -_k8*_q8/_r8
+                                    for _k8 in ((1.0,) if (_q8 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e8
+                                        s5 = -_k8*_q8
                                         _qa5 = _atan2(s5, c5)
-                                        _m9 = c5*c5 - 1
+                                        _m9 = c5*c5 - 1.0
                                         if (-_m9 < 1e-14):
                                             _lc6 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -374,7 +368,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C11 = -_t13*r12 - _t15*r12 - _t16*r22 + c1*c4*r22 + r32*s2*s4
                                                 _S11 = -_t13*r11 - _t15*r11 - _t16*r21 + c1*c4*r21 + r31*s2*s4
                                                 _n11 = _sqrt(_C11*_C11 + _S11*_S11)
-                                                if (_n11 > 0):
+                                                if (_n11 > 0.0):
                                                     c6 = _C11/_n11
                                                     s6 = _S11/_n11
                                                     _qa6 = _atan2(s6, c6)
@@ -389,7 +383,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _C9 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2)
                                             _S9 = -s5*(-c1*r23 + r13*s1)
                                             _n9 = _sqrt(_C9*_C9 + _S9*_S9)
-                                            if (_n9 > 0):
+                                            if (_n9 > 0.0):
                                                 c4 = _C9/_n9
                                                 s4 = _S9/_n9
                                                 _qa4 = _atan2(s4, c4)
@@ -400,7 +394,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C10 = -_t11*r12 - _t12*r22 - _t9*r12 + c1*c4*r22 + r32*s2*s4
                                                 _S10 = -_t11*r11 - _t12*r21 - _t9*r11 + c1*c4*r21 + r31*s2*s4
                                                 _n10 = _sqrt(_C10*_C10 + _S10*_S10)
-                                                if (_n10 > 0):
+                                                if (_n10 > 0.0):
                                                     c6 = _C10/_n10
                                                     s6 = _S10/_n10
                                                     _qa6 = _atan2(s6, c6)
@@ -413,26 +407,26 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     break
                         else:
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
-                            if (_n3 > 0):
+                            if (_n3 > 0.0):
                                 c1 = _C3/_n3
                                 s1 = _S3/_n3
                                 _qa1 = _atan2(s1, c1)
-                                _e4 = (-1)*c1*r13*s2 - c2*r33 + (-1)*r23*s1*s2
-                                _d4 = -_e4*_e4 + _r4
-                                _h1 = (-1)*c1*c2*r13 + (-1)*c2*r23*s1 + r33*s2
-                                _h2 = (-1)*c1*r23 + r13*s1
-                                if (_d4 >= -_grel*_r4):
-                                    if (_d4 <= 1e-14*_r4):
-                                        _q4 = 0
+                                _e4 = -c1*r13*s2 - c2*r33 - r23*s1*s2
+                                _d4 = 1.0 - _e4*_e4
+                                _h1 = -c1*c2*r13 - c2*r23*s1 + r33*s2
+                                _h2 = -c1*r23 + r13*s1
+                                if (_d4 >= -_grel):
+                                    if (_d4 <= 1e-14):
+                                        _q4 = 0.0
                                     else:
                                         _q4 = _sqrt(_d4)
-                                    for _k4 in ((1.0,) if (_q4 == 0) else (1.0, -1.0)):
-                                        c5 = -_e4/_r4
-                                        s5 = -_k4*_q4/_r4
+                                    for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):
+                                        c5 = -_e4
+                                        s5 = -_k4*_q4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = c5*c5 - 1
-                                        _C5 = (-1)*_h1*s5
-                                        _S5 = (-1)*_h2*s5
+                                        _m5 = c5*c5 - 1.0
+                                        _C5 = -_h1*s5
+                                        _S5 = -_h2*s5
                                         if (-_m5 < 1e-14):
                                             _lc7 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -446,7 +440,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C7 = -_t5*r12 - _t7*r12 - _t8*r22 + c1*c4*r22 + r32*s2*s4
                                                 _S7 = -_t5*r11 - _t7*r11 - _t8*r21 + c1*c4*r21 + r31*s2*s4
                                                 _n7 = _sqrt(_C7*_C7 + _S7*_S7)
-                                                if (_n7 > 0):
+                                                if (_n7 > 0.0):
                                                     c6 = _C7/_n7
                                                     s6 = _S7/_n7
                                                     _qa6 = _atan2(s6, c6)
@@ -459,7 +453,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     break
                                         else:
                                             _n5 = _sqrt(_C5*_C5 + _S5*_S5)
-                                            if (_n5 > 0):
+                                            if (_n5 > 0.0):
                                                 c4 = _C5/_n5
                                                 s4 = _S5/_n5
                                                 _qa4 = _atan2(s4, c4)
@@ -467,18 +461,16 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _t2 = c2*s4
                                                 _t3 = _t2*c1
                                                 _t4 = _t2*s1
-                                                _C6 = (-1)*_t1*r12 + (-1)*_t3*r12 + (-1)*_t4*r22 + c1*c4*r22 + r32*s2*s4
-                                                _S6 = (-1)*_t1*r11 + (-1)*_t3*r11 + (-1)*_t4*r21 + c1*c4*r21 + r31*s2*s4
+                                                _C6 = -_t1*r12 - _t3*r12 - _t4*r22 + c1*c4*r22 + r32*s2*s4
+                                                _S6 = -_t1*r11 - _t3*r11 - _t4*r21 + c1*c4*r21 + r31*s2*s4
                                                 _n6 = _sqrt(_C6*_C6 + _S6*_S6)
-                                                if (_n6 > 0):
+                                                if (_n6 > 0.0):
                                                     c6 = _C6/_n6
                                                     s6 = _S6/_n6
                                                     _qa6 = _atan2(s6, c6)
-                                                    _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
-                                                    if -_PI in _sol:
-                                                        _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None):
-                                                        _out += _sol + (0,)
+                                                    _out += (_qa1, _qa2, q3, _qa4, _qa5, _qa6, 0)
+    if check or limits or -_PI in _out:
+        _out = _settle(_out, _tgt, check, limits)
     return _out
 
 
@@ -495,6 +487,18 @@ def _novel(out, start, sol, mask):
 
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+def _settle(out, tgt, check, limits):
+    """The flat candidates with their revolute angles wrapped to (-pi, pi] (atan2 rounds to -pi near the
+    cut), less those the FK check rejects (check) and those outside the joint limits (limits; an angle is
+    moved one turn where that fits them)."""
+    kept = []
+    for i in range(0, len(out), N_JOINTS + 1):
+        sol = _wrap(out[i:i + N_JOINTS])
+        if (not check or _residual(sol, tgt) <= _CHECK_TOL) and (not limits or (sol := _clip(sol)) is not None):
+            kept += sol + (out[i + N_JOINTS],)
+    return kept
 
 
 _POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
@@ -524,12 +528,15 @@ def _polish(raw, T, limits, near, tol):
     return out
 
 
-def _finish(raw, q_seed):
+def _finish(raw, q_seed, masks=True):
+    """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
+    given, and the free-family bitmask of each row (None when masks is false)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
-    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
-    Q = A[:, :N_JOINTS].copy()
-    masks = A[:, N_JOINTS].astype(int).tolist()
+    flat = raw[:]
+    del flat[N_JOINTS::N_JOINTS + 1]  # the masks: a list of floats only converts fastest
+    Q = np.array(flat, float).reshape(-1, N_JOINTS)
+    masks = [int(m) for m in raw[N_JOINTS::N_JOINTS + 1]] if masks or q_seed is not None else None
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):
@@ -581,7 +588,7 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, None, check, limits)
-    Q = _finish(raw, q_seed)[0]
+    Q = _finish(raw, q_seed, False)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 

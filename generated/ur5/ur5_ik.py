@@ -164,52 +164,49 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
-    if _z != _z or _z in (math.inf, -math.inf):
+    if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
     _m1 = px*px - 0.1646*px*r13 + py*py - 0.1646*py*r23 + (0.00677329)*r13*r13 + (0.00677329)*r23*r23
-    _e1 = 0.10915
     _a1 = -py + (0.0823)*r23
     _b1 = px - 0.0823*r13
     _r1 = _a1*_a1 + _b1*_b1
-    _r2 = 1
     _t2 = py*py
     _h5 = _t2 + pz*pz - 0.178318*pz
-    _r5 = 0.11116389515625
     _h1 = -pz + (0.0823)*r33
     if (_m1 < 1e-14):
         pass
     else:
-        _d1 = -_e1*_e1 + _r1
+        _d1 = -0.10915*0.10915 + _r1
         if (_d1 >= -_grel*_r1):
             if (_d1 <= 1e-14*_r1):
-                _q1 = 0
+                _q1 = 0.0
             else:
                 _q1 = _sqrt(_d1)
-            for _k1 in ((1.0,) if (_q1 == 0) else (1.0, -1.0)):
-                c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1
-                s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1
+            for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
+                c1 = (_a1*0.10915 - _b1*_k1*_q1)/_r1
+                s1 = (_a1*_k1*_q1 + _b1*0.10915)/_r1
                 _qa1 = _atan2(s1, c1)
-                _e2 = c1*r23 + (-1)*r13*s1
-                _d2 = -_e2*_e2 + _r2
-                _h3 = (-1)*c1*r13 + (-1)*r23*s1
+                _e2 = c1*r23 - r13*s1
+                _d2 = 1.0 - _e2*_e2
+                _h3 = -c1*r13 - r23*s1
                 _t5 = c1*px
                 _t6 = py*s1
                 _t8 = c1*c1
-                _h4 = _h5 + (-1)*_t2*_t8 + 2*_t5*_t6 + _t8*px*px
-                _h2 = (-1)*c1*px + (-1)*py*s1
-                if (_d2 >= -_grel*_r2):
-                    if (_d2 <= 1e-14*_r2):
-                        _q2 = 0
+                _h4 = _h5 - _t2*_t8 + 2.0*_t5*_t6 + _t8*px*px
+                _h2 = -c1*px - py*s1
+                if (_d2 >= -_grel):
+                    if (_d2 <= 1e-14):
+                        _q2 = 0.0
                     else:
                         _q2 = _sqrt(_d2)
-                    for _k2 in ((1.0,) if (_q2 == 0) else (1.0, -1.0)):
-                        c5 = -_e2/_r2
-                        s5 = -_k2*_q2/_r2
+                    for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
+                        c5 = -_e2
+                        s5 = -_k2*_q2
                         _qa5 = _atan2(s5, c5)
-                        _m3 = c5*c5 - 1
+                        _m3 = c5*c5 - 1.0
                         _C3 = _h3*s5
-                        _S3 = (-1)*r33*s5
+                        _S3 = -r33*s5
                         _h0 = _h4 - 0.00677329*c5*c5
                         if (-_m3 < 1e-14):
                             _lc1 = len(_out)
@@ -221,7 +218,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _C9 = -_t19*r12 - _t20*r22 + c234*r32
                                 _S9 = -_t19*r11 - _t20*r21 + c234*r31
                                 _n9 = _sqrt(_C9*_C9 + _S9*_S9)
-                                if (_n9 > 0):
+                                if (_n9 > 0.0):
                                     c6 = _C9/_n9
                                     s6 = _S9/_n9
                                     _qa6 = _atan2(s6, c6)
@@ -232,17 +229,16 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     _t25 = py*s1
                                     _t26 = (0.1646)*c234*s5
                                     _t27 = c1*c1
-                                    _e10 = -_t21*_t27 + _t21 + (0.1646)*_t22*pz - 0.0146755714*_t22 - _t23*_t24 - _t23*_t25 + 2*_t24*_t25 + _t24*_t26 + _t25*_t26 + _t27*px*px + (0.1893)*c234*pz - 0.0168777987*c234 - 0.00677329*c5*c5 + pz*pz - 0.178318*pz - 0.310803822719
-                                    _r10 = 0.11116389515625
-                                    _d10 = -_e10*_e10 + _r10
-                                    if (_d10 >= -_grel*_r10):
-                                        if (_d10 <= 1e-14*_r10):
-                                            _q10 = 0
+                                    _e10 = -_t21*_t27 + _t21 + (0.1646)*_t22*pz - 0.0146755714*_t22 - _t23*_t24 - _t23*_t25 + 2.0*_t24*_t25 + _t24*_t26 + _t25*_t26 + _t27*px*px + (0.1893)*c234*pz - 0.0168777987*c234 - 0.00677329*c5*c5 + pz*pz - 0.178318*pz - 0.310803822719
+                                    _d10 = -_e10*_e10 + 0.11116389515625
+                                    if (_d10 >= -_grel*0.11116389515625):
+                                        if (_d10 <= 1e-14*0.11116389515625):
+                                            _q10 = 0.0
                                         else:
                                             _q10 = _sqrt(_d10)
-                                        for _k10 in ((1.0,) if (_q10 == 0) else (1.0, -1.0)):
-                                            c3 = (0.3334125)*_e10/_r10
-                                            s3 = (0.3334125)*_k10*_q10/_r10
+                                        for _k10 in ((1.0,) if (_q10 == 0.0) else (1.0, -1.0)):
+                                            c3 = (0.3334125)*_e10/0.11116389515625
+                                            s3 = (0.3334125)*_k10*_q10/0.11116389515625
                                             _qa3 = _atan2(s3, c3)
                                             _m11 = -0.3334125*c3 - 0.3344850625
                                             if (-_m11 < 1e-14):
@@ -272,7 +268,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _C11 = _t28*_t29 + _t30*_t31
                                                 _S11 = _t28*_t30 - _t29*_t31
                                                 _n11 = _sqrt(_C11*_C11 + _S11*_S11)
-                                                if (_n11 > 0):
+                                                if (_n11 > 0.0):
                                                     c2 = _C11/_n11
                                                     s2 = _S11/_n11
                                                     _qa2 = _atan2(s2, c2)
@@ -291,39 +287,39 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     break
                         else:
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
-                            if (_n3 > 0):
+                            if (_n3 > 0.0):
                                 c234 = _C3/_n3
                                 s234 = _S3/_n3
                                 _t0 = c1*s234
                                 _t1 = s1*s234
-                                _C4 = (-1)*_t0*r12 + (-1)*_t1*r22 + c234*r32
-                                _S4 = (-1)*_t0*r11 + (-1)*_t1*r21 + c234*r31
+                                _C4 = -_t0*r12 - _t1*r22 + c234*r32
+                                _S4 = -_t0*r11 - _t1*r21 + c234*r31
                                 _n4 = _sqrt(_C4*_C4 + _S4*_S4)
                                 _t3 = s234*s5
                                 _t4 = (0.1893)*s234
                                 _t7 = (0.1646)*c234*s5
-                                _e5 = _h0 + (0.1646)*_t3*pz - 0.0146755714*_t3 + (-1)*_t4*_t5 + (-1)*_t4*_t6 + _t5*_t7 + _t6*_t7 + (0.1893)*c234*pz - 0.0168777987*c234 - 0.310803822719
+                                _e5 = _h0 + (0.1646)*_t3*pz - 0.0146755714*_t3 - _t4*_t5 - _t4*_t6 + _t5*_t7 + _t6*_t7 + (0.1893)*c234*pz - 0.0168777987*c234 - 0.310803822719
                                 _t9 = _h1 - 0.09465*c234 + 0.089159
                                 _t12 = _h2 + (-0.0823)*c234*s5 + (0.09465)*s234
-                                if (_n4 > 0):
+                                if (_n4 > 0.0):
                                     c6 = _C4/_n4
                                     s6 = _S4/_n4
                                     _qa6 = _atan2(s6, c6)
-                                    _d5 = -_e5*_e5 + _r5
-                                    if (_d5 >= -_grel*_r5):
-                                        if (_d5 <= 1e-14*_r5):
-                                            _q5 = 0
+                                    _d5 = -_e5*_e5 + 0.11116389515625
+                                    if (_d5 >= -_grel*0.11116389515625):
+                                        if (_d5 <= 1e-14*0.11116389515625):
+                                            _q5 = 0.0
                                         else:
                                             _q5 = _sqrt(_d5)
-                                        for _k5 in ((1.0,) if (_q5 == 0) else (1.0, -1.0)):
-                                            c3 = (0.3334125)*_e5/_r5
-                                            s3 = (0.3334125)*_k5*_q5/_r5
+                                        for _k5 in ((1.0,) if (_q5 == 0.0) else (1.0, -1.0)):
+                                            c3 = (0.3334125)*_e5/0.11116389515625
+                                            s3 = (0.3334125)*_k5*_q5/0.11116389515625
                                             _qa3 = _atan2(s3, c3)
                                             _m6 = -0.3334125*c3 - 0.3344850625
                                             _t10 = (0.39225)*s3
                                             _t11 = (0.39225)*c3 + 0.425
                                             _C6 = _t10*_t9 + _t11*_t12
-                                            _S6 = (-1)*_t10*_t12 + _t11*_t9
+                                            _S6 = -_t10*_t12 + _t11*_t9
                                             if (-_m6 < 1e-14):
                                                 _lc3 = len(_out)
                                                 for _v6 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -345,21 +341,19 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                         break
                                             else:
                                                 _n6 = _sqrt(_C6*_C6 + _S6*_S6)
-                                                if (_n6 > 0):
+                                                if (_n6 > 0.0):
                                                     c2 = _C6/_n6
                                                     s2 = _S6/_n6
                                                     _qa2 = _atan2(s2, c2)
                                                     _t13 = c2*s3
                                                     _t14 = c3*s2
                                                     _t15 = s2*s3
-                                                    c4 = _t13*s234 + _t14*s234 + (-1)*_t15*c234 + c2*c234*c3
-                                                    s4 = (-1)*_t13*c234 + (-1)*_t14*c234 + (-1)*_t15*s234 + c2*c3*s234
+                                                    c4 = _t13*s234 + _t14*s234 - _t15*c234 + c2*c234*c3
+                                                    s4 = -_t13*c234 - _t14*c234 - _t15*s234 + c2*c3*s234
                                                     _qa4 = _atan2(s4, c4)
-                                                    _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
-                                                    if -_PI in _sol:
-                                                        _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                                                        _out += _sol + (0,)
+                                                    _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
+    if check or -_PI in _out:
+        _out = _settle(_out, _tgt, check, limits)
     return _out
 
 
@@ -376,6 +370,17 @@ def _novel(out, start, sol, mask):
 
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+def _settle(out, tgt, check, limits):
+    """The flat candidates with their revolute angles wrapped to (-pi, pi] (atan2 rounds to -pi near the
+    cut), less those the FK check rejects (check)."""
+    kept = []
+    for i in range(0, len(out), N_JOINTS + 1):
+        sol = _wrap(out[i:i + N_JOINTS])
+        if not check or _residual(sol, tgt) <= _CHECK_TOL:
+            kept += sol + (out[i + N_JOINTS],)
+    return kept
 
 
 _POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
@@ -405,12 +410,15 @@ def _polish(raw, T, limits, near, tol):
     return out
 
 
-def _finish(raw, q_seed):
+def _finish(raw, q_seed, masks=True):
+    """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
+    given, and the free-family bitmask of each row (None when masks is false)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
-    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
-    Q = A[:, :N_JOINTS].copy()
-    masks = A[:, N_JOINTS].astype(int).tolist()
+    flat = raw[:]
+    del flat[N_JOINTS::N_JOINTS + 1]  # the masks: a list of floats only converts fastest
+    Q = np.array(flat, float).reshape(-1, N_JOINTS)
+    masks = [int(m) for m in raw[N_JOINTS::N_JOINTS + 1]] if masks or q_seed is not None else None
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):
@@ -462,7 +470,7 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, None, check, limits)
-    Q = _finish(raw, q_seed)[0]
+    Q = _finish(raw, q_seed, False)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 

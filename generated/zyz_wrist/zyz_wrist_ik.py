@@ -58,15 +58,15 @@ def _dh_product(q, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     _f00 = -_w0 + _w1*c2
     _f01 = -_w2 - _w3*c2
     _f02 = c1*s2
-    _f03 = 0
+    _f03 = 0.0
     _f10 = _w2*c2 + _w3
     _f11 = -_w0*c2 + _w1
     _f12 = s1*s2
-    _f13 = 0
+    _f13 = 0.0
     _f20 = -c3*s2
     _f21 = s2*s3
     _f22 = c2
-    _f23 = 0
+    _f23 = 0.0
     return ((_f00, _f01, _f02, _f03), (_f10, _f11, _f12, _f13), (_f20, _f21, _f22, _f23))
 
 
@@ -110,22 +110,21 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _task_target(T).tolist()
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
-    if _z != _z or _z in (math.inf, -math.inf):
+    if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
     _e1 = -r33
-    _r1 = 1
-    _d1 = -_e1*_e1 + _r1
-    if (_d1 >= -_grel*_r1):
-        if (_d1 <= 1e-14*_r1):
-            _q1 = 0
+    _d1 = 1.0 - _e1*_e1
+    if (_d1 >= -_grel):
+        if (_d1 <= 1e-14):
+            _q1 = 0.0
         else:
             _q1 = _sqrt(_d1)
-        for _k1 in ((1.0,) if (_q1 == 0) else (1.0, -1.0)):
-            c2 = -_e1/_r1
-            s2 = -_k1*_q1/_r1
+        for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
+            c2 = -_e1
+            s2 = -_k1*_q1
             _qa2 = _atan2(s2, c2)
-            _m2 = 1 - c2*c2
+            _m2 = 1.0 - c2*c2
             _C2 = r13*s2
             _S2 = r23*s2
             if (_m2 < 1e-14):
@@ -137,7 +136,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     _C4 = c1*r22 - r12*s1
                     _S4 = c1*r21 - r11*s1
                     _n4 = _sqrt(_C4*_C4 + _S4*_S4)
-                    if (_n4 > 0):
+                    if (_n4 > 0.0):
                         c3 = _C4/_n4
                         s3 = _S4/_n4
                         _qa3 = _atan2(s3, c3)
@@ -150,22 +149,20 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         break
             else:
                 _n2 = _sqrt(_C2*_C2 + _S2*_S2)
-                if (_n2 > 0):
+                if (_n2 > 0.0):
                     c1 = _C2/_n2
                     s1 = _S2/_n2
                     _qa1 = _atan2(s1, c1)
-                    _C3 = c1*r22 + (-1)*r12*s1
-                    _S3 = c1*r21 + (-1)*r11*s1
+                    _C3 = c1*r22 - r12*s1
+                    _S3 = c1*r21 - r11*s1
                     _n3 = _sqrt(_C3*_C3 + _S3*_S3)
-                    if (_n3 > 0):
+                    if (_n3 > 0.0):
                         c3 = _C3/_n3
                         s3 = _S3/_n3
                         _qa3 = _atan2(s3, c3)
-                        _sol = (_qa1, _qa2, _qa3)
-                        if -_PI in _sol:
-                            _sol = _wrap(_sol)
-                        if (not check or _residual(_sol, _tgt) <= _CHECK_TOL):
-                            _out += _sol + (0,)
+                        _out += (_qa1, _qa2, _qa3, 0)
+    if check or -_PI in _out:
+        _out = _settle(_out, _tgt, check, limits)
     return _out
 
 
@@ -182,6 +179,17 @@ def _novel(out, start, sol, mask):
 
 def _wrap(sol):
     return tuple(v + _TWO_PI if rev and v <= -_PI else v for v, rev in zip(sol, REVOLUTE))
+
+
+def _settle(out, tgt, check, limits):
+    """The flat candidates with their revolute angles wrapped to (-pi, pi] (atan2 rounds to -pi near the
+    cut), less those the FK check rejects (check)."""
+    kept = []
+    for i in range(0, len(out), N_JOINTS + 1):
+        sol = _wrap(out[i:i + N_JOINTS])
+        if not check or _residual(sol, tgt) <= _CHECK_TOL:
+            kept += sol + (out[i + N_JOINTS],)
+    return kept
 
 
 _POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
@@ -211,12 +219,15 @@ def _polish(raw, T, limits, near, tol):
     return out
 
 
-def _finish(raw, q_seed):
+def _finish(raw, q_seed, masks=True):
+    """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
+    given, and the free-family bitmask of each row (None when masks is false)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
-    A = np.array(raw, dtype=float).reshape(-1, N_JOINTS + 1)
-    Q = A[:, :N_JOINTS].copy()
-    masks = A[:, N_JOINTS].astype(int).tolist()
+    flat = raw[:]
+    del flat[N_JOINTS::N_JOINTS + 1]  # the masks: a list of floats only converts fastest
+    Q = np.array(flat, float).reshape(-1, N_JOINTS)
+    masks = [int(m) for m in raw[N_JOINTS::N_JOINTS + 1]] if masks or q_seed is not None else None
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
         for j in range(N_JOINTS):
@@ -268,7 +279,7 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, None, check, limits)
-    Q = _finish(raw, q_seed)[0]
+    Q = _finish(raw, q_seed, False)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 
