@@ -8,6 +8,8 @@ For each robot: derivation time, then microseconds per pose for
   - the generated Python, single pose (solve) and batch (solve_batch),
   - the generated JavaScript under node, single pose (solve), after one untimed warm-up pass,
   - EAIK (pip install eaik) on the same poses, single and batched (IK_batched on every core),
+  - ssik's prebuilt Python module of the arm where it ships one (pip install ssik; PUMA 560, UR5), on poses of its
+    own FK (its URDF's frames), limits off and without its +-2 pi copies,
 with joint limits off everywhere (EAIK has none), solution counts, wrong solutions and ratios against EAIK. Medians over 9 chunks: the machine is shared
 and noisy, so read the ratios from one run rather than the absolute numbers. With --clock cpu the single-thread
 rows (C loop, Python, EAIK per call, the one-thread batches) are timed by the thread's CPU time, which other
@@ -40,6 +42,10 @@ ROBOTS = {
     "irb140": os.path.join(ROOT, "tests", "arms", "irb140.yaml"),
     "ur10": os.path.join(ROOT, "benchmarks", "arms", "ur10.yaml"),
 }
+# ssik's generated Python module of the same arm, where its wheel ships one (`ssik.prebuilt`): built from its
+# own URDF, so it is timed on poses of its own FK; limits off and no +-2 pi copies (respect_limits=False,
+# enumerate_windings=False), as ikgen's rows
+SSIK = {"puma560": "unimation.puma560_ik", "ur5": "universal_robots.ur5_ik"}
 THREADS = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 CHUNKS = 9
 
@@ -220,6 +226,24 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
                                          clock="wall")
     except Exception as exc:  # noqa: BLE001
         row["eaik_error"] = f"{type(exc).__name__}: {exc}"
+
+    if key in SSIK:
+        try:
+            import importlib
+
+            smod = importlib.import_module(f"ssik.prebuilt.{SSIK[key]}")
+            sq = np.random.default_rng(0).uniform(-np.pi, np.pi, size=(n, smod.DOF))
+            sTs = [np.asarray(smod.fk(q), dtype=float) for q in sq]
+
+            def ssik_single(idx):
+                for i in idx:
+                    smod.solve(sTs[i], respect_limits=False, enumerate_windings=False)
+
+            row["ssik_us"] = median_us(ssik_single, sTs)
+            row["ssik_sols"] = float(np.mean([len(smod.solve(sTs[i], respect_limits=False, enumerate_windings=False))
+                                              for i in range(0, n, max(1, n // 500))]))
+        except Exception as exc:  # noqa: BLE001
+            row["ssik_error"] = f"{type(exc).__name__}: {exc}"
     rows.append(row)
 
 
@@ -241,7 +265,8 @@ def main() -> int:
             ("c_binding1_us", "C batch (1 thread)", "{:.3f}"), ("py_us", "Python", "{:.1f}"),
             ("py_batch_us", "Python batch", "{:.1f}"), ("js_us", "JS (node)", "{:.2f}"), ("eaik_us", "EAIK", "{:.2f}"),
             ("eaik_batch_us", f"EAIK batch ({THREADS} threads)", "{:.2f}"), ("py_sols", "sols/pose", "{:.2f}"), ("js_sols", "JS sols", "{:.2f}"),
-            ("eaik_sols", "EAIK sols", "{:.2f}"), ("py_wrong_sampled", "wrong", "{}")]
+            ("eaik_sols", "EAIK sols", "{:.2f}"), ("ssik_us", "ssik (prebuilt)", "{:.1f}"),
+            ("ssik_sols", "ssik sols", "{:.2f}"), ("py_wrong_sampled", "wrong", "{}")]
     print(f"µs per pose, {args.n} random poses (q uniform in (-pi, pi)), limits off; median of {CHUNKS} chunks; "
           f"single-thread rows by the {args.clock} clock, threaded batches by the wall clock")
     print("| " + " | ".join(c[1] for c in cols) + " |")
@@ -259,6 +284,8 @@ def main() -> int:
                        ("c_binding1_us", "C batch 1 thread against EAIK batch")) if k in r and "eaik_batch_us" in r
                       and (k == "c_binding_us" or SINGLE_CLOCK == "wall")]  # (one clock per ratio)
             print(f"  {r['robot']}: " + ", ".join(parts) + f"; Python takes {r['py_us'] / r['eaik_us']:.1f}x EAIK's time per call")
+        if "ssik_us" in r:
+            print(f"  {r['robot']}: ssik's prebuilt module takes {r['ssik_us'] / r['py_us']:.1f}x the generated Python's time per call")
         if "js_us" in r:
             parts = [f"{r['py_us'] / r['js_us']:.1f}x faster than Python"]
             if "c_loop_us" in r:
@@ -266,7 +293,7 @@ def main() -> int:
             print(f"  {r['robot']}: JS (node) " + ", ".join(parts))
         if "c_flags" in r:
             print(f"  {r['robot']}: C built with {r['c_flags']}")
-        for k in ("c_error", "js_error", "eaik_error"):
+        for k in ("c_error", "js_error", "eaik_error", "ssik_error"):
             if k in r:
                 print(f"  {r['robot']}: {k}: {r[k]}")
     return 0
