@@ -126,7 +126,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _b2 = px
     _r2 = _a2*_a2 + _b2*_b2
     _t0 = 0.4 - pz
-    _d1 = -_e1*_e1 + 0.16
+    _d1 = 0.16 - _e1*_e1
     if (_d1 >= -_grel*0.16):
         if (_d1 <= 1e-14*0.16):
             _q1 = 0.0
@@ -164,7 +164,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         _t5 = (0.4)*s3
                         _t6 = -0.4*c3 - 0.5
                         _t7 = -c1*px - py*s1
-                        _C4 = -_t4*_t5 + _t6*_t7
+                        _C4 = _t6*_t7 - _t4*_t5
                         _S4 = _t4*_t6 + _t5*_t7
                         _n4 = _sqrt(_C4*_C4 + _S4*_S4)
                         if (_n4 > 0.0):
@@ -179,7 +179,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     if len(_out) - _lc1 >= 4:
                         break
             else:
-                _d2 = -0.0*0.0 + _r2
+                _d2 = _r2 - 0.0*0.0
                 if (_d2 >= -_grel*_r2):
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0.0
@@ -190,7 +190,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         s1 = (_a2*_k2*_q2 + _b2*0.0)/_r2
                         _qa1 = _atan2(s1, c1)
                         _t3 = -c1*px - py*s1
-                        _C3 = -_t0*_t1 + _t2*_t3
+                        _C3 = _t2*_t3 - _t0*_t1
                         _S3 = _t0*_t2 + _t1*_t3
                         if (-_m3 < 1e-14):
                             _lc3 = len(_out)

@@ -118,7 +118,7 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
     _a1 = 2.0*a1*a2
     _r1 = _a1*_a1
     _h0 = a1*a1 + a2*a2
-    _d1 = -_e1*_e1 + _r1
+    _d1 = _r1 - _e1*_e1
     if (_d1 >= -_grel*_r1):
         if (_d1 <= 1e-14*_r1):
             _q1 = 0.0

@@ -70,7 +70,7 @@ def _dh_product(q, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     _f10 = _w10
     _f11 = _w6
     _f12 = 0.0
-    _f13 = -0.2*_w0*s1 + _w11*c1 + (0.4)*_w2 + (0.2)*_w7 + (0.2)*_w8 + (0.2)*_w9 + (0.5)*s1
+    _f13 = _w11*c1 - 0.2*_w0*s1 + (0.4)*_w2 + (0.2)*_w7 + (0.2)*_w8 + (0.2)*_w9 + (0.5)*s1
     _f20 = 0.0
     _f21 = 0.0
     _f22 = 1.0
@@ -136,8 +136,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         c123 = _C1/_n1
         s123 = _S1/_n1
         _e2 = _h0 + (-0.4)*c123*px + (-0.4)*py*s123 - 0.37
-        _d2 = -_e2*_e2 + 0.16
-        _t0 = -py + (0.2)*s123
+        _d2 = 0.16 - _e2*_e2
+        _t0 = (0.2)*s123 - py
         _t3 = (0.2)*c123 - px
         if (_d2 >= -_grel*0.16):
             if (_d2 <= 1e-14*0.16):
@@ -151,7 +151,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 _m3 = (0.4)*c2 + 0.41
                 _t1 = (0.4)*s2
                 _t2 = -0.4*c2 - 0.5
-                _C3 = -_t0*_t1 + _t2*_t3
+                _C3 = _t2*_t3 - _t0*_t1
                 _S3 = _t0*_t2 + _t1*_t3
                 if (_m3 < 1e-14):
                     _lc1 = len(_out)

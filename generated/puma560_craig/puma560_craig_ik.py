@@ -112,12 +112,12 @@ def _dh_product(q, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     _f02 = -_w12*_w23*s5 - _w14*_w5 - _w16*_w7 + c1*c4*s2*s3*s5 - s1*s4*s5
     _f03 = -_w24*c1*s3 - _w26*c1 - _w27*_w5 + (0.0203)*c1*c2*c3 + (0.4318)*c1*c2 - 0.15005*s1
     _f10 = -_w17*_w18 - _w2*c1*c6 - _w22 - _w28*_w4*c3 - _w29*_w30 - _w30*_w31 + c2*c3*c4*c5*c6*s1 + s1*s2*s3*s4*s6
-    _f11 = -_w1*_w15 + _w1*_w17 - _w13 + _w19*c1 + _w20*_w28*s3 + _w20*_w32*c3 - _w23*_w34 + _w33*_w34
+    _f11 = _w1*_w17 - _w1*_w15 - _w13 + _w19*c1 + _w20*_w28*s3 + _w20*_w32*c3 - _w23*_w34 + _w33*_w34
     _f12 = -_w0*_w23*s5 - _w14*_w32 - _w16*_w28 + c1*s4*s5 + c4*s1*s2*s3*s5
     _f13 = -_w26*s1 - _w27*_w32 + _w28*_w36 - _w35*s3 + _w35 + (0.15005)*c1
     _f20 = -_w23*_w9 - _w37*_w38 - _w37*_w39 + c2*s3*s4*s6 + c3*s2*s4*s6 + c6*s2*s3*s5
     _f21 = _w20*_w23 - _w20*_w33 + _w21*_w29 + _w21*_w31 + _w38*_w40 + _w39*_w40
-    _f22 = -_w15 + _w17 + _w29*_w41 + _w31*_w41
+    _f22 = _w17 - _w15 + _w29*_w41 + _w31*_w41
     _f23 = -_w24*c3 - _w25 - _w27*c2 - _w36*s2 + (0.4318)*s2*s3
     return ((_f00, _f01, _f02, _f03), (_f10, _f11, _f12, _f13), (_f20, _f21, _f22, _f23))
 
@@ -161,7 +161,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _b2 = -px
     _r2 = _a2*_a2 + _b2*_b2
     _t31 = py*py
-    _d1 = -_e1*_e1 + 0.1393635983561168
+    _d1 = 0.1393635983561168 - _e1*_e1
     if (_d1 >= -_grel*0.1393635983561168):
         if (_d1 <= 1e-14*0.1393635983561168):
             _q1 = 0.0
@@ -169,14 +169,14 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             _q1 = _sqrt(_d1)
         for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
             c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/0.1393635983561168
-            s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/0.1393635983561168
+            s3 = ((0.01753108)*_k1*_q1 - 0.37290248*_e1)/0.1393635983561168
             _qa3 = _atan2(s3, c3)
             _t0 = (0.4318)*c3 + (0.0203)*s3
             _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318
             if (_m2 < 1e-15):
                 pass
             else:
-                _d2 = -0.15005*0.15005 + _r2
+                _d2 = _r2 - 0.15005*0.15005
                 if (_d2 >= -_grel*_r2):
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0.0
@@ -187,9 +187,9 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         s1 = (_a2*_k2*_q2 + _b2*0.15005)/_r2
                         _qa1 = _atan2(s1, c1)
                         _t32 = c1*c1
-                        _m3 = -_t31*_t32 + _t31 + _t32*px*px + 2.0*c1*px*py*s1 + pz*pz
+                        _m3 = _t31 - _t31*_t32 + _t32*px*px + 2.0*c1*px*py*s1 + pz*pz
                         _t2 = c1*px + py*s1
-                        _C3 = -_t0*pz + _t1*_t2
+                        _C3 = _t1*_t2 - _t0*pz
                         _S3 = -_t0*_t2 - _t1*pz
                         _t3 = c1*r13
                         _t6 = r23*s1
@@ -228,7 +228,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _qa6 = _atan2(s6, c6)
                                                 _t30 = c1*r21
                                                 _C11 = -_t30*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6
-                                                _S11 = -_t30*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
+                                                _S11 = c1*c5*r22*s6 - _t30*c5*c6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
                                                 _n11 = _sqrt(_C11*_C11 + _S11*_S11)
                                                 if (_n11 > 0.0):
                                                     c4 = _C11/_n11
@@ -259,7 +259,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _qa6 = _atan2(s6, c6)
                                                 _t29 = c1*r21
                                                 _C10 = -_t29*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6
-                                                _S10 = -_t29*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
+                                                _S10 = c1*c5*r22*s6 - _t29*c5*c6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
                                                 _n10 = _sqrt(_C10*_C10 + _S10*_S10)
                                                 if (_n10 > 0.0):
                                                     c4 = _C10/_n10
@@ -309,7 +309,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _qa6 = _atan2(s6, c6)
                                                 _t16 = c1*r21
                                                 _C7 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6
-                                                _S7 = -_t16*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
+                                                _S7 = c1*c5*r22*s6 - _t16*c5*c6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5
                                                 _n7 = _sqrt(_C7*_C7 + _S7*_S7)
                                                 if (_n7 > 0.0):
                                                     c4 = _C7/_n7

@@ -61,7 +61,7 @@ def _dh_product(q, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     _f00 = _w4
     _f01 = _w6
     _f02 = 0.0
-    _f03 = -0.3*_w3 + (0.3)*_w5 + (0.35)*c1
+    _f03 = (0.3)*_w5 - 0.3*_w3 + (0.35)*c1
     _f10 = _w6
     _f11 = -_w4
     _f12 = 0.0
@@ -128,7 +128,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _C1 = r11
     _S1 = r12
     _t0 = r33*r33
-    _pn2 = -0.1*_t0 + pz*r33
+    _pn2 = pz*r33 - 0.1*_t0
     _pd2 = _t0
     _e3 = px*px + py*py - 0.2125
     _m4 = px*px + py*py
@@ -138,7 +138,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         s124 = _S1/_n1
         if (abs(_pd2) > 1e-13):
             q3 = _pn2/_pd2
-            _d3 = -_e3*_e3 + 0.0441
+            _d3 = 0.0441 - _e3*_e3
             if (_d3 >= -_grel*0.0441):
                 if (_d3 <= 1e-14*0.0441):
                     _q3 = 0.0
@@ -151,7 +151,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     _t1 = (0.3)*s2
                     _t2 = (0.3)*c2 + 0.35
                     _C4 = _t1*py + _t2*px
-                    _S4 = -_t1*px + _t2*py
+                    _S4 = _t2*py - _t1*px
                     _t4 = s124*s2
                     if (_m4 < 1e-14):
                         _lc1 = len(_out)

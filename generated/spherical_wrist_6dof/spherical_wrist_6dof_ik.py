@@ -159,8 +159,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         return []
     _out = []
     _e1 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + pz*pz - 0.2*pz*r33 - 0.8*pz + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 + (0.08)*r33 - 0.25
-    _e2 = -pz + (0.1)*r33 + 0.4
-    _d1 = -_e1*_e1 + 0.16
+    _e2 = (0.1)*r33 - pz + 0.4
+    _d1 = 0.16 - _e1*_e1
     if (_d1 >= -_grel*0.16):
         if (_d1 <= 1e-14*0.16):
             _q1 = 0.0
@@ -177,7 +177,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             _t18 = c3*c3
             _h0 = -0.16*_t18
             if (_m2 < 1e-14):
-                _x2 = -pz + (0.1)*r33 + 0.4
+                _x2 = (0.1)*r33 - pz + 0.4
                 if (_x2*_x2 <= 1e-12):
                     _lc1 = len(_out)
                     for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -212,10 +212,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 c6 = _cos(_v18)
                                                 s6 = _sin(_v18)
                                                 _qa6 = _atan2(s6, c6)
-                                                _t33 = -c2*c3 + s2*s3
+                                                _t33 = s2*s3 - c2*c3
                                                 _t34 = -c6*r32 - r31*s6
                                                 _t35 = c2*s3 + c3*s2
-                                                _t36 = -c5*c6*r31 + c5*r32*s6 - r33*s5
+                                                _t36 = c5*r32*s6 - c5*c6*r31 - r33*s5
                                                 _C20 = _t33*_t34 - _t35*_t36
                                                 _S20 = _t33*_t36 + _t34*_t35
                                                 _n20 = _sqrt(_C20*_C20 + _S20*_S20)
@@ -238,10 +238,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 c6 = _C18/_n18
                                                 s6 = _S18/_n18
                                                 _qa6 = _atan2(s6, c6)
-                                                _t29 = -c2*c3 + s2*s3
+                                                _t29 = s2*s3 - c2*c3
                                                 _t30 = -c6*r32 - r31*s6
                                                 _t31 = c2*s3 + c3*s2
-                                                _t32 = -c5*c6*r31 + c5*r32*s6 - r33*s5
+                                                _t32 = c5*r32*s6 - c5*c6*r31 - r33*s5
                                                 _C19 = _t29*_t30 - _t31*_t32
                                                 _S19 = _t29*_t32 + _t30*_t31
                                                 _n19 = _sqrt(_C19*_C19 + _S19*_S19)
@@ -258,8 +258,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     break
                         else:
                             _t20 = -0.4*c2*c3 - 0.5*c2 + (0.4)*s2*s3
-                            _C12 = _t20*(-px + (0.1)*r13)
-                            _S12 = _t20*(-py + (0.1)*r23)
+                            _C12 = _t20*((0.1)*r13 - px)
+                            _S12 = _t20*((0.1)*r23 - py)
                             _n12 = _sqrt(_C12*_C12 + _S12*_S12)
                             if (_n12 > 0.0):
                                 c1 = _C12/_n12
@@ -283,10 +283,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 c6 = _cos(_v14)
                                                 s6 = _sin(_v14)
                                                 _qa6 = _atan2(s6, c6)
-                                                _t25 = -c2*c3 + s2*s3
+                                                _t25 = s2*s3 - c2*c3
                                                 _t26 = -c6*r32 - r31*s6
                                                 _t27 = c2*s3 + c3*s2
-                                                _t28 = -c5*c6*r31 + c5*r32*s6 - r33*s5
+                                                _t28 = c5*r32*s6 - c5*c6*r31 - r33*s5
                                                 _C16 = _t25*_t26 - _t27*_t28
                                                 _S16 = _t25*_t28 + _t26*_t27
                                                 _n16 = _sqrt(_C16*_C16 + _S16*_S16)
@@ -309,10 +309,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 c6 = _C14/_n14
                                                 s6 = _S14/_n14
                                                 _qa6 = _atan2(s6, c6)
-                                                _t21 = -c2*c3 + s2*s3
+                                                _t21 = s2*s3 - c2*c3
                                                 _t22 = -c6*r32 - r31*s6
                                                 _t23 = c2*s3 + c3*s2
-                                                _t24 = -c5*c6*r31 + c5*r32*s6 - r33*s5
+                                                _t24 = c5*r32*s6 - c5*c6*r31 - r33*s5
                                                 _C15 = _t21*_t22 - _t23*_t24
                                                 _S15 = _t21*_t24 + _t22*_t23
                                                 _n15 = _sqrt(_C15*_C15 + _S15*_S15)
@@ -328,7 +328,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if len(_out) - _lc1 >= 14:
                             break
             else:
-                _d2 = -_e2*_e2 + _r2
+                _d2 = _r2 - _e2*_e2
                 if (_d2 >= -_grel*_r2):
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0.0
@@ -342,9 +342,9 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         _t19 = c2*s2*s3
                         _m3 = _h0 + (0.32)*_t17*_t18 + (0.4)*_t17*c3 + (0.09)*_t17 + (-0.32)*_t19*c3 - 0.4*_t19 + 0.16
                         _t0 = (-0.4)*c2*c3 - 0.5*c2 + (0.4)*s2*s3
-                        _C3 = _t0*(-px + (0.1)*r13)
-                        _S3 = _t0*(-py + (0.1)*r23)
-                        _t1 = -c2*c3 + s2*s3
+                        _C3 = _t0*((0.1)*r13 - px)
+                        _S3 = _t0*((0.1)*r23 - py)
+                        _t1 = s2*s3 - c2*c3
                         _t3 = c2*s3 + c3*s2
                         if (_m3 < 1e-14):
                             _lc5 = len(_out)
@@ -370,10 +370,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 c6 = _cos(_v9)
                                                 s6 = _sin(_v9)
                                                 _qa6 = _atan2(s6, c6)
-                                                _t13 = -c2*c3 + s2*s3
+                                                _t13 = s2*s3 - c2*c3
                                                 _t14 = -c6*r32 - r31*s6
                                                 _t15 = c2*s3 + c3*s2
-                                                _t16 = -c5*c6*r31 + c5*r32*s6 - r33*s5
+                                                _t16 = c5*r32*s6 - c5*c6*r31 - r33*s5
                                                 _C11 = _t13*_t14 - _t15*_t16
                                                 _S11 = _t13*_t16 + _t14*_t15
                                                 _n11 = _sqrt(_C11*_C11 + _S11*_S11)
@@ -396,10 +396,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 c6 = _C9/_n9
                                                 s6 = _S9/_n9
                                                 _qa6 = _atan2(s6, c6)
-                                                _t9 = -c2*c3 + s2*s3
+                                                _t9 = s2*s3 - c2*c3
                                                 _t10 = -c6*r32 - r31*s6
                                                 _t11 = c2*s3 + c3*s2
-                                                _t12 = -c5*c6*r31 + c5*r32*s6 - r33*s5
+                                                _t12 = c5*r32*s6 - c5*c6*r31 - r33*s5
                                                 _C10 = _t10*_t9 - _t11*_t12
                                                 _S10 = _t10*_t11 + _t12*_t9
                                                 _n10 = _sqrt(_C10*_C10 + _S10*_S10)
@@ -442,10 +442,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 c6 = _cos(_v5)
                                                 s6 = _sin(_v5)
                                                 _qa6 = _atan2(s6, c6)
-                                                _t5 = -c2*c3 + s2*s3
+                                                _t5 = s2*s3 - c2*c3
                                                 _t6 = -c6*r32 - r31*s6
                                                 _t7 = c2*s3 + c3*s2
-                                                _t8 = -c5*c6*r31 + c5*r32*s6 - r33*s5
+                                                _t8 = c5*r32*s6 - c5*c6*r31 - r33*s5
                                                 _C7 = _t5*_t6 - _t7*_t8
                                                 _S7 = _t5*_t8 + _t6*_t7
                                                 _n7 = _sqrt(_C7*_C7 + _S7*_S7)
@@ -467,7 +467,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 s6 = _S5/_n5
                                                 _qa6 = _atan2(s6, c6)
                                                 _t2 = -c6*r32 - r31*s6
-                                                _t4 = -c5*c6*r31 + c5*r32*s6 - r33*s5
+                                                _t4 = c5*r32*s6 - c5*c6*r31 - r33*s5
                                                 _C6 = _t1*_t2 - _t3*_t4
                                                 _S6 = _t1*_t4 + _t2*_t3
                                                 _n6 = _sqrt(_C6*_C6 + _S6*_S6)

@@ -55,12 +55,12 @@ def _dh_product(q, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     _w1 = c1*c3
     _w2 = c3*s1
     _w3 = c1*s3
-    _f00 = -_w0 + _w1*c2
+    _f00 = _w1*c2 - _w0
     _f01 = -_w2 - _w3*c2
     _f02 = c1*s2
     _f03 = 0.0
     _f10 = _w2*c2 + _w3
-    _f11 = -_w0*c2 + _w1
+    _f11 = _w1 - _w0*c2
     _f12 = s1*s2
     _f13 = 0.0
     _f20 = -c3*s2

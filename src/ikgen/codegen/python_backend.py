@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import sympy as sp
+from sympy.printing.precedence import precedence
 
 from .. import __version__, elimkernel
 from ..plan import Plan
@@ -40,6 +41,22 @@ class SolverPrinter(PyPrinter):
             inner = sp.Mul(*rest, evaluate=False) if len(rest) > 1 else rest[0]
             return "-" + self.parenthesize(inner, 50, strict=True)  # 50: the precedence of a product
         return super()._print_Mul(expr)
+
+    def _print_Add(self, expr, order=None):
+        # a sum that begins with a negative term and goes on with a positive one starts with the positive
+        # one: b - a*c + d is (-a*c + b) + d bit for bit, without the negation
+        terms = [(term, self._print(term)) for term in self._as_ordered_terms(expr, order=order)]
+        if len(terms) > 1 and terms[0][1].startswith("-") and not terms[1][1].startswith("-") \
+                and not terms[0][0].is_Add and not terms[1][0].is_Add:
+            terms[0], terms[1] = terms[1], terms[0]
+        prec = precedence(expr)
+        parts = []
+        for term, text in terms:
+            sign = "+"
+            if text.startswith("-") and not term.is_Add:
+                sign, text = "-", text[1:]
+            parts += [sign, f"({text})" if precedence(term) < prec or term.is_Add else text]
+        return ("" if parts[0] == "+" else "-") + " ".join(parts[1:])
 
     def _print_Symbol(self, expr):
         text = self.literals.get(expr.name)
