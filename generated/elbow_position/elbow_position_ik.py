@@ -276,8 +276,8 @@ def _finish(raw, q_seed, masks=True):
     if not raw:
         return np.empty((0, N_JOINTS)), []
     flat = raw[:]
-    del flat[N_JOINTS::N_JOINTS + 1]  # the masks: a list of floats only converts fastest
-    Q = np.array(flat, float).reshape(-1, N_JOINTS)
+    del flat[N_JOINTS::N_JOINTS + 1]  # the masks (a list of floats alone converts fastest)
+    Q = np.fromiter(flat, float, len(flat)).reshape(-1, N_JOINTS)
     masks = [int(m) for m in raw[N_JOINTS::N_JOINTS + 1]] if masks or q_seed is not None else None
     if q_seed is not None and len(Q) > 1:
         diff = Q - np.asarray(q_seed, dtype=float)[None, :]
