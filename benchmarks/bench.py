@@ -227,11 +227,11 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
     except Exception as exc:  # noqa: BLE001
         row["eaik_error"] = f"{type(exc).__name__}: {exc}"
 
-    if key in SSIK:
+    if row["robot"] in SSIK:  # (not `key`: the C rows reuse that name)
         try:
             import importlib
 
-            smod = importlib.import_module(f"ssik.prebuilt.{SSIK[key]}")
+            smod = importlib.import_module(f"ssik.prebuilt.{SSIK[row['robot']]}")
             sq = np.random.default_rng(0).uniform(-np.pi, np.pi, size=(n, smod.DOF))
             sTs = [np.asarray(smod.fk(q), dtype=float) for q in sq]
 
