@@ -58,7 +58,8 @@ def test_solver_printer_gives_the_plain_printers_bits():
         assert "(-1)" not in b and not re.search(r"(?<![\w.])\d+\*", b), b  # no -1 factor, no int coefficient
         for _ in range(5):
             env = {str(s): float(v) for s, v in zip(X, rng.normal(size=len(X)) * 10.0 ** rng.integers(-3, 4))}
-            assert _bits(float(eval(a, {}, env))) == _bits(float(eval(b, {}, env))), (a, b)  # noqa: S307 (our printer's text)
+            # (the printers' own text, not a robot file's)
+            assert _bits(float(eval(a, {}, env))) == _bits(float(eval(b, {}, env))), (a, b)  # noqa: S307
     assert changed > 100  # the rewrites were exercised
 
 
