@@ -32,8 +32,10 @@ import numpy as np
 from .errors import IkgenError
 
 CFLAGS = ("-std=c99", "-O2", "-shared", "-fPIC")  # the portable build
-NATIVE_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off")  # value-preserving
+# value-preserving; -fopenmp-simd (no libgomp) lets the batch kernel's `#pragma omp simd` vectorise it
+NATIVE_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-fopenmp-simd", "-DIKGEN_OMP_SIMD")
 OPENMP_FLAGS = ("-fopenmp",)
+SIMD_MIN = 8  # batches from this many poses go through the vectorised kernel (when the arm has one)
 
 _PROBES = {  # a small C file per feature, compiled (as a shared library) to see whether the options work
     "base": "double ikgen_probe(double x) { return x * x; }\n",
@@ -256,6 +258,12 @@ class NativeSolver:
         self._solve_ex = fn("ik_solve_ex", ctypes.c_int, _dp, *P, ctypes.POINTER(_Options), _dp, _up)
         self._batch_ex = fn("ik_solve_batch_ex", ctypes.c_int, ctypes.c_int, _dp, *P, ctypes.POINTER(_Options),
                             _dp, _ip, _up)
+        # the vectorised batch kernel (poses per pass; 0: the arm has none, the batch solves pose by pose)
+        # (used only when built for vector code: unvectorised, computing every branch costs more than it saves)
+        vector = "-fopenmp-simd" in self.cflags or "-fopenmp" in self.cflags
+        self.simd = fn("ik_simd_lanes", ctypes.c_int)() if vector and hasattr(lib, f"{name}_ik_simd_lanes") else 0
+        self._batch_simd = fn("ik_solve_batch_simd", ctypes.c_int, ctypes.c_int, _dp, *P, ctypes.POINTER(_Options),
+                              _dp, _ip, _up) if self.simd else self._batch_ex
         self._nearest = fn("ik_solve_nearest", ctypes.c_int, _dp, *P, _dp, _dp)
         self._fk = fn("fk", None, _dp, *P, _dp)
         self._jacobian = fn("ik_jacobian", None, _dp, *P, _dp)
@@ -287,7 +295,7 @@ class NativeSolver:
 
     def __repr__(self) -> str:
         return (f"<NativeSolver {self.name}: {self.n_joints} joints, up to {self.max_solutions} solutions, "
-                f"{' '.join(self.cflags)}, threads: {self.threads}, {self.path}>")
+                f"{' '.join(self.cflags)}, threads: {self.threads}, simd: {self.simd or 'none'}, {self.path}>")
 
     # ------------------------------------------------------------------ helpers
     def _params(self, kw: dict) -> list:
@@ -433,7 +441,8 @@ class NativeSolver:
             if self.free_joints:
                 self._free_batch(m, _ptr(Ts), *pv, _ptr(fv), opt, _ptr(Q), _ptr(counts), _ptr(masks))
             else:
-                self._batch_ex(m, _ptr(Ts), *pv, opt, _ptr(Q), _ptr(counts), _ptr(masks))
+                batch = self._batch_simd if m >= SIMD_MIN else self._batch_ex
+                batch(m, _ptr(Ts), *pv, opt, _ptr(Q), _ptr(counts), _ptr(masks))
         return Q, counts.astype(np.int64), masks
 
     def solve_batch(self, Ts, *, limits=True, check=None, free=None, **params):

@@ -530,6 +530,34 @@ class _Context:
             "    }",
         ]
 
+    def simd(self) -> dict:
+        """The vectorised batch kernel (c_simd): its lane loop, or simd=False when the plan is not covered."""
+        from .c_simd import LANES, SimdPrinter, SimdUnsupported, check_calls, simd_tree_class
+
+        plan, robot = self.plan, self.robot
+        off = dict(simd=False, simd_lanes=0)
+        if plan.numeric or plan.general or robot.free or robot.exact is not None:
+            return off
+        tree = simd_tree_class(_CTree)(SimdPrinter(), self.name, robot.n, self.has_limits)
+        nodes = self.builder.build()
+        tree.plan_angles(nodes)
+        try:
+            tree.tree(nodes, 2)
+            check_calls(tree.lines)
+        except SimdUnsupported:
+            return off
+        if not tree.branch_masks:
+            return off
+        reads = tree.reads
+        outer, _ = self._param_lines(reads, "_params")
+        pose = ["r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz"]
+        lane = [f"const double {v} = _tg[{i} * {self.NAME}_IK_SIMD_LANES_ + _l];" for i, v in enumerate(pose) if v in reads]
+        lane += _wrap_decls("double", [c_name(n) for n in tree.assigned])
+        lane += [f"(void){c_name(n)};" for n in tree.assigned if n not in reads]
+        return dict(simd=True, simd_lanes=LANES, simd_branches=len(tree.branch_masks),
+                    simd_masks=", ".join(f"{m}u" for m in tree.branch_masks), simd_outer=outer, simd_lane=lane,
+                    simd_body=tree.lines)
+
     def kernels(self) -> list[str]:
         """The C kernels the general path and the quartic pattern call, and the general path's plan table."""
         kinds = {node[0] for node in self.rr_nodes}
@@ -730,6 +758,7 @@ class _Context:
         ctx["helpers"] = ctx["helpers"] + ctx.pop("clip") + self.kernels()
         ctx.update(numeric_context(plan, self.printer))
         ctx.update(c_branches(plan, self.printer, self.name, lambda reads: self._param_lines(reads, "_params")[0]))
+        ctx.update(self.simd())
         return ctx
 
 
