@@ -1147,7 +1147,365 @@ typedef struct {
     int *counts;
     unsigned *free_mask;
     int lo, hi, total;
+    int simd;  /* the vectorised kernel solves the share (simd.c.j2) */
 } elbow_position_ik_batch_job_;
+
+/* The vectorised batch: ELBOW_POSITION_IK_SIMD_LANES_ poses at once in structure-of-arrays form, every branch of
+   the closed form computed in every lane and the live ones selected by masks (see ikgen/codegen/c_simd.py);
+   a pose that meets a singular case, or gets no solution (the scalar solver retries those), is solved by
+   elbow_position_ik_solve_ex. The lanes' values are the scalar solver's bits. */
+#define ELBOW_POSITION_IK_SIMD_LANES_ 8
+#define ELBOW_POSITION_IK_SIMD_BRANCHES_ 4  /* the emits of the flattened tree, in the scalar order */
+#if defined(_OPENMP) || defined(IKGEN_OMP_SIMD)
+#define IKGEN_SIMD_LOOP_ _Pragma("omp simd")
+#else
+#define IKGEN_SIMD_LOOP_
+#endif
+#if defined(__GNUC__)
+#define IKGEN_INLINE_ static inline __attribute__((always_inline))
+#else
+#define IKGEN_INLINE_ static inline
+#endif
+
+static const unsigned elbow_position_ik_simd_masks_[ELBOW_POSITION_IK_SIMD_BRANCHES_] = { 0u, 0u, 0u, 0u };
+
+#ifndef IKGEN_ATAN2V_DEFINED_
+#define IKGEN_ATAN2V_DEFINED_
+/* ikgen_atan2_ without its table (a gather in a vector loop) and without the early return: the octant's
+   offset and sign by selections, the same operations on the same values, so the same bits. */
+IKGEN_INLINE_ double ikgen_atan2v_(double y, double x)
+{
+    /* every selection two-way, on a comparison of doubles: what a vectoriser if-converts into blends */
+    const double ax = fabs(x), ay = fabs(y), xs = copysign(1.0, x);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    const double big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    const double t = (num - big * den) / (den + big * num);
+    const double u = t * t, u2 = u * u, u4 = u2 * u2;
+    const double r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
+        + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
+           + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
+    const double off_near = xs < 0.0 ? IKGEN_PI : 0.0;
+    const double off_small = ax < ay ? 1.57079632679489662 : off_near;
+    const double off_big = xs < 0.0 ? 2.35619449019234492 : 0.78539816339744831;
+    const double off = big != 0.0 ? off_big : off_small;
+    const double sgn_swap = ax < ay ? -1.0 : 1.0;
+    const double sgn = xs < 0.0 ? -sgn_swap : sgn_swap;
+    const double regular = copysign(off + sgn * (t + t * u * r), y);
+    const double zero = copysign(off_near, y);  /* both zero */
+    const double nan = x + y;  /* NaN when one of them is */
+    const double other = nan != nan ? nan : zero;
+    return den > 0.0 ? regular : other;
+}
+#endif
+
+/* The 12 target entries of pose _pose, as elbow_position_ik_raw_ takes them; 0: the task's lines found no target
+   (a non-finite pose), and _tgt is zeros. */
+static int elbow_position_ik_simd_target_(const double *_pose, double *_tgt)
+{
+    int _i;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    for (_i = 0; _i < 16; ++_i) {  /* a NaN or infinity anywhere in T: no solution */
+        if (!(_pose[_i] - _pose[_i] == 0.0)) return 0;
+    }
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    {
+        const double _p[3] = {_pose[3], _pose[7], _pose[11]};
+        _tgt[3] = 1.0 * _p[0];
+        _tgt[7] = 1.0 * _p[1];
+        _tgt[11] = 1.0 * _p[2];
+    }
+    return 1;
+}
+
+/* Every branch of the LANES poses _tg (entry-major: _tg[e * LANES + lane]) into _out (branch, joint, lane)
+   and the branch's liveness into _ok (branch, lane: 1 or 0); _fb[lane] > 0: the pose needs the scalar solver. */
+static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, double *_fb)
+{
+    const double _grel = 1e-10;  /* the reach guards' relative slack */
+    int _l;
+    (void)_grel;
+    IKGEN_SIMD_LOOP_
+    for (_l = 0; _l < ELBOW_POSITION_IK_SIMD_LANES_; ++_l) {
+        const double _ok0 = 1.0;
+        double _fbl = 0.0;
+        const double px = _tg[3 * ELBOW_POSITION_IK_SIMD_LANES_ + _l];
+        const double py = _tg[7 * ELBOW_POSITION_IK_SIMD_LANES_ + _l];
+        const double pz = _tg[11 * ELBOW_POSITION_IK_SIMD_LANES_ + _l];
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
+        double _qh1 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0;
+        double _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
+        _e1 = px*px + py*py + pz*pz - 0.8*pz - 0.25;
+        _r1 = 0.16;
+        _d1 = -_e1*_e1 + _r1;
+        {
+            const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
+            (void)_ok1;
+            {
+                const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
+                _q1 = _sel2 != 0.0 ? 0.0 : _q1;
+                const double _sv3 = sqrt(_d1);
+                _q1 = _sel2 != 0.0 ? _q1 : _sv3;
+            }
+            {
+                const double _mg1 = (_q1 == 0.0) ? 0.0 : _ok1;  /* a double root: one copy */
+                {
+                    const int _li1 = 0;
+                    (void)_li1;
+                    const double _ok4 = _ok1;
+                    (void)_ok4;
+                    _k1 = 1.0;
+                    c3 = (0.4)*_e1/_r1;
+                    s3 = (0.4)*_k1*_q1/_r1;
+                    if (_li1 == 0) _qh1 = ikgen_atan2v_(s3, c3);
+                    _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
+                    _m2 = px*px + py*py;
+                    _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
+                    _e2 = 0.0;
+                    _a2 = -py;
+                    _b2 = px;
+                    _r2 = _a2*_a2 + _b2*_b2;
+                    _d2 = -_e2*_e2 + _r2;
+                    {
+                        const double _ok5 = (_d2 >= -_grel*_r2) ? _ok4 : 0.0;
+                        (void)_ok5;
+                        {
+                            const double _sel6 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                            _q2 = _sel6 != 0.0 ? 0.0 : _q2;
+                            const double _sv7 = sqrt(_d2);
+                            _q2 = _sel6 != 0.0 ? _q2 : _sv7;
+                        }
+                        {
+                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok5;  /* a double root: one copy */
+                            {
+                                const int _li2 = 0;
+                                (void)_li2;
+                                const double _ok8 = _ok5;
+                                (void)_ok8;
+                                _k2 = 1.0;
+                                c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                _qa1 = ikgen_atan2v_(s1, c1);
+                                _m3 = -0.4*c3 - 0.41;
+                                _fbl += (-_m3 < 1e-14) ? _ok8 : 0.0;
+                                _t0 = 0.4 - pz;
+                                _t1 = (0.4)*s3;
+                                _t2 = -0.4*c3 - 0.5;
+                                _t3 = -c1*px - py*s1;
+                                _c_3 = -_t0*_t1 + _t2*_t3;
+                                _s_3 = _t0*_t2 + _t1*_t3;
+                                _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                {
+                                    const double _ok9 = (_n3 > 0.0) ? _ok8 : 0.0;
+                                    (void)_ok9;
+                                    c2 = _c_3/_n3;
+                                    s2 = _s_3/_n3;
+                                    _qa2 = ikgen_atan2v_(s2, c2);
+                                    _out[(0 * ELBOW_POSITION_IK_N_JOINTS + 0) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa1;
+                                    _out[(0 * ELBOW_POSITION_IK_N_JOINTS + 1) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa2;
+                                    _out[(0 * ELBOW_POSITION_IK_N_JOINTS + 2) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa3;
+                                    _ok[0 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _ok9;
+                                }
+                            }
+                            {
+                                const int _li2 = 1;
+                                (void)_li2;
+                                const double _ok10 = _mg2;
+                                (void)_ok10;
+                                _k2 = -1.0;
+                                c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                _qa1 = ikgen_atan2v_(s1, c1);
+                                _m3 = -0.4*c3 - 0.41;
+                                _fbl += (-_m3 < 1e-14) ? _ok10 : 0.0;
+                                _t0 = 0.4 - pz;
+                                _t1 = (0.4)*s3;
+                                _t2 = -0.4*c3 - 0.5;
+                                _t3 = -c1*px - py*s1;
+                                _c_3 = -_t0*_t1 + _t2*_t3;
+                                _s_3 = _t0*_t2 + _t1*_t3;
+                                _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                {
+                                    const double _ok11 = (_n3 > 0.0) ? _ok10 : 0.0;
+                                    (void)_ok11;
+                                    c2 = _c_3/_n3;
+                                    s2 = _s_3/_n3;
+                                    _qa2 = ikgen_atan2v_(s2, c2);
+                                    _out[(1 * ELBOW_POSITION_IK_N_JOINTS + 0) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa1;
+                                    _out[(1 * ELBOW_POSITION_IK_N_JOINTS + 1) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa2;
+                                    _out[(1 * ELBOW_POSITION_IK_N_JOINTS + 2) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa3;
+                                    _ok[1 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _ok11;
+                                }
+                            }
+                        }
+                    }
+                }
+                {
+                    const int _li1 = 1;
+                    (void)_li1;
+                    const double _ok12 = _mg1;
+                    (void)_ok12;
+                    _k1 = -1.0;
+                    c3 = (0.4)*_e1/_r1;
+                    s3 = (0.4)*_k1*_q1/_r1;
+                    if (_li1 == 0) _qh1 = ikgen_atan2v_(s3, c3);
+                    _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
+                    _m2 = px*px + py*py;
+                    _fbl += (_m2 < 1e-14) ? _ok12 : 0.0;
+                    _e2 = 0.0;
+                    _a2 = -py;
+                    _b2 = px;
+                    _r2 = _a2*_a2 + _b2*_b2;
+                    _d2 = -_e2*_e2 + _r2;
+                    {
+                        const double _ok13 = (_d2 >= -_grel*_r2) ? _ok12 : 0.0;
+                        (void)_ok13;
+                        {
+                            const double _sel14 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                            _q2 = _sel14 != 0.0 ? 0.0 : _q2;
+                            const double _sv15 = sqrt(_d2);
+                            _q2 = _sel14 != 0.0 ? _q2 : _sv15;
+                        }
+                        {
+                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok13;  /* a double root: one copy */
+                            {
+                                const int _li2 = 0;
+                                (void)_li2;
+                                const double _ok16 = _ok13;
+                                (void)_ok16;
+                                _k2 = 1.0;
+                                c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                _qa1 = ikgen_atan2v_(s1, c1);
+                                _m3 = -0.4*c3 - 0.41;
+                                _fbl += (-_m3 < 1e-14) ? _ok16 : 0.0;
+                                _t0 = 0.4 - pz;
+                                _t1 = (0.4)*s3;
+                                _t2 = -0.4*c3 - 0.5;
+                                _t3 = -c1*px - py*s1;
+                                _c_3 = -_t0*_t1 + _t2*_t3;
+                                _s_3 = _t0*_t2 + _t1*_t3;
+                                _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                {
+                                    const double _ok17 = (_n3 > 0.0) ? _ok16 : 0.0;
+                                    (void)_ok17;
+                                    c2 = _c_3/_n3;
+                                    s2 = _s_3/_n3;
+                                    _qa2 = ikgen_atan2v_(s2, c2);
+                                    _out[(2 * ELBOW_POSITION_IK_N_JOINTS + 0) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa1;
+                                    _out[(2 * ELBOW_POSITION_IK_N_JOINTS + 1) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa2;
+                                    _out[(2 * ELBOW_POSITION_IK_N_JOINTS + 2) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa3;
+                                    _ok[2 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _ok17;
+                                }
+                            }
+                            {
+                                const int _li2 = 1;
+                                (void)_li2;
+                                const double _ok18 = _mg2;
+                                (void)_ok18;
+                                _k2 = -1.0;
+                                c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                _qa1 = ikgen_atan2v_(s1, c1);
+                                _m3 = -0.4*c3 - 0.41;
+                                _fbl += (-_m3 < 1e-14) ? _ok18 : 0.0;
+                                _t0 = 0.4 - pz;
+                                _t1 = (0.4)*s3;
+                                _t2 = -0.4*c3 - 0.5;
+                                _t3 = -c1*px - py*s1;
+                                _c_3 = -_t0*_t1 + _t2*_t3;
+                                _s_3 = _t0*_t2 + _t1*_t3;
+                                _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                {
+                                    const double _ok19 = (_n3 > 0.0) ? _ok18 : 0.0;
+                                    (void)_ok19;
+                                    c2 = _c_3/_n3;
+                                    s2 = _s_3/_n3;
+                                    _qa2 = ikgen_atan2v_(s2, c2);
+                                    _out[(3 * ELBOW_POSITION_IK_N_JOINTS + 0) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa1;
+                                    _out[(3 * ELBOW_POSITION_IK_N_JOINTS + 1) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa2;
+                                    _out[(3 * ELBOW_POSITION_IK_N_JOINTS + 2) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa3;
+                                    _ok[3 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _ok19;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        _fb[_l] = _fbl;
+    }
+}
+
+/* Poses lo..hi of a batch, LANES at a time, into their NaN-padded rows (as elbow_position_ik_batch_run_). */
+static void elbow_position_ik_simd_run_(elbow_position_ik_batch_job_ *job)
+{
+    double tg[12 * ELBOW_POSITION_IK_SIMD_LANES_], t[12];
+    double out[ELBOW_POSITION_IK_SIMD_BRANCHES_ * ELBOW_POSITION_IK_N_JOINTS * ELBOW_POSITION_IK_SIMD_LANES_];
+    double ok[ELBOW_POSITION_IK_SIMD_BRANCHES_ * ELBOW_POSITION_IK_SIMD_LANES_], fb[ELBOW_POSITION_IK_SIMD_LANES_];
+    int found[ELBOW_POSITION_IK_SIMD_LANES_];
+    double sols[ELBOW_POSITION_IK_RAW_MAX_ * ELBOW_POSITION_IK_N_JOINTS] = {0.0};
+    unsigned masks[ELBOW_POSITION_IK_RAW_MAX_] = {0u};
+    int order[ELBOW_POSITION_IK_RAW_MAX_] = {0};
+    elbow_position_ik_options one;
+    const double *seeds;
+    int check = ELBOW_POSITION_IK_CHECK_DEFAULT, limits, i, l, b, j, k, cnt;
+    if (job->opt != NULL) {
+        one = *job->opt;
+    } else {
+        elbow_position_ik_default_options(&one);
+    }
+    seeds = one.q_seed;
+    limits = one.limits != 0;
+    if (one.check >= 0) check = one.check != 0;
+    (void)limits;
+    job->total = 0;
+    for (i = job->lo; i < job->hi; i += ELBOW_POSITION_IK_SIMD_LANES_) {
+        const int nl = job->hi - i < ELBOW_POSITION_IK_SIMD_LANES_ ? job->hi - i : ELBOW_POSITION_IK_SIMD_LANES_;
+        for (l = 0; l < ELBOW_POSITION_IK_SIMD_LANES_; ++l) {  /* the lanes past the batch repeat its first pose */
+            found[l] = elbow_position_ik_simd_target_(job->Ts + (size_t)(i + (l < nl ? l : 0)) * 16, t);
+            for (j = 0; j < 12; ++j) tg[j * ELBOW_POSITION_IK_SIMD_LANES_ + l] = t[j];
+        }
+        elbow_position_ik_simd_kernel_(tg, out, ok, fb);
+        for (l = 0; l < nl; ++l) {
+            const int p = i + l;
+            double *qi = job->q_out + (size_t)p * ELBOW_POSITION_IK_MAX_SOLUTIONS * ELBOW_POSITION_IK_N_JOINTS;
+            unsigned *fi = job->free_mask != NULL ? job->free_mask + (size_t)p * ELBOW_POSITION_IK_MAX_SOLUTIONS : NULL;
+            const double *Ti = job->Ts + (size_t)p * 16;
+            double z = 0.0;
+            one.q_seed = seeds != NULL ? seeds + (size_t)p * ELBOW_POSITION_IK_N_JOINTS : NULL;
+            for (j = 0; j < 12; ++j) {
+                t[j] = tg[j * ELBOW_POSITION_IK_SIMD_LANES_ + l];
+                z += t[j];
+            }
+            cnt = 0;
+            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+                for (b = 0; b < ELBOW_POSITION_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = sols + ELBOW_POSITION_IK_N_JOINTS * cnt;
+                    if (ok[b * ELBOW_POSITION_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) {
+                        s[j] = out[(b * ELBOW_POSITION_IK_N_JOINTS + j) * ELBOW_POSITION_IK_SIMD_LANES_ + l];
+                    }
+                    if (elbow_position_ik_finite_(s) && (!check || elbow_position_ik_residual_(s, t) <= ELBOW_POSITION_IK_CHECK_TOL_)
+                        ) {
+                        masks[cnt++] = elbow_position_ik_simd_masks_[b];
+                    }
+                }
+            }
+            if (cnt == 0) {
+                k = elbow_position_ik_solve_ex(Ti, &one, qi, fi);
+            } else {
+                k = elbow_position_ik_finish_(sols, masks, cnt, one.q_seed, ELBOW_POSITION_IK_MAX_SOLUTIONS, order, qi, fi);
+            }
+            for (j = k * ELBOW_POSITION_IK_N_JOINTS; j < ELBOW_POSITION_IK_MAX_SOLUTIONS * ELBOW_POSITION_IK_N_JOINTS; ++j) qi[j] = NAN;
+            if (fi != NULL) {
+                for (j = k; j < ELBOW_POSITION_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;
+            }
+            if (job->counts != NULL) job->counts[p] = k;
+            job->total += k;
+        }
+    }
+}
 
 /* Poses lo..hi of a batch into their NaN-padded rows; total counts their solutions. */
 static void elbow_position_ik_batch_run_(elbow_position_ik_batch_job_ *job)
@@ -1155,6 +1513,10 @@ static void elbow_position_ik_batch_run_(elbow_position_ik_batch_job_ *job)
     elbow_position_ik_options one;
     const double *seeds;
     int i, j, k;
+    if (job->simd) {
+        elbow_position_ik_simd_run_(job);
+        return;
+    }
     if (job->opt != NULL) {
         one = *job->opt;
     } else {
@@ -1187,7 +1549,7 @@ static void *elbow_position_ik_batch_thread_(void *job)
 
 /* The m poses of a batch, shared out over threads when there are enough; returns the total count. */
 static int elbow_position_ik_batch_(int m, const double *Ts, const double *params, const double *free,
-    const elbow_position_ik_options *opt, double *q_out, int *counts, unsigned *free_mask)
+    const elbow_position_ik_options *opt, double *q_out, int *counts, unsigned *free_mask, int simd)
 {
     elbow_position_ik_batch_job_ job;
     job.Ts = Ts;
@@ -1200,6 +1562,7 @@ static int elbow_position_ik_batch_(int m, const double *Ts, const double *param
     job.lo = 0;
     job.hi = m > 0 ? m : 0;
     job.total = 0;
+    job.simd = simd;
 #if defined(_OPENMP)
     if (m >= ELBOW_POSITION_IK_PARALLEL_MIN_) {
         const int shares = (m + ELBOW_POSITION_IK_BATCH_CHUNK_ - 1) / ELBOW_POSITION_IK_BATCH_CHUNK_;
@@ -1245,7 +1608,18 @@ static int elbow_position_ik_batch_(int m, const double *Ts, const double *param
 int elbow_position_ik_solve_batch_ex(int m, const double *Ts, const elbow_position_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return elbow_position_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask);
+    return elbow_position_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int elbow_position_ik_solve_batch_simd(int m, const double *Ts, const elbow_position_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask)
+{
+    return elbow_position_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 1);
+}
+
+int elbow_position_ik_simd_lanes(void)
+{
+    return 8;
 }
 
 int elbow_position_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)

@@ -2207,6 +2207,7 @@ typedef struct {
     int *counts;
     unsigned *free_mask;
     int lo, hi, total;
+    int simd;  /* the vectorised kernel solves the share (simd.c.j2) */
 } iiwa14_ik_batch_job_;
 
 /* Poses lo..hi of a batch into their NaN-padded rows; total counts their solutions. */
@@ -2251,7 +2252,7 @@ static void *iiwa14_ik_batch_thread_(void *job)
 
 /* The m poses of a batch, shared out over threads when there are enough; returns the total count. */
 static int iiwa14_ik_batch_(int m, const double *Ts, const double *params, const double *free,
-    const iiwa14_ik_options *opt, double *q_out, int *counts, unsigned *free_mask)
+    const iiwa14_ik_options *opt, double *q_out, int *counts, unsigned *free_mask, int simd)
 {
     iiwa14_ik_batch_job_ job;
     job.Ts = Ts;
@@ -2264,6 +2265,7 @@ static int iiwa14_ik_batch_(int m, const double *Ts, const double *params, const
     job.lo = 0;
     job.hi = m > 0 ? m : 0;
     job.total = 0;
+    job.simd = simd;
 #if defined(_OPENMP)
     if (m >= IIWA14_IK_PARALLEL_MIN_) {
         const int shares = (m + IIWA14_IK_BATCH_CHUNK_ - 1) / IIWA14_IK_BATCH_CHUNK_;
@@ -2309,7 +2311,18 @@ static int iiwa14_ik_batch_(int m, const double *Ts, const double *params, const
 int iiwa14_ik_solve_batch_ex(int m, const double *Ts, const iiwa14_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return iiwa14_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask);
+    return iiwa14_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int iiwa14_ik_solve_batch_simd(int m, const double *Ts, const iiwa14_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask)
+{
+    return iiwa14_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int iiwa14_ik_simd_lanes(void)
+{
+    return 0;
 }
 
 int iiwa14_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)
@@ -2320,7 +2333,7 @@ int iiwa14_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)
 int iiwa14_ik_solve_free_batch(int m, const double *Ts, const double *free, const iiwa14_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return iiwa14_ik_batch_(m, Ts, NULL, free, opt, q_out, counts, free_mask);
+    return iiwa14_ik_batch_(m, Ts, NULL, free, opt, q_out, counts, free_mask, 0);
 }
 
 void iiwa14_fk(const double *q, double T[16])

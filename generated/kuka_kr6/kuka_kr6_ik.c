@@ -1762,7 +1762,820 @@ typedef struct {
     int *counts;
     unsigned *free_mask;
     int lo, hi, total;
+    int simd;  /* the vectorised kernel solves the share (simd.c.j2) */
 } kuka_kr6_ik_batch_job_;
+
+/* The vectorised batch: KUKA_KR6_IK_SIMD_LANES_ poses at once in structure-of-arrays form, every branch of
+   the closed form computed in every lane and the live ones selected by masks (see ikgen/codegen/c_simd.py);
+   a pose that meets a singular case, or gets no solution (the scalar solver retries those), is solved by
+   kuka_kr6_ik_solve_ex. The lanes' values are the scalar solver's bits. */
+#define KUKA_KR6_IK_SIMD_LANES_ 8
+#define KUKA_KR6_IK_SIMD_BRANCHES_ 8  /* the emits of the flattened tree, in the scalar order */
+#if defined(_OPENMP) || defined(IKGEN_OMP_SIMD)
+#define IKGEN_SIMD_LOOP_ _Pragma("omp simd")
+#else
+#define IKGEN_SIMD_LOOP_
+#endif
+#if defined(__GNUC__)
+#define IKGEN_INLINE_ static inline __attribute__((always_inline))
+#else
+#define IKGEN_INLINE_ static inline
+#endif
+
+static const unsigned kuka_kr6_ik_simd_masks_[KUKA_KR6_IK_SIMD_BRANCHES_] = { 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u };
+
+#ifndef IKGEN_ATAN2V_DEFINED_
+#define IKGEN_ATAN2V_DEFINED_
+/* ikgen_atan2_ without its table (a gather in a vector loop) and without the early return: the octant's
+   offset and sign by selections, the same operations on the same values, so the same bits. */
+IKGEN_INLINE_ double ikgen_atan2v_(double y, double x)
+{
+    /* every selection two-way, on a comparison of doubles: what a vectoriser if-converts into blends */
+    const double ax = fabs(x), ay = fabs(y), xs = copysign(1.0, x);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    const double big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    const double t = (num - big * den) / (den + big * num);
+    const double u = t * t, u2 = u * u, u4 = u2 * u2;
+    const double r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
+        + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
+           + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
+    const double off_near = xs < 0.0 ? IKGEN_PI : 0.0;
+    const double off_small = ax < ay ? 1.57079632679489662 : off_near;
+    const double off_big = xs < 0.0 ? 2.35619449019234492 : 0.78539816339744831;
+    const double off = big != 0.0 ? off_big : off_small;
+    const double sgn_swap = ax < ay ? -1.0 : 1.0;
+    const double sgn = xs < 0.0 ? -sgn_swap : sgn_swap;
+    const double regular = copysign(off + sgn * (t + t * u * r), y);
+    const double zero = copysign(off_near, y);  /* both zero */
+    const double nan = x + y;  /* NaN when one of them is */
+    const double other = nan != nan ? nan : zero;
+    return den > 0.0 ? regular : other;
+}
+#endif
+
+/* The 12 target entries of pose _pose, as kuka_kr6_ik_raw_ takes them; 0: the task's lines found no target
+   (a non-finite pose), and _tgt is zeros. */
+static int kuka_kr6_ik_simd_target_(const double *_pose, double *_tgt)
+{
+    int _i;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
+    return 1;
+}
+
+/* Every branch of the LANES poses _tg (entry-major: _tg[e * LANES + lane]) into _out (branch, joint, lane)
+   and the branch's liveness into _ok (branch, lane: 1 or 0); _fb[lane] > 0: the pose needs the scalar solver. */
+static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, double *_fb)
+{
+    const double _grel = 1e-10;  /* the reach guards' relative slack */
+    int _l;
+    (void)_grel;
+    IKGEN_SIMD_LOOP_
+    for (_l = 0; _l < KUKA_KR6_IK_SIMD_LANES_; ++_l) {
+        const double _ok0 = 1.0;
+        double _fbl = 0.0;
+        const double r11 = _tg[0 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        const double r12 = _tg[1 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        const double r13 = _tg[2 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        const double px = _tg[3 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        const double r21 = _tg[4 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        const double r22 = _tg[5 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        const double r23 = _tg[6 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        const double py = _tg[7 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        const double r31 = _tg[8 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        const double r32 = _tg[9 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        const double r33 = _tg[10 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        const double pz = _tg[11 * KUKA_KR6_IK_SIMD_LANES_ + _l];
+        double _m1 = 0.0, _e1 = 0.0, _a1 = 0.0, _b1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
+        double c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _t5 = 0.0;
+        double _t6 = 0.0, _t7 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0;
+        double s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m5 = 0.0, _t8 = 0.0, _t9 = 0.0, _t10 = 0.0, _t11 = 0.0;
+        double _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _t15 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
+        double c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t16 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0;
+        double s4 = 0.0, _qa4 = 0.0;
+        _m1 = px*px - 0.16*px*r13 + py*py - 0.16*py*r23 + (0.0064)*r13*r13 + (0.0064)*r23*r23;
+        _fbl += (_m1 < 1e-15) ? _ok0 : 0.0;
+        _e1 = 0.0;
+        _a1 = py - 0.08*r23;
+        _b1 = -px + (0.08)*r13;
+        _r1 = _a1*_a1 + _b1*_b1;
+        _d1 = -_e1*_e1 + _r1;
+        {
+            const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
+            (void)_ok1;
+            {
+                const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
+                _q1 = _sel2 != 0.0 ? 0.0 : _q1;
+                const double _sv3 = sqrt(_d1);
+                _q1 = _sel2 != 0.0 ? _q1 : _sv3;
+            }
+            {
+                const double _mg1 = (_q1 == 0.0) ? 0.0 : _ok1;  /* a double root: one copy */
+                {
+                    const int _li1 = 0;
+                    (void)_li1;
+                    const double _ok4 = _ok1;
+                    (void)_ok4;
+                    _k1 = 1.0;
+                    c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1;
+                    s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1;
+                    _qa1 = ikgen_atan2v_(s1, c1);
+                    _e2 = -0.05*c1*px + (0.004)*c1*r13 + px*px - 0.16*px*r13 + py*py - 0.16*py*r23 - 0.05*py*s1 + pz*pz - 0.16*pz*r33 - 0.8*pz + (0.0064)*r13*r13 + (0.0064)*r23*r23 + (0.004)*r23*s1 + (0.0064)*r33*r33 + (0.064)*r33 - 0.07305;
+                    _r2 = 0.053363205;
+                    _d2 = -_e2*_e2 + _r2;
+                    {
+                        const double _ok5 = (_d2 >= -_grel*_r2) ? _ok4 : 0.0;
+                        (void)_ok5;
+                        {
+                            const double _sel6 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                            _q2 = _sel6 != 0.0 ? 0.0 : _q2;
+                            const double _sv7 = sqrt(_d2);
+                            _q2 = _sel6 != 0.0 ? _q2 : _sv7;
+                        }
+                        {
+                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok5;  /* a double root: one copy */
+                            {
+                                const int _li2 = 0;
+                                (void)_li2;
+                                const double _ok8 = _ok5;
+                                (void)_ok8;
+                                _k2 = 1.0;
+                                c3 = ((0.02205)*_e2 + (0.22995)*_k2*_q2)/_r2;
+                                s3 = (-0.22995*_e2 + (0.02205)*_k2*_q2)/_r2;
+                                _qa3 = ikgen_atan2v_(s3, c3);
+                                _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
+                                _fbl += (_m3 < 1e-14) ? _ok8 : 0.0;
+                                _t0 = (0.365)*c3 + (0.035)*s3;
+                                _t1 = -pz + (0.08)*r33 + 0.4;
+                                _t2 = (0.035)*c3 - 0.365*s3 + 0.315;
+                                _t3 = -c1*px + (0.08)*c1*r13 - py*s1 + (0.08)*r23*s1 + 0.025;
+                                _c_3 = _t0*_t1 - _t2*_t3;
+                                _s_3 = _t0*_t3 + _t1*_t2;
+                                _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                {
+                                    const double _ok9 = (_n3 > 0.0) ? _ok8 : 0.0;
+                                    (void)_ok9;
+                                    c2 = _c_3/_n3;
+                                    s2 = _s_3/_n3;
+                                    _qa2 = ikgen_atan2v_(c2, -s2);
+                                    _t4 = c1*r13;
+                                    _t5 = c2*s3;
+                                    _t6 = c3*s2;
+                                    _t7 = r23*s1;
+                                    _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 + c2*c3*r33 - r33*s2*s3;
+                                    _r4 = 1.0;
+                                    _d4 = -_e4*_e4 + _r4;
+                                    {
+                                        const double _ok10 = (_d4 >= -_grel*_r4) ? _ok9 : 0.0;
+                                        (void)_ok10;
+                                        {
+                                            const double _sel11 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel11 != 0.0 ? 0.0 : _q4;
+                                            const double _sv12 = sqrt(_d4);
+                                            _q4 = _sel11 != 0.0 ? _q4 : _sv12;
+                                        }
+                                        {
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok10;  /* a double root: one copy */
+                                            {
+                                                const int _li3 = 0;
+                                                (void)_li3;
+                                                const double _ok13 = _ok10;
+                                                (void)_ok13;
+                                                _k4 = 1.0;
+                                                c5 = -_e4/_r4;
+                                                s5 = -_k4*_q4/_r4;
+                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                _m5 = c5*c5 - 1.0;
+                                                _fbl += (-_m5 < 1e-14) ? _ok13 : 0.0;
+                                                _t8 = c2*c3;
+                                                _t9 = s2*s3;
+                                                _t10 = c1*r11;
+                                                _t11 = c2*s3;
+                                                _t12 = c3*s2;
+                                                _t13 = r21*s1;
+                                                _t14 = c1*r12;
+                                                _t15 = r22*s1;
+                                                _c_5 = -s5*(_t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 - _t9*r31);
+                                                _s_5 = s5*(_t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 - _t9*r32);
+                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                {
+                                                    const double _ok14 = (_n5 > 0.0) ? _ok13 : 0.0;
+                                                    (void)_ok14;
+                                                    c6 = _c_5/_n5;
+                                                    s6 = _s_5/_n5;
+                                                    _qa6 = ikgen_atan2v_(s6, c6);
+                                                    _t16 = c1*r21;
+                                                    _c_6 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
+                                                    _s_6 = -_t16*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
+                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    {
+                                                        const double _ok15 = (_n6 > 0.0) ? _ok14 : 0.0;
+                                                        (void)_ok15;
+                                                        c4 = _c_6/_n6;
+                                                        s4 = _s_6/_n6;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(0 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(0 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(0 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(0 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(0 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _out[(0 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
+                                                        _ok[0 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok15;
+                                                    }
+                                                }
+                                            }
+                                            {
+                                                const int _li3 = 1;
+                                                (void)_li3;
+                                                const double _ok16 = _mg3;
+                                                (void)_ok16;
+                                                _k4 = -1.0;
+                                                c5 = -_e4/_r4;
+                                                s5 = -_k4*_q4/_r4;
+                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                _m5 = c5*c5 - 1.0;
+                                                _fbl += (-_m5 < 1e-14) ? _ok16 : 0.0;
+                                                _t8 = c2*c3;
+                                                _t9 = s2*s3;
+                                                _t10 = c1*r11;
+                                                _t11 = c2*s3;
+                                                _t12 = c3*s2;
+                                                _t13 = r21*s1;
+                                                _t14 = c1*r12;
+                                                _t15 = r22*s1;
+                                                _c_5 = -s5*(_t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 - _t9*r31);
+                                                _s_5 = s5*(_t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 - _t9*r32);
+                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                {
+                                                    const double _ok17 = (_n5 > 0.0) ? _ok16 : 0.0;
+                                                    (void)_ok17;
+                                                    c6 = _c_5/_n5;
+                                                    s6 = _s_5/_n5;
+                                                    _qa6 = ikgen_atan2v_(s6, c6);
+                                                    _t16 = c1*r21;
+                                                    _c_6 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
+                                                    _s_6 = -_t16*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
+                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    {
+                                                        const double _ok18 = (_n6 > 0.0) ? _ok17 : 0.0;
+                                                        (void)_ok18;
+                                                        c4 = _c_6/_n6;
+                                                        s4 = _s_6/_n6;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(1 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(1 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(1 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(1 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(1 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _out[(1 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
+                                                        _ok[1 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok18;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                            {
+                                const int _li2 = 1;
+                                (void)_li2;
+                                const double _ok19 = _mg2;
+                                (void)_ok19;
+                                _k2 = -1.0;
+                                c3 = ((0.02205)*_e2 + (0.22995)*_k2*_q2)/_r2;
+                                s3 = (-0.22995*_e2 + (0.02205)*_k2*_q2)/_r2;
+                                _qa3 = ikgen_atan2v_(s3, c3);
+                                _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
+                                _fbl += (_m3 < 1e-14) ? _ok19 : 0.0;
+                                _t0 = (0.365)*c3 + (0.035)*s3;
+                                _t1 = -pz + (0.08)*r33 + 0.4;
+                                _t2 = (0.035)*c3 - 0.365*s3 + 0.315;
+                                _t3 = -c1*px + (0.08)*c1*r13 - py*s1 + (0.08)*r23*s1 + 0.025;
+                                _c_3 = _t0*_t1 - _t2*_t3;
+                                _s_3 = _t0*_t3 + _t1*_t2;
+                                _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                {
+                                    const double _ok20 = (_n3 > 0.0) ? _ok19 : 0.0;
+                                    (void)_ok20;
+                                    c2 = _c_3/_n3;
+                                    s2 = _s_3/_n3;
+                                    _qa2 = ikgen_atan2v_(c2, -s2);
+                                    _t4 = c1*r13;
+                                    _t5 = c2*s3;
+                                    _t6 = c3*s2;
+                                    _t7 = r23*s1;
+                                    _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 + c2*c3*r33 - r33*s2*s3;
+                                    _r4 = 1.0;
+                                    _d4 = -_e4*_e4 + _r4;
+                                    {
+                                        const double _ok21 = (_d4 >= -_grel*_r4) ? _ok20 : 0.0;
+                                        (void)_ok21;
+                                        {
+                                            const double _sel22 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel22 != 0.0 ? 0.0 : _q4;
+                                            const double _sv23 = sqrt(_d4);
+                                            _q4 = _sel22 != 0.0 ? _q4 : _sv23;
+                                        }
+                                        {
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok21;  /* a double root: one copy */
+                                            {
+                                                const int _li3 = 0;
+                                                (void)_li3;
+                                                const double _ok24 = _ok21;
+                                                (void)_ok24;
+                                                _k4 = 1.0;
+                                                c5 = -_e4/_r4;
+                                                s5 = -_k4*_q4/_r4;
+                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                _m5 = c5*c5 - 1.0;
+                                                _fbl += (-_m5 < 1e-14) ? _ok24 : 0.0;
+                                                _t8 = c2*c3;
+                                                _t9 = s2*s3;
+                                                _t10 = c1*r11;
+                                                _t11 = c2*s3;
+                                                _t12 = c3*s2;
+                                                _t13 = r21*s1;
+                                                _t14 = c1*r12;
+                                                _t15 = r22*s1;
+                                                _c_5 = -s5*(_t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 - _t9*r31);
+                                                _s_5 = s5*(_t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 - _t9*r32);
+                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                {
+                                                    const double _ok25 = (_n5 > 0.0) ? _ok24 : 0.0;
+                                                    (void)_ok25;
+                                                    c6 = _c_5/_n5;
+                                                    s6 = _s_5/_n5;
+                                                    _qa6 = ikgen_atan2v_(s6, c6);
+                                                    _t16 = c1*r21;
+                                                    _c_6 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
+                                                    _s_6 = -_t16*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
+                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    {
+                                                        const double _ok26 = (_n6 > 0.0) ? _ok25 : 0.0;
+                                                        (void)_ok26;
+                                                        c4 = _c_6/_n6;
+                                                        s4 = _s_6/_n6;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(2 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(2 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(2 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(2 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(2 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _out[(2 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
+                                                        _ok[2 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok26;
+                                                    }
+                                                }
+                                            }
+                                            {
+                                                const int _li3 = 1;
+                                                (void)_li3;
+                                                const double _ok27 = _mg3;
+                                                (void)_ok27;
+                                                _k4 = -1.0;
+                                                c5 = -_e4/_r4;
+                                                s5 = -_k4*_q4/_r4;
+                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                _m5 = c5*c5 - 1.0;
+                                                _fbl += (-_m5 < 1e-14) ? _ok27 : 0.0;
+                                                _t8 = c2*c3;
+                                                _t9 = s2*s3;
+                                                _t10 = c1*r11;
+                                                _t11 = c2*s3;
+                                                _t12 = c3*s2;
+                                                _t13 = r21*s1;
+                                                _t14 = c1*r12;
+                                                _t15 = r22*s1;
+                                                _c_5 = -s5*(_t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 - _t9*r31);
+                                                _s_5 = s5*(_t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 - _t9*r32);
+                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                {
+                                                    const double _ok28 = (_n5 > 0.0) ? _ok27 : 0.0;
+                                                    (void)_ok28;
+                                                    c6 = _c_5/_n5;
+                                                    s6 = _s_5/_n5;
+                                                    _qa6 = ikgen_atan2v_(s6, c6);
+                                                    _t16 = c1*r21;
+                                                    _c_6 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
+                                                    _s_6 = -_t16*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
+                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    {
+                                                        const double _ok29 = (_n6 > 0.0) ? _ok28 : 0.0;
+                                                        (void)_ok29;
+                                                        c4 = _c_6/_n6;
+                                                        s4 = _s_6/_n6;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(3 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(3 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(3 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(3 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(3 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _out[(3 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
+                                                        _ok[3 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok29;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+                {
+                    const int _li1 = 1;
+                    (void)_li1;
+                    const double _ok30 = _mg1;
+                    (void)_ok30;
+                    _k1 = -1.0;
+                    c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1;
+                    s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1;
+                    _qa1 = ikgen_atan2v_(s1, c1);
+                    _e2 = -0.05*c1*px + (0.004)*c1*r13 + px*px - 0.16*px*r13 + py*py - 0.16*py*r23 - 0.05*py*s1 + pz*pz - 0.16*pz*r33 - 0.8*pz + (0.0064)*r13*r13 + (0.0064)*r23*r23 + (0.004)*r23*s1 + (0.0064)*r33*r33 + (0.064)*r33 - 0.07305;
+                    _r2 = 0.053363205;
+                    _d2 = -_e2*_e2 + _r2;
+                    {
+                        const double _ok31 = (_d2 >= -_grel*_r2) ? _ok30 : 0.0;
+                        (void)_ok31;
+                        {
+                            const double _sel32 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                            _q2 = _sel32 != 0.0 ? 0.0 : _q2;
+                            const double _sv33 = sqrt(_d2);
+                            _q2 = _sel32 != 0.0 ? _q2 : _sv33;
+                        }
+                        {
+                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok31;  /* a double root: one copy */
+                            {
+                                const int _li2 = 0;
+                                (void)_li2;
+                                const double _ok34 = _ok31;
+                                (void)_ok34;
+                                _k2 = 1.0;
+                                c3 = ((0.02205)*_e2 + (0.22995)*_k2*_q2)/_r2;
+                                s3 = (-0.22995*_e2 + (0.02205)*_k2*_q2)/_r2;
+                                _qa3 = ikgen_atan2v_(s3, c3);
+                                _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
+                                _fbl += (_m3 < 1e-14) ? _ok34 : 0.0;
+                                _t0 = (0.365)*c3 + (0.035)*s3;
+                                _t1 = -pz + (0.08)*r33 + 0.4;
+                                _t2 = (0.035)*c3 - 0.365*s3 + 0.315;
+                                _t3 = -c1*px + (0.08)*c1*r13 - py*s1 + (0.08)*r23*s1 + 0.025;
+                                _c_3 = _t0*_t1 - _t2*_t3;
+                                _s_3 = _t0*_t3 + _t1*_t2;
+                                _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                {
+                                    const double _ok35 = (_n3 > 0.0) ? _ok34 : 0.0;
+                                    (void)_ok35;
+                                    c2 = _c_3/_n3;
+                                    s2 = _s_3/_n3;
+                                    _qa2 = ikgen_atan2v_(c2, -s2);
+                                    _t4 = c1*r13;
+                                    _t5 = c2*s3;
+                                    _t6 = c3*s2;
+                                    _t7 = r23*s1;
+                                    _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 + c2*c3*r33 - r33*s2*s3;
+                                    _r4 = 1.0;
+                                    _d4 = -_e4*_e4 + _r4;
+                                    {
+                                        const double _ok36 = (_d4 >= -_grel*_r4) ? _ok35 : 0.0;
+                                        (void)_ok36;
+                                        {
+                                            const double _sel37 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel37 != 0.0 ? 0.0 : _q4;
+                                            const double _sv38 = sqrt(_d4);
+                                            _q4 = _sel37 != 0.0 ? _q4 : _sv38;
+                                        }
+                                        {
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok36;  /* a double root: one copy */
+                                            {
+                                                const int _li3 = 0;
+                                                (void)_li3;
+                                                const double _ok39 = _ok36;
+                                                (void)_ok39;
+                                                _k4 = 1.0;
+                                                c5 = -_e4/_r4;
+                                                s5 = -_k4*_q4/_r4;
+                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                _m5 = c5*c5 - 1.0;
+                                                _fbl += (-_m5 < 1e-14) ? _ok39 : 0.0;
+                                                _t8 = c2*c3;
+                                                _t9 = s2*s3;
+                                                _t10 = c1*r11;
+                                                _t11 = c2*s3;
+                                                _t12 = c3*s2;
+                                                _t13 = r21*s1;
+                                                _t14 = c1*r12;
+                                                _t15 = r22*s1;
+                                                _c_5 = -s5*(_t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 - _t9*r31);
+                                                _s_5 = s5*(_t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 - _t9*r32);
+                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                {
+                                                    const double _ok40 = (_n5 > 0.0) ? _ok39 : 0.0;
+                                                    (void)_ok40;
+                                                    c6 = _c_5/_n5;
+                                                    s6 = _s_5/_n5;
+                                                    _qa6 = ikgen_atan2v_(s6, c6);
+                                                    _t16 = c1*r21;
+                                                    _c_6 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
+                                                    _s_6 = -_t16*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
+                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    {
+                                                        const double _ok41 = (_n6 > 0.0) ? _ok40 : 0.0;
+                                                        (void)_ok41;
+                                                        c4 = _c_6/_n6;
+                                                        s4 = _s_6/_n6;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(4 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(4 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(4 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(4 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(4 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _out[(4 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
+                                                        _ok[4 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok41;
+                                                    }
+                                                }
+                                            }
+                                            {
+                                                const int _li3 = 1;
+                                                (void)_li3;
+                                                const double _ok42 = _mg3;
+                                                (void)_ok42;
+                                                _k4 = -1.0;
+                                                c5 = -_e4/_r4;
+                                                s5 = -_k4*_q4/_r4;
+                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                _m5 = c5*c5 - 1.0;
+                                                _fbl += (-_m5 < 1e-14) ? _ok42 : 0.0;
+                                                _t8 = c2*c3;
+                                                _t9 = s2*s3;
+                                                _t10 = c1*r11;
+                                                _t11 = c2*s3;
+                                                _t12 = c3*s2;
+                                                _t13 = r21*s1;
+                                                _t14 = c1*r12;
+                                                _t15 = r22*s1;
+                                                _c_5 = -s5*(_t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 - _t9*r31);
+                                                _s_5 = s5*(_t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 - _t9*r32);
+                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                {
+                                                    const double _ok43 = (_n5 > 0.0) ? _ok42 : 0.0;
+                                                    (void)_ok43;
+                                                    c6 = _c_5/_n5;
+                                                    s6 = _s_5/_n5;
+                                                    _qa6 = ikgen_atan2v_(s6, c6);
+                                                    _t16 = c1*r21;
+                                                    _c_6 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
+                                                    _s_6 = -_t16*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
+                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    {
+                                                        const double _ok44 = (_n6 > 0.0) ? _ok43 : 0.0;
+                                                        (void)_ok44;
+                                                        c4 = _c_6/_n6;
+                                                        s4 = _s_6/_n6;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(5 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(5 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(5 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(5 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(5 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _out[(5 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
+                                                        _ok[5 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok44;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                            {
+                                const int _li2 = 1;
+                                (void)_li2;
+                                const double _ok45 = _mg2;
+                                (void)_ok45;
+                                _k2 = -1.0;
+                                c3 = ((0.02205)*_e2 + (0.22995)*_k2*_q2)/_r2;
+                                s3 = (-0.22995*_e2 + (0.02205)*_k2*_q2)/_r2;
+                                _qa3 = ikgen_atan2v_(s3, c3);
+                                _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
+                                _fbl += (_m3 < 1e-14) ? _ok45 : 0.0;
+                                _t0 = (0.365)*c3 + (0.035)*s3;
+                                _t1 = -pz + (0.08)*r33 + 0.4;
+                                _t2 = (0.035)*c3 - 0.365*s3 + 0.315;
+                                _t3 = -c1*px + (0.08)*c1*r13 - py*s1 + (0.08)*r23*s1 + 0.025;
+                                _c_3 = _t0*_t1 - _t2*_t3;
+                                _s_3 = _t0*_t3 + _t1*_t2;
+                                _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                {
+                                    const double _ok46 = (_n3 > 0.0) ? _ok45 : 0.0;
+                                    (void)_ok46;
+                                    c2 = _c_3/_n3;
+                                    s2 = _s_3/_n3;
+                                    _qa2 = ikgen_atan2v_(c2, -s2);
+                                    _t4 = c1*r13;
+                                    _t5 = c2*s3;
+                                    _t6 = c3*s2;
+                                    _t7 = r23*s1;
+                                    _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 + c2*c3*r33 - r33*s2*s3;
+                                    _r4 = 1.0;
+                                    _d4 = -_e4*_e4 + _r4;
+                                    {
+                                        const double _ok47 = (_d4 >= -_grel*_r4) ? _ok46 : 0.0;
+                                        (void)_ok47;
+                                        {
+                                            const double _sel48 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel48 != 0.0 ? 0.0 : _q4;
+                                            const double _sv49 = sqrt(_d4);
+                                            _q4 = _sel48 != 0.0 ? _q4 : _sv49;
+                                        }
+                                        {
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok47;  /* a double root: one copy */
+                                            {
+                                                const int _li3 = 0;
+                                                (void)_li3;
+                                                const double _ok50 = _ok47;
+                                                (void)_ok50;
+                                                _k4 = 1.0;
+                                                c5 = -_e4/_r4;
+                                                s5 = -_k4*_q4/_r4;
+                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                _m5 = c5*c5 - 1.0;
+                                                _fbl += (-_m5 < 1e-14) ? _ok50 : 0.0;
+                                                _t8 = c2*c3;
+                                                _t9 = s2*s3;
+                                                _t10 = c1*r11;
+                                                _t11 = c2*s3;
+                                                _t12 = c3*s2;
+                                                _t13 = r21*s1;
+                                                _t14 = c1*r12;
+                                                _t15 = r22*s1;
+                                                _c_5 = -s5*(_t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 - _t9*r31);
+                                                _s_5 = s5*(_t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 - _t9*r32);
+                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                {
+                                                    const double _ok51 = (_n5 > 0.0) ? _ok50 : 0.0;
+                                                    (void)_ok51;
+                                                    c6 = _c_5/_n5;
+                                                    s6 = _s_5/_n5;
+                                                    _qa6 = ikgen_atan2v_(s6, c6);
+                                                    _t16 = c1*r21;
+                                                    _c_6 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
+                                                    _s_6 = -_t16*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
+                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    {
+                                                        const double _ok52 = (_n6 > 0.0) ? _ok51 : 0.0;
+                                                        (void)_ok52;
+                                                        c4 = _c_6/_n6;
+                                                        s4 = _s_6/_n6;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(6 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(6 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(6 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(6 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(6 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _out[(6 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
+                                                        _ok[6 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok52;
+                                                    }
+                                                }
+                                            }
+                                            {
+                                                const int _li3 = 1;
+                                                (void)_li3;
+                                                const double _ok53 = _mg3;
+                                                (void)_ok53;
+                                                _k4 = -1.0;
+                                                c5 = -_e4/_r4;
+                                                s5 = -_k4*_q4/_r4;
+                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                _m5 = c5*c5 - 1.0;
+                                                _fbl += (-_m5 < 1e-14) ? _ok53 : 0.0;
+                                                _t8 = c2*c3;
+                                                _t9 = s2*s3;
+                                                _t10 = c1*r11;
+                                                _t11 = c2*s3;
+                                                _t12 = c3*s2;
+                                                _t13 = r21*s1;
+                                                _t14 = c1*r12;
+                                                _t15 = r22*s1;
+                                                _c_5 = -s5*(_t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 - _t9*r31);
+                                                _s_5 = s5*(_t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 - _t9*r32);
+                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                {
+                                                    const double _ok54 = (_n5 > 0.0) ? _ok53 : 0.0;
+                                                    (void)_ok54;
+                                                    c6 = _c_5/_n5;
+                                                    s6 = _s_5/_n5;
+                                                    _qa6 = ikgen_atan2v_(s6, c6);
+                                                    _t16 = c1*r21;
+                                                    _c_6 = -_t16*s6 - c1*c6*r22 + c6*r12*s1 + r11*s1*s6;
+                                                    _s_6 = -_t16*c5*c6 + c1*c5*r22*s6 + c1*r23*s5 + c5*c6*r11*s1 - c5*r12*s1*s6 - r13*s1*s5;
+                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    {
+                                                        const double _ok55 = (_n6 > 0.0) ? _ok54 : 0.0;
+                                                        (void)_ok55;
+                                                        c4 = _c_6/_n6;
+                                                        s4 = _s_6/_n6;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(7 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(7 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(7 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(7 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(7 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _out[(7 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
+                                                        _ok[7 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok55;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        _fb[_l] = _fbl;
+    }
+}
+
+/* Poses lo..hi of a batch, LANES at a time, into their NaN-padded rows (as kuka_kr6_ik_batch_run_). */
+static void kuka_kr6_ik_simd_run_(kuka_kr6_ik_batch_job_ *job)
+{
+    double tg[12 * KUKA_KR6_IK_SIMD_LANES_], t[12];
+    double out[KUKA_KR6_IK_SIMD_BRANCHES_ * KUKA_KR6_IK_N_JOINTS * KUKA_KR6_IK_SIMD_LANES_];
+    double ok[KUKA_KR6_IK_SIMD_BRANCHES_ * KUKA_KR6_IK_SIMD_LANES_], fb[KUKA_KR6_IK_SIMD_LANES_];
+    int found[KUKA_KR6_IK_SIMD_LANES_];
+    double sols[KUKA_KR6_IK_RAW_MAX_ * KUKA_KR6_IK_N_JOINTS] = {0.0};
+    unsigned masks[KUKA_KR6_IK_RAW_MAX_] = {0u};
+    int order[KUKA_KR6_IK_RAW_MAX_] = {0};
+    kuka_kr6_ik_options one;
+    const double *seeds;
+    int check = KUKA_KR6_IK_CHECK_DEFAULT, limits, i, l, b, j, k, cnt;
+    if (job->opt != NULL) {
+        one = *job->opt;
+    } else {
+        kuka_kr6_ik_default_options(&one);
+    }
+    seeds = one.q_seed;
+    limits = one.limits != 0;
+    if (one.check >= 0) check = one.check != 0;
+    job->total = 0;
+    for (i = job->lo; i < job->hi; i += KUKA_KR6_IK_SIMD_LANES_) {
+        const int nl = job->hi - i < KUKA_KR6_IK_SIMD_LANES_ ? job->hi - i : KUKA_KR6_IK_SIMD_LANES_;
+        for (l = 0; l < KUKA_KR6_IK_SIMD_LANES_; ++l) {  /* the lanes past the batch repeat its first pose */
+            found[l] = kuka_kr6_ik_simd_target_(job->Ts + (size_t)(i + (l < nl ? l : 0)) * 16, t);
+            for (j = 0; j < 12; ++j) tg[j * KUKA_KR6_IK_SIMD_LANES_ + l] = t[j];
+        }
+        kuka_kr6_ik_simd_kernel_(tg, out, ok, fb);
+        for (l = 0; l < nl; ++l) {
+            const int p = i + l;
+            double *qi = job->q_out + (size_t)p * KUKA_KR6_IK_MAX_SOLUTIONS * KUKA_KR6_IK_N_JOINTS;
+            unsigned *fi = job->free_mask != NULL ? job->free_mask + (size_t)p * KUKA_KR6_IK_MAX_SOLUTIONS : NULL;
+            const double *Ti = job->Ts + (size_t)p * 16;
+            double z = 0.0;
+            one.q_seed = seeds != NULL ? seeds + (size_t)p * KUKA_KR6_IK_N_JOINTS : NULL;
+            for (j = 0; j < 12; ++j) {
+                t[j] = tg[j * KUKA_KR6_IK_SIMD_LANES_ + l];
+                z += t[j];
+            }
+            cnt = 0;
+            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+                for (b = 0; b < KUKA_KR6_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = sols + KUKA_KR6_IK_N_JOINTS * cnt;
+                    if (ok[b * KUKA_KR6_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    for (j = 0; j < KUKA_KR6_IK_N_JOINTS; ++j) {
+                        s[j] = out[(b * KUKA_KR6_IK_N_JOINTS + j) * KUKA_KR6_IK_SIMD_LANES_ + l];
+                    }
+                    if (kuka_kr6_ik_finite_(s) && (!check || kuka_kr6_ik_residual_(s, t) <= KUKA_KR6_IK_CHECK_TOL_)
+                        && (!limits || kuka_kr6_ik_clip_(s))
+                        ) {
+                        masks[cnt++] = kuka_kr6_ik_simd_masks_[b];
+                    }
+                }
+            }
+            if (cnt == 0) {
+                k = kuka_kr6_ik_solve_ex(Ti, &one, qi, fi);
+            } else {
+                k = kuka_kr6_ik_finish_(sols, masks, cnt, one.q_seed, KUKA_KR6_IK_MAX_SOLUTIONS, order, qi, fi);
+            }
+            for (j = k * KUKA_KR6_IK_N_JOINTS; j < KUKA_KR6_IK_MAX_SOLUTIONS * KUKA_KR6_IK_N_JOINTS; ++j) qi[j] = NAN;
+            if (fi != NULL) {
+                for (j = k; j < KUKA_KR6_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;
+            }
+            if (job->counts != NULL) job->counts[p] = k;
+            job->total += k;
+        }
+    }
+}
 
 /* Poses lo..hi of a batch into their NaN-padded rows; total counts their solutions. */
 static void kuka_kr6_ik_batch_run_(kuka_kr6_ik_batch_job_ *job)
@@ -1770,6 +2583,10 @@ static void kuka_kr6_ik_batch_run_(kuka_kr6_ik_batch_job_ *job)
     kuka_kr6_ik_options one;
     const double *seeds;
     int i, j, k;
+    if (job->simd) {
+        kuka_kr6_ik_simd_run_(job);
+        return;
+    }
     if (job->opt != NULL) {
         one = *job->opt;
     } else {
@@ -1802,7 +2619,7 @@ static void *kuka_kr6_ik_batch_thread_(void *job)
 
 /* The m poses of a batch, shared out over threads when there are enough; returns the total count. */
 static int kuka_kr6_ik_batch_(int m, const double *Ts, const double *params, const double *free,
-    const kuka_kr6_ik_options *opt, double *q_out, int *counts, unsigned *free_mask)
+    const kuka_kr6_ik_options *opt, double *q_out, int *counts, unsigned *free_mask, int simd)
 {
     kuka_kr6_ik_batch_job_ job;
     job.Ts = Ts;
@@ -1815,6 +2632,7 @@ static int kuka_kr6_ik_batch_(int m, const double *Ts, const double *params, con
     job.lo = 0;
     job.hi = m > 0 ? m : 0;
     job.total = 0;
+    job.simd = simd;
 #if defined(_OPENMP)
     if (m >= KUKA_KR6_IK_PARALLEL_MIN_) {
         const int shares = (m + KUKA_KR6_IK_BATCH_CHUNK_ - 1) / KUKA_KR6_IK_BATCH_CHUNK_;
@@ -1860,7 +2678,18 @@ static int kuka_kr6_ik_batch_(int m, const double *Ts, const double *params, con
 int kuka_kr6_ik_solve_batch_ex(int m, const double *Ts, const kuka_kr6_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return kuka_kr6_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask);
+    return kuka_kr6_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int kuka_kr6_ik_solve_batch_simd(int m, const double *Ts, const kuka_kr6_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask)
+{
+    return kuka_kr6_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 1);
+}
+
+int kuka_kr6_ik_simd_lanes(void)
+{
+    return 8;
 }
 
 int kuka_kr6_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)

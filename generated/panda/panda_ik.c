@@ -2178,6 +2178,7 @@ typedef struct {
     int *counts;
     unsigned *free_mask;
     int lo, hi, total;
+    int simd;  /* the vectorised kernel solves the share (simd.c.j2) */
 } panda_ik_batch_job_;
 
 /* Poses lo..hi of a batch into their NaN-padded rows; total counts their solutions. */
@@ -2222,7 +2223,7 @@ static void *panda_ik_batch_thread_(void *job)
 
 /* The m poses of a batch, shared out over threads when there are enough; returns the total count. */
 static int panda_ik_batch_(int m, const double *Ts, const double *params, const double *free,
-    const panda_ik_options *opt, double *q_out, int *counts, unsigned *free_mask)
+    const panda_ik_options *opt, double *q_out, int *counts, unsigned *free_mask, int simd)
 {
     panda_ik_batch_job_ job;
     job.Ts = Ts;
@@ -2235,6 +2236,7 @@ static int panda_ik_batch_(int m, const double *Ts, const double *params, const 
     job.lo = 0;
     job.hi = m > 0 ? m : 0;
     job.total = 0;
+    job.simd = simd;
 #if defined(_OPENMP)
     if (m >= PANDA_IK_PARALLEL_MIN_) {
         const int shares = (m + PANDA_IK_BATCH_CHUNK_ - 1) / PANDA_IK_BATCH_CHUNK_;
@@ -2280,7 +2282,18 @@ static int panda_ik_batch_(int m, const double *Ts, const double *params, const 
 int panda_ik_solve_batch_ex(int m, const double *Ts, const panda_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return panda_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask);
+    return panda_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int panda_ik_solve_batch_simd(int m, const double *Ts, const panda_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask)
+{
+    return panda_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int panda_ik_simd_lanes(void)
+{
+    return 0;
 }
 
 int panda_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)
@@ -2291,7 +2304,7 @@ int panda_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)
 int panda_ik_solve_free_batch(int m, const double *Ts, const double *free, const panda_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return panda_ik_batch_(m, Ts, NULL, free, opt, q_out, counts, free_mask);
+    return panda_ik_batch_(m, Ts, NULL, free, opt, q_out, counts, free_mask, 0);
 }
 
 void panda_fk(const double *q, double T[16])

@@ -97,6 +97,14 @@ int panda_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts);
 int panda_ik_solve_batch_ex(int m, const double *Ts, const panda_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask);
 
+/* Like panda_ik_solve_batch_ex, through the vectorised kernel when the arm has one (panda_ik_simd_lanes()
+   poses at a time, every branch computed in every lane; build with -O3 and -fopenmp-simd -DIKGEN_OMP_SIMD or
+   -fopenmp for vector code): the same solutions, in the same order and to the bit. A pose at a singular
+   case is solved by panda_ik_solve_ex. Without a kernel it is _ik_solve_batch_ex. */
+int panda_ik_solve_batch_simd(int m, const double *Ts, const panda_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask);
+int panda_ik_simd_lanes(void);  /* poses per pass of the vectorised kernel; 0: the arm has none */
+
 /* A redundant arm: joints 7 (1-based, panda_ik_free_joint(i)) are free. free holds their values
    (PANDA_IK_N_FREE of them, [rad] / [m]); the closed form then gives every solution with those joints at
    those values. panda_ik_solve / _solve_ex sweep them instead (PANDA_IK_FREE_SAMPLES values each over

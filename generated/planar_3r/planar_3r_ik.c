@@ -1067,7 +1067,272 @@ typedef struct {
     int *counts;
     unsigned *free_mask;
     int lo, hi, total;
+    int simd;  /* the vectorised kernel solves the share (simd.c.j2) */
 } planar_3r_ik_batch_job_;
+
+/* The vectorised batch: PLANAR_3R_IK_SIMD_LANES_ poses at once in structure-of-arrays form, every branch of
+   the closed form computed in every lane and the live ones selected by masks (see ikgen/codegen/c_simd.py);
+   a pose that meets a singular case, or gets no solution (the scalar solver retries those), is solved by
+   planar_3r_ik_solve_ex. The lanes' values are the scalar solver's bits. */
+#define PLANAR_3R_IK_SIMD_LANES_ 8
+#define PLANAR_3R_IK_SIMD_BRANCHES_ 2  /* the emits of the flattened tree, in the scalar order */
+#if defined(_OPENMP) || defined(IKGEN_OMP_SIMD)
+#define IKGEN_SIMD_LOOP_ _Pragma("omp simd")
+#else
+#define IKGEN_SIMD_LOOP_
+#endif
+#if defined(__GNUC__)
+#define IKGEN_INLINE_ static inline __attribute__((always_inline))
+#else
+#define IKGEN_INLINE_ static inline
+#endif
+
+static const unsigned planar_3r_ik_simd_masks_[PLANAR_3R_IK_SIMD_BRANCHES_] = { 0u, 0u };
+
+#ifndef IKGEN_ATAN2V_DEFINED_
+#define IKGEN_ATAN2V_DEFINED_
+/* ikgen_atan2_ without its table (a gather in a vector loop) and without the early return: the octant's
+   offset and sign by selections, the same operations on the same values, so the same bits. */
+IKGEN_INLINE_ double ikgen_atan2v_(double y, double x)
+{
+    /* every selection two-way, on a comparison of doubles: what a vectoriser if-converts into blends */
+    const double ax = fabs(x), ay = fabs(y), xs = copysign(1.0, x);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    const double big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    const double t = (num - big * den) / (den + big * num);
+    const double u = t * t, u2 = u * u, u4 = u2 * u2;
+    const double r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
+        + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
+           + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
+    const double off_near = xs < 0.0 ? IKGEN_PI : 0.0;
+    const double off_small = ax < ay ? 1.57079632679489662 : off_near;
+    const double off_big = xs < 0.0 ? 2.35619449019234492 : 0.78539816339744831;
+    const double off = big != 0.0 ? off_big : off_small;
+    const double sgn_swap = ax < ay ? -1.0 : 1.0;
+    const double sgn = xs < 0.0 ? -sgn_swap : sgn_swap;
+    const double regular = copysign(off + sgn * (t + t * u * r), y);
+    const double zero = copysign(off_near, y);  /* both zero */
+    const double nan = x + y;  /* NaN when one of them is */
+    const double other = nan != nan ? nan : zero;
+    return den > 0.0 ? regular : other;
+}
+#endif
+
+/* The 12 target entries of pose _pose, as planar_3r_ik_raw_ takes them; 0: the task's lines found no target
+   (a non-finite pose), and _tgt is zeros. */
+static int planar_3r_ik_simd_target_(const double *_pose, double *_tgt)
+{
+    int _i;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    for (_i = 0; _i < 16; ++_i) {  /* a NaN or infinity anywhere in T: no solution */
+        if (!(_pose[_i] - _pose[_i] == 0.0)) return 0;
+    }
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    {
+        const double _p[3] = {_pose[3], _pose[7], _pose[11]};
+        const double _phi = atan2(_pose[4], _pose[0]);
+        const double _u[3] = {cos(_phi), sin(_phi), 0.0};
+        _tgt[0] = 1.0 * _u[0];
+        _tgt[4] = 1.0 * _u[1];
+        _tgt[8] = 1.0 * _u[2];
+        _tgt[3] = 1.0 * _p[0];
+        _tgt[7] = 1.0 * _p[1];
+        _tgt[11] = 1.0 * _p[2];
+    }
+    return 1;
+}
+
+/* Every branch of the LANES poses _tg (entry-major: _tg[e * LANES + lane]) into _out (branch, joint, lane)
+   and the branch's liveness into _ok (branch, lane: 1 or 0); _fb[lane] > 0: the pose needs the scalar solver. */
+static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, double *_fb)
+{
+    const double _grel = 1e-10;  /* the reach guards' relative slack */
+    int _l;
+    (void)_grel;
+    IKGEN_SIMD_LOOP_
+    for (_l = 0; _l < PLANAR_3R_IK_SIMD_LANES_; ++_l) {
+        const double _ok0 = 1.0;
+        double _fbl = 0.0;
+        const double r11 = _tg[0 * PLANAR_3R_IK_SIMD_LANES_ + _l];
+        const double px = _tg[3 * PLANAR_3R_IK_SIMD_LANES_ + _l];
+        const double r21 = _tg[4 * PLANAR_3R_IK_SIMD_LANES_ + _l];
+        const double py = _tg[7 * PLANAR_3R_IK_SIMD_LANES_ + _l];
+        double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c123 = 0.0, s123 = 0.0, _e2 = 0.0, _r2 = 0.0;
+        double _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m3 = 0.0;
+        double _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c1 = 0.0;
+        double s1 = 0.0, _qa1 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
+        _c_1 = r11;
+        _s_1 = r21;
+        _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
+        {
+            const double _ok1 = (_n1 > 0.0) ? _ok0 : 0.0;
+            (void)_ok1;
+            c123 = _c_1/_n1;
+            s123 = _s_1/_n1;
+            _e2 = -0.4*c123*px + px*px + py*py - 0.4*py*s123 - 0.37;
+            _r2 = 0.16;
+            _d2 = -_e2*_e2 + _r2;
+            {
+                const double _ok2 = (_d2 >= -_grel*_r2) ? _ok1 : 0.0;
+                (void)_ok2;
+                {
+                    const double _sel3 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                    _q2 = _sel3 != 0.0 ? 0.0 : _q2;
+                    const double _sv4 = sqrt(_d2);
+                    _q2 = _sel3 != 0.0 ? _q2 : _sv4;
+                }
+                {
+                    const double _mg1 = (_q2 == 0.0) ? 0.0 : _ok2;  /* a double root: one copy */
+                    {
+                        const int _li1 = 0;
+                        (void)_li1;
+                        const double _ok5 = _ok2;
+                        (void)_ok5;
+                        _k2 = 1.0;
+                        c2 = (0.4)*_e2/_r2;
+                        s2 = (0.4)*_k2*_q2/_r2;
+                        if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
+                        _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
+                        _m3 = (0.4)*c2 + 0.41;
+                        _fbl += (_m3 < 1e-14) ? _ok5 : 0.0;
+                        _t0 = -py + (0.2)*s123;
+                        _t1 = (0.4)*s2;
+                        _t2 = -0.4*c2 - 0.5;
+                        _t3 = (0.2)*c123 - px;
+                        _c_3 = -_t0*_t1 + _t2*_t3;
+                        _s_3 = _t0*_t2 + _t1*_t3;
+                        _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                        {
+                            const double _ok6 = (_n3 > 0.0) ? _ok5 : 0.0;
+                            (void)_ok6;
+                            c1 = _c_3/_n3;
+                            s1 = _s_3/_n3;
+                            _qa1 = ikgen_atan2v_(s1, c1);
+                            _t4 = c1*s2;
+                            _t5 = c2*s1;
+                            _t6 = s1*s2;
+                            c3 = _t4*s123 + _t5*s123 - _t6*c123 + c1*c123*c2;
+                            s3 = -_t4*c123 - _t5*c123 - _t6*s123 + c1*c2*s123;
+                            _qa3 = ikgen_atan2v_(s3, c3);
+                            _out[(0 * PLANAR_3R_IK_N_JOINTS + 0) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa1;
+                            _out[(0 * PLANAR_3R_IK_N_JOINTS + 1) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa2;
+                            _out[(0 * PLANAR_3R_IK_N_JOINTS + 2) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa3;
+                            _ok[0 * PLANAR_3R_IK_SIMD_LANES_ + _l] = _ok6;
+                        }
+                    }
+                    {
+                        const int _li1 = 1;
+                        (void)_li1;
+                        const double _ok7 = _mg1;
+                        (void)_ok7;
+                        _k2 = -1.0;
+                        c2 = (0.4)*_e2/_r2;
+                        s2 = (0.4)*_k2*_q2/_r2;
+                        if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
+                        _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
+                        _m3 = (0.4)*c2 + 0.41;
+                        _fbl += (_m3 < 1e-14) ? _ok7 : 0.0;
+                        _t0 = -py + (0.2)*s123;
+                        _t1 = (0.4)*s2;
+                        _t2 = -0.4*c2 - 0.5;
+                        _t3 = (0.2)*c123 - px;
+                        _c_3 = -_t0*_t1 + _t2*_t3;
+                        _s_3 = _t0*_t2 + _t1*_t3;
+                        _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                        {
+                            const double _ok8 = (_n3 > 0.0) ? _ok7 : 0.0;
+                            (void)_ok8;
+                            c1 = _c_3/_n3;
+                            s1 = _s_3/_n3;
+                            _qa1 = ikgen_atan2v_(s1, c1);
+                            _t4 = c1*s2;
+                            _t5 = c2*s1;
+                            _t6 = s1*s2;
+                            c3 = _t4*s123 + _t5*s123 - _t6*c123 + c1*c123*c2;
+                            s3 = -_t4*c123 - _t5*c123 - _t6*s123 + c1*c2*s123;
+                            _qa3 = ikgen_atan2v_(s3, c3);
+                            _out[(1 * PLANAR_3R_IK_N_JOINTS + 0) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa1;
+                            _out[(1 * PLANAR_3R_IK_N_JOINTS + 1) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa2;
+                            _out[(1 * PLANAR_3R_IK_N_JOINTS + 2) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa3;
+                            _ok[1 * PLANAR_3R_IK_SIMD_LANES_ + _l] = _ok8;
+                        }
+                    }
+                }
+            }
+        }
+        _fb[_l] = _fbl;
+    }
+}
+
+/* Poses lo..hi of a batch, LANES at a time, into their NaN-padded rows (as planar_3r_ik_batch_run_). */
+static void planar_3r_ik_simd_run_(planar_3r_ik_batch_job_ *job)
+{
+    double tg[12 * PLANAR_3R_IK_SIMD_LANES_], t[12];
+    double out[PLANAR_3R_IK_SIMD_BRANCHES_ * PLANAR_3R_IK_N_JOINTS * PLANAR_3R_IK_SIMD_LANES_];
+    double ok[PLANAR_3R_IK_SIMD_BRANCHES_ * PLANAR_3R_IK_SIMD_LANES_], fb[PLANAR_3R_IK_SIMD_LANES_];
+    int found[PLANAR_3R_IK_SIMD_LANES_];
+    double sols[PLANAR_3R_IK_RAW_MAX_ * PLANAR_3R_IK_N_JOINTS] = {0.0};
+    unsigned masks[PLANAR_3R_IK_RAW_MAX_] = {0u};
+    int order[PLANAR_3R_IK_RAW_MAX_] = {0};
+    planar_3r_ik_options one;
+    const double *seeds;
+    int check = PLANAR_3R_IK_CHECK_DEFAULT, limits, i, l, b, j, k, cnt;
+    if (job->opt != NULL) {
+        one = *job->opt;
+    } else {
+        planar_3r_ik_default_options(&one);
+    }
+    seeds = one.q_seed;
+    limits = one.limits != 0;
+    if (one.check >= 0) check = one.check != 0;
+    (void)limits;
+    job->total = 0;
+    for (i = job->lo; i < job->hi; i += PLANAR_3R_IK_SIMD_LANES_) {
+        const int nl = job->hi - i < PLANAR_3R_IK_SIMD_LANES_ ? job->hi - i : PLANAR_3R_IK_SIMD_LANES_;
+        for (l = 0; l < PLANAR_3R_IK_SIMD_LANES_; ++l) {  /* the lanes past the batch repeat its first pose */
+            found[l] = planar_3r_ik_simd_target_(job->Ts + (size_t)(i + (l < nl ? l : 0)) * 16, t);
+            for (j = 0; j < 12; ++j) tg[j * PLANAR_3R_IK_SIMD_LANES_ + l] = t[j];
+        }
+        planar_3r_ik_simd_kernel_(tg, out, ok, fb);
+        for (l = 0; l < nl; ++l) {
+            const int p = i + l;
+            double *qi = job->q_out + (size_t)p * PLANAR_3R_IK_MAX_SOLUTIONS * PLANAR_3R_IK_N_JOINTS;
+            unsigned *fi = job->free_mask != NULL ? job->free_mask + (size_t)p * PLANAR_3R_IK_MAX_SOLUTIONS : NULL;
+            const double *Ti = job->Ts + (size_t)p * 16;
+            double z = 0.0;
+            one.q_seed = seeds != NULL ? seeds + (size_t)p * PLANAR_3R_IK_N_JOINTS : NULL;
+            for (j = 0; j < 12; ++j) {
+                t[j] = tg[j * PLANAR_3R_IK_SIMD_LANES_ + l];
+                z += t[j];
+            }
+            cnt = 0;
+            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+                for (b = 0; b < PLANAR_3R_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = sols + PLANAR_3R_IK_N_JOINTS * cnt;
+                    if (ok[b * PLANAR_3R_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    for (j = 0; j < PLANAR_3R_IK_N_JOINTS; ++j) {
+                        s[j] = out[(b * PLANAR_3R_IK_N_JOINTS + j) * PLANAR_3R_IK_SIMD_LANES_ + l];
+                    }
+                    if (planar_3r_ik_finite_(s) && (!check || planar_3r_ik_residual_(s, t) <= PLANAR_3R_IK_CHECK_TOL_)
+                        ) {
+                        masks[cnt++] = planar_3r_ik_simd_masks_[b];
+                    }
+                }
+            }
+            if (cnt == 0) {
+                k = planar_3r_ik_solve_ex(Ti, &one, qi, fi);
+            } else {
+                k = planar_3r_ik_finish_(sols, masks, cnt, one.q_seed, PLANAR_3R_IK_MAX_SOLUTIONS, order, qi, fi);
+            }
+            for (j = k * PLANAR_3R_IK_N_JOINTS; j < PLANAR_3R_IK_MAX_SOLUTIONS * PLANAR_3R_IK_N_JOINTS; ++j) qi[j] = NAN;
+            if (fi != NULL) {
+                for (j = k; j < PLANAR_3R_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;
+            }
+            if (job->counts != NULL) job->counts[p] = k;
+            job->total += k;
+        }
+    }
+}
 
 /* Poses lo..hi of a batch into their NaN-padded rows; total counts their solutions. */
 static void planar_3r_ik_batch_run_(planar_3r_ik_batch_job_ *job)
@@ -1075,6 +1340,10 @@ static void planar_3r_ik_batch_run_(planar_3r_ik_batch_job_ *job)
     planar_3r_ik_options one;
     const double *seeds;
     int i, j, k;
+    if (job->simd) {
+        planar_3r_ik_simd_run_(job);
+        return;
+    }
     if (job->opt != NULL) {
         one = *job->opt;
     } else {
@@ -1107,7 +1376,7 @@ static void *planar_3r_ik_batch_thread_(void *job)
 
 /* The m poses of a batch, shared out over threads when there are enough; returns the total count. */
 static int planar_3r_ik_batch_(int m, const double *Ts, const double *params, const double *free,
-    const planar_3r_ik_options *opt, double *q_out, int *counts, unsigned *free_mask)
+    const planar_3r_ik_options *opt, double *q_out, int *counts, unsigned *free_mask, int simd)
 {
     planar_3r_ik_batch_job_ job;
     job.Ts = Ts;
@@ -1120,6 +1389,7 @@ static int planar_3r_ik_batch_(int m, const double *Ts, const double *params, co
     job.lo = 0;
     job.hi = m > 0 ? m : 0;
     job.total = 0;
+    job.simd = simd;
 #if defined(_OPENMP)
     if (m >= PLANAR_3R_IK_PARALLEL_MIN_) {
         const int shares = (m + PLANAR_3R_IK_BATCH_CHUNK_ - 1) / PLANAR_3R_IK_BATCH_CHUNK_;
@@ -1165,7 +1435,18 @@ static int planar_3r_ik_batch_(int m, const double *Ts, const double *params, co
 int planar_3r_ik_solve_batch_ex(int m, const double *Ts, const planar_3r_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return planar_3r_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask);
+    return planar_3r_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int planar_3r_ik_solve_batch_simd(int m, const double *Ts, const planar_3r_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask)
+{
+    return planar_3r_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 1);
+}
+
+int planar_3r_ik_simd_lanes(void)
+{
+    return 8;
 }
 
 int planar_3r_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)

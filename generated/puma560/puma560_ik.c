@@ -1481,7 +1481,858 @@ typedef struct {
     int *counts;
     unsigned *free_mask;
     int lo, hi, total;
+    int simd;  /* the vectorised kernel solves the share (simd.c.j2) */
 } puma560_ik_batch_job_;
+
+/* The vectorised batch: PUMA560_IK_SIMD_LANES_ poses at once in structure-of-arrays form, every branch of
+   the closed form computed in every lane and the live ones selected by masks (see ikgen/codegen/c_simd.py);
+   a pose that meets a singular case, or gets no solution (the scalar solver retries those), is solved by
+   puma560_ik_solve_ex. The lanes' values are the scalar solver's bits. */
+#define PUMA560_IK_SIMD_LANES_ 8
+#define PUMA560_IK_SIMD_BRANCHES_ 8  /* the emits of the flattened tree, in the scalar order */
+#if defined(_OPENMP) || defined(IKGEN_OMP_SIMD)
+#define IKGEN_SIMD_LOOP_ _Pragma("omp simd")
+#else
+#define IKGEN_SIMD_LOOP_
+#endif
+#if defined(__GNUC__)
+#define IKGEN_INLINE_ static inline __attribute__((always_inline))
+#else
+#define IKGEN_INLINE_ static inline
+#endif
+
+static const unsigned puma560_ik_simd_masks_[PUMA560_IK_SIMD_BRANCHES_] = { 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u };
+
+#ifndef IKGEN_ATAN2V_DEFINED_
+#define IKGEN_ATAN2V_DEFINED_
+/* ikgen_atan2_ without its table (a gather in a vector loop) and without the early return: the octant's
+   offset and sign by selections, the same operations on the same values, so the same bits. */
+IKGEN_INLINE_ double ikgen_atan2v_(double y, double x)
+{
+    /* every selection two-way, on a comparison of doubles: what a vectoriser if-converts into blends */
+    const double ax = fabs(x), ay = fabs(y), xs = copysign(1.0, x);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    const double big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    const double t = (num - big * den) / (den + big * num);
+    const double u = t * t, u2 = u * u, u4 = u2 * u2;
+    const double r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
+        + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
+           + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
+    const double off_near = xs < 0.0 ? IKGEN_PI : 0.0;
+    const double off_small = ax < ay ? 1.57079632679489662 : off_near;
+    const double off_big = xs < 0.0 ? 2.35619449019234492 : 0.78539816339744831;
+    const double off = big != 0.0 ? off_big : off_small;
+    const double sgn_swap = ax < ay ? -1.0 : 1.0;
+    const double sgn = xs < 0.0 ? -sgn_swap : sgn_swap;
+    const double regular = copysign(off + sgn * (t + t * u * r), y);
+    const double zero = copysign(off_near, y);  /* both zero */
+    const double nan = x + y;  /* NaN when one of them is */
+    const double other = nan != nan ? nan : zero;
+    return den > 0.0 ? regular : other;
+}
+#endif
+
+/* The 12 target entries of pose _pose, as puma560_ik_raw_ takes them; 0: the task's lines found no target
+   (a non-finite pose), and _tgt is zeros. */
+static int puma560_ik_simd_target_(const double *_pose, double *_tgt)
+{
+    int _i;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
+    return 1;
+}
+
+/* Every branch of the LANES poses _tg (entry-major: _tg[e * LANES + lane]) into _out (branch, joint, lane)
+   and the branch's liveness into _ok (branch, lane: 1 or 0); _fb[lane] > 0: the pose needs the scalar solver. */
+static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, double *_fb)
+{
+    const double _grel = 1e-10;  /* the reach guards' relative slack */
+    int _l;
+    (void)_grel;
+    IKGEN_SIMD_LOOP_
+    for (_l = 0; _l < PUMA560_IK_SIMD_LANES_; ++_l) {
+        const double _ok0 = 1.0;
+        double _fbl = 0.0;
+        const double r11 = _tg[0 * PUMA560_IK_SIMD_LANES_ + _l];
+        const double r12 = _tg[1 * PUMA560_IK_SIMD_LANES_ + _l];
+        const double r13 = _tg[2 * PUMA560_IK_SIMD_LANES_ + _l];
+        const double px = _tg[3 * PUMA560_IK_SIMD_LANES_ + _l];
+        const double r21 = _tg[4 * PUMA560_IK_SIMD_LANES_ + _l];
+        const double r22 = _tg[5 * PUMA560_IK_SIMD_LANES_ + _l];
+        const double r23 = _tg[6 * PUMA560_IK_SIMD_LANES_ + _l];
+        const double py = _tg[7 * PUMA560_IK_SIMD_LANES_ + _l];
+        const double r31 = _tg[8 * PUMA560_IK_SIMD_LANES_ + _l];
+        const double r32 = _tg[9 * PUMA560_IK_SIMD_LANES_ + _l];
+        const double r33 = _tg[10 * PUMA560_IK_SIMD_LANES_ + _l];
+        const double pz = _tg[11 * PUMA560_IK_SIMD_LANES_ + _l];
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
+        double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t43 = 0.0, _t44 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0;
+        double _t2 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t3 = 0.0;
+        double _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0;
+        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m5 = 0.0, _t7 = 0.0, _t8 = 0.0, _t9 = 0.0;
+        double _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _c_5 = 0.0, _s_5 = 0.0;
+        double _n5 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t15 = 0.0, _t16 = 0.0, _t17 = 0.0, _t18 = 0.0;
+        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        _e1 = px*px + py*py + pz*pz - 0.3958295725;
+        _r1 = 0.1393635983561168;
+        _d1 = -_e1*_e1 + _r1;
+        {
+            const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
+            (void)_ok1;
+            {
+                const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
+                _q1 = _sel2 != 0.0 ? 0.0 : _q1;
+                const double _sv3 = sqrt(_d1);
+                _q1 = _sel2 != 0.0 ? _q1 : _sv3;
+            }
+            {
+                const double _mg1 = (_q1 == 0.0) ? 0.0 : _ok1;  /* a double root: one copy */
+                {
+                    const int _li1 = 0;
+                    (void)_li1;
+                    const double _ok4 = _ok1;
+                    (void)_ok4;
+                    _k1 = 1.0;
+                    c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1;
+                    s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1;
+                    _qa3 = ikgen_atan2v_(s3, c3);
+                    _m2 = px*px + py*py;
+                    {
+                        const double _ok5 = (_m2 < 1e-15) ? 0.0 : _ok4;
+                        (void)_ok5;
+                        _e2 = 0.15005;
+                        _a2 = -py;
+                        _b2 = px;
+                        _r2 = _a2*_a2 + _b2*_b2;
+                        _d2 = -_e2*_e2 + _r2;
+                        {
+                            const double _ok6 = (_d2 >= -_grel*_r2) ? _ok5 : 0.0;
+                            (void)_ok6;
+                            {
+                                const double _sel7 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel7 != 0.0 ? 0.0 : _q2;
+                                const double _sv8 = sqrt(_d2);
+                                _q2 = _sel7 != 0.0 ? _q2 : _sv8;
+                            }
+                            {
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok6;  /* a double root: one copy */
+                                {
+                                    const int _li2 = 0;
+                                    (void)_li2;
+                                    const double _ok9 = _ok6;
+                                    (void)_ok9;
+                                    _k2 = 1.0;
+                                    c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                    s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                    _qa1 = ikgen_atan2v_(s1, c1);
+                                    _t43 = py*py;
+                                    _t44 = c1*c1;
+                                    _m3 = -_t43*_t44 + _t43 + _t44*px*px + 2.0*c1*px*py*s1 + pz*pz;
+                                    _fbl += (_m3 < 1e-14) ? _ok9 : 0.0;
+                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
+                                    _t2 = c1*px + py*s1;
+                                    _c_3 = _t0*pz + _t1*_t2;
+                                    _s_3 = -_t0*_t2 + _t1*pz;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok10 = (_n3 > 0.0) ? _ok9 : 0.0;
+                                        (void)_ok10;
+                                        c2 = _c_3/_n3;
+                                        s2 = _s_3/_n3;
+                                        _qa2 = ikgen_atan2v_(s2, c2);
+                                        _t3 = c1*r13;
+                                        _t4 = c2*s3;
+                                        _t5 = c3*s2;
+                                        _t6 = r23*s1;
+                                        _e4 = _t3*_t4 + _t3*_t5 + _t4*_t6 + _t5*_t6 - c2*c3*r33 + r33*s2*s3;
+                                        _r4 = 1.0;
+                                        _d4 = -_e4*_e4 + _r4;
+                                        {
+                                            const double _ok11 = (_d4 >= -_grel*_r4) ? _ok10 : 0.0;
+                                            (void)_ok11;
+                                            {
+                                                const double _sel12 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel12 != 0.0 ? 0.0 : _q4;
+                                                const double _sv13 = sqrt(_d4);
+                                                _q4 = _sel12 != 0.0 ? _q4 : _sv13;
+                                            }
+                                            {
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok11;  /* a double root: one copy */
+                                                {
+                                                    const int _li3 = 0;
+                                                    (void)_li3;
+                                                    const double _ok14 = _ok11;
+                                                    (void)_ok14;
+                                                    _k4 = 1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = c5*c5 - 1.0;
+                                                    _fbl += (-_m5 < 1e-14) ? _ok14 : 0.0;
+                                                    _t7 = s2*s3;
+                                                    _t8 = c2*c3;
+                                                    _t9 = c1*r11;
+                                                    _t10 = c2*s3;
+                                                    _t11 = c3*s2;
+                                                    _t12 = r21*s1;
+                                                    _t13 = c1*r12;
+                                                    _t14 = r22*s1;
+                                                    _c_5 = -s5*(_t10*_t12 + _t10*_t9 + _t11*_t12 + _t11*_t9 + _t7*r31 - _t8*r31);
+                                                    _s_5 = s5*(_t10*_t13 + _t10*_t14 + _t11*_t13 + _t11*_t14 + _t7*r32 - _t8*r32);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok15 = (_n5 > 0.0) ? _ok14 : 0.0;
+                                                        (void)_ok15;
+                                                        c6 = _c_5/_n5;
+                                                        s6 = _s_5/_n5;
+                                                        _qa6 = ikgen_atan2v_(s6, c6);
+                                                        _t15 = c1*c6;
+                                                        _t16 = c1*s6;
+                                                        _t17 = r12*s1;
+                                                        _t18 = r11*s1;
+                                                        _c_6 = _t15*r22 + _t16*r21 - _t17*c6 - _t18*s6;
+                                                        _s_6 = _t15*c5*r21 - _t16*c5*r22 + _t17*c5*s6 - _t18*c5*c6 - c1*r23*s5 + r13*s1*s5;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok16 = (_n6 > 0.0) ? _ok15 : 0.0;
+                                                            (void)_ok16;
+                                                            c4 = _c_6/_n6;
+                                                            s4 = _s_6/_n6;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(0 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(0 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(0 * PUMA560_IK_N_JOINTS + 2) * PUMA560_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(0 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(0 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(0 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[0 * PUMA560_IK_SIMD_LANES_ + _l] = _ok16;
+                                                        }
+                                                    }
+                                                }
+                                                {
+                                                    const int _li3 = 1;
+                                                    (void)_li3;
+                                                    const double _ok17 = _mg3;
+                                                    (void)_ok17;
+                                                    _k4 = -1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = c5*c5 - 1.0;
+                                                    _fbl += (-_m5 < 1e-14) ? _ok17 : 0.0;
+                                                    _t7 = s2*s3;
+                                                    _t8 = c2*c3;
+                                                    _t9 = c1*r11;
+                                                    _t10 = c2*s3;
+                                                    _t11 = c3*s2;
+                                                    _t12 = r21*s1;
+                                                    _t13 = c1*r12;
+                                                    _t14 = r22*s1;
+                                                    _c_5 = -s5*(_t10*_t12 + _t10*_t9 + _t11*_t12 + _t11*_t9 + _t7*r31 - _t8*r31);
+                                                    _s_5 = s5*(_t10*_t13 + _t10*_t14 + _t11*_t13 + _t11*_t14 + _t7*r32 - _t8*r32);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok18 = (_n5 > 0.0) ? _ok17 : 0.0;
+                                                        (void)_ok18;
+                                                        c6 = _c_5/_n5;
+                                                        s6 = _s_5/_n5;
+                                                        _qa6 = ikgen_atan2v_(s6, c6);
+                                                        _t15 = c1*c6;
+                                                        _t16 = c1*s6;
+                                                        _t17 = r12*s1;
+                                                        _t18 = r11*s1;
+                                                        _c_6 = _t15*r22 + _t16*r21 - _t17*c6 - _t18*s6;
+                                                        _s_6 = _t15*c5*r21 - _t16*c5*r22 + _t17*c5*s6 - _t18*c5*c6 - c1*r23*s5 + r13*s1*s5;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok19 = (_n6 > 0.0) ? _ok18 : 0.0;
+                                                            (void)_ok19;
+                                                            c4 = _c_6/_n6;
+                                                            s4 = _s_6/_n6;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(1 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(1 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(1 * PUMA560_IK_N_JOINTS + 2) * PUMA560_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(1 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(1 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(1 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[1 * PUMA560_IK_SIMD_LANES_ + _l] = _ok19;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                                {
+                                    const int _li2 = 1;
+                                    (void)_li2;
+                                    const double _ok20 = _mg2;
+                                    (void)_ok20;
+                                    _k2 = -1.0;
+                                    c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                    s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                    _qa1 = ikgen_atan2v_(s1, c1);
+                                    _t43 = py*py;
+                                    _t44 = c1*c1;
+                                    _m3 = -_t43*_t44 + _t43 + _t44*px*px + 2.0*c1*px*py*s1 + pz*pz;
+                                    _fbl += (_m3 < 1e-14) ? _ok20 : 0.0;
+                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
+                                    _t2 = c1*px + py*s1;
+                                    _c_3 = _t0*pz + _t1*_t2;
+                                    _s_3 = -_t0*_t2 + _t1*pz;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok21 = (_n3 > 0.0) ? _ok20 : 0.0;
+                                        (void)_ok21;
+                                        c2 = _c_3/_n3;
+                                        s2 = _s_3/_n3;
+                                        _qa2 = ikgen_atan2v_(s2, c2);
+                                        _t3 = c1*r13;
+                                        _t4 = c2*s3;
+                                        _t5 = c3*s2;
+                                        _t6 = r23*s1;
+                                        _e4 = _t3*_t4 + _t3*_t5 + _t4*_t6 + _t5*_t6 - c2*c3*r33 + r33*s2*s3;
+                                        _r4 = 1.0;
+                                        _d4 = -_e4*_e4 + _r4;
+                                        {
+                                            const double _ok22 = (_d4 >= -_grel*_r4) ? _ok21 : 0.0;
+                                            (void)_ok22;
+                                            {
+                                                const double _sel23 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel23 != 0.0 ? 0.0 : _q4;
+                                                const double _sv24 = sqrt(_d4);
+                                                _q4 = _sel23 != 0.0 ? _q4 : _sv24;
+                                            }
+                                            {
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok22;  /* a double root: one copy */
+                                                {
+                                                    const int _li3 = 0;
+                                                    (void)_li3;
+                                                    const double _ok25 = _ok22;
+                                                    (void)_ok25;
+                                                    _k4 = 1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = c5*c5 - 1.0;
+                                                    _fbl += (-_m5 < 1e-14) ? _ok25 : 0.0;
+                                                    _t7 = s2*s3;
+                                                    _t8 = c2*c3;
+                                                    _t9 = c1*r11;
+                                                    _t10 = c2*s3;
+                                                    _t11 = c3*s2;
+                                                    _t12 = r21*s1;
+                                                    _t13 = c1*r12;
+                                                    _t14 = r22*s1;
+                                                    _c_5 = -s5*(_t10*_t12 + _t10*_t9 + _t11*_t12 + _t11*_t9 + _t7*r31 - _t8*r31);
+                                                    _s_5 = s5*(_t10*_t13 + _t10*_t14 + _t11*_t13 + _t11*_t14 + _t7*r32 - _t8*r32);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok26 = (_n5 > 0.0) ? _ok25 : 0.0;
+                                                        (void)_ok26;
+                                                        c6 = _c_5/_n5;
+                                                        s6 = _s_5/_n5;
+                                                        _qa6 = ikgen_atan2v_(s6, c6);
+                                                        _t15 = c1*c6;
+                                                        _t16 = c1*s6;
+                                                        _t17 = r12*s1;
+                                                        _t18 = r11*s1;
+                                                        _c_6 = _t15*r22 + _t16*r21 - _t17*c6 - _t18*s6;
+                                                        _s_6 = _t15*c5*r21 - _t16*c5*r22 + _t17*c5*s6 - _t18*c5*c6 - c1*r23*s5 + r13*s1*s5;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok27 = (_n6 > 0.0) ? _ok26 : 0.0;
+                                                            (void)_ok27;
+                                                            c4 = _c_6/_n6;
+                                                            s4 = _s_6/_n6;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(2 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(2 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(2 * PUMA560_IK_N_JOINTS + 2) * PUMA560_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(2 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(2 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(2 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[2 * PUMA560_IK_SIMD_LANES_ + _l] = _ok27;
+                                                        }
+                                                    }
+                                                }
+                                                {
+                                                    const int _li3 = 1;
+                                                    (void)_li3;
+                                                    const double _ok28 = _mg3;
+                                                    (void)_ok28;
+                                                    _k4 = -1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = c5*c5 - 1.0;
+                                                    _fbl += (-_m5 < 1e-14) ? _ok28 : 0.0;
+                                                    _t7 = s2*s3;
+                                                    _t8 = c2*c3;
+                                                    _t9 = c1*r11;
+                                                    _t10 = c2*s3;
+                                                    _t11 = c3*s2;
+                                                    _t12 = r21*s1;
+                                                    _t13 = c1*r12;
+                                                    _t14 = r22*s1;
+                                                    _c_5 = -s5*(_t10*_t12 + _t10*_t9 + _t11*_t12 + _t11*_t9 + _t7*r31 - _t8*r31);
+                                                    _s_5 = s5*(_t10*_t13 + _t10*_t14 + _t11*_t13 + _t11*_t14 + _t7*r32 - _t8*r32);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok29 = (_n5 > 0.0) ? _ok28 : 0.0;
+                                                        (void)_ok29;
+                                                        c6 = _c_5/_n5;
+                                                        s6 = _s_5/_n5;
+                                                        _qa6 = ikgen_atan2v_(s6, c6);
+                                                        _t15 = c1*c6;
+                                                        _t16 = c1*s6;
+                                                        _t17 = r12*s1;
+                                                        _t18 = r11*s1;
+                                                        _c_6 = _t15*r22 + _t16*r21 - _t17*c6 - _t18*s6;
+                                                        _s_6 = _t15*c5*r21 - _t16*c5*r22 + _t17*c5*s6 - _t18*c5*c6 - c1*r23*s5 + r13*s1*s5;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok30 = (_n6 > 0.0) ? _ok29 : 0.0;
+                                                            (void)_ok30;
+                                                            c4 = _c_6/_n6;
+                                                            s4 = _s_6/_n6;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(3 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(3 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(3 * PUMA560_IK_N_JOINTS + 2) * PUMA560_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(3 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(3 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(3 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[3 * PUMA560_IK_SIMD_LANES_ + _l] = _ok30;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+                {
+                    const int _li1 = 1;
+                    (void)_li1;
+                    const double _ok31 = _mg1;
+                    (void)_ok31;
+                    _k1 = -1.0;
+                    c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1;
+                    s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1;
+                    _qa3 = ikgen_atan2v_(s3, c3);
+                    _m2 = px*px + py*py;
+                    {
+                        const double _ok32 = (_m2 < 1e-15) ? 0.0 : _ok31;
+                        (void)_ok32;
+                        _e2 = 0.15005;
+                        _a2 = -py;
+                        _b2 = px;
+                        _r2 = _a2*_a2 + _b2*_b2;
+                        _d2 = -_e2*_e2 + _r2;
+                        {
+                            const double _ok33 = (_d2 >= -_grel*_r2) ? _ok32 : 0.0;
+                            (void)_ok33;
+                            {
+                                const double _sel34 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel34 != 0.0 ? 0.0 : _q2;
+                                const double _sv35 = sqrt(_d2);
+                                _q2 = _sel34 != 0.0 ? _q2 : _sv35;
+                            }
+                            {
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok33;  /* a double root: one copy */
+                                {
+                                    const int _li2 = 0;
+                                    (void)_li2;
+                                    const double _ok36 = _ok33;
+                                    (void)_ok36;
+                                    _k2 = 1.0;
+                                    c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                    s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                    _qa1 = ikgen_atan2v_(s1, c1);
+                                    _t43 = py*py;
+                                    _t44 = c1*c1;
+                                    _m3 = -_t43*_t44 + _t43 + _t44*px*px + 2.0*c1*px*py*s1 + pz*pz;
+                                    _fbl += (_m3 < 1e-14) ? _ok36 : 0.0;
+                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
+                                    _t2 = c1*px + py*s1;
+                                    _c_3 = _t0*pz + _t1*_t2;
+                                    _s_3 = -_t0*_t2 + _t1*pz;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok37 = (_n3 > 0.0) ? _ok36 : 0.0;
+                                        (void)_ok37;
+                                        c2 = _c_3/_n3;
+                                        s2 = _s_3/_n3;
+                                        _qa2 = ikgen_atan2v_(s2, c2);
+                                        _t3 = c1*r13;
+                                        _t4 = c2*s3;
+                                        _t5 = c3*s2;
+                                        _t6 = r23*s1;
+                                        _e4 = _t3*_t4 + _t3*_t5 + _t4*_t6 + _t5*_t6 - c2*c3*r33 + r33*s2*s3;
+                                        _r4 = 1.0;
+                                        _d4 = -_e4*_e4 + _r4;
+                                        {
+                                            const double _ok38 = (_d4 >= -_grel*_r4) ? _ok37 : 0.0;
+                                            (void)_ok38;
+                                            {
+                                                const double _sel39 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel39 != 0.0 ? 0.0 : _q4;
+                                                const double _sv40 = sqrt(_d4);
+                                                _q4 = _sel39 != 0.0 ? _q4 : _sv40;
+                                            }
+                                            {
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok38;  /* a double root: one copy */
+                                                {
+                                                    const int _li3 = 0;
+                                                    (void)_li3;
+                                                    const double _ok41 = _ok38;
+                                                    (void)_ok41;
+                                                    _k4 = 1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = c5*c5 - 1.0;
+                                                    _fbl += (-_m5 < 1e-14) ? _ok41 : 0.0;
+                                                    _t7 = s2*s3;
+                                                    _t8 = c2*c3;
+                                                    _t9 = c1*r11;
+                                                    _t10 = c2*s3;
+                                                    _t11 = c3*s2;
+                                                    _t12 = r21*s1;
+                                                    _t13 = c1*r12;
+                                                    _t14 = r22*s1;
+                                                    _c_5 = -s5*(_t10*_t12 + _t10*_t9 + _t11*_t12 + _t11*_t9 + _t7*r31 - _t8*r31);
+                                                    _s_5 = s5*(_t10*_t13 + _t10*_t14 + _t11*_t13 + _t11*_t14 + _t7*r32 - _t8*r32);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok42 = (_n5 > 0.0) ? _ok41 : 0.0;
+                                                        (void)_ok42;
+                                                        c6 = _c_5/_n5;
+                                                        s6 = _s_5/_n5;
+                                                        _qa6 = ikgen_atan2v_(s6, c6);
+                                                        _t15 = c1*c6;
+                                                        _t16 = c1*s6;
+                                                        _t17 = r12*s1;
+                                                        _t18 = r11*s1;
+                                                        _c_6 = _t15*r22 + _t16*r21 - _t17*c6 - _t18*s6;
+                                                        _s_6 = _t15*c5*r21 - _t16*c5*r22 + _t17*c5*s6 - _t18*c5*c6 - c1*r23*s5 + r13*s1*s5;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok43 = (_n6 > 0.0) ? _ok42 : 0.0;
+                                                            (void)_ok43;
+                                                            c4 = _c_6/_n6;
+                                                            s4 = _s_6/_n6;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(4 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(4 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(4 * PUMA560_IK_N_JOINTS + 2) * PUMA560_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(4 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(4 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(4 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[4 * PUMA560_IK_SIMD_LANES_ + _l] = _ok43;
+                                                        }
+                                                    }
+                                                }
+                                                {
+                                                    const int _li3 = 1;
+                                                    (void)_li3;
+                                                    const double _ok44 = _mg3;
+                                                    (void)_ok44;
+                                                    _k4 = -1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = c5*c5 - 1.0;
+                                                    _fbl += (-_m5 < 1e-14) ? _ok44 : 0.0;
+                                                    _t7 = s2*s3;
+                                                    _t8 = c2*c3;
+                                                    _t9 = c1*r11;
+                                                    _t10 = c2*s3;
+                                                    _t11 = c3*s2;
+                                                    _t12 = r21*s1;
+                                                    _t13 = c1*r12;
+                                                    _t14 = r22*s1;
+                                                    _c_5 = -s5*(_t10*_t12 + _t10*_t9 + _t11*_t12 + _t11*_t9 + _t7*r31 - _t8*r31);
+                                                    _s_5 = s5*(_t10*_t13 + _t10*_t14 + _t11*_t13 + _t11*_t14 + _t7*r32 - _t8*r32);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok45 = (_n5 > 0.0) ? _ok44 : 0.0;
+                                                        (void)_ok45;
+                                                        c6 = _c_5/_n5;
+                                                        s6 = _s_5/_n5;
+                                                        _qa6 = ikgen_atan2v_(s6, c6);
+                                                        _t15 = c1*c6;
+                                                        _t16 = c1*s6;
+                                                        _t17 = r12*s1;
+                                                        _t18 = r11*s1;
+                                                        _c_6 = _t15*r22 + _t16*r21 - _t17*c6 - _t18*s6;
+                                                        _s_6 = _t15*c5*r21 - _t16*c5*r22 + _t17*c5*s6 - _t18*c5*c6 - c1*r23*s5 + r13*s1*s5;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok46 = (_n6 > 0.0) ? _ok45 : 0.0;
+                                                            (void)_ok46;
+                                                            c4 = _c_6/_n6;
+                                                            s4 = _s_6/_n6;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(5 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(5 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(5 * PUMA560_IK_N_JOINTS + 2) * PUMA560_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(5 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(5 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(5 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[5 * PUMA560_IK_SIMD_LANES_ + _l] = _ok46;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                                {
+                                    const int _li2 = 1;
+                                    (void)_li2;
+                                    const double _ok47 = _mg2;
+                                    (void)_ok47;
+                                    _k2 = -1.0;
+                                    c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                    s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                    _qa1 = ikgen_atan2v_(s1, c1);
+                                    _t43 = py*py;
+                                    _t44 = c1*c1;
+                                    _m3 = -_t43*_t44 + _t43 + _t44*px*px + 2.0*c1*px*py*s1 + pz*pz;
+                                    _fbl += (_m3 < 1e-14) ? _ok47 : 0.0;
+                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
+                                    _t2 = c1*px + py*s1;
+                                    _c_3 = _t0*pz + _t1*_t2;
+                                    _s_3 = -_t0*_t2 + _t1*pz;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok48 = (_n3 > 0.0) ? _ok47 : 0.0;
+                                        (void)_ok48;
+                                        c2 = _c_3/_n3;
+                                        s2 = _s_3/_n3;
+                                        _qa2 = ikgen_atan2v_(s2, c2);
+                                        _t3 = c1*r13;
+                                        _t4 = c2*s3;
+                                        _t5 = c3*s2;
+                                        _t6 = r23*s1;
+                                        _e4 = _t3*_t4 + _t3*_t5 + _t4*_t6 + _t5*_t6 - c2*c3*r33 + r33*s2*s3;
+                                        _r4 = 1.0;
+                                        _d4 = -_e4*_e4 + _r4;
+                                        {
+                                            const double _ok49 = (_d4 >= -_grel*_r4) ? _ok48 : 0.0;
+                                            (void)_ok49;
+                                            {
+                                                const double _sel50 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel50 != 0.0 ? 0.0 : _q4;
+                                                const double _sv51 = sqrt(_d4);
+                                                _q4 = _sel50 != 0.0 ? _q4 : _sv51;
+                                            }
+                                            {
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok49;  /* a double root: one copy */
+                                                {
+                                                    const int _li3 = 0;
+                                                    (void)_li3;
+                                                    const double _ok52 = _ok49;
+                                                    (void)_ok52;
+                                                    _k4 = 1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = c5*c5 - 1.0;
+                                                    _fbl += (-_m5 < 1e-14) ? _ok52 : 0.0;
+                                                    _t7 = s2*s3;
+                                                    _t8 = c2*c3;
+                                                    _t9 = c1*r11;
+                                                    _t10 = c2*s3;
+                                                    _t11 = c3*s2;
+                                                    _t12 = r21*s1;
+                                                    _t13 = c1*r12;
+                                                    _t14 = r22*s1;
+                                                    _c_5 = -s5*(_t10*_t12 + _t10*_t9 + _t11*_t12 + _t11*_t9 + _t7*r31 - _t8*r31);
+                                                    _s_5 = s5*(_t10*_t13 + _t10*_t14 + _t11*_t13 + _t11*_t14 + _t7*r32 - _t8*r32);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok53 = (_n5 > 0.0) ? _ok52 : 0.0;
+                                                        (void)_ok53;
+                                                        c6 = _c_5/_n5;
+                                                        s6 = _s_5/_n5;
+                                                        _qa6 = ikgen_atan2v_(s6, c6);
+                                                        _t15 = c1*c6;
+                                                        _t16 = c1*s6;
+                                                        _t17 = r12*s1;
+                                                        _t18 = r11*s1;
+                                                        _c_6 = _t15*r22 + _t16*r21 - _t17*c6 - _t18*s6;
+                                                        _s_6 = _t15*c5*r21 - _t16*c5*r22 + _t17*c5*s6 - _t18*c5*c6 - c1*r23*s5 + r13*s1*s5;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok54 = (_n6 > 0.0) ? _ok53 : 0.0;
+                                                            (void)_ok54;
+                                                            c4 = _c_6/_n6;
+                                                            s4 = _s_6/_n6;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(6 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(6 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(6 * PUMA560_IK_N_JOINTS + 2) * PUMA560_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(6 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(6 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(6 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[6 * PUMA560_IK_SIMD_LANES_ + _l] = _ok54;
+                                                        }
+                                                    }
+                                                }
+                                                {
+                                                    const int _li3 = 1;
+                                                    (void)_li3;
+                                                    const double _ok55 = _mg3;
+                                                    (void)_ok55;
+                                                    _k4 = -1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = c5*c5 - 1.0;
+                                                    _fbl += (-_m5 < 1e-14) ? _ok55 : 0.0;
+                                                    _t7 = s2*s3;
+                                                    _t8 = c2*c3;
+                                                    _t9 = c1*r11;
+                                                    _t10 = c2*s3;
+                                                    _t11 = c3*s2;
+                                                    _t12 = r21*s1;
+                                                    _t13 = c1*r12;
+                                                    _t14 = r22*s1;
+                                                    _c_5 = -s5*(_t10*_t12 + _t10*_t9 + _t11*_t12 + _t11*_t9 + _t7*r31 - _t8*r31);
+                                                    _s_5 = s5*(_t10*_t13 + _t10*_t14 + _t11*_t13 + _t11*_t14 + _t7*r32 - _t8*r32);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok56 = (_n5 > 0.0) ? _ok55 : 0.0;
+                                                        (void)_ok56;
+                                                        c6 = _c_5/_n5;
+                                                        s6 = _s_5/_n5;
+                                                        _qa6 = ikgen_atan2v_(s6, c6);
+                                                        _t15 = c1*c6;
+                                                        _t16 = c1*s6;
+                                                        _t17 = r12*s1;
+                                                        _t18 = r11*s1;
+                                                        _c_6 = _t15*r22 + _t16*r21 - _t17*c6 - _t18*s6;
+                                                        _s_6 = _t15*c5*r21 - _t16*c5*r22 + _t17*c5*s6 - _t18*c5*c6 - c1*r23*s5 + r13*s1*s5;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok57 = (_n6 > 0.0) ? _ok56 : 0.0;
+                                                            (void)_ok57;
+                                                            c4 = _c_6/_n6;
+                                                            s4 = _s_6/_n6;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(7 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(7 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(7 * PUMA560_IK_N_JOINTS + 2) * PUMA560_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(7 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(7 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(7 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[7 * PUMA560_IK_SIMD_LANES_ + _l] = _ok57;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        _fb[_l] = _fbl;
+    }
+}
+
+/* Poses lo..hi of a batch, LANES at a time, into their NaN-padded rows (as puma560_ik_batch_run_). */
+static void puma560_ik_simd_run_(puma560_ik_batch_job_ *job)
+{
+    double tg[12 * PUMA560_IK_SIMD_LANES_], t[12];
+    double out[PUMA560_IK_SIMD_BRANCHES_ * PUMA560_IK_N_JOINTS * PUMA560_IK_SIMD_LANES_];
+    double ok[PUMA560_IK_SIMD_BRANCHES_ * PUMA560_IK_SIMD_LANES_], fb[PUMA560_IK_SIMD_LANES_];
+    int found[PUMA560_IK_SIMD_LANES_];
+    double sols[PUMA560_IK_RAW_MAX_ * PUMA560_IK_N_JOINTS] = {0.0};
+    unsigned masks[PUMA560_IK_RAW_MAX_] = {0u};
+    int order[PUMA560_IK_RAW_MAX_] = {0};
+    puma560_ik_options one;
+    const double *seeds;
+    int check = PUMA560_IK_CHECK_DEFAULT, limits, i, l, b, j, k, cnt;
+    if (job->opt != NULL) {
+        one = *job->opt;
+    } else {
+        puma560_ik_default_options(&one);
+    }
+    seeds = one.q_seed;
+    limits = one.limits != 0;
+    if (one.check >= 0) check = one.check != 0;
+    job->total = 0;
+    for (i = job->lo; i < job->hi; i += PUMA560_IK_SIMD_LANES_) {
+        const int nl = job->hi - i < PUMA560_IK_SIMD_LANES_ ? job->hi - i : PUMA560_IK_SIMD_LANES_;
+        for (l = 0; l < PUMA560_IK_SIMD_LANES_; ++l) {  /* the lanes past the batch repeat its first pose */
+            found[l] = puma560_ik_simd_target_(job->Ts + (size_t)(i + (l < nl ? l : 0)) * 16, t);
+            for (j = 0; j < 12; ++j) tg[j * PUMA560_IK_SIMD_LANES_ + l] = t[j];
+        }
+        puma560_ik_simd_kernel_(tg, out, ok, fb);
+        for (l = 0; l < nl; ++l) {
+            const int p = i + l;
+            double *qi = job->q_out + (size_t)p * PUMA560_IK_MAX_SOLUTIONS * PUMA560_IK_N_JOINTS;
+            unsigned *fi = job->free_mask != NULL ? job->free_mask + (size_t)p * PUMA560_IK_MAX_SOLUTIONS : NULL;
+            const double *Ti = job->Ts + (size_t)p * 16;
+            double z = 0.0;
+            one.q_seed = seeds != NULL ? seeds + (size_t)p * PUMA560_IK_N_JOINTS : NULL;
+            for (j = 0; j < 12; ++j) {
+                t[j] = tg[j * PUMA560_IK_SIMD_LANES_ + l];
+                z += t[j];
+            }
+            cnt = 0;
+            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+                for (b = 0; b < PUMA560_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = sols + PUMA560_IK_N_JOINTS * cnt;
+                    if (ok[b * PUMA560_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    for (j = 0; j < PUMA560_IK_N_JOINTS; ++j) {
+                        s[j] = out[(b * PUMA560_IK_N_JOINTS + j) * PUMA560_IK_SIMD_LANES_ + l];
+                    }
+                    if (puma560_ik_finite_(s) && (!check || puma560_ik_residual_(s, t) <= PUMA560_IK_CHECK_TOL_)
+                        && (!limits || puma560_ik_clip_(s))
+                        ) {
+                        masks[cnt++] = puma560_ik_simd_masks_[b];
+                    }
+                }
+            }
+            if (cnt == 0) {
+                k = puma560_ik_solve_ex(Ti, &one, qi, fi);
+            } else {
+                k = puma560_ik_finish_(sols, masks, cnt, one.q_seed, PUMA560_IK_MAX_SOLUTIONS, order, qi, fi);
+            }
+            for (j = k * PUMA560_IK_N_JOINTS; j < PUMA560_IK_MAX_SOLUTIONS * PUMA560_IK_N_JOINTS; ++j) qi[j] = NAN;
+            if (fi != NULL) {
+                for (j = k; j < PUMA560_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;
+            }
+            if (job->counts != NULL) job->counts[p] = k;
+            job->total += k;
+        }
+    }
+}
 
 /* Poses lo..hi of a batch into their NaN-padded rows; total counts their solutions. */
 static void puma560_ik_batch_run_(puma560_ik_batch_job_ *job)
@@ -1489,6 +2340,10 @@ static void puma560_ik_batch_run_(puma560_ik_batch_job_ *job)
     puma560_ik_options one;
     const double *seeds;
     int i, j, k;
+    if (job->simd) {
+        puma560_ik_simd_run_(job);
+        return;
+    }
     if (job->opt != NULL) {
         one = *job->opt;
     } else {
@@ -1521,7 +2376,7 @@ static void *puma560_ik_batch_thread_(void *job)
 
 /* The m poses of a batch, shared out over threads when there are enough; returns the total count. */
 static int puma560_ik_batch_(int m, const double *Ts, const double *params, const double *free,
-    const puma560_ik_options *opt, double *q_out, int *counts, unsigned *free_mask)
+    const puma560_ik_options *opt, double *q_out, int *counts, unsigned *free_mask, int simd)
 {
     puma560_ik_batch_job_ job;
     job.Ts = Ts;
@@ -1534,6 +2389,7 @@ static int puma560_ik_batch_(int m, const double *Ts, const double *params, cons
     job.lo = 0;
     job.hi = m > 0 ? m : 0;
     job.total = 0;
+    job.simd = simd;
 #if defined(_OPENMP)
     if (m >= PUMA560_IK_PARALLEL_MIN_) {
         const int shares = (m + PUMA560_IK_BATCH_CHUNK_ - 1) / PUMA560_IK_BATCH_CHUNK_;
@@ -1579,7 +2435,18 @@ static int puma560_ik_batch_(int m, const double *Ts, const double *params, cons
 int puma560_ik_solve_batch_ex(int m, const double *Ts, const puma560_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return puma560_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask);
+    return puma560_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int puma560_ik_solve_batch_simd(int m, const double *Ts, const puma560_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask)
+{
+    return puma560_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 1);
+}
+
+int puma560_ik_simd_lanes(void)
+{
+    return 8;
 }
 
 int puma560_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)

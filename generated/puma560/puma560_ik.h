@@ -93,6 +93,14 @@ int puma560_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts);
 int puma560_ik_solve_batch_ex(int m, const double *Ts, const puma560_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask);
 
+/* Like puma560_ik_solve_batch_ex, through the vectorised kernel when the arm has one (puma560_ik_simd_lanes()
+   poses at a time, every branch computed in every lane; build with -O3 and -fopenmp-simd -DIKGEN_OMP_SIMD or
+   -fopenmp for vector code): the same solutions, in the same order and to the bit. A pose at a singular
+   case is solved by puma560_ik_solve_ex. Without a kernel it is _ik_solve_batch_ex. */
+int puma560_ik_solve_batch_simd(int m, const double *Ts, const puma560_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask);
+int puma560_ik_simd_lanes(void);  /* poses per pass of the vectorised kernel; 0: the arm has none */
+
 /* Branch names: v[i] (i < the return value, at most PUMA560_IK_N_BRANCHES) is the value whose sign names
    branch i of puma560_ik_branches() at joint values q: "shoulder,1,r,l;elbow,3,u,d;wrist,5,f,n;q4,4,,"
    lists (name, joint, letter when positive, letter when negative) per branch, ';'-separated

@@ -1376,7 +1376,684 @@ typedef struct {
     int *counts;
     unsigned *free_mask;
     int lo, hi, total;
+    int simd;  /* the vectorised kernel solves the share (simd.c.j2) */
 } puma5_direction_ik_batch_job_;
+
+/* The vectorised batch: PUMA5_DIRECTION_IK_SIMD_LANES_ poses at once in structure-of-arrays form, every branch of
+   the closed form computed in every lane and the live ones selected by masks (see ikgen/codegen/c_simd.py);
+   a pose that meets a singular case, or gets no solution (the scalar solver retries those), is solved by
+   puma5_direction_ik_solve_ex. The lanes' values are the scalar solver's bits. */
+#define PUMA5_DIRECTION_IK_SIMD_LANES_ 8
+#define PUMA5_DIRECTION_IK_SIMD_BRANCHES_ 8  /* the emits of the flattened tree, in the scalar order */
+#if defined(_OPENMP) || defined(IKGEN_OMP_SIMD)
+#define IKGEN_SIMD_LOOP_ _Pragma("omp simd")
+#else
+#define IKGEN_SIMD_LOOP_
+#endif
+#if defined(__GNUC__)
+#define IKGEN_INLINE_ static inline __attribute__((always_inline))
+#else
+#define IKGEN_INLINE_ static inline
+#endif
+
+static const unsigned puma5_direction_ik_simd_masks_[PUMA5_DIRECTION_IK_SIMD_BRANCHES_] = { 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u };
+
+#ifndef IKGEN_ATAN2V_DEFINED_
+#define IKGEN_ATAN2V_DEFINED_
+/* ikgen_atan2_ without its table (a gather in a vector loop) and without the early return: the octant's
+   offset and sign by selections, the same operations on the same values, so the same bits. */
+IKGEN_INLINE_ double ikgen_atan2v_(double y, double x)
+{
+    /* every selection two-way, on a comparison of doubles: what a vectoriser if-converts into blends */
+    const double ax = fabs(x), ay = fabs(y), xs = copysign(1.0, x);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    const double big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    const double t = (num - big * den) / (den + big * num);
+    const double u = t * t, u2 = u * u, u4 = u2 * u2;
+    const double r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
+        + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
+           + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
+    const double off_near = xs < 0.0 ? IKGEN_PI : 0.0;
+    const double off_small = ax < ay ? 1.57079632679489662 : off_near;
+    const double off_big = xs < 0.0 ? 2.35619449019234492 : 0.78539816339744831;
+    const double off = big != 0.0 ? off_big : off_small;
+    const double sgn_swap = ax < ay ? -1.0 : 1.0;
+    const double sgn = xs < 0.0 ? -sgn_swap : sgn_swap;
+    const double regular = copysign(off + sgn * (t + t * u * r), y);
+    const double zero = copysign(off_near, y);  /* both zero */
+    const double nan = x + y;  /* NaN when one of them is */
+    const double other = nan != nan ? nan : zero;
+    return den > 0.0 ? regular : other;
+}
+#endif
+
+/* The 12 target entries of pose _pose, as puma5_direction_ik_raw_ takes them; 0: the task's lines found no target
+   (a non-finite pose), and _tgt is zeros. */
+static int puma5_direction_ik_simd_target_(const double *_pose, double *_tgt)
+{
+    int _i;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    for (_i = 0; _i < 16; ++_i) {  /* a NaN or infinity anywhere in T: no solution */
+        if (!(_pose[_i] - _pose[_i] == 0.0)) return 0;
+    }
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    {
+        const double _p[3] = {_pose[3], _pose[7], _pose[11]};
+        const double _n = sqrt(_pose[2] * _pose[2] + _pose[6] * _pose[6] + _pose[10] * _pose[10]);
+        const double _u[3] = {_pose[2] / _n, _pose[6] / _n, _pose[10] / _n};  /* 0 / 0: NaN, no solution */
+        _tgt[2] = 1.0 * _u[0];
+        _tgt[6] = 1.0 * _u[1];
+        _tgt[10] = 1.0 * _u[2];
+        _tgt[3] = 1.0 * _p[0];
+        _tgt[7] = 1.0 * _p[1];
+        _tgt[11] = 1.0 * _p[2];
+    }
+    return 1;
+}
+
+/* Every branch of the LANES poses _tg (entry-major: _tg[e * LANES + lane]) into _out (branch, joint, lane)
+   and the branch's liveness into _ok (branch, lane: 1 or 0); _fb[lane] > 0: the pose needs the scalar solver. */
+static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, double *_fb)
+{
+    const double _grel = 1e-10;  /* the reach guards' relative slack */
+    int _l;
+    (void)_grel;
+    IKGEN_SIMD_LOOP_
+    for (_l = 0; _l < PUMA5_DIRECTION_IK_SIMD_LANES_; ++_l) {
+        const double _ok0 = 1.0;
+        double _fbl = 0.0;
+        const double r13 = _tg[2 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l];
+        const double px = _tg[3 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l];
+        const double r23 = _tg[6 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l];
+        const double py = _tg[7 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l];
+        const double r33 = _tg[10 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l];
+        const double pz = _tg[11 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l];
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
+        double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _t5 = 0.0;
+        double _t6 = 0.0, _t7 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0;
+        double s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m5 = 0.0, _t8 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
+        double c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        _e1 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + pz*pz - 0.2*pz*r33 + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 - 0.3958295725;
+        _r1 = 0.1393635983561168;
+        _d1 = -_e1*_e1 + _r1;
+        {
+            const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
+            (void)_ok1;
+            {
+                const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
+                _q1 = _sel2 != 0.0 ? 0.0 : _q1;
+                const double _sv3 = sqrt(_d1);
+                _q1 = _sel2 != 0.0 ? _q1 : _sv3;
+            }
+            {
+                const double _mg1 = (_q1 == 0.0) ? 0.0 : _ok1;  /* a double root: one copy */
+                {
+                    const int _li1 = 0;
+                    (void)_li1;
+                    const double _ok4 = _ok1;
+                    (void)_ok4;
+                    _k1 = 1.0;
+                    c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1;
+                    s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1;
+                    _qa3 = ikgen_atan2v_(s3, c3);
+                    _m2 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + (0.01)*r13*r13 + (0.01)*r23*r23;
+                    {
+                        const double _ok5 = (_m2 < 1e-15) ? 0.0 : _ok4;
+                        (void)_ok5;
+                        _e2 = 0.15005;
+                        _a2 = -py + (0.1)*r23;
+                        _b2 = px - 0.1*r13;
+                        _r2 = _a2*_a2 + _b2*_b2;
+                        _d2 = -_e2*_e2 + _r2;
+                        {
+                            const double _ok6 = (_d2 >= -_grel*_r2) ? _ok5 : 0.0;
+                            (void)_ok6;
+                            {
+                                const double _sel7 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel7 != 0.0 ? 0.0 : _q2;
+                                const double _sv8 = sqrt(_d2);
+                                _q2 = _sel7 != 0.0 ? _q2 : _sv8;
+                            }
+                            {
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok6;  /* a double root: one copy */
+                                {
+                                    const int _li2 = 0;
+                                    (void)_li2;
+                                    const double _ok9 = _ok6;
+                                    (void)_ok9;
+                                    _k2 = 1.0;
+                                    c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                    s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                    _qa1 = ikgen_atan2v_(s1, c1);
+                                    _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
+                                    _fbl += (-_m3 < 1e-14) ? _ok9 : 0.0;
+                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t1 = -pz + (0.1)*r33;
+                                    _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
+                                    _t3 = -c1*px + (0.1)*c1*r13 - py*s1 + (0.1)*r23*s1;
+                                    _c_3 = -_t0*_t1 + _t2*_t3;
+                                    _s_3 = _t0*_t3 + _t1*_t2;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok10 = (_n3 > 0.0) ? _ok9 : 0.0;
+                                        (void)_ok10;
+                                        c2 = _c_3/_n3;
+                                        s2 = _s_3/_n3;
+                                        _qa2 = ikgen_atan2v_(s2, c2);
+                                        _t4 = c1*r13;
+                                        _t5 = c2*s3;
+                                        _t6 = c3*s2;
+                                        _t7 = r23*s1;
+                                        _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 - c2*c3*r33 + r33*s2*s3;
+                                        _r4 = 1.0;
+                                        _d4 = -_e4*_e4 + _r4;
+                                        {
+                                            const double _ok11 = (_d4 >= -_grel*_r4) ? _ok10 : 0.0;
+                                            (void)_ok11;
+                                            {
+                                                const double _sel12 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel12 != 0.0 ? 0.0 : _q4;
+                                                const double _sv13 = sqrt(_d4);
+                                                _q4 = _sel12 != 0.0 ? _q4 : _sv13;
+                                            }
+                                            {
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok11;  /* a double root: one copy */
+                                                {
+                                                    const int _li3 = 0;
+                                                    (void)_li3;
+                                                    const double _ok14 = _ok11;
+                                                    (void)_ok14;
+                                                    _k4 = 1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = 1.0 - c5*c5;
+                                                    _fbl += (_m5 < 1e-14) ? _ok14 : 0.0;
+                                                    _t8 = c2*c3;
+                                                    _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
+                                                    _s_5 = -s5*(c1*r23 - r13*s1);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok15 = (_n5 > 0.0) ? _ok14 : 0.0;
+                                                        (void)_ok15;
+                                                        c4 = _c_5/_n5;
+                                                        s4 = _s_5/_n5;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(0 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(0 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(0 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(0 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(0 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _ok[0 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok15;
+                                                    }
+                                                }
+                                                {
+                                                    const int _li3 = 1;
+                                                    (void)_li3;
+                                                    const double _ok16 = _mg3;
+                                                    (void)_ok16;
+                                                    _k4 = -1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = 1.0 - c5*c5;
+                                                    _fbl += (_m5 < 1e-14) ? _ok16 : 0.0;
+                                                    _t8 = c2*c3;
+                                                    _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
+                                                    _s_5 = -s5*(c1*r23 - r13*s1);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok17 = (_n5 > 0.0) ? _ok16 : 0.0;
+                                                        (void)_ok17;
+                                                        c4 = _c_5/_n5;
+                                                        s4 = _s_5/_n5;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _ok[1 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok17;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                                {
+                                    const int _li2 = 1;
+                                    (void)_li2;
+                                    const double _ok18 = _mg2;
+                                    (void)_ok18;
+                                    _k2 = -1.0;
+                                    c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                    s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                    _qa1 = ikgen_atan2v_(s1, c1);
+                                    _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
+                                    _fbl += (-_m3 < 1e-14) ? _ok18 : 0.0;
+                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t1 = -pz + (0.1)*r33;
+                                    _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
+                                    _t3 = -c1*px + (0.1)*c1*r13 - py*s1 + (0.1)*r23*s1;
+                                    _c_3 = -_t0*_t1 + _t2*_t3;
+                                    _s_3 = _t0*_t3 + _t1*_t2;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok19 = (_n3 > 0.0) ? _ok18 : 0.0;
+                                        (void)_ok19;
+                                        c2 = _c_3/_n3;
+                                        s2 = _s_3/_n3;
+                                        _qa2 = ikgen_atan2v_(s2, c2);
+                                        _t4 = c1*r13;
+                                        _t5 = c2*s3;
+                                        _t6 = c3*s2;
+                                        _t7 = r23*s1;
+                                        _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 - c2*c3*r33 + r33*s2*s3;
+                                        _r4 = 1.0;
+                                        _d4 = -_e4*_e4 + _r4;
+                                        {
+                                            const double _ok20 = (_d4 >= -_grel*_r4) ? _ok19 : 0.0;
+                                            (void)_ok20;
+                                            {
+                                                const double _sel21 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel21 != 0.0 ? 0.0 : _q4;
+                                                const double _sv22 = sqrt(_d4);
+                                                _q4 = _sel21 != 0.0 ? _q4 : _sv22;
+                                            }
+                                            {
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok20;  /* a double root: one copy */
+                                                {
+                                                    const int _li3 = 0;
+                                                    (void)_li3;
+                                                    const double _ok23 = _ok20;
+                                                    (void)_ok23;
+                                                    _k4 = 1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = 1.0 - c5*c5;
+                                                    _fbl += (_m5 < 1e-14) ? _ok23 : 0.0;
+                                                    _t8 = c2*c3;
+                                                    _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
+                                                    _s_5 = -s5*(c1*r23 - r13*s1);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok24 = (_n5 > 0.0) ? _ok23 : 0.0;
+                                                        (void)_ok24;
+                                                        c4 = _c_5/_n5;
+                                                        s4 = _s_5/_n5;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _ok[2 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok24;
+                                                    }
+                                                }
+                                                {
+                                                    const int _li3 = 1;
+                                                    (void)_li3;
+                                                    const double _ok25 = _mg3;
+                                                    (void)_ok25;
+                                                    _k4 = -1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = 1.0 - c5*c5;
+                                                    _fbl += (_m5 < 1e-14) ? _ok25 : 0.0;
+                                                    _t8 = c2*c3;
+                                                    _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
+                                                    _s_5 = -s5*(c1*r23 - r13*s1);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok26 = (_n5 > 0.0) ? _ok25 : 0.0;
+                                                        (void)_ok26;
+                                                        c4 = _c_5/_n5;
+                                                        s4 = _s_5/_n5;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _ok[3 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok26;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+                {
+                    const int _li1 = 1;
+                    (void)_li1;
+                    const double _ok27 = _mg1;
+                    (void)_ok27;
+                    _k1 = -1.0;
+                    c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1;
+                    s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1;
+                    _qa3 = ikgen_atan2v_(s3, c3);
+                    _m2 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + (0.01)*r13*r13 + (0.01)*r23*r23;
+                    {
+                        const double _ok28 = (_m2 < 1e-15) ? 0.0 : _ok27;
+                        (void)_ok28;
+                        _e2 = 0.15005;
+                        _a2 = -py + (0.1)*r23;
+                        _b2 = px - 0.1*r13;
+                        _r2 = _a2*_a2 + _b2*_b2;
+                        _d2 = -_e2*_e2 + _r2;
+                        {
+                            const double _ok29 = (_d2 >= -_grel*_r2) ? _ok28 : 0.0;
+                            (void)_ok29;
+                            {
+                                const double _sel30 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel30 != 0.0 ? 0.0 : _q2;
+                                const double _sv31 = sqrt(_d2);
+                                _q2 = _sel30 != 0.0 ? _q2 : _sv31;
+                            }
+                            {
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok29;  /* a double root: one copy */
+                                {
+                                    const int _li2 = 0;
+                                    (void)_li2;
+                                    const double _ok32 = _ok29;
+                                    (void)_ok32;
+                                    _k2 = 1.0;
+                                    c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                    s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                    _qa1 = ikgen_atan2v_(s1, c1);
+                                    _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
+                                    _fbl += (-_m3 < 1e-14) ? _ok32 : 0.0;
+                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t1 = -pz + (0.1)*r33;
+                                    _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
+                                    _t3 = -c1*px + (0.1)*c1*r13 - py*s1 + (0.1)*r23*s1;
+                                    _c_3 = -_t0*_t1 + _t2*_t3;
+                                    _s_3 = _t0*_t3 + _t1*_t2;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok33 = (_n3 > 0.0) ? _ok32 : 0.0;
+                                        (void)_ok33;
+                                        c2 = _c_3/_n3;
+                                        s2 = _s_3/_n3;
+                                        _qa2 = ikgen_atan2v_(s2, c2);
+                                        _t4 = c1*r13;
+                                        _t5 = c2*s3;
+                                        _t6 = c3*s2;
+                                        _t7 = r23*s1;
+                                        _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 - c2*c3*r33 + r33*s2*s3;
+                                        _r4 = 1.0;
+                                        _d4 = -_e4*_e4 + _r4;
+                                        {
+                                            const double _ok34 = (_d4 >= -_grel*_r4) ? _ok33 : 0.0;
+                                            (void)_ok34;
+                                            {
+                                                const double _sel35 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel35 != 0.0 ? 0.0 : _q4;
+                                                const double _sv36 = sqrt(_d4);
+                                                _q4 = _sel35 != 0.0 ? _q4 : _sv36;
+                                            }
+                                            {
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok34;  /* a double root: one copy */
+                                                {
+                                                    const int _li3 = 0;
+                                                    (void)_li3;
+                                                    const double _ok37 = _ok34;
+                                                    (void)_ok37;
+                                                    _k4 = 1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = 1.0 - c5*c5;
+                                                    _fbl += (_m5 < 1e-14) ? _ok37 : 0.0;
+                                                    _t8 = c2*c3;
+                                                    _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
+                                                    _s_5 = -s5*(c1*r23 - r13*s1);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok38 = (_n5 > 0.0) ? _ok37 : 0.0;
+                                                        (void)_ok38;
+                                                        c4 = _c_5/_n5;
+                                                        s4 = _s_5/_n5;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _ok[4 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok38;
+                                                    }
+                                                }
+                                                {
+                                                    const int _li3 = 1;
+                                                    (void)_li3;
+                                                    const double _ok39 = _mg3;
+                                                    (void)_ok39;
+                                                    _k4 = -1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = 1.0 - c5*c5;
+                                                    _fbl += (_m5 < 1e-14) ? _ok39 : 0.0;
+                                                    _t8 = c2*c3;
+                                                    _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
+                                                    _s_5 = -s5*(c1*r23 - r13*s1);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok40 = (_n5 > 0.0) ? _ok39 : 0.0;
+                                                        (void)_ok40;
+                                                        c4 = _c_5/_n5;
+                                                        s4 = _s_5/_n5;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _ok[5 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok40;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                                {
+                                    const int _li2 = 1;
+                                    (void)_li2;
+                                    const double _ok41 = _mg2;
+                                    (void)_ok41;
+                                    _k2 = -1.0;
+                                    c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                    s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                    _qa1 = ikgen_atan2v_(s1, c1);
+                                    _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
+                                    _fbl += (-_m3 < 1e-14) ? _ok41 : 0.0;
+                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t1 = -pz + (0.1)*r33;
+                                    _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
+                                    _t3 = -c1*px + (0.1)*c1*r13 - py*s1 + (0.1)*r23*s1;
+                                    _c_3 = -_t0*_t1 + _t2*_t3;
+                                    _s_3 = _t0*_t3 + _t1*_t2;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok42 = (_n3 > 0.0) ? _ok41 : 0.0;
+                                        (void)_ok42;
+                                        c2 = _c_3/_n3;
+                                        s2 = _s_3/_n3;
+                                        _qa2 = ikgen_atan2v_(s2, c2);
+                                        _t4 = c1*r13;
+                                        _t5 = c2*s3;
+                                        _t6 = c3*s2;
+                                        _t7 = r23*s1;
+                                        _e4 = _t4*_t5 + _t4*_t6 + _t5*_t7 + _t6*_t7 - c2*c3*r33 + r33*s2*s3;
+                                        _r4 = 1.0;
+                                        _d4 = -_e4*_e4 + _r4;
+                                        {
+                                            const double _ok43 = (_d4 >= -_grel*_r4) ? _ok42 : 0.0;
+                                            (void)_ok43;
+                                            {
+                                                const double _sel44 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel44 != 0.0 ? 0.0 : _q4;
+                                                const double _sv45 = sqrt(_d4);
+                                                _q4 = _sel44 != 0.0 ? _q4 : _sv45;
+                                            }
+                                            {
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok43;  /* a double root: one copy */
+                                                {
+                                                    const int _li3 = 0;
+                                                    (void)_li3;
+                                                    const double _ok46 = _ok43;
+                                                    (void)_ok46;
+                                                    _k4 = 1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = 1.0 - c5*c5;
+                                                    _fbl += (_m5 < 1e-14) ? _ok46 : 0.0;
+                                                    _t8 = c2*c3;
+                                                    _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
+                                                    _s_5 = -s5*(c1*r23 - r13*s1);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok47 = (_n5 > 0.0) ? _ok46 : 0.0;
+                                                        (void)_ok47;
+                                                        c4 = _c_5/_n5;
+                                                        s4 = _s_5/_n5;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _ok[6 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok47;
+                                                    }
+                                                }
+                                                {
+                                                    const int _li3 = 1;
+                                                    (void)_li3;
+                                                    const double _ok48 = _mg3;
+                                                    (void)_ok48;
+                                                    _k4 = -1.0;
+                                                    c5 = -_e4/_r4;
+                                                    s5 = -_k4*_q4/_r4;
+                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _m5 = 1.0 - c5*c5;
+                                                    _fbl += (_m5 < 1e-14) ? _ok48 : 0.0;
+                                                    _t8 = c2*c3;
+                                                    _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
+                                                    _s_5 = -s5*(c1*r23 - r13*s1);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    {
+                                                        const double _ok49 = (_n5 > 0.0) ? _ok48 : 0.0;
+                                                        (void)_ok49;
+                                                        c4 = _c_5/_n5;
+                                                        s4 = _s_5/_n5;
+                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
+                                                        _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
+                                                        _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
+                                                        _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
+                                                        _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
+                                                        _ok[7 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok49;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        _fb[_l] = _fbl;
+    }
+}
+
+/* Poses lo..hi of a batch, LANES at a time, into their NaN-padded rows (as puma5_direction_ik_batch_run_). */
+static void puma5_direction_ik_simd_run_(puma5_direction_ik_batch_job_ *job)
+{
+    double tg[12 * PUMA5_DIRECTION_IK_SIMD_LANES_], t[12];
+    double out[PUMA5_DIRECTION_IK_SIMD_BRANCHES_ * PUMA5_DIRECTION_IK_N_JOINTS * PUMA5_DIRECTION_IK_SIMD_LANES_];
+    double ok[PUMA5_DIRECTION_IK_SIMD_BRANCHES_ * PUMA5_DIRECTION_IK_SIMD_LANES_], fb[PUMA5_DIRECTION_IK_SIMD_LANES_];
+    int found[PUMA5_DIRECTION_IK_SIMD_LANES_];
+    double sols[PUMA5_DIRECTION_IK_RAW_MAX_ * PUMA5_DIRECTION_IK_N_JOINTS] = {0.0};
+    unsigned masks[PUMA5_DIRECTION_IK_RAW_MAX_] = {0u};
+    int order[PUMA5_DIRECTION_IK_RAW_MAX_] = {0};
+    puma5_direction_ik_options one;
+    const double *seeds;
+    int check = PUMA5_DIRECTION_IK_CHECK_DEFAULT, limits, i, l, b, j, k, cnt;
+    if (job->opt != NULL) {
+        one = *job->opt;
+    } else {
+        puma5_direction_ik_default_options(&one);
+    }
+    seeds = one.q_seed;
+    limits = one.limits != 0;
+    if (one.check >= 0) check = one.check != 0;
+    (void)limits;
+    job->total = 0;
+    for (i = job->lo; i < job->hi; i += PUMA5_DIRECTION_IK_SIMD_LANES_) {
+        const int nl = job->hi - i < PUMA5_DIRECTION_IK_SIMD_LANES_ ? job->hi - i : PUMA5_DIRECTION_IK_SIMD_LANES_;
+        for (l = 0; l < PUMA5_DIRECTION_IK_SIMD_LANES_; ++l) {  /* the lanes past the batch repeat its first pose */
+            found[l] = puma5_direction_ik_simd_target_(job->Ts + (size_t)(i + (l < nl ? l : 0)) * 16, t);
+            for (j = 0; j < 12; ++j) tg[j * PUMA5_DIRECTION_IK_SIMD_LANES_ + l] = t[j];
+        }
+        puma5_direction_ik_simd_kernel_(tg, out, ok, fb);
+        for (l = 0; l < nl; ++l) {
+            const int p = i + l;
+            double *qi = job->q_out + (size_t)p * PUMA5_DIRECTION_IK_MAX_SOLUTIONS * PUMA5_DIRECTION_IK_N_JOINTS;
+            unsigned *fi = job->free_mask != NULL ? job->free_mask + (size_t)p * PUMA5_DIRECTION_IK_MAX_SOLUTIONS : NULL;
+            const double *Ti = job->Ts + (size_t)p * 16;
+            double z = 0.0;
+            one.q_seed = seeds != NULL ? seeds + (size_t)p * PUMA5_DIRECTION_IK_N_JOINTS : NULL;
+            for (j = 0; j < 12; ++j) {
+                t[j] = tg[j * PUMA5_DIRECTION_IK_SIMD_LANES_ + l];
+                z += t[j];
+            }
+            cnt = 0;
+            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+                for (b = 0; b < PUMA5_DIRECTION_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = sols + PUMA5_DIRECTION_IK_N_JOINTS * cnt;
+                    if (ok[b * PUMA5_DIRECTION_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    for (j = 0; j < PUMA5_DIRECTION_IK_N_JOINTS; ++j) {
+                        s[j] = out[(b * PUMA5_DIRECTION_IK_N_JOINTS + j) * PUMA5_DIRECTION_IK_SIMD_LANES_ + l];
+                    }
+                    if (puma5_direction_ik_finite_(s) && (!check || puma5_direction_ik_residual_(s, t) <= PUMA5_DIRECTION_IK_CHECK_TOL_)
+                        ) {
+                        masks[cnt++] = puma5_direction_ik_simd_masks_[b];
+                    }
+                }
+            }
+            if (cnt == 0) {
+                k = puma5_direction_ik_solve_ex(Ti, &one, qi, fi);
+            } else {
+                k = puma5_direction_ik_finish_(sols, masks, cnt, one.q_seed, PUMA5_DIRECTION_IK_MAX_SOLUTIONS, order, qi, fi);
+            }
+            for (j = k * PUMA5_DIRECTION_IK_N_JOINTS; j < PUMA5_DIRECTION_IK_MAX_SOLUTIONS * PUMA5_DIRECTION_IK_N_JOINTS; ++j) qi[j] = NAN;
+            if (fi != NULL) {
+                for (j = k; j < PUMA5_DIRECTION_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;
+            }
+            if (job->counts != NULL) job->counts[p] = k;
+            job->total += k;
+        }
+    }
+}
 
 /* Poses lo..hi of a batch into their NaN-padded rows; total counts their solutions. */
 static void puma5_direction_ik_batch_run_(puma5_direction_ik_batch_job_ *job)
@@ -1384,6 +2061,10 @@ static void puma5_direction_ik_batch_run_(puma5_direction_ik_batch_job_ *job)
     puma5_direction_ik_options one;
     const double *seeds;
     int i, j, k;
+    if (job->simd) {
+        puma5_direction_ik_simd_run_(job);
+        return;
+    }
     if (job->opt != NULL) {
         one = *job->opt;
     } else {
@@ -1416,7 +2097,7 @@ static void *puma5_direction_ik_batch_thread_(void *job)
 
 /* The m poses of a batch, shared out over threads when there are enough; returns the total count. */
 static int puma5_direction_ik_batch_(int m, const double *Ts, const double *params, const double *free,
-    const puma5_direction_ik_options *opt, double *q_out, int *counts, unsigned *free_mask)
+    const puma5_direction_ik_options *opt, double *q_out, int *counts, unsigned *free_mask, int simd)
 {
     puma5_direction_ik_batch_job_ job;
     job.Ts = Ts;
@@ -1429,6 +2110,7 @@ static int puma5_direction_ik_batch_(int m, const double *Ts, const double *para
     job.lo = 0;
     job.hi = m > 0 ? m : 0;
     job.total = 0;
+    job.simd = simd;
 #if defined(_OPENMP)
     if (m >= PUMA5_DIRECTION_IK_PARALLEL_MIN_) {
         const int shares = (m + PUMA5_DIRECTION_IK_BATCH_CHUNK_ - 1) / PUMA5_DIRECTION_IK_BATCH_CHUNK_;
@@ -1474,7 +2156,18 @@ static int puma5_direction_ik_batch_(int m, const double *Ts, const double *para
 int puma5_direction_ik_solve_batch_ex(int m, const double *Ts, const puma5_direction_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return puma5_direction_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask);
+    return puma5_direction_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int puma5_direction_ik_solve_batch_simd(int m, const double *Ts, const puma5_direction_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask)
+{
+    return puma5_direction_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 1);
+}
+
+int puma5_direction_ik_simd_lanes(void)
+{
+    return 8;
 }
 
 int puma5_direction_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)

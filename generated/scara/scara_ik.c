@@ -1095,7 +1095,267 @@ typedef struct {
     int *counts;
     unsigned *free_mask;
     int lo, hi, total;
+    int simd;  /* the vectorised kernel solves the share (simd.c.j2) */
 } scara_ik_batch_job_;
+
+/* The vectorised batch: SCARA_IK_SIMD_LANES_ poses at once in structure-of-arrays form, every branch of
+   the closed form computed in every lane and the live ones selected by masks (see ikgen/codegen/c_simd.py);
+   a pose that meets a singular case, or gets no solution (the scalar solver retries those), is solved by
+   scara_ik_solve_ex. The lanes' values are the scalar solver's bits. */
+#define SCARA_IK_SIMD_LANES_ 8
+#define SCARA_IK_SIMD_BRANCHES_ 2  /* the emits of the flattened tree, in the scalar order */
+#if defined(_OPENMP) || defined(IKGEN_OMP_SIMD)
+#define IKGEN_SIMD_LOOP_ _Pragma("omp simd")
+#else
+#define IKGEN_SIMD_LOOP_
+#endif
+#if defined(__GNUC__)
+#define IKGEN_INLINE_ static inline __attribute__((always_inline))
+#else
+#define IKGEN_INLINE_ static inline
+#endif
+
+static const unsigned scara_ik_simd_masks_[SCARA_IK_SIMD_BRANCHES_] = { 0u, 0u };
+
+#ifndef IKGEN_ATAN2V_DEFINED_
+#define IKGEN_ATAN2V_DEFINED_
+/* ikgen_atan2_ without its table (a gather in a vector loop) and without the early return: the octant's
+   offset and sign by selections, the same operations on the same values, so the same bits. */
+IKGEN_INLINE_ double ikgen_atan2v_(double y, double x)
+{
+    /* every selection two-way, on a comparison of doubles: what a vectoriser if-converts into blends */
+    const double ax = fabs(x), ay = fabs(y), xs = copysign(1.0, x);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    const double big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    const double t = (num - big * den) / (den + big * num);
+    const double u = t * t, u2 = u * u, u4 = u2 * u2;
+    const double r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
+        + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
+           + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
+    const double off_near = xs < 0.0 ? IKGEN_PI : 0.0;
+    const double off_small = ax < ay ? 1.57079632679489662 : off_near;
+    const double off_big = xs < 0.0 ? 2.35619449019234492 : 0.78539816339744831;
+    const double off = big != 0.0 ? off_big : off_small;
+    const double sgn_swap = ax < ay ? -1.0 : 1.0;
+    const double sgn = xs < 0.0 ? -sgn_swap : sgn_swap;
+    const double regular = copysign(off + sgn * (t + t * u * r), y);
+    const double zero = copysign(off_near, y);  /* both zero */
+    const double nan = x + y;  /* NaN when one of them is */
+    const double other = nan != nan ? nan : zero;
+    return den > 0.0 ? regular : other;
+}
+#endif
+
+/* The 12 target entries of pose _pose, as scara_ik_raw_ takes them; 0: the task's lines found no target
+   (a non-finite pose), and _tgt is zeros. */
+static int scara_ik_simd_target_(const double *_pose, double *_tgt)
+{
+    int _i;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
+    return 1;
+}
+
+/* Every branch of the LANES poses _tg (entry-major: _tg[e * LANES + lane]) into _out (branch, joint, lane)
+   and the branch's liveness into _ok (branch, lane: 1 or 0); _fb[lane] > 0: the pose needs the scalar solver. */
+static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, double *_fb)
+{
+    const double _grel = 1e-10;  /* the reach guards' relative slack */
+    int _l;
+    (void)_grel;
+    IKGEN_SIMD_LOOP_
+    for (_l = 0; _l < SCARA_IK_SIMD_LANES_; ++_l) {
+        const double _ok0 = 1.0;
+        double _fbl = 0.0;
+        const double r11 = _tg[0 * SCARA_IK_SIMD_LANES_ + _l];
+        const double r12 = _tg[1 * SCARA_IK_SIMD_LANES_ + _l];
+        const double px = _tg[3 * SCARA_IK_SIMD_LANES_ + _l];
+        const double py = _tg[7 * SCARA_IK_SIMD_LANES_ + _l];
+        const double r33 = _tg[10 * SCARA_IK_SIMD_LANES_ + _l];
+        const double pz = _tg[11 * SCARA_IK_SIMD_LANES_ + _l];
+        double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c124 = 0.0, s124 = 0.0, _t0 = 0.0, _pn2 = 0.0;
+        double _pd2 = 0.0, q3 = 0.0, _e3 = 0.0, _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, c2 = 0.0;
+        double s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m4 = 0.0, _t1 = 0.0, _t2 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
+        double _n4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, c4 = 0.0;
+        double s4 = 0.0, _qa4 = 0.0;
+        _c_1 = r11;
+        _s_1 = r12;
+        _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
+        {
+            const double _ok1 = (_n1 > 0.0) ? _ok0 : 0.0;
+            (void)_ok1;
+            c124 = _c_1/_n1;
+            s124 = _s_1/_n1;
+            _t0 = r33*r33;
+            _pn2 = -0.1*_t0 + pz*r33;
+            _pd2 = _t0;
+            {
+                const double _ok2 = (fabs(_pd2) > 1e-13) ? _ok1 : 0.0;
+                (void)_ok2;
+                q3 = _pn2/_pd2;
+                _e3 = px*px + py*py - 0.2125;
+                _r3 = 0.0441;
+                _d3 = -_e3*_e3 + _r3;
+                {
+                    const double _ok3 = (_d3 >= -_grel*_r3) ? _ok2 : 0.0;
+                    (void)_ok3;
+                    {
+                        const double _sel4 = (_d3 <= 1e-14*_r3) ? 1.0 : 0.0;
+                        _q3 = _sel4 != 0.0 ? 0.0 : _q3;
+                        const double _sv5 = sqrt(_d3);
+                        _q3 = _sel4 != 0.0 ? _q3 : _sv5;
+                    }
+                    {
+                        const double _mg1 = (_q3 == 0.0) ? 0.0 : _ok3;  /* a double root: one copy */
+                        {
+                            const int _li1 = 0;
+                            (void)_li1;
+                            const double _ok6 = _ok3;
+                            (void)_ok6;
+                            _k3 = 1.0;
+                            c2 = (0.21)*_e3/_r3;
+                            s2 = (0.21)*_k3*_q3/_r3;
+                            if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
+                            _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
+                            _m4 = px*px + py*py;
+                            _fbl += (_m4 < 1e-14) ? _ok6 : 0.0;
+                            _t1 = (0.3)*s2;
+                            _t2 = (0.3)*c2 + 0.35;
+                            _c_4 = _t1*py + _t2*px;
+                            _s_4 = -_t1*px + _t2*py;
+                            _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
+                            {
+                                const double _ok7 = (_n4 > 0.0) ? _ok6 : 0.0;
+                                (void)_ok7;
+                                c1 = _c_4/_n4;
+                                s1 = _s_4/_n4;
+                                _qa1 = ikgen_atan2v_(s1, c1);
+                                _t3 = c1*c124;
+                                _t4 = s124*s2;
+                                _t5 = c2*s1;
+                                c4 = _t3*c2 + _t4*c1 + _t5*s124 - c124*s1*s2;
+                                s4 = _t3*s2 + _t4*s1 + _t5*c124 - c1*c2*s124;
+                                _qa4 = ikgen_atan2v_(s4, c4);
+                                _out[(0 * SCARA_IK_N_JOINTS + 0) * SCARA_IK_SIMD_LANES_ + _l] = _qa1;
+                                _out[(0 * SCARA_IK_N_JOINTS + 1) * SCARA_IK_SIMD_LANES_ + _l] = _qa2;
+                                _out[(0 * SCARA_IK_N_JOINTS + 2) * SCARA_IK_SIMD_LANES_ + _l] = q3;
+                                _out[(0 * SCARA_IK_N_JOINTS + 3) * SCARA_IK_SIMD_LANES_ + _l] = _qa4;
+                                _ok[0 * SCARA_IK_SIMD_LANES_ + _l] = _ok7;
+                            }
+                        }
+                        {
+                            const int _li1 = 1;
+                            (void)_li1;
+                            const double _ok8 = _mg1;
+                            (void)_ok8;
+                            _k3 = -1.0;
+                            c2 = (0.21)*_e3/_r3;
+                            s2 = (0.21)*_k3*_q3/_r3;
+                            if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
+                            _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
+                            _m4 = px*px + py*py;
+                            _fbl += (_m4 < 1e-14) ? _ok8 : 0.0;
+                            _t1 = (0.3)*s2;
+                            _t2 = (0.3)*c2 + 0.35;
+                            _c_4 = _t1*py + _t2*px;
+                            _s_4 = -_t1*px + _t2*py;
+                            _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
+                            {
+                                const double _ok9 = (_n4 > 0.0) ? _ok8 : 0.0;
+                                (void)_ok9;
+                                c1 = _c_4/_n4;
+                                s1 = _s_4/_n4;
+                                _qa1 = ikgen_atan2v_(s1, c1);
+                                _t3 = c1*c124;
+                                _t4 = s124*s2;
+                                _t5 = c2*s1;
+                                c4 = _t3*c2 + _t4*c1 + _t5*s124 - c124*s1*s2;
+                                s4 = _t3*s2 + _t4*s1 + _t5*c124 - c1*c2*s124;
+                                _qa4 = ikgen_atan2v_(s4, c4);
+                                _out[(1 * SCARA_IK_N_JOINTS + 0) * SCARA_IK_SIMD_LANES_ + _l] = _qa1;
+                                _out[(1 * SCARA_IK_N_JOINTS + 1) * SCARA_IK_SIMD_LANES_ + _l] = _qa2;
+                                _out[(1 * SCARA_IK_N_JOINTS + 2) * SCARA_IK_SIMD_LANES_ + _l] = q3;
+                                _out[(1 * SCARA_IK_N_JOINTS + 3) * SCARA_IK_SIMD_LANES_ + _l] = _qa4;
+                                _ok[1 * SCARA_IK_SIMD_LANES_ + _l] = _ok9;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        _fb[_l] = _fbl;
+    }
+}
+
+/* Poses lo..hi of a batch, LANES at a time, into their NaN-padded rows (as scara_ik_batch_run_). */
+static void scara_ik_simd_run_(scara_ik_batch_job_ *job)
+{
+    double tg[12 * SCARA_IK_SIMD_LANES_], t[12];
+    double out[SCARA_IK_SIMD_BRANCHES_ * SCARA_IK_N_JOINTS * SCARA_IK_SIMD_LANES_];
+    double ok[SCARA_IK_SIMD_BRANCHES_ * SCARA_IK_SIMD_LANES_], fb[SCARA_IK_SIMD_LANES_];
+    int found[SCARA_IK_SIMD_LANES_];
+    double sols[SCARA_IK_RAW_MAX_ * SCARA_IK_N_JOINTS] = {0.0};
+    unsigned masks[SCARA_IK_RAW_MAX_] = {0u};
+    int order[SCARA_IK_RAW_MAX_] = {0};
+    scara_ik_options one;
+    const double *seeds;
+    int check = SCARA_IK_CHECK_DEFAULT, limits, i, l, b, j, k, cnt;
+    if (job->opt != NULL) {
+        one = *job->opt;
+    } else {
+        scara_ik_default_options(&one);
+    }
+    seeds = one.q_seed;
+    limits = one.limits != 0;
+    if (one.check >= 0) check = one.check != 0;
+    job->total = 0;
+    for (i = job->lo; i < job->hi; i += SCARA_IK_SIMD_LANES_) {
+        const int nl = job->hi - i < SCARA_IK_SIMD_LANES_ ? job->hi - i : SCARA_IK_SIMD_LANES_;
+        for (l = 0; l < SCARA_IK_SIMD_LANES_; ++l) {  /* the lanes past the batch repeat its first pose */
+            found[l] = scara_ik_simd_target_(job->Ts + (size_t)(i + (l < nl ? l : 0)) * 16, t);
+            for (j = 0; j < 12; ++j) tg[j * SCARA_IK_SIMD_LANES_ + l] = t[j];
+        }
+        scara_ik_simd_kernel_(tg, out, ok, fb);
+        for (l = 0; l < nl; ++l) {
+            const int p = i + l;
+            double *qi = job->q_out + (size_t)p * SCARA_IK_MAX_SOLUTIONS * SCARA_IK_N_JOINTS;
+            unsigned *fi = job->free_mask != NULL ? job->free_mask + (size_t)p * SCARA_IK_MAX_SOLUTIONS : NULL;
+            const double *Ti = job->Ts + (size_t)p * 16;
+            double z = 0.0;
+            one.q_seed = seeds != NULL ? seeds + (size_t)p * SCARA_IK_N_JOINTS : NULL;
+            for (j = 0; j < 12; ++j) {
+                t[j] = tg[j * SCARA_IK_SIMD_LANES_ + l];
+                z += t[j];
+            }
+            cnt = 0;
+            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+                for (b = 0; b < SCARA_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = sols + SCARA_IK_N_JOINTS * cnt;
+                    if (ok[b * SCARA_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    for (j = 0; j < SCARA_IK_N_JOINTS; ++j) {
+                        s[j] = out[(b * SCARA_IK_N_JOINTS + j) * SCARA_IK_SIMD_LANES_ + l];
+                    }
+                    if (scara_ik_finite_(s) && (!check || scara_ik_residual_(s, t) <= SCARA_IK_CHECK_TOL_)
+                        && (!limits || scara_ik_clip_(s))
+                        ) {
+                        masks[cnt++] = scara_ik_simd_masks_[b];
+                    }
+                }
+            }
+            if (cnt == 0) {
+                k = scara_ik_solve_ex(Ti, &one, qi, fi);
+            } else {
+                k = scara_ik_finish_(sols, masks, cnt, one.q_seed, SCARA_IK_MAX_SOLUTIONS, order, qi, fi);
+            }
+            for (j = k * SCARA_IK_N_JOINTS; j < SCARA_IK_MAX_SOLUTIONS * SCARA_IK_N_JOINTS; ++j) qi[j] = NAN;
+            if (fi != NULL) {
+                for (j = k; j < SCARA_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;
+            }
+            if (job->counts != NULL) job->counts[p] = k;
+            job->total += k;
+        }
+    }
+}
 
 /* Poses lo..hi of a batch into their NaN-padded rows; total counts their solutions. */
 static void scara_ik_batch_run_(scara_ik_batch_job_ *job)
@@ -1103,6 +1363,10 @@ static void scara_ik_batch_run_(scara_ik_batch_job_ *job)
     scara_ik_options one;
     const double *seeds;
     int i, j, k;
+    if (job->simd) {
+        scara_ik_simd_run_(job);
+        return;
+    }
     if (job->opt != NULL) {
         one = *job->opt;
     } else {
@@ -1135,7 +1399,7 @@ static void *scara_ik_batch_thread_(void *job)
 
 /* The m poses of a batch, shared out over threads when there are enough; returns the total count. */
 static int scara_ik_batch_(int m, const double *Ts, const double *params, const double *free,
-    const scara_ik_options *opt, double *q_out, int *counts, unsigned *free_mask)
+    const scara_ik_options *opt, double *q_out, int *counts, unsigned *free_mask, int simd)
 {
     scara_ik_batch_job_ job;
     job.Ts = Ts;
@@ -1148,6 +1412,7 @@ static int scara_ik_batch_(int m, const double *Ts, const double *params, const 
     job.lo = 0;
     job.hi = m > 0 ? m : 0;
     job.total = 0;
+    job.simd = simd;
 #if defined(_OPENMP)
     if (m >= SCARA_IK_PARALLEL_MIN_) {
         const int shares = (m + SCARA_IK_BATCH_CHUNK_ - 1) / SCARA_IK_BATCH_CHUNK_;
@@ -1193,7 +1458,18 @@ static int scara_ik_batch_(int m, const double *Ts, const double *params, const 
 int scara_ik_solve_batch_ex(int m, const double *Ts, const scara_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return scara_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask);
+    return scara_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int scara_ik_solve_batch_simd(int m, const double *Ts, const scara_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask)
+{
+    return scara_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 1);
+}
+
+int scara_ik_simd_lanes(void)
+{
+    return 8;
 }
 
 int scara_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)

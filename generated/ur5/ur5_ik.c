@@ -1481,7 +1481,795 @@ typedef struct {
     int *counts;
     unsigned *free_mask;
     int lo, hi, total;
+    int simd;  /* the vectorised kernel solves the share (simd.c.j2) */
 } ur5_ik_batch_job_;
+
+/* The vectorised batch: UR5_IK_SIMD_LANES_ poses at once in structure-of-arrays form, every branch of
+   the closed form computed in every lane and the live ones selected by masks (see ikgen/codegen/c_simd.py);
+   a pose that meets a singular case, or gets no solution (the scalar solver retries those), is solved by
+   ur5_ik_solve_ex. The lanes' values are the scalar solver's bits. */
+#define UR5_IK_SIMD_LANES_ 8
+#define UR5_IK_SIMD_BRANCHES_ 8  /* the emits of the flattened tree, in the scalar order */
+#if defined(_OPENMP) || defined(IKGEN_OMP_SIMD)
+#define IKGEN_SIMD_LOOP_ _Pragma("omp simd")
+#else
+#define IKGEN_SIMD_LOOP_
+#endif
+#if defined(__GNUC__)
+#define IKGEN_INLINE_ static inline __attribute__((always_inline))
+#else
+#define IKGEN_INLINE_ static inline
+#endif
+
+static const unsigned ur5_ik_simd_masks_[UR5_IK_SIMD_BRANCHES_] = { 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u };
+
+#ifndef IKGEN_ATAN2V_DEFINED_
+#define IKGEN_ATAN2V_DEFINED_
+/* ikgen_atan2_ without its table (a gather in a vector loop) and without the early return: the octant's
+   offset and sign by selections, the same operations on the same values, so the same bits. */
+IKGEN_INLINE_ double ikgen_atan2v_(double y, double x)
+{
+    /* every selection two-way, on a comparison of doubles: what a vectoriser if-converts into blends */
+    const double ax = fabs(x), ay = fabs(y), xs = copysign(1.0, x);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    const double big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    const double t = (num - big * den) / (den + big * num);
+    const double u = t * t, u2 = u * u, u4 = u2 * u2;
+    const double r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
+        + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
+           + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
+    const double off_near = xs < 0.0 ? IKGEN_PI : 0.0;
+    const double off_small = ax < ay ? 1.57079632679489662 : off_near;
+    const double off_big = xs < 0.0 ? 2.35619449019234492 : 0.78539816339744831;
+    const double off = big != 0.0 ? off_big : off_small;
+    const double sgn_swap = ax < ay ? -1.0 : 1.0;
+    const double sgn = xs < 0.0 ? -sgn_swap : sgn_swap;
+    const double regular = copysign(off + sgn * (t + t * u * r), y);
+    const double zero = copysign(off_near, y);  /* both zero */
+    const double nan = x + y;  /* NaN when one of them is */
+    const double other = nan != nan ? nan : zero;
+    return den > 0.0 ? regular : other;
+}
+#endif
+
+/* The 12 target entries of pose _pose, as ur5_ik_raw_ takes them; 0: the task's lines found no target
+   (a non-finite pose), and _tgt is zeros. */
+static int ur5_ik_simd_target_(const double *_pose, double *_tgt)
+{
+    int _i;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = _pose[_i];
+    return 1;
+}
+
+/* Every branch of the LANES poses _tg (entry-major: _tg[e * LANES + lane]) into _out (branch, joint, lane)
+   and the branch's liveness into _ok (branch, lane: 1 or 0); _fb[lane] > 0: the pose needs the scalar solver. */
+static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, double *_fb)
+{
+    const double _grel = 1e-10;  /* the reach guards' relative slack */
+    int _l;
+    (void)_grel;
+    IKGEN_SIMD_LOOP_
+    for (_l = 0; _l < UR5_IK_SIMD_LANES_; ++_l) {
+        const double _ok0 = 1.0;
+        double _fbl = 0.0;
+        const double r11 = _tg[0 * UR5_IK_SIMD_LANES_ + _l];
+        const double r12 = _tg[1 * UR5_IK_SIMD_LANES_ + _l];
+        const double r13 = _tg[2 * UR5_IK_SIMD_LANES_ + _l];
+        const double px = _tg[3 * UR5_IK_SIMD_LANES_ + _l];
+        const double r21 = _tg[4 * UR5_IK_SIMD_LANES_ + _l];
+        const double r22 = _tg[5 * UR5_IK_SIMD_LANES_ + _l];
+        const double r23 = _tg[6 * UR5_IK_SIMD_LANES_ + _l];
+        const double py = _tg[7 * UR5_IK_SIMD_LANES_ + _l];
+        const double r31 = _tg[8 * UR5_IK_SIMD_LANES_ + _l];
+        const double r32 = _tg[9 * UR5_IK_SIMD_LANES_ + _l];
+        const double r33 = _tg[10 * UR5_IK_SIMD_LANES_ + _l];
+        const double pz = _tg[11 * UR5_IK_SIMD_LANES_ + _l];
+        double _m1 = 0.0, _e1 = 0.0, _a1 = 0.0, _b1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
+        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
+        double c234 = 0.0, s234 = 0.0, _t0 = 0.0, _t1 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, c6 = 0.0;
+        double s6 = 0.0, _qa6 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0;
+        double _t8 = 0.0, _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0, c3 = 0.0, s3 = 0.0;
+        double _qa3 = 0.0, _qh2 = 0.0, _m6 = 0.0, _t9 = 0.0, _t10 = 0.0, _t11 = 0.0, _t12 = 0.0;
+        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t13 = 0.0, _t14 = 0.0;
+        double _t15 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        _m1 = px*px - 0.1646*px*r13 + py*py - 0.1646*py*r23 + (0.00677329)*r13*r13 + (0.00677329)*r23*r23;
+        {
+            const double _ok1 = (_m1 < 1e-14) ? 0.0 : _ok0;
+            (void)_ok1;
+            _e1 = 0.10915;
+            _a1 = -py + (0.0823)*r23;
+            _b1 = px - 0.0823*r13;
+            _r1 = _a1*_a1 + _b1*_b1;
+            _d1 = -_e1*_e1 + _r1;
+            {
+                const double _ok2 = (_d1 >= -_grel*_r1) ? _ok1 : 0.0;
+                (void)_ok2;
+                {
+                    const double _sel3 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
+                    _q1 = _sel3 != 0.0 ? 0.0 : _q1;
+                    const double _sv4 = sqrt(_d1);
+                    _q1 = _sel3 != 0.0 ? _q1 : _sv4;
+                }
+                {
+                    const double _mg1 = (_q1 == 0.0) ? 0.0 : _ok2;  /* a double root: one copy */
+                    {
+                        const int _li1 = 0;
+                        (void)_li1;
+                        const double _ok5 = _ok2;
+                        (void)_ok5;
+                        _k1 = 1.0;
+                        c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1;
+                        s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1;
+                        _qa1 = ikgen_atan2v_(s1, c1);
+                        _e2 = c1*r23 - r13*s1;
+                        _r2 = 1.0;
+                        _d2 = -_e2*_e2 + _r2;
+                        {
+                            const double _ok6 = (_d2 >= -_grel*_r2) ? _ok5 : 0.0;
+                            (void)_ok6;
+                            {
+                                const double _sel7 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel7 != 0.0 ? 0.0 : _q2;
+                                const double _sv8 = sqrt(_d2);
+                                _q2 = _sel7 != 0.0 ? _q2 : _sv8;
+                            }
+                            {
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok6;  /* a double root: one copy */
+                                {
+                                    const int _li2 = 0;
+                                    (void)_li2;
+                                    const double _ok9 = _ok6;
+                                    (void)_ok9;
+                                    _k2 = 1.0;
+                                    c5 = -_e2/_r2;
+                                    s5 = -_k2*_q2/_r2;
+                                    if (_li2 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                    _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                    _m3 = c5*c5 - 1.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok9 : 0.0;
+                                    _c_3 = s5*(-c1*r13 - r23*s1);
+                                    _s_3 = -r33*s5;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok10 = (_n3 > 0.0) ? _ok9 : 0.0;
+                                        (void)_ok10;
+                                        c234 = _c_3/_n3;
+                                        s234 = _s_3/_n3;
+                                        _t0 = c1*s234;
+                                        _t1 = s1*s234;
+                                        _c_4 = -_t0*r12 - _t1*r22 + c234*r32;
+                                        _s_4 = -_t0*r11 - _t1*r21 + c234*r31;
+                                        _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
+                                        {
+                                            const double _ok11 = (_n4 > 0.0) ? _ok10 : 0.0;
+                                            (void)_ok11;
+                                            c6 = _c_4/_n4;
+                                            s6 = _s_4/_n4;
+                                            _qa6 = ikgen_atan2v_(s6, c6);
+                                            _t2 = py*py;
+                                            _t3 = s234*s5;
+                                            _t4 = (0.1893)*s234;
+                                            _t5 = c1*px;
+                                            _t6 = py*s1;
+                                            _t7 = (0.1646)*c234*s5;
+                                            _t8 = c1*c1;
+                                            _e5 = -_t2*_t8 + _t2 + (0.1646)*_t3*pz - 0.0146755714*_t3 - _t4*_t5 - _t4*_t6 + 2.0*_t5*_t6 + _t5*_t7 + _t6*_t7 + _t8*px*px + (0.1893)*c234*pz - 0.0168777987*c234 - 0.00677329*c5*c5 + pz*pz - 0.178318*pz - 0.310803822719;
+                                            _r5 = 0.11116389515625;
+                                            _d5 = -_e5*_e5 + _r5;
+                                            {
+                                                const double _ok12 = (_d5 >= -_grel*_r5) ? _ok11 : 0.0;
+                                                (void)_ok12;
+                                                {
+                                                    const double _sel13 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
+                                                    _q5 = _sel13 != 0.0 ? 0.0 : _q5;
+                                                    const double _sv14 = sqrt(_d5);
+                                                    _q5 = _sel13 != 0.0 ? _q5 : _sv14;
+                                                }
+                                                {
+                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok12;  /* a double root: one copy */
+                                                    {
+                                                        const int _li3 = 0;
+                                                        (void)_li3;
+                                                        const double _ok15 = _ok12;
+                                                        (void)_ok15;
+                                                        _k5 = 1.0;
+                                                        c3 = (0.3334125)*_e5/_r5;
+                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
+                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok15 : 0.0;
+                                                        _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t10 = (0.39225)*s3;
+                                                        _t11 = (0.39225)*c3 + 0.425;
+                                                        _t12 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t10*_t9 + _t11*_t12;
+                                                        _s_6 = -_t10*_t12 + _t11*_t9;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok16 = (_n6 > 0.0) ? _ok15 : 0.0;
+                                                            (void)_ok16;
+                                                            c2 = _c_6/_n6;
+                                                            s2 = _s_6/_n6;
+                                                            _qa2 = ikgen_atan2v_(s2, c2);
+                                                            _t13 = c2*s3;
+                                                            _t14 = c3*s2;
+                                                            _t15 = s2*s3;
+                                                            c4 = _t13*s234 + _t14*s234 - _t15*c234 + c2*c234*c3;
+                                                            s4 = -_t13*c234 - _t14*c234 - _t15*s234 + c2*c3*s234;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(0 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(0 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(0 * UR5_IK_N_JOINTS + 2) * UR5_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(0 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(0 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(0 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[0 * UR5_IK_SIMD_LANES_ + _l] = _ok16;
+                                                        }
+                                                    }
+                                                    {
+                                                        const int _li3 = 1;
+                                                        (void)_li3;
+                                                        const double _ok17 = _mg3;
+                                                        (void)_ok17;
+                                                        _k5 = -1.0;
+                                                        c3 = (0.3334125)*_e5/_r5;
+                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
+                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok17 : 0.0;
+                                                        _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t10 = (0.39225)*s3;
+                                                        _t11 = (0.39225)*c3 + 0.425;
+                                                        _t12 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t10*_t9 + _t11*_t12;
+                                                        _s_6 = -_t10*_t12 + _t11*_t9;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok18 = (_n6 > 0.0) ? _ok17 : 0.0;
+                                                            (void)_ok18;
+                                                            c2 = _c_6/_n6;
+                                                            s2 = _s_6/_n6;
+                                                            _qa2 = ikgen_atan2v_(s2, c2);
+                                                            _t13 = c2*s3;
+                                                            _t14 = c3*s2;
+                                                            _t15 = s2*s3;
+                                                            c4 = _t13*s234 + _t14*s234 - _t15*c234 + c2*c234*c3;
+                                                            s4 = -_t13*c234 - _t14*c234 - _t15*s234 + c2*c3*s234;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(1 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(1 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(1 * UR5_IK_N_JOINTS + 2) * UR5_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(1 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(1 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(1 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[1 * UR5_IK_SIMD_LANES_ + _l] = _ok18;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                                {
+                                    const int _li2 = 1;
+                                    (void)_li2;
+                                    const double _ok19 = _mg2;
+                                    (void)_ok19;
+                                    _k2 = -1.0;
+                                    c5 = -_e2/_r2;
+                                    s5 = -_k2*_q2/_r2;
+                                    if (_li2 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                    _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                    _m3 = c5*c5 - 1.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok19 : 0.0;
+                                    _c_3 = s5*(-c1*r13 - r23*s1);
+                                    _s_3 = -r33*s5;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok20 = (_n3 > 0.0) ? _ok19 : 0.0;
+                                        (void)_ok20;
+                                        c234 = _c_3/_n3;
+                                        s234 = _s_3/_n3;
+                                        _t0 = c1*s234;
+                                        _t1 = s1*s234;
+                                        _c_4 = -_t0*r12 - _t1*r22 + c234*r32;
+                                        _s_4 = -_t0*r11 - _t1*r21 + c234*r31;
+                                        _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
+                                        {
+                                            const double _ok21 = (_n4 > 0.0) ? _ok20 : 0.0;
+                                            (void)_ok21;
+                                            c6 = _c_4/_n4;
+                                            s6 = _s_4/_n4;
+                                            _qa6 = ikgen_atan2v_(s6, c6);
+                                            _t2 = py*py;
+                                            _t3 = s234*s5;
+                                            _t4 = (0.1893)*s234;
+                                            _t5 = c1*px;
+                                            _t6 = py*s1;
+                                            _t7 = (0.1646)*c234*s5;
+                                            _t8 = c1*c1;
+                                            _e5 = -_t2*_t8 + _t2 + (0.1646)*_t3*pz - 0.0146755714*_t3 - _t4*_t5 - _t4*_t6 + 2.0*_t5*_t6 + _t5*_t7 + _t6*_t7 + _t8*px*px + (0.1893)*c234*pz - 0.0168777987*c234 - 0.00677329*c5*c5 + pz*pz - 0.178318*pz - 0.310803822719;
+                                            _r5 = 0.11116389515625;
+                                            _d5 = -_e5*_e5 + _r5;
+                                            {
+                                                const double _ok22 = (_d5 >= -_grel*_r5) ? _ok21 : 0.0;
+                                                (void)_ok22;
+                                                {
+                                                    const double _sel23 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
+                                                    _q5 = _sel23 != 0.0 ? 0.0 : _q5;
+                                                    const double _sv24 = sqrt(_d5);
+                                                    _q5 = _sel23 != 0.0 ? _q5 : _sv24;
+                                                }
+                                                {
+                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok22;  /* a double root: one copy */
+                                                    {
+                                                        const int _li3 = 0;
+                                                        (void)_li3;
+                                                        const double _ok25 = _ok22;
+                                                        (void)_ok25;
+                                                        _k5 = 1.0;
+                                                        c3 = (0.3334125)*_e5/_r5;
+                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
+                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok25 : 0.0;
+                                                        _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t10 = (0.39225)*s3;
+                                                        _t11 = (0.39225)*c3 + 0.425;
+                                                        _t12 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t10*_t9 + _t11*_t12;
+                                                        _s_6 = -_t10*_t12 + _t11*_t9;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok26 = (_n6 > 0.0) ? _ok25 : 0.0;
+                                                            (void)_ok26;
+                                                            c2 = _c_6/_n6;
+                                                            s2 = _s_6/_n6;
+                                                            _qa2 = ikgen_atan2v_(s2, c2);
+                                                            _t13 = c2*s3;
+                                                            _t14 = c3*s2;
+                                                            _t15 = s2*s3;
+                                                            c4 = _t13*s234 + _t14*s234 - _t15*c234 + c2*c234*c3;
+                                                            s4 = -_t13*c234 - _t14*c234 - _t15*s234 + c2*c3*s234;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(2 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(2 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(2 * UR5_IK_N_JOINTS + 2) * UR5_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(2 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(2 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(2 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[2 * UR5_IK_SIMD_LANES_ + _l] = _ok26;
+                                                        }
+                                                    }
+                                                    {
+                                                        const int _li3 = 1;
+                                                        (void)_li3;
+                                                        const double _ok27 = _mg3;
+                                                        (void)_ok27;
+                                                        _k5 = -1.0;
+                                                        c3 = (0.3334125)*_e5/_r5;
+                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
+                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok27 : 0.0;
+                                                        _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t10 = (0.39225)*s3;
+                                                        _t11 = (0.39225)*c3 + 0.425;
+                                                        _t12 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t10*_t9 + _t11*_t12;
+                                                        _s_6 = -_t10*_t12 + _t11*_t9;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok28 = (_n6 > 0.0) ? _ok27 : 0.0;
+                                                            (void)_ok28;
+                                                            c2 = _c_6/_n6;
+                                                            s2 = _s_6/_n6;
+                                                            _qa2 = ikgen_atan2v_(s2, c2);
+                                                            _t13 = c2*s3;
+                                                            _t14 = c3*s2;
+                                                            _t15 = s2*s3;
+                                                            c4 = _t13*s234 + _t14*s234 - _t15*c234 + c2*c234*c3;
+                                                            s4 = -_t13*c234 - _t14*c234 - _t15*s234 + c2*c3*s234;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(3 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(3 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(3 * UR5_IK_N_JOINTS + 2) * UR5_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(3 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(3 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(3 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[3 * UR5_IK_SIMD_LANES_ + _l] = _ok28;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    {
+                        const int _li1 = 1;
+                        (void)_li1;
+                        const double _ok29 = _mg1;
+                        (void)_ok29;
+                        _k1 = -1.0;
+                        c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1;
+                        s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1;
+                        _qa1 = ikgen_atan2v_(s1, c1);
+                        _e2 = c1*r23 - r13*s1;
+                        _r2 = 1.0;
+                        _d2 = -_e2*_e2 + _r2;
+                        {
+                            const double _ok30 = (_d2 >= -_grel*_r2) ? _ok29 : 0.0;
+                            (void)_ok30;
+                            {
+                                const double _sel31 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel31 != 0.0 ? 0.0 : _q2;
+                                const double _sv32 = sqrt(_d2);
+                                _q2 = _sel31 != 0.0 ? _q2 : _sv32;
+                            }
+                            {
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok30;  /* a double root: one copy */
+                                {
+                                    const int _li2 = 0;
+                                    (void)_li2;
+                                    const double _ok33 = _ok30;
+                                    (void)_ok33;
+                                    _k2 = 1.0;
+                                    c5 = -_e2/_r2;
+                                    s5 = -_k2*_q2/_r2;
+                                    if (_li2 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                    _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                    _m3 = c5*c5 - 1.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok33 : 0.0;
+                                    _c_3 = s5*(-c1*r13 - r23*s1);
+                                    _s_3 = -r33*s5;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok34 = (_n3 > 0.0) ? _ok33 : 0.0;
+                                        (void)_ok34;
+                                        c234 = _c_3/_n3;
+                                        s234 = _s_3/_n3;
+                                        _t0 = c1*s234;
+                                        _t1 = s1*s234;
+                                        _c_4 = -_t0*r12 - _t1*r22 + c234*r32;
+                                        _s_4 = -_t0*r11 - _t1*r21 + c234*r31;
+                                        _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
+                                        {
+                                            const double _ok35 = (_n4 > 0.0) ? _ok34 : 0.0;
+                                            (void)_ok35;
+                                            c6 = _c_4/_n4;
+                                            s6 = _s_4/_n4;
+                                            _qa6 = ikgen_atan2v_(s6, c6);
+                                            _t2 = py*py;
+                                            _t3 = s234*s5;
+                                            _t4 = (0.1893)*s234;
+                                            _t5 = c1*px;
+                                            _t6 = py*s1;
+                                            _t7 = (0.1646)*c234*s5;
+                                            _t8 = c1*c1;
+                                            _e5 = -_t2*_t8 + _t2 + (0.1646)*_t3*pz - 0.0146755714*_t3 - _t4*_t5 - _t4*_t6 + 2.0*_t5*_t6 + _t5*_t7 + _t6*_t7 + _t8*px*px + (0.1893)*c234*pz - 0.0168777987*c234 - 0.00677329*c5*c5 + pz*pz - 0.178318*pz - 0.310803822719;
+                                            _r5 = 0.11116389515625;
+                                            _d5 = -_e5*_e5 + _r5;
+                                            {
+                                                const double _ok36 = (_d5 >= -_grel*_r5) ? _ok35 : 0.0;
+                                                (void)_ok36;
+                                                {
+                                                    const double _sel37 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
+                                                    _q5 = _sel37 != 0.0 ? 0.0 : _q5;
+                                                    const double _sv38 = sqrt(_d5);
+                                                    _q5 = _sel37 != 0.0 ? _q5 : _sv38;
+                                                }
+                                                {
+                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok36;  /* a double root: one copy */
+                                                    {
+                                                        const int _li3 = 0;
+                                                        (void)_li3;
+                                                        const double _ok39 = _ok36;
+                                                        (void)_ok39;
+                                                        _k5 = 1.0;
+                                                        c3 = (0.3334125)*_e5/_r5;
+                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
+                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok39 : 0.0;
+                                                        _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t10 = (0.39225)*s3;
+                                                        _t11 = (0.39225)*c3 + 0.425;
+                                                        _t12 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t10*_t9 + _t11*_t12;
+                                                        _s_6 = -_t10*_t12 + _t11*_t9;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok40 = (_n6 > 0.0) ? _ok39 : 0.0;
+                                                            (void)_ok40;
+                                                            c2 = _c_6/_n6;
+                                                            s2 = _s_6/_n6;
+                                                            _qa2 = ikgen_atan2v_(s2, c2);
+                                                            _t13 = c2*s3;
+                                                            _t14 = c3*s2;
+                                                            _t15 = s2*s3;
+                                                            c4 = _t13*s234 + _t14*s234 - _t15*c234 + c2*c234*c3;
+                                                            s4 = -_t13*c234 - _t14*c234 - _t15*s234 + c2*c3*s234;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(4 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(4 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(4 * UR5_IK_N_JOINTS + 2) * UR5_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(4 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(4 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(4 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[4 * UR5_IK_SIMD_LANES_ + _l] = _ok40;
+                                                        }
+                                                    }
+                                                    {
+                                                        const int _li3 = 1;
+                                                        (void)_li3;
+                                                        const double _ok41 = _mg3;
+                                                        (void)_ok41;
+                                                        _k5 = -1.0;
+                                                        c3 = (0.3334125)*_e5/_r5;
+                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
+                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok41 : 0.0;
+                                                        _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t10 = (0.39225)*s3;
+                                                        _t11 = (0.39225)*c3 + 0.425;
+                                                        _t12 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t10*_t9 + _t11*_t12;
+                                                        _s_6 = -_t10*_t12 + _t11*_t9;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok42 = (_n6 > 0.0) ? _ok41 : 0.0;
+                                                            (void)_ok42;
+                                                            c2 = _c_6/_n6;
+                                                            s2 = _s_6/_n6;
+                                                            _qa2 = ikgen_atan2v_(s2, c2);
+                                                            _t13 = c2*s3;
+                                                            _t14 = c3*s2;
+                                                            _t15 = s2*s3;
+                                                            c4 = _t13*s234 + _t14*s234 - _t15*c234 + c2*c234*c3;
+                                                            s4 = -_t13*c234 - _t14*c234 - _t15*s234 + c2*c3*s234;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(5 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(5 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(5 * UR5_IK_N_JOINTS + 2) * UR5_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(5 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(5 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(5 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[5 * UR5_IK_SIMD_LANES_ + _l] = _ok42;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                                {
+                                    const int _li2 = 1;
+                                    (void)_li2;
+                                    const double _ok43 = _mg2;
+                                    (void)_ok43;
+                                    _k2 = -1.0;
+                                    c5 = -_e2/_r2;
+                                    s5 = -_k2*_q2/_r2;
+                                    if (_li2 == 0) _qh1 = ikgen_atan2v_(s5, c5);
+                                    _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                    _m3 = c5*c5 - 1.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok43 : 0.0;
+                                    _c_3 = s5*(-c1*r13 - r23*s1);
+                                    _s_3 = -r33*s5;
+                                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                                    {
+                                        const double _ok44 = (_n3 > 0.0) ? _ok43 : 0.0;
+                                        (void)_ok44;
+                                        c234 = _c_3/_n3;
+                                        s234 = _s_3/_n3;
+                                        _t0 = c1*s234;
+                                        _t1 = s1*s234;
+                                        _c_4 = -_t0*r12 - _t1*r22 + c234*r32;
+                                        _s_4 = -_t0*r11 - _t1*r21 + c234*r31;
+                                        _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
+                                        {
+                                            const double _ok45 = (_n4 > 0.0) ? _ok44 : 0.0;
+                                            (void)_ok45;
+                                            c6 = _c_4/_n4;
+                                            s6 = _s_4/_n4;
+                                            _qa6 = ikgen_atan2v_(s6, c6);
+                                            _t2 = py*py;
+                                            _t3 = s234*s5;
+                                            _t4 = (0.1893)*s234;
+                                            _t5 = c1*px;
+                                            _t6 = py*s1;
+                                            _t7 = (0.1646)*c234*s5;
+                                            _t8 = c1*c1;
+                                            _e5 = -_t2*_t8 + _t2 + (0.1646)*_t3*pz - 0.0146755714*_t3 - _t4*_t5 - _t4*_t6 + 2.0*_t5*_t6 + _t5*_t7 + _t6*_t7 + _t8*px*px + (0.1893)*c234*pz - 0.0168777987*c234 - 0.00677329*c5*c5 + pz*pz - 0.178318*pz - 0.310803822719;
+                                            _r5 = 0.11116389515625;
+                                            _d5 = -_e5*_e5 + _r5;
+                                            {
+                                                const double _ok46 = (_d5 >= -_grel*_r5) ? _ok45 : 0.0;
+                                                (void)_ok46;
+                                                {
+                                                    const double _sel47 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
+                                                    _q5 = _sel47 != 0.0 ? 0.0 : _q5;
+                                                    const double _sv48 = sqrt(_d5);
+                                                    _q5 = _sel47 != 0.0 ? _q5 : _sv48;
+                                                }
+                                                {
+                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok46;  /* a double root: one copy */
+                                                    {
+                                                        const int _li3 = 0;
+                                                        (void)_li3;
+                                                        const double _ok49 = _ok46;
+                                                        (void)_ok49;
+                                                        _k5 = 1.0;
+                                                        c3 = (0.3334125)*_e5/_r5;
+                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
+                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok49 : 0.0;
+                                                        _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t10 = (0.39225)*s3;
+                                                        _t11 = (0.39225)*c3 + 0.425;
+                                                        _t12 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t10*_t9 + _t11*_t12;
+                                                        _s_6 = -_t10*_t12 + _t11*_t9;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok50 = (_n6 > 0.0) ? _ok49 : 0.0;
+                                                            (void)_ok50;
+                                                            c2 = _c_6/_n6;
+                                                            s2 = _s_6/_n6;
+                                                            _qa2 = ikgen_atan2v_(s2, c2);
+                                                            _t13 = c2*s3;
+                                                            _t14 = c3*s2;
+                                                            _t15 = s2*s3;
+                                                            c4 = _t13*s234 + _t14*s234 - _t15*c234 + c2*c234*c3;
+                                                            s4 = -_t13*c234 - _t14*c234 - _t15*s234 + c2*c3*s234;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(6 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(6 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(6 * UR5_IK_N_JOINTS + 2) * UR5_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(6 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(6 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(6 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[6 * UR5_IK_SIMD_LANES_ + _l] = _ok50;
+                                                        }
+                                                    }
+                                                    {
+                                                        const int _li3 = 1;
+                                                        (void)_li3;
+                                                        const double _ok51 = _mg3;
+                                                        (void)_ok51;
+                                                        _k5 = -1.0;
+                                                        c3 = (0.3334125)*_e5/_r5;
+                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
+                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok51 : 0.0;
+                                                        _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t10 = (0.39225)*s3;
+                                                        _t11 = (0.39225)*c3 + 0.425;
+                                                        _t12 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t10*_t9 + _t11*_t12;
+                                                        _s_6 = -_t10*_t12 + _t11*_t9;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        {
+                                                            const double _ok52 = (_n6 > 0.0) ? _ok51 : 0.0;
+                                                            (void)_ok52;
+                                                            c2 = _c_6/_n6;
+                                                            s2 = _s_6/_n6;
+                                                            _qa2 = ikgen_atan2v_(s2, c2);
+                                                            _t13 = c2*s3;
+                                                            _t14 = c3*s2;
+                                                            _t15 = s2*s3;
+                                                            c4 = _t13*s234 + _t14*s234 - _t15*c234 + c2*c234*c3;
+                                                            s4 = -_t13*c234 - _t14*c234 - _t15*s234 + c2*c3*s234;
+                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            _out[(7 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
+                                                            _out[(7 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
+                                                            _out[(7 * UR5_IK_N_JOINTS + 2) * UR5_IK_SIMD_LANES_ + _l] = _qa3;
+                                                            _out[(7 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
+                                                            _out[(7 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
+                                                            _out[(7 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
+                                                            _ok[7 * UR5_IK_SIMD_LANES_ + _l] = _ok52;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        _fb[_l] = _fbl;
+    }
+}
+
+/* Poses lo..hi of a batch, LANES at a time, into their NaN-padded rows (as ur5_ik_batch_run_). */
+static void ur5_ik_simd_run_(ur5_ik_batch_job_ *job)
+{
+    double tg[12 * UR5_IK_SIMD_LANES_], t[12];
+    double out[UR5_IK_SIMD_BRANCHES_ * UR5_IK_N_JOINTS * UR5_IK_SIMD_LANES_];
+    double ok[UR5_IK_SIMD_BRANCHES_ * UR5_IK_SIMD_LANES_], fb[UR5_IK_SIMD_LANES_];
+    int found[UR5_IK_SIMD_LANES_];
+    double sols[UR5_IK_RAW_MAX_ * UR5_IK_N_JOINTS] = {0.0};
+    unsigned masks[UR5_IK_RAW_MAX_] = {0u};
+    int order[UR5_IK_RAW_MAX_] = {0};
+    ur5_ik_options one;
+    const double *seeds;
+    int check = UR5_IK_CHECK_DEFAULT, limits, i, l, b, j, k, cnt;
+    if (job->opt != NULL) {
+        one = *job->opt;
+    } else {
+        ur5_ik_default_options(&one);
+    }
+    seeds = one.q_seed;
+    limits = one.limits != 0;
+    if (one.check >= 0) check = one.check != 0;
+    (void)limits;
+    job->total = 0;
+    for (i = job->lo; i < job->hi; i += UR5_IK_SIMD_LANES_) {
+        const int nl = job->hi - i < UR5_IK_SIMD_LANES_ ? job->hi - i : UR5_IK_SIMD_LANES_;
+        for (l = 0; l < UR5_IK_SIMD_LANES_; ++l) {  /* the lanes past the batch repeat its first pose */
+            found[l] = ur5_ik_simd_target_(job->Ts + (size_t)(i + (l < nl ? l : 0)) * 16, t);
+            for (j = 0; j < 12; ++j) tg[j * UR5_IK_SIMD_LANES_ + l] = t[j];
+        }
+        ur5_ik_simd_kernel_(tg, out, ok, fb);
+        for (l = 0; l < nl; ++l) {
+            const int p = i + l;
+            double *qi = job->q_out + (size_t)p * UR5_IK_MAX_SOLUTIONS * UR5_IK_N_JOINTS;
+            unsigned *fi = job->free_mask != NULL ? job->free_mask + (size_t)p * UR5_IK_MAX_SOLUTIONS : NULL;
+            const double *Ti = job->Ts + (size_t)p * 16;
+            double z = 0.0;
+            one.q_seed = seeds != NULL ? seeds + (size_t)p * UR5_IK_N_JOINTS : NULL;
+            for (j = 0; j < 12; ++j) {
+                t[j] = tg[j * UR5_IK_SIMD_LANES_ + l];
+                z += t[j];
+            }
+            cnt = 0;
+            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+                for (b = 0; b < UR5_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = sols + UR5_IK_N_JOINTS * cnt;
+                    if (ok[b * UR5_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    for (j = 0; j < UR5_IK_N_JOINTS; ++j) {
+                        s[j] = out[(b * UR5_IK_N_JOINTS + j) * UR5_IK_SIMD_LANES_ + l];
+                    }
+                    if (ur5_ik_finite_(s) && (!check || ur5_ik_residual_(s, t) <= UR5_IK_CHECK_TOL_)
+                        ) {
+                        masks[cnt++] = ur5_ik_simd_masks_[b];
+                    }
+                }
+            }
+            if (cnt == 0) {
+                k = ur5_ik_solve_ex(Ti, &one, qi, fi);
+            } else {
+                k = ur5_ik_finish_(sols, masks, cnt, one.q_seed, UR5_IK_MAX_SOLUTIONS, order, qi, fi);
+            }
+            for (j = k * UR5_IK_N_JOINTS; j < UR5_IK_MAX_SOLUTIONS * UR5_IK_N_JOINTS; ++j) qi[j] = NAN;
+            if (fi != NULL) {
+                for (j = k; j < UR5_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;
+            }
+            if (job->counts != NULL) job->counts[p] = k;
+            job->total += k;
+        }
+    }
+}
 
 /* Poses lo..hi of a batch into their NaN-padded rows; total counts their solutions. */
 static void ur5_ik_batch_run_(ur5_ik_batch_job_ *job)
@@ -1489,6 +2277,10 @@ static void ur5_ik_batch_run_(ur5_ik_batch_job_ *job)
     ur5_ik_options one;
     const double *seeds;
     int i, j, k;
+    if (job->simd) {
+        ur5_ik_simd_run_(job);
+        return;
+    }
     if (job->opt != NULL) {
         one = *job->opt;
     } else {
@@ -1521,7 +2313,7 @@ static void *ur5_ik_batch_thread_(void *job)
 
 /* The m poses of a batch, shared out over threads when there are enough; returns the total count. */
 static int ur5_ik_batch_(int m, const double *Ts, const double *params, const double *free,
-    const ur5_ik_options *opt, double *q_out, int *counts, unsigned *free_mask)
+    const ur5_ik_options *opt, double *q_out, int *counts, unsigned *free_mask, int simd)
 {
     ur5_ik_batch_job_ job;
     job.Ts = Ts;
@@ -1534,6 +2326,7 @@ static int ur5_ik_batch_(int m, const double *Ts, const double *params, const do
     job.lo = 0;
     job.hi = m > 0 ? m : 0;
     job.total = 0;
+    job.simd = simd;
 #if defined(_OPENMP)
     if (m >= UR5_IK_PARALLEL_MIN_) {
         const int shares = (m + UR5_IK_BATCH_CHUNK_ - 1) / UR5_IK_BATCH_CHUNK_;
@@ -1579,7 +2372,18 @@ static int ur5_ik_batch_(int m, const double *Ts, const double *params, const do
 int ur5_ik_solve_batch_ex(int m, const double *Ts, const ur5_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return ur5_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask);
+    return ur5_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int ur5_ik_solve_batch_simd(int m, const double *Ts, const ur5_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask)
+{
+    return ur5_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 1);
+}
+
+int ur5_ik_simd_lanes(void)
+{
+    return 8;
 }
 
 int ur5_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)

@@ -1003,7 +1003,265 @@ typedef struct {
     int *counts;
     unsigned *free_mask;
     int lo, hi, total;
+    int simd;  /* the vectorised kernel solves the share (simd.c.j2) */
 } zyz_wrist_ik_batch_job_;
+
+/* The vectorised batch: ZYZ_WRIST_IK_SIMD_LANES_ poses at once in structure-of-arrays form, every branch of
+   the closed form computed in every lane and the live ones selected by masks (see ikgen/codegen/c_simd.py);
+   a pose that meets a singular case, or gets no solution (the scalar solver retries those), is solved by
+   zyz_wrist_ik_solve_ex. The lanes' values are the scalar solver's bits. */
+#define ZYZ_WRIST_IK_SIMD_LANES_ 8
+#define ZYZ_WRIST_IK_SIMD_BRANCHES_ 2  /* the emits of the flattened tree, in the scalar order */
+#if defined(_OPENMP) || defined(IKGEN_OMP_SIMD)
+#define IKGEN_SIMD_LOOP_ _Pragma("omp simd")
+#else
+#define IKGEN_SIMD_LOOP_
+#endif
+#if defined(__GNUC__)
+#define IKGEN_INLINE_ static inline __attribute__((always_inline))
+#else
+#define IKGEN_INLINE_ static inline
+#endif
+
+static const unsigned zyz_wrist_ik_simd_masks_[ZYZ_WRIST_IK_SIMD_BRANCHES_] = { 0u, 0u };
+
+#ifndef IKGEN_ATAN2V_DEFINED_
+#define IKGEN_ATAN2V_DEFINED_
+/* ikgen_atan2_ without its table (a gather in a vector loop) and without the early return: the octant's
+   offset and sign by selections, the same operations on the same values, so the same bits. */
+IKGEN_INLINE_ double ikgen_atan2v_(double y, double x)
+{
+    /* every selection two-way, on a comparison of doubles: what a vectoriser if-converts into blends */
+    const double ax = fabs(x), ay = fabs(y), xs = copysign(1.0, x);
+    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    const double big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    const double t = (num - big * den) / (den + big * num);
+    const double u = t * t, u2 = u * u, u4 = u2 * u2;
+    const double r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
+        + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
+           + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
+    const double off_near = xs < 0.0 ? IKGEN_PI : 0.0;
+    const double off_small = ax < ay ? 1.57079632679489662 : off_near;
+    const double off_big = xs < 0.0 ? 2.35619449019234492 : 0.78539816339744831;
+    const double off = big != 0.0 ? off_big : off_small;
+    const double sgn_swap = ax < ay ? -1.0 : 1.0;
+    const double sgn = xs < 0.0 ? -sgn_swap : sgn_swap;
+    const double regular = copysign(off + sgn * (t + t * u * r), y);
+    const double zero = copysign(off_near, y);  /* both zero */
+    const double nan = x + y;  /* NaN when one of them is */
+    const double other = nan != nan ? nan : zero;
+    return den > 0.0 ? regular : other;
+}
+#endif
+
+/* The 12 target entries of pose _pose, as zyz_wrist_ik_raw_ takes them; 0: the task's lines found no target
+   (a non-finite pose), and _tgt is zeros. */
+static int zyz_wrist_ik_simd_target_(const double *_pose, double *_tgt)
+{
+    int _i;
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    for (_i = 0; _i < 16; ++_i) {  /* a NaN or infinity anywhere in T: no solution */
+        if (!(_pose[_i] - _pose[_i] == 0.0)) return 0;
+    }
+    for (_i = 0; _i < 12; ++_i) _tgt[_i] = 0.0;
+    {
+        double _r[9], _m[9];
+        int _a, _b;
+        for (_a = 0; _a < 3; ++_a) for (_b = 0; _b < 3; ++_b) _r[3 * _a + _b] = _pose[4 * _a + _b];
+        static const double _bi[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+        static const double _ti[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+        for (_a = 0; _a < 3; ++_a) for (_b = 0; _b < 3; ++_b)
+            _m[3 * _a + _b] = _bi[3 * _a] * _r[_b] + _bi[3 * _a + 1] * _r[3 + _b] + _bi[3 * _a + 2] * _r[6 + _b];
+        for (_a = 0; _a < 3; ++_a) for (_b = 0; _b < 3; ++_b)
+            _tgt[4 * _a + _b] = _m[3 * _a] * _ti[_b] + _m[3 * _a + 1] * _ti[3 + _b] + _m[3 * _a + 2] * _ti[6 + _b];
+    }
+    return 1;
+}
+
+/* Every branch of the LANES poses _tg (entry-major: _tg[e * LANES + lane]) into _out (branch, joint, lane)
+   and the branch's liveness into _ok (branch, lane: 1 or 0); _fb[lane] > 0: the pose needs the scalar solver. */
+static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, double *_fb)
+{
+    const double _grel = 1e-10;  /* the reach guards' relative slack */
+    int _l;
+    (void)_grel;
+    IKGEN_SIMD_LOOP_
+    for (_l = 0; _l < ZYZ_WRIST_IK_SIMD_LANES_; ++_l) {
+        const double _ok0 = 1.0;
+        double _fbl = 0.0;
+        const double r11 = _tg[0 * ZYZ_WRIST_IK_SIMD_LANES_ + _l];
+        const double r12 = _tg[1 * ZYZ_WRIST_IK_SIMD_LANES_ + _l];
+        const double r13 = _tg[2 * ZYZ_WRIST_IK_SIMD_LANES_ + _l];
+        const double r21 = _tg[4 * ZYZ_WRIST_IK_SIMD_LANES_ + _l];
+        const double r22 = _tg[5 * ZYZ_WRIST_IK_SIMD_LANES_ + _l];
+        const double r23 = _tg[6 * ZYZ_WRIST_IK_SIMD_LANES_ + _l];
+        const double r33 = _tg[10 * ZYZ_WRIST_IK_SIMD_LANES_ + _l];
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
+        double _qh1 = 0.0, _m2 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
+        _e1 = -r33;
+        _r1 = 1.0;
+        _d1 = -_e1*_e1 + _r1;
+        {
+            const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
+            (void)_ok1;
+            {
+                const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
+                _q1 = _sel2 != 0.0 ? 0.0 : _q1;
+                const double _sv3 = sqrt(_d1);
+                _q1 = _sel2 != 0.0 ? _q1 : _sv3;
+            }
+            {
+                const double _mg1 = (_q1 == 0.0) ? 0.0 : _ok1;  /* a double root: one copy */
+                {
+                    const int _li1 = 0;
+                    (void)_li1;
+                    const double _ok4 = _ok1;
+                    (void)_ok4;
+                    _k1 = 1.0;
+                    c2 = -_e1/_r1;
+                    s2 = -_k1*_q1/_r1;
+                    if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
+                    _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
+                    _m2 = 1.0 - c2*c2;
+                    _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
+                    _c_2 = r13*s2;
+                    _s_2 = r23*s2;
+                    _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
+                    {
+                        const double _ok5 = (_n2 > 0.0) ? _ok4 : 0.0;
+                        (void)_ok5;
+                        c1 = _c_2/_n2;
+                        s1 = _s_2/_n2;
+                        _qa1 = ikgen_atan2v_(s1, c1);
+                        _c_3 = c1*r22 - r12*s1;
+                        _s_3 = c1*r21 - r11*s1;
+                        _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                        {
+                            const double _ok6 = (_n3 > 0.0) ? _ok5 : 0.0;
+                            (void)_ok6;
+                            c3 = _c_3/_n3;
+                            s3 = _s_3/_n3;
+                            _qa3 = ikgen_atan2v_(s3, c3);
+                            _out[(0 * ZYZ_WRIST_IK_N_JOINTS + 0) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa1;
+                            _out[(0 * ZYZ_WRIST_IK_N_JOINTS + 1) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa2;
+                            _out[(0 * ZYZ_WRIST_IK_N_JOINTS + 2) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa3;
+                            _ok[0 * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _ok6;
+                        }
+                    }
+                }
+                {
+                    const int _li1 = 1;
+                    (void)_li1;
+                    const double _ok7 = _mg1;
+                    (void)_ok7;
+                    _k1 = -1.0;
+                    c2 = -_e1/_r1;
+                    s2 = -_k1*_q1/_r1;
+                    if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
+                    _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
+                    _m2 = 1.0 - c2*c2;
+                    _fbl += (_m2 < 1e-14) ? _ok7 : 0.0;
+                    _c_2 = r13*s2;
+                    _s_2 = r23*s2;
+                    _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
+                    {
+                        const double _ok8 = (_n2 > 0.0) ? _ok7 : 0.0;
+                        (void)_ok8;
+                        c1 = _c_2/_n2;
+                        s1 = _s_2/_n2;
+                        _qa1 = ikgen_atan2v_(s1, c1);
+                        _c_3 = c1*r22 - r12*s1;
+                        _s_3 = c1*r21 - r11*s1;
+                        _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                        {
+                            const double _ok9 = (_n3 > 0.0) ? _ok8 : 0.0;
+                            (void)_ok9;
+                            c3 = _c_3/_n3;
+                            s3 = _s_3/_n3;
+                            _qa3 = ikgen_atan2v_(s3, c3);
+                            _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 0) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa1;
+                            _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 1) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa2;
+                            _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 2) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa3;
+                            _ok[1 * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _ok9;
+                        }
+                    }
+                }
+            }
+        }
+        _fb[_l] = _fbl;
+    }
+}
+
+/* Poses lo..hi of a batch, LANES at a time, into their NaN-padded rows (as zyz_wrist_ik_batch_run_). */
+static void zyz_wrist_ik_simd_run_(zyz_wrist_ik_batch_job_ *job)
+{
+    double tg[12 * ZYZ_WRIST_IK_SIMD_LANES_], t[12];
+    double out[ZYZ_WRIST_IK_SIMD_BRANCHES_ * ZYZ_WRIST_IK_N_JOINTS * ZYZ_WRIST_IK_SIMD_LANES_];
+    double ok[ZYZ_WRIST_IK_SIMD_BRANCHES_ * ZYZ_WRIST_IK_SIMD_LANES_], fb[ZYZ_WRIST_IK_SIMD_LANES_];
+    int found[ZYZ_WRIST_IK_SIMD_LANES_];
+    double sols[ZYZ_WRIST_IK_RAW_MAX_ * ZYZ_WRIST_IK_N_JOINTS] = {0.0};
+    unsigned masks[ZYZ_WRIST_IK_RAW_MAX_] = {0u};
+    int order[ZYZ_WRIST_IK_RAW_MAX_] = {0};
+    zyz_wrist_ik_options one;
+    const double *seeds;
+    int check = ZYZ_WRIST_IK_CHECK_DEFAULT, limits, i, l, b, j, k, cnt;
+    if (job->opt != NULL) {
+        one = *job->opt;
+    } else {
+        zyz_wrist_ik_default_options(&one);
+    }
+    seeds = one.q_seed;
+    limits = one.limits != 0;
+    if (one.check >= 0) check = one.check != 0;
+    (void)limits;
+    job->total = 0;
+    for (i = job->lo; i < job->hi; i += ZYZ_WRIST_IK_SIMD_LANES_) {
+        const int nl = job->hi - i < ZYZ_WRIST_IK_SIMD_LANES_ ? job->hi - i : ZYZ_WRIST_IK_SIMD_LANES_;
+        for (l = 0; l < ZYZ_WRIST_IK_SIMD_LANES_; ++l) {  /* the lanes past the batch repeat its first pose */
+            found[l] = zyz_wrist_ik_simd_target_(job->Ts + (size_t)(i + (l < nl ? l : 0)) * 16, t);
+            for (j = 0; j < 12; ++j) tg[j * ZYZ_WRIST_IK_SIMD_LANES_ + l] = t[j];
+        }
+        zyz_wrist_ik_simd_kernel_(tg, out, ok, fb);
+        for (l = 0; l < nl; ++l) {
+            const int p = i + l;
+            double *qi = job->q_out + (size_t)p * ZYZ_WRIST_IK_MAX_SOLUTIONS * ZYZ_WRIST_IK_N_JOINTS;
+            unsigned *fi = job->free_mask != NULL ? job->free_mask + (size_t)p * ZYZ_WRIST_IK_MAX_SOLUTIONS : NULL;
+            const double *Ti = job->Ts + (size_t)p * 16;
+            double z = 0.0;
+            one.q_seed = seeds != NULL ? seeds + (size_t)p * ZYZ_WRIST_IK_N_JOINTS : NULL;
+            for (j = 0; j < 12; ++j) {
+                t[j] = tg[j * ZYZ_WRIST_IK_SIMD_LANES_ + l];
+                z += t[j];
+            }
+            cnt = 0;
+            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+                for (b = 0; b < ZYZ_WRIST_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = sols + ZYZ_WRIST_IK_N_JOINTS * cnt;
+                    if (ok[b * ZYZ_WRIST_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    for (j = 0; j < ZYZ_WRIST_IK_N_JOINTS; ++j) {
+                        s[j] = out[(b * ZYZ_WRIST_IK_N_JOINTS + j) * ZYZ_WRIST_IK_SIMD_LANES_ + l];
+                    }
+                    if (zyz_wrist_ik_finite_(s) && (!check || zyz_wrist_ik_residual_(s, t) <= ZYZ_WRIST_IK_CHECK_TOL_)
+                        ) {
+                        masks[cnt++] = zyz_wrist_ik_simd_masks_[b];
+                    }
+                }
+            }
+            if (cnt == 0) {
+                k = zyz_wrist_ik_solve_ex(Ti, &one, qi, fi);
+            } else {
+                k = zyz_wrist_ik_finish_(sols, masks, cnt, one.q_seed, ZYZ_WRIST_IK_MAX_SOLUTIONS, order, qi, fi);
+            }
+            for (j = k * ZYZ_WRIST_IK_N_JOINTS; j < ZYZ_WRIST_IK_MAX_SOLUTIONS * ZYZ_WRIST_IK_N_JOINTS; ++j) qi[j] = NAN;
+            if (fi != NULL) {
+                for (j = k; j < ZYZ_WRIST_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;
+            }
+            if (job->counts != NULL) job->counts[p] = k;
+            job->total += k;
+        }
+    }
+}
 
 /* Poses lo..hi of a batch into their NaN-padded rows; total counts their solutions. */
 static void zyz_wrist_ik_batch_run_(zyz_wrist_ik_batch_job_ *job)
@@ -1011,6 +1269,10 @@ static void zyz_wrist_ik_batch_run_(zyz_wrist_ik_batch_job_ *job)
     zyz_wrist_ik_options one;
     const double *seeds;
     int i, j, k;
+    if (job->simd) {
+        zyz_wrist_ik_simd_run_(job);
+        return;
+    }
     if (job->opt != NULL) {
         one = *job->opt;
     } else {
@@ -1043,7 +1305,7 @@ static void *zyz_wrist_ik_batch_thread_(void *job)
 
 /* The m poses of a batch, shared out over threads when there are enough; returns the total count. */
 static int zyz_wrist_ik_batch_(int m, const double *Ts, const double *params, const double *free,
-    const zyz_wrist_ik_options *opt, double *q_out, int *counts, unsigned *free_mask)
+    const zyz_wrist_ik_options *opt, double *q_out, int *counts, unsigned *free_mask, int simd)
 {
     zyz_wrist_ik_batch_job_ job;
     job.Ts = Ts;
@@ -1056,6 +1318,7 @@ static int zyz_wrist_ik_batch_(int m, const double *Ts, const double *params, co
     job.lo = 0;
     job.hi = m > 0 ? m : 0;
     job.total = 0;
+    job.simd = simd;
 #if defined(_OPENMP)
     if (m >= ZYZ_WRIST_IK_PARALLEL_MIN_) {
         const int shares = (m + ZYZ_WRIST_IK_BATCH_CHUNK_ - 1) / ZYZ_WRIST_IK_BATCH_CHUNK_;
@@ -1101,7 +1364,18 @@ static int zyz_wrist_ik_batch_(int m, const double *Ts, const double *params, co
 int zyz_wrist_ik_solve_batch_ex(int m, const double *Ts, const zyz_wrist_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask)
 {
-    return zyz_wrist_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask);
+    return zyz_wrist_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 0);
+}
+
+int zyz_wrist_ik_solve_batch_simd(int m, const double *Ts, const zyz_wrist_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask)
+{
+    return zyz_wrist_ik_batch_(m, Ts, NULL, NULL, opt, q_out, counts, free_mask, 1);
+}
+
+int zyz_wrist_ik_simd_lanes(void)
+{
+    return 8;
 }
 
 int zyz_wrist_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts)

@@ -80,6 +80,14 @@ int zyz_wrist_ik_solve_batch(int m, const double *Ts, double *q_out, int *counts
 int zyz_wrist_ik_solve_batch_ex(int m, const double *Ts, const zyz_wrist_ik_options *opt,
     double *q_out, int *counts, unsigned *free_mask);
 
+/* Like zyz_wrist_ik_solve_batch_ex, through the vectorised kernel when the arm has one (zyz_wrist_ik_simd_lanes()
+   poses at a time, every branch computed in every lane; build with -O3 and -fopenmp-simd -DIKGEN_OMP_SIMD or
+   -fopenmp for vector code): the same solutions, in the same order and to the bit. A pose at a singular
+   case is solved by zyz_wrist_ik_solve_ex. Without a kernel it is _ik_solve_batch_ex. */
+int zyz_wrist_ik_solve_batch_simd(int m, const double *Ts, const zyz_wrist_ik_options *opt,
+    double *q_out, int *counts, unsigned *free_mask);
+int zyz_wrist_ik_simd_lanes(void);  /* poses per pass of the vectorised kernel; 0: the arm has none */
+
 /* Branch names: v[i] (i < the return value, at most ZYZ_WRIST_IK_N_BRANCHES) is the value whose sign names
    branch i of zyz_wrist_ik_branches() at joint values q: "shoulder,1,r,l;elbow,3,u,d;wrist,5,f,n;q4,4,,"
    lists (name, joint, letter when positive, letter when negative) per branch, ';'-separated
