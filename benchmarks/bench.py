@@ -4,14 +4,17 @@
 
 For each robot: derivation time, then microseconds per pose for
   - the generated C, timed in a C loop (solve_ex() per pose, built with ikgen.load's tuned options and
-    with the portable -O2) and through the Python binding (solve_batch: on every core, and in one thread),
+    with the portable -O2; and _ik_solve_batch_simd over all the poses in one thread, the vectorised
+    kernel) and through the Python binding (solve_batch: the pose-by-pose loop and the vectorised kernel,
+    each on every core and in one thread),
   - the generated Python, single pose (solve) and batch (solve_batch),
   - the generated JavaScript under node, single pose (solve), after one untimed warm-up pass,
-  - EAIK (pip install eaik) on the same poses, single and batched (IK_batched on every core),
+  - EAIK (pip install eaik) on the same poses, single and batched (IK_batched on every core and on one),
 with joint limits off everywhere (EAIK has none), solution counts, wrong solutions and ratios against EAIK. Medians over 9 chunks: the machine is shared
 and noisy, so read the ratios from one run rather than the absolute numbers. With --clock cpu the single-thread
 rows (C loop, Python, EAIK per call, the one-thread batches) are timed by the thread's CPU time, which other
-processes on a busy machine do not inflate; the threaded batches (ikgen's and EAIK's) always by the wall clock.
+processes on a busy machine do not inflate (EAIK's one-worker batch, which may run on a worker thread, by the
+process's CPU time); the threaded batches (ikgen's and EAIK's) always by the wall clock.
 """
 
 from __future__ import annotations
@@ -64,13 +67,21 @@ int main(int argc, char **argv) {{
     {name}_ik_default_options(&opt);
     opt.limits = 0;
     long total = 0;
+    double *Q = malloc(sizeof(double) * {NAME}_IK_MAX_SOLUTIONS * {NAME}_IK_N_JOINTS * (size_t)m);
+    int *counts = malloc(sizeof(int) * (size_t)m);
     for (int r = 0; r < reps; ++r) {{
         double t0 = now();
-        for (int i = 0; i < m; ++i) total += {name}_ik_solve_ex(T + 16 * i, &opt, q, NULL);
+        if (argc > 4) {{  /* the vectorised batch (one thread: the driver is built without IKGEN_PTHREADS) */
+            total += {name}_ik_solve_batch_simd(m, T, &opt, Q, counts, NULL);
+        }} else {{
+            for (int i = 0; i < m; ++i) total += {name}_ik_solve_ex(T + 16 * i, &opt, q, NULL);
+        }}
         printf("%.6f\n", (now() - t0) / m * 1e6);
     }}
     fprintf(stderr, "%ld\n", total);
     free(T);
+    free(Q);
+    free(counts);
     return 0;
 }}
 """
@@ -99,7 +110,7 @@ process.stdout.write(JSON.stringify({times, total}));
 """
 
 
-CLOCK = {"wall": time.perf_counter, "cpu": time.thread_time}
+CLOCK = {"wall": time.perf_counter, "cpu": time.thread_time, "process": time.process_time}
 SINGLE_CLOCK = "wall"  # the clock of the single-thread rows (--clock)
 
 
@@ -165,9 +176,13 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
 
         lib = load(os.path.join(tmp, robot.name))
         row["c_flags"] = " ".join(lib.cflags) + f" ({lib.threads})"
-        row["c_binding_us"] = median_us(lambda idx: lib.solve_batch(Ts[idx], limits=False), Ts, clock="wall")
+        row["c_binding_us"] = median_us(lambda idx: lib.solve_batch(Ts[idx], limits=False, simd=False), Ts, clock="wall")
         one = load(os.path.join(tmp, robot.name), threads=False)
-        row["c_binding1_us"] = median_us(lambda idx: one.solve_batch(Ts[idx], limits=False), Ts)
+        row["c_binding1_us"] = median_us(lambda idx: one.solve_batch(Ts[idx], limits=False, simd=False), Ts)
+        row["c_simd_lanes"] = lib.simd
+        if lib.simd:
+            row["c_simd_us"] = median_us(lambda idx: lib.solve_batch(Ts[idx], limits=False, simd=True), Ts, clock="wall")
+            row["c_simd1_us"] = median_us(lambda idx: one.solve_batch(Ts[idx], limits=False, simd=True), Ts)
         posefile = os.path.join(tmp, "poses.bin")
         Ts.astype(np.float64).tofile(posefile)
         drv = os.path.join(tmp, "bench_main.c")
@@ -180,6 +195,10 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
             subprocess.run(["cc", *flags, "-o", exe, drv, os.path.join(tmp, f"{robot.name}_ik.c"), "-lm"], check=True)
             out = subprocess.run([exe, posefile, str(n), str(CHUNKS)], capture_output=True, text=True, check=True)
             row[key] = float(np.median([float(x) for x in out.stdout.split()]))
+            if key == "c_loop_us" and lib.simd:
+                out = subprocess.run([exe, posefile, str(n), str(CHUNKS), "simd"], capture_output=True, text=True,
+                                     check=True)
+                row["c_loop_simd_us"] = float(np.median([float(x) for x in out.stdout.split()]))
     except Exception as exc:  # noqa: BLE001 - report, don't hide
         row["c_error"] = f"{type(exc).__name__}: {exc}"
 
@@ -218,6 +237,8 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
         row["eaik_sols"] = ecount.mean()
         row["eaik_batch_us"] = median_us(lambda idx: bot.IK_batched(list(Ts[idx]), num_worker_threads=THREADS), Ts,
                                          clock="wall")
+        row["eaik_batch1_us"] = median_us(lambda idx: bot.IK_batched(list(Ts[idx]), num_worker_threads=1), Ts,
+                                          clock="process" if SINGLE_CLOCK == "cpu" else "wall")
     except Exception as exc:  # noqa: BLE001
         row["eaik_error"] = f"{type(exc).__name__}: {exc}"
     rows.append(row)
@@ -237,10 +258,13 @@ def main() -> int:
         print(f"... {key}", file=sys.stderr, flush=True)
         bench_robot(key, ROBOTS[key], args.n, rows)
     cols = [("robot", "robot", "{}"), ("derive_s", "derive [s]", "{:.2f}"), ("c_loop_us", "C loop", "{:.3f}"),
-            ("c_loop_o2_us", "C loop -O2", "{:.3f}"), ("c_binding_us", f"C batch ({THREADS} threads)", "{:.3f}"),
-            ("c_binding1_us", "C batch (1 thread)", "{:.3f}"), ("py_us", "Python", "{:.1f}"),
+            ("c_loop_o2_us", "C loop -O2", "{:.3f}"), ("c_loop_simd_us", "C SIMD loop", "{:.3f}"),
+            ("c_binding_us", f"C batch ({THREADS} threads)", "{:.3f}"),
+            ("c_binding1_us", "C batch (1 thread)", "{:.3f}"), ("c_simd_us", f"C SIMD batch ({THREADS} threads)", "{:.3f}"),
+            ("c_simd1_us", "C SIMD batch (1 thread)", "{:.3f}"), ("py_us", "Python", "{:.1f}"),
             ("py_batch_us", "Python batch", "{:.1f}"), ("js_us", "JS (node)", "{:.2f}"), ("eaik_us", "EAIK", "{:.2f}"),
-            ("eaik_batch_us", f"EAIK batch ({THREADS} threads)", "{:.2f}"), ("py_sols", "sols/pose", "{:.2f}"), ("js_sols", "JS sols", "{:.2f}"),
+            ("eaik_batch_us", f"EAIK batch ({THREADS} threads)", "{:.2f}"), ("eaik_batch1_us", "EAIK batch (1 thread)", "{:.2f}"),
+            ("py_sols", "sols/pose", "{:.2f}"), ("js_sols", "JS sols", "{:.2f}"),
             ("eaik_sols", "EAIK sols", "{:.2f}"), ("py_wrong_sampled", "wrong", "{}")]
     print(f"µs per pose, {args.n} random poses (q uniform in (-pi, pi)), limits off; median of {CHUNKS} chunks; "
           f"single-thread rows by the {args.clock} clock, threaded batches by the wall clock")
@@ -253,17 +277,26 @@ def main() -> int:
     for r in rows:
         if "eaik_us" in r:
             parts = [f"{label} {r['eaik_us'] / r[k]:.1f}x" for k, label in
-                     (("c_loop_us", "C loop"), ("c_loop_o2_us", "C loop -O2"), ("py_us", "Python")) if k in r]
-            parts += [f"{label} {r['eaik_batch_us'] / r[k]:.1f}x" for k, label in
-                      (("c_binding_us", f"C batch against EAIK batch ({THREADS} threads each)"),
-                       ("c_binding1_us", "C batch 1 thread against EAIK batch")) if k in r and "eaik_batch_us" in r
-                      and (k == "c_binding_us" or SINGLE_CLOCK == "wall")]  # (one clock per ratio)
+                     (("c_loop_us", "C loop"), ("c_loop_o2_us", "C loop -O2"), ("c_loop_simd_us", "C SIMD loop"),
+                      ("py_us", "Python")) if k in r]
+            # one clock per ratio: the threaded batches by the wall clock, the one-thread ones by --clock
+            parts += [f"{label} {r[e] / r[k]:.1f}x" for k, e, label in
+                      (("c_binding_us", "eaik_batch_us", f"C batch against EAIK batch ({THREADS} threads each)"),
+                       ("c_simd_us", "eaik_batch_us", f"C SIMD batch against EAIK batch ({THREADS} threads each)"),
+                       ("c_binding1_us", "eaik_batch1_us", "C batch against EAIK batch (1 thread each)"),
+                       ("c_simd1_us", "eaik_batch1_us", "C SIMD batch against EAIK batch (1 thread each)"),
+                       ("c_simd1_us", "eaik_batch_us", f"C SIMD batch 1 thread against EAIK batch {THREADS} threads"))
+                      if k in r and e in r and (k != "c_simd1_us" or e != "eaik_batch_us" or SINGLE_CLOCK == "wall")]
             print(f"  {r['robot']}: " + ", ".join(parts) + f"; Python takes {r['py_us'] / r['eaik_us']:.1f}x EAIK's time per call")
         if "js_us" in r:
             parts = [f"{r['py_us'] / r['js_us']:.1f}x faster than Python"]
             if "c_loop_us" in r:
                 parts.append(f"{r['js_us'] / r['c_loop_us']:.1f}x slower than the C loop")
             print(f"  {r['robot']}: JS (node) " + ", ".join(parts))
+        if "c_simd1_us" in r:
+            print(f"  {r['robot']}: the vectorised kernel ({r['c_simd_lanes']} lanes) against the pose-by-pose batch: "
+                  f"{r['c_binding1_us'] / r['c_simd1_us']:.1f}x in one thread, {r['c_binding_us'] / r['c_simd_us']:.1f}x "
+                  f"on {THREADS} threads; C loop {r['c_loop_us'] / r['c_loop_simd_us']:.1f}x")
         if "c_flags" in r:
             print(f"  {r['robot']}: C built with {r['c_flags']}")
         for k in ("c_error", "js_error", "eaik_error"):

@@ -12,7 +12,10 @@ By default (`flags="native"`) it is compiled for the machine it runs on, with `N
 as the portable build's) and a batch spread over the cores with POSIX threads, or OpenMP when the compiler
 has no POSIX threads (OpenMP on request: threads="openmp"; its thread pool does not survive a fork). Options the compiler rejects are dropped (a probe compiles a small file once per compiler
 and option set). `flags="portable"` is the plain C99 build in one thread. `solver.cflags` lists the options
-used and `solver.threads` says "openmp", "pthreads" or "none".
+used and `solver.threads` says "openmp", "pthreads" or "none". A closed-form arm without free joints also
+has a vectorised batch kernel (`-fopenmp-simd`: every branch of LANES poses at once, the same bits as the
+scalar solver); the native build's solve_batch uses it from SIMD_MIN poses on, each thread over its share,
+and `solver.simd` gives its lanes (0: none, or a portable build).
 """
 
 from __future__ import annotations
@@ -414,9 +417,11 @@ class NativeSolver:
         q = np.empty(self.n_joints)
         return q if self._nearest(_ptr(T), *pv, _ptr(seed), _ptr(q)) else None
 
-    def solve_batch_ex(self, Ts, q_seeds=None, *, limits=True, check=None, free=None, **params):
+    def solve_batch_ex(self, Ts, q_seeds=None, *, limits=True, check=None, free=None, simd=None, **params):
         """(Q (m, MAX, n) NaN-padded, counts (m,), masks (m, MAX)) in one C call.
 
+        simd: through the vectorised kernel (`self.simd` poses per pass; the same bits): None (the
+        default) from SIMD_MIN poses on when the library has one, False never (the pose-by-pose loop).
         q_seeds: optional (m, n), one seed per pose; each pose's solutions are then nearest first.
         free: a redundant arm's free joint values, (len(free_joints),) for every pose or (m, len(free_joints));
         required for such an arm, as in the Python module (solve(T) sweeps one pose).
@@ -441,13 +446,14 @@ class NativeSolver:
             if self.free_joints:
                 self._free_batch(m, _ptr(Ts), *pv, _ptr(fv), opt, _ptr(Q), _ptr(counts), _ptr(masks))
             else:
-                batch = self._batch_simd if m >= SIMD_MIN else self._batch_ex
+                vector = self.simd and (m >= SIMD_MIN if simd is None else simd)
+                batch = self._batch_simd if vector else self._batch_ex
                 batch(m, _ptr(Ts), *pv, opt, _ptr(Q), _ptr(counts), _ptr(masks))
         return Q, counts.astype(np.int64), masks
 
-    def solve_batch(self, Ts, *, limits=True, check=None, free=None, **params):
-        """Solve many poses Ts (m, 4, 4): (Q (m, MAX, n) padded with NaN, counts (m,))."""
-        Q, counts, _ = self.solve_batch_ex(Ts, limits=limits, check=check, free=free, **params)
+    def solve_batch(self, Ts, *, limits=True, check=None, free=None, simd=None, **params):
+        """Solve many poses Ts (m, 4, 4): (Q (m, MAX, n) padded with NaN, counts (m,)); simd as solve_batch_ex."""
+        Q, counts, _ = self.solve_batch_ex(Ts, limits=limits, check=check, free=free, simd=simd, **params)
         return Q, counts
 
     def jacobian(self, q, **params) -> np.ndarray:
