@@ -1304,7 +1304,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                                     _out[(0 * ELBOW_POSITION_IK_N_JOINTS + 0) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa1;
                                     _out[(0 * ELBOW_POSITION_IK_N_JOINTS + 1) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa2;
                                     _out[(0 * ELBOW_POSITION_IK_N_JOINTS + 2) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa3;
-                                    _ok[0 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _ok9;
+                                    _ok[0 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok9 : 0.0;
                                 }
                             }
                             {
@@ -1334,7 +1334,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                                     _out[(1 * ELBOW_POSITION_IK_N_JOINTS + 0) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa1;
                                     _out[(1 * ELBOW_POSITION_IK_N_JOINTS + 1) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa2;
                                     _out[(1 * ELBOW_POSITION_IK_N_JOINTS + 2) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa3;
-                                    _ok[1 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _ok11;
+                                    _ok[1 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok11 : 0.0;
                                 }
                             }
                         }
@@ -1395,7 +1395,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                                     _out[(2 * ELBOW_POSITION_IK_N_JOINTS + 0) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa1;
                                     _out[(2 * ELBOW_POSITION_IK_N_JOINTS + 1) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa2;
                                     _out[(2 * ELBOW_POSITION_IK_N_JOINTS + 2) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa3;
-                                    _ok[2 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _ok17;
+                                    _ok[2 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok17 : 0.0;
                                 }
                             }
                             {
@@ -1425,7 +1425,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                                     _out[(3 * ELBOW_POSITION_IK_N_JOINTS + 0) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa1;
                                     _out[(3 * ELBOW_POSITION_IK_N_JOINTS + 1) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa2;
                                     _out[(3 * ELBOW_POSITION_IK_N_JOINTS + 2) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa3;
-                                    _ok[3 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _ok19;
+                                    _ok[3 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok19 : 0.0;
                                 }
                             }
                         }
@@ -1479,24 +1479,38 @@ static void elbow_position_ik_simd_run_(elbow_position_ik_batch_job_ *job)
                 z += t[j];
             }
             cnt = 0;
-            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+            k = 0;
+            if (!found[l] || fb[l] != 0.0 || !(z - z == 0.0)) {
+                /* (a singular case, or a NaN or infinite input: the scalar solver answers) */
+            } else if (one.q_seed == NULL && !check) {
+                /* as _ik_finish_ without a seed: the live branches in order, wrapped to (-pi, pi] */
+                for (b = 0; b < ELBOW_POSITION_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = qi + ELBOW_POSITION_IK_N_JOINTS * k;
+                    if (ok[b * ELBOW_POSITION_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    ++cnt;
+                    if (k == ELBOW_POSITION_IK_MAX_SOLUTIONS) continue;
+                    for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) {
+                        const double v = out[(b * ELBOW_POSITION_IK_N_JOINTS + j) * ELBOW_POSITION_IK_SIMD_LANES_ + l];
+                        s[j] = elbow_position_ik_revolute_[j] && v <= -IKGEN_PI ? v + IKGEN_TWO_PI : v;
+                    }
+                    if (fi != NULL) fi[k] = elbow_position_ik_simd_masks_[b];
+                    ++k;
+                }
+            } else {
                 for (b = 0; b < ELBOW_POSITION_IK_SIMD_BRANCHES_; ++b) {
                     double *s = sols + ELBOW_POSITION_IK_N_JOINTS * cnt;
-                    if (ok[b * ELBOW_POSITION_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    if (ok[b * ELBOW_POSITION_IK_SIMD_LANES_ + l] == 0.0) continue;  /* (finite when live: the kernel tests it) */
                     for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) {
                         s[j] = out[(b * ELBOW_POSITION_IK_N_JOINTS + j) * ELBOW_POSITION_IK_SIMD_LANES_ + l];
                     }
-                    if (elbow_position_ik_finite_(s) && (!check || elbow_position_ik_residual_(s, t) <= ELBOW_POSITION_IK_CHECK_TOL_)
+                    if ((!check || elbow_position_ik_residual_(s, t) <= ELBOW_POSITION_IK_CHECK_TOL_)
                         ) {
                         masks[cnt++] = elbow_position_ik_simd_masks_[b];
                     }
                 }
+                if (cnt > 0) k = elbow_position_ik_finish_(sols, masks, cnt, one.q_seed, ELBOW_POSITION_IK_MAX_SOLUTIONS, order, qi, fi);
             }
-            if (cnt == 0) {
-                k = elbow_position_ik_solve_ex(Ti, &one, qi, fi);
-            } else {
-                k = elbow_position_ik_finish_(sols, masks, cnt, one.q_seed, ELBOW_POSITION_IK_MAX_SOLUTIONS, order, qi, fi);
-            }
+            if (cnt == 0) k = elbow_position_ik_solve_ex(Ti, &one, qi, fi);
             for (j = k * ELBOW_POSITION_IK_N_JOINTS; j < ELBOW_POSITION_IK_MAX_SOLUTIONS * ELBOW_POSITION_IK_N_JOINTS; ++j) qi[j] = NAN;
             if (fi != NULL) {
                 for (j = k; j < ELBOW_POSITION_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;

@@ -1983,7 +1983,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(0 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(0 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(0 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[0 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok15;
+                                                        _ok[0 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok15 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2032,7 +2032,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(1 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(1 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(1 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[1 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok18;
+                                                        _ok[1 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok18 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2127,7 +2127,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(2 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(2 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(2 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[2 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok26;
+                                                        _ok[2 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok26 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2176,7 +2176,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(3 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(3 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(3 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[3 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok29;
+                                                        _ok[3 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok29 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2297,7 +2297,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(4 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(4 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(4 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[4 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok41;
+                                                        _ok[4 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok41 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2346,7 +2346,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(5 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(5 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(5 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[5 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok44;
+                                                        _ok[5 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok44 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2441,7 +2441,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(6 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(6 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(6 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[6 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok52;
+                                                        _ok[6 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok52 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2490,7 +2490,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(7 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(7 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(7 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[7 * KUKA_KR6_IK_SIMD_LANES_ + _l] = _ok55;
+                                                        _ok[7 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok55 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2548,25 +2548,39 @@ static void kuka_kr6_ik_simd_run_(kuka_kr6_ik_batch_job_ *job)
                 z += t[j];
             }
             cnt = 0;
-            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+            k = 0;
+            if (!found[l] || fb[l] != 0.0 || !(z - z == 0.0)) {
+                /* (a singular case, or a NaN or infinite input: the scalar solver answers) */
+            } else if (one.q_seed == NULL && !check && !limits) {
+                /* as _ik_finish_ without a seed: the live branches in order, wrapped to (-pi, pi] */
+                for (b = 0; b < KUKA_KR6_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = qi + KUKA_KR6_IK_N_JOINTS * k;
+                    if (ok[b * KUKA_KR6_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    ++cnt;
+                    if (k == KUKA_KR6_IK_MAX_SOLUTIONS) continue;
+                    for (j = 0; j < KUKA_KR6_IK_N_JOINTS; ++j) {
+                        const double v = out[(b * KUKA_KR6_IK_N_JOINTS + j) * KUKA_KR6_IK_SIMD_LANES_ + l];
+                        s[j] = kuka_kr6_ik_revolute_[j] && v <= -IKGEN_PI ? v + IKGEN_TWO_PI : v;
+                    }
+                    if (fi != NULL) fi[k] = kuka_kr6_ik_simd_masks_[b];
+                    ++k;
+                }
+            } else {
                 for (b = 0; b < KUKA_KR6_IK_SIMD_BRANCHES_; ++b) {
                     double *s = sols + KUKA_KR6_IK_N_JOINTS * cnt;
-                    if (ok[b * KUKA_KR6_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    if (ok[b * KUKA_KR6_IK_SIMD_LANES_ + l] == 0.0) continue;  /* (finite when live: the kernel tests it) */
                     for (j = 0; j < KUKA_KR6_IK_N_JOINTS; ++j) {
                         s[j] = out[(b * KUKA_KR6_IK_N_JOINTS + j) * KUKA_KR6_IK_SIMD_LANES_ + l];
                     }
-                    if (kuka_kr6_ik_finite_(s) && (!check || kuka_kr6_ik_residual_(s, t) <= KUKA_KR6_IK_CHECK_TOL_)
+                    if ((!check || kuka_kr6_ik_residual_(s, t) <= KUKA_KR6_IK_CHECK_TOL_)
                         && (!limits || kuka_kr6_ik_clip_(s))
                         ) {
                         masks[cnt++] = kuka_kr6_ik_simd_masks_[b];
                     }
                 }
+                if (cnt > 0) k = kuka_kr6_ik_finish_(sols, masks, cnt, one.q_seed, KUKA_KR6_IK_MAX_SOLUTIONS, order, qi, fi);
             }
-            if (cnt == 0) {
-                k = kuka_kr6_ik_solve_ex(Ti, &one, qi, fi);
-            } else {
-                k = kuka_kr6_ik_finish_(sols, masks, cnt, one.q_seed, KUKA_KR6_IK_MAX_SOLUTIONS, order, qi, fi);
-            }
+            if (cnt == 0) k = kuka_kr6_ik_solve_ex(Ti, &one, qi, fi);
             for (j = k * KUKA_KR6_IK_N_JOINTS; j < KUKA_KR6_IK_MAX_SOLUTIONS * KUKA_KR6_IK_N_JOINTS; ++j) qi[j] = NAN;
             if (fi != NULL) {
                 for (j = k; j < KUKA_KR6_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;

@@ -1141,7 +1141,7 @@ static void planar_2r_ik_simd_kernel_(const double *_tg, const double *_params, 
                         _qa1 = ikgen_atan2v_(s1, c1);
                         _out[(0 * PLANAR_2R_IK_N_JOINTS + 0) * PLANAR_2R_IK_SIMD_LANES_ + _l] = _qa1;
                         _out[(0 * PLANAR_2R_IK_N_JOINTS + 1) * PLANAR_2R_IK_SIMD_LANES_ + _l] = _qa2;
-                        _ok[0 * PLANAR_2R_IK_SIMD_LANES_ + _l] = _ok5;
+                        _ok[0 * PLANAR_2R_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) == 0.0 ? _ok5 : 0.0;
                     }
                 }
                 {
@@ -1169,7 +1169,7 @@ static void planar_2r_ik_simd_kernel_(const double *_tg, const double *_params, 
                         _qa1 = ikgen_atan2v_(s1, c1);
                         _out[(1 * PLANAR_2R_IK_N_JOINTS + 0) * PLANAR_2R_IK_SIMD_LANES_ + _l] = _qa1;
                         _out[(1 * PLANAR_2R_IK_N_JOINTS + 1) * PLANAR_2R_IK_SIMD_LANES_ + _l] = _qa2;
-                        _ok[1 * PLANAR_2R_IK_SIMD_LANES_ + _l] = _ok7;
+                        _ok[1 * PLANAR_2R_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) == 0.0 ? _ok7 : 0.0;
                     }
                 }
             }
@@ -1221,24 +1221,38 @@ static void planar_2r_ik_simd_run_(planar_2r_ik_batch_job_ *job)
                 z += t[j];
             }
             cnt = 0;
-            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+            k = 0;
+            if (!found[l] || fb[l] != 0.0 || !(z - z == 0.0)) {
+                /* (a singular case, or a NaN or infinite input: the scalar solver answers) */
+            } else if (one.q_seed == NULL && !check) {
+                /* as _ik_finish_ without a seed: the live branches in order, wrapped to (-pi, pi] */
+                for (b = 0; b < PLANAR_2R_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = qi + PLANAR_2R_IK_N_JOINTS * k;
+                    if (ok[b * PLANAR_2R_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    ++cnt;
+                    if (k == PLANAR_2R_IK_MAX_SOLUTIONS) continue;
+                    for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) {
+                        const double v = out[(b * PLANAR_2R_IK_N_JOINTS + j) * PLANAR_2R_IK_SIMD_LANES_ + l];
+                        s[j] = planar_2r_ik_revolute_[j] && v <= -IKGEN_PI ? v + IKGEN_TWO_PI : v;
+                    }
+                    if (fi != NULL) fi[k] = planar_2r_ik_simd_masks_[b];
+                    ++k;
+                }
+            } else {
                 for (b = 0; b < PLANAR_2R_IK_SIMD_BRANCHES_; ++b) {
                     double *s = sols + PLANAR_2R_IK_N_JOINTS * cnt;
-                    if (ok[b * PLANAR_2R_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    if (ok[b * PLANAR_2R_IK_SIMD_LANES_ + l] == 0.0) continue;  /* (finite when live: the kernel tests it) */
                     for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) {
                         s[j] = out[(b * PLANAR_2R_IK_N_JOINTS + j) * PLANAR_2R_IK_SIMD_LANES_ + l];
                     }
-                    if (planar_2r_ik_finite_(s) && (!check || planar_2r_ik_residual_(s, t, params) <= PLANAR_2R_IK_CHECK_TOL_)
+                    if ((!check || planar_2r_ik_residual_(s, t, params) <= PLANAR_2R_IK_CHECK_TOL_)
                         ) {
                         masks[cnt++] = planar_2r_ik_simd_masks_[b];
                     }
                 }
+                if (cnt > 0) k = planar_2r_ik_finish_(sols, masks, cnt, one.q_seed, PLANAR_2R_IK_MAX_SOLUTIONS, order, qi, fi);
             }
-            if (cnt == 0) {
-                k = planar_2r_ik_solve_ex(Ti, params, &one, qi, fi);
-            } else {
-                k = planar_2r_ik_finish_(sols, masks, cnt, one.q_seed, PLANAR_2R_IK_MAX_SOLUTIONS, order, qi, fi);
-            }
+            if (cnt == 0) k = planar_2r_ik_solve_ex(Ti, params, &one, qi, fi);
             for (j = k * PLANAR_2R_IK_N_JOINTS; j < PLANAR_2R_IK_MAX_SOLUTIONS * PLANAR_2R_IK_N_JOINTS; ++j) qi[j] = NAN;
             if (fi != NULL) {
                 for (j = k; j < PLANAR_2R_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;

@@ -1217,7 +1217,7 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                             _out[(0 * PLANAR_3R_IK_N_JOINTS + 0) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa1;
                             _out[(0 * PLANAR_3R_IK_N_JOINTS + 1) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa2;
                             _out[(0 * PLANAR_3R_IK_N_JOINTS + 2) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa3;
-                            _ok[0 * PLANAR_3R_IK_SIMD_LANES_ + _l] = _ok6;
+                            _ok[0 * PLANAR_3R_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok6 : 0.0;
                         }
                     }
                     {
@@ -1254,7 +1254,7 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                             _out[(1 * PLANAR_3R_IK_N_JOINTS + 0) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa1;
                             _out[(1 * PLANAR_3R_IK_N_JOINTS + 1) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa2;
                             _out[(1 * PLANAR_3R_IK_N_JOINTS + 2) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa3;
-                            _ok[1 * PLANAR_3R_IK_SIMD_LANES_ + _l] = _ok8;
+                            _ok[1 * PLANAR_3R_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok8 : 0.0;
                         }
                     }
                 }
@@ -1306,24 +1306,38 @@ static void planar_3r_ik_simd_run_(planar_3r_ik_batch_job_ *job)
                 z += t[j];
             }
             cnt = 0;
-            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+            k = 0;
+            if (!found[l] || fb[l] != 0.0 || !(z - z == 0.0)) {
+                /* (a singular case, or a NaN or infinite input: the scalar solver answers) */
+            } else if (one.q_seed == NULL && !check) {
+                /* as _ik_finish_ without a seed: the live branches in order, wrapped to (-pi, pi] */
+                for (b = 0; b < PLANAR_3R_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = qi + PLANAR_3R_IK_N_JOINTS * k;
+                    if (ok[b * PLANAR_3R_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    ++cnt;
+                    if (k == PLANAR_3R_IK_MAX_SOLUTIONS) continue;
+                    for (j = 0; j < PLANAR_3R_IK_N_JOINTS; ++j) {
+                        const double v = out[(b * PLANAR_3R_IK_N_JOINTS + j) * PLANAR_3R_IK_SIMD_LANES_ + l];
+                        s[j] = planar_3r_ik_revolute_[j] && v <= -IKGEN_PI ? v + IKGEN_TWO_PI : v;
+                    }
+                    if (fi != NULL) fi[k] = planar_3r_ik_simd_masks_[b];
+                    ++k;
+                }
+            } else {
                 for (b = 0; b < PLANAR_3R_IK_SIMD_BRANCHES_; ++b) {
                     double *s = sols + PLANAR_3R_IK_N_JOINTS * cnt;
-                    if (ok[b * PLANAR_3R_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    if (ok[b * PLANAR_3R_IK_SIMD_LANES_ + l] == 0.0) continue;  /* (finite when live: the kernel tests it) */
                     for (j = 0; j < PLANAR_3R_IK_N_JOINTS; ++j) {
                         s[j] = out[(b * PLANAR_3R_IK_N_JOINTS + j) * PLANAR_3R_IK_SIMD_LANES_ + l];
                     }
-                    if (planar_3r_ik_finite_(s) && (!check || planar_3r_ik_residual_(s, t) <= PLANAR_3R_IK_CHECK_TOL_)
+                    if ((!check || planar_3r_ik_residual_(s, t) <= PLANAR_3R_IK_CHECK_TOL_)
                         ) {
                         masks[cnt++] = planar_3r_ik_simd_masks_[b];
                     }
                 }
+                if (cnt > 0) k = planar_3r_ik_finish_(sols, masks, cnt, one.q_seed, PLANAR_3R_IK_MAX_SOLUTIONS, order, qi, fi);
             }
-            if (cnt == 0) {
-                k = planar_3r_ik_solve_ex(Ti, &one, qi, fi);
-            } else {
-                k = planar_3r_ik_finish_(sols, masks, cnt, one.q_seed, PLANAR_3R_IK_MAX_SOLUTIONS, order, qi, fi);
-            }
+            if (cnt == 0) k = planar_3r_ik_solve_ex(Ti, &one, qi, fi);
             for (j = k * PLANAR_3R_IK_N_JOINTS; j < PLANAR_3R_IK_MAX_SOLUTIONS * PLANAR_3R_IK_N_JOINTS; ++j) qi[j] = NAN;
             if (fi != NULL) {
                 for (j = k; j < PLANAR_3R_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;

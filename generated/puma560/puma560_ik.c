@@ -1708,7 +1708,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(0 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(0 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(0 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[0 * PUMA560_IK_SIMD_LANES_ + _l] = _ok16;
+                                                            _ok[0 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok16 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1760,7 +1760,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(1 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(1 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(1 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[1 * PUMA560_IK_SIMD_LANES_ + _l] = _ok19;
+                                                            _ok[1 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok19 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1859,7 +1859,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(2 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(2 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(2 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[2 * PUMA560_IK_SIMD_LANES_ + _l] = _ok27;
+                                                            _ok[2 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok27 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1911,7 +1911,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(3 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(3 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(3 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[3 * PUMA560_IK_SIMD_LANES_ + _l] = _ok30;
+                                                            _ok[3 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok30 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2043,7 +2043,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(4 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(4 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(4 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[4 * PUMA560_IK_SIMD_LANES_ + _l] = _ok43;
+                                                            _ok[4 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok43 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2095,7 +2095,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(5 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(5 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(5 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[5 * PUMA560_IK_SIMD_LANES_ + _l] = _ok46;
+                                                            _ok[5 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok46 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2194,7 +2194,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(6 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(6 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(6 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[6 * PUMA560_IK_SIMD_LANES_ + _l] = _ok54;
+                                                            _ok[6 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok54 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2246,7 +2246,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(7 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(7 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(7 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[7 * PUMA560_IK_SIMD_LANES_ + _l] = _ok57;
+                                                            _ok[7 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok57 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2305,25 +2305,39 @@ static void puma560_ik_simd_run_(puma560_ik_batch_job_ *job)
                 z += t[j];
             }
             cnt = 0;
-            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+            k = 0;
+            if (!found[l] || fb[l] != 0.0 || !(z - z == 0.0)) {
+                /* (a singular case, or a NaN or infinite input: the scalar solver answers) */
+            } else if (one.q_seed == NULL && !check && !limits) {
+                /* as _ik_finish_ without a seed: the live branches in order, wrapped to (-pi, pi] */
+                for (b = 0; b < PUMA560_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = qi + PUMA560_IK_N_JOINTS * k;
+                    if (ok[b * PUMA560_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    ++cnt;
+                    if (k == PUMA560_IK_MAX_SOLUTIONS) continue;
+                    for (j = 0; j < PUMA560_IK_N_JOINTS; ++j) {
+                        const double v = out[(b * PUMA560_IK_N_JOINTS + j) * PUMA560_IK_SIMD_LANES_ + l];
+                        s[j] = puma560_ik_revolute_[j] && v <= -IKGEN_PI ? v + IKGEN_TWO_PI : v;
+                    }
+                    if (fi != NULL) fi[k] = puma560_ik_simd_masks_[b];
+                    ++k;
+                }
+            } else {
                 for (b = 0; b < PUMA560_IK_SIMD_BRANCHES_; ++b) {
                     double *s = sols + PUMA560_IK_N_JOINTS * cnt;
-                    if (ok[b * PUMA560_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    if (ok[b * PUMA560_IK_SIMD_LANES_ + l] == 0.0) continue;  /* (finite when live: the kernel tests it) */
                     for (j = 0; j < PUMA560_IK_N_JOINTS; ++j) {
                         s[j] = out[(b * PUMA560_IK_N_JOINTS + j) * PUMA560_IK_SIMD_LANES_ + l];
                     }
-                    if (puma560_ik_finite_(s) && (!check || puma560_ik_residual_(s, t) <= PUMA560_IK_CHECK_TOL_)
+                    if ((!check || puma560_ik_residual_(s, t) <= PUMA560_IK_CHECK_TOL_)
                         && (!limits || puma560_ik_clip_(s))
                         ) {
                         masks[cnt++] = puma560_ik_simd_masks_[b];
                     }
                 }
+                if (cnt > 0) k = puma560_ik_finish_(sols, masks, cnt, one.q_seed, PUMA560_IK_MAX_SOLUTIONS, order, qi, fi);
             }
-            if (cnt == 0) {
-                k = puma560_ik_solve_ex(Ti, &one, qi, fi);
-            } else {
-                k = puma560_ik_finish_(sols, masks, cnt, one.q_seed, PUMA560_IK_MAX_SOLUTIONS, order, qi, fi);
-            }
+            if (cnt == 0) k = puma560_ik_solve_ex(Ti, &one, qi, fi);
             for (j = k * PUMA560_IK_N_JOINTS; j < PUMA560_IK_MAX_SOLUTIONS * PUMA560_IK_N_JOINTS; ++j) qi[j] = NAN;
             if (fi != NULL) {
                 for (j = k; j < PUMA560_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;

@@ -1587,7 +1587,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(0 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(0 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(0 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[0 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok15;
+                                                        _ok[0 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok15 : 0.0;
                                                     }
                                                 }
                                                 {
@@ -1617,7 +1617,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[1 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok17;
+                                                        _ok[1 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok17 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1693,7 +1693,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[2 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok24;
+                                                        _ok[2 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok24 : 0.0;
                                                     }
                                                 }
                                                 {
@@ -1723,7 +1723,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[3 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok26;
+                                                        _ok[3 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok26 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1832,7 +1832,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[4 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok38;
+                                                        _ok[4 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok38 : 0.0;
                                                     }
                                                 }
                                                 {
@@ -1862,7 +1862,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[5 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok40;
+                                                        _ok[5 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok40 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1938,7 +1938,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[6 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok47;
+                                                        _ok[6 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok47 : 0.0;
                                                     }
                                                 }
                                                 {
@@ -1968,7 +1968,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[7 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _ok49;
+                                                        _ok[7 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok49 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2027,24 +2027,38 @@ static void puma5_direction_ik_simd_run_(puma5_direction_ik_batch_job_ *job)
                 z += t[j];
             }
             cnt = 0;
-            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+            k = 0;
+            if (!found[l] || fb[l] != 0.0 || !(z - z == 0.0)) {
+                /* (a singular case, or a NaN or infinite input: the scalar solver answers) */
+            } else if (one.q_seed == NULL && !check) {
+                /* as _ik_finish_ without a seed: the live branches in order, wrapped to (-pi, pi] */
+                for (b = 0; b < PUMA5_DIRECTION_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = qi + PUMA5_DIRECTION_IK_N_JOINTS * k;
+                    if (ok[b * PUMA5_DIRECTION_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    ++cnt;
+                    if (k == PUMA5_DIRECTION_IK_MAX_SOLUTIONS) continue;
+                    for (j = 0; j < PUMA5_DIRECTION_IK_N_JOINTS; ++j) {
+                        const double v = out[(b * PUMA5_DIRECTION_IK_N_JOINTS + j) * PUMA5_DIRECTION_IK_SIMD_LANES_ + l];
+                        s[j] = puma5_direction_ik_revolute_[j] && v <= -IKGEN_PI ? v + IKGEN_TWO_PI : v;
+                    }
+                    if (fi != NULL) fi[k] = puma5_direction_ik_simd_masks_[b];
+                    ++k;
+                }
+            } else {
                 for (b = 0; b < PUMA5_DIRECTION_IK_SIMD_BRANCHES_; ++b) {
                     double *s = sols + PUMA5_DIRECTION_IK_N_JOINTS * cnt;
-                    if (ok[b * PUMA5_DIRECTION_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    if (ok[b * PUMA5_DIRECTION_IK_SIMD_LANES_ + l] == 0.0) continue;  /* (finite when live: the kernel tests it) */
                     for (j = 0; j < PUMA5_DIRECTION_IK_N_JOINTS; ++j) {
                         s[j] = out[(b * PUMA5_DIRECTION_IK_N_JOINTS + j) * PUMA5_DIRECTION_IK_SIMD_LANES_ + l];
                     }
-                    if (puma5_direction_ik_finite_(s) && (!check || puma5_direction_ik_residual_(s, t) <= PUMA5_DIRECTION_IK_CHECK_TOL_)
+                    if ((!check || puma5_direction_ik_residual_(s, t) <= PUMA5_DIRECTION_IK_CHECK_TOL_)
                         ) {
                         masks[cnt++] = puma5_direction_ik_simd_masks_[b];
                     }
                 }
+                if (cnt > 0) k = puma5_direction_ik_finish_(sols, masks, cnt, one.q_seed, PUMA5_DIRECTION_IK_MAX_SOLUTIONS, order, qi, fi);
             }
-            if (cnt == 0) {
-                k = puma5_direction_ik_solve_ex(Ti, &one, qi, fi);
-            } else {
-                k = puma5_direction_ik_finish_(sols, masks, cnt, one.q_seed, PUMA5_DIRECTION_IK_MAX_SOLUTIONS, order, qi, fi);
-            }
+            if (cnt == 0) k = puma5_direction_ik_solve_ex(Ti, &one, qi, fi);
             for (j = k * PUMA5_DIRECTION_IK_N_JOINTS; j < PUMA5_DIRECTION_IK_MAX_SOLUTIONS * PUMA5_DIRECTION_IK_N_JOINTS; ++j) qi[j] = NAN;
             if (fi != NULL) {
                 for (j = k; j < PUMA5_DIRECTION_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;

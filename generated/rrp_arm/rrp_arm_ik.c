@@ -1019,7 +1019,7 @@ static void rrp_arm_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                 _out[(0 * RRP_ARM_IK_N_JOINTS + 0) * RRP_ARM_IK_SIMD_LANES_ + _l] = _qa1;
                 _out[(0 * RRP_ARM_IK_N_JOINTS + 1) * RRP_ARM_IK_SIMD_LANES_ + _l] = _qa2;
                 _out[(0 * RRP_ARM_IK_N_JOINTS + 2) * RRP_ARM_IK_SIMD_LANES_ + _l] = q3;
-                _ok[0 * RRP_ARM_IK_SIMD_LANES_ + _l] = _ok2;
+                _ok[0 * RRP_ARM_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) == 0.0 ? _ok2 : 0.0;
             }
         }
         _fb[_l] = _fbl;
@@ -1067,25 +1067,39 @@ static void rrp_arm_ik_simd_run_(rrp_arm_ik_batch_job_ *job)
                 z += t[j];
             }
             cnt = 0;
-            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+            k = 0;
+            if (!found[l] || fb[l] != 0.0 || !(z - z == 0.0)) {
+                /* (a singular case, or a NaN or infinite input: the scalar solver answers) */
+            } else if (one.q_seed == NULL && !check && !limits) {
+                /* as _ik_finish_ without a seed: the live branches in order, wrapped to (-pi, pi] */
+                for (b = 0; b < RRP_ARM_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = qi + RRP_ARM_IK_N_JOINTS * k;
+                    if (ok[b * RRP_ARM_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    ++cnt;
+                    if (k == RRP_ARM_IK_MAX_SOLUTIONS) continue;
+                    for (j = 0; j < RRP_ARM_IK_N_JOINTS; ++j) {
+                        const double v = out[(b * RRP_ARM_IK_N_JOINTS + j) * RRP_ARM_IK_SIMD_LANES_ + l];
+                        s[j] = rrp_arm_ik_revolute_[j] && v <= -IKGEN_PI ? v + IKGEN_TWO_PI : v;
+                    }
+                    if (fi != NULL) fi[k] = rrp_arm_ik_simd_masks_[b];
+                    ++k;
+                }
+            } else {
                 for (b = 0; b < RRP_ARM_IK_SIMD_BRANCHES_; ++b) {
                     double *s = sols + RRP_ARM_IK_N_JOINTS * cnt;
-                    if (ok[b * RRP_ARM_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    if (ok[b * RRP_ARM_IK_SIMD_LANES_ + l] == 0.0) continue;  /* (finite when live: the kernel tests it) */
                     for (j = 0; j < RRP_ARM_IK_N_JOINTS; ++j) {
                         s[j] = out[(b * RRP_ARM_IK_N_JOINTS + j) * RRP_ARM_IK_SIMD_LANES_ + l];
                     }
-                    if (rrp_arm_ik_finite_(s) && (!check || rrp_arm_ik_residual_(s, t) <= RRP_ARM_IK_CHECK_TOL_)
+                    if ((!check || rrp_arm_ik_residual_(s, t) <= RRP_ARM_IK_CHECK_TOL_)
                         && (!limits || rrp_arm_ik_clip_(s))
                         ) {
                         masks[cnt++] = rrp_arm_ik_simd_masks_[b];
                     }
                 }
+                if (cnt > 0) k = rrp_arm_ik_finish_(sols, masks, cnt, one.q_seed, RRP_ARM_IK_MAX_SOLUTIONS, order, qi, fi);
             }
-            if (cnt == 0) {
-                k = rrp_arm_ik_solve_ex(Ti, &one, qi, fi);
-            } else {
-                k = rrp_arm_ik_finish_(sols, masks, cnt, one.q_seed, RRP_ARM_IK_MAX_SOLUTIONS, order, qi, fi);
-            }
+            if (cnt == 0) k = rrp_arm_ik_solve_ex(Ti, &one, qi, fi);
             for (j = k * RRP_ARM_IK_N_JOINTS; j < RRP_ARM_IK_MAX_SOLUTIONS * RRP_ARM_IK_N_JOINTS; ++j) qi[j] = NAN;
             if (fi != NULL) {
                 for (j = k; j < RRP_ARM_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;

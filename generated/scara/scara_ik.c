@@ -1240,7 +1240,7 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
                                 _out[(0 * SCARA_IK_N_JOINTS + 1) * SCARA_IK_SIMD_LANES_ + _l] = _qa2;
                                 _out[(0 * SCARA_IK_N_JOINTS + 2) * SCARA_IK_SIMD_LANES_ + _l] = q3;
                                 _out[(0 * SCARA_IK_N_JOINTS + 3) * SCARA_IK_SIMD_LANES_ + _l] = _qa4;
-                                _ok[0 * SCARA_IK_SIMD_LANES_ + _l] = _ok7;
+                                _ok[0 * SCARA_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) == 0.0 ? _ok7 : 0.0;
                             }
                         }
                         {
@@ -1276,7 +1276,7 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
                                 _out[(1 * SCARA_IK_N_JOINTS + 1) * SCARA_IK_SIMD_LANES_ + _l] = _qa2;
                                 _out[(1 * SCARA_IK_N_JOINTS + 2) * SCARA_IK_SIMD_LANES_ + _l] = q3;
                                 _out[(1 * SCARA_IK_N_JOINTS + 3) * SCARA_IK_SIMD_LANES_ + _l] = _qa4;
-                                _ok[1 * SCARA_IK_SIMD_LANES_ + _l] = _ok9;
+                                _ok[1 * SCARA_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) == 0.0 ? _ok9 : 0.0;
                             }
                         }
                     }
@@ -1328,25 +1328,39 @@ static void scara_ik_simd_run_(scara_ik_batch_job_ *job)
                 z += t[j];
             }
             cnt = 0;
-            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+            k = 0;
+            if (!found[l] || fb[l] != 0.0 || !(z - z == 0.0)) {
+                /* (a singular case, or a NaN or infinite input: the scalar solver answers) */
+            } else if (one.q_seed == NULL && !check && !limits) {
+                /* as _ik_finish_ without a seed: the live branches in order, wrapped to (-pi, pi] */
+                for (b = 0; b < SCARA_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = qi + SCARA_IK_N_JOINTS * k;
+                    if (ok[b * SCARA_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    ++cnt;
+                    if (k == SCARA_IK_MAX_SOLUTIONS) continue;
+                    for (j = 0; j < SCARA_IK_N_JOINTS; ++j) {
+                        const double v = out[(b * SCARA_IK_N_JOINTS + j) * SCARA_IK_SIMD_LANES_ + l];
+                        s[j] = scara_ik_revolute_[j] && v <= -IKGEN_PI ? v + IKGEN_TWO_PI : v;
+                    }
+                    if (fi != NULL) fi[k] = scara_ik_simd_masks_[b];
+                    ++k;
+                }
+            } else {
                 for (b = 0; b < SCARA_IK_SIMD_BRANCHES_; ++b) {
                     double *s = sols + SCARA_IK_N_JOINTS * cnt;
-                    if (ok[b * SCARA_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    if (ok[b * SCARA_IK_SIMD_LANES_ + l] == 0.0) continue;  /* (finite when live: the kernel tests it) */
                     for (j = 0; j < SCARA_IK_N_JOINTS; ++j) {
                         s[j] = out[(b * SCARA_IK_N_JOINTS + j) * SCARA_IK_SIMD_LANES_ + l];
                     }
-                    if (scara_ik_finite_(s) && (!check || scara_ik_residual_(s, t) <= SCARA_IK_CHECK_TOL_)
+                    if ((!check || scara_ik_residual_(s, t) <= SCARA_IK_CHECK_TOL_)
                         && (!limits || scara_ik_clip_(s))
                         ) {
                         masks[cnt++] = scara_ik_simd_masks_[b];
                     }
                 }
+                if (cnt > 0) k = scara_ik_finish_(sols, masks, cnt, one.q_seed, SCARA_IK_MAX_SOLUTIONS, order, qi, fi);
             }
-            if (cnt == 0) {
-                k = scara_ik_solve_ex(Ti, &one, qi, fi);
-            } else {
-                k = scara_ik_finish_(sols, masks, cnt, one.q_seed, SCARA_IK_MAX_SOLUTIONS, order, qi, fi);
-            }
+            if (cnt == 0) k = scara_ik_solve_ex(Ti, &one, qi, fi);
             for (j = k * SCARA_IK_N_JOINTS; j < SCARA_IK_MAX_SOLUTIONS * SCARA_IK_N_JOINTS; ++j) qi[j] = NAN;
             if (fi != NULL) {
                 for (j = k; j < SCARA_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;

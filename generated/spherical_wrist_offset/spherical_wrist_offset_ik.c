@@ -1669,7 +1669,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(0 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(0 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(0 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[0 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _ok16;
+                                                            _ok[0 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok16 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1717,7 +1717,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[1 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _ok19;
+                                                            _ok[1 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok19 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1811,7 +1811,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(2 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(2 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(2 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[2 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _ok27;
+                                                            _ok[2 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok27 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1859,7 +1859,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[3 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _ok30;
+                                                            _ok[3 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok30 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1986,7 +1986,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(4 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(4 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(4 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[4 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _ok43;
+                                                            _ok[4 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok43 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2034,7 +2034,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[5 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _ok46;
+                                                            _ok[5 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok46 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2128,7 +2128,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(6 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(6 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(6 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[6 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _ok54;
+                                                            _ok[6 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok54 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2176,7 +2176,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[7 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _ok57;
+                                                            _ok[7 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok57 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2236,24 +2236,38 @@ static void spherical_wrist_offset_ik_simd_run_(spherical_wrist_offset_ik_batch_
                 z += t[j];
             }
             cnt = 0;
-            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+            k = 0;
+            if (!found[l] || fb[l] != 0.0 || !(z - z == 0.0)) {
+                /* (a singular case, or a NaN or infinite input: the scalar solver answers) */
+            } else if (one.q_seed == NULL && !check) {
+                /* as _ik_finish_ without a seed: the live branches in order, wrapped to (-pi, pi] */
+                for (b = 0; b < SPHERICAL_WRIST_OFFSET_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = qi + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * k;
+                    if (ok[b * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    ++cnt;
+                    if (k == SPHERICAL_WRIST_OFFSET_IK_MAX_SOLUTIONS) continue;
+                    for (j = 0; j < SPHERICAL_WRIST_OFFSET_IK_N_JOINTS; ++j) {
+                        const double v = out[(b * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + j) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + l];
+                        s[j] = spherical_wrist_offset_ik_revolute_[j] && v <= -IKGEN_PI ? v + IKGEN_TWO_PI : v;
+                    }
+                    if (fi != NULL) fi[k] = spherical_wrist_offset_ik_simd_masks_[b];
+                    ++k;
+                }
+            } else {
                 for (b = 0; b < SPHERICAL_WRIST_OFFSET_IK_SIMD_BRANCHES_; ++b) {
                     double *s = sols + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * cnt;
-                    if (ok[b * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    if (ok[b * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + l] == 0.0) continue;  /* (finite when live: the kernel tests it) */
                     for (j = 0; j < SPHERICAL_WRIST_OFFSET_IK_N_JOINTS; ++j) {
                         s[j] = out[(b * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + j) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + l];
                     }
-                    if (spherical_wrist_offset_ik_finite_(s) && (!check || spherical_wrist_offset_ik_residual_(s, t) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_)
+                    if ((!check || spherical_wrist_offset_ik_residual_(s, t) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_)
                         ) {
                         masks[cnt++] = spherical_wrist_offset_ik_simd_masks_[b];
                     }
                 }
+                if (cnt > 0) k = spherical_wrist_offset_ik_finish_(sols, masks, cnt, one.q_seed, SPHERICAL_WRIST_OFFSET_IK_MAX_SOLUTIONS, order, qi, fi);
             }
-            if (cnt == 0) {
-                k = spherical_wrist_offset_ik_solve_ex(Ti, &one, qi, fi);
-            } else {
-                k = spherical_wrist_offset_ik_finish_(sols, masks, cnt, one.q_seed, SPHERICAL_WRIST_OFFSET_IK_MAX_SOLUTIONS, order, qi, fi);
-            }
+            if (cnt == 0) k = spherical_wrist_offset_ik_solve_ex(Ti, &one, qi, fi);
             for (j = k * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS; j < SPHERICAL_WRIST_OFFSET_IK_MAX_SOLUTIONS * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS; ++j) qi[j] = NAN;
             if (fi != NULL) {
                 for (j = k; j < SPHERICAL_WRIST_OFFSET_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;

@@ -1767,7 +1767,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(0 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(0 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(0 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[0 * STANFORD_IK_SIMD_LANES_ + _l] = _ok15;
+                                                        _ok[0 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok15 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1811,7 +1811,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[1 * STANFORD_IK_SIMD_LANES_ + _l] = _ok18;
+                                                        _ok[1 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok18 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1896,7 +1896,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(2 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(2 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(2 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[2 * STANFORD_IK_SIMD_LANES_ + _l] = _ok26;
+                                                        _ok[2 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok26 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1940,7 +1940,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[3 * STANFORD_IK_SIMD_LANES_ + _l] = _ok29;
+                                                        _ok[3 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok29 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2052,7 +2052,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(4 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(4 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(4 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[4 * STANFORD_IK_SIMD_LANES_ + _l] = _ok41;
+                                                        _ok[4 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok41 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2096,7 +2096,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[5 * STANFORD_IK_SIMD_LANES_ + _l] = _ok44;
+                                                        _ok[5 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok44 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2181,7 +2181,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(6 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(6 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(6 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[6 * STANFORD_IK_SIMD_LANES_ + _l] = _ok52;
+                                                        _ok[6 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok52 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2225,7 +2225,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[7 * STANFORD_IK_SIMD_LANES_ + _l] = _ok55;
+                                                        _ok[7 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok55 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2283,25 +2283,39 @@ static void stanford_ik_simd_run_(stanford_ik_batch_job_ *job)
                 z += t[j];
             }
             cnt = 0;
-            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+            k = 0;
+            if (!found[l] || fb[l] != 0.0 || !(z - z == 0.0)) {
+                /* (a singular case, or a NaN or infinite input: the scalar solver answers) */
+            } else if (one.q_seed == NULL && !check && !limits) {
+                /* as _ik_finish_ without a seed: the live branches in order, wrapped to (-pi, pi] */
+                for (b = 0; b < STANFORD_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = qi + STANFORD_IK_N_JOINTS * k;
+                    if (ok[b * STANFORD_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    ++cnt;
+                    if (k == STANFORD_IK_MAX_SOLUTIONS) continue;
+                    for (j = 0; j < STANFORD_IK_N_JOINTS; ++j) {
+                        const double v = out[(b * STANFORD_IK_N_JOINTS + j) * STANFORD_IK_SIMD_LANES_ + l];
+                        s[j] = stanford_ik_revolute_[j] && v <= -IKGEN_PI ? v + IKGEN_TWO_PI : v;
+                    }
+                    if (fi != NULL) fi[k] = stanford_ik_simd_masks_[b];
+                    ++k;
+                }
+            } else {
                 for (b = 0; b < STANFORD_IK_SIMD_BRANCHES_; ++b) {
                     double *s = sols + STANFORD_IK_N_JOINTS * cnt;
-                    if (ok[b * STANFORD_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    if (ok[b * STANFORD_IK_SIMD_LANES_ + l] == 0.0) continue;  /* (finite when live: the kernel tests it) */
                     for (j = 0; j < STANFORD_IK_N_JOINTS; ++j) {
                         s[j] = out[(b * STANFORD_IK_N_JOINTS + j) * STANFORD_IK_SIMD_LANES_ + l];
                     }
-                    if (stanford_ik_finite_(s) && (!check || stanford_ik_residual_(s, t) <= STANFORD_IK_CHECK_TOL_)
+                    if ((!check || stanford_ik_residual_(s, t) <= STANFORD_IK_CHECK_TOL_)
                         && (!limits || stanford_ik_clip_(s))
                         ) {
                         masks[cnt++] = stanford_ik_simd_masks_[b];
                     }
                 }
+                if (cnt > 0) k = stanford_ik_finish_(sols, masks, cnt, one.q_seed, STANFORD_IK_MAX_SOLUTIONS, order, qi, fi);
             }
-            if (cnt == 0) {
-                k = stanford_ik_solve_ex(Ti, &one, qi, fi);
-            } else {
-                k = stanford_ik_finish_(sols, masks, cnt, one.q_seed, STANFORD_IK_MAX_SOLUTIONS, order, qi, fi);
-            }
+            if (cnt == 0) k = stanford_ik_solve_ex(Ti, &one, qi, fi);
             for (j = k * STANFORD_IK_N_JOINTS; j < STANFORD_IK_MAX_SOLUTIONS * STANFORD_IK_N_JOINTS; ++j) qi[j] = NAN;
             if (fi != NULL) {
                 for (j = k; j < STANFORD_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;

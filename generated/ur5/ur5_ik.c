@@ -1706,7 +1706,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(0 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(0 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(0 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[0 * UR5_IK_SIMD_LANES_ + _l] = _ok16;
+                                                            _ok[0 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok16 : 0.0;
                                                         }
                                                     }
                                                     {
@@ -1746,7 +1746,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(1 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(1 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(1 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[1 * UR5_IK_SIMD_LANES_ + _l] = _ok18;
+                                                            _ok[1 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok18 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1843,7 +1843,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(2 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(2 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(2 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[2 * UR5_IK_SIMD_LANES_ + _l] = _ok26;
+                                                            _ok[2 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok26 : 0.0;
                                                         }
                                                     }
                                                     {
@@ -1883,7 +1883,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(3 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(3 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(3 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[3 * UR5_IK_SIMD_LANES_ + _l] = _ok28;
+                                                            _ok[3 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok28 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2006,7 +2006,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(4 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(4 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(4 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[4 * UR5_IK_SIMD_LANES_ + _l] = _ok40;
+                                                            _ok[4 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok40 : 0.0;
                                                         }
                                                     }
                                                     {
@@ -2046,7 +2046,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(5 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(5 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(5 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[5 * UR5_IK_SIMD_LANES_ + _l] = _ok42;
+                                                            _ok[5 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok42 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2143,7 +2143,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(6 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(6 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(6 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[6 * UR5_IK_SIMD_LANES_ + _l] = _ok50;
+                                                            _ok[6 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok50 : 0.0;
                                                         }
                                                     }
                                                     {
@@ -2183,7 +2183,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(7 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(7 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(7 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[7 * UR5_IK_SIMD_LANES_ + _l] = _ok52;
+                                                            _ok[7 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok52 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2243,24 +2243,38 @@ static void ur5_ik_simd_run_(ur5_ik_batch_job_ *job)
                 z += t[j];
             }
             cnt = 0;
-            if (found[l] && fb[l] == 0.0 && z - z == 0.0) {  /* (NaN or infinite input: the scalar solver answers) */
+            k = 0;
+            if (!found[l] || fb[l] != 0.0 || !(z - z == 0.0)) {
+                /* (a singular case, or a NaN or infinite input: the scalar solver answers) */
+            } else if (one.q_seed == NULL && !check) {
+                /* as _ik_finish_ without a seed: the live branches in order, wrapped to (-pi, pi] */
+                for (b = 0; b < UR5_IK_SIMD_BRANCHES_; ++b) {
+                    double *s = qi + UR5_IK_N_JOINTS * k;
+                    if (ok[b * UR5_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    ++cnt;
+                    if (k == UR5_IK_MAX_SOLUTIONS) continue;
+                    for (j = 0; j < UR5_IK_N_JOINTS; ++j) {
+                        const double v = out[(b * UR5_IK_N_JOINTS + j) * UR5_IK_SIMD_LANES_ + l];
+                        s[j] = ur5_ik_revolute_[j] && v <= -IKGEN_PI ? v + IKGEN_TWO_PI : v;
+                    }
+                    if (fi != NULL) fi[k] = ur5_ik_simd_masks_[b];
+                    ++k;
+                }
+            } else {
                 for (b = 0; b < UR5_IK_SIMD_BRANCHES_; ++b) {
                     double *s = sols + UR5_IK_N_JOINTS * cnt;
-                    if (ok[b * UR5_IK_SIMD_LANES_ + l] == 0.0) continue;
+                    if (ok[b * UR5_IK_SIMD_LANES_ + l] == 0.0) continue;  /* (finite when live: the kernel tests it) */
                     for (j = 0; j < UR5_IK_N_JOINTS; ++j) {
                         s[j] = out[(b * UR5_IK_N_JOINTS + j) * UR5_IK_SIMD_LANES_ + l];
                     }
-                    if (ur5_ik_finite_(s) && (!check || ur5_ik_residual_(s, t) <= UR5_IK_CHECK_TOL_)
+                    if ((!check || ur5_ik_residual_(s, t) <= UR5_IK_CHECK_TOL_)
                         ) {
                         masks[cnt++] = ur5_ik_simd_masks_[b];
                     }
                 }
+                if (cnt > 0) k = ur5_ik_finish_(sols, masks, cnt, one.q_seed, UR5_IK_MAX_SOLUTIONS, order, qi, fi);
             }
-            if (cnt == 0) {
-                k = ur5_ik_solve_ex(Ti, &one, qi, fi);
-            } else {
-                k = ur5_ik_finish_(sols, masks, cnt, one.q_seed, UR5_IK_MAX_SOLUTIONS, order, qi, fi);
-            }
+            if (cnt == 0) k = ur5_ik_solve_ex(Ti, &one, qi, fi);
             for (j = k * UR5_IK_N_JOINTS; j < UR5_IK_MAX_SOLUTIONS * UR5_IK_N_JOINTS; ++j) qi[j] = NAN;
             if (fi != NULL) {
                 for (j = k; j < UR5_IK_MAX_SOLUTIONS; ++j) fi[j] = 0u;

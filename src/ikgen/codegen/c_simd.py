@@ -105,11 +105,15 @@ def simd_tree_class(base):
                     self.emits += 1
                     N = f"{self.prefix.upper()}_IK_N_JOINTS"
                     L = f"{self.prefix.upper()}_IK_SIMD_LANES_"
+                    values = []
                     for j, q in enumerate(qs):
-                        value = f"_qa{j + 1}" if j in self.angles else self.expr(q)
+                        value = self.value(indent, f"_qa{j + 1}" if j in self.angles else self.expr(q))
                         self.reads.add(value)
                         self.add(indent, f"_out[({b} * {N} + {j}) * {L} + _l] = {value};")
-                    self.add(indent, f"_ok[{b} * {L} + _l] = {self.ok};")
+                        values.append(value)
+                    # the scalar emit's finiteness test (_ik_finite_: every v - v is 0), in the lanes
+                    finite = " + ".join(f"({v} - {v})" for v in values)
+                    self.add(indent, f"_ok[{b} * {L} + _l] = {finite} == 0.0 ? {self.ok} : 0.0;")
                 else:
                     raise SimdUnsupported(kind)
 
