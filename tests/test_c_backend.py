@@ -590,6 +590,21 @@ int main(int argc, char **argv) {
         opt.limits = 0;
         opt.check = 1;
         F(_ik_solve_batch_ex)(m, Ts PARG, &opt, Qb, NULL, NULL);
+        /* the vectorised batch (the pose-by-pose loop when the arm has no kernel) */
+        F(_ik_default_options)(&opt);
+        if (F(_ik_solve_batch_simd)(m, Ts PARG, &opt, Qb, counts, fb) != total) return fail("simd batch total", -1);
+        for (i = 0; i < m; ++i) {
+            if (counts[i] != single[i]) return fail("simd batch count", i);
+            for (s = counts[i] * NJ; s < MAXS * NJ; ++s) if (Qb[MAXS * NJ * i + s] == Qb[MAXS * NJ * i + s]) return fail("simd padding", i);
+            if (!finite_rows(Qb + MAXS * NJ * i, counts[i])) return fail("non-finite solution (simd)", i);
+        }
+        opt.q_seed = seeds;
+        F(_ik_solve_batch_simd)(m, Ts PARG, &opt, Qb, counts, fb);
+        opt.q_seed = NULL;
+        opt.limits = 0;
+        opt.check = 1;
+        F(_ik_solve_batch_simd)(m, Ts PARG, &opt, Qb, NULL, NULL);
+        if (F(_ik_simd_lanes)() < 0) return fail("simd lanes", -1);
         free(fb);
     }
     if (F(_ik_n_joints)() != NJ || F(_ik_max_solutions)() != MAXS || F(_ik_n_params)() != NP) return fail("constants", -1);
@@ -653,7 +668,7 @@ def test_sanitizers_run_clean(path, example, tmp_path):
     parg = ",params" if robot.free_parameters else ""
     _run([_tool("cc", "gcc", "clang"), "-std=c99", "-g", "-O1", "-fno-omit-frame-pointer",
           "-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-Wall", "-Wextra", "-Werror",
-          f"-DROBOT={name}", f"-DROBOT_UP={name.upper()}", f'-DROBOT_H="{name}_ik.h"', f"-DPARG={parg}",
+          "-fopenmp-simd", "-DIKGEN_OMP_SIMD", f"-DROBOT={name}", f"-DROBOT_UP={name.upper()}", f'-DROBOT_H="{name}_ik.h"', f"-DPARG={parg}",
           "-I", out, str(driver), os.path.join(out, f"{name}_ik.c"), "-o", str(exe), "-lm"])
     env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1:abort_on_error=0",
                UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
