@@ -457,8 +457,10 @@ def test_tuned_and_threaded_builds_match_portable(path, example):
 
 @pytest.mark.parametrize("rejects, flags, threads", [
     ("-march=native", ("-std=c99", "-O2", "-shared", "-fPIC", "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
-    ("-pthread", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-shared", "-fPIC",
-                  "-fopenmp"), "openmp"),
+    ("-pthread", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-fopenmp-simd",
+                  "-DIKGEN_OMP_SIMD", "-shared", "-fPIC", "-fopenmp"), "openmp"),
+    ("-fopenmp-simd", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-shared", "-fPIC",
+                       "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
     ("-pthread -fopenmp -march=native", ("-std=c99", "-O2", "-shared", "-fPIC"), "none"),
 ])
 def test_rejected_options_fall_back(rejects, flags, threads, tmp_path, monkeypatch, c_root):
@@ -477,6 +479,8 @@ def test_rejected_options_fall_back(rejects, flags, threads, tmp_path, monkeypat
     solver = ikgen.load(out)
     assert solver.cflags == tuple(f.format(n=_cpu_count()) for f in flags) and solver.threads == threads
     assert threads in repr(solver) and " ".join(solver.cflags) in repr(solver)
+    # the vectorised batch only where the build vectorises it (-fopenmp-simd, or -fopenmp)
+    assert (solver.simd > 0) == ("-fopenmp-simd" in flags or "-fopenmp" in flags), solver
     T = solver.fk([0.3, -0.4, 0.5])
     assert any(np.abs(q - [0.3, -0.4, 0.5]).max() < 1e-9 for q in solver.solve(T))
 

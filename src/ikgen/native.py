@@ -35,8 +35,9 @@ import numpy as np
 from .errors import IkgenError
 
 CFLAGS = ("-std=c99", "-O2", "-shared", "-fPIC")  # the portable build
-# value-preserving; -fopenmp-simd (no libgomp) lets the batch kernel's `#pragma omp simd` vectorise it
-NATIVE_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-fopenmp-simd", "-DIKGEN_OMP_SIMD")
+# -fopenmp-simd (no libgomp) lets the batch kernel's `#pragma omp simd` vectorise it
+SIMD_FLAGS = ("-fopenmp-simd", "-DIKGEN_OMP_SIMD")
+NATIVE_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off") + SIMD_FLAGS  # value-preserving
 OPENMP_FLAGS = ("-fopenmp",)
 SIMD_MIN = 8  # batches from this many poses go through the vectorised kernel (when the arm has one)
 
@@ -145,7 +146,8 @@ def compile_options(cc: str, flags: str = "native", threads=True) -> tuple[tuple
     if flags == "portable":
         return CFLAGS, "none"
     tuned = CFLAGS[:1] + NATIVE_FLAGS + CFLAGS[2:]
-    base = tuned if _accepts(cc, tuned, "base") else CFLAGS
+    plain = tuple(f for f in tuned if f not in SIMD_FLAGS)  # a compiler without -fopenmp-simd
+    base = next((f for f in (tuned, plain) if _accepts(cc, f, "base")), CFLAGS)
     # POSIX threads first: they are started per call, so a process forked after a batch (multiprocessing's
     # default on Linux) solves batches too, where libgomp's thread pool hangs the child
     pthreads = base + (f"-DIKGEN_PTHREADS={_cpu_count()}", "-pthread")
