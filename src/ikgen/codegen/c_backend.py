@@ -546,8 +546,8 @@ class _Context:
             check_calls(tree.lines)
         except SimdUnsupported:
             return off
-        if not tree.branch_masks:
-            return off
+        if not tree.branch_masks or len(tree.branch_masks) > max(_bound(nodes), plan.max_solutions, 1):
+            return off  # (no emit; or more branches than RAW_MAX_ rows, which the tree's bound rules out)
         reads = tree.reads
         outer, _ = self._param_lines(reads, "_params")
         pose = ["r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz"]
