@@ -1,15 +1,19 @@
 """C backend, vectorised batch: the code tree printed once more as a structure-of-arrays kernel.
 
 The kernel solves LANES poses at once in one loop over the lanes that the compiler vectorises
-(`#pragma omp simd` under -fopenmp-simd, else gcc's own vectoriser at -O3): every quantity is a scalar
-of one lane, every branch is computed unconditionally and the branch tree is flattened:
+(`#pragma omp simd`, on under -fopenmp-simd -DIKGEN_OMP_SIMD or -fopenmp; without it gcc's cost model
+keeps this large loop scalar): every quantity is a scalar of one lane, every branch is computed
+unconditionally and the branch tree is flattened:
     * each loop2 is unrolled (k = +1, then k = -1), so the emits come in the scalar solver's order;
-    * a guard ANDs its condition into the lane's mask `_ok<i>`, a loop2 drops its -1 copy where the
-      merge condition (a double root) holds;
-    * a "select" (conditional assignment) is a selection, `x = c ? new : x`;
+    * a guard selects the lane's mask `_ok<i>` (1.0 live, 0.0 not: doubles, which vectorise with the
+      double comparisons) down to 0 where it fails; a loop2 drops its -1 copy where the merge
+      condition (a double root) holds;
+    * a "select" (conditional assignment) is a selection, `x = c ? new : x`, both values computed first
+      (gcc does not speculate a sqrt or a division out of one side of a selection);
     * a singular case that gives solutions flags the pose (`_fbl`): the driver solves it with the
       scalar solver; one that gives none just drops those branches;
-    * an emit stores the joint values of its branch and the branch's mask.
+    * an emit stores the joint values of its branch and its mask (0 where a value is not finite, the
+      scalar emit's test).
 The scalar solver's expressions are printed by the same printer, so a live branch's values are the
 scalar solver's bits; atan2 is `ikgen_atan2v_`, the branch-free atan2 of solver.c.j2 with its octant
 table replaced by selections (no gather), which gives the same bits. Plans whose regular path needs a
@@ -24,9 +28,9 @@ import re
 from .printing import CPrinter
 from .tree import sub_blocks
 
-LANES = 8  # poses per kernel call: a constant trip count the vectoriser unrolls into 2 (AVX2) or 1 (AVX-512) vectors
-_VECTOR_CALLS = frozenset({"sqrt", "fabs", "ikgen_atan2v_", "if"})  # what the kernel may call (and `if` on a
-# copy index of an unrolled loop2, a constant)
+LANES = 8  # poses per kernel call (4, 16 and 32 measured the same; benchmarks/PROFILE.md)
+# what the kernel may call: vectorisable functions, and `if` (only on the constant copy index of an unrolled loop2)
+_VECTOR_CALLS = frozenset({"sqrt", "fabs", "ikgen_atan2v_", "if"})
 
 
 class SimdUnsupported(Exception):
