@@ -457,8 +457,10 @@ def test_tuned_and_threaded_builds_match_portable(path, example):
 
 @pytest.mark.parametrize("rejects, flags, threads", [
     ("-march=native", ("-std=c99", "-O2", "-shared", "-fPIC", "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
-    ("-pthread", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-shared", "-fPIC",
-                  "-fopenmp"), "openmp"),
+    ("-pthread", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-fopenmp-simd",
+                  "-DIKGEN_OMP_SIMD", "-shared", "-fPIC", "-fopenmp"), "openmp"),
+    ("-fopenmp-simd", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-shared", "-fPIC",
+                       "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
     ("-pthread -fopenmp -march=native", ("-std=c99", "-O2", "-shared", "-fPIC"), "none"),
 ])
 def test_rejected_options_fall_back(rejects, flags, threads, tmp_path, monkeypatch, c_root):
@@ -477,6 +479,8 @@ def test_rejected_options_fall_back(rejects, flags, threads, tmp_path, monkeypat
     solver = ikgen.load(out)
     assert solver.cflags == tuple(f.format(n=_cpu_count()) for f in flags) and solver.threads == threads
     assert threads in repr(solver) and " ".join(solver.cflags) in repr(solver)
+    # the vectorised batch only where the build vectorises it (-fopenmp-simd, or -fopenmp)
+    assert (solver.simd > 0) == ("-fopenmp-simd" in flags or "-fopenmp" in flags), solver
     T = solver.fk([0.3, -0.4, 0.5])
     assert any(np.abs(q - [0.3, -0.4, 0.5]).max() < 1e-9 for q in solver.solve(T))
 
@@ -590,6 +594,21 @@ int main(int argc, char **argv) {
         opt.limits = 0;
         opt.check = 1;
         F(_ik_solve_batch_ex)(m, Ts PARG, &opt, Qb, NULL, NULL);
+        /* the vectorised batch (the pose-by-pose loop when the arm has no kernel) */
+        F(_ik_default_options)(&opt);
+        if (F(_ik_solve_batch_simd)(m, Ts PARG, &opt, Qb, counts, fb) != total) return fail("simd batch total", -1);
+        for (i = 0; i < m; ++i) {
+            if (counts[i] != single[i]) return fail("simd batch count", i);
+            for (s = counts[i] * NJ; s < MAXS * NJ; ++s) if (Qb[MAXS * NJ * i + s] == Qb[MAXS * NJ * i + s]) return fail("simd padding", i);
+            if (!finite_rows(Qb + MAXS * NJ * i, counts[i])) return fail("non-finite solution (simd)", i);
+        }
+        opt.q_seed = seeds;
+        F(_ik_solve_batch_simd)(m, Ts PARG, &opt, Qb, counts, fb);
+        opt.q_seed = NULL;
+        opt.limits = 0;
+        opt.check = 1;
+        F(_ik_solve_batch_simd)(m, Ts PARG, &opt, Qb, NULL, NULL);
+        if (F(_ik_simd_lanes)() < 0) return fail("simd lanes", -1);
         free(fb);
     }
     if (F(_ik_n_joints)() != NJ || F(_ik_max_solutions)() != MAXS || F(_ik_n_params)() != NP) return fail("constants", -1);
@@ -653,7 +672,7 @@ def test_sanitizers_run_clean(path, example, tmp_path):
     parg = ",params" if robot.free_parameters else ""
     _run([_tool("cc", "gcc", "clang"), "-std=c99", "-g", "-O1", "-fno-omit-frame-pointer",
           "-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-Wall", "-Wextra", "-Werror",
-          f"-DROBOT={name}", f"-DROBOT_UP={name.upper()}", f'-DROBOT_H="{name}_ik.h"', f"-DPARG={parg}",
+          "-fopenmp-simd", "-DIKGEN_OMP_SIMD", f"-DROBOT={name}", f"-DROBOT_UP={name.upper()}", f'-DROBOT_H="{name}_ik.h"', f"-DPARG={parg}",
           "-I", out, str(driver), os.path.join(out, f"{name}_ik.c"), "-o", str(exe), "-lm"])
     env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1:abort_on_error=0",
                UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")

@@ -12,7 +12,10 @@ By default (`flags="native"`) it is compiled for the machine it runs on, with `N
 as the portable build's) and a batch spread over the cores with POSIX threads, or OpenMP when the compiler
 has no POSIX threads (OpenMP on request: threads="openmp"; its thread pool does not survive a fork). Options the compiler rejects are dropped (a probe compiles a small file once per compiler
 and option set). `flags="portable"` is the plain C99 build in one thread. `solver.cflags` lists the options
-used and `solver.threads` says "openmp", "pthreads" or "none".
+used and `solver.threads` says "openmp", "pthreads" or "none". A closed-form arm without free joints also
+has a vectorised batch kernel (`-fopenmp-simd`: every branch of LANES poses at once, the same bits as the
+scalar solver); the native build's solve_batch uses it from SIMD_MIN poses on, each thread over its share,
+and `solver.simd` gives its lanes (0: none, or a portable build).
 """
 
 from __future__ import annotations
@@ -32,8 +35,11 @@ import numpy as np
 from .errors import IkgenError
 
 CFLAGS = ("-std=c99", "-O2", "-shared", "-fPIC")  # the portable build
-NATIVE_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off")  # value-preserving
+# -fopenmp-simd (no libgomp) lets the batch kernel's `#pragma omp simd` vectorise it
+SIMD_FLAGS = ("-fopenmp-simd", "-DIKGEN_OMP_SIMD")
+NATIVE_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off") + SIMD_FLAGS  # value-preserving
 OPENMP_FLAGS = ("-fopenmp",)
+SIMD_MIN = 8  # batches from this many poses go through the vectorised kernel (when the arm has one)
 
 _PROBES = {  # a small C file per feature, compiled (as a shared library) to see whether the options work
     "base": "double ikgen_probe(double x) { return x * x; }\n",
@@ -140,7 +146,8 @@ def compile_options(cc: str, flags: str = "native", threads=True) -> tuple[tuple
     if flags == "portable":
         return CFLAGS, "none"
     tuned = CFLAGS[:1] + NATIVE_FLAGS + CFLAGS[2:]
-    base = tuned if _accepts(cc, tuned, "base") else CFLAGS
+    plain = tuple(f for f in tuned if f not in SIMD_FLAGS)  # a compiler without -fopenmp-simd
+    base = next((f for f in (tuned, plain) if _accepts(cc, f, "base")), CFLAGS)
     # POSIX threads first: they are started per call, so a process forked after a batch (multiprocessing's
     # default on Linux) solves batches too, where libgomp's thread pool hangs the child
     pthreads = base + (f"-DIKGEN_PTHREADS={_cpu_count()}", "-pthread")
@@ -256,6 +263,12 @@ class NativeSolver:
         self._solve_ex = fn("ik_solve_ex", ctypes.c_int, _dp, *P, ctypes.POINTER(_Options), _dp, _up)
         self._batch_ex = fn("ik_solve_batch_ex", ctypes.c_int, ctypes.c_int, _dp, *P, ctypes.POINTER(_Options),
                             _dp, _ip, _up)
+        # the vectorised batch kernel (poses per pass; 0: the arm has none, the batch solves pose by pose)
+        # (used only when built for vector code: unvectorised, computing every branch costs more than it saves)
+        vector = "-fopenmp-simd" in self.cflags or "-fopenmp" in self.cflags
+        self.simd = fn("ik_simd_lanes", ctypes.c_int)() if vector and hasattr(lib, f"{name}_ik_simd_lanes") else 0
+        self._batch_simd = fn("ik_solve_batch_simd", ctypes.c_int, ctypes.c_int, _dp, *P, ctypes.POINTER(_Options),
+                              _dp, _ip, _up) if self.simd else self._batch_ex
         self._nearest = fn("ik_solve_nearest", ctypes.c_int, _dp, *P, _dp, _dp)
         self._fk = fn("fk", None, _dp, *P, _dp)
         self._jacobian = fn("ik_jacobian", None, _dp, *P, _dp)
@@ -287,7 +300,7 @@ class NativeSolver:
 
     def __repr__(self) -> str:
         return (f"<NativeSolver {self.name}: {self.n_joints} joints, up to {self.max_solutions} solutions, "
-                f"{' '.join(self.cflags)}, threads: {self.threads}, {self.path}>")
+                f"{' '.join(self.cflags)}, threads: {self.threads}, simd: {self.simd or 'none'}, {self.path}>")
 
     # ------------------------------------------------------------------ helpers
     def _params(self, kw: dict) -> list:
@@ -406,9 +419,11 @@ class NativeSolver:
         q = np.empty(self.n_joints)
         return q if self._nearest(_ptr(T), *pv, _ptr(seed), _ptr(q)) else None
 
-    def solve_batch_ex(self, Ts, q_seeds=None, *, limits=True, check=None, free=None, **params):
+    def solve_batch_ex(self, Ts, q_seeds=None, *, limits=True, check=None, free=None, simd=None, **params):
         """(Q (m, MAX, n) NaN-padded, counts (m,), masks (m, MAX)) in one C call.
 
+        simd: through the vectorised kernel (`self.simd` poses per pass; the same bits): None (the
+        default) from SIMD_MIN poses on when the library has one, False never (the pose-by-pose loop).
         q_seeds: optional (m, n), one seed per pose; each pose's solutions are then nearest first.
         free: a redundant arm's free joint values, (len(free_joints),) for every pose or (m, len(free_joints));
         required for such an arm, as in the Python module (solve(T) sweeps one pose).
@@ -433,12 +448,14 @@ class NativeSolver:
             if self.free_joints:
                 self._free_batch(m, _ptr(Ts), *pv, _ptr(fv), opt, _ptr(Q), _ptr(counts), _ptr(masks))
             else:
-                self._batch_ex(m, _ptr(Ts), *pv, opt, _ptr(Q), _ptr(counts), _ptr(masks))
+                vector = self.simd and (m >= SIMD_MIN if simd is None else simd)
+                batch = self._batch_simd if vector else self._batch_ex
+                batch(m, _ptr(Ts), *pv, opt, _ptr(Q), _ptr(counts), _ptr(masks))
         return Q, counts.astype(np.int64), masks
 
-    def solve_batch(self, Ts, *, limits=True, check=None, free=None, **params):
-        """Solve many poses Ts (m, 4, 4): (Q (m, MAX, n) padded with NaN, counts (m,))."""
-        Q, counts, _ = self.solve_batch_ex(Ts, limits=limits, check=check, free=free, **params)
+    def solve_batch(self, Ts, *, limits=True, check=None, free=None, simd=None, **params):
+        """Solve many poses Ts (m, 4, 4): (Q (m, MAX, n) padded with NaN, counts (m,)); simd as solve_batch_ex."""
+        Q, counts, _ = self.solve_batch_ex(Ts, limits=limits, check=check, free=free, simd=simd, **params)
         return Q, counts
 
     def jacobian(self, q, **params) -> np.ndarray:
