@@ -296,3 +296,38 @@ def test_the_document_builds(tmp_path):
     path.write_text(tex, encoding="utf-8")
     pdf = compile_pdf(str(path))
     assert pdf is not None and os.path.getsize(pdf) > 10_000
+
+
+def test_a_closed_form_search_that_runs_out_of_time_falls_back_to_the_general_path(monkeypatch):
+    """When the time limit ends the closed-form search of the choices of free joints early (a long chain without
+    structure: a random 7R's first choices take the whole limit), every choice goes to the general path's
+    numeric trial instead of an error, and the note says how far the search got."""
+    import time as real_time
+
+    import ikgen.derive as D
+
+    class Clock:  # the derivation's clock, which jumps past every deadline after the first choice
+        skew = 0.0
+
+        @classmethod
+        def monotonic(cls):
+            return real_time.monotonic() + cls.skew
+
+    searched = []
+    plain = D.Deriver.derive
+
+    def derive_once(self):
+        searched.append(self.robot.free)
+        try:
+            return plain(self)
+        finally:
+            Clock.skew = 1e6
+
+    monkeypatch.setattr(D, "time", Clock)
+    monkeypatch.setattr(D.Deriver, "derive", derive_once)
+    messages = []
+    plan = D.choose_free(load_robot(RIZON), 6, 600.0, messages.append)
+    assert len(searched) == 1 and plan.general and len(plan.robot.free) == 1
+    assert any("ran out of time after 1 of the 7 choices" in m for m in messages), messages
+    assert "None of the 1 of 7 choices the closed-form search reached within the time limit" in plan.free_note
+    assert "84 arrangements" in plan.free_note

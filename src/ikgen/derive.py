@@ -37,6 +37,9 @@ from .task import VECTOR_TASKS, analyse_task, entry_name
 
 BEAM = 4
 MAX_SINGULAR_DEPTH = 3
+SOS_MAX_TERMS = 1_000_000  # sums of squares are skipped beyond this many products of terms (a long chain
+# without structure: random 7R twists give tens of millions, where the squares take minutes and gigabytes; the
+# largest in the test arms, a random 6R, is 1.7e5)
 SINGULAR_REL = 1e-13  # singular when measure < SINGULAR_REL * typical measure (|s5| < ~3e-7)
 
 
@@ -294,6 +297,7 @@ class Deriver:
             for group in groups:
                 if not all(r in rows for r in group):
                     continue
+                self._check_time()  # (one group's squares of a long chain can take seconds)
                 eqs = [rows[r] for r in group]
                 toks = frozenset().union(*(e.tokens for e in eqs))
                 unknown = toks - known_tokens
@@ -315,6 +319,9 @@ class Deriver:
         if any(e.lhs is None or e.rhs is None for e in eqs):
             return None
         key = ("sides", form, group)  # the squares do not depend on what is known (every choice of free joints)
+        if key not in self.sos_cache and max(sum(len(e.lhs.terms()) ** 2 for e in eqs),
+                                             sum(len(e.rhs.terms()) ** 2 for e in eqs)) > SOS_MAX_TERMS:
+            self.sos_cache[key] = (None, None, None, frozenset())
         if key not in self.sos_cache:
             lhs = alg.nf(sum((e.lhs * e.lhs for e in eqs), alg.R.zero))
             rhs = alg.nf(sum((e.rhs * e.rhs for e in eqs), alg.R.zero))
@@ -330,6 +337,8 @@ class Deriver:
 
     def _sos_one(self, eqs, unknown, form, group, whole=False):
         alg = self.alg
+        if sum(len(eq.poly.terms()) ** 2 for eq in eqs) > SOS_MAX_TERMS:
+            return None
         unk_idx = [i for i, t in alg.token_of_gen.items() if t in unknown]
         parts = []
         for eq in eqs:
@@ -468,9 +477,12 @@ class Deriver:
         self.cand_cache[key] = tuple(signs) if ok else None
         return self.cand_cache[key]
 
-    def candidates(self, known_tokens, compounds, ctx: _Ctx):
+    def _check_time(self) -> None:
         if time.monotonic() > self.deadline:
             raise DerivationError(f"derivation of {self.robot.name} ran past its time limit of {self.time_limit:g} s")
+
+    def candidates(self, known_tokens, compounds, ctx: _Ctx):
+        self._check_time()
         alg = self.alg
         pool = self._pool(compounds)
         eliminated = {c.eliminated for c in compounds}
@@ -997,11 +1009,17 @@ def choose_free(robot: Robot, dims: int, time_limit: float, progress, general: b
         tried.append((free, plan))
         plans.append(plan)
     total = math.comb(robot.n, k)
+    if not plans and general and dims == 6:
+        # every choice is tried on the general path (a numeric trial of its arrangements), also those whose
+        # closed-form search the time limit cut short: a long chain without structure has no closed form anyway
+        if len(tried) < total:
+            progress(f"the closed-form search ran out of time after {len(tried)} of the {total} choices of {k} free "
+                     f"joint{'s' if k > 1 else ''}")
+        choices = tuple(itertools.combinations(range(1, robot.n + 1), k))
+        return _choose_free_general(robot, deriver, choices, t_start, progress, searched=len(tried))
     if not plans and len(tried) < total:
         raise DerivationError(f"{robot.source}: derivation of {robot.name} ran past its time limit of {time_limit:g} s "
                               f"after {len(tried)} of the {total} choices of {k} free joint{'s' if k > 1 else ''}")
-    if not plans and general and dims == 6:
-        return _choose_free_general(robot, deriver, tuple(f for f, _ in tried), t_start, progress)
     if not plans:
         raise DerivationError(f"{robot.source}: {robot.name} has {robot.n} joints for a {dims}-dimensional task, and no "
                               f"choice of {k} free joint{'s' if k > 1 else ''} leaves a closed form (--numeric writes "
@@ -1017,7 +1035,8 @@ def choose_free(robot: Robot, dims: int, time_limit: float, progress, general: b
     return dataclasses.replace(best, free_note=note)
 
 
-def _choose_free_general(robot: Robot, deriver: Deriver, choices: tuple, t_start: float, progress) -> Plan:
+def _choose_free_general(robot: Robot, deriver: Deriver, choices: tuple, t_start: float, progress,
+                         searched: int | None = None) -> Plan:
     """No choice of free joints leaves a closed form: each leaves a general 6R. The arrangements of
     the elimination of every choice are tried on sampled configurations (the free joints at their
     sampled values), and the choice of the best one (every configuration recovered, the smallest
@@ -1046,8 +1065,12 @@ def _choose_free_general(robot: Robot, deriver: Deriver, choices: tuple, t_start
     deriver.deadline = time.monotonic() + deriver.time_limit
     plan = deriver._elimination_plan(trials)
     choice = ", ".join(f"q{j}" for j in free)
+    searched = len(choices) if searched is None else searched
+    none = (f"None of the {len(choices)} choices leaves a closed form" if searched == len(choices) else
+            f"None of the {searched} of {len(choices)} choices the closed-form search reached within the time limit "
+            f"leaves a closed form")
     note = (f"The arm has {robot.n} joints for a 6-dimensional task: {k} joint{'s are' if k > 1 else ' is'} free. "
-            f"None of the {len(choices)} choices leaves a closed form; each leaves a general 6R, solved by the general "
+            f"{none}; each leaves a general 6R, solved by the general "
             f"path (Raghavan-Roth elimination) with the free joint{'s' if k > 1 else ''} as input. Of the "
             f"{len(trials)} arrangements of the elimination tried ({n_ok} choice{'s' if n_ok != 1 else ''} with one "
             f"that recovers every sampled configuration), that of {choice} is the best conditioned: "
