@@ -331,3 +331,18 @@ def test_a_closed_form_search_that_runs_out_of_time_falls_back_to_the_general_pa
     assert any("ran out of time after 1 of the 7 choices" in m for m in messages), messages
     assert "None of the 1 of 7 choices the closed-form search reached within the time limit" in plan.free_note
     assert "84 arrangements" in plan.free_note
+
+
+def test_more_pose_quantities_than_the_first_ring_holds(monkeypatch):
+    """A free joint's link and the pose's on one side can need more named pose quantities than the ring was
+    made with (a calibrated xArm7 URDF needed 127 of 126 and crashed with a KeyError): the sides are built
+    again in a ring twice the size, with the same result."""
+    from ikgen import elimination as E
+
+    plan = _plan(KASSOW)
+    robot = _robot(KASSOW)
+    arr = next(st.elimination for st in plan.steps if st.method == "elimination").arrangement
+    want = E.coefficient_matrices(robot, arr)
+    monkeypatch.setattr(E, "MAX_POSE_QUANTITIES", 4)
+    got = E.coefficient_matrices(robot, arr)
+    assert len(got[2]) > 4 and got == want

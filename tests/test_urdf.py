@@ -608,3 +608,41 @@ def test_exact_snap_constant_is_documented():
     assert DEFAULT_SNAP == 1e-4 and "(default **1e-4**" in text
     assert "## URDF input" in text and "ikgen dh" in text and "JOINT_NAMES" in text
     assert EXACT_SNAP < DEFAULT_SNAP
+
+
+def test_a_snapped_seven_joint_urdf_polishes_with_the_free_joint_held(tmp_path):
+    """A calibrated iiwa: joint 4's twist 4e-5 rad off (snapped to the iiwa's structure, with its closed form).
+    The polish onto the exact chain must keep the free joint at the value asked for: with every joint moving,
+    Newton moved it by ~1e-4 and the generating configuration was recalled for few poses. Recall >= 0.999 and
+    0 wrong through yourdfpy's FK of the calibrated URDF, in Python and C."""
+    import ikgen
+    from ikgen.pipeline import build_plan, outputs, write_outputs
+
+    text = open(_file("kuka_iiwa_pybullet"), encoding="utf-8").read()
+    assert text.count('<origin rpy="1.57079632679 0 0" xyz="0 0 0.2155"/>') == 2
+    text = text.replace('<origin rpy="1.57079632679 0 0" xyz="0 0 0.2155"/>',
+                        '<origin rpy="1.57083632679 0 0" xyz="0 0 0.2155"/>', 1)
+    path = tmp_path / "iiwa_calibrated.urdf"
+    path.write_text(text, encoding="utf-8")
+    robot = load_urdf(str(path))
+    assert robot.snap.changed and robot.n == 7
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.robot.free and not plan.general
+    out = tmp_path / "out"
+    write_outputs(outputs(plan, ("python", "c")), str(out))
+    module = load_module(str(out / f"{robot.name}_ik.py"), "calibrated_iiwa_ik")
+    native = ikgen.load(str(out))
+    oracle = Oracle(str(path))
+    base, tip = robot.base_link, robot.tip_link
+    k = np.array(plan.robot.free) - 1
+    rng = np.random.default_rng(3)
+    n, recalled, wrong = 200, {"python": 0, "c": 0}, 0
+    for _ in range(n):
+        q = _random_q(robot, rng)
+        T = oracle(robot.joint_names, q, base, tip)
+        for lang, solver in (("python", module), ("c", native)):
+            Q = solver.solve(T, list(q[k]))
+            wrong += sum(np.abs(oracle(robot.joint_names, s, base, tip) - T).max() > 1e-9 for s in Q)
+            recalled[lang] += any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q)
+            assert all(np.allclose(s[k], q[k], atol=1e-12) for s in Q)  # held where asked
+    assert wrong == 0 and min(recalled.values()) >= 0.999 * n, recalled

@@ -260,7 +260,7 @@ def _polish(raw, T, limits, near, tol):
     for i in range(0, len(raw), N_JOINTS + 1):
         if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False) is None:
             continue
-        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS)
+        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS, scale=_HELD_SCALE)
         # at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits)
         if q is not None and not any(max(abs(_wrap_angle(a - b)) if rev else abs(a - b) / _LENGTH_SCALE
@@ -712,6 +712,7 @@ NUMERIC_RESTARTS = 40  # new starts after a start that failed
 _NUMERIC_LO = (-3.141592653589793, -3.141592653589793, -3.141592653589793)  # restart guesses are drawn uniformly in [lo, hi): the joint limits,
 _NUMERIC_HI = (3.141592653589793, 3.141592653589793, 3.141592653589793)  # else (-pi, pi) (revolute) or (-L, L) (prismatic, L = length scale)
 _COL_SCALE = (1.0, 1.0, 1.0)  # prismatic joints are stepped in units of the length scale
+_HELD_SCALE = (1.0, 1.0, 1.0)  # the same with a redundant arm's free joints held (0): the polish of candidates
 _DAMP = 0.01  # squared singular value (Cholesky pivot) below which the step is damped
 _MAX_STEP = 0.5  # largest change of a joint in one step [rad] or [length scale]
 _STALL = 12  # steps without halving the best error before a start is given up
@@ -882,9 +883,9 @@ def _target(T):
     return p, R, z, u, v, math.atan2(R[1][0], R[0][0])
 
 
-def _task_error(P, J, tgt):
+def _task_error(P, J, tgt, scale=_COL_SCALE):
     """The task error F (position rows / length scale, angles in rad), its Jacobian rows (columns
-    scaled by _COL_SCALE) and whether a zero error is the target (False at the opposite direction)."""
+    scaled by `scale`, _COL_SCALE by default) and whether a zero error is the target (False at the opposite direction)."""
     p, G, z, u, v, phi = tgt
     n = N_JOINTS
     F = []
@@ -894,12 +895,12 @@ def _task_error(P, J, tgt):
         axes = (0, 1) if TASK == "planar" else (0, 1, 2)
         for r in axes:
             F.append((P[r][3] - p[r]) / _LENGTH_SCALE)
-            rows.append([J[r][c] * _COL_SCALE[c] / _LENGTH_SCALE for c in range(n)])
+            rows.append([J[r][c] * scale[c] / _LENGTH_SCALE for c in range(n)])
     if TASK in ("pose", "rotation"):
         R = [P[0][:3], P[1][:3], P[2][:3]]
         F += _rotvec(R, G)
         for r in (3, 4, 5):
-            rows.append([J[r][c] * _COL_SCALE[c] for c in range(n)])
+            rows.append([J[r][c] * scale[c] for c in range(n)])
     elif TASK == "position+direction":
         # the tool z axis t in the target's (u, v, z) frame, as 2 tan(angle / 2) times the direction
         # across z: zero only at t = z, and no root at the opposite direction (there it is unbounded)
@@ -917,7 +918,7 @@ def _task_error(P, J, tgt):
             h = [t[1] * w[2] - t[2] * w[1], t[2] * w[0] - t[0] * w[2], t[0] * w[1] - t[1] * w[0]]
             e = 2.0 * a / (d * d)
             k = [2.0 * h[0] / d - e * g[0], 2.0 * h[1] / d - e * g[1], 2.0 * h[2] / d - e * g[2]]
-            rows.append([(k[0] * J[3][c] + k[1] * J[4][c] + k[2] * J[5][c]) * _COL_SCALE[c] for c in range(n)])
+            rows.append([(k[0] * J[3][c] + k[1] * J[4][c] + k[2] * J[5][c]) * scale[c] for c in range(n)])
     elif TASK == "planar":
         x0, x1, x2 = P[0][0], P[1][0], P[2][0]
         F.append(_wrap_angle(math.atan2(x1, x0) - phi))
@@ -927,7 +928,7 @@ def _task_error(P, J, tgt):
             # d phi = (x0 d x1 - x1 d x0) / h with d x = omega x x
             dx0 = J[4][c] * x2 - J[5][c] * x1
             dx1 = J[5][c] * x0 - J[3][c] * x2
-            row.append((x0 * dx1 - x1 * dx0) / h * _COL_SCALE[c] if h > 1e-24 else 0.0)
+            row.append((x0 * dx1 - x1 * dx0) / h * scale[c] if h > 1e-24 else 0.0)
         rows.append(row)
     return F, rows, ok
 
@@ -1034,11 +1035,12 @@ def _max_abs(F):
     return err
 
 
-def _newton(q, tgt, tol, max_iter):
+def _newton(q, tgt, tol, max_iter, scale=_COL_SCALE):
     """Newton-Raphson from q: (q, steps, converged). Gives up after max_iter steps, a non-finite
-    error, or _STALL steps without halving the best error."""
+    error, or _STALL steps without halving the best error. scale: the column scales (_HELD_SCALE keeps the
+    free joints of a redundant arm where they are)."""
     q = list(q)
-    F, rows, ok = _task_error(*_pose_jacobian(q), tgt)
+    F, rows, ok = _task_error(*_pose_jacobian(q), tgt, scale)
     err = _max_abs(F)
     best, stalled, it = err, 0, 0
     while True:
@@ -1052,9 +1054,9 @@ def _newton(q, tgt, tol, max_iter):
         big = _max_abs(dq)
         f = _MAX_STEP / big if big > _MAX_STEP else 1.0
         for j in range(N_JOINTS):
-            q[j] -= f * dq[j] * _COL_SCALE[j]
+            q[j] -= f * dq[j] * scale[j]
         it += 1
-        F, rows, ok = _task_error(*_pose_jacobian(q), tgt)
+        F, rows, ok = _task_error(*_pose_jacobian(q), tgt, scale)
         err = _max_abs(F)
         if err < 0.5 * best:
             best, stalled = err, 0

@@ -348,7 +348,7 @@ static void planar_2r_ik_target_(const double *T, double *tgt)
 /* The task error F (position rows / length scale, angles in rad) and its Jacobian rows (m x N_JOINTS,
    columns scaled by col_scale_); returns m. *ok = 0 where a zero error is not the target (the opposite
    direction of the position+direction task). */
-static int planar_2r_ik_task_error_(const double *P, const double *J, const double *tgt, double *F, double *rows,
+static int planar_2r_ik_task_error_(const double *P, const double *J, const double *tgt, const double *scale, double *F, double *rows,
     int *ok)
 {
     const int n = PLANAR_2R_IK_N_JOINTS, task = PLANAR_2R_IK_TASK_;
@@ -359,14 +359,14 @@ static int planar_2r_ik_task_error_(const double *P, const double *J, const doub
         const int axes = task == 3 ? 2 : 3;
         for (r = 0; r < axes; ++r) {
             F[m] = (P[4 * r + 3] - p[r]) / PLANAR_2R_IK_LENGTH_SCALE_;
-            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * planar_2r_ik_col_scale_[c] / PLANAR_2R_IK_LENGTH_SCALE_;
+            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * scale[c] / PLANAR_2R_IK_LENGTH_SCALE_;
             ++m;
         }
     }
     if (task == 0 || task == 4) {
         planar_2r_ik_rotvec_(P, G, F + m);
         for (r = 3; r < 6; ++r) {
-            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * planar_2r_ik_col_scale_[c];
+            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * scale[c];
             ++m;
         }
     } else if (task == 2) {
@@ -388,7 +388,7 @@ static int planar_2r_ik_task_error_(const double *P, const double *J, const doub
             const double k0 = 2.0 * h0 / d - e * g[0], k1 = 2.0 * h1 / d - e * g[1], k2 = 2.0 * h2 / d - e * g[2];
             F[m] = 2.0 * a / d;
             for (c = 0; c < n; ++c) {
-                rows[n * m + c] = (k0 * J[3 * n + c] + k1 * J[4 * n + c] + k2 * J[5 * n + c]) * planar_2r_ik_col_scale_[c];
+                rows[n * m + c] = (k0 * J[3 * n + c] + k1 * J[4 * n + c] + k2 * J[5 * n + c]) * scale[c];
             }
             ++m;
         }
@@ -400,7 +400,7 @@ static int planar_2r_ik_task_error_(const double *P, const double *J, const doub
             /* d phi = (x0 d x1 - x1 d x0) / h with d x = omega x x */
             const double dx0 = J[4 * n + c] * x2 - J[5 * n + c] * x1;
             const double dx1 = J[5 * n + c] * x0 - J[3 * n + c] * x2;
-            rows[n * m + c] = h > 1e-24 ? (x0 * dx1 - x1 * dx0) / h * planar_2r_ik_col_scale_[c] : 0.0;
+            rows[n * m + c] = h > 1e-24 ? (x0 * dx1 - x1 * dx0) / h * scale[c] : 0.0;
         }
         ++m;
     }
@@ -510,21 +510,22 @@ static double planar_2r_ik_max_abs_(const double *F, int m)
 }
 
 /* The task error of q: its max-abs value, *ok as in task_error_. */
-static double planar_2r_ik_error_at_(const double *q, const double *tgt, const double *_params, double *F, double *rows, int *m, int *ok)
+static double planar_2r_ik_error_at_(const double *q, const double *tgt, const double *scale, const double *_params, double *F, double *rows, int *m,
+    int *ok)
 {
     double P[12], J[6 * PLANAR_2R_IK_N_JOINTS];
     planar_2r_ik_pose_jacobian_(q, _params, P, J);
-    *m = planar_2r_ik_task_error_(P, J, tgt, F, rows, ok);
+    *m = planar_2r_ik_task_error_(P, J, tgt, scale, F, rows, ok);
     return planar_2r_ik_max_abs_(F, *m);
 }
 
 /* Newton-Raphson from q (updated in place); returns 1 when converged, the steps taken in *steps. Gives up
    after max_iter steps, a non-finite error, or STALL steps without halving the best error. */
-static int planar_2r_ik_newton_(double *q, const double *tgt, double tol, int max_iter, const double *_params, int *steps)
+static int planar_2r_ik_newton_(double *q, const double *tgt, const double *scale, double tol, int max_iter, const double *_params, int *steps)
 {
     double F[6], rows[6 * PLANAR_2R_IK_N_JOINTS], dq[PLANAR_2R_IK_N_JOINTS], err, best, big, f;
     int m, ok, it = 0, stalled = 0, j;
-    err = planar_2r_ik_error_at_(q, tgt, _params, F, rows, &m, &ok);
+    err = planar_2r_ik_error_at_(q, tgt, scale, _params, F, rows, &m, &ok);
     best = err;
     for (;;) {
         if (err <= tol && ok) {
@@ -537,9 +538,9 @@ static int planar_2r_ik_newton_(double *q, const double *tgt, double tol, int ma
         }
         big = planar_2r_ik_max_abs_(dq, PLANAR_2R_IK_N_JOINTS);
         f = big > PLANAR_2R_IK_NUMERIC_MAX_STEP_ ? PLANAR_2R_IK_NUMERIC_MAX_STEP_ / big : 1.0;
-        for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) q[j] -= f * dq[j] * planar_2r_ik_col_scale_[j];
+        for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) q[j] -= f * dq[j] * scale[j];
         ++it;
-        err = planar_2r_ik_error_at_(q, tgt, _params, F, rows, &m, &ok);
+        err = planar_2r_ik_error_at_(q, tgt, scale, _params, F, rows, &m, &ok);
         if (err < 0.5 * best) {
             best = err;
             stalled = 0;
@@ -573,7 +574,7 @@ static int planar_2r_ik_accept_(const double *q, const double *tgt, double tol, 
         }
         out[j] = v;
     }
-    return planar_2r_ik_error_at_(out, tgt, _params, F, rows, &m, &ok) <= tol && ok;
+    return planar_2r_ik_error_at_(out, tgt, planar_2r_ik_col_scale_, _params, F, rows, &m, &ok) <= tol && ok;
 }
 
 int planar_2r_ik_solve_numeric_ex(const double T[16], const double *params, const double *q0,
@@ -606,7 +607,7 @@ int planar_2r_ik_solve_numeric_ex(const double T[16], const double *params, cons
             planar_2r_ik_draw_(&state, q);
         }
         it = 0;
-        if (planar_2r_ik_newton_(q, tgt, o.tol, o.max_iter, params, &it)
+        if (planar_2r_ik_newton_(q, tgt, planar_2r_ik_col_scale_, o.tol, o.max_iter, params, &it)
             && planar_2r_ik_accept_(q, tgt, o.tol, o.limits, params, out)) {
             steps += it;
             if (iterations != NULL) *iterations = steps;
@@ -882,6 +883,8 @@ void planar_2r_ik_default_options(planar_2r_ik_options *opt)
     opt->q_seed = NULL;
 }
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double planar_2r_ik_held_scale_[PLANAR_2R_IK_N_JOINTS] = {1.0, 1.0};
 #define PLANAR_2R_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define PLANAR_2R_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define PLANAR_2R_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -902,7 +905,7 @@ static int planar_2r_ik_polish_(const double *T, const double *_params, int limi
     for (i = 0; i < k; ++i) {
         double *q = &sols[PLANAR_2R_IK_N_JOINTS * i];
         if (near > 0.0 && !planar_2r_ik_accept_(q, tgt, near, 0, _params, out)) continue;
-        (void)planar_2r_ik_newton_(q, tgt, tol, PLANAR_2R_IK_POLISH_STEPS_, _params, &steps);
+        (void)planar_2r_ik_newton_(q, tgt, planar_2r_ik_held_scale_, tol, PLANAR_2R_IK_POLISH_STEPS_, _params, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (planar_2r_ik_accept_(q, tgt, PLANAR_2R_IK_POLISH_ACCEPT_, limits, _params, out)) {
             int dup = 0, u;

@@ -353,7 +353,7 @@ function _polish(raw, T, limits, near, tol) {
     const out = [];
     for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
         if (near !== null && _accept(raw.slice(i, i + N_JOINTS), tgt, near, false) === null) continue;
-        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, _POLISH_STEPS)[0];
+        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, _POLISH_STEPS, _HELD_SCALE)[0];
         // at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits);
         if (q === null) continue;
@@ -599,6 +599,7 @@ const NUMERIC_RESTARTS = 40;  // new starts after a start that failed
 const _NUMERIC_LO = [-3.141592653589793, -3.141592653589793, -3.141592653589793];  // restart guesses are drawn uniformly in [lo, hi): the joint limits,
 const _NUMERIC_HI = [3.141592653589793, 3.141592653589793, 3.141592653589793];  // else (-pi, pi) (revolute) or (-L, L) (prismatic, L = length scale)
 const _COL_SCALE = [1.0, 1.0, 1.0];  // prismatic joints are stepped in units of the length scale
+const _HELD_SCALE = [1.0, 1.0, 1.0];  // the same with a redundant arm's free joints held (0): the polish
 const _DAMP = 0.01;  // squared singular value (Cholesky pivot) below which the step is damped
 const _MAX_STEP = 0.5;  // largest change of a joint in one step [rad] or [length scale]
 const _STALL = 12;  // steps without halving the best error before a start is given up
@@ -762,7 +763,7 @@ function _target(T) {
     return [p, R, z, u, v, Math.atan2(R[1][0], R[0][0])];
 }
 
-function _task_error(P, J, tgt) {
+function _task_error(P, J, tgt, scale = _COL_SCALE) {
     // the task error F (position rows / length scale, angles in rad), its Jacobian rows (columns scaled
     // by _COL_SCALE) and whether a zero error is the target (false at the opposite direction)
     const [p, G, z, u, v, phi] = tgt;
@@ -775,7 +776,7 @@ function _task_error(P, J, tgt) {
         for (const r of axes) {
             F.push((P[r][3] - p[r]) / _LENGTH_SCALE);
             const row = [];
-            for (let c = 0; c < n; ++c) row.push(J[r][c] * _COL_SCALE[c] / _LENGTH_SCALE);
+            for (let c = 0; c < n; ++c) row.push(J[r][c] * scale[c] / _LENGTH_SCALE);
             rows.push(row);
         }
     }
@@ -784,7 +785,7 @@ function _task_error(P, J, tgt) {
         F.push(..._rotvec(R, G));
         for (const r of [3, 4, 5]) {
             const row = [];
-            for (let c = 0; c < n; ++c) row.push(J[r][c] * _COL_SCALE[c]);
+            for (let c = 0; c < n; ++c) row.push(J[r][c] * scale[c]);
             rows.push(row);
         }
     } else if (TASK === "position+direction") {
@@ -803,7 +804,7 @@ function _task_error(P, J, tgt) {
             const e = 2.0 * a / (d * d);
             const k = [2.0 * h[0] / d - e * g[0], 2.0 * h[1] / d - e * g[1], 2.0 * h[2] / d - e * g[2]];
             const row = [];
-            for (let c = 0; c < n; ++c) row.push((k[0] * J[3][c] + k[1] * J[4][c] + k[2] * J[5][c]) * _COL_SCALE[c]);
+            for (let c = 0; c < n; ++c) row.push((k[0] * J[3][c] + k[1] * J[4][c] + k[2] * J[5][c]) * scale[c]);
             rows.push(row);
         }
     } else if (TASK === "planar") {
@@ -815,7 +816,7 @@ function _task_error(P, J, tgt) {
             // d phi = (x0 d x1 - x1 d x0) / h with d x = omega x x
             const dx0 = J[4][c] * x2 - J[5][c] * x1;
             const dx1 = J[5][c] * x0 - J[3][c] * x2;
-            row.push(h > 1e-24 ? (x0 * dx1 - x1 * dx0) / h * _COL_SCALE[c] : 0.0);
+            row.push(h > 1e-24 ? (x0 * dx1 - x1 * dx0) / h * scale[c] : 0.0);
         }
         rows.push(row);
     }
@@ -924,12 +925,12 @@ function _max_abs(F) {
     return err;
 }
 
-function _newton(q, tgt, tol, maxIter) {
+function _newton(q, tgt, tol, maxIter, scale = _COL_SCALE) {
     // Newton-Raphson from q: [q, steps, converged]; gives up after maxIter steps, a non-finite error,
     // or _STALL steps without halving the best error
     q = q.slice();
     let [P, J] = _pose_jacobian(q);
-    let [F, rows, ok] = _task_error(P, J, tgt);
+    let [F, rows, ok] = _task_error(P, J, tgt, scale);
     let err = _max_abs(F);
     let best = err, stalled = 0, it = 0;
     for (;;) {
@@ -939,10 +940,10 @@ function _newton(q, tgt, tol, maxIter) {
         if (dq === null) return [q, it, false];
         const big = _max_abs(dq);
         const f = big > _MAX_STEP ? _MAX_STEP / big : 1.0;
-        for (let j = 0; j < N_JOINTS; ++j) q[j] -= f * dq[j] * _COL_SCALE[j];
+        for (let j = 0; j < N_JOINTS; ++j) q[j] -= f * dq[j] * scale[j];
         it += 1;
         [P, J] = _pose_jacobian(q);
-        [F, rows, ok] = _task_error(P, J, tgt);
+        [F, rows, ok] = _task_error(P, J, tgt, scale);
         err = _max_abs(F);
         if (err < 0.5 * best) {
             best = err;

@@ -514,7 +514,7 @@ static void puma560_ik_target_(const double *T, double *tgt)
 /* The task error F (position rows / length scale, angles in rad) and its Jacobian rows (m x N_JOINTS,
    columns scaled by col_scale_); returns m. *ok = 0 where a zero error is not the target (the opposite
    direction of the position+direction task). */
-static int puma560_ik_task_error_(const double *P, const double *J, const double *tgt, double *F, double *rows,
+static int puma560_ik_task_error_(const double *P, const double *J, const double *tgt, const double *scale, double *F, double *rows,
     int *ok)
 {
     const int n = PUMA560_IK_N_JOINTS, task = PUMA560_IK_TASK_;
@@ -525,14 +525,14 @@ static int puma560_ik_task_error_(const double *P, const double *J, const double
         const int axes = task == 3 ? 2 : 3;
         for (r = 0; r < axes; ++r) {
             F[m] = (P[4 * r + 3] - p[r]) / PUMA560_IK_LENGTH_SCALE_;
-            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * puma560_ik_col_scale_[c] / PUMA560_IK_LENGTH_SCALE_;
+            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * scale[c] / PUMA560_IK_LENGTH_SCALE_;
             ++m;
         }
     }
     if (task == 0 || task == 4) {
         puma560_ik_rotvec_(P, G, F + m);
         for (r = 3; r < 6; ++r) {
-            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * puma560_ik_col_scale_[c];
+            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * scale[c];
             ++m;
         }
     } else if (task == 2) {
@@ -554,7 +554,7 @@ static int puma560_ik_task_error_(const double *P, const double *J, const double
             const double k0 = 2.0 * h0 / d - e * g[0], k1 = 2.0 * h1 / d - e * g[1], k2 = 2.0 * h2 / d - e * g[2];
             F[m] = 2.0 * a / d;
             for (c = 0; c < n; ++c) {
-                rows[n * m + c] = (k0 * J[3 * n + c] + k1 * J[4 * n + c] + k2 * J[5 * n + c]) * puma560_ik_col_scale_[c];
+                rows[n * m + c] = (k0 * J[3 * n + c] + k1 * J[4 * n + c] + k2 * J[5 * n + c]) * scale[c];
             }
             ++m;
         }
@@ -566,7 +566,7 @@ static int puma560_ik_task_error_(const double *P, const double *J, const double
             /* d phi = (x0 d x1 - x1 d x0) / h with d x = omega x x */
             const double dx0 = J[4 * n + c] * x2 - J[5 * n + c] * x1;
             const double dx1 = J[5 * n + c] * x0 - J[3 * n + c] * x2;
-            rows[n * m + c] = h > 1e-24 ? (x0 * dx1 - x1 * dx0) / h * puma560_ik_col_scale_[c] : 0.0;
+            rows[n * m + c] = h > 1e-24 ? (x0 * dx1 - x1 * dx0) / h * scale[c] : 0.0;
         }
         ++m;
     }
@@ -676,21 +676,22 @@ static double puma560_ik_max_abs_(const double *F, int m)
 }
 
 /* The task error of q: its max-abs value, *ok as in task_error_. */
-static double puma560_ik_error_at_(const double *q, const double *tgt, double *F, double *rows, int *m, int *ok)
+static double puma560_ik_error_at_(const double *q, const double *tgt, const double *scale, double *F, double *rows, int *m,
+    int *ok)
 {
     double P[12], J[6 * PUMA560_IK_N_JOINTS];
     puma560_ik_pose_jacobian_(q, P, J);
-    *m = puma560_ik_task_error_(P, J, tgt, F, rows, ok);
+    *m = puma560_ik_task_error_(P, J, tgt, scale, F, rows, ok);
     return puma560_ik_max_abs_(F, *m);
 }
 
 /* Newton-Raphson from q (updated in place); returns 1 when converged, the steps taken in *steps. Gives up
    after max_iter steps, a non-finite error, or STALL steps without halving the best error. */
-static int puma560_ik_newton_(double *q, const double *tgt, double tol, int max_iter, int *steps)
+static int puma560_ik_newton_(double *q, const double *tgt, const double *scale, double tol, int max_iter, int *steps)
 {
     double F[6], rows[6 * PUMA560_IK_N_JOINTS], dq[PUMA560_IK_N_JOINTS], err, best, big, f;
     int m, ok, it = 0, stalled = 0, j;
-    err = puma560_ik_error_at_(q, tgt, F, rows, &m, &ok);
+    err = puma560_ik_error_at_(q, tgt, scale, F, rows, &m, &ok);
     best = err;
     for (;;) {
         if (err <= tol && ok) {
@@ -703,9 +704,9 @@ static int puma560_ik_newton_(double *q, const double *tgt, double tol, int max_
         }
         big = puma560_ik_max_abs_(dq, PUMA560_IK_N_JOINTS);
         f = big > PUMA560_IK_NUMERIC_MAX_STEP_ ? PUMA560_IK_NUMERIC_MAX_STEP_ / big : 1.0;
-        for (j = 0; j < PUMA560_IK_N_JOINTS; ++j) q[j] -= f * dq[j] * puma560_ik_col_scale_[j];
+        for (j = 0; j < PUMA560_IK_N_JOINTS; ++j) q[j] -= f * dq[j] * scale[j];
         ++it;
-        err = puma560_ik_error_at_(q, tgt, F, rows, &m, &ok);
+        err = puma560_ik_error_at_(q, tgt, scale, F, rows, &m, &ok);
         if (err < 0.5 * best) {
             best = err;
             stalled = 0;
@@ -739,7 +740,7 @@ static int puma560_ik_accept_(const double *q, const double *tgt, double tol, in
         }
         out[j] = v;
     }
-    return puma560_ik_error_at_(out, tgt, F, rows, &m, &ok) <= tol && ok;
+    return puma560_ik_error_at_(out, tgt, puma560_ik_col_scale_, F, rows, &m, &ok) <= tol && ok;
 }
 
 int puma560_ik_solve_numeric_ex(const double T[16], const double *q0,
@@ -772,7 +773,7 @@ int puma560_ik_solve_numeric_ex(const double T[16], const double *q0,
             puma560_ik_draw_(&state, q);
         }
         it = 0;
-        if (puma560_ik_newton_(q, tgt, o.tol, o.max_iter, &it)
+        if (puma560_ik_newton_(q, tgt, puma560_ik_col_scale_, o.tol, o.max_iter, &it)
             && puma560_ik_accept_(q, tgt, o.tol, o.limits, out)) {
             steps += it;
             if (iterations != NULL) *iterations = steps;
@@ -1350,6 +1351,8 @@ void puma560_ik_default_options(puma560_ik_options *opt)
     opt->q_seed = NULL;
 }
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double puma560_ik_held_scale_[PUMA560_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 #define PUMA560_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define PUMA560_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define PUMA560_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1370,7 +1373,7 @@ static int puma560_ik_polish_(const double *T, int limits, double near, double t
     for (i = 0; i < k; ++i) {
         double *q = &sols[PUMA560_IK_N_JOINTS * i];
         if (near > 0.0 && !puma560_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)puma560_ik_newton_(q, tgt, tol, PUMA560_IK_POLISH_STEPS_, &steps);
+        (void)puma560_ik_newton_(q, tgt, puma560_ik_held_scale_, tol, PUMA560_IK_POLISH_STEPS_, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (puma560_ik_accept_(q, tgt, PUMA560_IK_POLISH_ACCEPT_, limits, out)) {
             int dup = 0, u;

@@ -356,7 +356,7 @@ static void zyz_wrist_ik_target_(const double *T, double *tgt)
 /* The task error F (position rows / length scale, angles in rad) and its Jacobian rows (m x N_JOINTS,
    columns scaled by col_scale_); returns m. *ok = 0 where a zero error is not the target (the opposite
    direction of the position+direction task). */
-static int zyz_wrist_ik_task_error_(const double *P, const double *J, const double *tgt, double *F, double *rows,
+static int zyz_wrist_ik_task_error_(const double *P, const double *J, const double *tgt, const double *scale, double *F, double *rows,
     int *ok)
 {
     const int n = ZYZ_WRIST_IK_N_JOINTS, task = ZYZ_WRIST_IK_TASK_;
@@ -367,14 +367,14 @@ static int zyz_wrist_ik_task_error_(const double *P, const double *J, const doub
         const int axes = task == 3 ? 2 : 3;
         for (r = 0; r < axes; ++r) {
             F[m] = (P[4 * r + 3] - p[r]) / ZYZ_WRIST_IK_LENGTH_SCALE_;
-            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * zyz_wrist_ik_col_scale_[c] / ZYZ_WRIST_IK_LENGTH_SCALE_;
+            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * scale[c] / ZYZ_WRIST_IK_LENGTH_SCALE_;
             ++m;
         }
     }
     if (task == 0 || task == 4) {
         zyz_wrist_ik_rotvec_(P, G, F + m);
         for (r = 3; r < 6; ++r) {
-            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * zyz_wrist_ik_col_scale_[c];
+            for (c = 0; c < n; ++c) rows[n * m + c] = J[n * r + c] * scale[c];
             ++m;
         }
     } else if (task == 2) {
@@ -396,7 +396,7 @@ static int zyz_wrist_ik_task_error_(const double *P, const double *J, const doub
             const double k0 = 2.0 * h0 / d - e * g[0], k1 = 2.0 * h1 / d - e * g[1], k2 = 2.0 * h2 / d - e * g[2];
             F[m] = 2.0 * a / d;
             for (c = 0; c < n; ++c) {
-                rows[n * m + c] = (k0 * J[3 * n + c] + k1 * J[4 * n + c] + k2 * J[5 * n + c]) * zyz_wrist_ik_col_scale_[c];
+                rows[n * m + c] = (k0 * J[3 * n + c] + k1 * J[4 * n + c] + k2 * J[5 * n + c]) * scale[c];
             }
             ++m;
         }
@@ -408,7 +408,7 @@ static int zyz_wrist_ik_task_error_(const double *P, const double *J, const doub
             /* d phi = (x0 d x1 - x1 d x0) / h with d x = omega x x */
             const double dx0 = J[4 * n + c] * x2 - J[5 * n + c] * x1;
             const double dx1 = J[5 * n + c] * x0 - J[3 * n + c] * x2;
-            rows[n * m + c] = h > 1e-24 ? (x0 * dx1 - x1 * dx0) / h * zyz_wrist_ik_col_scale_[c] : 0.0;
+            rows[n * m + c] = h > 1e-24 ? (x0 * dx1 - x1 * dx0) / h * scale[c] : 0.0;
         }
         ++m;
     }
@@ -518,21 +518,22 @@ static double zyz_wrist_ik_max_abs_(const double *F, int m)
 }
 
 /* The task error of q: its max-abs value, *ok as in task_error_. */
-static double zyz_wrist_ik_error_at_(const double *q, const double *tgt, double *F, double *rows, int *m, int *ok)
+static double zyz_wrist_ik_error_at_(const double *q, const double *tgt, const double *scale, double *F, double *rows, int *m,
+    int *ok)
 {
     double P[12], J[6 * ZYZ_WRIST_IK_N_JOINTS];
     zyz_wrist_ik_pose_jacobian_(q, P, J);
-    *m = zyz_wrist_ik_task_error_(P, J, tgt, F, rows, ok);
+    *m = zyz_wrist_ik_task_error_(P, J, tgt, scale, F, rows, ok);
     return zyz_wrist_ik_max_abs_(F, *m);
 }
 
 /* Newton-Raphson from q (updated in place); returns 1 when converged, the steps taken in *steps. Gives up
    after max_iter steps, a non-finite error, or STALL steps without halving the best error. */
-static int zyz_wrist_ik_newton_(double *q, const double *tgt, double tol, int max_iter, int *steps)
+static int zyz_wrist_ik_newton_(double *q, const double *tgt, const double *scale, double tol, int max_iter, int *steps)
 {
     double F[6], rows[6 * ZYZ_WRIST_IK_N_JOINTS], dq[ZYZ_WRIST_IK_N_JOINTS], err, best, big, f;
     int m, ok, it = 0, stalled = 0, j;
-    err = zyz_wrist_ik_error_at_(q, tgt, F, rows, &m, &ok);
+    err = zyz_wrist_ik_error_at_(q, tgt, scale, F, rows, &m, &ok);
     best = err;
     for (;;) {
         if (err <= tol && ok) {
@@ -545,9 +546,9 @@ static int zyz_wrist_ik_newton_(double *q, const double *tgt, double tol, int ma
         }
         big = zyz_wrist_ik_max_abs_(dq, ZYZ_WRIST_IK_N_JOINTS);
         f = big > ZYZ_WRIST_IK_NUMERIC_MAX_STEP_ ? ZYZ_WRIST_IK_NUMERIC_MAX_STEP_ / big : 1.0;
-        for (j = 0; j < ZYZ_WRIST_IK_N_JOINTS; ++j) q[j] -= f * dq[j] * zyz_wrist_ik_col_scale_[j];
+        for (j = 0; j < ZYZ_WRIST_IK_N_JOINTS; ++j) q[j] -= f * dq[j] * scale[j];
         ++it;
-        err = zyz_wrist_ik_error_at_(q, tgt, F, rows, &m, &ok);
+        err = zyz_wrist_ik_error_at_(q, tgt, scale, F, rows, &m, &ok);
         if (err < 0.5 * best) {
             best = err;
             stalled = 0;
@@ -581,7 +582,7 @@ static int zyz_wrist_ik_accept_(const double *q, const double *tgt, double tol, 
         }
         out[j] = v;
     }
-    return zyz_wrist_ik_error_at_(out, tgt, F, rows, &m, &ok) <= tol && ok;
+    return zyz_wrist_ik_error_at_(out, tgt, zyz_wrist_ik_col_scale_, F, rows, &m, &ok) <= tol && ok;
 }
 
 int zyz_wrist_ik_solve_numeric_ex(const double T[16], const double *q0,
@@ -614,7 +615,7 @@ int zyz_wrist_ik_solve_numeric_ex(const double T[16], const double *q0,
             zyz_wrist_ik_draw_(&state, q);
         }
         it = 0;
-        if (zyz_wrist_ik_newton_(q, tgt, o.tol, o.max_iter, &it)
+        if (zyz_wrist_ik_newton_(q, tgt, zyz_wrist_ik_col_scale_, o.tol, o.max_iter, &it)
             && zyz_wrist_ik_accept_(q, tgt, o.tol, o.limits, out)) {
             steps += it;
             if (iterations != NULL) *iterations = steps;
@@ -872,6 +873,8 @@ void zyz_wrist_ik_default_options(zyz_wrist_ik_options *opt)
     opt->q_seed = NULL;
 }
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double zyz_wrist_ik_held_scale_[ZYZ_WRIST_IK_N_JOINTS] = {1.0, 1.0, 1.0};
 #define ZYZ_WRIST_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define ZYZ_WRIST_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define ZYZ_WRIST_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -892,7 +895,7 @@ static int zyz_wrist_ik_polish_(const double *T, int limits, double near, double
     for (i = 0; i < k; ++i) {
         double *q = &sols[ZYZ_WRIST_IK_N_JOINTS * i];
         if (near > 0.0 && !zyz_wrist_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)zyz_wrist_ik_newton_(q, tgt, tol, ZYZ_WRIST_IK_POLISH_STEPS_, &steps);
+        (void)zyz_wrist_ik_newton_(q, tgt, zyz_wrist_ik_held_scale_, tol, ZYZ_WRIST_IK_POLISH_STEPS_, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (zyz_wrist_ik_accept_(q, tgt, ZYZ_WRIST_IK_POLISH_ACCEPT_, limits, out)) {
             int dup = 0, u;

@@ -238,13 +238,19 @@ class _Ring:
         return _rotz(c, s, R.zero, R.one), v, v, self.alg.nf(d * d)
 
 
+class _TooFew(Exception):
+    """More pose-dependent quantities than the ring has generators for (a free joint's link and the pose's
+    on one side of the loop can need more than MAX_POSE_QUANTITIES)."""
+
+
 class _Sides:
     """Builds the 14 quantities of both sides. Right after the link that holds the pose, each
     pose-dependent coefficient becomes a named quantity (a generator `_pq<k>`), so that the
     coefficient matrices are linear in a few pose quantities instead of expanded polynomials."""
 
-    def __init__(self, robot):
-        self.alg = Algebra(robot, extra=tuple(f"{POSE_QUANTITY}{k}" for k in range(MAX_POSE_QUANTITIES)))
+    def __init__(self, robot, quantities: int = MAX_POSE_QUANTITIES):
+        self.quantities = quantities  # generators _pq<k> the ring holds (build raises _TooFew past them)
+        self.alg = Algebra(robot, extra=tuple(f"{POSE_QUANTITY}{k}" for k in range(quantities)))
         self.ring = _Ring(self.alg)
         self.runtime_gens = [self.alg.index[n] for n in POSE_NAMES]  # and the free joints' (see build)
         self.definitions: list[tuple[str, object]] = []
@@ -268,6 +274,8 @@ class _Sides:
                 for k, j in enumerate(reversed(joints)):
                     mono *= _monomial(alg, j, (col // 3 ** k) % 3)
                 if any(any(monom[i] for i in self.runtime_gens) for monom in coef.itermonoms()):
+                    if len(self.definitions) >= self.quantities:
+                        raise _TooFew()
                     name = f"{POSE_QUANTITY}{len(self.definitions)}"
                     self.definitions.append((name, coef))
                     coef = alg.gen[name]
@@ -337,8 +345,14 @@ def coefficient_matrices(robot, arr: Arrangement):
 
     The entries are linear in the pose quantities ((name, expression in the pose) pairs, in order).
     """
-    sides = _Sides(robot)
-    lhs, rhs = sides.build(arr)
+    quantities = MAX_POSE_QUANTITIES
+    while True:
+        sides = _Sides(robot, quantities)
+        try:
+            lhs, rhs = sides.build(arr)
+            break
+        except _TooFew:
+            quantities *= 2
     alg = sides.alg
     u, (a, b), pair = arr.univariate, arr.others, arr.pair
     out = []

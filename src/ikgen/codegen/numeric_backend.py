@@ -35,6 +35,11 @@ TASK_TEXT = {
 assert set(TASK_TEXT) == set(TASKS)
 
 
+
+def _held(robot, L: float) -> list[float]:
+    """The column scales of a polish that holds a redundant arm's free joints at their values (0 there)."""
+    return [0.0 if j.index in robot.free else 1.0 if j.revolute else L for j in robot.joints]
+
 def restart_ranges(plan: Plan) -> tuple[list[float], list[float]]:
     """Per joint, the range restart guesses are drawn from: the limits, else (-pi, pi) for a
     revolute joint and (-L, L) for a prismatic one (L = the plan's length scale) [rad] / [m]."""
@@ -80,6 +85,7 @@ def python_context(plan: Plan, printer: PyPrinter) -> dict:
         restart_lo=_tuple_text(lo),
         restart_hi=_tuple_text(hi),
         col_scale=_tuple_text(1.0 if j.revolute else L for j in robot.joints),
+        held_scale=_tuple_text(_held(robot, L)),
         jac_lines=lines,
         jac_pose=pose,
         jac_rows=jrows,
@@ -164,6 +170,7 @@ def c_context(plan: Plan, printer: CPrinter) -> dict:
         restart_lo=", ".join(repr(float(v)) for v in lo),
         restart_hi=", ".join(repr(float(v)) for v in hi),
         col_scale=", ".join(repr(1.0 if j.revolute else L) for j in robot.joints),
+        held_scale=", ".join(repr(v) for v in _held(robot, L)),
         numeric_starts=NUMERIC_STARTS,
     )
 
@@ -196,6 +203,7 @@ def js_context(plan: Plan, printer) -> dict:
         restart_lo=_js_array(lo),
         restart_hi=_js_array(hi),
         col_scale=_js_array(1.0 if j.revolute else L for j in robot.joints),
+        held_scale=_js_array(_held(robot, L)),
         jac_lines=lines,
         jac_pose=pose,
         jac_rows=jrows,
