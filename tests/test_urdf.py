@@ -646,3 +646,33 @@ def test_a_snapped_seven_joint_urdf_polishes_with_the_free_joint_held(tmp_path):
             recalled[lang] += any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q)
             assert all(np.allclose(s[k], q[k], atol=1e-12) for s in Q)  # held where asked
     assert wrong == 0 and min(recalled.values()) >= 0.999 * n, recalled
+
+
+def test_a_general_arm_is_derived_on_its_unsnapped_model(tmp_path):
+    """xArm6's URDF snaps (1.5708 -> pi/2) but has no closed form either way: the general path is derived on the
+    unsnapped model, whose FK is the URDF's, so its solutions need no polish (and none is printed)."""
+    from ikgen.codegen.python_backend import emit_python
+    from ikgen.pipeline import build_plan
+
+    robot = load_urdf(_file("xarm6_pybullet"))
+    assert robot.snap.changed and robot.exact is not None
+    messages = []
+    plan = build_plan(robot, time_limit=900.0, progress=messages.append)
+    assert plan.general and plan.robot.exact is None and plan.robot.snap is None
+    assert plan.robot.joint_names == robot.joint_names
+    assert any("the general path on the URDF's unsnapped model" in m for m in messages)
+    source = emit_python(plan)
+    assert "raw = _polish(raw, T, limits, None, _POLISH_TOL" not in source
+    path = tmp_path / "unsnapped_xarm6_ik.py"
+    path.write_text(source, encoding="utf-8")
+    module = load_module(str(path), "unsnapped_xarm6_ik")
+    oracle = Oracle(_file("xarm6_pybullet"))
+    rng = np.random.default_rng(4)
+    recalled, n = 0, 100
+    for _ in range(n):
+        q = _random_q(robot, rng)
+        T = oracle(robot.joint_names, q, robot.base_link, robot.tip_link)
+        Q = module.solve(T)
+        assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
+        recalled += any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q)
+    assert recalled == n

@@ -969,6 +969,14 @@ def derive(robot: Robot, time_limit: float = 120.0, progress=None) -> Plan:
     return Deriver(robot, time_limit, progress).derive()
 
 
+def derive_general(robot: Robot, time_limit: float = 120.0, progress=None) -> Plan:
+    """The general 6R path for this robot (with its free joints, if any) without the closed-form search: for a
+    URDF's unsnapped model once the snapped one was found to have no closed form either."""
+    deriver = Deriver(robot, time_limit, progress)
+    deriver.general_free = bool(robot.free)
+    return deriver._elimination_plan()
+
+
 def task_dimensions(robot: Robot) -> int:
     """The dimension of the robot's task (6 for a pose, 2 for a planar arm's position, ...)."""
     from .task import analyse_task
