@@ -44,6 +44,7 @@ REAL = {
     "franka_panda_pybullet": ("panda_link0", "panda_hand"),
     "kuka_iiwa_pybullet": (None, None),
     "kinova_gen3_7dof": (None, None),
+    "doosan_e0509": (None, None),
 }
 EXACT_TOL = 1e-10  # exact model vs the URDF: rotation entries and positions [m]
 TABLE_TOL = 1e-9  # the `ikgen dh` table vs the URDF
@@ -511,6 +512,7 @@ E2E = {  # name: (base, tip, robot name)
     "fanuc_lrmate200id": ("base_link", "tool0", "lrmate"),
     "kuka_kr210l150": ("base_link", "tool0", "kr210"),
     "ur5_rounded": ("base_link", "tool0", "ur5_rounded"),
+    "doosan_e0509": ("base", "link6", "e0509"),
 }
 
 
@@ -676,3 +678,23 @@ def test_a_general_arm_is_derived_on_its_unsnapped_model(tmp_path):
         assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
         recalled += any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q)
     assert recalled == n
+
+
+def test_a_snapped_singular_case_holds_every_tried_value(tmp_path):
+    """Doosan's E0509 URDF writes its twists as rpy combinations of 1.5708: the snapped model's wrist is exactly
+    singular at q5 = 0, the URDF's only nearly so. There the exact chain's solution lies somewhere along the
+    snapped model's free family, and the polish reaches it only from a held value near it: the singular case
+    holds its free joint at each of its first values (0, ±π/2, π; not only the first that gives a candidate). Before, 5 % of the
+    round-angle configurations were lost and `ikgen generate` refused the arm."""
+    from ikgen.pipeline import build_plan, outputs, write_outputs
+    from ikgen.verify import verify
+
+    robot = load_urdf(_file("doosan_e0509"))
+    assert robot.snap.changed
+    plan = build_plan(robot, time_limit=900.0)
+    assert not plan.general and plan.robot.exact is not None
+    write_outputs(outputs(plan, ("python",)), str(tmp_path))
+    module = load_module(str(tmp_path / "e0509_ik.py"), "snapped_e0509_ik")
+    report = verify(plan.robot, module, n=300, seed=2, n_special=300)
+    assert report.wrong == 0 and report.special_wrong == 0 and report.recalled == report.samples, report.failures
+    assert report.special_recalled == report.special_samples, report.failures

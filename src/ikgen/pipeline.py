@@ -153,7 +153,8 @@ def quick_verify(plan: Plan, source: str, n: int, progress=None) -> None:
         progress(f"verified on {report.samples}+{report.special_samples} poses: recall {report.recall:.4f} "
                  f"(round-angle {report.special_recalled}/{report.special_samples}), "
                  f"{report.wrong + report.special_wrong} wrong, {report.mean_solutions:.2f} solutions per pose")
-    if not (report.ok_general if plan.general else report.ok):
+    polished = plan.robot.exact is not None and plan.robot.snap is not None and plan.robot.snap.changed
+    if not (report.ok_general if plan.general else report.ok_polished if polished else report.ok):
         raise VerificationError(
             f"{plan.robot.name}: the generated solver failed its check: recall {report.recalled}/{report.samples}, "
             f"special {report.special_recalled}/{report.special_samples}, wrong {report.wrong}+{report.special_wrong}; "

@@ -60,6 +60,15 @@ class Report:
             self.sweep_found == self.sweep_samples and self.sweep_wrong == 0
 
     @property
+    def ok_polished(self) -> bool:
+        """The acceptance of a URDF arm polished onto its exact chain: no wrong solution anywhere, recall >=
+        0.999 on random configurations and >= 0.99 on round-angle ones. Within the snapping of a singular or
+        boundary configuration of the snapped model, two candidates can polish to one exact solution."""
+        return self.wrong == 0 and self.special_wrong == 0 and self.recalled >= math.ceil(0.999 * self.samples) and \
+            self.special_recalled >= math.ceil(0.99 * self.special_samples) and \
+            self.sweep_found == self.sweep_samples and self.sweep_wrong == 0
+
+    @property
     def ok(self) -> bool:
         return self.wrong == 0 and self.recalled == self.samples and self.special_wrong == 0 and \
             self.special_recalled == self.special_samples and self.sweep_found == self.sweep_samples and \

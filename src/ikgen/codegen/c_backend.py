@@ -188,6 +188,18 @@ class _CTree:
                 self._pairs.pop()
                 self.add(indent + 1, "}")
                 self.add(indent, "}")
+            elif kind == "free_all":  # every held value: the polish keeps what converges
+                _, var, values, body = node
+                self.loops += 1
+                table, idx = f"_lv{self.loops}", f"_li{self.loops}"
+                self.add(indent, "{")
+                self.add(indent + 1, f"static const double {table}[{len(values)}] = {{{', '.join(_float(v) for v in values)}}};")
+                self.add(indent + 1, f"int {idx};")
+                self.add(indent + 1, f"for ({idx} = 0; {idx} < {len(values)}; ++{idx}) {{")
+                self.add(indent + 2, f"{self.write(var)} = {table}[{idx}];")
+                self.tree(body, indent + 2)
+                self.add(indent + 1, "}")
+                self.add(indent, "}")
             elif kind == "free_loop":
                 _, var, values, body = node
                 self.loops += 1
@@ -364,6 +376,8 @@ def _bound(nodes: list) -> int:
             total += 2 * _bound(node[3])
         elif kind == "free_loop":
             total += _bound(node[3])  # stops after the first value that added solutions
+        elif kind == "free_all":
+            total += len(node[2]) * _bound(node[3])
         elif kind == "roots":
             total += RR_MAX_ROOTS * _bound(node[-1])
         elif kind == "trig_roots":

@@ -126,6 +126,11 @@ class _JSTree:
                 self.add(indent, f"for ({self.write(var)} of ({self.expr(merge)} ? _ONE_ROOT : _TWO_ROOTS)) {{")
                 self.tree(body, indent + 1)
                 self.add(indent, "}")
+            elif kind == "free_all":  # every held value: the polish keeps what converges
+                _, var, values, body = node
+                self.add(indent, f"for ({self.write(var)} of [{', '.join(js_float(v) for v in values)}]) {{")
+                self.tree(body, indent + 1)
+                self.add(indent, "}")
             elif kind == "free_loop":
                 _, var, values, body = node
                 self.loops += 1

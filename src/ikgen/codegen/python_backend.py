@@ -77,7 +77,7 @@ def _map_exprs(node: tuple, f) -> tuple:
         return ("select", f(node[1]), pairs(node[2]), pairs(node[3]))
     if kind == "singular":
         return ("singular", f(node[1]), [_map_exprs(n, f) for n in node[2]], [_map_exprs(n, f) for n in node[3]])
-    if kind in ("loop2", "free_loop"):
+    if kind in ("loop2", "free_loop", "free_all"):
         merge = f(node[2]) if kind == "loop2" else node[2]
         return (kind, node[1], merge, [_map_exprs(n, f) for n in node[3]])
     if kind == "roots":
@@ -199,6 +199,10 @@ class _Lines:
                 _, var, merge, body = node
                 self.add(indent, f"for {var} in ((1.0,) if {self.cond(merge)} else (1.0, -1.0)):")
                 self.tree(body, indent + 1)
+            elif kind == "free_all":  # every held value: the polish keeps what converges
+                _, var, values, body = node
+                self.add(indent, f"for {var} in ({', '.join(repr(v) for v in values)},):")
+                self.tree(body, indent + 1)
             elif kind == "free_loop":
                 _, var, values, body = node
                 self.loops += 1
@@ -268,7 +272,7 @@ def _defs(node) -> set[str]:
     kind = node[0]
     if kind == "assign":
         return {n for n, _ in node[1]}
-    if kind in ("loop2", "free_loop"):
+    if kind in ("loop2", "free_loop", "free_all"):
         return {node[1]}
     if kind == "roots":
         return set(node[1])
@@ -362,7 +366,7 @@ def hoist(nodes: list, outer: set[str], hoistable: set[str], temps=None, allow: 
             if keep:
                 out.append(("assign", keep))
             continue
-        if kind in ("loop2", "free_loop", "roots", "trig_roots"):
+        if kind in ("loop2", "free_loop", "free_all", "roots", "trig_roots"):
             loop_vars = set(node[1]) if kind == "roots" else ({node[1], node[2]} if kind == "trig_roots" else {node[1]})
             inner_outer = defined | loop_vars
             body, up = hoist(node[-1], inner_outer, hoistable, temps, allow)

@@ -7,6 +7,8 @@ Nodes (tuples) are printed by each backend:
                                          lists (an empty orelse keeps the previous values)
     ("singular", cond, case, regular)    a step's singular case: `case` where cond holds, else `regular`
     ("loop2", var, merge_cond, body)     run body with var = +1, then var = -1 unless merge_cond
+    ("free_all", var, values, body)      for var in values: run body, every value (a URDF arm's band: see
+                                         TreeBuilder.singular)
     ("free_loop", var, values, body)     for var in values: run body (a free joint held at var); a
                                          candidate equal, outside its free family, to one the loop
                                          already gave is dropped (another member of a family found),
@@ -48,6 +50,7 @@ from .printing import Temps, cse_assign
 
 GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still gets the boundary solution
 # (Plan.guard_rel raises it for a URDF arm's snapped model, whose solutions are then polished on the exact chain)
+BAND_HELD = 4  # held values of a singular case in a URDF arm's band: each candidate costs a polish
 FREE_SHIFT = 3.1e-7  # [rad] (times the length scale [m] for a prismatic one): see TreeBuilder._elimination
 GREL = sp.Symbol("_grel")  # the reach guards' slack at run time: TreeBuilder.guard_rel, or a relaxed retry's
 
@@ -76,7 +79,7 @@ def sub_blocks(node: tuple) -> list[list]:
         return [node[2]]
     if kind == "singular":
         return [node[2], node[3]]
-    if kind in ("loop2", "free_loop", "roots", "trig_roots"):
+    if kind in ("loop2", "free_loop", "free_all", "roots", "trig_roots"):
         return [node[-1]]
     return []
 
@@ -103,6 +106,8 @@ def emit_bound(nodes: list) -> int:
             total += 4 * emit_bound(node[-1])
         elif kind == "free_loop":
             total += emit_bound(node[3])
+        elif kind == "free_all":
+            total += len(node[2]) * emit_bound(node[3])
         elif kind in ("emit", "emit_polish"):
             total += 1
     return total
@@ -208,7 +213,12 @@ class TreeBuilder:
         if self.band:
             # a URDF arm's snapped model: the exact chain's singular poses are near-singular here, so in a
             # band around the singularity both the case and the regular path run (the polish on the exact
-            # chain keeps what converges)
+            # chain keeps what converges). The case holds its free joint at each of its first tried values: the
+            # exact chain's solution lies somewhere along the snapped model's family, and Newton reaches it
+            # only from a held value near it, not along the whole family
+            if sing_body and sing_body[-1][0] == "free_loop":  # (the first BAND_HELD values: 0, +-pi/2, pi)
+                _, var, values, inner = sing_body[-1]
+                sing_body = sing_body[:-1] + [("free_all", var, values[:BAND_HELD], inner)]
             near = step.measure_sign * measure < tol if step.measure_sign else sp.Abs(measure) < tol
             far = step.measure_sign * measure >= sing.tol if step.measure_sign else sp.Abs(measure) >= sing.tol
             return pre + [("guard", near, sing_body), ("guard", far, body)]
