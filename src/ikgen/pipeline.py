@@ -51,7 +51,7 @@ def build_plan(robot: Robot, time_limit: float = 120.0, progress=None, numeric: 
             raise
         raise DerivationError(f"{exc} (the URDF chain was snapped with tolerance {robot.snap.tolerance:g}: where its "
                               f"axes are meant to be parallel or to meet, a larger --snap makes them so)") from None
-    if plan.general and robot.exact is not None and robot.snap is not None and robot.snap.changed:
+    if plan.general and robot.exact is not None:  # (set by the URDF reader only when snapping changed the model)
         # snapping bought no closed form: the general path on the URDF's own numbers, exact without a polish
         # (the snapped model's solutions, polished onto the exact chain, were lost near singular configurations)
         progress("the snapped model has no closed form either: the general path on the URDF's unsnapped model")
@@ -153,7 +153,7 @@ def quick_verify(plan: Plan, source: str, n: int, progress=None) -> None:
         progress(f"verified on {report.samples}+{report.special_samples} poses: recall {report.recall:.4f} "
                  f"(round-angle {report.special_recalled}/{report.special_samples}), "
                  f"{report.wrong + report.special_wrong} wrong, {report.mean_solutions:.2f} solutions per pose")
-    polished = plan.robot.exact is not None and plan.robot.snap is not None and plan.robot.snap.changed
+    polished = plan.robot.exact is not None  # the solver polishes onto the exact chain (as the backends decide)
     if not (report.ok_general if plan.general else report.ok_polished if polished else report.ok):
         raise VerificationError(
             f"{plan.robot.name}: the generated solver failed its check: recall {report.recalled}/{report.samples}, "

@@ -188,33 +188,25 @@ class _CTree:
                 self._pairs.pop()
                 self.add(indent + 1, "}")
                 self.add(indent, "}")
-            elif kind == "free_all":  # every held value: the polish keeps what converges
+            elif kind in ("free_loop", "free_all"):  # free_all: every held value (the polish keeps what converges)
                 _, var, values, body = node
-                self.loops += 1
-                table, idx = f"_lv{self.loops}", f"_li{self.loops}"
-                self.add(indent, "{")
-                self.add(indent + 1, f"static const double {table}[{len(values)}] = {{{', '.join(_float(v) for v in values)}}};")
-                self.add(indent + 1, f"int {idx};")
-                self.add(indent + 1, f"for ({idx} = 0; {idx} < {len(values)}; ++{idx}) {{")
-                self.add(indent + 2, f"{self.write(var)} = {table}[{idx}];")
-                self.tree(body, indent + 2)
-                self.add(indent + 1, "}")
-                self.add(indent, "}")
-            elif kind == "free_loop":
-                _, var, values, body = node
+                stops = kind == "free_loop"
                 self.loops += 1
                 table, idx, before = f"_lv{self.loops}", f"_li{self.loops}", f"_ln{self.loops}"
                 vals = ", ".join(_float(v) for v in values)
                 self.add(indent, "{")
                 self.add(indent + 1, f"static const double {table}[{len(values)}] = {{{vals}}};")
-                self.add(indent + 1, f"const int {before} = _cnt;")
+                if stops:
+                    self.add(indent + 1, f"const int {before} = _cnt;")
                 self.add(indent + 1, f"int {idx};")
                 self.add(indent + 1, f"for ({idx} = 0; {idx} < {len(values)}; ++{idx}) {{")
                 self.add(indent + 2, f"{self.write(var)} = {table}[{idx}];")
-                self.starts.append(before)
+                if stops:
+                    self.starts.append(before)
                 self.tree(body, indent + 2)
-                self.starts.pop()
-                self.add(indent + 2, f"if (_cnt - {before} >= {emit_bound(body)}) break;  /* every branch found */")
+                if stops:
+                    self.starts.pop()
+                    self.add(indent + 2, f"if (_cnt - {before} >= {emit_bound(body)}) break;  /* every branch found */")
                 self.add(indent + 1, "}")
                 self.add(indent, "}")
             elif kind == "emit":
