@@ -689,12 +689,26 @@ def test_a_snapped_singular_case_holds_every_tried_value(tmp_path):
     from ikgen.pipeline import build_plan, outputs, write_outputs
     from ikgen.verify import verify
 
+    import ikgen
+
     robot = load_urdf(_file("doosan_e0509"))
     assert robot.snap.changed
     plan = build_plan(robot, time_limit=900.0)
     assert not plan.general and plan.robot.exact is not None
-    write_outputs(outputs(plan, ("python",)), str(tmp_path))
+    write_outputs(outputs(plan, ("python", "c")), str(tmp_path))
     module = load_module(str(tmp_path / "e0509_ik.py"), "snapped_e0509_ik")
     report = verify(plan.robot, module, n=300, seed=2, n_special=300)
     assert report.wrong == 0 and report.special_wrong == 0 and report.recalled == report.samples, report.failures
     assert report.special_recalled == report.special_samples, report.failures
+
+    class Native:  # the generated C through ikgen.load, as verify() reads a module
+        _LENGTH_SCALE, FREE_JOINTS, TASK = module._LENGTH_SCALE, (), "pose"
+        solve_ex = staticmethod(ikgen.load(str(tmp_path)).solve_ex)
+
+    # The C returns at most MAX_SOLUTIONS (8): where Newton stops anywhere along a nearly free family, its
+    # near-duplicates (1e-5 to 1e-2 apart) filled them and the C recovered 88 % of these configurations
+    # (Python, without a cap, 100 % among 13 solutions per pose). Polished solutions whose midpoint reproduces
+    # the pose too are one (the closer kept): 8 per pose in both.
+    report = verify(plan.robot, Native, n=300, seed=2, n_special=300)
+    assert report.wrong == 0 and report.special_wrong == 0 and report.recalled == report.samples, report.failures
+    assert report.special_recalled >= 0.99 * report.special_samples, report.failures

@@ -1025,6 +1025,31 @@ static const double elbow_position_ik_held_scale_[ELBOW_POSITION_IK_N_JOINTS] = 
 #define ELBOW_POSITION_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
 #define ELBOW_POSITION_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
 
+#define ELBOW_POSITION_IK_SAME_ 1e-6  /* two polished solutions closer than this (rad; lengths / LENGTH_SCALE) are one ... */
+#define ELBOW_POSITION_IK_SAME_FLAT_ 0.05  /* ... and so are two closer than this whose midpoint reproduces the pose too */
+
+/* Whether polished solutions a and b are one: 0 no; 1 yes, within SAME; 2 yes, within SAME_FLAT where the FK
+   is flat between them, and a reproduces the pose more closely than b. Near a singular configuration Newton
+   stops anywhere along a nearly free family; two distinct solutions this close would leave an error of
+   ~|a - b|^2 at their midpoint. */
+static int elbow_position_ik_one_solution_(const double *a, const double *b, const double *tgt)
+{
+    double d[ELBOW_POSITION_IK_N_JOINTS], mid[ELBOW_POSITION_IK_N_JOINTS], F[6], rows[6 * ELBOW_POSITION_IK_N_JOINTS], worst = 0.0;
+    int j, m, ok;
+    for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) {
+        double e;
+        d[j] = elbow_position_ik_revolute_[j] ? elbow_position_ik_wrap_angle_(a[j] - b[j]) : a[j] - b[j];
+        e = elbow_position_ik_revolute_[j] ? fabs(d[j]) : fabs(d[j]) / ELBOW_POSITION_IK_LENGTH_SCALE_;
+        if (e > worst) worst = e;
+    }
+    if (worst < ELBOW_POSITION_IK_SAME_) return 1;
+    if (worst >= ELBOW_POSITION_IK_SAME_FLAT_) return 0;
+    for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) d[j] = b[j] + 0.5 * d[j];
+    if (!elbow_position_ik_accept_(d, tgt, ELBOW_POSITION_IK_POLISH_ACCEPT_, 0, mid)) return 0;
+    return elbow_position_ik_error_at_(a, tgt, elbow_position_ik_col_scale_, F, rows, &m, &ok)
+        < elbow_position_ik_error_at_(b, tgt, elbow_position_ik_col_scale_, F, rows, &m, &ok) ? 2 : 1;
+}
+
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
    does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
@@ -1042,19 +1067,19 @@ static int elbow_position_ik_polish_(const double *T, int limits, double near, d
         (void)elbow_position_ik_newton_(q, tgt, elbow_position_ik_held_scale_, tol, ELBOW_POSITION_IK_POLISH_STEPS_, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (elbow_position_ik_accept_(q, tgt, ELBOW_POSITION_IK_POLISH_ACCEPT_, limits, out)) {
-            int dup = 0, u;
-            for (u = 0; u < kept && !dup; ++u) {
-                double worst = 0.0;
-                for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) {
-                    double d = out[j] - sols[ELBOW_POSITION_IK_N_JOINTS * u + j];
-                    d = elbow_position_ik_revolute_[j] ? fabs(elbow_position_ik_wrap_angle_(d)) : fabs(d) / ELBOW_POSITION_IK_LENGTH_SCALE_;
-                    if (d > worst) worst = d;
+            const unsigned mask = masks[i];
+            int same = 0, u;
+            for (u = 0; u < kept && !same; ++u)
+                same = elbow_position_ik_one_solution_(out, &sols[ELBOW_POSITION_IK_N_JOINTS * u], tgt);
+            if (same) {  /* one solution polished twice: the closer of the two */
+                if (same == 2) {
+                    for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) sols[ELBOW_POSITION_IK_N_JOINTS * (u - 1) + j] = out[j];
+                    masks[u - 1] |= mask;
                 }
-                dup = worst < 1e-6;
+                continue;
             }
-            if (dup) continue;
             for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) sols[ELBOW_POSITION_IK_N_JOINTS * kept + j] = out[j];
-            masks[kept++] = masks[i];
+            masks[kept++] = mask;
         }
     }
     return kept;

@@ -344,6 +344,26 @@ const _POLISH_ACCEPT = 1e-9;  // ... and a polished candidate within this is kep
 const _RELAX_GUARD = 1e-3;  // the reach guards' relative slack of the retry when the closed form finds nothing
 const _RELAX_NEAR = 1e-2;  // a boundary candidate of the retry farther than this from the pose is not polished
 
+const _SAME = 1e-6;  // two polished solutions closer than this (rad; lengths / _LENGTH_SCALE) are one ...
+const _SAME_FLAT = 0.05;  // ... and so are two closer than this whose midpoint reproduces the pose too
+
+function _one_solution(a, b, tgt) {
+    // whether polished solutions a and b are one: 0 no; 1 yes, within _SAME; 2 yes, within _SAME_FLAT where
+    // the FK is flat between them, and a reproduces the pose more closely than b. Near a singular
+    // configuration Newton stops anywhere along a nearly free family; two distinct solutions this close
+    // would leave an error of ~|a - b|^2 at their midpoint.
+    const d = [];
+    let worst = 0.0;
+    for (let j = 0; j < N_JOINTS; ++j) {
+        d.push(REVOLUTE[j] ? _wrap_angle(a[j] - b[j]) : a[j] - b[j]);
+        worst = Math.max(worst, REVOLUTE[j] ? Math.abs(d[j]) : Math.abs(d[j]) / _LENGTH_SCALE);
+    }
+    if (worst < _SAME) return 1;
+    if (worst >= _SAME_FLAT || _accept(b.map((v, j) => v + 0.5 * d[j]), tgt, _POLISH_ACCEPT, false) === null) return 0;
+    const err = [a, b].map((x) => _max_abs(_task_error(..._pose_jacobian(x), tgt)[0]));
+    return err[0] < err[1] ? 2 : 1;
+}
+
 function _polish(raw, T, limits, near, tol) {
     // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
     // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
@@ -357,16 +377,18 @@ function _polish(raw, T, limits, near, tol) {
         // at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits);
         if (q === null) continue;
-        let dup = false;  // one solution, polished twice
-        for (let k = 0; k < out.length && !dup; k += N_JOINTS + 1) {
-            let worst = 0.0;
-            for (let j = 0; j < N_JOINTS; ++j) {
-                const d = REVOLUTE[j] ? Math.abs(_wrap_angle(q[j] - out[k + j])) : Math.abs(q[j] - out[k + j]) / _LENGTH_SCALE;
-                if (d > worst) worst = d;
-            }
-            dup = worst < 1e-6;
+        const mask = raw[i + N_JOINTS];
+        let same = 0, k = 0;
+        for (; k < out.length; k += N_JOINTS + 1) {
+            same = _one_solution(q, out.slice(k, k + N_JOINTS), tgt);
+            if (same) break;
         }
-        if (!dup) _push(out, q, raw[i + N_JOINTS]);
+        if (same === 2) {  // one solution polished twice: the closer of the two
+            for (let j = 0; j < N_JOINTS; ++j) out[k + j] = q[j];
+            out[k + N_JOINTS] |= mask;
+        } else if (!same) {
+            _push(out, q, mask);
+        }
     }
     return out;
 }

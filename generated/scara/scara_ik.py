@@ -221,6 +221,25 @@ _POLISH_TOL = 1e-10  # the pose is reproduced to this (positions / length scale,
 _POLISH_ACCEPT = 1e-9  # ... and a polished candidate within this is kept
 
 
+_SAME = 1e-6  # two polished solutions closer than this (rad; lengths / _LENGTH_SCALE) are one ...
+_SAME_FLAT = 0.05  # ... and so are two closer than this whose midpoint reproduces the pose too (to _POLISH_ACCEPT)
+
+
+def _one_solution(a, b, tgt):
+    """Whether polished solutions a and b are one: 0 no; 1 yes, within _SAME; 2 yes, within _SAME_FLAT where
+    the FK is flat between them, and a reproduces the pose more closely than b. Near a singular configuration
+    Newton stops anywhere along a nearly free family; two distinct solutions this close would leave an error
+    of ~|a - b|^2 at their midpoint."""
+    d = [_wrap_angle(x - y) if rev else x - y for x, y, rev in zip(a, b, REVOLUTE)]
+    worst = max(abs(v) if rev else abs(v) / _LENGTH_SCALE for v, rev in zip(d, REVOLUTE))
+    if worst < _SAME:
+        return 1
+    if worst >= _SAME_FLAT or _accept([y + 0.5 * v for y, v in zip(b, d)], tgt, _POLISH_ACCEPT, False) is None:
+        return 0
+    err = [_max_abs(_task_error(*_pose_jacobian(x), tgt)[0]) for x in (a, b)]
+    return 2 if err[0] < err[1] else 1
+
+
 def _polish(raw, T, limits, near, tol):
     """The candidates after a few Newton steps on the arm's FK (to tol); one that does
     not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
@@ -236,10 +255,17 @@ def _polish(raw, T, limits, near, tol):
         q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS, scale=_HELD_SCALE)
         # at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits)
-        if q is not None and not any(max(abs(_wrap_angle(a - b)) if rev else abs(a - b) / _LENGTH_SCALE
-                                         for a, b, rev in zip(q, out[k:k + N_JOINTS], REVOLUTE)) < 1e-6
-                                     for k in range(0, len(out), N_JOINTS + 1)):
-            out += q + [int(raw[i + N_JOINTS])]
+        if q is None:
+            continue
+        mask = int(raw[i + N_JOINTS])
+        for k in range(0, len(out), N_JOINTS + 1):
+            same = _one_solution(q, out[k:k + N_JOINTS], tgt)
+            if same:
+                if same == 2:  # one solution polished twice: the closer of the two
+                    out[k:k + N_JOINTS + 1] = q + [out[k + N_JOINTS] | mask]
+                break
+        else:
+            out += q + [mask]
     return out
 
 

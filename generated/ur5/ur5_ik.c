@@ -1359,6 +1359,31 @@ static const double ur5_ik_held_scale_[UR5_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1
 #define UR5_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
 #define UR5_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
 
+#define UR5_IK_SAME_ 1e-6  /* two polished solutions closer than this (rad; lengths / LENGTH_SCALE) are one ... */
+#define UR5_IK_SAME_FLAT_ 0.05  /* ... and so are two closer than this whose midpoint reproduces the pose too */
+
+/* Whether polished solutions a and b are one: 0 no; 1 yes, within SAME; 2 yes, within SAME_FLAT where the FK
+   is flat between them, and a reproduces the pose more closely than b. Near a singular configuration Newton
+   stops anywhere along a nearly free family; two distinct solutions this close would leave an error of
+   ~|a - b|^2 at their midpoint. */
+static int ur5_ik_one_solution_(const double *a, const double *b, const double *tgt)
+{
+    double d[UR5_IK_N_JOINTS], mid[UR5_IK_N_JOINTS], F[6], rows[6 * UR5_IK_N_JOINTS], worst = 0.0;
+    int j, m, ok;
+    for (j = 0; j < UR5_IK_N_JOINTS; ++j) {
+        double e;
+        d[j] = ur5_ik_revolute_[j] ? ur5_ik_wrap_angle_(a[j] - b[j]) : a[j] - b[j];
+        e = ur5_ik_revolute_[j] ? fabs(d[j]) : fabs(d[j]) / UR5_IK_LENGTH_SCALE_;
+        if (e > worst) worst = e;
+    }
+    if (worst < UR5_IK_SAME_) return 1;
+    if (worst >= UR5_IK_SAME_FLAT_) return 0;
+    for (j = 0; j < UR5_IK_N_JOINTS; ++j) d[j] = b[j] + 0.5 * d[j];
+    if (!ur5_ik_accept_(d, tgt, UR5_IK_POLISH_ACCEPT_, 0, mid)) return 0;
+    return ur5_ik_error_at_(a, tgt, ur5_ik_col_scale_, F, rows, &m, &ok)
+        < ur5_ik_error_at_(b, tgt, ur5_ik_col_scale_, F, rows, &m, &ok) ? 2 : 1;
+}
+
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
    does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
@@ -1376,19 +1401,19 @@ static int ur5_ik_polish_(const double *T, int limits, double near, double tol, 
         (void)ur5_ik_newton_(q, tgt, ur5_ik_held_scale_, tol, UR5_IK_POLISH_STEPS_, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (ur5_ik_accept_(q, tgt, UR5_IK_POLISH_ACCEPT_, limits, out)) {
-            int dup = 0, u;
-            for (u = 0; u < kept && !dup; ++u) {
-                double worst = 0.0;
-                for (j = 0; j < UR5_IK_N_JOINTS; ++j) {
-                    double d = out[j] - sols[UR5_IK_N_JOINTS * u + j];
-                    d = ur5_ik_revolute_[j] ? fabs(ur5_ik_wrap_angle_(d)) : fabs(d) / UR5_IK_LENGTH_SCALE_;
-                    if (d > worst) worst = d;
+            const unsigned mask = masks[i];
+            int same = 0, u;
+            for (u = 0; u < kept && !same; ++u)
+                same = ur5_ik_one_solution_(out, &sols[UR5_IK_N_JOINTS * u], tgt);
+            if (same) {  /* one solution polished twice: the closer of the two */
+                if (same == 2) {
+                    for (j = 0; j < UR5_IK_N_JOINTS; ++j) sols[UR5_IK_N_JOINTS * (u - 1) + j] = out[j];
+                    masks[u - 1] |= mask;
                 }
-                dup = worst < 1e-6;
+                continue;
             }
-            if (dup) continue;
             for (j = 0; j < UR5_IK_N_JOINTS; ++j) sols[UR5_IK_N_JOINTS * kept + j] = out[j];
-            masks[kept++] = masks[i];
+            masks[kept++] = mask;
         }
     }
     return kept;
