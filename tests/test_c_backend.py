@@ -216,8 +216,8 @@ def test_round_trip_and_python_equivalence(path, example):
         q = sample_q(robot, rng, scale)
         T = fk(q)
         poses.append(T)
-        frees.append(_at_free(robot, q).get("free"))
-        at = _at_free(robot, q)  # a redundant arm: its free joints at the generating values
+        frees.append(_at_free(module, q).get("free"))
+        at = _at_free(module, q)  # a redundant arm: its free joints at the generating values
         Qc, fc, lc = native.solve_ex(T, **at, **params)
         Qp, fp, lp = module.solve_ex(T, **at, **params)
         if Qc.shape != Qp.shape or fc != fp or lc != lp or _same(robot, Qc, Qp) > 1e-9:
@@ -236,7 +236,7 @@ def test_round_trip_and_python_equivalence(path, example):
             seed = sample_q(robot, rng, scale)
             a, b = native.solve(T, q_seed=seed, **at, **params), module.solve(T, q_seed=seed, **at, **params)
             assert a.shape == b.shape and _same(robot, a, b) <= 1e-9, ("seed", a, b)
-            if not robot.free:  # (a redundant arm's solve_nearest refines the free joints: tests/test_free.py)
+            if not robot.n_free:  # (a redundant arm's solve_nearest refines the free joints: tests/test_free.py)
                 near = native.solve_nearest(T, seed, **params)
                 assert (near is None) == (len(b) == 0)
                 if near is not None:
@@ -247,7 +247,7 @@ def test_round_trip_and_python_equivalence(path, example):
 
     # batch: one C call, NaN padding, same as the Python module's batch
     Ts = np.array(poses)
-    at = {"free": np.array(frees)} if robot.free else {}
+    at = {"free": np.array(frees)} if robot.n_free else {}
     Qb, counts = native.solve_batch(Ts, **at, **params)
     Qpb, countsp = module.solve_batch(Ts, **at, **params)
     assert Qb.shape == (len(Ts), plan.max_solutions, robot.n) and counts.shape == (len(Ts),)
@@ -256,13 +256,14 @@ def test_round_trip_and_python_equivalence(path, example):
     filled = ~np.isnan(Qb).any(axis=2)
     assert _same(robot, Qb[filled], Qpb[filled]) <= 1e-9
     for i in range(0, len(Ts), 37):
-        one = {"free": frees[i]} if robot.free else {}
+        one = {"free": frees[i]} if robot.n_free else {}
         assert np.array_equal(Qb[i, : counts[i]], native.solve(Ts[i], **one, **params))
 
 
-def _at_free(robot, q) -> dict:
-    """The keyword that holds a redundant arm's free joints at q's values (nothing for other arms)."""
-    return {"free": [float(q[j - 1]) for j in robot.free]} if robot.free else {}
+def _at_free(solver, q) -> dict:
+    """The keyword that holds a redundant arm's free inputs at q's values (its free joints, or its arm angle:
+    the solver's free_values; nothing for other arms)."""
+    return {"free": list(solver.free_values(q))} if getattr(solver, "N_FREE", 0) else {}
 
 
 def _special_qs(plan, scale):
@@ -305,7 +306,7 @@ def test_special_poses_round_trip(path, example):
     scale = max(module._LENGTH_SCALE, 1e-9)
     failures = []
     for q in _special_qs(plan, scale):
-        Q, fams = native.solve_ex(fk(q), **_at_free(plan.robot, q), **params)[:2]
+        Q, fams = native.solve_ex(fk(q), **_at_free(native, q), **params)[:2]
         wrong, found = _round_trip(plan.robot, fk, scale, q, Q, fams, plan.task.kind)
         if wrong or not found:
             failures.append((q.tolist(), wrong, Q.tolist(), fams))
@@ -322,7 +323,7 @@ def test_special_poses_match_python(path, example):
     for q in _special_qs(plan, scale):
         T = fk(q)
         for kw in (dict(), dict(limits=False)):
-            kw.update(_at_free(plan.robot, q))
+            kw.update(_at_free(native, q))
             Qc, fc = native.solve_ex(T, **kw, **params)[:2]
             Qp, fp = module.solve_ex(T, **kw, **params)[:2]
             assert Qc.shape == Qp.shape and fc == fp and _same(plan.robot, Qc, Qp) <= 1e-9, \
@@ -350,7 +351,7 @@ def test_unreachable_and_non_finite_poses(path, example):
         for kw in (dict(), dict(limits=False, check=False), dict(check=True)):
             assert native.solve(T, **kw, **params).shape == (0, n)
         assert native.solve_nearest(T, np.zeros(n), **params) is None
-    at = _at_free(plan.robot, np.zeros(n))
+    at = _at_free(native, np.zeros(n))
     for T in bad[:3]:  # the free joints held: nothing either
         assert native.solve(T, **at, **params).shape == (0, n)
     Q, counts = native.solve_batch(np.array([far] + bad), **at, **params)
@@ -437,7 +438,7 @@ def test_tuned_and_threaded_builds_match_portable(path, example):
     Ts = np.array(_driver_poses(plan, module, params, rng))  # random, singular, unreachable, non-finite
     assert len(Ts) >= 2 * 64  # above the batch size that starts threads
     seeds = np.array([sample_q(robot, rng, 1.0) for _ in Ts])
-    at = {"free": np.array([sample_q(robot, rng, 1.0)[[j - 1 for j in robot.free]] for _ in Ts])} if robot.free else {}
+    at = {"free": np.array([native.free_values(sample_q(robot, rng, 1.0)) for _ in Ts])} if robot.n_free else {}
     for kw in (dict(), dict(limits=False), dict(q_seeds=seeds)):
         ref = portable.solve_batch_ex(Ts, **kw, **at, **params)
         for lib in (native, openmp):
@@ -449,7 +450,7 @@ def test_tuned_and_threaded_builds_match_portable(path, example):
             one = dict(limits=kw.get("limits", True))
             if "q_seeds" in kw:
                 one["q_seed"] = seeds[i]
-            if robot.free:
+            if robot.n_free:
                 one["free"] = at["free"][i]
             Qi = native.solve(Ts[i], **one, **params)
             assert counts[i] == len(Qi) and Q[i, : counts[i]].tobytes() == Qi.tobytes(), (i, kw)

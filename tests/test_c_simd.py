@@ -30,7 +30,7 @@ from ikgen.verify import random_pose, sample_q
 from test_c_backend import CASES, IDS, _private_cache  # noqa: F401  (the per-session library cache)
 
 # every covered case; the redundant arms (free joints) keep the scalar batch loop
-NOT_COVERED = {"iiwa14", "panda"}
+NOT_COVERED = {"iiwa14", "iiwa14_swivel", "panda"}
 EPS = (0.0, 1e-9, -1e-9, 1e-6, -1e-6, 1e-3, -1e-3)
 
 

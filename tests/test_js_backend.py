@@ -124,8 +124,8 @@ def check_against_python(plan, module, js_path, seed: int = 5, n_random=N_RANDOM
         q = sample_q(robot, rng, scale) if kind == "random" else special_q(robot, rng, scale) if kind == "round" else None
         T = fk(q) if q is not None else task_target(plan.task, random_pose(rng, scale * robot.n))
         free = {}  # a redundant arm: its free joints at q's values (a rigid pose: at values in their ranges)
-        if robot.free:
-            free = dict(free=[float(q[j - 1]) for j in robot.free] if q is not None else
+        if robot.n_free:
+            free = dict(free=list(module.free_values(q)) if q is not None else
                         [float(rng.uniform(lo, hi)) for lo, hi in module.FREE_RANGES])
         variants = [("pose", T, dict(limits=False)), ("flat", T, dict(limits=False)), ("limits", T, {})]
         if i % 3 == 0:

@@ -119,7 +119,9 @@ def test_document_has_every_part(doc):
     assert len(re.findall(r"^### Step \d+:", md, re.M)) == n_main
     for st in plan.steps:
         for eq in st.equations:
-            if plan.task.matrix:
+            if eq.kind == "distance":  # an SRS arm's |W - S|^2 (ikgen.swivel): no entries
+                assert "the squared distance $|W - S|^2$" in tex
+            elif plan.task.matrix:
                 assert f"({eq.entries[0][0]},{eq.entries[0][1]})" in tex
             else:  # rows of the vector equations A_k^-1..A_1^-1 p = A_{k+1}..A_n t
                 assert re.search(rf"rows? [0-9, ]*{eq.entries[0][0]}", tex), eq
@@ -252,6 +254,10 @@ class _Parser:
         if self.peek(r"\pi"):
             self.eat(r"\pi")
             return sp.pi
+        m = re.match(r"\\bar\{r\}_\{(\d\d)\}", t[i:])  # an SRS arm's R03 entries (ikgen.swivel)
+        if m:
+            self.i += m.end()
+            return sp.Symbol(f"_sw{m.group(1)}")
         m = re.match(r"\\(mathsf|mathit)\{([A-Za-z_\\]+)\}", t[i:])
         if m:
             self.i += m.end()
@@ -620,7 +626,7 @@ def test_newton_section_states_the_iteration_it_ran(doc, tmp_path):
     assert sol is not None
     d = (sol - q + np.pi) % (2 * np.pi) - np.pi
     # a redundant arm's minimum-norm steps may stop elsewhere on the self-motion, and the text says so
-    where = "the sample configuration" if np.abs(d).max() < 1e-9 or not robot.free else "another solution"
+    where = "the sample configuration" if np.abs(d).max() < 1e-9 or not robot.n_free else "another solution"
     assert re.search(rf"converges in {steps} steps to {where}", part)
     table = part.split(r"step $n$")[1].split(r"\end{tabular}")[0]
     errors = re.findall(r"^(\d+) & (.*?) \\\\$", table, re.M)

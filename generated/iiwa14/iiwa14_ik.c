@@ -1880,6 +1880,12 @@ static const double iiwa14_ik_free_lo_[IIWA14_IK_N_FREE] = {-2.967};
 static const double iiwa14_ik_free_hi_[IIWA14_IK_N_FREE] = {2.967};
 static const int iiwa14_ik_free_periodic_[IIWA14_IK_N_FREE] = {0};
 
+void iiwa14_ik_free_values(const double *q, double *v)
+{
+    int k;
+    for (k = 0; k < IIWA14_IK_N_FREE; ++k) v[k] = q[iiwa14_ik_free_joints_[k] - 1];
+}
+
 /* Sample i of `samples` of free joint k (one turn without its end for a joint without limits). */
 static double iiwa14_ik_free_value_(int k, int i, int samples)
 {
@@ -2061,7 +2067,7 @@ static int iiwa14_ik_sweep_(const double *T, int samples, int check, int limits,
         iiwa14_ik_default_numeric_options(&o);
         o.limits = limits;
         if (iiwa14_ik_solve_numeric_ex(T, NULL, &o, q, NULL)) {
-            for (i = 0; i < IIWA14_IK_N_FREE; ++i) fixed[i] = q[iiwa14_ik_free_joints_[i] - 1];
+            iiwa14_ik_free_values(q, fixed);
             k = iiwa14_ik_candidates_(T, fixed, check, limits, 1, sols, masks);
             iiwa14_ik_append_(sols, masks, k, out, out_masks, cap, &n);
         }
@@ -2145,7 +2151,7 @@ int iiwa14_ik_solve_nearest(const double T[16], const double *q_seed, double *q_
     double v[IIWA14_IK_N_FREE], w[IIWA14_IK_N_FREE], best[IIWA14_IK_N_JOINTS], q[IIWA14_IK_N_JOINTS];
     double d, e, step = 0.25;
     int k, j, moved, dir;
-    for (k = 0; k < IIWA14_IK_N_FREE; ++k) v[k] = q_seed[iiwa14_ik_free_joints_[k] - 1];
+    iiwa14_ik_free_values(q_seed, v);
     d = iiwa14_ik_nearest_at_(T, v, q_seed, best);
     if (d == HUGE_VAL) {  /* the seed's free values have no solution: the sweep's nearest */
         double sols[IIWA14_IK_SWEEP_KEEP_ * IIWA14_IK_N_JOINTS];
@@ -2154,7 +2160,7 @@ int iiwa14_ik_solve_nearest(const double T[16], const double *q_seed, double *q_
         const int n = iiwa14_ik_sweep_(T, IIWA14_IK_FREE_SAMPLES, IIWA14_IK_CHECK_DEFAULT, 1, sols, masks,
                                           IIWA14_IK_SWEEP_KEEP_);
         if (iiwa14_ik_finish_(sols, masks, n, q_seed, 1, order, best, NULL) == 0) return 0;
-        for (k = 0; k < IIWA14_IK_N_FREE; ++k) v[k] = best[iiwa14_ik_free_joints_[k] - 1];
+        iiwa14_ik_free_values(best, v);
         d = iiwa14_ik_distance_(best, q_seed);
     }
     while (step > 1e-10) {  /* a pattern search over the free values */

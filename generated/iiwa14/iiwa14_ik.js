@@ -62,7 +62,8 @@ const JOINT_NAMES = [];  // URDF joint of q1..qn (same values); [] for a DH tabl
 const BASE_LINK = "";  // URDF link of the base frame; "" for a DH table
 const TIP_LINK = "";  // URDF link whose pose solve() takes and fk() returns; "" for a DH table
 const FREE_JOINTS = [5];  // joints (1-based) whose values are inputs of solve(); [] when not redundant
-const N_FREE = 1;
+const N_FREE = 1;  // the free inputs of solve(): FREE_JOINTS, or the arm angle (FREE_NAMES)
+const FREE_NAMES = ["q5"];  // q<j> per free joint, or "swivel": the arm angle of an SRS arm [rad]
 const FREE_RANGES = [[-2.967, 2.967]];  // where solve(T) without free values samples them: the limits, else one turn
 const FREE_SAMPLES = 32;  // samples per free joint of that sweep (options.samples changes it)
 const CHECK_DEFAULT = false;
@@ -1062,11 +1063,11 @@ function _candidates(T, free, samples, check, limits, relax = true) {
         return _sweep(T, samples == null ? FREE_SAMPLES : Math.trunc(Number(samples)), check, limits);
     }
     if (typeof free.length !== "number") {
-        throw new TypeError("iiwa14_ik: free must be an array of " + N_FREE + " value(s), one per joint of FREE_JOINTS");
+        throw new TypeError("iiwa14_ik: free must be an array of " + N_FREE + " value(s), one per free input " + FREE_NAMES.join(", "));
     }
     free = Array.from(free, Number);
     if (free.length !== N_FREE) {
-        throw new RangeError("free must hold " + N_FREE + " value(s), one per joint of FREE_JOINTS [" + FREE_JOINTS.join(", ") + "]");
+        throw new RangeError("free must hold " + N_FREE + " value(s), one per free input [" + FREE_NAMES.join(", ") + "]");
     }
     let raw = _solve_raw(T, check, limits, free);
     // (candidates that are all outside the limits are an answer, not a rounding miss: no retry)
@@ -1181,7 +1182,7 @@ function _sweep(T, samples, check, limits) {
     if (!out.length && limits) out = _repair(T, grids, check);
     if (!out.length) {
         const q = solveNumericEx(T, {limits}).q;
-        if (q !== null) out = _candidates(T, FREE_JOINTS.map((j) => q[j - 1]), null, check, limits);
+        if (q !== null) out = _candidates(T, _free_values(q), null, check, limits);
     }
     return out;
 }
@@ -1254,6 +1255,17 @@ function _distance(q, seed) {
     return d;
 }
 
+function _free_values(q) {
+    // the free inputs FREE_NAMES of joint values q: the free joints' values
+    return FREE_JOINTS.map((j) => q[j - 1]);
+}
+
+function freeValues(q, options) {
+    // the free inputs FREE_NAMES of the joint array q (options: the runtime parameters)
+    const _o = options || {};
+    return _free_values(_joints(q));
+}
+
 function solveNearest(T, qSeed, options) {
     // the solution nearest qSeed (joint distance, angles modulo 2 pi), the free joints refined
     // continuously: a pattern search over their values from those of qSeed (or from the sweep's nearest
@@ -1266,13 +1278,13 @@ function solveNearest(T, qSeed, options) {
         const Q = _finish(_candidates(T, free, null, check, limits, false), seed)[0];
         return Q.length ? [Q[0], _distance(Q[0], seed)] : [null, Infinity];
     };
-    let v = FREE_JOINTS.map((j) => seed[j - 1]);
+    let v = _free_values(seed);
     let [best, d] = nearest(v);
     if (best === null) {
         const Q = _finish(_sweep(T, FREE_SAMPLES, check, limits), seed)[0];
         if (!Q.length) return null;
         best = Q[0];
-        v = FREE_JOINTS.map((j) => best[j - 1]);
+        v = _free_values(best);
         d = _distance(best, seed);
     }
     let step = 0.25;
@@ -1910,10 +1922,10 @@ function solveNumeric(T, options) {
 }
 
 return Object.freeze({
-    solve, solveEx, fk, branchLabel, jacobian, solveNumeric, solveNumericEx, solveNearest,
+    solve, solveEx, fk, branchLabel, jacobian, solveNumeric, solveNumericEx, solveNearest, freeValues,
     TASK, N_JOINTS, MAX_SOLUTIONS, REVOLUTE, LIMITS, PARAMETERS, RUNTIME_PARAMETERS, BRANCHES,
     JOINT_NAMES, BASE_LINK, TIP_LINK, CHECK_DEFAULT, NUMERIC_TOL, NUMERIC_MAX_ITER, NUMERIC_RESTARTS,
-    FREE_JOINTS, N_FREE, FREE_RANGES, FREE_SAMPLES,
+    FREE_JOINTS, N_FREE, FREE_NAMES, FREE_RANGES, FREE_SAMPLES,
     NUMERIC: false,
 });
 });

@@ -45,6 +45,8 @@ JOINT_NAMES = ()  # URDF joint of q1..qn (same values); () for a DH table
 BASE_LINK = ''  # URDF link of the base frame; '' for a DH table
 TIP_LINK = ''  # URDF link whose pose solve() takes and fk() returns; '' for a DH table
 FREE_JOINTS = (5,)  # joints (1-based) whose values are inputs of solve(); () when not redundant
+N_FREE = 1  # the free inputs of solve(): FREE_JOINTS, or the arm angle (FREE_NAMES)
+FREE_NAMES = ('q5',)  # q<j> per free joint, or "swivel": the arm angle of an SRS arm [rad]
 FREE_RANGES = ((-2.967, 2.967),)  # where solve(T) without free values samples them: the limits, else one turn
 FREE_SAMPLES = 32  # samples per free joint of that sweep (solve(..., samples=...) changes it)
 CHECK_DEFAULT = False
@@ -865,8 +867,8 @@ def _candidates(T, free, samples, check, limits, relax=True):
     if free is None:
         return _sweep(T, FREE_SAMPLES if samples is None else int(samples), check, limits)
     free = tuple(float(v) for v in free)
-    if len(free) != len(FREE_JOINTS):
-        raise ValueError(f"free must hold {len(FREE_JOINTS)} value(s), one per joint of FREE_JOINTS {FREE_JOINTS}")
+    if len(free) != N_FREE:
+        raise ValueError(f"free must hold {N_FREE} value(s), one per free input {FREE_NAMES}")
     raw = _solve_raw(T, check, limits, free)
     # (candidates that are all outside the limits are an answer, not a rounding miss: no retry)
     if not raw and relax and not (limits and _solve_raw(T, check, False, free)):
@@ -887,8 +889,8 @@ def solve(T, free=None, q_seed=None, *, limits=True, check=None, config=None, sa
 
     Args:
         T: (4, 4) tool pose in the base frame [m].
-        free: the values of the free joints FREE_JOINTS [rad] / [m]: every solution with those joints at
-            those values. None: the free joints are swept over FREE_RANGES (FREE_SAMPLES values each, or
+        free: the values of the free inputs FREE_NAMES (the joints FREE_JOINTS [rad] / [m], or the arm angle
+            [rad]): every solution at those values (see free_values). None: they are swept over FREE_RANGES (FREE_SAMPLES values each, or
             `samples`), refined where solutions appear and vanish, and every valid solution found is
             returned (at least one for a reachable pose).
         q_seed: optional joint vector; solutions are then sorted nearest first.
@@ -931,6 +933,11 @@ _FREE_PERIODIC = (False,)  # a free joint without limits: its sweep covers one t
 _EDGE_STEPS = 20  # bisections of an edge where solutions appear between two samples (2^-20 of a step)
 
 
+def free_values(q):
+    """The free inputs FREE_NAMES of the configuration q: its values of the free joints."""
+    return tuple(float(q[j - 1]) for j in FREE_JOINTS)
+
+
 def _free_grid(k, samples):
     """The sweep's values of free joint k: `samples` values over FREE_RANGES[k] (one turn without its
     end when the joint has no limits)."""
@@ -959,7 +966,7 @@ def _sweep(T, samples, check, limits):
     """Candidates over a grid of the free joints' values, refined where solutions appear or vanish
     between neighbouring samples of the last free joint; when the grid finds none, Newton-Raphson on
     the whole arm finds a point of the self-motion and the closed form is solved at its free values."""
-    grids = [_free_grid(k, samples) for k in range(len(FREE_JOINTS))]
+    grids = [_free_grid(k, samples) for k in range(N_FREE)]
     out = []
     for fixed in itertools.product(*grids[:-1]):
         values = grids[-1]
@@ -981,7 +988,7 @@ def _sweep(T, samples, check, limits):
     if not out:
         q = solve_numeric(T, None, limits=limits)
         if q is not None:
-            out = _candidates(T, tuple(float(q[j - 1]) for j in FREE_JOINTS), None, check, limits)
+            out = _candidates(T, free_values(q), None, check, limits)
     return out
 
 
@@ -1017,7 +1024,7 @@ def _repair(T, grids, check):
     step = 0.5 * max((g[1] - g[0]) if len(g) > 1 else 0.0 for g in grids)
     while e > 0.0 and step > 1e-10:
         moved = False
-        for k in range(len(FREE_JOINTS)):
+        for k in range(N_FREE):
             for sign in (1.0, -1.0):
                 w = list(v)
                 w[k] += sign * step
@@ -1056,19 +1063,19 @@ def solve_nearest(T, q_seed, *, limits=True, check=None):
         Q = _finish(_candidates(T, free, None, check, limits, relax=False), seed)[0]
         return (Q[0], _distance(Q[0], seed)) if len(Q) else (None, math.inf)
 
-    v = tuple(seed[j - 1] for j in FREE_JOINTS)
+    v = free_values(seed)
     best, d = nearest(v)
     if best is None:
         Q = _finish(_sweep(T, FREE_SAMPLES, CHECK_DEFAULT if check is None else check, limits), seed)[0]
         if not len(Q):
             return None
         best = Q[0]
-        v = tuple(float(best[j - 1]) for j in FREE_JOINTS)
+        v = free_values(best)
         d = _distance(best, seed)
     step = 0.25
     while step > 1e-10:
         moved = False
-        for k in range(len(FREE_JOINTS)):
+        for k in range(N_FREE):
             for sign in (1.0, -1.0):
                 w = list(v)
                 w[k] += sign * step
@@ -1455,7 +1462,7 @@ def _gather(qs, valid, Q, counts):
 
 def solve_batch(Ts, *, limits=True, check=None, free=None):
     """Solve many poses: Ts of shape (m, 4, 4), vectorised; poses at a singular case go to solve().
-    free: the free joint values, (len(FREE_JOINTS),) for every pose or (m, len(FREE_JOINTS)); required.
+    free: the free values, (N_FREE,) for every pose or (m, N_FREE); required.
 
     Returns:
         (Q, counts): Q of shape (m, MAX_SOLUTIONS, N_JOINTS), padded with NaN, and the number of
@@ -1465,7 +1472,7 @@ def solve_batch(Ts, *, limits=True, check=None, free=None):
     m = Ts.shape[0]
     if free is None:
         raise ValueError("solve_batch needs the free joint values (free=...); solve(T) sweeps them for one pose")
-    _fv = np.broadcast_to(np.asarray(free, dtype=float), (m, len(FREE_JOINTS)))
+    _fv = np.broadcast_to(np.asarray(free, dtype=float), (m, N_FREE))
     Q = np.full((m, MAX_SOLUTIONS, N_JOINTS), np.nan)
     counts = np.zeros(m, dtype=np.int64)
     _fallback = np.zeros(m, dtype=bool)  # (locals begin with "_": they cannot shadow a runtime parameter)

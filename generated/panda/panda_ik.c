@@ -1860,6 +1860,12 @@ static const double panda_ik_free_lo_[PANDA_IK_N_FREE] = {-2.8973};
 static const double panda_ik_free_hi_[PANDA_IK_N_FREE] = {2.8973};
 static const int panda_ik_free_periodic_[PANDA_IK_N_FREE] = {0};
 
+void panda_ik_free_values(const double *q, double *v)
+{
+    int k;
+    for (k = 0; k < PANDA_IK_N_FREE; ++k) v[k] = q[panda_ik_free_joints_[k] - 1];
+}
+
 /* Sample i of `samples` of free joint k (one turn without its end for a joint without limits). */
 static double panda_ik_free_value_(int k, int i, int samples)
 {
@@ -2041,7 +2047,7 @@ static int panda_ik_sweep_(const double *T, int samples, int check, int limits, 
         panda_ik_default_numeric_options(&o);
         o.limits = limits;
         if (panda_ik_solve_numeric_ex(T, NULL, &o, q, NULL)) {
-            for (i = 0; i < PANDA_IK_N_FREE; ++i) fixed[i] = q[panda_ik_free_joints_[i] - 1];
+            panda_ik_free_values(q, fixed);
             k = panda_ik_candidates_(T, fixed, check, limits, 1, sols, masks);
             panda_ik_append_(sols, masks, k, out, out_masks, cap, &n);
         }
@@ -2125,7 +2131,7 @@ int panda_ik_solve_nearest(const double T[16], const double *q_seed, double *q_o
     double v[PANDA_IK_N_FREE], w[PANDA_IK_N_FREE], best[PANDA_IK_N_JOINTS], q[PANDA_IK_N_JOINTS];
     double d, e, step = 0.25;
     int k, j, moved, dir;
-    for (k = 0; k < PANDA_IK_N_FREE; ++k) v[k] = q_seed[panda_ik_free_joints_[k] - 1];
+    panda_ik_free_values(q_seed, v);
     d = panda_ik_nearest_at_(T, v, q_seed, best);
     if (d == HUGE_VAL) {  /* the seed's free values have no solution: the sweep's nearest */
         double sols[PANDA_IK_SWEEP_KEEP_ * PANDA_IK_N_JOINTS];
@@ -2134,7 +2140,7 @@ int panda_ik_solve_nearest(const double T[16], const double *q_seed, double *q_o
         const int n = panda_ik_sweep_(T, PANDA_IK_FREE_SAMPLES, PANDA_IK_CHECK_DEFAULT, 1, sols, masks,
                                           PANDA_IK_SWEEP_KEEP_);
         if (panda_ik_finish_(sols, masks, n, q_seed, 1, order, best, NULL) == 0) return 0;
-        for (k = 0; k < PANDA_IK_N_FREE; ++k) v[k] = best[panda_ik_free_joints_[k] - 1];
+        panda_ik_free_values(best, v);
         d = panda_ik_distance_(best, q_seed);
     }
     while (step > 1e-10) {  /* a pattern search over the free values */

@@ -126,6 +126,8 @@ int panda_ik_solve_sweep(const double T[16], int samples, const panda_ik_options
     unsigned *free_mask, int capacity);
 int panda_ik_n_free(void);
 int panda_ik_free_joint(int i);  /* 1-based joint of free value i, 0 out of range */
+/* The free values of joint values q: the free joints' values. */
+void panda_ik_free_values(const double *q, double *v);
 
 /* Branch names: v[i] (i < the return value, at most PANDA_IK_N_BRANCHES) is the value whose sign names
    branch i of panda_ik_branches() at joint values q: "shoulder,1,r,l;elbow,3,u,d;wrist,5,f,n;q4,4,,"

@@ -55,7 +55,8 @@ const JOINT_NAMES = [];  // URDF joint of q1..qn (same values); [] for a DH tabl
 const BASE_LINK = "";  // URDF link of the base frame; "" for a DH table
 const TIP_LINK = "";  // URDF link whose pose solve() takes and fk() returns; "" for a DH table
 const FREE_JOINTS = [];  // joints (1-based) whose values are inputs of solve(); [] when not redundant
-const N_FREE = 0;
+const N_FREE = 0;  // the free inputs of solve(): FREE_JOINTS, or the arm angle (FREE_NAMES)
+const FREE_NAMES = [];  // q<j> per free joint, or "swivel": the arm angle of an SRS arm [rad]
 const CHECK_DEFAULT = false;
 const _CHECK_TOL = 1e-06;
 const _LENGTH_SCALE = 0.5;
@@ -756,7 +757,7 @@ function _finish(raw, qSeed) {
 
 function _candidates(T, free, samples, check, limits, relax = true) {
     // the flat candidates of T    // (relax: when the closed form finds nothing, retry with the reach guards relaxed and polish)
-    if (free != null && free.length) throw new RangeError("this arm has no free joints (FREE_JOINTS is empty)");
+    if (free != null && free.length) throw new RangeError("this arm has no free joints (N_FREE is 0)");
     free = [];
     let raw = _solve_raw(T, check, limits, free);
     // (candidates that are all outside the limits are an answer, not a rounding miss: no retry)
@@ -1470,7 +1471,7 @@ return Object.freeze({
     solve, solveEx, fk, branchLabel, jacobian, solveNumeric, solveNumericEx,
     TASK, N_JOINTS, MAX_SOLUTIONS, REVOLUTE, LIMITS, PARAMETERS, RUNTIME_PARAMETERS, BRANCHES,
     JOINT_NAMES, BASE_LINK, TIP_LINK, CHECK_DEFAULT, NUMERIC_TOL, NUMERIC_MAX_ITER, NUMERIC_RESTARTS,
-    FREE_JOINTS, N_FREE,
+    FREE_JOINTS, N_FREE, FREE_NAMES,
     NUMERIC: false,
 });
 });

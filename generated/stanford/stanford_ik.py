@@ -43,6 +43,8 @@ JOINT_NAMES = ()  # URDF joint of q1..qn (same values); () for a DH table
 BASE_LINK = ''  # URDF link of the base frame; '' for a DH table
 TIP_LINK = ''  # URDF link whose pose solve() takes and fk() returns; '' for a DH table
 FREE_JOINTS = ()  # joints (1-based) whose values are inputs of solve(); () when not redundant
+N_FREE = 0  # the free inputs of solve(): FREE_JOINTS, or the arm angle (FREE_NAMES)
+FREE_NAMES = ()  # q<j> per free joint, or "swivel": the arm angle of an SRS arm [rad]
 CHECK_DEFAULT = False
 _CHECK_TOL = 1e-06
 _LENGTH_SCALE = 0.263
@@ -579,7 +581,7 @@ def _candidates(T, free, samples, check, limits, relax=True):
     """
     check = CHECK_DEFAULT if check is None else check
     if free is not None and len(free):
-        raise ValueError("this arm has no free joints (FREE_JOINTS is empty)")
+        raise ValueError("this arm has no free joints (N_FREE is 0)")
     free = ()
     raw = _solve_raw(T, check, limits, free)
     # (candidates that are all outside the limits are an answer, not a rounding miss: no retry)

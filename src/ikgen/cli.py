@@ -58,9 +58,9 @@ def _load(args, progress=None):
     if getattr(args, "task", None):
         robot = dataclasses.replace(robot, task=args.task)
     if getattr(args, "free", None):
-        from .robot import free_joints
+        from .robot import with_free
 
-        robot = dataclasses.replace(robot, free=free_joints("--free", "", args.free, robot))
+        robot = with_free("--free", "", args.free, robot)
     return robot
 
 

@@ -937,6 +937,10 @@ def derive(robot: Robot, time_limit: float = 120.0, progress=None) -> Plan:
             theirs has no closed form: the message names it).
     """
     progress = progress or (lambda msg: None)
+    if robot.swivel:
+        from .swivel import derive_swivel
+
+        return derive_swivel(robot, time_limit, progress)
     dims = task_dimensions(robot)
     extra = robot.n - len(robot.free) - dims
     if extra > 0 and robot.free:

@@ -281,7 +281,8 @@ class NativeSolver:
         if hasattr(lib, f"{name}_ik_n_free"):
             nf = fn("ik_n_free", ctypes.c_int)()
             joint = fn("ik_free_joint", ctypes.c_int, ctypes.c_int)
-            self.free_joints = tuple(joint(i) for i in range(nf))
+            self.free_joints = tuple(joint(i) for i in range(nf))  # (0: the arm angle of a swivel plan)
+            self._free_values = fn("ik_free_values", None, _dp, *P, _dp)
             self._solve_free_ex = fn("ik_solve_free_ex", ctypes.c_int, _dp, *P, _dp, ctypes.POINTER(_Options), _dp, _up)
             self._sweep = fn("ik_solve_sweep", ctypes.c_int, _dp, *P, ctypes.c_int, ctypes.POINTER(_Options), _dp, _up,
                              ctypes.c_int)
@@ -290,6 +291,7 @@ class NativeSolver:
             self.free_samples = _free_samples(source, name)
         else:
             self.free_joints = ()
+        self.N_FREE = len(self.free_joints)
         self._branch_values = fn("ik_branch_values", ctypes.c_int, _dp, *P, _dp)
         table = fn("ik_branches", ctypes.c_char_p)().decode()
         self.branches = tuple((name, int(joint), plus, minus) for name, joint, plus, minus in
@@ -484,6 +486,14 @@ class NativeSolver:
     def solve_numeric(self, T, q0=None, **kw):
         """One solution by Newton-Raphson (see the Python module's solve_numeric), or None."""
         return self.solve_numeric_ex(T, q0, **kw)[0]
+
+    def free_values(self, q, **params) -> tuple[float, ...]:
+        """The free inputs of joint values q: the free joints' values, or the arm angle [rad] of a swivel plan."""
+        q = _doubles(q, (self.n_joints,), "q")
+        v = np.zeros(max(self.N_FREE, 1))
+        if self.N_FREE:
+            self._free_values(_ptr(q), *self._params(params), _ptr(v))
+        return tuple(float(x) for x in v[:self.N_FREE])
 
     def fk(self, q, **params) -> np.ndarray:
         """Tool pose (4, 4) at joint values q."""

@@ -7,6 +7,8 @@ constants and the offsets, computed by the same `Algebra` the derivation uses.
 
 from __future__ import annotations
 
+import dataclasses
+
 from .algebra import Algebra
 from .kinematics import matmul4
 from .plan import Plan
@@ -25,6 +27,7 @@ def numeric_plan(robot: Robot) -> Plan:
     Returns:
         A Plan whose solve() runs Newton-Raphson from several deterministic starts.
     """
+    robot = dataclasses.replace(robot, swivel=False)  # Newton on the whole arm holds joints, not the arm angle
     alg = Algebra(robot, vector_task=robot.task in VECTOR_TASKS)
     prod = alg.links[0]
     for link in alg.links[1:]:

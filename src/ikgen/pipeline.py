@@ -55,7 +55,7 @@ def build_plan(robot: Robot, time_limit: float = 120.0, progress=None, numeric: 
         # snapping bought no closed form: the general path on the URDF's own numbers, exact without a polish
         # (the snapped model's solutions, polished onto the exact chain, were lost near singular configurations)
         progress("the snapped model has no closed form either: the general path on the URDF's unsnapped model")
-        exact = dataclasses.replace(robot.exact, free=plan.robot.free, task=robot.task)
+        exact = dataclasses.replace(robot.exact, free=plan.robot.free, swivel=plan.robot.swivel, task=robot.task)
         plan = dataclasses.replace(derive_general(exact, time_limit, progress), free_note=plan.free_note)
         robot = exact
     if robot.exact is not None and robot.snap is not None:

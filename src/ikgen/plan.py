@@ -39,6 +39,11 @@ METHODS = {
     "free": ("c", "s"),  # a free joint of a redundant arm: cos/sin of its DH angle from the runtime input
     "free_prismatic": ("value",),
     "elimination": (),  # the general 6R path: its data is Step.elimination (an `Elimination`)
+    # an SRS arm's R03 (_sw11.._sw33) from its arm angle _fr0 (ikgen.swivel): h2 = |z0 x (W - S)|^2, L2 = |W - S|^2,
+    # the reference h = (hx, hy, hz), or (gx, gy, gz) where h2 < 1e-14 L2, bound to _swhx.._swhz; for the documents
+    # d = W - S, u3 (W - S in link 3's frame, in c4, s4) and the elbow axis a3; then R03's entries in h
+    "swivel": ("h2", "L2", "hx", "hy", "hz", "gx", "gy", "gz", "dx", "dy", "dz", "ux", "uy", "uz", "ax", "ay", "az",
+               "11", "12", "13", "21", "22", "23", "31", "32", "33"),
 }
 
 
@@ -53,7 +58,8 @@ class Equation:
     kind: "entry" (one entry), "sum_of_squares" (squares of the entries added, so that the
         rotation of a joint drops out), or "pair_squares" (two equations whose coefficient vectors in
         another joint's cos/sin are orthogonal, squared and added with the constant weights that
-        eliminate that joint).
+        eliminate that joint), or "distance" (an SRS arm's |W - S|^2 from the pose and from the elbow:
+        ikgen.swivel; no entries).
     lhs, rhs: the equation as typeset: lhs == rhs.
     """
 
@@ -63,6 +69,8 @@ class Equation:
     lhs: sp.Expr
     rhs: sp.Expr
     combo: tuple[int, sp.Expr] | None = None  # vector tasks: (d, mu), the tool origin minus mu times column d
+    target: str = ""  # the matrix the form starts from, as typeset: "" for the target T; R_{03} for an SRS arm's shoulder
+    chain: int = 0  # the joints of that form's chain (A_1..A_chain); 0: all of the arm's
 
 
 @dataclass(frozen=True)
@@ -279,6 +287,10 @@ class Plan:
     guard_rel: float = 0.0  # extra relative slack of the reach guards (a URDF arm's snapped model)
     free_note: str = ""  # how the free joints of a redundant arm were chosen ("" when the file names them)
     numeric: bool = False  # no closed form: steps is empty and solve() runs Newton-Raphson from several starts
+    # an SRS arm's arm angle as a function of q (ikgen.swivel): (name, expression) in the DH product r11..pz
+    # and c1..s3: h2, L2, the reference h (hx, hy, hz; gx, gy, gz where h2 < 1e-14 L2, bound to _swhx..) and
+    # psi = atan2(num, den); () for other plans
+    arm_angle: tuple[tuple[str, sp.Expr], ...] = ()
 
     @property
     def general(self) -> bool:

@@ -66,7 +66,7 @@ class Session:
 
     def solve(self, T, q_seed=None, limits=True, free=None):
         """(Q, free families); a redundant arm at the given free values, else its sweep."""
-        kw = {"free": free} if self.plan.robot.free else {}
+        kw = {"free": free} if self.plan.robot.n_free else {}
         return self.module.solve_ex(T, q_seed=q_seed, limits=limits, **kw, **self.runtime)[:2]
 
 
@@ -443,8 +443,10 @@ def _solutions_figure(plt, session: Session, T, Q, fams, outside, errors, highli
         _setup_axes(ax, planar, center, half)
         label = branch_label(session, q)
         title = f"solution {i + 1}" + (f": {label}" if label else "")
-        if robot.free:
-            title = f"self-motion {i + 1}: " + ", ".join(f"q{j} = {_deg(q[j - 1])} deg" for j in robot.free)
+        if robot.n_free:
+            names = session.module.FREE_NAMES
+            title = f"self-motion {i + 1}: " + ", ".join(f"{'psi' if n == 'swivel' else n} = {_deg(v)} deg" for n, v in
+                                                         zip(names, session.module.free_values(q)))
         if fam:
             title += "  (free: " + ", ".join(f"q{j}" for j in fam) + ")"
         if outside[i]:
@@ -505,7 +507,7 @@ def plot_command(args, robot: Robot, progress, given: dict[str, float]) -> int:
     if q_given is not None:
         hits = [i for i, (q, f) in enumerate(zip(Q, fams)) if _matches(session, q, f, q_given)]
         highlight = hits[0] if hits else None
-        if highlight is None and not robot.free:  # a redundant arm draws its self-motion at sampled values
+        if highlight is None and not robot.n_free:  # a redundant arm draws its self-motion at sampled values
             _warn("the given --q is not among the solutions")
 
     fig = _solutions_figure(plt, session, T, Q, fams, outside, errors, highlight)
@@ -534,7 +536,7 @@ def _solutions(session: Session, T):
     outside their limits per solution). Solutions within the limits carry the solver's values for
     them (revolute angles may be shifted by a turn)."""
     robot = session.robot
-    if robot.free:
+    if robot.n_free:
         return _self_motion(session, T)
     Q_all, f_all = session.solve(T, limits=False)
     Q_in, _ = session.solve(T, limits=True)
@@ -640,7 +642,7 @@ def follow_path(session: Session, R: np.ndarray, points: np.ndarray, q_start: np
     qs, prev = [], np.asarray(q_start, dtype=float)
     for k, p in enumerate(points):
         T[:3, 3] = p
-        if robot.free:  # a redundant arm: the nearest solution, free joints refined continuously
+        if robot.n_free:  # a redundant arm: the nearest solution, free joints refined continuously
             near = session.module.solve_nearest(T, prev, **session.runtime)
             Q = np.empty((0, robot.n)) if near is None else near[None]
         else:

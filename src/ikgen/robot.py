@@ -184,6 +184,7 @@ class Robot:
     exact: Robot | None = None  # FK equal to the URDF's to ~1e-12; None when snapping changed nothing
     snap: SnapReport | None = None
     free: tuple[int, ...] = ()  # free joints (1-based): runtime inputs of the solver, in this order
+    swivel: bool = False  # the arm angle of an SRS arm is the solver's one free input (free: swivel)
 
     def __post_init__(self) -> None:
         if self.convention not in ("standard", "modified"):
@@ -211,6 +212,11 @@ class Robot:
     def values(self) -> dict[sp.Symbol, sp.Rational]:
         """Known parameter values, by symbol."""
         return {p.symbol: p.value for p in self.parameters if p.value is not None}
+
+    @property
+    def n_free(self) -> int:
+        """The solver's free inputs: the free joints, or the arm angle."""
+        return len(self.free) + int(self.swivel)
 
     @property
     def free_parameters(self) -> tuple[Parameter, ...]:
@@ -411,6 +417,14 @@ def _joint(path: str, idx: int, row: object, unit: str, symbols: dict, values: d
     return Joint(idx, jtype, fields["a"], fields["alpha"], fields["d"], fields["theta"], limits)
 
 
+def with_free(source: str, field: str, spec: object, robot: "Robot") -> "Robot":
+    """robot with the free inputs of `spec`: the word swivel (the arm angle of an SRS arm), or free joints
+    (see free_joints)."""
+    if isinstance(spec, str) and spec.strip() == "swivel":
+        return dataclasses.replace(robot, free=(), swivel=True)
+    return dataclasses.replace(robot, free=free_joints(source, field, spec, robot), swivel=False)
+
+
 def free_joints(source: str, field: str, spec: object, robot: "Robot") -> tuple[int, ...]:
     """Free joints from a list (or comma-separated text) of 1-based indices, q<j>, or URDF joint names.
 
@@ -479,7 +493,7 @@ def _build(path: str, data: object, default_name: str) -> Robot:
     tool = _matrix(path, "tool", data["tool"], symbols, values) if data.get("tool") is not None else None
     robot = Robot(name, convention, tuple(params), joints, base, tool, os.path.basename(path), task)
     if data.get("free") is not None:
-        robot = dataclasses.replace(robot, free=free_joints(path, "free", data["free"], robot))
+        robot = with_free(path, "free", data["free"], robot)
     return robot
 
 

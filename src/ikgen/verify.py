@@ -146,8 +146,11 @@ def pose_errors(T1: np.ndarray, T2: np.ndarray, scale: float, task: str = "pose"
 
 def free_of(module, q) -> dict:
     """free=... for a redundant arm's solver: the free joints at their values in q (else nothing)."""
-    joints = getattr(module, "FREE_JOINTS", ())
-    return {"free": [float(q[j - 1]) for j in joints]} if joints else {}
+    if getattr(module, "N_FREE", len(getattr(module, "FREE_JOINTS", ()))) == 0:
+        return {}
+    if hasattr(module, "free_values"):  # the free joints' values, or the arm angle of q
+        return {"free": [float(v) for v in module.free_values(q)]}
+    return {"free": [float(q[j - 1]) for j in module.FREE_JOINTS]}
 
 
 def _recall_tol(robot: Robot, special: bool) -> float:
@@ -213,7 +216,7 @@ def verify(robot: Robot, module, n: int = 10000, seed: int = 0, params: dict | N
         times.append(_check_one(robot, module, fk, sample_q(robot, rng, scale), scale, report, False, params, check))
     for _ in range(n // 10 if n_special is None else n_special):
         _check_one(robot, module, fk, special_q(robot, rng, scale), scale, report, True, params, check)
-    if getattr(module, "FREE_JOINTS", ()):  # the sweep: every reachable pose gets a valid solution
+    if getattr(module, "N_FREE", len(getattr(module, "FREE_JOINTS", ()))):  # the sweep: every reachable pose gets a valid solution
         task = getattr(module, "TASK", "pose")
         for _ in range(max(1, min(n // 10, 200)) if n_sweep is None else n_sweep):
             T = fk(sample_q(robot, rng, scale))

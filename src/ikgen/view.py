@@ -116,8 +116,8 @@ def page_html(plan: Plan, q0=None, given: dict[str, float] | None = None) -> str
     return render("view/page.html.j2", dict(
         version=__version__, source=html.escape(robot.source).replace("--", "- -"), name=robot.name,
         task=plan.task.kind, n=robot.n, csp=csp, css=css, config=config_text, solver=solver, view=view,
-        params=[(k, f"{v:g}") for k, v in runtime.items()], n_free=len(robot.free),
-        free_names=html.escape(", ".join(names[j - 1] for j in robot.free))))
+        params=[(k, f"{v:g}") for k, v in runtime.items()], n_free=robot.n_free,
+        free_names=html.escape("the arm angle" if robot.swivel else ", ".join(names[j - 1] for j in robot.free))))
 
 
 def view_command(args, robot, progress, given: dict[str, float]) -> int:

@@ -15,7 +15,9 @@ const TARGET = "#f28e00";
 const AXES = ["#e41a1c", "#4daf4a", "#3a3ad0"];  // x, y, z (kept apart from the branch colours)
 const DEG = 180 / Math.PI;
 const $ = (id) => document.getElementById(id);
-const FREE = ik.FREE_JOINTS || [];  // a redundant arm's free joints (1-based): inputs of the solver, one slider each
+// a redundant arm's free inputs, one slider each: a free joint (1-based), or the arm angle of an SRS arm (joint 0)
+const FREE = (ik.FREE_NAMES || []).map((name, k) => ({joint: (ik.FREE_JOINTS || [])[k] || 0, name}));
+const freeOf = (q) => (FREE.length ? ik.freeValues(q, C.params) : []);  // the free inputs of joint values q
 
 // ------------------------------------------------------------------------------------ math
 function eye4() {
@@ -133,7 +135,7 @@ function residual(F, T) {
 // ------------------------------------------------------------------------------------ state
 const state = {
     T: null,  // the target: a 4x4 in the base frame of the robot file
-    free: FREE.map((j) => C.q0[j - 1]),  // the values the solver holds the free joints at
+    free: freeOf(C.q0),  // the values the solver holds the free joints at
     sols: [],
     selected: 0,
     cam: {az: C.view.az, el: C.view.el, dist: C.view.dist, center: C.view.center.slice()},
@@ -224,8 +226,8 @@ function showSliders() {
         $("s-" + name).value = String(value);
         $("o-" + name).textContent = deg ? value.toFixed(1) + "\u00b0" : value.toFixed(3) + " m";
     }
-    FREE.forEach((j, k) => {
-        const deg = C.revolute[j - 1], value = deg ? state.free[k] * DEG : state.free[k];
+    FREE.forEach((f, k) => {
+        const deg = f.joint ? C.revolute[f.joint - 1] : true, value = deg ? state.free[k] * DEG : state.free[k];
         $("s-free" + k).value = String(value);
         $("o-free" + k).textContent = deg ? value.toFixed(1) + "\u00b0" : value.toFixed(3) + " m";
     });
@@ -234,13 +236,13 @@ function showSliders() {
 function buildFreeSliders() {
     // one slider per free joint over the range the solver sweeps (its limits, else one turn)
     const box = $("free-sliders");
-    FREE.forEach((j, k) => {
-        const deg = C.revolute[j - 1], [lo, hi] = ik.FREE_RANGES[k];
+    FREE.forEach((f, k) => {
+        const deg = f.joint ? C.revolute[f.joint - 1] : true, [lo, hi] = ik.FREE_RANGES[k];
         const row = document.createElement("label");
         row.className = "slider free";
         const span = document.createElement("span");
-        span.textContent = C.joint_names[j - 1];
-        span.title = C.joint_names[j - 1];
+        span.textContent = f.joint ? C.joint_names[f.joint - 1] : "arm angle";
+        span.title = span.textContent;
         const input = document.createElement("input");
         input.type = "range";
         input.id = "s-free" + k;
@@ -321,7 +323,7 @@ function readHash() {
         if (v.length === want && v.every(Number.isFinite) && !extra &&
             (f === null || (f.length === FREE.length && f.every(Number.isFinite)))) {
             if (m[1] === "q") {
-                state.free = FREE.map((j) => v[j - 1]);
+                state.free = freeOf(v);
                 return ik.fk(v, C.params);
             }
             if (f !== null) state.free = f;
@@ -332,7 +334,7 @@ function readHash() {
     } else if (h) {
         $("status").textContent = "unknown address #" + h + " (use #q=... or #T=...); showing the start pose";
     }
-    state.free = FREE.map((j) => C.q0[j - 1]);
+    state.free = freeOf(C.q0);
     return ik.fk(C.q0, C.params);
 }
 

@@ -324,8 +324,8 @@ def batch_lines(plan: Plan, tree: list) -> list[str]:
         base=robot.base is not None,
         tool=robot.tool is not None,
         task_generic=plan.task.kind != "pose",
-        n_free=len(robot.free),
-        free_unpack=", ".join(f"_fr{k}" for k in range(len(robot.free))) + ("," if len(robot.free) == 1 else ""),
+        n_free=robot.n_free,
+        free_unpack=", ".join(f"_fr{k}" for k in range(robot.n_free)) + ("," if robot.n_free == 1 else ""),
         task_tool=not plan.task.matrix and robot.tool is not None,
     )
     return render("python/batch.py.j2", context).splitlines()

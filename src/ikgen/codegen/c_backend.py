@@ -484,7 +484,7 @@ class _Context:
         prologue, _ = self._param_lines(reads, "_params")
         pose = ["r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz"]
         prologue += [f"const double {v} = _tgt[{i}];" for i, v in enumerate(pose) if v in reads]
-        nf = len(self.robot.free)
+        nf = self.robot.n_free
         prologue += [f"const double {c_name(f'_fr{k}')} = _free[{k}];" for k in range(nf) if f"_fr{k}" in reads]
         if nf and not any(f"_fr{k}" in reads for k in range(nf)):
             prologue.append("(void)_free;")
@@ -545,7 +545,7 @@ class _Context:
 
         plan, robot = self.plan, self.robot
         off = dict(simd=False, simd_lanes=0)
-        if plan.numeric or plan.general or robot.free or robot.exact is not None:
+        if plan.numeric or plan.general or robot.n_free or robot.exact is not None:
             return off
         tree = simd_tree_class(_CTree)(SimdPrinter(), self.name, robot.n, self.has_limits)
         nodes = self.builder.build()
@@ -605,6 +605,31 @@ class _Context:
         lines += [f"const double {n} = {pr.doprint(e)};" for n, e in cs]
         lines += [f"const double {c_name(n)} = {pr.doprint(e)};" for n, e in fk]
         lines += [f"_f[{4 * r + c}] = _f{r}{c};" for r in range(3) for c in range(4)]
+        return lines
+
+    def free_value_lines(self) -> list[str]:
+        """The body of _ik_free_values(q, v): the free joints' values, or a swivel plan's arm angle psi(q)
+        from the DH product of q (Plan.arm_angle)."""
+        robot, plan, b, pr = self.robot, self.plan, self.builder, self.printer
+        if not robot.swivel:
+            return [f"for (k = 0; k < {self.NAME}_IK_N_FREE; ++k) v[k] = q[{self.name}_ik_free_joints_[k] - 1];"]
+        from ..swivel import H_NAMES, VERTICAL
+
+        e = {k: pr.doprint(b.fold(x)) for k, x in plan.arm_angle}
+        reads = set().union(*(_symbols(b.fold(x)) for _, x in plan.arm_angle))
+        pose = ["r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz"]
+        lines = ["double _f[12], " + ", ".join(H_NAMES) + ";", f"{self.name}_ik_dh_product_(q{', params' if self.free else ''}, _f);"]
+        lines += [f"const double {v} = _f[{i}];" for i, v in enumerate(pose) if v in reads]
+        for joint, off in zip(robot.joints[:3], plan.offsets):
+            j = joint.index
+            th = b.fold(S(f"q{j}") + off)
+            lines += [f"const double q{j} = q[{j - 1}];"]
+            lines += [f"const double {f}{j} = {f[0] and ('cos' if f == 'c' else 'sin')}({pr.doprint(th)});"
+                      for f in ("c", "s") if f"{f}{j}" in reads]
+        lines += ["(void)k;", f"if ({e['h2']} > {_float(VERTICAL)} * ({e['L2']})) {{",
+                  *(f"    {n} = {e[k]};" for n, k in zip(H_NAMES, ("hx", "hy", "hz"))), "} else {",
+                  *(f"    {n} = {e[k]};" for n, k in zip(H_NAMES, ("gx", "gy", "gz"))), "}",
+                  f"v[0] = atan2({e['num']}, {e['den']});"]
         return lines
 
     # ---------------------------------------------------------------- base and tool frames
@@ -739,16 +764,18 @@ class _Context:
             guard_rel=_float(self.builder.guard_rel),
             length_scale=_float(plan.length_scale),
             task=plan.task.kind,
-            n_free=len(robot.free),
-            free_decl=", const double *_free" if robot.free else "",
-            free_arg=", _free" if robot.free else "",
-            sort_max=max(min(plan.max_solutions * FREE_SAMPLES.get(len(robot.free), 6) ** len(robot.free), 1024), 1)
-            if robot.free else None,
-            free_joints=", ".join(str(j) for j in robot.free),
+            n_free=robot.n_free,
+            free_decl=", const double *_free" if robot.n_free else "",
+            free_arg=", _free" if robot.n_free else "",
+            sort_max=max(min(plan.max_solutions * FREE_SAMPLES.get(robot.n_free, 6) ** robot.n_free, 1024), 1)
+            if robot.n_free else None,
+            free_joints=", ".join(str(j) for j in robot.free) if not robot.swivel else "0",
+            swivel=robot.swivel,
+            free_value_lines=self.free_value_lines(),
             free_lo=", ".join(_float(v) for v, _ in self._free_ranges()),
             free_hi=", ".join(_float(v) for _, v in self._free_ranges()),
             free_periodic=", ".join("1" if p else "0" for p in self._free_periodic()),
-            free_samples=FREE_SAMPLES.get(len(robot.free), 6),
+            free_samples=FREE_SAMPLES.get(robot.n_free, 6),
             has_limits=self.has_limits,
             exact=robot.exact is not None and not plan.numeric,
             linalg=c_linalg(["null_right"]) if robot.exact is not None and not plan.numeric else "",

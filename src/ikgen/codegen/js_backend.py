@@ -254,12 +254,33 @@ def _all_steps(steps):
 def free_context(plan: Plan) -> dict:
     """Template variables of the free joints of a redundant arm (as the Python module's, in JavaScript)."""
     free = plan.robot.free
+    n_free = plan.robot.n_free
     ranges, periodic = free_ranges(plan)
-    return dict(n_free=len(free), free_joints="[" + ", ".join(str(j) for j in free) + "]",
+    names = ["swivel"] if plan.robot.swivel else [f"q{j}" for j in free]
+    return dict(n_free=n_free, free_joints="[" + ", ".join(str(j) for j in free) + "]",
+                free_names="[" + ", ".join(f'"{n}"' for n in names) + "]", swivel=plan.robot.swivel,
+                free_value_lines=["return FREE_JOINTS.map((j) => q[j - 1]);"],
                 free_ranges="[" + ", ".join(f"[{js_float(lo)}, {js_float(hi)}]" for lo, hi in ranges) + "]",
                 free_periodic="[" + ", ".join("true" if p else "false" for p in periodic) + "]",
-                free_samples=FREE_SAMPLES.get(len(free), 6),
-                free_unpack=", ".join(f"_fr{k} = _free[{k}]" for k in range(len(free))))
+                free_samples=FREE_SAMPLES.get(n_free, 6),
+                free_unpack=", ".join(f"_fr{k} = _free[{k}]" for k in range(n_free)))
+
+
+def arm_angle_lines(plan: Plan, builder: TreeBuilder, pr, free_sig: str) -> list[str]:
+    """The body of _free_values(q) of a swivel plan: psi(q) from the DH product of q (Plan.arm_angle)."""
+    from ..swivel import H_NAMES, VERTICAL
+
+    e = {k: pr(builder.fold(x)) for k, x in plan.arm_angle}
+    lines = [f"const [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz]] = _dh_product(q{free_sig});"]
+    for joint, off in zip(plan.robot.joints[:3], plan.offsets):
+        j = joint.index
+        th = pr(builder.fold(S(f"q{j}") + off))
+        lines += [f"const q{j} = q[{j - 1}];", f"const c{j} = Math.cos({th}), s{j} = Math.sin({th});"]
+    lines += [f"let {', '.join(H_NAMES)};", f"if ({e['h2']} > {js_float(VERTICAL)} * ({e['L2']})) {{",
+              f"    [{', '.join(H_NAMES)}] = [{e['hx']}, {e['hy']}, {e['hz']}];", "} else {",
+              f"    [{', '.join(H_NAMES)}] = [{e['gx']}, {e['gy']}, {e['gz']}];", "}",
+              f"return [Math.atan2({e['num']}, {e['den']})];"]
+    return lines
 
 
 def emit_js(plan: Plan) -> str:
@@ -342,6 +363,8 @@ def emit_js(plan: Plan) -> str:
         task=plan.task.kind,
     )
     context.update(free_context(plan))
+    if robot.swivel:
+        context["free_value_lines"] = arm_angle_lines(plan, builder, pr, free_sig)
     context.update(numeric_context(plan, printer))
     context.update(js_branches(plan, printer))
     context.update(_kernel_context(plan, builder, printer))

@@ -64,6 +64,8 @@ PATTERNS = {
     "fixed_prismatic": "free joint, held at a fixed value",
     "free": "a free joint of the redundant arm: its value is an input of the solver",
     "free_prismatic": "a free joint of the redundant arm: its value is an input of the solver",
+    "swivel": "the arm angle: the rotation of link 3 that carries the shoulder-wrist line and the elbow axis to "
+              "their places (a pair of vectors, one rotation)",
     "elimination": "Raghavan-Roth elimination: 14 equations of a line, 8 monomials eliminated linearly, "
                    "a 12 x 12 determinant in one angle (the general 6R path)",
 }
@@ -283,6 +285,8 @@ class DocBuilder:
         return rf"\theta_{{{j}}}"
 
     def var_tex(self, st: Step) -> str:
+        if st.method == "swivel":
+            return "R_{03}"
         if st.is_compound:
             return rf"\varphi_{{{''.join(map(str, st.joints))}}}"
         j = st.joints[0]
@@ -292,11 +296,13 @@ class DocBuilder:
         d = "".join(map(str, st.joints))
         return f"c_{{{d}}}", f"s_{{{d}}}"
 
-    def form_tex(self, form: tuple[int, int], col: int = 4, combo=None) -> str:
-        """The matrix equation (pose, rotation) or vector equation (the other tasks) of a form."""
+    def form_tex(self, form: tuple[int, int], col: int = 4, combo=None, target: str = "", chain: int = 0) -> str:
+        """The matrix equation (pose, rotation) or vector equation (the other tasks) of a form (target, chain: as
+        Equation's, another matrix than T and its chain's length)."""
         k, m = form
         if self.plan.task.matrix:
-            left = [f"A_{{{i}}}^{{-1}}" for i in range(k, 0, -1)] + ["T"] + [f"A_{{{i}}}^{{-1}}" for i in range(self.n, m, -1)]
+            left = ([f"A_{{{i}}}^{{-1}}" for i in range(k, 0, -1)] + [target or "T"]
+                    + [f"A_{{{i}}}^{{-1}}" for i in range(chain or self.n, m, -1)])
             right = [f"A_{{{i}}}" for i in range(k + 1, m + 1)] or ["I"]
             return " ".join(left) + " = " + " ".join(right)
         target, local = VECTOR_NAMES[col]
@@ -552,6 +558,8 @@ class DocBuilder:
         var = self.var_tex(st)
         if st.method == "elimination":
             title = "$" + ", ".join(f"q_{{{j}}}" for j in st.joints) + "$ (the general 6R elimination)"
+        elif st.method == "swivel":
+            title = r"$R_{03}$ from the arm angle $\psi$"
         elif st.is_compound:
             ang = Angle(tuple(st.joints), tuple(st.signs))
             title = f"${var} = {ang.latex()}$"
@@ -565,18 +573,23 @@ class DocBuilder:
         vector = not self.plan.task.matrix
         for eq in st.equations:
             if eq.kind == "entry":
-                key = (eq.form, eq.entries[0][1], eq.combo) if vector else (eq.form, 4, None)
+                key = (eq.form, eq.entries[0][1], eq.combo, "", 0) if vector else (eq.form, 4, None, eq.target, eq.chain)
                 entry_groups.setdefault(key, []).extend(eq.entries)
-        for (form_key, col, combo), entries in entry_groups.items():
+        for (form_key, col, combo, target, chain), entries in entry_groups.items():
             if vector:
                 where = ", ".join(str(r) for r, _ in entries)
                 sources.append(f"row{'s' if len(entries) > 1 else ''} {where} of ${self.form_tex(form_key, col, combo)}$")
             else:
                 where = ", ".join(f"({r},{c})" for r, c in entries)
-                sources.append(f"entr{'ies' if len(entries) > 1 else 'y'} {where} of ${self.form_tex(form_key)}$")
+                sources.append(f"entr{'ies' if len(entries) > 1 else 'y'} {where} of ${self.form_tex(form_key, target=target, chain=chain)}$")
         for eq in st.equations:
+            if eq.kind == "distance":  # an SRS arm's elbow (ikgen.swivel)
+                sources.append(r"the squared distance $|W - S|^2$ from the shoulder point $S$ to the wrist point $W$, "
+                               r"from the pose and from the elbow: $W - S = R_{03} (A_4 w_4 - s_3)$, and $R_{03}$ keeps lengths")
+                eq_rows += self.equation_rows(self.simp(eq.lhs), self.simp(eq.rhs))
+                continue
             where = ", ".join(str(r) if vector else f"({r},{c})" for r, c in eq.entries)
-            form = f"${self.form_tex(eq.form, eq.entries[0][1], eq.combo)}$"
+            form = f"${self.form_tex(eq.form, eq.entries[0][1], eq.combo, eq.target, eq.chain)}$"
             if eq.kind == "sum_of_squares":
                 self.sos = self.sum_of_squares(eq, prior)
                 if self.sos is not None:
@@ -917,6 +930,23 @@ class DocBuilder:
                 return ang
         return None
 
+    def _m_swivel(self, st: Step) -> dict:
+        """R03 of an SRS arm from its arm angle (ikgen.swivel): the vectors, then the rotation that maps them."""
+        vec = lambda p: r"\begin{pmatrix}" + r" \\ ".join(self.tex(self.simp(st.input(p + x))) for x in "xyz") + r"\end{pmatrix}"  # noqa: E731
+        general = [r"d &= W - S, \quad u = d / |d|, \quad h = z_0 \times d \ (x_0 \times d \text{ where } |z_0 \times d| \approx 0), "
+                   r"\quad r = h / |h|",
+                   r"e_1 &= u, \quad e_2 = \cos\psi\, r + \sin\psi\, (u \times r), \quad e_3 = e_1 \times e_2",
+                   r"f_1 &= u_3 / |d|, \quad f_2 = \frac{a_3 - (a_3 \cdot f_1) f_1}{|a_3 \times f_1|}, \quad f_3 = f_1 \times f_2",
+                   r"R_{03} &= e_1 f_1^T + e_2 f_2^T + e_3 f_3^T = \begin{pmatrix} \bar{r}_{11} & \bar{r}_{12} & \bar{r}_{13} \\ "
+                   r"\bar{r}_{21} & \bar{r}_{22} & \bar{r}_{23} \\ \bar{r}_{31} & \bar{r}_{32} & \bar{r}_{33} \end{pmatrix}"]
+        inputs = [f"d &= {vec('d')}", f"u_3 &= {vec('u')}", f"a_3 &= {vec('a')}"]
+        notes = [r"$W$ is the wrist point (where the axes of $q_5, q_6, q_7$ meet) and $S$ the shoulder point (where those of "
+                 r"$q_1, q_2, q_3$ meet); $u_3 = A_4 w_4 - s_3$ is $W - S$ in link 3's frame and $a_3$ the elbow axis (joint 4's) "
+                 r"there. $R_{03}$ maps $u_3$ onto $d$ and $a_3$ onto the direction at angle $\psi$ about $d$ from the "
+                 r"horizontal $r$: every rotation of link 3 that keeps the wrist point is one of these. The reference $r$ is "
+                 r"undefined where $SW$ is vertical (the arm angle's own singularity), where $x_0 \times d$ takes its place."]
+        return dict(general=general, inputs=inputs, solution=[], notes=notes, branches="one branch (psi is a parameter)")
+
     def _m_fixed(self, st: Step) -> dict:
         j = st.joints[0]
         c, s = self.cs_tex(st)
@@ -1239,6 +1269,15 @@ class DocBuilder:
                          if self.plan.free_note else f"The robot file names {names} as free joints.")
             free_text += (" Their values are inputs of the solver and parameters of every formula below; without "
                           "them, solve() sweeps them over their range.")
+        if robot.swivel:
+            free_text = (r"The robot file names the arm angle as the free input (free: swivel): the axes of $q_1, q_2, q_3$ "
+                         r"meet in the shoulder point $S$ and those of $q_5, q_6, q_7$ in the wrist point $W$, so the pose "
+                         r"fixes $W$, the elbow $q_4$ alone sets $|W - S|$, and what is left of the arm's self-motion is "
+                         r"the turn of the shoulder-elbow-wrist triangle about the line $SW$. Its angle $\psi$ is measured "
+                         r"about $d = W - S$ from the horizontal $z_0 \times d$ to the elbow axis (joint 4's); it is an "
+                         r"input of the solver and a parameter of the formulas below (solve() without it sweeps one turn). "
+                         r"Step 2 turns $\psi$ and $q_4$ into the rotation $R_{03}$ of link 3; $q_1, q_2, q_3$ follow "
+                         r"from $R_{03}$ and $q_5, q_6, q_7$ from the pose, as for a spherical wrist.")
         return dict(
             free_text=free_text,
             urdf=urdf,

@@ -31,6 +31,7 @@ _TRIG = re.compile(r"^([cs])(\d+)$")
 _CONST = re.compile(r"^_(ca|sa|ct|st)(\d+)$")
 _KCONST = re.compile(r"^_k(\d+)([ad])$")
 _TEMP = re.compile(r"^~([a-z])(\d+)$")
+_SWIVEL = re.compile(r"^_sw([1-3][1-3]|h[xyz])$")  # an SRS arm's R03 entries (bar r_ij) and reference h
 _POSEQ = re.compile(r"^_pq(\d+)$")  # pose quantities of the general 6R path
 _PARAM = re.compile(r"^([A-Za-z][A-Za-z_]*?)_?(\d*)$")
 _LATEX_SPECIAL = {
@@ -156,6 +157,11 @@ class Notation:
             return f"p_{{{name[1]}}}"
         if re.fullmatch(r"q\d+", name):
             return f"q_{{{name[1:]}}}"
+        if name == "_fr0" and self.robot.swivel:
+            return r"\psi"  # the arm angle: the parameter of the formulas
+        m = _SWIVEL.match(name)
+        if m:
+            return rf"\bar{{r}}_{{{m.group(1)}}}" if m.group(1)[0].isdigit() else f"h_{{{m.group(1)[1]}}}"
         if re.fullmatch(r"_fr\d+", name) and int(name[3:]) < len(self.free):
             return f"q_{{{self.free[int(name[3:])]}}}"  # a free joint's value: a parameter of the formulas
         m = _CONST.match(name)

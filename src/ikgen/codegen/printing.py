@@ -72,6 +72,8 @@ class PyPrinter(PythonCodePrinter):
             return f"_sqrt({self._print(base)})"
         if exp == -1:
             return f"1.0/({self._print(base)})"
+        if exp == -sp.Rational(1, 2):
+            return f"1.0/_sqrt({self._print(base)})"
         if exp.is_Integer and exp < 0:
             return f"1.0/({self._print(sp.Pow(base, -exp))})"
         small = _small_power(self, base, exp)

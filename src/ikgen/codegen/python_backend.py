@@ -513,6 +513,8 @@ def emit_python(plan: Plan) -> str:
         rr_revolute=repr(tuple(j.revolute for j in robot.joints)),
         rr_moving=repr(tuple(j.index not in robot.free for j in robot.joints)),  # the free joints stay put
     )
+    if robot.swivel:
+        context["free_value_lines"] = arm_angle_lines(plan, builder, printer)
     context.update(numeric_context(plan, printer))
     context.update(python_branches(plan, printer))
     return render("python/solver.py.j2", context)
@@ -537,6 +539,8 @@ def free_ranges(plan: Plan) -> tuple[list[tuple[float, float]], list[bool]]:
     and whether that range is periodic (a revolute joint without limits)."""
     robot = plan.robot
     ranges, periodic = [], []
+    if robot.swivel:  # the arm angle: one turn
+        return [(-math.pi, math.pi)], [True]
     for j in robot.free:
         joint = robot.joints[j - 1]
         if joint.limits is not None:
@@ -554,12 +558,36 @@ def free_ranges(plan: Plan) -> tuple[list[tuple[float, float]], list[bool]]:
 def free_context(plan: Plan) -> dict:
     """Template variables of the free joints of a redundant arm."""
     robot = plan.robot
-    free = robot.free
+    n_free = robot.n_free
     ranges, periodic = free_ranges(plan)
-    return dict(n_free=len(free), free_joints=repr(tuple(free)), free_ranges=repr(tuple(ranges)),
-                free_periodic=repr(tuple(periodic)), free_samples=FREE_SAMPLES.get(len(free), 6),
-                free_unpack=", ".join(f"_fr{k}" for k in range(len(free))) + ("," if len(free) == 1 else ""),
-                free_positional="free=None, " if free else "", free_keyword="samples=None" if free else "free=None")
+    names = ("swivel",) if robot.swivel else tuple(f"q{j}" for j in robot.free)
+    return dict(n_free=n_free, free_joints=repr(tuple(robot.free)), free_ranges=repr(tuple(ranges)),
+                free_names=repr(names), swivel=robot.swivel,
+                free_value_lines=["return tuple(float(q[j - 1]) for j in FREE_JOINTS)"],
+                free_periodic=repr(tuple(periodic)), free_samples=FREE_SAMPLES.get(n_free, 6),
+                free_unpack=", ".join(f"_fr{k}" for k in range(n_free)) + ("," if n_free == 1 else ""),
+                free_positional="free=None, " if n_free else "", free_keyword="samples=None" if n_free else "free=None")
+
+
+def arm_angle_lines(plan: Plan, builder: TreeBuilder, printer) -> list[str]:
+    """The body of free_values(q) of a swivel plan: psi(q) from the DH product of q (Plan.arm_angle)."""
+    from ..swivel import H_NAMES, VERTICAL
+
+    robot = plan.robot
+    expr = {k: printer.doprint(builder.fold(e)) for k, e in plan.arm_angle}
+    free_kw = "".join(f", {p.name}={p.name}" for p in robot.free_parameters)
+    lines = [f"(r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _dh_product(tuple(float(v) for v in q){free_kw})",
+             "_sqrt = math.sqrt"]
+    for joint, off in zip(robot.joints[:3], plan.offsets):
+        j = joint.index
+        lines += [f"q{j} = float(q[{j - 1}])", f"c{j} = math.cos({printer.doprint(builder.fold(S(f'q{j}') + off))})",
+                  f"s{j} = math.sin({printer.doprint(builder.fold(S(f'q{j}') + off))})"]
+    lines += [f"if {expr['h2']} > {VERTICAL!r} * ({expr['L2']}):",
+              f"    {', '.join(H_NAMES)} = {expr['hx']}, {expr['hy']}, {expr['hz']}",
+              "else:",
+              f"    {', '.join(H_NAMES)} = {expr['gx']}, {expr['gy']}, {expr['gz']}",
+              f"return (math.atan2({expr['num']}, {expr['den']}),)"]
+    return lines
 
 
 def task_context(plan: Plan) -> dict:

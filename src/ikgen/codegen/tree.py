@@ -380,6 +380,17 @@ class TreeBuilder:
                 out.append((f"_qf{j}", q + sp.Float(FREE_SHIFT * max(float(self.plan.length_scale), 1e-9), 17)))
         return shift, out
 
+    def _swivel(self, step, i, children):
+        """R03 of an SRS arm from its arm angle (ikgen.swivel): the reference direction h is z0 x (W - S), or
+        x0 x (W - S) where SW is vertical."""
+        from ..swivel import H_NAMES, R03_NAMES, VERTICAL
+
+        h2, L2 = S(f"_swv{i}"), S(f"_swl{i}")
+        pre = self.assign([(f"_swv{i}", step.input("h2")), (f"_swl{i}", step.input("L2"))])
+        pick = ("select", h2 > VERTICAL * L2, [(n, self.fold(step.input(k))) for n, k in zip(H_NAMES, ("hx", "hy", "hz"))],
+                [(n, self.fold(step.input(k))) for n, k in zip(H_NAMES, ("gx", "gy", "gz"))])
+        return [pre, pick, self.assign([(n, step.input(n[3:])) for n in R03_NAMES])] + children()
+
     def _fixed_prismatic(self, step, i, children):
         return [("assign", [(f"q{step.joints[0]}", self.fold(step.input("value")))])] + children()
 
