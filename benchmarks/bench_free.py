@@ -3,7 +3,7 @@
     python benchmarks/bench_free.py [--n 200]
 
 For the Panda and the iiwa 14 (examples/panda.yaml, examples/iiwa14.yaml, whose FK equals ssik's to 1e-15;
-checked first) on the same random configurations within the limits: microseconds per pose (median of
+checked first; and the iiwa with its arm angle as the free input, examples/iiwa14_swivel.yaml) on the same random configurations within the limits: microseconds per pose (median of
 chunks) of ssik's solve(T) (its default sweep), ikgen's C sweep (`solve(T)` without free values), one set
 of free values (`solve(T, free)`) and solve_nearest, and the Python module's sweep; the same three calls
 of the generated JavaScript under node (after one untimed warm-up pass for the JIT; its sweep's solution
@@ -32,7 +32,8 @@ from ikgen.pipeline import build_plan, outputs, write_outputs  # noqa: E402
 from ikgen.robot import load_robot  # noqa: E402
 from ikgen.verify import load_module  # noqa: E402
 
-ARMS = [("panda", "ssik.prebuilt.franka.panda_ik"), ("iiwa14", "ssik.prebuilt.kuka.iiwa14_ik")]
+ARMS = [("panda", "ssik.prebuilt.franka.panda_ik"), ("iiwa14", "ssik.prebuilt.kuka.iiwa14_ik"),
+        ("iiwa14_swivel", "ssik.prebuilt.kuka.iiwa14_ik")]  # (the iiwa with its arm angle free: free: swivel)
 CHUNKS = 9
 
 JS_DRIVER = r"""
@@ -63,6 +64,12 @@ process.stdout.write(JSON.stringify(out));
 """
 
 
+def _timed(fn) -> float:
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
+
+
 def median_us(fn, items, chunks=CHUNKS) -> float:
     size = max(1, len(items) // chunks)
     times = []
@@ -80,9 +87,10 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=200)
     args = ap.parse_args()
     print(f"us per pose, {args.n} random configurations within the limits; median of chunks")
-    print("| arm | ssik (sweep) | ikgen C sweep | ikgen C one free value | ikgen C solve_nearest | ikgen Python sweep "
-          "| JS sweep | JS one free value | JS solveNearest | sols/pose ssik | sols/pose ikgen sweep | wrong (ssik / ikgen) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| arm | ssik (sweep) | ikgen C sweep | ikgen C one free value | C one free value, batch | ikgen C solve_nearest "
+          "| ikgen Python sweep | JS sweep | JS one free value | JS solveNearest | sols/pose ssik | sols/pose ikgen sweep "
+          "| wrong (ssik / ikgen) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     ratios = []
     for name, ssik_module in ARMS:
         ref = importlib.import_module(ssik_module)
@@ -100,8 +108,12 @@ def main() -> None:
         Ts = [py.fk(q) for q in qs]
         t_ssik = median_us(ref.solve, Ts)
         t_sweep = median_us(c.solve, Ts)
-        free = [(T, q[[j - 1 for j in plan.robot.free]]) for T, q in zip(Ts, qs)]
+        free = [(T, np.array(py.free_values(q))) for T, q in zip(Ts, qs)]  # the free joints' values, or the arm angle
         t_free = median_us(lambda x: c.solve(x[0], x[1]), free)
+        # the same in one C call for all poses (solve_batch with each pose's free values): the C's own cost
+        # per pose, without the ctypes call of every solve()
+        TT, FF = np.array(Ts), np.array([f for _, f in free])
+        t_batch = statistics.median(_timed(lambda: c.solve_batch(TT, free=FF)) for _ in range(CHUNKS)) / len(Ts) * 1e6
         near = [(T, q + 0.01) for T, q in zip(Ts, qs)]
         t_near = median_us(lambda x: c.solve_nearest(x[0], x[1]), near)
         t_py = median_us(py.solve, Ts[: max(9, args.n // 10)])
@@ -116,13 +128,14 @@ def main() -> None:
             Q = c.solve(T)
             n_ikgen += len(Q)
             wrong_ikgen += sum(np.abs(py.fk(q) - T).max() > 1e-9 for q in Q)
-        print(f"| {name} | {t_ssik:.0f} | {t_sweep:.0f} | {t_free:.2f} | {t_near:.0f} | {t_py:.0f} | "
+        print(f"| {name} | {t_ssik:.0f} | {t_sweep:.0f} | {t_free:.2f} | {t_batch:.2f} | {t_near:.0f} | {t_py:.0f} | "
               f"{js['sweep']['us']:.0f} | {js['free']['us']:.2f} | {js['nearest']['us']:.0f} | "
               f"{n_ssik / len(Ts):.1f} | {n_ikgen / len(Ts):.1f} | {wrong_ssik} / {wrong_ikgen} |")
-        ratios.append((name, t_ssik / t_sweep, t_ssik / t_free, js["sweep"]["us"] / t_sweep, t_py / js["sweep"]["us"]))
+        ratios.append((name, t_ssik / t_sweep, t_ssik / t_free, t_ssik / t_batch, js["sweep"]["us"] / t_sweep,
+                       t_py / js["sweep"]["us"]))
     print("\nRatios (ssik time / ikgen time, higher is faster for ikgen; the JavaScript against C and Python):")
-    for name, sweep, one, js_c, py_js in ratios:
-        print(f"  {name}: C sweep {sweep:.0f}x, C one free value {one:.0f}x; JS sweep {js_c:.1f}x slower than C, "
+    for name, sweep, one, batch, js_c, py_js in ratios:
+        print(f"  {name}: C sweep {sweep:.0f}x, C one free value {one:.0f}x (in a batch {batch:.0f}x); JS sweep {js_c:.1f}x slower than C, "
               f"{py_js:.1f}x faster than Python")
 
 

@@ -348,8 +348,8 @@ def test_js_free_joint_api(out_dir):
                           ("solve", [T, {"free": [0.5]}]), ("solveNearest", [T, [0.0] * 3])])
     with pytest.raises(ValueError) as exc:
         module.solve(T, free=[0.1, 0.2])
-    assert got[0] == {"error": "RangeError: free must hold 1 value(s), one per joint of FREE_JOINTS [7]"}
-    assert "1 value(s), one per joint of FREE_JOINTS" in str(exc.value)
+    assert got[0] == {"error": "RangeError: free must hold 1 value(s), one per free input [q7]"}
+    assert "free must hold 1 value(s), one per free input [q7]" in str(exc.value)
     assert got[1]["error"].startswith("TypeError: panda_ik: free must be an array")
     assert np.abs(np.array(got[2]) - module.solve(T, free=[0.5])).max() <= MATCH_TOL and len(got[2]) >= 1
     assert got[3] == {"error": "TypeError: panda_ik: q must hold 7 joint values"}
@@ -363,7 +363,7 @@ def test_js_free_joint_api(out_dir):
     got = jsnode.run(js, [("solve", [T, {"free": [0.1]}]), ("solve", [T, {"free": []}])])
     with pytest.raises(ValueError, match="this arm has no free joints"):
         module.solve(T, free=[0.1])
-    assert got[0] == {"error": "RangeError: this arm has no free joints (FREE_JOINTS is empty)"}
+    assert got[0] == {"error": "RangeError: this arm has no free joints (N_FREE is 0)"}
     assert len(got[1]) == len(module.solve(T, free=[]))
 
 

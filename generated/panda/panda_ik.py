@@ -838,7 +838,7 @@ def _candidates(T, free, samples, check, limits, relax=True):
         return _sweep(T, FREE_SAMPLES if samples is None else int(samples), check, limits)
     free = tuple(float(v) for v in free)
     if len(free) != N_FREE:
-        raise ValueError(f"free must hold {N_FREE} value(s), one per free input {FREE_NAMES}")
+        raise ValueError(f"free must hold {N_FREE} value(s), one per free input [{', '.join(FREE_NAMES)}]")
     raw = _solve_raw(T, check, limits, free)
     # (candidates that are all outside the limits are an answer, not a rounding miss: no retry)
     if not raw and relax and not (limits and _solve_raw(T, check, False, free)):
