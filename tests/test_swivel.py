@@ -178,3 +178,26 @@ def test_the_document_explains_the_arm_angle(tmp_path_factory):
     assert r"### Step 2: $R_{03}$ from the arm angle $\psi$" in text
     assert r"e_2 = \cos\psi\, r + \sin\psi\, (u \times r)" in text
     assert r"of $R_{03} A_{3}^{-1} = A_{1} A_{2}$" in text
+
+
+def test_a_snapped_urdf_is_refused_and_an_exact_one_solved(tmp_path):
+    """The iiwa URDF (its twists exact): the arm angle works through the URDF path too. With one twist 4e-5 rad
+    off (snapped to the iiwa's structure, then polished onto the exact chain, which would move the arm angle) it
+    is refused in one line."""
+    from ikgen.urdf import load_urdf
+
+    source = os.path.join(ROOT, "tests", "data", "kuka_iiwa_pybullet.urdf")
+    robot = dataclasses.replace(load_urdf(source), free=(), swivel=True)
+    plan = derive(robot)
+    write_outputs(outputs(plan, ("python",)), str(tmp_path))
+    module = load_module(str(tmp_path / f"{plan.robot.name}_ik.py"), "swivel_urdf_iiwa_ik")
+    report = verify(plan.robot, module, n=200, seed=3, n_special=100, n_sweep=20)
+    assert report.wrong == report.special_wrong == 0 and report.recalled == report.samples, report.failures
+    text = open(source, encoding="utf-8").read()
+    old = '<origin rpy="1.57079632679 0 0" xyz="0 0 0.2155"/>'
+    path = tmp_path / "iiwa_calibrated.urdf"
+    path.write_text(text.replace(old, old.replace("1.57079632679", "1.57083632679"), 1), encoding="utf-8")
+    res = subprocess.run([sys.executable, "-m", "ikgen", "generate", str(path), "--free", "swivel", "-q", "-o",
+                          str(tmp_path / "out")], capture_output=True, text=True)
+    assert res.returncode == 2 and "Traceback" not in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    assert "iiwa_calibrated.urdf: free: 'swivel'" in res.stderr and "snapped" in res.stderr

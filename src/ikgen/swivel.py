@@ -36,6 +36,7 @@ from .task import POSE_NAMES, POSE_TASK
 SWIVEL_INPUT = "_fr0"  # the arm angle: the solver's free input 0
 R03_NAMES = tuple(f"_sw{i}{j}" for i in range(1, 4) for j in range(1, 4))  # R03 of the swivel step
 H_NAMES = ("_swhx", "_swhy", "_swhz")  # the reference direction (not normalised), chosen by the step
+SNAP_GAP = 1e-9  # a URDF snapped by more than this (FK, relative) is refused: the polish would move the arm angle
 VERTICAL = 1e-14  # |z0 x (W - S)|^2 below this times |W - S|^2: SW is vertical, the reference is x0 x u
 
 
@@ -78,6 +79,15 @@ def check_srs(robot: Robot) -> None:
                              f"{', some prismatic' if not all(j.revolute for j in robot.joints) else ''})")
     if robot.task != "pose":
         raise _refuse(robot, f"a pose task (this file's task is {robot.task})")
+    snap = robot.snap
+    if robot.exact is not None and snap is not None and max(snap.fk_position / max(snap.length_scale, 1e-9),
+                                                            snap.fk_rotation) > SNAP_GAP:
+        # a URDF whose numbers were snapped to exact structure by more than rounding: the polish onto its exact
+        # chain, which does not hold the arm angle, would move it
+        raise RobotFileError(robot.source, "free", f"'swivel' (the arm angle) needs the URDF's own numbers, and this "
+                             f"one's were snapped to exact structure (FK moved by {snap.fk_position:.1e} m / "
+                             f"{snap.fk_rotation:.1e} rad; the polish onto the exact chain would not hold the arm "
+                             f"angle); name a free joint instead, or omit free to let ikgen choose")
     if robot.free_parameters:
         raise _refuse(robot, "every parameter with a value (" + ", ".join(p.name for p in robot.free_parameters)
                       + " has none)")
