@@ -10,7 +10,7 @@ import os
 import numpy as np
 import pytest
 
-from conftest import ARMS, EXAMPLES, cached_plan
+from conftest import ARMS, EXAMPLES, ROOT, cached_plan
 from ikgen.cli import main
 from ikgen.derive import derive
 from ikgen.errors import RobotFileError
@@ -156,3 +156,20 @@ def test_c_solves_free_joints_like_python(tmp_path, solver):
             assert a.shape == b.shape and (not len(a) or np.abs(a - b).max() < 1e-9)
             s, t = native.solve_nearest(T, q + 0.01), module.solve_nearest(T, q + 0.01)
             assert np.abs(s - t).max() < 1e-7
+
+
+def test_a_long_chain_without_structure_ends_at_its_time_limit(tmp_path):
+    """Twelve joints without structure: after the closed-form search runs out of time, the general path's trials
+    of all 924 choices of six free joints would take half an hour (each ~0.15 s, one line each); a one-line error
+    names the way out instead (exit 3, within seconds of the limit)."""
+    import subprocess
+    import sys
+    import time
+
+    path = os.path.join(ROOT, "tests", "arms_redundant", "twelve_joints.yaml")
+    t0 = time.monotonic()
+    res = subprocess.run([sys.executable, "-m", "ikgen", "generate", path, "-o", str(tmp_path), "--time-limit", "5",
+                          "-q"], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 3 and "Traceback" not in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    assert "924 choices of 6 free joints" in res.stderr and "name the free joints (free: [...])" in res.stderr
+    assert time.monotonic() - t0 < 120

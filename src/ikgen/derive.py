@@ -36,6 +36,7 @@ from .structure import analyse
 from .task import VECTOR_TASKS, analyse_task, entry_name
 
 BEAM = 4
+MAX_GENERAL_CHOICES = 36  # choices of free joints the general path tries (a 7R: 7; 8 joints with 2 free: 28)
 MAX_SINGULAR_DEPTH = 3
 SOS_MAX_TERMS = 1_000_000  # sums of squares are skipped beyond this many products of terms (a long chain
 # without structure: random 7R twists give tens of millions, where the squares take minutes and gigabytes; the
@@ -1028,6 +1029,11 @@ def choose_free(robot: Robot, dims: int, time_limit: float, progress, general: b
             progress(f"the closed-form search ran out of time after {len(tried)} of the {total} choices of {k} free "
                      f"joint{'s' if k > 1 else ''}")
         choices = tuple(itertools.combinations(range(1, robot.n + 1), k))
+        if len(choices) > MAX_GENERAL_CHOICES:  # (each is a numeric trial of 12 arrangements: ~0.15 s)
+            raise DerivationError(f"{robot.source}: {robot.name} has {robot.n} joints for a 6-dimensional task: none of "
+                                  f"the {len(tried)} of {total} choices of {k} free joints searched leaves a closed form, "
+                                  f"and the general path tries at most {MAX_GENERAL_CHOICES} choices: name the free "
+                                  f"joints (free: [...])")
         return _choose_free_general(robot, deriver, choices, t_start, progress, searched=len(tried))
     if not plans and len(tried) < total:
         raise DerivationError(f"{robot.source}: derivation of {robot.name} ran past its time limit of {time_limit:g} s "
