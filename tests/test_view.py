@@ -138,7 +138,7 @@ def test_the_page_of_a_urdf_arm_and_of_a_numeric_plan(pages, tmp_path):
     assert "shoulder_pan_joint" in page_html(build_plan(robot))
 
 
-FREE_ARMS = ["iiwa14", "panda", "p8_gantry"]  # redundant arms: one free joint (q5, q7), two (q7, q8)
+FREE_ARMS = ["iiwa14", "panda", "p8_gantry", "iiwa14_swivel"]  # one free joint (q5, q7), two (q7, q8), the arm angle
 
 
 @pytest.mark.parametrize("name", FREE_ARMS)
@@ -150,7 +150,7 @@ def test_the_page_of_a_redundant_arm_has_a_slider_per_free_joint(name, pages, tm
     rng = np.random.default_rng(len(name))
     q = sample_q(robot, rng, module._LENGTH_SCALE)
     T = module.fk(q)
-    free = [float(q[j - 1]) for j in robot.free]
+    free = [float(v) for v in module.free_values(q)]  # its free joints' values, or its arm angle
     html = dom(page, tmp_path, "#q=" + ",".join(repr(float(v)) for v in q))
     count = len(module.solve(T, free=free, limits=False))
     assert text_of(html, "solution-count") == str(count) and count > 0 and text_of(html, "status") == ""
