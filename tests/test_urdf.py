@@ -45,6 +45,7 @@ REAL = {
     "kuka_iiwa_pybullet": (None, None),
     "kinova_gen3_7dof": (None, None),
     "doosan_e0509": (None, None),
+    "ufactory_lite6": (None, None),
 }
 EXACT_TOL = 1e-10  # exact model vs the URDF: rotation entries and positions [m]
 TABLE_TOL = 1e-9  # the `ikgen dh` table vs the URDF
@@ -404,6 +405,17 @@ def test_snapping_restores_exact_structure(tmp_path):
     assert any("made intersecting" in e for e in rounded.snap.entries)  # the 2e-5 m offset of j5
     tight = load_urdf(str(tmp_path / "rounded.urdf"), snap=1e-6)  # too tight: the rounding stays
     assert [j.alpha for j in tight.joints] != [j.alpha for j in exact.joints]
+
+
+def test_a_common_normal_far_away_keeps_every_digit_of_the_urdf():
+    """The Lite 6 URDF writes joint 2 as rpy="1.5708 -1.5708 3.1416" and joint 3 as rpy="-3.1416 0 1.5708": axes
+    7e-6 rad from parallel, 0.2 m apart, whose common normal lies 27 km away. Rounded to 1e-12, its twist moved
+    the pose by 1e-8 m and every load failed the conversion check ("a bug in ikgen"); with every digit of
+    the floats the exact model reproduces the URDF, and the snapped model makes the axes parallel."""
+    robot = load_urdf(_file("ufactory_lite6"))
+    assert robot.exact.joints[1].d > 1e4  # the far common normal, kept in the exact model
+    assert _worst(robot, Oracle(_file("ufactory_lite6")), np.random.default_rng(5), model=robot.exact) < EXACT_TOL
+    assert robot.snap.relations[1] == "parallel" and robot.joints[1].d == 0
 
 
 @pytest.mark.parametrize("angle", [1e-9, 1e-7, 1e-5])

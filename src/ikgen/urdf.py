@@ -318,6 +318,7 @@ class _Snapper:
     notes: list
     parallel_tol: float | None = None  # [rad]: axes this near parallel are made parallel (None: tol)
     near_parallel: list = dataclasses.field(default_factory=list)
+    digits: int | None = _ROUND  # decimals kept of numbers not snapped (None: every digit of the float)
     max_angle: float = 0.0
     max_length: float = 0.0
 
@@ -345,7 +346,7 @@ class _Snapper:
             exact = sp.pi * sp.Rational(k, 12)
             self._note(what, _short(value), _pi_text(k), abs(value - snapped), "rad")
             return float(exact), exact
-        exact = _rational(value)
+        exact = _rational(value, self.digits)
         return float(exact), exact
 
     def length(self, value: float, what: str, offset: bool = False) -> tuple[float, sp.Expr]:
@@ -353,7 +354,7 @@ class _Snapper:
         if abs(value) <= (EXACT_SNAP * self.scale if offset else self.tol_len):
             self._note(what, _short(value), "0", abs(value), "m")
             return 0.0, sp.Integer(0)
-        exact = _rational(value)
+        exact = _rational(value, self.digits)
         return float(exact), exact
 
     def origin(self, M: np.ndarray, what: str) -> np.ndarray:
@@ -404,9 +405,10 @@ def _vec(v) -> str:
     return "(" + " ".join(f"{x + 0.0:.6g}" for x in v) + ")"
 
 
-def _rational(value: float) -> sp.Rational:
-    """The exact decimal of value rounded to 1e-12 (a short decimal stays short)."""
-    text = f"{value:.{_ROUND}f}"
+def _rational(value: float, digits: int | None = _ROUND) -> sp.Rational:
+    """The exact decimal of value rounded to `digits` decimals, or the shortest decimal that reads back as
+    the same float when digits is None (a short decimal stays short either way)."""
+    text = repr(float(value)) if digits is None else f"{value:.{digits}f}"
     r = sp.Rational(text)
     return sp.Integer(0) if r == 0 else r
 
@@ -693,8 +695,9 @@ def load_urdf(path: str | os.PathLike, base: str | None = None, tip: str | None 
     source = os.path.basename(path)
     names = tuple(j.name for j in chain.actuated)
 
-    def build(tol: float, record: bool, parallel_tol: float | None = None) -> tuple[Robot, _Snapper, _Model]:
-        snapper = _Snapper(tol, L, record, [], parallel_tol)
+    def build(tol: float, record: bool, parallel_tol: float | None = None,
+              digits: int | None = _ROUND) -> tuple[Robot, _Snapper, _Model]:
+        snapper = _Snapper(tol, L, record, [], parallel_tol, digits=digits)
         model = _construct(chain, snapper)
         robot = Robot(name, convention, (), _joints(model, chain, convention), model.base, model.tool, source,
                       joint_names=names, base_link=chain.base_link, tip_link=chain.tip_link)
@@ -706,6 +709,13 @@ def load_urdf(path: str | os.PathLike, base: str | None = None, tip: str | None 
         # The common normal of nearly parallel axes lies far away and its DH lengths lose digits:
         # making such axes parallel may reproduce the URDF better.
         alt = build(EXACT_SNAP, True, parallel_tol=NEAR_PARALLEL)
+        alt_p, alt_r = fk_gap(alt[0], chain)
+        if max(alt_p / L, alt_r) < max(gap_p / L, gap_r):
+            (exact, exact_snapper, exact_model), gap_p, gap_r = alt, alt_p, alt_r
+    if gap_p > CHECK_TOL * L or gap_r > CHECK_TOL:
+        # Axes a few 1e-6 rad from parallel (rpy="1.5708 -1.5708 3.1416") have a common normal some 1e4 m
+        # away: rounding its twist to 1e-12 moves the pose by 1e-8 m. Every digit of the floats keeps it.
+        alt = build(EXACT_SNAP, True, digits=None)
         alt_p, alt_r = fk_gap(alt[0], chain)
         if max(alt_p / L, alt_r) < max(gap_p / L, gap_r):
             (exact, exact_snapper, exact_model), gap_p, gap_r = alt, alt_p, alt_r
