@@ -46,6 +46,9 @@ REAL = {
     "kinova_gen3_7dof": (None, None),
     "doosan_e0509": (None, None),
     "ufactory_lite6": (None, None),
+    "ufactory_xarm7": (None, None),
+    "schunk_lwa4p": (None, None),
+    "realman_gen72": (None, None),
 }
 EXACT_TOL = 1e-10  # exact model vs the URDF: rotation entries and positions [m]
 TABLE_TOL = 1e-9  # the `ikgen dh` table vs the URDF
@@ -724,3 +727,36 @@ def test_a_snapped_singular_case_holds_every_tried_value(tmp_path):
     report = verify(plan.robot, Native, n=300, seed=2, n_special=300)
     assert report.wrong == 0 and report.special_wrong == 0 and report.recalled == report.samples, report.failures
     assert report.special_recalled >= 0.99 * report.special_samples, report.failures
+
+
+def test_a_polished_plan_judges_the_joint_limits_after_the_polish(tmp_path):
+    """The xArm 7 URDF limits q6 to [-1.69297, pi] exactly, and writes its twists as 1.5708. At the round-angle
+    configuration below (q2 = 0 puts axes 1 and 3 in line: a singular pose) the snapped model's candidate had
+    q6 = -pi - 1e-7, one turn past the limit, and was dropped before Newton brought it to pi - 7e-7 on the
+    exact chain: solve() returned nothing for a pose of a configuration within the limits, in Python and C."""
+    from ikgen.pipeline import build_plan, outputs, write_outputs
+
+    import ikgen
+
+    robot = load_urdf(_file("ufactory_xarm7"))
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.robot.exact is not None and plan.robot.free == (7,)
+    write_outputs(outputs(plan, ("python", "c")), str(tmp_path))
+    module = load_module(str(tmp_path / "UF_ROBOT_ik.py"), "limits_after_polish_xarm7_ik")
+    native = ikgen.load(str(tmp_path))
+    oracle = Oracle(_file("ufactory_xarm7"))
+    q = np.array([-math.pi / 2, 0.0, math.pi / 2, 0.0, -math.pi / 2, math.pi, math.pi / 2])
+    T = oracle(robot.joint_names, q, robot.base_link, robot.tip_link)
+    for solver in (module, native):
+        Q, fams = solver.solve_ex(T, free=[q[6]])[:2]
+        assert len(Q), solver
+        for sol, fam in zip(Q, fams):
+            assert np.abs(oracle(robot.joint_names, sol, robot.base_link, robot.tip_link) - T).max() < 1e-9
+            assert all(lo - 1e-12 <= v <= hi + 1e-12 for v, (lo, hi) in zip(sol, (j.limits for j in robot.joints)))
+        gaps = []
+        for sol, fam in zip(Q, fams):
+            d = np.abs((np.asarray(sol) - q + math.pi) % (2 * math.pi) - math.pi)
+            d[[j - 1 for j in fam]] = 0.0
+            gaps.append(d.max())
+        assert min(gaps) < RECALL_TOL, (solver, Q, fams)
+

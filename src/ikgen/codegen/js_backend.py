@@ -25,7 +25,7 @@ from .python_backend import (FREE_SAMPLES, _count_assignments, dh_rows, family_s
                              urdf_doc)
 from .render import render
 from .task_code import js_as_pose, js_constants, js_target
-from .tree import S, TreeBuilder, emit_bound
+from .tree import S, TreeBuilder, clip_slack, emit_bound
 
 # Names a runtime parameter cannot take in the generated JavaScript: reserved words, the globals the
 # module reads, and the option names of solve()/solveNumeric() (parameters are passed among them).
@@ -333,6 +333,7 @@ def emit_js(plan: Plan) -> str:
         target_lines=js_target(plan, free_sig),
         as_pose_lines=js_as_pose(plan, free_sig),
         exact=robot.exact is not None and not plan.numeric,
+        clip_slack=repr(clip_slack(plan)),
         guard_rel=repr(builder.guard_rel),
         joint_names="[" + ", ".join(_jsname(v) for v in robot.joint_names) + "]",
         base_link=_jsname(robot.base_link),

@@ -50,6 +50,7 @@ from .printing import Temps, cse_assign
 
 GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still gets the boundary solution
 # (Plan.guard_rel raises it for a URDF arm's snapped model, whose solutions are then polished on the exact chain)
+CLIP_SLACK = 1e-12  # [rad, m]: a raw candidate's joint limits hold to this before it is kept (see clip_slack)
 BAND_HELD = 4  # held values of a singular case in a URDF arm's band: each candidate costs a polish
 FREE_SHIFT = 3.1e-7  # [rad] (times the length scale [m] for a prismatic one): see TreeBuilder._elimination
 GREL = sp.Symbol("_grel")  # the reach guards' slack at run time: TreeBuilder.guard_rel, or a relaxed retry's
@@ -409,3 +410,13 @@ class TreeBuilder:
             return cse_assign(names, exprs, Temps("_w"))
 
         return list(_shared(self.plan, ("fk", prefix), compute))
+
+
+def clip_slack(plan) -> float:
+    """The slack [rad, m] of the joint-limit test of raw candidates.
+
+    A plan polished on a URDF's exact chain takes its candidates from the snapped model, as far off the exact
+    solution as its reach guards allow (plan.guard_rel, 100 times the snapping gap), and Newton moves them; the
+    polished solution is judged against the limits to 1e-12 again. On a limit at a round angle (xArm 7: q6 <= pi)
+    the candidate lies on either side of it."""
+    return max(CLIP_SLACK, plan.guard_rel) if plan.robot.exact is not None and not plan.numeric else CLIP_SLACK
