@@ -49,6 +49,8 @@ REAL = {
     "ufactory_xarm7": (None, None),
     "schunk_lwa4p": (None, None),
     "realman_gen72": (None, None),
+    "techman_tm5_900": (None, None),
+    "galaxea_r1": ("left_arm_base_link", "left_arm_link6"),
 }
 EXACT_TOL = 1e-10  # exact model vs the URDF: rotation entries and positions [m]
 TABLE_TOL = 1e-9  # the `ikgen dh` table vs the URDF
@@ -760,3 +762,29 @@ def test_a_polished_plan_judges_the_joint_limits_after_the_polish(tmp_path):
             gaps.append(d.max())
         assert min(gaps) < RECALL_TOL, (solver, Q, fams)
 
+
+def test_a_polished_solution_within_1e9_past_a_limit_lies_on_it(tmp_path):
+    """The Galaxea R1's left arm limits q2 to [0, 3.2289] and q3 to [-3.3161, 0], so round-angle configurations lie
+    on its limits. Newton polishes to 1e-10 and left q2 a few 1e-11 below 0; the limit test (1e-12) dropped the
+    only solution and the pose got none (`ikgen generate` refused the arm: round-angle 40/50). A converged value
+    within 1e-9 past a limit is put on it, in Python and C."""
+    from ikgen.pipeline import build_plan, outputs, write_outputs
+
+    import ikgen
+
+    base, tip = REAL["galaxea_r1"]
+    robot = load_urdf(_file("galaxea_r1"), base=base, tip=tip)
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.robot.exact is not None and not plan.general
+    write_outputs(outputs(plan, ("python", "c")), str(tmp_path))
+    module = load_module(str(tmp_path / "r1_v2_1_0_ik.py"), "limit_clamp_r1_ik")
+    oracle = Oracle(_file("galaxea_r1"))
+    q = np.array([0.0, 0.0, -math.pi / 2, 0.0, -math.pi / 2, math.pi / 2])
+    T = oracle(robot.joint_names, q, robot.base_link, robot.tip_link)
+    for solver in (module, ikgen.load(str(tmp_path))):
+        Q = solver.solve(T)
+        assert len(Q), solver
+        for sol in Q:
+            assert np.abs(oracle(robot.joint_names, sol, robot.base_link, robot.tip_link) - T).max() < 1e-9
+            assert all(lo <= v <= hi for v, (lo, hi) in zip(sol, (j.limits for j in robot.joints)))
+        assert min(np.abs((np.asarray(Q) - q + math.pi) % (2 * math.pi) - math.pi).max(axis=1)) < RECALL_TOL, (solver, Q)

@@ -583,7 +583,8 @@ static int elbow_position_ik_accept_(const double *q, const double *tgt, double 
     for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) {
         double v = elbow_position_ik_numeric_revolute_[j] ? elbow_position_ik_wrap_angle_(q[j]) : q[j];
         if (limits && elbow_position_ik_numeric_limited_[j]) {
-            const double lo = elbow_position_ik_numeric_limits_lo_[j] - 1e-12, hi = elbow_position_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = elbow_position_ik_numeric_limits_lo_[j] - 1e-9, hi = elbow_position_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (elbow_position_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -594,6 +595,8 @@ static int elbow_position_ik_accept_(const double *q, const double *tgt, double 
                     return 0;
                 }
             }
+            if (v < elbow_position_ik_numeric_limits_lo_[j]) v = elbow_position_ik_numeric_limits_lo_[j];
+            if (v > elbow_position_ik_numeric_limits_hi_[j]) v = elbow_position_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

@@ -742,7 +742,8 @@ static int kuka_kr6_ik_accept_(const double *q, const double *tgt, double tol, i
     for (j = 0; j < KUKA_KR6_IK_N_JOINTS; ++j) {
         double v = kuka_kr6_ik_numeric_revolute_[j] ? kuka_kr6_ik_wrap_angle_(q[j]) : q[j];
         if (limits && kuka_kr6_ik_numeric_limited_[j]) {
-            const double lo = kuka_kr6_ik_numeric_limits_lo_[j] - 1e-12, hi = kuka_kr6_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = kuka_kr6_ik_numeric_limits_lo_[j] - 1e-9, hi = kuka_kr6_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (kuka_kr6_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -753,6 +754,8 @@ static int kuka_kr6_ik_accept_(const double *q, const double *tgt, double tol, i
                     return 0;
                 }
             }
+            if (v < kuka_kr6_ik_numeric_limits_lo_[j]) v = kuka_kr6_ik_numeric_limits_lo_[j];
+            if (v > kuka_kr6_ik_numeric_limits_hi_[j]) v = kuka_kr6_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

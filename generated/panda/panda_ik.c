@@ -813,7 +813,8 @@ static int panda_ik_accept_(const double *q, const double *tgt, double tol, int 
     for (j = 0; j < PANDA_IK_N_JOINTS; ++j) {
         double v = panda_ik_numeric_revolute_[j] ? panda_ik_wrap_angle_(q[j]) : q[j];
         if (limits && panda_ik_numeric_limited_[j]) {
-            const double lo = panda_ik_numeric_limits_lo_[j] - 1e-12, hi = panda_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = panda_ik_numeric_limits_lo_[j] - 1e-9, hi = panda_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (panda_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -824,6 +825,8 @@ static int panda_ik_accept_(const double *q, const double *tgt, double tol, int 
                     return 0;
                 }
             }
+            if (v < panda_ik_numeric_limits_lo_[j]) v = panda_ik_numeric_limits_lo_[j];
+            if (v > panda_ik_numeric_limits_hi_[j]) v = panda_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

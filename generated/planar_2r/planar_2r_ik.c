@@ -560,7 +560,8 @@ static int planar_2r_ik_accept_(const double *q, const double *tgt, double tol, 
     for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) {
         double v = planar_2r_ik_numeric_revolute_[j] ? planar_2r_ik_wrap_angle_(q[j]) : q[j];
         if (limits && planar_2r_ik_numeric_limited_[j]) {
-            const double lo = planar_2r_ik_numeric_limits_lo_[j] - 1e-12, hi = planar_2r_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = planar_2r_ik_numeric_limits_lo_[j] - 1e-9, hi = planar_2r_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (planar_2r_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -571,6 +572,8 @@ static int planar_2r_ik_accept_(const double *q, const double *tgt, double tol, 
                     return 0;
                 }
             }
+            if (v < planar_2r_ik_numeric_limits_lo_[j]) v = planar_2r_ik_numeric_limits_lo_[j];
+            if (v > planar_2r_ik_numeric_limits_hi_[j]) v = planar_2r_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

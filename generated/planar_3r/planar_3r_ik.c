@@ -587,7 +587,8 @@ static int planar_3r_ik_accept_(const double *q, const double *tgt, double tol, 
     for (j = 0; j < PLANAR_3R_IK_N_JOINTS; ++j) {
         double v = planar_3r_ik_numeric_revolute_[j] ? planar_3r_ik_wrap_angle_(q[j]) : q[j];
         if (limits && planar_3r_ik_numeric_limited_[j]) {
-            const double lo = planar_3r_ik_numeric_limits_lo_[j] - 1e-12, hi = planar_3r_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = planar_3r_ik_numeric_limits_lo_[j] - 1e-9, hi = planar_3r_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (planar_3r_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -598,6 +599,8 @@ static int planar_3r_ik_accept_(const double *q, const double *tgt, double tol, 
                     return 0;
                 }
             }
+            if (v < planar_3r_ik_numeric_limits_lo_[j]) v = planar_3r_ik_numeric_limits_lo_[j];
+            if (v > planar_3r_ik_numeric_limits_hi_[j]) v = planar_3r_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

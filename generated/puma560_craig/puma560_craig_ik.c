@@ -694,7 +694,8 @@ static int puma560_craig_ik_accept_(const double *q, const double *tgt, double t
     for (j = 0; j < PUMA560_CRAIG_IK_N_JOINTS; ++j) {
         double v = puma560_craig_ik_numeric_revolute_[j] ? puma560_craig_ik_wrap_angle_(q[j]) : q[j];
         if (limits && puma560_craig_ik_numeric_limited_[j]) {
-            const double lo = puma560_craig_ik_numeric_limits_lo_[j] - 1e-12, hi = puma560_craig_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = puma560_craig_ik_numeric_limits_lo_[j] - 1e-9, hi = puma560_craig_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (puma560_craig_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -705,6 +706,8 @@ static int puma560_craig_ik_accept_(const double *q, const double *tgt, double t
                     return 0;
                 }
             }
+            if (v < puma560_craig_ik_numeric_limits_lo_[j]) v = puma560_craig_ik_numeric_limits_lo_[j];
+            if (v > puma560_craig_ik_numeric_limits_hi_[j]) v = puma560_craig_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

@@ -678,7 +678,8 @@ static int puma5_direction_ik_accept_(const double *q, const double *tgt, double
     for (j = 0; j < PUMA5_DIRECTION_IK_N_JOINTS; ++j) {
         double v = puma5_direction_ik_numeric_revolute_[j] ? puma5_direction_ik_wrap_angle_(q[j]) : q[j];
         if (limits && puma5_direction_ik_numeric_limited_[j]) {
-            const double lo = puma5_direction_ik_numeric_limits_lo_[j] - 1e-12, hi = puma5_direction_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = puma5_direction_ik_numeric_limits_lo_[j] - 1e-9, hi = puma5_direction_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (puma5_direction_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -689,6 +690,8 @@ static int puma5_direction_ik_accept_(const double *q, const double *tgt, double
                     return 0;
                 }
             }
+            if (v < puma5_direction_ik_numeric_limits_lo_[j]) v = puma5_direction_ik_numeric_limits_lo_[j];
+            if (v > puma5_direction_ik_numeric_limits_hi_[j]) v = puma5_direction_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

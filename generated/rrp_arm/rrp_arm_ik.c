@@ -595,7 +595,8 @@ static int rrp_arm_ik_accept_(const double *q, const double *tgt, double tol, in
     for (j = 0; j < RRP_ARM_IK_N_JOINTS; ++j) {
         double v = rrp_arm_ik_numeric_revolute_[j] ? rrp_arm_ik_wrap_angle_(q[j]) : q[j];
         if (limits && rrp_arm_ik_numeric_limited_[j]) {
-            const double lo = rrp_arm_ik_numeric_limits_lo_[j] - 1e-12, hi = rrp_arm_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = rrp_arm_ik_numeric_limits_lo_[j] - 1e-9, hi = rrp_arm_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (rrp_arm_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -606,6 +607,8 @@ static int rrp_arm_ik_accept_(const double *q, const double *tgt, double tol, in
                     return 0;
                 }
             }
+            if (v < rrp_arm_ik_numeric_limits_lo_[j]) v = rrp_arm_ik_numeric_limits_lo_[j];
+            if (v > rrp_arm_ik_numeric_limits_hi_[j]) v = rrp_arm_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

@@ -621,7 +621,8 @@ static int scara_ik_accept_(const double *q, const double *tgt, double tol, int 
     for (j = 0; j < SCARA_IK_N_JOINTS; ++j) {
         double v = scara_ik_numeric_revolute_[j] ? scara_ik_wrap_angle_(q[j]) : q[j];
         if (limits && scara_ik_numeric_limited_[j]) {
-            const double lo = scara_ik_numeric_limits_lo_[j] - 1e-12, hi = scara_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = scara_ik_numeric_limits_lo_[j] - 1e-9, hi = scara_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (scara_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -632,6 +633,8 @@ static int scara_ik_accept_(const double *q, const double *tgt, double tol, int 
                     return 0;
                 }
             }
+            if (v < scara_ik_numeric_limits_lo_[j]) v = scara_ik_numeric_limits_lo_[j];
+            if (v > scara_ik_numeric_limits_hi_[j]) v = scara_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

@@ -712,7 +712,8 @@ static int spherical_wrist_offset_ik_accept_(const double *q, const double *tgt,
     for (j = 0; j < SPHERICAL_WRIST_OFFSET_IK_N_JOINTS; ++j) {
         double v = spherical_wrist_offset_ik_numeric_revolute_[j] ? spherical_wrist_offset_ik_wrap_angle_(q[j]) : q[j];
         if (limits && spherical_wrist_offset_ik_numeric_limited_[j]) {
-            const double lo = spherical_wrist_offset_ik_numeric_limits_lo_[j] - 1e-12, hi = spherical_wrist_offset_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = spherical_wrist_offset_ik_numeric_limits_lo_[j] - 1e-9, hi = spherical_wrist_offset_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (spherical_wrist_offset_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -723,6 +724,8 @@ static int spherical_wrist_offset_ik_accept_(const double *q, const double *tgt,
                     return 0;
                 }
             }
+            if (v < spherical_wrist_offset_ik_numeric_limits_lo_[j]) v = spherical_wrist_offset_ik_numeric_limits_lo_[j];
+            if (v > spherical_wrist_offset_ik_numeric_limits_hi_[j]) v = spherical_wrist_offset_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

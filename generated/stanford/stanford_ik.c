@@ -691,7 +691,8 @@ static int stanford_ik_accept_(const double *q, const double *tgt, double tol, i
     for (j = 0; j < STANFORD_IK_N_JOINTS; ++j) {
         double v = stanford_ik_numeric_revolute_[j] ? stanford_ik_wrap_angle_(q[j]) : q[j];
         if (limits && stanford_ik_numeric_limited_[j]) {
-            const double lo = stanford_ik_numeric_limits_lo_[j] - 1e-12, hi = stanford_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = stanford_ik_numeric_limits_lo_[j] - 1e-9, hi = stanford_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (stanford_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -702,6 +703,8 @@ static int stanford_ik_accept_(const double *q, const double *tgt, double tol, i
                     return 0;
                 }
             }
+            if (v < stanford_ik_numeric_limits_lo_[j]) v = stanford_ik_numeric_limits_lo_[j];
+            if (v > stanford_ik_numeric_limits_hi_[j]) v = stanford_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

@@ -728,7 +728,8 @@ static int ur5_ik_accept_(const double *q, const double *tgt, double tol, int li
     for (j = 0; j < UR5_IK_N_JOINTS; ++j) {
         double v = ur5_ik_numeric_revolute_[j] ? ur5_ik_wrap_angle_(q[j]) : q[j];
         if (limits && ur5_ik_numeric_limited_[j]) {
-            const double lo = ur5_ik_numeric_limits_lo_[j] - 1e-12, hi = ur5_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = ur5_ik_numeric_limits_lo_[j] - 1e-9, hi = ur5_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (ur5_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -739,6 +740,8 @@ static int ur5_ik_accept_(const double *q, const double *tgt, double tol, int li
                     return 0;
                 }
             }
+            if (v < ur5_ik_numeric_limits_lo_[j]) v = ur5_ik_numeric_limits_lo_[j];
+            if (v > ur5_ik_numeric_limits_hi_[j]) v = ur5_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

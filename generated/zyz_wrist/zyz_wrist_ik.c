@@ -568,7 +568,8 @@ static int zyz_wrist_ik_accept_(const double *q, const double *tgt, double tol, 
     for (j = 0; j < ZYZ_WRIST_IK_N_JOINTS; ++j) {
         double v = zyz_wrist_ik_numeric_revolute_[j] ? zyz_wrist_ik_wrap_angle_(q[j]) : q[j];
         if (limits && zyz_wrist_ik_numeric_limited_[j]) {
-            const double lo = zyz_wrist_ik_numeric_limits_lo_[j] - 1e-12, hi = zyz_wrist_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = zyz_wrist_ik_numeric_limits_lo_[j] - 1e-9, hi = zyz_wrist_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (zyz_wrist_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -579,6 +580,8 @@ static int zyz_wrist_ik_accept_(const double *q, const double *tgt, double tol, 
                     return 0;
                 }
             }
+            if (v < zyz_wrist_ik_numeric_limits_lo_[j]) v = zyz_wrist_ik_numeric_limits_lo_[j];
+            if (v > zyz_wrist_ik_numeric_limits_hi_[j]) v = zyz_wrist_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }
