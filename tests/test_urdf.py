@@ -45,6 +45,12 @@ REAL = {
     "kuka_iiwa_pybullet": (None, None),
     "kinova_gen3_7dof": (None, None),
     "doosan_e0509": (None, None),
+    "ufactory_lite6": (None, None),
+    "ufactory_xarm7": (None, None),
+    "schunk_lwa4p": (None, None),
+    "realman_gen72": (None, None),
+    "techman_tm5_900": (None, None),
+    "galaxea_r1": ("left_arm_base_link", "left_arm_link6"),
 }
 EXACT_TOL = 1e-10  # exact model vs the URDF: rotation entries and positions [m]
 TABLE_TOL = 1e-9  # the `ikgen dh` table vs the URDF
@@ -406,6 +412,17 @@ def test_snapping_restores_exact_structure(tmp_path):
     assert [j.alpha for j in tight.joints] != [j.alpha for j in exact.joints]
 
 
+def test_a_common_normal_far_away_keeps_every_digit_of_the_urdf():
+    """The Lite 6 URDF writes joint 2 as rpy="1.5708 -1.5708 3.1416" and joint 3 as rpy="-3.1416 0 1.5708": axes
+    7e-6 rad from parallel, 0.2 m apart, whose common normal lies 27 km away. Rounded to 1e-12, its twist moved
+    the pose by 1e-8 m and every load failed the conversion check ("a bug in ikgen"); with every digit of
+    the floats the exact model reproduces the URDF, and the snapped model makes the axes parallel."""
+    robot = load_urdf(_file("ufactory_lite6"))
+    assert robot.exact.joints[1].d > 1e4  # the far common normal, kept in the exact model
+    assert _worst(robot, Oracle(_file("ufactory_lite6")), np.random.default_rng(5), model=robot.exact) < EXACT_TOL
+    assert robot.snap.relations[1] == "parallel" and robot.joints[1].d == 0
+
+
 @pytest.mark.parametrize("angle", [1e-9, 1e-7, 1e-5])
 def test_nearly_parallel_axes(angle, tmp_path):
     """Without snapping the common normal lies far away, and the table still reproduces the URDF;
@@ -712,3 +729,62 @@ def test_a_snapped_singular_case_holds_every_tried_value(tmp_path):
     report = verify(plan.robot, Native, n=300, seed=2, n_special=300)
     assert report.wrong == 0 and report.special_wrong == 0 and report.recalled == report.samples, report.failures
     assert report.special_recalled >= 0.99 * report.special_samples, report.failures
+
+
+def test_a_polished_plan_judges_the_joint_limits_after_the_polish(tmp_path):
+    """The xArm 7 URDF limits q6 to [-1.69297, pi] exactly, and writes its twists as 1.5708. At the round-angle
+    configuration below (q2 = 0 puts axes 1 and 3 in line: a singular pose) the snapped model's candidate had
+    q6 = -pi - 1e-7, one turn past the limit, and was dropped before Newton brought it to pi - 7e-7 on the
+    exact chain: solve() returned nothing for a pose of a configuration within the limits, in Python and C."""
+    from ikgen.pipeline import build_plan, outputs, write_outputs
+
+    import ikgen
+
+    robot = load_urdf(_file("ufactory_xarm7"))
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.robot.exact is not None and plan.robot.free == (7,)
+    write_outputs(outputs(plan, ("python", "c")), str(tmp_path))
+    module = load_module(str(tmp_path / "UF_ROBOT_ik.py"), "limits_after_polish_xarm7_ik")
+    native = ikgen.load(str(tmp_path))
+    oracle = Oracle(_file("ufactory_xarm7"))
+    q = np.array([-math.pi / 2, 0.0, math.pi / 2, 0.0, -math.pi / 2, math.pi, math.pi / 2])
+    T = oracle(robot.joint_names, q, robot.base_link, robot.tip_link)
+    for solver in (module, native):
+        Q, fams = solver.solve_ex(T, free=[q[6]])[:2]
+        assert len(Q), solver
+        for sol, fam in zip(Q, fams):
+            assert np.abs(oracle(robot.joint_names, sol, robot.base_link, robot.tip_link) - T).max() < 1e-9
+            assert all(lo - 1e-12 <= v <= hi + 1e-12 for v, (lo, hi) in zip(sol, (j.limits for j in robot.joints)))
+        gaps = []
+        for sol, fam in zip(Q, fams):
+            d = np.abs((np.asarray(sol) - q + math.pi) % (2 * math.pi) - math.pi)
+            d[[j - 1 for j in fam]] = 0.0
+            gaps.append(d.max())
+        assert min(gaps) < RECALL_TOL, (solver, Q, fams)
+
+
+def test_a_polished_solution_within_1e9_past_a_limit_lies_on_it(tmp_path):
+    """The Galaxea R1's left arm limits q2 to [0, 3.2289] and q3 to [-3.3161, 0], so round-angle configurations lie
+    on its limits. Newton polishes to 1e-10 and left q2 a few 1e-11 below 0; the limit test (1e-12) dropped the
+    only solution and the pose got none (`ikgen generate` refused the arm: round-angle 40/50). A converged value
+    within 1e-9 past a limit is put on it, in Python and C."""
+    from ikgen.pipeline import build_plan, outputs, write_outputs
+
+    import ikgen
+
+    base, tip = REAL["galaxea_r1"]
+    robot = load_urdf(_file("galaxea_r1"), base=base, tip=tip)
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.robot.exact is not None and not plan.general
+    write_outputs(outputs(plan, ("python", "c")), str(tmp_path))
+    module = load_module(str(tmp_path / "r1_v2_1_0_ik.py"), "limit_clamp_r1_ik")
+    oracle = Oracle(_file("galaxea_r1"))
+    q = np.array([0.0, 0.0, -math.pi / 2, 0.0, -math.pi / 2, math.pi / 2])
+    T = oracle(robot.joint_names, q, robot.base_link, robot.tip_link)
+    for solver in (module, ikgen.load(str(tmp_path))):
+        Q = solver.solve(T)
+        assert len(Q), solver
+        for sol in Q:
+            assert np.abs(oracle(robot.joint_names, sol, robot.base_link, robot.tip_link) - T).max() < 1e-9
+            assert all(lo <= v <= hi for v, (lo, hi) in zip(sol, (j.limits for j in robot.joints)))
+        assert min(np.abs((np.asarray(Q) - q + math.pi) % (2 * math.pi) - math.pi).max(axis=1)) < RECALL_TOL, (solver, Q)
