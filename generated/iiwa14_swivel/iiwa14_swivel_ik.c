@@ -785,7 +785,8 @@ static int iiwa14_swivel_ik_accept_(const double *q, const double *tgt, double t
     for (j = 0; j < IIWA14_SWIVEL_IK_N_JOINTS; ++j) {
         double v = iiwa14_swivel_ik_numeric_revolute_[j] ? iiwa14_swivel_ik_wrap_angle_(q[j]) : q[j];
         if (limits && iiwa14_swivel_ik_numeric_limited_[j]) {
-            const double lo = iiwa14_swivel_ik_numeric_limits_lo_[j] - 1e-12, hi = iiwa14_swivel_ik_numeric_limits_hi_[j] + 1e-12;
+            /* a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it */
+            const double lo = iiwa14_swivel_ik_numeric_limits_lo_[j] - 1e-9, hi = iiwa14_swivel_ik_numeric_limits_hi_[j] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (iiwa14_swivel_ik_numeric_revolute_[j] && lo <= up && up <= hi) {
@@ -796,6 +797,8 @@ static int iiwa14_swivel_ik_accept_(const double *q, const double *tgt, double t
                     return 0;
                 }
             }
+            if (v < iiwa14_swivel_ik_numeric_limits_lo_[j]) v = iiwa14_swivel_ik_numeric_limits_lo_[j];
+            if (v > iiwa14_swivel_ik_numeric_limits_hi_[j]) v = iiwa14_swivel_ik_numeric_limits_hi_[j];
         }
         out[j] = v;
     }

@@ -1634,7 +1634,8 @@ function _accept(q, tgt, tol, limits) {
         let v = REVOLUTE[j] ? _wrap_angle(q[j]) : q[j];
         const lim = LIMITS[j];
         if (limits && lim !== null) {
-            const lo = lim[0] - 1e-12, hi = lim[1] + 1e-12;
+            // a converged value up to 1e-9 past a limit (Newton's own accuracy) lies on it
+            const lo = lim[0] - 1e-9, hi = lim[1] + 1e-9;
             if (!(lo <= v && v <= hi)) {
                 if (REVOLUTE[j] && lo <= v + _TWO_PI && v + _TWO_PI <= hi) {
                     v += _TWO_PI;
@@ -1644,6 +1645,7 @@ function _accept(q, tgt, tol, limits) {
                     return null;
                 }
             }
+            v = Math.min(Math.max(v, lim[0]), lim[1]);
         }
         out.push(v);
     }

@@ -1750,7 +1750,9 @@ def _accept(q, tgt, tol, limits):
         v = _wrap_angle(q[j]) if REVOLUTE[j] else q[j]
         lim = LIMITS[j]
         if limits and lim is not None:
-            lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
+            # a converged value up to 1e-9 past a limit (Newton's own accuracy: a configuration on a limit at a
+            # round angle) lies on it
+            lo, hi = lim[0] - 1e-9, lim[1] + 1e-9
             if not lo <= v <= hi:
                 if REVOLUTE[j] and lo <= v + _TWO_PI <= hi:
                     v += _TWO_PI
@@ -1758,6 +1760,7 @@ def _accept(q, tgt, tol, limits):
                     v -= _TWO_PI
                 else:
                     return None
+            v = min(max(v, lim[0]), lim[1])
         out.append(v)
     F, _, ok = _task_error(*_pose_jacobian(out), tgt)
     return out if ok and _max_abs(F) <= tol else None
