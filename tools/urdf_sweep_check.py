@@ -8,7 +8,7 @@ solvers answer each pose (a redundant arm with its free joints at their values);
 yourdfpy pose differs by more than 1e-9 (positions / the arm's length scale, rotation entries); a configuration is
 recalled when a right solution lies within 1e-5 rad of it (found_loose: 1e-3), free-family joints ignored. A
 redundant arm's sweep (solve without free values) must give a right solution on 50 random poses. Needs the urdf
-extra (yourdfpy). Used for the URDF sweep of FINDINGS.md.
+extra (yourdfpy). Used for the URDF sweep of docs/findings/urdf_sweep.md.
 """
 import glob
 import importlib.util
