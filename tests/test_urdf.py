@@ -788,3 +788,27 @@ def test_a_polished_solution_within_1e9_past_a_limit_lies_on_it(tmp_path):
             assert np.abs(oracle(robot.joint_names, sol, robot.base_link, robot.tip_link) - T).max() < 1e-9
             assert all(lo <= v <= hi for v, (lo, hi) in zip(sol, (j.limits for j in robot.joints)))
         assert min(np.abs((np.asarray(Q) - q + math.pi) % (2 * math.pi) - math.pi).max(axis=1)) < RECALL_TOL, (solver, Q)
+
+
+def test_both_elbows_near_a_reach_boundary_of_a_snapped_urdf(tmp_path):
+    """The TM5-900 URDF writes its twists rounded (snapped: the FK moves by 4e-7). 1.2 mrad from the straight
+    elbow the exact pose lies inside the elbow's reach where the snapped one lies just outside, within the guard's
+    slack: the clamped discriminant gave one double root, which Newton polished onto one elbow only. A polished
+    plan takes sqrt(|disc|) there: both seeds, both elbows (the generating configuration was missed)."""
+    from ikgen.pipeline import build_plan, outputs, write_outputs
+
+    robot = load_urdf(_file("techman_tm5_900"))
+    assert robot.snap.changed
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.robot.exact is not None
+    write_outputs(outputs(plan, ("python",)), str(tmp_path))
+    module = load_module(str(tmp_path / f"{robot.name}_ik.py"), "tm5_both_elbows_ik")
+    oracle = Oracle(_file("techman_tm5_900"))
+    q = np.array([0.9403328399962128, -1.268056231287028, -0.0012017645413018307, -0.4783519824382325,
+                  0.05265376273003186, -0.15931418686483045])
+    T = oracle(robot.joint_names, q, robot.base_link, robot.tip_link)
+    Q = module.solve(T, limits=False)
+    assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
+    assert any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q), Q
+    near = [s for s in Q if abs(s[0] - q[0]) < 1e-3 and abs(s[2]) < 0.01]  # this shoulder, the two elbows
+    assert len(near) >= 2 and min(s[2] for s in near) < 0 < max(s[2] for s in near), Q

@@ -252,6 +252,8 @@ _POLISH_ACCEPT = 1e-9  # ... and a polished candidate within this is kept
 
 _SAME = 1e-6  # two polished solutions closer than this (rad; lengths / _LENGTH_SCALE) are one ...
 _SAME_FLAT = 0.05  # ... and so are two closer than this whose midpoint reproduces the pose too (to _POLISH_ACCEPT)
+_SAME_BETTER = 0.5  # the later of such two is kept when its error is below this times the earlier's (else the earlier:
+# errors within a factor of two differ by rounding, which must not choose differently in each language)
 
 
 def _one_solution(a, b, tgt):
@@ -266,7 +268,7 @@ def _one_solution(a, b, tgt):
     if worst >= _SAME_FLAT or _accept([y + 0.5 * v for y, v in zip(b, d)], tgt, _POLISH_ACCEPT, False) is None:
         return 0
     err = [_max_abs(_task_error(*_pose_jacobian(x), tgt)[0]) for x in (a, b)]
-    return 2 if err[0] < err[1] else 1
+    return 2 if err[0] < _SAME_BETTER * err[1] else 1
 
 
 def _polish(raw, T, limits, near, tol):

@@ -896,11 +896,12 @@ static const double planar_2r_ik_held_scale_[PLANAR_2R_IK_N_JOINTS] = {1.0, 1.0}
 
 #define PLANAR_2R_IK_SAME_ 1e-6  /* two polished solutions closer than this (rad; lengths / LENGTH_SCALE) are one ... */
 #define PLANAR_2R_IK_SAME_FLAT_ 0.05  /* ... and so are two closer than this whose midpoint reproduces the pose too */
+#define PLANAR_2R_IK_SAME_BETTER_ 0.5  /* the later of such two is kept when its error is below this times the earlier's */
 
 /* Whether polished solutions a and b are one: 0 no; 1 yes, within SAME; 2 yes, within SAME_FLAT where the FK
    is flat between them, and a reproduces the pose more closely than b. Near a singular configuration Newton
    stops anywhere along a nearly free family; two distinct solutions this close would leave an error of
-   ~|a - b|^2 at their midpoint. */
+   ~|a - b|^2 at their midpoint. (Errors within a factor of two keep the earlier: the same in every language.) */
 static int planar_2r_ik_one_solution_(const double *a, const double *b, const double *tgt, const double *_params)
 {
     double d[PLANAR_2R_IK_N_JOINTS], mid[PLANAR_2R_IK_N_JOINTS], F[6], rows[6 * PLANAR_2R_IK_N_JOINTS], worst = 0.0;
@@ -916,7 +917,7 @@ static int planar_2r_ik_one_solution_(const double *a, const double *b, const do
     for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) d[j] = b[j] + 0.5 * d[j];
     if (!planar_2r_ik_accept_(d, tgt, PLANAR_2R_IK_POLISH_ACCEPT_, 0, _params, mid)) return 0;
     return planar_2r_ik_error_at_(a, tgt, planar_2r_ik_col_scale_, _params, F, rows, &m, &ok)
-        < planar_2r_ik_error_at_(b, tgt, planar_2r_ik_col_scale_, _params, F, rows, &m, &ok) ? 2 : 1;
+        < PLANAR_2R_IK_SAME_BETTER_ * planar_2r_ik_error_at_(b, tgt, planar_2r_ik_col_scale_, _params, F, rows, &m, &ok) ? 2 : 1;
 }
 
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that

@@ -1317,11 +1317,12 @@ static const double puma560_craig_ik_held_scale_[PUMA560_CRAIG_IK_N_JOINTS] = {1
 
 #define PUMA560_CRAIG_IK_SAME_ 1e-6  /* two polished solutions closer than this (rad; lengths / LENGTH_SCALE) are one ... */
 #define PUMA560_CRAIG_IK_SAME_FLAT_ 0.05  /* ... and so are two closer than this whose midpoint reproduces the pose too */
+#define PUMA560_CRAIG_IK_SAME_BETTER_ 0.5  /* the later of such two is kept when its error is below this times the earlier's */
 
 /* Whether polished solutions a and b are one: 0 no; 1 yes, within SAME; 2 yes, within SAME_FLAT where the FK
    is flat between them, and a reproduces the pose more closely than b. Near a singular configuration Newton
    stops anywhere along a nearly free family; two distinct solutions this close would leave an error of
-   ~|a - b|^2 at their midpoint. */
+   ~|a - b|^2 at their midpoint. (Errors within a factor of two keep the earlier: the same in every language.) */
 static int puma560_craig_ik_one_solution_(const double *a, const double *b, const double *tgt)
 {
     double d[PUMA560_CRAIG_IK_N_JOINTS], mid[PUMA560_CRAIG_IK_N_JOINTS], F[6], rows[6 * PUMA560_CRAIG_IK_N_JOINTS], worst = 0.0;
@@ -1337,7 +1338,7 @@ static int puma560_craig_ik_one_solution_(const double *a, const double *b, cons
     for (j = 0; j < PUMA560_CRAIG_IK_N_JOINTS; ++j) d[j] = b[j] + 0.5 * d[j];
     if (!puma560_craig_ik_accept_(d, tgt, PUMA560_CRAIG_IK_POLISH_ACCEPT_, 0, mid)) return 0;
     return puma560_craig_ik_error_at_(a, tgt, puma560_craig_ik_col_scale_, F, rows, &m, &ok)
-        < puma560_craig_ik_error_at_(b, tgt, puma560_craig_ik_col_scale_, F, rows, &m, &ok) ? 2 : 1;
+        < PUMA560_CRAIG_IK_SAME_BETTER_ * puma560_craig_ik_error_at_(b, tgt, puma560_craig_ik_col_scale_, F, rows, &m, &ok) ? 2 : 1;
 }
 
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that

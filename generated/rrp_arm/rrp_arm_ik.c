@@ -797,11 +797,12 @@ static const double rrp_arm_ik_held_scale_[RRP_ARM_IK_N_JOINTS] = {1.0, 1.0, 0.3
 
 #define RRP_ARM_IK_SAME_ 1e-6  /* two polished solutions closer than this (rad; lengths / LENGTH_SCALE) are one ... */
 #define RRP_ARM_IK_SAME_FLAT_ 0.05  /* ... and so are two closer than this whose midpoint reproduces the pose too */
+#define RRP_ARM_IK_SAME_BETTER_ 0.5  /* the later of such two is kept when its error is below this times the earlier's */
 
 /* Whether polished solutions a and b are one: 0 no; 1 yes, within SAME; 2 yes, within SAME_FLAT where the FK
    is flat between them, and a reproduces the pose more closely than b. Near a singular configuration Newton
    stops anywhere along a nearly free family; two distinct solutions this close would leave an error of
-   ~|a - b|^2 at their midpoint. */
+   ~|a - b|^2 at their midpoint. (Errors within a factor of two keep the earlier: the same in every language.) */
 static int rrp_arm_ik_one_solution_(const double *a, const double *b, const double *tgt)
 {
     double d[RRP_ARM_IK_N_JOINTS], mid[RRP_ARM_IK_N_JOINTS], F[6], rows[6 * RRP_ARM_IK_N_JOINTS], worst = 0.0;
@@ -817,7 +818,7 @@ static int rrp_arm_ik_one_solution_(const double *a, const double *b, const doub
     for (j = 0; j < RRP_ARM_IK_N_JOINTS; ++j) d[j] = b[j] + 0.5 * d[j];
     if (!rrp_arm_ik_accept_(d, tgt, RRP_ARM_IK_POLISH_ACCEPT_, 0, mid)) return 0;
     return rrp_arm_ik_error_at_(a, tgt, rrp_arm_ik_col_scale_, F, rows, &m, &ok)
-        < rrp_arm_ik_error_at_(b, tgt, rrp_arm_ik_col_scale_, F, rows, &m, &ok) ? 2 : 1;
+        < RRP_ARM_IK_SAME_BETTER_ * rrp_arm_ik_error_at_(b, tgt, rrp_arm_ik_col_scale_, F, rows, &m, &ok) ? 2 : 1;
 }
 
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that

@@ -298,6 +298,7 @@ const _RELAX_NEAR = 1e-2;  // a boundary candidate of the retry farther than thi
 
 const _SAME = 1e-6;  // two polished solutions closer than this (rad; lengths / _LENGTH_SCALE) are one ...
 const _SAME_FLAT = 0.05;  // ... and so are two closer than this whose midpoint reproduces the pose too
+const _SAME_BETTER = 0.5;  // the later of such two is kept when its error is below this times the earlier's
 
 function _one_solution(a, b, tgt) {
     // whether polished solutions a and b are one: 0 no; 1 yes, within _SAME; 2 yes, within _SAME_FLAT where
@@ -313,7 +314,7 @@ function _one_solution(a, b, tgt) {
     if (worst < _SAME) return 1;
     if (worst >= _SAME_FLAT || _accept(b.map((v, j) => v + 0.5 * d[j]), tgt, _POLISH_ACCEPT, false) === null) return 0;
     const err = [a, b].map((x) => _max_abs(_task_error(..._pose_jacobian(x), tgt)[0]));
-    return err[0] < err[1] ? 2 : 1;
+    return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
 }
 
 function _polish(raw, T, limits, near, tol) {

@@ -1441,11 +1441,12 @@ static const double stanford_ik_held_scale_[STANFORD_IK_N_JOINTS] = {1.0, 1.0, 0
 
 #define STANFORD_IK_SAME_ 1e-6  /* two polished solutions closer than this (rad; lengths / LENGTH_SCALE) are one ... */
 #define STANFORD_IK_SAME_FLAT_ 0.05  /* ... and so are two closer than this whose midpoint reproduces the pose too */
+#define STANFORD_IK_SAME_BETTER_ 0.5  /* the later of such two is kept when its error is below this times the earlier's */
 
 /* Whether polished solutions a and b are one: 0 no; 1 yes, within SAME; 2 yes, within SAME_FLAT where the FK
    is flat between them, and a reproduces the pose more closely than b. Near a singular configuration Newton
    stops anywhere along a nearly free family; two distinct solutions this close would leave an error of
-   ~|a - b|^2 at their midpoint. */
+   ~|a - b|^2 at their midpoint. (Errors within a factor of two keep the earlier: the same in every language.) */
 static int stanford_ik_one_solution_(const double *a, const double *b, const double *tgt)
 {
     double d[STANFORD_IK_N_JOINTS], mid[STANFORD_IK_N_JOINTS], F[6], rows[6 * STANFORD_IK_N_JOINTS], worst = 0.0;
@@ -1461,7 +1462,7 @@ static int stanford_ik_one_solution_(const double *a, const double *b, const dou
     for (j = 0; j < STANFORD_IK_N_JOINTS; ++j) d[j] = b[j] + 0.5 * d[j];
     if (!stanford_ik_accept_(d, tgt, STANFORD_IK_POLISH_ACCEPT_, 0, mid)) return 0;
     return stanford_ik_error_at_(a, tgt, stanford_ik_col_scale_, F, rows, &m, &ok)
-        < stanford_ik_error_at_(b, tgt, stanford_ik_col_scale_, F, rows, &m, &ok) ? 2 : 1;
+        < STANFORD_IK_SAME_BETTER_ * stanford_ik_error_at_(b, tgt, stanford_ik_col_scale_, F, rows, &m, &ok) ? 2 : 1;
 }
 
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that

@@ -229,6 +229,15 @@ class TreeBuilder:
     def _out_names(self, step: Step) -> tuple[str, str]:
         return step.cos_name, step.sin_name
 
+    def _merge(self, i, disc, tiny):
+        """_q<i>, the square root of a two-root step's discriminant: 0 (one double root) within `tiny` of 0, or
+        below it (inside the reach guard's slack). A plan polished onto a URDF's exact chain takes sqrt(|disc|)
+        below -tiny instead: near a reach boundary the exact pose may lie inside where the snapped one lies just
+        outside, and the two seeds then polish onto both branches where the double root polished onto one."""
+        if self.plan.guard_rel > 0:
+            return ("select", sp.Abs(disc) <= tiny, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(sp.Abs(disc)))])
+        return ("select", disc <= tiny, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
+
     def _pair(self, step, i, children):
         a1, b1, e1, a2, b2, e2 = (step.input(k) for k in ("a1", "b1", "e1", "a2", "b2", "e2"))
         C, Sn = e1 * b2 - e2 * b1, a1 * e2 - a2 * e1
@@ -269,7 +278,7 @@ class TreeBuilder:
         sexpr = (Bv * E + k * Av * sq) / R2
         loop = ("loop2", f"_k{i}", sp.Eq(sq, 0), [("assign", [(cname, cexpr), (sname, sexpr)])] + children())
         # a double root up to rounding: take it exactly
-        merge = ("select", disc <= 1e-14 * R2, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
+        merge = self._merge(i, disc, 1e-14 * R2)
         regular = [("assign", [(f"_d{i}", R2 - E * E)]),
                    # relative to a^2 + b^2 at run time, so runtime lengths of any size work
                    ("guard", disc >= -GREL * R2, [merge, loop])]
@@ -303,7 +312,7 @@ class TreeBuilder:
         floor = sp.Integer(0)
         if not self.plan.robot.joints[step.joints[0] - 1].revolute:
             floor = 4 * A * A * sp.Float(float(self.plan.length_scale) ** 2, 17)
-        merge = ("select", disc <= 1e-14 * (B * B + floor), [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
+        merge = self._merge(i, disc, 1e-14 * (B * B + floor))
         out.append(("guard", disc >= -GREL * (B * B + 4 * sp.Abs(A * E) + floor), [merge, loop]))
         return out
 
