@@ -645,7 +645,7 @@ def round_configs(spec, rng, n):
     return out
 
 
-def singular_configs(spec, rng, n):
+def singular_configs(spec, rng, n, near=None):
     """Configurations where the square task Jacobian is singular: bisect det J along one joint."""
     nj = len(spec["joints"])
     lim = limits_of(spec)
@@ -695,6 +695,11 @@ def singular_configs(spec, rng, n):
         if roots:
             q[i] = roots[int(rng.integers(0, len(roots)))]
             out.append(q.copy())
+            if near is not None:  # the same, a little off the singularity along the bisected joint
+                qn = q.copy()
+                qn[i] += float(rng.choice([-1, 1]) * 10.0 ** rng.uniform(-9, -5))
+                if lo <= qn[i] <= hi:
+                    near.append(qn)
     return out
 
 
@@ -737,8 +742,9 @@ def check_one(spec, outdir, n, seed):
     free = tuple(getattr(py, "FREE_JOINTS", ()))
     spec = dict(spec, free=list(free))
     rng = np.random.default_rng(seed)
+    near = []
     kinds = [("random", random_configs(spec, rng, n)), ("round", round_configs(spec, rng, n // 2)),
-             ("singular", singular_configs(spec, rng, n // 2))]
+             ("singular", singular_configs(spec, rng, n // 2, near)), ("near_singular", near)]
     counts = {}
     examples = []
     maxsol = spec.get("max_solutions")
