@@ -22,6 +22,7 @@ determinant along one joint); for each, the target is the FK of the configuratio
 from __future__ import annotations
 
 import argparse
+import fcntl
 import importlib.util
 import json
 import math
@@ -921,10 +922,15 @@ def cmd_recheck(args):
         print(summary_line(rec), flush=True)
         return rec
     with ThreadPoolExecutor(args.jobs) as ex:
-        recs = list(ex.map(one, recs))
-    with open(os.path.join(args.work, "results.jsonl"), "w") as f:
-        for rec in recs:
-            f.write(json.dumps(rec) + "\n")
+        redone = {rec["name"]: rec for rec in ex.map(one, recs)}
+    path = os.path.join(args.work, "results.jsonl")
+    with open(path + ".lock", "w") as lock:  # a run may be appending to the same file
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        now = [json.loads(ln) for ln in open(path) if ln.strip()]
+        with open(path + ".tmp", "w") as f:
+            for rec in now:
+                f.write(json.dumps(redone.get(rec["name"], rec)) + "\n")
+        os.replace(path + ".tmp", path)
 
 
 def cmd_run(args):
@@ -942,8 +948,10 @@ def cmd_run(args):
 
     def one(t):
         rec = run_table(t, args.work, args.n, args.seed, args.time_limit)
-        with open(out_path, "a") as f:
-            f.write(json.dumps(rec) + "\n")
+        with open(out_path + ".lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            with open(out_path, "a") as f:
+                f.write(json.dumps(rec) + "\n")
         print(summary_line(rec), flush=True)
         return rec
     with ThreadPoolExecutor(args.jobs) as ex:
