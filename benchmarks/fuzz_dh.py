@@ -980,9 +980,14 @@ def summary_line(rec):
 
 
 def totals(c):
+    """Counts summed over the kinds of configuration; off a singularity (near_singular) two distinct
+    solutions may be closer than the duplicate threshold (an elbow 1e-9 from straight), so dup_py and
+    over_max are not counted there."""
     tot = {}
-    for kind in c["counts"].values():
+    for name, kind in c["counts"].items():
         for k, v in kind.items():
+            if name == "near_singular" and k in ("dup_py", "over_max"):
+                continue
             tot[k] = tot.get(k, 0) + v
     return tot
 
