@@ -971,7 +971,8 @@ def summary_line(rec):
             s += " CHECK-ERROR " + c["error"][:200]
         else:
             tot = totals(c)
-            s += " | " + " ".join(f"{k}={v}" for k, v in tot.items() if v and k != "n") + f" (n={tot['n']})"
+            s += " | " + " ".join(f"{k}={v}" for k, v in tot.items() if v and k != "n" and not k.endswith("_exact")) \
+                + f" (n={tot['n']})"
             if c.get("c_error"):
                 s += " C-ERROR " + c["c_error"][:100]
     elif rec["rc"] != 0:
@@ -989,6 +990,8 @@ def totals(c):
             if name == "near_singular" and k in ("dup_py", "over_max"):
                 continue
             tot[k] = tot.get(k, 0) + v
+            if name != "near_singular" and k in ("wrong_py", "wrong_c", "missed_py", "missed_c"):
+                tot[k + "_exact"] = tot.get(k + "_exact", 0) + v  # on random, round and exactly singular q
     return tot
 
 
@@ -1080,7 +1083,8 @@ def cmd_report(args):
     fams = {}
     for r in recs:
         fams.setdefault(r["family"], []).append(r)
-    keys = ["wrong_py", "wrong_c", "gross_py", "gross_c", "missed_py", "missed_c", "near_py", "near_c", "excused",
+    keys = ["wrong_py", "wrong_c", "wrong_py_exact", "wrong_c_exact", "gross_py", "gross_c", "missed_py", "missed_c",
+            "missed_py_exact", "missed_c_exact", "near_py", "near_c", "excused",
             "c_py", "c_py_set", "dup_py",
             "over_max", "out_of_limits", "exc_py", "exc_c"]
     print("| family | tables | rc=0 | rc!=0 | >120 s | traceback | configs | " + " | ".join(keys) + " |")
