@@ -1,4 +1,4 @@
-"""F1 of FINDINGS.md: UR-like arms at a wrist singularity (q5 in {0, pi}) with the elbow straight or folded
+"""F1 of docs/findings/random_tables.md: UR-like arms at a wrist singularity (q5 in {0, pi}) with the elbow straight or folded
 (q3 in {0, pi}): how often the generating configuration is lost. Independent numpy FK (fuzz_dh.fk).
 
     python benchmarks/fuzz_f1.py /tmp/rs/tables /tmp/rs/work b_ur_sta_00 b_ur_mod_05 ...
