@@ -970,8 +970,9 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
 const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
 const _POLISH_TOL = 1e-10;  // the pose is reproduced to this (positions / length scale, rad) where Newton converges ...
 const _POLISH_ACCEPT = 1e-9;  // ... and a polished candidate within this is kept
-const _RELAX_GUARD = 1e-3;  // the reach guards' relative slack of the retry when the closed form finds nothing
-const _RELAX_NEAR = 1e-2;  // a boundary candidate of the retry farther than this from the pose is not polished
+const _RELAX_GUARD = 0.1;  // the reach guards' relative slack of the retry when the closed form finds nothing (wide:
+// see the Python module's _RELAX_GUARD)
+const _RELAX_NEAR = 0.1;  // a boundary candidate of the retry farther than this from the pose is not polished
 
 const _SAME = 1e-6;  // two polished solutions closer than this (rad; lengths / _LENGTH_SCALE) are one ...
 const _SAME_FLAT = 0.05;  // ... and so are two closer than this whose midpoint reproduces the pose too

@@ -1640,8 +1640,9 @@ static const double kuka_kr6_ik_held_scale_[KUKA_KR6_IK_N_JOINTS] = {1.0, 1.0, 1
 #define KUKA_KR6_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define KUKA_KR6_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define KUKA_KR6_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
-#define KUKA_KR6_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
-#define KUKA_KR6_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
+#define KUKA_KR6_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
+                                          the Python module's _RELAX_GUARD) */
+#define KUKA_KR6_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
 
 #define KUKA_KR6_IK_SAME_ 1e-6  /* two polished solutions closer than this (rad; lengths / LENGTH_SCALE) are one ... */
 #define KUKA_KR6_IK_SAME_FLAT_ 0.05  /* ... and so are two closer than this whose midpoint reproduces the pose too */

@@ -1527,8 +1527,9 @@ static const double spherical_wrist_6dof_ik_held_scale_[SPHERICAL_WRIST_6DOF_IK_
 #define SPHERICAL_WRIST_6DOF_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define SPHERICAL_WRIST_6DOF_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define SPHERICAL_WRIST_6DOF_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
-#define SPHERICAL_WRIST_6DOF_IK_RELAX_GUARD_ 1e-3  /* the reach guards' relative slack of the retry when nothing is found */
-#define SPHERICAL_WRIST_6DOF_IK_RELAX_NEAR_ 1e-2  /* a boundary candidate of the retry farther than this is not polished */
+#define SPHERICAL_WRIST_6DOF_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
+                                          the Python module's _RELAX_GUARD) */
+#define SPHERICAL_WRIST_6DOF_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
 
 #define SPHERICAL_WRIST_6DOF_IK_SAME_ 1e-6  /* two polished solutions closer than this (rad; lengths / LENGTH_SCALE) are one ... */
 #define SPHERICAL_WRIST_6DOF_IK_SAME_FLAT_ 0.05  /* ... and so are two closer than this whose midpoint reproduces the pose too */

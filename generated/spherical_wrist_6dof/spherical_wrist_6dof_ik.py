@@ -604,8 +604,10 @@ def _candidates(T, free, samples, check, limits, relax=True):
     return raw
 
 
-_RELAX_GUARD = 1e-3  # the reach guards' relative slack of the retry when the closed form finds nothing
-_RELAX_NEAR = 1e-2  # a boundary candidate of the retry farther than this from the pose is not polished
+_RELAX_GUARD = 0.1  # the reach guards' relative slack of the retry when the closed form finds nothing (wide: at a
+# second singularity, as a UR's wrist with its elbow straight, the held values of a singular case can all lie far
+# outside the narrow interval where the rest of the arm reaches; Newton then brings the nearest candidate in) ...
+_RELAX_NEAR = 0.1  # ... and a boundary candidate of the retry farther than this from the pose is not polished
 
 
 def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
