@@ -20,7 +20,7 @@ from ikgen.pipeline import outputs, write_outputs
 from ikgen.verify import load_module, verify
 
 WRIST = os.path.join(ROOT, "tests", "arms", "general3r_wrist.yaml")  # the quartic pattern
-SKEW = os.path.join(ROOT, "tests", "arms", "pieper_skew_wrist.yaml")
+SKEW = os.path.join(ROOT, "tests", "arms_conditioning", "pieper_skew_wrist.yaml")  # (see its header)
 
 
 @pytest.mark.parametrize("theta0", [0.3, 1.2, 2.5, -0.7])

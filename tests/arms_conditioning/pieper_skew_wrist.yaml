@@ -1,5 +1,7 @@
 # A Pieper 6R (modified DH) whose positioning part has a skew axis and whose spherical wrist is not orthogonal
 # (twists 1.856, 0.849): the quartic pattern. From a seeded random-table sweep (benchmarks/fuzz_dh.py family a).
+# Kept out of tests/arms (whose arms every backend test compares to 1e-9): at its exactly singular round-angle
+# configurations the wrist is ill-conditioned, and the JavaScript and Python differ there by ~1e-8 (libm rounding).
 name: pieper_skew_wrist
 convention: modified
 joints:
