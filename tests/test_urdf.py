@@ -812,3 +812,14 @@ def test_both_elbows_near_a_reach_boundary_of_a_snapped_urdf(tmp_path):
     assert any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q), Q
     near = [s for s in Q if abs(s[0] - q[0]) < 1e-3 and abs(s[2]) < 0.01]  # this shoulder, the two elbows
     assert len(near) >= 2 and min(s[2] for s in near) < 0 < max(s[2] for s in near), Q
+
+
+def test_verify_accepts_a_polished_urdf_plan_as_generate_does(capsys):
+    """`ikgen verify` judges a URDF arm polished onto its exact chain as `ikgen generate` does (recall >= 0.999
+    random, >= 0.99 round-angle, 0 wrong), and says so; before, it required every configuration and failed
+    arms that generate had accepted."""
+    from ikgen.cli import main
+
+    assert main(["verify", _file("doosan_e0509"), "--n", "200", "-q"]) == 0
+    out = capsys.readouterr().out
+    assert "OK (polished onto the URDF's exact chain: no wrong solution, recall >= 0.999 random" in out

@@ -123,9 +123,13 @@ def cmd_verify(args) -> int:
         print("  " + line)
     for kind, q, sols in report.failures[:3]:
         print(f"  {kind}: q = {q}")
-    ok = report.ok_general if plan.general else report.ok
+    polished = plan.robot.exact is not None  # a URDF arm polished onto its exact chain: generate's acceptance too
+    ok = report.ok_general if plan.general else report.ok_polished if polished else report.ok
     if plan.general and ok:
         print("OK (general 6R path: no wrong solution and recall >= 0.99; round-angle poses are counted, not required)")
+    elif polished and ok:
+        print("OK (polished onto the URDF's exact chain: no wrong solution, recall >= 0.999 random and >= 0.99 "
+              "round-angle)")
     else:
         print("OK" if ok else "FAILED")
     return 0 if ok else 4
