@@ -144,6 +144,11 @@ class SnapReport:
     def changed(self) -> bool:
         return self.fk_position > 0.0 or self.fk_rotation > 0.0
 
+    @property
+    def gap(self) -> float:
+        """How far snapping moved the FK: the larger of the position (relative to L) and the rotation."""
+        return max(self.fk_position / max(self.length_scale, 1e-9), self.fk_rotation)
+
     def summary(self) -> str:
         """One line for progress messages and file headers."""
         if self.tolerance <= 1e-12 and not self.entries:

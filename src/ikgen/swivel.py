@@ -80,8 +80,7 @@ def check_srs(robot: Robot) -> None:
     if robot.task != "pose":
         raise _refuse(robot, f"a pose task (this file's task is {robot.task})")
     snap = robot.snap
-    if robot.exact is not None and snap is not None and max(snap.fk_position / max(snap.length_scale, 1e-9),
-                                                            snap.fk_rotation) > SNAP_GAP:
+    if robot.exact is not None and snap is not None and snap.gap > SNAP_GAP:
         # a URDF whose numbers were snapped to exact structure by more than rounding: the polish onto its exact
         # chain, which does not hold the arm angle, would move it
         raise RobotFileError(robot.source, "free", f"'swivel' (the arm angle) needs the URDF's own numbers, and this "
@@ -91,9 +90,10 @@ def check_srs(robot: Robot) -> None:
     if robot.free_parameters:
         raise _refuse(robot, "every parameter with a value (" + ", ".join(p.name for p in robot.free_parameters)
                       + " has none)")
-    fk = NumericFK(robot, _values(robot))
+    values = _values(robot)
+    fk = NumericFK(robot, values)
     rng = np.random.default_rng(11)
-    scale = max([abs(v) for v in _values(robot).values()] + [1.0])
+    scale = max([abs(v) for v in values.values()] + [1.0])
     for _ in range(4):
         axes = joint_axes(robot, fk, rng.uniform(-math.pi, math.pi, 7))
         if not _meet(axes[0:3], 1e-9 * scale):
@@ -170,9 +170,7 @@ def elbow_step(robot: Robot, g: Geometry) -> Step:
     """q4 from |W - S|^2 = |u3(q4)|^2: a cos theta4 + b sin theta4 = e (two elbows)."""
     u3 = _u3(robot, g)
     c4, s4 = _sym("c4"), _sym("s4")
-    sq = sp.expand(sum(x * x for x in u3)).subs(s4 ** 2, 1 - c4 ** 2)
-    sq = sp.expand(sq)
-    poly = sp.Poly(sq, c4, s4)
+    poly = sp.Poly(sp.expand(sp.expand(sum(x * x for x in u3)).subs(s4 ** 2, 1 - c4 ** 2)), c4, s4)
     a, b = poly.coeff_monomial(c4), poly.coeff_monomial(s4)
     k0 = poly.coeff_monomial(1)
     if set(poly.monoms()) - {(1, 0), (0, 1), (0, 0)}:

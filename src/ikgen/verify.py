@@ -158,8 +158,7 @@ def _recall_tol(robot: Robot, special: bool) -> float:
     singular configuration of the exact chain to a nearly singular one, where the polished solution
     lies up to about the square root of the snapping away along the near-null direction."""
     if special and robot.snap is not None and robot.snap.changed:
-        gap = max(robot.snap.fk_position / max(robot.snap.length_scale, 1e-9), robot.snap.fk_rotation)
-        return max(RECALL_TOL, 10.0 * math.sqrt(gap))
+        return max(RECALL_TOL, 10.0 * math.sqrt(robot.snap.gap))
     return RECALL_TOL
 
 

@@ -624,8 +624,8 @@ class _Context:
             j = joint.index
             th = b.fold(S(f"q{j}") + off)
             lines += [f"const double q{j} = q[{j - 1}];"]
-            lines += [f"const double {f}{j} = {f[0] and ('cos' if f == 'c' else 'sin')}({pr.doprint(th)});"
-                      for f in ("c", "s") if f"{f}{j}" in reads]
+            lines += [f"const double {v}{j} = {fn}({pr.doprint(th)});" for v, fn in (("c", "cos"), ("s", "sin"))
+                      if f"{v}{j}" in reads]
         lines += ["(void)k;", f"if ({e['h2']} > {_float(VERTICAL)} * ({e['L2']})) {{",
                   *(f"    {n} = {e[k]};" for n, k in zip(H_NAMES, ("hx", "hy", "hz"))), "} else {",
                   *(f"    {n} = {e[k]};" for n, k in zip(H_NAMES, ("gx", "gy", "gz"))), "}",

@@ -581,8 +581,8 @@ def arm_angle_lines(plan: Plan, builder: TreeBuilder, printer) -> list[str]:
              "_sqrt = math.sqrt"]
     for joint, off in zip(robot.joints[:3], plan.offsets):
         j = joint.index
-        lines += [f"q{j} = float(q[{j - 1}])", f"c{j} = math.cos({printer.doprint(builder.fold(S(f'q{j}') + off))})",
-                  f"s{j} = math.sin({printer.doprint(builder.fold(S(f'q{j}') + off))})"]
+        th = printer.doprint(builder.fold(S(f"q{j}") + off))
+        lines += [f"q{j} = float(q[{j - 1}])", f"c{j} = math.cos({th})", f"s{j} = math.sin({th})"]
     lines += [f"if {expr['h2']} > {VERTICAL!r} * ({expr['L2']}):",
               f"    {', '.join(H_NAMES)} = {expr['hx']}, {expr['hy']}, {expr['hz']}",
               "else:",
