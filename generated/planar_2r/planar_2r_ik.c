@@ -67,20 +67,16 @@ static void planar_2r_ik_dh_product_(const double *_q, const double *_params, do
     const double s1 = sin(q1);
     const double c2 = cos(q2);
     const double s2 = sin(q2);
-    const double _w0 = c1*c2;
-    const double _w1 = s1*s2;
-    const double _w2 = _w0 - _w1;
-    const double _w3 = c1*s2;
-    const double _w4 = c2*s1;
-    const double _w5 = _w3 + _w4;
-    const double _f00 = _w2;
-    const double _f01 = -_w5;
+    const double _w0 = c1*c2 - s1*s2;
+    const double _w1 = c1*s2 + c2*s1;
+    const double _f00 = _w0;
+    const double _f01 = -_w1;
     const double _f02 = 0.0;
-    const double _f03 = _w0*a2 - _w1*a2 + a1*c1;
-    const double _f10 = _w5;
-    const double _f11 = _w2;
+    const double _f03 = _w0*a2 + a1*c1;
+    const double _f10 = _w1;
+    const double _f11 = _w0;
     const double _f12 = 0.0;
-    const double _f13 = _w3*a2 + _w4*a2 + a1*s1;
+    const double _f13 = _w1*a2 + a1*s1;
     const double _f20 = 0.0;
     const double _f21 = 0.0;
     const double _f22 = 1.0;
@@ -160,32 +156,28 @@ static void planar_2r_ik_pose_jacobian_(const double *_q, const double *_params,
     const double s1 = sin(q1);
     const double c2 = cos(q2);
     const double s2 = sin(q2);
-    const double _nw0 = c1*c2;
-    const double _nw1 = s1*s2;
-    const double _nw2 = _nw0 - _nw1;
-    const double _nw3 = c1*s2;
-    const double _nw4 = c2*s1;
-    const double _nw5 = _nw3 + _nw4;
-    const double _nw6 = _nw0*a2 - _nw1*a2;
-    const double _nw7 = _nw6 + a1*c1;
-    const double _nw8 = _nw3*a2 + _nw4*a2;
-    const double _nw9 = _nw8 + a1*s1;
-    const double _nT00 = _nw2;
-    const double _nT01 = -_nw5;
+    const double _nw0 = c1*c2 - s1*s2;
+    const double _nw1 = c1*s2 + c2*s1;
+    const double _nw2 = -_nw1;
+    const double _nw3 = _nw0*a2;
+    const double _nw4 = _nw3 + a1*c1;
+    const double _nw5 = a1*s1;
+    const double _nT00 = _nw0;
+    const double _nT01 = _nw2;
     const double _nT02 = 0.0;
-    const double _nT03 = _nw7;
-    const double _nT10 = _nw5;
-    const double _nT11 = _nw2;
+    const double _nT03 = _nw4;
+    const double _nT10 = _nw1;
+    const double _nT11 = _nw0;
     const double _nT12 = 0.0;
-    const double _nT13 = _nw9;
+    const double _nT13 = _nw1*a2 + _nw5;
     const double _nT20 = 0.0;
     const double _nT21 = 0.0;
     const double _nT22 = 1.0;
     const double _nT23 = 0.0;
-    const double _nJ0_0 = -_nw9;
-    const double _nJ0_1 = -_nw8;
-    const double _nJ1_0 = _nw7;
-    const double _nJ1_1 = _nw6;
+    const double _nJ0_0 = _nw2*a2 - _nw5;
+    const double _nJ0_1 = _nw2*a2;
+    const double _nJ1_0 = _nw4;
+    const double _nJ1_1 = _nw3;
     const double _nJ2_0 = 0.0;
     const double _nJ2_1 = 0.0;
     const double _nJ3_0 = 0.0;
@@ -681,8 +673,6 @@ int planar_2r_ik_branch_values(const double *_q, const double *_params, double *
     const double s2 = sin(q2);
     const double _b0 = a1*c1;
     const double _b1 = a1*s1;
-    const double _b2 = a2*c1;
-    const double _b3 = a2*s1;
     const double _z1_0 = 0.0;
     const double _z1_1 = 0.0;
     const double _z1_2 = 1.0;
@@ -695,8 +685,8 @@ int planar_2r_ik_branch_values(const double *_q, const double *_params, double *
     const double _o2_0 = _b0;
     const double _o2_1 = _b1;
     const double _o2_2 = 0.0;
-    const double _tool_0 = _b0 + _b2*c2 - _b3*s2;
-    const double _tool_1 = _b1 + _b2*s2 + _b3*c2;
+    const double _tool_0 = _b0 + a2*(c1*c2 - s1*s2);
+    const double _tool_1 = _b1 + a2*(c1*s2 + c2*s1);
     const double _tool_2 = 0.0;
     const double _z1[3] = {_z1_0, _z1_1, _z1_2};
     const double _o1[3] = {_o1_0, _o1_1, _o1_2};
@@ -790,7 +780,7 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
                     s2 = _a1*_k1*_q1/_r1;
                     if (_li1 == 0) _qh1 = ikgen_atan2_(s2, c2);
                     _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                    _m2 = a1*a1 + 2.0*a1*a2*c2 + a2*a2;
+                    _m2 = a1*(a1 + 2.0*a2*c2) + a2*a2;
                     if (_m2 < 1e-14) {
                         {
                             static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -818,10 +808,10 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
                         _t1 = -a1 - a2*c2;
                         _c_2 = _t0*py - _t1*px;
                         _s_2 = -_t0*px - _t1*py;
-                        _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
+                        _n2 = _c_2*_c_2 + _s_2*_s_2;
                         if (_n2 > 0.0) {
-                            c1 = _c_2/_n2;
-                            s1 = _s_2/_n2;
+                            c1 = _c_2;
+                            s1 = _s_2;
                             _qa1 = ikgen_atan2_(s1, c1);
                             if (_cnt < PLANAR_2R_IK_RAW_MAX_) {
                                 double *_sol = _sols + PLANAR_2R_IK_N_JOINTS * _cnt;
@@ -1159,18 +1149,18 @@ static void planar_2r_ik_simd_kernel_(const double *_tg, const double *_params, 
                     s2 = _a1*_k1*_q1/_r1;
                     if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                     _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                    _m2 = a1*a1 + 2.0*a1*a2*c2 + a2*a2;
+                    _m2 = a1*(a1 + 2.0*a2*c2) + a2*a2;
                     _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
                     _t0 = a2*s2;
                     _t1 = -a1 - a2*c2;
                     _c_2 = _t0*py - _t1*px;
                     _s_2 = -_t0*px - _t1*py;
-                    _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
+                    _n2 = _c_2*_c_2 + _s_2*_s_2;
                     {
                         const double _ok5 = (_n2 > 0.0) ? _ok4 : 0.0;
                         (void)_ok5;
-                        c1 = _c_2/_n2;
-                        s1 = _s_2/_n2;
+                        c1 = _c_2;
+                        s1 = _s_2;
                         _qa1 = ikgen_atan2v_(s1, c1);
                         _out[(0 * PLANAR_2R_IK_N_JOINTS + 0) * PLANAR_2R_IK_SIMD_LANES_ + _l] = _qa1;
                         _out[(0 * PLANAR_2R_IK_N_JOINTS + 1) * PLANAR_2R_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1187,18 +1177,18 @@ static void planar_2r_ik_simd_kernel_(const double *_tg, const double *_params, 
                     s2 = _a1*_k1*_q1/_r1;
                     if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                     _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                    _m2 = a1*a1 + 2.0*a1*a2*c2 + a2*a2;
+                    _m2 = a1*(a1 + 2.0*a2*c2) + a2*a2;
                     _fbl += (_m2 < 1e-14) ? _ok6 : 0.0;
                     _t0 = a2*s2;
                     _t1 = -a1 - a2*c2;
                     _c_2 = _t0*py - _t1*px;
                     _s_2 = -_t0*px - _t1*py;
-                    _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
+                    _n2 = _c_2*_c_2 + _s_2*_s_2;
                     {
                         const double _ok7 = (_n2 > 0.0) ? _ok6 : 0.0;
                         (void)_ok7;
-                        c1 = _c_2/_n2;
-                        s1 = _s_2/_n2;
+                        c1 = _c_2;
+                        s1 = _s_2;
                         _qa1 = ikgen_atan2v_(s1, c1);
                         _out[(1 * PLANAR_2R_IK_N_JOINTS + 0) * PLANAR_2R_IK_SIMD_LANES_ + _l] = _qa1;
                         _out[(1 * PLANAR_2R_IK_N_JOINTS + 1) * PLANAR_2R_IK_SIMD_LANES_ + _l] = _qa2;

@@ -152,20 +152,16 @@ function _dh_product(q, a1, a2) {
     const s1 = Math.sin(q1);
     const c2 = Math.cos(q2);
     const s2 = Math.sin(q2);
-    const _w0 = c1*c2;
-    const _w1 = s1*s2;
-    const _w2 = _w0 - _w1;
-    const _w3 = c1*s2;
-    const _w4 = c2*s1;
-    const _w5 = _w3 + _w4;
-    const _f00 = _w2;
-    const _f01 = -_w5;
+    const _w0 = c1*c2 - s1*s2;
+    const _w1 = c1*s2 + c2*s1;
+    const _f00 = _w0;
+    const _f01 = -_w1;
     const _f02 = 0;
-    const _f03 = _w0*a2 - _w1*a2 + a1*c1;
-    const _f10 = _w5;
-    const _f11 = _w2;
+    const _f03 = _w0*a2 + a1*c1;
+    const _f10 = _w1;
+    const _f11 = _w0;
     const _f12 = 0;
-    const _f13 = _w3*a2 + _w4*a2 + a1*s1;
+    const _f13 = _w1*a2 + a1*s1;
     const _f20 = 0;
     const _f21 = 0;
     const _f22 = 1;
@@ -258,12 +254,11 @@ function _solve_raw(T, check, limits, _free, a1, a2, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
-    let _e1, _a1, _r1, _h0, _d1, _q1, _k1, c2, s2, _qa2, _m2, _t0, _t1, _C2, _S2, _lc1, _v2, c1, s1;
+    let _e1, _a1, _r1, _d1, _q1, _k1, c2, s2, _qa2, _m2, _t0, _t1, _C2, _S2, _h0, _lc1, _v2, c1, s1;
     let _qa1, _sol, _n2;
     _e1 = -a1*a1 - a2*a2 + px*px + py*py;
     _a1 = 2*a1*a2;
     _r1 = _a1*_a1;
-    _h0 = a1*a1 + a2*a2;
     _d1 = -_e1*_e1 + _r1;
     if ((_d1 >= -_grel*_r1)) {
         if ((_d1 <= 1e-14*_r1)) {
@@ -275,11 +270,12 @@ function _solve_raw(T, check, limits, _free, a1, a2, _grel = 1e-10) {
             c2 = _a1*_e1/_r1;
             s2 = _a1*_k1*_q1/_r1;
             _qa2 = Math.atan2(s2, c2);
-            _m2 = _h0 + 2*a1*a2*c2;
+            _m2 = a1*(a1 + 2*a2*c2) + a2*a2;
             _t0 = a2*s2;
             _t1 = -a1 + (-1)*a2*c2;
             _C2 = _t0*py + (-1)*_t1*px;
             _S2 = (-1)*_t0*px + (-1)*_t1*py;
+            _h0 = _C2*_C2 + _S2*_S2;
             if ((_m2 < 1e-14)) {
                 _lc1 = _out.length;
                 for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
@@ -292,10 +288,10 @@ function _solve_raw(T, check, limits, _free, a1, a2, _grel = 1e-10) {
                     if (_out.length - _lc1 >= 3) break;  // every branch found
                 }
             } else {
-                _n2 = Math.sqrt(_C2*_C2 + _S2*_S2);
+                _n2 = _h0;
                 if ((_n2 > 0)) {
-                    c1 = _C2/_n2;
-                    s1 = _S2/_n2;
+                    c1 = _C2;
+                    s1 = _S2;
                     _qa1 = Math.atan2(s1, c1);
                     _sol = [_qa1, _qa2];
                     if (_sol[0] === -_PI || _sol[1] === -_PI) _sol = _wrap(_sol);
@@ -494,8 +490,6 @@ function _branch_values(q, a1, a2) {
     const s2 = Math.sin(q2);
     const _b0 = a1*c1;
     const _b1 = a1*s1;
-    const _b2 = a2*c1;
-    const _b3 = a2*s1;
     const _z1_0 = 0;
     const _z1_1 = 0;
     const _z1_2 = 1;
@@ -508,8 +502,8 @@ function _branch_values(q, a1, a2) {
     const _o2_0 = _b0;
     const _o2_1 = _b1;
     const _o2_2 = 0;
-    const _tool_0 = _b0 + _b2*c2 - _b3*s2;
-    const _tool_1 = _b1 + _b2*s2 + _b3*c2;
+    const _tool_0 = _b0 + a2*(c1*c2 - s1*s2);
+    const _tool_1 = _b1 + a2*(c1*s2 + c2*s1);
     const _tool_2 = 0;
     const _z1 = [_z1_0, _z1_1, _z1_2];
     const _o1 = [_o1_0, _o1_1, _o1_2];
@@ -605,32 +599,28 @@ function _pose_jacobian(q, a1, a2) {
     const s1 = Math.sin(q1);
     const c2 = Math.cos(q2);
     const s2 = Math.sin(q2);
-    const _nw0 = c1*c2;
-    const _nw1 = s1*s2;
-    const _nw2 = _nw0 - _nw1;
-    const _nw3 = c1*s2;
-    const _nw4 = c2*s1;
-    const _nw5 = _nw3 + _nw4;
-    const _nw6 = _nw0*a2 - _nw1*a2;
-    const _nw7 = _nw6 + a1*c1;
-    const _nw8 = _nw3*a2 + _nw4*a2;
-    const _nw9 = _nw8 + a1*s1;
-    const _nT00 = _nw2;
-    const _nT01 = -_nw5;
+    const _nw0 = c1*c2 - s1*s2;
+    const _nw1 = c1*s2 + c2*s1;
+    const _nw2 = -_nw1;
+    const _nw3 = _nw0*a2;
+    const _nw4 = _nw3 + a1*c1;
+    const _nw5 = a1*s1;
+    const _nT00 = _nw0;
+    const _nT01 = _nw2;
     const _nT02 = 0;
-    const _nT03 = _nw7;
-    const _nT10 = _nw5;
-    const _nT11 = _nw2;
+    const _nT03 = _nw4;
+    const _nT10 = _nw1;
+    const _nT11 = _nw0;
     const _nT12 = 0;
-    const _nT13 = _nw9;
+    const _nT13 = _nw1*a2 + _nw5;
     const _nT20 = 0;
     const _nT21 = 0;
     const _nT22 = 1;
     const _nT23 = 0;
-    const _nJ0_0 = -_nw9;
-    const _nJ0_1 = -_nw8;
-    const _nJ1_0 = _nw7;
-    const _nJ1_1 = _nw6;
+    const _nJ0_0 = _nw2*a2 - _nw5;
+    const _nJ0_1 = _nw2*a2;
+    const _nJ1_0 = _nw4;
+    const _nJ1_1 = _nw3;
     const _nJ2_0 = 0;
     const _nJ2_1 = 0;
     const _nJ3_0 = 0;

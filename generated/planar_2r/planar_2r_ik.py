@@ -50,20 +50,16 @@ def _dh_product(q, a1, a2, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     s1 = _sin(q1)
     c2 = _cos(q2)
     s2 = _sin(q2)
-    _w0 = c1*c2
-    _w1 = s1*s2
-    _w2 = _w0 - _w1
-    _w3 = c1*s2
-    _w4 = c2*s1
-    _w5 = _w3 + _w4
-    _f00 = _w2
-    _f01 = -_w5
+    _w0 = c1*c2 - s1*s2
+    _w1 = c1*s2 + c2*s1
+    _f00 = _w0
+    _f01 = -_w1
     _f02 = 0.0
-    _f03 = _w0*a2 - _w1*a2 + a1*c1
-    _f10 = _w5
-    _f11 = _w2
+    _f03 = _w0*a2 + a1*c1
+    _f10 = _w1
+    _f11 = _w0
     _f12 = 0.0
-    _f13 = _w3*a2 + _w4*a2 + a1*s1
+    _f13 = _w1*a2 + a1*s1
     _f20 = 0.0
     _f21 = 0.0
     _f22 = 1.0
@@ -119,7 +115,6 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
     _e1 = -a1*a1 - a2*a2 + px*px + py*py
     _a1 = 2.0*a1*a2
     _r1 = _a1*_a1
-    _h0 = a1*a1 + a2*a2
     _d1 = _r1 - _e1*_e1
     if (_d1 >= -_grel*_r1):
         if (_d1 <= 1e-14*_r1):
@@ -130,11 +125,12 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
             c2 = _a1*_e1/_r1
             s2 = _a1*_k1*_q1/_r1
             _qa2 = _atan2(s2, c2)
-            _m2 = _h0 + 2.0*a1*a2*c2
+            _m2 = a1*(a1 + 2.0*a2*c2) + a2*a2
             _t0 = a2*s2
             _t1 = -a1 - a2*c2
             _C2 = _t0*py - _t1*px
             _S2 = -_t0*px - _t1*py
+            _h0 = _C2*_C2 + _S2*_S2
             if (_m2 < 1e-14):
                 _lc1 = len(_out)
                 for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -149,10 +145,10 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
                     if len(_out) - _lc1 >= 3:
                         break
             else:
-                _n2 = _sqrt(_C2*_C2 + _S2*_S2)
+                _n2 = _h0
                 if (_n2 > 0.0):
-                    c1 = _C2/_n2
-                    s1 = _S2/_n2
+                    c1 = _C2
+                    s1 = _S2
                     _qa1 = _atan2(s1, c1)
                     _out += (_qa1, _qa2, 0)
     if check or -_PI in _out:
@@ -369,8 +365,6 @@ def _branch_values(q, a1, a2, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt, _at
     s2 = _sin(q2)
     _b0 = a1*c1
     _b1 = a1*s1
-    _b2 = a2*c1
-    _b3 = a2*s1
     _z1_0 = 0
     _z1_1 = 0
     _z1_2 = 1
@@ -383,8 +377,8 @@ def _branch_values(q, a1, a2, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt, _at
     _o2_0 = _b0
     _o2_1 = _b1
     _o2_2 = 0
-    _tool_0 = _b0 + _b2*c2 - _b3*s2
-    _tool_1 = _b1 + _b2*s2 + _b3*c2
+    _tool_0 = _b0 + a2*(c1*c2 - s1*s2)
+    _tool_1 = _b1 + a2*(c1*s2 + c2*s1)
     _tool_2 = 0
     _z1 = (_z1_0, _z1_1, _z1_2)
     _o1 = (_o1_0, _o1_1, _o1_2)
@@ -535,7 +529,6 @@ def _solve_batch_regular(Ts, check, limits, a1, a2):
         _e1 = -a1*a1 - a2*a2 + px*px + py*py
         _a1 = 2*a1*a2
         _r1 = _a1*_a1
-        _h0 = a1*a1 + a2*a2
         _d1 = -_e1*_e1 + _r1
         _ok1 = _ok & (_d1 >= -_grel*_r1)
         _if2 = (_d1 <= 1e-14*_r1)
@@ -544,16 +537,17 @@ def _solve_batch_regular(Ts, check, limits, a1, a2):
         _ok3 = _ok1 & np.logical_not((_q1 == 0) & _MINUS1)
         c2 = _a1*_e1/_r1
         s2 = _a1*_k1*_q1/_r1
-        _m2 = _h0 + 2*a1*a2*c2
+        _m2 = a1*(a1 + 2*a2*c2) + a2*a2
         _t0 = a2*s2
         _t1 = -a1 + (-1)*a2*c2
         _C2 = _t0*py + (-1)*_t1*px
         _S2 = (-1)*_t0*px + (-1)*_t1*py
+        _h0 = _C2*_C2 + _S2*_S2
         _fb = _fb | _any_branch((_m2 < 1e-14) & _ok3)
-        _n2 = np.sqrt(_C2*_C2 + _S2*_S2)
+        _n2 = _h0
         _ok4 = _ok3 & (_n2 > 0)
-        c1 = _C2/_n2
-        s1 = _S2/_n2
+        c1 = _C2
+        s1 = _S2
         _j1 = _atan2_batch(s1, c1, True)
         _j2 = _atan2_batch(s2, c2, True)
         if check:
@@ -661,32 +655,28 @@ def _pose_jacobian(q, a1, a2, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     s1 = _sin(q1)
     c2 = _cos(q2)
     s2 = _sin(q2)
-    _nw0 = c1*c2
-    _nw1 = s1*s2
-    _nw2 = _nw0 - _nw1
-    _nw3 = c1*s2
-    _nw4 = c2*s1
-    _nw5 = _nw3 + _nw4
-    _nw6 = _nw0*a2 - _nw1*a2
-    _nw7 = _nw6 + a1*c1
-    _nw8 = _nw3*a2 + _nw4*a2
-    _nw9 = _nw8 + a1*s1
-    _nT00 = _nw2
-    _nT01 = -_nw5
+    _nw0 = c1*c2 - s1*s2
+    _nw1 = c1*s2 + c2*s1
+    _nw2 = -_nw1
+    _nw3 = _nw0*a2
+    _nw4 = _nw3 + a1*c1
+    _nw5 = a1*s1
+    _nT00 = _nw0
+    _nT01 = _nw2
     _nT02 = 0
-    _nT03 = _nw7
-    _nT10 = _nw5
-    _nT11 = _nw2
+    _nT03 = _nw4
+    _nT10 = _nw1
+    _nT11 = _nw0
     _nT12 = 0
-    _nT13 = _nw9
+    _nT13 = _nw1*a2 + _nw5
     _nT20 = 0
     _nT21 = 0
     _nT22 = 1
     _nT23 = 0
-    _nJ0_0 = -_nw9
-    _nJ0_1 = -_nw8
-    _nJ1_0 = _nw7
-    _nJ1_1 = _nw6
+    _nJ0_0 = _nw2*a2 - _nw5
+    _nJ0_1 = _nw2*a2
+    _nJ1_0 = _nw4
+    _nJ1_1 = _nw3
     _nJ2_0 = 0
     _nJ2_1 = 0
     _nJ3_0 = 0

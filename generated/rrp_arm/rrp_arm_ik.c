@@ -96,19 +96,20 @@ static void rrp_arm_ik_dh_product_(const double *_q, double *_f)
     const double c2 = -sin(q2);
     const double s2 = cos(q2);
     const double _w0 = c1*s2;
-    const double _w1 = s1*s2;
+    const double _w1 = q3 + 0.15;
+    const double _w2 = s1*s2;
     const double _f00 = c1*c2;
     const double _f01 = s1;
     const double _f02 = _w0;
-    const double _f03 = _w0*q3 + (0.15)*_w0;
+    const double _f03 = _w0*_w1;
     const double _f10 = c2*s1;
     const double _f11 = -c1;
-    const double _f12 = _w1;
-    const double _f13 = _w1*q3 + (0.15)*_w1;
+    const double _f12 = _w2;
+    const double _f13 = _w1*_w2;
     const double _f20 = s2;
     const double _f21 = 0.0;
     const double _f22 = -c2;
-    const double _f23 = -c2*q3 - 0.15*c2 + 0.3;
+    const double _f23 = -_w1*c2 + 0.3;
     _f[0] = _f00;
     _f[1] = _f01;
     _f[2] = _f02;
@@ -192,7 +193,6 @@ static void rrp_arm_ik_pose_jacobian_(const double *_q, double *_pose, double *_
     const double _nw6 = s1*s2;
     const double _nw7 = _nw2*_nw6;
     const double _nw8 = -c2;
-    const double _nw9 = _nw2*s2;
     const double _nT00 = _nw0;
     const double _nT01 = s1;
     const double _nT02 = _nw1;
@@ -212,7 +212,7 @@ static void rrp_arm_ik_pose_jacobian_(const double *_q, double *_pose, double *_
     const double _nJ1_1 = _nw2*_nw4;
     const double _nJ1_2 = _nw6;
     const double _nJ2_0 = 0.0;
-    const double _nJ2_1 = _nw9*c1*c1 + _nw9*s1*s1;
+    const double _nJ2_1 = s2*(_nw2*c1*c1 + _nw2*s1*s1);
     const double _nJ2_2 = _nw8;
     const double _nJ3_0 = 0.0;
     const double _nJ3_1 = s1;
@@ -723,7 +723,7 @@ static int rrp_arm_ik_raw_(const double *_pose, int _check, int _limits, double 
                 c2 = _c_2/_n2;
                 s2 = _s_2/_n2;
                 _qa2 = ikgen_atan2_(-c2, s2);
-                _pn3 = c1*px*s2 - c2*pz + (0.3)*c2 + py*s1*s2 - 0.15;
+                _pn3 = c2*(0.3 - pz) + s2*(c1*px + py*s1) - 0.15;
                 _pd3 = 1.0;
                 q3 = _pn3/_pd3;
                 if (_cnt < RRP_ARM_IK_RAW_MAX_) {
@@ -1046,7 +1046,7 @@ static void rrp_arm_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                 c2 = _c_2/_n2;
                 s2 = _s_2/_n2;
                 _qa2 = ikgen_atan2v_(-c2, s2);
-                _pn3 = c1*px*s2 - c2*pz + (0.3)*c2 + py*s1*s2 - 0.15;
+                _pn3 = c2*(0.3 - pz) + s2*(c1*px + py*s1) - 0.15;
                 _pd3 = 1.0;
                 q3 = _pn3/_pd3;
                 _out[(0 * RRP_ARM_IK_N_JOINTS + 0) * RRP_ARM_IK_SIMD_LANES_ + _l] = _qa1;

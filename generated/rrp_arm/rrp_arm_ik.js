@@ -150,19 +150,20 @@ function _dh_product(q) {
     const c2 = Math.cos(q2 + (0.5)*3.141592653589793);
     const s2 = Math.sin(q2 + (0.5)*3.141592653589793);
     const _w0 = c1*s2;
-    const _w1 = s1*s2;
+    const _w1 = q3 + 0.15;
+    const _w2 = s1*s2;
     const _f00 = c1*c2;
     const _f01 = s1;
     const _f02 = _w0;
-    const _f03 = _w0*q3 + (0.15)*_w0;
+    const _f03 = _w0*_w1;
     const _f10 = c2*s1;
     const _f11 = -c1;
-    const _f12 = _w1;
-    const _f13 = _w1*q3 + (0.15)*_w1;
+    const _f12 = _w2;
+    const _f13 = _w1*_w2;
     const _f20 = s2;
     const _f21 = 0;
     const _f22 = -c2;
-    const _f23 = -c2*q3 - 0.15*c2 + 0.3;
+    const _f23 = -_w1*c2 + 0.3;
     return [[_f00, _f01, _f02, _f03], [_f10, _f11, _f12, _f13], [_f20, _f21, _f22, _f23]];
 }
 
@@ -264,7 +265,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
-    let _C1, _S1, _C2, _S2, _pd3, _n1, c1, s1, _qa1, _n2, c2, s2, _qa2, _pn3, q3, _sol;
+    let _C1, _S1, _C2, _S2, _pd3, _n1, c1, s1, _qa1, _n2, _h0, c2, s2, _qa2, _pn3, q3, _sol;
     _C1 = -r22;
     _S1 = r12;
     _C2 = -r33;
@@ -276,11 +277,12 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
         s1 = _S1/_n1;
         _qa1 = Math.atan2(s1, c1);
         _n2 = Math.sqrt(_C2*_C2 + _S2*_S2);
+        _h0 = c1*px + py*s1;
         if ((_n2 > 0)) {
             c2 = _C2/_n2;
             s2 = _S2/_n2;
             _qa2 = Math.atan2(-c2, s2);
-            _pn3 = c1*px*s2 + (-1)*c2*pz + (0.3)*c2 + py*s1*s2 - 0.15;
+            _pn3 = _h0*s2 + c2*(0.3 - pz) - 0.15;
             q3 = _pn3/_pd3;
             _sol = [_qa1, _qa2, q3];
             if (_sol[0] === -_PI || _sol[1] === -_PI) _sol = _wrap(_sol);
@@ -558,7 +560,6 @@ function _pose_jacobian(q) {
     const _nw6 = s1*s2;
     const _nw7 = _nw2*_nw6;
     const _nw8 = -c2;
-    const _nw9 = _nw2*s2;
     const _nT00 = _nw0;
     const _nT01 = s1;
     const _nT02 = _nw1;
@@ -578,7 +579,7 @@ function _pose_jacobian(q) {
     const _nJ1_1 = _nw2*_nw4;
     const _nJ1_2 = _nw6;
     const _nJ2_0 = 0;
-    const _nJ2_1 = _nw9*c1*c1 + _nw9*s1*s1;
+    const _nJ2_1 = s2*(_nw2*c1*c1 + _nw2*s1*s1);
     const _nJ2_2 = _nw8;
     const _nJ3_0 = 0;
     const _nJ3_1 = s1;

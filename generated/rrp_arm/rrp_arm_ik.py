@@ -48,19 +48,20 @@ def _dh_product(q, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     c2 = _cos(q2 + (0.5)*3.141592653589793)
     s2 = _sin(q2 + (0.5)*3.141592653589793)
     _w0 = c1*s2
-    _w1 = s1*s2
+    _w1 = q3 + 0.15
+    _w2 = s1*s2
     _f00 = c1*c2
     _f01 = s1
     _f02 = _w0
-    _f03 = _w0*q3 + (0.15)*_w0
+    _f03 = _w0*_w1
     _f10 = c2*s1
     _f11 = -c1
-    _f12 = _w1
-    _f13 = _w1*q3 + (0.15)*_w1
+    _f12 = _w2
+    _f13 = _w1*_w2
     _f20 = s2
     _f21 = 0.0
     _f22 = -c2
-    _f23 = -c2*q3 - 0.15*c2 + 0.3
+    _f23 = 0.3 - _w1*c2
     return ((_f00, _f01, _f02, _f03), (_f10, _f11, _f12, _f13), (_f20, _f21, _f22, _f23))
 
 
@@ -126,11 +127,12 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         s1 = _S1/_n1
         _qa1 = _atan2(s1, c1)
         _n2 = _sqrt(_C2*_C2 + _S2*_S2)
+        _h0 = c1*px + py*s1
         if (_n2 > 0.0):
             c2 = _C2/_n2
             s2 = _S2/_n2
             _qa2 = _atan2(-c2, s2)
-            _pn3 = c1*px*s2 - c2*pz + (0.3)*c2 + py*s1*s2 - 0.15
+            _pn3 = _h0*s2 + c2*(0.3 - pz) - 0.15
             q3 = _pn3
             _out += (_qa1, _qa2, q3, 0)
     if check or limits or -_PI in _out:
@@ -489,10 +491,11 @@ def _solve_batch_regular(Ts, check, limits):
         c1 = _C1/_n1
         s1 = _S1/_n1
         _n2 = np.sqrt(_C2*_C2 + _S2*_S2)
+        _h0 = c1*px + py*s1
         _ok2 = _ok1 & (_n2 > 0)
         c2 = _C2/_n2
         s2 = _S2/_n2
-        _pn3 = c1*px*s2 + (-1)*c2*pz + (0.3)*c2 + py*s1*s2 - 0.15
+        _pn3 = _h0*s2 + c2*(0.3 - pz) - 0.15
         q3 = _pn3/_pd3
         _j1 = _atan2_batch(s1, c1, True)
         _j2 = _atan2_batch(-c2, s2, True)
@@ -613,7 +616,6 @@ def _pose_jacobian(q, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     _nw6 = s1*s2
     _nw7 = _nw2*_nw6
     _nw8 = -c2
-    _nw9 = _nw2*s2
     _nT00 = _nw0
     _nT01 = s1
     _nT02 = _nw1
@@ -633,7 +635,7 @@ def _pose_jacobian(q, _cos=math.cos, _sin=math.sin, _sqrt=math.sqrt):
     _nJ1_1 = _nw2*_nw4
     _nJ1_2 = _nw6
     _nJ2_0 = 0
-    _nJ2_1 = _nw9*c1*c1 + _nw9*s1*s1
+    _nJ2_1 = s2*(_nw2*c1*c1 + _nw2*s1*s1)
     _nJ2_2 = _nw8
     _nJ3_0 = 0
     _nJ3_1 = s1

@@ -104,42 +104,37 @@ static void stanford_ik_dh_product_(const double *_q, double *_f)
     const double s5 = sin(q5);
     const double c6 = cos(q6);
     const double s6 = sin(q6);
-    const double _w0 = c4*s1;
-    const double _w1 = _w0*s6;
-    const double _w2 = s4*s6;
-    const double _w3 = c1*c2;
-    const double _w4 = c1*s2;
-    const double _w5 = c6*s4;
-    const double _w6 = _w0*c6;
-    const double _w7 = c2*c5;
-    const double _w8 = c1*c4;
-    const double _w9 = _w8*s6;
-    const double _w10 = _w4*c5;
-    const double _w11 = s4*s5;
-    const double _w12 = _w11*s1;
-    const double _w13 = c2*s5;
-    const double _w14 = _w13*_w8;
-    const double _w15 = c1*c5;
+    const double _w0 = c4*s6;
+    const double _w1 = c6*s4;
+    const double _w2 = s2*s5;
+    const double _w3 = s4*s6;
+    const double _w4 = c4*c6;
+    const double _w5 = _w4 - c5*s4*s6;
+    const double _w6 = _w0*c5 + _w1;
+    const double _w7 = _w2*s6 - _w6*c2;
+    const double _w8 = s4*s5;
+    const double _w9 = c5*s2;
+    const double _w10 = c2*s5;
+    const double _w11 = _w10*c4;
+    const double _w12 = _w11 + _w9;
+    const double _w13 = (0.263)*_w8 + 0.154;
+    const double _w14 = (0.263)*c5 + q3;
+    const double _w15 = (0.263)*_w11 + _w14*s2;
     const double _w16 = c2*s1;
-    const double _w17 = s1*s2;
-    const double _w18 = _w11*c1;
-    const double _w19 = _w17*c5;
-    const double _w20 = _w0*_w13;
-    const double _w21 = c4*s2;
-    const double _w22 = _w21*c5;
-    const double _w23 = _w21*s5;
-    const double _f00 = -_w1 - _w2*_w3 - _w4*c6*s5 - _w5*c5*s1 + c1*c2*c4*c5*c6;
-    const double _f01 = -_w3*_w5 - _w6 - _w7*_w9 + c1*s2*s5*s6 + c5*s1*s4*s6;
-    const double _f02 = _w10 - _w12 + _w14;
-    const double _f03 = (0.263)*_w10 - 0.263*_w12 + (0.263)*_w14 + _w4*q3 - 0.154*s1;
-    const double _f10 = _w15*_w5 - _w16*_w2 - _w17*c6*s5 + _w6*_w7 + _w9;
-    const double _f11 = -_w1*_w7 - _w15*_w2 - _w16*_w5 + c1*c4*c6 + s1*s2*s5*s6;
-    const double _f12 = _w18 + _w19 + _w20;
-    const double _f13 = _w17*q3 + (0.263)*_w18 + (0.263)*_w19 + (0.263)*_w20 + (0.154)*c1;
-    const double _f20 = -_w13*c6 - _w22*c6 + s2*s4*s6;
-    const double _f21 = _w13*s6 + _w22*s6 + c6*s2*s4;
-    const double _f22 = -_w23 + _w7;
-    const double _f23 = -0.263*_w23 + (0.263)*_w7 + c2*q3;
+    const double _w17 = c1*s4;
+    const double _w18 = _w2*c4;
+    const double _f00 = c1*(-_w2*c6 + c2*(-_w3 + _w4*c5)) + s1*(-_w0 - _w1*c5);
+    const double _f01 = -_w5*s1 + _w7*c1;
+    const double _f02 = _w12*c1 - _w8*s1;
+    const double _f03 = -_w13*s1 + _w15*c1;
+    const double _f10 = c6*(-_w2*s1 + c5*(_w16*c4 + _w17)) + s6*(-_w16*s4 + c1*c4);
+    const double _f11 = _w5*c1 + _w7*s1;
+    const double _f12 = _w12*s1 + _w17*s5;
+    const double _f13 = _w13*c1 + _w15*s1;
+    const double _f20 = _w3*s2 + c6*(-_w10 - _w9*c4);
+    const double _f21 = _w10*s6 + _w6*s2;
+    const double _f22 = -_w18 + c2*c5;
+    const double _f23 = _w14*c2 - 0.263*_w18;
     _f[0] = _f00;
     _f[1] = _f01;
     _f[2] = _f02;
@@ -231,75 +226,78 @@ static void stanford_ik_pose_jacobian_(const double *_q, double *_pose, double *
     const double _nw5 = c1*c4;
     const double _nw6 = -_nw4 + _nw5*c2;
     const double _nw7 = -_nw3*s5 + _nw6*c5;
-    const double _nw8 = _nw3*c5;
-    const double _nw9 = _nw6*s5;
-    const double _nw10 = _nw8 + _nw9;
-    const double _nw11 = (0.263)*_nw8 + (0.263)*_nw9;
-    const double _nw12 = _nw11 + _nw3*q3 - 0.154*s1;
-    const double _nw13 = -_nw4*c2 + _nw5;
-    const double _nw14 = s1*s2;
-    const double _nw15 = _nw0*c2 + _nw1;
-    const double _nw16 = -_nw14*s5 + _nw15*c5;
-    const double _nw17 = _nw14*c5;
-    const double _nw18 = _nw15*s5;
-    const double _nw19 = _nw17 + _nw18;
-    const double _nw20 = (0.263)*_nw17 + (0.263)*_nw18;
-    const double _nw21 = _nw14*q3 + _nw20 + (0.154)*c1;
-    const double _nw22 = s2*s4;
-    const double _nw23 = c4*s2;
-    const double _nw24 = -_nw23*c5 - c2*s5;
-    const double _nw25 = c2*c5;
-    const double _nw26 = _nw23*s5;
-    const double _nw27 = _nw25 - _nw26;
-    const double _nw28 = (0.263)*_nw25 - 0.263*_nw26;
-    const double _nw29 = _nw28 + c2*q3;
+    const double _nw8 = _nw6*s5;
+    const double _nw9 = _nw3*c5 + _nw8;
+    const double _nw10 = (0.263)*c5;
+    const double _nw11 = _nw10 + q3;
+    const double _nw12 = (0.263)*_nw8;
+    const double _nw13 = _nw11*_nw3 + _nw12 - 0.154*s1;
+    const double _nw14 = -_nw4*c2 + _nw5;
+    const double _nw15 = s1*s2;
+    const double _nw16 = _nw0*c2 + _nw1;
+    const double _nw17 = -_nw15*s5 + _nw16*c5;
+    const double _nw18 = _nw16*s5;
+    const double _nw19 = _nw15*c5 + _nw18;
+    const double _nw20 = (0.263)*_nw18;
+    const double _nw21 = _nw20 + (0.154)*c1;
+    const double _nw22 = _nw11*_nw15 + _nw21;
+    const double _nw23 = s2*s4;
+    const double _nw24 = c4*s2;
+    const double _nw25 = -_nw24*c5 - c2*s5;
+    const double _nw26 = _nw24*s5;
+    const double _nw27 = -_nw26 + c2*c5;
+    const double _nw28 = -0.263*_nw26;
+    const double _nw29 = _nw11*c2 + _nw28;
+    const double _nw30 = _nw10*c2 + _nw28;
+    const double _nw31 = _nw10*_nw15 + _nw20;
+    const double _nw32 = _nw10*_nw3 + _nw12;
     const double _nT00 = _nw2*s6 + _nw7*c6;
     const double _nT01 = _nw2*c6 - _nw7*s6;
-    const double _nT02 = _nw10;
-    const double _nT03 = _nw12;
-    const double _nT10 = _nw13*s6 + _nw16*c6;
-    const double _nT11 = _nw13*c6 - _nw16*s6;
+    const double _nT02 = _nw9;
+    const double _nT03 = _nw13;
+    const double _nT10 = _nw14*s6 + _nw17*c6;
+    const double _nT11 = _nw14*c6 - _nw17*s6;
     const double _nT12 = _nw19;
-    const double _nT13 = _nw21;
-    const double _nT20 = _nw22*s6 + _nw24*c6;
-    const double _nT21 = _nw22*c6 - _nw24*s6;
+    const double _nT13 = _nw22;
+    const double _nT20 = _nw23*s6 + _nw25*c6;
+    const double _nT21 = _nw23*c6 - _nw25*s6;
     const double _nT22 = _nw27;
     const double _nT23 = _nw29;
-    const double _nJ0_0 = -_nw21;
+    const double _nJ0_0 = -_nw11*s1*s2 - _nw21;
     const double _nJ0_1 = _nw29*c1;
     const double _nJ0_2 = _nw3;
-    const double _nJ0_3 = -_nw20*c2 + _nw28*s1*s2;
-    const double _nJ0_4 = _nw13*_nw28 - _nw20*_nw22;
-    const double _nJ0_5 = _nw19*_nw28 - _nw20*_nw27;
-    const double _nJ1_0 = _nw12;
+    const double _nJ0_3 = _nw30*s1*s2 - _nw31*c2;
+    const double _nJ0_4 = _nw14*_nw30 - _nw23*_nw31;
+    const double _nJ0_5 = _nw19*_nw30 - _nw27*_nw31;
+    const double _nJ1_0 = _nw13;
     const double _nJ1_1 = _nw29*s1;
-    const double _nJ1_2 = _nw14;
-    const double _nJ1_3 = _nw11*c2 - _nw28*_nw3;
-    const double _nJ1_4 = _nw11*_nw22 - _nw2*_nw28;
-    const double _nJ1_5 = -_nw10*_nw28 + _nw11*_nw27;
+    const double _nJ1_2 = _nw15;
+    const double _nJ1_3 = -_nw3*_nw30 + _nw32*c2;
+    const double _nJ1_4 = -_nw2*_nw30 + _nw23*_nw32;
+    const double _nJ1_5 = _nw27*_nw32 - _nw30*_nw9;
     const double _nJ2_0 = 0.0;
-    const double _nJ2_1 = -_nw12*c1 - _nw21*s1;
+    const double _nJ2_1 = -_nw13*c1 - _nw22*s1;
     const double _nJ2_2 = c2;
-    const double _nJ2_3 = -_nw11*_nw14 + _nw20*_nw3;
-    const double _nJ2_4 = -_nw11*_nw13 + _nw2*_nw20;
-    const double _nJ2_5 = _nw10*_nw20 - _nw11*_nw19;
+    const double _nJ2_3 = s2*(_nw31*c1 - _nw32*s1);
+    const double _nJ2_4 = -_nw14*_nw32 + _nw2*_nw31;
+    const double _nJ2_5 = -_nw19*_nw32 + _nw31*_nw9;
     const double _nJ3_0 = 0.0;
     const double _nJ3_1 = -s1;
     const double _nJ3_2 = 0.0;
     const double _nJ3_3 = _nw3;
     const double _nJ3_4 = _nw2;
-    const double _nJ3_5 = _nw10;
+    const double _nJ3_5 = _nw9;
     const double _nJ4_0 = 0.0;
     const double _nJ4_1 = c1;
     const double _nJ4_2 = 0.0;
-    const double _nJ4_3 = _nw14;
-    const double _nJ4_4 = _nw13;
+    const double _nJ4_3 = _nw15;
+    const double _nJ4_4 = _nw14;
     const double _nJ4_5 = _nw19;
     const double _nJ5_0 = 1.0;
     const double _nJ5_1 = 0.0;
     const double _nJ5_2 = 0.0;
     const double _nJ5_3 = c2;
-    const double _nJ5_4 = _nw22;
+    const double _nJ5_4 = _nw23;
     const double _nJ5_5 = _nw27;
     _pose[0] = _nT00;
     _pose[1] = _nT01;
@@ -876,25 +874,21 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
         double _x2 = 0.0, _v2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _m12 = 0.0, _v12 = 0.0, c1 = 0.0;
         double s1 = 0.0, _qa1 = 0.0, _e17 = 0.0, _r17 = 0.0, _d17 = 0.0, _q17 = 0.0, _k17 = 0.0;
         double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m18 = 0.0, _v18 = 0.0, c4 = 0.0, s4 = 0.0;
-        double _qa4 = 0.0, _t30 = 0.0, _t31 = 0.0, _t32 = 0.0, _t33 = 0.0, _c_20 = 0.0, _s_20 = 0.0;
-        double _n20 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_18 = 0.0, _s_18 = 0.0, _n18 = 0.0;
-        double _t26 = 0.0, _t27 = 0.0, _t28 = 0.0, _t29 = 0.0, _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0;
-        double _t17 = 0.0, _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0, _e13 = 0.0, _r13 = 0.0, _d13 = 0.0;
-        double _q13 = 0.0, _k13 = 0.0, _qh2 = 0.0, _m14 = 0.0, _v14 = 0.0, _t22 = 0.0, _t23 = 0.0;
-        double _t24 = 0.0, _t25 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _c_14 = 0.0, _s_14 = 0.0;
-        double _n14 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _t21 = 0.0, _c_15 = 0.0, _s_15 = 0.0;
+        double _qa4 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
+        double _c_18 = 0.0, _s_18 = 0.0, _n18 = 0.0, _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t5 = 0.0;
+        double _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0, _e13 = 0.0, _r13 = 0.0, _d13 = 0.0, _q13 = 0.0;
+        double _k13 = 0.0, _qh2 = 0.0, _m14 = 0.0, _v14 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_16 = 0.0;
+        double _s_16 = 0.0, _n16 = 0.0, _c_14 = 0.0, _s_14 = 0.0, _n14 = 0.0, _c_15 = 0.0, _s_15 = 0.0;
         double _n15 = 0.0, _e2 = 0.0, _a2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, _qh3 = 0.0;
         double _m3 = 0.0, _v3 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, _qh4 = 0.0;
-        double _m9 = 0.0, _v9 = 0.0, _t13 = 0.0, _t14 = 0.0, _t15 = 0.0, _t16 = 0.0, _c_11 = 0.0;
-        double _s_11 = 0.0, _n11 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t9 = 0.0, _t10 = 0.0;
-        double _t11 = 0.0, _t12 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh5 = 0.0;
-        double _m5 = 0.0, _v5 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_7 = 0.0, _s_7 = 0.0;
-        double _n7 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0;
-        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
+        double _m9 = 0.0, _v9 = 0.0, _t3 = 0.0, _t4 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0;
+        double _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0;
+        double _qh5 = 0.0, _m5 = 0.0, _v5 = 0.0, _t1 = 0.0, _t2 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0;
+        double _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
         _a1 = 1.0;
         _b1 = 0.0;
-        _e1 = -px*px + (0.526)*px*r13 - py*py + (0.526)*py*r23 - pz*pz + (0.526)*pz*r33 - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
+        _e1 = px*(-px + (0.526)*r13) + py*(-py + (0.526)*r23) + pz*(-pz + (0.526)*r33) - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
         _d1 = -4.0*_a1*_e1 + _b1*_b1;
         if (_d1 >= -_grel*(0.27667600000000003*_a1*_a1 + _b1*_b1 + 4.0*fabs(_a1*_e1))) {
             if (_d1 <= 2.7667600000000004e-15*_a1*_a1 + 1e-14*_b1*_b1) {
@@ -932,7 +926,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 c1 = cos(_v12);
                                                 s1 = sin(_v12);
                                                 _qa1 = ikgen_atan2_(s1, c1);
-                                                _e17 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
+                                                _e17 = -c2*r33 + s2*(-c1*r13 - r23*s1);
                                                 _r17 = 1.0;
                                                 _d17 = -_e17*_e17 + _r17;
                                                 if (_d17 >= -_grel*_r17) {
@@ -961,16 +955,12 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         c4 = cos(_v18);
                                                                         s4 = sin(_v18);
                                                                         _qa4 = ikgen_atan2_(s4, c4);
-                                                                        _t30 = c4*s1;
-                                                                        _t31 = c2*s4;
-                                                                        _t32 = _t31*c1;
-                                                                        _t33 = _t31*s1;
-                                                                        _c_20 = -_t30*r12 - _t32*r12 - _t33*r22 + c1*c4*r22 + r32*s2*s4;
-                                                                        _s_20 = -_t30*r11 - _t32*r11 - _t33*r21 + c1*c4*r21 + r31*s2*s4;
-                                                                        _n20 = sqrt(_c_20*_c_20 + _s_20*_s_20);
+                                                                        _c_20 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                                        _s_20 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                                        _n20 = _c_20*_c_20 + _s_20*_s_20;
                                                                         if (_n20 > 0.0) {
-                                                                            c6 = _c_20/_n20;
-                                                                            s6 = _s_20/_n20;
+                                                                            c6 = _c_20;
+                                                                            s6 = _s_20;
                                                                             _qa6 = ikgen_atan2_(s6, c6);
                                                                             if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                                 double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
@@ -990,23 +980,19 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     }
                                                                 }
                                                             } else {
-                                                                _c_18 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                                _c_18 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                                 _s_18 = -s5*(-c1*r23 + r13*s1);
                                                                 _n18 = sqrt(_c_18*_c_18 + _s_18*_s_18);
                                                                 if (_n18 > 0.0) {
                                                                     c4 = _c_18/_n18;
                                                                     s4 = _s_18/_n18;
                                                                     _qa4 = ikgen_atan2_(s4, c4);
-                                                                    _t26 = c4*s1;
-                                                                    _t27 = c2*s4;
-                                                                    _t28 = _t27*c1;
-                                                                    _t29 = _t27*s1;
-                                                                    _c_19 = -_t26*r12 - _t28*r12 - _t29*r22 + c1*c4*r22 + r32*s2*s4;
-                                                                    _s_19 = -_t26*r11 - _t28*r11 - _t29*r21 + c1*c4*r21 + r31*s2*s4;
-                                                                    _n19 = sqrt(_c_19*_c_19 + _s_19*_s_19);
+                                                                    _c_19 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                                    _s_19 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                                    _n19 = _c_19*_c_19 + _s_19*_s_19;
                                                                     if (_n19 > 0.0) {
-                                                                        c6 = _c_19/_n19;
-                                                                        s6 = _s_19/_n19;
+                                                                        c6 = _c_19;
+                                                                        s6 = _s_19;
                                                                         _qa6 = ikgen_atan2_(s6, c6);
                                                                         if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
@@ -1031,15 +1017,15 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             }
                                         }
                                     } else {
-                                        _t17 = q3*s2;
-                                        _c_12 = -_t17*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
-                                        _s_12 = -_t17*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
+                                        _t5 = q3*s2;
+                                        _c_12 = -_t5*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
+                                        _s_12 = -_t5*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                                         _n12 = sqrt(_c_12*_c_12 + _s_12*_s_12);
                                         if (_n12 > 0.0) {
                                             c1 = _c_12/_n12;
                                             s1 = _s_12/_n12;
                                             _qa1 = ikgen_atan2_(s1, c1);
-                                            _e13 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
+                                            _e13 = -c2*r33 + s2*(-c1*r13 - r23*s1);
                                             _r13 = 1.0;
                                             _d13 = -_e13*_e13 + _r13;
                                             if (_d13 >= -_grel*_r13) {
@@ -1068,16 +1054,14 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     c4 = cos(_v14);
                                                                     s4 = sin(_v14);
                                                                     _qa4 = ikgen_atan2_(s4, c4);
-                                                                    _t22 = c4*s1;
-                                                                    _t23 = c2*s4;
-                                                                    _t24 = _t23*c1;
-                                                                    _t25 = _t23*s1;
-                                                                    _c_16 = -_t22*r12 - _t24*r12 - _t25*r22 + c1*c4*r22 + r32*s2*s4;
-                                                                    _s_16 = -_t22*r11 - _t24*r11 - _t25*r21 + c1*c4*r21 + r31*s2*s4;
-                                                                    _n16 = sqrt(_c_16*_c_16 + _s_16*_s_16);
+                                                                    _t6 = s2*s4;
+                                                                    _t7 = c2*s4;
+                                                                    _c_16 = _t6*r32 + c1*(-_t7*r12 + c4*r22) + s1*(-_t7*r22 - c4*r12);
+                                                                    _s_16 = _t6*r31 + c1*(-_t7*r11 + c4*r21) + s1*(-_t7*r21 - c4*r11);
+                                                                    _n16 = _c_16*_c_16 + _s_16*_s_16;
                                                                     if (_n16 > 0.0) {
-                                                                        c6 = _c_16/_n16;
-                                                                        s6 = _s_16/_n16;
+                                                                        c6 = _c_16;
+                                                                        s6 = _s_16;
                                                                         _qa6 = ikgen_atan2_(s6, c6);
                                                                         if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
@@ -1097,23 +1081,19 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 }
                                                             }
                                                         } else {
-                                                            _c_14 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                            _c_14 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                             _s_14 = -s5*(-c1*r23 + r13*s1);
                                                             _n14 = sqrt(_c_14*_c_14 + _s_14*_s_14);
                                                             if (_n14 > 0.0) {
                                                                 c4 = _c_14/_n14;
                                                                 s4 = _s_14/_n14;
                                                                 _qa4 = ikgen_atan2_(s4, c4);
-                                                                _t18 = c4*s1;
-                                                                _t19 = c2*s4;
-                                                                _t20 = _t19*c1;
-                                                                _t21 = _t19*s1;
-                                                                _c_15 = -_t18*r12 - _t20*r12 - _t21*r22 + c1*c4*r22 + r32*s2*s4;
-                                                                _s_15 = -_t18*r11 - _t20*r11 - _t21*r21 + c1*c4*r21 + r31*s2*s4;
-                                                                _n15 = sqrt(_c_15*_c_15 + _s_15*_s_15);
+                                                                _c_15 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                                _s_15 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                                _n15 = _c_15*_c_15 + _s_15*_s_15;
                                                                 if (_n15 > 0.0) {
-                                                                    c6 = _c_15/_n15;
-                                                                    s6 = _s_15/_n15;
+                                                                    c6 = _c_15;
+                                                                    s6 = _s_15;
                                                                     _qa6 = ikgen_atan2_(s6, c6);
                                                                     if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
@@ -1171,7 +1151,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 c1 = cos(_v3);
                                                 s1 = sin(_v3);
                                                 _qa1 = ikgen_atan2_(s1, c1);
-                                                _e8 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
+                                                _e8 = -c2*r33 + s2*(-c1*r13 - r23*s1);
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
                                                 if (_d8 >= -_grel*_r8) {
@@ -1200,16 +1180,14 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         c4 = cos(_v9);
                                                                         s4 = sin(_v9);
                                                                         _qa4 = ikgen_atan2_(s4, c4);
-                                                                        _t13 = c4*s1;
-                                                                        _t14 = c2*s4;
-                                                                        _t15 = _t14*c1;
-                                                                        _t16 = _t14*s1;
-                                                                        _c_11 = -_t13*r12 - _t15*r12 - _t16*r22 + c1*c4*r22 + r32*s2*s4;
-                                                                        _s_11 = -_t13*r11 - _t15*r11 - _t16*r21 + c1*c4*r21 + r31*s2*s4;
-                                                                        _n11 = sqrt(_c_11*_c_11 + _s_11*_s_11);
+                                                                        _t3 = s2*s4;
+                                                                        _t4 = c2*s4;
+                                                                        _c_11 = _t3*r32 + _t4*(-c1*r12 - r22*s1) + c4*(c1*r22 - r12*s1);
+                                                                        _s_11 = _t3*r31 + _t4*(-c1*r11 - r21*s1) + c4*(c1*r21 - r11*s1);
+                                                                        _n11 = _c_11*_c_11 + _s_11*_s_11;
                                                                         if (_n11 > 0.0) {
-                                                                            c6 = _c_11/_n11;
-                                                                            s6 = _s_11/_n11;
+                                                                            c6 = _c_11;
+                                                                            s6 = _s_11;
                                                                             _qa6 = ikgen_atan2_(s6, c6);
                                                                             if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                                 double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
@@ -1229,23 +1207,19 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     }
                                                                 }
                                                             } else {
-                                                                _c_9 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                                _c_9 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                                 _s_9 = -s5*(-c1*r23 + r13*s1);
                                                                 _n9 = sqrt(_c_9*_c_9 + _s_9*_s_9);
                                                                 if (_n9 > 0.0) {
                                                                     c4 = _c_9/_n9;
                                                                     s4 = _s_9/_n9;
                                                                     _qa4 = ikgen_atan2_(s4, c4);
-                                                                    _t9 = c4*s1;
-                                                                    _t10 = c2*s4;
-                                                                    _t11 = _t10*c1;
-                                                                    _t12 = _t10*s1;
-                                                                    _c_10 = -_t11*r12 - _t12*r22 - _t9*r12 + c1*c4*r22 + r32*s2*s4;
-                                                                    _s_10 = -_t11*r11 - _t12*r21 - _t9*r11 + c1*c4*r21 + r31*s2*s4;
-                                                                    _n10 = sqrt(_c_10*_c_10 + _s_10*_s_10);
+                                                                    _c_10 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                                    _s_10 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                                    _n10 = _c_10*_c_10 + _s_10*_s_10;
                                                                     if (_n10 > 0.0) {
-                                                                        c6 = _c_10/_n10;
-                                                                        s6 = _s_10/_n10;
+                                                                        c6 = _c_10;
+                                                                        s6 = _s_10;
                                                                         _qa6 = ikgen_atan2_(s6, c6);
                                                                         if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
@@ -1278,7 +1252,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             c1 = _c_3/_n3;
                                             s1 = _s_3/_n3;
                                             _qa1 = ikgen_atan2_(s1, c1);
-                                            _e4 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
+                                            _e4 = -c2*r33 + s2*(-c1*r13 - r23*s1);
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
                                             if (_d4 >= -_grel*_r4) {
@@ -1307,16 +1281,14 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     c4 = cos(_v5);
                                                                     s4 = sin(_v5);
                                                                     _qa4 = ikgen_atan2_(s4, c4);
-                                                                    _t5 = c4*s1;
-                                                                    _t6 = c2*s4;
-                                                                    _t7 = _t6*c1;
-                                                                    _t8 = _t6*s1;
-                                                                    _c_7 = -_t5*r12 - _t7*r12 - _t8*r22 + c1*c4*r22 + r32*s2*s4;
-                                                                    _s_7 = -_t5*r11 - _t7*r11 - _t8*r21 + c1*c4*r21 + r31*s2*s4;
-                                                                    _n7 = sqrt(_c_7*_c_7 + _s_7*_s_7);
+                                                                    _t1 = s2*s4;
+                                                                    _t2 = c2*s4;
+                                                                    _c_7 = _t1*r32 + c1*(-_t2*r12 + c4*r22) + s1*(-_t2*r22 - c4*r12);
+                                                                    _s_7 = _t1*r31 + c1*(-_t2*r11 + c4*r21) + s1*(-_t2*r21 - c4*r11);
+                                                                    _n7 = _c_7*_c_7 + _s_7*_s_7;
                                                                     if (_n7 > 0.0) {
-                                                                        c6 = _c_7/_n7;
-                                                                        s6 = _s_7/_n7;
+                                                                        c6 = _c_7;
+                                                                        s6 = _s_7;
                                                                         _qa6 = ikgen_atan2_(s6, c6);
                                                                         if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
@@ -1336,23 +1308,19 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 }
                                                             }
                                                         } else {
-                                                            _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                            _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                             _s_5 = -s5*(-c1*r23 + r13*s1);
                                                             _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                             if (_n5 > 0.0) {
                                                                 c4 = _c_5/_n5;
                                                                 s4 = _s_5/_n5;
                                                                 _qa4 = ikgen_atan2_(s4, c4);
-                                                                _t1 = c4*s1;
-                                                                _t2 = c2*s4;
-                                                                _t3 = _t2*c1;
-                                                                _t4 = _t2*s1;
-                                                                _c_6 = -_t1*r12 - _t3*r12 - _t4*r22 + c1*c4*r22 + r32*s2*s4;
-                                                                _s_6 = -_t1*r11 - _t3*r11 - _t4*r21 + c1*c4*r21 + r31*s2*s4;
-                                                                _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                                _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                                _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                                _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                                 if (_n6 > 0.0) {
-                                                                    c6 = _c_6/_n6;
-                                                                    s6 = _s_6/_n6;
+                                                                    c6 = _c_6;
+                                                                    s6 = _s_6;
                                                                     _qa6 = ikgen_atan2_(s6, c6);
                                                                     if (_cnt < STANFORD_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + STANFORD_IK_N_JOINTS * _cnt;
@@ -1680,11 +1648,10 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
         double _qa2 = 0.0, _qh1 = 0.0, _m3 = 0.0, _t0 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c1 = 0.0;
         double s1 = 0.0, _qa1 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0;
         double s5 = 0.0, _qa5 = 0.0, _qh2 = 0.0, _m5 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c4 = 0.0;
-        double s4 = 0.0, _qa4 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _c_6 = 0.0, _s_6 = 0.0;
-        double _n6 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
+        double s4 = 0.0, _qa4 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
         _a1 = 1.0;
         _b1 = 0.0;
-        _e1 = -px*px + (0.526)*px*r13 - py*py + (0.526)*py*r23 - pz*pz + (0.526)*pz*r33 - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
+        _e1 = px*(-px + (0.526)*r13) + py*(-py + (0.526)*r23) + pz*(-pz + (0.526)*r33) - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
         _d1 = -4.0*_a1*_e1 + _b1*_b1;
         {
             const double _ok1 = (_d1 >= -_grel*(0.27667600000000003*_a1*_a1 + _b1*_b1 + 4.0*fabs(_a1*_e1))) ? _ok0 : 0.0;
@@ -1743,7 +1710,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
-                                    _e4 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
+                                    _e4 = -c2*r33 + s2*(-c1*r13 - r23*s1);
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
@@ -1769,7 +1736,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok13 : 0.0;
-                                                _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
@@ -1778,18 +1745,14 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                     c4 = _c_5/_n5;
                                                     s4 = _s_5/_n5;
                                                     _qa4 = ikgen_atan2v_(s4, c4);
-                                                    _t1 = c4*s1;
-                                                    _t2 = c2*s4;
-                                                    _t3 = _t2*c1;
-                                                    _t4 = _t2*s1;
-                                                    _c_6 = -_t1*r12 - _t3*r12 - _t4*r22 + c1*c4*r22 + r32*s2*s4;
-                                                    _s_6 = -_t1*r11 - _t3*r11 - _t4*r21 + c1*c4*r21 + r31*s2*s4;
-                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                    _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
                                                         const double _ok15 = (_n6 > 0.0) ? _ok14 : 0.0;
                                                         (void)_ok15;
-                                                        c6 = _c_6/_n6;
-                                                        s6 = _s_6/_n6;
+                                                        c6 = _c_6;
+                                                        s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
                                                         _out[(0 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(0 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1813,7 +1776,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok16 : 0.0;
-                                                _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
@@ -1822,18 +1785,14 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                     c4 = _c_5/_n5;
                                                     s4 = _s_5/_n5;
                                                     _qa4 = ikgen_atan2v_(s4, c4);
-                                                    _t1 = c4*s1;
-                                                    _t2 = c2*s4;
-                                                    _t3 = _t2*c1;
-                                                    _t4 = _t2*s1;
-                                                    _c_6 = -_t1*r12 - _t3*r12 - _t4*r22 + c1*c4*r22 + r32*s2*s4;
-                                                    _s_6 = -_t1*r11 - _t3*r11 - _t4*r21 + c1*c4*r21 + r31*s2*s4;
-                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                    _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
                                                         const double _ok18 = (_n6 > 0.0) ? _ok17 : 0.0;
                                                         (void)_ok18;
-                                                        c6 = _c_6/_n6;
-                                                        s6 = _s_6/_n6;
+                                                        c6 = _c_6;
+                                                        s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1871,7 +1830,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
-                                    _e4 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
+                                    _e4 = -c2*r33 + s2*(-c1*r13 - r23*s1);
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
@@ -1897,7 +1856,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok24 : 0.0;
-                                                _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
@@ -1906,18 +1865,14 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                     c4 = _c_5/_n5;
                                                     s4 = _s_5/_n5;
                                                     _qa4 = ikgen_atan2v_(s4, c4);
-                                                    _t1 = c4*s1;
-                                                    _t2 = c2*s4;
-                                                    _t3 = _t2*c1;
-                                                    _t4 = _t2*s1;
-                                                    _c_6 = -_t1*r12 - _t3*r12 - _t4*r22 + c1*c4*r22 + r32*s2*s4;
-                                                    _s_6 = -_t1*r11 - _t3*r11 - _t4*r21 + c1*c4*r21 + r31*s2*s4;
-                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                    _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
                                                         const double _ok26 = (_n6 > 0.0) ? _ok25 : 0.0;
                                                         (void)_ok26;
-                                                        c6 = _c_6/_n6;
-                                                        s6 = _s_6/_n6;
+                                                        c6 = _c_6;
+                                                        s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
                                                         _out[(2 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(2 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1941,7 +1896,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok27 : 0.0;
-                                                _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
@@ -1950,18 +1905,14 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                     c4 = _c_5/_n5;
                                                     s4 = _s_5/_n5;
                                                     _qa4 = ikgen_atan2v_(s4, c4);
-                                                    _t1 = c4*s1;
-                                                    _t2 = c2*s4;
-                                                    _t3 = _t2*c1;
-                                                    _t4 = _t2*s1;
-                                                    _c_6 = -_t1*r12 - _t3*r12 - _t4*r22 + c1*c4*r22 + r32*s2*s4;
-                                                    _s_6 = -_t1*r11 - _t3*r11 - _t4*r21 + c1*c4*r21 + r31*s2*s4;
-                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                    _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
                                                         const double _ok29 = (_n6 > 0.0) ? _ok28 : 0.0;
                                                         (void)_ok29;
-                                                        c6 = _c_6/_n6;
-                                                        s6 = _s_6/_n6;
+                                                        c6 = _c_6;
+                                                        s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2026,7 +1977,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
-                                    _e4 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
+                                    _e4 = -c2*r33 + s2*(-c1*r13 - r23*s1);
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
@@ -2052,7 +2003,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok39 : 0.0;
-                                                _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
@@ -2061,18 +2012,14 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                     c4 = _c_5/_n5;
                                                     s4 = _s_5/_n5;
                                                     _qa4 = ikgen_atan2v_(s4, c4);
-                                                    _t1 = c4*s1;
-                                                    _t2 = c2*s4;
-                                                    _t3 = _t2*c1;
-                                                    _t4 = _t2*s1;
-                                                    _c_6 = -_t1*r12 - _t3*r12 - _t4*r22 + c1*c4*r22 + r32*s2*s4;
-                                                    _s_6 = -_t1*r11 - _t3*r11 - _t4*r21 + c1*c4*r21 + r31*s2*s4;
-                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                    _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
                                                         const double _ok41 = (_n6 > 0.0) ? _ok40 : 0.0;
                                                         (void)_ok41;
-                                                        c6 = _c_6/_n6;
-                                                        s6 = _s_6/_n6;
+                                                        c6 = _c_6;
+                                                        s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
                                                         _out[(4 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(4 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2096,7 +2043,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok42 : 0.0;
-                                                _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
@@ -2105,18 +2052,14 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                     c4 = _c_5/_n5;
                                                     s4 = _s_5/_n5;
                                                     _qa4 = ikgen_atan2v_(s4, c4);
-                                                    _t1 = c4*s1;
-                                                    _t2 = c2*s4;
-                                                    _t3 = _t2*c1;
-                                                    _t4 = _t2*s1;
-                                                    _c_6 = -_t1*r12 - _t3*r12 - _t4*r22 + c1*c4*r22 + r32*s2*s4;
-                                                    _s_6 = -_t1*r11 - _t3*r11 - _t4*r21 + c1*c4*r21 + r31*s2*s4;
-                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                    _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
                                                         const double _ok44 = (_n6 > 0.0) ? _ok43 : 0.0;
                                                         (void)_ok44;
-                                                        c6 = _c_6/_n6;
-                                                        s6 = _s_6/_n6;
+                                                        c6 = _c_6;
+                                                        s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2154,7 +2097,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
-                                    _e4 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
+                                    _e4 = -c2*r33 + s2*(-c1*r13 - r23*s1);
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
@@ -2180,7 +2123,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok50 : 0.0;
-                                                _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
@@ -2189,18 +2132,14 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                     c4 = _c_5/_n5;
                                                     s4 = _s_5/_n5;
                                                     _qa4 = ikgen_atan2v_(s4, c4);
-                                                    _t1 = c4*s1;
-                                                    _t2 = c2*s4;
-                                                    _t3 = _t2*c1;
-                                                    _t4 = _t2*s1;
-                                                    _c_6 = -_t1*r12 - _t3*r12 - _t4*r22 + c1*c4*r22 + r32*s2*s4;
-                                                    _s_6 = -_t1*r11 - _t3*r11 - _t4*r21 + c1*c4*r21 + r31*s2*s4;
-                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                    _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
                                                         const double _ok52 = (_n6 > 0.0) ? _ok51 : 0.0;
                                                         (void)_ok52;
-                                                        c6 = _c_6/_n6;
-                                                        s6 = _s_6/_n6;
+                                                        c6 = _c_6;
+                                                        s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
                                                         _out[(6 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(6 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2224,7 +2163,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok53 : 0.0;
-                                                _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
@@ -2233,18 +2172,14 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                     c4 = _c_5/_n5;
                                                     s4 = _s_5/_n5;
                                                     _qa4 = ikgen_atan2v_(s4, c4);
-                                                    _t1 = c4*s1;
-                                                    _t2 = c2*s4;
-                                                    _t3 = _t2*c1;
-                                                    _t4 = _t2*s1;
-                                                    _c_6 = -_t1*r12 - _t3*r12 - _t4*r22 + c1*c4*r22 + r32*s2*s4;
-                                                    _s_6 = -_t1*r11 - _t3*r11 - _t4*r21 + c1*c4*r21 + r31*s2*s4;
-                                                    _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                    _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                    _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
                                                         const double _ok55 = (_n6 > 0.0) ? _ok54 : 0.0;
                                                         (void)_ok55;
-                                                        c6 = _c_6/_n6;
-                                                        s6 = _s_6/_n6;
+                                                        c6 = _c_6;
+                                                        s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;

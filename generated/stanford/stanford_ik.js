@@ -167,42 +167,37 @@ function _dh_product(q) {
     const s5 = Math.sin(q5);
     const c6 = Math.cos(q6);
     const s6 = Math.sin(q6);
-    const _w0 = c4*s1;
-    const _w1 = _w0*s6;
-    const _w2 = s4*s6;
-    const _w3 = c1*c2;
-    const _w4 = c1*s2;
-    const _w5 = c6*s4;
-    const _w6 = _w0*c6;
-    const _w7 = c2*c5;
-    const _w8 = c1*c4;
-    const _w9 = _w8*s6;
-    const _w10 = _w4*c5;
-    const _w11 = s4*s5;
-    const _w12 = _w11*s1;
-    const _w13 = c2*s5;
-    const _w14 = _w13*_w8;
-    const _w15 = c1*c5;
+    const _w0 = c4*s6;
+    const _w1 = c6*s4;
+    const _w2 = s2*s5;
+    const _w3 = s4*s6;
+    const _w4 = c4*c6;
+    const _w5 = _w4 - c5*s4*s6;
+    const _w6 = _w0*c5 + _w1;
+    const _w7 = _w2*s6 - _w6*c2;
+    const _w8 = s4*s5;
+    const _w9 = c5*s2;
+    const _w10 = c2*s5;
+    const _w11 = _w10*c4;
+    const _w12 = _w11 + _w9;
+    const _w13 = (0.263)*_w8 + 0.154;
+    const _w14 = (0.263)*c5 + q3;
+    const _w15 = (0.263)*_w11 + _w14*s2;
     const _w16 = c2*s1;
-    const _w17 = s1*s2;
-    const _w18 = _w11*c1;
-    const _w19 = _w17*c5;
-    const _w20 = _w0*_w13;
-    const _w21 = c4*s2;
-    const _w22 = _w21*c5;
-    const _w23 = _w21*s5;
-    const _f00 = -_w1 - _w2*_w3 - _w4*c6*s5 - _w5*c5*s1 + c1*c2*c4*c5*c6;
-    const _f01 = -_w3*_w5 - _w6 - _w7*_w9 + c1*s2*s5*s6 + c5*s1*s4*s6;
-    const _f02 = _w10 - _w12 + _w14;
-    const _f03 = (0.263)*_w10 - 0.263*_w12 + (0.263)*_w14 + _w4*q3 - 0.154*s1;
-    const _f10 = _w15*_w5 - _w16*_w2 - _w17*c6*s5 + _w6*_w7 + _w9;
-    const _f11 = -_w1*_w7 - _w15*_w2 - _w16*_w5 + c1*c4*c6 + s1*s2*s5*s6;
-    const _f12 = _w18 + _w19 + _w20;
-    const _f13 = _w17*q3 + (0.263)*_w18 + (0.263)*_w19 + (0.263)*_w20 + (0.154)*c1;
-    const _f20 = -_w13*c6 - _w22*c6 + s2*s4*s6;
-    const _f21 = _w13*s6 + _w22*s6 + c6*s2*s4;
-    const _f22 = -_w23 + _w7;
-    const _f23 = -0.263*_w23 + (0.263)*_w7 + c2*q3;
+    const _w17 = c1*s4;
+    const _w18 = _w2*c4;
+    const _f00 = c1*(-_w2*c6 + c2*(-_w3 + _w4*c5)) + s1*(-_w0 - _w1*c5);
+    const _f01 = -_w5*s1 + _w7*c1;
+    const _f02 = _w12*c1 - _w8*s1;
+    const _f03 = -_w13*s1 + _w15*c1;
+    const _f10 = c6*(-_w2*s1 + c5*(_w16*c4 + _w17)) + s6*(-_w16*s4 + c1*c4);
+    const _f11 = _w5*c1 + _w7*s1;
+    const _f12 = _w12*s1 + _w17*s5;
+    const _f13 = _w13*c1 + _w15*s1;
+    const _f20 = _w3*s2 + c6*(-_w10 - _w9*c4);
+    const _f21 = _w10*s6 + _w6*s2;
+    const _f22 = -_w18 + c2*c5;
+    const _f23 = _w14*c2 - 0.263*_w18;
     return [[_f00, _f01, _f02, _f03], [_f10, _f11, _f12, _f13], [_f20, _f21, _f22, _f23]];
 }
 
@@ -304,24 +299,23 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
-    let _a1, _b1, _e1, _h0, _e2, _h3, _h4, _h5, _h6, _r4, _d1, _q1, _k1, q3, _m2, _a2, _r2, _x2, _lc1;
+    let _a1, _b1, _e1, _h0, _e2, _h7, _h8, _h9, _h10, _r4, _d1, _q1, _k1, q3, _m2, _a2, _r2, _x2, _lc1;
     let _v2, c2, s2, _qa2, _m12, _lc2, _v12, c1, s1, _qa1, _e17, _r17, _d17, _q17, _k17, c5, s5, _qa5;
-    let _m18, _lc3, _v18, c4, s4, _qa4, _t30, _t31, _t32, _t33, _C20, _S20, _n20, c6, s6, _qa6, _sol;
-    let _C18, _S18, _n18, _t26, _t27, _t28, _t29, _C19, _S19, _n19, _t17, _C12, _S12, _n12, _e13, _r13;
-    let _d13, _q13, _k13, _m14, _lc4, _v14, _t22, _t23, _t24, _t25, _C16, _S16, _n16, _C14, _S14, _n14;
-    let _t18, _t19, _t20, _t21, _C15, _S15, _n15, _d2, _q2, _k2, _m3, _t0, _C3, _S3, _lc5, _v3, _e8, _r8;
-    let _d8, _q8, _k8, _m9, _lc6, _v9, _t13, _t14, _t15, _t16, _C11, _S11, _n11, _C9, _S9, _n9, _t9;
-    let _t10, _t11, _t12, _C10, _S10, _n10, _n3, _e4, _d4, _h1, _h2, _q4, _k4, _m5, _C5, _S5, _lc7, _v5;
-    let _t5, _t6, _t7, _t8, _C7, _S7, _n7, _n5, _t1, _t2, _t3, _t4, _C6, _S6, _n6;
+    let _m18, _lc3, _v18, c4, s4, _qa4, _C20, _S20, _n20, c6, s6, _qa6, _sol, _C18, _S18, _n18, _C19;
+    let _S19, _n19, _t5, _C12, _S12, _n12, _e13, _r13, _d13, _q13, _k13, _m14, _lc4, _v14, _t6, _t7;
+    let _C16, _S16, _n16, _C14, _S14, _n14, _C15, _S15, _n15, _d2, _q2, _k2, _m3, _t0, _C3, _S3, _lc5;
+    let _v3, _e8, _r8, _d8, _q8, _k8, _m9, _lc6, _v9, _t3, _t4, _C11, _S11, _n11, _C9, _S9, _n9, _C10;
+    let _S10, _n10, _n3, _e4, _d4, _h5, _h6, _h1, _h2, _h3, _h4, _q4, _k4, _m5, _C5, _S5, _lc7, _v5, _t1;
+    let _t2, _C7, _S7, _n7, _n5, _C6, _S6, _n6;
     _a1 = 1;
     _b1 = 0;
-    _e1 = -px*px + (0.526)*px*r13 - py*py + (0.526)*py*r23 - pz*pz + (0.526)*pz*r33 - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
+    _e1 = px*(-px + (0.526)*r13) + py*(-py + (0.526)*r23) + pz*(-pz + (0.526)*r33) - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
     _h0 = -4*_a1*_e1 + _b1*_b1;
     _e2 = -pz + (0.263)*r33;
-    _h3 = -px + (0.263)*r13;
-    _h4 = (0.154)*py - 0.040502*r23;
-    _h5 = -py + (0.263)*r23;
-    _h6 = -0.154*px + (0.040502)*r13;
+    _h7 = -px + (0.263)*r13;
+    _h8 = (0.154)*py - 0.040502*r23;
+    _h9 = -py + (0.263)*r23;
+    _h10 = -0.154*px + (0.040502)*r13;
     _r4 = 1;
     _d1 = _h0;
     if ((_d1 >= -_grel*(0.27667600000000003*_a1*_a1 + _b1*_b1 + 4*Math.abs(_a1*_e1)))) {
@@ -350,7 +344,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 c1 = Math.cos(_v12);
                                 s1 = Math.sin(_v12);
                                 _qa1 = Math.atan2(s1, c1);
-                                _e17 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
+                                _e17 = -c2*r33 + s2*(-c1*r13 - r23*s1);
                                 _r17 = 1;
                                 _d17 = -_e17*_e17 + _r17;
                                 if ((_d17 >= -_grel*_r17)) {
@@ -370,16 +364,12 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 c4 = Math.cos(_v18);
                                                 s4 = Math.sin(_v18);
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t30 = c4*s1;
-                                                _t31 = c2*s4;
-                                                _t32 = _t31*c1;
-                                                _t33 = _t31*s1;
-                                                _C20 = -_t30*r12 - _t32*r12 - _t33*r22 + c1*c4*r22 + r32*s2*s4;
-                                                _S20 = -_t30*r11 - _t32*r11 - _t33*r21 + c1*c4*r21 + r31*s2*s4;
-                                                _n20 = Math.sqrt(_C20*_C20 + _S20*_S20);
+                                                _C20 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                _S20 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                _n20 = _C20*_C20 + _S20*_S20;
                                                 if ((_n20 > 0)) {
-                                                    c6 = _C20/_n20;
-                                                    s6 = _S20/_n20;
+                                                    c6 = _C20;
+                                                    s6 = _S20;
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
@@ -388,23 +378,19 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc3 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            _C18 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                            _C18 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                             _S18 = -s5*(-c1*r23 + r13*s1);
                                             _n18 = Math.sqrt(_C18*_C18 + _S18*_S18);
                                             if ((_n18 > 0)) {
                                                 c4 = _C18/_n18;
                                                 s4 = _S18/_n18;
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t26 = c4*s1;
-                                                _t27 = c2*s4;
-                                                _t28 = _t27*c1;
-                                                _t29 = _t27*s1;
-                                                _C19 = -_t26*r12 - _t28*r12 - _t29*r22 + c1*c4*r22 + r32*s2*s4;
-                                                _S19 = -_t26*r11 - _t28*r11 - _t29*r21 + c1*c4*r21 + r31*s2*s4;
-                                                _n19 = Math.sqrt(_C19*_C19 + _S19*_S19);
+                                                _C19 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                _S19 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                _n19 = _C19*_C19 + _S19*_S19;
                                                 if ((_n19 > 0)) {
-                                                    c6 = _C19/_n19;
-                                                    s6 = _S19/_n19;
+                                                    c6 = _C19;
+                                                    s6 = _S19;
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
@@ -417,15 +403,15 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc2 >= 14) break;  // every branch found
                             }
                         } else {
-                            _t17 = q3*s2;
-                            _C12 = -_t17*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
-                            _S12 = -_t17*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
+                            _t5 = q3*s2;
+                            _C12 = -_t5*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
+                            _S12 = -_t5*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                             _n12 = Math.sqrt(_C12*_C12 + _S12*_S12);
                             if ((_n12 > 0)) {
                                 c1 = _C12/_n12;
                                 s1 = _S12/_n12;
                                 _qa1 = Math.atan2(s1, c1);
-                                _e13 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
+                                _e13 = -c2*r33 + s2*(-c1*r13 - r23*s1);
                                 _r13 = 1;
                                 _d13 = -_e13*_e13 + _r13;
                                 if ((_d13 >= -_grel*_r13)) {
@@ -445,16 +431,14 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 c4 = Math.cos(_v14);
                                                 s4 = Math.sin(_v14);
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t22 = c4*s1;
-                                                _t23 = c2*s4;
-                                                _t24 = _t23*c1;
-                                                _t25 = _t23*s1;
-                                                _C16 = -_t22*r12 - _t24*r12 - _t25*r22 + c1*c4*r22 + r32*s2*s4;
-                                                _S16 = -_t22*r11 - _t24*r11 - _t25*r21 + c1*c4*r21 + r31*s2*s4;
-                                                _n16 = Math.sqrt(_C16*_C16 + _S16*_S16);
+                                                _t6 = s2*s4;
+                                                _t7 = c2*s4;
+                                                _C16 = _t6*r32 + c1*(-_t7*r12 + c4*r22) + s1*(-_t7*r22 - c4*r12);
+                                                _S16 = _t6*r31 + c1*(-_t7*r11 + c4*r21) + s1*(-_t7*r21 - c4*r11);
+                                                _n16 = _C16*_C16 + _S16*_S16;
                                                 if ((_n16 > 0)) {
-                                                    c6 = _C16/_n16;
-                                                    s6 = _S16/_n16;
+                                                    c6 = _C16;
+                                                    s6 = _S16;
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
@@ -463,23 +447,19 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc4 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            _C14 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                            _C14 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                             _S14 = -s5*(-c1*r23 + r13*s1);
                                             _n14 = Math.sqrt(_C14*_C14 + _S14*_S14);
                                             if ((_n14 > 0)) {
                                                 c4 = _C14/_n14;
                                                 s4 = _S14/_n14;
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t18 = c4*s1;
-                                                _t19 = c2*s4;
-                                                _t20 = _t19*c1;
-                                                _t21 = _t19*s1;
-                                                _C15 = -_t18*r12 - _t20*r12 - _t21*r22 + c1*c4*r22 + r32*s2*s4;
-                                                _S15 = -_t18*r11 - _t20*r11 - _t21*r21 + c1*c4*r21 + r31*s2*s4;
-                                                _n15 = Math.sqrt(_C15*_C15 + _S15*_S15);
+                                                _C15 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                _S15 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                _n15 = _C15*_C15 + _S15*_S15;
                                                 if ((_n15 > 0)) {
-                                                    c6 = _C15/_n15;
-                                                    s6 = _S15/_n15;
+                                                    c6 = _C15;
+                                                    s6 = _S15;
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
@@ -508,15 +488,15 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         _qa2 = Math.atan2(s2, c2);
                         _m3 = q3*q3*s2*s2 + 0.023716;
                         _t0 = q3*s2;
-                        _C3 = (-1)*_h3*_t0 + _h4;
-                        _S3 = (-1)*_h5*_t0 + _h6;
+                        _C3 = (-1)*_h7*_t0 + _h8;
+                        _S3 = _h10 + (-1)*_h9*_t0;
                         if ((_m3 < 1e-15)) {
                             _lc5 = _out.length;
                             for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                 c1 = Math.cos(_v3);
                                 s1 = Math.sin(_v3);
                                 _qa1 = Math.atan2(s1, c1);
-                                _e8 = -c1*r13*s2 - c2*r33 - r23*s1*s2;
+                                _e8 = -c2*r33 + s2*(-c1*r13 - r23*s1);
                                 _r8 = 1;
                                 _d8 = -_e8*_e8 + _r8;
                                 if ((_d8 >= -_grel*_r8)) {
@@ -536,16 +516,14 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 c4 = Math.cos(_v9);
                                                 s4 = Math.sin(_v9);
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t13 = c4*s1;
-                                                _t14 = c2*s4;
-                                                _t15 = _t14*c1;
-                                                _t16 = _t14*s1;
-                                                _C11 = -_t13*r12 - _t15*r12 - _t16*r22 + c1*c4*r22 + r32*s2*s4;
-                                                _S11 = -_t13*r11 - _t15*r11 - _t16*r21 + c1*c4*r21 + r31*s2*s4;
-                                                _n11 = Math.sqrt(_C11*_C11 + _S11*_S11);
+                                                _t3 = s2*s4;
+                                                _t4 = c2*s4;
+                                                _C11 = _t3*r32 + _t4*(-c1*r12 - r22*s1) + c4*(c1*r22 - r12*s1);
+                                                _S11 = _t3*r31 + _t4*(-c1*r11 - r21*s1) + c4*(c1*r21 - r11*s1);
+                                                _n11 = _C11*_C11 + _S11*_S11;
                                                 if ((_n11 > 0)) {
-                                                    c6 = _C11/_n11;
-                                                    s6 = _S11/_n11;
+                                                    c6 = _C11;
+                                                    s6 = _S11;
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
@@ -554,23 +532,19 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc6 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            _C9 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
+                                            _C9 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
                                             _S9 = -s5*(-c1*r23 + r13*s1);
                                             _n9 = Math.sqrt(_C9*_C9 + _S9*_S9);
                                             if ((_n9 > 0)) {
                                                 c4 = _C9/_n9;
                                                 s4 = _S9/_n9;
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t9 = c4*s1;
-                                                _t10 = c2*s4;
-                                                _t11 = _t10*c1;
-                                                _t12 = _t10*s1;
-                                                _C10 = -_t11*r12 - _t12*r22 - _t9*r12 + c1*c4*r22 + r32*s2*s4;
-                                                _S10 = -_t11*r11 - _t12*r21 - _t9*r11 + c1*c4*r21 + r31*s2*s4;
-                                                _n10 = Math.sqrt(_C10*_C10 + _S10*_S10);
+                                                _C10 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                                _S10 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                                _n10 = _C10*_C10 + _S10*_S10;
                                                 if ((_n10 > 0)) {
-                                                    c6 = _C10/_n10;
-                                                    s6 = _S10/_n10;
+                                                    c6 = _C10;
+                                                    s6 = _S10;
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
@@ -588,10 +562,14 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 c1 = _C3/_n3;
                                 s1 = _S3/_n3;
                                 _qa1 = Math.atan2(s1, c1);
-                                _e4 = (-1)*c1*r13*s2 - c2*r33 + (-1)*r23*s1*s2;
+                                _e4 = -c2*r33 + s2*((-1)*c1*r13 + (-1)*r23*s1);
                                 _d4 = -_e4*_e4 + _r4;
-                                _h1 = (-1)*c1*c2*r13 + (-1)*c2*r23*s1 + r33*s2;
-                                _h2 = (-1)*c1*r23 + r13*s1;
+                                _h5 = c2*((-1)*c1*r13 + (-1)*r23*s1) + r33*s2;
+                                _h6 = (-1)*c1*r23 + r13*s1;
+                                _h1 = c1*r22 + (-1)*r12*s1;
+                                _h2 = c2*((-1)*c1*r12 + (-1)*r22*s1) + r32*s2;
+                                _h3 = c1*r21 + (-1)*r11*s1;
+                                _h4 = c2*((-1)*c1*r11 + (-1)*r21*s1) + r31*s2;
                                 if ((_d4 >= -_grel*_r4)) {
                                     if ((_d4 <= 1e-14*_r4)) {
                                         _q4 = 0;
@@ -603,24 +581,22 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         s5 = -_k4*_q4/_r4;
                                         _qa5 = Math.atan2(s5, c5);
                                         _m5 = -s5*s5;
-                                        _C5 = (-1)*_h1*s5;
-                                        _S5 = (-1)*_h2*s5;
+                                        _C5 = (-1)*_h5*s5;
+                                        _S5 = (-1)*_h6*s5;
                                         if ((-_m5 < 1e-14)) {
                                             _lc7 = _out.length;
                                             for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 c4 = Math.cos(_v5);
                                                 s4 = Math.sin(_v5);
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t5 = c4*s1;
-                                                _t6 = c2*s4;
-                                                _t7 = _t6*c1;
-                                                _t8 = _t6*s1;
-                                                _C7 = -_t5*r12 - _t7*r12 - _t8*r22 + c1*c4*r22 + r32*s2*s4;
-                                                _S7 = -_t5*r11 - _t7*r11 - _t8*r21 + c1*c4*r21 + r31*s2*s4;
-                                                _n7 = Math.sqrt(_C7*_C7 + _S7*_S7);
+                                                _t1 = s2*s4;
+                                                _t2 = c2*s4;
+                                                _C7 = _t1*r32 + c1*(-_t2*r12 + c4*r22) + s1*(-_t2*r22 - c4*r12);
+                                                _S7 = _t1*r31 + c1*(-_t2*r11 + c4*r21) + s1*(-_t2*r21 - c4*r11);
+                                                _n7 = _C7*_C7 + _S7*_S7;
                                                 if ((_n7 > 0)) {
-                                                    c6 = _C7/_n7;
-                                                    s6 = _S7/_n7;
+                                                    c6 = _C7;
+                                                    s6 = _S7;
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
@@ -634,16 +610,12 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 c4 = _C5/_n5;
                                                 s4 = _S5/_n5;
                                                 _qa4 = Math.atan2(s4, c4);
-                                                _t1 = c4*s1;
-                                                _t2 = c2*s4;
-                                                _t3 = _t2*c1;
-                                                _t4 = _t2*s1;
-                                                _C6 = (-1)*_t1*r12 + (-1)*_t3*r12 + (-1)*_t4*r22 + c1*c4*r22 + r32*s2*s4;
-                                                _S6 = (-1)*_t1*r11 + (-1)*_t3*r11 + (-1)*_t4*r21 + c1*c4*r21 + r31*s2*s4;
-                                                _n6 = Math.sqrt(_C6*_C6 + _S6*_S6);
+                                                _C6 = _h1*c4 + _h2*s4;
+                                                _S6 = _h3*c4 + _h4*s4;
+                                                _n6 = _C6*_C6 + _S6*_S6;
                                                 if ((_n6 > 0)) {
-                                                    c6 = _C6/_n6;
-                                                    s6 = _S6/_n6;
+                                                    c6 = _C6;
+                                                    s6 = _S6;
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
@@ -983,75 +955,78 @@ function _pose_jacobian(q) {
     const _nw5 = c1*c4;
     const _nw6 = -_nw4 + _nw5*c2;
     const _nw7 = -_nw3*s5 + _nw6*c5;
-    const _nw8 = _nw3*c5;
-    const _nw9 = _nw6*s5;
-    const _nw10 = _nw8 + _nw9;
-    const _nw11 = (0.263)*_nw8 + (0.263)*_nw9;
-    const _nw12 = _nw11 + _nw3*q3 - 0.154*s1;
-    const _nw13 = -_nw4*c2 + _nw5;
-    const _nw14 = s1*s2;
-    const _nw15 = _nw0*c2 + _nw1;
-    const _nw16 = -_nw14*s5 + _nw15*c5;
-    const _nw17 = _nw14*c5;
-    const _nw18 = _nw15*s5;
-    const _nw19 = _nw17 + _nw18;
-    const _nw20 = (0.263)*_nw17 + (0.263)*_nw18;
-    const _nw21 = _nw14*q3 + _nw20 + (0.154)*c1;
-    const _nw22 = s2*s4;
-    const _nw23 = c4*s2;
-    const _nw24 = -_nw23*c5 - c2*s5;
-    const _nw25 = c2*c5;
-    const _nw26 = _nw23*s5;
-    const _nw27 = _nw25 - _nw26;
-    const _nw28 = (0.263)*_nw25 - 0.263*_nw26;
-    const _nw29 = _nw28 + c2*q3;
+    const _nw8 = _nw6*s5;
+    const _nw9 = _nw3*c5 + _nw8;
+    const _nw10 = (0.263)*c5;
+    const _nw11 = _nw10 + q3;
+    const _nw12 = (0.263)*_nw8;
+    const _nw13 = _nw11*_nw3 + _nw12 - 0.154*s1;
+    const _nw14 = -_nw4*c2 + _nw5;
+    const _nw15 = s1*s2;
+    const _nw16 = _nw0*c2 + _nw1;
+    const _nw17 = -_nw15*s5 + _nw16*c5;
+    const _nw18 = _nw16*s5;
+    const _nw19 = _nw15*c5 + _nw18;
+    const _nw20 = (0.263)*_nw18;
+    const _nw21 = _nw20 + (0.154)*c1;
+    const _nw22 = _nw11*_nw15 + _nw21;
+    const _nw23 = s2*s4;
+    const _nw24 = c4*s2;
+    const _nw25 = -_nw24*c5 - c2*s5;
+    const _nw26 = _nw24*s5;
+    const _nw27 = -_nw26 + c2*c5;
+    const _nw28 = -0.263*_nw26;
+    const _nw29 = _nw11*c2 + _nw28;
+    const _nw30 = _nw10*c2 + _nw28;
+    const _nw31 = _nw10*_nw15 + _nw20;
+    const _nw32 = _nw10*_nw3 + _nw12;
     const _nT00 = _nw2*s6 + _nw7*c6;
     const _nT01 = _nw2*c6 - _nw7*s6;
-    const _nT02 = _nw10;
-    const _nT03 = _nw12;
-    const _nT10 = _nw13*s6 + _nw16*c6;
-    const _nT11 = _nw13*c6 - _nw16*s6;
+    const _nT02 = _nw9;
+    const _nT03 = _nw13;
+    const _nT10 = _nw14*s6 + _nw17*c6;
+    const _nT11 = _nw14*c6 - _nw17*s6;
     const _nT12 = _nw19;
-    const _nT13 = _nw21;
-    const _nT20 = _nw22*s6 + _nw24*c6;
-    const _nT21 = _nw22*c6 - _nw24*s6;
+    const _nT13 = _nw22;
+    const _nT20 = _nw23*s6 + _nw25*c6;
+    const _nT21 = _nw23*c6 - _nw25*s6;
     const _nT22 = _nw27;
     const _nT23 = _nw29;
-    const _nJ0_0 = -_nw21;
+    const _nJ0_0 = -_nw11*s1*s2 - _nw21;
     const _nJ0_1 = _nw29*c1;
     const _nJ0_2 = _nw3;
-    const _nJ0_3 = -_nw20*c2 + _nw28*s1*s2;
-    const _nJ0_4 = _nw13*_nw28 - _nw20*_nw22;
-    const _nJ0_5 = _nw19*_nw28 - _nw20*_nw27;
-    const _nJ1_0 = _nw12;
+    const _nJ0_3 = _nw30*s1*s2 - _nw31*c2;
+    const _nJ0_4 = _nw14*_nw30 - _nw23*_nw31;
+    const _nJ0_5 = _nw19*_nw30 - _nw27*_nw31;
+    const _nJ1_0 = _nw13;
     const _nJ1_1 = _nw29*s1;
-    const _nJ1_2 = _nw14;
-    const _nJ1_3 = _nw11*c2 - _nw28*_nw3;
-    const _nJ1_4 = _nw11*_nw22 - _nw2*_nw28;
-    const _nJ1_5 = -_nw10*_nw28 + _nw11*_nw27;
+    const _nJ1_2 = _nw15;
+    const _nJ1_3 = -_nw3*_nw30 + _nw32*c2;
+    const _nJ1_4 = -_nw2*_nw30 + _nw23*_nw32;
+    const _nJ1_5 = _nw27*_nw32 - _nw30*_nw9;
     const _nJ2_0 = 0;
-    const _nJ2_1 = -_nw12*c1 - _nw21*s1;
+    const _nJ2_1 = -_nw13*c1 - _nw22*s1;
     const _nJ2_2 = c2;
-    const _nJ2_3 = -_nw11*_nw14 + _nw20*_nw3;
-    const _nJ2_4 = -_nw11*_nw13 + _nw2*_nw20;
-    const _nJ2_5 = _nw10*_nw20 - _nw11*_nw19;
+    const _nJ2_3 = s2*(_nw31*c1 - _nw32*s1);
+    const _nJ2_4 = -_nw14*_nw32 + _nw2*_nw31;
+    const _nJ2_5 = -_nw19*_nw32 + _nw31*_nw9;
     const _nJ3_0 = 0;
     const _nJ3_1 = -s1;
     const _nJ3_2 = 0;
     const _nJ3_3 = _nw3;
     const _nJ3_4 = _nw2;
-    const _nJ3_5 = _nw10;
+    const _nJ3_5 = _nw9;
     const _nJ4_0 = 0;
     const _nJ4_1 = c1;
     const _nJ4_2 = 0;
-    const _nJ4_3 = _nw14;
-    const _nJ4_4 = _nw13;
+    const _nJ4_3 = _nw15;
+    const _nJ4_4 = _nw14;
     const _nJ4_5 = _nw19;
     const _nJ5_0 = 1;
     const _nJ5_1 = 0;
     const _nJ5_2 = 0;
     const _nJ5_3 = c2;
-    const _nJ5_4 = _nw22;
+    const _nJ5_4 = _nw23;
     const _nJ5_5 = _nw27;
     return [[[_nT00, _nT01, _nT02, _nT03], [_nT10, _nT11, _nT12, _nT13], [_nT20, _nT21, _nT22, _nT23]], [[_nJ0_0, _nJ0_1, _nJ0_2, _nJ0_3, _nJ0_4, _nJ0_5], [_nJ1_0, _nJ1_1, _nJ1_2, _nJ1_3, _nJ1_4, _nJ1_5], [_nJ2_0, _nJ2_1, _nJ2_2, _nJ2_3, _nJ2_4, _nJ2_5], [_nJ3_0, _nJ3_1, _nJ3_2, _nJ3_3, _nJ3_4, _nJ3_5], [_nJ4_0, _nJ4_1, _nJ4_2, _nJ4_3, _nJ4_4, _nJ4_5], [_nJ5_0, _nJ5_1, _nJ5_2, _nJ5_3, _nJ5_4, _nJ5_5]]];
 }

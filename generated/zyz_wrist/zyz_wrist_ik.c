@@ -777,10 +777,10 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
                                 _qa1 = ikgen_atan2_(s1, c1);
                                 _c_4 = c1*r22 - r12*s1;
                                 _s_4 = c1*r21 - r11*s1;
-                                _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
+                                _n4 = _c_4*_c_4 + _s_4*_s_4;
                                 if (_n4 > 0.0) {
-                                    c3 = _c_4/_n4;
-                                    s3 = _s_4/_n4;
+                                    c3 = _c_4;
+                                    s3 = _s_4;
                                     _qa3 = ikgen_atan2_(s3, c3);
                                     if (_cnt < ZYZ_WRIST_IK_RAW_MAX_) {
                                         double *_sol = _sols + ZYZ_WRIST_IK_N_JOINTS * _cnt;
@@ -806,10 +806,10 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
                             _qa1 = ikgen_atan2_(s1, c1);
                             _c_3 = c1*r22 - r12*s1;
                             _s_3 = c1*r21 - r11*s1;
-                            _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                            _n3 = _c_3*_c_3 + _s_3*_s_3;
                             if (_n3 > 0.0) {
-                                c3 = _c_3/_n3;
-                                s3 = _s_3/_n3;
+                                c3 = _c_3;
+                                s3 = _s_3;
                                 _qa3 = ikgen_atan2_(s3, c3);
                                 if (_cnt < ZYZ_WRIST_IK_RAW_MAX_) {
                                     double *_sol = _sols + ZYZ_WRIST_IK_N_JOINTS * _cnt;
@@ -1169,12 +1169,12 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
                         _qa1 = ikgen_atan2v_(s1, c1);
                         _c_3 = c1*r22 - r12*s1;
                         _s_3 = c1*r21 - r11*s1;
-                        _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                        _n3 = _c_3*_c_3 + _s_3*_s_3;
                         {
                             const double _ok6 = (_n3 > 0.0) ? _ok5 : 0.0;
                             (void)_ok6;
-                            c3 = _c_3/_n3;
-                            s3 = _s_3/_n3;
+                            c3 = _c_3;
+                            s3 = _s_3;
                             _qa3 = ikgen_atan2v_(s3, c3);
                             _out[(0 * ZYZ_WRIST_IK_N_JOINTS + 0) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa1;
                             _out[(0 * ZYZ_WRIST_IK_N_JOINTS + 1) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1206,12 +1206,12 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
                         _qa1 = ikgen_atan2v_(s1, c1);
                         _c_3 = c1*r22 - r12*s1;
                         _s_3 = c1*r21 - r11*s1;
-                        _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                        _n3 = _c_3*_c_3 + _s_3*_s_3;
                         {
                             const double _ok9 = (_n3 > 0.0) ? _ok8 : 0.0;
                             (void)_ok9;
-                            c3 = _c_3/_n3;
-                            s3 = _s_3/_n3;
+                            c3 = _c_3;
+                            s3 = _s_3;
                             _qa3 = ikgen_atan2v_(s3, c3);
                             _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 0) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa1;
                             _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 1) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa2;

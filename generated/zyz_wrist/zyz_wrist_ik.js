@@ -279,10 +279,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                     _qa1 = Math.atan2(s1, c1);
                     _C4 = c1*r22 - r12*s1;
                     _S4 = c1*r21 - r11*s1;
-                    _n4 = Math.sqrt(_C4*_C4 + _S4*_S4);
+                    _n4 = _C4*_C4 + _S4*_S4;
                     if ((_n4 > 0)) {
-                        c3 = _C4/_n4;
-                        s3 = _S4/_n4;
+                        c3 = _C4;
+                        s3 = _S4;
                         _qa3 = Math.atan2(s3, c3);
                         _sol = [_qa1, _qa2, _qa3];
                         if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
@@ -298,10 +298,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                     _qa1 = Math.atan2(s1, c1);
                     _C3 = c1*r22 + (-1)*r12*s1;
                     _S3 = c1*r21 + (-1)*r11*s1;
-                    _n3 = Math.sqrt(_C3*_C3 + _S3*_S3);
+                    _n3 = _C3*_C3 + _S3*_S3;
                     if ((_n3 > 0)) {
-                        c3 = _C3/_n3;
-                        s3 = _S3/_n3;
+                        c3 = _C3;
+                        s3 = _S3;
                         _qa3 = Math.atan2(s3, c3);
                         _sol = [_qa1, _qa2, _qa3];
                         if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);

@@ -137,10 +137,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     _qa1 = _atan2(s1, c1)
                     _C4 = c1*r22 - r12*s1
                     _S4 = c1*r21 - r11*s1
-                    _n4 = _sqrt(_C4*_C4 + _S4*_S4)
+                    _n4 = _C4*_C4 + _S4*_S4
                     if (_n4 > 0.0):
-                        c3 = _C4/_n4
-                        s3 = _S4/_n4
+                        c3 = _C4
+                        s3 = _S4
                         _qa3 = _atan2(s3, c3)
                         _sol = (_qa1, _qa2, _qa3)
                         if -_PI in _sol:
@@ -157,10 +157,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     _qa1 = _atan2(s1, c1)
                     _C3 = c1*r22 - r12*s1
                     _S3 = c1*r21 - r11*s1
-                    _n3 = _sqrt(_C3*_C3 + _S3*_S3)
+                    _n3 = _C3*_C3 + _S3*_S3
                     if (_n3 > 0.0):
-                        c3 = _C3/_n3
-                        s3 = _S3/_n3
+                        c3 = _C3
+                        s3 = _S3
                         _qa3 = _atan2(s3, c3)
                         _out += (_qa1, _qa2, _qa3, 0)
     if check or -_PI in _out:
@@ -557,10 +557,10 @@ def _solve_batch_regular(Ts, check, limits):
         s1 = _S2/_n2
         _C3 = c1*r22 + (-1)*r12*s1
         _S3 = c1*r21 + (-1)*r11*s1
-        _n3 = np.sqrt(_C3*_C3 + _S3*_S3)
+        _n3 = _C3*_C3 + _S3*_S3
         _ok5 = _ok4 & (_n3 > 0)
-        c3 = _C3/_n3
-        s3 = _S3/_n3
+        c3 = _C3
+        s3 = _S3
         _j1 = _atan2_batch(s1, c1, True)
         _j2 = _atan2_batch(s2, c2, True)
         _j3 = _atan2_batch(s3, c3, True)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import itertools
 import re
+from collections import Counter
 
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
@@ -219,9 +220,11 @@ class Temps:
         return sym
 
 
-def cse_assign(names: list[str], exprs: list[sp.Expr], temps: Temps) -> list[tuple[str, sp.Expr]]:
-    """CSE a group of expressions; returns ordered (name, expression) assignments."""
-    replacements, reduced = _cse(tuple(as_expr(e) for e in exprs))
+def cse_assign(names: list[str], exprs: list[sp.Expr], temps: Temps, prefer: tuple = ()) -> list[tuple[str, sp.Expr]]:
+    """CSE a group of expressions; returns ordered (name, expression) assignments.
+
+    prefer: symbols to take out of sums first (see `factored`), e.g. the innermost loop's joint quantities."""
+    replacements, reduced = _cse(tuple(as_expr(e) for e in exprs), tuple(prefer))
     rename = {ph: sp.Symbol(next(temps).name, real=True) for ph, _ in replacements}
     out = [(rename[ph].name, val.xreplace(rename)) for ph, val in replacements]
     out += [(name, val.xreplace(rename)) for name, val in zip(names, reduced)]  # small powers print as x*x
@@ -232,9 +235,64 @@ _CSE_PLACEHOLDER = "_cse_ph"
 
 
 @functools.lru_cache(maxsize=4096)
-def _cse(exprs: tuple) -> tuple:
+def _cse(exprs: tuple, prefer: tuple = ()) -> tuple:
     """SymPy's CSE with placeholder temporaries, once per group: every backend and the document's numeric
     check print the same plan, and the CSE of a long polynomial takes seconds."""
     symbols = (sp.Symbol(f"{_CSE_PLACEHOLDER}{k}", real=True) for k in itertools.count())
-    replacements, reduced = sp.cse(list(exprs), symbols=symbols, order="canonical")
+    rank = {sym: k for k, sym in enumerate(prefer)}
+    replacements, reduced = sp.cse([factored(e, rank) for e in exprs], symbols=symbols, order="canonical")
     return tuple(replacements), tuple(reduced)
+
+
+def factored(expr: sp.Expr, rank: dict | None = None) -> sp.Expr:
+    """expr with every sum's common symbols taken out, greedily and recursively: SymPy's expanded products, as
+    the rows of R03^T R in a wrist's equations, cost half the multiplications, and CSE then finds the shared
+    inner sums (c2*(s3*(c1*r13 + s1*r23) - c3*r33) + s2*(...), not six triple products). The same expression
+    for every backend, so they still compute the same bits.
+
+    rank: symbols taken out first, lowest rank first, when they are in two terms or more (the innermost loop's
+    joint quantities: their coefficients, of outer quantities only, are then lifted out of the loop); else the
+    symbol in most terms."""
+    rank = rank or {}
+    if expr.is_Atom:
+        return expr
+    if expr.is_Add:
+        return _factor_terms([_factors(t, rank) for t in expr.args], rank)
+    args = tuple(factored(a, rank) for a in expr.args)
+    return expr.func(*args) if args != expr.args else expr
+
+
+def _factors(term: sp.Expr, rank: dict) -> tuple:
+    """(numeric coefficient, list of factors) of a product, a positive integer power of a symbol as repeated
+    factors."""
+    coeff, rest = term.as_coeff_mul()
+    out = []
+    for f in rest:
+        base, exp = f.as_base_exp()
+        if base.is_Symbol and exp.is_Integer and exp > 0:
+            out += [base] * int(exp)
+        else:
+            out.append(factored(f, rank))
+    return coeff, out
+
+
+def _factor_terms(terms: list[tuple], rank: dict) -> sp.Expr:
+    count = Counter(f for _, fs in terms for f in set(fs) if f.is_Symbol)
+    top = max(count.values(), default=0)
+    if top < 2:
+        return sp.Add(*(sp.Mul(c, *fs) for c, fs in terms))
+    ranked = [f for f, n in count.items() if n >= 2 and f in rank]
+    if ranked:
+        pick = min(ranked, key=rank.__getitem__)
+    else:
+        pick = min((f for f, n in count.items() if n == top), key=sp.default_sort_key)
+    inner, outer = [], []
+    for c, fs in terms:
+        if pick in fs:
+            fs = list(fs)
+            fs.remove(pick)
+            inner.append((c, fs))
+        else:
+            outer.append((c, fs))
+    rest = _factor_terms(outer, rank) if outer else sp.Integer(0)
+    return pick * _factor_terms(inner, rank) + rest

@@ -142,6 +142,7 @@ class TreeBuilder:
         self.temps = Temps("_t")
         self.uid = 0
         self.hoistable: set[str] = set()
+        self.bound: list[tuple[sp.Symbol, ...]] = []  # the joint quantities of the enclosing steps, outer first
         robot = plan.robot
         subs = {p.symbol: p.value for p in robot.parameters if p.value is not None}
         consts = {}
@@ -160,7 +161,9 @@ class TreeBuilder:
         """CSE'd assignments of plan inputs (polynomials: safe to compute anywhere)."""
         names = [n for n, _ in pairs]
         exprs = [self.fold(e) for _, e in pairs]
-        out = cse_assign(names, exprs, self.temps)
+        # the innermost step's quantities taken out of sums first: their coefficients are lifted out of its loop
+        prefer = tuple(sym for group in reversed(self.bound) for sym in group)
+        out = cse_assign(names, exprs, self.temps, prefer)
         self.hoistable.update(n for n, _ in out if n.startswith("_"))
         return ("assign", out)
 
@@ -182,7 +185,10 @@ class TreeBuilder:
         self.uid += 1
         i = self.uid
         method = step.method
+        self.bound.append(tuple(S(f"{k}{j}") for j in step.joints for k in "csq")
+                          + ((S(step.cos_name), S(step.sin_name)) if step.is_compound else ()))
         body = getattr(self, f"_{method}")(step, i, lambda: self.steps(rest, mask))
+        self.bound.pop()
         if step.singular is None:
             return body
         sing = step.singular
@@ -252,8 +258,15 @@ class TreeBuilder:
             out.append(self.assign([(f"_C{i}", C), (f"_S{i}", Sn), (f"_D{i}", D)]))
             out.append(("select", S(f"_D{i}") < 0, [(f"_C{i}", -S(f"_C{i}")), (f"_S{i}", -S(f"_S{i}"))], []))
         Cs, Ss, n = S(f"_C{i}"), S(f"_S{i}"), S(f"_n{i}")
+        kids = children()
+        if len(kids) == 1 and kids[0][0] == "emit":
+            # the last joint: its cos/sin only enter its own atan2, which needs them unnormalised (no sqrt
+            # and no divisions)
+            out.append(("assign", [(f"_n{i}", Cs * Cs + Ss * Ss)]))
+            out.append(("guard", n > 0, [("assign", [(cname, Cs), (sname, Ss)])] + kids))
+            return out
         out.append(("assign", [(f"_n{i}", sp.sqrt(Cs * Cs + Ss * Ss))]))
-        inner = [("assign", [(cname, Cs / n), (sname, Ss / n)])] + children()
+        inner = [("assign", [(cname, Cs / n), (sname, Ss / n)])] + kids
         out.append(("guard", n > 0, inner))
         return out
 
