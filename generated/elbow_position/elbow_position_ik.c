@@ -807,11 +807,11 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
         const double py = _tgt[7];
         const double pz = _tgt[11];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m4 = 0.0, _v4 = 0.0;
-        double c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_4 = 0.0;
-        double _s_4 = 0.0, _n4 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
-        double _k2 = 0.0, _m3 = 0.0, _v3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0;
+        double _qh1 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m4 = 0.0, _v4 = 0.0, c2 = 0.0;
+        double s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
+        double _n4 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
+        double _m3 = 0.0, _v3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
+        double _n3 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*px + py*py + pz*(pz - 0.8) - 0.25;
         _r1 = 0.16;
@@ -827,12 +827,11 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
                 int _li1;
                 for (_li1 = 0; _li1 < _ln1; ++_li1) {
                     _k1 = _li1 == 0 ? 1.0 : -1.0;
-                    c3 = (0.4)*_e1/_r1;
-                    s3 = (0.4)*_k1*_q1/_r1;
+                    c3 = (2.5)*_e1;
+                    s3 = (2.5)*_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2_(s3, c3);
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
-                    _m2 = px*px + py*py;
-                    if (_m2 < 1e-14) {
+                    if (px*px + py*py < 1e-14) {
                         {
                             static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                             const int _ln2 = _cnt;
@@ -1262,9 +1261,9 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
         const double py = _tg[7 * ELBOW_POSITION_IK_SIMD_LANES_ + _l];
         const double pz = _tg[11 * ELBOW_POSITION_IK_SIMD_LANES_ + _l];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _qh1 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
-        double _k2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0;
-        double _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
+        double _qh1 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
         _e1 = px*px + py*py + pz*(pz - 0.8) - 0.25;
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
@@ -1285,12 +1284,11 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                     const double _ok4 = _ok1;
                     (void)_ok4;
                     _k1 = 1.0;
-                    c3 = (0.4)*_e1/_r1;
-                    s3 = (0.4)*_k1*_q1/_r1;
+                    c3 = (2.5)*_e1;
+                    s3 = (2.5)*_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2v_(s3, c3);
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
-                    _m2 = px*px + py*py;
-                    _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
+                    _fbl += (px*px + py*py < 1e-14) ? _ok4 : 0.0;
                     _e2 = 0.0;
                     _a2 = -py;
                     _b2 = px;
@@ -1376,12 +1374,11 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                     const double _ok12 = _mg1;
                     (void)_ok12;
                     _k1 = -1.0;
-                    c3 = (0.4)*_e1/_r1;
-                    s3 = (0.4)*_k1*_q1/_r1;
+                    c3 = (2.5)*_e1;
+                    s3 = (2.5)*_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2v_(s3, c3);
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
-                    _m2 = px*px + py*py;
-                    _fbl += (_m2 < 1e-14) ? _ok12 : 0.0;
+                    _fbl += (px*px + py*py < 1e-14) ? _ok12 : 0.0;
                     _e2 = 0.0;
                     _a2 = -py;
                     _b2 = px;

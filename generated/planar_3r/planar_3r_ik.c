@@ -795,8 +795,8 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
         double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c123 = 0.0, s123 = 0.0, _e2 = 0.0, _r2 = 0.0;
         double _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m3 = 0.0;
         double _v3 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t6 = 0.0, _t7 = 0.0, c3 = 0.0, s3 = 0.0;
-        double _qa3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
-        double _t4 = 0.0, _t5 = 0.0;
+        double _qa3 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
+        double _t0 = 0.0, _t1 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _c_1 = r11;
         _s_1 = r21;
@@ -818,8 +818,8 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
                     int _li1;
                     for (_li1 = 0; _li1 < _ln1; ++_li1) {
                         _k2 = _li1 == 0 ? 1.0 : -1.0;
-                        c2 = (0.4)*_e2/_r2;
-                        s2 = (0.4)*_k2*_q2/_r2;
+                        c2 = (2.5)*_e2;
+                        s2 = (2.5)*_k2*_q2;
                         if (_li1 == 0) _qh1 = ikgen_atan2_(s2, c2);
                         _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                         _m3 = (0.4)*c2 + 0.41;
@@ -852,21 +852,21 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
                                 }
                             }
                         } else {
-                            _t0 = -py + (0.2)*s123;
-                            _t1 = (0.4)*s2;
-                            _t2 = -0.4*c2 - 0.5;
-                            _t3 = (0.2)*c123 - px;
-                            _c_3 = -_t0*_t1 + _t2*_t3;
-                            _s_3 = _t0*_t2 + _t1*_t3;
+                            _t2 = -py + (0.2)*s123;
+                            _t3 = (0.4)*s2;
+                            _t4 = -0.4*c2 - 0.5;
+                            _t5 = (0.2)*c123 - px;
+                            _c_3 = -_t2*_t3 + _t4*_t5;
+                            _s_3 = _t2*_t4 + _t3*_t5;
                             _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                             if (_n3 > 0.0) {
                                 c1 = _c_3/_n3;
                                 s1 = _s_3/_n3;
                                 _qa1 = ikgen_atan2_(s1, c1);
-                                _t4 = c123*c2 + s123*s2;
-                                _t5 = -c123*s2 + c2*s123;
-                                c3 = _t4*c1 + _t5*s1;
-                                s3 = -_t4*s1 + _t5*c1;
+                                _t0 = c123*c2 + s123*s2;
+                                _t1 = -c123*s2 + c2*s123;
+                                c3 = _t0*c1 + _t1*s1;
+                                s3 = -_t0*s1 + _t1*c1;
                                 _qa3 = ikgen_atan2_(s3, c3);
                                 if (_cnt < PLANAR_3R_IK_RAW_MAX_) {
                                     double *_sol = _sols + PLANAR_3R_IK_N_JOINTS * _cnt;
@@ -1185,8 +1185,8 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
         const double py = _tg[7 * PLANAR_3R_IK_SIMD_LANES_ + _l];
         double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c123 = 0.0, s123 = 0.0, _e2 = 0.0, _r2 = 0.0;
         double _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m3 = 0.0;
-        double _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c1 = 0.0;
-        double s1 = 0.0, _qa1 = 0.0, _t4 = 0.0, _t5 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
+        double _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c1 = 0.0;
+        double s1 = 0.0, _qa1 = 0.0, _t0 = 0.0, _t1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
         _c_1 = r11;
         _s_1 = r21;
         _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
@@ -1215,18 +1215,18 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                         const double _ok5 = _ok2;
                         (void)_ok5;
                         _k2 = 1.0;
-                        c2 = (0.4)*_e2/_r2;
-                        s2 = (0.4)*_k2*_q2/_r2;
+                        c2 = (2.5)*_e2;
+                        s2 = (2.5)*_k2*_q2;
                         if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                         _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                         _m3 = (0.4)*c2 + 0.41;
                         _fbl += (_m3 < 1e-14) ? _ok5 : 0.0;
-                        _t0 = -py + (0.2)*s123;
-                        _t1 = (0.4)*s2;
-                        _t2 = -0.4*c2 - 0.5;
-                        _t3 = (0.2)*c123 - px;
-                        _c_3 = -_t0*_t1 + _t2*_t3;
-                        _s_3 = _t0*_t2 + _t1*_t3;
+                        _t2 = -py + (0.2)*s123;
+                        _t3 = (0.4)*s2;
+                        _t4 = -0.4*c2 - 0.5;
+                        _t5 = (0.2)*c123 - px;
+                        _c_3 = -_t2*_t3 + _t4*_t5;
+                        _s_3 = _t2*_t4 + _t3*_t5;
                         _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                         {
                             const double _ok6 = (_n3 > 0.0) ? _ok5 : 0.0;
@@ -1234,10 +1234,10 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                             c1 = _c_3/_n3;
                             s1 = _s_3/_n3;
                             _qa1 = ikgen_atan2v_(s1, c1);
-                            _t4 = c123*c2 + s123*s2;
-                            _t5 = -c123*s2 + c2*s123;
-                            c3 = _t4*c1 + _t5*s1;
-                            s3 = -_t4*s1 + _t5*c1;
+                            _t0 = c123*c2 + s123*s2;
+                            _t1 = -c123*s2 + c2*s123;
+                            c3 = _t0*c1 + _t1*s1;
+                            s3 = -_t0*s1 + _t1*c1;
                             _qa3 = ikgen_atan2v_(s3, c3);
                             _out[(0 * PLANAR_3R_IK_N_JOINTS + 0) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa1;
                             _out[(0 * PLANAR_3R_IK_N_JOINTS + 1) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1251,18 +1251,18 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                         const double _ok7 = _mg1;
                         (void)_ok7;
                         _k2 = -1.0;
-                        c2 = (0.4)*_e2/_r2;
-                        s2 = (0.4)*_k2*_q2/_r2;
+                        c2 = (2.5)*_e2;
+                        s2 = (2.5)*_k2*_q2;
                         if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                         _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                         _m3 = (0.4)*c2 + 0.41;
                         _fbl += (_m3 < 1e-14) ? _ok7 : 0.0;
-                        _t0 = -py + (0.2)*s123;
-                        _t1 = (0.4)*s2;
-                        _t2 = -0.4*c2 - 0.5;
-                        _t3 = (0.2)*c123 - px;
-                        _c_3 = -_t0*_t1 + _t2*_t3;
-                        _s_3 = _t0*_t2 + _t1*_t3;
+                        _t2 = -py + (0.2)*s123;
+                        _t3 = (0.4)*s2;
+                        _t4 = -0.4*c2 - 0.5;
+                        _t5 = (0.2)*c123 - px;
+                        _c_3 = -_t2*_t3 + _t4*_t5;
+                        _s_3 = _t2*_t4 + _t3*_t5;
                         _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                         {
                             const double _ok8 = (_n3 > 0.0) ? _ok7 : 0.0;
@@ -1270,10 +1270,10 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                             c1 = _c_3/_n3;
                             s1 = _s_3/_n3;
                             _qa1 = ikgen_atan2v_(s1, c1);
-                            _t4 = c123*c2 + s123*s2;
-                            _t5 = -c123*s2 + c2*s123;
-                            c3 = _t4*c1 + _t5*s1;
-                            s3 = -_t4*s1 + _t5*c1;
+                            _t0 = c123*c2 + s123*s2;
+                            _t1 = -c123*s2 + c2*s123;
+                            c3 = _t0*c1 + _t1*s1;
+                            s3 = -_t0*s1 + _t1*c1;
                             _qa3 = ikgen_atan2v_(s3, c3);
                             _out[(1 * PLANAR_3R_IK_N_JOINTS + 0) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa1;
                             _out[(1 * PLANAR_3R_IK_N_JOINTS + 1) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa2;

@@ -155,11 +155,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         return []
     _out = []
     _e1 = px*px + py*py + pz*pz - 0.3958295725
-    _m2 = px*px + py*py
     _a2 = -py
     _b2 = px
     _r2 = _a2*_a2 + _b2*_b2
-    _t15 = py*py
+    _t13 = py*py
     _d1 = 0.1393635983561168 - _e1*_e1
     if (_d1 >= -_grel*0.1393635983561168):
         if (_d1 <= 1e-14*0.1393635983561168):
@@ -167,12 +166,14 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         else:
             _q1 = _sqrt(_d1)
         for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
-            c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/0.1393635983561168
-            s3 = ((0.01753108)*_k1*_q1 - 0.37290248*_e1)/0.1393635983561168
+            _h0 = (0.12579382426107213)*_e1 + (2.675752380095121)*_k1*_q1
+            _h1 = (0.12579382426107213)*_k1*_q1 - 2.675752380095121*_e1
+            c3 = _h0
+            s3 = _h1
             _qa3 = _atan2(s3, c3)
-            _t0 = (0.4318)*c3 + (0.0203)*s3
-            _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318
-            if (_m2 < 1e-15):
+            _t5 = (0.4318)*c3 + (0.0203)*s3
+            _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318
+            if (px*px + py*py < 1e-15):
                 pass
             else:
                 _d2 = _r2 - 0.15005*0.15005
@@ -185,21 +186,21 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         c1 = (_a2*0.15005 - _b2*_k2*_q2)/_r2
                         s1 = (_a2*_k2*_q2 + _b2*0.15005)/_r2
                         _qa1 = _atan2(s1, c1)
-                        _m3 = _t15 + c1*(c1*(px*px - _t15) + 2.0*px*py*s1) + pz*pz
-                        _t2 = c1*px + py*s1
-                        _C3 = _t0*pz + _t1*_t2
-                        _S3 = _t1*pz - _t0*_t2
-                        _t3 = c1*r13 + r23*s1
-                        _h0 = _t3*s3 - c3*r33
-                        _h1 = _t3*c3 + r33*s3
-                        _t4 = c1*r11 + r21*s1
-                        _t5 = c1*r12 + r22*s1
-                        _h6 = _t4*s3 - c3*r31
-                        _h7 = _t4*c3 + r31*s3
-                        _h8 = _t5*s3 - c3*r32
-                        _h9 = _t5*c3 + r32*s3
-                        _t6 = c1*r22 - r12*s1
-                        _t7 = c1*r21 - r11*s1
+                        _m3 = _t13 + c1*(c1*(px*px - _t13) + 2.0*px*py*s1) + pz*pz
+                        _t7 = c1*px + py*s1
+                        _C3 = _t5*pz + _t6*_t7
+                        _S3 = _t6*pz - _t5*_t7
+                        _t0 = c1*r13 + r23*s1
+                        _h2 = _t0*s3 - c3*r33
+                        _h3 = _t0*c3 + r33*s3
+                        _t3 = -c1*r11 - r21*s1
+                        _t4 = c1*r12 + r22*s1
+                        _h6 = _t3*s3 + c3*r31
+                        _h7 = _t3*c3 - r31*s3
+                        _h8 = _t4*s3 - c3*r32
+                        _h9 = _t4*c3 + r32*s3
+                        _t1 = c1*r22 - r12*s1
+                        _t2 = c1*r21 - r11*s1
                         _h5 = r13*s1 - c1*r23
                         if (_m3 < 1e-14):
                             _lc1 = len(_out)
@@ -207,8 +208,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 c2 = _cos(_v3)
                                 s2 = _sin(_v3)
                                 _qa2 = _atan2(s2, c2)
-                                _t8 = c2*s3 + c3*s2
-                                _e8 = _t8*c1*r13 + _t8*r23*s1 + r33*(s2*s3 - c2*c3)
+                                _t8 = c1*r13 + r23*s1
+                                _e8 = c3*(_t8*s2 - c2*r33) + s3*(_t8*c2 + r33*s2)
                                 _d8 = 1.0 - _e8*_e8
                                 if (_d8 >= -_grel):
                                     if (_d8 <= 1e-14):
@@ -219,8 +220,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c5 = -_e8
                                         s5 = -_k8*_q8
                                         _qa5 = _atan2(s5, c5)
-                                        _m9 = -s5*s5
-                                        if (-_m9 < 1e-14):
+                                        if (s5*s5 < 1e-14):
                                             _lc2 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -2.3213, 2.3213,):
                                                 c6 = _cos(_v9)
@@ -241,21 +241,24 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc2 >= 7:
                                                     break
                                         else:
-                                            _t9 = s2*s3 - c2*c3
-                                            _t10 = c2*s3 + c3*s2
-                                            _t11 = _t10*c1
-                                            _t12 = _t10*s1
-                                            _C9 = -s5*(_t11*r11 + _t12*r21 + _t9*r31)
-                                            _S9 = s5*(_t11*r12 + _t12*r22 + _t9*r32)
+                                            _t11 = -c1*r11 - r21*s1
+                                            _t12 = c1*r12 + r22*s1
+                                            _C9 = c3*(_t11*s2 + c2*r31) + s3*(_t11*c2 - r31*s2)
+                                            _S9 = c3*(_t12*s2 - c2*r32) + s3*(_t12*c2 + r32*s2)
                                             _n9 = _sqrt(_C9*_C9 + _S9*_S9)
                                             if (_n9 > 0.0):
-                                                c6 = _C9/_n9
-                                                s6 = _S9/_n9
-                                                _qa6 = _atan2(s6, c6)
-                                                _t13 = c1*r22 - r12*s1
-                                                _t14 = c1*r21 - r11*s1
-                                                _C10 = _t13*c6 + _t14*s6
-                                                _S10 = _t14*c5*c6 - _t13*c5*s6 + s5*(r13*s1 - c1*r23)
+                                                if (s5 < 0.0):
+                                                    c6 = -_C9/_n9
+                                                    s6 = -_S9/_n9
+                                                    _qa6 = _atan2(s6, c6)
+                                                else:
+                                                    c6 = _C9/_n9
+                                                    s6 = _S9/_n9
+                                                    _qa6 = _atan2(s6, c6)
+                                                _t9 = c1*r22 - r12*s1
+                                                _t10 = c1*r21 - r11*s1
+                                                _C10 = _t10*s6 + _t9*c6
+                                                _S10 = c5*(_t10*c6 - _t9*s6) + s5*(r13*s1 - c1*r23)
                                                 _n10 = _C10*_C10 + _S10*_S10
                                                 if (_n10 > 0.0):
                                                     c4 = _C10
@@ -274,10 +277,11 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 c2 = _C3/_n3
                                 s2 = _S3/_n3
                                 _qa2 = _atan2(s2, c2)
-                                _e4 = _h0*c2 + _h1*s2
+                                _e4 = _h2*c2 + _h3*s2
                                 _d4 = 1.0 - _e4*_e4
-                                _h3 = _h6*c2 + _h7*s2
-                                _h4 = _h8*c2 + _h9*s2
+                                _C5 = _h6*c2 + _h7*s2
+                                _S5 = _h8*c2 + _h9*s2
+                                _n5 = _sqrt(_C5*_C5 + _S5*_S5)
                                 if (_d4 >= -_grel):
                                     if (_d4 <= 1e-14):
                                         _q4 = 0.0
@@ -287,11 +291,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c5 = -_e4
                                         s5 = -_k4*_q4
                                         _qa5 = _atan2(s5, c5)
-                                        _m5 = -s5*s5
-                                        _C5 = -_h3*s5
-                                        _S5 = _h4*s5
-                                        _h2 = _h5*s5
-                                        if (-_m5 < 1e-14):
+                                        _h4 = _h5*s5
+                                        if (s5*s5 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -2.3213, 2.3213,):
                                                 c6 = _cos(_v5)
@@ -312,13 +313,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc3 >= 7:
                                                     break
                                         else:
-                                            _n5 = _sqrt(_C5*_C5 + _S5*_S5)
                                             if (_n5 > 0.0):
-                                                c6 = _C5/_n5
-                                                s6 = _S5/_n5
-                                                _qa6 = _atan2(s6, c6)
-                                                _C6 = _t6*c6 + _t7*s6
-                                                _S6 = _h2 - _t6*c5*s6 + _t7*c5*c6
+                                                if (s5 < 0.0):
+                                                    c6 = -_C5/_n5
+                                                    s6 = -_S5/_n5
+                                                    _qa6 = _atan2(s6, c6)
+                                                else:
+                                                    c6 = _C5/_n5
+                                                    s6 = _S5/_n5
+                                                    _qa6 = _atan2(s6, c6)
+                                                _C6 = _t1*c6 + _t2*s6
+                                                _S6 = _h4 + c5*(_t2*c6 - _t1*s6)
                                                 _n6 = _C6*_C6 + _S6*_S6
                                                 if (_n6 > 0.0):
                                                     c4 = _C6
@@ -773,12 +778,11 @@ def _solve_batch_regular(Ts, check, limits):
         _ok = np.isfinite(_z)
         _e1 = px*px + py*py + pz*pz - 0.3958295725
         _r1 = 0.1393635983561168
-        _m2 = px*px + py*py
         _e2 = 0.15005
         _a2 = -py
         _b2 = px
         _r2 = _a2*_a2 + _b2*_b2
-        _t15 = py*py
+        _t13 = py*py
         _r4 = 1
         _d1 = -_e1*_e1 + _r1
         _ok1 = _ok & (_d1 >= -_grel*_r1)
@@ -786,11 +790,13 @@ def _solve_batch_regular(Ts, check, limits):
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
         _ok3 = _ok1 & np.logical_not((_q1 == 0) & _MINUS1)
-        c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1
-        s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1
-        _t0 = (0.4318)*c3 + (0.0203)*s3
-        _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318
-        _ok4 = _ok3 & np.logical_not((_m2 < 1e-15))
+        _h0 = (0.12579382426107213)*_e1 + (2.675752380095121)*_k1*_q1
+        _h1 = -2.675752380095121*_e1 + (0.12579382426107213)*_k1*_q1
+        c3 = _h0
+        s3 = _h1
+        _t5 = (0.4318)*c3 + (0.0203)*s3
+        _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318
+        _ok4 = _ok3 & np.logical_not((px*px + py*py < 1e-15))
         _d2 = -_e2*_e2 + _r2
         _ok5 = _ok4 & (_d2 >= -_grel*_r2)
         _if6 = (_d2 <= 1e-14*_r2)
@@ -799,51 +805,49 @@ def _solve_batch_regular(Ts, check, limits):
         _ok7 = _ok5 & np.logical_not((_q2 == 0) & _MINUS2)
         c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2
         s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2
-        _m3 = _t15 + c1*(c1*(-_t15 + px*px) + 2*px*py*s1) + pz*pz
-        _t2 = c1*px + py*s1
-        _C3 = _t0*pz + _t1*_t2
-        _S3 = (-1)*_t0*_t2 + _t1*pz
-        _t3 = c1*r13 + r23*s1
-        _h0 = _t3*s3 - c3*r33
-        _h1 = _t3*c3 + r33*s3
-        _t4 = c1*r11 + r21*s1
-        _t5 = c1*r12 + r22*s1
-        _h6 = _t4*s3 - c3*r31
-        _h7 = _t4*c3 + r31*s3
-        _h8 = _t5*s3 - c3*r32
-        _h9 = _t5*c3 + r32*s3
-        _t6 = c1*r22 + (-1)*r12*s1
-        _t7 = c1*r21 + (-1)*r11*s1
+        _m3 = _t13 + c1*(c1*(-_t13 + px*px) + 2*px*py*s1) + pz*pz
+        _t7 = c1*px + py*s1
+        _C3 = _t5*pz + _t6*_t7
+        _S3 = (-1)*_t5*_t7 + _t6*pz
+        _t0 = c1*r13 + r23*s1
+        _h2 = _t0*s3 - c3*r33
+        _h3 = _t0*c3 + r33*s3
+        _t3 = (-1)*c1*r11 + (-1)*r21*s1
+        _t4 = c1*r12 + r22*s1
+        _h6 = _t3*s3 + c3*r31
+        _h7 = _t3*c3 - r31*s3
+        _h8 = _t4*s3 - c3*r32
+        _h9 = _t4*c3 + r32*s3
+        _t1 = c1*r22 + (-1)*r12*s1
+        _t2 = c1*r21 + (-1)*r11*s1
         _h5 = (-1)*c1*r23 + r13*s1
         _fb = _fb | _any_branch((_m3 < 1e-14) & _ok7)
         _n3 = np.sqrt(_C3*_C3 + _S3*_S3)
         _ok8 = _ok7 & (_n3 > 0)
         c2 = _C3/_n3
         s2 = _S3/_n3
-        _e4 = _h0*c2 + _h1*s2
+        _e4 = _h2*c2 + _h3*s2
         _d4 = -_e4*_e4 + _r4
-        _h3 = _h6*c2 + _h7*s2
-        _h4 = _h8*c2 + _h9*s2
+        _C5 = _h6*c2 + _h7*s2
+        _S5 = _h8*c2 + _h9*s2
+        _n5 = np.sqrt(_C5*_C5 + _S5*_S5)
         _ok9 = _ok8 & (_d4 >= -_grel*_r4)
         _if10 = (_d4 <= 1e-14*_r4)
         _q4 = _select(_if10, 0, np.sqrt(_d4))
         _k4 = _BRANCH3
         _ok11 = _ok9 & np.logical_not((_q4 == 0) & _MINUS3)
-        c5 = -_e4/_r4
-        s5 = -_k4*_q4/_r4
-        _m5 = -s5*s5
-        _C5 = (-1)*_h3*s5
-        _S5 = _h4*s5
-        _h2 = _h5*s5
-        _fb = _fb | _any_branch((-_m5 < 1e-14) & _ok11)
-        _n5 = np.sqrt(_C5*_C5 + _S5*_S5)
+        c5 = -_e4
+        s5 = -_k4*_q4
+        _h4 = _h5*s5
+        _fb = _fb | _any_branch((s5*s5 < 1e-14) & _ok11)
         _ok12 = _ok11 & (_n5 > 0)
-        c6 = _C5/_n5
-        s6 = _S5/_n5
-        _C6 = _t6*c6 + _t7*s6
-        _S6 = _h2 + (-1)*_t6*c5*s6 + _t7*c5*c6
+        _if13 = (s5 < 0)
+        c6 = _select(_if13, -_C5/_n5, _C5/_n5)
+        s6 = _select(_if13, -_S5/_n5, _S5/_n5)
+        _C6 = _t1*c6 + _t2*s6
+        _S6 = _h4 + c5*((-1)*_t1*s6 + _t2*c6)
         _n6 = _C6*_C6 + _S6*_S6
-        _ok13 = _ok12 & (_n6 > 0)
+        _ok14 = _ok12 & (_n6 > 0)
         c4 = _C6
         s4 = _S6
         _j1 = _atan2_batch(s1, c1, True)
@@ -853,23 +857,23 @@ def _solve_batch_regular(Ts, check, limits):
         _j5 = _atan2_batch(s5, c5, True)
         _j6 = _atan2_batch(s6, c6, True)
         if check:
-            _ok13 = _ok13 & (_residual_batch((_j1, _j2, _j3, _j4, _j5, _j6), _tgt) <= _CHECK_TOL)
+            _ok14 = _ok14 & (_residual_batch((_j1, _j2, _j3, _j4, _j5, _j6), _tgt) <= _CHECK_TOL)
         if limits:
-            _ok13 = _ok13 & (-2.792500000001 <= _j1) & (_j1 <= 2.792500000001)
+            _ok14 = _ok14 & (-2.792500000001 <= _j1) & (_j1 <= 2.792500000001)
             _in = (-3.927000000001 <= _j2) & (_j2 <= 0.785400000001)
             _vd = _j2 - _TWO_PI
             _down = (-3.927000000001 <= _vd) & (_vd <= 0.785400000001) & np.logical_not(_in)
             _j2 = _j2 + (_down * -_TWO_PI)  # exact: adds 0 or one turn
-            _ok13 = _ok13 & (_in | _down)
+            _ok14 = _ok14 & (_in | _down)
             _in = (-0.785400000001 <= _j3) & (_j3 <= 3.927000000001)
             _vu = _j3 + _TWO_PI
             _up = (-0.785400000001 <= _vu) & (_vu <= 3.927000000001) & np.logical_not(_in)
             _j3 = _j3 + (_up * _TWO_PI)  # exact: adds 0 or one turn
-            _ok13 = _ok13 & (_in | _up)
-            _ok13 = _ok13 & (-1.919900000001 <= _j4) & (_j4 <= 2.967100000001)
-            _ok13 = _ok13 & (-1.7453000000010002 <= _j5) & (_j5 <= 1.7453000000010002)
-            _ok13 = _ok13 & (_j6 == _j6)
-        return (_j1, _j2, _j3, _j4, _j5, _j6), _ok13, _fb
+            _ok14 = _ok14 & (_in | _up)
+            _ok14 = _ok14 & (-1.919900000001 <= _j4) & (_j4 <= 2.967100000001)
+            _ok14 = _ok14 & (-1.7453000000010002 <= _j5) & (_j5 <= 1.7453000000010002)
+            _ok14 = _ok14 & (_j6 == _j6)
+        return (_j1, _j2, _j3, _j4, _j5, _j6), _ok14, _fb
 
 
 _BRANCH_INDEX = {}

@@ -960,10 +960,10 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
         double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
         double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
         double _t6 = 0.0, _e6 = 0.0, _r6 = 0.0, _d6 = 0.0, _q6 = 0.0, _k6 = 0.0, c5 = 0.0, s5 = 0.0;
-        double _qa5 = 0.0, _qh1 = 0.0, _m7 = 0.0, _v7 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t7 = 0.0;
-        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0, _t4 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0;
-        double _qh2 = 0.0, _m5 = 0.0, _v5 = 0.0, _t5 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
+        double _qa5 = 0.0, _qh1 = 0.0, _v7 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t7 = 0.0, _c_7 = 0.0;
+        double _s_7 = 0.0, _n7 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
+        double _n3 = 0.0, _t0 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh2 = 0.0;
+        double _v5 = 0.0, _t1 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33) + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 - 0.3958295725;
         _r1 = 0.1393635983561168;
@@ -979,8 +979,8 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                 int _li1;
                 for (_li1 = 0; _li1 < _ln1; ++_li1) {
                     _k1 = _li1 == 0 ? 1.0 : -1.0;
-                    c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1;
-                    s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1;
+                    c3 = (0.12579382426107213)*_e1 + (2.675752380095121)*_k1*_q1;
+                    s3 = -2.675752380095121*_e1 + (0.12579382426107213)*_k1*_q1;
                     _qa3 = ikgen_atan2_(s3, c3);
                     _m2 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + (0.01)*r13*r13 + (0.01)*r23*r23;
                     if (_m2 < 1e-15) {
@@ -1016,8 +1016,8 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                 c2 = cos(_v3);
                                                 s2 = sin(_v3);
                                                 _qa2 = ikgen_atan2_(s2, c2);
-                                                _t6 = c2*s3 + c3*s2;
-                                                _e6 = _t6*c1*r13 + _t6*r23*s1 + r33*(-c2*c3 + s2*s3);
+                                                _t6 = c1*r13 + r23*s1;
+                                                _e6 = c3*(_t6*s2 - c2*r33) + s3*(_t6*c2 + r33*s2);
                                                 _r6 = 1.0;
                                                 _d6 = -_e6*_e6 + _r6;
                                                 if (_d6 >= -_grel*_r6) {
@@ -1031,12 +1031,11 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                         int _li4;
                                                         for (_li4 = 0; _li4 < _ln4; ++_li4) {
                                                             _k6 = _li4 == 0 ? 1.0 : -1.0;
-                                                            c5 = -_e6/_r6;
-                                                            s5 = -_k6*_q6/_r6;
+                                                            c5 = -_e6;
+                                                            s5 = -_k6*_q6;
                                                             if (_li4 == 0) _qh1 = ikgen_atan2_(s5, c5);
                                                             _qa5 = _li4 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                            _m7 = s5*s5;
-                                                            if (_m7 < 1e-14) {
+                                                            if (s5*s5 < 1e-14) {
                                                                 {
                                                                     static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                     const int _ln5 = _cnt;
@@ -1062,8 +1061,8 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                                     }
                                                                 }
                                                             } else {
-                                                                _t7 = -c2*c3 + s2*s3;
-                                                                _c_7 = s5*(_t7*c1*r13 + _t7*r23*s1 + r33*(-c2*s3 - c3*s2));
+                                                                _t7 = c1*r13 + r23*s1;
+                                                                _c_7 = s5*(c3*(-_t7*c2 - r33*s2) + s3*(_t7*s2 - c2*r33));
                                                                 _s_7 = -s5*(c1*r23 - r13*s1);
                                                                 _n7 = _c_7*_c_7 + _s_7*_s_7;
                                                                 if (_n7 > 0.0) {
@@ -1091,19 +1090,19 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                             }
                                         }
                                     } else {
-                                        _t0 = (0.4318)*c3 + (0.0203)*s3;
-                                        _t1 = -pz + (0.1)*r33;
-                                        _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
-                                        _t3 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
-                                        _c_3 = -_t0*_t1 + _t2*_t3;
-                                        _s_3 = _t0*_t3 + _t1*_t2;
+                                        _t2 = (0.4318)*c3 + (0.0203)*s3;
+                                        _t3 = -pz + (0.1)*r33;
+                                        _t4 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
+                                        _t5 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
+                                        _c_3 = -_t2*_t3 + _t4*_t5;
+                                        _s_3 = _t2*_t5 + _t3*_t4;
                                         _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                         if (_n3 > 0.0) {
                                             c2 = _c_3/_n3;
                                             s2 = _s_3/_n3;
                                             _qa2 = ikgen_atan2_(s2, c2);
-                                            _t4 = c1*r13 + r23*s1;
-                                            _e4 = c2*(_t4*s3 - c3*r33) + s2*(_t4*c3 + r33*s3);
+                                            _t0 = c1*r13 + r23*s1;
+                                            _e4 = c2*(_t0*s3 - c3*r33) + s2*(_t0*c3 + r33*s3);
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
                                             if (_d4 >= -_grel*_r4) {
@@ -1117,12 +1116,11 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                     int _li6;
                                                     for (_li6 = 0; _li6 < _ln6; ++_li6) {
                                                         _k4 = _li6 == 0 ? 1.0 : -1.0;
-                                                        c5 = -_e4/_r4;
-                                                        s5 = -_k4*_q4/_r4;
+                                                        c5 = -_e4;
+                                                        s5 = -_k4*_q4;
                                                         if (_li6 == 0) _qh2 = ikgen_atan2_(s5, c5);
                                                         _qa5 = _li6 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                        _m5 = s5*s5;
-                                                        if (_m5 < 1e-14) {
+                                                        if (s5*s5 < 1e-14) {
                                                             {
                                                                 static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                 const int _ln7 = _cnt;
@@ -1148,8 +1146,8 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                                 }
                                                             }
                                                         } else {
-                                                            _t5 = c1*r13 + r23*s1;
-                                                            _c_5 = s5*(c2*(-_t5*c3 - r33*s3) + s2*(_t5*s3 - c3*r33));
+                                                            _t1 = c1*r13 + r23*s1;
+                                                            _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                             _s_5 = -s5*(c1*r23 - r13*s1);
                                                             _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                             if (_n5 > 0.0) {
@@ -1485,10 +1483,10 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
         const double pz = _tg[11 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
         double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
-        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _e4 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t0 = 0.0, _e4 = 0.0;
         double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0;
-        double _m5 = 0.0, _t5 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double _t1 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
         _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33) + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 - 0.3958295725;
         _r1 = 0.1393635983561168;
         _d1 = -_e1*_e1 + _r1;
@@ -1509,8 +1507,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                     const double _ok4 = _ok1;
                     (void)_ok4;
                     _k1 = 1.0;
-                    c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1;
-                    s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1;
+                    c3 = (0.12579382426107213)*_e1 + (2.675752380095121)*_k1*_q1;
+                    s3 = -2.675752380095121*_e1 + (0.12579382426107213)*_k1*_q1;
                     _qa3 = ikgen_atan2v_(s3, c3);
                     _m2 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + (0.01)*r13*r13 + (0.01)*r23*r23;
                     {
@@ -1543,12 +1541,12 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
                                     _fbl += (-_m3 < 1e-14) ? _ok9 : 0.0;
-                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
-                                    _t1 = -pz + (0.1)*r33;
-                                    _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
-                                    _t3 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
-                                    _c_3 = -_t0*_t1 + _t2*_t3;
-                                    _s_3 = _t0*_t3 + _t1*_t2;
+                                    _t2 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t3 = -pz + (0.1)*r33;
+                                    _t4 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
+                                    _t5 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
+                                    _c_3 = -_t2*_t3 + _t4*_t5;
+                                    _s_3 = _t2*_t5 + _t3*_t4;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
                                         const double _ok10 = (_n3 > 0.0) ? _ok9 : 0.0;
@@ -1556,8 +1554,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
-                                        _t4 = c1*r13 + r23*s1;
-                                        _e4 = c2*(_t4*s3 - c3*r33) + s2*(_t4*c3 + r33*s3);
+                                        _t0 = c1*r13 + r23*s1;
+                                        _e4 = c2*(_t0*s3 - c3*r33) + s2*(_t0*c3 + r33*s3);
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
@@ -1577,14 +1575,13 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     const double _ok14 = _ok11;
                                                     (void)_ok14;
                                                     _k4 = 1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = s5*s5;
-                                                    _fbl += (_m5 < 1e-14) ? _ok14 : 0.0;
-                                                    _t5 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t5*c3 - r33*s3) + s2*(_t5*s3 - c3*r33));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok14 : 0.0;
+                                                    _t1 = c1*r13 + r23*s1;
+                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
@@ -1607,14 +1604,13 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     const double _ok16 = _mg3;
                                                     (void)_ok16;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = s5*s5;
-                                                    _fbl += (_m5 < 1e-14) ? _ok16 : 0.0;
-                                                    _t5 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t5*c3 - r33*s3) + s2*(_t5*s3 - c3*r33));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok16 : 0.0;
+                                                    _t1 = c1*r13 + r23*s1;
+                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
@@ -1646,12 +1642,12 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
                                     _fbl += (-_m3 < 1e-14) ? _ok18 : 0.0;
-                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
-                                    _t1 = -pz + (0.1)*r33;
-                                    _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
-                                    _t3 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
-                                    _c_3 = -_t0*_t1 + _t2*_t3;
-                                    _s_3 = _t0*_t3 + _t1*_t2;
+                                    _t2 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t3 = -pz + (0.1)*r33;
+                                    _t4 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
+                                    _t5 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
+                                    _c_3 = -_t2*_t3 + _t4*_t5;
+                                    _s_3 = _t2*_t5 + _t3*_t4;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
                                         const double _ok19 = (_n3 > 0.0) ? _ok18 : 0.0;
@@ -1659,8 +1655,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
-                                        _t4 = c1*r13 + r23*s1;
-                                        _e4 = c2*(_t4*s3 - c3*r33) + s2*(_t4*c3 + r33*s3);
+                                        _t0 = c1*r13 + r23*s1;
+                                        _e4 = c2*(_t0*s3 - c3*r33) + s2*(_t0*c3 + r33*s3);
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
@@ -1680,14 +1676,13 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     const double _ok23 = _ok20;
                                                     (void)_ok23;
                                                     _k4 = 1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = s5*s5;
-                                                    _fbl += (_m5 < 1e-14) ? _ok23 : 0.0;
-                                                    _t5 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t5*c3 - r33*s3) + s2*(_t5*s3 - c3*r33));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok23 : 0.0;
+                                                    _t1 = c1*r13 + r23*s1;
+                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
@@ -1710,14 +1705,13 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     const double _ok25 = _mg3;
                                                     (void)_ok25;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = s5*s5;
-                                                    _fbl += (_m5 < 1e-14) ? _ok25 : 0.0;
-                                                    _t5 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t5*c3 - r33*s3) + s2*(_t5*s3 - c3*r33));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok25 : 0.0;
+                                                    _t1 = c1*r13 + r23*s1;
+                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
@@ -1748,8 +1742,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                     const double _ok27 = _mg1;
                     (void)_ok27;
                     _k1 = -1.0;
-                    c3 = ((0.01753108)*_e1 + (0.37290248)*_k1*_q1)/_r1;
-                    s3 = (-0.37290248*_e1 + (0.01753108)*_k1*_q1)/_r1;
+                    c3 = (0.12579382426107213)*_e1 + (2.675752380095121)*_k1*_q1;
+                    s3 = -2.675752380095121*_e1 + (0.12579382426107213)*_k1*_q1;
                     _qa3 = ikgen_atan2v_(s3, c3);
                     _m2 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + (0.01)*r13*r13 + (0.01)*r23*r23;
                     {
@@ -1782,12 +1776,12 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
                                     _fbl += (-_m3 < 1e-14) ? _ok32 : 0.0;
-                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
-                                    _t1 = -pz + (0.1)*r33;
-                                    _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
-                                    _t3 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
-                                    _c_3 = -_t0*_t1 + _t2*_t3;
-                                    _s_3 = _t0*_t3 + _t1*_t2;
+                                    _t2 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t3 = -pz + (0.1)*r33;
+                                    _t4 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
+                                    _t5 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
+                                    _c_3 = -_t2*_t3 + _t4*_t5;
+                                    _s_3 = _t2*_t5 + _t3*_t4;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
                                         const double _ok33 = (_n3 > 0.0) ? _ok32 : 0.0;
@@ -1795,8 +1789,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
-                                        _t4 = c1*r13 + r23*s1;
-                                        _e4 = c2*(_t4*s3 - c3*r33) + s2*(_t4*c3 + r33*s3);
+                                        _t0 = c1*r13 + r23*s1;
+                                        _e4 = c2*(_t0*s3 - c3*r33) + s2*(_t0*c3 + r33*s3);
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
@@ -1816,14 +1810,13 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     const double _ok37 = _ok34;
                                                     (void)_ok37;
                                                     _k4 = 1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = s5*s5;
-                                                    _fbl += (_m5 < 1e-14) ? _ok37 : 0.0;
-                                                    _t5 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t5*c3 - r33*s3) + s2*(_t5*s3 - c3*r33));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok37 : 0.0;
+                                                    _t1 = c1*r13 + r23*s1;
+                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
@@ -1846,14 +1839,13 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     const double _ok39 = _mg3;
                                                     (void)_ok39;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = s5*s5;
-                                                    _fbl += (_m5 < 1e-14) ? _ok39 : 0.0;
-                                                    _t5 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t5*c3 - r33*s3) + s2*(_t5*s3 - c3*r33));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok39 : 0.0;
+                                                    _t1 = c1*r13 + r23*s1;
+                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
@@ -1885,12 +1877,12 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
                                     _fbl += (-_m3 < 1e-14) ? _ok41 : 0.0;
-                                    _t0 = (0.4318)*c3 + (0.0203)*s3;
-                                    _t1 = -pz + (0.1)*r33;
-                                    _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
-                                    _t3 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
-                                    _c_3 = -_t0*_t1 + _t2*_t3;
-                                    _s_3 = _t0*_t3 + _t1*_t2;
+                                    _t2 = (0.4318)*c3 + (0.0203)*s3;
+                                    _t3 = -pz + (0.1)*r33;
+                                    _t4 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
+                                    _t5 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
+                                    _c_3 = -_t2*_t3 + _t4*_t5;
+                                    _s_3 = _t2*_t5 + _t3*_t4;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
                                         const double _ok42 = (_n3 > 0.0) ? _ok41 : 0.0;
@@ -1898,8 +1890,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
-                                        _t4 = c1*r13 + r23*s1;
-                                        _e4 = c2*(_t4*s3 - c3*r33) + s2*(_t4*c3 + r33*s3);
+                                        _t0 = c1*r13 + r23*s1;
+                                        _e4 = c2*(_t0*s3 - c3*r33) + s2*(_t0*c3 + r33*s3);
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
@@ -1919,14 +1911,13 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     const double _ok46 = _ok43;
                                                     (void)_ok46;
                                                     _k4 = 1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = s5*s5;
-                                                    _fbl += (_m5 < 1e-14) ? _ok46 : 0.0;
-                                                    _t5 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t5*c3 - r33*s3) + s2*(_t5*s3 - c3*r33));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok46 : 0.0;
+                                                    _t1 = c1*r13 + r23*s1;
+                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
@@ -1949,14 +1940,13 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     const double _ok48 = _mg3;
                                                     (void)_ok48;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = s5*s5;
-                                                    _fbl += (_m5 < 1e-14) ? _ok48 : 0.0;
-                                                    _t5 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t5*c3 - r33*s3) + s2*(_t5*s3 - c3*r33));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok48 : 0.0;
+                                                    _t1 = c1*r13 + r23*s1;
+                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {

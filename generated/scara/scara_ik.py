@@ -131,7 +131,6 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _pn2 = r33*(pz - 0.1*r33)
     _pd2 = r33*r33
     _e3 = px*px + py*py - 0.2125
-    _m4 = px*px + py*py
     _n1 = _sqrt(_C1*_C1 + _S1*_S1)
     if (_n1 > 0.0):
         c124 = _C1/_n1
@@ -145,16 +144,17 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 else:
                     _q3 = _sqrt(_d3)
                 for _k3 in ((1.0,) if (_q3 == 0.0) else (1.0, -1.0)):
-                    c2 = (0.21)*_e3/0.0441
-                    s2 = (0.21)*_k3*_q3/0.0441
+                    _h0 = (4.761904761904762)*_k3*_q3
+                    c2 = (4.761904761904762)*_e3
+                    s2 = _h0
                     _qa2 = _atan2(s2, c2)
-                    _t0 = (0.3)*s2
-                    _t1 = (0.3)*c2 + 0.35
-                    _C4 = _t0*py + _t1*px
-                    _S4 = _t1*py - _t0*px
-                    _t2 = c124*c2 + s124*s2
-                    _t3 = c124*s2 - c2*s124
-                    if (_m4 < 1e-14):
+                    _t2 = (0.3)*s2
+                    _t3 = (0.3)*c2 + 0.35
+                    _C4 = _t2*py + _t3*px
+                    _S4 = _t3*py - _t2*px
+                    _t0 = c124*c2 + s124*s2
+                    _t1 = c124*s2 - c2*s124
+                    if (px*px + py*py < 1e-14):
                         _lc1 = len(_out)
                         for _v4 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                             c1 = _cos(_v4)
@@ -178,8 +178,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             c1 = _C4/_n4
                             s1 = _S4/_n4
                             _qa1 = _atan2(s1, c1)
-                            c4 = _t2*c1 - _t3*s1
-                            s4 = _t2*s1 + _t3*c1
+                            c4 = _t0*c1 - _t1*s1
+                            s4 = _t0*s1 + _t1*c1
                             _qa4 = _atan2(s4, c4)
                             _out += (_qa1, _qa2, q3, _qa4, 0)
     if check or limits or -_PI in _out:
@@ -568,7 +568,6 @@ def _solve_batch_regular(Ts, check, limits):
         _pd2 = r33*r33
         _e3 = px*px + py*py - 0.2125
         _r3 = 0.0441
-        _m4 = px*px + py*py
         _n1 = np.sqrt(_C1*_C1 + _S1*_S1)
         _ok1 = _ok & (_n1 > 0)
         c124 = _C1/_n1
@@ -581,21 +580,22 @@ def _solve_batch_regular(Ts, check, limits):
         _q3 = _select(_if4, 0, np.sqrt(_d3))
         _k3 = _BRANCH1
         _ok5 = _ok3 & np.logical_not((_q3 == 0) & _MINUS1)
-        c2 = (0.21)*_e3/_r3
-        s2 = (0.21)*_k3*_q3/_r3
-        _t0 = (0.3)*s2
-        _t1 = (0.3)*c2 + 0.35
-        _C4 = _t0*py + _t1*px
-        _S4 = (-1)*_t0*px + _t1*py
-        _t2 = c124*c2 + s124*s2
-        _t3 = c124*s2 + (-1)*c2*s124
-        _fb = _fb | _any_branch((_m4 < 1e-14) & _ok5)
+        _h0 = (4.761904761904762)*_k3*_q3
+        c2 = (4.761904761904762)*_e3
+        s2 = _h0
+        _t2 = (0.3)*s2
+        _t3 = (0.3)*c2 + 0.35
+        _C4 = _t2*py + _t3*px
+        _S4 = (-1)*_t2*px + _t3*py
+        _t0 = c124*c2 + s124*s2
+        _t1 = c124*s2 + (-1)*c2*s124
+        _fb = _fb | _any_branch((px*px + py*py < 1e-14) & _ok5)
         _n4 = np.sqrt(_C4*_C4 + _S4*_S4)
         _ok6 = _ok5 & (_n4 > 0)
         c1 = _C4/_n4
         s1 = _S4/_n4
-        c4 = _t2*c1 + (-1)*_t3*s1
-        s4 = _t2*s1 + _t3*c1
+        c4 = _t0*c1 + (-1)*_t1*s1
+        s4 = _t0*s1 + _t1*c1
         _j1 = _atan2_batch(s1, c1, True)
         _j2 = _atan2_batch(s2, c2, True)
         _j3 = q3

@@ -935,23 +935,22 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
         double _qh1 = 0.0, _m2 = 0.0, _x2 = 0.0, _v2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t35 = 0.0;
         double _m12 = 0.0, _v12 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e17 = 0.0, _r17 = 0.0;
         double _d17 = 0.0, _q17 = 0.0, _k17 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh2 = 0.0;
-        double _m18 = 0.0, _v18 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t31 = 0.0, _t32 = 0.0;
-        double _t33 = 0.0, _t34 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0, c4 = 0.0, s4 = 0.0;
-        double _qa4 = 0.0, _c_18 = 0.0, _s_18 = 0.0, _n18 = 0.0, _t27 = 0.0, _t28 = 0.0, _t29 = 0.0;
-        double _t30 = 0.0, _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t18 = 0.0, _c_12 = 0.0, _s_12 = 0.0;
-        double _n12 = 0.0, _e13 = 0.0, _r13 = 0.0, _d13 = 0.0, _q13 = 0.0, _k13 = 0.0, _qh3 = 0.0;
-        double _m14 = 0.0, _v14 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _t26 = 0.0, _c_16 = 0.0;
-        double _s_16 = 0.0, _n16 = 0.0, _c_14 = 0.0, _s_14 = 0.0, _n14 = 0.0, _t19 = 0.0, _t20 = 0.0;
-        double _t21 = 0.0, _t22 = 0.0, _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0, _e2 = 0.0, _a2 = 0.0;
-        double _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, _t17 = 0.0, _m3 = 0.0, _v3 = 0.0;
-        double _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, _qh4 = 0.0, _m9 = 0.0, _v9 = 0.0;
-        double _t13 = 0.0, _t14 = 0.0, _t15 = 0.0, _t16 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0;
-        double _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t9 = 0.0, _t10 = 0.0, _t11 = 0.0, _t12 = 0.0;
-        double _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
-        double _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh5 = 0.0, _m5 = 0.0, _v5 = 0.0;
-        double _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _c_5 = 0.0;
-        double _s_5 = 0.0, _n5 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _c_6 = 0.0, _s_6 = 0.0;
-        double _n6 = 0.0;
+        double _v18 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t31 = 0.0, _t32 = 0.0, _t33 = 0.0;
+        double _t34 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double _c_18 = 0.0, _s_18 = 0.0, _n18 = 0.0, _t27 = 0.0, _t28 = 0.0, _t29 = 0.0, _t30 = 0.0;
+        double _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t26 = 0.0, _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0;
+        double _e13 = 0.0, _r13 = 0.0, _d13 = 0.0, _q13 = 0.0, _k13 = 0.0, _qh3 = 0.0, _v14 = 0.0;
+        double _t22 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0;
+        double _c_14 = 0.0, _s_14 = 0.0, _n14 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _t21 = 0.0;
+        double _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0;
+        double _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, _t17 = 0.0, _m3 = 0.0, _v3 = 0.0, _e8 = 0.0, _r8 = 0.0;
+        double _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, _qh4 = 0.0, _v9 = 0.0, _t13 = 0.0, _t14 = 0.0;
+        double _t15 = 0.0, _t16 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _c_9 = 0.0, _s_9 = 0.0;
+        double _n9 = 0.0, _t9 = 0.0, _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _c_10 = 0.0, _s_10 = 0.0;
+        double _n10 = 0.0, _t8 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0;
+        double _q4 = 0.0, _k4 = 0.0, _qh5 = 0.0, _v5 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0;
+        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t0 = 0.0;
+        double _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33 - 0.8) + (0.01)*r13*r13 + (0.01)*r23*r23 + r33*((0.01)*r33 + 0.08) - 0.25;
         _r1 = 0.16;
@@ -967,8 +966,8 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                 int _li1;
                 for (_li1 = 0; _li1 < _ln1; ++_li1) {
                     _k1 = _li1 == 0 ? 1.0 : -1.0;
-                    c3 = (0.4)*_e1/_r1;
-                    s3 = (0.4)*_k1*_q1/_r1;
+                    c3 = (2.5)*_e1;
+                    s3 = (2.5)*_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2_(s3, c3);
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
                     _m2 = (0.4)*c3 + 0.41;
@@ -1010,12 +1009,11 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                         int _li4;
                                                         for (_li4 = 0; _li4 < _ln4; ++_li4) {
                                                             _k17 = _li4 == 0 ? 1.0 : -1.0;
-                                                            c5 = -_e17/_r17;
-                                                            s5 = -_k17*_q17/_r17;
+                                                            c5 = -_e17;
+                                                            s5 = -_k17*_q17;
                                                             if (_li4 == 0) _qh2 = ikgen_atan2_(s5, c5);
                                                             _qa5 = _li4 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                            _m18 = -s5*s5;
-                                                            if (-_m18 < 1e-14) {
+                                                            if (s5*s5 < 1e-14) {
                                                                 {
                                                                     static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                     const int _ln5 = _cnt;
@@ -1054,13 +1052,19 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     }
                                                                 }
                                                             } else {
-                                                                _c_18 = s5*(c1*r21 - r11*s1);
-                                                                _s_18 = -s5*(c1*r22 - r12*s1);
+                                                                _c_18 = c1*r21 - r11*s1;
+                                                                _s_18 = -c1*r22 + r12*s1;
                                                                 _n18 = sqrt(_c_18*_c_18 + _s_18*_s_18);
                                                                 if (_n18 > 0.0) {
-                                                                    c6 = _c_18/_n18;
-                                                                    s6 = _s_18/_n18;
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                                    if (s5 < 0.0) {
+                                                                        c6 = -_c_18/_n18;
+                                                                        s6 = -_s_18/_n18;
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
+                                                                    } else {
+                                                                        c6 = _c_18/_n18;
+                                                                        s6 = _s_18/_n18;
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
+                                                                    }
                                                                     _t27 = -c2*c3 + s2*s3;
                                                                     _t28 = -c6*r32 - r31*s6;
                                                                     _t29 = c2*s3 + c3*s2;
@@ -1095,9 +1099,9 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                             }
                                         }
                                     } else {
-                                        _t18 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
-                                        _c_12 = _t18*(-px + (0.1)*r13);
-                                        _s_12 = _t18*(-py + (0.1)*r23);
+                                        _t26 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
+                                        _c_12 = _t26*(-px + (0.1)*r13);
+                                        _s_12 = _t26*(-py + (0.1)*r23);
                                         _n12 = sqrt(_c_12*_c_12 + _s_12*_s_12);
                                         if (_n12 > 0.0) {
                                             c1 = _c_12/_n12;
@@ -1117,12 +1121,11 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                     int _li6;
                                                     for (_li6 = 0; _li6 < _ln6; ++_li6) {
                                                         _k13 = _li6 == 0 ? 1.0 : -1.0;
-                                                        c5 = -_e13/_r13;
-                                                        s5 = -_k13*_q13/_r13;
+                                                        c5 = -_e13;
+                                                        s5 = -_k13*_q13;
                                                         if (_li6 == 0) _qh3 = ikgen_atan2_(s5, c5);
                                                         _qa5 = _li6 == 0 ? _qh3 : -_qh3;  /* the other root: s5 negated */
-                                                        _m14 = -s5*s5;
-                                                        if (-_m14 < 1e-14) {
+                                                        if (s5*s5 < 1e-14) {
                                                             {
                                                                 static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                 const int _ln7 = _cnt;
@@ -1132,12 +1135,12 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     c6 = cos(_v14);
                                                                     s6 = sin(_v14);
                                                                     _qa6 = ikgen_atan2_(s6, c6);
-                                                                    _t23 = -c2*c3 + s2*s3;
-                                                                    _t24 = -c6*r32 - r31*s6;
-                                                                    _t25 = c2*s3 + c3*s2;
-                                                                    _t26 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                                    _c_16 = _t23*_t24 - _t25*_t26;
-                                                                    _s_16 = _t23*_t26 + _t24*_t25;
+                                                                    _t22 = -c2*c3 + s2*s3;
+                                                                    _t23 = -c6*r32 - r31*s6;
+                                                                    _t24 = c2*s3 + c3*s2;
+                                                                    _t25 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                                    _c_16 = _t22*_t23 - _t24*_t25;
+                                                                    _s_16 = _t22*_t25 + _t23*_t24;
                                                                     _n16 = _c_16*_c_16 + _s_16*_s_16;
                                                                     if (_n16 > 0.0) {
                                                                         c4 = _c_16;
@@ -1161,19 +1164,25 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                 }
                                                             }
                                                         } else {
-                                                            _c_14 = s5*(c1*r21 - r11*s1);
-                                                            _s_14 = -s5*(c1*r22 - r12*s1);
+                                                            _c_14 = c1*r21 - r11*s1;
+                                                            _s_14 = -c1*r22 + r12*s1;
                                                             _n14 = sqrt(_c_14*_c_14 + _s_14*_s_14);
                                                             if (_n14 > 0.0) {
-                                                                c6 = _c_14/_n14;
-                                                                s6 = _s_14/_n14;
-                                                                _qa6 = ikgen_atan2_(s6, c6);
-                                                                _t19 = -c2*c3 + s2*s3;
-                                                                _t20 = -c6*r32 - r31*s6;
-                                                                _t21 = c2*s3 + c3*s2;
-                                                                _t22 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                                _c_15 = _t19*_t20 - _t21*_t22;
-                                                                _s_15 = _t19*_t22 + _t20*_t21;
+                                                                if (s5 < 0.0) {
+                                                                    c6 = -_c_14/_n14;
+                                                                    s6 = -_s_14/_n14;
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                                } else {
+                                                                    c6 = _c_14/_n14;
+                                                                    s6 = _s_14/_n14;
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                                }
+                                                                _t18 = -c2*c3 + s2*s3;
+                                                                _t19 = -c6*r32 - r31*s6;
+                                                                _t20 = c2*s3 + c3*s2;
+                                                                _t21 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                                _c_15 = _t18*_t19 - _t20*_t21;
+                                                                _s_15 = _t18*_t21 + _t19*_t20;
                                                                 _n15 = _c_15*_c_15 + _s_15*_s_15;
                                                                 if (_n15 > 0.0) {
                                                                     c4 = _c_15;
@@ -1250,12 +1259,11 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                         int _li10;
                                                         for (_li10 = 0; _li10 < _ln10; ++_li10) {
                                                             _k8 = _li10 == 0 ? 1.0 : -1.0;
-                                                            c5 = -_e8/_r8;
-                                                            s5 = -_k8*_q8/_r8;
+                                                            c5 = -_e8;
+                                                            s5 = -_k8*_q8;
                                                             if (_li10 == 0) _qh4 = ikgen_atan2_(s5, c5);
                                                             _qa5 = _li10 == 0 ? _qh4 : -_qh4;  /* the other root: s5 negated */
-                                                            _m9 = -s5*s5;
-                                                            if (-_m9 < 1e-14) {
+                                                            if (s5*s5 < 1e-14) {
                                                                 {
                                                                     static const double _lv11[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                     const int _ln11 = _cnt;
@@ -1294,13 +1302,19 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     }
                                                                 }
                                                             } else {
-                                                                _c_9 = s5*(c1*r21 - r11*s1);
-                                                                _s_9 = -s5*(c1*r22 - r12*s1);
+                                                                _c_9 = c1*r21 - r11*s1;
+                                                                _s_9 = -c1*r22 + r12*s1;
                                                                 _n9 = sqrt(_c_9*_c_9 + _s_9*_s_9);
                                                                 if (_n9 > 0.0) {
-                                                                    c6 = _c_9/_n9;
-                                                                    s6 = _s_9/_n9;
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                                    if (s5 < 0.0) {
+                                                                        c6 = -_c_9/_n9;
+                                                                        s6 = -_s_9/_n9;
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
+                                                                    } else {
+                                                                        c6 = _c_9/_n9;
+                                                                        s6 = _s_9/_n9;
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
+                                                                    }
                                                                     _t9 = -c2*c3 + s2*s3;
                                                                     _t10 = -c6*r32 - r31*s6;
                                                                     _t11 = c2*s3 + c3*s2;
@@ -1335,9 +1349,9 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                             }
                                         }
                                     } else {
-                                        _t0 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
-                                        _c_3 = _t0*(-px + (0.1)*r13);
-                                        _s_3 = _t0*(-py + (0.1)*r23);
+                                        _t8 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
+                                        _c_3 = _t8*(-px + (0.1)*r13);
+                                        _s_3 = _t8*(-py + (0.1)*r23);
                                         _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                         if (_n3 > 0.0) {
                                             c1 = _c_3/_n3;
@@ -1357,12 +1371,11 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                     int _li12;
                                                     for (_li12 = 0; _li12 < _ln12; ++_li12) {
                                                         _k4 = _li12 == 0 ? 1.0 : -1.0;
-                                                        c5 = -_e4/_r4;
-                                                        s5 = -_k4*_q4/_r4;
+                                                        c5 = -_e4;
+                                                        s5 = -_k4*_q4;
                                                         if (_li12 == 0) _qh5 = ikgen_atan2_(s5, c5);
                                                         _qa5 = _li12 == 0 ? _qh5 : -_qh5;  /* the other root: s5 negated */
-                                                        _m5 = -s5*s5;
-                                                        if (-_m5 < 1e-14) {
+                                                        if (s5*s5 < 1e-14) {
                                                             {
                                                                 static const double _lv13[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                 const int _ln13 = _cnt;
@@ -1372,12 +1385,12 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
                                                                     _qa6 = ikgen_atan2_(s6, c6);
-                                                                    _t5 = -c2*c3 + s2*s3;
-                                                                    _t6 = -c6*r32 - r31*s6;
-                                                                    _t7 = c2*s3 + c3*s2;
-                                                                    _t8 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                                    _c_7 = _t5*_t6 - _t7*_t8;
-                                                                    _s_7 = _t5*_t8 + _t6*_t7;
+                                                                    _t4 = -c2*c3 + s2*s3;
+                                                                    _t5 = -c6*r32 - r31*s6;
+                                                                    _t6 = c2*s3 + c3*s2;
+                                                                    _t7 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                                    _c_7 = _t4*_t5 - _t6*_t7;
+                                                                    _s_7 = _t4*_t7 + _t5*_t6;
                                                                     _n7 = _c_7*_c_7 + _s_7*_s_7;
                                                                     if (_n7 > 0.0) {
                                                                         c4 = _c_7;
@@ -1401,19 +1414,25 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                 }
                                                             }
                                                         } else {
-                                                            _c_5 = s5*(c1*r21 - r11*s1);
-                                                            _s_5 = -s5*(c1*r22 - r12*s1);
+                                                            _c_5 = c1*r21 - r11*s1;
+                                                            _s_5 = -c1*r22 + r12*s1;
                                                             _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                             if (_n5 > 0.0) {
-                                                                c6 = _c_5/_n5;
-                                                                s6 = _s_5/_n5;
-                                                                _qa6 = ikgen_atan2_(s6, c6);
-                                                                _t1 = -c2*c3 + s2*s3;
-                                                                _t2 = -c6*r32 - r31*s6;
-                                                                _t3 = c2*s3 + c3*s2;
-                                                                _t4 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                                _c_6 = _t1*_t2 - _t3*_t4;
-                                                                _s_6 = _t1*_t4 + _t2*_t3;
+                                                                if (s5 < 0.0) {
+                                                                    c6 = -_c_5/_n5;
+                                                                    s6 = -_s_5/_n5;
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                                } else {
+                                                                    c6 = _c_5/_n5;
+                                                                    s6 = _s_5/_n5;
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                                }
+                                                                _t0 = -c2*c3 + s2*s3;
+                                                                _t1 = -c6*r32 - r31*s6;
+                                                                _t2 = c2*s3 + c3*s2;
+                                                                _t3 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                                _c_6 = _t0*_t1 - _t2*_t3;
+                                                                _s_6 = _t0*_t3 + _t1*_t2;
                                                                 _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                                 if (_n6 > 0.0) {
                                                                     c4 = _c_6;
@@ -1742,11 +1761,11 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
         const double pz = _tg[11 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
         double _qh1 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
-        double _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t17 = 0.0, _m3 = 0.0, _t0 = 0.0, _c_3 = 0.0;
+        double _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t17 = 0.0, _m3 = 0.0, _t8 = 0.0, _c_3 = 0.0;
         double _s_3 = 0.0, _n3 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0;
-        double _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh2 = 0.0, _m5 = 0.0, _c_5 = 0.0;
-        double _s_5 = 0.0, _n5 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
-        double _t4 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh2 = 0.0, _c_5 = 0.0, _s_5 = 0.0;
+        double _n5 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
+        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
         _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33 - 0.8) + (0.01)*r13*r13 + (0.01)*r23*r23 + r33*((0.01)*r33 + 0.08) - 0.25;
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
@@ -1767,8 +1786,8 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                     const double _ok4 = _ok1;
                     (void)_ok4;
                     _k1 = 1.0;
-                    c3 = (0.4)*_e1/_r1;
-                    s3 = (0.4)*_k1*_q1/_r1;
+                    c3 = (2.5)*_e1;
+                    s3 = (2.5)*_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2v_(s3, c3);
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
                     _m2 = (0.4)*c3 + 0.41;
@@ -1801,9 +1820,9 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                 _t17 = (0.32)*c3 + 0.4;
                                 _m3 = c2*(-_t17*s2*s3 + c2*(_t17*c3 + 0.09)) - 0.16*c3*c3 + 0.16;
                                 _fbl += (_m3 < 1e-14) ? _ok8 : 0.0;
-                                _t0 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
-                                _c_3 = _t0*(-px + (0.1)*r13);
-                                _s_3 = _t0*(-py + (0.1)*r23);
+                                _t8 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
+                                _c_3 = _t8*(-px + (0.1)*r13);
+                                _s_3 = _t8*(-py + (0.1)*r23);
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
                                     const double _ok9 = (_n3 > 0.0) ? _ok8 : 0.0;
@@ -1831,31 +1850,42 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                 const double _ok13 = _ok10;
                                                 (void)_ok13;
                                                 _k4 = 1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok13 : 0.0;
-                                                _c_5 = s5*(c1*r21 - r11*s1);
-                                                _s_5 = -s5*(c1*r22 - r12*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok13 : 0.0;
+                                                _c_5 = c1*r21 - r11*s1;
+                                                _s_5 = -c1*r22 + r12*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
                                                     const double _ok14 = (_n5 > 0.0) ? _ok13 : 0.0;
                                                     (void)_ok14;
-                                                    c6 = _c_5/_n5;
-                                                    s6 = _s_5/_n5;
-                                                    _qa6 = ikgen_atan2v_(s6, c6);
-                                                    _t1 = -c2*c3 + s2*s3;
-                                                    _t2 = -c6*r32 - r31*s6;
-                                                    _t3 = c2*s3 + c3*s2;
-                                                    _t4 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                    _c_6 = _t1*_t2 - _t3*_t4;
-                                                    _s_6 = _t1*_t4 + _t2*_t3;
+                                                    {
+                                                        const double _sel15 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv16 = -_c_5/_n5;
+                                                        c6 = _sel15 != 0.0 ? _sv16 : c6;
+                                                        const double _sv17 = -_s_5/_n5;
+                                                        s6 = _sel15 != 0.0 ? _sv17 : s6;
+                                                        const double _sv18 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel15 != 0.0 ? _sv18 : _qa6;
+                                                        const double _sv19 = _c_5/_n5;
+                                                        c6 = _sel15 != 0.0 ? c6 : _sv19;
+                                                        const double _sv20 = _s_5/_n5;
+                                                        s6 = _sel15 != 0.0 ? s6 : _sv20;
+                                                        const double _sv21 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel15 != 0.0 ? _qa6 : _sv21;
+                                                    }
+                                                    _t0 = -c2*c3 + s2*s3;
+                                                    _t1 = -c6*r32 - r31*s6;
+                                                    _t2 = c2*s3 + c3*s2;
+                                                    _t3 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                    _c_6 = _t0*_t1 - _t2*_t3;
+                                                    _s_6 = _t0*_t3 + _t1*_t2;
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok15 = (_n6 > 0.0) ? _ok14 : 0.0;
-                                                        (void)_ok15;
+                                                        const double _ok22 = (_n6 > 0.0) ? _ok14 : 0.0;
+                                                        (void)_ok22;
                                                         c4 = _c_6;
                                                         s4 = _s_6;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -1865,41 +1895,52 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                         _out[(0 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 3) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(0 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 4) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(0 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 5) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[0 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok15 : 0.0;
+                                                        _ok[0 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok22 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
                                                 const int _li3 = 1;
                                                 (void)_li3;
-                                                const double _ok16 = _mg3;
-                                                (void)_ok16;
+                                                const double _ok23 = _mg3;
+                                                (void)_ok23;
                                                 _k4 = -1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok16 : 0.0;
-                                                _c_5 = s5*(c1*r21 - r11*s1);
-                                                _s_5 = -s5*(c1*r22 - r12*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok23 : 0.0;
+                                                _c_5 = c1*r21 - r11*s1;
+                                                _s_5 = -c1*r22 + r12*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok17 = (_n5 > 0.0) ? _ok16 : 0.0;
-                                                    (void)_ok17;
-                                                    c6 = _c_5/_n5;
-                                                    s6 = _s_5/_n5;
-                                                    _qa6 = ikgen_atan2v_(s6, c6);
-                                                    _t1 = -c2*c3 + s2*s3;
-                                                    _t2 = -c6*r32 - r31*s6;
-                                                    _t3 = c2*s3 + c3*s2;
-                                                    _t4 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                    _c_6 = _t1*_t2 - _t3*_t4;
-                                                    _s_6 = _t1*_t4 + _t2*_t3;
+                                                    const double _ok24 = (_n5 > 0.0) ? _ok23 : 0.0;
+                                                    (void)_ok24;
+                                                    {
+                                                        const double _sel25 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv26 = -_c_5/_n5;
+                                                        c6 = _sel25 != 0.0 ? _sv26 : c6;
+                                                        const double _sv27 = -_s_5/_n5;
+                                                        s6 = _sel25 != 0.0 ? _sv27 : s6;
+                                                        const double _sv28 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel25 != 0.0 ? _sv28 : _qa6;
+                                                        const double _sv29 = _c_5/_n5;
+                                                        c6 = _sel25 != 0.0 ? c6 : _sv29;
+                                                        const double _sv30 = _s_5/_n5;
+                                                        s6 = _sel25 != 0.0 ? s6 : _sv30;
+                                                        const double _sv31 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel25 != 0.0 ? _qa6 : _sv31;
+                                                    }
+                                                    _t0 = -c2*c3 + s2*s3;
+                                                    _t1 = -c6*r32 - r31*s6;
+                                                    _t2 = c2*s3 + c3*s2;
+                                                    _t3 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                    _c_6 = _t0*_t1 - _t2*_t3;
+                                                    _s_6 = _t0*_t3 + _t1*_t2;
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok18 = (_n6 > 0.0) ? _ok17 : 0.0;
-                                                        (void)_ok18;
+                                                        const double _ok32 = (_n6 > 0.0) ? _ok24 : 0.0;
+                                                        (void)_ok32;
                                                         c4 = _c_6;
                                                         s4 = _s_6;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -1909,7 +1950,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                         _out[(1 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 3) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(1 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 4) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(1 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 5) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[1 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok18 : 0.0;
+                                                        _ok[1 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok32 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1920,22 +1961,22 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                             {
                                 const int _li2 = 1;
                                 (void)_li2;
-                                const double _ok19 = _mg2;
-                                (void)_ok19;
+                                const double _ok33 = _mg2;
+                                (void)_ok33;
                                 _k2 = -1.0;
                                 c2 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                 s2 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                 _qa2 = ikgen_atan2v_(s2, c2);
                                 _t17 = (0.32)*c3 + 0.4;
                                 _m3 = c2*(-_t17*s2*s3 + c2*(_t17*c3 + 0.09)) - 0.16*c3*c3 + 0.16;
-                                _fbl += (_m3 < 1e-14) ? _ok19 : 0.0;
-                                _t0 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
-                                _c_3 = _t0*(-px + (0.1)*r13);
-                                _s_3 = _t0*(-py + (0.1)*r23);
+                                _fbl += (_m3 < 1e-14) ? _ok33 : 0.0;
+                                _t8 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
+                                _c_3 = _t8*(-px + (0.1)*r13);
+                                _s_3 = _t8*(-py + (0.1)*r23);
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok20 = (_n3 > 0.0) ? _ok19 : 0.0;
-                                    (void)_ok20;
+                                    const double _ok34 = (_n3 > 0.0) ? _ok33 : 0.0;
+                                    (void)_ok34;
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
@@ -1943,47 +1984,58 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok21 = (_d4 >= -_grel*_r4) ? _ok20 : 0.0;
-                                        (void)_ok21;
+                                        const double _ok35 = (_d4 >= -_grel*_r4) ? _ok34 : 0.0;
+                                        (void)_ok35;
                                         {
-                                            const double _sel22 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel22 != 0.0 ? 0.0 : _q4;
-                                            const double _sv23 = sqrt(_d4);
-                                            _q4 = _sel22 != 0.0 ? _q4 : _sv23;
+                                            const double _sel36 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel36 != 0.0 ? 0.0 : _q4;
+                                            const double _sv37 = sqrt(_d4);
+                                            _q4 = _sel36 != 0.0 ? _q4 : _sv37;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok21;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok35;  /* a double root: one copy */
                                             {
                                                 const int _li3 = 0;
                                                 (void)_li3;
-                                                const double _ok24 = _ok21;
-                                                (void)_ok24;
+                                                const double _ok38 = _ok35;
+                                                (void)_ok38;
                                                 _k4 = 1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok24 : 0.0;
-                                                _c_5 = s5*(c1*r21 - r11*s1);
-                                                _s_5 = -s5*(c1*r22 - r12*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok38 : 0.0;
+                                                _c_5 = c1*r21 - r11*s1;
+                                                _s_5 = -c1*r22 + r12*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok25 = (_n5 > 0.0) ? _ok24 : 0.0;
-                                                    (void)_ok25;
-                                                    c6 = _c_5/_n5;
-                                                    s6 = _s_5/_n5;
-                                                    _qa6 = ikgen_atan2v_(s6, c6);
-                                                    _t1 = -c2*c3 + s2*s3;
-                                                    _t2 = -c6*r32 - r31*s6;
-                                                    _t3 = c2*s3 + c3*s2;
-                                                    _t4 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                    _c_6 = _t1*_t2 - _t3*_t4;
-                                                    _s_6 = _t1*_t4 + _t2*_t3;
+                                                    const double _ok39 = (_n5 > 0.0) ? _ok38 : 0.0;
+                                                    (void)_ok39;
+                                                    {
+                                                        const double _sel40 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv41 = -_c_5/_n5;
+                                                        c6 = _sel40 != 0.0 ? _sv41 : c6;
+                                                        const double _sv42 = -_s_5/_n5;
+                                                        s6 = _sel40 != 0.0 ? _sv42 : s6;
+                                                        const double _sv43 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel40 != 0.0 ? _sv43 : _qa6;
+                                                        const double _sv44 = _c_5/_n5;
+                                                        c6 = _sel40 != 0.0 ? c6 : _sv44;
+                                                        const double _sv45 = _s_5/_n5;
+                                                        s6 = _sel40 != 0.0 ? s6 : _sv45;
+                                                        const double _sv46 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel40 != 0.0 ? _qa6 : _sv46;
+                                                    }
+                                                    _t0 = -c2*c3 + s2*s3;
+                                                    _t1 = -c6*r32 - r31*s6;
+                                                    _t2 = c2*s3 + c3*s2;
+                                                    _t3 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                    _c_6 = _t0*_t1 - _t2*_t3;
+                                                    _s_6 = _t0*_t3 + _t1*_t2;
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok26 = (_n6 > 0.0) ? _ok25 : 0.0;
-                                                        (void)_ok26;
+                                                        const double _ok47 = (_n6 > 0.0) ? _ok39 : 0.0;
+                                                        (void)_ok47;
                                                         c4 = _c_6;
                                                         s4 = _s_6;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -1993,41 +2045,52 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                         _out[(2 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 3) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(2 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 4) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(2 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 5) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[2 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok26 : 0.0;
+                                                        _ok[2 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok47 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
                                                 const int _li3 = 1;
                                                 (void)_li3;
-                                                const double _ok27 = _mg3;
-                                                (void)_ok27;
+                                                const double _ok48 = _mg3;
+                                                (void)_ok48;
                                                 _k4 = -1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok27 : 0.0;
-                                                _c_5 = s5*(c1*r21 - r11*s1);
-                                                _s_5 = -s5*(c1*r22 - r12*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok48 : 0.0;
+                                                _c_5 = c1*r21 - r11*s1;
+                                                _s_5 = -c1*r22 + r12*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok28 = (_n5 > 0.0) ? _ok27 : 0.0;
-                                                    (void)_ok28;
-                                                    c6 = _c_5/_n5;
-                                                    s6 = _s_5/_n5;
-                                                    _qa6 = ikgen_atan2v_(s6, c6);
-                                                    _t1 = -c2*c3 + s2*s3;
-                                                    _t2 = -c6*r32 - r31*s6;
-                                                    _t3 = c2*s3 + c3*s2;
-                                                    _t4 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                    _c_6 = _t1*_t2 - _t3*_t4;
-                                                    _s_6 = _t1*_t4 + _t2*_t3;
+                                                    const double _ok49 = (_n5 > 0.0) ? _ok48 : 0.0;
+                                                    (void)_ok49;
+                                                    {
+                                                        const double _sel50 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv51 = -_c_5/_n5;
+                                                        c6 = _sel50 != 0.0 ? _sv51 : c6;
+                                                        const double _sv52 = -_s_5/_n5;
+                                                        s6 = _sel50 != 0.0 ? _sv52 : s6;
+                                                        const double _sv53 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel50 != 0.0 ? _sv53 : _qa6;
+                                                        const double _sv54 = _c_5/_n5;
+                                                        c6 = _sel50 != 0.0 ? c6 : _sv54;
+                                                        const double _sv55 = _s_5/_n5;
+                                                        s6 = _sel50 != 0.0 ? s6 : _sv55;
+                                                        const double _sv56 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel50 != 0.0 ? _qa6 : _sv56;
+                                                    }
+                                                    _t0 = -c2*c3 + s2*s3;
+                                                    _t1 = -c6*r32 - r31*s6;
+                                                    _t2 = c2*s3 + c3*s2;
+                                                    _t3 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                    _c_6 = _t0*_t1 - _t2*_t3;
+                                                    _s_6 = _t0*_t3 + _t1*_t2;
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok29 = (_n6 > 0.0) ? _ok28 : 0.0;
-                                                        (void)_ok29;
+                                                        const double _ok57 = (_n6 > 0.0) ? _ok49 : 0.0;
+                                                        (void)_ok57;
                                                         c4 = _c_6;
                                                         s4 = _s_6;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -2037,7 +2100,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                         _out[(3 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 3) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(3 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 4) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(3 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 5) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[3 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok29 : 0.0;
+                                                        _ok[3 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok57 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2051,50 +2114,50 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                 {
                     const int _li1 = 1;
                     (void)_li1;
-                    const double _ok30 = _mg1;
-                    (void)_ok30;
+                    const double _ok58 = _mg1;
+                    (void)_ok58;
                     _k1 = -1.0;
-                    c3 = (0.4)*_e1/_r1;
-                    s3 = (0.4)*_k1*_q1/_r1;
+                    c3 = (2.5)*_e1;
+                    s3 = (2.5)*_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2v_(s3, c3);
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
                     _m2 = (0.4)*c3 + 0.41;
-                    _fbl += (_m2 < 1e-14) ? _ok30 : 0.0;
+                    _fbl += (_m2 < 1e-14) ? _ok58 : 0.0;
                     _e2 = -pz + (0.1)*r33 + 0.4;
                     _a2 = -0.4*s3;
                     _b2 = -0.4*c3 - 0.5;
                     _r2 = _a2*_a2 + _b2*_b2;
                     _d2 = -_e2*_e2 + _r2;
                     {
-                        const double _ok31 = (_d2 >= -_grel*_r2) ? _ok30 : 0.0;
-                        (void)_ok31;
+                        const double _ok59 = (_d2 >= -_grel*_r2) ? _ok58 : 0.0;
+                        (void)_ok59;
                         {
-                            const double _sel32 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                            _q2 = _sel32 != 0.0 ? 0.0 : _q2;
-                            const double _sv33 = sqrt(_d2);
-                            _q2 = _sel32 != 0.0 ? _q2 : _sv33;
+                            const double _sel60 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                            _q2 = _sel60 != 0.0 ? 0.0 : _q2;
+                            const double _sv61 = sqrt(_d2);
+                            _q2 = _sel60 != 0.0 ? _q2 : _sv61;
                         }
                         {
-                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok31;  /* a double root: one copy */
+                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok59;  /* a double root: one copy */
                             {
                                 const int _li2 = 0;
                                 (void)_li2;
-                                const double _ok34 = _ok31;
-                                (void)_ok34;
+                                const double _ok62 = _ok59;
+                                (void)_ok62;
                                 _k2 = 1.0;
                                 c2 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                 s2 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                 _qa2 = ikgen_atan2v_(s2, c2);
                                 _t17 = (0.32)*c3 + 0.4;
                                 _m3 = c2*(-_t17*s2*s3 + c2*(_t17*c3 + 0.09)) - 0.16*c3*c3 + 0.16;
-                                _fbl += (_m3 < 1e-14) ? _ok34 : 0.0;
-                                _t0 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
-                                _c_3 = _t0*(-px + (0.1)*r13);
-                                _s_3 = _t0*(-py + (0.1)*r23);
+                                _fbl += (_m3 < 1e-14) ? _ok62 : 0.0;
+                                _t8 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
+                                _c_3 = _t8*(-px + (0.1)*r13);
+                                _s_3 = _t8*(-py + (0.1)*r23);
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok35 = (_n3 > 0.0) ? _ok34 : 0.0;
-                                    (void)_ok35;
+                                    const double _ok63 = (_n3 > 0.0) ? _ok62 : 0.0;
+                                    (void)_ok63;
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
@@ -2102,47 +2165,58 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok36 = (_d4 >= -_grel*_r4) ? _ok35 : 0.0;
-                                        (void)_ok36;
+                                        const double _ok64 = (_d4 >= -_grel*_r4) ? _ok63 : 0.0;
+                                        (void)_ok64;
                                         {
-                                            const double _sel37 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel37 != 0.0 ? 0.0 : _q4;
-                                            const double _sv38 = sqrt(_d4);
-                                            _q4 = _sel37 != 0.0 ? _q4 : _sv38;
+                                            const double _sel65 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel65 != 0.0 ? 0.0 : _q4;
+                                            const double _sv66 = sqrt(_d4);
+                                            _q4 = _sel65 != 0.0 ? _q4 : _sv66;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok36;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok64;  /* a double root: one copy */
                                             {
                                                 const int _li3 = 0;
                                                 (void)_li3;
-                                                const double _ok39 = _ok36;
-                                                (void)_ok39;
+                                                const double _ok67 = _ok64;
+                                                (void)_ok67;
                                                 _k4 = 1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok39 : 0.0;
-                                                _c_5 = s5*(c1*r21 - r11*s1);
-                                                _s_5 = -s5*(c1*r22 - r12*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok67 : 0.0;
+                                                _c_5 = c1*r21 - r11*s1;
+                                                _s_5 = -c1*r22 + r12*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok40 = (_n5 > 0.0) ? _ok39 : 0.0;
-                                                    (void)_ok40;
-                                                    c6 = _c_5/_n5;
-                                                    s6 = _s_5/_n5;
-                                                    _qa6 = ikgen_atan2v_(s6, c6);
-                                                    _t1 = -c2*c3 + s2*s3;
-                                                    _t2 = -c6*r32 - r31*s6;
-                                                    _t3 = c2*s3 + c3*s2;
-                                                    _t4 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                    _c_6 = _t1*_t2 - _t3*_t4;
-                                                    _s_6 = _t1*_t4 + _t2*_t3;
+                                                    const double _ok68 = (_n5 > 0.0) ? _ok67 : 0.0;
+                                                    (void)_ok68;
+                                                    {
+                                                        const double _sel69 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv70 = -_c_5/_n5;
+                                                        c6 = _sel69 != 0.0 ? _sv70 : c6;
+                                                        const double _sv71 = -_s_5/_n5;
+                                                        s6 = _sel69 != 0.0 ? _sv71 : s6;
+                                                        const double _sv72 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel69 != 0.0 ? _sv72 : _qa6;
+                                                        const double _sv73 = _c_5/_n5;
+                                                        c6 = _sel69 != 0.0 ? c6 : _sv73;
+                                                        const double _sv74 = _s_5/_n5;
+                                                        s6 = _sel69 != 0.0 ? s6 : _sv74;
+                                                        const double _sv75 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel69 != 0.0 ? _qa6 : _sv75;
+                                                    }
+                                                    _t0 = -c2*c3 + s2*s3;
+                                                    _t1 = -c6*r32 - r31*s6;
+                                                    _t2 = c2*s3 + c3*s2;
+                                                    _t3 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                    _c_6 = _t0*_t1 - _t2*_t3;
+                                                    _s_6 = _t0*_t3 + _t1*_t2;
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok41 = (_n6 > 0.0) ? _ok40 : 0.0;
-                                                        (void)_ok41;
+                                                        const double _ok76 = (_n6 > 0.0) ? _ok68 : 0.0;
+                                                        (void)_ok76;
                                                         c4 = _c_6;
                                                         s4 = _s_6;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -2152,41 +2226,52 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                         _out[(4 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 3) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(4 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 4) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(4 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 5) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[4 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok41 : 0.0;
+                                                        _ok[4 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok76 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
                                                 const int _li3 = 1;
                                                 (void)_li3;
-                                                const double _ok42 = _mg3;
-                                                (void)_ok42;
+                                                const double _ok77 = _mg3;
+                                                (void)_ok77;
                                                 _k4 = -1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok42 : 0.0;
-                                                _c_5 = s5*(c1*r21 - r11*s1);
-                                                _s_5 = -s5*(c1*r22 - r12*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok77 : 0.0;
+                                                _c_5 = c1*r21 - r11*s1;
+                                                _s_5 = -c1*r22 + r12*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok43 = (_n5 > 0.0) ? _ok42 : 0.0;
-                                                    (void)_ok43;
-                                                    c6 = _c_5/_n5;
-                                                    s6 = _s_5/_n5;
-                                                    _qa6 = ikgen_atan2v_(s6, c6);
-                                                    _t1 = -c2*c3 + s2*s3;
-                                                    _t2 = -c6*r32 - r31*s6;
-                                                    _t3 = c2*s3 + c3*s2;
-                                                    _t4 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                    _c_6 = _t1*_t2 - _t3*_t4;
-                                                    _s_6 = _t1*_t4 + _t2*_t3;
+                                                    const double _ok78 = (_n5 > 0.0) ? _ok77 : 0.0;
+                                                    (void)_ok78;
+                                                    {
+                                                        const double _sel79 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv80 = -_c_5/_n5;
+                                                        c6 = _sel79 != 0.0 ? _sv80 : c6;
+                                                        const double _sv81 = -_s_5/_n5;
+                                                        s6 = _sel79 != 0.0 ? _sv81 : s6;
+                                                        const double _sv82 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel79 != 0.0 ? _sv82 : _qa6;
+                                                        const double _sv83 = _c_5/_n5;
+                                                        c6 = _sel79 != 0.0 ? c6 : _sv83;
+                                                        const double _sv84 = _s_5/_n5;
+                                                        s6 = _sel79 != 0.0 ? s6 : _sv84;
+                                                        const double _sv85 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel79 != 0.0 ? _qa6 : _sv85;
+                                                    }
+                                                    _t0 = -c2*c3 + s2*s3;
+                                                    _t1 = -c6*r32 - r31*s6;
+                                                    _t2 = c2*s3 + c3*s2;
+                                                    _t3 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                    _c_6 = _t0*_t1 - _t2*_t3;
+                                                    _s_6 = _t0*_t3 + _t1*_t2;
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok44 = (_n6 > 0.0) ? _ok43 : 0.0;
-                                                        (void)_ok44;
+                                                        const double _ok86 = (_n6 > 0.0) ? _ok78 : 0.0;
+                                                        (void)_ok86;
                                                         c4 = _c_6;
                                                         s4 = _s_6;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -2196,7 +2281,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                         _out[(5 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 3) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(5 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 4) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(5 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 5) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[5 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok44 : 0.0;
+                                                        _ok[5 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok86 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2207,22 +2292,22 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                             {
                                 const int _li2 = 1;
                                 (void)_li2;
-                                const double _ok45 = _mg2;
-                                (void)_ok45;
+                                const double _ok87 = _mg2;
+                                (void)_ok87;
                                 _k2 = -1.0;
                                 c2 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                 s2 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                 _qa2 = ikgen_atan2v_(s2, c2);
                                 _t17 = (0.32)*c3 + 0.4;
                                 _m3 = c2*(-_t17*s2*s3 + c2*(_t17*c3 + 0.09)) - 0.16*c3*c3 + 0.16;
-                                _fbl += (_m3 < 1e-14) ? _ok45 : 0.0;
-                                _t0 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
-                                _c_3 = _t0*(-px + (0.1)*r13);
-                                _s_3 = _t0*(-py + (0.1)*r23);
+                                _fbl += (_m3 < 1e-14) ? _ok87 : 0.0;
+                                _t8 = c2*(-0.4*c3 - 0.5) + (0.4)*s2*s3;
+                                _c_3 = _t8*(-px + (0.1)*r13);
+                                _s_3 = _t8*(-py + (0.1)*r23);
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok46 = (_n3 > 0.0) ? _ok45 : 0.0;
-                                    (void)_ok46;
+                                    const double _ok88 = (_n3 > 0.0) ? _ok87 : 0.0;
+                                    (void)_ok88;
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
@@ -2230,47 +2315,58 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok47 = (_d4 >= -_grel*_r4) ? _ok46 : 0.0;
-                                        (void)_ok47;
+                                        const double _ok89 = (_d4 >= -_grel*_r4) ? _ok88 : 0.0;
+                                        (void)_ok89;
                                         {
-                                            const double _sel48 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel48 != 0.0 ? 0.0 : _q4;
-                                            const double _sv49 = sqrt(_d4);
-                                            _q4 = _sel48 != 0.0 ? _q4 : _sv49;
+                                            const double _sel90 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel90 != 0.0 ? 0.0 : _q4;
+                                            const double _sv91 = sqrt(_d4);
+                                            _q4 = _sel90 != 0.0 ? _q4 : _sv91;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok47;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok89;  /* a double root: one copy */
                                             {
                                                 const int _li3 = 0;
                                                 (void)_li3;
-                                                const double _ok50 = _ok47;
-                                                (void)_ok50;
+                                                const double _ok92 = _ok89;
+                                                (void)_ok92;
                                                 _k4 = 1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok50 : 0.0;
-                                                _c_5 = s5*(c1*r21 - r11*s1);
-                                                _s_5 = -s5*(c1*r22 - r12*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok92 : 0.0;
+                                                _c_5 = c1*r21 - r11*s1;
+                                                _s_5 = -c1*r22 + r12*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok51 = (_n5 > 0.0) ? _ok50 : 0.0;
-                                                    (void)_ok51;
-                                                    c6 = _c_5/_n5;
-                                                    s6 = _s_5/_n5;
-                                                    _qa6 = ikgen_atan2v_(s6, c6);
-                                                    _t1 = -c2*c3 + s2*s3;
-                                                    _t2 = -c6*r32 - r31*s6;
-                                                    _t3 = c2*s3 + c3*s2;
-                                                    _t4 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                    _c_6 = _t1*_t2 - _t3*_t4;
-                                                    _s_6 = _t1*_t4 + _t2*_t3;
+                                                    const double _ok93 = (_n5 > 0.0) ? _ok92 : 0.0;
+                                                    (void)_ok93;
+                                                    {
+                                                        const double _sel94 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv95 = -_c_5/_n5;
+                                                        c6 = _sel94 != 0.0 ? _sv95 : c6;
+                                                        const double _sv96 = -_s_5/_n5;
+                                                        s6 = _sel94 != 0.0 ? _sv96 : s6;
+                                                        const double _sv97 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel94 != 0.0 ? _sv97 : _qa6;
+                                                        const double _sv98 = _c_5/_n5;
+                                                        c6 = _sel94 != 0.0 ? c6 : _sv98;
+                                                        const double _sv99 = _s_5/_n5;
+                                                        s6 = _sel94 != 0.0 ? s6 : _sv99;
+                                                        const double _sv100 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel94 != 0.0 ? _qa6 : _sv100;
+                                                    }
+                                                    _t0 = -c2*c3 + s2*s3;
+                                                    _t1 = -c6*r32 - r31*s6;
+                                                    _t2 = c2*s3 + c3*s2;
+                                                    _t3 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                    _c_6 = _t0*_t1 - _t2*_t3;
+                                                    _s_6 = _t0*_t3 + _t1*_t2;
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok52 = (_n6 > 0.0) ? _ok51 : 0.0;
-                                                        (void)_ok52;
+                                                        const double _ok101 = (_n6 > 0.0) ? _ok93 : 0.0;
+                                                        (void)_ok101;
                                                         c4 = _c_6;
                                                         s4 = _s_6;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -2280,41 +2376,52 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                         _out[(6 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 3) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(6 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 4) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(6 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 5) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[6 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok52 : 0.0;
+                                                        _ok[6 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok101 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
                                                 const int _li3 = 1;
                                                 (void)_li3;
-                                                const double _ok53 = _mg3;
-                                                (void)_ok53;
+                                                const double _ok102 = _mg3;
+                                                (void)_ok102;
                                                 _k4 = -1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok53 : 0.0;
-                                                _c_5 = s5*(c1*r21 - r11*s1);
-                                                _s_5 = -s5*(c1*r22 - r12*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok102 : 0.0;
+                                                _c_5 = c1*r21 - r11*s1;
+                                                _s_5 = -c1*r22 + r12*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok54 = (_n5 > 0.0) ? _ok53 : 0.0;
-                                                    (void)_ok54;
-                                                    c6 = _c_5/_n5;
-                                                    s6 = _s_5/_n5;
-                                                    _qa6 = ikgen_atan2v_(s6, c6);
-                                                    _t1 = -c2*c3 + s2*s3;
-                                                    _t2 = -c6*r32 - r31*s6;
-                                                    _t3 = c2*s3 + c3*s2;
-                                                    _t4 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                    _c_6 = _t1*_t2 - _t3*_t4;
-                                                    _s_6 = _t1*_t4 + _t2*_t3;
+                                                    const double _ok103 = (_n5 > 0.0) ? _ok102 : 0.0;
+                                                    (void)_ok103;
+                                                    {
+                                                        const double _sel104 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv105 = -_c_5/_n5;
+                                                        c6 = _sel104 != 0.0 ? _sv105 : c6;
+                                                        const double _sv106 = -_s_5/_n5;
+                                                        s6 = _sel104 != 0.0 ? _sv106 : s6;
+                                                        const double _sv107 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel104 != 0.0 ? _sv107 : _qa6;
+                                                        const double _sv108 = _c_5/_n5;
+                                                        c6 = _sel104 != 0.0 ? c6 : _sv108;
+                                                        const double _sv109 = _s_5/_n5;
+                                                        s6 = _sel104 != 0.0 ? s6 : _sv109;
+                                                        const double _sv110 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel104 != 0.0 ? _qa6 : _sv110;
+                                                    }
+                                                    _t0 = -c2*c3 + s2*s3;
+                                                    _t1 = -c6*r32 - r31*s6;
+                                                    _t2 = c2*s3 + c3*s2;
+                                                    _t3 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                                    _c_6 = _t0*_t1 - _t2*_t3;
+                                                    _s_6 = _t0*_t3 + _t1*_t2;
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok55 = (_n6 > 0.0) ? _ok54 : 0.0;
-                                                        (void)_ok55;
+                                                        const double _ok111 = (_n6 > 0.0) ? _ok103 : 0.0;
+                                                        (void)_ok111;
                                                         c4 = _c_6;
                                                         s4 = _s_6;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -2324,7 +2431,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                         _out[(7 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 3) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(7 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 4) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(7 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS + 5) * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[7 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok55 : 0.0;
+                                                        _ok[7 * SPHERICAL_WRIST_6DOF_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok111 : 0.0;
                                                     }
                                                 }
                                             }

@@ -963,14 +963,13 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
         double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
         double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
         double _t9 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, c5 = 0.0, s5 = 0.0;
-        double _qa5 = 0.0, _qh1 = 0.0, _m9 = 0.0, _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_11 = 0.0;
-        double _s_11 = 0.0, _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t10 = 0.0, _t11 = 0.0;
-        double _t12 = 0.0, _t13 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t14 = 0.0, _t15 = 0.0;
-        double _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
-        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t4 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0;
-        double _k4 = 0.0, _qh2 = 0.0, _m5 = 0.0, _v5 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t5 = 0.0;
-        double _t6 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_6 = 0.0;
-        double _s_6 = 0.0, _n6 = 0.0;
+        double _qa5 = 0.0, _qh1 = 0.0, _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_11 = 0.0;
+        double _s_11 = 0.0, _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t12 = 0.0, _t13 = 0.0;
+        double _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t10 = 0.0, _t11 = 0.0, _c_10 = 0.0, _s_10 = 0.0;
+        double _n10 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
+        double _t0 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh2 = 0.0, _v5 = 0.0;
+        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t3 = 0.0, _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0;
+        double _n5 = 0.0, _t1 = 0.0, _t2 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33 - 0.8) + (0.01)*r13*r13 + (0.01)*r23*r23 + r33*((0.01)*r33 + 0.08) - 0.2725;
         _r1 = 0.16;
@@ -986,8 +985,8 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                 int _li1;
                 for (_li1 = 0; _li1 < _ln1; ++_li1) {
                     _k1 = _li1 == 0 ? 1.0 : -1.0;
-                    c3 = -0.4*_k1*_q1/_r1;
-                    s3 = (0.4)*_e1/_r1;
+                    c3 = -2.5*_k1*_q1;
+                    s3 = (2.5)*_e1;
                     _qa3 = ikgen_atan2_(-c3, s3);
                     _m2 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + (0.01)*r13*r13 + (0.01)*r23*r23;
                     if (_m2 < 1e-14) {
@@ -1023,8 +1022,8 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                 c2 = cos(_v3);
                                                 s2 = sin(_v3);
                                                 _qa2 = ikgen_atan2_(s2, c2);
-                                                _t9 = -c2*s3 - c3*s2;
-                                                _e8 = _t9*c1*r13 + _t9*r23*s1 + r33*(c2*c3 - s2*s3);
+                                                _t9 = -c1*r13 - r23*s1;
+                                                _e8 = c3*(_t9*s2 + c2*r33) + s3*(_t9*c2 - r33*s2);
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
                                                 if (_d8 >= -_grel*_r8) {
@@ -1038,12 +1037,11 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                         int _li4;
                                                         for (_li4 = 0; _li4 < _ln4; ++_li4) {
                                                             _k8 = _li4 == 0 ? 1.0 : -1.0;
-                                                            c5 = -_e8/_r8;
-                                                            s5 = -_k8*_q8/_r8;
+                                                            c5 = -_e8;
+                                                            s5 = -_k8*_q8;
                                                             if (_li4 == 0) _qh1 = ikgen_atan2_(s5, c5);
                                                             _qa5 = _li4 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                            _m9 = -s5*s5;
-                                                            if (-_m9 < 1e-14) {
+                                                            if (s5*s5 < 1e-14) {
                                                                 {
                                                                     static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                     const int _ln5 = _cnt;
@@ -1078,21 +1076,25 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                     }
                                                                 }
                                                             } else {
-                                                                _t10 = c2*c3 - s2*s3;
-                                                                _t11 = -c2*s3 - c3*s2;
-                                                                _t12 = _t11*c1;
-                                                                _t13 = _t11*s1;
-                                                                _c_9 = s5*(_t10*r31 + _t12*r11 + _t13*r21);
-                                                                _s_9 = -s5*(_t10*r32 + _t12*r12 + _t13*r22);
+                                                                _t12 = -c1*r11 - r21*s1;
+                                                                _t13 = c1*r12 + r22*s1;
+                                                                _c_9 = c3*(_t12*s2 + c2*r31) + s3*(_t12*c2 - r31*s2);
+                                                                _s_9 = c3*(_t13*s2 - c2*r32) + s3*(_t13*c2 + r32*s2);
                                                                 _n9 = sqrt(_c_9*_c_9 + _s_9*_s_9);
                                                                 if (_n9 > 0.0) {
-                                                                    c6 = _c_9/_n9;
-                                                                    s6 = _s_9/_n9;
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
-                                                                    _t14 = c1*r22 - r12*s1;
-                                                                    _t15 = -c1*r21 + r11*s1;
-                                                                    _c_10 = -_t14*c6 + _t15*s6;
-                                                                    _s_10 = _t14*c5*s6 + _t15*c5*c6 + s5*(-c1*r23 + r13*s1);
+                                                                    if (s5 < 0.0) {
+                                                                        c6 = -_c_9/_n9;
+                                                                        s6 = -_s_9/_n9;
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
+                                                                    } else {
+                                                                        c6 = _c_9/_n9;
+                                                                        s6 = _s_9/_n9;
+                                                                        _qa6 = ikgen_atan2_(s6, c6);
+                                                                    }
+                                                                    _t10 = c1*r22 - r12*s1;
+                                                                    _t11 = -c1*r21 + r11*s1;
+                                                                    _c_10 = -_t10*c6 + _t11*s6;
+                                                                    _s_10 = c5*(_t10*s6 + _t11*c6) + s5*(-c1*r23 + r13*s1);
                                                                     _n10 = _c_10*_c_10 + _s_10*_s_10;
                                                                     if (_n10 > 0.0) {
                                                                         c4 = _c_10;
@@ -1121,19 +1123,19 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                             }
                                         }
                                     } else {
-                                        _t0 = -pz + (0.1)*r33 + 0.4;
-                                        _t1 = (0.4)*c3;
-                                        _t2 = -0.4*s3 - 0.5;
-                                        _t3 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
-                                        _c_3 = _t0*_t1 + _t2*_t3;
-                                        _s_3 = _t0*_t2 - _t1*_t3;
+                                        _t5 = -pz + (0.1)*r33 + 0.4;
+                                        _t6 = (0.4)*c3;
+                                        _t7 = -0.4*s3 - 0.5;
+                                        _t8 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
+                                        _c_3 = _t5*_t6 + _t7*_t8;
+                                        _s_3 = _t5*_t7 - _t6*_t8;
                                         _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                         if (_n3 > 0.0) {
                                             c2 = _c_3/_n3;
                                             s2 = _s_3/_n3;
                                             _qa2 = ikgen_atan2_(s2, c2);
-                                            _t4 = -c1*r13 - r23*s1;
-                                            _e4 = c2*(_t4*s3 + c3*r33) + s2*(_t4*c3 - r33*s3);
+                                            _t0 = -c1*r13 - r23*s1;
+                                            _e4 = c2*(_t0*s3 + c3*r33) + s2*(_t0*c3 - r33*s3);
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
                                             if (_d4 >= -_grel*_r4) {
@@ -1147,12 +1149,11 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                     int _li6;
                                                     for (_li6 = 0; _li6 < _ln6; ++_li6) {
                                                         _k4 = _li6 == 0 ? 1.0 : -1.0;
-                                                        c5 = -_e4/_r4;
-                                                        s5 = -_k4*_q4/_r4;
+                                                        c5 = -_e4;
+                                                        s5 = -_k4*_q4;
                                                         if (_li6 == 0) _qh2 = ikgen_atan2_(s5, c5);
                                                         _qa5 = _li6 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                        _m5 = -s5*s5;
-                                                        if (-_m5 < 1e-14) {
+                                                        if (s5*s5 < 1e-14) {
                                                             {
                                                                 static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                 const int _ln7 = _cnt;
@@ -1187,19 +1188,25 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                 }
                                                             }
                                                         } else {
-                                                            _t5 = -c1*r11 - r21*s1;
-                                                            _t6 = -c1*r12 - r22*s1;
-                                                            _c_5 = s5*(c2*(_t5*s3 + c3*r31) + s2*(_t5*c3 - r31*s3));
-                                                            _s_5 = -s5*(c2*(_t6*s3 + c3*r32) + s2*(_t6*c3 - r32*s3));
+                                                            _t3 = -c1*r11 - r21*s1;
+                                                            _t4 = c1*r12 + r22*s1;
+                                                            _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
+                                                            _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                             _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                             if (_n5 > 0.0) {
-                                                                c6 = _c_5/_n5;
-                                                                s6 = _s_5/_n5;
-                                                                _qa6 = ikgen_atan2_(s6, c6);
-                                                                _t7 = c1*r22 - r12*s1;
-                                                                _t8 = -c1*r21 + r11*s1;
-                                                                _c_6 = -_t7*c6 + _t8*s6;
-                                                                _s_6 = _t7*c5*s6 + _t8*c5*c6 + s5*(-c1*r23 + r13*s1);
+                                                                if (s5 < 0.0) {
+                                                                    c6 = -_c_5/_n5;
+                                                                    s6 = -_s_5/_n5;
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                                } else {
+                                                                    c6 = _c_5/_n5;
+                                                                    s6 = _s_5/_n5;
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                                }
+                                                                _t1 = c1*r22 - r12*s1;
+                                                                _t2 = -c1*r21 + r11*s1;
+                                                                _c_6 = -_t1*c6 + _t2*s6;
+                                                                _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                                 _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                                 if (_n6 > 0.0) {
                                                                     c4 = _c_6;
@@ -1528,12 +1535,11 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
         const double pz = _tg[11 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
         double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
-        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _e4 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t0 = 0.0, _e4 = 0.0;
         double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0;
-        double _m5 = 0.0, _t5 = 0.0, _t6 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c6 = 0.0, s6 = 0.0;
-        double _qa6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0, s4 = 0.0;
-        double _qa4 = 0.0;
+        double _t3 = 0.0, _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
+        double _t1 = 0.0, _t2 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
         _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33 - 0.8) + (0.01)*r13*r13 + (0.01)*r23*r23 + r33*((0.01)*r33 + 0.08) - 0.2725;
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
@@ -1554,8 +1560,8 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                     const double _ok4 = _ok1;
                     (void)_ok4;
                     _k1 = 1.0;
-                    c3 = -0.4*_k1*_q1/_r1;
-                    s3 = (0.4)*_e1/_r1;
+                    c3 = -2.5*_k1*_q1;
+                    s3 = (2.5)*_e1;
                     _qa3 = ikgen_atan2v_(-c3, s3);
                     _m2 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + (0.01)*r13*r13 + (0.01)*r23*r23;
                     {
@@ -1588,12 +1594,12 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
                                     _fbl += (-_m3 < 1e-14) ? _ok9 : 0.0;
-                                    _t0 = -pz + (0.1)*r33 + 0.4;
-                                    _t1 = (0.4)*c3;
-                                    _t2 = -0.4*s3 - 0.5;
-                                    _t3 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
-                                    _c_3 = _t0*_t1 + _t2*_t3;
-                                    _s_3 = _t0*_t2 - _t1*_t3;
+                                    _t5 = -pz + (0.1)*r33 + 0.4;
+                                    _t6 = (0.4)*c3;
+                                    _t7 = -0.4*s3 - 0.5;
+                                    _t8 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
+                                    _c_3 = _t5*_t6 + _t7*_t8;
+                                    _s_3 = _t5*_t7 - _t6*_t8;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
                                         const double _ok10 = (_n3 > 0.0) ? _ok9 : 0.0;
@@ -1601,8 +1607,8 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
-                                        _t4 = -c1*r13 - r23*s1;
-                                        _e4 = c2*(_t4*s3 + c3*r33) + s2*(_t4*c3 - r33*s3);
+                                        _t0 = -c1*r13 - r23*s1;
+                                        _e4 = c2*(_t0*s3 + c3*r33) + s2*(_t0*c3 - r33*s3);
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
@@ -1622,31 +1628,42 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     const double _ok14 = _ok11;
                                                     (void)_ok14;
                                                     _k4 = 1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = -s5*s5;
-                                                    _fbl += (-_m5 < 1e-14) ? _ok14 : 0.0;
-                                                    _t5 = -c1*r11 - r21*s1;
-                                                    _t6 = -c1*r12 - r22*s1;
-                                                    _c_5 = s5*(c2*(_t5*s3 + c3*r31) + s2*(_t5*c3 - r31*s3));
-                                                    _s_5 = -s5*(c2*(_t6*s3 + c3*r32) + s2*(_t6*c3 - r32*s3));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok14 : 0.0;
+                                                    _t3 = -c1*r11 - r21*s1;
+                                                    _t4 = c1*r12 + r22*s1;
+                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
+                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
                                                         const double _ok15 = (_n5 > 0.0) ? _ok14 : 0.0;
                                                         (void)_ok15;
-                                                        c6 = _c_5/_n5;
-                                                        s6 = _s_5/_n5;
-                                                        _qa6 = ikgen_atan2v_(s6, c6);
-                                                        _t7 = c1*r22 - r12*s1;
-                                                        _t8 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t7*c6 + _t8*s6;
-                                                        _s_6 = _t7*c5*s6 + _t8*c5*c6 + s5*(-c1*r23 + r13*s1);
+                                                        {
+                                                            const double _sel16 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv17 = -_c_5/_n5;
+                                                            c6 = _sel16 != 0.0 ? _sv17 : c6;
+                                                            const double _sv18 = -_s_5/_n5;
+                                                            s6 = _sel16 != 0.0 ? _sv18 : s6;
+                                                            const double _sv19 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel16 != 0.0 ? _sv19 : _qa6;
+                                                            const double _sv20 = _c_5/_n5;
+                                                            c6 = _sel16 != 0.0 ? c6 : _sv20;
+                                                            const double _sv21 = _s_5/_n5;
+                                                            s6 = _sel16 != 0.0 ? s6 : _sv21;
+                                                            const double _sv22 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel16 != 0.0 ? _qa6 : _sv22;
+                                                        }
+                                                        _t1 = c1*r22 - r12*s1;
+                                                        _t2 = -c1*r21 + r11*s1;
+                                                        _c_6 = -_t1*c6 + _t2*s6;
+                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok16 = (_n6 > 0.0) ? _ok15 : 0.0;
-                                                            (void)_ok16;
+                                                            const double _ok23 = (_n6 > 0.0) ? _ok15 : 0.0;
+                                                            (void)_ok23;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -1656,41 +1673,52 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(0 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(0 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(0 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[0 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok16 : 0.0;
+                                                            _ok[0 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok23 : 0.0;
                                                         }
                                                     }
                                                 }
                                                 {
                                                     const int _li3 = 1;
                                                     (void)_li3;
-                                                    const double _ok17 = _mg3;
-                                                    (void)_ok17;
+                                                    const double _ok24 = _mg3;
+                                                    (void)_ok24;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = -s5*s5;
-                                                    _fbl += (-_m5 < 1e-14) ? _ok17 : 0.0;
-                                                    _t5 = -c1*r11 - r21*s1;
-                                                    _t6 = -c1*r12 - r22*s1;
-                                                    _c_5 = s5*(c2*(_t5*s3 + c3*r31) + s2*(_t5*c3 - r31*s3));
-                                                    _s_5 = -s5*(c2*(_t6*s3 + c3*r32) + s2*(_t6*c3 - r32*s3));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok24 : 0.0;
+                                                    _t3 = -c1*r11 - r21*s1;
+                                                    _t4 = c1*r12 + r22*s1;
+                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
+                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok18 = (_n5 > 0.0) ? _ok17 : 0.0;
-                                                        (void)_ok18;
-                                                        c6 = _c_5/_n5;
-                                                        s6 = _s_5/_n5;
-                                                        _qa6 = ikgen_atan2v_(s6, c6);
-                                                        _t7 = c1*r22 - r12*s1;
-                                                        _t8 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t7*c6 + _t8*s6;
-                                                        _s_6 = _t7*c5*s6 + _t8*c5*c6 + s5*(-c1*r23 + r13*s1);
+                                                        const double _ok25 = (_n5 > 0.0) ? _ok24 : 0.0;
+                                                        (void)_ok25;
+                                                        {
+                                                            const double _sel26 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv27 = -_c_5/_n5;
+                                                            c6 = _sel26 != 0.0 ? _sv27 : c6;
+                                                            const double _sv28 = -_s_5/_n5;
+                                                            s6 = _sel26 != 0.0 ? _sv28 : s6;
+                                                            const double _sv29 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel26 != 0.0 ? _sv29 : _qa6;
+                                                            const double _sv30 = _c_5/_n5;
+                                                            c6 = _sel26 != 0.0 ? c6 : _sv30;
+                                                            const double _sv31 = _s_5/_n5;
+                                                            s6 = _sel26 != 0.0 ? s6 : _sv31;
+                                                            const double _sv32 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel26 != 0.0 ? _qa6 : _sv32;
+                                                        }
+                                                        _t1 = c1*r22 - r12*s1;
+                                                        _t2 = -c1*r21 + r11*s1;
+                                                        _c_6 = -_t1*c6 + _t2*s6;
+                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok19 = (_n6 > 0.0) ? _ok18 : 0.0;
-                                                            (void)_ok19;
+                                                            const double _ok33 = (_n6 > 0.0) ? _ok25 : 0.0;
+                                                            (void)_ok33;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -1700,7 +1728,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[1 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok19 : 0.0;
+                                                            _ok[1 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok33 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1711,73 +1739,84 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok20 = _mg2;
-                                    (void)_ok20;
+                                    const double _ok34 = _mg2;
+                                    (void)_ok34;
                                     _k2 = -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
-                                    _fbl += (-_m3 < 1e-14) ? _ok20 : 0.0;
-                                    _t0 = -pz + (0.1)*r33 + 0.4;
-                                    _t1 = (0.4)*c3;
-                                    _t2 = -0.4*s3 - 0.5;
-                                    _t3 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
-                                    _c_3 = _t0*_t1 + _t2*_t3;
-                                    _s_3 = _t0*_t2 - _t1*_t3;
+                                    _fbl += (-_m3 < 1e-14) ? _ok34 : 0.0;
+                                    _t5 = -pz + (0.1)*r33 + 0.4;
+                                    _t6 = (0.4)*c3;
+                                    _t7 = -0.4*s3 - 0.5;
+                                    _t8 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
+                                    _c_3 = _t5*_t6 + _t7*_t8;
+                                    _s_3 = _t5*_t7 - _t6*_t8;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok21 = (_n3 > 0.0) ? _ok20 : 0.0;
-                                        (void)_ok21;
+                                        const double _ok35 = (_n3 > 0.0) ? _ok34 : 0.0;
+                                        (void)_ok35;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
-                                        _t4 = -c1*r13 - r23*s1;
-                                        _e4 = c2*(_t4*s3 + c3*r33) + s2*(_t4*c3 - r33*s3);
+                                        _t0 = -c1*r13 - r23*s1;
+                                        _e4 = c2*(_t0*s3 + c3*r33) + s2*(_t0*c3 - r33*s3);
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok22 = (_d4 >= -_grel*_r4) ? _ok21 : 0.0;
-                                            (void)_ok22;
+                                            const double _ok36 = (_d4 >= -_grel*_r4) ? _ok35 : 0.0;
+                                            (void)_ok36;
                                             {
-                                                const double _sel23 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel23 != 0.0 ? 0.0 : _q4;
-                                                const double _sv24 = sqrt(_d4);
-                                                _q4 = _sel23 != 0.0 ? _q4 : _sv24;
+                                                const double _sel37 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel37 != 0.0 ? 0.0 : _q4;
+                                                const double _sv38 = sqrt(_d4);
+                                                _q4 = _sel37 != 0.0 ? _q4 : _sv38;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok22;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok36;  /* a double root: one copy */
                                                 {
                                                     const int _li3 = 0;
                                                     (void)_li3;
-                                                    const double _ok25 = _ok22;
-                                                    (void)_ok25;
+                                                    const double _ok39 = _ok36;
+                                                    (void)_ok39;
                                                     _k4 = 1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = -s5*s5;
-                                                    _fbl += (-_m5 < 1e-14) ? _ok25 : 0.0;
-                                                    _t5 = -c1*r11 - r21*s1;
-                                                    _t6 = -c1*r12 - r22*s1;
-                                                    _c_5 = s5*(c2*(_t5*s3 + c3*r31) + s2*(_t5*c3 - r31*s3));
-                                                    _s_5 = -s5*(c2*(_t6*s3 + c3*r32) + s2*(_t6*c3 - r32*s3));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok39 : 0.0;
+                                                    _t3 = -c1*r11 - r21*s1;
+                                                    _t4 = c1*r12 + r22*s1;
+                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
+                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok26 = (_n5 > 0.0) ? _ok25 : 0.0;
-                                                        (void)_ok26;
-                                                        c6 = _c_5/_n5;
-                                                        s6 = _s_5/_n5;
-                                                        _qa6 = ikgen_atan2v_(s6, c6);
-                                                        _t7 = c1*r22 - r12*s1;
-                                                        _t8 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t7*c6 + _t8*s6;
-                                                        _s_6 = _t7*c5*s6 + _t8*c5*c6 + s5*(-c1*r23 + r13*s1);
+                                                        const double _ok40 = (_n5 > 0.0) ? _ok39 : 0.0;
+                                                        (void)_ok40;
+                                                        {
+                                                            const double _sel41 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv42 = -_c_5/_n5;
+                                                            c6 = _sel41 != 0.0 ? _sv42 : c6;
+                                                            const double _sv43 = -_s_5/_n5;
+                                                            s6 = _sel41 != 0.0 ? _sv43 : s6;
+                                                            const double _sv44 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel41 != 0.0 ? _sv44 : _qa6;
+                                                            const double _sv45 = _c_5/_n5;
+                                                            c6 = _sel41 != 0.0 ? c6 : _sv45;
+                                                            const double _sv46 = _s_5/_n5;
+                                                            s6 = _sel41 != 0.0 ? s6 : _sv46;
+                                                            const double _sv47 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel41 != 0.0 ? _qa6 : _sv47;
+                                                        }
+                                                        _t1 = c1*r22 - r12*s1;
+                                                        _t2 = -c1*r21 + r11*s1;
+                                                        _c_6 = -_t1*c6 + _t2*s6;
+                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok27 = (_n6 > 0.0) ? _ok26 : 0.0;
-                                                            (void)_ok27;
+                                                            const double _ok48 = (_n6 > 0.0) ? _ok40 : 0.0;
+                                                            (void)_ok48;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -1787,41 +1826,52 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(2 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(2 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(2 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[2 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok27 : 0.0;
+                                                            _ok[2 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok48 : 0.0;
                                                         }
                                                     }
                                                 }
                                                 {
                                                     const int _li3 = 1;
                                                     (void)_li3;
-                                                    const double _ok28 = _mg3;
-                                                    (void)_ok28;
+                                                    const double _ok49 = _mg3;
+                                                    (void)_ok49;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = -s5*s5;
-                                                    _fbl += (-_m5 < 1e-14) ? _ok28 : 0.0;
-                                                    _t5 = -c1*r11 - r21*s1;
-                                                    _t6 = -c1*r12 - r22*s1;
-                                                    _c_5 = s5*(c2*(_t5*s3 + c3*r31) + s2*(_t5*c3 - r31*s3));
-                                                    _s_5 = -s5*(c2*(_t6*s3 + c3*r32) + s2*(_t6*c3 - r32*s3));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok49 : 0.0;
+                                                    _t3 = -c1*r11 - r21*s1;
+                                                    _t4 = c1*r12 + r22*s1;
+                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
+                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok29 = (_n5 > 0.0) ? _ok28 : 0.0;
-                                                        (void)_ok29;
-                                                        c6 = _c_5/_n5;
-                                                        s6 = _s_5/_n5;
-                                                        _qa6 = ikgen_atan2v_(s6, c6);
-                                                        _t7 = c1*r22 - r12*s1;
-                                                        _t8 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t7*c6 + _t8*s6;
-                                                        _s_6 = _t7*c5*s6 + _t8*c5*c6 + s5*(-c1*r23 + r13*s1);
+                                                        const double _ok50 = (_n5 > 0.0) ? _ok49 : 0.0;
+                                                        (void)_ok50;
+                                                        {
+                                                            const double _sel51 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv52 = -_c_5/_n5;
+                                                            c6 = _sel51 != 0.0 ? _sv52 : c6;
+                                                            const double _sv53 = -_s_5/_n5;
+                                                            s6 = _sel51 != 0.0 ? _sv53 : s6;
+                                                            const double _sv54 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel51 != 0.0 ? _sv54 : _qa6;
+                                                            const double _sv55 = _c_5/_n5;
+                                                            c6 = _sel51 != 0.0 ? c6 : _sv55;
+                                                            const double _sv56 = _s_5/_n5;
+                                                            s6 = _sel51 != 0.0 ? s6 : _sv56;
+                                                            const double _sv57 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel51 != 0.0 ? _qa6 : _sv57;
+                                                        }
+                                                        _t1 = c1*r22 - r12*s1;
+                                                        _t2 = -c1*r21 + r11*s1;
+                                                        _c_6 = -_t1*c6 + _t2*s6;
+                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok30 = (_n6 > 0.0) ? _ok29 : 0.0;
-                                                            (void)_ok30;
+                                                            const double _ok58 = (_n6 > 0.0) ? _ok50 : 0.0;
+                                                            (void)_ok58;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -1831,7 +1881,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[3 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok30 : 0.0;
+                                                            _ok[3 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok58 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1846,102 +1896,113 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                 {
                     const int _li1 = 1;
                     (void)_li1;
-                    const double _ok31 = _mg1;
-                    (void)_ok31;
+                    const double _ok59 = _mg1;
+                    (void)_ok59;
                     _k1 = -1.0;
-                    c3 = -0.4*_k1*_q1/_r1;
-                    s3 = (0.4)*_e1/_r1;
+                    c3 = -2.5*_k1*_q1;
+                    s3 = (2.5)*_e1;
                     _qa3 = ikgen_atan2v_(-c3, s3);
                     _m2 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + (0.01)*r13*r13 + (0.01)*r23*r23;
                     {
-                        const double _ok32 = (_m2 < 1e-14) ? 0.0 : _ok31;
-                        (void)_ok32;
+                        const double _ok60 = (_m2 < 1e-14) ? 0.0 : _ok59;
+                        (void)_ok60;
                         _e2 = 0.15;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         {
-                            const double _ok33 = (_d2 >= -_grel*_r2) ? _ok32 : 0.0;
-                            (void)_ok33;
+                            const double _ok61 = (_d2 >= -_grel*_r2) ? _ok60 : 0.0;
+                            (void)_ok61;
                             {
-                                const double _sel34 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                                _q2 = _sel34 != 0.0 ? 0.0 : _q2;
-                                const double _sv35 = sqrt(_d2);
-                                _q2 = _sel34 != 0.0 ? _q2 : _sv35;
+                                const double _sel62 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel62 != 0.0 ? 0.0 : _q2;
+                                const double _sv63 = sqrt(_d2);
+                                _q2 = _sel62 != 0.0 ? _q2 : _sv63;
                             }
                             {
-                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok33;  /* a double root: one copy */
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok61;  /* a double root: one copy */
                                 {
                                     const int _li2 = 0;
                                     (void)_li2;
-                                    const double _ok36 = _ok33;
-                                    (void)_ok36;
+                                    const double _ok64 = _ok61;
+                                    (void)_ok64;
                                     _k2 = 1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
-                                    _fbl += (-_m3 < 1e-14) ? _ok36 : 0.0;
-                                    _t0 = -pz + (0.1)*r33 + 0.4;
-                                    _t1 = (0.4)*c3;
-                                    _t2 = -0.4*s3 - 0.5;
-                                    _t3 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
-                                    _c_3 = _t0*_t1 + _t2*_t3;
-                                    _s_3 = _t0*_t2 - _t1*_t3;
+                                    _fbl += (-_m3 < 1e-14) ? _ok64 : 0.0;
+                                    _t5 = -pz + (0.1)*r33 + 0.4;
+                                    _t6 = (0.4)*c3;
+                                    _t7 = -0.4*s3 - 0.5;
+                                    _t8 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
+                                    _c_3 = _t5*_t6 + _t7*_t8;
+                                    _s_3 = _t5*_t7 - _t6*_t8;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok37 = (_n3 > 0.0) ? _ok36 : 0.0;
-                                        (void)_ok37;
+                                        const double _ok65 = (_n3 > 0.0) ? _ok64 : 0.0;
+                                        (void)_ok65;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
-                                        _t4 = -c1*r13 - r23*s1;
-                                        _e4 = c2*(_t4*s3 + c3*r33) + s2*(_t4*c3 - r33*s3);
+                                        _t0 = -c1*r13 - r23*s1;
+                                        _e4 = c2*(_t0*s3 + c3*r33) + s2*(_t0*c3 - r33*s3);
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok38 = (_d4 >= -_grel*_r4) ? _ok37 : 0.0;
-                                            (void)_ok38;
+                                            const double _ok66 = (_d4 >= -_grel*_r4) ? _ok65 : 0.0;
+                                            (void)_ok66;
                                             {
-                                                const double _sel39 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel39 != 0.0 ? 0.0 : _q4;
-                                                const double _sv40 = sqrt(_d4);
-                                                _q4 = _sel39 != 0.0 ? _q4 : _sv40;
+                                                const double _sel67 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel67 != 0.0 ? 0.0 : _q4;
+                                                const double _sv68 = sqrt(_d4);
+                                                _q4 = _sel67 != 0.0 ? _q4 : _sv68;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok38;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok66;  /* a double root: one copy */
                                                 {
                                                     const int _li3 = 0;
                                                     (void)_li3;
-                                                    const double _ok41 = _ok38;
-                                                    (void)_ok41;
+                                                    const double _ok69 = _ok66;
+                                                    (void)_ok69;
                                                     _k4 = 1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = -s5*s5;
-                                                    _fbl += (-_m5 < 1e-14) ? _ok41 : 0.0;
-                                                    _t5 = -c1*r11 - r21*s1;
-                                                    _t6 = -c1*r12 - r22*s1;
-                                                    _c_5 = s5*(c2*(_t5*s3 + c3*r31) + s2*(_t5*c3 - r31*s3));
-                                                    _s_5 = -s5*(c2*(_t6*s3 + c3*r32) + s2*(_t6*c3 - r32*s3));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok69 : 0.0;
+                                                    _t3 = -c1*r11 - r21*s1;
+                                                    _t4 = c1*r12 + r22*s1;
+                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
+                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok42 = (_n5 > 0.0) ? _ok41 : 0.0;
-                                                        (void)_ok42;
-                                                        c6 = _c_5/_n5;
-                                                        s6 = _s_5/_n5;
-                                                        _qa6 = ikgen_atan2v_(s6, c6);
-                                                        _t7 = c1*r22 - r12*s1;
-                                                        _t8 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t7*c6 + _t8*s6;
-                                                        _s_6 = _t7*c5*s6 + _t8*c5*c6 + s5*(-c1*r23 + r13*s1);
+                                                        const double _ok70 = (_n5 > 0.0) ? _ok69 : 0.0;
+                                                        (void)_ok70;
+                                                        {
+                                                            const double _sel71 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv72 = -_c_5/_n5;
+                                                            c6 = _sel71 != 0.0 ? _sv72 : c6;
+                                                            const double _sv73 = -_s_5/_n5;
+                                                            s6 = _sel71 != 0.0 ? _sv73 : s6;
+                                                            const double _sv74 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel71 != 0.0 ? _sv74 : _qa6;
+                                                            const double _sv75 = _c_5/_n5;
+                                                            c6 = _sel71 != 0.0 ? c6 : _sv75;
+                                                            const double _sv76 = _s_5/_n5;
+                                                            s6 = _sel71 != 0.0 ? s6 : _sv76;
+                                                            const double _sv77 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel71 != 0.0 ? _qa6 : _sv77;
+                                                        }
+                                                        _t1 = c1*r22 - r12*s1;
+                                                        _t2 = -c1*r21 + r11*s1;
+                                                        _c_6 = -_t1*c6 + _t2*s6;
+                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok43 = (_n6 > 0.0) ? _ok42 : 0.0;
-                                                            (void)_ok43;
+                                                            const double _ok78 = (_n6 > 0.0) ? _ok70 : 0.0;
+                                                            (void)_ok78;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -1951,41 +2012,52 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(4 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(4 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(4 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[4 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok43 : 0.0;
+                                                            _ok[4 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok78 : 0.0;
                                                         }
                                                     }
                                                 }
                                                 {
                                                     const int _li3 = 1;
                                                     (void)_li3;
-                                                    const double _ok44 = _mg3;
-                                                    (void)_ok44;
+                                                    const double _ok79 = _mg3;
+                                                    (void)_ok79;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = -s5*s5;
-                                                    _fbl += (-_m5 < 1e-14) ? _ok44 : 0.0;
-                                                    _t5 = -c1*r11 - r21*s1;
-                                                    _t6 = -c1*r12 - r22*s1;
-                                                    _c_5 = s5*(c2*(_t5*s3 + c3*r31) + s2*(_t5*c3 - r31*s3));
-                                                    _s_5 = -s5*(c2*(_t6*s3 + c3*r32) + s2*(_t6*c3 - r32*s3));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok79 : 0.0;
+                                                    _t3 = -c1*r11 - r21*s1;
+                                                    _t4 = c1*r12 + r22*s1;
+                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
+                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok45 = (_n5 > 0.0) ? _ok44 : 0.0;
-                                                        (void)_ok45;
-                                                        c6 = _c_5/_n5;
-                                                        s6 = _s_5/_n5;
-                                                        _qa6 = ikgen_atan2v_(s6, c6);
-                                                        _t7 = c1*r22 - r12*s1;
-                                                        _t8 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t7*c6 + _t8*s6;
-                                                        _s_6 = _t7*c5*s6 + _t8*c5*c6 + s5*(-c1*r23 + r13*s1);
+                                                        const double _ok80 = (_n5 > 0.0) ? _ok79 : 0.0;
+                                                        (void)_ok80;
+                                                        {
+                                                            const double _sel81 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv82 = -_c_5/_n5;
+                                                            c6 = _sel81 != 0.0 ? _sv82 : c6;
+                                                            const double _sv83 = -_s_5/_n5;
+                                                            s6 = _sel81 != 0.0 ? _sv83 : s6;
+                                                            const double _sv84 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel81 != 0.0 ? _sv84 : _qa6;
+                                                            const double _sv85 = _c_5/_n5;
+                                                            c6 = _sel81 != 0.0 ? c6 : _sv85;
+                                                            const double _sv86 = _s_5/_n5;
+                                                            s6 = _sel81 != 0.0 ? s6 : _sv86;
+                                                            const double _sv87 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel81 != 0.0 ? _qa6 : _sv87;
+                                                        }
+                                                        _t1 = c1*r22 - r12*s1;
+                                                        _t2 = -c1*r21 + r11*s1;
+                                                        _c_6 = -_t1*c6 + _t2*s6;
+                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok46 = (_n6 > 0.0) ? _ok45 : 0.0;
-                                                            (void)_ok46;
+                                                            const double _ok88 = (_n6 > 0.0) ? _ok80 : 0.0;
+                                                            (void)_ok88;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -1995,7 +2067,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[5 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok46 : 0.0;
+                                                            _ok[5 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok88 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2006,73 +2078,84 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok47 = _mg2;
-                                    (void)_ok47;
+                                    const double _ok89 = _mg2;
+                                    (void)_ok89;
                                     _k2 = -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
-                                    _fbl += (-_m3 < 1e-14) ? _ok47 : 0.0;
-                                    _t0 = -pz + (0.1)*r33 + 0.4;
-                                    _t1 = (0.4)*c3;
-                                    _t2 = -0.4*s3 - 0.5;
-                                    _t3 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
-                                    _c_3 = _t0*_t1 + _t2*_t3;
-                                    _s_3 = _t0*_t2 - _t1*_t3;
+                                    _fbl += (-_m3 < 1e-14) ? _ok89 : 0.0;
+                                    _t5 = -pz + (0.1)*r33 + 0.4;
+                                    _t6 = (0.4)*c3;
+                                    _t7 = -0.4*s3 - 0.5;
+                                    _t8 = c1*(-px + (0.1)*r13) + s1*(-py + (0.1)*r23);
+                                    _c_3 = _t5*_t6 + _t7*_t8;
+                                    _s_3 = _t5*_t7 - _t6*_t8;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok48 = (_n3 > 0.0) ? _ok47 : 0.0;
-                                        (void)_ok48;
+                                        const double _ok90 = (_n3 > 0.0) ? _ok89 : 0.0;
+                                        (void)_ok90;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
-                                        _t4 = -c1*r13 - r23*s1;
-                                        _e4 = c2*(_t4*s3 + c3*r33) + s2*(_t4*c3 - r33*s3);
+                                        _t0 = -c1*r13 - r23*s1;
+                                        _e4 = c2*(_t0*s3 + c3*r33) + s2*(_t0*c3 - r33*s3);
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok49 = (_d4 >= -_grel*_r4) ? _ok48 : 0.0;
-                                            (void)_ok49;
+                                            const double _ok91 = (_d4 >= -_grel*_r4) ? _ok90 : 0.0;
+                                            (void)_ok91;
                                             {
-                                                const double _sel50 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel50 != 0.0 ? 0.0 : _q4;
-                                                const double _sv51 = sqrt(_d4);
-                                                _q4 = _sel50 != 0.0 ? _q4 : _sv51;
+                                                const double _sel92 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel92 != 0.0 ? 0.0 : _q4;
+                                                const double _sv93 = sqrt(_d4);
+                                                _q4 = _sel92 != 0.0 ? _q4 : _sv93;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok49;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok91;  /* a double root: one copy */
                                                 {
                                                     const int _li3 = 0;
                                                     (void)_li3;
-                                                    const double _ok52 = _ok49;
-                                                    (void)_ok52;
+                                                    const double _ok94 = _ok91;
+                                                    (void)_ok94;
                                                     _k4 = 1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = -s5*s5;
-                                                    _fbl += (-_m5 < 1e-14) ? _ok52 : 0.0;
-                                                    _t5 = -c1*r11 - r21*s1;
-                                                    _t6 = -c1*r12 - r22*s1;
-                                                    _c_5 = s5*(c2*(_t5*s3 + c3*r31) + s2*(_t5*c3 - r31*s3));
-                                                    _s_5 = -s5*(c2*(_t6*s3 + c3*r32) + s2*(_t6*c3 - r32*s3));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok94 : 0.0;
+                                                    _t3 = -c1*r11 - r21*s1;
+                                                    _t4 = c1*r12 + r22*s1;
+                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
+                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok53 = (_n5 > 0.0) ? _ok52 : 0.0;
-                                                        (void)_ok53;
-                                                        c6 = _c_5/_n5;
-                                                        s6 = _s_5/_n5;
-                                                        _qa6 = ikgen_atan2v_(s6, c6);
-                                                        _t7 = c1*r22 - r12*s1;
-                                                        _t8 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t7*c6 + _t8*s6;
-                                                        _s_6 = _t7*c5*s6 + _t8*c5*c6 + s5*(-c1*r23 + r13*s1);
+                                                        const double _ok95 = (_n5 > 0.0) ? _ok94 : 0.0;
+                                                        (void)_ok95;
+                                                        {
+                                                            const double _sel96 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv97 = -_c_5/_n5;
+                                                            c6 = _sel96 != 0.0 ? _sv97 : c6;
+                                                            const double _sv98 = -_s_5/_n5;
+                                                            s6 = _sel96 != 0.0 ? _sv98 : s6;
+                                                            const double _sv99 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel96 != 0.0 ? _sv99 : _qa6;
+                                                            const double _sv100 = _c_5/_n5;
+                                                            c6 = _sel96 != 0.0 ? c6 : _sv100;
+                                                            const double _sv101 = _s_5/_n5;
+                                                            s6 = _sel96 != 0.0 ? s6 : _sv101;
+                                                            const double _sv102 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel96 != 0.0 ? _qa6 : _sv102;
+                                                        }
+                                                        _t1 = c1*r22 - r12*s1;
+                                                        _t2 = -c1*r21 + r11*s1;
+                                                        _c_6 = -_t1*c6 + _t2*s6;
+                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok54 = (_n6 > 0.0) ? _ok53 : 0.0;
-                                                            (void)_ok54;
+                                                            const double _ok103 = (_n6 > 0.0) ? _ok95 : 0.0;
+                                                            (void)_ok103;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -2082,41 +2165,52 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(6 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(6 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(6 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[6 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok54 : 0.0;
+                                                            _ok[6 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok103 : 0.0;
                                                         }
                                                     }
                                                 }
                                                 {
                                                     const int _li3 = 1;
                                                     (void)_li3;
-                                                    const double _ok55 = _mg3;
-                                                    (void)_ok55;
+                                                    const double _ok104 = _mg3;
+                                                    (void)_ok104;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4/_r4;
-                                                    s5 = -_k4*_q4/_r4;
+                                                    c5 = -_e4;
+                                                    s5 = -_k4*_q4;
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _m5 = -s5*s5;
-                                                    _fbl += (-_m5 < 1e-14) ? _ok55 : 0.0;
-                                                    _t5 = -c1*r11 - r21*s1;
-                                                    _t6 = -c1*r12 - r22*s1;
-                                                    _c_5 = s5*(c2*(_t5*s3 + c3*r31) + s2*(_t5*c3 - r31*s3));
-                                                    _s_5 = -s5*(c2*(_t6*s3 + c3*r32) + s2*(_t6*c3 - r32*s3));
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok104 : 0.0;
+                                                    _t3 = -c1*r11 - r21*s1;
+                                                    _t4 = c1*r12 + r22*s1;
+                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
+                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok56 = (_n5 > 0.0) ? _ok55 : 0.0;
-                                                        (void)_ok56;
-                                                        c6 = _c_5/_n5;
-                                                        s6 = _s_5/_n5;
-                                                        _qa6 = ikgen_atan2v_(s6, c6);
-                                                        _t7 = c1*r22 - r12*s1;
-                                                        _t8 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t7*c6 + _t8*s6;
-                                                        _s_6 = _t7*c5*s6 + _t8*c5*c6 + s5*(-c1*r23 + r13*s1);
+                                                        const double _ok105 = (_n5 > 0.0) ? _ok104 : 0.0;
+                                                        (void)_ok105;
+                                                        {
+                                                            const double _sel106 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv107 = -_c_5/_n5;
+                                                            c6 = _sel106 != 0.0 ? _sv107 : c6;
+                                                            const double _sv108 = -_s_5/_n5;
+                                                            s6 = _sel106 != 0.0 ? _sv108 : s6;
+                                                            const double _sv109 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel106 != 0.0 ? _sv109 : _qa6;
+                                                            const double _sv110 = _c_5/_n5;
+                                                            c6 = _sel106 != 0.0 ? c6 : _sv110;
+                                                            const double _sv111 = _s_5/_n5;
+                                                            s6 = _sel106 != 0.0 ? s6 : _sv111;
+                                                            const double _sv112 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel106 != 0.0 ? _qa6 : _sv112;
+                                                        }
+                                                        _t1 = c1*r22 - r12*s1;
+                                                        _t2 = -c1*r21 + r11*s1;
+                                                        _c_6 = -_t1*c6 + _t2*s6;
+                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok57 = (_n6 > 0.0) ? _ok56 : 0.0;
-                                                            (void)_ok57;
+                                                            const double _ok113 = (_n6 > 0.0) ? _ok105 : 0.0;
+                                                            (void)_ok113;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -2126,7 +2220,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[7 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok57 : 0.0;
+                                                            _ok[7 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok113 : 0.0;
                                                         }
                                                     }
                                                 }

@@ -870,22 +870,22 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
         const double r32 = _tgt[9];
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
-        double _a1 = 0.0, _b1 = 0.0, _e1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, q3 = 0.0, _m2 = 0.0;
-        double _x2 = 0.0, _v2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _m12 = 0.0, _v12 = 0.0, c1 = 0.0;
-        double s1 = 0.0, _qa1 = 0.0, _e17 = 0.0, _r17 = 0.0, _d17 = 0.0, _q17 = 0.0, _k17 = 0.0;
-        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m18 = 0.0, _v18 = 0.0, c4 = 0.0, s4 = 0.0;
-        double _qa4 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
-        double _c_18 = 0.0, _s_18 = 0.0, _n18 = 0.0, _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t5 = 0.0;
-        double _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0, _e13 = 0.0, _r13 = 0.0, _d13 = 0.0, _q13 = 0.0;
-        double _k13 = 0.0, _qh2 = 0.0, _m14 = 0.0, _v14 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_16 = 0.0;
-        double _s_16 = 0.0, _n16 = 0.0, _c_14 = 0.0, _s_14 = 0.0, _n14 = 0.0, _c_15 = 0.0, _s_15 = 0.0;
-        double _n15 = 0.0, _e2 = 0.0, _a2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, _qh3 = 0.0;
-        double _m3 = 0.0, _v3 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, _qh4 = 0.0;
-        double _m9 = 0.0, _v9 = 0.0, _t3 = 0.0, _t4 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0;
-        double _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0;
-        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0;
-        double _qh5 = 0.0, _m5 = 0.0, _v5 = 0.0, _t1 = 0.0, _t2 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0;
-        double _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
+        double _a1 = 0.0, _b1 = 0.0, _e1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, q3 = 0.0, _x2 = 0.0;
+        double _v2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _m12 = 0.0, _v12 = 0.0, c1 = 0.0, s1 = 0.0;
+        double _qa1 = 0.0, _e17 = 0.0, _r17 = 0.0, _d17 = 0.0, _q17 = 0.0, _k17 = 0.0, c5 = 0.0;
+        double s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _v18 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _c_20 = 0.0;
+        double _s_20 = 0.0, _n20 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_18 = 0.0, _s_18 = 0.0;
+        double _n18 = 0.0, _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t7 = 0.0, _c_12 = 0.0, _s_12 = 0.0;
+        double _n12 = 0.0, _e13 = 0.0, _r13 = 0.0, _d13 = 0.0, _q13 = 0.0, _k13 = 0.0, _qh2 = 0.0;
+        double _v14 = 0.0, _t5 = 0.0, _t6 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _c_14 = 0.0;
+        double _s_14 = 0.0, _n14 = 0.0, _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0, _e2 = 0.0, _a2 = 0.0;
+        double _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, _qh3 = 0.0, _m3 = 0.0, _v3 = 0.0, _e8 = 0.0;
+        double _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, _qh4 = 0.0, _v9 = 0.0, _t3 = 0.0, _t4 = 0.0;
+        double _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _c_10 = 0.0;
+        double _s_10 = 0.0, _n10 = 0.0, _t2 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _e4 = 0.0;
+        double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh5 = 0.0, _v5 = 0.0, _t0 = 0.0, _t1 = 0.0;
+        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _c_6 = 0.0;
+        double _s_6 = 0.0, _n6 = 0.0;
         _a1 = 1.0;
         _b1 = 0.0;
         _e1 = px*(-px + (0.526)*r13) + py*(-py + (0.526)*r23) + pz*(-pz + (0.526)*r33) - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
@@ -902,8 +902,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                 for (_li1 = 0; _li1 < _ln1; ++_li1) {
                     _k1 = _li1 == 0 ? 1.0 : -1.0;
                     q3 = (0.5)*(-_b1 + _k1*_q1)/_a1;
-                    _m2 = q3*q3;
-                    if (_m2 < 1e-15) {
+                    if (q3*q3 < 1e-15) {
                         _x2 = -pz + (0.263)*r33;
                         if (_x2*_x2 <= 1e-13) {
                             {
@@ -940,12 +939,11 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         int _li4;
                                                         for (_li4 = 0; _li4 < _ln4; ++_li4) {
                                                             _k17 = _li4 == 0 ? 1.0 : -1.0;
-                                                            c5 = -_e17/_r17;
-                                                            s5 = -_k17*_q17/_r17;
+                                                            c5 = -_e17;
+                                                            s5 = -_k17*_q17;
                                                             if (_li4 == 0) _qh1 = ikgen_atan2_(s5, c5);
                                                             _qa5 = _li4 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                            _m18 = -s5*s5;
-                                                            if (-_m18 < 1e-14) {
+                                                            if (s5*s5 < 1e-14) {
                                                                 {
                                                                     static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                     const int _ln5 = _cnt;
@@ -980,13 +978,19 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     }
                                                                 }
                                                             } else {
-                                                                _c_18 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                                _s_18 = -s5*(-c1*r23 + r13*s1);
+                                                                _c_18 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                                _s_18 = c1*r23 - r13*s1;
                                                                 _n18 = sqrt(_c_18*_c_18 + _s_18*_s_18);
                                                                 if (_n18 > 0.0) {
-                                                                    c4 = _c_18/_n18;
-                                                                    s4 = _s_18/_n18;
-                                                                    _qa4 = ikgen_atan2_(s4, c4);
+                                                                    if (s5 < 0.0) {
+                                                                        c4 = -_c_18/_n18;
+                                                                        s4 = -_s_18/_n18;
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
+                                                                    } else {
+                                                                        c4 = _c_18/_n18;
+                                                                        s4 = _s_18/_n18;
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
+                                                                    }
                                                                     _c_19 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                                     _s_19 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                                     _n19 = _c_19*_c_19 + _s_19*_s_19;
@@ -1017,9 +1021,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             }
                                         }
                                     } else {
-                                        _t5 = q3*s2;
-                                        _c_12 = -_t5*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
-                                        _s_12 = -_t5*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
+                                        _t7 = q3*s2;
+                                        _c_12 = -_t7*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
+                                        _s_12 = -_t7*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                                         _n12 = sqrt(_c_12*_c_12 + _s_12*_s_12);
                                         if (_n12 > 0.0) {
                                             c1 = _c_12/_n12;
@@ -1039,12 +1043,11 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                     int _li6;
                                                     for (_li6 = 0; _li6 < _ln6; ++_li6) {
                                                         _k13 = _li6 == 0 ? 1.0 : -1.0;
-                                                        c5 = -_e13/_r13;
-                                                        s5 = -_k13*_q13/_r13;
+                                                        c5 = -_e13;
+                                                        s5 = -_k13*_q13;
                                                         if (_li6 == 0) _qh2 = ikgen_atan2_(s5, c5);
                                                         _qa5 = _li6 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                        _m14 = -s5*s5;
-                                                        if (-_m14 < 1e-14) {
+                                                        if (s5*s5 < 1e-14) {
                                                             {
                                                                 static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                 const int _ln7 = _cnt;
@@ -1054,10 +1057,10 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     c4 = cos(_v14);
                                                                     s4 = sin(_v14);
                                                                     _qa4 = ikgen_atan2_(s4, c4);
-                                                                    _t6 = s2*s4;
-                                                                    _t7 = c2*s4;
-                                                                    _c_16 = _t6*r32 + c1*(-_t7*r12 + c4*r22) + s1*(-_t7*r22 - c4*r12);
-                                                                    _s_16 = _t6*r31 + c1*(-_t7*r11 + c4*r21) + s1*(-_t7*r21 - c4*r11);
+                                                                    _t5 = s2*s4;
+                                                                    _t6 = c2*s4;
+                                                                    _c_16 = _t5*r32 + c1*(-_t6*r12 + c4*r22) + s1*(-_t6*r22 - c4*r12);
+                                                                    _s_16 = _t5*r31 + c1*(-_t6*r11 + c4*r21) + s1*(-_t6*r21 - c4*r11);
                                                                     _n16 = _c_16*_c_16 + _s_16*_s_16;
                                                                     if (_n16 > 0.0) {
                                                                         c6 = _c_16;
@@ -1081,13 +1084,19 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 }
                                                             }
                                                         } else {
-                                                            _c_14 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                            _s_14 = -s5*(-c1*r23 + r13*s1);
+                                                            _c_14 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                            _s_14 = c1*r23 - r13*s1;
                                                             _n14 = sqrt(_c_14*_c_14 + _s_14*_s_14);
                                                             if (_n14 > 0.0) {
-                                                                c4 = _c_14/_n14;
-                                                                s4 = _s_14/_n14;
-                                                                _qa4 = ikgen_atan2_(s4, c4);
+                                                                if (s5 < 0.0) {
+                                                                    c4 = -_c_14/_n14;
+                                                                    s4 = -_s_14/_n14;
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
+                                                                } else {
+                                                                    c4 = _c_14/_n14;
+                                                                    s4 = _s_14/_n14;
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
+                                                                }
                                                                 _c_15 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                                 _s_15 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                                 _n15 = _c_15*_c_15 + _s_15*_s_15;
@@ -1165,12 +1174,11 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         int _li10;
                                                         for (_li10 = 0; _li10 < _ln10; ++_li10) {
                                                             _k8 = _li10 == 0 ? 1.0 : -1.0;
-                                                            c5 = -_e8/_r8;
-                                                            s5 = -_k8*_q8/_r8;
+                                                            c5 = -_e8;
+                                                            s5 = -_k8*_q8;
                                                             if (_li10 == 0) _qh4 = ikgen_atan2_(s5, c5);
                                                             _qa5 = _li10 == 0 ? _qh4 : -_qh4;  /* the other root: s5 negated */
-                                                            _m9 = -s5*s5;
-                                                            if (-_m9 < 1e-14) {
+                                                            if (s5*s5 < 1e-14) {
                                                                 {
                                                                     static const double _lv11[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                     const int _ln11 = _cnt;
@@ -1207,13 +1215,19 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     }
                                                                 }
                                                             } else {
-                                                                _c_9 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                                _s_9 = -s5*(-c1*r23 + r13*s1);
+                                                                _c_9 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                                _s_9 = c1*r23 - r13*s1;
                                                                 _n9 = sqrt(_c_9*_c_9 + _s_9*_s_9);
                                                                 if (_n9 > 0.0) {
-                                                                    c4 = _c_9/_n9;
-                                                                    s4 = _s_9/_n9;
-                                                                    _qa4 = ikgen_atan2_(s4, c4);
+                                                                    if (s5 < 0.0) {
+                                                                        c4 = -_c_9/_n9;
+                                                                        s4 = -_s_9/_n9;
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
+                                                                    } else {
+                                                                        c4 = _c_9/_n9;
+                                                                        s4 = _s_9/_n9;
+                                                                        _qa4 = ikgen_atan2_(s4, c4);
+                                                                    }
                                                                     _c_10 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                                     _s_10 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                                     _n10 = _c_10*_c_10 + _s_10*_s_10;
@@ -1244,9 +1258,9 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             }
                                         }
                                     } else {
-                                        _t0 = q3*s2;
-                                        _c_3 = -_t0*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
-                                        _s_3 = -_t0*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
+                                        _t2 = q3*s2;
+                                        _c_3 = -_t2*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
+                                        _s_3 = -_t2*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                                         _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                         if (_n3 > 0.0) {
                                             c1 = _c_3/_n3;
@@ -1266,12 +1280,11 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                     int _li12;
                                                     for (_li12 = 0; _li12 < _ln12; ++_li12) {
                                                         _k4 = _li12 == 0 ? 1.0 : -1.0;
-                                                        c5 = -_e4/_r4;
-                                                        s5 = -_k4*_q4/_r4;
+                                                        c5 = -_e4;
+                                                        s5 = -_k4*_q4;
                                                         if (_li12 == 0) _qh5 = ikgen_atan2_(s5, c5);
                                                         _qa5 = _li12 == 0 ? _qh5 : -_qh5;  /* the other root: s5 negated */
-                                                        _m5 = -s5*s5;
-                                                        if (-_m5 < 1e-14) {
+                                                        if (s5*s5 < 1e-14) {
                                                             {
                                                                 static const double _lv13[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                                                 const int _ln13 = _cnt;
@@ -1281,10 +1294,10 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     c4 = cos(_v5);
                                                                     s4 = sin(_v5);
                                                                     _qa4 = ikgen_atan2_(s4, c4);
-                                                                    _t1 = s2*s4;
-                                                                    _t2 = c2*s4;
-                                                                    _c_7 = _t1*r32 + c1*(-_t2*r12 + c4*r22) + s1*(-_t2*r22 - c4*r12);
-                                                                    _s_7 = _t1*r31 + c1*(-_t2*r11 + c4*r21) + s1*(-_t2*r21 - c4*r11);
+                                                                    _t0 = s2*s4;
+                                                                    _t1 = c2*s4;
+                                                                    _c_7 = _t0*r32 + c1*(-_t1*r12 + c4*r22) + s1*(-_t1*r22 - c4*r12);
+                                                                    _s_7 = _t0*r31 + c1*(-_t1*r11 + c4*r21) + s1*(-_t1*r21 - c4*r11);
                                                                     _n7 = _c_7*_c_7 + _s_7*_s_7;
                                                                     if (_n7 > 0.0) {
                                                                         c6 = _c_7;
@@ -1308,13 +1321,19 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 }
                                                             }
                                                         } else {
-                                                            _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                            _s_5 = -s5*(-c1*r23 + r13*s1);
+                                                            _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                            _s_5 = c1*r23 - r13*s1;
                                                             _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                             if (_n5 > 0.0) {
-                                                                c4 = _c_5/_n5;
-                                                                s4 = _s_5/_n5;
-                                                                _qa4 = ikgen_atan2_(s4, c4);
+                                                                if (s5 < 0.0) {
+                                                                    c4 = -_c_5/_n5;
+                                                                    s4 = -_s_5/_n5;
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
+                                                                } else {
+                                                                    c4 = _c_5/_n5;
+                                                                    s4 = _s_5/_n5;
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
+                                                                }
                                                                 _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                                 _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                                 _n6 = _c_6*_c_6 + _s_6*_s_6;
@@ -1643,12 +1662,12 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
         const double r32 = _tg[9 * STANFORD_IK_SIMD_LANES_ + _l];
         const double r33 = _tg[10 * STANFORD_IK_SIMD_LANES_ + _l];
         const double pz = _tg[11 * STANFORD_IK_SIMD_LANES_ + _l];
-        double _a1 = 0.0, _b1 = 0.0, _e1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, q3 = 0.0, _m2 = 0.0;
-        double _e2 = 0.0, _a2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, c2 = 0.0, s2 = 0.0;
-        double _qa2 = 0.0, _qh1 = 0.0, _m3 = 0.0, _t0 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c1 = 0.0;
-        double s1 = 0.0, _qa1 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0;
-        double s5 = 0.0, _qa5 = 0.0, _qh2 = 0.0, _m5 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c4 = 0.0;
-        double s4 = 0.0, _qa4 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
+        double _a1 = 0.0, _b1 = 0.0, _e1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, q3 = 0.0, _e2 = 0.0;
+        double _a2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
+        double _qh1 = 0.0, _m3 = 0.0, _t2 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c1 = 0.0, s1 = 0.0;
+        double _qa1 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0;
+        double _qa5 = 0.0, _qh2 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
         _a1 = 1.0;
         _b1 = 0.0;
         _e1 = px*(-px + (0.526)*r13) + py*(-py + (0.526)*r23) + pz*(-pz + (0.526)*r33) - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
@@ -1671,8 +1690,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                     (void)_ok4;
                     _k1 = 1.0;
                     q3 = (0.5)*(-_b1 + _k1*_q1)/_a1;
-                    _m2 = q3*q3;
-                    _fbl += (_m2 < 1e-15) ? _ok4 : 0.0;
+                    _fbl += (q3*q3 < 1e-15) ? _ok4 : 0.0;
                     _e2 = -pz + (0.263)*r33;
                     _a2 = -q3;
                     _r2 = _a2*_a2;
@@ -1700,9 +1718,9 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _qa2 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                 _m3 = q3*q3*s2*s2 + 0.023716;
                                 _fbl += (_m3 < 1e-15) ? _ok8 : 0.0;
-                                _t0 = q3*s2;
-                                _c_3 = -_t0*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
-                                _s_3 = -_t0*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
+                                _t2 = q3*s2;
+                                _c_3 = -_t2*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
+                                _s_3 = -_t2*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
                                     const double _ok9 = (_n3 > 0.0) ? _ok8 : 0.0;
@@ -1730,27 +1748,38 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 const double _ok13 = _ok10;
                                                 (void)_ok13;
                                                 _k4 = 1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok13 : 0.0;
-                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                _s_5 = -s5*(-c1*r23 + r13*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok13 : 0.0;
+                                                _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                _s_5 = c1*r23 - r13*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
                                                     const double _ok14 = (_n5 > 0.0) ? _ok13 : 0.0;
                                                     (void)_ok14;
-                                                    c4 = _c_5/_n5;
-                                                    s4 = _s_5/_n5;
-                                                    _qa4 = ikgen_atan2v_(s4, c4);
+                                                    {
+                                                        const double _sel15 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv16 = -_c_5/_n5;
+                                                        c4 = _sel15 != 0.0 ? _sv16 : c4;
+                                                        const double _sv17 = -_s_5/_n5;
+                                                        s4 = _sel15 != 0.0 ? _sv17 : s4;
+                                                        const double _sv18 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel15 != 0.0 ? _sv18 : _qa4;
+                                                        const double _sv19 = _c_5/_n5;
+                                                        c4 = _sel15 != 0.0 ? c4 : _sv19;
+                                                        const double _sv20 = _s_5/_n5;
+                                                        s4 = _sel15 != 0.0 ? s4 : _sv20;
+                                                        const double _sv21 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel15 != 0.0 ? _qa4 : _sv21;
+                                                    }
                                                     _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                     _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok15 = (_n6 > 0.0) ? _ok14 : 0.0;
-                                                        (void)_ok15;
+                                                        const double _ok22 = (_n6 > 0.0) ? _ok14 : 0.0;
+                                                        (void)_ok22;
                                                         c6 = _c_6;
                                                         s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
@@ -1760,37 +1789,48 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(0 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(0 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(0 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[0 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok15 : 0.0;
+                                                        _ok[0 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok22 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
                                                 const int _li3 = 1;
                                                 (void)_li3;
-                                                const double _ok16 = _mg3;
-                                                (void)_ok16;
+                                                const double _ok23 = _mg3;
+                                                (void)_ok23;
                                                 _k4 = -1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok16 : 0.0;
-                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                _s_5 = -s5*(-c1*r23 + r13*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok23 : 0.0;
+                                                _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                _s_5 = c1*r23 - r13*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok17 = (_n5 > 0.0) ? _ok16 : 0.0;
-                                                    (void)_ok17;
-                                                    c4 = _c_5/_n5;
-                                                    s4 = _s_5/_n5;
-                                                    _qa4 = ikgen_atan2v_(s4, c4);
+                                                    const double _ok24 = (_n5 > 0.0) ? _ok23 : 0.0;
+                                                    (void)_ok24;
+                                                    {
+                                                        const double _sel25 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv26 = -_c_5/_n5;
+                                                        c4 = _sel25 != 0.0 ? _sv26 : c4;
+                                                        const double _sv27 = -_s_5/_n5;
+                                                        s4 = _sel25 != 0.0 ? _sv27 : s4;
+                                                        const double _sv28 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel25 != 0.0 ? _sv28 : _qa4;
+                                                        const double _sv29 = _c_5/_n5;
+                                                        c4 = _sel25 != 0.0 ? c4 : _sv29;
+                                                        const double _sv30 = _s_5/_n5;
+                                                        s4 = _sel25 != 0.0 ? s4 : _sv30;
+                                                        const double _sv31 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel25 != 0.0 ? _qa4 : _sv31;
+                                                    }
                                                     _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                     _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok18 = (_n6 > 0.0) ? _ok17 : 0.0;
-                                                        (void)_ok18;
+                                                        const double _ok32 = (_n6 > 0.0) ? _ok24 : 0.0;
+                                                        (void)_ok32;
                                                         c6 = _c_6;
                                                         s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
@@ -1800,7 +1840,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[1 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok18 : 0.0;
+                                                        _ok[1 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok32 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1811,22 +1851,22 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                             {
                                 const int _li2 = 1;
                                 (void)_li2;
-                                const double _ok19 = _mg2;
-                                (void)_ok19;
+                                const double _ok33 = _mg2;
+                                (void)_ok33;
                                 _k2 = -1.0;
                                 c2 = _a2*_e2/_r2;
                                 s2 = _a2*_k2*_q2/_r2;
                                 if (_li2 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                                 _qa2 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                 _m3 = q3*q3*s2*s2 + 0.023716;
-                                _fbl += (_m3 < 1e-15) ? _ok19 : 0.0;
-                                _t0 = q3*s2;
-                                _c_3 = -_t0*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
-                                _s_3 = -_t0*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
+                                _fbl += (_m3 < 1e-15) ? _ok33 : 0.0;
+                                _t2 = q3*s2;
+                                _c_3 = -_t2*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
+                                _s_3 = -_t2*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok20 = (_n3 > 0.0) ? _ok19 : 0.0;
-                                    (void)_ok20;
+                                    const double _ok34 = (_n3 > 0.0) ? _ok33 : 0.0;
+                                    (void)_ok34;
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
@@ -1834,43 +1874,54 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok21 = (_d4 >= -_grel*_r4) ? _ok20 : 0.0;
-                                        (void)_ok21;
+                                        const double _ok35 = (_d4 >= -_grel*_r4) ? _ok34 : 0.0;
+                                        (void)_ok35;
                                         {
-                                            const double _sel22 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel22 != 0.0 ? 0.0 : _q4;
-                                            const double _sv23 = sqrt(_d4);
-                                            _q4 = _sel22 != 0.0 ? _q4 : _sv23;
+                                            const double _sel36 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel36 != 0.0 ? 0.0 : _q4;
+                                            const double _sv37 = sqrt(_d4);
+                                            _q4 = _sel36 != 0.0 ? _q4 : _sv37;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok21;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok35;  /* a double root: one copy */
                                             {
                                                 const int _li3 = 0;
                                                 (void)_li3;
-                                                const double _ok24 = _ok21;
-                                                (void)_ok24;
+                                                const double _ok38 = _ok35;
+                                                (void)_ok38;
                                                 _k4 = 1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok24 : 0.0;
-                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                _s_5 = -s5*(-c1*r23 + r13*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok38 : 0.0;
+                                                _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                _s_5 = c1*r23 - r13*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok25 = (_n5 > 0.0) ? _ok24 : 0.0;
-                                                    (void)_ok25;
-                                                    c4 = _c_5/_n5;
-                                                    s4 = _s_5/_n5;
-                                                    _qa4 = ikgen_atan2v_(s4, c4);
+                                                    const double _ok39 = (_n5 > 0.0) ? _ok38 : 0.0;
+                                                    (void)_ok39;
+                                                    {
+                                                        const double _sel40 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv41 = -_c_5/_n5;
+                                                        c4 = _sel40 != 0.0 ? _sv41 : c4;
+                                                        const double _sv42 = -_s_5/_n5;
+                                                        s4 = _sel40 != 0.0 ? _sv42 : s4;
+                                                        const double _sv43 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel40 != 0.0 ? _sv43 : _qa4;
+                                                        const double _sv44 = _c_5/_n5;
+                                                        c4 = _sel40 != 0.0 ? c4 : _sv44;
+                                                        const double _sv45 = _s_5/_n5;
+                                                        s4 = _sel40 != 0.0 ? s4 : _sv45;
+                                                        const double _sv46 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel40 != 0.0 ? _qa4 : _sv46;
+                                                    }
                                                     _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                     _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok26 = (_n6 > 0.0) ? _ok25 : 0.0;
-                                                        (void)_ok26;
+                                                        const double _ok47 = (_n6 > 0.0) ? _ok39 : 0.0;
+                                                        (void)_ok47;
                                                         c6 = _c_6;
                                                         s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
@@ -1880,37 +1931,48 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(2 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(2 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(2 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[2 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok26 : 0.0;
+                                                        _ok[2 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok47 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
                                                 const int _li3 = 1;
                                                 (void)_li3;
-                                                const double _ok27 = _mg3;
-                                                (void)_ok27;
+                                                const double _ok48 = _mg3;
+                                                (void)_ok48;
                                                 _k4 = -1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok27 : 0.0;
-                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                _s_5 = -s5*(-c1*r23 + r13*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok48 : 0.0;
+                                                _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                _s_5 = c1*r23 - r13*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok28 = (_n5 > 0.0) ? _ok27 : 0.0;
-                                                    (void)_ok28;
-                                                    c4 = _c_5/_n5;
-                                                    s4 = _s_5/_n5;
-                                                    _qa4 = ikgen_atan2v_(s4, c4);
+                                                    const double _ok49 = (_n5 > 0.0) ? _ok48 : 0.0;
+                                                    (void)_ok49;
+                                                    {
+                                                        const double _sel50 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv51 = -_c_5/_n5;
+                                                        c4 = _sel50 != 0.0 ? _sv51 : c4;
+                                                        const double _sv52 = -_s_5/_n5;
+                                                        s4 = _sel50 != 0.0 ? _sv52 : s4;
+                                                        const double _sv53 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel50 != 0.0 ? _sv53 : _qa4;
+                                                        const double _sv54 = _c_5/_n5;
+                                                        c4 = _sel50 != 0.0 ? c4 : _sv54;
+                                                        const double _sv55 = _s_5/_n5;
+                                                        s4 = _sel50 != 0.0 ? s4 : _sv55;
+                                                        const double _sv56 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel50 != 0.0 ? _qa4 : _sv56;
+                                                    }
                                                     _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                     _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok29 = (_n6 > 0.0) ? _ok28 : 0.0;
-                                                        (void)_ok29;
+                                                        const double _ok57 = (_n6 > 0.0) ? _ok49 : 0.0;
+                                                        (void)_ok57;
                                                         c6 = _c_6;
                                                         s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
@@ -1920,7 +1982,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[3 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok29 : 0.0;
+                                                        _ok[3 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok57 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1934,46 +1996,45 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                 {
                     const int _li1 = 1;
                     (void)_li1;
-                    const double _ok30 = _mg1;
-                    (void)_ok30;
+                    const double _ok58 = _mg1;
+                    (void)_ok58;
                     _k1 = -1.0;
                     q3 = (0.5)*(-_b1 + _k1*_q1)/_a1;
-                    _m2 = q3*q3;
-                    _fbl += (_m2 < 1e-15) ? _ok30 : 0.0;
+                    _fbl += (q3*q3 < 1e-15) ? _ok58 : 0.0;
                     _e2 = -pz + (0.263)*r33;
                     _a2 = -q3;
                     _r2 = _a2*_a2;
                     _d2 = -_e2*_e2 + _r2;
                     {
-                        const double _ok31 = (_d2 >= -_grel*_r2) ? _ok30 : 0.0;
-                        (void)_ok31;
+                        const double _ok59 = (_d2 >= -_grel*_r2) ? _ok58 : 0.0;
+                        (void)_ok59;
                         {
-                            const double _sel32 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                            _q2 = _sel32 != 0.0 ? 0.0 : _q2;
-                            const double _sv33 = sqrt(_d2);
-                            _q2 = _sel32 != 0.0 ? _q2 : _sv33;
+                            const double _sel60 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                            _q2 = _sel60 != 0.0 ? 0.0 : _q2;
+                            const double _sv61 = sqrt(_d2);
+                            _q2 = _sel60 != 0.0 ? _q2 : _sv61;
                         }
                         {
-                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok31;  /* a double root: one copy */
+                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok59;  /* a double root: one copy */
                             {
                                 const int _li2 = 0;
                                 (void)_li2;
-                                const double _ok34 = _ok31;
-                                (void)_ok34;
+                                const double _ok62 = _ok59;
+                                (void)_ok62;
                                 _k2 = 1.0;
                                 c2 = _a2*_e2/_r2;
                                 s2 = _a2*_k2*_q2/_r2;
                                 if (_li2 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                                 _qa2 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                 _m3 = q3*q3*s2*s2 + 0.023716;
-                                _fbl += (_m3 < 1e-15) ? _ok34 : 0.0;
-                                _t0 = q3*s2;
-                                _c_3 = -_t0*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
-                                _s_3 = -_t0*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
+                                _fbl += (_m3 < 1e-15) ? _ok62 : 0.0;
+                                _t2 = q3*s2;
+                                _c_3 = -_t2*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
+                                _s_3 = -_t2*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok35 = (_n3 > 0.0) ? _ok34 : 0.0;
-                                    (void)_ok35;
+                                    const double _ok63 = (_n3 > 0.0) ? _ok62 : 0.0;
+                                    (void)_ok63;
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
@@ -1981,43 +2042,54 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok36 = (_d4 >= -_grel*_r4) ? _ok35 : 0.0;
-                                        (void)_ok36;
+                                        const double _ok64 = (_d4 >= -_grel*_r4) ? _ok63 : 0.0;
+                                        (void)_ok64;
                                         {
-                                            const double _sel37 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel37 != 0.0 ? 0.0 : _q4;
-                                            const double _sv38 = sqrt(_d4);
-                                            _q4 = _sel37 != 0.0 ? _q4 : _sv38;
+                                            const double _sel65 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel65 != 0.0 ? 0.0 : _q4;
+                                            const double _sv66 = sqrt(_d4);
+                                            _q4 = _sel65 != 0.0 ? _q4 : _sv66;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok36;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok64;  /* a double root: one copy */
                                             {
                                                 const int _li3 = 0;
                                                 (void)_li3;
-                                                const double _ok39 = _ok36;
-                                                (void)_ok39;
+                                                const double _ok67 = _ok64;
+                                                (void)_ok67;
                                                 _k4 = 1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok39 : 0.0;
-                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                _s_5 = -s5*(-c1*r23 + r13*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok67 : 0.0;
+                                                _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                _s_5 = c1*r23 - r13*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok40 = (_n5 > 0.0) ? _ok39 : 0.0;
-                                                    (void)_ok40;
-                                                    c4 = _c_5/_n5;
-                                                    s4 = _s_5/_n5;
-                                                    _qa4 = ikgen_atan2v_(s4, c4);
+                                                    const double _ok68 = (_n5 > 0.0) ? _ok67 : 0.0;
+                                                    (void)_ok68;
+                                                    {
+                                                        const double _sel69 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv70 = -_c_5/_n5;
+                                                        c4 = _sel69 != 0.0 ? _sv70 : c4;
+                                                        const double _sv71 = -_s_5/_n5;
+                                                        s4 = _sel69 != 0.0 ? _sv71 : s4;
+                                                        const double _sv72 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel69 != 0.0 ? _sv72 : _qa4;
+                                                        const double _sv73 = _c_5/_n5;
+                                                        c4 = _sel69 != 0.0 ? c4 : _sv73;
+                                                        const double _sv74 = _s_5/_n5;
+                                                        s4 = _sel69 != 0.0 ? s4 : _sv74;
+                                                        const double _sv75 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel69 != 0.0 ? _qa4 : _sv75;
+                                                    }
                                                     _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                     _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok41 = (_n6 > 0.0) ? _ok40 : 0.0;
-                                                        (void)_ok41;
+                                                        const double _ok76 = (_n6 > 0.0) ? _ok68 : 0.0;
+                                                        (void)_ok76;
                                                         c6 = _c_6;
                                                         s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
@@ -2027,37 +2099,48 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(4 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(4 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(4 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[4 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok41 : 0.0;
+                                                        _ok[4 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok76 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
                                                 const int _li3 = 1;
                                                 (void)_li3;
-                                                const double _ok42 = _mg3;
-                                                (void)_ok42;
+                                                const double _ok77 = _mg3;
+                                                (void)_ok77;
                                                 _k4 = -1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok42 : 0.0;
-                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                _s_5 = -s5*(-c1*r23 + r13*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok77 : 0.0;
+                                                _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                _s_5 = c1*r23 - r13*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok43 = (_n5 > 0.0) ? _ok42 : 0.0;
-                                                    (void)_ok43;
-                                                    c4 = _c_5/_n5;
-                                                    s4 = _s_5/_n5;
-                                                    _qa4 = ikgen_atan2v_(s4, c4);
+                                                    const double _ok78 = (_n5 > 0.0) ? _ok77 : 0.0;
+                                                    (void)_ok78;
+                                                    {
+                                                        const double _sel79 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv80 = -_c_5/_n5;
+                                                        c4 = _sel79 != 0.0 ? _sv80 : c4;
+                                                        const double _sv81 = -_s_5/_n5;
+                                                        s4 = _sel79 != 0.0 ? _sv81 : s4;
+                                                        const double _sv82 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel79 != 0.0 ? _sv82 : _qa4;
+                                                        const double _sv83 = _c_5/_n5;
+                                                        c4 = _sel79 != 0.0 ? c4 : _sv83;
+                                                        const double _sv84 = _s_5/_n5;
+                                                        s4 = _sel79 != 0.0 ? s4 : _sv84;
+                                                        const double _sv85 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel79 != 0.0 ? _qa4 : _sv85;
+                                                    }
                                                     _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                     _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok44 = (_n6 > 0.0) ? _ok43 : 0.0;
-                                                        (void)_ok44;
+                                                        const double _ok86 = (_n6 > 0.0) ? _ok78 : 0.0;
+                                                        (void)_ok86;
                                                         c6 = _c_6;
                                                         s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
@@ -2067,7 +2150,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[5 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok44 : 0.0;
+                                                        _ok[5 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok86 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2078,22 +2161,22 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                             {
                                 const int _li2 = 1;
                                 (void)_li2;
-                                const double _ok45 = _mg2;
-                                (void)_ok45;
+                                const double _ok87 = _mg2;
+                                (void)_ok87;
                                 _k2 = -1.0;
                                 c2 = _a2*_e2/_r2;
                                 s2 = _a2*_k2*_q2/_r2;
                                 if (_li2 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                                 _qa2 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                 _m3 = q3*q3*s2*s2 + 0.023716;
-                                _fbl += (_m3 < 1e-15) ? _ok45 : 0.0;
-                                _t0 = q3*s2;
-                                _c_3 = -_t0*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
-                                _s_3 = -_t0*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
+                                _fbl += (_m3 < 1e-15) ? _ok87 : 0.0;
+                                _t2 = q3*s2;
+                                _c_3 = -_t2*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
+                                _s_3 = -_t2*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok46 = (_n3 > 0.0) ? _ok45 : 0.0;
-                                    (void)_ok46;
+                                    const double _ok88 = (_n3 > 0.0) ? _ok87 : 0.0;
+                                    (void)_ok88;
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
@@ -2101,43 +2184,54 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok47 = (_d4 >= -_grel*_r4) ? _ok46 : 0.0;
-                                        (void)_ok47;
+                                        const double _ok89 = (_d4 >= -_grel*_r4) ? _ok88 : 0.0;
+                                        (void)_ok89;
                                         {
-                                            const double _sel48 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel48 != 0.0 ? 0.0 : _q4;
-                                            const double _sv49 = sqrt(_d4);
-                                            _q4 = _sel48 != 0.0 ? _q4 : _sv49;
+                                            const double _sel90 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel90 != 0.0 ? 0.0 : _q4;
+                                            const double _sv91 = sqrt(_d4);
+                                            _q4 = _sel90 != 0.0 ? _q4 : _sv91;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok47;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok89;  /* a double root: one copy */
                                             {
                                                 const int _li3 = 0;
                                                 (void)_li3;
-                                                const double _ok50 = _ok47;
-                                                (void)_ok50;
+                                                const double _ok92 = _ok89;
+                                                (void)_ok92;
                                                 _k4 = 1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok50 : 0.0;
-                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                _s_5 = -s5*(-c1*r23 + r13*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok92 : 0.0;
+                                                _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                _s_5 = c1*r23 - r13*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok51 = (_n5 > 0.0) ? _ok50 : 0.0;
-                                                    (void)_ok51;
-                                                    c4 = _c_5/_n5;
-                                                    s4 = _s_5/_n5;
-                                                    _qa4 = ikgen_atan2v_(s4, c4);
+                                                    const double _ok93 = (_n5 > 0.0) ? _ok92 : 0.0;
+                                                    (void)_ok93;
+                                                    {
+                                                        const double _sel94 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv95 = -_c_5/_n5;
+                                                        c4 = _sel94 != 0.0 ? _sv95 : c4;
+                                                        const double _sv96 = -_s_5/_n5;
+                                                        s4 = _sel94 != 0.0 ? _sv96 : s4;
+                                                        const double _sv97 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel94 != 0.0 ? _sv97 : _qa4;
+                                                        const double _sv98 = _c_5/_n5;
+                                                        c4 = _sel94 != 0.0 ? c4 : _sv98;
+                                                        const double _sv99 = _s_5/_n5;
+                                                        s4 = _sel94 != 0.0 ? s4 : _sv99;
+                                                        const double _sv100 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel94 != 0.0 ? _qa4 : _sv100;
+                                                    }
                                                     _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                     _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok52 = (_n6 > 0.0) ? _ok51 : 0.0;
-                                                        (void)_ok52;
+                                                        const double _ok101 = (_n6 > 0.0) ? _ok93 : 0.0;
+                                                        (void)_ok101;
                                                         c6 = _c_6;
                                                         s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
@@ -2147,37 +2241,48 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(6 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(6 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(6 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[6 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok52 : 0.0;
+                                                        _ok[6 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok101 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
                                                 const int _li3 = 1;
                                                 (void)_li3;
-                                                const double _ok53 = _mg3;
-                                                (void)_ok53;
+                                                const double _ok102 = _mg3;
+                                                (void)_ok102;
                                                 _k4 = -1.0;
-                                                c5 = -_e4/_r4;
-                                                s5 = -_k4*_q4/_r4;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
                                                 if (_li3 == 0) _qh2 = ikgen_atan2v_(s5, c5);
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                _m5 = -s5*s5;
-                                                _fbl += (-_m5 < 1e-14) ? _ok53 : 0.0;
-                                                _c_5 = -s5*(c2*(-c1*r13 - r23*s1) + r33*s2);
-                                                _s_5 = -s5*(-c1*r23 + r13*s1);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok102 : 0.0;
+                                                _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                                _s_5 = c1*r23 - r13*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok54 = (_n5 > 0.0) ? _ok53 : 0.0;
-                                                    (void)_ok54;
-                                                    c4 = _c_5/_n5;
-                                                    s4 = _s_5/_n5;
-                                                    _qa4 = ikgen_atan2v_(s4, c4);
+                                                    const double _ok103 = (_n5 > 0.0) ? _ok102 : 0.0;
+                                                    (void)_ok103;
+                                                    {
+                                                        const double _sel104 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv105 = -_c_5/_n5;
+                                                        c4 = _sel104 != 0.0 ? _sv105 : c4;
+                                                        const double _sv106 = -_s_5/_n5;
+                                                        s4 = _sel104 != 0.0 ? _sv106 : s4;
+                                                        const double _sv107 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel104 != 0.0 ? _sv107 : _qa4;
+                                                        const double _sv108 = _c_5/_n5;
+                                                        c4 = _sel104 != 0.0 ? c4 : _sv108;
+                                                        const double _sv109 = _s_5/_n5;
+                                                        s4 = _sel104 != 0.0 ? s4 : _sv109;
+                                                        const double _sv110 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel104 != 0.0 ? _qa4 : _sv110;
+                                                    }
                                                     _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                     _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok55 = (_n6 > 0.0) ? _ok54 : 0.0;
-                                                        (void)_ok55;
+                                                        const double _ok111 = (_n6 > 0.0) ? _ok103 : 0.0;
+                                                        (void)_ok111;
                                                         c6 = _c_6;
                                                         s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
@@ -2187,7 +2292,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[7 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok55 : 0.0;
+                                                        _ok[7 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok111 : 0.0;
                                                     }
                                                 }
                                             }

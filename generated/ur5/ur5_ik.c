@@ -982,16 +982,16 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
         const double pz = _tgt[11];
         double _m1 = 0.0, _e1 = 0.0, _a1 = 0.0, _b1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0;
         double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m3 = 0.0, _v3 = 0.0, c234 = 0.0, s234 = 0.0;
-        double _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t11 = 0.0, _t12 = 0.0;
+        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _v3 = 0.0, c234 = 0.0, s234 = 0.0, _c_9 = 0.0;
+        double _s_9 = 0.0, _n9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0;
         double _e10 = 0.0, _r10 = 0.0, _d10 = 0.0, _q10 = 0.0, _k10 = 0.0, c3 = 0.0, s3 = 0.0;
         double _qa3 = 0.0, _qh2 = 0.0, _m11 = 0.0, _v11 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _t19 = 0.0, _t20 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t13 = 0.0, _t14 = 0.0;
-        double _t15 = 0.0, _t16 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _t17 = 0.0, _t18 = 0.0;
+        double _t20 = 0.0, _t21 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t16 = 0.0, _t17 = 0.0;
+        double _t18 = 0.0, _t19 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _t14 = 0.0, _t15 = 0.0;
         double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _t0 = 0.0;
         double _t1 = 0.0, _t2 = 0.0, _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0, _qh3 = 0.0;
-        double _m6 = 0.0, _v6 = 0.0, _t9 = 0.0, _t10 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0;
-        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, _t7 = 0.0, _t8 = 0.0;
+        double _m6 = 0.0, _v6 = 0.0, _t9 = 0.0, _t10 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0;
+        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, _t3 = 0.0, _t4 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _m1 = px*(px - 0.1646*r13) + py*(py - 0.1646*r23) + (0.00677329)*r13*r13 + (0.00677329)*r23*r23;
         if (_m1 < 1e-14) {
@@ -1030,12 +1030,11 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                 int _li2;
                                 for (_li2 = 0; _li2 < _ln2; ++_li2) {
                                     _k2 = _li2 == 0 ? 1.0 : -1.0;
-                                    c5 = -_e2/_r2;
-                                    s5 = -_k2*_q2/_r2;
+                                    c5 = -_e2;
+                                    s5 = -_k2*_q2;
                                     if (_li2 == 0) _qh1 = ikgen_atan2_(s5, c5);
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                    _m3 = -s5*s5;
-                                    if (-_m3 < 1e-14) {
+                                    if (s5*s5 < 1e-14) {
                                         {
                                             static const double _lv3[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                             const int _ln3 = _cnt;
@@ -1053,7 +1052,8 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                     _qa6 = ikgen_atan2_(s6, c6);
                                                     _t11 = (0.1893)*s234;
                                                     _t12 = py*s1;
-                                                    _e10 = c1*(c1*(px*px - py*py) + px*(-_t11 + 2.0*_t12)) - 0.0168777987*c234 - 0.00677329*c5*c5 + py*(-_t11*s1 + py) + pz*((0.1893)*c234 + pz - 0.178318) + s5*(c234*((0.1646)*_t12 + (0.1646)*c1*px) + s234*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
+                                                    _t13 = (0.1646)*c234;
+                                                    _e10 = c1*(c1*(px*px - py*py) + px*(-_t11 + 2.0*_t12 + _t13*s5)) - 0.0168777987*c234 - 0.00677329*c5*c5 + py*(-_t11*s1 + py) + pz*((0.1893)*c234 + pz - 0.178318) + s5*(_t12*_t13 + s234*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
                                                     _r10 = 0.11116389515625;
                                                     _d10 = -_e10*_e10 + _r10;
                                                     if (_d10 >= -_grel*_r10) {
@@ -1067,8 +1067,8 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                             int _li4;
                                                             for (_li4 = 0; _li4 < _ln4; ++_li4) {
                                                                 _k10 = _li4 == 0 ? 1.0 : -1.0;
-                                                                c3 = (0.3334125)*_e10/_r10;
-                                                                s3 = (0.3334125)*_k10*_q10/_r10;
+                                                                c3 = (2.99928766917857)*_e10;
+                                                                s3 = (2.99928766917857)*_k10*_q10;
                                                                 if (_li4 == 0) _qh2 = ikgen_atan2_(s3, c3);
                                                                 _qa3 = _li4 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                                 _m11 = -0.3334125*c3 - 0.3344850625;
@@ -1082,10 +1082,10 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                                             c2 = cos(_v11);
                                                                             s2 = sin(_v11);
                                                                             _qa2 = ikgen_atan2_(s2, c2);
-                                                                            _t19 = c2*c234 + s2*s234;
-                                                                            _t20 = c2*s234 - c234*s2;
-                                                                            c4 = _t19*c3 + _t20*s3;
-                                                                            s4 = -_t19*s3 + _t20*c3;
+                                                                            _t20 = c2*c234 + s2*s234;
+                                                                            _t21 = c2*s234 - c234*s2;
+                                                                            c4 = _t20*c3 + _t21*s3;
+                                                                            s4 = -_t20*s3 + _t21*c3;
                                                                             _qa4 = ikgen_atan2_(s4, c4);
                                                                             if (_cnt < UR5_IK_RAW_MAX_) {
                                                                                 double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
@@ -1104,21 +1104,21 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                                         }
                                                                     }
                                                                 } else {
-                                                                    _t13 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                                    _t14 = (0.39225)*s3;
-                                                                    _t15 = (0.39225)*c3 + 0.425;
-                                                                    _t16 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                                    _c_11 = _t13*_t14 + _t15*_t16;
-                                                                    _s_11 = _t13*_t15 - _t14*_t16;
+                                                                    _t16 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                                    _t17 = (0.39225)*s3;
+                                                                    _t18 = (0.39225)*c3 + 0.425;
+                                                                    _t19 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                                    _c_11 = _t16*_t17 + _t18*_t19;
+                                                                    _s_11 = _t16*_t18 - _t17*_t19;
                                                                     _n11 = sqrt(_c_11*_c_11 + _s_11*_s_11);
                                                                     if (_n11 > 0.0) {
                                                                         c2 = _c_11/_n11;
                                                                         s2 = _s_11/_n11;
                                                                         _qa2 = ikgen_atan2_(s2, c2);
-                                                                        _t17 = c234*c3 + s234*s3;
-                                                                        _t18 = -c234*s3 + c3*s234;
-                                                                        c4 = _t17*c2 + _t18*s2;
-                                                                        s4 = -_t17*s2 + _t18*c2;
+                                                                        _t14 = c234*c3 + s234*s3;
+                                                                        _t15 = -c234*s3 + c3*s234;
+                                                                        c4 = _t14*c2 + _t15*s2;
+                                                                        s4 = -_t14*s2 + _t15*c2;
                                                                         _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < UR5_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
@@ -1143,12 +1143,17 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                             }
                                         }
                                     } else {
-                                        _c_3 = s5*(-c1*r13 - r23*s1);
-                                        _s_3 = -r33*s5;
+                                        _c_3 = -c1*r13 - r23*s1;
+                                        _s_3 = -r33;
                                         _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                         if (_n3 > 0.0) {
-                                            c234 = _c_3/_n3;
-                                            s234 = _s_3/_n3;
+                                            if (s5 < 0.0) {
+                                                c234 = -_c_3/_n3;
+                                                s234 = -_s_3/_n3;
+                                            } else {
+                                                c234 = _c_3/_n3;
+                                                s234 = _s_3/_n3;
+                                            }
                                             _c_4 = c234*r32 + s234*(-c1*r12 - r22*s1);
                                             _s_4 = c234*r31 + s234*(-c1*r11 - r21*s1);
                                             _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
@@ -1157,9 +1162,9 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                 s6 = _s_4/_n4;
                                                 _qa6 = ikgen_atan2_(s6, c6);
                                                 _t0 = py*py;
-                                                _t1 = c1*px;
-                                                _t2 = py*s1;
-                                                _e5 = _t0 + c1*(2.0*_t2*px + c1*(-_t0 + px*px)) + c234*((0.1893)*pz + s5*((0.1646)*_t1 + (0.1646)*_t2) - 0.0168777987) - 0.00677329*c5*c5 + pz*(pz - 0.178318) + s234*(-0.1893*_t1 - 0.1893*_t2 + s5*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
+                                                _t1 = py*s1;
+                                                _t2 = (0.1646)*s5;
+                                                _e5 = _t0 + c1*(c1*(-_t0 + px*px) + px*(2.0*_t1 + _t2*c234 - 0.1893*s234)) + c234*(_t1*_t2 + (0.1893)*pz - 0.0168777987) - 0.00677329*c5*c5 + pz*(pz - 0.178318) + s234*(-0.1893*_t1 + s5*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
                                                 _r5 = 0.11116389515625;
                                                 _d5 = -_e5*_e5 + _r5;
                                                 if (_d5 >= -_grel*_r5) {
@@ -1173,8 +1178,8 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                         int _li6;
                                                         for (_li6 = 0; _li6 < _ln6; ++_li6) {
                                                             _k5 = _li6 == 0 ? 1.0 : -1.0;
-                                                            c3 = (0.3334125)*_e5/_r5;
-                                                            s3 = (0.3334125)*_k5*_q5/_r5;
+                                                            c3 = (2.99928766917857)*_e5;
+                                                            s3 = (2.99928766917857)*_k5*_q5;
                                                             if (_li6 == 0) _qh3 = ikgen_atan2_(s3, c3);
                                                             _qa3 = _li6 == 0 ? _qh3 : -_qh3;  /* the other root: s3 negated */
                                                             _m6 = -0.3334125*c3 - 0.3344850625;
@@ -1210,21 +1215,21 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                                     }
                                                                 }
                                                             } else {
-                                                                _t3 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                                _t4 = (0.39225)*s3;
-                                                                _t5 = (0.39225)*c3 + 0.425;
-                                                                _t6 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                                _c_6 = _t3*_t4 + _t5*_t6;
-                                                                _s_6 = _t3*_t5 - _t4*_t6;
+                                                                _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                                _t6 = (0.39225)*s3;
+                                                                _t7 = (0.39225)*c3 + 0.425;
+                                                                _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                                _c_6 = _t5*_t6 + _t7*_t8;
+                                                                _s_6 = _t5*_t7 - _t6*_t8;
                                                                 _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                                 if (_n6 > 0.0) {
                                                                     c2 = _c_6/_n6;
                                                                     s2 = _s_6/_n6;
                                                                     _qa2 = ikgen_atan2_(s2, c2);
-                                                                    _t7 = c234*c3 + s234*s3;
-                                                                    _t8 = -c234*s3 + c3*s234;
-                                                                    c4 = _t7*c2 + _t8*s2;
-                                                                    s4 = -_t7*s2 + _t8*c2;
+                                                                    _t3 = c234*c3 + s234*s3;
+                                                                    _t4 = -c234*s3 + c3*s234;
+                                                                    c4 = _t3*c2 + _t4*s2;
+                                                                    s4 = -_t3*s2 + _t4*c2;
                                                                     _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < UR5_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
@@ -1549,12 +1554,12 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
         const double pz = _tg[11 * UR5_IK_SIMD_LANES_ + _l];
         double _m1 = 0.0, _e1 = 0.0, _a1 = 0.0, _b1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0;
         double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
-        double c234 = 0.0, s234 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
-        double _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0;
-        double c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _qh2 = 0.0, _m6 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0;
-        double _t6 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t7 = 0.0;
-        double _t8 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c234 = 0.0;
+        double s234 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t0 = 0.0;
+        double _t1 = 0.0, _t2 = 0.0, _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0, c3 = 0.0;
+        double s3 = 0.0, _qa3 = 0.0, _qh2 = 0.0, _m6 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0;
+        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t3 = 0.0, _t4 = 0.0;
+        double c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
         _m1 = px*(px - 0.1646*r13) + py*(py - 0.1646*r23) + (0.00677329)*r13*r13 + (0.00677329)*r23*r23;
         {
             const double _ok1 = (_m1 < 1e-14) ? 0.0 : _ok0;
@@ -1604,75 +1609,83 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                     const double _ok9 = _ok6;
                                     (void)_ok9;
                                     _k2 = 1.0;
-                                    c5 = -_e2/_r2;
-                                    s5 = -_k2*_q2/_r2;
+                                    c5 = -_e2;
+                                    s5 = -_k2*_q2;
                                     if (_li2 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                    _m3 = -s5*s5;
-                                    _fbl += (-_m3 < 1e-14) ? _ok9 : 0.0;
-                                    _c_3 = s5*(-c1*r13 - r23*s1);
-                                    _s_3 = -r33*s5;
+                                    _fbl += (s5*s5 < 1e-14) ? _ok9 : 0.0;
+                                    _c_3 = -c1*r13 - r23*s1;
+                                    _s_3 = -r33;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
                                         const double _ok10 = (_n3 > 0.0) ? _ok9 : 0.0;
                                         (void)_ok10;
-                                        c234 = _c_3/_n3;
-                                        s234 = _s_3/_n3;
+                                        {
+                                            const double _sel11 = (s5 < 0.0) ? 1.0 : 0.0;
+                                            const double _sv12 = -_c_3/_n3;
+                                            c234 = _sel11 != 0.0 ? _sv12 : c234;
+                                            const double _sv13 = -_s_3/_n3;
+                                            s234 = _sel11 != 0.0 ? _sv13 : s234;
+                                            const double _sv14 = _c_3/_n3;
+                                            c234 = _sel11 != 0.0 ? c234 : _sv14;
+                                            const double _sv15 = _s_3/_n3;
+                                            s234 = _sel11 != 0.0 ? s234 : _sv15;
+                                        }
                                         _c_4 = c234*r32 + s234*(-c1*r12 - r22*s1);
                                         _s_4 = c234*r31 + s234*(-c1*r11 - r21*s1);
                                         _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
                                         {
-                                            const double _ok11 = (_n4 > 0.0) ? _ok10 : 0.0;
-                                            (void)_ok11;
+                                            const double _ok16 = (_n4 > 0.0) ? _ok10 : 0.0;
+                                            (void)_ok16;
                                             c6 = _c_4/_n4;
                                             s6 = _s_4/_n4;
                                             _qa6 = ikgen_atan2v_(s6, c6);
                                             _t0 = py*py;
-                                            _t1 = c1*px;
-                                            _t2 = py*s1;
-                                            _e5 = _t0 + c1*(2.0*_t2*px + c1*(-_t0 + px*px)) + c234*((0.1893)*pz + s5*((0.1646)*_t1 + (0.1646)*_t2) - 0.0168777987) - 0.00677329*c5*c5 + pz*(pz - 0.178318) + s234*(-0.1893*_t1 - 0.1893*_t2 + s5*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
+                                            _t1 = py*s1;
+                                            _t2 = (0.1646)*s5;
+                                            _e5 = _t0 + c1*(c1*(-_t0 + px*px) + px*(2.0*_t1 + _t2*c234 - 0.1893*s234)) + c234*(_t1*_t2 + (0.1893)*pz - 0.0168777987) - 0.00677329*c5*c5 + pz*(pz - 0.178318) + s234*(-0.1893*_t1 + s5*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
                                             _r5 = 0.11116389515625;
                                             _d5 = -_e5*_e5 + _r5;
                                             {
-                                                const double _ok12 = (_d5 >= -_grel*_r5) ? _ok11 : 0.0;
-                                                (void)_ok12;
+                                                const double _ok17 = (_d5 >= -_grel*_r5) ? _ok16 : 0.0;
+                                                (void)_ok17;
                                                 {
-                                                    const double _sel13 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
-                                                    _q5 = _sel13 != 0.0 ? 0.0 : _q5;
-                                                    const double _sv14 = sqrt(_d5);
-                                                    _q5 = _sel13 != 0.0 ? _q5 : _sv14;
+                                                    const double _sel18 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
+                                                    _q5 = _sel18 != 0.0 ? 0.0 : _q5;
+                                                    const double _sv19 = sqrt(_d5);
+                                                    _q5 = _sel18 != 0.0 ? _q5 : _sv19;
                                                 }
                                                 {
-                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok12;  /* a double root: one copy */
+                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok17;  /* a double root: one copy */
                                                     {
                                                         const int _li3 = 0;
                                                         (void)_li3;
-                                                        const double _ok15 = _ok12;
-                                                        (void)_ok15;
+                                                        const double _ok20 = _ok17;
+                                                        (void)_ok20;
                                                         _k5 = 1.0;
-                                                        c3 = (0.3334125)*_e5/_r5;
-                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        c3 = (2.99928766917857)*_e5;
+                                                        s3 = (2.99928766917857)*_k5*_q5;
                                                         if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok15 : 0.0;
-                                                        _t3 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t4 = (0.39225)*s3;
-                                                        _t5 = (0.39225)*c3 + 0.425;
-                                                        _t6 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                        _c_6 = _t3*_t4 + _t5*_t6;
-                                                        _s_6 = _t3*_t5 - _t4*_t6;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok20 : 0.0;
+                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t6 = (0.39225)*s3;
+                                                        _t7 = (0.39225)*c3 + 0.425;
+                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t5*_t6 + _t7*_t8;
+                                                        _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok16 = (_n6 > 0.0) ? _ok15 : 0.0;
-                                                            (void)_ok16;
+                                                            const double _ok21 = (_n6 > 0.0) ? _ok20 : 0.0;
+                                                            (void)_ok21;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
-                                                            _t7 = c234*c3 + s234*s3;
-                                                            _t8 = -c234*s3 + c3*s234;
-                                                            c4 = _t7*c2 + _t8*s2;
-                                                            s4 = -_t7*s2 + _t8*c2;
+                                                            _t3 = c234*c3 + s234*s3;
+                                                            _t4 = -c234*s3 + c3*s234;
+                                                            c4 = _t3*c2 + _t4*s2;
+                                                            s4 = -_t3*s2 + _t4*c2;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
                                                             _out[(0 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(0 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1680,38 +1693,38 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(0 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(0 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(0 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[0 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok16 : 0.0;
+                                                            _ok[0 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok21 : 0.0;
                                                         }
                                                     }
                                                     {
                                                         const int _li3 = 1;
                                                         (void)_li3;
-                                                        const double _ok17 = _mg3;
-                                                        (void)_ok17;
+                                                        const double _ok22 = _mg3;
+                                                        (void)_ok22;
                                                         _k5 = -1.0;
-                                                        c3 = (0.3334125)*_e5/_r5;
-                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        c3 = (2.99928766917857)*_e5;
+                                                        s3 = (2.99928766917857)*_k5*_q5;
                                                         if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok17 : 0.0;
-                                                        _t3 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t4 = (0.39225)*s3;
-                                                        _t5 = (0.39225)*c3 + 0.425;
-                                                        _t6 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                        _c_6 = _t3*_t4 + _t5*_t6;
-                                                        _s_6 = _t3*_t5 - _t4*_t6;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok22 : 0.0;
+                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t6 = (0.39225)*s3;
+                                                        _t7 = (0.39225)*c3 + 0.425;
+                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t5*_t6 + _t7*_t8;
+                                                        _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok18 = (_n6 > 0.0) ? _ok17 : 0.0;
-                                                            (void)_ok18;
+                                                            const double _ok23 = (_n6 > 0.0) ? _ok22 : 0.0;
+                                                            (void)_ok23;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
-                                                            _t7 = c234*c3 + s234*s3;
-                                                            _t8 = -c234*s3 + c3*s234;
-                                                            c4 = _t7*c2 + _t8*s2;
-                                                            s4 = -_t7*s2 + _t8*c2;
+                                                            _t3 = c234*c3 + s234*s3;
+                                                            _t4 = -c234*s3 + c3*s234;
+                                                            c4 = _t3*c2 + _t4*s2;
+                                                            s4 = -_t3*s2 + _t4*c2;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
                                                             _out[(1 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(1 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1719,7 +1732,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(1 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(1 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(1 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[1 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok18 : 0.0;
+                                                            _ok[1 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok23 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1730,78 +1743,86 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok19 = _mg2;
-                                    (void)_ok19;
+                                    const double _ok24 = _mg2;
+                                    (void)_ok24;
                                     _k2 = -1.0;
-                                    c5 = -_e2/_r2;
-                                    s5 = -_k2*_q2/_r2;
+                                    c5 = -_e2;
+                                    s5 = -_k2*_q2;
                                     if (_li2 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                    _m3 = -s5*s5;
-                                    _fbl += (-_m3 < 1e-14) ? _ok19 : 0.0;
-                                    _c_3 = s5*(-c1*r13 - r23*s1);
-                                    _s_3 = -r33*s5;
+                                    _fbl += (s5*s5 < 1e-14) ? _ok24 : 0.0;
+                                    _c_3 = -c1*r13 - r23*s1;
+                                    _s_3 = -r33;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok20 = (_n3 > 0.0) ? _ok19 : 0.0;
-                                        (void)_ok20;
-                                        c234 = _c_3/_n3;
-                                        s234 = _s_3/_n3;
+                                        const double _ok25 = (_n3 > 0.0) ? _ok24 : 0.0;
+                                        (void)_ok25;
+                                        {
+                                            const double _sel26 = (s5 < 0.0) ? 1.0 : 0.0;
+                                            const double _sv27 = -_c_3/_n3;
+                                            c234 = _sel26 != 0.0 ? _sv27 : c234;
+                                            const double _sv28 = -_s_3/_n3;
+                                            s234 = _sel26 != 0.0 ? _sv28 : s234;
+                                            const double _sv29 = _c_3/_n3;
+                                            c234 = _sel26 != 0.0 ? c234 : _sv29;
+                                            const double _sv30 = _s_3/_n3;
+                                            s234 = _sel26 != 0.0 ? s234 : _sv30;
+                                        }
                                         _c_4 = c234*r32 + s234*(-c1*r12 - r22*s1);
                                         _s_4 = c234*r31 + s234*(-c1*r11 - r21*s1);
                                         _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
                                         {
-                                            const double _ok21 = (_n4 > 0.0) ? _ok20 : 0.0;
-                                            (void)_ok21;
+                                            const double _ok31 = (_n4 > 0.0) ? _ok25 : 0.0;
+                                            (void)_ok31;
                                             c6 = _c_4/_n4;
                                             s6 = _s_4/_n4;
                                             _qa6 = ikgen_atan2v_(s6, c6);
                                             _t0 = py*py;
-                                            _t1 = c1*px;
-                                            _t2 = py*s1;
-                                            _e5 = _t0 + c1*(2.0*_t2*px + c1*(-_t0 + px*px)) + c234*((0.1893)*pz + s5*((0.1646)*_t1 + (0.1646)*_t2) - 0.0168777987) - 0.00677329*c5*c5 + pz*(pz - 0.178318) + s234*(-0.1893*_t1 - 0.1893*_t2 + s5*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
+                                            _t1 = py*s1;
+                                            _t2 = (0.1646)*s5;
+                                            _e5 = _t0 + c1*(c1*(-_t0 + px*px) + px*(2.0*_t1 + _t2*c234 - 0.1893*s234)) + c234*(_t1*_t2 + (0.1893)*pz - 0.0168777987) - 0.00677329*c5*c5 + pz*(pz - 0.178318) + s234*(-0.1893*_t1 + s5*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
                                             _r5 = 0.11116389515625;
                                             _d5 = -_e5*_e5 + _r5;
                                             {
-                                                const double _ok22 = (_d5 >= -_grel*_r5) ? _ok21 : 0.0;
-                                                (void)_ok22;
+                                                const double _ok32 = (_d5 >= -_grel*_r5) ? _ok31 : 0.0;
+                                                (void)_ok32;
                                                 {
-                                                    const double _sel23 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
-                                                    _q5 = _sel23 != 0.0 ? 0.0 : _q5;
-                                                    const double _sv24 = sqrt(_d5);
-                                                    _q5 = _sel23 != 0.0 ? _q5 : _sv24;
+                                                    const double _sel33 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
+                                                    _q5 = _sel33 != 0.0 ? 0.0 : _q5;
+                                                    const double _sv34 = sqrt(_d5);
+                                                    _q5 = _sel33 != 0.0 ? _q5 : _sv34;
                                                 }
                                                 {
-                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok22;  /* a double root: one copy */
+                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok32;  /* a double root: one copy */
                                                     {
                                                         const int _li3 = 0;
                                                         (void)_li3;
-                                                        const double _ok25 = _ok22;
-                                                        (void)_ok25;
+                                                        const double _ok35 = _ok32;
+                                                        (void)_ok35;
                                                         _k5 = 1.0;
-                                                        c3 = (0.3334125)*_e5/_r5;
-                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        c3 = (2.99928766917857)*_e5;
+                                                        s3 = (2.99928766917857)*_k5*_q5;
                                                         if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok25 : 0.0;
-                                                        _t3 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t4 = (0.39225)*s3;
-                                                        _t5 = (0.39225)*c3 + 0.425;
-                                                        _t6 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                        _c_6 = _t3*_t4 + _t5*_t6;
-                                                        _s_6 = _t3*_t5 - _t4*_t6;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok35 : 0.0;
+                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t6 = (0.39225)*s3;
+                                                        _t7 = (0.39225)*c3 + 0.425;
+                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t5*_t6 + _t7*_t8;
+                                                        _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok26 = (_n6 > 0.0) ? _ok25 : 0.0;
-                                                            (void)_ok26;
+                                                            const double _ok36 = (_n6 > 0.0) ? _ok35 : 0.0;
+                                                            (void)_ok36;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
-                                                            _t7 = c234*c3 + s234*s3;
-                                                            _t8 = -c234*s3 + c3*s234;
-                                                            c4 = _t7*c2 + _t8*s2;
-                                                            s4 = -_t7*s2 + _t8*c2;
+                                                            _t3 = c234*c3 + s234*s3;
+                                                            _t4 = -c234*s3 + c3*s234;
+                                                            c4 = _t3*c2 + _t4*s2;
+                                                            s4 = -_t3*s2 + _t4*c2;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
                                                             _out[(2 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(2 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1809,38 +1830,38 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(2 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(2 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(2 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[2 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok26 : 0.0;
+                                                            _ok[2 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok36 : 0.0;
                                                         }
                                                     }
                                                     {
                                                         const int _li3 = 1;
                                                         (void)_li3;
-                                                        const double _ok27 = _mg3;
-                                                        (void)_ok27;
+                                                        const double _ok37 = _mg3;
+                                                        (void)_ok37;
                                                         _k5 = -1.0;
-                                                        c3 = (0.3334125)*_e5/_r5;
-                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        c3 = (2.99928766917857)*_e5;
+                                                        s3 = (2.99928766917857)*_k5*_q5;
                                                         if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok27 : 0.0;
-                                                        _t3 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t4 = (0.39225)*s3;
-                                                        _t5 = (0.39225)*c3 + 0.425;
-                                                        _t6 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                        _c_6 = _t3*_t4 + _t5*_t6;
-                                                        _s_6 = _t3*_t5 - _t4*_t6;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok37 : 0.0;
+                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t6 = (0.39225)*s3;
+                                                        _t7 = (0.39225)*c3 + 0.425;
+                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t5*_t6 + _t7*_t8;
+                                                        _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok28 = (_n6 > 0.0) ? _ok27 : 0.0;
-                                                            (void)_ok28;
+                                                            const double _ok38 = (_n6 > 0.0) ? _ok37 : 0.0;
+                                                            (void)_ok38;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
-                                                            _t7 = c234*c3 + s234*s3;
-                                                            _t8 = -c234*s3 + c3*s234;
-                                                            c4 = _t7*c2 + _t8*s2;
-                                                            s4 = -_t7*s2 + _t8*c2;
+                                                            _t3 = c234*c3 + s234*s3;
+                                                            _t4 = -c234*s3 + c3*s234;
+                                                            c4 = _t3*c2 + _t4*s2;
+                                                            s4 = -_t3*s2 + _t4*c2;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
                                                             _out[(3 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(3 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1848,7 +1869,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(3 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(3 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(3 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[3 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok28 : 0.0;
+                                                            _ok[3 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok38 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1862,8 +1883,8 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                     {
                         const int _li1 = 1;
                         (void)_li1;
-                        const double _ok29 = _mg1;
-                        (void)_ok29;
+                        const double _ok39 = _mg1;
+                        (void)_ok39;
                         _k1 = -1.0;
                         c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1;
                         s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1;
@@ -1872,91 +1893,99 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                         _r2 = 1.0;
                         _d2 = -_e2*_e2 + _r2;
                         {
-                            const double _ok30 = (_d2 >= -_grel*_r2) ? _ok29 : 0.0;
-                            (void)_ok30;
+                            const double _ok40 = (_d2 >= -_grel*_r2) ? _ok39 : 0.0;
+                            (void)_ok40;
                             {
-                                const double _sel31 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                                _q2 = _sel31 != 0.0 ? 0.0 : _q2;
-                                const double _sv32 = sqrt(_d2);
-                                _q2 = _sel31 != 0.0 ? _q2 : _sv32;
+                                const double _sel41 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel41 != 0.0 ? 0.0 : _q2;
+                                const double _sv42 = sqrt(_d2);
+                                _q2 = _sel41 != 0.0 ? _q2 : _sv42;
                             }
                             {
-                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok30;  /* a double root: one copy */
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok40;  /* a double root: one copy */
                                 {
                                     const int _li2 = 0;
                                     (void)_li2;
-                                    const double _ok33 = _ok30;
-                                    (void)_ok33;
+                                    const double _ok43 = _ok40;
+                                    (void)_ok43;
                                     _k2 = 1.0;
-                                    c5 = -_e2/_r2;
-                                    s5 = -_k2*_q2/_r2;
+                                    c5 = -_e2;
+                                    s5 = -_k2*_q2;
                                     if (_li2 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                    _m3 = -s5*s5;
-                                    _fbl += (-_m3 < 1e-14) ? _ok33 : 0.0;
-                                    _c_3 = s5*(-c1*r13 - r23*s1);
-                                    _s_3 = -r33*s5;
+                                    _fbl += (s5*s5 < 1e-14) ? _ok43 : 0.0;
+                                    _c_3 = -c1*r13 - r23*s1;
+                                    _s_3 = -r33;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok34 = (_n3 > 0.0) ? _ok33 : 0.0;
-                                        (void)_ok34;
-                                        c234 = _c_3/_n3;
-                                        s234 = _s_3/_n3;
+                                        const double _ok44 = (_n3 > 0.0) ? _ok43 : 0.0;
+                                        (void)_ok44;
+                                        {
+                                            const double _sel45 = (s5 < 0.0) ? 1.0 : 0.0;
+                                            const double _sv46 = -_c_3/_n3;
+                                            c234 = _sel45 != 0.0 ? _sv46 : c234;
+                                            const double _sv47 = -_s_3/_n3;
+                                            s234 = _sel45 != 0.0 ? _sv47 : s234;
+                                            const double _sv48 = _c_3/_n3;
+                                            c234 = _sel45 != 0.0 ? c234 : _sv48;
+                                            const double _sv49 = _s_3/_n3;
+                                            s234 = _sel45 != 0.0 ? s234 : _sv49;
+                                        }
                                         _c_4 = c234*r32 + s234*(-c1*r12 - r22*s1);
                                         _s_4 = c234*r31 + s234*(-c1*r11 - r21*s1);
                                         _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
                                         {
-                                            const double _ok35 = (_n4 > 0.0) ? _ok34 : 0.0;
-                                            (void)_ok35;
+                                            const double _ok50 = (_n4 > 0.0) ? _ok44 : 0.0;
+                                            (void)_ok50;
                                             c6 = _c_4/_n4;
                                             s6 = _s_4/_n4;
                                             _qa6 = ikgen_atan2v_(s6, c6);
                                             _t0 = py*py;
-                                            _t1 = c1*px;
-                                            _t2 = py*s1;
-                                            _e5 = _t0 + c1*(2.0*_t2*px + c1*(-_t0 + px*px)) + c234*((0.1893)*pz + s5*((0.1646)*_t1 + (0.1646)*_t2) - 0.0168777987) - 0.00677329*c5*c5 + pz*(pz - 0.178318) + s234*(-0.1893*_t1 - 0.1893*_t2 + s5*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
+                                            _t1 = py*s1;
+                                            _t2 = (0.1646)*s5;
+                                            _e5 = _t0 + c1*(c1*(-_t0 + px*px) + px*(2.0*_t1 + _t2*c234 - 0.1893*s234)) + c234*(_t1*_t2 + (0.1893)*pz - 0.0168777987) - 0.00677329*c5*c5 + pz*(pz - 0.178318) + s234*(-0.1893*_t1 + s5*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
                                             _r5 = 0.11116389515625;
                                             _d5 = -_e5*_e5 + _r5;
                                             {
-                                                const double _ok36 = (_d5 >= -_grel*_r5) ? _ok35 : 0.0;
-                                                (void)_ok36;
+                                                const double _ok51 = (_d5 >= -_grel*_r5) ? _ok50 : 0.0;
+                                                (void)_ok51;
                                                 {
-                                                    const double _sel37 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
-                                                    _q5 = _sel37 != 0.0 ? 0.0 : _q5;
-                                                    const double _sv38 = sqrt(_d5);
-                                                    _q5 = _sel37 != 0.0 ? _q5 : _sv38;
+                                                    const double _sel52 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
+                                                    _q5 = _sel52 != 0.0 ? 0.0 : _q5;
+                                                    const double _sv53 = sqrt(_d5);
+                                                    _q5 = _sel52 != 0.0 ? _q5 : _sv53;
                                                 }
                                                 {
-                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok36;  /* a double root: one copy */
+                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok51;  /* a double root: one copy */
                                                     {
                                                         const int _li3 = 0;
                                                         (void)_li3;
-                                                        const double _ok39 = _ok36;
-                                                        (void)_ok39;
+                                                        const double _ok54 = _ok51;
+                                                        (void)_ok54;
                                                         _k5 = 1.0;
-                                                        c3 = (0.3334125)*_e5/_r5;
-                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        c3 = (2.99928766917857)*_e5;
+                                                        s3 = (2.99928766917857)*_k5*_q5;
                                                         if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok39 : 0.0;
-                                                        _t3 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t4 = (0.39225)*s3;
-                                                        _t5 = (0.39225)*c3 + 0.425;
-                                                        _t6 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                        _c_6 = _t3*_t4 + _t5*_t6;
-                                                        _s_6 = _t3*_t5 - _t4*_t6;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok54 : 0.0;
+                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t6 = (0.39225)*s3;
+                                                        _t7 = (0.39225)*c3 + 0.425;
+                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t5*_t6 + _t7*_t8;
+                                                        _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok40 = (_n6 > 0.0) ? _ok39 : 0.0;
-                                                            (void)_ok40;
+                                                            const double _ok55 = (_n6 > 0.0) ? _ok54 : 0.0;
+                                                            (void)_ok55;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
-                                                            _t7 = c234*c3 + s234*s3;
-                                                            _t8 = -c234*s3 + c3*s234;
-                                                            c4 = _t7*c2 + _t8*s2;
-                                                            s4 = -_t7*s2 + _t8*c2;
+                                                            _t3 = c234*c3 + s234*s3;
+                                                            _t4 = -c234*s3 + c3*s234;
+                                                            c4 = _t3*c2 + _t4*s2;
+                                                            s4 = -_t3*s2 + _t4*c2;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
                                                             _out[(4 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(4 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1964,38 +1993,38 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(4 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(4 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(4 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[4 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok40 : 0.0;
+                                                            _ok[4 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok55 : 0.0;
                                                         }
                                                     }
                                                     {
                                                         const int _li3 = 1;
                                                         (void)_li3;
-                                                        const double _ok41 = _mg3;
-                                                        (void)_ok41;
+                                                        const double _ok56 = _mg3;
+                                                        (void)_ok56;
                                                         _k5 = -1.0;
-                                                        c3 = (0.3334125)*_e5/_r5;
-                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        c3 = (2.99928766917857)*_e5;
+                                                        s3 = (2.99928766917857)*_k5*_q5;
                                                         if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok41 : 0.0;
-                                                        _t3 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t4 = (0.39225)*s3;
-                                                        _t5 = (0.39225)*c3 + 0.425;
-                                                        _t6 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                        _c_6 = _t3*_t4 + _t5*_t6;
-                                                        _s_6 = _t3*_t5 - _t4*_t6;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok56 : 0.0;
+                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t6 = (0.39225)*s3;
+                                                        _t7 = (0.39225)*c3 + 0.425;
+                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t5*_t6 + _t7*_t8;
+                                                        _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok42 = (_n6 > 0.0) ? _ok41 : 0.0;
-                                                            (void)_ok42;
+                                                            const double _ok57 = (_n6 > 0.0) ? _ok56 : 0.0;
+                                                            (void)_ok57;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
-                                                            _t7 = c234*c3 + s234*s3;
-                                                            _t8 = -c234*s3 + c3*s234;
-                                                            c4 = _t7*c2 + _t8*s2;
-                                                            s4 = -_t7*s2 + _t8*c2;
+                                                            _t3 = c234*c3 + s234*s3;
+                                                            _t4 = -c234*s3 + c3*s234;
+                                                            c4 = _t3*c2 + _t4*s2;
+                                                            s4 = -_t3*s2 + _t4*c2;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
                                                             _out[(5 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(5 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2003,7 +2032,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(5 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(5 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(5 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[5 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok42 : 0.0;
+                                                            _ok[5 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok57 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2014,78 +2043,86 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok43 = _mg2;
-                                    (void)_ok43;
+                                    const double _ok58 = _mg2;
+                                    (void)_ok58;
                                     _k2 = -1.0;
-                                    c5 = -_e2/_r2;
-                                    s5 = -_k2*_q2/_r2;
+                                    c5 = -_e2;
+                                    s5 = -_k2*_q2;
                                     if (_li2 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                    _m3 = -s5*s5;
-                                    _fbl += (-_m3 < 1e-14) ? _ok43 : 0.0;
-                                    _c_3 = s5*(-c1*r13 - r23*s1);
-                                    _s_3 = -r33*s5;
+                                    _fbl += (s5*s5 < 1e-14) ? _ok58 : 0.0;
+                                    _c_3 = -c1*r13 - r23*s1;
+                                    _s_3 = -r33;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok44 = (_n3 > 0.0) ? _ok43 : 0.0;
-                                        (void)_ok44;
-                                        c234 = _c_3/_n3;
-                                        s234 = _s_3/_n3;
+                                        const double _ok59 = (_n3 > 0.0) ? _ok58 : 0.0;
+                                        (void)_ok59;
+                                        {
+                                            const double _sel60 = (s5 < 0.0) ? 1.0 : 0.0;
+                                            const double _sv61 = -_c_3/_n3;
+                                            c234 = _sel60 != 0.0 ? _sv61 : c234;
+                                            const double _sv62 = -_s_3/_n3;
+                                            s234 = _sel60 != 0.0 ? _sv62 : s234;
+                                            const double _sv63 = _c_3/_n3;
+                                            c234 = _sel60 != 0.0 ? c234 : _sv63;
+                                            const double _sv64 = _s_3/_n3;
+                                            s234 = _sel60 != 0.0 ? s234 : _sv64;
+                                        }
                                         _c_4 = c234*r32 + s234*(-c1*r12 - r22*s1);
                                         _s_4 = c234*r31 + s234*(-c1*r11 - r21*s1);
                                         _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
                                         {
-                                            const double _ok45 = (_n4 > 0.0) ? _ok44 : 0.0;
-                                            (void)_ok45;
+                                            const double _ok65 = (_n4 > 0.0) ? _ok59 : 0.0;
+                                            (void)_ok65;
                                             c6 = _c_4/_n4;
                                             s6 = _s_4/_n4;
                                             _qa6 = ikgen_atan2v_(s6, c6);
                                             _t0 = py*py;
-                                            _t1 = c1*px;
-                                            _t2 = py*s1;
-                                            _e5 = _t0 + c1*(2.0*_t2*px + c1*(-_t0 + px*px)) + c234*((0.1893)*pz + s5*((0.1646)*_t1 + (0.1646)*_t2) - 0.0168777987) - 0.00677329*c5*c5 + pz*(pz - 0.178318) + s234*(-0.1893*_t1 - 0.1893*_t2 + s5*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
+                                            _t1 = py*s1;
+                                            _t2 = (0.1646)*s5;
+                                            _e5 = _t0 + c1*(c1*(-_t0 + px*px) + px*(2.0*_t1 + _t2*c234 - 0.1893*s234)) + c234*(_t1*_t2 + (0.1893)*pz - 0.0168777987) - 0.00677329*c5*c5 + pz*(pz - 0.178318) + s234*(-0.1893*_t1 + s5*((0.1646)*pz - 0.0146755714)) - 0.310803822719;
                                             _r5 = 0.11116389515625;
                                             _d5 = -_e5*_e5 + _r5;
                                             {
-                                                const double _ok46 = (_d5 >= -_grel*_r5) ? _ok45 : 0.0;
-                                                (void)_ok46;
+                                                const double _ok66 = (_d5 >= -_grel*_r5) ? _ok65 : 0.0;
+                                                (void)_ok66;
                                                 {
-                                                    const double _sel47 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
-                                                    _q5 = _sel47 != 0.0 ? 0.0 : _q5;
-                                                    const double _sv48 = sqrt(_d5);
-                                                    _q5 = _sel47 != 0.0 ? _q5 : _sv48;
+                                                    const double _sel67 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
+                                                    _q5 = _sel67 != 0.0 ? 0.0 : _q5;
+                                                    const double _sv68 = sqrt(_d5);
+                                                    _q5 = _sel67 != 0.0 ? _q5 : _sv68;
                                                 }
                                                 {
-                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok46;  /* a double root: one copy */
+                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok66;  /* a double root: one copy */
                                                     {
                                                         const int _li3 = 0;
                                                         (void)_li3;
-                                                        const double _ok49 = _ok46;
-                                                        (void)_ok49;
+                                                        const double _ok69 = _ok66;
+                                                        (void)_ok69;
                                                         _k5 = 1.0;
-                                                        c3 = (0.3334125)*_e5/_r5;
-                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        c3 = (2.99928766917857)*_e5;
+                                                        s3 = (2.99928766917857)*_k5*_q5;
                                                         if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok49 : 0.0;
-                                                        _t3 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t4 = (0.39225)*s3;
-                                                        _t5 = (0.39225)*c3 + 0.425;
-                                                        _t6 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                        _c_6 = _t3*_t4 + _t5*_t6;
-                                                        _s_6 = _t3*_t5 - _t4*_t6;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok69 : 0.0;
+                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t6 = (0.39225)*s3;
+                                                        _t7 = (0.39225)*c3 + 0.425;
+                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t5*_t6 + _t7*_t8;
+                                                        _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok50 = (_n6 > 0.0) ? _ok49 : 0.0;
-                                                            (void)_ok50;
+                                                            const double _ok70 = (_n6 > 0.0) ? _ok69 : 0.0;
+                                                            (void)_ok70;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
-                                                            _t7 = c234*c3 + s234*s3;
-                                                            _t8 = -c234*s3 + c3*s234;
-                                                            c4 = _t7*c2 + _t8*s2;
-                                                            s4 = -_t7*s2 + _t8*c2;
+                                                            _t3 = c234*c3 + s234*s3;
+                                                            _t4 = -c234*s3 + c3*s234;
+                                                            c4 = _t3*c2 + _t4*s2;
+                                                            s4 = -_t3*s2 + _t4*c2;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
                                                             _out[(6 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(6 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2093,38 +2130,38 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(6 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(6 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(6 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[6 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok50 : 0.0;
+                                                            _ok[6 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok70 : 0.0;
                                                         }
                                                     }
                                                     {
                                                         const int _li3 = 1;
                                                         (void)_li3;
-                                                        const double _ok51 = _mg3;
-                                                        (void)_ok51;
+                                                        const double _ok71 = _mg3;
+                                                        (void)_ok71;
                                                         _k5 = -1.0;
-                                                        c3 = (0.3334125)*_e5/_r5;
-                                                        s3 = (0.3334125)*_k5*_q5/_r5;
+                                                        c3 = (2.99928766917857)*_e5;
+                                                        s3 = (2.99928766917857)*_k5*_q5;
                                                         if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok51 : 0.0;
-                                                        _t3 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t4 = (0.39225)*s3;
-                                                        _t5 = (0.39225)*c3 + 0.425;
-                                                        _t6 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                        _c_6 = _t3*_t4 + _t5*_t6;
-                                                        _s_6 = _t3*_t5 - _t4*_t6;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok71 : 0.0;
+                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t6 = (0.39225)*s3;
+                                                        _t7 = (0.39225)*c3 + 0.425;
+                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t5*_t6 + _t7*_t8;
+                                                        _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok52 = (_n6 > 0.0) ? _ok51 : 0.0;
-                                                            (void)_ok52;
+                                                            const double _ok72 = (_n6 > 0.0) ? _ok71 : 0.0;
+                                                            (void)_ok72;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
-                                                            _t7 = c234*c3 + s234*s3;
-                                                            _t8 = -c234*s3 + c3*s234;
-                                                            c4 = _t7*c2 + _t8*s2;
-                                                            s4 = -_t7*s2 + _t8*c2;
+                                                            _t3 = c234*c3 + s234*s3;
+                                                            _t4 = -c234*s3 + c3*s234;
+                                                            c4 = _t3*c2 + _t4*s2;
+                                                            s4 = -_t3*s2 + _t4*c2;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
                                                             _out[(7 * UR5_IK_N_JOINTS + 0) * UR5_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(7 * UR5_IK_N_JOINTS + 1) * UR5_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2132,7 +2169,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(7 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(7 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(7 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[7 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok52 : 0.0;
+                                                            _ok[7 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok72 : 0.0;
                                                         }
                                                     }
                                                 }

@@ -742,9 +742,9 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
         const double r23 = _tgt[6];
         const double r33 = _tgt[10];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
-        double _n4 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0;
+        double _qh1 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0;
+        double c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
+        double _n3 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = -r33;
         _r1 = 1.0;
@@ -760,12 +760,11 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
                 int _li1;
                 for (_li1 = 0; _li1 < _ln1; ++_li1) {
                     _k1 = _li1 == 0 ? 1.0 : -1.0;
-                    c2 = -_e1/_r1;
-                    s2 = -_k1*_q1/_r1;
+                    c2 = -_e1;
+                    s2 = -_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2_(s2, c2);
                     _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                    _m2 = s2*s2;
-                    if (_m2 < 1e-14) {
+                    if (s2*s2 < 1e-14) {
                         {
                             static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                             const int _ln2 = _cnt;
@@ -797,13 +796,19 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
                             }
                         }
                     } else {
-                        _c_2 = r13*s2;
-                        _s_2 = r23*s2;
+                        _c_2 = r13;
+                        _s_2 = r23;
                         _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
                         if (_n2 > 0.0) {
-                            c1 = _c_2/_n2;
-                            s1 = _s_2/_n2;
-                            _qa1 = ikgen_atan2_(s1, c1);
+                            if (s2 < 0.0) {
+                                c1 = -_c_2/_n2;
+                                s1 = -_s_2/_n2;
+                                _qa1 = ikgen_atan2_(s1, c1);
+                            } else {
+                                c1 = _c_2/_n2;
+                                s1 = _s_2/_n2;
+                                _qa1 = ikgen_atan2_(s1, c1);
+                            }
                             _c_3 = c1*r22 - r12*s1;
                             _s_3 = c1*r21 - r11*s1;
                             _n3 = _c_3*_c_3 + _s_3*_s_3;
@@ -1130,8 +1135,8 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
         const double r23 = _tg[6 * ZYZ_WRIST_IK_SIMD_LANES_ + _l];
         const double r33 = _tg[10 * ZYZ_WRIST_IK_SIMD_LANES_ + _l];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _qh1 = 0.0, _m2 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
-        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
+        double _qh1 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_3 = 0.0;
+        double _s_3 = 0.0, _n3 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
         _e1 = -r33;
         _r1 = 1.0;
         _d1 = -_e1*_e1 + _r1;
@@ -1152,71 +1157,93 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
                     const double _ok4 = _ok1;
                     (void)_ok4;
                     _k1 = 1.0;
-                    c2 = -_e1/_r1;
-                    s2 = -_k1*_q1/_r1;
+                    c2 = -_e1;
+                    s2 = -_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                     _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                    _m2 = s2*s2;
-                    _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
-                    _c_2 = r13*s2;
-                    _s_2 = r23*s2;
+                    _fbl += (s2*s2 < 1e-14) ? _ok4 : 0.0;
+                    _c_2 = r13;
+                    _s_2 = r23;
                     _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
                     {
                         const double _ok5 = (_n2 > 0.0) ? _ok4 : 0.0;
                         (void)_ok5;
-                        c1 = _c_2/_n2;
-                        s1 = _s_2/_n2;
-                        _qa1 = ikgen_atan2v_(s1, c1);
+                        {
+                            const double _sel6 = (s2 < 0.0) ? 1.0 : 0.0;
+                            const double _sv7 = -_c_2/_n2;
+                            c1 = _sel6 != 0.0 ? _sv7 : c1;
+                            const double _sv8 = -_s_2/_n2;
+                            s1 = _sel6 != 0.0 ? _sv8 : s1;
+                            const double _sv9 = ikgen_atan2v_(s1, c1);
+                            _qa1 = _sel6 != 0.0 ? _sv9 : _qa1;
+                            const double _sv10 = _c_2/_n2;
+                            c1 = _sel6 != 0.0 ? c1 : _sv10;
+                            const double _sv11 = _s_2/_n2;
+                            s1 = _sel6 != 0.0 ? s1 : _sv11;
+                            const double _sv12 = ikgen_atan2v_(s1, c1);
+                            _qa1 = _sel6 != 0.0 ? _qa1 : _sv12;
+                        }
                         _c_3 = c1*r22 - r12*s1;
                         _s_3 = c1*r21 - r11*s1;
                         _n3 = _c_3*_c_3 + _s_3*_s_3;
                         {
-                            const double _ok6 = (_n3 > 0.0) ? _ok5 : 0.0;
-                            (void)_ok6;
+                            const double _ok13 = (_n3 > 0.0) ? _ok5 : 0.0;
+                            (void)_ok13;
                             c3 = _c_3;
                             s3 = _s_3;
                             _qa3 = ikgen_atan2v_(s3, c3);
                             _out[(0 * ZYZ_WRIST_IK_N_JOINTS + 0) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa1;
                             _out[(0 * ZYZ_WRIST_IK_N_JOINTS + 1) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa2;
                             _out[(0 * ZYZ_WRIST_IK_N_JOINTS + 2) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa3;
-                            _ok[0 * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok6 : 0.0;
+                            _ok[0 * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok13 : 0.0;
                         }
                     }
                 }
                 {
                     const int _li1 = 1;
                     (void)_li1;
-                    const double _ok7 = _mg1;
-                    (void)_ok7;
+                    const double _ok14 = _mg1;
+                    (void)_ok14;
                     _k1 = -1.0;
-                    c2 = -_e1/_r1;
-                    s2 = -_k1*_q1/_r1;
+                    c2 = -_e1;
+                    s2 = -_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                     _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                    _m2 = s2*s2;
-                    _fbl += (_m2 < 1e-14) ? _ok7 : 0.0;
-                    _c_2 = r13*s2;
-                    _s_2 = r23*s2;
+                    _fbl += (s2*s2 < 1e-14) ? _ok14 : 0.0;
+                    _c_2 = r13;
+                    _s_2 = r23;
                     _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
                     {
-                        const double _ok8 = (_n2 > 0.0) ? _ok7 : 0.0;
-                        (void)_ok8;
-                        c1 = _c_2/_n2;
-                        s1 = _s_2/_n2;
-                        _qa1 = ikgen_atan2v_(s1, c1);
+                        const double _ok15 = (_n2 > 0.0) ? _ok14 : 0.0;
+                        (void)_ok15;
+                        {
+                            const double _sel16 = (s2 < 0.0) ? 1.0 : 0.0;
+                            const double _sv17 = -_c_2/_n2;
+                            c1 = _sel16 != 0.0 ? _sv17 : c1;
+                            const double _sv18 = -_s_2/_n2;
+                            s1 = _sel16 != 0.0 ? _sv18 : s1;
+                            const double _sv19 = ikgen_atan2v_(s1, c1);
+                            _qa1 = _sel16 != 0.0 ? _sv19 : _qa1;
+                            const double _sv20 = _c_2/_n2;
+                            c1 = _sel16 != 0.0 ? c1 : _sv20;
+                            const double _sv21 = _s_2/_n2;
+                            s1 = _sel16 != 0.0 ? s1 : _sv21;
+                            const double _sv22 = ikgen_atan2v_(s1, c1);
+                            _qa1 = _sel16 != 0.0 ? _qa1 : _sv22;
+                        }
                         _c_3 = c1*r22 - r12*s1;
                         _s_3 = c1*r21 - r11*s1;
                         _n3 = _c_3*_c_3 + _s_3*_s_3;
                         {
-                            const double _ok9 = (_n3 > 0.0) ? _ok8 : 0.0;
-                            (void)_ok9;
+                            const double _ok23 = (_n3 > 0.0) ? _ok15 : 0.0;
+                            (void)_ok23;
                             c3 = _c_3;
                             s3 = _s_3;
                             _qa3 = ikgen_atan2v_(s3, c3);
                             _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 0) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa1;
                             _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 1) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa2;
                             _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 2) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa3;
-                            _ok[1 * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok9 : 0.0;
+                            _ok[1 * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok23 : 0.0;
                         }
                     }
                 }

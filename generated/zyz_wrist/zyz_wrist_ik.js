@@ -253,10 +253,13 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
-    let _e1, _r1, _d1, _q1, _k1, c2, s2, _qa2, _m2, _C2, _S2, _lc1, _v2, c1, s1, _qa1, _C4, _S4, _n4, c3;
-    let s3, _qa3, _sol, _n2, _C3, _S3, _n3;
+    let _e1, _r1, _C2, _S2, _n2, _d1, _q1, _k1, c2, s2, _qa2, _lc1, _v2, c1, s1, _qa1, _C4, _S4, _n4, c3;
+    let s3, _qa3, _sol, _C3, _S3, _n3;
     _e1 = -r33;
     _r1 = 1;
+    _C2 = r13;
+    _S2 = r23;
+    _n2 = Math.sqrt(_C2*_C2 + _S2*_S2);
     _d1 = -_e1*_e1 + _r1;
     if ((_d1 >= -_grel*_r1)) {
         if ((_d1 <= 1e-14*_r1)) {
@@ -265,13 +268,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             _q1 = Math.sqrt(_d1);
         }
         for (_k1 of ((_q1 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-            c2 = -_e1/_r1;
-            s2 = -_k1*_q1/_r1;
+            c2 = -_e1;
+            s2 = -_k1*_q1;
             _qa2 = Math.atan2(s2, c2);
-            _m2 = s2*s2;
-            _C2 = r13*s2;
-            _S2 = r23*s2;
-            if ((_m2 < 1e-14)) {
+            if ((s2*s2 < 1e-14)) {
                 _lc1 = _out.length;
                 for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                     c1 = Math.cos(_v2);
@@ -291,11 +291,16 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                     if (_out.length - _lc1 >= 4) break;  // every branch found
                 }
             } else {
-                _n2 = Math.sqrt(_C2*_C2 + _S2*_S2);
                 if ((_n2 > 0)) {
-                    c1 = _C2/_n2;
-                    s1 = _S2/_n2;
-                    _qa1 = Math.atan2(s1, c1);
+                    if ((s2 < 0)) {
+                        c1 = -_C2/_n2;
+                        s1 = -_S2/_n2;
+                        _qa1 = Math.atan2(s1, c1);
+                    } else {
+                        c1 = _C2/_n2;
+                        s1 = _S2/_n2;
+                        _qa1 = Math.atan2(s1, c1);
+                    }
                     _C3 = c1*r22 + (-1)*r12*s1;
                     _S3 = c1*r21 + (-1)*r11*s1;
                     _n3 = _C3*_C3 + _S3*_S3;

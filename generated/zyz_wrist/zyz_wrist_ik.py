@@ -116,6 +116,9 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         return []
     _out = []
     _e1 = -r33
+    _C2 = r13
+    _S2 = r23
+    _n2 = _sqrt(_C2*_C2 + _S2*_S2)
     _d1 = 1.0 - _e1*_e1
     if (_d1 >= -_grel):
         if (_d1 <= 1e-14):
@@ -126,10 +129,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             c2 = -_e1
             s2 = -_k1*_q1
             _qa2 = _atan2(s2, c2)
-            _m2 = s2*s2
-            _C2 = r13*s2
-            _S2 = r23*s2
-            if (_m2 < 1e-14):
+            if (s2*s2 < 1e-14):
                 _lc1 = len(_out)
                 for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                     c1 = _cos(_v2)
@@ -150,11 +150,15 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     if len(_out) - _lc1 >= 4:
                         break
             else:
-                _n2 = _sqrt(_C2*_C2 + _S2*_S2)
                 if (_n2 > 0.0):
-                    c1 = _C2/_n2
-                    s1 = _S2/_n2
-                    _qa1 = _atan2(s1, c1)
+                    if (s2 < 0.0):
+                        c1 = -_C2/_n2
+                        s1 = -_S2/_n2
+                        _qa1 = _atan2(s1, c1)
+                    else:
+                        c1 = _C2/_n2
+                        s1 = _S2/_n2
+                        _qa1 = _atan2(s1, c1)
                     _C3 = c1*r22 - r12*s1
                     _S3 = c1*r21 - r11*s1
                     _n3 = _C3*_C3 + _S3*_S3
@@ -539,34 +543,34 @@ def _solve_batch_regular(Ts, check, limits):
         _ok = np.isfinite(_z)
         _e1 = -r33
         _r1 = 1
+        _C2 = r13
+        _S2 = r23
+        _n2 = np.sqrt(_C2*_C2 + _S2*_S2)
         _d1 = -_e1*_e1 + _r1
         _ok1 = _ok & (_d1 >= -_grel*_r1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
         _ok3 = _ok1 & np.logical_not((_q1 == 0) & _MINUS1)
-        c2 = -_e1/_r1
-        s2 = -_k1*_q1/_r1
-        _m2 = s2*s2
-        _C2 = r13*s2
-        _S2 = r23*s2
-        _fb = _fb | _any_branch((_m2 < 1e-14) & _ok3)
-        _n2 = np.sqrt(_C2*_C2 + _S2*_S2)
+        c2 = -_e1
+        s2 = -_k1*_q1
+        _fb = _fb | _any_branch((s2*s2 < 1e-14) & _ok3)
         _ok4 = _ok3 & (_n2 > 0)
-        c1 = _C2/_n2
-        s1 = _S2/_n2
+        _if5 = (s2 < 0)
+        c1 = _select(_if5, -_C2/_n2, _C2/_n2)
+        s1 = _select(_if5, -_S2/_n2, _S2/_n2)
         _C3 = c1*r22 + (-1)*r12*s1
         _S3 = c1*r21 + (-1)*r11*s1
         _n3 = _C3*_C3 + _S3*_S3
-        _ok5 = _ok4 & (_n3 > 0)
+        _ok6 = _ok4 & (_n3 > 0)
         c3 = _C3
         s3 = _S3
         _j1 = _atan2_batch(s1, c1, True)
         _j2 = _atan2_batch(s2, c2, True)
         _j3 = _atan2_batch(s3, c3, True)
         if check:
-            _ok5 = _ok5 & (_residual_batch((_j1, _j2, _j3), _tgt) <= _CHECK_TOL)
-        return (_j1, _j2, _j3), _ok5, _fb
+            _ok6 = _ok6 & (_residual_batch((_j1, _j2, _j3), _tgt) <= _CHECK_TOL)
+        return (_j1, _j2, _j3), _ok6, _fb
 
 
 _BRANCH_INDEX = {}

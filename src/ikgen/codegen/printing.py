@@ -220,11 +220,14 @@ class Temps:
         return sym
 
 
-def cse_assign(names: list[str], exprs: list[sp.Expr], temps: Temps, prefer: tuple = ()) -> list[tuple[str, sp.Expr]]:
+def cse_assign(names: list[str], exprs: list[sp.Expr], temps: Temps, prefer: tuple = (),
+               factor: bool = True) -> list[tuple[str, sp.Expr]]:
     """CSE a group of expressions; returns ordered (name, expression) assignments.
 
-    prefer: symbols to take out of sums first (see `factored`), e.g. the innermost loop's joint quantities."""
-    replacements, reduced = _cse(tuple(as_expr(e) for e in exprs), tuple(prefer))
+    prefer: symbols to take out of sums first (see `factored`), e.g. the innermost loop's joint quantities.
+    factor: False keeps SymPy's expanded sums (the general path's matrix entries, whose rounding at singular poses
+    decides which roots its kernels find)."""
+    replacements, reduced = _cse(tuple(as_expr(e) for e in exprs), tuple(prefer), factor)
     rename = {ph: sp.Symbol(next(temps).name, real=True) for ph, _ in replacements}
     out = [(rename[ph].name, val.xreplace(rename)) for ph, val in replacements]
     out += [(name, val.xreplace(rename)) for name, val in zip(names, reduced)]  # small powers print as x*x
@@ -235,12 +238,13 @@ _CSE_PLACEHOLDER = "_cse_ph"
 
 
 @functools.lru_cache(maxsize=4096)
-def _cse(exprs: tuple, prefer: tuple = ()) -> tuple:
+def _cse(exprs: tuple, prefer: tuple = (), factor: bool = True) -> tuple:
     """SymPy's CSE with placeholder temporaries, once per group: every backend and the document's numeric
     check print the same plan, and the CSE of a long polynomial takes seconds."""
     symbols = (sp.Symbol(f"{_CSE_PLACEHOLDER}{k}", real=True) for k in itertools.count())
     rank = {sym: k for k, sym in enumerate(prefer)}
-    replacements, reduced = sp.cse([factored(e, rank) for e in exprs], symbols=symbols, order="canonical")
+    exprs = [factored(e, rank) for e in exprs] if factor else list(exprs)
+    replacements, reduced = sp.cse(exprs, symbols=symbols, order="canonical")
     return tuple(replacements), tuple(reduced)
 
 
@@ -250,9 +254,9 @@ def factored(expr: sp.Expr, rank: dict | None = None) -> sp.Expr:
     inner sums (c2*(s3*(c1*r13 + s1*r23) - c3*r33) + s2*(...), not six triple products). The same expression
     for every backend, so they still compute the same bits.
 
-    rank: symbols taken out first, lowest rank first, when they are in two terms or more (the innermost loop's
-    joint quantities: their coefficients, of outer quantities only, are then lifted out of the loop); else the
-    symbol in most terms."""
+    rank: symbols taken out first when one of them is in two terms or more (the enclosing steps' joint
+    quantities, innermost first: the coefficients of the innermost, of outer quantities only, are then lifted
+    out of its loop): the one in most terms, and of those the lowest rank; else the symbol in most terms."""
     rank = rank or {}
     if expr.is_Atom:
         return expr
@@ -283,7 +287,7 @@ def _factor_terms(terms: list[tuple], rank: dict) -> sp.Expr:
         return sp.Add(*(sp.Mul(c, *fs) for c, fs in terms))
     ranked = [f for f, n in count.items() if n >= 2 and f in rank]
     if ranked:
-        pick = min(ranked, key=rank.__getitem__)
+        pick = min(ranked, key=lambda f: (-count[f], rank[f]))
     else:
         pick = min((f for f, n in count.items() if n == top), key=sp.default_sort_key)
     inner, outer = [], []

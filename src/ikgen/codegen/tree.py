@@ -157,13 +157,13 @@ class TreeBuilder:
     def fold(self, expr: sp.Expr) -> sp.Expr:
         return as_expr(expr).xreplace(self.subs)
 
-    def assign(self, pairs: list[tuple[str, sp.Expr]]) -> tuple:
-        """CSE'd assignments of plan inputs (polynomials: safe to compute anywhere)."""
+    def assign(self, pairs: list[tuple[str, sp.Expr]], factor: bool = True) -> tuple:
+        """CSE'd assignments of plan inputs (polynomials: safe to compute anywhere); factor: see cse_assign."""
         names = [n for n, _ in pairs]
         exprs = [self.fold(e) for _, e in pairs]
         # the innermost step's quantities taken out of sums first: their coefficients are lifted out of its loop
         prefer = tuple(sym for group in reversed(self.bound) for sym in group)
-        out = cse_assign(names, exprs, self.temps, prefer)
+        out = cse_assign(names, exprs, self.temps, prefer, factor)
         self.hoistable.update(n for n, _ in out if n.startswith("_"))
         return ("assign", out)
 
@@ -203,8 +203,11 @@ class TreeBuilder:
         inner = [("assign", held)] + self.steps(list(sing.rest[1:]), sub_mask)
         values = sing.free_values or (sing.free_value,)
         sing_body = [("free_loop", f"_v{i}", tuple(float(x) for x in values), inner)]
-        measure = S(f"_m{i}")
-        pre = [self.assign([(f"_m{i}", step.singular.measure)])]
+        measure = self.fold(step.singular.measure)
+        if self.band or sp.count_ops(measure) > 3:
+            measure, pre = S(f"_m{i}"), [self.assign([(f"_m{i}", step.singular.measure)])]
+        else:
+            pre = []  # a short measure is tested where it is computed (s5*s5 < tol)
         if step.measure_sign:
             cond = step.measure_sign * measure < sing.tol  # the measure never changes sign
         else:
@@ -249,26 +252,51 @@ class TreeBuilder:
         C, Sn = e1 * b2 - e2 * b1, a1 * e2 - a2 * e1
         D = self.fold(step.measure) if step.measure is not None else self.fold(a1 * b2 - a2 * b1)
         cname, sname = self._out_names(step)
-        out = []
+        Cs, Ss, n = S(f"_C{i}"), S(f"_S{i}"), S(f"_n{i}")
+        kids = children()
+        last = len(kids) == 1 and kids[0][0] == "emit"
+        out, factor = [], None
         if D.is_number or step.measure_sign:
             if (D < 0) if D.is_number else step.measure_sign < 0:
                 C, Sn = -C, -Sn
+            factor = None if last else self._common_factor(C, Sn)
+            if factor is not None:
+                C, Sn = sp.expand(sp.expand(C) / factor), sp.expand(sp.expand(Sn) / factor)
             out.append(self.assign([(f"_C{i}", C), (f"_S{i}", Sn)]))
         else:
             out.append(self.assign([(f"_C{i}", C), (f"_S{i}", Sn), (f"_D{i}", D)]))
             out.append(("select", S(f"_D{i}") < 0, [(f"_C{i}", -S(f"_C{i}")), (f"_S{i}", -S(f"_S{i}"))], []))
-        Cs, Ss, n = S(f"_C{i}"), S(f"_S{i}"), S(f"_n{i}")
-        kids = children()
-        if len(kids) == 1 and kids[0][0] == "emit":
+        if last:
             # the last joint: its cos/sin only enter its own atan2, which needs them unnormalised (no sqrt
             # and no divisions)
             out.append(("assign", [(f"_n{i}", Cs * Cs + Ss * Ss)]))
             out.append(("guard", n > 0, [("assign", [(cname, Cs), (sname, Ss)])] + kids))
             return out
-        out.append(("assign", [(f"_n{i}", sp.sqrt(Cs * Cs + Ss * Ss))]))
-        inner = [("assign", [(cname, Cs / n), (sname, Ss / n)])] + kids
-        out.append(("guard", n > 0, inner))
+        if factor is None:
+            out.append(("assign", [(f"_n{i}", sp.sqrt(Cs * Cs + Ss * Ss))]))
+            inner = [("assign", [(cname, Cs / n), (sname, Ss / n)])] + kids
+            out.append(("guard", n > 0, inner))
+            return out
+        # C and S share a factor f of an enclosing step (a wrist's s5): (C, S) = f (C', S'), and the unit vector
+        # is sign(f) (C', S') / |(C', S')|, whose norm does not depend on f (it is lifted out of f's loop)
+        out.append(self.assign([(f"_n{i}", sp.sqrt(Cs * Cs + Ss * Ss))]))
+        inner = [("select", factor < 0, [(cname, -Cs / n), (sname, -Ss / n)], [(cname, Cs / n), (sname, Ss / n)])]
+        # f = 0 has no solution here (C = S = 0); where f divides the singular measure, the regular path never
+        # sees f = 0
+        nonzero = step.singular is not None and self._divides(factor, step.singular.measure)
+        out.append(("guard", n > 0 if nonzero else n * sp.Abs(factor) > 0, inner + kids))
         return out
+
+    def _divides(self, sym: sp.Symbol, expr: sp.Expr) -> bool:
+        return all(t.as_powers_dict().get(sym, 0) >= 1 for t in sp.Add.make_args(sp.expand(self.fold(expr))))
+
+    def _common_factor(self, C: sp.Expr, Sn: sp.Expr) -> sp.Symbol | None:
+        """A joint quantity of an enclosing step that divides every term of both C and Sn, or None."""
+        for group in reversed(self.bound[:-1]):
+            for sym in group:
+                if self._divides(sym, C) and self._divides(sym, Sn):
+                    return sym
+        return None
 
     def _acos_bsin(self, step, i, children):
         a, b, e = step.input("a"), step.input("b"), step.input("e")
@@ -287,8 +315,10 @@ class TreeBuilder:
         pairs.append((f"_r{i}", r2))
         R2, disc, sq, k = S(f"_r{i}"), S(f"_d{i}"), S(f"_q{i}"), S(f"_k{i}")
         out = [self.assign(pairs)]
-        cexpr = (Av * E - k * Bv * sq) / R2
-        sexpr = (Bv * E + k * Av * sq) / R2
+        # over a constant radius: a coefficient each (a/r2), not a division
+        inv = 1 / r2 if r2.is_number else 1 / R2
+        cexpr = (Av * E - k * Bv * sq) * inv
+        sexpr = (Bv * E + k * Av * sq) * inv
         loop = ("loop2", f"_k{i}", sp.Eq(sq, 0), [("assign", [(cname, cexpr), (sname, sexpr)])] + children())
         # a double root up to rounding: take it exactly
         merge = self._merge(i, disc, 1e-14 * R2)
@@ -374,8 +404,9 @@ class TreeBuilder:
         if shift:
             quantities = [(name, e.xreplace(shift)) for name, e in quantities]
             exprs = [e.xreplace(shift) for e in exprs]
-        return ([self.assign(shifted)] if shifted else []) + [self.assign(group) for group in _levels(quantities)] + [
-            self.assign(list(zip(names, exprs))),
+        return ([self.assign(shifted, False)] if shifted else []) + [
+            self.assign(group, False) for group in _levels(quantities)] + [
+            self.assign(list(zip(names, exprs)), False),
             ("roots", outs, mats[0], mats[1], elim.degree, elim.samples, prismatic, children())]
 
     def _free_shift(self) -> tuple[dict, list]:
