@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from conftest import ARMS, TEST_TIME_LIMIT, cached_plan
+from conftest import ARMS, ROOT, TEST_TIME_LIMIT, cached_plan
 from ikgen import elimkernel as K
 from ikgen.algebra import POSE_NAMES, Algebra
 from ikgen.codegen.c_backend import emit_c
@@ -312,3 +312,40 @@ def test_general_positioning_arm_with_spherical_wrist_is_a_quartic(solver):
     assert max(counts) == 8
     assert "ikgen_trig_roots2_(" in emit_c(plan)["general3r_wrist_ik.c"]
     assert "quartic in the tangent" in emit_markdown(plan)
+
+
+# ------------------------------------------------------------------------------------ structure shortcuts
+def test_an_arm_without_special_axis_pairs_goes_straight_to_the_general_path():
+    """No two consecutive axes of a random 6R meet or are parallel: no pattern can decouple a joint, so the
+    deriver skips the closed-form search (minutes on such tables) and derives the general path, which still
+    recovers random configurations; an arm with such a pair (PUMA 560) is searched as before."""
+    from ikgen.derive import Deriver
+
+    robot = load_robot(_path("random6r_std"))
+    messages = []
+    plan = Deriver(robot, TEST_TIME_LIMIT, messages.append).derive()
+    assert plan.steps[0].method == "elimination"
+    assert any("no two consecutive axes meet or are parallel" in m for m in messages)
+    assert not any("quartic" in m for m in messages)
+    puma = Deriver(load_robot(os.path.join(ROOT, "examples", "puma560.yaml")), 5.0)
+    assert puma.structure.special and puma.structure.rank == 6
+
+
+def test_a_rank_deficient_arm_is_refused_in_one_line(tmp_path):
+    """Axes 1-3 parallel and a spherical wrist: the wrist centre stays in a plane, the Jacobian has rank 5 at every
+    configuration and every reachable pose has a self-motion. ikgen says so instead of blaming its elimination."""
+    from ikgen.derive import derive
+    from ikgen.errors import DerivationError
+
+    path = tmp_path / "par3.yaml"
+    path.write_text("name: par3wrist\nconvention: standard\njoints:\n"
+                    "  - {type: revolute, a: 0.4, alpha: 0.0, d: 0.1, theta: 0.0}\n"
+                    "  - {type: revolute, a: 0.3, alpha: 0.0, d: 0.0, theta: 0.0}\n"
+                    "  - {type: revolute, a: 0.1, alpha: 1.5707963267948966, d: 0.0, theta: 0.0}\n"
+                    "  - {type: revolute, a: 0.0, alpha: -1.5707963267948966, d: 0.35, theta: 0.0}\n"
+                    "  - {type: revolute, a: 0.0, alpha: 1.5707963267948966, d: 0.0, theta: 0.0}\n"
+                    "  - {type: revolute, a: 0.0, alpha: 0.0, d: 0.08, theta: 0.0}\n")
+    with pytest.raises(DerivationError) as err:
+        derive(load_robot(str(path)), TEST_TIME_LIMIT)
+    text = str(err.value)
+    assert "rank 5 < 6" in text and "q1/q2/q3" in text and "\n" not in text

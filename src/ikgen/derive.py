@@ -606,6 +606,19 @@ class Deriver:
     def derive(self) -> Plan:
         ctx = _Ctx()
         free = frozenset(self.robot.free)  # free joints are known from the start: runtime inputs
+        if (self.task.kind == "pose" and not self.robot.free and self.robot.n >= 6 and self.structure.rank < 6
+                and not self.structure.redundant):
+            raise DerivationError(
+                f"{self.robot.name}: degenerate for a pose task: at every configuration its joints move the tool in "
+                f"only {self.structure.rank} independent ways (the Jacobian has rank {self.structure.rank} < 6), so "
+                f"the reachable poses form a {self.structure.rank}-dimensional set and each has a self-motion"
+                + (f" (parallel axes: {', '.join('q' + '/q'.join(map(str, g)) for g in self.structure.parallel)})"
+                   if self.structure.parallel else "") + ".")
+        if not self.robot.free and self.general_applies() and not self.structure.special:
+            # no two consecutive axes meet or are parallel (a random 6R): no pattern decouples any joint, and the
+            # closed-form search would spend minutes proving it
+            self.progress("no two consecutive axes meet or are parallel: no closed form, the general 6R path")
+            return self._elimination_plan()
         result = self.search(free, (), ctx)
         if result is None and not self.structure.redundant:
             # lower-degree polynomials before the general path: the quartic patterns

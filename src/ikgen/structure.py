@@ -27,6 +27,8 @@ class Structure:
     arm: tuple[int, ...]
     parallel: tuple[tuple[int, ...], ...]
     redundant: tuple[tuple[int, int], ...] = ()  # coaxial revolute pairs, parallel prismatic pairs
+    special: tuple[tuple[int, int], ...] = ()  # consecutive joints whose axes meet or are parallel (or one is prismatic)
+    rank: int = 6  # the joints' twists span this many independent motions of the tool (the Jacobian's rank)
 
     def describe(self) -> str:
         if not self.wrist:
@@ -109,4 +111,25 @@ def analyse(robot: Robot, params: dict[str, float], samples: int = 4, seed: int 
                     break
             if same:
                 redundant.append((ji.index, jk.index))
-    return Structure(wrist, arm, tuple(parallel), tuple(redundant))
+    special = tuple((i + 1, i + 2) for i in range(robot.n - 1)
+                    if not (robot.joints[i].revolute and robot.joints[i + 1].revolute)
+                    or all(_special_pair(ax[i], ax[i + 1], 1e-9 * scale) for ax in axes))
+    rank = max(_twist_rank(robot, ax, scale) for ax in axes)
+    return Structure(wrist, arm, tuple(parallel), tuple(redundant), special, rank)
+
+
+def _twist_rank(robot: Robot, axes, scale: float) -> int:
+    """Rank of the joints' unit twists (the Jacobian's columns, positions over the length scale)."""
+    cols = [np.concatenate([d, np.cross(p, d) / scale]) if j.revolute else np.concatenate([np.zeros(3), d])
+            for j, (p, d) in zip(robot.joints, axes)]
+    sv = np.linalg.svd(np.array(cols).T, compute_uv=False)
+    return int(np.sum(sv > 1e-9 * sv[0]))
+
+
+def _special_pair(a, b, tol) -> bool:
+    """Do two axes (point, unit direction) meet or lie parallel?"""
+    (p1, d1), (p2, d2) = a, b
+    n = np.cross(d1, d2)
+    if np.linalg.norm(n) < 1e-12:
+        return True
+    return abs(float((p2 - p1) @ n)) / np.linalg.norm(n) < tol
