@@ -726,9 +726,10 @@ def _check_against_numeric(alg, arr, lhs, rhs, quantities, values, rows, offsets
     for name, expr in quantities:
         subs[sp.Symbol(name, real=True)] = float(expr.xreplace(subs))
     P, Q = numeric_system(robot, rows, offsets, T, arr, free)
-    # the fit works with p.p and w, of size length^2 and length^3: rounding scales with them
+    # the fit works with p.p and w, of size length^2 and length^3: rounding scales with them (an entry that is
+    # identically 0 comes out of the numeric system at ~1e-11 for a URDF of CAD values, Galaxea A1)
     length = max([1.0] + [abs(x) for r in rows for x in (r[0], r[2])] + [float(np.abs(T[:3, 3]).max())])
     for sym, num in ((lhs, P), (rhs, Q)):
         got = np.array([[float(e.xreplace(subs)) for e in row] for row in sym])
-        if not np.allclose(got, num, rtol=1e-9, atol=1e-11 * length ** 3 * max(1.0, np.abs(num).max())):
+        if not np.allclose(got, num, rtol=1e-9, atol=1e-9 * length ** 3 * max(1.0, np.abs(num).max())):
             raise DerivationError(f"{robot.name}: internal error: the symbolic elimination matrices disagree with the numeric ones")
