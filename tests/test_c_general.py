@@ -450,3 +450,28 @@ def test_root_search_finds_numpys_roots(kernel):
             assert np.abs(np.angle(np.exp(1j * (want - r)))).min() < 2e-3
         assert weights.sum() <= len(want) + 2
     assert decided >= 0.9 * len(cases)
+
+
+@pytest.mark.parametrize("name", GENERAL)
+def test_no_round_angle_pose_without_a_solution(name, out_root):
+    """Round-angle configurations where det M vanishes for every angle or its roots crowd: the kernels work from
+    rounding and often found no root at all (ArmRobo 23 of 100 such poses, the CRX-like arm 15-16, Jaco 6-10, in
+    Python and C). Newton from fixed starts then answers (_fallback): every pose of a configuration gets a right
+    solution in Python, C and JavaScript (which solutions, where both kernels work from rounding, may differ)."""
+    import jsnode
+
+    plan = cached_plan(_path(name))
+    robot = plan.robot
+    out, module, native = _both(plan, out_root, "_fb")
+    js = os.path.join(out, f"{robot.name}_ik.js")
+    with open(js, "w", encoding="utf-8", newline="\n") as fh:
+        fh.write(outputs(plan, langs=("js",))[f"{robot.name}_ik.js"])
+    fk = _fk(plan)
+    rng = np.random.default_rng(11)
+    poses = [fk(special_q(robot, rng, 0.3)) for _ in range(60)]
+    got_js = jsnode.run(js, [("solve", [T, {"limits": False}]) for T in poses])
+    for T, J in zip(poses, got_js):
+        Qp, Qc = module.solve(T, limits=False), native.solve(T, limits=False)
+        for Q in (Qp, Qc, np.array(J).reshape(-1, robot.n)):
+            assert len(Q), T
+            assert all(max(pose_errors(fk(s), T, 1.0)) < 1e-9 for s in Q)

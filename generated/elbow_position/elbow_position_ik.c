@@ -807,11 +807,11 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
         const double py = _tgt[7];
         const double pz = _tgt[11];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _qh1 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m4 = 0.0, _v4 = 0.0, c2 = 0.0;
-        double s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
-        double _n4 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double _m3 = 0.0, _v3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
-        double _n3 = 0.0;
+        double _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m4 = 0.0, _v4 = 0.0;
+        double c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_4 = 0.0;
+        double _s_4 = 0.0, _n4 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, _m3 = 0.0, _v3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0;
+        double _s_3 = 0.0, _n3 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*px + py*py + pz*(pz - 0.8) - 0.25;
         _r1 = 0.16;
@@ -831,7 +831,8 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
                     s3 = (2.5)*_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2_(s3, c3);
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
-                    if (px*px + py*py < 1e-14) {
+                    _m2 = px*px + py*py;
+                    if (_m2 < 1e-14) {
                         {
                             static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                             const int _ln2 = _cnt;
@@ -1056,7 +1057,7 @@ static int elbow_position_ik_one_solution_(const double *a, const double *b, con
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int elbow_position_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[ELBOW_POSITION_IK_TARGET_SIZE_], out[ELBOW_POSITION_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1065,7 +1066,7 @@ static int elbow_position_ik_polish_(const double *T, int limits, double near, d
     for (i = 0; i < k; ++i) {
         double *q = &sols[ELBOW_POSITION_IK_N_JOINTS * i];
         if (near > 0.0 && !elbow_position_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)elbow_position_ik_newton_(q, tgt, elbow_position_ik_held_scale_, tol, ELBOW_POSITION_IK_POLISH_STEPS_, &steps);
+        (void)elbow_position_ik_newton_(q, tgt, elbow_position_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (elbow_position_ik_accept_(q, tgt, ELBOW_POSITION_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1097,7 +1098,8 @@ static int elbow_position_ik_candidates_(const double *T, int check, int limits,
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && elbow_position_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = elbow_position_ik_raw_(T, 0, 0, ELBOW_POSITION_IK_RELAX_GUARD_, sols, masks);
-        k = elbow_position_ik_polish_(T, limits, ELBOW_POSITION_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = elbow_position_ik_polish_(T, limits, ELBOW_POSITION_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            ELBOW_POSITION_IK_POLISH_STEPS_);
     }
     return k;
 }
@@ -1261,9 +1263,9 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
         const double py = _tg[7 * ELBOW_POSITION_IK_SIMD_LANES_ + _l];
         const double pz = _tg[11 * ELBOW_POSITION_IK_SIMD_LANES_ + _l];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _qh1 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
-        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
+        double _qh1 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0;
+        double _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
         _e1 = px*px + py*py + pz*(pz - 0.8) - 0.25;
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
@@ -1288,7 +1290,8 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                     s3 = (2.5)*_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2v_(s3, c3);
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
-                    _fbl += (px*px + py*py < 1e-14) ? _ok4 : 0.0;
+                    _m2 = px*px + py*py;
+                    _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
                     _e2 = 0.0;
                     _a2 = -py;
                     _b2 = px;
@@ -1378,7 +1381,8 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                     s3 = (2.5)*_k1*_q1;
                     if (_li1 == 0) _qh1 = ikgen_atan2v_(s3, c3);
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
-                    _fbl += (px*px + py*py < 1e-14) ? _ok12 : 0.0;
+                    _m2 = px*px + py*py;
+                    _fbl += (_m2 < 1e-14) ? _ok12 : 0.0;
                     _e2 = 0.0;
                     _a2 = -py;
                     _b2 = px;

@@ -261,11 +261,12 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
-    let _e1, _r1, _e2, _a2, _b2, _r2, _t0, _d1, _q1, _k1, _h0, c3, s3, _qa3, _m3, _t1, _t2, _lc1, _v2;
-    let c1, s1, _qa1, _m4, _lc2, _v4, c2, s2, _qa2, _sol, _t4, _t5, _t6, _t7, _C4, _S4, _n4, _d2, _q2;
-    let _k2, _t3, _C3, _S3, _h1, _lc3, _v3, _n3;
+    let _e1, _r1, _m2, _e2, _a2, _b2, _r2, _t0, _d1, _q1, _k1, _h0, c3, s3, _qa3, _m3, _t1, _t2, _lc1;
+    let _v2, c1, s1, _qa1, _m4, _lc2, _v4, c2, s2, _qa2, _sol, _t4, _t5, _t6, _t7, _C4, _S4, _n4, _d2;
+    let _q2, _k2, _t3, _C3, _S3, _h1, _lc3, _v3, _n3;
     _e1 = px*px + py*py + pz*(pz - 0.8) - 0.25;
     _r1 = 0.16;
+    _m2 = px*px + py*py;
     _e2 = 0;
     _a2 = -py;
     _b2 = px;
@@ -286,7 +287,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             _m3 = -0.4*c3 - 0.41;
             _t1 = (0.4)*s3;
             _t2 = -0.4*c3 - 0.5;
-            if ((px*px + py*py < 1e-14)) {
+            if ((_m2 < 1e-14)) {
                 _lc1 = _out.length;
                 for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                     c1 = Math.cos(_v2);
@@ -397,7 +398,7 @@ function _one_solution(a, b, tgt) {
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
 }
 
-function _polish(raw, T, limits, near, tol) {
+function _polish(raw, T, limits, near, tol, steps = _POLISH_STEPS) {
     // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
     // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     // solution are kept once; near (not null): only candidates within this error of the pose are polished
@@ -406,7 +407,7 @@ function _polish(raw, T, limits, near, tol) {
     const out = [];
     for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
         if (near !== null && _accept(raw.slice(i, i + N_JOINTS), tgt, near, false) === null) continue;
-        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, _POLISH_STEPS, _HELD_SCALE)[0];
+        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, steps, _HELD_SCALE)[0];
         // at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits);
         if (q === null) continue;

@@ -121,6 +121,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         return []
     _out = []
     _e1 = px*px + py*py + pz*(pz - 0.8) - 0.25
+    _m2 = px*px + py*py
     _a2 = -py
     _b2 = px
     _r2 = _a2*_a2 + _b2*_b2
@@ -139,7 +140,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             _m3 = -0.4*c3 - 0.41
             _t1 = (0.4)*s3
             _t2 = -0.4*c3 - 0.5
-            if (px*px + py*py < 1e-14):
+            if (_m2 < 1e-14):
                 _lc1 = len(_out)
                 for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                     c1 = _cos(_v2)
@@ -270,7 +271,7 @@ def _one_solution(a, b, tgt):
     return 2 if err[0] < _SAME_BETTER * err[1] else 1
 
 
-def _polish(raw, T, limits, near, tol):
+def _polish(raw, T, limits, near, tol, steps=_POLISH_STEPS):
     """The candidates after a few Newton steps on the arm's FK (to tol); one that does
     not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     solution are kept once. near: only candidates within this error of the pose are polished (None:
@@ -282,7 +283,7 @@ def _polish(raw, T, limits, near, tol):
     for i in range(0, len(raw), N_JOINTS + 1):
         if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False) is None:
             continue
-        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS, scale=_HELD_SCALE)
+        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, steps, scale=_HELD_SCALE)
         # at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits)
         if q is None:
@@ -611,6 +612,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok = np.isfinite(_z)
         _e1 = px*px + py*py + pz*(pz - 0.8) - 0.25
         _r1 = 0.16
+        _m2 = px*px + py*py
         _e2 = 0
         _a2 = -py
         _b2 = px
@@ -628,7 +630,7 @@ def _solve_batch_regular(Ts, check, limits):
         _m3 = -0.4*c3 - 0.41
         _t1 = (0.4)*s3
         _t2 = -0.4*c3 - 0.5
-        _fb = _fb | _any_branch((px*px + py*py < 1e-14) & _ok3)
+        _fb = _fb | _any_branch((_m2 < 1e-14) & _ok3)
         _d2 = -_e2*_e2 + _r2
         _ok4 = _ok3 & (_d2 >= -_grel*_r2)
         _if5 = (_d2 <= 1e-14*_r2)

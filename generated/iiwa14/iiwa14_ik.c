@@ -914,27 +914,28 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
         double c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _qh1 = 0.0, _m3 = 0.0, _x3 = 0.0, _v3 = 0.0, c6 = 0.0;
         double s6 = 0.0, _qa6 = 0.0, _t70 = 0.0, _m13 = 0.0, _v13 = 0.0, c7 = 0.0, s7 = 0.0, _qa7 = 0.0;
         double _e18 = 0.0, _r18 = 0.0, _d18 = 0.0, _q18 = 0.0, _k18 = 0.0, c2 = 0.0, s2 = 0.0;
-        double _qa2 = 0.0, _qh2 = 0.0, _v19 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t65 = 0.0;
-        double _t66 = 0.0, _t67 = 0.0, _t68 = 0.0, _t69 = 0.0, _c_21 = 0.0, _s_21 = 0.0, _n21 = 0.0;
-        double c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _t62 = 0.0, _t63 = 0.0, _t64 = 0.0, _c_19 = 0.0;
-        double _s_19 = 0.0, _n19 = 0.0, _t57 = 0.0, _t58 = 0.0, _t59 = 0.0, _t60 = 0.0, _t61 = 0.0;
-        double _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0, _t50 = 0.0, _t51 = 0.0, _t52 = 0.0, _t53 = 0.0;
-        double _t54 = 0.0, _t55 = 0.0, _t56 = 0.0, _c_13 = 0.0, _s_13 = 0.0, _n13 = 0.0, _e14 = 0.0;
-        double _r14 = 0.0, _d14 = 0.0, _q14 = 0.0, _k14 = 0.0, _qh3 = 0.0, _v15 = 0.0, _t43 = 0.0;
-        double _t44 = 0.0, _t45 = 0.0, _t46 = 0.0, _t47 = 0.0, _t48 = 0.0, _t49 = 0.0, _c_17 = 0.0;
-        double _s_17 = 0.0, _n17 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0, _c_15 = 0.0, _s_15 = 0.0;
-        double _n15 = 0.0, _t35 = 0.0, _t36 = 0.0, _t37 = 0.0, _t38 = 0.0, _t39 = 0.0, _c_16 = 0.0;
-        double _s_16 = 0.0, _n16 = 0.0, _e3 = 0.0, _a3 = 0.0, _b3 = 0.0, _r3 = 0.0, _d3 = 0.0, _q3 = 0.0;
-        double _k3 = 0.0, _t34 = 0.0, _m4 = 0.0, _v4 = 0.0, _e9 = 0.0, _r9 = 0.0, _d9 = 0.0, _q9 = 0.0;
-        double _k9 = 0.0, _qh4 = 0.0, _v10 = 0.0, _t29 = 0.0, _t30 = 0.0, _t31 = 0.0, _t32 = 0.0;
-        double _t33 = 0.0, _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0, _t26 = 0.0, _t27 = 0.0, _t28 = 0.0;
-        double _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t21 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0;
-        double _t25 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _t14 = 0.0, _t15 = 0.0, _t16 = 0.0;
-        double _t17 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0;
-        double _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0, _qh5 = 0.0, _v6 = 0.0, _t8 = 0.0;
-        double _t9 = 0.0, _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _c_8 = 0.0, _s_8 = 0.0;
-        double _n8 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, _t0 = 0.0;
-        double _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0;
+        double _qa2 = 0.0, _qh2 = 0.0, _m19 = 0.0, _v19 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
+        double _t65 = 0.0, _t66 = 0.0, _t67 = 0.0, _t68 = 0.0, _t69 = 0.0, _c_21 = 0.0, _s_21 = 0.0;
+        double _n21 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _t62 = 0.0, _t63 = 0.0, _t64 = 0.0;
+        double _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t57 = 0.0, _t58 = 0.0, _t59 = 0.0, _t60 = 0.0;
+        double _t61 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0, _t50 = 0.0, _t51 = 0.0, _t52 = 0.0;
+        double _t53 = 0.0, _t54 = 0.0, _t55 = 0.0, _t56 = 0.0, _c_13 = 0.0, _s_13 = 0.0, _n13 = 0.0;
+        double _e14 = 0.0, _r14 = 0.0, _d14 = 0.0, _q14 = 0.0, _k14 = 0.0, _qh3 = 0.0, _m15 = 0.0;
+        double _v15 = 0.0, _t43 = 0.0, _t44 = 0.0, _t45 = 0.0, _t46 = 0.0, _t47 = 0.0, _t48 = 0.0;
+        double _t49 = 0.0, _c_17 = 0.0, _s_17 = 0.0, _n17 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0;
+        double _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0, _t35 = 0.0, _t36 = 0.0, _t37 = 0.0, _t38 = 0.0;
+        double _t39 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _e3 = 0.0, _a3 = 0.0, _b3 = 0.0;
+        double _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, _t34 = 0.0, _m4 = 0.0, _v4 = 0.0, _e9 = 0.0;
+        double _r9 = 0.0, _d9 = 0.0, _q9 = 0.0, _k9 = 0.0, _qh4 = 0.0, _m10 = 0.0, _v10 = 0.0;
+        double _t29 = 0.0, _t30 = 0.0, _t31 = 0.0, _t32 = 0.0, _t33 = 0.0, _c_12 = 0.0, _s_12 = 0.0;
+        double _n12 = 0.0, _t26 = 0.0, _t27 = 0.0, _t28 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0;
+        double _t21 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _c_11 = 0.0, _s_11 = 0.0;
+        double _n11 = 0.0, _t14 = 0.0, _t15 = 0.0, _t16 = 0.0, _t17 = 0.0, _t18 = 0.0, _t19 = 0.0;
+        double _t20 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0;
+        double _k5 = 0.0, _qh5 = 0.0, _m6 = 0.0, _v6 = 0.0, _t8 = 0.0, _t9 = 0.0, _t10 = 0.0, _t11 = 0.0;
+        double _t12 = 0.0, _t13 = 0.0, _c_8 = 0.0, _s_8 = 0.0, _n8 = 0.0, _t5 = 0.0, _t6 = 0.0;
+        double _t7 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
+        double _t4 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0;
         c5 = cos(_fr0);
         s5 = sin(_fr0);
         _qa5 = ikgen_atan2_(s5, c5);
@@ -999,7 +1000,8 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                             s2 = -2.380952380952381*_k18*_q18;
                                                             if (_li4 == 0) _qh2 = ikgen_atan2_(s2, c2);
                                                             _qa2 = _li4 == 0 ? _qh2 : -_qh2;  /* the other root: s2 negated */
-                                                            if ((0.1764)*s2*s2 < 1e-15) {
+                                                            _m19 = (0.1764)*s2*s2;
+                                                            if (_m19 < 1e-15) {
                                                                 {
                                                                     static const double _lv5[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
                                                                     const int _ln5 = _cnt;
@@ -1124,7 +1126,8 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                         s2 = -2.380952380952381*_k14*_q14;
                                                         if (_li6 == 0) _qh3 = ikgen_atan2_(s2, c2);
                                                         _qa2 = _li6 == 0 ? _qh3 : -_qh3;  /* the other root: s2 negated */
-                                                        if ((0.1764)*s2*s2 < 1e-15) {
+                                                        _m15 = (0.1764)*s2*s2;
+                                                        if (_m15 < 1e-15) {
                                                             {
                                                                 static const double _lv7[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
                                                                 const int _ln7 = _cnt;
@@ -1271,7 +1274,8 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                             s2 = -2.380952380952381*_k9*_q9;
                                                             if (_li10 == 0) _qh4 = ikgen_atan2_(s2, c2);
                                                             _qa2 = _li10 == 0 ? _qh4 : -_qh4;  /* the other root: s2 negated */
-                                                            if ((0.1764)*s2*s2 < 1e-15) {
+                                                            _m10 = (0.1764)*s2*s2;
+                                                            if (_m10 < 1e-15) {
                                                                 {
                                                                     static const double _lv11[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
                                                                     const int _ln11 = _cnt;
@@ -1396,7 +1400,8 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                         s2 = -2.380952380952381*_k5*_q5;
                                                         if (_li12 == 0) _qh5 = ikgen_atan2_(s2, c2);
                                                         _qa2 = _li12 == 0 ? _qh5 : -_qh5;  /* the other root: s2 negated */
-                                                        if ((0.1764)*s2*s2 < 1e-15) {
+                                                        _m6 = (0.1764)*s2*s2;
+                                                        if (_m6 < 1e-15) {
                                                             {
                                                                 static const double _lv13[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
                                                                 const int _ln13 = _cnt;
@@ -1584,7 +1589,7 @@ static int iiwa14_ik_one_solution_(const double *a, const double *b, const doubl
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int iiwa14_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[IIWA14_IK_TARGET_SIZE_], out[IIWA14_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1593,7 +1598,7 @@ static int iiwa14_ik_polish_(const double *T, int limits, double near, double to
     for (i = 0; i < k; ++i) {
         double *q = &sols[IIWA14_IK_N_JOINTS * i];
         if (near > 0.0 && !iiwa14_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)iiwa14_ik_newton_(q, tgt, iiwa14_ik_held_scale_, tol, IIWA14_IK_POLISH_STEPS_, &steps);
+        (void)iiwa14_ik_newton_(q, tgt, iiwa14_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (iiwa14_ik_accept_(q, tgt, IIWA14_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1625,7 +1630,8 @@ static int iiwa14_ik_candidates_(const double *T, const double *_free, int check
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && iiwa14_ik_raw_(T, _free, check, 0, 1e-10, sols, masks) > 0)) {
         k = iiwa14_ik_raw_(T, _free, 0, 0, IIWA14_IK_RELAX_GUARD_, sols, masks);
-        k = iiwa14_ik_polish_(T, limits, IIWA14_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = iiwa14_ik_polish_(T, limits, IIWA14_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            IIWA14_IK_POLISH_STEPS_);
     }
     return k;
 }

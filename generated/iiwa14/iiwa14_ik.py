@@ -240,7 +240,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c2 = -2.380952380952381*_e18
                                         s2 = -2.380952380952381*_k18*_q18
                                         _qa2 = _atan2(s2, c2)
-                                        if ((0.1764)*s2*s2 < 1e-15):
+                                        _m19 = (0.1764)*s2*s2
+                                        if (_m19 < 1e-15):
                                             _lc3 = len(_out)
                                             for _v19 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
                                                 c1 = _cos(_v19)
@@ -326,7 +327,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c2 = -2.380952380952381*_e14
                                         s2 = -2.380952380952381*_k14*_q14
                                         _qa2 = _atan2(s2, c2)
-                                        if ((0.1764)*s2*s2 < 1e-15):
+                                        _m15 = (0.1764)*s2*s2
+                                        if (_m15 < 1e-15):
                                             _lc4 = len(_out)
                                             for _v15 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
                                                 c1 = _cos(_v15)
@@ -424,7 +426,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c2 = -2.380952380952381*_e9
                                         s2 = -2.380952380952381*_k9*_q9
                                         _qa2 = _atan2(s2, c2)
-                                        if ((0.1764)*s2*s2 < 1e-15):
+                                        _m10 = (0.1764)*s2*s2
+                                        if (_m10 < 1e-15):
                                             _lc6 = len(_out)
                                             for _v10 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
                                                 c1 = _cos(_v10)
@@ -512,7 +515,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         c2 = _h5
                                         s2 = _h6
                                         _qa2 = _atan2(s2, c2)
-                                        if ((0.1764)*s2*s2 < 1e-15):
+                                        _m6 = (0.1764)*s2*s2
+                                        if (_m6 < 1e-15):
                                             _lc7 = len(_out)
                                             for _v6 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
                                                 c1 = _cos(_v6)
@@ -617,7 +621,7 @@ def _one_solution(a, b, tgt):
     return 2 if err[0] < _SAME_BETTER * err[1] else 1
 
 
-def _polish(raw, T, limits, near, tol):
+def _polish(raw, T, limits, near, tol, steps=_POLISH_STEPS):
     """The candidates after a few Newton steps on the arm's FK (to tol); one that does
     not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     solution are kept once. near: only candidates within this error of the pose are polished (None:
@@ -629,7 +633,7 @@ def _polish(raw, T, limits, near, tol):
     for i in range(0, len(raw), N_JOINTS + 1):
         if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False) is None:
             continue
-        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS, scale=_HELD_SCALE)
+        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, steps, scale=_HELD_SCALE)
         # at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits)
         if q is None:
@@ -1167,7 +1171,8 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _h6 = -2.380952380952381*_k5*_q5
         c2 = _h5
         s2 = _h6
-        _fb = _fb | _any_branch(((0.1764)*s2*s2 < 1e-15) & _ok10)
+        _m6 = (0.1764)*s2*s2
+        _fb = _fb | _any_branch((_m6 < 1e-15) & _ok10)
         _ok11 = _ok10 & (_n6 > 0)
         _if12 = (s2 < 0)
         c1 = _select(_if12, -_C6/_n6, _C6/_n6)

@@ -1429,7 +1429,7 @@ static int iiwa14_swivel_ik_one_solution_(const double *a, const double *b, cons
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int iiwa14_swivel_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[IIWA14_SWIVEL_IK_TARGET_SIZE_], out[IIWA14_SWIVEL_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1438,7 +1438,7 @@ static int iiwa14_swivel_ik_polish_(const double *T, int limits, double near, do
     for (i = 0; i < k; ++i) {
         double *q = &sols[IIWA14_SWIVEL_IK_N_JOINTS * i];
         if (near > 0.0 && !iiwa14_swivel_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)iiwa14_swivel_ik_newton_(q, tgt, iiwa14_swivel_ik_held_scale_, tol, IIWA14_SWIVEL_IK_POLISH_STEPS_, &steps);
+        (void)iiwa14_swivel_ik_newton_(q, tgt, iiwa14_swivel_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (iiwa14_swivel_ik_accept_(q, tgt, IIWA14_SWIVEL_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1470,7 +1470,8 @@ static int iiwa14_swivel_ik_candidates_(const double *T, const double *_free, in
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && iiwa14_swivel_ik_raw_(T, _free, check, 0, 1e-10, sols, masks) > 0)) {
         k = iiwa14_swivel_ik_raw_(T, _free, 0, 0, IIWA14_SWIVEL_IK_RELAX_GUARD_, sols, masks);
-        k = iiwa14_swivel_ik_polish_(T, limits, IIWA14_SWIVEL_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = iiwa14_swivel_ik_polish_(T, limits, IIWA14_SWIVEL_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            IIWA14_SWIVEL_IK_POLISH_STEPS_);
     }
     return k;
 }

@@ -1609,7 +1609,7 @@ static int kuka_kr6_ik_one_solution_(const double *a, const double *b, const dou
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int kuka_kr6_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[KUKA_KR6_IK_TARGET_SIZE_], out[KUKA_KR6_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1618,7 +1618,7 @@ static int kuka_kr6_ik_polish_(const double *T, int limits, double near, double 
     for (i = 0; i < k; ++i) {
         double *q = &sols[KUKA_KR6_IK_N_JOINTS * i];
         if (near > 0.0 && !kuka_kr6_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)kuka_kr6_ik_newton_(q, tgt, kuka_kr6_ik_held_scale_, tol, KUKA_KR6_IK_POLISH_STEPS_, &steps);
+        (void)kuka_kr6_ik_newton_(q, tgt, kuka_kr6_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (kuka_kr6_ik_accept_(q, tgt, KUKA_KR6_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1650,7 +1650,8 @@ static int kuka_kr6_ik_candidates_(const double *T, int check, int limits, int r
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && kuka_kr6_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = kuka_kr6_ik_raw_(T, 0, 0, KUKA_KR6_IK_RELAX_GUARD_, sols, masks);
-        k = kuka_kr6_ik_polish_(T, limits, KUKA_KR6_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = kuka_kr6_ik_polish_(T, limits, KUKA_KR6_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            KUKA_KR6_IK_POLISH_STEPS_);
     }
     return k;
 }

@@ -1669,7 +1669,7 @@ static int panda_ik_one_solution_(const double *a, const double *b, const double
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int panda_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[PANDA_IK_TARGET_SIZE_], out[PANDA_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1678,7 +1678,7 @@ static int panda_ik_polish_(const double *T, int limits, double near, double tol
     for (i = 0; i < k; ++i) {
         double *q = &sols[PANDA_IK_N_JOINTS * i];
         if (near > 0.0 && !panda_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)panda_ik_newton_(q, tgt, panda_ik_held_scale_, tol, PANDA_IK_POLISH_STEPS_, &steps);
+        (void)panda_ik_newton_(q, tgt, panda_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (panda_ik_accept_(q, tgt, PANDA_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1710,7 +1710,8 @@ static int panda_ik_candidates_(const double *T, const double *_free, int check,
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && panda_ik_raw_(T, _free, check, 0, 1e-10, sols, masks) > 0)) {
         k = panda_ik_raw_(T, _free, 0, 0, PANDA_IK_RELAX_GUARD_, sols, masks);
-        k = panda_ik_polish_(T, limits, PANDA_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = panda_ik_polish_(T, limits, PANDA_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            PANDA_IK_POLISH_STEPS_);
     }
     return k;
 }

@@ -208,7 +208,7 @@ def _one_solution(a, b, tgt, a1, a2):
     return 2 if err[0] < _SAME_BETTER * err[1] else 1
 
 
-def _polish(raw, T, limits, near, tol, a1, a2):
+def _polish(raw, T, limits, near, tol, a1, a2, steps=_POLISH_STEPS):
     """The candidates after a few Newton steps on the arm's FK (to tol); one that does
     not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     solution are kept once. near: only candidates within this error of the pose are polished (None:
@@ -220,7 +220,7 @@ def _polish(raw, T, limits, near, tol, a1, a2):
     for i in range(0, len(raw), N_JOINTS + 1):
         if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False, a1=a1, a2=a2) is None:
             continue
-        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS, a1=a1, a2=a2, scale=_HELD_SCALE)
+        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, steps, a1=a1, a2=a2, scale=_HELD_SCALE)
         # at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits, a1=a1, a2=a2)
         if q is None:

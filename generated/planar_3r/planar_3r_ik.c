@@ -973,7 +973,7 @@ static int planar_3r_ik_one_solution_(const double *a, const double *b, const do
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int planar_3r_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[PLANAR_3R_IK_TARGET_SIZE_], out[PLANAR_3R_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -982,7 +982,7 @@ static int planar_3r_ik_polish_(const double *T, int limits, double near, double
     for (i = 0; i < k; ++i) {
         double *q = &sols[PLANAR_3R_IK_N_JOINTS * i];
         if (near > 0.0 && !planar_3r_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)planar_3r_ik_newton_(q, tgt, planar_3r_ik_held_scale_, tol, PLANAR_3R_IK_POLISH_STEPS_, &steps);
+        (void)planar_3r_ik_newton_(q, tgt, planar_3r_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (planar_3r_ik_accept_(q, tgt, PLANAR_3R_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1014,7 +1014,8 @@ static int planar_3r_ik_candidates_(const double *T, int check, int limits, int 
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && planar_3r_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = planar_3r_ik_raw_(T, 0, 0, PLANAR_3R_IK_RELAX_GUARD_, sols, masks);
-        k = planar_3r_ik_polish_(T, limits, PLANAR_3R_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = planar_3r_ik_polish_(T, limits, PLANAR_3R_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            PLANAR_3R_IK_POLISH_STEPS_);
     }
     return k;
 }

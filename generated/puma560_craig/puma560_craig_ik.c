@@ -934,10 +934,10 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, c1 = 0.0;
-        double s1 = 0.0, _qa1 = 0.0, _t13 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _t8 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, c5 = 0.0, s5 = 0.0;
-        double _qa5 = 0.0, _qh1 = 0.0, _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_11 = 0.0;
+        double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t13 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0;
+        double _qa2 = 0.0, _t8 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, c5 = 0.0;
+        double s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_11 = 0.0;
         double _s_11 = 0.0, _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t11 = 0.0, _t12 = 0.0;
         double _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t9 = 0.0, _t10 = 0.0, _c_10 = 0.0, _s_10 = 0.0;
         double _n10 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t0 = 0.0;
@@ -962,7 +962,8 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                     c3 = (0.12579382426107213)*_e1 + (2.675752380095121)*_k1*_q1;
                     s3 = -2.675752380095121*_e1 + (0.12579382426107213)*_k1*_q1;
                     _qa3 = ikgen_atan2_(s3, c3);
-                    if (px*px + py*py < 1e-15) {
+                    _m2 = px*px + py*py;
+                    if (_m2 < 1e-15) {
                         /* no solution in this case */
                     } else {
                         _e2 = 0.15005;
@@ -1302,7 +1303,7 @@ static int puma560_craig_ik_one_solution_(const double *a, const double *b, cons
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int puma560_craig_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[PUMA560_CRAIG_IK_TARGET_SIZE_], out[PUMA560_CRAIG_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1311,7 +1312,7 @@ static int puma560_craig_ik_polish_(const double *T, int limits, double near, do
     for (i = 0; i < k; ++i) {
         double *q = &sols[PUMA560_CRAIG_IK_N_JOINTS * i];
         if (near > 0.0 && !puma560_craig_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)puma560_craig_ik_newton_(q, tgt, puma560_craig_ik_held_scale_, tol, PUMA560_CRAIG_IK_POLISH_STEPS_, &steps);
+        (void)puma560_craig_ik_newton_(q, tgt, puma560_craig_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (puma560_craig_ik_accept_(q, tgt, PUMA560_CRAIG_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1343,7 +1344,8 @@ static int puma560_craig_ik_candidates_(const double *T, int check, int limits, 
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && puma560_craig_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = puma560_craig_ik_raw_(T, 0, 0, PUMA560_CRAIG_IK_RELAX_GUARD_, sols, masks);
-        k = puma560_craig_ik_polish_(T, limits, PUMA560_CRAIG_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = puma560_craig_ik_polish_(T, limits, PUMA560_CRAIG_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            PUMA560_CRAIG_IK_POLISH_STEPS_);
     }
     return k;
 }
@@ -1507,12 +1509,12 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
         const double r33 = _tg[10 * PUMA560_CRAIG_IK_SIMD_LANES_ + _l];
         const double pz = _tg[11 * PUMA560_CRAIG_IK_SIMD_LANES_ + _l];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, c1 = 0.0;
-        double s1 = 0.0, _qa1 = 0.0, _t13 = 0.0, _m3 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t0 = 0.0, _e4 = 0.0, _r4 = 0.0;
-        double _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _t3 = 0.0;
-        double _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t1 = 0.0;
-        double _t2 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t13 = 0.0, _m3 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t0 = 0.0, _e4 = 0.0;
+        double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0;
+        double _t3 = 0.0, _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
+        double _t1 = 0.0, _t2 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
         _e1 = px*px + py*py + pz*pz - 0.3958295725;
         _r1 = 0.1393635983561168;
         _d1 = -_e1*_e1 + _r1;
@@ -1536,8 +1538,9 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                     c3 = (0.12579382426107213)*_e1 + (2.675752380095121)*_k1*_q1;
                     s3 = -2.675752380095121*_e1 + (0.12579382426107213)*_k1*_q1;
                     _qa3 = ikgen_atan2v_(s3, c3);
+                    _m2 = px*px + py*py;
                     {
-                        const double _ok5 = (px*px + py*py < 1e-15) ? 0.0 : _ok4;
+                        const double _ok5 = (_m2 < 1e-15) ? 0.0 : _ok4;
                         (void)_ok5;
                         _e2 = 0.15005;
                         _a2 = py;
@@ -1874,8 +1877,9 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                     c3 = (0.12579382426107213)*_e1 + (2.675752380095121)*_k1*_q1;
                     s3 = -2.675752380095121*_e1 + (0.12579382426107213)*_k1*_q1;
                     _qa3 = ikgen_atan2v_(s3, c3);
+                    _m2 = px*px + py*py;
                     {
-                        const double _ok60 = (px*px + py*py < 1e-15) ? 0.0 : _ok59;
+                        const double _ok60 = (_m2 < 1e-15) ? 0.0 : _ok59;
                         (void)_ok60;
                         _e2 = 0.15005;
                         _a2 = py;

@@ -279,13 +279,14 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
-    let _e1, _r1, _e2, _a2, _b2, _r2, _t13, _r4, _d1, _q1, _k1, _h0, _h1, c3, s3, _qa3, _t5, _t6, _d2;
-    let _q2, _k2, c1, s1, _qa1, _m3, _t7, _C3, _S3, _t0, _h2, _h3, _t3, _t4, _h6, _h7, _h8, _h9, _t1;
-    let _t2, _h5, _lc1, _v3, c2, s2, _qa2, _t8, _e8, _r8, _d8, _q8, _k8, c5, s5, _qa5, _lc2, _v9, c6, s6;
-    let _qa6, _C11, _S11, _n11, c4, s4, _qa4, _sol, _t11, _t12, _C9, _S9, _n9, _t9, _t10, _C10, _S10;
-    let _n10, _n3, _e4, _d4, _C5, _S5, _n5, _q4, _k4, _h4, _lc3, _v5, _C7, _S7, _n7, _C6, _S6, _n6;
+    let _e1, _r1, _m2, _e2, _a2, _b2, _r2, _t13, _r4, _d1, _q1, _k1, _h0, _h1, c3, s3, _qa3, _t5, _t6;
+    let _d2, _q2, _k2, c1, s1, _qa1, _m3, _t7, _C3, _S3, _t0, _h2, _h3, _t3, _t4, _h6, _h7, _h8, _h9;
+    let _t1, _t2, _h5, _lc1, _v3, c2, s2, _qa2, _t8, _e8, _r8, _d8, _q8, _k8, c5, s5, _qa5, _lc2, _v9;
+    let c6, s6, _qa6, _C11, _S11, _n11, c4, s4, _qa4, _sol, _t11, _t12, _C9, _S9, _n9, _t9, _t10, _C10;
+    let _S10, _n10, _n3, _e4, _d4, _C5, _S5, _n5, _q4, _k4, _h4, _lc3, _v5, _C7, _S7, _n7, _C6, _S6, _n6;
     _e1 = px*px + py*py + pz*pz - 0.3958295725;
     _r1 = 0.1393635983561168;
+    _m2 = px*px + py*py;
     _e2 = 0.15005;
     _a2 = py;
     _b2 = -px;
@@ -307,7 +308,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             _qa3 = Math.atan2(s3, c3);
             _t5 = (0.4318)*c3 + (0.0203)*s3;
             _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
-            if ((px*px + py*py < 1e-15)) {
+            if ((_m2 < 1e-15)) {
             } else {
                 _d2 = -_e2*_e2 + _r2;
                 if ((_d2 >= -_grel*_r2)) {
@@ -515,7 +516,7 @@ function _one_solution(a, b, tgt) {
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
 }
 
-function _polish(raw, T, limits, near, tol) {
+function _polish(raw, T, limits, near, tol, steps = _POLISH_STEPS) {
     // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
     // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     // solution are kept once; near (not null): only candidates within this error of the pose are polished
@@ -524,7 +525,7 @@ function _polish(raw, T, limits, near, tol) {
     const out = [];
     for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
         if (near !== null && _accept(raw.slice(i, i + N_JOINTS), tgt, near, false) === null) continue;
-        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, _POLISH_STEPS, _HELD_SCALE)[0];
+        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, steps, _HELD_SCALE)[0];
         // at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits);
         if (q === null) continue;

@@ -137,6 +137,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         return []
     _out = []
     _e1 = px*px + py*py + pz*pz - 0.3958295725
+    _m2 = px*px + py*py
     _a2 = py
     _b2 = -px
     _r2 = _a2*_a2 + _b2*_b2
@@ -155,7 +156,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             _qa3 = _atan2(s3, c3)
             _t5 = (0.4318)*c3 + (0.0203)*s3
             _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318
-            if (px*px + py*py < 1e-15):
+            if (_m2 < 1e-15):
                 pass
             else:
                 _d2 = _r2 - 0.15005*0.15005
@@ -369,7 +370,7 @@ def _one_solution(a, b, tgt):
     return 2 if err[0] < _SAME_BETTER * err[1] else 1
 
 
-def _polish(raw, T, limits, near, tol):
+def _polish(raw, T, limits, near, tol, steps=_POLISH_STEPS):
     """The candidates after a few Newton steps on the arm's FK (to tol); one that does
     not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     solution are kept once. near: only candidates within this error of the pose are polished (None:
@@ -381,7 +382,7 @@ def _polish(raw, T, limits, near, tol):
     for i in range(0, len(raw), N_JOINTS + 1):
         if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False) is None:
             continue
-        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS, scale=_HELD_SCALE)
+        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, steps, scale=_HELD_SCALE)
         # at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits)
         if q is None:
@@ -755,6 +756,7 @@ def _solve_batch_regular(Ts, check, limits):
         _ok = np.isfinite(_z)
         _e1 = px*px + py*py + pz*pz - 0.3958295725
         _r1 = 0.1393635983561168
+        _m2 = px*px + py*py
         _e2 = 0.15005
         _a2 = py
         _b2 = -px
@@ -773,7 +775,7 @@ def _solve_batch_regular(Ts, check, limits):
         s3 = _h1
         _t5 = (0.4318)*c3 + (0.0203)*s3
         _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318
-        _ok4 = _ok3 & np.logical_not((px*px + py*py < 1e-15))
+        _ok4 = _ok3 & np.logical_not((_m2 < 1e-15))
         _d2 = -_e2*_e2 + _r2
         _ok5 = _ok4 & (_d2 >= -_grel*_r2)
         _if6 = (_d2 <= 1e-14*_r2)

@@ -1269,7 +1269,7 @@ static int puma5_direction_ik_one_solution_(const double *a, const double *b, co
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int puma5_direction_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[PUMA5_DIRECTION_IK_TARGET_SIZE_], out[PUMA5_DIRECTION_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1278,7 +1278,7 @@ static int puma5_direction_ik_polish_(const double *T, int limits, double near, 
     for (i = 0; i < k; ++i) {
         double *q = &sols[PUMA5_DIRECTION_IK_N_JOINTS * i];
         if (near > 0.0 && !puma5_direction_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)puma5_direction_ik_newton_(q, tgt, puma5_direction_ik_held_scale_, tol, PUMA5_DIRECTION_IK_POLISH_STEPS_, &steps);
+        (void)puma5_direction_ik_newton_(q, tgt, puma5_direction_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (puma5_direction_ik_accept_(q, tgt, PUMA5_DIRECTION_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1310,7 +1310,8 @@ static int puma5_direction_ik_candidates_(const double *T, int check, int limits
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && puma5_direction_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = puma5_direction_ik_raw_(T, 0, 0, PUMA5_DIRECTION_IK_RELAX_GUARD_, sols, masks);
-        k = puma5_direction_ik_polish_(T, limits, PUMA5_DIRECTION_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = puma5_direction_ik_polish_(T, limits, PUMA5_DIRECTION_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            PUMA5_DIRECTION_IK_POLISH_STEPS_);
     }
     return k;
 }

@@ -827,7 +827,7 @@ static int rrp_arm_ik_one_solution_(const double *a, const double *b, const doub
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int rrp_arm_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[RRP_ARM_IK_TARGET_SIZE_], out[RRP_ARM_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -836,7 +836,7 @@ static int rrp_arm_ik_polish_(const double *T, int limits, double near, double t
     for (i = 0; i < k; ++i) {
         double *q = &sols[RRP_ARM_IK_N_JOINTS * i];
         if (near > 0.0 && !rrp_arm_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)rrp_arm_ik_newton_(q, tgt, rrp_arm_ik_held_scale_, tol, RRP_ARM_IK_POLISH_STEPS_, &steps);
+        (void)rrp_arm_ik_newton_(q, tgt, rrp_arm_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (rrp_arm_ik_accept_(q, tgt, RRP_ARM_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -868,7 +868,8 @@ static int rrp_arm_ik_candidates_(const double *T, int check, int limits, int re
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && rrp_arm_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = rrp_arm_ik_raw_(T, 0, 0, RRP_ARM_IK_RELAX_GUARD_, sols, masks);
-        k = rrp_arm_ik_polish_(T, limits, RRP_ARM_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = rrp_arm_ik_polish_(T, limits, RRP_ARM_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            RRP_ARM_IK_POLISH_STEPS_);
     }
     return k;
 }

@@ -819,9 +819,9 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _g
         const double pz = _tgt[11];
         double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c124 = 0.0, s124 = 0.0, _pn2 = 0.0, _pd2 = 0.0;
         double q3 = 0.0, _e3 = 0.0, _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, c2 = 0.0, s2 = 0.0;
-        double _qa2 = 0.0, _qh1 = 0.0, _v4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t4 = 0.0, _t5 = 0.0;
-        double c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0;
-        double _t0 = 0.0, _t1 = 0.0;
+        double _qa2 = 0.0, _qh1 = 0.0, _m4 = 0.0, _v4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t4 = 0.0;
+        double _t5 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
+        double _n4 = 0.0, _t0 = 0.0, _t1 = 0.0;
         _c_1 = r11;
         _s_1 = r12;
         _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
@@ -850,7 +850,8 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _g
                             s2 = (4.761904761904762)*_k3*_q3;
                             if (_li1 == 0) _qh1 = ikgen_atan2_(s2, c2);
                             _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                            if (px*px + py*py < 1e-14) {
+                            _m4 = px*px + py*py;
+                            if (_m4 < 1e-14) {
                                 {
                                     static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
                                     const int _ln2 = _cnt;
@@ -1001,7 +1002,7 @@ static int scara_ik_one_solution_(const double *a, const double *b, const double
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int scara_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[SCARA_IK_TARGET_SIZE_], out[SCARA_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1010,7 +1011,7 @@ static int scara_ik_polish_(const double *T, int limits, double near, double tol
     for (i = 0; i < k; ++i) {
         double *q = &sols[SCARA_IK_N_JOINTS * i];
         if (near > 0.0 && !scara_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)scara_ik_newton_(q, tgt, scara_ik_held_scale_, tol, SCARA_IK_POLISH_STEPS_, &steps);
+        (void)scara_ik_newton_(q, tgt, scara_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (scara_ik_accept_(q, tgt, SCARA_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1042,7 +1043,8 @@ static int scara_ik_candidates_(const double *T, int check, int limits, int rela
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && scara_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = scara_ik_raw_(T, 0, 0, SCARA_IK_RELAX_GUARD_, sols, masks);
-        k = scara_ik_polish_(T, limits, SCARA_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = scara_ik_polish_(T, limits, SCARA_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            SCARA_IK_POLISH_STEPS_);
     }
     return k;
 }
@@ -1201,8 +1203,9 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
         const double pz = _tg[11 * SCARA_IK_SIMD_LANES_ + _l];
         double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c124 = 0.0, s124 = 0.0, _pn2 = 0.0, _pd2 = 0.0;
         double q3 = 0.0, _e3 = 0.0, _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, c2 = 0.0, s2 = 0.0;
-        double _qa2 = 0.0, _qh1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, c1 = 0.0;
-        double s1 = 0.0, _qa1 = 0.0, _t0 = 0.0, _t1 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double _qa2 = 0.0, _qh1 = 0.0, _m4 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
+        double _n4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t0 = 0.0, _t1 = 0.0, c4 = 0.0, s4 = 0.0;
+        double _qa4 = 0.0;
         _c_1 = r11;
         _s_1 = r12;
         _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
@@ -1241,7 +1244,8 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
                             s2 = (4.761904761904762)*_k3*_q3;
                             if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                             _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                            _fbl += (px*px + py*py < 1e-14) ? _ok6 : 0.0;
+                            _m4 = px*px + py*py;
+                            _fbl += (_m4 < 1e-14) ? _ok6 : 0.0;
                             _t2 = (0.3)*s2;
                             _t3 = (0.3)*c2 + 0.35;
                             _c_4 = _t2*py + _t3*px;
@@ -1275,7 +1279,8 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
                             s2 = (4.761904761904762)*_k3*_q3;
                             if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                             _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                            _fbl += (px*px + py*py < 1e-14) ? _ok8 : 0.0;
+                            _m4 = px*px + py*py;
+                            _fbl += (_m4 < 1e-14) ? _ok8 : 0.0;
                             _t2 = (0.3)*s2;
                             _t3 = (0.3)*c2 + 0.35;
                             _c_4 = _t2*py + _t3*px;

@@ -274,14 +274,15 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
-    let _C1, _S1, _pn2, _pd2, _e3, _r3, _n1, c124, s124, q3, _d3, _q3, _k3, _h0, c2, s2, _qa2, _t2, _t3;
-    let _C4, _S4, _t0, _t1, _lc1, _v4, c1, s1, _qa1, _t4, _t5, c4, s4, _qa4, _sol, _n4;
+    let _C1, _S1, _pn2, _pd2, _e3, _r3, _m4, _n1, c124, s124, q3, _d3, _q3, _k3, _h0, c2, s2, _qa2, _t2;
+    let _t3, _C4, _S4, _t0, _t1, _lc1, _v4, c1, s1, _qa1, _t4, _t5, c4, s4, _qa4, _sol, _n4;
     _C1 = r11;
     _S1 = r12;
     _pn2 = r33*(pz - 0.1*r33);
     _pd2 = r33*r33;
     _e3 = px*px + py*py - 0.2125;
     _r3 = 0.0441;
+    _m4 = px*px + py*py;
     _n1 = Math.sqrt(_C1*_C1 + _S1*_S1);
     if ((_n1 > 0)) {
         c124 = _C1/_n1;
@@ -306,7 +307,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                     _S4 = (-1)*_t2*px + _t3*py;
                     _t0 = c124*c2 + s124*s2;
                     _t1 = c124*s2 + (-1)*c2*s124;
-                    if ((px*px + py*py < 1e-14)) {
+                    if ((_m4 < 1e-14)) {
                         _lc1 = _out.length;
                         for (_v4 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                             c1 = Math.cos(_v4);
@@ -371,7 +372,7 @@ function _one_solution(a, b, tgt) {
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
 }
 
-function _polish(raw, T, limits, near, tol) {
+function _polish(raw, T, limits, near, tol, steps = _POLISH_STEPS) {
     // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
     // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     // solution are kept once; near (not null): only candidates within this error of the pose are polished
@@ -380,7 +381,7 @@ function _polish(raw, T, limits, near, tol) {
     const out = [];
     for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
         if (near !== null && _accept(raw.slice(i, i + N_JOINTS), tgt, near, false) === null) continue;
-        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, _POLISH_STEPS, _HELD_SCALE)[0];
+        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, steps, _HELD_SCALE)[0];
         // at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits);
         if (q === null) continue;

@@ -131,6 +131,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _pn2 = r33*(pz - 0.1*r33)
     _pd2 = r33*r33
     _e3 = px*px + py*py - 0.2125
+    _m4 = px*px + py*py
     _n1 = _sqrt(_C1*_C1 + _S1*_S1)
     if (_n1 > 0.0):
         c124 = _C1/_n1
@@ -154,7 +155,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     _S4 = _t3*py - _t2*px
                     _t0 = c124*c2 + s124*s2
                     _t1 = c124*s2 - c2*s124
-                    if (px*px + py*py < 1e-14):
+                    if (_m4 < 1e-14):
                         _lc1 = len(_out)
                         for _v4 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                             c1 = _cos(_v4)
@@ -240,7 +241,7 @@ def _one_solution(a, b, tgt):
     return 2 if err[0] < _SAME_BETTER * err[1] else 1
 
 
-def _polish(raw, T, limits, near, tol):
+def _polish(raw, T, limits, near, tol, steps=_POLISH_STEPS):
     """The candidates after a few Newton steps on the arm's FK (to tol); one that does
     not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     solution are kept once. near: only candidates within this error of the pose are polished (None:
@@ -252,7 +253,7 @@ def _polish(raw, T, limits, near, tol):
     for i in range(0, len(raw), N_JOINTS + 1):
         if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False) is None:
             continue
-        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, _POLISH_STEPS, scale=_HELD_SCALE)
+        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, steps, scale=_HELD_SCALE)
         # at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits)
         if q is None:
@@ -568,6 +569,7 @@ def _solve_batch_regular(Ts, check, limits):
         _pd2 = r33*r33
         _e3 = px*px + py*py - 0.2125
         _r3 = 0.0441
+        _m4 = px*px + py*py
         _n1 = np.sqrt(_C1*_C1 + _S1*_S1)
         _ok1 = _ok & (_n1 > 0)
         c124 = _C1/_n1
@@ -589,7 +591,7 @@ def _solve_batch_regular(Ts, check, limits):
         _S4 = (-1)*_t2*px + _t3*py
         _t0 = c124*c2 + s124*s2
         _t1 = c124*s2 + (-1)*c2*s124
-        _fb = _fb | _any_branch((px*px + py*py < 1e-14) & _ok5)
+        _fb = _fb | _any_branch((_m4 < 1e-14) & _ok5)
         _n4 = np.sqrt(_C4*_C4 + _S4*_S4)
         _ok6 = _ok5 & (_n4 > 0)
         c1 = _C4/_n4

@@ -1555,7 +1555,7 @@ static int spherical_wrist_6dof_ik_one_solution_(const double *a, const double *
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int spherical_wrist_6dof_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[SPHERICAL_WRIST_6DOF_IK_TARGET_SIZE_], out[SPHERICAL_WRIST_6DOF_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1564,7 +1564,7 @@ static int spherical_wrist_6dof_ik_polish_(const double *T, int limits, double n
     for (i = 0; i < k; ++i) {
         double *q = &sols[SPHERICAL_WRIST_6DOF_IK_N_JOINTS * i];
         if (near > 0.0 && !spherical_wrist_6dof_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)spherical_wrist_6dof_ik_newton_(q, tgt, spherical_wrist_6dof_ik_held_scale_, tol, SPHERICAL_WRIST_6DOF_IK_POLISH_STEPS_, &steps);
+        (void)spherical_wrist_6dof_ik_newton_(q, tgt, spherical_wrist_6dof_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (spherical_wrist_6dof_ik_accept_(q, tgt, SPHERICAL_WRIST_6DOF_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1596,7 +1596,8 @@ static int spherical_wrist_6dof_ik_candidates_(const double *T, int check, int l
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && spherical_wrist_6dof_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = spherical_wrist_6dof_ik_raw_(T, 0, 0, SPHERICAL_WRIST_6DOF_IK_RELAX_GUARD_, sols, masks);
-        k = spherical_wrist_6dof_ik_polish_(T, limits, SPHERICAL_WRIST_6DOF_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = spherical_wrist_6dof_ik_polish_(T, limits, SPHERICAL_WRIST_6DOF_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            SPHERICAL_WRIST_6DOF_IK_POLISH_STEPS_);
     }
     return k;
 }

@@ -1458,7 +1458,7 @@ static int stanford_ik_one_solution_(const double *a, const double *b, const dou
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int stanford_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[STANFORD_IK_TARGET_SIZE_], out[STANFORD_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1467,7 +1467,7 @@ static int stanford_ik_polish_(const double *T, int limits, double near, double 
     for (i = 0; i < k; ++i) {
         double *q = &sols[STANFORD_IK_N_JOINTS * i];
         if (near > 0.0 && !stanford_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)stanford_ik_newton_(q, tgt, stanford_ik_held_scale_, tol, STANFORD_IK_POLISH_STEPS_, &steps);
+        (void)stanford_ik_newton_(q, tgt, stanford_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (stanford_ik_accept_(q, tgt, STANFORD_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1499,7 +1499,8 @@ static int stanford_ik_candidates_(const double *T, int check, int limits, int r
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && stanford_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = stanford_ik_raw_(T, 0, 0, STANFORD_IK_RELAX_GUARD_, sols, masks);
-        k = stanford_ik_polish_(T, limits, STANFORD_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = stanford_ik_polish_(T, limits, STANFORD_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            STANFORD_IK_POLISH_STEPS_);
     }
     return k;
 }

@@ -1348,7 +1348,7 @@ static int ur5_ik_one_solution_(const double *a, const double *b, const double *
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int ur5_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[UR5_IK_TARGET_SIZE_], out[UR5_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1357,7 +1357,7 @@ static int ur5_ik_polish_(const double *T, int limits, double near, double tol, 
     for (i = 0; i < k; ++i) {
         double *q = &sols[UR5_IK_N_JOINTS * i];
         if (near > 0.0 && !ur5_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)ur5_ik_newton_(q, tgt, ur5_ik_held_scale_, tol, UR5_IK_POLISH_STEPS_, &steps);
+        (void)ur5_ik_newton_(q, tgt, ur5_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (ur5_ik_accept_(q, tgt, UR5_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1389,7 +1389,8 @@ static int ur5_ik_candidates_(const double *T, int check, int limits, int relax,
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && ur5_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = ur5_ik_raw_(T, 0, 0, UR5_IK_RELAX_GUARD_, sols, masks);
-        k = ur5_ik_polish_(T, limits, UR5_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = ur5_ik_polish_(T, limits, UR5_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            UR5_IK_POLISH_STEPS_);
     }
     return k;
 }

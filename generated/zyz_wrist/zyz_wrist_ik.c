@@ -921,7 +921,7 @@ static int zyz_wrist_ik_one_solution_(const double *a, const double *b, const do
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
    Returns the number kept. */
 static int zyz_wrist_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k)
+    unsigned *masks, int k, int max_steps)
 {
     double tgt[ZYZ_WRIST_IK_TARGET_SIZE_], out[ZYZ_WRIST_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -930,7 +930,7 @@ static int zyz_wrist_ik_polish_(const double *T, int limits, double near, double
     for (i = 0; i < k; ++i) {
         double *q = &sols[ZYZ_WRIST_IK_N_JOINTS * i];
         if (near > 0.0 && !zyz_wrist_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)zyz_wrist_ik_newton_(q, tgt, zyz_wrist_ik_held_scale_, tol, ZYZ_WRIST_IK_POLISH_STEPS_, &steps);
+        (void)zyz_wrist_ik_newton_(q, tgt, zyz_wrist_ik_held_scale_, tol, max_steps, &steps);
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (zyz_wrist_ik_accept_(q, tgt, ZYZ_WRIST_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -962,7 +962,8 @@ static int zyz_wrist_ik_candidates_(const double *T, int check, int limits, int 
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && zyz_wrist_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = zyz_wrist_ik_raw_(T, 0, 0, ZYZ_WRIST_IK_RELAX_GUARD_, sols, masks);
-        k = zyz_wrist_ik_polish_(T, limits, ZYZ_WRIST_IK_RELAX_NEAR_, 1e-12, sols, masks, k);
+        k = zyz_wrist_ik_polish_(T, limits, ZYZ_WRIST_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+            ZYZ_WRIST_IK_POLISH_STEPS_);
     }
     return k;
 }

@@ -347,7 +347,7 @@ function _one_solution(a, b, tgt) {
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
 }
 
-function _polish(raw, T, limits, near, tol) {
+function _polish(raw, T, limits, near, tol, steps = _POLISH_STEPS) {
     // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
     // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     // solution are kept once; near (not null): only candidates within this error of the pose are polished
@@ -356,7 +356,7 @@ function _polish(raw, T, limits, near, tol) {
     const out = [];
     for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
         if (near !== null && _accept(raw.slice(i, i + N_JOINTS), tgt, near, false) === null) continue;
-        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, _POLISH_STEPS, _HELD_SCALE)[0];
+        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, steps, _HELD_SCALE)[0];
         // at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits);
         if (q === null) continue;

@@ -765,6 +765,7 @@ class _Context:
             length_scale=_float(plan.length_scale),
             task=plan.task.kind,
             n_free=robot.n_free,
+            general=self.builder.polish,
             free_decl=", const double *_free" if robot.n_free else "",
             free_arg=", _free" if robot.n_free else "",
             sort_max=max(min(plan.max_solutions * FREE_SAMPLES.get(robot.n_free, 6) ** robot.n_free, 1024), 1)

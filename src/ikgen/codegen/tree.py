@@ -204,7 +204,7 @@ class TreeBuilder:
         values = sing.free_values or (sing.free_value,)
         sing_body = [("free_loop", f"_v{i}", tuple(float(x) for x in values), inner)]
         measure = self.fold(step.singular.measure)
-        if self.band or sp.count_ops(measure) > 3:
+        if self.band or sp.count_ops(measure) > 2:
             measure, pre = S(f"_m{i}"), [self.assign([(f"_m{i}", step.singular.measure)])]
         else:
             pre = []  # a short measure is tested where it is computed (s5*s5 < tol)
