@@ -984,7 +984,7 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
         double _t32 = 0.0, _c_8 = 0.0, _s_8 = 0.0, _n8 = 0.0;
         (void)_sw31;  /* assigned, never read */
         (void)_sw33;  /* assigned, never read */
-        _e1 = px*(px - 0.252*r13) + py*(py - 0.252*r23) + pz*(pz - 0.252*r33 - 0.72) + (0.015876)*r13*r13 + (0.015876)*r23*r23 + r33*((0.015876)*r33 + 0.09072) - 0.2068;
+        _e1 = (px - 0.126*r13)*(px - 0.126*r13) + (py - 0.126*r23)*(py - 0.126*r23) + (pz - 0.126*r33 - 0.36)*(pz - 0.126*r33 - 0.36) - 0.3364;
         _r1 = 0.112896;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -_grel*_r1) {

@@ -178,7 +178,10 @@ def elbow_step(robot: Robot, g: Geometry) -> Step:
     if sp.simplify(a * a + b * b) == 0:
         raise _refuse(robot, "q4 does not change the distance between the shoulder and wrist points")
     d = wrist_vector(g)
-    L2 = sp.expand(sum(x * x for x in d))
+    # |W - S|^2 as the squares of W - S's components: the least rounding (the expanded polynomial cancels px^2
+    # against 2 d7 px r13 ..., and at a straight or folded elbow, where the two roots meet, those ulps decide
+    # whether the elbow is the double root it is)
+    L2 = sum(x * x for x in d)
     e = L2 - k0
     eq = Equation((0, robot.n), (), "distance", sum(x * x for x in d), sum(x * x for x in u3))
     method = "acos_bsin" if a != 0 and b != 0 else ("cos" if b == 0 else "sin")
