@@ -8,6 +8,8 @@ The tree is printed once more as straight-line array code over m poses:
       (a "guard" node) ANDs its condition in, a loop2 drops its -1 branch where the merge condition
       (a double root) holds;
     * "select" nodes (conditional assignments) are printed as selections (np.where);
+    * a "near" node flags the poses where its condition holds in a live branch as `fallback` (solve()
+      refines their candidates by Newton steps);
     * a "singular" node flags the poses where its condition holds in a live branch as `fallback`
       (the caller solves those with the scalar solve()) and continues with the regular body; a
       singular case without solutions just drops those branches;
@@ -146,6 +148,11 @@ class _Printer:
                     self.defined.add(name)
             elif kind == "select":
                 self.plain_select(node, cond)
+            elif kind == "near":  # the scalar solve() refines these poses' candidates
+                if node[1] is None:
+                    raise Unsupported("near")
+                live = self.ok if cond is None else f"{self.ok} & {cond}"
+                self.add(f"_fb = _fb | _any_branch({self.cond(node[1])} & {live})")
             else:
                 raise Unsupported(kind)
 
@@ -177,6 +184,7 @@ class _Printer:
     # ------------------------------------------------------------ the path to the emit
     def live(self, nodes: list, ok: str) -> None:
         """Print `nodes` up to the one that leads to the emit (later nodes cannot change it)."""
+        self.ok = ok  # (the mask of the nodes before the carrier: see plain)
         carriers = [i for i, node in enumerate(nodes) if _has_emit([node])]
         if len(carriers) != 1:
             raise Unsupported(f"{len(carriers)} emitting nodes in one block")

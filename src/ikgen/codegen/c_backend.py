@@ -174,6 +174,10 @@ class _CTree:
                     self.add(indent, "} else {")
                     self.tree([("assign", orelse)], indent + 1)
                 self.add(indent, "}")
+            elif kind == "near":  # the candidates get Newton steps after the tree (_ik_refine_)
+                flag = self.write("_near")
+                self.reads.add("_near")
+                self.add(indent, f"{flag} = 1.0;" if node[1] is None else f"if ({self.expr(node[1])}) {flag} = 1.0;")
             elif kind == "loop2":
                 _, var, merge, body = node
                 self.loops += 1
@@ -471,7 +475,7 @@ class _Context:
                     "        }",
                     "    }"]
             return dict(body=body, prologue=["(void)ikgen_atan2_;  /* a numeric plan takes no closed-form angle */"],
-                        raw_max=max(self.plan.max_solutions, 1), free_loops=False)
+                        raw_max=max(self.plan.max_solutions, 1), free_loops=False, near=False)
         tree = _CTree(self.printer, self.name, self.robot.n, self.has_limits)
         nodes = self.builder.build()
         tree.plan_angles(nodes)
@@ -480,6 +484,8 @@ class _Context:
         body = [line.replace("{parg}", parg) for line in tree.lines]
         if self.builder.polish:
             body += self._rr_finish_lines(tree)
+        if has_kind(nodes, "near"):  # a pose near a double root or a singularity: Newton steps on every candidate
+            body.append(f"    if (_near != 0.0) _cnt = {self.name}_ik_refine_(_pose{parg}, _limits, _sols, _cnt);")
         reads = tree.reads
         prologue, _ = self._param_lines(reads, "_params")
         pose = ["r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz"]
@@ -501,7 +507,7 @@ class _Context:
             prologue.append("(void)_limits;  /* the robot has no joint limits */")
         self.rr_nodes = _find(nodes, ("roots", "trig_roots"))
         return dict(body=body, prologue=prologue, raw_max=max(_bound(nodes), self.plan.max_solutions, 1),
-                    free_loops=has_kind(nodes, "free_loop"))
+                    free_loops=has_kind(nodes, "free_loop"), near=has_kind(nodes, "near"))
 
     def _rr_finish_lines(self, tree: _CTree) -> list[str]:
         """After the tree of the general path: polish, certify and deduplicate its candidates (as the Python

@@ -11,7 +11,8 @@ unconditionally and the branch tree is flattened:
     * a "select" (conditional assignment) is a selection, `x = c ? new : x`, both values computed first
       (gcc does not speculate a sqrt or a division out of one side of a selection);
     * a singular case that gives solutions flags the pose (`_fbl`): the driver solves it with the
-      scalar solver; one that gives none just drops those branches;
+      scalar solver; one that gives none just drops those branches; so does a "near" node where its
+      condition holds (the scalar solver refines those candidates by Newton steps);
     * an emit stores the joint values of its branch and its mask (0 where a value is not finite, the
       scalar emit's test).
 The scalar solver's expressions are printed by the same printer, so a live branch's values are the
@@ -98,6 +99,9 @@ def simd_tree_class(base):
                         self.tree(regular, indent + 1)
                         self.ok = outer
                         self.add(indent, "}")
+                elif kind == "near":  # near a double root or a singularity: the scalar solver refines the candidates
+                    cond = "1" if node[1] is None else self.expr(node[1])
+                    self.add(indent, f"_fbl += ({cond}) ? {self.ok} : 0.0;")
                 elif kind == "select":
                     self.select(node, indent)
                 elif kind == "loop2":

@@ -25,7 +25,7 @@ from .python_backend import (FREE_SAMPLES, _count_assignments, dh_rows, family_s
                              urdf_doc)
 from .render import render
 from .task_code import js_as_pose, js_constants, js_target
-from .tree import S, TreeBuilder, clip_slack, emit_bound
+from .tree import S, TreeBuilder, clip_slack, emit_bound, has_kind
 
 # Names a runtime parameter cannot take in the generated JavaScript: reserved words, the globals the
 # module reads, and the option names of solve()/solveNumeric() (parameters are passed among them).
@@ -121,6 +121,8 @@ class _JSTree:
                 self.add(indent, "} else {")
                 self.tree(regular, indent + 1)
                 self.add(indent, "}")
+            elif kind == "near":  # the candidates get Newton steps after the tree (_refine)
+                self.add(indent, "_near = true;" if node[1] is None else f"if ({self.expr(node[1])}) _near = true;")
             elif kind == "loop2":
                 _, var, merge, body = node
                 self.add(indent, f"for ({self.write(var)} of ({self.expr(merge)} ? _ONE_ROOT : _TWO_ROOTS)) {{")
@@ -340,6 +342,7 @@ def emit_js(plan: Plan) -> str:
         runtime_consts=runtime_consts,
         body=body,
         declarations=_declarations(names),
+        near=not plan.numeric and has_kind(builder.build(), "near"),
         fk_lines=fk_lines,
         joint_cs=joint_cs,
         q_unpack=q_unpack,

@@ -15,7 +15,7 @@ from .numeric_backend import python_context as numeric_context
 from .printing import PyPrinter, Temps, cse_assign
 from .render import render
 from .task_code import python_as_pose, python_constants, python_target
-from .tree import S, TreeBuilder, clip_slack, emit_bound, sub_blocks
+from .tree import S, TreeBuilder, clip_slack, emit_bound, has_kind, sub_blocks
 
 
 class SolverPrinter(PyPrinter):
@@ -87,6 +87,8 @@ def _map_exprs(node: tuple, f) -> tuple:
         return node[:3] + (tuple(f(c) for c in node[3]), [_map_exprs(n, f) for n in node[4]])
     if kind in ("emit", "emit_polish"):
         return (kind, [f(q) for q in node[1]], node[2])
+    if kind == "near":
+        return ("near", None if node[1] is None else f(node[1]))
     raise ValueError(kind)
 
 
@@ -195,6 +197,12 @@ class _Lines:
                 self.tree(case, indent + 1) if case else self.add(indent + 1, "pass")
                 self.add(indent, "else:")
                 self.tree(regular, indent + 1)
+            elif kind == "near":  # the candidates get Newton steps after the tree (_refine)
+                if node[1] is None:
+                    self.add(indent, "_near = True")
+                else:
+                    self.add(indent, f"if {self.cond(node[1])}:")
+                    self.add(indent + 1, "_near = True")
             elif kind == "loop2":
                 _, var, merge, body = node
                 self.add(indent, f"for {var} in ((1.0,) if {self.cond(merge)} else (1.0, -1.0)):")
@@ -485,6 +493,7 @@ def emit_python(plan: Plan) -> str:
         param_values=[(p.name, repr(float(p.value))) for p in robot.parameters if p.value is not None],
         runtime_consts=runtime_consts,
         body=body.lines,
+        near=has_kind(tree, "near"),
         settle_cond=" or ".join(["check"] + ["limits"] * body.has_limits + ["-_PI in _out"] * any(body.revolute))
         if body.settle else "",
         batch_lines=batch_lines(plan, tree),

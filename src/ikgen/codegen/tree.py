@@ -28,6 +28,11 @@ Nodes (tuples) are printed by each backend:
                                          run body for every real root theta of
                                          k0 + kc cos + ks sin + kcc cos^2 + kcs cos sin = 0 (names or
                                          numbers), with c, s = cos, sin of theta bound (the quartic pattern)
+    ("near", cond)                       the pose lies near a double root or a singular configuration where
+                                         cond holds (None: always): every candidate of the pose then gets
+                                         Newton steps on the FK after the tree (kept where they reproduce
+                                         the pose more closely); a batch kernel hands the pose to the scalar
+                                         solver (see TreeBuilder.near)
     ("emit_polish", [q exprs], mask)     a candidate of the general path: backends polish it by Newton
                                          steps on the FK, certify it by its residual, drop duplicates,
                                          then apply the joint limits
@@ -53,6 +58,9 @@ GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still
 CLIP_SLACK = 1e-12  # [rad, m]: a raw candidate's joint limits hold to this before it is kept (see clip_slack)
 BAND_HELD = 4  # held values of a singular case in a URDF arm's band: each candidate costs a polish
 FREE_SHIFT = 3.1e-7  # [rad] (times the length scale [m] for a prismatic one): see TreeBuilder._elimination
+NEAR_REL = 1e-6  # a two-root step whose discriminant is below this times its scale is near a double root: rounding
+# eps there moves the roots by ~eps / sqrt(NEAR_REL) rad, and by ~sqrt(eps) ~ 1e-8 at the double root itself
+NEAR_SINGULAR = 1e4  # a step with a singular case is near it within this many times the case's tolerance
 GREL = sp.Symbol("_grel")  # the reach guards' slack at run time: TreeBuilder.guard_rel, or a relaxed retry's
 
 
@@ -152,6 +160,8 @@ class TreeBuilder:
                                   if expr.xreplace(subs).free_symbols]
         self.subs = {**subs, **{k: v for k, v in consts.items() if v != k}}
         self.polish = any(st.method == "elimination" for st in plan.steps)
+        # the general path and a URDF arm's snapped model polish every candidate anyway
+        self.near = not self.polish and plan.robot.exact is None
 
     def fold(self, expr: sp.Expr) -> sp.Expr:
         return as_expr(expr).xreplace(self.subs)
@@ -195,6 +205,8 @@ class TreeBuilder:
             off = 0 if free.is_compound else self.plan.offsets[free.joints[0] - 1]
             held = [(free.cos_name, sp.cos(self.fold(off) + v)), (free.sin_name, sp.sin(self.fold(off) + v))]
         inner = [("assign", held)] + self.steps(list(sing.rest[1:]), sub_mask)
+        if self.near:  # a held value is exact only at the singular configuration itself
+            inner = [("near", None)] + inner
         values = sing.free_values or (sing.free_value,)
         sing_body = [("free_loop", f"_v{i}", tuple(float(x) for x in values), inner)]
         measure = S(f"_m{i}")
@@ -223,6 +235,9 @@ class TreeBuilder:
             near = step.measure_sign * measure < tol if step.measure_sign else sp.Abs(measure) < tol
             far = step.measure_sign * measure >= sing.tol if step.measure_sign else sp.Abs(measure) >= sing.tol
             return pre + [("guard", near, sing_body), ("guard", far, body)]
+        if self.near:  # the regular path close to the case: ill-conditioned (an atan2 of two small numbers)
+            near = (step.measure_sign * measure if step.measure_sign else sp.Abs(measure)) < NEAR_SINGULAR * sing.tol
+            body = [("near", near)] + body
         return pre + [("singular", cond, sing_body, body)]
 
     # ------------------------------------------------------------------ methods
@@ -237,6 +252,10 @@ class TreeBuilder:
         if self.plan.guard_rel > 0:
             return ("select", sp.Abs(disc) <= tiny, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(sp.Abs(disc)))])
         return ("select", disc <= tiny, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
+
+    def _near(self, cond) -> list:
+        """[("near", cond)] when this plan's candidates are not all polished anyway (else [])."""
+        return [("near", cond)] if self.near else []
 
     def _pair(self, step, i, children):
         a1, b1, e1, a2, b2, e2 = (step.input(k) for k in ("a1", "b1", "e1", "a2", "b2", "e2"))
@@ -281,7 +300,7 @@ class TreeBuilder:
         merge = self._merge(i, disc, 1e-14 * R2)
         regular = [("assign", [(f"_d{i}", R2 - E * E)]),
                    # relative to a^2 + b^2 at run time, so runtime lengths of any size work
-                   ("guard", disc >= -GREL * R2, [merge, loop])]
+                   ("guard", disc >= -GREL * R2, self._near(disc < NEAR_REL * R2) + [merge, loop])]
         if step.singular is None and step.measure is not None and not self.fold(step.measure).is_number:
             return out + [("guard", R2 > step.tol, regular)]
         return out + regular
@@ -313,7 +332,8 @@ class TreeBuilder:
         if not self.plan.robot.joints[step.joints[0] - 1].revolute:
             floor = 4 * A * A * sp.Float(float(self.plan.length_scale) ** 2, 17)
         merge = self._merge(i, disc, 1e-14 * (B * B + floor))
-        out.append(("guard", disc >= -GREL * (B * B + 4 * sp.Abs(A * E) + floor), [merge, loop]))
+        scale = B * B + 4 * sp.Abs(A * E) + floor
+        out.append(("guard", disc >= -GREL * scale, self._near(disc < NEAR_REL * scale) + [merge, loop]))
         return out
 
     def _sum_of_angles(self, step, i, children):
