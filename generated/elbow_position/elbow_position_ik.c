@@ -652,6 +652,44 @@ int elbow_position_ik_solve_numeric(const double T[16], const double *q0, double
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double elbow_position_ik_held_scale_[ELBOW_POSITION_IK_N_JOINTS] = {1.0, 1.0, 1.0};
+
+#define ELBOW_POSITION_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define ELBOW_POSITION_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define ELBOW_POSITION_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int elbow_position_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[ELBOW_POSITION_IK_TARGET_SIZE_], w[ELBOW_POSITION_IK_N_JOINTS], p[ELBOW_POSITION_IK_N_JOINTS], out[ELBOW_POSITION_IK_N_JOINTS];
+    double F[6], rows[6 * ELBOW_POSITION_IK_N_JOINTS], scale[ELBOW_POSITION_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    elbow_position_ik_target_(T, tgt);
+    for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) scale[j] = ELBOW_POSITION_IK_NEAR_SCALE_ * elbow_position_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[ELBOW_POSITION_IK_N_JOINTS * i];
+        for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = elbow_position_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)elbow_position_ik_newton_(p, tgt, scale, ELBOW_POSITION_IK_NEAR_TOL_, ELBOW_POSITION_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = elbow_position_ik_error_at_(w, tgt, elbow_position_ik_col_scale_, F, rows, &m, &ok);
+            if (elbow_position_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < ELBOW_POSITION_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of elbow_position_ik_branches() at joint values q. */
 static double elbow_position_ik_dot3_(const double *a, const double *b)
 {
@@ -809,17 +847,18 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
         const double px = _tgt[3];
         const double py = _tgt[7];
         const double pz = _tgt[11];
-        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m4 = 0.0, _v4 = 0.0;
-        double c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_4 = 0.0;
-        double _s_4 = 0.0, _n4 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
-        double _k2 = 0.0, _m3 = 0.0, _v3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0;
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0;
+        double _qa3 = 0.0, _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m4 = 0.0;
+        double _v4 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0;
+        double _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0;
+        double _q2 = 0.0, _k2 = 0.0, _m3 = 0.0, _v3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*px + py*py + pz*pz - 0.8*pz - 0.25;
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -_grel*_r1) {
+            if (_d1 < 1e-06*_r1) _near = 1.0;
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -842,6 +881,7 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
                             int _li2;
                             for (_li2 = 0; _li2 < 24; ++_li2) {
                                 _v2 = _lv2[_li2];
+                                _near = 1.0;
                                 c1 = cos(_v2);
                                 s1 = sin(_v2);
                                 _qa1 = ikgen_atan2_(s1, c1);
@@ -853,6 +893,7 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
                                         int _li3;
                                         for (_li3 = 0; _li3 < 24; ++_li3) {
                                             _v4 = _lv3[_li3];
+                                            _near = 1.0;
                                             c2 = cos(_v4);
                                             s2 = sin(_v4);
                                             _qa2 = ikgen_atan2_(s2, c2);
@@ -870,6 +911,7 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
                                         }
                                     }
                                 } else {
+                                    if (-_m4 < 1e-10) _near = 1.0;
                                     _t4 = 0.4 - pz;
                                     _t5 = (0.4)*s3;
                                     _t6 = -0.4*c3 - 0.5;
@@ -897,12 +939,14 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
                             }
                         }
                     } else {
+                        if (_m2 < 1e-10) _near = 1.0;
                         _e2 = 0.0;
                         _a2 = -py;
                         _b2 = px;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         if (_d2 >= -_grel*_r2) {
+                            if (_d2 < 1e-06*_r2) _near = 1.0;
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -924,6 +968,7 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
                                             int _li5;
                                             for (_li5 = 0; _li5 < 24; ++_li5) {
                                                 _v3 = _lv5[_li5];
+                                                _near = 1.0;
                                                 c2 = cos(_v3);
                                                 s2 = sin(_v3);
                                                 _qa2 = ikgen_atan2_(s2, c2);
@@ -941,6 +986,7 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
                                             }
                                         }
                                     } else {
+                                        if (-_m3 < 1e-10) _near = 1.0;
                                         _t0 = 0.4 - pz;
                                         _t1 = (0.4)*s3;
                                         _t2 = -0.4*c3 - 0.5;
@@ -971,6 +1017,7 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
                 }
             }
         }
+        if (_near != 0.0) _cnt = elbow_position_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1020,8 +1067,6 @@ void elbow_position_ik_default_options(elbow_position_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double elbow_position_ik_held_scale_[ELBOW_POSITION_IK_N_JOINTS] = {1.0, 1.0, 1.0};
 #define ELBOW_POSITION_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define ELBOW_POSITION_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define ELBOW_POSITION_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1274,6 +1319,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
         {
             const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
             (void)_ok1;
+            _fbl += (_d1 < 1e-06*_r1) ? _ok1 : 0.0;
             {
                 const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
                 _q1 = _sel2 != 0.0 ? 0.0 : _q1;
@@ -1294,6 +1340,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
                     _m2 = px*px + py*py;
                     _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
+                    _fbl += (_m2 < 1e-10) ? _ok4 : 0.0;
                     _e2 = 0.0;
                     _a2 = -py;
                     _b2 = px;
@@ -1302,6 +1349,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                     {
                         const double _ok5 = (_d2 >= -_grel*_r2) ? _ok4 : 0.0;
                         (void)_ok5;
+                        _fbl += (_d2 < 1e-06*_r2) ? _ok5 : 0.0;
                         {
                             const double _sel6 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                             _q2 = _sel6 != 0.0 ? 0.0 : _q2;
@@ -1321,6 +1369,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                                 _qa1 = ikgen_atan2v_(s1, c1);
                                 _m3 = -0.4*c3 - 0.41;
                                 _fbl += (-_m3 < 1e-14) ? _ok8 : 0.0;
+                                _fbl += (-_m3 < 1e-10) ? _ok8 : 0.0;
                                 _t0 = 0.4 - pz;
                                 _t1 = (0.4)*s3;
                                 _t2 = -0.4*c3 - 0.5;
@@ -1351,6 +1400,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                                 _qa1 = ikgen_atan2v_(s1, c1);
                                 _m3 = -0.4*c3 - 0.41;
                                 _fbl += (-_m3 < 1e-14) ? _ok10 : 0.0;
+                                _fbl += (-_m3 < 1e-10) ? _ok10 : 0.0;
                                 _t0 = 0.4 - pz;
                                 _t1 = (0.4)*s3;
                                 _t2 = -0.4*c3 - 0.5;
@@ -1385,6 +1435,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
                     _m2 = px*px + py*py;
                     _fbl += (_m2 < 1e-14) ? _ok12 : 0.0;
+                    _fbl += (_m2 < 1e-10) ? _ok12 : 0.0;
                     _e2 = 0.0;
                     _a2 = -py;
                     _b2 = px;
@@ -1393,6 +1444,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                     {
                         const double _ok13 = (_d2 >= -_grel*_r2) ? _ok12 : 0.0;
                         (void)_ok13;
+                        _fbl += (_d2 < 1e-06*_r2) ? _ok13 : 0.0;
                         {
                             const double _sel14 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                             _q2 = _sel14 != 0.0 ? 0.0 : _q2;
@@ -1412,6 +1464,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                                 _qa1 = ikgen_atan2v_(s1, c1);
                                 _m3 = -0.4*c3 - 0.41;
                                 _fbl += (-_m3 < 1e-14) ? _ok16 : 0.0;
+                                _fbl += (-_m3 < 1e-10) ? _ok16 : 0.0;
                                 _t0 = 0.4 - pz;
                                 _t1 = (0.4)*s3;
                                 _t2 = -0.4*c3 - 0.5;
@@ -1442,6 +1495,7 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                                 _qa1 = ikgen_atan2v_(s1, c1);
                                 _m3 = -0.4*c3 - 0.41;
                                 _fbl += (-_m3 < 1e-14) ? _ok18 : 0.0;
+                                _fbl += (-_m3 < 1e-10) ? _ok18 : 0.0;
                                 _t0 = 0.4 - pz;
                                 _t1 = (0.4)*s3;
                                 _t2 = -0.4*c3 - 0.5;

@@ -117,11 +117,13 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
+    _pose = T
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _task_target(T).tolist()
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
+    _near = False  # the pose is near a double root or a singular configuration (see _refine)
     _e1 = px*px + py*py + pz*pz - 0.8*pz - 0.25
     _m2 = px*px + py*py
     _a2 = -py
@@ -130,6 +132,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _t0 = 0.4 - pz
     _d1 = 0.16 - _e1*_e1
     if (_d1 >= -_grel*0.16):
+        if (_d1 < 1e-06*0.16):
+            _near = True
         if (_d1 <= 1e-14*0.16):
             _q1 = 0.0
         else:
@@ -144,6 +148,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             if (_m2 < 1e-14):
                 _lc1 = len(_out)
                 for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                    _near = True
                     c1 = _cos(_v2)
                     s1 = _sin(_v2)
                     _qa1 = _atan2(s1, c1)
@@ -151,6 +156,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     if (-_m4 < 1e-14):
                         _lc2 = len(_out)
                         for _v4 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                            _near = True
                             c2 = _cos(_v4)
                             s2 = _sin(_v4)
                             _qa2 = _atan2(s2, c2)
@@ -162,6 +168,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             if len(_out) - _lc2 >= 4:
                                 break
                     else:
+                        if (-_m4 < 1e-10):
+                            _near = True
                         _t4 = 0.4 - pz
                         _t5 = (0.4)*s3
                         _t6 = -0.4*c3 - 0.5
@@ -181,8 +189,12 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     if len(_out) - _lc1 >= 4:
                         break
             else:
+                if (_m2 < 1e-10):
+                    _near = True
                 _d2 = _r2 - 0.0*0.0
                 if (_d2 >= -_grel*_r2):
+                    if (_d2 < 1e-06*_r2):
+                        _near = True
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0.0
                     else:
@@ -197,6 +209,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if (-_m3 < 1e-14):
                             _lc3 = len(_out)
                             for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                _near = True
                                 c2 = _cos(_v3)
                                 s2 = _sin(_v3)
                                 _qa2 = _atan2(s2, c2)
@@ -208,6 +221,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if len(_out) - _lc3 >= 4:
                                     break
                         else:
+                            if (-_m3 < 1e-10):
+                                _near = True
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
                             if (_n3 > 0.0):
                                 c2 = _C3/_n3
@@ -216,6 +231,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _out += (_qa1, _qa2, _qa3, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)
+    if _near:
+        _out = _refine(_out, _pose, limits)
     return _out
 
 
@@ -297,6 +314,31 @@ def _polish(raw, T, limits, near, tol):
                 break
         else:
             out += q + [mask]
+    return out
+
+
+_NEAR_TOL = 1e-12  # a candidate of a pose near a double root or a singularity is refined to this ...
+_NEAR_STEPS = 8  # ... by at most this many Newton steps, the columns scaled by _NEAR_SCALE (times _HELD_SCALE): the
+# damping (|F|^2 on the scaled Gram matrix) then weighs 1e6 |F|^2 in joint units, so along a (nearly) null direction of a
+# singular configuration the step stays ~0 instead of following rounding noise: the candidate moves the least that
+# reproduces the pose, to the same point in every language
+_NEAR_SCALE = 1e-3
+
+
+def _refine(out, T, limits):
+    """The flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps on
+    the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps) rad off
+    (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is lost."""
+    tgt = _target(_as_pose(T))
+    scale = [_NEAR_SCALE * h for h in _HELD_SCALE]
+    for i in range(0, len(out), N_JOINTS + 1):
+        q = out[i:i + N_JOINTS]
+        p, steps, _ = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale=scale)
+        if steps:
+            err = _max_abs(_task_error(*_pose_jacobian(q), tgt)[0])
+            p = _accept(p, tgt, 0.5 * err, limits)
+            if p is not None:
+                out[i:i + N_JOINTS] = p
     return out
 
 
@@ -624,6 +666,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t0 = 0.4 - pz
         _d1 = -_e1*_e1 + _r1
         _ok1 = _ok & (_d1 >= -_grel*_r1)
+        _fb = _fb | _any_branch((_d1 < 1e-06*_r1) & _ok1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -634,8 +677,10 @@ def _solve_batch_regular(Ts, check, limits):
         _t1 = (0.4)*s3
         _t2 = -0.4*c3 - 0.5
         _fb = _fb | _any_branch((_m2 < 1e-14) & _ok3)
+        _fb = _fb | _any_branch((_m2 < 1e-10) & _ok3)
         _d2 = -_e2*_e2 + _r2
         _ok4 = _ok3 & (_d2 >= -_grel*_r2)
+        _fb = _fb | _any_branch((_d2 < 1e-06*_r2) & _ok4)
         _if5 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if5, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -646,6 +691,7 @@ def _solve_batch_regular(Ts, check, limits):
         _C3 = -_t0*_t1 + _t2*_t3
         _S3 = _t0*_t2 + _t1*_t3
         _fb = _fb | _any_branch((-_m3 < 1e-14) & _ok6)
+        _fb = _fb | _any_branch((-_m3 < 1e-10) & _ok6)
         _n3 = np.sqrt(_C3*_C3 + _S3*_S3)
         _ok7 = _ok6 & (_n3 > 0)
         c2 = _C3/_n3

@@ -854,6 +854,44 @@ int iiwa14_ik_solve_numeric(const double T[16], const double *q0, double *q_out)
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double iiwa14_ik_held_scale_[IIWA14_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0};
+
+#define IIWA14_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define IIWA14_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define IIWA14_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int iiwa14_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[IIWA14_IK_TARGET_SIZE_], w[IIWA14_IK_N_JOINTS], p[IIWA14_IK_N_JOINTS], out[IIWA14_IK_N_JOINTS];
+    double F[6], rows[6 * IIWA14_IK_N_JOINTS], scale[IIWA14_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    iiwa14_ik_target_(T, tgt);
+    for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) scale[j] = IIWA14_IK_NEAR_SCALE_ * iiwa14_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[IIWA14_IK_N_JOINTS * i];
+        for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = iiwa14_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)iiwa14_ik_newton_(p, tgt, scale, IIWA14_IK_NEAR_TOL_, IIWA14_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = iiwa14_ik_error_at_(w, tgt, iiwa14_ik_col_scale_, F, rows, &m, &ok);
+            if (iiwa14_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of iiwa14_ik_branches() at joint values q. */
 
 
@@ -935,35 +973,35 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
         const double _fr0 = _free[0];
-        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _qh1 = 0.0, _m3 = 0.0, _x3 = 0.0, _v3 = 0.0, c6 = 0.0;
-        double s6 = 0.0, _qa6 = 0.0, _t253 = 0.0, _t254 = 0.0, _t255 = 0.0, _m13 = 0.0, _v13 = 0.0;
-        double c7 = 0.0, s7 = 0.0, _qa7 = 0.0, _t193 = 0.0, _e18 = 0.0, _r18 = 0.0, _d18 = 0.0;
-        double _q18 = 0.0, _k18 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh2 = 0.0, _m19 = 0.0;
-        double _v19 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t226 = 0.0, _t227 = 0.0, _t228 = 0.0;
-        double _t229 = 0.0, _t230 = 0.0, _t231 = 0.0, _t232 = 0.0, _t233 = 0.0, _t234 = 0.0, _t235 = 0.0;
-        double _t236 = 0.0, _t237 = 0.0, _t238 = 0.0, _t239 = 0.0, _t240 = 0.0, _t241 = 0.0, _t242 = 0.0;
-        double _t243 = 0.0, _t244 = 0.0, _t245 = 0.0, _t246 = 0.0, _t247 = 0.0, _t248 = 0.0, _t249 = 0.0;
-        double _t250 = 0.0, _t251 = 0.0, _t252 = 0.0, _c_21 = 0.0, _s_21 = 0.0, _n21 = 0.0, c3 = 0.0;
-        double s3 = 0.0, _qa3 = 0.0, _t194 = 0.0, _t195 = 0.0, _t196 = 0.0, _t197 = 0.0, _t198 = 0.0;
-        double _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t199 = 0.0, _t200 = 0.0, _t201 = 0.0, _t202 = 0.0;
-        double _t203 = 0.0, _t204 = 0.0, _t205 = 0.0, _t206 = 0.0, _t207 = 0.0, _t208 = 0.0, _t209 = 0.0;
-        double _t210 = 0.0, _t211 = 0.0, _t212 = 0.0, _t213 = 0.0, _t214 = 0.0, _t215 = 0.0, _t216 = 0.0;
-        double _t217 = 0.0, _t218 = 0.0, _t219 = 0.0, _t220 = 0.0, _t221 = 0.0, _t222 = 0.0, _t223 = 0.0;
-        double _t224 = 0.0, _t225 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0, _t128 = 0.0, _t129 = 0.0;
-        double _t130 = 0.0, _t131 = 0.0, _t132 = 0.0, _c_13 = 0.0, _s_13 = 0.0, _n13 = 0.0, _t133 = 0.0;
-        double _e14 = 0.0, _r14 = 0.0, _d14 = 0.0, _q14 = 0.0, _k14 = 0.0, _qh3 = 0.0, _m15 = 0.0;
-        double _v15 = 0.0, _t166 = 0.0, _t167 = 0.0, _t168 = 0.0, _t169 = 0.0, _t170 = 0.0, _t171 = 0.0;
-        double _t172 = 0.0, _t173 = 0.0, _t174 = 0.0, _t175 = 0.0, _t176 = 0.0, _t177 = 0.0, _t178 = 0.0;
-        double _t179 = 0.0, _t180 = 0.0, _t181 = 0.0, _t182 = 0.0, _t183 = 0.0, _t184 = 0.0, _t185 = 0.0;
-        double _t186 = 0.0, _t187 = 0.0, _t188 = 0.0, _t189 = 0.0, _t190 = 0.0, _t191 = 0.0, _t192 = 0.0;
-        double _c_17 = 0.0, _s_17 = 0.0, _n17 = 0.0, _t134 = 0.0, _t135 = 0.0, _t136 = 0.0, _t137 = 0.0;
-        double _t138 = 0.0, _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0, _t139 = 0.0, _t140 = 0.0, _t141 = 0.0;
-        double _t142 = 0.0, _t143 = 0.0, _t144 = 0.0, _t145 = 0.0, _t146 = 0.0, _t147 = 0.0, _t148 = 0.0;
-        double _t149 = 0.0, _t150 = 0.0, _t151 = 0.0, _t152 = 0.0, _t153 = 0.0, _t154 = 0.0, _t155 = 0.0;
-        double _t156 = 0.0, _t157 = 0.0, _t158 = 0.0, _t159 = 0.0, _t160 = 0.0, _t161 = 0.0, _t162 = 0.0;
-        double _t163 = 0.0, _t164 = 0.0, _t165 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _e3 = 0.0;
-        double _a3 = 0.0, _b3 = 0.0, _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, _t125 = 0.0;
+        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _near = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _qh1 = 0.0, _m3 = 0.0, _x3 = 0.0, _v3 = 0.0;
+        double c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t253 = 0.0, _t254 = 0.0, _t255 = 0.0, _m13 = 0.0;
+        double _v13 = 0.0, c7 = 0.0, s7 = 0.0, _qa7 = 0.0, _t193 = 0.0, _e18 = 0.0, _r18 = 0.0;
+        double _d18 = 0.0, _q18 = 0.0, _k18 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh2 = 0.0;
+        double _m19 = 0.0, _v19 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t226 = 0.0, _t227 = 0.0;
+        double _t228 = 0.0, _t229 = 0.0, _t230 = 0.0, _t231 = 0.0, _t232 = 0.0, _t233 = 0.0, _t234 = 0.0;
+        double _t235 = 0.0, _t236 = 0.0, _t237 = 0.0, _t238 = 0.0, _t239 = 0.0, _t240 = 0.0, _t241 = 0.0;
+        double _t242 = 0.0, _t243 = 0.0, _t244 = 0.0, _t245 = 0.0, _t246 = 0.0, _t247 = 0.0, _t248 = 0.0;
+        double _t249 = 0.0, _t250 = 0.0, _t251 = 0.0, _t252 = 0.0, _c_21 = 0.0, _s_21 = 0.0, _n21 = 0.0;
+        double c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _t194 = 0.0, _t195 = 0.0, _t196 = 0.0, _t197 = 0.0;
+        double _t198 = 0.0, _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t199 = 0.0, _t200 = 0.0, _t201 = 0.0;
+        double _t202 = 0.0, _t203 = 0.0, _t204 = 0.0, _t205 = 0.0, _t206 = 0.0, _t207 = 0.0, _t208 = 0.0;
+        double _t209 = 0.0, _t210 = 0.0, _t211 = 0.0, _t212 = 0.0, _t213 = 0.0, _t214 = 0.0, _t215 = 0.0;
+        double _t216 = 0.0, _t217 = 0.0, _t218 = 0.0, _t219 = 0.0, _t220 = 0.0, _t221 = 0.0, _t222 = 0.0;
+        double _t223 = 0.0, _t224 = 0.0, _t225 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0, _t128 = 0.0;
+        double _t129 = 0.0, _t130 = 0.0, _t131 = 0.0, _t132 = 0.0, _c_13 = 0.0, _s_13 = 0.0, _n13 = 0.0;
+        double _t133 = 0.0, _e14 = 0.0, _r14 = 0.0, _d14 = 0.0, _q14 = 0.0, _k14 = 0.0, _qh3 = 0.0;
+        double _m15 = 0.0, _v15 = 0.0, _t166 = 0.0, _t167 = 0.0, _t168 = 0.0, _t169 = 0.0, _t170 = 0.0;
+        double _t171 = 0.0, _t172 = 0.0, _t173 = 0.0, _t174 = 0.0, _t175 = 0.0, _t176 = 0.0, _t177 = 0.0;
+        double _t178 = 0.0, _t179 = 0.0, _t180 = 0.0, _t181 = 0.0, _t182 = 0.0, _t183 = 0.0, _t184 = 0.0;
+        double _t185 = 0.0, _t186 = 0.0, _t187 = 0.0, _t188 = 0.0, _t189 = 0.0, _t190 = 0.0, _t191 = 0.0;
+        double _t192 = 0.0, _c_17 = 0.0, _s_17 = 0.0, _n17 = 0.0, _t134 = 0.0, _t135 = 0.0, _t136 = 0.0;
+        double _t137 = 0.0, _t138 = 0.0, _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0, _t139 = 0.0, _t140 = 0.0;
+        double _t141 = 0.0, _t142 = 0.0, _t143 = 0.0, _t144 = 0.0, _t145 = 0.0, _t146 = 0.0, _t147 = 0.0;
+        double _t148 = 0.0, _t149 = 0.0, _t150 = 0.0, _t151 = 0.0, _t152 = 0.0, _t153 = 0.0, _t154 = 0.0;
+        double _t155 = 0.0, _t156 = 0.0, _t157 = 0.0, _t158 = 0.0, _t159 = 0.0, _t160 = 0.0, _t161 = 0.0;
+        double _t162 = 0.0, _t163 = 0.0, _t164 = 0.0, _t165 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0;
+        double _e3 = 0.0, _a3 = 0.0, _b3 = 0.0, _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, _t125 = 0.0;
         double _t126 = 0.0, _t127 = 0.0, _m4 = 0.0, _v4 = 0.0, _t65 = 0.0, _e9 = 0.0, _r9 = 0.0;
         double _d9 = 0.0, _q9 = 0.0, _k9 = 0.0, _qh4 = 0.0, _m10 = 0.0, _v10 = 0.0, _t98 = 0.0;
         double _t99 = 0.0, _t100 = 0.0, _t101 = 0.0, _t102 = 0.0, _t103 = 0.0, _t104 = 0.0, _t105 = 0.0;
@@ -995,6 +1033,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
         _r2 = 0.112896;
         _d2 = -_e2*_e2 + _r2;
         if (_d2 >= -_grel*_r2) {
+            if (_d2 < 1e-06*_r2) _near = 1.0;
             if (_d2 <= 1e-14*_r2) {
                 _q2 = 0.0;
             } else {
@@ -1019,6 +1058,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                 int _li2;
                                 for (_li2 = 0; _li2 < 17; ++_li2) {
                                     _v3 = _lv2[_li2];
+                                    _near = 1.0;
                                     c6 = cos(_v3);
                                     s6 = sin(_v3);
                                     _qa6 = ikgen_atan2_(s6, c6);
@@ -1033,6 +1073,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             int _li3;
                                             for (_li3 = 0; _li3 < 25; ++_li3) {
                                                 _v13 = _lv3[_li3];
+                                                _near = 1.0;
                                                 c7 = cos(_v13);
                                                 s7 = sin(_v13);
                                                 _qa7 = ikgen_atan2_(s7, c7);
@@ -1041,6 +1082,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                 _r18 = 0.1764;
                                                 _d18 = -_e18*_e18 + _r18;
                                                 if (_d18 >= -_grel*_r18) {
+                                                    if (_d18 < 1e-06*_r18) _near = 1.0;
                                                     if (_d18 <= 1e-14*_r18) {
                                                         _q18 = 0.0;
                                                     } else {
@@ -1063,6 +1105,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 25; ++_li5) {
                                                                         _v19 = _lv5[_li5];
+                                                                        _near = 1.0;
                                                                         c1 = cos(_v19);
                                                                         s1 = sin(_v19);
                                                                         _qa1 = ikgen_atan2_(s1, c1);
@@ -1119,6 +1162,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (_m19 < 1.0000000000000001e-11) _near = 1.0;
                                                                 _t194 = (0.4)*c6;
                                                                 _t195 = (0.4)*s6;
                                                                 _t196 = _t195*c7;
@@ -1189,6 +1233,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             }
                                         }
                                     } else {
+                                        if (-_m13 < 1.0000000000000001e-11) _near = 1.0;
                                         _t128 = px*r12 + py*r22 + pz*r32 - 0.36*r32;
                                         _t129 = (0.42)*s4;
                                         _t130 = _t129*s5;
@@ -1206,6 +1251,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             _r14 = 0.1764;
                                             _d14 = -_e14*_e14 + _r14;
                                             if (_d14 >= -_grel*_r14) {
+                                                if (_d14 < 1e-06*_r14) _near = 1.0;
                                                 if (_d14 <= 1e-14*_r14) {
                                                     _q14 = 0.0;
                                                 } else {
@@ -1228,6 +1274,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 25; ++_li7) {
                                                                     _v15 = _lv7[_li7];
+                                                                    _near = 1.0;
                                                                     c1 = cos(_v15);
                                                                     s1 = sin(_v15);
                                                                     _qa1 = ikgen_atan2_(s1, c1);
@@ -1284,6 +1331,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                 }
                                                             }
                                                         } else {
+                                                            if (_m15 < 1.0000000000000001e-11) _near = 1.0;
                                                             _t134 = (0.4)*c6;
                                                             _t135 = (0.4)*s6;
                                                             _t136 = _t135*c7;
@@ -1357,12 +1405,14 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                             }
                         }
                     } else {
+                        if (_m3 < 1.0000000000000001e-11) _near = 1.0;
                         _e3 = px*r13 + py*r23 + pz*r33 - 0.36*r33 - 0.126;
                         _a3 = (0.42)*c4 + 0.4;
                         _b3 = (0.42)*c5*s4;
                         _r3 = _a3*_a3 + _b3*_b3;
                         _d3 = -_e3*_e3 + _r3;
                         if (_d3 >= -_grel*_r3) {
+                            if (_d3 < 1e-06*_r3) _near = 1.0;
                             if (_d3 <= 1e-14*_r3) {
                                 _q3 = 0.0;
                             } else {
@@ -1387,6 +1437,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             int _li9;
                                             for (_li9 = 0; _li9 < 25; ++_li9) {
                                                 _v4 = _lv9[_li9];
+                                                _near = 1.0;
                                                 c7 = cos(_v4);
                                                 s7 = sin(_v4);
                                                 _qa7 = ikgen_atan2_(s7, c7);
@@ -1395,6 +1446,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                 _r9 = 0.1764;
                                                 _d9 = -_e9*_e9 + _r9;
                                                 if (_d9 >= -_grel*_r9) {
+                                                    if (_d9 < 1e-06*_r9) _near = 1.0;
                                                     if (_d9 <= 1e-14*_r9) {
                                                         _q9 = 0.0;
                                                     } else {
@@ -1417,6 +1469,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                     int _li11;
                                                                     for (_li11 = 0; _li11 < 25; ++_li11) {
                                                                         _v10 = _lv11[_li11];
+                                                                        _near = 1.0;
                                                                         c1 = cos(_v10);
                                                                         s1 = sin(_v10);
                                                                         _qa1 = ikgen_atan2_(s1, c1);
@@ -1473,6 +1526,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (_m10 < 1.0000000000000001e-11) _near = 1.0;
                                                                 _t66 = (0.4)*c6;
                                                                 _t67 = (0.4)*s6;
                                                                 _t68 = _t67*c7;
@@ -1543,6 +1597,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             }
                                         }
                                     } else {
+                                        if (-_m4 < 1.0000000000000001e-11) _near = 1.0;
                                         _t0 = px*r12 + py*r22 + pz*r32 - 0.36*r32;
                                         _t1 = (0.42)*s4;
                                         _t2 = _t1*s5;
@@ -1560,6 +1615,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             _r5 = 0.1764;
                                             _d5 = -_e5*_e5 + _r5;
                                             if (_d5 >= -_grel*_r5) {
+                                                if (_d5 < 1e-06*_r5) _near = 1.0;
                                                 if (_d5 <= 1e-14*_r5) {
                                                     _q5 = 0.0;
                                                 } else {
@@ -1582,6 +1638,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                 int _li13;
                                                                 for (_li13 = 0; _li13 < 25; ++_li13) {
                                                                     _v6 = _lv13[_li13];
+                                                                    _near = 1.0;
                                                                     c1 = cos(_v6);
                                                                     s1 = sin(_v6);
                                                                     _qa1 = ikgen_atan2_(s1, c1);
@@ -1638,6 +1695,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                 }
                                                             }
                                                         } else {
+                                                            if (_m6 < 1.0000000000000001e-11) _near = 1.0;
                                                             _t6 = (0.4)*c6;
                                                             _t7 = (0.4)*s6;
                                                             _t8 = _t7*c7;
@@ -1713,6 +1771,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                 }
             }
         }
+        if (_near != 0.0) _cnt = iiwa14_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1762,8 +1821,6 @@ void iiwa14_ik_default_options(iiwa14_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double iiwa14_ik_held_scale_[IIWA14_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0};
 #define IIWA14_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define IIWA14_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define IIWA14_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */

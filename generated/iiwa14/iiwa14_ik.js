@@ -364,6 +364,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
+    let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _e2, _r2, _e3, _t0, _t4, _h5, _r5, _h6, _h7, c5, s5, _qa5, _d2, _q2, _k2, c4, s4, _qa4, _m3, _a3;
     let _b3, _r3, _t125, _t126, _t1, _t2, _t31, _x3, _lc1, _v3, c6, s6, _qa6, _t253, _t254, _t255, _m13;
     let _lc2, _v13, c7, s7, _qa7, _t193, _e18, _r18, _d18, _q18, _k18, c2, s2, _qa2, _m19, _lc3, _v19;
@@ -403,6 +404,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     _qa5 = Math.atan2(s5, c5);
     _d2 = -_e2*_e2 + _r2;
     if ((_d2 >= -_grel*_r2)) {
+        if ((_d2 < 1e-06*_r2)) _near = true;
         if ((_d2 <= 1e-14*_r2)) {
             _q2 = 0;
         } else {
@@ -426,6 +428,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                 if ((_x3*_x3 <= 1e-13)) {
                     _lc1 = _out.length;
                     for (_v3 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, -1.047, 1.047]) {
+                        _near = true;
                         c6 = Math.cos(_v3);
                         s6 = Math.sin(_v3);
                         _qa6 = Math.atan2(s6, c6);
@@ -436,6 +439,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if ((-_m13 < 1e-15)) {
                             _lc2 = _out.length;
                             for (_v13 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.527, 1.527]) {
+                                _near = true;
                                 c7 = Math.cos(_v13);
                                 s7 = Math.sin(_v13);
                                 _qa7 = Math.atan2(s7, c7);
@@ -444,6 +448,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r18 = 0.1764;
                                 _d18 = -_e18*_e18 + _r18;
                                 if ((_d18 >= -_grel*_r18)) {
+                                    if ((_d18 < 1e-06*_r18)) _near = true;
                                     if ((_d18 <= 1e-14*_r18)) {
                                         _q18 = 0;
                                     } else {
@@ -457,6 +462,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m19 < 1e-15)) {
                                             _lc3 = _out.length;
                                             for (_v19 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                                _near = true;
                                                 c1 = Math.cos(_v19);
                                                 s1 = Math.sin(_v19);
                                                 _qa1 = Math.atan2(s1, c1);
@@ -501,6 +507,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc3 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m19 < 1.0000000000000001e-11)) _near = true;
                                             _t194 = (0.4)*c6;
                                             _t195 = (0.4)*s6;
                                             _t196 = _t195*c7;
@@ -558,6 +565,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc2 >= 16) break;  // every branch found
                             }
                         } else {
+                            if ((-_m13 < 1.0000000000000001e-11)) _near = true;
                             _t128 = px*r12 + py*r22 + pz*r32 - 0.36*r32;
                             _t129 = (0.42)*s4;
                             _t130 = _t129*s5;
@@ -575,6 +583,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r14 = 0.1764;
                                 _d14 = -_e14*_e14 + _r14;
                                 if ((_d14 >= -_grel*_r14)) {
+                                    if ((_d14 < 1e-06*_r14)) _near = true;
                                     if ((_d14 <= 1e-14*_r14)) {
                                         _q14 = 0;
                                     } else {
@@ -588,6 +597,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m15 < 1e-15)) {
                                             _lc4 = _out.length;
                                             for (_v15 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                                _near = true;
                                                 c1 = Math.cos(_v15);
                                                 s1 = Math.sin(_v15);
                                                 _qa1 = Math.atan2(s1, c1);
@@ -632,6 +642,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc4 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m15 < 1.0000000000000001e-11)) _near = true;
                                             _t134 = (0.4)*c6;
                                             _t135 = (0.4)*s6;
                                             _t136 = _t135*c7;
@@ -692,8 +703,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                     }
                 }
             } else {
+                if ((_m3 < 1.0000000000000001e-11)) _near = true;
                 _d3 = -_e3*_e3 + _r3;
                 if ((_d3 >= -_grel*_r3)) {
+                    if ((_d3 < 1e-06*_r3)) _near = true;
                     if ((_d3 <= 1e-14*_r3)) {
                         _q3 = 0;
                     } else {
@@ -723,6 +736,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if ((-_m4 < 1e-15)) {
                             _lc5 = _out.length;
                             for (_v4 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.527, 1.527]) {
+                                _near = true;
                                 c7 = Math.cos(_v4);
                                 s7 = Math.sin(_v4);
                                 _qa7 = Math.atan2(s7, c7);
@@ -731,6 +745,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r9 = 0.1764;
                                 _d9 = -_e9*_e9 + _r9;
                                 if ((_d9 >= -_grel*_r9)) {
+                                    if ((_d9 < 1e-06*_r9)) _near = true;
                                     if ((_d9 <= 1e-14*_r9)) {
                                         _q9 = 0;
                                     } else {
@@ -744,6 +759,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m10 < 1e-15)) {
                                             _lc6 = _out.length;
                                             for (_v10 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                                _near = true;
                                                 c1 = Math.cos(_v10);
                                                 s1 = Math.sin(_v10);
                                                 _qa1 = Math.atan2(s1, c1);
@@ -788,6 +804,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc6 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m10 < 1.0000000000000001e-11)) _near = true;
                                             _t66 = (0.4)*c6;
                                             _t67 = (0.4)*s6;
                                             _t68 = _t67*c7;
@@ -845,6 +862,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc5 >= 16) break;  // every branch found
                             }
                         } else {
+                            if ((-_m4 < 1.0000000000000001e-11)) _near = true;
                             _n4 = Math.sqrt(_C4*_C4 + _S4*_S4);
                             if ((_n4 > 0)) {
                                 c7 = _C4/_n4;
@@ -865,6 +883,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _t25 = r22*s7;
                                 _t26 = c7*r11;
                                 if ((_d5 >= -_grel*_r5)) {
+                                    if ((_d5 < 1e-06*_r5)) _near = true;
                                     if ((_d5 <= 1e-14*_r5)) {
                                         _q5 = 0;
                                     } else {
@@ -881,6 +900,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m6 < 1e-15)) {
                                             _lc7 = _out.length;
                                             for (_v6 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                                _near = true;
                                                 c1 = Math.cos(_v6);
                                                 s1 = Math.sin(_v6);
                                                 _qa1 = Math.atan2(s1, c1);
@@ -925,6 +945,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc7 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m6 < 1.0000000000000001e-11)) _near = true;
                                             _n6 = Math.sqrt(_C6*_C6 + _S6*_S6);
                                             if ((_n6 > 0)) {
                                                 c1 = _C6/_n6;
@@ -964,7 +985,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             }
         }
     }
-    return _out;
+    return _near ? _refine(_out, T, limits) : _out;
 }
 
 const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
@@ -993,6 +1014,28 @@ function _one_solution(a, b, tgt) {
     if (worst >= _SAME_FLAT || _accept(b.map((v, j) => v + 0.5 * d[j]), tgt, _POLISH_ACCEPT, false) === null) return 0;
     const err = [a, b].map((x) => _max_abs(_task_error(..._pose_jacobian(x), tgt)[0]));
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
+}
+
+const _NEAR_TOL = 1e-12;  // a candidate of a pose near a double root or a singularity is refined to this ...
+const _NEAR_STEPS = 8;  // ... by at most this many Newton steps, the columns scaled by this times _HELD_SCALE: see
+const _NEAR_SCALE = 1e-3;  // the Python module's _NEAR_SCALE (along a null direction of a singular configuration the step stays ~0)
+
+function _refine(out, T, limits) {
+    // the flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps
+    // on the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps)
+    // rad off (pose errors 1e-9..1e-7); a candidate is only replaced by a better one within the limits
+    const tgt = _target(_as_pose(T));
+    const scale = _HELD_SCALE.map((h) => _NEAR_SCALE * h);
+    for (let i = 0; i < out.length; i += N_JOINTS + 1) {
+        const q = out.slice(i, i + N_JOINTS);
+        const res = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale);
+        if (res[1] > 0) {
+            const err = _max_abs(_task_error(..._pose_jacobian(q), tgt)[0]);
+            const p = _accept(res[0], tgt, 0.5 * err, limits);
+            if (p !== null) for (let j = 0; j < N_JOINTS; ++j) out[i + j] = p[j];
+        }
+    }
+    return out;
 }
 
 function _polish(raw, T, limits, near, tol) {

@@ -204,6 +204,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
+    _pose = T
     _fr0, = _free
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
@@ -211,6 +212,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
+    _near = False  # the pose is near a double root or a singular configuration (see _refine)
     _e2 = px*px - 0.252*px*r13 + py*py - 0.252*py*r23 + pz*pz - 0.252*pz*r33 - 0.72*pz + (0.015876)*r13*r13 + (0.015876)*r23*r23 + (0.015876)*r33*r33 + (0.09072)*r33 - 0.2068
     _e3 = px*r13 + py*r23 + pz*r33 - 0.36*r33 - 0.126
     _t0 = px*r12 + py*r22 + pz*r32 - 0.36*r32
@@ -223,6 +225,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _qa5 = _atan2(s5, c5)
     _d2 = 0.112896 - _e2*_e2
     if (_d2 >= -_grel*0.112896):
+        if (_d2 < 1e-06*0.112896):
+            _near = True
         if (_d2 <= 1e-14*0.112896):
             _q2 = 0.0
         else:
@@ -245,6 +249,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 if (_x3*_x3 <= 1e-13):
                     _lc1 = len(_out)
                     for _v3 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, -1.047, 1.047,):
+                        _near = True
                         c6 = _cos(_v3)
                         s6 = _sin(_v3)
                         _qa6 = _atan2(s6, c6)
@@ -255,6 +260,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if (-_m13 < 1e-15):
                             _lc2 = len(_out)
                             for _v13 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.527, 1.527,):
+                                _near = True
                                 c7 = _cos(_v13)
                                 s7 = _sin(_v13)
                                 _qa7 = _atan2(s7, c7)
@@ -262,6 +268,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _e18 = _t193*r32*s7 - _t193*c7*r31 + (0.4)*c6*r33 - pz + (0.126)*r33 + 0.36
                                 _d18 = 0.1764 - _e18*_e18
                                 if (_d18 >= -_grel*0.1764):
+                                    if (_d18 < 1e-06*0.1764):
+                                        _near = True
                                     if (_d18 <= 1e-14*0.1764):
                                         _q18 = 0.0
                                     else:
@@ -274,6 +282,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m19 < 1e-15):
                                             _lc3 = len(_out)
                                             for _v19 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
+                                                _near = True
                                                 c1 = _cos(_v19)
                                                 s1 = _sin(_v19)
                                                 _qa1 = _atan2(s1, c1)
@@ -319,6 +328,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc3 >= 8:
                                                     break
                                         else:
+                                            if (_m19 < 1.0000000000000001e-11):
+                                                _near = True
                                             _t194 = (0.4)*c6
                                             _t195 = (0.4)*s6
                                             _t196 = _t195*c7
@@ -373,6 +384,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if len(_out) - _lc2 >= 16:
                                     break
                         else:
+                            if (-_m13 < 1.0000000000000001e-11):
+                                _near = True
                             _t128 = px*r12 + py*r22 + pz*r32 - 0.36*r32
                             _t129 = (0.42)*s4
                             _t130 = _t129*s5
@@ -389,6 +402,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _e14 = _t133*r32*s7 - _t133*c7*r31 + (0.4)*c6*r33 - pz + (0.126)*r33 + 0.36
                                 _d14 = 0.1764 - _e14*_e14
                                 if (_d14 >= -_grel*0.1764):
+                                    if (_d14 < 1e-06*0.1764):
+                                        _near = True
                                     if (_d14 <= 1e-14*0.1764):
                                         _q14 = 0.0
                                     else:
@@ -401,6 +416,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m15 < 1e-15):
                                             _lc4 = len(_out)
                                             for _v15 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
+                                                _near = True
                                                 c1 = _cos(_v15)
                                                 s1 = _sin(_v15)
                                                 _qa1 = _atan2(s1, c1)
@@ -446,6 +462,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc4 >= 8:
                                                     break
                                         else:
+                                            if (_m15 < 1.0000000000000001e-11):
+                                                _near = True
                                             _t134 = (0.4)*c6
                                             _t135 = (0.4)*s6
                                             _t136 = _t135*c7
@@ -500,8 +518,12 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if len(_out) - _lc1 >= 16:
                             break
             else:
+                if (_m3 < 1.0000000000000001e-11):
+                    _near = True
                 _d3 = _r3 - _e3*_e3
                 if (_d3 >= -_grel*_r3):
+                    if (_d3 < 1e-06*_r3):
+                        _near = True
                     if (_d3 <= 1e-14*_r3):
                         _q3 = 0.0
                     else:
@@ -530,6 +552,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if (-_m4 < 1e-15):
                             _lc5 = len(_out)
                             for _v4 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.527, 1.527,):
+                                _near = True
                                 c7 = _cos(_v4)
                                 s7 = _sin(_v4)
                                 _qa7 = _atan2(s7, c7)
@@ -537,6 +560,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _e9 = _t65*r32*s7 - _t65*c7*r31 + (0.4)*c6*r33 - pz + (0.126)*r33 + 0.36
                                 _d9 = 0.1764 - _e9*_e9
                                 if (_d9 >= -_grel*0.1764):
+                                    if (_d9 < 1e-06*0.1764):
+                                        _near = True
                                     if (_d9 <= 1e-14*0.1764):
                                         _q9 = 0.0
                                     else:
@@ -549,6 +574,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m10 < 1e-15):
                                             _lc6 = len(_out)
                                             for _v10 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
+                                                _near = True
                                                 c1 = _cos(_v10)
                                                 s1 = _sin(_v10)
                                                 _qa1 = _atan2(s1, c1)
@@ -594,6 +620,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc6 >= 8:
                                                     break
                                         else:
+                                            if (_m10 < 1.0000000000000001e-11):
+                                                _near = True
                                             _t66 = (0.4)*c6
                                             _t67 = (0.4)*s6
                                             _t68 = _t67*c7
@@ -648,6 +676,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if len(_out) - _lc5 >= 16:
                                     break
                         else:
+                            if (-_m4 < 1.0000000000000001e-11):
+                                _near = True
                             _n4 = _sqrt(_C4*_C4 + _S4*_S4)
                             if (_n4 > 0.0):
                                 c7 = _C4/_n4
@@ -668,6 +698,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _t25 = r22*s7
                                 _t26 = c7*r11
                                 if (_d5 >= -_grel*0.1764):
+                                    if (_d5 < 1e-06*0.1764):
+                                        _near = True
                                     if (_d5 <= 1e-14*0.1764):
                                         _q5 = 0.0
                                     else:
@@ -683,6 +715,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m6 < 1e-15):
                                             _lc7 = len(_out)
                                             for _v6 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
+                                                _near = True
                                                 c1 = _cos(_v6)
                                                 s1 = _sin(_v6)
                                                 _qa1 = _atan2(s1, c1)
@@ -728,6 +761,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc7 >= 8:
                                                     break
                                         else:
+                                            if (_m6 < 1.0000000000000001e-11):
+                                                _near = True
                                             _n6 = _sqrt(_C6*_C6 + _S6*_S6)
                                             if (_n6 > 0.0):
                                                 c1 = _C6/_n6
@@ -755,6 +790,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)
+    if _near:
+        _out = _refine(_out, _pose, limits)
     return _out
 
 
@@ -837,6 +874,31 @@ def _polish(raw, T, limits, near, tol):
                 break
         else:
             out += q + [mask]
+    return out
+
+
+_NEAR_TOL = 1e-12  # a candidate of a pose near a double root or a singularity is refined to this ...
+_NEAR_STEPS = 8  # ... by at most this many Newton steps, the columns scaled by _NEAR_SCALE (times _HELD_SCALE): the
+# damping (|F|^2 on the scaled Gram matrix) then weighs 1e6 |F|^2 in joint units, so along a (nearly) null direction of a
+# singular configuration the step stays ~0 instead of following rounding noise: the candidate moves the least that
+# reproduces the pose, to the same point in every language
+_NEAR_SCALE = 1e-3
+
+
+def _refine(out, T, limits):
+    """The flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps on
+    the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps) rad off
+    (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is lost."""
+    tgt = _target(_as_pose(T))
+    scale = [_NEAR_SCALE * h for h in _HELD_SCALE]
+    for i in range(0, len(out), N_JOINTS + 1):
+        q = out[i:i + N_JOINTS]
+        p, steps, _ = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale=scale)
+        if steps:
+            err = _max_abs(_task_error(*_pose_jacobian(q), tgt)[0])
+            p = _accept(p, tgt, 0.5 * err, limits)
+            if p is not None:
+                out[i:i + N_JOINTS] = p
     return out
 
 
@@ -1302,6 +1364,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         s5 = np.sin(_fr0)
         _d2 = -_e2*_e2 + _r2
         _ok1 = _ok & (_d2 >= -_grel*_r2)
+        _fb = _fb | _any_branch((_d2 < 1e-06*_r2) & _ok1)
         _if2 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if2, 0, np.sqrt(_d2))
         _k2 = _BRANCH1
@@ -1318,8 +1381,10 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _t2 = _t1*s5
         _t31 = c4*s5
         _fb = _fb | _any_branch((_m3 < 1e-15) & _ok3)
+        _fb = _fb | _any_branch((_m3 < 1.0000000000000001e-11) & _ok3)
         _d3 = -_e3*_e3 + _r3
         _ok4 = _ok3 & (_d3 >= -_grel*_r3)
+        _fb = _fb | _any_branch((_d3 < 1e-06*_r3) & _ok4)
         _if5 = (_d3 <= 1e-14*_r3)
         _q3 = _select(_if5, 0, np.sqrt(_d3))
         _k3 = _BRANCH2
@@ -1344,6 +1409,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _t29 = s4*s6
         _t35 = c4*c6
         _fb = _fb | _any_branch((-_m4 < 1e-15) & _ok6)
+        _fb = _fb | _any_branch((-_m4 < 1.0000000000000001e-11) & _ok6)
         _n4 = np.sqrt(_C4*_C4 + _S4*_S4)
         _ok7 = _ok6 & (_n4 > 0)
         c7 = _C4/_n4
@@ -1363,6 +1429,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _t25 = r22*s7
         _t26 = c7*r11
         _ok8 = _ok7 & (_d5 >= -_grel*_r5)
+        _fb = _fb | _any_branch((_d5 < 1e-06*_r5) & _ok8)
         _if9 = (_d5 <= 1e-14*_r5)
         _q5 = _select(_if9, 0, np.sqrt(_d5))
         _k5 = _BRANCH3
@@ -1374,6 +1441,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _C6 = (-1)*_h1*_t10
         _S6 = (-1)*_h2*_t10
         _fb = _fb | _any_branch((_m6 < 1e-15) & _ok10)
+        _fb = _fb | _any_branch((_m6 < 1.0000000000000001e-11) & _ok10)
         _n6 = np.sqrt(_C6*_C6 + _S6*_S6)
         _ok11 = _ok10 & (_n6 > 0)
         c1 = _C6/_n6

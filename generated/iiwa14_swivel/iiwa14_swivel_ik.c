@@ -854,6 +854,44 @@ int iiwa14_swivel_ik_solve_numeric(const double T[16], const double *q0, double 
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double iiwa14_swivel_ik_held_scale_[IIWA14_SWIVEL_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+
+#define IIWA14_SWIVEL_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define IIWA14_SWIVEL_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define IIWA14_SWIVEL_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int iiwa14_swivel_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[IIWA14_SWIVEL_IK_TARGET_SIZE_], w[IIWA14_SWIVEL_IK_N_JOINTS], p[IIWA14_SWIVEL_IK_N_JOINTS], out[IIWA14_SWIVEL_IK_N_JOINTS];
+    double F[6], rows[6 * IIWA14_SWIVEL_IK_N_JOINTS], scale[IIWA14_SWIVEL_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    iiwa14_swivel_ik_target_(T, tgt);
+    for (j = 0; j < IIWA14_SWIVEL_IK_N_JOINTS; ++j) scale[j] = IIWA14_SWIVEL_IK_NEAR_SCALE_ * iiwa14_swivel_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[IIWA14_SWIVEL_IK_N_JOINTS * i];
+        for (j = 0; j < IIWA14_SWIVEL_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = iiwa14_swivel_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)iiwa14_swivel_ik_newton_(p, tgt, scale, IIWA14_SWIVEL_IK_NEAR_TOL_, IIWA14_SWIVEL_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = iiwa14_swivel_ik_error_at_(w, tgt, iiwa14_swivel_ik_col_scale_, F, rows, &m, &ok);
+            if (iiwa14_swivel_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < IIWA14_SWIVEL_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of iiwa14_swivel_ik_branches() at joint values q. */
 static double iiwa14_swivel_ik_dot3_(const double *a, const double *b)
 {
@@ -989,37 +1027,38 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
         const double _fr0 = _free[0];
-        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
-        double _qh1 = 0.0, _t0 = 0.0, _swv2 = 0.0, _swl2 = 0.0, _swhx = 0.0, _swhy = 0.0, _swhz = 0.0;
-        double _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0;
-        double _t9 = 0.0, _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _t15 = 0.0;
-        double _t16 = 0.0, _t17 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _t21 = 0.0, _t22 = 0.0;
-        double _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _sw11 = 0.0, _sw12 = 0.0, _sw13 = 0.0, _sw21 = 0.0;
-        double _sw22 = 0.0, _sw23 = 0.0, _sw31 = 0.0, _sw32 = 0.0, _sw33 = 0.0, _e3 = 0.0, _r3 = 0.0;
-        double _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh2 = 0.0, _m4 = 0.0;
-        double _v4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, c3 = 0.0;
-        double s3 = 0.0, _qa3 = 0.0, _t56 = 0.0, _e11 = 0.0, _r11 = 0.0, _d11 = 0.0, _q11 = 0.0;
-        double _k11 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _qh3 = 0.0, _m12 = 0.0, _v12 = 0.0, c5 = 0.0;
-        double s5 = 0.0, _qa5 = 0.0, _t74 = 0.0, _t75 = 0.0, _t76 = 0.0, _t77 = 0.0, _t78 = 0.0;
-        double _t79 = 0.0, _t80 = 0.0, _t81 = 0.0, _t82 = 0.0, _t83 = 0.0, _t84 = 0.0, _t85 = 0.0;
-        double _c_14 = 0.0, _s_14 = 0.0, _n14 = 0.0, c7 = 0.0, s7 = 0.0, _qa7 = 0.0, _t57 = 0.0;
-        double _t58 = 0.0, _t59 = 0.0, _t60 = 0.0, _t61 = 0.0, _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0;
-        double _t62 = 0.0, _t63 = 0.0, _t64 = 0.0, _t65 = 0.0, _t66 = 0.0, _t67 = 0.0, _t68 = 0.0;
-        double _t69 = 0.0, _t70 = 0.0, _t71 = 0.0, _t72 = 0.0, _t73 = 0.0, _c_13 = 0.0, _s_13 = 0.0;
-        double _n13 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
-        double _t26 = 0.0, _e6 = 0.0, _r6 = 0.0, _d6 = 0.0, _q6 = 0.0, _k6 = 0.0, _qh4 = 0.0, _m7 = 0.0;
-        double _v7 = 0.0, _t44 = 0.0, _t45 = 0.0, _t46 = 0.0, _t47 = 0.0, _t48 = 0.0, _t49 = 0.0;
-        double _t50 = 0.0, _t51 = 0.0, _t52 = 0.0, _t53 = 0.0, _t54 = 0.0, _t55 = 0.0, _c_9 = 0.0;
-        double _s_9 = 0.0, _n9 = 0.0, _t27 = 0.0, _t28 = 0.0, _t29 = 0.0, _t30 = 0.0, _t31 = 0.0;
-        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t32 = 0.0, _t33 = 0.0, _t34 = 0.0, _t35 = 0.0;
-        double _t36 = 0.0, _t37 = 0.0, _t38 = 0.0, _t39 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0;
-        double _t43 = 0.0, _c_8 = 0.0, _s_8 = 0.0, _n8 = 0.0;
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c4 = 0.0, s4 = 0.0;
+        double _qa4 = 0.0, _qh1 = 0.0, _t0 = 0.0, _swv2 = 0.0, _swl2 = 0.0, _swhx = 0.0, _swhy = 0.0;
+        double _swhz = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0;
+        double _t8 = 0.0, _t9 = 0.0, _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0;
+        double _t15 = 0.0, _t16 = 0.0, _t17 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _t21 = 0.0;
+        double _t22 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _sw11 = 0.0, _sw12 = 0.0, _sw13 = 0.0;
+        double _sw21 = 0.0, _sw22 = 0.0, _sw23 = 0.0, _sw31 = 0.0, _sw32 = 0.0, _sw33 = 0.0, _e3 = 0.0;
+        double _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh2 = 0.0;
+        double _m4 = 0.0, _v4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_10 = 0.0, _s_10 = 0.0;
+        double _n10 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _t56 = 0.0, _e11 = 0.0, _r11 = 0.0;
+        double _d11 = 0.0, _q11 = 0.0, _k11 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _qh3 = 0.0;
+        double _m12 = 0.0, _v12 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _t74 = 0.0, _t75 = 0.0;
+        double _t76 = 0.0, _t77 = 0.0, _t78 = 0.0, _t79 = 0.0, _t80 = 0.0, _t81 = 0.0, _t82 = 0.0;
+        double _t83 = 0.0, _t84 = 0.0, _t85 = 0.0, _c_14 = 0.0, _s_14 = 0.0, _n14 = 0.0, c7 = 0.0;
+        double s7 = 0.0, _qa7 = 0.0, _t57 = 0.0, _t58 = 0.0, _t59 = 0.0, _t60 = 0.0, _t61 = 0.0;
+        double _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0, _t62 = 0.0, _t63 = 0.0, _t64 = 0.0, _t65 = 0.0;
+        double _t66 = 0.0, _t67 = 0.0, _t68 = 0.0, _t69 = 0.0, _t70 = 0.0, _t71 = 0.0, _t72 = 0.0;
+        double _t73 = 0.0, _c_13 = 0.0, _s_13 = 0.0, _n13 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0;
+        double _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t26 = 0.0, _e6 = 0.0, _r6 = 0.0, _d6 = 0.0, _q6 = 0.0;
+        double _k6 = 0.0, _qh4 = 0.0, _m7 = 0.0, _v7 = 0.0, _t44 = 0.0, _t45 = 0.0, _t46 = 0.0;
+        double _t47 = 0.0, _t48 = 0.0, _t49 = 0.0, _t50 = 0.0, _t51 = 0.0, _t52 = 0.0, _t53 = 0.0;
+        double _t54 = 0.0, _t55 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t27 = 0.0, _t28 = 0.0;
+        double _t29 = 0.0, _t30 = 0.0, _t31 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t32 = 0.0;
+        double _t33 = 0.0, _t34 = 0.0, _t35 = 0.0, _t36 = 0.0, _t37 = 0.0, _t38 = 0.0, _t39 = 0.0;
+        double _t40 = 0.0, _t41 = 0.0, _t42 = 0.0, _t43 = 0.0, _c_8 = 0.0, _s_8 = 0.0, _n8 = 0.0;
         (void)_sw31;  /* assigned, never read */
         (void)_sw33;  /* assigned, never read */
         _e1 = px*px - 0.252*px*r13 + py*py - 0.252*py*r23 + pz*pz - 0.252*pz*r33 - 0.72*pz + (0.015876)*r13*r13 + (0.015876)*r23*r23 + (0.015876)*r33*r33 + (0.09072)*r33 - 0.2068;
         _r1 = 0.112896;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -_grel*_r1) {
+            if (_d1 < 1e-06*_r1) _near = 1.0;
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -1084,6 +1123,7 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                     _r3 = 1.0;
                     _d3 = -_e3*_e3 + _r3;
                     if (_d3 >= -_grel*_r3) {
+                        if (_d3 < 1e-06*_r3) _near = 1.0;
                         if (_d3 <= 1e-14*_r3) {
                             _q3 = 0.0;
                         } else {
@@ -1106,6 +1146,7 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                         int _li3;
                                         for (_li3 = 0; _li3 < 25; ++_li3) {
                                             _v4 = _lv3[_li3];
+                                            _near = 1.0;
                                             c1 = cos(_v4);
                                             s1 = sin(_v4);
                                             _qa1 = ikgen_atan2_(s1, c1);
@@ -1121,6 +1162,7 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                                 _r11 = 1.0;
                                                 _d11 = -_e11*_e11 + _r11;
                                                 if (_d11 >= -_grel*_r11) {
+                                                    if (_d11 < 1e-06*_r11) _near = 1.0;
                                                     if (_d11 <= 1e-14*_r11) {
                                                         _q11 = 0.0;
                                                     } else {
@@ -1143,6 +1185,7 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 25; ++_li5) {
                                                                         _v12 = _lv5[_li5];
+                                                                        _near = 1.0;
                                                                         c5 = cos(_v12);
                                                                         s5 = sin(_v12);
                                                                         _qa5 = ikgen_atan2_(s5, c5);
@@ -1184,6 +1227,7 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (_m12 < 1e-10) _near = 1.0;
                                                                 _t57 = s2*s4;
                                                                 _t58 = c1*r13;
                                                                 _t59 = r23*s1;
@@ -1240,6 +1284,7 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                         }
                                     }
                                 } else {
+                                    if (_m4 < 1e-10) _near = 1.0;
                                     _c_4 = _sw12*s2;
                                     _s_4 = _sw22*s2;
                                     _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
@@ -1259,6 +1304,7 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                             _r6 = 1.0;
                                             _d6 = -_e6*_e6 + _r6;
                                             if (_d6 >= -_grel*_r6) {
+                                                if (_d6 < 1e-06*_r6) _near = 1.0;
                                                 if (_d6 <= 1e-14*_r6) {
                                                     _q6 = 0.0;
                                                 } else {
@@ -1281,6 +1327,7 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 25; ++_li7) {
                                                                     _v7 = _lv7[_li7];
+                                                                    _near = 1.0;
                                                                     c5 = cos(_v7);
                                                                     s5 = sin(_v7);
                                                                     _qa5 = ikgen_atan2_(s5, c5);
@@ -1322,6 +1369,7 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                                                 }
                                                             }
                                                         } else {
+                                                            if (_m7 < 1e-10) _near = 1.0;
                                                             _t27 = s2*s4;
                                                             _t28 = c1*r13;
                                                             _t29 = r23*s1;
@@ -1382,6 +1430,7 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                 }
             }
         }
+        if (_near != 0.0) _cnt = iiwa14_swivel_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1431,8 +1480,6 @@ void iiwa14_swivel_ik_default_options(iiwa14_swivel_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double iiwa14_swivel_ik_held_scale_[IIWA14_SWIVEL_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 #define IIWA14_SWIVEL_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define IIWA14_SWIVEL_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define IIWA14_SWIVEL_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */

@@ -360,6 +360,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
+    let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _e1, _r1, _t0, _swv2, _swl2, _t1, _t2, _t3, _t4, _t5, _t9, _t12, _t13, _t17, _t18, _r3, _r6, _d1;
     let _q1, _k1, c4, s4, _qa4, _swhx, _swhy, _swhz, _t6, _t7, _t8, _t10, _t11, _t14, _t15, _t16, _t19;
     let _t20, _t21, _t22, _t23, _t24, _t25, _sw11, _sw12, _sw13, _sw21, _sw22, _sw23, _sw31, _sw32;
@@ -391,6 +392,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     _r6 = 1;
     _d1 = -_e1*_e1 + _r1;
     if ((_d1 >= -_grel*_r1)) {
+        if ((_d1 < 1e-06*_r1)) _near = true;
         if ((_d1 <= 1e-14*_r1)) {
             _q1 = 0;
         } else {
@@ -436,6 +438,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             _e3 = -_sw32;
             _d3 = -_e3*_e3 + _r3;
             if ((_d3 >= -_grel*_r3)) {
+                if ((_d3 < 1e-06*_r3)) _near = true;
                 if ((_d3 <= 1e-14*_r3)) {
                     _q3 = 0;
                 } else {
@@ -455,6 +458,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                     if ((_m4 < 1e-14)) {
                         _lc1 = _out.length;
                         for (_v4 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                            _near = true;
                             c1 = Math.cos(_v4);
                             s1 = Math.sin(_v4);
                             _qa1 = Math.atan2(s1, c1);
@@ -470,6 +474,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r11 = 1;
                                 _d11 = -_e11*_e11 + _r11;
                                 if ((_d11 >= -_grel*_r11)) {
+                                    if ((_d11 < 1e-06*_r11)) _near = true;
                                     if ((_d11 <= 1e-14*_r11)) {
                                         _q11 = 0;
                                     } else {
@@ -483,6 +488,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m12 < 1e-14)) {
                                             _lc2 = _out.length;
                                             for (_v12 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                                _near = true;
                                                 c5 = Math.cos(_v12);
                                                 s5 = Math.sin(_v12);
                                                 _qa5 = Math.atan2(s5, c5);
@@ -512,6 +518,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc2 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m12 < 1e-10)) _near = true;
                                             _t57 = s2*s4;
                                             _t58 = c1*r13;
                                             _t59 = r23*s1;
@@ -555,6 +562,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                             if (_out.length - _lc1 >= 16) break;  // every branch found
                         }
                     } else {
+                        if ((_m4 < 1e-10)) _near = true;
                         _n4 = Math.sqrt(_C4*_C4 + _S4*_S4);
                         if ((_n4 > 0)) {
                             c1 = _C4/_n4;
@@ -588,6 +596,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _h5 = c3*c4*r31*s2;
                                 _h6 = c4*r11*s1*s3;
                                 if ((_d6 >= -_grel*_r6)) {
+                                    if ((_d6 < 1e-06*_r6)) _near = true;
                                     if ((_d6 <= 1e-14*_r6)) {
                                         _q6 = 0;
                                     } else {
@@ -603,6 +612,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m7 < 1e-14)) {
                                             _lc3 = _out.length;
                                             for (_v7 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                                _near = true;
                                                 c5 = Math.cos(_v7);
                                                 s5 = Math.sin(_v7);
                                                 _qa5 = Math.atan2(s5, c5);
@@ -632,6 +642,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc3 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m7 < 1e-10)) _near = true;
                                             _n7 = Math.sqrt(_C7*_C7 + _S7*_S7);
                                             if ((_n7 > 0)) {
                                                 c5 = _C7/_n7;
@@ -667,7 +678,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             }
         }
     }
-    return _out;
+    return _near ? _refine(_out, T, limits) : _out;
 }
 
 const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
@@ -696,6 +707,28 @@ function _one_solution(a, b, tgt) {
     if (worst >= _SAME_FLAT || _accept(b.map((v, j) => v + 0.5 * d[j]), tgt, _POLISH_ACCEPT, false) === null) return 0;
     const err = [a, b].map((x) => _max_abs(_task_error(..._pose_jacobian(x), tgt)[0]));
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
+}
+
+const _NEAR_TOL = 1e-12;  // a candidate of a pose near a double root or a singularity is refined to this ...
+const _NEAR_STEPS = 8;  // ... by at most this many Newton steps, the columns scaled by this times _HELD_SCALE: see
+const _NEAR_SCALE = 1e-3;  // the Python module's _NEAR_SCALE (along a null direction of a singular configuration the step stays ~0)
+
+function _refine(out, T, limits) {
+    // the flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps
+    // on the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps)
+    // rad off (pose errors 1e-9..1e-7); a candidate is only replaced by a better one within the limits
+    const tgt = _target(_as_pose(T));
+    const scale = _HELD_SCALE.map((h) => _NEAR_SCALE * h);
+    for (let i = 0; i < out.length; i += N_JOINTS + 1) {
+        const q = out.slice(i, i + N_JOINTS);
+        const res = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale);
+        if (res[1] > 0) {
+            const err = _max_abs(_task_error(..._pose_jacobian(q), tgt)[0]);
+            const p = _accept(res[0], tgt, 0.5 * err, limits);
+            if (p !== null) for (let j = 0; j < N_JOINTS; ++j) out[i + j] = p[j];
+        }
+    }
+    return out;
 }
 
 function _polish(raw, T, limits, near, tol) {

@@ -200,6 +200,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
+    _pose = T
     _fr0, = _free
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
@@ -207,6 +208,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
+    _near = False  # the pose is near a double root or a singular configuration (see _refine)
     _e1 = px*px - 0.252*px*r13 + py*py - 0.252*py*r23 + pz*pz - 0.252*pz*r33 - 0.72*pz + (0.015876)*r13*r13 + (0.015876)*r23*r23 + (0.015876)*r33*r33 + (0.09072)*r33 - 0.2068
     _t0 = (px - 0.126*r13)*(px - 0.126*r13) + (py - 0.126*r23)*(py - 0.126*r23)
     _swv2 = _t0
@@ -223,6 +225,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _t18 = _t1*_t9
     _d1 = 0.112896 - _e1*_e1
     if (_d1 >= -_grel*0.112896):
+        if (_d1 < 1e-06*0.112896):
+            _near = True
         if (_d1 <= 1e-14*0.112896):
             _q1 = 0.0
         else:
@@ -266,6 +270,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             _e3 = -_sw32
             _d3 = 1.0 - _e3*_e3
             if (_d3 >= -_grel):
+                if (_d3 < 1e-06):
+                    _near = True
                 if (_d3 <= 1e-14):
                     _q3 = 0.0
                 else:
@@ -284,6 +290,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     if (_m4 < 1e-14):
                         _lc1 = len(_out)
                         for _v4 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
+                            _near = True
                             c1 = _cos(_v4)
                             s1 = _sin(_v4)
                             _qa1 = _atan2(s1, c1)
@@ -298,6 +305,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _e11 = -_t56*c1*r13 - _t56*r23*s1 + c1*c2*c3*r13*s4 + c1*r23*s3*s4 + c2*c3*r23*s1*s4 - c2*c4*r33 - c3*r33*s2*s4 - r13*s1*s3*s4
                                 _d11 = 1.0 - _e11*_e11
                                 if (_d11 >= -_grel):
+                                    if (_d11 < 1e-06):
+                                        _near = True
                                     if (_d11 <= 1e-14):
                                         _q11 = 0.0
                                     else:
@@ -310,6 +319,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m12 < 1e-14):
                                             _lc2 = len(_out)
                                             for _v12 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
+                                                _near = True
                                                 c5 = _cos(_v12)
                                                 s5 = _sin(_v12)
                                                 _qa5 = _atan2(s5, c5)
@@ -340,6 +350,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc2 >= 8:
                                                     break
                                         else:
+                                            if (_m12 < 1e-10):
+                                                _near = True
                                             _t57 = s2*s4
                                             _t58 = c1*r13
                                             _t59 = r23*s1
@@ -379,6 +391,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             if len(_out) - _lc1 >= 16:
                                 break
                     else:
+                        if (_m4 < 1e-10):
+                            _near = True
                         _n4 = _sqrt(_C4*_C4 + _S4*_S4)
                         if (_n4 > 0.0):
                             c1 = _C4/_n4
@@ -412,6 +426,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _h5 = c3*c4*r31*s2
                                 _h6 = c4*r11*s1*s3
                                 if (_d6 >= -_grel):
+                                    if (_d6 < 1e-06):
+                                        _near = True
                                     if (_d6 <= 1e-14):
                                         _q6 = 0.0
                                     else:
@@ -426,6 +442,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m7 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v7 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
+                                                _near = True
                                                 c5 = _cos(_v7)
                                                 s5 = _sin(_v7)
                                                 _qa5 = _atan2(s5, c5)
@@ -456,6 +473,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc3 >= 8:
                                                     break
                                         else:
+                                            if (_m7 < 1e-10):
+                                                _near = True
                                             _n7 = _sqrt(_C7*_C7 + _S7*_S7)
                                             if (_n7 > 0.0):
                                                 c5 = _C7/_n7
@@ -479,6 +498,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)
+    if _near:
+        _out = _refine(_out, _pose, limits)
     return _out
 
 
@@ -561,6 +582,31 @@ def _polish(raw, T, limits, near, tol):
                 break
         else:
             out += q + [mask]
+    return out
+
+
+_NEAR_TOL = 1e-12  # a candidate of a pose near a double root or a singularity is refined to this ...
+_NEAR_STEPS = 8  # ... by at most this many Newton steps, the columns scaled by _NEAR_SCALE (times _HELD_SCALE): the
+# damping (|F|^2 on the scaled Gram matrix) then weighs 1e6 |F|^2 in joint units, so along a (nearly) null direction of a
+# singular configuration the step stays ~0 instead of following rounding noise: the candidate moves the least that
+# reproduces the pose, to the same point in every language
+_NEAR_SCALE = 1e-3
+
+
+def _refine(out, T, limits):
+    """The flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps on
+    the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps) rad off
+    (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is lost."""
+    tgt = _target(_as_pose(T))
+    scale = [_NEAR_SCALE * h for h in _HELD_SCALE]
+    for i in range(0, len(out), N_JOINTS + 1):
+        q = out[i:i + N_JOINTS]
+        p, steps, _ = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale=scale)
+        if steps:
+            err = _max_abs(_task_error(*_pose_jacobian(q), tgt)[0])
+            p = _accept(p, tgt, 0.5 * err, limits)
+            if p is not None:
+                out[i:i + N_JOINTS] = p
     return out
 
 
@@ -1104,6 +1150,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _r6 = 1
         _d1 = -_e1*_e1 + _r1
         _ok1 = _ok & (_d1 >= -_grel*_r1)
+        _fb = _fb | _any_branch((_d1 < 1e-06*_r1) & _ok1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -1141,6 +1188,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _e3 = -_sw32
         _d3 = -_e3*_e3 + _r3
         _ok5 = _ok3 & (_d3 >= -_grel*_r3)
+        _fb = _fb | _any_branch((_d3 < 1e-06*_r3) & _ok5)
         _if6 = (_d3 <= 1e-14*_r3)
         _q3 = _select(_if6, 0, np.sqrt(_d3))
         _k3 = _BRANCH2
@@ -1155,6 +1203,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _t27 = s2*s4
         _h11 = (-1)*c2*r33*s4
         _fb = _fb | _any_branch((_m4 < 1e-14) & _ok7)
+        _fb = _fb | _any_branch((_m4 < 1e-10) & _ok7)
         _n4 = np.sqrt(_C4*_C4 + _S4*_S4)
         _ok8 = _ok7 & (_n4 > 0)
         c1 = _C4/_n4
@@ -1186,6 +1235,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _h5 = c3*c4*r31*s2
         _h6 = c4*r11*s1*s3
         _ok10 = _ok9 & (_d6 >= -_grel*_r6)
+        _fb = _fb | _any_branch((_d6 < 1e-06*_r6) & _ok10)
         _if11 = (_d6 <= 1e-14*_r6)
         _q6 = _select(_if11, 0, np.sqrt(_d6))
         _k6 = _BRANCH3
@@ -1196,6 +1246,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _C7 = (-1)*_h7*s6
         _S7 = _h8*s6
         _fb = _fb | _any_branch((_m7 < 1e-14) & _ok12)
+        _fb = _fb | _any_branch((_m7 < 1e-10) & _ok12)
         _n7 = np.sqrt(_C7*_C7 + _S7*_S7)
         _ok13 = _ok12 & (_n7 > 0)
         c5 = _C7/_n7

@@ -811,6 +811,44 @@ int kuka_kr6_ik_solve_numeric(const double T[16], const double *q0, double *q_ou
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double kuka_kr6_ik_held_scale_[KUKA_KR6_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+
+#define KUKA_KR6_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define KUKA_KR6_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define KUKA_KR6_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int kuka_kr6_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[KUKA_KR6_IK_TARGET_SIZE_], w[KUKA_KR6_IK_N_JOINTS], p[KUKA_KR6_IK_N_JOINTS], out[KUKA_KR6_IK_N_JOINTS];
+    double F[6], rows[6 * KUKA_KR6_IK_N_JOINTS], scale[KUKA_KR6_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    kuka_kr6_ik_target_(T, tgt);
+    for (j = 0; j < KUKA_KR6_IK_N_JOINTS; ++j) scale[j] = KUKA_KR6_IK_NEAR_SCALE_ * kuka_kr6_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[KUKA_KR6_IK_N_JOINTS * i];
+        for (j = 0; j < KUKA_KR6_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = kuka_kr6_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)kuka_kr6_ik_newton_(p, tgt, scale, KUKA_KR6_IK_NEAR_TOL_, KUKA_KR6_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = kuka_kr6_ik_error_at_(w, tgt, kuka_kr6_ik_col_scale_, F, rows, &m, &ok);
+            if (kuka_kr6_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < KUKA_KR6_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of kuka_kr6_ik_branches() at joint values q. */
 static double kuka_kr6_ik_dot3_(const double *a, const double *b)
 {
@@ -1023,31 +1061,31 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
         const double r32 = _tgt[9];
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
-        double _m1 = 0.0, _v1 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e12 = 0.0, _r12 = 0.0, _d12 = 0.0;
-        double _q12 = 0.0, _k12 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _m13 = 0.0, _v13 = 0.0, c2 = 0.0;
-        double s2 = 0.0, _qa2 = 0.0, _t50 = 0.0, _t51 = 0.0, _t52 = 0.0, _t53 = 0.0, _e18 = 0.0;
-        double _r18 = 0.0, _d18 = 0.0, _q18 = 0.0, _k18 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0;
-        double _qh1 = 0.0, _m19 = 0.0, _v19 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t63 = 0.0;
-        double _c_21 = 0.0, _s_21 = 0.0, _n21 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t54 = 0.0;
-        double _t55 = 0.0, _t56 = 0.0, _t57 = 0.0, _t58 = 0.0, _t59 = 0.0, _t60 = 0.0, _t61 = 0.0;
-        double _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t62 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0;
-        double _t32 = 0.0, _t33 = 0.0, _t34 = 0.0, _t35 = 0.0, _c_13 = 0.0, _s_13 = 0.0, _n13 = 0.0;
-        double _t36 = 0.0, _t37 = 0.0, _t38 = 0.0, _t39 = 0.0, _e14 = 0.0, _r14 = 0.0, _d14 = 0.0;
-        double _q14 = 0.0, _k14 = 0.0, _qh2 = 0.0, _m15 = 0.0, _v15 = 0.0, _t49 = 0.0, _c_17 = 0.0;
-        double _s_17 = 0.0, _n17 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0, _t43 = 0.0, _t44 = 0.0;
-        double _t45 = 0.0, _t46 = 0.0, _t47 = 0.0, _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0, _t48 = 0.0;
-        double _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _e1 = 0.0, _a1 = 0.0, _b1 = 0.0, _r1 = 0.0;
-        double _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double _m3 = 0.0, _v3 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _t21 = 0.0, _e8 = 0.0;
-        double _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, _qh3 = 0.0, _m9 = 0.0, _v9 = 0.0, _t31 = 0.0;
-        double _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0;
-        double _t26 = 0.0, _t27 = 0.0, _t28 = 0.0, _t29 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0;
-        double _t30 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0;
-        double _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0;
-        double _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh4 = 0.0, _m5 = 0.0, _v5 = 0.0;
-        double _t17 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t8 = 0.0, _t9 = 0.0, _t10 = 0.0;
-        double _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _t15 = 0.0, _c_5 = 0.0, _s_5 = 0.0;
-        double _n5 = 0.0, _t16 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
+        double _m1 = 0.0, _v1 = 0.0, _near = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e12 = 0.0, _r12 = 0.0;
+        double _d12 = 0.0, _q12 = 0.0, _k12 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _m13 = 0.0;
+        double _v13 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t50 = 0.0, _t51 = 0.0, _t52 = 0.0;
+        double _t53 = 0.0, _e18 = 0.0, _r18 = 0.0, _d18 = 0.0, _q18 = 0.0, _k18 = 0.0, c5 = 0.0;
+        double s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m19 = 0.0, _v19 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
+        double _t63 = 0.0, _c_21 = 0.0, _s_21 = 0.0, _n21 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double _t54 = 0.0, _t55 = 0.0, _t56 = 0.0, _t57 = 0.0, _t58 = 0.0, _t59 = 0.0, _t60 = 0.0;
+        double _t61 = 0.0, _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t62 = 0.0, _c_20 = 0.0, _s_20 = 0.0;
+        double _n20 = 0.0, _t32 = 0.0, _t33 = 0.0, _t34 = 0.0, _t35 = 0.0, _c_13 = 0.0, _s_13 = 0.0;
+        double _n13 = 0.0, _t36 = 0.0, _t37 = 0.0, _t38 = 0.0, _t39 = 0.0, _e14 = 0.0, _r14 = 0.0;
+        double _d14 = 0.0, _q14 = 0.0, _k14 = 0.0, _qh2 = 0.0, _m15 = 0.0, _v15 = 0.0, _t49 = 0.0;
+        double _c_17 = 0.0, _s_17 = 0.0, _n17 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0, _t43 = 0.0;
+        double _t44 = 0.0, _t45 = 0.0, _t46 = 0.0, _t47 = 0.0, _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0;
+        double _t48 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _e1 = 0.0, _a1 = 0.0, _b1 = 0.0;
+        double _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, _m3 = 0.0, _v3 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _t21 = 0.0;
+        double _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, _qh3 = 0.0, _m9 = 0.0, _v9 = 0.0;
+        double _t31 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0;
+        double _t25 = 0.0, _t26 = 0.0, _t27 = 0.0, _t28 = 0.0, _t29 = 0.0, _c_9 = 0.0, _s_9 = 0.0;
+        double _n9 = 0.0, _t30 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _t1 = 0.0;
+        double _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0;
+        double _t7 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh4 = 0.0, _m5 = 0.0;
+        double _v5 = 0.0, _t17 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t8 = 0.0, _t9 = 0.0;
+        double _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _t15 = 0.0, _c_5 = 0.0;
+        double _s_5 = 0.0, _n5 = 0.0, _t16 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
         _m1 = px*px - 0.16*px*r13 + py*py - 0.16*py*r23 + (0.0064)*r13*r13 + (0.0064)*r23*r23;
         if (_m1 < 1e-15) {
             {
@@ -1056,6 +1094,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                 int _li1;
                 for (_li1 = 0; _li1 < 25; ++_li1) {
                     _v1 = _lv1[_li1];
+                    _near = 1.0;
                     c1 = cos(_v1);
                     s1 = sin(_v1);
                     _qa1 = ikgen_atan2_(s1, c1);
@@ -1063,6 +1102,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                     _r12 = 0.053363205;
                     _d12 = -_e12*_e12 + _r12;
                     if (_d12 >= -_grel*_r12) {
+                        if (_d12 < 1e-06*_r12) _near = 1.0;
                         if (_d12 <= 1e-14*_r12) {
                             _q12 = 0.0;
                         } else {
@@ -1084,6 +1124,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                         int _li3;
                                         for (_li3 = 0; _li3 < 18; ++_li3) {
                                             _v13 = _lv3[_li3];
+                                            _near = 1.0;
                                             c2 = sin(_v13);
                                             s2 = -cos(_v13);
                                             _qa2 = ikgen_atan2_(c2, -s2);
@@ -1095,6 +1136,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _r18 = 1.0;
                                             _d18 = -_e18*_e18 + _r18;
                                             if (_d18 >= -_grel*_r18) {
+                                                if (_d18 < 1e-06*_r18) _near = 1.0;
                                                 if (_d18 <= 1e-14*_r18) {
                                                     _q18 = 0.0;
                                                 } else {
@@ -1117,6 +1159,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 int _li5;
                                                                 for (_li5 = 0; _li5 < 26; ++_li5) {
                                                                     _v19 = _lv5[_li5];
+                                                                    _near = 1.0;
                                                                     c6 = cos(_v19);
                                                                     s6 = sin(_v19);
                                                                     _qa6 = ikgen_atan2_(s6, c6);
@@ -1146,6 +1189,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 }
                                                             }
                                                         } else {
+                                                            if (-_m19 < 1e-10) _near = 1.0;
                                                             _t54 = c2*c3;
                                                             _t55 = s2*s3;
                                                             _t56 = c1*r11;
@@ -1192,6 +1236,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                         }
                                     }
                                 } else {
+                                    if (_m13 < 1e-10) _near = 1.0;
                                     _t32 = (0.365)*c3 + (0.035)*s3;
                                     _t33 = -pz + (0.08)*r33 + 0.4;
                                     _t34 = (0.035)*c3 - 0.365*s3 + 0.315;
@@ -1211,6 +1256,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                         _r14 = 1.0;
                                         _d14 = -_e14*_e14 + _r14;
                                         if (_d14 >= -_grel*_r14) {
+                                            if (_d14 < 1e-06*_r14) _near = 1.0;
                                             if (_d14 <= 1e-14*_r14) {
                                                 _q14 = 0.0;
                                             } else {
@@ -1233,6 +1279,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             int _li7;
                                                             for (_li7 = 0; _li7 < 26; ++_li7) {
                                                                 _v15 = _lv7[_li7];
+                                                                _near = 1.0;
                                                                 c6 = cos(_v15);
                                                                 s6 = sin(_v15);
                                                                 _qa6 = ikgen_atan2_(s6, c6);
@@ -1262,6 +1309,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                             }
                                                         }
                                                     } else {
+                                                        if (-_m15 < 1e-10) _near = 1.0;
                                                         _t40 = c2*c3;
                                                         _t41 = s2*s3;
                                                         _t42 = c1*r11;
@@ -1313,12 +1361,14 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                 }
             }
         } else {
+            if (_m1 < 1.0000000000000001e-11) _near = 1.0;
             _e1 = 0.0;
             _a1 = py - 0.08*r23;
             _b1 = -px + (0.08)*r13;
             _r1 = _a1*_a1 + _b1*_b1;
             _d1 = -_e1*_e1 + _r1;
             if (_d1 >= -_grel*_r1) {
+                if (_d1 < 1e-06*_r1) _near = 1.0;
                 if (_d1 <= 1e-14*_r1) {
                     _q1 = 0.0;
                 } else {
@@ -1336,6 +1386,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                         _r2 = 0.053363205;
                         _d2 = -_e2*_e2 + _r2;
                         if (_d2 >= -_grel*_r2) {
+                            if (_d2 < 1e-06*_r2) _near = 1.0;
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -1357,6 +1408,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                             int _li10;
                                             for (_li10 = 0; _li10 < 18; ++_li10) {
                                                 _v3 = _lv10[_li10];
+                                                _near = 1.0;
                                                 c2 = sin(_v3);
                                                 s2 = -cos(_v3);
                                                 _qa2 = ikgen_atan2_(c2, -s2);
@@ -1368,6 +1420,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
                                                 if (_d8 >= -_grel*_r8) {
+                                                    if (_d8 < 1e-06*_r8) _near = 1.0;
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -1390,6 +1443,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     int _li12;
                                                                     for (_li12 = 0; _li12 < 26; ++_li12) {
                                                                         _v9 = _lv12[_li12];
+                                                                        _near = 1.0;
                                                                         c6 = cos(_v9);
                                                                         s6 = sin(_v9);
                                                                         _qa6 = ikgen_atan2_(s6, c6);
@@ -1419,6 +1473,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (-_m9 < 1e-10) _near = 1.0;
                                                                 _t22 = c2*c3;
                                                                 _t23 = s2*s3;
                                                                 _t24 = c1*r11;
@@ -1465,6 +1520,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                             }
                                         }
                                     } else {
+                                        if (_m3 < 1e-10) _near = 1.0;
                                         _t0 = (0.365)*c3 + (0.035)*s3;
                                         _t1 = -pz + (0.08)*r33 + 0.4;
                                         _t2 = (0.035)*c3 - 0.365*s3 + 0.315;
@@ -1484,6 +1540,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
                                             if (_d4 >= -_grel*_r4) {
+                                                if (_d4 < 1e-06*_r4) _near = 1.0;
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {
@@ -1506,6 +1563,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 int _li14;
                                                                 for (_li14 = 0; _li14 < 26; ++_li14) {
                                                                     _v5 = _lv14[_li14];
+                                                                    _near = 1.0;
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
                                                                     _qa6 = ikgen_atan2_(s6, c6);
@@ -1535,6 +1593,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 }
                                                             }
                                                         } else {
+                                                            if (-_m5 < 1e-10) _near = 1.0;
                                                             _t8 = c2*c3;
                                                             _t9 = s2*s3;
                                                             _t10 = c1*r11;
@@ -1586,6 +1645,7 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                 }
             }
         }
+        if (_near != 0.0) _cnt = kuka_kr6_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1635,8 +1695,6 @@ void kuka_kr6_ik_default_options(kuka_kr6_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double kuka_kr6_ik_held_scale_[KUKA_KR6_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 #define KUKA_KR6_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define KUKA_KR6_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define KUKA_KR6_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1890,6 +1948,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
         double s4 = 0.0, _qa4 = 0.0;
         _m1 = px*px - 0.16*px*r13 + py*py - 0.16*py*r23 + (0.0064)*r13*r13 + (0.0064)*r23*r23;
         _fbl += (_m1 < 1e-15) ? _ok0 : 0.0;
+        _fbl += (_m1 < 1.0000000000000001e-11) ? _ok0 : 0.0;
         _e1 = 0.0;
         _a1 = py - 0.08*r23;
         _b1 = -px + (0.08)*r13;
@@ -1898,6 +1957,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
         {
             const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
             (void)_ok1;
+            _fbl += (_d1 < 1e-06*_r1) ? _ok1 : 0.0;
             {
                 const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
                 _q1 = _sel2 != 0.0 ? 0.0 : _q1;
@@ -1921,6 +1981,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                     {
                         const double _ok5 = (_d2 >= -_grel*_r2) ? _ok4 : 0.0;
                         (void)_ok5;
+                        _fbl += (_d2 < 1e-06*_r2) ? _ok5 : 0.0;
                         {
                             const double _sel6 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                             _q2 = _sel6 != 0.0 ? 0.0 : _q2;
@@ -1940,6 +2001,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _qa3 = ikgen_atan2v_(s3, c3);
                                 _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
                                 _fbl += (_m3 < 1e-14) ? _ok8 : 0.0;
+                                _fbl += (_m3 < 1e-10) ? _ok8 : 0.0;
                                 _t0 = (0.365)*c3 + (0.035)*s3;
                                 _t1 = -pz + (0.08)*r33 + 0.4;
                                 _t2 = (0.035)*c3 - 0.365*s3 + 0.315;
@@ -1963,6 +2025,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     {
                                         const double _ok10 = (_d4 >= -_grel*_r4) ? _ok9 : 0.0;
                                         (void)_ok10;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok10 : 0.0;
                                         {
                                             const double _sel11 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel11 != 0.0 ? 0.0 : _q4;
@@ -1983,6 +2046,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok13 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok13 : 0.0;
                                                 _t8 = c2*c3;
                                                 _t9 = s2*s3;
                                                 _t10 = c1*r11;
@@ -2032,6 +2096,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok16 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok16 : 0.0;
                                                 _t8 = c2*c3;
                                                 _t9 = s2*s3;
                                                 _t10 = c1*r11;
@@ -2084,6 +2149,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _qa3 = ikgen_atan2v_(s3, c3);
                                 _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
                                 _fbl += (_m3 < 1e-14) ? _ok19 : 0.0;
+                                _fbl += (_m3 < 1e-10) ? _ok19 : 0.0;
                                 _t0 = (0.365)*c3 + (0.035)*s3;
                                 _t1 = -pz + (0.08)*r33 + 0.4;
                                 _t2 = (0.035)*c3 - 0.365*s3 + 0.315;
@@ -2107,6 +2173,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     {
                                         const double _ok21 = (_d4 >= -_grel*_r4) ? _ok20 : 0.0;
                                         (void)_ok21;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok21 : 0.0;
                                         {
                                             const double _sel22 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel22 != 0.0 ? 0.0 : _q4;
@@ -2127,6 +2194,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok24 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok24 : 0.0;
                                                 _t8 = c2*c3;
                                                 _t9 = s2*s3;
                                                 _t10 = c1*r11;
@@ -2176,6 +2244,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok27 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok27 : 0.0;
                                                 _t8 = c2*c3;
                                                 _t9 = s2*s3;
                                                 _t10 = c1*r11;
@@ -2235,6 +2304,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                     {
                         const double _ok31 = (_d2 >= -_grel*_r2) ? _ok30 : 0.0;
                         (void)_ok31;
+                        _fbl += (_d2 < 1e-06*_r2) ? _ok31 : 0.0;
                         {
                             const double _sel32 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                             _q2 = _sel32 != 0.0 ? 0.0 : _q2;
@@ -2254,6 +2324,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _qa3 = ikgen_atan2v_(s3, c3);
                                 _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
                                 _fbl += (_m3 < 1e-14) ? _ok34 : 0.0;
+                                _fbl += (_m3 < 1e-10) ? _ok34 : 0.0;
                                 _t0 = (0.365)*c3 + (0.035)*s3;
                                 _t1 = -pz + (0.08)*r33 + 0.4;
                                 _t2 = (0.035)*c3 - 0.365*s3 + 0.315;
@@ -2277,6 +2348,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     {
                                         const double _ok36 = (_d4 >= -_grel*_r4) ? _ok35 : 0.0;
                                         (void)_ok36;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok36 : 0.0;
                                         {
                                             const double _sel37 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel37 != 0.0 ? 0.0 : _q4;
@@ -2297,6 +2369,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok39 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok39 : 0.0;
                                                 _t8 = c2*c3;
                                                 _t9 = s2*s3;
                                                 _t10 = c1*r11;
@@ -2346,6 +2419,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok42 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok42 : 0.0;
                                                 _t8 = c2*c3;
                                                 _t9 = s2*s3;
                                                 _t10 = c1*r11;
@@ -2398,6 +2472,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _qa3 = ikgen_atan2v_(s3, c3);
                                 _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
                                 _fbl += (_m3 < 1e-14) ? _ok45 : 0.0;
+                                _fbl += (_m3 < 1e-10) ? _ok45 : 0.0;
                                 _t0 = (0.365)*c3 + (0.035)*s3;
                                 _t1 = -pz + (0.08)*r33 + 0.4;
                                 _t2 = (0.035)*c3 - 0.365*s3 + 0.315;
@@ -2421,6 +2496,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     {
                                         const double _ok47 = (_d4 >= -_grel*_r4) ? _ok46 : 0.0;
                                         (void)_ok47;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok47 : 0.0;
                                         {
                                             const double _sel48 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel48 != 0.0 ? 0.0 : _q4;
@@ -2441,6 +2517,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok50 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok50 : 0.0;
                                                 _t8 = c2*c3;
                                                 _t9 = s2*s3;
                                                 _t10 = c1*r11;
@@ -2490,6 +2567,7 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok53 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok53 : 0.0;
                                                 _t8 = c2*c3;
                                                 _t9 = s2*s3;
                                                 _t10 = c1*r11;

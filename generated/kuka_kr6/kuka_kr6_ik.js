@@ -323,6 +323,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
+    let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _m1, _e1, _a1, _b1, _r1, _h0, _r2, _t1, _r4, _lc1, _v1, c1, s1, _qa1, _e12, _r12, _d12, _q12;
     let _k12, c3, s3, _qa3, _m13, _lc2, _v13, c2, s2, _qa2, _t50, _t51, _t52, _t53, _e18, _r18, _d18;
     let _q18, _k18, c5, s5, _qa5, _m19, _lc3, _v19, c6, s6, _qa6, _t63, _C21, _S21, _n21, c4, s4, _qa4;
@@ -346,6 +347,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     if ((_m1 < 1e-15)) {
         _lc1 = _out.length;
         for (_v1 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.483529864195, 1.483529864195]) {
+            _near = true;
             c1 = Math.cos(_v1);
             s1 = Math.sin(_v1);
             _qa1 = Math.atan2(s1, c1);
@@ -353,6 +355,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             _r12 = 0.053363205;
             _d12 = -_e12*_e12 + _r12;
             if ((_d12 >= -_grel*_r12)) {
+                if ((_d12 < 1e-06*_r12)) _near = true;
                 if ((_d12 <= 1e-14*_r12)) {
                     _q12 = 0;
                 } else {
@@ -366,6 +369,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                     if ((_m13 < 1e-14)) {
                         _lc2 = _out.length;
                         for (_v13 of [0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149]) {
+                            _near = true;
                             c2 = Math.sin(_v13);
                             s2 = -Math.cos(_v13);
                             _qa2 = Math.atan2(c2, -s2);
@@ -377,6 +381,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                             _r18 = 1;
                             _d18 = -_e18*_e18 + _r18;
                             if ((_d18 >= -_grel*_r18)) {
+                                if ((_d18 < 1e-06*_r18)) _near = true;
                                 if ((_d18 <= 1e-14*_r18)) {
                                     _q18 = 0;
                                 } else {
@@ -390,6 +395,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     if ((-_m19 < 1e-14)) {
                                         _lc3 = _out.length;
                                         for (_v19 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
+                                            _near = true;
                                             c6 = Math.cos(_v19);
                                             s6 = Math.sin(_v19);
                                             _qa6 = Math.atan2(s6, c6);
@@ -408,6 +414,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                             if (_out.length - _lc3 >= 7) break;  // every branch found
                                         }
                                     } else {
+                                        if ((-_m19 < 1e-10)) _near = true;
                                         _t54 = c2*c3;
                                         _t55 = s2*s3;
                                         _t56 = c1*r11;
@@ -442,6 +449,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                             if (_out.length - _lc2 >= 14) break;  // every branch found
                         }
                     } else {
+                        if ((_m13 < 1e-10)) _near = true;
                         _t32 = (0.365)*c3 + (0.035)*s3;
                         _t33 = -pz + (0.08)*r33 + 0.4;
                         _t34 = (0.035)*c3 - 0.365*s3 + 0.315;
@@ -461,6 +469,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                             _r14 = 1;
                             _d14 = -_e14*_e14 + _r14;
                             if ((_d14 >= -_grel*_r14)) {
+                                if ((_d14 < 1e-06*_r14)) _near = true;
                                 if ((_d14 <= 1e-14*_r14)) {
                                     _q14 = 0;
                                 } else {
@@ -474,6 +483,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     if ((-_m15 < 1e-14)) {
                                         _lc4 = _out.length;
                                         for (_v15 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
+                                            _near = true;
                                             c6 = Math.cos(_v15);
                                             s6 = Math.sin(_v15);
                                             _qa6 = Math.atan2(s6, c6);
@@ -492,6 +502,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                             if (_out.length - _lc4 >= 7) break;  // every branch found
                                         }
                                     } else {
+                                        if ((-_m15 < 1e-10)) _near = true;
                                         _t40 = c2*c3;
                                         _t41 = s2*s3;
                                         _t42 = c1*r11;
@@ -530,8 +541,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             if (_out.length - _lc1 >= 28) break;  // every branch found
         }
     } else {
+        if ((_m1 < 1.0000000000000001e-11)) _near = true;
         _d1 = -_e1*_e1 + _r1;
         if ((_d1 >= -_grel*_r1)) {
+            if ((_d1 < 1e-06*_r1)) _near = true;
             if ((_d1 <= 1e-14*_r1)) {
                 _q1 = 0;
             } else {
@@ -552,6 +565,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                 _t15 = r22*s1;
                 _t16 = c1*r21;
                 if ((_d2 >= -_grel*_r2)) {
+                    if ((_d2 < 1e-06*_r2)) _near = true;
                     if ((_d2 <= 1e-14*_r2)) {
                         _q2 = 0;
                     } else {
@@ -569,6 +583,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if ((_m3 < 1e-14)) {
                             _lc5 = _out.length;
                             for (_v3 of [0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149]) {
+                                _near = true;
                                 c2 = Math.sin(_v3);
                                 s2 = -Math.cos(_v3);
                                 _qa2 = Math.atan2(c2, -s2);
@@ -580,6 +595,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r8 = 1;
                                 _d8 = -_e8*_e8 + _r8;
                                 if ((_d8 >= -_grel*_r8)) {
+                                    if ((_d8 < 1e-06*_r8)) _near = true;
                                     if ((_d8 <= 1e-14*_r8)) {
                                         _q8 = 0;
                                     } else {
@@ -593,6 +609,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((-_m9 < 1e-14)) {
                                             _lc6 = _out.length;
                                             for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
+                                                _near = true;
                                                 c6 = Math.cos(_v9);
                                                 s6 = Math.sin(_v9);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -611,6 +628,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc6 >= 7) break;  // every branch found
                                             }
                                         } else {
+                                            if ((-_m9 < 1e-10)) _near = true;
                                             _t22 = c2*c3;
                                             _t23 = s2*s3;
                                             _t24 = c1*r11;
@@ -645,6 +663,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc5 >= 14) break;  // every branch found
                             }
                         } else {
+                            if ((_m3 < 1e-10)) _near = true;
                             _n3 = Math.sqrt(_C3*_C3 + _S3*_S3);
                             if ((_n3 > 0)) {
                                 c2 = _C3/_n3;
@@ -661,6 +680,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _h2 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 + (-1)*_t9*r31;
                                 _h3 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 + (-1)*_t9*r32;
                                 if ((_d4 >= -_grel*_r4)) {
+                                    if ((_d4 < 1e-06*_r4)) _near = true;
                                     if ((_d4 <= 1e-14*_r4)) {
                                         _q4 = 0;
                                     } else {
@@ -677,6 +697,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((-_m5 < 1e-14)) {
                                             _lc7 = _out.length;
                                             for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
+                                                _near = true;
                                                 c6 = Math.cos(_v5);
                                                 s6 = Math.sin(_v5);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -695,6 +716,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc7 >= 7) break;  // every branch found
                                             }
                                         } else {
+                                            if ((-_m5 < 1e-10)) _near = true;
                                             _n5 = Math.sqrt(_C5*_C5 + _S5*_S5);
                                             if ((_n5 > 0)) {
                                                 c6 = _C5/_n5;
@@ -722,7 +744,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             }
         }
     }
-    return _out;
+    return _near ? _refine(_out, T, limits) : _out;
 }
 
 const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
@@ -751,6 +773,28 @@ function _one_solution(a, b, tgt) {
     if (worst >= _SAME_FLAT || _accept(b.map((v, j) => v + 0.5 * d[j]), tgt, _POLISH_ACCEPT, false) === null) return 0;
     const err = [a, b].map((x) => _max_abs(_task_error(..._pose_jacobian(x), tgt)[0]));
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
+}
+
+const _NEAR_TOL = 1e-12;  // a candidate of a pose near a double root or a singularity is refined to this ...
+const _NEAR_STEPS = 8;  // ... by at most this many Newton steps, the columns scaled by this times _HELD_SCALE: see
+const _NEAR_SCALE = 1e-3;  // the Python module's _NEAR_SCALE (along a null direction of a singular configuration the step stays ~0)
+
+function _refine(out, T, limits) {
+    // the flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps
+    // on the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps)
+    // rad off (pose errors 1e-9..1e-7); a candidate is only replaced by a better one within the limits
+    const tgt = _target(_as_pose(T));
+    const scale = _HELD_SCALE.map((h) => _NEAR_SCALE * h);
+    for (let i = 0; i < out.length; i += N_JOINTS + 1) {
+        const q = out.slice(i, i + N_JOINTS);
+        const res = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale);
+        if (res[1] > 0) {
+            const err = _max_abs(_task_error(..._pose_jacobian(q), tgt)[0]);
+            const p = _accept(res[0], tgt, 0.5 * err, limits);
+            if (p !== null) for (let j = 0; j < N_JOINTS; ++j) out[i + j] = p[j];
+        }
+    }
+    return out;
 }
 
 function _polish(raw, T, limits, near, tol) {

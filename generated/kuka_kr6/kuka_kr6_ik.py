@@ -169,12 +169,14 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
+    _pose = T
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
+    _near = False  # the pose is near a double root or a singular configuration (see _refine)
     _m1 = px*px - 0.16*px*r13 + py*py - 0.16*py*r23 + (0.0064)*r13*r13 + (0.0064)*r23*r23
     _a1 = py - 0.08*r23
     _b1 = (0.08)*r13 - px
@@ -184,12 +186,15 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     if (_m1 < 1e-15):
         _lc1 = len(_out)
         for _v1 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.483529864195, 1.483529864195,):
+            _near = True
             c1 = _cos(_v1)
             s1 = _sin(_v1)
             _qa1 = _atan2(s1, c1)
             _e12 = (0.004)*c1*r13 - 0.05*c1*px + px*px - 0.16*px*r13 + py*py - 0.16*py*r23 - 0.05*py*s1 + pz*pz - 0.16*pz*r33 - 0.8*pz + (0.0064)*r13*r13 + (0.0064)*r23*r23 + (0.004)*r23*s1 + (0.0064)*r33*r33 + (0.064)*r33 - 0.07305
             _d12 = 0.053363205 - _e12*_e12
             if (_d12 >= -_grel*0.053363205):
+                if (_d12 < 1e-06*0.053363205):
+                    _near = True
                 if (_d12 <= 1e-14*0.053363205):
                     _q12 = 0.0
                 else:
@@ -202,6 +207,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     if (_m13 < 1e-14):
                         _lc2 = len(_out)
                         for _v13 in (0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149,):
+                            _near = True
                             c2 = _sin(_v13)
                             s2 = -_cos(_v13)
                             _qa2 = _atan2(c2, -s2)
@@ -212,6 +218,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             _e18 = _t50*_t51 + _t50*_t52 + _t51*_t53 + _t52*_t53 + c2*c3*r33 - r33*s2*s3
                             _d18 = 1.0 - _e18*_e18
                             if (_d18 >= -_grel):
+                                if (_d18 < 1e-06):
+                                    _near = True
                                 if (_d18 <= 1e-14):
                                     _q18 = 0.0
                                 else:
@@ -224,6 +232,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     if (-_m19 < 1e-14):
                                         _lc3 = len(_out)
                                         for _v19 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
+                                            _near = True
                                             c6 = _cos(_v19)
                                             s6 = _sin(_v19)
                                             _qa6 = _atan2(s6, c6)
@@ -243,6 +252,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             if len(_out) - _lc3 >= 7:
                                                 break
                                     else:
+                                        if (-_m19 < 1e-10):
+                                            _near = True
                                         _t54 = c2*c3
                                         _t55 = s2*s3
                                         _t56 = c1*r11
@@ -274,6 +285,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             if len(_out) - _lc2 >= 14:
                                 break
                     else:
+                        if (_m13 < 1e-10):
+                            _near = True
                         _t32 = (0.365)*c3 + (0.035)*s3
                         _t33 = (0.08)*r33 - pz + 0.4
                         _t34 = (0.035)*c3 - 0.365*s3 + 0.315
@@ -292,6 +305,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             _e14 = _t36*_t37 + _t36*_t38 + _t37*_t39 + _t38*_t39 + c2*c3*r33 - r33*s2*s3
                             _d14 = 1.0 - _e14*_e14
                             if (_d14 >= -_grel):
+                                if (_d14 < 1e-06):
+                                    _near = True
                                 if (_d14 <= 1e-14):
                                     _q14 = 0.0
                                 else:
@@ -304,6 +319,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     if (-_m15 < 1e-14):
                                         _lc4 = len(_out)
                                         for _v15 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
+                                            _near = True
                                             c6 = _cos(_v15)
                                             s6 = _sin(_v15)
                                             _qa6 = _atan2(s6, c6)
@@ -323,6 +339,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             if len(_out) - _lc4 >= 7:
                                                 break
                                     else:
+                                        if (-_m15 < 1e-10):
+                                            _near = True
                                         _t40 = c2*c3
                                         _t41 = s2*s3
                                         _t42 = c1*r11
@@ -354,8 +372,12 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             if len(_out) - _lc1 >= 28:
                 break
     else:
+        if (_m1 < 1.0000000000000001e-11):
+            _near = True
         _d1 = _r1 - 0.0*0.0
         if (_d1 >= -_grel*_r1):
+            if (_d1 < 1e-06*_r1):
+                _near = True
             if (_d1 <= 1e-14*_r1):
                 _q1 = 0.0
             else:
@@ -375,6 +397,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 _t15 = r22*s1
                 _t16 = c1*r21
                 if (_d2 >= -_grel*0.053363205):
+                    if (_d2 < 1e-06*0.053363205):
+                        _near = True
                     if (_d2 <= 1e-14*0.053363205):
                         _q2 = 0.0
                     else:
@@ -391,6 +415,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if (_m3 < 1e-14):
                             _lc5 = len(_out)
                             for _v3 in (0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149,):
+                                _near = True
                                 c2 = _sin(_v3)
                                 s2 = -_cos(_v3)
                                 _qa2 = _atan2(c2, -s2)
@@ -401,6 +426,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _e8 = _t18*_t19 + _t18*_t20 + _t19*_t21 + _t20*_t21 + c2*c3*r33 - r33*s2*s3
                                 _d8 = 1.0 - _e8*_e8
                                 if (_d8 >= -_grel):
+                                    if (_d8 < 1e-06):
+                                        _near = True
                                     if (_d8 <= 1e-14):
                                         _q8 = 0.0
                                     else:
@@ -413,6 +440,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (-_m9 < 1e-14):
                                             _lc6 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
+                                                _near = True
                                                 c6 = _cos(_v9)
                                                 s6 = _sin(_v9)
                                                 _qa6 = _atan2(s6, c6)
@@ -432,6 +460,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc6 >= 7:
                                                     break
                                         else:
+                                            if (-_m9 < 1e-10):
+                                                _near = True
                                             _t22 = c2*c3
                                             _t23 = s2*s3
                                             _t24 = c1*r11
@@ -463,6 +493,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if len(_out) - _lc5 >= 14:
                                     break
                         else:
+                            if (_m3 < 1e-10):
+                                _near = True
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
                             if (_n3 > 0.0):
                                 c2 = _C3/_n3
@@ -479,6 +511,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _h2 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 - _t9*r31
                                 _h3 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 - _t9*r32
                                 if (_d4 >= -_grel):
+                                    if (_d4 < 1e-06):
+                                        _near = True
                                     if (_d4 <= 1e-14):
                                         _q4 = 0.0
                                     else:
@@ -494,6 +528,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (-_m5 < 1e-14):
                                             _lc7 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
+                                                _near = True
                                                 c6 = _cos(_v5)
                                                 s6 = _sin(_v5)
                                                 _qa6 = _atan2(s6, c6)
@@ -513,6 +548,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc7 >= 7:
                                                     break
                                         else:
+                                            if (-_m5 < 1e-10):
+                                                _near = True
                                             _n5 = _sqrt(_C5*_C5 + _S5*_S5)
                                             if (_n5 > 0.0):
                                                 c6 = _C5/_n5
@@ -528,6 +565,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)
+    if _near:
+        _out = _refine(_out, _pose, limits)
     return _out
 
 
@@ -610,6 +649,31 @@ def _polish(raw, T, limits, near, tol):
                 break
         else:
             out += q + [mask]
+    return out
+
+
+_NEAR_TOL = 1e-12  # a candidate of a pose near a double root or a singularity is refined to this ...
+_NEAR_STEPS = 8  # ... by at most this many Newton steps, the columns scaled by _NEAR_SCALE (times _HELD_SCALE): the
+# damping (|F|^2 on the scaled Gram matrix) then weighs 1e6 |F|^2 in joint units, so along a (nearly) null direction of a
+# singular configuration the step stays ~0 instead of following rounding noise: the candidate moves the least that
+# reproduces the pose, to the same point in every language
+_NEAR_SCALE = 1e-3
+
+
+def _refine(out, T, limits):
+    """The flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps on
+    the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps) rad off
+    (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is lost."""
+    tgt = _target(_as_pose(T))
+    scale = [_NEAR_SCALE * h for h in _HELD_SCALE]
+    for i in range(0, len(out), N_JOINTS + 1):
+        q = out[i:i + N_JOINTS]
+        p, steps, _ = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale=scale)
+        if steps:
+            err = _max_abs(_task_error(*_pose_jacobian(q), tgt)[0])
+            p = _accept(p, tgt, 0.5 * err, limits)
+            if p is not None:
+                out[i:i + N_JOINTS] = p
     return out
 
 
@@ -994,8 +1058,10 @@ def _solve_batch_regular(Ts, check, limits):
         _t1 = -pz + (0.08)*r33 + 0.4
         _r4 = 1
         _fb = _fb | _any_branch((_m1 < 1e-15) & _ok)
+        _fb = _fb | _any_branch((_m1 < 1.0000000000000001e-11) & _ok)
         _d1 = -_e1*_e1 + _r1
         _ok1 = _ok & (_d1 >= -_grel*_r1)
+        _fb = _fb | _any_branch((_d1 < 1e-06*_r1) & _ok1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -1013,6 +1079,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t15 = r22*s1
         _t16 = c1*r21
         _ok4 = _ok3 & (_d2 >= -_grel*_r2)
+        _fb = _fb | _any_branch((_d2 < 1e-06*_r2) & _ok4)
         _if5 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if5, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -1025,6 +1092,7 @@ def _solve_batch_regular(Ts, check, limits):
         _C3 = _t0*_t1 + (-1)*_t2*_t3
         _S3 = _t0*_t3 + _t1*_t2
         _fb = _fb | _any_branch((_m3 < 1e-14) & _ok6)
+        _fb = _fb | _any_branch((_m3 < 1e-10) & _ok6)
         _n3 = np.sqrt(_C3*_C3 + _S3*_S3)
         _ok7 = _ok6 & (_n3 > 0)
         c2 = _C3/_n3
@@ -1040,6 +1108,7 @@ def _solve_batch_regular(Ts, check, limits):
         _h2 = _t10*_t11 + _t10*_t12 + _t11*_t13 + _t12*_t13 + _t8*r31 + (-1)*_t9*r31
         _h3 = _t11*_t14 + _t11*_t15 + _t12*_t14 + _t12*_t15 + _t8*r32 + (-1)*_t9*r32
         _ok8 = _ok7 & (_d4 >= -_grel*_r4)
+        _fb = _fb | _any_branch((_d4 < 1e-06*_r4) & _ok8)
         _if9 = (_d4 <= 1e-14*_r4)
         _q4 = _select(_if9, 0, np.sqrt(_d4))
         _k4 = _BRANCH3
@@ -1051,6 +1120,7 @@ def _solve_batch_regular(Ts, check, limits):
         _S5 = _h3*s5
         _h1 = c1*r23*s5 + (-1)*r13*s1*s5
         _fb = _fb | _any_branch((-_m5 < 1e-14) & _ok10)
+        _fb = _fb | _any_branch((-_m5 < 1e-10) & _ok10)
         _n5 = np.sqrt(_C5*_C5 + _S5*_S5)
         _ok11 = _ok10 & (_n5 > 0)
         c6 = _C5/_n5

@@ -882,6 +882,44 @@ int panda_ik_solve_numeric(const double T[16], const double *q0, double *q_out)
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double panda_ik_held_scale_[PANDA_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0};
+
+#define PANDA_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define PANDA_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define PANDA_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int panda_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[PANDA_IK_TARGET_SIZE_], w[PANDA_IK_N_JOINTS], p[PANDA_IK_N_JOINTS], out[PANDA_IK_N_JOINTS];
+    double F[6], rows[6 * PANDA_IK_N_JOINTS], scale[PANDA_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    panda_ik_target_(T, tgt);
+    for (j = 0; j < PANDA_IK_N_JOINTS; ++j) scale[j] = PANDA_IK_NEAR_SCALE_ * panda_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[PANDA_IK_N_JOINTS * i];
+        for (j = 0; j < PANDA_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = panda_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)panda_ik_newton_(p, tgt, scale, PANDA_IK_NEAR_TOL_, PANDA_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = panda_ik_error_at_(w, tgt, panda_ik_col_scale_, F, rows, &m, &ok);
+            if (panda_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < PANDA_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of panda_ik_branches() at joint values q. */
 
 
@@ -964,51 +1002,51 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
         const double _fr0 = _free[0];
         double c7 = 0.0, s7 = 0.0, _qa7 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0;
         double _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _t9 = 0.0, _t10 = 0.0, _e2 = 0.0, _r2 = 0.0;
-        double _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _m3 = 0.0, _x3 = 0.0;
-        double _v3 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _t214 = 0.0, _t215 = 0.0, _t216 = 0.0;
-        double _m13 = 0.0, _v13 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t166 = 0.0, _t167 = 0.0;
-        double _t168 = 0.0, _t169 = 0.0, _t170 = 0.0, _t171 = 0.0, _e18 = 0.0, _r18 = 0.0, _d18 = 0.0;
-        double _q18 = 0.0, _k18 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m19 = 0.0;
-        double _v19 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _t197 = 0.0, _t198 = 0.0, _t199 = 0.0;
-        double _t200 = 0.0, _t201 = 0.0, _t202 = 0.0, _t203 = 0.0, _t204 = 0.0, _t205 = 0.0, _t206 = 0.0;
-        double _t207 = 0.0, _t208 = 0.0, _t209 = 0.0, _t210 = 0.0, _t211 = 0.0, _t212 = 0.0, _t213 = 0.0;
-        double _c_21 = 0.0, _s_21 = 0.0, _n21 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t172 = 0.0;
-        double _t173 = 0.0, _t174 = 0.0, _t175 = 0.0, _t176 = 0.0, _t177 = 0.0, _t178 = 0.0, _t179 = 0.0;
-        double _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t180 = 0.0, _t181 = 0.0, _t182 = 0.0, _t183 = 0.0;
-        double _t184 = 0.0, _t185 = 0.0, _t186 = 0.0, _t187 = 0.0, _t188 = 0.0, _t189 = 0.0, _t190 = 0.0;
-        double _t191 = 0.0, _t192 = 0.0, _t193 = 0.0, _t194 = 0.0, _t195 = 0.0, _t196 = 0.0, _c_20 = 0.0;
-        double _s_20 = 0.0, _n20 = 0.0, _t114 = 0.0, _t115 = 0.0, _t116 = 0.0, _t117 = 0.0, _c_13 = 0.0;
-        double _s_13 = 0.0, _n13 = 0.0, _t118 = 0.0, _t119 = 0.0, _t120 = 0.0, _t121 = 0.0, _t122 = 0.0;
-        double _t123 = 0.0, _e14 = 0.0, _r14 = 0.0, _d14 = 0.0, _q14 = 0.0, _k14 = 0.0, _qh2 = 0.0;
-        double _m15 = 0.0, _v15 = 0.0, _t149 = 0.0, _t150 = 0.0, _t151 = 0.0, _t152 = 0.0, _t153 = 0.0;
-        double _t154 = 0.0, _t155 = 0.0, _t156 = 0.0, _t157 = 0.0, _t158 = 0.0, _t159 = 0.0, _t160 = 0.0;
-        double _t161 = 0.0, _t162 = 0.0, _t163 = 0.0, _t164 = 0.0, _t165 = 0.0, _c_17 = 0.0, _s_17 = 0.0;
-        double _n17 = 0.0, _t124 = 0.0, _t125 = 0.0, _t126 = 0.0, _t127 = 0.0, _t128 = 0.0, _t129 = 0.0;
-        double _t130 = 0.0, _t131 = 0.0, _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0, _t132 = 0.0, _t133 = 0.0;
-        double _t134 = 0.0, _t135 = 0.0, _t136 = 0.0, _t137 = 0.0, _t138 = 0.0, _t139 = 0.0, _t140 = 0.0;
-        double _t141 = 0.0, _t142 = 0.0, _t143 = 0.0, _t144 = 0.0, _t145 = 0.0, _t146 = 0.0, _t147 = 0.0;
-        double _t148 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _e3 = 0.0, _b3 = 0.0, _r3 = 0.0;
-        double _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, _t111 = 0.0, _t112 = 0.0, _t113 = 0.0, _m4 = 0.0;
-        double _v4 = 0.0, _t63 = 0.0, _t64 = 0.0, _t65 = 0.0, _t66 = 0.0, _t67 = 0.0, _t68 = 0.0;
-        double _e9 = 0.0, _r9 = 0.0, _d9 = 0.0, _q9 = 0.0, _k9 = 0.0, _qh3 = 0.0, _m10 = 0.0, _v10 = 0.0;
-        double _t94 = 0.0, _t95 = 0.0, _t96 = 0.0, _t97 = 0.0, _t98 = 0.0, _t99 = 0.0, _t100 = 0.0;
-        double _t101 = 0.0, _t102 = 0.0, _t103 = 0.0, _t104 = 0.0, _t105 = 0.0, _t106 = 0.0, _t107 = 0.0;
-        double _t108 = 0.0, _t109 = 0.0, _t110 = 0.0, _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0, _t69 = 0.0;
-        double _t70 = 0.0, _t71 = 0.0, _t72 = 0.0, _t73 = 0.0, _t74 = 0.0, _t75 = 0.0, _t76 = 0.0;
-        double _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t77 = 0.0, _t78 = 0.0, _t79 = 0.0, _t80 = 0.0;
-        double _t81 = 0.0, _t82 = 0.0, _t83 = 0.0, _t84 = 0.0, _t85 = 0.0, _t86 = 0.0, _t87 = 0.0;
-        double _t88 = 0.0, _t89 = 0.0, _t90 = 0.0, _t91 = 0.0, _t92 = 0.0, _t93 = 0.0, _c_11 = 0.0;
-        double _s_11 = 0.0, _n11 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _c_4 = 0.0;
-        double _s_4 = 0.0, _n4 = 0.0, _t15 = 0.0, _t16 = 0.0, _t17 = 0.0, _t18 = 0.0, _t19 = 0.0;
-        double _t20 = 0.0, _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0, _qh4 = 0.0, _m6 = 0.0;
-        double _v6 = 0.0, _t46 = 0.0, _t47 = 0.0, _t48 = 0.0, _t49 = 0.0, _t50 = 0.0, _t51 = 0.0;
-        double _t52 = 0.0, _t53 = 0.0, _t54 = 0.0, _t55 = 0.0, _t56 = 0.0, _t57 = 0.0, _t58 = 0.0;
-        double _t59 = 0.0, _t60 = 0.0, _t61 = 0.0, _t62 = 0.0, _c_8 = 0.0, _s_8 = 0.0, _n8 = 0.0;
-        double _t21 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _t26 = 0.0, _t27 = 0.0;
-        double _t28 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, _t29 = 0.0, _t30 = 0.0, _t31 = 0.0;
-        double _t32 = 0.0, _t33 = 0.0, _t34 = 0.0, _t35 = 0.0, _t36 = 0.0, _t37 = 0.0, _t38 = 0.0;
-        double _t39 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0, _t43 = 0.0, _t44 = 0.0, _t45 = 0.0;
-        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0;
+        double _d2 = 0.0, _near = 0.0, _q2 = 0.0, _k2 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _m3 = 0.0;
+        double _x3 = 0.0, _v3 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _t214 = 0.0, _t215 = 0.0;
+        double _t216 = 0.0, _m13 = 0.0, _v13 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t166 = 0.0;
+        double _t167 = 0.0, _t168 = 0.0, _t169 = 0.0, _t170 = 0.0, _t171 = 0.0, _e18 = 0.0, _r18 = 0.0;
+        double _d18 = 0.0, _q18 = 0.0, _k18 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0;
+        double _m19 = 0.0, _v19 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _t197 = 0.0, _t198 = 0.0;
+        double _t199 = 0.0, _t200 = 0.0, _t201 = 0.0, _t202 = 0.0, _t203 = 0.0, _t204 = 0.0, _t205 = 0.0;
+        double _t206 = 0.0, _t207 = 0.0, _t208 = 0.0, _t209 = 0.0, _t210 = 0.0, _t211 = 0.0, _t212 = 0.0;
+        double _t213 = 0.0, _c_21 = 0.0, _s_21 = 0.0, _n21 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
+        double _t172 = 0.0, _t173 = 0.0, _t174 = 0.0, _t175 = 0.0, _t176 = 0.0, _t177 = 0.0, _t178 = 0.0;
+        double _t179 = 0.0, _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t180 = 0.0, _t181 = 0.0, _t182 = 0.0;
+        double _t183 = 0.0, _t184 = 0.0, _t185 = 0.0, _t186 = 0.0, _t187 = 0.0, _t188 = 0.0, _t189 = 0.0;
+        double _t190 = 0.0, _t191 = 0.0, _t192 = 0.0, _t193 = 0.0, _t194 = 0.0, _t195 = 0.0, _t196 = 0.0;
+        double _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0, _t114 = 0.0, _t115 = 0.0, _t116 = 0.0, _t117 = 0.0;
+        double _c_13 = 0.0, _s_13 = 0.0, _n13 = 0.0, _t118 = 0.0, _t119 = 0.0, _t120 = 0.0, _t121 = 0.0;
+        double _t122 = 0.0, _t123 = 0.0, _e14 = 0.0, _r14 = 0.0, _d14 = 0.0, _q14 = 0.0, _k14 = 0.0;
+        double _qh2 = 0.0, _m15 = 0.0, _v15 = 0.0, _t149 = 0.0, _t150 = 0.0, _t151 = 0.0, _t152 = 0.0;
+        double _t153 = 0.0, _t154 = 0.0, _t155 = 0.0, _t156 = 0.0, _t157 = 0.0, _t158 = 0.0, _t159 = 0.0;
+        double _t160 = 0.0, _t161 = 0.0, _t162 = 0.0, _t163 = 0.0, _t164 = 0.0, _t165 = 0.0, _c_17 = 0.0;
+        double _s_17 = 0.0, _n17 = 0.0, _t124 = 0.0, _t125 = 0.0, _t126 = 0.0, _t127 = 0.0, _t128 = 0.0;
+        double _t129 = 0.0, _t130 = 0.0, _t131 = 0.0, _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0, _t132 = 0.0;
+        double _t133 = 0.0, _t134 = 0.0, _t135 = 0.0, _t136 = 0.0, _t137 = 0.0, _t138 = 0.0, _t139 = 0.0;
+        double _t140 = 0.0, _t141 = 0.0, _t142 = 0.0, _t143 = 0.0, _t144 = 0.0, _t145 = 0.0, _t146 = 0.0;
+        double _t147 = 0.0, _t148 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _e3 = 0.0, _b3 = 0.0;
+        double _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, _t111 = 0.0, _t112 = 0.0, _t113 = 0.0;
+        double _m4 = 0.0, _v4 = 0.0, _t63 = 0.0, _t64 = 0.0, _t65 = 0.0, _t66 = 0.0, _t67 = 0.0;
+        double _t68 = 0.0, _e9 = 0.0, _r9 = 0.0, _d9 = 0.0, _q9 = 0.0, _k9 = 0.0, _qh3 = 0.0, _m10 = 0.0;
+        double _v10 = 0.0, _t94 = 0.0, _t95 = 0.0, _t96 = 0.0, _t97 = 0.0, _t98 = 0.0, _t99 = 0.0;
+        double _t100 = 0.0, _t101 = 0.0, _t102 = 0.0, _t103 = 0.0, _t104 = 0.0, _t105 = 0.0, _t106 = 0.0;
+        double _t107 = 0.0, _t108 = 0.0, _t109 = 0.0, _t110 = 0.0, _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0;
+        double _t69 = 0.0, _t70 = 0.0, _t71 = 0.0, _t72 = 0.0, _t73 = 0.0, _t74 = 0.0, _t75 = 0.0;
+        double _t76 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t77 = 0.0, _t78 = 0.0, _t79 = 0.0;
+        double _t80 = 0.0, _t81 = 0.0, _t82 = 0.0, _t83 = 0.0, _t84 = 0.0, _t85 = 0.0, _t86 = 0.0;
+        double _t87 = 0.0, _t88 = 0.0, _t89 = 0.0, _t90 = 0.0, _t91 = 0.0, _t92 = 0.0, _t93 = 0.0;
+        double _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0;
+        double _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _t15 = 0.0, _t16 = 0.0, _t17 = 0.0, _t18 = 0.0;
+        double _t19 = 0.0, _t20 = 0.0, _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0, _qh4 = 0.0;
+        double _m6 = 0.0, _v6 = 0.0, _t46 = 0.0, _t47 = 0.0, _t48 = 0.0, _t49 = 0.0, _t50 = 0.0;
+        double _t51 = 0.0, _t52 = 0.0, _t53 = 0.0, _t54 = 0.0, _t55 = 0.0, _t56 = 0.0, _t57 = 0.0;
+        double _t58 = 0.0, _t59 = 0.0, _t60 = 0.0, _t61 = 0.0, _t62 = 0.0, _c_8 = 0.0, _s_8 = 0.0;
+        double _n8 = 0.0, _t21 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _t26 = 0.0;
+        double _t27 = 0.0, _t28 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, _t29 = 0.0, _t30 = 0.0;
+        double _t31 = 0.0, _t32 = 0.0, _t33 = 0.0, _t34 = 0.0, _t35 = 0.0, _t36 = 0.0, _t37 = 0.0;
+        double _t38 = 0.0, _t39 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0, _t43 = 0.0, _t44 = 0.0;
+        double _t45 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0;
         c7 = cos(_fr0);
         s7 = sin(_fr0);
         _qa7 = ikgen_atan2_(s7, c7);
@@ -1027,6 +1065,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
         _r2 = 0.06581583470025;
         _d2 = -_e2*_e2 + _r2;
         if (_d2 >= -_grel*_r2) {
+            if (_d2 < 1e-06*_r2) _near = 1.0;
             if (_d2 <= 1e-14*_r2) {
                 _q2 = 0.0;
             } else {
@@ -1050,6 +1089,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                 int _li2;
                                 for (_li2 = 0; _li2 < 25; ++_li2) {
                                     _v3 = _lv2[_li2];
+                                    _near = 1.0;
                                     c5 = cos(_v3);
                                     s5 = sin(_v3);
                                     _qa5 = ikgen_atan2_(s5, c5);
@@ -1064,6 +1104,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                             int _li3;
                                             for (_li3 = 0; _li3 < 17; ++_li3) {
                                                 _v13 = _lv3[_li3];
+                                                _near = 1.0;
                                                 c6 = cos(_v13);
                                                 s6 = sin(_v13);
                                                 _qa6 = ikgen_atan2_(s6, c6);
@@ -1077,6 +1118,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                 _r18 = 1.0;
                                                 _d18 = -_e18*_e18 + _r18;
                                                 if (_d18 >= -_grel*_r18) {
+                                                    if (_d18 < 1e-06*_r18) _near = 1.0;
                                                     if (_d18 <= 1e-14*_r18) {
                                                         _q18 = 0.0;
                                                     } else {
@@ -1099,6 +1141,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 25; ++_li5) {
                                                                         _v19 = _lv5[_li5];
+                                                                        _near = 1.0;
                                                                         c3 = cos(_v19);
                                                                         s3 = sin(_v19);
                                                                         _qa3 = ikgen_atan2_(s3, c3);
@@ -1145,6 +1188,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (_m19 < 1e-10) _near = 1.0;
                                                                 _t172 = r33*s6;
                                                                 _t173 = c4*c5;
                                                                 _t174 = c7*r32;
@@ -1208,6 +1252,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                             }
                                         }
                                     } else {
+                                        if (_m13 < 1e-10) _near = 1.0;
                                         _t114 = (0.316)*c4 - 0.0825*s4 + 0.384;
                                         _t115 = -px*r13 - py*r23 - pz*r33 + (0.333)*r33;
                                         _t116 = (0.0825)*c4*c5 + (0.316)*c5*s4 - 0.0825*c5;
@@ -1229,6 +1274,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                             _r14 = 1.0;
                                             _d14 = -_e14*_e14 + _r14;
                                             if (_d14 >= -_grel*_r14) {
+                                                if (_d14 < 1e-06*_r14) _near = 1.0;
                                                 if (_d14 <= 1e-14*_r14) {
                                                     _q14 = 0.0;
                                                 } else {
@@ -1251,6 +1297,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 25; ++_li7) {
                                                                     _v15 = _lv7[_li7];
+                                                                    _near = 1.0;
                                                                     c3 = cos(_v15);
                                                                     s3 = sin(_v15);
                                                                     _qa3 = ikgen_atan2_(s3, c3);
@@ -1297,6 +1344,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                                 }
                                                             }
                                                         } else {
+                                                            if (_m15 < 1e-10) _near = 1.0;
                                                             _t124 = r33*s6;
                                                             _t125 = c4*c5;
                                                             _t126 = c7*r32;
@@ -1363,11 +1411,13 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                             }
                         }
                     } else {
+                        if (_m3 < 1.0000000000000001e-11) _near = 1.0;
                         _e3 = -c7*px*r12 - c7*py*r22 - c7*pz*r32 + (0.333)*c7*r32 - px*r11*s7 - py*r21*s7 - pz*r31*s7 + (0.333)*r31*s7;
                         _b3 = -0.0825*c4 - 0.316*s4 + 0.0825;
                         _r3 = _b3*_b3;
                         _d3 = -_e3*_e3 + _r3;
                         if (_d3 >= -_grel*_r3) {
+                            if (_d3 < 1e-06*_r3) _near = 1.0;
                             if (_d3 <= 1e-14*_r3) {
                                 _q3 = 0.0;
                             } else {
@@ -1392,6 +1442,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                             int _li9;
                                             for (_li9 = 0; _li9 < 17; ++_li9) {
                                                 _v4 = _lv9[_li9];
+                                                _near = 1.0;
                                                 c6 = cos(_v4);
                                                 s6 = sin(_v4);
                                                 _qa6 = ikgen_atan2_(s6, c6);
@@ -1405,6 +1456,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                 _r9 = 1.0;
                                                 _d9 = -_e9*_e9 + _r9;
                                                 if (_d9 >= -_grel*_r9) {
+                                                    if (_d9 < 1e-06*_r9) _near = 1.0;
                                                     if (_d9 <= 1e-14*_r9) {
                                                         _q9 = 0.0;
                                                     } else {
@@ -1427,6 +1479,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                                     int _li11;
                                                                     for (_li11 = 0; _li11 < 25; ++_li11) {
                                                                         _v10 = _lv11[_li11];
+                                                                        _near = 1.0;
                                                                         c3 = cos(_v10);
                                                                         s3 = sin(_v10);
                                                                         _qa3 = ikgen_atan2_(s3, c3);
@@ -1473,6 +1526,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (_m10 < 1e-10) _near = 1.0;
                                                                 _t69 = r33*s6;
                                                                 _t70 = c4*c5;
                                                                 _t71 = c7*r32;
@@ -1536,6 +1590,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                             }
                                         }
                                     } else {
+                                        if (_m4 < 1e-10) _near = 1.0;
                                         _t11 = (0.316)*c4 - 0.0825*s4 + 0.384;
                                         _t12 = -px*r13 - py*r23 - pz*r33 + (0.333)*r33;
                                         _t13 = (0.0825)*c4*c5 + (0.316)*c5*s4 - 0.0825*c5;
@@ -1557,6 +1612,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                             _r5 = 1.0;
                                             _d5 = -_e5*_e5 + _r5;
                                             if (_d5 >= -_grel*_r5) {
+                                                if (_d5 < 1e-06*_r5) _near = 1.0;
                                                 if (_d5 <= 1e-14*_r5) {
                                                     _q5 = 0.0;
                                                 } else {
@@ -1579,6 +1635,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                                 int _li13;
                                                                 for (_li13 = 0; _li13 < 25; ++_li13) {
                                                                     _v6 = _lv13[_li13];
+                                                                    _near = 1.0;
                                                                     c3 = cos(_v6);
                                                                     s3 = sin(_v6);
                                                                     _qa3 = ikgen_atan2_(s3, c3);
@@ -1625,6 +1682,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                                                                 }
                                                             }
                                                         } else {
+                                                            if (_m6 < 1e-10) _near = 1.0;
                                                             _t21 = r33*s6;
                                                             _t22 = c4*c5;
                                                             _t23 = c7*r32;
@@ -1693,6 +1751,7 @@ static int panda_ik_raw_(const double *_pose, const double *_free, int _check, i
                 }
             }
         }
+        if (_near != 0.0) _cnt = panda_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1742,8 +1801,6 @@ void panda_ik_default_options(panda_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double panda_ik_held_scale_[PANDA_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0};
 #define PANDA_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define PANDA_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define PANDA_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */

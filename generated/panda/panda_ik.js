@@ -368,6 +368,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
+    let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _t2, _t3, _t4, _t6, _h0, _r2, _t12, _r5, c7, s7, _qa7, _t0, _t1, _t5, _t7, _t8, _t9, _t10, _e2;
     let _d2, _e3, _t14, _t16, _t19, _t23, _t25, _t26, _t27, _t34, _t36, _t41, _t45, _q2, _k2, c4, s4;
     let _qa4, _m3, _b3, _r3, _t111, _t112, _h1, _t11, _x3, _lc1, _v3, c5, s5, _qa5, _t214, _t215, _t216;
@@ -423,6 +424,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     _t41 = r22*s7;
     _t45 = c7*r11;
     if ((_d2 >= -_grel*_r2)) {
+        if ((_d2 < 1e-06*_r2)) _near = true;
         if ((_d2 <= 1e-14*_r2)) {
             _q2 = 0;
         } else {
@@ -444,6 +446,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                 if ((_x3*_x3 <= 1e-13)) {
                     _lc1 = _out.length;
                     for (_v3 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
+                        _near = true;
                         c5 = Math.cos(_v3);
                         s5 = Math.sin(_v3);
                         _qa5 = Math.atan2(s5, c5);
@@ -454,6 +457,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if ((_m13 < 1e-14)) {
                             _lc2 = _out.length;
                             for (_v13 of [0.0, 1.570796326795, 3.14159265359, 0.785398163397, 2.356194490192, 0.261799387799, 0.523598775598, 1.047197551197, 1.308996938996, 1.832595714594, 2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, 0.925, 2.81]) {
+                                _near = true;
                                 c6 = Math.cos(_v13);
                                 s6 = Math.sin(_v13);
                                 _qa6 = Math.atan2(s6, c6);
@@ -467,6 +471,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r18 = 1;
                                 _d18 = -_e18*_e18 + _r18;
                                 if ((_d18 >= -_grel*_r18)) {
+                                    if ((_d18 < 1e-06*_r18)) _near = true;
                                     if ((_d18 <= 1e-14*_r18)) {
                                         _q18 = 0;
                                     } else {
@@ -480,6 +485,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m19 < 1e-14)) {
                                             _lc3 = _out.length;
                                             for (_v19 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
+                                                _near = true;
                                                 c3 = Math.cos(_v19);
                                                 s3 = Math.sin(_v19);
                                                 _qa3 = Math.atan2(s3, c3);
@@ -514,6 +520,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc3 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m19 < 1e-10)) _near = true;
                                             _t172 = r33*s6;
                                             _t173 = c4*c5;
                                             _t174 = c7*r32;
@@ -564,6 +571,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc2 >= 16) break;  // every branch found
                             }
                         } else {
+                            if ((_m13 < 1e-10)) _near = true;
                             _t114 = (0.316)*c4 - 0.0825*s4 + 0.384;
                             _t115 = -px*r13 - py*r23 - pz*r33 + (0.333)*r33;
                             _t116 = (0.0825)*c4*c5 + (0.316)*c5*s4 - 0.0825*c5;
@@ -585,6 +593,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r14 = 1;
                                 _d14 = -_e14*_e14 + _r14;
                                 if ((_d14 >= -_grel*_r14)) {
+                                    if ((_d14 < 1e-06*_r14)) _near = true;
                                     if ((_d14 <= 1e-14*_r14)) {
                                         _q14 = 0;
                                     } else {
@@ -598,6 +607,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m15 < 1e-14)) {
                                             _lc4 = _out.length;
                                             for (_v15 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
+                                                _near = true;
                                                 c3 = Math.cos(_v15);
                                                 s3 = Math.sin(_v15);
                                                 _qa3 = Math.atan2(s3, c3);
@@ -632,6 +642,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc4 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m15 < 1e-10)) _near = true;
                                             _t124 = r33*s6;
                                             _t125 = c4*c5;
                                             _t126 = c7*r32;
@@ -685,8 +696,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                     }
                 }
             } else {
+                if ((_m3 < 1.0000000000000001e-11)) _near = true;
                 _d3 = -_e3*_e3 + _r3;
                 if ((_d3 >= -_grel*_r3)) {
+                    if ((_d3 < 1e-06*_r3)) _near = true;
                     if ((_d3 <= 1e-14*_r3)) {
                         _q3 = 0;
                     } else {
@@ -713,6 +726,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if ((_m4 < 1e-14)) {
                             _lc5 = _out.length;
                             for (_v4 of [0.0, 1.570796326795, 3.14159265359, 0.785398163397, 2.356194490192, 0.261799387799, 0.523598775598, 1.047197551197, 1.308996938996, 1.832595714594, 2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, 0.925, 2.81]) {
+                                _near = true;
                                 c6 = Math.cos(_v4);
                                 s6 = Math.sin(_v4);
                                 _qa6 = Math.atan2(s6, c6);
@@ -726,6 +740,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r9 = 1;
                                 _d9 = -_e9*_e9 + _r9;
                                 if ((_d9 >= -_grel*_r9)) {
+                                    if ((_d9 < 1e-06*_r9)) _near = true;
                                     if ((_d9 <= 1e-14*_r9)) {
                                         _q9 = 0;
                                     } else {
@@ -739,6 +754,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m10 < 1e-14)) {
                                             _lc6 = _out.length;
                                             for (_v10 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
+                                                _near = true;
                                                 c3 = Math.cos(_v10);
                                                 s3 = Math.sin(_v10);
                                                 _qa3 = Math.atan2(s3, c3);
@@ -773,6 +789,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc6 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m10 < 1e-10)) _near = true;
                                             _t69 = r33*s6;
                                             _t70 = c4*c5;
                                             _t71 = c7*r32;
@@ -823,6 +840,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc5 >= 16) break;  // every branch found
                             }
                         } else {
+                            if ((_m4 < 1e-10)) _near = true;
                             _n4 = Math.sqrt(_C4*_C4 + _S4*_S4);
                             if ((_n4 > 0)) {
                                 c6 = _C4/_n4;
@@ -842,6 +860,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _h4 = c7*r11*s4*s6;
                                 _h5 = _h11*c6;
                                 if ((_d5 >= -_grel*_r5)) {
+                                    if ((_d5 < 1e-06*_r5)) _near = true;
                                     if ((_d5 <= 1e-14*_r5)) {
                                         _q5 = 0;
                                     } else {
@@ -857,6 +876,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m6 < 1e-14)) {
                                             _lc7 = _out.length;
                                             for (_v6 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
+                                                _near = true;
                                                 c3 = Math.cos(_v6);
                                                 s3 = Math.sin(_v6);
                                                 _qa3 = Math.atan2(s3, c3);
@@ -891,6 +911,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc7 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m6 < 1e-10)) _near = true;
                                             _n6 = Math.sqrt(_C6*_C6 + _S6*_S6);
                                             if ((_n6 > 0)) {
                                                 c3 = _C6/_n6;
@@ -929,7 +950,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             }
         }
     }
-    return _out;
+    return _near ? _refine(_out, T, limits) : _out;
 }
 
 const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
@@ -958,6 +979,28 @@ function _one_solution(a, b, tgt) {
     if (worst >= _SAME_FLAT || _accept(b.map((v, j) => v + 0.5 * d[j]), tgt, _POLISH_ACCEPT, false) === null) return 0;
     const err = [a, b].map((x) => _max_abs(_task_error(..._pose_jacobian(x), tgt)[0]));
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
+}
+
+const _NEAR_TOL = 1e-12;  // a candidate of a pose near a double root or a singularity is refined to this ...
+const _NEAR_STEPS = 8;  // ... by at most this many Newton steps, the columns scaled by this times _HELD_SCALE: see
+const _NEAR_SCALE = 1e-3;  // the Python module's _NEAR_SCALE (along a null direction of a singular configuration the step stays ~0)
+
+function _refine(out, T, limits) {
+    // the flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps
+    // on the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps)
+    // rad off (pose errors 1e-9..1e-7); a candidate is only replaced by a better one within the limits
+    const tgt = _target(_as_pose(T));
+    const scale = _HELD_SCALE.map((h) => _NEAR_SCALE * h);
+    for (let i = 0; i < out.length; i += N_JOINTS + 1) {
+        const q = out.slice(i, i + N_JOINTS);
+        const res = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale);
+        if (res[1] > 0) {
+            const err = _max_abs(_task_error(..._pose_jacobian(q), tgt)[0]);
+            const p = _accept(res[0], tgt, 0.5 * err, limits);
+            if (p !== null) for (let j = 0; j < N_JOINTS; ++j) out[i + j] = p[j];
+        }
+    }
+    return out;
 }
 
 function _polish(raw, T, limits, near, tol) {

@@ -206,6 +206,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
+    _pose = T
     _fr0, = _free
     T = np.asarray(T, dtype=float)
     if not np.isfinite(T).all():
@@ -217,6 +218,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
+    _near = False  # the pose is near a double root or a singular configuration (see _refine)
     _t2 = (0.007744)*r12*r12
     _t3 = (0.007744)*r22*r22
     _t4 = (0.007744)*r32*r32
@@ -248,6 +250,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _t41 = r22*s7
     _t45 = c7*r11
     if (_d2 >= -_grel*0.06581583470025):
+        if (_d2 < 1e-06*0.06581583470025):
+            _near = True
         if (_d2 <= 1e-14*0.06581583470025):
             _q2 = 0.0
         else:
@@ -268,6 +272,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 if (_x3*_x3 <= 1e-13):
                     _lc1 = len(_out)
                     for _v3 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
+                        _near = True
                         c5 = _cos(_v3)
                         s5 = _sin(_v3)
                         _qa5 = _atan2(s5, c5)
@@ -278,6 +283,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if (_m13 < 1e-14):
                             _lc2 = len(_out)
                             for _v13 in (0.0, 1.570796326795, 3.14159265359, 0.785398163397, 2.356194490192, 0.261799387799, 0.523598775598, 1.047197551197, 1.308996938996, 1.832595714594, 2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, 0.925, 2.81,):
+                                _near = True
                                 c6 = _cos(_v13)
                                 s6 = _sin(_v13)
                                 _qa6 = _atan2(s6, c6)
@@ -290,6 +296,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _e18 = _t166*_t167 - _t166*_t170 + _t167*_t171 + _t168*r33*s6 + _t169*c7*r32 + _t169*r31*s7 - _t170*_t171 - c4*c6*r33
                                 _d18 = 1.0 - _e18*_e18
                                 if (_d18 >= -_grel):
+                                    if (_d18 < 1e-06):
+                                        _near = True
                                     if (_d18 <= 1e-14):
                                         _q18 = 0.0
                                     else:
@@ -302,6 +310,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m19 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v19 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
+                                                _near = True
                                                 c3 = _cos(_v19)
                                                 s3 = _sin(_v19)
                                                 _qa3 = _atan2(s3, c3)
@@ -337,6 +346,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc3 >= 8:
                                                     break
                                         else:
+                                            if (_m19 < 1e-10):
+                                                _near = True
                                             _t172 = r33*s6
                                             _t173 = c4*c5
                                             _t174 = c7*r32
@@ -384,6 +395,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if len(_out) - _lc2 >= 16:
                                     break
                         else:
+                            if (_m13 < 1e-10):
+                                _near = True
                             _t114 = (0.316)*c4 - 0.0825*s4 + 0.384
                             _t115 = -px*r13 - py*r23 - pz*r33 + (0.333)*r33
                             _t116 = (0.0825)*c4*c5 + (0.316)*c5*s4 - 0.0825*c5
@@ -404,6 +417,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _e14 = _t118*_t119 - _t118*_t122 + _t119*_t123 + _t120*r33*s6 + _t121*c7*r32 + _t121*r31*s7 - _t122*_t123 - c4*c6*r33
                                 _d14 = 1.0 - _e14*_e14
                                 if (_d14 >= -_grel):
+                                    if (_d14 < 1e-06):
+                                        _near = True
                                     if (_d14 <= 1e-14):
                                         _q14 = 0.0
                                     else:
@@ -416,6 +431,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m15 < 1e-14):
                                             _lc4 = len(_out)
                                             for _v15 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
+                                                _near = True
                                                 c3 = _cos(_v15)
                                                 s3 = _sin(_v15)
                                                 _qa3 = _atan2(s3, c3)
@@ -451,6 +467,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc4 >= 8:
                                                     break
                                         else:
+                                            if (_m15 < 1e-10):
+                                                _near = True
                                             _t124 = r33*s6
                                             _t125 = c4*c5
                                             _t126 = c7*r32
@@ -498,8 +516,12 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if len(_out) - _lc1 >= 16:
                             break
             else:
+                if (_m3 < 1.0000000000000001e-11):
+                    _near = True
                 _d3 = _r3 - _e3*_e3
                 if (_d3 >= -_grel*_r3):
+                    if (_d3 < 1e-06*_r3):
+                        _near = True
                     if (_d3 <= 1e-14*_r3):
                         _q3 = 0.0
                     else:
@@ -525,6 +547,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if (_m4 < 1e-14):
                             _lc5 = len(_out)
                             for _v4 in (0.0, 1.570796326795, 3.14159265359, 0.785398163397, 2.356194490192, 0.261799387799, 0.523598775598, 1.047197551197, 1.308996938996, 1.832595714594, 2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, 0.925, 2.81,):
+                                _near = True
                                 c6 = _cos(_v4)
                                 s6 = _sin(_v4)
                                 _qa6 = _atan2(s6, c6)
@@ -537,6 +560,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _e9 = _t63*_t64 - _t63*_t67 + _t64*_t68 + _t65*r33*s6 + _t66*c7*r32 + _t66*r31*s7 - _t67*_t68 - c4*c6*r33
                                 _d9 = 1.0 - _e9*_e9
                                 if (_d9 >= -_grel):
+                                    if (_d9 < 1e-06):
+                                        _near = True
                                     if (_d9 <= 1e-14):
                                         _q9 = 0.0
                                     else:
@@ -549,6 +574,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m10 < 1e-14):
                                             _lc6 = len(_out)
                                             for _v10 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
+                                                _near = True
                                                 c3 = _cos(_v10)
                                                 s3 = _sin(_v10)
                                                 _qa3 = _atan2(s3, c3)
@@ -584,6 +610,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc6 >= 8:
                                                     break
                                         else:
+                                            if (_m10 < 1e-10):
+                                                _near = True
                                             _t69 = r33*s6
                                             _t70 = c4*c5
                                             _t71 = c7*r32
@@ -631,6 +659,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if len(_out) - _lc5 >= 16:
                                     break
                         else:
+                            if (_m4 < 1e-10):
+                                _near = True
                             _n4 = _sqrt(_C4*_C4 + _S4*_S4)
                             if (_n4 > 0.0):
                                 c6 = _C4/_n4
@@ -650,6 +680,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _h4 = c7*r11*s4*s6
                                 _h5 = _h11*c6
                                 if (_d5 >= -_grel):
+                                    if (_d5 < 1e-06):
+                                        _near = True
                                     if (_d5 <= 1e-14):
                                         _q5 = 0.0
                                     else:
@@ -664,6 +696,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m6 < 1e-14):
                                             _lc7 = len(_out)
                                             for _v6 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865,):
+                                                _near = True
                                                 c3 = _cos(_v6)
                                                 s3 = _sin(_v6)
                                                 _qa3 = _atan2(s3, c3)
@@ -699,6 +732,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc7 >= 8:
                                                     break
                                         else:
+                                            if (_m6 < 1e-10):
+                                                _near = True
                                             _n6 = _sqrt(_C6*_C6 + _S6*_S6)
                                             if (_n6 > 0.0):
                                                 c3 = _C6/_n6
@@ -725,6 +760,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)
+    if _near:
+        _out = _refine(_out, _pose, limits)
     return _out
 
 
@@ -807,6 +844,31 @@ def _polish(raw, T, limits, near, tol):
                 break
         else:
             out += q + [mask]
+    return out
+
+
+_NEAR_TOL = 1e-12  # a candidate of a pose near a double root or a singularity is refined to this ...
+_NEAR_STEPS = 8  # ... by at most this many Newton steps, the columns scaled by _NEAR_SCALE (times _HELD_SCALE): the
+# damping (|F|^2 on the scaled Gram matrix) then weighs 1e6 |F|^2 in joint units, so along a (nearly) null direction of a
+# singular configuration the step stays ~0 instead of following rounding noise: the candidate moves the least that
+# reproduces the pose, to the same point in every language
+_NEAR_SCALE = 1e-3
+
+
+def _refine(out, T, limits):
+    """The flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps on
+    the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps) rad off
+    (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is lost."""
+    tgt = _target(_as_pose(T))
+    scale = [_NEAR_SCALE * h for h in _HELD_SCALE]
+    for i in range(0, len(out), N_JOINTS + 1):
+        q = out[i:i + N_JOINTS]
+        p, steps, _ = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale=scale)
+        if steps:
+            err = _max_abs(_task_error(*_pose_jacobian(q), tgt)[0])
+            p = _accept(p, tgt, 0.5 * err, limits)
+            if p is not None:
+                out[i:i + N_JOINTS] = p
     return out
 
 
@@ -1292,6 +1354,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _t41 = r22*s7
         _t45 = c7*r11
         _ok1 = _ok & (_d2 >= -_grel*_r2)
+        _fb = _fb | _any_branch((_d2 < 1e-06*_r2) & _ok1)
         _if2 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if2, 0, np.sqrt(_d2))
         _k2 = _BRANCH1
@@ -1306,8 +1369,10 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _h1 = -_t111*c4 + (0.09304975)*_t112 + (0.242688)*c4 - 0.06336*s4
         _t11 = (0.316)*c4 - 0.0825*s4 + 0.384
         _fb = _fb | _any_branch((_m3 < 1e-15) & _ok3)
+        _fb = _fb | _any_branch((_m3 < 1.0000000000000001e-11) & _ok3)
         _d3 = -_e3*_e3 + _r3
         _ok4 = _ok3 & (_d3 >= -_grel*_r3)
+        _fb = _fb | _any_branch((_d3 < 1e-06*_r3) & _ok4)
         _if5 = (_d3 <= 1e-14*_r3)
         _q3 = _select(_if5, 0, np.sqrt(_d3))
         _k3 = _BRANCH2
@@ -1329,6 +1394,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _h10 = _t23*c5 + _t25*c5
         _h11 = c4*c5*r12*s7
         _fb = _fb | _any_branch((_m4 < 1e-14) & _ok6)
+        _fb = _fb | _any_branch((_m4 < 1e-10) & _ok6)
         _n4 = np.sqrt(_C4*_C4 + _S4*_S4)
         _ok7 = _ok6 & (_n4 > 0)
         c6 = _C4/_n4
@@ -1347,6 +1413,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _h4 = c7*r11*s4*s6
         _h5 = _h11*c6
         _ok8 = _ok7 & (_d5 >= -_grel*_r5)
+        _fb = _fb | _any_branch((_d5 < 1e-06*_r5) & _ok8)
         _if9 = (_d5 <= 1e-14*_r5)
         _q5 = _select(_if9, 0, np.sqrt(_d5))
         _k5 = _BRANCH3
@@ -1357,6 +1424,7 @@ def _solve_batch_regular(Ts, check, limits, _free):
         _C6 = _h6*s2
         _S6 = (-1)*_h7*s2
         _fb = _fb | _any_branch((_m6 < 1e-14) & _ok10)
+        _fb = _fb | _any_branch((_m6 < 1e-10) & _ok10)
         _n6 = np.sqrt(_C6*_C6 + _S6*_S6)
         _ok11 = _ok10 & (_n6 > 0)
         c3 = _C6/_n6

@@ -629,6 +629,44 @@ int planar_2r_ik_solve_numeric(const double T[16], const double *params, const d
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double planar_2r_ik_held_scale_[PLANAR_2R_IK_N_JOINTS] = {1.0, 1.0};
+
+#define PLANAR_2R_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define PLANAR_2R_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define PLANAR_2R_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int planar_2r_ik_refine_(const double *T, const double *_params, int limits, double *sols, int k)
+{
+    double tgt[PLANAR_2R_IK_TARGET_SIZE_], w[PLANAR_2R_IK_N_JOINTS], p[PLANAR_2R_IK_N_JOINTS], out[PLANAR_2R_IK_N_JOINTS];
+    double F[6], rows[6 * PLANAR_2R_IK_N_JOINTS], scale[PLANAR_2R_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    planar_2r_ik_target_(T, tgt);
+    for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) scale[j] = PLANAR_2R_IK_NEAR_SCALE_ * planar_2r_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[PLANAR_2R_IK_N_JOINTS * i];
+        for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = planar_2r_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)planar_2r_ik_newton_(p, tgt, scale, PLANAR_2R_IK_NEAR_TOL_, PLANAR_2R_IK_NEAR_STEPS_, _params, &steps);
+        if (steps > 0) {
+            const double err = planar_2r_ik_error_at_(w, tgt, planar_2r_ik_col_scale_, _params, F, rows, &m, &ok);
+            if (planar_2r_ik_accept_(p, tgt, 0.5 * err, limits, _params, out)) {
+                for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of planar_2r_ik_branches() at joint values q. */
 static double planar_2r_ik_dot3_(const double *a, const double *b)
 {
@@ -767,15 +805,16 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
         const double a2 = _params[1];
         const double px = _tgt[3];
         const double py = _tgt[7];
-        double _e1 = 0.0, _a1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0, s2 = 0.0;
-        double _qa2 = 0.0, _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t0 = 0.0;
-        double _t1 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0;
+        double _e1 = 0.0, _a1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0;
+        double s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
+        double _t0 = 0.0, _t1 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = -a1*a1 - a2*a2 + px*px + py*py;
         _a1 = 2.0*a1*a2;
         _r1 = _a1*_a1;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -_grel*_r1) {
+            if (_d1 < 1e-06*_r1) _near = 1.0;
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -798,6 +837,7 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
                             int _li2;
                             for (_li2 = 0; _li2 < 24; ++_li2) {
                                 _v2 = _lv2[_li2];
+                                _near = 1.0;
                                 c1 = cos(_v2);
                                 s1 = sin(_v2);
                                 _qa1 = ikgen_atan2_(s1, c1);
@@ -814,6 +854,7 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
                             }
                         }
                     } else {
+                        if (_m2 < 1e-10) _near = 1.0;
                         _t0 = a2*s2;
                         _t1 = -a1 - a2*c2;
                         _c_2 = _t0*py - _t1*px;
@@ -837,6 +878,7 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
                 }
             }
         }
+        if (_near != 0.0) _cnt = planar_2r_ik_refine_(_pose, _params, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -886,8 +928,6 @@ void planar_2r_ik_default_options(planar_2r_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double planar_2r_ik_held_scale_[PLANAR_2R_IK_N_JOINTS] = {1.0, 1.0};
 #define PLANAR_2R_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define PLANAR_2R_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define PLANAR_2R_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1141,6 +1181,7 @@ static void planar_2r_ik_simd_kernel_(const double *_tg, const double *_params, 
         {
             const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
             (void)_ok1;
+            _fbl += (_d1 < 1e-06*_r1) ? _ok1 : 0.0;
             {
                 const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
                 _q1 = _sel2 != 0.0 ? 0.0 : _q1;
@@ -1161,6 +1202,7 @@ static void planar_2r_ik_simd_kernel_(const double *_tg, const double *_params, 
                     _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                     _m2 = a1*a1 + 2.0*a1*a2*c2 + a2*a2;
                     _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
+                    _fbl += (_m2 < 1e-10) ? _ok4 : 0.0;
                     _t0 = a2*s2;
                     _t1 = -a1 - a2*c2;
                     _c_2 = _t0*py - _t1*px;
@@ -1189,6 +1231,7 @@ static void planar_2r_ik_simd_kernel_(const double *_tg, const double *_params, 
                     _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                     _m2 = a1*a1 + 2.0*a1*a2*c2 + a2*a2;
                     _fbl += (_m2 < 1e-14) ? _ok6 : 0.0;
+                    _fbl += (_m2 < 1e-10) ? _ok6 : 0.0;
                     _t0 = a2*s2;
                     _t1 = -a1 - a2*c2;
                     _c_2 = _t0*py - _t1*px;

@@ -111,17 +111,21 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
                _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
+    _pose = T
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _task_target(T, a1=a1, a2=a2).tolist()
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
+    _near = False  # the pose is near a double root or a singular configuration (see _refine)
     _e1 = -a1*a1 - a2*a2 + px*px + py*py
     _a1 = 2.0*a1*a2
     _r1 = _a1*_a1
     _h0 = a1*a1 + a2*a2
     _d1 = _r1 - _e1*_e1
     if (_d1 >= -_grel*_r1):
+        if (_d1 < 1e-06*_r1):
+            _near = True
         if (_d1 <= 1e-14*_r1):
             _q1 = 0.0
         else:
@@ -138,6 +142,7 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
             if (_m2 < 1e-14):
                 _lc1 = len(_out)
                 for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                    _near = True
                     c1 = _cos(_v2)
                     s1 = _sin(_v2)
                     _qa1 = _atan2(s1, c1)
@@ -149,6 +154,8 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
                     if len(_out) - _lc1 >= 3:
                         break
             else:
+                if (_m2 < 1e-10):
+                    _near = True
                 _n2 = _sqrt(_C2*_C2 + _S2*_S2)
                 if (_n2 > 0.0):
                     c1 = _C2/_n2
@@ -157,6 +164,8 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
                     _out += (_qa1, _qa2, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits, a1=a1, a2=a2)
+    if _near:
+        _out = _refine(_out, _pose, limits, a1=a1, a2=a2)
     return _out
 
 
@@ -238,6 +247,31 @@ def _polish(raw, T, limits, near, tol, a1, a2):
                 break
         else:
             out += q + [mask]
+    return out
+
+
+_NEAR_TOL = 1e-12  # a candidate of a pose near a double root or a singularity is refined to this ...
+_NEAR_STEPS = 8  # ... by at most this many Newton steps, the columns scaled by _NEAR_SCALE (times _HELD_SCALE): the
+# damping (|F|^2 on the scaled Gram matrix) then weighs 1e6 |F|^2 in joint units, so along a (nearly) null direction of a
+# singular configuration the step stays ~0 instead of following rounding noise: the candidate moves the least that
+# reproduces the pose, to the same point in every language
+_NEAR_SCALE = 1e-3
+
+
+def _refine(out, T, limits, a1, a2):
+    """The flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps on
+    the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps) rad off
+    (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is lost."""
+    tgt = _target(_as_pose(T, a1=a1, a2=a2))
+    scale = [_NEAR_SCALE * h for h in _HELD_SCALE]
+    for i in range(0, len(out), N_JOINTS + 1):
+        q = out[i:i + N_JOINTS]
+        p, steps, _ = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, a1=a1, a2=a2, scale=scale)
+        if steps:
+            err = _max_abs(_task_error(*_pose_jacobian(q, a1=a1, a2=a2), tgt)[0])
+            p = _accept(p, tgt, 0.5 * err, limits, a1=a1, a2=a2)
+            if p is not None:
+                out[i:i + N_JOINTS] = p
     return out
 
 
@@ -538,6 +572,7 @@ def _solve_batch_regular(Ts, check, limits, a1, a2):
         _h0 = a1*a1 + a2*a2
         _d1 = -_e1*_e1 + _r1
         _ok1 = _ok & (_d1 >= -_grel*_r1)
+        _fb = _fb | _any_branch((_d1 < 1e-06*_r1) & _ok1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -550,6 +585,7 @@ def _solve_batch_regular(Ts, check, limits, a1, a2):
         _C2 = _t0*py + (-1)*_t1*px
         _S2 = (-1)*_t0*px + (-1)*_t1*py
         _fb = _fb | _any_branch((_m2 < 1e-14) & _ok3)
+        _fb = _fb | _any_branch((_m2 < 1e-10) & _ok3)
         _n2 = np.sqrt(_C2*_C2 + _S2*_S2)
         _ok4 = _ok3 & (_n2 > 0)
         c1 = _C2/_n2

@@ -656,6 +656,44 @@ int planar_3r_ik_solve_numeric(const double T[16], const double *q0, double *q_o
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double planar_3r_ik_held_scale_[PLANAR_3R_IK_N_JOINTS] = {1.0, 1.0, 1.0};
+
+#define PLANAR_3R_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define PLANAR_3R_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define PLANAR_3R_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int planar_3r_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[PLANAR_3R_IK_TARGET_SIZE_], w[PLANAR_3R_IK_N_JOINTS], p[PLANAR_3R_IK_N_JOINTS], out[PLANAR_3R_IK_N_JOINTS];
+    double F[6], rows[6 * PLANAR_3R_IK_N_JOINTS], scale[PLANAR_3R_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    planar_3r_ik_target_(T, tgt);
+    for (j = 0; j < PLANAR_3R_IK_N_JOINTS; ++j) scale[j] = PLANAR_3R_IK_NEAR_SCALE_ * planar_3r_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[PLANAR_3R_IK_N_JOINTS * i];
+        for (j = 0; j < PLANAR_3R_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = planar_3r_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)planar_3r_ik_newton_(p, tgt, scale, PLANAR_3R_IK_NEAR_TOL_, PLANAR_3R_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = planar_3r_ik_error_at_(w, tgt, planar_3r_ik_col_scale_, F, rows, &m, &ok);
+            if (planar_3r_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < PLANAR_3R_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of planar_3r_ik_branches() at joint values q. */
 static double planar_3r_ik_dot3_(const double *a, const double *b)
 {
@@ -798,10 +836,10 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
         const double r21 = _tgt[4];
         const double py = _tgt[7];
         double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c123 = 0.0, s123 = 0.0, _e2 = 0.0, _r2 = 0.0;
-        double _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m3 = 0.0;
-        double _v3 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t7 = 0.0, _t8 = 0.0, _t9 = 0.0, c3 = 0.0;
-        double s3 = 0.0, _qa3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
-        double _n3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0;
+        double _d2 = 0.0, _near = 0.0, _q2 = 0.0, _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0;
+        double _m3 = 0.0, _v3 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t7 = 0.0, _t8 = 0.0, _t9 = 0.0;
+        double c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0;
+        double _s_3 = 0.0, _n3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _c_1 = r11;
         _s_1 = r21;
@@ -813,6 +851,7 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
             _r2 = 0.16;
             _d2 = -_e2*_e2 + _r2;
             if (_d2 >= -_grel*_r2) {
+                if (_d2 < 1e-06*_r2) _near = 1.0;
                 if (_d2 <= 1e-14*_r2) {
                     _q2 = 0.0;
                 } else {
@@ -835,6 +874,7 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
                                 int _li2;
                                 for (_li2 = 0; _li2 < 24; ++_li2) {
                                     _v3 = _lv2[_li2];
+                                    _near = 1.0;
                                     c1 = cos(_v3);
                                     s1 = sin(_v3);
                                     _qa1 = ikgen_atan2_(s1, c1);
@@ -858,6 +898,7 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
                                 }
                             }
                         } else {
+                            if (_m3 < 1e-10) _near = 1.0;
                             _t0 = -py + (0.2)*s123;
                             _t1 = (0.4)*s2;
                             _t2 = -0.4*c2 - 0.5;
@@ -891,6 +932,7 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
                 }
             }
         }
+        if (_near != 0.0) _cnt = planar_3r_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -940,8 +982,6 @@ void planar_3r_ik_default_options(planar_3r_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double planar_3r_ik_held_scale_[PLANAR_3R_IK_N_JOINTS] = {1.0, 1.0, 1.0};
 #define PLANAR_3R_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define PLANAR_3R_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define PLANAR_3R_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1208,6 +1248,7 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
             {
                 const double _ok2 = (_d2 >= -_grel*_r2) ? _ok1 : 0.0;
                 (void)_ok2;
+                _fbl += (_d2 < 1e-06*_r2) ? _ok2 : 0.0;
                 {
                     const double _sel3 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                     _q2 = _sel3 != 0.0 ? 0.0 : _q2;
@@ -1228,6 +1269,7 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                         _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                         _m3 = (0.4)*c2 + 0.41;
                         _fbl += (_m3 < 1e-14) ? _ok5 : 0.0;
+                        _fbl += (_m3 < 1e-10) ? _ok5 : 0.0;
                         _t0 = -py + (0.2)*s123;
                         _t1 = (0.4)*s2;
                         _t2 = -0.4*c2 - 0.5;
@@ -1265,6 +1307,7 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                         _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                         _m3 = (0.4)*c2 + 0.41;
                         _fbl += (_m3 < 1e-14) ? _ok7 : 0.0;
+                        _fbl += (_m3 < 1e-10) ? _ok7 : 0.0;
                         _t0 = -py + (0.2)*s123;
                         _t1 = (0.4)*s2;
                         _t2 = -0.4*c2 - 0.5;

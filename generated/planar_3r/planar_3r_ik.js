@@ -270,6 +270,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
+    let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _C1, _S1, _h0, _r2, _n1, c123, s123, _e2, _d2, _t0, _t3, _q2, _k2, c2, s2, _qa2, _m3, _t1, _t2;
     let _C3, _S3, _lc1, _v3, c1, s1, _qa1, _t7, _t8, _t9, c3, s3, _qa3, _sol, _n3, _t4, _t5, _t6;
     _C1 = r11;
@@ -285,6 +286,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
         _t0 = -py + (0.2)*s123;
         _t3 = (0.2)*c123 - px;
         if ((_d2 >= -_grel*_r2)) {
+            if ((_d2 < 1e-06*_r2)) _near = true;
             if ((_d2 <= 1e-14*_r2)) {
                 _q2 = 0;
             } else {
@@ -302,6 +304,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                 if ((_m3 < 1e-14)) {
                     _lc1 = _out.length;
                     for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                        _near = true;
                         c1 = Math.cos(_v3);
                         s1 = Math.sin(_v3);
                         _qa1 = Math.atan2(s1, c1);
@@ -317,6 +320,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if (_out.length - _lc1 >= 4) break;  // every branch found
                     }
                 } else {
+                    if ((_m3 < 1e-10)) _near = true;
                     _n3 = Math.sqrt(_C3*_C3 + _S3*_S3);
                     if ((_n3 > 0)) {
                         c1 = _C3/_n3;
@@ -336,7 +340,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             }
         }
     }
-    return _out;
+    return _near ? _refine(_out, T, limits) : _out;
 }
 
 const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
@@ -365,6 +369,28 @@ function _one_solution(a, b, tgt) {
     if (worst >= _SAME_FLAT || _accept(b.map((v, j) => v + 0.5 * d[j]), tgt, _POLISH_ACCEPT, false) === null) return 0;
     const err = [a, b].map((x) => _max_abs(_task_error(..._pose_jacobian(x), tgt)[0]));
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
+}
+
+const _NEAR_TOL = 1e-12;  // a candidate of a pose near a double root or a singularity is refined to this ...
+const _NEAR_STEPS = 8;  // ... by at most this many Newton steps, the columns scaled by this times _HELD_SCALE: see
+const _NEAR_SCALE = 1e-3;  // the Python module's _NEAR_SCALE (along a null direction of a singular configuration the step stays ~0)
+
+function _refine(out, T, limits) {
+    // the flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps
+    // on the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps)
+    // rad off (pose errors 1e-9..1e-7); a candidate is only replaced by a better one within the limits
+    const tgt = _target(_as_pose(T));
+    const scale = _HELD_SCALE.map((h) => _NEAR_SCALE * h);
+    for (let i = 0; i < out.length; i += N_JOINTS + 1) {
+        const q = out.slice(i, i + N_JOINTS);
+        const res = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale);
+        if (res[1] > 0) {
+            const err = _max_abs(_task_error(..._pose_jacobian(q), tgt)[0]);
+            const p = _accept(res[0], tgt, 0.5 * err, limits);
+            if (p !== null) for (let j = 0; j < N_JOINTS; ++j) out[i + j] = p[j];
+        }
+    }
+    return out;
 }
 
 function _polish(raw, T, limits, near, tol) {

@@ -795,6 +795,44 @@ int puma560_ik_solve_numeric(const double T[16], const double *q0, double *q_out
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double puma560_ik_held_scale_[PUMA560_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+
+#define PUMA560_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define PUMA560_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define PUMA560_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int puma560_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[PUMA560_IK_TARGET_SIZE_], w[PUMA560_IK_N_JOINTS], p[PUMA560_IK_N_JOINTS], out[PUMA560_IK_N_JOINTS];
+    double F[6], rows[6 * PUMA560_IK_N_JOINTS], scale[PUMA560_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    puma560_ik_target_(T, tgt);
+    for (j = 0; j < PUMA560_IK_N_JOINTS; ++j) scale[j] = PUMA560_IK_NEAR_SCALE_ * puma560_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[PUMA560_IK_N_JOINTS * i];
+        for (j = 0; j < PUMA560_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = puma560_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)puma560_ik_newton_(p, tgt, scale, PUMA560_IK_NEAR_TOL_, PUMA560_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = puma560_ik_error_at_(w, tgt, puma560_ik_col_scale_, F, rows, &m, &ok);
+            if (puma560_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < PUMA560_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of puma560_ik_branches() at joint values q. */
 static double puma560_ik_dot3_(const double *a, const double *b)
 {
@@ -999,10 +1037,10 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
         const double r32 = _tgt[9];
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
-        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t43 = 0.0, _t44 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0;
-        double s2 = 0.0, _qa2 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _t26 = 0.0, _e8 = 0.0;
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0;
+        double _qa3 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t43 = 0.0, _t44 = 0.0, _m3 = 0.0, _v3 = 0.0;
+        double c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _t26 = 0.0, _e8 = 0.0;
         double _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0;
         double _m9 = 0.0, _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t39 = 0.0, _t40 = 0.0, _t41 = 0.0;
         double _t42 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
@@ -1019,6 +1057,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
         _r1 = 0.1393635983561168;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -_grel*_r1) {
+            if (_d1 < 1e-06*_r1) _near = 1.0;
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -1036,12 +1075,14 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                     if (_m2 < 1e-15) {
                         /* no solution in this case */
                     } else {
+                        if (_m2 < 1.0000000000000001e-11) _near = 1.0;
                         _e2 = 0.15005;
                         _a2 = -py;
                         _b2 = px;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         if (_d2 >= -_grel*_r2) {
+                            if (_d2 < 1e-06*_r2) _near = 1.0;
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -1065,6 +1106,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                             int _li3;
                                             for (_li3 = 0; _li3 < 21; ++_li3) {
                                                 _v3 = _lv3[_li3];
+                                                _near = 1.0;
                                                 c2 = cos(_v3);
                                                 s2 = sin(_v3);
                                                 _qa2 = ikgen_atan2_(s2, c2);
@@ -1076,6 +1118,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
                                                 if (_d8 >= -_grel*_r8) {
+                                                    if (_d8 < 1e-06*_r8) _near = 1.0;
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -1098,6 +1141,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 26; ++_li5) {
                                                                         _v9 = _lv5[_li5];
+                                                                        _near = 1.0;
                                                                         c6 = cos(_v9);
                                                                         s6 = sin(_v9);
                                                                         _qa6 = ikgen_atan2_(s6, c6);
@@ -1130,6 +1174,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (-_m9 < 1e-10) _near = 1.0;
                                                                 _t27 = s2*s3;
                                                                 _t28 = c2*c3;
                                                                 _t29 = c1*r11;
@@ -1179,6 +1224,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                             }
                                         }
                                     } else {
+                                        if (_m3 < 1e-10) _near = 1.0;
                                         _t0 = (0.4318)*c3 + (0.0203)*s3;
                                         _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                         _t2 = c1*px + py*s1;
@@ -1197,6 +1243,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
                                             if (_d4 >= -_grel*_r4) {
+                                                if (_d4 < 1e-06*_r4) _near = 1.0;
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {
@@ -1219,6 +1266,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 26; ++_li7) {
                                                                     _v5 = _lv7[_li7];
+                                                                    _near = 1.0;
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
                                                                     _qa6 = ikgen_atan2_(s6, c6);
@@ -1251,6 +1299,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                                 }
                                                             }
                                                         } else {
+                                                            if (-_m5 < 1e-10) _near = 1.0;
                                                             _t7 = s2*s3;
                                                             _t8 = c2*c3;
                                                             _t9 = c1*r11;
@@ -1305,6 +1354,7 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                 }
             }
         }
+        if (_near != 0.0) _cnt = puma560_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1354,8 +1404,6 @@ void puma560_ik_default_options(puma560_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double puma560_ik_held_scale_[PUMA560_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 #define PUMA560_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define PUMA560_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define PUMA560_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1613,6 +1661,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
         {
             const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
             (void)_ok1;
+            _fbl += (_d1 < 1e-06*_r1) ? _ok1 : 0.0;
             {
                 const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
                 _q1 = _sel2 != 0.0 ? 0.0 : _q1;
@@ -1634,6 +1683,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                     {
                         const double _ok5 = (_m2 < 1e-15) ? 0.0 : _ok4;
                         (void)_ok5;
+                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok5 : 0.0;
                         _e2 = 0.15005;
                         _a2 = -py;
                         _b2 = px;
@@ -1642,6 +1692,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                         {
                             const double _ok6 = (_d2 >= -_grel*_r2) ? _ok5 : 0.0;
                             (void)_ok6;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok6 : 0.0;
                             {
                                 const double _sel7 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel7 != 0.0 ? 0.0 : _q2;
@@ -1663,6 +1714,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                     _t44 = c1*c1;
                                     _m3 = -_t43*_t44 + _t43 + _t44*px*px + 2.0*c1*px*py*s1 + pz*pz;
                                     _fbl += (_m3 < 1e-14) ? _ok9 : 0.0;
+                                    _fbl += (_m3 < 1e-10) ? _ok9 : 0.0;
                                     _t0 = (0.4318)*c3 + (0.0203)*s3;
                                     _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                     _t2 = c1*px + py*s1;
@@ -1685,6 +1737,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                         {
                                             const double _ok11 = (_d4 >= -_grel*_r4) ? _ok10 : 0.0;
                                             (void)_ok11;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok11 : 0.0;
                                             {
                                                 const double _sel12 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel12 != 0.0 ? 0.0 : _q4;
@@ -1705,6 +1758,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok14 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok14 : 0.0;
                                                     _t7 = s2*s3;
                                                     _t8 = c2*c3;
                                                     _t9 = c1*r11;
@@ -1757,6 +1811,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok17 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok17 : 0.0;
                                                     _t7 = s2*s3;
                                                     _t8 = c2*c3;
                                                     _t9 = c1*r11;
@@ -1814,6 +1869,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                     _t44 = c1*c1;
                                     _m3 = -_t43*_t44 + _t43 + _t44*px*px + 2.0*c1*px*py*s1 + pz*pz;
                                     _fbl += (_m3 < 1e-14) ? _ok20 : 0.0;
+                                    _fbl += (_m3 < 1e-10) ? _ok20 : 0.0;
                                     _t0 = (0.4318)*c3 + (0.0203)*s3;
                                     _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                     _t2 = c1*px + py*s1;
@@ -1836,6 +1892,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                         {
                                             const double _ok22 = (_d4 >= -_grel*_r4) ? _ok21 : 0.0;
                                             (void)_ok22;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok22 : 0.0;
                                             {
                                                 const double _sel23 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel23 != 0.0 ? 0.0 : _q4;
@@ -1856,6 +1913,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok25 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok25 : 0.0;
                                                     _t7 = s2*s3;
                                                     _t8 = c2*c3;
                                                     _t9 = c1*r11;
@@ -1908,6 +1966,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok28 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok28 : 0.0;
                                                     _t7 = s2*s3;
                                                     _t8 = c2*c3;
                                                     _t9 = c1*r11;
@@ -1969,6 +2028,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                     {
                         const double _ok32 = (_m2 < 1e-15) ? 0.0 : _ok31;
                         (void)_ok32;
+                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok32 : 0.0;
                         _e2 = 0.15005;
                         _a2 = -py;
                         _b2 = px;
@@ -1977,6 +2037,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                         {
                             const double _ok33 = (_d2 >= -_grel*_r2) ? _ok32 : 0.0;
                             (void)_ok33;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok33 : 0.0;
                             {
                                 const double _sel34 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel34 != 0.0 ? 0.0 : _q2;
@@ -1998,6 +2059,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                     _t44 = c1*c1;
                                     _m3 = -_t43*_t44 + _t43 + _t44*px*px + 2.0*c1*px*py*s1 + pz*pz;
                                     _fbl += (_m3 < 1e-14) ? _ok36 : 0.0;
+                                    _fbl += (_m3 < 1e-10) ? _ok36 : 0.0;
                                     _t0 = (0.4318)*c3 + (0.0203)*s3;
                                     _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                     _t2 = c1*px + py*s1;
@@ -2020,6 +2082,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                         {
                                             const double _ok38 = (_d4 >= -_grel*_r4) ? _ok37 : 0.0;
                                             (void)_ok38;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok38 : 0.0;
                                             {
                                                 const double _sel39 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel39 != 0.0 ? 0.0 : _q4;
@@ -2040,6 +2103,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok41 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok41 : 0.0;
                                                     _t7 = s2*s3;
                                                     _t8 = c2*c3;
                                                     _t9 = c1*r11;
@@ -2092,6 +2156,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok44 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok44 : 0.0;
                                                     _t7 = s2*s3;
                                                     _t8 = c2*c3;
                                                     _t9 = c1*r11;
@@ -2149,6 +2214,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                     _t44 = c1*c1;
                                     _m3 = -_t43*_t44 + _t43 + _t44*px*px + 2.0*c1*px*py*s1 + pz*pz;
                                     _fbl += (_m3 < 1e-14) ? _ok47 : 0.0;
+                                    _fbl += (_m3 < 1e-10) ? _ok47 : 0.0;
                                     _t0 = (0.4318)*c3 + (0.0203)*s3;
                                     _t1 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                     _t2 = c1*px + py*s1;
@@ -2171,6 +2237,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                         {
                                             const double _ok49 = (_d4 >= -_grel*_r4) ? _ok48 : 0.0;
                                             (void)_ok49;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok49 : 0.0;
                                             {
                                                 const double _sel50 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel50 != 0.0 ? 0.0 : _q4;
@@ -2191,6 +2258,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok52 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok52 : 0.0;
                                                     _t7 = s2*s3;
                                                     _t8 = c2*c3;
                                                     _t9 = c1*r11;
@@ -2243,6 +2311,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok55 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok55 : 0.0;
                                                     _t7 = s2*s3;
                                                     _t8 = c2*c3;
                                                     _t9 = c1*r11;

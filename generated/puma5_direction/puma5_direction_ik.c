@@ -747,6 +747,44 @@ int puma5_direction_ik_solve_numeric(const double T[16], const double *q0, doubl
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double puma5_direction_ik_held_scale_[PUMA5_DIRECTION_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0};
+
+#define PUMA5_DIRECTION_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define PUMA5_DIRECTION_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define PUMA5_DIRECTION_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int puma5_direction_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[PUMA5_DIRECTION_IK_TARGET_SIZE_], w[PUMA5_DIRECTION_IK_N_JOINTS], p[PUMA5_DIRECTION_IK_N_JOINTS], out[PUMA5_DIRECTION_IK_N_JOINTS];
+    double F[6], rows[6 * PUMA5_DIRECTION_IK_N_JOINTS], scale[PUMA5_DIRECTION_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    puma5_direction_ik_target_(T, tgt);
+    for (j = 0; j < PUMA5_DIRECTION_IK_N_JOINTS; ++j) scale[j] = PUMA5_DIRECTION_IK_NEAR_SCALE_ * puma5_direction_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[PUMA5_DIRECTION_IK_N_JOINTS * i];
+        for (j = 0; j < PUMA5_DIRECTION_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = puma5_direction_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)puma5_direction_ik_newton_(p, tgt, scale, PUMA5_DIRECTION_IK_NEAR_TOL_, PUMA5_DIRECTION_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = puma5_direction_ik_error_at_(w, tgt, puma5_direction_ik_col_scale_, F, rows, &m, &ok);
+            if (puma5_direction_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < PUMA5_DIRECTION_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of puma5_direction_ik_branches() at joint values q. */
 static double puma5_direction_ik_dot3_(const double *a, const double *b)
 {
@@ -967,20 +1005,21 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
         const double py = _tgt[7];
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
-        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _t9 = 0.0, _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _e6 = 0.0, _r6 = 0.0, _d6 = 0.0, _q6 = 0.0;
-        double _k6 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m7 = 0.0, _v7 = 0.0, c4 = 0.0;
-        double s4 = 0.0, _qa4 = 0.0, _t13 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t0 = 0.0, _t1 = 0.0;
-        double _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0;
-        double _t7 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh2 = 0.0, _m5 = 0.0;
-        double _v5 = 0.0, _t8 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0;
+        double _qa3 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0;
+        double _qa2 = 0.0, _t9 = 0.0, _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _e6 = 0.0, _r6 = 0.0;
+        double _d6 = 0.0, _q6 = 0.0, _k6 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m7 = 0.0;
+        double _v7 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t13 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0;
+        double _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t4 = 0.0;
+        double _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0;
+        double _qh2 = 0.0, _m5 = 0.0, _v5 = 0.0, _t8 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + pz*pz - 0.2*pz*r33 + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 - 0.3958295725;
         _r1 = 0.1393635983561168;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -_grel*_r1) {
+            if (_d1 < 1e-06*_r1) _near = 1.0;
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -998,12 +1037,14 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                     if (_m2 < 1e-15) {
                         /* no solution in this case */
                     } else {
+                        if (_m2 < 1.0000000000000001e-11) _near = 1.0;
                         _e2 = 0.15005;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         if (_d2 >= -_grel*_r2) {
+                            if (_d2 < 1e-06*_r2) _near = 1.0;
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -1025,6 +1066,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                             int _li3;
                                             for (_li3 = 0; _li3 < 24; ++_li3) {
                                                 _v3 = _lv3[_li3];
+                                                _near = 1.0;
                                                 c2 = cos(_v3);
                                                 s2 = sin(_v3);
                                                 _qa2 = ikgen_atan2_(s2, c2);
@@ -1036,6 +1078,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                 _r6 = 1.0;
                                                 _d6 = -_e6*_e6 + _r6;
                                                 if (_d6 >= -_grel*_r6) {
+                                                    if (_d6 < 1e-06*_r6) _near = 1.0;
                                                     if (_d6 <= 1e-14*_r6) {
                                                         _q6 = 0.0;
                                                     } else {
@@ -1058,6 +1101,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 24; ++_li5) {
                                                                         _v7 = _lv5[_li5];
+                                                                        _near = 1.0;
                                                                         c4 = cos(_v7);
                                                                         s4 = sin(_v7);
                                                                         _qa4 = ikgen_atan2_(s4, c4);
@@ -1077,6 +1121,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (_m7 < 1e-10) _near = 1.0;
                                                                 _t13 = c2*c3;
                                                                 _c_7 = s5*(-_t13*c1*r13 - _t13*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
                                                                 _s_7 = -s5*(c1*r23 - r13*s1);
@@ -1106,6 +1151,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                             }
                                         }
                                     } else {
+                                        if (-_m3 < 1e-10) _near = 1.0;
                                         _t0 = (0.4318)*c3 + (0.0203)*s3;
                                         _t1 = -pz + (0.1)*r33;
                                         _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
@@ -1125,6 +1171,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
                                             if (_d4 >= -_grel*_r4) {
+                                                if (_d4 < 1e-06*_r4) _near = 1.0;
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {
@@ -1147,6 +1194,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 24; ++_li7) {
                                                                     _v5 = _lv7[_li7];
+                                                                    _near = 1.0;
                                                                     c4 = cos(_v5);
                                                                     s4 = sin(_v5);
                                                                     _qa4 = ikgen_atan2_(s4, c4);
@@ -1166,6 +1214,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                                 }
                                                             }
                                                         } else {
+                                                            if (_m5 < 1e-10) _near = 1.0;
                                                             _t8 = c2*c3;
                                                             _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
                                                             _s_5 = -s5*(c1*r23 - r13*s1);
@@ -1200,6 +1249,7 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                 }
             }
         }
+        if (_near != 0.0) _cnt = puma5_direction_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1249,8 +1299,6 @@ void puma5_direction_ik_default_options(puma5_direction_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double puma5_direction_ik_held_scale_[PUMA5_DIRECTION_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0};
 #define PUMA5_DIRECTION_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define PUMA5_DIRECTION_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define PUMA5_DIRECTION_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1514,6 +1562,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
         {
             const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
             (void)_ok1;
+            _fbl += (_d1 < 1e-06*_r1) ? _ok1 : 0.0;
             {
                 const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
                 _q1 = _sel2 != 0.0 ? 0.0 : _q1;
@@ -1535,6 +1584,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                     {
                         const double _ok5 = (_m2 < 1e-15) ? 0.0 : _ok4;
                         (void)_ok5;
+                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok5 : 0.0;
                         _e2 = 0.15005;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
@@ -1543,6 +1593,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                         {
                             const double _ok6 = (_d2 >= -_grel*_r2) ? _ok5 : 0.0;
                             (void)_ok6;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok6 : 0.0;
                             {
                                 const double _sel7 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel7 != 0.0 ? 0.0 : _q2;
@@ -1562,6 +1613,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
                                     _fbl += (-_m3 < 1e-14) ? _ok9 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok9 : 0.0;
                                     _t0 = (0.4318)*c3 + (0.0203)*s3;
                                     _t1 = -pz + (0.1)*r33;
                                     _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
@@ -1585,6 +1637,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         {
                                             const double _ok11 = (_d4 >= -_grel*_r4) ? _ok10 : 0.0;
                                             (void)_ok11;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok11 : 0.0;
                                             {
                                                 const double _sel12 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel12 != 0.0 ? 0.0 : _q4;
@@ -1605,6 +1658,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = s5*s5;
                                                     _fbl += (_m5 < 1e-14) ? _ok14 : 0.0;
+                                                    _fbl += (_m5 < 1e-10) ? _ok14 : 0.0;
                                                     _t8 = c2*c3;
                                                     _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
@@ -1635,6 +1689,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = s5*s5;
                                                     _fbl += (_m5 < 1e-14) ? _ok16 : 0.0;
+                                                    _fbl += (_m5 < 1e-10) ? _ok16 : 0.0;
                                                     _t8 = c2*c3;
                                                     _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
@@ -1668,6 +1723,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
                                     _fbl += (-_m3 < 1e-14) ? _ok18 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok18 : 0.0;
                                     _t0 = (0.4318)*c3 + (0.0203)*s3;
                                     _t1 = -pz + (0.1)*r33;
                                     _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
@@ -1691,6 +1747,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         {
                                             const double _ok20 = (_d4 >= -_grel*_r4) ? _ok19 : 0.0;
                                             (void)_ok20;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok20 : 0.0;
                                             {
                                                 const double _sel21 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel21 != 0.0 ? 0.0 : _q4;
@@ -1711,6 +1768,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = s5*s5;
                                                     _fbl += (_m5 < 1e-14) ? _ok23 : 0.0;
+                                                    _fbl += (_m5 < 1e-10) ? _ok23 : 0.0;
                                                     _t8 = c2*c3;
                                                     _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
@@ -1741,6 +1799,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = s5*s5;
                                                     _fbl += (_m5 < 1e-14) ? _ok25 : 0.0;
+                                                    _fbl += (_m5 < 1e-10) ? _ok25 : 0.0;
                                                     _t8 = c2*c3;
                                                     _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
@@ -1780,6 +1839,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                     {
                         const double _ok28 = (_m2 < 1e-15) ? 0.0 : _ok27;
                         (void)_ok28;
+                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok28 : 0.0;
                         _e2 = 0.15005;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
@@ -1788,6 +1848,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                         {
                             const double _ok29 = (_d2 >= -_grel*_r2) ? _ok28 : 0.0;
                             (void)_ok29;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok29 : 0.0;
                             {
                                 const double _sel30 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel30 != 0.0 ? 0.0 : _q2;
@@ -1807,6 +1868,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
                                     _fbl += (-_m3 < 1e-14) ? _ok32 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok32 : 0.0;
                                     _t0 = (0.4318)*c3 + (0.0203)*s3;
                                     _t1 = -pz + (0.1)*r33;
                                     _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
@@ -1830,6 +1892,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         {
                                             const double _ok34 = (_d4 >= -_grel*_r4) ? _ok33 : 0.0;
                                             (void)_ok34;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok34 : 0.0;
                                             {
                                                 const double _sel35 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel35 != 0.0 ? 0.0 : _q4;
@@ -1850,6 +1913,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = s5*s5;
                                                     _fbl += (_m5 < 1e-14) ? _ok37 : 0.0;
+                                                    _fbl += (_m5 < 1e-10) ? _ok37 : 0.0;
                                                     _t8 = c2*c3;
                                                     _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
@@ -1880,6 +1944,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = s5*s5;
                                                     _fbl += (_m5 < 1e-14) ? _ok39 : 0.0;
+                                                    _fbl += (_m5 < 1e-10) ? _ok39 : 0.0;
                                                     _t8 = c2*c3;
                                                     _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
@@ -1913,6 +1978,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
                                     _fbl += (-_m3 < 1e-14) ? _ok41 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok41 : 0.0;
                                     _t0 = (0.4318)*c3 + (0.0203)*s3;
                                     _t1 = -pz + (0.1)*r33;
                                     _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
@@ -1936,6 +2002,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         {
                                             const double _ok43 = (_d4 >= -_grel*_r4) ? _ok42 : 0.0;
                                             (void)_ok43;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok43 : 0.0;
                                             {
                                                 const double _sel44 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel44 != 0.0 ? 0.0 : _q4;
@@ -1956,6 +2023,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = s5*s5;
                                                     _fbl += (_m5 < 1e-14) ? _ok46 : 0.0;
+                                                    _fbl += (_m5 < 1e-10) ? _ok46 : 0.0;
                                                     _t8 = c2*c3;
                                                     _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
@@ -1986,6 +2054,7 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = s5*s5;
                                                     _fbl += (_m5 < 1e-14) ? _ok48 : 0.0;
+                                                    _fbl += (_m5 < 1e-10) ? _ok48 : 0.0;
                                                     _t8 = c2*c3;
                                                     _c_5 = s5*(-_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3);
                                                     _s_5 = -s5*(c1*r23 - r13*s1);

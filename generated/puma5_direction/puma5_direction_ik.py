@@ -148,11 +148,13 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
+    _pose = T
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = _task_target(T).tolist()
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
+    _near = False  # the pose is near a double root or a singular configuration (see _refine)
     _e1 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + pz*pz - 0.2*pz*r33 + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 - 0.3958295725
     _m2 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + (0.01)*r13*r13 + (0.01)*r23*r23
     _a2 = (0.1)*r23 - py
@@ -161,6 +163,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     _t1 = (0.1)*r33 - pz
     _d1 = 0.1393635983561168 - _e1*_e1
     if (_d1 >= -_grel*0.1393635983561168):
+        if (_d1 < 1e-06*0.1393635983561168):
+            _near = True
         if (_d1 <= 1e-14*0.1393635983561168):
             _q1 = 0.0
         else:
@@ -175,8 +179,12 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             if (_m2 < 1e-15):
                 pass
             else:
+                if (_m2 < 1.0000000000000001e-11):
+                    _near = True
                 _d2 = _r2 - 0.15005*0.15005
                 if (_d2 >= -_grel*_r2):
+                    if (_d2 < 1e-06*_r2):
+                        _near = True
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0.0
                     else:
@@ -194,6 +202,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if (-_m3 < 1e-14):
                             _lc1 = len(_out)
                             for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                _near = True
                                 c2 = _cos(_v3)
                                 s2 = _sin(_v3)
                                 _qa2 = _atan2(s2, c2)
@@ -204,6 +213,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _e6 = _t10*_t12 + _t10*_t9 + _t11*_t12 + _t11*_t9 - c2*c3*r33 + r33*s2*s3
                                 _d6 = 1.0 - _e6*_e6
                                 if (_d6 >= -_grel):
+                                    if (_d6 < 1e-06):
+                                        _near = True
                                     if (_d6 <= 1e-14):
                                         _q6 = 0.0
                                     else:
@@ -216,6 +227,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m7 < 1e-14):
                                             _lc2 = len(_out)
                                             for _v7 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                                _near = True
                                                 c4 = _cos(_v7)
                                                 s4 = _sin(_v7)
                                                 _qa4 = _atan2(s4, c4)
@@ -227,6 +239,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc2 >= 6:
                                                     break
                                         else:
+                                            if (_m7 < 1e-10):
+                                                _near = True
                                             _t13 = c2*c3
                                             _C7 = s5*(-_t13*c1*r13 - _t13*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3)
                                             _S7 = -s5*(c1*r23 - r13*s1)
@@ -243,6 +257,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if len(_out) - _lc1 >= 12:
                                     break
                         else:
+                            if (-_m3 < 1e-10):
+                                _near = True
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
                             if (_n3 > 0.0):
                                 c2 = _C3/_n3
@@ -255,6 +271,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _t8 = c2*c3
                                 _h0 = -_t8*c1*r13 - _t8*r23*s1 + c1*r13*s2*s3 - c2*r33*s3 - c3*r33*s2 + r23*s1*s2*s3
                                 if (_d4 >= -_grel):
+                                    if (_d4 < 1e-06):
+                                        _near = True
                                     if (_d4 <= 1e-14):
                                         _q4 = 0.0
                                     else:
@@ -269,6 +287,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (_m5 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                                _near = True
                                                 c4 = _cos(_v5)
                                                 s4 = _sin(_v5)
                                                 _qa4 = _atan2(s4, c4)
@@ -280,6 +299,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc3 >= 6:
                                                     break
                                         else:
+                                            if (_m5 < 1e-10):
+                                                _near = True
                                             _n5 = _sqrt(_C5*_C5 + _S5*_S5)
                                             if (_n5 > 0.0):
                                                 c4 = _C5/_n5
@@ -288,6 +309,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _out += (_qa1, _qa2, _qa3, _qa4, _qa5, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)
+    if _near:
+        _out = _refine(_out, _pose, limits)
     return _out
 
 
@@ -369,6 +392,31 @@ def _polish(raw, T, limits, near, tol):
                 break
         else:
             out += q + [mask]
+    return out
+
+
+_NEAR_TOL = 1e-12  # a candidate of a pose near a double root or a singularity is refined to this ...
+_NEAR_STEPS = 8  # ... by at most this many Newton steps, the columns scaled by _NEAR_SCALE (times _HELD_SCALE): the
+# damping (|F|^2 on the scaled Gram matrix) then weighs 1e6 |F|^2 in joint units, so along a (nearly) null direction of a
+# singular configuration the step stays ~0 instead of following rounding noise: the candidate moves the least that
+# reproduces the pose, to the same point in every language
+_NEAR_SCALE = 1e-3
+
+
+def _refine(out, T, limits):
+    """The flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps on
+    the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps) rad off
+    (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is lost."""
+    tgt = _target(_as_pose(T))
+    scale = [_NEAR_SCALE * h for h in _HELD_SCALE]
+    for i in range(0, len(out), N_JOINTS + 1):
+        q = out[i:i + N_JOINTS]
+        p, steps, _ = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale=scale)
+        if steps:
+            err = _max_abs(_task_error(*_pose_jacobian(q), tgt)[0])
+            p = _accept(p, tgt, 0.5 * err, limits)
+            if p is not None:
+                out[i:i + N_JOINTS] = p
     return out
 
 
@@ -742,6 +790,7 @@ def _solve_batch_regular(Ts, check, limits):
         _r4 = 1
         _d1 = -_e1*_e1 + _r1
         _ok1 = _ok & (_d1 >= -_grel*_r1)
+        _fb = _fb | _any_branch((_d1 < 1e-06*_r1) & _ok1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -752,8 +801,10 @@ def _solve_batch_regular(Ts, check, limits):
         _t0 = (0.4318)*c3 + (0.0203)*s3
         _t2 = -0.0203*c3 + (0.4318)*s3 - 0.4318
         _ok4 = _ok3 & np.logical_not((_m2 < 1e-15))
+        _fb = _fb | _any_branch((_m2 < 1.0000000000000001e-11) & _ok4)
         _d2 = -_e2*_e2 + _r2
         _ok5 = _ok4 & (_d2 >= -_grel*_r2)
+        _fb = _fb | _any_branch((_d2 < 1e-06*_r2) & _ok5)
         _if6 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if6, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -767,6 +818,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t7 = r23*s1
         _h1 = c1*r23 + (-1)*r13*s1
         _fb = _fb | _any_branch((-_m3 < 1e-14) & _ok7)
+        _fb = _fb | _any_branch((-_m3 < 1e-10) & _ok7)
         _n3 = np.sqrt(_C3*_C3 + _S3*_S3)
         _ok8 = _ok7 & (_n3 > 0)
         c2 = _C3/_n3
@@ -778,6 +830,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t8 = c2*c3
         _h0 = (-1)*_t8*c1*r13 + (-1)*_t8*r23*s1 + c1*r13*s2*s3 + (-1)*c2*r33*s3 + (-1)*c3*r33*s2 + r23*s1*s2*s3
         _ok9 = _ok8 & (_d4 >= -_grel*_r4)
+        _fb = _fb | _any_branch((_d4 < 1e-06*_r4) & _ok9)
         _if10 = (_d4 <= 1e-14*_r4)
         _q4 = _select(_if10, 0, np.sqrt(_d4))
         _k4 = _BRANCH3
@@ -788,6 +841,7 @@ def _solve_batch_regular(Ts, check, limits):
         _C5 = _h0*s5
         _S5 = (-1)*_h1*s5
         _fb = _fb | _any_branch((_m5 < 1e-14) & _ok11)
+        _fb = _fb | _any_branch((_m5 < 1e-10) & _ok11)
         _n5 = np.sqrt(_C5*_C5 + _S5*_S5)
         _ok12 = _ok11 & (_n5 > 0)
         c4 = _C5/_n5

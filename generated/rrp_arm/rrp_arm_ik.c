@@ -664,6 +664,10 @@ int rrp_arm_ik_solve_numeric(const double T[16], const double *q0, double *q_out
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double rrp_arm_ik_held_scale_[RRP_ARM_IK_N_JOINTS] = {1.0, 1.0, 0.3};
+
+
 /* Branch names: the value whose sign names each branch of rrp_arm_ik_branches() at joint values q. */
 
 
@@ -787,8 +791,6 @@ void rrp_arm_ik_default_options(rrp_arm_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double rrp_arm_ik_held_scale_[RRP_ARM_IK_N_JOINTS] = {1.0, 1.0, 0.3};
 #define RRP_ARM_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define RRP_ARM_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define RRP_ARM_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */

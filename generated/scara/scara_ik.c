@@ -690,6 +690,44 @@ int scara_ik_solve_numeric(const double T[16], const double *q0, double *q_out)
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double scara_ik_held_scale_[SCARA_IK_N_JOINTS] = {1.0, 1.0, 0.35, 1.0};
+
+#define SCARA_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define SCARA_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define SCARA_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int scara_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[SCARA_IK_TARGET_SIZE_], w[SCARA_IK_N_JOINTS], p[SCARA_IK_N_JOINTS], out[SCARA_IK_N_JOINTS];
+    double F[6], rows[6 * SCARA_IK_N_JOINTS], scale[SCARA_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    scara_ik_target_(T, tgt);
+    for (j = 0; j < SCARA_IK_N_JOINTS; ++j) scale[j] = SCARA_IK_NEAR_SCALE_ * scara_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[SCARA_IK_N_JOINTS * i];
+        for (j = 0; j < SCARA_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = scara_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)scara_ik_newton_(p, tgt, scale, SCARA_IK_NEAR_TOL_, SCARA_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = scara_ik_error_at_(w, tgt, scara_ik_col_scale_, F, rows, &m, &ok);
+            if (scara_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < SCARA_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of scara_ik_branches() at joint values q. */
 static double scara_ik_dot3_(const double *a, const double *b)
 {
@@ -821,10 +859,10 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _g
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
         double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c124 = 0.0, s124 = 0.0, _t0 = 0.0, _pn2 = 0.0;
-        double _pd2 = 0.0, q3 = 0.0, _e3 = 0.0, _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, c2 = 0.0;
-        double s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m4 = 0.0, _v4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
-        double _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t1 = 0.0, _t2 = 0.0;
-        double _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0;
+        double _pd2 = 0.0, q3 = 0.0, _e3 = 0.0, _r3 = 0.0, _d3 = 0.0, _near = 0.0, _q3 = 0.0, _k3 = 0.0;
+        double c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m4 = 0.0, _v4 = 0.0, c1 = 0.0, s1 = 0.0;
+        double _qa1 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t1 = 0.0;
+        double _t2 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0;
         _c_1 = r11;
         _s_1 = r12;
         _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
@@ -840,6 +878,7 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _g
                 _r3 = 0.0441;
                 _d3 = -_e3*_e3 + _r3;
                 if (_d3 >= -_grel*_r3) {
+                    if (_d3 < 1e-06*_r3) _near = 1.0;
                     if (_d3 <= 1e-14*_r3) {
                         _q3 = 0.0;
                     } else {
@@ -862,6 +901,7 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _g
                                     int _li2;
                                     for (_li2 = 0; _li2 < 24; ++_li2) {
                                         _v4 = _lv2[_li2];
+                                        _near = 1.0;
                                         c1 = cos(_v4);
                                         s1 = sin(_v4);
                                         _qa1 = ikgen_atan2_(s1, c1);
@@ -886,6 +926,7 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _g
                                     }
                                 }
                             } else {
+                                if (_m4 < 1e-10) _near = 1.0;
                                 _t1 = (0.3)*s2;
                                 _t2 = (0.3)*c2 + 0.35;
                                 _c_4 = _t1*py + _t2*px;
@@ -919,6 +960,7 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _g
                 }
             }
         }
+        if (_near != 0.0) _cnt = scara_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -968,8 +1010,6 @@ void scara_ik_default_options(scara_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double scara_ik_held_scale_[SCARA_IK_N_JOINTS] = {1.0, 1.0, 0.35, 1.0};
 #define SCARA_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define SCARA_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define SCARA_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1232,6 +1272,7 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
                 {
                     const double _ok3 = (_d3 >= -_grel*_r3) ? _ok2 : 0.0;
                     (void)_ok3;
+                    _fbl += (_d3 < 1e-06*_r3) ? _ok3 : 0.0;
                     {
                         const double _sel4 = (_d3 <= 1e-14*_r3) ? 1.0 : 0.0;
                         _q3 = _sel4 != 0.0 ? 0.0 : _q3;
@@ -1252,6 +1293,7 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
                             _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                             _m4 = px*px + py*py;
                             _fbl += (_m4 < 1e-14) ? _ok6 : 0.0;
+                            _fbl += (_m4 < 1e-10) ? _ok6 : 0.0;
                             _t1 = (0.3)*s2;
                             _t2 = (0.3)*c2 + 0.35;
                             _c_4 = _t1*py + _t2*px;
@@ -1288,6 +1330,7 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
                             _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                             _m4 = px*px + py*py;
                             _fbl += (_m4 < 1e-14) ? _ok8 : 0.0;
+                            _fbl += (_m4 < 1e-10) ? _ok8 : 0.0;
                             _t1 = (0.3)*s2;
                             _t2 = (0.3)*c2 + 0.35;
                             _c_4 = _t1*py + _t2*px;

@@ -121,12 +121,14 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
+    _pose = T
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
+    _near = False  # the pose is near a double root or a singular configuration (see _refine)
     _C1 = r11
     _S1 = r12
     _t0 = r33*r33
@@ -142,6 +144,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             q3 = _pn2/_pd2
             _d3 = 0.0441 - _e3*_e3
             if (_d3 >= -_grel*0.0441):
+                if (_d3 < 1e-06*0.0441):
+                    _near = True
                 if (_d3 <= 1e-14*0.0441):
                     _q3 = 0.0
                 else:
@@ -158,6 +162,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     if (_m4 < 1e-14):
                         _lc1 = len(_out)
                         for _v4 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                            _near = True
                             c1 = _cos(_v4)
                             s1 = _sin(_v4)
                             _qa1 = _atan2(s1, c1)
@@ -175,6 +180,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             if len(_out) - _lc1 >= 5:
                                 break
                     else:
+                        if (_m4 < 1e-10):
+                            _near = True
                         _n4 = _sqrt(_C4*_C4 + _S4*_S4)
                         if (_n4 > 0.0):
                             c1 = _C4/_n4
@@ -188,6 +195,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             _out += (_qa1, _qa2, q3, _qa4, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)
+    if _near:
+        _out = _refine(_out, _pose, limits)
     return _out
 
 
@@ -270,6 +279,31 @@ def _polish(raw, T, limits, near, tol):
                 break
         else:
             out += q + [mask]
+    return out
+
+
+_NEAR_TOL = 1e-12  # a candidate of a pose near a double root or a singularity is refined to this ...
+_NEAR_STEPS = 8  # ... by at most this many Newton steps, the columns scaled by _NEAR_SCALE (times _HELD_SCALE): the
+# damping (|F|^2 on the scaled Gram matrix) then weighs 1e6 |F|^2 in joint units, so along a (nearly) null direction of a
+# singular configuration the step stays ~0 instead of following rounding noise: the candidate moves the least that
+# reproduces the pose, to the same point in every language
+_NEAR_SCALE = 1e-3
+
+
+def _refine(out, T, limits):
+    """The flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps on
+    the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps) rad off
+    (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is lost."""
+    tgt = _target(_as_pose(T))
+    scale = [_NEAR_SCALE * h for h in _HELD_SCALE]
+    for i in range(0, len(out), N_JOINTS + 1):
+        q = out[i:i + N_JOINTS]
+        p, steps, _ = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale=scale)
+        if steps:
+            err = _max_abs(_task_error(*_pose_jacobian(q), tgt)[0])
+            p = _accept(p, tgt, 0.5 * err, limits)
+            if p is not None:
+                out[i:i + N_JOINTS] = p
     return out
 
 
@@ -584,6 +618,7 @@ def _solve_batch_regular(Ts, check, limits):
         q3 = _pn2/_pd2
         _d3 = -_e3*_e3 + _r3
         _ok3 = _ok2 & (_d3 >= -_grel*_r3)
+        _fb = _fb | _any_branch((_d3 < 1e-06*_r3) & _ok3)
         _if4 = (_d3 <= 1e-14*_r3)
         _q3 = _select(_if4, 0, np.sqrt(_d3))
         _k3 = _BRANCH1
@@ -596,6 +631,7 @@ def _solve_batch_regular(Ts, check, limits):
         _S4 = (-1)*_t1*px + _t2*py
         _t4 = s124*s2
         _fb = _fb | _any_branch((_m4 < 1e-14) & _ok5)
+        _fb = _fb | _any_branch((_m4 < 1e-10) & _ok5)
         _n4 = np.sqrt(_C4*_C4 + _S4*_S4)
         _ok6 = _ok5 & (_n4 > 0)
         c1 = _C4/_n4

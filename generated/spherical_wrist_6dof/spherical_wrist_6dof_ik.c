@@ -773,6 +773,44 @@ int spherical_wrist_6dof_ik_solve_numeric(const double T[16], const double *q0, 
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double spherical_wrist_6dof_ik_held_scale_[SPHERICAL_WRIST_6DOF_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+
+#define SPHERICAL_WRIST_6DOF_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define SPHERICAL_WRIST_6DOF_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define SPHERICAL_WRIST_6DOF_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int spherical_wrist_6dof_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[SPHERICAL_WRIST_6DOF_IK_TARGET_SIZE_], w[SPHERICAL_WRIST_6DOF_IK_N_JOINTS], p[SPHERICAL_WRIST_6DOF_IK_N_JOINTS], out[SPHERICAL_WRIST_6DOF_IK_N_JOINTS];
+    double F[6], rows[6 * SPHERICAL_WRIST_6DOF_IK_N_JOINTS], scale[SPHERICAL_WRIST_6DOF_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    spherical_wrist_6dof_ik_target_(T, tgt);
+    for (j = 0; j < SPHERICAL_WRIST_6DOF_IK_N_JOINTS; ++j) scale[j] = SPHERICAL_WRIST_6DOF_IK_NEAR_SCALE_ * spherical_wrist_6dof_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[SPHERICAL_WRIST_6DOF_IK_N_JOINTS * i];
+        for (j = 0; j < SPHERICAL_WRIST_6DOF_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = spherical_wrist_6dof_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)spherical_wrist_6dof_ik_newton_(p, tgt, scale, SPHERICAL_WRIST_6DOF_IK_NEAR_TOL_, SPHERICAL_WRIST_6DOF_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = spherical_wrist_6dof_ik_error_at_(w, tgt, spherical_wrist_6dof_ik_col_scale_, F, rows, &m, &ok);
+            if (spherical_wrist_6dof_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < SPHERICAL_WRIST_6DOF_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of spherical_wrist_6dof_ik_branches() at joint values q. */
 static double spherical_wrist_6dof_ik_dot3_(const double *a, const double *b)
 {
@@ -953,11 +991,11 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
         const double r32 = _tgt[9];
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
-        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _qh1 = 0.0, _m2 = 0.0, _x2 = 0.0, _v2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t37 = 0.0;
-        double _t38 = 0.0, _t39 = 0.0, _m12 = 0.0, _v12 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
-        double _e17 = 0.0, _r17 = 0.0, _d17 = 0.0, _q17 = 0.0, _k17 = 0.0, c5 = 0.0, s5 = 0.0;
-        double _qa5 = 0.0, _qh2 = 0.0, _m18 = 0.0, _v18 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0;
+        double _qa3 = 0.0, _qh1 = 0.0, _m2 = 0.0, _x2 = 0.0, _v2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
+        double _t37 = 0.0, _t38 = 0.0, _t39 = 0.0, _m12 = 0.0, _v12 = 0.0, c1 = 0.0, s1 = 0.0;
+        double _qa1 = 0.0, _e17 = 0.0, _r17 = 0.0, _d17 = 0.0, _q17 = 0.0, _k17 = 0.0, c5 = 0.0;
+        double s5 = 0.0, _qa5 = 0.0, _qh2 = 0.0, _m18 = 0.0, _v18 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
         double _t33 = 0.0, _t34 = 0.0, _t35 = 0.0, _t36 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0;
         double c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _c_18 = 0.0, _s_18 = 0.0, _n18 = 0.0, _t29 = 0.0;
         double _t30 = 0.0, _t31 = 0.0, _t32 = 0.0, _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t20 = 0.0;
@@ -979,6 +1017,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -_grel*_r1) {
+            if (_d1 < 1e-06*_r1) _near = 1.0;
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -1003,6 +1042,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                 int _li2;
                                 for (_li2 = 0; _li2 < 24; ++_li2) {
                                     _v2 = _lv2[_li2];
+                                    _near = 1.0;
                                     c2 = cos(_v2);
                                     s2 = sin(_v2);
                                     _qa2 = ikgen_atan2_(s2, c2);
@@ -1017,6 +1057,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                             int _li3;
                                             for (_li3 = 0; _li3 < 24; ++_li3) {
                                                 _v12 = _lv3[_li3];
+                                                _near = 1.0;
                                                 c1 = cos(_v12);
                                                 s1 = sin(_v12);
                                                 _qa1 = ikgen_atan2_(s1, c1);
@@ -1024,6 +1065,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                 _r17 = 1.0;
                                                 _d17 = -_e17*_e17 + _r17;
                                                 if (_d17 >= -_grel*_r17) {
+                                                    if (_d17 < 1e-06*_r17) _near = 1.0;
                                                     if (_d17 <= 1e-14*_r17) {
                                                         _q17 = 0.0;
                                                     } else {
@@ -1046,6 +1088,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 24; ++_li5) {
                                                                         _v18 = _lv5[_li5];
+                                                                        _near = 1.0;
                                                                         c6 = cos(_v18);
                                                                         s6 = sin(_v18);
                                                                         _qa6 = ikgen_atan2_(s6, c6);
@@ -1078,6 +1121,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (-_m18 < 1e-10) _near = 1.0;
                                                                 _c_18 = s5*(c1*r21 - r11*s1);
                                                                 _s_18 = -s5*(c1*r22 - r12*s1);
                                                                 _n18 = sqrt(_c_18*_c_18 + _s_18*_s_18);
@@ -1119,6 +1163,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                             }
                                         }
                                     } else {
+                                        if (_m12 < 1e-10) _near = 1.0;
                                         _t20 = -0.4*c2*c3 - 0.5*c2 + (0.4)*s2*s3;
                                         _c_12 = _t20*(-px + (0.1)*r13);
                                         _s_12 = _t20*(-py + (0.1)*r23);
@@ -1131,6 +1176,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                             _r13 = 1.0;
                                             _d13 = -_e13*_e13 + _r13;
                                             if (_d13 >= -_grel*_r13) {
+                                                if (_d13 < 1e-06*_r13) _near = 1.0;
                                                 if (_d13 <= 1e-14*_r13) {
                                                     _q13 = 0.0;
                                                 } else {
@@ -1153,6 +1199,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 24; ++_li7) {
                                                                     _v14 = _lv7[_li7];
+                                                                    _near = 1.0;
                                                                     c6 = cos(_v14);
                                                                     s6 = sin(_v14);
                                                                     _qa6 = ikgen_atan2_(s6, c6);
@@ -1185,6 +1232,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                 }
                                                             }
                                                         } else {
+                                                            if (-_m14 < 1e-10) _near = 1.0;
                                                             _c_14 = s5*(c1*r21 - r11*s1);
                                                             _s_14 = -s5*(c1*r22 - r12*s1);
                                                             _n14 = sqrt(_c_14*_c_14 + _s_14*_s_14);
@@ -1229,12 +1277,14 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                             }
                         }
                     } else {
+                        if (_m2 < 1e-10) _near = 1.0;
                         _e2 = -pz + (0.1)*r33 + 0.4;
                         _a2 = -0.4*s3;
                         _b2 = -0.4*c3 - 0.5;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         if (_d2 >= -_grel*_r2) {
+                            if (_d2 < 1e-06*_r2) _near = 1.0;
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -1259,6 +1309,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                             int _li9;
                                             for (_li9 = 0; _li9 < 24; ++_li9) {
                                                 _v3 = _lv9[_li9];
+                                                _near = 1.0;
                                                 c1 = cos(_v3);
                                                 s1 = sin(_v3);
                                                 _qa1 = ikgen_atan2_(s1, c1);
@@ -1266,6 +1317,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
                                                 if (_d8 >= -_grel*_r8) {
+                                                    if (_d8 < 1e-06*_r8) _near = 1.0;
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -1288,6 +1340,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     int _li11;
                                                                     for (_li11 = 0; _li11 < 24; ++_li11) {
                                                                         _v9 = _lv11[_li11];
+                                                                        _near = 1.0;
                                                                         c6 = cos(_v9);
                                                                         s6 = sin(_v9);
                                                                         _qa6 = ikgen_atan2_(s6, c6);
@@ -1320,6 +1373,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (-_m9 < 1e-10) _near = 1.0;
                                                                 _c_9 = s5*(c1*r21 - r11*s1);
                                                                 _s_9 = -s5*(c1*r22 - r12*s1);
                                                                 _n9 = sqrt(_c_9*_c_9 + _s_9*_s_9);
@@ -1361,6 +1415,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                             }
                                         }
                                     } else {
+                                        if (_m3 < 1e-10) _near = 1.0;
                                         _t0 = -0.4*c2*c3 - 0.5*c2 + (0.4)*s2*s3;
                                         _c_3 = _t0*(-px + (0.1)*r13);
                                         _s_3 = _t0*(-py + (0.1)*r23);
@@ -1373,6 +1428,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
                                             if (_d4 >= -_grel*_r4) {
+                                                if (_d4 < 1e-06*_r4) _near = 1.0;
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {
@@ -1395,6 +1451,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                 int _li13;
                                                                 for (_li13 = 0; _li13 < 24; ++_li13) {
                                                                     _v5 = _lv13[_li13];
+                                                                    _near = 1.0;
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
                                                                     _qa6 = ikgen_atan2_(s6, c6);
@@ -1427,6 +1484,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                                                                 }
                                                             }
                                                         } else {
+                                                            if (-_m5 < 1e-10) _near = 1.0;
                                                             _c_5 = s5*(c1*r21 - r11*s1);
                                                             _s_5 = -s5*(c1*r22 - r12*s1);
                                                             _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -1473,6 +1531,7 @@ static int spherical_wrist_6dof_ik_raw_(const double *_pose, int _check, int _li
                 }
             }
         }
+        if (_near != 0.0) _cnt = spherical_wrist_6dof_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1522,8 +1581,6 @@ void spherical_wrist_6dof_ik_default_options(spherical_wrist_6dof_ik_options *op
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double spherical_wrist_6dof_ik_held_scale_[SPHERICAL_WRIST_6DOF_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 #define SPHERICAL_WRIST_6DOF_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define SPHERICAL_WRIST_6DOF_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define SPHERICAL_WRIST_6DOF_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1780,6 +1837,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
         {
             const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
             (void)_ok1;
+            _fbl += (_d1 < 1e-06*_r1) ? _ok1 : 0.0;
             {
                 const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
                 _q1 = _sel2 != 0.0 ? 0.0 : _q1;
@@ -1800,6 +1858,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
                     _m2 = (0.4)*c3 + 0.41;
                     _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
+                    _fbl += (_m2 < 1e-10) ? _ok4 : 0.0;
                     _e2 = -pz + (0.1)*r33 + 0.4;
                     _a2 = -0.4*s3;
                     _b2 = -0.4*c3 - 0.5;
@@ -1808,6 +1867,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                     {
                         const double _ok5 = (_d2 >= -_grel*_r2) ? _ok4 : 0.0;
                         (void)_ok5;
+                        _fbl += (_d2 < 1e-06*_r2) ? _ok5 : 0.0;
                         {
                             const double _sel6 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                             _q2 = _sel6 != 0.0 ? 0.0 : _q2;
@@ -1830,6 +1890,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                 _t19 = c2*s2*s3;
                                 _m3 = (0.32)*_t17*_t18 + (0.4)*_t17*c3 + (0.09)*_t17 - 0.16*_t18 - 0.32*_t19*c3 - 0.4*_t19 + 0.16;
                                 _fbl += (_m3 < 1e-14) ? _ok8 : 0.0;
+                                _fbl += (_m3 < 1e-10) ? _ok8 : 0.0;
                                 _t0 = -0.4*c2*c3 - 0.5*c2 + (0.4)*s2*s3;
                                 _c_3 = _t0*(-px + (0.1)*r13);
                                 _s_3 = _t0*(-py + (0.1)*r23);
@@ -1846,6 +1907,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                     {
                                         const double _ok10 = (_d4 >= -_grel*_r4) ? _ok9 : 0.0;
                                         (void)_ok10;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok10 : 0.0;
                                         {
                                             const double _sel11 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel11 != 0.0 ? 0.0 : _q4;
@@ -1866,6 +1928,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok13 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok13 : 0.0;
                                                 _c_5 = s5*(c1*r21 - r11*s1);
                                                 _s_5 = -s5*(c1*r22 - r12*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -1910,6 +1973,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok16 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok16 : 0.0;
                                                 _c_5 = s5*(c1*r21 - r11*s1);
                                                 _s_5 = -s5*(c1*r22 - r12*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -1960,6 +2024,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                 _t19 = c2*s2*s3;
                                 _m3 = (0.32)*_t17*_t18 + (0.4)*_t17*c3 + (0.09)*_t17 - 0.16*_t18 - 0.32*_t19*c3 - 0.4*_t19 + 0.16;
                                 _fbl += (_m3 < 1e-14) ? _ok19 : 0.0;
+                                _fbl += (_m3 < 1e-10) ? _ok19 : 0.0;
                                 _t0 = -0.4*c2*c3 - 0.5*c2 + (0.4)*s2*s3;
                                 _c_3 = _t0*(-px + (0.1)*r13);
                                 _s_3 = _t0*(-py + (0.1)*r23);
@@ -1976,6 +2041,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                     {
                                         const double _ok21 = (_d4 >= -_grel*_r4) ? _ok20 : 0.0;
                                         (void)_ok21;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok21 : 0.0;
                                         {
                                             const double _sel22 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel22 != 0.0 ? 0.0 : _q4;
@@ -1996,6 +2062,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok24 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok24 : 0.0;
                                                 _c_5 = s5*(c1*r21 - r11*s1);
                                                 _s_5 = -s5*(c1*r22 - r12*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -2040,6 +2107,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok27 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok27 : 0.0;
                                                 _c_5 = s5*(c1*r21 - r11*s1);
                                                 _s_5 = -s5*(c1*r22 - r12*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -2091,6 +2159,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                     _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
                     _m2 = (0.4)*c3 + 0.41;
                     _fbl += (_m2 < 1e-14) ? _ok30 : 0.0;
+                    _fbl += (_m2 < 1e-10) ? _ok30 : 0.0;
                     _e2 = -pz + (0.1)*r33 + 0.4;
                     _a2 = -0.4*s3;
                     _b2 = -0.4*c3 - 0.5;
@@ -2099,6 +2168,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                     {
                         const double _ok31 = (_d2 >= -_grel*_r2) ? _ok30 : 0.0;
                         (void)_ok31;
+                        _fbl += (_d2 < 1e-06*_r2) ? _ok31 : 0.0;
                         {
                             const double _sel32 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                             _q2 = _sel32 != 0.0 ? 0.0 : _q2;
@@ -2121,6 +2191,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                 _t19 = c2*s2*s3;
                                 _m3 = (0.32)*_t17*_t18 + (0.4)*_t17*c3 + (0.09)*_t17 - 0.16*_t18 - 0.32*_t19*c3 - 0.4*_t19 + 0.16;
                                 _fbl += (_m3 < 1e-14) ? _ok34 : 0.0;
+                                _fbl += (_m3 < 1e-10) ? _ok34 : 0.0;
                                 _t0 = -0.4*c2*c3 - 0.5*c2 + (0.4)*s2*s3;
                                 _c_3 = _t0*(-px + (0.1)*r13);
                                 _s_3 = _t0*(-py + (0.1)*r23);
@@ -2137,6 +2208,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                     {
                                         const double _ok36 = (_d4 >= -_grel*_r4) ? _ok35 : 0.0;
                                         (void)_ok36;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok36 : 0.0;
                                         {
                                             const double _sel37 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel37 != 0.0 ? 0.0 : _q4;
@@ -2157,6 +2229,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok39 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok39 : 0.0;
                                                 _c_5 = s5*(c1*r21 - r11*s1);
                                                 _s_5 = -s5*(c1*r22 - r12*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -2201,6 +2274,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok42 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok42 : 0.0;
                                                 _c_5 = s5*(c1*r21 - r11*s1);
                                                 _s_5 = -s5*(c1*r22 - r12*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -2251,6 +2325,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                 _t19 = c2*s2*s3;
                                 _m3 = (0.32)*_t17*_t18 + (0.4)*_t17*c3 + (0.09)*_t17 - 0.16*_t18 - 0.32*_t19*c3 - 0.4*_t19 + 0.16;
                                 _fbl += (_m3 < 1e-14) ? _ok45 : 0.0;
+                                _fbl += (_m3 < 1e-10) ? _ok45 : 0.0;
                                 _t0 = -0.4*c2*c3 - 0.5*c2 + (0.4)*s2*s3;
                                 _c_3 = _t0*(-px + (0.1)*r13);
                                 _s_3 = _t0*(-py + (0.1)*r23);
@@ -2267,6 +2342,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                     {
                                         const double _ok47 = (_d4 >= -_grel*_r4) ? _ok46 : 0.0;
                                         (void)_ok47;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok47 : 0.0;
                                         {
                                             const double _sel48 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel48 != 0.0 ? 0.0 : _q4;
@@ -2287,6 +2363,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok50 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok50 : 0.0;
                                                 _c_5 = s5*(c1*r21 - r11*s1);
                                                 _s_5 = -s5*(c1*r22 - r12*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -2331,6 +2408,7 @@ static void spherical_wrist_6dof_ik_simd_kernel_(const double *_tg, double *_out
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok53 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok53 : 0.0;
                                                 _c_5 = s5*(c1*r21 - r11*s1);
                                                 _s_5 = -s5*(c1*r22 - r12*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);

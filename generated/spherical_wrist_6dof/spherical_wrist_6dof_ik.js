@@ -303,6 +303,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
+    let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _e1, _r1, _e2, _r4, _d1, _q1, _k1, c3, s3, _qa3, _m2, _a2, _b2, _r2, _t18, _h0, _x2, _lc1, _v2;
     let c2, s2, _qa2, _t37, _t38, _t39, _m12, _lc2, _v12, c1, s1, _qa1, _e17, _r17, _d17, _q17, _k17, c5;
     let s5, _qa5, _m18, _lc3, _v18, c6, s6, _qa6, _t33, _t34, _t35, _t36, _C20, _S20, _n20, c4, s4, _qa4;
@@ -318,6 +319,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     _r4 = 1;
     _d1 = -_e1*_e1 + _r1;
     if ((_d1 >= -_grel*_r1)) {
+        if ((_d1 < 1e-06*_r1)) _near = true;
         if ((_d1 <= 1e-14*_r1)) {
             _q1 = 0;
         } else {
@@ -338,6 +340,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                 if ((_x2*_x2 <= 1e-12)) {
                     _lc1 = _out.length;
                     for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                        _near = true;
                         c2 = Math.cos(_v2);
                         s2 = Math.sin(_v2);
                         _qa2 = Math.atan2(s2, c2);
@@ -348,6 +351,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if ((_m12 < 1e-14)) {
                             _lc2 = _out.length;
                             for (_v12 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                _near = true;
                                 c1 = Math.cos(_v12);
                                 s1 = Math.sin(_v12);
                                 _qa1 = Math.atan2(s1, c1);
@@ -355,6 +359,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r17 = 1;
                                 _d17 = -_e17*_e17 + _r17;
                                 if ((_d17 >= -_grel*_r17)) {
+                                    if ((_d17 < 1e-06*_r17)) _near = true;
                                     if ((_d17 <= 1e-14*_r17)) {
                                         _q17 = 0;
                                     } else {
@@ -368,6 +373,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((-_m18 < 1e-14)) {
                                             _lc3 = _out.length;
                                             for (_v18 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                                _near = true;
                                                 c6 = Math.cos(_v18);
                                                 s6 = Math.sin(_v18);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -389,6 +395,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc3 >= 7) break;  // every branch found
                                             }
                                         } else {
+                                            if ((-_m18 < 1e-10)) _near = true;
                                             _C18 = s5*(c1*r21 - r11*s1);
                                             _S18 = -s5*(c1*r22 - r12*s1);
                                             _n18 = Math.sqrt(_C18*_C18 + _S18*_S18);
@@ -418,6 +425,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc2 >= 14) break;  // every branch found
                             }
                         } else {
+                            if ((_m12 < 1e-10)) _near = true;
                             _t20 = -0.4*c2*c3 - 0.5*c2 + (0.4)*s2*s3;
                             _C12 = _t20*(-px + (0.1)*r13);
                             _S12 = _t20*(-py + (0.1)*r23);
@@ -430,6 +438,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r13 = 1;
                                 _d13 = -_e13*_e13 + _r13;
                                 if ((_d13 >= -_grel*_r13)) {
+                                    if ((_d13 < 1e-06*_r13)) _near = true;
                                     if ((_d13 <= 1e-14*_r13)) {
                                         _q13 = 0;
                                     } else {
@@ -443,6 +452,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((-_m14 < 1e-14)) {
                                             _lc4 = _out.length;
                                             for (_v14 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                                _near = true;
                                                 c6 = Math.cos(_v14);
                                                 s6 = Math.sin(_v14);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -464,6 +474,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc4 >= 7) break;  // every branch found
                                             }
                                         } else {
+                                            if ((-_m14 < 1e-10)) _near = true;
                                             _C14 = s5*(c1*r21 - r11*s1);
                                             _S14 = -s5*(c1*r22 - r12*s1);
                                             _n14 = Math.sqrt(_C14*_C14 + _S14*_S14);
@@ -496,8 +507,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                     }
                 }
             } else {
+                if ((_m2 < 1e-10)) _near = true;
                 _d2 = -_e2*_e2 + _r2;
                 if ((_d2 >= -_grel*_r2)) {
+                    if ((_d2 < 1e-06*_r2)) _near = true;
                     if ((_d2 <= 1e-14*_r2)) {
                         _q2 = 0;
                     } else {
@@ -518,6 +531,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if ((_m3 < 1e-14)) {
                             _lc5 = _out.length;
                             for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                _near = true;
                                 c1 = Math.cos(_v3);
                                 s1 = Math.sin(_v3);
                                 _qa1 = Math.atan2(s1, c1);
@@ -525,6 +539,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r8 = 1;
                                 _d8 = -_e8*_e8 + _r8;
                                 if ((_d8 >= -_grel*_r8)) {
+                                    if ((_d8 < 1e-06*_r8)) _near = true;
                                     if ((_d8 <= 1e-14*_r8)) {
                                         _q8 = 0;
                                     } else {
@@ -538,6 +553,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((-_m9 < 1e-14)) {
                                             _lc6 = _out.length;
                                             for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                                _near = true;
                                                 c6 = Math.cos(_v9);
                                                 s6 = Math.sin(_v9);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -559,6 +575,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc6 >= 7) break;  // every branch found
                                             }
                                         } else {
+                                            if ((-_m9 < 1e-10)) _near = true;
                                             _C9 = s5*(c1*r21 - r11*s1);
                                             _S9 = -s5*(c1*r22 - r12*s1);
                                             _n9 = Math.sqrt(_C9*_C9 + _S9*_S9);
@@ -588,6 +605,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc5 >= 14) break;  // every branch found
                             }
                         } else {
+                            if ((_m3 < 1e-10)) _near = true;
                             _n3 = Math.sqrt(_C3*_C3 + _S3*_S3);
                             if ((_n3 > 0)) {
                                 c1 = _C3/_n3;
@@ -598,6 +616,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _h1 = c1*r21 + (-1)*r11*s1;
                                 _h2 = c1*r22 + (-1)*r12*s1;
                                 if ((_d4 >= -_grel*_r4)) {
+                                    if ((_d4 < 1e-06*_r4)) _near = true;
                                     if ((_d4 <= 1e-14*_r4)) {
                                         _q4 = 0;
                                     } else {
@@ -613,6 +632,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((-_m5 < 1e-14)) {
                                             _lc7 = _out.length;
                                             for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                                _near = true;
                                                 c6 = Math.cos(_v5);
                                                 s6 = Math.sin(_v5);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -634,6 +654,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc7 >= 7) break;  // every branch found
                                             }
                                         } else {
+                                            if ((-_m5 < 1e-10)) _near = true;
                                             _n5 = Math.sqrt(_C5*_C5 + _S5*_S5);
                                             if ((_n5 > 0)) {
                                                 c6 = _C5/_n5;
@@ -663,7 +684,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             }
         }
     }
-    return _out;
+    return _near ? _refine(_out, T, limits) : _out;
 }
 
 const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
@@ -692,6 +713,28 @@ function _one_solution(a, b, tgt) {
     if (worst >= _SAME_FLAT || _accept(b.map((v, j) => v + 0.5 * d[j]), tgt, _POLISH_ACCEPT, false) === null) return 0;
     const err = [a, b].map((x) => _max_abs(_task_error(..._pose_jacobian(x), tgt)[0]));
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
+}
+
+const _NEAR_TOL = 1e-12;  // a candidate of a pose near a double root or a singularity is refined to this ...
+const _NEAR_STEPS = 8;  // ... by at most this many Newton steps, the columns scaled by this times _HELD_SCALE: see
+const _NEAR_SCALE = 1e-3;  // the Python module's _NEAR_SCALE (along a null direction of a singular configuration the step stays ~0)
+
+function _refine(out, T, limits) {
+    // the flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps
+    // on the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps)
+    // rad off (pose errors 1e-9..1e-7); a candidate is only replaced by a better one within the limits
+    const tgt = _target(_as_pose(T));
+    const scale = _HELD_SCALE.map((h) => _NEAR_SCALE * h);
+    for (let i = 0; i < out.length; i += N_JOINTS + 1) {
+        const q = out.slice(i, i + N_JOINTS);
+        const res = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale);
+        if (res[1] > 0) {
+            const err = _max_abs(_task_error(..._pose_jacobian(q), tgt)[0]);
+            const p = _accept(res[0], tgt, 0.5 * err, limits);
+            if (p !== null) for (let j = 0; j < N_JOINTS; ++j) out[i + j] = p[j];
+        }
+    }
+    return out;
 }
 
 function _polish(raw, T, limits, near, tol) {

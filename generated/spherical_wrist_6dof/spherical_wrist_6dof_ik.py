@@ -154,16 +154,20 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
+    _pose = T
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
+    _near = False  # the pose is near a double root or a singular configuration (see _refine)
     _e1 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + pz*pz - 0.2*pz*r33 - 0.8*pz + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 + (0.08)*r33 - 0.25
     _e2 = (0.1)*r33 - pz + 0.4
     _d1 = 0.16 - _e1*_e1
     if (_d1 >= -_grel*0.16):
+        if (_d1 < 1e-06*0.16):
+            _near = True
         if (_d1 <= 1e-14*0.16):
             _q1 = 0.0
         else:
@@ -183,6 +187,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 if (_x2*_x2 <= 1e-12):
                     _lc1 = len(_out)
                     for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                        _near = True
                         c2 = _cos(_v2)
                         s2 = _sin(_v2)
                         _qa2 = _atan2(s2, c2)
@@ -193,12 +198,15 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if (_m12 < 1e-14):
                             _lc2 = len(_out)
                             for _v12 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                _near = True
                                 c1 = _cos(_v12)
                                 s1 = _sin(_v12)
                                 _qa1 = _atan2(s1, c1)
                                 _e17 = c1*r23 - r13*s1
                                 _d17 = 1.0 - _e17*_e17
                                 if (_d17 >= -_grel):
+                                    if (_d17 < 1e-06):
+                                        _near = True
                                     if (_d17 <= 1e-14):
                                         _q17 = 0.0
                                     else:
@@ -211,6 +219,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (-_m18 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v18 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                                _near = True
                                                 c6 = _cos(_v18)
                                                 s6 = _sin(_v18)
                                                 _qa6 = _atan2(s6, c6)
@@ -233,6 +242,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc3 >= 7:
                                                     break
                                         else:
+                                            if (-_m18 < 1e-10):
+                                                _near = True
                                             _C18 = s5*(c1*r21 - r11*s1)
                                             _S18 = -s5*(c1*r22 - r12*s1)
                                             _n18 = _sqrt(_C18*_C18 + _S18*_S18)
@@ -259,6 +270,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if len(_out) - _lc2 >= 14:
                                     break
                         else:
+                            if (_m12 < 1e-10):
+                                _near = True
                             _t20 = -0.4*c2*c3 - 0.5*c2 + (0.4)*s2*s3
                             _C12 = _t20*((0.1)*r13 - px)
                             _S12 = _t20*((0.1)*r23 - py)
@@ -270,6 +283,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _e13 = c1*r23 - r13*s1
                                 _d13 = 1.0 - _e13*_e13
                                 if (_d13 >= -_grel):
+                                    if (_d13 < 1e-06):
+                                        _near = True
                                     if (_d13 <= 1e-14):
                                         _q13 = 0.0
                                     else:
@@ -282,6 +297,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (-_m14 < 1e-14):
                                             _lc4 = len(_out)
                                             for _v14 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                                _near = True
                                                 c6 = _cos(_v14)
                                                 s6 = _sin(_v14)
                                                 _qa6 = _atan2(s6, c6)
@@ -304,6 +320,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc4 >= 7:
                                                     break
                                         else:
+                                            if (-_m14 < 1e-10):
+                                                _near = True
                                             _C14 = s5*(c1*r21 - r11*s1)
                                             _S14 = -s5*(c1*r22 - r12*s1)
                                             _n14 = _sqrt(_C14*_C14 + _S14*_S14)
@@ -330,8 +348,12 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if len(_out) - _lc1 >= 14:
                             break
             else:
+                if (_m2 < 1e-10):
+                    _near = True
                 _d2 = _r2 - _e2*_e2
                 if (_d2 >= -_grel*_r2):
+                    if (_d2 < 1e-06*_r2):
+                        _near = True
                     if (_d2 <= 1e-14*_r2):
                         _q2 = 0.0
                     else:
@@ -351,12 +373,15 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if (_m3 < 1e-14):
                             _lc5 = len(_out)
                             for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                _near = True
                                 c1 = _cos(_v3)
                                 s1 = _sin(_v3)
                                 _qa1 = _atan2(s1, c1)
                                 _e8 = c1*r23 - r13*s1
                                 _d8 = 1.0 - _e8*_e8
                                 if (_d8 >= -_grel):
+                                    if (_d8 < 1e-06):
+                                        _near = True
                                     if (_d8 <= 1e-14):
                                         _q8 = 0.0
                                     else:
@@ -369,6 +394,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (-_m9 < 1e-14):
                                             _lc6 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                                _near = True
                                                 c6 = _cos(_v9)
                                                 s6 = _sin(_v9)
                                                 _qa6 = _atan2(s6, c6)
@@ -391,6 +417,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc6 >= 7:
                                                     break
                                         else:
+                                            if (-_m9 < 1e-10):
+                                                _near = True
                                             _C9 = s5*(c1*r21 - r11*s1)
                                             _S9 = -s5*(c1*r22 - r12*s1)
                                             _n9 = _sqrt(_C9*_C9 + _S9*_S9)
@@ -417,6 +445,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if len(_out) - _lc5 >= 14:
                                     break
                         else:
+                            if (_m3 < 1e-10):
+                                _near = True
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
                             if (_n3 > 0.0):
                                 c1 = _C3/_n3
@@ -427,6 +457,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _h1 = c1*r21 - r11*s1
                                 _h2 = c1*r22 - r12*s1
                                 if (_d4 >= -_grel):
+                                    if (_d4 < 1e-06):
+                                        _near = True
                                     if (_d4 <= 1e-14):
                                         _q4 = 0.0
                                     else:
@@ -441,6 +473,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         if (-_m5 < 1e-14):
                                             _lc7 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                                _near = True
                                                 c6 = _cos(_v5)
                                                 s6 = _sin(_v5)
                                                 _qa6 = _atan2(s6, c6)
@@ -463,6 +496,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 if len(_out) - _lc7 >= 7:
                                                     break
                                         else:
+                                            if (-_m5 < 1e-10):
+                                                _near = True
                                             _n5 = _sqrt(_C5*_C5 + _S5*_S5)
                                             if (_n5 > 0.0):
                                                 c6 = _C5/_n5
@@ -480,6 +515,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)
+    if _near:
+        _out = _refine(_out, _pose, limits)
     return _out
 
 
@@ -561,6 +598,31 @@ def _polish(raw, T, limits, near, tol):
                 break
         else:
             out += q + [mask]
+    return out
+
+
+_NEAR_TOL = 1e-12  # a candidate of a pose near a double root or a singularity is refined to this ...
+_NEAR_STEPS = 8  # ... by at most this many Newton steps, the columns scaled by _NEAR_SCALE (times _HELD_SCALE): the
+# damping (|F|^2 on the scaled Gram matrix) then weighs 1e6 |F|^2 in joint units, so along a (nearly) null direction of a
+# singular configuration the step stays ~0 instead of following rounding noise: the candidate moves the least that
+# reproduces the pose, to the same point in every language
+_NEAR_SCALE = 1e-3
+
+
+def _refine(out, T, limits):
+    """The flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps on
+    the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps) rad off
+    (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is lost."""
+    tgt = _target(_as_pose(T))
+    scale = [_NEAR_SCALE * h for h in _HELD_SCALE]
+    for i in range(0, len(out), N_JOINTS + 1):
+        q = out[i:i + N_JOINTS]
+        p, steps, _ = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale=scale)
+        if steps:
+            err = _max_abs(_task_error(*_pose_jacobian(q), tgt)[0])
+            p = _accept(p, tgt, 0.5 * err, limits)
+            if p is not None:
+                out[i:i + N_JOINTS] = p
     return out
 
 
@@ -919,6 +981,7 @@ def _solve_batch_regular(Ts, check, limits):
         _r4 = 1
         _d1 = -_e1*_e1 + _r1
         _ok1 = _ok & (_d1 >= -_grel*_r1)
+        _fb = _fb | _any_branch((_d1 < 1e-06*_r1) & _ok1)
         _if2 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if2, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -932,8 +995,10 @@ def _solve_batch_regular(Ts, check, limits):
         _t18 = c3*c3
         _h0 = -0.16*_t18
         _fb = _fb | _any_branch((_m2 < 1e-14) & _ok3)
+        _fb = _fb | _any_branch((_m2 < 1e-10) & _ok3)
         _d2 = -_e2*_e2 + _r2
         _ok4 = _ok3 & (_d2 >= -_grel*_r2)
+        _fb = _fb | _any_branch((_d2 < 1e-06*_r2) & _ok4)
         _if5 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if5, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -949,6 +1014,7 @@ def _solve_batch_regular(Ts, check, limits):
         _t1 = (-1)*c2*c3 + s2*s3
         _t3 = c2*s3 + c3*s2
         _fb = _fb | _any_branch((_m3 < 1e-14) & _ok6)
+        _fb = _fb | _any_branch((_m3 < 1e-10) & _ok6)
         _n3 = np.sqrt(_C3*_C3 + _S3*_S3)
         _ok7 = _ok6 & (_n3 > 0)
         c1 = _C3/_n3
@@ -958,6 +1024,7 @@ def _solve_batch_regular(Ts, check, limits):
         _h1 = c1*r21 + (-1)*r11*s1
         _h2 = c1*r22 + (-1)*r12*s1
         _ok8 = _ok7 & (_d4 >= -_grel*_r4)
+        _fb = _fb | _any_branch((_d4 < 1e-06*_r4) & _ok8)
         _if9 = (_d4 <= 1e-14*_r4)
         _q4 = _select(_if9, 0, np.sqrt(_d4))
         _k4 = _BRANCH3
@@ -968,6 +1035,7 @@ def _solve_batch_regular(Ts, check, limits):
         _C5 = _h1*s5
         _S5 = (-1)*_h2*s5
         _fb = _fb | _any_branch((-_m5 < 1e-14) & _ok10)
+        _fb = _fb | _any_branch((-_m5 < 1e-10) & _ok10)
         _n5 = np.sqrt(_C5*_C5 + _S5*_S5)
         _ok11 = _ok10 & (_n5 > 0)
         c6 = _C5/_n5

@@ -781,6 +781,44 @@ int spherical_wrist_offset_ik_solve_numeric(const double T[16], const double *q0
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double spherical_wrist_offset_ik_held_scale_[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+
+#define SPHERICAL_WRIST_OFFSET_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define SPHERICAL_WRIST_OFFSET_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define SPHERICAL_WRIST_OFFSET_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int spherical_wrist_offset_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[SPHERICAL_WRIST_OFFSET_IK_TARGET_SIZE_], w[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS], p[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS], out[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS];
+    double F[6], rows[6 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS], scale[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    spherical_wrist_offset_ik_target_(T, tgt);
+    for (j = 0; j < SPHERICAL_WRIST_OFFSET_IK_N_JOINTS; ++j) scale[j] = SPHERICAL_WRIST_OFFSET_IK_NEAR_SCALE_ * spherical_wrist_offset_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * i];
+        for (j = 0; j < SPHERICAL_WRIST_OFFSET_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = spherical_wrist_offset_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)spherical_wrist_offset_ik_newton_(p, tgt, scale, SPHERICAL_WRIST_OFFSET_IK_NEAR_TOL_, SPHERICAL_WRIST_OFFSET_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = spherical_wrist_offset_ik_error_at_(w, tgt, spherical_wrist_offset_ik_col_scale_, F, rows, &m, &ok);
+            if (spherical_wrist_offset_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < SPHERICAL_WRIST_OFFSET_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of spherical_wrist_offset_ik_branches() at joint values q. */
 static double spherical_wrist_offset_ik_dot3_(const double *a, const double *b)
 {
@@ -982,25 +1020,26 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
         const double r32 = _tgt[9];
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
-        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _t17 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0;
-        double _q8 = 0.0, _k8 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m9 = 0.0, _v9 = 0.0;
-        double c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t29 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0;
-        double c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t21 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0;
-        double _t25 = 0.0, _t26 = 0.0, _t27 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t28 = 0.0;
-        double _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
-        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _e4 = 0.0;
-        double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh2 = 0.0, _m5 = 0.0, _v5 = 0.0, _t16 = 0.0;
-        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t8 = 0.0, _t9 = 0.0, _t10 = 0.0, _t11 = 0.0;
-        double _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t15 = 0.0;
-        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0;
+        double _qa3 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0;
+        double _qa2 = 0.0, _t17 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _e8 = 0.0, _r8 = 0.0;
+        double _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m9 = 0.0;
+        double _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t29 = 0.0, _c_11 = 0.0, _s_11 = 0.0;
+        double _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t21 = 0.0, _t22 = 0.0, _t23 = 0.0;
+        double _t24 = 0.0, _t25 = 0.0, _t26 = 0.0, _t27 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0;
+        double _t28 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0;
+        double _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0;
+        double _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh2 = 0.0, _m5 = 0.0, _v5 = 0.0;
+        double _t16 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t8 = 0.0, _t9 = 0.0, _t10 = 0.0;
+        double _t11 = 0.0, _t12 = 0.0, _t13 = 0.0, _t14 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
+        double _t15 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*px - 0.2*px*r13 + py*py - 0.2*py*r23 + pz*pz - 0.2*pz*r33 - 0.8*pz + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 + (0.08)*r33 - 0.2725;
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -_grel*_r1) {
+            if (_d1 < 1e-06*_r1) _near = 1.0;
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -1018,12 +1057,14 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                     if (_m2 < 1e-14) {
                         /* no solution in this case */
                     } else {
+                        if (_m2 < 1e-10) _near = 1.0;
                         _e2 = 0.15;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         if (_d2 >= -_grel*_r2) {
+                            if (_d2 < 1e-06*_r2) _near = 1.0;
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -1045,6 +1086,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                             int _li3;
                                             for (_li3 = 0; _li3 < 24; ++_li3) {
                                                 _v3 = _lv3[_li3];
+                                                _near = 1.0;
                                                 c2 = cos(_v3);
                                                 s2 = sin(_v3);
                                                 _qa2 = ikgen_atan2_(s2, c2);
@@ -1056,6 +1098,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
                                                 if (_d8 >= -_grel*_r8) {
+                                                    if (_d8 < 1e-06*_r8) _near = 1.0;
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -1078,6 +1121,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 24; ++_li5) {
                                                                         _v9 = _lv5[_li5];
+                                                                        _near = 1.0;
                                                                         c6 = cos(_v9);
                                                                         s6 = sin(_v9);
                                                                         _qa6 = ikgen_atan2_(s6, c6);
@@ -1107,6 +1151,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (-_m9 < 1e-10) _near = 1.0;
                                                                 _t21 = s2*s3;
                                                                 _t22 = c1*r11;
                                                                 _t23 = c2*s3;
@@ -1152,6 +1197,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                             }
                                         }
                                     } else {
+                                        if (-_m3 < 1e-10) _near = 1.0;
                                         _t0 = -pz + (0.1)*r33 + 0.4;
                                         _t1 = (0.4)*c3;
                                         _t2 = -0.4*s3 - 0.5;
@@ -1171,6 +1217,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
                                             if (_d4 >= -_grel*_r4) {
+                                                if (_d4 < 1e-06*_r4) _near = 1.0;
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {
@@ -1193,6 +1240,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 24; ++_li7) {
                                                                     _v5 = _lv7[_li7];
+                                                                    _near = 1.0;
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
                                                                     _qa6 = ikgen_atan2_(s6, c6);
@@ -1222,6 +1270,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                 }
                                                             }
                                                         } else {
+                                                            if (-_m5 < 1e-10) _near = 1.0;
                                                             _t8 = s2*s3;
                                                             _t9 = c1*r11;
                                                             _t10 = c2*s3;
@@ -1272,6 +1321,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                 }
             }
         }
+        if (_near != 0.0) _cnt = spherical_wrist_offset_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1321,8 +1371,6 @@ void spherical_wrist_offset_ik_default_options(spherical_wrist_offset_ik_options
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double spherical_wrist_offset_ik_held_scale_[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 #define SPHERICAL_WRIST_OFFSET_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define SPHERICAL_WRIST_OFFSET_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define SPHERICAL_WRIST_OFFSET_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1579,6 +1627,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
         {
             const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
             (void)_ok1;
+            _fbl += (_d1 < 1e-06*_r1) ? _ok1 : 0.0;
             {
                 const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
                 _q1 = _sel2 != 0.0 ? 0.0 : _q1;
@@ -1600,6 +1649,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                     {
                         const double _ok5 = (_m2 < 1e-14) ? 0.0 : _ok4;
                         (void)_ok5;
+                        _fbl += (_m2 < 1e-10) ? _ok5 : 0.0;
                         _e2 = 0.15;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
@@ -1608,6 +1658,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                         {
                             const double _ok6 = (_d2 >= -_grel*_r2) ? _ok5 : 0.0;
                             (void)_ok6;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok6 : 0.0;
                             {
                                 const double _sel7 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel7 != 0.0 ? 0.0 : _q2;
@@ -1627,6 +1678,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
                                     _fbl += (-_m3 < 1e-14) ? _ok9 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok9 : 0.0;
                                     _t0 = -pz + (0.1)*r33 + 0.4;
                                     _t1 = (0.4)*c3;
                                     _t2 = -0.4*s3 - 0.5;
@@ -1650,6 +1702,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         {
                                             const double _ok11 = (_d4 >= -_grel*_r4) ? _ok10 : 0.0;
                                             (void)_ok11;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok11 : 0.0;
                                             {
                                                 const double _sel12 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel12 != 0.0 ? 0.0 : _q4;
@@ -1670,6 +1723,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok14 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok14 : 0.0;
                                                     _t8 = s2*s3;
                                                     _t9 = c1*r11;
                                                     _t10 = c2*s3;
@@ -1718,6 +1772,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok17 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok17 : 0.0;
                                                     _t8 = s2*s3;
                                                     _t9 = c1*r11;
                                                     _t10 = c2*s3;
@@ -1769,6 +1824,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
                                     _fbl += (-_m3 < 1e-14) ? _ok20 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok20 : 0.0;
                                     _t0 = -pz + (0.1)*r33 + 0.4;
                                     _t1 = (0.4)*c3;
                                     _t2 = -0.4*s3 - 0.5;
@@ -1792,6 +1848,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         {
                                             const double _ok22 = (_d4 >= -_grel*_r4) ? _ok21 : 0.0;
                                             (void)_ok22;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok22 : 0.0;
                                             {
                                                 const double _sel23 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel23 != 0.0 ? 0.0 : _q4;
@@ -1812,6 +1869,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok25 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok25 : 0.0;
                                                     _t8 = s2*s3;
                                                     _t9 = c1*r11;
                                                     _t10 = c2*s3;
@@ -1860,6 +1918,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok28 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok28 : 0.0;
                                                     _t8 = s2*s3;
                                                     _t9 = c1*r11;
                                                     _t10 = c2*s3;
@@ -1917,6 +1976,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                     {
                         const double _ok32 = (_m2 < 1e-14) ? 0.0 : _ok31;
                         (void)_ok32;
+                        _fbl += (_m2 < 1e-10) ? _ok32 : 0.0;
                         _e2 = 0.15;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
@@ -1925,6 +1985,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                         {
                             const double _ok33 = (_d2 >= -_grel*_r2) ? _ok32 : 0.0;
                             (void)_ok33;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok33 : 0.0;
                             {
                                 const double _sel34 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel34 != 0.0 ? 0.0 : _q2;
@@ -1944,6 +2005,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
                                     _fbl += (-_m3 < 1e-14) ? _ok36 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok36 : 0.0;
                                     _t0 = -pz + (0.1)*r33 + 0.4;
                                     _t1 = (0.4)*c3;
                                     _t2 = -0.4*s3 - 0.5;
@@ -1967,6 +2029,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         {
                                             const double _ok38 = (_d4 >= -_grel*_r4) ? _ok37 : 0.0;
                                             (void)_ok38;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok38 : 0.0;
                                             {
                                                 const double _sel39 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel39 != 0.0 ? 0.0 : _q4;
@@ -1987,6 +2050,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok41 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok41 : 0.0;
                                                     _t8 = s2*s3;
                                                     _t9 = c1*r11;
                                                     _t10 = c2*s3;
@@ -2035,6 +2099,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok44 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok44 : 0.0;
                                                     _t8 = s2*s3;
                                                     _t9 = c1*r11;
                                                     _t10 = c2*s3;
@@ -2086,6 +2151,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
                                     _fbl += (-_m3 < 1e-14) ? _ok47 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok47 : 0.0;
                                     _t0 = -pz + (0.1)*r33 + 0.4;
                                     _t1 = (0.4)*c3;
                                     _t2 = -0.4*s3 - 0.5;
@@ -2109,6 +2175,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         {
                                             const double _ok49 = (_d4 >= -_grel*_r4) ? _ok48 : 0.0;
                                             (void)_ok49;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok49 : 0.0;
                                             {
                                                 const double _sel50 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel50 != 0.0 ? 0.0 : _q4;
@@ -2129,6 +2196,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok52 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok52 : 0.0;
                                                     _t8 = s2*s3;
                                                     _t9 = c1*r11;
                                                     _t10 = c2*s3;
@@ -2177,6 +2245,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _m5 = -s5*s5;
                                                     _fbl += (-_m5 < 1e-14) ? _ok55 : 0.0;
+                                                    _fbl += (-_m5 < 1e-10) ? _ok55 : 0.0;
                                                     _t8 = s2*s3;
                                                     _t9 = c1*r11;
                                                     _t10 = c2*s3;

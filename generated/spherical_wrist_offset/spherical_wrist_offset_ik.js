@@ -309,6 +309,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
+    let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _e1, _r1, _m2, _e2, _a2, _b2, _r2, _t0, _r4, _d1, _q1, _k1, c3, s3, _qa3, _m3, _t1, _t2, _d2;
     let _q2, _k2, c1, s1, _qa1, _t3, _C3, _S3, _t4, _t7, _t9, _t12, _t13, _t14, _t15, _lc1, _v3, c2, s2;
     let _qa2, _t17, _t18, _t19, _t20, _e8, _r8, _d8, _q8, _k8, c5, s5, _qa5, _m9, _lc2, _v9, c6, s6;
@@ -326,6 +327,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     _r4 = 1;
     _d1 = -_e1*_e1 + _r1;
     if ((_d1 >= -_grel*_r1)) {
+        if ((_d1 < 1e-06*_r1)) _near = true;
         if ((_d1 <= 1e-14*_r1)) {
             _q1 = 0;
         } else {
@@ -340,8 +342,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             _t2 = -0.4*s3 - 0.5;
             if ((_m2 < 1e-14)) {
             } else {
+                if ((_m2 < 1e-10)) _near = true;
                 _d2 = -_e2*_e2 + _r2;
                 if ((_d2 >= -_grel*_r2)) {
+                    if ((_d2 < 1e-06*_r2)) _near = true;
                     if ((_d2 <= 1e-14*_r2)) {
                         _q2 = 0;
                     } else {
@@ -364,6 +368,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if ((-_m3 < 1e-14)) {
                             _lc1 = _out.length;
                             for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                _near = true;
                                 c2 = Math.cos(_v3);
                                 s2 = Math.sin(_v3);
                                 _qa2 = Math.atan2(s2, c2);
@@ -375,6 +380,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r8 = 1;
                                 _d8 = -_e8*_e8 + _r8;
                                 if ((_d8 >= -_grel*_r8)) {
+                                    if ((_d8 < 1e-06*_r8)) _near = true;
                                     if ((_d8 <= 1e-14*_r8)) {
                                         _q8 = 0;
                                     } else {
@@ -388,6 +394,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((-_m9 < 1e-14)) {
                                             _lc2 = _out.length;
                                             for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                                _near = true;
                                                 c6 = Math.cos(_v9);
                                                 s6 = Math.sin(_v9);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -406,6 +413,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc2 >= 7) break;  // every branch found
                                             }
                                         } else {
+                                            if ((-_m9 < 1e-10)) _near = true;
                                             _t21 = s2*s3;
                                             _t22 = c1*r11;
                                             _t23 = c2*s3;
@@ -439,6 +447,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc1 >= 14) break;  // every branch found
                             }
                         } else {
+                            if ((-_m3 < 1e-10)) _near = true;
                             _n3 = Math.sqrt(_C3*_C3 + _S3*_S3);
                             if ((_n3 > 0)) {
                                 c2 = _C3/_n3;
@@ -454,6 +463,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _h1 = (-1)*_t10*_t12 + (-1)*_t10*_t9 + (-1)*_t11*_t12 + (-1)*_t11*_t9 + (-1)*_t8*r31 + c2*c3*r31;
                                 _h2 = (-1)*_t10*_t13 + (-1)*_t10*_t14 + (-1)*_t11*_t13 + (-1)*_t11*_t14 + (-1)*_t8*r32 + c2*c3*r32;
                                 if ((_d4 >= -_grel*_r4)) {
+                                    if ((_d4 < 1e-06*_r4)) _near = true;
                                     if ((_d4 <= 1e-14*_r4)) {
                                         _q4 = 0;
                                     } else {
@@ -470,6 +480,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((-_m5 < 1e-14)) {
                                             _lc3 = _out.length;
                                             for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                                _near = true;
                                                 c6 = Math.cos(_v5);
                                                 s6 = Math.sin(_v5);
                                                 _qa6 = Math.atan2(s6, c6);
@@ -488,6 +499,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc3 >= 7) break;  // every branch found
                                             }
                                         } else {
+                                            if ((-_m5 < 1e-10)) _near = true;
                                             _n5 = Math.sqrt(_C5*_C5 + _S5*_S5);
                                             if ((_n5 > 0)) {
                                                 c6 = _C5/_n5;
@@ -515,7 +527,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             }
         }
     }
-    return _out;
+    return _near ? _refine(_out, T, limits) : _out;
 }
 
 const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
@@ -544,6 +556,28 @@ function _one_solution(a, b, tgt) {
     if (worst >= _SAME_FLAT || _accept(b.map((v, j) => v + 0.5 * d[j]), tgt, _POLISH_ACCEPT, false) === null) return 0;
     const err = [a, b].map((x) => _max_abs(_task_error(..._pose_jacobian(x), tgt)[0]));
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
+}
+
+const _NEAR_TOL = 1e-12;  // a candidate of a pose near a double root or a singularity is refined to this ...
+const _NEAR_STEPS = 8;  // ... by at most this many Newton steps, the columns scaled by this times _HELD_SCALE: see
+const _NEAR_SCALE = 1e-3;  // the Python module's _NEAR_SCALE (along a null direction of a singular configuration the step stays ~0)
+
+function _refine(out, T, limits) {
+    // the flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps
+    // on the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps)
+    // rad off (pose errors 1e-9..1e-7); a candidate is only replaced by a better one within the limits
+    const tgt = _target(_as_pose(T));
+    const scale = _HELD_SCALE.map((h) => _NEAR_SCALE * h);
+    for (let i = 0; i < out.length; i += N_JOINTS + 1) {
+        const q = out.slice(i, i + N_JOINTS);
+        const res = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale);
+        if (res[1] > 0) {
+            const err = _max_abs(_task_error(..._pose_jacobian(q), tgt)[0]);
+            const p = _accept(res[0], tgt, 0.5 * err, limits);
+            if (p !== null) for (let j = 0; j < N_JOINTS; ++j) out[i + j] = p[j];
+        }
+    }
+    return out;
 }
 
 function _polish(raw, T, limits, near, tol) {

@@ -760,6 +760,44 @@ int stanford_ik_solve_numeric(const double T[16], const double *q0, double *q_ou
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double stanford_ik_held_scale_[STANFORD_IK_N_JOINTS] = {1.0, 1.0, 0.263, 1.0, 1.0, 1.0};
+
+#define STANFORD_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define STANFORD_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define STANFORD_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int stanford_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[STANFORD_IK_TARGET_SIZE_], w[STANFORD_IK_N_JOINTS], p[STANFORD_IK_N_JOINTS], out[STANFORD_IK_N_JOINTS];
+    double F[6], rows[6 * STANFORD_IK_N_JOINTS], scale[STANFORD_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    stanford_ik_target_(T, tgt);
+    for (j = 0; j < STANFORD_IK_N_JOINTS; ++j) scale[j] = STANFORD_IK_NEAR_SCALE_ * stanford_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[STANFORD_IK_N_JOINTS * i];
+        for (j = 0; j < STANFORD_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = stanford_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)stanford_ik_newton_(p, tgt, scale, STANFORD_IK_NEAR_TOL_, STANFORD_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = stanford_ik_error_at_(w, tgt, stanford_ik_col_scale_, F, rows, &m, &ok);
+            if (stanford_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < STANFORD_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of stanford_ik_branches() at joint values q. */
 static double stanford_ik_dot3_(const double *a, const double *b)
 {
@@ -872,31 +910,32 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
         const double r32 = _tgt[9];
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
-        double _a1 = 0.0, _b1 = 0.0, _e1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, q3 = 0.0, _m2 = 0.0;
-        double _x2 = 0.0, _v2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _m12 = 0.0, _v12 = 0.0, c1 = 0.0;
-        double s1 = 0.0, _qa1 = 0.0, _e17 = 0.0, _r17 = 0.0, _d17 = 0.0, _q17 = 0.0, _k17 = 0.0;
-        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m18 = 0.0, _v18 = 0.0, c4 = 0.0, s4 = 0.0;
-        double _qa4 = 0.0, _t30 = 0.0, _t31 = 0.0, _t32 = 0.0, _t33 = 0.0, _c_20 = 0.0, _s_20 = 0.0;
-        double _n20 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_18 = 0.0, _s_18 = 0.0, _n18 = 0.0;
-        double _t26 = 0.0, _t27 = 0.0, _t28 = 0.0, _t29 = 0.0, _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0;
-        double _t17 = 0.0, _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0, _e13 = 0.0, _r13 = 0.0, _d13 = 0.0;
-        double _q13 = 0.0, _k13 = 0.0, _qh2 = 0.0, _m14 = 0.0, _v14 = 0.0, _t22 = 0.0, _t23 = 0.0;
-        double _t24 = 0.0, _t25 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _c_14 = 0.0, _s_14 = 0.0;
-        double _n14 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _t21 = 0.0, _c_15 = 0.0, _s_15 = 0.0;
-        double _n15 = 0.0, _e2 = 0.0, _a2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, _qh3 = 0.0;
-        double _m3 = 0.0, _v3 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, _qh4 = 0.0;
-        double _m9 = 0.0, _v9 = 0.0, _t13 = 0.0, _t14 = 0.0, _t15 = 0.0, _t16 = 0.0, _c_11 = 0.0;
-        double _s_11 = 0.0, _n11 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t9 = 0.0, _t10 = 0.0;
-        double _t11 = 0.0, _t12 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh5 = 0.0;
-        double _m5 = 0.0, _v5 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_7 = 0.0, _s_7 = 0.0;
-        double _n7 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0;
-        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
+        double _a1 = 0.0, _b1 = 0.0, _e1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, q3 = 0.0;
+        double _m2 = 0.0, _x2 = 0.0, _v2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _m12 = 0.0, _v12 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e17 = 0.0, _r17 = 0.0, _d17 = 0.0, _q17 = 0.0;
+        double _k17 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m18 = 0.0, _v18 = 0.0, c4 = 0.0;
+        double s4 = 0.0, _qa4 = 0.0, _t30 = 0.0, _t31 = 0.0, _t32 = 0.0, _t33 = 0.0, _c_20 = 0.0;
+        double _s_20 = 0.0, _n20 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_18 = 0.0, _s_18 = 0.0;
+        double _n18 = 0.0, _t26 = 0.0, _t27 = 0.0, _t28 = 0.0, _t29 = 0.0, _c_19 = 0.0, _s_19 = 0.0;
+        double _n19 = 0.0, _t17 = 0.0, _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0, _e13 = 0.0, _r13 = 0.0;
+        double _d13 = 0.0, _q13 = 0.0, _k13 = 0.0, _qh2 = 0.0, _m14 = 0.0, _v14 = 0.0, _t22 = 0.0;
+        double _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _c_14 = 0.0;
+        double _s_14 = 0.0, _n14 = 0.0, _t18 = 0.0, _t19 = 0.0, _t20 = 0.0, _t21 = 0.0, _c_15 = 0.0;
+        double _s_15 = 0.0, _n15 = 0.0, _e2 = 0.0, _a2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
+        double _qh3 = 0.0, _m3 = 0.0, _v3 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0;
+        double _qh4 = 0.0, _m9 = 0.0, _v9 = 0.0, _t13 = 0.0, _t14 = 0.0, _t15 = 0.0, _t16 = 0.0;
+        double _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t9 = 0.0;
+        double _t10 = 0.0, _t11 = 0.0, _t12 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t0 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0;
+        double _qh5 = 0.0, _m5 = 0.0, _v5 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_7 = 0.0;
+        double _s_7 = 0.0, _n7 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
+        double _t4 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
         _a1 = 1.0;
         _b1 = 0.0;
         _e1 = -px*px + (0.526)*px*r13 - py*py + (0.526)*py*r23 - pz*pz + (0.526)*pz*r33 - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
         _d1 = -4.0*_a1*_e1 + _b1*_b1;
         if (_d1 >= -_grel*(0.27667600000000003*_a1*_a1 + _b1*_b1 + 4.0*fabs(_a1*_e1))) {
+            if (_d1 < 2.76676e-07*_a1*_a1 + 1e-06*_b1*_b1 + 4e-06*fabs(_a1*_e1)) _near = 1.0;
             if (_d1 <= 2.7667600000000004e-15*_a1*_a1 + 1e-14*_b1*_b1) {
                 _q1 = 0.0;
             } else {
@@ -918,6 +957,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                 int _li2;
                                 for (_li2 = 0; _li2 < 24; ++_li2) {
                                     _v2 = _lv2[_li2];
+                                    _near = 1.0;
                                     c2 = cos(_v2);
                                     s2 = sin(_v2);
                                     _qa2 = ikgen_atan2_(s2, c2);
@@ -929,6 +969,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             int _li3;
                                             for (_li3 = 0; _li3 < 24; ++_li3) {
                                                 _v12 = _lv3[_li3];
+                                                _near = 1.0;
                                                 c1 = cos(_v12);
                                                 s1 = sin(_v12);
                                                 _qa1 = ikgen_atan2_(s1, c1);
@@ -936,6 +977,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _r17 = 1.0;
                                                 _d17 = -_e17*_e17 + _r17;
                                                 if (_d17 >= -_grel*_r17) {
+                                                    if (_d17 < 1e-06*_r17) _near = 1.0;
                                                     if (_d17 <= 1e-14*_r17) {
                                                         _q17 = 0.0;
                                                     } else {
@@ -958,6 +1000,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 24; ++_li5) {
                                                                         _v18 = _lv5[_li5];
+                                                                        _near = 1.0;
                                                                         c4 = cos(_v18);
                                                                         s4 = sin(_v18);
                                                                         _qa4 = ikgen_atan2_(s4, c4);
@@ -990,6 +1033,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (-_m18 < 1e-10) _near = 1.0;
                                                                 _c_18 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                                 _s_18 = -s5*(-c1*r23 + r13*s1);
                                                                 _n18 = sqrt(_c_18*_c_18 + _s_18*_s_18);
@@ -1031,6 +1075,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             }
                                         }
                                     } else {
+                                        if (_m12 < 1.0000000000000001e-11) _near = 1.0;
                                         _t17 = q3*s2;
                                         _c_12 = -_t17*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
                                         _s_12 = -_t17*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
@@ -1043,6 +1088,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _r13 = 1.0;
                                             _d13 = -_e13*_e13 + _r13;
                                             if (_d13 >= -_grel*_r13) {
+                                                if (_d13 < 1e-06*_r13) _near = 1.0;
                                                 if (_d13 <= 1e-14*_r13) {
                                                     _q13 = 0.0;
                                                 } else {
@@ -1065,6 +1111,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 24; ++_li7) {
                                                                     _v14 = _lv7[_li7];
+                                                                    _near = 1.0;
                                                                     c4 = cos(_v14);
                                                                     s4 = sin(_v14);
                                                                     _qa4 = ikgen_atan2_(s4, c4);
@@ -1097,6 +1144,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 }
                                                             }
                                                         } else {
+                                                            if (-_m14 < 1e-10) _near = 1.0;
                                                             _c_14 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                             _s_14 = -s5*(-c1*r23 + r13*s1);
                                                             _n14 = sqrt(_c_14*_c_14 + _s_14*_s_14);
@@ -1141,11 +1189,13 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                             }
                         }
                     } else {
+                        if (_m2 < 1.0000000000000001e-11) _near = 1.0;
                         _e2 = -pz + (0.263)*r33;
                         _a2 = -q3;
                         _r2 = _a2*_a2;
                         _d2 = -_e2*_e2 + _r2;
                         if (_d2 >= -_grel*_r2) {
+                            if (_d2 < 1e-06*_r2) _near = 1.0;
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -1168,6 +1218,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             int _li9;
                                             for (_li9 = 0; _li9 < 24; ++_li9) {
                                                 _v3 = _lv9[_li9];
+                                                _near = 1.0;
                                                 c1 = cos(_v3);
                                                 s1 = sin(_v3);
                                                 _qa1 = ikgen_atan2_(s1, c1);
@@ -1175,6 +1226,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
                                                 if (_d8 >= -_grel*_r8) {
+                                                    if (_d8 < 1e-06*_r8) _near = 1.0;
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -1197,6 +1249,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     int _li11;
                                                                     for (_li11 = 0; _li11 < 24; ++_li11) {
                                                                         _v9 = _lv11[_li11];
+                                                                        _near = 1.0;
                                                                         c4 = cos(_v9);
                                                                         s4 = sin(_v9);
                                                                         _qa4 = ikgen_atan2_(s4, c4);
@@ -1229,6 +1282,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (-_m9 < 1e-10) _near = 1.0;
                                                                 _c_9 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                                 _s_9 = -s5*(-c1*r23 + r13*s1);
                                                                 _n9 = sqrt(_c_9*_c_9 + _s_9*_s_9);
@@ -1270,6 +1324,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             }
                                         }
                                     } else {
+                                        if (_m3 < 1.0000000000000001e-11) _near = 1.0;
                                         _t0 = q3*s2;
                                         _c_3 = -_t0*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
                                         _s_3 = -_t0*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
@@ -1282,6 +1337,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
                                             if (_d4 >= -_grel*_r4) {
+                                                if (_d4 < 1e-06*_r4) _near = 1.0;
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {
@@ -1304,6 +1360,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 int _li13;
                                                                 for (_li13 = 0; _li13 < 24; ++_li13) {
                                                                     _v5 = _lv13[_li13];
+                                                                    _near = 1.0;
                                                                     c4 = cos(_v5);
                                                                     s4 = sin(_v5);
                                                                     _qa4 = ikgen_atan2_(s4, c4);
@@ -1336,6 +1393,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                 }
                                                             }
                                                         } else {
+                                                            if (-_m5 < 1e-10) _near = 1.0;
                                                             _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                             _s_5 = -s5*(-c1*r23 + r13*s1);
                                                             _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -1382,6 +1440,7 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                 }
             }
         }
+        if (_near != 0.0) _cnt = stanford_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1431,8 +1490,6 @@ void stanford_ik_default_options(stanford_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double stanford_ik_held_scale_[STANFORD_IK_N_JOINTS] = {1.0, 1.0, 0.263, 1.0, 1.0, 1.0};
 #define STANFORD_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define STANFORD_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define STANFORD_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1689,6 +1746,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
         {
             const double _ok1 = (_d1 >= -_grel*(0.27667600000000003*_a1*_a1 + _b1*_b1 + 4.0*fabs(_a1*_e1))) ? _ok0 : 0.0;
             (void)_ok1;
+            _fbl += (_d1 < 2.76676e-07*_a1*_a1 + 1e-06*_b1*_b1 + 4e-06*fabs(_a1*_e1)) ? _ok1 : 0.0;
             {
                 const double _sel2 = (_d1 <= 2.7667600000000004e-15*_a1*_a1 + 1e-14*_b1*_b1) ? 1.0 : 0.0;
                 _q1 = _sel2 != 0.0 ? 0.0 : _q1;
@@ -1706,6 +1764,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                     q3 = (0.5)*(-_b1 + _k1*_q1)/_a1;
                     _m2 = q3*q3;
                     _fbl += (_m2 < 1e-15) ? _ok4 : 0.0;
+                    _fbl += (_m2 < 1.0000000000000001e-11) ? _ok4 : 0.0;
                     _e2 = -pz + (0.263)*r33;
                     _a2 = -q3;
                     _r2 = _a2*_a2;
@@ -1713,6 +1772,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                     {
                         const double _ok5 = (_d2 >= -_grel*_r2) ? _ok4 : 0.0;
                         (void)_ok5;
+                        _fbl += (_d2 < 1e-06*_r2) ? _ok5 : 0.0;
                         {
                             const double _sel6 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                             _q2 = _sel6 != 0.0 ? 0.0 : _q2;
@@ -1733,6 +1793,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _qa2 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                 _m3 = q3*q3*s2*s2 + 0.023716;
                                 _fbl += (_m3 < 1e-15) ? _ok8 : 0.0;
+                                _fbl += (_m3 < 1.0000000000000001e-11) ? _ok8 : 0.0;
                                 _t0 = q3*s2;
                                 _c_3 = -_t0*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
                                 _s_3 = -_t0*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
@@ -1749,6 +1810,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     {
                                         const double _ok10 = (_d4 >= -_grel*_r4) ? _ok9 : 0.0;
                                         (void)_ok10;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok10 : 0.0;
                                         {
                                             const double _sel11 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel11 != 0.0 ? 0.0 : _q4;
@@ -1769,6 +1831,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok13 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok13 : 0.0;
                                                 _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -1813,6 +1876,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok16 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok16 : 0.0;
                                                 _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -1861,6 +1925,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _qa2 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                 _m3 = q3*q3*s2*s2 + 0.023716;
                                 _fbl += (_m3 < 1e-15) ? _ok19 : 0.0;
+                                _fbl += (_m3 < 1.0000000000000001e-11) ? _ok19 : 0.0;
                                 _t0 = q3*s2;
                                 _c_3 = -_t0*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
                                 _s_3 = -_t0*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
@@ -1877,6 +1942,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     {
                                         const double _ok21 = (_d4 >= -_grel*_r4) ? _ok20 : 0.0;
                                         (void)_ok21;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok21 : 0.0;
                                         {
                                             const double _sel22 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel22 != 0.0 ? 0.0 : _q4;
@@ -1897,6 +1963,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok24 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok24 : 0.0;
                                                 _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -1941,6 +2008,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok27 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok27 : 0.0;
                                                 _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -1989,6 +2057,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                     q3 = (0.5)*(-_b1 + _k1*_q1)/_a1;
                     _m2 = q3*q3;
                     _fbl += (_m2 < 1e-15) ? _ok30 : 0.0;
+                    _fbl += (_m2 < 1.0000000000000001e-11) ? _ok30 : 0.0;
                     _e2 = -pz + (0.263)*r33;
                     _a2 = -q3;
                     _r2 = _a2*_a2;
@@ -1996,6 +2065,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                     {
                         const double _ok31 = (_d2 >= -_grel*_r2) ? _ok30 : 0.0;
                         (void)_ok31;
+                        _fbl += (_d2 < 1e-06*_r2) ? _ok31 : 0.0;
                         {
                             const double _sel32 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                             _q2 = _sel32 != 0.0 ? 0.0 : _q2;
@@ -2016,6 +2086,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _qa2 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                 _m3 = q3*q3*s2*s2 + 0.023716;
                                 _fbl += (_m3 < 1e-15) ? _ok34 : 0.0;
+                                _fbl += (_m3 < 1.0000000000000001e-11) ? _ok34 : 0.0;
                                 _t0 = q3*s2;
                                 _c_3 = -_t0*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
                                 _s_3 = -_t0*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
@@ -2032,6 +2103,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     {
                                         const double _ok36 = (_d4 >= -_grel*_r4) ? _ok35 : 0.0;
                                         (void)_ok36;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok36 : 0.0;
                                         {
                                             const double _sel37 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel37 != 0.0 ? 0.0 : _q4;
@@ -2052,6 +2124,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok39 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok39 : 0.0;
                                                 _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -2096,6 +2169,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok42 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok42 : 0.0;
                                                 _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -2144,6 +2218,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _qa2 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                 _m3 = q3*q3*s2*s2 + 0.023716;
                                 _fbl += (_m3 < 1e-15) ? _ok45 : 0.0;
+                                _fbl += (_m3 < 1.0000000000000001e-11) ? _ok45 : 0.0;
                                 _t0 = q3*s2;
                                 _c_3 = -_t0*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
                                 _s_3 = -_t0*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
@@ -2160,6 +2235,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     {
                                         const double _ok47 = (_d4 >= -_grel*_r4) ? _ok46 : 0.0;
                                         (void)_ok47;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok47 : 0.0;
                                         {
                                             const double _sel48 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                             _q4 = _sel48 != 0.0 ? 0.0 : _q4;
@@ -2180,6 +2256,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok50 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok50 : 0.0;
                                                 _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
@@ -2224,6 +2301,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _qa5 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
                                                 _m5 = -s5*s5;
                                                 _fbl += (-_m5 < 1e-14) ? _ok53 : 0.0;
+                                                _fbl += (-_m5 < 1e-10) ? _ok53 : 0.0;
                                                 _c_5 = -s5*(-c1*c2*r13 - c2*r23*s1 + r33*s2);
                                                 _s_5 = -s5*(-c1*r23 + r13*s1);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);

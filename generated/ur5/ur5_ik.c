@@ -797,6 +797,44 @@ int ur5_ik_solve_numeric(const double T[16], const double *q0, double *q_out)
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double ur5_ik_held_scale_[UR5_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+
+#define UR5_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define UR5_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define UR5_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int ur5_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[UR5_IK_TARGET_SIZE_], w[UR5_IK_N_JOINTS], p[UR5_IK_N_JOINTS], out[UR5_IK_N_JOINTS];
+    double F[6], rows[6 * UR5_IK_N_JOINTS], scale[UR5_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    ur5_ik_target_(T, tgt);
+    for (j = 0; j < UR5_IK_N_JOINTS; ++j) scale[j] = UR5_IK_NEAR_SCALE_ * ur5_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[UR5_IK_N_JOINTS * i];
+        for (j = 0; j < UR5_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = ur5_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)ur5_ik_newton_(p, tgt, scale, UR5_IK_NEAR_TOL_, UR5_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = ur5_ik_error_at_(w, tgt, ur5_ik_col_scale_, F, rows, &m, &ok);
+            if (ur5_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < UR5_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of ur5_ik_branches() at joint values q. */
 static double ur5_ik_dot3_(const double *a, const double *b)
 {
@@ -1011,13 +1049,13 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
         const double r32 = _tgt[9];
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
-        double _m1 = 0.0, _e1 = 0.0, _a1 = 0.0, _b1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0;
-        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m3 = 0.0, _v3 = 0.0, c234 = 0.0, s234 = 0.0;
-        double _t19 = 0.0, _t20 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
-        double _t21 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _t26 = 0.0, _t27 = 0.0;
-        double _e10 = 0.0, _r10 = 0.0, _d10 = 0.0, _q10 = 0.0, _k10 = 0.0, c3 = 0.0, s3 = 0.0;
-        double _qa3 = 0.0, _qh2 = 0.0, _m11 = 0.0, _v11 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
+        double _m1 = 0.0, _near = 0.0, _e1 = 0.0, _a1 = 0.0, _b1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0;
+        double _k1 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _m3 = 0.0, _v3 = 0.0, c234 = 0.0;
+        double s234 = 0.0, _t19 = 0.0, _t20 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, c6 = 0.0, s6 = 0.0;
+        double _qa6 = 0.0, _t21 = 0.0, _t22 = 0.0, _t23 = 0.0, _t24 = 0.0, _t25 = 0.0, _t26 = 0.0;
+        double _t27 = 0.0, _e10 = 0.0, _r10 = 0.0, _d10 = 0.0, _q10 = 0.0, _k10 = 0.0, c3 = 0.0;
+        double s3 = 0.0, _qa3 = 0.0, _qh2 = 0.0, _m11 = 0.0, _v11 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
         double _t35 = 0.0, _t36 = 0.0, _t37 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t28 = 0.0;
         double _t29 = 0.0, _t30 = 0.0, _t31 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _t32 = 0.0;
         double _t33 = 0.0, _t34 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t0 = 0.0, _t1 = 0.0;
@@ -1031,12 +1069,14 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
         if (_m1 < 1e-14) {
             /* no solution in this case */
         } else {
+            if (_m1 < 1e-10) _near = 1.0;
             _e1 = 0.10915;
             _a1 = -py + (0.0823)*r23;
             _b1 = px - 0.0823*r13;
             _r1 = _a1*_a1 + _b1*_b1;
             _d1 = -_e1*_e1 + _r1;
             if (_d1 >= -_grel*_r1) {
+                if (_d1 < 1e-06*_r1) _near = 1.0;
                 if (_d1 <= 1e-14*_r1) {
                     _q1 = 0.0;
                 } else {
@@ -1054,6 +1094,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                         _r2 = 1.0;
                         _d2 = -_e2*_e2 + _r2;
                         if (_d2 >= -_grel*_r2) {
+                            if (_d2 < 1e-06*_r2) _near = 1.0;
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -1076,6 +1117,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                             int _li3;
                                             for (_li3 = 0; _li3 < 24; ++_li3) {
                                                 _v3 = _lv3[_li3];
+                                                _near = 1.0;
                                                 c234 = cos(_v3);
                                                 s234 = sin(_v3);
                                                 _t19 = c1*s234;
@@ -1098,6 +1140,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                     _r10 = 0.11116389515625;
                                                     _d10 = -_e10*_e10 + _r10;
                                                     if (_d10 >= -_grel*_r10) {
+                                                        if (_d10 < 1e-06*_r10) _near = 1.0;
                                                         if (_d10 <= 1e-14*_r10) {
                                                             _q10 = 0.0;
                                                         } else {
@@ -1120,6 +1163,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                                         int _li5;
                                                                         for (_li5 = 0; _li5 < 24; ++_li5) {
                                                                             _v11 = _lv5[_li5];
+                                                                            _near = 1.0;
                                                                             c2 = cos(_v11);
                                                                             s2 = sin(_v11);
                                                                             _qa2 = ikgen_atan2_(s2, c2);
@@ -1146,6 +1190,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                                         }
                                                                     }
                                                                 } else {
+                                                                    if (-_m11 < 1e-10) _near = 1.0;
                                                                     _t28 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                                     _t29 = (0.39225)*s3;
                                                                     _t30 = (0.39225)*c3 + 0.425;
@@ -1186,6 +1231,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                             }
                                         }
                                     } else {
+                                        if (-_m3 < 1e-10) _near = 1.0;
                                         _c_3 = s5*(-c1*r13 - r23*s1);
                                         _s_3 = -r33*s5;
                                         _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
@@ -1212,6 +1258,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                 _r5 = 0.11116389515625;
                                                 _d5 = -_e5*_e5 + _r5;
                                                 if (_d5 >= -_grel*_r5) {
+                                                    if (_d5 < 1e-06*_r5) _near = 1.0;
                                                     if (_d5 <= 1e-14*_r5) {
                                                         _q5 = 0.0;
                                                     } else {
@@ -1234,6 +1281,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                                     int _li7;
                                                                     for (_li7 = 0; _li7 < 24; ++_li7) {
                                                                         _v6 = _lv7[_li7];
+                                                                        _near = 1.0;
                                                                         c2 = cos(_v6);
                                                                         s2 = sin(_v6);
                                                                         _qa2 = ikgen_atan2_(s2, c2);
@@ -1260,6 +1308,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (-_m6 < 1e-10) _near = 1.0;
                                                                 _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                                 _t10 = (0.39225)*s3;
                                                                 _t11 = (0.39225)*c3 + 0.425;
@@ -1305,6 +1354,7 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                 }
             }
         }
+        if (_near != 0.0) _cnt = ur5_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1354,8 +1404,6 @@ void ur5_ik_default_options(ur5_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double ur5_ik_held_scale_[UR5_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 #define UR5_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define UR5_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define UR5_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1611,6 +1659,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
         {
             const double _ok1 = (_m1 < 1e-14) ? 0.0 : _ok0;
             (void)_ok1;
+            _fbl += (_m1 < 1e-10) ? _ok1 : 0.0;
             _e1 = 0.10915;
             _a1 = -py + (0.0823)*r23;
             _b1 = px - 0.0823*r13;
@@ -1619,6 +1668,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
             {
                 const double _ok2 = (_d1 >= -_grel*_r1) ? _ok1 : 0.0;
                 (void)_ok2;
+                _fbl += (_d1 < 1e-06*_r1) ? _ok2 : 0.0;
                 {
                     const double _sel3 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
                     _q1 = _sel3 != 0.0 ? 0.0 : _q1;
@@ -1642,6 +1692,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                         {
                             const double _ok6 = (_d2 >= -_grel*_r2) ? _ok5 : 0.0;
                             (void)_ok6;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok6 : 0.0;
                             {
                                 const double _sel7 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel7 != 0.0 ? 0.0 : _q2;
@@ -1662,6 +1713,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                     _m3 = -s5*s5;
                                     _fbl += (-_m3 < 1e-14) ? _ok9 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok9 : 0.0;
                                     _c_3 = s5*(-c1*r13 - r23*s1);
                                     _s_3 = -r33*s5;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
@@ -1694,6 +1746,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                             {
                                                 const double _ok12 = (_d5 >= -_grel*_r5) ? _ok11 : 0.0;
                                                 (void)_ok12;
+                                                _fbl += (_d5 < 1e-06*_r5) ? _ok12 : 0.0;
                                                 {
                                                     const double _sel13 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
                                                     _q5 = _sel13 != 0.0 ? 0.0 : _q5;
@@ -1714,6 +1767,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok15 : 0.0;
+                                                        _fbl += (-_m6 < 1e-10) ? _ok15 : 0.0;
                                                         _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                         _t10 = (0.39225)*s3;
                                                         _t11 = (0.39225)*c3 + 0.425;
@@ -1754,6 +1808,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok17 : 0.0;
+                                                        _fbl += (-_m6 < 1e-10) ? _ok17 : 0.0;
                                                         _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                         _t10 = (0.39225)*s3;
                                                         _t11 = (0.39225)*c3 + 0.425;
@@ -1799,6 +1854,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                     _m3 = -s5*s5;
                                     _fbl += (-_m3 < 1e-14) ? _ok19 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok19 : 0.0;
                                     _c_3 = s5*(-c1*r13 - r23*s1);
                                     _s_3 = -r33*s5;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
@@ -1831,6 +1887,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                             {
                                                 const double _ok22 = (_d5 >= -_grel*_r5) ? _ok21 : 0.0;
                                                 (void)_ok22;
+                                                _fbl += (_d5 < 1e-06*_r5) ? _ok22 : 0.0;
                                                 {
                                                     const double _sel23 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
                                                     _q5 = _sel23 != 0.0 ? 0.0 : _q5;
@@ -1851,6 +1908,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok25 : 0.0;
+                                                        _fbl += (-_m6 < 1e-10) ? _ok25 : 0.0;
                                                         _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                         _t10 = (0.39225)*s3;
                                                         _t11 = (0.39225)*c3 + 0.425;
@@ -1891,6 +1949,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok27 : 0.0;
+                                                        _fbl += (-_m6 < 1e-10) ? _ok27 : 0.0;
                                                         _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                         _t10 = (0.39225)*s3;
                                                         _t11 = (0.39225)*c3 + 0.425;
@@ -1942,6 +2001,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                         {
                             const double _ok30 = (_d2 >= -_grel*_r2) ? _ok29 : 0.0;
                             (void)_ok30;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok30 : 0.0;
                             {
                                 const double _sel31 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel31 != 0.0 ? 0.0 : _q2;
@@ -1962,6 +2022,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                     _m3 = -s5*s5;
                                     _fbl += (-_m3 < 1e-14) ? _ok33 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok33 : 0.0;
                                     _c_3 = s5*(-c1*r13 - r23*s1);
                                     _s_3 = -r33*s5;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
@@ -1994,6 +2055,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                             {
                                                 const double _ok36 = (_d5 >= -_grel*_r5) ? _ok35 : 0.0;
                                                 (void)_ok36;
+                                                _fbl += (_d5 < 1e-06*_r5) ? _ok36 : 0.0;
                                                 {
                                                     const double _sel37 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
                                                     _q5 = _sel37 != 0.0 ? 0.0 : _q5;
@@ -2014,6 +2076,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok39 : 0.0;
+                                                        _fbl += (-_m6 < 1e-10) ? _ok39 : 0.0;
                                                         _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                         _t10 = (0.39225)*s3;
                                                         _t11 = (0.39225)*c3 + 0.425;
@@ -2054,6 +2117,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok41 : 0.0;
+                                                        _fbl += (-_m6 < 1e-10) ? _ok41 : 0.0;
                                                         _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                         _t10 = (0.39225)*s3;
                                                         _t11 = (0.39225)*c3 + 0.425;
@@ -2099,6 +2163,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                     _m3 = -s5*s5;
                                     _fbl += (-_m3 < 1e-14) ? _ok43 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok43 : 0.0;
                                     _c_3 = s5*(-c1*r13 - r23*s1);
                                     _s_3 = -r33*s5;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
@@ -2131,6 +2196,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                             {
                                                 const double _ok46 = (_d5 >= -_grel*_r5) ? _ok45 : 0.0;
                                                 (void)_ok46;
+                                                _fbl += (_d5 < 1e-06*_r5) ? _ok46 : 0.0;
                                                 {
                                                     const double _sel47 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
                                                     _q5 = _sel47 != 0.0 ? 0.0 : _q5;
@@ -2151,6 +2217,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok49 : 0.0;
+                                                        _fbl += (-_m6 < 1e-10) ? _ok49 : 0.0;
                                                         _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                         _t10 = (0.39225)*s3;
                                                         _t11 = (0.39225)*c3 + 0.425;
@@ -2191,6 +2258,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok51 : 0.0;
+                                                        _fbl += (-_m6 < 1e-10) ? _ok51 : 0.0;
                                                         _t9 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                         _t10 = (0.39225)*s3;
                                                         _t11 = (0.39225)*c3 + 0.425;

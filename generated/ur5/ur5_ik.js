@@ -312,6 +312,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
+    let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _m1, _e1, _a1, _b1, _r1, _r2, _t2, _h5, _r5, _h1, _d1, _q1, _k1, c1, s1, _qa1, _e2, _d2, _h3;
     let _t5, _t6, _t8, _h4, _h2, _q2, _k2, c5, s5, _qa5, _m3, _C3, _S3, _h0, _lc1, _v3, c234, s234, _t19;
     let _t20, _C9, _S9, _n9, c6, s6, _qa6, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _e10, _r10, _d10;
@@ -331,8 +332,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     _h1 = -pz + (0.0823)*r33;
     if ((_m1 < 1e-14)) {
     } else {
+        if ((_m1 < 1e-10)) _near = true;
         _d1 = -_e1*_e1 + _r1;
         if ((_d1 >= -_grel*_r1)) {
+            if ((_d1 < 1e-06*_r1)) _near = true;
             if ((_d1 <= 1e-14*_r1)) {
                 _q1 = 0;
             } else {
@@ -351,6 +354,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                 _h4 = _h5 + (-1)*_t2*_t8 + 2*_t5*_t6 + _t8*px*px;
                 _h2 = (-1)*c1*px + (-1)*py*s1;
                 if ((_d2 >= -_grel*_r2)) {
+                    if ((_d2 < 1e-06*_r2)) _near = true;
                     if ((_d2 <= 1e-14*_r2)) {
                         _q2 = 0;
                     } else {
@@ -367,6 +371,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if ((-_m3 < 1e-14)) {
                             _lc1 = _out.length;
                             for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                _near = true;
                                 c234 = Math.cos(_v3);
                                 s234 = Math.sin(_v3);
                                 _t19 = c1*s234;
@@ -389,6 +394,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     _r10 = 0.11116389515625;
                                     _d10 = -_e10*_e10 + _r10;
                                     if ((_d10 >= -_grel*_r10)) {
+                                        if ((_d10 < 1e-06*_r10)) _near = true;
                                         if ((_d10 <= 1e-14*_r10)) {
                                             _q10 = 0;
                                         } else {
@@ -402,6 +408,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                             if ((-_m11 < 1e-14)) {
                                                 _lc2 = _out.length;
                                                 for (_v11 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                                    _near = true;
                                                     c2 = Math.cos(_v11);
                                                     s2 = Math.sin(_v11);
                                                     _qa2 = Math.atan2(s2, c2);
@@ -417,6 +424,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     if (_out.length - _lc2 >= 7) break;  // every branch found
                                                 }
                                             } else {
+                                                if ((-_m11 < 1e-10)) _near = true;
                                                 _t28 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                 _t29 = (0.39225)*s3;
                                                 _t30 = (0.39225)*c3 + 0.425;
@@ -445,6 +453,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc1 >= 14) break;  // every branch found
                             }
                         } else {
+                            if ((-_m3 < 1e-10)) _near = true;
                             _n3 = Math.sqrt(_C3*_C3 + _S3*_S3);
                             if ((_n3 > 0)) {
                                 c234 = _C3/_n3;
@@ -466,6 +475,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     _qa6 = Math.atan2(s6, c6);
                                     _d5 = -_e5*_e5 + _r5;
                                     if ((_d5 >= -_grel*_r5)) {
+                                        if ((_d5 < 1e-06*_r5)) _near = true;
                                         if ((_d5 <= 1e-14*_r5)) {
                                             _q5 = 0;
                                         } else {
@@ -483,6 +493,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                             if ((-_m6 < 1e-14)) {
                                                 _lc3 = _out.length;
                                                 for (_v6 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                                    _near = true;
                                                     c2 = Math.cos(_v6);
                                                     s2 = Math.sin(_v6);
                                                     _qa2 = Math.atan2(s2, c2);
@@ -498,6 +509,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     if (_out.length - _lc3 >= 7) break;  // every branch found
                                                 }
                                             } else {
+                                                if ((-_m6 < 1e-10)) _near = true;
                                                 _n6 = Math.sqrt(_C6*_C6 + _S6*_S6);
                                                 if ((_n6 > 0)) {
                                                     c2 = _C6/_n6;
@@ -524,7 +536,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             }
         }
     }
-    return _out;
+    return _near ? _refine(_out, T, limits) : _out;
 }
 
 const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
@@ -553,6 +565,28 @@ function _one_solution(a, b, tgt) {
     if (worst >= _SAME_FLAT || _accept(b.map((v, j) => v + 0.5 * d[j]), tgt, _POLISH_ACCEPT, false) === null) return 0;
     const err = [a, b].map((x) => _max_abs(_task_error(..._pose_jacobian(x), tgt)[0]));
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
+}
+
+const _NEAR_TOL = 1e-12;  // a candidate of a pose near a double root or a singularity is refined to this ...
+const _NEAR_STEPS = 8;  // ... by at most this many Newton steps, the columns scaled by this times _HELD_SCALE: see
+const _NEAR_SCALE = 1e-3;  // the Python module's _NEAR_SCALE (along a null direction of a singular configuration the step stays ~0)
+
+function _refine(out, T, limits) {
+    // the flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps
+    // on the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps)
+    // rad off (pose errors 1e-9..1e-7); a candidate is only replaced by a better one within the limits
+    const tgt = _target(_as_pose(T));
+    const scale = _HELD_SCALE.map((h) => _NEAR_SCALE * h);
+    for (let i = 0; i < out.length; i += N_JOINTS + 1) {
+        const q = out.slice(i, i + N_JOINTS);
+        const res = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale);
+        if (res[1] > 0) {
+            const err = _max_abs(_task_error(..._pose_jacobian(q), tgt)[0]);
+            const p = _accept(res[0], tgt, 0.5 * err, limits);
+            if (p !== null) for (let j = 0; j < N_JOINTS; ++j) out[i + j] = p[j];
+        }
+    }
+    return out;
 }
 
 function _polish(raw, T, limits, near, tol) {

@@ -163,12 +163,14 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                _sin=math.sin):
     """Every candidate solution, flat: N_JOINTS joint values, then the free-family bitmask, per solution
     (_free: the values of FREE_JOINTS; _grel: the reach guards' relative slack)."""
+    _pose = T
     _tgt = (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz) = (
         T.tolist()[:3] if hasattr(T, "tolist") else [[float(v) for v in row] for row in T[:3]])
     _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz
     if _z - _z != 0.0:  # a NaN or an infinity in T
         return []
     _out = []
+    _near = False  # the pose is near a double root or a singular configuration (see _refine)
     _m1 = px*px - 0.1646*px*r13 + py*py - 0.1646*py*r23 + (0.00677329)*r13*r13 + (0.00677329)*r23*r23
     _a1 = (0.0823)*r23 - py
     _b1 = px - 0.0823*r13
@@ -179,8 +181,12 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     if (_m1 < 1e-14):
         pass
     else:
+        if (_m1 < 1e-10):
+            _near = True
         _d1 = _r1 - 0.10915*0.10915
         if (_d1 >= -_grel*_r1):
+            if (_d1 < 1e-06*_r1):
+                _near = True
             if (_d1 <= 1e-14*_r1):
                 _q1 = 0.0
             else:
@@ -198,6 +204,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 _h4 = _h5 - _t2*_t8 + 2.0*_t5*_t6 + _t8*px*px
                 _h2 = -c1*px - py*s1
                 if (_d2 >= -_grel):
+                    if (_d2 < 1e-06):
+                        _near = True
                     if (_d2 <= 1e-14):
                         _q2 = 0.0
                     else:
@@ -213,6 +221,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         if (-_m3 < 1e-14):
                             _lc1 = len(_out)
                             for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                _near = True
                                 c234 = _cos(_v3)
                                 s234 = _sin(_v3)
                                 _t19 = c1*s234
@@ -234,6 +243,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     _e10 = _t21 - _t21*_t27 + (0.1646)*_t22*pz - 0.0146755714*_t22 - _t23*_t24 - _t23*_t25 + 2.0*_t24*_t25 + _t24*_t26 + _t25*_t26 + _t27*px*px + (0.1893)*c234*pz - 0.0168777987*c234 - 0.00677329*c5*c5 + pz*pz - 0.178318*pz - 0.310803822719
                                     _d10 = 0.11116389515625 - _e10*_e10
                                     if (_d10 >= -_grel*0.11116389515625):
+                                        if (_d10 < 1e-06*0.11116389515625):
+                                            _near = True
                                         if (_d10 <= 1e-14*0.11116389515625):
                                             _q10 = 0.0
                                         else:
@@ -246,6 +257,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             if (-_m11 < 1e-14):
                                                 _lc2 = len(_out)
                                                 for _v11 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                                    _near = True
                                                     c2 = _cos(_v11)
                                                     s2 = _sin(_v11)
                                                     _qa2 = _atan2(s2, c2)
@@ -263,6 +275,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     if len(_out) - _lc2 >= 7:
                                                         break
                                             else:
+                                                if (-_m11 < 1e-10):
+                                                    _near = True
                                                 _t28 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159
                                                 _t29 = (0.39225)*s3
                                                 _t30 = (0.39225)*c3 + 0.425
@@ -288,6 +302,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if len(_out) - _lc1 >= 14:
                                     break
                         else:
+                            if (-_m3 < 1e-10):
+                                _near = True
                             _n3 = _sqrt(_C3*_C3 + _S3*_S3)
                             if (_n3 > 0.0):
                                 c234 = _C3/_n3
@@ -309,6 +325,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     _qa6 = _atan2(s6, c6)
                                     _d5 = 0.11116389515625 - _e5*_e5
                                     if (_d5 >= -_grel*0.11116389515625):
+                                        if (_d5 < 1e-06*0.11116389515625):
+                                            _near = True
                                         if (_d5 <= 1e-14*0.11116389515625):
                                             _q5 = 0.0
                                         else:
@@ -325,6 +343,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             if (-_m6 < 1e-14):
                                                 _lc3 = len(_out)
                                                 for _v6 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                                    _near = True
                                                     c2 = _cos(_v6)
                                                     s2 = _sin(_v6)
                                                     _qa2 = _atan2(s2, c2)
@@ -342,6 +361,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     if len(_out) - _lc3 >= 7:
                                                         break
                                             else:
+                                                if (-_m6 < 1e-10):
+                                                    _near = True
                                                 _n6 = _sqrt(_C6*_C6 + _S6*_S6)
                                                 if (_n6 > 0.0):
                                                     c2 = _C6/_n6
@@ -356,6 +377,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)
+    if _near:
+        _out = _refine(_out, _pose, limits)
     return _out
 
 
@@ -437,6 +460,31 @@ def _polish(raw, T, limits, near, tol):
                 break
         else:
             out += q + [mask]
+    return out
+
+
+_NEAR_TOL = 1e-12  # a candidate of a pose near a double root or a singularity is refined to this ...
+_NEAR_STEPS = 8  # ... by at most this many Newton steps, the columns scaled by _NEAR_SCALE (times _HELD_SCALE): the
+# damping (|F|^2 on the scaled Gram matrix) then weighs 1e6 |F|^2 in joint units, so along a (nearly) null direction of a
+# singular configuration the step stays ~0 instead of following rounding noise: the candidate moves the least that
+# reproduces the pose, to the same point in every language
+_NEAR_SCALE = 1e-3
+
+
+def _refine(out, T, limits):
+    """The flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps on
+    the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps) rad off
+    (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is lost."""
+    tgt = _target(_as_pose(T))
+    scale = [_NEAR_SCALE * h for h in _HELD_SCALE]
+    for i in range(0, len(out), N_JOINTS + 1):
+        q = out[i:i + N_JOINTS]
+        p, steps, _ = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale=scale)
+        if steps:
+            err = _max_abs(_task_error(*_pose_jacobian(q), tgt)[0])
+            p = _accept(p, tgt, 0.5 * err, limits)
+            if p is not None:
+                out[i:i + N_JOINTS] = p
     return out
 
 
@@ -814,8 +862,10 @@ def _solve_batch_regular(Ts, check, limits):
         _r5 = 0.11116389515625
         _h1 = -pz + (0.0823)*r33
         _ok1 = _ok & np.logical_not((_m1 < 1e-14))
+        _fb = _fb | _any_branch((_m1 < 1e-10) & _ok1)
         _d1 = -_e1*_e1 + _r1
         _ok2 = _ok1 & (_d1 >= -_grel*_r1)
+        _fb = _fb | _any_branch((_d1 < 1e-06*_r1) & _ok2)
         _if3 = (_d1 <= 1e-14*_r1)
         _q1 = _select(_if3, 0, np.sqrt(_d1))
         _k1 = _BRANCH1
@@ -831,6 +881,7 @@ def _solve_batch_regular(Ts, check, limits):
         _h4 = _h5 + (-1)*_t2*_t8 + 2*_t5*_t6 + _t8*px*px
         _h2 = (-1)*c1*px + (-1)*py*s1
         _ok5 = _ok4 & (_d2 >= -_grel*_r2)
+        _fb = _fb | _any_branch((_d2 < 1e-06*_r2) & _ok5)
         _if6 = (_d2 <= 1e-14*_r2)
         _q2 = _select(_if6, 0, np.sqrt(_d2))
         _k2 = _BRANCH2
@@ -842,6 +893,7 @@ def _solve_batch_regular(Ts, check, limits):
         _S3 = (-1)*r33*s5
         _h0 = _h4 - 0.00677329*c5*c5
         _fb = _fb | _any_branch((-_m3 < 1e-14) & _ok7)
+        _fb = _fb | _any_branch((-_m3 < 1e-10) & _ok7)
         _n3 = np.sqrt(_C3*_C3 + _S3*_S3)
         _ok8 = _ok7 & (_n3 > 0)
         c234 = _C3/_n3
@@ -862,6 +914,7 @@ def _solve_batch_regular(Ts, check, limits):
         s6 = _S4/_n4
         _d5 = -_e5*_e5 + _r5
         _ok10 = _ok9 & (_d5 >= -_grel*_r5)
+        _fb = _fb | _any_branch((_d5 < 1e-06*_r5) & _ok10)
         _if11 = (_d5 <= 1e-14*_r5)
         _q5 = _select(_if11, 0, np.sqrt(_d5))
         _k5 = _BRANCH3
@@ -874,6 +927,7 @@ def _solve_batch_regular(Ts, check, limits):
         _C6 = _t10*_t9 + _t11*_t12
         _S6 = (-1)*_t10*_t12 + _t11*_t9
         _fb = _fb | _any_branch((-_m6 < 1e-14) & _ok12)
+        _fb = _fb | _any_branch((-_m6 < 1e-10) & _ok12)
         _n6 = np.sqrt(_C6*_C6 + _S6*_S6)
         _ok13 = _ok12 & (_n6 > 0)
         c2 = _C6/_n6

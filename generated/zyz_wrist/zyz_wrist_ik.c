@@ -637,6 +637,44 @@ int zyz_wrist_ik_solve_numeric(const double T[16], const double *q0, double *q_o
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double zyz_wrist_ik_held_scale_[ZYZ_WRIST_IK_N_JOINTS] = {1.0, 1.0, 1.0};
+
+#define ZYZ_WRIST_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define ZYZ_WRIST_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define ZYZ_WRIST_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int zyz_wrist_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[ZYZ_WRIST_IK_TARGET_SIZE_], w[ZYZ_WRIST_IK_N_JOINTS], p[ZYZ_WRIST_IK_N_JOINTS], out[ZYZ_WRIST_IK_N_JOINTS];
+    double F[6], rows[6 * ZYZ_WRIST_IK_N_JOINTS], scale[ZYZ_WRIST_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    zyz_wrist_ik_target_(T, tgt);
+    for (j = 0; j < ZYZ_WRIST_IK_N_JOINTS; ++j) scale[j] = ZYZ_WRIST_IK_NEAR_SCALE_ * zyz_wrist_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[ZYZ_WRIST_IK_N_JOINTS * i];
+        for (j = 0; j < ZYZ_WRIST_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = zyz_wrist_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)zyz_wrist_ik_newton_(p, tgt, scale, ZYZ_WRIST_IK_NEAR_TOL_, ZYZ_WRIST_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = zyz_wrist_ik_error_at_(w, tgt, zyz_wrist_ik_col_scale_, F, rows, &m, &ok);
+            if (zyz_wrist_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < ZYZ_WRIST_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of zyz_wrist_ik_branches() at joint values q. */
 static double zyz_wrist_ik_dot3_(const double *a, const double *b)
 {
@@ -741,15 +779,16 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
         const double r22 = _tgt[5];
         const double r23 = _tgt[6];
         const double r33 = _tgt[10];
-        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
-        double _n4 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0;
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0, s2 = 0.0;
+        double _qa2 = 0.0, _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_4 = 0.0;
+        double _s_4 = 0.0, _n4 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = -r33;
         _r1 = 1.0;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -_grel*_r1) {
+            if (_d1 < 1e-06*_r1) _near = 1.0;
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -772,6 +811,7 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
                             int _li2;
                             for (_li2 = 0; _li2 < 24; ++_li2) {
                                 _v2 = _lv2[_li2];
+                                _near = 1.0;
                                 c1 = cos(_v2);
                                 s1 = sin(_v2);
                                 _qa1 = ikgen_atan2_(s1, c1);
@@ -797,6 +837,7 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
                             }
                         }
                     } else {
+                        if (_m2 < 1e-10) _near = 1.0;
                         _c_2 = r13*s2;
                         _s_2 = r23*s2;
                         _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
@@ -827,6 +868,7 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
                 }
             }
         }
+        if (_near != 0.0) _cnt = zyz_wrist_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -876,8 +918,6 @@ void zyz_wrist_ik_default_options(zyz_wrist_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double zyz_wrist_ik_held_scale_[ZYZ_WRIST_IK_N_JOINTS] = {1.0, 1.0, 1.0};
 #define ZYZ_WRIST_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define ZYZ_WRIST_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define ZYZ_WRIST_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1138,6 +1178,7 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
         {
             const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
             (void)_ok1;
+            _fbl += (_d1 < 1e-06*_r1) ? _ok1 : 0.0;
             {
                 const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
                 _q1 = _sel2 != 0.0 ? 0.0 : _q1;
@@ -1158,6 +1199,7 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
                     _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                     _m2 = s2*s2;
                     _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
+                    _fbl += (_m2 < 1e-10) ? _ok4 : 0.0;
                     _c_2 = r13*s2;
                     _s_2 = r23*s2;
                     _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
@@ -1195,6 +1237,7 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
                     _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                     _m2 = s2*s2;
                     _fbl += (_m2 < 1e-14) ? _ok7 : 0.0;
+                    _fbl += (_m2 < 1e-10) ? _ok7 : 0.0;
                     _c_2 = r13*s2;
                     _s_2 = r23*s2;
                     _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
