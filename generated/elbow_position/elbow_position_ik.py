@@ -134,8 +134,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     if (_d1 >= -_grel*0.16):
         if (_d1 < 1e-06*0.16):
             _near = True
-        if (_d1 <= 1e-14*0.16):
-            _q1 = 0.0
+            if (_d1 <= 1e-14*0.16):
+                _q1 = 0.0
+            else:
+                _q1 = _sqrt(_d1)
         else:
             _q1 = _sqrt(_d1)
         for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
@@ -195,8 +197,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 if (_d2 >= -_grel*_r2):
                     if (_d2 < 1e-06*_r2):
                         _near = True
-                    if (_d2 <= 1e-14*_r2):
-                        _q2 = 0.0
+                        if (_d2 <= 1e-14*_r2):
+                            _q2 = 0.0
+                        else:
+                            _q2 = _sqrt(_d2)
                     else:
                         _q2 = _sqrt(_d2)
                     for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):

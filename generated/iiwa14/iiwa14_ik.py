@@ -227,8 +227,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     if (_d2 >= -_grel*0.112896):
         if (_d2 < 1e-06*0.112896):
             _near = True
-        if (_d2 <= 1e-14*0.112896):
-            _q2 = 0.0
+            if (_d2 <= 1e-14*0.112896):
+                _q2 = 0.0
+            else:
+                _q2 = _sqrt(_d2)
         else:
             _q2 = _sqrt(_d2)
         for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
@@ -270,8 +272,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d18 >= -_grel*0.1764):
                                     if (_d18 < 1e-06*0.1764):
                                         _near = True
-                                    if (_d18 <= 1e-14*0.1764):
-                                        _q18 = 0.0
+                                        if (_d18 <= 1e-14*0.1764):
+                                            _q18 = 0.0
+                                        else:
+                                            _q18 = _sqrt(_d18)
                                     else:
                                         _q18 = _sqrt(_d18)
                                     for _k18 in ((1.0,) if (_q18 == 0.0) else (1.0, -1.0)):
@@ -404,8 +408,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d14 >= -_grel*0.1764):
                                     if (_d14 < 1e-06*0.1764):
                                         _near = True
-                                    if (_d14 <= 1e-14*0.1764):
-                                        _q14 = 0.0
+                                        if (_d14 <= 1e-14*0.1764):
+                                            _q14 = 0.0
+                                        else:
+                                            _q14 = _sqrt(_d14)
                                     else:
                                         _q14 = _sqrt(_d14)
                                     for _k14 in ((1.0,) if (_q14 == 0.0) else (1.0, -1.0)):
@@ -524,8 +530,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 if (_d3 >= -_grel*_r3):
                     if (_d3 < 1e-06*_r3):
                         _near = True
-                    if (_d3 <= 1e-14*_r3):
-                        _q3 = 0.0
+                        if (_d3 <= 1e-14*_r3):
+                            _q3 = 0.0
+                        else:
+                            _q3 = _sqrt(_d3)
                     else:
                         _q3 = _sqrt(_d3)
                     for _k3 in ((1.0,) if (_q3 == 0.0) else (1.0, -1.0)):
@@ -562,8 +570,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d9 >= -_grel*0.1764):
                                     if (_d9 < 1e-06*0.1764):
                                         _near = True
-                                    if (_d9 <= 1e-14*0.1764):
-                                        _q9 = 0.0
+                                        if (_d9 <= 1e-14*0.1764):
+                                            _q9 = 0.0
+                                        else:
+                                            _q9 = _sqrt(_d9)
                                     else:
                                         _q9 = _sqrt(_d9)
                                     for _k9 in ((1.0,) if (_q9 == 0.0) else (1.0, -1.0)):
@@ -700,8 +710,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d5 >= -_grel*0.1764):
                                     if (_d5 < 1e-06*0.1764):
                                         _near = True
-                                    if (_d5 <= 1e-14*0.1764):
-                                        _q5 = 0.0
+                                        if (_d5 <= 1e-14*0.1764):
+                                            _q5 = 0.0
+                                        else:
+                                            _q5 = _sqrt(_d5)
                                     else:
                                         _q5 = _sqrt(_d5)
                                     for _k5 in ((1.0,) if (_q5 == 0.0) else (1.0, -1.0)):

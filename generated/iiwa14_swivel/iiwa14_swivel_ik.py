@@ -227,8 +227,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     if (_d1 >= -_grel*0.112896):
         if (_d1 < 1e-06*0.112896):
             _near = True
-        if (_d1 <= 1e-14*0.112896):
-            _q1 = 0.0
+            if (_d1 <= 1e-14*0.112896):
+                _q1 = 0.0
+            else:
+                _q1 = _sqrt(_d1)
         else:
             _q1 = _sqrt(_d1)
         for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
@@ -272,8 +274,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             if (_d3 >= -_grel):
                 if (_d3 < 1e-06):
                     _near = True
-                if (_d3 <= 1e-14):
-                    _q3 = 0.0
+                    if (_d3 <= 1e-14):
+                        _q3 = 0.0
+                    else:
+                        _q3 = _sqrt(_d3)
                 else:
                     _q3 = _sqrt(_d3)
                 for _k3 in ((1.0,) if (_q3 == 0.0) else (1.0, -1.0)):
@@ -307,8 +311,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d11 >= -_grel):
                                     if (_d11 < 1e-06):
                                         _near = True
-                                    if (_d11 <= 1e-14):
-                                        _q11 = 0.0
+                                        if (_d11 <= 1e-14):
+                                            _q11 = 0.0
+                                        else:
+                                            _q11 = _sqrt(_d11)
                                     else:
                                         _q11 = _sqrt(_d11)
                                     for _k11 in ((1.0,) if (_q11 == 0.0) else (1.0, -1.0)):
@@ -428,8 +434,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d6 >= -_grel):
                                     if (_d6 < 1e-06):
                                         _near = True
-                                    if (_d6 <= 1e-14):
-                                        _q6 = 0.0
+                                        if (_d6 <= 1e-14):
+                                            _q6 = 0.0
+                                        else:
+                                            _q6 = _sqrt(_d6)
                                     else:
                                         _q6 = _sqrt(_d6)
                                     for _k6 in ((1.0,) if (_q6 == 0.0) else (1.0, -1.0)):

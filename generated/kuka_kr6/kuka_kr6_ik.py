@@ -195,8 +195,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             if (_d12 >= -_grel*0.053363205):
                 if (_d12 < 1e-06*0.053363205):
                     _near = True
-                if (_d12 <= 1e-14*0.053363205):
-                    _q12 = 0.0
+                    if (_d12 <= 1e-14*0.053363205):
+                        _q12 = 0.0
+                    else:
+                        _q12 = _sqrt(_d12)
                 else:
                     _q12 = _sqrt(_d12)
                 for _k12 in ((1.0,) if (_q12 == 0.0) else (1.0, -1.0)):
@@ -220,8 +222,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             if (_d18 >= -_grel):
                                 if (_d18 < 1e-06):
                                     _near = True
-                                if (_d18 <= 1e-14):
-                                    _q18 = 0.0
+                                    if (_d18 <= 1e-14):
+                                        _q18 = 0.0
+                                    else:
+                                        _q18 = _sqrt(_d18)
                                 else:
                                     _q18 = _sqrt(_d18)
                                 for _k18 in ((1.0,) if (_q18 == 0.0) else (1.0, -1.0)):
@@ -307,8 +311,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             if (_d14 >= -_grel):
                                 if (_d14 < 1e-06):
                                     _near = True
-                                if (_d14 <= 1e-14):
-                                    _q14 = 0.0
+                                    if (_d14 <= 1e-14):
+                                        _q14 = 0.0
+                                    else:
+                                        _q14 = _sqrt(_d14)
                                 else:
                                     _q14 = _sqrt(_d14)
                                 for _k14 in ((1.0,) if (_q14 == 0.0) else (1.0, -1.0)):
@@ -378,8 +384,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         if (_d1 >= -_grel*_r1):
             if (_d1 < 1e-06*_r1):
                 _near = True
-            if (_d1 <= 1e-14*_r1):
-                _q1 = 0.0
+                if (_d1 <= 1e-14*_r1):
+                    _q1 = 0.0
+                else:
+                    _q1 = _sqrt(_d1)
             else:
                 _q1 = _sqrt(_d1)
             for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
@@ -399,8 +407,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 if (_d2 >= -_grel*0.053363205):
                     if (_d2 < 1e-06*0.053363205):
                         _near = True
-                    if (_d2 <= 1e-14*0.053363205):
-                        _q2 = 0.0
+                        if (_d2 <= 1e-14*0.053363205):
+                            _q2 = 0.0
+                        else:
+                            _q2 = _sqrt(_d2)
                     else:
                         _q2 = _sqrt(_d2)
                     for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
@@ -428,8 +438,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d8 >= -_grel):
                                     if (_d8 < 1e-06):
                                         _near = True
-                                    if (_d8 <= 1e-14):
-                                        _q8 = 0.0
+                                        if (_d8 <= 1e-14):
+                                            _q8 = 0.0
+                                        else:
+                                            _q8 = _sqrt(_d8)
                                     else:
                                         _q8 = _sqrt(_d8)
                                     for _k8 in ((1.0,) if (_q8 == 0.0) else (1.0, -1.0)):
@@ -513,8 +525,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d4 >= -_grel):
                                     if (_d4 < 1e-06):
                                         _near = True
-                                    if (_d4 <= 1e-14):
-                                        _q4 = 0.0
+                                        if (_d4 <= 1e-14):
+                                            _q4 = 0.0
+                                        else:
+                                            _q4 = _sqrt(_d4)
                                     else:
                                         _q4 = _sqrt(_d4)
                                     for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):

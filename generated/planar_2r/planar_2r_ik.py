@@ -126,8 +126,10 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
     if (_d1 >= -_grel*_r1):
         if (_d1 < 1e-06*_r1):
             _near = True
-        if (_d1 <= 1e-14*_r1):
-            _q1 = 0.0
+            if (_d1 <= 1e-14*_r1):
+                _q1 = 0.0
+            else:
+                _q1 = _sqrt(_d1)
         else:
             _q1 = _sqrt(_d1)
         for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):

@@ -146,8 +146,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         if (_d2 >= -_grel*0.16):
             if (_d2 < 1e-06*0.16):
                 _near = True
-            if (_d2 <= 1e-14*0.16):
-                _q2 = 0.0
+                if (_d2 <= 1e-14*0.16):
+                    _q2 = 0.0
+                else:
+                    _q2 = _sqrt(_d2)
             else:
                 _q2 = _sqrt(_d2)
             for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):

@@ -169,8 +169,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     if (_d1 >= -_grel*0.1393635983561168):
         if (_d1 < 1e-06*0.1393635983561168):
             _near = True
-        if (_d1 <= 1e-14*0.1393635983561168):
-            _q1 = 0.0
+            if (_d1 <= 1e-14*0.1393635983561168):
+                _q1 = 0.0
+            else:
+                _q1 = _sqrt(_d1)
         else:
             _q1 = _sqrt(_d1)
         for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
@@ -188,8 +190,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 if (_d2 >= -_grel*_r2):
                     if (_d2 < 1e-06*_r2):
                         _near = True
-                    if (_d2 <= 1e-14*_r2):
-                        _q2 = 0.0
+                        if (_d2 <= 1e-14*_r2):
+                            _q2 = 0.0
+                        else:
+                            _q2 = _sqrt(_d2)
                     else:
                         _q2 = _sqrt(_d2)
                     for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
@@ -224,8 +228,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d8 >= -_grel):
                                     if (_d8 < 1e-06):
                                         _near = True
-                                    if (_d8 <= 1e-14):
-                                        _q8 = 0.0
+                                        if (_d8 <= 1e-14):
+                                            _q8 = 0.0
+                                        else:
+                                            _q8 = _sqrt(_d8)
                                     else:
                                         _q8 = _sqrt(_d8)
                                     for _k8 in ((1.0,) if (_q8 == 0.0) else (1.0, -1.0)):
@@ -309,8 +315,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d4 >= -_grel):
                                     if (_d4 < 1e-06):
                                         _near = True
-                                    if (_d4 <= 1e-14):
-                                        _q4 = 0.0
+                                        if (_d4 <= 1e-14):
+                                            _q4 = 0.0
+                                        else:
+                                            _q4 = _sqrt(_d4)
                                     else:
                                         _q4 = _sqrt(_d4)
                                     for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):

@@ -146,8 +146,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             if (_d3 >= -_grel*0.0441):
                 if (_d3 < 1e-06*0.0441):
                     _near = True
-                if (_d3 <= 1e-14*0.0441):
-                    _q3 = 0.0
+                    if (_d3 <= 1e-14*0.0441):
+                        _q3 = 0.0
+                    else:
+                        _q3 = _sqrt(_d3)
                 else:
                     _q3 = _sqrt(_d3)
                 for _k3 in ((1.0,) if (_q3 == 0.0) else (1.0, -1.0)):

@@ -169,8 +169,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     if (_d1 >= -_grel*(0.0*0.0 + 4.0*abs(_e1) + 0.27667600000000003)):
         if (_d1 < 1e-06*0.0*0.0 + 4e-06*abs(_e1) + 2.76676e-07):
             _near = True
-        if (_d1 <= 1e-14*0.0*0.0 + 2.7667600000000004e-15):
-            _q1 = 0.0
+            if (_d1 <= 1e-14*0.0*0.0 + 2.7667600000000004e-15):
+                _q1 = 0.0
+            else:
+                _q1 = _sqrt(_d1)
         else:
             _q1 = _sqrt(_d1)
         for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
@@ -200,8 +202,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d17 >= -_grel):
                                     if (_d17 < 1e-06):
                                         _near = True
-                                    if (_d17 <= 1e-14):
-                                        _q17 = 0.0
+                                        if (_d17 <= 1e-14):
+                                            _q17 = 0.0
+                                        else:
+                                            _q17 = _sqrt(_d17)
                                     else:
                                         _q17 = _sqrt(_d17)
                                     for _k17 in ((1.0,) if (_q17 == 0.0) else (1.0, -1.0)):
@@ -278,8 +282,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d13 >= -_grel):
                                     if (_d13 < 1e-06):
                                         _near = True
-                                    if (_d13 <= 1e-14):
-                                        _q13 = 0.0
+                                        if (_d13 <= 1e-14):
+                                            _q13 = 0.0
+                                        else:
+                                            _q13 = _sqrt(_d13)
                                     else:
                                         _q13 = _sqrt(_d13)
                                     for _k13 in ((1.0,) if (_q13 == 0.0) else (1.0, -1.0)):
@@ -347,8 +353,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 if (_d2 >= -_grel*_r2):
                     if (_d2 < 1e-06*_r2):
                         _near = True
-                    if (_d2 <= 1e-14*_r2):
-                        _q2 = 0.0
+                        if (_d2 <= 1e-14*_r2):
+                            _q2 = 0.0
+                        else:
+                            _q2 = _sqrt(_d2)
                     else:
                         _q2 = _sqrt(_d2)
                     for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
@@ -371,8 +379,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d8 >= -_grel):
                                     if (_d8 < 1e-06):
                                         _near = True
-                                    if (_d8 <= 1e-14):
-                                        _q8 = 0.0
+                                        if (_d8 <= 1e-14):
+                                            _q8 = 0.0
+                                        else:
+                                            _q8 = _sqrt(_d8)
                                     else:
                                         _q8 = _sqrt(_d8)
                                     for _k8 in ((1.0,) if (_q8 == 0.0) else (1.0, -1.0)):
@@ -448,8 +458,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 if (_d4 >= -_grel):
                                     if (_d4 < 1e-06):
                                         _near = True
-                                    if (_d4 <= 1e-14):
-                                        _q4 = 0.0
+                                        if (_d4 <= 1e-14):
+                                            _q4 = 0.0
+                                        else:
+                                            _q4 = _sqrt(_d4)
                                     else:
                                         _q4 = _sqrt(_d4)
                                     for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):

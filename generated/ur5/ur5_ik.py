@@ -187,8 +187,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
         if (_d1 >= -_grel*_r1):
             if (_d1 < 1e-06*_r1):
                 _near = True
-            if (_d1 <= 1e-14*_r1):
-                _q1 = 0.0
+                if (_d1 <= 1e-14*_r1):
+                    _q1 = 0.0
+                else:
+                    _q1 = _sqrt(_d1)
             else:
                 _q1 = _sqrt(_d1)
             for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
@@ -206,8 +208,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 if (_d2 >= -_grel):
                     if (_d2 < 1e-06):
                         _near = True
-                    if (_d2 <= 1e-14):
-                        _q2 = 0.0
+                        if (_d2 <= 1e-14):
+                            _q2 = 0.0
+                        else:
+                            _q2 = _sqrt(_d2)
                     else:
                         _q2 = _sqrt(_d2)
                     for _k2 in ((1.0,) if (_q2 == 0.0) else (1.0, -1.0)):
@@ -245,8 +249,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     if (_d10 >= -_grel*0.11116389515625):
                                         if (_d10 < 1e-06*0.11116389515625):
                                             _near = True
-                                        if (_d10 <= 1e-14*0.11116389515625):
-                                            _q10 = 0.0
+                                            if (_d10 <= 1e-14*0.11116389515625):
+                                                _q10 = 0.0
+                                            else:
+                                                _q10 = _sqrt(_d10)
                                         else:
                                             _q10 = _sqrt(_d10)
                                         for _k10 in ((1.0,) if (_q10 == 0.0) else (1.0, -1.0)):
@@ -327,8 +333,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     if (_d5 >= -_grel*0.11116389515625):
                                         if (_d5 < 1e-06*0.11116389515625):
                                             _near = True
-                                        if (_d5 <= 1e-14*0.11116389515625):
-                                            _q5 = 0.0
+                                            if (_d5 <= 1e-14*0.11116389515625):
+                                                _q5 = 0.0
+                                            else:
+                                                _q5 = _sqrt(_d5)
                                         else:
                                             _q5 = _sqrt(_d5)
                                         for _k5 in ((1.0,) if (_q5 == 0.0) else (1.0, -1.0)):

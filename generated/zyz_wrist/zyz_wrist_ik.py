@@ -122,8 +122,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
     if (_d1 >= -_grel):
         if (_d1 < 1e-06):
             _near = True
-        if (_d1 <= 1e-14):
-            _q1 = 0.0
+            if (_d1 <= 1e-14):
+                _q1 = 0.0
+            else:
+                _q1 = _sqrt(_d1)
         else:
             _q1 = _sqrt(_d1)
         for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):

@@ -153,6 +153,8 @@ class _Printer:
                     raise Unsupported("near")
                 live = self.ok if cond is None else f"{self.ok} & {cond}"
                 self.add(f"_fb = _fb | _any_branch({self.cond(node[1])} & {live})")
+                if node[2] is not None:
+                    self.plain_select(node[2], cond)
             else:
                 raise Unsupported(kind)
 

@@ -103,6 +103,8 @@ class _CTree:
                     groups.append({n for n, _ in node[1]})
                 elif node[0] == "select":
                     groups.extend([{n for n, _ in node[2]}, {n for n, _ in node[3]}])
+                elif node[0] == "near" and node[2] is not None:
+                    groups.extend([{n for n, _ in node[2][2]}, {n for n, _ in node[2][3]}])
                 elif node[0] in ("roots", "trig_roots"):
                     groups.append(_bound_names(node))
                 for block in sub_blocks(node):
@@ -178,6 +180,8 @@ class _CTree:
                 flag = self.write("_near")
                 self.reads.add("_near")
                 self.add(indent, f"{flag} = 1.0;" if node[1] is None else f"if ({self.expr(node[1])}) {flag} = 1.0;")
+                if node[2] is not None:
+                    self.tree([node[2]], indent)
             elif kind == "loop2":
                 _, var, merge, body = node
                 self.loops += 1

@@ -102,6 +102,8 @@ def simd_tree_class(base):
                 elif kind == "near":  # near a double root or a singularity: the scalar solver refines the candidates
                     cond = "1" if node[1] is None else self.expr(node[1])
                     self.add(indent, f"_fbl += ({cond}) ? {self.ok} : 0.0;")
+                    if node[2] is not None:
+                        self.select(node[2], indent)
                 elif kind == "select":
                     self.select(node, indent)
                 elif kind == "loop2":

@@ -123,6 +123,8 @@ class _JSTree:
                 self.add(indent, "}")
             elif kind == "near":  # the candidates get Newton steps after the tree (_refine)
                 self.add(indent, "_near = true;" if node[1] is None else f"if ({self.expr(node[1])}) _near = true;")
+                if node[2] is not None:
+                    self.tree([node[2]], indent)
             elif kind == "loop2":
                 _, var, merge, body = node
                 self.add(indent, f"for ({self.write(var)} of ({self.expr(merge)} ? _ONE_ROOT : _TWO_ROOTS)) {{")

@@ -88,7 +88,7 @@ def _map_exprs(node: tuple, f) -> tuple:
     if kind in ("emit", "emit_polish"):
         return (kind, [f(q) for q in node[1]], node[2])
     if kind == "near":
-        return ("near", None if node[1] is None else f(node[1]))
+        return ("near", None if node[1] is None else f(node[1]), None if node[2] is None else _map_exprs(node[2], f))
     raise ValueError(kind)
 
 
@@ -198,11 +198,20 @@ class _Lines:
                 self.add(indent, "else:")
                 self.tree(regular, indent + 1)
             elif kind == "near":  # the candidates get Newton steps after the tree (_refine)
-                if node[1] is None:
+                _, cond, merge = node
+                if cond is None:
                     self.add(indent, "_near = True")
                 else:
-                    self.add(indent, f"if {self.cond(node[1])}:")
+                    self.add(indent, f"if {self.cond(cond)}:")
                     self.add(indent + 1, "_near = True")
+                if merge is not None and cond is not None and merge[3]:
+                    # the double-root test only where the pose is near (its condition implies cond): on an
+                    # ordinary pose one comparison, as without the flag
+                    self.tree([merge], indent + 1)
+                    self.add(indent, "else:")
+                    self.tree([("assign", merge[3])], indent + 1)
+                elif merge is not None:
+                    self.tree([merge], indent)
             elif kind == "loop2":
                 _, var, merge, body = node
                 self.add(indent, f"for {var} in ((1.0,) if {self.cond(merge)} else (1.0, -1.0)):")
@@ -295,6 +304,8 @@ def _count_assignments(nodes: list, counts: dict[str, int]) -> None:
             pairs = node[1]
         elif node[0] == "select":
             pairs = node[2] + node[3]
+        elif node[0] == "near" and node[2] is not None:
+            pairs = node[2][2] + node[2][3]
         else:
             pairs = []
         for name, _ in pairs:
@@ -396,9 +407,10 @@ def hoist(nodes: list, outer: set[str], hoistable: set[str], temps=None, allow: 
             _, cond, body = node
             body, up_here = hoist(body, defined, hoistable, temps, allow)
             node = ("guard", cond, body)
-        elif kind == "select":
+        elif kind in ("select", "near"):
             up_here = []  # conditional values stay where they are chosen
-            for name, _ in node[2] + node[3]:
+            select = node if kind == "select" else node[2] or ("select", None, [], [])
+            for name, _ in select[2] + select[3]:
                 local.add(name)
                 defined.add(name)
         else:

@@ -28,11 +28,13 @@ Nodes (tuples) are printed by each backend:
                                          run body for every real root theta of
                                          k0 + kc cos + ks sin + kcc cos^2 + kcs cos sin = 0 (names or
                                          numbers), with c, s = cos, sin of theta bound (the quartic pattern)
-    ("near", cond)                       the pose lies near a double root or a singular configuration where
+    ("near", cond, merge)                the pose lies near a double root or a singular configuration where
                                          cond holds (None: always): every candidate of the pose then gets
                                          Newton steps on the FK after the tree (kept where they reproduce
                                          the pose more closely); a batch kernel hands the pose to the scalar
-                                         solver (see TreeBuilder.near)
+                                         solver (see TreeBuilder.near). merge: None, or a two-root step's
+                                         double-root select, which runs next and whose condition implies
+                                         cond (so a printer may test it only where cond holds)
     ("emit_polish", [q exprs], mask)     a candidate of the general path: backends polish it by Newton
                                          steps on the FK, certify it by its residual, drop duplicates,
                                          then apply the joint limits
@@ -206,7 +208,7 @@ class TreeBuilder:
             held = [(free.cos_name, sp.cos(self.fold(off) + v)), (free.sin_name, sp.sin(self.fold(off) + v))]
         inner = [("assign", held)] + self.steps(list(sing.rest[1:]), sub_mask)
         if self.near:  # a held value is exact only at the singular configuration itself
-            inner = [("near", None)] + inner
+            inner = [("near", None, None)] + inner
         values = sing.free_values or (sing.free_value,)
         sing_body = [("free_loop", f"_v{i}", tuple(float(x) for x in values), inner)]
         measure = S(f"_m{i}")
@@ -237,7 +239,7 @@ class TreeBuilder:
             return pre + [("guard", near, sing_body), ("guard", far, body)]
         if self.near:  # the regular path close to the case: ill-conditioned (an atan2 of two small numbers)
             near = (step.measure_sign * measure if step.measure_sign else sp.Abs(measure)) < NEAR_SINGULAR * sing.tol
-            body = [("near", near)] + body
+            body = [("near", near, None)] + body
         return pre + [("singular", cond, sing_body, body)]
 
     # ------------------------------------------------------------------ methods
@@ -253,9 +255,10 @@ class TreeBuilder:
             return ("select", sp.Abs(disc) <= tiny, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(sp.Abs(disc)))])
         return ("select", disc <= tiny, [(f"_q{i}", sp.Integer(0))], [(f"_q{i}", sp.sqrt(disc))])
 
-    def _near(self, cond) -> list:
-        """[("near", cond)] when this plan's candidates are not all polished anyway (else [])."""
-        return [("near", cond)] if self.near else []
+    def _near(self, cond, merge) -> list:
+        """[("near", cond, merge)] when this plan's candidates are not all polished anyway, else [merge] (the
+        two-root step's double-root select, whose condition implies cond)."""
+        return [("near", cond, merge)] if self.near else [merge]
 
     def _pair(self, step, i, children):
         a1, b1, e1, a2, b2, e2 = (step.input(k) for k in ("a1", "b1", "e1", "a2", "b2", "e2"))
@@ -300,7 +303,7 @@ class TreeBuilder:
         merge = self._merge(i, disc, 1e-14 * R2)
         regular = [("assign", [(f"_d{i}", R2 - E * E)]),
                    # relative to a^2 + b^2 at run time, so runtime lengths of any size work
-                   ("guard", disc >= -GREL * R2, self._near(disc < NEAR_REL * R2) + [merge, loop])]
+                   ("guard", disc >= -GREL * R2, self._near(disc < NEAR_REL * R2, merge) + [loop])]
         if step.singular is None and step.measure is not None and not self.fold(step.measure).is_number:
             return out + [("guard", R2 > step.tol, regular)]
         return out + regular
@@ -333,7 +336,7 @@ class TreeBuilder:
             floor = 4 * A * A * sp.Float(float(self.plan.length_scale) ** 2, 17)
         merge = self._merge(i, disc, 1e-14 * (B * B + floor))
         scale = B * B + 4 * sp.Abs(A * E) + floor
-        out.append(("guard", disc >= -GREL * scale, self._near(disc < NEAR_REL * scale) + [merge, loop]))
+        out.append(("guard", disc >= -GREL * scale, self._near(disc < NEAR_REL * scale, merge) + [loop]))
         return out
 
     def _sum_of_angles(self, step, i, children):
