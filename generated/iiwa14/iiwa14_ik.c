@@ -829,6 +829,44 @@ int iiwa14_ik_solve_numeric(const double T[16], const double *q0, double *q_out)
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double iiwa14_ik_held_scale_[IIWA14_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0};
+
+#define IIWA14_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define IIWA14_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define IIWA14_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int iiwa14_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[IIWA14_IK_TARGET_SIZE_], w[IIWA14_IK_N_JOINTS], p[IIWA14_IK_N_JOINTS], out[IIWA14_IK_N_JOINTS];
+    double F[6], rows[6 * IIWA14_IK_N_JOINTS], scale[IIWA14_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    iiwa14_ik_target_(T, tgt);
+    for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) scale[j] = IIWA14_IK_NEAR_SCALE_ * iiwa14_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[IIWA14_IK_N_JOINTS * i];
+        for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = iiwa14_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)iiwa14_ik_newton_(p, tgt, scale, IIWA14_IK_NEAR_TOL_, IIWA14_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = iiwa14_ik_error_at_(w, tgt, iiwa14_ik_col_scale_, F, rows, &m, &ok);
+            if (iiwa14_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of iiwa14_ik_branches() at joint values q. */
 
 
@@ -910,11 +948,11 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
         const double _fr0 = _free[0];
-        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _qh1 = 0.0, _m3 = 0.0, _x3 = 0.0, _v3 = 0.0, c6 = 0.0;
-        double s6 = 0.0, _qa6 = 0.0, _t70 = 0.0, _m13 = 0.0, _v13 = 0.0, c7 = 0.0, s7 = 0.0, _qa7 = 0.0;
-        double _e18 = 0.0, _r18 = 0.0, _d18 = 0.0, _q18 = 0.0, _k18 = 0.0, c2 = 0.0, s2 = 0.0;
-        double _qa2 = 0.0, _qh2 = 0.0, _m19 = 0.0, _v19 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
+        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _near = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _qh1 = 0.0, _m3 = 0.0, _x3 = 0.0, _v3 = 0.0;
+        double c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t70 = 0.0, _m13 = 0.0, _v13 = 0.0, c7 = 0.0, s7 = 0.0;
+        double _qa7 = 0.0, _e18 = 0.0, _r18 = 0.0, _d18 = 0.0, _q18 = 0.0, _k18 = 0.0, c2 = 0.0;
+        double s2 = 0.0, _qa2 = 0.0, _qh2 = 0.0, _m19 = 0.0, _v19 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
         double _t65 = 0.0, _t66 = 0.0, _t67 = 0.0, _t68 = 0.0, _t69 = 0.0, _c_21 = 0.0, _s_21 = 0.0;
         double _n21 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _t62 = 0.0, _t63 = 0.0, _t64 = 0.0;
         double _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t57 = 0.0, _t58 = 0.0, _t59 = 0.0, _t60 = 0.0;
@@ -943,6 +981,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
         _r2 = 0.112896;
         _d2 = -_e2*_e2 + _r2;
         if (_d2 >= -_grel*_r2) {
+            if (_d2 < 1e-06*_r2) _near = 1.0;
             if (_d2 <= 1e-14*_r2) {
                 _q2 = 0.0;
             } else {
@@ -967,6 +1006,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                 int _li2;
                                 for (_li2 = 0; _li2 < 17; ++_li2) {
                                     _v3 = _lv2[_li2];
+                                    _near = 1.0;
                                     c6 = cos(_v3);
                                     s6 = sin(_v3);
                                     _qa6 = ikgen_atan2_(s6, c6);
@@ -979,6 +1019,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             int _li3;
                                             for (_li3 = 0; _li3 < 25; ++_li3) {
                                                 _v13 = _lv3[_li3];
+                                                _near = 1.0;
                                                 c7 = cos(_v13);
                                                 s7 = sin(_v13);
                                                 _qa7 = ikgen_atan2_(s7, c7);
@@ -986,6 +1027,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                 _r18 = 0.1764;
                                                 _d18 = -_e18*_e18 + _r18;
                                                 if (_d18 >= -_grel*_r18) {
+                                                    if (_d18 < 1e-06*_r18) _near = 1.0;
                                                     if (_d18 <= 1e-14*_r18) {
                                                         _q18 = 0.0;
                                                     } else {
@@ -1008,6 +1050,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 25; ++_li5) {
                                                                         _v19 = _lv5[_li5];
+                                                                        _near = 1.0;
                                                                         c1 = cos(_v19);
                                                                         s1 = sin(_v19);
                                                                         _qa1 = ikgen_atan2_(s1, c1);
@@ -1042,6 +1085,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (_m19 < 1.0000000000000001e-11) _near = 1.0;
                                                                 _t62 = -0.168*c6 - 0.05292;
                                                                 _t63 = (0.168)*c7;
                                                                 _t64 = (0.168)*s7;
@@ -1094,6 +1138,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             }
                                         }
                                     } else {
+                                        if (-_m13 < 1.0000000000000001e-11) _near = 1.0;
                                         _t50 = pz - 0.36;
                                         _t51 = _t50*r32 + px*r12 + py*r22;
                                         _t52 = (0.42)*s4;
@@ -1112,6 +1157,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             _r14 = 0.1764;
                                             _d14 = -_e14*_e14 + _r14;
                                             if (_d14 >= -_grel*_r14) {
+                                                if (_d14 < 1e-06*_r14) _near = 1.0;
                                                 if (_d14 <= 1e-14*_r14) {
                                                     _q14 = 0.0;
                                                 } else {
@@ -1134,6 +1180,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 25; ++_li7) {
                                                                     _v15 = _lv7[_li7];
+                                                                    _near = 1.0;
                                                                     c1 = cos(_v15);
                                                                     s1 = sin(_v15);
                                                                     _qa1 = ikgen_atan2_(s1, c1);
@@ -1170,6 +1217,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                 }
                                                             }
                                                         } else {
+                                                            if (_m15 < 1.0000000000000001e-11) _near = 1.0;
                                                             _t40 = -0.168*c6 - 0.05292;
                                                             _t41 = (0.168)*c7;
                                                             _t42 = (0.168)*s7;
@@ -1225,12 +1273,14 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                             }
                         }
                     } else {
+                        if (_m3 < 1.0000000000000001e-11) _near = 1.0;
                         _e3 = px*r13 + py*r23 + r33*(pz - 0.36) - 0.126;
                         _a3 = (0.42)*c4 + 0.4;
                         _b3 = (0.42)*c5*s4;
                         _r3 = _a3*_a3 + _b3*_b3;
                         _d3 = -_e3*_e3 + _r3;
                         if (_d3 >= -_grel*_r3) {
+                            if (_d3 < 1e-06*_r3) _near = 1.0;
                             if (_d3 <= 1e-14*_r3) {
                                 _q3 = 0.0;
                             } else {
@@ -1253,6 +1303,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             int _li9;
                                             for (_li9 = 0; _li9 < 25; ++_li9) {
                                                 _v4 = _lv9[_li9];
+                                                _near = 1.0;
                                                 c7 = cos(_v4);
                                                 s7 = sin(_v4);
                                                 _qa7 = ikgen_atan2_(s7, c7);
@@ -1260,6 +1311,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                 _r9 = 0.1764;
                                                 _d9 = -_e9*_e9 + _r9;
                                                 if (_d9 >= -_grel*_r9) {
+                                                    if (_d9 < 1e-06*_r9) _near = 1.0;
                                                     if (_d9 <= 1e-14*_r9) {
                                                         _q9 = 0.0;
                                                     } else {
@@ -1282,6 +1334,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                     int _li11;
                                                                     for (_li11 = 0; _li11 < 25; ++_li11) {
                                                                         _v10 = _lv11[_li11];
+                                                                        _near = 1.0;
                                                                         c1 = cos(_v10);
                                                                         s1 = sin(_v10);
                                                                         _qa1 = ikgen_atan2_(s1, c1);
@@ -1316,6 +1369,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (_m10 < 1.0000000000000001e-11) _near = 1.0;
                                                                 _t26 = -0.168*c6 - 0.05292;
                                                                 _t27 = (0.168)*c7;
                                                                 _t28 = (0.168)*s7;
@@ -1368,6 +1422,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             }
                                         }
                                     } else {
+                                        if (-_m4 < 1.0000000000000001e-11) _near = 1.0;
                                         _t14 = pz - 0.36;
                                         _t15 = _t14*r32 + px*r12 + py*r22;
                                         _t16 = (0.42)*s4;
@@ -1386,6 +1441,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                             _r5 = 0.1764;
                                             _d5 = -_e5*_e5 + _r5;
                                             if (_d5 >= -_grel*_r5) {
+                                                if (_d5 < 1e-06*_r5) _near = 1.0;
                                                 if (_d5 <= 1e-14*_r5) {
                                                     _q5 = 0.0;
                                                 } else {
@@ -1408,6 +1464,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                 int _li13;
                                                                 for (_li13 = 0; _li13 < 25; ++_li13) {
                                                                     _v6 = _lv13[_li13];
+                                                                    _near = 1.0;
                                                                     c1 = cos(_v6);
                                                                     s1 = sin(_v6);
                                                                     _qa1 = ikgen_atan2_(s1, c1);
@@ -1443,6 +1500,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                                                                 }
                                                             }
                                                         } else {
+                                                            if (_m6 < 1.0000000000000001e-11) _near = 1.0;
                                                             _t5 = -0.168*c6 - 0.05292;
                                                             _t6 = (0.168)*c7;
                                                             _t7 = (0.168)*s7;
@@ -1500,6 +1558,7 @@ static int iiwa14_ik_raw_(const double *_pose, const double *_free, int _check, 
                 }
             }
         }
+        if (_near != 0.0) _cnt = iiwa14_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1549,8 +1608,6 @@ void iiwa14_ik_default_options(iiwa14_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double iiwa14_ik_held_scale_[IIWA14_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0};
 #define IIWA14_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define IIWA14_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define IIWA14_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */

@@ -335,6 +335,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _z = r11 + r12 + r13 + r21 + r22 + r23 + r31 + r32 + r33 + px + py + pz;
     if (!Number.isFinite(_z)) return [];
     const _out = [];
+    let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _e2, _r2, _e3, _t14, _t15, _t18, _r5, c5, s5, _qa5, _d2, _h11, _q2, _k2, _h0, c4, s4, _qa4, _m3;
     let _a3, _b3, _r3, _t34, _h1, _h2, _h3, _t16, _t17, _t20, _x3, _lc1, _v3, c6, s6, _qa6, _t70, _m13;
     let _lc2, _v13, c7, s7, _qa7, _e18, _r18, _d18, _q18, _k18, c2, s2, _qa2, _m19, _lc3, _v19, c1, s1;
@@ -360,6 +361,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     _d2 = -_e2*_e2 + _r2;
     _h11 = 0.3528 - 0.1764*s5*s5;
     if ((_d2 >= -_grel*_r2)) {
+        if ((_d2 < 1e-06*_r2)) _near = true;
         if ((_d2 <= 1e-14*_r2)) {
             _q2 = 0;
         } else {
@@ -386,6 +388,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                 if ((_x3*_x3 <= 1e-13)) {
                     _lc1 = _out.length;
                     for (_v3 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, -1.047, 1.047]) {
+                        _near = true;
                         c6 = Math.cos(_v3);
                         s6 = Math.sin(_v3);
                         _qa6 = Math.atan2(s6, c6);
@@ -394,6 +397,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if ((-_m13 < 1e-15)) {
                             _lc2 = _out.length;
                             for (_v13 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.527, 1.527]) {
+                                _near = true;
                                 c7 = Math.cos(_v13);
                                 s7 = Math.sin(_v13);
                                 _qa7 = Math.atan2(s7, c7);
@@ -401,6 +405,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r18 = 0.1764;
                                 _d18 = -_e18*_e18 + _r18;
                                 if ((_d18 >= -_grel*_r18)) {
+                                    if ((_d18 < 1e-06*_r18)) _near = true;
                                     if ((_d18 <= 1e-14*_r18)) {
                                         _q18 = 0;
                                     } else {
@@ -414,6 +419,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m19 < 1e-15)) {
                                             _lc3 = _out.length;
                                             for (_v19 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                                _near = true;
                                                 c1 = Math.cos(_v19);
                                                 s1 = Math.sin(_v19);
                                                 _qa1 = Math.atan2(s1, c1);
@@ -436,6 +442,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc3 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m19 < 1.0000000000000001e-11)) _near = true;
                                             _t62 = -0.168*c6 - 0.05292;
                                             _t63 = (0.168)*c7;
                                             _t64 = (0.168)*s7;
@@ -475,6 +482,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc2 >= 16) break;  // every branch found
                             }
                         } else {
+                            if ((-_m13 < 1.0000000000000001e-11)) _near = true;
                             _t50 = pz - 0.36;
                             _t51 = _t50*r32 + px*r12 + py*r22;
                             _t52 = (0.42)*s4;
@@ -493,6 +501,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r14 = 0.1764;
                                 _d14 = -_e14*_e14 + _r14;
                                 if ((_d14 >= -_grel*_r14)) {
+                                    if ((_d14 < 1e-06*_r14)) _near = true;
                                     if ((_d14 <= 1e-14*_r14)) {
                                         _q14 = 0;
                                     } else {
@@ -506,6 +515,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m15 < 1e-15)) {
                                             _lc4 = _out.length;
                                             for (_v15 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                                _near = true;
                                                 c1 = Math.cos(_v15);
                                                 s1 = Math.sin(_v15);
                                                 _qa1 = Math.atan2(s1, c1);
@@ -530,6 +540,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc4 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m15 < 1.0000000000000001e-11)) _near = true;
                                             _t40 = -0.168*c6 - 0.05292;
                                             _t41 = (0.168)*c7;
                                             _t42 = (0.168)*s7;
@@ -572,8 +583,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                     }
                 }
             } else {
+                if ((_m3 < 1.0000000000000001e-11)) _near = true;
                 _d3 = -_e3*_e3 + _r3;
                 if ((_d3 >= -_grel*_r3)) {
+                    if ((_d3 < 1e-06*_r3)) _near = true;
                     if ((_d3 <= 1e-14*_r3)) {
                         _q3 = 0;
                     } else {
@@ -594,6 +607,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         if ((-_m4 < 1e-15)) {
                             _lc5 = _out.length;
                             for (_v4 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.527, 1.527]) {
+                                _near = true;
                                 c7 = Math.cos(_v4);
                                 s7 = Math.sin(_v4);
                                 _qa7 = Math.atan2(s7, c7);
@@ -601,6 +615,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _r9 = 0.1764;
                                 _d9 = -_e9*_e9 + _r9;
                                 if ((_d9 >= -_grel*_r9)) {
+                                    if ((_d9 < 1e-06*_r9)) _near = true;
                                     if ((_d9 <= 1e-14*_r9)) {
                                         _q9 = 0;
                                     } else {
@@ -614,6 +629,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m10 < 1e-15)) {
                                             _lc6 = _out.length;
                                             for (_v10 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                                _near = true;
                                                 c1 = Math.cos(_v10);
                                                 s1 = Math.sin(_v10);
                                                 _qa1 = Math.atan2(s1, c1);
@@ -636,6 +652,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc6 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m10 < 1.0000000000000001e-11)) _near = true;
                                             _t26 = -0.168*c6 - 0.05292;
                                             _t27 = (0.168)*c7;
                                             _t28 = (0.168)*s7;
@@ -675,6 +692,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 if (_out.length - _lc5 >= 16) break;  // every branch found
                             }
                         } else {
+                            if ((-_m4 < 1.0000000000000001e-11)) _near = true;
                             _n4 = Math.sqrt(_C4*_C4 + _S4*_S4);
                             if ((_n4 > 0)) {
                                 c7 = _C4/_n4;
@@ -693,6 +711,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _h7 = c7*r21 + (-1)*r22*s7;
                                 _h8 = (-1)*c7*r11 + r12*s7;
                                 if ((_d5 >= -_grel*_r5)) {
+                                    if ((_d5 < 1e-06*_r5)) _near = true;
                                     if ((_d5 <= 1e-14*_r5)) {
                                         _q5 = 0;
                                     } else {
@@ -707,6 +726,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         if ((_m6 < 1e-15)) {
                                             _lc7 = _out.length;
                                             for (_v6 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                                _near = true;
                                                 c1 = Math.cos(_v6);
                                                 s1 = Math.sin(_v6);
                                                 _qa1 = Math.atan2(s1, c1);
@@ -730,6 +750,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 if (_out.length - _lc7 >= 8) break;  // every branch found
                                             }
                                         } else {
+                                            if ((_m6 < 1.0000000000000001e-11)) _near = true;
                                             if ((_n6 > 0)) {
                                                 if ((s2 < 0)) {
                                                     c1 = -_C6/_n6;
@@ -765,7 +786,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             }
         }
     }
-    return _out;
+    return _near ? _refine(_out, T, limits) : _out;
 }
 
 const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
@@ -794,6 +815,28 @@ function _one_solution(a, b, tgt) {
     if (worst >= _SAME_FLAT || _accept(b.map((v, j) => v + 0.5 * d[j]), tgt, _POLISH_ACCEPT, false) === null) return 0;
     const err = [a, b].map((x) => _max_abs(_task_error(..._pose_jacobian(x), tgt)[0]));
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
+}
+
+const _NEAR_TOL = 1e-12;  // a candidate of a pose near a double root or a singularity is refined to this ...
+const _NEAR_STEPS = 8;  // ... by at most this many Newton steps, the columns scaled by this times _HELD_SCALE: see
+const _NEAR_SCALE = 1e-3;  // the Python module's _NEAR_SCALE (along a null direction of a singular configuration the step stays ~0)
+
+function _refine(out, T, limits) {
+    // the flat candidates of a pose near a double root or a singular configuration, each moved by Newton steps
+    // on the FK where that at least halves its error: there rounding leaves a closed-form root up to ~sqrt(eps)
+    // rad off (pose errors 1e-9..1e-7); a candidate is only replaced by a better one within the limits
+    const tgt = _target(_as_pose(T));
+    const scale = _HELD_SCALE.map((h) => _NEAR_SCALE * h);
+    for (let i = 0; i < out.length; i += N_JOINTS + 1) {
+        const q = out.slice(i, i + N_JOINTS);
+        const res = _newton(q, tgt, _NEAR_TOL, _NEAR_STEPS, scale);
+        if (res[1] > 0) {
+            const err = _max_abs(_task_error(..._pose_jacobian(q), tgt)[0]);
+            const p = _accept(res[0], tgt, 0.5 * err, limits);
+            if (p !== null) for (let j = 0; j < N_JOINTS; ++j) out[i + j] = p[j];
+        }
+    }
+    return out;
 }
 
 function _polish(raw, T, limits, near, tol, steps = _POLISH_STEPS) {

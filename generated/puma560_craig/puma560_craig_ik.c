@@ -737,6 +737,44 @@ int puma560_craig_ik_solve_numeric(const double T[16], const double *q0, double 
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double puma560_craig_ik_held_scale_[PUMA560_CRAIG_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+
+#define PUMA560_CRAIG_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define PUMA560_CRAIG_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define PUMA560_CRAIG_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int puma560_craig_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[PUMA560_CRAIG_IK_TARGET_SIZE_], w[PUMA560_CRAIG_IK_N_JOINTS], p[PUMA560_CRAIG_IK_N_JOINTS], out[PUMA560_CRAIG_IK_N_JOINTS];
+    double F[6], rows[6 * PUMA560_CRAIG_IK_N_JOINTS], scale[PUMA560_CRAIG_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    puma560_craig_ik_target_(T, tgt);
+    for (j = 0; j < PUMA560_CRAIG_IK_N_JOINTS; ++j) scale[j] = PUMA560_CRAIG_IK_NEAR_SCALE_ * puma560_craig_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[PUMA560_CRAIG_IK_N_JOINTS * i];
+        for (j = 0; j < PUMA560_CRAIG_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = puma560_craig_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)puma560_craig_ik_newton_(p, tgt, scale, PUMA560_CRAIG_IK_NEAR_TOL_, PUMA560_CRAIG_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = puma560_craig_ik_error_at_(w, tgt, puma560_craig_ik_col_scale_, F, rows, &m, &ok);
+            if (puma560_craig_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < PUMA560_CRAIG_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of puma560_craig_ik_branches() at joint values q. */
 static double puma560_craig_ik_dot3_(const double *a, const double *b)
 {
@@ -933,22 +971,23 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
         const double r32 = _tgt[9];
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
-        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t13 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0;
-        double _qa2 = 0.0, _t8 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, c5 = 0.0;
-        double s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_11 = 0.0;
-        double _s_11 = 0.0, _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t11 = 0.0, _t12 = 0.0;
-        double _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t9 = 0.0, _t10 = 0.0, _c_10 = 0.0, _s_10 = 0.0;
-        double _n10 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t0 = 0.0;
-        double _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh2 = 0.0, _v5 = 0.0, _c_7 = 0.0;
-        double _s_7 = 0.0, _n7 = 0.0, _t3 = 0.0, _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t1 = 0.0;
-        double _t2 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0;
+        double _qa3 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t13 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0;
+        double s2 = 0.0, _qa2 = 0.0, _t8 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0;
+        double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
+        double _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t11 = 0.0;
+        double _t12 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t9 = 0.0, _t10 = 0.0, _c_10 = 0.0;
+        double _s_10 = 0.0, _n10 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
+        double _n3 = 0.0, _t0 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh2 = 0.0;
+        double _v5 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t3 = 0.0, _t4 = 0.0, _c_5 = 0.0;
+        double _s_5 = 0.0, _n5 = 0.0, _t1 = 0.0, _t2 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*px + py*py + pz*pz - 0.3958295725;
         _r1 = 0.1393635983561168;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -_grel*_r1) {
+            if (_d1 < 1e-06*_r1) _near = 1.0;
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -966,12 +1005,14 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                     if (_m2 < 1e-15) {
                         /* no solution in this case */
                     } else {
+                        if (_m2 < 1.0000000000000001e-11) _near = 1.0;
                         _e2 = 0.15005;
                         _a2 = py;
                         _b2 = -px;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         if (_d2 >= -_grel*_r2) {
+                            if (_d2 < 1e-06*_r2) _near = 1.0;
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -994,6 +1035,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                             int _li3;
                                             for (_li3 = 0; _li3 < 24; ++_li3) {
                                                 _v3 = _lv3[_li3];
+                                                _near = 1.0;
                                                 c2 = cos(_v3);
                                                 s2 = sin(_v3);
                                                 _qa2 = ikgen_atan2_(s2, c2);
@@ -1002,6 +1044,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
                                                 if (_d8 >= -_grel*_r8) {
+                                                    if (_d8 < 1e-06*_r8) _near = 1.0;
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -1023,6 +1066,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 24; ++_li5) {
                                                                         _v9 = _lv5[_li5];
+                                                                        _near = 1.0;
                                                                         c6 = cos(_v9);
                                                                         s6 = sin(_v9);
                                                                         _qa6 = ikgen_atan2_(s6, c6);
@@ -1051,6 +1095,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (s5*s5 < 1e-10) _near = 1.0;
                                                                 _t11 = -c1*r11 - r21*s1;
                                                                 _t12 = c1*r12 + r22*s1;
                                                                 _c_9 = c3*(_t11*s2 - c2*r31) + s3*(_t11*c2 + r31*s2);
@@ -1098,6 +1143,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                             }
                                         }
                                     } else {
+                                        if (_m3 < 1e-10) _near = 1.0;
                                         _t5 = (0.4318)*c3 + (0.0203)*s3;
                                         _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                         _t7 = c1*px + py*s1;
@@ -1113,6 +1159,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
                                             if (_d4 >= -_grel*_r4) {
+                                                if (_d4 < 1e-06*_r4) _near = 1.0;
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {
@@ -1134,6 +1181,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 24; ++_li7) {
                                                                     _v5 = _lv7[_li7];
+                                                                    _near = 1.0;
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
                                                                     _qa6 = ikgen_atan2_(s6, c6);
@@ -1162,6 +1210,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                                                                 }
                                                             }
                                                         } else {
+                                                            if (s5*s5 < 1e-10) _near = 1.0;
                                                             _t3 = -c1*r11 - r21*s1;
                                                             _t4 = c1*r12 + r22*s1;
                                                             _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
@@ -1214,6 +1263,7 @@ static int puma560_craig_ik_raw_(const double *_pose, int _check, int _limits, d
                 }
             }
         }
+        if (_near != 0.0) _cnt = puma560_craig_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1263,8 +1313,6 @@ void puma560_craig_ik_default_options(puma560_craig_ik_options *opt)
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double puma560_craig_ik_held_scale_[PUMA560_CRAIG_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 #define PUMA560_CRAIG_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define PUMA560_CRAIG_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define PUMA560_CRAIG_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1521,6 +1569,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
         {
             const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
             (void)_ok1;
+            _fbl += (_d1 < 1e-06*_r1) ? _ok1 : 0.0;
             {
                 const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
                 _q1 = _sel2 != 0.0 ? 0.0 : _q1;
@@ -1542,6 +1591,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                     {
                         const double _ok5 = (_m2 < 1e-15) ? 0.0 : _ok4;
                         (void)_ok5;
+                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok5 : 0.0;
                         _e2 = 0.15005;
                         _a2 = py;
                         _b2 = -px;
@@ -1550,6 +1600,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                         {
                             const double _ok6 = (_d2 >= -_grel*_r2) ? _ok5 : 0.0;
                             (void)_ok6;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok6 : 0.0;
                             {
                                 const double _sel7 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel7 != 0.0 ? 0.0 : _q2;
@@ -1570,6 +1621,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                     _t13 = py*py;
                                     _m3 = _t13 + c1*(c1*(-_t13 + px*px) + 2.0*px*py*s1) + pz*pz;
                                     _fbl += (_m3 < 1e-14) ? _ok9 : 0.0;
+                                    _fbl += (_m3 < 1e-10) ? _ok9 : 0.0;
                                     _t5 = (0.4318)*c3 + (0.0203)*s3;
                                     _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                     _t7 = c1*px + py*s1;
@@ -1589,6 +1641,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                         {
                                             const double _ok11 = (_d4 >= -_grel*_r4) ? _ok10 : 0.0;
                                             (void)_ok11;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok11 : 0.0;
                                             {
                                                 const double _sel12 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel12 != 0.0 ? 0.0 : _q4;
@@ -1608,6 +1661,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok14 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok14 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
@@ -1663,6 +1717,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok24 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok24 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
@@ -1723,6 +1778,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                     _t13 = py*py;
                                     _m3 = _t13 + c1*(c1*(-_t13 + px*px) + 2.0*px*py*s1) + pz*pz;
                                     _fbl += (_m3 < 1e-14) ? _ok34 : 0.0;
+                                    _fbl += (_m3 < 1e-10) ? _ok34 : 0.0;
                                     _t5 = (0.4318)*c3 + (0.0203)*s3;
                                     _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                     _t7 = c1*px + py*s1;
@@ -1742,6 +1798,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                         {
                                             const double _ok36 = (_d4 >= -_grel*_r4) ? _ok35 : 0.0;
                                             (void)_ok36;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok36 : 0.0;
                                             {
                                                 const double _sel37 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel37 != 0.0 ? 0.0 : _q4;
@@ -1761,6 +1818,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok39 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok39 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
@@ -1816,6 +1874,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok49 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok49 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
@@ -1881,6 +1940,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                     {
                         const double _ok60 = (_m2 < 1e-15) ? 0.0 : _ok59;
                         (void)_ok60;
+                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok60 : 0.0;
                         _e2 = 0.15005;
                         _a2 = py;
                         _b2 = -px;
@@ -1889,6 +1949,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                         {
                             const double _ok61 = (_d2 >= -_grel*_r2) ? _ok60 : 0.0;
                             (void)_ok61;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok61 : 0.0;
                             {
                                 const double _sel62 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel62 != 0.0 ? 0.0 : _q2;
@@ -1909,6 +1970,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                     _t13 = py*py;
                                     _m3 = _t13 + c1*(c1*(-_t13 + px*px) + 2.0*px*py*s1) + pz*pz;
                                     _fbl += (_m3 < 1e-14) ? _ok64 : 0.0;
+                                    _fbl += (_m3 < 1e-10) ? _ok64 : 0.0;
                                     _t5 = (0.4318)*c3 + (0.0203)*s3;
                                     _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                     _t7 = c1*px + py*s1;
@@ -1928,6 +1990,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                         {
                                             const double _ok66 = (_d4 >= -_grel*_r4) ? _ok65 : 0.0;
                                             (void)_ok66;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok66 : 0.0;
                                             {
                                                 const double _sel67 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel67 != 0.0 ? 0.0 : _q4;
@@ -1947,6 +2010,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok69 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok69 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
@@ -2002,6 +2066,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok79 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok79 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
@@ -2062,6 +2127,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                     _t13 = py*py;
                                     _m3 = _t13 + c1*(c1*(-_t13 + px*px) + 2.0*px*py*s1) + pz*pz;
                                     _fbl += (_m3 < 1e-14) ? _ok89 : 0.0;
+                                    _fbl += (_m3 < 1e-10) ? _ok89 : 0.0;
                                     _t5 = (0.4318)*c3 + (0.0203)*s3;
                                     _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                     _t7 = c1*px + py*s1;
@@ -2081,6 +2147,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                         {
                                             const double _ok91 = (_d4 >= -_grel*_r4) ? _ok90 : 0.0;
                                             (void)_ok91;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok91 : 0.0;
                                             {
                                                 const double _sel92 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel92 != 0.0 ? 0.0 : _q4;
@@ -2100,6 +2167,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok94 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok94 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
@@ -2155,6 +2223,7 @@ static void puma560_craig_ik_simd_kernel_(const double *_tg, double *_out, doubl
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok104 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok104 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);

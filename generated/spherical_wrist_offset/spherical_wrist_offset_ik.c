@@ -762,6 +762,44 @@ int spherical_wrist_offset_ik_solve_numeric(const double T[16], const double *q0
 }
 
 
+/* the column scales of the polish: a redundant arm's free joints held (0) */
+static const double spherical_wrist_offset_ik_held_scale_[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+
+#define SPHERICAL_WRIST_OFFSET_IK_NEAR_TOL_ 1e-12  /* a candidate of a pose near a double root or a singularity is refined to this ... */
+#define SPHERICAL_WRIST_OFFSET_IK_NEAR_STEPS_ 8  /* ... by at most this many Newton steps, the columns scaled by NEAR_SCALE times
+                                        held_scale_: see the Python module's _NEAR_SCALE (along a null direction of
+                                        a singular configuration the step stays ~0) */
+#define SPHERICAL_WRIST_OFFSET_IK_NEAR_SCALE_ 1e-3
+
+/* The k candidates of a pose near a double root or a singular configuration, each moved by Newton steps on the
+   FK where that at least halves its error (in place): there rounding leaves a closed-form root up to ~sqrt(eps)
+   rad off (pose errors 1e-9..1e-7). A candidate is only replaced by a better one within the limits, so none is
+   lost. Returns k. */
+static int spherical_wrist_offset_ik_refine_(const double *T, int limits, double *sols, int k)
+{
+    double tgt[SPHERICAL_WRIST_OFFSET_IK_TARGET_SIZE_], w[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS], p[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS], out[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS];
+    double F[6], rows[6 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS], scale[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS];
+    int i, j, steps, m, ok;
+    spherical_wrist_offset_ik_target_(T, tgt);
+    for (j = 0; j < SPHERICAL_WRIST_OFFSET_IK_N_JOINTS; ++j) scale[j] = SPHERICAL_WRIST_OFFSET_IK_NEAR_SCALE_ * spherical_wrist_offset_ik_held_scale_[j];
+    for (i = 0; i < k; ++i) {
+        double *q = &sols[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * i];
+        for (j = 0; j < SPHERICAL_WRIST_OFFSET_IK_N_JOINTS; ++j) {  /* wrapped to (-pi, pi] first, as the other languages */
+            w[j] = spherical_wrist_offset_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
+            p[j] = w[j];
+        }
+        (void)spherical_wrist_offset_ik_newton_(p, tgt, scale, SPHERICAL_WRIST_OFFSET_IK_NEAR_TOL_, SPHERICAL_WRIST_OFFSET_IK_NEAR_STEPS_, &steps);
+        if (steps > 0) {
+            const double err = spherical_wrist_offset_ik_error_at_(w, tgt, spherical_wrist_offset_ik_col_scale_, F, rows, &m, &ok);
+            if (spherical_wrist_offset_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
+                for (j = 0; j < SPHERICAL_WRIST_OFFSET_IK_N_JOINTS; ++j) q[j] = out[j];
+            }
+        }
+    }
+    return k;
+}
+
+
 /* Branch names: the value whose sign names each branch of spherical_wrist_offset_ik_branches() at joint values q. */
 static double spherical_wrist_offset_ik_dot3_(const double *a, const double *b)
 {
@@ -959,11 +997,11 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
         const double r32 = _tgt[9];
         const double r33 = _tgt[10];
         const double pz = _tgt[11];
-        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
-        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _t9 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, c5 = 0.0, s5 = 0.0;
-        double _qa5 = 0.0, _qh1 = 0.0, _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_11 = 0.0;
+        double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0;
+        double _qa3 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0;
+        double _qa2 = 0.0, _t9 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, c5 = 0.0;
+        double s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_11 = 0.0;
         double _s_11 = 0.0, _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t12 = 0.0, _t13 = 0.0;
         double _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t10 = 0.0, _t11 = 0.0, _c_10 = 0.0, _s_10 = 0.0;
         double _n10 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
@@ -975,6 +1013,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
         if (_d1 >= -_grel*_r1) {
+            if (_d1 < 1e-06*_r1) _near = 1.0;
             if (_d1 <= 1e-14*_r1) {
                 _q1 = 0.0;
             } else {
@@ -992,12 +1031,14 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                     if (_m2 < 1e-14) {
                         /* no solution in this case */
                     } else {
+                        if (_m2 < 1e-10) _near = 1.0;
                         _e2 = 0.15;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         if (_d2 >= -_grel*_r2) {
+                            if (_d2 < 1e-06*_r2) _near = 1.0;
                             if (_d2 <= 1e-14*_r2) {
                                 _q2 = 0.0;
                             } else {
@@ -1019,6 +1060,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                             int _li3;
                                             for (_li3 = 0; _li3 < 24; ++_li3) {
                                                 _v3 = _lv3[_li3];
+                                                _near = 1.0;
                                                 c2 = cos(_v3);
                                                 s2 = sin(_v3);
                                                 _qa2 = ikgen_atan2_(s2, c2);
@@ -1027,6 +1069,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                 _r8 = 1.0;
                                                 _d8 = -_e8*_e8 + _r8;
                                                 if (_d8 >= -_grel*_r8) {
+                                                    if (_d8 < 1e-06*_r8) _near = 1.0;
                                                     if (_d8 <= 1e-14*_r8) {
                                                         _q8 = 0.0;
                                                     } else {
@@ -1048,6 +1091,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                     int _li5;
                                                                     for (_li5 = 0; _li5 < 24; ++_li5) {
                                                                         _v9 = _lv5[_li5];
+                                                                        _near = 1.0;
                                                                         c6 = cos(_v9);
                                                                         s6 = sin(_v9);
                                                                         _qa6 = ikgen_atan2_(s6, c6);
@@ -1076,6 +1120,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                     }
                                                                 }
                                                             } else {
+                                                                if (s5*s5 < 1e-10) _near = 1.0;
                                                                 _t12 = -c1*r11 - r21*s1;
                                                                 _t13 = c1*r12 + r22*s1;
                                                                 _c_9 = c3*(_t12*s2 + c2*r31) + s3*(_t12*c2 - r31*s2);
@@ -1123,6 +1168,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                             }
                                         }
                                     } else {
+                                        if (-_m3 < 1e-10) _near = 1.0;
                                         _t5 = -pz + (0.1)*r33 + 0.4;
                                         _t6 = (0.4)*c3;
                                         _t7 = -0.4*s3 - 0.5;
@@ -1139,6 +1185,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                             _r4 = 1.0;
                                             _d4 = -_e4*_e4 + _r4;
                                             if (_d4 >= -_grel*_r4) {
+                                                if (_d4 < 1e-06*_r4) _near = 1.0;
                                                 if (_d4 <= 1e-14*_r4) {
                                                     _q4 = 0.0;
                                                 } else {
@@ -1160,6 +1207,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                 int _li7;
                                                                 for (_li7 = 0; _li7 < 24; ++_li7) {
                                                                     _v5 = _lv7[_li7];
+                                                                    _near = 1.0;
                                                                     c6 = cos(_v5);
                                                                     s6 = sin(_v5);
                                                                     _qa6 = ikgen_atan2_(s6, c6);
@@ -1188,6 +1236,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                 }
                                                             }
                                                         } else {
+                                                            if (s5*s5 < 1e-10) _near = 1.0;
                                                             _t3 = -c1*r11 - r21*s1;
                                                             _t4 = c1*r12 + r22*s1;
                                                             _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
@@ -1240,6 +1289,7 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                 }
             }
         }
+        if (_near != 0.0) _cnt = spherical_wrist_offset_ik_refine_(_pose, _limits, _sols, _cnt);
     }
     return _cnt;
 }
@@ -1289,8 +1339,6 @@ void spherical_wrist_offset_ik_default_options(spherical_wrist_offset_ik_options
     opt->q_seed = NULL;
 }
 
-/* the column scales of the polish: a redundant arm's free joints held (0) */
-static const double spherical_wrist_offset_ik_held_scale_[SPHERICAL_WRIST_OFFSET_IK_N_JOINTS] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 #define SPHERICAL_WRIST_OFFSET_IK_POLISH_STEPS_ 20  /* Newton steps on the arm's FK for each candidate polished */
 #define SPHERICAL_WRIST_OFFSET_IK_POLISH_TOL_ 1e-10  /* the pose is reproduced to this where Newton converges, */
 #define SPHERICAL_WRIST_OFFSET_IK_POLISH_ACCEPT_ 1e-9  /* and a polished candidate within this is kept */
@@ -1547,6 +1595,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
         {
             const double _ok1 = (_d1 >= -_grel*_r1) ? _ok0 : 0.0;
             (void)_ok1;
+            _fbl += (_d1 < 1e-06*_r1) ? _ok1 : 0.0;
             {
                 const double _sel2 = (_d1 <= 1e-14*_r1) ? 1.0 : 0.0;
                 _q1 = _sel2 != 0.0 ? 0.0 : _q1;
@@ -1568,6 +1617,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                     {
                         const double _ok5 = (_m2 < 1e-14) ? 0.0 : _ok4;
                         (void)_ok5;
+                        _fbl += (_m2 < 1e-10) ? _ok5 : 0.0;
                         _e2 = 0.15;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
@@ -1576,6 +1626,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                         {
                             const double _ok6 = (_d2 >= -_grel*_r2) ? _ok5 : 0.0;
                             (void)_ok6;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok6 : 0.0;
                             {
                                 const double _sel7 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel7 != 0.0 ? 0.0 : _q2;
@@ -1595,6 +1646,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
                                     _fbl += (-_m3 < 1e-14) ? _ok9 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok9 : 0.0;
                                     _t5 = -pz + (0.1)*r33 + 0.4;
                                     _t6 = (0.4)*c3;
                                     _t7 = -0.4*s3 - 0.5;
@@ -1615,6 +1667,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         {
                                             const double _ok11 = (_d4 >= -_grel*_r4) ? _ok10 : 0.0;
                                             (void)_ok11;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok11 : 0.0;
                                             {
                                                 const double _sel12 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel12 != 0.0 ? 0.0 : _q4;
@@ -1634,6 +1687,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok14 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok14 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
@@ -1689,6 +1743,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok24 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok24 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
@@ -1748,6 +1803,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
                                     _fbl += (-_m3 < 1e-14) ? _ok34 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok34 : 0.0;
                                     _t5 = -pz + (0.1)*r33 + 0.4;
                                     _t6 = (0.4)*c3;
                                     _t7 = -0.4*s3 - 0.5;
@@ -1768,6 +1824,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         {
                                             const double _ok36 = (_d4 >= -_grel*_r4) ? _ok35 : 0.0;
                                             (void)_ok36;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok36 : 0.0;
                                             {
                                                 const double _sel37 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel37 != 0.0 ? 0.0 : _q4;
@@ -1787,6 +1844,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok39 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok39 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
@@ -1842,6 +1900,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok49 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok49 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
@@ -1907,6 +1966,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                     {
                         const double _ok60 = (_m2 < 1e-14) ? 0.0 : _ok59;
                         (void)_ok60;
+                        _fbl += (_m2 < 1e-10) ? _ok60 : 0.0;
                         _e2 = 0.15;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
@@ -1915,6 +1975,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                         {
                             const double _ok61 = (_d2 >= -_grel*_r2) ? _ok60 : 0.0;
                             (void)_ok61;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok61 : 0.0;
                             {
                                 const double _sel62 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
                                 _q2 = _sel62 != 0.0 ? 0.0 : _q2;
@@ -1934,6 +1995,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
                                     _fbl += (-_m3 < 1e-14) ? _ok64 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok64 : 0.0;
                                     _t5 = -pz + (0.1)*r33 + 0.4;
                                     _t6 = (0.4)*c3;
                                     _t7 = -0.4*s3 - 0.5;
@@ -1954,6 +2016,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         {
                                             const double _ok66 = (_d4 >= -_grel*_r4) ? _ok65 : 0.0;
                                             (void)_ok66;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok66 : 0.0;
                                             {
                                                 const double _sel67 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel67 != 0.0 ? 0.0 : _q4;
@@ -1973,6 +2036,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok69 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok69 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
@@ -2028,6 +2092,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok79 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok79 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
@@ -2087,6 +2152,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
                                     _fbl += (-_m3 < 1e-14) ? _ok89 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok89 : 0.0;
                                     _t5 = -pz + (0.1)*r33 + 0.4;
                                     _t6 = (0.4)*c3;
                                     _t7 = -0.4*s3 - 0.5;
@@ -2107,6 +2173,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         {
                                             const double _ok91 = (_d4 >= -_grel*_r4) ? _ok90 : 0.0;
                                             (void)_ok91;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok91 : 0.0;
                                             {
                                                 const double _sel92 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
                                                 _q4 = _sel92 != 0.0 ? 0.0 : _q4;
@@ -2126,6 +2193,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok94 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok94 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
@@ -2181,6 +2249,7 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                                     _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
                                                     _fbl += (s5*s5 < 1e-14) ? _ok104 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok104 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
