@@ -249,9 +249,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     else:
                                         _q18 = _sqrt(_d18)
                                     for _k18 in ((1.0,) if (_q18 == 0.0) else (1.0, -1.0)):
-                                        c2 = -2.380952380952381*_e18
                                         s2 = -2.380952380952381*_k18*_q18
-                                        _qa2 = _atan2(s2, c2)
+                                        _qa2 = _atan2(s2, -2.380952380952381*_e18)
                                         _m19 = (0.1764)*s2*s2
                                         if (_m19 < 1e-15):
                                             _lc3 = len(_out)
@@ -269,9 +268,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S21 = c4*(_t69*c5 + s5*(_t66*s1 - _t65*c1)) + s4*(_t68*s6 - _t67*c6)
                                                 _n21 = _C21*_C21 + _S21*_S21
                                                 if (_n21 > 0.0):
-                                                    c3 = _C21
-                                                    s3 = _S21
-                                                    _qa3 = _atan2(s3, c3)
+                                                    _qa3 = _atan2(_S21, _C21)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -306,9 +303,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S20 = c4*(_t61*c5 + s5*(_t58*s1 - _t57*c1)) + s4*(c1*(_t59*s6 - c6*r23) + s1*(_t60*s6 + c6*r13))
                                                 _n20 = _C20*_C20 + _S20*_S20
                                                 if (_n20 > 0.0):
-                                                    c3 = _C20
-                                                    s3 = _S20
-                                                    _qa3 = _atan2(s3, c3)
+                                                    _qa3 = _atan2(_S20, _C20)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -345,9 +340,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     else:
                                         _q14 = _sqrt(_d14)
                                     for _k14 in ((1.0,) if (_q14 == 0.0) else (1.0, -1.0)):
-                                        c2 = -2.380952380952381*_e14
                                         s2 = -2.380952380952381*_k14*_q14
-                                        _qa2 = _atan2(s2, c2)
+                                        _qa2 = _atan2(s2, -2.380952380952381*_e14)
                                         _m15 = (0.1764)*s2*s2
                                         if (_m15 < 1e-15):
                                             _lc4 = len(_out)
@@ -367,9 +361,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S17 = c4*(_t49*c5 + s5*(_t47*c7 - _t44*s7)) + s4*(_t46*s6 - _t45*c6 + _t48*s6)
                                                 _n17 = _C17*_C17 + _S17*_S17
                                                 if (_n17 > 0.0):
-                                                    c3 = _C17
-                                                    s3 = _S17
-                                                    _qa3 = _atan2(s3, c3)
+                                                    _qa3 = _atan2(_S17, _C17)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -404,9 +396,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S16 = c4*(_t39*c5 + s5*(_t36*s1 - _t35*c1)) + s4*(c1*(_t37*s6 - c6*r23) + s1*(_t38*s6 + c6*r13))
                                                 _n16 = _C16*_C16 + _S16*_S16
                                                 if (_n16 > 0.0):
-                                                    c3 = _C16
-                                                    s3 = _S16
-                                                    _qa3 = _atan2(s3, c3)
+                                                    _qa3 = _atan2(_S16, _C16)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -458,9 +448,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     else:
                                         _q9 = _sqrt(_d9)
                                     for _k9 in ((1.0,) if (_q9 == 0.0) else (1.0, -1.0)):
-                                        c2 = -2.380952380952381*_e9
                                         s2 = -2.380952380952381*_k9*_q9
-                                        _qa2 = _atan2(s2, c2)
+                                        _qa2 = _atan2(s2, -2.380952380952381*_e9)
                                         _m10 = (0.1764)*s2*s2
                                         if (_m10 < 1e-15):
                                             _lc6 = len(_out)
@@ -478,9 +467,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S12 = c4*(_t33*c5 + s5*(_t30*s1 - _t29*c1)) + s4*(_t32*s6 - _t31*c6)
                                                 _n12 = _C12*_C12 + _S12*_S12
                                                 if (_n12 > 0.0):
-                                                    c3 = _C12
-                                                    s3 = _S12
-                                                    _qa3 = _atan2(s3, c3)
+                                                    _qa3 = _atan2(_S12, _C12)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -515,9 +502,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S11 = c4*(_t25*c5 + s5*(_t22*s1 - _t21*c1)) + s4*(_t24*s6 - _t23*c6)
                                                 _n11 = _C11*_C11 + _S11*_S11
                                                 if (_n11 > 0.0):
-                                                    c3 = _C11
-                                                    s3 = _S11
-                                                    _qa3 = _atan2(s3, c3)
+                                                    _qa3 = _atan2(_S11, _C11)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -556,9 +541,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         _q5 = _sqrt(_d5)
                                     for _k5 in ((1.0,) if (_q5 == 0.0) else (1.0, -1.0)):
                                         _h6 = -2.380952380952381*_k5*_q5
-                                        c2 = _h5
                                         s2 = _h6
-                                        _qa2 = _atan2(s2, c2)
+                                        _qa2 = _atan2(s2, _h5)
                                         _m6 = (0.1764)*s2*s2
                                         if (_m6 < 1e-15):
                                             _lc7 = len(_out)
@@ -577,9 +561,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S8 = c4*(_t13*c5 + s5*(_t11*c7 - _t9*s7)) + s4*(_t12*s6 - _t10*c6)
                                                 _n8 = _C8*_C8 + _S8*_S8
                                                 if (_n8 > 0.0):
-                                                    c3 = _C8
-                                                    s3 = _S8
-                                                    _qa3 = _atan2(s3, c3)
+                                                    _qa3 = _atan2(_S8, _C8)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -606,9 +588,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S7 = c4*(_t4*c5 + s5*(_t1*s1 - _t0*c1)) + s4*(_t3*s6 - _t2*c6)
                                                 _n7 = _C7*_C7 + _S7*_S7
                                                 if (_n7 > 0.0):
-                                                    c3 = _C7
-                                                    s3 = _S7
-                                                    _qa3 = _atan2(s3, c3)
+                                                    _qa3 = _atan2(_S7, _C7)
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

@@ -287,9 +287,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     else:
                                         _q11 = _sqrt(_d11)
                                     for _k11 in ((1.0,) if (_q11 == 0.0) else (1.0, -1.0)):
-                                        c6 = -_e11
                                         s6 = -_k11*_q11
-                                        _qa6 = _atan2(s6, c6)
+                                        _qa6 = _atan2(s6, -_e11)
                                         if (s6*s6 < 1e-14):
                                             _lc2 = len(_out)
                                             for _v12 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
@@ -309,9 +308,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S14 = c3*(_t60*c5 + c4*(_t53*_t59 + r31*s2*s5)) + s3*(_t59*c2*c5 - _t57*_t60 + c5*r31*s2) + s4*(_t59*s2*s5 - _t53*r31)
                                                 _n14 = _C14*_C14 + _S14*_S14
                                                 if (_n14 > 0.0):
-                                                    c7 = _C14
-                                                    s7 = _S14
-                                                    _qa7 = _atan2(s7, c7)
+                                                    _qa7 = _atan2(_S14, _C14)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -347,9 +344,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S13 = c5*(_t47*c3 + _t49*s3) + s5*(c4*(_t49*c3 - _t47*s3) + s4*(_t48*s2 - c2*r31))
                                                 _n13 = _C13*_C13 + _S13*_S13
                                                 if (_n13 > 0.0):
-                                                    c7 = _C13
-                                                    s7 = _S13
-                                                    _qa7 = _atan2(s7, c7)
+                                                    _qa7 = _atan2(_S13, _C13)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -410,9 +405,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     else:
                                         _q6 = _sqrt(_d6)
                                     for _k6 in ((1.0,) if (_q6 == 0.0) else (1.0, -1.0)):
-                                        c6 = -_e6
                                         s6 = -_k6*_q6
-                                        _qa6 = _atan2(s6, c6)
+                                        _qa6 = _atan2(s6, -_e6)
                                         if (s6*s6 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v7 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
@@ -431,9 +425,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S9 = c3*(c4*(_t36*_t41 + _t42*s5) + c5*(c1*r21 - r11*s1)) + s3*(_t42*c5 + c1*(-_t39*r11 - _t40*r21) + s1*(c4*r11*s5 - _t39*r21)) + s4*(_t41*s2*s5 - _t36*r31)
                                                 _n9 = _C9*_C9 + _S9*_S9
                                                 if (_n9 > 0.0):
-                                                    c7 = _C9
-                                                    s7 = _S9
-                                                    _qa7 = _atan2(s7, c7)
+                                                    _qa7 = _atan2(_S9, _C9)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -457,9 +449,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S8 = _h6*c5 + _h7*s5
                                                 _n8 = _C8*_C8 + _S8*_S8
                                                 if (_n8 > 0.0):
-                                                    c7 = _C8
-                                                    s7 = _S8
-                                                    _qa7 = _atan2(s7, c7)
+                                                    _qa7 = _atan2(_S8, _C8)
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

@@ -228,9 +228,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _S21 = c5*(c1*(r22*s6 - c6*r21) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1)
                                             _n21 = _C21*_C21 + _S21*_S21
                                             if (_n21 > 0.0):
-                                                c4 = _C21
-                                                s4 = _S21
-                                                _qa4 = _atan2(s4, c4)
+                                                _qa4 = _atan2(_S21, _C21)
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
@@ -261,9 +259,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _S20 = c5*(_t24*s6 + _t25*c6) + s5*(c1*r23 - r13*s1)
                                             _n20 = _C20*_C20 + _S20*_S20
                                             if (_n20 > 0.0):
-                                                c4 = _C20
-                                                s4 = _S20
-                                                _qa4 = _atan2(s4, c4)
+                                                _qa4 = _atan2(_S20, _C20)
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
@@ -312,9 +308,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _S17 = c5*(c1*(r22*s6 - c6*r21) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1)
                                             _n17 = _C17*_C17 + _S17*_S17
                                             if (_n17 > 0.0):
-                                                c4 = _C17
-                                                s4 = _S17
-                                                _qa4 = _atan2(s4, c4)
+                                                _qa4 = _atan2(_S17, _C17)
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
@@ -345,9 +339,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _S16 = c5*(_t15*s6 + _t16*c6) + s5*(c1*r23 - r13*s1)
                                             _n16 = _C16*_C16 + _S16*_S16
                                             if (_n16 > 0.0):
-                                                c4 = _C16
-                                                s4 = _S16
-                                                _qa4 = _atan2(s4, c4)
+                                                _qa4 = _atan2(_S16, _C16)
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
@@ -441,9 +433,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S11 = c5*(c1*(r22*s6 - c6*r21) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1)
                                                 _n11 = _C11*_C11 + _S11*_S11
                                                 if (_n11 > 0.0):
-                                                    c4 = _C11
-                                                    s4 = _S11
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S11, _C11)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -474,9 +464,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S10 = c5*(_t10*s6 + _t11*c6) + s5*(c1*r23 - r13*s1)
                                                 _n10 = _C10*_C10 + _S10*_S10
                                                 if (_n10 > 0.0):
-                                                    c4 = _C10
-                                                    s4 = _S10
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S10, _C10)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -522,9 +510,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S7 = c5*(c1*(r22*s6 - c6*r21) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1)
                                                 _n7 = _C7*_C7 + _S7*_S7
                                                 if (_n7 > 0.0):
-                                                    c4 = _C7
-                                                    s4 = _S7
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S7, _C7)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -548,9 +534,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S6 = _h7 + c5*(_t1*s6 + _t2*c6)
                                                 _n6 = _C6*_C6 + _S6*_S6
                                                 if (_n6 > 0.0):
-                                                    c4 = _C6
-                                                    s4 = _S6
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S6, _C6)
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

@@ -141,9 +141,7 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
                 _lc1 = len(_out)
                 for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                     _near = True
-                    c1 = _cos(_v2)
-                    s1 = _sin(_v2)
-                    _qa1 = _atan2(s1, c1)
+                    _qa1 = _atan2(_sin(_v2), _cos(_v2))
                     _sol = (_qa1, _qa2)
                     if -_PI in _sol:
                         _sol = _wrap(_sol)
@@ -156,9 +154,7 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
                     _near = True
                 _n2 = _h0
                 if (_n2 > 0.0):
-                    c1 = _C2
-                    s1 = _S2
-                    _qa1 = _atan2(s1, c1)
+                    _qa1 = _atan2(_S2, _C2)
                     _out += (_qa1, _qa2, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits, a1=a1, a2=a2)

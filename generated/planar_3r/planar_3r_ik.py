@@ -169,9 +169,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         _qa1 = _atan2(s1, c1)
                         _t6 = c123*c2 + s123*s2
                         _t7 = c2*s123 - c123*s2
-                        c3 = _t6*c1 + _t7*s1
-                        s3 = _t7*c1 - _t6*s1
-                        _qa3 = _atan2(s3, c3)
+                        _qa3 = _atan2(_t7*c1 - _t6*s1, _t6*c1 + _t7*s1)
                         _sol = (_qa1, _qa2, _qa3)
                         if -_PI in _sol:
                             _sol = _wrap(_sol)
@@ -187,9 +185,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         c1 = _C3/_n3
                         s1 = _S3/_n3
                         _qa1 = _atan2(s1, c1)
-                        c3 = _t0*c1 + _t1*s1
-                        s3 = _t1*c1 - _t0*s1
-                        _qa3 = _atan2(s3, c3)
+                        _qa3 = _atan2(_t1*c1 - _t0*s1, _t0*c1 + _t1*s1)
                         _out += (_qa1, _qa2, _qa3, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

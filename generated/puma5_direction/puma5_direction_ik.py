@@ -223,16 +223,13 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     else:
                                         _q6 = _sqrt(_d6)
                                     for _k6 in ((1.0,) if (_q6 == 0.0) else (1.0, -1.0)):
-                                        c5 = -_e6
                                         s5 = -_k6*_q6
-                                        _qa5 = _atan2(s5, c5)
+                                        _qa5 = _atan2(s5, -_e6)
                                         if (s5*s5 < 1e-14):
                                             _lc2 = len(_out)
                                             for _v7 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _near = True
-                                                c4 = _cos(_v7)
-                                                s4 = _sin(_v7)
-                                                _qa4 = _atan2(s4, c4)
+                                                _qa4 = _atan2(_sin(_v7), _cos(_v7))
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
@@ -248,9 +245,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _S7 = -s5*(c1*r23 - r13*s1)
                                             _n7 = _C7*_C7 + _S7*_S7
                                             if (_n7 > 0.0):
-                                                c4 = _C7
-                                                s4 = _S7
-                                                _qa4 = _atan2(s4, c4)
+                                                _qa4 = _atan2(_S7, _C7)
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
@@ -279,9 +274,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     else:
                                         _q4 = _sqrt(_d4)
                                     for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):
-                                        c5 = -_e4
                                         s5 = -_k4*_q4
-                                        _qa5 = _atan2(s5, c5)
+                                        _qa5 = _atan2(s5, -_e4)
                                         _C5 = _h5*s5
                                         _S5 = -_h6*s5
                                         _h4 = _C5*_C5 + _S5*_S5
@@ -289,9 +283,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _lc3 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _near = True
-                                                c4 = _cos(_v5)
-                                                s4 = _sin(_v5)
-                                                _qa4 = _atan2(s4, c4)
+                                                _qa4 = _atan2(_sin(_v5), _cos(_v5))
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
@@ -304,9 +296,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _near = True
                                             _n5 = _h4
                                             if (_n5 > 0.0):
-                                                c4 = _C5
-                                                s4 = _S5
-                                                _qa4 = _atan2(s4, c4)
+                                                _qa4 = _atan2(_S5, _C5)
                                                 _out += (_qa1, _qa2, _qa3, _qa4, _qa5, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

@@ -170,9 +170,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             _qa1 = _atan2(s1, c1)
                             _t4 = c124*c2 + s124*s2
                             _t5 = c124*s2 - c2*s124
-                            c4 = _t4*c1 - _t5*s1
-                            s4 = _t4*s1 + _t5*c1
-                            _qa4 = _atan2(s4, c4)
+                            _qa4 = _atan2(_t4*s1 + _t5*c1, _t4*c1 - _t5*s1)
                             _sol = (_qa1, _qa2, q3, _qa4)
                             if -_PI in _sol:
                                 _sol = _wrap(_sol)
@@ -188,9 +186,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             c1 = _C4/_n4
                             s1 = _S4/_n4
                             _qa1 = _atan2(s1, c1)
-                            c4 = _t0*c1 - _t1*s1
-                            s4 = _t0*s1 + _t1*c1
-                            _qa4 = _atan2(s4, c4)
+                            _qa4 = _atan2(_t0*s1 + _t1*c1, _t0*c1 - _t1*s1)
                             _out += (_qa1, _qa2, q3, _qa4, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

@@ -218,9 +218,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S20 = _t31*_t34 + _t32*_t33
                                                 _n20 = _C20*_C20 + _S20*_S20
                                                 if (_n20 > 0.0):
-                                                    c4 = _C20
-                                                    s4 = _S20
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S20, _C20)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -251,9 +249,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S19 = _t27*_t30 + _t28*_t29
                                                 _n19 = _C19*_C19 + _S19*_S19
                                                 if (_n19 > 0.0):
-                                                    c4 = _C19
-                                                    s4 = _S19
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S19, _C19)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -302,9 +298,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S16 = _t22*_t25 + _t23*_t24
                                                 _n16 = _C16*_C16 + _S16*_S16
                                                 if (_n16 > 0.0):
-                                                    c4 = _C16
-                                                    s4 = _S16
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S16, _C16)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -335,9 +329,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S15 = _t18*_t21 + _t19*_t20
                                                 _n15 = _C15*_C15 + _S15*_S15
                                                 if (_n15 > 0.0):
-                                                    c4 = _C15
-                                                    s4 = _S15
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S15, _C15)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -405,9 +397,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S11 = _t13*_t16 + _t14*_t15
                                                 _n11 = _C11*_C11 + _S11*_S11
                                                 if (_n11 > 0.0):
-                                                    c4 = _C11
-                                                    s4 = _S11
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S11, _C11)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -438,9 +428,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S10 = _t10*_t11 + _t12*_t9
                                                 _n10 = _C10*_C10 + _S10*_S10
                                                 if (_n10 > 0.0):
-                                                    c4 = _C10
-                                                    s4 = _S10
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S10, _C10)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -489,9 +477,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S7 = _t4*_t7 + _t5*_t6
                                                 _n7 = _C7*_C7 + _S7*_S7
                                                 if (_n7 > 0.0):
-                                                    c4 = _C7
-                                                    s4 = _S7
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S7, _C7)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -517,9 +503,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S6 = _t0*_t3 + _t1*_t2
                                                 _n6 = _C6*_C6 + _S6*_S6
                                                 if (_n6 > 0.0):
-                                                    c4 = _C6
-                                                    s4 = _S6
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_S6, _C6)
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

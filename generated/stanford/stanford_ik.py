@@ -203,9 +203,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     else:
                                         _q17 = _sqrt(_d17)
                                     for _k17 in ((1.0,) if (_q17 == 0.0) else (1.0, -1.0)):
-                                        c5 = -_e17
                                         s5 = -_k17*_q17
-                                        _qa5 = _atan2(s5, c5)
+                                        _qa5 = _atan2(s5, -_e17)
                                         if (s5*s5 < 1e-14):
                                             _lc3 = len(_out)
                                             for _v18 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -217,9 +216,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S20 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2)
                                                 _n20 = _C20*_C20 + _S20*_S20
                                                 if (_n20 > 0.0):
-                                                    c6 = _C20
-                                                    s6 = _S20
-                                                    _qa6 = _atan2(s6, c6)
+                                                    _qa6 = _atan2(_S20, _C20)
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -246,9 +243,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S19 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2)
                                                 _n19 = _C19*_C19 + _S19*_S19
                                                 if (_n19 > 0.0):
-                                                    c6 = _C19
-                                                    s6 = _S19
-                                                    _qa6 = _atan2(s6, c6)
+                                                    _qa6 = _atan2(_S19, _C19)
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -279,9 +274,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     else:
                                         _q13 = _sqrt(_d13)
                                     for _k13 in ((1.0,) if (_q13 == 0.0) else (1.0, -1.0)):
-                                        c5 = -_e13
                                         s5 = -_k13*_q13
-                                        _qa5 = _atan2(s5, c5)
+                                        _qa5 = _atan2(s5, -_e13)
                                         if (s5*s5 < 1e-14):
                                             _lc4 = len(_out)
                                             for _v14 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -295,9 +289,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S16 = _t5*r31 + c1*(c4*r21 - _t6*r11) + s1*(-_t6*r21 - c4*r11)
                                                 _n16 = _C16*_C16 + _S16*_S16
                                                 if (_n16 > 0.0):
-                                                    c6 = _C16
-                                                    s6 = _S16
-                                                    _qa6 = _atan2(s6, c6)
+                                                    _qa6 = _atan2(_S16, _C16)
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -324,9 +316,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S15 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2)
                                                 _n15 = _C15*_C15 + _S15*_S15
                                                 if (_n15 > 0.0):
-                                                    c6 = _C15
-                                                    s6 = _S15
-                                                    _qa6 = _atan2(s6, c6)
+                                                    _qa6 = _atan2(_S15, _C15)
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -374,9 +364,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     else:
                                         _q8 = _sqrt(_d8)
                                     for _k8 in ((1.0,) if (_q8 == 0.0) else (1.0, -1.0)):
-                                        c5 = -_e8
                                         s5 = -_k8*_q8
-                                        _qa5 = _atan2(s5, c5)
+                                        _qa5 = _atan2(s5, -_e8)
                                         if (s5*s5 < 1e-14):
                                             _lc6 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -390,9 +379,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S11 = _t3*r31 + _t4*(-c1*r11 - r21*s1) + c4*(c1*r21 - r11*s1)
                                                 _n11 = _C11*_C11 + _S11*_S11
                                                 if (_n11 > 0.0):
-                                                    c6 = _C11
-                                                    s6 = _S11
-                                                    _qa6 = _atan2(s6, c6)
+                                                    _qa6 = _atan2(_S11, _C11)
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -419,9 +406,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S10 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2)
                                                 _n10 = _C10*_C10 + _S10*_S10
                                                 if (_n10 > 0.0):
-                                                    c6 = _C10
-                                                    s6 = _S10
-                                                    _qa6 = _atan2(s6, c6)
+                                                    _qa6 = _atan2(_S10, _C10)
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -456,9 +441,8 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                     else:
                                         _q4 = _sqrt(_d4)
                                     for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):
-                                        c5 = -_e4
                                         s5 = -_k4*_q4
-                                        _qa5 = _atan2(s5, c5)
+                                        _qa5 = _atan2(s5, -_e4)
                                         if (s5*s5 < 1e-14):
                                             _lc7 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
@@ -472,9 +456,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S7 = _t0*r31 + c1*(c4*r21 - _t1*r11) + s1*(-_t1*r21 - c4*r11)
                                                 _n7 = _C7*_C7 + _S7*_S7
                                                 if (_n7 > 0.0):
-                                                    c6 = _C7
-                                                    s6 = _S7
-                                                    _qa6 = _atan2(s6, c6)
+                                                    _qa6 = _atan2(_S7, _C7)
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -498,9 +480,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _S6 = _h3*c4 + _h4*s4
                                                 _n6 = _C6*_C6 + _S6*_S6
                                                 if (_n6 > 0.0):
-                                                    c6 = _C6
-                                                    s6 = _S6
-                                                    _qa6 = _atan2(s6, c6)
+                                                    _qa6 = _atan2(_S6, _C6)
                                                     _out += (_qa1, _qa2, q3, _qa4, _qa5, _qa6, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

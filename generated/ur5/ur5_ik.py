@@ -208,9 +208,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _S9 = c234*r31 + s234*(-c1*r11 - r21*s1)
                                 _n9 = _sqrt(_C9*_C9 + _S9*_S9)
                                 if (_n9 > 0.0):
-                                    c6 = _C9/_n9
-                                    s6 = _S9/_n9
-                                    _qa6 = _atan2(s6, c6)
+                                    _qa6 = _atan2(_S9/_n9, _C9/_n9)
                                     _t11 = (0.1893)*s234
                                     _t12 = py*s1
                                     _t13 = (0.1646)*c234
@@ -239,9 +237,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _qa2 = _atan2(s2, c2)
                                                     _t20 = c2*c234 + s2*s234
                                                     _t21 = c2*s234 - c234*s2
-                                                    c4 = _t20*c3 + _t21*s3
-                                                    s4 = _t21*c3 - _t20*s3
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_t21*c3 - _t20*s3, _t20*c3 + _t21*s3)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -265,9 +261,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _qa2 = _atan2(s2, c2)
                                                     _t14 = c234*c3 + s234*s3
                                                     _t15 = c3*s234 - c234*s3
-                                                    c4 = _t14*c2 + _t15*s2
-                                                    s4 = _t15*c2 - _t14*s2
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_t15*c2 - _t14*s2, _t14*c2 + _t15*s2)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -292,9 +286,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                 _t5 = _h7 - 0.09465*c234 + 0.089159
                                 _t8 = _h8 + (-0.0823)*c234*s5 + (0.09465)*s234
                                 if (_n4 > 0.0):
-                                    c6 = _C4/_n4
-                                    s6 = _S4/_n4
-                                    _qa6 = _atan2(s6, c6)
+                                    _qa6 = _atan2(_S4/_n4, _C4/_n4)
                                     _d5 = 0.11116389515625 - _e5*_e5
                                     if (_d5 >= -_grel*0.11116389515625):
                                         if (_d5 < 1e-06*0.11116389515625):
@@ -326,9 +318,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _qa2 = _atan2(s2, c2)
                                                     _t9 = c234*c3 + s234*s3
                                                     _t10 = c3*s234 - c234*s3
-                                                    c4 = _t10*s2 + _t9*c2
-                                                    s4 = _t10*c2 - _t9*s2
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_t10*c2 - _t9*s2, _t10*s2 + _t9*c2)
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -344,9 +334,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     c2 = _C6/_n6
                                                     s2 = _S6/_n6
                                                     _qa2 = _atan2(s2, c2)
-                                                    c4 = _t3*c2 + _t4*s2
-                                                    s4 = _t4*c2 - _t3*s2
-                                                    _qa4 = _atan2(s4, c4)
+                                                    _qa4 = _atan2(_t4*c2 - _t3*s2, _t3*c2 + _t4*s2)
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

@@ -9,6 +9,7 @@ from sympy.printing.precedence import precedence
 
 from .. import __version__, elimkernel
 from ..plan import Plan
+from ..symbolic import as_expr
 from .batch_backend import batch_lines
 from .branch_code import python_branches
 from .numeric_backend import python_context as numeric_context
@@ -155,6 +156,7 @@ class _Lines:
         self.loops = 0
         self.has_limits = False
         self.leaf_q: dict[int, object] = {}  # revolute joint -> its output angle in c<j>, s<j>
+        self.unread: set[str] = set()  # c<j>, s<j> read only by the joint's own angle (see unread_angles)
         self.starts: list[str] = []  # the enclosing free loops' start counts (innermost last)
         self.n = 0  # joints
         self.settle = False  # a solution outside the free loops: _settle runs after the tree
@@ -172,14 +174,18 @@ class _Lines:
         for node in nodes:
             kind = node[0]
             if kind == "assign":
-                names = set()
+                names, unread = set(), {}
                 for name, value in node[1]:
-                    self.add(indent, f"{name} = {self.expr(value)}")
+                    if name in self.unread:
+                        unread[sp.Symbol(name, real=True)] = value
+                    else:
+                        self.add(indent, f"{name} = {self.expr(value)}")
                     names.add(name)
-                # each joint angle once per branch, right where its cos/sin are known
+                # each joint angle once per branch, right where its cos/sin are known (cos/sin that nothing
+                # else reads, as the last joint's, go straight into its atan2: a statement fewer each)
                 for j, q in self.leaf_q.items():
                     if f"c{j}" in names and f"s{j}" in names:
-                        self.add(indent, f"_qa{j} = {self.expr(q)}")
+                        self.add(indent, f"_qa{j} = {self.expr(as_expr(q).xreplace(unread))}")
             elif kind == "guard":
                 _, cond, body = node
                 self.add(indent, f"if {self.cond(cond)}:")
@@ -296,6 +302,22 @@ def _defs(node) -> set[str]:
     if kind == "trig_roots":
         return {node[1], node[2]}
     return set()
+
+
+def unread_angles(tree: list, leaf_q: dict) -> set[str]:
+    """The c<j>, s<j> of leaf_q's joints that no expression of the tree reads but the joint's own angle
+    (leaf_q[j], which the printer computes as _qa<j> where they are assigned)."""
+    angles = {as_expr(q) for q in leaf_q.values()}
+    reads: set[str] = set()
+
+    def record(e):
+        if isinstance(e, sp.Basic) and e not in angles:
+            reads.update(str(x) for x in e.free_symbols)
+        return e
+
+    for node in tree:
+        _map_exprs(node, record)
+    return {n for j in leaf_q for n in (f"c{j}", f"s{j}") if n not in reads}
 
 
 def _count_assignments(nodes: list, counts: dict[str, int]) -> None:
@@ -462,6 +484,7 @@ def emit_python(plan: Plan) -> str:
     body.n = robot.n
     leaf = builder.leaf(0)
     body.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
+    body.unread = unread_angles(folded, body.leaf_q)
     body.tree(folded, 1)
     if plan.numeric:  # no closed form: the multi-start Newton solver fills _out
         body.lines = [f"    for _sol in _numeric_solutions(_tgt, limits{body.free_kw}):",
