@@ -130,6 +130,5 @@ def _special_pair(a, b, tol) -> bool:
     """Do two axes (point, unit direction) meet or lie parallel?"""
     (p1, d1), (p2, d2) = a, b
     n = np.cross(d1, d2)
-    if np.linalg.norm(n) < 1e-12:
-        return True
-    return abs(float((p2 - p1) @ n)) / np.linalg.norm(n) < tol
+    size = np.linalg.norm(n)
+    return size < 1e-12 or abs(float((p2 - p1) @ n)) / size < tol

@@ -183,7 +183,7 @@ def elbow_step(robot: Robot, g: Geometry) -> Step:
     # whether the elbow is the double root it is)
     L2 = sum(x * x for x in d)
     e = L2 - k0
-    eq = Equation((0, robot.n), (), "distance", sum(x * x for x in d), sum(x * x for x in u3))
+    eq = Equation((0, robot.n), (), "distance", L2, sum(x * x for x in u3))
     method = "acos_bsin" if a != 0 and b != 0 else ("cos" if b == 0 else "sin")
     return Step("q4", (4,), method, (("a", a), ("b", b), ("e", e)), (eq,), branches=2,
                 guard=sp.expand(a * a + b * b - e * e),

@@ -281,9 +281,12 @@ class TreeBuilder:
         if D.is_number or step.measure_sign:
             if (D < 0) if D.is_number else step.measure_sign < 0:
                 C, Sn = -C, -Sn
-            factor = None if last else self._common_factor(C, Sn)
-            if factor is not None:
-                C, Sn = sp.expand(sp.expand(C) / factor), sp.expand(sp.expand(Sn) / factor)
+            factor = None
+            if not last:
+                terms = [sp.Add.make_args(sp.expand(self.fold(x))) for x in (C, Sn)]
+                factor = self._common_factor(terms)
+            if factor is not None:  # divided as folded and expanded, the form the factor was found in
+                C, Sn = (sp.Add(*(t / factor for t in ts)) for ts in terms)
             out.append(self.assign([(f"_C{i}", C), (f"_S{i}", Sn)]))
         else:
             out.append(self.assign([(f"_C{i}", C), (f"_S{i}", Sn), (f"_D{i}", D)]))
@@ -310,13 +313,14 @@ class TreeBuilder:
         return out
 
     def _divides(self, sym: sp.Symbol, expr: sp.Expr) -> bool:
-        return all(t.as_powers_dict().get(sym, 0) >= 1 for t in sp.Add.make_args(sp.expand(self.fold(expr))))
+        return _divides_terms(sym, sp.Add.make_args(sp.expand(self.fold(expr))))
 
-    def _common_factor(self, C: sp.Expr, Sn: sp.Expr) -> sp.Symbol | None:
-        """A joint quantity of an enclosing step that divides every term of both C and Sn, or None."""
+    def _common_factor(self, terms: list[tuple]) -> sp.Symbol | None:
+        """A joint quantity of an enclosing step that divides every term of each of the sums (their terms), or
+        None."""
         for group in reversed(self.bound[:-1]):
             for sym in group:
-                if self._divides(sym, C) and self._divides(sym, Sn):
+                if all(_divides_terms(sym, ts) for ts in terms):
                     return sym
         return None
 
@@ -497,6 +501,11 @@ class TreeBuilder:
             return cse_assign(names, exprs, Temps("_w"))
 
         return list(_shared(self.plan, ("fk", prefix), compute))
+
+
+def _divides_terms(sym: sp.Symbol, terms: tuple) -> bool:
+    """Whether sym is a factor of every term (of an expanded sum)."""
+    return all(t.as_powers_dict().get(sym, 0) >= 1 for t in terms)
 
 
 def clip_slack(plan) -> float:
