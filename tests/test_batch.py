@@ -58,7 +58,12 @@ def assert_same(module, Ts, **kw):
     wrong = np.flatnonzero(counts != counts0)
     assert not len(wrong), f"{len(wrong)} counts differ, e.g. pose {wrong[0]}: {counts[wrong[0]]} != {counts0[wrong[0]]}"
     assert np.array_equal(np.isnan(Q), np.isnan(Q0))
-    err = np.nan_to_num(np.abs(Q - Q0), nan=0.0)
+    diff = Q - Q0
+    # an angle within one rounding of +-pi may lie on either side of the cut: the scalar solver shifts a wrist
+    # flip's angle by pi from the first root's (mirror.py) where the batch takes atan2 of each root
+    rev = np.array(module.REVOLUTE)
+    diff[..., rev] = (diff[..., rev] + np.pi) % (2 * np.pi) - np.pi
+    err = np.nan_to_num(np.abs(diff), nan=0.0)
     assert err.max(initial=0.0) <= 1e-9, f"pose {np.unravel_index(err.argmax(), err.shape)[0]}: {err.max()}"
     return Q, counts
 

@@ -845,11 +845,11 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
         const double py = _tgt[7];
         const double pz = _tgt[11];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0;
-        double _qa3 = 0.0, _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m4 = 0.0;
-        double _v4 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0;
-        double _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0;
-        double _q2 = 0.0, _k2 = 0.0, _m3 = 0.0, _v3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
-        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
+        double _qa3 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m4 = 0.0, _v4 = 0.0;
+        double c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t4 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _c_4 = 0.0;
+        double _s_4 = 0.0, _n4 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
+        double _k2 = 0.0, _m3 = 0.0, _v3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_3 = 0.0;
+        double _s_3 = 0.0, _n3 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*px + py*py + pz*(pz - 0.8) - 0.25;
         _r1 = 0.16;
@@ -861,149 +861,281 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
             } else {
                 _q1 = sqrt(_d1);
             }
-            {
-                const int _ln1 = (_q1 == 0.0) ? 1 : 2;
-                int _li1;
-                for (_li1 = 0; _li1 < _ln1; ++_li1) {
-                    _k1 = _li1 == 0 ? 1.0 : -1.0;
-                    c3 = (2.5)*_e1;
-                    s3 = (2.5)*_k1*_q1;
-                    if (_li1 == 0) _qh1 = ikgen_atan2_(s3, c3);
-                    _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
-                    _m2 = px*px + py*py;
-                    if (_m2 < 1e-14) {
-                        {
-                            static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                            const int _ln2 = _cnt;
-                            int _li2;
-                            for (_li2 = 0; _li2 < 24; ++_li2) {
-                                _v2 = _lv2[_li2];
-                                _near = 1.0;
-                                c1 = cos(_v2);
-                                s1 = sin(_v2);
-                                _qa1 = ikgen_atan2_(s1, c1);
-                                _m4 = -0.4*c3 - 0.41;
-                                if (-_m4 < 1e-14) {
-                                    {
-                                        static const double _lv3[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                                        const int _ln3 = _cnt;
-                                        int _li3;
-                                        for (_li3 = 0; _li3 < 24; ++_li3) {
-                                            _v4 = _lv3[_li3];
-                                            _near = 1.0;
-                                            c2 = cos(_v4);
-                                            s2 = sin(_v4);
-                                            _qa2 = ikgen_atan2_(s2, c2);
-                                            if (_cnt < ELBOW_POSITION_IK_RAW_MAX_) {
-                                                double *_sol = _sols + ELBOW_POSITION_IK_N_JOINTS * _cnt;
-                                                _sol[0] = _qa1;
-                                                _sol[1] = _qa2;
-                                                _sol[2] = _qa3;
-                                                if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_) && elbow_position_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 3u)) {
-                                                    _masks[_cnt] = 3u;  /* free family: q1, q2 */
-                                                    ++_cnt;
-                                                }
-                                            }
-                                            if (_cnt - _ln3 >= 1) break;  /* every branch found */
+            _k1 = 1.0;
+            c3 = (2.5)*_e1;
+            s3 = (2.5)*_k1*_q1;
+            _qa3 = ikgen_atan2_(s3, c3);
+            _m2 = px*px + py*py;
+            if (_m2 < 1e-14) {
+                {
+                    static const double _lv1[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                    const int _ln1 = _cnt;
+                    int _li1;
+                    for (_li1 = 0; _li1 < 24; ++_li1) {
+                        _v2 = _lv1[_li1];
+                        _near = 1.0;
+                        c1 = cos(_v2);
+                        s1 = sin(_v2);
+                        _qa1 = ikgen_atan2_(s1, c1);
+                        _m4 = -0.4*c3 - 0.41;
+                        if (-_m4 < 1e-14) {
+                            {
+                                static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                const int _ln2 = _cnt;
+                                int _li2;
+                                for (_li2 = 0; _li2 < 24; ++_li2) {
+                                    _v4 = _lv2[_li2];
+                                    _near = 1.0;
+                                    c2 = cos(_v4);
+                                    s2 = sin(_v4);
+                                    _qa2 = ikgen_atan2_(s2, c2);
+                                    if (_cnt < ELBOW_POSITION_IK_RAW_MAX_) {
+                                        double *_sol = _sols + ELBOW_POSITION_IK_N_JOINTS * _cnt;
+                                        _sol[0] = _qa1;
+                                        _sol[1] = _qa2;
+                                        _sol[2] = _qa3;
+                                        if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_) && elbow_position_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 3u)) {
+                                            _masks[_cnt] = 3u;  /* free family: q1, q2 */
+                                            ++_cnt;
                                         }
                                     }
-                                } else {
-                                    if (-_m4 < 1e-10) _near = 1.0;
-                                    _t4 = 0.4 - pz;
-                                    _t5 = (0.4)*s3;
-                                    _t6 = -0.4*c3 - 0.5;
-                                    _t7 = -c1*px - py*s1;
-                                    _c_4 = -_t4*_t5 + _t6*_t7;
-                                    _s_4 = _t4*_t6 + _t5*_t7;
-                                    _n4 = _c_4*_c_4 + _s_4*_s_4;
-                                    if (_n4 > 0.0) {
-                                        c2 = _c_4;
-                                        s2 = _s_4;
+                                    if (_cnt - _ln2 >= 1) break;  /* every branch found */
+                                }
+                            }
+                        } else {
+                            if (-_m4 < 1e-10) _near = 1.0;
+                            _t4 = 0.4 - pz;
+                            _t5 = (0.4)*s3;
+                            _t6 = -0.4*c3 - 0.5;
+                            _t7 = -c1*px - py*s1;
+                            _c_4 = -_t4*_t5 + _t6*_t7;
+                            _s_4 = _t4*_t6 + _t5*_t7;
+                            _n4 = _c_4*_c_4 + _s_4*_s_4;
+                            if (_n4 > 0.0) {
+                                c2 = _c_4;
+                                s2 = _s_4;
+                                _qa2 = ikgen_atan2_(s2, c2);
+                                if (_cnt < ELBOW_POSITION_IK_RAW_MAX_) {
+                                    double *_sol = _sols + ELBOW_POSITION_IK_N_JOINTS * _cnt;
+                                    _sol[0] = _qa1;
+                                    _sol[1] = _qa2;
+                                    _sol[2] = _qa3;
+                                    if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_) && elbow_position_ik_novel_(_sols, _masks, _ln1, _cnt, _sol, 3u)) {
+                                        _masks[_cnt] = 3u;  /* free family: q1, q2 */
+                                        ++_cnt;
+                                    }
+                                }
+                            }
+                        }
+                        if (_cnt - _ln1 >= 1) break;  /* every branch found */
+                    }
+                }
+            } else {
+                if (_m2 < 1e-10) _near = 1.0;
+                _e2 = 0.0;
+                _a2 = -py;
+                _b2 = px;
+                _r2 = _a2*_a2 + _b2*_b2;
+                _d2 = -_e2*_e2 + _r2;
+                if (_d2 >= -_grel*_r2) {
+                    if (_d2 < 1e-06*_r2) _near = 1.0;
+                    if (_d2 <= 1e-14*_r2) {
+                        _q2 = 0.0;
+                    } else {
+                        _q2 = sqrt(_d2);
+                    }
+                    {
+                        const int _ln3 = (_q2 == 0.0) ? 1 : 2;
+                        int _li3;
+                        for (_li3 = 0; _li3 < _ln3; ++_li3) {
+                            _k2 = _li3 == 0 ? 1.0 : -1.0;
+                            c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                            s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                            _qa1 = ikgen_atan2_(s1, c1);
+                            _m3 = -0.4*c3 - 0.41;
+                            if (-_m3 < 1e-14) {
+                                {
+                                    static const double _lv4[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                    const int _ln4 = _cnt;
+                                    int _li4;
+                                    for (_li4 = 0; _li4 < 24; ++_li4) {
+                                        _v3 = _lv4[_li4];
+                                        _near = 1.0;
+                                        c2 = cos(_v3);
+                                        s2 = sin(_v3);
                                         _qa2 = ikgen_atan2_(s2, c2);
                                         if (_cnt < ELBOW_POSITION_IK_RAW_MAX_) {
                                             double *_sol = _sols + ELBOW_POSITION_IK_N_JOINTS * _cnt;
                                             _sol[0] = _qa1;
                                             _sol[1] = _qa2;
                                             _sol[2] = _qa3;
-                                            if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_) && elbow_position_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 3u)) {
+                                            if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_) && elbow_position_ik_novel_(_sols, _masks, _ln4, _cnt, _sol, 2u)) {
+                                                _masks[_cnt] = 2u;  /* free family: q2 */
+                                                ++_cnt;
+                                            }
+                                        }
+                                        if (_cnt - _ln4 >= 1) break;  /* every branch found */
+                                    }
+                                }
+                            } else {
+                                if (-_m3 < 1e-10) _near = 1.0;
+                                _t0 = 0.4 - pz;
+                                _t1 = (0.4)*s3;
+                                _t2 = -0.4*c3 - 0.5;
+                                _t3 = -c1*px - py*s1;
+                                _c_3 = -_t0*_t1 + _t2*_t3;
+                                _s_3 = _t0*_t2 + _t1*_t3;
+                                _n3 = _c_3*_c_3 + _s_3*_s_3;
+                                if (_n3 > 0.0) {
+                                    c2 = _c_3;
+                                    s2 = _s_3;
+                                    _qa2 = ikgen_atan2_(s2, c2);
+                                    if (_cnt < ELBOW_POSITION_IK_RAW_MAX_) {
+                                        double *_sol = _sols + ELBOW_POSITION_IK_N_JOINTS * _cnt;
+                                        _sol[0] = _qa1;
+                                        _sol[1] = _qa2;
+                                        _sol[2] = _qa3;
+                                        if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_)) {
+                                            _masks[_cnt] = 0u;
+                                            ++_cnt;
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            if (!(_q1 == 0.0)) {
+                _k1 = -1.0;
+                s3 = -s3;
+                _qa3 = -_qa3;
+                if (_m2 < 1e-14) {
+                    {
+                        static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                        const int _ln5 = _cnt;
+                        int _li5;
+                        for (_li5 = 0; _li5 < 24; ++_li5) {
+                            _v2 = _lv5[_li5];
+                            _near = 1.0;
+                            c1 = cos(_v2);
+                            s1 = sin(_v2);
+                            _qa1 = ikgen_atan2_(s1, c1);
+                            _m4 = -0.4*c3 - 0.41;
+                            if (-_m4 < 1e-14) {
+                                {
+                                    static const double _lv6[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                    const int _ln6 = _cnt;
+                                    int _li6;
+                                    for (_li6 = 0; _li6 < 24; ++_li6) {
+                                        _v4 = _lv6[_li6];
+                                        _near = 1.0;
+                                        c2 = cos(_v4);
+                                        s2 = sin(_v4);
+                                        _qa2 = ikgen_atan2_(s2, c2);
+                                        if (_cnt < ELBOW_POSITION_IK_RAW_MAX_) {
+                                            double *_sol = _sols + ELBOW_POSITION_IK_N_JOINTS * _cnt;
+                                            _sol[0] = _qa1;
+                                            _sol[1] = _qa2;
+                                            _sol[2] = _qa3;
+                                            if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_) && elbow_position_ik_novel_(_sols, _masks, _ln6, _cnt, _sol, 3u)) {
                                                 _masks[_cnt] = 3u;  /* free family: q1, q2 */
                                                 ++_cnt;
                                             }
                                         }
+                                        if (_cnt - _ln6 >= 1) break;  /* every branch found */
                                     }
                                 }
-                                if (_cnt - _ln2 >= 1) break;  /* every branch found */
-                            }
-                        }
-                    } else {
-                        if (_m2 < 1e-10) _near = 1.0;
-                        _e2 = 0.0;
-                        _a2 = -py;
-                        _b2 = px;
-                        _r2 = _a2*_a2 + _b2*_b2;
-                        _d2 = -_e2*_e2 + _r2;
-                        if (_d2 >= -_grel*_r2) {
-                            if (_d2 < 1e-06*_r2) _near = 1.0;
-                            if (_d2 <= 1e-14*_r2) {
-                                _q2 = 0.0;
                             } else {
-                                _q2 = sqrt(_d2);
-                            }
-                            {
-                                const int _ln4 = (_q2 == 0.0) ? 1 : 2;
-                                int _li4;
-                                for (_li4 = 0; _li4 < _ln4; ++_li4) {
-                                    _k2 = _li4 == 0 ? 1.0 : -1.0;
-                                    c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
-                                    s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
-                                    _qa1 = ikgen_atan2_(s1, c1);
-                                    _m3 = -0.4*c3 - 0.41;
-                                    if (-_m3 < 1e-14) {
-                                        {
-                                            static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                                            const int _ln5 = _cnt;
-                                            int _li5;
-                                            for (_li5 = 0; _li5 < 24; ++_li5) {
-                                                _v3 = _lv5[_li5];
-                                                _near = 1.0;
-                                                c2 = cos(_v3);
-                                                s2 = sin(_v3);
-                                                _qa2 = ikgen_atan2_(s2, c2);
-                                                if (_cnt < ELBOW_POSITION_IK_RAW_MAX_) {
-                                                    double *_sol = _sols + ELBOW_POSITION_IK_N_JOINTS * _cnt;
-                                                    _sol[0] = _qa1;
-                                                    _sol[1] = _qa2;
-                                                    _sol[2] = _qa3;
-                                                    if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_) && elbow_position_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 2u)) {
-                                                        _masks[_cnt] = 2u;  /* free family: q2 */
-                                                        ++_cnt;
-                                                    }
-                                                }
-                                                if (_cnt - _ln5 >= 1) break;  /* every branch found */
-                                            }
+                                if (-_m4 < 1e-10) _near = 1.0;
+                                _t4 = 0.4 - pz;
+                                _t5 = (0.4)*s3;
+                                _t6 = -0.4*c3 - 0.5;
+                                _t7 = -c1*px - py*s1;
+                                _c_4 = -_t4*_t5 + _t6*_t7;
+                                _s_4 = _t4*_t6 + _t5*_t7;
+                                _n4 = _c_4*_c_4 + _s_4*_s_4;
+                                if (_n4 > 0.0) {
+                                    c2 = _c_4;
+                                    s2 = _s_4;
+                                    _qa2 = ikgen_atan2_(s2, c2);
+                                    if (_cnt < ELBOW_POSITION_IK_RAW_MAX_) {
+                                        double *_sol = _sols + ELBOW_POSITION_IK_N_JOINTS * _cnt;
+                                        _sol[0] = _qa1;
+                                        _sol[1] = _qa2;
+                                        _sol[2] = _qa3;
+                                        if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_) && elbow_position_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 3u)) {
+                                            _masks[_cnt] = 3u;  /* free family: q1, q2 */
+                                            ++_cnt;
                                         }
-                                    } else {
-                                        if (-_m3 < 1e-10) _near = 1.0;
-                                        _t0 = 0.4 - pz;
-                                        _t1 = (0.4)*s3;
-                                        _t2 = -0.4*c3 - 0.5;
-                                        _t3 = -c1*px - py*s1;
-                                        _c_3 = -_t0*_t1 + _t2*_t3;
-                                        _s_3 = _t0*_t2 + _t1*_t3;
-                                        _n3 = _c_3*_c_3 + _s_3*_s_3;
-                                        if (_n3 > 0.0) {
-                                            c2 = _c_3;
-                                            s2 = _s_3;
+                                    }
+                                }
+                            }
+                            if (_cnt - _ln5 >= 1) break;  /* every branch found */
+                        }
+                    }
+                } else {
+                    if (_d2 >= -_grel*_r2) {
+                        if (_d2 < 1e-06*_r2) _near = 1.0;
+                        if (_d2 <= 1e-14*_r2) {
+                            _q2 = 0.0;
+                        } else {
+                            _q2 = sqrt(_d2);
+                        }
+                        {
+                            const int _ln7 = (_q2 == 0.0) ? 1 : 2;
+                            int _li7;
+                            for (_li7 = 0; _li7 < _ln7; ++_li7) {
+                                _k2 = _li7 == 0 ? 1.0 : -1.0;
+                                c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                                s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                                _qa1 = ikgen_atan2_(s1, c1);
+                                _m3 = -0.4*c3 - 0.41;
+                                if (-_m3 < 1e-14) {
+                                    {
+                                        static const double _lv8[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                        const int _ln8 = _cnt;
+                                        int _li8;
+                                        for (_li8 = 0; _li8 < 24; ++_li8) {
+                                            _v3 = _lv8[_li8];
+                                            _near = 1.0;
+                                            c2 = cos(_v3);
+                                            s2 = sin(_v3);
                                             _qa2 = ikgen_atan2_(s2, c2);
                                             if (_cnt < ELBOW_POSITION_IK_RAW_MAX_) {
                                                 double *_sol = _sols + ELBOW_POSITION_IK_N_JOINTS * _cnt;
                                                 _sol[0] = _qa1;
                                                 _sol[1] = _qa2;
                                                 _sol[2] = _qa3;
-                                                if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_)) {
-                                                    _masks[_cnt] = 0u;
+                                                if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_) && elbow_position_ik_novel_(_sols, _masks, _ln8, _cnt, _sol, 2u)) {
+                                                    _masks[_cnt] = 2u;  /* free family: q2 */
                                                     ++_cnt;
                                                 }
+                                            }
+                                            if (_cnt - _ln8 >= 1) break;  /* every branch found */
+                                        }
+                                    }
+                                } else {
+                                    if (-_m3 < 1e-10) _near = 1.0;
+                                    _t0 = 0.4 - pz;
+                                    _t1 = (0.4)*s3;
+                                    _t2 = -0.4*c3 - 0.5;
+                                    _t3 = -c1*px - py*s1;
+                                    _c_3 = -_t0*_t1 + _t2*_t3;
+                                    _s_3 = _t0*_t2 + _t1*_t3;
+                                    _n3 = _c_3*_c_3 + _s_3*_s_3;
+                                    if (_n3 > 0.0) {
+                                        c2 = _c_3;
+                                        s2 = _s_3;
+                                        _qa2 = ikgen_atan2_(s2, c2);
+                                        if (_cnt < ELBOW_POSITION_IK_RAW_MAX_) {
+                                            double *_sol = _sols + ELBOW_POSITION_IK_N_JOINTS * _cnt;
+                                            _sol[0] = _qa1;
+                                            _sol[1] = _qa2;
+                                            _sol[2] = _qa3;
+                                            if (elbow_position_ik_finite_(_sol) && (!_check || elbow_position_ik_residual_(_sol, _tgt) <= ELBOW_POSITION_IK_CHECK_TOL_)) {
+                                                _masks[_cnt] = 0u;
+                                                ++_cnt;
                                             }
                                         }
                                     }
@@ -1308,9 +1440,9 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
         const double py = _tg[7 * ELBOW_POSITION_IK_SIMD_LANES_ + _l];
         const double pz = _tg[11 * ELBOW_POSITION_IK_SIMD_LANES_ + _l];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
-        double _qh1 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
-        double _k2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0;
-        double _t3 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
+        double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
+        double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0, _t3 = 0.0;
+        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
         _e1 = px*px + py*py + pz*(pz - 0.8) - 0.25;
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
@@ -1327,15 +1459,12 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
             {
                 const double _mg1 = (_q1 == 0.0) ? 0.0 : _ok1;  /* a double root: one copy */
                 {
-                    const int _li1 = 0;
-                    (void)_li1;
                     const double _ok4 = _ok1;
                     (void)_ok4;
                     _k1 = 1.0;
                     c3 = (2.5)*_e1;
                     s3 = (2.5)*_k1*_q1;
-                    if (_li1 == 0) _qh1 = ikgen_atan2v_(s3, c3);
-                    _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
+                    _qa3 = ikgen_atan2v_(s3, c3);
                     _m2 = px*px + py*py;
                     _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
                     _fbl += (_m2 < 1e-10) ? _ok4 : 0.0;
@@ -1422,23 +1551,12 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                     }
                 }
                 {
-                    const int _li1 = 1;
-                    (void)_li1;
                     const double _ok12 = _mg1;
                     (void)_ok12;
                     _k1 = -1.0;
-                    c3 = (2.5)*_e1;
-                    s3 = (2.5)*_k1*_q1;
-                    if (_li1 == 0) _qh1 = ikgen_atan2v_(s3, c3);
-                    _qa3 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s3 negated */
-                    _m2 = px*px + py*py;
+                    s3 = -s3;
+                    _qa3 = -_qa3;
                     _fbl += (_m2 < 1e-14) ? _ok12 : 0.0;
-                    _fbl += (_m2 < 1e-10) ? _ok12 : 0.0;
-                    _e2 = 0.0;
-                    _a2 = -py;
-                    _b2 = px;
-                    _r2 = _a2*_a2 + _b2*_b2;
-                    _d2 = -_e2*_e2 + _r2;
                     {
                         const double _ok13 = (_d2 >= -_grel*_r2) ? _ok12 : 0.0;
                         (void)_ok13;
@@ -1450,10 +1568,10 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                             _q2 = _sel14 != 0.0 ? _q2 : _sv15;
                         }
                         {
-                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok13;  /* a double root: one copy */
+                            const double _mg3 = (_q2 == 0.0) ? 0.0 : _ok13;  /* a double root: one copy */
                             {
-                                const int _li2 = 0;
-                                (void)_li2;
+                                const int _li3 = 0;
+                                (void)_li3;
                                 const double _ok16 = _ok13;
                                 (void)_ok16;
                                 _k2 = 1.0;
@@ -1483,9 +1601,9 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                                 }
                             }
                             {
-                                const int _li2 = 1;
-                                (void)_li2;
-                                const double _ok18 = _mg2;
+                                const int _li3 = 1;
+                                (void)_li3;
+                                const double _ok18 = _mg3;
                                 (void)_ok18;
                                 _k2 = -1.0;
                                 c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;

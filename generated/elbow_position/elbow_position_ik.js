@@ -264,7 +264,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _e1, _r1, _m2, _e2, _a2, _b2, _r2, _t0, _d1, _q1, _k1, _h0, c3, s3, _qa3, _m3, _t1, _t2, _lc1;
     let _v2, c1, s1, _qa1, _m4, _lc2, _v4, c2, s2, _qa2, _sol, _t4, _t5, _t6, _t7, _C4, _S4, _n4, _d2;
-    let _q2, _k2, _t3, _C3, _S3, _h1, _lc3, _v3, _n3;
+    let _q2, _k2, _t3, _C3, _S3, _h1, _lc3, _v3, _n3, _lc4, _lc5, _lc6;
     _e1 = px*px + py*py + pz*(pz - 0.8) - 0.25;
     _r1 = 0.16;
     _m2 = px*px + py*py;
@@ -281,16 +281,106 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
         } else {
             _q1 = Math.sqrt(_d1);
         }
-        for (_k1 of ((_q1 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-            _h0 = (2.5)*_k1*_q1;
-            c3 = (2.5)*_e1;
-            s3 = _h0;
-            _qa3 = Math.atan2(s3, c3);
-            _m3 = -0.4*c3 - 0.41;
-            _t1 = (0.4)*s3;
-            _t2 = -0.4*c3 - 0.5;
+        _k1 = 1.0;
+        _h0 = (2.5)*_k1*_q1;
+        c3 = (2.5)*_e1;
+        s3 = _h0;
+        _qa3 = Math.atan2(s3, c3);
+        _m3 = -0.4*c3 - 0.41;
+        _t1 = (0.4)*s3;
+        _t2 = -0.4*c3 - 0.5;
+        if ((_m2 < 1e-14)) {
+            _lc1 = _out.length;
+            for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                _near = true;
+                c1 = Math.cos(_v2);
+                s1 = Math.sin(_v2);
+                _qa1 = Math.atan2(s1, c1);
+                _m4 = -0.4*c3 - 0.41;
+                if ((-_m4 < 1e-14)) {
+                    _lc2 = _out.length;
+                    for (_v4 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                        _near = true;
+                        c2 = Math.cos(_v4);
+                        s2 = Math.sin(_v4);
+                        _qa2 = Math.atan2(s2, c2);
+                        _sol = [_qa1, _qa2, _qa3];
+                        if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
+                        if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 3)) _push(_out, _sol, 3);
+                        if (_out.length - _lc2 >= 4) break;  // every branch found
+                    }
+                } else {
+                    if ((-_m4 < 1e-10)) _near = true;
+                    _t4 = 0.4 - pz;
+                    _t5 = (0.4)*s3;
+                    _t6 = -0.4*c3 - 0.5;
+                    _t7 = -c1*px - py*s1;
+                    _C4 = -_t4*_t5 + _t6*_t7;
+                    _S4 = _t4*_t6 + _t5*_t7;
+                    _n4 = _C4*_C4 + _S4*_S4;
+                    if ((_n4 > 0)) {
+                        c2 = _C4;
+                        s2 = _S4;
+                        _qa2 = Math.atan2(s2, c2);
+                        _sol = [_qa1, _qa2, _qa3];
+                        if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
+                        if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 3)) _push(_out, _sol, 3);
+                    }
+                }
+                if (_out.length - _lc1 >= 4) break;  // every branch found
+            }
+        } else {
+            if ((_m2 < 1e-10)) _near = true;
+            _d2 = -_e2*_e2 + _r2;
+            if ((_d2 >= -_grel*_r2)) {
+                if ((_d2 < 1e-06*_r2)) _near = true;
+                if ((_d2 <= 1e-14*_r2)) {
+                    _q2 = 0;
+                } else {
+                    _q2 = Math.sqrt(_d2);
+                }
+                for (_k2 of ((_q2 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
+                    c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
+                    s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
+                    _qa1 = Math.atan2(s1, c1);
+                    _t3 = (-1)*c1*px + (-1)*py*s1;
+                    _C3 = -_t0*_t1 + _t2*_t3;
+                    _S3 = _t0*_t2 + _t1*_t3;
+                    _h1 = _C3*_C3 + _S3*_S3;
+                    if ((-_m3 < 1e-14)) {
+                        _lc3 = _out.length;
+                        for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                            _near = true;
+                            c2 = Math.cos(_v3);
+                            s2 = Math.sin(_v3);
+                            _qa2 = Math.atan2(s2, c2);
+                            _sol = [_qa1, _qa2, _qa3];
+                            if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
+                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc3, _sol, 2)) _push(_out, _sol, 2);
+                            if (_out.length - _lc3 >= 4) break;  // every branch found
+                        }
+                    } else {
+                        if ((-_m3 < 1e-10)) _near = true;
+                        _n3 = _h1;
+                        if ((_n3 > 0)) {
+                            c2 = _C3;
+                            s2 = _S3;
+                            _qa2 = Math.atan2(s2, c2);
+                            _sol = [_qa1, _qa2, _qa3];
+                            if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
+                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 0);
+                        }
+                    }
+                }
+            }
+        }
+        if (!((_q1 === 0))) {
+            _k1 = -1.0;
+            s3 = -s3;
+            _qa3 = -_qa3;
+            _t1 = -_t1;
             if ((_m2 < 1e-14)) {
-                _lc1 = _out.length;
+                _lc4 = _out.length;
                 for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                     _near = true;
                     c1 = Math.cos(_v2);
@@ -298,7 +388,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                     _qa1 = Math.atan2(s1, c1);
                     _m4 = -0.4*c3 - 0.41;
                     if ((-_m4 < 1e-14)) {
-                        _lc2 = _out.length;
+                        _lc5 = _out.length;
                         for (_v4 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                             _near = true;
                             c2 = Math.cos(_v4);
@@ -306,8 +396,8 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                             _qa2 = Math.atan2(s2, c2);
                             _sol = [_qa1, _qa2, _qa3];
                             if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
-                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 3)) _push(_out, _sol, 3);
-                            if (_out.length - _lc2 >= 4) break;  // every branch found
+                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc5, _sol, 3)) _push(_out, _sol, 3);
+                            if (_out.length - _lc5 >= 4) break;  // every branch found
                         }
                     } else {
                         if ((-_m4 < 1e-10)) _near = true;
@@ -324,14 +414,12 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                             _qa2 = Math.atan2(s2, c2);
                             _sol = [_qa1, _qa2, _qa3];
                             if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
-                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 3)) _push(_out, _sol, 3);
+                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc4, _sol, 3)) _push(_out, _sol, 3);
                         }
                     }
-                    if (_out.length - _lc1 >= 4) break;  // every branch found
+                    if (_out.length - _lc4 >= 4) break;  // every branch found
                 }
             } else {
-                if ((_m2 < 1e-10)) _near = true;
-                _d2 = -_e2*_e2 + _r2;
                 if ((_d2 >= -_grel*_r2)) {
                     if ((_d2 < 1e-06*_r2)) _near = true;
                     if ((_d2 <= 1e-14*_r2)) {
@@ -348,7 +436,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         _S3 = _t0*_t2 + _t1*_t3;
                         _h1 = _C3*_C3 + _S3*_S3;
                         if ((-_m3 < 1e-14)) {
-                            _lc3 = _out.length;
+                            _lc6 = _out.length;
                             for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                 _near = true;
                                 c2 = Math.cos(_v3);
@@ -356,8 +444,8 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 _qa2 = Math.atan2(s2, c2);
                                 _sol = [_qa1, _qa2, _qa3];
                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
-                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc3, _sol, 2)) _push(_out, _sol, 2);
-                                if (_out.length - _lc3 >= 4) break;  // every branch found
+                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc6, _sol, 2)) _push(_out, _sol, 2);
+                                if (_out.length - _lc6 >= 4) break;  // every branch found
                             }
                         } else {
                             if ((-_m3 < 1e-10)) _near = true;

@@ -1009,17 +1009,17 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
         double _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh2 = 0.0;
         double _v4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, c3 = 0.0;
         double s3 = 0.0, _qa3 = 0.0, _t43 = 0.0, _e11 = 0.0, _r11 = 0.0, _d11 = 0.0, _q11 = 0.0;
-        double _k11 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _qh3 = 0.0, _v12 = 0.0, c5 = 0.0, s5 = 0.0;
-        double _qa5 = 0.0, _t53 = 0.0, _t54 = 0.0, _t55 = 0.0, _t56 = 0.0, _t57 = 0.0, _t58 = 0.0;
-        double _t59 = 0.0, _t60 = 0.0, _c_14 = 0.0, _s_14 = 0.0, _n14 = 0.0, c7 = 0.0, s7 = 0.0;
-        double _qa7 = 0.0, _t50 = 0.0, _t51 = 0.0, _t52 = 0.0, _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0;
-        double _t44 = 0.0, _t45 = 0.0, _t46 = 0.0, _t47 = 0.0, _t48 = 0.0, _t49 = 0.0, _c_13 = 0.0;
-        double _s_13 = 0.0, _n13 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _c_5 = 0.0, _s_5 = 0.0;
-        double _n5 = 0.0, _t26 = 0.0, _e6 = 0.0, _r6 = 0.0, _d6 = 0.0, _q6 = 0.0, _k6 = 0.0, _qh4 = 0.0;
-        double _v7 = 0.0, _t36 = 0.0, _t37 = 0.0, _t38 = 0.0, _t39 = 0.0, _t40 = 0.0, _t41 = 0.0;
-        double _t42 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t33 = 0.0, _t34 = 0.0, _t35 = 0.0;
-        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t27 = 0.0, _t28 = 0.0, _t29 = 0.0, _t30 = 0.0;
-        double _t31 = 0.0, _t32 = 0.0, _c_8 = 0.0, _s_8 = 0.0, _n8 = 0.0;
+        double _k11 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _v12 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0;
+        double _t53 = 0.0, _t54 = 0.0, _t55 = 0.0, _t56 = 0.0, _t57 = 0.0, _t58 = 0.0, _t59 = 0.0;
+        double _t60 = 0.0, _c_14 = 0.0, _s_14 = 0.0, _n14 = 0.0, c7 = 0.0, s7 = 0.0, _qa7 = 0.0;
+        double _t50 = 0.0, _t51 = 0.0, _t52 = 0.0, _c_12 = 0.0, _s_12 = 0.0, _n12 = 0.0, _t44 = 0.0;
+        double _t45 = 0.0, _t46 = 0.0, _t47 = 0.0, _t48 = 0.0, _t49 = 0.0, _c_13 = 0.0, _s_13 = 0.0;
+        double _n13 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
+        double _t26 = 0.0, _e6 = 0.0, _r6 = 0.0, _d6 = 0.0, _q6 = 0.0, _k6 = 0.0, _v7 = 0.0, _t36 = 0.0;
+        double _t37 = 0.0, _t38 = 0.0, _t39 = 0.0, _t40 = 0.0, _t41 = 0.0, _t42 = 0.0, _c_9 = 0.0;
+        double _s_9 = 0.0, _n9 = 0.0, _t33 = 0.0, _t34 = 0.0, _t35 = 0.0, _c_7 = 0.0, _s_7 = 0.0;
+        double _n7 = 0.0, _t27 = 0.0, _t28 = 0.0, _t29 = 0.0, _t30 = 0.0, _t31 = 0.0, _t32 = 0.0;
+        double _c_8 = 0.0, _s_8 = 0.0, _n8 = 0.0;
         (void)_sw31;  /* assigned, never read */
         (void)_sw33;  /* assigned, never read */
         _e1 = (px - 0.126*r13)*(px - 0.126*r13) + (py - 0.126*r23)*(py - 0.126*r23) + (pz - 0.126*r33 - 0.36)*(pz - 0.126*r33 - 0.36) - 0.3364;
@@ -1135,89 +1135,131 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                                     } else {
                                                         _q11 = sqrt(_d11);
                                                     }
-                                                    {
-                                                        const int _ln4 = (_q11 == 0.0) ? 1 : 2;
-                                                        int _li4;
-                                                        for (_li4 = 0; _li4 < _ln4; ++_li4) {
-                                                            _k11 = _li4 == 0 ? 1.0 : -1.0;
-                                                            c6 = -_e11;
-                                                            s6 = -_k11*_q11;
-                                                            if (_li4 == 0) _qh3 = ikgen_atan2_(s6, c6);
-                                                            _qa6 = _li4 == 0 ? _qh3 : -_qh3;  /* the other root: s6 negated */
-                                                            if (s6*s6 < 1e-14) {
-                                                                {
-                                                                    static const double _lv5[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
-                                                                    const int _ln5 = _cnt;
-                                                                    int _li5;
-                                                                    for (_li5 = 0; _li5 < 25; ++_li5) {
-                                                                        _v12 = _lv5[_li5];
-                                                                        _near = 1.0;
-                                                                        c5 = cos(_v12);
-                                                                        s5 = sin(_v12);
-                                                                        _qa5 = ikgen_atan2_(s5, c5);
-                                                                        _t53 = c2*s5;
-                                                                        _t54 = -c1*r12 - r22*s1;
-                                                                        _t55 = r32*s2;
-                                                                        _t56 = c1*r22 - r12*s1;
-                                                                        _t57 = c4*s5;
-                                                                        _t58 = _t54*c2;
-                                                                        _t59 = -c1*r11 - r21*s1;
-                                                                        _t60 = c1*r21 - r11*s1;
-                                                                        _c_14 = c3*(_t56*c5 + c4*(_t55*s5 + _t58*s5)) + s3*(_t55*c5 - _t56*_t57 + _t58*c5) + s4*(-_t53*r32 + _t54*s2*s5);
-                                                                        _s_14 = c3*(_t60*c5 + c4*(_t53*_t59 + r31*s2*s5)) + s3*(-_t57*_t60 + _t59*c2*c5 + c5*r31*s2) + s4*(-_t53*r31 + _t59*s2*s5);
-                                                                        _n14 = _c_14*_c_14 + _s_14*_s_14;
-                                                                        if (_n14 > 0.0) {
-                                                                            c7 = _c_14;
-                                                                            s7 = _s_14;
-                                                                            _qa7 = ikgen_atan2_(s7, c7);
-                                                                            if (_cnt < IIWA14_SWIVEL_IK_RAW_MAX_) {
-                                                                                double *_sol = _sols + IIWA14_SWIVEL_IK_N_JOINTS * _cnt;
-                                                                                _sol[0] = _qa1;
-                                                                                _sol[1] = _qa2;
-                                                                                _sol[2] = _qa3;
-                                                                                _sol[3] = _qa4;
-                                                                                _sol[4] = _qa5;
-                                                                                _sol[5] = _qa6;
-                                                                                _sol[6] = _qa7;
-                                                                                if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol)) && iiwa14_swivel_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 85u)) {
-                                                                                    _masks[_cnt] = 85u;  /* free family: q1, q3, q5, q7 */
-                                                                                    ++_cnt;
-                                                                                }
-                                                                            }
+                                                    _k11 = 1.0;
+                                                    c6 = -_e11;
+                                                    s6 = -_k11*_q11;
+                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                    if (s6*s6 < 1e-14) {
+                                                        {
+                                                            static const double _lv4[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
+                                                            const int _ln4 = _cnt;
+                                                            int _li4;
+                                                            for (_li4 = 0; _li4 < 25; ++_li4) {
+                                                                _v12 = _lv4[_li4];
+                                                                _near = 1.0;
+                                                                c5 = cos(_v12);
+                                                                s5 = sin(_v12);
+                                                                _qa5 = ikgen_atan2_(s5, c5);
+                                                                _t53 = c2*s5;
+                                                                _t54 = -c1*r12 - r22*s1;
+                                                                _t55 = r32*s2;
+                                                                _t56 = c1*r22 - r12*s1;
+                                                                _t57 = c4*s5;
+                                                                _t58 = _t54*c2;
+                                                                _t59 = -c1*r11 - r21*s1;
+                                                                _t60 = c1*r21 - r11*s1;
+                                                                _c_14 = c3*(_t56*c5 + c4*(_t55*s5 + _t58*s5)) + s3*(_t55*c5 - _t56*_t57 + _t58*c5) + s4*(-_t53*r32 + _t54*s2*s5);
+                                                                _s_14 = c3*(_t60*c5 + c4*(_t53*_t59 + r31*s2*s5)) + s3*(-_t57*_t60 + _t59*c2*c5 + c5*r31*s2) + s4*(-_t53*r31 + _t59*s2*s5);
+                                                                _n14 = _c_14*_c_14 + _s_14*_s_14;
+                                                                if (_n14 > 0.0) {
+                                                                    c7 = _c_14;
+                                                                    s7 = _s_14;
+                                                                    _qa7 = ikgen_atan2_(s7, c7);
+                                                                    if (_cnt < IIWA14_SWIVEL_IK_RAW_MAX_) {
+                                                                        double *_sol = _sols + IIWA14_SWIVEL_IK_N_JOINTS * _cnt;
+                                                                        _sol[0] = _qa1;
+                                                                        _sol[1] = _qa2;
+                                                                        _sol[2] = _qa3;
+                                                                        _sol[3] = _qa4;
+                                                                        _sol[4] = _qa5;
+                                                                        _sol[5] = _qa6;
+                                                                        _sol[6] = _qa7;
+                                                                        if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol)) && iiwa14_swivel_ik_novel_(_sols, _masks, _ln4, _cnt, _sol, 85u)) {
+                                                                            _masks[_cnt] = 85u;  /* free family: q1, q3, q5, q7 */
+                                                                            ++_cnt;
                                                                         }
-                                                                        if (_cnt - _ln5 >= 1) break;  /* every branch found */
                                                                     }
                                                                 }
+                                                                if (_cnt - _ln4 >= 1) break;  /* every branch found */
+                                                            }
+                                                        }
+                                                    } else {
+                                                        if (s6*s6 < 1e-10) _near = 1.0;
+                                                        _t50 = c1*r13 + r23*s1;
+                                                        _t51 = c1*r23 - r13*s1;
+                                                        _t52 = r33*s2;
+                                                        _c_12 = c4*(_t51*s3 + c3*(_t50*c2 - _t52)) + s4*(_t50*s2 + c2*r33);
+                                                        _s_12 = _t51*c3 + s3*(-_t50*c2 + _t52);
+                                                        _n12 = sqrt(_c_12*_c_12 + _s_12*_s_12);
+                                                        if (_n12 > 0.0) {
+                                                            if (s6 < 0.0) {
+                                                                c5 = -_c_12/_n12;
+                                                                s5 = -_s_12/_n12;
+                                                                _qa5 = ikgen_atan2_(s5, c5);
                                                             } else {
-                                                                if (s6*s6 < 1e-10) _near = 1.0;
-                                                                _t50 = c1*r13 + r23*s1;
-                                                                _t51 = c1*r23 - r13*s1;
-                                                                _t52 = r33*s2;
-                                                                _c_12 = c4*(_t51*s3 + c3*(_t50*c2 - _t52)) + s4*(_t50*s2 + c2*r33);
-                                                                _s_12 = _t51*c3 + s3*(-_t50*c2 + _t52);
-                                                                _n12 = sqrt(_c_12*_c_12 + _s_12*_s_12);
-                                                                if (_n12 > 0.0) {
-                                                                    if (s6 < 0.0) {
-                                                                        c5 = -_c_12/_n12;
-                                                                        s5 = -_s_12/_n12;
-                                                                        _qa5 = ikgen_atan2_(s5, c5);
-                                                                    } else {
-                                                                        c5 = _c_12/_n12;
-                                                                        s5 = _s_12/_n12;
-                                                                        _qa5 = ikgen_atan2_(s5, c5);
+                                                                c5 = _c_12/_n12;
+                                                                s5 = _s_12/_n12;
+                                                                _qa5 = ikgen_atan2_(s5, c5);
+                                                            }
+                                                            _t44 = c1*r22 - r12*s1;
+                                                            _t45 = -c1*r12 - r22*s1;
+                                                            _t46 = _t45*c2 + r32*s2;
+                                                            _t47 = c1*r21 - r11*s1;
+                                                            _t48 = -c1*r11 - r21*s1;
+                                                            _t49 = _t48*c2 + r31*s2;
+                                                            _c_13 = c5*(_t44*c3 + _t46*s3) + s5*(c4*(-_t44*s3 + _t46*c3) + s4*(_t45*s2 - c2*r32));
+                                                            _s_13 = c5*(_t47*c3 + _t49*s3) + s5*(c4*(-_t47*s3 + _t49*c3) + s4*(_t48*s2 - c2*r31));
+                                                            _n13 = _c_13*_c_13 + _s_13*_s_13;
+                                                            if (_n13 > 0.0) {
+                                                                c7 = _c_13;
+                                                                s7 = _s_13;
+                                                                _qa7 = ikgen_atan2_(s7, c7);
+                                                                if (_cnt < IIWA14_SWIVEL_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + IIWA14_SWIVEL_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    _sol[6] = _qa7;
+                                                                    if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol)) && iiwa14_swivel_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 5u)) {
+                                                                        _masks[_cnt] = 5u;  /* free family: q1, q3 */
+                                                                        ++_cnt;
                                                                     }
-                                                                    _t44 = c1*r22 - r12*s1;
-                                                                    _t45 = -c1*r12 - r22*s1;
-                                                                    _t46 = _t45*c2 + r32*s2;
-                                                                    _t47 = c1*r21 - r11*s1;
-                                                                    _t48 = -c1*r11 - r21*s1;
-                                                                    _t49 = _t48*c2 + r31*s2;
-                                                                    _c_13 = c5*(_t44*c3 + _t46*s3) + s5*(c4*(-_t44*s3 + _t46*c3) + s4*(_t45*s2 - c2*r32));
-                                                                    _s_13 = c5*(_t47*c3 + _t49*s3) + s5*(c4*(-_t47*s3 + _t49*c3) + s4*(_t48*s2 - c2*r31));
-                                                                    _n13 = _c_13*_c_13 + _s_13*_s_13;
-                                                                    if (_n13 > 0.0) {
-                                                                        c7 = _c_13;
-                                                                        s7 = _s_13;
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                    if (!(_q11 == 0.0)) {
+                                                        _k11 = -1.0;
+                                                        s6 = -s6;
+                                                        _qa6 = -_qa6;
+                                                        if (s6*s6 < 1e-14) {
+                                                            {
+                                                                static const double _lv5[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
+                                                                const int _ln5 = _cnt;
+                                                                int _li5;
+                                                                for (_li5 = 0; _li5 < 25; ++_li5) {
+                                                                    _v12 = _lv5[_li5];
+                                                                    _near = 1.0;
+                                                                    c5 = cos(_v12);
+                                                                    s5 = sin(_v12);
+                                                                    _qa5 = ikgen_atan2_(s5, c5);
+                                                                    _t53 = c2*s5;
+                                                                    _t54 = -c1*r12 - r22*s1;
+                                                                    _t55 = r32*s2;
+                                                                    _t56 = c1*r22 - r12*s1;
+                                                                    _t57 = c4*s5;
+                                                                    _t58 = _t54*c2;
+                                                                    _t59 = -c1*r11 - r21*s1;
+                                                                    _t60 = c1*r21 - r11*s1;
+                                                                    _c_14 = c3*(_t56*c5 + c4*(_t55*s5 + _t58*s5)) + s3*(_t55*c5 - _t56*_t57 + _t58*c5) + s4*(-_t53*r32 + _t54*s2*s5);
+                                                                    _s_14 = c3*(_t60*c5 + c4*(_t53*_t59 + r31*s2*s5)) + s3*(-_t57*_t60 + _t59*c2*c5 + c5*r31*s2) + s4*(-_t53*r31 + _t59*s2*s5);
+                                                                    _n14 = _c_14*_c_14 + _s_14*_s_14;
+                                                                    if (_n14 > 0.0) {
+                                                                        c7 = _c_14;
+                                                                        s7 = _s_14;
                                                                         _qa7 = ikgen_atan2_(s7, c7);
                                                                         if (_cnt < IIWA14_SWIVEL_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + IIWA14_SWIVEL_IK_N_JOINTS * _cnt;
@@ -1228,10 +1270,46 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
                                                                             _sol[6] = _qa7;
-                                                                            if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol)) && iiwa14_swivel_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 5u)) {
-                                                                                _masks[_cnt] = 5u;  /* free family: q1, q3 */
+                                                                            if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol)) && iiwa14_swivel_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 85u)) {
+                                                                                _masks[_cnt] = 85u;  /* free family: q1, q3, q5, q7 */
                                                                                 ++_cnt;
                                                                             }
+                                                                        }
+                                                                    }
+                                                                    if (_cnt - _ln5 >= 1) break;  /* every branch found */
+                                                                }
+                                                            }
+                                                        } else {
+                                                            if (_n12 > 0.0) {
+                                                                c5 = -c5;
+                                                                s5 = -s5;
+                                                                if (_qa5 > 0.0) {
+                                                                    _qa5 = _qa5 - IKGEN_PI;
+                                                                } else {
+                                                                    _qa5 = _qa5 + IKGEN_PI;
+                                                                }
+                                                                _c_13 = -_c_13;
+                                                                _s_13 = -_s_13;
+                                                                if (_n13 > 0.0) {
+                                                                    c7 = -c7;
+                                                                    s7 = -s7;
+                                                                    if (_qa7 > 0.0) {
+                                                                        _qa7 = _qa7 - IKGEN_PI;
+                                                                    } else {
+                                                                        _qa7 = _qa7 + IKGEN_PI;
+                                                                    }
+                                                                    if (_cnt < IIWA14_SWIVEL_IK_RAW_MAX_) {
+                                                                        double *_sol = _sols + IIWA14_SWIVEL_IK_N_JOINTS * _cnt;
+                                                                        _sol[0] = _qa1;
+                                                                        _sol[1] = _qa2;
+                                                                        _sol[2] = _qa3;
+                                                                        _sol[3] = _qa4;
+                                                                        _sol[4] = _qa5;
+                                                                        _sol[5] = _qa6;
+                                                                        _sol[6] = _qa7;
+                                                                        if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol)) && iiwa14_swivel_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 5u)) {
+                                                                            _masks[_cnt] = 5u;  /* free family: q1, q3 */
+                                                                            ++_cnt;
                                                                         }
                                                                     }
                                                                 }
@@ -1276,88 +1354,129 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                                 } else {
                                                     _q6 = sqrt(_d6);
                                                 }
-                                                {
-                                                    const int _ln6 = (_q6 == 0.0) ? 1 : 2;
-                                                    int _li6;
-                                                    for (_li6 = 0; _li6 < _ln6; ++_li6) {
-                                                        _k6 = _li6 == 0 ? 1.0 : -1.0;
-                                                        c6 = -_e6;
-                                                        s6 = -_k6*_q6;
-                                                        if (_li6 == 0) _qh4 = ikgen_atan2_(s6, c6);
-                                                        _qa6 = _li6 == 0 ? _qh4 : -_qh4;  /* the other root: s6 negated */
-                                                        if (s6*s6 < 1e-14) {
-                                                            {
-                                                                static const double _lv7[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
-                                                                const int _ln7 = _cnt;
-                                                                int _li7;
-                                                                for (_li7 = 0; _li7 < 25; ++_li7) {
-                                                                    _v7 = _lv7[_li7];
-                                                                    _near = 1.0;
-                                                                    c5 = cos(_v7);
-                                                                    s5 = sin(_v7);
-                                                                    _qa5 = ikgen_atan2_(s5, c5);
-                                                                    _t36 = c2*s5;
-                                                                    _t37 = -c1*r12 - r22*s1;
-                                                                    _t38 = r32*s2;
-                                                                    _t39 = c2*c5;
-                                                                    _t40 = c4*s5;
-                                                                    _t41 = -c1*r11 - r21*s1;
-                                                                    _t42 = r31*s2;
-                                                                    _c_9 = c3*(c4*(_t37*c2*s5 + _t38*s5) + c5*(c1*r22 - r12*s1)) + s3*(_t38*c5 + c1*(-_t39*r12 - _t40*r22) + s1*(-_t39*r22 + c4*r12*s5)) + s4*(-_t36*r32 + _t37*s2*s5);
-                                                                    _s_9 = c3*(c4*(_t36*_t41 + _t42*s5) + c5*(c1*r21 - r11*s1)) + s3*(_t42*c5 + c1*(-_t39*r11 - _t40*r21) + s1*(-_t39*r21 + c4*r11*s5)) + s4*(-_t36*r31 + _t41*s2*s5);
-                                                                    _n9 = _c_9*_c_9 + _s_9*_s_9;
-                                                                    if (_n9 > 0.0) {
-                                                                        c7 = _c_9;
-                                                                        s7 = _s_9;
-                                                                        _qa7 = ikgen_atan2_(s7, c7);
-                                                                        if (_cnt < IIWA14_SWIVEL_IK_RAW_MAX_) {
-                                                                            double *_sol = _sols + IIWA14_SWIVEL_IK_N_JOINTS * _cnt;
-                                                                            _sol[0] = _qa1;
-                                                                            _sol[1] = _qa2;
-                                                                            _sol[2] = _qa3;
-                                                                            _sol[3] = _qa4;
-                                                                            _sol[4] = _qa5;
-                                                                            _sol[5] = _qa6;
-                                                                            _sol[6] = _qa7;
-                                                                            if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol)) && iiwa14_swivel_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 80u)) {
-                                                                                _masks[_cnt] = 80u;  /* free family: q5, q7 */
-                                                                                ++_cnt;
-                                                                            }
-                                                                        }
+                                                _k6 = 1.0;
+                                                c6 = -_e6;
+                                                s6 = -_k6*_q6;
+                                                _qa6 = ikgen_atan2_(s6, c6);
+                                                if (s6*s6 < 1e-14) {
+                                                    {
+                                                        static const double _lv6[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
+                                                        const int _ln6 = _cnt;
+                                                        int _li6;
+                                                        for (_li6 = 0; _li6 < 25; ++_li6) {
+                                                            _v7 = _lv6[_li6];
+                                                            _near = 1.0;
+                                                            c5 = cos(_v7);
+                                                            s5 = sin(_v7);
+                                                            _qa5 = ikgen_atan2_(s5, c5);
+                                                            _t36 = c2*s5;
+                                                            _t37 = -c1*r12 - r22*s1;
+                                                            _t38 = r32*s2;
+                                                            _t39 = c2*c5;
+                                                            _t40 = c4*s5;
+                                                            _t41 = -c1*r11 - r21*s1;
+                                                            _t42 = r31*s2;
+                                                            _c_9 = c3*(c4*(_t37*c2*s5 + _t38*s5) + c5*(c1*r22 - r12*s1)) + s3*(_t38*c5 + c1*(-_t39*r12 - _t40*r22) + s1*(-_t39*r22 + c4*r12*s5)) + s4*(-_t36*r32 + _t37*s2*s5);
+                                                            _s_9 = c3*(c4*(_t36*_t41 + _t42*s5) + c5*(c1*r21 - r11*s1)) + s3*(_t42*c5 + c1*(-_t39*r11 - _t40*r21) + s1*(-_t39*r21 + c4*r11*s5)) + s4*(-_t36*r31 + _t41*s2*s5);
+                                                            _n9 = _c_9*_c_9 + _s_9*_s_9;
+                                                            if (_n9 > 0.0) {
+                                                                c7 = _c_9;
+                                                                s7 = _s_9;
+                                                                _qa7 = ikgen_atan2_(s7, c7);
+                                                                if (_cnt < IIWA14_SWIVEL_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + IIWA14_SWIVEL_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    _sol[6] = _qa7;
+                                                                    if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol)) && iiwa14_swivel_ik_novel_(_sols, _masks, _ln6, _cnt, _sol, 80u)) {
+                                                                        _masks[_cnt] = 80u;  /* free family: q5, q7 */
+                                                                        ++_cnt;
                                                                     }
-                                                                    if (_cnt - _ln7 >= 1) break;  /* every branch found */
                                                                 }
                                                             }
+                                                            if (_cnt - _ln6 >= 1) break;  /* every branch found */
+                                                        }
+                                                    }
+                                                } else {
+                                                    if (s6*s6 < 1e-10) _near = 1.0;
+                                                    _t33 = c1*r13 + r23*s1;
+                                                    _t34 = c1*r23 - r13*s1;
+                                                    _t35 = r33*s2;
+                                                    _c_7 = c4*(_t34*s3 + c3*(_t33*c2 - _t35)) + s4*(_t33*s2 + c2*r33);
+                                                    _s_7 = _t34*c3 + s3*(-_t33*c2 + _t35);
+                                                    _n7 = sqrt(_c_7*_c_7 + _s_7*_s_7);
+                                                    if (_n7 > 0.0) {
+                                                        if (s6 < 0.0) {
+                                                            c5 = -_c_7/_n7;
+                                                            s5 = -_s_7/_n7;
+                                                            _qa5 = ikgen_atan2_(s5, c5);
                                                         } else {
-                                                            if (s6*s6 < 1e-10) _near = 1.0;
-                                                            _t33 = c1*r13 + r23*s1;
-                                                            _t34 = c1*r23 - r13*s1;
-                                                            _t35 = r33*s2;
-                                                            _c_7 = c4*(_t34*s3 + c3*(_t33*c2 - _t35)) + s4*(_t33*s2 + c2*r33);
-                                                            _s_7 = _t34*c3 + s3*(-_t33*c2 + _t35);
-                                                            _n7 = sqrt(_c_7*_c_7 + _s_7*_s_7);
-                                                            if (_n7 > 0.0) {
-                                                                if (s6 < 0.0) {
-                                                                    c5 = -_c_7/_n7;
-                                                                    s5 = -_s_7/_n7;
-                                                                    _qa5 = ikgen_atan2_(s5, c5);
-                                                                } else {
-                                                                    c5 = _c_7/_n7;
-                                                                    s5 = _s_7/_n7;
-                                                                    _qa5 = ikgen_atan2_(s5, c5);
+                                                            c5 = _c_7/_n7;
+                                                            s5 = _s_7/_n7;
+                                                            _qa5 = ikgen_atan2_(s5, c5);
+                                                        }
+                                                        _t27 = c1*r22 - r12*s1;
+                                                        _t28 = -c1*r12 - r22*s1;
+                                                        _t29 = _t28*c2 + r32*s2;
+                                                        _t30 = c1*r21 - r11*s1;
+                                                        _t31 = -c1*r11 - r21*s1;
+                                                        _t32 = _t31*c2 + r31*s2;
+                                                        _c_8 = c5*(_t27*c3 + _t29*s3) + s5*(c4*(-_t27*s3 + _t29*c3) + s4*(_t28*s2 - c2*r32));
+                                                        _s_8 = c5*(_t30*c3 + _t32*s3) + s5*(c4*(-_t30*s3 + _t32*c3) + s4*(_t31*s2 - c2*r31));
+                                                        _n8 = _c_8*_c_8 + _s_8*_s_8;
+                                                        if (_n8 > 0.0) {
+                                                            c7 = _c_8;
+                                                            s7 = _s_8;
+                                                            _qa7 = ikgen_atan2_(s7, c7);
+                                                            if (_cnt < IIWA14_SWIVEL_IK_RAW_MAX_) {
+                                                                double *_sol = _sols + IIWA14_SWIVEL_IK_N_JOINTS * _cnt;
+                                                                _sol[0] = _qa1;
+                                                                _sol[1] = _qa2;
+                                                                _sol[2] = _qa3;
+                                                                _sol[3] = _qa4;
+                                                                _sol[4] = _qa5;
+                                                                _sol[5] = _qa6;
+                                                                _sol[6] = _qa7;
+                                                                if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol))) {
+                                                                    _masks[_cnt] = 0u;
+                                                                    ++_cnt;
                                                                 }
-                                                                _t27 = c1*r22 - r12*s1;
-                                                                _t28 = -c1*r12 - r22*s1;
-                                                                _t29 = _t28*c2 + r32*s2;
-                                                                _t30 = c1*r21 - r11*s1;
-                                                                _t31 = -c1*r11 - r21*s1;
-                                                                _t32 = _t31*c2 + r31*s2;
-                                                                _c_8 = c5*(_t27*c3 + _t29*s3) + s5*(c4*(-_t27*s3 + _t29*c3) + s4*(_t28*s2 - c2*r32));
-                                                                _s_8 = c5*(_t30*c3 + _t32*s3) + s5*(c4*(-_t30*s3 + _t32*c3) + s4*(_t31*s2 - c2*r31));
-                                                                _n8 = _c_8*_c_8 + _s_8*_s_8;
-                                                                if (_n8 > 0.0) {
-                                                                    c7 = _c_8;
-                                                                    s7 = _s_8;
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                                if (!(_q6 == 0.0)) {
+                                                    _k6 = -1.0;
+                                                    s6 = -s6;
+                                                    _qa6 = -_qa6;
+                                                    if (s6*s6 < 1e-14) {
+                                                        {
+                                                            static const double _lv7[25] = {0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835};
+                                                            const int _ln7 = _cnt;
+                                                            int _li7;
+                                                            for (_li7 = 0; _li7 < 25; ++_li7) {
+                                                                _v7 = _lv7[_li7];
+                                                                _near = 1.0;
+                                                                c5 = cos(_v7);
+                                                                s5 = sin(_v7);
+                                                                _qa5 = ikgen_atan2_(s5, c5);
+                                                                _t36 = c2*s5;
+                                                                _t37 = -c1*r12 - r22*s1;
+                                                                _t38 = r32*s2;
+                                                                _t39 = c2*c5;
+                                                                _t40 = c4*s5;
+                                                                _t41 = -c1*r11 - r21*s1;
+                                                                _t42 = r31*s2;
+                                                                _c_9 = c3*(c4*(_t37*c2*s5 + _t38*s5) + c5*(c1*r22 - r12*s1)) + s3*(_t38*c5 + c1*(-_t39*r12 - _t40*r22) + s1*(-_t39*r22 + c4*r12*s5)) + s4*(-_t36*r32 + _t37*s2*s5);
+                                                                _s_9 = c3*(c4*(_t36*_t41 + _t42*s5) + c5*(c1*r21 - r11*s1)) + s3*(_t42*c5 + c1*(-_t39*r11 - _t40*r21) + s1*(-_t39*r21 + c4*r11*s5)) + s4*(-_t36*r31 + _t41*s2*s5);
+                                                                _n9 = _c_9*_c_9 + _s_9*_s_9;
+                                                                if (_n9 > 0.0) {
+                                                                    c7 = _c_9;
+                                                                    s7 = _s_9;
                                                                     _qa7 = ikgen_atan2_(s7, c7);
                                                                     if (_cnt < IIWA14_SWIVEL_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + IIWA14_SWIVEL_IK_N_JOINTS * _cnt;
@@ -1368,10 +1487,40 @@ static int iiwa14_swivel_ik_raw_(const double *_pose, const double *_free, int _
                                                                         _sol[4] = _qa5;
                                                                         _sol[5] = _qa6;
                                                                         _sol[6] = _qa7;
-                                                                        if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol))) {
-                                                                            _masks[_cnt] = 0u;
+                                                                        if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol)) && iiwa14_swivel_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 80u)) {
+                                                                            _masks[_cnt] = 80u;  /* free family: q5, q7 */
                                                                             ++_cnt;
                                                                         }
+                                                                    }
+                                                                }
+                                                                if (_cnt - _ln7 >= 1) break;  /* every branch found */
+                                                            }
+                                                        }
+                                                    } else {
+                                                        if (_n7 > 0.0) {
+                                                            if (_qa5 > 0.0) {
+                                                                _qa5 = _qa5 - IKGEN_PI;
+                                                            } else {
+                                                                _qa5 = _qa5 + IKGEN_PI;
+                                                            }
+                                                            if (_n8 > 0.0) {
+                                                                if (_qa7 > 0.0) {
+                                                                    _qa7 = _qa7 - IKGEN_PI;
+                                                                } else {
+                                                                    _qa7 = _qa7 + IKGEN_PI;
+                                                                }
+                                                                if (_cnt < IIWA14_SWIVEL_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + IIWA14_SWIVEL_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    _sol[6] = _qa7;
+                                                                    if (iiwa14_swivel_ik_finite_(_sol) && (!_check || iiwa14_swivel_ik_residual_(_sol, _tgt) <= IIWA14_SWIVEL_IK_CHECK_TOL_) && (!_limits || iiwa14_swivel_ik_clip_(_sol))) {
+                                                                        _masks[_cnt] = 0u;
+                                                                        ++_cnt;
                                                                     }
                                                                 }
                                                             }

@@ -338,10 +338,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     let _sw33, _e3, _d3, _C4, _S4, _n4, _q3, _k3, c2, s2, _qa2, _t35, _lc1, _v4, c1, s1, _qa1, _C10;
     let _S10, _n10, c3, s3, _qa3, _t43, _e11, _r11, _d11, _q11, _k11, c6, s6, _qa6, _lc2, _v12, c5, s5;
     let _qa5, _t53, _t54, _t55, _t56, _t57, _t58, _t59, _t60, _C14, _S14, _n14, c7, s7, _qa7, _sol, _t50;
-    let _t51, _t52, _C12, _S12, _n12, _t44, _t45, _t46, _t47, _t48, _t49, _C13, _S13, _n13, _C5, _S5;
-    let _n5, _t26, _h1, _h2, _h3, _t33, _t34, _h8, _t27, _t28, _t29, _t30, _t31, _t32, _h9, _h10, _e6;
-    let _d6, _C7, _S7, _n7, _h4, _h5, _h6, _h7, _q6, _k6, _lc3, _v7, _t36, _t37, _t38, _t39, _t40, _t41;
-    let _t42, _C9, _S9, _n9, _C8, _S8, _n8;
+    let _t51, _t52, _C12, _S12, _n12, _t44, _t45, _t46, _t47, _t48, _t49, _C13, _S13, _n13, _lc3, _C5;
+    let _S5, _n5, _t26, _h1, _h2, _h3, _t33, _t34, _h8, _t27, _t28, _t29, _t30, _t31, _t32, _h9, _h10;
+    let _e6, _d6, _C7, _S7, _n7, _h4, _h5, _h6, _h7, _q6, _k6, _lc4, _v7, _t36, _t37, _t38, _t39, _t40;
+    let _t41, _t42, _C9, _S9, _n9, _C8, _S8, _n8, _lc5;
     _e1 = (px - 0.126*r13)*(px - 0.126*r13) + (py - 0.126*r23)*(py - 0.126*r23) + (pz - 0.126*r33 - 0.36)*(pz - 0.126*r33 - 0.36) - 0.3364;
     _r1 = 0.112896;
     _t0 = (px - 0.126*r13)*(px - 0.126*r13) + (py - 0.126*r23)*(py - 0.126*r23);
@@ -447,12 +447,81 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q11 = Math.sqrt(_d11);
                                     }
-                                    for (_k11 of ((_q11 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c6 = -_e11;
-                                        s6 = -_k11*_q11;
-                                        _qa6 = Math.atan2(s6, c6);
+                                    _k11 = 1.0;
+                                    c6 = -_e11;
+                                    s6 = -_k11*_q11;
+                                    _qa6 = Math.atan2(s6, c6);
+                                    if ((s6*s6 < 1e-14)) {
+                                        _lc2 = _out.length;
+                                        for (_v12 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                            _near = true;
+                                            c5 = Math.cos(_v12);
+                                            s5 = Math.sin(_v12);
+                                            _qa5 = Math.atan2(s5, c5);
+                                            _t53 = c2*s5;
+                                            _t54 = -c1*r12 - r22*s1;
+                                            _t55 = r32*s2;
+                                            _t56 = c1*r22 - r12*s1;
+                                            _t57 = c4*s5;
+                                            _t58 = _t54*c2;
+                                            _t59 = -c1*r11 - r21*s1;
+                                            _t60 = c1*r21 - r11*s1;
+                                            _C14 = c3*(_t56*c5 + c4*(_t55*s5 + _t58*s5)) + s3*(_t55*c5 - _t56*_t57 + _t58*c5) + s4*(-_t53*r32 + _t54*s2*s5);
+                                            _S14 = c3*(_t60*c5 + c4*(_t53*_t59 + r31*s2*s5)) + s3*(-_t57*_t60 + _t59*c2*c5 + c5*r31*s2) + s4*(-_t53*r31 + _t59*s2*s5);
+                                            _n14 = _C14*_C14 + _S14*_S14;
+                                            if ((_n14 > 0)) {
+                                                c7 = _C14;
+                                                s7 = _S14;
+                                                _qa7 = Math.atan2(s7, c7);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc2, _sol, 85)) _push(_out, _sol, 85);
+                                            }
+                                            if (_out.length - _lc2 >= 8) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s6*s6 < 1e-10)) _near = true;
+                                        _t50 = c1*r13 + r23*s1;
+                                        _t51 = c1*r23 - r13*s1;
+                                        _t52 = r33*s2;
+                                        _C12 = c4*(_t51*s3 + c3*(_t50*c2 - _t52)) + s4*(_t50*s2 + c2*r33);
+                                        _S12 = _t51*c3 + s3*(-_t50*c2 + _t52);
+                                        _n12 = Math.sqrt(_C12*_C12 + _S12*_S12);
+                                        if ((_n12 > 0)) {
+                                            if ((s6 < 0)) {
+                                                c5 = -_C12/_n12;
+                                                s5 = -_S12/_n12;
+                                                _qa5 = Math.atan2(s5, c5);
+                                            } else {
+                                                c5 = _C12/_n12;
+                                                s5 = _S12/_n12;
+                                                _qa5 = Math.atan2(s5, c5);
+                                            }
+                                            _t44 = c1*r22 - r12*s1;
+                                            _t45 = -c1*r12 - r22*s1;
+                                            _t46 = _t45*c2 + r32*s2;
+                                            _t47 = c1*r21 - r11*s1;
+                                            _t48 = -c1*r11 - r21*s1;
+                                            _t49 = _t48*c2 + r31*s2;
+                                            _C13 = c5*(_t44*c3 + _t46*s3) + s5*(c4*(-_t44*s3 + _t46*c3) + s4*(_t45*s2 - c2*r32));
+                                            _S13 = c5*(_t47*c3 + _t49*s3) + s5*(c4*(-_t47*s3 + _t49*c3) + s4*(_t48*s2 - c2*r31));
+                                            _n13 = _C13*_C13 + _S13*_S13;
+                                            if ((_n13 > 0)) {
+                                                c7 = _C13;
+                                                s7 = _S13;
+                                                _qa7 = Math.atan2(s7, c7);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 5)) _push(_out, _sol, 5);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q11 === 0))) {
+                                        _k11 = -1.0;
+                                        s6 = -s6;
+                                        _qa6 = -_qa6;
                                         if ((s6*s6 < 1e-14)) {
-                                            _lc2 = _out.length;
+                                            _lc3 = _out.length;
                                             for (_v12 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
                                                 _near = true;
                                                 c5 = Math.cos(_v12);
@@ -475,41 +544,29 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa7 = Math.atan2(s7, c7);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc2, _sol, 85)) _push(_out, _sol, 85);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc3, _sol, 85)) _push(_out, _sol, 85);
                                                 }
-                                                if (_out.length - _lc2 >= 8) break;  // every branch found
+                                                if (_out.length - _lc3 >= 8) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s6*s6 < 1e-10)) _near = true;
-                                            _t50 = c1*r13 + r23*s1;
-                                            _t51 = c1*r23 - r13*s1;
-                                            _t52 = r33*s2;
-                                            _C12 = c4*(_t51*s3 + c3*(_t50*c2 - _t52)) + s4*(_t50*s2 + c2*r33);
-                                            _S12 = _t51*c3 + s3*(-_t50*c2 + _t52);
-                                            _n12 = Math.sqrt(_C12*_C12 + _S12*_S12);
                                             if ((_n12 > 0)) {
-                                                if ((s6 < 0)) {
-                                                    c5 = -_C12/_n12;
-                                                    s5 = -_S12/_n12;
-                                                    _qa5 = Math.atan2(s5, c5);
+                                                c5 = -c5;
+                                                s5 = -s5;
+                                                if ((_qa5 > 0)) {
+                                                    _qa5 = _qa5 - 3.141592653589793;
                                                 } else {
-                                                    c5 = _C12/_n12;
-                                                    s5 = _S12/_n12;
-                                                    _qa5 = Math.atan2(s5, c5);
+                                                    _qa5 = _qa5 + 3.141592653589793;
                                                 }
-                                                _t44 = c1*r22 - r12*s1;
-                                                _t45 = -c1*r12 - r22*s1;
-                                                _t46 = _t45*c2 + r32*s2;
-                                                _t47 = c1*r21 - r11*s1;
-                                                _t48 = -c1*r11 - r21*s1;
-                                                _t49 = _t48*c2 + r31*s2;
-                                                _C13 = c5*(_t44*c3 + _t46*s3) + s5*(c4*(-_t44*s3 + _t46*c3) + s4*(_t45*s2 - c2*r32));
-                                                _S13 = c5*(_t47*c3 + _t49*s3) + s5*(c4*(-_t47*s3 + _t49*c3) + s4*(_t48*s2 - c2*r31));
-                                                _n13 = _C13*_C13 + _S13*_S13;
+                                                _C13 = -_C13;
+                                                _S13 = -_S13;
                                                 if ((_n13 > 0)) {
-                                                    c7 = _C13;
-                                                    s7 = _S13;
-                                                    _qa7 = Math.atan2(s7, c7);
+                                                    c7 = -c7;
+                                                    s7 = -s7;
+                                                    if ((_qa7 > 0)) {
+                                                        _qa7 = _qa7 - 3.141592653589793;
+                                                    } else {
+                                                        _qa7 = _qa7 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 5)) _push(_out, _sol, 5);
@@ -571,12 +628,68 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q6 = Math.sqrt(_d6);
                                     }
-                                    for (_k6 of ((_q6 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c6 = -_e6;
-                                        s6 = -_k6*_q6;
-                                        _qa6 = Math.atan2(s6, c6);
+                                    _k6 = 1.0;
+                                    c6 = -_e6;
+                                    s6 = -_k6*_q6;
+                                    _qa6 = Math.atan2(s6, c6);
+                                    if ((s6*s6 < 1e-14)) {
+                                        _lc4 = _out.length;
+                                        for (_v7 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
+                                            _near = true;
+                                            c5 = Math.cos(_v7);
+                                            s5 = Math.sin(_v7);
+                                            _qa5 = Math.atan2(s5, c5);
+                                            _t36 = c2*s5;
+                                            _t37 = -c1*r12 - r22*s1;
+                                            _t38 = r32*s2;
+                                            _t39 = c2*c5;
+                                            _t40 = c4*s5;
+                                            _t41 = -c1*r11 - r21*s1;
+                                            _t42 = r31*s2;
+                                            _C9 = c3*(c4*(_t37*c2*s5 + _t38*s5) + c5*(c1*r22 - r12*s1)) + s3*(_t38*c5 + c1*(-_t39*r12 - _t40*r22) + s1*(-_t39*r22 + c4*r12*s5)) + s4*(-_t36*r32 + _t37*s2*s5);
+                                            _S9 = c3*(c4*(_t36*_t41 + _t42*s5) + c5*(c1*r21 - r11*s1)) + s3*(_t42*c5 + c1*(-_t39*r11 - _t40*r21) + s1*(-_t39*r21 + c4*r11*s5)) + s4*(-_t36*r31 + _t41*s2*s5);
+                                            _n9 = _C9*_C9 + _S9*_S9;
+                                            if ((_n9 > 0)) {
+                                                c7 = _C9;
+                                                s7 = _S9;
+                                                _qa7 = Math.atan2(s7, c7);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc4, _sol, 80)) _push(_out, _sol, 80);
+                                            }
+                                            if (_out.length - _lc4 >= 8) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s6*s6 < 1e-10)) _near = true;
+                                        if ((_n7 > 0)) {
+                                            if ((s6 < 0)) {
+                                                c5 = -_C7/_n7;
+                                                s5 = -_S7/_n7;
+                                                _qa5 = Math.atan2(s5, c5);
+                                            } else {
+                                                c5 = _C7/_n7;
+                                                s5 = _S7/_n7;
+                                                _qa5 = Math.atan2(s5, c5);
+                                            }
+                                            _C8 = _h4*c5 + _h5*s5;
+                                            _S8 = _h6*c5 + _h7*s5;
+                                            _n8 = _C8*_C8 + _S8*_S8;
+                                            if ((_n8 > 0)) {
+                                                c7 = _C8;
+                                                s7 = _S8;
+                                                _qa7 = Math.atan2(s7, c7);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 0);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q6 === 0))) {
+                                        _k6 = -1.0;
+                                        s6 = -s6;
+                                        _qa6 = -_qa6;
                                         if ((s6*s6 < 1e-14)) {
-                                            _lc3 = _out.length;
+                                            _lc5 = _out.length;
                                             for (_v7 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835]) {
                                                 _near = true;
                                                 c5 = Math.cos(_v7);
@@ -598,29 +711,23 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa7 = Math.atan2(s7, c7);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc3, _sol, 80)) _push(_out, _sol, 80);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc5, _sol, 80)) _push(_out, _sol, 80);
                                                 }
-                                                if (_out.length - _lc3 >= 8) break;  // every branch found
+                                                if (_out.length - _lc5 >= 8) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s6*s6 < 1e-10)) _near = true;
                                             if ((_n7 > 0)) {
-                                                if ((s6 < 0)) {
-                                                    c5 = -_C7/_n7;
-                                                    s5 = -_S7/_n7;
-                                                    _qa5 = Math.atan2(s5, c5);
+                                                if ((_qa5 > 0)) {
+                                                    _qa5 = _qa5 - 3.141592653589793;
                                                 } else {
-                                                    c5 = _C7/_n7;
-                                                    s5 = _S7/_n7;
-                                                    _qa5 = Math.atan2(s5, c5);
+                                                    _qa5 = _qa5 + 3.141592653589793;
                                                 }
-                                                _C8 = _h4*c5 + _h5*s5;
-                                                _S8 = _h6*c5 + _h7*s5;
-                                                _n8 = _C8*_C8 + _S8*_S8;
                                                 if ((_n8 > 0)) {
-                                                    c7 = _C8;
-                                                    s7 = _S8;
-                                                    _qa7 = Math.atan2(s7, c7);
+                                                    if ((_qa7 > 0)) {
+                                                        _qa7 = _qa7 - 3.141592653589793;
+                                                    } else {
+                                                        _qa7 = _qa7 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 0);

@@ -286,11 +286,76 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q11 = _sqrt(_d11)
                                     else:
                                         _q11 = _sqrt(_d11)
-                                    for _k11 in ((1.0,) if (_q11 == 0.0) else (1.0, -1.0)):
-                                        s6 = -_k11*_q11
-                                        _qa6 = _atan2(s6, -_e11)
+                                    _k11 = 1.0
+                                    s6 = -_k11*_q11
+                                    _qa6 = _atan2(s6, -_e11)
+                                    if (s6*s6 < 1e-14):
+                                        _lc2 = len(_out)
+                                        for _v12 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
+                                            _near = True
+                                            c5 = _cos(_v12)
+                                            s5 = _sin(_v12)
+                                            _qa5 = _atan2(s5, c5)
+                                            _t53 = c2*s5
+                                            _t54 = -c1*r12 - r22*s1
+                                            _t55 = r32*s2
+                                            _t56 = c1*r22 - r12*s1
+                                            _t57 = c4*s5
+                                            _t58 = _t54*c2
+                                            _t59 = -c1*r11 - r21*s1
+                                            _t60 = c1*r21 - r11*s1
+                                            _C14 = c3*(_t56*c5 + c4*(_t55*s5 + _t58*s5)) + s3*(_t55*c5 - _t56*_t57 + _t58*c5) + s4*(_t54*s2*s5 - _t53*r32)
+                                            _S14 = c3*(_t60*c5 + c4*(_t53*_t59 + r31*s2*s5)) + s3*(_t59*c2*c5 - _t57*_t60 + c5*r31*s2) + s4*(_t59*s2*s5 - _t53*r31)
+                                            _n14 = _C14*_C14 + _S14*_S14
+                                            if (_n14 > 0.0):
+                                                _qa7 = _atan2(_S14, _C14)
+                                                _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc2, _sol, 85):
+                                                    _out += _sol + (85,)
+                                            if len(_out) - _lc2 >= 8:
+                                                break
+                                    else:
+                                        if (s6*s6 < 1e-10):
+                                            _near = True
+                                        _t50 = c1*r13 + r23*s1
+                                        _t51 = c1*r23 - r13*s1
+                                        _t52 = r33*s2
+                                        _C12 = c4*(_t51*s3 + c3*(_t50*c2 - _t52)) + s4*(_t50*s2 + c2*r33)
+                                        _S12 = _t51*c3 + s3*(_t52 - _t50*c2)
+                                        _n12 = _sqrt(_C12*_C12 + _S12*_S12)
+                                        if (_n12 > 0.0):
+                                            if (s6 < 0.0):
+                                                c5 = -_C12/_n12
+                                                s5 = -_S12/_n12
+                                                _qa5 = _atan2(s5, c5)
+                                            else:
+                                                c5 = _C12/_n12
+                                                s5 = _S12/_n12
+                                                _qa5 = _atan2(s5, c5)
+                                            _t44 = c1*r22 - r12*s1
+                                            _t45 = -c1*r12 - r22*s1
+                                            _t46 = _t45*c2 + r32*s2
+                                            _t47 = c1*r21 - r11*s1
+                                            _t48 = -c1*r11 - r21*s1
+                                            _t49 = _t48*c2 + r31*s2
+                                            _C13 = c5*(_t44*c3 + _t46*s3) + s5*(c4*(_t46*c3 - _t44*s3) + s4*(_t45*s2 - c2*r32))
+                                            _S13 = c5*(_t47*c3 + _t49*s3) + s5*(c4*(_t49*c3 - _t47*s3) + s4*(_t48*s2 - c2*r31))
+                                            _n13 = _C13*_C13 + _S13*_S13
+                                            if (_n13 > 0.0):
+                                                _qa7 = _atan2(_S13, _C13)
+                                                _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc1, _sol, 5):
+                                                    _out += _sol + (5,)
+                                    if not (_q11 == 0.0):
+                                        _k11 = -1.0
+                                        s6 = -s6
+                                        _qa6 = -_qa6
                                         if (s6*s6 < 1e-14):
-                                            _lc2 = len(_out)
+                                            _lc3 = len(_out)
                                             for _v12 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
                                                 _near = True
                                                 c5 = _cos(_v12)
@@ -312,39 +377,25 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc2, _sol, 85):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc3, _sol, 85):
                                                         _out += _sol + (85,)
-                                                if len(_out) - _lc2 >= 8:
+                                                if len(_out) - _lc3 >= 8:
                                                     break
                                         else:
-                                            if (s6*s6 < 1e-10):
-                                                _near = True
-                                            _t50 = c1*r13 + r23*s1
-                                            _t51 = c1*r23 - r13*s1
-                                            _t52 = r33*s2
-                                            _C12 = c4*(_t51*s3 + c3*(_t50*c2 - _t52)) + s4*(_t50*s2 + c2*r33)
-                                            _S12 = _t51*c3 + s3*(_t52 - _t50*c2)
-                                            _n12 = _sqrt(_C12*_C12 + _S12*_S12)
                                             if (_n12 > 0.0):
-                                                if (s6 < 0.0):
-                                                    c5 = -_C12/_n12
-                                                    s5 = -_S12/_n12
-                                                    _qa5 = _atan2(s5, c5)
+                                                c5 = -c5
+                                                s5 = -s5
+                                                if (_qa5 > 0.0):
+                                                    _qa5 = _qa5 - 3.141592653589793
                                                 else:
-                                                    c5 = _C12/_n12
-                                                    s5 = _S12/_n12
-                                                    _qa5 = _atan2(s5, c5)
-                                                _t44 = c1*r22 - r12*s1
-                                                _t45 = -c1*r12 - r22*s1
-                                                _t46 = _t45*c2 + r32*s2
-                                                _t47 = c1*r21 - r11*s1
-                                                _t48 = -c1*r11 - r21*s1
-                                                _t49 = _t48*c2 + r31*s2
-                                                _C13 = c5*(_t44*c3 + _t46*s3) + s5*(c4*(_t46*c3 - _t44*s3) + s4*(_t45*s2 - c2*r32))
-                                                _S13 = c5*(_t47*c3 + _t49*s3) + s5*(c4*(_t49*c3 - _t47*s3) + s4*(_t48*s2 - c2*r31))
-                                                _n13 = _C13*_C13 + _S13*_S13
+                                                    _qa5 = _qa5 + 3.141592653589793
+                                                _C13 = -_C13
+                                                _S13 = -_S13
                                                 if (_n13 > 0.0):
-                                                    _qa7 = _atan2(_S13, _C13)
+                                                    if (_qa7 > 0.0):
+                                                        _qa7 = _qa7 - 3.141592653589793
+                                                    else:
+                                                        _qa7 = _qa7 + 3.141592653589793
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -404,11 +455,59 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q6 = _sqrt(_d6)
                                     else:
                                         _q6 = _sqrt(_d6)
-                                    for _k6 in ((1.0,) if (_q6 == 0.0) else (1.0, -1.0)):
-                                        s6 = -_k6*_q6
-                                        _qa6 = _atan2(s6, -_e6)
+                                    _k6 = 1.0
+                                    s6 = -_k6*_q6
+                                    _qa6 = _atan2(s6, -_e6)
+                                    if (s6*s6 < 1e-14):
+                                        _lc4 = len(_out)
+                                        for _v7 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
+                                            _near = True
+                                            c5 = _cos(_v7)
+                                            s5 = _sin(_v7)
+                                            _qa5 = _atan2(s5, c5)
+                                            _t36 = c2*s5
+                                            _t37 = -c1*r12 - r22*s1
+                                            _t38 = r32*s2
+                                            _t39 = c2*c5
+                                            _t40 = c4*s5
+                                            _t41 = -c1*r11 - r21*s1
+                                            _t42 = r31*s2
+                                            _C9 = c3*(c4*(_t37*c2*s5 + _t38*s5) + c5*(c1*r22 - r12*s1)) + s3*(_t38*c5 + c1*(-_t39*r12 - _t40*r22) + s1*(c4*r12*s5 - _t39*r22)) + s4*(_t37*s2*s5 - _t36*r32)
+                                            _S9 = c3*(c4*(_t36*_t41 + _t42*s5) + c5*(c1*r21 - r11*s1)) + s3*(_t42*c5 + c1*(-_t39*r11 - _t40*r21) + s1*(c4*r11*s5 - _t39*r21)) + s4*(_t41*s2*s5 - _t36*r31)
+                                            _n9 = _C9*_C9 + _S9*_S9
+                                            if (_n9 > 0.0):
+                                                _qa7 = _atan2(_S9, _C9)
+                                                _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc4, _sol, 80):
+                                                    _out += _sol + (80,)
+                                            if len(_out) - _lc4 >= 8:
+                                                break
+                                    else:
+                                        if (s6*s6 < 1e-10):
+                                            _near = True
+                                        if (_n7 > 0.0):
+                                            if (s6 < 0.0):
+                                                c5 = -_C7/_n7
+                                                s5 = -_S7/_n7
+                                                _qa5 = _atan2(s5, c5)
+                                            else:
+                                                c5 = _C7/_n7
+                                                s5 = _S7/_n7
+                                                _qa5 = _atan2(s5, c5)
+                                            _C8 = _h4*c5 + _h5*s5
+                                            _S8 = _h6*c5 + _h7*s5
+                                            _n8 = _C8*_C8 + _S8*_S8
+                                            if (_n8 > 0.0):
+                                                _qa7 = _atan2(_S8, _C8)
+                                                _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7, 0)
+                                    if not (_q6 == 0.0):
+                                        _k6 = -1.0
+                                        s6 = -s6
+                                        _qa6 = -_qa6
                                         if (s6*s6 < 1e-14):
-                                            _lc3 = len(_out)
+                                            _lc5 = len(_out)
                                             for _v7 in (0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.4835, 1.4835,):
                                                 _near = True
                                                 c5 = _cos(_v7)
@@ -429,27 +528,21 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc3, _sol, 80):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc5, _sol, 80):
                                                         _out += _sol + (80,)
-                                                if len(_out) - _lc3 >= 8:
+                                                if len(_out) - _lc5 >= 8:
                                                     break
                                         else:
-                                            if (s6*s6 < 1e-10):
-                                                _near = True
                                             if (_n7 > 0.0):
-                                                if (s6 < 0.0):
-                                                    c5 = -_C7/_n7
-                                                    s5 = -_S7/_n7
-                                                    _qa5 = _atan2(s5, c5)
+                                                if (_qa5 > 0.0):
+                                                    _qa5 = _qa5 - 3.141592653589793
                                                 else:
-                                                    c5 = _C7/_n7
-                                                    s5 = _S7/_n7
-                                                    _qa5 = _atan2(s5, c5)
-                                                _C8 = _h4*c5 + _h5*s5
-                                                _S8 = _h6*c5 + _h7*s5
-                                                _n8 = _C8*_C8 + _S8*_S8
+                                                    _qa5 = _qa5 + 3.141592653589793
                                                 if (_n8 > 0.0):
-                                                    _qa7 = _atan2(_S8, _C8)
+                                                    if (_qa7 > 0.0):
+                                                        _qa7 = _qa7 - 3.141592653589793
+                                                    else:
+                                                        _qa7 = _qa7 + 3.141592653589793
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

@@ -1020,23 +1020,22 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
         double _m1 = 0.0, _v1 = 0.0, _near = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e12 = 0.0, _r12 = 0.0;
         double _d12 = 0.0, _q12 = 0.0, _k12 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _m13 = 0.0;
         double _v13 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t23 = 0.0, _e18 = 0.0, _r18 = 0.0;
-        double _d18 = 0.0, _q18 = 0.0, _k18 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0;
-        double _v19 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_21 = 0.0, _s_21 = 0.0, _n21 = 0.0;
-        double c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t26 = 0.0, _t27 = 0.0, _c_19 = 0.0, _s_19 = 0.0;
-        double _n19 = 0.0, _t24 = 0.0, _t25 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0, _t19 = 0.0;
-        double _t20 = 0.0, _t21 = 0.0, _t22 = 0.0, _c_13 = 0.0, _s_13 = 0.0, _n13 = 0.0, _t14 = 0.0;
-        double _e14 = 0.0, _r14 = 0.0, _d14 = 0.0, _q14 = 0.0, _k14 = 0.0, _qh2 = 0.0, _v15 = 0.0;
-        double _c_17 = 0.0, _s_17 = 0.0, _n17 = 0.0, _t17 = 0.0, _t18 = 0.0, _c_15 = 0.0, _s_15 = 0.0;
-        double _n15 = 0.0, _t15 = 0.0, _t16 = 0.0, _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _e1 = 0.0;
-        double _a1 = 0.0, _b1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, _e2 = 0.0, _r2 = 0.0;
-        double _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, _m3 = 0.0, _v3 = 0.0, _t9 = 0.0, _e8 = 0.0, _r8 = 0.0;
-        double _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, _qh3 = 0.0, _v9 = 0.0, _c_11 = 0.0, _s_11 = 0.0;
-        double _n11 = 0.0, _t12 = 0.0, _t13 = 0.0, _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t10 = 0.0;
-        double _t11 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0;
-        double _t8 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t0 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0;
-        double _q4 = 0.0, _k4 = 0.0, _qh4 = 0.0, _v5 = 0.0, _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t3 = 0.0;
-        double _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t1 = 0.0, _t2 = 0.0, _c_6 = 0.0;
-        double _s_6 = 0.0, _n6 = 0.0;
+        double _d18 = 0.0, _q18 = 0.0, _k18 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _v19 = 0.0, c6 = 0.0;
+        double s6 = 0.0, _qa6 = 0.0, _c_21 = 0.0, _s_21 = 0.0, _n21 = 0.0, c4 = 0.0, s4 = 0.0;
+        double _qa4 = 0.0, _t26 = 0.0, _t27 = 0.0, _c_19 = 0.0, _s_19 = 0.0, _n19 = 0.0, _t24 = 0.0;
+        double _t25 = 0.0, _c_20 = 0.0, _s_20 = 0.0, _n20 = 0.0, _t19 = 0.0, _t20 = 0.0, _t21 = 0.0;
+        double _t22 = 0.0, _c_13 = 0.0, _s_13 = 0.0, _n13 = 0.0, _t14 = 0.0, _e14 = 0.0, _r14 = 0.0;
+        double _d14 = 0.0, _q14 = 0.0, _k14 = 0.0, _v15 = 0.0, _c_17 = 0.0, _s_17 = 0.0, _n17 = 0.0;
+        double _t17 = 0.0, _t18 = 0.0, _c_15 = 0.0, _s_15 = 0.0, _n15 = 0.0, _t15 = 0.0, _t16 = 0.0;
+        double _c_16 = 0.0, _s_16 = 0.0, _n16 = 0.0, _e1 = 0.0, _a1 = 0.0, _b1 = 0.0, _r1 = 0.0;
+        double _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
+        double _m3 = 0.0, _v3 = 0.0, _t9 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0;
+        double _v9 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _t12 = 0.0, _t13 = 0.0, _c_9 = 0.0;
+        double _s_9 = 0.0, _n9 = 0.0, _t10 = 0.0, _t11 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0;
+        double _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t0 = 0.0;
+        double _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _v5 = 0.0, _c_7 = 0.0, _s_7 = 0.0;
+        double _n7 = 0.0, _t3 = 0.0, _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t1 = 0.0, _t2 = 0.0;
+        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
         _m1 = px*(px - 0.16*r13) + py*(py - 0.16*r23) + (0.0064)*r13*r13 + (0.0064)*r23*r23;
         if (_m1 < 1e-15) {
             {
@@ -1090,75 +1089,108 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 } else {
                                                     _q18 = sqrt(_d18);
                                                 }
-                                                {
-                                                    const int _ln4 = (_q18 == 0.0) ? 1 : 2;
-                                                    int _li4;
-                                                    for (_li4 = 0; _li4 < _ln4; ++_li4) {
-                                                        _k18 = _li4 == 0 ? 1.0 : -1.0;
-                                                        c5 = -_e18;
-                                                        s5 = -_k18*_q18;
-                                                        if (_li4 == 0) _qh1 = ikgen_atan2_(s5, c5);
-                                                        _qa5 = _li4 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                        if (s5*s5 < 1e-14) {
-                                                            {
-                                                                static const double _lv5[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
-                                                                const int _ln5 = _cnt;
-                                                                int _li5;
-                                                                for (_li5 = 0; _li5 < 26; ++_li5) {
-                                                                    _v19 = _lv5[_li5];
-                                                                    _near = 1.0;
-                                                                    c6 = cos(_v19);
-                                                                    s6 = sin(_v19);
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
-                                                                    _c_21 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
-                                                                    _s_21 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
-                                                                    _n21 = _c_21*_c_21 + _s_21*_s_21;
-                                                                    if (_n21 > 0.0) {
-                                                                        c4 = _c_21;
-                                                                        s4 = _s_21;
-                                                                        _qa4 = ikgen_atan2_(s4, c4);
-                                                                        if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
-                                                                            double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
-                                                                            _sol[0] = _qa1;
-                                                                            _sol[1] = _qa2;
-                                                                            _sol[2] = _qa3;
-                                                                            _sol[3] = _qa4;
-                                                                            _sol[4] = _qa5;
-                                                                            _sol[5] = _qa6;
-                                                                            if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 63u)) {
-                                                                                _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
-                                                                                ++_cnt;
-                                                                            }
-                                                                        }
+                                                _k18 = 1.0;
+                                                c5 = -_e18;
+                                                s5 = -_k18*_q18;
+                                                _qa5 = ikgen_atan2_(s5, c5);
+                                                if (s5*s5 < 1e-14) {
+                                                    {
+                                                        static const double _lv4[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                        const int _ln4 = _cnt;
+                                                        int _li4;
+                                                        for (_li4 = 0; _li4 < 26; ++_li4) {
+                                                            _v19 = _lv4[_li4];
+                                                            _near = 1.0;
+                                                            c6 = cos(_v19);
+                                                            s6 = sin(_v19);
+                                                            _qa6 = ikgen_atan2_(s6, c6);
+                                                            _c_21 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                            _s_21 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                                            _n21 = _c_21*_c_21 + _s_21*_s_21;
+                                                            if (_n21 > 0.0) {
+                                                                c4 = _c_21;
+                                                                s4 = _s_21;
+                                                                _qa4 = ikgen_atan2_(s4, c4);
+                                                                if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln4, _cnt, _sol, 63u)) {
+                                                                        _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
+                                                                        ++_cnt;
                                                                     }
-                                                                    if (_cnt - _ln5 >= 1) break;  /* every branch found */
                                                                 }
                                                             }
+                                                            if (_cnt - _ln4 >= 1) break;  /* every branch found */
+                                                        }
+                                                    }
+                                                } else {
+                                                    if (s5*s5 < 1e-10) _near = 1.0;
+                                                    _t26 = -c1*r11 - r21*s1;
+                                                    _t27 = c1*r12 + r22*s1;
+                                                    _c_19 = c3*(_t26*s2 - c2*r31) + s3*(_t26*c2 + r31*s2);
+                                                    _s_19 = c3*(_t27*s2 + c2*r32) + s3*(_t27*c2 - r32*s2);
+                                                    _n19 = sqrt(_c_19*_c_19 + _s_19*_s_19);
+                                                    if (_n19 > 0.0) {
+                                                        if (s5 < 0.0) {
+                                                            c6 = -_c_19/_n19;
+                                                            s6 = -_s_19/_n19;
+                                                            _qa6 = ikgen_atan2_(s6, c6);
                                                         } else {
-                                                            if (s5*s5 < 1e-10) _near = 1.0;
-                                                            _t26 = -c1*r11 - r21*s1;
-                                                            _t27 = c1*r12 + r22*s1;
-                                                            _c_19 = c3*(_t26*s2 - c2*r31) + s3*(_t26*c2 + r31*s2);
-                                                            _s_19 = c3*(_t27*s2 + c2*r32) + s3*(_t27*c2 - r32*s2);
-                                                            _n19 = sqrt(_c_19*_c_19 + _s_19*_s_19);
-                                                            if (_n19 > 0.0) {
-                                                                if (s5 < 0.0) {
-                                                                    c6 = -_c_19/_n19;
-                                                                    s6 = -_s_19/_n19;
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
-                                                                } else {
-                                                                    c6 = _c_19/_n19;
-                                                                    s6 = _s_19/_n19;
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                            c6 = _c_19/_n19;
+                                                            s6 = _s_19/_n19;
+                                                            _qa6 = ikgen_atan2_(s6, c6);
+                                                        }
+                                                        _t24 = c1*r22 - r12*s1;
+                                                        _t25 = -c1*r21 + r11*s1;
+                                                        _c_20 = -_t24*c6 + _t25*s6;
+                                                        _s_20 = c5*(_t24*s6 + _t25*c6) + s5*(c1*r23 - r13*s1);
+                                                        _n20 = _c_20*_c_20 + _s_20*_s_20;
+                                                        if (_n20 > 0.0) {
+                                                            c4 = _c_20;
+                                                            s4 = _s_20;
+                                                            _qa4 = ikgen_atan2_(s4, c4);
+                                                            if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                                double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                                _sol[0] = _qa1;
+                                                                _sol[1] = _qa2;
+                                                                _sol[2] = _qa3;
+                                                                _sol[3] = _qa4;
+                                                                _sol[4] = _qa5;
+                                                                _sol[5] = _qa6;
+                                                                if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 63u)) {
+                                                                    _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
+                                                                    ++_cnt;
                                                                 }
-                                                                _t24 = c1*r22 - r12*s1;
-                                                                _t25 = -c1*r21 + r11*s1;
-                                                                _c_20 = -_t24*c6 + _t25*s6;
-                                                                _s_20 = c5*(_t24*s6 + _t25*c6) + s5*(c1*r23 - r13*s1);
-                                                                _n20 = _c_20*_c_20 + _s_20*_s_20;
-                                                                if (_n20 > 0.0) {
-                                                                    c4 = _c_20;
-                                                                    s4 = _s_20;
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                                if (!(_q18 == 0.0)) {
+                                                    _k18 = -1.0;
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
+                                                    if (s5*s5 < 1e-14) {
+                                                        {
+                                                            static const double _lv5[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                            const int _ln5 = _cnt;
+                                                            int _li5;
+                                                            for (_li5 = 0; _li5 < 26; ++_li5) {
+                                                                _v19 = _lv5[_li5];
+                                                                _near = 1.0;
+                                                                c6 = cos(_v19);
+                                                                s6 = sin(_v19);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
+                                                                _c_21 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                                _s_21 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                                                _n21 = _c_21*_c_21 + _s_21*_s_21;
+                                                                if (_n21 > 0.0) {
+                                                                    c4 = _c_21;
+                                                                    s4 = _s_21;
                                                                     _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
@@ -1168,10 +1200,45 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         _sol[3] = _qa4;
                                                                         _sol[4] = _qa5;
                                                                         _sol[5] = _qa6;
-                                                                        if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 63u)) {
+                                                                        if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 63u)) {
                                                                             _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
                                                                             ++_cnt;
                                                                         }
+                                                                    }
+                                                                }
+                                                                if (_cnt - _ln5 >= 1) break;  /* every branch found */
+                                                            }
+                                                        }
+                                                    } else {
+                                                        if (_n19 > 0.0) {
+                                                            c6 = -c6;
+                                                            s6 = -s6;
+                                                            if (_qa6 > 0.0) {
+                                                                _qa6 = _qa6 - IKGEN_PI;
+                                                            } else {
+                                                                _qa6 = _qa6 + IKGEN_PI;
+                                                            }
+                                                            _c_20 = -_c_20;
+                                                            _s_20 = -_s_20;
+                                                            if (_n20 > 0.0) {
+                                                                c4 = -c4;
+                                                                s4 = -s4;
+                                                                if (_qa4 > 0.0) {
+                                                                    _qa4 = _qa4 - IKGEN_PI;
+                                                                } else {
+                                                                    _qa4 = _qa4 + IKGEN_PI;
+                                                                }
+                                                                if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 63u)) {
+                                                                        _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
+                                                                        ++_cnt;
                                                                     }
                                                                 }
                                                             }
@@ -1206,75 +1273,108 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                             } else {
                                                 _q14 = sqrt(_d14);
                                             }
-                                            {
-                                                const int _ln6 = (_q14 == 0.0) ? 1 : 2;
-                                                int _li6;
-                                                for (_li6 = 0; _li6 < _ln6; ++_li6) {
-                                                    _k14 = _li6 == 0 ? 1.0 : -1.0;
-                                                    c5 = -_e14;
-                                                    s5 = -_k14*_q14;
-                                                    if (_li6 == 0) _qh2 = ikgen_atan2_(s5, c5);
-                                                    _qa5 = _li6 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                    if (s5*s5 < 1e-14) {
-                                                        {
-                                                            static const double _lv7[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
-                                                            const int _ln7 = _cnt;
-                                                            int _li7;
-                                                            for (_li7 = 0; _li7 < 26; ++_li7) {
-                                                                _v15 = _lv7[_li7];
-                                                                _near = 1.0;
-                                                                c6 = cos(_v15);
-                                                                s6 = sin(_v15);
-                                                                _qa6 = ikgen_atan2_(s6, c6);
-                                                                _c_17 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
-                                                                _s_17 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
-                                                                _n17 = _c_17*_c_17 + _s_17*_s_17;
-                                                                if (_n17 > 0.0) {
-                                                                    c4 = _c_17;
-                                                                    s4 = _s_17;
-                                                                    _qa4 = ikgen_atan2_(s4, c4);
-                                                                    if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
-                                                                        double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
-                                                                        _sol[0] = _qa1;
-                                                                        _sol[1] = _qa2;
-                                                                        _sol[2] = _qa3;
-                                                                        _sol[3] = _qa4;
-                                                                        _sol[4] = _qa5;
-                                                                        _sol[5] = _qa6;
-                                                                        if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 63u)) {
-                                                                            _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
-                                                                            ++_cnt;
-                                                                        }
-                                                                    }
+                                            _k14 = 1.0;
+                                            c5 = -_e14;
+                                            s5 = -_k14*_q14;
+                                            _qa5 = ikgen_atan2_(s5, c5);
+                                            if (s5*s5 < 1e-14) {
+                                                {
+                                                    static const double _lv6[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                    const int _ln6 = _cnt;
+                                                    int _li6;
+                                                    for (_li6 = 0; _li6 < 26; ++_li6) {
+                                                        _v15 = _lv6[_li6];
+                                                        _near = 1.0;
+                                                        c6 = cos(_v15);
+                                                        s6 = sin(_v15);
+                                                        _qa6 = ikgen_atan2_(s6, c6);
+                                                        _c_17 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                        _s_17 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                                        _n17 = _c_17*_c_17 + _s_17*_s_17;
+                                                        if (_n17 > 0.0) {
+                                                            c4 = _c_17;
+                                                            s4 = _s_17;
+                                                            _qa4 = ikgen_atan2_(s4, c4);
+                                                            if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                                double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                                _sol[0] = _qa1;
+                                                                _sol[1] = _qa2;
+                                                                _sol[2] = _qa3;
+                                                                _sol[3] = _qa4;
+                                                                _sol[4] = _qa5;
+                                                                _sol[5] = _qa6;
+                                                                if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln6, _cnt, _sol, 63u)) {
+                                                                    _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
+                                                                    ++_cnt;
                                                                 }
-                                                                if (_cnt - _ln7 >= 1) break;  /* every branch found */
                                                             }
                                                         }
+                                                        if (_cnt - _ln6 >= 1) break;  /* every branch found */
+                                                    }
+                                                }
+                                            } else {
+                                                if (s5*s5 < 1e-10) _near = 1.0;
+                                                _t17 = -c1*r11 - r21*s1;
+                                                _t18 = c1*r12 + r22*s1;
+                                                _c_15 = c2*(_t17*s3 - c3*r31) + s2*(_t17*c3 + r31*s3);
+                                                _s_15 = c2*(_t18*s3 + c3*r32) + s2*(_t18*c3 - r32*s3);
+                                                _n15 = sqrt(_c_15*_c_15 + _s_15*_s_15);
+                                                if (_n15 > 0.0) {
+                                                    if (s5 < 0.0) {
+                                                        c6 = -_c_15/_n15;
+                                                        s6 = -_s_15/_n15;
+                                                        _qa6 = ikgen_atan2_(s6, c6);
                                                     } else {
-                                                        if (s5*s5 < 1e-10) _near = 1.0;
-                                                        _t17 = -c1*r11 - r21*s1;
-                                                        _t18 = c1*r12 + r22*s1;
-                                                        _c_15 = c2*(_t17*s3 - c3*r31) + s2*(_t17*c3 + r31*s3);
-                                                        _s_15 = c2*(_t18*s3 + c3*r32) + s2*(_t18*c3 - r32*s3);
-                                                        _n15 = sqrt(_c_15*_c_15 + _s_15*_s_15);
-                                                        if (_n15 > 0.0) {
-                                                            if (s5 < 0.0) {
-                                                                c6 = -_c_15/_n15;
-                                                                s6 = -_s_15/_n15;
-                                                                _qa6 = ikgen_atan2_(s6, c6);
-                                                            } else {
-                                                                c6 = _c_15/_n15;
-                                                                s6 = _s_15/_n15;
-                                                                _qa6 = ikgen_atan2_(s6, c6);
+                                                        c6 = _c_15/_n15;
+                                                        s6 = _s_15/_n15;
+                                                        _qa6 = ikgen_atan2_(s6, c6);
+                                                    }
+                                                    _t15 = c1*r22 - r12*s1;
+                                                    _t16 = -c1*r21 + r11*s1;
+                                                    _c_16 = -_t15*c6 + _t16*s6;
+                                                    _s_16 = c5*(_t15*s6 + _t16*c6) + s5*(c1*r23 - r13*s1);
+                                                    _n16 = _c_16*_c_16 + _s_16*_s_16;
+                                                    if (_n16 > 0.0) {
+                                                        c4 = _c_16;
+                                                        s4 = _s_16;
+                                                        _qa4 = ikgen_atan2_(s4, c4);
+                                                        if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                            double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                            _sol[0] = _qa1;
+                                                            _sol[1] = _qa2;
+                                                            _sol[2] = _qa3;
+                                                            _sol[3] = _qa4;
+                                                            _sol[4] = _qa5;
+                                                            _sol[5] = _qa6;
+                                                            if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln1, _cnt, _sol, 63u)) {
+                                                                _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
+                                                                ++_cnt;
                                                             }
-                                                            _t15 = c1*r22 - r12*s1;
-                                                            _t16 = -c1*r21 + r11*s1;
-                                                            _c_16 = -_t15*c6 + _t16*s6;
-                                                            _s_16 = c5*(_t15*s6 + _t16*c6) + s5*(c1*r23 - r13*s1);
-                                                            _n16 = _c_16*_c_16 + _s_16*_s_16;
-                                                            if (_n16 > 0.0) {
-                                                                c4 = _c_16;
-                                                                s4 = _s_16;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                            if (!(_q14 == 0.0)) {
+                                                _k14 = -1.0;
+                                                s5 = -s5;
+                                                _qa5 = -_qa5;
+                                                if (s5*s5 < 1e-14) {
+                                                    {
+                                                        static const double _lv7[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                        const int _ln7 = _cnt;
+                                                        int _li7;
+                                                        for (_li7 = 0; _li7 < 26; ++_li7) {
+                                                            _v15 = _lv7[_li7];
+                                                            _near = 1.0;
+                                                            c6 = cos(_v15);
+                                                            s6 = sin(_v15);
+                                                            _qa6 = ikgen_atan2_(s6, c6);
+                                                            _c_17 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                            _s_17 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                                            _n17 = _c_17*_c_17 + _s_17*_s_17;
+                                                            if (_n17 > 0.0) {
+                                                                c4 = _c_17;
+                                                                s4 = _s_17;
                                                                 _qa4 = ikgen_atan2_(s4, c4);
                                                                 if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                     double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
@@ -1284,10 +1384,45 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                     _sol[3] = _qa4;
                                                                     _sol[4] = _qa5;
                                                                     _sol[5] = _qa6;
-                                                                    if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln1, _cnt, _sol, 63u)) {
+                                                                    if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 63u)) {
                                                                         _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
                                                                         ++_cnt;
                                                                     }
+                                                                }
+                                                            }
+                                                            if (_cnt - _ln7 >= 1) break;  /* every branch found */
+                                                        }
+                                                    }
+                                                } else {
+                                                    if (_n15 > 0.0) {
+                                                        c6 = -c6;
+                                                        s6 = -s6;
+                                                        if (_qa6 > 0.0) {
+                                                            _qa6 = _qa6 - IKGEN_PI;
+                                                        } else {
+                                                            _qa6 = _qa6 + IKGEN_PI;
+                                                        }
+                                                        _c_16 = -_c_16;
+                                                        _s_16 = -_s_16;
+                                                        if (_n16 > 0.0) {
+                                                            c4 = -c4;
+                                                            s4 = -s4;
+                                                            if (_qa4 > 0.0) {
+                                                                _qa4 = _qa4 - IKGEN_PI;
+                                                            } else {
+                                                                _qa4 = _qa4 + IKGEN_PI;
+                                                            }
+                                                            if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                                double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                                _sol[0] = _qa1;
+                                                                _sol[1] = _qa2;
+                                                                _sol[2] = _qa3;
+                                                                _sol[3] = _qa4;
+                                                                _sol[4] = _qa5;
+                                                                _sol[5] = _qa6;
+                                                                if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln1, _cnt, _sol, 63u)) {
+                                                                    _masks[_cnt] = 63u;  /* free family: q1, q2, q3, q4, q5, q6 */
+                                                                    ++_cnt;
                                                                 }
                                                             }
                                                         }
@@ -1366,75 +1501,108 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                     } else {
                                                         _q8 = sqrt(_d8);
                                                     }
-                                                    {
-                                                        const int _ln11 = (_q8 == 0.0) ? 1 : 2;
-                                                        int _li11;
-                                                        for (_li11 = 0; _li11 < _ln11; ++_li11) {
-                                                            _k8 = _li11 == 0 ? 1.0 : -1.0;
-                                                            c5 = -_e8;
-                                                            s5 = -_k8*_q8;
-                                                            if (_li11 == 0) _qh3 = ikgen_atan2_(s5, c5);
-                                                            _qa5 = _li11 == 0 ? _qh3 : -_qh3;  /* the other root: s5 negated */
-                                                            if (s5*s5 < 1e-14) {
-                                                                {
-                                                                    static const double _lv12[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
-                                                                    const int _ln12 = _cnt;
-                                                                    int _li12;
-                                                                    for (_li12 = 0; _li12 < 26; ++_li12) {
-                                                                        _v9 = _lv12[_li12];
-                                                                        _near = 1.0;
-                                                                        c6 = cos(_v9);
-                                                                        s6 = sin(_v9);
-                                                                        _qa6 = ikgen_atan2_(s6, c6);
-                                                                        _c_11 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
-                                                                        _s_11 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
-                                                                        _n11 = _c_11*_c_11 + _s_11*_s_11;
-                                                                        if (_n11 > 0.0) {
-                                                                            c4 = _c_11;
-                                                                            s4 = _s_11;
-                                                                            _qa4 = ikgen_atan2_(s4, c4);
-                                                                            if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
-                                                                                double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
-                                                                                _sol[0] = _qa1;
-                                                                                _sol[1] = _qa2;
-                                                                                _sol[2] = _qa3;
-                                                                                _sol[3] = _qa4;
-                                                                                _sol[4] = _qa5;
-                                                                                _sol[5] = _qa6;
-                                                                                if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln12, _cnt, _sol, 58u)) {
-                                                                                    _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
-                                                                                    ++_cnt;
-                                                                                }
-                                                                            }
+                                                    _k8 = 1.0;
+                                                    c5 = -_e8;
+                                                    s5 = -_k8*_q8;
+                                                    _qa5 = ikgen_atan2_(s5, c5);
+                                                    if (s5*s5 < 1e-14) {
+                                                        {
+                                                            static const double _lv11[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                            const int _ln11 = _cnt;
+                                                            int _li11;
+                                                            for (_li11 = 0; _li11 < 26; ++_li11) {
+                                                                _v9 = _lv11[_li11];
+                                                                _near = 1.0;
+                                                                c6 = cos(_v9);
+                                                                s6 = sin(_v9);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
+                                                                _c_11 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                                _s_11 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                                                _n11 = _c_11*_c_11 + _s_11*_s_11;
+                                                                if (_n11 > 0.0) {
+                                                                    c4 = _c_11;
+                                                                    s4 = _s_11;
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
+                                                                    if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                                        double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                                        _sol[0] = _qa1;
+                                                                        _sol[1] = _qa2;
+                                                                        _sol[2] = _qa3;
+                                                                        _sol[3] = _qa4;
+                                                                        _sol[4] = _qa5;
+                                                                        _sol[5] = _qa6;
+                                                                        if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln11, _cnt, _sol, 58u)) {
+                                                                            _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
+                                                                            ++_cnt;
                                                                         }
-                                                                        if (_cnt - _ln12 >= 1) break;  /* every branch found */
                                                                     }
                                                                 }
+                                                                if (_cnt - _ln11 >= 1) break;  /* every branch found */
+                                                            }
+                                                        }
+                                                    } else {
+                                                        if (s5*s5 < 1e-10) _near = 1.0;
+                                                        _t12 = -c1*r11 - r21*s1;
+                                                        _t13 = c1*r12 + r22*s1;
+                                                        _c_9 = c3*(_t12*s2 - c2*r31) + s3*(_t12*c2 + r31*s2);
+                                                        _s_9 = c3*(_t13*s2 + c2*r32) + s3*(_t13*c2 - r32*s2);
+                                                        _n9 = sqrt(_c_9*_c_9 + _s_9*_s_9);
+                                                        if (_n9 > 0.0) {
+                                                            if (s5 < 0.0) {
+                                                                c6 = -_c_9/_n9;
+                                                                s6 = -_s_9/_n9;
+                                                                _qa6 = ikgen_atan2_(s6, c6);
                                                             } else {
-                                                                if (s5*s5 < 1e-10) _near = 1.0;
-                                                                _t12 = -c1*r11 - r21*s1;
-                                                                _t13 = c1*r12 + r22*s1;
-                                                                _c_9 = c3*(_t12*s2 - c2*r31) + s3*(_t12*c2 + r31*s2);
-                                                                _s_9 = c3*(_t13*s2 + c2*r32) + s3*(_t13*c2 - r32*s2);
-                                                                _n9 = sqrt(_c_9*_c_9 + _s_9*_s_9);
-                                                                if (_n9 > 0.0) {
-                                                                    if (s5 < 0.0) {
-                                                                        c6 = -_c_9/_n9;
-                                                                        s6 = -_s_9/_n9;
-                                                                        _qa6 = ikgen_atan2_(s6, c6);
-                                                                    } else {
-                                                                        c6 = _c_9/_n9;
-                                                                        s6 = _s_9/_n9;
-                                                                        _qa6 = ikgen_atan2_(s6, c6);
+                                                                c6 = _c_9/_n9;
+                                                                s6 = _s_9/_n9;
+                                                                _qa6 = ikgen_atan2_(s6, c6);
+                                                            }
+                                                            _t10 = c1*r22 - r12*s1;
+                                                            _t11 = -c1*r21 + r11*s1;
+                                                            _c_10 = -_t10*c6 + _t11*s6;
+                                                            _s_10 = c5*(_t10*s6 + _t11*c6) + s5*(c1*r23 - r13*s1);
+                                                            _n10 = _c_10*_c_10 + _s_10*_s_10;
+                                                            if (_n10 > 0.0) {
+                                                                c4 = _c_10;
+                                                                s4 = _s_10;
+                                                                _qa4 = ikgen_atan2_(s4, c4);
+                                                                if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln10, _cnt, _sol, 58u)) {
+                                                                        _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
+                                                                        ++_cnt;
                                                                     }
-                                                                    _t10 = c1*r22 - r12*s1;
-                                                                    _t11 = -c1*r21 + r11*s1;
-                                                                    _c_10 = -_t10*c6 + _t11*s6;
-                                                                    _s_10 = c5*(_t10*s6 + _t11*c6) + s5*(c1*r23 - r13*s1);
-                                                                    _n10 = _c_10*_c_10 + _s_10*_s_10;
-                                                                    if (_n10 > 0.0) {
-                                                                        c4 = _c_10;
-                                                                        s4 = _s_10;
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                    if (!(_q8 == 0.0)) {
+                                                        _k8 = -1.0;
+                                                        s5 = -s5;
+                                                        _qa5 = -_qa5;
+                                                        if (s5*s5 < 1e-14) {
+                                                            {
+                                                                static const double _lv12[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                                const int _ln12 = _cnt;
+                                                                int _li12;
+                                                                for (_li12 = 0; _li12 < 26; ++_li12) {
+                                                                    _v9 = _lv12[_li12];
+                                                                    _near = 1.0;
+                                                                    c6 = cos(_v9);
+                                                                    s6 = sin(_v9);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                                    _c_11 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                                    _s_11 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                                                    _n11 = _c_11*_c_11 + _s_11*_s_11;
+                                                                    if (_n11 > 0.0) {
+                                                                        c4 = _c_11;
+                                                                        s4 = _s_11;
                                                                         _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
@@ -1444,10 +1612,45 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln10, _cnt, _sol, 58u)) {
+                                                                            if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln12, _cnt, _sol, 58u)) {
                                                                                 _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
                                                                                 ++_cnt;
                                                                             }
+                                                                        }
+                                                                    }
+                                                                    if (_cnt - _ln12 >= 1) break;  /* every branch found */
+                                                                }
+                                                            }
+                                                        } else {
+                                                            if (_n9 > 0.0) {
+                                                                c6 = -c6;
+                                                                s6 = -s6;
+                                                                if (_qa6 > 0.0) {
+                                                                    _qa6 = _qa6 - IKGEN_PI;
+                                                                } else {
+                                                                    _qa6 = _qa6 + IKGEN_PI;
+                                                                }
+                                                                _c_10 = -_c_10;
+                                                                _s_10 = -_s_10;
+                                                                if (_n10 > 0.0) {
+                                                                    c4 = -c4;
+                                                                    s4 = -s4;
+                                                                    if (_qa4 > 0.0) {
+                                                                        _qa4 = _qa4 - IKGEN_PI;
+                                                                    } else {
+                                                                        _qa4 = _qa4 + IKGEN_PI;
+                                                                    }
+                                                                    if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                                        double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                                        _sol[0] = _qa1;
+                                                                        _sol[1] = _qa2;
+                                                                        _sol[2] = _qa3;
+                                                                        _sol[3] = _qa4;
+                                                                        _sol[4] = _qa5;
+                                                                        _sol[5] = _qa6;
+                                                                        if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln10, _cnt, _sol, 58u)) {
+                                                                            _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
+                                                                            ++_cnt;
                                                                         }
                                                                     }
                                                                 }
@@ -1482,75 +1685,108 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                 } else {
                                                     _q4 = sqrt(_d4);
                                                 }
-                                                {
-                                                    const int _ln13 = (_q4 == 0.0) ? 1 : 2;
-                                                    int _li13;
-                                                    for (_li13 = 0; _li13 < _ln13; ++_li13) {
-                                                        _k4 = _li13 == 0 ? 1.0 : -1.0;
-                                                        c5 = -_e4;
-                                                        s5 = -_k4*_q4;
-                                                        if (_li13 == 0) _qh4 = ikgen_atan2_(s5, c5);
-                                                        _qa5 = _li13 == 0 ? _qh4 : -_qh4;  /* the other root: s5 negated */
-                                                        if (s5*s5 < 1e-14) {
-                                                            {
-                                                                static const double _lv14[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
-                                                                const int _ln14 = _cnt;
-                                                                int _li14;
-                                                                for (_li14 = 0; _li14 < 26; ++_li14) {
-                                                                    _v5 = _lv14[_li14];
-                                                                    _near = 1.0;
-                                                                    c6 = cos(_v5);
-                                                                    s6 = sin(_v5);
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
-                                                                    _c_7 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
-                                                                    _s_7 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
-                                                                    _n7 = _c_7*_c_7 + _s_7*_s_7;
-                                                                    if (_n7 > 0.0) {
-                                                                        c4 = _c_7;
-                                                                        s4 = _s_7;
-                                                                        _qa4 = ikgen_atan2_(s4, c4);
-                                                                        if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
-                                                                            double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
-                                                                            _sol[0] = _qa1;
-                                                                            _sol[1] = _qa2;
-                                                                            _sol[2] = _qa3;
-                                                                            _sol[3] = _qa4;
-                                                                            _sol[4] = _qa5;
-                                                                            _sol[5] = _qa6;
-                                                                            if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln14, _cnt, _sol, 40u)) {
-                                                                                _masks[_cnt] = 40u;  /* free family: q4, q6 */
-                                                                                ++_cnt;
-                                                                            }
-                                                                        }
+                                                _k4 = 1.0;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
+                                                _qa5 = ikgen_atan2_(s5, c5);
+                                                if (s5*s5 < 1e-14) {
+                                                    {
+                                                        static const double _lv13[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                        const int _ln13 = _cnt;
+                                                        int _li13;
+                                                        for (_li13 = 0; _li13 < 26; ++_li13) {
+                                                            _v5 = _lv13[_li13];
+                                                            _near = 1.0;
+                                                            c6 = cos(_v5);
+                                                            s6 = sin(_v5);
+                                                            _qa6 = ikgen_atan2_(s6, c6);
+                                                            _c_7 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                            _s_7 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                                            _n7 = _c_7*_c_7 + _s_7*_s_7;
+                                                            if (_n7 > 0.0) {
+                                                                c4 = _c_7;
+                                                                s4 = _s_7;
+                                                                _qa4 = ikgen_atan2_(s4, c4);
+                                                                if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln13, _cnt, _sol, 40u)) {
+                                                                        _masks[_cnt] = 40u;  /* free family: q4, q6 */
+                                                                        ++_cnt;
                                                                     }
-                                                                    if (_cnt - _ln14 >= 1) break;  /* every branch found */
                                                                 }
                                                             }
+                                                            if (_cnt - _ln13 >= 1) break;  /* every branch found */
+                                                        }
+                                                    }
+                                                } else {
+                                                    if (s5*s5 < 1e-10) _near = 1.0;
+                                                    _t3 = -c1*r11 - r21*s1;
+                                                    _t4 = c1*r12 + r22*s1;
+                                                    _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
+                                                    _s_5 = c2*(_t4*s3 + c3*r32) + s2*(_t4*c3 - r32*s3);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    if (_n5 > 0.0) {
+                                                        if (s5 < 0.0) {
+                                                            c6 = -_c_5/_n5;
+                                                            s6 = -_s_5/_n5;
+                                                            _qa6 = ikgen_atan2_(s6, c6);
                                                         } else {
-                                                            if (s5*s5 < 1e-10) _near = 1.0;
-                                                            _t3 = -c1*r11 - r21*s1;
-                                                            _t4 = c1*r12 + r22*s1;
-                                                            _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
-                                                            _s_5 = c2*(_t4*s3 + c3*r32) + s2*(_t4*c3 - r32*s3);
-                                                            _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
-                                                            if (_n5 > 0.0) {
-                                                                if (s5 < 0.0) {
-                                                                    c6 = -_c_5/_n5;
-                                                                    s6 = -_s_5/_n5;
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
-                                                                } else {
-                                                                    c6 = _c_5/_n5;
-                                                                    s6 = _s_5/_n5;
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                            c6 = _c_5/_n5;
+                                                            s6 = _s_5/_n5;
+                                                            _qa6 = ikgen_atan2_(s6, c6);
+                                                        }
+                                                        _t1 = c1*r22 - r12*s1;
+                                                        _t2 = -c1*r21 + r11*s1;
+                                                        _c_6 = -_t1*c6 + _t2*s6;
+                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(c1*r23 - r13*s1);
+                                                        _n6 = _c_6*_c_6 + _s_6*_s_6;
+                                                        if (_n6 > 0.0) {
+                                                            c4 = _c_6;
+                                                            s4 = _s_6;
+                                                            _qa4 = ikgen_atan2_(s4, c4);
+                                                            if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                                double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                                _sol[0] = _qa1;
+                                                                _sol[1] = _qa2;
+                                                                _sol[2] = _qa3;
+                                                                _sol[3] = _qa4;
+                                                                _sol[4] = _qa5;
+                                                                _sol[5] = _qa6;
+                                                                if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol))) {
+                                                                    _masks[_cnt] = 0u;
+                                                                    ++_cnt;
                                                                 }
-                                                                _t1 = c1*r22 - r12*s1;
-                                                                _t2 = -c1*r21 + r11*s1;
-                                                                _c_6 = -_t1*c6 + _t2*s6;
-                                                                _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(c1*r23 - r13*s1);
-                                                                _n6 = _c_6*_c_6 + _s_6*_s_6;
-                                                                if (_n6 > 0.0) {
-                                                                    c4 = _c_6;
-                                                                    s4 = _s_6;
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                                if (!(_q4 == 0.0)) {
+                                                    _k4 = -1.0;
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
+                                                    if (s5*s5 < 1e-14) {
+                                                        {
+                                                            static const double _lv14[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099};
+                                                            const int _ln14 = _cnt;
+                                                            int _li14;
+                                                            for (_li14 = 0; _li14 < 26; ++_li14) {
+                                                                _v5 = _lv14[_li14];
+                                                                _near = 1.0;
+                                                                c6 = cos(_v5);
+                                                                s6 = sin(_v5);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
+                                                                _c_7 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                                _s_7 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                                                _n7 = _c_7*_c_7 + _s_7*_s_7;
+                                                                if (_n7 > 0.0) {
+                                                                    c4 = _c_7;
+                                                                    s4 = _s_7;
                                                                     _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
@@ -1560,10 +1796,39 @@ static int kuka_kr6_ik_raw_(const double *_pose, int _check, int _limits, double
                                                                         _sol[3] = _qa4;
                                                                         _sol[4] = _qa5;
                                                                         _sol[5] = _qa6;
-                                                                        if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol))) {
-                                                                            _masks[_cnt] = 0u;
+                                                                        if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol)) && kuka_kr6_ik_novel_(_sols, _masks, _ln14, _cnt, _sol, 40u)) {
+                                                                            _masks[_cnt] = 40u;  /* free family: q4, q6 */
                                                                             ++_cnt;
                                                                         }
+                                                                    }
+                                                                }
+                                                                if (_cnt - _ln14 >= 1) break;  /* every branch found */
+                                                            }
+                                                        }
+                                                    } else {
+                                                        if (_n5 > 0.0) {
+                                                            if (_qa6 > 0.0) {
+                                                                _qa6 = _qa6 - IKGEN_PI;
+                                                            } else {
+                                                                _qa6 = _qa6 + IKGEN_PI;
+                                                            }
+                                                            if (_n6 > 0.0) {
+                                                                if (_qa4 > 0.0) {
+                                                                    _qa4 = _qa4 - IKGEN_PI;
+                                                                } else {
+                                                                    _qa4 = _qa4 + IKGEN_PI;
+                                                                }
+                                                                if (_cnt < KUKA_KR6_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + KUKA_KR6_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    if (kuka_kr6_ik_finite_(_sol) && (!_check || kuka_kr6_ik_residual_(_sol, _tgt) <= KUKA_KR6_IK_CHECK_TOL_) && (!_limits || kuka_kr6_ik_clip_(_sol))) {
+                                                                        _masks[_cnt] = 0u;
+                                                                        ++_cnt;
                                                                     }
                                                                 }
                                                             }
@@ -1877,9 +2142,9 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
         double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _e2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
         double c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _m3 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0;
         double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t0 = 0.0, _e4 = 0.0;
-        double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0;
-        double _t3 = 0.0, _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
-        double _t1 = 0.0, _t2 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _t3 = 0.0;
+        double _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t1 = 0.0;
+        double _t2 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
         _m1 = px*(px - 0.16*r13) + py*(py - 0.16*r23) + (0.0064)*r13*r13 + (0.0064)*r23*r23;
         _fbl += (_m1 < 1e-15) ? _ok0 : 0.0;
         _fbl += (_m1 < 1.0000000000000001e-11) ? _ok0 : 0.0;
@@ -1966,15 +2231,12 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                         {
                                             const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok10;  /* a double root: one copy */
                                             {
-                                                const int _li3 = 0;
-                                                (void)_li3;
                                                 const double _ok13 = _ok10;
                                                 (void)_ok13;
                                                 _k4 = 1.0;
                                                 c5 = -_e4;
                                                 s5 = -_k4*_q4;
-                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                _qa5 = ikgen_atan2v_(s5, c5);
                                                 _fbl += (s5*s5 < 1e-14) ? _ok13 : 0.0;
                                                 _fbl += (s5*s5 < 1e-10) ? _ok13 : 0.0;
                                                 _t3 = -c1*r11 - r21*s1;
@@ -2022,58 +2284,39 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 }
                                             }
                                             {
-                                                const int _li3 = 1;
-                                                (void)_li3;
                                                 const double _ok23 = _mg3;
                                                 (void)_ok23;
                                                 _k4 = -1.0;
-                                                c5 = -_e4;
-                                                s5 = -_k4*_q4;
-                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                s5 = -s5;
+                                                _qa5 = -_qa5;
                                                 _fbl += (s5*s5 < 1e-14) ? _ok23 : 0.0;
-                                                _fbl += (s5*s5 < 1e-10) ? _ok23 : 0.0;
-                                                _t3 = -c1*r11 - r21*s1;
-                                                _t4 = c1*r12 + r22*s1;
-                                                _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
-                                                _s_5 = c2*(_t4*s3 + c3*r32) + s2*(_t4*c3 - r32*s3);
-                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
                                                     const double _ok24 = (_n5 > 0.0) ? _ok23 : 0.0;
                                                     (void)_ok24;
                                                     {
-                                                        const double _sel25 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                        const double _sv26 = -_c_5/_n5;
-                                                        c6 = _sel25 != 0.0 ? _sv26 : c6;
-                                                        const double _sv27 = -_s_5/_n5;
-                                                        s6 = _sel25 != 0.0 ? _sv27 : s6;
-                                                        const double _sv28 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel25 != 0.0 ? _sv28 : _qa6;
-                                                        const double _sv29 = _c_5/_n5;
-                                                        c6 = _sel25 != 0.0 ? c6 : _sv29;
-                                                        const double _sv30 = _s_5/_n5;
-                                                        s6 = _sel25 != 0.0 ? s6 : _sv30;
-                                                        const double _sv31 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel25 != 0.0 ? _qa6 : _sv31;
+                                                        const double _sel25 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                        const double _sv26 = _qa6 - IKGEN_PI;
+                                                        _qa6 = _sel25 != 0.0 ? _sv26 : _qa6;
+                                                        const double _sv27 = _qa6 + IKGEN_PI;
+                                                        _qa6 = _sel25 != 0.0 ? _qa6 : _sv27;
                                                     }
-                                                    _t1 = c1*r22 - r12*s1;
-                                                    _t2 = -c1*r21 + r11*s1;
-                                                    _c_6 = -_t1*c6 + _t2*s6;
-                                                    _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(c1*r23 - r13*s1);
-                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok32 = (_n6 > 0.0) ? _ok24 : 0.0;
-                                                        (void)_ok32;
-                                                        c4 = _c_6;
-                                                        s4 = _s_6;
-                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        const double _ok28 = (_n6 > 0.0) ? _ok24 : 0.0;
+                                                        (void)_ok28;
+                                                        {
+                                                            const double _sel29 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv30 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel29 != 0.0 ? _sv30 : _qa4;
+                                                            const double _sv31 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel29 != 0.0 ? _qa4 : _sv31;
+                                                        }
                                                         _out[(1 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(1 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(1 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(1 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(1 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(1 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[1 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok32 : 0.0;
+                                                        _ok[1 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok28 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2084,15 +2327,15 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                             {
                                 const int _li2 = 1;
                                 (void)_li2;
-                                const double _ok33 = _mg2;
-                                (void)_ok33;
+                                const double _ok32 = _mg2;
+                                (void)_ok32;
                                 _k2 = -1.0;
                                 c3 = (0.4132060658650469)*_e2 + (4.309148972592632)*_k2*_q2;
                                 s3 = -4.309148972592632*_e2 + (0.4132060658650469)*_k2*_q2;
                                 _qa3 = ikgen_atan2v_(s3, c3);
                                 _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
-                                _fbl += (_m3 < 1e-14) ? _ok33 : 0.0;
-                                _fbl += (_m3 < 1e-10) ? _ok33 : 0.0;
+                                _fbl += (_m3 < 1e-14) ? _ok32 : 0.0;
+                                _fbl += (_m3 < 1e-10) ? _ok32 : 0.0;
                                 _t5 = (0.365)*c3 + (0.035)*s3;
                                 _t6 = -pz + (0.08)*r33 + 0.4;
                                 _t7 = (0.035)*c3 - 0.365*s3 + 0.315;
@@ -2101,8 +2344,8 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _s_3 = _t5*_t8 + _t6*_t7;
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok34 = (_n3 > 0.0) ? _ok33 : 0.0;
-                                    (void)_ok34;
+                                    const double _ok33 = (_n3 > 0.0) ? _ok32 : 0.0;
+                                    (void)_ok33;
                                     c2 = _c_3/_n3;
                                     s2 = _s_3/_n3;
                                     _qa2 = ikgen_atan2v_(c2, -s2);
@@ -2111,51 +2354,48 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok35 = (_d4 >= -_grel*_r4) ? _ok34 : 0.0;
-                                        (void)_ok35;
-                                        _fbl += (_d4 < 1e-06*_r4) ? _ok35 : 0.0;
+                                        const double _ok34 = (_d4 >= -_grel*_r4) ? _ok33 : 0.0;
+                                        (void)_ok34;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok34 : 0.0;
                                         {
-                                            const double _sel36 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel36 != 0.0 ? 0.0 : _q4;
-                                            const double _sv37 = sqrt(_d4);
-                                            _q4 = _sel36 != 0.0 ? _q4 : _sv37;
+                                            const double _sel35 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel35 != 0.0 ? 0.0 : _q4;
+                                            const double _sv36 = sqrt(_d4);
+                                            _q4 = _sel35 != 0.0 ? _q4 : _sv36;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok35;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok34;  /* a double root: one copy */
                                             {
-                                                const int _li3 = 0;
-                                                (void)_li3;
-                                                const double _ok38 = _ok35;
-                                                (void)_ok38;
+                                                const double _ok37 = _ok34;
+                                                (void)_ok37;
                                                 _k4 = 1.0;
                                                 c5 = -_e4;
                                                 s5 = -_k4*_q4;
-                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                _fbl += (s5*s5 < 1e-14) ? _ok38 : 0.0;
-                                                _fbl += (s5*s5 < 1e-10) ? _ok38 : 0.0;
+                                                _qa5 = ikgen_atan2v_(s5, c5);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok37 : 0.0;
+                                                _fbl += (s5*s5 < 1e-10) ? _ok37 : 0.0;
                                                 _t3 = -c1*r11 - r21*s1;
                                                 _t4 = c1*r12 + r22*s1;
                                                 _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
                                                 _s_5 = c2*(_t4*s3 + c3*r32) + s2*(_t4*c3 - r32*s3);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok39 = (_n5 > 0.0) ? _ok38 : 0.0;
-                                                    (void)_ok39;
+                                                    const double _ok38 = (_n5 > 0.0) ? _ok37 : 0.0;
+                                                    (void)_ok38;
                                                     {
-                                                        const double _sel40 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                        const double _sv41 = -_c_5/_n5;
-                                                        c6 = _sel40 != 0.0 ? _sv41 : c6;
-                                                        const double _sv42 = -_s_5/_n5;
-                                                        s6 = _sel40 != 0.0 ? _sv42 : s6;
-                                                        const double _sv43 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel40 != 0.0 ? _sv43 : _qa6;
-                                                        const double _sv44 = _c_5/_n5;
-                                                        c6 = _sel40 != 0.0 ? c6 : _sv44;
-                                                        const double _sv45 = _s_5/_n5;
-                                                        s6 = _sel40 != 0.0 ? s6 : _sv45;
-                                                        const double _sv46 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel40 != 0.0 ? _qa6 : _sv46;
+                                                        const double _sel39 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv40 = -_c_5/_n5;
+                                                        c6 = _sel39 != 0.0 ? _sv40 : c6;
+                                                        const double _sv41 = -_s_5/_n5;
+                                                        s6 = _sel39 != 0.0 ? _sv41 : s6;
+                                                        const double _sv42 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel39 != 0.0 ? _sv42 : _qa6;
+                                                        const double _sv43 = _c_5/_n5;
+                                                        c6 = _sel39 != 0.0 ? c6 : _sv43;
+                                                        const double _sv44 = _s_5/_n5;
+                                                        s6 = _sel39 != 0.0 ? s6 : _sv44;
+                                                        const double _sv45 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel39 != 0.0 ? _qa6 : _sv45;
                                                     }
                                                     _t1 = c1*r22 - r12*s1;
                                                     _t2 = -c1*r21 + r11*s1;
@@ -2163,8 +2403,8 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                     _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(c1*r23 - r13*s1);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok47 = (_n6 > 0.0) ? _ok39 : 0.0;
-                                                        (void)_ok47;
+                                                        const double _ok46 = (_n6 > 0.0) ? _ok38 : 0.0;
+                                                        (void)_ok46;
                                                         c4 = _c_6;
                                                         s4 = _s_6;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -2174,63 +2414,44 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(2 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(2 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(2 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[2 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok47 : 0.0;
+                                                        _ok[2 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok46 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
-                                                const int _li3 = 1;
-                                                (void)_li3;
-                                                const double _ok48 = _mg3;
-                                                (void)_ok48;
+                                                const double _ok47 = _mg3;
+                                                (void)_ok47;
                                                 _k4 = -1.0;
-                                                c5 = -_e4;
-                                                s5 = -_k4*_q4;
-                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                _fbl += (s5*s5 < 1e-14) ? _ok48 : 0.0;
-                                                _fbl += (s5*s5 < 1e-10) ? _ok48 : 0.0;
-                                                _t3 = -c1*r11 - r21*s1;
-                                                _t4 = c1*r12 + r22*s1;
-                                                _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
-                                                _s_5 = c2*(_t4*s3 + c3*r32) + s2*(_t4*c3 - r32*s3);
-                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                s5 = -s5;
+                                                _qa5 = -_qa5;
+                                                _fbl += (s5*s5 < 1e-14) ? _ok47 : 0.0;
                                                 {
-                                                    const double _ok49 = (_n5 > 0.0) ? _ok48 : 0.0;
-                                                    (void)_ok49;
+                                                    const double _ok48 = (_n5 > 0.0) ? _ok47 : 0.0;
+                                                    (void)_ok48;
                                                     {
-                                                        const double _sel50 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                        const double _sv51 = -_c_5/_n5;
-                                                        c6 = _sel50 != 0.0 ? _sv51 : c6;
-                                                        const double _sv52 = -_s_5/_n5;
-                                                        s6 = _sel50 != 0.0 ? _sv52 : s6;
-                                                        const double _sv53 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel50 != 0.0 ? _sv53 : _qa6;
-                                                        const double _sv54 = _c_5/_n5;
-                                                        c6 = _sel50 != 0.0 ? c6 : _sv54;
-                                                        const double _sv55 = _s_5/_n5;
-                                                        s6 = _sel50 != 0.0 ? s6 : _sv55;
-                                                        const double _sv56 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel50 != 0.0 ? _qa6 : _sv56;
+                                                        const double _sel49 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                        const double _sv50 = _qa6 - IKGEN_PI;
+                                                        _qa6 = _sel49 != 0.0 ? _sv50 : _qa6;
+                                                        const double _sv51 = _qa6 + IKGEN_PI;
+                                                        _qa6 = _sel49 != 0.0 ? _qa6 : _sv51;
                                                     }
-                                                    _t1 = c1*r22 - r12*s1;
-                                                    _t2 = -c1*r21 + r11*s1;
-                                                    _c_6 = -_t1*c6 + _t2*s6;
-                                                    _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(c1*r23 - r13*s1);
-                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok57 = (_n6 > 0.0) ? _ok49 : 0.0;
-                                                        (void)_ok57;
-                                                        c4 = _c_6;
-                                                        s4 = _s_6;
-                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        const double _ok52 = (_n6 > 0.0) ? _ok48 : 0.0;
+                                                        (void)_ok52;
+                                                        {
+                                                            const double _sel53 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv54 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel53 != 0.0 ? _sv54 : _qa4;
+                                                            const double _sv55 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel53 != 0.0 ? _qa4 : _sv55;
+                                                        }
                                                         _out[(3 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(3 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(3 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(3 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(3 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(3 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[3 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok57 : 0.0;
+                                                        _ok[3 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok52 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2244,8 +2465,8 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                 {
                     const int _li1 = 1;
                     (void)_li1;
-                    const double _ok58 = _mg1;
-                    (void)_ok58;
+                    const double _ok56 = _mg1;
+                    (void)_ok56;
                     _k1 = -1.0;
                     c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1;
                     s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1;
@@ -2254,29 +2475,29 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                     _r2 = 0.053363205;
                     _d2 = -_e2*_e2 + _r2;
                     {
-                        const double _ok59 = (_d2 >= -_grel*_r2) ? _ok58 : 0.0;
-                        (void)_ok59;
-                        _fbl += (_d2 < 1e-06*_r2) ? _ok59 : 0.0;
+                        const double _ok57 = (_d2 >= -_grel*_r2) ? _ok56 : 0.0;
+                        (void)_ok57;
+                        _fbl += (_d2 < 1e-06*_r2) ? _ok57 : 0.0;
                         {
-                            const double _sel60 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                            _q2 = _sel60 != 0.0 ? 0.0 : _q2;
-                            const double _sv61 = sqrt(_d2);
-                            _q2 = _sel60 != 0.0 ? _q2 : _sv61;
+                            const double _sel58 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                            _q2 = _sel58 != 0.0 ? 0.0 : _q2;
+                            const double _sv59 = sqrt(_d2);
+                            _q2 = _sel58 != 0.0 ? _q2 : _sv59;
                         }
                         {
-                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok59;  /* a double root: one copy */
+                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok57;  /* a double root: one copy */
                             {
                                 const int _li2 = 0;
                                 (void)_li2;
-                                const double _ok62 = _ok59;
-                                (void)_ok62;
+                                const double _ok60 = _ok57;
+                                (void)_ok60;
                                 _k2 = 1.0;
                                 c3 = (0.4132060658650469)*_e2 + (4.309148972592632)*_k2*_q2;
                                 s3 = -4.309148972592632*_e2 + (0.4132060658650469)*_k2*_q2;
                                 _qa3 = ikgen_atan2v_(s3, c3);
                                 _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
-                                _fbl += (_m3 < 1e-14) ? _ok62 : 0.0;
-                                _fbl += (_m3 < 1e-10) ? _ok62 : 0.0;
+                                _fbl += (_m3 < 1e-14) ? _ok60 : 0.0;
+                                _fbl += (_m3 < 1e-10) ? _ok60 : 0.0;
                                 _t5 = (0.365)*c3 + (0.035)*s3;
                                 _t6 = -pz + (0.08)*r33 + 0.4;
                                 _t7 = (0.035)*c3 - 0.365*s3 + 0.315;
@@ -2285,8 +2506,8 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _s_3 = _t5*_t8 + _t6*_t7;
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok63 = (_n3 > 0.0) ? _ok62 : 0.0;
-                                    (void)_ok63;
+                                    const double _ok61 = (_n3 > 0.0) ? _ok60 : 0.0;
+                                    (void)_ok61;
                                     c2 = _c_3/_n3;
                                     s2 = _s_3/_n3;
                                     _qa2 = ikgen_atan2v_(c2, -s2);
@@ -2295,51 +2516,48 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok64 = (_d4 >= -_grel*_r4) ? _ok63 : 0.0;
-                                        (void)_ok64;
-                                        _fbl += (_d4 < 1e-06*_r4) ? _ok64 : 0.0;
+                                        const double _ok62 = (_d4 >= -_grel*_r4) ? _ok61 : 0.0;
+                                        (void)_ok62;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok62 : 0.0;
                                         {
-                                            const double _sel65 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel65 != 0.0 ? 0.0 : _q4;
-                                            const double _sv66 = sqrt(_d4);
-                                            _q4 = _sel65 != 0.0 ? _q4 : _sv66;
+                                            const double _sel63 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel63 != 0.0 ? 0.0 : _q4;
+                                            const double _sv64 = sqrt(_d4);
+                                            _q4 = _sel63 != 0.0 ? _q4 : _sv64;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok64;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok62;  /* a double root: one copy */
                                             {
-                                                const int _li3 = 0;
-                                                (void)_li3;
-                                                const double _ok67 = _ok64;
-                                                (void)_ok67;
+                                                const double _ok65 = _ok62;
+                                                (void)_ok65;
                                                 _k4 = 1.0;
                                                 c5 = -_e4;
                                                 s5 = -_k4*_q4;
-                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                _fbl += (s5*s5 < 1e-14) ? _ok67 : 0.0;
-                                                _fbl += (s5*s5 < 1e-10) ? _ok67 : 0.0;
+                                                _qa5 = ikgen_atan2v_(s5, c5);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok65 : 0.0;
+                                                _fbl += (s5*s5 < 1e-10) ? _ok65 : 0.0;
                                                 _t3 = -c1*r11 - r21*s1;
                                                 _t4 = c1*r12 + r22*s1;
                                                 _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
                                                 _s_5 = c2*(_t4*s3 + c3*r32) + s2*(_t4*c3 - r32*s3);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok68 = (_n5 > 0.0) ? _ok67 : 0.0;
-                                                    (void)_ok68;
+                                                    const double _ok66 = (_n5 > 0.0) ? _ok65 : 0.0;
+                                                    (void)_ok66;
                                                     {
-                                                        const double _sel69 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                        const double _sv70 = -_c_5/_n5;
-                                                        c6 = _sel69 != 0.0 ? _sv70 : c6;
-                                                        const double _sv71 = -_s_5/_n5;
-                                                        s6 = _sel69 != 0.0 ? _sv71 : s6;
-                                                        const double _sv72 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel69 != 0.0 ? _sv72 : _qa6;
-                                                        const double _sv73 = _c_5/_n5;
-                                                        c6 = _sel69 != 0.0 ? c6 : _sv73;
-                                                        const double _sv74 = _s_5/_n5;
-                                                        s6 = _sel69 != 0.0 ? s6 : _sv74;
-                                                        const double _sv75 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel69 != 0.0 ? _qa6 : _sv75;
+                                                        const double _sel67 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv68 = -_c_5/_n5;
+                                                        c6 = _sel67 != 0.0 ? _sv68 : c6;
+                                                        const double _sv69 = -_s_5/_n5;
+                                                        s6 = _sel67 != 0.0 ? _sv69 : s6;
+                                                        const double _sv70 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel67 != 0.0 ? _sv70 : _qa6;
+                                                        const double _sv71 = _c_5/_n5;
+                                                        c6 = _sel67 != 0.0 ? c6 : _sv71;
+                                                        const double _sv72 = _s_5/_n5;
+                                                        s6 = _sel67 != 0.0 ? s6 : _sv72;
+                                                        const double _sv73 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel67 != 0.0 ? _qa6 : _sv73;
                                                     }
                                                     _t1 = c1*r22 - r12*s1;
                                                     _t2 = -c1*r21 + r11*s1;
@@ -2347,8 +2565,8 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                     _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(c1*r23 - r13*s1);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok76 = (_n6 > 0.0) ? _ok68 : 0.0;
-                                                        (void)_ok76;
+                                                        const double _ok74 = (_n6 > 0.0) ? _ok66 : 0.0;
+                                                        (void)_ok74;
                                                         c4 = _c_6;
                                                         s4 = _s_6;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -2358,63 +2576,44 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(4 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(4 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(4 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[4 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok76 : 0.0;
+                                                        _ok[4 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok74 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
-                                                const int _li3 = 1;
-                                                (void)_li3;
-                                                const double _ok77 = _mg3;
-                                                (void)_ok77;
+                                                const double _ok75 = _mg3;
+                                                (void)_ok75;
                                                 _k4 = -1.0;
-                                                c5 = -_e4;
-                                                s5 = -_k4*_q4;
-                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                _fbl += (s5*s5 < 1e-14) ? _ok77 : 0.0;
-                                                _fbl += (s5*s5 < 1e-10) ? _ok77 : 0.0;
-                                                _t3 = -c1*r11 - r21*s1;
-                                                _t4 = c1*r12 + r22*s1;
-                                                _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
-                                                _s_5 = c2*(_t4*s3 + c3*r32) + s2*(_t4*c3 - r32*s3);
-                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                s5 = -s5;
+                                                _qa5 = -_qa5;
+                                                _fbl += (s5*s5 < 1e-14) ? _ok75 : 0.0;
                                                 {
-                                                    const double _ok78 = (_n5 > 0.0) ? _ok77 : 0.0;
-                                                    (void)_ok78;
+                                                    const double _ok76 = (_n5 > 0.0) ? _ok75 : 0.0;
+                                                    (void)_ok76;
                                                     {
-                                                        const double _sel79 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                        const double _sv80 = -_c_5/_n5;
-                                                        c6 = _sel79 != 0.0 ? _sv80 : c6;
-                                                        const double _sv81 = -_s_5/_n5;
-                                                        s6 = _sel79 != 0.0 ? _sv81 : s6;
-                                                        const double _sv82 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel79 != 0.0 ? _sv82 : _qa6;
-                                                        const double _sv83 = _c_5/_n5;
-                                                        c6 = _sel79 != 0.0 ? c6 : _sv83;
-                                                        const double _sv84 = _s_5/_n5;
-                                                        s6 = _sel79 != 0.0 ? s6 : _sv84;
-                                                        const double _sv85 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel79 != 0.0 ? _qa6 : _sv85;
+                                                        const double _sel77 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                        const double _sv78 = _qa6 - IKGEN_PI;
+                                                        _qa6 = _sel77 != 0.0 ? _sv78 : _qa6;
+                                                        const double _sv79 = _qa6 + IKGEN_PI;
+                                                        _qa6 = _sel77 != 0.0 ? _qa6 : _sv79;
                                                     }
-                                                    _t1 = c1*r22 - r12*s1;
-                                                    _t2 = -c1*r21 + r11*s1;
-                                                    _c_6 = -_t1*c6 + _t2*s6;
-                                                    _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(c1*r23 - r13*s1);
-                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok86 = (_n6 > 0.0) ? _ok78 : 0.0;
-                                                        (void)_ok86;
-                                                        c4 = _c_6;
-                                                        s4 = _s_6;
-                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        const double _ok80 = (_n6 > 0.0) ? _ok76 : 0.0;
+                                                        (void)_ok80;
+                                                        {
+                                                            const double _sel81 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv82 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel81 != 0.0 ? _sv82 : _qa4;
+                                                            const double _sv83 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel81 != 0.0 ? _qa4 : _sv83;
+                                                        }
                                                         _out[(5 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(5 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(5 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(5 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(5 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(5 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[5 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok86 : 0.0;
+                                                        _ok[5 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok80 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2425,15 +2624,15 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                             {
                                 const int _li2 = 1;
                                 (void)_li2;
-                                const double _ok87 = _mg2;
-                                (void)_ok87;
+                                const double _ok84 = _mg2;
+                                (void)_ok84;
                                 _k2 = -1.0;
                                 c3 = (0.4132060658650469)*_e2 + (4.309148972592632)*_k2*_q2;
                                 s3 = -4.309148972592632*_e2 + (0.4132060658650469)*_k2*_q2;
                                 _qa3 = ikgen_atan2v_(s3, c3);
                                 _m3 = (0.02205)*c3 - 0.22995*s3 + 0.233675;
-                                _fbl += (_m3 < 1e-14) ? _ok87 : 0.0;
-                                _fbl += (_m3 < 1e-10) ? _ok87 : 0.0;
+                                _fbl += (_m3 < 1e-14) ? _ok84 : 0.0;
+                                _fbl += (_m3 < 1e-10) ? _ok84 : 0.0;
                                 _t5 = (0.365)*c3 + (0.035)*s3;
                                 _t6 = -pz + (0.08)*r33 + 0.4;
                                 _t7 = (0.035)*c3 - 0.365*s3 + 0.315;
@@ -2442,8 +2641,8 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                 _s_3 = _t5*_t8 + _t6*_t7;
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok88 = (_n3 > 0.0) ? _ok87 : 0.0;
-                                    (void)_ok88;
+                                    const double _ok85 = (_n3 > 0.0) ? _ok84 : 0.0;
+                                    (void)_ok85;
                                     c2 = _c_3/_n3;
                                     s2 = _s_3/_n3;
                                     _qa2 = ikgen_atan2v_(c2, -s2);
@@ -2452,51 +2651,48 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok89 = (_d4 >= -_grel*_r4) ? _ok88 : 0.0;
-                                        (void)_ok89;
-                                        _fbl += (_d4 < 1e-06*_r4) ? _ok89 : 0.0;
+                                        const double _ok86 = (_d4 >= -_grel*_r4) ? _ok85 : 0.0;
+                                        (void)_ok86;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok86 : 0.0;
                                         {
-                                            const double _sel90 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel90 != 0.0 ? 0.0 : _q4;
-                                            const double _sv91 = sqrt(_d4);
-                                            _q4 = _sel90 != 0.0 ? _q4 : _sv91;
+                                            const double _sel87 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel87 != 0.0 ? 0.0 : _q4;
+                                            const double _sv88 = sqrt(_d4);
+                                            _q4 = _sel87 != 0.0 ? _q4 : _sv88;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok89;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok86;  /* a double root: one copy */
                                             {
-                                                const int _li3 = 0;
-                                                (void)_li3;
-                                                const double _ok92 = _ok89;
-                                                (void)_ok92;
+                                                const double _ok89 = _ok86;
+                                                (void)_ok89;
                                                 _k4 = 1.0;
                                                 c5 = -_e4;
                                                 s5 = -_k4*_q4;
-                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                _fbl += (s5*s5 < 1e-14) ? _ok92 : 0.0;
-                                                _fbl += (s5*s5 < 1e-10) ? _ok92 : 0.0;
+                                                _qa5 = ikgen_atan2v_(s5, c5);
+                                                _fbl += (s5*s5 < 1e-14) ? _ok89 : 0.0;
+                                                _fbl += (s5*s5 < 1e-10) ? _ok89 : 0.0;
                                                 _t3 = -c1*r11 - r21*s1;
                                                 _t4 = c1*r12 + r22*s1;
                                                 _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
                                                 _s_5 = c2*(_t4*s3 + c3*r32) + s2*(_t4*c3 - r32*s3);
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok93 = (_n5 > 0.0) ? _ok92 : 0.0;
-                                                    (void)_ok93;
+                                                    const double _ok90 = (_n5 > 0.0) ? _ok89 : 0.0;
+                                                    (void)_ok90;
                                                     {
-                                                        const double _sel94 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                        const double _sv95 = -_c_5/_n5;
-                                                        c6 = _sel94 != 0.0 ? _sv95 : c6;
-                                                        const double _sv96 = -_s_5/_n5;
-                                                        s6 = _sel94 != 0.0 ? _sv96 : s6;
+                                                        const double _sel91 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv92 = -_c_5/_n5;
+                                                        c6 = _sel91 != 0.0 ? _sv92 : c6;
+                                                        const double _sv93 = -_s_5/_n5;
+                                                        s6 = _sel91 != 0.0 ? _sv93 : s6;
+                                                        const double _sv94 = ikgen_atan2v_(s6, c6);
+                                                        _qa6 = _sel91 != 0.0 ? _sv94 : _qa6;
+                                                        const double _sv95 = _c_5/_n5;
+                                                        c6 = _sel91 != 0.0 ? c6 : _sv95;
+                                                        const double _sv96 = _s_5/_n5;
+                                                        s6 = _sel91 != 0.0 ? s6 : _sv96;
                                                         const double _sv97 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel94 != 0.0 ? _sv97 : _qa6;
-                                                        const double _sv98 = _c_5/_n5;
-                                                        c6 = _sel94 != 0.0 ? c6 : _sv98;
-                                                        const double _sv99 = _s_5/_n5;
-                                                        s6 = _sel94 != 0.0 ? s6 : _sv99;
-                                                        const double _sv100 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel94 != 0.0 ? _qa6 : _sv100;
+                                                        _qa6 = _sel91 != 0.0 ? _qa6 : _sv97;
                                                     }
                                                     _t1 = c1*r22 - r12*s1;
                                                     _t2 = -c1*r21 + r11*s1;
@@ -2504,8 +2700,8 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                     _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(c1*r23 - r13*s1);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok101 = (_n6 > 0.0) ? _ok93 : 0.0;
-                                                        (void)_ok101;
+                                                        const double _ok98 = (_n6 > 0.0) ? _ok90 : 0.0;
+                                                        (void)_ok98;
                                                         c4 = _c_6;
                                                         s4 = _s_6;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -2515,63 +2711,44 @@ static void kuka_kr6_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(6 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(6 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(6 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[6 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok101 : 0.0;
+                                                        _ok[6 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok98 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
-                                                const int _li3 = 1;
-                                                (void)_li3;
-                                                const double _ok102 = _mg3;
-                                                (void)_ok102;
+                                                const double _ok99 = _mg3;
+                                                (void)_ok99;
                                                 _k4 = -1.0;
-                                                c5 = -_e4;
-                                                s5 = -_k4*_q4;
-                                                if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                _fbl += (s5*s5 < 1e-14) ? _ok102 : 0.0;
-                                                _fbl += (s5*s5 < 1e-10) ? _ok102 : 0.0;
-                                                _t3 = -c1*r11 - r21*s1;
-                                                _t4 = c1*r12 + r22*s1;
-                                                _c_5 = c2*(_t3*s3 - c3*r31) + s2*(_t3*c3 + r31*s3);
-                                                _s_5 = c2*(_t4*s3 + c3*r32) + s2*(_t4*c3 - r32*s3);
-                                                _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                s5 = -s5;
+                                                _qa5 = -_qa5;
+                                                _fbl += (s5*s5 < 1e-14) ? _ok99 : 0.0;
                                                 {
-                                                    const double _ok103 = (_n5 > 0.0) ? _ok102 : 0.0;
-                                                    (void)_ok103;
+                                                    const double _ok100 = (_n5 > 0.0) ? _ok99 : 0.0;
+                                                    (void)_ok100;
                                                     {
-                                                        const double _sel104 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                        const double _sv105 = -_c_5/_n5;
-                                                        c6 = _sel104 != 0.0 ? _sv105 : c6;
-                                                        const double _sv106 = -_s_5/_n5;
-                                                        s6 = _sel104 != 0.0 ? _sv106 : s6;
-                                                        const double _sv107 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel104 != 0.0 ? _sv107 : _qa6;
-                                                        const double _sv108 = _c_5/_n5;
-                                                        c6 = _sel104 != 0.0 ? c6 : _sv108;
-                                                        const double _sv109 = _s_5/_n5;
-                                                        s6 = _sel104 != 0.0 ? s6 : _sv109;
-                                                        const double _sv110 = ikgen_atan2v_(s6, c6);
-                                                        _qa6 = _sel104 != 0.0 ? _qa6 : _sv110;
+                                                        const double _sel101 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                        const double _sv102 = _qa6 - IKGEN_PI;
+                                                        _qa6 = _sel101 != 0.0 ? _sv102 : _qa6;
+                                                        const double _sv103 = _qa6 + IKGEN_PI;
+                                                        _qa6 = _sel101 != 0.0 ? _qa6 : _sv103;
                                                     }
-                                                    _t1 = c1*r22 - r12*s1;
-                                                    _t2 = -c1*r21 + r11*s1;
-                                                    _c_6 = -_t1*c6 + _t2*s6;
-                                                    _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(c1*r23 - r13*s1);
-                                                    _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok111 = (_n6 > 0.0) ? _ok103 : 0.0;
-                                                        (void)_ok111;
-                                                        c4 = _c_6;
-                                                        s4 = _s_6;
-                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        const double _ok104 = (_n6 > 0.0) ? _ok100 : 0.0;
+                                                        (void)_ok104;
+                                                        {
+                                                            const double _sel105 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv106 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel105 != 0.0 ? _sv106 : _qa4;
+                                                            const double _sv107 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel105 != 0.0 ? _qa4 : _sv107;
+                                                        }
                                                         _out[(7 * KUKA_KR6_IK_N_JOINTS + 0) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(7 * KUKA_KR6_IK_N_JOINTS + 1) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(7 * KUKA_KR6_IK_N_JOINTS + 2) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(7 * KUKA_KR6_IK_N_JOINTS + 3) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(7 * KUKA_KR6_IK_N_JOINTS + 4) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(7 * KUKA_KR6_IK_N_JOINTS + 5) * KUKA_KR6_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[7 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok111 : 0.0;
+                                                        _ok[7 * KUKA_KR6_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok104 : 0.0;
                                                     }
                                                 }
                                             }

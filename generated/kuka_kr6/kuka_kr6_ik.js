@@ -311,12 +311,13 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     let _m1, _e1, _a1, _b1, _r1, _h0, _h1, _h2, _r2, _t6, _h13, _h14, _r4, _lc1, _v1, c1, s1, _qa1, _e12;
     let _r12, _d12, _q12, _k12, c3, s3, _qa3, _m13, _lc2, _v13, c2, s2, _qa2, _t23, _e18, _r18, _d18;
     let _q18, _k18, c5, s5, _qa5, _lc3, _v19, c6, s6, _qa6, _C21, _S21, _n21, c4, s4, _qa4, _sol, _t26;
-    let _t27, _C19, _S19, _n19, _t24, _t25, _C20, _S20, _n20, _t19, _t20, _t21, _t22, _C13, _S13, _n13;
-    let _t14, _e14, _r14, _d14, _q14, _k14, _lc4, _v15, _C17, _S17, _n17, _t17, _t18, _C15, _S15, _n15;
-    let _t15, _t16, _C16, _S16, _n16, _d1, _q1, _k1, _e2, _d2, _t8, _t0, _t3, _t4, _t1, _t2, _h8, _q2;
-    let _k2, _h3, _h4, _m3, _t5, _t7, _C3, _S3, _h5, _h6, _h9, _h10, _h11, _h12, _lc5, _v3, _t9, _e8;
-    let _r8, _d8, _q8, _k8, _lc6, _v9, _C11, _S11, _n11, _t12, _t13, _C9, _S9, _n9, _t10, _t11, _C10;
-    let _S10, _n10, _n3, _e4, _d4, _C5, _S5, _n5, _q4, _k4, _h7, _lc7, _v5, _C7, _S7, _n7, _C6, _S6, _n6;
+    let _t27, _C19, _S19, _n19, _t24, _t25, _C20, _S20, _n20, _lc4, _t19, _t20, _t21, _t22, _C13, _S13;
+    let _n13, _t14, _e14, _r14, _d14, _q14, _k14, _lc5, _v15, _C17, _S17, _n17, _t17, _t18, _C15, _S15;
+    let _n15, _t15, _t16, _C16, _S16, _n16, _lc6, _d1, _q1, _k1, _e2, _d2, _t8, _t0, _t3, _t4, _t1, _t2;
+    let _h8, _q2, _k2, _h3, _h4, _m3, _t5, _t7, _C3, _S3, _h5, _h6, _h9, _h10, _h11, _h12, _lc7, _v3;
+    let _t9, _e8, _r8, _d8, _q8, _k8, _lc8, _v9, _C11, _S11, _n11, _t12, _t13, _C9, _S9, _n9, _t10, _t11;
+    let _C10, _S10, _n10, _lc9, _n3, _e4, _d4, _C5, _S5, _n5, _q4, _k4, _h7, _lc10, _v5, _C7, _S7, _n7;
+    let _C6, _S6, _n6, _lc11;
     _m1 = px*(px - 0.16*r13) + py*(py - 0.16*r23) + (0.0064)*r13*r13 + (0.0064)*r23*r23;
     _e1 = 0;
     _a1 = py - 0.08*r23;
@@ -370,12 +371,68 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 } else {
                                     _q18 = Math.sqrt(_d18);
                                 }
-                                for (_k18 of ((_q18 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                    c5 = -_e18;
-                                    s5 = -_k18*_q18;
-                                    _qa5 = Math.atan2(s5, c5);
+                                _k18 = 1.0;
+                                c5 = -_e18;
+                                s5 = -_k18*_q18;
+                                _qa5 = Math.atan2(s5, c5);
+                                if ((s5*s5 < 1e-14)) {
+                                    _lc3 = _out.length;
+                                    for (_v19 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
+                                        _near = true;
+                                        c6 = Math.cos(_v19);
+                                        s6 = Math.sin(_v19);
+                                        _qa6 = Math.atan2(s6, c6);
+                                        _C21 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                        _S21 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                        _n21 = _C21*_C21 + _S21*_S21;
+                                        if ((_n21 > 0)) {
+                                            c4 = _C21;
+                                            s4 = _S21;
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                            if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc3, _sol, 63)) _push(_out, _sol, 63);
+                                        }
+                                        if (_out.length - _lc3 >= 7) break;  // every branch found
+                                    }
+                                } else {
+                                    if ((s5*s5 < 1e-10)) _near = true;
+                                    _t26 = -c1*r11 - r21*s1;
+                                    _t27 = c1*r12 + r22*s1;
+                                    _C19 = c3*(_t26*s2 - c2*r31) + s3*(_t26*c2 + r31*s2);
+                                    _S19 = c3*(_t27*s2 + c2*r32) + s3*(_t27*c2 - r32*s2);
+                                    _n19 = Math.sqrt(_C19*_C19 + _S19*_S19);
+                                    if ((_n19 > 0)) {
+                                        if ((s5 < 0)) {
+                                            c6 = -_C19/_n19;
+                                            s6 = -_S19/_n19;
+                                            _qa6 = Math.atan2(s6, c6);
+                                        } else {
+                                            c6 = _C19/_n19;
+                                            s6 = _S19/_n19;
+                                            _qa6 = Math.atan2(s6, c6);
+                                        }
+                                        _t24 = c1*r22 - r12*s1;
+                                        _t25 = -c1*r21 + r11*s1;
+                                        _C20 = -_t24*c6 + _t25*s6;
+                                        _S20 = c5*(_t24*s6 + _t25*c6) + s5*(c1*r23 - r13*s1);
+                                        _n20 = _C20*_C20 + _S20*_S20;
+                                        if ((_n20 > 0)) {
+                                            c4 = _C20;
+                                            s4 = _S20;
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                            if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc2, _sol, 63)) _push(_out, _sol, 63);
+                                        }
+                                    }
+                                }
+                                if (!((_q18 === 0))) {
+                                    _k18 = -1.0;
+                                    s5 = -s5;
+                                    _qa5 = -_qa5;
                                     if ((s5*s5 < 1e-14)) {
-                                        _lc3 = _out.length;
+                                        _lc4 = _out.length;
                                         for (_v19 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
                                             _near = true;
                                             c6 = Math.cos(_v19);
@@ -390,36 +447,29 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 _qa4 = Math.atan2(s4, c4);
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc3, _sol, 63)) _push(_out, _sol, 63);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc4, _sol, 63)) _push(_out, _sol, 63);
                                             }
-                                            if (_out.length - _lc3 >= 7) break;  // every branch found
+                                            if (_out.length - _lc4 >= 7) break;  // every branch found
                                         }
                                     } else {
-                                        if ((s5*s5 < 1e-10)) _near = true;
-                                        _t26 = -c1*r11 - r21*s1;
-                                        _t27 = c1*r12 + r22*s1;
-                                        _C19 = c3*(_t26*s2 - c2*r31) + s3*(_t26*c2 + r31*s2);
-                                        _S19 = c3*(_t27*s2 + c2*r32) + s3*(_t27*c2 - r32*s2);
-                                        _n19 = Math.sqrt(_C19*_C19 + _S19*_S19);
                                         if ((_n19 > 0)) {
-                                            if ((s5 < 0)) {
-                                                c6 = -_C19/_n19;
-                                                s6 = -_S19/_n19;
-                                                _qa6 = Math.atan2(s6, c6);
+                                            c6 = -c6;
+                                            s6 = -s6;
+                                            if ((_qa6 > 0)) {
+                                                _qa6 = _qa6 - 3.141592653589793;
                                             } else {
-                                                c6 = _C19/_n19;
-                                                s6 = _S19/_n19;
-                                                _qa6 = Math.atan2(s6, c6);
+                                                _qa6 = _qa6 + 3.141592653589793;
                                             }
-                                            _t24 = c1*r22 - r12*s1;
-                                            _t25 = -c1*r21 + r11*s1;
-                                            _C20 = -_t24*c6 + _t25*s6;
-                                            _S20 = c5*(_t24*s6 + _t25*c6) + s5*(c1*r23 - r13*s1);
-                                            _n20 = _C20*_C20 + _S20*_S20;
+                                            _C20 = -_C20;
+                                            _S20 = -_S20;
                                             if ((_n20 > 0)) {
-                                                c4 = _C20;
-                                                s4 = _S20;
-                                                _qa4 = Math.atan2(s4, c4);
+                                                c4 = -c4;
+                                                s4 = -s4;
+                                                if ((_qa4 > 0)) {
+                                                    _qa4 = _qa4 - 3.141592653589793;
+                                                } else {
+                                                    _qa4 = _qa4 + 3.141592653589793;
+                                                }
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
                                                 if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc2, _sol, 63)) _push(_out, _sol, 63);
@@ -454,12 +504,68 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                 } else {
                                     _q14 = Math.sqrt(_d14);
                                 }
-                                for (_k14 of ((_q14 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                    c5 = -_e14;
-                                    s5 = -_k14*_q14;
-                                    _qa5 = Math.atan2(s5, c5);
+                                _k14 = 1.0;
+                                c5 = -_e14;
+                                s5 = -_k14*_q14;
+                                _qa5 = Math.atan2(s5, c5);
+                                if ((s5*s5 < 1e-14)) {
+                                    _lc5 = _out.length;
+                                    for (_v15 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
+                                        _near = true;
+                                        c6 = Math.cos(_v15);
+                                        s6 = Math.sin(_v15);
+                                        _qa6 = Math.atan2(s6, c6);
+                                        _C17 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                        _S17 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                        _n17 = _C17*_C17 + _S17*_S17;
+                                        if ((_n17 > 0)) {
+                                            c4 = _C17;
+                                            s4 = _S17;
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                            if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc5, _sol, 63)) _push(_out, _sol, 63);
+                                        }
+                                        if (_out.length - _lc5 >= 7) break;  // every branch found
+                                    }
+                                } else {
+                                    if ((s5*s5 < 1e-10)) _near = true;
+                                    _t17 = -c1*r11 - r21*s1;
+                                    _t18 = c1*r12 + r22*s1;
+                                    _C15 = c2*(_t17*s3 - c3*r31) + s2*(_t17*c3 + r31*s3);
+                                    _S15 = c2*(_t18*s3 + c3*r32) + s2*(_t18*c3 - r32*s3);
+                                    _n15 = Math.sqrt(_C15*_C15 + _S15*_S15);
+                                    if ((_n15 > 0)) {
+                                        if ((s5 < 0)) {
+                                            c6 = -_C15/_n15;
+                                            s6 = -_S15/_n15;
+                                            _qa6 = Math.atan2(s6, c6);
+                                        } else {
+                                            c6 = _C15/_n15;
+                                            s6 = _S15/_n15;
+                                            _qa6 = Math.atan2(s6, c6);
+                                        }
+                                        _t15 = c1*r22 - r12*s1;
+                                        _t16 = -c1*r21 + r11*s1;
+                                        _C16 = -_t15*c6 + _t16*s6;
+                                        _S16 = c5*(_t15*s6 + _t16*c6) + s5*(c1*r23 - r13*s1);
+                                        _n16 = _C16*_C16 + _S16*_S16;
+                                        if ((_n16 > 0)) {
+                                            c4 = _C16;
+                                            s4 = _S16;
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                            if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 63)) _push(_out, _sol, 63);
+                                        }
+                                    }
+                                }
+                                if (!((_q14 === 0))) {
+                                    _k14 = -1.0;
+                                    s5 = -s5;
+                                    _qa5 = -_qa5;
                                     if ((s5*s5 < 1e-14)) {
-                                        _lc4 = _out.length;
+                                        _lc6 = _out.length;
                                         for (_v15 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
                                             _near = true;
                                             c6 = Math.cos(_v15);
@@ -474,36 +580,29 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 _qa4 = Math.atan2(s4, c4);
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc4, _sol, 63)) _push(_out, _sol, 63);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc6, _sol, 63)) _push(_out, _sol, 63);
                                             }
-                                            if (_out.length - _lc4 >= 7) break;  // every branch found
+                                            if (_out.length - _lc6 >= 7) break;  // every branch found
                                         }
                                     } else {
-                                        if ((s5*s5 < 1e-10)) _near = true;
-                                        _t17 = -c1*r11 - r21*s1;
-                                        _t18 = c1*r12 + r22*s1;
-                                        _C15 = c2*(_t17*s3 - c3*r31) + s2*(_t17*c3 + r31*s3);
-                                        _S15 = c2*(_t18*s3 + c3*r32) + s2*(_t18*c3 - r32*s3);
-                                        _n15 = Math.sqrt(_C15*_C15 + _S15*_S15);
                                         if ((_n15 > 0)) {
-                                            if ((s5 < 0)) {
-                                                c6 = -_C15/_n15;
-                                                s6 = -_S15/_n15;
-                                                _qa6 = Math.atan2(s6, c6);
+                                            c6 = -c6;
+                                            s6 = -s6;
+                                            if ((_qa6 > 0)) {
+                                                _qa6 = _qa6 - 3.141592653589793;
                                             } else {
-                                                c6 = _C15/_n15;
-                                                s6 = _S15/_n15;
-                                                _qa6 = Math.atan2(s6, c6);
+                                                _qa6 = _qa6 + 3.141592653589793;
                                             }
-                                            _t15 = c1*r22 - r12*s1;
-                                            _t16 = -c1*r21 + r11*s1;
-                                            _C16 = -_t15*c6 + _t16*s6;
-                                            _S16 = c5*(_t15*s6 + _t16*c6) + s5*(c1*r23 - r13*s1);
-                                            _n16 = _C16*_C16 + _S16*_S16;
+                                            _C16 = -_C16;
+                                            _S16 = -_S16;
                                             if ((_n16 > 0)) {
-                                                c4 = _C16;
-                                                s4 = _S16;
-                                                _qa4 = Math.atan2(s4, c4);
+                                                c4 = -c4;
+                                                s4 = -s4;
+                                                if ((_qa4 > 0)) {
+                                                    _qa4 = _qa4 - 3.141592653589793;
+                                                } else {
+                                                    _qa4 = _qa4 + 3.141592653589793;
+                                                }
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
                                                 if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 63)) _push(_out, _sol, 63);
@@ -566,7 +665,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         _h11 = _t4*s3 + c3*r32;
                         _h12 = _t4*c3 + (-1)*r32*s3;
                         if ((_m3 < 1e-14)) {
-                            _lc5 = _out.length;
+                            _lc7 = _out.length;
                             for (_v3 of [0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149]) {
                                 _near = true;
                                 c2 = Math.sin(_v3);
@@ -583,12 +682,68 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q8 = Math.sqrt(_d8);
                                     }
-                                    for (_k8 of ((_q8 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e8;
-                                        s5 = -_k8*_q8;
-                                        _qa5 = Math.atan2(s5, c5);
+                                    _k8 = 1.0;
+                                    c5 = -_e8;
+                                    s5 = -_k8*_q8;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc8 = _out.length;
+                                        for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
+                                            _near = true;
+                                            c6 = Math.cos(_v9);
+                                            s6 = Math.sin(_v9);
+                                            _qa6 = Math.atan2(s6, c6);
+                                            _C11 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                            _S11 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                            _n11 = _C11*_C11 + _S11*_S11;
+                                            if ((_n11 > 0)) {
+                                                c4 = _C11;
+                                                s4 = _S11;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc8, _sol, 58)) _push(_out, _sol, 58);
+                                            }
+                                            if (_out.length - _lc8 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        _t12 = -c1*r11 - r21*s1;
+                                        _t13 = c1*r12 + r22*s1;
+                                        _C9 = c3*(_t12*s2 - c2*r31) + s3*(_t12*c2 + r31*s2);
+                                        _S9 = c3*(_t13*s2 + c2*r32) + s3*(_t13*c2 - r32*s2);
+                                        _n9 = Math.sqrt(_C9*_C9 + _S9*_S9);
+                                        if ((_n9 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c6 = -_C9/_n9;
+                                                s6 = -_S9/_n9;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            } else {
+                                                c6 = _C9/_n9;
+                                                s6 = _S9/_n9;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            }
+                                            _t10 = c1*r22 - r12*s1;
+                                            _t11 = -c1*r21 + r11*s1;
+                                            _C10 = -_t10*c6 + _t11*s6;
+                                            _S10 = c5*(_t10*s6 + _t11*c6) + s5*(c1*r23 - r13*s1);
+                                            _n10 = _C10*_C10 + _S10*_S10;
+                                            if ((_n10 > 0)) {
+                                                c4 = _C10;
+                                                s4 = _S10;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc7, _sol, 58)) _push(_out, _sol, 58);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q8 === 0))) {
+                                        _k8 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc6 = _out.length;
+                                            _lc9 = _out.length;
                                             for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
                                                 _near = true;
                                                 c6 = Math.cos(_v9);
@@ -603,45 +758,38 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc6, _sol, 58)) _push(_out, _sol, 58);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc9, _sol, 58)) _push(_out, _sol, 58);
                                                 }
-                                                if (_out.length - _lc6 >= 7) break;  // every branch found
+                                                if (_out.length - _lc9 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
-                                            _t12 = -c1*r11 - r21*s1;
-                                            _t13 = c1*r12 + r22*s1;
-                                            _C9 = c3*(_t12*s2 - c2*r31) + s3*(_t12*c2 + r31*s2);
-                                            _S9 = c3*(_t13*s2 + c2*r32) + s3*(_t13*c2 - r32*s2);
-                                            _n9 = Math.sqrt(_C9*_C9 + _S9*_S9);
                                             if ((_n9 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c6 = -_C9/_n9;
-                                                    s6 = -_S9/_n9;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                c6 = -c6;
+                                                s6 = -s6;
+                                                if ((_qa6 > 0)) {
+                                                    _qa6 = _qa6 - 3.141592653589793;
                                                 } else {
-                                                    c6 = _C9/_n9;
-                                                    s6 = _S9/_n9;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    _qa6 = _qa6 + 3.141592653589793;
                                                 }
-                                                _t10 = c1*r22 - r12*s1;
-                                                _t11 = -c1*r21 + r11*s1;
-                                                _C10 = -_t10*c6 + _t11*s6;
-                                                _S10 = c5*(_t10*s6 + _t11*c6) + s5*(c1*r23 - r13*s1);
-                                                _n10 = _C10*_C10 + _S10*_S10;
+                                                _C10 = -_C10;
+                                                _S10 = -_S10;
                                                 if ((_n10 > 0)) {
-                                                    c4 = _C10;
-                                                    s4 = _S10;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    c4 = -c4;
+                                                    s4 = -s4;
+                                                    if ((_qa4 > 0)) {
+                                                        _qa4 = _qa4 - 3.141592653589793;
+                                                    } else {
+                                                        _qa4 = _qa4 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc5, _sol, 58)) _push(_out, _sol, 58);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc7, _sol, 58)) _push(_out, _sol, 58);
                                                 }
                                             }
                                         }
                                     }
                                 }
-                                if (_out.length - _lc5 >= 14) break;  // every branch found
+                                if (_out.length - _lc7 >= 14) break;  // every branch found
                             }
                         } else {
                             if ((_m3 < 1e-10)) _near = true;
@@ -662,13 +810,62 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q4 = Math.sqrt(_d4);
                                     }
-                                    for (_k4 of ((_q4 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e4;
-                                        s5 = -_k4*_q4;
-                                        _qa5 = Math.atan2(s5, c5);
-                                        _h7 = _h8*s5;
+                                    _k4 = 1.0;
+                                    c5 = -_e4;
+                                    s5 = -_k4*_q4;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    _h7 = _h8*s5;
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc10 = _out.length;
+                                        for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
+                                            _near = true;
+                                            c6 = Math.cos(_v5);
+                                            s6 = Math.sin(_v5);
+                                            _qa6 = Math.atan2(s6, c6);
+                                            _C7 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                            _S7 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1);
+                                            _n7 = _C7*_C7 + _S7*_S7;
+                                            if ((_n7 > 0)) {
+                                                c4 = _C7;
+                                                s4 = _S7;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc10, _sol, 40)) _push(_out, _sol, 40);
+                                            }
+                                            if (_out.length - _lc10 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        if ((_n5 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c6 = -_C5/_n5;
+                                                s6 = -_S5/_n5;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            } else {
+                                                c6 = _C5/_n5;
+                                                s6 = _S5/_n5;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            }
+                                            _C6 = (-1)*_t1*c6 + _t2*s6;
+                                            _S6 = _h7 + c5*(_t1*s6 + _t2*c6);
+                                            _n6 = _C6*_C6 + _S6*_S6;
+                                            if ((_n6 > 0)) {
+                                                c4 = _C6;
+                                                s4 = _S6;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 0);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q4 === 0))) {
+                                        _k4 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc7 = _out.length;
+                                            _lc11 = _out.length;
                                             for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099]) {
                                                 _near = true;
                                                 c6 = Math.cos(_v5);
@@ -683,29 +880,23 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc7, _sol, 40)) _push(_out, _sol, 40);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc11, _sol, 40)) _push(_out, _sol, 40);
                                                 }
-                                                if (_out.length - _lc7 >= 7) break;  // every branch found
+                                                if (_out.length - _lc11 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
                                             if ((_n5 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c6 = -_C5/_n5;
-                                                    s6 = -_S5/_n5;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                if ((_qa6 > 0)) {
+                                                    _qa6 = _qa6 - 3.141592653589793;
                                                 } else {
-                                                    c6 = _C5/_n5;
-                                                    s6 = _S5/_n5;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    _qa6 = _qa6 + 3.141592653589793;
                                                 }
-                                                _C6 = (-1)*_t1*c6 + _t2*s6;
-                                                _S6 = _h7 + c5*(_t1*s6 + _t2*c6);
-                                                _n6 = _C6*_C6 + _S6*_S6;
                                                 if ((_n6 > 0)) {
-                                                    c4 = _C6;
-                                                    s4 = _S6;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    if ((_qa4 > 0)) {
+                                                        _qa4 = _qa4 - 3.141592653589793;
+                                                    } else {
+                                                        _qa4 = _qa4 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 0);

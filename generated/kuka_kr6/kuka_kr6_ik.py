@@ -213,12 +213,64 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         _q18 = _sqrt(_d18)
                                 else:
                                     _q18 = _sqrt(_d18)
-                                for _k18 in ((1.0,) if (_q18 == 0.0) else (1.0, -1.0)):
-                                    c5 = -_e18
-                                    s5 = -_k18*_q18
-                                    _qa5 = _atan2(s5, c5)
+                                _k18 = 1.0
+                                c5 = -_e18
+                                s5 = -_k18*_q18
+                                _qa5 = _atan2(s5, c5)
+                                if (s5*s5 < 1e-14):
+                                    _lc3 = len(_out)
+                                    for _v19 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
+                                        _near = True
+                                        c6 = _cos(_v19)
+                                        s6 = _sin(_v19)
+                                        _qa6 = _atan2(s6, c6)
+                                        _C21 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6)
+                                        _S21 = c5*(c1*(r22*s6 - c6*r21) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1)
+                                        _n21 = _C21*_C21 + _S21*_S21
+                                        if (_n21 > 0.0):
+                                            _qa4 = _atan2(_S21, _C21)
+                                            _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
+                                            if -_PI in _sol:
+                                                _sol = _wrap(_sol)
+                                            if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc3, _sol, 63):
+                                                _out += _sol + (63,)
+                                        if len(_out) - _lc3 >= 7:
+                                            break
+                                else:
+                                    if (s5*s5 < 1e-10):
+                                        _near = True
+                                    _t26 = -c1*r11 - r21*s1
+                                    _t27 = c1*r12 + r22*s1
+                                    _C19 = c3*(_t26*s2 - c2*r31) + s3*(_t26*c2 + r31*s2)
+                                    _S19 = c3*(_t27*s2 + c2*r32) + s3*(_t27*c2 - r32*s2)
+                                    _n19 = _sqrt(_C19*_C19 + _S19*_S19)
+                                    if (_n19 > 0.0):
+                                        if (s5 < 0.0):
+                                            c6 = -_C19/_n19
+                                            s6 = -_S19/_n19
+                                            _qa6 = _atan2(s6, c6)
+                                        else:
+                                            c6 = _C19/_n19
+                                            s6 = _S19/_n19
+                                            _qa6 = _atan2(s6, c6)
+                                        _t24 = c1*r22 - r12*s1
+                                        _t25 = r11*s1 - c1*r21
+                                        _C20 = _t25*s6 - _t24*c6
+                                        _S20 = c5*(_t24*s6 + _t25*c6) + s5*(c1*r23 - r13*s1)
+                                        _n20 = _C20*_C20 + _S20*_S20
+                                        if (_n20 > 0.0):
+                                            _qa4 = _atan2(_S20, _C20)
+                                            _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
+                                            if -_PI in _sol:
+                                                _sol = _wrap(_sol)
+                                            if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc2, _sol, 63):
+                                                _out += _sol + (63,)
+                                if not (_q18 == 0.0):
+                                    _k18 = -1.0
+                                    s5 = -s5
+                                    _qa5 = -_qa5
                                     if (s5*s5 < 1e-14):
-                                        _lc3 = len(_out)
+                                        _lc4 = len(_out)
                                         for _v19 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
                                             _near = True
                                             c6 = _cos(_v19)
@@ -232,34 +284,25 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
-                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc3, _sol, 63):
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc4, _sol, 63):
                                                     _out += _sol + (63,)
-                                            if len(_out) - _lc3 >= 7:
+                                            if len(_out) - _lc4 >= 7:
                                                 break
                                     else:
-                                        if (s5*s5 < 1e-10):
-                                            _near = True
-                                        _t26 = -c1*r11 - r21*s1
-                                        _t27 = c1*r12 + r22*s1
-                                        _C19 = c3*(_t26*s2 - c2*r31) + s3*(_t26*c2 + r31*s2)
-                                        _S19 = c3*(_t27*s2 + c2*r32) + s3*(_t27*c2 - r32*s2)
-                                        _n19 = _sqrt(_C19*_C19 + _S19*_S19)
                                         if (_n19 > 0.0):
-                                            if (s5 < 0.0):
-                                                c6 = -_C19/_n19
-                                                s6 = -_S19/_n19
-                                                _qa6 = _atan2(s6, c6)
+                                            c6 = -c6
+                                            s6 = -s6
+                                            if (_qa6 > 0.0):
+                                                _qa6 = _qa6 - 3.141592653589793
                                             else:
-                                                c6 = _C19/_n19
-                                                s6 = _S19/_n19
-                                                _qa6 = _atan2(s6, c6)
-                                            _t24 = c1*r22 - r12*s1
-                                            _t25 = r11*s1 - c1*r21
-                                            _C20 = _t25*s6 - _t24*c6
-                                            _S20 = c5*(_t24*s6 + _t25*c6) + s5*(c1*r23 - r13*s1)
-                                            _n20 = _C20*_C20 + _S20*_S20
+                                                _qa6 = _qa6 + 3.141592653589793
+                                            _C20 = -_C20
+                                            _S20 = -_S20
                                             if (_n20 > 0.0):
-                                                _qa4 = _atan2(_S20, _C20)
+                                                if (_qa4 > 0.0):
+                                                    _qa4 = _qa4 - 3.141592653589793
+                                                else:
+                                                    _qa4 = _qa4 + 3.141592653589793
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
@@ -293,12 +336,64 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                         _q14 = _sqrt(_d14)
                                 else:
                                     _q14 = _sqrt(_d14)
-                                for _k14 in ((1.0,) if (_q14 == 0.0) else (1.0, -1.0)):
-                                    c5 = -_e14
-                                    s5 = -_k14*_q14
-                                    _qa5 = _atan2(s5, c5)
+                                _k14 = 1.0
+                                c5 = -_e14
+                                s5 = -_k14*_q14
+                                _qa5 = _atan2(s5, c5)
+                                if (s5*s5 < 1e-14):
+                                    _lc5 = len(_out)
+                                    for _v15 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
+                                        _near = True
+                                        c6 = _cos(_v15)
+                                        s6 = _sin(_v15)
+                                        _qa6 = _atan2(s6, c6)
+                                        _C17 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6)
+                                        _S17 = c5*(c1*(r22*s6 - c6*r21) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1)
+                                        _n17 = _C17*_C17 + _S17*_S17
+                                        if (_n17 > 0.0):
+                                            _qa4 = _atan2(_S17, _C17)
+                                            _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
+                                            if -_PI in _sol:
+                                                _sol = _wrap(_sol)
+                                            if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc5, _sol, 63):
+                                                _out += _sol + (63,)
+                                        if len(_out) - _lc5 >= 7:
+                                            break
+                                else:
+                                    if (s5*s5 < 1e-10):
+                                        _near = True
+                                    _t17 = -c1*r11 - r21*s1
+                                    _t18 = c1*r12 + r22*s1
+                                    _C15 = c2*(_t17*s3 - c3*r31) + s2*(_t17*c3 + r31*s3)
+                                    _S15 = c2*(_t18*s3 + c3*r32) + s2*(_t18*c3 - r32*s3)
+                                    _n15 = _sqrt(_C15*_C15 + _S15*_S15)
+                                    if (_n15 > 0.0):
+                                        if (s5 < 0.0):
+                                            c6 = -_C15/_n15
+                                            s6 = -_S15/_n15
+                                            _qa6 = _atan2(s6, c6)
+                                        else:
+                                            c6 = _C15/_n15
+                                            s6 = _S15/_n15
+                                            _qa6 = _atan2(s6, c6)
+                                        _t15 = c1*r22 - r12*s1
+                                        _t16 = r11*s1 - c1*r21
+                                        _C16 = _t16*s6 - _t15*c6
+                                        _S16 = c5*(_t15*s6 + _t16*c6) + s5*(c1*r23 - r13*s1)
+                                        _n16 = _C16*_C16 + _S16*_S16
+                                        if (_n16 > 0.0):
+                                            _qa4 = _atan2(_S16, _C16)
+                                            _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
+                                            if -_PI in _sol:
+                                                _sol = _wrap(_sol)
+                                            if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc1, _sol, 63):
+                                                _out += _sol + (63,)
+                                if not (_q14 == 0.0):
+                                    _k14 = -1.0
+                                    s5 = -s5
+                                    _qa5 = -_qa5
                                     if (s5*s5 < 1e-14):
-                                        _lc4 = len(_out)
+                                        _lc6 = len(_out)
                                         for _v15 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
                                             _near = True
                                             c6 = _cos(_v15)
@@ -312,34 +407,25 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
-                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc4, _sol, 63):
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc6, _sol, 63):
                                                     _out += _sol + (63,)
-                                            if len(_out) - _lc4 >= 7:
+                                            if len(_out) - _lc6 >= 7:
                                                 break
                                     else:
-                                        if (s5*s5 < 1e-10):
-                                            _near = True
-                                        _t17 = -c1*r11 - r21*s1
-                                        _t18 = c1*r12 + r22*s1
-                                        _C15 = c2*(_t17*s3 - c3*r31) + s2*(_t17*c3 + r31*s3)
-                                        _S15 = c2*(_t18*s3 + c3*r32) + s2*(_t18*c3 - r32*s3)
-                                        _n15 = _sqrt(_C15*_C15 + _S15*_S15)
                                         if (_n15 > 0.0):
-                                            if (s5 < 0.0):
-                                                c6 = -_C15/_n15
-                                                s6 = -_S15/_n15
-                                                _qa6 = _atan2(s6, c6)
+                                            c6 = -c6
+                                            s6 = -s6
+                                            if (_qa6 > 0.0):
+                                                _qa6 = _qa6 - 3.141592653589793
                                             else:
-                                                c6 = _C15/_n15
-                                                s6 = _S15/_n15
-                                                _qa6 = _atan2(s6, c6)
-                                            _t15 = c1*r22 - r12*s1
-                                            _t16 = r11*s1 - c1*r21
-                                            _C16 = _t16*s6 - _t15*c6
-                                            _S16 = c5*(_t15*s6 + _t16*c6) + s5*(c1*r23 - r13*s1)
-                                            _n16 = _C16*_C16 + _S16*_S16
+                                                _qa6 = _qa6 + 3.141592653589793
+                                            _C16 = -_C16
+                                            _S16 = -_S16
                                             if (_n16 > 0.0):
-                                                _qa4 = _atan2(_S16, _C16)
+                                                if (_qa4 > 0.0):
+                                                    _qa4 = _qa4 - 3.141592653589793
+                                                else:
+                                                    _qa4 = _qa4 + 3.141592653589793
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
@@ -400,7 +486,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         _h11 = _t4*s3 + c3*r32
                         _h12 = _t4*c3 - r32*s3
                         if (_m3 < 1e-14):
-                            _lc5 = len(_out)
+                            _lc7 = len(_out)
                             for _v3 in (0.0, -1.570796326795, -3.14159265359, 0.785398163397, -0.785398163397, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, -1.047197551197, -1.308996938996, -1.832595714594, -2.094395102393, -2.617993877991, -2.879793265791, -2.290744643243, -0.239982772149,):
                                 _near = True
                                 c2 = _sin(_v3)
@@ -418,12 +504,64 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q8 = _sqrt(_d8)
                                     else:
                                         _q8 = _sqrt(_d8)
-                                    for _k8 in ((1.0,) if (_q8 == 0.0) else (1.0, -1.0)):
-                                        c5 = -_e8
-                                        s5 = -_k8*_q8
-                                        _qa5 = _atan2(s5, c5)
+                                    _k8 = 1.0
+                                    c5 = -_e8
+                                    s5 = -_k8*_q8
+                                    _qa5 = _atan2(s5, c5)
+                                    if (s5*s5 < 1e-14):
+                                        _lc8 = len(_out)
+                                        for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
+                                            _near = True
+                                            c6 = _cos(_v9)
+                                            s6 = _sin(_v9)
+                                            _qa6 = _atan2(s6, c6)
+                                            _C11 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6)
+                                            _S11 = c5*(c1*(r22*s6 - c6*r21) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1)
+                                            _n11 = _C11*_C11 + _S11*_S11
+                                            if (_n11 > 0.0):
+                                                _qa4 = _atan2(_S11, _C11)
+                                                _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc8, _sol, 58):
+                                                    _out += _sol + (58,)
+                                            if len(_out) - _lc8 >= 7:
+                                                break
+                                    else:
+                                        if (s5*s5 < 1e-10):
+                                            _near = True
+                                        _t12 = -c1*r11 - r21*s1
+                                        _t13 = c1*r12 + r22*s1
+                                        _C9 = c3*(_t12*s2 - c2*r31) + s3*(_t12*c2 + r31*s2)
+                                        _S9 = c3*(_t13*s2 + c2*r32) + s3*(_t13*c2 - r32*s2)
+                                        _n9 = _sqrt(_C9*_C9 + _S9*_S9)
+                                        if (_n9 > 0.0):
+                                            if (s5 < 0.0):
+                                                c6 = -_C9/_n9
+                                                s6 = -_S9/_n9
+                                                _qa6 = _atan2(s6, c6)
+                                            else:
+                                                c6 = _C9/_n9
+                                                s6 = _S9/_n9
+                                                _qa6 = _atan2(s6, c6)
+                                            _t10 = c1*r22 - r12*s1
+                                            _t11 = r11*s1 - c1*r21
+                                            _C10 = _t11*s6 - _t10*c6
+                                            _S10 = c5*(_t10*s6 + _t11*c6) + s5*(c1*r23 - r13*s1)
+                                            _n10 = _C10*_C10 + _S10*_S10
+                                            if (_n10 > 0.0):
+                                                _qa4 = _atan2(_S10, _C10)
+                                                _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc7, _sol, 58):
+                                                    _out += _sol + (58,)
+                                    if not (_q8 == 0.0):
+                                        _k8 = -1.0
+                                        s5 = -s5
+                                        _qa5 = -_qa5
                                         if (s5*s5 < 1e-14):
-                                            _lc6 = len(_out)
+                                            _lc9 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
                                                 _near = True
                                                 c6 = _cos(_v9)
@@ -437,40 +575,31 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc6, _sol, 58):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc9, _sol, 58):
                                                         _out += _sol + (58,)
-                                                if len(_out) - _lc6 >= 7:
+                                                if len(_out) - _lc9 >= 7:
                                                     break
                                         else:
-                                            if (s5*s5 < 1e-10):
-                                                _near = True
-                                            _t12 = -c1*r11 - r21*s1
-                                            _t13 = c1*r12 + r22*s1
-                                            _C9 = c3*(_t12*s2 - c2*r31) + s3*(_t12*c2 + r31*s2)
-                                            _S9 = c3*(_t13*s2 + c2*r32) + s3*(_t13*c2 - r32*s2)
-                                            _n9 = _sqrt(_C9*_C9 + _S9*_S9)
                                             if (_n9 > 0.0):
-                                                if (s5 < 0.0):
-                                                    c6 = -_C9/_n9
-                                                    s6 = -_S9/_n9
-                                                    _qa6 = _atan2(s6, c6)
+                                                c6 = -c6
+                                                s6 = -s6
+                                                if (_qa6 > 0.0):
+                                                    _qa6 = _qa6 - 3.141592653589793
                                                 else:
-                                                    c6 = _C9/_n9
-                                                    s6 = _S9/_n9
-                                                    _qa6 = _atan2(s6, c6)
-                                                _t10 = c1*r22 - r12*s1
-                                                _t11 = r11*s1 - c1*r21
-                                                _C10 = _t11*s6 - _t10*c6
-                                                _S10 = c5*(_t10*s6 + _t11*c6) + s5*(c1*r23 - r13*s1)
-                                                _n10 = _C10*_C10 + _S10*_S10
+                                                    _qa6 = _qa6 + 3.141592653589793
+                                                _C10 = -_C10
+                                                _S10 = -_S10
                                                 if (_n10 > 0.0):
-                                                    _qa4 = _atan2(_S10, _C10)
+                                                    if (_qa4 > 0.0):
+                                                        _qa4 = _qa4 - 3.141592653589793
+                                                    else:
+                                                        _qa4 = _qa4 + 3.141592653589793
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc5, _sol, 58):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc7, _sol, 58):
                                                         _out += _sol + (58,)
-                                if len(_out) - _lc5 >= 14:
+                                if len(_out) - _lc7 >= 14:
                                     break
                         else:
                             if (_m3 < 1e-10):
@@ -494,13 +623,54 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q4 = _sqrt(_d4)
                                     else:
                                         _q4 = _sqrt(_d4)
-                                    for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):
-                                        c5 = -_e4
-                                        s5 = -_k4*_q4
-                                        _qa5 = _atan2(s5, c5)
-                                        _h7 = _h8*s5
+                                    _k4 = 1.0
+                                    c5 = -_e4
+                                    s5 = -_k4*_q4
+                                    _qa5 = _atan2(s5, c5)
+                                    _h7 = _h8*s5
+                                    if (s5*s5 < 1e-14):
+                                        _lc10 = len(_out)
+                                        for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
+                                            _near = True
+                                            c6 = _cos(_v5)
+                                            s6 = _sin(_v5)
+                                            _qa6 = _atan2(s6, c6)
+                                            _C7 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6)
+                                            _S7 = c5*(c1*(r22*s6 - c6*r21) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1)
+                                            _n7 = _C7*_C7 + _S7*_S7
+                                            if (_n7 > 0.0):
+                                                _qa4 = _atan2(_S7, _C7)
+                                                _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc10, _sol, 40):
+                                                    _out += _sol + (40,)
+                                            if len(_out) - _lc10 >= 7:
+                                                break
+                                    else:
+                                        if (s5*s5 < 1e-10):
+                                            _near = True
+                                        if (_n5 > 0.0):
+                                            if (s5 < 0.0):
+                                                c6 = -_C5/_n5
+                                                s6 = -_S5/_n5
+                                                _qa6 = _atan2(s6, c6)
+                                            else:
+                                                c6 = _C5/_n5
+                                                s6 = _S5/_n5
+                                                _qa6 = _atan2(s6, c6)
+                                            _C6 = _t2*s6 - _t1*c6
+                                            _S6 = _h7 + c5*(_t1*s6 + _t2*c6)
+                                            _n6 = _C6*_C6 + _S6*_S6
+                                            if (_n6 > 0.0):
+                                                _qa4 = _atan2(_S6, _C6)
+                                                _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
+                                    if not (_q4 == 0.0):
+                                        _k4 = -1.0
+                                        s5 = -s5
+                                        _qa5 = -_qa5
                                         if (s5*s5 < 1e-14):
-                                            _lc7 = len(_out)
+                                            _lc11 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -3.05432619099, 3.05432619099,):
                                                 _near = True
                                                 c6 = _cos(_v5)
@@ -514,27 +684,21 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc7, _sol, 40):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc11, _sol, 40):
                                                         _out += _sol + (40,)
-                                                if len(_out) - _lc7 >= 7:
+                                                if len(_out) - _lc11 >= 7:
                                                     break
                                         else:
-                                            if (s5*s5 < 1e-10):
-                                                _near = True
                                             if (_n5 > 0.0):
-                                                if (s5 < 0.0):
-                                                    c6 = -_C5/_n5
-                                                    s6 = -_S5/_n5
-                                                    _qa6 = _atan2(s6, c6)
+                                                if (_qa6 > 0.0):
+                                                    _qa6 = _qa6 - 3.141592653589793
                                                 else:
-                                                    c6 = _C5/_n5
-                                                    s6 = _S5/_n5
-                                                    _qa6 = _atan2(s6, c6)
-                                                _C6 = _t2*s6 - _t1*c6
-                                                _S6 = _h7 + c5*(_t1*s6 + _t2*c6)
-                                                _n6 = _C6*_C6 + _S6*_S6
+                                                    _qa6 = _qa6 + 3.141592653589793
                                                 if (_n6 > 0.0):
-                                                    _qa4 = _atan2(_S6, _C6)
+                                                    if (_qa4 > 0.0):
+                                                        _qa4 = _qa4 - 3.141592653589793
+                                                    else:
+                                                        _qa4 = _qa4 + 3.141592653589793
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

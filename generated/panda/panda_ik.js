@@ -346,15 +346,15 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     let _d18, _q18, _k18, c2, s2, _qa2, _lc3, _v19, c3, s3, _qa3, _t100, _t101, _t102, _t103, _t104;
     let _t105, _t106, _t107, _t108, _t109, _t110, _t111, _t112, _t113, _t114, _t115, _C21, _S21, _n21;
     let c1, s1, _qa1, _sol, _t96, _t97, _t98, _t99, _C19, _S19, _n19, _t87, _t88, _t89, _t90, _t91, _t92;
-    let _t93, _t94, _t95, _C20, _S20, _n20, _t80, _t81, _t82, _t83, _t84, _t85, _C13, _S13, _n13, _t56;
-    let _e14, _r14, _d14, _q14, _k14, _lc4, _v15, _t68, _t69, _t70, _t71, _t72, _t73, _t74, _t75, _t76;
-    let _t77, _t78, _t79, _C17, _S17, _n17, _t65, _t66, _t67, _C15, _S15, _n15, _t57, _t58, _t59, _t60;
-    let _t61, _t62, _t63, _t64, _C16, _S16, _n16, _d3, _q3, _k3, _t53, _m4, _C4, _S4, _h9, _lc5, _v4;
-    let _t35, _e9, _r9, _d9, _q9, _k9, _lc6, _v10, _t45, _t46, _t47, _t48, _t49, _t50, _t51, _t52, _C12;
-    let _S12, _n12, _t42, _t43, _t44, _C10, _S10, _n10, _t36, _t37, _t38, _t39, _t40, _t41, _C11, _S11;
-    let _n11, _n4, _e5, _d5, _t16, _C6, _S6, _n6, _t10, _t13, _h10, _h11, _h12, _h13, _q5, _k5, _lc7;
-    let _v6, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _C8, _S8, _n8, _C7;
-    let _S7, _n7;
+    let _t93, _t94, _t95, _C20, _S20, _n20, _lc4, _t80, _t81, _t82, _t83, _t84, _t85, _C13, _S13, _n13;
+    let _t56, _e14, _r14, _d14, _q14, _k14, _lc5, _v15, _t68, _t69, _t70, _t71, _t72, _t73, _t74, _t75;
+    let _t76, _t77, _t78, _t79, _C17, _S17, _n17, _t65, _t66, _t67, _C15, _S15, _n15, _t57, _t58, _t59;
+    let _t60, _t61, _t62, _t63, _t64, _C16, _S16, _n16, _lc6, _d3, _q3, _k3, _t53, _m4, _C4, _S4, _h9;
+    let _lc7, _v4, _t35, _e9, _r9, _d9, _q9, _k9, _lc8, _v10, _t45, _t46, _t47, _t48, _t49, _t50, _t51;
+    let _t52, _C12, _S12, _n12, _t42, _t43, _t44, _C10, _S10, _n10, _t36, _t37, _t38, _t39, _t40, _t41;
+    let _C11, _S11, _n11, _lc9, _n4, _e5, _d5, _t16, _C6, _S6, _n6, _t10, _t13, _h10, _h11, _h12, _h13;
+    let _q5, _k5, _lc10, _v6, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28;
+    let _C8, _S8, _n8, _C7, _S7, _n7, _lc11;
     _t0 = (0.007744)*r12*r12;
     _t1 = (0.007744)*r22*r22;
     _t2 = (0.007744)*r32*r32;
@@ -445,12 +445,93 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q18 = Math.sqrt(_d18);
                                     }
-                                    for (_k18 of ((_q18 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c2 = _e18;
-                                        s2 = _k18*_q18;
-                                        _qa2 = Math.atan2(s2, c2);
+                                    _k18 = 1.0;
+                                    c2 = _e18;
+                                    s2 = _k18*_q18;
+                                    _qa2 = Math.atan2(s2, c2);
+                                    if ((s2*s2 < 1e-14)) {
+                                        _lc3 = _out.length;
+                                        for (_v19 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
+                                            _near = true;
+                                            c3 = Math.cos(_v19);
+                                            s3 = Math.sin(_v19);
+                                            _qa3 = Math.atan2(s3, c3);
+                                            _t100 = r23*s6;
+                                            _t101 = c3*s5;
+                                            _t102 = c5*r22;
+                                            _t103 = c3*c7;
+                                            _t104 = c5*r21;
+                                            _t105 = r22*s5;
+                                            _t106 = c3*s7;
+                                            _t107 = s3*s4;
+                                            _t108 = c5*s3;
+                                            _t109 = c7*s3;
+                                            _t110 = s3*s7;
+                                            _t111 = r13*s6;
+                                            _t112 = c5*r11;
+                                            _t113 = r12*s5;
+                                            _t114 = c5*r12;
+                                            _t115 = r11*s5;
+                                            _C21 = _t100*_t101 + _t103*(-_t102 + c6*r21*s5) + _t106*(-_t104 - _t105*c6) + _t107*(c6*r23 + s6*(-c7*r21 + r22*s7)) + c4*(_t100*_t108 + _t109*(_t104*c6 + _t105) + _t110*(-_t102*c6 + r21*s5));
+                                            _S21 = -_t101*_t111 + _t103*(_t114 - _t115*c6) + _t106*(_t112 + _t113*c6) + _t107*(-c6*r13 + s6*(c7*r11 - r12*s7)) + c4*(-_t108*_t111 + _t109*(-_t112*c6 - _t113) + _t110*(_t114*c6 - _t115));
+                                            _n21 = _C21*_C21 + _S21*_S21;
+                                            if ((_n21 > 0)) {
+                                                c1 = _C21;
+                                                s1 = _S21;
+                                                _qa1 = Math.atan2(s1, c1);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc3, _sol, 55)) _push(_out, _sol, 55);
+                                            }
+                                            if (_out.length - _lc3 >= 8) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s2*s2 < 1e-10)) _near = true;
+                                        _t96 = r33*s6;
+                                        _t97 = c5*r32;
+                                        _t98 = r32*s5;
+                                        _t99 = c5*r31;
+                                        _C19 = c4*(-_t96*c5 + c7*(-_t98 - _t99*c6) + s7*(_t97*c6 - r31*s5)) + s4*(-c6*r33 + s6*(c7*r31 - r32*s7));
+                                        _S19 = _t96*s5 + c7*(-_t97 + c6*r31*s5) + s7*(-_t98*c6 - _t99);
+                                        _n19 = Math.sqrt(_C19*_C19 + _S19*_S19);
+                                        if ((_n19 > 0)) {
+                                            if ((s2 < 0)) {
+                                                c3 = -_C19/_n19;
+                                                s3 = -_S19/_n19;
+                                                _qa3 = Math.atan2(s3, c3);
+                                            } else {
+                                                c3 = _C19/_n19;
+                                                s3 = _S19/_n19;
+                                                _qa3 = Math.atan2(s3, c3);
+                                            }
+                                            _t87 = r23*s6;
+                                            _t88 = c5*r22;
+                                            _t89 = c5*r21;
+                                            _t90 = r22*s5;
+                                            _t91 = r13*s6;
+                                            _t92 = c5*r11;
+                                            _t93 = r12*s5;
+                                            _t94 = c5*r12;
+                                            _t95 = r11*s5;
+                                            _C20 = c3*(_t87*s5 + c7*(-_t88 + c6*r21*s5) + s7*(-_t89 - _t90*c6)) + s3*(c4*(_t87*c5 + c7*(_t89*c6 + _t90) + s7*(-_t88*c6 + r21*s5)) + s4*(c6*r23 + s6*(-c7*r21 + r22*s7)));
+                                            _S20 = c3*(-_t91*s5 + c7*(_t94 - _t95*c6) + s7*(_t92 + _t93*c6)) + s3*(c4*(-_t91*c5 + c7*(-_t92*c6 - _t93) + s7*(_t94*c6 - _t95)) + s4*(-c6*r13 + s6*(c7*r11 - r12*s7)));
+                                            _n20 = _C20*_C20 + _S20*_S20;
+                                            if ((_n20 > 0)) {
+                                                c1 = _C20;
+                                                s1 = _S20;
+                                                _qa1 = Math.atan2(s1, c1);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc2, _sol, 55)) _push(_out, _sol, 55);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q18 === 0))) {
+                                        _k18 = -1.0;
+                                        s2 = -s2;
+                                        _qa2 = -_qa2;
                                         if ((s2*s2 < 1e-14)) {
-                                            _lc3 = _out.length;
+                                            _lc4 = _out.length;
                                             for (_v19 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
                                                 _near = true;
                                                 c3 = Math.cos(_v19);
@@ -481,45 +562,29 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa1 = Math.atan2(s1, c1);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc3, _sol, 55)) _push(_out, _sol, 55);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc4, _sol, 55)) _push(_out, _sol, 55);
                                                 }
-                                                if (_out.length - _lc3 >= 8) break;  // every branch found
+                                                if (_out.length - _lc4 >= 8) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s2*s2 < 1e-10)) _near = true;
-                                            _t96 = r33*s6;
-                                            _t97 = c5*r32;
-                                            _t98 = r32*s5;
-                                            _t99 = c5*r31;
-                                            _C19 = c4*(-_t96*c5 + c7*(-_t98 - _t99*c6) + s7*(_t97*c6 - r31*s5)) + s4*(-c6*r33 + s6*(c7*r31 - r32*s7));
-                                            _S19 = _t96*s5 + c7*(-_t97 + c6*r31*s5) + s7*(-_t98*c6 - _t99);
-                                            _n19 = Math.sqrt(_C19*_C19 + _S19*_S19);
                                             if ((_n19 > 0)) {
-                                                if ((s2 < 0)) {
-                                                    c3 = -_C19/_n19;
-                                                    s3 = -_S19/_n19;
-                                                    _qa3 = Math.atan2(s3, c3);
+                                                c3 = -c3;
+                                                s3 = -s3;
+                                                if ((_qa3 > 0)) {
+                                                    _qa3 = _qa3 - 3.141592653589793;
                                                 } else {
-                                                    c3 = _C19/_n19;
-                                                    s3 = _S19/_n19;
-                                                    _qa3 = Math.atan2(s3, c3);
+                                                    _qa3 = _qa3 + 3.141592653589793;
                                                 }
-                                                _t87 = r23*s6;
-                                                _t88 = c5*r22;
-                                                _t89 = c5*r21;
-                                                _t90 = r22*s5;
-                                                _t91 = r13*s6;
-                                                _t92 = c5*r11;
-                                                _t93 = r12*s5;
-                                                _t94 = c5*r12;
-                                                _t95 = r11*s5;
-                                                _C20 = c3*(_t87*s5 + c7*(-_t88 + c6*r21*s5) + s7*(-_t89 - _t90*c6)) + s3*(c4*(_t87*c5 + c7*(_t89*c6 + _t90) + s7*(-_t88*c6 + r21*s5)) + s4*(c6*r23 + s6*(-c7*r21 + r22*s7)));
-                                                _S20 = c3*(-_t91*s5 + c7*(_t94 - _t95*c6) + s7*(_t92 + _t93*c6)) + s3*(c4*(-_t91*c5 + c7*(-_t92*c6 - _t93) + s7*(_t94*c6 - _t95)) + s4*(-c6*r13 + s6*(c7*r11 - r12*s7)));
-                                                _n20 = _C20*_C20 + _S20*_S20;
+                                                _C20 = -_C20;
+                                                _S20 = -_S20;
                                                 if ((_n20 > 0)) {
-                                                    c1 = _C20;
-                                                    s1 = _S20;
-                                                    _qa1 = Math.atan2(s1, c1);
+                                                    c1 = -c1;
+                                                    s1 = -s1;
+                                                    if ((_qa1 > 0)) {
+                                                        _qa1 = _qa1 - 3.141592653589793;
+                                                    } else {
+                                                        _qa1 = _qa1 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc2, _sol, 55)) _push(_out, _sol, 55);
@@ -556,12 +621,87 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q14 = Math.sqrt(_d14);
                                     }
-                                    for (_k14 of ((_q14 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c2 = _e14;
-                                        s2 = _k14*_q14;
-                                        _qa2 = Math.atan2(s2, c2);
+                                    _k14 = 1.0;
+                                    c2 = _e14;
+                                    s2 = _k14*_q14;
+                                    _qa2 = Math.atan2(s2, c2);
+                                    if ((s2*s2 < 1e-14)) {
+                                        _lc5 = _out.length;
+                                        for (_v15 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
+                                            _near = true;
+                                            c3 = Math.cos(_v15);
+                                            s3 = Math.sin(_v15);
+                                            _qa3 = Math.atan2(s3, c3);
+                                            _t68 = c7*r22 + r21*s7;
+                                            _t69 = c4*s3;
+                                            _t70 = _t69*s5;
+                                            _t71 = c3*c5;
+                                            _t72 = c3*s5;
+                                            _t73 = _t69*c5;
+                                            _t74 = _t72 + _t73;
+                                            _t75 = c7*r21 - r22*s7;
+                                            _t76 = s3*s4;
+                                            _t77 = c7*r12 + r11*s7;
+                                            _t78 = c7*r11 - r12*s7;
+                                            _t79 = -_t78;
+                                            _C17 = _t68*_t70 - _t68*_t71 + c6*(_t72*_t75 + _t73*_t75 + _t76*r23) + s6*(_t74*r23 - _t75*_t76);
+                                            _S17 = -_t70*_t77 + _t71*_t77 + c6*(_t72*_t79 + _t73*_t79 - _t76*r13) + s6*(-_t74*r13 + _t76*_t78);
+                                            _n17 = _C17*_C17 + _S17*_S17;
+                                            if ((_n17 > 0)) {
+                                                c1 = _C17;
+                                                s1 = _S17;
+                                                _qa1 = Math.atan2(s1, c1);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc5, _sol, 55)) _push(_out, _sol, 55);
+                                            }
+                                            if (_out.length - _lc5 >= 8) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s2*s2 < 1e-10)) _near = true;
+                                        _t65 = c7*r31 - r32*s7;
+                                        _t66 = r33*s6;
+                                        _t67 = -c7*r32 - r31*s7;
+                                        _C15 = c4*(-_t65*c5*c6 - _t66*c5 + _t67*s5) + s4*(_t65*s6 - c6*r33);
+                                        _S15 = _t65*c6*s5 + _t66*s5 + _t67*c5;
+                                        _n15 = Math.sqrt(_C15*_C15 + _S15*_S15);
+                                        if ((_n15 > 0)) {
+                                            if ((s2 < 0)) {
+                                                c3 = -_C15/_n15;
+                                                s3 = -_S15/_n15;
+                                                _qa3 = Math.atan2(s3, c3);
+                                            } else {
+                                                c3 = _C15/_n15;
+                                                s3 = _S15/_n15;
+                                                _qa3 = Math.atan2(s3, c3);
+                                            }
+                                            _t57 = r23*s6;
+                                            _t58 = c7*r22 + r21*s7;
+                                            _t59 = c7*r21 - r22*s7;
+                                            _t60 = _t59*c6;
+                                            _t61 = r13*s6;
+                                            _t62 = c7*r12 + r11*s7;
+                                            _t63 = c7*r11 - r12*s7;
+                                            _t64 = -_t63*c6;
+                                            _C16 = c3*(_t57*s5 - _t58*c5 + _t60*s5) + s3*(c4*(_t57*c5 + _t58*s5 + _t60*c5) + s4*(-_t59*s6 + c6*r23));
+                                            _S16 = c3*(-_t61*s5 + _t62*c5 + _t64*s5) + s3*(c4*(-_t61*c5 - _t62*s5 + _t64*c5) + s4*(_t63*s6 - c6*r13));
+                                            _n16 = _C16*_C16 + _S16*_S16;
+                                            if ((_n16 > 0)) {
+                                                c1 = _C16;
+                                                s1 = _S16;
+                                                _qa1 = Math.atan2(s1, c1);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 55)) _push(_out, _sol, 55);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q14 === 0))) {
+                                        _k14 = -1.0;
+                                        s2 = -s2;
+                                        _qa2 = -_qa2;
                                         if ((s2*s2 < 1e-14)) {
-                                            _lc4 = _out.length;
+                                            _lc6 = _out.length;
                                             for (_v15 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
                                                 _near = true;
                                                 c3 = Math.cos(_v15);
@@ -588,43 +728,29 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa1 = Math.atan2(s1, c1);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc4, _sol, 55)) _push(_out, _sol, 55);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc6, _sol, 55)) _push(_out, _sol, 55);
                                                 }
-                                                if (_out.length - _lc4 >= 8) break;  // every branch found
+                                                if (_out.length - _lc6 >= 8) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s2*s2 < 1e-10)) _near = true;
-                                            _t65 = c7*r31 - r32*s7;
-                                            _t66 = r33*s6;
-                                            _t67 = -c7*r32 - r31*s7;
-                                            _C15 = c4*(-_t65*c5*c6 - _t66*c5 + _t67*s5) + s4*(_t65*s6 - c6*r33);
-                                            _S15 = _t65*c6*s5 + _t66*s5 + _t67*c5;
-                                            _n15 = Math.sqrt(_C15*_C15 + _S15*_S15);
                                             if ((_n15 > 0)) {
-                                                if ((s2 < 0)) {
-                                                    c3 = -_C15/_n15;
-                                                    s3 = -_S15/_n15;
-                                                    _qa3 = Math.atan2(s3, c3);
+                                                c3 = -c3;
+                                                s3 = -s3;
+                                                if ((_qa3 > 0)) {
+                                                    _qa3 = _qa3 - 3.141592653589793;
                                                 } else {
-                                                    c3 = _C15/_n15;
-                                                    s3 = _S15/_n15;
-                                                    _qa3 = Math.atan2(s3, c3);
+                                                    _qa3 = _qa3 + 3.141592653589793;
                                                 }
-                                                _t57 = r23*s6;
-                                                _t58 = c7*r22 + r21*s7;
-                                                _t59 = c7*r21 - r22*s7;
-                                                _t60 = _t59*c6;
-                                                _t61 = r13*s6;
-                                                _t62 = c7*r12 + r11*s7;
-                                                _t63 = c7*r11 - r12*s7;
-                                                _t64 = -_t63*c6;
-                                                _C16 = c3*(_t57*s5 - _t58*c5 + _t60*s5) + s3*(c4*(_t57*c5 + _t58*s5 + _t60*c5) + s4*(-_t59*s6 + c6*r23));
-                                                _S16 = c3*(-_t61*s5 + _t62*c5 + _t64*s5) + s3*(c4*(-_t61*c5 - _t62*s5 + _t64*c5) + s4*(_t63*s6 - c6*r13));
-                                                _n16 = _C16*_C16 + _S16*_S16;
+                                                _C16 = -_C16;
+                                                _S16 = -_S16;
                                                 if ((_n16 > 0)) {
-                                                    c1 = _C16;
-                                                    s1 = _S16;
-                                                    _qa1 = Math.atan2(s1, c1);
+                                                    c1 = -c1;
+                                                    s1 = -s1;
+                                                    if ((_qa1 > 0)) {
+                                                        _qa1 = _qa1 - 3.141592653589793;
+                                                    } else {
+                                                        _qa1 = _qa1 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 55)) _push(_out, _sol, 55);
@@ -658,7 +784,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         _S4 = _t29*_t34 + (-1)*_t32*_t33*c5;
                         _h9 = _h14*s5;
                         if ((_m4 < 1e-14)) {
-                            _lc5 = _out.length;
+                            _lc7 = _out.length;
                             for (_v4 of [0.0, 1.570796326795, 3.14159265359, 0.785398163397, 2.356194490192, 0.261799387799, 0.523598775598, 1.047197551197, 1.308996938996, 1.832595714594, 2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, 0.925, 2.81]) {
                                 _near = true;
                                 c6 = Math.cos(_v4);
@@ -675,12 +801,81 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q9 = Math.sqrt(_d9);
                                     }
-                                    for (_k9 of ((_q9 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c2 = _e9;
-                                        s2 = _k9*_q9;
-                                        _qa2 = Math.atan2(s2, c2);
+                                    _k9 = 1.0;
+                                    c2 = _e9;
+                                    s2 = _k9*_q9;
+                                    _qa2 = Math.atan2(s2, c2);
+                                    if ((s2*s2 < 1e-14)) {
+                                        _lc8 = _out.length;
+                                        for (_v10 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
+                                            _near = true;
+                                            c3 = Math.cos(_v10);
+                                            s3 = Math.sin(_v10);
+                                            _qa3 = Math.atan2(s3, c3);
+                                            _t45 = c7*r21 - r22*s7;
+                                            _t46 = s3*s4;
+                                            _t47 = c7*r22 + r21*s7;
+                                            _t48 = c4*s3;
+                                            _t49 = _t45*c6 + r23*s6;
+                                            _t50 = c7*r11 - r12*s7;
+                                            _t51 = c7*r12 + r11*s7;
+                                            _t52 = -_t50*c6 - r13*s6;
+                                            _C12 = _t46*(-_t45*s6 + c6*r23) + c5*(-_t47*c3 + _t48*_t49) + s5*(_t47*_t48 + _t49*c3);
+                                            _S12 = _t46*(_t50*s6 - c6*r13) + c5*(_t48*_t52 + _t51*c3) + s5*(-_t48*_t51 + _t52*c3);
+                                            _n12 = _C12*_C12 + _S12*_S12;
+                                            if ((_n12 > 0)) {
+                                                c1 = _C12;
+                                                s1 = _S12;
+                                                _qa1 = Math.atan2(s1, c1);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc8, _sol, 39)) _push(_out, _sol, 39);
+                                            }
+                                            if (_out.length - _lc8 >= 8) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s2*s2 < 1e-10)) _near = true;
+                                        _t42 = c7*r31 - r32*s7;
+                                        _t43 = -c7*r32 - r31*s7;
+                                        _t44 = r33*s6;
+                                        _C10 = c4*(_t43*s5 + c5*(-_t42*c6 - _t44)) + s4*(_t42*s6 - c6*r33);
+                                        _S10 = _t43*c5 + s5*(_t42*c6 + _t44);
+                                        _n10 = Math.sqrt(_C10*_C10 + _S10*_S10);
+                                        if ((_n10 > 0)) {
+                                            if ((s2 < 0)) {
+                                                c3 = -_C10/_n10;
+                                                s3 = -_S10/_n10;
+                                                _qa3 = Math.atan2(s3, c3);
+                                            } else {
+                                                c3 = _C10/_n10;
+                                                s3 = _S10/_n10;
+                                                _qa3 = Math.atan2(s3, c3);
+                                            }
+                                            _t36 = c7*r22 + r21*s7;
+                                            _t37 = c7*r21 - r22*s7;
+                                            _t38 = _t37*c6 + r23*s6;
+                                            _t39 = c7*r12 + r11*s7;
+                                            _t40 = c7*r11 - r12*s7;
+                                            _t41 = -_t40*c6 - r13*s6;
+                                            _C11 = c3*(-_t36*c5 + _t38*s5) + s3*(c4*(_t36*s5 + _t38*c5) + s4*(-_t37*s6 + c6*r23));
+                                            _S11 = c3*(_t39*c5 + _t41*s5) + s3*(c4*(-_t39*s5 + _t41*c5) + s4*(_t40*s6 - c6*r13));
+                                            _n11 = _C11*_C11 + _S11*_S11;
+                                            if ((_n11 > 0)) {
+                                                c1 = _C11;
+                                                s1 = _S11;
+                                                _qa1 = Math.atan2(s1, c1);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc7, _sol, 39)) _push(_out, _sol, 39);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q9 === 0))) {
+                                        _k9 = -1.0;
+                                        s2 = -s2;
+                                        _qa2 = -_qa2;
                                         if ((s2*s2 < 1e-14)) {
-                                            _lc6 = _out.length;
+                                            _lc9 = _out.length;
                                             for (_v10 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
                                                 _near = true;
                                                 c3 = Math.cos(_v10);
@@ -703,50 +898,38 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa1 = Math.atan2(s1, c1);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc6, _sol, 39)) _push(_out, _sol, 39);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc9, _sol, 39)) _push(_out, _sol, 39);
                                                 }
-                                                if (_out.length - _lc6 >= 8) break;  // every branch found
+                                                if (_out.length - _lc9 >= 8) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s2*s2 < 1e-10)) _near = true;
-                                            _t42 = c7*r31 - r32*s7;
-                                            _t43 = -c7*r32 - r31*s7;
-                                            _t44 = r33*s6;
-                                            _C10 = c4*(_t43*s5 + c5*(-_t42*c6 - _t44)) + s4*(_t42*s6 - c6*r33);
-                                            _S10 = _t43*c5 + s5*(_t42*c6 + _t44);
-                                            _n10 = Math.sqrt(_C10*_C10 + _S10*_S10);
                                             if ((_n10 > 0)) {
-                                                if ((s2 < 0)) {
-                                                    c3 = -_C10/_n10;
-                                                    s3 = -_S10/_n10;
-                                                    _qa3 = Math.atan2(s3, c3);
+                                                c3 = -c3;
+                                                s3 = -s3;
+                                                if ((_qa3 > 0)) {
+                                                    _qa3 = _qa3 - 3.141592653589793;
                                                 } else {
-                                                    c3 = _C10/_n10;
-                                                    s3 = _S10/_n10;
-                                                    _qa3 = Math.atan2(s3, c3);
+                                                    _qa3 = _qa3 + 3.141592653589793;
                                                 }
-                                                _t36 = c7*r22 + r21*s7;
-                                                _t37 = c7*r21 - r22*s7;
-                                                _t38 = _t37*c6 + r23*s6;
-                                                _t39 = c7*r12 + r11*s7;
-                                                _t40 = c7*r11 - r12*s7;
-                                                _t41 = -_t40*c6 - r13*s6;
-                                                _C11 = c3*(-_t36*c5 + _t38*s5) + s3*(c4*(_t36*s5 + _t38*c5) + s4*(-_t37*s6 + c6*r23));
-                                                _S11 = c3*(_t39*c5 + _t41*s5) + s3*(c4*(-_t39*s5 + _t41*c5) + s4*(_t40*s6 - c6*r13));
-                                                _n11 = _C11*_C11 + _S11*_S11;
+                                                _C11 = -_C11;
+                                                _S11 = -_S11;
                                                 if ((_n11 > 0)) {
-                                                    c1 = _C11;
-                                                    s1 = _S11;
-                                                    _qa1 = Math.atan2(s1, c1);
+                                                    c1 = -c1;
+                                                    s1 = -s1;
+                                                    if ((_qa1 > 0)) {
+                                                        _qa1 = _qa1 - 3.141592653589793;
+                                                    } else {
+                                                        _qa1 = _qa1 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc5, _sol, 39)) _push(_out, _sol, 39);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc7, _sol, 39)) _push(_out, _sol, 39);
                                                 }
                                             }
                                         }
                                     }
                                 }
-                                if (_out.length - _lc5 >= 16) break;  // every branch found
+                                if (_out.length - _lc7 >= 16) break;  // every branch found
                             }
                         } else {
                             if ((_m4 < 1e-10)) _near = true;
@@ -774,12 +957,73 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q5 = Math.sqrt(_d5);
                                     }
-                                    for (_k5 of ((_q5 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c2 = _e5;
-                                        s2 = _k5*_q5;
-                                        _qa2 = Math.atan2(s2, c2);
+                                    _k5 = 1.0;
+                                    c2 = _e5;
+                                    s2 = _k5*_q5;
+                                    _qa2 = Math.atan2(s2, c2);
+                                    if ((s2*s2 < 1e-14)) {
+                                        _lc10 = _out.length;
+                                        for (_v6 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
+                                            _near = true;
+                                            c3 = Math.cos(_v6);
+                                            s3 = Math.sin(_v6);
+                                            _qa3 = Math.atan2(s3, c3);
+                                            _t17 = c7*r22 + r21*s7;
+                                            _t18 = c4*s3;
+                                            _t19 = _t18*s5;
+                                            _t20 = c3*c5;
+                                            _t21 = c3*s5;
+                                            _t22 = _t18*c5;
+                                            _t23 = _t21 + _t22;
+                                            _t24 = c7*r21 - r22*s7;
+                                            _t25 = s3*s4;
+                                            _t26 = c7*r12 + r11*s7;
+                                            _t27 = c7*r11 - r12*s7;
+                                            _t28 = -_t27;
+                                            _C8 = _t17*_t19 - _t17*_t20 + c6*(_t21*_t24 + _t22*_t24 + _t25*r23) + s6*(_t23*r23 - _t24*_t25);
+                                            _S8 = -_t19*_t26 + _t20*_t26 + c6*(_t21*_t28 + _t22*_t28 - _t25*r13) + s6*(-_t23*r13 + _t25*_t27);
+                                            _n8 = _C8*_C8 + _S8*_S8;
+                                            if ((_n8 > 0)) {
+                                                c1 = _C8;
+                                                s1 = _S8;
+                                                _qa1 = Math.atan2(s1, c1);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc10, _sol, 5)) _push(_out, _sol, 5);
+                                            }
+                                            if (_out.length - _lc10 >= 8) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s2*s2 < 1e-10)) _near = true;
+                                        if ((_n6 > 0)) {
+                                            if ((s2 < 0)) {
+                                                c3 = -_C6/_n6;
+                                                s3 = -_S6/_n6;
+                                                _qa3 = Math.atan2(s3, c3);
+                                            } else {
+                                                c3 = _C6/_n6;
+                                                s3 = _S6/_n6;
+                                                _qa3 = Math.atan2(s3, c3);
+                                            }
+                                            _C7 = _h10*c3 + _h11*s3;
+                                            _S7 = _h12*c3 + _h13*s3;
+                                            _n7 = _C7*_C7 + _S7*_S7;
+                                            if ((_n7 > 0)) {
+                                                c1 = _C7;
+                                                s1 = _S7;
+                                                _qa1 = Math.atan2(s1, c1);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 0);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q5 === 0))) {
+                                        _k5 = -1.0;
+                                        s2 = -s2;
+                                        _qa2 = -_qa2;
                                         if ((s2*s2 < 1e-14)) {
-                                            _lc7 = _out.length;
+                                            _lc11 = _out.length;
                                             for (_v6 of [0.0, 1.570796326795, -1.570796326795, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -1.44865, 1.44865]) {
                                                 _near = true;
                                                 c3 = Math.cos(_v6);
@@ -806,29 +1050,23 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa1 = Math.atan2(s1, c1);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc7, _sol, 5)) _push(_out, _sol, 5);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc11, _sol, 5)) _push(_out, _sol, 5);
                                                 }
-                                                if (_out.length - _lc7 >= 8) break;  // every branch found
+                                                if (_out.length - _lc11 >= 8) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s2*s2 < 1e-10)) _near = true;
                                             if ((_n6 > 0)) {
-                                                if ((s2 < 0)) {
-                                                    c3 = -_C6/_n6;
-                                                    s3 = -_S6/_n6;
-                                                    _qa3 = Math.atan2(s3, c3);
+                                                if ((_qa3 > 0)) {
+                                                    _qa3 = _qa3 - 3.141592653589793;
                                                 } else {
-                                                    c3 = _C6/_n6;
-                                                    s3 = _S6/_n6;
-                                                    _qa3 = Math.atan2(s3, c3);
+                                                    _qa3 = _qa3 + 3.141592653589793;
                                                 }
-                                                _C7 = _h10*c3 + _h11*s3;
-                                                _S7 = _h12*c3 + _h13*s3;
-                                                _n7 = _C7*_C7 + _S7*_S7;
                                                 if ((_n7 > 0)) {
-                                                    c1 = _C7;
-                                                    s1 = _S7;
-                                                    _qa1 = Math.atan2(s1, c1);
+                                                    if ((_qa1 > 0)) {
+                                                        _qa1 = _qa1 - 3.141592653589793;
+                                                    } else {
+                                                        _qa1 = _qa1 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, _qa7];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI || _sol[6] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 0);

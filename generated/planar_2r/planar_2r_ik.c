@@ -796,8 +796,8 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
         const double px = _tgt[3];
         const double py = _tgt[7];
         double _e1 = 0.0, _a1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0;
-        double s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
-        double _t0 = 0.0, _t1 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0;
+        double s2 = 0.0, _qa2 = 0.0, _m2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t0 = 0.0;
+        double _t1 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = -a1*a1 - a2*a2 + px*px + py*py;
         _a1 = 2.0*a1*a2;
@@ -810,58 +810,98 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
             } else {
                 _q1 = sqrt(_d1);
             }
-            {
-                const int _ln1 = (_q1 == 0.0) ? 1 : 2;
-                int _li1;
-                for (_li1 = 0; _li1 < _ln1; ++_li1) {
-                    _k1 = _li1 == 0 ? 1.0 : -1.0;
-                    c2 = _a1*_e1/_r1;
-                    s2 = _a1*_k1*_q1/_r1;
-                    if (_li1 == 0) _qh1 = ikgen_atan2_(s2, c2);
-                    _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                    _m2 = a1*(a1 + 2.0*a2*c2) + a2*a2;
-                    if (_m2 < 1e-14) {
-                        {
-                            static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                            const int _ln2 = _cnt;
-                            int _li2;
-                            for (_li2 = 0; _li2 < 24; ++_li2) {
-                                _v2 = _lv2[_li2];
-                                _near = 1.0;
-                                c1 = cos(_v2);
-                                s1 = sin(_v2);
-                                _qa1 = ikgen_atan2_(s1, c1);
-                                if (_cnt < PLANAR_2R_IK_RAW_MAX_) {
-                                    double *_sol = _sols + PLANAR_2R_IK_N_JOINTS * _cnt;
-                                    _sol[0] = _qa1;
-                                    _sol[1] = _qa2;
-                                    if (planar_2r_ik_finite_(_sol) && (!_check || planar_2r_ik_residual_(_sol, _tgt, _params) <= PLANAR_2R_IK_CHECK_TOL_) && planar_2r_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 1u)) {
-                                        _masks[_cnt] = 1u;  /* free family: q1 */
-                                        ++_cnt;
-                                    }
-                                }
-                                if (_cnt - _ln2 >= 1) break;  /* every branch found */
+            _k1 = 1.0;
+            c2 = _a1*_e1/_r1;
+            s2 = _a1*_k1*_q1/_r1;
+            _qa2 = ikgen_atan2_(s2, c2);
+            _m2 = a1*(a1 + 2.0*a2*c2) + a2*a2;
+            if (_m2 < 1e-14) {
+                {
+                    static const double _lv1[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                    const int _ln1 = _cnt;
+                    int _li1;
+                    for (_li1 = 0; _li1 < 24; ++_li1) {
+                        _v2 = _lv1[_li1];
+                        _near = 1.0;
+                        c1 = cos(_v2);
+                        s1 = sin(_v2);
+                        _qa1 = ikgen_atan2_(s1, c1);
+                        if (_cnt < PLANAR_2R_IK_RAW_MAX_) {
+                            double *_sol = _sols + PLANAR_2R_IK_N_JOINTS * _cnt;
+                            _sol[0] = _qa1;
+                            _sol[1] = _qa2;
+                            if (planar_2r_ik_finite_(_sol) && (!_check || planar_2r_ik_residual_(_sol, _tgt, _params) <= PLANAR_2R_IK_CHECK_TOL_) && planar_2r_ik_novel_(_sols, _masks, _ln1, _cnt, _sol, 1u)) {
+                                _masks[_cnt] = 1u;  /* free family: q1 */
+                                ++_cnt;
                             }
                         }
-                    } else {
-                        if (_m2 < 1e-10) _near = 1.0;
-                        _t0 = a2*s2;
-                        _t1 = -a1 - a2*c2;
-                        _c_2 = _t0*py - _t1*px;
-                        _s_2 = -_t0*px - _t1*py;
-                        _n2 = _c_2*_c_2 + _s_2*_s_2;
-                        if (_n2 > 0.0) {
-                            c1 = _c_2;
-                            s1 = _s_2;
+                        if (_cnt - _ln1 >= 1) break;  /* every branch found */
+                    }
+                }
+            } else {
+                if (_m2 < 1e-10) _near = 1.0;
+                _t0 = a2*s2;
+                _t1 = -a1 - a2*c2;
+                _c_2 = _t0*py - _t1*px;
+                _s_2 = -_t0*px - _t1*py;
+                _n2 = _c_2*_c_2 + _s_2*_s_2;
+                if (_n2 > 0.0) {
+                    c1 = _c_2;
+                    s1 = _s_2;
+                    _qa1 = ikgen_atan2_(s1, c1);
+                    if (_cnt < PLANAR_2R_IK_RAW_MAX_) {
+                        double *_sol = _sols + PLANAR_2R_IK_N_JOINTS * _cnt;
+                        _sol[0] = _qa1;
+                        _sol[1] = _qa2;
+                        if (planar_2r_ik_finite_(_sol) && (!_check || planar_2r_ik_residual_(_sol, _tgt, _params) <= PLANAR_2R_IK_CHECK_TOL_)) {
+                            _masks[_cnt] = 0u;
+                            ++_cnt;
+                        }
+                    }
+                }
+            }
+            if (!(_q1 == 0.0)) {
+                _k1 = -1.0;
+                _qa2 = -_qa2;
+                if (_m2 < 1e-14) {
+                    {
+                        static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                        const int _ln2 = _cnt;
+                        int _li2;
+                        for (_li2 = 0; _li2 < 24; ++_li2) {
+                            _v2 = _lv2[_li2];
+                            _near = 1.0;
+                            c1 = cos(_v2);
+                            s1 = sin(_v2);
                             _qa1 = ikgen_atan2_(s1, c1);
                             if (_cnt < PLANAR_2R_IK_RAW_MAX_) {
                                 double *_sol = _sols + PLANAR_2R_IK_N_JOINTS * _cnt;
                                 _sol[0] = _qa1;
                                 _sol[1] = _qa2;
-                                if (planar_2r_ik_finite_(_sol) && (!_check || planar_2r_ik_residual_(_sol, _tgt, _params) <= PLANAR_2R_IK_CHECK_TOL_)) {
-                                    _masks[_cnt] = 0u;
+                                if (planar_2r_ik_finite_(_sol) && (!_check || planar_2r_ik_residual_(_sol, _tgt, _params) <= PLANAR_2R_IK_CHECK_TOL_) && planar_2r_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 1u)) {
+                                    _masks[_cnt] = 1u;  /* free family: q1 */
                                     ++_cnt;
                                 }
+                            }
+                            if (_cnt - _ln2 >= 1) break;  /* every branch found */
+                        }
+                    }
+                } else {
+                    _t0 = -_t0;
+                    _c_2 = _t0*py - _t1*px;
+                    _s_2 = -_t0*px - _t1*py;
+                    _n2 = _c_2*_c_2 + _s_2*_s_2;
+                    if (_n2 > 0.0) {
+                        c1 = _c_2;
+                        s1 = _s_2;
+                        _qa1 = ikgen_atan2_(s1, c1);
+                        if (_cnt < PLANAR_2R_IK_RAW_MAX_) {
+                            double *_sol = _sols + PLANAR_2R_IK_N_JOINTS * _cnt;
+                            _sol[0] = _qa1;
+                            _sol[1] = _qa2;
+                            if (planar_2r_ik_finite_(_sol) && (!_check || planar_2r_ik_residual_(_sol, _tgt, _params) <= PLANAR_2R_IK_CHECK_TOL_)) {
+                                _masks[_cnt] = 0u;
+                                ++_cnt;
                             }
                         }
                     }
@@ -1163,8 +1203,8 @@ static void planar_2r_ik_simd_kernel_(const double *_tg, const double *_params, 
         const double px = _tg[3 * PLANAR_2R_IK_SIMD_LANES_ + _l];
         const double py = _tg[7 * PLANAR_2R_IK_SIMD_LANES_ + _l];
         double _e1 = 0.0, _a1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0, s2 = 0.0;
-        double _qa2 = 0.0, _qh1 = 0.0, _m2 = 0.0, _t0 = 0.0, _t1 = 0.0, _c_2 = 0.0, _s_2 = 0.0;
-        double _n2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
+        double _qa2 = 0.0, _m2 = 0.0, _t0 = 0.0, _t1 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, c1 = 0.0;
+        double s1 = 0.0, _qa1 = 0.0;
         _e1 = -a1*a1 - a2*a2 + px*px + py*py;
         _a1 = 2.0*a1*a2;
         _r1 = _a1*_a1;
@@ -1182,15 +1222,12 @@ static void planar_2r_ik_simd_kernel_(const double *_tg, const double *_params, 
             {
                 const double _mg1 = (_q1 == 0.0) ? 0.0 : _ok1;  /* a double root: one copy */
                 {
-                    const int _li1 = 0;
-                    (void)_li1;
                     const double _ok4 = _ok1;
                     (void)_ok4;
                     _k1 = 1.0;
                     c2 = _a1*_e1/_r1;
                     s2 = _a1*_k1*_q1/_r1;
-                    if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
-                    _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
+                    _qa2 = ikgen_atan2v_(s2, c2);
                     _m2 = a1*(a1 + 2.0*a2*c2) + a2*a2;
                     _fbl += (_m2 < 1e-14) ? _ok4 : 0.0;
                     _fbl += (_m2 < 1e-10) ? _ok4 : 0.0;
@@ -1211,20 +1248,12 @@ static void planar_2r_ik_simd_kernel_(const double *_tg, const double *_params, 
                     }
                 }
                 {
-                    const int _li1 = 1;
-                    (void)_li1;
                     const double _ok6 = _mg1;
                     (void)_ok6;
                     _k1 = -1.0;
-                    c2 = _a1*_e1/_r1;
-                    s2 = _a1*_k1*_q1/_r1;
-                    if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
-                    _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                    _m2 = a1*(a1 + 2.0*a2*c2) + a2*a2;
+                    _qa2 = -_qa2;
                     _fbl += (_m2 < 1e-14) ? _ok6 : 0.0;
-                    _fbl += (_m2 < 1e-10) ? _ok6 : 0.0;
-                    _t0 = a2*s2;
-                    _t1 = -a1 - a2*c2;
+                    _t0 = -_t0;
                     _c_2 = _t0*py - _t1*px;
                     _s_2 = -_t0*px - _t1*py;
                     _n2 = _c_2*_c_2 + _s_2*_s_2;

@@ -256,7 +256,7 @@ function _solve_raw(T, check, limits, _free, a1, a2, _grel = 1e-10) {
     const _out = [];
     let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _e1, _a1, _r1, _d1, _q1, _k1, c2, s2, _qa2, _m2, _t0, _t1, _C2, _S2, _h0, _lc1, _v2, c1, s1;
-    let _qa1, _sol, _n2;
+    let _qa1, _sol, _n2, _lc2;
     _e1 = -a1*a1 - a2*a2 + px*px + py*py;
     _a1 = 2*a1*a2;
     _r1 = _a1*_a1;
@@ -268,18 +268,49 @@ function _solve_raw(T, check, limits, _free, a1, a2, _grel = 1e-10) {
         } else {
             _q1 = Math.sqrt(_d1);
         }
-        for (_k1 of ((_q1 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-            c2 = _a1*_e1/_r1;
-            s2 = _a1*_k1*_q1/_r1;
-            _qa2 = Math.atan2(s2, c2);
-            _m2 = a1*(a1 + 2*a2*c2) + a2*a2;
-            _t0 = a2*s2;
-            _t1 = -a1 + (-1)*a2*c2;
+        _k1 = 1.0;
+        c2 = _a1*_e1/_r1;
+        s2 = _a1*_k1*_q1/_r1;
+        _qa2 = Math.atan2(s2, c2);
+        _m2 = a1*(a1 + 2*a2*c2) + a2*a2;
+        _t0 = a2*s2;
+        _t1 = -a1 + (-1)*a2*c2;
+        _C2 = _t0*py + (-1)*_t1*px;
+        _S2 = (-1)*_t0*px + (-1)*_t1*py;
+        _h0 = _C2*_C2 + _S2*_S2;
+        if ((_m2 < 1e-14)) {
+            _lc1 = _out.length;
+            for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                _near = true;
+                c1 = Math.cos(_v2);
+                s1 = Math.sin(_v2);
+                _qa1 = Math.atan2(s1, c1);
+                _sol = [_qa1, _qa2];
+                if (_sol[0] === -_PI || _sol[1] === -_PI) _sol = _wrap(_sol);
+                if (_finite(_sol) && (!check || _residual(_sol, _tgt, a1, a2) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 1)) _push(_out, _sol, 1);
+                if (_out.length - _lc1 >= 3) break;  // every branch found
+            }
+        } else {
+            if ((_m2 < 1e-10)) _near = true;
+            _n2 = _h0;
+            if ((_n2 > 0)) {
+                c1 = _C2;
+                s1 = _S2;
+                _qa1 = Math.atan2(s1, c1);
+                _sol = [_qa1, _qa2];
+                if (_sol[0] === -_PI || _sol[1] === -_PI) _sol = _wrap(_sol);
+                if (_finite(_sol) && (!check || _residual(_sol, _tgt, a1, a2) <= _CHECK_TOL)) _push(_out, _sol, 0);
+            }
+        }
+        if (!((_q1 === 0))) {
+            _k1 = -1.0;
+            _qa2 = -_qa2;
+            _t0 = -_t0;
             _C2 = _t0*py + (-1)*_t1*px;
             _S2 = (-1)*_t0*px + (-1)*_t1*py;
             _h0 = _C2*_C2 + _S2*_S2;
             if ((_m2 < 1e-14)) {
-                _lc1 = _out.length;
+                _lc2 = _out.length;
                 for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                     _near = true;
                     c1 = Math.cos(_v2);
@@ -287,11 +318,10 @@ function _solve_raw(T, check, limits, _free, a1, a2, _grel = 1e-10) {
                     _qa1 = Math.atan2(s1, c1);
                     _sol = [_qa1, _qa2];
                     if (_sol[0] === -_PI || _sol[1] === -_PI) _sol = _wrap(_sol);
-                    if (_finite(_sol) && (!check || _residual(_sol, _tgt, a1, a2) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 1)) _push(_out, _sol, 1);
-                    if (_out.length - _lc1 >= 3) break;  // every branch found
+                    if (_finite(_sol) && (!check || _residual(_sol, _tgt, a1, a2) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 1)) _push(_out, _sol, 1);
+                    if (_out.length - _lc2 >= 3) break;  // every branch found
                 }
             } else {
-                if ((_m2 < 1e-10)) _near = true;
                 _n2 = _h0;
                 if ((_n2 > 0)) {
                     c1 = _C2;

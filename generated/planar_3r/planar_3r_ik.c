@@ -831,10 +831,10 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
         const double r21 = _tgt[4];
         const double py = _tgt[7];
         double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c123 = 0.0, s123 = 0.0, _e2 = 0.0, _r2 = 0.0;
-        double _d2 = 0.0, _near = 0.0, _q2 = 0.0, _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0;
-        double _m3 = 0.0, _v3 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t6 = 0.0, _t7 = 0.0, c3 = 0.0;
-        double s3 = 0.0, _qa3 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
-        double _n3 = 0.0, _t0 = 0.0, _t1 = 0.0;
+        double _d2 = 0.0, _near = 0.0, _q2 = 0.0, _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _m3 = 0.0;
+        double _v3 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t6 = 0.0, _t7 = 0.0, c3 = 0.0, s3 = 0.0;
+        double _qa3 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
+        double _t0 = 0.0, _t1 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _c_1 = r11;
         _s_1 = r21;
@@ -852,72 +852,125 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
                 } else {
                     _q2 = sqrt(_d2);
                 }
-                {
-                    const int _ln1 = (_q2 == 0.0) ? 1 : 2;
-                    int _li1;
-                    for (_li1 = 0; _li1 < _ln1; ++_li1) {
-                        _k2 = _li1 == 0 ? 1.0 : -1.0;
-                        c2 = (2.5)*_e2;
-                        s2 = (2.5)*_k2*_q2;
-                        if (_li1 == 0) _qh1 = ikgen_atan2_(s2, c2);
-                        _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                        _m3 = (0.4)*c2 + 0.41;
-                        if (_m3 < 1e-14) {
-                            {
-                                static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                                const int _ln2 = _cnt;
-                                int _li2;
-                                for (_li2 = 0; _li2 < 24; ++_li2) {
-                                    _v3 = _lv2[_li2];
-                                    _near = 1.0;
-                                    c1 = cos(_v3);
-                                    s1 = sin(_v3);
-                                    _qa1 = ikgen_atan2_(s1, c1);
-                                    _t6 = c123*c2 + s123*s2;
-                                    _t7 = -c123*s2 + c2*s123;
-                                    c3 = _t6*c1 + _t7*s1;
-                                    s3 = -_t6*s1 + _t7*c1;
-                                    _qa3 = ikgen_atan2_(s3, c3);
-                                    if (_cnt < PLANAR_3R_IK_RAW_MAX_) {
-                                        double *_sol = _sols + PLANAR_3R_IK_N_JOINTS * _cnt;
-                                        _sol[0] = _qa1;
-                                        _sol[1] = _qa2;
-                                        _sol[2] = _qa3;
-                                        if (planar_3r_ik_finite_(_sol) && (!_check || planar_3r_ik_residual_(_sol, _tgt) <= PLANAR_3R_IK_CHECK_TOL_) && planar_3r_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 5u)) {
-                                            _masks[_cnt] = 5u;  /* free family: q1, q3 */
-                                            ++_cnt;
-                                        }
-                                    }
-                                    if (_cnt - _ln2 >= 1) break;  /* every branch found */
+                _k2 = 1.0;
+                c2 = (2.5)*_e2;
+                s2 = (2.5)*_k2*_q2;
+                _qa2 = ikgen_atan2_(s2, c2);
+                _m3 = (0.4)*c2 + 0.41;
+                if (_m3 < 1e-14) {
+                    {
+                        static const double _lv1[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                        const int _ln1 = _cnt;
+                        int _li1;
+                        for (_li1 = 0; _li1 < 24; ++_li1) {
+                            _v3 = _lv1[_li1];
+                            _near = 1.0;
+                            c1 = cos(_v3);
+                            s1 = sin(_v3);
+                            _qa1 = ikgen_atan2_(s1, c1);
+                            _t6 = c123*c2 + s123*s2;
+                            _t7 = -c123*s2 + c2*s123;
+                            c3 = _t6*c1 + _t7*s1;
+                            s3 = -_t6*s1 + _t7*c1;
+                            _qa3 = ikgen_atan2_(s3, c3);
+                            if (_cnt < PLANAR_3R_IK_RAW_MAX_) {
+                                double *_sol = _sols + PLANAR_3R_IK_N_JOINTS * _cnt;
+                                _sol[0] = _qa1;
+                                _sol[1] = _qa2;
+                                _sol[2] = _qa3;
+                                if (planar_3r_ik_finite_(_sol) && (!_check || planar_3r_ik_residual_(_sol, _tgt) <= PLANAR_3R_IK_CHECK_TOL_) && planar_3r_ik_novel_(_sols, _masks, _ln1, _cnt, _sol, 5u)) {
+                                    _masks[_cnt] = 5u;  /* free family: q1, q3 */
+                                    ++_cnt;
                                 }
                             }
-                        } else {
-                            if (_m3 < 1e-10) _near = 1.0;
-                            _t2 = -py + (0.2)*s123;
-                            _t3 = (0.4)*s2;
-                            _t4 = -0.4*c2 - 0.5;
-                            _t5 = (0.2)*c123 - px;
-                            _c_3 = -_t2*_t3 + _t4*_t5;
-                            _s_3 = _t2*_t4 + _t3*_t5;
-                            _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
-                            if (_n3 > 0.0) {
-                                c1 = _c_3/_n3;
-                                s1 = _s_3/_n3;
+                            if (_cnt - _ln1 >= 1) break;  /* every branch found */
+                        }
+                    }
+                } else {
+                    if (_m3 < 1e-10) _near = 1.0;
+                    _t2 = -py + (0.2)*s123;
+                    _t3 = (0.4)*s2;
+                    _t4 = -0.4*c2 - 0.5;
+                    _t5 = (0.2)*c123 - px;
+                    _c_3 = -_t2*_t3 + _t4*_t5;
+                    _s_3 = _t2*_t4 + _t3*_t5;
+                    _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                    if (_n3 > 0.0) {
+                        c1 = _c_3/_n3;
+                        s1 = _s_3/_n3;
+                        _qa1 = ikgen_atan2_(s1, c1);
+                        _t0 = c123*c2 + s123*s2;
+                        _t1 = -c123*s2 + c2*s123;
+                        c3 = _t0*c1 + _t1*s1;
+                        s3 = -_t0*s1 + _t1*c1;
+                        _qa3 = ikgen_atan2_(s3, c3);
+                        if (_cnt < PLANAR_3R_IK_RAW_MAX_) {
+                            double *_sol = _sols + PLANAR_3R_IK_N_JOINTS * _cnt;
+                            _sol[0] = _qa1;
+                            _sol[1] = _qa2;
+                            _sol[2] = _qa3;
+                            if (planar_3r_ik_finite_(_sol) && (!_check || planar_3r_ik_residual_(_sol, _tgt) <= PLANAR_3R_IK_CHECK_TOL_)) {
+                                _masks[_cnt] = 0u;
+                                ++_cnt;
+                            }
+                        }
+                    }
+                }
+                if (!(_q2 == 0.0)) {
+                    _k2 = -1.0;
+                    s2 = -s2;
+                    _qa2 = -_qa2;
+                    if (_m3 < 1e-14) {
+                        {
+                            static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                            const int _ln2 = _cnt;
+                            int _li2;
+                            for (_li2 = 0; _li2 < 24; ++_li2) {
+                                _v3 = _lv2[_li2];
+                                _near = 1.0;
+                                c1 = cos(_v3);
+                                s1 = sin(_v3);
                                 _qa1 = ikgen_atan2_(s1, c1);
-                                _t0 = c123*c2 + s123*s2;
-                                _t1 = -c123*s2 + c2*s123;
-                                c3 = _t0*c1 + _t1*s1;
-                                s3 = -_t0*s1 + _t1*c1;
+                                _t6 = c123*c2 + s123*s2;
+                                _t7 = -c123*s2 + c2*s123;
+                                c3 = _t6*c1 + _t7*s1;
+                                s3 = -_t6*s1 + _t7*c1;
                                 _qa3 = ikgen_atan2_(s3, c3);
                                 if (_cnt < PLANAR_3R_IK_RAW_MAX_) {
                                     double *_sol = _sols + PLANAR_3R_IK_N_JOINTS * _cnt;
                                     _sol[0] = _qa1;
                                     _sol[1] = _qa2;
                                     _sol[2] = _qa3;
-                                    if (planar_3r_ik_finite_(_sol) && (!_check || planar_3r_ik_residual_(_sol, _tgt) <= PLANAR_3R_IK_CHECK_TOL_)) {
-                                        _masks[_cnt] = 0u;
+                                    if (planar_3r_ik_finite_(_sol) && (!_check || planar_3r_ik_residual_(_sol, _tgt) <= PLANAR_3R_IK_CHECK_TOL_) && planar_3r_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 5u)) {
+                                        _masks[_cnt] = 5u;  /* free family: q1, q3 */
                                         ++_cnt;
                                     }
+                                }
+                                if (_cnt - _ln2 >= 1) break;  /* every branch found */
+                            }
+                        }
+                    } else {
+                        _t3 = -_t3;
+                        _c_3 = -_t2*_t3 + _t4*_t5;
+                        _s_3 = _t2*_t4 + _t3*_t5;
+                        _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
+                        if (_n3 > 0.0) {
+                            c1 = _c_3/_n3;
+                            s1 = _s_3/_n3;
+                            _qa1 = ikgen_atan2_(s1, c1);
+                            _t0 = c123*c2 + s123*s2;
+                            _t1 = -c123*s2 + c2*s123;
+                            c3 = _t0*c1 + _t1*s1;
+                            s3 = -_t0*s1 + _t1*c1;
+                            _qa3 = ikgen_atan2_(s3, c3);
+                            if (_cnt < PLANAR_3R_IK_RAW_MAX_) {
+                                double *_sol = _sols + PLANAR_3R_IK_N_JOINTS * _cnt;
+                                _sol[0] = _qa1;
+                                _sol[1] = _qa2;
+                                _sol[2] = _qa3;
+                                if (planar_3r_ik_finite_(_sol) && (!_check || planar_3r_ik_residual_(_sol, _tgt) <= PLANAR_3R_IK_CHECK_TOL_)) {
+                                    _masks[_cnt] = 0u;
+                                    ++_cnt;
                                 }
                             }
                         }
@@ -1225,9 +1278,9 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
         const double r21 = _tg[4 * PLANAR_3R_IK_SIMD_LANES_ + _l];
         const double py = _tg[7 * PLANAR_3R_IK_SIMD_LANES_ + _l];
         double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c123 = 0.0, s123 = 0.0, _e2 = 0.0, _r2 = 0.0;
-        double _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m3 = 0.0;
-        double _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c1 = 0.0;
-        double s1 = 0.0, _qa1 = 0.0, _t0 = 0.0, _t1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
+        double _d2 = 0.0, _q2 = 0.0, _k2 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _m3 = 0.0, _t2 = 0.0;
+        double _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c1 = 0.0, s1 = 0.0;
+        double _qa1 = 0.0, _t0 = 0.0, _t1 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
         _c_1 = r11;
         _s_1 = r21;
         _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
@@ -1252,15 +1305,12 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                 {
                     const double _mg1 = (_q2 == 0.0) ? 0.0 : _ok2;  /* a double root: one copy */
                     {
-                        const int _li1 = 0;
-                        (void)_li1;
                         const double _ok5 = _ok2;
                         (void)_ok5;
                         _k2 = 1.0;
                         c2 = (2.5)*_e2;
                         s2 = (2.5)*_k2*_q2;
-                        if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
-                        _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
+                        _qa2 = ikgen_atan2v_(s2, c2);
                         _m3 = (0.4)*c2 + 0.41;
                         _fbl += (_m3 < 1e-14) ? _ok5 : 0.0;
                         _fbl += (_m3 < 1e-10) ? _ok5 : 0.0;
@@ -1289,22 +1339,13 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                         }
                     }
                     {
-                        const int _li1 = 1;
-                        (void)_li1;
                         const double _ok7 = _mg1;
                         (void)_ok7;
                         _k2 = -1.0;
-                        c2 = (2.5)*_e2;
-                        s2 = (2.5)*_k2*_q2;
-                        if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
-                        _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                        _m3 = (0.4)*c2 + 0.41;
+                        s2 = -s2;
+                        _qa2 = -_qa2;
                         _fbl += (_m3 < 1e-14) ? _ok7 : 0.0;
-                        _fbl += (_m3 < 1e-10) ? _ok7 : 0.0;
-                        _t2 = -py + (0.2)*s123;
-                        _t3 = (0.4)*s2;
-                        _t4 = -0.4*c2 - 0.5;
-                        _t5 = (0.2)*c123 - px;
+                        _t3 = -_t3;
                         _c_3 = -_t2*_t3 + _t4*_t5;
                         _s_3 = _t2*_t4 + _t3*_t5;
                         _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);

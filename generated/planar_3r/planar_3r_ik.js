@@ -269,7 +269,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _out = [];
     let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _C1, _S1, _r2, _n1, c123, s123, _e2, _d2, _t2, _t5, _q2, _k2, _h0, c2, s2, _qa2, _m3, _t3, _t4;
-    let _C3, _S3, _t0, _t1, _lc1, _v3, c1, s1, _qa1, _t6, _t7, c3, s3, _qa3, _sol, _n3;
+    let _C3, _S3, _t0, _t1, _lc1, _v3, c1, s1, _qa1, _t6, _t7, c3, s3, _qa3, _sol, _n3, _lc2;
     _C1 = r11;
     _S1 = r21;
     _r2 = 0.16;
@@ -288,20 +288,61 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
             } else {
                 _q2 = Math.sqrt(_d2);
             }
-            for (_k2 of ((_q2 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                _h0 = (2.5)*_k2*_q2;
-                c2 = (2.5)*_e2;
-                s2 = _h0;
-                _qa2 = Math.atan2(s2, c2);
-                _m3 = (0.4)*c2 + 0.41;
-                _t3 = (0.4)*s2;
-                _t4 = -0.4*c2 - 0.5;
+            _k2 = 1.0;
+            _h0 = (2.5)*_k2*_q2;
+            c2 = (2.5)*_e2;
+            s2 = _h0;
+            _qa2 = Math.atan2(s2, c2);
+            _m3 = (0.4)*c2 + 0.41;
+            _t3 = (0.4)*s2;
+            _t4 = -0.4*c2 - 0.5;
+            _C3 = (-1)*_t2*_t3 + _t4*_t5;
+            _S3 = _t2*_t4 + _t3*_t5;
+            _t0 = c123*c2 + s123*s2;
+            _t1 = (-1)*c123*s2 + c2*s123;
+            if ((_m3 < 1e-14)) {
+                _lc1 = _out.length;
+                for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                    _near = true;
+                    c1 = Math.cos(_v3);
+                    s1 = Math.sin(_v3);
+                    _qa1 = Math.atan2(s1, c1);
+                    _t6 = c123*c2 + s123*s2;
+                    _t7 = -c123*s2 + c2*s123;
+                    c3 = _t6*c1 + _t7*s1;
+                    s3 = -_t6*s1 + _t7*c1;
+                    _qa3 = Math.atan2(s3, c3);
+                    _sol = [_qa1, _qa2, _qa3];
+                    if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
+                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 5)) _push(_out, _sol, 5);
+                    if (_out.length - _lc1 >= 4) break;  // every branch found
+                }
+            } else {
+                if ((_m3 < 1e-10)) _near = true;
+                _n3 = Math.sqrt(_C3*_C3 + _S3*_S3);
+                if ((_n3 > 0)) {
+                    c1 = _C3/_n3;
+                    s1 = _S3/_n3;
+                    _qa1 = Math.atan2(s1, c1);
+                    c3 = _t0*c1 + _t1*s1;
+                    s3 = (-1)*_t0*s1 + _t1*c1;
+                    _qa3 = Math.atan2(s3, c3);
+                    _sol = [_qa1, _qa2, _qa3];
+                    if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
+                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 0);
+                }
+            }
+            if (!((_q2 === 0))) {
+                _k2 = -1.0;
+                s2 = -s2;
+                _qa2 = -_qa2;
+                _t3 = -_t3;
                 _C3 = (-1)*_t2*_t3 + _t4*_t5;
                 _S3 = _t2*_t4 + _t3*_t5;
                 _t0 = c123*c2 + s123*s2;
                 _t1 = (-1)*c123*s2 + c2*s123;
                 if ((_m3 < 1e-14)) {
-                    _lc1 = _out.length;
+                    _lc2 = _out.length;
                     for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                         _near = true;
                         c1 = Math.cos(_v3);
@@ -314,11 +355,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         _qa3 = Math.atan2(s3, c3);
                         _sol = [_qa1, _qa2, _qa3];
                         if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
-                        if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 5)) _push(_out, _sol, 5);
-                        if (_out.length - _lc1 >= 4) break;  // every branch found
+                        if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 5)) _push(_out, _sol, 5);
+                        if (_out.length - _lc2 >= 4) break;  // every branch found
                     }
                 } else {
-                    if ((_m3 < 1e-10)) _near = true;
                     _n3 = Math.sqrt(_C3*_C3 + _S3*_S3);
                     if ((_n3 > 0)) {
                         c1 = _C3/_n3;

@@ -216,12 +216,64 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q8 = _sqrt(_d8)
                                     else:
                                         _q8 = _sqrt(_d8)
-                                    for _k8 in ((1.0,) if (_q8 == 0.0) else (1.0, -1.0)):
-                                        c5 = -_e8
-                                        s5 = -_k8*_q8
-                                        _qa5 = _atan2(s5, c5)
+                                    _k8 = 1.0
+                                    c5 = -_e8
+                                    s5 = -_k8*_q8
+                                    _qa5 = _atan2(s5, c5)
+                                    if (s5*s5 < 1e-14):
+                                        _lc2 = len(_out)
+                                        for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                            _near = True
+                                            c6 = _cos(_v9)
+                                            s6 = _sin(_v9)
+                                            _qa6 = _atan2(s6, c6)
+                                            _C11 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6)
+                                            _S11 = c5*(c1*(r22*s6 - c6*r21) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1)
+                                            _n11 = _C11*_C11 + _S11*_S11
+                                            if (_n11 > 0.0):
+                                                _qa4 = _atan2(_S11, _C11)
+                                                _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc2, _sol, 58):
+                                                    _out += _sol + (58,)
+                                            if len(_out) - _lc2 >= 7:
+                                                break
+                                    else:
+                                        if (s5*s5 < 1e-10):
+                                            _near = True
+                                        _t11 = -c1*r11 - r21*s1
+                                        _t12 = c1*r12 + r22*s1
+                                        _C9 = c3*(_t11*s2 - c2*r31) + s3*(_t11*c2 + r31*s2)
+                                        _S9 = c3*(_t12*s2 + c2*r32) + s3*(_t12*c2 - r32*s2)
+                                        _n9 = _sqrt(_C9*_C9 + _S9*_S9)
+                                        if (_n9 > 0.0):
+                                            if (s5 < 0.0):
+                                                c6 = -_C9/_n9
+                                                s6 = -_S9/_n9
+                                                _qa6 = _atan2(s6, c6)
+                                            else:
+                                                c6 = _C9/_n9
+                                                s6 = _S9/_n9
+                                                _qa6 = _atan2(s6, c6)
+                                            _t9 = c1*r22 - r12*s1
+                                            _t10 = r11*s1 - c1*r21
+                                            _C10 = _t10*s6 - _t9*c6
+                                            _S10 = c5*(_t10*c6 + _t9*s6) + s5*(c1*r23 - r13*s1)
+                                            _n10 = _C10*_C10 + _S10*_S10
+                                            if (_n10 > 0.0):
+                                                _qa4 = _atan2(_S10, _C10)
+                                                _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc1, _sol, 58):
+                                                    _out += _sol + (58,)
+                                    if not (_q8 == 0.0):
+                                        _k8 = -1.0
+                                        s5 = -s5
+                                        _qa5 = -_qa5
                                         if (s5*s5 < 1e-14):
-                                            _lc2 = len(_out)
+                                            _lc3 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _near = True
                                                 c6 = _cos(_v9)
@@ -235,34 +287,25 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc2, _sol, 58):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc3, _sol, 58):
                                                         _out += _sol + (58,)
-                                                if len(_out) - _lc2 >= 7:
+                                                if len(_out) - _lc3 >= 7:
                                                     break
                                         else:
-                                            if (s5*s5 < 1e-10):
-                                                _near = True
-                                            _t11 = -c1*r11 - r21*s1
-                                            _t12 = c1*r12 + r22*s1
-                                            _C9 = c3*(_t11*s2 - c2*r31) + s3*(_t11*c2 + r31*s2)
-                                            _S9 = c3*(_t12*s2 + c2*r32) + s3*(_t12*c2 - r32*s2)
-                                            _n9 = _sqrt(_C9*_C9 + _S9*_S9)
                                             if (_n9 > 0.0):
-                                                if (s5 < 0.0):
-                                                    c6 = -_C9/_n9
-                                                    s6 = -_S9/_n9
-                                                    _qa6 = _atan2(s6, c6)
+                                                c6 = -c6
+                                                s6 = -s6
+                                                if (_qa6 > 0.0):
+                                                    _qa6 = _qa6 - 3.141592653589793
                                                 else:
-                                                    c6 = _C9/_n9
-                                                    s6 = _S9/_n9
-                                                    _qa6 = _atan2(s6, c6)
-                                                _t9 = c1*r22 - r12*s1
-                                                _t10 = r11*s1 - c1*r21
-                                                _C10 = _t10*s6 - _t9*c6
-                                                _S10 = c5*(_t10*c6 + _t9*s6) + s5*(c1*r23 - r13*s1)
-                                                _n10 = _C10*_C10 + _S10*_S10
+                                                    _qa6 = _qa6 + 3.141592653589793
+                                                _C10 = -_C10
+                                                _S10 = -_S10
                                                 if (_n10 > 0.0):
-                                                    _qa4 = _atan2(_S10, _C10)
+                                                    if (_qa4 > 0.0):
+                                                        _qa4 = _qa4 - 3.141592653589793
+                                                    else:
+                                                        _qa4 = _qa4 + 3.141592653589793
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -292,13 +335,54 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q4 = _sqrt(_d4)
                                     else:
                                         _q4 = _sqrt(_d4)
-                                    for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):
-                                        c5 = -_e4
-                                        s5 = -_k4*_q4
-                                        _qa5 = _atan2(s5, c5)
-                                        _h4 = _h5*s5
+                                    _k4 = 1.0
+                                    c5 = -_e4
+                                    s5 = -_k4*_q4
+                                    _qa5 = _atan2(s5, c5)
+                                    _h4 = _h5*s5
+                                    if (s5*s5 < 1e-14):
+                                        _lc4 = len(_out)
+                                        for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                            _near = True
+                                            c6 = _cos(_v5)
+                                            s6 = _sin(_v5)
+                                            _qa6 = _atan2(s6, c6)
+                                            _C7 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6)
+                                            _S7 = c5*(c1*(r22*s6 - c6*r21) + s1*(c6*r11 - r12*s6)) + s5*(c1*r23 - r13*s1)
+                                            _n7 = _C7*_C7 + _S7*_S7
+                                            if (_n7 > 0.0):
+                                                _qa4 = _atan2(_S7, _C7)
+                                                _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc4, _sol, 40):
+                                                    _out += _sol + (40,)
+                                            if len(_out) - _lc4 >= 7:
+                                                break
+                                    else:
+                                        if (s5*s5 < 1e-10):
+                                            _near = True
+                                        if (_n5 > 0.0):
+                                            if (s5 < 0.0):
+                                                c6 = -_C5/_n5
+                                                s6 = -_S5/_n5
+                                                _qa6 = _atan2(s6, c6)
+                                            else:
+                                                c6 = _C5/_n5
+                                                s6 = _S5/_n5
+                                                _qa6 = _atan2(s6, c6)
+                                            _C6 = _t2*s6 - _t1*c6
+                                            _S6 = _h4 + c5*(_t1*s6 + _t2*c6)
+                                            _n6 = _C6*_C6 + _S6*_S6
+                                            if (_n6 > 0.0):
+                                                _qa4 = _atan2(_S6, _C6)
+                                                _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
+                                    if not (_q4 == 0.0):
+                                        _k4 = -1.0
+                                        s5 = -s5
+                                        _qa5 = -_qa5
                                         if (s5*s5 < 1e-14):
-                                            _lc3 = len(_out)
+                                            _lc5 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _near = True
                                                 c6 = _cos(_v5)
@@ -312,27 +396,21 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _sol = (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc3, _sol, 40):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc5, _sol, 40):
                                                         _out += _sol + (40,)
-                                                if len(_out) - _lc3 >= 7:
+                                                if len(_out) - _lc5 >= 7:
                                                     break
                                         else:
-                                            if (s5*s5 < 1e-10):
-                                                _near = True
                                             if (_n5 > 0.0):
-                                                if (s5 < 0.0):
-                                                    c6 = -_C5/_n5
-                                                    s6 = -_S5/_n5
-                                                    _qa6 = _atan2(s6, c6)
+                                                if (_qa6 > 0.0):
+                                                    _qa6 = _qa6 - 3.141592653589793
                                                 else:
-                                                    c6 = _C5/_n5
-                                                    s6 = _S5/_n5
-                                                    _qa6 = _atan2(s6, c6)
-                                                _C6 = _t2*s6 - _t1*c6
-                                                _S6 = _h4 + c5*(_t1*s6 + _t2*c6)
-                                                _n6 = _C6*_C6 + _S6*_S6
+                                                    _qa6 = _qa6 + 3.141592653589793
                                                 if (_n6 > 0.0):
-                                                    _qa4 = _atan2(_S6, _C6)
+                                                    if (_qa4 > 0.0):
+                                                        _qa4 = _qa4 - 3.141592653589793
+                                                    else:
+                                                        _qa4 = _qa4 + 3.141592653589793
                                                     _out += (_qa1, _qa2, _qa3, _qa4, _qa5, _qa6, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

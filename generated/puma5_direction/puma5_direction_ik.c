@@ -998,10 +998,10 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
         double _qa3 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
         double _k2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0;
         double _qa2 = 0.0, _t6 = 0.0, _e6 = 0.0, _r6 = 0.0, _d6 = 0.0, _q6 = 0.0, _k6 = 0.0, c5 = 0.0;
-        double s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _v7 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t7 = 0.0;
-        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0, _t0 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0;
-        double _qh2 = 0.0, _v5 = 0.0, _t1 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
+        double s5 = 0.0, _qa5 = 0.0, _v7 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t7 = 0.0, _c_7 = 0.0;
+        double _s_7 = 0.0, _n7 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
+        double _n3 = 0.0, _t0 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _v5 = 0.0;
+        double _t1 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33) + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 - 0.3958295725;
         _r1 = 0.1393635983561168;
@@ -1069,50 +1069,74 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                     } else {
                                                         _q6 = sqrt(_d6);
                                                     }
-                                                    {
-                                                        const int _ln4 = (_q6 == 0.0) ? 1 : 2;
-                                                        int _li4;
-                                                        for (_li4 = 0; _li4 < _ln4; ++_li4) {
-                                                            _k6 = _li4 == 0 ? 1.0 : -1.0;
-                                                            c5 = -_e6;
-                                                            s5 = -_k6*_q6;
-                                                            if (_li4 == 0) _qh1 = ikgen_atan2_(s5, c5);
-                                                            _qa5 = _li4 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                            if (s5*s5 < 1e-14) {
-                                                                {
-                                                                    static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                                                                    const int _ln5 = _cnt;
-                                                                    int _li5;
-                                                                    for (_li5 = 0; _li5 < 24; ++_li5) {
-                                                                        _v7 = _lv5[_li5];
-                                                                        _near = 1.0;
-                                                                        c4 = cos(_v7);
-                                                                        s4 = sin(_v7);
-                                                                        _qa4 = ikgen_atan2_(s4, c4);
-                                                                        if (_cnt < PUMA5_DIRECTION_IK_RAW_MAX_) {
-                                                                            double *_sol = _sols + PUMA5_DIRECTION_IK_N_JOINTS * _cnt;
-                                                                            _sol[0] = _qa1;
-                                                                            _sol[1] = _qa2;
-                                                                            _sol[2] = _qa3;
-                                                                            _sol[3] = _qa4;
-                                                                            _sol[4] = _qa5;
-                                                                            if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 26u)) {
-                                                                                _masks[_cnt] = 26u;  /* free family: q2, q4, q5 */
-                                                                                ++_cnt;
-                                                                            }
-                                                                        }
-                                                                        if (_cnt - _ln5 >= 1) break;  /* every branch found */
+                                                    _k6 = 1.0;
+                                                    c5 = -_e6;
+                                                    s5 = -_k6*_q6;
+                                                    _qa5 = ikgen_atan2_(s5, c5);
+                                                    if (s5*s5 < 1e-14) {
+                                                        {
+                                                            static const double _lv4[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                            const int _ln4 = _cnt;
+                                                            int _li4;
+                                                            for (_li4 = 0; _li4 < 24; ++_li4) {
+                                                                _v7 = _lv4[_li4];
+                                                                _near = 1.0;
+                                                                c4 = cos(_v7);
+                                                                s4 = sin(_v7);
+                                                                _qa4 = ikgen_atan2_(s4, c4);
+                                                                if (_cnt < PUMA5_DIRECTION_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + PUMA5_DIRECTION_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln4, _cnt, _sol, 26u)) {
+                                                                        _masks[_cnt] = 26u;  /* free family: q2, q4, q5 */
+                                                                        ++_cnt;
                                                                     }
                                                                 }
-                                                            } else {
-                                                                if (s5*s5 < 1e-10) _near = 1.0;
-                                                                _t7 = c1*r13 + r23*s1;
-                                                                _c_7 = s5*(c3*(-_t7*c2 - r33*s2) + s3*(_t7*s2 - c2*r33));
-                                                                _s_7 = -s5*(c1*r23 - r13*s1);
-                                                                _n7 = _c_7*_c_7 + _s_7*_s_7;
-                                                                if (_n7 > 0.0) {
-                                                                    c4 = _c_7;
-                                                                    s4 = _s_7;
+                                                                if (_cnt - _ln4 >= 1) break;  /* every branch found */
+                                                            }
+                                                        }
+                                                    } else {
+                                                        if (s5*s5 < 1e-10) _near = 1.0;
+                                                        _t7 = c1*r13 + r23*s1;
+                                                        _c_7 = s5*(c3*(-_t7*c2 - r33*s2) + s3*(_t7*s2 - c2*r33));
+                                                        _s_7 = -s5*(c1*r23 - r13*s1);
+                                                        _n7 = _c_7*_c_7 + _s_7*_s_7;
+                                                        if (_n7 > 0.0) {
+                                                            c4 = _c_7;
+                                                            s4 = _s_7;
+                                                            _qa4 = ikgen_atan2_(s4, c4);
+                                                            if (_cnt < PUMA5_DIRECTION_IK_RAW_MAX_) {
+                                                                double *_sol = _sols + PUMA5_DIRECTION_IK_N_JOINTS * _cnt;
+                                                                _sol[0] = _qa1;
+                                                                _sol[1] = _qa2;
+                                                                _sol[2] = _qa3;
+                                                                _sol[3] = _qa4;
+                                                                _sol[4] = _qa5;
+                                                                if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 26u)) {
+                                                                    _masks[_cnt] = 26u;  /* free family: q2, q4, q5 */
+                                                                    ++_cnt;
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                    if (!(_q6 == 0.0)) {
+                                                        _k6 = -1.0;
+                                                        s5 = -s5;
+                                                        _qa5 = -_qa5;
+                                                        if (s5*s5 < 1e-14) {
+                                                            {
+                                                                static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                const int _ln5 = _cnt;
+                                                                int _li5;
+                                                                for (_li5 = 0; _li5 < 24; ++_li5) {
+                                                                    _v7 = _lv5[_li5];
+                                                                    _near = 1.0;
+                                                                    c4 = cos(_v7);
+                                                                    s4 = sin(_v7);
                                                                     _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < PUMA5_DIRECTION_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + PUMA5_DIRECTION_IK_N_JOINTS * _cnt;
@@ -1121,10 +1145,35 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                                         _sol[2] = _qa3;
                                                                         _sol[3] = _qa4;
                                                                         _sol[4] = _qa5;
-                                                                        if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 26u)) {
+                                                                        if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 26u)) {
                                                                             _masks[_cnt] = 26u;  /* free family: q2, q4, q5 */
                                                                             ++_cnt;
                                                                         }
+                                                                    }
+                                                                    if (_cnt - _ln5 >= 1) break;  /* every branch found */
+                                                                }
+                                                            }
+                                                        } else {
+                                                            _c_7 = -_c_7;
+                                                            _s_7 = -_s_7;
+                                                            if (_n7 > 0.0) {
+                                                                c4 = -c4;
+                                                                s4 = -s4;
+                                                                if (_qa4 > 0.0) {
+                                                                    _qa4 = _qa4 - IKGEN_PI;
+                                                                } else {
+                                                                    _qa4 = _qa4 + IKGEN_PI;
+                                                                }
+                                                                if (_cnt < PUMA5_DIRECTION_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + PUMA5_DIRECTION_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 26u)) {
+                                                                        _masks[_cnt] = 26u;  /* free family: q2, q4, q5 */
+                                                                        ++_cnt;
                                                                     }
                                                                 }
                                                             }
@@ -1158,50 +1207,74 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                 } else {
                                                     _q4 = sqrt(_d4);
                                                 }
-                                                {
-                                                    const int _ln6 = (_q4 == 0.0) ? 1 : 2;
-                                                    int _li6;
-                                                    for (_li6 = 0; _li6 < _ln6; ++_li6) {
-                                                        _k4 = _li6 == 0 ? 1.0 : -1.0;
-                                                        c5 = -_e4;
-                                                        s5 = -_k4*_q4;
-                                                        if (_li6 == 0) _qh2 = ikgen_atan2_(s5, c5);
-                                                        _qa5 = _li6 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                        if (s5*s5 < 1e-14) {
-                                                            {
-                                                                static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                                                                const int _ln7 = _cnt;
-                                                                int _li7;
-                                                                for (_li7 = 0; _li7 < 24; ++_li7) {
-                                                                    _v5 = _lv7[_li7];
-                                                                    _near = 1.0;
-                                                                    c4 = cos(_v5);
-                                                                    s4 = sin(_v5);
-                                                                    _qa4 = ikgen_atan2_(s4, c4);
-                                                                    if (_cnt < PUMA5_DIRECTION_IK_RAW_MAX_) {
-                                                                        double *_sol = _sols + PUMA5_DIRECTION_IK_N_JOINTS * _cnt;
-                                                                        _sol[0] = _qa1;
-                                                                        _sol[1] = _qa2;
-                                                                        _sol[2] = _qa3;
-                                                                        _sol[3] = _qa4;
-                                                                        _sol[4] = _qa5;
-                                                                        if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 8u)) {
-                                                                            _masks[_cnt] = 8u;  /* free family: q4 */
-                                                                            ++_cnt;
-                                                                        }
-                                                                    }
-                                                                    if (_cnt - _ln7 >= 1) break;  /* every branch found */
+                                                _k4 = 1.0;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
+                                                _qa5 = ikgen_atan2_(s5, c5);
+                                                if (s5*s5 < 1e-14) {
+                                                    {
+                                                        static const double _lv6[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                        const int _ln6 = _cnt;
+                                                        int _li6;
+                                                        for (_li6 = 0; _li6 < 24; ++_li6) {
+                                                            _v5 = _lv6[_li6];
+                                                            _near = 1.0;
+                                                            c4 = cos(_v5);
+                                                            s4 = sin(_v5);
+                                                            _qa4 = ikgen_atan2_(s4, c4);
+                                                            if (_cnt < PUMA5_DIRECTION_IK_RAW_MAX_) {
+                                                                double *_sol = _sols + PUMA5_DIRECTION_IK_N_JOINTS * _cnt;
+                                                                _sol[0] = _qa1;
+                                                                _sol[1] = _qa2;
+                                                                _sol[2] = _qa3;
+                                                                _sol[3] = _qa4;
+                                                                _sol[4] = _qa5;
+                                                                if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln6, _cnt, _sol, 8u)) {
+                                                                    _masks[_cnt] = 8u;  /* free family: q4 */
+                                                                    ++_cnt;
                                                                 }
                                                             }
-                                                        } else {
-                                                            if (s5*s5 < 1e-10) _near = 1.0;
-                                                            _t1 = c1*r13 + r23*s1;
-                                                            _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
-                                                            _s_5 = -s5*(c1*r23 - r13*s1);
-                                                            _n5 = _c_5*_c_5 + _s_5*_s_5;
-                                                            if (_n5 > 0.0) {
-                                                                c4 = _c_5;
-                                                                s4 = _s_5;
+                                                            if (_cnt - _ln6 >= 1) break;  /* every branch found */
+                                                        }
+                                                    }
+                                                } else {
+                                                    if (s5*s5 < 1e-10) _near = 1.0;
+                                                    _t1 = c1*r13 + r23*s1;
+                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
+                                                    _s_5 = -s5*(c1*r23 - r13*s1);
+                                                    _n5 = _c_5*_c_5 + _s_5*_s_5;
+                                                    if (_n5 > 0.0) {
+                                                        c4 = _c_5;
+                                                        s4 = _s_5;
+                                                        _qa4 = ikgen_atan2_(s4, c4);
+                                                        if (_cnt < PUMA5_DIRECTION_IK_RAW_MAX_) {
+                                                            double *_sol = _sols + PUMA5_DIRECTION_IK_N_JOINTS * _cnt;
+                                                            _sol[0] = _qa1;
+                                                            _sol[1] = _qa2;
+                                                            _sol[2] = _qa3;
+                                                            _sol[3] = _qa4;
+                                                            _sol[4] = _qa5;
+                                                            if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_)) {
+                                                                _masks[_cnt] = 0u;
+                                                                ++_cnt;
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                                if (!(_q4 == 0.0)) {
+                                                    _k4 = -1.0;
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
+                                                    if (s5*s5 < 1e-14) {
+                                                        {
+                                                            static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                            const int _ln7 = _cnt;
+                                                            int _li7;
+                                                            for (_li7 = 0; _li7 < 24; ++_li7) {
+                                                                _v5 = _lv7[_li7];
+                                                                _near = 1.0;
+                                                                c4 = cos(_v5);
+                                                                s4 = sin(_v5);
                                                                 _qa4 = ikgen_atan2_(s4, c4);
                                                                 if (_cnt < PUMA5_DIRECTION_IK_RAW_MAX_) {
                                                                     double *_sol = _sols + PUMA5_DIRECTION_IK_N_JOINTS * _cnt;
@@ -1210,10 +1283,31 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                                     _sol[2] = _qa3;
                                                                     _sol[3] = _qa4;
                                                                     _sol[4] = _qa5;
-                                                                    if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_)) {
-                                                                        _masks[_cnt] = 0u;
+                                                                    if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_) && puma5_direction_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 8u)) {
+                                                                        _masks[_cnt] = 8u;  /* free family: q4 */
                                                                         ++_cnt;
                                                                     }
+                                                                }
+                                                                if (_cnt - _ln7 >= 1) break;  /* every branch found */
+                                                            }
+                                                        }
+                                                    } else {
+                                                        if (_n5 > 0.0) {
+                                                            if (_qa4 > 0.0) {
+                                                                _qa4 = _qa4 - IKGEN_PI;
+                                                            } else {
+                                                                _qa4 = _qa4 + IKGEN_PI;
+                                                            }
+                                                            if (_cnt < PUMA5_DIRECTION_IK_RAW_MAX_) {
+                                                                double *_sol = _sols + PUMA5_DIRECTION_IK_N_JOINTS * _cnt;
+                                                                _sol[0] = _qa1;
+                                                                _sol[1] = _qa2;
+                                                                _sol[2] = _qa3;
+                                                                _sol[3] = _qa4;
+                                                                _sol[4] = _qa5;
+                                                                if (puma5_direction_ik_finite_(_sol) && (!_check || puma5_direction_ik_residual_(_sol, _tgt) <= PUMA5_DIRECTION_IK_CHECK_TOL_)) {
+                                                                    _masks[_cnt] = 0u;
+                                                                    ++_cnt;
                                                                 }
                                                             }
                                                         }
@@ -1534,8 +1628,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
         double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
         double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t2 = 0.0, _t3 = 0.0, _t4 = 0.0, _t5 = 0.0;
         double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t0 = 0.0, _e4 = 0.0;
-        double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0;
-        double _t1 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _t1 = 0.0;
+        double _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
         _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33) + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 - 0.3958295725;
         _r1 = 0.1393635983561168;
         _d1 = -_e1*_e1 + _r1;
@@ -1624,15 +1718,12 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                             {
                                                 const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok11;  /* a double root: one copy */
                                                 {
-                                                    const int _li3 = 0;
-                                                    (void)_li3;
                                                     const double _ok14 = _ok11;
                                                     (void)_ok14;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _qa5 = ikgen_atan2v_(s5, c5);
                                                     _fbl += (s5*s5 < 1e-14) ? _ok14 : 0.0;
                                                     _fbl += (s5*s5 < 1e-10) ? _ok14 : 0.0;
                                                     _t1 = c1*r13 + r23*s1;
@@ -1654,27 +1745,22 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     }
                                                 }
                                                 {
-                                                    const int _li3 = 1;
-                                                    (void)_li3;
                                                     const double _ok16 = _mg3;
                                                     (void)_ok16;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4;
-                                                    s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
                                                     _fbl += (s5*s5 < 1e-14) ? _ok16 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok16 : 0.0;
-                                                    _t1 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
-                                                    _s_5 = -s5*(c1*r23 - r13*s1);
-                                                    _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
                                                         const double _ok17 = (_n5 > 0.0) ? _ok16 : 0.0;
                                                         (void)_ok17;
-                                                        c4 = _c_5;
-                                                        s4 = _s_5;
-                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        {
+                                                            const double _sel18 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv19 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel18 != 0.0 ? _sv19 : _qa4;
+                                                            const double _sv20 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel18 != 0.0 ? _qa4 : _sv20;
+                                                        }
                                                         _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
@@ -1690,15 +1776,15 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok18 = _mg2;
-                                    (void)_ok18;
+                                    const double _ok21 = _mg2;
+                                    (void)_ok21;
                                     _k2 = -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
-                                    _fbl += (-_m3 < 1e-14) ? _ok18 : 0.0;
-                                    _fbl += (-_m3 < 1e-10) ? _ok18 : 0.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok21 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok21 : 0.0;
                                     _t2 = (0.4318)*c3 + (0.0203)*s3;
                                     _t3 = -pz + (0.1)*r33;
                                     _t4 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
@@ -1707,8 +1793,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _s_3 = _t2*_t5 + _t3*_t4;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok19 = (_n3 > 0.0) ? _ok18 : 0.0;
-                                        (void)_ok19;
+                                        const double _ok22 = (_n3 > 0.0) ? _ok21 : 0.0;
+                                        (void)_ok22;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -1717,36 +1803,33 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok20 = (_d4 >= -_grel*_r4) ? _ok19 : 0.0;
-                                            (void)_ok20;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok20 : 0.0;
+                                            const double _ok23 = (_d4 >= -_grel*_r4) ? _ok22 : 0.0;
+                                            (void)_ok23;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok23 : 0.0;
                                             {
-                                                const double _sel21 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel21 != 0.0 ? 0.0 : _q4;
-                                                const double _sv22 = sqrt(_d4);
-                                                _q4 = _sel21 != 0.0 ? _q4 : _sv22;
+                                                const double _sel24 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel24 != 0.0 ? 0.0 : _q4;
+                                                const double _sv25 = sqrt(_d4);
+                                                _q4 = _sel24 != 0.0 ? _q4 : _sv25;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok20;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok23;  /* a double root: one copy */
                                                 {
-                                                    const int _li3 = 0;
-                                                    (void)_li3;
-                                                    const double _ok23 = _ok20;
-                                                    (void)_ok23;
+                                                    const double _ok26 = _ok23;
+                                                    (void)_ok26;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok23 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok23 : 0.0;
+                                                    _qa5 = ikgen_atan2v_(s5, c5);
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok26 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok26 : 0.0;
                                                     _t1 = c1*r13 + r23*s1;
                                                     _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
-                                                        const double _ok24 = (_n5 > 0.0) ? _ok23 : 0.0;
-                                                        (void)_ok24;
+                                                        const double _ok27 = (_n5 > 0.0) ? _ok26 : 0.0;
+                                                        (void)_ok27;
                                                         c4 = _c_5;
                                                         s4 = _s_5;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -1755,37 +1838,32 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[2 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok24 : 0.0;
+                                                        _ok[2 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok27 : 0.0;
                                                     }
                                                 }
                                                 {
-                                                    const int _li3 = 1;
-                                                    (void)_li3;
-                                                    const double _ok25 = _mg3;
-                                                    (void)_ok25;
+                                                    const double _ok28 = _mg3;
+                                                    (void)_ok28;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4;
-                                                    s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok25 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok25 : 0.0;
-                                                    _t1 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
-                                                    _s_5 = -s5*(c1*r23 - r13*s1);
-                                                    _n5 = _c_5*_c_5 + _s_5*_s_5;
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok28 : 0.0;
                                                     {
-                                                        const double _ok26 = (_n5 > 0.0) ? _ok25 : 0.0;
-                                                        (void)_ok26;
-                                                        c4 = _c_5;
-                                                        s4 = _s_5;
-                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        const double _ok29 = (_n5 > 0.0) ? _ok28 : 0.0;
+                                                        (void)_ok29;
+                                                        {
+                                                            const double _sel30 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv31 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel30 != 0.0 ? _sv31 : _qa4;
+                                                            const double _sv32 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel30 != 0.0 ? _qa4 : _sv32;
+                                                        }
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[3 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok26 : 0.0;
+                                                        _ok[3 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok29 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1799,46 +1877,46 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                 {
                     const int _li1 = 1;
                     (void)_li1;
-                    const double _ok27 = _mg1;
-                    (void)_ok27;
+                    const double _ok33 = _mg1;
+                    (void)_ok33;
                     _k1 = -1.0;
                     c3 = (0.12579382426107213)*_e1 + (2.675752380095121)*_k1*_q1;
                     s3 = -2.675752380095121*_e1 + (0.12579382426107213)*_k1*_q1;
                     _qa3 = ikgen_atan2v_(s3, c3);
                     _m2 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + (0.01)*r13*r13 + (0.01)*r23*r23;
                     {
-                        const double _ok28 = (_m2 < 1e-15) ? 0.0 : _ok27;
-                        (void)_ok28;
-                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok28 : 0.0;
+                        const double _ok34 = (_m2 < 1e-15) ? 0.0 : _ok33;
+                        (void)_ok34;
+                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok34 : 0.0;
                         _e2 = 0.15005;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         {
-                            const double _ok29 = (_d2 >= -_grel*_r2) ? _ok28 : 0.0;
-                            (void)_ok29;
-                            _fbl += (_d2 < 1e-06*_r2) ? _ok29 : 0.0;
+                            const double _ok35 = (_d2 >= -_grel*_r2) ? _ok34 : 0.0;
+                            (void)_ok35;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok35 : 0.0;
                             {
-                                const double _sel30 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                                _q2 = _sel30 != 0.0 ? 0.0 : _q2;
-                                const double _sv31 = sqrt(_d2);
-                                _q2 = _sel30 != 0.0 ? _q2 : _sv31;
+                                const double _sel36 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel36 != 0.0 ? 0.0 : _q2;
+                                const double _sv37 = sqrt(_d2);
+                                _q2 = _sel36 != 0.0 ? _q2 : _sv37;
                             }
                             {
-                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok29;  /* a double root: one copy */
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok35;  /* a double root: one copy */
                                 {
                                     const int _li2 = 0;
                                     (void)_li2;
-                                    const double _ok32 = _ok29;
-                                    (void)_ok32;
+                                    const double _ok38 = _ok35;
+                                    (void)_ok38;
                                     _k2 = 1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
-                                    _fbl += (-_m3 < 1e-14) ? _ok32 : 0.0;
-                                    _fbl += (-_m3 < 1e-10) ? _ok32 : 0.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok38 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok38 : 0.0;
                                     _t2 = (0.4318)*c3 + (0.0203)*s3;
                                     _t3 = -pz + (0.1)*r33;
                                     _t4 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
@@ -1847,8 +1925,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _s_3 = _t2*_t5 + _t3*_t4;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok33 = (_n3 > 0.0) ? _ok32 : 0.0;
-                                        (void)_ok33;
+                                        const double _ok39 = (_n3 > 0.0) ? _ok38 : 0.0;
+                                        (void)_ok39;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -1857,36 +1935,33 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok34 = (_d4 >= -_grel*_r4) ? _ok33 : 0.0;
-                                            (void)_ok34;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok34 : 0.0;
+                                            const double _ok40 = (_d4 >= -_grel*_r4) ? _ok39 : 0.0;
+                                            (void)_ok40;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok40 : 0.0;
                                             {
-                                                const double _sel35 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel35 != 0.0 ? 0.0 : _q4;
-                                                const double _sv36 = sqrt(_d4);
-                                                _q4 = _sel35 != 0.0 ? _q4 : _sv36;
+                                                const double _sel41 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel41 != 0.0 ? 0.0 : _q4;
+                                                const double _sv42 = sqrt(_d4);
+                                                _q4 = _sel41 != 0.0 ? _q4 : _sv42;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok34;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok40;  /* a double root: one copy */
                                                 {
-                                                    const int _li3 = 0;
-                                                    (void)_li3;
-                                                    const double _ok37 = _ok34;
-                                                    (void)_ok37;
+                                                    const double _ok43 = _ok40;
+                                                    (void)_ok43;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok37 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok37 : 0.0;
+                                                    _qa5 = ikgen_atan2v_(s5, c5);
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok43 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok43 : 0.0;
                                                     _t1 = c1*r13 + r23*s1;
                                                     _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
-                                                        const double _ok38 = (_n5 > 0.0) ? _ok37 : 0.0;
-                                                        (void)_ok38;
+                                                        const double _ok44 = (_n5 > 0.0) ? _ok43 : 0.0;
+                                                        (void)_ok44;
                                                         c4 = _c_5;
                                                         s4 = _s_5;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -1895,37 +1970,32 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[4 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok38 : 0.0;
+                                                        _ok[4 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok44 : 0.0;
                                                     }
                                                 }
                                                 {
-                                                    const int _li3 = 1;
-                                                    (void)_li3;
-                                                    const double _ok39 = _mg3;
-                                                    (void)_ok39;
+                                                    const double _ok45 = _mg3;
+                                                    (void)_ok45;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4;
-                                                    s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok39 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok39 : 0.0;
-                                                    _t1 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
-                                                    _s_5 = -s5*(c1*r23 - r13*s1);
-                                                    _n5 = _c_5*_c_5 + _s_5*_s_5;
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok45 : 0.0;
                                                     {
-                                                        const double _ok40 = (_n5 > 0.0) ? _ok39 : 0.0;
-                                                        (void)_ok40;
-                                                        c4 = _c_5;
-                                                        s4 = _s_5;
-                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        const double _ok46 = (_n5 > 0.0) ? _ok45 : 0.0;
+                                                        (void)_ok46;
+                                                        {
+                                                            const double _sel47 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv48 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel47 != 0.0 ? _sv48 : _qa4;
+                                                            const double _sv49 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel47 != 0.0 ? _qa4 : _sv49;
+                                                        }
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[5 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok40 : 0.0;
+                                                        _ok[5 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok46 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1935,15 +2005,15 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok41 = _mg2;
-                                    (void)_ok41;
+                                    const double _ok50 = _mg2;
+                                    (void)_ok50;
                                     _k2 = -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
-                                    _fbl += (-_m3 < 1e-14) ? _ok41 : 0.0;
-                                    _fbl += (-_m3 < 1e-10) ? _ok41 : 0.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok50 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok50 : 0.0;
                                     _t2 = (0.4318)*c3 + (0.0203)*s3;
                                     _t3 = -pz + (0.1)*r33;
                                     _t4 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
@@ -1952,8 +2022,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _s_3 = _t2*_t5 + _t3*_t4;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok42 = (_n3 > 0.0) ? _ok41 : 0.0;
-                                        (void)_ok42;
+                                        const double _ok51 = (_n3 > 0.0) ? _ok50 : 0.0;
+                                        (void)_ok51;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -1962,36 +2032,33 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok43 = (_d4 >= -_grel*_r4) ? _ok42 : 0.0;
-                                            (void)_ok43;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok43 : 0.0;
+                                            const double _ok52 = (_d4 >= -_grel*_r4) ? _ok51 : 0.0;
+                                            (void)_ok52;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok52 : 0.0;
                                             {
-                                                const double _sel44 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel44 != 0.0 ? 0.0 : _q4;
-                                                const double _sv45 = sqrt(_d4);
-                                                _q4 = _sel44 != 0.0 ? _q4 : _sv45;
+                                                const double _sel53 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel53 != 0.0 ? 0.0 : _q4;
+                                                const double _sv54 = sqrt(_d4);
+                                                _q4 = _sel53 != 0.0 ? _q4 : _sv54;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok43;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok52;  /* a double root: one copy */
                                                 {
-                                                    const int _li3 = 0;
-                                                    (void)_li3;
-                                                    const double _ok46 = _ok43;
-                                                    (void)_ok46;
+                                                    const double _ok55 = _ok52;
+                                                    (void)_ok55;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok46 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok46 : 0.0;
+                                                    _qa5 = ikgen_atan2v_(s5, c5);
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok55 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok55 : 0.0;
                                                     _t1 = c1*r13 + r23*s1;
                                                     _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
-                                                        const double _ok47 = (_n5 > 0.0) ? _ok46 : 0.0;
-                                                        (void)_ok47;
+                                                        const double _ok56 = (_n5 > 0.0) ? _ok55 : 0.0;
+                                                        (void)_ok56;
                                                         c4 = _c_5;
                                                         s4 = _s_5;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -2000,37 +2067,32 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[6 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok47 : 0.0;
+                                                        _ok[6 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok56 : 0.0;
                                                     }
                                                 }
                                                 {
-                                                    const int _li3 = 1;
-                                                    (void)_li3;
-                                                    const double _ok48 = _mg3;
-                                                    (void)_ok48;
+                                                    const double _ok57 = _mg3;
+                                                    (void)_ok57;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4;
-                                                    s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok48 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok48 : 0.0;
-                                                    _t1 = c1*r13 + r23*s1;
-                                                    _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
-                                                    _s_5 = -s5*(c1*r23 - r13*s1);
-                                                    _n5 = _c_5*_c_5 + _s_5*_s_5;
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok57 : 0.0;
                                                     {
-                                                        const double _ok49 = (_n5 > 0.0) ? _ok48 : 0.0;
-                                                        (void)_ok49;
-                                                        c4 = _c_5;
-                                                        s4 = _s_5;
-                                                        _qa4 = ikgen_atan2v_(s4, c4);
+                                                        const double _ok58 = (_n5 > 0.0) ? _ok57 : 0.0;
+                                                        (void)_ok58;
+                                                        {
+                                                            const double _sel59 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv60 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel59 != 0.0 ? _sv60 : _qa4;
+                                                            const double _sv61 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel59 != 0.0 ? _qa4 : _sv61;
+                                                        }
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[7 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok49 : 0.0;
+                                                        _ok[7 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok58 : 0.0;
                                                     }
                                                 }
                                             }

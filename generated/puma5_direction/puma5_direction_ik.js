@@ -294,7 +294,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     let _e1, _r1, _m2, _e2, _a2, _b2, _r2, _t3, _r4, _d1, _q1, _k1, _h0, _h1, c3, s3, _qa3, _m3, _t2;
     let _t4, _d2, _q2, _k2, c1, s1, _qa1, _t5, _C3, _S3, _t0, _h2, _h3, _t1, _h7, _h8, _h6, _lc1, _v3;
     let c2, s2, _qa2, _t6, _e6, _r6, _d6, _q6, _k6, c5, s5, _qa5, _lc2, _v7, c4, s4, _qa4, _sol, _t7;
-    let _C7, _S7, _n7, _n3, _e4, _d4, _h5, _q4, _k4, _C5, _S5, _h4, _lc3, _v5, _n5;
+    let _C7, _S7, _n7, _lc3, _n3, _e4, _d4, _h5, _q4, _k4, _C5, _S5, _h4, _lc4, _v5, _n5, _lc5;
     _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33) + (0.01)*r13*r13 + (0.01)*r23*r23 + (0.01)*r33*r33 - 0.3958295725;
     _r1 = 0.1393635983561168;
     _m2 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + (0.01)*r13*r13 + (0.01)*r23*r23;
@@ -364,12 +364,43 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q6 = Math.sqrt(_d6);
                                     }
-                                    for (_k6 of ((_q6 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e6;
-                                        s5 = -_k6*_q6;
-                                        _qa5 = Math.atan2(s5, c5);
+                                    _k6 = 1.0;
+                                    c5 = -_e6;
+                                    s5 = -_k6*_q6;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc2 = _out.length;
+                                        for (_v7 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c4 = Math.cos(_v7);
+                                            s4 = Math.sin(_v7);
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _sol = [_qa1, _qa2, _qa3, _qa4, _qa5];
+                                            if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI) _sol = _wrap(_sol);
+                                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 26)) _push(_out, _sol, 26);
+                                            if (_out.length - _lc2 >= 6) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        _t7 = c1*r13 + r23*s1;
+                                        _C7 = s5*(c3*(-_t7*c2 - r33*s2) + s3*(_t7*s2 - c2*r33));
+                                        _S7 = -s5*(c1*r23 - r13*s1);
+                                        _n7 = _C7*_C7 + _S7*_S7;
+                                        if ((_n7 > 0)) {
+                                            c4 = _C7;
+                                            s4 = _S7;
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _sol = [_qa1, _qa2, _qa3, _qa4, _qa5];
+                                            if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI) _sol = _wrap(_sol);
+                                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 26)) _push(_out, _sol, 26);
+                                        }
+                                    }
+                                    if (!((_q6 === 0))) {
+                                        _k6 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc2 = _out.length;
+                                            _lc3 = _out.length;
                                             for (_v7 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c4 = Math.cos(_v7);
@@ -377,19 +408,20 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 _qa4 = Math.atan2(s4, c4);
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI) _sol = _wrap(_sol);
-                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 26)) _push(_out, _sol, 26);
-                                                if (_out.length - _lc2 >= 6) break;  // every branch found
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc3, _sol, 26)) _push(_out, _sol, 26);
+                                                if (_out.length - _lc3 >= 6) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
-                                            _t7 = c1*r13 + r23*s1;
-                                            _C7 = s5*(c3*(-_t7*c2 - r33*s2) + s3*(_t7*s2 - c2*r33));
-                                            _S7 = -s5*(c1*r23 - r13*s1);
-                                            _n7 = _C7*_C7 + _S7*_S7;
+                                            _C7 = -_C7;
+                                            _S7 = -_S7;
                                             if ((_n7 > 0)) {
-                                                c4 = _C7;
-                                                s4 = _S7;
-                                                _qa4 = Math.atan2(s4, c4);
+                                                c4 = -c4;
+                                                s4 = -s4;
+                                                if ((_qa4 > 0)) {
+                                                    _qa4 = _qa4 - 3.141592653589793;
+                                                } else {
+                                                    _qa4 = _qa4 + 3.141592653589793;
+                                                }
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI) _sol = _wrap(_sol);
                                                 if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 26)) _push(_out, _sol, 26);
@@ -416,15 +448,43 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q4 = Math.sqrt(_d4);
                                     }
-                                    for (_k4 of ((_q4 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e4;
-                                        s5 = -_k4*_q4;
-                                        _qa5 = Math.atan2(s5, c5);
-                                        _C5 = _h5*s5;
-                                        _S5 = (-1)*_h6*s5;
-                                        _h4 = _C5*_C5 + _S5*_S5;
+                                    _k4 = 1.0;
+                                    c5 = -_e4;
+                                    s5 = -_k4*_q4;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    _C5 = _h5*s5;
+                                    _S5 = (-1)*_h6*s5;
+                                    _h4 = _C5*_C5 + _S5*_S5;
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc4 = _out.length;
+                                        for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c4 = Math.cos(_v5);
+                                            s4 = Math.sin(_v5);
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _sol = [_qa1, _qa2, _qa3, _qa4, _qa5];
+                                            if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI) _sol = _wrap(_sol);
+                                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc4, _sol, 8)) _push(_out, _sol, 8);
+                                            if (_out.length - _lc4 >= 6) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        _n5 = _h4;
+                                        if ((_n5 > 0)) {
+                                            c4 = _C5;
+                                            s4 = _S5;
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _sol = [_qa1, _qa2, _qa3, _qa4, _qa5];
+                                            if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI) _sol = _wrap(_sol);
+                                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 0);
+                                        }
+                                    }
+                                    if (!((_q4 === 0))) {
+                                        _k4 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc3 = _out.length;
+                                            _lc5 = _out.length;
                                             for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c4 = Math.cos(_v5);
@@ -432,16 +492,16 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                 _qa4 = Math.atan2(s4, c4);
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI) _sol = _wrap(_sol);
-                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc3, _sol, 8)) _push(_out, _sol, 8);
-                                                if (_out.length - _lc3 >= 6) break;  // every branch found
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc5, _sol, 8)) _push(_out, _sol, 8);
+                                                if (_out.length - _lc5 >= 6) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
-                                            _n5 = _h4;
                                             if ((_n5 > 0)) {
-                                                c4 = _C5;
-                                                s4 = _S5;
-                                                _qa4 = Math.atan2(s4, c4);
+                                                if ((_qa4 > 0)) {
+                                                    _qa4 = _qa4 - 3.141592653589793;
+                                                } else {
+                                                    _qa4 = _qa4 + 3.141592653589793;
+                                                }
                                                 _sol = [_qa1, _qa2, _qa3, _qa4, _qa5];
                                                 if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI) _sol = _wrap(_sol);
                                                 if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 0);

@@ -222,30 +222,59 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q6 = _sqrt(_d6)
                                     else:
                                         _q6 = _sqrt(_d6)
-                                    for _k6 in ((1.0,) if (_q6 == 0.0) else (1.0, -1.0)):
-                                        s5 = -_k6*_q6
-                                        _qa5 = _atan2(s5, -_e6)
+                                    _k6 = 1.0
+                                    s5 = -_k6*_q6
+                                    _qa5 = _atan2(s5, -_e6)
+                                    if (s5*s5 < 1e-14):
+                                        _lc2 = len(_out)
+                                        for _v7 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                            _near = True
+                                            _qa4 = _atan2(_sin(_v7), _cos(_v7))
+                                            _sol = (_qa1, _qa2, _qa3, _qa4, _qa5)
+                                            if -_PI in _sol:
+                                                _sol = _wrap(_sol)
+                                            if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc2, _sol, 26):
+                                                _out += _sol + (26,)
+                                            if len(_out) - _lc2 >= 6:
+                                                break
+                                    else:
+                                        if (s5*s5 < 1e-10):
+                                            _near = True
+                                        _t7 = c1*r13 + r23*s1
+                                        _C7 = s5*(c3*(-_t7*c2 - r33*s2) + s3*(_t7*s2 - c2*r33))
+                                        _S7 = -s5*(c1*r23 - r13*s1)
+                                        _n7 = _C7*_C7 + _S7*_S7
+                                        if (_n7 > 0.0):
+                                            _qa4 = _atan2(_S7, _C7)
+                                            _sol = (_qa1, _qa2, _qa3, _qa4, _qa5)
+                                            if -_PI in _sol:
+                                                _sol = _wrap(_sol)
+                                            if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc1, _sol, 26):
+                                                _out += _sol + (26,)
+                                    if not (_q6 == 0.0):
+                                        _k6 = -1.0
+                                        s5 = -s5
+                                        _qa5 = -_qa5
                                         if (s5*s5 < 1e-14):
-                                            _lc2 = len(_out)
+                                            _lc3 = len(_out)
                                             for _v7 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _near = True
                                                 _qa4 = _atan2(_sin(_v7), _cos(_v7))
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
-                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc2, _sol, 26):
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc3, _sol, 26):
                                                     _out += _sol + (26,)
-                                                if len(_out) - _lc2 >= 6:
+                                                if len(_out) - _lc3 >= 6:
                                                     break
                                         else:
-                                            if (s5*s5 < 1e-10):
-                                                _near = True
-                                            _t7 = c1*r13 + r23*s1
-                                            _C7 = s5*(c3*(-_t7*c2 - r33*s2) + s3*(_t7*s2 - c2*r33))
-                                            _S7 = -s5*(c1*r23 - r13*s1)
-                                            _n7 = _C7*_C7 + _S7*_S7
+                                            _C7 = -_C7
+                                            _S7 = -_S7
                                             if (_n7 > 0.0):
-                                                _qa4 = _atan2(_S7, _C7)
+                                                if (_qa4 > 0.0):
+                                                    _qa4 = _qa4 - 3.141592653589793
+                                                else:
+                                                    _qa4 = _qa4 + 3.141592653589793
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
@@ -273,30 +302,53 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q4 = _sqrt(_d4)
                                     else:
                                         _q4 = _sqrt(_d4)
-                                    for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):
-                                        s5 = -_k4*_q4
-                                        _qa5 = _atan2(s5, -_e4)
-                                        _C5 = _h5*s5
-                                        _S5 = -_h6*s5
-                                        _h4 = _C5*_C5 + _S5*_S5
+                                    _k4 = 1.0
+                                    s5 = -_k4*_q4
+                                    _qa5 = _atan2(s5, -_e4)
+                                    _C5 = _h5*s5
+                                    _S5 = -_h6*s5
+                                    _h4 = _C5*_C5 + _S5*_S5
+                                    if (s5*s5 < 1e-14):
+                                        _lc4 = len(_out)
+                                        for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                            _near = True
+                                            _qa4 = _atan2(_sin(_v5), _cos(_v5))
+                                            _sol = (_qa1, _qa2, _qa3, _qa4, _qa5)
+                                            if -_PI in _sol:
+                                                _sol = _wrap(_sol)
+                                            if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc4, _sol, 8):
+                                                _out += _sol + (8,)
+                                            if len(_out) - _lc4 >= 6:
+                                                break
+                                    else:
+                                        if (s5*s5 < 1e-10):
+                                            _near = True
+                                        _n5 = _h4
+                                        if (_n5 > 0.0):
+                                            _qa4 = _atan2(_S5, _C5)
+                                            _out += (_qa1, _qa2, _qa3, _qa4, _qa5, 0)
+                                    if not (_q4 == 0.0):
+                                        _k4 = -1.0
+                                        s5 = -s5
+                                        _qa5 = -_qa5
                                         if (s5*s5 < 1e-14):
-                                            _lc3 = len(_out)
+                                            _lc5 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _near = True
                                                 _qa4 = _atan2(_sin(_v5), _cos(_v5))
                                                 _sol = (_qa1, _qa2, _qa3, _qa4, _qa5)
                                                 if -_PI in _sol:
                                                     _sol = _wrap(_sol)
-                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc3, _sol, 8):
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc5, _sol, 8):
                                                     _out += _sol + (8,)
-                                                if len(_out) - _lc3 >= 6:
+                                                if len(_out) - _lc5 >= 6:
                                                     break
                                         else:
-                                            if (s5*s5 < 1e-10):
-                                                _near = True
-                                            _n5 = _h4
                                             if (_n5 > 0.0):
-                                                _qa4 = _atan2(_S5, _C5)
+                                                if (_qa4 > 0.0):
+                                                    _qa4 = _qa4 - 3.141592653589793
+                                                else:
+                                                    _qa4 = _qa4 + 3.141592653589793
                                                 _out += (_qa1, _qa2, _qa3, _qa4, _qa5, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

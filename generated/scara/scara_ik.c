@@ -857,9 +857,9 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _g
         const double pz = _tgt[11];
         double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c124 = 0.0, s124 = 0.0, _pn2 = 0.0, _pd2 = 0.0;
         double q3 = 0.0, _e3 = 0.0, _r3 = 0.0, _d3 = 0.0, _near = 0.0, _q3 = 0.0, _k3 = 0.0, c2 = 0.0;
-        double s2 = 0.0, _qa2 = 0.0, _qh1 = 0.0, _m4 = 0.0, _v4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0;
-        double _t4 = 0.0, _t5 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_4 = 0.0;
-        double _s_4 = 0.0, _n4 = 0.0, _t0 = 0.0, _t1 = 0.0;
+        double s2 = 0.0, _qa2 = 0.0, _m4 = 0.0, _v4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t4 = 0.0;
+        double _t5 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
+        double _n4 = 0.0, _t0 = 0.0, _t1 = 0.0;
         _c_1 = r11;
         _s_1 = r12;
         _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
@@ -880,61 +880,89 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _g
                     } else {
                         _q3 = sqrt(_d3);
                     }
-                    {
-                        const int _ln1 = (_q3 == 0.0) ? 1 : 2;
-                        int _li1;
-                        for (_li1 = 0; _li1 < _ln1; ++_li1) {
-                            _k3 = _li1 == 0 ? 1.0 : -1.0;
-                            c2 = (4.761904761904762)*_e3;
-                            s2 = (4.761904761904762)*_k3*_q3;
-                            if (_li1 == 0) _qh1 = ikgen_atan2_(s2, c2);
-                            _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                            _m4 = px*px + py*py;
-                            if (_m4 < 1e-14) {
-                                {
-                                    static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                                    const int _ln2 = _cnt;
-                                    int _li2;
-                                    for (_li2 = 0; _li2 < 24; ++_li2) {
-                                        _v4 = _lv2[_li2];
-                                        _near = 1.0;
-                                        c1 = cos(_v4);
-                                        s1 = sin(_v4);
-                                        _qa1 = ikgen_atan2_(s1, c1);
-                                        _t4 = c124*c2 + s124*s2;
-                                        _t5 = c124*s2 - c2*s124;
-                                        c4 = _t4*c1 - _t5*s1;
-                                        s4 = _t4*s1 + _t5*c1;
-                                        _qa4 = ikgen_atan2_(s4, c4);
-                                        if (_cnt < SCARA_IK_RAW_MAX_) {
-                                            double *_sol = _sols + SCARA_IK_N_JOINTS * _cnt;
-                                            _sol[0] = _qa1;
-                                            _sol[1] = _qa2;
-                                            _sol[2] = q3;
-                                            _sol[3] = _qa4;
-                                            if (scara_ik_finite_(_sol) && (!_check || scara_ik_residual_(_sol, _tgt) <= SCARA_IK_CHECK_TOL_) && (!_limits || scara_ik_clip_(_sol)) && scara_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 9u)) {
-                                                _masks[_cnt] = 9u;  /* free family: q1, q4 */
-                                                ++_cnt;
-                                            }
-                                        }
-                                        if (_cnt - _ln2 >= 1) break;  /* every branch found */
+                    _k3 = 1.0;
+                    c2 = (4.761904761904762)*_e3;
+                    s2 = (4.761904761904762)*_k3*_q3;
+                    _qa2 = ikgen_atan2_(s2, c2);
+                    _m4 = px*px + py*py;
+                    if (_m4 < 1e-14) {
+                        {
+                            static const double _lv1[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                            const int _ln1 = _cnt;
+                            int _li1;
+                            for (_li1 = 0; _li1 < 24; ++_li1) {
+                                _v4 = _lv1[_li1];
+                                _near = 1.0;
+                                c1 = cos(_v4);
+                                s1 = sin(_v4);
+                                _qa1 = ikgen_atan2_(s1, c1);
+                                _t4 = c124*c2 + s124*s2;
+                                _t5 = c124*s2 - c2*s124;
+                                c4 = _t4*c1 - _t5*s1;
+                                s4 = _t4*s1 + _t5*c1;
+                                _qa4 = ikgen_atan2_(s4, c4);
+                                if (_cnt < SCARA_IK_RAW_MAX_) {
+                                    double *_sol = _sols + SCARA_IK_N_JOINTS * _cnt;
+                                    _sol[0] = _qa1;
+                                    _sol[1] = _qa2;
+                                    _sol[2] = q3;
+                                    _sol[3] = _qa4;
+                                    if (scara_ik_finite_(_sol) && (!_check || scara_ik_residual_(_sol, _tgt) <= SCARA_IK_CHECK_TOL_) && (!_limits || scara_ik_clip_(_sol)) && scara_ik_novel_(_sols, _masks, _ln1, _cnt, _sol, 9u)) {
+                                        _masks[_cnt] = 9u;  /* free family: q1, q4 */
+                                        ++_cnt;
                                     }
                                 }
-                            } else {
-                                if (_m4 < 1e-10) _near = 1.0;
-                                _t2 = (0.3)*s2;
-                                _t3 = (0.3)*c2 + 0.35;
-                                _c_4 = _t2*py + _t3*px;
-                                _s_4 = -_t2*px + _t3*py;
-                                _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
-                                if (_n4 > 0.0) {
-                                    c1 = _c_4/_n4;
-                                    s1 = _s_4/_n4;
+                                if (_cnt - _ln1 >= 1) break;  /* every branch found */
+                            }
+                        }
+                    } else {
+                        if (_m4 < 1e-10) _near = 1.0;
+                        _t2 = (0.3)*s2;
+                        _t3 = (0.3)*c2 + 0.35;
+                        _c_4 = _t2*py + _t3*px;
+                        _s_4 = -_t2*px + _t3*py;
+                        _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
+                        if (_n4 > 0.0) {
+                            c1 = _c_4/_n4;
+                            s1 = _s_4/_n4;
+                            _qa1 = ikgen_atan2_(s1, c1);
+                            _t0 = c124*c2 + s124*s2;
+                            _t1 = c124*s2 - c2*s124;
+                            c4 = _t0*c1 - _t1*s1;
+                            s4 = _t0*s1 + _t1*c1;
+                            _qa4 = ikgen_atan2_(s4, c4);
+                            if (_cnt < SCARA_IK_RAW_MAX_) {
+                                double *_sol = _sols + SCARA_IK_N_JOINTS * _cnt;
+                                _sol[0] = _qa1;
+                                _sol[1] = _qa2;
+                                _sol[2] = q3;
+                                _sol[3] = _qa4;
+                                if (scara_ik_finite_(_sol) && (!_check || scara_ik_residual_(_sol, _tgt) <= SCARA_IK_CHECK_TOL_) && (!_limits || scara_ik_clip_(_sol))) {
+                                    _masks[_cnt] = 0u;
+                                    ++_cnt;
+                                }
+                            }
+                        }
+                    }
+                    if (!(_q3 == 0.0)) {
+                        _k3 = -1.0;
+                        s2 = -s2;
+                        _qa2 = -_qa2;
+                        if (_m4 < 1e-14) {
+                            {
+                                static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                const int _ln2 = _cnt;
+                                int _li2;
+                                for (_li2 = 0; _li2 < 24; ++_li2) {
+                                    _v4 = _lv2[_li2];
+                                    _near = 1.0;
+                                    c1 = cos(_v4);
+                                    s1 = sin(_v4);
                                     _qa1 = ikgen_atan2_(s1, c1);
-                                    _t0 = c124*c2 + s124*s2;
-                                    _t1 = c124*s2 - c2*s124;
-                                    c4 = _t0*c1 - _t1*s1;
-                                    s4 = _t0*s1 + _t1*c1;
+                                    _t4 = c124*c2 + s124*s2;
+                                    _t5 = c124*s2 - c2*s124;
+                                    c4 = _t4*c1 - _t5*s1;
+                                    s4 = _t4*s1 + _t5*c1;
                                     _qa4 = ikgen_atan2_(s4, c4);
                                     if (_cnt < SCARA_IK_RAW_MAX_) {
                                         double *_sol = _sols + SCARA_IK_N_JOINTS * _cnt;
@@ -942,10 +970,37 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _g
                                         _sol[1] = _qa2;
                                         _sol[2] = q3;
                                         _sol[3] = _qa4;
-                                        if (scara_ik_finite_(_sol) && (!_check || scara_ik_residual_(_sol, _tgt) <= SCARA_IK_CHECK_TOL_) && (!_limits || scara_ik_clip_(_sol))) {
-                                            _masks[_cnt] = 0u;
+                                        if (scara_ik_finite_(_sol) && (!_check || scara_ik_residual_(_sol, _tgt) <= SCARA_IK_CHECK_TOL_) && (!_limits || scara_ik_clip_(_sol)) && scara_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 9u)) {
+                                            _masks[_cnt] = 9u;  /* free family: q1, q4 */
                                             ++_cnt;
                                         }
+                                    }
+                                    if (_cnt - _ln2 >= 1) break;  /* every branch found */
+                                }
+                            }
+                        } else {
+                            _t2 = -_t2;
+                            _c_4 = _t2*py + _t3*px;
+                            _s_4 = -_t2*px + _t3*py;
+                            _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
+                            if (_n4 > 0.0) {
+                                c1 = _c_4/_n4;
+                                s1 = _s_4/_n4;
+                                _qa1 = ikgen_atan2_(s1, c1);
+                                _t0 = c124*c2 + s124*s2;
+                                _t1 = c124*s2 - c2*s124;
+                                c4 = _t0*c1 - _t1*s1;
+                                s4 = _t0*s1 + _t1*c1;
+                                _qa4 = ikgen_atan2_(s4, c4);
+                                if (_cnt < SCARA_IK_RAW_MAX_) {
+                                    double *_sol = _sols + SCARA_IK_N_JOINTS * _cnt;
+                                    _sol[0] = _qa1;
+                                    _sol[1] = _qa2;
+                                    _sol[2] = q3;
+                                    _sol[3] = _qa4;
+                                    if (scara_ik_finite_(_sol) && (!_check || scara_ik_residual_(_sol, _tgt) <= SCARA_IK_CHECK_TOL_) && (!_limits || scara_ik_clip_(_sol))) {
+                                        _masks[_cnt] = 0u;
+                                        ++_cnt;
                                     }
                                 }
                             }
@@ -1243,9 +1298,8 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
         const double pz = _tg[11 * SCARA_IK_SIMD_LANES_ + _l];
         double _c_1 = 0.0, _s_1 = 0.0, _n1 = 0.0, c124 = 0.0, s124 = 0.0, _pn2 = 0.0, _pd2 = 0.0;
         double q3 = 0.0, _e3 = 0.0, _r3 = 0.0, _d3 = 0.0, _q3 = 0.0, _k3 = 0.0, c2 = 0.0, s2 = 0.0;
-        double _qa2 = 0.0, _qh1 = 0.0, _m4 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
-        double _n4 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _t0 = 0.0, _t1 = 0.0, c4 = 0.0, s4 = 0.0;
-        double _qa4 = 0.0;
+        double _qa2 = 0.0, _m4 = 0.0, _t2 = 0.0, _t3 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, c1 = 0.0;
+        double s1 = 0.0, _qa1 = 0.0, _t0 = 0.0, _t1 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
         _c_1 = r11;
         _s_1 = r12;
         _n1 = sqrt(_c_1*_c_1 + _s_1*_s_1);
@@ -1276,15 +1330,12 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
                     {
                         const double _mg1 = (_q3 == 0.0) ? 0.0 : _ok3;  /* a double root: one copy */
                         {
-                            const int _li1 = 0;
-                            (void)_li1;
                             const double _ok6 = _ok3;
                             (void)_ok6;
                             _k3 = 1.0;
                             c2 = (4.761904761904762)*_e3;
                             s2 = (4.761904761904762)*_k3*_q3;
-                            if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
-                            _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
+                            _qa2 = ikgen_atan2v_(s2, c2);
                             _m4 = px*px + py*py;
                             _fbl += (_m4 < 1e-14) ? _ok6 : 0.0;
                             _fbl += (_m4 < 1e-10) ? _ok6 : 0.0;
@@ -1312,20 +1363,13 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
                             }
                         }
                         {
-                            const int _li1 = 1;
-                            (void)_li1;
                             const double _ok8 = _mg1;
                             (void)_ok8;
                             _k3 = -1.0;
-                            c2 = (4.761904761904762)*_e3;
-                            s2 = (4.761904761904762)*_k3*_q3;
-                            if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
-                            _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                            _m4 = px*px + py*py;
+                            s2 = -s2;
+                            _qa2 = -_qa2;
                             _fbl += (_m4 < 1e-14) ? _ok8 : 0.0;
-                            _fbl += (_m4 < 1e-10) ? _ok8 : 0.0;
-                            _t2 = (0.3)*s2;
-                            _t3 = (0.3)*c2 + 0.35;
+                            _t2 = -_t2;
                             _c_4 = _t2*py + _t3*px;
                             _s_4 = -_t2*px + _t3*py;
                             _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);

@@ -276,7 +276,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _out = [];
     let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _C1, _S1, _pn2, _pd2, _e3, _r3, _m4, _n1, c124, s124, q3, _d3, _q3, _k3, _h0, c2, s2, _qa2, _t2;
-    let _t3, _C4, _S4, _t0, _t1, _lc1, _v4, c1, s1, _qa1, _t4, _t5, c4, s4, _qa4, _sol, _n4;
+    let _t3, _C4, _S4, _t0, _t1, _lc1, _v4, c1, s1, _qa1, _t4, _t5, c4, s4, _qa4, _sol, _n4, _lc2;
     _C1 = r11;
     _S1 = r12;
     _pn2 = r33*(pz - 0.1*r33);
@@ -298,19 +298,60 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                 } else {
                     _q3 = Math.sqrt(_d3);
                 }
-                for (_k3 of ((_q3 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                    _h0 = (4.761904761904762)*_k3*_q3;
-                    c2 = (4.761904761904762)*_e3;
-                    s2 = _h0;
-                    _qa2 = Math.atan2(s2, c2);
-                    _t2 = (0.3)*s2;
-                    _t3 = (0.3)*c2 + 0.35;
+                _k3 = 1.0;
+                _h0 = (4.761904761904762)*_k3*_q3;
+                c2 = (4.761904761904762)*_e3;
+                s2 = _h0;
+                _qa2 = Math.atan2(s2, c2);
+                _t2 = (0.3)*s2;
+                _t3 = (0.3)*c2 + 0.35;
+                _C4 = _t2*py + _t3*px;
+                _S4 = (-1)*_t2*px + _t3*py;
+                _t0 = c124*c2 + s124*s2;
+                _t1 = c124*s2 + (-1)*c2*s124;
+                if ((_m4 < 1e-14)) {
+                    _lc1 = _out.length;
+                    for (_v4 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                        _near = true;
+                        c1 = Math.cos(_v4);
+                        s1 = Math.sin(_v4);
+                        _qa1 = Math.atan2(s1, c1);
+                        _t4 = c124*c2 + s124*s2;
+                        _t5 = c124*s2 - c2*s124;
+                        c4 = _t4*c1 - _t5*s1;
+                        s4 = _t4*s1 + _t5*c1;
+                        _qa4 = Math.atan2(s4, c4);
+                        _sol = [_qa1, _qa2, q3, _qa4];
+                        if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI) _sol = _wrap(_sol);
+                        if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 9)) _push(_out, _sol, 9);
+                        if (_out.length - _lc1 >= 5) break;  // every branch found
+                    }
+                } else {
+                    if ((_m4 < 1e-10)) _near = true;
+                    _n4 = Math.sqrt(_C4*_C4 + _S4*_S4);
+                    if ((_n4 > 0)) {
+                        c1 = _C4/_n4;
+                        s1 = _S4/_n4;
+                        _qa1 = Math.atan2(s1, c1);
+                        c4 = _t0*c1 + (-1)*_t1*s1;
+                        s4 = _t0*s1 + _t1*c1;
+                        _qa4 = Math.atan2(s4, c4);
+                        _sol = [_qa1, _qa2, q3, _qa4];
+                        if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI) _sol = _wrap(_sol);
+                        if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 0);
+                    }
+                }
+                if (!((_q3 === 0))) {
+                    _k3 = -1.0;
+                    s2 = -s2;
+                    _qa2 = -_qa2;
+                    _t2 = -_t2;
                     _C4 = _t2*py + _t3*px;
                     _S4 = (-1)*_t2*px + _t3*py;
                     _t0 = c124*c2 + s124*s2;
                     _t1 = c124*s2 + (-1)*c2*s124;
                     if ((_m4 < 1e-14)) {
-                        _lc1 = _out.length;
+                        _lc2 = _out.length;
                         for (_v4 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                             _near = true;
                             c1 = Math.cos(_v4);
@@ -323,11 +364,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                             _qa4 = Math.atan2(s4, c4);
                             _sol = [_qa1, _qa2, q3, _qa4];
                             if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI) _sol = _wrap(_sol);
-                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 9)) _push(_out, _sol, 9);
-                            if (_out.length - _lc1 >= 5) break;  // every branch found
+                            if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc2, _sol, 9)) _push(_out, _sol, 9);
+                            if (_out.length - _lc2 >= 5) break;  // every branch found
                         }
                     } else {
-                        if ((_m4 < 1e-10)) _near = true;
                         _n4 = Math.sqrt(_C4*_C4 + _S4*_S4);
                         if ((_n4 > 0)) {
                             c1 = _C4/_n4;

@@ -150,19 +150,55 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         _q3 = _sqrt(_d3)
                 else:
                     _q3 = _sqrt(_d3)
-                for _k3 in ((1.0,) if (_q3 == 0.0) else (1.0, -1.0)):
-                    _h0 = (4.761904761904762)*_k3*_q3
-                    c2 = (4.761904761904762)*_e3
-                    s2 = _h0
-                    _qa2 = _atan2(s2, c2)
-                    _t2 = (0.3)*s2
-                    _t3 = (0.3)*c2 + 0.35
+                _k3 = 1.0
+                _h0 = (4.761904761904762)*_k3*_q3
+                c2 = (4.761904761904762)*_e3
+                s2 = _h0
+                _qa2 = _atan2(s2, c2)
+                _t2 = (0.3)*s2
+                _t3 = (0.3)*c2 + 0.35
+                _C4 = _t2*py + _t3*px
+                _S4 = _t3*py - _t2*px
+                _t0 = c124*c2 + s124*s2
+                _t1 = c124*s2 - c2*s124
+                if (_m4 < 1e-14):
+                    _lc1 = len(_out)
+                    for _v4 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                        _near = True
+                        c1 = _cos(_v4)
+                        s1 = _sin(_v4)
+                        _qa1 = _atan2(s1, c1)
+                        _t4 = c124*c2 + s124*s2
+                        _t5 = c124*s2 - c2*s124
+                        _qa4 = _atan2(_t4*s1 + _t5*c1, _t4*c1 - _t5*s1)
+                        _sol = (_qa1, _qa2, q3, _qa4)
+                        if -_PI in _sol:
+                            _sol = _wrap(_sol)
+                        if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc1, _sol, 9):
+                            _out += _sol + (9,)
+                        if len(_out) - _lc1 >= 5:
+                            break
+                else:
+                    if (_m4 < 1e-10):
+                        _near = True
+                    _n4 = _sqrt(_C4*_C4 + _S4*_S4)
+                    if (_n4 > 0.0):
+                        c1 = _C4/_n4
+                        s1 = _S4/_n4
+                        _qa1 = _atan2(s1, c1)
+                        _qa4 = _atan2(_t0*s1 + _t1*c1, _t0*c1 - _t1*s1)
+                        _out += (_qa1, _qa2, q3, _qa4, 0)
+                if not (_q3 == 0.0):
+                    _k3 = -1.0
+                    s2 = -s2
+                    _qa2 = -_qa2
+                    _t2 = -_t2
                     _C4 = _t2*py + _t3*px
                     _S4 = _t3*py - _t2*px
                     _t0 = c124*c2 + s124*s2
                     _t1 = c124*s2 - c2*s124
                     if (_m4 < 1e-14):
-                        _lc1 = len(_out)
+                        _lc2 = len(_out)
                         for _v4 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                             _near = True
                             c1 = _cos(_v4)
@@ -174,13 +210,11 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                             _sol = (_qa1, _qa2, q3, _qa4)
                             if -_PI in _sol:
                                 _sol = _wrap(_sol)
-                            if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc1, _sol, 9):
+                            if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc2, _sol, 9):
                                 _out += _sol + (9,)
-                            if len(_out) - _lc1 >= 5:
+                            if len(_out) - _lc2 >= 5:
                                 break
                     else:
-                        if (_m4 < 1e-10):
-                            _near = True
                         _n4 = _sqrt(_C4*_C4 + _S4*_S4)
                         if (_n4 > 0.0):
                             c1 = _C4/_n4

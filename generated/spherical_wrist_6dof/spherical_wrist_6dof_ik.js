@@ -290,12 +290,12 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     let _e1, _r1, _e2, _r4, _d1, _q1, _k1, _h0, c3, s3, _qa3, _m2, _a2, _b2, _r2, _t17, _h1, _h2, _h3;
     let _x2, _lc1, _v2, c2, s2, _qa2, _t35, _m12, _lc2, _v12, c1, s1, _qa1, _e17, _r17, _d17, _q17, _k17;
     let c5, s5, _qa5, _lc3, _v18, c6, s6, _qa6, _t31, _t32, _t33, _t34, _C20, _S20, _n20, c4, s4, _qa4;
-    let _sol, _C18, _S18, _n18, _t27, _t28, _t29, _t30, _C19, _S19, _n19, _t26, _C12, _S12, _n12, _e13;
-    let _r13, _d13, _q13, _k13, _lc4, _v14, _t22, _t23, _t24, _t25, _C16, _S16, _n16, _C14, _S14, _n14;
-    let _t18, _t19, _t20, _t21, _C15, _S15, _n15, _d2, _q2, _k2, _m3, _t8, _C3, _S3, _t0, _t2, _lc5, _v3;
-    let _e8, _r8, _d8, _q8, _k8, _lc6, _v9, _t13, _t14, _t15, _t16, _C11, _S11, _n11, _C9, _S9, _n9, _t9;
-    let _t10, _t11, _t12, _C10, _S10, _n10, _n3, _e4, _d4, _C5, _S5, _n5, _q4, _k4, _lc7, _v5, _t4, _t5;
-    let _t6, _t7, _C7, _S7, _n7, _t1, _t3, _C6, _S6, _n6;
+    let _sol, _C18, _S18, _n18, _t27, _t28, _t29, _t30, _C19, _S19, _n19, _lc4, _t26, _C12, _S12, _n12;
+    let _e13, _r13, _d13, _q13, _k13, _lc5, _v14, _t22, _t23, _t24, _t25, _C16, _S16, _n16, _C14, _S14;
+    let _n14, _t18, _t19, _t20, _t21, _C15, _S15, _n15, _lc6, _d2, _q2, _k2, _m3, _t8, _C3, _S3, _t0;
+    let _t2, _lc7, _v3, _e8, _r8, _d8, _q8, _k8, _lc8, _v9, _t13, _t14, _t15, _t16, _C11, _S11, _n11;
+    let _C9, _S9, _n9, _t9, _t10, _t11, _t12, _C10, _S10, _n10, _lc9, _n3, _e4, _d4, _C5, _S5, _n5, _q4;
+    let _k4, _lc10, _v5, _t4, _t5, _t6, _t7, _C7, _S7, _n7, _t1, _t3, _C6, _S6, _n6, _lc11;
     _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33 - 0.8) + (0.01)*r13*r13 + (0.01)*r23*r23 + r33*((0.01)*r33 + 0.08) - 0.25;
     _r1 = 0.16;
     _e2 = -pz + (0.1)*r33 + 0.4;
@@ -349,12 +349,72 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q17 = Math.sqrt(_d17);
                                     }
-                                    for (_k17 of ((_q17 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e17;
-                                        s5 = -_k17*_q17;
-                                        _qa5 = Math.atan2(s5, c5);
+                                    _k17 = 1.0;
+                                    c5 = -_e17;
+                                    s5 = -_k17*_q17;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc3 = _out.length;
+                                        for (_v18 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c6 = Math.cos(_v18);
+                                            s6 = Math.sin(_v18);
+                                            _qa6 = Math.atan2(s6, c6);
+                                            _t31 = -c2*c3 + s2*s3;
+                                            _t32 = -c6*r32 - r31*s6;
+                                            _t33 = c2*s3 + c3*s2;
+                                            _t34 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                            _C20 = _t31*_t32 - _t33*_t34;
+                                            _S20 = _t31*_t34 + _t32*_t33;
+                                            _n20 = _C20*_C20 + _S20*_S20;
+                                            if ((_n20 > 0)) {
+                                                c4 = _C20;
+                                                s4 = _S20;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc3, _sol, 59)) _push(_out, _sol, 59);
+                                            }
+                                            if (_out.length - _lc3 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        _C18 = c1*r21 - r11*s1;
+                                        _S18 = -c1*r22 + r12*s1;
+                                        _n18 = Math.sqrt(_C18*_C18 + _S18*_S18);
+                                        if ((_n18 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c6 = -_C18/_n18;
+                                                s6 = -_S18/_n18;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            } else {
+                                                c6 = _C18/_n18;
+                                                s6 = _S18/_n18;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            }
+                                            _t27 = -c2*c3 + s2*s3;
+                                            _t28 = -c6*r32 - r31*s6;
+                                            _t29 = c2*s3 + c3*s2;
+                                            _t30 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                            _C19 = _t27*_t28 - _t29*_t30;
+                                            _S19 = _t27*_t30 + _t28*_t29;
+                                            _n19 = _C19*_C19 + _S19*_S19;
+                                            if ((_n19 > 0)) {
+                                                c4 = _C19;
+                                                s4 = _S19;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 59)) _push(_out, _sol, 59);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q17 === 0))) {
+                                        _k17 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc3 = _out.length;
+                                            _lc4 = _out.length;
                                             for (_v18 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c6 = Math.cos(_v18);
@@ -373,36 +433,31 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc3, _sol, 59)) _push(_out, _sol, 59);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc4, _sol, 59)) _push(_out, _sol, 59);
                                                 }
-                                                if (_out.length - _lc3 >= 7) break;  // every branch found
+                                                if (_out.length - _lc4 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
-                                            _C18 = c1*r21 - r11*s1;
-                                            _S18 = -c1*r22 + r12*s1;
-                                            _n18 = Math.sqrt(_C18*_C18 + _S18*_S18);
                                             if ((_n18 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c6 = -_C18/_n18;
-                                                    s6 = -_S18/_n18;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                c6 = -c6;
+                                                s6 = -s6;
+                                                if ((_qa6 > 0)) {
+                                                    _qa6 = _qa6 - 3.141592653589793;
                                                 } else {
-                                                    c6 = _C18/_n18;
-                                                    s6 = _S18/_n18;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    _qa6 = _qa6 + 3.141592653589793;
                                                 }
-                                                _t27 = -c2*c3 + s2*s3;
-                                                _t28 = -c6*r32 - r31*s6;
-                                                _t29 = c2*s3 + c3*s2;
-                                                _t30 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                _C19 = _t27*_t28 - _t29*_t30;
-                                                _S19 = _t27*_t30 + _t28*_t29;
-                                                _n19 = _C19*_C19 + _S19*_S19;
+                                                _t28 = -_t28;
+                                                _t30 = -_t30;
+                                                _C19 = -_C19;
+                                                _S19 = -_S19;
                                                 if ((_n19 > 0)) {
-                                                    c4 = _C19;
-                                                    s4 = _S19;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    c4 = -c4;
+                                                    s4 = -s4;
+                                                    if ((_qa4 > 0)) {
+                                                        _qa4 = _qa4 - 3.141592653589793;
+                                                    } else {
+                                                        _qa4 = _qa4 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 59)) _push(_out, _sol, 59);
@@ -433,12 +488,72 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q13 = Math.sqrt(_d13);
                                     }
-                                    for (_k13 of ((_q13 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e13;
-                                        s5 = -_k13*_q13;
-                                        _qa5 = Math.atan2(s5, c5);
+                                    _k13 = 1.0;
+                                    c5 = -_e13;
+                                    s5 = -_k13*_q13;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc5 = _out.length;
+                                        for (_v14 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c6 = Math.cos(_v14);
+                                            s6 = Math.sin(_v14);
+                                            _qa6 = Math.atan2(s6, c6);
+                                            _t22 = -c2*c3 + s2*s3;
+                                            _t23 = -c6*r32 - r31*s6;
+                                            _t24 = c2*s3 + c3*s2;
+                                            _t25 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                            _C16 = _t22*_t23 - _t24*_t25;
+                                            _S16 = _t22*_t25 + _t23*_t24;
+                                            _n16 = _C16*_C16 + _S16*_S16;
+                                            if ((_n16 > 0)) {
+                                                c4 = _C16;
+                                                s4 = _S16;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc5, _sol, 59)) _push(_out, _sol, 59);
+                                            }
+                                            if (_out.length - _lc5 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        _C14 = c1*r21 - r11*s1;
+                                        _S14 = -c1*r22 + r12*s1;
+                                        _n14 = Math.sqrt(_C14*_C14 + _S14*_S14);
+                                        if ((_n14 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c6 = -_C14/_n14;
+                                                s6 = -_S14/_n14;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            } else {
+                                                c6 = _C14/_n14;
+                                                s6 = _S14/_n14;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            }
+                                            _t18 = -c2*c3 + s2*s3;
+                                            _t19 = -c6*r32 - r31*s6;
+                                            _t20 = c2*s3 + c3*s2;
+                                            _t21 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                            _C15 = _t18*_t19 - _t20*_t21;
+                                            _S15 = _t18*_t21 + _t19*_t20;
+                                            _n15 = _C15*_C15 + _S15*_S15;
+                                            if ((_n15 > 0)) {
+                                                c4 = _C15;
+                                                s4 = _S15;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 59)) _push(_out, _sol, 59);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q13 === 0))) {
+                                        _k13 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc4 = _out.length;
+                                            _lc6 = _out.length;
                                             for (_v14 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c6 = Math.cos(_v14);
@@ -457,36 +572,31 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc4, _sol, 59)) _push(_out, _sol, 59);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc6, _sol, 59)) _push(_out, _sol, 59);
                                                 }
-                                                if (_out.length - _lc4 >= 7) break;  // every branch found
+                                                if (_out.length - _lc6 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
-                                            _C14 = c1*r21 - r11*s1;
-                                            _S14 = -c1*r22 + r12*s1;
-                                            _n14 = Math.sqrt(_C14*_C14 + _S14*_S14);
                                             if ((_n14 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c6 = -_C14/_n14;
-                                                    s6 = -_S14/_n14;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                c6 = -c6;
+                                                s6 = -s6;
+                                                if ((_qa6 > 0)) {
+                                                    _qa6 = _qa6 - 3.141592653589793;
                                                 } else {
-                                                    c6 = _C14/_n14;
-                                                    s6 = _S14/_n14;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    _qa6 = _qa6 + 3.141592653589793;
                                                 }
-                                                _t18 = -c2*c3 + s2*s3;
-                                                _t19 = -c6*r32 - r31*s6;
-                                                _t20 = c2*s3 + c3*s2;
-                                                _t21 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                _C15 = _t18*_t19 - _t20*_t21;
-                                                _S15 = _t18*_t21 + _t19*_t20;
-                                                _n15 = _C15*_C15 + _S15*_S15;
+                                                _t19 = -_t19;
+                                                _t21 = -_t21;
+                                                _C15 = -_C15;
+                                                _S15 = -_S15;
                                                 if ((_n15 > 0)) {
-                                                    c4 = _C15;
-                                                    s4 = _S15;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    c4 = -c4;
+                                                    s4 = -s4;
+                                                    if ((_qa4 > 0)) {
+                                                        _qa4 = _qa4 - 3.141592653589793;
+                                                    } else {
+                                                        _qa4 = _qa4 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 59)) _push(_out, _sol, 59);
@@ -521,7 +631,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         _t0 = (-1)*c2*c3 + s2*s3;
                         _t2 = c2*s3 + c3*s2;
                         if ((_m3 < 1e-14)) {
-                            _lc5 = _out.length;
+                            _lc7 = _out.length;
                             for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                 _near = true;
                                 c1 = Math.cos(_v3);
@@ -537,12 +647,72 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q8 = Math.sqrt(_d8);
                                     }
-                                    for (_k8 of ((_q8 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e8;
-                                        s5 = -_k8*_q8;
-                                        _qa5 = Math.atan2(s5, c5);
+                                    _k8 = 1.0;
+                                    c5 = -_e8;
+                                    s5 = -_k8*_q8;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc8 = _out.length;
+                                        for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c6 = Math.cos(_v9);
+                                            s6 = Math.sin(_v9);
+                                            _qa6 = Math.atan2(s6, c6);
+                                            _t13 = -c2*c3 + s2*s3;
+                                            _t14 = -c6*r32 - r31*s6;
+                                            _t15 = c2*s3 + c3*s2;
+                                            _t16 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                            _C11 = _t13*_t14 - _t15*_t16;
+                                            _S11 = _t13*_t16 + _t14*_t15;
+                                            _n11 = _C11*_C11 + _S11*_S11;
+                                            if ((_n11 > 0)) {
+                                                c4 = _C11;
+                                                s4 = _S11;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc8, _sol, 57)) _push(_out, _sol, 57);
+                                            }
+                                            if (_out.length - _lc8 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        _C9 = c1*r21 - r11*s1;
+                                        _S9 = -c1*r22 + r12*s1;
+                                        _n9 = Math.sqrt(_C9*_C9 + _S9*_S9);
+                                        if ((_n9 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c6 = -_C9/_n9;
+                                                s6 = -_S9/_n9;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            } else {
+                                                c6 = _C9/_n9;
+                                                s6 = _S9/_n9;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            }
+                                            _t9 = -c2*c3 + s2*s3;
+                                            _t10 = -c6*r32 - r31*s6;
+                                            _t11 = c2*s3 + c3*s2;
+                                            _t12 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                            _C10 = _t10*_t9 - _t11*_t12;
+                                            _S10 = _t10*_t11 + _t12*_t9;
+                                            _n10 = _C10*_C10 + _S10*_S10;
+                                            if ((_n10 > 0)) {
+                                                c4 = _C10;
+                                                s4 = _S10;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc7, _sol, 57)) _push(_out, _sol, 57);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q8 === 0))) {
+                                        _k8 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc6 = _out.length;
+                                            _lc9 = _out.length;
                                             for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c6 = Math.cos(_v9);
@@ -561,45 +731,40 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc6, _sol, 57)) _push(_out, _sol, 57);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc9, _sol, 57)) _push(_out, _sol, 57);
                                                 }
-                                                if (_out.length - _lc6 >= 7) break;  // every branch found
+                                                if (_out.length - _lc9 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
-                                            _C9 = c1*r21 - r11*s1;
-                                            _S9 = -c1*r22 + r12*s1;
-                                            _n9 = Math.sqrt(_C9*_C9 + _S9*_S9);
                                             if ((_n9 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c6 = -_C9/_n9;
-                                                    s6 = -_S9/_n9;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                c6 = -c6;
+                                                s6 = -s6;
+                                                if ((_qa6 > 0)) {
+                                                    _qa6 = _qa6 - 3.141592653589793;
                                                 } else {
-                                                    c6 = _C9/_n9;
-                                                    s6 = _S9/_n9;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    _qa6 = _qa6 + 3.141592653589793;
                                                 }
-                                                _t9 = -c2*c3 + s2*s3;
-                                                _t10 = -c6*r32 - r31*s6;
-                                                _t11 = c2*s3 + c3*s2;
-                                                _t12 = c5*(-c6*r31 + r32*s6) - r33*s5;
-                                                _C10 = _t10*_t9 - _t11*_t12;
-                                                _S10 = _t10*_t11 + _t12*_t9;
-                                                _n10 = _C10*_C10 + _S10*_S10;
+                                                _t10 = -_t10;
+                                                _t12 = -_t12;
+                                                _C10 = -_C10;
+                                                _S10 = -_S10;
                                                 if ((_n10 > 0)) {
-                                                    c4 = _C10;
-                                                    s4 = _S10;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    c4 = -c4;
+                                                    s4 = -s4;
+                                                    if ((_qa4 > 0)) {
+                                                        _qa4 = _qa4 - 3.141592653589793;
+                                                    } else {
+                                                        _qa4 = _qa4 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc5, _sol, 57)) _push(_out, _sol, 57);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc7, _sol, 57)) _push(_out, _sol, 57);
                                                 }
                                             }
                                         }
                                     }
                                 }
-                                if (_out.length - _lc5 >= 14) break;  // every branch found
+                                if (_out.length - _lc7 >= 14) break;  // every branch found
                             }
                         } else {
                             if ((_m3 < 1e-10)) _near = true;
@@ -620,12 +785,67 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q4 = Math.sqrt(_d4);
                                     }
-                                    for (_k4 of ((_q4 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e4;
-                                        s5 = -_k4*_q4;
-                                        _qa5 = Math.atan2(s5, c5);
+                                    _k4 = 1.0;
+                                    c5 = -_e4;
+                                    s5 = -_k4*_q4;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc10 = _out.length;
+                                        for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c6 = Math.cos(_v5);
+                                            s6 = Math.sin(_v5);
+                                            _qa6 = Math.atan2(s6, c6);
+                                            _t4 = -c2*c3 + s2*s3;
+                                            _t5 = -c6*r32 - r31*s6;
+                                            _t6 = c2*s3 + c3*s2;
+                                            _t7 = c5*(-c6*r31 + r32*s6) - r33*s5;
+                                            _C7 = _t4*_t5 - _t6*_t7;
+                                            _S7 = _t4*_t7 + _t5*_t6;
+                                            _n7 = _C7*_C7 + _S7*_S7;
+                                            if ((_n7 > 0)) {
+                                                c4 = _C7;
+                                                s4 = _S7;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc10, _sol, 40)) _push(_out, _sol, 40);
+                                            }
+                                            if (_out.length - _lc10 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        if ((_n5 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c6 = -_C5/_n5;
+                                                s6 = -_S5/_n5;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            } else {
+                                                c6 = _C5/_n5;
+                                                s6 = _S5/_n5;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            }
+                                            _t1 = (-1)*c6*r32 + (-1)*r31*s6;
+                                            _t3 = c5*((-1)*c6*r31 + r32*s6) - r33*s5;
+                                            _C6 = _t0*_t1 + (-1)*_t2*_t3;
+                                            _S6 = _t0*_t3 + _t1*_t2;
+                                            _n6 = _C6*_C6 + _S6*_S6;
+                                            if ((_n6 > 0)) {
+                                                c4 = _C6;
+                                                s4 = _S6;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 0);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q4 === 0))) {
+                                        _k4 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc7 = _out.length;
+                                            _lc11 = _out.length;
                                             for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c6 = Math.cos(_v5);
@@ -644,31 +864,23 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc7, _sol, 40)) _push(_out, _sol, 40);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc11, _sol, 40)) _push(_out, _sol, 40);
                                                 }
-                                                if (_out.length - _lc7 >= 7) break;  // every branch found
+                                                if (_out.length - _lc11 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
                                             if ((_n5 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c6 = -_C5/_n5;
-                                                    s6 = -_S5/_n5;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                if ((_qa6 > 0)) {
+                                                    _qa6 = _qa6 - 3.141592653589793;
                                                 } else {
-                                                    c6 = _C5/_n5;
-                                                    s6 = _S5/_n5;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    _qa6 = _qa6 + 3.141592653589793;
                                                 }
-                                                _t1 = (-1)*c6*r32 + (-1)*r31*s6;
-                                                _t3 = c5*((-1)*c6*r31 + r32*s6) - r33*s5;
-                                                _C6 = _t0*_t1 + (-1)*_t2*_t3;
-                                                _S6 = _t0*_t3 + _t1*_t2;
-                                                _n6 = _C6*_C6 + _S6*_S6;
                                                 if ((_n6 > 0)) {
-                                                    c4 = _C6;
-                                                    s4 = _S6;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    if ((_qa4 > 0)) {
+                                                        _qa4 = _qa4 - 3.141592653589793;
+                                                    } else {
+                                                        _qa4 = _qa4 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 0);

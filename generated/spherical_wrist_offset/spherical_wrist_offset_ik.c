@@ -1001,13 +1001,13 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
         double _qa3 = 0.0, _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0;
         double _k2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _v3 = 0.0, c2 = 0.0, s2 = 0.0;
         double _qa2 = 0.0, _t9 = 0.0, _e8 = 0.0, _r8 = 0.0, _d8 = 0.0, _q8 = 0.0, _k8 = 0.0, c5 = 0.0;
-        double s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_11 = 0.0;
-        double _s_11 = 0.0, _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t12 = 0.0, _t13 = 0.0;
-        double _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, _t10 = 0.0, _t11 = 0.0, _c_10 = 0.0, _s_10 = 0.0;
-        double _n10 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0;
-        double _t0 = 0.0, _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _qh2 = 0.0, _v5 = 0.0;
-        double _c_7 = 0.0, _s_7 = 0.0, _n7 = 0.0, _t3 = 0.0, _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0;
-        double _n5 = 0.0, _t1 = 0.0, _t2 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
+        double s5 = 0.0, _qa5 = 0.0, _v9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _c_11 = 0.0, _s_11 = 0.0;
+        double _n11 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t12 = 0.0, _t13 = 0.0, _c_9 = 0.0;
+        double _s_9 = 0.0, _n9 = 0.0, _t10 = 0.0, _t11 = 0.0, _c_10 = 0.0, _s_10 = 0.0, _n10 = 0.0;
+        double _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _t0 = 0.0;
+        double _e4 = 0.0, _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, _v5 = 0.0, _c_7 = 0.0, _s_7 = 0.0;
+        double _n7 = 0.0, _t3 = 0.0, _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, _t1 = 0.0, _t2 = 0.0;
+        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33 - 0.8) + (0.01)*r13*r13 + (0.01)*r23*r23 + r33*((0.01)*r33 + 0.08) - 0.2725;
         _r1 = 0.16;
@@ -1075,75 +1075,108 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                     } else {
                                                         _q8 = sqrt(_d8);
                                                     }
-                                                    {
-                                                        const int _ln4 = (_q8 == 0.0) ? 1 : 2;
-                                                        int _li4;
-                                                        for (_li4 = 0; _li4 < _ln4; ++_li4) {
-                                                            _k8 = _li4 == 0 ? 1.0 : -1.0;
-                                                            c5 = -_e8;
-                                                            s5 = -_k8*_q8;
-                                                            if (_li4 == 0) _qh1 = ikgen_atan2_(s5, c5);
-                                                            _qa5 = _li4 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                            if (s5*s5 < 1e-14) {
-                                                                {
-                                                                    static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                                                                    const int _ln5 = _cnt;
-                                                                    int _li5;
-                                                                    for (_li5 = 0; _li5 < 24; ++_li5) {
-                                                                        _v9 = _lv5[_li5];
-                                                                        _near = 1.0;
-                                                                        c6 = cos(_v9);
-                                                                        s6 = sin(_v9);
-                                                                        _qa6 = ikgen_atan2_(s6, c6);
-                                                                        _c_11 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
-                                                                        _s_11 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(-c1*r23 + r13*s1);
-                                                                        _n11 = _c_11*_c_11 + _s_11*_s_11;
-                                                                        if (_n11 > 0.0) {
-                                                                            c4 = _c_11;
-                                                                            s4 = _s_11;
-                                                                            _qa4 = ikgen_atan2_(s4, c4);
-                                                                            if (_cnt < SPHERICAL_WRIST_OFFSET_IK_RAW_MAX_) {
-                                                                                double *_sol = _sols + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * _cnt;
-                                                                                _sol[0] = _qa1;
-                                                                                _sol[1] = _qa2;
-                                                                                _sol[2] = _qa3;
-                                                                                _sol[3] = _qa4;
-                                                                                _sol[4] = _qa5;
-                                                                                _sol[5] = _qa6;
-                                                                                if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_) && spherical_wrist_offset_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 58u)) {
-                                                                                    _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
-                                                                                    ++_cnt;
-                                                                                }
-                                                                            }
+                                                    _k8 = 1.0;
+                                                    c5 = -_e8;
+                                                    s5 = -_k8*_q8;
+                                                    _qa5 = ikgen_atan2_(s5, c5);
+                                                    if (s5*s5 < 1e-14) {
+                                                        {
+                                                            static const double _lv4[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                            const int _ln4 = _cnt;
+                                                            int _li4;
+                                                            for (_li4 = 0; _li4 < 24; ++_li4) {
+                                                                _v9 = _lv4[_li4];
+                                                                _near = 1.0;
+                                                                c6 = cos(_v9);
+                                                                s6 = sin(_v9);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
+                                                                _c_11 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                                _s_11 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(-c1*r23 + r13*s1);
+                                                                _n11 = _c_11*_c_11 + _s_11*_s_11;
+                                                                if (_n11 > 0.0) {
+                                                                    c4 = _c_11;
+                                                                    s4 = _s_11;
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
+                                                                    if (_cnt < SPHERICAL_WRIST_OFFSET_IK_RAW_MAX_) {
+                                                                        double *_sol = _sols + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * _cnt;
+                                                                        _sol[0] = _qa1;
+                                                                        _sol[1] = _qa2;
+                                                                        _sol[2] = _qa3;
+                                                                        _sol[3] = _qa4;
+                                                                        _sol[4] = _qa5;
+                                                                        _sol[5] = _qa6;
+                                                                        if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_) && spherical_wrist_offset_ik_novel_(_sols, _masks, _ln4, _cnt, _sol, 58u)) {
+                                                                            _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
+                                                                            ++_cnt;
                                                                         }
-                                                                        if (_cnt - _ln5 >= 1) break;  /* every branch found */
                                                                     }
                                                                 }
+                                                                if (_cnt - _ln4 >= 1) break;  /* every branch found */
+                                                            }
+                                                        }
+                                                    } else {
+                                                        if (s5*s5 < 1e-10) _near = 1.0;
+                                                        _t12 = -c1*r11 - r21*s1;
+                                                        _t13 = c1*r12 + r22*s1;
+                                                        _c_9 = c3*(_t12*s2 + c2*r31) + s3*(_t12*c2 - r31*s2);
+                                                        _s_9 = c3*(_t13*s2 - c2*r32) + s3*(_t13*c2 + r32*s2);
+                                                        _n9 = sqrt(_c_9*_c_9 + _s_9*_s_9);
+                                                        if (_n9 > 0.0) {
+                                                            if (s5 < 0.0) {
+                                                                c6 = -_c_9/_n9;
+                                                                s6 = -_s_9/_n9;
+                                                                _qa6 = ikgen_atan2_(s6, c6);
                                                             } else {
-                                                                if (s5*s5 < 1e-10) _near = 1.0;
-                                                                _t12 = -c1*r11 - r21*s1;
-                                                                _t13 = c1*r12 + r22*s1;
-                                                                _c_9 = c3*(_t12*s2 + c2*r31) + s3*(_t12*c2 - r31*s2);
-                                                                _s_9 = c3*(_t13*s2 - c2*r32) + s3*(_t13*c2 + r32*s2);
-                                                                _n9 = sqrt(_c_9*_c_9 + _s_9*_s_9);
-                                                                if (_n9 > 0.0) {
-                                                                    if (s5 < 0.0) {
-                                                                        c6 = -_c_9/_n9;
-                                                                        s6 = -_s_9/_n9;
-                                                                        _qa6 = ikgen_atan2_(s6, c6);
-                                                                    } else {
-                                                                        c6 = _c_9/_n9;
-                                                                        s6 = _s_9/_n9;
-                                                                        _qa6 = ikgen_atan2_(s6, c6);
+                                                                c6 = _c_9/_n9;
+                                                                s6 = _s_9/_n9;
+                                                                _qa6 = ikgen_atan2_(s6, c6);
+                                                            }
+                                                            _t10 = c1*r22 - r12*s1;
+                                                            _t11 = -c1*r21 + r11*s1;
+                                                            _c_10 = -_t10*c6 + _t11*s6;
+                                                            _s_10 = c5*(_t10*s6 + _t11*c6) + s5*(-c1*r23 + r13*s1);
+                                                            _n10 = _c_10*_c_10 + _s_10*_s_10;
+                                                            if (_n10 > 0.0) {
+                                                                c4 = _c_10;
+                                                                s4 = _s_10;
+                                                                _qa4 = ikgen_atan2_(s4, c4);
+                                                                if (_cnt < SPHERICAL_WRIST_OFFSET_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_) && spherical_wrist_offset_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 58u)) {
+                                                                        _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
+                                                                        ++_cnt;
                                                                     }
-                                                                    _t10 = c1*r22 - r12*s1;
-                                                                    _t11 = -c1*r21 + r11*s1;
-                                                                    _c_10 = -_t10*c6 + _t11*s6;
-                                                                    _s_10 = c5*(_t10*s6 + _t11*c6) + s5*(-c1*r23 + r13*s1);
-                                                                    _n10 = _c_10*_c_10 + _s_10*_s_10;
-                                                                    if (_n10 > 0.0) {
-                                                                        c4 = _c_10;
-                                                                        s4 = _s_10;
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                    if (!(_q8 == 0.0)) {
+                                                        _k8 = -1.0;
+                                                        s5 = -s5;
+                                                        _qa5 = -_qa5;
+                                                        if (s5*s5 < 1e-14) {
+                                                            {
+                                                                static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                const int _ln5 = _cnt;
+                                                                int _li5;
+                                                                for (_li5 = 0; _li5 < 24; ++_li5) {
+                                                                    _v9 = _lv5[_li5];
+                                                                    _near = 1.0;
+                                                                    c6 = cos(_v9);
+                                                                    s6 = sin(_v9);
+                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                                    _c_11 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                                    _s_11 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(-c1*r23 + r13*s1);
+                                                                    _n11 = _c_11*_c_11 + _s_11*_s_11;
+                                                                    if (_n11 > 0.0) {
+                                                                        c4 = _c_11;
+                                                                        s4 = _s_11;
                                                                         _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < SPHERICAL_WRIST_OFFSET_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * _cnt;
@@ -1153,10 +1186,45 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_) && spherical_wrist_offset_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 58u)) {
+                                                                            if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_) && spherical_wrist_offset_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 58u)) {
                                                                                 _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
                                                                                 ++_cnt;
                                                                             }
+                                                                        }
+                                                                    }
+                                                                    if (_cnt - _ln5 >= 1) break;  /* every branch found */
+                                                                }
+                                                            }
+                                                        } else {
+                                                            if (_n9 > 0.0) {
+                                                                c6 = -c6;
+                                                                s6 = -s6;
+                                                                if (_qa6 > 0.0) {
+                                                                    _qa6 = _qa6 - IKGEN_PI;
+                                                                } else {
+                                                                    _qa6 = _qa6 + IKGEN_PI;
+                                                                }
+                                                                _c_10 = -_c_10;
+                                                                _s_10 = -_s_10;
+                                                                if (_n10 > 0.0) {
+                                                                    c4 = -c4;
+                                                                    s4 = -s4;
+                                                                    if (_qa4 > 0.0) {
+                                                                        _qa4 = _qa4 - IKGEN_PI;
+                                                                    } else {
+                                                                        _qa4 = _qa4 + IKGEN_PI;
+                                                                    }
+                                                                    if (_cnt < SPHERICAL_WRIST_OFFSET_IK_RAW_MAX_) {
+                                                                        double *_sol = _sols + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * _cnt;
+                                                                        _sol[0] = _qa1;
+                                                                        _sol[1] = _qa2;
+                                                                        _sol[2] = _qa3;
+                                                                        _sol[3] = _qa4;
+                                                                        _sol[4] = _qa5;
+                                                                        _sol[5] = _qa6;
+                                                                        if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_) && spherical_wrist_offset_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 58u)) {
+                                                                            _masks[_cnt] = 58u;  /* free family: q2, q4, q5, q6 */
+                                                                            ++_cnt;
                                                                         }
                                                                     }
                                                                 }
@@ -1191,75 +1259,108 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                 } else {
                                                     _q4 = sqrt(_d4);
                                                 }
-                                                {
-                                                    const int _ln6 = (_q4 == 0.0) ? 1 : 2;
-                                                    int _li6;
-                                                    for (_li6 = 0; _li6 < _ln6; ++_li6) {
-                                                        _k4 = _li6 == 0 ? 1.0 : -1.0;
-                                                        c5 = -_e4;
-                                                        s5 = -_k4*_q4;
-                                                        if (_li6 == 0) _qh2 = ikgen_atan2_(s5, c5);
-                                                        _qa5 = _li6 == 0 ? _qh2 : -_qh2;  /* the other root: s5 negated */
-                                                        if (s5*s5 < 1e-14) {
-                                                            {
-                                                                static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                                                                const int _ln7 = _cnt;
-                                                                int _li7;
-                                                                for (_li7 = 0; _li7 < 24; ++_li7) {
-                                                                    _v5 = _lv7[_li7];
-                                                                    _near = 1.0;
-                                                                    c6 = cos(_v5);
-                                                                    s6 = sin(_v5);
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
-                                                                    _c_7 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
-                                                                    _s_7 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(-c1*r23 + r13*s1);
-                                                                    _n7 = _c_7*_c_7 + _s_7*_s_7;
-                                                                    if (_n7 > 0.0) {
-                                                                        c4 = _c_7;
-                                                                        s4 = _s_7;
-                                                                        _qa4 = ikgen_atan2_(s4, c4);
-                                                                        if (_cnt < SPHERICAL_WRIST_OFFSET_IK_RAW_MAX_) {
-                                                                            double *_sol = _sols + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * _cnt;
-                                                                            _sol[0] = _qa1;
-                                                                            _sol[1] = _qa2;
-                                                                            _sol[2] = _qa3;
-                                                                            _sol[3] = _qa4;
-                                                                            _sol[4] = _qa5;
-                                                                            _sol[5] = _qa6;
-                                                                            if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_) && spherical_wrist_offset_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 40u)) {
-                                                                                _masks[_cnt] = 40u;  /* free family: q4, q6 */
-                                                                                ++_cnt;
-                                                                            }
-                                                                        }
+                                                _k4 = 1.0;
+                                                c5 = -_e4;
+                                                s5 = -_k4*_q4;
+                                                _qa5 = ikgen_atan2_(s5, c5);
+                                                if (s5*s5 < 1e-14) {
+                                                    {
+                                                        static const double _lv6[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                        const int _ln6 = _cnt;
+                                                        int _li6;
+                                                        for (_li6 = 0; _li6 < 24; ++_li6) {
+                                                            _v5 = _lv6[_li6];
+                                                            _near = 1.0;
+                                                            c6 = cos(_v5);
+                                                            s6 = sin(_v5);
+                                                            _qa6 = ikgen_atan2_(s6, c6);
+                                                            _c_7 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                            _s_7 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(-c1*r23 + r13*s1);
+                                                            _n7 = _c_7*_c_7 + _s_7*_s_7;
+                                                            if (_n7 > 0.0) {
+                                                                c4 = _c_7;
+                                                                s4 = _s_7;
+                                                                _qa4 = ikgen_atan2_(s4, c4);
+                                                                if (_cnt < SPHERICAL_WRIST_OFFSET_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_) && spherical_wrist_offset_ik_novel_(_sols, _masks, _ln6, _cnt, _sol, 40u)) {
+                                                                        _masks[_cnt] = 40u;  /* free family: q4, q6 */
+                                                                        ++_cnt;
                                                                     }
-                                                                    if (_cnt - _ln7 >= 1) break;  /* every branch found */
                                                                 }
                                                             }
+                                                            if (_cnt - _ln6 >= 1) break;  /* every branch found */
+                                                        }
+                                                    }
+                                                } else {
+                                                    if (s5*s5 < 1e-10) _near = 1.0;
+                                                    _t3 = -c1*r11 - r21*s1;
+                                                    _t4 = c1*r12 + r22*s1;
+                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
+                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
+                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    if (_n5 > 0.0) {
+                                                        if (s5 < 0.0) {
+                                                            c6 = -_c_5/_n5;
+                                                            s6 = -_s_5/_n5;
+                                                            _qa6 = ikgen_atan2_(s6, c6);
                                                         } else {
-                                                            if (s5*s5 < 1e-10) _near = 1.0;
-                                                            _t3 = -c1*r11 - r21*s1;
-                                                            _t4 = c1*r12 + r22*s1;
-                                                            _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
-                                                            _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
-                                                            _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
-                                                            if (_n5 > 0.0) {
-                                                                if (s5 < 0.0) {
-                                                                    c6 = -_c_5/_n5;
-                                                                    s6 = -_s_5/_n5;
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
-                                                                } else {
-                                                                    c6 = _c_5/_n5;
-                                                                    s6 = _s_5/_n5;
-                                                                    _qa6 = ikgen_atan2_(s6, c6);
+                                                            c6 = _c_5/_n5;
+                                                            s6 = _s_5/_n5;
+                                                            _qa6 = ikgen_atan2_(s6, c6);
+                                                        }
+                                                        _t1 = c1*r22 - r12*s1;
+                                                        _t2 = -c1*r21 + r11*s1;
+                                                        _c_6 = -_t1*c6 + _t2*s6;
+                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
+                                                        _n6 = _c_6*_c_6 + _s_6*_s_6;
+                                                        if (_n6 > 0.0) {
+                                                            c4 = _c_6;
+                                                            s4 = _s_6;
+                                                            _qa4 = ikgen_atan2_(s4, c4);
+                                                            if (_cnt < SPHERICAL_WRIST_OFFSET_IK_RAW_MAX_) {
+                                                                double *_sol = _sols + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * _cnt;
+                                                                _sol[0] = _qa1;
+                                                                _sol[1] = _qa2;
+                                                                _sol[2] = _qa3;
+                                                                _sol[3] = _qa4;
+                                                                _sol[4] = _qa5;
+                                                                _sol[5] = _qa6;
+                                                                if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_)) {
+                                                                    _masks[_cnt] = 0u;
+                                                                    ++_cnt;
                                                                 }
-                                                                _t1 = c1*r22 - r12*s1;
-                                                                _t2 = -c1*r21 + r11*s1;
-                                                                _c_6 = -_t1*c6 + _t2*s6;
-                                                                _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
-                                                                _n6 = _c_6*_c_6 + _s_6*_s_6;
-                                                                if (_n6 > 0.0) {
-                                                                    c4 = _c_6;
-                                                                    s4 = _s_6;
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                                if (!(_q4 == 0.0)) {
+                                                    _k4 = -1.0;
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
+                                                    if (s5*s5 < 1e-14) {
+                                                        {
+                                                            static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                            const int _ln7 = _cnt;
+                                                            int _li7;
+                                                            for (_li7 = 0; _li7 < 24; ++_li7) {
+                                                                _v5 = _lv7[_li7];
+                                                                _near = 1.0;
+                                                                c6 = cos(_v5);
+                                                                s6 = sin(_v5);
+                                                                _qa6 = ikgen_atan2_(s6, c6);
+                                                                _c_7 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                                                _s_7 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(-c1*r23 + r13*s1);
+                                                                _n7 = _c_7*_c_7 + _s_7*_s_7;
+                                                                if (_n7 > 0.0) {
+                                                                    c4 = _c_7;
+                                                                    s4 = _s_7;
                                                                     _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < SPHERICAL_WRIST_OFFSET_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * _cnt;
@@ -1269,10 +1370,39 @@ static int spherical_wrist_offset_ik_raw_(const double *_pose, int _check, int _
                                                                         _sol[3] = _qa4;
                                                                         _sol[4] = _qa5;
                                                                         _sol[5] = _qa6;
-                                                                        if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_)) {
-                                                                            _masks[_cnt] = 0u;
+                                                                        if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_) && spherical_wrist_offset_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 40u)) {
+                                                                            _masks[_cnt] = 40u;  /* free family: q4, q6 */
                                                                             ++_cnt;
                                                                         }
+                                                                    }
+                                                                }
+                                                                if (_cnt - _ln7 >= 1) break;  /* every branch found */
+                                                            }
+                                                        }
+                                                    } else {
+                                                        if (_n5 > 0.0) {
+                                                            if (_qa6 > 0.0) {
+                                                                _qa6 = _qa6 - IKGEN_PI;
+                                                            } else {
+                                                                _qa6 = _qa6 + IKGEN_PI;
+                                                            }
+                                                            if (_n6 > 0.0) {
+                                                                if (_qa4 > 0.0) {
+                                                                    _qa4 = _qa4 - IKGEN_PI;
+                                                                } else {
+                                                                    _qa4 = _qa4 + IKGEN_PI;
+                                                                }
+                                                                if (_cnt < SPHERICAL_WRIST_OFFSET_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + SPHERICAL_WRIST_OFFSET_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    if (spherical_wrist_offset_ik_finite_(_sol) && (!_check || spherical_wrist_offset_ik_residual_(_sol, _tgt) <= SPHERICAL_WRIST_OFFSET_IK_CHECK_TOL_)) {
+                                                                        _masks[_cnt] = 0u;
+                                                                        ++_cnt;
                                                                     }
                                                                 }
                                                             }
@@ -1586,9 +1716,9 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
         double _m2 = 0.0, _e2 = 0.0, _a2 = 0.0, _b2 = 0.0, _r2 = 0.0, _d2 = 0.0, _q2 = 0.0, _k2 = 0.0;
         double c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _m3 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0;
         double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t0 = 0.0, _e4 = 0.0;
-        double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0;
-        double _t3 = 0.0, _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0;
-        double _t1 = 0.0, _t2 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double _r4 = 0.0, _d4 = 0.0, _q4 = 0.0, _k4 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _t3 = 0.0;
+        double _t4 = 0.0, _c_5 = 0.0, _s_5 = 0.0, _n5 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t1 = 0.0;
+        double _t2 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
         _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33 - 0.8) + (0.01)*r13*r13 + (0.01)*r23*r23 + r33*((0.01)*r33 + 0.08) - 0.2725;
         _r1 = 0.16;
         _d1 = -_e1*_e1 + _r1;
@@ -1677,15 +1807,12 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                             {
                                                 const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok11;  /* a double root: one copy */
                                                 {
-                                                    const int _li3 = 0;
-                                                    (void)_li3;
                                                     const double _ok14 = _ok11;
                                                     (void)_ok14;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    _qa5 = ikgen_atan2v_(s5, c5);
                                                     _fbl += (s5*s5 < 1e-14) ? _ok14 : 0.0;
                                                     _fbl += (s5*s5 < 1e-10) ? _ok14 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
@@ -1733,58 +1860,39 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                     }
                                                 }
                                                 {
-                                                    const int _li3 = 1;
-                                                    (void)_li3;
                                                     const double _ok24 = _mg3;
                                                     (void)_ok24;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4;
-                                                    s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
                                                     _fbl += (s5*s5 < 1e-14) ? _ok24 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok24 : 0.0;
-                                                    _t3 = -c1*r11 - r21*s1;
-                                                    _t4 = c1*r12 + r22*s1;
-                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
-                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
-                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
                                                         const double _ok25 = (_n5 > 0.0) ? _ok24 : 0.0;
                                                         (void)_ok25;
                                                         {
-                                                            const double _sel26 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                            const double _sv27 = -_c_5/_n5;
-                                                            c6 = _sel26 != 0.0 ? _sv27 : c6;
-                                                            const double _sv28 = -_s_5/_n5;
-                                                            s6 = _sel26 != 0.0 ? _sv28 : s6;
-                                                            const double _sv29 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel26 != 0.0 ? _sv29 : _qa6;
-                                                            const double _sv30 = _c_5/_n5;
-                                                            c6 = _sel26 != 0.0 ? c6 : _sv30;
-                                                            const double _sv31 = _s_5/_n5;
-                                                            s6 = _sel26 != 0.0 ? s6 : _sv31;
-                                                            const double _sv32 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel26 != 0.0 ? _qa6 : _sv32;
+                                                            const double _sel26 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv27 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel26 != 0.0 ? _sv27 : _qa6;
+                                                            const double _sv28 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel26 != 0.0 ? _qa6 : _sv28;
                                                         }
-                                                        _t1 = c1*r22 - r12*s1;
-                                                        _t2 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t1*c6 + _t2*s6;
-                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
-                                                        _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok33 = (_n6 > 0.0) ? _ok25 : 0.0;
-                                                            (void)_ok33;
-                                                            c4 = _c_6;
-                                                            s4 = _s_6;
-                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            const double _ok29 = (_n6 > 0.0) ? _ok25 : 0.0;
+                                                            (void)_ok29;
+                                                            {
+                                                                const double _sel30 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                                const double _sv31 = _qa4 - IKGEN_PI;
+                                                                _qa4 = _sel30 != 0.0 ? _sv31 : _qa4;
+                                                                const double _sv32 = _qa4 + IKGEN_PI;
+                                                                _qa4 = _sel30 != 0.0 ? _qa4 : _sv32;
+                                                            }
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 0) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 1) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa2;
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 2) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa3;
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(1 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[1 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok33 : 0.0;
+                                                            _ok[1 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok29 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1795,15 +1903,15 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok34 = _mg2;
-                                    (void)_ok34;
+                                    const double _ok33 = _mg2;
+                                    (void)_ok33;
                                     _k2 = -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
-                                    _fbl += (-_m3 < 1e-14) ? _ok34 : 0.0;
-                                    _fbl += (-_m3 < 1e-10) ? _ok34 : 0.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok33 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok33 : 0.0;
                                     _t5 = -pz + (0.1)*r33 + 0.4;
                                     _t6 = (0.4)*c3;
                                     _t7 = -0.4*s3 - 0.5;
@@ -1812,8 +1920,8 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _s_3 = _t5*_t7 - _t6*_t8;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok35 = (_n3 > 0.0) ? _ok34 : 0.0;
-                                        (void)_ok35;
+                                        const double _ok34 = (_n3 > 0.0) ? _ok33 : 0.0;
+                                        (void)_ok34;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -1822,51 +1930,48 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok36 = (_d4 >= -_grel*_r4) ? _ok35 : 0.0;
-                                            (void)_ok36;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok36 : 0.0;
+                                            const double _ok35 = (_d4 >= -_grel*_r4) ? _ok34 : 0.0;
+                                            (void)_ok35;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok35 : 0.0;
                                             {
-                                                const double _sel37 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel37 != 0.0 ? 0.0 : _q4;
-                                                const double _sv38 = sqrt(_d4);
-                                                _q4 = _sel37 != 0.0 ? _q4 : _sv38;
+                                                const double _sel36 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel36 != 0.0 ? 0.0 : _q4;
+                                                const double _sv37 = sqrt(_d4);
+                                                _q4 = _sel36 != 0.0 ? _q4 : _sv37;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok36;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok35;  /* a double root: one copy */
                                                 {
-                                                    const int _li3 = 0;
-                                                    (void)_li3;
-                                                    const double _ok39 = _ok36;
-                                                    (void)_ok39;
+                                                    const double _ok38 = _ok35;
+                                                    (void)_ok38;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok39 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok39 : 0.0;
+                                                    _qa5 = ikgen_atan2v_(s5, c5);
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok38 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok38 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
                                                     _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok40 = (_n5 > 0.0) ? _ok39 : 0.0;
-                                                        (void)_ok40;
+                                                        const double _ok39 = (_n5 > 0.0) ? _ok38 : 0.0;
+                                                        (void)_ok39;
                                                         {
-                                                            const double _sel41 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                            const double _sv42 = -_c_5/_n5;
-                                                            c6 = _sel41 != 0.0 ? _sv42 : c6;
-                                                            const double _sv43 = -_s_5/_n5;
-                                                            s6 = _sel41 != 0.0 ? _sv43 : s6;
-                                                            const double _sv44 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel41 != 0.0 ? _sv44 : _qa6;
-                                                            const double _sv45 = _c_5/_n5;
-                                                            c6 = _sel41 != 0.0 ? c6 : _sv45;
-                                                            const double _sv46 = _s_5/_n5;
-                                                            s6 = _sel41 != 0.0 ? s6 : _sv46;
-                                                            const double _sv47 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel41 != 0.0 ? _qa6 : _sv47;
+                                                            const double _sel40 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv41 = -_c_5/_n5;
+                                                            c6 = _sel40 != 0.0 ? _sv41 : c6;
+                                                            const double _sv42 = -_s_5/_n5;
+                                                            s6 = _sel40 != 0.0 ? _sv42 : s6;
+                                                            const double _sv43 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel40 != 0.0 ? _sv43 : _qa6;
+                                                            const double _sv44 = _c_5/_n5;
+                                                            c6 = _sel40 != 0.0 ? c6 : _sv44;
+                                                            const double _sv45 = _s_5/_n5;
+                                                            s6 = _sel40 != 0.0 ? s6 : _sv45;
+                                                            const double _sv46 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel40 != 0.0 ? _qa6 : _sv46;
                                                         }
                                                         _t1 = c1*r22 - r12*s1;
                                                         _t2 = -c1*r21 + r11*s1;
@@ -1874,8 +1979,8 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                         _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok48 = (_n6 > 0.0) ? _ok40 : 0.0;
-                                                            (void)_ok48;
+                                                            const double _ok47 = (_n6 > 0.0) ? _ok39 : 0.0;
+                                                            (void)_ok47;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -1885,63 +1990,44 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(2 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(2 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(2 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[2 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok48 : 0.0;
+                                                            _ok[2 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok47 : 0.0;
                                                         }
                                                     }
                                                 }
                                                 {
-                                                    const int _li3 = 1;
-                                                    (void)_li3;
-                                                    const double _ok49 = _mg3;
-                                                    (void)_ok49;
+                                                    const double _ok48 = _mg3;
+                                                    (void)_ok48;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4;
-                                                    s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok49 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok49 : 0.0;
-                                                    _t3 = -c1*r11 - r21*s1;
-                                                    _t4 = c1*r12 + r22*s1;
-                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
-                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
-                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok48 : 0.0;
                                                     {
-                                                        const double _ok50 = (_n5 > 0.0) ? _ok49 : 0.0;
-                                                        (void)_ok50;
+                                                        const double _ok49 = (_n5 > 0.0) ? _ok48 : 0.0;
+                                                        (void)_ok49;
                                                         {
-                                                            const double _sel51 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                            const double _sv52 = -_c_5/_n5;
-                                                            c6 = _sel51 != 0.0 ? _sv52 : c6;
-                                                            const double _sv53 = -_s_5/_n5;
-                                                            s6 = _sel51 != 0.0 ? _sv53 : s6;
-                                                            const double _sv54 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel51 != 0.0 ? _sv54 : _qa6;
-                                                            const double _sv55 = _c_5/_n5;
-                                                            c6 = _sel51 != 0.0 ? c6 : _sv55;
-                                                            const double _sv56 = _s_5/_n5;
-                                                            s6 = _sel51 != 0.0 ? s6 : _sv56;
-                                                            const double _sv57 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel51 != 0.0 ? _qa6 : _sv57;
+                                                            const double _sel50 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv51 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel50 != 0.0 ? _sv51 : _qa6;
+                                                            const double _sv52 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel50 != 0.0 ? _qa6 : _sv52;
                                                         }
-                                                        _t1 = c1*r22 - r12*s1;
-                                                        _t2 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t1*c6 + _t2*s6;
-                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
-                                                        _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok58 = (_n6 > 0.0) ? _ok50 : 0.0;
-                                                            (void)_ok58;
-                                                            c4 = _c_6;
-                                                            s4 = _s_6;
-                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            const double _ok53 = (_n6 > 0.0) ? _ok49 : 0.0;
+                                                            (void)_ok53;
+                                                            {
+                                                                const double _sel54 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                                const double _sv55 = _qa4 - IKGEN_PI;
+                                                                _qa4 = _sel54 != 0.0 ? _sv55 : _qa4;
+                                                                const double _sv56 = _qa4 + IKGEN_PI;
+                                                                _qa4 = _sel54 != 0.0 ? _qa4 : _sv56;
+                                                            }
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 0) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 1) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa2;
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 2) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa3;
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(3 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[3 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok58 : 0.0;
+                                                            _ok[3 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok53 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1956,46 +2042,46 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                 {
                     const int _li1 = 1;
                     (void)_li1;
-                    const double _ok59 = _mg1;
-                    (void)_ok59;
+                    const double _ok57 = _mg1;
+                    (void)_ok57;
                     _k1 = -1.0;
                     c3 = -2.5*_k1*_q1;
                     s3 = (2.5)*_e1;
                     _qa3 = ikgen_atan2v_(-c3, s3);
                     _m2 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + (0.01)*r13*r13 + (0.01)*r23*r23;
                     {
-                        const double _ok60 = (_m2 < 1e-14) ? 0.0 : _ok59;
-                        (void)_ok60;
-                        _fbl += (_m2 < 1e-10) ? _ok60 : 0.0;
+                        const double _ok58 = (_m2 < 1e-14) ? 0.0 : _ok57;
+                        (void)_ok58;
+                        _fbl += (_m2 < 1e-10) ? _ok58 : 0.0;
                         _e2 = 0.15;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         {
-                            const double _ok61 = (_d2 >= -_grel*_r2) ? _ok60 : 0.0;
-                            (void)_ok61;
-                            _fbl += (_d2 < 1e-06*_r2) ? _ok61 : 0.0;
+                            const double _ok59 = (_d2 >= -_grel*_r2) ? _ok58 : 0.0;
+                            (void)_ok59;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok59 : 0.0;
                             {
-                                const double _sel62 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                                _q2 = _sel62 != 0.0 ? 0.0 : _q2;
-                                const double _sv63 = sqrt(_d2);
-                                _q2 = _sel62 != 0.0 ? _q2 : _sv63;
+                                const double _sel60 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel60 != 0.0 ? 0.0 : _q2;
+                                const double _sv61 = sqrt(_d2);
+                                _q2 = _sel60 != 0.0 ? _q2 : _sv61;
                             }
                             {
-                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok61;  /* a double root: one copy */
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok59;  /* a double root: one copy */
                                 {
                                     const int _li2 = 0;
                                     (void)_li2;
-                                    const double _ok64 = _ok61;
-                                    (void)_ok64;
+                                    const double _ok62 = _ok59;
+                                    (void)_ok62;
                                     _k2 = 1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
-                                    _fbl += (-_m3 < 1e-14) ? _ok64 : 0.0;
-                                    _fbl += (-_m3 < 1e-10) ? _ok64 : 0.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok62 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok62 : 0.0;
                                     _t5 = -pz + (0.1)*r33 + 0.4;
                                     _t6 = (0.4)*c3;
                                     _t7 = -0.4*s3 - 0.5;
@@ -2004,8 +2090,8 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _s_3 = _t5*_t7 - _t6*_t8;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok65 = (_n3 > 0.0) ? _ok64 : 0.0;
-                                        (void)_ok65;
+                                        const double _ok63 = (_n3 > 0.0) ? _ok62 : 0.0;
+                                        (void)_ok63;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -2014,51 +2100,48 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok66 = (_d4 >= -_grel*_r4) ? _ok65 : 0.0;
-                                            (void)_ok66;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok66 : 0.0;
+                                            const double _ok64 = (_d4 >= -_grel*_r4) ? _ok63 : 0.0;
+                                            (void)_ok64;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok64 : 0.0;
                                             {
-                                                const double _sel67 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel67 != 0.0 ? 0.0 : _q4;
-                                                const double _sv68 = sqrt(_d4);
-                                                _q4 = _sel67 != 0.0 ? _q4 : _sv68;
+                                                const double _sel65 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel65 != 0.0 ? 0.0 : _q4;
+                                                const double _sv66 = sqrt(_d4);
+                                                _q4 = _sel65 != 0.0 ? _q4 : _sv66;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok66;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok64;  /* a double root: one copy */
                                                 {
-                                                    const int _li3 = 0;
-                                                    (void)_li3;
-                                                    const double _ok69 = _ok66;
-                                                    (void)_ok69;
+                                                    const double _ok67 = _ok64;
+                                                    (void)_ok67;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok69 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok69 : 0.0;
+                                                    _qa5 = ikgen_atan2v_(s5, c5);
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok67 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok67 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
                                                     _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok70 = (_n5 > 0.0) ? _ok69 : 0.0;
-                                                        (void)_ok70;
+                                                        const double _ok68 = (_n5 > 0.0) ? _ok67 : 0.0;
+                                                        (void)_ok68;
                                                         {
-                                                            const double _sel71 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                            const double _sv72 = -_c_5/_n5;
-                                                            c6 = _sel71 != 0.0 ? _sv72 : c6;
-                                                            const double _sv73 = -_s_5/_n5;
-                                                            s6 = _sel71 != 0.0 ? _sv73 : s6;
-                                                            const double _sv74 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel71 != 0.0 ? _sv74 : _qa6;
-                                                            const double _sv75 = _c_5/_n5;
-                                                            c6 = _sel71 != 0.0 ? c6 : _sv75;
-                                                            const double _sv76 = _s_5/_n5;
-                                                            s6 = _sel71 != 0.0 ? s6 : _sv76;
-                                                            const double _sv77 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel71 != 0.0 ? _qa6 : _sv77;
+                                                            const double _sel69 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv70 = -_c_5/_n5;
+                                                            c6 = _sel69 != 0.0 ? _sv70 : c6;
+                                                            const double _sv71 = -_s_5/_n5;
+                                                            s6 = _sel69 != 0.0 ? _sv71 : s6;
+                                                            const double _sv72 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel69 != 0.0 ? _sv72 : _qa6;
+                                                            const double _sv73 = _c_5/_n5;
+                                                            c6 = _sel69 != 0.0 ? c6 : _sv73;
+                                                            const double _sv74 = _s_5/_n5;
+                                                            s6 = _sel69 != 0.0 ? s6 : _sv74;
+                                                            const double _sv75 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel69 != 0.0 ? _qa6 : _sv75;
                                                         }
                                                         _t1 = c1*r22 - r12*s1;
                                                         _t2 = -c1*r21 + r11*s1;
@@ -2066,8 +2149,8 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                         _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok78 = (_n6 > 0.0) ? _ok70 : 0.0;
-                                                            (void)_ok78;
+                                                            const double _ok76 = (_n6 > 0.0) ? _ok68 : 0.0;
+                                                            (void)_ok76;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -2077,63 +2160,44 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(4 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(4 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(4 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[4 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok78 : 0.0;
+                                                            _ok[4 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok76 : 0.0;
                                                         }
                                                     }
                                                 }
                                                 {
-                                                    const int _li3 = 1;
-                                                    (void)_li3;
-                                                    const double _ok79 = _mg3;
-                                                    (void)_ok79;
+                                                    const double _ok77 = _mg3;
+                                                    (void)_ok77;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4;
-                                                    s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok79 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok79 : 0.0;
-                                                    _t3 = -c1*r11 - r21*s1;
-                                                    _t4 = c1*r12 + r22*s1;
-                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
-                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
-                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok77 : 0.0;
                                                     {
-                                                        const double _ok80 = (_n5 > 0.0) ? _ok79 : 0.0;
-                                                        (void)_ok80;
+                                                        const double _ok78 = (_n5 > 0.0) ? _ok77 : 0.0;
+                                                        (void)_ok78;
                                                         {
-                                                            const double _sel81 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                            const double _sv82 = -_c_5/_n5;
-                                                            c6 = _sel81 != 0.0 ? _sv82 : c6;
-                                                            const double _sv83 = -_s_5/_n5;
-                                                            s6 = _sel81 != 0.0 ? _sv83 : s6;
-                                                            const double _sv84 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel81 != 0.0 ? _sv84 : _qa6;
-                                                            const double _sv85 = _c_5/_n5;
-                                                            c6 = _sel81 != 0.0 ? c6 : _sv85;
-                                                            const double _sv86 = _s_5/_n5;
-                                                            s6 = _sel81 != 0.0 ? s6 : _sv86;
-                                                            const double _sv87 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel81 != 0.0 ? _qa6 : _sv87;
+                                                            const double _sel79 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv80 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel79 != 0.0 ? _sv80 : _qa6;
+                                                            const double _sv81 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel79 != 0.0 ? _qa6 : _sv81;
                                                         }
-                                                        _t1 = c1*r22 - r12*s1;
-                                                        _t2 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t1*c6 + _t2*s6;
-                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
-                                                        _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok88 = (_n6 > 0.0) ? _ok80 : 0.0;
-                                                            (void)_ok88;
-                                                            c4 = _c_6;
-                                                            s4 = _s_6;
-                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            const double _ok82 = (_n6 > 0.0) ? _ok78 : 0.0;
+                                                            (void)_ok82;
+                                                            {
+                                                                const double _sel83 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                                const double _sv84 = _qa4 - IKGEN_PI;
+                                                                _qa4 = _sel83 != 0.0 ? _sv84 : _qa4;
+                                                                const double _sv85 = _qa4 + IKGEN_PI;
+                                                                _qa4 = _sel83 != 0.0 ? _qa4 : _sv85;
+                                                            }
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 0) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 1) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa2;
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 2) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa3;
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(5 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[5 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok88 : 0.0;
+                                                            _ok[5 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok82 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2144,15 +2208,15 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok89 = _mg2;
-                                    (void)_ok89;
+                                    const double _ok86 = _mg2;
+                                    (void)_ok86;
                                     _k2 = -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.4*s3 - 0.41;
-                                    _fbl += (-_m3 < 1e-14) ? _ok89 : 0.0;
-                                    _fbl += (-_m3 < 1e-10) ? _ok89 : 0.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok86 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok86 : 0.0;
                                     _t5 = -pz + (0.1)*r33 + 0.4;
                                     _t6 = (0.4)*c3;
                                     _t7 = -0.4*s3 - 0.5;
@@ -2161,8 +2225,8 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                     _s_3 = _t5*_t7 - _t6*_t8;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok90 = (_n3 > 0.0) ? _ok89 : 0.0;
-                                        (void)_ok90;
+                                        const double _ok87 = (_n3 > 0.0) ? _ok86 : 0.0;
+                                        (void)_ok87;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -2171,51 +2235,48 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok91 = (_d4 >= -_grel*_r4) ? _ok90 : 0.0;
-                                            (void)_ok91;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok91 : 0.0;
+                                            const double _ok88 = (_d4 >= -_grel*_r4) ? _ok87 : 0.0;
+                                            (void)_ok88;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok88 : 0.0;
                                             {
-                                                const double _sel92 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel92 != 0.0 ? 0.0 : _q4;
-                                                const double _sv93 = sqrt(_d4);
-                                                _q4 = _sel92 != 0.0 ? _q4 : _sv93;
+                                                const double _sel89 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel89 != 0.0 ? 0.0 : _q4;
+                                                const double _sv90 = sqrt(_d4);
+                                                _q4 = _sel89 != 0.0 ? _q4 : _sv90;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok91;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok88;  /* a double root: one copy */
                                                 {
-                                                    const int _li3 = 0;
-                                                    (void)_li3;
-                                                    const double _ok94 = _ok91;
-                                                    (void)_ok94;
+                                                    const double _ok91 = _ok88;
+                                                    (void)_ok91;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok94 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok94 : 0.0;
+                                                    _qa5 = ikgen_atan2v_(s5, c5);
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok91 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok91 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
                                                     _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok95 = (_n5 > 0.0) ? _ok94 : 0.0;
-                                                        (void)_ok95;
+                                                        const double _ok92 = (_n5 > 0.0) ? _ok91 : 0.0;
+                                                        (void)_ok92;
                                                         {
-                                                            const double _sel96 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                            const double _sv97 = -_c_5/_n5;
-                                                            c6 = _sel96 != 0.0 ? _sv97 : c6;
-                                                            const double _sv98 = -_s_5/_n5;
-                                                            s6 = _sel96 != 0.0 ? _sv98 : s6;
+                                                            const double _sel93 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv94 = -_c_5/_n5;
+                                                            c6 = _sel93 != 0.0 ? _sv94 : c6;
+                                                            const double _sv95 = -_s_5/_n5;
+                                                            s6 = _sel93 != 0.0 ? _sv95 : s6;
+                                                            const double _sv96 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel93 != 0.0 ? _sv96 : _qa6;
+                                                            const double _sv97 = _c_5/_n5;
+                                                            c6 = _sel93 != 0.0 ? c6 : _sv97;
+                                                            const double _sv98 = _s_5/_n5;
+                                                            s6 = _sel93 != 0.0 ? s6 : _sv98;
                                                             const double _sv99 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel96 != 0.0 ? _sv99 : _qa6;
-                                                            const double _sv100 = _c_5/_n5;
-                                                            c6 = _sel96 != 0.0 ? c6 : _sv100;
-                                                            const double _sv101 = _s_5/_n5;
-                                                            s6 = _sel96 != 0.0 ? s6 : _sv101;
-                                                            const double _sv102 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel96 != 0.0 ? _qa6 : _sv102;
+                                                            _qa6 = _sel93 != 0.0 ? _qa6 : _sv99;
                                                         }
                                                         _t1 = c1*r22 - r12*s1;
                                                         _t2 = -c1*r21 + r11*s1;
@@ -2223,8 +2284,8 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                         _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok103 = (_n6 > 0.0) ? _ok95 : 0.0;
-                                                            (void)_ok103;
+                                                            const double _ok100 = (_n6 > 0.0) ? _ok92 : 0.0;
+                                                            (void)_ok100;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -2234,63 +2295,44 @@ static void spherical_wrist_offset_ik_simd_kernel_(const double *_tg, double *_o
                                                             _out[(6 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(6 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(6 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[6 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok103 : 0.0;
+                                                            _ok[6 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok100 : 0.0;
                                                         }
                                                     }
                                                 }
                                                 {
-                                                    const int _li3 = 1;
-                                                    (void)_li3;
-                                                    const double _ok104 = _mg3;
-                                                    (void)_ok104;
+                                                    const double _ok101 = _mg3;
+                                                    (void)_ok101;
                                                     _k4 = -1.0;
-                                                    c5 = -_e4;
-                                                    s5 = -_k4*_q4;
-                                                    if (_li3 == 0) _qh1 = ikgen_atan2v_(s5, c5);
-                                                    _qa5 = _li3 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok104 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok104 : 0.0;
-                                                    _t3 = -c1*r11 - r21*s1;
-                                                    _t4 = c1*r12 + r22*s1;
-                                                    _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
-                                                    _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
-                                                    _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
+                                                    s5 = -s5;
+                                                    _qa5 = -_qa5;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok101 : 0.0;
                                                     {
-                                                        const double _ok105 = (_n5 > 0.0) ? _ok104 : 0.0;
-                                                        (void)_ok105;
+                                                        const double _ok102 = (_n5 > 0.0) ? _ok101 : 0.0;
+                                                        (void)_ok102;
                                                         {
-                                                            const double _sel106 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                            const double _sv107 = -_c_5/_n5;
-                                                            c6 = _sel106 != 0.0 ? _sv107 : c6;
-                                                            const double _sv108 = -_s_5/_n5;
-                                                            s6 = _sel106 != 0.0 ? _sv108 : s6;
-                                                            const double _sv109 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel106 != 0.0 ? _sv109 : _qa6;
-                                                            const double _sv110 = _c_5/_n5;
-                                                            c6 = _sel106 != 0.0 ? c6 : _sv110;
-                                                            const double _sv111 = _s_5/_n5;
-                                                            s6 = _sel106 != 0.0 ? s6 : _sv111;
-                                                            const double _sv112 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel106 != 0.0 ? _qa6 : _sv112;
+                                                            const double _sel103 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv104 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel103 != 0.0 ? _sv104 : _qa6;
+                                                            const double _sv105 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel103 != 0.0 ? _qa6 : _sv105;
                                                         }
-                                                        _t1 = c1*r22 - r12*s1;
-                                                        _t2 = -c1*r21 + r11*s1;
-                                                        _c_6 = -_t1*c6 + _t2*s6;
-                                                        _s_6 = c5*(_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
-                                                        _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok113 = (_n6 > 0.0) ? _ok105 : 0.0;
-                                                            (void)_ok113;
-                                                            c4 = _c_6;
-                                                            s4 = _s_6;
-                                                            _qa4 = ikgen_atan2v_(s4, c4);
+                                                            const double _ok106 = (_n6 > 0.0) ? _ok102 : 0.0;
+                                                            (void)_ok106;
+                                                            {
+                                                                const double _sel107 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                                const double _sv108 = _qa4 - IKGEN_PI;
+                                                                _qa4 = _sel107 != 0.0 ? _sv108 : _qa4;
+                                                                const double _sv109 = _qa4 + IKGEN_PI;
+                                                                _qa4 = _sel107 != 0.0 ? _qa4 : _sv109;
+                                                            }
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 0) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 1) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa2;
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 2) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa3;
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 3) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 4) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(7 * SPHERICAL_WRIST_OFFSET_IK_N_JOINTS + 5) * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[7 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok113 : 0.0;
+                                                            _ok[7 * SPHERICAL_WRIST_OFFSET_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok106 : 0.0;
                                                         }
                                                     }
                                                 }

@@ -289,7 +289,8 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     let _d2, _q2, _k2, c1, s1, _qa1, _t8, _C3, _S3, _t0, _h1, _h2, _t3, _t4, _h5, _h6, _h7, _h8, _t1;
     let _t2, _h4, _lc1, _v3, c2, s2, _qa2, _t9, _e8, _r8, _d8, _q8, _k8, c5, s5, _qa5, _lc2, _v9, c6, s6;
     let _qa6, _C11, _S11, _n11, c4, s4, _qa4, _sol, _t12, _t13, _C9, _S9, _n9, _t10, _t11, _C10, _S10;
-    let _n10, _n3, _e4, _d4, _C5, _S5, _n5, _q4, _k4, _h3, _lc3, _v5, _C7, _S7, _n7, _C6, _S6, _n6;
+    let _n10, _lc3, _n3, _e4, _d4, _C5, _S5, _n5, _q4, _k4, _h3, _lc4, _v5, _C7, _S7, _n7, _C6, _S6, _n6;
+    let _lc5;
     _e1 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + pz*(pz - 0.2*r33 - 0.8) + (0.01)*r13*r13 + (0.01)*r23*r23 + r33*((0.01)*r33 + 0.08) - 0.2725;
     _r1 = 0.16;
     _m2 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + (0.01)*r13*r13 + (0.01)*r23*r23;
@@ -363,12 +364,68 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q8 = Math.sqrt(_d8);
                                     }
-                                    for (_k8 of ((_q8 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e8;
-                                        s5 = -_k8*_q8;
-                                        _qa5 = Math.atan2(s5, c5);
+                                    _k8 = 1.0;
+                                    c5 = -_e8;
+                                    s5 = -_k8*_q8;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc2 = _out.length;
+                                        for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c6 = Math.cos(_v9);
+                                            s6 = Math.sin(_v9);
+                                            _qa6 = Math.atan2(s6, c6);
+                                            _C11 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                            _S11 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(-c1*r23 + r13*s1);
+                                            _n11 = _C11*_C11 + _S11*_S11;
+                                            if ((_n11 > 0)) {
+                                                c4 = _C11;
+                                                s4 = _S11;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 58)) _push(_out, _sol, 58);
+                                            }
+                                            if (_out.length - _lc2 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        _t12 = -c1*r11 - r21*s1;
+                                        _t13 = c1*r12 + r22*s1;
+                                        _C9 = c3*(_t12*s2 + c2*r31) + s3*(_t12*c2 - r31*s2);
+                                        _S9 = c3*(_t13*s2 - c2*r32) + s3*(_t13*c2 + r32*s2);
+                                        _n9 = Math.sqrt(_C9*_C9 + _S9*_S9);
+                                        if ((_n9 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c6 = -_C9/_n9;
+                                                s6 = -_S9/_n9;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            } else {
+                                                c6 = _C9/_n9;
+                                                s6 = _S9/_n9;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            }
+                                            _t10 = c1*r22 - r12*s1;
+                                            _t11 = -c1*r21 + r11*s1;
+                                            _C10 = -_t10*c6 + _t11*s6;
+                                            _S10 = c5*(_t10*s6 + _t11*c6) + s5*(-c1*r23 + r13*s1);
+                                            _n10 = _C10*_C10 + _S10*_S10;
+                                            if ((_n10 > 0)) {
+                                                c4 = _C10;
+                                                s4 = _S10;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 58)) _push(_out, _sol, 58);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q8 === 0))) {
+                                        _k8 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc2 = _out.length;
+                                            _lc3 = _out.length;
                                             for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c6 = Math.cos(_v9);
@@ -383,36 +440,29 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 58)) _push(_out, _sol, 58);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc3, _sol, 58)) _push(_out, _sol, 58);
                                                 }
-                                                if (_out.length - _lc2 >= 7) break;  // every branch found
+                                                if (_out.length - _lc3 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
-                                            _t12 = -c1*r11 - r21*s1;
-                                            _t13 = c1*r12 + r22*s1;
-                                            _C9 = c3*(_t12*s2 + c2*r31) + s3*(_t12*c2 - r31*s2);
-                                            _S9 = c3*(_t13*s2 - c2*r32) + s3*(_t13*c2 + r32*s2);
-                                            _n9 = Math.sqrt(_C9*_C9 + _S9*_S9);
                                             if ((_n9 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c6 = -_C9/_n9;
-                                                    s6 = -_S9/_n9;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                c6 = -c6;
+                                                s6 = -s6;
+                                                if ((_qa6 > 0)) {
+                                                    _qa6 = _qa6 - 3.141592653589793;
                                                 } else {
-                                                    c6 = _C9/_n9;
-                                                    s6 = _S9/_n9;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    _qa6 = _qa6 + 3.141592653589793;
                                                 }
-                                                _t10 = c1*r22 - r12*s1;
-                                                _t11 = -c1*r21 + r11*s1;
-                                                _C10 = -_t10*c6 + _t11*s6;
-                                                _S10 = c5*(_t10*s6 + _t11*c6) + s5*(-c1*r23 + r13*s1);
-                                                _n10 = _C10*_C10 + _S10*_S10;
+                                                _C10 = -_C10;
+                                                _S10 = -_S10;
                                                 if ((_n10 > 0)) {
-                                                    c4 = _C10;
-                                                    s4 = _S10;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    c4 = -c4;
+                                                    s4 = -s4;
+                                                    if ((_qa4 > 0)) {
+                                                        _qa4 = _qa4 - 3.141592653589793;
+                                                    } else {
+                                                        _qa4 = _qa4 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 58)) _push(_out, _sol, 58);
@@ -442,13 +492,62 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q4 = Math.sqrt(_d4);
                                     }
-                                    for (_k4 of ((_q4 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e4;
-                                        s5 = -_k4*_q4;
-                                        _qa5 = Math.atan2(s5, c5);
-                                        _h3 = _h4*s5;
+                                    _k4 = 1.0;
+                                    c5 = -_e4;
+                                    s5 = -_k4*_q4;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    _h3 = _h4*s5;
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc4 = _out.length;
+                                        for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c6 = Math.cos(_v5);
+                                            s6 = Math.sin(_v5);
+                                            _qa6 = Math.atan2(s6, c6);
+                                            _C7 = c1*(-c6*r22 - r21*s6) + s1*(c6*r12 + r11*s6);
+                                            _S7 = c5*(c1*(-c6*r21 + r22*s6) + s1*(c6*r11 - r12*s6)) + s5*(-c1*r23 + r13*s1);
+                                            _n7 = _C7*_C7 + _S7*_S7;
+                                            if ((_n7 > 0)) {
+                                                c4 = _C7;
+                                                s4 = _S7;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc4, _sol, 40)) _push(_out, _sol, 40);
+                                            }
+                                            if (_out.length - _lc4 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        if ((_n5 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c6 = -_C5/_n5;
+                                                s6 = -_S5/_n5;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            } else {
+                                                c6 = _C5/_n5;
+                                                s6 = _S5/_n5;
+                                                _qa6 = Math.atan2(s6, c6);
+                                            }
+                                            _C6 = (-1)*_t1*c6 + _t2*s6;
+                                            _S6 = _h3 + c5*(_t1*s6 + _t2*c6);
+                                            _n6 = _C6*_C6 + _S6*_S6;
+                                            if ((_n6 > 0)) {
+                                                c4 = _C6;
+                                                s4 = _S6;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 0);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q4 === 0))) {
+                                        _k4 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc3 = _out.length;
+                                            _lc5 = _out.length;
                                             for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c6 = Math.cos(_v5);
@@ -463,29 +562,23 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc3, _sol, 40)) _push(_out, _sol, 40);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc5, _sol, 40)) _push(_out, _sol, 40);
                                                 }
-                                                if (_out.length - _lc3 >= 7) break;  // every branch found
+                                                if (_out.length - _lc5 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
                                             if ((_n5 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c6 = -_C5/_n5;
-                                                    s6 = -_S5/_n5;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                if ((_qa6 > 0)) {
+                                                    _qa6 = _qa6 - 3.141592653589793;
                                                 } else {
-                                                    c6 = _C5/_n5;
-                                                    s6 = _S5/_n5;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    _qa6 = _qa6 + 3.141592653589793;
                                                 }
-                                                _C6 = (-1)*_t1*c6 + _t2*s6;
-                                                _S6 = _h3 + c5*(_t1*s6 + _t2*c6);
-                                                _n6 = _C6*_C6 + _S6*_S6;
                                                 if ((_n6 > 0)) {
-                                                    c4 = _C6;
-                                                    s4 = _S6;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    if ((_qa4 > 0)) {
+                                                        _qa4 = _qa4 - 3.141592653589793;
+                                                    } else {
+                                                        _qa4 = _qa4 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 0);

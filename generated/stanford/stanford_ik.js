@@ -303,10 +303,11 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     let _a1, _b1, _e1, _h0, _e2, _h5, _h6, _h7, _h8, _r4, _d1, _q1, _k1, q3, _a2, _r2, _x2, _lc1, _v2;
     let c2, s2, _qa2, _m12, _lc2, _v12, c1, s1, _qa1, _e17, _r17, _d17, _q17, _k17, c5, s5, _qa5, _lc3;
     let _v18, c4, s4, _qa4, _C20, _S20, _n20, c6, s6, _qa6, _sol, _C18, _S18, _n18, _C19, _S19, _n19;
-    let _t7, _C12, _S12, _n12, _e13, _r13, _d13, _q13, _k13, _lc4, _v14, _t5, _t6, _C16, _S16, _n16;
-    let _C14, _S14, _n14, _C15, _S15, _n15, _d2, _q2, _k2, _m3, _t2, _C3, _S3, _lc5, _v3, _e8, _r8, _d8;
-    let _q8, _k8, _lc6, _v9, _t3, _t4, _C11, _S11, _n11, _C9, _S9, _n9, _C10, _S10, _n10, _n3, _e4, _d4;
-    let _C5, _S5, _n5, _h1, _h2, _h3, _h4, _q4, _k4, _lc7, _v5, _t0, _t1, _C7, _S7, _n7, _C6, _S6, _n6;
+    let _lc4, _t7, _C12, _S12, _n12, _e13, _r13, _d13, _q13, _k13, _lc5, _v14, _t5, _t6, _C16, _S16;
+    let _n16, _C14, _S14, _n14, _C15, _S15, _n15, _lc6, _d2, _q2, _k2, _m3, _t2, _C3, _S3, _lc7, _v3;
+    let _e8, _r8, _d8, _q8, _k8, _lc8, _v9, _t3, _t4, _C11, _S11, _n11, _C9, _S9, _n9, _C10, _S10, _n10;
+    let _lc9, _n3, _e4, _d4, _C5, _S5, _n5, _h1, _h2, _h3, _h4, _q4, _k4, _lc10, _v5, _t0, _t1, _C7, _S7;
+    let _n7, _C6, _S6, _n6, _lc11;
     _a1 = 1;
     _b1 = 0;
     _e1 = px*(-px + (0.526)*r13) + py*(-py + (0.526)*r23) + pz*(-pz + (0.526)*r33) - 0.069169*r13*r13 - 0.069169*r23*r23 - 0.069169*r33*r33 + 0.023716;
@@ -356,12 +357,64 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q17 = Math.sqrt(_d17);
                                     }
-                                    for (_k17 of ((_q17 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e17;
-                                        s5 = -_k17*_q17;
-                                        _qa5 = Math.atan2(s5, c5);
+                                    _k17 = 1.0;
+                                    c5 = -_e17;
+                                    s5 = -_k17*_q17;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc3 = _out.length;
+                                        for (_v18 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c4 = Math.cos(_v18);
+                                            s4 = Math.sin(_v18);
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _C20 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                            _S20 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                            _n20 = _C20*_C20 + _S20*_S20;
+                                            if ((_n20 > 0)) {
+                                                c6 = _C20;
+                                                s6 = _S20;
+                                                _qa6 = Math.atan2(s6, c6);
+                                                _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc3, _sol, 59)) _push(_out, _sol, 59);
+                                            }
+                                            if (_out.length - _lc3 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        _C18 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                        _S18 = c1*r23 - r13*s1;
+                                        _n18 = Math.sqrt(_C18*_C18 + _S18*_S18);
+                                        if ((_n18 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c4 = -_C18/_n18;
+                                                s4 = -_S18/_n18;
+                                                _qa4 = Math.atan2(s4, c4);
+                                            } else {
+                                                c4 = _C18/_n18;
+                                                s4 = _S18/_n18;
+                                                _qa4 = Math.atan2(s4, c4);
+                                            }
+                                            _C19 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                            _S19 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                            _n19 = _C19*_C19 + _S19*_S19;
+                                            if ((_n19 > 0)) {
+                                                c6 = _C19;
+                                                s6 = _S19;
+                                                _qa6 = Math.atan2(s6, c6);
+                                                _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc2, _sol, 59)) _push(_out, _sol, 59);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q17 === 0))) {
+                                        _k17 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc3 = _out.length;
+                                            _lc4 = _out.length;
                                             for (_v18 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c4 = Math.cos(_v18);
@@ -376,32 +429,29 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc3, _sol, 59)) _push(_out, _sol, 59);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc4, _sol, 59)) _push(_out, _sol, 59);
                                                 }
-                                                if (_out.length - _lc3 >= 7) break;  // every branch found
+                                                if (_out.length - _lc4 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
-                                            _C18 = c2*(c1*r13 + r23*s1) - r33*s2;
-                                            _S18 = c1*r23 - r13*s1;
-                                            _n18 = Math.sqrt(_C18*_C18 + _S18*_S18);
                                             if ((_n18 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c4 = -_C18/_n18;
-                                                    s4 = -_S18/_n18;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                c4 = -c4;
+                                                s4 = -s4;
+                                                if ((_qa4 > 0)) {
+                                                    _qa4 = _qa4 - 3.141592653589793;
                                                 } else {
-                                                    c4 = _C18/_n18;
-                                                    s4 = _S18/_n18;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    _qa4 = _qa4 + 3.141592653589793;
                                                 }
-                                                _C19 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
-                                                _S19 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
-                                                _n19 = _C19*_C19 + _S19*_S19;
+                                                _C19 = -_C19;
+                                                _S19 = -_S19;
                                                 if ((_n19 > 0)) {
-                                                    c6 = _C19;
-                                                    s6 = _S19;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    c6 = -c6;
+                                                    s6 = -s6;
+                                                    if ((_qa6 > 0)) {
+                                                        _qa6 = _qa6 - 3.141592653589793;
+                                                    } else {
+                                                        _qa6 = _qa6 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc2, _sol, 59)) _push(_out, _sol, 59);
@@ -432,12 +482,66 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q13 = Math.sqrt(_d13);
                                     }
-                                    for (_k13 of ((_q13 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e13;
-                                        s5 = -_k13*_q13;
-                                        _qa5 = Math.atan2(s5, c5);
+                                    _k13 = 1.0;
+                                    c5 = -_e13;
+                                    s5 = -_k13*_q13;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc5 = _out.length;
+                                        for (_v14 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c4 = Math.cos(_v14);
+                                            s4 = Math.sin(_v14);
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _t5 = s2*s4;
+                                            _t6 = c2*s4;
+                                            _C16 = _t5*r32 + c1*(-_t6*r12 + c4*r22) + s1*(-_t6*r22 - c4*r12);
+                                            _S16 = _t5*r31 + c1*(-_t6*r11 + c4*r21) + s1*(-_t6*r21 - c4*r11);
+                                            _n16 = _C16*_C16 + _S16*_S16;
+                                            if ((_n16 > 0)) {
+                                                c6 = _C16;
+                                                s6 = _S16;
+                                                _qa6 = Math.atan2(s6, c6);
+                                                _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc5, _sol, 59)) _push(_out, _sol, 59);
+                                            }
+                                            if (_out.length - _lc5 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        _C14 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                        _S14 = c1*r23 - r13*s1;
+                                        _n14 = Math.sqrt(_C14*_C14 + _S14*_S14);
+                                        if ((_n14 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c4 = -_C14/_n14;
+                                                s4 = -_S14/_n14;
+                                                _qa4 = Math.atan2(s4, c4);
+                                            } else {
+                                                c4 = _C14/_n14;
+                                                s4 = _S14/_n14;
+                                                _qa4 = Math.atan2(s4, c4);
+                                            }
+                                            _C15 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                            _S15 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                            _n15 = _C15*_C15 + _S15*_S15;
+                                            if ((_n15 > 0)) {
+                                                c6 = _C15;
+                                                s6 = _S15;
+                                                _qa6 = Math.atan2(s6, c6);
+                                                _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 59)) _push(_out, _sol, 59);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q13 === 0))) {
+                                        _k13 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc4 = _out.length;
+                                            _lc6 = _out.length;
                                             for (_v14 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c4 = Math.cos(_v14);
@@ -454,32 +558,29 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc4, _sol, 59)) _push(_out, _sol, 59);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc6, _sol, 59)) _push(_out, _sol, 59);
                                                 }
-                                                if (_out.length - _lc4 >= 7) break;  // every branch found
+                                                if (_out.length - _lc6 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
-                                            _C14 = c2*(c1*r13 + r23*s1) - r33*s2;
-                                            _S14 = c1*r23 - r13*s1;
-                                            _n14 = Math.sqrt(_C14*_C14 + _S14*_S14);
                                             if ((_n14 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c4 = -_C14/_n14;
-                                                    s4 = -_S14/_n14;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                c4 = -c4;
+                                                s4 = -s4;
+                                                if ((_qa4 > 0)) {
+                                                    _qa4 = _qa4 - 3.141592653589793;
                                                 } else {
-                                                    c4 = _C14/_n14;
-                                                    s4 = _S14/_n14;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    _qa4 = _qa4 + 3.141592653589793;
                                                 }
-                                                _C15 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
-                                                _S15 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
-                                                _n15 = _C15*_C15 + _S15*_S15;
+                                                _C15 = -_C15;
+                                                _S15 = -_S15;
                                                 if ((_n15 > 0)) {
-                                                    c6 = _C15;
-                                                    s6 = _S15;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    c6 = -c6;
+                                                    s6 = -s6;
+                                                    if ((_qa6 > 0)) {
+                                                        _qa6 = _qa6 - 3.141592653589793;
+                                                    } else {
+                                                        _qa6 = _qa6 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc1, _sol, 59)) _push(_out, _sol, 59);
@@ -512,7 +613,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         _C3 = (-1)*_h5*_t2 + _h6;
                         _S3 = (-1)*_h7*_t2 + _h8;
                         if ((_m3 < 1e-15)) {
-                            _lc5 = _out.length;
+                            _lc7 = _out.length;
                             for (_v3 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                 _near = true;
                                 c1 = Math.cos(_v3);
@@ -528,12 +629,66 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q8 = Math.sqrt(_d8);
                                     }
-                                    for (_k8 of ((_q8 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e8;
-                                        s5 = -_k8*_q8;
-                                        _qa5 = Math.atan2(s5, c5);
+                                    _k8 = 1.0;
+                                    c5 = -_e8;
+                                    s5 = -_k8*_q8;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc8 = _out.length;
+                                        for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c4 = Math.cos(_v9);
+                                            s4 = Math.sin(_v9);
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _t3 = s2*s4;
+                                            _t4 = c2*s4;
+                                            _C11 = _t3*r32 + _t4*(-c1*r12 - r22*s1) + c4*(c1*r22 - r12*s1);
+                                            _S11 = _t3*r31 + _t4*(-c1*r11 - r21*s1) + c4*(c1*r21 - r11*s1);
+                                            _n11 = _C11*_C11 + _S11*_S11;
+                                            if ((_n11 > 0)) {
+                                                c6 = _C11;
+                                                s6 = _S11;
+                                                _qa6 = Math.atan2(s6, c6);
+                                                _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc8, _sol, 57)) _push(_out, _sol, 57);
+                                            }
+                                            if (_out.length - _lc8 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        _C9 = c2*(c1*r13 + r23*s1) - r33*s2;
+                                        _S9 = c1*r23 - r13*s1;
+                                        _n9 = Math.sqrt(_C9*_C9 + _S9*_S9);
+                                        if ((_n9 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c4 = -_C9/_n9;
+                                                s4 = -_S9/_n9;
+                                                _qa4 = Math.atan2(s4, c4);
+                                            } else {
+                                                c4 = _C9/_n9;
+                                                s4 = _S9/_n9;
+                                                _qa4 = Math.atan2(s4, c4);
+                                            }
+                                            _C10 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
+                                            _S10 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
+                                            _n10 = _C10*_C10 + _S10*_S10;
+                                            if ((_n10 > 0)) {
+                                                c6 = _C10;
+                                                s6 = _S10;
+                                                _qa6 = Math.atan2(s6, c6);
+                                                _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc7, _sol, 57)) _push(_out, _sol, 57);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q8 === 0))) {
+                                        _k8 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc6 = _out.length;
+                                            _lc9 = _out.length;
                                             for (_v9 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c4 = Math.cos(_v9);
@@ -550,41 +705,38 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc6, _sol, 57)) _push(_out, _sol, 57);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc9, _sol, 57)) _push(_out, _sol, 57);
                                                 }
-                                                if (_out.length - _lc6 >= 7) break;  // every branch found
+                                                if (_out.length - _lc9 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
-                                            _C9 = c2*(c1*r13 + r23*s1) - r33*s2;
-                                            _S9 = c1*r23 - r13*s1;
-                                            _n9 = Math.sqrt(_C9*_C9 + _S9*_S9);
                                             if ((_n9 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c4 = -_C9/_n9;
-                                                    s4 = -_S9/_n9;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                c4 = -c4;
+                                                s4 = -s4;
+                                                if ((_qa4 > 0)) {
+                                                    _qa4 = _qa4 - 3.141592653589793;
                                                 } else {
-                                                    c4 = _C9/_n9;
-                                                    s4 = _S9/_n9;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    _qa4 = _qa4 + 3.141592653589793;
                                                 }
-                                                _C10 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
-                                                _S10 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
-                                                _n10 = _C10*_C10 + _S10*_S10;
+                                                _C10 = -_C10;
+                                                _S10 = -_S10;
                                                 if ((_n10 > 0)) {
-                                                    c6 = _C10;
-                                                    s6 = _S10;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    c6 = -c6;
+                                                    s6 = -s6;
+                                                    if ((_qa6 > 0)) {
+                                                        _qa6 = _qa6 - 3.141592653589793;
+                                                    } else {
+                                                        _qa6 = _qa6 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc5, _sol, 57)) _push(_out, _sol, 57);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc7, _sol, 57)) _push(_out, _sol, 57);
                                                 }
                                             }
                                         }
                                     }
                                 }
-                                if (_out.length - _lc5 >= 14) break;  // every branch found
+                                if (_out.length - _lc7 >= 14) break;  // every branch found
                             }
                         } else {
                             if ((_m3 < 1.0000000000000001e-11)) _near = true;
@@ -609,12 +761,63 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                     } else {
                                         _q4 = Math.sqrt(_d4);
                                     }
-                                    for (_k4 of ((_q4 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                        c5 = -_e4;
-                                        s5 = -_k4*_q4;
-                                        _qa5 = Math.atan2(s5, c5);
+                                    _k4 = 1.0;
+                                    c5 = -_e4;
+                                    s5 = -_k4*_q4;
+                                    _qa5 = Math.atan2(s5, c5);
+                                    if ((s5*s5 < 1e-14)) {
+                                        _lc10 = _out.length;
+                                        for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                            _near = true;
+                                            c4 = Math.cos(_v5);
+                                            s4 = Math.sin(_v5);
+                                            _qa4 = Math.atan2(s4, c4);
+                                            _t0 = s2*s4;
+                                            _t1 = c2*s4;
+                                            _C7 = _t0*r32 + c1*(-_t1*r12 + c4*r22) + s1*(-_t1*r22 - c4*r12);
+                                            _S7 = _t0*r31 + c1*(-_t1*r11 + c4*r21) + s1*(-_t1*r21 - c4*r11);
+                                            _n7 = _C7*_C7 + _S7*_S7;
+                                            if ((_n7 > 0)) {
+                                                c6 = _C7;
+                                                s6 = _S7;
+                                                _qa6 = Math.atan2(s6, c6);
+                                                _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc10, _sol, 40)) _push(_out, _sol, 40);
+                                            }
+                                            if (_out.length - _lc10 >= 7) break;  // every branch found
+                                        }
+                                    } else {
+                                        if ((s5*s5 < 1e-10)) _near = true;
+                                        if ((_n5 > 0)) {
+                                            if ((s5 < 0)) {
+                                                c4 = -_C5/_n5;
+                                                s4 = -_S5/_n5;
+                                                _qa4 = Math.atan2(s4, c4);
+                                            } else {
+                                                c4 = _C5/_n5;
+                                                s4 = _S5/_n5;
+                                                _qa4 = Math.atan2(s4, c4);
+                                            }
+                                            _C6 = _h1*c4 + _h2*s4;
+                                            _S6 = _h3*c4 + _h4*s4;
+                                            _n6 = _C6*_C6 + _S6*_S6;
+                                            if ((_n6 > 0)) {
+                                                c6 = _C6;
+                                                s6 = _S6;
+                                                _qa6 = Math.atan2(s6, c6);
+                                                _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 0);
+                                            }
+                                        }
+                                    }
+                                    if (!((_q4 === 0))) {
+                                        _k4 = -1.0;
+                                        s5 = -s5;
+                                        _qa5 = -_qa5;
                                         if ((s5*s5 < 1e-14)) {
-                                            _lc7 = _out.length;
+                                            _lc11 = _out.length;
                                             for (_v5 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                 _near = true;
                                                 c4 = Math.cos(_v5);
@@ -631,29 +834,23 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa6 = Math.atan2(s6, c6);
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc7, _sol, 40)) _push(_out, _sol, 40);
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null) && _novel(_out, _lc11, _sol, 40)) _push(_out, _sol, 40);
                                                 }
-                                                if (_out.length - _lc7 >= 7) break;  // every branch found
+                                                if (_out.length - _lc11 >= 7) break;  // every branch found
                                             }
                                         } else {
-                                            if ((s5*s5 < 1e-10)) _near = true;
                                             if ((_n5 > 0)) {
-                                                if ((s5 < 0)) {
-                                                    c4 = -_C5/_n5;
-                                                    s4 = -_S5/_n5;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                if ((_qa4 > 0)) {
+                                                    _qa4 = _qa4 - 3.141592653589793;
                                                 } else {
-                                                    c4 = _C5/_n5;
-                                                    s4 = _S5/_n5;
-                                                    _qa4 = Math.atan2(s4, c4);
+                                                    _qa4 = _qa4 + 3.141592653589793;
                                                 }
-                                                _C6 = _h1*c4 + _h2*s4;
-                                                _S6 = _h3*c4 + _h4*s4;
-                                                _n6 = _C6*_C6 + _S6*_S6;
                                                 if ((_n6 > 0)) {
-                                                    c6 = _C6;
-                                                    s6 = _S6;
-                                                    _qa6 = Math.atan2(s6, c6);
+                                                    if ((_qa6 > 0)) {
+                                                        _qa6 = _qa6 - 3.141592653589793;
+                                                    } else {
+                                                        _qa6 = _qa6 + 3.141592653589793;
+                                                    }
                                                     _sol = [_qa1, _qa2, q3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
                                                     if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && (!limits || (_sol = _clip(_sol)) !== null)) _push(_out, _sol, 0);

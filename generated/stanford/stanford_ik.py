@@ -202,11 +202,59 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q17 = _sqrt(_d17)
                                     else:
                                         _q17 = _sqrt(_d17)
-                                    for _k17 in ((1.0,) if (_q17 == 0.0) else (1.0, -1.0)):
-                                        s5 = -_k17*_q17
-                                        _qa5 = _atan2(s5, -_e17)
+                                    _k17 = 1.0
+                                    s5 = -_k17*_q17
+                                    _qa5 = _atan2(s5, -_e17)
+                                    if (s5*s5 < 1e-14):
+                                        _lc3 = len(_out)
+                                        for _v18 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                            _near = True
+                                            c4 = _cos(_v18)
+                                            s4 = _sin(_v18)
+                                            _qa4 = _atan2(s4, c4)
+                                            _C20 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2)
+                                            _S20 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2)
+                                            _n20 = _C20*_C20 + _S20*_S20
+                                            if (_n20 > 0.0):
+                                                _qa6 = _atan2(_S20, _C20)
+                                                _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc3, _sol, 59):
+                                                    _out += _sol + (59,)
+                                            if len(_out) - _lc3 >= 7:
+                                                break
+                                    else:
+                                        if (s5*s5 < 1e-10):
+                                            _near = True
+                                        _C18 = c2*(c1*r13 + r23*s1) - r33*s2
+                                        _S18 = c1*r23 - r13*s1
+                                        _n18 = _sqrt(_C18*_C18 + _S18*_S18)
+                                        if (_n18 > 0.0):
+                                            if (s5 < 0.0):
+                                                c4 = -_C18/_n18
+                                                s4 = -_S18/_n18
+                                                _qa4 = _atan2(s4, c4)
+                                            else:
+                                                c4 = _C18/_n18
+                                                s4 = _S18/_n18
+                                                _qa4 = _atan2(s4, c4)
+                                            _C19 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2)
+                                            _S19 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2)
+                                            _n19 = _C19*_C19 + _S19*_S19
+                                            if (_n19 > 0.0):
+                                                _qa6 = _atan2(_S19, _C19)
+                                                _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc2, _sol, 59):
+                                                    _out += _sol + (59,)
+                                    if not (_q17 == 0.0):
+                                        _k17 = -1.0
+                                        s5 = -s5
+                                        _qa5 = -_qa5
                                         if (s5*s5 < 1e-14):
-                                            _lc3 = len(_out)
+                                            _lc4 = len(_out)
                                             for _v18 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _near = True
                                                 c4 = _cos(_v18)
@@ -220,30 +268,25 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc3, _sol, 59):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc4, _sol, 59):
                                                         _out += _sol + (59,)
-                                                if len(_out) - _lc3 >= 7:
+                                                if len(_out) - _lc4 >= 7:
                                                     break
                                         else:
-                                            if (s5*s5 < 1e-10):
-                                                _near = True
-                                            _C18 = c2*(c1*r13 + r23*s1) - r33*s2
-                                            _S18 = c1*r23 - r13*s1
-                                            _n18 = _sqrt(_C18*_C18 + _S18*_S18)
                                             if (_n18 > 0.0):
-                                                if (s5 < 0.0):
-                                                    c4 = -_C18/_n18
-                                                    s4 = -_S18/_n18
-                                                    _qa4 = _atan2(s4, c4)
+                                                c4 = -c4
+                                                s4 = -s4
+                                                if (_qa4 > 0.0):
+                                                    _qa4 = _qa4 - 3.141592653589793
                                                 else:
-                                                    c4 = _C18/_n18
-                                                    s4 = _S18/_n18
-                                                    _qa4 = _atan2(s4, c4)
-                                                _C19 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2)
-                                                _S19 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2)
-                                                _n19 = _C19*_C19 + _S19*_S19
+                                                    _qa4 = _qa4 + 3.141592653589793
+                                                _C19 = -_C19
+                                                _S19 = -_S19
                                                 if (_n19 > 0.0):
-                                                    _qa6 = _atan2(_S19, _C19)
+                                                    if (_qa6 > 0.0):
+                                                        _qa6 = _qa6 - 3.141592653589793
+                                                    else:
+                                                        _qa6 = _qa6 + 3.141592653589793
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -273,11 +316,61 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q13 = _sqrt(_d13)
                                     else:
                                         _q13 = _sqrt(_d13)
-                                    for _k13 in ((1.0,) if (_q13 == 0.0) else (1.0, -1.0)):
-                                        s5 = -_k13*_q13
-                                        _qa5 = _atan2(s5, -_e13)
+                                    _k13 = 1.0
+                                    s5 = -_k13*_q13
+                                    _qa5 = _atan2(s5, -_e13)
+                                    if (s5*s5 < 1e-14):
+                                        _lc5 = len(_out)
+                                        for _v14 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                            _near = True
+                                            c4 = _cos(_v14)
+                                            s4 = _sin(_v14)
+                                            _qa4 = _atan2(s4, c4)
+                                            _t5 = s2*s4
+                                            _t6 = c2*s4
+                                            _C16 = _t5*r32 + c1*(c4*r22 - _t6*r12) + s1*(-_t6*r22 - c4*r12)
+                                            _S16 = _t5*r31 + c1*(c4*r21 - _t6*r11) + s1*(-_t6*r21 - c4*r11)
+                                            _n16 = _C16*_C16 + _S16*_S16
+                                            if (_n16 > 0.0):
+                                                _qa6 = _atan2(_S16, _C16)
+                                                _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc5, _sol, 59):
+                                                    _out += _sol + (59,)
+                                            if len(_out) - _lc5 >= 7:
+                                                break
+                                    else:
+                                        if (s5*s5 < 1e-10):
+                                            _near = True
+                                        _C14 = c2*(c1*r13 + r23*s1) - r33*s2
+                                        _S14 = c1*r23 - r13*s1
+                                        _n14 = _sqrt(_C14*_C14 + _S14*_S14)
+                                        if (_n14 > 0.0):
+                                            if (s5 < 0.0):
+                                                c4 = -_C14/_n14
+                                                s4 = -_S14/_n14
+                                                _qa4 = _atan2(s4, c4)
+                                            else:
+                                                c4 = _C14/_n14
+                                                s4 = _S14/_n14
+                                                _qa4 = _atan2(s4, c4)
+                                            _C15 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2)
+                                            _S15 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2)
+                                            _n15 = _C15*_C15 + _S15*_S15
+                                            if (_n15 > 0.0):
+                                                _qa6 = _atan2(_S15, _C15)
+                                                _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc1, _sol, 59):
+                                                    _out += _sol + (59,)
+                                    if not (_q13 == 0.0):
+                                        _k13 = -1.0
+                                        s5 = -s5
+                                        _qa5 = -_qa5
                                         if (s5*s5 < 1e-14):
-                                            _lc4 = len(_out)
+                                            _lc6 = len(_out)
                                             for _v14 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _near = True
                                                 c4 = _cos(_v14)
@@ -293,30 +386,25 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc4, _sol, 59):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc6, _sol, 59):
                                                         _out += _sol + (59,)
-                                                if len(_out) - _lc4 >= 7:
+                                                if len(_out) - _lc6 >= 7:
                                                     break
                                         else:
-                                            if (s5*s5 < 1e-10):
-                                                _near = True
-                                            _C14 = c2*(c1*r13 + r23*s1) - r33*s2
-                                            _S14 = c1*r23 - r13*s1
-                                            _n14 = _sqrt(_C14*_C14 + _S14*_S14)
                                             if (_n14 > 0.0):
-                                                if (s5 < 0.0):
-                                                    c4 = -_C14/_n14
-                                                    s4 = -_S14/_n14
-                                                    _qa4 = _atan2(s4, c4)
+                                                c4 = -c4
+                                                s4 = -s4
+                                                if (_qa4 > 0.0):
+                                                    _qa4 = _qa4 - 3.141592653589793
                                                 else:
-                                                    c4 = _C14/_n14
-                                                    s4 = _S14/_n14
-                                                    _qa4 = _atan2(s4, c4)
-                                                _C15 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2)
-                                                _S15 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2)
-                                                _n15 = _C15*_C15 + _S15*_S15
+                                                    _qa4 = _qa4 + 3.141592653589793
+                                                _C15 = -_C15
+                                                _S15 = -_S15
                                                 if (_n15 > 0.0):
-                                                    _qa6 = _atan2(_S15, _C15)
+                                                    if (_qa6 > 0.0):
+                                                        _qa6 = _qa6 - 3.141592653589793
+                                                    else:
+                                                        _qa6 = _qa6 + 3.141592653589793
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
@@ -346,7 +434,7 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         _C3 = _h6 - _h5*_t2
                         _S3 = _h8 - _h7*_t2
                         if (_m3 < 1e-15):
-                            _lc5 = len(_out)
+                            _lc7 = len(_out)
                             for _v3 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                 _near = True
                                 c1 = _cos(_v3)
@@ -363,11 +451,61 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q8 = _sqrt(_d8)
                                     else:
                                         _q8 = _sqrt(_d8)
-                                    for _k8 in ((1.0,) if (_q8 == 0.0) else (1.0, -1.0)):
-                                        s5 = -_k8*_q8
-                                        _qa5 = _atan2(s5, -_e8)
+                                    _k8 = 1.0
+                                    s5 = -_k8*_q8
+                                    _qa5 = _atan2(s5, -_e8)
+                                    if (s5*s5 < 1e-14):
+                                        _lc8 = len(_out)
+                                        for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                            _near = True
+                                            c4 = _cos(_v9)
+                                            s4 = _sin(_v9)
+                                            _qa4 = _atan2(s4, c4)
+                                            _t3 = s2*s4
+                                            _t4 = c2*s4
+                                            _C11 = _t3*r32 + _t4*(-c1*r12 - r22*s1) + c4*(c1*r22 - r12*s1)
+                                            _S11 = _t3*r31 + _t4*(-c1*r11 - r21*s1) + c4*(c1*r21 - r11*s1)
+                                            _n11 = _C11*_C11 + _S11*_S11
+                                            if (_n11 > 0.0):
+                                                _qa6 = _atan2(_S11, _C11)
+                                                _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc8, _sol, 57):
+                                                    _out += _sol + (57,)
+                                            if len(_out) - _lc8 >= 7:
+                                                break
+                                    else:
+                                        if (s5*s5 < 1e-10):
+                                            _near = True
+                                        _C9 = c2*(c1*r13 + r23*s1) - r33*s2
+                                        _S9 = c1*r23 - r13*s1
+                                        _n9 = _sqrt(_C9*_C9 + _S9*_S9)
+                                        if (_n9 > 0.0):
+                                            if (s5 < 0.0):
+                                                c4 = -_C9/_n9
+                                                s4 = -_S9/_n9
+                                                _qa4 = _atan2(s4, c4)
+                                            else:
+                                                c4 = _C9/_n9
+                                                s4 = _S9/_n9
+                                                _qa4 = _atan2(s4, c4)
+                                            _C10 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2)
+                                            _S10 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2)
+                                            _n10 = _C10*_C10 + _S10*_S10
+                                            if (_n10 > 0.0):
+                                                _qa6 = _atan2(_S10, _C10)
+                                                _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc7, _sol, 57):
+                                                    _out += _sol + (57,)
+                                    if not (_q8 == 0.0):
+                                        _k8 = -1.0
+                                        s5 = -s5
+                                        _qa5 = -_qa5
                                         if (s5*s5 < 1e-14):
-                                            _lc6 = len(_out)
+                                            _lc9 = len(_out)
                                             for _v9 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _near = True
                                                 c4 = _cos(_v9)
@@ -383,36 +521,31 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc6, _sol, 57):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc9, _sol, 57):
                                                         _out += _sol + (57,)
-                                                if len(_out) - _lc6 >= 7:
+                                                if len(_out) - _lc9 >= 7:
                                                     break
                                         else:
-                                            if (s5*s5 < 1e-10):
-                                                _near = True
-                                            _C9 = c2*(c1*r13 + r23*s1) - r33*s2
-                                            _S9 = c1*r23 - r13*s1
-                                            _n9 = _sqrt(_C9*_C9 + _S9*_S9)
                                             if (_n9 > 0.0):
-                                                if (s5 < 0.0):
-                                                    c4 = -_C9/_n9
-                                                    s4 = -_S9/_n9
-                                                    _qa4 = _atan2(s4, c4)
+                                                c4 = -c4
+                                                s4 = -s4
+                                                if (_qa4 > 0.0):
+                                                    _qa4 = _qa4 - 3.141592653589793
                                                 else:
-                                                    c4 = _C9/_n9
-                                                    s4 = _S9/_n9
-                                                    _qa4 = _atan2(s4, c4)
-                                                _C10 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2)
-                                                _S10 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2)
-                                                _n10 = _C10*_C10 + _S10*_S10
+                                                    _qa4 = _qa4 + 3.141592653589793
+                                                _C10 = -_C10
+                                                _S10 = -_S10
                                                 if (_n10 > 0.0):
-                                                    _qa6 = _atan2(_S10, _C10)
+                                                    if (_qa6 > 0.0):
+                                                        _qa6 = _qa6 - 3.141592653589793
+                                                    else:
+                                                        _qa6 = _qa6 + 3.141592653589793
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc5, _sol, 57):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc7, _sol, 57):
                                                         _out += _sol + (57,)
-                                if len(_out) - _lc5 >= 14:
+                                if len(_out) - _lc7 >= 14:
                                     break
                         else:
                             if (_m3 < 1.0000000000000001e-11):
@@ -440,11 +573,54 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                             _q4 = _sqrt(_d4)
                                     else:
                                         _q4 = _sqrt(_d4)
-                                    for _k4 in ((1.0,) if (_q4 == 0.0) else (1.0, -1.0)):
-                                        s5 = -_k4*_q4
-                                        _qa5 = _atan2(s5, -_e4)
+                                    _k4 = 1.0
+                                    s5 = -_k4*_q4
+                                    _qa5 = _atan2(s5, -_e4)
+                                    if (s5*s5 < 1e-14):
+                                        _lc10 = len(_out)
+                                        for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                                            _near = True
+                                            c4 = _cos(_v5)
+                                            s4 = _sin(_v5)
+                                            _qa4 = _atan2(s4, c4)
+                                            _t0 = s2*s4
+                                            _t1 = c2*s4
+                                            _C7 = _t0*r32 + c1*(c4*r22 - _t1*r12) + s1*(-_t1*r22 - c4*r12)
+                                            _S7 = _t0*r31 + c1*(c4*r21 - _t1*r11) + s1*(-_t1*r21 - c4*r11)
+                                            _n7 = _C7*_C7 + _S7*_S7
+                                            if (_n7 > 0.0):
+                                                _qa6 = _atan2(_S7, _C7)
+                                                _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
+                                                if -_PI in _sol:
+                                                    _sol = _wrap(_sol)
+                                                if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc10, _sol, 40):
+                                                    _out += _sol + (40,)
+                                            if len(_out) - _lc10 >= 7:
+                                                break
+                                    else:
+                                        if (s5*s5 < 1e-10):
+                                            _near = True
+                                        if (_n5 > 0.0):
+                                            if (s5 < 0.0):
+                                                c4 = -_C5/_n5
+                                                s4 = -_S5/_n5
+                                                _qa4 = _atan2(s4, c4)
+                                            else:
+                                                c4 = _C5/_n5
+                                                s4 = _S5/_n5
+                                                _qa4 = _atan2(s4, c4)
+                                            _C6 = _h1*c4 + _h2*s4
+                                            _S6 = _h3*c4 + _h4*s4
+                                            _n6 = _C6*_C6 + _S6*_S6
+                                            if (_n6 > 0.0):
+                                                _qa6 = _atan2(_S6, _C6)
+                                                _out += (_qa1, _qa2, q3, _qa4, _qa5, _qa6, 0)
+                                    if not (_q4 == 0.0):
+                                        _k4 = -1.0
+                                        s5 = -s5
+                                        _qa5 = -_qa5
                                         if (s5*s5 < 1e-14):
-                                            _lc7 = len(_out)
+                                            _lc11 = len(_out)
                                             for _v5 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                                                 _near = True
                                                 c4 = _cos(_v5)
@@ -460,27 +636,21 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                                                     _sol = (_qa1, _qa2, q3, _qa4, _qa5, _qa6)
                                                     if -_PI in _sol:
                                                         _sol = _wrap(_sol)
-                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc7, _sol, 40):
+                                                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and (not limits or (_sol := _clip(_sol)) is not None) and _novel(_out, _lc11, _sol, 40):
                                                         _out += _sol + (40,)
-                                                if len(_out) - _lc7 >= 7:
+                                                if len(_out) - _lc11 >= 7:
                                                     break
                                         else:
-                                            if (s5*s5 < 1e-10):
-                                                _near = True
                                             if (_n5 > 0.0):
-                                                if (s5 < 0.0):
-                                                    c4 = -_C5/_n5
-                                                    s4 = -_S5/_n5
-                                                    _qa4 = _atan2(s4, c4)
+                                                if (_qa4 > 0.0):
+                                                    _qa4 = _qa4 - 3.141592653589793
                                                 else:
-                                                    c4 = _C5/_n5
-                                                    s4 = _S5/_n5
-                                                    _qa4 = _atan2(s4, c4)
-                                                _C6 = _h1*c4 + _h2*s4
-                                                _S6 = _h3*c4 + _h4*s4
-                                                _n6 = _C6*_C6 + _S6*_S6
+                                                    _qa4 = _qa4 + 3.141592653589793
                                                 if (_n6 > 0.0):
-                                                    _qa6 = _atan2(_S6, _C6)
+                                                    if (_qa6 > 0.0):
+                                                        _qa6 = _qa6 - 3.141592653589793
+                                                    else:
+                                                        _qa6 = _qa6 + 3.141592653589793
                                                     _out += (_qa1, _qa2, q3, _qa4, _qa5, _qa6, 0)
     if check or limits or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

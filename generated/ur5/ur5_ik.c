@@ -1023,13 +1023,13 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
         double _k2 = 0.0, c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _v3 = 0.0, c234 = 0.0, s234 = 0.0;
         double _c_9 = 0.0, _s_9 = 0.0, _n9 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t11 = 0.0, _t12 = 0.0;
         double _t13 = 0.0, _e10 = 0.0, _r10 = 0.0, _d10 = 0.0, _q10 = 0.0, _k10 = 0.0, c3 = 0.0;
-        double s3 = 0.0, _qa3 = 0.0, _qh2 = 0.0, _m11 = 0.0, _v11 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _t20 = 0.0, _t21 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t16 = 0.0, _t17 = 0.0;
-        double _t18 = 0.0, _t19 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _t14 = 0.0, _t15 = 0.0;
-        double _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _t0 = 0.0;
-        double _t1 = 0.0, _t2 = 0.0, _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0, _qh3 = 0.0;
-        double _m6 = 0.0, _v6 = 0.0, _t9 = 0.0, _t10 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0;
-        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, _t3 = 0.0, _t4 = 0.0;
+        double s3 = 0.0, _qa3 = 0.0, _m11 = 0.0, _v11 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t20 = 0.0;
+        double _t21 = 0.0, c4 = 0.0, s4 = 0.0, _qa4 = 0.0, _t16 = 0.0, _t17 = 0.0, _t18 = 0.0;
+        double _t19 = 0.0, _c_11 = 0.0, _s_11 = 0.0, _n11 = 0.0, _t14 = 0.0, _t15 = 0.0, _c_3 = 0.0;
+        double _s_3 = 0.0, _n3 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, _t0 = 0.0, _t1 = 0.0, _t2 = 0.0;
+        double _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0, _m6 = 0.0, _v6 = 0.0, _t9 = 0.0;
+        double _t10 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0;
+        double _t3 = 0.0, _t4 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _m1 = px*(px - 0.1646*r13) + py*(py - 0.1646*r23) + (0.00677329)*r13*r13 + (0.00677329)*r23*r23;
         if (_m1 < 1e-14) {
@@ -1105,65 +1105,95 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                         } else {
                                                             _q10 = sqrt(_d10);
                                                         }
-                                                        {
-                                                            const int _ln4 = (_q10 == 0.0) ? 1 : 2;
-                                                            int _li4;
-                                                            for (_li4 = 0; _li4 < _ln4; ++_li4) {
-                                                                _k10 = _li4 == 0 ? 1.0 : -1.0;
-                                                                c3 = (2.99928766917857)*_e10;
-                                                                s3 = (2.99928766917857)*_k10*_q10;
-                                                                if (_li4 == 0) _qh2 = ikgen_atan2_(s3, c3);
-                                                                _qa3 = _li4 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
-                                                                _m11 = -0.3334125*c3 - 0.3344850625;
-                                                                if (-_m11 < 1e-14) {
-                                                                    {
-                                                                        static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                                                                        const int _ln5 = _cnt;
-                                                                        int _li5;
-                                                                        for (_li5 = 0; _li5 < 24; ++_li5) {
-                                                                            _v11 = _lv5[_li5];
-                                                                            _near = 1.0;
-                                                                            c2 = cos(_v11);
-                                                                            s2 = sin(_v11);
-                                                                            _qa2 = ikgen_atan2_(s2, c2);
-                                                                            _t20 = c2*c234 + s2*s234;
-                                                                            _t21 = c2*s234 - c234*s2;
-                                                                            c4 = _t20*c3 + _t21*s3;
-                                                                            s4 = -_t20*s3 + _t21*c3;
-                                                                            _qa4 = ikgen_atan2_(s4, c4);
-                                                                            if (_cnt < UR5_IK_RAW_MAX_) {
-                                                                                double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
-                                                                                _sol[0] = _qa1;
-                                                                                _sol[1] = _qa2;
-                                                                                _sol[2] = _qa3;
-                                                                                _sol[3] = _qa4;
-                                                                                _sol[4] = _qa5;
-                                                                                _sol[5] = _qa6;
-                                                                                if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 46u)) {
-                                                                                    _masks[_cnt] = 46u;  /* free family: q2, q3, q4, q6 */
-                                                                                    ++_cnt;
-                                                                                }
-                                                                            }
-                                                                            if (_cnt - _ln5 >= 1) break;  /* every branch found */
+                                                        _k10 = 1.0;
+                                                        c3 = (2.99928766917857)*_e10;
+                                                        s3 = (2.99928766917857)*_k10*_q10;
+                                                        _qa3 = ikgen_atan2_(s3, c3);
+                                                        _m11 = -0.3334125*c3 - 0.3344850625;
+                                                        if (-_m11 < 1e-14) {
+                                                            {
+                                                                static const double _lv4[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                const int _ln4 = _cnt;
+                                                                int _li4;
+                                                                for (_li4 = 0; _li4 < 24; ++_li4) {
+                                                                    _v11 = _lv4[_li4];
+                                                                    _near = 1.0;
+                                                                    c2 = cos(_v11);
+                                                                    s2 = sin(_v11);
+                                                                    _qa2 = ikgen_atan2_(s2, c2);
+                                                                    _t20 = c2*c234 + s2*s234;
+                                                                    _t21 = c2*s234 - c234*s2;
+                                                                    c4 = _t20*c3 + _t21*s3;
+                                                                    s4 = -_t20*s3 + _t21*c3;
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
+                                                                    if (_cnt < UR5_IK_RAW_MAX_) {
+                                                                        double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
+                                                                        _sol[0] = _qa1;
+                                                                        _sol[1] = _qa2;
+                                                                        _sol[2] = _qa3;
+                                                                        _sol[3] = _qa4;
+                                                                        _sol[4] = _qa5;
+                                                                        _sol[5] = _qa6;
+                                                                        if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln4, _cnt, _sol, 46u)) {
+                                                                            _masks[_cnt] = 46u;  /* free family: q2, q3, q4, q6 */
+                                                                            ++_cnt;
                                                                         }
                                                                     }
-                                                                } else {
-                                                                    if (-_m11 < 1e-10) _near = 1.0;
-                                                                    _t16 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                                    _t17 = (0.39225)*s3;
-                                                                    _t18 = (0.39225)*c3 + 0.425;
-                                                                    _t19 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                                    _c_11 = _t16*_t17 + _t18*_t19;
-                                                                    _s_11 = _t16*_t18 - _t17*_t19;
-                                                                    _n11 = sqrt(_c_11*_c_11 + _s_11*_s_11);
-                                                                    if (_n11 > 0.0) {
-                                                                        c2 = _c_11/_n11;
-                                                                        s2 = _s_11/_n11;
+                                                                    if (_cnt - _ln4 >= 1) break;  /* every branch found */
+                                                                }
+                                                            }
+                                                        } else {
+                                                            if (-_m11 < 1e-10) _near = 1.0;
+                                                            _t16 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                            _t17 = (0.39225)*s3;
+                                                            _t18 = (0.39225)*c3 + 0.425;
+                                                            _t19 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                            _c_11 = _t16*_t17 + _t18*_t19;
+                                                            _s_11 = _t16*_t18 - _t17*_t19;
+                                                            _n11 = sqrt(_c_11*_c_11 + _s_11*_s_11);
+                                                            if (_n11 > 0.0) {
+                                                                c2 = _c_11/_n11;
+                                                                s2 = _s_11/_n11;
+                                                                _qa2 = ikgen_atan2_(s2, c2);
+                                                                _t14 = c234*c3 + s234*s3;
+                                                                _t15 = -c234*s3 + c3*s234;
+                                                                c4 = _t14*c2 + _t15*s2;
+                                                                s4 = -_t14*s2 + _t15*c2;
+                                                                _qa4 = ikgen_atan2_(s4, c4);
+                                                                if (_cnt < UR5_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 46u)) {
+                                                                        _masks[_cnt] = 46u;  /* free family: q2, q3, q4, q6 */
+                                                                        ++_cnt;
+                                                                    }
+                                                                }
+                                                            }
+                                                        }
+                                                        if (!(_q10 == 0.0)) {
+                                                            _k10 = -1.0;
+                                                            s3 = -s3;
+                                                            _qa3 = -_qa3;
+                                                            if (-_m11 < 1e-14) {
+                                                                {
+                                                                    static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                    const int _ln5 = _cnt;
+                                                                    int _li5;
+                                                                    for (_li5 = 0; _li5 < 24; ++_li5) {
+                                                                        _v11 = _lv5[_li5];
+                                                                        _near = 1.0;
+                                                                        c2 = cos(_v11);
+                                                                        s2 = sin(_v11);
                                                                         _qa2 = ikgen_atan2_(s2, c2);
-                                                                        _t14 = c234*c3 + s234*s3;
-                                                                        _t15 = -c234*s3 + c3*s234;
-                                                                        c4 = _t14*c2 + _t15*s2;
-                                                                        s4 = -_t14*s2 + _t15*c2;
+                                                                        _t20 = c2*c234 + s2*s234;
+                                                                        _t21 = c2*s234 - c234*s2;
+                                                                        c4 = _t20*c3 + _t21*s3;
+                                                                        s4 = -_t20*s3 + _t21*c3;
                                                                         _qa4 = ikgen_atan2_(s4, c4);
                                                                         if (_cnt < UR5_IK_RAW_MAX_) {
                                                                             double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
@@ -1173,10 +1203,39 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                                             _sol[3] = _qa4;
                                                                             _sol[4] = _qa5;
                                                                             _sol[5] = _qa6;
-                                                                            if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 46u)) {
+                                                                            if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln5, _cnt, _sol, 46u)) {
                                                                                 _masks[_cnt] = 46u;  /* free family: q2, q3, q4, q6 */
                                                                                 ++_cnt;
                                                                             }
+                                                                        }
+                                                                        if (_cnt - _ln5 >= 1) break;  /* every branch found */
+                                                                    }
+                                                                }
+                                                            } else {
+                                                                _t17 = -_t17;
+                                                                _c_11 = _t16*_t17 + _t18*_t19;
+                                                                _s_11 = _t16*_t18 - _t17*_t19;
+                                                                _n11 = sqrt(_c_11*_c_11 + _s_11*_s_11);
+                                                                if (_n11 > 0.0) {
+                                                                    c2 = _c_11/_n11;
+                                                                    s2 = _s_11/_n11;
+                                                                    _qa2 = ikgen_atan2_(s2, c2);
+                                                                    _t14 = c234*c3 + s234*s3;
+                                                                    _t15 = -c234*s3 + c3*s234;
+                                                                    c4 = _t14*c2 + _t15*s2;
+                                                                    s4 = -_t14*s2 + _t15*c2;
+                                                                    _qa4 = ikgen_atan2_(s4, c4);
+                                                                    if (_cnt < UR5_IK_RAW_MAX_) {
+                                                                        double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
+                                                                        _sol[0] = _qa1;
+                                                                        _sol[1] = _qa2;
+                                                                        _sol[2] = _qa3;
+                                                                        _sol[3] = _qa4;
+                                                                        _sol[4] = _qa5;
+                                                                        _sol[5] = _qa6;
+                                                                        if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln3, _cnt, _sol, 46u)) {
+                                                                            _masks[_cnt] = 46u;  /* free family: q2, q3, q4, q6 */
+                                                                            ++_cnt;
                                                                         }
                                                                     }
                                                                 }
@@ -1220,65 +1279,95 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                     } else {
                                                         _q5 = sqrt(_d5);
                                                     }
-                                                    {
-                                                        const int _ln6 = (_q5 == 0.0) ? 1 : 2;
-                                                        int _li6;
-                                                        for (_li6 = 0; _li6 < _ln6; ++_li6) {
-                                                            _k5 = _li6 == 0 ? 1.0 : -1.0;
-                                                            c3 = (2.99928766917857)*_e5;
-                                                            s3 = (2.99928766917857)*_k5*_q5;
-                                                            if (_li6 == 0) _qh3 = ikgen_atan2_(s3, c3);
-                                                            _qa3 = _li6 == 0 ? _qh3 : -_qh3;  /* the other root: s3 negated */
-                                                            _m6 = -0.3334125*c3 - 0.3344850625;
-                                                            if (-_m6 < 1e-14) {
-                                                                {
-                                                                    static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                                                                    const int _ln7 = _cnt;
-                                                                    int _li7;
-                                                                    for (_li7 = 0; _li7 < 24; ++_li7) {
-                                                                        _v6 = _lv7[_li7];
-                                                                        _near = 1.0;
-                                                                        c2 = cos(_v6);
-                                                                        s2 = sin(_v6);
-                                                                        _qa2 = ikgen_atan2_(s2, c2);
-                                                                        _t9 = c234*c3 + s234*s3;
-                                                                        _t10 = -c234*s3 + c3*s234;
-                                                                        c4 = _t10*s2 + _t9*c2;
-                                                                        s4 = _t10*c2 - _t9*s2;
-                                                                        _qa4 = ikgen_atan2_(s4, c4);
-                                                                        if (_cnt < UR5_IK_RAW_MAX_) {
-                                                                            double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
-                                                                            _sol[0] = _qa1;
-                                                                            _sol[1] = _qa2;
-                                                                            _sol[2] = _qa3;
-                                                                            _sol[3] = _qa4;
-                                                                            _sol[4] = _qa5;
-                                                                            _sol[5] = _qa6;
-                                                                            if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 10u)) {
-                                                                                _masks[_cnt] = 10u;  /* free family: q2, q4 */
-                                                                                ++_cnt;
-                                                                            }
-                                                                        }
-                                                                        if (_cnt - _ln7 >= 1) break;  /* every branch found */
+                                                    _k5 = 1.0;
+                                                    c3 = (2.99928766917857)*_e5;
+                                                    s3 = (2.99928766917857)*_k5*_q5;
+                                                    _qa3 = ikgen_atan2_(s3, c3);
+                                                    _m6 = -0.3334125*c3 - 0.3344850625;
+                                                    if (-_m6 < 1e-14) {
+                                                        {
+                                                            static const double _lv6[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                            const int _ln6 = _cnt;
+                                                            int _li6;
+                                                            for (_li6 = 0; _li6 < 24; ++_li6) {
+                                                                _v6 = _lv6[_li6];
+                                                                _near = 1.0;
+                                                                c2 = cos(_v6);
+                                                                s2 = sin(_v6);
+                                                                _qa2 = ikgen_atan2_(s2, c2);
+                                                                _t9 = c234*c3 + s234*s3;
+                                                                _t10 = -c234*s3 + c3*s234;
+                                                                c4 = _t10*s2 + _t9*c2;
+                                                                s4 = _t10*c2 - _t9*s2;
+                                                                _qa4 = ikgen_atan2_(s4, c4);
+                                                                if (_cnt < UR5_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln6, _cnt, _sol, 10u)) {
+                                                                        _masks[_cnt] = 10u;  /* free family: q2, q4 */
+                                                                        ++_cnt;
                                                                     }
                                                                 }
-                                                            } else {
-                                                                if (-_m6 < 1e-10) _near = 1.0;
-                                                                _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                                _t6 = (0.39225)*s3;
-                                                                _t7 = (0.39225)*c3 + 0.425;
-                                                                _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
-                                                                _c_6 = _t5*_t6 + _t7*_t8;
-                                                                _s_6 = _t5*_t7 - _t6*_t8;
-                                                                _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
-                                                                if (_n6 > 0.0) {
-                                                                    c2 = _c_6/_n6;
-                                                                    s2 = _s_6/_n6;
+                                                                if (_cnt - _ln6 >= 1) break;  /* every branch found */
+                                                            }
+                                                        }
+                                                    } else {
+                                                        if (-_m6 < 1e-10) _near = 1.0;
+                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                                        _t6 = (0.39225)*s3;
+                                                        _t7 = (0.39225)*c3 + 0.425;
+                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _c_6 = _t5*_t6 + _t7*_t8;
+                                                        _s_6 = _t5*_t7 - _t6*_t8;
+                                                        _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                        if (_n6 > 0.0) {
+                                                            c2 = _c_6/_n6;
+                                                            s2 = _s_6/_n6;
+                                                            _qa2 = ikgen_atan2_(s2, c2);
+                                                            _t3 = c234*c3 + s234*s3;
+                                                            _t4 = -c234*s3 + c3*s234;
+                                                            c4 = _t3*c2 + _t4*s2;
+                                                            s4 = -_t3*s2 + _t4*c2;
+                                                            _qa4 = ikgen_atan2_(s4, c4);
+                                                            if (_cnt < UR5_IK_RAW_MAX_) {
+                                                                double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
+                                                                _sol[0] = _qa1;
+                                                                _sol[1] = _qa2;
+                                                                _sol[2] = _qa3;
+                                                                _sol[3] = _qa4;
+                                                                _sol[4] = _qa5;
+                                                                _sol[5] = _qa6;
+                                                                if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_)) {
+                                                                    _masks[_cnt] = 0u;
+                                                                    ++_cnt;
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                    if (!(_q5 == 0.0)) {
+                                                        _k5 = -1.0;
+                                                        s3 = -s3;
+                                                        _qa3 = -_qa3;
+                                                        if (-_m6 < 1e-14) {
+                                                            {
+                                                                static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                                                                const int _ln7 = _cnt;
+                                                                int _li7;
+                                                                for (_li7 = 0; _li7 < 24; ++_li7) {
+                                                                    _v6 = _lv7[_li7];
+                                                                    _near = 1.0;
+                                                                    c2 = cos(_v6);
+                                                                    s2 = sin(_v6);
                                                                     _qa2 = ikgen_atan2_(s2, c2);
-                                                                    _t3 = c234*c3 + s234*s3;
-                                                                    _t4 = -c234*s3 + c3*s234;
-                                                                    c4 = _t3*c2 + _t4*s2;
-                                                                    s4 = -_t3*s2 + _t4*c2;
+                                                                    _t9 = c234*c3 + s234*s3;
+                                                                    _t10 = -c234*s3 + c3*s234;
+                                                                    c4 = _t10*s2 + _t9*c2;
+                                                                    s4 = _t10*c2 - _t9*s2;
                                                                     _qa4 = ikgen_atan2_(s4, c4);
                                                                     if (_cnt < UR5_IK_RAW_MAX_) {
                                                                         double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
@@ -1288,10 +1377,39 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                                         _sol[3] = _qa4;
                                                                         _sol[4] = _qa5;
                                                                         _sol[5] = _qa6;
-                                                                        if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_)) {
-                                                                            _masks[_cnt] = 0u;
+                                                                        if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_) && ur5_ik_novel_(_sols, _masks, _ln7, _cnt, _sol, 10u)) {
+                                                                            _masks[_cnt] = 10u;  /* free family: q2, q4 */
                                                                             ++_cnt;
                                                                         }
+                                                                    }
+                                                                    if (_cnt - _ln7 >= 1) break;  /* every branch found */
+                                                                }
+                                                            }
+                                                        } else {
+                                                            _t6 = -_t6;
+                                                            _c_6 = _t5*_t6 + _t7*_t8;
+                                                            _s_6 = _t5*_t7 - _t6*_t8;
+                                                            _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
+                                                            if (_n6 > 0.0) {
+                                                                c2 = _c_6/_n6;
+                                                                s2 = _s_6/_n6;
+                                                                _qa2 = ikgen_atan2_(s2, c2);
+                                                                _t3 = c234*c3 + s234*s3;
+                                                                _t4 = -c234*s3 + c3*s234;
+                                                                c4 = _t3*c2 + _t4*s2;
+                                                                s4 = -_t3*s2 + _t4*c2;
+                                                                _qa4 = ikgen_atan2_(s4, c4);
+                                                                if (_cnt < UR5_IK_RAW_MAX_) {
+                                                                    double *_sol = _sols + UR5_IK_N_JOINTS * _cnt;
+                                                                    _sol[0] = _qa1;
+                                                                    _sol[1] = _qa2;
+                                                                    _sol[2] = _qa3;
+                                                                    _sol[3] = _qa4;
+                                                                    _sol[4] = _qa5;
+                                                                    _sol[5] = _qa6;
+                                                                    if (ur5_ik_finite_(_sol) && (!_check || ur5_ik_residual_(_sol, _tgt) <= UR5_IK_CHECK_TOL_)) {
+                                                                        _masks[_cnt] = 0u;
+                                                                        ++_cnt;
                                                                     }
                                                                 }
                                                             }
@@ -1606,9 +1724,9 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
         double c5 = 0.0, s5 = 0.0, _qa5 = 0.0, _qh1 = 0.0, _c_3 = 0.0, _s_3 = 0.0, _n3 = 0.0, c234 = 0.0;
         double s234 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0, c6 = 0.0, s6 = 0.0, _qa6 = 0.0, _t0 = 0.0;
         double _t1 = 0.0, _t2 = 0.0, _e5 = 0.0, _r5 = 0.0, _d5 = 0.0, _q5 = 0.0, _k5 = 0.0, c3 = 0.0;
-        double s3 = 0.0, _qa3 = 0.0, _qh2 = 0.0, _m6 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0;
-        double _c_6 = 0.0, _s_6 = 0.0, _n6 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t3 = 0.0, _t4 = 0.0;
-        double c4 = 0.0, s4 = 0.0, _qa4 = 0.0;
+        double s3 = 0.0, _qa3 = 0.0, _m6 = 0.0, _t5 = 0.0, _t6 = 0.0, _t7 = 0.0, _t8 = 0.0, _c_6 = 0.0;
+        double _s_6 = 0.0, _n6 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0, _t3 = 0.0, _t4 = 0.0, c4 = 0.0;
+        double s4 = 0.0, _qa4 = 0.0;
         _m1 = px*(px - 0.1646*r13) + py*(py - 0.1646*r23) + (0.00677329)*r13*r13 + (0.00677329)*r23*r23;
         {
             const double _ok1 = (_m1 < 1e-14) ? 0.0 : _ok0;
@@ -1712,15 +1830,12 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                 {
                                                     const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok17;  /* a double root: one copy */
                                                     {
-                                                        const int _li3 = 0;
-                                                        (void)_li3;
                                                         const double _ok20 = _ok17;
                                                         (void)_ok20;
                                                         _k5 = 1.0;
                                                         c3 = (2.99928766917857)*_e5;
                                                         s3 = (2.99928766917857)*_k5*_q5;
-                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
-                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _qa3 = ikgen_atan2v_(s3, c3);
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok20 : 0.0;
                                                         _fbl += (-_m6 < 1e-10) ? _ok20 : 0.0;
@@ -1752,22 +1867,13 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         }
                                                     }
                                                     {
-                                                        const int _li3 = 1;
-                                                        (void)_li3;
                                                         const double _ok22 = _mg3;
                                                         (void)_ok22;
                                                         _k5 = -1.0;
-                                                        c3 = (2.99928766917857)*_e5;
-                                                        s3 = (2.99928766917857)*_k5*_q5;
-                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
-                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
-                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        s3 = -s3;
+                                                        _qa3 = -_qa3;
                                                         _fbl += (-_m6 < 1e-14) ? _ok22 : 0.0;
-                                                        _fbl += (-_m6 < 1e-10) ? _ok22 : 0.0;
-                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t6 = (0.39225)*s3;
-                                                        _t7 = (0.39225)*c3 + 0.425;
-                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _t6 = -_t6;
                                                         _c_6 = _t5*_t6 + _t7*_t8;
                                                         _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
@@ -1853,15 +1959,12 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                 {
                                                     const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok32;  /* a double root: one copy */
                                                     {
-                                                        const int _li3 = 0;
-                                                        (void)_li3;
                                                         const double _ok35 = _ok32;
                                                         (void)_ok35;
                                                         _k5 = 1.0;
                                                         c3 = (2.99928766917857)*_e5;
                                                         s3 = (2.99928766917857)*_k5*_q5;
-                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
-                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _qa3 = ikgen_atan2v_(s3, c3);
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok35 : 0.0;
                                                         _fbl += (-_m6 < 1e-10) ? _ok35 : 0.0;
@@ -1893,22 +1996,13 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         }
                                                     }
                                                     {
-                                                        const int _li3 = 1;
-                                                        (void)_li3;
                                                         const double _ok37 = _mg3;
                                                         (void)_ok37;
                                                         _k5 = -1.0;
-                                                        c3 = (2.99928766917857)*_e5;
-                                                        s3 = (2.99928766917857)*_k5*_q5;
-                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
-                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
-                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        s3 = -s3;
+                                                        _qa3 = -_qa3;
                                                         _fbl += (-_m6 < 1e-14) ? _ok37 : 0.0;
-                                                        _fbl += (-_m6 < 1e-10) ? _ok37 : 0.0;
-                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t6 = (0.39225)*s3;
-                                                        _t7 = (0.39225)*c3 + 0.425;
-                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _t6 = -_t6;
                                                         _c_6 = _t5*_t6 + _t7*_t8;
                                                         _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
@@ -2021,15 +2115,12 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                 {
                                                     const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok51;  /* a double root: one copy */
                                                     {
-                                                        const int _li3 = 0;
-                                                        (void)_li3;
                                                         const double _ok54 = _ok51;
                                                         (void)_ok54;
                                                         _k5 = 1.0;
                                                         c3 = (2.99928766917857)*_e5;
                                                         s3 = (2.99928766917857)*_k5*_q5;
-                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
-                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _qa3 = ikgen_atan2v_(s3, c3);
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok54 : 0.0;
                                                         _fbl += (-_m6 < 1e-10) ? _ok54 : 0.0;
@@ -2061,22 +2152,13 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         }
                                                     }
                                                     {
-                                                        const int _li3 = 1;
-                                                        (void)_li3;
                                                         const double _ok56 = _mg3;
                                                         (void)_ok56;
                                                         _k5 = -1.0;
-                                                        c3 = (2.99928766917857)*_e5;
-                                                        s3 = (2.99928766917857)*_k5*_q5;
-                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
-                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
-                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        s3 = -s3;
+                                                        _qa3 = -_qa3;
                                                         _fbl += (-_m6 < 1e-14) ? _ok56 : 0.0;
-                                                        _fbl += (-_m6 < 1e-10) ? _ok56 : 0.0;
-                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t6 = (0.39225)*s3;
-                                                        _t7 = (0.39225)*c3 + 0.425;
-                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _t6 = -_t6;
                                                         _c_6 = _t5*_t6 + _t7*_t8;
                                                         _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
@@ -2162,15 +2244,12 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                 {
                                                     const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok66;  /* a double root: one copy */
                                                     {
-                                                        const int _li3 = 0;
-                                                        (void)_li3;
                                                         const double _ok69 = _ok66;
                                                         (void)_ok69;
                                                         _k5 = 1.0;
                                                         c3 = (2.99928766917857)*_e5;
                                                         s3 = (2.99928766917857)*_k5*_q5;
-                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
-                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
+                                                        _qa3 = ikgen_atan2v_(s3, c3);
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
                                                         _fbl += (-_m6 < 1e-14) ? _ok69 : 0.0;
                                                         _fbl += (-_m6 < 1e-10) ? _ok69 : 0.0;
@@ -2202,22 +2281,13 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         }
                                                     }
                                                     {
-                                                        const int _li3 = 1;
-                                                        (void)_li3;
                                                         const double _ok71 = _mg3;
                                                         (void)_ok71;
                                                         _k5 = -1.0;
-                                                        c3 = (2.99928766917857)*_e5;
-                                                        s3 = (2.99928766917857)*_k5*_q5;
-                                                        if (_li3 == 0) _qh2 = ikgen_atan2v_(s3, c3);
-                                                        _qa3 = _li3 == 0 ? _qh2 : -_qh2;  /* the other root: s3 negated */
-                                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                                        s3 = -s3;
+                                                        _qa3 = -_qa3;
                                                         _fbl += (-_m6 < 1e-14) ? _ok71 : 0.0;
-                                                        _fbl += (-_m6 < 1e-10) ? _ok71 : 0.0;
-                                                        _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                        _t6 = (0.39225)*s3;
-                                                        _t7 = (0.39225)*c3 + 0.425;
-                                                        _t8 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                        _t6 = -_t6;
                                                         _c_6 = _t5*_t6 + _t7*_t8;
                                                         _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);

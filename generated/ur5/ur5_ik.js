@@ -289,8 +289,8 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     let _d2, _C3, _n3, _h0, _h1, _t1, _h3, _h10, _h8, _q2, _k2, c5, s5, _qa5, _t2, _h4, _h5, _h6, _lc1;
     let _v3, c234, s234, _C9, _S9, _n9, c6, s6, _qa6, _t11, _t12, _t13, _e10, _r10, _d10, _q10, _k10, c3;
     let s3, _qa3, _m11, _lc2, _v11, c2, s2, _qa2, _t20, _t21, c4, s4, _qa4, _sol, _t16, _t17, _t18, _t19;
-    let _C11, _S11, _n11, _t14, _t15, _C4, _S4, _n4, _e5, _t5, _t8, _d5, _q5, _k5, _h2, _m6, _t6, _t7;
-    let _C6, _S6, _t3, _t4, _lc3, _v6, _t9, _t10, _n6;
+    let _C11, _S11, _n11, _t14, _t15, _lc3, _C4, _S4, _n4, _e5, _t5, _t8, _d5, _q5, _k5, _h2, _m6, _t6;
+    let _t7, _C6, _S6, _t3, _t4, _lc4, _v6, _t9, _t10, _n6, _lc5;
     _m1 = px*(px - 0.1646*r13) + py*(py - 0.1646*r23) + (0.00677329)*r13*r13 + (0.00677329)*r23*r23;
     _e1 = 0.10915;
     _a1 = -py + (0.0823)*r23;
@@ -369,13 +369,57 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         } else {
                                             _q10 = Math.sqrt(_d10);
                                         }
-                                        for (_k10 of ((_q10 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                            c3 = (2.99928766917857)*_e10;
-                                            s3 = (2.99928766917857)*_k10*_q10;
-                                            _qa3 = Math.atan2(s3, c3);
-                                            _m11 = -0.3334125*c3 - 0.3344850625;
+                                        _k10 = 1.0;
+                                        c3 = (2.99928766917857)*_e10;
+                                        s3 = (2.99928766917857)*_k10*_q10;
+                                        _qa3 = Math.atan2(s3, c3);
+                                        _m11 = -0.3334125*c3 - 0.3344850625;
+                                        if ((-_m11 < 1e-14)) {
+                                            _lc2 = _out.length;
+                                            for (_v11 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                                _near = true;
+                                                c2 = Math.cos(_v11);
+                                                s2 = Math.sin(_v11);
+                                                _qa2 = Math.atan2(s2, c2);
+                                                _t20 = c2*c234 + s2*s234;
+                                                _t21 = c2*s234 - c234*s2;
+                                                c4 = _t20*c3 + _t21*s3;
+                                                s4 = -_t20*s3 + _t21*c3;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 46)) _push(_out, _sol, 46);
+                                                if (_out.length - _lc2 >= 7) break;  // every branch found
+                                            }
+                                        } else {
+                                            if ((-_m11 < 1e-10)) _near = true;
+                                            _t16 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
+                                            _t17 = (0.39225)*s3;
+                                            _t18 = (0.39225)*c3 + 0.425;
+                                            _t19 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                            _C11 = _t16*_t17 + _t18*_t19;
+                                            _S11 = _t16*_t18 - _t17*_t19;
+                                            _n11 = Math.sqrt(_C11*_C11 + _S11*_S11);
+                                            if ((_n11 > 0)) {
+                                                c2 = _C11/_n11;
+                                                s2 = _S11/_n11;
+                                                _qa2 = Math.atan2(s2, c2);
+                                                _t14 = c234*c3 + s234*s3;
+                                                _t15 = -c234*s3 + c3*s234;
+                                                c4 = _t14*c2 + _t15*s2;
+                                                s4 = -_t14*s2 + _t15*c2;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 46)) _push(_out, _sol, 46);
+                                            }
+                                        }
+                                        if (!((_q10 === 0))) {
+                                            _k10 = -1.0;
+                                            s3 = -s3;
+                                            _qa3 = -_qa3;
                                             if ((-_m11 < 1e-14)) {
-                                                _lc2 = _out.length;
+                                                _lc3 = _out.length;
                                                 for (_v11 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                     _near = true;
                                                     c2 = Math.cos(_v11);
@@ -388,15 +432,11 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 46)) _push(_out, _sol, 46);
-                                                    if (_out.length - _lc2 >= 7) break;  // every branch found
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc3, _sol, 46)) _push(_out, _sol, 46);
+                                                    if (_out.length - _lc3 >= 7) break;  // every branch found
                                                 }
                                             } else {
-                                                if ((-_m11 < 1e-10)) _near = true;
-                                                _t16 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
-                                                _t17 = (0.39225)*s3;
-                                                _t18 = (0.39225)*c3 + 0.425;
-                                                _t19 = -c1*px - 0.0823*c234*s5 - py*s1 + (0.09465)*s234;
+                                                _t17 = -_t17;
                                                 _C11 = _t16*_t17 + _t18*_t19;
                                                 _S11 = _t16*_t18 - _t17*_t19;
                                                 _n11 = Math.sqrt(_C11*_C11 + _S11*_S11);
@@ -447,20 +487,61 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                         } else {
                                             _q5 = Math.sqrt(_d5);
                                         }
-                                        for (_k5 of ((_q5 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-                                            _h2 = (2.99928766917857)*_k5*_q5;
-                                            c3 = (2.99928766917857)*_e5;
-                                            s3 = _h2;
-                                            _qa3 = Math.atan2(s3, c3);
-                                            _m6 = -0.3334125*c3 - 0.3344850625;
-                                            _t6 = (0.39225)*s3;
-                                            _t7 = (0.39225)*c3 + 0.425;
+                                        _k5 = 1.0;
+                                        _h2 = (2.99928766917857)*_k5*_q5;
+                                        c3 = (2.99928766917857)*_e5;
+                                        s3 = _h2;
+                                        _qa3 = Math.atan2(s3, c3);
+                                        _m6 = -0.3334125*c3 - 0.3344850625;
+                                        _t6 = (0.39225)*s3;
+                                        _t7 = (0.39225)*c3 + 0.425;
+                                        _C6 = _t5*_t6 + _t7*_t8;
+                                        _S6 = _t5*_t7 + (-1)*_t6*_t8;
+                                        _t3 = c234*c3 + s234*s3;
+                                        _t4 = (-1)*c234*s3 + c3*s234;
+                                        if ((-_m6 < 1e-14)) {
+                                            _lc4 = _out.length;
+                                            for (_v6 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                                                _near = true;
+                                                c2 = Math.cos(_v6);
+                                                s2 = Math.sin(_v6);
+                                                _qa2 = Math.atan2(s2, c2);
+                                                _t9 = c234*c3 + s234*s3;
+                                                _t10 = -c234*s3 + c3*s234;
+                                                c4 = _t10*s2 + _t9*c2;
+                                                s4 = _t10*c2 - _t9*s2;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc4, _sol, 10)) _push(_out, _sol, 10);
+                                                if (_out.length - _lc4 >= 7) break;  // every branch found
+                                            }
+                                        } else {
+                                            if ((-_m6 < 1e-10)) _near = true;
+                                            _n6 = Math.sqrt(_C6*_C6 + _S6*_S6);
+                                            if ((_n6 > 0)) {
+                                                c2 = _C6/_n6;
+                                                s2 = _S6/_n6;
+                                                _qa2 = Math.atan2(s2, c2);
+                                                c4 = _t3*c2 + _t4*s2;
+                                                s4 = (-1)*_t3*s2 + _t4*c2;
+                                                _qa4 = Math.atan2(s4, c4);
+                                                _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
+                                                if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
+                                                if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 0);
+                                            }
+                                        }
+                                        if (!((_q5 === 0))) {
+                                            _k5 = -1.0;
+                                            s3 = -s3;
+                                            _qa3 = -_qa3;
+                                            _t6 = -_t6;
                                             _C6 = _t5*_t6 + _t7*_t8;
                                             _S6 = _t5*_t7 + (-1)*_t6*_t8;
                                             _t3 = c234*c3 + s234*s3;
                                             _t4 = (-1)*c234*s3 + c3*s234;
                                             if ((-_m6 < 1e-14)) {
-                                                _lc3 = _out.length;
+                                                _lc5 = _out.length;
                                                 for (_v6 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                                                     _near = true;
                                                     c2 = Math.cos(_v6);
@@ -473,11 +554,10 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                                                     _qa4 = Math.atan2(s4, c4);
                                                     _sol = [_qa1, _qa2, _qa3, _qa4, _qa5, _qa6];
                                                     if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI || _sol[3] === -_PI || _sol[4] === -_PI || _sol[5] === -_PI) _sol = _wrap(_sol);
-                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc3, _sol, 10)) _push(_out, _sol, 10);
-                                                    if (_out.length - _lc3 >= 7) break;  // every branch found
+                                                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc5, _sol, 10)) _push(_out, _sol, 10);
+                                                    if (_out.length - _lc5 >= 7) break;  // every branch found
                                                 }
                                             } else {
-                                                if ((-_m6 < 1e-10)) _near = true;
                                                 _n6 = Math.sqrt(_C6*_C6 + _S6*_S6);
                                                 if ((_n6 > 0)) {
                                                     c2 = _C6/_n6;

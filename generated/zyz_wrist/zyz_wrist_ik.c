@@ -780,9 +780,9 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
         const double r23 = _tgt[6];
         const double r33 = _tgt[10];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _near = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0, s2 = 0.0;
-        double _qa2 = 0.0, _qh1 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_4 = 0.0, _s_4 = 0.0;
-        double _n4 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0;
+        double _qa2 = 0.0, _v2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_4 = 0.0, _s_4 = 0.0, _n4 = 0.0;
+        double c3 = 0.0, s3 = 0.0, _qa3 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
+        double _n3 = 0.0;
         (void)_limits;  /* the robot has no joint limits */
         _e1 = -r33;
         _r1 = 1.0;
@@ -794,78 +794,134 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
             } else {
                 _q1 = sqrt(_d1);
             }
-            {
-                const int _ln1 = (_q1 == 0.0) ? 1 : 2;
-                int _li1;
-                for (_li1 = 0; _li1 < _ln1; ++_li1) {
-                    _k1 = _li1 == 0 ? 1.0 : -1.0;
-                    c2 = -_e1;
-                    s2 = -_k1*_q1;
-                    if (_li1 == 0) _qh1 = ikgen_atan2_(s2, c2);
-                    _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
-                    if (s2*s2 < 1e-14) {
-                        {
-                            static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
-                            const int _ln2 = _cnt;
-                            int _li2;
-                            for (_li2 = 0; _li2 < 24; ++_li2) {
-                                _v2 = _lv2[_li2];
-                                _near = 1.0;
-                                c1 = cos(_v2);
-                                s1 = sin(_v2);
-                                _qa1 = ikgen_atan2_(s1, c1);
-                                _c_4 = c1*r22 - r12*s1;
-                                _s_4 = c1*r21 - r11*s1;
-                                _n4 = _c_4*_c_4 + _s_4*_s_4;
-                                if (_n4 > 0.0) {
-                                    c3 = _c_4;
-                                    s3 = _s_4;
-                                    _qa3 = ikgen_atan2_(s3, c3);
-                                    if (_cnt < ZYZ_WRIST_IK_RAW_MAX_) {
-                                        double *_sol = _sols + ZYZ_WRIST_IK_N_JOINTS * _cnt;
-                                        _sol[0] = _qa1;
-                                        _sol[1] = _qa2;
-                                        _sol[2] = _qa3;
-                                        if (zyz_wrist_ik_finite_(_sol) && (!_check || zyz_wrist_ik_residual_(_sol, _tgt) <= ZYZ_WRIST_IK_CHECK_TOL_) && zyz_wrist_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 5u)) {
-                                            _masks[_cnt] = 5u;  /* free family: q1, q3 */
-                                            ++_cnt;
-                                        }
-                                    }
+            _k1 = 1.0;
+            c2 = -_e1;
+            s2 = -_k1*_q1;
+            _qa2 = ikgen_atan2_(s2, c2);
+            if (s2*s2 < 1e-14) {
+                {
+                    static const double _lv1[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                    const int _ln1 = _cnt;
+                    int _li1;
+                    for (_li1 = 0; _li1 < 24; ++_li1) {
+                        _v2 = _lv1[_li1];
+                        _near = 1.0;
+                        c1 = cos(_v2);
+                        s1 = sin(_v2);
+                        _qa1 = ikgen_atan2_(s1, c1);
+                        _c_4 = c1*r22 - r12*s1;
+                        _s_4 = c1*r21 - r11*s1;
+                        _n4 = _c_4*_c_4 + _s_4*_s_4;
+                        if (_n4 > 0.0) {
+                            c3 = _c_4;
+                            s3 = _s_4;
+                            _qa3 = ikgen_atan2_(s3, c3);
+                            if (_cnt < ZYZ_WRIST_IK_RAW_MAX_) {
+                                double *_sol = _sols + ZYZ_WRIST_IK_N_JOINTS * _cnt;
+                                _sol[0] = _qa1;
+                                _sol[1] = _qa2;
+                                _sol[2] = _qa3;
+                                if (zyz_wrist_ik_finite_(_sol) && (!_check || zyz_wrist_ik_residual_(_sol, _tgt) <= ZYZ_WRIST_IK_CHECK_TOL_) && zyz_wrist_ik_novel_(_sols, _masks, _ln1, _cnt, _sol, 5u)) {
+                                    _masks[_cnt] = 5u;  /* free family: q1, q3 */
+                                    ++_cnt;
                                 }
-                                if (_cnt - _ln2 >= 1) break;  /* every branch found */
                             }
                         }
+                        if (_cnt - _ln1 >= 1) break;  /* every branch found */
+                    }
+                }
+            } else {
+                if (s2*s2 < 1e-10) _near = 1.0;
+                _c_2 = r13;
+                _s_2 = r23;
+                _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
+                if (_n2 > 0.0) {
+                    if (s2 < 0.0) {
+                        c1 = -_c_2/_n2;
+                        s1 = -_s_2/_n2;
+                        _qa1 = ikgen_atan2_(s1, c1);
                     } else {
-                        if (s2*s2 < 1e-10) _near = 1.0;
-                        _c_2 = r13;
-                        _s_2 = r23;
-                        _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
-                        if (_n2 > 0.0) {
-                            if (s2 < 0.0) {
-                                c1 = -_c_2/_n2;
-                                s1 = -_s_2/_n2;
-                                _qa1 = ikgen_atan2_(s1, c1);
-                            } else {
-                                c1 = _c_2/_n2;
-                                s1 = _s_2/_n2;
-                                _qa1 = ikgen_atan2_(s1, c1);
+                        c1 = _c_2/_n2;
+                        s1 = _s_2/_n2;
+                        _qa1 = ikgen_atan2_(s1, c1);
+                    }
+                    _c_3 = c1*r22 - r12*s1;
+                    _s_3 = c1*r21 - r11*s1;
+                    _n3 = _c_3*_c_3 + _s_3*_s_3;
+                    if (_n3 > 0.0) {
+                        c3 = _c_3;
+                        s3 = _s_3;
+                        _qa3 = ikgen_atan2_(s3, c3);
+                        if (_cnt < ZYZ_WRIST_IK_RAW_MAX_) {
+                            double *_sol = _sols + ZYZ_WRIST_IK_N_JOINTS * _cnt;
+                            _sol[0] = _qa1;
+                            _sol[1] = _qa2;
+                            _sol[2] = _qa3;
+                            if (zyz_wrist_ik_finite_(_sol) && (!_check || zyz_wrist_ik_residual_(_sol, _tgt) <= ZYZ_WRIST_IK_CHECK_TOL_)) {
+                                _masks[_cnt] = 0u;
+                                ++_cnt;
                             }
-                            _c_3 = c1*r22 - r12*s1;
-                            _s_3 = c1*r21 - r11*s1;
-                            _n3 = _c_3*_c_3 + _s_3*_s_3;
-                            if (_n3 > 0.0) {
-                                c3 = _c_3;
-                                s3 = _s_3;
+                        }
+                    }
+                }
+            }
+            if (!(_q1 == 0.0)) {
+                _k1 = -1.0;
+                s2 = -s2;
+                _qa2 = -_qa2;
+                if (s2*s2 < 1e-14) {
+                    {
+                        static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
+                        const int _ln2 = _cnt;
+                        int _li2;
+                        for (_li2 = 0; _li2 < 24; ++_li2) {
+                            _v2 = _lv2[_li2];
+                            _near = 1.0;
+                            c1 = cos(_v2);
+                            s1 = sin(_v2);
+                            _qa1 = ikgen_atan2_(s1, c1);
+                            _c_4 = c1*r22 - r12*s1;
+                            _s_4 = c1*r21 - r11*s1;
+                            _n4 = _c_4*_c_4 + _s_4*_s_4;
+                            if (_n4 > 0.0) {
+                                c3 = _c_4;
+                                s3 = _s_4;
                                 _qa3 = ikgen_atan2_(s3, c3);
                                 if (_cnt < ZYZ_WRIST_IK_RAW_MAX_) {
                                     double *_sol = _sols + ZYZ_WRIST_IK_N_JOINTS * _cnt;
                                     _sol[0] = _qa1;
                                     _sol[1] = _qa2;
                                     _sol[2] = _qa3;
-                                    if (zyz_wrist_ik_finite_(_sol) && (!_check || zyz_wrist_ik_residual_(_sol, _tgt) <= ZYZ_WRIST_IK_CHECK_TOL_)) {
-                                        _masks[_cnt] = 0u;
+                                    if (zyz_wrist_ik_finite_(_sol) && (!_check || zyz_wrist_ik_residual_(_sol, _tgt) <= ZYZ_WRIST_IK_CHECK_TOL_) && zyz_wrist_ik_novel_(_sols, _masks, _ln2, _cnt, _sol, 5u)) {
+                                        _masks[_cnt] = 5u;  /* free family: q1, q3 */
                                         ++_cnt;
                                     }
+                                }
+                            }
+                            if (_cnt - _ln2 >= 1) break;  /* every branch found */
+                        }
+                    }
+                } else {
+                    if (_n2 > 0.0) {
+                        if (_qa1 > 0.0) {
+                            _qa1 = _qa1 - IKGEN_PI;
+                        } else {
+                            _qa1 = _qa1 + IKGEN_PI;
+                        }
+                        if (_n3 > 0.0) {
+                            if (_qa3 > 0.0) {
+                                _qa3 = _qa3 - IKGEN_PI;
+                            } else {
+                                _qa3 = _qa3 + IKGEN_PI;
+                            }
+                            if (_cnt < ZYZ_WRIST_IK_RAW_MAX_) {
+                                double *_sol = _sols + ZYZ_WRIST_IK_N_JOINTS * _cnt;
+                                _sol[0] = _qa1;
+                                _sol[1] = _qa2;
+                                _sol[2] = _qa3;
+                                if (zyz_wrist_ik_finite_(_sol) && (!_check || zyz_wrist_ik_residual_(_sol, _tgt) <= ZYZ_WRIST_IK_CHECK_TOL_)) {
+                                    _masks[_cnt] = 0u;
+                                    ++_cnt;
                                 }
                             }
                         }
@@ -1176,8 +1232,8 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
         const double r23 = _tg[6 * ZYZ_WRIST_IK_SIMD_LANES_ + _l];
         const double r33 = _tg[10 * ZYZ_WRIST_IK_SIMD_LANES_ + _l];
         double _e1 = 0.0, _r1 = 0.0, _d1 = 0.0, _q1 = 0.0, _k1 = 0.0, c2 = 0.0, s2 = 0.0, _qa2 = 0.0;
-        double _qh1 = 0.0, _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_3 = 0.0;
-        double _s_3 = 0.0, _n3 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
+        double _c_2 = 0.0, _s_2 = 0.0, _n2 = 0.0, c1 = 0.0, s1 = 0.0, _qa1 = 0.0, _c_3 = 0.0, _s_3 = 0.0;
+        double _n3 = 0.0, c3 = 0.0, s3 = 0.0, _qa3 = 0.0;
         _e1 = -r33;
         _r1 = 1.0;
         _d1 = -_e1*_e1 + _r1;
@@ -1194,15 +1250,12 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
             {
                 const double _mg1 = (_q1 == 0.0) ? 0.0 : _ok1;  /* a double root: one copy */
                 {
-                    const int _li1 = 0;
-                    (void)_li1;
                     const double _ok4 = _ok1;
                     (void)_ok4;
                     _k1 = 1.0;
                     c2 = -_e1;
                     s2 = -_k1*_q1;
-                    if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
-                    _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
+                    _qa2 = ikgen_atan2v_(s2, c2);
                     _fbl += (s2*s2 < 1e-14) ? _ok4 : 0.0;
                     _fbl += (s2*s2 < 1e-10) ? _ok4 : 0.0;
                     _c_2 = r13;
@@ -1243,51 +1296,36 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
                     }
                 }
                 {
-                    const int _li1 = 1;
-                    (void)_li1;
                     const double _ok14 = _mg1;
                     (void)_ok14;
                     _k1 = -1.0;
-                    c2 = -_e1;
-                    s2 = -_k1*_q1;
-                    if (_li1 == 0) _qh1 = ikgen_atan2v_(s2, c2);
-                    _qa2 = _li1 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
+                    s2 = -s2;
+                    _qa2 = -_qa2;
                     _fbl += (s2*s2 < 1e-14) ? _ok14 : 0.0;
-                    _fbl += (s2*s2 < 1e-10) ? _ok14 : 0.0;
-                    _c_2 = r13;
-                    _s_2 = r23;
-                    _n2 = sqrt(_c_2*_c_2 + _s_2*_s_2);
                     {
                         const double _ok15 = (_n2 > 0.0) ? _ok14 : 0.0;
                         (void)_ok15;
                         {
-                            const double _sel16 = (s2 < 0.0) ? 1.0 : 0.0;
-                            const double _sv17 = -_c_2/_n2;
-                            c1 = _sel16 != 0.0 ? _sv17 : c1;
-                            const double _sv18 = -_s_2/_n2;
-                            s1 = _sel16 != 0.0 ? _sv18 : s1;
-                            const double _sv19 = ikgen_atan2v_(s1, c1);
-                            _qa1 = _sel16 != 0.0 ? _sv19 : _qa1;
-                            const double _sv20 = _c_2/_n2;
-                            c1 = _sel16 != 0.0 ? c1 : _sv20;
-                            const double _sv21 = _s_2/_n2;
-                            s1 = _sel16 != 0.0 ? s1 : _sv21;
-                            const double _sv22 = ikgen_atan2v_(s1, c1);
-                            _qa1 = _sel16 != 0.0 ? _qa1 : _sv22;
+                            const double _sel16 = (_qa1 > 0.0) ? 1.0 : 0.0;
+                            const double _sv17 = _qa1 - IKGEN_PI;
+                            _qa1 = _sel16 != 0.0 ? _sv17 : _qa1;
+                            const double _sv18 = _qa1 + IKGEN_PI;
+                            _qa1 = _sel16 != 0.0 ? _qa1 : _sv18;
                         }
-                        _c_3 = c1*r22 - r12*s1;
-                        _s_3 = c1*r21 - r11*s1;
-                        _n3 = _c_3*_c_3 + _s_3*_s_3;
                         {
-                            const double _ok23 = (_n3 > 0.0) ? _ok15 : 0.0;
-                            (void)_ok23;
-                            c3 = _c_3;
-                            s3 = _s_3;
-                            _qa3 = ikgen_atan2v_(s3, c3);
+                            const double _ok19 = (_n3 > 0.0) ? _ok15 : 0.0;
+                            (void)_ok19;
+                            {
+                                const double _sel20 = (_qa3 > 0.0) ? 1.0 : 0.0;
+                                const double _sv21 = _qa3 - IKGEN_PI;
+                                _qa3 = _sel20 != 0.0 ? _sv21 : _qa3;
+                                const double _sv22 = _qa3 + IKGEN_PI;
+                                _qa3 = _sel20 != 0.0 ? _qa3 : _sv22;
+                            }
                             _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 0) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa1;
                             _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 1) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa2;
                             _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 2) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa3;
-                            _ok[1 * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok23 : 0.0;
+                            _ok[1 * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok19 : 0.0;
                         }
                     }
                 }

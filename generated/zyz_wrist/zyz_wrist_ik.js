@@ -255,7 +255,7 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
     const _out = [];
     let _near = false;  // the pose is near a double root or a singular configuration (see _refine)
     let _e1, _r1, _C2, _S2, _n2, _d1, _q1, _k1, c2, s2, _qa2, _lc1, _v2, c1, s1, _qa1, _C4, _S4, _n4, c3;
-    let s3, _qa3, _sol, _C3, _S3, _n3;
+    let s3, _qa3, _sol, _C3, _S3, _n3, _lc2;
     _e1 = -r33;
     _r1 = 1;
     _C2 = r13;
@@ -269,12 +269,61 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
         } else {
             _q1 = Math.sqrt(_d1);
         }
-        for (_k1 of ((_q1 === 0) ? _ONE_ROOT : _TWO_ROOTS)) {
-            c2 = -_e1;
-            s2 = -_k1*_q1;
-            _qa2 = Math.atan2(s2, c2);
+        _k1 = 1.0;
+        c2 = -_e1;
+        s2 = -_k1*_q1;
+        _qa2 = Math.atan2(s2, c2);
+        if ((s2*s2 < 1e-14)) {
+            _lc1 = _out.length;
+            for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
+                _near = true;
+                c1 = Math.cos(_v2);
+                s1 = Math.sin(_v2);
+                _qa1 = Math.atan2(s1, c1);
+                _C4 = c1*r22 - r12*s1;
+                _S4 = c1*r21 - r11*s1;
+                _n4 = _C4*_C4 + _S4*_S4;
+                if ((_n4 > 0)) {
+                    c3 = _C4;
+                    s3 = _S4;
+                    _qa3 = Math.atan2(s3, c3);
+                    _sol = [_qa1, _qa2, _qa3];
+                    if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
+                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 5)) _push(_out, _sol, 5);
+                }
+                if (_out.length - _lc1 >= 4) break;  // every branch found
+            }
+        } else {
+            if ((s2*s2 < 1e-10)) _near = true;
+            if ((_n2 > 0)) {
+                if ((s2 < 0)) {
+                    c1 = -_C2/_n2;
+                    s1 = -_S2/_n2;
+                    _qa1 = Math.atan2(s1, c1);
+                } else {
+                    c1 = _C2/_n2;
+                    s1 = _S2/_n2;
+                    _qa1 = Math.atan2(s1, c1);
+                }
+                _C3 = c1*r22 + (-1)*r12*s1;
+                _S3 = c1*r21 + (-1)*r11*s1;
+                _n3 = _C3*_C3 + _S3*_S3;
+                if ((_n3 > 0)) {
+                    c3 = _C3;
+                    s3 = _S3;
+                    _qa3 = Math.atan2(s3, c3);
+                    _sol = [_qa1, _qa2, _qa3];
+                    if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
+                    if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 0);
+                }
+            }
+        }
+        if (!((_q1 === 0))) {
+            _k1 = -1.0;
+            s2 = -s2;
+            _qa2 = -_qa2;
             if ((s2*s2 < 1e-14)) {
-                _lc1 = _out.length;
+                _lc2 = _out.length;
                 for (_v2 of [0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791]) {
                     _near = true;
                     c1 = Math.cos(_v2);
@@ -289,29 +338,23 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
                         _qa3 = Math.atan2(s3, c3);
                         _sol = [_qa1, _qa2, _qa3];
                         if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
-                        if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc1, _sol, 5)) _push(_out, _sol, 5);
+                        if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL) && _novel(_out, _lc2, _sol, 5)) _push(_out, _sol, 5);
                     }
-                    if (_out.length - _lc1 >= 4) break;  // every branch found
+                    if (_out.length - _lc2 >= 4) break;  // every branch found
                 }
             } else {
-                if ((s2*s2 < 1e-10)) _near = true;
                 if ((_n2 > 0)) {
-                    if ((s2 < 0)) {
-                        c1 = -_C2/_n2;
-                        s1 = -_S2/_n2;
-                        _qa1 = Math.atan2(s1, c1);
+                    if ((_qa1 > 0)) {
+                        _qa1 = _qa1 - 3.141592653589793;
                     } else {
-                        c1 = _C2/_n2;
-                        s1 = _S2/_n2;
-                        _qa1 = Math.atan2(s1, c1);
+                        _qa1 = _qa1 + 3.141592653589793;
                     }
-                    _C3 = c1*r22 + (-1)*r12*s1;
-                    _S3 = c1*r21 + (-1)*r11*s1;
-                    _n3 = _C3*_C3 + _S3*_S3;
                     if ((_n3 > 0)) {
-                        c3 = _C3;
-                        s3 = _S3;
-                        _qa3 = Math.atan2(s3, c3);
+                        if ((_qa3 > 0)) {
+                            _qa3 = _qa3 - 3.141592653589793;
+                        } else {
+                            _qa3 = _qa3 + 3.141592653589793;
+                        }
                         _sol = [_qa1, _qa2, _qa3];
                         if (_sol[0] === -_PI || _sol[1] === -_PI || _sol[2] === -_PI) _sol = _wrap(_sol);
                         if (_finite(_sol) && (!check || _residual(_sol, _tgt) <= _CHECK_TOL)) _push(_out, _sol, 0);

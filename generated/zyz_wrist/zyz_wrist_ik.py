@@ -131,11 +131,52 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 _q1 = _sqrt(_d1)
         else:
             _q1 = _sqrt(_d1)
-        for _k1 in ((1.0,) if (_q1 == 0.0) else (1.0, -1.0)):
-            s2 = -_k1*_q1
-            _qa2 = _atan2(s2, -_e1)
+        _k1 = 1.0
+        s2 = -_k1*_q1
+        _qa2 = _atan2(s2, -_e1)
+        if (s2*s2 < 1e-14):
+            _lc1 = len(_out)
+            for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
+                _near = True
+                c1 = _cos(_v2)
+                s1 = _sin(_v2)
+                _qa1 = _atan2(s1, c1)
+                _C4 = c1*r22 - r12*s1
+                _S4 = c1*r21 - r11*s1
+                _n4 = _C4*_C4 + _S4*_S4
+                if (_n4 > 0.0):
+                    _qa3 = _atan2(_S4, _C4)
+                    _sol = (_qa1, _qa2, _qa3)
+                    if -_PI in _sol:
+                        _sol = _wrap(_sol)
+                    if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc1, _sol, 5):
+                        _out += _sol + (5,)
+                if len(_out) - _lc1 >= 4:
+                    break
+        else:
+            if (s2*s2 < 1e-10):
+                _near = True
+            if (_n2 > 0.0):
+                if (s2 < 0.0):
+                    c1 = -_C2/_n2
+                    s1 = -_S2/_n2
+                    _qa1 = _atan2(s1, c1)
+                else:
+                    c1 = _C2/_n2
+                    s1 = _S2/_n2
+                    _qa1 = _atan2(s1, c1)
+                _C3 = c1*r22 - r12*s1
+                _S3 = c1*r21 - r11*s1
+                _n3 = _C3*_C3 + _S3*_S3
+                if (_n3 > 0.0):
+                    _qa3 = _atan2(_S3, _C3)
+                    _out += (_qa1, _qa2, _qa3, 0)
+        if not (_q1 == 0.0):
+            _k1 = -1.0
+            s2 = -s2
+            _qa2 = -_qa2
             if (s2*s2 < 1e-14):
-                _lc1 = len(_out)
+                _lc2 = len(_out)
                 for _v2 in (0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791,):
                     _near = True
                     c1 = _cos(_v2)
@@ -149,27 +190,21 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                         _sol = (_qa1, _qa2, _qa3)
                         if -_PI in _sol:
                             _sol = _wrap(_sol)
-                        if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc1, _sol, 5):
+                        if (not check or _residual(_sol, _tgt) <= _CHECK_TOL) and _novel(_out, _lc2, _sol, 5):
                             _out += _sol + (5,)
-                    if len(_out) - _lc1 >= 4:
+                    if len(_out) - _lc2 >= 4:
                         break
             else:
-                if (s2*s2 < 1e-10):
-                    _near = True
                 if (_n2 > 0.0):
-                    if (s2 < 0.0):
-                        c1 = -_C2/_n2
-                        s1 = -_S2/_n2
-                        _qa1 = _atan2(s1, c1)
+                    if (_qa1 > 0.0):
+                        _qa1 = _qa1 - 3.141592653589793
                     else:
-                        c1 = _C2/_n2
-                        s1 = _S2/_n2
-                        _qa1 = _atan2(s1, c1)
-                    _C3 = c1*r22 - r12*s1
-                    _S3 = c1*r21 - r11*s1
-                    _n3 = _C3*_C3 + _S3*_S3
+                        _qa1 = _qa1 + 3.141592653589793
                     if (_n3 > 0.0):
-                        _qa3 = _atan2(_S3, _C3)
+                        if (_qa3 > 0.0):
+                            _qa3 = _qa3 - 3.141592653589793
+                        else:
+                            _qa3 = _qa3 + 3.141592653589793
                         _out += (_qa1, _qa2, _qa3, 0)
     if check or -_PI in _out:
         _out = _settle(_out, _tgt, check, limits)

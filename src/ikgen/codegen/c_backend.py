@@ -25,6 +25,7 @@ from .printing import CPrinter, c_name
 from .python_backend import dh_rows, family_summary, urdf_doc
 from .render import render
 from .task_code import c_target, entry_indices
+from .mirror import mirror_loops
 from .tree import S, TreeBuilder, clip_slack, emit_bound, has_kind, sub_blocks
 
 # Identifiers of <math.h> and C++ keywords that a runtime parameter of the same name would shadow
@@ -195,6 +196,14 @@ class _CTree:
                 self.tree(body, indent + 2)
                 self._pairs.pop()
                 self.add(indent + 1, "}")
+                self.add(indent, "}")
+            elif kind == "loop2m":  # the second root from the first's values (mirror.py)
+                _, var, merge, body, body2 = node
+                self.add(indent, f"{self.write(var)} = 1.0;")
+                self.tree(body, indent)
+                self.add(indent, f"if (!({self.expr(merge)})) {{")
+                self.add(indent + 1, f"{self.write(var)} = -1.0;")
+                self.tree(body2, indent + 1)
                 self.add(indent, "}")
             elif kind in ("free_loop", "free_all"):  # free_all: every held value (the polish keeps what converges)
                 _, var, values, body = node
@@ -374,6 +383,8 @@ def _bound(nodes: list) -> int:
             total += _bound(node[2])
         elif kind == "loop2":
             total += 2 * _bound(node[3])
+        elif kind == "loop2m":
+            total += _bound(node[3]) + _bound(node[4])
         elif kind == "free_loop":
             total += _bound(node[3])  # stops after the first value that added solutions
         elif kind == "free_all":
@@ -483,7 +494,7 @@ class _Context:
         tree = _CTree(self.printer, self.name, self.robot.n, self.has_limits)
         nodes = self.builder.build()
         tree.plan_angles(nodes)
-        tree.tree(nodes, 1)
+        tree.tree(mirror_loops(nodes, {j + 1 for j in tree.angles}), 1)
         parg = ", _params" if self.free else ""
         body = [line.replace("{parg}", parg) for line in tree.lines]
         if self.builder.polish:
@@ -561,7 +572,7 @@ class _Context:
         nodes = self.builder.build()
         tree.plan_angles(nodes)
         try:
-            tree.tree(nodes, 2)
+            tree.tree(mirror_loops(nodes, {j + 1 for j in tree.angles}), 2)
             check_calls(tree.lines)
         except SimdUnsupported:
             return off

@@ -108,6 +108,8 @@ def simd_tree_class(base):
                     self.select(node, indent)
                 elif kind == "loop2":
                     self.loop2(node, indent)
+                elif kind == "loop2m":
+                    self.loop2m(node, indent)
                 elif kind == "emit":
                     _, qs, mask = node
                     b = len(self.branch_masks)
@@ -175,6 +177,23 @@ def simd_tree_class(base):
                 self._pairs.append((var, idx, id(body)))
                 self.tree(body, indent + 2)
                 self._pairs.pop()
+                self.ok = outer
+                self.add(indent + 1, "}")
+            self.add(indent, "}")
+
+        def loop2m(self, node: tuple, indent: int) -> None:
+            # the second root's body2 reads the first's values (mirror.py): every statement runs in every lane,
+            # so a value body2 does not compute again is the first copy's
+            _, var, merge, body, body2 = node
+            self.loops += 1
+            mg = f"_mg{self.loops}"
+            self.add(indent, "{")
+            self.add(indent + 1, f"const double {mg} = ({self.expr(merge)}) ? 0.0 : {self.ok};  /* a double root: one copy */")
+            for sign, ok, nodes in (("1.0", self.ok, body), ("-1.0", mg, body2)):
+                self.add(indent + 1, "{")
+                outer, self.ok = self.ok, self.fresh_ok(indent + 2, ok)
+                self.add(indent + 2, f"{self.write(var)} = {sign};")
+                self.tree(nodes, indent + 2)
                 self.ok = outer
                 self.add(indent + 1, "}")
             self.add(indent, "}")

@@ -25,6 +25,7 @@ from .python_backend import (FREE_SAMPLES, _count_assignments, dh_rows, family_s
                              urdf_doc)
 from .render import render
 from .task_code import js_as_pose, js_constants, js_target
+from .mirror import mirror_loops
 from .tree import S, TreeBuilder, clip_slack, emit_bound, has_kind
 
 # Names a runtime parameter cannot take in the generated JavaScript: reserved words, the globals the
@@ -130,6 +131,14 @@ class _JSTree:
                 self.add(indent, f"for ({self.write(var)} of ({self.expr(merge)} ? _ONE_ROOT : _TWO_ROOTS)) {{")
                 self.tree(body, indent + 1)
                 self.add(indent, "}")
+            elif kind == "loop2m":  # the second root from the first's values (mirror.py)
+                _, var, merge, body, body2 = node
+                self.add(indent, f"{self.write(var)} = 1.0;")
+                self.tree(body, indent)
+                self.add(indent, f"if (!({self.expr(merge)})) {{")
+                self.add(indent + 1, f"{self.write(var)} = -1.0;")
+                self.tree(body2, indent + 1)
+                self.add(indent, "}")
             elif kind == "free_all":  # every held value: the polish keeps what converges
                 _, var, values, body = node
                 self.add(indent, f"for ({self.write(var)} of [{', '.join(js_float(v) for v in values)}]) {{")
@@ -234,7 +243,7 @@ def js_body(plan: Plan, printer: JSPrinter, builder: TreeBuilder, free_args: str
                     free_args)
     leaf = builder.leaf(0)
     lines.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
-    lines.tree(tree, 1)
+    lines.tree(mirror_loops(tree, set(lines.leaf_q)), 1)
     if plan.numeric:  # no closed form: the multi-start Newton solver fills _out
         lines.lines = [f"    for (const _s of _numeric_solutions(_tgt, limits{free_args})) {{",
                        f"        if (!check || _residual(_s, _tgt{free_args}) <= _CHECK_TOL) _push(_out, _s, 0);",

@@ -12,6 +12,7 @@ from ..plan import Plan
 from ..symbolic import as_expr
 from .batch_backend import batch_lines
 from .branch_code import python_branches
+from .mirror import mirror_loops
 from .numeric_backend import python_context as numeric_context
 from .printing import PyPrinter, Temps, cse_assign
 from .render import render
@@ -222,6 +223,13 @@ class _Lines:
                 _, var, merge, body = node
                 self.add(indent, f"for {var} in ((1.0,) if {self.cond(merge)} else (1.0, -1.0)):")
                 self.tree(body, indent + 1)
+            elif kind == "loop2m":  # the second root from the first's values (mirror.py)
+                _, var, merge, body, body2 = node
+                self.add(indent, f"{var} = 1.0")
+                self.tree(body, indent)
+                self.add(indent, f"if not {self.cond(merge)}:")
+                self.add(indent + 1, f"{var} = -1.0")
+                self.tree(body2, indent + 1)
             elif kind == "free_all":  # every held value: the polish keeps what converges
                 _, var, values, body = node
                 self.add(indent, f"for {var} in ({', '.join(repr(v) for v in values)},):")
@@ -485,7 +493,7 @@ def emit_python(plan: Plan) -> str:
     leaf = builder.leaf(0)
     body.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
     body.unread = unread_angles(folded, body.leaf_q)
-    body.tree(folded, 1)
+    body.tree(mirror_loops(folded, set(body.leaf_q)), 1)
     if plan.numeric:  # no closed form: the multi-start Newton solver fills _out
         body.lines = [f"    for _sol in _numeric_solutions(_tgt, limits{body.free_kw}):",
                       f"        if not check or _residual(_sol, _tgt{body.free_kw}) <= {_TOL_NAME}:",

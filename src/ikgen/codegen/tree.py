@@ -7,6 +7,10 @@ Nodes (tuples) are printed by each backend:
                                          lists (an empty orelse keeps the previous values)
     ("singular", cond, case, regular)    a step's singular case: `case` where cond holds, else `regular`
     ("loop2", var, merge_cond, body)     run body with var = +1, then var = -1 unless merge_cond
+    ("loop2m", var, merge_cond, body, body2)
+                                         a loop2 unrolled by `mirror.mirror_loops` (just before printing):
+                                         body with var = +1, then body2 (the second root from the first's
+                                         values) with var = -1 unless merge_cond
     ("free_all", var, values, body)      for var in values: run body, every value (a URDF arm's band: see
                                          TreeBuilder.singular)
     ("free_loop", var, values, body)     for var in values: run body (a free joint held at var); a
@@ -92,6 +96,8 @@ def sub_blocks(node: tuple) -> list[list]:
         return [node[2], node[3]]
     if kind in ("loop2", "free_loop", "free_all", "roots", "trig_roots"):
         return [node[-1]]
+    if kind == "loop2m":
+        return [node[3], node[4]]
     return []
 
 
@@ -111,6 +117,8 @@ def emit_bound(nodes: list) -> int:
             total += emit_bound(node[2])
         elif kind == "loop2":
             total += 2 * emit_bound(node[3])
+        elif kind == "loop2m":
+            total += emit_bound(node[3]) + emit_bound(node[4])
         elif kind == "roots":
             total += 2 * node[4] * emit_bound(node[-1])  # up to 2 * degree real roots
         elif kind == "trig_roots":
