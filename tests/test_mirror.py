@@ -24,6 +24,9 @@ R = lambda n: sp.Symbol(n, real=True)  # noqa: E731
 k, q, e, a, b, C, Sn, n = (R(x) for x in ("_k4", "_q4", "_e4", "_a", "_b", "_C5", "_S5", "_n5"))
 
 
+ANGLES = {j: sp.atan2(R(f"s{j}"), R(f"c{j}")) for j in range(1, 7)}
+
+
 def _wrist_loop():
     """A spherical wrist's q5 loop as TreeBuilder makes it: c5 even, s5 odd; q6 from a pair whose common
     factor s5 gives the sign; q4 from a pair in c6, s6 and s5; a q3-like elbow whose cos mixes both."""
@@ -54,7 +57,7 @@ def _flat(nodes):
 
 
 def test_the_second_root_negates_shifts_and_recomputes_by_parity():
-    (node,) = mirror_loops(_wrist_loop(), {1, 2, 3, 4, 5, 6})
+    (node,) = mirror_loops(_wrist_loop(), ANGLES)
     assert node[0] == "loop2m"
     body2 = list(_flat(node[4]))
     assigned = [(name, expr) for nd in body2 if nd[0] == "assign" for name, expr in nd[1]]
@@ -72,16 +75,23 @@ def test_the_second_root_negates_shifts_and_recomputes_by_parity():
     assert sum(nd[0] == "emit" for nd in body2) == 1
 
 
+def test_an_angle_with_a_joint_offset_is_computed_again():
+    c5, s5 = R("c5"), R("s5")
+    body = [("assign", [("c5", -e), ("s5", -k * q)]), ("emit", [sp.atan2(s5 - c5, c5 + s5)], 0)]
+    (node,) = mirror_loops([("loop2", "_k4", sp.Eq(q, 0), body)], {5: sp.atan2(s5 - c5, c5 + s5)})
+    assert node[0] == "loop2"  # q5 = theta5 - pi/4: (c, -s) does not negate it
+
+
 def test_a_body_that_reads_what_it_reassigns_is_not_mirrored():
     body = [("assign", [("_t", R("_t") + k)]), ("assign", [("c5", R("_t")), ("s5", -k * q)]),
             ("emit", [sp.atan2(R("s5"), R("c5"))], 0)]
-    (node,) = mirror_loops([("loop2", "_k4", sp.Eq(q, 0), body)], {1})
+    (node,) = mirror_loops([("loop2", "_k4", sp.Eq(q, 0), body)], {5: ANGLES[5]})
     assert node[0] == "loop2"
 
 
 def test_an_angle_whose_cos_or_sin_mixes_parities_is_computed_again():
     body = [("assign", [("c5", a + k * q), ("s5", -k * q)]), ("emit", [sp.atan2(R("s5"), R("c5"))], 0)]
-    (node,) = mirror_loops([("loop2", "_k4", sp.Eq(q, 0), body)], {5})
+    (node,) = mirror_loops([("loop2", "_k4", sp.Eq(q, 0), body)], {5: ANGLES[5]})
     assert node[0] == "loop2"  # nothing saved: left as it was
 
 
@@ -117,12 +127,14 @@ def _same(robot, A, B):
     return True
 
 
-ARMS = ["examples/puma560.yaml", "examples/kuka_kr6.csv", "examples/ur5.yaml", "examples/stanford.yaml",
-        "examples/zyz_wrist.yaml", "tests/arms/p8_gantry.yaml"]
+# (robot file, whether a loop is mirrored: the planar arm's elbow has a joint offset, so it is not)
+ARMS = [("examples/puma560.yaml", True), ("examples/kuka_kr6.csv", True), ("examples/ur5.yaml", True),
+        ("examples/stanford.yaml", True), ("examples/zyz_wrist.yaml", True), ("tests/arms/p8_gantry.yaml", True),
+        ("tests/arms/planar_3r_base.yaml", False)]
 
 
-@pytest.mark.parametrize("path", ARMS)
-def test_solvers_with_and_without_the_mirror_agree(path, tmp_path, monkeypatch):
+@pytest.mark.parametrize("path, mirrored", ARMS)
+def test_solvers_with_and_without_the_mirror_agree(path, mirrored, tmp_path, monkeypatch):
     plan = cached_plan(os.path.join(ROOT, path))
     robot = plan.robot
     with_mirror = python_backend.emit_python(plan)
@@ -131,7 +143,7 @@ def test_solvers_with_and_without_the_mirror_agree(path, tmp_path, monkeypatch):
     without = python_backend.emit_python(plan)
     c_without = _c_solver(plan, tmp_path / "plain")
     monkeypatch.undo()
-    assert "loop" not in with_mirror or with_mirror != without  # every one of these arms has a wrist flip
+    assert (with_mirror != without) == mirrored
     c_with = _c_solver(plan, tmp_path / "mirror")
     mods = []
     for tag, text in (("m", with_mirror), ("p", without)):

@@ -494,7 +494,7 @@ class _Context:
         tree = _CTree(self.printer, self.name, self.robot.n, self.has_limits)
         nodes = self.builder.build()
         tree.plan_angles(nodes)
-        tree.tree(mirror_loops(nodes, {j + 1 for j in tree.angles}), 1)
+        tree.tree(mirror_loops(nodes, {j + 1: q for j, (_, q) in tree.angles.items()}), 1)
         parg = ", _params" if self.free else ""
         body = [line.replace("{parg}", parg) for line in tree.lines]
         if self.builder.polish:
@@ -572,7 +572,7 @@ class _Context:
         nodes = self.builder.build()
         tree.plan_angles(nodes)
         try:
-            tree.tree(mirror_loops(nodes, {j + 1 for j in tree.angles}), 2)
+            tree.tree(mirror_loops(nodes, {j + 1: q for j, (_, q) in tree.angles.items()}), 2)
             check_calls(tree.lines)
         except SimdUnsupported:
             return off

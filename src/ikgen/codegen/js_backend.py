@@ -243,7 +243,7 @@ def js_body(plan: Plan, printer: JSPrinter, builder: TreeBuilder, free_args: str
                     free_args)
     leaf = builder.leaf(0)
     lines.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
-    lines.tree(mirror_loops(tree, set(lines.leaf_q)), 1)
+    lines.tree(mirror_loops(tree, lines.leaf_q), 1)
     if plan.numeric:  # no closed form: the multi-start Newton solver fills _out
         lines.lines = [f"    for (const _s of _numeric_solutions(_tgt, limits{free_args})) {{",
                        f"        if (!check || _residual(_s, _tgt{free_args}) <= _CHECK_TOL) _push(_out, _s, 0);",

@@ -33,14 +33,18 @@ EVEN, ODD, NEITHER = 1, -1, 0
 _LOOPS = ("loop2", "loop2m", "free_loop", "free_all", "roots", "trig_roots")
 
 
-def mirror_loops(nodes: list, angles: set[int]) -> list:
+def mirror_loops(nodes: list, angles: dict) -> list:
     """The tree with every loop2 whose second root saves an atan2 as a loop2m (inner loops first).
 
     Args:
         nodes: a code tree (tree.TreeBuilder, possibly hoisted).
-        angles: joints j (1-based) whose angle the printer holds in _qa<j> (see the module docstring).
+        angles: {joint j (1-based): its angle in c<j>, s<j>} for the joints whose angle the printer holds in
+            _qa<j> (see the module docstring). Only an angle atan2(s<j>, c<j>) is mirrored; one with a joint
+            offset (atan2 of c<j>, s<j> rotated) is computed again wherever c<j> and s<j> are.
     """
-    return _walk(nodes, angles, frozenset())
+    plain = {j for j, q in angles.items()
+             if sp.sympify(q) == sp.atan2(S(f"s{j}"), S(f"c{j}"))}
+    return _walk(nodes, (set(angles), plain), frozenset())
 
 
 def _walk(nodes: list, angles: set[int], after: frozenset) -> list:
@@ -51,7 +55,7 @@ def _walk(nodes: list, angles: set[int], after: frozenset) -> list:
         if kind == "loop2":
             _, var, merge, body = node
             body = _walk(body, angles, later)
-            body2 = _Mirror(var, angles).second(body, later)
+            body2 = _Mirror(var, *angles).second(body, later)
             node = ("loop2m", var, merge, body, body2) if body2 is not None else ("loop2", var, merge, body)
         elif kind == "guard":
             node = ("guard", node[1], _walk(node[2], angles, later))
@@ -70,9 +74,10 @@ class _Split(Exception):
 class _Mirror:
     """Builds the second root's statements of one loop2 body."""
 
-    def __init__(self, var: str, angles: set[int]):
+    def __init__(self, var: str, angles: set[int], plain: set[int]):
         self.var = var
         self.angles = angles
+        self.plain = plain  # the angles that are atan2(s<j>, c<j>)
         self.env: dict[str, int] = {var: ODD}  # parity of what the body assigned; names from outside are even
         self.saved = 0  # atan2 calls the second root does not make
 
@@ -170,7 +175,7 @@ class _Mirror:
         joints = [j for j in self.angles if f"c{j}" in names and f"s{j}" in names]
         for j in joints:  # an angle from both or from neither: its atan2 is made again when either is recomputed
             c, s = f"c{j}", f"s{j}"
-            if NEITHER in (par[c], par[s]):
+            if NEITHER in (par[c], par[s]) or j not in self.plain:
                 par[c] = par[s] = self.env[c] = self.env[s] = NEITHER
         out, chunk = [], []
         for n, e in pairs:
@@ -205,7 +210,7 @@ class _Mirror:
         else:
             par = {n: NEITHER for n in names}
         joints = [j for j in self.angles if f"c{j}" in names and f"s{j}" in names]
-        if any(p == NEITHER for p in par.values()):
+        if any(p == NEITHER for p in par.values()) or any(j not in self.plain for j in joints):
             return self.again(node)
         out = []
         for n in names:

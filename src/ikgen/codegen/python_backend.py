@@ -493,7 +493,7 @@ def emit_python(plan: Plan) -> str:
     leaf = builder.leaf(0)
     body.leaf_q = {j.index: q for j, q in zip(robot.joints, leaf[1]) if j.revolute}
     body.unread = unread_angles(folded, body.leaf_q)
-    body.tree(mirror_loops(folded, set(body.leaf_q)), 1)
+    body.tree(mirror_loops(folded, body.leaf_q), 1)
     if plan.numeric:  # no closed form: the multi-start Newton solver fills _out
         body.lines = [f"    for _sol in _numeric_solutions(_tgt, limits{body.free_kw}):",
                       f"        if not check or _residual(_sol, _tgt{body.free_kw}) <= {_TOL_NAME}:",
