@@ -458,10 +458,10 @@ def test_tuned_and_threaded_builds_match_portable(path, example):
 
 @pytest.mark.parametrize("rejects, flags, threads", [
     ("-march=native", ("-std=c99", "-O2", "-shared", "-fPIC", "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
-    ("-pthread", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-fopenmp-simd",
-                  "-DIKGEN_OMP_SIMD", "-shared", "-fPIC", "-fopenmp"), "openmp"),
-    ("-fopenmp-simd", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off", "-shared", "-fPIC",
-                       "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
+    ("-pthread", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off",
+                  "-funroll-loops", "-fopenmp-simd", "-DIKGEN_OMP_SIMD", "-shared", "-fPIC", "-fopenmp"), "openmp"),
+    ("-fopenmp-simd", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off",
+                       "-funroll-loops", "-shared", "-fPIC", "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
     ("-pthread -fopenmp -march=native", ("-std=c99", "-O2", "-shared", "-fPIC"), "none"),
 ])
 def test_rejected_options_fall_back(rejects, flags, threads, tmp_path, monkeypatch, c_root):

@@ -8,9 +8,9 @@ The library is compiled once with `$CC` (default `cc`) and cached under `$IKGEN_
 `~/.cache/ikgen`), keyed by a hash of the C source, the header and the compile command.
 
 By default (`flags="native"`) it is compiled for the machine it runs on, with `NATIVE_FLAGS` (-O3,
--march=native, no errno from libm; floating-point contraction stays off, so every result is the same bits
-as the portable build's) and a batch spread over the cores with POSIX threads, or OpenMP when the compiler
-has no POSIX threads (OpenMP on request: threads="openmp"; its thread pool does not survive a fork). Options the compiler rejects are dropped (a probe compiles a small file once per compiler
+-march=native, no errno from libm, no floating-point traps, unrolled loops; floating-point contraction stays
+off, so every result is the same bits as the portable build's) and a batch spread over the cores with POSIX
+threads, or OpenMP when the compiler has no POSIX threads (OpenMP on request: threads="openmp"; its thread pool does not survive a fork). Options the compiler rejects are dropped (a probe compiles a small file once per compiler
 and option set). `flags="portable"` is the plain C99 build in one thread. `solver.cflags` lists the options
 used and `solver.threads` says "openmp", "pthreads" or "none". A closed-form arm without free joints also
 has a vectorised batch kernel (`-fopenmp-simd`: every branch of LANES poses at once, the same bits as the
@@ -37,7 +37,11 @@ from .errors import IkgenError
 CFLAGS = ("-std=c99", "-O2", "-shared", "-fPIC")  # the portable build
 # -fopenmp-simd (no libgomp) lets the batch kernel's `#pragma omp simd` vectorise it
 SIMD_FLAGS = ("-fopenmp-simd", "-DIKGEN_OMP_SIMD")
-NATIVE_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-ffp-contract=off") + SIMD_FLAGS  # value-preserving
+# value-preserving (benchmarks/PROFILE.md): -fno-trapping-math lets gcc compute a guarded division or square
+# root before its guard and select, the same IEEE results (only the exception flags may differ; ~15 % of a
+# closed-form solve), -funroll-loops ~4 %; -ffp-contract=off keeps a * b + c two roundings, as in the portable build
+NATIVE_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off",
+                "-funroll-loops") + SIMD_FLAGS
 OPENMP_FLAGS = ("-fopenmp",)
 SIMD_MIN = 8  # batches from this many poses go through the vectorised kernel (when the arm has one)
 
