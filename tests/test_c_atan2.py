@@ -45,8 +45,8 @@ int main(void) {
 def test_c_atan2_matches_libm(tmp_path):
     with open(os.path.join(ROOT, "templates", "c", "solver.c.j2"), encoding="utf-8") as fh:
         text = fh.read()
-    start = text.index("static double ikgen_atan2_")
-    body = text[start:text.index("#endif", start)]
+    start = text.index("#if defined(__GNUC__)", text.index("#define IKGEN_ATAN2_DEFINED_"))
+    body = text[start:text.index("#endif", text.index("double ikgen_atan2_(", start))]
     src = tmp_path / "at.c"
     src.write_text(DRIVER % body)
     exe = tmp_path / "at"
