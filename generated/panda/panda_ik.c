@@ -17,26 +17,36 @@
 
 #ifndef IKGEN_ATAN2_DEFINED_
 #define IKGEN_ATAN2_DEFINED_
+#if defined(__GNUC__)  /* inlined at every call: 5 % fewer instructions per solve (the constants stay in registers) */
+#define IKGEN_ATAN2_INLINE_ static inline __attribute__((always_inline))
+#else
+#define IKGEN_ATAN2_INLINE_ static inline
+#endif
 /* atan2 without a libm call and without branches on the data: |y| <= |x| by symmetry, and a ratio above
  * tan(pi/8) taken as tan(atan(t) - pi/4) = (num - den) / (num + den) (one division either way); then
  * atan(t) = t + t u P(u), u = t^2, with P fitted by tools/fit_atan.py (max error 2e-16 on |t| <= tan(pi/8))
  * and evaluated in Estrin's scheme (shorter dependent chains than Horner's); the octant's offset and sign
- * come from a table. Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out. */
-static double ikgen_atan2_(double y, double x)
+ * come from a table. Exact at the axes: atan2(0, 1) = 0, atan2(1, 0) = pi/2, atan2(0, -1) = pi; NaN in, NaN out.
+ * The choices are min/max, an index and a 0/1 factor, not a ?: that picks between doubles on another
+ * condition: gcc compiles that to a branch, which random angles mispredict half the time (two per call cost
+ * ~25 % of a whole solve). */
+IKGEN_ATAN2_INLINE_ double ikgen_atan2_(double y, double x)
 {
     /* octant offsets and signs, indexed by (|y| > |x|) + 2 (x < 0) + 4 (the ratio above tan(pi/8)) */
     static const double off[8] = {0.0, 1.57079632679489662, IKGEN_PI, 1.57079632679489662, 0.78539816339744831,
                                   0.78539816339744831, 2.35619449019234492, 2.35619449019234492};
     static const double sgn[8] = {1.0, -1.0, -1.0, 1.0, 1.0, -1.0, -1.0, 1.0};
     const double ax = fabs(x), ay = fabs(y);
-    const double num = ax < ay ? ax : ay, den = ax < ay ? ay : ax;
+    const int swap = ax < ay;
+    const double num = ax < ay ? ax : ay, den = ay < ax ? ax : ay;  /* minsd, maxsd (NaN: the second operand) */
     double big, t, u, u2, u4, r;
     int k;
-    if (!(den > 0.0)) {  /* both zero, or NaN */
+    if (!(den > 0.0) || x != x) {  /* both zero, or NaN */
         if (x != x || y != y) return x + y;
         return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
     }
-    big = num > 0.41421356237309503 * den ? 1.0 : 0.0;  /* tan(pi/8) */
+    k = num > 0.41421356237309503 * den;  /* tan(pi/8) */
+    big = (double)k;
     t = (num - big * den) / (den + big * num);  /* above tan(pi/8): tan(atan(num / den) - pi / 4) */
     u = t * t;
     u2 = u * u;
@@ -44,7 +54,7 @@ static double ikgen_atan2_(double y, double x)
     r = ((-0.3333333333332875 + 0.19999999999049356 * u) + (-0.14285714201414504 + 0.1111110711987844 * u) * u2)
         + ((-0.0909079649158992 + 0.07690298579259051 * u) + (-0.0664332625684885 + 0.05704899031264667 * u) * u2
            + (-0.04396679592900985 + 0.021738808939699105 * u) * u4) * u4;
-    k = (ax < ay) + 2 * (signbit(x) != 0) + 4 * (big != 0.0);
+    k = swap + 2 * (signbit(x) != 0) + 4 * k;
     return copysign(off[k] + sgn[k] * (t + t * u * r), y);
 }
 #endif
@@ -208,11 +218,10 @@ static double panda_ik_residual_(const double *_q, const double *_tgt)
 /* 1 when every joint value is finite. */
 static int panda_ik_finite_(const double *q)
 {
+    double z = 0.0;  /* NaN when an entry is NaN or infinite: one test, not one branch per joint */
     int j;
-    for (j = 0; j < PANDA_IK_N_JOINTS; ++j) {
-        if (!(q[j] - q[j] == 0.0)) return 0;
-    }
-    return 1;
+    for (j = 0; j < PANDA_IK_N_JOINTS; ++j) z += q[j] - q[j];
+    return z == 0.0;
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -1779,6 +1788,22 @@ static int panda_ik_finish_(double *sols, const unsigned *masks, int k, const do
     double *q_out, unsigned *free_mask)
 {
     int i, j;
+    if (seed == NULL || k < 2) {  /* nothing to sort: the rows in place and out in their order, no indirection */
+        for (i = 0; i < k; ++i) {
+            double *row = &sols[PANDA_IK_N_JOINTS * i];
+            for (j = 0; j < PANDA_IK_N_JOINTS; ++j) {
+                if (panda_ik_revolute_[j] && row[j] <= -IKGEN_PI) row[j] += IKGEN_TWO_PI;
+            }
+        }
+        if (k > cap) k = cap;
+        if (q_out != NULL) {
+            for (i = 0; i < PANDA_IK_N_JOINTS * k; ++i) q_out[i] = sols[i];
+        }
+        if (free_mask != NULL) {
+            for (i = 0; i < k; ++i) free_mask[i] = masks[i];
+        }
+        return k;
+    }
     for (i = 0; i < k; ++i) {
         order[i] = i;
         for (j = 0; j < PANDA_IK_N_JOINTS; ++j) {
