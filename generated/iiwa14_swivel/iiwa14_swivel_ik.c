@@ -38,10 +38,10 @@ IKGEN_ATAN2_INLINE_ double ikgen_atan2_(double y, double x)
     static const double sgn[8] = {1.0, -1.0, -1.0, 1.0, 1.0, -1.0, -1.0, 1.0};
     const double ax = fabs(x), ay = fabs(y);
     const int swap = ax < ay;
-    const double num = ax < ay ? ax : ay, den = ay < ax ? ax : ay;  /* minsd, maxsd (NaN: the second operand) */
+    const double num = ax < ay ? ax : ay, den = ay < ax ? ax : ay;  /* minsd, maxsd */
     double big, t, u, u2, u4, r;
     int k;
-    if (!(den > 0.0) || x != x) {  /* both zero, or NaN */
+    if (!(ax + ay > 0.0)) {  /* both zero, or NaN (one test for both) */
         if (x != x || y != y) return x + y;
         return copysign(signbit(x) ? IKGEN_PI : 0.0, y);
     }
