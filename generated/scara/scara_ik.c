@@ -1210,6 +1210,15 @@ typedef struct {
 
 static const unsigned scara_ik_simd_masks_[SCARA_IK_SIMD_BRANCHES_] = { 0u, 0u };
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE__)
+/* the kernel under -ftrapping-math even where the build says -fno-trapping-math (ikgen.load's native build):
+   that option speeds up the scalar solver but made gcc's vectorised kernel ~12 % slower (benchmarks/PROFILE.md);
+   the values are the same either way */
+#pragma GCC push_options
+#pragma GCC optimize("trapping-math")
+#define SCARA_IK_SIMD_OPTIONS_PUSHED_
+#endif
+
 #ifndef IKGEN_ATAN2V_DEFINED_
 #define IKGEN_ATAN2V_DEFINED_
 /* ikgen_atan2_ without its table (a gather in a vector loop) and without the early return: the octant's
@@ -1379,6 +1388,9 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
         _fb[_l] = _fbl;
     }
 }
+#ifdef SCARA_IK_SIMD_OPTIONS_PUSHED_
+#pragma GCC pop_options
+#endif
 
 /* Poses lo..hi of a batch, LANES at a time, into their NaN-padded rows (as scara_ik_batch_run_). */
 static void scara_ik_simd_run_(scara_ik_batch_job_ *job)

@@ -1683,6 +1683,15 @@ typedef struct {
 
 static const unsigned stanford_ik_simd_masks_[STANFORD_IK_SIMD_BRANCHES_] = { 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u };
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE__)
+/* the kernel under -ftrapping-math even where the build says -fno-trapping-math (ikgen.load's native build):
+   that option speeds up the scalar solver but made gcc's vectorised kernel ~12 % slower (benchmarks/PROFILE.md);
+   the values are the same either way */
+#pragma GCC push_options
+#pragma GCC optimize("trapping-math")
+#define STANFORD_IK_SIMD_OPTIONS_PUSHED_
+#endif
+
 #ifndef IKGEN_ATAN2V_DEFINED_
 #define IKGEN_ATAN2V_DEFINED_
 /* ikgen_atan2_ without its table (a gather in a vector loop) and without the early return: the octant's
@@ -2412,6 +2421,9 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
         _fb[_l] = _fbl;
     }
 }
+#ifdef STANFORD_IK_SIMD_OPTIONS_PUSHED_
+#pragma GCC pop_options
+#endif
 
 /* Poses lo..hi of a batch, LANES at a time, into their NaN-padded rows (as stanford_ik_batch_run_). */
 static void stanford_ik_simd_run_(stanford_ik_batch_job_ *job)

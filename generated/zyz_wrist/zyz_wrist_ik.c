@@ -1129,6 +1129,15 @@ typedef struct {
 
 static const unsigned zyz_wrist_ik_simd_masks_[ZYZ_WRIST_IK_SIMD_BRANCHES_] = { 0u, 0u };
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE__)
+/* the kernel under -ftrapping-math even where the build says -fno-trapping-math (ikgen.load's native build):
+   that option speeds up the scalar solver but made gcc's vectorised kernel ~12 % slower (benchmarks/PROFILE.md);
+   the values are the same either way */
+#pragma GCC push_options
+#pragma GCC optimize("trapping-math")
+#define ZYZ_WRIST_IK_SIMD_OPTIONS_PUSHED_
+#endif
+
 #ifndef IKGEN_ATAN2V_DEFINED_
 #define IKGEN_ATAN2V_DEFINED_
 /* ikgen_atan2_ without its table (a gather in a vector loop) and without the early return: the octant's
@@ -1321,6 +1330,9 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
         _fb[_l] = _fbl;
     }
 }
+#ifdef ZYZ_WRIST_IK_SIMD_OPTIONS_PUSHED_
+#pragma GCC pop_options
+#endif
 
 /* Poses lo..hi of a batch, LANES at a time, into their NaN-padded rows (as zyz_wrist_ik_batch_run_). */
 static void zyz_wrist_ik_simd_run_(zyz_wrist_ik_batch_job_ *job)
