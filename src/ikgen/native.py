@@ -37,9 +37,9 @@ from .errors import IkgenError
 CFLAGS = ("-std=c99", "-O2", "-shared", "-fPIC")  # the portable build
 # -fopenmp-simd (no libgomp) lets the batch kernel's `#pragma omp simd` vectorise it
 SIMD_FLAGS = ("-fopenmp-simd", "-DIKGEN_OMP_SIMD")
-# value-preserving (benchmarks/PROFILE.md): -fno-trapping-math lets gcc compute a guarded division or square
-# root before its guard and select, the same IEEE results (only the exception flags may differ; ~15 % of a
-# closed-form solve), -funroll-loops ~4 %; -ffp-contract=off keeps a * b + c two roundings, as in the portable build
+# value-preserving (benchmarks/PROFILE.md): -fno-trapping-math lets gcc schedule a division or square root ahead
+# of the branch that guards it, the same IEEE results (only the exception flags may differ; 11-17 % of a
+# closed-form solve), -funroll-loops ~3 %; -ffp-contract=off keeps a * b + c two roundings, as in the portable build
 NATIVE_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off",
                 "-funroll-loops") + SIMD_FLAGS
 OPENMP_FLAGS = ("-fopenmp",)
