@@ -1838,7 +1838,7 @@ static const unsigned kuka_kr6_ik_simd_masks_[KUKA_KR6_IK_SIMD_BRANCHES_] = { 0u
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE__)
 /* the kernel under -ftrapping-math even where the build says -fno-trapping-math (ikgen.load's native build):
-   that option speeds up the scalar solver but made gcc's vectorised kernel ~12 % slower (benchmarks/PROFILE.md);
+   that option speeds up the scalar solver but made gcc's vectorised kernel ~7 % slower (benchmarks/PROFILE.md);
    the values are the same either way */
 #pragma GCC push_options
 #pragma GCC optimize("trapping-math")
