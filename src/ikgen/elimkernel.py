@@ -79,6 +79,53 @@ def _rr_angles_from(num, den):
     return (den * den - num * num) / n2, 2.0 * num * den / n2
 
 
+def _rr_square_root(coeffs, samples):
+    """g (coefficients k = -K/2 .. K/2) with g^2 = +-f, where f has the coefficients k = -K .. K (K even) and is
+    a square (in some arrangements det M is one at every pose: every root double, two solutions at each
+    theta_u); None where it is not. From the polynomial in z = exp(i theta), square-rooted from the leading
+    coefficient down, then Gauss-Newton steps on g^2 = +-f at `samples` angles; a square where g^2 meets it
+    there to 1e-12 (f scaled to a largest coefficient 1)."""
+    K = (len(coeffs) - 1) // 2
+    if len(coeffs) % 2 == 0 or K % 2 or K == 0:
+        return None
+    h = K // 2
+    c = coeffs / np.abs(coeffs).max()
+    th = np.arange(samples) * (2.0 * np.pi / samples)
+    f = (np.exp(1j * np.outer(th, np.arange(-K, K + 1))) @ c).real
+    sign = -1.0 if f.sum() < 0.0 else 1.0  # (the determinant's sign depends on the order of M's rows)
+    f, c = sign * f, sign * c
+    if (f < -1e-10).any():
+        return None
+    u = np.zeros(h + 1, dtype=complex)  # z^h g = sum_i u_i z^(K - i): u_0^2 = c_K, 2 u_0 u_i = c_(K-i) - ...
+    u[0] = np.sqrt(c[2 * K])
+    if u[0] == 0:
+        return None
+    for i in range(1, h + 1):
+        u[i] = (c[2 * K - i] - sum(u[j] * u[i - j] for j in range(1, i))) / (2.0 * u[0])
+    x = np.concatenate(([u[h].real], 2.0 * u[h - 1::-1].real, -2.0 * u[h - 1::-1].imag))  # 1, cos k, sin k
+    k = np.arange(1, h + 1)
+    basis = np.concatenate((np.ones((samples, 1)), np.cos(np.outer(th, k)), np.sin(np.outer(th, k))), axis=1)
+    worst = 1.0
+    for _ in range(4):
+        v = basis @ x
+        r = v * v - f
+        worst = np.abs(r).max()
+        if not worst <= 1e-4 or worst <= 1e-14:
+            break
+        J = 2.0 * v[:, None] * basis
+        try:
+            x = x + np.linalg.solve(J.T @ J, -(J.T @ r))
+        except np.linalg.LinAlgError:
+            break
+    if not worst <= 1e-12:
+        return None
+    g = np.zeros(2 * h + 1, dtype=complex)
+    g[h] = x[0]
+    g[h + 1:] = 0.5 * (x[1:h + 1] - 1j * x[h + 1:])
+    g[:h] = np.conj(g[h + 1:][::-1])
+    return g
+
+
 def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False)):
     """The real roots of the eliminated system and the joints they determine.
 
@@ -118,7 +165,8 @@ def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False)):
     coeffs = coeffs[nz[0]:nz[-1] + 1]  # a lower effective degree: no roots at 0 or infinity
     if len(coeffs) < 2:
         return np.empty((0, 10))
-    z = np.roots(coeffs[::-1])
+    g = _rr_square_root(coeffs, samples)
+    z = np.roots((coeffs if g is None else g)[::-1])  # det M = +-g^2: the simple roots of g, each double
     z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
     if len(z) == 0:
         return np.empty((0, 10))
@@ -139,16 +187,23 @@ def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False)):
     def rank_gap(svr, least):
         return min(max(least, int(np.count_nonzero(svr < _RR_MULTIPLE * svr[0]))), 4)
 
-    points = [(tu[r], Vt[r], rank_gap(sv[r], 2)) for r in np.flatnonzero(sv[:, -2] < _RR_MULTIPLE * sv[:, 0])]
+    weight = 1 if g is None else 2
+    multiple = np.ones(len(z), dtype=bool) if g is not None else sv[:, -2] < _RR_MULTIPLE * sv[:, 0]
+    points = [(r, tu[r], Vt[r], rank_gap(sv[r], 2)) for r in np.flatnonzero(multiple)]
     for a, b in zip(bounds[:-1], bounds[1:]):
         if b - a > 1:
             t = np.angle(z[order[a:b]].mean())
             _, svt, Vtt = np.linalg.svd(_rr_sylvester(F[0] + np.cos(t) * F[1] + np.sin(t) * F[2]))
-            points.append((t, Vtt, rank_gap(svt, b - a)))
-    for t, Vr, d in points:
+            points.append((-1, t, Vtt, rank_gap(svt, weight * (b - a))))
+    own = np.full(len(z), g is None)  # a double root's own null vector is any mix of its two: only if need be
+    for r, t, Vr, d in points:
         extra = _rr_monomial_points(Vr[12 - d:, :].T)
+        if r >= 0 and not extra:
+            own[r] = True
         tu = np.concatenate((tu, np.full(len(extra), t)))
         v = np.concatenate((v, np.array(extra).reshape(-1, 12)))
+    keep = np.concatenate((own, np.ones(len(tu) - len(z), dtype=bool)))
+    tu, v = tu[keep], v[keep]
     cu, su = np.cos(tu), np.sin(tu)
     v = v.reshape(-1, 4, 3)
     k = np.arange(len(tu))
