@@ -304,7 +304,7 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10, moving=None)
     size = np.abs(e).max(axis=1)
     lam = np.full(q.shape[0], 1e-12)
     done = ~(np.isfinite(size) & np.isfinite(q).all(axis=1)) | (size <= _RR_EXACT)
-    for _ in range(steps):
+    for step in range(steps):
         live = ~done
         if not live.any():
             break
@@ -337,8 +337,11 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10, moving=None)
         q[k], F[k], e[k], size[k] = qn[better], Fn[better], en[better], sn[better]
         lam[k] *= 0.1
         lam[i[~better]] *= 100.0
-        # done: at rounding level, or no longer improving once accurate (a singular Jacobian), or hopeless
-        done[i] = (size[i] <= _RR_EXACT) | (~better & (size[i] < 1e-10)) | (lam[i] >= 1e3)
+        # done: at rounding level, or no longer improving once accurate (a singular Jacobian), or hopeless: damped
+        # away, or still far after 1 or 4 steps (a candidate near a solution converges quadratically; the far ones,
+        # from null directions that are not solutions, polish to duplicates)
+        far = size[i] > (1e-4 if step >= 3 else 1e-2)
+        done[i] = (size[i] <= _RR_EXACT) | (~better & (size[i] < 1e-10)) | (lam[i] >= 1e3) | far
     return q, F[:, n]
 
 
