@@ -40,7 +40,7 @@ _CLASHES = frozenset("""
 
 
 RR_MAX_ROOTS = 56  # IKGEN_RR_MAXROOTS of templates/c/elim.c.j2: most candidates of the general path per pose
-RR_GRID_PER_DEGREE = 8  # grid points of the kernel's root search per unit of the determinant's degree
+RR_GRID_PER_DEGREE = 4  # grid points of the kernel's root search per unit of the determinant's degree (cells it cannot decide are split)
 RR_MAX_JOINTS = 16  # IKGEN_RR_MAXJ of templates/c/elim.c.j2: most joints of a general-path arm (six move)
 RR_TOL = 1e-9  # FK residual a polished candidate of the general path must reach (_RR_TOL of the Python module)
 
