@@ -168,6 +168,11 @@ def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False)):
     g = _rr_square_root(coeffs, samples)
     z = np.roots((coeffs if g is None else g)[::-1])  # det M = +-g^2: the simple roots of g, each double
     z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
+    z = z[np.argsort(np.angle(z))]
+    if g is not None and len(z) > 1 and (np.abs(np.angle(np.roll(z, -1) / z)) <= _RR_CLUSTER).any():
+        g = None  # g's roots crowd (as at round-angle poses): det M's own, as where it is no square
+        z = np.roots(coeffs[::-1])
+        z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
     if len(z) == 0:
         return np.empty((0, 10))
     z = z[np.argsort(np.angle(z))]
@@ -304,7 +309,7 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10, moving=None)
     size = np.abs(e).max(axis=1)
     lam = np.full(q.shape[0], 1e-12)
     done = ~(np.isfinite(size) & np.isfinite(q).all(axis=1)) | (size <= _RR_EXACT)
-    for step in range(steps):
+    for _ in range(steps):
         live = ~done
         if not live.any():
             break
@@ -337,11 +342,8 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10, moving=None)
         q[k], F[k], e[k], size[k] = qn[better], Fn[better], en[better], sn[better]
         lam[k] *= 0.1
         lam[i[~better]] *= 100.0
-        # done: at rounding level, or no longer improving once accurate (a singular Jacobian), or hopeless: damped
-        # away, or still far after 1 or 4 steps (a candidate near a solution converges quadratically; the far ones,
-        # from null directions that are not solutions, polish to duplicates)
-        far = size[i] > (1e-4 if step >= 3 else 1e-2)
-        done[i] = (size[i] <= _RR_EXACT) | (~better & (size[i] < 1e-10)) | (lam[i] >= 1e3) | far
+        # done: at rounding level, or no longer improving once accurate (a singular Jacobian), or hopeless
+        done[i] = (size[i] <= _RR_EXACT) | (~better & (size[i] < 1e-10)) | (lam[i] >= 1e3)
     return q, F[:, n]
 
 
