@@ -169,8 +169,8 @@ def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False)):
     z = np.roots((coeffs if g is None else g)[::-1])  # det M = +-g^2: the simple roots of g, each double
     z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
     z = z[np.argsort(np.angle(z))]
-    if g is not None and len(z) > 1 and (np.abs(np.angle(np.roll(z, -1) / z)) <= _RR_CLUSTER).any():
-        g = None  # g's roots crowd (as at round-angle poses): det M's own, as where it is no square
+    if g is not None and (len(z) == 1 or (np.abs(np.angle(np.roll(z, -1) / z)) <= _RR_CLUSTER).any()):
+        g = None  # g's roots crowd or one is double (as at round-angle poses): det M's own, as where it is no square
         z = np.roots(coeffs[::-1])
         z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
     if len(z) == 0:
