@@ -16,7 +16,10 @@ with joint limits off everywhere (EAIK has none), solution counts, wrong solutio
 and noisy, so read the ratios from one run rather than the absolute numbers. With --clock cpu the single-thread
 rows (C loop, Python, EAIK per call, the one-thread batches) are timed by the thread's CPU time, which other
 processes on a busy machine do not inflate (EAIK's one-worker batch, which may run on a worker thread, by the
-process's CPU time); the threaded batches (ikgen's and EAIK's) always by the wall clock.
+process's CPU time); the threaded batches (ikgen's and EAIK's) always by the wall clock. The Python solver's
+ratio to EAIK per call is also measured with ikgen's and EAIK's chunks timed alternately (the median of each
+pair's ratio: `paired_ratio`), so that both sides see the same minutes of a machine whose speed changes from one
+minute to the next.
 """
 
 from __future__ import annotations
@@ -132,6 +135,22 @@ def median_us(fn, items, chunks=CHUNKS, clock=None) -> float:
     return float(np.median(times))
 
 
+def paired_ratio(fa, fb, items, chunks=CHUNKS, clock=None) -> float:
+    """Median over chunks of (time of fb) / (time of fa) [-], the two timed alternately on each chunk (a, b, a,
+    b, ...): a slow period of the shared machine then slows both sides of a pair, which separate medians of
+    the two over different minutes do not guarantee."""
+    now = CLOCK[clock or SINGLE_CLOCK]
+    ratios = []
+    for idx in np.array_split(np.arange(len(items)), chunks):
+        times = []
+        for f in (fa, fb):
+            t0 = now()
+            f(idx)
+            times.append(now() - t0)
+        ratios.append(times[1] / max(times[0], 1e-12))
+    return float(np.median(ratios))
+
+
 def dh_arrays(robot, values):
     import sympy as sp
 
@@ -245,6 +264,11 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
                                          clock="wall")
         row["eaik_batch1_us"] = median_us(lambda idx: bot.IK_batched(list(Ts[idx]), num_worker_threads=1), Ts,
                                           clock="process" if SINGLE_CLOCK == "cpu" else "wall")
+        # the same comparison with ikgen's and EAIK's chunks interleaved (paired_ratio). Not for the batches: a
+        # batch chunk of ikgen's takes ~0.2 ms, so it pays for what the other's run leaves behind (EAIK's worker
+        # threads still spinning on the cores, or, after a pause, cold caches and a waking core), which measured
+        # ratios of 4-9x where the separate medians give 12-33x
+        row["py_per_eaik"] = paired_ratio(eaik_single, py_single, Ts)
     except Exception as exc:  # noqa: BLE001
         row["eaik_error"] = f"{type(exc).__name__}: {exc}"
 
@@ -313,6 +337,9 @@ def main() -> int:
                        ("c_simd1_us", "eaik_batch_us", f"C SIMD batch 1 thread against EAIK batch {THREADS} threads"))
                       if k in r and e in r and (k != "c_simd1_us" or e != "eaik_batch_us" or SINGLE_CLOCK == "wall")]
             print(f"  {r['robot']}: " + ", ".join(parts) + f"; Python takes {r['py_us'] / r['eaik_us']:.1f}x EAIK's time per call")
+        if "py_per_eaik" in r:
+            print(f"  {r['robot']}: interleaved chunks (median of the pairs' ratios): Python takes "
+                  f"{r['py_per_eaik']:.2f}x EAIK's time per call")
         if "ssik_us" in r:
             print(f"  {r['robot']}: ssik's prebuilt module takes {r['ssik_us'] / r['py_us']:.1f}x the generated Python's time per call")
         if "js_us" in r:

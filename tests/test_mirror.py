@@ -14,7 +14,7 @@ import sympy as sp
 from ikgen import native
 from ikgen.codegen import c_backend, python_backend
 from ikgen.pipeline import outputs
-from ikgen.codegen.mirror import mirror_loops
+from ikgen.codegen.mirror import EVEN, ODD, _Mirror, _offset, mirror_loops
 from ikgen.verify import load_module
 
 from conftest import cached_plan
@@ -75,11 +75,36 @@ def test_the_second_root_negates_shifts_and_recomputes_by_parity():
     assert sum(nd[0] == "emit" for nd in body2) == 1
 
 
-def test_an_angle_with_a_joint_offset_is_computed_again():
+def test_an_angle_with_a_joint_offset_is_mirrored_by_its_offset():
+    """q = theta + k: the second root's angle is 2k - q, pi + 2k - q or q + pi, wrapped to (-pi, pi], equal
+    to the angle of the second root's (c, s) on a grid of DH angles and at the cut."""
+    rng = np.random.default_rng(2)
+    thetas = np.concatenate([rng.uniform(-math.pi, math.pi, 400), [0.0, math.pi, -math.pi / 2, math.pi / 2]])
     c5, s5 = R("c5"), R("s5")
-    body = [("assign", [("c5", -e), ("s5", -k * q)]), ("emit", [sp.atan2(s5 - c5, c5 + s5)], 0)]
-    (node,) = mirror_loops([("loop2", "_k4", sp.Eq(q, 0), body)], {5: sp.atan2(s5 - c5, c5 + s5)})
-    assert node[0] == "loop2"  # q5 = theta5 - pi/4: (c, -s) does not negate it
+    for q in (sp.atan2(-s5, -c5), sp.atan2(c5, -s5), sp.atan2(s5 - c5, c5 + s5), sp.atan2(s5, c5)):
+        for sc, ss in ((1, -1), (-1, 1), (-1, -1)):  # the parities of c5 and s5
+            mi = _Mirror("_k4", {5}, {5: _offset(q, 5)})
+            mi.env = {"c5": EVEN if sc > 0 else ODD, "s5": EVEN if ss > 0 else ODD}
+            nodes = mi.angle(5)
+            for t in thetas:
+                first = float(q.subs({c5: math.cos(t), s5: math.sin(t)}))
+                truth = float(q.subs({c5: sc * math.cos(t), s5: ss * math.sin(t)}))
+                val = first
+                for nd in nodes:
+                    if nd[0] == "assign":
+                        val = float(nd[1][0][1].subs(R("_qa5"), val))
+                    else:
+                        branch = nd[2] if bool(nd[1].subs(R("_qa5"), val)) else nd[3]
+                        val = float(branch[0][1].subs(R("_qa5"), val)) if branch else val
+                assert abs(math.remainder(val - truth, 2 * math.pi)) < 1e-12, (q, sc, ss, t, val, truth)
+                assert -math.pi - 1e-15 <= val <= math.pi + 1e-15
+
+
+def test_an_angle_that_is_not_its_dh_angle_plus_a_constant_is_computed_again():
+    c5, s5 = R("c5"), R("s5")
+    body = [("assign", [("c5", -e), ("s5", -k * q)]), ("emit", [sp.atan2(s5 * c5, c5)], 0)]
+    (node,) = mirror_loops([("loop2", "_k4", sp.Eq(q, 0), body)], {5: sp.atan2(s5 * c5, c5)})
+    assert node[0] == "loop2"
 
 
 def test_a_body_that_reads_what_it_reassigns_is_not_mirrored():
@@ -127,10 +152,10 @@ def _same(robot, A, B):
     return True
 
 
-# (robot file, whether a loop is mirrored: the planar arm's elbow has a joint offset, so it is not)
+# (robot file, whether a loop is mirrored)
 ARMS = [("examples/puma560.yaml", True), ("examples/kuka_kr6.csv", True), ("examples/ur5.yaml", True),
         ("examples/stanford.yaml", True), ("examples/zyz_wrist.yaml", True), ("tests/arms/p8_gantry.yaml", True),
-        ("tests/arms/planar_3r_base.yaml", False)]
+        ("tests/arms/planar_3r_base.yaml", True), ("tests/arms/irb140.yaml", True)]
 
 
 @pytest.mark.parametrize("path, mirrored", ARMS)

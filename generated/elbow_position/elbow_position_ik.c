@@ -1019,6 +1019,12 @@ static int elbow_position_ik_raw_(const double *_pose, int _check, int _limits, 
                 _k1 = -1.0;
                 s3 = -s3;
                 _qa3 = -_qa3;
+                if (_qa3 > IKGEN_PI) {
+                    _qa3 = _qa3 - 2.0*IKGEN_PI;
+                }
+                if (_qa3 <= -IKGEN_PI) {
+                    _qa3 = _qa3 + 2.0*IKGEN_PI;
+                }
                 if (_m2 < 1e-14) {
                     {
                         static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1590,31 +1596,41 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                     _k1 = -1.0;
                     s3 = -s3;
                     _qa3 = -_qa3;
+                    {
+                        const double _sel13 = (_qa3 > IKGEN_PI) ? 1.0 : 0.0;
+                        const double _sv14 = _qa3 - 2.0*IKGEN_PI;
+                        _qa3 = _sel13 != 0.0 ? _sv14 : _qa3;
+                    }
+                    {
+                        const double _sel15 = (_qa3 <= -IKGEN_PI) ? 1.0 : 0.0;
+                        const double _sv16 = _qa3 + 2.0*IKGEN_PI;
+                        _qa3 = _sel15 != 0.0 ? _sv16 : _qa3;
+                    }
                     _fbl += (_m2 < 1e-14) ? _ok12 : 0.0;
                     {
-                        const double _ok13 = (_d2 >= -_grel*_r2) ? _ok12 : 0.0;
-                        (void)_ok13;
-                        _fbl += (_d2 < 1e-06*_r2) ? _ok13 : 0.0;
+                        const double _ok17 = (_d2 >= -_grel*_r2) ? _ok12 : 0.0;
+                        (void)_ok17;
+                        _fbl += (_d2 < 1e-06*_r2) ? _ok17 : 0.0;
                         {
-                            const double _sel14 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                            _q2 = _sel14 != 0.0 ? 0.0 : _q2;
-                            const double _sv15 = sqrt(_d2);
-                            _q2 = _sel14 != 0.0 ? _q2 : _sv15;
+                            const double _sel18 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                            _q2 = _sel18 != 0.0 ? 0.0 : _q2;
+                            const double _sv19 = sqrt(_d2);
+                            _q2 = _sel18 != 0.0 ? _q2 : _sv19;
                         }
                         {
-                            const double _mg3 = (_q2 == 0.0) ? 0.0 : _ok13;  /* a double root: one copy */
+                            const double _mg3 = (_q2 == 0.0) ? 0.0 : _ok17;  /* a double root: one copy */
                             {
                                 const int _li3 = 0;
                                 (void)_li3;
-                                const double _ok16 = _ok13;
-                                (void)_ok16;
+                                const double _ok20 = _ok17;
+                                (void)_ok20;
                                 _k2 = 1.0;
                                 c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                 s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                 _qa1 = ikgen_atan2v_(s1, c1);
                                 _m3 = -0.4*c3 - 0.41;
-                                _fbl += (-_m3 < 1e-14) ? _ok16 : 0.0;
-                                _fbl += (-_m3 < 1e-10) ? _ok16 : 0.0;
+                                _fbl += (-_m3 < 1e-14) ? _ok20 : 0.0;
+                                _fbl += (-_m3 < 1e-10) ? _ok20 : 0.0;
                                 _t0 = 0.4 - pz;
                                 _t1 = (0.4)*s3;
                                 _t2 = -0.4*c3 - 0.5;
@@ -1623,29 +1639,29 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                                 _s_3 = _t0*_t2 + _t1*_t3;
                                 _n3 = _c_3*_c_3 + _s_3*_s_3;
                                 {
-                                    const double _ok17 = (_n3 > 0.0) ? _ok16 : 0.0;
-                                    (void)_ok17;
+                                    const double _ok21 = (_n3 > 0.0) ? _ok20 : 0.0;
+                                    (void)_ok21;
                                     c2 = _c_3;
                                     s2 = _s_3;
                                     _qa2 = ikgen_atan2v_(s2, c2);
                                     _out[(2 * ELBOW_POSITION_IK_N_JOINTS + 0) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa1;
                                     _out[(2 * ELBOW_POSITION_IK_N_JOINTS + 1) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa2;
                                     _out[(2 * ELBOW_POSITION_IK_N_JOINTS + 2) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa3;
-                                    _ok[2 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok17 : 0.0;
+                                    _ok[2 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok21 : 0.0;
                                 }
                             }
                             {
                                 const int _li3 = 1;
                                 (void)_li3;
-                                const double _ok18 = _mg3;
-                                (void)_ok18;
+                                const double _ok22 = _mg3;
+                                (void)_ok22;
                                 _k2 = -1.0;
                                 c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                 s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                 _qa1 = ikgen_atan2v_(s1, c1);
                                 _m3 = -0.4*c3 - 0.41;
-                                _fbl += (-_m3 < 1e-14) ? _ok18 : 0.0;
-                                _fbl += (-_m3 < 1e-10) ? _ok18 : 0.0;
+                                _fbl += (-_m3 < 1e-14) ? _ok22 : 0.0;
+                                _fbl += (-_m3 < 1e-10) ? _ok22 : 0.0;
                                 _t0 = 0.4 - pz;
                                 _t1 = (0.4)*s3;
                                 _t2 = -0.4*c3 - 0.5;
@@ -1654,15 +1670,15 @@ static void elbow_position_ik_simd_kernel_(const double *_tg, double *_out, doub
                                 _s_3 = _t0*_t2 + _t1*_t3;
                                 _n3 = _c_3*_c_3 + _s_3*_s_3;
                                 {
-                                    const double _ok19 = (_n3 > 0.0) ? _ok18 : 0.0;
-                                    (void)_ok19;
+                                    const double _ok23 = (_n3 > 0.0) ? _ok22 : 0.0;
+                                    (void)_ok23;
                                     c2 = _c_3;
                                     s2 = _s_3;
                                     _qa2 = ikgen_atan2v_(s2, c2);
                                     _out[(3 * ELBOW_POSITION_IK_N_JOINTS + 0) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa1;
                                     _out[(3 * ELBOW_POSITION_IK_N_JOINTS + 1) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa2;
                                     _out[(3 * ELBOW_POSITION_IK_N_JOINTS + 2) * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = _qa3;
-                                    _ok[3 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok19 : 0.0;
+                                    _ok[3 * ELBOW_POSITION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok23 : 0.0;
                                 }
                             }
                         }

@@ -229,6 +229,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
             _k1 = -1.0
             s3 = -s3
             _qa3 = -_qa3
+            if (_qa3 > 3.141592653589793):
+                _qa3 = _qa3 - 2.0*3.141592653589793
+            if (_qa3 <= -3.141592653589793):
+                _qa3 = _qa3 + 2.0*3.141592653589793
             _t1 = -_t1
             if (_m2 < 1e-14):
                 _lc4 = len(_out)

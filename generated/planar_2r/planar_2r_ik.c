@@ -872,6 +872,12 @@ static int planar_2r_ik_raw_(const double *_pose, const double *_params, int _ch
             if (!(_q1 == 0.0)) {
                 _k1 = -1.0;
                 _qa2 = -_qa2;
+                if (_qa2 > IKGEN_PI) {
+                    _qa2 = _qa2 - 2.0*IKGEN_PI;
+                }
+                if (_qa2 <= -IKGEN_PI) {
+                    _qa2 = _qa2 + 2.0*IKGEN_PI;
+                }
                 if (_m2 < 1e-14) {
                     {
                         static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1286,20 +1292,30 @@ static void planar_2r_ik_simd_kernel_(const double *_tg, const double *_params, 
                     (void)_ok6;
                     _k1 = -1.0;
                     _qa2 = -_qa2;
+                    {
+                        const double _sel7 = (_qa2 > IKGEN_PI) ? 1.0 : 0.0;
+                        const double _sv8 = _qa2 - 2.0*IKGEN_PI;
+                        _qa2 = _sel7 != 0.0 ? _sv8 : _qa2;
+                    }
+                    {
+                        const double _sel9 = (_qa2 <= -IKGEN_PI) ? 1.0 : 0.0;
+                        const double _sv10 = _qa2 + 2.0*IKGEN_PI;
+                        _qa2 = _sel9 != 0.0 ? _sv10 : _qa2;
+                    }
                     _fbl += (_m2 < 1e-14) ? _ok6 : 0.0;
                     _t0 = -_t0;
                     _c_2 = _t0*py - _t1*px;
                     _s_2 = -_t0*px - _t1*py;
                     _n2 = _c_2*_c_2 + _s_2*_s_2;
                     {
-                        const double _ok7 = (_n2 > 0.0) ? _ok6 : 0.0;
-                        (void)_ok7;
+                        const double _ok11 = (_n2 > 0.0) ? _ok6 : 0.0;
+                        (void)_ok11;
                         c1 = _c_2;
                         s1 = _s_2;
                         _qa1 = ikgen_atan2v_(s1, c1);
                         _out[(1 * PLANAR_2R_IK_N_JOINTS + 0) * PLANAR_2R_IK_SIMD_LANES_ + _l] = _qa1;
                         _out[(1 * PLANAR_2R_IK_N_JOINTS + 1) * PLANAR_2R_IK_SIMD_LANES_ + _l] = _qa2;
-                        _ok[1 * PLANAR_2R_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) == 0.0 ? _ok7 : 0.0;
+                        _ok[1 * PLANAR_2R_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) == 0.0 ? _ok11 : 0.0;
                     }
                 }
             }

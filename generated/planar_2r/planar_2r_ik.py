@@ -159,6 +159,10 @@ def _solve_raw(T, check, limits, _free, a1, a2, _grel=1e-10, _sqrt=math.sqrt, _a
         if not (_q1 == 0.0):
             _k1 = -1.0
             _qa2 = -_qa2
+            if (_qa2 > 3.141592653589793):
+                _qa2 = _qa2 - 2.0*3.141592653589793
+            if (_qa2 <= -3.141592653589793):
+                _qa2 = _qa2 + 2.0*3.141592653589793
             _t0 = -_t0
             _C2 = _t0*py - _t1*px
             _S2 = -_t0*px - _t1*py

@@ -929,6 +929,12 @@ static int planar_3r_ik_raw_(const double *_pose, int _check, int _limits, doubl
                     _k2 = -1.0;
                     s2 = -s2;
                     _qa2 = -_qa2;
+                    if (_qa2 > IKGEN_PI) {
+                        _qa2 = _qa2 - 2.0*IKGEN_PI;
+                    }
+                    if (_qa2 <= -IKGEN_PI) {
+                        _qa2 = _qa2 + 2.0*IKGEN_PI;
+                    }
                     if (_m3 < 1e-14) {
                         {
                             static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1378,14 +1384,24 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                         _k2 = -1.0;
                         s2 = -s2;
                         _qa2 = -_qa2;
+                        {
+                            const double _sel8 = (_qa2 > IKGEN_PI) ? 1.0 : 0.0;
+                            const double _sv9 = _qa2 - 2.0*IKGEN_PI;
+                            _qa2 = _sel8 != 0.0 ? _sv9 : _qa2;
+                        }
+                        {
+                            const double _sel10 = (_qa2 <= -IKGEN_PI) ? 1.0 : 0.0;
+                            const double _sv11 = _qa2 + 2.0*IKGEN_PI;
+                            _qa2 = _sel10 != 0.0 ? _sv11 : _qa2;
+                        }
                         _fbl += (_m3 < 1e-14) ? _ok7 : 0.0;
                         _t3 = -_t3;
                         _c_3 = -_t2*_t3 + _t4*_t5;
                         _s_3 = _t2*_t4 + _t3*_t5;
                         _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                         {
-                            const double _ok8 = (_n3 > 0.0) ? _ok7 : 0.0;
-                            (void)_ok8;
+                            const double _ok12 = (_n3 > 0.0) ? _ok7 : 0.0;
+                            (void)_ok12;
                             c1 = _c_3/_n3;
                             s1 = _s_3/_n3;
                             _qa1 = ikgen_atan2v_(s1, c1);
@@ -1397,7 +1413,7 @@ static void planar_3r_ik_simd_kernel_(const double *_tg, double *_out, double *_
                             _out[(1 * PLANAR_3R_IK_N_JOINTS + 0) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa1;
                             _out[(1 * PLANAR_3R_IK_N_JOINTS + 1) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa2;
                             _out[(1 * PLANAR_3R_IK_N_JOINTS + 2) * PLANAR_3R_IK_SIMD_LANES_ + _l] = _qa3;
-                            _ok[1 * PLANAR_3R_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok8 : 0.0;
+                            _ok[1 * PLANAR_3R_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok12 : 0.0;
                         }
                     }
                 }

@@ -191,6 +191,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                 _k2 = -1.0
                 s2 = -s2
                 _qa2 = -_qa2
+                if (_qa2 > 3.141592653589793):
+                    _qa2 = _qa2 - 2.0*3.141592653589793
+                if (_qa2 <= -3.141592653589793):
+                    _qa2 = _qa2 + 2.0*3.141592653589793
                 _t3 = -_t3
                 _C3 = _t4*_t5 - _t2*_t3
                 _S3 = _t2*_t4 + _t3*_t5

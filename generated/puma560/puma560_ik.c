@@ -1182,6 +1182,12 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                         _k8 = -1.0;
                                                         s5 = -s5;
                                                         _qa5 = -_qa5;
+                                                        if (_qa5 > IKGEN_PI) {
+                                                            _qa5 = _qa5 - 2.0*IKGEN_PI;
+                                                        }
+                                                        if (_qa5 <= -IKGEN_PI) {
+                                                            _qa5 = _qa5 + 2.0*IKGEN_PI;
+                                                        }
                                                         if (s5*s5 < 1e-14) {
                                                             {
                                                                 static const double _lv5[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -2.3213, 2.3213};
@@ -1365,6 +1371,12 @@ static int puma560_ik_raw_(const double *_pose, int _check, int _limits, double 
                                                     _k4 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
+                                                    if (_qa5 > IKGEN_PI) {
+                                                        _qa5 = _qa5 - 2.0*IKGEN_PI;
+                                                    }
+                                                    if (_qa5 <= -IKGEN_PI) {
+                                                        _qa5 = _qa5 + 2.0*IKGEN_PI;
+                                                    }
                                                     if (s5*s5 < 1e-14) {
                                                         {
                                                             static const double _lv7[26] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791, -2.3213, 2.3213};
@@ -1911,26 +1923,36 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                     _k4 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
+                                                    {
+                                                        const double _sel25 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv26 = _qa5 - 2.0*IKGEN_PI;
+                                                        _qa5 = _sel25 != 0.0 ? _sv26 : _qa5;
+                                                    }
+                                                    {
+                                                        const double _sel27 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv28 = _qa5 + 2.0*IKGEN_PI;
+                                                        _qa5 = _sel27 != 0.0 ? _sv28 : _qa5;
+                                                    }
                                                     _fbl += (s5*s5 < 1e-14) ? _ok24 : 0.0;
                                                     {
-                                                        const double _ok25 = (_n5 > 0.0) ? _ok24 : 0.0;
-                                                        (void)_ok25;
+                                                        const double _ok29 = (_n5 > 0.0) ? _ok24 : 0.0;
+                                                        (void)_ok29;
                                                         {
-                                                            const double _sel26 = (_qa6 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv27 = _qa6 - IKGEN_PI;
-                                                            _qa6 = _sel26 != 0.0 ? _sv27 : _qa6;
-                                                            const double _sv28 = _qa6 + IKGEN_PI;
-                                                            _qa6 = _sel26 != 0.0 ? _qa6 : _sv28;
+                                                            const double _sel30 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv31 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel30 != 0.0 ? _sv31 : _qa6;
+                                                            const double _sv32 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel30 != 0.0 ? _qa6 : _sv32;
                                                         }
                                                         {
-                                                            const double _ok29 = (_n6 > 0.0) ? _ok25 : 0.0;
-                                                            (void)_ok29;
+                                                            const double _ok33 = (_n6 > 0.0) ? _ok29 : 0.0;
+                                                            (void)_ok33;
                                                             {
-                                                                const double _sel30 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                                const double _sv31 = _qa4 - IKGEN_PI;
-                                                                _qa4 = _sel30 != 0.0 ? _sv31 : _qa4;
-                                                                const double _sv32 = _qa4 + IKGEN_PI;
-                                                                _qa4 = _sel30 != 0.0 ? _qa4 : _sv32;
+                                                                const double _sel34 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                                const double _sv35 = _qa4 - IKGEN_PI;
+                                                                _qa4 = _sel34 != 0.0 ? _sv35 : _qa4;
+                                                                const double _sv36 = _qa4 + IKGEN_PI;
+                                                                _qa4 = _sel34 != 0.0 ? _qa4 : _sv36;
                                                             }
                                                             _out[(1 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(1 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
@@ -1938,7 +1960,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(1 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(1 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(1 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[1 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok29 : 0.0;
+                                                            _ok[1 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok33 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1949,16 +1971,16 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok33 = _mg2;
-                                    (void)_ok33;
+                                    const double _ok37 = _mg2;
+                                    (void)_ok37;
                                     _k2 = -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _t13 = py*py;
                                     _m3 = _t13 + c1*(c1*(-_t13 + px*px) + 2.0*px*py*s1) + pz*pz;
-                                    _fbl += (_m3 < 1e-14) ? _ok33 : 0.0;
-                                    _fbl += (_m3 < 1e-10) ? _ok33 : 0.0;
+                                    _fbl += (_m3 < 1e-14) ? _ok37 : 0.0;
+                                    _fbl += (_m3 < 1e-10) ? _ok37 : 0.0;
                                     _t5 = (0.4318)*c3 + (0.0203)*s3;
                                     _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                     _t7 = c1*px + py*s1;
@@ -1966,8 +1988,8 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                     _s_3 = -_t5*_t7 + _t6*pz;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok34 = (_n3 > 0.0) ? _ok33 : 0.0;
-                                        (void)_ok34;
+                                        const double _ok38 = (_n3 > 0.0) ? _ok37 : 0.0;
+                                        (void)_ok38;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -1976,48 +1998,48 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok35 = (_d4 >= -_grel*_r4) ? _ok34 : 0.0;
-                                            (void)_ok35;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok35 : 0.0;
+                                            const double _ok39 = (_d4 >= -_grel*_r4) ? _ok38 : 0.0;
+                                            (void)_ok39;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok39 : 0.0;
                                             {
-                                                const double _sel36 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel36 != 0.0 ? 0.0 : _q4;
-                                                const double _sv37 = sqrt(_d4);
-                                                _q4 = _sel36 != 0.0 ? _q4 : _sv37;
+                                                const double _sel40 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel40 != 0.0 ? 0.0 : _q4;
+                                                const double _sv41 = sqrt(_d4);
+                                                _q4 = _sel40 != 0.0 ? _q4 : _sv41;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok35;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok39;  /* a double root: one copy */
                                                 {
-                                                    const double _ok38 = _ok35;
-                                                    (void)_ok38;
+                                                    const double _ok42 = _ok39;
+                                                    (void)_ok42;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
                                                     _qa5 = ikgen_atan2v_(s5, c5);
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok38 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok38 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok42 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok42 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
                                                     _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok39 = (_n5 > 0.0) ? _ok38 : 0.0;
-                                                        (void)_ok39;
+                                                        const double _ok43 = (_n5 > 0.0) ? _ok42 : 0.0;
+                                                        (void)_ok43;
                                                         {
-                                                            const double _sel40 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                            const double _sv41 = -_c_5/_n5;
-                                                            c6 = _sel40 != 0.0 ? _sv41 : c6;
-                                                            const double _sv42 = -_s_5/_n5;
-                                                            s6 = _sel40 != 0.0 ? _sv42 : s6;
-                                                            const double _sv43 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel40 != 0.0 ? _sv43 : _qa6;
-                                                            const double _sv44 = _c_5/_n5;
-                                                            c6 = _sel40 != 0.0 ? c6 : _sv44;
-                                                            const double _sv45 = _s_5/_n5;
-                                                            s6 = _sel40 != 0.0 ? s6 : _sv45;
-                                                            const double _sv46 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel40 != 0.0 ? _qa6 : _sv46;
+                                                            const double _sel44 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv45 = -_c_5/_n5;
+                                                            c6 = _sel44 != 0.0 ? _sv45 : c6;
+                                                            const double _sv46 = -_s_5/_n5;
+                                                            s6 = _sel44 != 0.0 ? _sv46 : s6;
+                                                            const double _sv47 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel44 != 0.0 ? _sv47 : _qa6;
+                                                            const double _sv48 = _c_5/_n5;
+                                                            c6 = _sel44 != 0.0 ? c6 : _sv48;
+                                                            const double _sv49 = _s_5/_n5;
+                                                            s6 = _sel44 != 0.0 ? s6 : _sv49;
+                                                            const double _sv50 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel44 != 0.0 ? _qa6 : _sv50;
                                                         }
                                                         _t1 = c1*r22 - r12*s1;
                                                         _t2 = c1*r21 - r11*s1;
@@ -2025,8 +2047,8 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                         _s_6 = c5*(-_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok47 = (_n6 > 0.0) ? _ok39 : 0.0;
-                                                            (void)_ok47;
+                                                            const double _ok51 = (_n6 > 0.0) ? _ok43 : 0.0;
+                                                            (void)_ok51;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -2036,36 +2058,46 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(2 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(2 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(2 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[2 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok47 : 0.0;
+                                                            _ok[2 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok51 : 0.0;
                                                         }
                                                     }
                                                 }
                                                 {
-                                                    const double _ok48 = _mg3;
-                                                    (void)_ok48;
+                                                    const double _ok52 = _mg3;
+                                                    (void)_ok52;
                                                     _k4 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok48 : 0.0;
                                                     {
-                                                        const double _ok49 = (_n5 > 0.0) ? _ok48 : 0.0;
-                                                        (void)_ok49;
+                                                        const double _sel53 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv54 = _qa5 - 2.0*IKGEN_PI;
+                                                        _qa5 = _sel53 != 0.0 ? _sv54 : _qa5;
+                                                    }
+                                                    {
+                                                        const double _sel55 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv56 = _qa5 + 2.0*IKGEN_PI;
+                                                        _qa5 = _sel55 != 0.0 ? _sv56 : _qa5;
+                                                    }
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok52 : 0.0;
+                                                    {
+                                                        const double _ok57 = (_n5 > 0.0) ? _ok52 : 0.0;
+                                                        (void)_ok57;
                                                         {
-                                                            const double _sel50 = (_qa6 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv51 = _qa6 - IKGEN_PI;
-                                                            _qa6 = _sel50 != 0.0 ? _sv51 : _qa6;
-                                                            const double _sv52 = _qa6 + IKGEN_PI;
-                                                            _qa6 = _sel50 != 0.0 ? _qa6 : _sv52;
+                                                            const double _sel58 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv59 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel58 != 0.0 ? _sv59 : _qa6;
+                                                            const double _sv60 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel58 != 0.0 ? _qa6 : _sv60;
                                                         }
                                                         {
-                                                            const double _ok53 = (_n6 > 0.0) ? _ok49 : 0.0;
-                                                            (void)_ok53;
+                                                            const double _ok61 = (_n6 > 0.0) ? _ok57 : 0.0;
+                                                            (void)_ok61;
                                                             {
-                                                                const double _sel54 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                                const double _sv55 = _qa4 - IKGEN_PI;
-                                                                _qa4 = _sel54 != 0.0 ? _sv55 : _qa4;
-                                                                const double _sv56 = _qa4 + IKGEN_PI;
-                                                                _qa4 = _sel54 != 0.0 ? _qa4 : _sv56;
+                                                                const double _sel62 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                                const double _sv63 = _qa4 - IKGEN_PI;
+                                                                _qa4 = _sel62 != 0.0 ? _sv63 : _qa4;
+                                                                const double _sv64 = _qa4 + IKGEN_PI;
+                                                                _qa4 = _sel62 != 0.0 ? _qa4 : _sv64;
                                                             }
                                                             _out[(3 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(3 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2073,7 +2105,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(3 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(3 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(3 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[3 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok53 : 0.0;
+                                                            _ok[3 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok61 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2088,47 +2120,47 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                 {
                     const int _li1 = 1;
                     (void)_li1;
-                    const double _ok57 = _mg1;
-                    (void)_ok57;
+                    const double _ok65 = _mg1;
+                    (void)_ok65;
                     _k1 = -1.0;
                     c3 = (0.12579382426107213)*_e1 + (2.675752380095121)*_k1*_q1;
                     s3 = -2.675752380095121*_e1 + (0.12579382426107213)*_k1*_q1;
                     _qa3 = ikgen_atan2v_(s3, c3);
                     _m2 = px*px + py*py;
                     {
-                        const double _ok58 = (_m2 < 1e-15) ? 0.0 : _ok57;
-                        (void)_ok58;
-                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok58 : 0.0;
+                        const double _ok66 = (_m2 < 1e-15) ? 0.0 : _ok65;
+                        (void)_ok66;
+                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok66 : 0.0;
                         _e2 = 0.15005;
                         _a2 = -py;
                         _b2 = px;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         {
-                            const double _ok59 = (_d2 >= -_grel*_r2) ? _ok58 : 0.0;
-                            (void)_ok59;
-                            _fbl += (_d2 < 1e-06*_r2) ? _ok59 : 0.0;
+                            const double _ok67 = (_d2 >= -_grel*_r2) ? _ok66 : 0.0;
+                            (void)_ok67;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok67 : 0.0;
                             {
-                                const double _sel60 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                                _q2 = _sel60 != 0.0 ? 0.0 : _q2;
-                                const double _sv61 = sqrt(_d2);
-                                _q2 = _sel60 != 0.0 ? _q2 : _sv61;
+                                const double _sel68 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel68 != 0.0 ? 0.0 : _q2;
+                                const double _sv69 = sqrt(_d2);
+                                _q2 = _sel68 != 0.0 ? _q2 : _sv69;
                             }
                             {
-                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok59;  /* a double root: one copy */
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok67;  /* a double root: one copy */
                                 {
                                     const int _li2 = 0;
                                     (void)_li2;
-                                    const double _ok62 = _ok59;
-                                    (void)_ok62;
+                                    const double _ok70 = _ok67;
+                                    (void)_ok70;
                                     _k2 = 1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _t13 = py*py;
                                     _m3 = _t13 + c1*(c1*(-_t13 + px*px) + 2.0*px*py*s1) + pz*pz;
-                                    _fbl += (_m3 < 1e-14) ? _ok62 : 0.0;
-                                    _fbl += (_m3 < 1e-10) ? _ok62 : 0.0;
+                                    _fbl += (_m3 < 1e-14) ? _ok70 : 0.0;
+                                    _fbl += (_m3 < 1e-10) ? _ok70 : 0.0;
                                     _t5 = (0.4318)*c3 + (0.0203)*s3;
                                     _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                     _t7 = c1*px + py*s1;
@@ -2136,8 +2168,8 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                     _s_3 = -_t5*_t7 + _t6*pz;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok63 = (_n3 > 0.0) ? _ok62 : 0.0;
-                                        (void)_ok63;
+                                        const double _ok71 = (_n3 > 0.0) ? _ok70 : 0.0;
+                                        (void)_ok71;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -2146,48 +2178,48 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok64 = (_d4 >= -_grel*_r4) ? _ok63 : 0.0;
-                                            (void)_ok64;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok64 : 0.0;
+                                            const double _ok72 = (_d4 >= -_grel*_r4) ? _ok71 : 0.0;
+                                            (void)_ok72;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok72 : 0.0;
                                             {
-                                                const double _sel65 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel65 != 0.0 ? 0.0 : _q4;
-                                                const double _sv66 = sqrt(_d4);
-                                                _q4 = _sel65 != 0.0 ? _q4 : _sv66;
+                                                const double _sel73 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel73 != 0.0 ? 0.0 : _q4;
+                                                const double _sv74 = sqrt(_d4);
+                                                _q4 = _sel73 != 0.0 ? _q4 : _sv74;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok64;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok72;  /* a double root: one copy */
                                                 {
-                                                    const double _ok67 = _ok64;
-                                                    (void)_ok67;
+                                                    const double _ok75 = _ok72;
+                                                    (void)_ok75;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
                                                     _qa5 = ikgen_atan2v_(s5, c5);
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok67 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok67 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok75 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok75 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
                                                     _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok68 = (_n5 > 0.0) ? _ok67 : 0.0;
-                                                        (void)_ok68;
+                                                        const double _ok76 = (_n5 > 0.0) ? _ok75 : 0.0;
+                                                        (void)_ok76;
                                                         {
-                                                            const double _sel69 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                            const double _sv70 = -_c_5/_n5;
-                                                            c6 = _sel69 != 0.0 ? _sv70 : c6;
-                                                            const double _sv71 = -_s_5/_n5;
-                                                            s6 = _sel69 != 0.0 ? _sv71 : s6;
-                                                            const double _sv72 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel69 != 0.0 ? _sv72 : _qa6;
-                                                            const double _sv73 = _c_5/_n5;
-                                                            c6 = _sel69 != 0.0 ? c6 : _sv73;
-                                                            const double _sv74 = _s_5/_n5;
-                                                            s6 = _sel69 != 0.0 ? s6 : _sv74;
-                                                            const double _sv75 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel69 != 0.0 ? _qa6 : _sv75;
+                                                            const double _sel77 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv78 = -_c_5/_n5;
+                                                            c6 = _sel77 != 0.0 ? _sv78 : c6;
+                                                            const double _sv79 = -_s_5/_n5;
+                                                            s6 = _sel77 != 0.0 ? _sv79 : s6;
+                                                            const double _sv80 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel77 != 0.0 ? _sv80 : _qa6;
+                                                            const double _sv81 = _c_5/_n5;
+                                                            c6 = _sel77 != 0.0 ? c6 : _sv81;
+                                                            const double _sv82 = _s_5/_n5;
+                                                            s6 = _sel77 != 0.0 ? s6 : _sv82;
+                                                            const double _sv83 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel77 != 0.0 ? _qa6 : _sv83;
                                                         }
                                                         _t1 = c1*r22 - r12*s1;
                                                         _t2 = c1*r21 - r11*s1;
@@ -2195,8 +2227,8 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                         _s_6 = c5*(-_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok76 = (_n6 > 0.0) ? _ok68 : 0.0;
-                                                            (void)_ok76;
+                                                            const double _ok84 = (_n6 > 0.0) ? _ok76 : 0.0;
+                                                            (void)_ok84;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -2206,36 +2238,46 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(4 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(4 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(4 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[4 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok76 : 0.0;
+                                                            _ok[4 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok84 : 0.0;
                                                         }
                                                     }
                                                 }
                                                 {
-                                                    const double _ok77 = _mg3;
-                                                    (void)_ok77;
+                                                    const double _ok85 = _mg3;
+                                                    (void)_ok85;
                                                     _k4 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok77 : 0.0;
                                                     {
-                                                        const double _ok78 = (_n5 > 0.0) ? _ok77 : 0.0;
-                                                        (void)_ok78;
+                                                        const double _sel86 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv87 = _qa5 - 2.0*IKGEN_PI;
+                                                        _qa5 = _sel86 != 0.0 ? _sv87 : _qa5;
+                                                    }
+                                                    {
+                                                        const double _sel88 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv89 = _qa5 + 2.0*IKGEN_PI;
+                                                        _qa5 = _sel88 != 0.0 ? _sv89 : _qa5;
+                                                    }
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok85 : 0.0;
+                                                    {
+                                                        const double _ok90 = (_n5 > 0.0) ? _ok85 : 0.0;
+                                                        (void)_ok90;
                                                         {
-                                                            const double _sel79 = (_qa6 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv80 = _qa6 - IKGEN_PI;
-                                                            _qa6 = _sel79 != 0.0 ? _sv80 : _qa6;
-                                                            const double _sv81 = _qa6 + IKGEN_PI;
-                                                            _qa6 = _sel79 != 0.0 ? _qa6 : _sv81;
+                                                            const double _sel91 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv92 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel91 != 0.0 ? _sv92 : _qa6;
+                                                            const double _sv93 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel91 != 0.0 ? _qa6 : _sv93;
                                                         }
                                                         {
-                                                            const double _ok82 = (_n6 > 0.0) ? _ok78 : 0.0;
-                                                            (void)_ok82;
+                                                            const double _ok94 = (_n6 > 0.0) ? _ok90 : 0.0;
+                                                            (void)_ok94;
                                                             {
-                                                                const double _sel83 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                                const double _sv84 = _qa4 - IKGEN_PI;
-                                                                _qa4 = _sel83 != 0.0 ? _sv84 : _qa4;
-                                                                const double _sv85 = _qa4 + IKGEN_PI;
-                                                                _qa4 = _sel83 != 0.0 ? _qa4 : _sv85;
+                                                                const double _sel95 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                                const double _sv96 = _qa4 - IKGEN_PI;
+                                                                _qa4 = _sel95 != 0.0 ? _sv96 : _qa4;
+                                                                const double _sv97 = _qa4 + IKGEN_PI;
+                                                                _qa4 = _sel95 != 0.0 ? _qa4 : _sv97;
                                                             }
                                                             _out[(5 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(5 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2243,7 +2285,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(5 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(5 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(5 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[5 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok82 : 0.0;
+                                                            _ok[5 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok94 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2254,16 +2296,16 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok86 = _mg2;
-                                    (void)_ok86;
+                                    const double _ok98 = _mg2;
+                                    (void)_ok98;
                                     _k2 = -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _t13 = py*py;
                                     _m3 = _t13 + c1*(c1*(-_t13 + px*px) + 2.0*px*py*s1) + pz*pz;
-                                    _fbl += (_m3 < 1e-14) ? _ok86 : 0.0;
-                                    _fbl += (_m3 < 1e-10) ? _ok86 : 0.0;
+                                    _fbl += (_m3 < 1e-14) ? _ok98 : 0.0;
+                                    _fbl += (_m3 < 1e-10) ? _ok98 : 0.0;
                                     _t5 = (0.4318)*c3 + (0.0203)*s3;
                                     _t6 = (0.0203)*c3 - 0.4318*s3 + 0.4318;
                                     _t7 = c1*px + py*s1;
@@ -2271,8 +2313,8 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                     _s_3 = -_t5*_t7 + _t6*pz;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok87 = (_n3 > 0.0) ? _ok86 : 0.0;
-                                        (void)_ok87;
+                                        const double _ok99 = (_n3 > 0.0) ? _ok98 : 0.0;
+                                        (void)_ok99;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -2281,48 +2323,48 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok88 = (_d4 >= -_grel*_r4) ? _ok87 : 0.0;
-                                            (void)_ok88;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok88 : 0.0;
+                                            const double _ok100 = (_d4 >= -_grel*_r4) ? _ok99 : 0.0;
+                                            (void)_ok100;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok100 : 0.0;
                                             {
-                                                const double _sel89 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel89 != 0.0 ? 0.0 : _q4;
-                                                const double _sv90 = sqrt(_d4);
-                                                _q4 = _sel89 != 0.0 ? _q4 : _sv90;
+                                                const double _sel101 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel101 != 0.0 ? 0.0 : _q4;
+                                                const double _sv102 = sqrt(_d4);
+                                                _q4 = _sel101 != 0.0 ? _q4 : _sv102;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok88;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok100;  /* a double root: one copy */
                                                 {
-                                                    const double _ok91 = _ok88;
-                                                    (void)_ok91;
+                                                    const double _ok103 = _ok100;
+                                                    (void)_ok103;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
                                                     _qa5 = ikgen_atan2v_(s5, c5);
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok91 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok91 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok103 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok103 : 0.0;
                                                     _t3 = -c1*r11 - r21*s1;
                                                     _t4 = c1*r12 + r22*s1;
                                                     _c_5 = c2*(_t3*s3 + c3*r31) + s2*(_t3*c3 - r31*s3);
                                                     _s_5 = c2*(_t4*s3 - c3*r32) + s2*(_t4*c3 + r32*s3);
                                                     _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                     {
-                                                        const double _ok92 = (_n5 > 0.0) ? _ok91 : 0.0;
-                                                        (void)_ok92;
+                                                        const double _ok104 = (_n5 > 0.0) ? _ok103 : 0.0;
+                                                        (void)_ok104;
                                                         {
-                                                            const double _sel93 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                            const double _sv94 = -_c_5/_n5;
-                                                            c6 = _sel93 != 0.0 ? _sv94 : c6;
-                                                            const double _sv95 = -_s_5/_n5;
-                                                            s6 = _sel93 != 0.0 ? _sv95 : s6;
-                                                            const double _sv96 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel93 != 0.0 ? _sv96 : _qa6;
-                                                            const double _sv97 = _c_5/_n5;
-                                                            c6 = _sel93 != 0.0 ? c6 : _sv97;
-                                                            const double _sv98 = _s_5/_n5;
-                                                            s6 = _sel93 != 0.0 ? s6 : _sv98;
-                                                            const double _sv99 = ikgen_atan2v_(s6, c6);
-                                                            _qa6 = _sel93 != 0.0 ? _qa6 : _sv99;
+                                                            const double _sel105 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                            const double _sv106 = -_c_5/_n5;
+                                                            c6 = _sel105 != 0.0 ? _sv106 : c6;
+                                                            const double _sv107 = -_s_5/_n5;
+                                                            s6 = _sel105 != 0.0 ? _sv107 : s6;
+                                                            const double _sv108 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel105 != 0.0 ? _sv108 : _qa6;
+                                                            const double _sv109 = _c_5/_n5;
+                                                            c6 = _sel105 != 0.0 ? c6 : _sv109;
+                                                            const double _sv110 = _s_5/_n5;
+                                                            s6 = _sel105 != 0.0 ? s6 : _sv110;
+                                                            const double _sv111 = ikgen_atan2v_(s6, c6);
+                                                            _qa6 = _sel105 != 0.0 ? _qa6 : _sv111;
                                                         }
                                                         _t1 = c1*r22 - r12*s1;
                                                         _t2 = c1*r21 - r11*s1;
@@ -2330,8 +2372,8 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                         _s_6 = c5*(-_t1*s6 + _t2*c6) + s5*(-c1*r23 + r13*s1);
                                                         _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                         {
-                                                            const double _ok100 = (_n6 > 0.0) ? _ok92 : 0.0;
-                                                            (void)_ok100;
+                                                            const double _ok112 = (_n6 > 0.0) ? _ok104 : 0.0;
+                                                            (void)_ok112;
                                                             c4 = _c_6;
                                                             s4 = _s_6;
                                                             _qa4 = ikgen_atan2v_(s4, c4);
@@ -2341,36 +2383,46 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(6 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(6 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(6 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[6 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok100 : 0.0;
+                                                            _ok[6 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok112 : 0.0;
                                                         }
                                                     }
                                                 }
                                                 {
-                                                    const double _ok101 = _mg3;
-                                                    (void)_ok101;
+                                                    const double _ok113 = _mg3;
+                                                    (void)_ok113;
                                                     _k4 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok101 : 0.0;
                                                     {
-                                                        const double _ok102 = (_n5 > 0.0) ? _ok101 : 0.0;
-                                                        (void)_ok102;
+                                                        const double _sel114 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv115 = _qa5 - 2.0*IKGEN_PI;
+                                                        _qa5 = _sel114 != 0.0 ? _sv115 : _qa5;
+                                                    }
+                                                    {
+                                                        const double _sel116 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv117 = _qa5 + 2.0*IKGEN_PI;
+                                                        _qa5 = _sel116 != 0.0 ? _sv117 : _qa5;
+                                                    }
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok113 : 0.0;
+                                                    {
+                                                        const double _ok118 = (_n5 > 0.0) ? _ok113 : 0.0;
+                                                        (void)_ok118;
                                                         {
-                                                            const double _sel103 = (_qa6 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv104 = _qa6 - IKGEN_PI;
-                                                            _qa6 = _sel103 != 0.0 ? _sv104 : _qa6;
-                                                            const double _sv105 = _qa6 + IKGEN_PI;
-                                                            _qa6 = _sel103 != 0.0 ? _qa6 : _sv105;
+                                                            const double _sel119 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv120 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel119 != 0.0 ? _sv120 : _qa6;
+                                                            const double _sv121 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel119 != 0.0 ? _qa6 : _sv121;
                                                         }
                                                         {
-                                                            const double _ok106 = (_n6 > 0.0) ? _ok102 : 0.0;
-                                                            (void)_ok106;
+                                                            const double _ok122 = (_n6 > 0.0) ? _ok118 : 0.0;
+                                                            (void)_ok122;
                                                             {
-                                                                const double _sel107 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                                const double _sv108 = _qa4 - IKGEN_PI;
-                                                                _qa4 = _sel107 != 0.0 ? _sv108 : _qa4;
-                                                                const double _sv109 = _qa4 + IKGEN_PI;
-                                                                _qa4 = _sel107 != 0.0 ? _qa4 : _sv109;
+                                                                const double _sel123 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                                const double _sv124 = _qa4 - IKGEN_PI;
+                                                                _qa4 = _sel123 != 0.0 ? _sv124 : _qa4;
+                                                                const double _sv125 = _qa4 + IKGEN_PI;
+                                                                _qa4 = _sel123 != 0.0 ? _qa4 : _sv125;
                                                             }
                                                             _out[(7 * PUMA560_IK_N_JOINTS + 0) * PUMA560_IK_SIMD_LANES_ + _l] = _qa1;
                                                             _out[(7 * PUMA560_IK_N_JOINTS + 1) * PUMA560_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2378,7 +2430,7 @@ static void puma560_ik_simd_kernel_(const double *_tg, double *_out, double *_ok
                                                             _out[(7 * PUMA560_IK_N_JOINTS + 3) * PUMA560_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(7 * PUMA560_IK_N_JOINTS + 4) * PUMA560_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(7 * PUMA560_IK_N_JOINTS + 5) * PUMA560_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[7 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok106 : 0.0;
+                                                            _ok[7 * PUMA560_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok122 : 0.0;
                                                         }
                                                     }
                                                 }

@@ -1136,6 +1136,12 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                         _k6 = -1.0;
                                                         s5 = -s5;
                                                         _qa5 = -_qa5;
+                                                        if (_qa5 > IKGEN_PI) {
+                                                            _qa5 = _qa5 - 2.0*IKGEN_PI;
+                                                        }
+                                                        if (_qa5 <= -IKGEN_PI) {
+                                                            _qa5 = _qa5 + 2.0*IKGEN_PI;
+                                                        }
                                                         if (s5*s5 < 1e-14) {
                                                             {
                                                                 static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1274,6 +1280,12 @@ static int puma5_direction_ik_raw_(const double *_pose, int _check, int _limits,
                                                     _k4 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
+                                                    if (_qa5 > IKGEN_PI) {
+                                                        _qa5 = _qa5 - 2.0*IKGEN_PI;
+                                                    }
+                                                    if (_qa5 <= -IKGEN_PI) {
+                                                        _qa5 = _qa5 + 2.0*IKGEN_PI;
+                                                    }
                                                     if (s5*s5 < 1e-14) {
                                                         {
                                                             static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1784,23 +1796,33 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                     _k4 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
+                                                    {
+                                                        const double _sel17 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv18 = _qa5 - 2.0*IKGEN_PI;
+                                                        _qa5 = _sel17 != 0.0 ? _sv18 : _qa5;
+                                                    }
+                                                    {
+                                                        const double _sel19 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv20 = _qa5 + 2.0*IKGEN_PI;
+                                                        _qa5 = _sel19 != 0.0 ? _sv20 : _qa5;
+                                                    }
                                                     _fbl += (s5*s5 < 1e-14) ? _ok16 : 0.0;
                                                     {
-                                                        const double _ok17 = (_n5 > 0.0) ? _ok16 : 0.0;
-                                                        (void)_ok17;
+                                                        const double _ok21 = (_n5 > 0.0) ? _ok16 : 0.0;
+                                                        (void)_ok21;
                                                         {
-                                                            const double _sel18 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv19 = _qa4 - IKGEN_PI;
-                                                            _qa4 = _sel18 != 0.0 ? _sv19 : _qa4;
-                                                            const double _sv20 = _qa4 + IKGEN_PI;
-                                                            _qa4 = _sel18 != 0.0 ? _qa4 : _sv20;
+                                                            const double _sel22 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv23 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel22 != 0.0 ? _sv23 : _qa4;
+                                                            const double _sv24 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel22 != 0.0 ? _qa4 : _sv24;
                                                         }
                                                         _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(1 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[1 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok17 : 0.0;
+                                                        _ok[1 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok21 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1810,15 +1832,15 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok21 = _mg2;
-                                    (void)_ok21;
+                                    const double _ok25 = _mg2;
+                                    (void)_ok25;
                                     _k2 = -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
-                                    _fbl += (-_m3 < 1e-14) ? _ok21 : 0.0;
-                                    _fbl += (-_m3 < 1e-10) ? _ok21 : 0.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok25 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok25 : 0.0;
                                     _t2 = (0.4318)*c3 + (0.0203)*s3;
                                     _t3 = -pz + (0.1)*r33;
                                     _t4 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
@@ -1827,8 +1849,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _s_3 = _t2*_t5 + _t3*_t4;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok22 = (_n3 > 0.0) ? _ok21 : 0.0;
-                                        (void)_ok22;
+                                        const double _ok26 = (_n3 > 0.0) ? _ok25 : 0.0;
+                                        (void)_ok26;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -1837,33 +1859,33 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok23 = (_d4 >= -_grel*_r4) ? _ok22 : 0.0;
-                                            (void)_ok23;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok23 : 0.0;
+                                            const double _ok27 = (_d4 >= -_grel*_r4) ? _ok26 : 0.0;
+                                            (void)_ok27;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok27 : 0.0;
                                             {
-                                                const double _sel24 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel24 != 0.0 ? 0.0 : _q4;
-                                                const double _sv25 = sqrt(_d4);
-                                                _q4 = _sel24 != 0.0 ? _q4 : _sv25;
+                                                const double _sel28 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel28 != 0.0 ? 0.0 : _q4;
+                                                const double _sv29 = sqrt(_d4);
+                                                _q4 = _sel28 != 0.0 ? _q4 : _sv29;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok23;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok27;  /* a double root: one copy */
                                                 {
-                                                    const double _ok26 = _ok23;
-                                                    (void)_ok26;
+                                                    const double _ok30 = _ok27;
+                                                    (void)_ok30;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
                                                     _qa5 = ikgen_atan2v_(s5, c5);
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok26 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok26 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok30 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok30 : 0.0;
                                                     _t1 = c1*r13 + r23*s1;
                                                     _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
-                                                        const double _ok27 = (_n5 > 0.0) ? _ok26 : 0.0;
-                                                        (void)_ok27;
+                                                        const double _ok31 = (_n5 > 0.0) ? _ok30 : 0.0;
+                                                        (void)_ok31;
                                                         c4 = _c_5;
                                                         s4 = _s_5;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -1872,32 +1894,42 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(2 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[2 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok27 : 0.0;
+                                                        _ok[2 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok31 : 0.0;
                                                     }
                                                 }
                                                 {
-                                                    const double _ok28 = _mg3;
-                                                    (void)_ok28;
+                                                    const double _ok32 = _mg3;
+                                                    (void)_ok32;
                                                     _k4 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok28 : 0.0;
                                                     {
-                                                        const double _ok29 = (_n5 > 0.0) ? _ok28 : 0.0;
-                                                        (void)_ok29;
+                                                        const double _sel33 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv34 = _qa5 - 2.0*IKGEN_PI;
+                                                        _qa5 = _sel33 != 0.0 ? _sv34 : _qa5;
+                                                    }
+                                                    {
+                                                        const double _sel35 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv36 = _qa5 + 2.0*IKGEN_PI;
+                                                        _qa5 = _sel35 != 0.0 ? _sv36 : _qa5;
+                                                    }
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok32 : 0.0;
+                                                    {
+                                                        const double _ok37 = (_n5 > 0.0) ? _ok32 : 0.0;
+                                                        (void)_ok37;
                                                         {
-                                                            const double _sel30 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv31 = _qa4 - IKGEN_PI;
-                                                            _qa4 = _sel30 != 0.0 ? _sv31 : _qa4;
-                                                            const double _sv32 = _qa4 + IKGEN_PI;
-                                                            _qa4 = _sel30 != 0.0 ? _qa4 : _sv32;
+                                                            const double _sel38 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv39 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel38 != 0.0 ? _sv39 : _qa4;
+                                                            const double _sv40 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel38 != 0.0 ? _qa4 : _sv40;
                                                         }
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(3 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[3 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok29 : 0.0;
+                                                        _ok[3 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok37 : 0.0;
                                                     }
                                                 }
                                             }
@@ -1911,46 +1943,46 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                 {
                     const int _li1 = 1;
                     (void)_li1;
-                    const double _ok33 = _mg1;
-                    (void)_ok33;
+                    const double _ok41 = _mg1;
+                    (void)_ok41;
                     _k1 = -1.0;
                     c3 = (0.12579382426107213)*_e1 + (2.675752380095121)*_k1*_q1;
                     s3 = -2.675752380095121*_e1 + (0.12579382426107213)*_k1*_q1;
                     _qa3 = ikgen_atan2v_(s3, c3);
                     _m2 = px*(px - 0.2*r13) + py*(py - 0.2*r23) + (0.01)*r13*r13 + (0.01)*r23*r23;
                     {
-                        const double _ok34 = (_m2 < 1e-15) ? 0.0 : _ok33;
-                        (void)_ok34;
-                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok34 : 0.0;
+                        const double _ok42 = (_m2 < 1e-15) ? 0.0 : _ok41;
+                        (void)_ok42;
+                        _fbl += (_m2 < 1.0000000000000001e-11) ? _ok42 : 0.0;
                         _e2 = 0.15005;
                         _a2 = -py + (0.1)*r23;
                         _b2 = px - 0.1*r13;
                         _r2 = _a2*_a2 + _b2*_b2;
                         _d2 = -_e2*_e2 + _r2;
                         {
-                            const double _ok35 = (_d2 >= -_grel*_r2) ? _ok34 : 0.0;
-                            (void)_ok35;
-                            _fbl += (_d2 < 1e-06*_r2) ? _ok35 : 0.0;
+                            const double _ok43 = (_d2 >= -_grel*_r2) ? _ok42 : 0.0;
+                            (void)_ok43;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok43 : 0.0;
                             {
-                                const double _sel36 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                                _q2 = _sel36 != 0.0 ? 0.0 : _q2;
-                                const double _sv37 = sqrt(_d2);
-                                _q2 = _sel36 != 0.0 ? _q2 : _sv37;
+                                const double _sel44 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel44 != 0.0 ? 0.0 : _q2;
+                                const double _sv45 = sqrt(_d2);
+                                _q2 = _sel44 != 0.0 ? _q2 : _sv45;
                             }
                             {
-                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok35;  /* a double root: one copy */
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok43;  /* a double root: one copy */
                                 {
                                     const int _li2 = 0;
                                     (void)_li2;
-                                    const double _ok38 = _ok35;
-                                    (void)_ok38;
+                                    const double _ok46 = _ok43;
+                                    (void)_ok46;
                                     _k2 = 1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
-                                    _fbl += (-_m3 < 1e-14) ? _ok38 : 0.0;
-                                    _fbl += (-_m3 < 1e-10) ? _ok38 : 0.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok46 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok46 : 0.0;
                                     _t2 = (0.4318)*c3 + (0.0203)*s3;
                                     _t3 = -pz + (0.1)*r33;
                                     _t4 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
@@ -1959,8 +1991,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _s_3 = _t2*_t5 + _t3*_t4;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok39 = (_n3 > 0.0) ? _ok38 : 0.0;
-                                        (void)_ok39;
+                                        const double _ok47 = (_n3 > 0.0) ? _ok46 : 0.0;
+                                        (void)_ok47;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -1969,33 +2001,33 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok40 = (_d4 >= -_grel*_r4) ? _ok39 : 0.0;
-                                            (void)_ok40;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok40 : 0.0;
+                                            const double _ok48 = (_d4 >= -_grel*_r4) ? _ok47 : 0.0;
+                                            (void)_ok48;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok48 : 0.0;
                                             {
-                                                const double _sel41 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel41 != 0.0 ? 0.0 : _q4;
-                                                const double _sv42 = sqrt(_d4);
-                                                _q4 = _sel41 != 0.0 ? _q4 : _sv42;
+                                                const double _sel49 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel49 != 0.0 ? 0.0 : _q4;
+                                                const double _sv50 = sqrt(_d4);
+                                                _q4 = _sel49 != 0.0 ? _q4 : _sv50;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok40;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok48;  /* a double root: one copy */
                                                 {
-                                                    const double _ok43 = _ok40;
-                                                    (void)_ok43;
+                                                    const double _ok51 = _ok48;
+                                                    (void)_ok51;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
                                                     _qa5 = ikgen_atan2v_(s5, c5);
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok43 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok43 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok51 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok51 : 0.0;
                                                     _t1 = c1*r13 + r23*s1;
                                                     _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
-                                                        const double _ok44 = (_n5 > 0.0) ? _ok43 : 0.0;
-                                                        (void)_ok44;
+                                                        const double _ok52 = (_n5 > 0.0) ? _ok51 : 0.0;
+                                                        (void)_ok52;
                                                         c4 = _c_5;
                                                         s4 = _s_5;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -2004,32 +2036,42 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(4 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[4 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok44 : 0.0;
+                                                        _ok[4 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok52 : 0.0;
                                                     }
                                                 }
                                                 {
-                                                    const double _ok45 = _mg3;
-                                                    (void)_ok45;
+                                                    const double _ok53 = _mg3;
+                                                    (void)_ok53;
                                                     _k4 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok45 : 0.0;
                                                     {
-                                                        const double _ok46 = (_n5 > 0.0) ? _ok45 : 0.0;
-                                                        (void)_ok46;
+                                                        const double _sel54 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv55 = _qa5 - 2.0*IKGEN_PI;
+                                                        _qa5 = _sel54 != 0.0 ? _sv55 : _qa5;
+                                                    }
+                                                    {
+                                                        const double _sel56 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv57 = _qa5 + 2.0*IKGEN_PI;
+                                                        _qa5 = _sel56 != 0.0 ? _sv57 : _qa5;
+                                                    }
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok53 : 0.0;
+                                                    {
+                                                        const double _ok58 = (_n5 > 0.0) ? _ok53 : 0.0;
+                                                        (void)_ok58;
                                                         {
-                                                            const double _sel47 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv48 = _qa4 - IKGEN_PI;
-                                                            _qa4 = _sel47 != 0.0 ? _sv48 : _qa4;
-                                                            const double _sv49 = _qa4 + IKGEN_PI;
-                                                            _qa4 = _sel47 != 0.0 ? _qa4 : _sv49;
+                                                            const double _sel59 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv60 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel59 != 0.0 ? _sv60 : _qa4;
+                                                            const double _sv61 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel59 != 0.0 ? _qa4 : _sv61;
                                                         }
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(5 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[5 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok46 : 0.0;
+                                                        _ok[5 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok58 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2039,15 +2081,15 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok50 = _mg2;
-                                    (void)_ok50;
+                                    const double _ok62 = _mg2;
+                                    (void)_ok62;
                                     _k2 = -1.0;
                                     c1 = (_a2*_e2 - _b2*_k2*_q2)/_r2;
                                     s1 = (_a2*_k2*_q2 + _b2*_e2)/_r2;
                                     _qa1 = ikgen_atan2v_(s1, c1);
                                     _m3 = -0.01753108*c3 + (0.37290248)*s3 - 0.37331457;
-                                    _fbl += (-_m3 < 1e-14) ? _ok50 : 0.0;
-                                    _fbl += (-_m3 < 1e-10) ? _ok50 : 0.0;
+                                    _fbl += (-_m3 < 1e-14) ? _ok62 : 0.0;
+                                    _fbl += (-_m3 < 1e-10) ? _ok62 : 0.0;
                                     _t2 = (0.4318)*c3 + (0.0203)*s3;
                                     _t3 = -pz + (0.1)*r33;
                                     _t4 = -0.0203*c3 + (0.4318)*s3 - 0.4318;
@@ -2056,8 +2098,8 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                     _s_3 = _t2*_t5 + _t3*_t4;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok51 = (_n3 > 0.0) ? _ok50 : 0.0;
-                                        (void)_ok51;
+                                        const double _ok63 = (_n3 > 0.0) ? _ok62 : 0.0;
+                                        (void)_ok63;
                                         c2 = _c_3/_n3;
                                         s2 = _s_3/_n3;
                                         _qa2 = ikgen_atan2v_(s2, c2);
@@ -2066,33 +2108,33 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                         _r4 = 1.0;
                                         _d4 = -_e4*_e4 + _r4;
                                         {
-                                            const double _ok52 = (_d4 >= -_grel*_r4) ? _ok51 : 0.0;
-                                            (void)_ok52;
-                                            _fbl += (_d4 < 1e-06*_r4) ? _ok52 : 0.0;
+                                            const double _ok64 = (_d4 >= -_grel*_r4) ? _ok63 : 0.0;
+                                            (void)_ok64;
+                                            _fbl += (_d4 < 1e-06*_r4) ? _ok64 : 0.0;
                                             {
-                                                const double _sel53 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                                _q4 = _sel53 != 0.0 ? 0.0 : _q4;
-                                                const double _sv54 = sqrt(_d4);
-                                                _q4 = _sel53 != 0.0 ? _q4 : _sv54;
+                                                const double _sel65 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                                _q4 = _sel65 != 0.0 ? 0.0 : _q4;
+                                                const double _sv66 = sqrt(_d4);
+                                                _q4 = _sel65 != 0.0 ? _q4 : _sv66;
                                             }
                                             {
-                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok52;  /* a double root: one copy */
+                                                const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok64;  /* a double root: one copy */
                                                 {
-                                                    const double _ok55 = _ok52;
-                                                    (void)_ok55;
+                                                    const double _ok67 = _ok64;
+                                                    (void)_ok67;
                                                     _k4 = 1.0;
                                                     c5 = -_e4;
                                                     s5 = -_k4*_q4;
                                                     _qa5 = ikgen_atan2v_(s5, c5);
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok55 : 0.0;
-                                                    _fbl += (s5*s5 < 1e-10) ? _ok55 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok67 : 0.0;
+                                                    _fbl += (s5*s5 < 1e-10) ? _ok67 : 0.0;
                                                     _t1 = c1*r13 + r23*s1;
                                                     _c_5 = s5*(c2*(-_t1*c3 - r33*s3) + s2*(_t1*s3 - c3*r33));
                                                     _s_5 = -s5*(c1*r23 - r13*s1);
                                                     _n5 = _c_5*_c_5 + _s_5*_s_5;
                                                     {
-                                                        const double _ok56 = (_n5 > 0.0) ? _ok55 : 0.0;
-                                                        (void)_ok56;
+                                                        const double _ok68 = (_n5 > 0.0) ? _ok67 : 0.0;
+                                                        (void)_ok68;
                                                         c4 = _c_5;
                                                         s4 = _s_5;
                                                         _qa4 = ikgen_atan2v_(s4, c4);
@@ -2101,32 +2143,42 @@ static void puma5_direction_ik_simd_kernel_(const double *_tg, double *_out, dou
                                                         _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(6 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[6 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok56 : 0.0;
+                                                        _ok[6 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok68 : 0.0;
                                                     }
                                                 }
                                                 {
-                                                    const double _ok57 = _mg3;
-                                                    (void)_ok57;
+                                                    const double _ok69 = _mg3;
+                                                    (void)_ok69;
                                                     _k4 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
-                                                    _fbl += (s5*s5 < 1e-14) ? _ok57 : 0.0;
                                                     {
-                                                        const double _ok58 = (_n5 > 0.0) ? _ok57 : 0.0;
-                                                        (void)_ok58;
+                                                        const double _sel70 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv71 = _qa5 - 2.0*IKGEN_PI;
+                                                        _qa5 = _sel70 != 0.0 ? _sv71 : _qa5;
+                                                    }
+                                                    {
+                                                        const double _sel72 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                        const double _sv73 = _qa5 + 2.0*IKGEN_PI;
+                                                        _qa5 = _sel72 != 0.0 ? _sv73 : _qa5;
+                                                    }
+                                                    _fbl += (s5*s5 < 1e-14) ? _ok69 : 0.0;
+                                                    {
+                                                        const double _ok74 = (_n5 > 0.0) ? _ok69 : 0.0;
+                                                        (void)_ok74;
                                                         {
-                                                            const double _sel59 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv60 = _qa4 - IKGEN_PI;
-                                                            _qa4 = _sel59 != 0.0 ? _sv60 : _qa4;
-                                                            const double _sv61 = _qa4 + IKGEN_PI;
-                                                            _qa4 = _sel59 != 0.0 ? _qa4 : _sv61;
+                                                            const double _sel75 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv76 = _qa4 - IKGEN_PI;
+                                                            _qa4 = _sel75 != 0.0 ? _sv76 : _qa4;
+                                                            const double _sv77 = _qa4 + IKGEN_PI;
+                                                            _qa4 = _sel75 != 0.0 ? _qa4 : _sv77;
                                                         }
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 0) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 1) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa2;
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 2) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa3;
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 3) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(7 * PUMA5_DIRECTION_IK_N_JOINTS + 4) * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = _qa5;
-                                                        _ok[7 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok58 : 0.0;
+                                                        _ok[7 * PUMA5_DIRECTION_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) == 0.0 ? _ok74 : 0.0;
                                                     }
                                                 }
                                             }

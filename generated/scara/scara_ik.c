@@ -957,6 +957,12 @@ static int scara_ik_raw_(const double *_pose, int _check, int _limits, double _g
                         _k3 = -1.0;
                         s2 = -s2;
                         _qa2 = -_qa2;
+                        if (_qa2 > IKGEN_PI) {
+                            _qa2 = _qa2 - 2.0*IKGEN_PI;
+                        }
+                        if (_qa2 <= -IKGEN_PI) {
+                            _qa2 = _qa2 + 2.0*IKGEN_PI;
+                        }
                         if (_m4 < 1e-14) {
                             {
                                 static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1402,14 +1408,24 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
                             _k3 = -1.0;
                             s2 = -s2;
                             _qa2 = -_qa2;
+                            {
+                                const double _sel9 = (_qa2 > IKGEN_PI) ? 1.0 : 0.0;
+                                const double _sv10 = _qa2 - 2.0*IKGEN_PI;
+                                _qa2 = _sel9 != 0.0 ? _sv10 : _qa2;
+                            }
+                            {
+                                const double _sel11 = (_qa2 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                const double _sv12 = _qa2 + 2.0*IKGEN_PI;
+                                _qa2 = _sel11 != 0.0 ? _sv12 : _qa2;
+                            }
                             _fbl += (_m4 < 1e-14) ? _ok8 : 0.0;
                             _t2 = -_t2;
                             _c_4 = _t2*py + _t3*px;
                             _s_4 = -_t2*px + _t3*py;
                             _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
                             {
-                                const double _ok9 = (_n4 > 0.0) ? _ok8 : 0.0;
-                                (void)_ok9;
+                                const double _ok13 = (_n4 > 0.0) ? _ok8 : 0.0;
+                                (void)_ok13;
                                 c1 = _c_4/_n4;
                                 s1 = _s_4/_n4;
                                 _qa1 = ikgen_atan2v_(s1, c1);
@@ -1422,7 +1438,7 @@ static void scara_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, 
                                 _out[(1 * SCARA_IK_N_JOINTS + 1) * SCARA_IK_SIMD_LANES_ + _l] = _qa2;
                                 _out[(1 * SCARA_IK_N_JOINTS + 2) * SCARA_IK_SIMD_LANES_ + _l] = q3;
                                 _out[(1 * SCARA_IK_N_JOINTS + 3) * SCARA_IK_SIMD_LANES_ + _l] = _qa4;
-                                _ok[1 * SCARA_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) == 0.0 ? _ok9 : 0.0;
+                                _ok[1 * SCARA_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) == 0.0 ? _ok13 : 0.0;
                             }
                         }
                     }

@@ -192,6 +192,10 @@ def _solve_raw(T, check, limits, _free, _grel=1e-10, _sqrt=math.sqrt, _atan2=mat
                     _k3 = -1.0
                     s2 = -s2
                     _qa2 = -_qa2
+                    if (_qa2 > 3.141592653589793):
+                        _qa2 = _qa2 - 2.0*3.141592653589793
+                    if (_qa2 <= -3.141592653589793):
+                        _qa2 = _qa2 + 2.0*3.141592653589793
                     _t2 = -_t2
                     _C4 = _t2*py + _t3*px
                     _S4 = _t3*py - _t2*px

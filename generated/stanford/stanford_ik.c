@@ -1065,6 +1065,12 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         _k17 = -1.0;
                                                         s5 = -s5;
                                                         _qa5 = -_qa5;
+                                                        if (_qa5 > IKGEN_PI) {
+                                                            _qa5 = _qa5 - 2.0*IKGEN_PI;
+                                                        }
+                                                        if (_qa5 <= -IKGEN_PI) {
+                                                            _qa5 = _qa5 + 2.0*IKGEN_PI;
+                                                        }
                                                         if (s5*s5 < 1e-14) {
                                                             {
                                                                 static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1243,6 +1249,12 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                     _k13 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
+                                                    if (_qa5 > IKGEN_PI) {
+                                                        _qa5 = _qa5 - 2.0*IKGEN_PI;
+                                                    }
+                                                    if (_qa5 <= -IKGEN_PI) {
+                                                        _qa5 = _qa5 + 2.0*IKGEN_PI;
+                                                    }
                                                     if (s5*s5 < 1e-14) {
                                                         {
                                                             static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1450,6 +1462,12 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                         _k8 = -1.0;
                                                         s5 = -s5;
                                                         _qa5 = -_qa5;
+                                                        if (_qa5 > IKGEN_PI) {
+                                                            _qa5 = _qa5 - 2.0*IKGEN_PI;
+                                                        }
+                                                        if (_qa5 <= -IKGEN_PI) {
+                                                            _qa5 = _qa5 + 2.0*IKGEN_PI;
+                                                        }
                                                         if (s5*s5 < 1e-14) {
                                                             {
                                                                 static const double _lv11[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1630,6 +1648,12 @@ static int stanford_ik_raw_(const double *_pose, int _check, int _limits, double
                                                     _k4 = -1.0;
                                                     s5 = -s5;
                                                     _qa5 = -_qa5;
+                                                    if (_qa5 > IKGEN_PI) {
+                                                        _qa5 = _qa5 - 2.0*IKGEN_PI;
+                                                    }
+                                                    if (_qa5 <= -IKGEN_PI) {
+                                                        _qa5 = _qa5 + 2.0*IKGEN_PI;
+                                                    }
                                                     if (s5*s5 < 1e-14) {
                                                         {
                                                             static const double _lv13[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -2165,26 +2189,36 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                 _k4 = -1.0;
                                                 s5 = -s5;
                                                 _qa5 = -_qa5;
+                                                {
+                                                    const double _sel24 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                    const double _sv25 = _qa5 - 2.0*IKGEN_PI;
+                                                    _qa5 = _sel24 != 0.0 ? _sv25 : _qa5;
+                                                }
+                                                {
+                                                    const double _sel26 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                    const double _sv27 = _qa5 + 2.0*IKGEN_PI;
+                                                    _qa5 = _sel26 != 0.0 ? _sv27 : _qa5;
+                                                }
                                                 _fbl += (s5*s5 < 1e-14) ? _ok23 : 0.0;
                                                 {
-                                                    const double _ok24 = (_n5 > 0.0) ? _ok23 : 0.0;
-                                                    (void)_ok24;
+                                                    const double _ok28 = (_n5 > 0.0) ? _ok23 : 0.0;
+                                                    (void)_ok28;
                                                     {
-                                                        const double _sel25 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                        const double _sv26 = _qa4 - IKGEN_PI;
-                                                        _qa4 = _sel25 != 0.0 ? _sv26 : _qa4;
-                                                        const double _sv27 = _qa4 + IKGEN_PI;
-                                                        _qa4 = _sel25 != 0.0 ? _qa4 : _sv27;
+                                                        const double _sel29 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                        const double _sv30 = _qa4 - IKGEN_PI;
+                                                        _qa4 = _sel29 != 0.0 ? _sv30 : _qa4;
+                                                        const double _sv31 = _qa4 + IKGEN_PI;
+                                                        _qa4 = _sel29 != 0.0 ? _qa4 : _sv31;
                                                     }
                                                     {
-                                                        const double _ok28 = (_n6 > 0.0) ? _ok24 : 0.0;
-                                                        (void)_ok28;
+                                                        const double _ok32 = (_n6 > 0.0) ? _ok28 : 0.0;
+                                                        (void)_ok32;
                                                         {
-                                                            const double _sel29 = (_qa6 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv30 = _qa6 - IKGEN_PI;
-                                                            _qa6 = _sel29 != 0.0 ? _sv30 : _qa6;
-                                                            const double _sv31 = _qa6 + IKGEN_PI;
-                                                            _qa6 = _sel29 != 0.0 ? _qa6 : _sv31;
+                                                            const double _sel33 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv34 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel33 != 0.0 ? _sv34 : _qa6;
+                                                            const double _sv35 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel33 != 0.0 ? _qa6 : _sv35;
                                                         }
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2192,7 +2226,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(1 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[1 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok28 : 0.0;
+                                                        _ok[1 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok32 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2203,23 +2237,23 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                             {
                                 const int _li2 = 1;
                                 (void)_li2;
-                                const double _ok32 = _mg2;
-                                (void)_ok32;
+                                const double _ok36 = _mg2;
+                                (void)_ok36;
                                 _k2 = -1.0;
                                 c2 = _a2*_e2/_r2;
                                 s2 = _a2*_k2*_q2/_r2;
                                 if (_li2 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                                 _qa2 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                 _m3 = q3*q3*s2*s2 + 0.023716;
-                                _fbl += (_m3 < 1e-15) ? _ok32 : 0.0;
-                                _fbl += (_m3 < 1.0000000000000001e-11) ? _ok32 : 0.0;
+                                _fbl += (_m3 < 1e-15) ? _ok36 : 0.0;
+                                _fbl += (_m3 < 1.0000000000000001e-11) ? _ok36 : 0.0;
                                 _t2 = q3*s2;
                                 _c_3 = -_t2*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
                                 _s_3 = -_t2*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok33 = (_n3 > 0.0) ? _ok32 : 0.0;
-                                    (void)_ok33;
+                                    const double _ok37 = (_n3 > 0.0) ? _ok36 : 0.0;
+                                    (void)_ok37;
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
@@ -2227,53 +2261,53 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok34 = (_d4 >= -_grel*_r4) ? _ok33 : 0.0;
-                                        (void)_ok34;
-                                        _fbl += (_d4 < 1e-06*_r4) ? _ok34 : 0.0;
+                                        const double _ok38 = (_d4 >= -_grel*_r4) ? _ok37 : 0.0;
+                                        (void)_ok38;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok38 : 0.0;
                                         {
-                                            const double _sel35 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel35 != 0.0 ? 0.0 : _q4;
-                                            const double _sv36 = sqrt(_d4);
-                                            _q4 = _sel35 != 0.0 ? _q4 : _sv36;
+                                            const double _sel39 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel39 != 0.0 ? 0.0 : _q4;
+                                            const double _sv40 = sqrt(_d4);
+                                            _q4 = _sel39 != 0.0 ? _q4 : _sv40;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok34;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok38;  /* a double root: one copy */
                                             {
-                                                const double _ok37 = _ok34;
-                                                (void)_ok37;
+                                                const double _ok41 = _ok38;
+                                                (void)_ok41;
                                                 _k4 = 1.0;
                                                 c5 = -_e4;
                                                 s5 = -_k4*_q4;
                                                 _qa5 = ikgen_atan2v_(s5, c5);
-                                                _fbl += (s5*s5 < 1e-14) ? _ok37 : 0.0;
-                                                _fbl += (s5*s5 < 1e-10) ? _ok37 : 0.0;
+                                                _fbl += (s5*s5 < 1e-14) ? _ok41 : 0.0;
+                                                _fbl += (s5*s5 < 1e-10) ? _ok41 : 0.0;
                                                 _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
                                                 _s_5 = c1*r23 - r13*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok38 = (_n5 > 0.0) ? _ok37 : 0.0;
-                                                    (void)_ok38;
+                                                    const double _ok42 = (_n5 > 0.0) ? _ok41 : 0.0;
+                                                    (void)_ok42;
                                                     {
-                                                        const double _sel39 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                        const double _sv40 = -_c_5/_n5;
-                                                        c4 = _sel39 != 0.0 ? _sv40 : c4;
-                                                        const double _sv41 = -_s_5/_n5;
-                                                        s4 = _sel39 != 0.0 ? _sv41 : s4;
-                                                        const double _sv42 = ikgen_atan2v_(s4, c4);
-                                                        _qa4 = _sel39 != 0.0 ? _sv42 : _qa4;
-                                                        const double _sv43 = _c_5/_n5;
-                                                        c4 = _sel39 != 0.0 ? c4 : _sv43;
-                                                        const double _sv44 = _s_5/_n5;
-                                                        s4 = _sel39 != 0.0 ? s4 : _sv44;
-                                                        const double _sv45 = ikgen_atan2v_(s4, c4);
-                                                        _qa4 = _sel39 != 0.0 ? _qa4 : _sv45;
+                                                        const double _sel43 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv44 = -_c_5/_n5;
+                                                        c4 = _sel43 != 0.0 ? _sv44 : c4;
+                                                        const double _sv45 = -_s_5/_n5;
+                                                        s4 = _sel43 != 0.0 ? _sv45 : s4;
+                                                        const double _sv46 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel43 != 0.0 ? _sv46 : _qa4;
+                                                        const double _sv47 = _c_5/_n5;
+                                                        c4 = _sel43 != 0.0 ? c4 : _sv47;
+                                                        const double _sv48 = _s_5/_n5;
+                                                        s4 = _sel43 != 0.0 ? s4 : _sv48;
+                                                        const double _sv49 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel43 != 0.0 ? _qa4 : _sv49;
                                                     }
                                                     _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                     _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok46 = (_n6 > 0.0) ? _ok38 : 0.0;
-                                                        (void)_ok46;
+                                                        const double _ok50 = (_n6 > 0.0) ? _ok42 : 0.0;
+                                                        (void)_ok50;
                                                         c6 = _c_6;
                                                         s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
@@ -2283,36 +2317,46 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(2 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(2 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(2 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[2 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok46 : 0.0;
+                                                        _ok[2 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok50 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
-                                                const double _ok47 = _mg3;
-                                                (void)_ok47;
+                                                const double _ok51 = _mg3;
+                                                (void)_ok51;
                                                 _k4 = -1.0;
                                                 s5 = -s5;
                                                 _qa5 = -_qa5;
-                                                _fbl += (s5*s5 < 1e-14) ? _ok47 : 0.0;
                                                 {
-                                                    const double _ok48 = (_n5 > 0.0) ? _ok47 : 0.0;
-                                                    (void)_ok48;
+                                                    const double _sel52 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                    const double _sv53 = _qa5 - 2.0*IKGEN_PI;
+                                                    _qa5 = _sel52 != 0.0 ? _sv53 : _qa5;
+                                                }
+                                                {
+                                                    const double _sel54 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                    const double _sv55 = _qa5 + 2.0*IKGEN_PI;
+                                                    _qa5 = _sel54 != 0.0 ? _sv55 : _qa5;
+                                                }
+                                                _fbl += (s5*s5 < 1e-14) ? _ok51 : 0.0;
+                                                {
+                                                    const double _ok56 = (_n5 > 0.0) ? _ok51 : 0.0;
+                                                    (void)_ok56;
                                                     {
-                                                        const double _sel49 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                        const double _sv50 = _qa4 - IKGEN_PI;
-                                                        _qa4 = _sel49 != 0.0 ? _sv50 : _qa4;
-                                                        const double _sv51 = _qa4 + IKGEN_PI;
-                                                        _qa4 = _sel49 != 0.0 ? _qa4 : _sv51;
+                                                        const double _sel57 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                        const double _sv58 = _qa4 - IKGEN_PI;
+                                                        _qa4 = _sel57 != 0.0 ? _sv58 : _qa4;
+                                                        const double _sv59 = _qa4 + IKGEN_PI;
+                                                        _qa4 = _sel57 != 0.0 ? _qa4 : _sv59;
                                                     }
                                                     {
-                                                        const double _ok52 = (_n6 > 0.0) ? _ok48 : 0.0;
-                                                        (void)_ok52;
+                                                        const double _ok60 = (_n6 > 0.0) ? _ok56 : 0.0;
+                                                        (void)_ok60;
                                                         {
-                                                            const double _sel53 = (_qa6 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv54 = _qa6 - IKGEN_PI;
-                                                            _qa6 = _sel53 != 0.0 ? _sv54 : _qa6;
-                                                            const double _sv55 = _qa6 + IKGEN_PI;
-                                                            _qa6 = _sel53 != 0.0 ? _qa6 : _sv55;
+                                                            const double _sel61 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv62 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel61 != 0.0 ? _sv62 : _qa6;
+                                                            const double _sv63 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel61 != 0.0 ? _qa6 : _sv63;
                                                         }
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2320,7 +2364,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(3 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[3 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok52 : 0.0;
+                                                        _ok[3 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok60 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2334,48 +2378,48 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                 {
                     const int _li1 = 1;
                     (void)_li1;
-                    const double _ok56 = _mg1;
-                    (void)_ok56;
+                    const double _ok64 = _mg1;
+                    (void)_ok64;
                     _k1 = -1.0;
                     q3 = (0.5)*(-_b1 + _k1*_q1)/_a1;
-                    _fbl += (q3*q3 < 1e-15) ? _ok56 : 0.0;
-                    _fbl += (q3*q3 < 1.0000000000000001e-11) ? _ok56 : 0.0;
+                    _fbl += (q3*q3 < 1e-15) ? _ok64 : 0.0;
+                    _fbl += (q3*q3 < 1.0000000000000001e-11) ? _ok64 : 0.0;
                     _e2 = -pz + (0.263)*r33;
                     _a2 = -q3;
                     _r2 = _a2*_a2;
                     _d2 = -_e2*_e2 + _r2;
                     {
-                        const double _ok57 = (_d2 >= -_grel*_r2) ? _ok56 : 0.0;
-                        (void)_ok57;
-                        _fbl += (_d2 < 1e-06*_r2) ? _ok57 : 0.0;
+                        const double _ok65 = (_d2 >= -_grel*_r2) ? _ok64 : 0.0;
+                        (void)_ok65;
+                        _fbl += (_d2 < 1e-06*_r2) ? _ok65 : 0.0;
                         {
-                            const double _sel58 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                            _q2 = _sel58 != 0.0 ? 0.0 : _q2;
-                            const double _sv59 = sqrt(_d2);
-                            _q2 = _sel58 != 0.0 ? _q2 : _sv59;
+                            const double _sel66 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                            _q2 = _sel66 != 0.0 ? 0.0 : _q2;
+                            const double _sv67 = sqrt(_d2);
+                            _q2 = _sel66 != 0.0 ? _q2 : _sv67;
                         }
                         {
-                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok57;  /* a double root: one copy */
+                            const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok65;  /* a double root: one copy */
                             {
                                 const int _li2 = 0;
                                 (void)_li2;
-                                const double _ok60 = _ok57;
-                                (void)_ok60;
+                                const double _ok68 = _ok65;
+                                (void)_ok68;
                                 _k2 = 1.0;
                                 c2 = _a2*_e2/_r2;
                                 s2 = _a2*_k2*_q2/_r2;
                                 if (_li2 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                                 _qa2 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                 _m3 = q3*q3*s2*s2 + 0.023716;
-                                _fbl += (_m3 < 1e-15) ? _ok60 : 0.0;
-                                _fbl += (_m3 < 1.0000000000000001e-11) ? _ok60 : 0.0;
+                                _fbl += (_m3 < 1e-15) ? _ok68 : 0.0;
+                                _fbl += (_m3 < 1.0000000000000001e-11) ? _ok68 : 0.0;
                                 _t2 = q3*s2;
                                 _c_3 = -_t2*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
                                 _s_3 = -_t2*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok61 = (_n3 > 0.0) ? _ok60 : 0.0;
-                                    (void)_ok61;
+                                    const double _ok69 = (_n3 > 0.0) ? _ok68 : 0.0;
+                                    (void)_ok69;
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
@@ -2383,53 +2427,53 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok62 = (_d4 >= -_grel*_r4) ? _ok61 : 0.0;
-                                        (void)_ok62;
-                                        _fbl += (_d4 < 1e-06*_r4) ? _ok62 : 0.0;
+                                        const double _ok70 = (_d4 >= -_grel*_r4) ? _ok69 : 0.0;
+                                        (void)_ok70;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok70 : 0.0;
                                         {
-                                            const double _sel63 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel63 != 0.0 ? 0.0 : _q4;
-                                            const double _sv64 = sqrt(_d4);
-                                            _q4 = _sel63 != 0.0 ? _q4 : _sv64;
+                                            const double _sel71 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel71 != 0.0 ? 0.0 : _q4;
+                                            const double _sv72 = sqrt(_d4);
+                                            _q4 = _sel71 != 0.0 ? _q4 : _sv72;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok62;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok70;  /* a double root: one copy */
                                             {
-                                                const double _ok65 = _ok62;
-                                                (void)_ok65;
+                                                const double _ok73 = _ok70;
+                                                (void)_ok73;
                                                 _k4 = 1.0;
                                                 c5 = -_e4;
                                                 s5 = -_k4*_q4;
                                                 _qa5 = ikgen_atan2v_(s5, c5);
-                                                _fbl += (s5*s5 < 1e-14) ? _ok65 : 0.0;
-                                                _fbl += (s5*s5 < 1e-10) ? _ok65 : 0.0;
+                                                _fbl += (s5*s5 < 1e-14) ? _ok73 : 0.0;
+                                                _fbl += (s5*s5 < 1e-10) ? _ok73 : 0.0;
                                                 _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
                                                 _s_5 = c1*r23 - r13*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok66 = (_n5 > 0.0) ? _ok65 : 0.0;
-                                                    (void)_ok66;
+                                                    const double _ok74 = (_n5 > 0.0) ? _ok73 : 0.0;
+                                                    (void)_ok74;
                                                     {
-                                                        const double _sel67 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                        const double _sv68 = -_c_5/_n5;
-                                                        c4 = _sel67 != 0.0 ? _sv68 : c4;
-                                                        const double _sv69 = -_s_5/_n5;
-                                                        s4 = _sel67 != 0.0 ? _sv69 : s4;
-                                                        const double _sv70 = ikgen_atan2v_(s4, c4);
-                                                        _qa4 = _sel67 != 0.0 ? _sv70 : _qa4;
-                                                        const double _sv71 = _c_5/_n5;
-                                                        c4 = _sel67 != 0.0 ? c4 : _sv71;
-                                                        const double _sv72 = _s_5/_n5;
-                                                        s4 = _sel67 != 0.0 ? s4 : _sv72;
-                                                        const double _sv73 = ikgen_atan2v_(s4, c4);
-                                                        _qa4 = _sel67 != 0.0 ? _qa4 : _sv73;
+                                                        const double _sel75 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv76 = -_c_5/_n5;
+                                                        c4 = _sel75 != 0.0 ? _sv76 : c4;
+                                                        const double _sv77 = -_s_5/_n5;
+                                                        s4 = _sel75 != 0.0 ? _sv77 : s4;
+                                                        const double _sv78 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel75 != 0.0 ? _sv78 : _qa4;
+                                                        const double _sv79 = _c_5/_n5;
+                                                        c4 = _sel75 != 0.0 ? c4 : _sv79;
+                                                        const double _sv80 = _s_5/_n5;
+                                                        s4 = _sel75 != 0.0 ? s4 : _sv80;
+                                                        const double _sv81 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel75 != 0.0 ? _qa4 : _sv81;
                                                     }
                                                     _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                     _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok74 = (_n6 > 0.0) ? _ok66 : 0.0;
-                                                        (void)_ok74;
+                                                        const double _ok82 = (_n6 > 0.0) ? _ok74 : 0.0;
+                                                        (void)_ok82;
                                                         c6 = _c_6;
                                                         s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
@@ -2439,36 +2483,46 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(4 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(4 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(4 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[4 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok74 : 0.0;
+                                                        _ok[4 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok82 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
-                                                const double _ok75 = _mg3;
-                                                (void)_ok75;
+                                                const double _ok83 = _mg3;
+                                                (void)_ok83;
                                                 _k4 = -1.0;
                                                 s5 = -s5;
                                                 _qa5 = -_qa5;
-                                                _fbl += (s5*s5 < 1e-14) ? _ok75 : 0.0;
                                                 {
-                                                    const double _ok76 = (_n5 > 0.0) ? _ok75 : 0.0;
-                                                    (void)_ok76;
+                                                    const double _sel84 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                    const double _sv85 = _qa5 - 2.0*IKGEN_PI;
+                                                    _qa5 = _sel84 != 0.0 ? _sv85 : _qa5;
+                                                }
+                                                {
+                                                    const double _sel86 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                    const double _sv87 = _qa5 + 2.0*IKGEN_PI;
+                                                    _qa5 = _sel86 != 0.0 ? _sv87 : _qa5;
+                                                }
+                                                _fbl += (s5*s5 < 1e-14) ? _ok83 : 0.0;
+                                                {
+                                                    const double _ok88 = (_n5 > 0.0) ? _ok83 : 0.0;
+                                                    (void)_ok88;
                                                     {
-                                                        const double _sel77 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                        const double _sv78 = _qa4 - IKGEN_PI;
-                                                        _qa4 = _sel77 != 0.0 ? _sv78 : _qa4;
-                                                        const double _sv79 = _qa4 + IKGEN_PI;
-                                                        _qa4 = _sel77 != 0.0 ? _qa4 : _sv79;
+                                                        const double _sel89 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                        const double _sv90 = _qa4 - IKGEN_PI;
+                                                        _qa4 = _sel89 != 0.0 ? _sv90 : _qa4;
+                                                        const double _sv91 = _qa4 + IKGEN_PI;
+                                                        _qa4 = _sel89 != 0.0 ? _qa4 : _sv91;
                                                     }
                                                     {
-                                                        const double _ok80 = (_n6 > 0.0) ? _ok76 : 0.0;
-                                                        (void)_ok80;
+                                                        const double _ok92 = (_n6 > 0.0) ? _ok88 : 0.0;
+                                                        (void)_ok92;
                                                         {
-                                                            const double _sel81 = (_qa6 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv82 = _qa6 - IKGEN_PI;
-                                                            _qa6 = _sel81 != 0.0 ? _sv82 : _qa6;
-                                                            const double _sv83 = _qa6 + IKGEN_PI;
-                                                            _qa6 = _sel81 != 0.0 ? _qa6 : _sv83;
+                                                            const double _sel93 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv94 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel93 != 0.0 ? _sv94 : _qa6;
+                                                            const double _sv95 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel93 != 0.0 ? _qa6 : _sv95;
                                                         }
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2476,7 +2530,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(5 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[5 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok80 : 0.0;
+                                                        _ok[5 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok92 : 0.0;
                                                     }
                                                 }
                                             }
@@ -2487,23 +2541,23 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                             {
                                 const int _li2 = 1;
                                 (void)_li2;
-                                const double _ok84 = _mg2;
-                                (void)_ok84;
+                                const double _ok96 = _mg2;
+                                (void)_ok96;
                                 _k2 = -1.0;
                                 c2 = _a2*_e2/_r2;
                                 s2 = _a2*_k2*_q2/_r2;
                                 if (_li2 == 0) _qh1 = ikgen_atan2v_(s2, c2);
                                 _qa2 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s2 negated */
                                 _m3 = q3*q3*s2*s2 + 0.023716;
-                                _fbl += (_m3 < 1e-15) ? _ok84 : 0.0;
-                                _fbl += (_m3 < 1.0000000000000001e-11) ? _ok84 : 0.0;
+                                _fbl += (_m3 < 1e-15) ? _ok96 : 0.0;
+                                _fbl += (_m3 < 1.0000000000000001e-11) ? _ok96 : 0.0;
                                 _t2 = q3*s2;
                                 _c_3 = -_t2*(-px + (0.263)*r13) + (0.154)*py - 0.040502*r23;
                                 _s_3 = -_t2*(-py + (0.263)*r23) - 0.154*px + (0.040502)*r13;
                                 _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                 {
-                                    const double _ok85 = (_n3 > 0.0) ? _ok84 : 0.0;
-                                    (void)_ok85;
+                                    const double _ok97 = (_n3 > 0.0) ? _ok96 : 0.0;
+                                    (void)_ok97;
                                     c1 = _c_3/_n3;
                                     s1 = _s_3/_n3;
                                     _qa1 = ikgen_atan2v_(s1, c1);
@@ -2511,53 +2565,53 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                     _r4 = 1.0;
                                     _d4 = -_e4*_e4 + _r4;
                                     {
-                                        const double _ok86 = (_d4 >= -_grel*_r4) ? _ok85 : 0.0;
-                                        (void)_ok86;
-                                        _fbl += (_d4 < 1e-06*_r4) ? _ok86 : 0.0;
+                                        const double _ok98 = (_d4 >= -_grel*_r4) ? _ok97 : 0.0;
+                                        (void)_ok98;
+                                        _fbl += (_d4 < 1e-06*_r4) ? _ok98 : 0.0;
                                         {
-                                            const double _sel87 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
-                                            _q4 = _sel87 != 0.0 ? 0.0 : _q4;
-                                            const double _sv88 = sqrt(_d4);
-                                            _q4 = _sel87 != 0.0 ? _q4 : _sv88;
+                                            const double _sel99 = (_d4 <= 1e-14*_r4) ? 1.0 : 0.0;
+                                            _q4 = _sel99 != 0.0 ? 0.0 : _q4;
+                                            const double _sv100 = sqrt(_d4);
+                                            _q4 = _sel99 != 0.0 ? _q4 : _sv100;
                                         }
                                         {
-                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok86;  /* a double root: one copy */
+                                            const double _mg3 = (_q4 == 0.0) ? 0.0 : _ok98;  /* a double root: one copy */
                                             {
-                                                const double _ok89 = _ok86;
-                                                (void)_ok89;
+                                                const double _ok101 = _ok98;
+                                                (void)_ok101;
                                                 _k4 = 1.0;
                                                 c5 = -_e4;
                                                 s5 = -_k4*_q4;
                                                 _qa5 = ikgen_atan2v_(s5, c5);
-                                                _fbl += (s5*s5 < 1e-14) ? _ok89 : 0.0;
-                                                _fbl += (s5*s5 < 1e-10) ? _ok89 : 0.0;
+                                                _fbl += (s5*s5 < 1e-14) ? _ok101 : 0.0;
+                                                _fbl += (s5*s5 < 1e-10) ? _ok101 : 0.0;
                                                 _c_5 = c2*(c1*r13 + r23*s1) - r33*s2;
                                                 _s_5 = c1*r23 - r13*s1;
                                                 _n5 = sqrt(_c_5*_c_5 + _s_5*_s_5);
                                                 {
-                                                    const double _ok90 = (_n5 > 0.0) ? _ok89 : 0.0;
-                                                    (void)_ok90;
+                                                    const double _ok102 = (_n5 > 0.0) ? _ok101 : 0.0;
+                                                    (void)_ok102;
                                                     {
-                                                        const double _sel91 = (s5 < 0.0) ? 1.0 : 0.0;
-                                                        const double _sv92 = -_c_5/_n5;
-                                                        c4 = _sel91 != 0.0 ? _sv92 : c4;
-                                                        const double _sv93 = -_s_5/_n5;
-                                                        s4 = _sel91 != 0.0 ? _sv93 : s4;
-                                                        const double _sv94 = ikgen_atan2v_(s4, c4);
-                                                        _qa4 = _sel91 != 0.0 ? _sv94 : _qa4;
-                                                        const double _sv95 = _c_5/_n5;
-                                                        c4 = _sel91 != 0.0 ? c4 : _sv95;
-                                                        const double _sv96 = _s_5/_n5;
-                                                        s4 = _sel91 != 0.0 ? s4 : _sv96;
-                                                        const double _sv97 = ikgen_atan2v_(s4, c4);
-                                                        _qa4 = _sel91 != 0.0 ? _qa4 : _sv97;
+                                                        const double _sel103 = (s5 < 0.0) ? 1.0 : 0.0;
+                                                        const double _sv104 = -_c_5/_n5;
+                                                        c4 = _sel103 != 0.0 ? _sv104 : c4;
+                                                        const double _sv105 = -_s_5/_n5;
+                                                        s4 = _sel103 != 0.0 ? _sv105 : s4;
+                                                        const double _sv106 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel103 != 0.0 ? _sv106 : _qa4;
+                                                        const double _sv107 = _c_5/_n5;
+                                                        c4 = _sel103 != 0.0 ? c4 : _sv107;
+                                                        const double _sv108 = _s_5/_n5;
+                                                        s4 = _sel103 != 0.0 ? s4 : _sv108;
+                                                        const double _sv109 = ikgen_atan2v_(s4, c4);
+                                                        _qa4 = _sel103 != 0.0 ? _qa4 : _sv109;
                                                     }
                                                     _c_6 = c4*(c1*r22 - r12*s1) + s4*(c2*(-c1*r12 - r22*s1) + r32*s2);
                                                     _s_6 = c4*(c1*r21 - r11*s1) + s4*(c2*(-c1*r11 - r21*s1) + r31*s2);
                                                     _n6 = _c_6*_c_6 + _s_6*_s_6;
                                                     {
-                                                        const double _ok98 = (_n6 > 0.0) ? _ok90 : 0.0;
-                                                        (void)_ok98;
+                                                        const double _ok110 = (_n6 > 0.0) ? _ok102 : 0.0;
+                                                        (void)_ok110;
                                                         c6 = _c_6;
                                                         s6 = _s_6;
                                                         _qa6 = ikgen_atan2v_(s6, c6);
@@ -2567,36 +2621,46 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(6 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(6 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(6 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[6 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok98 : 0.0;
+                                                        _ok[6 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok110 : 0.0;
                                                     }
                                                 }
                                             }
                                             {
-                                                const double _ok99 = _mg3;
-                                                (void)_ok99;
+                                                const double _ok111 = _mg3;
+                                                (void)_ok111;
                                                 _k4 = -1.0;
                                                 s5 = -s5;
                                                 _qa5 = -_qa5;
-                                                _fbl += (s5*s5 < 1e-14) ? _ok99 : 0.0;
                                                 {
-                                                    const double _ok100 = (_n5 > 0.0) ? _ok99 : 0.0;
-                                                    (void)_ok100;
+                                                    const double _sel112 = (_qa5 > IKGEN_PI) ? 1.0 : 0.0;
+                                                    const double _sv113 = _qa5 - 2.0*IKGEN_PI;
+                                                    _qa5 = _sel112 != 0.0 ? _sv113 : _qa5;
+                                                }
+                                                {
+                                                    const double _sel114 = (_qa5 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                    const double _sv115 = _qa5 + 2.0*IKGEN_PI;
+                                                    _qa5 = _sel114 != 0.0 ? _sv115 : _qa5;
+                                                }
+                                                _fbl += (s5*s5 < 1e-14) ? _ok111 : 0.0;
+                                                {
+                                                    const double _ok116 = (_n5 > 0.0) ? _ok111 : 0.0;
+                                                    (void)_ok116;
                                                     {
-                                                        const double _sel101 = (_qa4 > 0.0) ? 1.0 : 0.0;
-                                                        const double _sv102 = _qa4 - IKGEN_PI;
-                                                        _qa4 = _sel101 != 0.0 ? _sv102 : _qa4;
-                                                        const double _sv103 = _qa4 + IKGEN_PI;
-                                                        _qa4 = _sel101 != 0.0 ? _qa4 : _sv103;
+                                                        const double _sel117 = (_qa4 > 0.0) ? 1.0 : 0.0;
+                                                        const double _sv118 = _qa4 - IKGEN_PI;
+                                                        _qa4 = _sel117 != 0.0 ? _sv118 : _qa4;
+                                                        const double _sv119 = _qa4 + IKGEN_PI;
+                                                        _qa4 = _sel117 != 0.0 ? _qa4 : _sv119;
                                                     }
                                                     {
-                                                        const double _ok104 = (_n6 > 0.0) ? _ok100 : 0.0;
-                                                        (void)_ok104;
+                                                        const double _ok120 = (_n6 > 0.0) ? _ok116 : 0.0;
+                                                        (void)_ok120;
                                                         {
-                                                            const double _sel105 = (_qa6 > 0.0) ? 1.0 : 0.0;
-                                                            const double _sv106 = _qa6 - IKGEN_PI;
-                                                            _qa6 = _sel105 != 0.0 ? _sv106 : _qa6;
-                                                            const double _sv107 = _qa6 + IKGEN_PI;
-                                                            _qa6 = _sel105 != 0.0 ? _qa6 : _sv107;
+                                                            const double _sel121 = (_qa6 > 0.0) ? 1.0 : 0.0;
+                                                            const double _sv122 = _qa6 - IKGEN_PI;
+                                                            _qa6 = _sel121 != 0.0 ? _sv122 : _qa6;
+                                                            const double _sv123 = _qa6 + IKGEN_PI;
+                                                            _qa6 = _sel121 != 0.0 ? _qa6 : _sv123;
                                                         }
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 0) * STANFORD_IK_SIMD_LANES_ + _l] = _qa1;
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 1) * STANFORD_IK_SIMD_LANES_ + _l] = _qa2;
@@ -2604,7 +2668,7 @@ static void stanford_ik_simd_kernel_(const double *_tg, double *_out, double *_o
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 3) * STANFORD_IK_SIMD_LANES_ + _l] = _qa4;
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 4) * STANFORD_IK_SIMD_LANES_ + _l] = _qa5;
                                                         _out[(7 * STANFORD_IK_N_JOINTS + 5) * STANFORD_IK_SIMD_LANES_ + _l] = _qa6;
-                                                        _ok[7 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok104 : 0.0;
+                                                        _ok[7 * STANFORD_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (q3 - q3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok120 : 0.0;
                                                     }
                                                 }
                                             }

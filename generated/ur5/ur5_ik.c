@@ -1188,6 +1188,12 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                             _k10 = -1.0;
                                                             s3 = -s3;
                                                             _qa3 = -_qa3;
+                                                            if (_qa3 > IKGEN_PI) {
+                                                                _qa3 = _qa3 - 2.0*IKGEN_PI;
+                                                            }
+                                                            if (_qa3 <= -IKGEN_PI) {
+                                                                _qa3 = _qa3 + 2.0*IKGEN_PI;
+                                                            }
                                                             if (-_m11 < 1e-14) {
                                                                 {
                                                                     static const double _lv5[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1362,6 +1368,12 @@ static int ur5_ik_raw_(const double *_pose, int _check, int _limits, double _gre
                                                         _k5 = -1.0;
                                                         s3 = -s3;
                                                         _qa3 = -_qa3;
+                                                        if (_qa3 > IKGEN_PI) {
+                                                            _qa3 = _qa3 - 2.0*IKGEN_PI;
+                                                        }
+                                                        if (_qa3 <= -IKGEN_PI) {
+                                                            _qa3 = _qa3 + 2.0*IKGEN_PI;
+                                                        }
                                                         if (-_m6 < 1e-14) {
                                                             {
                                                                 static const double _lv7[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1906,14 +1918,24 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _k5 = -1.0;
                                                         s3 = -s3;
                                                         _qa3 = -_qa3;
+                                                        {
+                                                            const double _sel23 = (_qa3 > IKGEN_PI) ? 1.0 : 0.0;
+                                                            const double _sv24 = _qa3 - 2.0*IKGEN_PI;
+                                                            _qa3 = _sel23 != 0.0 ? _sv24 : _qa3;
+                                                        }
+                                                        {
+                                                            const double _sel25 = (_qa3 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                            const double _sv26 = _qa3 + 2.0*IKGEN_PI;
+                                                            _qa3 = _sel25 != 0.0 ? _sv26 : _qa3;
+                                                        }
                                                         _fbl += (-_m6 < 1e-14) ? _ok22 : 0.0;
                                                         _t6 = -_t6;
                                                         _c_6 = _t5*_t6 + _t7*_t8;
                                                         _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok23 = (_n6 > 0.0) ? _ok22 : 0.0;
-                                                            (void)_ok23;
+                                                            const double _ok27 = (_n6 > 0.0) ? _ok22 : 0.0;
+                                                            (void)_ok27;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
@@ -1928,7 +1950,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(1 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(1 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(1 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[1 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok23 : 0.0;
+                                                            _ok[1 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok27 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -1939,38 +1961,38 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok24 = _mg2;
-                                    (void)_ok24;
+                                    const double _ok28 = _mg2;
+                                    (void)_ok28;
                                     _k2 = -1.0;
                                     c5 = -_e2;
                                     s5 = -_k2*_q2;
                                     if (_li2 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                    _fbl += (s5*s5 < 1e-14) ? _ok24 : 0.0;
-                                    _fbl += (s5*s5 < 1e-10) ? _ok24 : 0.0;
+                                    _fbl += (s5*s5 < 1e-14) ? _ok28 : 0.0;
+                                    _fbl += (s5*s5 < 1e-10) ? _ok28 : 0.0;
                                     _c_3 = -c1*r13 - r23*s1;
                                     _s_3 = -r33;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok25 = (_n3 > 0.0) ? _ok24 : 0.0;
-                                        (void)_ok25;
+                                        const double _ok29 = (_n3 > 0.0) ? _ok28 : 0.0;
+                                        (void)_ok29;
                                         {
-                                            const double _sel26 = (s5 < 0.0) ? 1.0 : 0.0;
-                                            const double _sv27 = -_c_3/_n3;
-                                            c234 = _sel26 != 0.0 ? _sv27 : c234;
-                                            const double _sv28 = -_s_3/_n3;
-                                            s234 = _sel26 != 0.0 ? _sv28 : s234;
-                                            const double _sv29 = _c_3/_n3;
-                                            c234 = _sel26 != 0.0 ? c234 : _sv29;
-                                            const double _sv30 = _s_3/_n3;
-                                            s234 = _sel26 != 0.0 ? s234 : _sv30;
+                                            const double _sel30 = (s5 < 0.0) ? 1.0 : 0.0;
+                                            const double _sv31 = -_c_3/_n3;
+                                            c234 = _sel30 != 0.0 ? _sv31 : c234;
+                                            const double _sv32 = -_s_3/_n3;
+                                            s234 = _sel30 != 0.0 ? _sv32 : s234;
+                                            const double _sv33 = _c_3/_n3;
+                                            c234 = _sel30 != 0.0 ? c234 : _sv33;
+                                            const double _sv34 = _s_3/_n3;
+                                            s234 = _sel30 != 0.0 ? s234 : _sv34;
                                         }
                                         _c_4 = c234*r32 + s234*(-c1*r12 - r22*s1);
                                         _s_4 = c234*r31 + s234*(-c1*r11 - r21*s1);
                                         _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
                                         {
-                                            const double _ok31 = (_n4 > 0.0) ? _ok25 : 0.0;
-                                            (void)_ok31;
+                                            const double _ok35 = (_n4 > 0.0) ? _ok29 : 0.0;
+                                            (void)_ok35;
                                             c6 = _c_4/_n4;
                                             s6 = _s_4/_n4;
                                             _qa6 = ikgen_atan2v_(s6, c6);
@@ -1981,27 +2003,27 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                             _r5 = 0.11116389515625;
                                             _d5 = -_e5*_e5 + _r5;
                                             {
-                                                const double _ok32 = (_d5 >= -_grel*_r5) ? _ok31 : 0.0;
-                                                (void)_ok32;
-                                                _fbl += (_d5 < 1e-06*_r5) ? _ok32 : 0.0;
+                                                const double _ok36 = (_d5 >= -_grel*_r5) ? _ok35 : 0.0;
+                                                (void)_ok36;
+                                                _fbl += (_d5 < 1e-06*_r5) ? _ok36 : 0.0;
                                                 {
-                                                    const double _sel33 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
-                                                    _q5 = _sel33 != 0.0 ? 0.0 : _q5;
-                                                    const double _sv34 = sqrt(_d5);
-                                                    _q5 = _sel33 != 0.0 ? _q5 : _sv34;
+                                                    const double _sel37 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
+                                                    _q5 = _sel37 != 0.0 ? 0.0 : _q5;
+                                                    const double _sv38 = sqrt(_d5);
+                                                    _q5 = _sel37 != 0.0 ? _q5 : _sv38;
                                                 }
                                                 {
-                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok32;  /* a double root: one copy */
+                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok36;  /* a double root: one copy */
                                                     {
-                                                        const double _ok35 = _ok32;
-                                                        (void)_ok35;
+                                                        const double _ok39 = _ok36;
+                                                        (void)_ok39;
                                                         _k5 = 1.0;
                                                         c3 = (2.99928766917857)*_e5;
                                                         s3 = (2.99928766917857)*_k5*_q5;
                                                         _qa3 = ikgen_atan2v_(s3, c3);
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok35 : 0.0;
-                                                        _fbl += (-_m6 < 1e-10) ? _ok35 : 0.0;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok39 : 0.0;
+                                                        _fbl += (-_m6 < 1e-10) ? _ok39 : 0.0;
                                                         _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                         _t6 = (0.39225)*s3;
                                                         _t7 = (0.39225)*c3 + 0.425;
@@ -2010,8 +2032,8 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok36 = (_n6 > 0.0) ? _ok35 : 0.0;
-                                                            (void)_ok36;
+                                                            const double _ok40 = (_n6 > 0.0) ? _ok39 : 0.0;
+                                                            (void)_ok40;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
@@ -2026,23 +2048,33 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(2 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(2 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(2 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[2 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok36 : 0.0;
+                                                            _ok[2 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok40 : 0.0;
                                                         }
                                                     }
                                                     {
-                                                        const double _ok37 = _mg3;
-                                                        (void)_ok37;
+                                                        const double _ok41 = _mg3;
+                                                        (void)_ok41;
                                                         _k5 = -1.0;
                                                         s3 = -s3;
                                                         _qa3 = -_qa3;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok37 : 0.0;
+                                                        {
+                                                            const double _sel42 = (_qa3 > IKGEN_PI) ? 1.0 : 0.0;
+                                                            const double _sv43 = _qa3 - 2.0*IKGEN_PI;
+                                                            _qa3 = _sel42 != 0.0 ? _sv43 : _qa3;
+                                                        }
+                                                        {
+                                                            const double _sel44 = (_qa3 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                            const double _sv45 = _qa3 + 2.0*IKGEN_PI;
+                                                            _qa3 = _sel44 != 0.0 ? _sv45 : _qa3;
+                                                        }
+                                                        _fbl += (-_m6 < 1e-14) ? _ok41 : 0.0;
                                                         _t6 = -_t6;
                                                         _c_6 = _t5*_t6 + _t7*_t8;
                                                         _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok38 = (_n6 > 0.0) ? _ok37 : 0.0;
-                                                            (void)_ok38;
+                                                            const double _ok46 = (_n6 > 0.0) ? _ok41 : 0.0;
+                                                            (void)_ok46;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
@@ -2057,7 +2089,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(3 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(3 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(3 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[3 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok38 : 0.0;
+                                                            _ok[3 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok46 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2071,8 +2103,8 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                     {
                         const int _li1 = 1;
                         (void)_li1;
-                        const double _ok39 = _mg1;
-                        (void)_ok39;
+                        const double _ok47 = _mg1;
+                        (void)_ok47;
                         _k1 = -1.0;
                         c1 = (_a1*_e1 - _b1*_k1*_q1)/_r1;
                         s1 = (_a1*_k1*_q1 + _b1*_e1)/_r1;
@@ -2081,52 +2113,52 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                         _r2 = 1.0;
                         _d2 = -_e2*_e2 + _r2;
                         {
-                            const double _ok40 = (_d2 >= -_grel*_r2) ? _ok39 : 0.0;
-                            (void)_ok40;
-                            _fbl += (_d2 < 1e-06*_r2) ? _ok40 : 0.0;
+                            const double _ok48 = (_d2 >= -_grel*_r2) ? _ok47 : 0.0;
+                            (void)_ok48;
+                            _fbl += (_d2 < 1e-06*_r2) ? _ok48 : 0.0;
                             {
-                                const double _sel41 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
-                                _q2 = _sel41 != 0.0 ? 0.0 : _q2;
-                                const double _sv42 = sqrt(_d2);
-                                _q2 = _sel41 != 0.0 ? _q2 : _sv42;
+                                const double _sel49 = (_d2 <= 1e-14*_r2) ? 1.0 : 0.0;
+                                _q2 = _sel49 != 0.0 ? 0.0 : _q2;
+                                const double _sv50 = sqrt(_d2);
+                                _q2 = _sel49 != 0.0 ? _q2 : _sv50;
                             }
                             {
-                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok40;  /* a double root: one copy */
+                                const double _mg2 = (_q2 == 0.0) ? 0.0 : _ok48;  /* a double root: one copy */
                                 {
                                     const int _li2 = 0;
                                     (void)_li2;
-                                    const double _ok43 = _ok40;
-                                    (void)_ok43;
+                                    const double _ok51 = _ok48;
+                                    (void)_ok51;
                                     _k2 = 1.0;
                                     c5 = -_e2;
                                     s5 = -_k2*_q2;
                                     if (_li2 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                    _fbl += (s5*s5 < 1e-14) ? _ok43 : 0.0;
-                                    _fbl += (s5*s5 < 1e-10) ? _ok43 : 0.0;
+                                    _fbl += (s5*s5 < 1e-14) ? _ok51 : 0.0;
+                                    _fbl += (s5*s5 < 1e-10) ? _ok51 : 0.0;
                                     _c_3 = -c1*r13 - r23*s1;
                                     _s_3 = -r33;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok44 = (_n3 > 0.0) ? _ok43 : 0.0;
-                                        (void)_ok44;
+                                        const double _ok52 = (_n3 > 0.0) ? _ok51 : 0.0;
+                                        (void)_ok52;
                                         {
-                                            const double _sel45 = (s5 < 0.0) ? 1.0 : 0.0;
-                                            const double _sv46 = -_c_3/_n3;
-                                            c234 = _sel45 != 0.0 ? _sv46 : c234;
-                                            const double _sv47 = -_s_3/_n3;
-                                            s234 = _sel45 != 0.0 ? _sv47 : s234;
-                                            const double _sv48 = _c_3/_n3;
-                                            c234 = _sel45 != 0.0 ? c234 : _sv48;
-                                            const double _sv49 = _s_3/_n3;
-                                            s234 = _sel45 != 0.0 ? s234 : _sv49;
+                                            const double _sel53 = (s5 < 0.0) ? 1.0 : 0.0;
+                                            const double _sv54 = -_c_3/_n3;
+                                            c234 = _sel53 != 0.0 ? _sv54 : c234;
+                                            const double _sv55 = -_s_3/_n3;
+                                            s234 = _sel53 != 0.0 ? _sv55 : s234;
+                                            const double _sv56 = _c_3/_n3;
+                                            c234 = _sel53 != 0.0 ? c234 : _sv56;
+                                            const double _sv57 = _s_3/_n3;
+                                            s234 = _sel53 != 0.0 ? s234 : _sv57;
                                         }
                                         _c_4 = c234*r32 + s234*(-c1*r12 - r22*s1);
                                         _s_4 = c234*r31 + s234*(-c1*r11 - r21*s1);
                                         _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
                                         {
-                                            const double _ok50 = (_n4 > 0.0) ? _ok44 : 0.0;
-                                            (void)_ok50;
+                                            const double _ok58 = (_n4 > 0.0) ? _ok52 : 0.0;
+                                            (void)_ok58;
                                             c6 = _c_4/_n4;
                                             s6 = _s_4/_n4;
                                             _qa6 = ikgen_atan2v_(s6, c6);
@@ -2137,27 +2169,27 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                             _r5 = 0.11116389515625;
                                             _d5 = -_e5*_e5 + _r5;
                                             {
-                                                const double _ok51 = (_d5 >= -_grel*_r5) ? _ok50 : 0.0;
-                                                (void)_ok51;
-                                                _fbl += (_d5 < 1e-06*_r5) ? _ok51 : 0.0;
+                                                const double _ok59 = (_d5 >= -_grel*_r5) ? _ok58 : 0.0;
+                                                (void)_ok59;
+                                                _fbl += (_d5 < 1e-06*_r5) ? _ok59 : 0.0;
                                                 {
-                                                    const double _sel52 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
-                                                    _q5 = _sel52 != 0.0 ? 0.0 : _q5;
-                                                    const double _sv53 = sqrt(_d5);
-                                                    _q5 = _sel52 != 0.0 ? _q5 : _sv53;
+                                                    const double _sel60 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
+                                                    _q5 = _sel60 != 0.0 ? 0.0 : _q5;
+                                                    const double _sv61 = sqrt(_d5);
+                                                    _q5 = _sel60 != 0.0 ? _q5 : _sv61;
                                                 }
                                                 {
-                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok51;  /* a double root: one copy */
+                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok59;  /* a double root: one copy */
                                                     {
-                                                        const double _ok54 = _ok51;
-                                                        (void)_ok54;
+                                                        const double _ok62 = _ok59;
+                                                        (void)_ok62;
                                                         _k5 = 1.0;
                                                         c3 = (2.99928766917857)*_e5;
                                                         s3 = (2.99928766917857)*_k5*_q5;
                                                         _qa3 = ikgen_atan2v_(s3, c3);
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok54 : 0.0;
-                                                        _fbl += (-_m6 < 1e-10) ? _ok54 : 0.0;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok62 : 0.0;
+                                                        _fbl += (-_m6 < 1e-10) ? _ok62 : 0.0;
                                                         _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                         _t6 = (0.39225)*s3;
                                                         _t7 = (0.39225)*c3 + 0.425;
@@ -2166,8 +2198,8 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok55 = (_n6 > 0.0) ? _ok54 : 0.0;
-                                                            (void)_ok55;
+                                                            const double _ok63 = (_n6 > 0.0) ? _ok62 : 0.0;
+                                                            (void)_ok63;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
@@ -2182,23 +2214,33 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(4 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(4 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(4 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[4 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok55 : 0.0;
+                                                            _ok[4 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok63 : 0.0;
                                                         }
                                                     }
                                                     {
-                                                        const double _ok56 = _mg3;
-                                                        (void)_ok56;
+                                                        const double _ok64 = _mg3;
+                                                        (void)_ok64;
                                                         _k5 = -1.0;
                                                         s3 = -s3;
                                                         _qa3 = -_qa3;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok56 : 0.0;
+                                                        {
+                                                            const double _sel65 = (_qa3 > IKGEN_PI) ? 1.0 : 0.0;
+                                                            const double _sv66 = _qa3 - 2.0*IKGEN_PI;
+                                                            _qa3 = _sel65 != 0.0 ? _sv66 : _qa3;
+                                                        }
+                                                        {
+                                                            const double _sel67 = (_qa3 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                            const double _sv68 = _qa3 + 2.0*IKGEN_PI;
+                                                            _qa3 = _sel67 != 0.0 ? _sv68 : _qa3;
+                                                        }
+                                                        _fbl += (-_m6 < 1e-14) ? _ok64 : 0.0;
                                                         _t6 = -_t6;
                                                         _c_6 = _t5*_t6 + _t7*_t8;
                                                         _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok57 = (_n6 > 0.0) ? _ok56 : 0.0;
-                                                            (void)_ok57;
+                                                            const double _ok69 = (_n6 > 0.0) ? _ok64 : 0.0;
+                                                            (void)_ok69;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
@@ -2213,7 +2255,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(5 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(5 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(5 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[5 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok57 : 0.0;
+                                                            _ok[5 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok69 : 0.0;
                                                         }
                                                     }
                                                 }
@@ -2224,38 +2266,38 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                 {
                                     const int _li2 = 1;
                                     (void)_li2;
-                                    const double _ok58 = _mg2;
-                                    (void)_ok58;
+                                    const double _ok70 = _mg2;
+                                    (void)_ok70;
                                     _k2 = -1.0;
                                     c5 = -_e2;
                                     s5 = -_k2*_q2;
                                     if (_li2 == 0) _qh1 = ikgen_atan2v_(s5, c5);
                                     _qa5 = _li2 == 0 ? _qh1 : -_qh1;  /* the other root: s5 negated */
-                                    _fbl += (s5*s5 < 1e-14) ? _ok58 : 0.0;
-                                    _fbl += (s5*s5 < 1e-10) ? _ok58 : 0.0;
+                                    _fbl += (s5*s5 < 1e-14) ? _ok70 : 0.0;
+                                    _fbl += (s5*s5 < 1e-10) ? _ok70 : 0.0;
                                     _c_3 = -c1*r13 - r23*s1;
                                     _s_3 = -r33;
                                     _n3 = sqrt(_c_3*_c_3 + _s_3*_s_3);
                                     {
-                                        const double _ok59 = (_n3 > 0.0) ? _ok58 : 0.0;
-                                        (void)_ok59;
+                                        const double _ok71 = (_n3 > 0.0) ? _ok70 : 0.0;
+                                        (void)_ok71;
                                         {
-                                            const double _sel60 = (s5 < 0.0) ? 1.0 : 0.0;
-                                            const double _sv61 = -_c_3/_n3;
-                                            c234 = _sel60 != 0.0 ? _sv61 : c234;
-                                            const double _sv62 = -_s_3/_n3;
-                                            s234 = _sel60 != 0.0 ? _sv62 : s234;
-                                            const double _sv63 = _c_3/_n3;
-                                            c234 = _sel60 != 0.0 ? c234 : _sv63;
-                                            const double _sv64 = _s_3/_n3;
-                                            s234 = _sel60 != 0.0 ? s234 : _sv64;
+                                            const double _sel72 = (s5 < 0.0) ? 1.0 : 0.0;
+                                            const double _sv73 = -_c_3/_n3;
+                                            c234 = _sel72 != 0.0 ? _sv73 : c234;
+                                            const double _sv74 = -_s_3/_n3;
+                                            s234 = _sel72 != 0.0 ? _sv74 : s234;
+                                            const double _sv75 = _c_3/_n3;
+                                            c234 = _sel72 != 0.0 ? c234 : _sv75;
+                                            const double _sv76 = _s_3/_n3;
+                                            s234 = _sel72 != 0.0 ? s234 : _sv76;
                                         }
                                         _c_4 = c234*r32 + s234*(-c1*r12 - r22*s1);
                                         _s_4 = c234*r31 + s234*(-c1*r11 - r21*s1);
                                         _n4 = sqrt(_c_4*_c_4 + _s_4*_s_4);
                                         {
-                                            const double _ok65 = (_n4 > 0.0) ? _ok59 : 0.0;
-                                            (void)_ok65;
+                                            const double _ok77 = (_n4 > 0.0) ? _ok71 : 0.0;
+                                            (void)_ok77;
                                             c6 = _c_4/_n4;
                                             s6 = _s_4/_n4;
                                             _qa6 = ikgen_atan2v_(s6, c6);
@@ -2266,27 +2308,27 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                             _r5 = 0.11116389515625;
                                             _d5 = -_e5*_e5 + _r5;
                                             {
-                                                const double _ok66 = (_d5 >= -_grel*_r5) ? _ok65 : 0.0;
-                                                (void)_ok66;
-                                                _fbl += (_d5 < 1e-06*_r5) ? _ok66 : 0.0;
+                                                const double _ok78 = (_d5 >= -_grel*_r5) ? _ok77 : 0.0;
+                                                (void)_ok78;
+                                                _fbl += (_d5 < 1e-06*_r5) ? _ok78 : 0.0;
                                                 {
-                                                    const double _sel67 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
-                                                    _q5 = _sel67 != 0.0 ? 0.0 : _q5;
-                                                    const double _sv68 = sqrt(_d5);
-                                                    _q5 = _sel67 != 0.0 ? _q5 : _sv68;
+                                                    const double _sel79 = (_d5 <= 1e-14*_r5) ? 1.0 : 0.0;
+                                                    _q5 = _sel79 != 0.0 ? 0.0 : _q5;
+                                                    const double _sv80 = sqrt(_d5);
+                                                    _q5 = _sel79 != 0.0 ? _q5 : _sv80;
                                                 }
                                                 {
-                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok66;  /* a double root: one copy */
+                                                    const double _mg3 = (_q5 == 0.0) ? 0.0 : _ok78;  /* a double root: one copy */
                                                     {
-                                                        const double _ok69 = _ok66;
-                                                        (void)_ok69;
+                                                        const double _ok81 = _ok78;
+                                                        (void)_ok81;
                                                         _k5 = 1.0;
                                                         c3 = (2.99928766917857)*_e5;
                                                         s3 = (2.99928766917857)*_k5*_q5;
                                                         _qa3 = ikgen_atan2v_(s3, c3);
                                                         _m6 = -0.3334125*c3 - 0.3344850625;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok69 : 0.0;
-                                                        _fbl += (-_m6 < 1e-10) ? _ok69 : 0.0;
+                                                        _fbl += (-_m6 < 1e-14) ? _ok81 : 0.0;
+                                                        _fbl += (-_m6 < 1e-10) ? _ok81 : 0.0;
                                                         _t5 = -0.09465*c234 - pz + (0.0823)*r33 + 0.089159;
                                                         _t6 = (0.39225)*s3;
                                                         _t7 = (0.39225)*c3 + 0.425;
@@ -2295,8 +2337,8 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                         _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok70 = (_n6 > 0.0) ? _ok69 : 0.0;
-                                                            (void)_ok70;
+                                                            const double _ok82 = (_n6 > 0.0) ? _ok81 : 0.0;
+                                                            (void)_ok82;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
@@ -2311,23 +2353,33 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(6 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(6 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(6 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[6 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok70 : 0.0;
+                                                            _ok[6 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok82 : 0.0;
                                                         }
                                                     }
                                                     {
-                                                        const double _ok71 = _mg3;
-                                                        (void)_ok71;
+                                                        const double _ok83 = _mg3;
+                                                        (void)_ok83;
                                                         _k5 = -1.0;
                                                         s3 = -s3;
                                                         _qa3 = -_qa3;
-                                                        _fbl += (-_m6 < 1e-14) ? _ok71 : 0.0;
+                                                        {
+                                                            const double _sel84 = (_qa3 > IKGEN_PI) ? 1.0 : 0.0;
+                                                            const double _sv85 = _qa3 - 2.0*IKGEN_PI;
+                                                            _qa3 = _sel84 != 0.0 ? _sv85 : _qa3;
+                                                        }
+                                                        {
+                                                            const double _sel86 = (_qa3 <= -IKGEN_PI) ? 1.0 : 0.0;
+                                                            const double _sv87 = _qa3 + 2.0*IKGEN_PI;
+                                                            _qa3 = _sel86 != 0.0 ? _sv87 : _qa3;
+                                                        }
+                                                        _fbl += (-_m6 < 1e-14) ? _ok83 : 0.0;
                                                         _t6 = -_t6;
                                                         _c_6 = _t5*_t6 + _t7*_t8;
                                                         _s_6 = _t5*_t7 - _t6*_t8;
                                                         _n6 = sqrt(_c_6*_c_6 + _s_6*_s_6);
                                                         {
-                                                            const double _ok72 = (_n6 > 0.0) ? _ok71 : 0.0;
-                                                            (void)_ok72;
+                                                            const double _ok88 = (_n6 > 0.0) ? _ok83 : 0.0;
+                                                            (void)_ok88;
                                                             c2 = _c_6/_n6;
                                                             s2 = _s_6/_n6;
                                                             _qa2 = ikgen_atan2v_(s2, c2);
@@ -2342,7 +2394,7 @@ static void ur5_ik_simd_kernel_(const double *_tg, double *_out, double *_ok, do
                                                             _out[(7 * UR5_IK_N_JOINTS + 3) * UR5_IK_SIMD_LANES_ + _l] = _qa4;
                                                             _out[(7 * UR5_IK_N_JOINTS + 4) * UR5_IK_SIMD_LANES_ + _l] = _qa5;
                                                             _out[(7 * UR5_IK_N_JOINTS + 5) * UR5_IK_SIMD_LANES_ + _l] = _qa6;
-                                                            _ok[7 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok72 : 0.0;
+                                                            _ok[7 * UR5_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) + (_qa4 - _qa4) + (_qa5 - _qa5) + (_qa6 - _qa6) == 0.0 ? _ok88 : 0.0;
                                                         }
                                                     }
                                                 }

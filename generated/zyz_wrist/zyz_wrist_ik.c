@@ -878,6 +878,12 @@ static int zyz_wrist_ik_raw_(const double *_pose, int _check, int _limits, doubl
                 _k1 = -1.0;
                 s2 = -s2;
                 _qa2 = -_qa2;
+                if (_qa2 > IKGEN_PI) {
+                    _qa2 = _qa2 - 2.0*IKGEN_PI;
+                }
+                if (_qa2 <= -IKGEN_PI) {
+                    _qa2 = _qa2 + 2.0*IKGEN_PI;
+                }
                 if (s2*s2 < 1e-14) {
                     {
                         static const double _lv2[24] = {0.0, 1.570796326795, -1.570796326795, 3.14159265359, 0.785398163397, -0.785398163397, 2.356194490192, -2.356194490192, 0.261799387799, -0.261799387799, 0.523598775598, -0.523598775598, 1.047197551197, -1.047197551197, 1.308996938996, -1.308996938996, 1.832595714594, -1.832595714594, 2.094395102393, -2.094395102393, 2.617993877991, -2.617993877991, 2.879793265791, -2.879793265791};
@@ -1335,31 +1341,41 @@ static void zyz_wrist_ik_simd_kernel_(const double *_tg, double *_out, double *_
                     _k1 = -1.0;
                     s2 = -s2;
                     _qa2 = -_qa2;
+                    {
+                        const double _sel15 = (_qa2 > IKGEN_PI) ? 1.0 : 0.0;
+                        const double _sv16 = _qa2 - 2.0*IKGEN_PI;
+                        _qa2 = _sel15 != 0.0 ? _sv16 : _qa2;
+                    }
+                    {
+                        const double _sel17 = (_qa2 <= -IKGEN_PI) ? 1.0 : 0.0;
+                        const double _sv18 = _qa2 + 2.0*IKGEN_PI;
+                        _qa2 = _sel17 != 0.0 ? _sv18 : _qa2;
+                    }
                     _fbl += (s2*s2 < 1e-14) ? _ok14 : 0.0;
                     {
-                        const double _ok15 = (_n2 > 0.0) ? _ok14 : 0.0;
-                        (void)_ok15;
+                        const double _ok19 = (_n2 > 0.0) ? _ok14 : 0.0;
+                        (void)_ok19;
                         {
-                            const double _sel16 = (_qa1 > 0.0) ? 1.0 : 0.0;
-                            const double _sv17 = _qa1 - IKGEN_PI;
-                            _qa1 = _sel16 != 0.0 ? _sv17 : _qa1;
-                            const double _sv18 = _qa1 + IKGEN_PI;
-                            _qa1 = _sel16 != 0.0 ? _qa1 : _sv18;
+                            const double _sel20 = (_qa1 > 0.0) ? 1.0 : 0.0;
+                            const double _sv21 = _qa1 - IKGEN_PI;
+                            _qa1 = _sel20 != 0.0 ? _sv21 : _qa1;
+                            const double _sv22 = _qa1 + IKGEN_PI;
+                            _qa1 = _sel20 != 0.0 ? _qa1 : _sv22;
                         }
                         {
-                            const double _ok19 = (_n3 > 0.0) ? _ok15 : 0.0;
-                            (void)_ok19;
+                            const double _ok23 = (_n3 > 0.0) ? _ok19 : 0.0;
+                            (void)_ok23;
                             {
-                                const double _sel20 = (_qa3 > 0.0) ? 1.0 : 0.0;
-                                const double _sv21 = _qa3 - IKGEN_PI;
-                                _qa3 = _sel20 != 0.0 ? _sv21 : _qa3;
-                                const double _sv22 = _qa3 + IKGEN_PI;
-                                _qa3 = _sel20 != 0.0 ? _qa3 : _sv22;
+                                const double _sel24 = (_qa3 > 0.0) ? 1.0 : 0.0;
+                                const double _sv25 = _qa3 - IKGEN_PI;
+                                _qa3 = _sel24 != 0.0 ? _sv25 : _qa3;
+                                const double _sv26 = _qa3 + IKGEN_PI;
+                                _qa3 = _sel24 != 0.0 ? _qa3 : _sv26;
                             }
                             _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 0) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa1;
                             _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 1) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa2;
                             _out[(1 * ZYZ_WRIST_IK_N_JOINTS + 2) * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = _qa3;
-                            _ok[1 * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok19 : 0.0;
+                            _ok[1 * ZYZ_WRIST_IK_SIMD_LANES_ + _l] = (_qa1 - _qa1) + (_qa2 - _qa2) + (_qa3 - _qa3) == 0.0 ? _ok23 : 0.0;
                         }
                     }
                 }

@@ -42,9 +42,27 @@ def mirror_loops(nodes: list, angles: dict) -> list:
             _qa<j> (see the module docstring). Only an angle atan2(s<j>, c<j>) is mirrored; one with a joint
             offset (atan2 of c<j>, s<j> rotated) is computed again wherever c<j> and s<j> are.
     """
-    plain = {j for j, q in angles.items()
-             if sp.sympify(q) == sp.atan2(S(f"s{j}"), S(f"c{j}"))}
-    return _walk(nodes, (set(angles), plain), frozenset())
+    offsets = {j: k for j, k in ((j, _offset(q, j)) for j, q in angles.items()) if k is not None}
+    return _walk(nodes, (set(angles), offsets), frozenset())
+
+
+def _offset(q, j: int):
+    """k where the angle q in c<j>, s<j> is theta + k (mod 2 pi) for every DH angle theta (a joint offset: q =
+    atan2(-s, -c) is theta - pi), as an exact multiple of pi/2 where it is one; None where q is not of that form."""
+    q = sp.sympify(q)
+    c, s = S(f"c{j}"), S(f"s{j}")
+    if q.free_symbols - {c, s}:
+        return None
+    ks = []
+    for t in (0.0, 1.0, 2.5, -2.0):
+        v = q.xreplace({c: sp.Float(math.cos(t), 30), s: sp.Float(math.sin(t), 30)}).evalf(30)
+        if not v.is_Number:
+            return None
+        ks.append(math.remainder(float(v) - t, 2 * math.pi))
+    if any(abs(math.remainder(k - ks[0], 2 * math.pi)) > 1e-12 for k in ks):
+        return None
+    quarter = round(ks[0] / (math.pi / 2))
+    return sp.pi * quarter / 2 if abs(ks[0] - quarter * math.pi / 2) < 1e-12 else sp.Float(ks[0], 17)
 
 
 def _walk(nodes: list, angles: set[int], after: frozenset) -> list:
@@ -74,10 +92,10 @@ class _Split(Exception):
 class _Mirror:
     """Builds the second root's statements of one loop2 body."""
 
-    def __init__(self, var: str, angles: set[int], plain: set[int]):
+    def __init__(self, var: str, angles: set[int], offsets: dict):
         self.var = var
         self.angles = angles
-        self.plain = plain  # the angles that are atan2(s<j>, c<j>)
+        self.offsets = offsets  # joint -> k: its angle is its DH angle plus k (see _offset)
         self.env: dict[str, int] = {var: ODD}  # parity of what the body assigned; names from outside are even
         self.saved = 0  # atan2 calls the second root does not make
 
@@ -175,7 +193,7 @@ class _Mirror:
         joints = [j for j in self.angles if f"c{j}" in names and f"s{j}" in names]
         for j in joints:  # an angle from both or from neither: its atan2 is made again when either is recomputed
             c, s = f"c{j}", f"s{j}"
-            if NEITHER in (par[c], par[s]) or j not in self.plain:
+            if NEITHER in (par[c], par[s]) or j not in self.offsets:
                 par[c] = par[s] = self.env[c] = self.env[s] = NEITHER
         out, chunk = [], []
         for n, e in pairs:
@@ -210,7 +228,7 @@ class _Mirror:
         else:
             par = {n: NEITHER for n in names}
         joints = [j for j in self.angles if f"c{j}" in names and f"s{j}" in names]
-        if any(p == NEITHER for p in par.values()) or any(j not in self.plain for j in joints):
+        if any(p == NEITHER for p in par.values()) or any(j not in self.offsets for j in joints):
             return self.again(node)
         out = []
         for n in names:
@@ -222,19 +240,27 @@ class _Mirror:
         return out
 
     def angle(self, j: int) -> list:
-        """_qa<j> of the second root from the first's, by the parities of c<j> and s<j>."""
+        """_qa<j> of the second root from the first's, by the parities of c<j> and s<j> (q = theta + k: theta ->
+        -theta gives 2k - q, theta -> pi - theta gives pi + 2k - q, theta -> theta + pi gives q + pi)."""
         pc, ps = self.env[f"c{j}"], self.env[f"s{j}"]
         if NEITHER in (pc, ps):
             return []  # computed again, and its angle with it
-        qa = S(f"_qa{j}")
+        name, qa = f"_qa{j}", S(f"_qa{j}")
         self.saved += 1
         if (pc, ps) == (EVEN, EVEN):
             return []
-        if (pc, ps) == (EVEN, ODD):
-            return [("assign", [(f"_qa{j}", -qa)])]
         if (pc, ps) == (ODD, ODD):  # (-c, -s): the angle plus or minus pi, in (-pi, pi]
-            return [("select", qa > 0, [(f"_qa{j}", qa - sp.pi)], [(f"_qa{j}", qa + sp.pi)])]
-        return [("select", qa > 0, [(f"_qa{j}", sp.pi - qa)], [(f"_qa{j}", -sp.pi - qa)])]  # (-c, s)
+            return [("select", qa > 0, [(name, qa - sp.pi)], [(name, qa + sp.pi)])]
+        K = 2 * self.offsets[j] + (sp.pi if (pc, ps) == (ODD, EVEN) else 0)  # q' = K - q
+        turns = sp.floor((K + sp.pi) / (2 * sp.pi)) if K.is_number and K.has(sp.pi) else None
+        K = K - 2 * sp.pi * turns if turns is not None else sp.Float(math.remainder(float(K), 2 * math.pi), 17)
+        if K == 0:
+            return [("assign", [(name, -qa)])]
+        if K in (sp.pi, -sp.pi):
+            return [("select", qa > 0, [(name, sp.pi - qa)], [(name, -sp.pi - qa)])]
+        return [("assign", [(name, K - qa)]),
+                ("select", qa > sp.pi, [(name, qa - 2 * sp.pi)], []),
+                ("select", qa <= -sp.pi, [(name, qa + 2 * sp.pi)], [])]
 
 
 # ------------------------------------------------------------------ helpers
