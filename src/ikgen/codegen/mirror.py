@@ -10,6 +10,7 @@ cos and sin are even or odd:
     (c, s) -> (c, -s)    the angle negated                 (an elbow's or a wrist's middle joint)
     (c, s) -> (-c, -s)   the angle plus or minus pi        (the wrist flip: q4 + pi, q6 + pi)
     (c, s) -> (-c, s)    pi minus the angle
+(for a joint with an offset k, whose angle is q = theta + k: 2k - q, q + pi and pi + 2k - q, wrapped to (-pi, pi]).
 
 Everything else (a statement of neither parity, a nested loop, a guard whose condition is neither) is
 computed again as in the first root. `mirror_loops` turns each loop2 whose second root saves an atan2 this way
@@ -39,8 +40,9 @@ def mirror_loops(nodes: list, angles: dict) -> list:
     Args:
         nodes: a code tree (tree.TreeBuilder, possibly hoisted).
         angles: {joint j (1-based): its angle in c<j>, s<j>} for the joints whose angle the printer holds in
-            _qa<j> (see the module docstring). Only an angle atan2(s<j>, c<j>) is mirrored; one with a joint
-            offset (atan2 of c<j>, s<j> rotated) is computed again wherever c<j> and s<j> are.
+            _qa<j> (see the module docstring). An angle that is its DH angle plus a constant (atan2(s<j>, c<j>),
+            or with a joint offset atan2 of c<j>, s<j> rotated) is mirrored; any other is computed again wherever
+            c<j> and s<j> are.
     """
     offsets = {j: k for j, k in ((j, _offset(q, j)) for j, q in angles.items()) if k is not None}
     return _walk(nodes, (set(angles), offsets), frozenset())
@@ -65,7 +67,8 @@ def _offset(q, j: int):
     return sp.pi * quarter / 2 if abs(ks[0] - quarter * math.pi / 2) < 1e-12 else sp.Float(ks[0], 17)
 
 
-def _walk(nodes: list, angles: set[int], after: frozenset) -> list:
+def _walk(nodes: list, angles: tuple, after: frozenset) -> list:
+    """angles: (the printer's angle joints, their offsets); after: what is read after these nodes."""
     out = []
     for i, node in enumerate(nodes):
         later = after | _reads_all(nodes[i + 1:])
