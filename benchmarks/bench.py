@@ -268,7 +268,7 @@ def bench_robot(key: str, path: str, n: int, rows: list[dict]) -> None:
         # batch chunk of ikgen's takes ~0.2 ms, so it pays for what the other's run leaves behind (EAIK's worker
         # threads still spinning on the cores, or, after a pause, cold caches and a waking core), which measured
         # ratios of 4-9x where the separate medians give 12-33x
-        row["py_per_eaik"] = paired_ratio(eaik_single, py_single, Ts)
+        row["py_per_eaik"] = paired_ratio(eaik_single, py_single, Ts, chunks=50)  # (a stable median: 3 runs within 3 %)
     except Exception as exc:  # noqa: BLE001
         row["eaik_error"] = f"{type(exc).__name__}: {exc}"
 
