@@ -20,12 +20,12 @@ from ..symbolic import as_expr
 from .branch_code import c_branches
 from .python_backend import FREE_SAMPLES, free_ranges
 from .linalg import c_linalg
+from .mirror import mirror_loops
 from .numeric_backend import c_context as numeric_context
 from .printing import CPrinter, c_name
 from .python_backend import dh_rows, family_summary, urdf_doc
 from .render import render
 from .task_code import c_target, entry_indices
-from .mirror import mirror_loops
 from .tree import S, TreeBuilder, clip_slack, emit_bound, has_kind, sub_blocks
 
 # Identifiers of <math.h> and C++ keywords that a runtime parameter of the same name would shadow

@@ -19,13 +19,13 @@ from .. import __version__
 from ..errors import IkgenError
 from ..plan import Plan
 from .branch_code import js_branches
+from .mirror import mirror_loops
 from .numeric_backend import js_context as numeric_context
 from .printing import JSPrinter, Temps, js_float
 from .python_backend import (FREE_SAMPLES, _count_assignments, dh_rows, family_summary, free_ranges, hoist, rr_values,
                              urdf_doc)
 from .render import render
 from .task_code import js_as_pose, js_constants, js_target
-from .mirror import mirror_loops
 from .tree import S, TreeBuilder, clip_slack, emit_bound, has_kind
 
 # Names a runtime parameter cannot take in the generated JavaScript: reserved words, the globals the

@@ -306,13 +306,9 @@ def _reads_all(nodes: list, angles: set[int] | None = None) -> frozenset:
     out: set[str] = set()
     for node in nodes:
         out |= _reads(node, angles)
-        for block in _blocks(node):
+        for block in sub_blocks(node):
             out |= _reads_all(block, angles)
     return frozenset(out)
-
-
-def _blocks(node: tuple) -> list[list]:
-    return [node[3], node[4]] if node[0] == "loop2m" else sub_blocks(node)
 
 
 def _assigned(node: tuple) -> set[str]:
@@ -337,7 +333,7 @@ def _assigned_all(nodes: list) -> frozenset:
     out: set[str] = set()
     for node in nodes:
         out |= _assigned(node)
-        for block in _blocks(node):
+        for block in sub_blocks(node):
             out |= _assigned_all(block)
     out |= {f"_qa{n[1:]}" for n in out if n[:1] == "c" and n[1:].isdigit() and f"s{n[1:]}" in out}
     return frozenset(out)
@@ -362,7 +358,7 @@ def _single_assignment(body: list) -> bool:
             inner = done | ({node[1]} if node[0] in ("loop2", "loop2m", "free_loop", "free_all") else set())
             if node[0] in ("roots", "trig_roots"):
                 inner = done | _assigned(node)
-            if not all(walk(b, inner) for b in _blocks(node)):
+            if not all(walk(b, inner) for b in sub_blocks(node)):
                 return False
             done = done | _assigned(node)
         return True
@@ -391,7 +387,7 @@ def _prune(nodes: list, live: set[str], angles: set[int]) -> list:
             node = ("singular", node[1], case, regular)
             live |= _reads_all(case, angles) | _reads_all(regular, angles)
         else:
-            for block in _blocks(node):
+            for block in sub_blocks(node):
                 live |= _reads_all(block, angles)
         if kind == "assign":
             for n, e in reversed(node[1]):
