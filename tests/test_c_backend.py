@@ -419,6 +419,40 @@ def test_load_paths_and_cache(tmp_path, monkeypatch, c_root):
         ikgen.load(out, name="ur5")
 
 
+
+def test_single_pose_calls_own_their_results_and_are_thread_safe(example):
+    """solve and fk write into per-thread buffers: each call's arrays are its own, and threads solving at once
+    get what one thread gets."""
+    import threading
+
+    path = [p for p in EXAMPLES if os.path.basename(p) == "puma560.yaml"][0]
+    plan, _, solver, _, params = example(path)
+    rng = np.random.default_rng(5)
+    qs = rng.uniform(-np.pi, np.pi, (200, plan.robot.n))
+    Ts = [solver.fk(q) for q in qs]
+    assert not np.shares_memory(Ts[0], Ts[1]) and np.abs(Ts[0] - Ts[1]).max() > 1e-3
+    first = solver.solve(Ts[0])
+    kept = first.copy()
+    solver.solve(Ts[1])
+    solver.solve_ex(Ts[2])
+    assert np.array_equal(first, kept)
+    expected = [solver.solve(T) for T in Ts]
+    got: dict = {}
+
+    def work(k):
+        for rep in range(5):
+            for i in range(k, len(Ts), 4):
+                got[(k, rep, i)] = solver.solve(Ts[i])
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(got) == 5 * len(Ts)
+    for (_, _, i), Q in got.items():
+        assert np.array_equal(Q, expected[i]), i
+
 # ---------------------------------------------------------------------------------------- native builds
 @pytest.mark.parametrize("path", CASES, ids=IDS)
 def test_tuned_and_threaded_builds_match_portable(path, example):

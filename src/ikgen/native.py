@@ -29,6 +29,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 
 import numpy as np
 
@@ -223,6 +224,24 @@ def _ptr(a: np.ndarray):
     return ctypes.byref(_SCALAR[a.dtype].from_buffer(a))
 
 
+_vp = ctypes.c_void_p
+
+
+class _Scratch:
+    """One thread's buffers for the single-pose calls and their addresses. The C reads the pose from T and writes
+    into Q / masks, and each call copies its rows out: an int address with a c_void_p argument type converts several
+    times faster than a pointer object, and new arrays per call cost as much as the C solve itself."""
+
+    def __init__(self, n: int, rows: int, n_free: int):
+        self.T = np.empty((4, 4))
+        self.free = np.zeros(max(n_free, 1))
+        self.Q = np.empty((rows, n))
+        self.masks = np.zeros(rows, dtype=np.uintc)
+        self.q = np.empty(n)  # fk's input and output
+        self.P = np.empty((4, 4))
+        self.at = tuple(a.ctypes.data for a in (self.T, self.free, self.Q, self.masks, self.q, self.P))
+
+
 def _doubles(a, shape: tuple, what: str) -> np.ndarray:
     """A private, writable, C-contiguous float64 copy of `a` with the given shape."""
     out = np.array(a, dtype=np.float64, order="C")
@@ -252,7 +271,7 @@ class NativeSolver:
         self._lib = lib = ctypes.CDLL(path)
 
         def fn(suffix, res, *args):
-            f = getattr(lib, f"{name}_{suffix}")
+            f = lib[f"{name}_{suffix}"]  # (a function object of its own: getattr's is shared, and so its argtypes)
             f.restype = res
             f.argtypes = list(args)
             return f
@@ -273,6 +292,11 @@ class NativeSolver:
         self.simd = fn("ik_simd_lanes", ctypes.c_int)() if vector and hasattr(lib, f"{name}_ik_simd_lanes") else 0
         self._batch_simd = fn("ik_solve_batch_simd", ctypes.c_int, ctypes.c_int, _dp, *P, ctypes.POINTER(_Options),
                               _dp, _ip, _up) if self.simd else self._batch_ex
+        # the single-pose entry points again, with address arguments (see _Scratch)
+        V = [_vp] if n_params else []
+        self._solve_ex_at = fn("ik_solve_ex", ctypes.c_int, _vp, *V, _vp, _vp, _vp)
+        self._fk_at = fn("fk", None, _vp, *V, _vp)
+        self._local = threading.local()
         self._nearest = fn("ik_solve_nearest", ctypes.c_int, _dp, *P, _dp, _dp)
         self._fk = fn("fk", None, _dp, *P, _dp)
         self._jacobian = fn("ik_jacobian", None, _dp, *P, _dp)
@@ -288,8 +312,8 @@ class NativeSolver:
             self.free_joints = tuple(joint(i) for i in range(nf))  # (0: the arm angle of a swivel plan)
             self._free_values = fn("ik_free_values", None, _dp, *P, _dp)
             self._solve_free_ex = fn("ik_solve_free_ex", ctypes.c_int, _dp, *P, _dp, ctypes.POINTER(_Options), _dp, _up)
-            self._sweep = fn("ik_solve_sweep", ctypes.c_int, _dp, *P, ctypes.c_int, ctypes.POINTER(_Options), _dp, _up,
-                             ctypes.c_int)
+            self._solve_free_ex_at = fn("ik_solve_free_ex", ctypes.c_int, _vp, *V, _vp, _vp, _vp, _vp)
+            self._sweep_at = fn("ik_solve_sweep", ctypes.c_int, _vp, *V, ctypes.c_int, _vp, _vp, _vp, ctypes.c_int)
             self._free_batch = fn("ik_solve_free_batch", ctypes.c_int, ctypes.c_int, _dp, *P, _dp,
                                   ctypes.POINTER(_Options), _dp, _ip, _up)
             self.free_samples = _free_samples(source, name)
@@ -301,6 +325,7 @@ class NativeSolver:
         self.branches = tuple((name, int(joint), plus, minus) for name, joint, plus, minus in
                               (row.split(",") for row in table.split(";") if row))
         self._opts: dict = {}
+        self._opts_at: dict = {}
         n = self.n_joints
         self._families = [tuple(j + 1 for j in range(n) if m >> j & 1) for m in range(1 << n)]
 
@@ -309,9 +334,10 @@ class NativeSolver:
                 f"{' '.join(self.cflags)}, threads: {self.threads}, simd: {self.simd or 'none'}, {self.path}>")
 
     # ------------------------------------------------------------------ helpers
-    def _params(self, kw: dict) -> list:
+    def _param_array(self, kw: dict):
+        """The runtime parameters' values in the order of `parameters` (None when the arm has none)."""
         if not self.parameters and not kw:
-            return []
+            return None
         unknown = sorted(set(kw) - set(self.parameters))
         if unknown:
             raise TypeError(f"{self.name}: unknown parameter(s) {', '.join(unknown)}; runtime parameters: "
@@ -319,7 +345,16 @@ class NativeSolver:
         missing = [p for p in self.parameters if p not in kw]
         if missing:
             raise TypeError(f"{self.name}: values needed for parameter(s) {', '.join(missing)}")
-        return [_ptr(np.array([float(kw[p]) for p in self.parameters], dtype=np.float64))]
+        return np.array([float(kw[p]) for p in self.parameters], dtype=np.float64)
+
+    def _params(self, kw: dict) -> list:
+        a = self._param_array(kw)
+        return [] if a is None else [_ptr(a)]
+
+    def _params_at(self, kw: dict) -> tuple:
+        """(the parameter array, [its address]) for an address call, ((), []) without parameters."""
+        a = self._param_array(kw)
+        return ((), []) if a is None else (a, [a.ctypes.data])
 
     def _options(self, limits, check, seed=None):
         key = (bool(limits), None if check is None else bool(check))
@@ -332,12 +367,38 @@ class NativeSolver:
         opt.q_seed = ctypes.cast(ctypes.addressof(ctypes.c_double.from_buffer(seed)), _dp)
         return ctypes.byref(opt), (opt, seed)  # the caller keeps both alive during the call
 
+    def _options_at(self, limits, check, seed=None):
+        """(the address of the options, what the caller keeps alive during the call)."""
+        key = (bool(limits), None if check is None else bool(check), seed is None)
+        if seed is None:
+            got = self._opts_at.get(key)
+            if got is None:
+                opt = _Options(int(key[0]), -1 if check is None else int(key[1]), None)
+                got = self._opts_at[key] = (ctypes.addressof(opt), opt)
+            return got
+        opt = _Options(int(key[0]), -1 if check is None else int(key[1]), None)
+        opt.q_seed = ctypes.cast(seed.ctypes.data, _dp)
+        return ctypes.addressof(opt), (opt, seed)
+
     def _pose(self, T) -> np.ndarray:
         """The 4x4 the C reads, from a 4x4 or the task's vector form (as the Python module accepts)."""
         A = np.array(T, dtype=np.float64)
         if A.shape != (4, 4):
             A = pose_of_vector(self.task, A)
         return _doubles(A, (4, 4), "T")
+
+    def _scratch(self, rows: int) -> _Scratch:
+        """This thread's buffers, with room for at least `rows` solutions."""
+        s = getattr(self._local, "s", None)
+        if s is None or len(s.masks) < rows:
+            s = self._local.s = _Scratch(self.n_joints, max(rows, self.max_solutions), len(self.free_joints))
+        return s
+
+    def _pose_into(self, T, out: np.ndarray) -> None:
+        if type(T) is np.ndarray and T.dtype == np.float64 and T.shape == (4, 4):
+            np.copyto(out, T)
+        else:
+            np.copyto(out, self._pose(T))
 
     def branch_values(self, q, **params) -> np.ndarray:
         """The value whose sign names each branch of `branches` at joint values q."""
@@ -355,19 +416,24 @@ class NativeSolver:
                         dtype=bool)
 
     # ------------------------------------------------------------------ API
-    def _raw(self, T, free, samples, seed, limits, check, params):
+    def _raw(self, T, free, samples, seed, limits, check, params, masks=True):
         """(Q, masks) of T: at the free values, over the sweep (a redundant arm without them), or the
-        closed form, nearest seed first when one is given."""
-        T = self._pose(T)
-        pv = self._params(params)
+        closed form, nearest seed first when one is given (masks None unless asked for)."""
+        sweep = bool(self.free_joints) and free is None
+        if sweep:
+            samples = int(self.free_samples if samples is None else samples)
+            cap = self.max_solutions * 2 * max(samples, 2) ** len(self.free_joints)
+        else:
+            cap = self.max_solutions
+        s = self._scratch(cap)
+        self._pose_into(T, s.T)
+        pa, pv = self._params_at(params) if params or self.parameters else ((), ())
         seed = None if seed is None else _doubles(seed, (self.n_joints,), "q_seed")
-        opt, keep = self._options(limits, check, seed)
-        if self.free_joints and free is None:
-            cap = self.max_solutions * 2 * max(int(self.free_samples if samples is None else samples), 2) ** len(self.free_joints)
-            Q = np.empty((cap, self.n_joints))
-            masks = np.zeros(cap, dtype=np.uintc)
-            k = self._sweep(_ptr(T), *pv, int(self.free_samples if samples is None else samples), opt, _ptr(Q), _ptr(masks), cap)
-            Q, masks = Q[:k], masks[:k]
+        opt, keep = self._options_at(limits, check, seed)
+        T_at, free_at, Q_at, masks_at, _, _ = s.at
+        if sweep:
+            k = self._sweep_at(T_at, *pv, samples, opt, Q_at, masks_at, cap)
+            Q, masks = s.Q[:k].copy(), s.masks[:k].copy()
             if seed is not None and k > 1:
                 d = Q - seed[None, :]
                 rev = np.array(self.revolute)
@@ -375,16 +441,17 @@ class NativeSolver:
                 order = np.argsort(np.einsum("ij,ij->i", d, d), kind="stable")
                 Q, masks = Q[order], masks[order]
             return Q, masks
-        Q = np.empty((self.max_solutions, self.n_joints))
-        masks = np.zeros(self.max_solutions, dtype=np.uintc)
         if self.free_joints:
-            fv = _doubles(free, (len(self.free_joints),), "free")
-            k = self._solve_free_ex(_ptr(T), *pv, _ptr(fv), opt, _ptr(Q), _ptr(masks))
+            nf = len(self.free_joints)
+            if np.shape(free) != (nf,):
+                raise ValueError(f"free must have shape {(nf,)}, not {np.shape(free)}")
+            s.free[:nf] = free
+            k = self._solve_free_ex_at(T_at, *pv, free_at, opt, Q_at, masks_at)
         else:
             if free is not None and len(free):
                 raise ValueError(f"{self.name} has no free joints")
-            k = self._solve_ex(_ptr(T), *pv, opt, _ptr(Q), _ptr(masks))
-        return Q[:k], masks[:k]
+            k = self._solve_ex_at(T_at, *pv, opt, Q_at, masks_at)
+        return s.Q[:k].copy(), s.masks[:k].copy() if masks else None
 
     def solve_ex(self, T, *args, limits=True, check=None, config=None, free=None, q_seed=None, samples=None, **params):
         """(Q (k, n), free, labels): free[i] is the tuple of joints (1-based) of solution i's free family,
@@ -404,7 +471,7 @@ class NativeSolver:
         with config (letters such as "ru"), only the named branches. A redundant arm takes the free joint
         values (free=..., or the second positional argument), or sweeps them when they are None."""
         free, q_seed = self._positional(args, free, q_seed)
-        Q, _ = self._raw(T, free, samples, q_seed, limits, check, params)
+        Q, _ = self._raw(T, free, samples, q_seed, limits, check, params, masks=False)
         return Q if config is None or not len(Q) else Q[self._config_keep(Q, config, params)]
 
     def _positional(self, args, free, q_seed):
@@ -501,11 +568,13 @@ class NativeSolver:
 
     def fk(self, q, **params) -> np.ndarray:
         """Tool pose (4, 4) at joint values q."""
-        q = _doubles(q, (self.n_joints,), "q")
-        pv = self._params(params)
-        T = np.empty((4, 4))
-        self._fk(_ptr(q), *pv, _ptr(T))
-        return T
+        s = self._scratch(0)
+        if np.shape(q) != (self.n_joints,):
+            raise ValueError(f"q must have shape {(self.n_joints,)}, not {np.shape(q)}")
+        s.q[:] = q
+        pa, pv = self._params_at(params) if params or self.parameters else ((), ())
+        self._fk_at(s.at[4], *pv, s.at[5])
+        return s.P.copy()
 
 
 def _revolute(source: str, name: str, n: int) -> tuple[bool, ...]:
