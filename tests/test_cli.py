@@ -60,6 +60,33 @@ def test_verify_reports_and_succeeds(capsys):
     assert out.strip().endswith("OK")
 
 
+def test_a_round_angle_miss_with_valid_solutions_is_written_with_a_warning(tmp_path, capsys):
+    """A closed-form arm whose solver misses one exactly singular round-angle configuration (its pose still gets
+    valid solutions) is written, and the warning names the configuration; it was refused (exit 4)."""
+    arm = os.path.join(ROOT, "tests", "arms_conditioning", "pieper_double_shoulder.yaml")
+    assert main(["generate", arm, "-o", str(tmp_path), "--lang", "python", "-q"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("ikgen: warning: pieper_double_shoulder: 1 of 50 round-angle "
+                                               "configurations not among the solutions"), err
+    assert "q = [3.141592653589793, 1.5707963267948966, 1.5707963267948966, 0.0, 3.141592653589793, 0.0]" in err[0]
+    assert (tmp_path / "pieper_double_shoulder_ik.py").exists()
+
+
+@pytest.mark.parametrize("changes, ok", [({}, True), ({"special_recalled": 48}, True), ({"special_recalled": 47}, False),
+                                         ({"special_empty": 1}, False), ({"special_wrong": 1}, False),
+                                         ({"recalled": 199}, False), ({"wrong": 1}, False)])
+def test_the_closed_form_acceptance(changes, ok):
+    """Closed-form plans: 0 wrong, every random configuration recalled, every round-angle pose solved, and >= 95 %
+    of the round-angle configurations recalled."""
+    from ikgen.verify import Report
+
+    report = Report(samples=200, recalled=200, special_samples=50, special_recalled=50)
+    for key, value in changes.items():
+        setattr(report, key, value)
+    assert report.ok_closed is ok
+    assert bool(report.special_missed) is (report.special_recalled < 50)
+
+
 def test_unsolvable_arm_exits_3_with_one_line(capsys):
     assert main(["generate", _path("random5r"), "-o", "/nonexistent/never", "-q"]) == 3
     err = capsys.readouterr().err.strip().splitlines()

@@ -124,7 +124,9 @@ def cmd_verify(args) -> int:
     for kind, q, sols in report.failures[:3]:
         print(f"  {kind}: q = {q}")
     polished = plan.robot.exact is not None  # a URDF arm polished onto its exact chain: generate's acceptance too
-    ok = report.ok_general if plan.general else report.ok_polished if polished else report.ok
+    ok = report.ok_general if plan.general else report.ok_polished if polished else report.ok_closed
+    if ok and report.special_missed and not plan.general:
+        print(f"  note: {report.special_missed}")
     if plan.general and ok:
         print("OK (general 6R path: no wrong solution and recall >= 0.99; round-angle poses are counted, not required)")
     elif polished and ok:

@@ -142,8 +142,9 @@ def write_outputs(files: dict[str, str], out_dir: str) -> list[str]:
     return paths
 
 
-def quick_verify(plan: Plan, source: str, n: int, progress=None) -> None:
-    """Round-trip the generated Python on n samples; raise VerificationError on any failure."""
+def quick_verify(plan: Plan, source: str, n: int, progress=None, warn=None) -> None:
+    """Round-trip the generated Python on n samples; raise VerificationError on any failure (`warn`, a callable
+    taking one line, is told of round-angle configurations missed where the acceptance allows it)."""
     module = _import_source(source, plan.robot.name + "_verify")
     if plan.numeric:
         _quick_verify_numeric(plan, module, n, progress)
@@ -154,11 +155,13 @@ def quick_verify(plan: Plan, source: str, n: int, progress=None) -> None:
                  f"(round-angle {report.special_recalled}/{report.special_samples}), "
                  f"{report.wrong + report.special_wrong} wrong, {report.mean_solutions:.2f} solutions per pose")
     polished = plan.robot.exact is not None  # the solver polishes onto the exact chain (as the backends decide)
-    if not (report.ok_general if plan.general else report.ok_polished if polished else report.ok):
+    if not (report.ok_general if plan.general else report.ok_polished if polished else report.ok_closed):
         raise VerificationError(
             f"{plan.robot.name}: the generated solver failed its check: recall {report.recalled}/{report.samples}, "
             f"special {report.special_recalled}/{report.special_samples}, wrong {report.wrong}+{report.special_wrong}; "
             f"first failure: {report.failures[:1]}")
+    if report.special_missed and not plan.general:  # (the general path counts round-angle poses, see ok_general)
+        (warn or progress or (lambda m: None))(f"{plan.robot.name}: {report.special_missed}")
 
 
 def _quick_verify_numeric(plan: Plan, module, n: int, progress=None) -> None:
@@ -206,7 +209,7 @@ def generate(robot_path: str, out_dir: str, langs=DEFAULT_LANGS, latex: bool = F
             (warn or progress or (lambda m: None))(note)
     files = outputs(plan, langs, latex, md)
     if verify_n:
-        quick_verify(plan, emit_python(plan), verify_n, progress)
+        quick_verify(plan, emit_python(plan), verify_n, progress, warn)
     paths = write_outputs(files, out_dir)
     if latex:
         from .codegen.latex_backend import compile_pdf

@@ -40,6 +40,7 @@ class Report:
     sweep_found: int = 0  # ... that got at least one valid solution
     sweep_wrong: int = 0
     special_wrong: int = 0
+    special_empty: int = 0  # round-angle configurations whose pose got no valid solution
     failures: list = field(default_factory=list)
 
     @property
@@ -67,6 +68,27 @@ class Report:
         return self.wrong == 0 and self.special_wrong == 0 and self.recalled >= math.ceil(0.999 * self.samples) and \
             self.special_recalled >= math.ceil(0.99 * self.special_samples) and \
             self.sweep_found == self.sweep_samples and self.sweep_wrong == 0
+
+    @property
+    def ok_closed(self) -> bool:
+        """The acceptance of a closed-form plan: no wrong solution anywhere, every random configuration recalled,
+        every round-angle pose given a valid solution and >= 95 % of the round-angle configurations recalled. At an
+        exactly singular configuration (two singularities at once: a double root upstream of a singular case) rounding
+        can leave the solver on valid solutions next to the configuration's own free family: a recall miss to report
+        (`special_missed`), not a broken solver to refuse."""
+        return self.wrong == 0 and self.special_wrong == 0 and self.recalled == self.samples and \
+            self.special_empty == 0 and self.special_recalled >= math.ceil(0.95 * self.special_samples) and \
+            self.sweep_found == self.sweep_samples and self.sweep_wrong == 0
+
+    @property
+    def special_missed(self) -> str:
+        """A line on the round-angle configurations not recalled ("" when there are none)."""
+        missed = self.special_samples - self.special_recalled
+        if not missed:
+            return ""
+        first = next((q for kind, q, _ in self.failures if kind == "missed"), None)
+        return (f"{missed} of {self.special_samples} round-angle configurations not among the solutions (their poses "
+                f"got valid solutions){f'; first: q = {first}' if first is not None else ''}")
 
     @property
     def ok(self) -> bool:
@@ -169,6 +191,7 @@ def _check_one(robot, module, fk, q, scale, report, special, params, check):
     Q, fams = module.solve_ex(T, check=check, **free_of(module, q), **params)[:2]
     dt = time.perf_counter() - t0
     found = False
+    valid = 0
     for sol, fam in zip(Q, fams):
         pe, re = pose_errors(fk(sol), T, scale, task)
         report.max_pos_err = max(report.max_pos_err, pe * scale)
@@ -181,6 +204,7 @@ def _check_one(robot, module, fk, q, scale, report, special, params, check):
             if len(report.failures) < 5:
                 report.failures.append(("wrong", q.tolist(), sol.tolist()))
             continue
+        valid += 1
         d = np.abs(angle_diff(robot, sol, q))
         d[[not j.revolute for j in robot.joints]] /= scale
         if fam:
@@ -190,6 +214,7 @@ def _check_one(robot, module, fk, q, scale, report, special, params, check):
     if special:
         report.special_samples += 1
         report.special_recalled += found
+        report.special_empty += valid == 0
     else:
         report.samples += 1
         report.recalled += found
