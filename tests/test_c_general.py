@@ -317,6 +317,51 @@ def test_unreachable_and_non_finite_poses(name, out_root):
     assert not counts.any() and np.isnan(Q).all()
 
 
+# Structured poses of the Gen3 lite's URDF model (tests/arms_conditioning/gen3_lite_urdf_dh.yaml) at a reach
+# boundary and a wrist singularity at once: the kernel finds no root, and Newton reaches the pose from the 12th, 30th
+# and 33rd start of the fallback's sequence (its first 8 starts gave nothing: no solution at all)
+GEN3_LITE_HARD = [
+    [1.5707963267948966, -3.141592653589793, -0.001, -1.5707963267948966, -3.141592653589793, 3.141592653589793],
+    [1.5707963277948966, -3.141592653589793, 0.001, 3.141591653589793, 3.141591653589793, -3.141592653589793],
+    [-3.141592653589793, 3.141592654589793, 0.0, 3.141592654589793, -0.001, 3.142592653589793],
+]
+
+
+def test_a_pose_the_kernel_finds_nothing_for_gets_the_fallbacks_solutions(out_root):
+    """Newton's fallback runs its starts in rounds of 8 until one keeps a solution (at most 5): each hard pose gets
+    valid solutions in Python and C alike; a target beyond the arm's reach (the sum of its link lengths) gets none,
+    at once."""
+    path = os.path.join(os.path.dirname(ARMS[0]), "..", "arms_conditioning", "gen3_lite_urdf_dh.yaml")
+    plan = cached_plan(os.path.normpath(path), time_limit=600)
+    assert plan.general
+    _, module, native = _both(plan, out_root)
+    fk = _fk(plan)
+    scale = float(module._LENGTH_SCALE)
+    for q in GEN3_LITE_HARD:
+        T = fk(np.array(q))
+        for solve in (module.solve, native.solve):
+            Q = solve(T, limits=False)
+            assert len(Q) > 0, q
+            for s in Q:
+                assert max(pose_errors(fk(s), T, scale)) < 1e-9, (q, s)
+    reach = math.sqrt(module._REACH_SQ)
+    subs = {p.symbol: p.value for p in plan.robot.parameters if p.value is not None}
+    links = sum(math.hypot(float(j.a.xreplace(subs)), float(j.d.xreplace(subs))) for j in plan.robot.joints)
+    assert 1.0 < reach / links < 1.01
+    far = fk(np.array(GEN3_LITE_HARD[0]))
+    far[:3, 3] = np.array(module._REACH_ORIGIN) + [0.0, 1.001 * reach, 0.0]
+    draws = []
+    draw = module._draw
+    module._draw = lambda state: draws.append(state) or draw(state)
+    try:
+        assert len(module.solve(far, limits=False)) == 0 and not draws  # no Newton start drawn
+        far[:3, 3] = np.array(module._REACH_ORIGIN) + [0.0, 0.999 * reach, 0.0]
+        assert len(module.solve(far, limits=False)) == 0 and len(draws) == 40  # within it: every round runs
+    finally:
+        module._draw = draw
+    assert len(native.solve(far, limits=False)) == 0
+
+
 # ---------------------------------------------------------------------------------------- sanitizers
 @pytest.mark.parametrize("name", ["jaco"])
 def test_sanitizers_run_clean(name, out_root, tmp_path):

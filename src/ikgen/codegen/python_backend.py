@@ -557,6 +557,7 @@ def emit_python(plan: Plan) -> str:
         base_link=repr(robot.base_link),
         tip_link=repr(robot.tip_link),
         polish=builder.polish,
+        reach=_reach_text(plan) if builder.polish else None,
         guard_rel=repr(builder.guard_rel),
         trig_roots=any(st.method == "quartic" for st in _all_steps(plan.steps)),
         kernel=elimkernel.source_text().splitlines() if builder.polish else [],
@@ -674,6 +675,36 @@ def rr_values(plan: Plan, builder: TreeBuilder, printer) -> tuple[list[list[str]
 
     rows = [[text(v) for v in (j.a, sp.cos(j.alpha), sp.sin(j.alpha), j.d)] for j in plan.robot.joints]
     return rows, [text(j.theta) for j in plan.robot.joints]
+
+
+def _reach_text(plan: Plan) -> tuple[str, str] | None:
+    """(R^2, the origin as a tuple) of fallback_reach, printed for the Python module."""
+    got = fallback_reach(plan)
+    return None if got is None else (repr(got[0] ** 2), repr(got[1]))
+
+
+def fallback_reach(plan: Plan) -> tuple[float, tuple[float, float, float]] | None:
+    """(R, o): no configuration puts the tool point farther than R [m] from o, the base frame's origin (R: the sum
+    over joints of sqrt(a^2 + d^2), a prismatic joint's d at the end of its range farther from 0, plus the tool's
+    offset, and 0.1 % more). The general path's Newton fallback gives up at once on a target beyond it. None where
+    the task does not read the position, a length is a runtime parameter or a prismatic joint has no limits."""
+    robot, task = plan.robot, plan.task
+    if task.kind not in ("pose", "position+direction") and not (task.kind == "position" and task.plane_z is None):
+        return None
+    subs = {p.symbol: p.value for p in robot.parameters if p.value is not None}
+    total = 0.0
+    for j in robot.joints:
+        a, d = (as_expr(v).xreplace(subs) for v in (j.a, j.d))
+        if a.free_symbols or d.free_symbols or (not j.revolute and j.limits is None):
+            return None
+        d = float(d)
+        if not j.revolute:
+            d = max(abs(d + j.limits[0]), abs(d + j.limits[1]))
+        total += math.hypot(float(a), d)
+    if robot.tool is not None:
+        total += math.sqrt(sum(float(robot.tool[i][3]) ** 2 for i in range(3)))
+    origin = tuple(float(robot.base[i][3]) for i in range(3)) if robot.base is not None else (0.0, 0.0, 0.0)
+    return 1.001 * total + 1e-12, origin
 
 
 def _rr_rows(plan: Plan, builder: TreeBuilder, printer: PyPrinter) -> str:
