@@ -490,12 +490,33 @@ def test_tuned_and_threaded_builds_match_portable(path, example):
             assert counts[i] == len(Qi) and Q[i, : counts[i]].tobytes() == Qi.tobytes(), (i, kw)
 
 
+@pytest.mark.parametrize("path", CASES, ids=IDS)
+def test_the_tuned_build_computes_the_portable_builds_bits(path, example):
+    """fk, the Jacobian and the branch values of ikgen.load's tuned build are the portable build's bits (gcc's SLP
+    vectoriser had fused multiply-adds into them under -march=native despite -ffp-contract=off); and at a UR5 pose
+    where that changed the answer (the elbow straight, the wrist singular, the arm upright: the Newton polish of
+    the relaxed retry's candidate), both builds give the same solution."""
+    plan, out, native, module, params = example(path)
+    portable = ikgen.load(out, flags="portable")
+    rng = np.random.default_rng(31)
+    for _ in range(200):
+        q = sample_q(plan.robot, rng, 1.0)
+        for name in ("fk", "jacobian", "branch_values"):
+            a, b = getattr(native, name)(q, **params), getattr(portable, name)(q, **params)
+            assert a.tobytes() == b.tobytes(), (name, q)
+    if plan.robot.name == "ur5":
+        q = np.array([-0.001, -1.5717963267948964, 0.0, -1.5707963267948966, 0.0, -1.5707963267948966])
+        T = module.fk(q)
+        Q = native.solve(T, limits=False)
+        assert len(Q) == 1 and Q.tobytes() == portable.solve(T, limits=False).tobytes()
+
+
 @pytest.mark.parametrize("rejects, flags, threads", [
     ("-march=native", ("-std=c99", "-O2", "-shared", "-fPIC", "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
     ("-pthread", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off",
-                  "-funroll-loops", "-fopenmp-simd", "-DIKGEN_OMP_SIMD", "-shared", "-fPIC", "-fopenmp"), "openmp"),
+                  "-funroll-loops", "-fno-tree-slp-vectorize", "-fopenmp-simd", "-DIKGEN_OMP_SIMD", "-shared", "-fPIC", "-fopenmp"), "openmp"),
     ("-fopenmp-simd", ("-std=c99", "-O3", "-march=native", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off",
-                       "-funroll-loops", "-shared", "-fPIC", "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
+                       "-funroll-loops", "-fno-tree-slp-vectorize", "-shared", "-fPIC", "-DIKGEN_PTHREADS={n}", "-pthread"), "pthreads"),
     ("-pthread -fopenmp -march=native", ("-std=c99", "-O2", "-shared", "-fPIC"), "none"),
 ])
 def test_rejected_options_fall_back(rejects, flags, threads, tmp_path, monkeypatch, c_root):

@@ -41,8 +41,12 @@ SIMD_FLAGS = ("-fopenmp-simd", "-DIKGEN_OMP_SIMD")
 # value-preserving (benchmarks/PROFILE.md): -fno-trapping-math lets gcc schedule a division or square root ahead
 # of the branch that guards it, the same IEEE results (only the exception flags may differ; 11-17 % of a
 # closed-form solve), -funroll-loops ~3 %; -ffp-contract=off keeps a * b + c two roundings, as in the portable build
+# -fno-tree-slp-vectorize: gcc 12's SLP vectoriser fuses a * b - c * d pairs into AVX-512 vfmsubadd instructions
+# even under -ffp-contract=off (in the Newton polish's Jacobian, the FK, the branch values): other bits than the
+# portable build's, and at an ill-conditioned pose another answer (a UR5 pose got none; tests/test_c_backend.py);
+# the vectorised batch kernel is the loop vectoriser's, which it leaves alone
 NATIVE_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off",
-                "-funroll-loops") + SIMD_FLAGS
+                "-funroll-loops", "-fno-tree-slp-vectorize") + SIMD_FLAGS
 OPENMP_FLAGS = ("-fopenmp",)
 SIMD_MIN = 8  # batches from this many poses go through the vectorised kernel (when the arm has one)
 
