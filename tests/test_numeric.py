@@ -371,6 +371,26 @@ def test_a_position_target_leaves_the_orientation_free(out_root):
 
 
 # ------------------------------------------------------------------------------------------- --numeric
+def test_the_numeric_solver_of_a_position_arm_is_judged_by_the_position(tmp_path, capsys):
+    """A position task's solutions may turn the tool any way: `ikgen generate --numeric` accepts the numeric solver
+    of a spatial RRP arm without closed form (it counted 175 of 200 right solutions wrong by their orientation)."""
+    from ikgen.pipeline import build_plan, outputs, write_outputs
+    from ikgen.verify import verify_numeric
+
+    path = os.path.join(ROOT, "tests", "arms_conditioning", "spatial_rrp_position.yaml")
+    assert main(["generate", path, "-o", str(tmp_path), "-q", "--numeric", "--lang", "python"]) == 0
+    assert "failed its check" not in capsys.readouterr().err
+    plan = build_plan(load_robot(path), numeric=True)
+    assert plan.numeric and plan.task.kind == "position"
+    write_outputs(outputs(plan, ("python",)), str(tmp_path / "again"))
+    m = load_module(str(tmp_path / "again" / "spatial_rrp_position_ik.py"), "_numeric_rrp_position")
+    report = verify_numeric(plan.robot, m, n=60)
+    assert report.wrong == 0 and report.found_any == report.samples, report.failures
+    T = m.fk(np.array([0.67, 1.44, 0.57]))
+    turned = [s for s in m.solve(T) if np.abs(m.fk(s)[:3, :3] - T[:3, :3]).max() > 1e-3]
+    assert turned and all(np.abs(m.fk(s)[:3, 3] - T[:3, 3]).max() < 1e-9 for s in turned)  # what was counted wrong
+
+
 def test_generate_numeric_for_an_arm_without_closed_form(tmp_path, capsys):
     path = _path("random5r")  # a general 5R: no closed form, and not six joints for the general path
     assert main(["generate", path, "-o", str(tmp_path / "refused"), "-q"]) == 3

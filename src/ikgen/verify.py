@@ -339,6 +339,7 @@ def verify_numeric(robot: Robot, module, n: int = 200, seed: int = 0, params: di
     values.update(params)
     fk = NumericFK(robot.exact or robot, values)  # a URDF arm: its exact chain
     scale = max(module._LENGTH_SCALE, 1e-9)
+    task = getattr(module, "TASK", "pose")  # (a position task's solutions may turn the tool any way)
     rng = np.random.default_rng(seed)
     report = NumericReport()
     for _ in range(n):
@@ -349,7 +350,7 @@ def verify_numeric(robot: Robot, module, n: int = 200, seed: int = 0, params: di
         report.total_solutions += len(Q)
         good = 0
         for sol in Q:
-            pe, re = pose_errors(fk(sol), T, scale)
+            pe, re = pose_errors(fk(sol), T, scale, task)
             if pe > POSE_TOL or re > POSE_TOL:
                 report.wrong += 1
                 if len(report.failures) < 5:
