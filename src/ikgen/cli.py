@@ -124,7 +124,7 @@ def cmd_verify(args) -> int:
     for kind, q, sols in report.failures[:3]:
         print(f"  {kind}: q = {q}")
     polished = plan.robot.exact is not None  # a URDF arm polished onto its exact chain: generate's acceptance too
-    ok = report.ok_general if plan.general else report.ok_polished if polished else report.ok_closed
+    ok = report.accepted(plan.general, polished)
     if ok and report.special_missed and not plan.general:
         print(f"  note: {report.special_missed}")
     if plan.general and ok:

@@ -287,7 +287,6 @@ class NativeSolver:
         pname = fn("ik_param_name", ctypes.c_char_p, ctypes.c_int)
         self.parameters = tuple(pname(i).decode() for i in range(n_params))
         P = [_dp] if n_params else []
-        self._solve_ex = fn("ik_solve_ex", ctypes.c_int, _dp, *P, ctypes.POINTER(_Options), _dp, _up)
         self._batch_ex = fn("ik_solve_batch_ex", ctypes.c_int, ctypes.c_int, _dp, *P, ctypes.POINTER(_Options),
                             _dp, _ip, _up)
         # the vectorised batch kernel (poses per pass; 0: the arm has none, the batch solves pose by pose)
@@ -296,13 +295,12 @@ class NativeSolver:
         self.simd = fn("ik_simd_lanes", ctypes.c_int)() if vector and hasattr(lib, f"{name}_ik_simd_lanes") else 0
         self._batch_simd = fn("ik_solve_batch_simd", ctypes.c_int, ctypes.c_int, _dp, *P, ctypes.POINTER(_Options),
                               _dp, _ip, _up) if self.simd else self._batch_ex
-        # the single-pose entry points again, with address arguments (see _Scratch)
+        # the single-pose entry points take address arguments (see _Scratch)
         V = [_vp] if n_params else []
         self._solve_ex_at = fn("ik_solve_ex", ctypes.c_int, _vp, *V, _vp, _vp, _vp)
         self._fk_at = fn("fk", None, _vp, *V, _vp)
         self._local = threading.local()
         self._nearest = fn("ik_solve_nearest", ctypes.c_int, _dp, *P, _dp, _dp)
-        self._fk = fn("fk", None, _dp, *P, _dp)
         self._jacobian = fn("ik_jacobian", None, _dp, *P, _dp)
         self._numeric_ex = fn("ik_solve_numeric_ex", ctypes.c_int, _dp, *P, _dp, ctypes.POINTER(_NumericOptions),
                               _dp, _ip)
@@ -315,7 +313,6 @@ class NativeSolver:
             joint = fn("ik_free_joint", ctypes.c_int, ctypes.c_int)
             self.free_joints = tuple(joint(i) for i in range(nf))  # (0: the arm angle of a swivel plan)
             self._free_values = fn("ik_free_values", None, _dp, *P, _dp)
-            self._solve_free_ex = fn("ik_solve_free_ex", ctypes.c_int, _dp, *P, _dp, ctypes.POINTER(_Options), _dp, _up)
             self._solve_free_ex_at = fn("ik_solve_free_ex", ctypes.c_int, _vp, *V, _vp, _vp, _vp, _vp)
             self._sweep_at = fn("ik_solve_sweep", ctypes.c_int, _vp, *V, ctypes.c_int, _vp, _vp, _vp, ctypes.c_int)
             self._free_batch = fn("ik_solve_free_batch", ctypes.c_int, ctypes.c_int, _dp, *P, _dp,
@@ -329,7 +326,6 @@ class NativeSolver:
         self.branches = tuple((name, int(joint), plus, minus) for name, joint, plus, minus in
                               (row.split(",") for row in table.split(";") if row))
         self._opts: dict = {}
-        self._opts_at: dict = {}
         n = self.n_joints
         self._families = [tuple(j + 1 for j in range(n) if m >> j & 1) for m in range(1 << n)]
 
@@ -360,29 +356,27 @@ class NativeSolver:
         a = self._param_array(kw)
         return ((), []) if a is None else (a, [a.ctypes.data])
 
-    def _options(self, limits, check, seed=None):
+    def _option_struct(self, limits, check, seed=None):
+        """(the options, what the caller keeps alive during the call): one cached struct per (limits, check)
+        without a seed."""
         key = (bool(limits), None if check is None else bool(check))
         if seed is None:
             opt = self._opts.get(key)
             if opt is None:
                 opt = self._opts[key] = _Options(int(key[0]), -1 if check is None else int(key[1]), None)
-            return ctypes.byref(opt), None
+            return opt, None
         opt = _Options(int(key[0]), -1 if check is None else int(key[1]), None)
-        opt.q_seed = ctypes.cast(ctypes.addressof(ctypes.c_double.from_buffer(seed)), _dp)
-        return ctypes.byref(opt), (opt, seed)  # the caller keeps both alive during the call
+        opt.q_seed = ctypes.cast(seed.ctypes.data, _dp)
+        return opt, (opt, seed)
+
+    def _options(self, limits, check, seed=None):
+        opt, keep = self._option_struct(limits, check, seed)
+        return ctypes.byref(opt), keep
 
     def _options_at(self, limits, check, seed=None):
         """(the address of the options, what the caller keeps alive during the call)."""
-        key = (bool(limits), None if check is None else bool(check), seed is None)
-        if seed is None:
-            got = self._opts_at.get(key)
-            if got is None:
-                opt = _Options(int(key[0]), -1 if check is None else int(key[1]), None)
-                got = self._opts_at[key] = (ctypes.addressof(opt), opt)
-            return got
-        opt = _Options(int(key[0]), -1 if check is None else int(key[1]), None)
-        opt.q_seed = ctypes.cast(seed.ctypes.data, _dp)
-        return ctypes.addressof(opt), (opt, seed)
+        opt, keep = self._option_struct(limits, check, seed)
+        return ctypes.addressof(opt), keep
 
     def _pose(self, T) -> np.ndarray:
         """The 4x4 the C reads, from a 4x4 or the task's vector form (as the Python module accepts)."""
@@ -431,7 +425,7 @@ class NativeSolver:
             cap = self.max_solutions
         s = self._scratch(cap)
         self._pose_into(T, s.T)
-        pa, pv = self._params_at(params) if params or self.parameters else ((), ())
+        pa, pv = self._params_at(params)  # (pa: kept alive during the call)
         seed = None if seed is None else _doubles(seed, (self.n_joints,), "q_seed")
         opt, keep = self._options_at(limits, check, seed)
         T_at, free_at, Q_at, masks_at, _, _ = s.at
@@ -576,7 +570,7 @@ class NativeSolver:
         if np.shape(q) != (self.n_joints,):
             raise ValueError(f"q must have shape {(self.n_joints,)}, not {np.shape(q)}")
         s.q[:] = q
-        pa, pv = self._params_at(params) if params or self.parameters else ((), ())
+        pa, pv = self._params_at(params)  # (pa: kept alive during the call)
         self._fk_at(s.at[4], *pv, s.at[5])
         return s.P.copy()
 

@@ -155,7 +155,7 @@ def quick_verify(plan: Plan, source: str, n: int, progress=None, warn=None) -> N
                  f"(round-angle {report.special_recalled}/{report.special_samples}), "
                  f"{report.wrong + report.special_wrong} wrong, {report.mean_solutions:.2f} solutions per pose")
     polished = plan.robot.exact is not None  # the solver polishes onto the exact chain (as the backends decide)
-    if not (report.ok_general if plan.general else report.ok_polished if polished else report.ok_closed):
+    if not report.accepted(plan.general, polished):
         raise VerificationError(
             f"{plan.robot.name}: the generated solver failed its check: recall {report.recalled}/{report.samples}, "
             f"special {report.special_recalled}/{report.special_samples}, wrong {report.wrong}+{report.special_wrong}; "

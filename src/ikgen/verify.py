@@ -90,11 +90,10 @@ class Report:
         return (f"{missed} of {self.special_samples} round-angle configurations not among the solutions (their poses "
                 f"got valid solutions){f'; first: q = {first}' if first is not None else ''}")
 
-    @property
-    def ok(self) -> bool:
-        return self.wrong == 0 and self.recalled == self.samples and self.special_wrong == 0 and \
-            self.special_recalled == self.special_samples and self.sweep_found == self.sweep_samples and \
-            self.sweep_wrong == 0
+    def accepted(self, general: bool, polished: bool) -> bool:
+        """Whether the solver passes the acceptance of its kind of plan: the general 6R path (ok_general), a URDF
+        plan polished onto its exact chain (ok_polished) or a closed form (ok_closed); generate and verify use it."""
+        return self.ok_general if general else self.ok_polished if polished else self.ok_closed
 
     def lines(self) -> list[str]:
         return [

@@ -18,7 +18,7 @@ from ..errors import IkgenError
 from ..plan import Plan
 from ..symbolic import as_expr
 from .branch_code import c_branches
-from .python_backend import FREE_SAMPLES, fallback_reach, free_ranges
+from .python_backend import FREE_SAMPLES, fallback_reach_text, free_ranges
 from .linalg import c_linalg
 from .mirror import mirror_loops
 from .numeric_backend import c_context as numeric_context
@@ -318,12 +318,6 @@ def _bound_names(node: tuple) -> set[str]:
     if node[0] == "roots":
         return {n for n in node[1] if not n.startswith("_rrz")}
     return {node[1], node[2]}
-
-
-def _reach_c(plan) -> tuple[str, str] | None:
-    """(R^2, the origin's three coordinates) of fallback_reach, printed for C."""
-    got = fallback_reach(plan)
-    return None if got is None else (_float(got[0] ** 2), ", ".join(_float(v) for v in got[1]))
 
 
 def _float(value) -> str:
@@ -793,7 +787,7 @@ class _Context:
             task=plan.task.kind,
             n_free=robot.n_free,
             general=self.builder.polish,
-            reach=_reach_c(plan) if self.builder.polish else None,
+            reach=fallback_reach_text(plan, _float) if self.builder.polish else None,
             free_decl=", const double *_free" if robot.n_free else "",
             free_arg=", _free" if robot.n_free else "",
             sort_max=max(min(plan.max_solutions * FREE_SAMPLES.get(robot.n_free, 6) ** robot.n_free, 1024), 1)

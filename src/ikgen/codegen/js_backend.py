@@ -22,7 +22,7 @@ from .branch_code import js_branches
 from .mirror import mirror_loops
 from .numeric_backend import js_context as numeric_context
 from .printing import JSPrinter, Temps, js_float
-from .python_backend import (FREE_SAMPLES, _count_assignments, dh_rows, fallback_reach, family_summary, free_ranges,
+from .python_backend import (FREE_SAMPLES, _count_assignments, dh_rows, fallback_reach_text, family_summary, free_ranges,
                              hoist, rr_values, urdf_doc)
 from .render import render
 from .task_code import js_as_pose, js_constants, js_target
@@ -390,9 +390,8 @@ def _kernel_context(plan: Plan, builder: TreeBuilder, printer: JSPrinter) -> dic
     """Template variables of the numeric kernels (templates/js/elim.js.j2): which ones the plan needs, and
     the general path's link table for its polish."""
     trig_roots = any(st.method == "quartic" for st in _all_steps(plan.steps))
-    reach = fallback_reach(plan) if builder.polish else None
-    out = dict(polish=builder.polish, reach=None if reach is None else (repr(reach[0] ** 2), ", ".join(map(repr, reach[1]))),
-               trig_roots=trig_roots, rr_offsets="", rr_rows="", rr_revolute="", rr_moving="",
+    out = dict(polish=builder.polish, reach=fallback_reach_text(plan) if builder.polish else None, trig_roots=trig_roots,
+               rr_offsets="", rr_rows="", rr_revolute="", rr_moving="",
                rr_standard="true" if plan.robot.convention == "standard" else "false")
     if builder.polish:
         rows, offsets = rr_values(plan, builder, printer)

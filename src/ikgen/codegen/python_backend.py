@@ -557,7 +557,7 @@ def emit_python(plan: Plan) -> str:
         base_link=repr(robot.base_link),
         tip_link=repr(robot.tip_link),
         polish=builder.polish,
-        reach=_reach_text(plan) if builder.polish else None,
+        reach=fallback_reach_text(plan) if builder.polish else None,
         guard_rel=repr(builder.guard_rel),
         trig_roots=any(st.method == "quartic" for st in _all_steps(plan.steps)),
         kernel=elimkernel.source_text().splitlines() if builder.polish else [],
@@ -677,10 +677,10 @@ def rr_values(plan: Plan, builder: TreeBuilder, printer) -> tuple[list[list[str]
     return rows, [text(j.theta) for j in plan.robot.joints]
 
 
-def _reach_text(plan: Plan) -> tuple[str, str] | None:
-    """(R^2, the origin as a tuple) of fallback_reach, printed for the Python module."""
+def fallback_reach_text(plan: Plan, fmt=repr) -> tuple[str, str] | None:
+    """(R^2, the origin's three coordinates, comma-separated) of fallback_reach, each number printed by fmt."""
     got = fallback_reach(plan)
-    return None if got is None else (repr(got[0] ** 2), repr(got[1]))
+    return None if got is None else (fmt(got[0] ** 2), ", ".join(fmt(v) for v in got[1]))
 
 
 def fallback_reach(plan: Plan) -> tuple[float, tuple[float, float, float]] | None:
