@@ -349,3 +349,42 @@ def test_a_rank_deficient_arm_is_refused_in_one_line(tmp_path):
         derive(load_robot(str(path)), TEST_TIME_LIMIT)
     text = str(err.value)
     assert "rank 5 < 6" in text and "q1/q2/q3" in text and "\n" not in text
+
+
+LWA4P_MISSED = (-0.8975185929392122, -0.5842898381788184, -0.40428748398151715, 1.312162036885506, -3.1412171176648385,
+                0.5512263812751286)
+
+
+def test_a_determinant_with_clusters_of_roots_takes_them_as_eigenvalues():
+    """Schunk LWA 4P (tests/data; its wrist is offset 5.263 mm along axis 5, so no closed form): det M of its best
+    arrangement has clusters of roots at every pose, and with q5 4e-4 rad from pi the roots from the determinant's
+    polynomial miss the configuration (its double root near pi comes out 0.04-0.4 rad off). The eigenvalues of M's
+    linearization recover it, and every random configuration. `choose` takes them: no arrangement recovers every
+    sampled configuration by the determinant (the arm was refused before)."""
+    from ikgen.elimination import choose, numeric_values
+    from ikgen.urdf import load_urdf
+
+    robot = load_urdf(os.path.join(ROOT, "tests", "data", "schunk_lwa4p.urdf"))
+    rows, offsets = numeric_rows(robot, numeric_values(Algebra(robot)))
+    arr = [a for a in ARRANGEMENTS if a.eliminated == 2 and a.reverse][0]
+    assert arr.univariate == 5
+
+    def recalled(q, eig):
+        sols, _ = solve_numeric(robot, rows, offsets, _fk(robot, rows, offsets, q), arr, eig=eig)
+        return any(np.abs(angle_diff(robot, s[None], np.array(q)[None])).max() < 1e-6 for s in sols)
+
+    assert not recalled(LWA4P_MISSED, False) and recalled(LWA4P_MISSED, True)
+    rng = np.random.default_rng(5)
+    assert all(recalled(rng.uniform(-math.pi, math.pi, 6), True) for _ in range(40))
+    best = choose(robot, rows, offsets)[0]
+    assert best.eig and best.recalled == best.samples and not best.fragile
+    # the pencil's roots alone: the configuration's theta_5 (a double root: two solutions share it), where the
+    # determinant's nearest root is 0.43 rad off
+    P, Q = numeric_system(robot, rows, offsets, _fk(robot, rows, offsets, LWA4P_MISSED), arr)
+    A = P.copy()
+    A[:, 0] -= Q[:, 0]
+    N = np.linalg.qr(Q[:, 1:], mode="complete")[0][:, 8:].T
+    F = np.einsum("kuc,cd->ukd", (N @ A).reshape(6, 3, 9), K._RR_H)
+    z = K._rr_pencil_roots(F)
+    th5 = LWA4P_MISSED[4] + offsets[4]
+    assert np.abs(np.angle(z * np.exp(-1j * th5))).min() < 1e-9

@@ -823,3 +823,42 @@ def test_verify_accepts_a_polished_urdf_plan_as_generate_does(capsys):
     assert main(["verify", _file("doosan_e0509"), "--n", "200", "-q"]) == 0
     out = capsys.readouterr().out
     assert "OK (polished onto the URDF's exact chain: no wrong solution, recall >= 0.999 random" in out
+
+
+@pytest.mark.parametrize("name,tip", [("schunk_lwa4p", None), ("galaxea_a1", "arm_seg6")])
+def test_a_general_arm_whose_determinant_fails_takes_its_roots_as_eigenvalues(name, tip, tmp_path):
+    """Two real arms whose determinant's roots lose configurations: the Schunk LWA 4P (wrist offset 5.263 mm along
+    axis 5: no arrangement recovered every sampled configuration, and `ikgen generate` refused the arm) and the
+    Galaxea A1 (wrist 0.23 mm from spherical: the determinant recovered the sampled ones only from up to 0.24 rad
+    off before polishing, and its solver recalled 0.994-0.995 of random configurations). Both take the roots as
+    eigenvalues of M's linearization; Python, C and JavaScript then recall every random configuration within the
+    limits, and nothing they return misses the URDF's pose (yourdfpy's FK)."""
+    import ikgen
+    import jsnode
+    from ikgen.pipeline import build_plan, outputs
+
+    robot = load_urdf(_file(name), tip=tip)
+    plan = build_plan(robot, time_limit=900.0)
+    elim = [s.elimination for s in plan.steps if s.elimination is not None]
+    assert plan.general and len(elim) == 1 and elim[0].eig
+    out = tmp_path / name
+    out.mkdir()
+    for fname, text in outputs(plan, langs=("python", "c", "js"), md=True).items():
+        (out / fname).write_text(text, encoding="utf-8")
+    assert "companion matrix" in (out / f"{plan.robot.name}_ik.md").read_text(encoding="utf-8")
+    module = load_module(str(out / f"{plan.robot.name}_ik.py"), f"eig_{name}_ik")
+    native = ikgen.load(str(out))
+    oracle = Oracle(_file(name))
+    fk = NumericFK(robot.exact, {})
+    rng = np.random.default_rng(8)
+    qs = [_random_q(robot, rng) for _ in range(150)]
+    poses = [oracle(robot.joint_names, q, robot.base_link, robot.tip_link) for q in qs]
+    found = {"python": [module.solve(T) for T in poses], "c": [native.solve(T) for T in poses],
+             "js": [np.array(Q).reshape(-1, 6) for Q in jsnode.run(str(out / f"{plan.robot.name}_ik.js"),
+                                                                      [("solve", [T]) for T in poses])]}
+    for lang, sols in found.items():
+        recalled = wrong = 0
+        for q, T, Q in zip(qs, poses, sols):
+            wrong += sum(np.abs(fk(s) - T).max() > 1e-9 for s in Q)
+            recalled += any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q)
+        assert wrong == 0 and recalled == len(qs), (lang, wrong, recalled)

@@ -56,6 +56,7 @@ N_FINALISTS = 3
 N_FINAL_POSES = 200
 N_ROUND_POSES = 40
 POOR_LOG_ERROR = -6.0  # log10 [rad]: a candidate this far off before polishing is a near miss
+FRAGILE_LOG_ERROR = -2.0  # log10 [rad]: a configuration recovered only from this far off was recovered by luck
 CHOICE_SEED = 17
 
 
@@ -456,6 +457,7 @@ class _Trial:
     degree: int = 0
     round_missed: int = 0  # round-angle configurations missed (finalists only)
     round_samples: int = 0  # round-angle configurations tried (finalists only)
+    eig: bool = False  # the roots as eigenvalues of M's linearization, not from its determinant's polynomial
 
     @property
     def mean_log_error(self) -> float:
@@ -473,9 +475,20 @@ class _Trial:
                 f"(geometric mean), at most {10 ** max(self.log_errors):.0e} rad{rounds}")
 
     @property
+    def fragile(self) -> bool:
+        """Configurations were recovered by luck: the determinant's measured degree is above a 6R's (its
+        coefficients are rounding noise), or some configuration's best candidate was more than 1e-2 rad off
+        before polishing (the null vectors there are not determined: a nearly degenerate M, as of an arm whose
+        wrist is 0.2 mm from spherical), and the polish happened to converge to it."""
+        return (not self.eig and self.degree > DEFAULT_DEGREE) or max(self.log_errors, default=-17.0) > FRAGILE_LOG_ERROR
+
+    @property
     def key(self) -> tuple:
         poor = sum(e > POOR_LOG_ERROR for e in self.log_errors) / max(len(self.log_errors), 1)
-        return (not self.rank_ok, -self.recalled / max(self.samples, 1), poor, self.round_missed, self.mean_log_error)
+        # the determinant's roots are the cheaper (an eigenproblem of 24 x 24 per pose): eigenvalues only
+        # where they recover more, or where the determinant's recovered configurations by luck
+        return (not self.rank_ok, -self.recalled / max(self.samples, 1), self.fragile, self.eig, poor,
+                self.round_missed, self.mean_log_error)
 
 
 def _effective_degree(P, Q, samples: int = 32) -> tuple[int, float]:
@@ -495,7 +508,7 @@ def _effective_degree(P, Q, samples: int = 32) -> tuple[int, float]:
 
 
 def solve_numeric(robot, rows, offsets, T, arr: Arrangement, degree: int = DEFAULT_DEGREE, polish: bool = True,
-                  free: dict | None = None):
+                  free: dict | None = None, eig: bool = False):
     """All solutions of one pose through the kernel (used to choose and to test arrangements).
 
     Args:
@@ -508,7 +521,7 @@ def solve_numeric(robot, rows, offsets, T, arr: Arrangement, degree: int = DEFAU
     P, Q = numeric_system(robot, rows, offsets, T, arr, free)
     joints = (arr.univariate,) + arr.others + arr.pair
     revolute = [j.revolute for j in robot.joints]
-    roots = K._rr_solve(P, Q, degree, 2 * degree + 1, tuple(not revolute[j - 1] for j in joints[1:]))
+    roots = K._rr_solve(P, Q, degree, 2 * degree + 1, tuple(not revolute[j - 1] for j in joints[1:]), eig)
     held = np.zeros(n)  # the free joints' DH angles / values
     for j, x in (free or {}).items():
         held[j - 1] = x + offsets[j - 1] if revolute[j - 1] else x
@@ -580,7 +593,7 @@ def _run_trial(trial: _Trial, robot, rows, offsets, qs, poses, give_up: bool) ->
             return
         if trial.samples < 3:
             trial.degree = max(trial.degree, _effective_degree(P, Q)[0])
-        sols, raw = solve_numeric(robot, rows, offsets, T, arr, max(trial.degree, 1), free=free)
+        sols, raw = solve_numeric(robot, rows, offsets, T, arr, max(trial.degree, 1), free=free, eig=trial.eig)
         trial.samples += 1
         trial.max_count = max(trial.max_count, len(sols))
         if any(_angle_err(s, q, revolute) < 1e-6 for s in sols):
@@ -591,9 +604,9 @@ def _run_trial(trial: _Trial, robot, rows, offsets, qs, poses, give_up: bool) ->
             return  # degenerate for this arm: not worth more samples
 
 
-def _label(arr: Arrangement, free: tuple[int, ...]) -> str:
+def _label(arr: Arrangement, free: tuple[int, ...], eig: bool = False) -> str:
     held = "".join(f"q{j} free, " for j in free)
-    return f"{held}e={arr.eliminated}{' reversed' if arr.reverse else ''}"
+    return f"{held}e={arr.eliminated}{' reversed' if arr.reverse else ''}{', roots as eigenvalues' if eig else ''}"
 
 
 def choose(robot, rows, offsets, n: int = N_TRIAL_POSES, seed: int = CHOICE_SEED, progress=None,
@@ -603,6 +616,11 @@ def choose(robot, rows, offsets, n: int = N_TRIAL_POSES, seed: int = CHOICE_SEED
     degenerate arm can fail one arrangement in a small region, such as a near-spherical wrist near its
     singularity when its joint is the univariate one); returns the trials, best first.
 
+    The roots come from the determinant's polynomial first. Where no arrangement recovers every configuration
+    that way, or those that do are fragile (`_Trial.fragile`), every arrangement is tried again with the roots as eigenvalues of M's linearization (`eig`, slower per pose):
+    an arm whose determinant has clusters of roots at every pose (Schunk LWA 4P) loses configurations by
+    the polynomial and none by the eigenvalues.
+
     Args:
         choices: the sets of free joints to try (a redundant arm): each leaves a loop of six joints,
             and its arrangements are tried with the free joints at the sampled configurations' values.
@@ -610,32 +628,40 @@ def choose(robot, rows, offsets, n: int = N_TRIAL_POSES, seed: int = CHOICE_SEED
     rng = np.random.default_rng(seed)
     revolute = [j.revolute for j in robot.joints]
     qs, poses = _sample_poses(robot, rows, offsets, n, rng)
-    trials = []
-    for free in choices:
-        for arr in arrangements(tuple(j.index for j in robot.joints if j.index not in free)):
-            if not (revolute[arr.eliminated - 1] and revolute[arr.univariate - 1]):
-                continue
-            trial = _Trial(arr)
-            _run_trial(trial, robot, rows, offsets, qs, poses, give_up=True)
-            trials.append(trial)
-            if progress:
-                progress(f"  arrangement {_label(arr, free)} (univariate q{arr.univariate}): {trial.verdict}")
-    finalists = [t for t in sorted(trials, key=lambda t: t.key) if t.rank_ok and t.recalled == t.samples][:N_FINALISTS]
-    if len(finalists) > 1:
-        qs2, poses2 = _sample_poses(robot, rows, offsets, N_FINAL_POSES, rng)
-        # round-angle configurations (often singular) break ties between equally reliable arrangements
-        qs3 = [np.array([rng.integers(-1, 3) * np.pi / 2 if r else q[k] for k, r in enumerate(revolute)])
-               for q in qs2[:N_ROUND_POSES]]
-        poses3 = [_fk(robot, rows, offsets, q) for q in qs3]
-        for trial in finalists:
-            _run_trial(trial, robot, rows, offsets, qs2, poses2, give_up=False)
-            probe = _Trial(trial.arrangement, degree=trial.degree)
-            _run_trial(probe, robot, rows, offsets, qs3, poses3, give_up=False)
-            trial.round_missed = probe.samples - probe.recalled
-            trial.round_samples = probe.samples
-            if progress:
-                progress(f"  finalist {_label(trial.arrangement, free_joints(robot, trial.arrangement))}: "
-                         f"{trial.verdict}")
+    qs2, poses2 = _sample_poses(robot, rows, offsets, N_FINAL_POSES, rng)
+    # round-angle configurations (often singular) break ties between equally reliable arrangements
+    qs3 = [np.array([rng.integers(-1, 3) * np.pi / 2 if r else q[k] for k, r in enumerate(revolute)])
+           for q in qs2[:N_ROUND_POSES]]
+    poses3 = [_fk(robot, rows, offsets, q) for q in qs3]
+    trials, finalists = [], []
+    # the determinant's roots first; where no arrangement recovers every configuration by them (a
+    # determinant with clusters of roots at every pose), the eigenvalues of M's linearization
+    for eig in (False, True):
+        tried = []
+        for free in choices:
+            for arr in arrangements(tuple(j.index for j in robot.joints if j.index not in free)):
+                if not (revolute[arr.eliminated - 1] and revolute[arr.univariate - 1]):
+                    continue
+                trial = _Trial(arr, eig=eig)
+                _run_trial(trial, robot, rows, offsets, qs, poses, give_up=True)
+                tried.append(trial)
+                if progress:
+                    progress(f"  arrangement {_label(arr, free, eig)} (univariate q{arr.univariate}): {trial.verdict}")
+        trials += tried
+        best = [t for t in sorted(tried, key=lambda t: t.key) if t.rank_ok and t.recalled == t.samples][:N_FINALISTS]
+        if len(best) > 1 or eig:
+            for trial in best:
+                _run_trial(trial, robot, rows, offsets, qs2, poses2, give_up=False)
+                probe = _Trial(trial.arrangement, degree=trial.degree, eig=eig)
+                _run_trial(probe, robot, rows, offsets, qs3, poses3, give_up=False)
+                trial.round_missed = probe.samples - probe.recalled
+                trial.round_samples = probe.samples
+                if progress:
+                    progress(f"  finalist {_label(trial.arrangement, free_joints(robot, trial.arrangement), eig)}: "
+                             f"{trial.verdict}")
+        finalists += best
+        if any(t.recalled == t.samples and not t.fragile for t in finalists):
+            break
     # the finalists, measured on more configurations, come first (the others' statistics are from fewer)
     return sorted(finalists, key=lambda t: t.key) + sorted([t for t in trials if all(t is not f for f in finalists)], key=lambda t: t.key)
 
@@ -696,13 +722,18 @@ def derive_elimination(alg: Algebra, progress=None, free: tuple[int, ...] = (), 
             f"no arrangement of the Raghavan-Roth equations recovered every sampled configuration "
             f"(best: {best.arrangement.describe()}: {best.verdict})")
     arr = best.arrangement
-    degree = max(1, best.degree)
-    progress(f"elimination: {arr.describe()}; determinant of degree {2 * degree} in tan(q{arr.univariate}/2)")
+    # (with the roots as eigenvalues, a degree measured above a 6R's is the determinant's noise: at most 16 roots)
+    degree = max(1, min(best.degree, DEFAULT_DEGREE) if best.eig else best.degree)
+    roots = "; its roots as eigenvalues of M's linearization" if best.eig else ""
+    progress(f"elimination: {arr.describe()}; determinant of degree {2 * degree} in tan(q{arr.univariate}/2){roots}")
     lhs, rhs, quantities = coefficient_matrices(robot, arr)
     _check_against_numeric(alg, arr, lhs, rhs, quantities, values, rows, offsets)
-    order = {t.arrangement: t for t in trials}
-    tried = tuple((a, order[a].verdict) for a in arrangements(loop) if a in order)
-    return Elimination(arr, lhs, rhs, quantities, degree, 2 * degree + 1, tried)
+    order = {}
+    for t in trials:  # (an arrangement tried both ways: the better verdict, trials being best first)
+        order.setdefault(t.arrangement, t)
+    tried = tuple((a, ("roots as eigenvalues: " if order[a].eig else "") + order[a].verdict)
+                  for a in arrangements(loop) if a in order)
+    return Elimination(arr, lhs, rhs, quantities, degree, 2 * degree + 1, tried, eig=best.eig)
 
 
 def _check_against_numeric(alg, arr, lhs, rhs, quantities, values, rows, offsets) -> None:

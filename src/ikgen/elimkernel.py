@@ -126,7 +126,78 @@ def _rr_square_root(coeffs, samples):
     return g
 
 
-def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False)):
+def _rr_det_roots(F, degree, samples):
+    """The roots z = exp(i theta_u) of det M(theta_u) near the unit circle from its trigonometric polynomial
+    (the determinant sampled at `samples` angles, its FFT), and g where det M = +-g^2 (then z are g's simple
+    roots, each double in det M; else None)."""
+    none = np.empty(0, dtype=complex)
+    th = np.arange(samples) * (2.0 * np.pi / samples)
+    Ms = _rr_sylvester(F[0] + np.cos(th)[:, None, None] * F[1] + np.sin(th)[:, None, None] * F[2])
+    D = np.linalg.det(Ms)
+    C = np.fft.fft(D) / samples  # D(theta) = sum_k C_k exp(i k theta), |k| <= degree
+    coeffs = np.concatenate((C[samples - degree:], C[:degree + 1]))  # k = -degree .. degree
+    scale = np.abs(coeffs).max()
+    if not scale > 0 or not np.isfinite(scale):
+        return none, None
+    nz = np.flatnonzero(np.abs(coeffs) > 1e-13 * scale)
+    coeffs = coeffs[nz[0]:nz[-1] + 1]  # a lower effective degree: no roots at 0 or infinity
+    if len(coeffs) < 2:
+        return none, None
+    g = _rr_square_root(coeffs, samples)
+    z = np.roots((coeffs if g is None else g)[::-1])  # det M = +-g^2: the simple roots of g, each double
+    z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
+    z = z[np.argsort(np.angle(z))]
+    if g is not None and (len(z) == 1 or (np.abs(np.angle(np.roll(z, -1) / z)) <= _RR_CLUSTER).any()):
+        g = None  # g's roots crowd or one is double (as at round-angle poses): det M's own, as where it is no square
+        z = np.roots(coeffs[::-1])
+        z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
+    return z, g
+
+
+def _rr_pencil_roots(F):
+    """The roots z = exp(i theta_u) of det M(theta_u) on (or within _RR_CIRCLE of) the unit circle, as
+    eigenvalues (Manocha-Canny): with x = tan((theta_u - phi) / 2), (1 + x^2) M is the matrix polynomial
+    A0 + A1 x + A2 x^2, linearized as the 24 x 24 companion [[0, I], [-A2^-1 A0, -A2^-1 A1]] after the
+    scaling x = gamma y (Fan, Lin and Van Dooren). phi = 0 when A2 is well conditioned, else the best of 7
+    angles. No determinant is expanded: a root's accuracy does not depend on the other roots, where the
+    determinant's coefficients lose those near a cluster of others. None when every angle leaves A2
+    singular."""
+    def M(c, s):
+        return _rr_sylvester(F[0] + c * F[1] + s * F[2])
+
+    M0 = M(0.0, 0.0)
+    best, choice = -1.0, None
+    for k in range(7):
+        phi = 0.0 if k == 0 else (k - 1 + 0.3819660112501051) * (_PI / 6.0)
+        c, s = math.cos(phi), math.sin(phi)
+        A2 = M(-c, -s)  # M(phi + pi): the coefficient of x^2
+        rc = 1.0 / np.linalg.cond(A2)
+        if rc > best:
+            best, choice = rc, (phi, M(c, s), 2.0 * (M(-s, c) - M0), A2)
+        if k == 0 and rc >= 1e-3:
+            break
+    if not best > 64 * np.finfo(float).eps:
+        return None
+    phi, A0, A1, A2 = choice
+    n0, n2 = np.linalg.norm(A0), np.linalg.norm(A2)
+    gamma = math.sqrt(n0 / n2) if n0 > 0 else 1.0
+    L = np.zeros((24, 24))
+    L[:12, 12:] = np.eye(12)
+    try:
+        L[12:, :12] = -np.linalg.solve(A2, A0 / (gamma * gamma))
+        L[12:, 12:] = -np.linalg.solve(A2, A1 / gamma)
+        if not np.isfinite(L).all():
+            return None
+        x = gamma * np.linalg.eigvals(L)
+    except np.linalg.LinAlgError:
+        return None
+    with np.errstate(divide="ignore", invalid="ignore"):
+        z = (1.0 + 1j * x) / (1.0 - 1j * x)  # (x = +-i: z = 0 or infinity, dropped)
+    z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
+    return z / np.abs(z) * complex(math.cos(phi), math.sin(phi))
+
+
+def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False), eig=False):
     """The real roots of the eliminated system and the joints they determine.
 
     Args:
@@ -136,6 +207,8 @@ def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False)):
         degree: trigonometric degree of det M(theta_u) (8 for a general 6R).
         samples: determinants sampled on the circle (at least 2 degree + 1).
         prismatic: which of a, b, 1, 2 are prismatic (u is revolute).
+        eig: the roots as eigenvalues of M's linearization (`_rr_pencil_roots`) instead of from its
+            determinant's polynomial (`_rr_det_roots`): for arms whose determinant has clusters of roots.
 
     Returns:
         (k, 10) array: cos, sin of theta_u, theta_a, theta_b, theta_1, theta_2 for each real root
@@ -153,26 +226,13 @@ def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False)):
     Hb = _RR_I3 if prismatic[1] else _RR_HX
     H = np.einsum("ai,bj->abij", Ha, Hb).reshape(9, 9)
     F = np.einsum("kuc,cd->ukd", E, H)  # (1, cos u, sin u) parts, each 6 x 9 over x_a^i x_b^j
-    th = np.arange(samples) * (2.0 * np.pi / samples)
-    Ms = _rr_sylvester(F[0] + np.cos(th)[:, None, None] * F[1] + np.sin(th)[:, None, None] * F[2])
-    D = np.linalg.det(Ms)
-    C = np.fft.fft(D) / samples  # D(theta) = sum_k C_k exp(i k theta), |k| <= degree
-    coeffs = np.concatenate((C[samples - degree:], C[:degree + 1]))  # k = -degree .. degree
-    scale = np.abs(coeffs).max()
-    if not scale > 0 or not np.isfinite(scale):
-        return np.empty((0, 10))
-    nz = np.flatnonzero(np.abs(coeffs) > 1e-13 * scale)
-    coeffs = coeffs[nz[0]:nz[-1] + 1]  # a lower effective degree: no roots at 0 or infinity
-    if len(coeffs) < 2:
-        return np.empty((0, 10))
-    g = _rr_square_root(coeffs, samples)
-    z = np.roots((coeffs if g is None else g)[::-1])  # det M = +-g^2: the simple roots of g, each double
-    z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
-    z = z[np.argsort(np.angle(z))]
-    if g is not None and (len(z) == 1 or (np.abs(np.angle(np.roll(z, -1) / z)) <= _RR_CLUSTER).any()):
-        g = None  # g's roots crowd or one is double (as at round-angle poses): det M's own, as where it is no square
-        z = np.roots(coeffs[::-1])
-        z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
+    if eig:
+        z = _rr_pencil_roots(F)
+        g = None
+        if z is None:
+            return np.empty((0, 10))
+    else:
+        z, g = _rr_det_roots(F, degree, samples)
     if len(z) == 0:
         return np.empty((0, 10))
     z = z[np.argsort(np.angle(z))]

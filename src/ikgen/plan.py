@@ -154,6 +154,9 @@ class Elimination:
     degree: trigonometric degree of the determinant in theta_u (at most 2 degree real solutions).
     samples: determinants sampled per pose (2 degree + 1).
     trials: (arrangement, verdict) for every arrangement tried, in order.
+    eig: the real roots theta_u as eigenvalues of the 24 x 24 linearization of M(theta_u) (Manocha-Canny),
+        not from the determinant's polynomial: chosen where the determinant's roots lose configurations
+        (an arm whose determinant has clusters of roots at every pose).
     """
 
     arrangement: Arrangement
@@ -163,13 +166,16 @@ class Elimination:
     degree: int
     samples: int
     trials: tuple[tuple[Arrangement, str], ...] = ()
+    eig: bool = False
 
     @property
     def max_solutions(self) -> int:
         return 2 * self.degree
 
     def report(self) -> str:
-        return f"{self.arrangement.describe()}; degree {2 * self.degree} in tan(q{self.arrangement.univariate}/2)"
+        roots = "; its roots as eigenvalues of a 24 x 24 companion matrix" if self.eig else ""
+        return (f"{self.arrangement.describe()}; degree {2 * self.degree} in tan(q{self.arrangement.univariate}/2)"
+                f"{roots}")
 
 
 @dataclass(frozen=True)

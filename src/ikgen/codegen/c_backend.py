@@ -282,7 +282,7 @@ class _CTree:
 
     def roots(self, node: tuple, indent: int) -> None:
         """The general 6R path: P and Q at this pose, the kernel's roots, then the body once per root."""
-        _, outs, P, Q, degree, samples, prismatic, body = node
+        _, outs, P, Q, degree, samples, prismatic, _, body = node
         P_ = self.prefix
         self.loops += 1
         res, count, idx = f"_rrr{self.loops}", f"_rrn{self.loops}", f"_rri{self.loops}"
@@ -339,22 +339,26 @@ def _find(nodes: list, kinds: tuple[str, ...]) -> list[tuple]:
 
 
 def elim_kernels(kinds) -> list[str]:
-    """C text of the kernels for these tree node kinds ("roots": the general path, "trig_roots": the
-    quartic pattern): the linear-algebra routines they call, then templates/c/elim.c.j2."""
+    """C text of the kernels for these tree node kinds ("roots": the general path, "roots_eig": its roots as
+    eigenvalues, "trig_roots": the quartic pattern): the linear-algebra routines they call, then
+    templates/c/elim.c.j2."""
     parts, wanted = [], []
     if "roots" in kinds:
         parts.append("rr")
         wanted += ["finite_", "qr", "qr_qt", "null_right", "lstsq", "eig", "eigvec", "lu", "lu_solve"]
+    if "roots_eig" in kinds:
+        parts.append("rr_eig")
+        wanted += ["norm1", "lu_rcond"]
     if "trig_roots" in kinds:
         parts.append("trig2")
         wanted.append("trig_roots")
     return [c_linalg(wanted), render("c/elim.c.j2", dict(parts=frozenset(parts)))]
 
 
-def rr_plan_table(prefix: str, degree: int, samples: int, prismatic) -> str:
+def rr_plan_table(prefix: str, degree: int, samples: int, prismatic, eig: bool = False) -> str:
     """C text of the general path's plan (ikgen_rr_plan_ <prefix>_ik_rr_plan_): the determinant's trigonometric
     degree, its sample angles and the root search's grid (cos and sin of 2 pi n / count), which joints are
-    prismatic."""
+    prismatic, and whether the roots are eigenvalues of M's linearization (eig)."""
     grid = RR_GRID_PER_DEGREE * degree
     lines = []
     for tag, n in (("s", samples), ("g", grid)):
@@ -365,10 +369,11 @@ def rr_plan_table(prefix: str, degree: int, samples: int, prismatic) -> str:
             lines += ["    " + ", ".join(vals[k:k + 4]) + ("," if k + 4 < n else "") for k in range(0, n, 4)]
             lines.append("};")
     flags = ", ".join("1" if f else "0" for f in prismatic)
-    lines.append(f"/* the determinant: trigonometric degree {degree}, {samples} samples; roots searched from {grid} "
-                 f"grid points; prismatic a, b, pair: {flags} */")
+    how = "roots as eigenvalues of M's linearization" if eig else f"roots searched from {grid} grid points"
+    lines.append(f"/* the determinant: trigonometric degree {degree}, {samples} samples; {how}; "
+                 f"prismatic a, b, pair: {flags} */")
     lines.append(f"static const ikgen_rr_plan_ {prefix}_ik_rr_plan_ = {{{degree}, {samples}, {grid}, {prefix}_ik_rr_scos_, "
-                 f"{prefix}_ik_rr_ssin_, {prefix}_ik_rr_gcos_, {prefix}_ik_rr_gsin_, {{{flags}}}}};")
+                 f"{prefix}_ik_rr_ssin_, {prefix}_ik_rr_gcos_, {prefix}_ik_rr_gsin_, {{{flags}}}, {int(eig)}}};")
     return "\n".join(lines) + "\n"
 
 
@@ -593,13 +598,14 @@ class _Context:
         kinds = {node[0] for node in self.rr_nodes}
         if not kinds:
             return []
+        kinds |= {"roots_eig" for node in self.rr_nodes if node[0] == "roots" and node[7]}
         out = elim_kernels(kinds)
         roots = [node for node in self.rr_nodes if node[0] == "roots"]
         if len(roots) > 1:  # (one elimination step per plan: its tables are named after the robot)
             raise CBackendError(f"C backend: {len(roots)} general-path roots nodes in one plan")
         for node in roots:
-            _, _, _, _, degree, samples, prismatic, _ = node
-            out.append(rr_plan_table(self.name, degree, samples, prismatic))
+            _, _, _, _, degree, samples, prismatic, eig, _ = node
+            out.append(rr_plan_table(self.name, degree, samples, prismatic, eig))
         return out
 
     # ---------------------------------------------------------------- forward kinematics

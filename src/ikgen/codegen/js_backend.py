@@ -157,13 +157,14 @@ class _JSTree:
                 self.add(indent + 1, f"if (_out.length - {count} >= {bound}) break;  // every branch found")
                 self.add(indent, "}")
             elif kind == "roots":  # the general 6R path: the kernel of templates/js/elim.js.j2
-                _, outs, P, Q, degree, samples, prismatic, body = node
+                _, outs, P, Q, degree, samples, prismatic, eig, body = node
                 for name, M in (("_rrP", P), ("_rrQ", Q)):
                     self.add(indent, f"{self.write(name)} = [")
                     for row in M:
                         self.add(indent + 2, ", ".join(self.expr(e) for e in row) + ",")
                     self.add(indent, "];")
-                flags = "" if not any(prismatic) else ", [" + ", ".join("true" if p else "false" for p in prismatic) + "]"
+                flags = "" if not any(prismatic) and not eig else ", [" + ", ".join("true" if p else "false" for p in prismatic) + "]"
+                flags += ", true" if eig else ""
                 names = ", ".join(self.write(n) for n in outs)
                 self.add(indent, f"for ([{names}] of _rr_solve(_rrP, _rrQ, {degree}, {samples}{flags})) {{")
                 self.leaf_angles(set(outs), indent + 1)

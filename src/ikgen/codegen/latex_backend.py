@@ -838,7 +838,14 @@ class DocBuilder:
              r"the link that holds the pose; the entries of $P$ and $Q$ are linear in them." if not self.robot.free else
              r"The pose and the free joints' values enter only through the quantities $\pi_k$ above, the coefficients of "
              r"the 14 quantities right after the links that hold them; the entries of $P$ and $Q$ are linear in them."),
-            rf"Per pose the solver samples $\det M$ at {elim.samples} angles and takes its coefficients $C_k$ by an FFT.",
+            (rf"Per pose the solver samples $\det M$ at {elim.samples} angles and takes its coefficients $C_k$ by an FFT."
+             if not elim.eig else
+             rf"Per pose the solver takes the real roots $\theta_{{{u}}}$ without expanding $\det M$ (Manocha and Canny): "
+             rf"with ${u_half}$, $(1 + x_{{{u}}}^2) M = A_0 + A_1 x_{{{u}}} + A_2 x_{{{u}}}^2$, and the roots are the "
+             rf"eigenvalues of the $24 \times 24$ companion matrix $\begin{{pmatrix}} 0 & I \\ -A_2^{{-1}} A_0 & -A_2^{{-1}} A_1 "
+             rf"\end{{pmatrix}}$ (the angle turned first where $A_2$ is nearly singular). For this arm the determinant's "
+             rf"coefficients lost configurations: its roots crowd in clusters at every pose, and a root's accuracy from "
+             rf"the coefficients depends on the others, where an eigenvalue's does not."),
             degree_text,
             rf"Back-substitution: each real root $\theta_{{{u}}}$ gives $\theta_{{{a}}}, \theta_{{{b}}}$ from the null vector "
             rf"of $M$ (at a multiple root, one vector of monomial form per solution, from a small eigenproblem on the null "

@@ -84,7 +84,7 @@ def _map_exprs(node: tuple, f) -> tuple:
         return (kind, node[1], merge, [_map_exprs(n, f) for n in node[3]])
     if kind == "roots":
         mat = lambda M: tuple(tuple(f(e) for e in row) for row in M)  # noqa: E731
-        return node[:2] + (mat(node[2]), mat(node[3])) + node[4:7] + ([_map_exprs(n, f) for n in node[7]],)
+        return node[:2] + (mat(node[2]), mat(node[3])) + node[4:8] + ([_map_exprs(n, f) for n in node[8]],)
     if kind == "trig_roots":
         return node[:3] + (tuple(f(c) for c in node[3]), [_map_exprs(n, f) for n in node[4]])
     if kind in ("emit", "emit_polish"):
@@ -247,11 +247,11 @@ class _Lines:
                 self.add(indent + 1, f"if len(_out) - {n0} >= {emit_bound(body) * (self.n + 1)}:")
                 self.add(indent + 2, "break")
             elif kind == "roots":
-                _, outs, P, Q, degree, samples, prismatic, body = node
+                _, outs, P, Q, degree, samples, prismatic, eig, body = node
                 for name, M in (("_rrP", P), ("_rrQ", Q)):
                     flat = ", ".join(self.expr(e) for row in M for e in row)
                     self.add(indent, f"{name} = np.array(({flat},)).reshape({len(M)}, {len(M[0])})")
-                flags = "" if not any(prismatic) else f", {tuple(prismatic)!r}"
+                flags = ("" if not any(prismatic) else f", {tuple(prismatic)!r}") + (", eig=True" if eig else "")
                 self.add(indent, f"for {', '.join(outs)} in _rr_solve(_rrP, _rrQ, {degree}, {samples}{flags}).tolist():")
                 bound = set(outs)
                 for j, q in self.leaf_q.items():

@@ -21,13 +21,15 @@ Nodes (tuples) are printed by each backend:
                                          where it is a solution (within the limits)
     ("emit", [q exprs], mask)            one solution: joint values and its free-family bitmask;
                                          backends apply the runtime FK check and the joint limits
-    ("roots", outs, P, Q, degree, samples, prismatic, body)
+    ("roots", outs, P, Q, degree, samples, prismatic, eig, body)
                                          the general 6R path: the kernel solves the eliminated system
                                          of the 14 x 27 matrix P and the 14 x 9 matrix Q (entries: names
                                          or numbers) and runs body once per real root, with outs (the
                                          cos/sin names of the univariate joint, the two others and the
                                          pair, in that order; q<j> and an unused name for a prismatic
-                                         joint) bound; prismatic flags the others and the pair
+                                         joint) bound; prismatic flags the others and the pair; eig:
+                                         the roots as eigenvalues of M's linearization, not from
+                                         the determinant's polynomial
     ("trig_roots", c, s, (k0, kc, ks, kcc, kcs), body)
                                          run body for every real root theta of
                                          k0 + kc cos + ks sin + kcc cos^2 + kcs cos sin = 0 (names or
@@ -442,7 +444,7 @@ class TreeBuilder:
         return ([self.assign(shifted, False)] if shifted else []) + [
             self.assign(group, False) for group in _levels(quantities)] + [
             self.assign(list(zip(names, exprs)), False),
-            ("roots", outs, mats[0], mats[1], elim.degree, elim.samples, prismatic, children())]
+            ("roots", outs, mats[0], mats[1], elim.degree, elim.samples, prismatic, elim.eig, children())]
 
     def _free_shift(self) -> tuple[dict, list]:
         """The elimination of a redundant arm runs with each free joint FREE_SHIFT past its value: a round free
