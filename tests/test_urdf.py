@@ -862,3 +862,49 @@ def test_a_general_arm_whose_determinant_fails_takes_its_roots_as_eigenvalues(na
             wrong += sum(np.abs(fk(s) - T).max() > 1e-9 for s in Q)
             recalled += any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q)
         assert wrong == 0 and recalled == len(qs), (lang, wrong, recalled)
+
+
+GEN72_NEAR_SINGULAR = (
+    # q4 2.7e-3 rad from the elbow angle where q5 is free (-0.0747): nothing within the limits was returned
+    (-2.3162202309310587, 0.23288826003912932, 1.5994343173328622, -0.07197242801488501, -1.4587954439351147,
+     1.7546131150343152, 1.3202206974417385),
+    # three solutions were returned, none of them this configuration
+    (0.8181910640716881, -1.148593740679135, -2.3625811230626947, -0.20297521190229872, 1.5393900389385933,
+     -0.6726875357502762, 0.8166279764069744),
+)
+
+
+def test_a_snapped_urdf_near_a_singular_configuration_keeps_the_regular_branch(tmp_path):
+    """RealMan GEN72 (7R, q7 free; rpy written 1.5708): the closed form solves the snapped model, whose error
+    (FK gap ~1e-5) it amplifies near a singular configuration, and a regular branch failed a reach guard there
+    (docs/findings/urdf_sweep.md F4; 2 of 1000 random configurations lost). A candidate the polish moves by more
+    than 1e-3 marks such a pose, and the relaxed retry's candidates join those found: Python, C and JavaScript
+    return both configurations. The C compiles strictly (the snapped base and tool frames, which the exact
+    chain's FK does not read, are not written)."""
+    import ikgen
+    import jsnode
+    from ikgen.pipeline import build_plan, outputs
+
+    robot = load_urdf(_file("realman_gen72"))
+    assert robot.exact is not None
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.robot.free == (7,)
+    out = tmp_path / "gen72"
+    out.mkdir()
+    for fname, text in outputs(plan, langs=("python", "c", "js")).items():
+        (out / fname).write_text(text, encoding="utf-8")
+    name = plan.robot.name
+    subprocess.run(["cc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-c", str(out / f"{name}_ik.c"),
+                    "-o", str(tmp_path / "gen72.o")], check=True)
+    module = load_module(str(out / f"{name}_ik.py"), "gen72_near_ik")
+    native = ikgen.load(str(out))
+    oracle = Oracle(_file("realman_gen72"))
+    poses = [oracle(robot.joint_names, q, robot.base_link, robot.tip_link) for q in GEN72_NEAR_SINGULAR]
+    calls = [("solve", [T, {"free": [q[6]]}]) for q, T in zip(GEN72_NEAR_SINGULAR, poses)]
+    found = {"python": [module.solve(T, free=(q[6],)) for q, T in zip(GEN72_NEAR_SINGULAR, poses)],
+             "c": [native.solve(T, free=(q[6],)) for q, T in zip(GEN72_NEAR_SINGULAR, poses)],
+             "js": [np.array(Q, dtype=float).reshape(-1, 7) for Q in jsnode.run(str(out / f"{name}_ik.js"), calls)]}
+    for lang, sols in found.items():
+        for q, T, Q in zip(GEN72_NEAR_SINGULAR, poses, sols):
+            assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
+            assert any(np.abs(np.angle(np.exp(1j * (s - np.array(q))))).max() < RECALL_TOL for s in Q), (lang, q)

@@ -2049,6 +2049,8 @@ void panda_ik_default_options(panda_ik_options *opt)
 #define PANDA_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define PANDA_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define PANDA_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
+                                     near a singular configuration */
 
 #define PANDA_IK_SAME_ 1e-6  /* two polished solutions closer than this (rad; lengths / LENGTH_SCALE) are one ... */
 #define PANDA_IK_SAME_FLAT_ 0.05  /* ... and so are two closer than this whose midpoint reproduces the pose too */
@@ -2079,18 +2081,25 @@ static int panda_ik_one_solution_(const double *a, const double *b, const double
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
    does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
-   Returns the number kept. */
+   *shaky (unless NULL) is set where a candidate moved by more than SHAKY_ or did not converge (the Python
+   module's _polish_moved). Returns the number kept. */
 static int panda_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k, int max_steps)
+    unsigned *masks, int k, int max_steps, int *shaky)
 {
-    double tgt[PANDA_IK_TARGET_SIZE_], out[PANDA_IK_N_JOINTS];
+    double tgt[PANDA_IK_TARGET_SIZE_], out[PANDA_IK_N_JOINTS], start[PANDA_IK_N_JOINTS];
     int kept = 0, steps, i, j;
     if (k == 0) return 0;
     panda_ik_target_(T, tgt);
     for (i = 0; i < k; ++i) {
         double *q = &sols[PANDA_IK_N_JOINTS * i];
+        int ok;
         if (near > 0.0 && !panda_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)panda_ik_newton_(q, tgt, panda_ik_held_scale_, tol, max_steps, &steps);
+        for (j = 0; j < PANDA_IK_N_JOINTS; ++j) start[j] = q[j];
+        ok = panda_ik_newton_(q, tgt, panda_ik_held_scale_, tol, max_steps, &steps);
+        for (j = 0; j < PANDA_IK_N_JOINTS && shaky != NULL; ++j) {
+            const double d = fabs(q[j] - start[j]) / (panda_ik_revolute_[j] ? 1.0 : PANDA_IK_LENGTH_SCALE_);
+            if (!ok || !(d <= PANDA_IK_SHAKY_)) *shaky = 1;
+        }
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (panda_ik_accept_(q, tgt, PANDA_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -2123,7 +2132,7 @@ static int panda_ik_candidates_(const double *T, const double *_free, int check,
     if (k == 0 && relax && !(limits && panda_ik_raw_(T, _free, check, 0, 1e-10, sols, masks) > 0)) {
         k = panda_ik_raw_(T, _free, 0, 0, PANDA_IK_RELAX_GUARD_, sols, masks);
         k = panda_ik_polish_(T, limits, PANDA_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            PANDA_IK_POLISH_STEPS_);
+            PANDA_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

@@ -1049,6 +1049,8 @@ void planar_3r_ik_default_options(planar_3r_ik_options *opt)
 #define PLANAR_3R_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define PLANAR_3R_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define PLANAR_3R_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
+                                     near a singular configuration */
 
 #define PLANAR_3R_IK_SAME_ 1e-6  /* two polished solutions closer than this (rad; lengths / LENGTH_SCALE) are one ... */
 #define PLANAR_3R_IK_SAME_FLAT_ 0.05  /* ... and so are two closer than this whose midpoint reproduces the pose too */
@@ -1079,18 +1081,25 @@ static int planar_3r_ik_one_solution_(const double *a, const double *b, const do
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
    does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
-   Returns the number kept. */
+   *shaky (unless NULL) is set where a candidate moved by more than SHAKY_ or did not converge (the Python
+   module's _polish_moved). Returns the number kept. */
 static int planar_3r_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k, int max_steps)
+    unsigned *masks, int k, int max_steps, int *shaky)
 {
-    double tgt[PLANAR_3R_IK_TARGET_SIZE_], out[PLANAR_3R_IK_N_JOINTS];
+    double tgt[PLANAR_3R_IK_TARGET_SIZE_], out[PLANAR_3R_IK_N_JOINTS], start[PLANAR_3R_IK_N_JOINTS];
     int kept = 0, steps, i, j;
     if (k == 0) return 0;
     planar_3r_ik_target_(T, tgt);
     for (i = 0; i < k; ++i) {
         double *q = &sols[PLANAR_3R_IK_N_JOINTS * i];
+        int ok;
         if (near > 0.0 && !planar_3r_ik_accept_(q, tgt, near, 0, out)) continue;
-        (void)planar_3r_ik_newton_(q, tgt, planar_3r_ik_held_scale_, tol, max_steps, &steps);
+        for (j = 0; j < PLANAR_3R_IK_N_JOINTS; ++j) start[j] = q[j];
+        ok = planar_3r_ik_newton_(q, tgt, planar_3r_ik_held_scale_, tol, max_steps, &steps);
+        for (j = 0; j < PLANAR_3R_IK_N_JOINTS && shaky != NULL; ++j) {
+            const double d = fabs(q[j] - start[j]) / (planar_3r_ik_revolute_[j] ? 1.0 : PLANAR_3R_IK_LENGTH_SCALE_);
+            if (!ok || !(d <= PLANAR_3R_IK_SHAKY_)) *shaky = 1;
+        }
         /* at a singular pose an error may remain that Newton cannot remove to first order */
         if (planar_3r_ik_accept_(q, tgt, PLANAR_3R_IK_POLISH_ACCEPT_, limits, out)) {
             const unsigned mask = masks[i];
@@ -1123,7 +1132,7 @@ static int planar_3r_ik_candidates_(const double *T, int check, int limits, int 
     if (k == 0 && relax && !(limits && planar_3r_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = planar_3r_ik_raw_(T, 0, 0, PLANAR_3R_IK_RELAX_GUARD_, sols, masks);
         k = planar_3r_ik_polish_(T, limits, PLANAR_3R_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            PLANAR_3R_IK_POLISH_STEPS_);
+            PLANAR_3R_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

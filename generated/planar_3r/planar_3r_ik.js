@@ -387,6 +387,8 @@ function _solve_raw(T, check, limits, _free, _grel = 1e-10) {
 const _POLISH_STEPS = 20;  // Newton steps on the arm's FK for each candidate polished
 const _POLISH_TOL = 1e-10;  // the pose is reproduced to this (positions / length scale, rad) where Newton converges ...
 const _POLISH_ACCEPT = 1e-9;  // ... and a polished candidate within this is kept
+const _SHAKY = 1e-3;  // a candidate the polish moves farther than this (rad; lengths / _LENGTH_SCALE) marks a pose near a
+// singular configuration (see _polish)
 const _RELAX_GUARD = 0.1;  // the reach guards' relative slack of the retry when the closed form finds nothing (wide:
 // see the Python module's _RELAX_GUARD)
 const _RELAX_NEAR = 0.1;  // a boundary candidate of the retry farther than this from the pose is not polished
@@ -437,13 +439,20 @@ function _refine(out, T, limits) {
 function _polish(raw, T, limits, near, tol, steps = _POLISH_STEPS) {
     // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
     // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
-    // solution are kept once; near (not null): only candidates within this error of the pose are polished
-    if (raw.length === 0) return raw;
-    const tgt = _target(_as_pose(T));
+    // solution are kept once; near (not null): only candidates within this error of the pose are polished.
+    // out.shaky: a candidate moved by more than _SHAKY or did not converge (the Python module's _polish_moved)
     const out = [];
+    out.shaky = false;
+    if (raw.length === 0) return out;
+    const tgt = _target(_as_pose(T));
     for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
         if (near !== null && _accept(raw.slice(i, i + N_JOINTS), tgt, near, false) === null) continue;
-        let q = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, steps, _HELD_SCALE)[0];
+        const [qn, , ok] = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, steps, _HELD_SCALE);
+        for (let j = 0; j < N_JOINTS; ++j) {
+            const d = Math.abs(qn[j] - raw[i + j]) / (REVOLUTE[j] ? 1.0 : _LENGTH_SCALE);
+            if (!ok || !(d <= _SHAKY)) out.shaky = true;
+        }
+        let q = qn;
         // at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits);
         if (q === null) continue;

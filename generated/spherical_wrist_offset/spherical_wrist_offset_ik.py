@@ -460,6 +460,8 @@ def _settle(out, tgt, check, limits):
 _POLISH_STEPS = 20  # Newton steps on the arm's FK for each candidate polished
 _POLISH_TOL = 1e-10  # the pose is reproduced to this (positions / length scale, rad) where Newton converges ...
 _POLISH_ACCEPT = 1e-9  # ... and a polished candidate within this is kept
+_SHAKY = 1e-3  # a candidate the polish moves farther than this [rad; lengths / _LENGTH_SCALE] marks a pose near a
+# singular configuration (see _polish_moved)
 
 
 _SAME = 1e-6  # two polished solutions closer than this (rad; lengths / _LENGTH_SCALE) are one ...
@@ -488,14 +490,22 @@ def _polish(raw, T, limits, near, tol, steps=_POLISH_STEPS):
     not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     solution are kept once. near: only candidates within this error of the pose are polished (None:
     all)."""
+    return _polish_moved(raw, T, limits, near, tol, steps=steps)[0]
+
+
+def _polish_moved(raw, T, limits, near, tol, steps=_POLISH_STEPS):
+    """_polish's candidates, and whether one of them moved more than _SHAKY [rad; lengths / _LENGTH_SCALE] or
+    did not converge."""
     if not raw:
-        return raw
+        return raw, False
     tgt = _target(_as_pose(T))
-    out = []
+    out, shaky = [], False
     for i in range(0, len(raw), N_JOINTS + 1):
         if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False) is None:
             continue
         q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, steps, scale=_HELD_SCALE)
+        shaky = shaky or not ok or max(abs(x - y) if rev else abs(x - y) / _LENGTH_SCALE
+                                       for x, y, rev in zip(q, raw[i:i + N_JOINTS], REVOLUTE)) > _SHAKY
         # at a singular pose an error may remain that Newton cannot remove to first order
         q = _accept(q, tgt, _POLISH_ACCEPT, limits)
         if q is None:
@@ -509,6 +519,16 @@ def _polish(raw, T, limits, near, tol, steps=_POLISH_STEPS):
                 break
         else:
             out += q + [mask]
+    return out, shaky
+
+
+def _merge(out, extra, T):
+    """The polished rows of out, then those of extra that are not one solution with a row of out."""
+    tgt = _target(_as_pose(T))
+    for i in range(0, len(extra), N_JOINTS + 1):
+        q = extra[i:i + N_JOINTS]
+        if not any(_one_solution(q, out[k:k + N_JOINTS], tgt) for k in range(0, len(out), N_JOINTS + 1)):
+            out = out + extra[i:i + N_JOINTS + 1]
     return out
 
 

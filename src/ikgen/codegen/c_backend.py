@@ -664,12 +664,16 @@ class _Context:
         robot, P = self.robot, self.name
         tables, pose, fk_out = [], [], []
         pose_task = self.plan.task.kind == "pose"  # the other tasks read the pose by task_code.c_target
+        # (a URDF's closed form: the FK is the exact chain's, and the snapped frames only enter inverted)
+        fk_frames = robot.exact is None or self.plan.numeric
         if robot.base is not None:
-            tables.append(f"static const double {P}_ik_base_[16] = {{{_matrix_init(robot.base)}}};")
+            if fk_frames:
+                tables.append(f"static const double {P}_ik_base_[16] = {{{_matrix_init(robot.base)}}};")
             if pose_task:
                 tables.append(f"static const double {P}_ik_base_inv_[16] = {{{_matrix_init(_inv(robot.base))}}};")
         if robot.tool is not None:
-            tables.append(f"static const double {P}_ik_tool_[16] = {{{_matrix_init(robot.tool)}}};")
+            if fk_frames:
+                tables.append(f"static const double {P}_ik_tool_[16] = {{{_matrix_init(robot.tool)}}};")
             if pose_task:
                 tables.append(f"static const double {P}_ik_tool_inv_[16] = {{{_matrix_init(_inv(robot.tool))}}};")
         # IK: T_dh = base^-1 T tool^-1, the 3x4 top into _tgt
