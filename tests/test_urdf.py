@@ -908,3 +908,35 @@ def test_a_snapped_urdf_near_a_singular_configuration_keeps_the_regular_branch(t
         for q, T, Q in zip(GEN72_NEAR_SINGULAR, poses, sols):
             assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
             assert any(np.abs(np.angle(np.exp(1j * (s - np.array(q))))).max() < RECALL_TOL for s in Q), (lang, q)
+
+
+def test_a_snapped_urdf_at_a_double_singularity_answers_in_every_language(tmp_path):
+    """Techman TM12 (UR-like, rpy rounded) with the arm straight up, the elbow straight and the wrist at its
+    singularity: the snapped model's two candidates polish on the exact chain only slowly (the error stays level
+    for a dozen Newton steps, then falls), and C gave up on both where Python kept one: no solution at all. The
+    polish no longer stops on a stall (Python, C and JavaScript)."""
+    import ikgen
+    import jsnode
+    from ikgen.pipeline import build_plan, outputs
+
+    robot = load_urdf(_file("techman_tm12"))
+    assert robot.exact is not None
+    plan = build_plan(robot, time_limit=900.0)
+    out = tmp_path / "tm12"
+    out.mkdir()
+    for fname, text in outputs(plan, langs=("python", "c", "js")).items():
+        (out / fname).write_text(text, encoding="utf-8")
+    name = plan.robot.name
+    module = load_module(str(out / f"{name}_ik.py"), "tm12_double_ik")
+    native = ikgen.load(str(out))
+    oracle = Oracle(_file("techman_tm12"))
+    h = math.pi / 2
+    qs = [(2 * h, h, 0.0, 0.0, 2 * h, h), (0.0, h, 0.0, 0.0, 2 * h, 0.0), (h, h, 0.0, 0.0, 2 * h, -h), (2 * h, h, 0.0, 0.0, 0.0, h)]
+    poses = [oracle(robot.joint_names, q, robot.base_link, robot.tip_link) for q in qs]
+    found = {"python": [module.solve(T) for T in poses], "c": [native.solve(T) for T in poses],
+             "js": [np.array(Q, dtype=float).reshape(-1, 6)
+                    for Q in jsnode.run(str(out / f"{name}_ik.js"), [("solve", [T]) for T in poses])]}
+    for lang, sols in found.items():
+        for q, T, Q in zip(qs, poses, sols):
+            good = [s for s in Q if np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9]
+            assert len(good) == len(Q) and good, (lang, q, len(Q))

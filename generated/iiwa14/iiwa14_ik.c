@@ -729,8 +729,9 @@ static double iiwa14_ik_error_at_(const double *q, const double *tgt, const doub
 }
 
 /* Newton-Raphson from q (updated in place); returns 1 when converged, the steps taken in *steps. Gives up
-   after max_iter steps, a non-finite error, or STALL steps without halving the best error. */
-static int iiwa14_ik_newton_(double *q, const double *tgt, const double *scale, double tol, int max_iter, int *steps)
+   after max_iter steps, a non-finite error, or `stall` steps without halving the best error. */
+static int iiwa14_ik_newton_(double *q, const double *tgt, const double *scale, double tol, int max_iter, int stall,
+    int *steps)
 {
     double F[6], rows[6 * IIWA14_IK_N_JOINTS], dq[IIWA14_IK_N_JOINTS], err, best, big, f;
     int m, ok, it = 0, stalled = 0, j;
@@ -753,7 +754,7 @@ static int iiwa14_ik_newton_(double *q, const double *tgt, const double *scale, 
         if (err < 0.5 * best) {
             best = err;
             stalled = 0;
-        } else if (++stalled >= IIWA14_IK_NUMERIC_STALL_) {
+        } else if (++stalled >= stall) {
             *steps = it;
             return 0;
         }
@@ -819,7 +820,7 @@ int iiwa14_ik_solve_numeric_ex(const double T[16], const double *q0,
             iiwa14_ik_draw_(&state, q);
         }
         it = 0;
-        if (iiwa14_ik_newton_(q, tgt, iiwa14_ik_col_scale_, o.tol, o.max_iter, &it)
+        if (iiwa14_ik_newton_(q, tgt, iiwa14_ik_col_scale_, o.tol, o.max_iter, IIWA14_IK_NUMERIC_STALL_, &it)
             && iiwa14_ik_accept_(q, tgt, o.tol, o.limits, out)) {
             steps += it;
             if (iterations != NULL) *iterations = steps;
@@ -864,7 +865,8 @@ static int iiwa14_ik_refine_(const double *T, int limits, double *sols, int k)
             w[j] = iiwa14_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
             p[j] = w[j];
         }
-        (void)iiwa14_ik_newton_(p, tgt, scale, IIWA14_IK_NEAR_TOL_, IIWA14_IK_NEAR_STEPS_, &steps);
+        (void)iiwa14_ik_newton_(p, tgt, scale, IIWA14_IK_NEAR_TOL_, IIWA14_IK_NEAR_STEPS_, IIWA14_IK_NUMERIC_STALL_,
+            &steps);
         if (steps > 0) {
             const double err = iiwa14_ik_error_at_(w, tgt, iiwa14_ik_col_scale_, F, rows, &m, &ok);
             if (iiwa14_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
@@ -1979,10 +1981,12 @@ static int iiwa14_ik_one_solution_(const double *a, const double *b, const doubl
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
    does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
-   *shaky (unless NULL) is set where a candidate moved by more than SHAKY_ or did not converge (the Python
-   module's _polish_moved). Returns the number kept. */
+   Newton stops after stall steps without halving the error (max_steps: no early stop, for candidates that
+   start close to a solution: at a singular one the error can stay level for a dozen steps before it falls
+   again). *shaky (unless NULL) is set where a candidate moved by more than SHAKY_ or did not converge (the
+   Python module's _polish_moved). Returns the number kept. */
 static int iiwa14_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k, int max_steps, int *shaky)
+    unsigned *masks, int k, int max_steps, int stall, int *shaky)
 {
     double tgt[IIWA14_IK_TARGET_SIZE_], out[IIWA14_IK_N_JOINTS], start[IIWA14_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -1993,7 +1997,7 @@ static int iiwa14_ik_polish_(const double *T, int limits, double near, double to
         int ok;
         if (near > 0.0 && !iiwa14_ik_accept_(q, tgt, near, 0, out)) continue;
         for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) start[j] = q[j];
-        ok = iiwa14_ik_newton_(q, tgt, iiwa14_ik_held_scale_, tol, max_steps, &steps);
+        ok = iiwa14_ik_newton_(q, tgt, iiwa14_ik_held_scale_, tol, max_steps, stall, &steps);
         for (j = 0; j < IIWA14_IK_N_JOINTS && shaky != NULL; ++j) {
             const double d = fabs(q[j] - start[j]) / (iiwa14_ik_revolute_[j] ? 1.0 : IIWA14_IK_LENGTH_SCALE_);
             if (!ok || !(d <= IIWA14_IK_SHAKY_)) *shaky = 1;
@@ -2030,7 +2034,7 @@ static int iiwa14_ik_candidates_(const double *T, const double *_free, int check
     if (k == 0 && relax && !(limits && iiwa14_ik_raw_(T, _free, check, 0, 1e-10, sols, masks) > 0)) {
         k = iiwa14_ik_raw_(T, _free, 0, 0, IIWA14_IK_RELAX_GUARD_, sols, masks);
         k = iiwa14_ik_polish_(T, limits, IIWA14_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            IIWA14_IK_POLISH_STEPS_, NULL);
+            IIWA14_IK_POLISH_STEPS_, IIWA14_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

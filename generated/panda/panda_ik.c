@@ -761,8 +761,9 @@ static double panda_ik_error_at_(const double *q, const double *tgt, const doubl
 }
 
 /* Newton-Raphson from q (updated in place); returns 1 when converged, the steps taken in *steps. Gives up
-   after max_iter steps, a non-finite error, or STALL steps without halving the best error. */
-static int panda_ik_newton_(double *q, const double *tgt, const double *scale, double tol, int max_iter, int *steps)
+   after max_iter steps, a non-finite error, or `stall` steps without halving the best error. */
+static int panda_ik_newton_(double *q, const double *tgt, const double *scale, double tol, int max_iter, int stall,
+    int *steps)
 {
     double F[6], rows[6 * PANDA_IK_N_JOINTS], dq[PANDA_IK_N_JOINTS], err, best, big, f;
     int m, ok, it = 0, stalled = 0, j;
@@ -785,7 +786,7 @@ static int panda_ik_newton_(double *q, const double *tgt, const double *scale, d
         if (err < 0.5 * best) {
             best = err;
             stalled = 0;
-        } else if (++stalled >= PANDA_IK_NUMERIC_STALL_) {
+        } else if (++stalled >= stall) {
             *steps = it;
             return 0;
         }
@@ -851,7 +852,7 @@ int panda_ik_solve_numeric_ex(const double T[16], const double *q0,
             panda_ik_draw_(&state, q);
         }
         it = 0;
-        if (panda_ik_newton_(q, tgt, panda_ik_col_scale_, o.tol, o.max_iter, &it)
+        if (panda_ik_newton_(q, tgt, panda_ik_col_scale_, o.tol, o.max_iter, PANDA_IK_NUMERIC_STALL_, &it)
             && panda_ik_accept_(q, tgt, o.tol, o.limits, out)) {
             steps += it;
             if (iterations != NULL) *iterations = steps;
@@ -896,7 +897,8 @@ static int panda_ik_refine_(const double *T, int limits, double *sols, int k)
             w[j] = panda_ik_revolute_[j] && q[j] <= -IKGEN_PI ? q[j] + IKGEN_TWO_PI : q[j];
             p[j] = w[j];
         }
-        (void)panda_ik_newton_(p, tgt, scale, PANDA_IK_NEAR_TOL_, PANDA_IK_NEAR_STEPS_, &steps);
+        (void)panda_ik_newton_(p, tgt, scale, PANDA_IK_NEAR_TOL_, PANDA_IK_NEAR_STEPS_, PANDA_IK_NUMERIC_STALL_,
+            &steps);
         if (steps > 0) {
             const double err = panda_ik_error_at_(w, tgt, panda_ik_col_scale_, F, rows, &m, &ok);
             if (panda_ik_accept_(p, tgt, 0.5 * err, limits, out)) {
@@ -2081,10 +2083,12 @@ static int panda_ik_one_solution_(const double *a, const double *b, const double
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
    does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
-   *shaky (unless NULL) is set where a candidate moved by more than SHAKY_ or did not converge (the Python
-   module's _polish_moved). Returns the number kept. */
+   Newton stops after stall steps without halving the error (max_steps: no early stop, for candidates that
+   start close to a solution: at a singular one the error can stay level for a dozen steps before it falls
+   again). *shaky (unless NULL) is set where a candidate moved by more than SHAKY_ or did not converge (the
+   Python module's _polish_moved). Returns the number kept. */
 static int panda_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k, int max_steps, int *shaky)
+    unsigned *masks, int k, int max_steps, int stall, int *shaky)
 {
     double tgt[PANDA_IK_TARGET_SIZE_], out[PANDA_IK_N_JOINTS], start[PANDA_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -2095,7 +2099,7 @@ static int panda_ik_polish_(const double *T, int limits, double near, double tol
         int ok;
         if (near > 0.0 && !panda_ik_accept_(q, tgt, near, 0, out)) continue;
         for (j = 0; j < PANDA_IK_N_JOINTS; ++j) start[j] = q[j];
-        ok = panda_ik_newton_(q, tgt, panda_ik_held_scale_, tol, max_steps, &steps);
+        ok = panda_ik_newton_(q, tgt, panda_ik_held_scale_, tol, max_steps, stall, &steps);
         for (j = 0; j < PANDA_IK_N_JOINTS && shaky != NULL; ++j) {
             const double d = fabs(q[j] - start[j]) / (panda_ik_revolute_[j] ? 1.0 : PANDA_IK_LENGTH_SCALE_);
             if (!ok || !(d <= PANDA_IK_SHAKY_)) *shaky = 1;
@@ -2132,7 +2136,7 @@ static int panda_ik_candidates_(const double *T, const double *_free, int check,
     if (k == 0 && relax && !(limits && panda_ik_raw_(T, _free, check, 0, 1e-10, sols, masks) > 0)) {
         k = panda_ik_raw_(T, _free, 0, 0, PANDA_IK_RELAX_GUARD_, sols, masks);
         k = panda_ik_polish_(T, limits, PANDA_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            PANDA_IK_POLISH_STEPS_, NULL);
+            PANDA_IK_POLISH_STEPS_, PANDA_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

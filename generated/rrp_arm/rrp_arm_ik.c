@@ -564,8 +564,9 @@ static double rrp_arm_ik_error_at_(const double *q, const double *tgt, const dou
 }
 
 /* Newton-Raphson from q (updated in place); returns 1 when converged, the steps taken in *steps. Gives up
-   after max_iter steps, a non-finite error, or STALL steps without halving the best error. */
-static int rrp_arm_ik_newton_(double *q, const double *tgt, const double *scale, double tol, int max_iter, int *steps)
+   after max_iter steps, a non-finite error, or `stall` steps without halving the best error. */
+static int rrp_arm_ik_newton_(double *q, const double *tgt, const double *scale, double tol, int max_iter, int stall,
+    int *steps)
 {
     double F[6], rows[6 * RRP_ARM_IK_N_JOINTS], dq[RRP_ARM_IK_N_JOINTS], err, best, big, f;
     int m, ok, it = 0, stalled = 0, j;
@@ -588,7 +589,7 @@ static int rrp_arm_ik_newton_(double *q, const double *tgt, const double *scale,
         if (err < 0.5 * best) {
             best = err;
             stalled = 0;
-        } else if (++stalled >= RRP_ARM_IK_NUMERIC_STALL_) {
+        } else if (++stalled >= stall) {
             *steps = it;
             return 0;
         }
@@ -654,7 +655,7 @@ int rrp_arm_ik_solve_numeric_ex(const double T[16], const double *q0,
             rrp_arm_ik_draw_(&state, q);
         }
         it = 0;
-        if (rrp_arm_ik_newton_(q, tgt, rrp_arm_ik_col_scale_, o.tol, o.max_iter, &it)
+        if (rrp_arm_ik_newton_(q, tgt, rrp_arm_ik_col_scale_, o.tol, o.max_iter, RRP_ARM_IK_NUMERIC_STALL_, &it)
             && rrp_arm_ik_accept_(q, tgt, o.tol, o.limits, out)) {
             steps += it;
             if (iterations != NULL) *iterations = steps;
@@ -838,10 +839,12 @@ static int rrp_arm_ik_one_solution_(const double *a, const double *b, const doub
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
    does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
-   *shaky (unless NULL) is set where a candidate moved by more than SHAKY_ or did not converge (the Python
-   module's _polish_moved). Returns the number kept. */
+   Newton stops after stall steps without halving the error (max_steps: no early stop, for candidates that
+   start close to a solution: at a singular one the error can stay level for a dozen steps before it falls
+   again). *shaky (unless NULL) is set where a candidate moved by more than SHAKY_ or did not converge (the
+   Python module's _polish_moved). Returns the number kept. */
 static int rrp_arm_ik_polish_(const double *T, int limits, double near, double tol, double *sols,
-    unsigned *masks, int k, int max_steps, int *shaky)
+    unsigned *masks, int k, int max_steps, int stall, int *shaky)
 {
     double tgt[RRP_ARM_IK_TARGET_SIZE_], out[RRP_ARM_IK_N_JOINTS], start[RRP_ARM_IK_N_JOINTS];
     int kept = 0, steps, i, j;
@@ -852,7 +855,7 @@ static int rrp_arm_ik_polish_(const double *T, int limits, double near, double t
         int ok;
         if (near > 0.0 && !rrp_arm_ik_accept_(q, tgt, near, 0, out)) continue;
         for (j = 0; j < RRP_ARM_IK_N_JOINTS; ++j) start[j] = q[j];
-        ok = rrp_arm_ik_newton_(q, tgt, rrp_arm_ik_held_scale_, tol, max_steps, &steps);
+        ok = rrp_arm_ik_newton_(q, tgt, rrp_arm_ik_held_scale_, tol, max_steps, stall, &steps);
         for (j = 0; j < RRP_ARM_IK_N_JOINTS && shaky != NULL; ++j) {
             const double d = fabs(q[j] - start[j]) / (rrp_arm_ik_revolute_[j] ? 1.0 : RRP_ARM_IK_LENGTH_SCALE_);
             if (!ok || !(d <= RRP_ARM_IK_SHAKY_)) *shaky = 1;
@@ -889,7 +892,7 @@ static int rrp_arm_ik_candidates_(const double *T, int check, int limits, int re
     if (k == 0 && relax && !(limits && rrp_arm_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = rrp_arm_ik_raw_(T, 0, 0, RRP_ARM_IK_RELAX_GUARD_, sols, masks);
         k = rrp_arm_ik_polish_(T, limits, RRP_ARM_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            RRP_ARM_IK_POLISH_STEPS_, NULL);
+            RRP_ARM_IK_POLISH_STEPS_, RRP_ARM_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

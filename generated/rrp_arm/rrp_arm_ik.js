@@ -322,7 +322,7 @@ function _one_solution(a, b, tgt) {
     return err[0] < _SAME_BETTER * err[1] ? 2 : 1;
 }
 
-function _polish(raw, T, limits, near, tol, steps = _POLISH_STEPS) {
+function _polish(raw, T, limits, near, tol, steps = _POLISH_STEPS, stall = steps) {
     // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
     // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     // solution are kept once; near (not null): only candidates within this error of the pose are polished.
@@ -333,7 +333,9 @@ function _polish(raw, T, limits, near, tol, steps = _POLISH_STEPS) {
     const tgt = _target(_as_pose(T));
     for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
         if (near !== null && _accept(raw.slice(i, i + N_JOINTS), tgt, near, false) === null) continue;
-        const [qn, , ok] = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, steps, _HELD_SCALE);
+        // (stall: steps, no early stop, by default: a polished candidate starts close to a solution, and at a
+        // singular one the error can stay level for a dozen steps before it falls again)
+        const [qn, , ok] = _newton(raw.slice(i, i + N_JOINTS), tgt, tol, steps, _HELD_SCALE, stall);
         for (let j = 0; j < N_JOINTS; ++j) {
             const d = Math.abs(qn[j] - raw[i + j]) / (REVOLUTE[j] ? 1.0 : _LENGTH_SCALE);
             if (!ok || !(d <= _SHAKY)) out.shaky = true;
@@ -856,9 +858,9 @@ function _max_abs(F) {
     return err;
 }
 
-function _newton(q, tgt, tol, maxIter, scale = _COL_SCALE) {
+function _newton(q, tgt, tol, maxIter, scale = _COL_SCALE, stall = _STALL) {
     // Newton-Raphson from q: [q, steps, converged]; gives up after maxIter steps, a non-finite error,
-    // or _STALL steps without halving the best error
+    // or `stall` steps without halving the best error
     q = q.slice();
     let [P, J] = _pose_jacobian(q);
     let [F, rows, ok] = _task_error(P, J, tgt, scale);
@@ -881,7 +883,7 @@ function _newton(q, tgt, tol, maxIter, scale = _COL_SCALE) {
             stalled = 0;
         } else {
             stalled += 1;
-            if (stalled >= _STALL) return [q, it, false];
+            if (stalled >= stall) return [q, it, false];
         }
     }
 }

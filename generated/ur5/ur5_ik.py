@@ -477,15 +477,17 @@ def _one_solution(a, b, tgt):
     return 2 if err[0] < _SAME_BETTER * err[1] else 1
 
 
-def _polish(raw, T, limits, near, tol, steps=_POLISH_STEPS):
+def _polish(raw, T, limits, near, tol, steps=_POLISH_STEPS, stall=None):
     """The candidates after a few Newton steps on the arm's FK (to tol); one that does
     not converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
     solution are kept once. near: only candidates within this error of the pose are polished (None:
-    all)."""
-    return _polish_moved(raw, T, limits, near, tol, steps=steps)[0]
+    all). stall: Newton stops after this many steps without halving the error (None: no early stop, for
+    candidates that start close to a solution: at a singular one the error can stay level for a dozen steps
+    before it falls again)."""
+    return _polish_moved(raw, T, limits, near, tol, steps=steps, stall=stall)[0]
 
 
-def _polish_moved(raw, T, limits, near, tol, steps=_POLISH_STEPS):
+def _polish_moved(raw, T, limits, near, tol, steps=_POLISH_STEPS, stall=None):
     """_polish's candidates, and whether one of them moved more than _SHAKY [rad; lengths / _LENGTH_SCALE] or
     did not converge."""
     if not raw:
@@ -495,7 +497,8 @@ def _polish_moved(raw, T, limits, near, tol, steps=_POLISH_STEPS):
     for i in range(0, len(raw), N_JOINTS + 1):
         if near is not None and _accept(raw[i:i + N_JOINTS], tgt, near, False) is None:
             continue
-        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, steps, scale=_HELD_SCALE)
+        q, _, ok = _newton(raw[i:i + N_JOINTS], tgt, tol, steps, scale=_HELD_SCALE,
+                           stall=steps if stall is None else stall)
         shaky = shaky or not ok or max(abs(x - y) if rev else abs(x - y) / _LENGTH_SCALE
                                        for x, y, rev in zip(q, raw[i:i + N_JOINTS], REVOLUTE)) > _SHAKY
         # at a singular pose an error may remain that Newton cannot remove to first order
@@ -1480,9 +1483,9 @@ def _max_abs(F):
     return err
 
 
-def _newton(q, tgt, tol, max_iter, scale=_COL_SCALE):
+def _newton(q, tgt, tol, max_iter, scale=_COL_SCALE, stall=_STALL):
     """Newton-Raphson from q: (q, steps, converged). Gives up after max_iter steps, a non-finite
-    error, or _STALL steps without halving the best error. scale: the column scales (_HELD_SCALE keeps the
+    error, or `stall` steps without halving the best error. scale: the column scales (_HELD_SCALE keeps the
     free joints of a redundant arm where they are)."""
     q = list(q)
     F, rows, ok = _task_error(*_pose_jacobian(q), tgt, scale)
@@ -1507,7 +1510,7 @@ def _newton(q, tgt, tol, max_iter, scale=_COL_SCALE):
             best, stalled = err, 0
         else:
             stalled += 1
-            if stalled >= _STALL:
+            if stalled >= stall:
                 return q, it, False
 
 
