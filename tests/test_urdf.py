@@ -940,3 +940,38 @@ def test_a_snapped_urdf_at_a_double_singularity_answers_in_every_language(tmp_pa
         for q, T, Q in zip(qs, poses, sols):
             good = [s for s in Q if np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9]
             assert len(good) == len(Q) and good, (lang, q, len(Q))
+
+
+SAWYER_TWIN = (1.8156037572828438, -0.749364319928469, -0.8949489912257285, 0.03497406950395199, -1.8218941714715238,
+               -1.1489985892575034, -1.2228573959382854)
+
+
+def test_two_solutions_three_milliradians_apart_are_both_returned(tmp_path):
+    """Rethink Sawyer (7R, no closed form: the general path with q6 free): at this configuration a second solution
+    lies 3.1e-3 rad away, the determinant's roots of the two crowd into one cluster, and the candidates taken at
+    its mean (1.6e-3 from each) all polished to the other solution: the configuration was missed, in Python and
+    C alike. The mirror image of such a candidate through the solution it polished to is polished too."""
+    import ikgen
+    import jsnode
+    from ikgen.pipeline import build_plan, outputs
+
+    robot = load_urdf(_file("rethink_sawyer"))
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.general and plan.robot.free == (6,)
+    out = tmp_path / "sawyer"
+    out.mkdir()
+    for fname, text in outputs(plan, langs=("python", "c", "js")).items():
+        (out / fname).write_text(text, encoding="utf-8")
+    name = plan.robot.name
+    module = load_module(str(out / f"{name}_ik.py"), "sawyer_twin_ik")
+    native = ikgen.load(str(out))
+    oracle = Oracle(_file("rethink_sawyer"))
+    q = np.array(SAWYER_TWIN)
+    T = oracle(robot.joint_names, q, robot.base_link, robot.tip_link)
+    found = {"python": module.solve(T, free=(q[5],)), "c": native.solve(T, free=(q[5],)),
+             "js": np.array(jsnode.run(str(out / f"{name}_ik.js"), [("solve", [T, {"free": [q[5]]}])])[0],
+                            dtype=float).reshape(-1, 7)}
+    for lang, Q in found.items():
+        d = sorted(np.abs(np.angle(np.exp(1j * (s - q)))).max() for s in Q)
+        assert d[0] < RECALL_TOL and 2e-3 < d[1] < 5e-3, (lang, d[:3])
+        assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)

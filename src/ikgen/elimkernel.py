@@ -34,6 +34,7 @@ _RR_CIRCLE = 1e-2  # |log |z|| of a root still taken as real (a near-double root
 _RR_MULTIPLE = 1e-6  # singular values of M below this (relative) span the null space at a multiple root
 _RR_EXACT = 1e-14  # pose error [m, rad] at which polishing stops (rounding level)
 _RR_CLUSTER = 2e-3  # roots closer than this [rad] are taken as one multiple root as well
+_RR_MIRROR = 1e-4  # a candidate the polish moves farther than this [rad; lengths / scale] has its mirror polished too
 
 
 def _rr_sylvester(F):
@@ -428,13 +429,30 @@ def _rr_finish(cands, tgt, offsets, rows, revolute, standard, scale, tol, clip, 
         d[..., rev] = np.remainder(d[..., rev] + _PI, _TWO_PI) - _PI
         C = C[~np.triu(np.abs(d).max(axis=2) < 1e-6, 1).any(axis=0)]
     tgt = np.asarray(tgt, dtype=float)
-    Qp, Tp = _rr_polish(C[:, :n], tgt, offsets, rows, revolute, standard, moving=moving)
-    res = np.maximum(np.abs(Tp[:, :3, :3] - tgt[None, :, :3]).max(axis=(1, 2)),
-                     np.abs(Tp[:, :3, 3] - tgt[None, :, 3]).max(axis=1) / scale)
+
+    def polished(Q):
+        Qp, Tp = _rr_polish(Q, tgt, offsets, rows, revolute, standard, moving=moving)
+        res = np.maximum(np.abs(Tp[:, :3, :3] - tgt[None, :, :3]).max(axis=(1, 2)),
+                         np.abs(Tp[:, :3, 3] - tgt[None, :, 3]).max(axis=1) / scale)
+        return Qp, res
+
+    Qp, res = polished(C[:, :n])
+    # a candidate the polish moved far (taken at the mean of a cluster of roots, between two solutions that
+    # close) has its mirror image through the solution found polished too: the other solution of the pair
+    moved = np.abs(np.where(rev, np.remainder(Qp - C[:, :n] + _PI, _TWO_PI) - _PI, (Qp - C[:, :n]) / scale)).max(axis=1)
+    far = (moved > _RR_MIRROR) & (res <= tol)
+    Qm, resm = polished(2.0 * C[far, :n] - Qp[far]) if far.any() else (np.empty((0, n)), np.empty(0))
+    rowsq, masks, resq, mi = [], [], [], 0
+    for i in range(len(C)):
+        rowsq.append(Qp[i]), masks.append(C[i, n]), resq.append(res[i])
+        if far[i]:
+            rowsq.append(Qm[mi]), masks.append(C[i, n]), resq.append(resm[mi])
+            mi += 1
+    Qp = np.array(rowsq).reshape(-1, n)
     W = Qp - _TWO_PI * np.round(Qp / _TWO_PI)
     Qp = np.where(rev, np.where(W <= -_PI, W + _TWO_PI, W), Qp)  # revolute values in (-pi, pi]
     out, kept = [], []
-    for sol, mask, r in zip(Qp.tolist(), C[:, n].tolist(), res.tolist()):
+    for sol, mask, r in zip(Qp.tolist(), masks, resq):
         if not r <= tol:
             continue
         sol = tuple(sol)
