@@ -34,7 +34,8 @@ _RR_CIRCLE = 1e-2  # |log |z|| of a root still taken as real (a near-double root
 _RR_MULTIPLE = 1e-6  # singular values of M below this (relative) span the null space at a multiple root
 _RR_EXACT = 1e-14  # pose error [m, rad] at which polishing stops (rounding level)
 _RR_CLUSTER = 2e-3  # roots closer than this [rad] are taken as one multiple root as well
-_RR_MIRROR = 1e-4  # a candidate the polish moves farther than this [rad; lengths / scale] has its mirror polished too
+_RR_MIRROR = 1e-4  # a candidate the polish moves farther than this [rad; lengths / scale] has its mirror polished too ...
+_RR_REGULAR = 1e-5  # ... where the Jacobian's reciprocal condition there is above this (no family member: 1e-6 and below)
 
 
 def _rr_sylvester(F):
@@ -344,6 +345,23 @@ def _rr_fk_frames(q, off, rows, revolute, standard):
     return F
 
 
+def _rr_jacobian(F, rev, mov, standard):
+    """(k, m, 6): the rows z x (p - o), z of the m moving joints (a prismatic one moves along its axis) from
+    the frames F (k, n + 1, 4, 4) of _rr_fk_frames."""
+    n = F.shape[1] - 1
+    axes = F[:, :n] if standard else F[:, 1:]
+    z, o = axes[:, :, :3, 2], axes[:, :, :3, 3]
+    r = F[:, n, None, :3, 3] - o
+    J = np.empty((F.shape[0], n, 6))  # (k, joint, row)
+    J[:, :, 0] = z[:, :, 1] * r[:, :, 2] - z[:, :, 2] * r[:, :, 1]
+    J[:, :, 1] = z[:, :, 2] * r[:, :, 0] - z[:, :, 0] * r[:, :, 2]
+    J[:, :, 2] = z[:, :, 0] * r[:, :, 1] - z[:, :, 1] * r[:, :, 0]
+    J[:, :, 3:] = z
+    J[:, ~rev, :3] = z[:, ~rev]
+    J[:, ~rev, 3:] = 0.0
+    return J[:, mov]
+
+
 def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10, moving=None):
     """Levenberg-Marquardt steps on the full FK (Gauss-Newton where the Jacobian is regular); a step
     is kept only where it lowers the error, else the damping grows.
@@ -375,17 +393,7 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10, moving=None)
         if not live.any():
             break
         i = np.flatnonzero(live)
-        axes = F[i, :n] if standard else F[i, 1:]
-        z, o = axes[:, :, :3, 2], axes[:, :, :3, 3]
-        r = F[i, n, None, :3, 3] - o
-        J = np.empty((len(i), n, 6))  # (k, joint, row): z x (p - o), z
-        J[:, :, 0] = z[:, :, 1] * r[:, :, 2] - z[:, :, 2] * r[:, :, 1]
-        J[:, :, 1] = z[:, :, 2] * r[:, :, 0] - z[:, :, 0] * r[:, :, 2]
-        J[:, :, 2] = z[:, :, 0] * r[:, :, 1] - z[:, :, 1] * r[:, :, 0]
-        J[:, :, 3:] = z
-        J[:, ~rev, :3] = z[:, ~rev]  # a prismatic joint moves along its axis
-        J[:, ~rev, 3:] = 0.0
-        J = J[:, mov]
+        J = _rr_jacobian(F[i], rev, mov, standard)
         H = J @ J.transpose(0, 2, 1)
         H += (lam[i] * (np.trace(H, axis1=1, axis2=2) + 1e-300))[:, None, None] * np.eye(m)
         g = J @ e[i, :, None]
@@ -437,34 +445,39 @@ def _rr_finish(cands, tgt, offsets, rows, revolute, standard, scale, tol, clip, 
         return Qp, res
 
     Qp, res = polished(C[:, :n])
-    # a candidate the polish moved far (taken at the mean of a cluster of roots, between two solutions that
-    # close) has its mirror image through the solution found polished too: the other solution of the pair
-    moved = np.abs(np.where(rev, np.remainder(Qp - C[:, :n] + _PI, _TWO_PI) - _PI, (Qp - C[:, :n]) / scale)).max(axis=1)
-    far = (moved > _RR_MIRROR) & (res <= tol)
-    Qm, resm = polished(2.0 * C[far, :n] - Qp[far]) if far.any() else (np.empty((0, n)), np.empty(0))
-    rowsq, masks, resq, mi = [], [], [], 0
-    for i in range(len(C)):
-        rowsq.append(Qp[i]), masks.append(C[i, n]), resq.append(res[i])
-        if far[i]:
-            rowsq.append(Qm[mi]), masks.append(C[i, n]), resq.append(resm[mi])
-            mi += 1
-    Qp = np.array(rowsq).reshape(-1, n)
-    W = Qp - _TWO_PI * np.round(Qp / _TWO_PI)
-    Qp = np.where(rev, np.where(W <= -_PI, W + _TWO_PI, W), Qp)  # revolute values in (-pi, pi]
     out, kept = [], []
-    for sol, mask, r in zip(Qp.tolist(), masks, resq):
-        if not r <= tol:
-            continue
-        sol = tuple(sol)
-        if any(max(abs(math.remainder(x - y, _TWO_PI) if r else x - y) for x, y, r in zip(sol, s, revolute)) < 1e-7
-               for s in kept):
-            continue
-        kept.append(sol)
-        if limits and clip is not None:
-            sol = clip(sol)
-            if sol is None:
+
+    def take(Q, masks, resq):
+        """Keep every certified row of Q that is no kept solution yet."""
+        W = Q - _TWO_PI * np.round(Q / _TWO_PI)
+        Q = np.where(rev, np.where(W <= -_PI, W + _TWO_PI, W), Q)  # revolute values in (-pi, pi]
+        for sol, mask, r in zip(Q.tolist(), masks, resq):
+            sol = tuple(sol)
+            if not r <= tol or any(max(abs(math.remainder(x - y, _TWO_PI) if rv else x - y)
+                                       for x, y, rv in zip(sol, s, revolute)) < 1e-7 for s in kept):
                 continue
-        out += sol + (mask,)
+            kept.append(sol)
+            if limits and clip is not None:
+                sol = clip(sol)
+                if sol is None:
+                    continue
+            out.extend(sol + (mask,))
+
+    take(Qp, C[:, n].tolist(), res.tolist())
+    # a candidate the polish moved far onto a regular solution (taken at the mean of a cluster of roots, between
+    # two solutions that close) has its mirror image through that solution polished too, after every candidate:
+    # the other solution of the pair (at a family's member, J singular, no mirror)
+    moved = np.abs(np.where(rev, np.remainder(Qp - C[:, :n] + _PI, _TWO_PI) - _PI, (Qp - C[:, :n]) / scale)).max(axis=1)
+    far = np.flatnonzero((moved > _RR_MIRROR) & (res <= tol))
+    if len(far):
+        mov = np.ones(n, dtype=bool) if moving is None else np.asarray(moving, dtype=bool)
+        J = _rr_jacobian(_rr_fk_frames(Qp[far], np.asarray(offsets, dtype=float), rows, revolute, standard), rev, mov,
+                         standard)
+        sv = np.linalg.svd(J, compute_uv=False)
+        far = far[sv[:, -1] > _RR_REGULAR * sv[:, 0]]
+    if len(far):
+        Qm, resm = polished(2.0 * C[far, :n] - Qp[far])
+        take(Qm, C[far, n].tolist(), resm.tolist())
     return out
 
 def source_text() -> str:

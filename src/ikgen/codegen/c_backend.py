@@ -345,10 +345,9 @@ def elim_kernels(kinds) -> list[str]:
     parts, wanted = [], []
     if "roots" in kinds:
         parts.append("rr")
-        wanted += ["finite_", "qr", "qr_qt", "null_right", "lstsq", "eig", "eigvec", "lu", "lu_solve"]
+        wanted += ["finite_", "qr", "qr_qt", "null_right", "lstsq", "eig", "eigvec", "lu", "lu_solve", "norm1", "lu_rcond"]
     if "roots_eig" in kinds:
         parts.append("rr_eig")
-        wanted += ["norm1", "lu_rcond"]
     if "trig_roots" in kinds:
         parts.append("trig2")
         wanted.append("trig_roots")
@@ -556,7 +555,7 @@ class _Context:
             f"        unsigned _kmask[{NAME}_IK_RAW_MAX_];",
             "        int _k, _j;",
             f"        const int _nk = ikgen_rr_finish_(&_arm, _rrcand, _rrmask, _rrc, _tgt, {NAME}_IK_LENGTH_SCALE_, "
-            f"{_float(RR_TOL)}, _kept, _kmask);",
+            f"{_float(RR_TOL)}, _kept, _kmask, {NAME}_IK_RAW_MAX_);",
             "        for (_k = 0; _k < _nk; ++_k) {",
             f"            double *_sol = _sols + {NAME}_IK_N_JOINTS * _cnt;",
             f"            for (_j = 0; _j < {NAME}_IK_N_JOINTS; ++_j) _sol[_j] = _kept[{NAME}_IK_N_JOINTS * _k + _j];",
