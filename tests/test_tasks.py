@@ -159,3 +159,16 @@ def test_a_bad_task_in_the_file_names_the_field(tmp_path, capsys):
     assert main(["plan", str(bad), "-q"]) == 2
     err = capsys.readouterr().err.strip()
     assert "bad.yaml: task:" in err and "'rotation'" in err
+
+
+def test_a_task_its_joints_cannot_span_is_refused_naming_the_rank(tmp_path, capsys):
+    """A random spatial 3R for a position task whose tool point lies on axis 3 (fuzz seed 2030): q3 moves nothing
+    the task reads, so the reachable points form a surface. The refusal names the task Jacobian's rank and the
+    joint, in one line (it said no equation isolates q3)."""
+    path = os.path.join(os.path.dirname(__file__), "arms_conditioning", "pos3r_tool_on_axis3.yaml")
+    assert main(["generate", path, "-o", str(tmp_path / "out"), "-q"]) == 3
+    err = capsys.readouterr().err.strip()
+    assert "rank 2 < 3" in err and "q3 moves none of the task's quantities" in err and "\n" not in err
+    # a position arm its joints do span is not refused
+    assert main(["generate", os.path.join(os.path.dirname(__file__), "arms", "rrr_position_offset.yaml"), "-o",
+                 str(tmp_path / "ok"), "-q", "--lang", "python"]) == 0

@@ -33,7 +33,7 @@ from .kinematics import inverse4, matmul4
 from .plan import Equation, Plan, Singular, Step
 from .robot import MAX_JOINTS, Robot, name_lengths
 from .structure import analyse
-from .task import VECTOR_TASKS, analyse_task, entry_name
+from .task import VECTOR_TASKS, analyse_task, entry_name, task_rank
 
 BEAM = 4
 MAX_GENERAL_CHOICES = 36  # choices of free joints the general path tries (a 7R: 7; 8 joints with 2 free: 28)
@@ -707,6 +707,16 @@ class Deriver:
             kind = "always move the tool the same way (coaxial revolute or parallel prismatic joints)"
             return (f"{self.robot.name}: no finite set of solutions: joints {pairs} {kind}, so only a combination "
                     f"of them is determined by the pose (a redundant arm); joints {names} remain unsolved.")
+        if self.task.kind != "pose" and not self.robot.free:
+            rank, still = task_rank(self.robot, self.task, self.alg.generic_values)
+            if rank < self.task.dims:
+                what = "" if not still else (f"; {', '.join(f'q{j}' for j in still)} move{'s' if len(still) == 1 else ''} "
+                                             f"none of the task's quantities (a revolute axis through the tool point "
+                                             f"of a position task)")
+                return (f"{self.robot.name}: degenerate for a {self.task.kind} task: at every configuration its joints "
+                        f"move the target's {self.task.dims} quantities in only {rank} independent ways (the task "
+                        f"Jacobian has rank {rank} < {self.task.dims}), so the reachable targets form a "
+                        f"{rank}-dimensional set{what}.")
         wrist = ""
         if self.structure.wrist:
             wrist = (f" The wrist ({', '.join(f'q{j}' for j in self.structure.wrist)}) is spherical, but the wrist-centre "

@@ -103,6 +103,44 @@ def _axes_world(robot: Robot, fk: NumericFK, q) -> list[tuple[np.ndarray, np.nda
     return out
 
 
+def _task_values(task: Task, M: np.ndarray, scale: float) -> np.ndarray:
+    """The task's quantities of the tool frame M (positions over the length scale; rotations and directions by
+    their entries, whose derivatives span the same motions)."""
+    if task.kind == "pose":
+        return np.concatenate((M[:3, 3] / scale, M[:3, :3].ravel()))
+    if task.kind == "rotation":
+        return M[:3, :3].ravel()
+    if task.kind == "position":
+        return M[:task.dims, 3] / scale
+    if task.kind == "position+direction":
+        return np.concatenate((M[:3, 3] / scale, M[:3, 2]))
+    return np.concatenate((M[:2, 3] / scale, M[:2, 0]))  # planar: x, y and the tool x axis in the plane
+
+
+def task_rank(robot: Robot, task: Task, params: dict[str, float], samples: int = 4, seed: int = 3
+              ) -> tuple[int, tuple[int, ...]]:
+    """The rank of the task's Jacobian (the largest over sampled configurations, by central differences of the
+    task's quantities) and the joints that move none of them at any sampled configuration (as a revolute joint
+    whose axis passes through the tool point of a position task)."""
+    values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
+    values.update(params)
+    fk, qs = _samples(robot, values, samples, seed)
+    scale = max([abs(v) for v in values.values()] + [1.0])
+    rank, still = 0, set(range(1, robot.n + 1))
+    h = 1e-6
+    for q in qs:
+        cols = []
+        for j in range(robot.n):
+            dq = np.zeros(robot.n)
+            dq[j] = h * (1.0 if robot.joints[j].revolute else scale)
+            cols.append((_task_values(task, fk(q + dq), scale) - _task_values(task, fk(q - dq), scale)) / (2 * h))
+        J = np.array(cols).T
+        sv = np.linalg.svd(J, compute_uv=False)
+        rank = max(rank, int(np.sum(sv > 1e-7 * max(sv[0], 1e-300))))
+        still &= {j + 1 for j in range(robot.n) if np.abs(J[:, j]).max() <= 1e-7 * max(sv[0], 1e-300)}
+    return rank, tuple(sorted(still))
+
+
 def analyse_task(robot: Robot, params: dict[str, float], redundant: bool = False) -> Task:
     """The task of `robot`, checked against its geometry.
 
