@@ -975,3 +975,37 @@ def test_two_solutions_three_milliradians_apart_are_both_returned(tmp_path):
         d = sorted(np.abs(np.angle(np.exp(1j * (s - q)))).max() for s in Q)
         assert d[0] < RECALL_TOL and 2e-3 < d[1] < 5e-3, (lang, d[:3])
         assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
+
+
+J2N7_NEAR_SINGULAR = (1.459682539795839, 1.8150174697989447, 2.5651880084849683, 2.8143032547397953, -2.849433042327851,
+                      -0.011628127742482341, -1.6206382643286974)
+
+
+def test_the_free_joints_shift_does_not_lose_a_configuration_near_a_singular_loop(tmp_path):
+    """Kinova j2n7s300 (7R, q1 free, the general path): the elimination runs its free joint FREE_SHIFT past the
+    value (a round free value makes two loop axes parallel). Here the six-joint loop is nearly singular, and a
+    shift of 3.1e-7 rad put the candidates 2.4e-3 away, where the polish went to other solutions (4 of 6 returned,
+    not this one: 999 of 1000 random configurations). With 1.1e-7 all 6, in Python, C and JavaScript."""
+    import ikgen
+    import jsnode
+    from ikgen.pipeline import build_plan, outputs
+
+    robot = load_urdf(_file("kinova_j2n7s300"), tip="j2n7s300_end_effector")
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.general and plan.robot.free == (1,)
+    out = tmp_path / "j2n7"
+    out.mkdir()
+    for fname, text in outputs(plan, langs=("python", "c", "js")).items():
+        (out / fname).write_text(text, encoding="utf-8")
+    name = plan.robot.name
+    module = load_module(str(out / f"{name}_ik.py"), "j2n7_shift_ik")
+    native = ikgen.load(str(out))
+    oracle = Oracle(_file("kinova_j2n7s300"))
+    q = np.array(J2N7_NEAR_SINGULAR)
+    T = oracle(robot.joint_names, q, robot.base_link, robot.tip_link)
+    found = {"python": module.solve(T, free=(q[0],)), "c": native.solve(T, free=(q[0],)),
+             "js": np.array(jsnode.run(str(out / f"{name}_ik.js"), [("solve", [T, {"free": [q[0]]}])])[0],
+                            dtype=float).reshape(-1, 7)}
+    for lang, Q in found.items():
+        assert any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q), (lang, len(Q))
+        assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)

@@ -65,7 +65,7 @@ GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still
 # (Plan.guard_rel raises it for a URDF arm's snapped model, whose solutions are then polished on the exact chain)
 CLIP_SLACK = 1e-12  # [rad, m]: a raw candidate's joint limits hold to this before it is kept (see clip_slack)
 BAND_HELD = 4  # held values of a singular case in a URDF arm's band: each candidate costs a polish
-FREE_SHIFT = 3.1e-7  # [rad] (times the length scale [m] for a prismatic one): see TreeBuilder._elimination
+FREE_SHIFT = 1.1e-7  # [rad] (times the length scale [m] for a prismatic one): see TreeBuilder._elimination
 NEAR_REL = 1e-6  # a two-root step whose discriminant is below this times its scale is near a double root: rounding
 # eps there moves the roots by ~eps / sqrt(NEAR_REL) rad, and by ~sqrt(eps) ~ 1e-8 at the double root itself
 NEAR_SINGULAR = 1e4  # a step with a singular case is near it within this many times the case's tolerance
@@ -450,7 +450,9 @@ class TreeBuilder:
         """The elimination of a redundant arm runs with each free joint FREE_SHIFT past its value: a round free
         value (0, pi/2) often makes two of the loop's axes exactly parallel or intersecting, and there the
         matrix of the elimination loses rank and some roots. The polish, which holds the free joints at their
-        values, then moves each candidate the ~1e-7 back onto the exact solution.
+        values, then moves each candidate back onto the exact solution. The shift is small (1.1e-7 rad) because near
+        a singular configuration of the six-joint loop it moves the candidates by up to 1e4 times as much: 3.1e-7 put
+        a Kinova j2n7s300 configuration's candidates 2.4e-3 away, where the polish went elsewhere.
 
         Returns:
             ({c<j>: _cf<j>, s<j>: _sf<j>, q<j>: _qf<j>}, the assignments of those shifted values).
