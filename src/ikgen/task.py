@@ -104,10 +104,9 @@ def _axes_world(robot: Robot, fk: NumericFK, q) -> list[tuple[np.ndarray, np.nda
 
 
 def _task_values(task: Task, M: np.ndarray, scale: float) -> np.ndarray:
-    """The task's quantities of the tool frame M (positions over the length scale; rotations and directions by
-    their entries, whose derivatives span the same motions)."""
-    if task.kind == "pose":
-        return np.concatenate((M[:3, 3] / scale, M[:3, :3].ravel()))
+    """The quantities of the tool frame M that a task other than a pose reads (positions over the length scale;
+    rotations and directions by their entries, whose derivatives span the same motions; a pose's rank is
+    structure.Structure.rank)."""
     if task.kind == "rotation":
         return M[:3, :3].ravel()
     if task.kind == "position":
@@ -117,13 +116,19 @@ def _task_values(task: Task, M: np.ndarray, scale: float) -> np.ndarray:
     return np.concatenate((M[:2, 3] / scale, M[:2, 0]))  # planar: x, y and the tool x axis in the plane
 
 
-def task_rank(robot: Robot, task: Task, params: dict[str, float], samples: int = 4, seed: int = 3
-              ) -> tuple[int, tuple[int, ...]]:
-    """The rank of the task's Jacobian (the largest over sampled configurations, by central differences of the
-    task's quantities) and the joints that move none of them at any sampled configuration (as a revolute joint
-    whose axis passes through the tool point of a position task)."""
+def _values(robot: Robot, params: dict[str, float]) -> dict[str, float]:
+    """The arm's parameter values: the file's, then params."""
     values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
     values.update(params)
+    return values
+
+
+def task_rank(robot: Robot, task: Task, params: dict[str, float], samples: int = 4, seed: int = 3
+              ) -> tuple[int, tuple[int, ...]]:
+    """The rank of the Jacobian of a task other than a pose (the largest over sampled configurations, by central
+    differences of the task's quantities) and the joints that move none of them at any sampled configuration (as
+    a revolute joint whose axis passes through the tool point of a position task)."""
+    values = _values(robot, params)
     fk, qs = _samples(robot, values, samples, seed)
     scale = max([abs(v) for v in values.values()] + [1.0])
     rank, still = 0, set(range(1, robot.n + 1))
@@ -155,9 +160,7 @@ def analyse_task(robot: Robot, params: dict[str, float], redundant: bool = False
             joints than the task has dimensions (redundant: free joints are not supported yet).
     """
     kind = robot.task
-    values = {p.name: float(p.value) for p in robot.parameters if p.value is not None}
-    values.update(params)
-    fk, qs = _samples(robot, values)
+    fk, qs = _samples(robot, _values(robot, params))
     ez = np.array([0.0, 0.0, 1.0])
     plane_z = None
     axes = [_axes_world(robot, fk, q) for q in qs]
