@@ -825,6 +825,36 @@ def test_verify_accepts_a_polished_urdf_plan_as_generate_does(capsys):
     assert "OK (polished onto the URDF's exact chain: no wrong solution, recall >= 0.999 random" in out
 
 
+def _solved_everywhere(plan, out, qs, free=(), md=False):
+    """Write the plan's Python, C and JavaScript solvers into out (a new directory named after the URDF of
+    tests/data) and solve the URDF pose of every configuration in qs with each (the free joints, 1-based, at the
+    configuration's values): ({language: [solutions per pose]}, the poses by yourdfpy's FK)."""
+    import ikgen
+    import jsnode
+    from ikgen.pipeline import outputs
+
+    robot = plan.robot
+    out.mkdir()
+    for fname, text in outputs(plan, langs=("python", "c", "js"), md=md).items():
+        (out / fname).write_text(text, encoding="utf-8")
+    name = robot.name
+    module = load_module(str(out / f"{name}_ik.py"), f"everywhere_{out.name}_ik")
+    native = ikgen.load(str(out))
+    oracle = Oracle(_file(out.name))
+    poses = [oracle(robot.joint_names, q, robot.base_link, robot.tip_link) for q in qs]
+    held = [tuple(float(q[j - 1]) for j in free) for q in qs]
+    kw = [dict(free=f) if free else {} for f in held]
+    calls = [("solve", [T, {"free": list(f)}] if free else [T]) for T, f in zip(poses, held)]
+    found = {"python": [module.solve(T, **k) for T, k in zip(poses, kw)],
+             "c": [native.solve(T, **k) for T, k in zip(poses, kw)],
+             "js": [np.array(Q, dtype=float).reshape(-1, robot.n) for Q in jsnode.run(str(out / f"{name}_ik.js"), calls)]}
+    return found, poses
+
+
+def _recalled(q, Q) -> bool:
+    return any(np.abs(np.angle(np.exp(1j * (np.asarray(s) - np.asarray(q))))).max() < RECALL_TOL for s in Q)
+
+
 @pytest.mark.parametrize("name,tip", [("schunk_lwa4p", None), ("galaxea_a1", "arm_seg6")])
 def test_a_general_arm_whose_determinant_fails_takes_its_roots_as_eigenvalues(name, tip, tmp_path):
     """Two real arms whose determinant's roots lose configurations: the Schunk LWA 4P (wrist offset 5.263 mm along
@@ -833,34 +863,20 @@ def test_a_general_arm_whose_determinant_fails_takes_its_roots_as_eigenvalues(na
     off before polishing, and its solver recalled 0.994-0.995 of random configurations). Both take the roots as
     eigenvalues of M's linearization; Python, C and JavaScript then recall every random configuration within the
     limits, and nothing they return misses the URDF's pose (yourdfpy's FK)."""
-    import ikgen
-    import jsnode
-    from ikgen.pipeline import build_plan, outputs
+    from ikgen.pipeline import build_plan
 
     robot = load_urdf(_file(name), tip=tip)
     plan = build_plan(robot, time_limit=900.0)
     elim = [s.elimination for s in plan.steps if s.elimination is not None]
     assert plan.general and len(elim) == 1 and elim[0].eig
-    out = tmp_path / name
-    out.mkdir()
-    for fname, text in outputs(plan, langs=("python", "c", "js"), md=True).items():
-        (out / fname).write_text(text, encoding="utf-8")
-    assert "companion matrix" in (out / f"{plan.robot.name}_ik.md").read_text(encoding="utf-8")
-    module = load_module(str(out / f"{plan.robot.name}_ik.py"), f"eig_{name}_ik")
-    native = ikgen.load(str(out))
-    oracle = Oracle(_file(name))
-    fk = NumericFK(robot.exact, {})
     rng = np.random.default_rng(8)
     qs = [_random_q(robot, rng) for _ in range(150)]
-    poses = [oracle(robot.joint_names, q, robot.base_link, robot.tip_link) for q in qs]
-    found = {"python": [module.solve(T) for T in poses], "c": [native.solve(T) for T in poses],
-             "js": [np.array(Q).reshape(-1, 6) for Q in jsnode.run(str(out / f"{plan.robot.name}_ik.js"),
-                                                                      [("solve", [T]) for T in poses])]}
+    found, poses = _solved_everywhere(plan, tmp_path / name, qs, md=True)
+    assert "companion matrix" in (tmp_path / name / f"{plan.robot.name}_ik.md").read_text(encoding="utf-8")
+    fk = NumericFK(robot.exact, {})
     for lang, sols in found.items():
-        recalled = wrong = 0
-        for q, T, Q in zip(qs, poses, sols):
-            wrong += sum(np.abs(fk(s) - T).max() > 1e-9 for s in Q)
-            recalled += any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q)
+        wrong = sum(np.abs(fk(s) - T).max() > 1e-9 for T, Q in zip(poses, sols) for s in Q)
+        recalled = sum(_recalled(q, Q) for q, Q in zip(qs, sols))
         assert wrong == 0 and recalled == len(qs), (lang, wrong, recalled)
 
 
@@ -881,33 +897,21 @@ def test_a_snapped_urdf_near_a_singular_configuration_keeps_the_regular_branch(t
     than 1e-3 marks such a pose, and the relaxed retry's candidates join those found: Python, C and JavaScript
     return both configurations. The C compiles strictly (the snapped base and tool frames, which the exact
     chain's FK does not read, are not written)."""
-    import ikgen
-    import jsnode
-    from ikgen.pipeline import build_plan, outputs
+    from ikgen.pipeline import build_plan
 
     robot = load_urdf(_file("realman_gen72"))
     assert robot.exact is not None
     plan = build_plan(robot, time_limit=900.0)
     assert plan.robot.free == (7,)
-    out = tmp_path / "gen72"
-    out.mkdir()
-    for fname, text in outputs(plan, langs=("python", "c", "js")).items():
-        (out / fname).write_text(text, encoding="utf-8")
-    name = plan.robot.name
-    subprocess.run(["cc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-c", str(out / f"{name}_ik.c"),
-                    "-o", str(tmp_path / "gen72.o")], check=True)
-    module = load_module(str(out / f"{name}_ik.py"), "gen72_near_ik")
-    native = ikgen.load(str(out))
+    found, poses = _solved_everywhere(plan, tmp_path / "realman_gen72", GEN72_NEAR_SINGULAR, free=(7,))
+    subprocess.run(["cc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-c",
+                    str(tmp_path / "realman_gen72" / f"{plan.robot.name}_ik.c"), "-o", str(tmp_path / "gen72.o")],
+                   check=True)
     oracle = Oracle(_file("realman_gen72"))
-    poses = [oracle(robot.joint_names, q, robot.base_link, robot.tip_link) for q in GEN72_NEAR_SINGULAR]
-    calls = [("solve", [T, {"free": [q[6]]}]) for q, T in zip(GEN72_NEAR_SINGULAR, poses)]
-    found = {"python": [module.solve(T, free=(q[6],)) for q, T in zip(GEN72_NEAR_SINGULAR, poses)],
-             "c": [native.solve(T, free=(q[6],)) for q, T in zip(GEN72_NEAR_SINGULAR, poses)],
-             "js": [np.array(Q, dtype=float).reshape(-1, 7) for Q in jsnode.run(str(out / f"{name}_ik.js"), calls)]}
     for lang, sols in found.items():
         for q, T, Q in zip(GEN72_NEAR_SINGULAR, poses, sols):
             assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
-            assert any(np.abs(np.angle(np.exp(1j * (s - np.array(q))))).max() < RECALL_TOL for s in Q), (lang, q)
+            assert _recalled(q, Q), (lang, q)
 
 
 def test_a_snapped_urdf_at_a_double_singularity_answers_in_every_language(tmp_path):
@@ -915,27 +919,15 @@ def test_a_snapped_urdf_at_a_double_singularity_answers_in_every_language(tmp_pa
     singularity: the snapped model's two candidates polish on the exact chain only slowly (the error stays level
     for a dozen Newton steps, then falls), and C gave up on both where Python kept one: no solution at all. The
     polish no longer stops on a stall (Python, C and JavaScript)."""
-    import ikgen
-    import jsnode
-    from ikgen.pipeline import build_plan, outputs
+    from ikgen.pipeline import build_plan
 
     robot = load_urdf(_file("techman_tm12"))
     assert robot.exact is not None
     plan = build_plan(robot, time_limit=900.0)
-    out = tmp_path / "tm12"
-    out.mkdir()
-    for fname, text in outputs(plan, langs=("python", "c", "js")).items():
-        (out / fname).write_text(text, encoding="utf-8")
-    name = plan.robot.name
-    module = load_module(str(out / f"{name}_ik.py"), "tm12_double_ik")
-    native = ikgen.load(str(out))
-    oracle = Oracle(_file("techman_tm12"))
     h = math.pi / 2
     qs = [(2 * h, h, 0.0, 0.0, 2 * h, h), (0.0, h, 0.0, 0.0, 2 * h, 0.0), (h, h, 0.0, 0.0, 2 * h, -h), (2 * h, h, 0.0, 0.0, 0.0, h)]
-    poses = [oracle(robot.joint_names, q, robot.base_link, robot.tip_link) for q in qs]
-    found = {"python": [module.solve(T) for T in poses], "c": [native.solve(T) for T in poses],
-             "js": [np.array(Q, dtype=float).reshape(-1, 6)
-                    for Q in jsnode.run(str(out / f"{name}_ik.js"), [("solve", [T]) for T in poses])]}
+    found, poses = _solved_everywhere(plan, tmp_path / "techman_tm12", qs)
+    oracle = Oracle(_file("techman_tm12"))
     for lang, sols in found.items():
         for q, T, Q in zip(qs, poses, sols):
             good = [s for s in Q if np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9]
@@ -951,27 +943,15 @@ def test_two_solutions_three_milliradians_apart_are_both_returned(tmp_path):
     lies 3.1e-3 rad away, the determinant's roots of the two crowd into one cluster, and the candidates taken at
     its mean (1.6e-3 from each) all polished to the other solution: the configuration was missed, in Python and
     C alike. The mirror image of such a candidate through the solution it polished to is polished too."""
-    import ikgen
-    import jsnode
-    from ikgen.pipeline import build_plan, outputs
+    from ikgen.pipeline import build_plan
 
     robot = load_urdf(_file("rethink_sawyer"))
     plan = build_plan(robot, time_limit=900.0)
     assert plan.general and plan.robot.free == (6,)
-    out = tmp_path / "sawyer"
-    out.mkdir()
-    for fname, text in outputs(plan, langs=("python", "c", "js")).items():
-        (out / fname).write_text(text, encoding="utf-8")
-    name = plan.robot.name
-    module = load_module(str(out / f"{name}_ik.py"), "sawyer_twin_ik")
-    native = ikgen.load(str(out))
+    found, (T,) = _solved_everywhere(plan, tmp_path / "rethink_sawyer", [SAWYER_TWIN], free=(6,))
     oracle = Oracle(_file("rethink_sawyer"))
     q = np.array(SAWYER_TWIN)
-    T = oracle(robot.joint_names, q, robot.base_link, robot.tip_link)
-    found = {"python": module.solve(T, free=(q[5],)), "c": native.solve(T, free=(q[5],)),
-             "js": np.array(jsnode.run(str(out / f"{name}_ik.js"), [("solve", [T, {"free": [q[5]]}])])[0],
-                            dtype=float).reshape(-1, 7)}
-    for lang, Q in found.items():
+    for lang, (Q,) in found.items():
         d = sorted(np.abs(np.angle(np.exp(1j * (s - q)))).max() for s in Q)
         assert d[0] < RECALL_TOL and 2e-3 < d[1] < 5e-3, (lang, d[:3])
         assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
@@ -986,26 +966,13 @@ def test_the_free_joints_shift_does_not_lose_a_configuration_near_a_singular_loo
     value (a round free value makes two loop axes parallel). Here the six-joint loop is nearly singular, and a
     shift of 3.1e-7 rad put the candidates 2.4e-3 away, where the polish went to other solutions (4 of 6 returned,
     not this one: 999 of 1000 random configurations). With 1.1e-7 all 6, in Python, C and JavaScript."""
-    import ikgen
-    import jsnode
-    from ikgen.pipeline import build_plan, outputs
+    from ikgen.pipeline import build_plan
 
     robot = load_urdf(_file("kinova_j2n7s300"), tip="j2n7s300_end_effector")
     plan = build_plan(robot, time_limit=900.0)
     assert plan.general and plan.robot.free == (1,)
-    out = tmp_path / "j2n7"
-    out.mkdir()
-    for fname, text in outputs(plan, langs=("python", "c", "js")).items():
-        (out / fname).write_text(text, encoding="utf-8")
-    name = plan.robot.name
-    module = load_module(str(out / f"{name}_ik.py"), "j2n7_shift_ik")
-    native = ikgen.load(str(out))
+    found, (T,) = _solved_everywhere(plan, tmp_path / "kinova_j2n7s300", [J2N7_NEAR_SINGULAR], free=(1,))
     oracle = Oracle(_file("kinova_j2n7s300"))
-    q = np.array(J2N7_NEAR_SINGULAR)
-    T = oracle(robot.joint_names, q, robot.base_link, robot.tip_link)
-    found = {"python": module.solve(T, free=(q[0],)), "c": native.solve(T, free=(q[0],)),
-             "js": np.array(jsnode.run(str(out / f"{name}_ik.js"), [("solve", [T, {"free": [q[0]]}])])[0],
-                            dtype=float).reshape(-1, 7)}
-    for lang, Q in found.items():
-        assert any(np.abs(np.angle(np.exp(1j * (s - q)))).max() < RECALL_TOL for s in Q), (lang, len(Q))
+    for lang, (Q,) in found.items():
+        assert _recalled(J2N7_NEAR_SINGULAR, Q), (lang, len(Q))
         assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
