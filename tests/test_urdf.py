@@ -26,7 +26,7 @@ from ikgen.errors import RobotFileError, UsageError
 from ikgen.kinematics import NumericFK
 from ikgen.robot import load_any, load_robot
 from ikgen.robotfile import dump_yaml
-from ikgen.urdf import DEFAULT_SNAP, EXACT_SNAP, identifier, load_urdf
+from ikgen.urdf import DEFAULT_SNAP, EXACT_SNAP, identifier, load_urdf, read_chain
 from ikgen.verify import RECALL_TOL, load_module
 
 DATA = os.path.join(ROOT, "tests", "data")
@@ -478,7 +478,28 @@ def _two_branches() -> str:
             '<mimic joint="j2"/><limit lower="0" upper="1"/></joint></robot>')
 
 
+def _tool_frames(*frames: str) -> str:
+    """A 2R arm whose last link carries the fixed frames `frames` (ROS-Industrial's flange and tool0 layout)."""
+    fixed = "".join(f'<link name="{f}"/><joint name="to_{f}" type="fixed"><parent link="c"/><child link="{f}"/>'
+                    f'<origin xyz="0.1 0 0" rpy="0 {0.5 * k} 0"/></joint>' for k, f in enumerate(frames))
+    return ('<robot name="r"><link name="a"/><link name="b"/><link name="c"/>'
+            '<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>'
+            '<limit lower="-3" upper="3"/></joint>'
+            '<joint name="j2" type="revolute"><parent link="b"/><child link="c"/><origin xyz="0.4 0 0"/>'
+            '<axis xyz="0 0 1"/><limit lower="-3" upper="3"/></joint>' + fixed + '</robot>')
+
+
+def test_frames_fixed_to_the_last_link_take_tool0_by_default(tmp_path):
+    path = tmp_path / "arm.urdf"
+    path.write_text(_tool_frames("flange", "tool0"))
+    assert read_chain(str(path)).tip_link == "tool0"
+    assert read_chain(str(path), tip="flange").tip_link == "flange"
+    assert [j.name for j in read_chain(str(path)).joints] == ["j1", "j2", "to_tool0"]
+
+
 BAD.update({
+    "same-joints-no-tool0": (_tool_frames("flange", "camera"), [],
+                             "several leaves end the same 2 movable joints: camera, flange; choose one with --tip"),
     "ambiguous-tip": (_two_branches(), [], "several leaves end a chain of 2 movable joints: c, d; choose one with --tip"),
     "mimic-in-chain": (_two_branches(), ["--tip", "d"], "joint j3: mimics joint 'j2'"),
     "unknown-tip": (_two_branches(), ["--tip", "nowhere"], "--tip: no link named 'nowhere'"),

@@ -199,13 +199,25 @@ def _limits(path: str, joint, kind: str) -> tuple[float, float] | None:
     return (lo, hi)
 
 
+TOOL_LEAF = "tool0"  # ROS-Industrial's tool frame (REP 199): the tip when it and other frames end the same joints
+
+
+def _tool_leaf(top: list[tuple[str, tuple[str, ...]]]) -> str | None:
+    """The default tip among leaves (name, movable joints) that tie: TOOL_LEAF when every one ends the same joints
+    (frames such as flange and tool0 fixed to the last link: one arm, only the tool frame differs), else None."""
+    if len({m for _, m in top}) == 1 and TOOL_LEAF in (n for n, _ in top):
+        return TOOL_LEAF
+    return None
+
+
 def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None = None) -> Chain:
     """The chain from `base` to `tip` of a URDF file.
 
     Args:
         path: the .urdf file.
         base: base link; default the root link.
-        tip: tip link; default the single leaf whose chain from `base` has the most movable joints.
+        tip: tip link; default the single leaf whose chain from `base` has the most movable joints (of
+            leaves that end the same joints, such as flange and tool0, TOOL_LEAF).
 
     Returns:
         The chain, base to tip, with every joint on the way (fixed ones included).
@@ -249,23 +261,28 @@ def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None
         return j.type != "fixed"
 
     if tip is None:
-        leaves, stack = [], [(base, 0, 0)]
+        leaves, stack = [], [(base, (), 0)]
         while stack:  # depth-first over the subtree of base; a loop cannot occur below a tree's node
-            link, count, depth = stack.pop()
+            link, moving, depth = stack.pop()
             if depth > len(links):
                 raise _fail(path, "", "the joints form a loop")
             if not children[link]:
-                leaves.append((count, link))
+                leaves.append((moving, link))
             for j in children[link]:
-                stack.append((j.child, count + movable(j), depth + 1))
-        best = max(c for c, _ in leaves)
-        top = sorted(name for c, name in leaves if c == best)
+                stack.append((j.child, moving + ((j.name,) if movable(j) else ()), depth + 1))
+        best = max(len(m) for m, _ in leaves)
+        top = sorted((name, m) for m, name in leaves if len(m) == best)
         if best == 0:
             raise _fail(path, "--tip", f"no movable joint below link {base!r}")
         if len(top) > 1:
-            raise _fail(path, "--tip", f"several leaves end a chain of {best} movable joints: {_names(top)}; "
-                                       f"choose one with --tip")
-        tip = top[0]
+            tip = _tool_leaf(top)
+            if tip is None:
+                same = len({m for _, m in top}) == 1
+                what = f"the same {best} movable joints" if same else f"a chain of {best} movable joints"
+                raise _fail(path, "--tip", f"several leaves end {what}: {_names([n for n, _ in top])}; "
+                                           f"choose one with --tip")
+        else:
+            tip = top[0][0]
     elif tip not in link_set:
         raise _fail(path, "--tip", f"no link named {tip!r} (links: {_names(links)})")
 
