@@ -495,11 +495,17 @@ def test_frames_fixed_to_the_last_link_take_tool0_by_default(tmp_path):
     assert read_chain(str(path)).tip_link == "tool0"
     assert read_chain(str(path), tip="flange").tip_link == "flange"
     assert [j.name for j in read_chain(str(path)).joints] == ["j1", "j2", "to_tool0"]
+    path.write_text(_tool_frames("flange", "camera"))  # no tool0: the last moving link, where the frames part
+    assert read_chain(str(path)).tip_link == "c"
+
+
+def test_a_grippers_fingers_are_left_out_of_the_default_chain():
+    chain = read_chain(_file("franka_panda_pybullet"))  # two finger joints branch off panda_hand
+    assert chain.tip_link == "panda_hand"
+    assert [j.name for j in chain.joints if j.type != "fixed"] == [f"panda_joint{k}" for k in range(1, 8)]
 
 
 BAD.update({
-    "same-joints-no-tool0": (_tool_frames("flange", "camera"), [],
-                             "several leaves end the same 2 movable joints: camera, flange; choose one with --tip"),
     "ambiguous-tip": (_two_branches(), [], "several leaves end a chain of 2 movable joints: c, d; choose one with --tip"),
     "mimic-in-chain": (_two_branches(), ["--tip", "d"], "joint j3: mimics joint 'j2'"),
     "unknown-tip": (_two_branches(), ["--tip", "nowhere"], "--tip: no link named 'nowhere'"),

@@ -200,15 +200,26 @@ def _limits(path: str, joint, kind: str) -> tuple[float, float] | None:
 
 
 TOOL_LEAF = "tool0"  # ROS-Industrial's tool frame (REP 199): the tip when it and other frames end the same joints
+GRIPPER_JOINTS = 2  # most movable joints of each branch after the link where the longest chains part (a gripper's fingers)
 
 
-def _tool_leaf(top: list[tuple[str, tuple[str, ...]]]) -> str | None:
-    """The default tip among leaves (name, movable joints) that tie: TOOL_LEAF when every one ends the same joints
-    (frames such as flange and tool0 fixed to the last link: one arm, only the tool frame differs), else None."""
-    if len({m for _, m in top}) == 1 and TOOL_LEAF in (n for n, _ in top):
+def _default_tip(top, by_child, movable) -> str | None:
+    """The default tip of the leaves (name, movable joints, links from the base) that end the longest chains.
+
+    Frames fixed after the same joints (ROS-Industrial's flange and tool0 on the last link): TOOL_LEAF when it is
+    one of them. Else the link where the chains part, when the branches after it are an end effector's (at most
+    GRIPPER_JOINTS movable joints each, fewer than before it: a gripper's fingers, or only fixed frames). None when
+    neither holds (two arms, a tree of equals): the user chooses."""
+    if len({m for _, m, _ in top}) == 1 and TOOL_LEAF in (n for n, _, _ in top):
         return TOOL_LEAF
-    return None
-
+    trails = [t for _, _, t in top]
+    k = 0
+    while all(len(t) > k + 1 for t in trails) and len({t[k + 1] for t in trails}) == 1:
+        k += 1
+    fork = trails[0][k]
+    before = sum(movable(by_child[link]) for link in trails[0][1:k + 1])
+    after = len(top[0][1]) - before
+    return fork if 0 < before and after <= GRIPPER_JOINTS and after < before else None
 
 def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None = None) -> Chain:
     """The chain from `base` to `tip` of a URDF file.
@@ -216,8 +227,9 @@ def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None
     Args:
         path: the .urdf file.
         base: base link; default the root link.
-        tip: tip link; default the single leaf whose chain from `base` has the most movable joints (of
-            leaves that end the same joints, such as flange and tool0, TOOL_LEAF).
+        tip: tip link; default the single leaf whose chain from `base` has the most movable joints (where
+            several tie, `_default_tip`: tool0 among frames after the same joints, or the link where a
+            gripper's fingers branch off).
 
     Returns:
         The chain, base to tip, with every joint on the way (fixed ones included).
@@ -261,28 +273,23 @@ def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None
         return j.type != "fixed"
 
     if tip is None:
-        leaves, stack = [], [(base, (), 0)]
+        leaves, stack = [], [(base, (), (base,))]
         while stack:  # depth-first over the subtree of base; a loop cannot occur below a tree's node
-            link, moving, depth = stack.pop()
-            if depth > len(links):
+            link, moving, trail = stack.pop()
+            if len(trail) > len(links) + 1:
                 raise _fail(path, "", "the joints form a loop")
             if not children[link]:
-                leaves.append((moving, link))
+                leaves.append((link, moving, trail))
             for j in children[link]:
-                stack.append((j.child, moving + ((j.name,) if movable(j) else ()), depth + 1))
-        best = max(len(m) for m, _ in leaves)
-        top = sorted((name, m) for m, name in leaves if len(m) == best)
+                stack.append((j.child, moving + ((j.name,) if movable(j) else ()), trail + (j.child,)))
+        best = max(len(m) for _, m, _ in leaves)
+        top = sorted(leaf for leaf in leaves if len(leaf[1]) == best)
         if best == 0:
             raise _fail(path, "--tip", f"no movable joint below link {base!r}")
-        if len(top) > 1:
-            tip = _tool_leaf(top)
-            if tip is None:
-                same = len({m for _, m in top}) == 1
-                what = f"the same {best} movable joints" if same else f"a chain of {best} movable joints"
-                raise _fail(path, "--tip", f"several leaves end {what}: {_names([n for n, _ in top])}; "
-                                           f"choose one with --tip")
-        else:
-            tip = top[0][0]
+        tip = top[0][0] if len(top) == 1 else _default_tip(top, by_child, movable)
+        if tip is None:
+            raise _fail(path, "--tip", f"several leaves end a chain of {best} movable joints: "
+                                       f"{_names([n for n, _, _ in top])}; choose one with --tip")
     elif tip not in link_set:
         raise _fail(path, "--tip", f"no link named {tip!r} (links: {_names(links)})")
 
