@@ -125,8 +125,8 @@ joints:
 
 
 def test_radians_are_the_default(tmp_path):
-    robot = load_robot(write(tmp_path, one_joint(alpha=90, theta="pi/2")))
-    assert robot.joints[0].alpha == 90 and robot.joints[0].theta == PI / 2
+    robot = load_robot(write(tmp_path, one_joint(alpha=1.5, theta="pi/2")))
+    assert robot.joints[0].alpha == sp.Rational(3, 2) and robot.joints[0].theta == PI / 2
 
 
 def test_null_parameters_are_runtime_parameters(tmp_path):
@@ -400,6 +400,9 @@ BAD = [
     ("csv-bad-unit", "arm.csv", "# angle_unit: grad\n" + CSV_HEAD + "revolute,0,0,0,0\n", "angle_unit", "found 'grad'"),
     ("csv-hostile", "arm.csv", CSV_HEAD + "revolute,__import__('os'),0,0,0\n", "joints[1].a", "unexpected character"),
     ("csv-huge-field", "arm.csv", CSV_HEAD + 'revolute,"' + "1" * 200000 + '",0,0,0\n', "CSV", "cannot be read"),
+    # a table in degrees without angle_unit: deg (with angle_unit: rad given, 90 rad is taken as written)
+    ("degrees-as-radians", "arm.yaml", one_joint(alpha=90), "joints[1].alpha", "more than a full turn"),
+    ("degrees-as-radians-csv", "arm.csv", CSV_HEAD + "revolute,0,0,0,-180\n", "joints[1].theta", "angle_unit: deg"),
     # files that cannot be read
     ("not-utf8", "arm.yaml", b"name: arm\xff\njoints: [{a: 1}]\n", "", "not UTF-8"),
     ("not-utf8-csv", "arm.csv", b"# name: \xe9\n" + CSV_HEAD.encode() + b"revolute,0,0,0,0\n", "", "not UTF-8"),
@@ -579,3 +582,9 @@ tool: [[1,0,0,0],[0,1,0,0],[0,0,1,0.1],[0,0,0,1]]
     base = np.array([[0, -1, 0, 0.5], [1, 0, 0, 0], [0, 0, 1, 0.2], [0, 0, 0, 1]])
     expected = base @ _dh_standard(0.25, math.pi / 2, 0, 0.4) @ _dh_standard(0, 0, 0.1 + 0.3, -math.pi / 2) @ _trans(0, 0, 0.1)
     assert np.allclose(_printed_matrix(capsys.readouterr().out), expected, atol=2e-6)
+
+
+def test_an_angle_beyond_a_turn_is_taken_as_written_when_the_unit_is_given(tmp_path):
+    robot = load_robot(write(tmp_path, "angle_unit: rad\n" + one_joint(alpha=90), "arm.yaml"))
+    assert robot.joints[0].alpha == 90
+    assert load_robot(write(tmp_path, "angle_unit: deg\n" + one_joint(alpha=90), "deg.yaml")).joints[0].alpha == sp.pi / 2

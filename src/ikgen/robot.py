@@ -65,6 +65,7 @@ TOP_KEYS = {"name", "convention", "angle_unit", "parameters", "joints", "base", 
 # a planar (x, y, phi) target, or the tool orientation.
 TASKS = ("pose", "position", "position+direction", "planar", "rotation")
 JOINT_KEYS = {"type", "a", "alpha", "d", "theta", "limits"}
+FULL_TURN = 2.0 * math.pi + 1e-9  # |alpha|, |theta| above this without an angle_unit: a table in degrees
 MAX_JOINTS = 6  # closed forms without free joints; derive.py refuses more (files may hold any number)
 
 
@@ -390,7 +391,7 @@ def name_lengths(robot: "Robot") -> "Robot":
     return dataclasses.replace(robot, parameters=tuple(params), joints=tuple(joints))
 
 
-def _joint(path: str, idx: int, row: object, unit: str, symbols: dict, values: dict) -> Joint:
+def _joint(path: str, idx: int, row: object, unit: str, symbols: dict, values: dict, unit_given: bool = True) -> Joint:
     where = f"joints[{idx}]"
     if not isinstance(row, dict):
         raise _fail(path, where, f"must be a mapping like {{type: revolute, a: 0, alpha: 0, d: 0, theta: 0}}, found {_kind(row)}")
@@ -406,7 +407,12 @@ def _joint(path: str, idx: int, row: object, unit: str, symbols: dict, values: d
     for key in ("a", "alpha", "d", "theta"):
         fields[key] = _expr(path, f"{where}.{key}", row.get(key, 0), symbols, values)
     for key in ("alpha", "theta"):
-        fields[key] = snap_angle(fields[key] * scale)
+        value = fields[key]
+        if not unit_given and not value.free_symbols and abs(float(value)) > FULL_TURN:
+            # a textbook table in degrees read as radians: 90 rad is no one's twist
+            raise _fail(path, f"{where}.{key}", f"{float(value):g} rad is more than a full turn; for a table in degrees "
+                                                f"write angle_unit: deg (or give the angle in rad, e.g. pi/2)")
+        fields[key] = snap_angle(value * scale)
     limits = row.get("limits")
     if limits is not None:
         if not (isinstance(limits, list) and len(limits) == 2):
@@ -493,7 +499,8 @@ def _build(path: str, data: object, default_name: str) -> Robot:
     if not isinstance(raw_joints, list) or not raw_joints:
         found = "an empty list" if raw_joints == [] else _kind(raw_joints)
         raise _fail(path, "joints", f"must be a non-empty list of joint rows, found {found}")
-    joints = tuple(_joint(path, idx, row, unit, symbols, values) for idx, row in enumerate(raw_joints, start=1))
+    joints = tuple(_joint(path, idx, row, unit, symbols, values, "angle_unit" in data)
+                   for idx, row in enumerate(raw_joints, start=1))
     base = _matrix(path, "base", data["base"], symbols, values) if data.get("base") is not None else None
     tool = _matrix(path, "tool", data["tool"], symbols, values) if data.get("tool") is not None else None
     robot = Robot(name, convention, tuple(params), joints, base, tool, os.path.basename(path), task)
