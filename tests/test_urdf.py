@@ -1003,3 +1003,10 @@ def test_the_free_joints_shift_does_not_lose_a_configuration_near_a_singular_loo
     for lang, (Q,) in found.items():
         assert _recalled(J2N7_NEAR_SINGULAR, Q), (lang, len(Q))
         assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
+
+
+def test_an_unattached_link_does_not_hide_the_arm(tmp_path):
+    path = tmp_path / "arm.urdf"
+    path.write_text(_tool_frames("tool0").replace('<link name="a"/>', '<link name="camera"/><link name="a"/>'))
+    chain = read_chain(str(path))
+    assert (chain.base_link, chain.tip_link) == ("a", "tool0")

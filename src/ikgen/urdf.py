@@ -221,12 +221,24 @@ def _default_tip(top, by_child, movable) -> str | None:
     after = len(top[0][1]) - before
     return fork if 0 < before and after <= GRIPPER_JOINTS and after < before else None
 
+def _moves(root: str, children: dict, bound: int) -> bool:
+    """Whether a movable joint lies below link root (bound: the number of links, against a loop)."""
+    stack, seen = [root], 0
+    while stack and seen <= bound:
+        seen += 1
+        for j in children[stack.pop()]:
+            if j.type != "fixed":
+                return True
+            stack.append(j.child)
+    return False
+
+
 def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None = None) -> Chain:
     """The chain from `base` to `tip` of a URDF file.
 
     Args:
         path: the .urdf file.
-        base: base link; default the root link.
+        base: base link; default the root link (of several, the only one with a movable joint below it).
         tip: tip link; default the single leaf whose chain from `base` has the most movable joints (where
             several tie, `_default_tip`: tool0 among frames after the same joints, or the link where a
             gripper's fingers branch off).
@@ -262,9 +274,14 @@ def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None
         children[joint.parent].append(joint)
     roots = [name for name in links if name not in by_child]
     if base is None:
-        if len(roots) != 1:
-            what = "no root link (the joints form a loop)" if not roots else f"several root links: {_names(roots)}"
-            raise _fail(path, "--base", f"the URDF has {what}; choose the base link with --base")
+        if not roots:
+            raise _fail(path, "--base", "the URDF has no root link (the joints form a loop); choose the base link with --base")
+        if len(roots) > 1:  # links left unattached (a camera, a stand): the root of the only tree that moves
+            moving = [r for r in roots if _moves(r, children, len(links))]
+            if len(moving) != 1:
+                raise _fail(path, "--base", f"the URDF has several root links: {_names(roots)}; choose the base link "
+                                            f"with --base")
+            roots = moving
         base = roots[0]
     elif base not in link_set:
         raise _fail(path, "--base", f"no link named {base!r} (links: {_names(links)})")
