@@ -1010,3 +1010,30 @@ def test_an_unattached_link_does_not_hide_the_arm(tmp_path):
     path.write_text(_tool_frames("tool0").replace('<link name="a"/>', '<link name="camera"/><link name="a"/>'))
     chain = read_chain(str(path))
     assert (chain.base_link, chain.tip_link) == ("a", "tool0")
+
+
+def test_a_coupled_gripper_is_left_out_of_the_default_chain(tmp_path):
+    """A Robotiq-like gripper: one driven finger joint, the other fingers mimic it (the longest chain runs through
+    the driven joint and a mimic joint); the default chain ends at the gripper's base."""
+    arm = _tool_frames("grip").replace("</robot>", "")
+    gripper = "".join(f'<link name="{n}"/>' for n in ("k1", "k2", "k3")) + (
+        '<joint name="finger" type="revolute"><parent link="grip"/><child link="k1"/><axis xyz="1 0 0"/>'
+        '<limit lower="0" upper="0.8"/></joint>'
+        '<joint name="inner" type="revolute"><parent link="k1"/><child link="k2"/><axis xyz="1 0 0"/>'
+        '<mimic joint="finger" multiplier="-1"/><limit lower="-0.8" upper="0"/></joint>'
+        '<joint name="other" type="revolute"><parent link="grip"/><child link="k3"/><axis xyz="1 0 0"/>'
+        '<mimic joint="finger"/><limit lower="0" upper="0.8"/></joint></robot>')
+    path = tmp_path / "arm.urdf"
+    path.write_text(arm + gripper)
+    chain = read_chain(str(path))
+    assert chain.tip_link == "grip"
+    assert [j.name for j in chain.joints if j.type != "fixed"] == ["j1", "j2"]
+
+
+def test_a_mimic_joint_beside_the_chain_leaves_the_default_tip(tmp_path):
+    """An industrial arm's counterbalance cylinder mimics joint 2 on a side branch: the chain is the arm's."""
+    side = ('<link name="cyl"/><joint name="cyl_joint" type="revolute"><parent link="b"/><child link="cyl"/>'
+            '<axis xyz="0 1 0"/><mimic joint="j2" multiplier="-0.25"/><limit lower="-1" upper="1"/></joint></robot>')
+    path = tmp_path / "arm.urdf"
+    path.write_text(_tool_frames("flange", "tool0").replace("</robot>", side))
+    assert read_chain(str(path)).tip_link == "tool0"

@@ -233,6 +233,37 @@ def _moves(root: str, children: dict, bound: int) -> bool:
     return False
 
 
+def _before_mimics(tip: str, base: str, by_child: dict, joints: dict) -> str:
+    """The default tip, moved up to where a gripper's coupled mechanism starts when the chain base -> tip passes a
+    mimic joint (a Robotiq gripper: the longest chain runs through its finger_joint and a joint that mimics it): the
+    deepest link of the chain above those joints, the joints they mimic and the joints mimicking those, provided
+    what that leaves out is an end effector's (at most GRIPPER_JOINTS independent joints, fewer than the rest). A
+    mimic joint beside the chain (an industrial arm's counterbalance cylinder) moves nothing."""
+    trail, link = [tip], tip
+    while link != base and link in by_child:
+        link = by_child[link].parent
+        trail.append(link)
+    trail.reverse()  # base .. tip
+    on_chain = [by_child[link] for link in trail[1:]]
+    drivers = {j.mimic.joint for j in on_chain if j.mimic is not None}
+    if not drivers:
+        return tip
+    group = [j for j in joints.values() if j.name in drivers or (j.mimic is not None and j.mimic.joint in drivers)]
+
+    def above(link: str) -> set:
+        out = {link}
+        while link in by_child:
+            link = by_child[link].parent
+            out.add(link)
+        return out
+    common = set(trail)
+    for j in group:
+        common &= above(j.parent)
+    cut = max((i for i, link in enumerate(trail) if link in common), default=0)
+    independent = [j.type != "fixed" and j.mimic is None for j in on_chain]
+    left_out, kept = sum(independent[cut:]), sum(independent[:cut])
+    return trail[cut] if kept > 0 and left_out <= GRIPPER_JOINTS and left_out < kept else tip
+
 def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None = None) -> Chain:
     """The chain from `base` to `tip` of a URDF file.
 
@@ -307,6 +338,7 @@ def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None
         if tip is None:
             raise _fail(path, "--tip", f"several leaves end a chain of {best} movable joints: "
                                        f"{_names([n for n, _, _ in top])}; choose one with --tip")
+        tip = _before_mimics(tip, base, by_child, {j.name: j for j in model.joints})
     elif tip not in link_set:
         raise _fail(path, "--tip", f"no link named {tip!r} (links: {_names(links)})")
 
