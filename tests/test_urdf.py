@@ -506,7 +506,8 @@ def test_a_grippers_fingers_are_left_out_of_the_default_chain():
 
 
 BAD.update({
-    "ambiguous-tip": (_two_branches(), [], "several leaves end a chain of 2 movable joints: c, d; choose one with --tip"),
+    "ambiguous-tip": (_two_branches().replace('<mimic joint="j2"/>', ''), [],
+                      "several leaves end a chain of 2 movable joints: c, d; choose one with --tip"),
     "mimic-in-chain": (_two_branches(), ["--tip", "d"], "joint j3: mimics joint 'j2'"),
     "unknown-tip": (_two_branches(), ["--tip", "nowhere"], "--tip: no link named 'nowhere'"),
     "unknown-base": (_two_branches(), ["--base", "nowhere", "--tip", "c"], "--base: no link named 'nowhere'"),

@@ -235,17 +235,18 @@ def _moves(root: str, children: dict, bound: int) -> bool:
 
 def _before_mimics(tip: str, base: str, by_child: dict, joints: dict) -> str:
     """The default tip, moved up to where a gripper's coupled mechanism starts when the chain base -> tip passes a
-    mimic joint (a Robotiq gripper: the longest chain runs through its finger_joint and a joint that mimics it): the
-    deepest link of the chain above those joints, the joints they mimic and the joints mimicking those, provided
-    what that leaves out is an end effector's (at most GRIPPER_JOINTS independent joints, fewer than the rest). A
-    mimic joint beside the chain (an industrial arm's counterbalance cylinder) moves nothing."""
+    mimic joint or a joint others mimic (a Robotiq gripper: the longest chain runs through its finger_joint): the
+    deepest link of the chain above those joints and the joints mimicking them, provided what that leaves out is an
+    end effector's (at most GRIPPER_JOINTS independent joints, fewer than the rest: an industrial arm's joint 2, which
+    its counterbalance cylinder mimics, stays)."""
     trail, link = [tip], tip
     while link != base and link in by_child:
         link = by_child[link].parent
         trail.append(link)
     trail.reverse()  # base .. tip
     on_chain = [by_child[link] for link in trail[1:]]
-    drivers = {j.mimic.joint for j in on_chain if j.mimic is not None}
+    driven = {j.mimic.joint for j in joints.values() if j.mimic is not None}
+    drivers = {j.mimic.joint for j in on_chain if j.mimic is not None} | {j.name for j in on_chain if j.name in driven}
     if not drivers:
         return tip
     group = [j for j in joints.values() if j.name in drivers or (j.mimic is not None and j.mimic.joint in drivers)]
@@ -320,6 +321,9 @@ def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None
     def movable(j) -> bool:
         return j.type != "fixed"
 
+    def independent(j) -> bool:  # a mimic joint follows another: no joint of its own for the longest chain
+        return movable(j) and j.mimic is None
+
     if tip is None:
         leaves, stack = [], [(base, (), (base,))]
         while stack:  # depth-first over the subtree of base; a loop cannot occur below a tree's node
@@ -329,12 +333,12 @@ def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None
             if not children[link]:
                 leaves.append((link, moving, trail))
             for j in children[link]:
-                stack.append((j.child, moving + ((j.name,) if movable(j) else ()), trail + (j.child,)))
+                stack.append((j.child, moving + ((j.name,) if independent(j) else ()), trail + (j.child,)))
         best = max(len(m) for _, m, _ in leaves)
         top = sorted(leaf for leaf in leaves if len(leaf[1]) == best)
         if best == 0:
             raise _fail(path, "--tip", f"no movable joint below link {base!r}")
-        tip = top[0][0] if len(top) == 1 else _default_tip(top, by_child, movable)
+        tip = top[0][0] if len(top) == 1 else _default_tip(top, by_child, independent)
         if tip is None:
             raise _fail(path, "--tip", f"several leaves end a chain of {best} movable joints: "
                                        f"{_names([n for n, _, _ in top])}; choose one with --tip")
