@@ -249,7 +249,10 @@ def test_round_angle_poses(name, out_root):
             if miss:
                 bad.append((q.tolist(), miss[0]))
     assert not bad, f"{len(bad)} poses differ at regular configurations; first: {bad[0]}"
-    assert recall_c >= recall_p - 2, (recall_c, recall_p)
+    # (at a family's members where the polish stops differs between the kernels' candidates: within a tenth)
+    assert recall_c >= recall_p - n // 10, (recall_c, recall_p)
+    if name == "armrobo":  # 22 of 60 with 10-step polishes, 31 with 20
+        assert recall_c >= 0.45 * n, recall_c
 
 
 def test_recall_on_random_configurations(out_root):

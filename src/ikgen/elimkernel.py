@@ -33,6 +33,8 @@ _RR_I3 = np.eye(3)
 _RR_CIRCLE = 1e-2  # |log |z|| of a root still taken as real (a near-double root may split off the circle)
 _RR_MULTIPLE = 1e-6  # singular values of M below this (relative) span the null space at a multiple root
 _RR_EXACT = 1e-14  # pose error [m, rad] at which polishing stops (rounding level)
+_RR_MAX_STEP = 1.0  # most a polish step moves a joint [rad, m]: along a free family's null direction of J an undamped step can be 1e10 rad, whose wrap to (-pi, pi] then loses the angle
+_RR_POLISH_STEPS = 20  # most Levenberg-Marquardt steps of a candidate's polish (one that converges stops at the rounding level; near a fold, between twin solutions milliradians apart, it can take more than 10)
 _RR_CLUSTER = 2e-3  # roots closer than this [rad] are taken as one multiple root as well
 _RR_MIRROR = 1e-4  # a candidate the polish moves farther than this [rad; lengths / scale] has its mirror polished too ...
 _RR_REGULAR = 1e-5  # ... where the Jacobian's reciprocal condition there is above this (no family member: 1e-6 and below)
@@ -362,7 +364,7 @@ def _rr_jacobian(F, rev, mov, standard):
     return J[:, mov]
 
 
-def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10, moving=None):
+def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=None, moving=None):
     """Levenberg-Marquardt steps on the full FK (Gauss-Newton where the Jacobian is regular); a step
     is kept only where it lowers the error, else the damping grows.
 
@@ -376,6 +378,7 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10, moving=None)
     Returns:
         (k, n) polished joint values, and (k, 4, 4) their poses.
     """
+    steps = _RR_POLISH_STEPS if steps is None else steps
     tgt = np.asarray(tgt, dtype=float)
     q = np.array(q, dtype=float)
     off = np.asarray(offsets, dtype=float)
@@ -401,6 +404,8 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=10, moving=None)
             dq = np.linalg.solve(H, g)[:, :, 0]
         except np.linalg.LinAlgError:  # an exactly singular one: least squares for each
             dq = np.array([np.linalg.lstsq(h, x[:, 0], rcond=None)[0] for h, x in zip(H, g)])
+        big = np.abs(dq).max(axis=1, initial=0.0)
+        dq = dq * np.where(big > _RR_MAX_STEP, _RR_MAX_STEP / np.where(big > 0.0, big, 1.0), 1.0)[:, None]
         qn = q[i].copy()
         qn[:, mov] += dq
         Fn = _rr_fk_frames(qn, off, rows, revolute, standard)
