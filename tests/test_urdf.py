@@ -500,9 +500,12 @@ def test_frames_fixed_to_the_last_link_take_tool0_by_default(tmp_path):
 
 
 def test_a_grippers_fingers_are_left_out_of_the_default_chain():
-    chain = read_chain(_file("franka_panda_pybullet"))  # two finger joints branch off panda_hand
-    assert chain.tip_link == "panda_hand"
+    chain = read_chain(_file("franka_panda_pybullet"))  # two coupled finger joints branch off panda_hand ...
+    assert chain.tip_link == "panda_grasptarget"  # ... beside one fixed frame, the grasp target
     assert [j.name for j in chain.joints if j.type != "fixed"] == [f"panda_joint{k}" for k in range(1, 8)]
+    chain = read_chain(_file("kinova_j2s6s300"))  # three fingers of two joints each, beside the end-effector frame
+    assert chain.tip_link == "j2s6s300_end_effector"
+    assert [j.name for j in chain.joints if j.type != "fixed"] == [f"j2s6s300_joint_{k}" for k in range(1, 7)]
 
 
 BAD.update({

@@ -203,7 +203,7 @@ TOOL_LEAF = "tool0"  # ROS-Industrial's tool frame (REP 199): the tip when it an
 GRIPPER_JOINTS = 2  # most movable joints of each branch after the link where the longest chains part (a gripper's fingers)
 
 
-def _default_tip(top, by_child, movable) -> str | None:
+def _default_tip(top, by_child, children, movable) -> str | None:
     """The default tip of the leaves (name, movable joints, links from the base) that end the longest chains.
 
     Frames fixed after the same joints (ROS-Industrial's flange and tool0 on the last link): TOOL_LEAF when it is
@@ -219,7 +219,30 @@ def _default_tip(top, by_child, movable) -> str | None:
     fork = trails[0][k]
     before = sum(movable(by_child[link]) for link in trails[0][1:k + 1])
     after = len(top[0][1]) - before
-    return fork if 0 < before and after <= GRIPPER_JOINTS and after < before else None
+    if not (0 < before and after <= GRIPPER_JOINTS and after < before):
+        return None
+    # the one chain of fixed frames that leaves the fork beside the fingers is the end effector's frame (Kinova's
+    # j2n6s300_end_effector, pybullet Panda's panda_grasptarget); where there are several, the fork itself
+    return _frame_beside(fork, children)
+
+
+def _frame_beside(link: str, children: dict) -> str:
+    """Where an end effector's mechanism branches off link: the one chain of fixed frames that leaves it beside the
+    mechanism is the end effector's frame (Kinova's j2n6s300_end_effector, pybullet Panda's panda_grasptarget);
+    with none or several, link itself."""
+    frames = [j.child for j in children[link] if j.type == "fixed" and _fixed_chain(j.child, children) is not None]
+    return _fixed_chain(frames[0], children) if len(frames) == 1 and len(children[link]) > 1 else link
+
+
+def _fixed_chain(link: str, children: dict) -> str | None:
+    """The last link of the unbranched chain of fixed joints that starts at link, or None (a branch, a movable
+    joint)."""
+    seen = 0
+    while children[link] and seen <= len(children):
+        if len(children[link]) > 1 or children[link][0].type != "fixed":
+            return None
+        link, seen = children[link][0].child, seen + 1
+    return link
 
 def _moves(root: str, children: dict, bound: int) -> bool:
     """Whether a movable joint lies below link root (bound: the number of links, against a loop)."""
@@ -233,7 +256,7 @@ def _moves(root: str, children: dict, bound: int) -> bool:
     return False
 
 
-def _before_mimics(tip: str, base: str, by_child: dict, joints: dict) -> str:
+def _before_mimics(tip: str, base: str, by_child: dict, children: dict, joints: dict) -> str:
     """The default tip, moved up to where a gripper's coupled mechanism starts when the chain base -> tip passes a
     mimic joint or a joint others mimic (a Robotiq gripper: the longest chain runs through its finger_joint): the
     deepest link of the chain above those joints and the joints mimicking them, provided what that leaves out is an
@@ -263,7 +286,7 @@ def _before_mimics(tip: str, base: str, by_child: dict, joints: dict) -> str:
     cut = max((i for i, link in enumerate(trail) if link in common), default=0)
     independent = [j.type != "fixed" and j.mimic is None for j in on_chain]
     left_out, kept = sum(independent[cut:]), sum(independent[:cut])
-    return trail[cut] if kept > 0 and left_out <= GRIPPER_JOINTS and left_out < kept else tip
+    return _frame_beside(trail[cut], children) if kept > 0 and left_out <= GRIPPER_JOINTS and left_out < kept else tip
 
 def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None = None) -> Chain:
     """The chain from `base` to `tip` of a URDF file.
@@ -338,11 +361,11 @@ def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None
         top = sorted(leaf for leaf in leaves if len(leaf[1]) == best)
         if best == 0:
             raise _fail(path, "--tip", f"no movable joint below link {base!r}")
-        tip = top[0][0] if len(top) == 1 else _default_tip(top, by_child, independent)
+        tip = top[0][0] if len(top) == 1 else _default_tip(top, by_child, children, independent)
         if tip is None:
             raise _fail(path, "--tip", f"several leaves end a chain of {best} movable joints: "
                                        f"{_names([n for n, _, _ in top])}; choose one with --tip")
-        tip = _before_mimics(tip, base, by_child, {j.name: j for j in model.joints})
+        tip = _before_mimics(tip, base, by_child, children, {j.name: j for j in model.joints})
     elif tip not in link_set:
         raise _fail(path, "--tip", f"no link named {tip!r} (links: {_names(links)})")
 
