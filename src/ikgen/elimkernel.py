@@ -36,6 +36,9 @@ _RR_EXACT = 1e-14  # pose error [m, rad] at which polishing stops (rounding leve
 _RR_MAX_STEP = 1.0  # most a polish step moves a joint [rad, m]: along a free family's null direction of J an undamped step can be 1e10 rad, whose wrap to (-pi, pi] then loses the angle
 _RR_POLISH_STEPS = 20  # most Levenberg-Marquardt steps of a candidate's polish (one that converges stops at the rounding level; near a fold, between twin solutions milliradians apart, it can take more than 10)
 _RR_CLUSTER = 2e-3  # roots closer than this [rad] are taken as one multiple root as well
+_RR_SHARP = 1e3  # two roots of g closer than _RR_CLUSTER stay apart when their gap is this many times what rounding
+# can move either (twin solutions milliradians apart) ...
+_RR_APART = 1e-5  # ... and at least this [rad] (M's null spaces at the two are then told apart)
 _RR_MIRROR = 1e-4  # a candidate the polish moves farther than this [rad; lengths / scale] has its mirror polished too ...
 _RR_REGULAR = 1e-5  # ... where the Jacobian's reciprocal condition there is above this (no family member: 1e-6 and below)
 
@@ -151,11 +154,22 @@ def _rr_det_roots(F, degree, samples):
     z = np.roots((coeffs if g is None else g)[::-1])  # det M = +-g^2: the simple roots of g, each double
     z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
     z = z[np.argsort(np.angle(z))]
-    if g is not None and (len(z) == 1 or (np.abs(np.angle(np.roll(z, -1) / z)) <= _RR_CLUSTER).any()):
+    if g is not None and (len(z) == 1 or _rr_crowded(z, g)):
         g = None  # g's roots crowd or one is double (as at round-angle poses): det M's own, as where it is no square
         z = np.roots(coeffs[::-1])
         z = z[np.abs(np.log(np.abs(z) + 1e-300)) < _RR_CIRCLE]
     return z, g
+
+
+def _rr_crowded(z, g):
+    """Whether two of g's roots z (by angle) are closer than _RR_CLUSTER, unless they are twins: apart by
+    _RR_APART and by _RR_SHARP times what rounding can move either (|g|'s rounding over |g'|)."""
+    gaps = np.abs(np.angle(np.roll(z, -1) / z))  # gap after each root, the last one around the circle
+    slope = np.abs(np.polyval(np.polyder(g[::-1]), z))
+    with np.errstate(divide="ignore"):
+        place = 1e3 * np.finfo(float).eps * np.abs(g).sum() / slope
+    sep = np.maximum(place, np.roll(place, -1))
+    return bool(((gaps <= _RR_CLUSTER) & ~((gaps > _RR_APART) & (gaps > _RR_SHARP * sep))).any())
 
 
 def _rr_pencil_roots(F):
