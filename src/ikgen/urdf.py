@@ -244,6 +244,7 @@ def _fixed_chain(link: str, children: dict) -> str | None:
         link, seen = children[link][0].child, seen + 1
     return link
 
+
 def _moves(root: str, children: dict, bound: int) -> bool:
     """Whether a movable joint lies below link root (bound: the number of links, against a loop)."""
     stack, seen = [root], 0
@@ -276,7 +277,7 @@ def _before_mimics(tip: str, base: str, by_child: dict, children: dict, joints: 
 
     def above(link: str) -> set:
         out = {link}
-        while link in by_child:
+        while link in by_child and len(out) <= len(by_child):  # (bounded: a loop elsewhere in the file)
             link = by_child[link].parent
             out.add(link)
         return out
@@ -287,6 +288,7 @@ def _before_mimics(tip: str, base: str, by_child: dict, children: dict, joints: 
     independent = [j.type != "fixed" and j.mimic is None for j in on_chain]
     left_out, kept = sum(independent[cut:]), sum(independent[:cut])
     return _frame_beside(trail[cut], children) if kept > 0 and left_out <= GRIPPER_JOINTS and left_out < kept else tip
+
 
 def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None = None) -> Chain:
     """The chain from `base` to `tip` of a URDF file.
