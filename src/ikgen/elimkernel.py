@@ -33,6 +33,7 @@ _RR_I3 = np.eye(3)
 _RR_CIRCLE = 1e-2  # |log |z|| of a root still taken as real (a near-double root may split off the circle)
 _RR_MULTIPLE = 1e-6  # singular values of M below this (relative) span the null space at a multiple root
 _RR_EXACT = 1e-14  # pose error [m, rad] at which polishing stops (rounding level)
+_RR_SAME = 1e-5  # two polished solutions closer than this [rad; m] are one: at a fold (a double solution) candidates from both sides stop ~sqrt(tol) apart
 _RR_MAX_STEP = 1.0  # most a polish step moves a joint [rad, m]: along a free family's null direction of J an undamped step can be 1e10 rad, whose wrap to (-pi, pi] then loses the angle
 _RR_POLISH_STEPS = 20  # most Levenberg-Marquardt steps of a candidate's polish (one that converges stops at the rounding level; near a fold, between twin solutions milliradians apart, it can take more than 10)
 _RR_CLUSTER = 2e-3  # roots closer than this [rad] are taken as one multiple root as well
@@ -473,7 +474,7 @@ def _rr_finish(cands, tgt, offsets, rows, revolute, standard, scale, tol, clip, 
         for sol, mask, r in zip(Q.tolist(), masks, resq):
             sol = tuple(sol)
             if not r <= tol or any(max(abs(math.remainder(x - y, _TWO_PI) if rv else x - y)
-                                       for x, y, rv in zip(sol, s, revolute)) < 1e-7 for s in kept):
+                                       for x, y, rv in zip(sol, s, revolute)) < _RR_SAME for s in kept):
                 continue
             kept.append(sol)
             if limits and clip is not None:
