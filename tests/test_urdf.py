@@ -1041,3 +1041,29 @@ def test_a_mimic_joint_beside_the_chain_leaves_the_default_tip(tmp_path):
     path = tmp_path / "arm.urdf"
     path.write_text(_tool_frames("flange", "tool0").replace("</robot>", side))
     assert read_chain(str(path)).tip_link == "tool0"
+
+
+def _dual_arm() -> str:
+    """Two 2R arms on one torso, each ending in a two-finger gripper (prismatic fingers)."""
+    links, joints = ['<link name="torso"/>'], []
+    for side in ("l", "r"):
+        chain = [("torso", f"{side}1"), (f"{side}1", f"{side}2"), (f"{side}2", f"{side}_hand")]
+        for k, (parent, child) in enumerate(chain):
+            links.append(f'<link name="{child}"/>')
+            kind = "fixed" if child.endswith("hand") else "revolute"
+            joints.append(f'<joint name="{side}_j{k}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+                          f'<origin xyz="0.3 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3"/></joint>')
+        for f in ("a", "b"):
+            links.append(f'<link name="{side}_finger_{f}"/>')
+            joints.append(f'<joint name="{side}_f{f}" type="prismatic"><parent link="{side}_hand"/>'
+                          f'<child link="{side}_finger_{f}"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04"/></joint>')
+    return '<robot name="dual">' + "".join(links + joints) + "</robot>"
+
+
+def test_a_dual_arm_robot_asks_for_the_tip_naming_each_arms_end(tmp_path, capsys):
+    path = tmp_path / "dual.urdf"
+    path.write_text(_dual_arm())
+    assert main(["dh", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "choose one with --tip (the end of each branch: l_hand, r_hand)" in err[0], err
+    assert read_chain(str(path), tip="l_hand").tip_link == "l_hand"

@@ -245,6 +245,21 @@ def _fixed_chain(link: str, children: dict) -> str | None:
     return link
 
 
+def _branch_tips(top, by_child, children, movable) -> list[str]:
+    """For the error of leaves that tie as two arms (a dual-arm robot): each branch's default tip, where the chains
+    part first, when every branch has one (its fingers or frames, as `_default_tip` takes them); else []."""
+    trails = [t for _, _, t in top]
+    k = 0
+    while all(len(t) > k + 1 for t in trails) and len({t[k + 1] for t in trails}) == 1:
+        k += 1
+    groups: dict = {}
+    for leaf in top:
+        if len(leaf[2]) > k + 1:
+            groups.setdefault(leaf[2][k + 1], []).append(leaf)
+    tips = [g[0][0] if len(g) == 1 else _default_tip(g, by_child, children, movable) for g in groups.values()]
+    return tips if len(tips) > 1 and None not in tips else []
+
+
 def _moves(root: str, children: dict, bound: int) -> bool:
     """Whether a movable joint lies below link root (bound: the number of links, against a loop)."""
     stack, seen = [root], 0
@@ -365,8 +380,11 @@ def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None
             raise _fail(path, "--tip", f"no movable joint below link {base!r}")
         tip = top[0][0] if len(top) == 1 else _default_tip(top, by_child, children, independent)
         if tip is None:
+            each = [_before_mimics(t, base, by_child, children, {j.name: j for j in model.joints})
+                    for t in _branch_tips(top, by_child, children, independent)]
+            hint = f" (the end of each branch: {', '.join(each)})" if each else ""
             raise _fail(path, "--tip", f"several leaves end a chain of {best} movable joints: "
-                                       f"{_names([n for n, _, _ in top])}; choose one with --tip")
+                                       f"{_names([n for n, _, _ in top])}; choose one with --tip{hint}")
         tip = _before_mimics(tip, base, by_child, children, {j.name: j for j in model.joints})
     elif tip not in link_set:
         raise _fail(path, "--tip", f"no link named {tip!r} (links: {_names(links)})")
