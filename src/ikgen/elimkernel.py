@@ -33,9 +33,12 @@ _RR_I3 = np.eye(3)
 _RR_CIRCLE = 1e-2  # |log |z|| of a root still taken as real (a near-double root may split off the circle)
 _RR_MULTIPLE = 1e-6  # singular values of M below this (relative) span the null space at a multiple root
 _RR_EXACT = 1e-14  # pose error [m, rad] at which polishing stops (rounding level)
-_RR_SAME = 1e-5  # two polished solutions closer than this [rad; m] are one: at a fold (a double solution) candidates from both sides stop ~sqrt(tol) apart
-_RR_MAX_STEP = 1.0  # most a polish step moves a joint [rad, m]: along a free family's null direction of J an undamped step can be 1e10 rad, whose wrap to (-pi, pi] then loses the angle
-_RR_POLISH_STEPS = 20  # most Levenberg-Marquardt steps of a candidate's polish (one that converges stops at the rounding level; near a fold, between twin solutions milliradians apart, it can take more than 10)
+_RR_SAME = 1e-5  # two polished solutions closer than this [rad; m] are one: at a fold (a double solution) candidates
+# from both sides stop ~sqrt(tol) apart
+_RR_MAX_STEP = 1.0  # most a polish step moves a joint [rad, m]: along a free family's null direction of J an undamped
+# step can be 1e10 rad, whose wrap to (-pi, pi] then loses the angle
+_RR_POLISH_STEPS = 20  # most Levenberg-Marquardt steps of a candidate's polish (one that converges stops at the
+# rounding level; near a fold, between twin solutions milliradians apart, it can take more than 10)
 _RR_CLUSTER = 2e-3  # roots closer than this [rad] are taken as one multiple root as well
 _RR_SHARP = 1e3  # two roots of g closer than _RR_CLUSTER stay apart when their gap is this many times what rounding
 # can move either (twin solutions milliradians apart) ...
@@ -162,10 +165,15 @@ def _rr_det_roots(F, degree, samples):
     return z, g
 
 
+def _rr_gaps(z):
+    """The angle [rad] from each root z (sorted by angle) to the next, the last one's around the circle."""
+    return np.abs(np.angle(np.roll(z, -1) / z))
+
+
 def _rr_crowded(z, g):
     """Whether two of g's roots z (by angle) are closer than _RR_CLUSTER, unless they are twins: apart by
     _RR_APART and by _RR_SHARP times what rounding can move either (|g|'s rounding over |g'|)."""
-    gaps = np.abs(np.angle(np.roll(z, -1) / z))  # gap after each root, the last one around the circle
+    gaps = _rr_gaps(z)
     slope = np.abs(np.polyval(np.polyder(g[::-1]), z))
     with np.errstate(divide="ignore"):
         place = 1e3 * np.finfo(float).eps * np.abs(g).sum() / slope
@@ -263,7 +271,7 @@ def _rr_solve(P, Q, degree, samples, prismatic=(False, False, False, False), eig
     # A multiple root (several solutions with one theta_u, frequent at round angles) splits into a
     # cluster of roots about eps^(1 / m) apart; their mean is accurate, and the null space there holds
     # one vector of monomial form per solution. So do near-multiple roots, one vector per root.
-    gaps = np.abs(np.angle(np.roll(z, -1) / z))  # gap after each root, the last one around the circle
+    gaps = _rr_gaps(z)
     first = (int(np.argmax(gaps)) + 1) % len(z)  # clusters start after the largest gap
     order = (first + np.arange(len(z))) % len(z)
     cuts = [i + 1 for i in range(len(z) - 1) if gaps[order[i]] > _RR_CLUSTER]
@@ -379,7 +387,7 @@ def _rr_jacobian(F, rev, mov, standard):
     return J[:, mov]
 
 
-def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=None, moving=None):
+def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=_RR_POLISH_STEPS, moving=None):
     """Levenberg-Marquardt steps on the full FK (Gauss-Newton where the Jacobian is regular); a step
     is kept only where it lowers the error, else the damping grows.
 
@@ -393,7 +401,6 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=None, moving=Non
     Returns:
         (k, n) polished joint values, and (k, 4, 4) their poses.
     """
-    steps = _RR_POLISH_STEPS if steps is None else steps
     tgt = np.asarray(tgt, dtype=float)
     q = np.array(q, dtype=float)
     off = np.asarray(offsets, dtype=float)
@@ -419,8 +426,8 @@ def _rr_polish(q, tgt, offsets, rows, revolute, standard, steps=None, moving=Non
             dq = np.linalg.solve(H, g)[:, :, 0]
         except np.linalg.LinAlgError:  # an exactly singular one: least squares for each
             dq = np.array([np.linalg.lstsq(h, x[:, 0], rcond=None)[0] for h, x in zip(H, g)])
-        big = np.abs(dq).max(axis=1, initial=0.0)
-        dq = dq * np.where(big > _RR_MAX_STEP, _RR_MAX_STEP / np.where(big > 0.0, big, 1.0), 1.0)[:, None]
+        # a step longer than _RR_MAX_STEP scaled down to it (the factor is exactly 1.0 below it)
+        dq = dq * (_RR_MAX_STEP / np.maximum(np.abs(dq).max(axis=1, initial=0.0), _RR_MAX_STEP))[:, None]
         qn = q[i].copy()
         qn[:, mov] += dq
         Fn = _rr_fk_frames(qn, off, rows, revolute, standard)

@@ -200,7 +200,25 @@ def _limits(path: str, joint, kind: str) -> tuple[float, float] | None:
 
 
 TOOL_LEAF = "tool0"  # ROS-Industrial's tool frame (REP 199): the tip when it and other frames end the same joints
-GRIPPER_JOINTS = 2  # most movable joints of each branch after the link where the longest chains part (a gripper's fingers)
+GRIPPER_JOINTS = 2  # most movable joints of each branch after the link where the longest chains part (a gripper's
+# fingers)
+
+
+def _fork_depth(trails: list[tuple[str, ...]]) -> int:
+    """The index of the last link the trails (links from the base) share: where the chains part."""
+    k = 0
+    while all(len(t) > k + 1 for t in trails) and len({t[k + 1] for t in trails}) == 1:
+        k += 1
+    return k
+
+
+def _up(link: str, by_child: dict, stop: str | None = None) -> list[str]:
+    """The links from link up to stop (or the root), link first; bounded against a loop elsewhere in the file."""
+    out = [link]
+    while link != stop and link in by_child and len(out) <= len(by_child):
+        link = by_child[link].parent
+        out.append(link)
+    return out
 
 
 def _default_tip(top, by_child, children, movable) -> str | None:
@@ -213,9 +231,7 @@ def _default_tip(top, by_child, children, movable) -> str | None:
     if len({m for _, m, _ in top}) == 1 and TOOL_LEAF in (n for n, _, _ in top):
         return TOOL_LEAF
     trails = [t for _, _, t in top]
-    k = 0
-    while all(len(t) > k + 1 for t in trails) and len({t[k + 1] for t in trails}) == 1:
-        k += 1
+    k = _fork_depth(trails)
     fork = trails[0][k]
     before = sum(movable(by_child[link]) for link in trails[0][1:k + 1])
     after = len(top[0][1]) - before
@@ -249,9 +265,7 @@ def _branch_tips(top, by_child, children, movable) -> list[str]:
     """For the error of leaves that tie as two arms (a dual-arm robot): each branch's default tip, where the chains
     part first, when every branch has one (its fingers or frames, as `_default_tip` takes them); else []."""
     trails = [t for _, _, t in top]
-    k = 0
-    while all(len(t) > k + 1 for t in trails) and len({t[k + 1] for t in trails}) == 1:
-        k += 1
+    k = _fork_depth(trails)
     groups: dict = {}
     for leaf in top:
         if len(leaf[2]) > k + 1:
@@ -278,27 +292,16 @@ def _before_mimics(tip: str, base: str, by_child: dict, children: dict, joints: 
     deepest link of the chain above those joints and the joints mimicking them, provided what that leaves out is an
     end effector's (at most GRIPPER_JOINTS independent joints, fewer than the rest: an industrial arm's joint 2, which
     its counterbalance cylinder mimics, stays)."""
-    trail, link = [tip], tip
-    while link != base and link in by_child:
-        link = by_child[link].parent
-        trail.append(link)
-    trail.reverse()  # base .. tip
+    trail = _up(tip, by_child, base)[::-1]  # base .. tip
     on_chain = [by_child[link] for link in trail[1:]]
     driven = {j.mimic.joint for j in joints.values() if j.mimic is not None}
     drivers = {j.mimic.joint for j in on_chain if j.mimic is not None} | {j.name for j in on_chain if j.name in driven}
     if not drivers:
         return tip
     group = [j for j in joints.values() if j.name in drivers or (j.mimic is not None and j.mimic.joint in drivers)]
-
-    def above(link: str) -> set:
-        out = {link}
-        while link in by_child and len(out) <= len(by_child):  # (bounded: a loop elsewhere in the file)
-            link = by_child[link].parent
-            out.add(link)
-        return out
     common = set(trail)
     for j in group:
-        common &= above(j.parent)
+        common &= set(_up(j.parent, by_child))
     cut = max((i for i, link in enumerate(trail) if link in common), default=0)
     independent = [j.type != "fixed" and j.mimic is None for j in on_chain]
     left_out, kept = sum(independent[cut:]), sum(independent[:cut])
@@ -347,7 +350,8 @@ def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None
     roots = [name for name in links if name not in by_child]
     if base is None:
         if not roots:
-            raise _fail(path, "--base", "the URDF has no root link (the joints form a loop); choose the base link with --base")
+            raise _fail(path, "--base", "the URDF has no root link (the joints form a loop); choose the base link "
+                                        "with --base")
         if len(roots) > 1:  # links left unattached (a camera, a stand): the root of the only tree that moves
             moving = [r for r in roots if _moves(r, children, len(links))]
             if len(moving) != 1:
@@ -378,14 +382,15 @@ def read_chain(path: str | os.PathLike, base: str | None = None, tip: str | None
         top = sorted(leaf for leaf in leaves if len(leaf[1]) == best)
         if best == 0:
             raise _fail(path, "--tip", f"no movable joint below link {base!r}")
+        by_name = {j.name: j for j in model.joints}
         tip = top[0][0] if len(top) == 1 else _default_tip(top, by_child, children, independent)
         if tip is None:
-            each = [_before_mimics(t, base, by_child, children, {j.name: j for j in model.joints})
+            each = [_before_mimics(t, base, by_child, children, by_name)
                     for t in _branch_tips(top, by_child, children, independent)]
             hint = f" (the end of each branch: {', '.join(each)})" if each else ""
             raise _fail(path, "--tip", f"several leaves end a chain of {best} movable joints: "
                                        f"{_names([n for n, _, _ in top])}; choose one with --tip{hint}")
-        tip = _before_mimics(tip, base, by_child, children, {j.name: j for j in model.joints})
+        tip = _before_mimics(tip, base, by_child, children, by_name)
     elif tip not in link_set:
         raise _fail(path, "--tip", f"no link named {tip!r} (links: {_names(links)})")
 
