@@ -70,8 +70,22 @@ def test_unsolvable_arm_says_which_joints_remain():
 
 
 def test_time_limit():
+    """Five joints (no general path to fall back on): the search's time limit is the error."""
     with pytest.raises(DerivationError, match="time limit"):
-        derive(load_robot(_path("ur5")), time_limit=0.001)
+        derive(load_robot(_path("random5r")), time_limit=0.001)
+
+
+def test_a_six_joint_arm_whose_search_runs_out_of_time_takes_the_general_path():
+    """The CRX-like arm (parallel axes: the closed-form and quartic searches run, and fail) with a limit that
+    ends its search at once, as a slow or busy machine would: the general path derives it all the same, with the
+    arrangement and the bound of the unhurried derivation."""
+    messages = []
+    plan = derive(load_robot(_path("crx10ia")), time_limit=0.01, progress=messages.append)
+    full = cached_plan(_path("crx10ia"))
+    assert full.general and plan.general
+    assert any("ran past the time limit of 0.01 s: the general path" in m for m in messages)
+    step, ref = plan.steps[0].elimination, full.steps[0].elimination
+    assert step.arrangement == ref.arrangement and plan.max_solutions == full.max_solutions
 
 
 def test_modified_and_standard_puma_have_the_same_solution_count():

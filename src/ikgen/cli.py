@@ -289,7 +289,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "position, position+direction, planar or rotation)")
         p.add_argument("--free", help="free joints of a redundant arm, comma-separated 1-based numbers or URDF joint "
                        "names (overrides the robot file's free; default: ikgen chooses)")
-        p.add_argument("--time-limit", type=float, default=120.0, help="derivation time limit [s] (default 120)")
+        p.add_argument("--time-limit", type=float, default=120.0, help="time limit of the closed-form search [s] (default 120; a six-joint arm then takes the general path)")
         p.add_argument("--quiet", "-q", action="store_true", help="no progress messages")
         urdf_options(p, f"{DEFAULT_SNAP:g}")
 

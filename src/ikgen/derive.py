@@ -28,7 +28,7 @@ from . import patterns
 from .algebra import N_COMPOUND_SLOTS, POSE_NAMES, Algebra
 from . import elimination
 from .elimination import derive_elimination
-from .errors import DerivationError, RobotFileError
+from .errors import DerivationError, DerivationTimeout, RobotFileError
 from .kinematics import inverse4, matmul4
 from .plan import Equation, Plan, Singular, Step
 from .robot import MAX_JOINTS, Robot, name_lengths
@@ -37,6 +37,7 @@ from .task import VECTOR_TASKS, analyse_task, entry_name, task_rank
 
 BEAM = 4
 MAX_GENERAL_CHOICES = 36  # choices of free joints the general path tries (a 7R: 7; 8 joints with 2 free: 28)
+FINAL_SEARCH_SECONDS = 60.0  # least time the search for the joint that closes the general path's loop gets (a short one)
 MAX_SINGULAR_DEPTH = 3
 SOS_MAX_TERMS = 1_000_000  # sums of squares are skipped beyond this many products of terms (a long chain
 # without structure: random 7R twists give tens of millions, where the squares take minutes and gigabytes; the
@@ -480,7 +481,7 @@ class Deriver:
 
     def _check_time(self) -> None:
         if time.monotonic() > self.deadline:
-            raise DerivationError(f"derivation of {self.robot.name} ran past its time limit of {self.time_limit:g} s")
+            raise DerivationTimeout(f"derivation of {self.robot.name} ran past its time limit of {self.time_limit:g} s")
 
     def candidates(self, known_tokens, compounds, ctx: _Ctx):
         self._check_time()
@@ -619,15 +620,29 @@ class Deriver:
             # closed-form search would spend minutes proving it
             self.progress("no two consecutive axes meet or are parallel: no closed form, the general 6R path")
             return self._elimination_plan()
-        result = self.search(free, (), ctx)
-        if result is None and not self.structure.redundant:
-            # lower-degree polynomials before the general path: the quartic patterns
-            self.progress("no plan from the closed-form patterns: trying the quartic patterns (Pieper's elimination)")
-            self.extended = True
-            ctx = _Ctx()
+        try:
             result = self.search(free, (), ctx)
-            if result is None:
-                self.extended = False
+            if result is None and not self.structure.redundant:
+                # lower-degree polynomials before the general path: the quartic patterns
+                self.progress("no plan from the closed-form patterns: trying the quartic patterns (Pieper's "
+                              "elimination)")
+                self.extended = True
+                ctx = _Ctx()
+                result = self.search(free, (), ctx)
+                if result is None:
+                    self.extended = False
+        except DerivationTimeout as timeout:
+            # the general path does not depend on the search: on a slow or busy machine an arm it takes is not
+            # refused for the time the search took (where it is degenerate, the time limit is the error)
+            if not (self.general_applies() and (not self.robot.free or self.general_free)
+                    and sum(j.revolute for j in self.robot.joints if j.index not in self.robot.free) >= 2):
+                raise
+            self.progress(f"the closed-form search ran past the time limit of {self.time_limit:g} s: the general path")
+            self.extended = False
+            try:
+                return self._elimination_plan()
+            except DerivationError:
+                raise timeout from None
         if result is None:
             if self.general_applies() and (not self.robot.free or self.general_free):
                 if sum(j.revolute for j in self.robot.joints if j.index not in self.robot.free) >= 2:
@@ -668,6 +683,9 @@ class Deriver:
         self.progress("no closed form: deriving the general 6R elimination (Raghavan-Roth)"
                       + (f" with {', '.join(f'q{j}' for j in free)} free" if free else ""))
         elim = derive_elimination(self.alg, self.progress, free=free, trials=trials)
+        # the joint that closes the loop follows from the five others: a short search, given its own time (the
+        # elimination before it is a fixed amount of numeric work, whatever the machine's speed or load)
+        self.deadline = time.monotonic() + max(self.time_limit, FINAL_SEARCH_SECONDS)
         arr = elim.arrangement
         bound = (arr.univariate,) + arr.others + arr.pair
         known = frozenset(bound) | frozenset(free)

@@ -37,6 +37,10 @@ class DerivationError(IkgenError):
     exit_code = 3
 
 
+class DerivationTimeout(DerivationError):
+    """The closed-form search ran past its time limit (a six-joint pose task then takes the general path)."""
+
+
 class VerificationError(IkgenError):
     """A generated solver failed its numeric checks."""
 
