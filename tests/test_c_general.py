@@ -275,7 +275,8 @@ def test_recall_on_random_configurations(out_root):
 
 def test_joint_limits_seeds_and_nearest(out_root):
     """Jaco with limits on two joints: C applies them after polishing as Python does (the same rows, seeded
-    orders, solve_nearest, batch with seeds)."""
+    orders, solve_nearest, batch with seeds). The C drops candidates past a limit before polishing them: what it
+    returns with limits is exactly what it returns without them, less the solutions past a limit."""
     base = cached_plan(_path("jaco"))
     limited = dataclasses.replace(base.robot, joints=tuple(
         dataclasses.replace(j, limits=(-1.0, 1.2)) if j.index in (1, 4) else j for j in base.robot.joints))
@@ -291,6 +292,9 @@ def test_joint_limits_seeds_and_nearest(out_root):
         everything, within = native.solve(T, limits=False), native.solve(T)
         fewer += len(within) < len(everything)
         assert all(-1.0 - 1e-9 <= s[0] <= 1.2 + 1e-9 and -1.0 - 1e-9 <= s[3] <= 1.2 + 1e-9 for s in within)
+        inside = everything[[-1.0 <= s[0] <= 1.2 and -1.0 <= s[3] <= 1.2 for s in everything]]
+        assert len(inside) == len(within) and (not len(inside) or
+                                               np.abs(angle_diff(limited, inside, within)).max() <= 1e-12)
         seed = _sample(limited, rng)
         a, b = native.solve(T, q_seed=seed), module.solve(T, q_seed=seed)
         assert a.shape == b.shape and (not len(a) or np.abs(angle_diff(limited, a, b)).max() <= 1e-9)

@@ -548,14 +548,17 @@ class _Context:
                 + "}, {" + ", ".join("0" if j.index in self.robot.free else "1" for j in joints)  # free joints stay
                 + "}, " + ("1" if self.robot.convention == "standard" else "0") + "}")
         clip = f"(!_limits || {P}_ik_clip_(_sol))" if self.has_limits else "1"
+        bounds = "_limits ? &_bounds : NULL" if self.has_limits else "NULL"
         return [
             "    {  /* polish every candidate on the FK, certify it by its residual, drop duplicates; then the limits */",
             f"        {'static const' if constant else 'const'} ikgen_rr_arm_ _arm = {init};",
+            *([f"        static const ikgen_rr_bounds_ _bounds = {{{P}_ik_limited_, {P}_ik_lo_, {P}_ik_hi_}};"]
+              if self.has_limits else []),
             f"        double _kept[{NAME}_IK_N_JOINTS * {NAME}_IK_RAW_MAX_];",
             f"        unsigned _kmask[{NAME}_IK_RAW_MAX_];",
             "        int _k, _j;",
-            f"        const int _nk = ikgen_rr_finish_(&_arm, _rrcand, _rrmask, _rrc, _tgt, {NAME}_IK_LENGTH_SCALE_, "
-            f"{_float(RR_TOL)}, _kept, _kmask, {NAME}_IK_RAW_MAX_);",
+            f"        const int _nk = ikgen_rr_finish_(&_arm, {bounds}, _rrcand, _rrmask, _rrc, _tgt, "
+            f"{NAME}_IK_LENGTH_SCALE_, {_float(RR_TOL)}, _kept, _kmask, {NAME}_IK_RAW_MAX_);",
             "        for (_k = 0; _k < _nk; ++_k) {",
             f"            double *_sol = _sols + {NAME}_IK_N_JOINTS * _cnt;",
             f"            for (_j = 0; _j < {NAME}_IK_N_JOINTS; ++_j) _sol[_j] = _kept[{NAME}_IK_N_JOINTS * _k + _j];",
