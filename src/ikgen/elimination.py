@@ -391,6 +391,20 @@ def _screw_at(screw, x: float) -> np.ndarray:
     return _screw_np(sign * math.atan2(st, ct), d + sign * x)
 
 
+def _screws_at(screw, x: np.ndarray) -> np.ndarray:
+    """_screw_at for every value of x (k): (k, 4, 4)."""
+    _, sign, d, revolute, (ct, st) = screw
+    x = np.asarray(x, dtype=float)
+    theta = sign * x if revolute else np.full(x.shape, sign * math.atan2(st, ct))
+    M = np.zeros(x.shape + (4, 4))
+    M[:, 0, 0] = M[:, 1, 1] = np.cos(theta)
+    M[:, 1, 0] = np.sin(theta)
+    M[:, 0, 1] = -M[:, 1, 0]
+    M[:, 2, 2] = M[:, 3, 3] = 1.0
+    M[:, 2, 3] = d if revolute else d + sign * x
+    return M
+
+
 def _grid(screw):
     """(3, 4, 4) screws at the sample values, and the inverse of their monomial matrix."""
     values, basis = (_GRID, _B3_INV) if screw[3] else (_Q_GRID, _V3_INV)
@@ -411,15 +425,17 @@ def _numeric_loop(robot, rows, offsets, T, arr: Arrangement, free: dict | None):
     return _arranged(_loop(robot, values, None, free_joints(robot, arr)), arr)
 
 
-def numeric_system(robot, rows, offsets, T, arr: Arrangement, free: dict | None = None):
+def numeric_system(robot, rows, offsets, T, arr: Arrangement, free: dict | None = None, seq: list | None = None):
     """P (14 x 27) and Q (14 x 9) at one DH pose, from raw 4x4 products (independent of `_move`):
     each side is sampled at a 3 x 3 (x 3) grid of joint values and fitted exactly in its monomials.
 
     Args:
         rows: (a, alpha, d) per joint; offsets: theta per joint; T: the 4x4 target DH pose.
         free: {joint: value [rad] / [m]} of the joints outside the arrangement's loop (free joints).
+        seq: the pose's loop (`_numeric_loop`), when it is at hand.
     """
-    seq = _numeric_loop(robot, rows, offsets, T, arr, free)
+    if seq is None:
+        seq = _numeric_loop(robot, rows, offsets, T, arr, free)
     (_, _, de, _, _), (Ge, Geinv, _) = seq[0]
     point, direction = np.array([0.0, 0.0, de]), np.array([0.0, 0.0, 1.0])
     (Su, Bu), (Sa, Ba), (Sb, Bb) = (_grid(sc) for sc, _ in seq[3:])
@@ -434,15 +450,24 @@ def numeric_system(robot, rows, offsets, T, arr: Arrangement, free: dict | None 
     return P, Q
 
 
-def eliminated_angle(robot, rows, offsets, T, arr: Arrangement, values: np.ndarray, free: dict | None = None) -> float:
+def eliminated_angle(robot, rows, offsets, T, arr: Arrangement, values: np.ndarray, free: dict | None = None,
+                     seq: list | None = None) -> float:
     """theta_e [rad] from the loop once the five other joint values (DH angles [rad] of revolute
-    joints, values [m] of prismatic ones, indexed by joint) are known: Z_e = (G_e Z ... G)^-1."""
-    seq = _numeric_loop(robot, rows, offsets, T, arr, free)
-    (_, sign_e, _, _, _), (M, _, _) = seq[0]
+    joints, values [m] of prismatic ones, indexed by joint) are known: Z_e = (G_e Z ... G)^-1.
+    seq: the pose's loop (`_numeric_loop`), when it is at hand."""
+    if seq is None:
+        seq = _numeric_loop(robot, rows, offsets, T, arr, free)
+    return float(eliminated_angles(seq, np.asarray(values, dtype=float)[None])[0])
+
+
+def eliminated_angles(seq: list, values: np.ndarray) -> np.ndarray:
+    """eliminated_angle for every row of values (k, n), from the pose's loop seq (`_numeric_loop`): (k)."""
+    (_, sign_e, _, _, _), (G0, _, _) = seq[0]
+    M = np.broadcast_to(G0, (len(values), 4, 4))
     for screw, (G, _, _) in seq[1:]:
-        M = M @ _screw_at(screw, values[screw[0] - 1]) @ G
+        M = M @ _screws_at(screw, values[:, screw[0] - 1]) @ G
     Mi = np.linalg.inv(M)
-    return sign_e * math.atan2(Mi[1, 0], Mi[0, 0])
+    return sign_e * np.arctan2(Mi[:, 1, 0], Mi[:, 0, 0])
 
 
 # ------------------------------------------------------------------------------------ the choice
@@ -508,31 +533,34 @@ def _effective_degree(P, Q, samples: int = 32) -> tuple[int, float]:
 
 
 def solve_numeric(robot, rows, offsets, T, arr: Arrangement, degree: int = DEFAULT_DEGREE, polish: bool = True,
-                  free: dict | None = None, eig: bool = False):
+                  free: dict | None = None, eig: bool = False, system: tuple | None = None):
     """All solutions of one pose through the kernel (used to choose and to test arrangements).
 
     Args:
         free: {joint: value [rad] / [m]} of the free joints (those outside the arrangement's loop).
+        system: (P, Q, loop) of this pose (`numeric_system`, `_numeric_loop`), when they are at hand.
 
     Returns:
         (solutions (k, n), raw candidates before polishing (k0, n)): joint values [rad] / [m].
     """
     n = robot.n
-    P, Q = numeric_system(robot, rows, offsets, T, arr, free)
+    if system is None:
+        seq = _numeric_loop(robot, rows, offsets, T, arr, free)
+        P, Q = numeric_system(robot, rows, offsets, T, arr, free, seq)
+    else:
+        P, Q, seq = system
     joints = (arr.univariate,) + arr.others + arr.pair
     revolute = [j.revolute for j in robot.joints]
     roots = K._rr_solve(P, Q, degree, 2 * degree + 1, tuple(not revolute[j - 1] for j in joints[1:]), eig)
     held = np.zeros(n)  # the free joints' DH angles / values
     for j, x in (free or {}).items():
         held[j - 1] = x + offsets[j - 1] if revolute[j - 1] else x
-    raw = []
-    for r in roots:
-        values = held.copy()
-        for k, j in enumerate(joints):
-            values[j - 1] = math.atan2(r[2 * k + 1], r[2 * k]) if revolute[j - 1] else r[2 * k]
-        values[arr.eliminated - 1] = eliminated_angle(robot, rows, offsets, T, arr, values, free)
-        raw.append(np.where(revolute, values - offsets, values))
-    raw = np.array(raw).reshape(-1, n)
+    values = np.tile(held, (len(roots), 1))
+    for k, j in enumerate(joints):
+        values[:, j - 1] = [math.atan2(r[2 * k + 1], r[2 * k]) if revolute[j - 1] else r[2 * k] for r in roots]
+    if len(roots):
+        values[:, arr.eliminated - 1] = eliminated_angles(seq, values)
+    raw = np.where(revolute, values - np.asarray(offsets, dtype=float), values).reshape(-1, n)
     if not polish or len(raw) == 0:
         return raw, raw
     kin_rows = _kin_rows(rows)
@@ -541,7 +569,7 @@ def solve_numeric(robot, rows, offsets, T, arr: Arrangement, degree: int = DEFAU
     ok = []
     for sol, Tc in zip(q, Tp):
         if np.abs(Tc[:3] - T[:3]).max() <= 1e-9 * max(1.0, np.abs(T[:3, 3]).max()):
-            if not any(_angle_err(sol, s, revolute) < 1e-7 for s in ok):
+            if not ok or not (_angle_errs(ok, sol, revolute) < 1e-7).any():
                 ok.append(sol)
     return np.array(ok).reshape(-1, n), raw
 
@@ -567,6 +595,14 @@ def _angle_err(a, b, revolute=None) -> float:
     return float(np.abs(d).max())
 
 
+def _angle_errs(rows, b, revolute) -> np.ndarray:
+    """_angle_err of every row of rows (k, n) against b (n), as one array (k)."""
+    d = np.asarray(rows, dtype=float).reshape(-1, len(b)) - np.asarray(b, dtype=float)
+    rev = np.asarray(revolute, dtype=bool)
+    d[:, rev] = np.remainder(d[:, rev] + np.pi, 2 * np.pi) - np.pi
+    return np.abs(d).max(axis=1, initial=0.0)
+
+
 def _sample_poses(robot, rows, offsets, n, rng):
     revolute = [j.revolute for j in robot.joints]
     scale = max([abs(x) for r in rows for x in (r[0], r[2])] + [1e-3])
@@ -586,19 +622,22 @@ def _run_trial(trial: _Trial, robot, rows, offsets, qs, poses, give_up: bool) ->
     revolute = [j.revolute for j in robot.joints]
     for q, T in zip(qs, poses):
         free = _held(robot, arr, q)
-        P, Q = numeric_system(robot, rows, offsets, T, arr, free)
+        seq = _numeric_loop(robot, rows, offsets, T, arr, free)
+        P, Q = numeric_system(robot, rows, offsets, T, arr, free, seq)
         sv = np.linalg.svd(Q[:, 1:], compute_uv=False)
         if not sv[-1] > 1e-9 * sv[0]:
             trial.rank_ok = False
             return
         if trial.samples < 3:
             trial.degree = max(trial.degree, _effective_degree(P, Q)[0])
-        sols, raw = solve_numeric(robot, rows, offsets, T, arr, max(trial.degree, 1), free=free, eig=trial.eig)
+        sols, raw = solve_numeric(robot, rows, offsets, T, arr, max(trial.degree, 1), free=free, eig=trial.eig,
+                                  system=(P, Q, seq))
         trial.samples += 1
         trial.max_count = max(trial.max_count, len(sols))
-        if any(_angle_err(s, q, revolute) < 1e-6 for s in sols):
+        if (_angle_errs(sols, q, revolute) < 1e-6).any():
             trial.recalled += 1
-        pre = min((_angle_err(r, q, revolute) for r in raw), default=math.pi)
+        errs = _angle_errs(raw, q, revolute)
+        pre = float(errs.min()) if len(errs) else math.pi
         trial.log_errors.append(math.log10(max(pre, 1e-17)))
         if give_up and trial.samples == 8 and trial.recalled < 7:
             return  # degenerate for this arm: not worth more samples

@@ -63,7 +63,11 @@ def build_plan(robot: Robot, time_limit: float = 120.0, progress=None, numeric: 
         # within the snapping (the polish on the exact chain then makes them exact)
         gap = max(robot.snap.fk_position / max(plan.length_scale, 1e-9), robot.snap.fk_rotation)
         plan = dataclasses.replace(plan, check_tol=max(plan.check_tol, 100.0 * gap), guard_rel=100.0 * gap)
-    if robot.n >= plan.task.dims:
+    if plan.general:
+        # the kernel certifies every candidate by its FK residual (1e-9): a second check would only repeat it
+        progress("runtime FK check not needed: the general path certifies every candidate by its FK residual")
+        plan = dataclasses.replace(plan, needs_check=False)
+    elif robot.n >= plan.task.dims:
         probe = dataclasses.replace(plan, needs_check=False)
         module = _import_source(emit_python(probe), robot.name)
         exact = plan_is_exact(robot, module, sample_params(plan), task=plan.task)
