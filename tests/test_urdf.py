@@ -821,6 +821,44 @@ def test_a_polished_solution_within_1e9_past_a_limit_lies_on_it(tmp_path):
         assert min(np.abs((np.asarray(Q) - q + math.pi) % (2 * math.pi) - math.pi).max(axis=1)) < RECALL_TOL, (solver, Q)
 
 
+def test_a_configuration_on_a_limit_at_a_singular_pose_keeps_its_solution(tmp_path):
+    """The I2RT YAM limits q2 to [-8.9e-16, 3.665] and q3 to [0, 3.1416], so round-angle configurations lie on
+    those limits, and q5 = +-pi/2 puts the wrist on a free family (q2, q3, q4, q6). There Newton stops anywhere
+    along the family, and the polished solution came back 1e-9..1e-6 below the limit: with limits on, 17 of 300
+    round-angle poses got no solution at all, and `ikgen generate` refused the arm (round-angle 47/50). A solution
+    that close past a limit is put on it, the joint held there and the others polished again: in Python, C and
+    JavaScript every such pose gets solutions within the limits that reproduce it (yourdfpy) and recall it."""
+    from ikgen.pipeline import build_plan, outputs, write_outputs
+
+    import ikgen
+    from jsnode import run as run_js
+
+    robot = load_urdf(_file("i2rt_yam"))
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.robot.exact is not None and not plan.general
+    write_outputs(outputs(plan, ("python", "c", "js")), str(tmp_path))
+    module = load_module(str(tmp_path / "yam_ik.py"), "limit_family_yam_ik")
+    oracle = Oracle(_file("i2rt_yam"))
+    h = math.pi / 2
+    qs = np.array([[0, 0, 0, 0, -h, -h], [-h, h, 0, 0, h, h], [0, 0, h, h, h, -h], [-h, 0, h, h, -h, -h],
+                   [0, h, 0, 0, -h, -h], [-h, math.pi, 0, h, h, h]])
+    Ts = [oracle(robot.joint_names, q, robot.base_link, robot.tip_link) for q in qs]
+    js = run_js(str(tmp_path / "yam_ik.js"), [("solveEx", [T.tolist()]) for T in Ts])
+    limits = [j.limits for j in robot.joints]
+    for q, T, (Q_js, fam_js) in zip(qs, Ts, [(r["Q"], r["free"]) for r in js]):
+        for name, (Q, fams) in (("py", module.solve_ex(T)[:2]), ("c", ikgen.load(str(tmp_path)).solve_ex(T)[:2]),
+                                ("js", (np.array(Q_js).reshape(-1, 6), fam_js))):
+            assert len(Q), (name, q)
+            gaps = []
+            for sol, fam in zip(Q, fams):
+                assert np.abs(oracle(robot.joint_names, sol, robot.base_link, robot.tip_link) - T).max() < 1e-9
+                assert all(lo <= v <= hi for v, (lo, hi) in zip(sol, limits)), (name, q, sol)
+                d = np.abs((np.asarray(sol) - q + math.pi) % (2 * math.pi) - math.pi)
+                d[[j - 1 for j in fam]] = 0.0
+                gaps.append(d.max())
+            assert min(gaps) < 1e-3, (name, q, Q, fams)
+
+
 def test_both_elbows_near_a_reach_boundary_of_a_snapped_urdf(tmp_path):
     """The TM5-900 URDF writes its twists rounded (snapped: the FK moves by 4e-7). 1.2 mrad from the straight
     elbow the exact pose lies inside the elbow's reach where the snapped one lies just outside, within the guard's

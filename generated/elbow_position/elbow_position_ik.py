@@ -381,6 +381,39 @@ def _polish(raw, T, limits, near, tol, steps=_POLISH_STEPS, stall=None):
     return _polish_moved(raw, T, limits, near, tol, steps=steps, stall=stall)[0]
 
 
+_LIMIT_NEAR = 1e-3  # a polished solution this close past a joint limit [rad; lengths / _LENGTH_SCALE] is put on it
+
+
+def _onto_limits(q, tgt, tol, steps):
+    """q, polished but past joint limits by less than _LIMIT_NEAR, put on them: one such joint at a time, then all
+    of them, held at their limits and the others polished again (to tol). At a singular pose Newton stops anywhere
+    along the free family, so a configuration on a limit comes back up to ~1e-5 past it (and past other limits
+    near it, which the family's motion back onto the first one clears). None when no limit is that near, or the
+    pose is then missed (an isolated solution truly past the limit)."""
+    past = []
+    for j, lim in enumerate(LIMITS):
+        if lim is None or _HELD_SCALE[j] == 0.0:
+            continue
+        near = _LIMIT_NEAR if REVOLUTE[j] else _LIMIT_NEAR * _LENGTH_SCALE
+        v = _wrap_angle(q[j]) if REVOLUTE[j] else q[j]
+        turns = (v, v + _TWO_PI, v - _TWO_PI) if REVOLUTE[j] else (v,)
+        if any(lim[0] <= t <= lim[1] for t in turns):
+            continue
+        for t in turns:
+            if lim[0] - near <= t < lim[0] or lim[1] < t <= lim[1] + near:
+                past.append((j, lim[0] if t < lim[0] else lim[1]))
+                break
+    for group in [[p] for p in past] + ([past] if len(past) > 1 else []):
+        p, held = list(q), list(_HELD_SCALE)
+        for j, bound in group:
+            p[j], held[j] = bound, 0.0
+        p, _, ok = _newton(p, tgt, tol, steps, scale=held, stall=steps)
+        p = _accept(p, tgt, _POLISH_ACCEPT, True) if ok else None
+        if p is not None:
+            return p
+    return None
+
+
 def _polish_moved(raw, T, limits, near, tol, steps=_POLISH_STEPS, stall=None):
     """_polish's candidates, and whether one of them moved more than _SHAKY [rad; lengths / _LENGTH_SCALE] or
     did not converge."""
@@ -396,7 +429,8 @@ def _polish_moved(raw, T, limits, near, tol, steps=_POLISH_STEPS, stall=None):
         shaky = shaky or not ok or max(abs(x - y) if rev else abs(x - y) / _LENGTH_SCALE
                                        for x, y, rev in zip(q, raw[i:i + N_JOINTS], REVOLUTE)) > _SHAKY
         # at a singular pose an error may remain that Newton cannot remove to first order
-        q = _accept(q, tgt, _POLISH_ACCEPT, limits)
+        kept = _accept(q, tgt, _POLISH_ACCEPT, limits)
+        q = kept if kept is not None or not limits else _onto_limits(q, tgt, tol, steps)
         if q is None:
             continue
         mask = int(raw[i + N_JOINTS])

@@ -1978,6 +1978,54 @@ static int iiwa14_ik_one_solution_(const double *a, const double *b, const doubl
         < IIWA14_IK_SAME_BETTER_ * iiwa14_ik_error_at_(b, tgt, iiwa14_ik_col_scale_, F, rows, &m, &ok) ? 2 : 1;
 }
 
+#define IIWA14_IK_LIMIT_NEAR_ 1e-3  /* a polished solution this close past a joint limit (rad; lengths / LENGTH_SCALE) is put on it */
+
+/* q, polished but past joint limits by less than LIMIT_NEAR, put on them (into out): one such joint at a time,
+   then all of them, held at their limits and the others polished again (to tol, at most steps). At a singular
+   pose Newton stops anywhere along the free family, so a configuration on a limit comes back up to ~1e-5 past it
+   (and past other limits near it, which the family's motion back onto the first one clears). Returns 0 when no
+   limit is that near, or the pose is then missed (an isolated solution truly past the limit). (The Python
+   module's _onto_limits.) */
+static int iiwa14_ik_onto_limits_(const double *q, const double *tgt, double tol, int steps, double *out)
+{
+    double p[IIWA14_IK_N_JOINTS], held[IIWA14_IK_N_JOINTS], bound[IIWA14_IK_N_JOINTS];
+    int past[IIWA14_IK_N_JOINTS], j, k, g, np = 0, it;
+    for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) {
+        const double lo = iiwa14_ik_numeric_limits_lo_[j], hi = iiwa14_ik_numeric_limits_hi_[j];
+        const int rev = iiwa14_ik_numeric_revolute_[j];
+        const double near = rev ? IIWA14_IK_LIMIT_NEAR_ : IIWA14_IK_LIMIT_NEAR_ * IIWA14_IK_LENGTH_SCALE_;
+        const double v = rev ? iiwa14_ik_wrap_angle_(q[j]) : q[j];
+        const double turns[3] = {v, v + IKGEN_TWO_PI, v - IKGEN_TWO_PI};
+        const int nt = rev ? 3 : 1;
+        int inside = 0;
+        if (!iiwa14_ik_numeric_limited_[j] || iiwa14_ik_held_scale_[j] == 0.0) continue;
+        for (k = 0; k < nt; ++k) inside |= lo <= turns[k] && turns[k] <= hi;
+        for (k = 0; k < nt && !inside; ++k) {
+            if ((lo - near <= turns[k] && turns[k] < lo) || (hi < turns[k] && turns[k] <= hi + near)) {
+                bound[np] = turns[k] < lo ? lo : hi;
+                past[np++] = j;
+                break;
+            }
+        }
+    }
+    for (g = 0; g < np + (np > 1); ++g) {  /* group g < np: joint past[g] alone; g == np: all of them */
+        for (j = 0; j < IIWA14_IK_N_JOINTS; ++j) {
+            p[j] = q[j];
+            held[j] = iiwa14_ik_held_scale_[j];
+        }
+        for (k = 0; k < np; ++k) {
+            if (g < np && k != g) continue;
+            p[past[k]] = bound[k];
+            held[past[k]] = 0.0;
+        }
+        if (iiwa14_ik_newton_(p, tgt, held, tol, steps, steps, &it)
+            && iiwa14_ik_accept_(p, tgt, IIWA14_IK_POLISH_ACCEPT_, 1, out)) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
    does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
@@ -2003,7 +2051,8 @@ static int iiwa14_ik_polish_(const double *T, int limits, double near, double to
             if (!ok || !(d <= IIWA14_IK_SHAKY_)) *shaky = 1;
         }
         /* at a singular pose an error may remain that Newton cannot remove to first order */
-        if (iiwa14_ik_accept_(q, tgt, IIWA14_IK_POLISH_ACCEPT_, limits, out)) {
+        if (iiwa14_ik_accept_(q, tgt, IIWA14_IK_POLISH_ACCEPT_, limits, out)
+            || (limits && iiwa14_ik_onto_limits_(q, tgt, tol, max_steps, out))) {
             const unsigned mask = masks[i];
             int same = 0, u;
             for (u = 0; u < kept && !same; ++u)

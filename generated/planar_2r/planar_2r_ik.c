@@ -1010,6 +1010,54 @@ static int planar_2r_ik_one_solution_(const double *a, const double *b, const do
         < PLANAR_2R_IK_SAME_BETTER_ * planar_2r_ik_error_at_(b, tgt, planar_2r_ik_col_scale_, _params, F, rows, &m, &ok) ? 2 : 1;
 }
 
+#define PLANAR_2R_IK_LIMIT_NEAR_ 1e-3  /* a polished solution this close past a joint limit (rad; lengths / LENGTH_SCALE) is put on it */
+
+/* q, polished but past joint limits by less than LIMIT_NEAR, put on them (into out): one such joint at a time,
+   then all of them, held at their limits and the others polished again (to tol, at most steps). At a singular
+   pose Newton stops anywhere along the free family, so a configuration on a limit comes back up to ~1e-5 past it
+   (and past other limits near it, which the family's motion back onto the first one clears). Returns 0 when no
+   limit is that near, or the pose is then missed (an isolated solution truly past the limit). (The Python
+   module's _onto_limits.) */
+static int planar_2r_ik_onto_limits_(const double *q, const double *tgt, double tol, int steps, const double *_params, double *out)
+{
+    double p[PLANAR_2R_IK_N_JOINTS], held[PLANAR_2R_IK_N_JOINTS], bound[PLANAR_2R_IK_N_JOINTS];
+    int past[PLANAR_2R_IK_N_JOINTS], j, k, g, np = 0, it;
+    for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) {
+        const double lo = planar_2r_ik_numeric_limits_lo_[j], hi = planar_2r_ik_numeric_limits_hi_[j];
+        const int rev = planar_2r_ik_numeric_revolute_[j];
+        const double near = rev ? PLANAR_2R_IK_LIMIT_NEAR_ : PLANAR_2R_IK_LIMIT_NEAR_ * PLANAR_2R_IK_LENGTH_SCALE_;
+        const double v = rev ? planar_2r_ik_wrap_angle_(q[j]) : q[j];
+        const double turns[3] = {v, v + IKGEN_TWO_PI, v - IKGEN_TWO_PI};
+        const int nt = rev ? 3 : 1;
+        int inside = 0;
+        if (!planar_2r_ik_numeric_limited_[j] || planar_2r_ik_held_scale_[j] == 0.0) continue;
+        for (k = 0; k < nt; ++k) inside |= lo <= turns[k] && turns[k] <= hi;
+        for (k = 0; k < nt && !inside; ++k) {
+            if ((lo - near <= turns[k] && turns[k] < lo) || (hi < turns[k] && turns[k] <= hi + near)) {
+                bound[np] = turns[k] < lo ? lo : hi;
+                past[np++] = j;
+                break;
+            }
+        }
+    }
+    for (g = 0; g < np + (np > 1); ++g) {  /* group g < np: joint past[g] alone; g == np: all of them */
+        for (j = 0; j < PLANAR_2R_IK_N_JOINTS; ++j) {
+            p[j] = q[j];
+            held[j] = planar_2r_ik_held_scale_[j];
+        }
+        for (k = 0; k < np; ++k) {
+            if (g < np && k != g) continue;
+            p[past[k]] = bound[k];
+            held[past[k]] = 0.0;
+        }
+        if (planar_2r_ik_newton_(p, tgt, held, tol, steps, steps, _params, &it)
+            && planar_2r_ik_accept_(p, tgt, PLANAR_2R_IK_POLISH_ACCEPT_, 1, _params, out)) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* The k candidates after a few Newton steps on the arm's FK (to tol), in place; one that
    does not converge to POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to
    one solution are kept once. near > 0: only candidates within this error of the pose are polished.
@@ -1035,7 +1083,8 @@ static int planar_2r_ik_polish_(const double *T, const double *_params, int limi
             if (!ok || !(d <= PLANAR_2R_IK_SHAKY_)) *shaky = 1;
         }
         /* at a singular pose an error may remain that Newton cannot remove to first order */
-        if (planar_2r_ik_accept_(q, tgt, PLANAR_2R_IK_POLISH_ACCEPT_, limits, _params, out)) {
+        if (planar_2r_ik_accept_(q, tgt, PLANAR_2R_IK_POLISH_ACCEPT_, limits, _params, out)
+            || (limits && planar_2r_ik_onto_limits_(q, tgt, tol, max_steps, _params, out))) {
             const unsigned mask = masks[i];
             int same = 0, u;
             for (u = 0; u < kept && !same; ++u)

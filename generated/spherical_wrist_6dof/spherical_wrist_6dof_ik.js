@@ -975,6 +975,44 @@ function _refine(out, T, limits) {
     return out;
 }
 
+const _LIMIT_NEAR = 1e-3;  // a polished solution this close past a joint limit [rad; lengths / _LENGTH_SCALE] is put on it
+
+function _onto_limits(q, tgt, tol, steps) {
+    // q, polished but past joint limits by less than _LIMIT_NEAR, put on them: one such joint at a time, then all
+    // of them, held at their limits and the others polished again (to tol). At a singular pose Newton stops
+    // anywhere along the free family, so a configuration on a limit comes back up to ~1e-5 past it (and past other
+    // limits near it, which the family's motion back onto the first one clears). null when no limit is that near,
+    // or the pose is then missed (an isolated solution truly past the limit). (The Python module's _onto_limits.)
+    const past = [];
+    for (let j = 0; j < N_JOINTS; ++j) {
+        const lim = LIMITS[j];
+        if (lim === null || _HELD_SCALE[j] === 0.0) continue;
+        const near = REVOLUTE[j] ? _LIMIT_NEAR : _LIMIT_NEAR * _LENGTH_SCALE;
+        const v = REVOLUTE[j] ? _wrap_angle(q[j]) : q[j];
+        const turns = REVOLUTE[j] ? [v, v + _TWO_PI, v - _TWO_PI] : [v];
+        if (turns.some((t) => lim[0] <= t && t <= lim[1])) continue;
+        for (const t of turns) {
+            if ((lim[0] - near <= t && t < lim[0]) || (lim[1] < t && t <= lim[1] + near)) {
+                past.push([j, t < lim[0] ? lim[0] : lim[1]]);
+                break;
+            }
+        }
+    }
+    const groups = past.map((x) => [x]);
+    if (past.length > 1) groups.push(past);
+    for (const group of groups) {
+        const p = q.slice(), held = _HELD_SCALE.slice();
+        for (const [j, bound] of group) {
+            p[j] = bound;
+            held[j] = 0.0;
+        }
+        const [qn, , ok] = _newton(p, tgt, tol, steps, held, steps);
+        const kept = ok ? _accept(qn, tgt, _POLISH_ACCEPT, true) : null;
+        if (kept !== null) return kept;
+    }
+    return null;
+}
+
 function _polish(raw, T, limits, near, tol, steps = _POLISH_STEPS, stall = steps) {
     // the candidates after a few Newton steps on the arm's FK (to tol); one that does not
     // converge to _POLISH_ACCEPT, or leaves the joint limits, is dropped, and two that polish to one
@@ -993,9 +1031,9 @@ function _polish(raw, T, limits, near, tol, steps = _POLISH_STEPS, stall = steps
             const d = Math.abs(qn[j] - raw[i + j]) / (REVOLUTE[j] ? 1.0 : _LENGTH_SCALE);
             if (!ok || !(d <= _SHAKY)) out.shaky = true;
         }
-        let q = qn;
         // at a singular pose an error may remain that Newton cannot remove to first order
-        q = _accept(q, tgt, _POLISH_ACCEPT, limits);
+        let q = _accept(qn, tgt, _POLISH_ACCEPT, limits);
+        if (q === null && limits) q = _onto_limits(qn, tgt, tol, steps);
         if (q === null) continue;
         const mask = raw[i + N_JOINTS];
         let same = 0, k = 0;
