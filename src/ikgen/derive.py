@@ -634,8 +634,7 @@ class Deriver:
         except DerivationTimeout as timeout:
             # the general path does not depend on the search: on a slow or busy machine an arm it takes is not
             # refused for the time the search took (where it is degenerate, the time limit is the error)
-            if not (self.general_applies() and (not self.robot.free or self.general_free)
-                    and sum(j.revolute for j in self.robot.joints if j.index not in self.robot.free) >= 2):
+            if not (self._general_takes() and self._loop_revolutes() >= 2):
                 raise
             self.progress(f"the closed-form search ran past the time limit of {self.time_limit:g} s: the general path")
             self.extended = False
@@ -644,8 +643,8 @@ class Deriver:
             except DerivationError:
                 raise timeout from None
         if result is None:
-            if self.general_applies() and (not self.robot.free or self.general_free):
-                if sum(j.revolute for j in self.robot.joints if j.index not in self.robot.free) >= 2:
+            if self._general_takes():
+                if self._loop_revolutes() >= 2:
                     return self._elimination_plan()
                 raise DerivationError(self._unsolvable_message(ctx) + " The general elimination path needs at "
                                       "least two revolute joints.")
@@ -669,6 +668,15 @@ class Deriver:
             task=self.task,
         )
         return plan
+
+    def _general_takes(self) -> bool:
+        """Whether the general path takes this arm when the closed-form search finds nothing: it applies, and any
+        free joints are its own choice (general_free) or there are none."""
+        return self.general_applies() and (not self.robot.free or self.general_free)
+
+    def _loop_revolutes(self) -> int:
+        """The revolute joints among those that are not free (the general path needs two)."""
+        return sum(j.revolute for j in self.robot.joints if j.index not in self.robot.free)
 
     def general_applies(self) -> bool:
         """Whether the general 6R path can take this arm: a pose task, six joints that are not free."""
@@ -1003,8 +1011,7 @@ def derive(robot: Robot, time_limit: float = 120.0, progress=None) -> Plan:
                     raise exc from None
                 # no choice has a closed form: the general path with the user's free joints
                 deriver.general_free = True
-                deriver.deadline = time.monotonic() + time_limit
-                return deriver._elimination_plan()
+                return deriver._elimination_plan()  # (it gives its last search its own time)
             names = ", ".join(f"q{j}" for j in better.robot.free)
             raise RobotFileError(robot.source, "free", f"holding {', '.join(f'q{j}' for j in robot.free)} free leaves "
                                  f"no closed form; free: [{', '.join(map(str, better.robot.free))}] ({names}) "
@@ -1121,8 +1128,7 @@ def _choose_free_general(robot: Robot, deriver: Deriver, choices: tuple, t_start
     deriver.general_free = True
     deriver.progress = progress
     deriver.t0 = t_start
-    deriver.deadline = time.monotonic() + deriver.time_limit
-    plan = deriver._elimination_plan(trials)
+    plan = deriver._elimination_plan(trials)  # (it gives its last search its own time)
     choice = ", ".join(f"q{j}" for j in free)
     searched = len(choices) if searched is None else searched
     none = (f"None of the {len(choices)} choices leaves a closed form" if searched == len(choices) else

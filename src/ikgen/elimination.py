@@ -450,18 +450,10 @@ def numeric_system(robot, rows, offsets, T, arr: Arrangement, free: dict | None 
     return P, Q
 
 
-def eliminated_angle(robot, rows, offsets, T, arr: Arrangement, values: np.ndarray, free: dict | None = None,
-                     seq: list | None = None) -> float:
-    """theta_e [rad] from the loop once the five other joint values (DH angles [rad] of revolute
-    joints, values [m] of prismatic ones, indexed by joint) are known: Z_e = (G_e Z ... G)^-1.
-    seq: the pose's loop (`_numeric_loop`), when it is at hand."""
-    if seq is None:
-        seq = _numeric_loop(robot, rows, offsets, T, arr, free)
-    return float(eliminated_angles(seq, np.asarray(values, dtype=float)[None])[0])
-
-
 def eliminated_angles(seq: list, values: np.ndarray) -> np.ndarray:
-    """eliminated_angle for every row of values (k, n), from the pose's loop seq (`_numeric_loop`): (k)."""
+    """theta_e [rad] from the pose's loop seq (`_numeric_loop`) once the five other joint values are known (each row
+    of values (k, n): DH angles [rad] of revolute joints, values [m] of prismatic ones, indexed by joint):
+    Z_e = (G_e Z ... G)^-1, for every row: (k)."""
     (_, sign_e, _, _, _), (G0, _, _) = seq[0]
     M = np.broadcast_to(G0, (len(values), 4, 4))
     for screw, (G, _, _) in seq[1:]:
@@ -587,16 +579,8 @@ def _fk(robot, rows, offsets, q):
     return T
 
 
-def _angle_err(a, b, revolute=None) -> float:
-    """Largest joint difference [rad] / [m], revolute ones modulo 2 pi."""
-    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
-    rev = np.ones(len(d), dtype=bool) if revolute is None else np.asarray(revolute, dtype=bool)
-    d[rev] = np.remainder(d[rev] + np.pi, 2 * np.pi) - np.pi
-    return float(np.abs(d).max())
-
-
 def _angle_errs(rows, b, revolute) -> np.ndarray:
-    """_angle_err of every row of rows (k, n) against b (n), as one array (k)."""
+    """Largest joint difference [rad] / [m] of every row of rows (k, n) from b (n), revolute ones modulo 2 pi: (k)."""
     d = np.asarray(rows, dtype=float).reshape(-1, len(b)) - np.asarray(b, dtype=float)
     rev = np.asarray(revolute, dtype=bool)
     d[:, rev] = np.remainder(d[:, rev] + np.pi, 2 * np.pi) - np.pi
