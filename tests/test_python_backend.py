@@ -63,6 +63,27 @@ def test_solver_printer_gives_the_plain_printers_bits():
     assert changed > 100  # the rewrites were exercised
 
 
+@pytest.mark.parametrize("expr", [3 * X[0] / X[1] ** 2, (X[0] + 1) / sp.sin(sp.Rational(16013, 10000)) ** 2,
+                                  -X[0] / (X[1] + X[2]) ** 3, X[0] * X[2] / X[1] ** 4, 1 / (X[0] * X[1] ** 2)])
+def test_every_printer_keeps_a_lone_squared_denominator_whole(expr):
+    """SymPy's Mul printer appends a lone denominator power unparenthesized, and a small power prints as a
+    product: x/y**2 came out as x/y*y. Each printer's text, read with its math functions, has the expression's
+    value (the operators and parentheses of C and JavaScript read as Python's here)."""
+    from types import SimpleNamespace
+
+    from ikgen.codegen.batch_backend import NumpyPrinter
+    from ikgen.codegen.printing import CPrinter, JSPrinter
+
+    values = dict(zip((str(x) for x in X), (0.7, -1.3, 0.4, 2.1, 0.9)))
+    want = float(expr.subs({x: values[str(x)] for x in X}))
+    names = {"_sin": math.sin, "sin": math.sin, "Math": SimpleNamespace(sin=math.sin), "np": np, **values}
+    printers = [PyPrinter({"fully_qualified_modules": False}), SolverPrinter({"fully_qualified_modules": False}),
+                NumpyPrinter({"fully_qualified_modules": False}), CPrinter(), JSPrinter()]
+    for printer in printers:
+        text = printer.doprint(expr)
+        assert math.isclose(eval(text, {}, names), want, rel_tol=1e-12), (type(printer).__name__, text)  # noqa: S307
+
+
 def test_solver_printer_keeps_integer_exponents():
     p = SolverPrinter({"fully_qualified_modules": False})
     x = X[0]

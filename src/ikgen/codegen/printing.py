@@ -29,7 +29,22 @@ def _small_power(printer, base, exp) -> str | None:
     return None
 
 
-class PyPrinter(PythonCodePrinter):
+class _LoneDenominator:
+    """SymPy's Mul printer writes a lone denominator factor as `num/` plus the factor's text, unparenthesized when
+    the factor is a power (higher precedence than a product); a small power prints as a product (`_small_power`),
+    so x/y**2 came out as x/y*y. Such a denominator is put in parentheses (every other product prints as before)."""
+
+    def _print_Mul(self, expr):
+        text = super()._print_Mul(expr)
+        den = [f for f in expr.args if f.is_Pow and f.exp.is_Rational and f.exp.is_negative]
+        if len(den) == 1 and den[0].exp.is_Integer and -4 <= den[0].exp <= -2:
+            power = self._print(sp.Pow(den[0].base, -den[0].exp, evaluate=False))
+            if text.endswith("/" + power):
+                text = text[: len(text) - len(power)] + f"({power})"
+        return text
+
+
+class PyPrinter(_LoneDenominator, PythonCodePrinter):
     """Prints math calls as local aliases (_sqrt, _atan2, ...) and rationals as float literals."""
 
     def _print_atan2(self, expr):
@@ -96,7 +111,7 @@ def c_name(name: str) -> str:
     return f"_{head}_{name[2:]}"
 
 
-class CPrinter(C99CodePrinter):
+class CPrinter(_LoneDenominator, C99CodePrinter):
     """C99 printer: rationals as double literals, pi without M_PI (and no other math.h macros such
     as M_PI_2, which strict C99 lacks), temporaries renamed by `c_name`."""
 
@@ -150,7 +165,7 @@ def js_float(value) -> str:
     return {"inf": "Infinity", "-inf": "-Infinity", "nan": "NaN"}.get(text, text)
 
 
-class JSPrinter(JavascriptCodePrinter):
+class JSPrinter(_LoneDenominator, JavascriptCodePrinter):
     """JavaScript printer: the same text as `PyPrinter` with Math.* calls, so that the generated JS
     evaluates the same operations in the same order as the Python module (doubles in both)."""
 
