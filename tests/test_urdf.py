@@ -700,7 +700,7 @@ def test_a_snapped_seven_joint_urdf_polishes_with_the_free_joint_held(tmp_path):
 
 def test_a_general_arm_is_derived_on_its_unsnapped_model(tmp_path):
     """xArm6's URDF snaps (1.5708 -> pi/2) but has no closed form either way: the general path is derived on the
-    unsnapped model, whose FK is the URDF's, so its solutions need no polish (and none is printed)."""
+    unsnapped model, whose FK is the URDF's, so its solutions need no polish (and none is printed), and only on it."""
     from ikgen.codegen.python_backend import emit_python
     from ikgen.pipeline import build_plan
 
@@ -711,6 +711,8 @@ def test_a_general_arm_is_derived_on_its_unsnapped_model(tmp_path):
     assert plan.general and plan.robot.exact is None and plan.robot.snap is None
     assert plan.robot.joint_names == robot.joint_names
     assert any("the general path on the URDF's unsnapped model" in m for m in messages)
+    # derived once, on the unsnapped model (not first on the snapped one as well)
+    assert sum("deriving the general 6R elimination" in m for m in messages) == 1
     source = emit_python(plan)
     assert "raw = _polish(raw, T, limits, None, _POLISH_TOL" not in source
     path = tmp_path / "unsnapped_xarm6_ik.py"

@@ -686,7 +686,16 @@ class Deriver:
         """The general 6R path: the Raghavan-Roth elimination gives three joints and the pair it
         eliminated linearly; the joint whose axis closed the loop follows from the pattern search.
         Free joints are runtime inputs whose screws are part of fixed links of the loop (`trials`: the
-        arrangements already tried by `choose_free`)."""
+        arrangements already tried by `choose_free`).
+
+        A URDF model that snapping changed (robot.exact set) and that has no closed form either gets the general
+        path on the URDF's own numbers instead: exact without a polish (the snapped model's solutions, polished
+        onto the exact chain, were lost near singular configurations), and derived once, not for both models."""
+        if self.robot.exact is not None:
+            self.progress("the snapped model has no closed form either: the general path on the URDF's unsnapped model")
+            exact = dataclasses.replace(self.robot.exact, free=self.robot.free, swivel=self.robot.swivel,
+                                        task=self.robot.task)
+            return derive_general(exact, self.time_limit, self.progress)
         free = tuple(self.robot.free)
         self.progress("no closed form: deriving the general 6R elimination (Raghavan-Roth)"
                       + (f" with {', '.join(f'q{j}' for j in free)} free" if free else ""))

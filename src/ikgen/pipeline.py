@@ -7,7 +7,7 @@ import os
 import tempfile
 
 from .codegen.python_backend import emit_python
-from .derive import derive, derive_general
+from .derive import derive
 from .errors import DerivationError, VerificationError
 from .codegen.numeric_backend import NUMERIC_STARTS
 from .numeric import numeric_plan
@@ -51,14 +51,7 @@ def build_plan(robot: Robot, time_limit: float = 120.0, progress=None, numeric: 
             raise
         raise DerivationError(f"{exc} (the URDF chain was snapped with tolerance {robot.snap.tolerance:g}: where its "
                               f"axes are meant to be parallel or to meet, a larger --snap makes them so)") from None
-    if plan.general and robot.exact is not None:  # (set by the URDF reader only when snapping changed the model)
-        # snapping bought no closed form: the general path on the URDF's own numbers, exact without a polish
-        # (the snapped model's solutions, polished onto the exact chain, were lost near singular configurations)
-        progress("the snapped model has no closed form either: the general path on the URDF's unsnapped model")
-        exact = dataclasses.replace(robot.exact, free=plan.robot.free, swivel=plan.robot.swivel, task=robot.task)
-        plan = dataclasses.replace(derive_general(exact, time_limit, progress), free_note=plan.free_note)
-        robot = exact
-    if robot.exact is not None and robot.snap is not None:
+    if not plan.general and robot.exact is not None and robot.snap is not None:
         # the closed form solves the snapped model; its candidates reach the exact URDF pose only to
         # within the snapping (the polish on the exact chain then makes them exact)
         gap = max(robot.snap.fk_position / max(plan.length_scale, 1e-9), robot.snap.fk_rotation)
