@@ -1219,6 +1219,7 @@ void elbow_position_ik_default_options(elbow_position_ik_options *opt)
 #define ELBOW_POSITION_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define ELBOW_POSITION_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define ELBOW_POSITION_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define ELBOW_POSITION_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -1353,7 +1354,7 @@ static int elbow_position_ik_candidates_(const double *T, int check, int limits,
     if (k == 0 && relax && !(limits && elbow_position_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = elbow_position_ik_raw_(T, 0, 0, ELBOW_POSITION_IK_RELAX_GUARD_, sols, masks);
         k = elbow_position_ik_polish_(T, limits, ELBOW_POSITION_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            ELBOW_POSITION_IK_POLISH_STEPS_, ELBOW_POSITION_IK_POLISH_STEPS_, NULL);
+            ELBOW_POSITION_IK_RELAX_STEPS_, ELBOW_POSITION_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

@@ -1949,6 +1949,7 @@ void iiwa14_ik_default_options(iiwa14_ik_options *opt)
 #define IIWA14_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define IIWA14_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define IIWA14_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define IIWA14_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -2083,7 +2084,7 @@ static int iiwa14_ik_candidates_(const double *T, const double *_free, int check
     if (k == 0 && relax && !(limits && iiwa14_ik_raw_(T, _free, check, 0, 1e-10, sols, masks) > 0)) {
         k = iiwa14_ik_raw_(T, _free, 0, 0, IIWA14_IK_RELAX_GUARD_, sols, masks);
         k = iiwa14_ik_polish_(T, limits, IIWA14_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            IIWA14_IK_POLISH_STEPS_, IIWA14_IK_POLISH_STEPS_, NULL);
+            IIWA14_IK_RELAX_STEPS_, IIWA14_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

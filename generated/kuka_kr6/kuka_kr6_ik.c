@@ -1936,6 +1936,7 @@ void kuka_kr6_ik_default_options(kuka_kr6_ik_options *opt)
 #define KUKA_KR6_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define KUKA_KR6_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define KUKA_KR6_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define KUKA_KR6_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -2070,7 +2071,7 @@ static int kuka_kr6_ik_candidates_(const double *T, int check, int limits, int r
     if (k == 0 && relax && !(limits && kuka_kr6_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = kuka_kr6_ik_raw_(T, 0, 0, KUKA_KR6_IK_RELAX_GUARD_, sols, masks);
         k = kuka_kr6_ik_polish_(T, limits, KUKA_KR6_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            KUKA_KR6_IK_POLISH_STEPS_, KUKA_KR6_IK_POLISH_STEPS_, NULL);
+            KUKA_KR6_IK_RELAX_STEPS_, KUKA_KR6_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

@@ -2051,6 +2051,7 @@ void panda_ik_default_options(panda_ik_options *opt)
 #define PANDA_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define PANDA_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define PANDA_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define PANDA_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -2185,7 +2186,7 @@ static int panda_ik_candidates_(const double *T, const double *_free, int check,
     if (k == 0 && relax && !(limits && panda_ik_raw_(T, _free, check, 0, 1e-10, sols, masks) > 0)) {
         k = panda_ik_raw_(T, _free, 0, 0, PANDA_IK_RELAX_GUARD_, sols, masks);
         k = panda_ik_polish_(T, limits, PANDA_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            PANDA_IK_POLISH_STEPS_, PANDA_IK_POLISH_STEPS_, NULL);
+            PANDA_IK_RELAX_STEPS_, PANDA_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

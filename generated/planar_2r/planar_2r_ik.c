@@ -981,6 +981,7 @@ void planar_2r_ik_default_options(planar_2r_ik_options *opt)
 #define PLANAR_2R_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define PLANAR_2R_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define PLANAR_2R_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define PLANAR_2R_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -1115,7 +1116,7 @@ static int planar_2r_ik_candidates_(const double *T, const double *_params, int 
     if (k == 0 && relax && !(limits && planar_2r_ik_raw_(T, _params, check, 0, 1e-10, sols, masks) > 0)) {
         k = planar_2r_ik_raw_(T, _params, 0, 0, PLANAR_2R_IK_RELAX_GUARD_, sols, masks);
         k = planar_2r_ik_polish_(T, _params, limits, PLANAR_2R_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            PLANAR_2R_IK_POLISH_STEPS_, PLANAR_2R_IK_POLISH_STEPS_, NULL);
+            PLANAR_2R_IK_RELAX_STEPS_, PLANAR_2R_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

@@ -1510,6 +1510,7 @@ void puma560_ik_default_options(puma560_ik_options *opt)
 #define PUMA560_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define PUMA560_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define PUMA560_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define PUMA560_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -1644,7 +1645,7 @@ static int puma560_ik_candidates_(const double *T, int check, int limits, int re
     if (k == 0 && relax && !(limits && puma560_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = puma560_ik_raw_(T, 0, 0, PUMA560_IK_RELAX_GUARD_, sols, masks);
         k = puma560_ik_polish_(T, limits, PUMA560_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            PUMA560_IK_POLISH_STEPS_, PUMA560_IK_POLISH_STEPS_, NULL);
+            PUMA560_IK_RELAX_STEPS_, PUMA560_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

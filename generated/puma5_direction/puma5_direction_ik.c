@@ -1402,6 +1402,7 @@ void puma5_direction_ik_default_options(puma5_direction_ik_options *opt)
 #define PUMA5_DIRECTION_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define PUMA5_DIRECTION_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define PUMA5_DIRECTION_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define PUMA5_DIRECTION_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -1536,7 +1537,7 @@ static int puma5_direction_ik_candidates_(const double *T, int check, int limits
     if (k == 0 && relax && !(limits && puma5_direction_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = puma5_direction_ik_raw_(T, 0, 0, PUMA5_DIRECTION_IK_RELAX_GUARD_, sols, masks);
         k = puma5_direction_ik_polish_(T, limits, PUMA5_DIRECTION_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            PUMA5_DIRECTION_IK_POLISH_STEPS_, PUMA5_DIRECTION_IK_POLISH_STEPS_, NULL);
+            PUMA5_DIRECTION_IK_RELAX_STEPS_, PUMA5_DIRECTION_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

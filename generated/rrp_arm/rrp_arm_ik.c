@@ -807,6 +807,7 @@ void rrp_arm_ik_default_options(rrp_arm_ik_options *opt)
 #define RRP_ARM_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define RRP_ARM_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define RRP_ARM_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define RRP_ARM_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -941,7 +942,7 @@ static int rrp_arm_ik_candidates_(const double *T, int check, int limits, int re
     if (k == 0 && relax && !(limits && rrp_arm_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = rrp_arm_ik_raw_(T, 0, 0, RRP_ARM_IK_RELAX_GUARD_, sols, masks);
         k = rrp_arm_ik_polish_(T, limits, RRP_ARM_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            RRP_ARM_IK_POLISH_STEPS_, RRP_ARM_IK_POLISH_STEPS_, NULL);
+            RRP_ARM_IK_RELAX_STEPS_, RRP_ARM_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

@@ -1082,6 +1082,7 @@ void scara_ik_default_options(scara_ik_options *opt)
 #define SCARA_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define SCARA_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define SCARA_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define SCARA_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -1216,7 +1217,7 @@ static int scara_ik_candidates_(const double *T, int check, int limits, int rela
     if (k == 0 && relax && !(limits && scara_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = scara_ik_raw_(T, 0, 0, SCARA_IK_RELAX_GUARD_, sols, masks);
         k = scara_ik_polish_(T, limits, SCARA_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            SCARA_IK_POLISH_STEPS_, SCARA_IK_POLISH_STEPS_, NULL);
+            SCARA_IK_RELAX_STEPS_, SCARA_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

@@ -402,6 +402,7 @@ const _SHAKY = 1e-3;  // a candidate the polish moves farther than this (rad; le
 const _RELAX_GUARD = 0.1;  // the reach guards' relative slack of the retry when the closed form finds nothing (wide:
 // see the Python module's _RELAX_GUARD)
 const _RELAX_NEAR = 0.1;  // a boundary candidate of the retry farther than this from the pose is not polished
+const _RELAX_STEPS = 100;  // most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS)
 
 const _SAME = 1e-6;  // two polished solutions closer than this (rad; lengths / _LENGTH_SCALE) are one ...
 const _SAME_FLAT = 0.05;  // ... and so are two closer than this whose midpoint reproduces the pose too
@@ -565,7 +566,7 @@ function _candidates(T, free, samples, check, limits, relax = true) {
     if (raw.length === 0 && relax && !(limits && _solve_raw(T, check, false, free).length > 0)) {
         // nothing: rounding may have put the pose just outside a reach guard; the guards relaxed give
         // boundary candidates, and Newton those near the pose
-        raw = _polish(_solve_raw(T, false, false, free, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12);
+        raw = _polish(_solve_raw(T, false, false, free, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12, _RELAX_STEPS, _POLISH_STEPS);
     }
     return raw;
 }

@@ -433,7 +433,7 @@ def _candidates(T, free, samples, check, limits, relax=True):
         # in a singular case whose held values all miss the reach: an elbow nearly straight at a wrist
         # singularity); the guards relaxed give boundary candidates, and Newton those near the pose
         raw = _solve_raw(T, False, False, free, _grel=_RELAX_GUARD)
-        raw = _polish(raw, T, limits, _RELAX_NEAR, 1e-12)
+        raw = _polish(raw, T, limits, _RELAX_NEAR, 1e-12, steps=_RELAX_STEPS, stall=_POLISH_STEPS)
     return raw
 
 
@@ -441,6 +441,9 @@ _RELAX_GUARD = 0.1  # the reach guards' relative slack of the retry when the clo
 # second singularity, as a UR's wrist with its elbow straight, the held values of a singular case can all lie far
 # outside the narrow interval where the rest of the arm reaches; Newton then brings the nearest candidate in) ...
 _RELAX_NEAR = 0.1  # ... and a boundary candidate of the retry farther than this from the pose is not polished
+_RELAX_STEPS = 100  # most Newton steps of a retry's candidate (it stops after _POLISH_STEPS without halving its error): at a
+# solution on two singularities (the elbow straight, the wrist singular) Newton converges only linearly, from 2e-3
+# away it needs 30-120 steps
 
 
 def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):

@@ -1498,6 +1498,7 @@ void spherical_wrist_offset_ik_default_options(spherical_wrist_offset_ik_options
 #define SPHERICAL_WRIST_OFFSET_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define SPHERICAL_WRIST_OFFSET_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define SPHERICAL_WRIST_OFFSET_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define SPHERICAL_WRIST_OFFSET_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -1632,7 +1633,7 @@ static int spherical_wrist_offset_ik_candidates_(const double *T, int check, int
     if (k == 0 && relax && !(limits && spherical_wrist_offset_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = spherical_wrist_offset_ik_raw_(T, 0, 0, SPHERICAL_WRIST_OFFSET_IK_RELAX_GUARD_, sols, masks);
         k = spherical_wrist_offset_ik_polish_(T, limits, SPHERICAL_WRIST_OFFSET_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            SPHERICAL_WRIST_OFFSET_IK_POLISH_STEPS_, SPHERICAL_WRIST_OFFSET_IK_POLISH_STEPS_, NULL);
+            SPHERICAL_WRIST_OFFSET_IK_RELAX_STEPS_, SPHERICAL_WRIST_OFFSET_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

@@ -1789,6 +1789,7 @@ void stanford_ik_default_options(stanford_ik_options *opt)
 #define STANFORD_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define STANFORD_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define STANFORD_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define STANFORD_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -1923,7 +1924,7 @@ static int stanford_ik_candidates_(const double *T, int check, int limits, int r
     if (k == 0 && relax && !(limits && stanford_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = stanford_ik_raw_(T, 0, 0, STANFORD_IK_RELAX_GUARD_, sols, masks);
         k = stanford_ik_polish_(T, limits, STANFORD_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            STANFORD_IK_POLISH_STEPS_, STANFORD_IK_POLISH_STEPS_, NULL);
+            STANFORD_IK_RELAX_STEPS_, STANFORD_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

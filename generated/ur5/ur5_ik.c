@@ -1505,6 +1505,7 @@ void ur5_ik_default_options(ur5_ik_options *opt)
 #define UR5_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define UR5_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define UR5_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define UR5_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -1639,7 +1640,7 @@ static int ur5_ik_candidates_(const double *T, int check, int limits, int relax,
     if (k == 0 && relax && !(limits && ur5_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = ur5_ik_raw_(T, 0, 0, UR5_IK_RELAX_GUARD_, sols, masks);
         k = ur5_ik_polish_(T, limits, UR5_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            UR5_IK_POLISH_STEPS_, UR5_IK_POLISH_STEPS_, NULL);
+            UR5_IK_RELAX_STEPS_, UR5_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }

@@ -1002,6 +1002,7 @@ void zyz_wrist_ik_default_options(zyz_wrist_ik_options *opt)
 #define ZYZ_WRIST_IK_RELAX_GUARD_ 0.1  /* the reach guards' relative slack of the retry when nothing is found (wide: see
                                           the Python module's _RELAX_GUARD) */
 #define ZYZ_WRIST_IK_RELAX_NEAR_ 0.1  /* a boundary candidate of the retry farther than this is not polished */
+#define ZYZ_WRIST_IK_RELAX_STEPS_ 100  /* most Newton steps of a retry's candidate (see the Python module's _RELAX_STEPS) */
 #define ZYZ_WRIST_IK_SHAKY_ 1e-3  /* a candidate the polish moves farther than this (rad; lengths / LENGTH_SCALE) marks a pose
                                      near a singular configuration */
 
@@ -1136,7 +1137,7 @@ static int zyz_wrist_ik_candidates_(const double *T, int check, int limits, int 
     if (k == 0 && relax && !(limits && zyz_wrist_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
         k = zyz_wrist_ik_raw_(T, 0, 0, ZYZ_WRIST_IK_RELAX_GUARD_, sols, masks);
         k = zyz_wrist_ik_polish_(T, limits, ZYZ_WRIST_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            ZYZ_WRIST_IK_POLISH_STEPS_, ZYZ_WRIST_IK_POLISH_STEPS_, NULL);
+            ZYZ_WRIST_IK_RELAX_STEPS_, ZYZ_WRIST_IK_POLISH_STEPS_, NULL);
     }
     return k;
 }
