@@ -515,8 +515,7 @@ def _candidates(T, free, samples, check, limits, relax=True):
         # nothing: rounding may have put the pose just outside a reach guard (at a reach boundary, or
         # in a singular case whose held values all miss the reach: an elbow nearly straight at a wrist
         # singularity); the guards relaxed give boundary candidates, and Newton those near the pose
-        raw = _solve_raw(T, False, False, free, _grel=_RELAX_GUARD)
-        raw = _polish(raw, T, limits, _RELAX_NEAR, 1e-12, steps=_RELAX_STEPS, stall=_POLISH_STEPS)
+        raw = _retry(T, free, limits)
     return raw
 
 
@@ -527,6 +526,13 @@ _RELAX_NEAR = 0.1  # ... and a boundary candidate of the retry farther than this
 _RELAX_STEPS = 100  # most Newton steps of a retry's candidate (it stops after _POLISH_STEPS without halving its error): at a
 # solution on two singularities (the elbow straight, the wrist singular) Newton converges only linearly, from 2e-3
 # away it needs 30-120 steps
+
+
+def _retry(T, free, limits):
+    """The relaxed retry's solutions: the closed form with its reach guards relaxed by _RELAX_GUARD, and those of its
+    candidates within _RELAX_NEAR of the pose polished by Newton (at most _RELAX_STEPS steps)."""
+    raw = _solve_raw(T, False, False, free, _grel=_RELAX_GUARD)
+    return _polish(raw, T, limits, _RELAX_NEAR, 1e-12, steps=_RELAX_STEPS, stall=_POLISH_STEPS)
 
 
 def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):

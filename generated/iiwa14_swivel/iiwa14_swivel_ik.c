@@ -1739,6 +1739,16 @@ static int iiwa14_swivel_ik_polish_(const double *T, int limits, double near, do
     return kept;
 }
 
+/* The relaxed retry's solutions into sols / masks (returns their number): the closed form with its reach guards
+   relaxed by RELAX_GUARD, and those of its candidates within RELAX_NEAR of the pose polished by Newton (at most
+   RELAX_STEPS steps). */
+static int iiwa14_swivel_ik_retry_(const double *T, const double *_free, int limits, double *sols, unsigned *masks)
+{
+    const int k = iiwa14_swivel_ik_raw_(T, _free, 0, 0, IIWA14_SWIVEL_IK_RELAX_GUARD_, sols, masks);
+    return iiwa14_swivel_ik_polish_(T, limits, IIWA14_SWIVEL_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+        IIWA14_SWIVEL_IK_RELAX_STEPS_, IIWA14_SWIVEL_IK_POLISH_STEPS_, NULL);
+}
+
 /* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
    relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
    put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
@@ -1749,9 +1759,7 @@ static int iiwa14_swivel_ik_candidates_(const double *T, const double *_free, in
     int k = iiwa14_swivel_ik_raw_(T, _free, check, limits, 1e-10, sols, masks);
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && iiwa14_swivel_ik_raw_(T, _free, check, 0, 1e-10, sols, masks) > 0)) {
-        k = iiwa14_swivel_ik_raw_(T, _free, 0, 0, IIWA14_SWIVEL_IK_RELAX_GUARD_, sols, masks);
-        k = iiwa14_swivel_ik_polish_(T, limits, IIWA14_SWIVEL_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            IIWA14_SWIVEL_IK_RELAX_STEPS_, IIWA14_SWIVEL_IK_POLISH_STEPS_, NULL);
+        k = iiwa14_swivel_ik_retry_(T, _free, limits, sols, masks);
     }
     return k;
 }

@@ -1104,6 +1104,16 @@ static int planar_2r_ik_polish_(const double *T, const double *_params, int limi
     return kept;
 }
 
+/* The relaxed retry's solutions into sols / masks (returns their number): the closed form with its reach guards
+   relaxed by RELAX_GUARD, and those of its candidates within RELAX_NEAR of the pose polished by Newton (at most
+   RELAX_STEPS steps). */
+static int planar_2r_ik_retry_(const double *T, const double *_params, int limits, double *sols, unsigned *masks)
+{
+    const int k = planar_2r_ik_raw_(T, _params, 0, 0, PLANAR_2R_IK_RELAX_GUARD_, sols, masks);
+    return planar_2r_ik_polish_(T, _params, limits, PLANAR_2R_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+        PLANAR_2R_IK_RELAX_STEPS_, PLANAR_2R_IK_POLISH_STEPS_, NULL);
+}
+
 /* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
    relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
    put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
@@ -1114,9 +1124,7 @@ static int planar_2r_ik_candidates_(const double *T, const double *_params, int 
     int k = planar_2r_ik_raw_(T, _params, check, limits, 1e-10, sols, masks);
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && planar_2r_ik_raw_(T, _params, check, 0, 1e-10, sols, masks) > 0)) {
-        k = planar_2r_ik_raw_(T, _params, 0, 0, PLANAR_2R_IK_RELAX_GUARD_, sols, masks);
-        k = planar_2r_ik_polish_(T, _params, limits, PLANAR_2R_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            PLANAR_2R_IK_RELAX_STEPS_, PLANAR_2R_IK_POLISH_STEPS_, NULL);
+        k = planar_2r_ik_retry_(T, _params, limits, sols, masks);
     }
     return k;
 }

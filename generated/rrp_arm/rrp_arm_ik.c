@@ -930,6 +930,16 @@ static int rrp_arm_ik_polish_(const double *T, int limits, double near, double t
     return kept;
 }
 
+/* The relaxed retry's solutions into sols / masks (returns their number): the closed form with its reach guards
+   relaxed by RELAX_GUARD, and those of its candidates within RELAX_NEAR of the pose polished by Newton (at most
+   RELAX_STEPS steps). */
+static int rrp_arm_ik_retry_(const double *T, int limits, double *sols, unsigned *masks)
+{
+    const int k = rrp_arm_ik_raw_(T, 0, 0, RRP_ARM_IK_RELAX_GUARD_, sols, masks);
+    return rrp_arm_ik_polish_(T, limits, RRP_ARM_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+        RRP_ARM_IK_RELAX_STEPS_, RRP_ARM_IK_POLISH_STEPS_, NULL);
+}
+
 /* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
    relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
    put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
@@ -940,9 +950,7 @@ static int rrp_arm_ik_candidates_(const double *T, int check, int limits, int re
     int k = rrp_arm_ik_raw_(T, check, limits, 1e-10, sols, masks);
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && rrp_arm_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
-        k = rrp_arm_ik_raw_(T, 0, 0, RRP_ARM_IK_RELAX_GUARD_, sols, masks);
-        k = rrp_arm_ik_polish_(T, limits, RRP_ARM_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            RRP_ARM_IK_RELAX_STEPS_, RRP_ARM_IK_POLISH_STEPS_, NULL);
+        k = rrp_arm_ik_retry_(T, limits, sols, masks);
     }
     return k;
 }

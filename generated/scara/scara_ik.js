@@ -557,6 +557,12 @@ function _finish(raw, qSeed) {
     return [Q, masks];
 }
 
+function _retry(T, free, limits) {
+    // the relaxed retry's solutions: the closed form with its reach guards relaxed by _RELAX_GUARD, and those of its
+    // candidates within _RELAX_NEAR of the pose polished by Newton (at most _RELAX_STEPS steps)
+    return _polish(_solve_raw(T, false, false, free, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12, _RELAX_STEPS, _POLISH_STEPS);
+}
+
 function _candidates(T, free, samples, check, limits, relax = true) {
     // the flat candidates of T    // (relax: when the closed form finds nothing, retry with the reach guards relaxed and polish)
     if (free != null && free.length) throw new RangeError("this arm has no free joints (N_FREE is 0)");
@@ -566,7 +572,7 @@ function _candidates(T, free, samples, check, limits, relax = true) {
     if (raw.length === 0 && relax && !(limits && _solve_raw(T, check, false, free).length > 0)) {
         // nothing: rounding may have put the pose just outside a reach guard; the guards relaxed give
         // boundary candidates, and Newton those near the pose
-        raw = _polish(_solve_raw(T, false, false, free, _RELAX_GUARD), T, limits, _RELAX_NEAR, 1e-12, _RELAX_STEPS, _POLISH_STEPS);
+        raw = _retry(T, free, limits);
     }
     return raw;
 }

@@ -1621,6 +1621,16 @@ static int spherical_wrist_offset_ik_polish_(const double *T, int limits, double
     return kept;
 }
 
+/* The relaxed retry's solutions into sols / masks (returns their number): the closed form with its reach guards
+   relaxed by RELAX_GUARD, and those of its candidates within RELAX_NEAR of the pose polished by Newton (at most
+   RELAX_STEPS steps). */
+static int spherical_wrist_offset_ik_retry_(const double *T, int limits, double *sols, unsigned *masks)
+{
+    const int k = spherical_wrist_offset_ik_raw_(T, 0, 0, SPHERICAL_WRIST_OFFSET_IK_RELAX_GUARD_, sols, masks);
+    return spherical_wrist_offset_ik_polish_(T, limits, SPHERICAL_WRIST_OFFSET_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
+        SPHERICAL_WRIST_OFFSET_IK_RELAX_STEPS_, SPHERICAL_WRIST_OFFSET_IK_POLISH_STEPS_, NULL);
+}
+
 /* Every candidate of T (polished on a URDF's exact chain) into sols / masks; returns their number. With
    relax, a pose the closed form finds nothing for is retried with the reach guards relaxed: rounding may
    put it just outside one (at a reach boundary, or in a singular case whose held values all miss the
@@ -1631,9 +1641,7 @@ static int spherical_wrist_offset_ik_candidates_(const double *T, int check, int
     int k = spherical_wrist_offset_ik_raw_(T, check, limits, 1e-10, sols, masks);
     /* (candidates that are all outside the limits are an answer, not a rounding miss: no retry) */
     if (k == 0 && relax && !(limits && spherical_wrist_offset_ik_raw_(T, check, 0, 1e-10, sols, masks) > 0)) {
-        k = spherical_wrist_offset_ik_raw_(T, 0, 0, SPHERICAL_WRIST_OFFSET_IK_RELAX_GUARD_, sols, masks);
-        k = spherical_wrist_offset_ik_polish_(T, limits, SPHERICAL_WRIST_OFFSET_IK_RELAX_NEAR_, 1e-12, sols, masks, k,
-            SPHERICAL_WRIST_OFFSET_IK_RELAX_STEPS_, SPHERICAL_WRIST_OFFSET_IK_POLISH_STEPS_, NULL);
+        k = spherical_wrist_offset_ik_retry_(T, limits, sols, masks);
     }
     return k;
 }
