@@ -369,6 +369,38 @@ def test_a_pose_the_kernel_finds_nothing_for_gets_the_fallbacks_solutions(out_ro
     assert len(native.solve(far, limits=False)) == 0
 
 
+# A configuration of the Rokae xMate CR12 (tests/arms_conditioning/xmate_cr12_urdf_dh.yaml) 1.6 degrees from its
+# singular wrist, from a random sample of the URDF check: its pose has four solutions, two at each of two roots of g
+# 1.8e-3 rad apart (gap 760 times what rounding can move either). With the twins' margin at 1e3 every kernel took
+# det M's roots instead, whose cluster of eight spread 1e-2 (half of them off the circle), and kept two solutions.
+XMATE_TWINS = [-1.5401998051944779, -0.32592818563119863, 0.028577553857860316, 0.33613377652746435,
+               3.1133201005782967, 1.838849070774832]
+
+
+def test_twin_roots_of_g_near_a_singular_wrist_give_all_four_solutions(out_root):
+    """Two roots of g milliradians apart but far apart against rounding stay on g's path (_RR_SHARP): each gives
+    the two solutions of its double root of det M, in Python, C and JavaScript alike."""
+    import jsnode
+
+    path = os.path.join(os.path.dirname(ARMS[0]), "..", "arms_conditioning", "xmate_cr12_urdf_dh.yaml")
+    plan = cached_plan(os.path.normpath(path), time_limit=600)
+    assert plan.general
+    robot = plan.robot
+    out, module, native = _both(plan, out_root, "_tw")
+    js = os.path.join(out, f"{robot.name}_ik.js")
+    with open(js, "w", encoding="utf-8", newline="\n") as fh:
+        fh.write(outputs(plan, langs=("js",))[f"{robot.name}_ik.js"])
+    fk = _fk(plan)
+    q = np.array(XMATE_TWINS)
+    T = fk(q)
+    (J,) = jsnode.run(js, [("solve", [T, {"limits": False}])])
+    for Q in (module.solve(T, limits=False), native.solve(T, limits=False), np.array(J).reshape(-1, robot.n)):
+        assert len(Q) == 4, Q
+        assert all(max(pose_errors(fk(s), T, 1.0)) < 1e-9 for s in Q)
+        assert np.abs(angle_diff(robot, Q, q[None, :])).max(axis=1).min() < 1e-9  # the configuration itself
+        assert sorted(np.round(Q[:, 4], 4)) == [3.1133, 3.1133, 3.1151, 3.1151]  # two at each root
+
+
 # ---------------------------------------------------------------------------------------- sanitizers
 @pytest.mark.parametrize("name", ["jaco"])
 def test_sanitizers_run_clean(name, out_root, tmp_path):

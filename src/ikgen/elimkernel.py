@@ -40,8 +40,9 @@ _RR_MAX_STEP = 1.0  # most a polish step moves a joint [rad, m]: along a free fa
 _RR_POLISH_STEPS = 20  # most Levenberg-Marquardt steps of a candidate's polish (one that converges stops at the
 # rounding level; near a fold, between twin solutions milliradians apart, it can take more than 10)
 _RR_CLUSTER = 2e-3  # roots closer than this [rad] are taken as one multiple root as well
-_RR_SHARP = 1e3  # two roots of g closer than _RR_CLUSTER stay apart when their gap is this many times what rounding
-# can move either (twin solutions milliradians apart) ...
+_RR_SHARP = 30.0  # two roots of g closer than _RR_CLUSTER stay apart when their gap is this many times what rounding
+# can move either (twin solutions milliradians apart; a double root of g split by rounding has a ratio of 1 or less,
+# and the search on det M cannot place twins near a singular wrist, whose cluster of eight roots spreads 1e-2) ...
 _RR_APART = 1e-5  # ... and at least this [rad] (M's null spaces at the two are then told apart)
 _RR_MIRROR = 1e-4  # a candidate the polish moves farther than this [rad; lengths / scale] has its mirror polished too ...
 _RR_REGULAR = 1e-5  # ... where the Jacobian's reciprocal condition there is above this (no family member: 1e-6 and below)
