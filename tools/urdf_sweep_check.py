@@ -23,13 +23,22 @@ import ikgen
 
 
 class Oracle:
+    """yourdfpy's joint transforms (its parser, origins, axes, mimic joints), composed along the chain here: trimesh's
+    scene graph, which yourdfpy's get_transform reads, stores a transform within 1e-8 of the identity as the identity,
+    so a joint within ~1e-8 rad of 0 did not move its pose (solutions next to a singularity looked 5e-9 wrong)."""
+
     def __init__(self, path):
-        self.urdf = yourdfpy.URDF.load(path, build_scene_graph=True, load_meshes=False)
+        self.urdf = yourdfpy.URDF.load(path, build_scene_graph=False, load_meshes=False)
+        self.parent = {j.child: j for j in self.urdf.joint_map.values()}
 
     def __call__(self, names, q, base, tip):
-        self.urdf.update_cfg({n: float(v) + 1.0 for n, v in zip(names, q)})
         self.urdf.update_cfg({n: float(v) for n, v in zip(names, q)})
-        return self.urdf.get_transform(tip, base).copy()
+        T, link = np.eye(4), tip
+        while link != base:
+            joint = self.parent[link]
+            T = self.urdf._forward_kinematics_joint(joint)[0] @ T
+            link = joint.parent
+        return T
 
 
 def main():
@@ -145,4 +154,5 @@ def main():
     print(json.dumps(res, default=lambda o: o.item() if hasattr(o, "item") else str(o)))
 
 
-main()
+if __name__ == "__main__":
+    main()
