@@ -75,6 +75,14 @@ def _written(plan, root: str, tag: str = "") -> str:
     return out
 
 
+def _written_js(plan, out: str) -> str:
+    """The path of the plan's JavaScript module, written into out."""
+    name = f"{plan.robot.name}_ik.js"
+    with open(os.path.join(out, name), "w", encoding="utf-8", newline="\n") as fh:
+        fh.write(outputs(plan, langs=("js",))[name])
+    return os.path.join(out, name)
+
+
 def _both(plan, root: str, tag: str = ""):
     """(directory, Python module, native solver) of a plan."""
     out = _written(plan, root, tag)
@@ -387,9 +395,7 @@ def test_twin_roots_of_g_near_a_singular_wrist_give_all_four_solutions(out_root)
     assert plan.general
     robot = plan.robot
     out, module, native = _both(plan, out_root, "_tw")
-    js = os.path.join(out, f"{robot.name}_ik.js")
-    with open(js, "w", encoding="utf-8", newline="\n") as fh:
-        fh.write(outputs(plan, langs=("js",))[f"{robot.name}_ik.js"])
+    js = _written_js(plan, out)
     fk = _fk(plan)
     q = np.array(XMATE_TWINS)
     T = fk(q)
@@ -547,9 +553,7 @@ def test_no_round_angle_pose_without_a_solution(name, out_root):
     plan = cached_plan(_path(name))
     robot = plan.robot
     out, module, native = _both(plan, out_root, "_fb")
-    js = os.path.join(out, f"{robot.name}_ik.js")
-    with open(js, "w", encoding="utf-8", newline="\n") as fh:
-        fh.write(outputs(plan, langs=("js",))[f"{robot.name}_ik.js"])
+    js = _written_js(plan, out)
     fk = _fk(plan)
     rng = np.random.default_rng(11)
     poses = [fk(special_q(robot, rng, 0.3)) for _ in range(60)]
