@@ -407,6 +407,44 @@ def test_twin_roots_of_g_near_a_singular_wrist_give_all_four_solutions(out_root)
         assert sorted(np.round(Q[:, 4], 4)) == [3.1133, 3.1133, 3.1151, 3.1151]  # two at each root
 
 
+# Round-angle configurations of the CRX-like arm on a free family: the polish certifies 22 and 23 points of it
+# (before the cap, Python returned them all; C kept MAX_SOLUTIONS = 16).
+CRX_FAMILY = [[math.pi / 2, math.pi / 2, -math.pi / 2, math.pi, 0.0, -math.pi / 2],
+              [0.0, -math.pi / 2, -math.pi / 2, -math.pi, -math.pi / 2, math.pi]]
+
+
+@pytest.mark.parametrize("q", CRX_FAMILY)
+def test_no_more_than_max_solutions_at_a_family_pose(q, out_root):
+    """Where the general path certifies more points of a free family than MAX_SOLUTIONS, solve and solve_ex keep
+    the first MAX_SOLUTIONS, or the nearest q_seed, in Python, C and JavaScript alike: MAX_SOLUTIONS bounds every
+    answer (solve_batch's Q has that many rows)."""
+    import jsnode
+
+    plan = cached_plan(_path("crx10ia"))
+    out, module, native = _both(plan, out_root)
+    js = _written_js(plan, out)
+    fk = _fk(plan)
+    q = np.array(q)
+    T = fk(q)
+    cap = module.MAX_SOLUTIONS
+    every = module._finish(module._candidates(T, None, None, None, False), None)[0]
+    assert len(every) > cap  # what the cap is for
+    for seed in (None, q):
+        if seed is None:
+            first = every[:cap]
+        else:  # nearest the seed first, then the cap
+            d = angle_diff(plan.robot, every, seed[None])
+            first = every[np.argsort(np.einsum("ij,ij->i", d, d), kind="stable")][:cap]
+        (J,) = jsnode.run(js, [("solve", [T, {"limits": False, **({} if seed is None else {"qSeed": seed})}])])
+        answers = [module.solve(T, q_seed=seed, limits=False), module.solve_ex(T, q_seed=seed, limits=False)[0],
+                   native.solve(T, q_seed=seed, limits=False), np.array(J).reshape(-1, plan.robot.n)]
+        for Q in answers:
+            assert len(Q) == cap, len(Q)
+            assert all(max(pose_errors(fk(s), T, 1.0)) < 1e-9 for s in Q)
+        assert np.abs(angle_diff(plan.robot, answers[0], first)).max() < 1e-12
+        assert np.abs(angle_diff(plan.robot, answers[1], answers[0])).max() == 0.0
+
+
 # ---------------------------------------------------------------------------------------- sanitizers
 @pytest.mark.parametrize("name", ["jaco"])
 def test_sanitizers_run_clean(name, out_root, tmp_path):

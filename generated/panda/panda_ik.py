@@ -1045,9 +1045,11 @@ def _refine(out, T, limits):
     return out
 
 
-def _finish(raw, q_seed, masks=True):
+def _finish(raw, q_seed, masks=True, cap=None):
     """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
-    given, and the free-family bitmask of each row (None when masks is false)."""
+    given, and the free-family bitmask of each row (None when masks is false); the first cap rows when cap is
+    given (as the C library's output: at a special pose the general path's polish can certify more points of a
+    free family than MAX_SOLUTIONS)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
     flat = raw[:]
@@ -1062,6 +1064,9 @@ def _finish(raw, q_seed, masks=True):
         order = np.argsort(np.einsum("ij,ij->i", diff, diff), kind="stable")
         Q = Q[order]
         masks = [masks[i] for i in order]
+    if cap is not None and len(Q) > cap:
+        Q = Q[:cap]
+        masks = None if masks is None else masks[:cap]
     return Q, masks
 
 
@@ -1122,7 +1127,7 @@ def solve(T, free=None, q_seed=None, *, limits=True, check=None, config=None, sa
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, samples, check, limits)
-    Q = _finish(raw, q_seed, False)[0]
+    Q = _finish(raw, q_seed, False, None if free is None else MAX_SOLUTIONS)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 
@@ -1137,7 +1142,7 @@ def solve_ex(T, free=None, q_seed=None, *, limits=True, check=None, config=None,
         no-flip", or the root of each two-root step, "q3+" (see BRANCHES and branch_label).
     """
     raw = _candidates(T, free, samples, check, limits)
-    Q, masks = _finish(raw, q_seed)
+    Q, masks = _finish(raw, q_seed, True, None if free is None else MAX_SOLUTIONS)
     if config is not None and len(Q):
         keep = _config_keep(Q, config)
         Q, masks = Q[keep], [m for m, k in zip(masks, keep) if k]

@@ -745,7 +745,9 @@ function _pymod(x, m) {
     return r;
 }
 
-function _finish(raw, qSeed) {
+function _finish(raw, qSeed, cap = null) {
+    // [Q, masks] of the flat candidates, nearest qSeed first when it is given; the first cap rows when cap is
+    // given (as the C library's output: at a special pose the general path can certify more than MAX_SOLUTIONS)
     const Q = [], masks = [];
     for (let i = 0; i < raw.length; i += N_JOINTS + 1) {
         Q.push(raw.slice(i, i + N_JOINTS));
@@ -762,10 +764,10 @@ function _finish(raw, qSeed) {
             }
             return acc;
         });
-        const order = Q.map((_, i) => i).sort((a, b) => dist[a] - dist[b]);  // stable
-        return [order.map((i) => Q[i]), order.map((i) => masks[i])];
+        const order = Q.map((_, i) => i).sort((a, b) => dist[a] - dist[b]).slice(0, cap == null ? Q.length : cap);
+        return [order.map((i) => Q[i]), order.map((i) => masks[i])];  // (sort is stable)
     }
-    return [Q, masks];
+    return cap == null || Q.length <= cap ? [Q, masks] : [Q.slice(0, cap), masks.slice(0, cap)];
 }
 
 function _retry(T, free, limits) {
@@ -792,7 +794,7 @@ function _run(T, _o) {
     const check = _o.check == null ? CHECK_DEFAULT : Boolean(_o.check);
     const limits = _o.limits == null ? true : Boolean(_o.limits);
     const raw = _candidates(T, _o.free, _o.samples, check, limits);
-    const done = _finish(raw, _o.qSeed);  // (indexing, not destructuring: this runs once per solve)
+    const done = _finish(raw, _o.qSeed, MAX_SOLUTIONS);  // (indexing: once per solve)
     let Q = done[0], masks = done[1];
     if (_o.config != null && Q.length) {
         const keep = _config_keep(Q, _o.config);

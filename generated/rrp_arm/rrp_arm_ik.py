@@ -279,9 +279,11 @@ def _merge(out, extra, T):
     return out
 
 
-def _finish(raw, q_seed, masks=True):
+def _finish(raw, q_seed, masks=True, cap=None):
     """(Q, masks) of the flat candidates: Q of shape (k, N_JOINTS), nearest q_seed first when it is
-    given, and the free-family bitmask of each row (None when masks is false)."""
+    given, and the free-family bitmask of each row (None when masks is false); the first cap rows when cap is
+    given (as the C library's output: at a special pose the general path's polish can certify more points of a
+    free family than MAX_SOLUTIONS)."""
     if not raw:
         return np.empty((0, N_JOINTS)), []
     flat = raw[:]
@@ -296,6 +298,9 @@ def _finish(raw, q_seed, masks=True):
         order = np.argsort(np.einsum("ij,ij->i", diff, diff), kind="stable")
         Q = Q[order]
         masks = [masks[i] for i in order]
+    if cap is not None and len(Q) > cap:
+        Q = Q[:cap]
+        masks = None if masks is None else masks[:cap]
     return Q, masks
 
 
@@ -350,7 +355,7 @@ def solve(T, q_seed=None, *, limits=True, check=None, config=None, free=None):
         k = 0 when the pose is unreachable.
     """
     raw = _candidates(T, free, None, check, limits)
-    Q = _finish(raw, q_seed, False)[0]
+    Q = _finish(raw, q_seed, False, MAX_SOLUTIONS)[0]
     return Q if config is None or not len(Q) else Q[_config_keep(Q, config)]
 
 
@@ -365,7 +370,7 @@ def solve_ex(T, q_seed=None, *, limits=True, check=None, config=None, free=None)
         no-flip", or the root of each two-root step, "q3+" (see BRANCHES and branch_label).
     """
     raw = _candidates(T, free, None, check, limits)
-    Q, masks = _finish(raw, q_seed)
+    Q, masks = _finish(raw, q_seed, True, MAX_SOLUTIONS)
     if config is not None and len(Q):
         keep = _config_keep(Q, config)
         Q, masks = Q[keep], [m for m, k in zip(masks, keep) if k]
