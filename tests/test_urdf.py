@@ -423,6 +423,32 @@ def test_a_common_normal_far_away_keeps_every_digit_of_the_urdf():
     assert robot.snap.relations[1] == "parallel" and robot.joints[1].d == 0
 
 
+def test_an_exact_model_within_the_check_but_not_at_noise_level_keeps_every_digit(tmp_path):
+    """The UFACTORY 850 URDF writes joint 3 as rpy="-3.1416 0 -1.5708": axes 2 and 3 are 7e-6 rad from parallel.
+    Rounded to 1e-12 its exact model missed the URDF by 1e-9 m, inside the conversion check (CHECK_TOL), so it was
+    kept; the solvers polish onto that model, and their solutions missed the URDF's pose by 1.2e-9..2e-9 of the
+    arm's length scale (every solution of 194 of 300 random poses). An exact model farther than EXACT_GAP from the
+    URDF is rebuilt with every digit of the floats (2.5e-11 m here)."""
+    from ikgen.pipeline import build_plan, outputs, write_outputs
+
+    oracle = Oracle(_file("ufactory_850"))
+    robot = load_urdf(_file("ufactory_850"))
+    assert robot.exact is not None
+    assert _worst(robot, oracle, np.random.default_rng(5), model=robot.exact) < 1e-10
+    plan = build_plan(robot, time_limit=900.0)
+    write_outputs(outputs(plan, ("python",)), str(tmp_path))
+    module = load_module(str(tmp_path / "UF_ROBOT_ik.py"), "every_digit_uf850_ik")
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q = _random_q(robot, rng)
+        T = oracle(robot.joint_names, q, robot.base_link, robot.tip_link)
+        Q = module.solve(T)
+        assert len(Q) and np.abs(np.remainder(Q - q + math.pi, 2 * math.pi) - math.pi).max(axis=1).min() < RECALL_TOL
+        for s in Q:
+            E = oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T
+            assert max(np.abs(E[:3, :3]).max(), np.abs(E[:3, 3]).max() / module._LENGTH_SCALE) < 1e-9, (q, s)
+
+
 @pytest.mark.parametrize("angle", [1e-9, 1e-7, 1e-5])
 def test_nearly_parallel_axes(angle, tmp_path):
     """Without snapping the common normal lies far away, and the table still reproduces the URDF;
@@ -794,6 +820,41 @@ def test_a_polished_plan_judges_the_joint_limits_after_the_polish(tmp_path):
             d[[j - 1 for j in fam]] = 0.0
             gaps.append(d.max())
         assert min(gaps) < RECALL_TOL, (solver, Q, fams)
+
+
+def test_a_closed_form_value_within_1e9_past_a_limit_lies_on_it(tmp_path):
+    """The Unitree Z1 limits q2 to [0, 2.967] and q3 to [-2.880, 0], so round-angle configurations lie on its
+    limits; its URDF is exact (no snapping, no polish). At a singular wrist (q5 = 0) the closed form gave q2 =
+    -1.4e-12, and the limit test (1e-12) dropped the only solution within the limits: 34 of 100 round-angle poses
+    got none. A value within CLIP_ON (1e-9) past a limit is put on it, in Python, its numpy batch, C and
+    JavaScript."""
+    import jsnode
+    from ikgen.pipeline import build_plan, outputs, write_outputs
+
+    import ikgen
+
+    robot = load_urdf(_file("unitree_z1"))
+    assert robot.exact is None
+    plan = build_plan(robot, time_limit=900.0)
+    write_outputs(outputs(plan, ("python", "c", "js")), str(tmp_path))
+    module = load_module(str(tmp_path / "z1_description_ik.py"), "on_limit_z1_ik")
+    oracle = Oracle(_file("unitree_z1"))
+    limits = [j.limits for j in robot.joints]
+    configs = [[0.0, 0.0, -math.pi / 2, 0.0, 0.0, -math.pi / 2], [math.pi / 2, 0.0, -math.pi / 2, 0.0, 0.0, math.pi / 2],
+               [0.0, math.pi / 2, 0.0, 0.0, 0.0, 0.0]]
+    Ts = [oracle(robot.joint_names, np.array(q), robot.base_link, robot.tip_link) for q in configs]
+    js = jsnode.run(str(tmp_path / "z1_description_ik.js"), [("solve", [T]) for T in Ts])
+    Qb, counts = module.solve_batch(np.array(Ts))
+    for i, (q, T) in enumerate(zip(configs, Ts)):
+        answers = [module.solve(T), ikgen.load(str(tmp_path)).solve(T), np.array(js[i]).reshape(-1, robot.n),
+                   Qb[i, :counts[i]]]
+        for Q in answers:
+            assert len(Q), (q, Q)
+            for sol in Q:
+                E = oracle(robot.joint_names, sol, robot.base_link, robot.tip_link) - T
+                assert np.abs(E).max() < 1e-9, (q, sol)
+                assert all(lo <= v <= hi for v, (lo, hi) in zip(sol, limits)), (q, sol)
+            assert np.abs((np.asarray(Q) - q + math.pi) % (2 * math.pi) - math.pi).max(axis=1).min() < RECALL_TOL, (q, Q)
 
 
 def test_a_polished_solution_within_1e9_past_a_limit_lies_on_it(tmp_path):

@@ -70,7 +70,8 @@ static const double iiwa14_ik_lo_[7] = {-2.967, -2.094, -2.967, -2.094, -2.967, 
 static const double iiwa14_ik_hi_[7] = {2.967, 2.094, 2.967, 2.094, 2.967, 2.094, 3.054};
 
 /* Joint limits: revolute angles to (-pi, pi], or one turn away when that fits the limits.
-   Returns 0 when the solution violates a limit (then `q` is partly rewritten and to be dropped). */
+   A value within 1e-09 past a limit is put on it. Returns 0 when the solution violates a limit (then `q` is
+   partly rewritten and to be dropped). */
 static int iiwa14_ik_clip_(double *q)
 {
     int j;
@@ -78,7 +79,7 @@ static int iiwa14_ik_clip_(double *q)
         double v = q[j];
         if (iiwa14_ik_revolute_[j] && v <= -IKGEN_PI) v += IKGEN_TWO_PI;
         if (iiwa14_ik_limited_[j]) {
-            const double lo = iiwa14_ik_lo_[j] - 1e-12, hi = iiwa14_ik_hi_[j] + 1e-12;
+            const double lo = iiwa14_ik_lo_[j] - 1e-09, hi = iiwa14_ik_hi_[j] + 1e-09;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (iiwa14_ik_revolute_[j] && lo <= up && up <= hi) {
@@ -88,6 +89,11 @@ static int iiwa14_ik_clip_(double *q)
                 } else {
                     return 0;
                 }
+            }
+            if (iiwa14_ik_lo_[j] - 1e-09 <= v && v < iiwa14_ik_lo_[j]) {  /* within it past a limit: on it */
+                v = iiwa14_ik_lo_[j];
+            } else if (iiwa14_ik_hi_[j] < v && v <= iiwa14_ik_hi_[j] + 1e-09) {
+                v = iiwa14_ik_hi_[j];
             }
         }
         q[j] = v;

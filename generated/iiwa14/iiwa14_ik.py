@@ -154,12 +154,12 @@ def _residual(sol, tgt):
 
 def _clip(sol):
     """The (already wrapped) solution, with a revolute angle moved one turn where that fits its limits, or
-    None when it violates a joint limit."""
+    None when it violates a joint limit; a value within 1e-09 past a limit is put on it."""
     out = list(sol)
     for j, lim in enumerate(LIMITS):
         v = out[j]
         if lim is not None:
-            lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
+            lo, hi = lim[0] - 1e-09, lim[1] + 1e-09
             if not lo <= v <= hi:
                 if REVOLUTE[j] and lo <= v + _TWO_PI <= hi:
                     v += _TWO_PI
@@ -167,6 +167,10 @@ def _clip(sol):
                     v -= _TWO_PI
                 else:
                     return None
+            if lim[0] - 1e-09 <= v < lim[0]:
+                v = lim[0]
+            elif lim[1] < v <= lim[1] + 1e-09:
+                v = lim[1]
         out[j] = v
     return tuple(out)
 
@@ -1534,13 +1538,20 @@ def _solve_batch_regular(Ts, check, limits, _free):
         if check:
             _ok13 = _ok13 & (_residual_batch((_j1, _j2, _j3, _j4, _j5, _j6, _j7), _tgt) <= _CHECK_TOL)
         if limits:
-            _ok13 = _ok13 & (-2.967000000001 <= _j1) & (_j1 <= 2.967000000001)
-            _ok13 = _ok13 & (-2.094000000001 <= _j2) & (_j2 <= 2.094000000001)
-            _ok13 = _ok13 & (-2.967000000001 <= _j3) & (_j3 <= 2.967000000001)
-            _ok13 = _ok13 & (-2.094000000001 <= _j4) & (_j4 <= 2.094000000001)
-            _ok13 = _ok13 & (-2.967000000001 <= _j5) & (_j5 <= 2.967000000001)
-            _ok13 = _ok13 & (-2.094000000001 <= _j6) & (_j6 <= 2.094000000001)
-            _ok13 = _ok13 & (-3.054000000001 <= _j7) & (_j7 <= 3.054000000001)
+            _ok13 = _ok13 & (-2.967000001 <= _j1) & (_j1 <= 2.967000001)
+            _j1 = np.where((-2.967000001 <= _j1) & (_j1 < -2.967), -2.967, np.where((2.967 < _j1) & (_j1 <= 2.967000001), 2.967, _j1))
+            _ok13 = _ok13 & (-2.094000001 <= _j2) & (_j2 <= 2.094000001)
+            _j2 = np.where((-2.094000001 <= _j2) & (_j2 < -2.094), -2.094, np.where((2.094 < _j2) & (_j2 <= 2.094000001), 2.094, _j2))
+            _ok13 = _ok13 & (-2.967000001 <= _j3) & (_j3 <= 2.967000001)
+            _j3 = np.where((-2.967000001 <= _j3) & (_j3 < -2.967), -2.967, np.where((2.967 < _j3) & (_j3 <= 2.967000001), 2.967, _j3))
+            _ok13 = _ok13 & (-2.094000001 <= _j4) & (_j4 <= 2.094000001)
+            _j4 = np.where((-2.094000001 <= _j4) & (_j4 < -2.094), -2.094, np.where((2.094 < _j4) & (_j4 <= 2.094000001), 2.094, _j4))
+            _ok13 = _ok13 & (-2.967000001 <= _j5) & (_j5 <= 2.967000001)
+            _j5 = np.where((-2.967000001 <= _j5) & (_j5 < -2.967), -2.967, np.where((2.967 < _j5) & (_j5 <= 2.967000001), 2.967, _j5))
+            _ok13 = _ok13 & (-2.094000001 <= _j6) & (_j6 <= 2.094000001)
+            _j6 = np.where((-2.094000001 <= _j6) & (_j6 < -2.094), -2.094, np.where((2.094 < _j6) & (_j6 <= 2.094000001), 2.094, _j6))
+            _ok13 = _ok13 & (-3.054000001 <= _j7) & (_j7 <= 3.054000001)
+            _j7 = np.where((-3.054000001 <= _j7) & (_j7 < -3.054), -3.054, np.where((3.054 < _j7) & (_j7 <= 3.054000001), 3.054, _j7))
         return (_j1, _j2, _j3, _j4, _j5, _j6, _j7), _ok13, _fb
 
 

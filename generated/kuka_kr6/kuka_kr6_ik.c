@@ -70,7 +70,8 @@ static const double kuka_kr6_ik_lo_[6] = {-2.9670597283903604, -3.31612557878922
 static const double kuka_kr6_ik_hi_[6] = {2.9670597283903604, 0.7853981633974483, 2.7227136331111543, 3.2288591161895095, 2.0943951023931957, 6.1086523819801535};
 
 /* Joint limits: revolute angles to (-pi, pi], or one turn away when that fits the limits.
-   Returns 0 when the solution violates a limit (then `q` is partly rewritten and to be dropped). */
+   A value within 1e-09 past a limit is put on it. Returns 0 when the solution violates a limit (then `q` is
+   partly rewritten and to be dropped). */
 static int kuka_kr6_ik_clip_(double *q)
 {
     int j;
@@ -78,7 +79,7 @@ static int kuka_kr6_ik_clip_(double *q)
         double v = q[j];
         if (kuka_kr6_ik_revolute_[j] && v <= -IKGEN_PI) v += IKGEN_TWO_PI;
         if (kuka_kr6_ik_limited_[j]) {
-            const double lo = kuka_kr6_ik_lo_[j] - 1e-12, hi = kuka_kr6_ik_hi_[j] + 1e-12;
+            const double lo = kuka_kr6_ik_lo_[j] - 1e-09, hi = kuka_kr6_ik_hi_[j] + 1e-09;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (kuka_kr6_ik_revolute_[j] && lo <= up && up <= hi) {
@@ -88,6 +89,11 @@ static int kuka_kr6_ik_clip_(double *q)
                 } else {
                     return 0;
                 }
+            }
+            if (kuka_kr6_ik_lo_[j] - 1e-09 <= v && v < kuka_kr6_ik_lo_[j]) {  /* within it past a limit: on it */
+                v = kuka_kr6_ik_lo_[j];
+            } else if (kuka_kr6_ik_hi_[j] < v && v <= kuka_kr6_ik_hi_[j] + 1e-09) {
+                v = kuka_kr6_ik_hi_[j];
             }
         }
         q[j] = v;

@@ -132,12 +132,12 @@ def _residual(sol, tgt):
 
 def _clip(sol):
     """The (already wrapped) solution, with a revolute angle moved one turn where that fits its limits, or
-    None when it violates a joint limit."""
+    None when it violates a joint limit; a value within 1e-09 past a limit is put on it."""
     out = list(sol)
     for j, lim in enumerate(LIMITS):
         v = out[j]
         if lim is not None:
-            lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
+            lo, hi = lim[0] - 1e-09, lim[1] + 1e-09
             if not lo <= v <= hi:
                 if REVOLUTE[j] and lo <= v + _TWO_PI <= hi:
                     v += _TWO_PI
@@ -145,6 +145,10 @@ def _clip(sol):
                     v -= _TWO_PI
                 else:
                     return None
+            if lim[0] - 1e-09 <= v < lim[0]:
+                v = lim[0]
+            elif lim[1] < v <= lim[1] + 1e-09:
+                v = lim[1]
         out[j] = v
     return tuple(out)
 
@@ -1354,15 +1358,19 @@ def _solve_batch_regular(Ts, check, limits):
         if check:
             _ok13 = _ok13 & (_residual_batch((_j1, _j2, _j3, _j4, _j5, _j6), _tgt) <= _CHECK_TOL)
         if limits:
-            _ok13 = _ok13 & (-2.9670597283913605 <= _j1) & (_j1 <= 2.9670597283913605)
-            _in = (-3.3161255787902264 <= _j2) & (_j2 <= 0.7853981633984483)
+            _ok13 = _ok13 & (-2.9670597293903604 <= _j1) & (_j1 <= 2.9670597293903604)
+            _j1 = np.where((-2.9670597293903604 <= _j1) & (_j1 < -2.9670597283903604), -2.9670597283903604, np.where((2.9670597283903604 < _j1) & (_j1 <= 2.9670597293903604), 2.9670597283903604, _j1))
+            _in = (-3.3161255797892264 <= _j2) & (_j2 <= 0.7853981643974483)
             _vd = _j2 - _TWO_PI
-            _down = (-3.3161255787902264 <= _vd) & (_vd <= 0.7853981633984483) & np.logical_not(_in)
+            _down = (-3.3161255797892264 <= _vd) & (_vd <= 0.7853981643974483) & np.logical_not(_in)
             _j2 = _j2 + (_down * -_TWO_PI)  # exact: adds 0 or one turn
             _ok13 = _ok13 & (_in | _down)
-            _ok13 = _ok13 & (-2.094395102394196 <= _j3) & (_j3 <= 2.7227136331121544)
+            _j2 = np.where((-3.3161255797892264 <= _j2) & (_j2 < -3.3161255787892263), -3.3161255787892263, np.where((0.7853981633974483 < _j2) & (_j2 <= 0.7853981643974483), 0.7853981633974483, _j2))
+            _ok13 = _ok13 & (-2.094395103393196 <= _j3) & (_j3 <= 2.7227136341111544)
+            _j3 = np.where((-2.094395103393196 <= _j3) & (_j3 < -2.0943951023931957), -2.0943951023931957, np.where((2.7227136331111543 < _j3) & (_j3 <= 2.7227136341111544), 2.7227136331111543, _j3))
             _ok13 = _ok13 & (_j4 == _j4)
-            _ok13 = _ok13 & (-2.094395102394196 <= _j5) & (_j5 <= 2.094395102394196)
+            _ok13 = _ok13 & (-2.094395103393196 <= _j5) & (_j5 <= 2.094395103393196)
+            _j5 = np.where((-2.094395103393196 <= _j5) & (_j5 < -2.0943951023931957), -2.0943951023931957, np.where((2.0943951023931957 < _j5) & (_j5 <= 2.094395103393196), 2.0943951023931957, _j5))
             _ok13 = _ok13 & (_j6 == _j6)
         return (_j1, _j2, _j3, _j4, _j5, _j6), _ok13, _fb
 

@@ -83,7 +83,8 @@ static void panda_ik_mul4_(const double *A, const double *B, double *C)
 }
 
 /* Joint limits: revolute angles to (-pi, pi], or one turn away when that fits the limits.
-   Returns 0 when the solution violates a limit (then `q` is partly rewritten and to be dropped). */
+   A value within 1e-09 past a limit is put on it. Returns 0 when the solution violates a limit (then `q` is
+   partly rewritten and to be dropped). */
 static int panda_ik_clip_(double *q)
 {
     int j;
@@ -91,7 +92,7 @@ static int panda_ik_clip_(double *q)
         double v = q[j];
         if (panda_ik_revolute_[j] && v <= -IKGEN_PI) v += IKGEN_TWO_PI;
         if (panda_ik_limited_[j]) {
-            const double lo = panda_ik_lo_[j] - 1e-12, hi = panda_ik_hi_[j] + 1e-12;
+            const double lo = panda_ik_lo_[j] - 1e-09, hi = panda_ik_hi_[j] + 1e-09;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (panda_ik_revolute_[j] && lo <= up && up <= hi) {
@@ -101,6 +102,11 @@ static int panda_ik_clip_(double *q)
                 } else {
                     return 0;
                 }
+            }
+            if (panda_ik_lo_[j] - 1e-09 <= v && v < panda_ik_lo_[j]) {  /* within it past a limit: on it */
+                v = panda_ik_lo_[j];
+            } else if (panda_ik_hi_[j] < v && v <= panda_ik_hi_[j] + 1e-09) {
+                v = panda_ik_hi_[j];
             }
         }
         q[j] = v;

@@ -272,7 +272,7 @@ function _clip(sol) {
         let v = out[j];
         const lim = LIMITS[j];
         if (lim !== null) {
-            const lo = lim[0] - 1e-12, hi = lim[1] + 1e-12;
+            const lo = lim[0] - 1e-09, hi = lim[1] + 1e-09;
             if (!(lo <= v && v <= hi)) {
                 if (REVOLUTE[j] && lo <= v + _TWO_PI && v + _TWO_PI <= hi) {
                     v += _TWO_PI;
@@ -281,6 +281,11 @@ function _clip(sol) {
                 } else {
                     return null;
                 }
+            }
+            if (lim[0] - 1e-09 <= v && v < lim[0]) {  // within clip_on past a limit: on it
+                v = lim[0];
+            } else if (lim[1] < v && v <= lim[1] + 1e-09) {
+                v = lim[1];
             }
         }
         out[j] = v;

@@ -155,12 +155,12 @@ def _residual(sol, tgt):
 
 def _clip(sol):
     """The (already wrapped) solution, with a revolute angle moved one turn where that fits its limits, or
-    None when it violates a joint limit."""
+    None when it violates a joint limit; a value within 1e-09 past a limit is put on it."""
     out = list(sol)
     for j, lim in enumerate(LIMITS):
         v = out[j]
         if lim is not None:
-            lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
+            lo, hi = lim[0] - 1e-09, lim[1] + 1e-09
             if not lo <= v <= hi:
                 if REVOLUTE[j] and lo <= v + _TWO_PI <= hi:
                     v += _TWO_PI
@@ -168,6 +168,10 @@ def _clip(sol):
                     v -= _TWO_PI
                 else:
                     return None
+            if lim[0] - 1e-09 <= v < lim[0]:
+                v = lim[0]
+            elif lim[1] < v <= lim[1] + 1e-09:
+                v = lim[1]
         out[j] = v
     return tuple(out)
 
@@ -1628,17 +1632,24 @@ def _solve_batch_regular(Ts, check, limits, _free):
         if check:
             _ok13 = _ok13 & (_residual_batch((_j1, _j2, _j3, _j4, _j5, _j6, _j7), _tgt) <= _CHECK_TOL)
         if limits:
-            _ok13 = _ok13 & (-2.897300000001 <= _j1) & (_j1 <= 2.897300000001)
-            _ok13 = _ok13 & (-1.762800000001 <= _j2) & (_j2 <= 1.762800000001)
-            _ok13 = _ok13 & (-2.897300000001 <= _j3) & (_j3 <= 2.897300000001)
-            _ok13 = _ok13 & (-3.071800000001 <= _j4) & (_j4 <= -0.069799999999)
-            _ok13 = _ok13 & (-2.897300000001 <= _j5) & (_j5 <= 2.897300000001)
-            _in = (-0.017500000001 <= _j6) & (_j6 <= 3.752500000001)
+            _ok13 = _ok13 & (-2.897300001 <= _j1) & (_j1 <= 2.897300001)
+            _j1 = np.where((-2.897300001 <= _j1) & (_j1 < -2.8973), -2.8973, np.where((2.8973 < _j1) & (_j1 <= 2.897300001), 2.8973, _j1))
+            _ok13 = _ok13 & (-1.762800001 <= _j2) & (_j2 <= 1.762800001)
+            _j2 = np.where((-1.762800001 <= _j2) & (_j2 < -1.7628), -1.7628, np.where((1.7628 < _j2) & (_j2 <= 1.762800001), 1.7628, _j2))
+            _ok13 = _ok13 & (-2.897300001 <= _j3) & (_j3 <= 2.897300001)
+            _j3 = np.where((-2.897300001 <= _j3) & (_j3 < -2.8973), -2.8973, np.where((2.8973 < _j3) & (_j3 <= 2.897300001), 2.8973, _j3))
+            _ok13 = _ok13 & (-3.071800001 <= _j4) & (_j4 <= -0.069799999)
+            _j4 = np.where((-3.071800001 <= _j4) & (_j4 < -3.0718), -3.0718, np.where((-0.0698 < _j4) & (_j4 <= -0.069799999), -0.0698, _j4))
+            _ok13 = _ok13 & (-2.897300001 <= _j5) & (_j5 <= 2.897300001)
+            _j5 = np.where((-2.897300001 <= _j5) & (_j5 < -2.8973), -2.8973, np.where((2.8973 < _j5) & (_j5 <= 2.897300001), 2.8973, _j5))
+            _in = (-0.017500001 <= _j6) & (_j6 <= 3.752500001)
             _vu = _j6 + _TWO_PI
-            _up = (-0.017500000001 <= _vu) & (_vu <= 3.752500000001) & np.logical_not(_in)
+            _up = (-0.017500001 <= _vu) & (_vu <= 3.752500001) & np.logical_not(_in)
             _j6 = _j6 + (_up * _TWO_PI)  # exact: adds 0 or one turn
             _ok13 = _ok13 & (_in | _up)
-            _ok13 = _ok13 & (-2.897300000001 <= _j7) & (_j7 <= 2.897300000001)
+            _j6 = np.where((-0.017500001 <= _j6) & (_j6 < -0.0175), -0.0175, np.where((3.7525 < _j6) & (_j6 <= 3.752500001), 3.7525, _j6))
+            _ok13 = _ok13 & (-2.897300001 <= _j7) & (_j7 <= 2.897300001)
+            _j7 = np.where((-2.897300001 <= _j7) & (_j7 < -2.8973), -2.8973, np.where((2.8973 < _j7) & (_j7 <= 2.897300001), 2.8973, _j7))
         return (_j1, _j2, _j3, _j4, _j5, _j6, _j7), _ok13, _fb
 
 

@@ -70,7 +70,8 @@ static const double puma560_ik_lo_[6] = {-2.7925, -3.927, -0.7854, -1.9199, -1.7
 static const double puma560_ik_hi_[6] = {2.7925, 0.7854, 3.927, 2.9671, 1.7453, 4.6426};
 
 /* Joint limits: revolute angles to (-pi, pi], or one turn away when that fits the limits.
-   Returns 0 when the solution violates a limit (then `q` is partly rewritten and to be dropped). */
+   A value within 1e-09 past a limit is put on it. Returns 0 when the solution violates a limit (then `q` is
+   partly rewritten and to be dropped). */
 static int puma560_ik_clip_(double *q)
 {
     int j;
@@ -78,7 +79,7 @@ static int puma560_ik_clip_(double *q)
         double v = q[j];
         if (puma560_ik_revolute_[j] && v <= -IKGEN_PI) v += IKGEN_TWO_PI;
         if (puma560_ik_limited_[j]) {
-            const double lo = puma560_ik_lo_[j] - 1e-12, hi = puma560_ik_hi_[j] + 1e-12;
+            const double lo = puma560_ik_lo_[j] - 1e-09, hi = puma560_ik_hi_[j] + 1e-09;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (puma560_ik_revolute_[j] && lo <= up && up <= hi) {
@@ -88,6 +89,11 @@ static int puma560_ik_clip_(double *q)
                 } else {
                     return 0;
                 }
+            }
+            if (puma560_ik_lo_[j] - 1e-09 <= v && v < puma560_ik_lo_[j]) {  /* within it past a limit: on it */
+                v = puma560_ik_lo_[j];
+            } else if (puma560_ik_hi_[j] < v && v <= puma560_ik_hi_[j] + 1e-09) {
+                v = puma560_ik_hi_[j];
             }
         }
         q[j] = v;

@@ -127,12 +127,12 @@ def _residual(sol, tgt):
 
 def _clip(sol):
     """The (already wrapped) solution, with a revolute angle moved one turn where that fits its limits, or
-    None when it violates a joint limit."""
+    None when it violates a joint limit; a value within 1e-09 past a limit is put on it."""
     out = list(sol)
     for j, lim in enumerate(LIMITS):
         v = out[j]
         if lim is not None:
-            lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
+            lo, hi = lim[0] - 1e-09, lim[1] + 1e-09
             if not lo <= v <= hi:
                 if REVOLUTE[j] and lo <= v + _TWO_PI <= hi:
                     v += _TWO_PI
@@ -140,6 +140,10 @@ def _clip(sol):
                     v -= _TWO_PI
                 else:
                     return None
+            if lim[0] - 1e-09 <= v < lim[0]:
+                v = lim[0]
+            elif lim[1] < v <= lim[1] + 1e-09:
+                v = lim[1]
         out[j] = v
     return tuple(out)
 
@@ -1072,19 +1076,24 @@ def _solve_batch_regular(Ts, check, limits):
         if check:
             _ok14 = _ok14 & (_residual_batch((_j1, _j2, _j3, _j4, _j5, _j6), _tgt) <= _CHECK_TOL)
         if limits:
-            _ok14 = _ok14 & (-2.792500000001 <= _j1) & (_j1 <= 2.792500000001)
-            _in = (-3.927000000001 <= _j2) & (_j2 <= 0.785400000001)
+            _ok14 = _ok14 & (-2.792500001 <= _j1) & (_j1 <= 2.792500001)
+            _j1 = np.where((-2.792500001 <= _j1) & (_j1 < -2.7925), -2.7925, np.where((2.7925 < _j1) & (_j1 <= 2.792500001), 2.7925, _j1))
+            _in = (-3.927000001 <= _j2) & (_j2 <= 0.785400001)
             _vd = _j2 - _TWO_PI
-            _down = (-3.927000000001 <= _vd) & (_vd <= 0.785400000001) & np.logical_not(_in)
+            _down = (-3.927000001 <= _vd) & (_vd <= 0.785400001) & np.logical_not(_in)
             _j2 = _j2 + (_down * -_TWO_PI)  # exact: adds 0 or one turn
             _ok14 = _ok14 & (_in | _down)
-            _in = (-0.785400000001 <= _j3) & (_j3 <= 3.927000000001)
+            _j2 = np.where((-3.927000001 <= _j2) & (_j2 < -3.927), -3.927, np.where((0.7854 < _j2) & (_j2 <= 0.785400001), 0.7854, _j2))
+            _in = (-0.785400001 <= _j3) & (_j3 <= 3.927000001)
             _vu = _j3 + _TWO_PI
-            _up = (-0.785400000001 <= _vu) & (_vu <= 3.927000000001) & np.logical_not(_in)
+            _up = (-0.785400001 <= _vu) & (_vu <= 3.927000001) & np.logical_not(_in)
             _j3 = _j3 + (_up * _TWO_PI)  # exact: adds 0 or one turn
             _ok14 = _ok14 & (_in | _up)
-            _ok14 = _ok14 & (-1.919900000001 <= _j4) & (_j4 <= 2.967100000001)
-            _ok14 = _ok14 & (-1.7453000000010002 <= _j5) & (_j5 <= 1.7453000000010002)
+            _j3 = np.where((-0.785400001 <= _j3) & (_j3 < -0.7854), -0.7854, np.where((3.927 < _j3) & (_j3 <= 3.927000001), 3.927, _j3))
+            _ok14 = _ok14 & (-1.919900001 <= _j4) & (_j4 <= 2.967100001)
+            _j4 = np.where((-1.919900001 <= _j4) & (_j4 < -1.9199), -1.9199, np.where((2.9671 < _j4) & (_j4 <= 2.967100001), 2.9671, _j4))
+            _ok14 = _ok14 & (-1.7453000010000002 <= _j5) & (_j5 <= 1.7453000010000002)
+            _j5 = np.where((-1.7453000010000002 <= _j5) & (_j5 < -1.7453), -1.7453, np.where((1.7453 < _j5) & (_j5 <= 1.7453000010000002), 1.7453, _j5))
             _ok14 = _ok14 & (_j6 == _j6)
         return (_j1, _j2, _j3, _j4, _j5, _j6), _ok14, _fb
 

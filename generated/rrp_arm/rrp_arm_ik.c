@@ -70,7 +70,8 @@ static const double rrp_arm_ik_lo_[3] = {0.0, 0.0, 0.0};
 static const double rrp_arm_ik_hi_[3] = {0.0, 0.0, 1.0};
 
 /* Joint limits: revolute angles to (-pi, pi], or one turn away when that fits the limits.
-   Returns 0 when the solution violates a limit (then `q` is partly rewritten and to be dropped). */
+   A value within 1e-09 past a limit is put on it. Returns 0 when the solution violates a limit (then `q` is
+   partly rewritten and to be dropped). */
 static int rrp_arm_ik_clip_(double *q)
 {
     int j;
@@ -78,7 +79,7 @@ static int rrp_arm_ik_clip_(double *q)
         double v = q[j];
         if (rrp_arm_ik_revolute_[j] && v <= -IKGEN_PI) v += IKGEN_TWO_PI;
         if (rrp_arm_ik_limited_[j]) {
-            const double lo = rrp_arm_ik_lo_[j] - 1e-12, hi = rrp_arm_ik_hi_[j] + 1e-12;
+            const double lo = rrp_arm_ik_lo_[j] - 1e-09, hi = rrp_arm_ik_hi_[j] + 1e-09;
             if (!(lo <= v && v <= hi)) {
                 const double up = v + IKGEN_TWO_PI, down = v - IKGEN_TWO_PI;
                 if (rrp_arm_ik_revolute_[j] && lo <= up && up <= hi) {
@@ -88,6 +89,11 @@ static int rrp_arm_ik_clip_(double *q)
                 } else {
                     return 0;
                 }
+            }
+            if (rrp_arm_ik_lo_[j] - 1e-09 <= v && v < rrp_arm_ik_lo_[j]) {  /* within it past a limit: on it */
+                v = rrp_arm_ik_lo_[j];
+            } else if (rrp_arm_ik_hi_[j] < v && v <= rrp_arm_ik_hi_[j] + 1e-09) {
+                v = rrp_arm_ik_hi_[j];
             }
         }
         q[j] = v;

@@ -90,12 +90,12 @@ def _residual(sol, tgt):
 
 def _clip(sol):
     """The (already wrapped) solution, with a revolute angle moved one turn where that fits its limits, or
-    None when it violates a joint limit."""
+    None when it violates a joint limit; a value within 1e-09 past a limit is put on it."""
     out = list(sol)
     for j, lim in enumerate(LIMITS):
         v = out[j]
         if lim is not None:
-            lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
+            lo, hi = lim[0] - 1e-09, lim[1] + 1e-09
             if not lo <= v <= hi:
                 if REVOLUTE[j] and lo <= v + _TWO_PI <= hi:
                     v += _TWO_PI
@@ -103,6 +103,10 @@ def _clip(sol):
                     v -= _TWO_PI
                 else:
                     return None
+            if lim[0] - 1e-09 <= v < lim[0]:
+                v = lim[0]
+            elif lim[1] < v <= lim[1] + 1e-09:
+                v = lim[1]
         out[j] = v
     return tuple(out)
 
@@ -574,7 +578,8 @@ def _solve_batch_regular(Ts, check, limits):
         if check:
             _ok2 = _ok2 & (_residual_batch((_j1, _j2, _j3), _tgt) <= _CHECK_TOL)
         if limits:
-            _ok2 = _ok2 & (-1e-12 <= _j3) & (_j3 <= 1.000000000001)
+            _ok2 = _ok2 & (-1e-09 <= _j3) & (_j3 <= 1.000000001)
+            _j3 = np.where((-1e-09 <= _j3) & (_j3 < 0.0), 0.0, np.where((1.0 < _j3) & (_j3 <= 1.000000001), 1.0, _j3))
         return (_j1, _j2, _j3), _ok2, _fb
 
 

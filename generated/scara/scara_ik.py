@@ -99,12 +99,12 @@ def _residual(sol, tgt):
 
 def _clip(sol):
     """The (already wrapped) solution, with a revolute angle moved one turn where that fits its limits, or
-    None when it violates a joint limit."""
+    None when it violates a joint limit; a value within 1e-09 past a limit is put on it."""
     out = list(sol)
     for j, lim in enumerate(LIMITS):
         v = out[j]
         if lim is not None:
-            lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
+            lo, hi = lim[0] - 1e-09, lim[1] + 1e-09
             if not lo <= v <= hi:
                 if REVOLUTE[j] and lo <= v + _TWO_PI <= hi:
                     v += _TWO_PI
@@ -112,6 +112,10 @@ def _clip(sol):
                     v -= _TWO_PI
                 else:
                     return None
+            if lim[0] - 1e-09 <= v < lim[0]:
+                v = lim[0]
+            elif lim[1] < v <= lim[1] + 1e-09:
+                v = lim[1]
         out[j] = v
     return tuple(out)
 
@@ -748,7 +752,8 @@ def _solve_batch_regular(Ts, check, limits):
         if check:
             _ok6 = _ok6 & (_residual_batch((_j1, _j2, _j3, _j4), _tgt) <= _CHECK_TOL)
         if limits:
-            _ok6 = _ok6 & (-1e-12 <= _j3) & (_j3 <= 0.400000000001)
+            _ok6 = _ok6 & (-1e-09 <= _j3) & (_j3 <= 0.40000000100000005)
+            _j3 = np.where((-1e-09 <= _j3) & (_j3 < 0.0), 0.0, np.where((0.4 < _j3) & (_j3 <= 0.40000000100000005), 0.4, _j3))
         return (_j1, _j2, _j3, _j4), _ok6, _fb
 
 

@@ -124,12 +124,12 @@ def _residual(sol, tgt):
 
 def _clip(sol):
     """The (already wrapped) solution, with a revolute angle moved one turn where that fits its limits, or
-    None when it violates a joint limit."""
+    None when it violates a joint limit; a value within 1e-09 past a limit is put on it."""
     out = list(sol)
     for j, lim in enumerate(LIMITS):
         v = out[j]
         if lim is not None:
-            lo, hi = lim[0] - 1e-12, lim[1] + 1e-12
+            lo, hi = lim[0] - 1e-09, lim[1] + 1e-09
             if not lo <= v <= hi:
                 if REVOLUTE[j] and lo <= v + _TWO_PI <= hi:
                     v += _TWO_PI
@@ -137,6 +137,10 @@ def _clip(sol):
                     v -= _TWO_PI
                 else:
                     return None
+            if lim[0] - 1e-09 <= v < lim[0]:
+                v = lim[0]
+            elif lim[1] < v <= lim[1] + 1e-09:
+                v = lim[1]
         out[j] = v
     return tuple(out)
 
@@ -1243,7 +1247,8 @@ def _solve_batch_regular(Ts, check, limits):
         if check:
             _ok13 = _ok13 & (_residual_batch((_j1, _j2, _j3, _j4, _j5, _j6), _tgt) <= _CHECK_TOL)
         if limits:
-            _ok13 = _ok13 & (0.099999999999 <= _j3) & (_j3 <= 1.000000000001)
+            _ok13 = _ok13 & (0.099999999 <= _j3) & (_j3 <= 1.000000001)
+            _j3 = np.where((0.099999999 <= _j3) & (_j3 < 0.1), 0.1, np.where((1.0 < _j3) & (_j3 <= 1.000000001), 1.0, _j3))
         return (_j1, _j2, _j3, _j4, _j5, _j6), _ok13, _fb
 
 

@@ -52,6 +52,8 @@ MAX_SNAP = 0.1  # [rad]: far below π/24, the half spacing of the π/12 grid
 NEAR_PARALLEL = 1e-6  # [rad]: below this, a common normal lies more than 1e6 arm lengths away
 CHECK_SAMPLES = 24  # random joint vectors of the conversion check
 CHECK_TOL = 1e-9  # exact model vs URDF chain: rotation entries and position / L
+EXACT_GAP = 1e-11  # an exact model farther than this from the URDF chain (the same measure) is rebuilt with more digits
+# (or nearly parallel axes made parallel) where that reproduces it better: the generated solvers polish onto it
 _ROUND = 12  # decimals kept of numbers that are not snapped
 _INSTALL = "reading a URDF needs the urdf extra: pip install 'ikgen[urdf]'"
 _MAX_FILE_BYTES = 16 << 20  # URDFs with inline comments and many links stay far below this
@@ -830,16 +832,19 @@ def load_urdf(path: str | os.PathLike, base: str | None = None, tip: str | None 
 
     exact, exact_snapper, exact_model = build(EXACT_SNAP, True)
     gap_p, gap_r = fk_gap(exact, chain)
-    if (gap_p > CHECK_TOL * L or gap_r > CHECK_TOL) and exact_snapper.near_parallel:
+    if max(gap_p / L, gap_r) > EXACT_GAP and exact_snapper.near_parallel:
         # The common normal of nearly parallel axes lies far away and its DH lengths lose digits:
         # making such axes parallel may reproduce the URDF better.
         alt = build(EXACT_SNAP, True, parallel_tol=NEAR_PARALLEL)
         alt_p, alt_r = fk_gap(alt[0], chain)
         if max(alt_p / L, alt_r) < max(gap_p / L, gap_r):
             (exact, exact_snapper, exact_model), gap_p, gap_r = alt, alt_p, alt_r
-    if gap_p > CHECK_TOL * L or gap_r > CHECK_TOL:
+    if max(gap_p / L, gap_r) > EXACT_GAP:
         # Axes a few 1e-6 rad from parallel (rpy="1.5708 -1.5708 3.1416") have a common normal some 1e4 m
-        # away: rounding its twist to 1e-12 moves the pose by 1e-8 m. Every digit of the floats keeps it.
+        # away: rounding its twist to 1e-12 moves the pose by 1e-8 m. Every digit of the floats keeps it. (The
+        # UFACTORY 850, rpy="-3.1416 0 -1.5708": 1e-9 m with 12 decimals, enough for CHECK_TOL but not for its
+        # solvers, whose solutions then missed the URDF's pose by 1.2e-9..2e-9 of its length scale; 2.5e-11 m with
+        # every digit.)
         alt = build(EXACT_SNAP, True, digits=None)
         alt_p, alt_r = fk_gap(alt[0], chain)
         if max(alt_p / L, alt_r) < max(gap_p / L, gap_r):

@@ -29,7 +29,7 @@ from ..plan import Plan
 from ..symbolic import as_expr
 from .printing import PyPrinter
 from .render import render
-from .tree import TreeBuilder, sub_blocks
+from .tree import CLIP_ON, CLIP_SLACK, TreeBuilder, sub_blocks
 
 
 class NumpyPrinter(PyPrinter):
@@ -254,17 +254,20 @@ class _Printer:
 def _clip_lines(v: str, revolute: bool, limits, ranged: bool, ok: str) -> list[str]:
     """The joint-limit test of _clip for the (wrapped) joint array v: a revolute value outside
     [lo, hi] is tried one turn up, then one turn down. `ranged`: v is known to lie in (-pi, pi]."""
-    lo, hi = float(limits[0]) - 1e-12, float(limits[1]) + 1e-12  # as _clip computes them
+    lo, hi = float(limits[0]) - CLIP_SLACK, float(limits[1]) + CLIP_SLACK  # as _clip computes them
     fits = f"({lo!r} <= {v}) & ({v} <= {hi!r})"
+    lim0, lim1 = float(limits[0]), float(limits[1])
+    on = [f"{v} = np.where(({lim0 - CLIP_ON!r} <= {v}) & ({v} < {lim0!r}), {lim0!r}, "  # within CLIP_ON past: on it
+          f"np.where(({lim1!r} < {v}) & ({v} <= {lim1 + CLIP_ON!r}), {lim1!r}, {v}))"]
     if not revolute:
-        return [f"{ok} = {ok} & {fits}"]
+        return [f"{ok} = {ok} & {fits}"] + on
     # one turn up lands in (pi, 3 pi], one turn down in (-3 pi, -pi]: skip what cannot fit
     up = not ranged or hi > math.pi
     down = not ranged or lo <= -math.pi
     if ranged and lo <= -math.pi and hi >= math.pi:
         return [f"{ok} = {ok} & ({v} == {v})"]  # always within, unless NaN
     if not (up or down):
-        return [f"{ok} = {ok} & {fits}"]
+        return [f"{ok} = {ok} & {fits}"] + on
     lines = [f"_in = {fits}"]
     shift, any_fit = [], ["_in"]
     if up:
@@ -279,7 +282,7 @@ def _clip_lines(v: str, revolute: bool, limits, ranged: bool, ok: str) -> list[s
         any_fit.append("_down")
     lines += [f"{v} = {v} + ({' + '.join(shift)})  # exact: adds 0 or one turn",
               f"{ok} = {ok} & ({' | '.join(any_fit)})"]
-    return lines
+    return lines + on
 
 
 def _is_fresh(e) -> bool:

@@ -26,7 +26,7 @@ from .printing import CPrinter, c_name
 from .python_backend import dh_rows, family_summary, urdf_doc
 from .render import render
 from .task_code import c_target, entry_indices
-from .tree import S, TreeBuilder, clip_slack, emit_bound, has_kind, sub_blocks
+from .tree import CLIP_ON, S, TreeBuilder, clip_slack, emit_bound, has_kind, sub_blocks
 
 # Identifiers of <math.h> and C++ keywords that a runtime parameter of the same name would shadow
 # or break inside the generated functions (robot.py already rejects C keywords and q<j>, c<j>, ...).
@@ -739,7 +739,8 @@ class _Context:
             out.append(f"static const int {P}_ik_limited_[{n}] = {{{', '.join('0' if l is None else '1' for l in lim)}}};")
             out.append(f"static const double {P}_ik_lo_[{n}] = {{{', '.join('0.0' if l is None else _float(l[0]) for l in lim)}}};")
             out.append(f"static const double {P}_ik_hi_[{n}] = {{{', '.join('0.0' if l is None else _float(l[1]) for l in lim)}}};")
-            clip.append(render("c/clip.c.j2", dict(name=P, NAME=self.NAME, slack=_float(clip_slack(self.plan)))))
+            clip.append(render("c/clip.c.j2", dict(name=P, NAME=self.NAME, slack=_float(clip_slack(self.plan)),
+                                                      on=_float(CLIP_ON))))
         if self.free:
             names = ", ".join(f'"{p}"' for p in self.free)
             param_name = [f"static const char *const names[{len(self.free)}] = {{{names}}};",

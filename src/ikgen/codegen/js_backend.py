@@ -26,7 +26,7 @@ from .python_backend import (FREE_SAMPLES, _count_assignments, dh_rows, fallback
                              hoist, rr_values, urdf_doc)
 from .render import render
 from .task_code import js_as_pose, js_constants, js_target
-from .tree import S, TreeBuilder, clip_slack, emit_bound, has_kind
+from .tree import CLIP_ON, S, TreeBuilder, clip_slack, emit_bound, has_kind
 
 # Names a runtime parameter cannot take in the generated JavaScript: reserved words, the globals the
 # module reads, and the option names of solve()/solveNumeric() (parameters are passed among them).
@@ -370,6 +370,7 @@ def emit_js(plan: Plan) -> str:
         as_pose_lines=js_as_pose(plan, free_sig),
         exact=robot.exact is not None and not plan.numeric,
         clip_slack=repr(clip_slack(plan)),
+        clip_on=repr(CLIP_ON),
         guard_rel=repr(builder.guard_rel),
         joint_names="[" + ", ".join(_jsname(v) for v in robot.joint_names) + "]",
         base_link=_jsname(robot.base_link),

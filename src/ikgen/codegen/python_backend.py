@@ -17,7 +17,7 @@ from .numeric_backend import python_context as numeric_context
 from .printing import PyPrinter, Temps, cse_assign
 from .render import render
 from .task_code import python_as_pose, python_constants, python_target
-from .tree import S, TreeBuilder, clip_slack, emit_bound, has_kind, sub_blocks
+from .tree import CLIP_ON, S, TreeBuilder, clip_slack, emit_bound, has_kind, sub_blocks
 
 
 class SolverPrinter(PyPrinter):
@@ -552,6 +552,7 @@ def emit_python(plan: Plan) -> str:
         **free_context(plan),
         exact=robot.exact is not None and not plan.numeric,
         clip_slack=repr(clip_slack(plan)),
+        clip_on=repr(CLIP_ON),
         joint_names=repr(tuple(robot.joint_names)),
         urdf_doc=urdf_doc(robot),
         base_link=repr(robot.base_link),

@@ -63,7 +63,9 @@ from .printing import Temps, cse_assign
 
 GUARD_REL = 1e-10  # a pose this far (relatively) outside a reach boundary still gets the boundary solution
 # (Plan.guard_rel raises it for a URDF arm's snapped model, whose solutions are then polished on the exact chain)
-CLIP_SLACK = 1e-12  # [rad, m]: a raw candidate's joint limits hold to this before it is kept (see clip_slack)
+CLIP_SLACK = 1e-9  # [rad, m]: a raw candidate's joint limits hold to this before it is kept (see clip_slack) ...
+CLIP_ON = 1e-9  # ... and a value at most this far past a limit is put on it: a configuration on a limit at a singular
+# pose (the Unitree Z1's q2 = 0 on its lower limit with the wrist singular) comes back up to ~1e-12 past it
 BAND_HELD = 4  # held values of a singular case in a URDF arm's band: each candidate costs a polish
 FREE_SHIFT = 1.1e-7  # [rad] (times the length scale [m] for a prismatic one): see TreeBuilder._elimination
 NEAR_REL = 1e-6  # a two-root step whose discriminant is below this times its scale is near a double root: rounding
