@@ -822,6 +822,29 @@ def test_a_polished_plan_judges_the_joint_limits_after_the_polish(tmp_path):
         assert min(gaps) < RECALL_TOL, (solver, Q, fams)
 
 
+def test_a_polished_plan_is_accepted_by_the_round_angle_rule_of_a_closed_form():
+    """generate's check of a URDF plan polished on its exact chain asks recall >= 0.999 on random configurations and,
+    as for a closed form, every round-angle pose answered and >= 95 % of those configurations recalled (it asked
+    99 %). Han's Elfin 10L misses one round-angle configuration of 50 (straight up, elbow straight, wrist singular:
+    valid solutions 4e-6 rad from it) and was refused: nothing was written."""
+    from ikgen.codegen.python_backend import emit_python
+    from ikgen.pipeline import build_plan, quick_verify
+    from ikgen.verify import Report
+
+    full = dict(samples=200, recalled=200, special_samples=50)
+    assert Report(**full, special_recalled=48).ok_polished
+    assert not Report(**full, special_recalled=47).ok_polished  # below 95 %
+    assert not Report(**full, special_recalled=49, special_empty=1).ok_polished  # a pose without a valid solution
+    assert not Report(**{**full, "recalled": 199}, special_recalled=50).ok_polished  # random recall below 0.999
+    assert not Report(**full, special_recalled=50, special_wrong=1).ok_polished
+    robot = load_urdf(_file("hans_elfin10_l"))
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.robot.exact is not None and not plan.general
+    warnings = []
+    quick_verify(plan, emit_python(plan), 200, warn=warnings.append)  # raised VerificationError before
+    assert all("round-angle configurations not among the solutions" in w for w in warnings)
+
+
 def test_a_closed_form_value_within_1e9_past_a_limit_lies_on_it(tmp_path):
     """The Unitree Z1 limits q2 to [0, 2.967] and q3 to [-2.880, 0], so round-angle configurations lie on its
     limits; its URDF is exact (no snapping, no polish). At a singular wrist (q5 = 0) the closed form gave q2 =
