@@ -1112,6 +1112,30 @@ def test_two_solutions_three_milliradians_apart_are_both_returned(tmp_path):
         assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
 
 
+BAXTER_FOLD = (0.9894230137472633, -1.6987507839980123, 0.4881419662715265, 1.1044789504247319, -1.2958917964252301,
+               1.4406045889547068, 1.5076083179122515)
+
+
+def test_a_configuration_at_a_fold_and_its_twin_are_both_returned(tmp_path):
+    """Rethink Baxter's left arm (7R, the general path with q7 free): this configuration and its twin lie 7.5e-3 rad
+    apart in q3 near a fold, and rounding moved their double root of det M off the circle (a complex pair at
+    |z| = 1 +- 1.5e-3, taken at its mean); from there the polish stopped at a residual of 6e-8, where the error's
+    gradient vanishes between the two, and neither was returned (2 of 1500 random configurations missed). Such a
+    candidate is polished again from 1e-2 along J's null direction, each way: both, in Python, C and JavaScript."""
+    from ikgen.pipeline import build_plan
+
+    robot = load_urdf(_file("rethink_baxter"), tip="left_hand")
+    plan = build_plan(robot, time_limit=900.0)
+    assert plan.general and plan.robot.free == (7,)
+    found, (T,) = _solved_everywhere(plan, tmp_path / "rethink_baxter", [BAXTER_FOLD], free=(7,))
+    oracle = Oracle(_file("rethink_baxter"))
+    q = np.array(BAXTER_FOLD)
+    for lang, (Q,) in found.items():
+        d = sorted(np.abs(np.angle(np.exp(1j * (s - q)))).max() for s in Q)
+        assert d[0] < RECALL_TOL and 5e-3 < d[1] < 1e-2, (lang, d[:3])
+        assert all(np.abs(oracle(robot.joint_names, s, robot.base_link, robot.tip_link) - T).max() < 1e-9 for s in Q)
+
+
 J2N7_NEAR_SINGULAR = (1.459682539795839, 1.8150174697989447, 2.5651880084849683, 2.8143032547397953, -2.849433042327851,
                       -0.011628127742482341, -1.6206382643286974)
 

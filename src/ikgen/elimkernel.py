@@ -46,6 +46,8 @@ _RR_SHARP = 30.0  # two roots of g closer than _RR_CLUSTER stay apart when their
 _RR_APART = 1e-5  # ... and at least this [rad] (M's null spaces at the two are then told apart)
 _RR_MIRROR = 1e-4  # a candidate the polish moves farther than this [rad; lengths / scale] has its mirror polished too ...
 _RR_REGULAR = 1e-5  # ... where the Jacobian's reciprocal condition there is above this (no family member: 1e-6 and below)
+_RR_FOLD = 1e-5  # a candidate whose polish stops short of tol with its residual at most this sits at a fold ...
+_RR_FOLD_STEP = 1e-2  # ... and is polished again from this far [rad; lengths / scale] along J's null direction, each way
 
 
 def _rr_sylvester(F):
@@ -506,6 +508,22 @@ def _rr_finish(cands, tgt, offsets, rows, revolute, standard, scale, tol, clip, 
     if len(far):
         Qm, resm = polished(2.0 * C[far, :n] - Qp[far])
         take(Qm, C[far, n].tolist(), resm.tolist())
+    # a candidate whose polish stopped short of the pose (its residual above tol, at most _RR_FOLD) sits between two
+    # solutions that close (a fold: their near-double root of det M split off the circle by rounding, taken at the
+    # pair's mean), where the error's gradient vanishes: from _RR_FOLD_STEP along J's null direction, each way, the
+    # polish descends onto one of the two (after every candidate and mirror)
+    fold = np.flatnonzero((res > tol) & (res <= _RR_FOLD))
+    if len(fold):
+        mov = np.ones(n, dtype=bool) if moving is None else np.asarray(moving, dtype=bool)
+        J = _rr_jacobian(_rr_fk_frames(Qp[fold], np.asarray(offsets, dtype=float), rows, revolute, standard), rev, mov,
+                         standard)
+        v = np.linalg.svd(J)[0][:, :, -1]  # (k, moving joints): J's rows are joints, so its left singular vectors
+        v *= np.where(v[np.arange(len(v)), np.abs(v).argmax(axis=1)] < 0.0, -1.0, 1.0)[:, None]  # (a sign for both kernels)
+        d = np.zeros((len(fold), n))
+        d[:, mov] = v * np.where(rev[mov], 1.0, scale)[None, :]
+        starts = np.stack((Qp[fold] + _RR_FOLD_STEP * d, Qp[fold] - _RR_FOLD_STEP * d), axis=1).reshape(-1, n)
+        Qf, resf = polished(starts)
+        take(Qf, np.repeat(C[fold, n], 2).tolist(), resf.tolist())
     return out
 
 def source_text() -> str:
