@@ -497,13 +497,16 @@ def _rr_finish(cands, tgt, offsets, rows, revolute, standard, scale, tol, clip, 
     # a candidate the polish moved far onto a regular solution (taken at the mean of a cluster of roots, between
     # two solutions that close) has its mirror image through that solution polished too, after every candidate:
     # the other solution of the pair (at a family's member, J singular, no mirror)
+    mov = np.ones(n, dtype=bool) if moving is None else np.asarray(moving, dtype=bool)
+
+    def jacobians(Q):
+        return _rr_jacobian(_rr_fk_frames(Q, np.asarray(offsets, dtype=float), rows, revolute, standard), rev, mov,
+                            standard)
+
     moved = np.abs(np.where(rev, np.remainder(Qp - C[:, :n] + _PI, _TWO_PI) - _PI, (Qp - C[:, :n]) / scale)).max(axis=1)
     far = np.flatnonzero((moved > _RR_MIRROR) & (res <= tol))
     if len(far):
-        mov = np.ones(n, dtype=bool) if moving is None else np.asarray(moving, dtype=bool)
-        J = _rr_jacobian(_rr_fk_frames(Qp[far], np.asarray(offsets, dtype=float), rows, revolute, standard), rev, mov,
-                         standard)
-        sv = np.linalg.svd(J, compute_uv=False)
+        sv = np.linalg.svd(jacobians(Qp[far]), compute_uv=False)
         far = far[sv[:, -1] > _RR_REGULAR * sv[:, 0]]
     if len(far):
         Qm, resm = polished(2.0 * C[far, :n] - Qp[far])
@@ -514,10 +517,7 @@ def _rr_finish(cands, tgt, offsets, rows, revolute, standard, scale, tol, clip, 
     # polish descends onto one of the two (after every candidate and mirror)
     fold = np.flatnonzero((res > tol) & (res <= _RR_FOLD))
     if len(fold):
-        mov = np.ones(n, dtype=bool) if moving is None else np.asarray(moving, dtype=bool)
-        J = _rr_jacobian(_rr_fk_frames(Qp[fold], np.asarray(offsets, dtype=float), rows, revolute, standard), rev, mov,
-                         standard)
-        v = np.linalg.svd(J)[0][:, :, -1]  # (k, moving joints): J's rows are joints, so its left singular vectors
+        v = np.linalg.svd(jacobians(Qp[fold]))[0][:, :, -1]  # (k, moving joints): J's rows are joints, so its left singular vectors
         v *= np.where(v[np.arange(len(v)), np.abs(v).argmax(axis=1)] < 0.0, -1.0, 1.0)[:, None]  # (a sign for both kernels)
         d = np.zeros((len(fold), n))
         d[:, mov] = v * np.where(rev[mov], 1.0, scale)[None, :]

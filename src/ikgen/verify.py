@@ -68,9 +68,7 @@ class Report:
         pose given a valid solution, >= 95 % of the configurations recalled): at a configuration singular three times
         over (Han's Elfin 10L straight up, elbow straight, wrist singular) the polish stops at valid solutions a few
         1e-6 rad from the configuration's family, a miss to report, not a broken solver to refuse."""
-        return self.wrong == 0 and self.special_wrong == 0 and self.recalled >= math.ceil(0.999 * self.samples) and \
-            self.special_empty == 0 and self.special_recalled >= math.ceil(0.95 * self.special_samples) and \
-            self.sweep_found == self.sweep_samples and self.sweep_wrong == 0
+        return self._closed_form_rule(math.ceil(0.999 * self.samples))
 
     @property
     def ok_closed(self) -> bool:
@@ -79,7 +77,12 @@ class Report:
         exactly singular configuration (two singularities at once: a double root upstream of a singular case) rounding
         can leave the solver on valid solutions next to the configuration's own free family: a recall miss to report
         (`special_missed`), not a broken solver to refuse."""
-        return self.wrong == 0 and self.special_wrong == 0 and self.recalled == self.samples and \
+        return self._closed_form_rule(self.samples)
+
+    def _closed_form_rule(self, least_recalled: int) -> bool:
+        """No wrong solution anywhere, at least `least_recalled` random configurations recalled, every round-angle
+        pose given a valid solution, >= 95 % of the round-angle configurations recalled, every swept pose solved."""
+        return self.wrong == 0 and self.special_wrong == 0 and self.recalled >= least_recalled and \
             self.special_empty == 0 and self.special_recalled >= math.ceil(0.95 * self.special_samples) and \
             self.sweep_found == self.sweep_samples and self.sweep_wrong == 0
 

@@ -371,6 +371,7 @@ def emit_js(plan: Plan) -> str:
         exact=robot.exact is not None and not plan.numeric,
         clip_slack=repr(clip_slack(plan)),
         clip_on=repr(CLIP_ON),
+        finish_cap="_o.free == null ? null : MAX_SOLUTIONS" if robot.n_free else "MAX_SOLUTIONS",  # as Python's
         guard_rel=repr(builder.guard_rel),
         joint_names="[" + ", ".join(_jsname(v) for v in robot.joint_names) + "]",
         base_link=_jsname(robot.base_link),

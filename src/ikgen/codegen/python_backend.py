@@ -553,6 +553,8 @@ def emit_python(plan: Plan) -> str:
         exact=robot.exact is not None and not plan.numeric,
         clip_slack=repr(clip_slack(plan)),
         clip_on=repr(CLIP_ON),
+        # solve()'s rows: at most MAX_SOLUTIONS, as the C library's (not a redundant arm's sweep without free values)
+        finish_cap="None if free is None else MAX_SOLUTIONS" if robot.n_free else "MAX_SOLUTIONS",
         joint_names=repr(tuple(robot.joint_names)),
         urdf_doc=urdf_doc(robot),
         base_link=repr(robot.base_link),
